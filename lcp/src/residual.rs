@@ -1,0 +1,71 @@
+//! The one residual by which every solver, test, bench and frontend judges an
+//! answer, so that "solved" means the same thing everywhere.
+
+use nalgebra::DVector;
+use serde::Serialize;
+
+use crate::Lcp;
+
+/// The bar for [`crate::LcpStatus::Solved`]: `r <= SOLVED_TOLERANCE`.
+pub const SOLVED_TOLERANCE: f64 = 1e-12;
+
+/// How far `z` is from solving an LCP.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Residual {
+    /// `r = ||min(z, w)||_inf / max(1, ||q||_inf)`: the natural-map error,
+    /// scaled by the data. Zero exactly at a solution.
+    pub natural: f64,
+    /// Siconos' measure `||min(z, w)||_2 / ||q||_2` (with `||q||_2 = 0`
+    /// replaced by 1), reported for comparison with its test suite.
+    pub siconos: f64,
+    /// `min_i z_i` (negative means infeasible).
+    pub min_z: f64,
+    /// `min_i w_i` (negative means infeasible).
+    pub min_w: f64,
+    /// `max_i |z_i w_i|` (complementarity).
+    pub max_complementarity: f64,
+}
+
+impl Residual {
+    /// The residual of `z` for `lcp`, with `w = M z + q` recomputed here.
+    pub fn of(lcp: &Lcp, z: &DVector<f64>) -> Self {
+        let w = lcp.w_of(z);
+        Self::of_pair(lcp, z, &w)
+    }
+
+    /// The residual of a pair `(z, w)`; `w` must be `M z + q`.
+    pub fn of_pair(lcp: &Lcp, z: &DVector<f64>, w: &DVector<f64>) -> Self {
+        let mut inf = 0.0_f64;
+        let mut two = 0.0_f64;
+        let mut min_z = f64::INFINITY;
+        let mut min_w = f64::INFINITY;
+        let mut comp = 0.0_f64;
+        for (&zi, &wi) in z.iter().zip(w.iter()) {
+            let nat = zi.min(wi);
+            // NaN must never pass for small: propagate it.
+            if nat.is_nan() || zi.is_nan() || wi.is_nan() {
+                inf = f64::NAN;
+            } else {
+                inf = inf.max(nat.abs());
+            }
+            two += nat * nat;
+            min_z = min_z.min(zi);
+            min_w = min_w.min(wi);
+            comp = comp.max((zi * wi).abs());
+        }
+        let q_inf = lcp.q().amax();
+        let q_two = lcp.q().norm();
+        Self {
+            natural: inf / q_inf.max(1.0),
+            siconos: two.sqrt() / if q_two > 0.0 { q_two } else { 1.0 },
+            min_z,
+            min_w,
+            max_complementarity: comp,
+        }
+    }
+
+    /// Whether the residual meets [`SOLVED_TOLERANCE`].
+    pub fn is_solved(&self) -> bool {
+        self.natural <= SOLVED_TOLERANCE
+    }
+}

@@ -1,0 +1,117 @@
+//! The solver trait, the outcome of a solve, and its status.
+
+use std::fmt;
+use std::time::Instant;
+
+use nalgebra::DVector;
+use serde::Serialize;
+
+use crate::{Lcp, LcpError, Residual};
+
+/// What an algorithm achieved. Only [`LcpStatus::Solved`] means the answer
+/// meets the shared bar `r <= 1e-12` (see [`crate::residual`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LcpStatus {
+    /// `z` solves the problem: `r <= SOLVED_TOLERANCE`.
+    Solved,
+    /// Lemke's path ended on a secondary ray: the method found no solution.
+    /// For copositive-plus M this proves that there is none.
+    RayTermination,
+    /// The problem was proven infeasible (no z >= 0 with M z + q >= 0).
+    Infeasible,
+    /// The pivot (or iteration) limit was reached.
+    MaxPivots,
+    /// The algorithm met a situation that its matrix class excludes (for
+    /// Dantzig: a matrix that is neither P nor positive semidefinite).
+    OutsideClass,
+    /// The algorithm ended, but its answer misses the residual bar.
+    Inaccurate,
+    /// A pivot or factorisation broke down in floating point.
+    NumericalFailure,
+}
+
+impl LcpStatus {
+    /// Whether the status is [`LcpStatus::Solved`].
+    pub fn is_solved(self) -> bool {
+        self == LcpStatus::Solved
+    }
+
+    /// The snake_case name used in JSON and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LcpStatus::Solved => "solved",
+            LcpStatus::RayTermination => "ray_termination",
+            LcpStatus::Infeasible => "infeasible",
+            LcpStatus::MaxPivots => "max_pivots",
+            LcpStatus::OutsideClass => "outside_class",
+            LcpStatus::Inaccurate => "inaccurate",
+            LcpStatus::NumericalFailure => "numerical_failure",
+        }
+    }
+}
+
+impl fmt::Display for LcpStatus {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The outcome of one solve: the answer, its status and diagnostics.
+#[derive(Debug, Clone, Serialize)]
+pub struct LcpSolution {
+    /// The name of the solver that produced `z`.
+    pub solver: String,
+    /// What the solver achieved.
+    pub status: LcpStatus,
+    /// The candidate answer (the last iterate when not solved).
+    pub z: DVector<f64>,
+    /// `w = M z + q`, recomputed from the original data.
+    pub w: DVector<f64>,
+    /// Pivots (Lemke, Dantzig) or interior-point iterations (QP).
+    pub pivots: usize,
+    /// The shared residual of `z`.
+    pub residual: Residual,
+    /// Wall-clock seconds spent in the solve.
+    pub seconds: f64,
+}
+
+impl LcpSolution {
+    /// Packs `z` with its recomputed `w` and residual. A status the
+    /// algorithm claims as `Solved` is downgraded to `Inaccurate` when the
+    /// residual misses the bar: no solver can report a wrong answer as solved.
+    pub fn assemble(
+        solver: &str,
+        lcp: &Lcp,
+        claimed: LcpStatus,
+        z: DVector<f64>,
+        pivots: usize,
+        started: Instant,
+    ) -> Self {
+        let w = lcp.w_of(&z);
+        let residual = Residual::of_pair(lcp, &z, &w);
+        let status = match claimed {
+            LcpStatus::Solved if !residual.is_solved() => LcpStatus::Inaccurate,
+            other => other,
+        };
+        Self {
+            solver: solver.to_string(),
+            status,
+            z,
+            w,
+            pivots,
+            residual,
+            seconds: started.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+/// A method for LCP(q, M), chosen at run time (`Box<dyn LcpSolver>`).
+pub trait LcpSolver {
+    /// A short name: `"lemke"`, `"dantzig"`, `"qp"`.
+    fn name(&self) -> &str;
+
+    /// Solves `lcp`. `Err` only for bad settings; an algorithm that fails
+    /// returns `Ok` with a status other than `Solved`.
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError>;
+}

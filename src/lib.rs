@@ -1,0 +1,2 @@
+//! LC-RPIM meshfree frictional contact.
+#![forbid(unsafe_code)]
