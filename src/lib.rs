@@ -1,2 +1,4 @@
 //! LC-RPIM meshfree frictional contact.
 #![forbid(unsafe_code)]
+
+pub mod contact;

@@ -1,0 +1,302 @@
+//! Condensation of the contact problem to LCP(q, M) and recovery of the
+//! tractions (paper Sec. 4.3, Eqs. 4.25-4.27, as corrected in `NOTES.md`
+//! Sec. 3).
+//!
+//! With `S = G K^-1 G^T` (symmetric positive definite, computed by the caller
+//! from multi-right-hand-side solves), the pair lengths `L_c` and
+//! `Kbar = S L_c`:
+//!
+//! ```text
+//! tau = Kbar^-1 (M_g delta - G K^-1 F - G_t)                   // Eq. 4.26 with M_g
+//! M   = M_c Kbar^-1 M_g
+//! q   = k + M_c tau_t - M_c Kbar^-1 (G K^-1 F + G_t)          // Eq. 4.27
+//! ```
+//!
+//! Every row of `lambda = M delta + q` that belongs to pair `p` is multiplied
+//! by `L_p > 0`, which keeps the complementarity. Because `M_c`, `M_g` and
+//! `L_c` are block diagonal per pair, the lengths cancel in the matrix:
+//!
+//! ```text
+//! M' = M_c S^-1 M_g,   q' = L (k + M_c tau_t) - M_c S^-1 (G K^-1 F + G_t)
+//! ```
+//!
+//! For `mu = 0`, `M_c = M_g^T` and `M'` is symmetric positive semidefinite
+//! (exactly: `S^-1` is symmetrised), so a QP cross-check applies. The pair
+//! forces `f = L_c tau = S^-1 (M_g delta - G K^-1 F - G_t)` give the
+//! displacement `U = K^-1 F + (K^-1 G^T) f` (Eq. 4.25).
+#![allow(non_snake_case)]
+
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
+
+use lcp::{Lcp, LcpSolution, LcpSolver, LcpStatus};
+
+use crate::contact::law::{InterfaceLaw, PairForm};
+use crate::contact::ContactError;
+
+/// A solution is accepted when the solver says `Solved`, or when its
+/// natural residual (relative to `q`) is below this bar: the pivoting
+/// methods reach `1e-12`, the QP only about its own tolerance.
+pub const ACCEPT_RESIDUAL: f64 = 1e-8;
+
+/// One pair as the condensation sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairInput {
+    /// The interface's law.
+    pub law: InterfaceLaw,
+    /// Whether the pair has lost its adhesion.
+    pub debonded: bool,
+    /// The tributary length `L_c > 0`.
+    pub length: f64,
+    /// The local gap at the start of the step `G_t = [normal, tangential]`;
+    /// the tangential part is zero except for a prescribed rigid motion.
+    pub gap: [f64; 2],
+    /// The carried-over total traction `tau_t = [tau_n, tau_s]`.
+    pub tau_t: [f64; 2],
+}
+
+/// Where each pair's components (rows of `G`, entries of `tau`) and LCP rows
+/// live in the stacked vectors.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Layout {
+    /// The form of each pair.
+    pub forms: Vec<PairForm>,
+    /// Offset of each pair's first component; the last entry is the total.
+    pub comp_offset: Vec<usize>,
+    /// Offset of each pair's first LCP row; the last entry is the total.
+    pub row_offset: Vec<usize>,
+}
+
+impl Layout {
+    /// The layout of pairs with the given laws.
+    pub fn new<'a>(laws: impl IntoIterator<Item = &'a InterfaceLaw>) -> Self {
+        let forms: Vec<PairForm> = laws.into_iter().map(|l| l.form()).collect();
+        let mut comp_offset = vec![0];
+        let mut row_offset = vec![0];
+        for f in &forms {
+            comp_offset.push(comp_offset.last().unwrap() + f.components());
+            row_offset.push(row_offset.last().unwrap() + f.rows());
+        }
+        Self { forms, comp_offset, row_offset }
+    }
+
+    /// Number of pairs.
+    pub fn pairs(&self) -> usize {
+        self.forms.len()
+    }
+
+    /// Number of traction components (rows of `G`).
+    pub fn components(&self) -> usize {
+        *self.comp_offset.last().unwrap()
+    }
+
+    /// Number of LCP rows.
+    pub fn rows(&self) -> usize {
+        *self.row_offset.last().unwrap()
+    }
+}
+
+/// The factorised condensed flexibility of a contact system: built once per
+/// set of pairs and reused across load steps and debonding iterations.
+#[derive(Debug, Clone)]
+pub struct CondensedFlexibility {
+    layout: Layout,
+    /// `S^-1`, symmetrised.
+    S_inv: DMatrix<f64>,
+}
+
+impl CondensedFlexibility {
+    /// Factorises `S = G K^-1 G^T` (components x components) for pairs with
+    /// these laws.
+    pub fn new(laws: &[InterfaceLaw], S: &DMatrix<f64>) -> Result<Self, ContactError> {
+        let layout = Layout::new(laws);
+        let n = layout.components();
+        if S.shape() != (n, n) {
+            return Err(ContactError::InvalidInput(format!(
+                "S is {} x {} but the pairs have {n} traction components",
+                S.nrows(),
+                S.ncols()
+            )));
+        }
+        if S.iter().any(|v| !v.is_finite()) {
+            return Err(ContactError::InvalidInput("S has non-finite entries".into()));
+        }
+        let sym = (S + S.transpose()) * 0.5;
+        let chol = Cholesky::<f64, Dyn>::new(sym).ok_or_else(|| {
+            ContactError::Singular(
+                "S = G K^-1 G^T is not positive definite: a pair touches no deformable \
+                 body, or two pairs constrain the same motion"
+                    .into(),
+            )
+        })?;
+        let inv = chol.inverse();
+        let S_inv = (&inv + inv.transpose()) * 0.5;
+        Ok(Self { layout, S_inv })
+    }
+
+    /// The layout of components and rows.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// `S^-1` (symmetric).
+    pub fn S_inv(&self) -> &DMatrix<f64> {
+        &self.S_inv
+    }
+}
+
+/// The LCP of one solve, row-scaled by the pair lengths, with what is needed
+/// to recover the tractions.
+#[derive(Debug, Clone)]
+pub struct CondensedLcp {
+    /// The scaled problem `LCP(q', M')`.
+    pub lcp: Lcp,
+    /// `G K^-1 F + G_t` per component.
+    pub free_gap: DVector<f64>,
+    /// Whether `M'` is symmetric (every pair frictionless).
+    pub symmetric: bool,
+}
+
+/// The stacked block-diagonal `M_c` (rows x components) and `M_g`
+/// (components x rows) and the per-row vector `L (k + M_c tau_t)`.
+fn law_blocks(
+    layout: &Layout,
+    pairs: &[PairInput],
+) -> (DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
+    let (nc, nr) = (layout.components(), layout.rows());
+    let mut Mc = DMatrix::zeros(nr, nc);
+    let mut Mg = DMatrix::zeros(nc, nr);
+    let mut base = DVector::zeros(nr);
+    for (p, pair) in pairs.iter().enumerate() {
+        let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
+        let form = layout.forms[p];
+        let mc = pair.law.M_c();
+        let mg = pair.law.M_g();
+        Mc.view_mut((r0, c0), (form.rows(), form.components())).copy_from(&mc);
+        Mg.view_mut((c0, r0), (form.components(), form.rows())).copy_from(&mg);
+        let tau_t = DVector::from_column_slice(&pair.tau_t[..form.components()]);
+        let b = (pair.law.k(pair.debonded) + &mc * tau_t) * pair.length;
+        base.rows_mut(r0, form.rows()).copy_from(&b);
+    }
+    (Mc, Mg, base)
+}
+
+fn check_pairs(flex: &CondensedFlexibility, pairs: &[PairInput]) -> Result<(), ContactError> {
+    let layout = flex.layout();
+    if pairs.len() != layout.pairs() {
+        return Err(ContactError::InvalidInput(format!(
+            "{} pairs given, the flexibility was built for {}",
+            pairs.len(),
+            layout.pairs()
+        )));
+    }
+    for (p, pair) in pairs.iter().enumerate() {
+        if pair.law.form() != layout.forms[p] {
+            return Err(ContactError::InvalidInput(format!(
+                "pair {p}: its law changed form since the flexibility was built"
+            )));
+        }
+        if !(pair.length.is_finite() && pair.length > 0.0) {
+            return Err(ContactError::InvalidInput(format!(
+                "pair {p}: length {} must be positive",
+                pair.length
+            )));
+        }
+        if pair.gap.iter().chain(pair.tau_t.iter()).any(|v| !v.is_finite()) {
+            return Err(ContactError::InvalidInput(format!("pair {p}: non-finite gap or traction")));
+        }
+    }
+    Ok(())
+}
+
+/// Builds the row-scaled LCP (module docs) from `G K^-1 F` (per component).
+pub fn condense(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    GKinvF: &DVector<f64>,
+) -> Result<CondensedLcp, ContactError> {
+    check_pairs(flex, pairs)?;
+    let layout = flex.layout();
+    if GKinvF.len() != layout.components() {
+        return Err(ContactError::InvalidInput(format!(
+            "G K^-1 F has {} entries, expected {}",
+            GKinvF.len(),
+            layout.components()
+        )));
+    }
+    let (Mc, Mg, base) = law_blocks(layout, pairs);
+    let mut free_gap = GKinvF.clone();
+    for (p, pair) in pairs.iter().enumerate() {
+        let c0 = layout.comp_offset[p];
+        for c in 0..layout.forms[p].components() {
+            free_gap[c0 + c] += pair.gap[c];
+        }
+    }
+    let McSinv = &Mc * flex.S_inv();
+    let M = &McSinv * &Mg; // Eq. 4.27, rows scaled by L
+    let q = base - &McSinv * &free_gap;
+    let symmetric = pairs.iter().all(|p| p.law.mu == 0.0);
+    let M = if symmetric { (&M + M.transpose()) * 0.5 } else { M };
+    Ok(CondensedLcp { lcp: Lcp::new(M, q)?, free_gap, symmetric })
+}
+
+/// The answer of one condensed solve.
+#[derive(Debug, Clone)]
+pub struct ContactSolve {
+    /// The solver's report on the scaled LCP (`z = delta`, `w = L lambda`).
+    pub solution: LcpSolution,
+    /// Incremental pair forces `f = L_c tau` per component.
+    pub force: DVector<f64>,
+    /// Incremental tractions `tau` per component.
+    pub tau: DVector<f64>,
+    /// `M_g delta`: the local gaps at the end of the step per component.
+    pub gap: DVector<f64>,
+    /// `delta`, the LCP unknown.
+    pub delta: DVector<f64>,
+}
+
+/// Solves the condensed LCP with `solver` and recovers the tractions.
+/// A solve that is neither `Solved` nor within [`ACCEPT_RESIDUAL`] is an
+/// error carrying the status.
+pub fn solve(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    condensed: &CondensedLcp,
+    solver: &dyn LcpSolver,
+) -> Result<ContactSolve, ContactError> {
+    let solution = solver.solve(&condensed.lcp)?;
+    let accepted = solution.status == LcpStatus::Solved
+        || (solution.residual.natural.is_finite()
+            && solution.residual.natural <= ACCEPT_RESIDUAL
+            && solution.residual.min_z >= -ACCEPT_RESIDUAL * condensed.lcp.q().amax().max(1.0));
+    if !accepted {
+        return Err(ContactError::LcpFailed {
+            solver: solution.solver.clone(),
+            status: solution.status,
+            residual: solution.residual.natural,
+        });
+    }
+    Ok(recover(flex, pairs, condensed, solution))
+}
+
+/// Recovers `f`, `tau` and the gaps from an LCP answer (Eq. 4.26).
+pub fn recover(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    condensed: &CondensedLcp,
+    solution: LcpSolution,
+) -> ContactSolve {
+    let layout = flex.layout();
+    let (_, Mg, _) = law_blocks(layout, pairs);
+    // Clip round-off negatives: delta >= 0 is part of the law.
+    let delta = solution.z.map(|v| v.max(0.0));
+    let gap = &Mg * &delta;
+    let force = flex.S_inv() * (&gap - &condensed.free_gap);
+    let mut tau = force.clone();
+    for (p, pair) in pairs.iter().enumerate() {
+        let c0 = layout.comp_offset[p];
+        for c in 0..layout.forms[p].components() {
+            tau[c0 + c] /= pair.length;
+        }
+    }
+    ContactSolve { solution, force, tau, gap, delta }
+}

@@ -1,0 +1,52 @@
+//! Frictional contact between bodies: the modified Coulomb law of a
+//! point-pair ([`law`]), the condensation of the whole contact problem to
+//! LCP(q, M) ([`condense`]) and the load-step driver with the irreversible
+//! debonding loop ([`step`]).
+//!
+//! The law knows nothing of RPIM, the condensation knows the law only
+//! through [`law::InterfaceLaw`], and the driver sees the bodies only through
+//! the [`step::Flexibility`] trait (a factorised `K`) and the rows of `G`.
+
+pub mod condense;
+pub mod law;
+pub mod step;
+
+#[cfg(test)]
+mod tests;
+
+use lcp::{LcpError, LcpStatus};
+use thiserror::Error;
+
+pub use condense::{CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput};
+pub use law::{InterfaceLaw, PairForm, PairState};
+pub use step::{
+    ContactDriver, ContactModel, DenseFlexibility, Flexibility, LcpReport, PairResult, PairRows,
+    StepLoad, StepReport,
+};
+
+/// What can go wrong in the contact frontend.
+#[derive(Debug, Error)]
+pub enum ContactError {
+    /// Inconsistent sizes or parameters.
+    #[error("invalid contact input: {0}")]
+    InvalidInput(String),
+    /// A matrix that must be positive definite is not.
+    #[error("singular contact system: {0}")]
+    Singular(String),
+    /// The LCP solver did not reach an acceptable answer.
+    #[error("LCP solver {solver} ended with status {status} (residual {residual:.3e})")]
+    LcpFailed {
+        /// The solver's name.
+        solver: String,
+        /// Its final status.
+        status: LcpStatus,
+        /// Its natural residual.
+        residual: f64,
+    },
+    /// The debonding loop did not settle.
+    #[error("the debonding loop did not settle after {0} solves")]
+    DebondingLoop(usize),
+    /// Bad input to the LCP crate.
+    #[error(transparent)]
+    Lcp(#[from] LcpError),
+}

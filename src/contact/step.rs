@@ -1,0 +1,447 @@
+//! The load-step driver: one factorised `K`, the rows of `G`, and per step
+//! the condensed LCP solved until the set of debonded pairs stops changing.
+//!
+//! Between steps the total tractions `tau_t` and the normal gaps carry over;
+//! the tangential gap starts every step at zero, so the tangential slip of a
+//! step is its increment (`NOTES.md` Sec. 4). Displacements, loads and
+//! tractions handed to [`ContactDriver::step`] are increments; the driver
+//! keeps the totals.
+#![allow(non_snake_case)]
+
+use std::time::Instant;
+
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
+use serde::Serialize;
+
+use lcp::{LcpSolver, LcpStatus};
+
+use crate::contact::condense::{self, CondensedFlexibility, Layout, PairInput};
+use crate::contact::law::{classify, InterfaceLaw, PairForm, PairState, STATE_REL_TOL};
+use crate::contact::ContactError;
+
+/// A factorised stiffness `K` (symmetric positive definite): applies `K^-1`
+/// to many right-hand sides at once. Never forms `K^-1`.
+pub trait Flexibility {
+    /// Number of unknowns.
+    fn ndof(&self) -> usize;
+    /// Overwrites every column `b` of `rhs` with `K^-1 b`.
+    fn solve_in_place(&self, rhs: &mut DMatrix<f64>);
+}
+
+/// A dense Cholesky factorisation, for small systems and tests.
+pub struct DenseFlexibility {
+    chol: Cholesky<f64, Dyn>,
+}
+
+impl DenseFlexibility {
+    /// Factorises a dense SPD `K`.
+    pub fn new(K: DMatrix<f64>) -> Result<Self, ContactError> {
+        if !K.is_square() {
+            return Err(ContactError::InvalidInput("K must be square".into()));
+        }
+        let chol = Cholesky::new(K)
+            .ok_or_else(|| ContactError::Singular("K is not positive definite".into()))?;
+        Ok(Self { chol })
+    }
+}
+
+impl Flexibility for DenseFlexibility {
+    fn ndof(&self) -> usize {
+        self.chol.l_dirty().nrows()
+    }
+    fn solve_in_place(&self, rhs: &mut DMatrix<f64>) {
+        self.chol.solve_mut(rhs);
+    }
+}
+
+/// Several bodies' factorisations side by side: `K = diag(K_i)`.
+pub struct BlockFlexibility {
+    blocks: Vec<(usize, Box<dyn Flexibility>)>,
+    ndof: usize,
+}
+
+impl BlockFlexibility {
+    /// Stacks the bodies' unknowns in the given order.
+    pub fn new(parts: Vec<Box<dyn Flexibility>>) -> Self {
+        let mut blocks = Vec::new();
+        let mut off = 0;
+        for p in parts {
+            let n = p.ndof();
+            blocks.push((off, p));
+            off += n;
+        }
+        Self { blocks, ndof: off }
+    }
+}
+
+impl Flexibility for BlockFlexibility {
+    fn ndof(&self) -> usize {
+        self.ndof
+    }
+    fn solve_in_place(&self, rhs: &mut DMatrix<f64>) {
+        for (off, f) in &self.blocks {
+            let n = f.ndof();
+            let mut part = rhs.rows(*off, n).clone_owned();
+            f.solve_in_place(&mut part);
+            rhs.rows_mut(*off, n).copy_from(&part);
+        }
+    }
+}
+
+/// One point-pair: its law, tributary length, initial normal gap and the two
+/// rows of `G_k = Theta [-N^(b1), N^(b2)]` as sparse `(dof, value)` lists
+/// over the global unknowns (a rigid side contributes nothing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairRows {
+    /// The interface's law.
+    pub law: InterfaceLaw,
+    /// Tributary length `L_c`.
+    pub length: f64,
+    /// Initial normal gap (reference configuration).
+    pub gap0: f64,
+    /// `n . (u2 - u1)` as a sparse row.
+    pub normal: Vec<(usize, f64)>,
+    /// `s . (u2 - u1)` as a sparse row.
+    pub tangential: Vec<(usize, f64)>,
+}
+
+fn dot_sparse(row: &[(usize, f64)], u: &DVector<f64>) -> f64 {
+    row.iter().map(|&(i, v)| v * u[i]).sum()
+}
+
+/// The contact problem with `K` factorised and `K^-1 G^T` computed: fixed
+/// across load steps and debonding iterations.
+pub struct ContactModel {
+    flex: Box<dyn Flexibility>,
+    pairs: Vec<PairRows>,
+    /// `K^-1 G^T`, one column per emitted component.
+    KinvGt: DMatrix<f64>,
+    condensed: Option<CondensedFlexibility>,
+    /// Seconds spent computing `K^-1 G^T` and `S`.
+    pub setup_seconds: f64,
+}
+
+impl ContactModel {
+    /// Builds `G` with only the rows the laws call for, `K^-1 G^T` by one
+    /// multi-right-hand-side solve and `S = G K^-1 G^T`.
+    pub fn new(flex: Box<dyn Flexibility>, pairs: Vec<PairRows>) -> Result<Self, ContactError> {
+        let started = Instant::now();
+        let n = flex.ndof();
+        for (p, pr) in pairs.iter().enumerate() {
+            pr.law.validate()?;
+            if let Some(&(i, _)) = pr.normal.iter().chain(&pr.tangential).find(|(i, _)| *i >= n) {
+                return Err(ContactError::InvalidInput(format!(
+                    "pair {p}: dof {i} out of range (n = {n})"
+                )));
+            }
+            if !pr.gap0.is_finite() {
+                return Err(ContactError::InvalidInput(format!("pair {p}: non-finite gap")));
+            }
+        }
+        let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
+        let layout = Layout::new(&laws);
+        let nc = layout.components();
+        let mut Gt = DMatrix::zeros(n, nc);
+        for (p, pr) in pairs.iter().enumerate() {
+            let c0 = layout.comp_offset[p];
+            for &(i, v) in &pr.normal {
+                Gt[(i, c0)] += v;
+            }
+            if layout.forms[p] == PairForm::Full {
+                for &(i, v) in &pr.tangential {
+                    Gt[(i, c0 + 1)] += v;
+                }
+            }
+        }
+        let mut KinvGt = Gt.clone();
+        if nc > 0 {
+            flex.solve_in_place(&mut KinvGt);
+        }
+        let condensed = if nc > 0 {
+            let S = Gt.transpose() * &KinvGt;
+            Some(CondensedFlexibility::new(&laws, &S)?)
+        } else {
+            None
+        };
+        Ok(Self {
+            flex,
+            pairs,
+            KinvGt,
+            condensed,
+            setup_seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Number of unknowns.
+    pub fn ndof(&self) -> usize {
+        self.flex.ndof()
+    }
+
+    /// The pairs.
+    pub fn pairs(&self) -> &[PairRows] {
+        &self.pairs
+    }
+
+    /// LCP rows per solve (0 without contact).
+    pub fn lcp_rows(&self) -> usize {
+        self.condensed.as_ref().map_or(0, |c| c.layout().rows())
+    }
+
+    /// The layout of components and rows, if there is contact.
+    pub fn layout(&self) -> Option<&Layout> {
+        self.condensed.as_ref().map(|c| c.layout())
+    }
+}
+
+/// The incremental load of one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepLoad {
+    /// Incremental external force `F` over the unknowns.
+    pub force: DVector<f64>,
+    /// Per pair, the local gap increment `[normal, tangential]` caused by
+    /// prescribed rigid-body motions (empty: none).
+    pub rigid_gap: Vec<[f64; 2]>,
+}
+
+/// A pair after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PairResult {
+    /// Total pressure `tau_n` (positive in compression).
+    pub pressure: f64,
+    /// Total shear `tau_s` on body 2 along `s`.
+    pub shear: f64,
+    /// Current normal gap.
+    pub gap: f64,
+    /// Tangential slip of body 2 relative to body 1 along `s` in this step.
+    pub slip_increment: f64,
+    /// Accumulated tangential slip over all steps.
+    pub slip: f64,
+    /// The state.
+    pub state: PairState,
+    /// Whether the pair has lost its adhesion.
+    pub debonded: bool,
+}
+
+/// What the LCP of a step did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LcpReport {
+    /// LCP rows.
+    pub rows: usize,
+    /// The solver's name.
+    pub solver: String,
+    /// Status of the last solve.
+    pub status: LcpStatus,
+    /// Pivots (or iterations) summed over the debonding loop.
+    pub pivots: usize,
+    /// Natural residual of the last solve.
+    pub residual: f64,
+    /// Solves in the debonding loop (1 when nothing debonded).
+    pub solves: usize,
+    /// Whether the scaled `M` is symmetric (every pair frictionless).
+    pub symmetric: bool,
+    /// Seconds in the LCP solver(s).
+    pub seconds: f64,
+    /// For a cross-check: the other solver and the largest traction
+    /// difference relative to the largest traction.
+    pub cross_check: Option<(String, f64)>,
+}
+
+/// The results of a step.
+#[derive(Debug, Clone)]
+pub struct StepReport {
+    /// Incremental displacement of the unknowns.
+    pub u_increment: DVector<f64>,
+    /// Per pair.
+    pub pairs: Vec<PairResult>,
+    /// The LCP, when there is contact.
+    pub lcp: Option<LcpReport>,
+    /// Pairs that debonded in this step.
+    pub newly_debonded: usize,
+}
+
+/// Carries the state of a contact problem through load steps.
+pub struct ContactDriver {
+    model: ContactModel,
+    results: Vec<PairResult>,
+    /// Total displacement.
+    pub u: DVector<f64>,
+}
+
+impl ContactDriver {
+    /// Starts from the unloaded state with the pairs' initial gaps.
+    pub fn new(model: ContactModel) -> Self {
+        let results = model
+            .pairs
+            .iter()
+            .map(|p| PairResult {
+                pressure: 0.0,
+                shear: 0.0,
+                gap: p.gap0,
+                slip_increment: 0.0,
+                slip: 0.0,
+                state: if p.gap0 > 0.0 { PairState::Open } else { PairState::Slip },
+                debonded: false,
+            })
+            .collect();
+        let u = DVector::zeros(model.ndof());
+        Self { model, results, u }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &ContactModel {
+        &self.model
+    }
+
+    /// The pairs' current results.
+    pub fn results(&self) -> &[PairResult] {
+        &self.results
+    }
+
+    /// Applies one load increment: solves, re-solves until the debonded set
+    /// stops changing, updates the totals. `cross_check` (used only when `M`
+    /// is symmetric) solves the final LCP again and reports the difference.
+    pub fn step(
+        &mut self,
+        load: &StepLoad,
+        solver: &dyn LcpSolver,
+        cross_check: Option<&dyn LcpSolver>,
+    ) -> Result<StepReport, ContactError> {
+        let n = self.model.ndof();
+        let np = self.model.pairs.len();
+        if load.force.len() != n {
+            return Err(ContactError::InvalidInput(format!(
+                "load has {} entries, the model {n} unknowns",
+                load.force.len()
+            )));
+        }
+        if !load.rigid_gap.is_empty() && load.rigid_gap.len() != np {
+            return Err(ContactError::InvalidInput("rigid_gap needs one entry per pair".into()));
+        }
+        let shift = |p: usize| if load.rigid_gap.is_empty() { [0.0; 2] } else { load.rigid_gap[p] };
+        let mut KinvF = DMatrix::from_column_slice(n, 1, load.force.as_slice());
+        self.model.flex.solve_in_place(&mut KinvF);
+        let KinvF = KinvF.column(0).into_owned();
+
+        let Some(cflex) = self.model.condensed.as_ref() else {
+            self.u += &KinvF;
+            return Ok(StepReport {
+                u_increment: KinvF,
+                pairs: self.results.clone(),
+                lcp: None,
+                newly_debonded: 0,
+            });
+        };
+        let layout = cflex.layout().clone();
+        let GKinvF = self.model.KinvGt.transpose() * &load.force; // G K^-1 F = (K^-1 G^T)^T F
+        let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
+        let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
+        let mut pivots = 0;
+        let mut seconds = 0.0;
+        let max_solves = np + 2;
+        let mut solves = 0;
+        let (cond, solve) = loop {
+            inputs.clear();
+            for (p, pr) in self.model.pairs.iter().enumerate() {
+                let r = &self.results[p];
+                let s = shift(p);
+                inputs.push(PairInput {
+                    law: pr.law,
+                    debonded: debonded[p],
+                    length: pr.length,
+                    gap: [r.gap + s[0], s[1]],
+                    tau_t: [r.pressure, r.shear],
+                });
+            }
+            let cond = condense::condense(cflex, &inputs, &GKinvF)?;
+            let sol = condense::solve(cflex, &inputs, &cond, solver)?;
+            solves += 1;
+            pivots += sol.solution.pivots;
+            seconds += sol.solution.seconds;
+            let d_scale = displacement_scale(&cond.free_gap, &sol.gap);
+            let mut changed = false;
+            for p in 0..np {
+                let g = sol.gap[layout.comp_offset[p]];
+                if !debonded[p]
+                    && self.model.pairs[p].law.has_adhesion()
+                    && g > STATE_REL_TOL * d_scale
+                {
+                    debonded[p] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break (cond, sol);
+            }
+            if solves >= max_solves {
+                return Err(ContactError::DebondingLoop(solves));
+            }
+        };
+
+        let cross = match cross_check {
+            Some(other) if cond.symmetric => {
+                let o = condense::solve(cflex, &inputs, &cond, other)?;
+                let scale = solve.tau.amax().max(f64::MIN_POSITIVE);
+                Some((o.solution.solver.clone(), (&o.tau - &solve.tau).amax() / scale))
+            }
+            _ => None,
+        };
+
+        let u_inc = &KinvF + &self.model.KinvGt * &solve.force;
+        let d_scale = displacement_scale(&cond.free_gap, &solve.gap);
+        let mut t_scale = f64::MIN_POSITIVE;
+        let mut new_results = Vec::with_capacity(np);
+        for (p, pr) in self.model.pairs.iter().enumerate() {
+            let c0 = layout.comp_offset[p];
+            let old = &self.results[p];
+            let pressure = old.pressure + solve.tau[c0];
+            let (shear, slip_inc) = match layout.forms[p] {
+                PairForm::Full => (old.shear + solve.tau[c0 + 1], solve.gap[c0 + 1]),
+                PairForm::NormalOnly => {
+                    (old.shear, dot_sparse(&pr.tangential, &u_inc) + shift(p)[1])
+                }
+            };
+            t_scale = t_scale.max(pressure.abs()).max(shear.abs());
+            t_scale = t_scale.max(pr.law.a_n).max(pr.law.a_s);
+            new_results.push(PairResult {
+                pressure,
+                shear,
+                gap: solve.gap[c0],
+                slip_increment: slip_inc,
+                slip: old.slip + slip_inc,
+                state: PairState::Open,
+                debonded: debonded[p],
+            });
+        }
+        for (p, r) in new_results.iter_mut().enumerate() {
+            let law = &self.model.pairs[p].law;
+            r.state = classify(law, r.debonded, r.pressure, r.shear, r.gap, d_scale, t_scale);
+        }
+        let newly = new_results
+            .iter()
+            .zip(&self.results)
+            .filter(|(a, b)| a.debonded && !b.debonded)
+            .count();
+        self.results = new_results;
+        self.u += &u_inc;
+        Ok(StepReport {
+            u_increment: u_inc,
+            pairs: self.results.clone(),
+            lcp: Some(LcpReport {
+                rows: layout.rows(),
+                solver: solve.solution.solver.clone(),
+                status: solve.solution.status,
+                pivots,
+                residual: solve.solution.residual.natural,
+                solves,
+                symmetric: cond.symmetric,
+                seconds,
+                cross_check: cross,
+            }),
+            newly_debonded: newly,
+        })
+    }
+}
+
+fn displacement_scale(free_gap: &DVector<f64>, gap: &DVector<f64>) -> f64 {
+    free_gap.amax().max(gap.amax()).max(f64::MIN_POSITIVE)
+}

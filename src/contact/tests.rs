@@ -1,0 +1,328 @@
+//! Hand-made small systems with answers derived by hand: a few springs
+//! with a dense SPD `K` and a hand-built `G`.
+#![allow(non_snake_case)]
+
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector};
+
+use lcp::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
+
+use super::*;
+
+/// Exact oracle for tiny problems: enumerates the complementary bases.
+struct Enumeration;
+
+impl LcpSolver for Enumeration {
+    fn name(&self) -> &str {
+        "enumeration"
+    }
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        let started = Instant::now();
+        let n = lcp.dim();
+        assert!(n <= 14, "enumeration oracle is for tiny problems");
+        let (M, q) = (lcp.m(), lcp.q());
+        let tol = 1e-12 * q.amax().max(1.0) * M.amax().max(1.0);
+        for mask in 0u32..(1 << n) {
+            let basic: Vec<usize> = (0..n).filter(|i| mask & (1 << i) != 0).collect();
+            let mut z = DVector::zeros(n);
+            if !basic.is_empty() {
+                let k = basic.len();
+                let A = DMatrix::from_fn(k, k, |i, j| M[(basic[i], basic[j])]);
+                let b = DVector::from_fn(k, |i, _| -q[basic[i]]);
+                let Some(x) = A.lu().solve(&b) else { continue };
+                for (i, &bi) in basic.iter().enumerate() {
+                    z[bi] = x[i];
+                }
+            }
+            let w = lcp.w_of(&z);
+            if z.iter().all(|&v| v >= -tol) && w.iter().all(|&v| v >= -tol) {
+                return Ok(LcpSolution::assemble(
+                    "enumeration",
+                    lcp,
+                    LcpStatus::Solved,
+                    z.map(|v| v.max(0.0)),
+                    mask.count_ones() as usize,
+                    started,
+                ));
+            }
+        }
+        Ok(LcpSolution::assemble(
+            "enumeration",
+            lcp,
+            LcpStatus::Infeasible,
+            DVector::zeros(n),
+            0,
+            started,
+        ))
+    }
+}
+
+/// The solvers every hand case runs with.
+fn solvers() -> Vec<Box<dyn LcpSolver>> {
+    vec![Box::new(Enumeration)]
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + b.abs())
+}
+
+/// Three vertical unknowns on springs `10 * tridiag(-1, 2, -1)` above a rigid
+/// foundation (body 1), pairs at unknowns 0 and 2 with lengths `l0`, `l2`.
+fn chain(law: InterfaceLaw, l0: f64, l2: f64) -> ContactDriver {
+    let K = DMatrix::from_row_slice(3, 3, &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0]);
+    let pair = |dof: usize, length: f64| PairRows {
+        law,
+        length,
+        gap0: 0.0,
+        normal: vec![(dof, 1.0)],
+        tangential: vec![],
+    };
+    let model = ContactModel::new(
+        Box::new(DenseFlexibility::new(K).unwrap()),
+        vec![pair(0, l0), pair(2, l2)],
+    )
+    .unwrap();
+    ContactDriver::new(model)
+}
+
+/// One block (u_x, u_y) on springs `diag(4, 5)`, one pair with the rigid
+/// foundation below: `n = (0, 1)`, `s = (-1, 0)`, `L = 1`.
+fn block(law: InterfaceLaw) -> ContactDriver {
+    let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
+    let pair = PairRows {
+        law,
+        length: 1.0,
+        gap0: 0.0,
+        normal: vec![(1, 1.0)],
+        tangential: vec![(0, -1.0)],
+    };
+    let model =
+        ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap();
+    ContactDriver::new(model)
+}
+
+fn load(f: &[f64]) -> StepLoad {
+    StepLoad { force: DVector::from_column_slice(f), rigid_gap: vec![] }
+}
+
+#[test]
+fn frictionless_compression_unequal_lengths() {
+    for s in solvers() {
+        let mut d = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
+        assert_eq!(d.model().lcp_rows(), 2, "one row per frictionless pair");
+        let r = d.step(&load(&[0.0, -3.0, 0.0]), s.as_ref(), None).unwrap();
+        // Both closed: U = (0, -0.15, 0); each side carries 1.5 on its length.
+        assert!(close(r.u_increment[1], -0.15, 1e-12));
+        assert!(r.u_increment[0].abs() < 1e-14 && r.u_increment[2].abs() < 1e-14);
+        assert!(close(r.pairs[0].pressure, 3.0, 1e-12), "{}", r.pairs[0].pressure);
+        assert!(close(r.pairs[1].pressure, 0.75, 1e-12));
+        let total: f64 = r.pairs[0].pressure * 0.5 + r.pairs[1].pressure * 2.0;
+        assert!(close(total, 3.0, 1e-12), "contact force balances the load");
+        assert!(r.pairs.iter().all(|p| p.state == PairState::Slip && p.gap == 0.0));
+        assert!(r.lcp.as_ref().unwrap().symmetric);
+    }
+}
+
+#[test]
+fn tension_opens_every_pair() {
+    for s in solvers() {
+        let mut d = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
+        let r = d.step(&load(&[0.0, 3.0, 0.0]), s.as_ref(), None).unwrap();
+        // Free springs: U = K^-1 F = (0.15, 0.3, 0.15) * 0.5 ... solved below.
+        let K = DMatrix::from_row_slice(3, 3, &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0]);
+        let u = K.lu().solve(&DVector::from_vec(vec![0.0, 3.0, 0.0])).unwrap();
+        assert!((r.u_increment.clone() - &u).amax() < 1e-14);
+        assert!(close(r.pairs[0].gap, u[0], 1e-12) && close(r.pairs[1].gap, u[2], 1e-12));
+        assert!(r.pairs.iter().all(|p| p.pressure.abs() < 1e-12 && p.state == PairState::Open));
+    }
+}
+
+#[test]
+fn mixed_open_and_closed() {
+    for s in solvers() {
+        let mut d = chain(InterfaceLaw::frictionless(), 1.0, 1.0);
+        let r = d.step(&load(&[-1.0, 0.0, 2.0]), s.as_ref(), None).unwrap();
+        // Pair 0 closed (U0 = 0): [[20,-10],[-10,20]] (U1, U2) = (0, 2).
+        let (u1, u2) = (20.0 / 300.0, 40.0 / 300.0);
+        assert!(close(r.u_increment[1], u1, 1e-12) && close(r.u_increment[2], u2, 1e-12));
+        // Reaction: -10 U1 - tau0 = -1.
+        assert!(close(r.pairs[0].pressure, 1.0 - 10.0 * u1, 1e-12));
+        assert_eq!(r.pairs[0].state, PairState::Slip);
+        assert_eq!(r.pairs[1].state, PairState::Open);
+        assert!(close(r.pairs[1].gap, u2, 1e-12));
+    }
+}
+
+#[test]
+fn stick_versus_slip_with_friction() {
+    let law = InterfaceLaw { mu: 0.5, a_n: 0.0, a_s: 0.0 };
+    // (t, expected shear, expected u_x, state): pressure 2, bound mu p = 1.
+    let cases = [
+        (0.6, 0.6, 0.0, PairState::Stick),    // |t| < mu p: sticks
+        (-0.9, -0.9, 0.0, PairState::Stick),  // other direction
+        (1.6, 1.0, 0.15, PairState::Slip),    // slips, shear at +bound
+        (-1.6, -1.0, -0.15, PairState::Slip), // slips the other way
+    ];
+    for s in solvers() {
+        for (t, shear, ux, state) in cases {
+            let mut d = block(law);
+            assert_eq!(d.model().lcp_rows(), 3, "friction triples the rows");
+            let r = d.step(&load(&[t, -2.0]), s.as_ref(), None).unwrap();
+            let p = r.pairs[0];
+            assert!(close(p.pressure, 2.0, 1e-12));
+            assert!(close(p.shear, shear, 1e-12), "t = {t}: shear {}", p.shear);
+            assert!(close(r.u_increment[0], ux, 1e-12), "t = {t}: u_x {}", r.u_increment[0]);
+            // slip of body 2 along s = (-1, 0) is -u_x: opposes the shear on body 2.
+            assert!(close(p.slip_increment, -ux, 1e-12));
+            assert_eq!(p.state, state, "t = {t}");
+            assert!(!r.lcp.as_ref().unwrap().symmetric);
+        }
+    }
+}
+
+#[test]
+fn tangential_adhesion_bounds_the_shear() {
+    // |tau_s| <= a_s + mu p = 0.3 + 0.5 * 2 = 1.3; mu = 0 with a_s: Tresca.
+    let cases = [
+        (InterfaceLaw { mu: 0.5, a_n: 0.0, a_s: 0.3 }, 1.2, 1.2, PairState::Stick),
+        (InterfaceLaw { mu: 0.5, a_n: 0.0, a_s: 0.3 }, 1.6, 1.3, PairState::Slip),
+        (InterfaceLaw { mu: 0.0, a_n: 0.0, a_s: 0.3 }, 0.2, 0.2, PairState::Stick),
+        (InterfaceLaw { mu: 0.0, a_n: 0.0, a_s: 0.3 }, -1.0, -0.3, PairState::Slip),
+    ];
+    for s in solvers() {
+        for (law, t, shear, state) in cases {
+            let mut d = block(law);
+            assert_eq!(d.model().lcp_rows(), 3);
+            let r = d.step(&load(&[t, -2.0]), s.as_ref(), None).unwrap();
+            let p = r.pairs[0];
+            assert!(close(p.shear, shear, 1e-12), "{law:?} t = {t}: {}", p.shear);
+            assert!(p.shear.abs() <= law.a_s + law.mu * p.pressure + 1e-12);
+            assert!(close(r.u_increment[0], (t - shear) / 4.0, 1e-12));
+            assert_eq!(p.state, state);
+            assert_eq!(r.lcp.as_ref().unwrap().symmetric, law.mu == 0.0);
+        }
+    }
+}
+
+#[test]
+fn normal_adhesion_holds_then_debonds_for_good() {
+    let law = InterfaceLaw { mu: 0.0, a_n: 0.5, a_s: 0.0 };
+    for s in solvers() {
+        let mut d = block(law);
+        assert_eq!(d.model().lcp_rows(), 1);
+        // (incremental F_y, pressure, gap, state, debonded): one step each.
+        let steps = [
+            (0.3, -0.3, 0.0, PairState::Bonded, false),   // small tension: held
+            (0.4, 0.0, 0.14, PairState::Debonded, true),  // 0.7 > a_n: lets go
+            (-0.4, 0.0, 0.06, PairState::Debonded, true), // back to 0.3: stays open
+            (-1.3, 1.0, 0.0, PairState::Slip, true),      // pushed shut: contact
+            (1.3, 0.0, 0.06, PairState::Debonded, true),  // 0.3 again: no adhesion
+        ];
+        for (k, (fy, pressure, gap, state, deb)) in steps.into_iter().enumerate() {
+            let r = d.step(&load(&[0.0, fy]), s.as_ref(), None).unwrap();
+            let p = r.pairs[0];
+            assert!(close(p.pressure, pressure, 1e-12), "step {k}: p = {}", p.pressure);
+            assert!(close(p.gap, gap, 1e-12), "step {k}: gap = {}", p.gap);
+            assert_eq!(p.state, state, "step {k}");
+            assert_eq!(p.debonded, deb, "step {k}");
+            assert_eq!(r.newly_debonded, usize::from(k == 1));
+            assert_eq!(r.lcp.unwrap().solves, if k == 1 { 2 } else { 1 });
+        }
+    }
+}
+
+#[test]
+fn debonding_cascades_within_a_step() {
+    // Pair 0 carries 1.2 > a_n = 1; once it lets go its load moves to pair 2,
+    // which then carries 1.3 and lets go too: re-solve until settled.
+    let law = InterfaceLaw { mu: 0.0, a_n: 1.0, a_s: 0.0 };
+    for s in solvers() {
+        let mut d = chain(law, 1.0, 1.0);
+        let r = d.step(&load(&[1.2, 0.0, 0.9]), s.as_ref(), None).unwrap();
+        assert!(r.pairs.iter().all(|p| p.debonded && p.state == PairState::Debonded));
+        assert!(r.lcp.unwrap().solves >= 3, "two debonding rounds and a final check");
+        let K = DMatrix::from_row_slice(3, 3, &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0]);
+        let u = K.lu().solve(&DVector::from_vec(vec![1.2, 0.0, 0.9])).unwrap();
+        assert!((r.u_increment - u).amax() < 1e-13);
+    }
+}
+
+#[test]
+fn load_steps_carry_tractions_and_gaps() {
+    // Two half steps of a linear, all-closed problem add up to one full step.
+    for s in solvers() {
+        let mut one = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
+        let full = one.step(&load(&[0.0, -3.0, 0.0]), s.as_ref(), None).unwrap();
+        let mut two = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
+        two.step(&load(&[0.0, -1.5, 0.0]), s.as_ref(), None).unwrap();
+        let half = two.step(&load(&[0.0, -1.5, 0.0]), s.as_ref(), None).unwrap();
+        for (a, b) in full.pairs.iter().zip(&half.pairs) {
+            assert!(close(a.pressure, b.pressure, 1e-12));
+        }
+        assert!((&one.u - &two.u).amax() < 1e-14);
+        // Unloading by more than was applied opens the pairs: pressure 0.
+        let r = two.step(&load(&[0.0, 4.0, 0.0]), s.as_ref(), None).unwrap();
+        assert!(r.pairs.iter().all(|p| p.pressure.abs() < 1e-12 && p.gap > 0.0));
+    }
+}
+
+#[test]
+fn initial_gap_closes_only_under_enough_load() {
+    // Start with a gap of 0.1: compression 0.4 moves the block 0.08 only.
+    let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
+    let pair = PairRows {
+        law: InterfaceLaw::frictionless(),
+        length: 1.0,
+        gap0: 0.1,
+        normal: vec![(1, 1.0)],
+        tangential: vec![(0, -1.0)],
+    };
+    let mut d = ContactDriver::new(
+        ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap(),
+    );
+    let r = d.step(&load(&[0.0, -0.4]), &Enumeration, None).unwrap();
+    assert!(close(r.pairs[0].gap, 0.02, 1e-12) && r.pairs[0].pressure == 0.0);
+    // Another 1.0 closes it: 0.02 * 5 = 0.1 goes into closing, 0.9 is pressure.
+    let r = d.step(&load(&[0.0, -1.0]), &Enumeration, None).unwrap();
+    assert!(r.pairs[0].gap.abs() < 1e-14);
+    assert!(close(r.pairs[0].pressure, 0.9, 1e-12));
+}
+
+#[test]
+fn prescribed_rigid_motion_enters_the_gap() {
+    // Foundation pushed up by 0.02: the block (k_y = 5) carries 0.1.
+    let mut d = block(InterfaceLaw::frictionless());
+    let step = StepLoad { force: DVector::zeros(2), rigid_gap: vec![[-0.02, 0.0]] };
+    let r = d.step(&step, &Enumeration, None).unwrap();
+    assert!(close(r.pairs[0].pressure, 0.1, 1e-12));
+    assert!(close(r.u_increment[1], 0.02, 1e-12));
+}
+
+#[test]
+fn misuse_is_an_error() {
+    let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
+    let bad = PairRows {
+        law: InterfaceLaw::frictionless(),
+        length: 1.0,
+        gap0: 0.0,
+        normal: vec![(7, 1.0)],
+        tangential: vec![],
+    };
+    assert!(ContactModel::new(Box::new(DenseFlexibility::new(K.clone()).unwrap()), vec![bad]).is_err());
+    // Two pairs on the same motion make S singular.
+    let p = PairRows {
+        law: InterfaceLaw::frictionless(),
+        length: 1.0,
+        gap0: 0.0,
+        normal: vec![(1, 1.0)],
+        tangential: vec![],
+    };
+    assert!(matches!(
+        ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![p.clone(), p]),
+        Err(ContactError::Singular(_))
+    ));
+    let mut d = block(InterfaceLaw::frictionless());
+    assert!(d.step(&load(&[1.0]), &Enumeration, None).is_err());
+    assert!(DenseFlexibility::new(DMatrix::from_element(2, 2, 1.0)).is_err());
+}
