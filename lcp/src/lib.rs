@@ -52,3 +52,22 @@ pub use error::LcpError;
 pub use problem::Lcp;
 pub use residual::{Residual, SOLVED_TOLERANCE};
 pub use solver::{LcpSolution, LcpSolver, LcpStatus};
+pub mod auto;
+pub mod basis;
+pub mod classify;
+pub mod dantzig;
+pub mod enumerate;
+pub mod io;
+pub mod lemke;
+pub mod qp;
+mod tableau;
+
+pub use auto::{
+    solve_lcp, solve_lcp_dense, solve_lcp_with, solver_by_name, Attempt, CrossCheck, LcpReport,
+    SolveOptions, SolverChoice,
+};
+pub use classify::MatrixClass;
+pub use dantzig::{Dantzig, DantzigSettings};
+pub use enumerate::{all_solutions, Enumeration};
+pub use lemke::{Lemke, LemkeSettings};
+pub use qp::{QpSettings, QpSolver};

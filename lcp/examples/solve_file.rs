@@ -1,0 +1,33 @@
+//! Solves Siconos-format files with every method and prints one line each.
+//! `cargo run --release -p lcp --example solve_file -- FILE...`
+use lcp::{io::read_siconos, solve_lcp_with, solver_by_name, SolveOptions};
+
+fn main() {
+    for path in std::env::args().skip(1) {
+        let lcp = match read_siconos(path.as_ref()) {
+            Ok(l) => l,
+            Err(e) => {
+                eprintln!("{e}");
+                continue;
+            }
+        };
+        for name in ["lemke", "dantzig", "qp", "enumerate"] {
+            let s = solver_by_name(name).unwrap().solve(&lcp);
+            match s {
+                Ok(s) => println!(
+                    "{path} {name:9} {:18} r={:.2e} piv={} z={:?}",
+                    s.status.as_str(),
+                    s.residual.natural,
+                    s.pivots,
+                    s.z.as_slice()
+                ),
+                Err(e) => println!("{path} {name:9} error {e}"),
+            }
+        }
+        let r = solve_lcp_with(&lcp, &SolveOptions::default()).unwrap();
+        println!(
+            "{path} auto -> {} {} r={:.2e}",
+            r.solution.solver, r.solution.status, r.solution.residual.natural
+        );
+    }
+}

@@ -1,0 +1,212 @@
+//! `solve_lcp`: the entry point for other codes.
+//!
+//! It classifies M with cheap checks ([`MatrixClass`]), tries the methods
+//! proven for that class first, verifies every answer with the shared
+//! residual, falls back to the next method when one fails, and can
+//! cross-check a pivoting answer against the QP. The report says which
+//! solver produced the answer and what every attempt gave.
+//!
+//! Order of attempts:
+//!
+//! | class of M                    | order                              |
+//! |-------------------------------|------------------------------------|
+//! | proven P-matrix               | Dantzig, Lemke, QP (if PSD)        |
+//! | positive semidefinite         | Lemke, Dantzig, QP                 |
+//! | anything else                 | Lemke, Dantzig                     |
+//!
+//! and, when all of these fail and n <= 12, exhaustive enumeration of the
+//! complementary bases.
+
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+use crate::classify::MatrixClass;
+use crate::enumerate::Enumeration;
+use crate::{
+    Dantzig, DantzigSettings, Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Lemke,
+    LemkeSettings, QpSettings, QpSolver, Residual,
+};
+
+/// The largest n for which `solve_lcp` falls back to enumeration.
+pub const ENUMERATION_FALLBACK_DIM: usize = 12;
+
+/// Which method `solve_lcp_with` uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverChoice {
+    /// Choose from the matrix and fall back on failure.
+    #[default]
+    Auto,
+    /// Lemke only.
+    Lemke,
+    /// Dantzig only.
+    Dantzig,
+    /// The Clarabel QP only.
+    Qp,
+}
+
+impl std::str::FromStr for SolverChoice {
+    type Err = LcpError;
+    fn from_str(s: &str) -> Result<Self, LcpError> {
+        match s {
+            "auto" => Ok(Self::Auto),
+            "lemke" => Ok(Self::Lemke),
+            "dantzig" => Ok(Self::Dantzig),
+            "qp" => Ok(Self::Qp),
+            other => Err(LcpError::InvalidSetting {
+                field: "solver",
+                reason: format!("`{other}` is not one of auto, lemke, dantzig, qp"),
+            }),
+        }
+    }
+}
+
+/// Options of [`solve_lcp_with`].
+#[derive(Debug, Clone, Default)]
+pub struct SolveOptions {
+    /// The method. Default: `Auto`.
+    pub solver: SolverChoice,
+    /// With `Auto`, also solve by the QP (when M is PSD) and report the
+    /// difference. Default: false.
+    pub cross_check: bool,
+    /// Settings for Lemke.
+    pub lemke: LemkeSettings,
+    /// Settings for Dantzig.
+    pub dantzig: DantzigSettings,
+    /// Settings for the QP.
+    pub qp: QpSettings,
+}
+
+/// One method's outcome during `solve_lcp`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Attempt {
+    /// The method.
+    pub solver: String,
+    /// Its status.
+    pub status: LcpStatus,
+    /// Its residual `r`.
+    pub residual: f64,
+    /// Its pivots or iterations.
+    pub pivots: usize,
+}
+
+/// The difference between the chosen answer and the QP's.
+#[derive(Debug, Clone, Serialize)]
+pub struct CrossCheck {
+    /// The QP's status.
+    pub qp_status: LcpStatus,
+    /// The QP's residual.
+    pub qp_residual: f64,
+    /// `||z - z_qp||_inf / max(1, ||z||_inf)`.
+    pub z_difference: f64,
+}
+
+/// What `solve_lcp` did and found.
+#[derive(Debug, Clone, Serialize)]
+pub struct LcpReport {
+    /// The best answer found (solved, or the smallest residual if none was).
+    pub solution: LcpSolution,
+    /// What the cheap checks found out about M.
+    pub class: MatrixClass,
+    /// Every method tried, in order.
+    pub attempts: Vec<Attempt>,
+    /// The QP cross-check, when asked for and applicable.
+    pub cross_check: Option<CrossCheck>,
+}
+
+/// Solves LCP(q, M) for a row-major `M` (n x n), choosing the method.
+pub fn solve_lcp(n: usize, m_row_major: &[f64], q: &[f64]) -> Result<LcpReport, LcpError> {
+    let lcp = Lcp::from_rows(n, m_row_major, q)?;
+    solve_lcp_with(&lcp, &SolveOptions::default())
+}
+
+/// Solves LCP(q, M) for nalgebra data, choosing the method.
+pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, LcpError> {
+    solve_lcp_with(&Lcp::new(m, q)?, &SolveOptions::default())
+}
+
+/// A solver by its command-line name (`lemke`, `dantzig`, `qp`, `enumerate`).
+pub fn solver_by_name(name: &str) -> Result<Box<dyn LcpSolver>, LcpError> {
+    match name {
+        "lemke" => Ok(Box::new(Lemke::default())),
+        "dantzig" => Ok(Box::new(Dantzig::default())),
+        "qp" => Ok(Box::new(QpSolver::default())),
+        "enumerate" => Ok(Box::new(Enumeration)),
+        other => Err(LcpError::InvalidSetting {
+            field: "solver",
+            reason: format!("`{other}` is not one of lemke, dantzig, qp, enumerate"),
+        }),
+    }
+}
+
+/// Solves `lcp` with the given options.
+pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, LcpError> {
+    let class = MatrixClass::of(lcp.m());
+    let lemke = Lemke::new(options.lemke.clone());
+    let dantzig = Dantzig::new(options.dantzig.clone());
+    let qp = QpSolver::new(options.qp.clone());
+    let enumeration = Enumeration;
+    let order: Vec<&dyn LcpSolver> = match options.solver {
+        SolverChoice::Lemke => vec![&lemke],
+        SolverChoice::Dantzig => vec![&dantzig],
+        SolverChoice::Qp => vec![&qp],
+        SolverChoice::Auto => {
+            let mut v: Vec<&dyn LcpSolver> = if class.p_matrix {
+                vec![&dantzig, &lemke]
+            } else {
+                vec![&lemke, &dantzig]
+            };
+            if class.positive_semidefinite {
+                v.push(&qp);
+            }
+            if lcp.dim() <= ENUMERATION_FALLBACK_DIM {
+                v.push(&enumeration);
+            }
+            v
+        }
+    };
+    let mut attempts = Vec::new();
+    let mut best: Option<LcpSolution> = None;
+    for solver in order {
+        let sol = solver.solve(lcp)?;
+        attempts.push(Attempt {
+            solver: sol.solver.clone(),
+            status: sol.status,
+            residual: sol.residual.natural,
+            pivots: sol.pivots,
+        });
+        let solved = sol.status.is_solved();
+        let better = match &best {
+            None => true,
+            Some(b) => !(sol.residual.natural >= b.residual.natural) && !b.status.is_solved(),
+        };
+        if better {
+            best = Some(sol);
+        }
+        if solved {
+            break;
+        }
+    }
+    let solution = best.expect("at least one method is always tried");
+    let cross_check = if options.cross_check
+        && options.solver == SolverChoice::Auto
+        && class.positive_semidefinite
+        && solution.solver != "qp"
+    {
+        let q_sol = qp.solve(lcp)?;
+        let diff = (&solution.z - &q_sol.z).amax() / solution.z.amax().max(1.0);
+        Some(CrossCheck {
+            qp_status: q_sol.status,
+            qp_residual: Residual::of(lcp, &q_sol.z).natural,
+            z_difference: diff,
+        })
+    } else {
+        None
+    };
+    Ok(LcpReport {
+        solution,
+        class,
+        attempts,
+        cross_check,
+    })
+}

@@ -1,0 +1,91 @@
+//! Recomputing the answer of a complementary basis from the original data.
+//!
+//! A complementary basis fixes the set `a` of indices with `z_i` basic; then
+//! `z_a` solves `M_aa z_a = -q_a` and `z_i = 0` elsewhere. Solving that
+//! system once with LU plus one step of iterative refinement removes the
+//! round-off that many tableau updates accumulate.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::{Lcp, Residual};
+
+/// Singular values below this times `max |M_aa|` are treated as zero.
+const SINGULAR_RELATIVE_TOLERANCE: f64 = 1e-12;
+/// Basic `z_i` in `(-SNAP * ||z||_inf, 0)` are round-off of a zero.
+const SNAP_RELATIVE_TOLERANCE: f64 = 16.0 * f64::EPSILON;
+
+/// `z` for the complementary basis with `z` basic on `active`, or `None`
+/// when `M_aa` is numerically singular.
+pub fn solve_on_basis(lcp: &Lcp, active: &[usize]) -> Option<DVector<f64>> {
+    solve_on_basis_near(lcp, active, None)
+}
+
+/// As [`solve_on_basis`]; when `M_aa` is singular, the solution of the
+/// basis nearest to `start` (default: the minimum-norm one).
+pub fn solve_on_basis_near(
+    lcp: &Lcp,
+    active: &[usize],
+    start: Option<&DVector<f64>>,
+) -> Option<DVector<f64>> {
+    let n = lcp.dim();
+    let k = active.len();
+    let mut z = DVector::zeros(n);
+    if k == 0 {
+        return Some(z);
+    }
+    let m = lcp.m();
+    let m_aa = DMatrix::from_fn(k, k, |r, c| m[(active[r], active[c])]);
+    let rhs = DVector::from_fn(k, |r, _| -lcp.q()[active[r]]);
+    let lu = m_aa.clone().lu();
+    let mut x = match lu.solve(&rhs) {
+        Some(x) if x.iter().all(|v| v.is_finite()) => {
+            // One step of iterative refinement.
+            let r = &rhs - &m_aa * &x;
+            match lu.solve(&r) {
+                Some(dx) if dx.iter().all(|v| v.is_finite()) => x + dx,
+                _ => x,
+            }
+        }
+        // A singular M_aa (a face of a solution continuum): the minimum-norm
+        // least-squares solution, which is a solution whenever one exists
+        // on this basis with z_a in the row space.
+        _ => {
+            let eps = SINGULAR_RELATIVE_TOLERANCE * m_aa.amax().max(f64::MIN_POSITIVE);
+            let x0 = match start {
+                Some(s) => DVector::from_fn(k, |r, _| s[active[r]]),
+                None => DVector::zeros(k),
+            };
+            let r = &rhs - &m_aa * &x0;
+            x0 + m_aa.clone().svd(true, true).solve(&r, eps).ok()?
+        }
+    };
+    if !x.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    // Snap round-off negatives of a degenerate basic variable to zero.
+    let snap = SNAP_RELATIVE_TOLERANCE * x.amax();
+    for v in x.iter_mut() {
+        if *v < 0.0 && *v > -snap {
+            *v = 0.0;
+        }
+    }
+    for (r, &i) in active.iter().enumerate() {
+        z[i] = x[r];
+    }
+    Some(z)
+}
+
+/// Whichever of the tableau's `z` and the basis recomputation has the
+/// smaller residual (the recomputation wins ties).
+pub fn polish(lcp: &Lcp, tableau_z: DVector<f64>, active: &[usize]) -> DVector<f64> {
+    let Some(recomputed) = solve_on_basis_near(lcp, active, Some(&tableau_z)) else {
+        return tableau_z;
+    };
+    let r_new = Residual::of(lcp, &recomputed).natural;
+    let r_old = Residual::of(lcp, &tableau_z).natural;
+    if r_new <= r_old || r_old.is_nan() {
+        recomputed
+    } else {
+        tableau_z
+    }
+}

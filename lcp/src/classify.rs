@@ -1,0 +1,73 @@
+//! Cheap checks on M that decide which methods are proven for it.
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+/// Entries of `M - M^T` below this times `max |M|` count as symmetric.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-12;
+/// The symmetric part may be negative by this times `n max |M|` and still
+/// count as positive semidefinite (round-off in data built by other codes).
+pub const PSD_TOLERANCE: f64 = 1e-13;
+
+/// What the cheap checks found out about M.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct MatrixClass {
+    /// `M = M^T` within [`SYMMETRY_TOLERANCE`].
+    pub symmetric: bool,
+    /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
+    pub positive_semidefinite: bool,
+    /// `M + M^T` positive definite (Cholesky succeeds unshifted).
+    pub positive_definite: bool,
+    /// M is proven a P-matrix: positive definite, or positive diagonal with
+    /// strict row diagonal dominance, or triangular with positive diagonal.
+    pub p_matrix: bool,
+    /// Every diagonal entry is >= 0 (necessary for P and for PSD).
+    pub nonnegative_diagonal: bool,
+}
+
+impl MatrixClass {
+    /// Classifies `m` (square, finite) in O(n^3) at most (one Cholesky).
+    pub fn of(m: &DMatrix<f64>) -> Self {
+        let n = m.nrows();
+        let scale = m.amax();
+        let symmetric = is_symmetric(m);
+        let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
+        let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
+        let (positive_semidefinite, positive_definite) = if nonnegative_diagonal {
+            let sym = (m + m.transpose()) * 0.5;
+            let pd = sym.clone().cholesky().is_some();
+            let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
+            let psd = pd || (sym + DMatrix::identity(n, n) * shift).cholesky().is_some();
+            (psd, pd)
+        } else {
+            (false, false)
+        };
+        let dominant = positive_diagonal
+            && (0..n).all(|i| {
+                let off: f64 = (0..n).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum();
+                m[(i, i)] > off
+            });
+        let triangular = positive_diagonal
+            && ((0..n).all(|i| (i + 1..n).all(|j| m[(i, j)] == 0.0))
+                || (0..n).all(|i| (0..i).all(|j| m[(i, j)] == 0.0)));
+        Self {
+            symmetric,
+            positive_semidefinite,
+            positive_definite,
+            p_matrix: positive_definite || dominant || triangular,
+            nonnegative_diagonal,
+        }
+    }
+}
+
+/// `M = M^T` within [`SYMMETRY_TOLERANCE`] relative to `max |M|`.
+pub fn is_symmetric(m: &DMatrix<f64>) -> bool {
+    let n = m.nrows();
+    let tol = SYMMETRY_TOLERANCE * m.amax();
+    (0..n).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= tol))
+}
+
+/// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
+pub fn is_positive_semidefinite(m: &DMatrix<f64>) -> bool {
+    MatrixClass::of(m).positive_semidefinite
+}

@@ -1,0 +1,76 @@
+//! An exact oracle for small problems: enumerate all 2^n complementary
+//! bases, solve each on the original data and keep those that solve the LCP.
+//!
+//! It finds every solution that lies on a nonsingular complementary basis
+//! (all solutions of a P-matrix or nondegenerate LCP). Solutions that exist
+//! only on singular bases (a continuum, some degenerate problems) can be
+//! missed; it never returns a non-solution.
+
+use std::time::Instant;
+
+use nalgebra::DVector;
+
+use crate::basis::solve_on_basis;
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
+
+/// The largest n the oracle accepts (2^n bases).
+pub const MAX_ENUMERATION_DIM: usize = 16;
+
+/// Every solution on a nonsingular complementary basis, in the order of the
+/// bases' bit patterns (bit i set: `z_i` basic). Duplicates (a degenerate
+/// solution on several bases) appear once.
+pub fn all_solutions(lcp: &Lcp) -> Result<Vec<DVector<f64>>, LcpError> {
+    let n = lcp.dim();
+    if n > MAX_ENUMERATION_DIM {
+        return Err(LcpError::InvalidSetting {
+            field: "n",
+            reason: format!("enumeration is limited to n <= {MAX_ENUMERATION_DIM}, got {n}"),
+        });
+    }
+    let mut found: Vec<DVector<f64>> = Vec::new();
+    for mask in 0u32..(1u32 << n) {
+        let active: Vec<usize> = (0..n).filter(|&i| mask & (1 << i) != 0).collect();
+        let Some(z) = solve_on_basis(lcp, &active) else {
+            continue;
+        };
+        if !Residual::of(lcp, &z).is_solved() {
+            continue;
+        }
+        let scale = z.amax().max(1.0);
+        if !found.iter().any(|f| (f - &z).amax() <= 1e-9 * scale) {
+            found.push(z);
+        }
+    }
+    Ok(found)
+}
+
+/// Enumeration as a solver: the first solution found, for n <= 16.
+#[derive(Debug, Clone, Default)]
+pub struct Enumeration;
+
+impl LcpSolver for Enumeration {
+    fn name(&self) -> &str {
+        "enumerate"
+    }
+
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        let started = Instant::now();
+        let n = lcp.dim();
+        let solutions = all_solutions(lcp)?;
+        let bases = 1usize << n;
+        Ok(match solutions.into_iter().next() {
+            Some(z) => {
+                LcpSolution::assemble(self.name(), lcp, LcpStatus::Solved, z, bases, started)
+            }
+            // Not a proof of infeasibility: singular bases were skipped.
+            None => LcpSolution::assemble(
+                self.name(),
+                lcp,
+                LcpStatus::RayTermination,
+                DVector::zeros(n),
+                bases,
+                started,
+            ),
+        })
+    }
+}

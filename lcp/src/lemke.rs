@@ -1,0 +1,167 @@
+//! Lemke's complementary pivoting method.
+//!
+//! Adds an artificial variable `z0` with a covering vector `d > 0`:
+//! `w = M z + q + d z0`. Starting from `z = 0`, `z0 = max_i(-q_i / d_i)`,
+//! it follows the almost-complementary path, each pivot bringing in the
+//! complement of the variable that just left, until `z0` leaves (a solution)
+//! or no variable blocks the entering one (a secondary ray).
+//!
+//! Guarantees (Cottle, Pang and Stone, *The Linear Complementarity Problem*,
+//! Sec. 4.4): with the lexicographic ratio test the path is finite. For a
+//! P-matrix it ends at the unique solution. For copositive-plus M (e.g.
+//! positive semidefinite) a ray proves that the LCP has no solution. For
+//! other matrices a ray says only that this path found none.
+//!
+//! Details that matter: the artificial variable leaves whenever it ties in
+//! the ratio test (otherwise degenerate problems such as Siconos'
+//! `lcp_CPS_5` end on a wrong basis); tolerances are relative to the data;
+//! the final z is recomputed from M and q on the final basis.
+
+use std::time::Instant;
+
+use nalgebra::DVector;
+
+use crate::basis::polish;
+use crate::tableau::{Tableau, Var};
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
+
+/// Settings of [`Lemke`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LemkeSettings {
+    /// The covering vector `d` (all entries > 0). Default: `None`, all ones.
+    pub cover: Option<Vec<f64>>,
+    /// The pivot limit. Default: `None`, meaning `50 n + 1000`.
+    pub max_pivots: Option<usize>,
+    /// Recompute `B^-1` from scratch every this many pivots, to shed the
+    /// round-off of rank-one updates. Default: `None`, meaning `max(n, 100)`.
+    pub refactor_every: Option<usize>,
+}
+
+impl Default for LemkeSettings {
+    fn default() -> Self {
+        Self {
+            cover: None,
+            max_pivots: None,
+            refactor_every: None,
+        }
+    }
+}
+
+impl LemkeSettings {
+    /// Checks the settings against a problem of dimension `n`.
+    pub fn validate(&self, n: usize) -> Result<(), LcpError> {
+        if let Some(d) = &self.cover {
+            if d.len() != n {
+                return Err(LcpError::InvalidSetting {
+                    field: "cover",
+                    reason: format!("has {} entries, the problem has n = {n}", d.len()),
+                });
+            }
+            if let Some(i) = d.iter().position(|&v| !(v > 0.0 && v.is_finite())) {
+                return Err(LcpError::InvalidSetting {
+                    field: "cover",
+                    reason: format!("entry {i} is {}, every entry must be finite and > 0", d[i]),
+                });
+            }
+        }
+        if self.max_pivots == Some(0) {
+            return Err(LcpError::InvalidSetting {
+                field: "max_pivots",
+                reason: "must be > 0".into(),
+            });
+        }
+        if self.refactor_every == Some(0) {
+            return Err(LcpError::InvalidSetting {
+                field: "refactor_every",
+                reason: "must be > 0".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Lemke's method with a lexicographic ratio test.
+#[derive(Debug, Clone, Default)]
+pub struct Lemke {
+    /// The settings.
+    pub settings: LemkeSettings,
+}
+
+impl Lemke {
+    /// Lemke with the given settings.
+    pub fn new(settings: LemkeSettings) -> Self {
+        Self { settings }
+    }
+}
+
+impl LcpSolver for Lemke {
+    fn name(&self) -> &str {
+        "lemke"
+    }
+
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        let started = Instant::now();
+        let n = lcp.dim();
+        self.settings.validate(n)?;
+        let cover = DVector::from_vec(self.settings.cover.clone().unwrap_or_else(|| vec![1.0; n]));
+        let max_pivots = self.settings.max_pivots.unwrap_or(50 * n + 1000);
+        let refactor_every = self.settings.refactor_every.unwrap_or(n.max(100));
+        let done = |status, z, pivots| {
+            Ok(LcpSolution::assemble(
+                self.name(),
+                lcp,
+                status,
+                z,
+                pivots,
+                started,
+            ))
+        };
+
+        // q >= 0: z = 0 solves it.
+        if lcp.q().iter().all(|&v| v >= 0.0) {
+            return done(LcpStatus::Solved, DVector::zeros(n), 0);
+        }
+
+        let mut t = Tableau::new(lcp, Some(&cover));
+        // First pivot: z0 enters at max_i(-q_i / d_i); among ties the
+        // largest index, which is the lexicographic choice for the
+        // perturbation q + (eps, eps^2, ...).
+        let mut first = 0;
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..n {
+            let r = -lcp.q()[i] / cover[i];
+            if r >= best {
+                best = r;
+                first = i;
+            }
+        }
+        let col = t.column(Var::Artificial);
+        t.pivot(first, Var::Artificial, &col);
+        let mut entering = Var::Z(first);
+        let mut pivots = 1;
+
+        loop {
+            if pivots >= max_pivots {
+                return done(LcpStatus::MaxPivots, t.z(), pivots);
+            }
+            if pivots % refactor_every == 0 && !t.refactor() {
+                return done(LcpStatus::NumericalFailure, t.z(), pivots);
+            }
+            let col = t.column(entering);
+            let tol = Tableau::pivot_tolerance(&col);
+            let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol).collect();
+            let artificial_row = t.row_of(Var::Artificial);
+            let Some(row) = t.lexicographic_min_ratio(&col, &rows, artificial_row) else {
+                return done(LcpStatus::RayTermination, t.z(), pivots);
+            };
+            let leaving = t.basic()[row];
+            t.pivot(row, entering, &col);
+            pivots += 1;
+            if leaving == Var::Artificial {
+                let z = polish(lcp, t.z(), &t.z_basic());
+                return done(LcpStatus::Solved, z, pivots);
+            }
+            entering = leaving.complement();
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! The LCP as a convex quadratic program, solved by Clarabel.
+//!
+//! For positive semidefinite M:
+//!
+//! - symmetric M: `min 1/2 z^T M z + q^T z` s.t. `z >= 0`. Its KKT
+//!   conditions are the LCP, with `w` the multiplier of `z >= 0`.
+//! - nonsymmetric M: `min z^T (M z + q) = 1/2 z^T (M + M^T) z + q^T z`
+//!   s.t. `z >= 0`, `M z + q >= 0`. The objective is >= 0 on the feasible
+//!   set, and an optimal value of 0 certifies a solution.
+//!
+//! An interior-point answer is accurate to about 1e-8; the active set it
+//! reveals (`z_i > w_i`) is then solved exactly on the original data
+//! ("polishing", as for the pivoting methods), which reaches the shared
+//! residual bar whenever the active set is right.
+
+use std::time::Instant;
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use nalgebra::{DMatrix, DVector};
+
+use crate::basis::polish;
+use crate::classify::MatrixClass;
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
+
+/// Settings of [`QpSolver`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct QpSettings {
+    /// Clarabel's gap and feasibility tolerances. Default: 1e-10.
+    pub tolerance: f64,
+    /// Clarabel's iteration limit. Default: 200.
+    pub max_iterations: u32,
+    /// Polish the interior-point answer on its active set. Default: true.
+    pub polish: bool,
+}
+
+impl Default for QpSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-10,
+            max_iterations: 200,
+            polish: true,
+        }
+    }
+}
+
+impl QpSettings {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), LcpError> {
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(LcpError::InvalidSetting {
+                field: "tolerance",
+                reason: format!("{} is not in (0, 1)", self.tolerance),
+            });
+        }
+        if self.max_iterations == 0 {
+            return Err(LcpError::InvalidSetting {
+                field: "max_iterations",
+                reason: "must be > 0".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The QP cross-check (Clarabel interior point), for positive semidefinite M.
+#[derive(Debug, Clone, Default)]
+pub struct QpSolver {
+    /// The settings.
+    pub settings: QpSettings,
+}
+
+impl QpSolver {
+    /// The QP solver with the given settings.
+    pub fn new(settings: QpSettings) -> Self {
+        Self { settings }
+    }
+}
+
+/// The upper triangle of a dense symmetric matrix, as Clarabel reads it.
+fn upper_triangle_csc(p: &DMatrix<f64>) -> CscMatrix<f64> {
+    let n = p.nrows();
+    let mut colptr = Vec::with_capacity(n + 1);
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    colptr.push(0);
+    for j in 0..n {
+        for i in 0..=j {
+            let v = p[(i, j)];
+            if v != 0.0 {
+                rowval.push(i);
+                nzval.push(v);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(n, n, colptr, rowval, nzval)
+}
+
+/// A dense matrix in compressed-column form (all nonzeros).
+fn dense_csc(a: &DMatrix<f64>) -> CscMatrix<f64> {
+    let (m, n) = a.shape();
+    let mut colptr = Vec::with_capacity(n + 1);
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    colptr.push(0);
+    for j in 0..n {
+        for i in 0..m {
+            let v = a[(i, j)];
+            if v != 0.0 {
+                rowval.push(i);
+                nzval.push(v);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(m, n, colptr, rowval, nzval)
+}
+
+impl LcpSolver for QpSolver {
+    fn name(&self) -> &str {
+        "qp"
+    }
+
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        let started = Instant::now();
+        self.settings.validate()?;
+        let n = lcp.dim();
+        let class = MatrixClass::of(lcp.m());
+        let done = |status, z, iters| {
+            Ok(LcpSolution::assemble(
+                self.name(),
+                lcp,
+                status,
+                z,
+                iters,
+                started,
+            ))
+        };
+        if !class.positive_semidefinite {
+            return done(LcpStatus::OutsideClass, DVector::zeros(n), 0);
+        }
+        let m = lcp.m();
+        let q: Vec<f64> = lcp.q().iter().copied().collect();
+        let (p, a, b, cones) = if class.symmetric {
+            let sym = (m + m.transpose()) * 0.5;
+            let a = -DMatrix::<f64>::identity(n, n);
+            (
+                upper_triangle_csc(&sym),
+                dense_csc(&a),
+                vec![0.0; n],
+                vec![SupportedConeT::NonnegativeConeT(n)],
+            )
+        } else {
+            let sym = m + m.transpose();
+            let mut a = DMatrix::<f64>::zeros(2 * n, n);
+            a.view_mut((0, 0), (n, n))
+                .copy_from(&(-DMatrix::<f64>::identity(n, n)));
+            a.view_mut((n, 0), (n, n)).copy_from(&(-m));
+            let mut b = vec![0.0; n];
+            b.extend_from_slice(&q);
+            (
+                upper_triangle_csc(&sym),
+                dense_csc(&a),
+                b,
+                vec![SupportedConeT::NonnegativeConeT(2 * n)],
+            )
+        };
+        let tol = self.settings.tolerance;
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(self.settings.max_iterations)
+            .tol_gap_abs(tol)
+            .tol_gap_rel(tol)
+            .tol_feas(tol)
+            .build()
+            .map_err(|e| LcpError::InvalidSetting {
+                field: "qp",
+                reason: e.to_string(),
+            })?;
+        let mut solver = match DefaultSolver::new(&p, &q, &a, &b, &cones, settings) {
+            Ok(s) => s,
+            Err(_) => return done(LcpStatus::NumericalFailure, DVector::zeros(n), 0),
+        };
+        solver.solve();
+        let sol = &solver.solution;
+        let iters = sol.iterations as usize;
+        let z = DVector::from_iterator(n, sol.x.iter().copied());
+        let status = match sol.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => LcpStatus::Solved,
+            // z >= 0, M z + q >= 0 has no point.
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                LcpStatus::Infeasible
+            }
+            // Unbounded QP: for symmetric PSD M the LCP is infeasible; the
+            // nonsymmetric objective is bounded below, so this is round-off.
+            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+                if class.symmetric {
+                    LcpStatus::Infeasible
+                } else {
+                    LcpStatus::NumericalFailure
+                }
+            }
+            SolverStatus::MaxIterations | SolverStatus::MaxTime => LcpStatus::MaxPivots,
+            SolverStatus::NumericalError | SolverStatus::InsufficientProgress => {
+                LcpStatus::NumericalFailure
+            }
+            SolverStatus::Unsolved | SolverStatus::CallbackTerminated => {
+                LcpStatus::NumericalFailure
+            }
+        };
+        if status != LcpStatus::Solved {
+            let z = if z.iter().all(|v| v.is_finite()) {
+                z
+            } else {
+                DVector::zeros(n)
+            };
+            return done(status, z, iters);
+        }
+        let z = if self.settings.polish {
+            let w = lcp.w_of(&z);
+            let active: Vec<usize> = (0..n).filter(|&i| z[i] > w[i]).collect();
+            polish(lcp, z, &active)
+        } else {
+            z
+        };
+        done(LcpStatus::Solved, z, iters)
+    }
+}

@@ -1,0 +1,224 @@
+//! The basis-inverse tableau shared by the pivoting methods.
+//!
+//! Both Lemke and Cottle-Dantzig walk through bases of the system
+//!
+//! ```text
+//! w - M z - d z0 = q        (columns: I, -M, -d)
+//! ```
+//!
+//! keeping the explicit inverse `B^-1` of the current basis and the basic
+//! values `B^-1 q`. A pivot costs one matrix-vector product (the entering
+//! column) and one rank-one update, both O(n^2).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::Lcp;
+
+/// Pivot entries below `PIVOT_RELATIVE_TOLERANCE * ||column||_inf` are zero.
+pub(crate) const PIVOT_RELATIVE_TOLERANCE: f64 = 1024.0 * f64::EPSILON;
+/// Two ratios closer than this, relative to their scale, are a tie.
+pub(crate) const RATIO_TIE_TOLERANCE: f64 = 1e-11;
+
+/// A variable of the pivoting system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Var {
+    /// The slack `w_i`.
+    W(usize),
+    /// The unknown `z_i`.
+    Z(usize),
+    /// Lemke's artificial variable `z0`.
+    Artificial,
+}
+
+impl Var {
+    /// The complementary partner (`w_i` <-> `z_i`).
+    pub(crate) fn complement(self) -> Var {
+        match self {
+            Var::W(i) => Var::Z(i),
+            Var::Z(i) => Var::W(i),
+            Var::Artificial => Var::Artificial,
+        }
+    }
+}
+
+/// The tableau state: basis, its inverse and the basic values.
+pub(crate) struct Tableau<'a> {
+    lcp: &'a Lcp,
+    cover: Option<&'a DVector<f64>>,
+    binv: DMatrix<f64>,
+    values: DVector<f64>,
+    basic: Vec<Var>,
+}
+
+impl<'a> Tableau<'a> {
+    /// The starting basis: all `w` basic, `B = I`, values `q`.
+    pub(crate) fn new(lcp: &'a Lcp, cover: Option<&'a DVector<f64>>) -> Self {
+        let n = lcp.dim();
+        Self {
+            lcp,
+            cover,
+            binv: DMatrix::identity(n, n),
+            values: lcp.q().clone(),
+            basic: (0..n).map(Var::W).collect(),
+        }
+    }
+
+    pub(crate) fn dim(&self) -> usize {
+        self.basic.len()
+    }
+
+    /// The basic variable of each row.
+    pub(crate) fn basic(&self) -> &[Var] {
+        &self.basic
+    }
+
+    /// The current basic values `B^-1 q`.
+    pub(crate) fn values(&self) -> &DVector<f64> {
+        &self.values
+    }
+
+    /// The row in which `var` is basic, if it is.
+    pub(crate) fn row_of(&self, var: Var) -> Option<usize> {
+        self.basic.iter().position(|&b| b == var)
+    }
+
+    /// The tableau column `B^-1 A_var` of a nonbasic variable.
+    pub(crate) fn column(&self, var: Var) -> DVector<f64> {
+        match var {
+            Var::W(i) => self.binv.column(i).into_owned(),
+            Var::Z(j) => -(&self.binv * self.lcp.m().column(j)),
+            Var::Artificial => {
+                let d = self
+                    .cover
+                    .expect("the artificial column needs a covering vector");
+                -(&self.binv * d)
+            }
+        }
+    }
+
+    /// Brings `entering` (with tableau column `col`) into the basis in `row`.
+    pub(crate) fn pivot(&mut self, row: usize, entering: Var, col: &DVector<f64>) {
+        let n = self.dim();
+        let p = col[row];
+        let inv_p = 1.0 / p;
+        // New pivot row of B^-1 and of the values.
+        for j in 0..n {
+            self.binv[(row, j)] *= inv_p;
+        }
+        self.values[row] *= inv_p;
+        // Eliminate the entering column from the other rows, column by
+        // column so that memory is walked in storage order.
+        for j in 0..n {
+            let r = self.binv[(row, j)];
+            if r != 0.0 {
+                let mut c = self.binv.column_mut(j);
+                for i in 0..n {
+                    if i != row {
+                        c[i] -= col[i] * r;
+                    }
+                }
+            }
+        }
+        let vr = self.values[row];
+        for i in 0..n {
+            if i != row {
+                self.values[i] -= col[i] * vr;
+            }
+        }
+        self.basic[row] = entering;
+    }
+
+    /// The pivot threshold for a column.
+    pub(crate) fn pivot_tolerance(col: &DVector<f64>) -> f64 {
+        PIVOT_RELATIVE_TOLERANCE * col.amax().max(f64::MIN_POSITIVE)
+    }
+
+    /// Lexicographic minimum-ratio test over `rows` (each with `col[i] > 0`
+    /// in the direction that decreases its value): ties in `values[i] /
+    /// col[i]` are broken by the rows of `B^-1 / col[i]`, which are linearly
+    /// independent, so the choice is unique and degenerate problems cannot
+    /// cycle. A row in `preferred` wins every tie it takes part in.
+    pub(crate) fn lexicographic_min_ratio(
+        &self,
+        col: &DVector<f64>,
+        rows: &[usize],
+        preferred: Option<usize>,
+    ) -> Option<usize> {
+        if rows.is_empty() {
+            return None;
+        }
+        let ratio = |i: usize| self.values[i] / col[i];
+        let theta = rows.iter().map(|&i| ratio(i)).fold(f64::INFINITY, f64::min);
+        let scale = theta.abs() + self.values.amax() / col.amax().max(f64::MIN_POSITIVE);
+        let mut ties: Vec<usize> = rows
+            .iter()
+            .copied()
+            .filter(|&i| ratio(i) - theta <= RATIO_TIE_TOLERANCE * scale)
+            .collect();
+        if let Some(p) = preferred {
+            if ties.contains(&p) {
+                return Some(p);
+            }
+        }
+        let n = self.dim();
+        let mut j = 0;
+        while ties.len() > 1 && j < n {
+            let lex = |i: usize| self.binv[(i, j)] / col[i];
+            let best = ties.iter().map(|&i| lex(i)).fold(f64::INFINITY, f64::min);
+            let row_scale = ties.iter().map(|&i| lex(i).abs()).fold(0.0, f64::max);
+            ties.retain(|&i| lex(i) - best <= RATIO_TIE_TOLERANCE * row_scale);
+            j += 1;
+        }
+        ties.first().copied()
+    }
+
+    /// Recomputes `B^-1` and the values from scratch (LU of the basis), to
+    /// shed the round-off of many rank-one updates. Returns false when the
+    /// basis matrix is numerically singular (the old inverse is kept).
+    pub(crate) fn refactor(&mut self) -> bool {
+        let n = self.dim();
+        let mut b = DMatrix::zeros(n, n);
+        for (k, &var) in self.basic.iter().enumerate() {
+            match var {
+                Var::W(i) => b[(i, k)] = 1.0,
+                Var::Z(j) => b.set_column(k, &(-self.lcp.m().column(j))),
+                Var::Artificial => {
+                    let d = self
+                        .cover
+                        .expect("the artificial column needs a covering vector");
+                    b.set_column(k, &(-d));
+                }
+            }
+        }
+        match b.lu().try_inverse() {
+            Some(inv) if inv.iter().all(|v| v.is_finite()) => {
+                self.values = &inv * self.lcp.q();
+                self.binv = inv;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The z of the current basis read off the tableau (artificial ignored).
+    pub(crate) fn z(&self) -> DVector<f64> {
+        let mut z = DVector::zeros(self.lcp.dim());
+        for (row, &var) in self.basic.iter().enumerate() {
+            if let Var::Z(j) = var {
+                z[j] = self.values[row];
+            }
+        }
+        z
+    }
+
+    /// The indices whose `z` is basic.
+    pub(crate) fn z_basic(&self) -> Vec<usize> {
+        let mut a: Vec<usize> = self
+            .basic
+            .iter()
+            .filter_map(|v| if let Var::Z(j) = v { Some(*j) } else { None })
+            .collect();
+        a.sort_unstable();
+        a
+    }
+}
