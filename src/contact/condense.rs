@@ -76,7 +76,11 @@ impl Layout {
             comp_offset.push(comp_offset.last().unwrap() + f.components());
             row_offset.push(row_offset.last().unwrap() + f.rows());
         }
-        Self { forms, comp_offset, row_offset }
+        Self {
+            forms,
+            comp_offset,
+            row_offset,
+        }
     }
 
     /// Number of pairs.
@@ -118,7 +122,9 @@ impl CondensedFlexibility {
             )));
         }
         if S.iter().any(|v| !v.is_finite()) {
-            return Err(ContactError::InvalidInput("S has non-finite entries".into()));
+            return Err(ContactError::InvalidInput(
+                "S has non-finite entries".into(),
+            ));
         }
         let sym = (S + S.transpose()) * 0.5;
         let chol = Cholesky::<f64, Dyn>::new(sym).ok_or_else(|| {
@@ -158,10 +164,7 @@ pub struct CondensedLcp {
 
 /// The stacked block-diagonal `M_c` (rows x components) and `M_g`
 /// (components x rows) and the per-row vector `L (k + M_c tau_t)`.
-fn law_blocks(
-    layout: &Layout,
-    pairs: &[PairInput],
-) -> (DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
+fn law_blocks(layout: &Layout, pairs: &[PairInput]) -> (DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
     let (nc, nr) = (layout.components(), layout.rows());
     let mut Mc = DMatrix::zeros(nr, nc);
     let mut Mg = DMatrix::zeros(nc, nr);
@@ -171,8 +174,10 @@ fn law_blocks(
         let form = layout.forms[p];
         let mc = pair.law.M_c();
         let mg = pair.law.M_g();
-        Mc.view_mut((r0, c0), (form.rows(), form.components())).copy_from(&mc);
-        Mg.view_mut((c0, r0), (form.components(), form.rows())).copy_from(&mg);
+        Mc.view_mut((r0, c0), (form.rows(), form.components()))
+            .copy_from(&mc);
+        Mg.view_mut((c0, r0), (form.components(), form.rows()))
+            .copy_from(&mg);
         let tau_t = DVector::from_column_slice(&pair.tau_t[..form.components()]);
         let b = (pair.law.k(pair.debonded) + &mc * tau_t) * pair.length;
         base.rows_mut(r0, form.rows()).copy_from(&b);
@@ -201,8 +206,15 @@ fn check_pairs(flex: &CondensedFlexibility, pairs: &[PairInput]) -> Result<(), C
                 pair.length
             )));
         }
-        if pair.gap.iter().chain(pair.tau_t.iter()).any(|v| !v.is_finite()) {
-            return Err(ContactError::InvalidInput(format!("pair {p}: non-finite gap or traction")));
+        if pair
+            .gap
+            .iter()
+            .chain(pair.tau_t.iter())
+            .any(|v| !v.is_finite())
+        {
+            return Err(ContactError::InvalidInput(format!(
+                "pair {p}: non-finite gap or traction"
+            )));
         }
     }
     Ok(())
@@ -235,8 +247,16 @@ pub fn condense(
     let M = &McSinv * &Mg; // Eq. 4.27, rows scaled by L
     let q = base - &McSinv * &free_gap;
     let symmetric = pairs.iter().all(|p| p.law.mu == 0.0);
-    let M = if symmetric { (&M + M.transpose()) * 0.5 } else { M };
-    Ok(CondensedLcp { lcp: Lcp::new(M, q)?, free_gap, symmetric })
+    let M = if symmetric {
+        (&M + M.transpose()) * 0.5
+    } else {
+        M
+    };
+    Ok(CondensedLcp {
+        lcp: Lcp::new(M, q)?,
+        free_gap,
+        symmetric,
+    })
 }
 
 /// The answer of one condensed solve.
@@ -298,5 +318,11 @@ pub fn recover(
             tau[c0 + c] /= pair.length;
         }
     }
-    ContactSolve { solution, force, tau, gap, delta }
+    ContactSolve {
+        solution,
+        force,
+        tau,
+        gap,
+        delta,
+    }
 }

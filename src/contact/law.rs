@@ -42,7 +42,11 @@ pub struct InterfaceLaw {
 impl Default for InterfaceLaw {
     /// Frictionless, no adhesion.
     fn default() -> Self {
-        Self { mu: 0.0, a_n: 0.0, a_s: 0.0 }
+        Self {
+            mu: 0.0,
+            a_n: 0.0,
+            a_s: 0.0,
+        }
     }
 }
 
@@ -87,7 +91,11 @@ impl InterfaceLaw {
     /// The threshold vector `k` of a pair (Eq. 3.10); zero adhesion once the
     /// pair has debonded.
     pub fn k(&self, debonded: bool) -> DVector<f64> {
-        let (a_n, a_s) = if debonded { (0.0, 0.0) } else { (self.a_n, self.a_s) };
+        let (a_n, a_s) = if debonded {
+            (0.0, 0.0)
+        } else {
+            (self.a_n, self.a_s)
+        };
         match self.form() {
             PairForm::Full => DVector::from_vec(vec![a_n, a_s, a_s]),
             PairForm::NormalOnly => DVector::from_vec(vec![a_n]),
@@ -235,10 +243,17 @@ mod tests {
 
     #[test]
     fn full_law_matrices_match_notes() {
-        let law = InterfaceLaw { mu: 0.5, a_n: 0.1, a_s: 0.2 };
+        let law = InterfaceLaw {
+            mu: 0.5,
+            a_n: 0.1,
+            a_s: 0.2,
+        };
         let mc = law.M_c();
         assert_eq!(mc.shape(), (3, 2));
-        assert_eq!(mc, DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.5, -1.0, 0.5, 1.0]));
+        assert_eq!(
+            mc,
+            DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.5, -1.0, 0.5, 1.0])
+        );
         assert_eq!(law.M_g().shape(), (2, 3));
         assert_eq!(law.k(false).as_slice(), &[0.1, 0.2, 0.2]);
         assert_eq!(law.k(true).as_slice(), &[0.0, 0.0, 0.0]);
@@ -252,10 +267,18 @@ mod tests {
     #[test]
     fn frictionless_is_normal_only_and_mc_is_mg_transpose() {
         // mu = 0 with a_s > 0 still needs the tangential rows.
-        let law = InterfaceLaw { mu: 0.0, a_n: 0.0, a_s: 0.1 };
+        let law = InterfaceLaw {
+            mu: 0.0,
+            a_n: 0.0,
+            a_s: 0.1,
+        };
         assert_eq!(law.form(), PairForm::Full);
         assert_eq!(law.M_c(), law.M_g().transpose());
-        let law = InterfaceLaw { mu: 0.0, a_n: 0.3, a_s: 0.0 };
+        let law = InterfaceLaw {
+            mu: 0.0,
+            a_n: 0.3,
+            a_s: 0.0,
+        };
         assert_eq!(law.form(), PairForm::NormalOnly);
         assert_eq!(law.form().rows(), 1);
         assert_eq!(law.k(false).as_slice(), &[0.3]);
@@ -263,28 +286,68 @@ mod tests {
 
     #[test]
     fn validate_rejects_bad_parameters() {
-        assert!(InterfaceLaw { mu: -0.1, ..Default::default() }.validate().is_err());
-        assert!(InterfaceLaw { a_n: f64::NAN, ..Default::default() }.validate().is_err());
-        assert!(InterfaceLaw { a_s: f64::INFINITY, ..Default::default() }.validate().is_err());
-        assert!(InterfaceLaw { mu: 0.7, a_n: 0.1, a_s: 0.2 }.validate().is_ok());
+        assert!(InterfaceLaw {
+            mu: -0.1,
+            ..Default::default()
+        }
+        .validate()
+        .is_err());
+        assert!(InterfaceLaw {
+            a_n: f64::NAN,
+            ..Default::default()
+        }
+        .validate()
+        .is_err());
+        assert!(InterfaceLaw {
+            a_s: f64::INFINITY,
+            ..Default::default()
+        }
+        .validate()
+        .is_err());
+        assert!(InterfaceLaw {
+            mu: 0.7,
+            a_n: 0.1,
+            a_s: 0.2
+        }
+        .validate()
+        .is_ok());
     }
 
     #[test]
     fn classify_covers_every_state() {
-        let fric = InterfaceLaw { mu: 0.5, a_n: 0.0, a_s: 0.0 };
-        let adh = InterfaceLaw { mu: 0.5, a_n: 0.2, a_s: 0.0 };
+        let fric = InterfaceLaw {
+            mu: 0.5,
+            a_n: 0.0,
+            a_s: 0.0,
+        };
+        let adh = InterfaceLaw {
+            mu: 0.5,
+            a_n: 0.2,
+            a_s: 0.0,
+        };
         // (law, debonded, tau_n, tau_s, gap_n, expected): what branch.
         let cases = [
-            (fric, false, 0.0, 0.0, 1e-3, PairState::Open),     // open, no adhesion
-            (adh, false, 0.0, 0.0, 1e-3, PairState::Debonded),  // opens: loses adhesion
-            (adh, true, 0.0, 0.0, 1e-3, PairState::Debonded),   // stays debonded
-            (adh, false, -0.1, 0.0, 0.0, PairState::Bonded),    // held by a_n
-            (fric, false, 1.0, 0.2, 0.0, PairState::Stick),     // |tau_s| < mu p
-            (fric, false, 1.0, -0.5, 0.0, PairState::Slip),     // on the bound
-            (InterfaceLaw::frictionless(), false, 1.0, 0.0, 0.0, PairState::Slip), // zero bound
+            (fric, false, 0.0, 0.0, 1e-3, PairState::Open), // open, no adhesion
+            (adh, false, 0.0, 0.0, 1e-3, PairState::Debonded), // opens: loses adhesion
+            (adh, true, 0.0, 0.0, 1e-3, PairState::Debonded), // stays debonded
+            (adh, false, -0.1, 0.0, 0.0, PairState::Bonded), // held by a_n
+            (fric, false, 1.0, 0.2, 0.0, PairState::Stick), // |tau_s| < mu p
+            (fric, false, 1.0, -0.5, 0.0, PairState::Slip), // on the bound
+            (
+                InterfaceLaw::frictionless(),
+                false,
+                1.0,
+                0.0,
+                0.0,
+                PairState::Slip,
+            ), // zero bound
         ];
         for (law, deb, tn, ts, g, want) in cases {
-            assert_eq!(classify(&law, deb, tn, ts, g, 1.0, 1.0), want, "{law:?} {tn} {ts} {g}");
+            assert_eq!(
+                classify(&law, deb, tn, ts, g, 1.0, 1.0),
+                want,
+                "{law:?} {tn} {ts} {g}"
+            );
         }
     }
 }

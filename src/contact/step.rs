@@ -129,13 +129,20 @@ impl ContactModel {
         let n = flex.ndof();
         for (p, pr) in pairs.iter().enumerate() {
             pr.law.validate()?;
-            if let Some(&(i, _)) = pr.normal.iter().chain(&pr.tangential).find(|(i, _)| *i >= n) {
+            if let Some(&(i, _)) = pr
+                .normal
+                .iter()
+                .chain(&pr.tangential)
+                .find(|(i, _)| *i >= n)
+            {
                 return Err(ContactError::InvalidInput(format!(
                     "pair {p}: dof {i} out of range (n = {n})"
                 )));
             }
             if !pr.gap0.is_finite() {
-                return Err(ContactError::InvalidInput(format!("pair {p}: non-finite gap")));
+                return Err(ContactError::InvalidInput(format!(
+                    "pair {p}: non-finite gap"
+                )));
             }
         }
         let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
@@ -279,7 +286,11 @@ impl ContactDriver {
                 gap: p.gap0,
                 slip_increment: 0.0,
                 slip: 0.0,
-                state: if p.gap0 > 0.0 { PairState::Open } else { PairState::Slip },
+                state: if p.gap0 > 0.0 {
+                    PairState::Open
+                } else {
+                    PairState::Slip
+                },
                 debonded: false,
             })
             .collect();
@@ -315,9 +326,17 @@ impl ContactDriver {
             )));
         }
         if !load.rigid_gap.is_empty() && load.rigid_gap.len() != np {
-            return Err(ContactError::InvalidInput("rigid_gap needs one entry per pair".into()));
+            return Err(ContactError::InvalidInput(
+                "rigid_gap needs one entry per pair".into(),
+            ));
         }
-        let shift = |p: usize| if load.rigid_gap.is_empty() { [0.0; 2] } else { load.rigid_gap[p] };
+        let shift = |p: usize| {
+            if load.rigid_gap.is_empty() {
+                [0.0; 2]
+            } else {
+                load.rigid_gap[p]
+            }
+        };
         let mut KinvF = DMatrix::from_column_slice(n, 1, load.force.as_slice());
         self.model.flex.solve_in_place(&mut KinvF);
         let KinvF = KinvF.column(0).into_owned();
@@ -381,7 +400,10 @@ impl ContactDriver {
             Some(other) if cond.symmetric => {
                 let o = condense::solve(cflex, &inputs, &cond, other)?;
                 let scale = solve.tau.amax().max(f64::MIN_POSITIVE);
-                Some((o.solution.solver.clone(), (&o.tau - &solve.tau).amax() / scale))
+                Some((
+                    o.solution.solver.clone(),
+                    (&o.tau - &solve.tau).amax() / scale,
+                ))
             }
             _ => None,
         };
@@ -414,7 +436,9 @@ impl ContactDriver {
         }
         for (p, r) in new_results.iter_mut().enumerate() {
             let law = &self.model.pairs[p].law;
-            r.state = classify(law, r.debonded, r.pressure, r.shear, r.gap, d_scale, t_scale);
+            r.state = classify(
+                law, r.debonded, r.pressure, r.shear, r.gap, d_scale, t_scale,
+            );
         }
         let newly = new_results
             .iter()

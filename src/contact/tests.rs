@@ -2,65 +2,19 @@
 //! with a dense SPD `K` and a hand-built `G`.
 #![allow(non_snake_case)]
 
-use std::time::Instant;
-
 use nalgebra::{DMatrix, DVector};
 
-use lcp::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
+use lcp::{Dantzig, Enumeration, LcpSolver, Lemke, QpSolver};
 
 use super::*;
 
-/// Exact oracle for tiny problems: enumerates the complementary bases.
-struct Enumeration;
-
-impl LcpSolver for Enumeration {
-    fn name(&self) -> &str {
-        "enumeration"
-    }
-    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
-        let started = Instant::now();
-        let n = lcp.dim();
-        assert!(n <= 14, "enumeration oracle is for tiny problems");
-        let (M, q) = (lcp.m(), lcp.q());
-        let tol = 1e-12 * q.amax().max(1.0) * M.amax().max(1.0);
-        for mask in 0u32..(1 << n) {
-            let basic: Vec<usize> = (0..n).filter(|i| mask & (1 << i) != 0).collect();
-            let mut z = DVector::zeros(n);
-            if !basic.is_empty() {
-                let k = basic.len();
-                let A = DMatrix::from_fn(k, k, |i, j| M[(basic[i], basic[j])]);
-                let b = DVector::from_fn(k, |i, _| -q[basic[i]]);
-                let Some(x) = A.lu().solve(&b) else { continue };
-                for (i, &bi) in basic.iter().enumerate() {
-                    z[bi] = x[i];
-                }
-            }
-            let w = lcp.w_of(&z);
-            if z.iter().all(|&v| v >= -tol) && w.iter().all(|&v| v >= -tol) {
-                return Ok(LcpSolution::assemble(
-                    "enumeration",
-                    lcp,
-                    LcpStatus::Solved,
-                    z.map(|v| v.max(0.0)),
-                    mask.count_ones() as usize,
-                    started,
-                ));
-            }
-        }
-        Ok(LcpSolution::assemble(
-            "enumeration",
-            lcp,
-            LcpStatus::Infeasible,
-            DVector::zeros(n),
-            0,
-            started,
-        ))
-    }
-}
-
 /// The solvers every hand case runs with.
 fn solvers() -> Vec<Box<dyn LcpSolver>> {
-    vec![Box::new(Enumeration)]
+    vec![
+        Box::new(Lemke::default()),
+        Box::new(Dantzig::default()),
+        Box::new(Enumeration),
+    ]
 }
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -70,7 +24,11 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 /// Three vertical unknowns on springs `10 * tridiag(-1, 2, -1)` above a rigid
 /// foundation (body 1), pairs at unknowns 0 and 2 with lengths `l0`, `l2`.
 fn chain(law: InterfaceLaw, l0: f64, l2: f64) -> ContactDriver {
-    let K = DMatrix::from_row_slice(3, 3, &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0]);
+    let K = DMatrix::from_row_slice(
+        3,
+        3,
+        &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0],
+    );
     let pair = |dof: usize, length: f64| PairRows {
         law,
         length,
@@ -97,13 +55,15 @@ fn block(law: InterfaceLaw) -> ContactDriver {
         normal: vec![(1, 1.0)],
         tangential: vec![(0, -1.0)],
     };
-    let model =
-        ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap();
+    let model = ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap();
     ContactDriver::new(model)
 }
 
 fn load(f: &[f64]) -> StepLoad {
-    StepLoad { force: DVector::from_column_slice(f), rigid_gap: vec![] }
+    StepLoad {
+        force: DVector::from_column_slice(f),
+        rigid_gap: vec![],
+    }
 }
 
 #[test]
@@ -115,11 +75,18 @@ fn frictionless_compression_unequal_lengths() {
         // Both closed: U = (0, -0.15, 0); each side carries 1.5 on its length.
         assert!(close(r.u_increment[1], -0.15, 1e-12));
         assert!(r.u_increment[0].abs() < 1e-14 && r.u_increment[2].abs() < 1e-14);
-        assert!(close(r.pairs[0].pressure, 3.0, 1e-12), "{}", r.pairs[0].pressure);
+        assert!(
+            close(r.pairs[0].pressure, 3.0, 1e-12),
+            "{}",
+            r.pairs[0].pressure
+        );
         assert!(close(r.pairs[1].pressure, 0.75, 1e-12));
         let total: f64 = r.pairs[0].pressure * 0.5 + r.pairs[1].pressure * 2.0;
         assert!(close(total, 3.0, 1e-12), "contact force balances the load");
-        assert!(r.pairs.iter().all(|p| p.state == PairState::Slip && p.gap == 0.0));
+        assert!(r
+            .pairs
+            .iter()
+            .all(|p| p.state == PairState::Slip && p.gap == 0.0));
         assert!(r.lcp.as_ref().unwrap().symmetric);
     }
 }
@@ -130,11 +97,21 @@ fn tension_opens_every_pair() {
         let mut d = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
         let r = d.step(&load(&[0.0, 3.0, 0.0]), s.as_ref(), None).unwrap();
         // Free springs: U = K^-1 F = (0.15, 0.3, 0.15) * 0.5 ... solved below.
-        let K = DMatrix::from_row_slice(3, 3, &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0]);
-        let u = K.lu().solve(&DVector::from_vec(vec![0.0, 3.0, 0.0])).unwrap();
+        let K = DMatrix::from_row_slice(
+            3,
+            3,
+            &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0],
+        );
+        let u = K
+            .lu()
+            .solve(&DVector::from_vec(vec![0.0, 3.0, 0.0]))
+            .unwrap();
         assert!((r.u_increment.clone() - &u).amax() < 1e-14);
         assert!(close(r.pairs[0].gap, u[0], 1e-12) && close(r.pairs[1].gap, u[2], 1e-12));
-        assert!(r.pairs.iter().all(|p| p.pressure.abs() < 1e-12 && p.state == PairState::Open));
+        assert!(r
+            .pairs
+            .iter()
+            .all(|p| p.pressure.abs() < 1e-12 && p.state == PairState::Open));
     }
 }
 
@@ -156,7 +133,11 @@ fn mixed_open_and_closed() {
 
 #[test]
 fn stick_versus_slip_with_friction() {
-    let law = InterfaceLaw { mu: 0.5, a_n: 0.0, a_s: 0.0 };
+    let law = InterfaceLaw {
+        mu: 0.5,
+        a_n: 0.0,
+        a_s: 0.0,
+    };
     // (t, expected shear, expected u_x, state): pressure 2, bound mu p = 1.
     let cases = [
         (0.6, 0.6, 0.0, PairState::Stick),    // |t| < mu p: sticks
@@ -172,7 +153,11 @@ fn stick_versus_slip_with_friction() {
             let p = r.pairs[0];
             assert!(close(p.pressure, 2.0, 1e-12));
             assert!(close(p.shear, shear, 1e-12), "t = {t}: shear {}", p.shear);
-            assert!(close(r.u_increment[0], ux, 1e-12), "t = {t}: u_x {}", r.u_increment[0]);
+            assert!(
+                close(r.u_increment[0], ux, 1e-12),
+                "t = {t}: u_x {}",
+                r.u_increment[0]
+            );
             // slip of body 2 along s = (-1, 0) is -u_x: opposes the shear on body 2.
             assert!(close(p.slip_increment, -ux, 1e-12));
             assert_eq!(p.state, state, "t = {t}");
@@ -185,10 +170,46 @@ fn stick_versus_slip_with_friction() {
 fn tangential_adhesion_bounds_the_shear() {
     // |tau_s| <= a_s + mu p = 0.3 + 0.5 * 2 = 1.3; mu = 0 with a_s: Tresca.
     let cases = [
-        (InterfaceLaw { mu: 0.5, a_n: 0.0, a_s: 0.3 }, 1.2, 1.2, PairState::Stick),
-        (InterfaceLaw { mu: 0.5, a_n: 0.0, a_s: 0.3 }, 1.6, 1.3, PairState::Slip),
-        (InterfaceLaw { mu: 0.0, a_n: 0.0, a_s: 0.3 }, 0.2, 0.2, PairState::Stick),
-        (InterfaceLaw { mu: 0.0, a_n: 0.0, a_s: 0.3 }, -1.0, -0.3, PairState::Slip),
+        (
+            InterfaceLaw {
+                mu: 0.5,
+                a_n: 0.0,
+                a_s: 0.3,
+            },
+            1.2,
+            1.2,
+            PairState::Stick,
+        ),
+        (
+            InterfaceLaw {
+                mu: 0.5,
+                a_n: 0.0,
+                a_s: 0.3,
+            },
+            1.6,
+            1.3,
+            PairState::Slip,
+        ),
+        (
+            InterfaceLaw {
+                mu: 0.0,
+                a_n: 0.0,
+                a_s: 0.3,
+            },
+            0.2,
+            0.2,
+            PairState::Stick,
+        ),
+        (
+            InterfaceLaw {
+                mu: 0.0,
+                a_n: 0.0,
+                a_s: 0.3,
+            },
+            -1.0,
+            -0.3,
+            PairState::Slip,
+        ),
     ];
     for s in solvers() {
         for (law, t, shear, state) in cases {
@@ -207,22 +228,30 @@ fn tangential_adhesion_bounds_the_shear() {
 
 #[test]
 fn normal_adhesion_holds_then_debonds_for_good() {
-    let law = InterfaceLaw { mu: 0.0, a_n: 0.5, a_s: 0.0 };
+    let law = InterfaceLaw {
+        mu: 0.0,
+        a_n: 0.5,
+        a_s: 0.0,
+    };
     for s in solvers() {
         let mut d = block(law);
         assert_eq!(d.model().lcp_rows(), 1);
         // (incremental F_y, pressure, gap, state, debonded): one step each.
         let steps = [
-            (0.3, -0.3, 0.0, PairState::Bonded, false),   // small tension: held
-            (0.4, 0.0, 0.14, PairState::Debonded, true),  // 0.7 > a_n: lets go
+            (0.3, -0.3, 0.0, PairState::Bonded, false), // small tension: held
+            (0.4, 0.0, 0.14, PairState::Debonded, true), // 0.7 > a_n: lets go
             (-0.4, 0.0, 0.06, PairState::Debonded, true), // back to 0.3: stays open
-            (-1.3, 1.0, 0.0, PairState::Slip, true),      // pushed shut: contact
-            (1.3, 0.0, 0.06, PairState::Debonded, true),  // 0.3 again: no adhesion
+            (-1.3, 1.0, 0.0, PairState::Slip, true),    // pushed shut: contact
+            (1.3, 0.0, 0.06, PairState::Debonded, true), // 0.3 again: no adhesion
         ];
         for (k, (fy, pressure, gap, state, deb)) in steps.into_iter().enumerate() {
             let r = d.step(&load(&[0.0, fy]), s.as_ref(), None).unwrap();
             let p = r.pairs[0];
-            assert!(close(p.pressure, pressure, 1e-12), "step {k}: p = {}", p.pressure);
+            assert!(
+                close(p.pressure, pressure, 1e-12),
+                "step {k}: p = {}",
+                p.pressure
+            );
             assert!(close(p.gap, gap, 1e-12), "step {k}: gap = {}", p.gap);
             assert_eq!(p.state, state, "step {k}");
             assert_eq!(p.debonded, deb, "step {k}");
@@ -236,14 +265,31 @@ fn normal_adhesion_holds_then_debonds_for_good() {
 fn debonding_cascades_within_a_step() {
     // Pair 0 carries 1.2 > a_n = 1; once it lets go its load moves to pair 2,
     // which then carries 1.3 and lets go too: re-solve until settled.
-    let law = InterfaceLaw { mu: 0.0, a_n: 1.0, a_s: 0.0 };
+    let law = InterfaceLaw {
+        mu: 0.0,
+        a_n: 1.0,
+        a_s: 0.0,
+    };
     for s in solvers() {
         let mut d = chain(law, 1.0, 1.0);
         let r = d.step(&load(&[1.2, 0.0, 0.9]), s.as_ref(), None).unwrap();
-        assert!(r.pairs.iter().all(|p| p.debonded && p.state == PairState::Debonded));
-        assert!(r.lcp.unwrap().solves >= 3, "two debonding rounds and a final check");
-        let K = DMatrix::from_row_slice(3, 3, &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0]);
-        let u = K.lu().solve(&DVector::from_vec(vec![1.2, 0.0, 0.9])).unwrap();
+        assert!(r
+            .pairs
+            .iter()
+            .all(|p| p.debonded && p.state == PairState::Debonded));
+        assert!(
+            r.lcp.unwrap().solves >= 3,
+            "two debonding rounds and a final check"
+        );
+        let K = DMatrix::from_row_slice(
+            3,
+            3,
+            &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0],
+        );
+        let u = K
+            .lu()
+            .solve(&DVector::from_vec(vec![1.2, 0.0, 0.9]))
+            .unwrap();
         assert!((r.u_increment - u).amax() < 1e-13);
     }
 }
@@ -253,17 +299,25 @@ fn load_steps_carry_tractions_and_gaps() {
     // Two half steps of a linear, all-closed problem add up to one full step.
     for s in solvers() {
         let mut one = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
-        let full = one.step(&load(&[0.0, -3.0, 0.0]), s.as_ref(), None).unwrap();
+        let full = one
+            .step(&load(&[0.0, -3.0, 0.0]), s.as_ref(), None)
+            .unwrap();
         let mut two = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
-        two.step(&load(&[0.0, -1.5, 0.0]), s.as_ref(), None).unwrap();
-        let half = two.step(&load(&[0.0, -1.5, 0.0]), s.as_ref(), None).unwrap();
+        two.step(&load(&[0.0, -1.5, 0.0]), s.as_ref(), None)
+            .unwrap();
+        let half = two
+            .step(&load(&[0.0, -1.5, 0.0]), s.as_ref(), None)
+            .unwrap();
         for (a, b) in full.pairs.iter().zip(&half.pairs) {
             assert!(close(a.pressure, b.pressure, 1e-12));
         }
         assert!((&one.u - &two.u).amax() < 1e-14);
         // Unloading by more than was applied opens the pairs: pressure 0.
         let r = two.step(&load(&[0.0, 4.0, 0.0]), s.as_ref(), None).unwrap();
-        assert!(r.pairs.iter().all(|p| p.pressure.abs() < 1e-12 && p.gap > 0.0));
+        assert!(r
+            .pairs
+            .iter()
+            .all(|p| p.pressure.abs() < 1e-12 && p.gap > 0.0));
     }
 }
 
@@ -293,7 +347,10 @@ fn initial_gap_closes_only_under_enough_load() {
 fn prescribed_rigid_motion_enters_the_gap() {
     // Foundation pushed up by 0.02: the block (k_y = 5) carries 0.1.
     let mut d = block(InterfaceLaw::frictionless());
-    let step = StepLoad { force: DVector::zeros(2), rigid_gap: vec![[-0.02, 0.0]] };
+    let step = StepLoad {
+        force: DVector::zeros(2),
+        rigid_gap: vec![[-0.02, 0.0]],
+    };
     let r = d.step(&step, &Enumeration, None).unwrap();
     assert!(close(r.pairs[0].pressure, 0.1, 1e-12));
     assert!(close(r.u_increment[1], 0.02, 1e-12));
@@ -309,7 +366,11 @@ fn misuse_is_an_error() {
         normal: vec![(7, 1.0)],
         tangential: vec![],
     };
-    assert!(ContactModel::new(Box::new(DenseFlexibility::new(K.clone()).unwrap()), vec![bad]).is_err());
+    assert!(ContactModel::new(
+        Box::new(DenseFlexibility::new(K.clone()).unwrap()),
+        vec![bad]
+    )
+    .is_err());
     // Two pairs on the same motion make S singular.
     let p = PairRows {
         law: InterfaceLaw::frictionless(),
@@ -319,10 +380,69 @@ fn misuse_is_an_error() {
         tangential: vec![],
     };
     assert!(matches!(
-        ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![p.clone(), p]),
+        ContactModel::new(
+            Box::new(DenseFlexibility::new(K).unwrap()),
+            vec![p.clone(), p]
+        ),
         Err(ContactError::Singular(_))
     ));
     let mut d = block(InterfaceLaw::frictionless());
     assert!(d.step(&load(&[1.0]), &Enumeration, None).is_err());
     assert!(DenseFlexibility::new(DMatrix::from_element(2, 2, 1.0)).is_err());
+}
+
+#[test]
+fn lemke_dantzig_and_qp_agree_on_frictionless_contact() {
+    // Mixed open/closed frictionless case: M' is symmetric PSD, so the QP
+    // applies; the pivoting methods agree to round-off, the QP to its tolerance.
+    let f = [-1.0, -0.5, 2.0];
+    let mut reference = chain(InterfaceLaw::frictionless(), 0.7, 1.3);
+    let r0 = reference.step(&load(&f), &Enumeration, None).unwrap();
+    let all: Vec<(Box<dyn LcpSolver>, f64)> = vec![
+        (Box::new(Lemke::default()), 1e-12),
+        (Box::new(Dantzig::default()), 1e-12),
+        (Box::new(QpSolver::default()), 1e-8),
+    ];
+    for (s, tol) in all {
+        let mut d = chain(InterfaceLaw::frictionless(), 0.7, 1.3);
+        let r = d
+            .step(&load(&f), s.as_ref(), Some(&QpSolver::default()))
+            .unwrap();
+        let lcp = r.lcp.as_ref().unwrap();
+        let (name, diff) = lcp.cross_check.clone().expect("symmetric: cross-checked");
+        assert_eq!(name, "qp");
+        assert!(
+            diff < 1e-8,
+            "{}: QP cross-check differs by {diff}",
+            s.name()
+        );
+        for (a, b) in r.pairs.iter().zip(&r0.pairs) {
+            assert!(
+                close(a.pressure, b.pressure, tol),
+                "{}: {} vs {}",
+                s.name(),
+                a.pressure,
+                b.pressure
+            );
+        }
+    }
+}
+
+#[test]
+fn frictional_lemke_and_dantzig_agree() {
+    let law = InterfaceLaw {
+        mu: 0.3,
+        a_n: 0.0,
+        a_s: 0.1,
+    };
+    let mut a = block(law);
+    let mut b = block(law);
+    let ra = a
+        .step(&load(&[1.3, -2.0]), &Lemke::default(), None)
+        .unwrap();
+    let rb = b
+        .step(&load(&[1.3, -2.0]), &Dantzig::default(), None)
+        .unwrap();
+    assert!(close(ra.pairs[0].shear, rb.pairs[0].shear, 1e-12));
+    assert!(close(ra.pairs[0].shear, 0.7, 1e-12));
 }
