@@ -9,6 +9,7 @@
 
 pub mod condense;
 pub mod law;
+pub mod solver;
 pub mod step;
 
 #[cfg(test)]

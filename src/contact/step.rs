@@ -114,6 +114,8 @@ fn dot_sparse(row: &[(usize, f64)], u: &DVector<f64>) -> f64 {
 pub struct ContactModel {
     flex: Box<dyn Flexibility>,
     pairs: Vec<PairRows>,
+    /// `G^T`, one column per emitted component.
+    Gt: DMatrix<f64>,
     /// `K^-1 G^T`, one column per emitted component.
     KinvGt: DMatrix<f64>,
     condensed: Option<CondensedFlexibility>,
@@ -173,6 +175,7 @@ impl ContactModel {
         Ok(Self {
             flex,
             pairs,
+            Gt,
             KinvGt,
             condensed,
             setup_seconds: started.elapsed().as_secs_f64(),
@@ -205,6 +208,10 @@ impl ContactModel {
 pub struct StepLoad {
     /// Incremental external force `F` over the unknowns.
     pub force: DVector<f64>,
+    /// The contact-free response of this step, when it is not `K^-1 F`
+    /// (e.g. it includes prescribed displacement increments). `None`: the
+    /// driver computes `K^-1 F`.
+    pub free_response: Option<DVector<f64>>,
     /// Per pair, the local gap increment `[normal, tangential]` caused by
     /// prescribed rigid-body motions (empty: none).
     pub rigid_gap: Vec<[f64; 2]>,
@@ -337,9 +344,19 @@ impl ContactDriver {
                 load.rigid_gap[p]
             }
         };
-        let mut KinvF = DMatrix::from_column_slice(n, 1, load.force.as_slice());
-        self.model.flex.solve_in_place(&mut KinvF);
-        let KinvF = KinvF.column(0).into_owned();
+        let KinvF = match &load.free_response {
+            Some(u) if u.len() == n => u.clone(),
+            Some(_) => {
+                return Err(ContactError::InvalidInput(
+                    "free_response has the wrong size".into(),
+                ))
+            }
+            None => {
+                let mut x = DMatrix::from_column_slice(n, 1, load.force.as_slice());
+                self.model.flex.solve_in_place(&mut x);
+                x.column(0).into_owned()
+            }
+        };
 
         let Some(cflex) = self.model.condensed.as_ref() else {
             self.u += &KinvF;
@@ -351,7 +368,7 @@ impl ContactDriver {
             });
         };
         let layout = cflex.layout().clone();
-        let GKinvF = self.model.KinvGt.transpose() * &load.force; // G K^-1 F = (K^-1 G^T)^T F
+        let GKinvF = self.model.Gt.transpose() * &KinvF; // G K^-1 F
         let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
         let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
         let mut pivots = 0;
@@ -378,13 +395,10 @@ impl ContactDriver {
             seconds += sol.solution.seconds;
             let d_scale = displacement_scale(&cond.free_gap, &sol.gap);
             let mut changed = false;
-            for p in 0..np {
+            for (p, deb) in debonded.iter_mut().enumerate() {
                 let g = sol.gap[layout.comp_offset[p]];
-                if !debonded[p]
-                    && self.model.pairs[p].law.has_adhesion()
-                    && g > STATE_REL_TOL * d_scale
-                {
-                    debonded[p] = true;
+                if !*deb && self.model.pairs[p].law.has_adhesion() && g > STATE_REL_TOL * d_scale {
+                    *deb = true;
                     changed = true;
                 }
             }

@@ -63,6 +63,7 @@ fn load(f: &[f64]) -> StepLoad {
     StepLoad {
         force: DVector::from_column_slice(f),
         rigid_gap: vec![],
+        free_response: None,
     }
 }
 
@@ -350,6 +351,7 @@ fn prescribed_rigid_motion_enters_the_gap() {
     let step = StepLoad {
         force: DVector::zeros(2),
         rigid_gap: vec![[-0.02, 0.0]],
+        free_response: None,
     };
     let r = d.step(&step, &Enumeration, None).unwrap();
     assert!(close(r.pairs[0].pressure, 0.1, 1e-12));
@@ -445,4 +447,15 @@ fn frictional_lemke_and_dantzig_agree() {
         .unwrap();
     assert!(close(ra.pairs[0].shear, rb.pairs[0].shear, 1e-12));
     assert!(close(ra.pairs[0].shear, 0.7, 1e-12));
+}
+
+#[test]
+fn auto_solver_and_names() {
+    for name in ["auto", "lemke", "dantzig", "qp"] {
+        let s = solver::solver_by_name(name).unwrap();
+        let mut d = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
+        let r = d.step(&load(&[0.0, -3.0, 0.0]), s.as_ref(), None).unwrap();
+        assert!(close(r.pairs[0].pressure, 3.0, 1e-8), "{name}");
+    }
+    assert!(solver::solver_by_name("simplex").is_err());
 }
