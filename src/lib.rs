@@ -1,2 +1,26 @@
-//! LC-RPIM meshfree frictional contact.
+//! LC-RPIM meshfree frictional contact (Liu et al. 2006): the linear
+//! elasticity half.
+//!
+//! A body is a polygonal domain with named edges and a node set
+//! ([`geometry`]). Each node's Voronoi cell, clipped to the domain, is its
+//! smoothing domain. RPIM shape functions ([`rpim`]) with the MQ basis
+//! `(r^2 + (alpha_c d_c)^2)^q` and a linear polynomial interpolate the
+//! displacement; the smoothed strain of cell `j` (Eq. 2.11) is
+//! `Btilde_j = 1/(4 A_j) sum_edges L n (N(x_s) + 2 N(x_m) + N(x_e))`, and the
+//! stiffness is `K = sum_j Btilde_j^T D Btilde_j A_j` (Eq. 4.18,
+//! [`mechanics`]). Scenes ([`scene`]) are TOML files; [`run::run_scene`] runs
+//! one and writes CSV and VTK output ([`output`]).
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod geometry;
+pub mod mechanics;
+pub mod model;
+pub mod output;
+pub mod rpim;
+pub mod run;
+pub mod scene;
+
+pub use error::Error;
+pub use model::BodyModel;

@@ -1,1 +1,48 @@
-fn main() {}
+//! `lcrpim` command line.
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "lcrpim", version, about = "LC-RPIM meshfree elasticity and contact")]
+struct Cli {
+    #[command(subcommand)]
+    command: Commands,
+}
+
+#[derive(Subcommand)]
+enum Commands {
+    /// Run a scene file and write nodes.csv and <body>.vtk.
+    Run {
+        /// Scene file (TOML).
+        scene: PathBuf,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Commands::Run { scene, out } => match lcrpim::run::run_scene(&scene, &out) {
+            Ok(s) => {
+                for b in &s.bodies {
+                    println!(
+                        "body {}: {} nodes, max |u| = {:.6e}, residual = {:.2e}",
+                        b.name, b.nodes, b.max_displacement, b.residual
+                    );
+                }
+                for f in &s.files {
+                    println!("wrote {}", f.display());
+                }
+                println!("done in {:.3} s", s.seconds);
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+    }
+}

@@ -1,0 +1,220 @@
+//! Sparse stiffness `K = sum_j Btilde_j^T D Btilde_j A_j` (Eq. 4.18) and the
+//! load vector (tractions on named edges, body force).
+//!
+//! Degrees of freedom are interleaved: `2k` is `u_x` of node `k`, `2k + 1`
+//! is `u_y`. `K` is stored as its upper triangle in compressed columns, the
+//! form faer's sparse Cholesky reads. Each node's two columns are assembled
+//! independently (in parallel) from the cells whose support contains it.
+
+use super::material::{Material, PlaneMode};
+use super::smoothing::SmoothedStrains;
+use crate::geometry::voronoi::Cells;
+use crate::geometry::{Domain, Point};
+use crate::rpim::ShapeValues;
+use rayon::prelude::*;
+
+/// Upper triangle of the symmetric stiffness, compressed sparse columns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stiffness {
+    /// Number of degrees of freedom (2 per node).
+    pub ndof: usize,
+    /// Column pointers (`ndof + 1`).
+    pub col_ptr: Vec<usize>,
+    /// Row indices, sorted within each column, all `<=` the column.
+    pub row_idx: Vec<usize>,
+    /// Values.
+    pub values: Vec<f64>,
+}
+
+#[allow(non_snake_case)]
+fn db(D: &[[f64; 3]; 3], bx: f64, by: f64) -> [[f64; 2]; 3] {
+    // D * [[bx, 0], [0, by], [by, bx]]
+    let mut out = [[0.0; 2]; 3];
+    for r in 0..3 {
+        out[r][0] = D[r][0] * bx + D[r][2] * by;
+        out[r][1] = D[r][1] * by + D[r][2] * bx;
+    }
+    out
+}
+
+impl Stiffness {
+    /// Assembles Eq. 4.18.
+    #[allow(non_snake_case)]
+    pub fn assemble(strains: &SmoothedStrains, material: &Material, mode: PlaneMode) -> Self {
+        let D = material.d_matrix(mode);
+        let n = strains.cells.len();
+        // Cells containing each node in their strain support.
+        let mut count = vec![0usize; n + 1];
+        for c in &strains.cells {
+            for &k in &c.nodes {
+                count[k as usize + 1] += 1;
+            }
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let mut inv = vec![0u32; count[n]];
+        let mut fill = count.clone();
+        for (j, c) in strains.cells.iter().enumerate() {
+            for &k in &c.nodes {
+                inv[fill[k as usize]] = j as u32;
+                fill[k as usize] += 1;
+            }
+        }
+        // Per node: the two columns 2k and 2k+1 (upper part).
+        let cols: Vec<(Vec<usize>, Vec<f64>, Vec<f64>)> = (0..n)
+            .into_par_iter()
+            .map_init(
+                || vec![u32::MAX; n],
+                |pos, k| {
+                    let cj = &inv[count[k]..count[k + 1]];
+                    let mut nb: Vec<u32> = cj
+                        .iter()
+                        .flat_map(|&j| strains.cells[j as usize].nodes.iter().copied())
+                        .filter(|&l| l as usize <= k)
+                        .collect();
+                    nb.sort_unstable();
+                    nb.dedup();
+                    for (i, &l) in nb.iter().enumerate() {
+                        pos[l as usize] = i as u32;
+                    }
+                    // blocks[i] = 2x2 block K_(l,k) for l = nb[i]
+                    let mut blocks = vec![[[0.0f64; 2]; 2]; nb.len()];
+                    for &j in cj {
+                        let c = &strains.cells[j as usize];
+                        let a = c.nodes.binary_search(&(k as u32)).expect("node in its cell support");
+                        let dbk = db(&D, c.bx[a], c.by[a]);
+                        for (b, &l) in c.nodes.iter().enumerate() {
+                            if l as usize > k {
+                                continue;
+                            }
+                            let (bx, by) = (c.bx[b] * c.area, c.by[b] * c.area);
+                            let blk = &mut blocks[pos[l as usize] as usize];
+                            // B_l^T (D B_k): rows of B_l^T are [bx, 0, by] and [0, by, bx].
+                            for col in 0..2 {
+                                blk[0][col] += bx * dbk[0][col] + by * dbk[2][col];
+                                blk[1][col] += by * dbk[1][col] + bx * dbk[2][col];
+                            }
+                        }
+                    }
+                    for &l in &nb {
+                        pos[l as usize] = u32::MAX;
+                    }
+                    let mut rows = Vec::with_capacity(2 * nb.len());
+                    let mut v0 = Vec::with_capacity(2 * nb.len());
+                    let mut v1 = Vec::with_capacity(2 * nb.len());
+                    for (i, &l) in nb.iter().enumerate() {
+                        let l = l as usize;
+                        rows.push(2 * l);
+                        rows.push(2 * l + 1);
+                        v0.push(blocks[i][0][0]);
+                        v0.push(blocks[i][1][0]);
+                        v1.push(blocks[i][0][1]);
+                        v1.push(blocks[i][1][1]);
+                    }
+                    (rows, v0, v1)
+                },
+            )
+            .collect();
+        let mut col_ptr = Vec::with_capacity(2 * n + 1);
+        col_ptr.push(0);
+        let nnz: usize = cols.iter().map(|c| 2 * c.0.len() - 1).sum();
+        let mut row_idx = Vec::with_capacity(nnz);
+        let mut values = Vec::with_capacity(nnz);
+        for (k, (rows, v0, v1)) in cols.into_iter().enumerate() {
+            // Column 2k: rows up to 2k (drop the last row 2k+1).
+            let m = rows.len() - 1;
+            row_idx.extend_from_slice(&rows[..m]);
+            values.extend_from_slice(&v0[..m]);
+            col_ptr.push(row_idx.len());
+            row_idx.extend_from_slice(&rows);
+            values.extend_from_slice(&v1);
+            col_ptr.push(row_idx.len());
+            debug_assert_eq!(rows[m], 2 * k + 1);
+        }
+        Self { ndof: 2 * n, col_ptr, row_idx, values }
+    }
+
+    /// `y = K x` (using the symmetry).
+    pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.ndof];
+        for c in 0..self.ndof {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = self.row_idx[p];
+                let v = self.values[p];
+                y[r] += v * x[c];
+                if r != c {
+                    y[c] += v * x[r];
+                }
+            }
+        }
+        y
+    }
+
+    /// Number of stored (upper) nonzeros.
+    pub fn nnz(&self) -> usize {
+        self.values.len()
+    }
+}
+
+/// The load vector `F`, interleaved like the degrees of freedom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadVector {
+    /// Values.
+    pub f: Vec<f64>,
+}
+
+impl LoadVector {
+    /// Zero loads for `nodes` nodes.
+    pub fn zeros(nodes: usize) -> Self {
+        Self { f: vec![0.0; 2 * nodes] }
+    }
+
+    /// Adds `int N^T t dGamma` over the named edge `edge`, with the same
+    /// three-point rule (weights 1, 2, 1 over 4) on the same boundary cell
+    /// edges as the smoothed strains, so that uniform-stress states are
+    /// reproduced exactly. `traction(x, n)` gets the point and the outward
+    /// unit normal.
+    pub fn add_traction(
+        &mut self,
+        domain: &Domain,
+        cells: &Cells,
+        values: &[ShapeValues],
+        edge: usize,
+        traction: &dyn Fn(Point, Point) -> [f64; 2],
+    ) {
+        let segs = domain.segments();
+        for c in &cells.cells {
+            for e in &c.edges {
+                let Some(s) = e.segment else { continue };
+                if segs[s as usize].edge != edge {
+                    continue;
+                }
+                let pa = cells.points[e.a as usize];
+                let pb = cells.points[e.b as usize];
+                let l = ((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2)).sqrt();
+                if l == 0.0 {
+                    continue;
+                }
+                let n = [(pb[1] - pa[1]) / l, -(pb[0] - pa[0]) / l];
+                for (pid, w) in [(e.a, 1.0), (e.m, 2.0), (e.b, 1.0)] {
+                    let t = traction(cells.points[pid as usize], n);
+                    let v = &values[pid as usize];
+                    for (k, nk) in v.nodes.iter().zip(&v.n) {
+                        self.f[2 * *k as usize] += 0.25 * l * w * nk * t[0];
+                        self.f[2 * *k as usize + 1] += 0.25 * l * w * nk * t[1];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds a uniform body force `b` (per unit area) by nodal integration:
+    /// `F_k += b A_k` (Kronecker delta at the nodes).
+    pub fn add_body_force(&mut self, cells: &Cells, b: [f64; 2]) {
+        for (k, c) in cells.cells.iter().enumerate() {
+            self.f[2 * k] += b[0] * c.area;
+            self.f[2 * k + 1] += b[1] * c.area;
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! Isotropic linear elasticity in plane stress or plane strain (Eq. 4.4).
+
+use crate::error::Error;
+
+/// Plane stress or plane strain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlaneMode {
+    /// `sigma_zz = 0`.
+    PlaneStress,
+    /// `eps_zz = 0`: plane stress `D` with `E/(1-nu^2)`, `nu/(1-nu)`.
+    PlaneStrain,
+}
+
+/// Young's modulus and Poisson's ratio.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct Material {
+    /// Young's modulus, > 0.
+    #[serde(rename = "E")]
+    pub E: f64,
+    /// Poisson's ratio, 0 <= nu < 0.5.
+    pub nu: f64,
+}
+
+impl Material {
+    /// Checks `E > 0` and `0 <= nu < 0.5`; errors name the field.
+    pub fn validate(&self) -> Result<(), Error> {
+        if !(self.E.is_finite() && self.E > 0.0) {
+            return Err(Error::scene("E", format!("Young's modulus must be finite and > 0, got {}", self.E)));
+        }
+        if !(self.nu.is_finite() && (0.0..0.5).contains(&self.nu)) {
+            return Err(Error::scene("nu", format!("Poisson's ratio must satisfy 0 <= nu < 0.5, got {}", self.nu)));
+        }
+        Ok(())
+    }
+
+    /// The 3x3 elasticity matrix `D` (Voigt: xx, yy, xy with engineering shear).
+    #[allow(non_snake_case)]
+    pub fn d_matrix(&self, mode: PlaneMode) -> [[f64; 3]; 3] {
+        let (E, nu) = match mode {
+            PlaneMode::PlaneStress => (self.E, self.nu),
+            // Eq. 4.4
+            PlaneMode::PlaneStrain => (self.E / (1.0 - self.nu * self.nu), self.nu / (1.0 - self.nu)),
+        };
+        let f = E / (1.0 - nu * nu);
+        [[f, f * nu, 0.0], [f * nu, f, 0.0], [0.0, 0.0, f * (1.0 - nu) / 2.0]]
+    }
+}

@@ -1,0 +1,10 @@
+//! Mechanics: material law, smoothed strains, sparse assembly and solve.
+pub mod assembly;
+pub mod material;
+pub mod smoothing;
+pub mod solve;
+
+pub use assembly::{LoadVector, Stiffness};
+pub use material::{Material, PlaneMode};
+pub use smoothing::{CellStrain, SmoothedStrains};
+pub use solve::FactorizedStiffness;

@@ -1,0 +1,146 @@
+//! One discretised elastic body: domain, nodes, cells, shape functions,
+//! smoothed strains. This is what the contact layer builds on.
+
+use crate::error::Error;
+use crate::geometry::voronoi::Cells;
+use crate::geometry::{BoundaryMap, Domain, Point};
+use crate::mechanics::{FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness};
+use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
+use std::time::{Duration, Instant};
+
+/// Wall time of each stage of [`BodyModel::new`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    /// Boundary map.
+    pub boundary: Duration,
+    /// Clipped Voronoi cells.
+    pub cells: Duration,
+    /// Shape functions at all cell points and Eq. 2.11.
+    pub shape_functions: Duration,
+}
+
+/// A discretised elastic body.
+#[derive(Debug, Clone)]
+pub struct BodyModel {
+    /// Name.
+    pub name: String,
+    /// Domain with named edges.
+    pub domain: Domain,
+    /// Node coordinates.
+    pub nodes: Vec<Point>,
+    /// Nodes on each boundary segment.
+    pub boundary: BoundaryMap,
+    /// Clipped Voronoi cells (cell i belongs to node i).
+    pub cells: Cells,
+    /// RPIM shape functions.
+    pub shapes: ShapeFunctions,
+    /// Smoothed strain matrices.
+    pub strains: SmoothedStrains,
+    /// Material.
+    pub material: Material,
+    /// Plane stress / strain.
+    pub mode: PlaneMode,
+    /// Stage timings.
+    pub times: StageTimes,
+}
+
+impl BodyModel {
+    /// Builds cells, shape functions and smoothed strains; runs the cells'
+    /// sanity check.
+    pub fn new(
+        name: impl Into<String>,
+        domain: Domain,
+        nodes: Vec<Point>,
+        material: Material,
+        mode: PlaneMode,
+        params: RpimParams,
+    ) -> Result<Self, Error> {
+        material.validate()?;
+        let t0 = Instant::now();
+        let boundary = BoundaryMap::new(&domain, &nodes);
+        boundary.check(&domain)?;
+        let t1 = Instant::now();
+        let cells = Cells::build(&domain, &nodes)?;
+        cells.sanity_check(&domain)?;
+        let t2 = Instant::now();
+        let shapes = ShapeFunctions::new(&domain, &nodes, &boundary, params)?;
+        let strains = SmoothedStrains::new(&cells, &shapes)?;
+        let t3 = Instant::now();
+        Ok(Self {
+            name: name.into(),
+            domain,
+            nodes,
+            boundary,
+            cells,
+            shapes,
+            strains,
+            material,
+            mode,
+            times: StageTimes { boundary: t1 - t0, cells: t2 - t1, shape_functions: t3 - t2 },
+        })
+    }
+
+    /// Index of the named edge.
+    pub fn edge(&self, name: &str) -> Result<usize, Error> {
+        self.domain
+            .edge_id(name)
+            .ok_or_else(|| Error::geometry(format!("body '{}' has no edge '{name}' (edges: {:?})", self.name, self.domain.edge_names)))
+    }
+
+    /// Nodes on the named edge.
+    pub fn nodes_on_edge(&self, name: &str) -> Result<Vec<u32>, Error> {
+        Ok(self.boundary.nodes_on_edge(&self.domain, self.edge(name)?))
+    }
+
+    /// Shape function values at an arbitrary point of the body.
+    pub fn shape_at(&self, x: Point) -> Result<ShapeValues, Error> {
+        self.shapes.eval(x)
+    }
+
+    /// Number of degrees of freedom (2 per node, interleaved).
+    pub fn ndof(&self) -> usize {
+        2 * self.nodes.len()
+    }
+
+    /// The stiffness (Eq. 4.18).
+    pub fn stiffness(&self) -> Stiffness {
+        Stiffness::assemble(&self.strains, &self.material, self.mode)
+    }
+
+    /// Zero load vector.
+    pub fn zero_load(&self) -> LoadVector {
+        LoadVector::zeros(self.nodes.len())
+    }
+
+    /// Adds a traction `t(x, n)` on the named edge to `f`.
+    pub fn add_traction(&self, f: &mut LoadVector, edge: &str, t: &dyn Fn(Point, Point) -> [f64; 2]) -> Result<(), Error> {
+        let e = self.edge(edge)?;
+        f.add_traction(&self.domain, &self.cells, &self.strains.point_values, e, t);
+        Ok(())
+    }
+
+    /// Factorises the stiffness with the given fixed dofs.
+    pub fn factorize(&self, fixed: Vec<bool>) -> Result<FactorizedStiffness, Error> {
+        FactorizedStiffness::new(self.stiffness(), fixed)
+    }
+
+    /// Smoothed strains `[exx, eyy, gxy]` per node.
+    pub fn strains_of(&self, u: &[f64]) -> Vec<[f64; 3]> {
+        self.strains.strains(u)
+    }
+
+    /// Smoothed stresses `[sxx, syy, sxy]` per node.
+    pub fn stresses_of(&self, u: &[f64]) -> Vec<[f64; 3]> {
+        let d = self.material.d_matrix(self.mode);
+        self.strains_of(u)
+            .into_iter()
+            .map(|e| {
+                let mut s = [0.0; 3];
+                for r in 0..3 {
+                    s[r] = d[r][0] * e[0] + d[r][1] * e[1] + d[r][2] * e[2];
+                }
+                s
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,6 @@
+//! Scene files (TOML): schema and loading.
+pub mod load;
+pub mod schema;
+
+pub use load::{build_body, load_scene, parse_scene, BuiltBody};
+pub use schema::Scene;

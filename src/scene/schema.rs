@@ -1,0 +1,280 @@
+//! The scene schema (TOML, serde, `deny_unknown_fields` everywhere).
+//!
+//! Top level: `[analysis]`, optional `[rpim]` defaults, `[[body]]` tables and
+//! optional `[output]`. Contact will add `[[interface]]`, `kind = "rigid"`
+//! bodies and `analysis.steps` as new optional fields/variants, which keeps
+//! every existing scene valid. See `docs/scenes.md`.
+
+use crate::mechanics::{Material, PlaneMode};
+use crate::rpim::RpimParams;
+use serde::{Deserialize, Serialize};
+
+/// A whole scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Analysis settings.
+    pub analysis: Analysis,
+    /// Default RPIM parameters for every body (case C0 if absent).
+    #[serde(default)]
+    pub rpim: RpimParams,
+    /// The bodies.
+    #[serde(rename = "body")]
+    pub bodies: Vec<BodySpec>,
+    /// What to write.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// `[analysis]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Analysis {
+    /// Only `"static"` (linear elastostatics) for now.
+    #[serde(default = "default_analysis_kind")]
+    pub kind: AnalysisKind,
+    /// `"plane_stress"` or `"plane_strain"`.
+    pub plane: PlaneMode,
+}
+
+fn default_analysis_kind() -> AnalysisKind {
+    AnalysisKind::Static
+}
+
+/// Kind of analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AnalysisKind {
+    /// Linear static analysis.
+    Static,
+}
+
+/// Kind of body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyKind {
+    /// An elastic body discretised by LC-RPIM.
+    #[default]
+    Deformable,
+}
+
+/// `[[body]]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Unique name (used in output file names and by interfaces).
+    pub name: String,
+    /// `"deformable"` (default).
+    #[serde(default)]
+    pub kind: BodyKind,
+    /// Material.
+    pub material: Material,
+    /// Domain and nodes.
+    pub geometry: GeometrySpec,
+    /// Eq. 5.1 node irregularity.
+    #[serde(default)]
+    pub irregularity: Option<IrregularitySpec>,
+    /// Per-body RPIM parameters (override `[rpim]`).
+    #[serde(default)]
+    pub rpim: Option<RpimParams>,
+    /// Uniform body force per unit area `[bx, by]`.
+    #[serde(default)]
+    pub body_force: Option<[f64; 2]>,
+    /// Essential boundary conditions.
+    #[serde(default, rename = "bc")]
+    pub bcs: Vec<BcSpec>,
+    /// Loads.
+    #[serde(default, rename = "load")]
+    pub loads: Vec<LoadSpec>,
+}
+
+/// `[body.geometry]`, tagged by `shape`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GeometrySpec {
+    /// Rectangle with a regular `nx x ny` grid; edges bottom, right, top, left.
+    Rectangle {
+        /// Lower-left corner.
+        origin: [f64; 2],
+        /// Width.
+        width: f64,
+        /// Height.
+        height: f64,
+        /// Nodes along x (>= 2).
+        nx: usize,
+        /// Nodes along y (>= 2).
+        ny: usize,
+    },
+    /// Disk or sector by rings; edges arc (+ start, end for a sector).
+    Sector {
+        /// Centre.
+        centre: [f64; 2],
+        /// Radius.
+        radius: f64,
+        /// Start angle in degrees (default 0).
+        #[serde(default)]
+        theta0: f64,
+        /// End angle in degrees (default 360: full disk).
+        #[serde(default = "full_turn")]
+        theta1: f64,
+        /// Number of rings (>= 1).
+        rings: usize,
+        /// Nodes on the outer arc (>= 3).
+        arc_nodes: usize,
+    },
+    /// Rectangle with a circular hole inside; edges bottom, right, top, left, hole.
+    PlateWithHole {
+        /// Lower-left corner.
+        origin: [f64; 2],
+        /// Width.
+        width: f64,
+        /// Height.
+        height: f64,
+        /// Grid nodes along x.
+        nx: usize,
+        /// Grid nodes along y.
+        ny: usize,
+        /// Hole centre.
+        hole_centre: [f64; 2],
+        /// Hole radius.
+        hole_radius: f64,
+        /// Nodes (= polygon vertices) on the hole (>= 8).
+        hole_nodes: usize,
+    },
+    /// A general polygon with nodes from a file.
+    Polygon {
+        /// Outer loop vertices, counter-clockwise.
+        outer: Vec<[f64; 2]>,
+        /// Edge name of each outer segment (vertex i to i+1).
+        outer_edges: Vec<String>,
+        /// Holes (clockwise).
+        #[serde(default)]
+        holes: Vec<HoleSpec>,
+        /// Node file (`x y` per line), relative to the scene file.
+        nodes_file: String,
+    },
+}
+
+fn full_turn() -> f64 {
+    360.0
+}
+
+/// A polygonal hole of a [`GeometrySpec::Polygon`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoleSpec {
+    /// Vertices, clockwise.
+    pub points: Vec<[f64; 2]>,
+    /// Edge name of all its segments.
+    pub edge: String,
+}
+
+/// `[body.irregularity]`: Eq. 5.1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IrregularitySpec {
+    /// Irregularity factor in [0, 0.5).
+    pub alpha_ir: f64,
+    /// RNG seed (default 0).
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// A prescribed displacement component: a constant or `[c0, cx, cy]`
+/// meaning `c0 + cx x + cy y`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Prescribed {
+    /// Constant value.
+    Constant(f64),
+    /// Linear field `c0 + cx x + cy y`.
+    Linear([f64; 3]),
+}
+
+impl Prescribed {
+    /// Value at `x`.
+    pub fn at(&self, x: [f64; 2]) -> f64 {
+        match *self {
+            Prescribed::Constant(c) => c,
+            Prescribed::Linear([a, b, c]) => a + b * x[0] + c * x[1],
+        }
+    }
+}
+
+/// `[[body.bc]]`: fix `ux` and/or `uy` on the nodes of a named edge, or on
+/// the node nearest to `point`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BcSpec {
+    /// Edge name (give `edge` or `point`).
+    #[serde(default)]
+    pub edge: Option<String>,
+    /// A point: the nearest node is constrained.
+    #[serde(default)]
+    pub point: Option<[f64; 2]>,
+    /// Prescribed `u_x`.
+    #[serde(default)]
+    pub ux: Option<Prescribed>,
+    /// Prescribed `u_y`.
+    #[serde(default)]
+    pub uy: Option<Prescribed>,
+}
+
+/// `[[body.load]]` on a named edge: exactly one of `pressure`, `traction`,
+/// `traction_poly`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    /// Edge name.
+    pub edge: String,
+    /// Uniform pressure (positive pushes into the body: `t = -p n`).
+    #[serde(default)]
+    pub pressure: Option<f64>,
+    /// Uniform traction `[tx, ty]`.
+    #[serde(default)]
+    pub traction: Option<[f64; 2]>,
+    /// Quadratic traction: each component `[c0, cx, cy, cxx, cxy, cyy]`.
+    #[serde(default)]
+    pub traction_poly: Option<TractionPoly>,
+}
+
+/// Quadratic traction components.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TractionPoly {
+    /// `t_x` coefficients `[c0, cx, cy, cxx, cxy, cyy]`.
+    pub tx: [f64; 6],
+    /// `t_y` coefficients.
+    pub ty: [f64; 6],
+}
+
+impl TractionPoly {
+    /// Value at `x`.
+    pub fn at(&self, x: [f64; 2]) -> [f64; 2] {
+        let m = [1.0, x[0], x[1], x[0] * x[0], x[0] * x[1], x[1] * x[1]];
+        let d = |c: &[f64; 6]| c.iter().zip(&m).map(|(a, b)| a * b).sum::<f64>();
+        [d(&self.tx), d(&self.ty)]
+    }
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Write `nodes.csv` (default true).
+    #[serde(default = "yes")]
+    pub csv: bool,
+    /// Write `<body>.vtk` (default true).
+    #[serde(default = "yes")]
+    pub vtk: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { csv: true, vtk: true }
+    }
+}
