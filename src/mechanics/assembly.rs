@@ -82,10 +82,7 @@ impl Stiffness {
                     let mut blocks = vec![[[0.0f64; 2]; 2]; nb.len()];
                     for &j in cj {
                         let c = &strains.cells[j as usize];
-                        let a = c
-                            .nodes
-                            .binary_search(&(k as u32))
-                            .expect("node in its cell support");
+                        let a = c.nodes.binary_search(&(k as u32)).expect("node in its cell support");
                         let dbk = db(&D, c.bx[a], c.by[a]);
                         for (b, &l) in c.nodes.iter().enumerate() {
                             if l as usize > k {
@@ -135,12 +132,7 @@ impl Stiffness {
             col_ptr.push(row_idx.len());
             debug_assert_eq!(rows[m], 2 * k + 1);
         }
-        Self {
-            ndof: 2 * n,
-            col_ptr,
-            row_idx,
-            values,
-        }
+        Self { ndof: 2 * n, col_ptr, row_idx, values }
     }
 
     /// `y = K x` (using the symmetry).
@@ -175,9 +167,7 @@ pub struct LoadVector {
 impl LoadVector {
     /// Zero loads for `nodes` nodes.
     pub fn zeros(nodes: usize) -> Self {
-        Self {
-            f: vec![0.0; 2 * nodes],
-        }
+        Self { f: vec![0.0; 2 * nodes] }
     }
 
     /// Adds `int N^T t dGamma` over the named edge `edge`, with the same

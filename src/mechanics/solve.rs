@@ -33,13 +33,7 @@ fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
             }
         }
     }
-    let sym = SymbolicSparseColMat::new_checked(
-        k.ndof,
-        k.ndof,
-        k.col_ptr.clone(),
-        None,
-        k.row_idx.clone(),
-    );
+    let sym = SymbolicSparseColMat::new_checked(k.ndof, k.ndof, k.col_ptr.clone(), None, k.row_idx.clone());
     SparseColMat::new(sym, vals)
 }
 
@@ -47,26 +41,18 @@ impl FactorizedStiffness {
     /// Factorises `k` with the degrees of freedom flagged in `fixed` held.
     pub fn new(k: Stiffness, fixed: Vec<bool>) -> Result<Self, Error> {
         if fixed.len() != k.ndof {
-            return Err(Error::numerical(
-                "fixed mask length differs from the number of dofs",
-            ));
+            return Err(Error::numerical("fixed mask length differs from the number of dofs"));
         }
         let a = reduced(&k, &fixed);
         let symbolic = SymbolicLlt::try_new(a.symbolic(), Side::Upper)
             .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
-        let llt =
-            Llt::try_new_with_symbolic(symbolic.clone(), a.as_ref(), Side::Upper).map_err(|e| {
-                Error::numerical(format!(
-                    "Cholesky failed ({e:?}): the stiffness is not positive definite; \
+        let llt = Llt::try_new_with_symbolic(symbolic.clone(), a.as_ref(), Side::Upper).map_err(|e| {
+            Error::numerical(format!(
+                "Cholesky failed ({e:?}): the stiffness is not positive definite; \
                  is the body free to move (add supports)?"
-                ))
-            })?;
-        Ok(Self {
-            k,
-            fixed,
-            symbolic,
-            llt,
-        })
+            ))
+        })?;
+        Ok(Self { k, fixed, symbolic, llt })
     }
 
     /// Refactorises with new values of the same sparsity pattern, reusing the
@@ -115,17 +101,13 @@ impl FactorizedStiffness {
     /// Solves `K U = F` with `U = u_prescribed` on the fixed dofs (other
     /// entries of `u_prescribed` are ignored).
     pub fn solve(&self, f: &[f64], u_prescribed: &[f64]) -> Vec<f64> {
-        let up: Vec<f64> = (0..self.k.ndof)
-            .map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 })
-            .collect();
+        let up: Vec<f64> = (0..self.k.ndof).map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 }).collect();
         let y = self.k.mul_vec(&up);
         let mut b = faer::Mat::<f64>::zeros(self.k.ndof, 1);
         for i in 0..self.k.ndof {
             b[(i, 0)] = if self.fixed[i] { up[i] } else { f[i] - y[i] };
         }
         self.llt.solve_in_place(b.as_mut());
-        (0..self.k.ndof)
-            .map(|i| if self.fixed[i] { up[i] } else { b[(i, 0)] })
-            .collect()
+        (0..self.k.ndof).map(|i| if self.fixed[i] { up[i] } else { b[(i, 0)] }).collect()
     }
 }

@@ -275,9 +275,6 @@ fn yes() -> bool {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self {
-            csv: true,
-            vtk: true,
-        }
+        Self { csv: true, vtk: true }
     }
 }
