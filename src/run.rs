@@ -36,6 +36,9 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
     let t0 = Instant::now();
     let scene = load_scene(path)?;
     let base = path.parent().unwrap_or(Path::new("."));
+    if !scene.interfaces.is_empty() || !scene.rigids.is_empty() || !scene.steps.is_empty() {
+        return crate::contact::run::run_contact_scene(&scene, base, out_dir);
+    }
     let mut results = Vec::new();
     for i in 0..scene.bodies.len() {
         let b = build_body(&scene, i, base)?;

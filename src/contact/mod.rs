@@ -9,6 +9,8 @@
 
 pub mod condense;
 pub mod law;
+pub mod pairs;
+pub mod run;
 pub mod solver;
 pub mod step;
 

@@ -315,6 +315,17 @@ impl ContactDriver {
         &self.results
     }
 
+    /// The state between steps, to repeat a step from it.
+    pub fn snapshot(&self) -> (Vec<PairResult>, DVector<f64>) {
+        (self.results.clone(), self.u.clone())
+    }
+
+    /// Goes back to a [`ContactDriver::snapshot`].
+    pub fn restore(&mut self, state: (Vec<PairResult>, DVector<f64>)) {
+        self.results = state.0;
+        self.u = state.1;
+    }
+
     /// Applies one load increment: solves, re-solves until the debonded set
     /// stops changing, updates the totals. `cross_check` (used only when `M`
     /// is symmetric) solves the final LCP again and reports the difference.

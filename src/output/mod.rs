@@ -1,4 +1,5 @@
 //! Output writers (per-node CSV, VTK per body), written atomically.
+pub mod contact;
 pub mod csv;
 pub mod vtk;
 

@@ -12,6 +12,8 @@ use std::path::Path;
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, Error> {
     let scene: Scene = toml::from_str(text).map_err(|e| Error::Parse { path: path.to_path_buf(), message: e.to_string() })?;
     validate(&scene)?;
+    let names: Vec<String> = scene.bodies.iter().map(|b| b.name.clone()).collect();
+    super::contact::validate(&names, &scene.rigids, &scene.interfaces, &scene.steps, &scene.contact)?;
     Ok(scene)
 }
 

@@ -1,4 +1,5 @@
 //! Scene files (TOML): schema and loading.
+pub mod contact;
 pub mod load;
 pub mod schema;
 

@@ -24,6 +24,18 @@ pub struct Scene {
     /// What to write.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Rigid bodies (contact).
+    #[serde(default, rename = "rigid")]
+    pub rigids: Vec<super::contact::RigidSpec>,
+    /// Contact interfaces.
+    #[serde(default, rename = "interface")]
+    pub interfaces: Vec<super::contact::InterfaceSpec>,
+    /// Load steps (default: one step with factor 1).
+    #[serde(default, rename = "step")]
+    pub steps: Vec<super::contact::StepSpec>,
+    /// Contact solver settings.
+    #[serde(default)]
+    pub contact: super::contact::ContactSettings,
 }
 
 /// `[analysis]`.

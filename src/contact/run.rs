@@ -1,0 +1,651 @@
+//! Running a scene with contact: bodies, pairs, load steps, outputs.
+//!
+//! Stages: build the deformable bodies (cells, shape functions, `K`),
+//! factorise each `K` once (faer sparse Cholesky), build the point-pairs of
+//! every interface, compute `K^-1 G^T` and `S` once, then per load step solve
+//! the condensed LCP (with the debonding loop) and write the outputs.
+//!
+//! Suspended bodies (supports that leave a rigid-body mode free) get the
+//! Eq. 4.20 regularisation `alpha_sd E A_j` on node `j`'s diagonal (the
+//! nodal shape functions are Kronecker deltas, so `N_j^T N_j` at node `j` is
+//! the identity on its two unknowns). Its effect is then removed: the step is
+//! repeated with the spring forces `alpha_sd E A u` of the previous pass
+//! added to the load, a fixed point of `K_sd u = F + C tau + alpha D u`,
+//! i.e. of `K u = F + C tau`. The contact holds the free mode, so this
+//! converges at the rate `alpha_sd E A / contact stiffness`, in two or three
+//! passes to round-off, and the results do not depend on `alpha_sd`.
+#![allow(non_snake_case)]
+
+use std::path::Path;
+use std::rc::Rc;
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+use crate::contact::pairs::{build_pairs, ContactPair, Side};
+use crate::contact::step::{
+    BlockFlexibility, ContactDriver, ContactModel, Flexibility, LcpReport, StepLoad,
+};
+use crate::contact::{law::InterfaceLaw, solver::solver_by_name};
+use crate::error::Error;
+use crate::geometry::{Domain, Loop};
+use crate::mechanics::FactorizedStiffness;
+use crate::output::{csv, vtk, write_atomic};
+use crate::run::{BodySummary, RunSummary};
+use crate::scene::contact::{RigidSpec, DEFAULT_ALPHA_SD};
+use crate::scene::{build_body, BuiltBody, Scene};
+
+/// Passes of the alpha_sd fixed point at most.
+pub const MAX_SD_PASSES: usize = 8;
+/// The alpha_sd fixed point stops when the displacement increment changes
+/// by less than this, relative to its size.
+pub const SD_RTOL: f64 = 1e-9;
+
+/// A body's factorisation as a [`Flexibility`] (fixed unknowns give zero).
+struct BodyFlex(Rc<FactorizedStiffness>);
+
+impl Flexibility for BodyFlex {
+    fn ndof(&self) -> usize {
+        self.0.ndof()
+    }
+    fn solve_in_place(&self, rhs: &mut DMatrix<f64>) {
+        let (n, m) = rhs.shape();
+        let mut x = faer::Mat::<f64>::from_fn(n, m, |i, j| rhs[(i, j)]);
+        self.0.solve_in_place(x.as_mut());
+        for j in 0..m {
+            for i in 0..n {
+                rhs[(i, j)] = x[(i, j)];
+            }
+        }
+    }
+}
+
+/// Which effects a run had to model.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Effects {
+    /// Any contact pair.
+    pub contact: bool,
+    /// Some interface has `mu > 0`.
+    pub friction: bool,
+    /// Some interface has tangential adhesion.
+    pub tangential_adhesion: bool,
+    /// Some interface has normal adhesion.
+    pub normal_adhesion: bool,
+    /// Adhesion present: the debonding loop runs.
+    pub debonding_loop: bool,
+    /// Some body needed the Eq. 4.20 regularisation.
+    pub suspended_regularisation: bool,
+    /// Some rigid body moves.
+    pub rigid_motion: bool,
+    /// Number of load steps.
+    pub steps: usize,
+}
+
+/// Per interface in the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct InterfaceSummary {
+    /// Name.
+    pub name: String,
+    /// Point-pairs.
+    pub pairs: usize,
+    /// LCP rows (1 per pair frictionless, 3 otherwise).
+    pub lcp_rows: usize,
+    /// The law.
+    pub law: InterfaceLaw,
+}
+
+/// Per step in the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepSummary {
+    /// Step number (1-based).
+    pub step: usize,
+    /// Load factor at its end.
+    pub factor: f64,
+    /// The LCP of the last pass.
+    pub lcp: Option<LcpReport>,
+    /// Passes of the alpha_sd fixed point (1 without suspended bodies).
+    pub sd_passes: usize,
+    /// Total normal contact force `sum L_c tau_n` per interface.
+    pub normal_force: Vec<f64>,
+    /// Total tangential force `sum L_c tau_s` per interface.
+    pub tangential_force: Vec<f64>,
+    /// Pairs per state name.
+    pub states: std::collections::BTreeMap<String, usize>,
+    /// Relative equilibrium residual `||K u - F - C tau||` over the free
+    /// unknowns of the deformable bodies, with the unregularised `K`.
+    pub equilibrium_residual: f64,
+}
+
+/// Stage wall times in seconds.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct StageTimes {
+    /// Cells, shape functions, stiffness assembly.
+    pub bodies: f64,
+    /// Sparse Cholesky factorisations.
+    pub factorisation: f64,
+    /// Point-pairs.
+    pub pairs: f64,
+    /// `K^-1 G^T`, `S` and its factorisation.
+    pub condensation: f64,
+    /// Load steps (LCP solves, recovery).
+    pub steps: f64,
+    /// Of which in the LCP solver.
+    pub lcp: f64,
+    /// Writing files.
+    pub output: f64,
+}
+
+/// The `summary.json` of a contact run.
+#[derive(Debug, Clone, Serialize)]
+pub struct ContactSummary {
+    /// Active effects.
+    pub effects: Effects,
+    /// The solver named by the scene.
+    pub solver: String,
+    /// LCP size of one solve (rows).
+    pub lcp_rows: usize,
+    /// Interfaces.
+    pub interfaces: Vec<InterfaceSummary>,
+    /// Steps.
+    pub steps: Vec<StepSummary>,
+    /// Stage times.
+    pub stage_seconds: StageTimes,
+    /// alpha_sd used (when a body needed it).
+    pub alpha_sd: Option<f64>,
+}
+
+/// One interface's pairs after a step, for output and tests.
+#[derive(Debug, Clone, Serialize)]
+pub struct PairRecord {
+    /// Index within its interface.
+    pub pair: usize,
+    /// Reference point.
+    pub x: [f64; 2],
+    /// Pressure (positive in compression).
+    pub pressure: f64,
+    /// Shear on body 2 along `s = (-n_y, n_x)`.
+    pub shear: f64,
+    /// Normal gap.
+    pub gap: f64,
+    /// Accumulated tangential slip of body 2 relative to body 1 along `s`.
+    pub slip: f64,
+    /// State name.
+    pub state: String,
+    /// Tributary length.
+    pub length: f64,
+}
+
+/// Everything a contact run computed, in memory.
+#[derive(Debug, Clone)]
+pub struct ContactResults {
+    /// The summary written to `summary.json`.
+    pub summary: ContactSummary,
+    /// `[step][interface][pair]`.
+    pub pairs: Vec<Vec<Vec<PairRecord>>>,
+    /// Final total displacement per deformable body.
+    pub u: Vec<Vec<f64>>,
+}
+
+fn rigid_domain(r: &RigidSpec) -> Result<Domain, Error> {
+    if let (Some(o), Some(w), Some(h)) = (r.origin, r.width, r.height) {
+        let pts = vec![o, [o[0] + w, o[1]], [o[0] + w, o[1] + h], [o[0], o[1] + h]];
+        let names = ["bottom", "right", "top", "left"]
+            .map(String::from)
+            .to_vec();
+        return Domain::new(
+            vec![Loop {
+                points: pts,
+                edge_of_segment: vec![0, 1, 2, 3],
+            }],
+            names,
+        );
+    }
+    let (outer, edges) = (r.outer.clone().unwrap(), r.outer_edges.clone().unwrap());
+    let mut names: Vec<String> = Vec::new();
+    let ids = edges
+        .iter()
+        .map(|e| match names.iter().position(|n| n == e) {
+            Some(i) => i,
+            None => {
+                names.push(e.clone());
+                names.len() - 1
+            }
+        })
+        .collect();
+    Domain::new(
+        vec![Loop {
+            points: outer,
+            edge_of_segment: ids,
+        }],
+        names,
+    )
+}
+
+/// Whether the supports leave a rigid-body mode free: no `u_x` fixed, no
+/// `u_y` fixed, or fewer than two constrained nodes.
+fn is_suspended(fixed: &[bool]) -> bool {
+    let fx = (0..fixed.len() / 2).any(|i| fixed[2 * i]);
+    let fy = (0..fixed.len() / 2).any(|i| fixed[2 * i + 1]);
+    let nodes = (0..fixed.len() / 2)
+        .filter(|&i| fixed[2 * i] || fixed[2 * i + 1])
+        .count();
+    !(fx && fy && nodes >= 2)
+}
+
+fn body_index(scene: &Scene, name: &str) -> Option<usize> {
+    scene.bodies.iter().position(|b| b.name == name)
+}
+
+/// Runs a scene with contact and returns the results without writing files.
+pub fn solve_contact_scene(scene: &Scene, base: &Path) -> Result<ContactResults, Error> {
+    solve_with_alpha(scene, base, None)
+}
+
+/// As [`solve_contact_scene`] with `alpha_sd` forced (for the independence test).
+pub fn solve_with_alpha(
+    scene: &Scene,
+    base: &Path,
+    alpha_override: Option<f64>,
+) -> Result<ContactResults, Error> {
+    let mut times = StageTimes::default();
+    let t = Instant::now();
+    let built: Vec<BuiltBody> = (0..scene.bodies.len())
+        .map(|i| build_body(scene, i, base))
+        .collect::<Result<_, _>>()?;
+    let rigid: Vec<Domain> = scene
+        .rigids
+        .iter()
+        .map(rigid_domain)
+        .collect::<Result<_, _>>()?;
+    times.bodies = t.elapsed().as_secs_f64();
+
+    // Factorise, regularising suspended bodies (Eq. 4.20).
+    let t = Instant::now();
+    let alpha = alpha_override
+        .or(scene.contact.alpha_sd)
+        .unwrap_or(DEFAULT_ALPHA_SD);
+    let mut offsets = Vec::new();
+    let mut ndof = 0;
+    let mut facs = Vec::new();
+    let mut sd_diag: Vec<f64> = Vec::new();
+    let mut any_sd = false;
+    for b in &built {
+        offsets.push(ndof);
+        ndof += b.model.ndof();
+        let mut k = b.model.stiffness();
+        let mut diag = vec![0.0; b.model.ndof()];
+        if is_suspended(&b.fixed) {
+            any_sd = true;
+            for (j, c) in b.model.cells.cells.iter().enumerate() {
+                let v = alpha * b.model.material.E * c.area;
+                diag[2 * j] = v;
+                diag[2 * j + 1] = v;
+            }
+            for col in 0..k.ndof {
+                for p in k.col_ptr[col]..k.col_ptr[col + 1] {
+                    if k.row_idx[p] == col {
+                        k.values[p] += diag[col];
+                    }
+                }
+            }
+        }
+        sd_diag.extend(diag);
+        facs.push(Rc::new(FactorizedStiffness::new(k, b.fixed.clone())?));
+    }
+    times.factorisation = t.elapsed().as_secs_f64();
+
+    // Point-pairs.
+    let t = Instant::now();
+    let side = |name: &str| -> Side<'_> {
+        match body_index(scene, name) {
+            Some(i) => Side::Deformable {
+                body: &built[i].model,
+                dof_offset: offsets[i],
+            },
+            None => {
+                let r = scene
+                    .rigids
+                    .iter()
+                    .position(|r| r.name == name)
+                    .expect("validated");
+                Side::Rigid { domain: &rigid[r] }
+            }
+        }
+    };
+    let mut ifaces: Vec<Vec<ContactPair>> = Vec::new();
+    for it in &scene.interfaces {
+        let law = InterfaceLaw {
+            mu: it.mu,
+            a_n: it.a_n,
+            a_s: it.a_s,
+        };
+        let pairs = build_pairs(
+            side(&it.body1),
+            &it.edge1,
+            side(&it.body2),
+            &it.edge2,
+            law,
+            it.gap,
+            it.max_gap.unwrap_or(f64::INFINITY),
+        )
+        .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))?;
+        ifaces.push(pairs);
+    }
+    times.pairs = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let rows: Vec<_> = ifaces.iter().flatten().map(|p| p.rows.clone()).collect();
+    let flex = BlockFlexibility::new(
+        facs.iter()
+            .map(|f| Box::new(BodyFlex(f.clone())) as Box<dyn Flexibility>)
+            .collect(),
+    );
+    let model = ContactModel::new(Box::new(flex), rows)
+        .map_err(|e| Error::numerical(format!("contact condensation: {e}")))?;
+    times.condensation = t.elapsed().as_secs_f64();
+    let layout_rows = model.lcp_rows();
+    let mut driver = ContactDriver::new(model);
+
+    let solver = solver_by_name(&scene.contact.solver)
+        .map_err(|e| Error::scene("contact.solver", e.to_string()))?;
+    let qp = lcp::QpSolver::default();
+    let cross: Option<&dyn lcp::LcpSolver> = if scene.contact.qp_cross_check {
+        Some(&qp)
+    } else {
+        None
+    };
+
+    let steps: Vec<(f64, Vec<crate::scene::contact::RigidMove>)> = if scene.steps.is_empty() {
+        vec![(1.0, vec![])]
+    } else {
+        scene
+            .steps
+            .iter()
+            .map(|s| (s.factor, s.moves.clone()))
+            .collect()
+    };
+    let t = Instant::now();
+    let mut prev_factor = 0.0;
+    let mut step_summaries = Vec::new();
+    let mut records = Vec::new();
+    let mut lcp_seconds = 0.0;
+    let f_total: Vec<f64> = built.iter().flat_map(|b| b.f.iter().copied()).collect();
+    let sd = DVector::from_vec(sd_diag);
+    for (k, (factor, moves)) in steps.iter().enumerate() {
+        let df = factor - prev_factor;
+        prev_factor = *factor;
+        // Rigid motions as local gap increments per pair.
+        let mut rigid_gap = Vec::new();
+        for (ii, it) in scene.interfaces.iter().enumerate() {
+            let d = |name: &str| {
+                moves
+                    .iter()
+                    .filter(|m| m.body == name)
+                    .fold([0.0; 2], |a, m| {
+                        [a[0] + m.displacement[0], a[1] + m.displacement[1]]
+                    })
+            };
+            let (d1, d2) = (d(&it.body1), d(&it.body2));
+            let rel = [d2[0] - d1[0], d2[1] - d1[1]];
+            for p in &ifaces[ii] {
+                let n = p.normal;
+                rigid_gap.push([
+                    n[0] * rel[0] + n[1] * rel[1],
+                    -n[1] * rel[0] + n[0] * rel[1],
+                ]);
+            }
+        }
+        let start = driver.snapshot();
+        let mut extra = DVector::<f64>::zeros(ndof);
+        let mut passes = 0;
+        let mut last_u: Option<DVector<f64>> = None;
+        let report = loop {
+            passes += 1;
+            let mut force = DVector::zeros(ndof);
+            let mut free = DVector::zeros(ndof);
+            for (i, b) in built.iter().enumerate() {
+                let o = offsets[i];
+                let fb: Vec<f64> = (0..b.f.len()).map(|d| df * b.f[d] + extra[o + d]).collect();
+                let up: Vec<f64> = b.u_prescribed.iter().map(|v| df * v).collect();
+                let ub = facs[i].solve(&fb, &up);
+                for d in 0..fb.len() {
+                    force[o + d] = fb[d];
+                    free[o + d] = ub[d];
+                }
+            }
+            let load = StepLoad {
+                force,
+                rigid_gap: rigid_gap.clone(),
+                free_response: Some(free),
+            };
+            let r = driver
+                .step(&load, solver.as_ref(), cross)
+                .map_err(|e| Error::numerical(format!("step {}: {e}", k + 1)))?;
+            if !any_sd {
+                break r;
+            }
+            let done = last_u.as_ref().is_some_and(|lu| {
+                (&r.u_increment - lu).amax()
+                    <= SD_RTOL * r.u_increment.amax().max(f64::MIN_POSITIVE)
+            });
+            if done || passes >= MAX_SD_PASSES {
+                break r;
+            }
+            extra = sd.component_mul(&r.u_increment);
+            last_u = Some(r.u_increment.clone());
+            driver.restore(start.clone());
+        };
+        if let Some(l) = &report.lcp {
+            lcp_seconds += l.seconds;
+        }
+        // Records and forces per interface.
+        let mut off = 0;
+        let mut step_records = Vec::new();
+        let mut nf = Vec::new();
+        let mut tf = Vec::new();
+        let mut states = std::collections::BTreeMap::new();
+        let mut fc = DVector::<f64>::zeros(ndof);
+        for pairs in &ifaces {
+            let mut recs = Vec::new();
+            let (mut sn, mut st) = (0.0, 0.0);
+            for (j, p) in pairs.iter().enumerate() {
+                let r = report.pairs[off + j];
+                sn += p.rows.length * r.pressure;
+                st += p.rows.length * r.shear;
+                for &(d, v) in &p.rows.normal {
+                    fc[d] += p.rows.length * r.pressure * v;
+                }
+                for &(d, v) in &p.rows.tangential {
+                    fc[d] += p.rows.length * r.shear * v;
+                }
+                *states.entry(r.state.as_str().to_string()).or_insert(0) += 1;
+                recs.push(PairRecord {
+                    pair: j,
+                    x: p.x,
+                    pressure: r.pressure,
+                    shear: r.shear,
+                    gap: r.gap,
+                    slip: r.slip,
+                    state: r.state.as_str().to_string(),
+                    length: p.rows.length,
+                });
+            }
+            off += pairs.len();
+            nf.push(sn);
+            tf.push(st);
+            step_records.push(recs);
+        }
+        // Equilibrium with the unregularised K: K u - F - C tau on free dofs.
+        let mut r2 = 0.0;
+        let mut s2 = 0.0;
+        for (i, b) in built.iter().enumerate() {
+            let o = offsets[i];
+            let u: Vec<f64> = (0..b.model.ndof()).map(|d| driver.u[o + d]).collect();
+            let k0 = b.model.stiffness();
+            let ku = k0.mul_vec(&u);
+            for d in 0..u.len() {
+                if !b.fixed[d] {
+                    let f = factor * f_total[o + d];
+                    r2 += (ku[d] - f - fc[o + d]).powi(2);
+                    s2 += f * f + fc[o + d].powi(2);
+                }
+            }
+        }
+        step_summaries.push(StepSummary {
+            step: k + 1,
+            factor: *factor,
+            lcp: report.lcp.clone(),
+            sd_passes: passes,
+            normal_force: nf,
+            tangential_force: tf,
+            states,
+            equilibrium_residual: if s2 > 0.0 {
+                (r2 / s2).sqrt()
+            } else {
+                r2.sqrt()
+            },
+        });
+        records.push(step_records);
+    }
+    times.steps = t.elapsed().as_secs_f64();
+    times.lcp = lcp_seconds;
+
+    let effects = Effects {
+        contact: !ifaces.is_empty(),
+        friction: scene.interfaces.iter().any(|i| i.mu > 0.0),
+        tangential_adhesion: scene.interfaces.iter().any(|i| i.a_s > 0.0),
+        normal_adhesion: scene.interfaces.iter().any(|i| i.a_n > 0.0),
+        debonding_loop: scene.interfaces.iter().any(|i| i.a_n > 0.0 || i.a_s > 0.0),
+        suspended_regularisation: any_sd,
+        rigid_motion: steps.iter().any(|s| !s.1.is_empty()),
+        steps: steps.len(),
+    };
+    let interfaces = scene
+        .interfaces
+        .iter()
+        .zip(&ifaces)
+        .map(|(it, p)| {
+            let law = InterfaceLaw {
+                mu: it.mu,
+                a_n: it.a_n,
+                a_s: it.a_s,
+            };
+            InterfaceSummary {
+                name: it.name.clone(),
+                pairs: p.len(),
+                lcp_rows: p.len() * law.form().rows(),
+                law,
+            }
+        })
+        .collect();
+    let u = built
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            (0..b.model.ndof())
+                .map(|d| driver.u[offsets[i] + d])
+                .collect()
+        })
+        .collect();
+    Ok(ContactResults {
+        summary: ContactSummary {
+            effects,
+            solver: scene.contact.solver.clone(),
+            lcp_rows: layout_rows,
+            interfaces,
+            steps: step_summaries,
+            stage_seconds: times,
+            alpha_sd: if any_sd { Some(alpha) } else { None },
+        },
+        pairs: records,
+        u,
+    })
+}
+
+/// Runs a contact scene and writes its outputs into `out_dir`.
+pub fn run_contact_scene(scene: &Scene, base: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
+    let t0 = Instant::now();
+    let mut res = solve_contact_scene(scene, base)?;
+    let t = Instant::now();
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    let mut files = Vec::new();
+    for (k, step) in res.pairs.iter().enumerate() {
+        for (it, recs) in scene.interfaces.iter().zip(step) {
+            let p = out_dir.join(format!("contact_{}_step{}.csv", it.name, k + 1));
+            write_atomic(&p, crate::output::contact::pairs_csv(recs).as_bytes())?;
+            files.push(p);
+            let p = out_dir.join(format!("contact_{}_step{}.svg", it.name, k + 1));
+            let title = format!("{} step {}", it.name, k + 1);
+            write_atomic(
+                &p,
+                crate::output::contact::pairs_svg(&title, recs).as_bytes(),
+            )?;
+            files.push(p);
+        }
+    }
+    // Node CSV and VTK with the total displacements (the bodies are rebuilt
+    // for their geometry; the solve kept none of them alive).
+    let built: Vec<BuiltBody> = (0..scene.bodies.len())
+        .map(|i| build_body(scene, i, base))
+        .collect::<Result<_, _>>()?;
+    let stresses: Vec<Vec<[f64; 3]>> = built
+        .iter()
+        .zip(&res.u)
+        .map(|(b, u)| b.model.stresses_of(u))
+        .collect();
+    if scene.output.csv {
+        let rows: Vec<csv::BodyResult<'_>> = built
+            .iter()
+            .zip(&res.u)
+            .zip(&stresses)
+            .map(|((b, u), s)| csv::BodyResult {
+                name: &b.model.name,
+                nodes: &b.model.nodes,
+                u,
+                stress: s,
+            })
+            .collect();
+        let p = out_dir.join("nodes.csv");
+        write_atomic(&p, csv::nodes_csv(&rows).as_bytes())?;
+        files.push(p);
+    }
+    if scene.output.vtk {
+        for ((b, u), s) in built.iter().zip(&res.u).zip(&stresses) {
+            let p = out_dir.join(format!("{}.vtk", b.model.name));
+            write_atomic(
+                &p,
+                vtk::body_vtk(&b.model.name, &b.model.cells, u, s).as_bytes(),
+            )?;
+            files.push(p);
+        }
+    }
+    res.summary.stage_seconds.output = t.elapsed().as_secs_f64();
+    let p = out_dir.join("summary.json");
+    let json = serde_json::to_string_pretty(&res.summary)
+        .map_err(|e| Error::numerical(format!("summary.json: {e}")))?;
+    write_atomic(&p, json.as_bytes())?;
+    files.push(p);
+    let r = res
+        .summary
+        .steps
+        .last()
+        .map_or(0.0, |s| s.equilibrium_residual);
+    let bodies = built
+        .iter()
+        .zip(&res.u)
+        .map(|(b, u)| BodySummary {
+            name: b.model.name.clone(),
+            nodes: b.model.nodes.len(),
+            max_displacement: (0..u.len() / 2)
+                .map(|k| u[2 * k].hypot(u[2 * k + 1]))
+                .fold(0.0, f64::max),
+            residual: r,
+        })
+        .collect();
+    Ok(RunSummary {
+        bodies,
+        files,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
