@@ -259,18 +259,18 @@ impl Cells {
                         let mut lp: Vec<VRef> = Vec::with_capacity(contour.len());
                         for q in contour {
                             let mut best: Option<(f64, VRef)> = None;
-                            let mut consider = |d: f64, r: VRef| {
+                            fn consider(best: &mut Option<(f64, VRef)>, tol: f64, d: f64, r: VRef) {
                                 if d <= tol && best.is_none_or(|b| d < b.0) {
-                                    best = Some((d, r));
+                                    *best = Some((d, r));
                                 }
-                            };
+                            }
                             for &s in &cand {
-                                consider(dist(q, segs[s as usize].a), VRef::DomainVertex(s));
-                                consider(dist(q, segs[s as usize].b), VRef::DomainVertex(next_seg(domain, s)));
+                                consider(&mut best, tol, dist(q, segs[s as usize].a), VRef::DomainVertex(s));
+                                consider(&mut best, tol, dist(q, segs[s as usize].b), VRef::DomainVertex(next_seg(domain, s)));
                             }
                             if best.is_none() {
                                 for (k, &f) in poly.iter().enumerate() {
-                                    consider(dist(q, cp[k]), VRef::Face(f));
+                                    consider(&mut best, tol, dist(q, cp[k]), VRef::Face(f));
                                 }
                             }
                             if best.is_none() {
@@ -281,7 +281,7 @@ impl Cells {
                                         let seg = &segs[s as usize];
                                         if let Some(t) = crossing_t(centres[fl as usize], centres[fh as usize], seg) {
                                             if (-1e-9..=1.0 + 1e-9).contains(&t) {
-                                                consider(dist(q, seg.at(t)), VRef::Crossing(fl, fh, s));
+                                                consider(&mut best, tol, dist(q, seg.at(t)), VRef::Crossing(fl, fh, s));
                                             }
                                         }
                                     }
