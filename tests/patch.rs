@@ -43,3 +43,65 @@ fn displacement_patch_rectangle_and_plate() {
         }
     }
 }
+
+/// Uniform stress state loaded by tractions on every edge, with the minimal
+/// supports (pin one node, roller a second): the linear field (up to a
+/// rigid motion fixed by the supports) must come back exactly, and so must
+/// the smoothed stresses.
+fn traction_patch(m: &lcrpim::BodyModel, mode: PlaneMode) -> (f64, f64) {
+    let n = m.nodes.len();
+    // Strain of `linear`: exx = 2e-3, eyy = -0.5e-3, gxy = 3e-3 + 1.5e-3.
+    let eps = [2e-3, -0.5e-3, 4.5e-3];
+    let d = m.material.d_matrix(mode);
+    let mut sig = [0.0; 3];
+    for r in 0..3 {
+        sig[r] = d[r][0] * eps[0] + d[r][1] * eps[1] + d[r][2] * eps[2];
+    }
+    let mut f = m.zero_load();
+    for name in m.domain.edge_names.clone() {
+        m.add_traction(&mut f, &name, &|_, nv| [sig[0] * nv[0] + sig[2] * nv[1], sig[2] * nv[0] + sig[1] * nv[1]]).unwrap();
+    }
+    // Supports: the node nearest the lower-left corner fully, the node
+    // nearest the lower-right corner in y (the exact field's values there).
+    let (lo, hi) = m.domain.bbox();
+    let a = m.shapes.index().nearest(lo).unwrap() as usize;
+    let b = m.shapes.index().nearest([hi[0], lo[1]]).unwrap() as usize;
+    let mut fixed = vec![false; 2 * n];
+    let mut up = vec![0.0; 2 * n];
+    let (ua, ub) = (linear(m.nodes[a]), linear(m.nodes[b]));
+    fixed[2 * a] = true;
+    fixed[2 * a + 1] = true;
+    up[2 * a] = ua[0];
+    up[2 * a + 1] = ua[1];
+    fixed[2 * b + 1] = true;
+    up[2 * b + 1] = ub[1];
+    let fk = m.factorize(fixed).unwrap();
+    let u = fk.solve(&f.f, &up);
+    let mut err: f64 = 0.0;
+    let mut scale: f64 = 0.0;
+    for i in 0..n {
+        let ue = linear(m.nodes[i]);
+        err = err.max((u[2 * i] - ue[0]).abs()).max((u[2 * i + 1] - ue[1]).abs());
+        scale = scale.max(ue[0].abs()).max(ue[1].abs());
+    }
+    let s = m.stresses_of(&u);
+    let smax = sig.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let serr = s.iter().flat_map(|x| (0..3).map(move |k| (x[k] - sig[k]).abs())).fold(0.0, f64::max) / smax;
+    (err / scale, serr)
+}
+
+#[test]
+fn traction_patch_rectangle_and_plate() {
+    for mode in [PlaneMode::PlaneStress, PlaneMode::PlaneStrain] {
+        for alpha in [0.0, 0.2, 0.4] {
+            let (d, s) = rect(11, 6, alpha, 11);
+            let (e, se) = traction_patch(&model("rect", d, s, mode), mode);
+            println!("traction rectangle {mode:?} alpha_ir={alpha}: u {e:e}, stress {se:e}");
+            assert!(e < 1e-10 && se < 1e-10, "rectangle {mode:?} alpha_ir={alpha}: {e:e} {se:e}");
+            let (d, s) = plate(alpha, 5);
+            let (e, se) = traction_patch(&model("plate", d, s, mode), mode);
+            println!("traction plate {mode:?} alpha_ir={alpha}: u {e:e}, stress {se:e}");
+            assert!(e < 1e-10 && se < 1e-10, "plate {mode:?} alpha_ir={alpha}: {e:e} {se:e}");
+        }
+    }
+}
