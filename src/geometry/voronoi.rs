@@ -303,6 +303,7 @@ impl Cells {
                         while lp.len() > 1 && lp.first() == lp.last() {
                             lp.pop();
                         }
+                        let lp = restore_collinear_vertices(domain, &segs, &seg_prev, lp, &centres);
                         if lp.len() >= 3 {
                             out.push(lp);
                         }
@@ -449,6 +450,65 @@ impl Cells {
     pub fn is_empty(&self) -> bool {
         self.cells.is_empty()
     }
+}
+
+fn ref_point(r: VRef, segs: &[Segment], centres: &[Point]) -> Point {
+    match r {
+        VRef::Face(f) => centres[f as usize],
+        VRef::DomainVertex(s) => segs[s as usize].a,
+        VRef::Crossing(fl, fh, s) => {
+            let seg = &segs[s as usize];
+            seg.at(crossing_t(centres[fl as usize], centres[fh as usize], seg).unwrap_or(0.5).clamp(0.0, 1.0))
+        }
+    }
+}
+
+/// The clipping crate merges collinear edges, and so drops domain vertices
+/// with a straight angle (e.g. the centre of a half-disk's diameter). Put
+/// them back: a cell edge from a point on segment `s` to a point on a later
+/// segment of the same loop, with the skipped vertices on the edge, runs
+/// along the boundary through those vertices.
+fn restore_collinear_vertices(domain: &Domain, segs: &[Segment], seg_prev: &[u32], lp: Vec<VRef>, centres: &[Point]) -> Vec<VRef> {
+    let on = |r: VRef| -> [Option<u32>; 2] {
+        match r {
+            VRef::Face(_) => [None, None],
+            VRef::DomainVertex(s) => [Some(s), Some(seg_prev[s as usize])],
+            VRef::Crossing(_, _, s) => [Some(s), None],
+        }
+    };
+    let m = lp.len();
+    let mut out = Vec::with_capacity(m + 2);
+    for k in 0..m {
+        let (a, b) = (lp[k], lp[(k + 1) % m]);
+        out.push(a);
+        let (sa, sb) = (on(a), on(b));
+        let Some(s0) = sa[0] else { continue };
+        if sb[0].is_none() || sa.iter().flatten().any(|x| sb.contains(&Some(*x))) {
+            continue;
+        }
+        let (pa, pb) = (ref_point(a, segs, centres), ref_point(b, segs, centres));
+        let lab = dist(pa, pb);
+        let mut s = s0;
+        let mut extra = Vec::new();
+        let mut ok = false;
+        for _ in 0..segs.len() {
+            s = next_seg(domain, s);
+            let v = segs[s as usize].a;
+            let (t, off) = Segment { a: pa, b: pb, edge: 0, loop_index: 0 }.project(v);
+            if off > 1e-9 * lab || !(0.0..=1.0).contains(&t) {
+                break;
+            }
+            extra.push(VRef::DomainVertex(s));
+            if sb.contains(&Some(s)) {
+                ok = true;
+                break;
+            }
+        }
+        if ok {
+            out.extend(extra.into_iter().filter(|r| *r != b));
+        }
+    }
+    out
 }
 
 fn candidate_segments(k: &PointKind) -> Vec<u32> {
