@@ -15,7 +15,7 @@ pub struct BodySummary {
     pub nodes: usize,
     /// Largest displacement magnitude.
     pub max_displacement: f64,
-    /// Relative residual `||K u - f||` on the free dofs over `||f|| + ||K u||`.
+    /// Relative residual: `||K u - f||` on the free dofs over `||(f, K u)||` on all dofs.
     pub residual: f64,
 }
 
@@ -46,14 +46,14 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
         for d in 0..u.len() {
             if !b.fixed[d] {
                 r2 += (ku[d] - b.f[d]).powi(2);
-                s2 += b.f[d].powi(2) + ku[d].powi(2);
             }
+            s2 += b.f[d].powi(2) + ku[d].powi(2);
         }
         let stress = b.model.stresses_of(&u);
         let maxu = (0..u.len() / 2).map(|k| u[2 * k].hypot(u[2 * k + 1])).fold(0.0, f64::max);
         results.push((b, u, stress, BodySummary {
             name: scene.bodies[i].name.clone(),
-            nodes: scene.bodies[i].name.len() * 0,
+            nodes: 0,
             max_displacement: maxu,
             residual: if s2 > 0.0 { (r2 / s2).sqrt() } else { r2.sqrt() },
         }));
