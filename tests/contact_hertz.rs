@@ -1,0 +1,82 @@
+//! Paper Sec. 5.2: the Hertz cylinder on a rigid plane, against the
+//! CalculiX 2.20 reference runs of the same geometry
+//! (`shared/reference/ccx/`, `hertz_fine_F*.json`).
+//!
+//! The contact half-width `a` is extracted by fitting the Hertz ellipse
+//! `p^2 = p0^2 (1 - x^2 / a^2)` (linear in `x^2`) by least squares to the
+//! closed pairs, leaving out the last closed one, whose tributary straddles
+//! the contact edge. `p0` is the fit's value at `x = 0`; the largest pair
+//! pressure (at the first pair's centroid `x = h/4`) is checked too.
+
+use std::path::Path;
+
+use lcrpim::contact::run::solve_contact_scene;
+use lcrpim::scene::parse_scene;
+
+/// (F, p0, a) of the CalculiX fine runs.
+const CCX: [(f64, f64, f64); 3] = [
+    (1.0, 2.610, 0.2426),
+    (1.5, 3.176, 0.2972),
+    (2.0, 3.646, 0.3437),
+];
+const E: f64 = 20.0;
+const NU: f64 = 0.3;
+
+fn hertz_scene(f: f64) -> String {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hertz.toml")).unwrap();
+    text.replace("pressure = 0.5", &format!("pressure = {}", f / 2.0))
+}
+
+/// (p0 fit, a fit, max pair pressure, number of closed pairs).
+fn fit(points: &[(f64, f64)]) -> (f64, f64, f64, usize) {
+    let use_ = &points[..points.len() - 1];
+    let n = use_.len() as f64;
+    let xs: Vec<f64> = use_.iter().map(|p| p.0 * p.0).collect();
+    let ys: Vec<f64> = use_.iter().map(|p| p.1 * p.1).collect();
+    let mx = xs.iter().sum::<f64>() / n;
+    let my = ys.iter().sum::<f64>() / n;
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    let b = sxy / sxx;
+    let a0 = my - b * mx;
+    let pmax = points.iter().map(|p| p.1).fold(0.0, f64::max);
+    (a0.sqrt(), (-a0 / b).sqrt(), pmax, points.len())
+}
+
+#[test]
+fn hertz_against_calculix() {
+    for (f, p0_ref, a_ref) in CCX {
+        let scene = parse_scene(&hertz_scene(f), Path::new("hertz.toml")).unwrap();
+        let r = solve_contact_scene(&scene, Path::new(".")).unwrap();
+        let step = &r.summary.steps[0];
+        assert!(
+            (step.normal_force[0] - f / 2.0).abs() < 1e-8,
+            "load balance {}",
+            step.normal_force[0]
+        );
+        let closed: Vec<(f64, f64)> = r.pairs[0][0]
+            .iter()
+            .filter(|p| p.state != "open")
+            .map(|p| (p.x[0], p.pressure))
+            .collect();
+        let (p0, a, pmax, nc) = fit(&closed);
+        let a_h = 2.0 * (f * (1.0 - NU * NU) / (std::f64::consts::PI * E)).sqrt();
+        let p0_h = 2.0 * f / (std::f64::consts::PI * a_h);
+        println!(
+            "F = {f}: {nc} closed pairs; p0 = {p0:.4} ({:+.2} % vs CalculiX {p0_ref}, {:+.2} % vs Hertz {p0_h:.4}), \
+             max pair pressure {pmax:.4} ({:+.2} %); a = {a:.4} ({:+.2} % vs CalculiX {a_ref}, {:+.2} % vs Hertz {a_h:.4})",
+            100.0 * (p0 / p0_ref - 1.0),
+            100.0 * (p0 / p0_h - 1.0),
+            100.0 * (pmax / p0_ref - 1.0),
+            100.0 * (a / a_ref - 1.0),
+            100.0 * (a / a_h - 1.0),
+        );
+        assert!((p0 / p0_ref - 1.0).abs() < 0.02, "p0 {p0} vs {p0_ref}");
+        assert!(
+            (pmax / p0_ref - 1.0).abs() < 0.02,
+            "max pressure {pmax} vs {p0_ref}"
+        );
+        assert!((a / a_ref - 1.0).abs() < 0.035, "a {a} vs {a_ref}");
+    }
+}
