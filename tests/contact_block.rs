@@ -122,3 +122,202 @@ fn explore_alpha() {
         );
     }
 }
+
+/// (slip pairs, max shear excess over the bound, max |slip| of stuck pairs).
+fn friction_stats(r: &ContactResults, mu: f64, a_s: f64) -> (usize, f64, f64) {
+    let recs = &r.pairs[0][0];
+    let slip = recs.iter().filter(|p| p.state == "slip").count();
+    let excess = recs
+        .iter()
+        .map(|p| p.shear.abs() - (a_s + mu * p.pressure))
+        .fold(f64::NEG_INFINITY, f64::max);
+    // Pair 0 sits on the symmetry line x = 0 where u_x is fixed: the support
+    // carries its shear and it has no tangential LCP row (summary:
+    // `tangential_dropped`); its tributary-mean slip is not a friction slip.
+    assert_eq!(r.summary.interfaces[0].tangential_dropped, 1);
+    let stuck = recs[1..]
+        .iter()
+        .filter(|p| p.state == "stick")
+        .map(|p| p.slip.abs())
+        .fold(0.0, f64::max);
+    (slip, excess, stuck)
+}
+
+#[test]
+fn friction_shrinks_the_slip_region() {
+    let mut last = usize::MAX;
+    for mu in [0.1, 0.3, 0.7] {
+        let r = solve(
+            &block_scene(21, 0.0, &format!("mu = {mu}"), "solver = \"auto\""),
+            None,
+        );
+        assert_eq!(
+            r.summary.lcp_rows,
+            3 * 21 - 2,
+            "friction triples the LCP (less the symmetry pair's two tangential rows)"
+        );
+        let (slip, excess, stuck) = friction_stats(&r, mu, 0.0);
+        let recs = &r.pairs[0][0];
+        let (first, corner) = (&recs[0], recs.last().unwrap());
+        println!(
+            "mu = {mu}: {slip} of 21 pairs slip; p(x={:.2}) = {:.4}, p(x={:.2}) = {:.4}, shear there {:.4}; \
+             max(|shear| - mu p) = {excess:.2e}; max stuck |slip| = {stuck:.2e}; solver {}",
+            first.x[0],
+            first.pressure,
+            corner.x[0],
+            corner.pressure,
+            corner.shear,
+            r.summary.steps[0].lcp.as_ref().unwrap().solver
+        );
+        assert!(excess <= 1e-9, "shear above the Coulomb bound by {excess}");
+        assert!(stuck <= 1e-12, "a stuck pair slipped by {stuck}");
+        assert!(slip <= last, "slip region grew with mu");
+        assert!((r.summary.steps[0].normal_force[0] - 4.0).abs() < 1e-9);
+        last = slip;
+    }
+    assert_eq!(
+        last, 0,
+        "mu = 0.7: the whole interface sticks (CalculiX agrees)"
+    );
+}
+
+#[test]
+fn tangential_adhesion_shrinks_the_slip_region() {
+    let mut last = usize::MAX;
+    let mut counts = Vec::new();
+    for a_s in [0.1, 0.15, 0.2, 0.25] {
+        let r = solve(
+            &block_scene(21, 0.0, &format!("a_s = {a_s}"), "solver = \"auto\""),
+            None,
+        );
+        assert_eq!(r.summary.lcp_rows, 3 * 21 - 2);
+        let (slip, excess, stuck) = friction_stats(&r, 0.0, a_s);
+        let max_slip = r.pairs[0][0]
+            .iter()
+            .map(|p| p.slip.abs())
+            .fold(0.0, f64::max);
+        println!(
+            "a_s = {a_s}: {slip} of 21 pairs slip, max |slip| = {max_slip:.4e}, \
+             max(|shear| - a_s) = {excess:.2e}, max stuck |slip| = {stuck:.2e}"
+        );
+        assert!(excess <= 1e-9);
+        assert!(stuck <= 1e-12);
+        assert!(slip <= last);
+        last = slip;
+        counts.push(slip);
+    }
+    assert!(
+        counts[0] > counts[3],
+        "the slip region must shrink: {counts:?}"
+    );
+}
+
+#[test]
+fn solvers_agree_on_the_block() {
+    let trac = |r: &ContactResults| -> Vec<(f64, f64)> {
+        r.pairs[0][0]
+            .iter()
+            .map(|p| (p.pressure, p.shear))
+            .collect()
+    };
+    // Frictionless: Lemke, Dantzig, QP.
+    let qp = solve(&block_scene(11, 0.2, "", "solver = \"qp\""), None);
+    for s in ["lemke", "dantzig", "auto"] {
+        let r = solve(
+            &block_scene(11, 0.2, "", &format!("solver = \"{s}\"")),
+            None,
+        );
+        for (a, b) in trac(&r).iter().zip(trac(&qp)) {
+            assert!(
+                (a.0 - b.0).abs() <= 1e-8 * b.0.abs().max(1.0),
+                "{s}: {} vs qp {}",
+                a.0,
+                b.0
+            );
+        }
+    }
+    // Frictional (nonsymmetric M): Lemke and Dantzig where Dantzig applies.
+    let lem = solve(
+        &block_scene(11, 0.0, "a_s = 0.15\nmu = 0.2", "solver = \"lemke\""),
+        None,
+    );
+    let scene = parse_scene(
+        &block_scene(11, 0.0, "a_s = 0.15\nmu = 0.2", "solver = \"dantzig\""),
+        Path::new("<test>"),
+    )
+    .unwrap();
+    match solve_with_alpha(&scene, Path::new("."), None) {
+        Ok(dan) => {
+            for (a, b) in trac(&dan).iter().zip(trac(&lem)) {
+                assert!((a.0 - b.0).abs() <= 1e-8 * b.0.abs().max(1.0));
+                assert!((a.1 - b.1).abs() <= 1e-8 * b.0.abs().max(1.0));
+            }
+            println!("frictional block: Dantzig and Lemke agree");
+        }
+        Err(e) => println!("frictional block: Dantzig does not apply here: {e}"),
+    }
+}
+
+#[test]
+fn alpha_sd_independence() {
+    // The block is suspended vertically: held only by the contact.
+    let text = block_scene(11, 0.2, "mu = 0.3", "solver = \"lemke\"");
+    let a = solve(&text, Some(1e-5));
+    let b = solve(&text, Some(1e-8));
+    let c = solve(&text, Some(1e-10));
+    let rel = |x: &ContactResults, y: &ContactResults| {
+        x.pairs[0][0]
+            .iter()
+            .zip(&y.pairs[0][0])
+            .map(|(p, q)| {
+                (p.pressure - q.pressure)
+                    .abs()
+                    .max((p.shear - q.shear).abs())
+            })
+            .fold(0.0, f64::max)
+    };
+    let (ab, ac) = (rel(&a, &b), rel(&a, &c));
+    println!("alpha_sd 1e-5 vs 1e-8: {ab:.2e}; 1e-5 vs 1e-10: {ac:.2e} (tractions ~1)");
+    assert!(a.summary.effects.suspended_regularisation);
+    assert!(ab < 1e-6, "1e-5 vs 1e-8 changed tractions by {ab}");
+}
+
+#[test]
+fn normal_adhesion_debonds_for_good() {
+    // Top pulled up by a prescribed u_y = factor * 0.01; uniform stress
+    // 25 u_y (E = 100 over the height 4), a_n = 0.2.
+    let text = block_scene(11, 0.0, "a_n = 0.2", "solver = \"auto\"")
+        .replace(
+            "[[body.load]]\nedge = \"top\"\npressure = 1.0\n",
+            "[[body.bc]]\nedge = \"top\"\nuy = 0.01\n",
+        )
+        + "\n[[step]]\nfactor = 0.5\n[[step]]\nfactor = 2.0\n[[step]]\nfactor = 0.5\n[[step]]\nfactor = -1.0\n";
+    let r = solve(&text, None);
+    assert!(!r.summary.effects.suspended_regularisation);
+    assert!(r.summary.effects.debonding_loop);
+    // (state, pressure, gap) per step.
+    let expect = [
+        ("bonded", -0.125, 0.0),  // tension 0.125 < a_n: held
+        ("debonded", 0.0, 0.02),  // tension 0.5 > a_n: lets go
+        ("debonded", 0.0, 0.005), // back to 0.125: stays open
+        ("slip", 0.25, 0.0),      // pushed shut: plain contact
+    ];
+    for (k, (state, p, g)) in expect.iter().enumerate() {
+        for rec in &r.pairs[k][0] {
+            assert_eq!(rec.state, *state, "step {}", k + 1);
+            assert!(
+                (rec.pressure - p).abs() < 1e-8,
+                "step {}: p = {}",
+                k + 1,
+                rec.pressure
+            );
+            assert!(
+                (rec.gap - g).abs() < 1e-10,
+                "step {}: gap = {}",
+                k + 1,
+                rec.gap
+            );
+        }
+    }
+    assert_eq!(r.summary.steps[1].lcp.as_ref().unwrap().solves, 2);
+}

@@ -69,7 +69,11 @@ pub struct Layout {
 impl Layout {
     /// The layout of pairs with the given laws.
     pub fn new<'a>(laws: impl IntoIterator<Item = &'a InterfaceLaw>) -> Self {
-        let forms: Vec<PairForm> = laws.into_iter().map(|l| l.form()).collect();
+        Self::from_forms(laws.into_iter().map(|l| l.form()).collect())
+    }
+
+    /// The layout of pairs of the given forms.
+    pub fn from_forms(forms: Vec<PairForm>) -> Self {
         let mut comp_offset = vec![0];
         let mut row_offset = vec![0];
         for f in &forms {
@@ -112,7 +116,12 @@ impl CondensedFlexibility {
     /// Factorises `S = G K^-1 G^T` (components x components) for pairs with
     /// these laws.
     pub fn new(laws: &[InterfaceLaw], S: &DMatrix<f64>) -> Result<Self, ContactError> {
-        let layout = Layout::new(laws);
+        Self::with_forms(laws.iter().map(|l| l.form()).collect(), S)
+    }
+
+    /// As [`CondensedFlexibility::new`] with the pairs' forms given.
+    pub fn with_forms(forms: Vec<PairForm>, S: &DMatrix<f64>) -> Result<Self, ContactError> {
+        let layout = Layout::from_forms(forms);
         let n = layout.components();
         if S.shape() != (n, n) {
             return Err(ContactError::InvalidInput(format!(
@@ -172,14 +181,14 @@ fn law_blocks(layout: &Layout, pairs: &[PairInput]) -> (DMatrix<f64>, DMatrix<f6
     for (p, pair) in pairs.iter().enumerate() {
         let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
         let form = layout.forms[p];
-        let mc = pair.law.M_c();
-        let mg = pair.law.M_g();
+        let mc = pair.law.M_c_in(form);
+        let mg = form.M_g();
         Mc.view_mut((r0, c0), (form.rows(), form.components()))
             .copy_from(&mc);
         Mg.view_mut((c0, r0), (form.components(), form.rows()))
             .copy_from(&mg);
         let tau_t = DVector::from_column_slice(&pair.tau_t[..form.components()]);
-        let b = (pair.law.k(pair.debonded) + &mc * tau_t) * pair.length;
+        let b = (pair.law.k_in(form, pair.debonded) + &mc * tau_t) * pair.length;
         base.rows_mut(r0, form.rows()).copy_from(&b);
     }
     (Mc, Mg, base)
@@ -195,9 +204,9 @@ fn check_pairs(flex: &CondensedFlexibility, pairs: &[PairInput]) -> Result<(), C
         )));
     }
     for (p, pair) in pairs.iter().enumerate() {
-        if pair.law.form() != layout.forms[p] {
+        if layout.forms[p] == PairForm::Full && !pair.law.has_tangential() {
             return Err(ContactError::InvalidInput(format!(
-                "pair {p}: its law changed form since the flexibility was built"
+                "pair {p}: a frictionless law has no tangential rows"
             )));
         }
         if !(pair.length.is_finite() && pair.length > 0.0) {

@@ -91,12 +91,18 @@ impl InterfaceLaw {
     /// The threshold vector `k` of a pair (Eq. 3.10); zero adhesion once the
     /// pair has debonded.
     pub fn k(&self, debonded: bool) -> DVector<f64> {
+        self.k_in(self.form(), debonded)
+    }
+
+    /// `k` for a pair of the given form (a pair whose tangential motion the
+    /// supports fix is normal-only whatever its law).
+    pub fn k_in(&self, form: PairForm, debonded: bool) -> DVector<f64> {
         let (a_n, a_s) = if debonded {
             (0.0, 0.0)
         } else {
             (self.a_n, self.a_s)
         };
-        match self.form() {
+        match form {
             PairForm::Full => DVector::from_vec(vec![a_n, a_s, a_s]),
             PairForm::NormalOnly => DVector::from_vec(vec![a_n]),
         }
@@ -104,7 +110,12 @@ impl InterfaceLaw {
 
     /// `M_c` of a pair: 3 x 2 (full) or 1 x 1 (normal only), Eq. 3.10.
     pub fn M_c(&self) -> DMatrix<f64> {
-        match self.form() {
+        self.M_c_in(self.form())
+    }
+
+    /// `M_c` for a pair of the given form.
+    pub fn M_c_in(&self, form: PairForm) -> DMatrix<f64> {
+        match form {
             PairForm::Full => {
                 DMatrix::from_row_slice(3, 2, &[1.0, 0.0, self.mu, -1.0, self.mu, 1.0])
             }

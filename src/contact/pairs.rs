@@ -276,6 +276,7 @@ pub fn build_pairs(
                 gap0,
                 normal: compress(normal),
                 tangential: compress(tangential),
+                tangential_fixed: false,
             },
         });
     }

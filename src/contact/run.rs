@@ -36,6 +36,10 @@ use crate::run::{BodySummary, RunSummary};
 use crate::scene::contact::{RigidSpec, DEFAULT_ALPHA_SD};
 use crate::scene::{build_body, BuiltBody, Scene};
 
+/// A tangent component below this counts as zero when deciding whether the
+/// supports fix a node's tangential motion.
+pub const TANGENT_FIXED_TOL: f64 = 1e-12;
+
 /// Passes of the alpha_sd fixed point at most.
 pub const MAX_SD_PASSES: usize = 8;
 /// The alpha_sd fixed point stops when the displacement increment changes
@@ -91,6 +95,9 @@ pub struct InterfaceSummary {
     pub pairs: usize,
     /// LCP rows (1 per pair frictionless, 3 otherwise).
     pub lcp_rows: usize,
+    /// Pairs whose tangential row was dropped because the supports already
+    /// fix their slip (e.g. on a symmetry line); they carry no shear.
+    pub tangential_dropped: usize,
     /// The law.
     pub law: InterfaceLaw,
 }
@@ -335,6 +342,26 @@ pub fn solve_with_alpha(
     times.pairs = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
+    // A slave node whose tangential motion the supports fix leaves the shear
+    // to the support: mark its pair normal-only.
+    for (it, pairs) in scene.interfaces.iter().zip(ifaces.iter_mut()) {
+        for p in pairs.iter_mut() {
+            let slave = if p.slave_is_body2 {
+                &it.body2
+            } else {
+                &it.body1
+            };
+            let Some(bi) = body_index(scene, slave) else {
+                continue;
+            };
+            let fixed = &built[bi].fixed;
+            let j = p.slave_node as usize;
+            let s = [-p.normal[1], p.normal[0]];
+            let free_x = !fixed[2 * j] && s[0].abs() > TANGENT_FIXED_TOL;
+            let free_y = !fixed[2 * j + 1] && s[1].abs() > TANGENT_FIXED_TOL;
+            p.rows.tangential_fixed = !(free_x || free_y);
+        }
+    }
     let rows: Vec<_> = ifaces.iter().flatten().map(|p| p.rows.clone()).collect();
     let flex = BlockFlexibility::new(
         facs.iter()
@@ -521,24 +548,29 @@ pub fn solve_with_alpha(
         rigid_motion: steps.iter().any(|s| !s.1.is_empty()),
         steps: steps.len(),
     };
-    let interfaces = scene
-        .interfaces
-        .iter()
-        .zip(&ifaces)
-        .map(|(it, p)| {
-            let law = InterfaceLaw {
+    let dropped = driver.model().tangential_dropped().to_vec();
+    let forms = driver
+        .model()
+        .layout()
+        .map(|l| l.forms.clone())
+        .unwrap_or_default();
+    let mut first = 0;
+    let mut interfaces = Vec::new();
+    for (it, p) in scene.interfaces.iter().zip(&ifaces) {
+        let range = first..first + p.len();
+        interfaces.push(InterfaceSummary {
+            name: it.name.clone(),
+            pairs: p.len(),
+            lcp_rows: forms[range.clone()].iter().map(|f| f.rows()).sum(),
+            tangential_dropped: dropped.iter().filter(|d| range.contains(d)).count(),
+            law: InterfaceLaw {
                 mu: it.mu,
                 a_n: it.a_n,
                 a_s: it.a_s,
-            };
-            InterfaceSummary {
-                name: it.name.clone(),
-                pairs: p.len(),
-                lcp_rows: p.len() * law.form().rows(),
-                law,
-            }
-        })
-        .collect();
+            },
+        });
+        first += p.len();
+    }
     let u = built
         .iter()
         .enumerate()

@@ -103,6 +103,10 @@ pub struct PairRows {
     pub normal: Vec<(usize, f64)>,
     /// `s . (u2 - u1)` as a sparse row.
     pub tangential: Vec<(usize, f64)>,
+    /// The supports fix the slave node's tangential motion (e.g. on a
+    /// symmetry line): the support carries the shear, the pair keeps only
+    /// its normal row.
+    pub tangential_fixed: bool,
 }
 
 fn dot_sparse(row: &[(usize, f64)], u: &DVector<f64>) -> f64 {
@@ -114,6 +118,7 @@ fn dot_sparse(row: &[(usize, f64)], u: &DVector<f64>) -> f64 {
 pub struct ContactModel {
     flex: Box<dyn Flexibility>,
     pairs: Vec<PairRows>,
+    tangential_dropped: Vec<usize>,
     /// `G^T`, one column per emitted component.
     Gt: DMatrix<f64>,
     /// `K^-1 G^T`, one column per emitted component.
@@ -148,7 +153,77 @@ impl ContactModel {
             }
         }
         let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
-        let layout = Layout::new(&laws);
+        let (Gt0, KinvGt0, S0) = Self::condensed_parts(flex.as_ref(), &pairs, &Layout::new(&laws));
+        // Drop tangential components that the supports (or the other pairs)
+        // already determine, e.g. a pair on a symmetry line with u_x fixed:
+        // they make S singular. Such a pair keeps its normal row only.
+        let mut forms: Vec<PairForm> = laws.iter().map(|l| l.form()).collect();
+        let mut tangential_dropped = Vec::new();
+        for (p, pr) in pairs.iter().enumerate() {
+            if pr.tangential_fixed && forms[p] == PairForm::Full {
+                forms[p] = PairForm::NormalOnly;
+                tangential_dropped.push(p);
+            }
+        }
+        let layout = Layout::from_forms(forms.clone());
+        let layout0 = Layout::new(&laws);
+        let (Gt, KinvGt, S) = if layout.components() > 0 {
+            // Columns of the full layout that remain.
+            let mut cols0 = Vec::new();
+            for p in 0..pairs.len() {
+                cols0.push(layout0.comp_offset[p]);
+                if forms[p] == PairForm::Full {
+                    cols0.push(layout0.comp_offset[p] + 1);
+                }
+            }
+            let S = S0.select_rows(&cols0).select_columns(&cols0);
+            let keep = independent_components(&S, &layout)?;
+            let Gt = Gt0.select_columns(&cols0);
+            let KinvGt = KinvGt0.select_columns(&cols0);
+            let mut cols = Vec::new();
+            for p in 0..pairs.len() {
+                let c0 = layout.comp_offset[p];
+                cols.push(c0);
+                if forms[p] == PairForm::Full {
+                    if keep[c0 + 1] {
+                        cols.push(c0 + 1);
+                    } else {
+                        forms[p] = PairForm::NormalOnly;
+                        tangential_dropped.push(p);
+                    }
+                }
+            }
+            let Gt = Gt.select_columns(&cols);
+            let KinvGt = KinvGt.select_columns(&cols);
+            let S = S.select_rows(&cols).select_columns(&cols);
+            (Gt, KinvGt, S)
+        } else {
+            (Gt0, KinvGt0, S0)
+        };
+        tangential_dropped.sort_unstable();
+        let condensed = if !pairs.is_empty() {
+            Some(CondensedFlexibility::with_forms(forms, &S)?)
+        } else {
+            None
+        };
+        Ok(Self {
+            flex,
+            pairs,
+            tangential_dropped,
+            Gt,
+            KinvGt,
+            condensed,
+            setup_seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// `G^T`, `K^-1 G^T` and `S` for the given layout.
+    fn condensed_parts(
+        flex: &dyn Flexibility,
+        pairs: &[PairRows],
+        layout: &Layout,
+    ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let n = flex.ndof();
         let nc = layout.components();
         let mut Gt = DMatrix::zeros(n, nc);
         for (p, pr) in pairs.iter().enumerate() {
@@ -166,20 +241,15 @@ impl ContactModel {
         if nc > 0 {
             flex.solve_in_place(&mut KinvGt);
         }
-        let condensed = if nc > 0 {
-            let S = Gt.transpose() * &KinvGt;
-            Some(CondensedFlexibility::new(&laws, &S)?)
-        } else {
-            None
-        };
-        Ok(Self {
-            flex,
-            pairs,
-            Gt,
-            KinvGt,
-            condensed,
-            setup_seconds: started.elapsed().as_secs_f64(),
-        })
+        let S = Gt.transpose() * &KinvGt;
+        (Gt, KinvGt, S)
+    }
+
+    /// Pairs whose tangential component was dropped because the supports
+    /// (or other pairs) already determine their slip; they keep only their
+    /// normal row and carry no shear.
+    pub fn tangential_dropped(&self) -> &[usize] {
+        &self.tangential_dropped
     }
 
     /// Number of unknowns.
@@ -464,6 +534,16 @@ impl ContactDriver {
             r.state = classify(
                 law, r.debonded, r.pressure, r.shear, r.gap, d_scale, t_scale,
             );
+            // A pair whose tangential row was dropped carries no shear: call it
+            // stuck or slipping by its slip, not by a bound it never meets.
+            let dropped = layout.forms[p] == PairForm::NormalOnly && law.has_tangential();
+            if dropped && matches!(r.state, PairState::Stick | PairState::Slip) {
+                r.state = if r.slip_increment.abs() > STATE_REL_TOL * d_scale {
+                    PairState::Slip
+                } else {
+                    PairState::Stick
+                };
+            }
         }
         let newly = new_results
             .iter()
@@ -489,6 +569,82 @@ impl ContactDriver {
             newly_debonded: newly,
         })
     }
+}
+
+/// A pivot below this fraction of its diagonal entry marks a component of
+/// `S` as dependent on the ones before it.
+pub const DEPENDENT_PIVOT_RTOL: f64 = 1e-9;
+
+/// Pivoted partial Cholesky of `S`: every normal component first (a normal
+/// component dependent on the others is an error: two pairs on one motion),
+/// then the tangential ones by largest relative pivot; the tangential
+/// components left when the best relative pivot falls below
+/// [`DEPENDENT_PIVOT_RTOL`] are dependent and marked `false`. Choosing by
+/// largest pivot drops the pairs whose slip the supports fix most (on a
+/// symmetry line), not an arbitrary one.
+fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>, ContactError> {
+    let n = S.nrows();
+    let normals: Vec<usize> = (0..layout.pairs()).map(|p| layout.comp_offset[p]).collect();
+    let mut tangentials: Vec<usize> = (0..layout.pairs())
+        .filter(|&p| layout.forms[p] == PairForm::Full)
+        .map(|p| layout.comp_offset[p] + 1)
+        .collect();
+    let mut keep = vec![false; n];
+    let mut d: Vec<f64> = (0..n).map(|i| S[(i, i)]).collect();
+    let mut L = DMatrix::<f64>::zeros(n, n);
+    let mut k = 0;
+    // Right-looking step: eliminate pivot `c` from every component not yet
+    // eliminated (`keep` marks the eliminated ones).
+    let accept = |c: usize, keep: &[bool], d: &mut Vec<f64>, L: &mut DMatrix<f64>, k: usize| {
+        let lc = d[c].sqrt();
+        L[(c, k)] = lc;
+        for i in 0..n {
+            if i == c || keep[i] {
+                continue;
+            }
+            let mut v = S[(i, c)];
+            for j in 0..k {
+                v -= L[(i, j)] * L[(c, j)];
+            }
+            L[(i, k)] = v / lc;
+            d[i] -= L[(i, k)] * L[(i, k)];
+        }
+    };
+    for &c in &normals {
+        if !(S[(c, c)] > 0.0) || d[c] <= DEPENDENT_PIVOT_RTOL * S[(c, c)] {
+            return Err(ContactError::Singular(format!(
+                "S = G K^-1 G^T is singular at the normal row of component {c}: a pair \
+                 touches no deformable body, or two pairs constrain the same motion"
+            )));
+        }
+        accept(c, &keep, &mut d, &mut L, k);
+        keep[c] = true;
+        k += 1;
+    }
+    while !tangentials.is_empty() {
+        let (pos, rel) = tangentials
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                (
+                    i,
+                    if S[(c, c)] > 0.0 {
+                        d[c] / S[(c, c)]
+                    } else {
+                        0.0
+                    },
+                )
+            })
+            .fold((0, f64::NEG_INFINITY), |b, x| if x.1 > b.1 { x } else { b });
+        if rel <= DEPENDENT_PIVOT_RTOL {
+            break;
+        }
+        let c = tangentials.swap_remove(pos);
+        accept(c, &keep, &mut d, &mut L, k);
+        keep[c] = true;
+        k += 1;
+    }
+    Ok(keep)
 }
 
 fn displacement_scale(free_gap: &DVector<f64>, gap: &DVector<f64>) -> f64 {

@@ -35,6 +35,7 @@ fn chain(law: InterfaceLaw, l0: f64, l2: f64) -> ContactDriver {
         gap0: 0.0,
         normal: vec![(dof, 1.0)],
         tangential: vec![],
+        tangential_fixed: false,
     };
     let model = ContactModel::new(
         Box::new(DenseFlexibility::new(K).unwrap()),
@@ -54,6 +55,7 @@ fn block(law: InterfaceLaw) -> ContactDriver {
         gap0: 0.0,
         normal: vec![(1, 1.0)],
         tangential: vec![(0, -1.0)],
+        tangential_fixed: false,
     };
     let model = ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap();
     ContactDriver::new(model)
@@ -332,6 +334,7 @@ fn initial_gap_closes_only_under_enough_load() {
         gap0: 0.1,
         normal: vec![(1, 1.0)],
         tangential: vec![(0, -1.0)],
+        tangential_fixed: false,
     };
     let mut d = ContactDriver::new(
         ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap(),
@@ -367,6 +370,7 @@ fn misuse_is_an_error() {
         gap0: 0.0,
         normal: vec![(7, 1.0)],
         tangential: vec![],
+        tangential_fixed: false,
     };
     assert!(ContactModel::new(
         Box::new(DenseFlexibility::new(K.clone()).unwrap()),
@@ -380,6 +384,7 @@ fn misuse_is_an_error() {
         gap0: 0.0,
         normal: vec![(1, 1.0)],
         tangential: vec![],
+        tangential_fixed: false,
     };
     assert!(matches!(
         ContactModel::new(
@@ -458,4 +463,53 @@ fn auto_solver_and_names() {
         assert!(close(r.pairs[0].pressure, 3.0, 1e-8), "{name}");
     }
     assert!(solver::solver_by_name("simplex").is_err());
+}
+
+#[test]
+fn two_coupled_frictional_pairs() {
+    // Two blocks (u_x1, u_y1, u_x2, u_y2) on springs, coupled in x and y.
+    let K = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            6.0, 0.0, -2.0, 0.0, 0.0, 7.0, 0.0, -3.0, -2.0, 0.0, 6.0, 0.0, 0.0, -3.0, 0.0, 7.0,
+        ],
+    );
+    let law = InterfaceLaw {
+        mu: 0.3,
+        a_n: 0.0,
+        a_s: 0.1,
+    };
+    let pair = |ux: usize, uy: usize, length: f64| PairRows {
+        law,
+        length,
+        gap0: 0.0,
+        normal: vec![(uy, 1.0)],
+        tangential: vec![(ux, -1.0)],
+        tangential_fixed: false,
+    };
+    for s in solvers() {
+        let model = ContactModel::new(
+            Box::new(DenseFlexibility::new(K.clone()).unwrap()),
+            vec![pair(0, 1, 0.5), pair(2, 3, 1.5)],
+        )
+        .unwrap();
+        let mut d = ContactDriver::new(model);
+        let r = d
+            .step(&load(&[1.0, -2.0, -0.2, -1.0]), s.as_ref(), None)
+            .unwrap();
+        for p in &r.pairs {
+            assert!(
+                p.shear.abs() <= law.a_s + law.mu * p.pressure + 1e-12,
+                "{p:?}"
+            );
+        }
+        // Equilibrium: K u = F + C tau.
+        let mut f = DVector::from_vec(vec![1.0, -2.0, -0.2, -1.0]);
+        for (k, (ux, uy, l)) in [(0, 1, 0.5), (2, 3, 1.5)].into_iter().enumerate() {
+            f[uy] += l * r.pairs[k].pressure;
+            f[ux] -= l * r.pairs[k].shear;
+        }
+        assert!((&K * &d.u - f).amax() < 1e-12, "{}", s.name());
+    }
 }
