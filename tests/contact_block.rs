@@ -321,3 +321,97 @@ fn normal_adhesion_debonds_for_good() {
     }
     assert_eq!(r.summary.steps[1].lcp.as_ref().unwrap().solves, 2);
 }
+
+#[test]
+fn rigid_motion_of_the_foundation() {
+    // Top held at u_y = 0, foundation pushed up by 0.01 in two steps:
+    // uniform compression 25 * u (E = 100 over the height 4).
+    let text = block_scene(11, 0.0, "", "solver = \"auto\"")
+        .replace(
+            "[[body.load]]\nedge = \"top\"\npressure = 1.0\n",
+            "[[body.bc]]\nedge = \"top\"\nuy = 0.0\n",
+        )
+        + "\n[[step]]\nfactor = 1.0\n[[step.move]]\nbody = \"foundation\"\ndisplacement = [0.0, 0.004]\n\
+           [[step]]\nfactor = 1.0\n[[step.move]]\nbody = \"foundation\"\ndisplacement = [0.0, 0.006]\n";
+    let r = solve(&text, None);
+    assert!(r.summary.effects.rigid_motion);
+    for (k, p) in [0.1, 0.25].iter().enumerate() {
+        for rec in &r.pairs[k][0] {
+            assert!(
+                (rec.pressure - p).abs() < 1e-9,
+                "step {}: {}",
+                k + 1,
+                rec.pressure
+            );
+        }
+    }
+}
+
+#[test]
+fn non_matching_deformable_bodies() {
+    // A 4 x 4 block (11 x 11 nodes) on a 4 x 1 deformable base (16 x 5
+    // nodes), frictionless, same material: node-to-projected-point pairs on
+    // the finer side. The exact state is a uniform pressure 1.0.
+    let text = format!(
+        r#"
+[analysis]
+plane = "plane_stress"
+
+[[body]]
+name = "base"
+material = {{ E = {E}, nu = {NU} }}
+geometry = {{ shape = "rectangle", origin = [0.0, 0.0], width = 4.0, height = 1.0, nx = 16, ny = 5 }}
+[[body.bc]]
+edge = "bottom"
+uy = 0.0
+[[body.bc]]
+edge = "left"
+ux = 0.0
+
+[[body]]
+name = "block"
+material = {{ E = {E}, nu = {NU} }}
+geometry = {{ shape = "rectangle", origin = [0.0, 1.0], width = 4.0, height = 4.0, nx = 11, ny = 11 }}
+[[body.bc]]
+edge = "left"
+ux = 0.0
+[[body.load]]
+edge = "top"
+pressure = 1.0
+
+[[interface]]
+name = "joint"
+body1 = "base"
+edge1 = "top"
+body2 = "block"
+edge2 = "bottom"
+"#
+    );
+    let r = solve(&text, None);
+    let recs = &r.pairs[0][0];
+    assert_eq!(recs.len(), 16, "pairs on the finer side (the base's top)");
+    let ep = recs
+        .iter()
+        .map(|p| (p.pressure - 1.0).abs())
+        .fold(0.0, f64::max);
+    let total = r.summary.steps[0].normal_force[0];
+    println!(
+        "non-matching: {} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {:.3e}",
+        recs.len(),
+        (total - 4.0).abs()
+    );
+    assert!((total - 4.0).abs() < 1e-9);
+    // Not exact: the master's shape functions are integrated with the
+    // slave's tributary points, not with the master's own cell-edge rule, so
+    // a uniform pressure is not exactly its traction load on the master
+    // (about 2.7 % at the ends, 1 % inside). A mortar-type integration on
+    // the master would make this exact.
+    assert!(ep < 3e-2, "pressure error {ep}");
+}
+
+#[test]
+fn block_frictionless_31() {
+    check_frictionless(31, 0.0);
+    check_frictionless(31, 0.2);
+    check_frictionless(31, 0.4);
+}

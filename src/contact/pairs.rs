@@ -83,11 +83,16 @@ struct Tributary {
     points: Vec<(Point, f64, u32)>, // (x, weight, cell point index)
 }
 
+/// The tributary points of every node on the edge. A piece of the edge
+/// whose Voronoi cell belongs to a node off the edge (irregular nodes near the
+/// boundary) goes to the nearest node on the edge: on the edge only the edge
+/// nodes' boundary trace is non-zero, so such a node would repeat another
+/// pair's motion, and its piece must not be lost from the integration.
 fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)> {
     let segs = body.domain.segments();
-    let mut out = Vec::new();
+    let on_edge = body.boundary.nodes_on_edge(&body.domain, edge);
+    let mut by_node: std::collections::BTreeMap<u32, Tributary> = Default::default();
     for (i, c) in body.cells.cells.iter().enumerate() {
-        let mut t = Tributary { points: Vec::new() };
         for e in &c.edges {
             let Some(s) = e.segment else { continue };
             if segs[s as usize].edge != edge {
@@ -99,16 +104,26 @@ fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)> {
             if l == 0.0 {
                 continue;
             }
+            let owner = if on_edge.contains(&(i as u32)) {
+                i as u32
+            } else {
+                let pm = body.cells.points[e.m as usize];
+                let d = |k: &u32| crate::geometry::body::dist(body.nodes[*k as usize], pm);
+                match on_edge.iter().min_by(|a, b| d(a).total_cmp(&d(b))) {
+                    Some(&k) => k,
+                    None => continue,
+                }
+            };
+            let t = by_node
+                .entry(owner)
+                .or_insert(Tributary { points: Vec::new() });
             for (pid, w) in [(e.a, 1.0), (e.m, 2.0), (e.b, 1.0)] {
                 t.points
                     .push((body.cells.points[pid as usize], 0.25 * l * w, pid));
             }
         }
-        if !t.points.is_empty() {
-            out.push((i as u32, t));
-        }
     }
-    out
+    by_node.into_iter().collect()
 }
 
 /// The closest point of the named edge to `x`: (segment, t, point, outward
