@@ -280,6 +280,7 @@ fn alpha_sd_independence() {
     println!("alpha_sd 1e-5 vs 1e-8: {ab:.2e}; 1e-5 vs 1e-10: {ac:.2e} (tractions ~1)");
     assert!(a.summary.effects.suspended_regularisation);
     assert!(ab < 1e-6, "1e-5 vs 1e-8 changed tractions by {ab}");
+    assert!(ac < 1e-6, "1e-5 vs 1e-10 changed tractions by {ac}");
 }
 
 #[test]

@@ -148,6 +148,22 @@ impl CondensedFlexibility {
         Ok(Self { layout, S_inv })
     }
 
+    /// Wraps a given symmetric `S^-1` (e.g. with rigid-body modes removed,
+    /// see `step::ContactModel::with_rigid_modes`).
+    pub fn from_inverse(forms: Vec<PairForm>, S_inv: &DMatrix<f64>) -> Result<Self, ContactError> {
+        let layout = Layout::from_forms(forms);
+        let n = layout.components();
+        if S_inv.shape() != (n, n) || S_inv.iter().any(|v| !v.is_finite()) {
+            return Err(ContactError::InvalidInput(
+                "S^-1 has the wrong size or non-finite entries".into(),
+            ));
+        }
+        Ok(Self {
+            layout,
+            S_inv: (S_inv + S_inv.transpose()) * 0.5,
+        })
+    }
+
     /// The layout of components and rows.
     pub fn layout(&self) -> &Layout {
         &self.layout
@@ -169,6 +185,9 @@ pub struct CondensedLcp {
     pub free_gap: DVector<f64>,
     /// Whether `M'` is symmetric (every pair frictionless).
     pub symmetric: bool,
+    /// A force offset `f0` added to the pair forces, `f = S^-1 (M_g delta -
+    /// free_gap) + f0` (non-zero when free rigid-body modes are removed).
+    pub force_offset: DVector<f64>,
 }
 
 /// The stacked block-diagonal `M_c` (rows x components) and `M_g`
@@ -235,6 +254,18 @@ pub fn condense(
     pairs: &[PairInput],
     GKinvF: &DVector<f64>,
 ) -> Result<CondensedLcp, ContactError> {
+    let zero = DVector::zeros(GKinvF.len());
+    condense_with_offset(flex, pairs, GKinvF, &zero)
+}
+
+/// As [`condense`] with a force offset `f0` (see [`CondensedLcp::force_offset`]):
+/// `q' += M_c f0`.
+pub fn condense_with_offset(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    GKinvF: &DVector<f64>,
+    force_offset: &DVector<f64>,
+) -> Result<CondensedLcp, ContactError> {
     check_pairs(flex, pairs)?;
     let layout = flex.layout();
     if GKinvF.len() != layout.components() {
@@ -254,7 +285,12 @@ pub fn condense(
     }
     let McSinv = &Mc * flex.S_inv();
     let M = &McSinv * &Mg; // Eq. 4.27, rows scaled by L
-    let q = base - &McSinv * &free_gap;
+    if force_offset.len() != layout.components() {
+        return Err(ContactError::InvalidInput(
+            "force offset has the wrong size".into(),
+        ));
+    }
+    let q = base - &McSinv * &free_gap + &Mc * force_offset;
     let symmetric = pairs.iter().all(|p| p.law.mu == 0.0);
     let M = if symmetric {
         (&M + M.transpose()) * 0.5
@@ -265,6 +301,7 @@ pub fn condense(
         lcp: Lcp::new(M, q)?,
         free_gap,
         symmetric,
+        force_offset: force_offset.clone(),
     })
 }
 
@@ -319,7 +356,7 @@ pub fn recover(
     // Clip round-off negatives: delta >= 0 is part of the law.
     let delta = solution.z.map(|v| v.max(0.0));
     let gap = &Mg * &delta;
-    let force = flex.S_inv() * (&gap - &condensed.free_gap);
+    let force = flex.S_inv() * (&gap - &condensed.free_gap) + &condensed.force_offset;
     let mut tau = force.clone();
     for (p, pair) in pairs.iter().enumerate() {
         let c0 = layout.comp_offset[p];

@@ -5,15 +5,19 @@
 //! every interface, compute `K^-1 G^T` and `S` once, then per load step solve
 //! the condensed LCP (with the debonding loop) and write the outputs.
 //!
-//! Suspended bodies (supports that leave a rigid-body mode free) get the
+//! Suspended bodies (supports that leave rigid-body modes `R` free) get the
 //! Eq. 4.20 regularisation `alpha_sd E A_j` on node `j`'s diagonal (the
 //! nodal shape functions are Kronecker deltas, so `N_j^T N_j` at node `j` is
-//! the identity on its two unknowns). Its effect is then removed: the step is
-//! repeated with the spring forces `alpha_sd E A u` of the previous pass
-//! added to the load, a fixed point of `K_sd u = F + C tau + alpha D u`,
-//! i.e. of `K u = F + C tau`. The contact holds the free mode, so this
-//! converges at the rate `alpha_sd E A / contact stiffness`, in two or three
-//! passes to round-off, and the results do not depend on `alpha_sd`.
+//! the identity on its two unknowns), which makes `K_sd` factorisable. The
+//! free modes are then removed exactly (`ContactModel::with_rigid_modes`):
+//! the body's flexibility only ever sees loads balanced against `R`, the
+//! contact must balance the rest (`R^T (F + C tau) = 0`), and the modes'
+//! amplitude comes from the closed pairs. What remains of `alpha_sd` is an
+//! `O(alpha_sd)` softening of the elastic part; the step is repeated with
+//! the spring forces `alpha_sd E A u_perp` of the previous pass added to the
+//! load, a fixed point of `K u = F + C tau`, which converges at the rate
+//! `alpha_sd E A / E` in a few passes. The results agree to round-off for
+//! every `alpha_sd` in the paper's range 1e-5 .. 1e-10.
 #![allow(non_snake_case)]
 
 use std::path::Path;
@@ -47,13 +51,23 @@ pub const MAX_SD_PASSES: usize = 8;
 pub const SD_RTOL: f64 = 1e-9;
 
 /// A body's factorisation as a [`Flexibility`] (fixed unknowns give zero).
-struct BodyFlex(Rc<FactorizedStiffness>);
+/// For a suspended body, `proj = (R, D R (R^T D R)^-1)` makes it
+/// `F_perp = K_sd^-1 (I - D R (R^T D R)^-1 R^T)` (see
+/// `ContactModel::with_rigid_modes`).
+struct BodyFlex(
+    Rc<FactorizedStiffness>,
+    Option<(DMatrix<f64>, DMatrix<f64>)>,
+);
 
 impl Flexibility for BodyFlex {
     fn ndof(&self) -> usize {
         self.0.ndof()
     }
     fn solve_in_place(&self, rhs: &mut DMatrix<f64>) {
+        if let Some((R, DRW)) = &self.1 {
+            let rt = R.transpose() * &*rhs;
+            *rhs -= DRW * rt;
+        }
         let (n, m) = rhs.shape();
         let mut x = faer::Mat::<f64>::from_fn(n, m, |i, j| rhs[(i, j)]);
         self.0.solve_in_place(x.as_mut());
@@ -61,6 +75,13 @@ impl Flexibility for BodyFlex {
             for i in 0..n {
                 rhs[(i, j)] = x[(i, j)];
             }
+        }
+        if let Some((R, DRW)) = &self.1 {
+            // Exactly, R^T D u = 0. The solve's round-off error, amplified
+            // by cond(K_sd) ~ 1 / alpha_sd, lies along the soft modes R:
+            // project it out.
+            let c = DRW.transpose() * &*rhs;
+            *rhs -= R * c;
         }
     }
 }
@@ -229,15 +250,55 @@ fn rigid_domain(r: &RigidSpec) -> Result<Domain, Error> {
     )
 }
 
-/// Whether the supports leave a rigid-body mode free: no `u_x` fixed, no
-/// `u_y` fixed, or fewer than two constrained nodes.
-fn is_suspended(fixed: &[bool]) -> bool {
-    let fx = (0..fixed.len() / 2).any(|i| fixed[2 * i]);
-    let fy = (0..fixed.len() / 2).any(|i| fixed[2 * i + 1]);
-    let nodes = (0..fixed.len() / 2)
-        .filter(|&i| fixed[2 * i] || fixed[2 * i + 1])
-        .count();
-    !(fx && fy && nodes >= 2)
+/// Relative size below which a rigid-body mode counts as untouched by the
+/// supports.
+pub const RIGID_MODE_RTOL: f64 = 1e-10;
+
+/// The rigid-body modes (translations and the rotation about the centroid)
+/// that the supports leave free: columns over the body's unknowns, zero on
+/// the supported ones, orthonormal.
+fn free_rigid_modes(nodes: &[[f64; 2]], fixed: &[bool]) -> DMatrix<f64> {
+    let n = nodes.len();
+    let c = nodes
+        .iter()
+        .fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
+    let c = [c[0] / n as f64, c[1] / n as f64];
+    let mut C = DMatrix::zeros(2 * n, 3);
+    for (j, p) in nodes.iter().enumerate() {
+        C[(2 * j, 0)] = 1.0;
+        C[(2 * j + 1, 1)] = 1.0;
+        C[(2 * j, 2)] = -(p[1] - c[1]);
+        C[(2 * j + 1, 2)] = p[0] - c[0];
+    }
+    // Null space of the modes restricted to the supported unknowns.
+    let mut A = DMatrix::<f64>::zeros(3, 3);
+    for d in 0..2 * n {
+        if fixed[d] {
+            let r = C.row(d);
+            A += r.transpose() * r;
+        }
+    }
+    let scale = (0..3)
+        .map(|k| C.column(k).norm_squared())
+        .fold(0.0, f64::max);
+    let eig = A.symmetric_eigen();
+    let mut cols = Vec::new();
+    for k in 0..3 {
+        if eig.eigenvalues[k] <= RIGID_MODE_RTOL * scale {
+            cols.push(&C * eig.eigenvectors.column(k));
+        }
+    }
+    let mut R = DMatrix::zeros(2 * n, cols.len());
+    for (k, v) in cols.iter().enumerate() {
+        let mut v = v.clone();
+        for d in 0..2 * n {
+            if fixed[d] {
+                v[d] = 0.0;
+            }
+        }
+        R.set_column(k, &v.normalize());
+    }
+    R
 }
 
 fn body_index(scene: &Scene, name: &str) -> Option<usize> {
@@ -277,12 +338,16 @@ pub fn solve_with_alpha(
     let mut facs = Vec::new();
     let mut sd_diag: Vec<f64> = Vec::new();
     let mut any_sd = false;
+    let mut projections = Vec::new();
+    let mut modes = Vec::new();
     for b in &built {
         offsets.push(ndof);
         ndof += b.model.ndof();
         let mut k = b.model.stiffness();
         let mut diag = vec![0.0; b.model.ndof()];
-        if is_suspended(&b.fixed) {
+        let R = free_rigid_modes(&b.model.nodes, &b.fixed);
+        let suspended = R.ncols() > 0;
+        if suspended {
             any_sd = true;
             for (j, c) in b.model.cells.cells.iter().enumerate() {
                 let v = alpha * b.model.material.E * c.area;
@@ -297,6 +362,17 @@ pub fn solve_with_alpha(
                 }
             }
         }
+        if suspended {
+            let D = DVector::from_column_slice(&diag);
+            let DR = DMatrix::from_fn(R.nrows(), R.ncols(), |i, j| D[i] * R[(i, j)]);
+            let W = (R.transpose() * &DR)
+                .try_inverse()
+                .ok_or_else(|| Error::numerical("R^T D R is singular"))?;
+            projections.push(Some((R.clone(), DR * W)));
+        } else {
+            projections.push(None);
+        }
+        modes.push(R);
         sd_diag.extend(diag);
         facs.push(Rc::new(FactorizedStiffness::new(k, b.fixed.clone())?));
     }
@@ -365,10 +441,26 @@ pub fn solve_with_alpha(
     let rows: Vec<_> = ifaces.iter().flatten().map(|p| p.rows.clone()).collect();
     let flex = BlockFlexibility::new(
         facs.iter()
-            .map(|f| Box::new(BodyFlex(f.clone())) as Box<dyn Flexibility>)
+            .zip(&projections)
+            .map(|(f, p)| Box::new(BodyFlex(f.clone(), p.clone())) as Box<dyn Flexibility>)
             .collect(),
     );
-    let model = ContactModel::new(Box::new(flex), rows)
+    // The free rigid-body modes of all bodies, as global columns.
+    let r_total: usize = modes.iter().map(|m| m.ncols()).sum();
+    let mut R_global = DMatrix::zeros(ndof, r_total);
+    let mut col = 0;
+    for (i, m) in modes.iter().enumerate() {
+        R_global
+            .view_mut((offsets[i], col), (m.nrows(), m.ncols()))
+            .copy_from(m);
+        col += m.ncols();
+    }
+    let body_flex: Vec<BodyFlex> = facs
+        .iter()
+        .zip(&projections)
+        .map(|(f, p)| BodyFlex(f.clone(), p.clone()))
+        .collect();
+    let model = ContactModel::with_rigid_modes(Box::new(flex), rows, Some(R_global))
         .map_err(|e| Error::numerical(format!("contact condensation: {e}")))?;
     times.condensation = t.elapsed().as_secs_f64();
     let layout_rows = model.lcp_rows();
@@ -435,10 +527,30 @@ pub fn solve_with_alpha(
                 let o = offsets[i];
                 let fb: Vec<f64> = (0..b.f.len()).map(|d| df * b.f[d] + extra[o + d]).collect();
                 let up: Vec<f64> = b.u_prescribed.iter().map(|v| df * v).collect();
-                let ub = facs[i].solve(&fb, &up);
-                for d in 0..fb.len() {
-                    force[o + d] = fb[d];
-                    free[o + d] = ub[d];
+                if projections[i].is_some() {
+                    // Unbalanced load of a suspended body: b = f - K u_p on
+                    // the free unknowns, response F_perp b + u_p.
+                    let kup = facs[i].stiffness().mul_vec(&up);
+                    let mut bcol = DMatrix::from_fn(fb.len(), 1, |d, _| {
+                        if b.fixed[d] {
+                            0.0
+                        } else {
+                            fb[d] - kup[d]
+                        }
+                    });
+                    for d in 0..fb.len() {
+                        force[o + d] = bcol[(d, 0)];
+                    }
+                    body_flex[i].solve_in_place(&mut bcol);
+                    for d in 0..fb.len() {
+                        free[o + d] = if b.fixed[d] { up[d] } else { bcol[(d, 0)] };
+                    }
+                } else {
+                    let ub = facs[i].solve(&fb, &up);
+                    for d in 0..fb.len() {
+                        force[o + d] = fb[d];
+                        free[o + d] = ub[d];
+                    }
                 }
             }
             let load = StepLoad {
@@ -459,7 +571,19 @@ pub fn solve_with_alpha(
             if done || passes >= MAX_SD_PASSES {
                 break r;
             }
-            extra = sd.component_mul(&r.u_increment);
+            // Spring forces of the elastic part only: the free rigid-body
+            // motion R c is exact and loads no spring (K R = 0).
+            let mut u_perp = r.u_increment.clone();
+            for (i, p) in projections.iter().enumerate() {
+                if let Some((R, DRW)) = p {
+                    let o = offsets[i];
+                    let n_b = R.nrows();
+                    let ub = u_perp.rows(o, n_b).clone_owned();
+                    let c = DRW.transpose() * &ub;
+                    u_perp.rows_mut(o, n_b).copy_from(&(ub - R * c));
+                }
+            }
+            extra = sd.component_mul(&u_perp);
             last_u = Some(r.u_increment.clone());
             driver.restore(start.clone());
         };

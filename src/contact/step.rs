@@ -124,6 +124,9 @@ pub struct ContactModel {
     /// `K^-1 G^T`, one column per emitted component.
     KinvGt: DMatrix<f64>,
     condensed: Option<CondensedFlexibility>,
+    /// Free rigid-body modes removed exactly: `(R, H = S_perp^-1 G R, Y^-1)`
+    /// with `Y = R^T G^T S_perp^-1 G R` (see [`ContactModel::with_rigid_modes`]).
+    rigid: Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)>,
     /// Seconds spent computing `K^-1 G^T` and `S`.
     pub setup_seconds: f64,
 }
@@ -132,6 +135,30 @@ impl ContactModel {
     /// Builds `G` with only the rows the laws call for, `K^-1 G^T` by one
     /// multi-right-hand-side solve and `S = G K^-1 G^T`.
     pub fn new(flex: Box<dyn Flexibility>, pairs: Vec<PairRows>) -> Result<Self, ContactError> {
+        Self::with_rigid_modes(flex, pairs, None)
+    }
+
+    /// As [`ContactModel::new`] for bodies whose supports leave rigid-body
+    /// modes `R` (columns over the unknowns, zero on supported ones) free,
+    /// held only by the contact. `flex` must then apply
+    /// `F_perp = K_sd^-1 (I - D R (R^T D R)^-1 R^T)`, a flexibility that sees
+    /// only loads balanced against `R` (`K_sd` the regularised stiffness of
+    /// Eq. 4.20, `D` its regularising diagonal); the loads handed to
+    /// [`ContactDriver::step`] must be the unbalanced ones, and
+    /// `free_response` their `F_perp` response.
+    ///
+    /// The modes are then removed exactly: with `S_perp = G F_perp G^T`,
+    /// `H = S_perp^-1 G R` and `Y = (G R)^T H`, the condensed stiffness is
+    /// `S^-1 = S_perp^-1 - H Y^-1 H^T`, the pair forces get the offset
+    /// `f0 = -H Y^-1 R^T F` (the contact balances the load: `R^T (F + C tau)
+    /// = 0`), and the modes' amplitude is
+    /// `c = Y^-1 (H^T (gap - free gap) + R^T F)`. None of this divides by
+    /// `alpha_sd`, so the round-off does not grow as it shrinks.
+    pub fn with_rigid_modes(
+        flex: Box<dyn Flexibility>,
+        pairs: Vec<PairRows>,
+        rigid_modes: Option<DMatrix<f64>>,
+    ) -> Result<Self, ContactError> {
         let started = Instant::now();
         let n = flex.ndof();
         for (p, pr) in pairs.iter().enumerate() {
@@ -201,10 +228,36 @@ impl ContactModel {
             (Gt0, KinvGt0, S0)
         };
         tangential_dropped.sort_unstable();
-        let condensed = if !pairs.is_empty() {
-            Some(CondensedFlexibility::with_forms(forms, &S)?)
-        } else {
-            None
+        let mut rigid = None;
+        let condensed = match (&rigid_modes, pairs.is_empty()) {
+            (_, true) => None,
+            (None, false) => Some(CondensedFlexibility::with_forms(forms, &S)?),
+            (Some(R), false) if R.ncols() == 0 => {
+                Some(CondensedFlexibility::with_forms(forms, &S)?)
+            }
+            (Some(R), false) => {
+                if R.nrows() != n {
+                    return Err(ContactError::InvalidInput(
+                        "R has the wrong number of rows".into(),
+                    ));
+                }
+                let perp = CondensedFlexibility::with_forms(forms.clone(), &S)?;
+                let GR = Gt.transpose() * R;
+                let H = perp.S_inv() * &GR;
+                let Y = GR.transpose() * &H;
+                let Yinv = Cholesky::new((&Y + Y.transpose()) * 0.5)
+                    .ok_or_else(|| {
+                        ContactError::Singular(
+                            "the contact pairs do not hold the free rigid-body modes of a \
+                             suspended body"
+                                .into(),
+                        )
+                    })?
+                    .inverse();
+                let S_inv = perp.S_inv() - &H * &Yinv * H.transpose();
+                rigid = Some((R.clone(), H, Yinv));
+                Some(CondensedFlexibility::from_inverse(forms, &S_inv)?)
+            }
         };
         Ok(Self {
             flex,
@@ -213,6 +266,7 @@ impl ContactModel {
             Gt,
             KinvGt,
             condensed,
+            rigid,
             setup_seconds: started.elapsed().as_secs_f64(),
         })
     }
@@ -450,6 +504,16 @@ impl ContactDriver {
         };
         let layout = cflex.layout().clone();
         let GKinvF = self.model.Gt.transpose() * &KinvF; // G K^-1 F
+                                                         // Rigid-body modes held only by the contact: f0 = -H Y^-1 R^T F.
+        let RtF = self
+            .model
+            .rigid
+            .as_ref()
+            .map(|(R, _, _)| R.transpose() * &load.force);
+        let f0 = match (&self.model.rigid, &RtF) {
+            (Some((_, H, Yinv)), Some(rtf)) => -(H * (Yinv * rtf)),
+            _ => DVector::zeros(layout.components()),
+        };
         let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
         let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
         let mut pivots = 0;
@@ -469,7 +533,7 @@ impl ContactDriver {
                     tau_t: [r.pressure, r.shear],
                 });
             }
-            let cond = condense::condense(cflex, &inputs, &GKinvF)?;
+            let cond = condense::condense_with_offset(cflex, &inputs, &GKinvF, &f0)?;
             let sol = condense::solve(cflex, &inputs, &cond, solver)?;
             solves += 1;
             pivots += sol.solution.pivots;
@@ -503,7 +567,11 @@ impl ContactDriver {
             _ => None,
         };
 
-        let u_inc = &KinvF + &self.model.KinvGt * &solve.force;
+        let mut u_inc = &KinvF + &self.model.KinvGt * &solve.force;
+        if let (Some((R, H, Yinv)), Some(rtf)) = (&self.model.rigid, &RtF) {
+            let c = Yinv * (H.transpose() * (&solve.gap - &cond.free_gap) + rtf);
+            u_inc += R * c;
+        }
         let d_scale = displacement_scale(&cond.free_gap, &solve.gap);
         let mut t_scale = f64::MIN_POSITIVE;
         let mut new_results = Vec::with_capacity(np);
