@@ -1,1 +1,94 @@
-fn main() {}
+//! Stage timings and peak memory of the elasticity pipeline on a unit square
+//! with a regular grid (left edge clamped, uniform traction on the right).
+//!
+//! `cargo bench --bench elastic_stages` runs 10^3, 10^4, 10^5 nodes, each
+//! size in its own process (so that VmHWM is that size's peak);
+//! `cargo bench --bench elastic_stages -- 1000000` runs the given sizes;
+//! `ELASTIC_ORDER=nd` uses the geometric nested dissection ordering instead
+//! of faer's AMD.
+use lcrpim::geometry::voronoi::Cells;
+use lcrpim::geometry::{nodes, BoundaryMap};
+use lcrpim::mechanics::{FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness};
+use lcrpim::rpim::{RpimParams, ShapeFunctions};
+use std::time::Instant;
+
+fn vm_hwm_mb() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    s.lines()
+        .find(|l| l.starts_with("VmHWM:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse::<f64>().ok())
+        .map(|kb| kb / 1024.0)
+        .unwrap_or(f64::NAN)
+}
+
+fn one(n_target: usize) {
+    let m = (n_target as f64).sqrt().round() as usize;
+    let t = Instant::now();
+    let (d, s) = nodes::rectangle(0.0, 0.0, 1.0, 1.0, m, m).unwrap();
+    let map = BoundaryMap::new(&d, &s.points);
+    let t_nodes = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let cells = Cells::build(&d, &s.points).unwrap();
+    cells.sanity_check(&d).unwrap();
+    let t_cells = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let sf = ShapeFunctions::new(&d, &s.points, &map, RpimParams::default()).unwrap();
+    let st = SmoothedStrains::new(&cells, &sf).unwrap();
+    let t_shape = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let k = Stiffness::assemble(&st, &Material { E: 100.0, nu: 0.3 }, PlaneMode::PlaneStress);
+    let mut f = LoadVector::zeros(s.points.len());
+    f.add_traction(&d, &cells, &st.point_values, d.edge_id("right").unwrap(), &|_, _| [1.0, 0.0]);
+    let t_asm = t.elapsed().as_secs_f64();
+    let nnz = k.nnz();
+    let mut fixed = vec![false; k.ndof];
+    for i in map.nodes_on_edge(&d, d.edge_id("left").unwrap()) {
+        fixed[2 * i as usize] = true;
+        fixed[2 * i as usize + 1] = true;
+    }
+    let t = Instant::now();
+    let order = match std::env::var("ELASTIC_ORDER").as_deref() {
+        Ok("nd") => Some(lcrpim::mechanics::ordering::nested_dissection(&k, &s.points)),
+        _ => None,
+    };
+    let fk = FactorizedStiffness::with_ordering(k, fixed, order).unwrap();
+    let t_fact = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let u = fk.solve(&f.f, &vec![0.0; fk.ndof()]);
+    let t_solve = t.elapsed().as_secs_f64();
+    let total = t_nodes + t_cells + t_shape + t_asm + t_fact + t_solve;
+    println!(
+        "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {:.0} | {:.3e} |",
+        s.points.len(),
+        t_nodes,
+        t_cells,
+        t_shape,
+        t_asm,
+        t_fact,
+        t_solve,
+        total,
+        nnz,
+        fk.factor_nnz(),
+        vm_hwm_mb(),
+        u.iter().fold(0.0f64, |a, b| a.max(b.abs()))
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    if let Some(n) = std::env::var("ELASTIC_STAGES_CHILD").ok().and_then(|v| v.parse().ok()) {
+        one(n);
+        return;
+    }
+    let sizes: Vec<usize> = if args.is_empty() { vec![1_000, 10_000, 100_000] } else { args.iter().filter_map(|a| a.parse().ok()).collect() };
+    println!("| nodes | nodes [s] | cells [s] | shape fns + Eq. 2.11 [s] | assembly [s] | factorisation [s] | solve [s] | total [s] | nnz(K upper) | nnz(L) | VmHWM [MB] | max abs u |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let exe = std::env::current_exe().unwrap();
+    for n in sizes {
+        let st = std::process::Command::new(&exe).env("ELASTIC_STAGES_CHILD", n.to_string()).status().unwrap();
+        if !st.success() {
+            println!("| {n} | failed: {st} |");
+        }
+    }
+}

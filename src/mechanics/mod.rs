@@ -1,6 +1,7 @@
 //! Mechanics: material law, smoothed strains, sparse assembly and solve.
 pub mod assembly;
 pub mod material;
+pub mod ordering;
 pub mod smoothing;
 pub mod solve;
 

@@ -9,18 +9,33 @@
 
 use super::assembly::Stiffness;
 use crate::error::Error;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Side};
+use std::sync::Arc;
 
 /// A factorised stiffness with its fixed degrees of freedom.
 #[derive(Debug, Clone)]
 pub struct FactorizedStiffness {
     k: Stiffness,
     fixed: Vec<bool>,
-    symbolic: SymbolicLlt<usize>,
-    llt: Llt<usize, f64>,
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    l_values: Vec<f64>,
+}
+
+fn numeric(symbolic: &SymbolicCholesky<usize>, a: &SparseColMat<usize, f64>) -> Result<Vec<f64>, Error> {
+    let par = faer::get_global_parallelism();
+    let mut l = vec![0.0; symbolic.len_val()];
+    let mut mem = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+    symbolic
+        .factorize_numeric_llt(&mut l, a.as_ref(), Side::Upper, Default::default(), par, MemStack::new(&mut mem), Default::default())
+        .map_err(|e| {
+            Error::numerical(format!(
+                "Cholesky failed ({e:?}): the stiffness is not positive definite; is the body free to move (add supports)?"
+            ))
+        })?;
+    Ok(l)
 }
 
 fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
@@ -40,19 +55,42 @@ fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
 impl FactorizedStiffness {
     /// Factorises `k` with the degrees of freedom flagged in `fixed` held.
     pub fn new(k: Stiffness, fixed: Vec<bool>) -> Result<Self, Error> {
+        Self::with_ordering(k, fixed, None)
+    }
+
+    /// Like [`FactorizedStiffness::new`] with a fill-reducing ordering of the
+    /// dofs (`order[new] = old`, e.g. [`super::ordering::nested_dissection`]);
+    /// `None` uses faer's AMD.
+    pub fn with_ordering(k: Stiffness, fixed: Vec<bool>, order: Option<Vec<usize>>) -> Result<Self, Error> {
         if fixed.len() != k.ndof {
             return Err(Error::numerical("fixed mask length differs from the number of dofs"));
         }
         let a = reduced(&k, &fixed);
-        let symbolic = SymbolicLlt::try_new(a.symbolic(), Side::Upper)
+        let inv: Option<Vec<usize>> = order.as_ref().map(|o| {
+            let mut inv = vec![0; o.len()];
+            for (new, &old) in o.iter().enumerate() {
+                inv[old] = new;
+            }
+            inv
+        });
+        let ord = match (&order, &inv) {
+            (Some(o), Some(i)) => {
+                if o.len() != k.ndof {
+                    return Err(Error::numerical("ordering length differs from the number of dofs"));
+                }
+                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, k.ndof))
+            }
+            _ => SymmetricOrdering::Amd,
+        };
+        let symbolic = factorize_symbolic_cholesky(a.symbolic(), Side::Upper, ord, Default::default())
             .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
-        let llt = Llt::try_new_with_symbolic(symbolic.clone(), a.as_ref(), Side::Upper).map_err(|e| {
-            Error::numerical(format!(
-                "Cholesky failed ({e:?}): the stiffness is not positive definite; \
-                 is the body free to move (add supports)?"
-            ))
-        })?;
-        Ok(Self { k, fixed, symbolic, llt })
+        let l_values = numeric(&symbolic, &a)?;
+        Ok(Self { k, fixed, symbolic: Arc::new(symbolic), l_values })
+    }
+
+    /// Number of nonzeros of the Cholesky factor.
+    pub fn factor_nnz(&self) -> usize {
+        self.l_values.len()
     }
 
     /// Refactorises with new values of the same sparsity pattern, reusing the
@@ -62,8 +100,7 @@ impl FactorizedStiffness {
             return Err(Error::numerical("refactor: sparsity pattern changed"));
         }
         let a = reduced(&k, &self.fixed);
-        self.llt = Llt::try_new_with_symbolic(self.symbolic.clone(), a.as_ref(), Side::Upper)
-            .map_err(|e| Error::numerical(format!("Cholesky failed: {e:?}")))?;
+        self.l_values = numeric(&self.symbolic, &a)?;
         self.k = k;
         Ok(())
     }
@@ -95,7 +132,13 @@ impl FactorizedStiffness {
                 }
             }
         }
-        self.llt.solve_in_place(rhs.as_mut());
+        self.solve_raw(rhs);
+    }
+
+    fn solve_raw(&self, rhs: MatMut<'_, f64>) {
+        let par = faer::get_global_parallelism();
+        let mut mem = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(rhs.ncols(), par));
+        LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(Conj::No, rhs, par, MemStack::new(&mut mem));
     }
 
     /// Solves `K U = F` with `U = u_prescribed` on the fixed dofs (other
@@ -107,7 +150,7 @@ impl FactorizedStiffness {
         for i in 0..self.k.ndof {
             b[(i, 0)] = if self.fixed[i] { up[i] } else { f[i] - y[i] };
         }
-        self.llt.solve_in_place(b.as_mut());
+        self.solve_raw(b.as_mut());
         (0..self.k.ndof).map(|i| if self.fixed[i] { up[i] } else { b[(i, 0)] }).collect()
     }
 }

@@ -1,0 +1,82 @@
+//! Geometric nested dissection ordering for the sparse Cholesky.
+//!
+//! faer's default fill-reducing ordering is AMD. For the wide stencils of
+//! RPIM (a node couples to every node within about `2 (alpha_s + 1) d_c`),
+//! ordering by recursive coordinate bisection with the graph separator last
+//! gives less fill on 2D bodies; `docs/elastic-bench.md` has the numbers.
+
+use super::assembly::Stiffness;
+use crate::geometry::Point;
+
+/// Leaf size below which the remaining nodes are ordered as they are.
+const LEAF: usize = 64;
+
+/// Node adjacency of `K` (node level, symmetric, without self loops).
+fn node_graph(k: &Stiffness) -> Vec<Vec<u32>> {
+    let n = k.ndof / 2;
+    let mut adj = vec![Vec::new(); n];
+    for node in 0..n {
+        let c = 2 * node + 1;
+        for p in k.col_ptr[c]..k.col_ptr[c + 1] {
+            let r = k.row_idx[p] / 2;
+            if r != node && k.row_idx[p] % 2 == 0 {
+                adj[node].push(r as u32);
+                adj[r].push(node as u32);
+            }
+        }
+    }
+    adj
+}
+
+fn dissect(ids: &mut Vec<u32>, pts: &[Point], adj: &[Vec<u32>], side: &mut [u8], out: &mut Vec<u32>) {
+    if ids.len() <= LEAF {
+        out.extend_from_slice(ids);
+        return;
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for &i in ids.iter() {
+        for d in 0..2 {
+            lo[d] = lo[d].min(pts[i as usize][d]);
+            hi[d] = hi[d].max(pts[i as usize][d]);
+        }
+    }
+    let axis = if hi[0] - lo[0] >= hi[1] - lo[1] { 0 } else { 1 };
+    let mid = ids.len() / 2;
+    ids.select_nth_unstable_by(mid, |a, b| pts[*a as usize][axis].total_cmp(&pts[*b as usize][axis]));
+    // side: 1 = left, 2 = right, 3 = separator (0 = not in this subproblem)
+    for (k, &i) in ids.iter().enumerate() {
+        side[i as usize] = if k < mid { 1 } else { 2 };
+    }
+    let mut left = Vec::with_capacity(mid);
+    let mut right = Vec::with_capacity(ids.len() - mid);
+    let mut sep = Vec::new();
+    for &i in &ids[mid..] {
+        if adj[i as usize].iter().any(|&j| side[j as usize] == 1) {
+            sep.push(i);
+        } else {
+            right.push(i);
+        }
+    }
+    left.extend_from_slice(&ids[..mid]);
+    for &i in ids.iter() {
+        side[i as usize] = 0;
+    }
+    if sep.len() * 2 > ids.len() {
+        // No useful separator (tiny or degenerate part).
+        out.extend_from_slice(ids);
+        return;
+    }
+    dissect(&mut left, pts, adj, side, out);
+    dissect(&mut right, pts, adj, side, out);
+    out.extend_from_slice(&sep);
+}
+
+/// Fill-reducing ordering of the dofs: `order[new] = old`.
+pub fn nested_dissection(k: &Stiffness, points: &[Point]) -> Vec<usize> {
+    let adj = node_graph(k);
+    let mut ids: Vec<u32> = (0..points.len() as u32).collect();
+    let mut side = vec![0u8; points.len()];
+    let mut out = Vec::with_capacity(points.len());
+    dissect(&mut ids, points, &adj, &mut side, &mut out);
+    out.iter().flat_map(|&i| [2 * i as usize, 2 * i as usize + 1]).collect()
+}
