@@ -6,7 +6,11 @@ use crate::geometry::voronoi::Cells;
 use crate::geometry::{BoundaryMap, Domain, Point};
 use crate::mechanics::{FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness};
 use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
+use crate::mechanics::ordering::nested_dissection;
 use std::time::{Duration, Instant};
+
+/// Node count above which [`BodyModel::factorize`] orders by nested dissection.
+pub const ND_MIN_NODES: usize = 30_000;
 
 /// Wall time of each stage of [`BodyModel::new`].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -119,9 +123,14 @@ impl BodyModel {
         Ok(())
     }
 
-    /// Factorises the stiffness with the given fixed dofs.
+    /// Factorises the stiffness with the given fixed dofs. Bodies with more
+    /// than [`ND_MIN_NODES`] nodes use the geometric nested dissection
+    /// ordering, smaller ones faer's AMD (measured faster on each side, see
+    /// `docs/elastic-bench.md`).
     pub fn factorize(&self, fixed: Vec<bool>) -> Result<FactorizedStiffness, Error> {
-        FactorizedStiffness::new(self.stiffness(), fixed)
+        let k = self.stiffness();
+        let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&k, &self.nodes));
+        FactorizedStiffness::with_ordering(k, fixed, order)
     }
 
     /// Smoothed strains `[exx, eyy, gxy]` per node.

@@ -1,0 +1,76 @@
+//! The factorised stiffness as the contact layer will use it: many
+//! right-hand sides, reuse of the symbolic factorisation, nested dissection.
+mod common;
+use common::*;
+use lcrpim::mechanics::ordering::nested_dissection;
+use lcrpim::mechanics::{FactorizedStiffness, Material, PlaneMode, Stiffness};
+
+#[test]
+fn multi_rhs_refactor_and_orderings_agree() {
+    let (d, s) = rect(15, 8, 0.3, 4);
+    let m = model("r", d, s, PlaneMode::PlaneStrain);
+    let n = m.nodes.len();
+    let mut fixed = vec![false; 2 * n];
+    for k in m.nodes_on_edge("left").unwrap() {
+        fixed[2 * k as usize] = true;
+        fixed[2 * k as usize + 1] = true;
+    }
+    let k = m.stiffness();
+    let amd = FactorizedStiffness::new(k.clone(), fixed.clone()).unwrap();
+    let nd = FactorizedStiffness::with_ordering(k.clone(), fixed.clone(), Some(nested_dissection(&k, &m.nodes))).unwrap();
+    // Three right-hand sides at once.
+    let mut b = faer::Mat::<f64>::zeros(2 * n, 3);
+    for j in 0..3 {
+        for i in 0..2 * n {
+            b[(i, j)] = ((i * 7 + j * 3) % 11) as f64 - 5.0;
+        }
+    }
+    let mut x1 = b.clone();
+    let mut x2 = b.clone();
+    amd.solve_in_place(x1.as_mut());
+    nd.solve_in_place(x2.as_mut());
+    for j in 0..3 {
+        let xj: Vec<f64> = (0..2 * n).map(|i| x1[(i, j)]).collect();
+        let kx = k.mul_vec(&xj);
+        let mut r: f64 = 0.0;
+        let mut sc: f64 = 0.0;
+        for i in 0..2 * n {
+            if fixed[i] {
+                assert_eq!(xj[i], 0.0, "homogeneous condition on fixed dofs");
+            } else {
+                r = r.max((kx[i] - b[(i, j)]).abs());
+                sc = sc.max(b[(i, j)].abs());
+            }
+            assert!((x1[(i, j)] - x2[(i, j)]).abs() <= 1e-9 * (1.0 + x1[(i, j)].abs()));
+        }
+        assert!(r < 1e-10 * sc, "residual {r}");
+    }
+    // Refactor with a stiffer material: same pattern, solution scales by 1/2.
+    let mut f = amd.clone();
+    let k2 = Stiffness::assemble(&m.strains, &Material { E: 2.0 * MAT.E, nu: MAT.nu }, PlaneMode::PlaneStrain);
+    f.refactor(k2).unwrap();
+    let mut x3 = b.clone();
+    f.solve_in_place(x3.as_mut());
+    for i in 0..2 * n {
+        assert!((2.0 * x3[(i, 0)] - x1[(i, 0)]).abs() <= 1e-9 * (1.0 + x1[(i, 0)].abs()));
+    }
+}
+
+#[test]
+fn unsupported_body_is_an_error() {
+    let (d, s) = rect(5, 3, 0.0, 0);
+    let m = model("free", d, s, PlaneMode::PlaneStress);
+    assert!(m.factorize(vec![false; m.ndof()]).is_err());
+}
+
+#[test]
+fn shape_functions_at_contact_points() {
+    // A point on the top edge: only top-edge nodes, partition of unity.
+    let (d, s) = rect(9, 5, 0.2, 1);
+    let m = model("c", d, s, PlaneMode::PlaneStress);
+    let top = m.nodes_on_edge("top").unwrap();
+    let v = m.shape_at([0.77, 1.0]).unwrap();
+    assert!(v.nodes.iter().all(|k| top.contains(k)));
+    assert!((v.n.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    assert!(m.edge("nope").is_err());
+}
