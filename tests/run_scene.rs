@@ -1,0 +1,63 @@
+//! End to end: scene file -> run_scene -> CSV and VTK, for the shipped
+//! example scenes and an L-shaped body read from a node file.
+use lcrpim::run::run_scene;
+use std::path::{Path, PathBuf};
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("lcrpim-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn l_shape_from_node_file_reproduces_linear_field() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = out_dir("ell");
+    let s = run_scene(&root.join("tests/data/l-shape.toml"), &out).unwrap();
+    assert_eq!(s.bodies.len(), 1);
+    let csv = std::fs::read_to_string(out.join("nodes.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("body,node,x,y,ux,uy,sxx,syy,sxy"));
+    let mut worst: f64 = 0.0;
+    let mut rows = 0;
+    for l in lines {
+        let v: Vec<f64> = l.split(',').skip(2).map(|x| x.parse().unwrap()).collect();
+        let (x, y) = (v[0], v[1]);
+        let ux = 0.01 + 0.02 * x - 0.01 * y;
+        let uy = 0.005 * x + 0.03 * y;
+        worst = worst.max((v[2] - ux).abs()).max((v[3] - uy).abs());
+        rows += 1;
+    }
+    assert_eq!(rows, s.bodies[0].nodes);
+    assert!(worst < 1e-10 * 0.07, "patch error {worst:e}");
+    let vtk = std::fs::read_to_string(out.join("ell.vtk")).unwrap();
+    assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
+    assert!(vtk.contains("POLYGONS") && vtk.contains("VECTORS displacement double"));
+    // No temporary files left behind.
+    assert!(std::fs::read_dir(&out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().ends_with(".tmp")));
+}
+
+#[test]
+fn example_scenes_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for name in ["patch-rectangle", "cantilever", "plate-hole", "cylinder"] {
+        let out = out_dir(name);
+        let s = run_scene(&root.join(format!("scenes/{name}.toml")), &out).unwrap_or_else(|e| panic!("{name}: {e}"));
+        for b in &s.bodies {
+            assert!(b.residual < 1e-9, "{name}: residual {}", b.residual);
+            assert!(b.max_displacement.is_finite() && b.max_displacement > 0.0);
+        }
+        assert!(out.join("nodes.csv").exists());
+    }
+}
+
+#[test]
+fn failing_scene_writes_nothing() {
+    let out = out_dir("bad");
+    let dir = std::env::temp_dir().join(format!("lcrpim-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("bad.toml");
+    std::fs::write(&p, "[analysis]\nplane = \"plane_stress\"\n").unwrap();
+    assert!(run_scene(&p, &out).is_err());
+    assert!(!out.join("nodes.csv").exists());
+}
