@@ -27,9 +27,10 @@ const GHOSTS: usize = 64;
 /// Circumcentres of adjacent Delaunay faces closer than this (relative to the
 /// shared edge length) are the same Voronoi vertex (co-circular nodes).
 const WELD_RTOL: f64 = 1e-9;
-/// Clipped output vertices are matched to exact points within this distance,
-/// relative to the cell's size (the clipping crate snaps to ~1e-9 of the
-/// domain size).
+/// Clipped output vertices are matched to the nearest exact point (domain
+/// vertex, circumcentre or Voronoi-edge/boundary crossing) within this
+/// distance, relative to the cell's size (the clipping crate snaps to about
+/// 1e-9 of the input's extent).
 const MATCH_RTOL: f64 = 1e-5;
 /// Relative tolerance of [`Cells::sanity_check`] on the total area.
 pub const AREA_RTOL: f64 = 1e-10;
@@ -268,12 +269,12 @@ impl Cells {
                                 consider(&mut best, tol, dist(q, segs[s as usize].a), VRef::DomainVertex(s));
                                 consider(&mut best, tol, dist(q, segs[s as usize].b), VRef::DomainVertex(next_seg(domain, s)));
                             }
-                            if best.is_none() {
+                            {
                                 for (k, &f) in poly.iter().enumerate() {
                                     consider(&mut best, tol, dist(q, cp[k]), VRef::Face(f));
                                 }
                             }
-                            if best.is_none() {
+                            {
                                 for k in 0..poly.len() {
                                     let (f0, f1) = (poly[k], poly[(k + 1) % poly.len()]);
                                     let (fl, fh) = (f0.min(f1), f0.max(f1));
