@@ -4,11 +4,15 @@
 //! `cargo bench --bench elastic_stages` runs 10^3, 10^4, 10^5 nodes, each
 //! size in its own process (so that VmHWM is that size's peak);
 //! `cargo bench --bench elastic_stages -- 1000000` runs the given sizes;
-//! `ELASTIC_ORDER=nd` uses the geometric nested dissection ordering instead
-//! of faer's AMD.
+//! `ELASTIC_ORDER=amd` or `nd` forces faer's AMD or the geometric nested
+//! dissection ordering (default: `BodyModel::factorize`'s policy, AMD up to
+//! 30 000 nodes and nested dissection above).
+#![allow(clippy::needless_range_loop)]
 use lcrpim::geometry::voronoi::Cells;
 use lcrpim::geometry::{nodes, BoundaryMap};
-use lcrpim::mechanics::{FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness};
+use lcrpim::mechanics::{
+    FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
+};
 use lcrpim::rpim::{RpimParams, ShapeFunctions};
 use std::time::Instant;
 
@@ -39,7 +43,13 @@ fn one(n_target: usize) {
     let t = Instant::now();
     let k = Stiffness::assemble(&st, &Material { E: 100.0, nu: 0.3 }, PlaneMode::PlaneStress);
     let mut f = LoadVector::zeros(s.points.len());
-    f.add_traction(&d, &cells, &st.point_values, d.edge_id("right").unwrap(), &|_, _| [1.0, 0.0]);
+    f.add_traction(
+        &d,
+        &cells,
+        &st.point_values,
+        d.edge_id("right").unwrap(),
+        &|_, _| [1.0, 0.0],
+    );
     let t_asm = t.elapsed().as_secs_f64();
     let nnz = k.nnz();
     let mut fixed = vec![false; k.ndof];
@@ -49,8 +59,13 @@ fn one(n_target: usize) {
     }
     let t = Instant::now();
     let order = match std::env::var("ELASTIC_ORDER").as_deref() {
-        Ok("nd") => Some(lcrpim::mechanics::ordering::nested_dissection(&k, &s.points)),
-        _ => None,
+        Ok("nd") => Some(lcrpim::mechanics::ordering::nested_dissection(
+            &k, &s.points,
+        )),
+        Ok("amd") => None,
+        // The policy of BodyModel::factorize.
+        _ => (s.points.len() > lcrpim::model::ND_MIN_NODES)
+            .then(|| lcrpim::mechanics::ordering::nested_dissection(&k, &s.points)),
     };
     let fk = FactorizedStiffness::with_ordering(k, fixed, order).unwrap();
     let t_fact = t.elapsed().as_secs_f64();
@@ -76,17 +91,30 @@ fn one(n_target: usize) {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
-    if let Some(n) = std::env::var("ELASTIC_STAGES_CHILD").ok().and_then(|v| v.parse().ok()) {
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    if let Some(n) = std::env::var("ELASTIC_STAGES_CHILD")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
         one(n);
         return;
     }
-    let sizes: Vec<usize> = if args.is_empty() { vec![1_000, 10_000, 100_000] } else { args.iter().filter_map(|a| a.parse().ok()).collect() };
+    let sizes: Vec<usize> = if args.is_empty() {
+        vec![1_000, 10_000, 100_000]
+    } else {
+        args.iter().filter_map(|a| a.parse().ok()).collect()
+    };
     println!("| nodes | nodes [s] | cells [s] | shape fns + Eq. 2.11 [s] | assembly [s] | factorisation [s] | solve [s] | total [s] | nnz(K upper) | nnz(L) | VmHWM [MB] | max abs u |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let exe = std::env::current_exe().unwrap();
     for n in sizes {
-        let st = std::process::Command::new(&exe).env("ELASTIC_STAGES_CHILD", n.to_string()).status().unwrap();
+        let st = std::process::Command::new(&exe)
+            .env("ELASTIC_STAGES_CHILD", n.to_string())
+            .status()
+            .unwrap();
         if !st.success() {
             println!("| {n} | failed: {st} |");
         }

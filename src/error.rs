@@ -48,10 +48,16 @@ impl Error {
     }
     /// Shorthand for [`Error::Scene`].
     pub fn scene(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Error::Scene { field: field.into(), message: message.into() }
+        Error::Scene {
+            field: field.into(),
+            message: message.into(),
+        }
     }
     /// Shorthand for [`Error::Io`].
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io {
+            path: path.into(),
+            source,
+        }
     }
 }

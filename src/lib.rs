@@ -12,6 +12,8 @@
 //! one and writes CSV and VTK output ([`output`]).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// Index loops mirror the equations in the numerical kernels.
+#![allow(clippy::needless_range_loop)]
 
 pub mod error;
 pub mod geometry;

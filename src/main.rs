@@ -4,7 +4,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "lcrpim", version, about = "LC-RPIM meshfree elasticity and contact")]
+#[command(
+    name = "lcrpim",
+    version,
+    about = "LC-RPIM meshfree elasticity and contact"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Commands,

@@ -4,9 +4,11 @@
 use crate::error::Error;
 use crate::geometry::voronoi::Cells;
 use crate::geometry::{BoundaryMap, Domain, Point};
-use crate::mechanics::{FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness};
-use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
 use crate::mechanics::ordering::nested_dissection;
+use crate::mechanics::{
+    FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
+};
+use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
 use std::time::{Duration, Instant};
 
 /// Node count above which [`BodyModel::factorize`] orders by nested dissection.
@@ -80,15 +82,22 @@ impl BodyModel {
             strains,
             material,
             mode,
-            times: StageTimes { boundary: t1 - t0, cells: t2 - t1, shape_functions: t3 - t2 },
+            times: StageTimes {
+                boundary: t1 - t0,
+                cells: t2 - t1,
+                shape_functions: t3 - t2,
+            },
         })
     }
 
     /// Index of the named edge.
     pub fn edge(&self, name: &str) -> Result<usize, Error> {
-        self.domain
-            .edge_id(name)
-            .ok_or_else(|| Error::geometry(format!("body '{}' has no edge '{name}' (edges: {:?})", self.name, self.domain.edge_names)))
+        self.domain.edge_id(name).ok_or_else(|| {
+            Error::geometry(format!(
+                "body '{}' has no edge '{name}' (edges: {:?})",
+                self.name, self.domain.edge_names
+            ))
+        })
     }
 
     /// Nodes on the named edge.
@@ -117,7 +126,12 @@ impl BodyModel {
     }
 
     /// Adds a traction `t(x, n)` on the named edge to `f`.
-    pub fn add_traction(&self, f: &mut LoadVector, edge: &str, t: &dyn Fn(Point, Point) -> [f64; 2]) -> Result<(), Error> {
+    pub fn add_traction(
+        &self,
+        f: &mut LoadVector,
+        edge: &str,
+        t: &dyn Fn(Point, Point) -> [f64; 2],
+    ) -> Result<(), Error> {
         let e = self.edge(edge)?;
         f.add_traction(&self.domain, &self.cells, &self.strains.point_values, e, t);
         Ok(())

@@ -50,20 +50,36 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
             s2 += b.f[d].powi(2) + ku[d].powi(2);
         }
         let stress = b.model.stresses_of(&u);
-        let maxu = (0..u.len() / 2).map(|k| u[2 * k].hypot(u[2 * k + 1])).fold(0.0, f64::max);
-        results.push((b, u, stress, BodySummary {
-            name: scene.bodies[i].name.clone(),
-            nodes: 0,
-            max_displacement: maxu,
-            residual: if s2 > 0.0 { (r2 / s2).sqrt() } else { r2.sqrt() },
-        }));
+        let maxu = (0..u.len() / 2)
+            .map(|k| u[2 * k].hypot(u[2 * k + 1]))
+            .fold(0.0, f64::max);
+        results.push((
+            b,
+            u,
+            stress,
+            BodySummary {
+                name: scene.bodies[i].name.clone(),
+                nodes: 0,
+                max_displacement: maxu,
+                residual: if s2 > 0.0 {
+                    (r2 / s2).sqrt()
+                } else {
+                    r2.sqrt()
+                },
+            },
+        ));
     }
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     let mut files = Vec::new();
     if scene.output.csv {
         let rows: Vec<csv::BodyResult<'_>> = results
             .iter()
-            .map(|(b, u, s, _)| csv::BodyResult { name: &b.model.name, nodes: &b.model.nodes, u, stress: s })
+            .map(|(b, u, s, _)| csv::BodyResult {
+                name: &b.model.name,
+                nodes: &b.model.nodes,
+                u,
+                stress: s,
+            })
             .collect();
         let p = out_dir.join("nodes.csv");
         write_atomic(&p, csv::nodes_csv(&rows).as_bytes())?;
@@ -72,7 +88,10 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
     if scene.output.vtk {
         for (b, u, s, _) in &results {
             let p = out_dir.join(format!("{}.vtk", b.model.name));
-            write_atomic(&p, vtk::body_vtk(&b.model.name, &b.model.cells, u, s).as_bytes())?;
+            write_atomic(
+                &p,
+                vtk::body_vtk(&b.model.name, &b.model.cells, u, s).as_bytes(),
+            )?;
             files.push(p);
         }
     }
@@ -83,5 +102,9 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
             s
         })
         .collect();
-    Ok(RunSummary { bodies, files, seconds: t0.elapsed().as_secs_f64() })
+    Ok(RunSummary {
+        bodies,
+        files,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
 }

@@ -1,4 +1,5 @@
 //! Linear patch tests: the defining property of LC-RPIM.
+#![allow(clippy::needless_range_loop)]
 mod common;
 use common::*;
 use lcrpim::mechanics::PlaneMode;
@@ -22,7 +23,9 @@ fn displacement_patch(m: &lcrpim::BodyModel) -> f64 {
     let mut scale: f64 = 0.0;
     for i in 0..n {
         let ue = linear(m.nodes[i]);
-        err = err.max((u[2 * i] - ue[0]).abs()).max((u[2 * i + 1] - ue[1]).abs());
+        err = err
+            .max((u[2 * i] - ue[0]).abs())
+            .max((u[2 * i + 1] - ue[1]).abs());
         scale = scale.max(ue[0].abs()).max(ue[1].abs());
     }
     err / scale
@@ -59,7 +62,13 @@ fn traction_patch(m: &lcrpim::BodyModel, mode: PlaneMode) -> (f64, f64) {
     }
     let mut f = m.zero_load();
     for name in m.domain.edge_names.clone() {
-        m.add_traction(&mut f, &name, &|_, nv| [sig[0] * nv[0] + sig[2] * nv[1], sig[2] * nv[0] + sig[1] * nv[1]]).unwrap();
+        m.add_traction(&mut f, &name, &|_, nv| {
+            [
+                sig[0] * nv[0] + sig[2] * nv[1],
+                sig[2] * nv[0] + sig[1] * nv[1],
+            ]
+        })
+        .unwrap();
     }
     // Supports: the node nearest the lower-left corner fully, the node
     // nearest the lower-right corner in y (the exact field's values there).
@@ -81,12 +90,18 @@ fn traction_patch(m: &lcrpim::BodyModel, mode: PlaneMode) -> (f64, f64) {
     let mut scale: f64 = 0.0;
     for i in 0..n {
         let ue = linear(m.nodes[i]);
-        err = err.max((u[2 * i] - ue[0]).abs()).max((u[2 * i + 1] - ue[1]).abs());
+        err = err
+            .max((u[2 * i] - ue[0]).abs())
+            .max((u[2 * i + 1] - ue[1]).abs());
         scale = scale.max(ue[0].abs()).max(ue[1].abs());
     }
     let s = m.stresses_of(&u);
     let smax = sig.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-    let serr = s.iter().flat_map(|x| (0..3).map(move |k| (x[k] - sig[k]).abs())).fold(0.0, f64::max) / smax;
+    let serr = s
+        .iter()
+        .flat_map(|x| (0..3).map(move |k| (x[k] - sig[k]).abs()))
+        .fold(0.0, f64::max)
+        / smax;
     (err / scale, serr)
 }
 
@@ -97,11 +112,17 @@ fn traction_patch_rectangle_and_plate() {
             let (d, s) = rect(11, 6, alpha, 11);
             let (e, se) = traction_patch(&model("rect", d, s, mode), mode);
             println!("traction rectangle {mode:?} alpha_ir={alpha}: u {e:e}, stress {se:e}");
-            assert!(e < 1e-10 && se < 1e-10, "rectangle {mode:?} alpha_ir={alpha}: {e:e} {se:e}");
+            assert!(
+                e < 1e-10 && se < 1e-10,
+                "rectangle {mode:?} alpha_ir={alpha}: {e:e} {se:e}"
+            );
             let (d, s) = plate(alpha, 5);
             let (e, se) = traction_patch(&model("plate", d, s, mode), mode);
             println!("traction plate {mode:?} alpha_ir={alpha}: u {e:e}, stress {se:e}");
-            assert!(e < 1e-10 && se < 1e-10, "plate {mode:?} alpha_ir={alpha}: {e:e} {se:e}");
+            assert!(
+                e < 1e-10 && se < 1e-10,
+                "plate {mode:?} alpha_ir={alpha}: {e:e} {se:e}"
+            );
         }
     }
 }

@@ -1,5 +1,6 @@
 //! End to end: scene file -> run_scene -> CSV and VTK, for the shipped
 //! example scenes and an L-shaped body read from a node file.
+#![allow(clippy::needless_range_loop)]
 use lcrpim::run::run_scene;
 use std::path::{Path, PathBuf};
 
@@ -34,7 +35,11 @@ fn l_shape_from_node_file_reproduces_linear_field() {
     assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
     assert!(vtk.contains("POLYGONS") && vtk.contains("VECTORS displacement double"));
     // No temporary files left behind.
-    assert!(std::fs::read_dir(&out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().ends_with(".tmp")));
+    assert!(std::fs::read_dir(&out).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .ends_with(".tmp")));
 }
 
 #[test]
@@ -42,7 +47,8 @@ fn example_scenes_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for name in ["patch-rectangle", "cantilever", "plate-hole", "cylinder"] {
         let out = out_dir(name);
-        let s = run_scene(&root.join(format!("scenes/{name}.toml")), &out).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let s = run_scene(&root.join(format!("scenes/{name}.toml")), &out)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         for b in &s.bodies {
             assert!(b.residual < 1e-9, "{name}: residual {}", b.residual);
             assert!(b.max_displacement.is_finite() && b.max_displacement > 0.0);

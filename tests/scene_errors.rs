@@ -1,4 +1,5 @@
 //! Bad scenes give a clear `Err` naming the field, never a panic.
+#![allow(clippy::needless_range_loop)]
 use lcrpim::scene::{build_body, parse_scene};
 use lcrpim::Error;
 use std::path::Path;
@@ -62,7 +63,11 @@ fn errors_name_the_field() {
         // missing edge name (bc)
         ("edge = \"left\"", "edge = \"west\"", "body[0].bc[0].edge"),
         // missing edge name (load)
-        ("edge = \"right\"", "edge = \"east\"", "body[0].load[0].edge"),
+        (
+            "edge = \"right\"",
+            "edge = \"east\"",
+            "body[0].load[0].edge",
+        ),
         // nx < 2
         ("nx = 5", "nx = 1", "body[0].geometry.nx"),
         // negative width
@@ -74,21 +79,40 @@ fn errors_name_the_field() {
         // missing material
         ("material = { E = 100.0, nu = 0.3 }", "", "material"),
         // bad alpha_s
-        ("[analysis]", "[rpim]\nalpha_s = 0.0\n[analysis]", "rpim.alpha_s"),
+        (
+            "[analysis]",
+            "[rpim]\nalpha_s = 0.0\n[analysis]",
+            "rpim.alpha_s",
+        ),
         // integer MQ exponent
         ("[analysis]", "[rpim]\nq = 1.0\n[analysis]", "rpim.q"),
         // traction with NaN
-        ("traction = [1.0, 0.0]", "traction = [nan, 0.0]", "body[0].load[0].traction"),
+        (
+            "traction = [1.0, 0.0]",
+            "traction = [nan, 0.0]",
+            "body[0].load[0].traction",
+        ),
         // two load kinds
-        ("traction = [1.0, 0.0]", "traction = [1.0, 0.0]\npressure = 1.0", "body[0].load[0]"),
+        (
+            "traction = [1.0, 0.0]",
+            "traction = [1.0, 0.0]\npressure = 1.0",
+            "body[0].load[0]",
+        ),
         // bad irregularity
-        ("[[body.bc]]", "[body.irregularity]\nalpha_ir = 0.7\n[[body.bc]]", "alpha_ir"),
+        (
+            "[[body.bc]]",
+            "[body.irregularity]\nalpha_ir = 0.7\n[[body.bc]]",
+            "alpha_ir",
+        ),
     ];
     for (from, to, want) in cases {
         assert!(GOOD.contains(from), "case source missing: {from}");
         let text = GOOD.replacen(from, to, 1);
         let msg = err(&text);
-        assert!(msg.contains(want), "message for {to:?} does not name {want:?}: {msg}");
+        assert!(
+            msg.contains(want),
+            "message for {to:?} does not name {want:?}: {msg}"
+        );
     }
 }
 

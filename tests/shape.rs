@@ -1,4 +1,5 @@
 //! RPIM shape function properties.
+#![allow(clippy::needless_range_loop)]
 mod common;
 use lcrpim::geometry::{nodes, BoundaryMap};
 use lcrpim::rpim::{RpimParams, ShapeFunctions};
@@ -11,7 +12,14 @@ fn shapes(alpha_ir: f64) -> ShapeFunctions {
 }
 
 // Interior points, near-boundary points and points on edges (boundary trace).
-const POINTS: [[f64; 2]; 6] = [[0.37, 0.41], [1.03, 0.77], [1.91, 0.05], [0.02, 0.98], [0.55, 0.0], [2.0, 0.33]];
+const POINTS: [[f64; 2]; 6] = [
+    [0.37, 0.41],
+    [1.03, 0.77],
+    [1.91, 0.05],
+    [0.02, 0.98],
+    [0.55, 0.0],
+    [2.0, 0.33],
+];
 
 #[test]
 fn partition_of_unity_and_linear_reproduction() {
@@ -27,7 +35,10 @@ fn partition_of_unity_and_linear_reproduction() {
                 sy += n * p[1];
             }
             assert!((s - 1.0).abs() < 1e-12, "PU at {x:?}: {s}");
-            assert!((sx - x[0]).abs() < 1e-12 && (sy - x[1]).abs() < 1e-12, "linear at {x:?}: {sx} {sy}");
+            assert!(
+                (sx - x[0]).abs() < 1e-12 && (sy - x[1]).abs() < 1e-12,
+                "linear at {x:?}: {sx} {sy}"
+            );
         }
     }
 }
@@ -51,8 +62,18 @@ fn gradient_matches_finite_differences() {
     for x in [[0.37, 0.41], [1.03, 0.57], [1.5, 0.5]] {
         let g = sf.eval_interior_with_gradient(x).unwrap();
         // Linear reproduction of the gradient.
-        let gx: f64 = g.nodes.iter().zip(&g.dx).map(|(k, d)| d * sf.nodes()[*k as usize][0]).sum();
-        let gy: f64 = g.nodes.iter().zip(&g.dy).map(|(k, d)| d * sf.nodes()[*k as usize][1]).sum();
+        let gx: f64 = g
+            .nodes
+            .iter()
+            .zip(&g.dx)
+            .map(|(k, d)| d * sf.nodes()[*k as usize][0])
+            .sum();
+        let gy: f64 = g
+            .nodes
+            .iter()
+            .zip(&g.dy)
+            .map(|(k, d)| d * sf.nodes()[*k as usize][1])
+            .sum();
         assert!((gx - 1.0).abs() < 1e-10 && (gy - 1.0).abs() < 1e-10);
         let h = 1e-6;
         for (dir, grad) in [(0usize, &g.dx), (1, &g.dy)] {
@@ -66,7 +87,11 @@ fn gradient_matches_finite_differences() {
             assert_eq!(m.nodes, g.nodes);
             for i in 0..g.nodes.len() {
                 let fd = (p.n[i] - m.n[i]) / (2.0 * h);
-                assert!((fd - grad[i]).abs() < 1e-6 * (1.0 + grad[i].abs()), "dN/dx{dir} {fd} vs {}", grad[i]);
+                assert!(
+                    (fd - grad[i]).abs() < 1e-6 * (1.0 + grad[i].abs()),
+                    "dN/dx{dir} {fd} vs {}",
+                    grad[i]
+                );
             }
         }
     }
@@ -77,16 +102,28 @@ fn interior_nodes_vanish_on_the_boundary() {
     let sf = shapes(0.3);
     let v = sf.eval([0.55, 0.0]).unwrap();
     for k in &v.nodes {
-        assert!(sf.nodes()[*k as usize][1] == 0.0, "only bottom-edge nodes support a bottom-edge point");
+        assert!(
+            sf.nodes()[*k as usize][1] == 0.0,
+            "only bottom-edge nodes support a bottom-edge point"
+        );
     }
 }
 
 #[test]
 fn bad_parameters_are_errors() {
     for p in [
-        RpimParams { alpha_s: 0.0, ..Default::default() },
-        RpimParams { alpha_c: f64::NAN, ..Default::default() },
-        RpimParams { q: 1.0, ..Default::default() },
+        RpimParams {
+            alpha_s: 0.0,
+            ..Default::default()
+        },
+        RpimParams {
+            alpha_c: f64::NAN,
+            ..Default::default()
+        },
+        RpimParams {
+            q: 1.0,
+            ..Default::default()
+        },
     ] {
         assert!(p.validate().is_err());
     }

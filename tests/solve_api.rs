@@ -1,5 +1,6 @@
 //! The factorised stiffness as the contact layer will use it: many
 //! right-hand sides, reuse of the symbolic factorisation, nested dissection.
+#![allow(clippy::needless_range_loop)]
 mod common;
 use common::*;
 use lcrpim::mechanics::ordering::nested_dissection;
@@ -17,7 +18,12 @@ fn multi_rhs_refactor_and_orderings_agree() {
     }
     let k = m.stiffness();
     let amd = FactorizedStiffness::new(k.clone(), fixed.clone()).unwrap();
-    let nd = FactorizedStiffness::with_ordering(k.clone(), fixed.clone(), Some(nested_dissection(&k, &m.nodes))).unwrap();
+    let nd = FactorizedStiffness::with_ordering(
+        k.clone(),
+        fixed.clone(),
+        Some(nested_dissection(&k, &m.nodes)),
+    )
+    .unwrap();
     // Three right-hand sides at once.
     let mut b = faer::Mat::<f64>::zeros(2 * n, 3);
     for j in 0..3 {
@@ -47,7 +53,14 @@ fn multi_rhs_refactor_and_orderings_agree() {
     }
     // Refactor with a stiffer material: same pattern, solution scales by 1/2.
     let mut f = amd.clone();
-    let k2 = Stiffness::assemble(&m.strains, &Material { E: 2.0 * MAT.E, nu: MAT.nu }, PlaneMode::PlaneStrain);
+    let k2 = Stiffness::assemble(
+        &m.strains,
+        &Material {
+            E: 2.0 * MAT.E,
+            nu: MAT.nu,
+        },
+        PlaneMode::PlaneStrain,
+    );
     f.refactor(k2).unwrap();
     let mut x3 = b.clone();
     f.solve_in_place(x3.as_mut());
@@ -73,4 +86,31 @@ fn shape_functions_at_contact_points() {
     assert!(v.nodes.iter().all(|k| top.contains(k)));
     assert!((v.n.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     assert!(m.edge("nope").is_err());
+}
+
+#[test]
+fn suspended_body_with_alpha_sd() {
+    // Eq. 4.20: a free body under self-equilibrated tractions; the result
+    // must not depend on alpha_sd in 1e-5 .. 1e-10 (up to rigid motion,
+    // compared through the strains).
+    let (d, s) = rect(9, 5, 0.2, 3);
+    let m = model("free", d, s, PlaneMode::PlaneStress);
+    let mut f = m.zero_load();
+    m.add_traction(&mut f, "right", &|_, _| [1.0, 0.0]).unwrap();
+    m.add_traction(&mut f, "left", &|_, _| [-1.0, 0.0]).unwrap();
+    let areas: Vec<f64> = m.cells.cells.iter().map(|c| c.area).collect();
+    let mut strains = Vec::new();
+    for alpha_sd in [1e-5, 1e-7, 1e-10] {
+        let mut k = m.stiffness();
+        k.add_suspension(alpha_sd, MAT.E, &areas);
+        let fk = FactorizedStiffness::new(k, vec![false; m.ndof()]).unwrap();
+        let u = fk.solve(&f.f, &vec![0.0; m.ndof()]);
+        strains.push(m.strains_of(&u));
+    }
+    // Uniaxial stress 1: exx = 1/E everywhere.
+    for e in &strains {
+        for x in e {
+            assert!((x[0] - 1.0 / MAT.E).abs() < 1e-4 / MAT.E, "exx {}", x[0]);
+        }
+    }
 }

@@ -1,4 +1,5 @@
 //! Clipped Voronoi cells on every kind of body the generators make.
+#![allow(clippy::needless_range_loop)]
 use lcrpim::geometry::voronoi::Cells;
 use lcrpim::geometry::{nodes, Domain, NodeSet};
 use std::f64::consts::PI;
@@ -12,15 +13,31 @@ fn check(name: &str, d: &Domain, s: &NodeSet) {
 #[test]
 fn sanity_on_all_generated_bodies() {
     let mut cases: Vec<(&str, (Domain, NodeSet))> = vec![
-        ("rectangle", nodes::rectangle(0.0, 0.0, 3.0, 1.0, 13, 5).unwrap()),
-        ("disk", nodes::sector([0.0, 0.0], 1.0, 0.0, 2.0 * PI, 6, 36).unwrap()),
-        ("half-disk", nodes::sector([0.0, 1.0], 1.0, PI, 2.0 * PI, 6, 19).unwrap()),
-        ("quarter-disk", nodes::sector([0.0, 0.0], 2.0, 0.0, 0.5 * PI, 8, 13).unwrap()),
-        ("plate-hole", nodes::plate_with_hole(0.0, 0.0, 2.0, 2.0, 15, 15, [1.0, 1.0], 0.4, 24).unwrap()),
+        (
+            "rectangle",
+            nodes::rectangle(0.0, 0.0, 3.0, 1.0, 13, 5).unwrap(),
+        ),
+        (
+            "disk",
+            nodes::sector([0.0, 0.0], 1.0, 0.0, 2.0 * PI, 6, 36).unwrap(),
+        ),
+        (
+            "half-disk",
+            nodes::sector([0.0, 1.0], 1.0, PI, 2.0 * PI, 6, 19).unwrap(),
+        ),
+        (
+            "quarter-disk",
+            nodes::sector([0.0, 0.0], 2.0, 0.0, 0.5 * PI, 8, 13).unwrap(),
+        ),
+        (
+            "plate-hole",
+            nodes::plate_with_hole(0.0, 0.0, 2.0, 2.0, 15, 15, [1.0, 1.0], 0.4, 24).unwrap(),
+        ),
     ];
     for alpha in [0.2, 0.4] {
         for seed in 0..3 {
-            let (d, mut s) = nodes::plate_with_hole(0.0, 0.0, 2.0, 1.0, 21, 11, [0.7, 0.5], 0.2, 16).unwrap();
+            let (d, mut s) =
+                nodes::plate_with_hole(0.0, 0.0, 2.0, 1.0, 21, 11, [0.7, 0.5], 0.2, 16).unwrap();
             nodes::irregularize(&d, &mut s, alpha, seed).unwrap();
             cases.push(("irregular plate-hole", (d, s)));
             let (d, mut s) = nodes::sector([0.0, 0.0], 1.0, 0.0, PI, 5, 17).unwrap();
@@ -37,8 +54,22 @@ fn sanity_on_all_generated_bodies() {
 fn non_convex_l_shape() {
     use lcrpim::geometry::Loop;
     // L-shape: nodes on a grid, keep those inside.
-    let outer = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]];
-    let d = Domain::new(vec![Loop { points: outer, edge_of_segment: vec![0, 1, 2, 3, 4, 5] }], (0..6).map(|i| format!("e{i}")).collect()).unwrap();
+    let outer = vec![
+        [0.0, 0.0],
+        [2.0, 0.0],
+        [2.0, 1.0],
+        [1.0, 1.0],
+        [1.0, 2.0],
+        [0.0, 2.0],
+    ];
+    let d = Domain::new(
+        vec![Loop {
+            points: outer,
+            edge_of_segment: vec![0, 1, 2, 3, 4, 5],
+        }],
+        (0..6).map(|i| format!("e{i}")).collect(),
+    )
+    .unwrap();
     let mut pts = Vec::new();
     for j in 0..=10 {
         for i in 0..=10 {
@@ -48,7 +79,10 @@ fn non_convex_l_shape() {
             }
         }
     }
-    let s = NodeSet { points: pts, spacing: [0.2, 0.2] };
+    let s = NodeSet {
+        points: pts,
+        spacing: [0.2, 0.2],
+    };
     check("L-shape", &d, &s);
     let mut s2 = s.clone();
     nodes::irregularize(&d, &mut s2, 0.4, 9).unwrap();

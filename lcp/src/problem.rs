@@ -20,7 +20,9 @@ impl Lcp {
     pub fn new(m: DMatrix<f64>, q: DVector<f64>) -> Result<Self, LcpError> {
         let n = q.len();
         if n == 0 {
-            return Err(LcpError::InvalidProblem("the problem is empty (n = 0)".into()));
+            return Err(LcpError::InvalidProblem(
+                "the problem is empty (n = 0)".into(),
+            ));
         }
         if m.nrows() != m.ncols() {
             return Err(LcpError::InvalidProblem(format!(
@@ -45,7 +47,10 @@ impl Lcp {
             )));
         }
         if let Some(i) = q.iter().position(|v| !v.is_finite()) {
-            return Err(LcpError::InvalidProblem(format!("q[{i}] = {} is not finite", q[i])));
+            return Err(LcpError::InvalidProblem(format!(
+                "q[{i}] = {} is not finite",
+                q[i]
+            )));
         }
         Ok(Self { m, q })
     }

@@ -115,7 +115,9 @@ impl Domain {
                 )));
             }
             if l.edge_of_segment.iter().any(|&e| e >= edge_names.len()) {
-                return Err(Error::geometry(format!("loop {k}: edge index out of range")));
+                return Err(Error::geometry(format!(
+                    "loop {k}: edge index out of range"
+                )));
             }
         }
         for (e, name) in edge_names.iter().enumerate() {

@@ -57,7 +57,10 @@ impl BoundaryMap {
             }
             on_segment[s].sort_by(|a, b| a.0.total_cmp(&b.0));
         }
-        Self { on_segment, segments_of_node }
+        Self {
+            on_segment,
+            segments_of_node,
+        }
     }
 
     /// Checks that every segment carries at least two nodes.
@@ -102,7 +105,14 @@ fn check_count(name: &str, n: usize, min: usize) -> Result<(), Error> {
 
 /// Rectangle `[x0, x0 + w] x [y0, y0 + h]` with a regular `nx x ny` grid.
 /// Edges: `bottom`, `right`, `top`, `left`.
-pub fn rectangle(x0: f64, y0: f64, w: f64, h: f64, nx: usize, ny: usize) -> Result<(Domain, NodeSet), Error> {
+pub fn rectangle(
+    x0: f64,
+    y0: f64,
+    w: f64,
+    h: f64,
+    nx: usize,
+    ny: usize,
+) -> Result<(Domain, NodeSet), Error> {
     check_count("nx", nx, 2)?;
     check_count("ny", ny, 2)?;
     let domain = Domain::new(
@@ -110,7 +120,10 @@ pub fn rectangle(x0: f64, y0: f64, w: f64, h: f64, nx: usize, ny: usize) -> Resu
             points: vec![[x0, y0], [x0 + w, y0], [x0 + w, y0 + h], [x0, y0 + h]],
             edge_of_segment: vec![0, 1, 2, 3],
         }],
-        ["bottom", "right", "top", "left"].iter().map(|s| s.to_string()).collect(),
+        ["bottom", "right", "top", "left"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
     )?;
     let dx = w / (nx - 1) as f64;
     let dy = h / (ny - 1) as f64;
@@ -118,12 +131,26 @@ pub fn rectangle(x0: f64, y0: f64, w: f64, h: f64, nx: usize, ny: usize) -> Resu
     for j in 0..ny {
         for i in 0..nx {
             // Exact end values so that boundary nodes lie exactly on the edges.
-            let x = if i == nx - 1 { x0 + w } else { x0 + i as f64 * dx };
-            let y = if j == ny - 1 { y0 + h } else { y0 + j as f64 * dy };
+            let x = if i == nx - 1 {
+                x0 + w
+            } else {
+                x0 + i as f64 * dx
+            };
+            let y = if j == ny - 1 {
+                y0 + h
+            } else {
+                y0 + j as f64 * dy
+            };
             points.push([x, y]);
         }
     }
-    Ok((domain, NodeSet { points, spacing: [dx, dy] }))
+    Ok((
+        domain,
+        NodeSet {
+            points,
+            spacing: [dx, dy],
+        },
+    ))
 }
 
 /// Disk, half-disk or any sector of radius `r` around `c`, from angle `theta0`
@@ -131,7 +158,14 @@ pub fn rectangle(x0: f64, y0: f64, w: f64, h: f64, nx: usize, ny: usize) -> Resu
 /// carries `arc_nodes` nodes (spacing ~ arc length / (arc_nodes - 1)).
 /// Edges: `arc`, and for a sector (span < 2 pi) also `start` (radius at
 /// `theta0`) and `end` (radius at `theta1`).
-pub fn sector(c: Point, r: f64, theta0: f64, theta1: f64, rings: usize, arc_nodes: usize) -> Result<(Domain, NodeSet), Error> {
+pub fn sector(
+    c: Point,
+    r: f64,
+    theta0: f64,
+    theta1: f64,
+    rings: usize,
+    arc_nodes: usize,
+) -> Result<(Domain, NodeSet), Error> {
     check_count("rings", rings, 1)?;
     check_count("arc_nodes", arc_nodes, 3)?;
     let span = theta1 - theta0;
@@ -145,7 +179,11 @@ pub fn sector(c: Point, r: f64, theta0: f64, theta1: f64, rings: usize, arc_node
     let mut outer = Vec::new();
     for k in 1..=rings {
         let rk = r * k as f64 / rings as f64;
-        let m = ((outer_segments as f64 * k as f64 / rings as f64).round() as usize).max(if full { 3 } else { 1 });
+        let m = ((outer_segments as f64 * k as f64 / rings as f64).round() as usize).max(if full {
+            3
+        } else {
+            1
+        });
         let count = if full { m } else { m + 1 };
         for i in 0..count {
             let th = theta0 + span * i as f64 / m as f64;
@@ -159,23 +197,33 @@ pub fn sector(c: Point, r: f64, theta0: f64, theta1: f64, rings: usize, arc_node
     let h = r / rings as f64;
     let domain = if full {
         Domain::new(
-            vec![Loop { edge_of_segment: vec![0; outer.len()], points: outer }],
+            vec![Loop {
+                edge_of_segment: vec![0; outer.len()],
+                points: outer,
+            }],
             vec!["arc".into()],
         )?
     } else {
         let mut poly = vec![c];
         let mut edges = vec![1usize];
-        for _ in 0..outer.len() - 1 {
-            edges.push(0);
-        }
+        edges.extend(std::iter::repeat_n(0, outer.len() - 1));
         edges.push(2);
         poly.extend(outer);
         Domain::new(
-            vec![Loop { points: poly, edge_of_segment: edges }],
+            vec![Loop {
+                points: poly,
+                edge_of_segment: edges,
+            }],
             vec!["arc".into(), "start".into(), "end".into()],
         )?
     };
-    Ok((domain, NodeSet { points, spacing: [h, h] }))
+    Ok((
+        domain,
+        NodeSet {
+            points,
+            spacing: [h, h],
+        },
+    ))
 }
 
 /// Rectangle with a circular hole fully inside it: a regular `nx x ny` grid
@@ -197,7 +245,8 @@ pub fn plate_with_hole(
     check_count("hole_nodes", hole_nodes, 8)?;
     let (rect, grid) = rectangle(x0, y0, w, h, nx, ny)?;
     let hmax = grid.spacing[0].max(grid.spacing[1]);
-    if !(radius > 0.0)
+    if radius.is_nan()
+        || radius <= 0.0
         || centre[0] - radius < x0 + hmax
         || centre[0] + radius > x0 + w - hmax
         || centre[1] - radius < y0 + hmax
@@ -210,13 +259,26 @@ pub fn plate_with_hole(
     let hole = circle_points(centre, radius, hole_nodes, 0.0, true);
     let arc_h = 2.0 * PI * radius / hole_nodes as f64;
     let keep = 0.5 * arc_h.max(grid.spacing[0].min(grid.spacing[1]));
-    let mut points: Vec<Point> = grid.points.into_iter().filter(|p| dist(*p, centre) > radius + keep).collect();
+    let mut points: Vec<Point> = grid
+        .points
+        .into_iter()
+        .filter(|p| dist(*p, centre) > radius + keep)
+        .collect();
     points.extend(hole.iter().copied());
     let mut loops = rect.loops;
-    loops.push(Loop { edge_of_segment: vec![4; hole.len()], points: hole });
+    loops.push(Loop {
+        edge_of_segment: vec![4; hole.len()],
+        points: hole,
+    });
     let mut names = rect.edge_names;
     names.push("hole".into());
-    Ok((Domain::new(loops, names)?, NodeSet { points, spacing: grid.spacing }))
+    Ok((
+        Domain::new(loops, names)?,
+        NodeSet {
+            points,
+            spacing: grid.spacing,
+        },
+    ))
 }
 
 /// Parses nodes from text: one `x y` (or `x,y`) pair per line, `#` comments.
@@ -227,11 +289,23 @@ pub fn parse_nodes(text: &str) -> Result<Vec<Point>, Error> {
         if line.is_empty() {
             continue;
         }
-        let v: Vec<&str> = line.split(|c: char| c == ',' || c.is_whitespace()).filter(|s| !s.is_empty()).collect();
+        let v: Vec<&str> = line
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .collect();
         let parse = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite());
-        match (v.len(), v.first().and_then(|s| parse(s)), v.get(1).and_then(|s| parse(s))) {
+        match (
+            v.len(),
+            v.first().and_then(|s| parse(s)),
+            v.get(1).and_then(|s| parse(s)),
+        ) {
             (2, Some(x), Some(y)) => out.push([x, y]),
-            _ => return Err(Error::geometry(format!("node file line {}: expected two finite numbers 'x y'", i + 1))),
+            _ => {
+                return Err(Error::geometry(format!(
+                    "node file line {}: expected two finite numbers 'x y'",
+                    i + 1
+                )))
+            }
         }
     }
     Ok(out)
@@ -242,7 +316,12 @@ pub fn parse_nodes(text: &str) -> Result<Vec<Point>, Error> {
 /// slide along it (staying between their neighbours on it); nodes on polygon
 /// vertices stay; interior nodes stay inside, at least a quarter spacing from
 /// the boundary (the shift is halved until they do).
-pub fn irregularize(domain: &Domain, nodes: &mut NodeSet, alpha_ir: f64, seed: u64) -> Result<(), Error> {
+pub fn irregularize(
+    domain: &Domain,
+    nodes: &mut NodeSet,
+    alpha_ir: f64,
+    seed: u64,
+) -> Result<(), Error> {
     if !(0.0..0.5).contains(&alpha_ir) {
         return Err(Error::geometry("alpha_ir must be in [0, 0.5)"));
     }
@@ -262,7 +341,10 @@ pub fn irregularize(domain: &Domain, nodes: &mut NodeSet, alpha_ir: f64, seed: u
             0 => {
                 let mut f = 1.0;
                 for _ in 0..8 {
-                    let p = [old[i][0] + f * dx * rx * alpha_ir, old[i][1] + f * dy * ry * alpha_ir];
+                    let p = [
+                        old[i][0] + f * dx * rx * alpha_ir,
+                        old[i][1] + f * dy * ry * alpha_ir,
+                    ];
                     if domain.contains(p) && domain.boundary_distance(p) >= margin {
                         nodes.points[i] = p;
                         break;
@@ -277,10 +359,21 @@ pub fn irregularize(domain: &Domain, nodes: &mut NodeSet, alpha_ir: f64, seed: u
                 let tang = [(seg.b[0] - seg.a[0]) / len, (seg.b[1] - seg.a[1]) / len];
                 let step = (dx * tang[0].abs() + dy * tang[1].abs()) * rx * alpha_ir / len;
                 let list = &map.on_segment[s];
-                let k = list.iter().position(|x| x.1 as usize == i).expect("node listed on its segment");
+                let k = list
+                    .iter()
+                    .position(|x| x.1 as usize == i)
+                    .expect("node listed on its segment");
                 let t = list[k].0;
-                let lo = if k > 0 { t - 0.45 * (t - list[k - 1].0) } else { t };
-                let hi = if k + 1 < list.len() { t + 0.45 * (list[k + 1].0 - t) } else { t };
+                let lo = if k > 0 {
+                    t - 0.45 * (t - list[k - 1].0)
+                } else {
+                    t
+                };
+                let hi = if k + 1 < list.len() {
+                    t + 0.45 * (list[k + 1].0 - t)
+                } else {
+                    t
+                };
                 nodes.points[i] = seg.at((t + step).clamp(lo, hi));
             }
             _ => {}

@@ -149,10 +149,14 @@ impl Cells {
         let diag = dist(lo, hi);
         for (i, p) in nodes.iter().enumerate() {
             if !p[0].is_finite() || !p[1].is_finite() {
-                return Err(Error::geometry(format!("node {i} has a non-finite coordinate")));
+                return Err(Error::geometry(format!(
+                    "node {i} has a non-finite coordinate"
+                )));
             }
             if !domain.contains(*p) && domain.boundary_distance(*p) > 1e-9 * diag {
-                return Err(Error::geometry(format!("node {i} at {p:?} lies outside the domain")));
+                return Err(Error::geometry(format!(
+                    "node {i} at {p:?} lies outside the domain"
+                )));
             }
         }
         let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
@@ -178,7 +182,10 @@ impl Cells {
             let [d0, d1] = [e.as_directed(), e.as_directed().rev()];
             if let (Some(f0), Some(f1)) = (d0.face().as_inner(), d1.face().as_inner()) {
                 let [v0, v1] = e.vertices();
-                let l = dist([v0.position().x, v0.position().y], [v1.position().x, v1.position().y]);
+                let l = dist(
+                    [v0.position().x, v0.position().y],
+                    [v1.position().x, v1.position().y],
+                );
                 let (a, b) = (f0.fix().index(), f1.fix().index());
                 if dist(centres[a], centres[b]) <= WELD_RTOL * l {
                     let (ra, rb) = (find(&mut parent, a as u32), find(&mut parent, b as u32));
@@ -198,7 +205,10 @@ impl Cells {
         for v in &handles {
             let mut poly = Vec::new();
             for e in v.out_edges() {
-                let f = e.face().as_inner().ok_or_else(|| Error::geometry("unbounded cell (ghost ring too small)"))?;
+                let f = e
+                    .face()
+                    .as_inner()
+                    .ok_or_else(|| Error::geometry("unbounded cell (ghost ring too small)"))?;
                 let id = parent[f.fix().index()];
                 if poly.last() != Some(&id) {
                     poly.push(id);
@@ -211,7 +221,10 @@ impl Cells {
         }
         let segs = domain.segments();
         let seg_tree = RTree::bulk_load(
-            segs.iter().enumerate().map(|(i, s)| GeomWithData::new(Line::new(s.a, s.b), i as u32)).collect(),
+            segs.iter()
+                .enumerate()
+                .map(|(i, s)| GeomWithData::new(Line::new(s.a, s.b), i as u32))
+                .collect(),
         );
         // Domain vertex j is the start of global segment j.
         let seg_prev: Vec<u32> = {
@@ -244,14 +257,20 @@ impl Cells {
                 }
                 let size = dist(blo, bhi);
                 let pad = 1e-9 * size;
-                let env = AABB::from_corners([blo[0] - pad, blo[1] - pad], [bhi[0] + pad, bhi[1] + pad]);
-                let cand: Vec<u32> = seg_tree.locate_in_envelope_intersecting(&env).map(|g| g.data).collect();
+                let env =
+                    AABB::from_corners([blo[0] - pad, blo[1] - pad], [bhi[0] + pad, bhi[1] + pad]);
+                let cand: Vec<u32> = seg_tree
+                    .locate_in_envelope_intersecting(&env)
+                    .map(|g| g.data)
+                    .collect();
                 if cand.is_empty() {
                     return Ok(vec![poly.iter().map(|&f| VRef::Face(f)).collect()]);
                 }
                 let shapes = cp.overlay(&contours, OverlayRule::Intersect, FillRule::EvenOdd);
                 if shapes.is_empty() {
-                    return Err(Error::geometry(format!("cell of node {i} does not meet the domain")));
+                    return Err(Error::geometry(format!(
+                        "cell of node {i} does not meet the domain"
+                    )));
                 }
                 let tol = MATCH_RTOL * size.min(diag);
                 let mut out = Vec::new();
@@ -266,8 +285,18 @@ impl Cells {
                                 }
                             }
                             for &s in &cand {
-                                consider(&mut best, tol, dist(q, segs[s as usize].a), VRef::DomainVertex(s));
-                                consider(&mut best, tol, dist(q, segs[s as usize].b), VRef::DomainVertex(next_seg(domain, s)));
+                                consider(
+                                    &mut best,
+                                    tol,
+                                    dist(q, segs[s as usize].a),
+                                    VRef::DomainVertex(s),
+                                );
+                                consider(
+                                    &mut best,
+                                    tol,
+                                    dist(q, segs[s as usize].b),
+                                    VRef::DomainVertex(next_seg(domain, s)),
+                                );
                             }
                             {
                                 for (k, &f) in poly.iter().enumerate() {
@@ -280,9 +309,18 @@ impl Cells {
                                     let (fl, fh) = (f0.min(f1), f0.max(f1));
                                     for &s in &cand {
                                         let seg = &segs[s as usize];
-                                        if let Some(t) = crossing_t(centres[fl as usize], centres[fh as usize], seg) {
+                                        if let Some(t) = crossing_t(
+                                            centres[fl as usize],
+                                            centres[fh as usize],
+                                            seg,
+                                        ) {
                                             if (-1e-9..=1.0 + 1e-9).contains(&t) {
-                                                consider(&mut best, tol, dist(q, seg.at(t)), VRef::Crossing(fl, fh, s));
+                                                consider(
+                                                    &mut best,
+                                                    tol,
+                                                    dist(q, seg.at(t)),
+                                                    VRef::Crossing(fl, fh, s),
+                                                );
                                             }
                                         }
                                     }
@@ -296,8 +334,8 @@ impl Cells {
                                 }
                                 None => {
                                     return Err(Error::geometry(format!(
-                                        "cell of node {i}: clipped vertex {q:?} matches no exact point"
-                                    )))
+                                    "cell of node {i}: clipped vertex {q:?} matches no exact point"
+                                )))
                                 }
                             }
                         }
@@ -330,14 +368,25 @@ impl Cells {
                             VRef::Face(f) => (centres[f as usize], PointKind::Interior),
                             VRef::DomainVertex(s) => (
                                 segs[s as usize].a,
-                                PointKind::Boundary { segment: s, t: 0.0, also: Some(seg_prev[s as usize]) },
+                                PointKind::Boundary {
+                                    segment: s,
+                                    t: 0.0,
+                                    also: Some(seg_prev[s as usize]),
+                                },
                             ),
                             VRef::Crossing(fl, fh, s) => {
                                 let seg = &segs[s as usize];
                                 let t = crossing_t(centres[fl as usize], centres[fh as usize], seg)
                                     .unwrap_or(0.5)
                                     .clamp(0.0, 1.0);
-                                (seg.at(t), PointKind::Boundary { segment: s, t, also: None })
+                                (
+                                    seg.at(t),
+                                    PointKind::Boundary {
+                                        segment: s,
+                                        t,
+                                        also: None,
+                                    },
+                                )
                             }
                         };
                         points.push(p);
@@ -378,17 +427,30 @@ impl Cells {
                         let (p, q) = (points[key.0 as usize], points[key.1 as usize]);
                         points.push([0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])]);
                         kinds.push(match segment {
-                            Some(s) => PointKind::Boundary { segment: s, t: tm, also: None },
+                            Some(s) => PointKind::Boundary {
+                                segment: s,
+                                t: tm,
+                                also: None,
+                            },
                             None => PointKind::Interior,
                         });
                         (points.len() - 1) as u32
                     });
-                    edges.push(CellEdge { a, m: mid, b, segment });
+                    edges.push(CellEdge {
+                        a,
+                        m: mid,
+                        b,
+                        segment,
+                    });
                 }
             }
             cells.push(Cell { area, edges });
         }
-        Ok(Self { points, kinds, cells })
+        Ok(Self {
+            points,
+            kinds,
+            cells,
+        })
     }
 
     /// Checks the invariants: areas positive and summing to the domain's
@@ -401,7 +463,7 @@ impl Cells {
         // (uses, orientation balance, a cell using it)
         let mut twins: HashMap<(u32, u32), (u32, i32, usize)> = HashMap::new();
         for (i, c) in self.cells.iter().enumerate() {
-            if !(c.area > 0.0) {
+            if c.area.is_nan() || c.area <= 0.0 {
                 return Err(Error::geometry(format!("cell {i} has area {}", c.area)));
             }
             total += c.area;
@@ -414,16 +476,22 @@ impl Cells {
                 per += dist(pa, pb);
                 let pm = self.points[e.m as usize];
                 if dist([0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])], pm) > 0.0 {
-                    return Err(Error::geometry(format!("cell {i}: edge midpoint off the edge")));
+                    return Err(Error::geometry(format!(
+                        "cell {i}: edge midpoint off the edge"
+                    )));
                 }
                 if e.segment.is_none() {
-                    let ent = twins.entry((e.a.min(e.b), e.a.max(e.b))).or_insert((0, 0, i));
+                    let ent = twins
+                        .entry((e.a.min(e.b), e.a.max(e.b)))
+                        .or_insert((0, 0, i));
                     ent.0 += 1;
                     ent.1 += if e.a < e.b { 1 } else { -1 };
                 }
             }
             if nsum[0].hypot(nsum[1]) > NORMAL_RTOL * per {
-                return Err(Error::geometry(format!("cell {i}: boundary integral of the normal is {nsum:?}")));
+                return Err(Error::geometry(format!(
+                    "cell {i}: boundary integral of the normal is {nsum:?}"
+                )));
             }
         }
         for (k, (uses, bal, i)) in twins {
@@ -437,7 +505,9 @@ impl Cells {
         }
         let a = domain.area();
         if ((total - a) / a).abs() > AREA_RTOL {
-            return Err(Error::geometry(format!("cell areas sum to {total}, domain area is {a}")));
+            return Err(Error::geometry(format!(
+                "cell areas sum to {total}, domain area is {a}"
+            )));
         }
         Ok(())
     }
@@ -459,7 +529,9 @@ fn ref_point(r: VRef, segs: &[Segment], centres: &[Point]) -> Point {
         VRef::DomainVertex(s) => segs[s as usize].a,
         VRef::Crossing(fl, fh, s) => {
             let seg = &segs[s as usize];
-            seg.at(crossing_t(centres[fl as usize], centres[fh as usize], seg).unwrap_or(0.5).clamp(0.0, 1.0))
+            seg.at(crossing_t(centres[fl as usize], centres[fh as usize], seg)
+                .unwrap_or(0.5)
+                .clamp(0.0, 1.0))
         }
     }
 }
@@ -469,7 +541,13 @@ fn ref_point(r: VRef, segs: &[Segment], centres: &[Point]) -> Point {
 /// them back: a cell edge from a point on segment `s` to a point on a later
 /// segment of the same loop, with the skipped vertices on the edge, runs
 /// along the boundary through those vertices.
-fn restore_collinear_vertices(domain: &Domain, segs: &[Segment], seg_prev: &[u32], lp: Vec<VRef>, centres: &[Point]) -> Vec<VRef> {
+fn restore_collinear_vertices(
+    domain: &Domain,
+    segs: &[Segment],
+    seg_prev: &[u32],
+    lp: Vec<VRef>,
+    centres: &[Point],
+) -> Vec<VRef> {
     let on = |r: VRef| -> [Option<u32>; 2] {
         match r {
             VRef::Face(_) => [None, None],
@@ -495,7 +573,13 @@ fn restore_collinear_vertices(domain: &Domain, segs: &[Segment], seg_prev: &[u32
         for _ in 0..segs.len() {
             s = next_seg(domain, s);
             let v = segs[s as usize].a;
-            let (t, off) = Segment { a: pa, b: pb, edge: 0, loop_index: 0 }.project(v);
+            let (t, off) = Segment {
+                a: pa,
+                b: pb,
+                edge: 0,
+                loop_index: 0,
+            }
+            .project(v);
             if off > 1e-9 * lab || !(0.0..=1.0).contains(&t) {
                 break;
             }

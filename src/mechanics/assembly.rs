@@ -82,7 +82,10 @@ impl Stiffness {
                     let mut blocks = vec![[[0.0f64; 2]; 2]; nb.len()];
                     for &j in cj {
                         let c = &strains.cells[j as usize];
-                        let a = c.nodes.binary_search(&(k as u32)).expect("node in its cell support");
+                        let a = c
+                            .nodes
+                            .binary_search(&(k as u32))
+                            .expect("node in its cell support");
                         let dbk = db(&D, c.bx[a], c.by[a]);
                         for (b, &l) in c.nodes.iter().enumerate() {
                             if l as usize > k {
@@ -132,7 +135,12 @@ impl Stiffness {
             col_ptr.push(row_idx.len());
             debug_assert_eq!(rows[m], 2 * k + 1);
         }
-        Self { ndof: 2 * n, col_ptr, row_idx, values }
+        Self {
+            ndof: 2 * n,
+            col_ptr,
+            row_idx,
+            values,
+        }
     }
 
     /// `y = K x` (using the symmetry).
@@ -151,6 +159,21 @@ impl Stiffness {
         y
     }
 
+    /// Eq. 4.20 for suspended bodies: adds `alpha_sd E A_j N_j^T N_j`, which
+    /// with nodal integration and the Kronecker delta property is
+    /// `alpha_sd E A_j` on both diagonal entries of node `j`.
+    #[allow(non_snake_case)]
+    pub fn add_suspension(&mut self, alpha_sd: f64, E: f64, areas: &[f64]) {
+        for c in 0..self.ndof {
+            let last = self.col_ptr[c + 1] - 1;
+            debug_assert_eq!(
+                self.row_idx[last], c,
+                "diagonal is the last entry of its column"
+            );
+            self.values[last] += alpha_sd * E * areas[c / 2];
+        }
+    }
+
     /// Number of stored (upper) nonzeros.
     pub fn nnz(&self) -> usize {
         self.values.len()
@@ -167,7 +190,9 @@ pub struct LoadVector {
 impl LoadVector {
     /// Zero loads for `nodes` nodes.
     pub fn zeros(nodes: usize) -> Self {
-        Self { f: vec![0.0; 2 * nodes] }
+        Self {
+            f: vec![0.0; 2 * nodes],
+        }
     }
 
     /// Adds `int N^T t dGamma` over the named edge `edge`, with the same

@@ -28,10 +28,19 @@ impl Material {
     /// Checks `E > 0` and `0 <= nu < 0.5`; errors name the field.
     pub fn validate(&self) -> Result<(), Error> {
         if !(self.E.is_finite() && self.E > 0.0) {
-            return Err(Error::scene("E", format!("Young's modulus must be finite and > 0, got {}", self.E)));
+            return Err(Error::scene(
+                "E",
+                format!("Young's modulus must be finite and > 0, got {}", self.E),
+            ));
         }
         if !(self.nu.is_finite() && (0.0..0.5).contains(&self.nu)) {
-            return Err(Error::scene("nu", format!("Poisson's ratio must satisfy 0 <= nu < 0.5, got {}", self.nu)));
+            return Err(Error::scene(
+                "nu",
+                format!(
+                    "Poisson's ratio must satisfy 0 <= nu < 0.5, got {}",
+                    self.nu
+                ),
+            ));
         }
         Ok(())
     }
@@ -42,9 +51,16 @@ impl Material {
         let (E, nu) = match mode {
             PlaneMode::PlaneStress => (self.E, self.nu),
             // Eq. 4.4
-            PlaneMode::PlaneStrain => (self.E / (1.0 - self.nu * self.nu), self.nu / (1.0 - self.nu)),
+            PlaneMode::PlaneStrain => (
+                self.E / (1.0 - self.nu * self.nu),
+                self.nu / (1.0 - self.nu),
+            ),
         };
         let f = E / (1.0 - nu * nu);
-        [[f, f * nu, 0.0], [f * nu, f, 0.0], [0.0, 0.0, f * (1.0 - nu) / 2.0]]
+        [
+            [f, f * nu, 0.0],
+            [f * nu, f, 0.0],
+            [0.0, 0.0, f * (1.0 - nu) / 2.0],
+        ]
     }
 }

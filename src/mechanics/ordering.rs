@@ -19,7 +19,7 @@ fn node_graph(k: &Stiffness) -> Vec<Vec<u32>> {
         let c = 2 * node + 1;
         for p in k.col_ptr[c]..k.col_ptr[c + 1] {
             let r = k.row_idx[p] / 2;
-            if r != node && k.row_idx[p] % 2 == 0 {
+            if r != node && k.row_idx[p].is_multiple_of(2) {
                 adj[node].push(r as u32);
                 adj[r].push(node as u32);
             }
@@ -28,7 +28,7 @@ fn node_graph(k: &Stiffness) -> Vec<Vec<u32>> {
     adj
 }
 
-fn dissect(ids: &mut Vec<u32>, pts: &[Point], adj: &[Vec<u32>], side: &mut [u8], out: &mut Vec<u32>) {
+fn dissect(ids: &mut [u32], pts: &[Point], adj: &[Vec<u32>], side: &mut [u8], out: &mut Vec<u32>) {
     if ids.len() <= LEAF {
         out.extend_from_slice(ids);
         return;
@@ -42,7 +42,9 @@ fn dissect(ids: &mut Vec<u32>, pts: &[Point], adj: &[Vec<u32>], side: &mut [u8],
     }
     let axis = if hi[0] - lo[0] >= hi[1] - lo[1] { 0 } else { 1 };
     let mid = ids.len() / 2;
-    ids.select_nth_unstable_by(mid, |a, b| pts[*a as usize][axis].total_cmp(&pts[*b as usize][axis]));
+    ids.select_nth_unstable_by(mid, |a, b| {
+        pts[*a as usize][axis].total_cmp(&pts[*b as usize][axis])
+    });
     // side: 1 = left, 2 = right, 3 = separator (0 = not in this subproblem)
     for (k, &i) in ids.iter().enumerate() {
         side[i as usize] = if k < mid { 1 } else { 2 };
@@ -78,5 +80,7 @@ pub fn nested_dissection(k: &Stiffness, points: &[Point]) -> Vec<usize> {
     let mut side = vec![0u8; points.len()];
     let mut out = Vec::with_capacity(points.len());
     dissect(&mut ids, points, &adj, &mut side, &mut out);
-    out.iter().flat_map(|&i| [2 * i as usize, 2 * i as usize + 1]).collect()
+    out.iter()
+        .flat_map(|&i| [2 * i as usize, 2 * i as usize + 1])
+        .collect()
 }

@@ -44,7 +44,10 @@ impl SmoothedStrains {
             .map(|(p, k)| shapes.eval_kind(*p, *k))
             .collect::<Result<_, _>>()?;
         let strains = Self::from_point_values(cells, &point_values);
-        Ok(Self { cells: strains, point_values })
+        Ok(Self {
+            cells: strains,
+            point_values,
+        })
     }
 
     /// Eq. 2.11 from precomputed point values.
@@ -68,7 +71,10 @@ impl SmoothedStrains {
                 }
                 acc.sort_unstable_by_key(|a| a.0);
                 let f = 1.0 / (4.0 * c.area);
-                let mut out = CellStrain { area: c.area, ..Default::default() };
+                let mut out = CellStrain {
+                    area: c.area,
+                    ..Default::default()
+                };
                 for (k, x, y) in acc {
                     if out.nodes.last() == Some(&k) {
                         *out.bx.last_mut().unwrap() += f * x;

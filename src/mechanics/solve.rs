@@ -10,7 +10,9 @@
 use super::assembly::Stiffness;
 use crate::error::Error;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Side};
 use std::sync::Arc;
@@ -24,10 +26,14 @@ pub struct FactorizedStiffness {
     l_values: Vec<f64>,
 }
 
-fn numeric(symbolic: &SymbolicCholesky<usize>, a: &SparseColMat<usize, f64>) -> Result<Vec<f64>, Error> {
+fn numeric(
+    symbolic: &SymbolicCholesky<usize>,
+    a: &SparseColMat<usize, f64>,
+) -> Result<Vec<f64>, Error> {
     let par = faer::get_global_parallelism();
     let mut l = vec![0.0; symbolic.len_val()];
-    let mut mem = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+    let mut mem =
+        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
     symbolic
         .factorize_numeric_llt(&mut l, a.as_ref(), Side::Upper, Default::default(), par, MemStack::new(&mut mem), Default::default())
         .map_err(|e| {
@@ -48,7 +54,13 @@ fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
             }
         }
     }
-    let sym = SymbolicSparseColMat::new_checked(k.ndof, k.ndof, k.col_ptr.clone(), None, k.row_idx.clone());
+    let sym = SymbolicSparseColMat::new_checked(
+        k.ndof,
+        k.ndof,
+        k.col_ptr.clone(),
+        None,
+        k.row_idx.clone(),
+    );
     SparseColMat::new(sym, vals)
 }
 
@@ -61,9 +73,15 @@ impl FactorizedStiffness {
     /// Like [`FactorizedStiffness::new`] with a fill-reducing ordering of the
     /// dofs (`order[new] = old`, e.g. [`super::ordering::nested_dissection`]);
     /// `None` uses faer's AMD.
-    pub fn with_ordering(k: Stiffness, fixed: Vec<bool>, order: Option<Vec<usize>>) -> Result<Self, Error> {
+    pub fn with_ordering(
+        k: Stiffness,
+        fixed: Vec<bool>,
+        order: Option<Vec<usize>>,
+    ) -> Result<Self, Error> {
         if fixed.len() != k.ndof {
-            return Err(Error::numerical("fixed mask length differs from the number of dofs"));
+            return Err(Error::numerical(
+                "fixed mask length differs from the number of dofs",
+            ));
         }
         let a = reduced(&k, &fixed);
         let inv: Option<Vec<usize>> = order.as_ref().map(|o| {
@@ -76,16 +94,24 @@ impl FactorizedStiffness {
         let ord = match (&order, &inv) {
             (Some(o), Some(i)) => {
                 if o.len() != k.ndof {
-                    return Err(Error::numerical("ordering length differs from the number of dofs"));
+                    return Err(Error::numerical(
+                        "ordering length differs from the number of dofs",
+                    ));
                 }
                 SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, k.ndof))
             }
             _ => SymmetricOrdering::Amd,
         };
-        let symbolic = factorize_symbolic_cholesky(a.symbolic(), Side::Upper, ord, Default::default())
-            .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
+        let symbolic =
+            factorize_symbolic_cholesky(a.symbolic(), Side::Upper, ord, Default::default())
+                .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
         let l_values = numeric(&symbolic, &a)?;
-        Ok(Self { k, fixed, symbolic: Arc::new(symbolic), l_values })
+        Ok(Self {
+            k,
+            fixed,
+            symbolic: Arc::new(symbolic),
+            l_values,
+        })
     }
 
     /// Number of nonzeros of the Cholesky factor.
@@ -137,20 +163,32 @@ impl FactorizedStiffness {
 
     fn solve_raw(&self, rhs: MatMut<'_, f64>) {
         let par = faer::get_global_parallelism();
-        let mut mem = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(rhs.ncols(), par));
-        LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(Conj::No, rhs, par, MemStack::new(&mut mem));
+        let mut mem = MemBuffer::new(
+            self.symbolic
+                .solve_in_place_scratch::<f64>(rhs.ncols(), par),
+        );
+        LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            par,
+            MemStack::new(&mut mem),
+        );
     }
 
     /// Solves `K U = F` with `U = u_prescribed` on the fixed dofs (other
     /// entries of `u_prescribed` are ignored).
     pub fn solve(&self, f: &[f64], u_prescribed: &[f64]) -> Vec<f64> {
-        let up: Vec<f64> = (0..self.k.ndof).map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 }).collect();
+        let up: Vec<f64> = (0..self.k.ndof)
+            .map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 })
+            .collect();
         let y = self.k.mul_vec(&up);
         let mut b = faer::Mat::<f64>::zeros(self.k.ndof, 1);
         for i in 0..self.k.ndof {
             b[(i, 0)] = if self.fixed[i] { up[i] } else { f[i] - y[i] };
         }
         self.solve_raw(b.as_mut());
-        (0..self.k.ndof).map(|i| if self.fixed[i] { up[i] } else { b[(i, 0)] }).collect()
+        (0..self.k.ndof)
+            .map(|i| if self.fixed[i] { up[i] } else { b[(i, 0)] })
+            .collect()
     }
 }

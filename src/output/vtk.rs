@@ -30,7 +30,10 @@ pub fn body_vtk(title: &str, cells: &Cells, u: &[f64], stress: &[[f64; 3]]) -> S
         }
     }
     let mut s = String::new();
-    let _ = writeln!(s, "# vtk DataFile Version 3.0\n{title}\nASCII\nDATASET POLYDATA");
+    let _ = writeln!(
+        s,
+        "# vtk DataFile Version 3.0\n{title}\nASCII\nDATASET POLYDATA"
+    );
     let _ = writeln!(s, "POINTS {} double", cells.points.len());
     for p in &cells.points {
         let _ = writeln!(s, "{:e} {:e} 0", p[0], p[1]);

@@ -46,7 +46,11 @@ pub struct RpimParams {
 
 impl Default for RpimParams {
     fn default() -> Self {
-        Self { alpha_s: 2.5, alpha_c: 0.1, q: 1.05 }
+        Self {
+            alpha_s: 2.5,
+            alpha_c: 0.1,
+            q: 1.05,
+        }
     }
 }
 
@@ -54,10 +58,16 @@ impl RpimParams {
     /// Checks the parameters; the error names the bad field.
     pub fn validate(&self) -> Result<(), Error> {
         if !(self.alpha_s.is_finite() && self.alpha_s > 0.0) {
-            return Err(Error::scene("alpha_s", format!("must be finite and > 0, got {}", self.alpha_s)));
+            return Err(Error::scene(
+                "alpha_s",
+                format!("must be finite and > 0, got {}", self.alpha_s),
+            ));
         }
         if !(self.alpha_c.is_finite() && self.alpha_c > 0.0) {
-            return Err(Error::scene("alpha_c", format!("must be finite and > 0, got {}", self.alpha_c)));
+            return Err(Error::scene(
+                "alpha_c",
+                format!("must be finite and > 0, got {}", self.alpha_c),
+            ));
         }
         if !(self.q.is_finite()) || self.q == 0.0 || (self.q.fract() == 0.0 && self.q > 0.0) {
             return Err(Error::scene(
@@ -108,12 +118,21 @@ pub struct ShapeFunctions {
 
 impl ShapeFunctions {
     /// Prepares the shape functions of `nodes` in `domain`.
-    pub fn new(domain: &Domain, nodes: &[Point], map: &BoundaryMap, params: RpimParams) -> Result<Self, Error> {
+    pub fn new(
+        domain: &Domain,
+        nodes: &[Point],
+        map: &BoundaryMap,
+        params: RpimParams,
+    ) -> Result<Self, Error> {
         params.validate()?;
         map.check(domain)?;
         let segments = domain.segments();
         let seg_tree = RTree::bulk_load(
-            segments.iter().enumerate().map(|(i, s)| GeomWithData::new(Line::new(s.a, s.b), i as u32)).collect(),
+            segments
+                .iter()
+                .enumerate()
+                .map(|(i, s)| GeomWithData::new(Line::new(s.a, s.b), i as u32))
+                .collect(),
         );
         Ok(Self {
             points: nodes.to_vec(),
@@ -149,7 +168,11 @@ impl ShapeFunctions {
             if g.distance_2(&x).sqrt() <= tol {
                 let s = g.data;
                 let (t, _) = self.segments[s as usize].project(x);
-                return PointKind::Boundary { segment: s, t: t.clamp(0.0, 1.0), also: None };
+                return PointKind::Boundary {
+                    segment: s,
+                    t: t.clamp(0.0, 1.0),
+                    also: None,
+                };
             }
         }
         PointKind::Interior
@@ -172,7 +195,10 @@ impl ShapeFunctions {
     /// The 2D interpolation at `x`.
     pub fn eval_interior(&self, x: Point) -> Result<ShapeValues, Error> {
         let g = self.solve_2d(x, false)?;
-        Ok(ShapeValues { nodes: g.nodes, n: g.n })
+        Ok(ShapeValues {
+            nodes: g.nodes,
+            n: g.n,
+        })
     }
 
     /// The 2D interpolation and its gradient at `x` (Eq. 2.4).
@@ -226,10 +252,11 @@ impl ShapeFunctions {
             rhs[(n + 1, 1)] = 1.0 / s;
             rhs[(n + 2, 2)] = 1.0 / s;
         }
-        let z = g
-            .lu()
-            .solve(&rhs)
-            .ok_or_else(|| Error::numerical(format!("singular RPIM moment matrix at {x:?} ({n} support nodes)")))?;
+        let z = g.lu().solve(&rhs).ok_or_else(|| {
+            Error::numerical(format!(
+                "singular RPIM moment matrix at {x:?} ({n} support nodes)"
+            ))
+        })?;
         let col = |c: usize| (0..n).map(|i| z[(i, c)]).collect::<Vec<f64>>();
         Ok(ShapeGradients {
             n: col(0),
@@ -244,7 +271,9 @@ impl ShapeFunctions {
     pub fn eval_on_segment(&self, seg: u32, t: f64, x: Point) -> Result<ShapeValues, Error> {
         let list = &self.on_segment[seg as usize];
         if list.len() < 2 {
-            return Err(Error::geometry(format!("segment {seg} carries fewer than 2 nodes")));
+            return Err(Error::geometry(format!(
+                "segment {seg} carries fewer than 2 nodes"
+            )));
         }
         let len = self.segments[seg as usize].length();
         let p = &self.params;
@@ -252,7 +281,11 @@ impl ShapeFunctions {
         let radius = p.alpha_s * dc;
         let tau = t * len;
         // Nodes within the radius along the segment, at least the 2 nearest.
-        let mut chosen: Vec<(f64, u32)> = list.iter().filter(|(ti, _)| (ti * len - tau).abs() <= radius).copied().collect();
+        let mut chosen: Vec<(f64, u32)> = list
+            .iter()
+            .filter(|(ti, _)| (ti * len - tau).abs() <= radius)
+            .copied()
+            .collect();
         if chosen.len() < 2 {
             let mut all = list.clone();
             all.sort_by(|a, b| (a.0 * len - tau).abs().total_cmp(&(b.0 * len - tau).abs()));
@@ -278,12 +311,18 @@ impl ShapeFunctions {
             rhs[(i, 0)] = mq(loc[i] * loc[i], c2, p.q);
         }
         rhs[(n, 0)] = 1.0;
-        let z = g
-            .lu()
-            .solve(&rhs)
-            .ok_or_else(|| Error::numerical(format!("singular 1D RPIM moment matrix on segment {seg}")))?;
-        let mut pairs: Vec<(u32, f64)> = chosen.iter().enumerate().map(|(i, c)| (c.1, z[(i, 0)])).collect();
+        let z = g.lu().solve(&rhs).ok_or_else(|| {
+            Error::numerical(format!("singular 1D RPIM moment matrix on segment {seg}"))
+        })?;
+        let mut pairs: Vec<(u32, f64)> = chosen
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.1, z[(i, 0)]))
+            .collect();
         pairs.sort_by_key(|a| a.0);
-        Ok(ShapeValues { nodes: pairs.iter().map(|a| a.0).collect(), n: pairs.iter().map(|a| a.1).collect() })
+        Ok(ShapeValues {
+            nodes: pairs.iter().map(|a| a.0).collect(),
+            n: pairs.iter().map(|a| a.1).collect(),
+        })
     }
 }

@@ -32,13 +32,23 @@ impl NodeIndex {
     /// Builds the index and the nodal spacings.
     pub fn new(points: &[Point]) -> Self {
         use rayon::prelude::*;
-        let tree = RTree::bulk_load(points.iter().enumerate().map(|(i, p)| Entry::new(*p, i as u32)).collect());
+        let tree = RTree::bulk_load(
+            points
+                .iter()
+                .enumerate()
+                .map(|(i, p)| Entry::new(*p, i as u32))
+                .collect(),
+        );
         let spacing = points
             .par_iter()
             .map(|p| {
                 let mut s = 0.0;
                 let mut k = 0;
-                for e in tree.nearest_neighbor_iter(p).skip(1).take(SPACING_NEIGHBOURS) {
+                for e in tree
+                    .nearest_neighbor_iter(p)
+                    .skip(1)
+                    .take(SPACING_NEIGHBOURS)
+                {
                     s += crate::geometry::body::dist(*p, *e.geom());
                     k += 1;
                 }
@@ -66,9 +76,18 @@ impl NodeIndex {
     /// Nodes within `radius` of `x` (at least [`MIN_SUPPORT`] nearest),
     /// sorted by index.
     pub fn support(&self, x: Point, radius: f64) -> Vec<u32> {
-        let mut v: Vec<u32> = self.tree.locate_within_distance(x, radius * radius).map(|e| e.data).collect();
+        let mut v: Vec<u32> = self
+            .tree
+            .locate_within_distance(x, radius * radius)
+            .map(|e| e.data)
+            .collect();
         if v.len() < MIN_SUPPORT {
-            v = self.tree.nearest_neighbor_iter(&x).take(MIN_SUPPORT).map(|e| e.data).collect();
+            v = self
+                .tree
+                .nearest_neighbor_iter(&x)
+                .take(MIN_SUPPORT)
+                .map(|e| e.data)
+                .collect();
         }
         v.sort_unstable();
         v

@@ -10,7 +10,10 @@ use std::path::Path;
 
 /// Parses a scene from TOML text (`path` is only used in messages).
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, Error> {
-    let scene: Scene = toml::from_str(text).map_err(|e| Error::Parse { path: path.to_path_buf(), message: e.to_string() })?;
+    let scene: Scene = toml::from_str(text).map_err(|e| Error::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     validate(&scene)?;
     Ok(scene)
 }
@@ -25,7 +28,10 @@ fn finite(field: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(Error::scene(field, format!("must be a finite number, got {v}")))
+        Err(Error::scene(
+            field,
+            format!("must be a finite number, got {v}"),
+        ))
     }
 }
 
@@ -33,7 +39,10 @@ fn positive(field: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(Error::scene(field, format!("must be finite and > 0, got {v}")))
+        Err(Error::scene(
+            field,
+            format!("must be finite and > 0, got {v}"),
+        ))
     }
 }
 
@@ -63,8 +72,14 @@ fn edge_names(g: &GeometrySpec) -> Vec<String> {
                 vec!["arc", "start", "end"]
             }
         }
-        GeometrySpec::Polygon { outer_edges, holes, .. } => {
-            return outer_edges.iter().cloned().chain(holes.iter().map(|h| h.edge.clone())).collect()
+        GeometrySpec::Polygon {
+            outer_edges, holes, ..
+        } => {
+            return outer_edges
+                .iter()
+                .cloned()
+                .chain(holes.iter().map(|h| h.edge.clone()))
+                .collect()
         }
     };
     v.into_iter().map(String::from).collect()
@@ -79,18 +94,29 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
     for (i, b) in scene.bodies.iter().enumerate() {
         let p = format!("body[{i}]");
         if b.name.is_empty() || b.name.contains(['/', '\\', ',']) {
-            return Err(Error::scene(format!("{p}.name"), "must be non-empty without '/', '\\' or ','"));
+            return Err(Error::scene(
+                format!("{p}.name"),
+                "must be non-empty without '/', '\\' or ','",
+            ));
         }
         if scene.bodies[..i].iter().any(|o| o.name == b.name) {
-            return Err(Error::scene(format!("{p}.name"), format!("duplicate body name '{}'", b.name)));
+            return Err(Error::scene(
+                format!("{p}.name"),
+                format!("duplicate body name '{}'", b.name),
+            ));
         }
-        b.material.validate().map_err(|e| prefix(&format!("{p}.material"), e))?;
+        b.material
+            .validate()
+            .map_err(|e| prefix(&format!("{p}.material"), e))?;
         if let Some(r) = &b.rpim {
             r.validate().map_err(|e| prefix(&format!("{p}.rpim"), e))?;
         }
         if let Some(ir) = &b.irregularity {
             if !(ir.alpha_ir.is_finite() && (0.0..0.5).contains(&ir.alpha_ir)) {
-                return Err(Error::scene(format!("{p}.irregularity.alpha_ir"), format!("must be in [0, 0.5), got {}", ir.alpha_ir)));
+                return Err(Error::scene(
+                    format!("{p}.irregularity.alpha_ir"),
+                    format!("must be in [0, 0.5), got {}", ir.alpha_ir),
+                ));
             }
         }
         if let Some(bf) = b.body_force {
@@ -99,7 +125,13 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
         }
         let g = format!("{p}.geometry");
         match &b.geometry {
-            GeometrySpec::Rectangle { origin, width, height, nx, ny } => {
+            GeometrySpec::Rectangle {
+                origin,
+                width,
+                height,
+                nx,
+                ny,
+            } => {
                 finite(&format!("{g}.origin[0]"), origin[0])?;
                 finite(&format!("{g}.origin[1]"), origin[1])?;
                 positive(&format!("{g}.width"), *width)?;
@@ -107,7 +139,16 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
                 at_least(&format!("{g}.nx"), *nx, 2)?;
                 at_least(&format!("{g}.ny"), *ny, 2)?;
             }
-            GeometrySpec::PlateWithHole { origin, width, height, nx, ny, hole_centre, hole_radius, hole_nodes } => {
+            GeometrySpec::PlateWithHole {
+                origin,
+                width,
+                height,
+                nx,
+                ny,
+                hole_centre,
+                hole_radius,
+                hole_nodes,
+            } => {
                 finite(&format!("{g}.origin[0]"), origin[0])?;
                 finite(&format!("{g}.origin[1]"), origin[1])?;
                 positive(&format!("{g}.width"), *width)?;
@@ -119,7 +160,14 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
                 positive(&format!("{g}.hole_radius"), *hole_radius)?;
                 at_least(&format!("{g}.hole_nodes"), *hole_nodes, 8)?;
             }
-            GeometrySpec::Sector { centre, radius, theta0, theta1, rings, arc_nodes } => {
+            GeometrySpec::Sector {
+                centre,
+                radius,
+                theta0,
+                theta1,
+                rings,
+                arc_nodes,
+            } => {
                 finite(&format!("{g}.centre[0]"), centre[0])?;
                 finite(&format!("{g}.centre[1]"), centre[1])?;
                 positive(&format!("{g}.radius"), *radius)?;
@@ -127,15 +175,26 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
                 finite(&format!("{g}.theta1"), *theta1)?;
                 let span = theta1 - theta0;
                 if !(span > 0.0 && span <= 360.0) {
-                    return Err(Error::scene(format!("{g}.theta1"), "theta1 - theta0 must be in (0, 360] degrees"));
+                    return Err(Error::scene(
+                        format!("{g}.theta1"),
+                        "theta1 - theta0 must be in (0, 360] degrees",
+                    ));
                 }
                 at_least(&format!("{g}.rings"), *rings, 1)?;
                 at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
             }
-            GeometrySpec::Polygon { outer, outer_edges, holes, nodes_file } => {
+            GeometrySpec::Polygon {
+                outer,
+                outer_edges,
+                holes,
+                nodes_file,
+            } => {
                 at_least(&format!("{g}.outer"), outer.len(), 3)?;
                 if outer_edges.len() != outer.len() {
-                    return Err(Error::scene(format!("{g}.outer_edges"), "needs one edge name per outer segment"));
+                    return Err(Error::scene(
+                        format!("{g}.outer_edges"),
+                        "needs one edge name per outer segment",
+                    ));
                 }
                 for (k, v) in outer.iter().enumerate() {
                     finite(&format!("{g}.outer[{k}]"), v[0])?;
@@ -155,7 +214,10 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
             match (&bc.edge, &bc.point) {
                 (Some(e), None) => {
                     if !names.contains(e) {
-                        return Err(Error::scene(format!("{f}.edge"), format!("no edge '{e}' in body '{}' (edges: {names:?})", b.name)));
+                        return Err(Error::scene(
+                            format!("{f}.edge"),
+                            format!("no edge '{e}' in body '{}' (edges: {names:?})", b.name),
+                        ));
                     }
                 }
                 (None, Some(pt)) => {
@@ -182,11 +244,22 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
         for (k, l) in b.loads.iter().enumerate() {
             let f = format!("{p}.load[{k}]");
             if !names.contains(&l.edge) {
-                return Err(Error::scene(format!("{f}.edge"), format!("no edge '{}' in body '{}' (edges: {names:?})", l.edge, b.name)));
+                return Err(Error::scene(
+                    format!("{f}.edge"),
+                    format!(
+                        "no edge '{}' in body '{}' (edges: {names:?})",
+                        l.edge, b.name
+                    ),
+                ));
             }
-            let given = l.pressure.is_some() as u8 + l.traction.is_some() as u8 + l.traction_poly.is_some() as u8;
+            let given = l.pressure.is_some() as u8
+                + l.traction.is_some() as u8
+                + l.traction_poly.is_some() as u8;
             if given != 1 {
-                return Err(Error::scene(&f, "give exactly one of `pressure`, `traction`, `traction_poly`"));
+                return Err(Error::scene(
+                    &f,
+                    "give exactly one of `pressure`, `traction`, `traction_poly`",
+                ));
             }
             if let Some(pr) = l.pressure {
                 finite(&format!("{f}.pressure"), pr)?;
@@ -204,6 +277,9 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
     }
     Ok(())
 }
+
+/// A traction as a function of the point and the outward normal.
+type TractionFn = Box<dyn Fn([f64; 2], [f64; 2]) -> [f64; 2]>;
 
 /// A body built from its spec, with its essential conditions and loads.
 #[derive(Debug, Clone)]
@@ -228,14 +304,54 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
         o => o,
     };
     let (domain, mut set) = match &b.geometry {
-        GeometrySpec::Rectangle { origin, width, height, nx, ny } => nodes::rectangle(origin[0], origin[1], *width, *height, *nx, *ny),
-        GeometrySpec::PlateWithHole { origin, width, height, nx, ny, hole_centre, hole_radius, hole_nodes } => {
-            nodes::plate_with_hole(origin[0], origin[1], *width, *height, *nx, *ny, *hole_centre, *hole_radius, *hole_nodes)
-        }
-        GeometrySpec::Sector { centre, radius, theta0, theta1, rings, arc_nodes } => {
-            nodes::sector(*centre, *radius, theta0.to_radians(), theta1.to_radians(), *rings, *arc_nodes)
-        }
-        GeometrySpec::Polygon { outer, outer_edges, holes, nodes_file } => (|| {
+        GeometrySpec::Rectangle {
+            origin,
+            width,
+            height,
+            nx,
+            ny,
+        } => nodes::rectangle(origin[0], origin[1], *width, *height, *nx, *ny),
+        GeometrySpec::PlateWithHole {
+            origin,
+            width,
+            height,
+            nx,
+            ny,
+            hole_centre,
+            hole_radius,
+            hole_nodes,
+        } => nodes::plate_with_hole(
+            origin[0],
+            origin[1],
+            *width,
+            *height,
+            *nx,
+            *ny,
+            *hole_centre,
+            *hole_radius,
+            *hole_nodes,
+        ),
+        GeometrySpec::Sector {
+            centre,
+            radius,
+            theta0,
+            theta1,
+            rings,
+            arc_nodes,
+        } => nodes::sector(
+            *centre,
+            *radius,
+            theta0.to_radians(),
+            theta1.to_radians(),
+            *rings,
+            *arc_nodes,
+        ),
+        GeometrySpec::Polygon {
+            outer,
+            outer_edges,
+            holes,
+            nodes_file,
+        } => (|| {
             let mut names: Vec<String> = Vec::new();
             let mut id = |n: &String| match names.iter().position(|x| x == n) {
                 Some(i) => i,
@@ -244,10 +360,16 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
                     names.len() - 1
                 }
             };
-            let mut loops = vec![Loop { points: outer.clone(), edge_of_segment: outer_edges.iter().map(&mut id).collect() }];
+            let mut loops = vec![Loop {
+                points: outer.clone(),
+                edge_of_segment: outer_edges.iter().map(&mut id).collect(),
+            }];
             for h in holes {
                 let e = id(&h.edge);
-                loops.push(Loop { points: h.points.clone(), edge_of_segment: vec![e; h.points.len()] });
+                loops.push(Loop {
+                    points: h.points.clone(),
+                    edge_of_segment: vec![e; h.points.len()],
+                });
             }
             let domain = Domain::new(loops, names)?;
             let path = base.join(nodes_file);
@@ -255,7 +377,13 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
             let pts = nodes::parse_nodes(&text)?;
             let (lo, hi) = domain.bbox();
             let h = ((hi[0] - lo[0]) * (hi[1] - lo[1]) / pts.len().max(1) as f64).sqrt();
-            Ok((domain, nodes::NodeSet { points: pts, spacing: [h, h] }))
+            Ok((
+                domain,
+                nodes::NodeSet {
+                    points: pts,
+                    spacing: [h, h],
+                },
+            ))
         })(),
     }
     .map_err(wrap)?;
@@ -263,13 +391,23 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
         nodes::irregularize(&domain, &mut set, ir.alpha_ir, ir.seed).map_err(wrap)?;
     }
     let params: RpimParams = b.rpim.unwrap_or(scene.rpim);
-    let model = BodyModel::new(&b.name, domain, set.points, b.material, scene.analysis.plane, params).map_err(wrap)?;
+    let model = BodyModel::new(
+        &b.name,
+        domain,
+        set.points,
+        b.material,
+        scene.analysis.plane,
+        params,
+    )
+    .map_err(wrap)?;
     let n = model.nodes.len();
     let mut fixed = vec![false; 2 * n];
     let mut up = vec![0.0; 2 * n];
     for (k, bc) in b.bcs.iter().enumerate() {
         let list: Vec<u32> = match (&bc.edge, &bc.point) {
-            (Some(e), _) => model.nodes_on_edge(e).map_err(|e| Error::scene(format!("{p}.bc[{k}].edge"), e.to_string()))?,
+            (Some(e), _) => model
+                .nodes_on_edge(e)
+                .map_err(|e| Error::scene(format!("{p}.bc[{k}].edge"), e.to_string()))?,
             (None, Some(pt)) => vec![model.shapes.index().nearest(*pt).unwrap_or(0)],
             _ => unreachable!("validated"),
         };
@@ -285,7 +423,7 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
     }
     let mut f = model.zero_load();
     for l in &b.loads {
-        let t: Box<dyn Fn([f64; 2], [f64; 2]) -> [f64; 2]> = if let Some(pr) = l.pressure {
+        let t: TractionFn = if let Some(pr) = l.pressure {
             Box::new(move |_, n| [-pr * n[0], -pr * n[1]])
         } else if let Some(t) = l.traction {
             Box::new(move |_, _| t)
@@ -299,5 +437,10 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
     if let Some(bf) = b.body_force {
         f.add_body_force(&model.cells, bf);
     }
-    Ok(BuiltBody { model, fixed, u_prescribed: up, f: f.f })
+    Ok(BuiltBody {
+        model,
+        fixed,
+        u_prescribed: up,
+        f: f.f,
+    })
 }

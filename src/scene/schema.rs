@@ -275,6 +275,9 @@ fn yes() -> bool {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self { csv: true, vtk: true }
+        Self {
+            csv: true,
+            vtk: true,
+        }
     }
 }
