@@ -90,7 +90,7 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
             let p = out_dir.join(format!("{}.vtk", b.model.name));
             write_atomic(
                 &p,
-                vtk::body_vtk(&b.model.name, &b.model.cells, u, s).as_bytes(),
+                vtk::body_vtk(&b.model.name, &b.model.cells, &b.model.nodes, u, s).as_bytes(),
             )?;
             files.push(p);
         }

@@ -33,7 +33,11 @@ fn l_shape_from_node_file_reproduces_linear_field() {
     assert!(worst < 1e-10 * 0.07, "patch error {worst:e}");
     let vtk = std::fs::read_to_string(out.join("ell.vtk")).unwrap();
     assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
-    assert!(vtk.contains("POLYGONS") && vtk.contains("VECTORS displacement double"));
+    assert!(
+        vtk.contains("POLYGONS")
+            && vtk.contains("VECTORS displacement double")
+            && vtk.contains("UNSTRUCTURED_GRID")
+    );
     // No temporary files left behind.
     assert!(std::fs::read_dir(&out).unwrap().all(|e| !e
         .unwrap()
