@@ -34,7 +34,7 @@ fn l_shape_from_node_file_reproduces_linear_field() {
     let vtk = std::fs::read_to_string(out.join("ell.vtk")).unwrap();
     assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
     assert!(
-        vtk.contains("POLYGONS")
+        vtk.contains("CELL_TYPES")
             && vtk.contains("VECTORS displacement double")
             && vtk.contains("UNSTRUCTURED_GRID")
     );
