@@ -27,6 +27,9 @@ fn vm_hwm_mb() -> f64 {
 }
 
 fn one(n_target: usize) {
+    if std::env::var("ELASTIC_SEQ").is_ok() {
+        faer::set_global_parallelism(faer::Par::Seq);
+    }
     let m = (n_target as f64).sqrt().round() as usize;
     let t = Instant::now();
     let (d, s) = nodes::rectangle(0.0, 0.0, 1.0, 1.0, m, m).unwrap();

@@ -39,6 +39,12 @@ fn displacement_patch_rectangle_and_plate() {
             let e = displacement_patch(&model("rect", d, s, mode));
             println!("rectangle {mode:?} alpha_ir={alpha}: {e:e}");
             assert!(e < 1e-10, "rectangle {mode:?} alpha_ir={alpha}: {e:e}");
+            let (d, mut s) =
+                lcrpim::geometry::nodes::quarter_plate_with_hole(5.0, 1.0, 13, 9, 1.2).unwrap();
+            lcrpim::geometry::nodes::irregularize(&d, &mut s, alpha, 8).unwrap();
+            let e = displacement_patch(&model("quarter", d, s, mode));
+            println!("quarter plate {mode:?} alpha_ir={alpha}: {e:e}");
+            assert!(e < 1e-10, "quarter plate {mode:?} alpha_ir={alpha}: {e:e}");
             let (d, s) = plate(alpha, 3);
             let e = displacement_patch(&model("plate", d, s, mode));
             println!("plate {mode:?} alpha_ir={alpha}: {e:e}");

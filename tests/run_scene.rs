@@ -49,7 +49,13 @@ fn l_shape_from_node_file_reproduces_linear_field() {
 #[test]
 fn example_scenes_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for name in ["patch-rectangle", "cantilever", "plate-hole", "cylinder"] {
+    for name in [
+        "patch-rectangle",
+        "cantilever",
+        "plate-hole",
+        "cylinder",
+        "kirsch",
+    ] {
         let out = out_dir(name);
         let s = run_scene(&root.join(format!("scenes/{name}.toml")), &out)
             .unwrap_or_else(|e| panic!("{name}: {e}"));

@@ -33,6 +33,10 @@ fn sanity_on_all_generated_bodies() {
             "plate-hole",
             nodes::plate_with_hole(0.0, 0.0, 2.0, 2.0, 15, 15, [1.0, 1.0], 0.4, 24).unwrap(),
         ),
+        (
+            "quarter-plate-hole",
+            nodes::quarter_plate_with_hole(5.0, 1.0, 17, 12, 1.4).unwrap(),
+        ),
     ];
     for alpha in [0.2, 0.4] {
         for seed in 0..3 {
@@ -43,6 +47,9 @@ fn sanity_on_all_generated_bodies() {
             let (d, mut s) = nodes::sector([0.0, 0.0], 1.0, 0.0, PI, 5, 17).unwrap();
             nodes::irregularize(&d, &mut s, alpha, seed).unwrap();
             cases.push(("irregular half-disk", (d, s)));
+            let (d, mut s) = nodes::quarter_plate_with_hole(5.0, 1.0, 13, 9, 1.0).unwrap();
+            nodes::irregularize(&d, &mut s, alpha, seed).unwrap();
+            cases.push(("irregular quarter-plate-hole", (d, s)));
         }
     }
     for (name, (d, s)) in &cases {

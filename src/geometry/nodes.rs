@@ -281,6 +281,109 @@ pub fn plate_with_hole(
     ))
 }
 
+/// Quarter of a square plate `[0, side]^2` with a quarter hole of radius
+/// `radius` at the origin (the Kirsch problem's model), by a mapped grid:
+/// `arc_nodes` nodes on the hole (odd, so that the 45-degree ray ends in the
+/// corner `(side, side)`), matched one to one with nodes spread evenly along
+/// the right and top edges, and `radial_nodes` nodes on each ray, graded
+/// towards the hole by `t^grading`. The hole polygon's vertices are the arc
+/// nodes. Edges: `bottom` (y = 0), `right`, `top`, `left` (x = 0), `hole`.
+pub fn quarter_plate_with_hole(
+    side: f64,
+    radius: f64,
+    arc_nodes: usize,
+    radial_nodes: usize,
+    grading: f64,
+) -> Result<(Domain, NodeSet), Error> {
+    check_count("arc_nodes", arc_nodes, 3)?;
+    check_count("radial_nodes", radial_nodes, 2)?;
+    if arc_nodes % 2 == 0 {
+        return Err(Error::geometry(
+            "quarter_plate_with_hole: arc_nodes must be odd",
+        ));
+    }
+    if !(radius > 0.0 && radius < side && grading > 0.0) {
+        return Err(Error::geometry(
+            "quarter_plate_with_hole: need 0 < radius < side and grading > 0",
+        ));
+    }
+    let m = arc_nodes - 1;
+    let hole: Vec<Point> = (0..arc_nodes)
+        .map(|i| {
+            if i == 0 {
+                return [radius, 0.0];
+            }
+            if i == m {
+                return [0.0, radius];
+            }
+            let th = 0.5 * PI * i as f64 / m as f64;
+            [radius * th.cos(), radius * th.sin()]
+        })
+        .collect();
+    let outer: Vec<Point> = (0..arc_nodes)
+        .map(|i| {
+            let s = 2.0 * side * i as f64 / m as f64;
+            if 2 * i == m {
+                [side, side]
+            } else if 2 * i < m {
+                [side, s]
+            } else {
+                [2.0 * side - s, side]
+            }
+        })
+        .collect();
+    let mut points = Vec::with_capacity(arc_nodes * radial_nodes);
+    for j in 0..radial_nodes {
+        let t = (j as f64 / (radial_nodes - 1) as f64).powf(grading);
+        for i in 0..arc_nodes {
+            let (h, o) = (hole[i], outer[i]);
+            points.push(if j == radial_nodes - 1 {
+                o
+            } else {
+                let mut p = [h[0] + t * (o[0] - h[0]), h[1] + t * (o[1] - h[1])];
+                // Exact zeros on the symmetry edges.
+                if i == 0 {
+                    p[1] = 0.0;
+                }
+                if i == m {
+                    p[0] = 0.0;
+                }
+                p
+            });
+        }
+    }
+    let mut poly = vec![
+        [radius, 0.0],
+        [side, 0.0],
+        [side, side],
+        [0.0, side],
+        [0.0, radius],
+    ];
+    let mut edges = vec![0usize, 1, 2, 3];
+    for i in (1..m).rev() {
+        poly.push(hole[i]);
+    }
+    edges.extend(std::iter::repeat_n(4, m));
+    let domain = Domain::new(
+        vec![Loop {
+            points: poly,
+            edge_of_segment: edges,
+        }],
+        ["bottom", "right", "top", "left", "hole"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+    )?;
+    let h = 0.5 * PI * radius / m as f64;
+    Ok((
+        domain,
+        NodeSet {
+            points,
+            spacing: [h, h],
+        },
+    ))
+}
+
 /// Parses nodes from text: one `x y` (or `x,y`) pair per line, `#` comments.
 pub fn parse_nodes(text: &str) -> Result<Vec<Point>, Error> {
     let mut out = Vec::new();

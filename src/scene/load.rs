@@ -64,7 +64,9 @@ fn prefix(p: &str, e: Error) -> Error {
 fn edge_names(g: &GeometrySpec) -> Vec<String> {
     let v: Vec<&str> = match g {
         GeometrySpec::Rectangle { .. } => vec!["bottom", "right", "top", "left"],
-        GeometrySpec::PlateWithHole { .. } => vec!["bottom", "right", "top", "left", "hole"],
+        GeometrySpec::PlateWithHole { .. } | GeometrySpec::QuarterPlateWithHole { .. } => {
+            vec!["bottom", "right", "top", "left", "hole"]
+        }
         GeometrySpec::Sector { theta0, theta1, .. } => {
             if (theta1 - theta0 - 360.0).abs() < 1e-12 {
                 vec!["arc"]
@@ -182,6 +184,31 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
                 }
                 at_least(&format!("{g}.rings"), *rings, 1)?;
                 at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
+            }
+            GeometrySpec::QuarterPlateWithHole {
+                side,
+                hole_radius,
+                arc_nodes,
+                radial_nodes,
+                grading,
+            } => {
+                positive(&format!("{g}.side"), *side)?;
+                positive(&format!("{g}.hole_radius"), *hole_radius)?;
+                if hole_radius >= side {
+                    return Err(Error::scene(
+                        format!("{g}.hole_radius"),
+                        "must be smaller than side",
+                    ));
+                }
+                at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
+                if arc_nodes % 2 == 0 {
+                    return Err(Error::scene(
+                        format!("{g}.arc_nodes"),
+                        format!("must be odd, got {arc_nodes}"),
+                    ));
+                }
+                at_least(&format!("{g}.radial_nodes"), *radial_nodes, 2)?;
+                positive(&format!("{g}.grading"), *grading)?;
             }
             GeometrySpec::Polygon {
                 outer,
@@ -331,6 +358,15 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
             *hole_radius,
             *hole_nodes,
         ),
+        GeometrySpec::QuarterPlateWithHole {
+            side,
+            hole_radius,
+            arc_nodes,
+            radial_nodes,
+            grading,
+        } => {
+            nodes::quarter_plate_with_hole(*side, *hole_radius, *arc_nodes, *radial_nodes, *grading)
+        }
         GeometrySpec::Sector {
             centre,
             radius,

@@ -141,6 +141,21 @@ pub enum GeometrySpec {
         /// Nodes (= polygon vertices) on the hole (>= 8).
         hole_nodes: usize,
     },
+    /// Quarter plate `[0, side]^2` minus a quarter hole at the origin (the
+    /// Kirsch model), mapped grid; edges bottom, right, top, left, hole.
+    QuarterPlateWithHole {
+        /// Side of the square.
+        side: f64,
+        /// Hole radius (< side).
+        hole_radius: f64,
+        /// Nodes on the hole arc (odd, >= 3).
+        arc_nodes: usize,
+        /// Nodes along each ray (>= 2).
+        radial_nodes: usize,
+        /// Radial grading exponent (default 1: uniform; > 1 clusters at the hole).
+        #[serde(default = "one")]
+        grading: f64,
+    },
     /// A general polygon with nodes from a file.
     Polygon {
         /// Outer loop vertices, counter-clockwise.
@@ -153,6 +168,10 @@ pub enum GeometrySpec {
         /// Node file (`x y` per line), relative to the scene file.
         nodes_file: String,
     },
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 fn full_turn() -> f64 {
