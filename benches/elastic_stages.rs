@@ -6,7 +6,9 @@
 //! `cargo bench --bench elastic_stages -- 1000000` runs the given sizes;
 //! `ELASTIC_ORDER=amd` or `nd` forces faer's AMD or the geometric nested
 //! dissection ordering (default: `BodyModel::factorize`'s policy, AMD up to
-//! 30 000 nodes and nested dissection above).
+//! 30 000 nodes and nested dissection above); `ELASTIC_ALPHA_S=1.5` changes
+//! the support size (default 2.5, case C0); `ELASTIC_SEQ=1` runs faer
+//! sequentially.
 #![allow(clippy::needless_range_loop)]
 use lcrpim::geometry::voronoi::Cells;
 use lcrpim::geometry::{nodes, BoundaryMap};
@@ -40,7 +42,11 @@ fn one(n_target: usize) {
     cells.sanity_check(&d).unwrap();
     let t_cells = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let sf = ShapeFunctions::new(&d, &s.points, &map, RpimParams::default()).unwrap();
+    let mut params = RpimParams::default();
+    if let Some(a) = std::env::var("ELASTIC_ALPHA_S").ok().and_then(|v| v.parse().ok()) {
+        params.alpha_s = a;
+    }
+    let sf = ShapeFunctions::new(&d, &s.points, &map, params).unwrap();
     let st = SmoothedStrains::new(&cells, &sf).unwrap();
     let t_shape = t.elapsed().as_secs_f64();
     let t = Instant::now();
