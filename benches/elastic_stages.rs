@@ -43,7 +43,10 @@ fn one(n_target: usize) {
     let t_cells = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let mut params = RpimParams::default();
-    if let Some(a) = std::env::var("ELASTIC_ALPHA_S").ok().and_then(|v| v.parse().ok()) {
+    if let Some(a) = std::env::var("ELASTIC_ALPHA_S")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
         params.alpha_s = a;
     }
     let sf = ShapeFunctions::new(&d, &s.points, &map, params).unwrap();

@@ -70,6 +70,8 @@ fn errors_name_the_field() {
         ),
         // nx < 2
         ("nx = 5", "nx = 1", "body[0].geometry.nx"),
+        // memory guard
+        ("nx = 5", "nx = 100000000", "body[0].geometry"),
         // negative width
         ("width = 2.0", "width = -2.0", "body[0].geometry.width"),
         // unknown shape

@@ -64,6 +64,37 @@ fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
     SparseColMat::new(sym, vals)
 }
 
+/// `||K t||` at or below this many ulps of `|| |K| t ||` means `K t = 0`
+/// up to round-off.
+const RIGID_MODE_ULPS: f64 = 64.0;
+
+/// A body with no fixed dof in x (or y) whose stiffness does not resist a
+/// translation in x (or y), up to round-off, is free to move: report it
+/// instead of relying on the Cholesky to break down on round-off.
+fn check_translations(k: &Stiffness, fixed: &[bool]) -> Result<(), Error> {
+    let abs = Stiffness {
+        values: k.values.iter().map(|v| v.abs()).collect(),
+        ..k.clone()
+    };
+    for dir in 0..2 {
+        if (dir..k.ndof).step_by(2).any(|i| fixed[i]) {
+            continue;
+        }
+        let t: Vec<f64> = (0..k.ndof)
+            .map(|i| if i % 2 == dir { 1.0 } else { 0.0 })
+            .collect();
+        let norm = |v: Vec<f64>| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let (kt, akt) = (norm(k.mul_vec(&t)), norm(abs.mul_vec(&t)));
+        if kt <= RIGID_MODE_ULPS * f64::EPSILON * akt {
+            return Err(Error::numerical(format!(
+                "the body is free to translate in {} (||K t|| = {kt:.1e}): fix a dof or add the Eq. 4.20 suspension term",
+                ["x", "y"][dir]
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl FactorizedStiffness {
     /// Factorises `k` with the degrees of freedom flagged in `fixed` held.
     pub fn new(k: Stiffness, fixed: Vec<bool>) -> Result<Self, Error> {
@@ -83,6 +114,7 @@ impl FactorizedStiffness {
                 "fixed mask length differs from the number of dofs",
             ));
         }
+        check_translations(&k, &fixed)?;
         let a = reduced(&k, &fixed);
         let inv: Option<Vec<usize>> = order.as_ref().map(|o| {
             let mut inv = vec![0; o.len()];

@@ -24,6 +24,10 @@ pub fn load_scene(path: &Path) -> Result<Scene, Error> {
     parse_scene(&text, path)
 }
 
+/// Largest node count a scene may ask a generator for (memory guard; the
+/// factor of 10^5 nodes already takes ~4 GB).
+pub const MAX_NODES: usize = 2_000_000;
+
 fn finite(field: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() {
         Ok(())
@@ -126,6 +130,26 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
             finite(&format!("{p}.body_force[1]"), bf[1])?;
         }
         let g = format!("{p}.geometry");
+        let estimate: f64 = match &b.geometry {
+            GeometrySpec::Rectangle { nx, ny, .. } | GeometrySpec::PlateWithHole { nx, ny, .. } => {
+                *nx as f64 * *ny as f64
+            }
+            GeometrySpec::QuarterPlateWithHole {
+                arc_nodes,
+                radial_nodes,
+                ..
+            } => *arc_nodes as f64 * *radial_nodes as f64,
+            GeometrySpec::Sector {
+                rings, arc_nodes, ..
+            } => *rings as f64 * *arc_nodes as f64,
+            GeometrySpec::Polygon { .. } => 0.0,
+        };
+        if estimate > MAX_NODES as f64 {
+            return Err(Error::scene(
+                &g,
+                format!("about {estimate:.0} nodes; at most {MAX_NODES} are allowed"),
+            ));
+        }
         match &b.geometry {
             GeometrySpec::Rectangle {
                 origin,
