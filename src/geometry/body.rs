@@ -217,3 +217,82 @@ pub fn circle_points(c: Point, r: f64, n: usize, phase: f64, clockwise: bool) ->
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square_with_hole() -> Domain {
+        Domain::new(
+            vec![
+                Loop {
+                    points: vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]],
+                    edge_of_segment: vec![0, 0, 0, 0],
+                },
+                Loop {
+                    points: vec![[0.5, 0.5], [0.5, 1.5], [1.5, 1.5], [1.5, 0.5]],
+                    edge_of_segment: vec![1, 1, 1, 1],
+                },
+            ],
+            vec!["outer".into(), "hole".into()],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn area_contains_and_segments() {
+        let d = square_with_hole();
+        assert_eq!(d.area(), 3.0);
+        // (point, inside?): plate, hole, outside
+        for (p, want) in [
+            ([0.25, 0.25], true),
+            ([1.0, 1.0], false),
+            ([2.5, 1.0], false),
+            ([1.75, 1.0], true),
+        ] {
+            assert_eq!(d.contains(p), want, "{p:?}");
+        }
+        let s = d.segments();
+        assert_eq!(s.len(), 8);
+        // Outward normals: bottom of the plate points down, the hole's
+        // first segment (x = 0.5, going up) points into the hole (+x).
+        assert_eq!(s[0].outward_normal(), [0.0, -1.0]);
+        assert_eq!(s[4].outward_normal(), [1.0, 0.0]);
+        assert_eq!(d.edge_id("hole"), Some(1));
+        assert!((d.boundary_distance([1.0, 0.25]) - 0.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_domains_are_errors() {
+        // (loops, why it is wrong)
+        let cw = Loop {
+            points: vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]],
+            edge_of_segment: vec![0; 3],
+        };
+        let ccw = Loop {
+            points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
+            edge_of_segment: vec![0; 3],
+        };
+        let two = Loop {
+            points: vec![[0.0, 0.0], [1.0, 0.0]],
+            edge_of_segment: vec![0; 2],
+        };
+        let nan = Loop {
+            points: vec![[0.0, 0.0], [f64::NAN, 0.0], [1.0, 1.0]],
+            edge_of_segment: vec![0; 3],
+        };
+        for (loops, why) in [
+            (vec![cw], "outer loop clockwise"),
+            (vec![ccw.clone(), ccw.clone()], "hole counter-clockwise"),
+            (vec![two], "two vertices"),
+            (vec![nan], "NaN vertex"),
+            (vec![], "no loop"),
+        ] {
+            assert!(Domain::new(loops, vec!["e".into()]).is_err(), "{why}");
+        }
+        assert!(
+            Domain::new(vec![ccw], vec!["e".into(), "unused".into()]).is_err(),
+            "unused edge name"
+        );
+    }
+}

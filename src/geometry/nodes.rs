@@ -297,7 +297,7 @@ pub fn quarter_plate_with_hole(
 ) -> Result<(Domain, NodeSet), Error> {
     check_count("arc_nodes", arc_nodes, 3)?;
     check_count("radial_nodes", radial_nodes, 2)?;
-    if arc_nodes % 2 == 0 {
+    if arc_nodes.is_multiple_of(2) {
         return Err(Error::geometry(
             "quarter_plate_with_hole: arc_nodes must be odd",
         ));
@@ -483,4 +483,45 @@ pub fn irregularize(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn generators_put_nodes_on_every_segment() {
+        let cases = [
+            rectangle(0.0, 0.0, 1.0, 2.0, 3, 4).unwrap(),
+            sector([0.0, 0.0], 1.0, 0.0, 2.0 * PI, 3, 12).unwrap(),
+            sector([0.0, 0.0], 1.0, 0.0, 0.5 * PI, 3, 5).unwrap(),
+            plate_with_hole(0.0, 0.0, 2.0, 2.0, 9, 9, [1.0, 1.0], 0.4, 12).unwrap(),
+            quarter_plate_with_hole(4.0, 1.0, 7, 5, 1.0).unwrap(),
+        ];
+        for (d, s) in &cases {
+            BoundaryMap::new(d, &s.points).check(d).unwrap();
+        }
+    }
+
+    #[test]
+    fn irregular_boundary_nodes_stay_on_their_segments() {
+        let (d, mut s) = rectangle(0.0, 0.0, 1.0, 1.0, 6, 6).unwrap();
+        let before = BoundaryMap::new(&d, &s.points);
+        irregularize(&d, &mut s, 0.45, 3).unwrap();
+        let after = BoundaryMap::new(&d, &s.points);
+        assert_eq!(before.segments_of_node, after.segments_of_node);
+        assert_eq!(s.points[0], [0.0, 0.0], "corner stays");
+        assert!(irregularize(&d, &mut s, 0.5, 0).is_err());
+    }
+
+    #[test]
+    fn node_file_parsing() {
+        assert_eq!(
+            parse_nodes("# c\n0 1\n2,3 # t\n\n").unwrap(),
+            vec![[0.0, 1.0], [2.0, 3.0]]
+        );
+        for bad in ["1", "1 2 3", "x y", "nan 1"] {
+            assert!(parse_nodes(bad).is_err(), "{bad}");
+        }
+    }
 }

@@ -64,3 +64,42 @@ impl Material {
         ]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plane_strain_matches_the_3d_law() {
+        // Plane strain D from Eq. 4.4 equals the 3D Lame form.
+        let m = Material { E: 210.0, nu: 0.3 };
+        let d = m.d_matrix(PlaneMode::PlaneStrain);
+        let lam = m.E * m.nu / ((1.0 + m.nu) * (1.0 - 2.0 * m.nu));
+        let mu = m.E / (2.0 * (1.0 + m.nu));
+        assert!((d[0][0] - (lam + 2.0 * mu)).abs() < 1e-12);
+        assert!((d[0][1] - lam).abs() < 1e-12);
+        assert!((d[2][2] - mu).abs() < 1e-12);
+        let s = m.d_matrix(PlaneMode::PlaneStress);
+        assert!((s[0][0] - m.E / (1.0 - m.nu * m.nu)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn validation() {
+        // (E, nu, ok?)
+        for (e, nu, ok) in [
+            (1.0, 0.0, true),
+            (1.0, 0.49, true),
+            (0.0, 0.3, false),
+            (1.0, 0.5, false),
+            (1.0, -0.1, false),
+            (f64::NAN, 0.3, false),
+            (1.0, f64::INFINITY, false),
+        ] {
+            assert_eq!(
+                Material { E: e, nu }.validate().is_ok(),
+                ok,
+                "E={e} nu={nu}"
+            );
+        }
+    }
+}

@@ -225,7 +225,7 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
                     ));
                 }
                 at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
-                if arc_nodes % 2 == 0 {
+                if arc_nodes.is_multiple_of(2) {
                     return Err(Error::scene(
                         format!("{g}.arc_nodes"),
                         format!("must be odd, got {arc_nodes}"),
