@@ -1,0 +1,55 @@
+//! Property test with an oracle: for random node perturbations on every
+//! generator, the cells pass `sanity_check` and the displacement patch test
+//! is exact. (Long campaign: `cargo run --release --example voronoi_campaign -- 300`.)
+#![allow(clippy::needless_range_loop)]
+use lcrpim::geometry::nodes;
+use lcrpim::mechanics::{Material, PlaneMode};
+use lcrpim::rpim::RpimParams;
+use lcrpim::BodyModel;
+use proptest::prelude::*;
+
+fn patch_error(m: &BodyModel) -> f64 {
+    let n = m.nodes.len();
+    let lin = |x: [f64; 2]| {
+        [
+            0.3 - 0.2 * x[0] + 0.7 * x[1],
+            -0.1 + 0.4 * x[0] + 0.2 * x[1],
+        ]
+    };
+    let mut fixed = vec![false; 2 * n];
+    let mut up = vec![0.0; 2 * n];
+    for (i, s) in m.boundary.segments_of_node.iter().enumerate() {
+        if !s.is_empty() {
+            let u = lin(m.nodes[i]);
+            fixed[2 * i] = true;
+            fixed[2 * i + 1] = true;
+            up[2 * i] = u[0];
+            up[2 * i + 1] = u[1];
+        }
+    }
+    let u = m.factorize(fixed).unwrap().solve(&vec![0.0; 2 * n], &up);
+    (0..n)
+        .map(|i| {
+            let e = lin(m.nodes[i]);
+            (u[2 * i] - e[0]).abs().max((u[2 * i + 1] - e[1]).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #[test]
+    fn cells_and_patch_test_hold(generator in 0usize..4, alpha in 0.0f64..0.49, seed in any::<u64>(), nx in 5usize..12) {
+        let (d, mut s) = match generator {
+            0 => nodes::rectangle(0.0, 0.0, 1.5, 1.0, nx, 6).unwrap(),
+            1 => nodes::plate_with_hole(0.0, 0.0, 2.0, 1.6, 2 * nx, 2 * nx, [1.1, 0.8], 0.35, 8 + nx).unwrap(),
+            2 => nodes::sector([0.0, 0.0], 1.0, 0.0, std::f64::consts::PI * 0.75, nx / 2 + 2, 2 * nx).unwrap(),
+            _ => nodes::quarter_plate_with_hole(3.0, 1.0, 2 * (nx / 2) + 1, nx, 1.2).unwrap(),
+        };
+        nodes::irregularize(&d, &mut s, alpha, seed).unwrap();
+        let m = BodyModel::new("p", d, s.points, Material { E: 1.0, nu: 0.2 }, PlaneMode::PlaneStrain, RpimParams::default());
+        prop_assert!(m.is_ok(), "{:?}", m.err());
+        let e = patch_error(&m.unwrap());
+        prop_assert!(e < 1e-11, "patch error {e:e}");
+    }
+}
