@@ -114,3 +114,34 @@ fn suspended_body_with_alpha_sd() {
         }
     }
 }
+
+#[test]
+fn body_force_column() {
+    // Column [0,1]x[0,4] clamped at the bottom, own weight b = -1 per unit
+    // area, nu = 0 so that the exact solution is 1D:
+    // uy = b/E (H y - y^2/2), ux = 0.
+    use lcrpim::geometry::nodes;
+    use lcrpim::rpim::RpimParams;
+    let mat = Material { E: 100.0, nu: 0.0 };
+    let (d, s) = nodes::rectangle(0.0, 0.0, 1.0, 4.0, 6, 21).unwrap();
+    let m = lcrpim::BodyModel::new("col", d, s.points, mat, PlaneMode::PlaneStress, RpimParams::default()).unwrap();
+    let mut f = m.zero_load();
+    f.add_body_force(&m.cells, [0.0, -1.0]);
+    let total: f64 = f.f.iter().skip(1).step_by(2).sum();
+    assert!((total + 4.0).abs() < 1e-12, "total load {total}");
+    let n = m.nodes.len();
+    let mut fixed = vec![false; 2 * n];
+    for k in m.nodes_on_edge("bottom").unwrap() {
+        fixed[2 * k as usize] = true;
+        fixed[2 * k as usize + 1] = true;
+    }
+    let u = m.factorize(fixed).unwrap().solve(&f.f, &vec![0.0; 2 * n]);
+    let exact = |y: f64| -1.0 / mat.E * (4.0 * y - 0.5 * y * y);
+    let mut worst: f64 = 0.0;
+    for k in 0..n {
+        worst = worst.max((u[2 * k + 1] - exact(m.nodes[k][1])).abs());
+    }
+    // The clamped bottom (ux = 0) is exact for nu = 0; the error is the
+    // discretisation error of a quadratic field.
+    assert!(worst < 5e-3 * exact(4.0).abs(), "max error {worst:e} vs tip {:e}", exact(4.0));
+}
