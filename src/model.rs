@@ -4,9 +4,15 @@
 use crate::error::Error;
 use crate::geometry::voronoi::Cells;
 use crate::geometry::{BoundaryMap, Domain, Point};
-use crate::mechanics::{FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness};
+use crate::mechanics::ordering::nested_dissection;
+use crate::mechanics::{
+    FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
+};
 use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
 use std::time::{Duration, Instant};
+
+/// Node count above which [`BodyModel::factorize`] orders by nested dissection.
+pub const ND_MIN_NODES: usize = 30_000;
 
 /// Wall time of each stage of [`BodyModel::new`].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -76,15 +82,22 @@ impl BodyModel {
             strains,
             material,
             mode,
-            times: StageTimes { boundary: t1 - t0, cells: t2 - t1, shape_functions: t3 - t2 },
+            times: StageTimes {
+                boundary: t1 - t0,
+                cells: t2 - t1,
+                shape_functions: t3 - t2,
+            },
         })
     }
 
     /// Index of the named edge.
     pub fn edge(&self, name: &str) -> Result<usize, Error> {
-        self.domain
-            .edge_id(name)
-            .ok_or_else(|| Error::geometry(format!("body '{}' has no edge '{name}' (edges: {:?})", self.name, self.domain.edge_names)))
+        self.domain.edge_id(name).ok_or_else(|| {
+            Error::geometry(format!(
+                "body '{}' has no edge '{name}' (edges: {:?})",
+                self.name, self.domain.edge_names
+            ))
+        })
     }
 
     /// Nodes on the named edge.
@@ -113,15 +126,25 @@ impl BodyModel {
     }
 
     /// Adds a traction `t(x, n)` on the named edge to `f`.
-    pub fn add_traction(&self, f: &mut LoadVector, edge: &str, t: &dyn Fn(Point, Point) -> [f64; 2]) -> Result<(), Error> {
+    pub fn add_traction(
+        &self,
+        f: &mut LoadVector,
+        edge: &str,
+        t: &dyn Fn(Point, Point) -> [f64; 2],
+    ) -> Result<(), Error> {
         let e = self.edge(edge)?;
         f.add_traction(&self.domain, &self.cells, &self.strains.point_values, e, t);
         Ok(())
     }
 
-    /// Factorises the stiffness with the given fixed dofs.
+    /// Factorises the stiffness with the given fixed dofs. Bodies with more
+    /// than [`ND_MIN_NODES`] nodes use the geometric nested dissection
+    /// ordering, smaller ones faer's AMD (measured faster on each side, see
+    /// `docs/elastic-bench.md`).
     pub fn factorize(&self, fixed: Vec<bool>) -> Result<FactorizedStiffness, Error> {
-        FactorizedStiffness::new(self.stiffness(), fixed)
+        let k = self.stiffness();
+        let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&k, &self.nodes));
+        FactorizedStiffness::with_ordering(k, fixed, order)
     }
 
     /// Smoothed strains `[exx, eyy, gxy]` per node.

@@ -9,18 +9,39 @@
 
 use super::assembly::Stiffness;
 use crate::error::Error;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Side};
+use std::sync::Arc;
 
 /// A factorised stiffness with its fixed degrees of freedom.
 #[derive(Debug, Clone)]
 pub struct FactorizedStiffness {
     k: Stiffness,
     fixed: Vec<bool>,
-    symbolic: SymbolicLlt<usize>,
-    llt: Llt<usize, f64>,
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    l_values: Vec<f64>,
+}
+
+fn numeric(
+    symbolic: &SymbolicCholesky<usize>,
+    a: &SparseColMat<usize, f64>,
+) -> Result<Vec<f64>, Error> {
+    let par = faer::get_global_parallelism();
+    let mut l = vec![0.0; symbolic.len_val()];
+    let mut mem =
+        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+    symbolic
+        .factorize_numeric_llt(&mut l, a.as_ref(), Side::Upper, Default::default(), par, MemStack::new(&mut mem), Default::default())
+        .map_err(|e| {
+            Error::numerical(format!(
+                "Cholesky failed ({e:?}): the stiffness is not positive definite; is the body free to move (add supports)?"
+            ))
+        })?;
+    Ok(l)
 }
 
 fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
@@ -33,26 +54,101 @@ fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
             }
         }
     }
-    let sym = SymbolicSparseColMat::new_checked(k.ndof, k.ndof, k.col_ptr.clone(), None, k.row_idx.clone());
+    let sym = SymbolicSparseColMat::new_checked(
+        k.ndof,
+        k.ndof,
+        k.col_ptr.clone(),
+        None,
+        k.row_idx.clone(),
+    );
     SparseColMat::new(sym, vals)
+}
+
+/// `||K t||` at or below this many ulps of `|| |K| t ||` means `K t = 0`
+/// up to round-off.
+const RIGID_MODE_ULPS: f64 = 64.0;
+
+/// A body with no fixed dof in x (or y) whose stiffness does not resist a
+/// translation in x (or y), up to round-off, is free to move: report it
+/// instead of relying on the Cholesky to break down on round-off.
+fn check_translations(k: &Stiffness, fixed: &[bool]) -> Result<(), Error> {
+    let abs = Stiffness {
+        values: k.values.iter().map(|v| v.abs()).collect(),
+        ..k.clone()
+    };
+    for dir in 0..2 {
+        if (dir..k.ndof).step_by(2).any(|i| fixed[i]) {
+            continue;
+        }
+        let t: Vec<f64> = (0..k.ndof)
+            .map(|i| if i % 2 == dir { 1.0 } else { 0.0 })
+            .collect();
+        let norm = |v: Vec<f64>| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let (kt, akt) = (norm(k.mul_vec(&t)), norm(abs.mul_vec(&t)));
+        if kt <= RIGID_MODE_ULPS * f64::EPSILON * akt {
+            return Err(Error::numerical(format!(
+                "the body is free to translate in {} (||K t|| = {kt:.1e}): fix a dof or add the Eq. 4.20 suspension term",
+                ["x", "y"][dir]
+            )));
+        }
+    }
+    Ok(())
 }
 
 impl FactorizedStiffness {
     /// Factorises `k` with the degrees of freedom flagged in `fixed` held.
     pub fn new(k: Stiffness, fixed: Vec<bool>) -> Result<Self, Error> {
+        Self::with_ordering(k, fixed, None)
+    }
+
+    /// Like [`FactorizedStiffness::new`] with a fill-reducing ordering of the
+    /// dofs (`order[new] = old`, e.g. [`super::ordering::nested_dissection`]);
+    /// `None` uses faer's AMD.
+    pub fn with_ordering(
+        k: Stiffness,
+        fixed: Vec<bool>,
+        order: Option<Vec<usize>>,
+    ) -> Result<Self, Error> {
         if fixed.len() != k.ndof {
-            return Err(Error::numerical("fixed mask length differs from the number of dofs"));
+            return Err(Error::numerical(
+                "fixed mask length differs from the number of dofs",
+            ));
         }
+        check_translations(&k, &fixed)?;
         let a = reduced(&k, &fixed);
-        let symbolic = SymbolicLlt::try_new(a.symbolic(), Side::Upper)
-            .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
-        let llt = Llt::try_new_with_symbolic(symbolic.clone(), a.as_ref(), Side::Upper).map_err(|e| {
-            Error::numerical(format!(
-                "Cholesky failed ({e:?}): the stiffness is not positive definite; \
-                 is the body free to move (add supports)?"
-            ))
-        })?;
-        Ok(Self { k, fixed, symbolic, llt })
+        let inv: Option<Vec<usize>> = order.as_ref().map(|o| {
+            let mut inv = vec![0; o.len()];
+            for (new, &old) in o.iter().enumerate() {
+                inv[old] = new;
+            }
+            inv
+        });
+        let ord = match (&order, &inv) {
+            (Some(o), Some(i)) => {
+                if o.len() != k.ndof {
+                    return Err(Error::numerical(
+                        "ordering length differs from the number of dofs",
+                    ));
+                }
+                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, k.ndof))
+            }
+            _ => SymmetricOrdering::Amd,
+        };
+        let symbolic =
+            factorize_symbolic_cholesky(a.symbolic(), Side::Upper, ord, Default::default())
+                .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
+        let l_values = numeric(&symbolic, &a)?;
+        Ok(Self {
+            k,
+            fixed,
+            symbolic: Arc::new(symbolic),
+            l_values,
+        })
+    }
+
+    /// Number of nonzeros of the Cholesky factor.
+    pub fn factor_nnz(&self) -> usize {
+        self.l_values.len()
     }
 
     /// Refactorises with new values of the same sparsity pattern, reusing the
@@ -62,8 +158,7 @@ impl FactorizedStiffness {
             return Err(Error::numerical("refactor: sparsity pattern changed"));
         }
         let a = reduced(&k, &self.fixed);
-        self.llt = Llt::try_new_with_symbolic(self.symbolic.clone(), a.as_ref(), Side::Upper)
-            .map_err(|e| Error::numerical(format!("Cholesky failed: {e:?}")))?;
+        self.l_values = numeric(&self.symbolic, &a)?;
         self.k = k;
         Ok(())
     }
@@ -95,19 +190,37 @@ impl FactorizedStiffness {
                 }
             }
         }
-        self.llt.solve_in_place(rhs.as_mut());
+        self.solve_raw(rhs);
+    }
+
+    fn solve_raw(&self, rhs: MatMut<'_, f64>) {
+        let par = faer::get_global_parallelism();
+        let mut mem = MemBuffer::new(
+            self.symbolic
+                .solve_in_place_scratch::<f64>(rhs.ncols(), par),
+        );
+        LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            par,
+            MemStack::new(&mut mem),
+        );
     }
 
     /// Solves `K U = F` with `U = u_prescribed` on the fixed dofs (other
     /// entries of `u_prescribed` are ignored).
     pub fn solve(&self, f: &[f64], u_prescribed: &[f64]) -> Vec<f64> {
-        let up: Vec<f64> = (0..self.k.ndof).map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 }).collect();
+        let up: Vec<f64> = (0..self.k.ndof)
+            .map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 })
+            .collect();
         let y = self.k.mul_vec(&up);
         let mut b = faer::Mat::<f64>::zeros(self.k.ndof, 1);
         for i in 0..self.k.ndof {
             b[(i, 0)] = if self.fixed[i] { up[i] } else { f[i] - y[i] };
         }
-        self.llt.solve_in_place(b.as_mut());
-        (0..self.k.ndof).map(|i| if self.fixed[i] { up[i] } else { b[(i, 0)] }).collect()
+        self.solve_raw(b.as_mut());
+        (0..self.k.ndof)
+            .map(|i| if self.fixed[i] { up[i] } else { b[(i, 0)] })
+            .collect()
     }
 }

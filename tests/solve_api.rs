@@ -1,0 +1,147 @@
+//! The factorised stiffness as the contact layer will use it: many
+//! right-hand sides, reuse of the symbolic factorisation, nested dissection.
+#![allow(clippy::needless_range_loop)]
+mod common;
+use common::*;
+use lcrpim::mechanics::ordering::nested_dissection;
+use lcrpim::mechanics::{FactorizedStiffness, Material, PlaneMode, Stiffness};
+
+#[test]
+fn multi_rhs_refactor_and_orderings_agree() {
+    let (d, s) = rect(15, 8, 0.3, 4);
+    let m = model("r", d, s, PlaneMode::PlaneStrain);
+    let n = m.nodes.len();
+    let mut fixed = vec![false; 2 * n];
+    for k in m.nodes_on_edge("left").unwrap() {
+        fixed[2 * k as usize] = true;
+        fixed[2 * k as usize + 1] = true;
+    }
+    let k = m.stiffness();
+    let amd = FactorizedStiffness::new(k.clone(), fixed.clone()).unwrap();
+    let nd = FactorizedStiffness::with_ordering(
+        k.clone(),
+        fixed.clone(),
+        Some(nested_dissection(&k, &m.nodes)),
+    )
+    .unwrap();
+    // Three right-hand sides at once.
+    let mut b = faer::Mat::<f64>::zeros(2 * n, 3);
+    for j in 0..3 {
+        for i in 0..2 * n {
+            b[(i, j)] = ((i * 7 + j * 3) % 11) as f64 - 5.0;
+        }
+    }
+    let mut x1 = b.clone();
+    let mut x2 = b.clone();
+    amd.solve_in_place(x1.as_mut());
+    nd.solve_in_place(x2.as_mut());
+    for j in 0..3 {
+        let xj: Vec<f64> = (0..2 * n).map(|i| x1[(i, j)]).collect();
+        let kx = k.mul_vec(&xj);
+        let mut r: f64 = 0.0;
+        let mut sc: f64 = 0.0;
+        for i in 0..2 * n {
+            if fixed[i] {
+                assert_eq!(xj[i], 0.0, "homogeneous condition on fixed dofs");
+            } else {
+                r = r.max((kx[i] - b[(i, j)]).abs());
+                sc = sc.max(b[(i, j)].abs());
+            }
+            assert!((x1[(i, j)] - x2[(i, j)]).abs() <= 1e-9 * (1.0 + x1[(i, j)].abs()));
+        }
+        assert!(r < 1e-10 * sc, "residual {r}");
+    }
+    // Refactor with a stiffer material: same pattern, solution scales by 1/2.
+    let mut f = amd.clone();
+    let k2 = Stiffness::assemble(
+        &m.strains,
+        &Material {
+            E: 2.0 * MAT.E,
+            nu: MAT.nu,
+        },
+        PlaneMode::PlaneStrain,
+    );
+    f.refactor(k2).unwrap();
+    let mut x3 = b.clone();
+    f.solve_in_place(x3.as_mut());
+    for i in 0..2 * n {
+        assert!((2.0 * x3[(i, 0)] - x1[(i, 0)]).abs() <= 1e-9 * (1.0 + x1[(i, 0)].abs()));
+    }
+}
+
+#[test]
+fn unsupported_body_is_an_error() {
+    let (d, s) = rect(5, 3, 0.0, 0);
+    let m = model("free", d, s, PlaneMode::PlaneStress);
+    assert!(m.factorize(vec![false; m.ndof()]).is_err());
+}
+
+#[test]
+fn shape_functions_at_contact_points() {
+    // A point on the top edge: only top-edge nodes, partition of unity.
+    let (d, s) = rect(9, 5, 0.2, 1);
+    let m = model("c", d, s, PlaneMode::PlaneStress);
+    let top = m.nodes_on_edge("top").unwrap();
+    let v = m.shape_at([0.77, 1.0]).unwrap();
+    assert!(v.nodes.iter().all(|k| top.contains(k)));
+    assert!((v.n.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    assert!(m.edge("nope").is_err());
+}
+
+#[test]
+fn suspended_body_with_alpha_sd() {
+    // Eq. 4.20: a free body under self-equilibrated tractions; the result
+    // must not depend on alpha_sd in 1e-5 .. 1e-10 (up to rigid motion,
+    // compared through the strains).
+    let (d, s) = rect(9, 5, 0.2, 3);
+    let m = model("free", d, s, PlaneMode::PlaneStress);
+    let mut f = m.zero_load();
+    m.add_traction(&mut f, "right", &|_, _| [1.0, 0.0]).unwrap();
+    m.add_traction(&mut f, "left", &|_, _| [-1.0, 0.0]).unwrap();
+    let areas: Vec<f64> = m.cells.cells.iter().map(|c| c.area).collect();
+    let mut strains = Vec::new();
+    for alpha_sd in [1e-5, 1e-7, 1e-10] {
+        let mut k = m.stiffness();
+        k.add_suspension(alpha_sd, MAT.E, &areas);
+        let fk = FactorizedStiffness::new(k, vec![false; m.ndof()]).unwrap();
+        let u = fk.solve(&f.f, &vec![0.0; m.ndof()]);
+        strains.push(m.strains_of(&u));
+    }
+    // Uniaxial stress 1: exx = 1/E everywhere.
+    for e in &strains {
+        for x in e {
+            assert!((x[0] - 1.0 / MAT.E).abs() < 1e-4 / MAT.E, "exx {}", x[0]);
+        }
+    }
+}
+
+#[test]
+fn body_force_column() {
+    // Column [0,1]x[0,4] clamped at the bottom, own weight b = -1 per unit
+    // area, nu = 0 so that the exact solution is 1D:
+    // uy = b/E (H y - y^2/2), ux = 0.
+    use lcrpim::geometry::nodes;
+    use lcrpim::rpim::RpimParams;
+    let mat = Material { E: 100.0, nu: 0.0 };
+    let (d, s) = nodes::rectangle(0.0, 0.0, 1.0, 4.0, 6, 21).unwrap();
+    let m = lcrpim::BodyModel::new("col", d, s.points, mat, PlaneMode::PlaneStress, RpimParams::default()).unwrap();
+    let mut f = m.zero_load();
+    f.add_body_force(&m.cells, [0.0, -1.0]);
+    let total: f64 = f.f.iter().skip(1).step_by(2).sum();
+    assert!((total + 4.0).abs() < 1e-12, "total load {total}");
+    let n = m.nodes.len();
+    let mut fixed = vec![false; 2 * n];
+    for k in m.nodes_on_edge("bottom").unwrap() {
+        fixed[2 * k as usize] = true;
+        fixed[2 * k as usize + 1] = true;
+    }
+    let u = m.factorize(fixed).unwrap().solve(&f.f, &vec![0.0; 2 * n]);
+    let exact = |y: f64| -1.0 / mat.E * (4.0 * y - 0.5 * y * y);
+    let mut worst: f64 = 0.0;
+    for k in 0..n {
+        worst = worst.max((u[2 * k + 1] - exact(m.nodes[k][1])).abs());
+    }
+    // The clamped bottom (ux = 0) is exact for nu = 0; the error is the
+    // discretisation error of a quadratic field.
+    assert!(worst < 5e-3 * exact(4.0).abs(), "max error {worst:e} vs tip {:e}", exact(4.0));
+}
