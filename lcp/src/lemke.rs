@@ -22,11 +22,11 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use crate::basis::polish;
-use crate::tableau::{Tableau, Var};
+use crate::tableau::{Tableau, TieBreak, Var};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
 /// Settings of [`Lemke`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct LemkeSettings {
     /// The covering vector `d` (all entries > 0). Default: `None`, all ones.
     pub cover: Option<Vec<f64>>,
@@ -35,16 +35,8 @@ pub struct LemkeSettings {
     /// Recompute `B^-1` from scratch every this many pivots, to shed the
     /// round-off of rank-one updates. Default: `None`, meaning `max(n, 100)`.
     pub refactor_every: Option<usize>,
-}
-
-impl Default for LemkeSettings {
-    fn default() -> Self {
-        Self {
-            cover: None,
-            max_pivots: None,
-            refactor_every: None,
-        }
-    }
+    /// The rule for ties in the ratio test. Default: lexicographic.
+    pub tie_break: TieBreak,
 }
 
 impl LemkeSettings {
@@ -151,7 +143,8 @@ impl LcpSolver for Lemke {
             let tol = Tableau::pivot_tolerance(&col);
             let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol).collect();
             let artificial_row = t.row_of(Var::Artificial);
-            let Some(row) = t.lexicographic_min_ratio(&col, &rows, artificial_row) else {
+            let Some(row) = t.min_ratio(&col, &rows, artificial_row, self.settings.tie_break)
+            else {
                 return done(LcpStatus::RayTermination, t.z(), pivots);
             };
             let leaving = t.basic()[row];

@@ -61,6 +61,7 @@ pub mod io;
 pub mod lemke;
 pub mod qp;
 mod tableau;
+pub use tableau::TieBreak;
 
 pub use auto::{
     solve_lcp, solve_lcp_dense, solve_lcp_with, solver_by_name, Attempt, CrossCheck, LcpReport,

@@ -19,6 +19,17 @@ pub(crate) const PIVOT_RELATIVE_TOLERANCE: f64 = 1024.0 * f64::EPSILON;
 /// Two ratios closer than this, relative to their scale, are a tie.
 pub(crate) const RATIO_TIE_TOLERANCE: f64 = 1e-11;
 
+/// How the ratio test breaks ties.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TieBreak {
+    /// Lexicographic: finite on degenerate problems. The default.
+    #[default]
+    Lexicographic,
+    /// The first row among the ties. Can cycle on degenerate problems; kept
+    /// only to show (in tests) why the lexicographic rule is needed.
+    FirstIndex,
+}
+
 /// A variable of the pivoting system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Var {
@@ -144,6 +155,17 @@ impl<'a> Tableau<'a> {
         rows: &[usize],
         preferred: Option<usize>,
     ) -> Option<usize> {
+        self.min_ratio(col, rows, preferred, TieBreak::Lexicographic)
+    }
+
+    /// The minimum-ratio test with the given rule for ties.
+    pub(crate) fn min_ratio(
+        &self,
+        col: &DVector<f64>,
+        rows: &[usize],
+        preferred: Option<usize>,
+        rule: TieBreak,
+    ) -> Option<usize> {
         if rows.is_empty() {
             return None;
         }
@@ -159,6 +181,9 @@ impl<'a> Tableau<'a> {
             if ties.contains(&p) {
                 return Some(p);
             }
+        }
+        if rule == TieBreak::FirstIndex {
+            return ties.first().copied();
         }
         let n = self.dim();
         let mut j = 0;

@@ -1,0 +1,55 @@
+//! Larger and ill-conditioned P-matrix problems: the shared bar r <= 1e-12
+//! holds up to n = 500 with cond(M) = 1e8 (planted solutions of moderate
+//! size, so that the attainable residual is not limited by ||z||).
+
+mod common;
+
+use common::{planted, spd_with_condition, Rng};
+use lcp::{Dantzig, LcpSolver, LcpStatus, Lemke};
+use nalgebra::DMatrix;
+
+fn assert_solved(name: &str, lcp: &lcp::Lcp, z_star: &nalgebra::DVector<f64>, cond: f64) {
+    for s in [&Lemke::default() as &dyn LcpSolver, &Dantzig::default()] {
+        let sol = s.solve(lcp).unwrap();
+        assert_eq!(
+            sol.status,
+            LcpStatus::Solved,
+            "{name} {}: r = {:e}",
+            s.name(),
+            sol.residual.natural
+        );
+        // Forward error is bounded by cond * eps (with margin).
+        let err = (&sol.z - z_star).amax() / z_star.amax().max(1.0);
+        assert!(
+            err <= cond * 1e-13,
+            "{name} {}: forward error {err:e}",
+            s.name()
+        );
+    }
+}
+
+#[test]
+fn spd_n500_cond_1e8() {
+    let rng = &mut Rng::new(11);
+    let (lcp, z) = planted(spd_with_condition(500, 1e8, rng), rng);
+    assert_solved("spd 500", &lcp, &z, 1e8);
+}
+
+#[test]
+fn nonsymmetric_pd_n300_cond_1e6() {
+    let rng = &mut Rng::new(12);
+    let s = spd_with_condition(300, 1e6, rng);
+    let b = DMatrix::from_fn(300, 300, |_, _| rng.uniform() * 1e-3);
+    let m = &s + (&b - b.transpose());
+    let (lcp, z) = planted(m, rng);
+    assert_solved("nonsym 300", &lcp, &z, 1e7);
+}
+
+#[test]
+fn spd_sizes_50_to_200() {
+    for (seed, n) in [(1, 50), (2, 100), (3, 200)] {
+        let rng = &mut Rng::new(seed);
+        let (lcp, z) = planted(spd_with_condition(n, 1e4, rng), rng);
+        assert_solved(&format!("spd {n}"), &lcp, &z, 1e4);
+    }
+}

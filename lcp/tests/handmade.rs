@@ -1,0 +1,345 @@
+//! Hand-made problems with known answers, API misuse, problems without a
+//! solution, degenerate problems and the file format.
+
+mod common;
+
+use lcp::io::{parse_siconos, to_siconos_dense, to_siconos_sparse_block};
+use lcp::{
+    solve_lcp, Dantzig, DantzigSettings, Lcp, LcpError, LcpSolver, LcpStatus, Lemke, LemkeSettings,
+    QpSettings, QpSolver, TieBreak,
+};
+use nalgebra::{DMatrix, DVector};
+
+fn lcp(n: usize, m: &[f64], q: &[f64]) -> Lcp {
+    Lcp::from_rows(n, m, q).unwrap()
+}
+
+fn solvers() -> Vec<Box<dyn LcpSolver>> {
+    vec![
+        Box::new(Lemke::default()),
+        Box::new(Dantzig::default()),
+        Box::new(QpSolver::default()),
+    ]
+}
+
+#[test]
+fn known_answers_for_every_solver() {
+    // (what it exercises, n, M row-major, q, z)
+    let cases: [(&str, usize, &[f64], &[f64], &[f64]); 5] = [
+        (
+            "q >= 0: z = 0 without a pivot",
+            2,
+            &[2.0, 1.0, 1.0, 2.0],
+            &[1.0, 0.0],
+            &[0.0, 0.0],
+        ),
+        (
+            "all active",
+            2,
+            &[2.0, 1.0, 1.0, 2.0],
+            &[-5.0, -6.0],
+            &[4.0 / 3.0, 7.0 / 3.0],
+        ),
+        (
+            "one active",
+            2,
+            &[2.0, 1.0, 1.0, 2.0],
+            &[-2.0, 3.0],
+            &[1.0, 0.0],
+        ),
+        (
+            "diagonal",
+            3,
+            &[1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 4.0],
+            &[-1.0, 1.0, -2.0],
+            &[1.0, 0.0, 0.5],
+        ),
+        (
+            "nonsymmetric PD",
+            2,
+            &[1.0, 1.0, -1.0, 1.0],
+            &[-1.0, -1.0],
+            &[0.0, 1.0],
+        ),
+    ];
+    for (what, n, m, q, z) in cases {
+        let p = lcp(n, m, q);
+        for s in solvers() {
+            let sol = s.solve(&p).unwrap();
+            assert_eq!(sol.status, LcpStatus::Solved, "{what}: {}", s.name());
+            let want = DVector::from_column_slice(z);
+            assert!(
+                (&sol.z - &want).amax() < 1e-12,
+                "{what}: {} gave {:?}",
+                s.name(),
+                sol.z
+            );
+            assert_eq!(sol.w, p.w_of(&sol.z));
+        }
+    }
+}
+
+#[test]
+fn the_doc_example_of_solve_lcp() {
+    let r = solve_lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+    assert_eq!(r.solution.status, LcpStatus::Solved);
+    assert_eq!(r.solution.solver, "dantzig");
+    assert!(r.class.p_matrix && r.class.symmetric);
+}
+
+#[test]
+fn bad_problems_are_errors_not_panics() {
+    let nan = f64::NAN;
+    let bad: [(&str, Result<Lcp, LcpError>); 6] = [
+        ("empty", Lcp::new(DMatrix::zeros(0, 0), DVector::zeros(0))),
+        (
+            "not square",
+            Lcp::new(DMatrix::zeros(2, 3), DVector::zeros(2)),
+        ),
+        (
+            "q too short",
+            Lcp::new(DMatrix::zeros(3, 3), DVector::zeros(2)),
+        ),
+        (
+            "NaN in M",
+            Lcp::from_rows(2, &[1.0, nan, 0.0, 1.0], &[0.0, 0.0]),
+        ),
+        ("inf in q", Lcp::from_rows(1, &[1.0], &[f64::INFINITY])),
+        (
+            "row-major slice of the wrong length",
+            Lcp::from_rows(2, &[1.0, 2.0, 3.0], &[0.0, 0.0]),
+        ),
+    ];
+    for (what, r) in bad {
+        let e = r.expect_err(what);
+        assert!(matches!(e, LcpError::InvalidProblem(_)), "{what}: {e}");
+    }
+    assert!(solve_lcp(2, &[1.0; 3], &[0.0; 2]).is_err());
+}
+
+#[test]
+fn bad_settings_are_errors() {
+    let p = lcp(2, &[1.0, 0.0, 0.0, 1.0], &[-1.0, -1.0]);
+    let bad_lemke = [
+        LemkeSettings {
+            cover: Some(vec![1.0]),
+            ..Default::default()
+        },
+        LemkeSettings {
+            cover: Some(vec![1.0, 0.0]),
+            ..Default::default()
+        },
+        LemkeSettings {
+            cover: Some(vec![1.0, f64::NAN]),
+            ..Default::default()
+        },
+        LemkeSettings {
+            max_pivots: Some(0),
+            ..Default::default()
+        },
+        LemkeSettings {
+            refactor_every: Some(0),
+            ..Default::default()
+        },
+    ];
+    for s in bad_lemke {
+        assert!(
+            matches!(
+                Lemke::new(s.clone()).solve(&p),
+                Err(LcpError::InvalidSetting { .. })
+            ),
+            "{s:?}"
+        );
+    }
+    let d = DantzigSettings {
+        max_pivots: Some(0),
+        ..Default::default()
+    };
+    assert!(Dantzig::new(d).solve(&p).is_err());
+    for tol in [0.0, -1.0, 2.0, f64::NAN] {
+        let s = QpSettings {
+            tolerance: tol,
+            ..Default::default()
+        };
+        assert!(QpSolver::new(s).solve(&p).is_err(), "tolerance {tol}");
+    }
+    assert!(lcp::solver_by_name("simplex").is_err());
+    assert!("newton".parse::<lcp::SolverChoice>().is_err());
+}
+
+#[test]
+fn a_custom_covering_vector_reaches_the_same_answer() {
+    let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+    let s = Lemke::new(LemkeSettings {
+        cover: Some(vec![3.0, 0.5]),
+        ..Default::default()
+    })
+    .solve(&p)
+    .unwrap();
+    assert_eq!(s.status, LcpStatus::Solved);
+    assert!((s.z[0] - 4.0 / 3.0).abs() < 1e-12);
+}
+
+#[test]
+fn problems_without_a_solution_are_never_reported_solved() {
+    // (what, n, M, q): each LCP is infeasible.
+    let cases: [(&str, usize, &[f64], &[f64]); 3] = [
+        ("w = -z - 1 < 0", 1, &[-1.0], &[-1.0]),
+        (
+            "PSD (zero) M with q < 0",
+            2,
+            &[0.0, 0.0, 0.0, 0.0],
+            &[-1.0, 1.0],
+        ),
+        // Siconos 4.4's Lemke reports success here with residual 0.5.
+        (
+            "skew with negative q",
+            2,
+            &[0.0, 1.0, -1.0, 0.0],
+            &[-1.0, -1.0],
+        ),
+    ];
+    for (what, n, m, q) in cases {
+        let p = lcp(n, m, q);
+        assert!(
+            lcp::all_solutions(&p).unwrap().is_empty(),
+            "{what}: the oracle found one"
+        );
+        let l = Lemke::default().solve(&p).unwrap();
+        assert_eq!(l.status, LcpStatus::RayTermination, "{what}");
+        for s in solvers() {
+            assert!(
+                !s.solve(&p).unwrap().status.is_solved(),
+                "{what}: {}",
+                s.name()
+            );
+        }
+        let r = solve_lcp(n, m, q).unwrap();
+        assert!(!r.solution.status.is_solved(), "{what}");
+    }
+    // The QP proves infeasibility where M is PSD.
+    let p = lcp(2, &[0.0, 0.0, 0.0, 0.0], &[-1.0, 1.0]);
+    assert_eq!(
+        QpSolver::default().solve(&p).unwrap().status,
+        LcpStatus::Infeasible
+    );
+}
+
+#[test]
+fn the_pivot_limit_is_reported() {
+    let rng = &mut common::Rng::new(7);
+    let (p, _) = common::planted(common::spd_with_condition(20, 10.0, rng), rng);
+    let s = Lemke::new(LemkeSettings {
+        max_pivots: Some(3),
+        ..Default::default()
+    })
+    .solve(&p)
+    .unwrap();
+    assert_eq!(s.status, LcpStatus::MaxPivots);
+    let s = Dantzig::new(DantzigSettings {
+        max_pivots: Some(3),
+        ..Default::default()
+    })
+    .solve(&p)
+    .unwrap();
+    assert_eq!(s.status, LcpStatus::MaxPivots);
+}
+
+#[test]
+fn dantzig_rejects_a_negative_diagonal() {
+    let p = lcp(2, &[-1.0, 0.0, 0.0, 1.0], &[-1.0, -1.0]);
+    assert_eq!(
+        Dantzig::default().solve(&p).unwrap().status,
+        LcpStatus::OutsideClass
+    );
+}
+
+#[test]
+fn degenerate_problem_cycles_without_the_lexicographic_rule() {
+    // Found by a search over small integer problems with q in {0, -1}:
+    // the first-index tie rule cycles, the lexicographic rule solves it.
+    let m = [
+        -1.0, -1.0, 2.0, 1.0, -2.0, 0.0, 2.0, 0.0, -2.0, 0.0, -2.0, -2.0, 1.0, 2.0, 1.0, -2.0, 0.0,
+        0.0, 1.0, -2.0, 1.0, 2.0, -2.0, -1.0, -1.0,
+    ];
+    let p = lcp(5, &m, &[-1.0, 0.0, -1.0, 0.0, -1.0]);
+    let plain = LemkeSettings {
+        tie_break: TieBreak::FirstIndex,
+        max_pivots: Some(500),
+        ..Default::default()
+    };
+    assert_eq!(
+        Lemke::new(plain).solve(&p).unwrap().status,
+        LcpStatus::MaxPivots
+    );
+    let lex = Lemke::default().solve(&p).unwrap();
+    assert_eq!(lex.status, LcpStatus::Solved);
+    assert!(lex.pivots < 20);
+}
+
+#[test]
+fn degenerate_p_matrix_problems_with_zeros_in_q() {
+    // Repeated ratios: q has zeros and equal entries, M has equal rows
+    // up to the diagonal.
+    let n = 6;
+    let m = DMatrix::from_fn(n, n, |i, j| if i == j { 4.0 } else { 1.0 });
+    let q = DVector::from_column_slice(&[0.0, -1.0, 0.0, -1.0, 0.0, -1.0]);
+    let p = Lcp::new(m, q).unwrap();
+    let oracle = lcp::all_solutions(&p).unwrap();
+    assert_eq!(oracle.len(), 1);
+    for s in solvers() {
+        let sol = s.solve(&p).unwrap();
+        assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
+        assert!((&sol.z - &oracle[0]).amax() < 1e-12, "{}", s.name());
+    }
+}
+
+#[test]
+fn files_round_trip_exactly() {
+    let rng = &mut common::Rng::new(3);
+    let m = DMatrix::from_fn(6, 6, |i, j| {
+        if (i / 2) == (j / 2) || i == j + 2 {
+            rng.uniform()
+        } else {
+            0.0
+        }
+    });
+    let p = Lcp::new(m, DVector::from_fn(6, |_, _| rng.uniform())).unwrap();
+    assert_eq!(parse_siconos(&to_siconos_dense(&p), "dense").unwrap(), p);
+    let block = to_siconos_sparse_block(&p, 2).unwrap();
+    assert_eq!(parse_siconos(&block, "block").unwrap(), p);
+    assert!(to_siconos_sparse_block(&p, 4).is_err());
+}
+
+#[test]
+fn malformed_files_name_the_problem() {
+    // (what, text, words the message must contain)
+    let cases = [
+        ("empty", "", "dimension"),
+        ("n = 0", "0 0 0 0", "dimension"),
+        ("storage 2", "1 2 1 1 1 1 1.0 1.0", "storage"),
+        ("sizes disagree", "2 0 2 3 2 2", "columns"),
+        ("truncated M", "2 0 2 2 2 2 1 0 0", "needs 6 numbers"),
+        ("a word for a number", "1 0 1 1 1 1 x 1.0", "line 1"),
+        ("NaN", "1 0 1 1 1 1 NaN 1.0", "not finite"),
+        ("q missing", "2 0 2 2 2 2\n1 0\n0 1\n1", "needs 6"),
+        (
+            "bad block pointer",
+            "2 1 2 2 1 1 1 2 2 2 1 0 5 0 0 1 0 0 1 1 1",
+            "pointer",
+        ),
+    ];
+    for (what, text, words) in cases {
+        let e = parse_siconos(text, "case.dat").expect_err(what).to_string();
+        assert!(e.contains("case.dat") && e.contains(words), "{what}: {e}");
+    }
+}
+
+#[test]
+fn residual_is_nan_safe_and_zero_at_a_solution() {
+    let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+    let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[f64::NAN, 1.0]));
+    assert!(!r.is_solved());
+    let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[4.0 / 3.0, 7.0 / 3.0]));
+    assert!(r.is_solved() && r.natural < 1e-15);
+}

@@ -1,0 +1,87 @@
+//! Property tests on random P-matrix problems (unique solution): every
+//! method meant for the family solves it to the shared bar, all agree, and
+//! for n <= 8 they agree with the enumeration oracle.
+//!
+//! `PROPTEST_CASES=100000 cargo test --release -p lcp --test properties`
+//! runs a long campaign.
+
+mod common;
+
+use common::{cases, p_problem, Family};
+use lcp::{all_solutions, Dantzig, Lcp, LcpSolver, LcpStatus, Lemke, QpSolver};
+use proptest::prelude::*;
+
+/// Solutions of a P-matrix LCP agree to this, relative to `max(1, ||z||)`.
+const AGREEMENT: f64 = 1e-9;
+
+fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
+    // The documented envelope of the bar r <= 1e-12.
+    prop_assume!(common::condition(lcp.m()) <= 1e8);
+    let mut answers = Vec::new();
+    for s in solvers {
+        let sol = s.solve(lcp).unwrap();
+        prop_assert_eq!(
+            sol.status,
+            LcpStatus::Solved,
+            "{} r = {:e}",
+            s.name(),
+            sol.residual.natural
+        );
+        prop_assert!(sol.residual.natural <= 1e-12);
+        answers.push((s.name().to_string(), sol.z));
+    }
+    let scale = answers[0].1.amax().max(1.0);
+    for (name, z) in &answers[1..] {
+        let d = (z - &answers[0].1).amax() / scale;
+        prop_assert!(d <= AGREEMENT, "{} vs {}: {:e}", name, answers[0].0, d);
+    }
+    if lcp.dim() <= 8 {
+        let oracle = all_solutions(lcp).unwrap();
+        prop_assert_eq!(oracle.len(), 1, "a P-matrix LCP has exactly one solution");
+        let d = (&answers[0].1 - &oracle[0]).amax() / scale;
+        prop_assert!(d <= AGREEMENT, "oracle: {:e}", d);
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+
+    #[test]
+    fn spd_small(lcp in p_problem(Family::Spd, 1..=8)) {
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+    }
+
+    #[test]
+    fn spd_medium(lcp in p_problem(Family::Spd, 9..=40)) {
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+    }
+
+    #[test]
+    fn nonsymmetric_pd_small(lcp in p_problem(Family::NonsymmetricPd, 1..=8)) {
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+    }
+
+    #[test]
+    fn nonsymmetric_pd_medium(lcp in p_problem(Family::NonsymmetricPd, 9..=40)) {
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+    }
+
+    #[test]
+    fn triangular_p_not_pd(lcp in p_problem(Family::TriangularP, 2..=8)) {
+        // The family is meant to be outside PD: check that it is, mostly.
+        let class = lcp::MatrixClass::of(lcp.m());
+        prop_assume!(!class.positive_semidefinite);
+        check(&lcp, &[&Lemke::default(), &Dantzig::default()])?;
+    }
+
+    #[test]
+    fn triangular_p_medium(lcp in p_problem(Family::TriangularP, 9..=30)) {
+        check(&lcp, &[&Lemke::default(), &Dantzig::default()])?;
+    }
+
+    #[test]
+    fn dominant_p(lcp in p_problem(Family::DominantP, 1..=30)) {
+        check(&lcp, &[&Lemke::default(), &Dantzig::default()])?;
+    }
+}

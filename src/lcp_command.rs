@@ -1,0 +1,130 @@
+//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|qp] [--json]`.
+//!
+//! Exit status: 0 solved, 1 no solution found, 2 bad input.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+use lcp::io::read_siconos;
+use lcp::{solve_lcp_with, SolveOptions, SolverChoice};
+
+/// Arguments of `lcrpim lcp`.
+#[derive(Args)]
+pub struct LcpArgs {
+    /// A problem in the Siconos LCP format (dense or sparse-block).
+    file: PathBuf,
+    /// The method; `auto` chooses from the matrix and falls back on failure.
+    #[arg(long, value_enum, default_value_t = SolverArg::Auto)]
+    solver: SolverArg,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+    /// With `auto`: also solve by the QP (PSD M) and report the difference.
+    #[arg(long)]
+    cross_check: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SolverArg {
+    Auto,
+    Lemke,
+    Dantzig,
+    Qp,
+}
+
+impl From<SolverArg> for SolverChoice {
+    fn from(s: SolverArg) -> Self {
+        match s {
+            SolverArg::Auto => SolverChoice::Auto,
+            SolverArg::Lemke => SolverChoice::Lemke,
+            SolverArg::Dantzig => SolverChoice::Dantzig,
+            SolverArg::Qp => SolverChoice::Qp,
+        }
+    }
+}
+
+/// Runs the command and maps the outcome to the exit status.
+pub fn run(args: &LcpArgs) -> ExitCode {
+    let lcp = match read_siconos(&args.file) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let options = SolveOptions {
+        solver: args.solver.into(),
+        cross_check: args.cross_check,
+        ..Default::default()
+    };
+    let report = match solve_lcp_with(&lcp, &options) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let s = &report.solution;
+    if args.json {
+        let value = serde_json::json!({
+            "file": args.file.display().to_string(),
+            "n": lcp.dim(),
+            "solver": s.solver,
+            "status": s.status,
+            "z": s.z.as_slice(),
+            "w": s.w.as_slice(),
+            "pivots": s.pivots,
+            "residual": s.residual.natural,
+            "residual_siconos": s.residual.siconos,
+            "min_z": s.residual.min_z,
+            "min_w": s.residual.min_w,
+            "max_complementarity": s.residual.max_complementarity,
+            "seconds": s.seconds,
+            "class": report.class,
+            "attempts": report.attempts,
+            "cross_check": report.cross_check,
+        });
+        println!("{value}");
+    } else {
+        println!("file      {}", args.file.display());
+        println!("n         {}", lcp.dim());
+        println!("solver    {}", s.solver);
+        println!("status    {}", s.status);
+        println!("pivots    {}", s.pivots);
+        println!(
+            "residual  {:.3e}  (siconos {:.3e}, min z {:.3e}, min w {:.3e}, max |z w| {:.3e})",
+            s.residual.natural,
+            s.residual.siconos,
+            s.residual.min_z,
+            s.residual.min_w,
+            s.residual.max_complementarity
+        );
+        println!("seconds   {:.6}", s.seconds);
+        for a in &report.attempts {
+            println!(
+                "attempt   {:9} {:18} r = {:.3e}",
+                a.solver,
+                a.status.as_str(),
+                a.residual
+            );
+        }
+        if let Some(c) = &report.cross_check {
+            println!(
+                "qp check  {} r = {:.3e}, |z - z_qp| = {:.3e}",
+                c.qp_status, c.qp_residual, c.z_difference
+            );
+        }
+        let show = lcp.dim().min(20);
+        println!(
+            "z         {:?}{}",
+            &s.z.as_slice()[..show],
+            if lcp.dim() > show { " ..." } else { "" }
+        );
+    }
+    if s.status.is_solved() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
