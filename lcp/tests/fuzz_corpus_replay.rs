@@ -1,0 +1,103 @@
+//! Replays the fuzz corpora on stable Rust, with the fuzz targets' own
+//! decoding and invariants (`fuzz/src/decode.rs`).
+//!
+//! Every file under `fuzz/corpus-seed/<target>/` (committed), and under
+//! `fuzz/corpus/<target>/` and `fuzz/artifacts/<target>/` when present
+//! (local, gitignored), is decoded and checked, where `<target>` is
+//! `lemke`, `dantzig` or `parse`. A failing file is reported with a
+//! pasteable reproduction; all failures are listed before the test fails.
+
+#[path = "../../fuzz/src/decode.rs"]
+mod decode;
+
+use std::panic;
+use std::path::{Path, PathBuf};
+
+fn files_of(root: &Path) -> Vec<(String, PathBuf)> {
+    let mut out = Vec::new();
+    let Ok(dirs) = std::fs::read_dir(root) else {
+        return out;
+    };
+    for dir in dirs.flatten() {
+        let name = dir.file_name().to_string_lossy().into_owned();
+        let Ok(files) = std::fs::read_dir(dir.path()) else {
+            continue;
+        };
+        for f in files.flatten() {
+            if f.path().is_file() {
+                out.push((name.clone(), f.path()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn fuzz_corpora_keep_the_invariants() {
+    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz");
+    let seed = files_of(&fuzz.join("corpus-seed"));
+    assert!(
+        !seed.is_empty(),
+        "no seed corpus under {}",
+        fuzz.join("corpus-seed").display()
+    );
+    let mut all = seed;
+    all.extend(files_of(&fuzz.join("corpus")));
+    all.extend(files_of(&fuzz.join("artifacts")));
+
+    // Quiet the default hook: failures are collected and printed below.
+    let hook = panic::take_hook();
+    panic::set_hook(Box::new(|_| {}));
+    let mut failures = Vec::new();
+    let mut counts = std::collections::BTreeMap::<String, usize>::new();
+    for (dir, path) in &all {
+        let Some(target) = decode::target_of_dir(dir) else {
+            continue;
+        };
+        let bytes = std::fs::read(path).expect("readable corpus file");
+        let outcome = panic::catch_unwind(|| match target {
+            Some(t) => {
+                let case = decode::decode(&bytes);
+                decode::check(t, &case);
+            }
+            None => decode::check_parse(&bytes),
+        });
+        *counts.entry(dir.clone()).or_default() += 1;
+        if let Err(e) = outcome {
+            let msg = e
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "(non-string panic)".into());
+            failures.push(format!("{}:\n{msg}", path.display()));
+        }
+    }
+    panic::set_hook(hook);
+    eprintln!("replayed {counts:?}");
+    assert!(
+        failures.is_empty(),
+        "{} of {} corpus files break an invariant:\n\n{}",
+        failures.len(),
+        all.len(),
+        failures.join("\n\n")
+    );
+}
+
+/// The decoder is total and stays in range (n in 1..=12, finite entries).
+#[test]
+fn decoder_is_total() {
+    for len in 0..64usize {
+        for seed in 0..8u8 {
+            let bytes: Vec<u8> = (0..len)
+                .map(|i| (i as u8).wrapping_mul(37).wrapping_add(seed.wrapping_mul(91)))
+                .collect();
+            let case = decode::decode(&bytes);
+            assert!((1..=decode::MAX_DIM).contains(&case.n));
+            assert_eq!(case.m.len(), case.n * case.n);
+            assert_eq!(case.q.len(), case.n);
+            assert!(case.m.iter().chain(&case.q).all(|v| v.is_finite()));
+            let _ = case.lcp();
+        }
+    }
+}

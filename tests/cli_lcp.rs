@@ -1,0 +1,63 @@
+//! `lcrpim lcp`: output, JSON keys and exit status.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lcp/tests/data/siconos").join(name)
+}
+
+fn lcrpim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lcrpim")).args(args).output().unwrap()
+}
+
+#[test]
+fn json_output_is_one_object_with_the_promised_keys() {
+    for solver in ["auto", "lemke", "dantzig", "qp"] {
+        let path = data("lcp_CPS_4.dat");
+        let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", solver, "--json"]);
+        assert_eq!(out.status.code(), Some(0), "{solver}");
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert_eq!(text.trim().lines().count(), 1);
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for key in ["solver", "status", "z", "w", "pivots", "residual", "seconds"] {
+            assert!(v.get(key).is_some(), "{solver}: missing {key}");
+        }
+        assert_eq!(v["status"], "solved");
+        assert!(v["residual"].as_f64().unwrap() <= 1e-12);
+        let z: Vec<f64> = serde_json::from_value(v["z"].clone()).unwrap();
+        assert!((z[3] - 92.0).abs() < 1e-10, "{solver}: {z:?}");
+    }
+}
+
+#[test]
+fn exit_status_one_when_no_solution_is_found() {
+    let dir = std::env::temp_dir().join(format!("lcrpim-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("infeasible.dat");
+    std::fs::write(&f, "1\n0\n1\n1\n1 1\n-1\n-1\n").unwrap();
+    let out = lcrpim(&["lcp", f.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_ne!(v["status"], "solved");
+    // Dantzig is outside its class on a negative diagonal.
+    let out = lcrpim(&["lcp", f.to_str().unwrap(), "--solver", "dantzig", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "outside_class");
+}
+
+#[test]
+fn exit_status_two_with_a_message_for_bad_input() {
+    let dir = std::env::temp_dir().join(format!("lcrpim-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("bad.dat");
+    std::fs::write(&f, "2\n0\n2\n2\n2 2\n1 0\n0 nan\n1 1\n").unwrap();
+    for path in [f.to_str().unwrap(), "/no/such/file.dat"] {
+        let out = lcrpim(&["lcp", path, "--json"]);
+        assert_eq!(out.status.code(), Some(2), "{path}");
+        assert!(out.stdout.is_empty());
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains(path), "{err}");
+    }
+}
