@@ -24,7 +24,7 @@ use nalgebra::DVector;
 
 use crate::basis::polish;
 use crate::classify::is_positive_semidefinite;
-use crate::tableau::{Tableau, Var};
+use crate::tableau::{Tableau, Var, CAREFUL_PIVOT_TOLERANCE, PIVOT_RELATIVE_TOLERANCE};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
 /// Basic values above `-FEASIBILITY_TOLERANCE * ||values||_inf` count as
@@ -85,21 +85,50 @@ impl LcpSolver for Dantzig {
         let n = lcp.dim();
         let max_pivots = self.settings.max_pivots.unwrap_or(50 * n + 1000);
         let refactor_every = self.settings.refactor_every.unwrap_or(n.max(100));
-        let done = |status, z, pivots| {
-            Ok(LcpSolution::assemble(
-                self.name(),
-                lcp,
-                status,
-                z,
-                pivots,
-                started,
-            ))
-        };
+        let assemble =
+            |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // Both classes need a nonnegative diagonal.
         if (0..n).any(|i| lcp.m()[(i, i)] < 0.0) {
-            return done(LcpStatus::OutsideClass, DVector::zeros(n), 0);
+            return Ok(assemble(LcpStatus::OutsideClass, DVector::zeros(n), 0));
         }
+        let (status, z, pivots) =
+            principal_pivoting(lcp, max_pivots, refactor_every, PIVOT_RELATIVE_TOLERANCE);
+        let first = assemble(status, z, pivots);
+        if first.status.is_solved() || first.status == LcpStatus::MaxPivots {
+            return Ok(first);
+        }
+        // No certified answer: pivot again with an exact B^-1 and pivots
+        // kept well above round-off.
+        let (status, z, more) = principal_pivoting(
+            lcp,
+            max_pivots,
+            Tableau::careful_refactor_period(n),
+            CAREFUL_PIVOT_TOLERANCE,
+        );
+        let second = assemble(status, z, pivots + more);
+        Ok(
+            if second.status.is_solved() || !(first.residual.natural <= second.residual.natural) {
+                second
+            } else {
+                LcpSolution {
+                    pivots: pivots + more,
+                    ..first
+                }
+            },
+        )
+    }
+}
 
+/// One run of the Cottle-Dantzig method.
+fn principal_pivoting(
+    lcp: &Lcp,
+    max_pivots: usize,
+    refactor_every: usize,
+    pivot_relative_tolerance: f64,
+) -> (LcpStatus, DVector<f64>, usize) {
+    let n = lcp.dim();
+    let done = |status, z, pivots| (status, z, pivots);
+    {
         let mut t = Tableau::new(lcp, None);
         let mut pivots = 0;
         loop {
@@ -130,7 +159,7 @@ impl LcpSolver for Dantzig {
                     return done(LcpStatus::NumericalFailure, t.z(), pivots);
                 }
                 let col = t.column(entering);
-                let tol = Tableau::pivot_tolerance(&col);
+                let tol = Tableau::pivot_tolerance(&col, pivot_relative_tolerance);
                 let d_row = t
                     .row_of(distinguished)
                     .expect("the distinguished variable is basic");

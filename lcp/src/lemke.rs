@@ -22,8 +22,8 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use crate::basis::polish;
-use crate::tableau::{Tableau, TieBreak, Var};
-use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
+use crate::tableau::{Tableau, TieBreak, Var, CAREFUL_PIVOT_TOLERANCE, PIVOT_RELATIVE_TOLERANCE};
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
 
 /// Settings of [`Lemke`].
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -98,23 +98,58 @@ impl LcpSolver for Lemke {
         let cover = DVector::from_vec(self.settings.cover.clone().unwrap_or_else(|| vec![1.0; n]));
         let max_pivots = self.settings.max_pivots.unwrap_or(50 * n + 1000);
         let refactor_every = self.settings.refactor_every.unwrap_or(n.max(100));
-        let done = |status, z, pivots| {
-            Ok(LcpSolution::assemble(
-                self.name(),
-                lcp,
-                status,
-                z,
-                pivots,
-                started,
-            ))
-        };
-
+        let assemble =
+            |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // q >= 0: z = 0 solves it.
         if lcp.q().iter().all(|&v| v >= 0.0) {
-            return done(LcpStatus::Solved, DVector::zeros(n), 0);
+            return Ok(assemble(LcpStatus::Solved, DVector::zeros(n), 0));
         }
+        let (status, z, pivots) = self.path(
+            lcp,
+            &cover,
+            max_pivots,
+            refactor_every,
+            PIVOT_RELATIVE_TOLERANCE,
+        );
+        let first = assemble(status, z, pivots);
+        if first.status.is_solved() || first.status == LcpStatus::MaxPivots {
+            return Ok(first);
+        }
+        // No certified answer: walk the path again with an exact B^-1 and
+        // pivots kept well above round-off.
+        let (status, z, more) = self.path(
+            lcp,
+            &cover,
+            max_pivots,
+            Tableau::careful_refactor_period(n),
+            CAREFUL_PIVOT_TOLERANCE,
+        );
+        let second = assemble(status, z, pivots + more);
+        Ok(
+            if second.status.is_solved() || !(first.residual.natural <= second.residual.natural) {
+                second
+            } else {
+                LcpSolution {
+                    pivots: pivots + more,
+                    ..first
+                }
+            },
+        )
+    }
+}
 
-        let mut t = Tableau::new(lcp, Some(&cover));
+impl Lemke {
+    /// One walk along the almost-complementary path.
+    fn path(
+        &self,
+        lcp: &Lcp,
+        cover: &DVector<f64>,
+        max_pivots: usize,
+        refactor_every: usize,
+        pivot_relative_tolerance: f64,
+    ) -> (LcpStatus, DVector<f64>, usize) {
+        let n = lcp.dim();
+        let mut t = Tableau::new(lcp, Some(cover));
         // First pivot: z0 enters at max_i(-q_i / d_i); among ties the
         // largest index, which is the lexicographic choice for the
         // perturbation q + (eps, eps^2, ...).
@@ -134,25 +169,31 @@ impl LcpSolver for Lemke {
 
         loop {
             if pivots >= max_pivots {
-                return done(LcpStatus::MaxPivots, t.z(), pivots);
+                return (LcpStatus::MaxPivots, t.z(), pivots);
             }
             if pivots % refactor_every == 0 && !t.refactor() {
-                return done(LcpStatus::NumericalFailure, t.z(), pivots);
+                return (LcpStatus::NumericalFailure, t.z(), pivots);
             }
             let col = t.column(entering);
-            let tol = Tableau::pivot_tolerance(&col);
+            let tol = Tableau::pivot_tolerance(&col, pivot_relative_tolerance);
             let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol).collect();
             let artificial_row = t.row_of(Var::Artificial);
             let Some(row) = t.min_ratio(&col, &rows, artificial_row, self.settings.tie_break)
             else {
-                return done(LcpStatus::RayTermination, t.z(), pivots);
+                // A ray; but when z0 sits at zero (degenerate) the basis may
+                // already hold a solution: let the residual decide.
+                let z = polish(lcp, t.z(), &t.z_basic());
+                if Residual::of(lcp, &z).is_solved() {
+                    return (LcpStatus::Solved, z, pivots);
+                }
+                return (LcpStatus::RayTermination, t.z(), pivots);
             };
             let leaving = t.basic()[row];
             t.pivot(row, entering, &col);
             pivots += 1;
             if leaving == Var::Artificial {
                 let z = polish(lcp, t.z(), &t.z_basic());
-                return done(LcpStatus::Solved, z, pivots);
+                return (LcpStatus::Solved, z, pivots);
             }
             entering = leaving.complement();
         }

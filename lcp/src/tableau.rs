@@ -16,6 +16,15 @@ use crate::Lcp;
 
 /// Pivot entries below `PIVOT_RELATIVE_TOLERANCE * ||column||_inf` are zero.
 pub(crate) const PIVOT_RELATIVE_TOLERANCE: f64 = 1024.0 * f64::EPSILON;
+/// The pivot threshold of the careful second pass, taken when the first
+/// pass ends without a certified answer: pivots this close to round-off
+/// are what derails a path on nearly singular data.
+pub(crate) const CAREFUL_PIVOT_TOLERANCE: f64 = 1e-9;
+/// The careful pass recomputes `B^-1` from scratch this often (pivots),
+/// for n up to `CAREFUL_EXACT_DIM`, and every `n / 16` pivots beyond.
+pub(crate) const CAREFUL_EXACT_DIM: usize = 64;
+/// The round-off of a basic value, relative to the largest one.
+pub(crate) const VALUE_ROUNDOFF: f64 = 64.0 * f64::EPSILON;
 /// Two ratios closer than this, relative to their scale, are a tie.
 pub(crate) const RATIO_TIE_TOLERANCE: f64 = 1e-11;
 
@@ -140,8 +149,8 @@ impl<'a> Tableau<'a> {
     }
 
     /// The pivot threshold for a column.
-    pub(crate) fn pivot_tolerance(col: &DVector<f64>) -> f64 {
-        PIVOT_RELATIVE_TOLERANCE * col.amax().max(f64::MIN_POSITIVE)
+    pub(crate) fn pivot_tolerance(col: &DVector<f64>, relative: f64) -> f64 {
+        relative * col.amax().max(f64::MIN_POSITIVE)
     }
 
     /// Lexicographic minimum-ratio test over `rows` (each with `col[i] > 0`
@@ -171,11 +180,15 @@ impl<'a> Tableau<'a> {
         }
         let ratio = |i: usize| self.values[i] / col[i];
         let theta = rows.iter().map(|&i| ratio(i)).fold(f64::INFINITY, f64::min);
-        let scale = theta.abs() + self.values.amax() / col.amax().max(f64::MIN_POSITIVE);
+        // A tie: equal to `RATIO_TIE_TOLERANCE` relative, or within the
+        // round-off of the basic values (a degenerate zero) over the pivot.
+        let value_noise = VALUE_ROUNDOFF * self.values.amax();
         let mut ties: Vec<usize> = rows
             .iter()
             .copied()
-            .filter(|&i| ratio(i) - theta <= RATIO_TIE_TOLERANCE * scale)
+            .filter(|&i| {
+                ratio(i) - theta <= RATIO_TIE_TOLERANCE * theta.abs() + value_noise / col[i]
+            })
             .collect();
         if let Some(p) = preferred {
             if ties.contains(&p) {
@@ -222,6 +235,15 @@ impl<'a> Tableau<'a> {
                 true
             }
             _ => false,
+        }
+    }
+
+    /// The careful pass's refactorisation period for dimension `n`.
+    pub(crate) fn careful_refactor_period(n: usize) -> usize {
+        if n <= CAREFUL_EXACT_DIM {
+            1
+        } else {
+            (n / 16).max(1)
         }
     }
 

@@ -343,3 +343,121 @@ fn residual_is_nan_safe_and_zero_at_a_solution() {
     let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[4.0 / 3.0, 7.0 / 3.0]));
     assert!(r.is_solved() && r.natural < 1e-15);
 }
+
+#[test]
+fn regression_near_singular_gram_matrix_needs_the_careful_pass() {
+    // fuzz: a PSD Gram matrix with a zero row; the first pass pivoted on a
+    // round-off entry and ended on a false ray (z ~ 1e12).
+    let p = lcp(
+        6,
+        &[
+            8.705078125,
+            0.0,
+            1.8125,
+            -0.25,
+            0.8115234375,
+            -2.375, //
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.8125,
+            0.0,
+            0.41064453125,
+            -0.056640625,
+            0.0283203125,
+            0.0, //
+            -0.25,
+            0.0,
+            -0.056640625,
+            0.0078125,
+            -0.00390625,
+            0.0, //
+            0.8115234375,
+            0.0,
+            0.0283203125,
+            -0.00390625,
+            8.67041015625,
+            -2.3125, //
+            -2.375,
+            0.0,
+            0.0,
+            0.0,
+            -2.3125,
+            8.00048828125,
+        ],
+        &[-0.000244140625, 0.062255859375, 0.0, 0.0, 0.0, 0.0],
+    );
+    let s = Lemke::default().solve(&p).unwrap();
+    assert_eq!(s.status, LcpStatus::Solved, "r = {:e}", s.residual.natural);
+}
+
+#[test]
+fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
+    // fuzz: a triangular P-matrix whose solution has z_6 = 2.2e-10; a tie
+    // window scaled by the largest basic value (116) let z0 leave first.
+    let p = lcp(
+        7,
+        &[
+            34.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            31.96075439453125,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            1.2548828125,
+            39.01953125,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            1.2548828125,
+            1.2548828125,
+            41.529296875,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            1.2548828125,
+            1.2548828125,
+            0.0791015625,
+            41.6875,
+            0.0,
+            0.0, //
+            10.2548828125,
+            -0.248046875,
+            -0.0009765625,
+            -0.0009765625,
+            1.2490234375,
+            57.5078125,
+            0.0, //
+            0.2490234375,
+            0.0,
+            -0.150390625,
+            -0.10546875,
+            -0.0009765625,
+            -0.0009765625,
+            4.60186767578125,
+        ],
+        &[8.0234375, -0.0078125, 115.9921875, 1.984375, 0.0, 0.0, 0.0],
+    );
+    let oracle = lcp::all_solutions(&p).unwrap();
+    assert_eq!(oracle.len(), 1);
+    for s in solvers().iter().take(2) {
+        let sol = s.solve(&p).unwrap();
+        assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
+        assert!((&sol.z - &oracle[0]).amax() < 1e-15, "{}", s.name());
+    }
+}
