@@ -4,11 +4,16 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lcp/tests/data/siconos").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("lcp/tests/data/siconos")
+        .join(name)
 }
 
 fn lcrpim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lcrpim")).args(args).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_lcrpim"))
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 #[test]
@@ -20,7 +25,9 @@ fn json_output_is_one_object_with_the_promised_keys() {
         let text = String::from_utf8(out.stdout).unwrap();
         assert_eq!(text.trim().lines().count(), 1);
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        for key in ["solver", "status", "z", "w", "pivots", "residual", "seconds"] {
+        for key in [
+            "solver", "status", "z", "w", "pivots", "residual", "seconds",
+        ] {
             assert!(v.get(key).is_some(), "{solver}: missing {key}");
         }
         assert_eq!(v["status"], "solved");
