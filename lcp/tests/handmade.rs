@@ -461,3 +461,43 @@ fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
         assert!((&sol.z - &oracle[0]).amax() < 1e-15, "{}", s.name());
     }
 }
+
+#[test]
+fn solve_lcp_falls_back_and_reports_every_attempt() {
+    let rng = &mut common::Rng::new(5);
+    let (p, z_star) = common::planted(common::spd_with_condition(12, 100.0, rng), rng);
+    // Dantzig is tried first on a P-matrix; starve it of pivots.
+    let options = lcp::SolveOptions {
+        dantzig: DantzigSettings {
+            max_pivots: Some(1),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    assert_eq!(r.attempts[0].solver, "dantzig");
+    assert_eq!(r.attempts[0].status, LcpStatus::MaxPivots);
+    assert_eq!(r.attempts[1].solver, "lemke");
+    assert_eq!(r.solution.solver, "lemke");
+    assert_eq!(r.solution.status, LcpStatus::Solved);
+    assert!((&r.solution.z - &z_star).amax() < 1e-12);
+}
+
+#[test]
+fn the_qp_cross_check_agrees_on_a_psd_problem() {
+    let rng = &mut common::Rng::new(6);
+    let (p, _) = common::planted(common::spd_with_condition(30, 1e3, rng), rng);
+    let options = lcp::SolveOptions {
+        cross_check: true,
+        ..Default::default()
+    };
+    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    let c = r.cross_check.expect("M is PSD, so the cross-check runs");
+    assert_eq!(c.qp_status, LcpStatus::Solved);
+    assert!(c.z_difference < 1e-10, "{}", c.z_difference);
+    // Not applicable when M is not PSD.
+    let p = lcp(2, &[1.0, 3.0, 0.0, 1.0], &[-1.0, -1.0]);
+    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    assert!(r.cross_check.is_none());
+    assert!(r.solution.status.is_solved());
+}
