@@ -20,7 +20,12 @@
 //! Every value is a small integer times a power of two, so the constructed
 //! matrices are exactly what the family promises (the Gram products are
 //! exact in f64, the P-matrices are exactly diagonally dominant).
-#![allow(dead_code)]
+// `!(x <= tol)` is deliberate: NaN must fail the checks.
+#![allow(
+    dead_code,
+    clippy::neg_cmp_op_on_partial_ord,
+    clippy::needless_range_loop
+)]
 
 use std::fmt;
 
@@ -105,7 +110,11 @@ impl fmt::Debug for FuzzCase {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        writeln!(f, "// FuzzCase {{ family: {:?}, n: {} }}", self.family, self.n)?;
+        writeln!(
+            f,
+            "// FuzzCase {{ family: {:?}, n: {} }}",
+            self.family, self.n
+        )?;
         writeln!(f, "let lcp = lcp::Lcp::from_rows(")?;
         writeln!(f, "    {},", self.n)?;
         writeln!(f, "    &[")?;
@@ -266,12 +275,14 @@ fn fail(case: &FuzzCase, target: Target, sol: &LcpSolution, what: String) -> ! {
 /// - the solver returns `Ok` (default settings are valid) without panicking;
 /// - `z` and `w` have n entries and `w` is `M z + q`;
 /// - a `Solved` answer has `Residual::of(&lcp, &z).natural <= 1e-12`
-///   recomputed here, with `z, w >= -1e-12 max(1, |q|)`;
+///   recomputed here, with `z, w >= -1e-12 max(1, |q|)`, and its residual
+///   with an accurately computed w (`accurate_residual`) is below 1e-8;
 /// - on a P-matrix by construction the status is `Solved` (both methods are
 ///   proven there), or `Inaccurate` only where the bar is below the
 ///   rounding floor of `M z + q` in double precision;
 /// - for n <= 8: a `Solved` answer on a P-matrix is the oracle's unique
-///   solution (when the oracle finds one); `Infeasible` never comes with an oracle solution; nor does
+///   solution (when the oracle finds one); `Infeasible` never comes with an
+///   oracle solution (certified by `accurate_residual`); nor does
 ///   Lemke's `RayTermination` on an (exactly) PSD matrix, where a ray
 ///   proves that there is no solution.
 ///
@@ -300,7 +311,16 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
         | LcpStatus::NumericalFailure => {}
     }
     if sol.z.len() != n || sol.w.len() != n {
-        fail(case, target, &sol, format!("z has {} and w {} entries, n = {n}", sol.z.len(), sol.w.len()));
+        fail(
+            case,
+            target,
+            &sol,
+            format!(
+                "z has {} and w {} entries, n = {n}",
+                sol.z.len(),
+                sol.w.len()
+            ),
+        );
     }
     let q_inf = case.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
     let scale = q_inf.max(1.0);
@@ -312,20 +332,53 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
             let wi: f64 = (0..n).map(|j| case.m[i * n + j] * sol.z[j]).sum::<f64>() + case.q[i];
             let zi = sol.z[i];
             if !(zi >= -tol) || !(wi >= -tol) {
-                fail(case, target, &sol, format!("Solved but z[{i}] = {zi:e}, w[{i}] = {wi:e}"));
+                fail(
+                    case,
+                    target,
+                    &sol,
+                    format!("Solved but z[{i}] = {zi:e}, w[{i}] = {wi:e}"),
+                );
             }
             // `wi` is rounded differently from the crate's: allow that
             // rounding (n terms) on top of the bar.
-            let round = 4.0 * (n as f64) * f64::EPSILON
-                * ((0..n).map(|j| (case.m[i * n + j] * sol.z[j]).abs()).sum::<f64>() + case.q[i].abs());
+            let round = 4.0
+                * (n as f64)
+                * f64::EPSILON
+                * ((0..n)
+                    .map(|j| (case.m[i * n + j] * sol.z[j]).abs())
+                    .sum::<f64>()
+                    + case.q[i].abs());
             worst = worst.max((zi.min(wi).abs() - round).max(0.0));
         }
         if !(worst <= tol) {
-            fail(case, target, &sol, format!("Solved but |min(z, w)|_inf = {worst:e} > {tol:e} (by hand)"));
+            fail(
+                case,
+                target,
+                &sol,
+                format!("Solved but |min(z, w)|_inf = {worst:e} > {tol:e} (by hand)"),
+            );
         }
         let r = Residual::of(&lcp, &sol.z);
         if !(r.natural <= lcp::SOLVED_TOLERANCE) {
-            fail(case, target, &sol, format!("Solved but Residual::of gives r = {:e}", r.natural));
+            fail(
+                case,
+                target,
+                &sol,
+                format!("Solved but Residual::of gives r = {:e}", r.natural),
+            );
+        }
+        // The claim must survive an accurate w: a residual that passes by
+        // rounding alone while the true one is far above the bar is a
+        // wrong answer (1e-8 leaves room for ill-conditioned P-matrices,
+        // whose best double z has a true residual above the bar).
+        let accurate = accurate_residual(case, sol.z.as_slice());
+        if !(accurate <= 1e-8) {
+            fail(
+                case,
+                target,
+                &sol,
+                format!("Solved, but with an accurate w the residual is {accurate:e}"),
+            );
         }
         let w = lcp.w_of(&sol.z);
         if (&w - &sol.w).amax() > 0.0 {
@@ -336,14 +389,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
         // The one excuse: `Inaccurate` where the bar is within 10x of the
         // worst-case rounding of `w = M z + q` itself for this z (about
         // `n eps max_i sum_j |m_ij z_j|`), which no method can beat.
-        let floor = (0..n)
-            .map(|i| {
-                (0..n).map(|j| (case.m[i * n + j] * sol.z[j]).abs()).sum::<f64>() + case.q[i].abs()
-            })
-            .fold(0.0_f64, f64::max)
-            * (n as f64)
-            * f64::EPSILON
-            / scale;
+        let floor = rounding_floor(case, sol.z.as_slice());
         let excused = sol.status == LcpStatus::Inaccurate
             && floor >= 0.1 * lcp::SOLVED_TOLERANCE
             && sol.residual.natural <= 100.0 * floor;
@@ -365,28 +411,120 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
             && sol.status == LcpStatus::RayTermination;
         if check_p || check_infeasible || check_ray {
             let oracle = lcp::all_solutions(&lcp).expect("n <= 16");
+            // Only oracle answers that pass the bar with an accurately
+            // computed w count: on a near-singular basis the oracle can
+            // return a huge z whose rounded w passes the bar by rounding
+            // alone, which exact arithmetic refutes.
+            let certified: Vec<&nalgebra::DVector<f64>> = oracle
+                .iter()
+                .filter(|o| accurate_residual(case, o.as_slice()) <= lcp::SOLVED_TOLERANCE)
+                .collect();
             if check_p {
-                let zs = sol.z.amax().max(1.0);
-                // An empty oracle on a P-matrix is the oracle's miss (its
-                // own answer failed the bar on an ill-conditioned basis),
-                // not the solver's: only a different solution counts.
-                let close = oracle.is_empty() || oracle.iter().any(|o| (o - &sol.z).amax() <= 1e-6 * zs.max(o.amax()));
-                if !close {
-                    let o: Vec<&[f64]> = oracle.iter().map(|o| o.as_slice()).collect();
-                    fail(case, target, &sol, format!("P-matrix: z differs from the oracle's solutions {o:?}"));
+                // A P-matrix has one solution. No certified oracle answer is
+                // the oracle's miss (an ill-conditioned basis); two mean
+                // that M is not P after all, when only the cheap checks
+                // said so (`MatrixClass` trusts an unshifted Cholesky, which
+                // passes on some exactly singular Gram matrices).
+                if certified.len() >= 2 && case.family.is_p_matrix() {
+                    fail(
+                        case,
+                        target,
+                        &sol,
+                        format!(
+                            "the oracle finds {} solutions of a P-matrix",
+                            certified.len()
+                        ),
+                    );
+                }
+                if let [o] = certified.as_slice() {
+                    let zs = sol.z.amax().max(o.amax()).max(1.0);
+                    if (*o - &sol.z).amax() > 1e-6 * zs {
+                        fail(
+                            case,
+                            target,
+                            &sol,
+                            format!(
+                                "P-matrix: z differs from the oracle's solution {:?}",
+                                o.as_slice()
+                            ),
+                        );
+                    }
                 }
             }
-            if (check_infeasible || check_ray) && !oracle.is_empty() {
+            if (check_infeasible || check_ray) && !certified.is_empty() {
                 fail(
                     case,
                     target,
                     &sol,
-                    format!("{:?}, but the oracle solves it: z = {:?}", sol.status, oracle[0].as_slice()),
+                    format!(
+                        "{:?}, but the oracle solves it: z = {:?}",
+                        sol.status,
+                        certified[0].as_slice()
+                    ),
                 );
             }
         }
     }
     sol
+}
+
+/// The worst-case rounding of `w = M z + q` in double precision, scaled as
+/// the residual: `n eps max_i (sum_j |m_ij z_j| + |q_i|) / max(1, |q|_inf)`.
+/// A residual below it certifies nothing.
+pub fn rounding_floor(case: &FuzzCase, z: &[f64]) -> f64 {
+    let n = case.n;
+    let q_inf = case.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| (case.m[i * n + j] * z[j]).abs())
+                .sum::<f64>()
+                + case.q[i].abs()
+        })
+        .fold(0.0_f64, f64::max)
+        * (n as f64)
+        * f64::EPSILON
+        / q_inf.max(1.0)
+}
+
+/// `w = M z + q` computed as if in twice the working precision (Ogita,
+/// Rump and Oishi's Dot2: error-free TwoProduct by FMA and TwoSum), so that
+/// its error is about `eps |w_i| + n^2 eps^2 sum_j |m_ij z_j|` rather than
+/// `n eps sum_j |m_ij z_j|`.
+pub fn accurate_w(case: &FuzzCase, z: &[f64]) -> Vec<f64> {
+    let n = case.n;
+    (0..n)
+        .map(|i| {
+            let (mut s, mut c) = (case.q[i], 0.0_f64);
+            for j in 0..n {
+                let a = case.m[i * n + j];
+                let p = a * z[j];
+                let ep = a.mul_add(z[j], -p);
+                let t = s + p;
+                let bb = t - s;
+                let es = (s - (t - bb)) + (p - bb);
+                s = t;
+                c += ep + es;
+            }
+            s + c
+        })
+        .collect()
+}
+
+/// The natural residual `|min(z, w)|_inf / max(1, |q|_inf)` with `w` from
+/// [`accurate_w`]: it certifies an answer whose rounded residual cannot.
+pub fn accurate_residual(case: &FuzzCase, z: &[f64]) -> f64 {
+    let q_inf = case.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
+    let w = accurate_w(case, z);
+    let mut r = 0.0_f64;
+    for (zi, wi) in z.iter().zip(&w) {
+        let m = zi.min(*wi);
+        if m.is_nan() {
+            return f64::NAN;
+        }
+        r = r.max(m.abs());
+    }
+    r / q_inf.max(1.0)
 }
 
 /// Parses arbitrary text as a Siconos file: never panics; an accepted

@@ -1,1 +1,226 @@
-fn main() {}
+//! Lemke vs Cottle-Dantzig on well-conditioned random problems.
+//!
+//! ```text
+//! cargo bench -p lcp --bench pivoting                 # n = 50 .. 1000
+//! cargo bench -p lcp --bench pivoting -- --quick      # n = 50, 100, 200
+//! LCP_BENCH_SIZES=100,500 LCP_BENCH_REPS=3 cargo bench -p lcp --bench pivoting
+//! LCP_BENCH_WRITE_DIR=out/bench cargo bench -p lcp --bench pivoting
+//! ```
+//!
+//! Two families, each with a planted solution so that half the constraints
+//! are active:
+//!
+//! - `spd`: `M = A^T A / n + I`, `A_ij` uniform in [-1, 1] (symmetric,
+//!   eigenvalues in [1, about 5]);
+//! - `pd+skew`: `M = S + K`, `S` as above, `K = (B - B^T) / (2 sqrt n)`
+//!   skew with `B_ij` uniform in [-1, 1] (nonsymmetric, positive definite).
+//!
+//! `q = w* - M z*` where a random half of the indices has `z*_i` in
+//! [0.5, 1.5], `w*_i = 0` and the other half `z*_i = 0`, `w*_i` in [0.5, 1.5]:
+//! q has mixed signs and the unique solution is `z*`.
+//!
+//! Each problem is solved `reps` times (5; 3 when one solve takes over 2 s),
+//! Lemke and Dantzig alternating, and the table shows the median wall time,
+//! the pivots, the shared residual `r` of the answer, `|z - z*|_inf` and the
+//! Lemke/Dantzig ratio of the medians, measured side by side in one run.
+//!
+//! With `LCP_BENCH_WRITE_DIR` set, every problem is also written there in
+//! the dense Siconos format (`<family>_n<n>.dat`, `lcp::io::to_siconos_dense`)
+//! for timing other codes on the same data, e.g.
+//! `/usr/bin/python3 /work/shared/bench/siconos_lemke_time.py DIR/spd_n100.dat`.
+
+use std::time::{Duration, Instant};
+
+use lcp::{Dantzig, Lcp, LcpSolution, LcpSolver, Lemke};
+use nalgebra::{DMatrix, DVector};
+
+/// SplitMix64 (Steele, Lea and Flood 2014): small, seeded, no dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+    /// Uniform in [lo, hi).
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    fn matrix(&mut self, n: usize) -> DMatrix<f64> {
+        DMatrix::from_fn(n, n, |_, _| self.range(-1.0, 1.0))
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Family {
+    Spd,
+    PdSkew,
+}
+
+impl Family {
+    fn name(self) -> &'static str {
+        match self {
+            Family::Spd => "spd",
+            Family::PdSkew => "pd+skew",
+        }
+    }
+    fn file_stem(self) -> &'static str {
+        match self {
+            Family::Spd => "spd",
+            Family::PdSkew => "pdskew",
+        }
+    }
+}
+
+/// The problem and its planted solution.
+fn problem(family: Family, n: usize, seed: u64) -> (Lcp, DVector<f64>) {
+    let mut rng = Rng(seed ^ ((n as u64) << 32) ^ (family as u64));
+    let a = rng.matrix(n);
+    let mut m = a.transpose() * &a / n as f64 + DMatrix::identity(n, n);
+    if family == Family::PdSkew {
+        let b = rng.matrix(n);
+        m += (&b - b.transpose()) / (2.0 * (n as f64).sqrt());
+    }
+    // A random half of the indices is active (z* > 0, w* = 0).
+    let mut idx: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        idx.swap(i, j);
+    }
+    let mut z = DVector::zeros(n);
+    let mut w = DVector::zeros(n);
+    for (k, &i) in idx.iter().enumerate() {
+        if k < n / 2 {
+            z[i] = rng.range(0.5, 1.5);
+        } else {
+            w[i] = rng.range(0.5, 1.5);
+        }
+    }
+    let q = &w - &m * &z;
+    (Lcp::new(m, q).expect("finite data"), z)
+}
+
+struct Stats {
+    median: Duration,
+    last: LcpSolution,
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn env_usize_list(name: &str) -> Option<Vec<usize>> {
+    let s = std::env::var(name).ok()?;
+    let v: Vec<usize> = s
+        .split(',')
+        .filter(|t| !t.trim().is_empty())
+        .map(|t| {
+            t.trim()
+                .parse()
+                .unwrap_or_else(|_| panic!("{name}: `{t}` is not a size"))
+        })
+        .collect();
+    Some(v)
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; only `--quick` means something here.
+    let quick = std::env::args().any(|a| a == "--quick")
+        || std::env::var("LCP_BENCH_QUICK").is_ok_and(|v| v != "0");
+    let sizes = env_usize_list("LCP_BENCH_SIZES").unwrap_or_else(|| {
+        if quick {
+            vec![50, 100, 200]
+        } else {
+            vec![50, 100, 200, 500, 1000]
+        }
+    });
+    let reps_wanted: usize = std::env::var("LCP_BENCH_REPS")
+        .ok()
+        .map(|v| v.parse().expect("LCP_BENCH_REPS: a count"))
+        .unwrap_or(5)
+        .max(1);
+    let write_dir = std::env::var_os("LCP_BENCH_WRITE_DIR").map(std::path::PathBuf::from);
+    if let Some(dir) = &write_dir {
+        std::fs::create_dir_all(dir).expect("LCP_BENCH_WRITE_DIR: cannot create");
+    }
+    let seed = 20_261_212_u64;
+
+    let solvers: [Box<dyn LcpSolver>; 2] =
+        [Box::new(Lemke::default()), Box::new(Dantzig::default())];
+    println!(
+        "{:<8} {:>5} {:<8} {:>4} {:>11} {:>7} {:>10} {:>10} {:<8} {:>13}",
+        "family",
+        "n",
+        "solver",
+        "reps",
+        "median_ms",
+        "pivots",
+        "r",
+        "|z-z*|",
+        "status",
+        "lemke/dantzig"
+    );
+    for family in [Family::Spd, Family::PdSkew] {
+        for &n in &sizes {
+            let (lcp, z_star) = problem(family, n, seed);
+            if let Some(dir) = &write_dir {
+                let path = dir.join(format!("{}_n{n}.dat", family.file_stem()));
+                std::fs::write(&path, lcp::io::to_siconos_dense(&lcp))
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            }
+            let mut times: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
+            let mut last: [Option<LcpSolution>; 2] = [None, None];
+            let mut reps = reps_wanted;
+            let mut rep = 0;
+            while rep < reps {
+                for (k, s) in solvers.iter().enumerate() {
+                    let t0 = Instant::now();
+                    let sol = s.solve(&lcp).expect("default settings are valid");
+                    let dt = t0.elapsed();
+                    if rep == 0 && dt > Duration::from_secs(2) {
+                        reps = reps.min(3);
+                    }
+                    times[k].push(dt);
+                    last[k] = Some(sol);
+                }
+                rep += 1;
+            }
+            let stats: Vec<Stats> = times
+                .into_iter()
+                .zip(last)
+                .map(|(t, l)| Stats {
+                    median: median(t),
+                    last: l.expect("at least one rep"),
+                })
+                .collect();
+            let ratio = stats[0].median.as_secs_f64() / stats[1].median.as_secs_f64();
+            for st in &stats {
+                let s = &st.last;
+                println!(
+                    "{:<8} {:>5} {:<8} {:>4} {:>11.3} {:>7} {:>10.2e} {:>10.2e} {:<8} {:>13.2}",
+                    family.name(),
+                    n,
+                    s.solver,
+                    reps,
+                    st.median.as_secs_f64() * 1e3,
+                    s.pivots,
+                    s.residual.natural,
+                    (&s.z - &z_star).amax(),
+                    s.status.as_str(),
+                    ratio
+                );
+            }
+        }
+    }
+    if let Some(dir) = &write_dir {
+        println!("problems written to {}", dir.display());
+    }
+}

@@ -16,7 +16,8 @@ pub struct MatrixClass {
     pub symmetric: bool,
     /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
     pub positive_semidefinite: bool,
-    /// `M + M^T` positive definite (Cholesky succeeds unshifted).
+    /// `M + M^T` positive definite with a margin: its Cholesky succeeds
+    /// after shifting by `-PSD_TOLERANCE * n * max |M|`.
     pub positive_definite: bool,
     /// M is proven a P-matrix: positive definite, or positive diagonal with
     /// strict row diagonal dominance, or triangular with positive diagonal.
@@ -35,9 +36,12 @@ impl MatrixClass {
         let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
         let (positive_semidefinite, positive_definite) = if nonnegative_diagonal {
             let sym = (m + m.transpose()) * 0.5;
-            let pd = sym.clone().cholesky().is_some();
             let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
-            let psd = pd || (sym + DMatrix::identity(n, n) * shift).cholesky().is_some();
+            let identity = DMatrix::<f64>::identity(n, n);
+            // Definite only with a margin above round-off: an unshifted
+            // Cholesky succeeds on some exactly singular matrices.
+            let pd = (&sym - &identity * shift).cholesky().is_some();
+            let psd = pd || (sym + identity * shift).cholesky().is_some();
             (psd, pd)
         } else {
             (false, false)

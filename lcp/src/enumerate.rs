@@ -4,7 +4,10 @@
 //! It finds every solution that lies on a nonsingular complementary basis
 //! (all solutions of a P-matrix or nondegenerate LCP). Solutions that exist
 //! only on singular bases (a continuum, some degenerate problems) can be
-//! missed; it never returns a non-solution.
+//! missed; it never returns a non-solution: a candidate must meet the bar
+//! with `w` computed both in working and in about double precision
+//! ([`Residual::of_accurate`]), so a huge `z` from a near-singular basis
+//! cannot pass through rounding alone.
 
 use std::time::Instant;
 
@@ -33,7 +36,7 @@ pub fn all_solutions(lcp: &Lcp) -> Result<Vec<DVector<f64>>, LcpError> {
         let Some(z) = solve_on_basis(lcp, &active) else {
             continue;
         };
-        if !Residual::of(lcp, &z).is_solved() {
+        if !Residual::of(lcp, &z).is_solved() || !Residual::of_accurate(lcp, &z).is_solved() {
             continue;
         }
         let scale = z.amax().max(1.0);

@@ -200,6 +200,21 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
         }
         col_index.push(c);
     }
+    // Check that the file holds every block and q before allocating n x n.
+    let mut values_needed = n;
+    for br in 0..blockrows {
+        let rows = row_ends[br] - if br == 0 { 0 } else { row_ends[br - 1] };
+        for &bc in &col_index[row_ptr[br]..row_ptr[br + 1]] {
+            let cols = col_ends[bc] - if bc == 0 { 0 } else { col_ends[bc - 1] };
+            values_needed += 1 + rows * cols;
+        }
+    }
+    if t.remaining() < values_needed {
+        return Err(t.err(format!(
+            "the blocks and q need {values_needed} more numbers, the file has {}",
+            t.remaining()
+        )));
+    }
     let mut m = DMatrix::zeros(n, n);
     for br in 0..blockrows {
         let r0 = if br == 0 { 0 } else { row_ends[br - 1] };

@@ -64,6 +64,29 @@ impl Residual {
         }
     }
 
+    /// The residual with `w = M z + q` computed in about twice the working
+    /// precision (error-free products and sums, Ogita-Rump-Oishi Dot2), so
+    /// that a huge `z` cannot pass the bar through rounding alone. Used by
+    /// the enumeration oracle, which must never return a non-solution.
+    pub fn of_accurate(lcp: &Lcp, z: &DVector<f64>) -> Self {
+        let n = lcp.dim();
+        let m = lcp.m();
+        let w = DVector::from_fn(n, |i, _| {
+            let (mut s, mut c) = (lcp.q()[i], 0.0_f64);
+            for j in 0..n {
+                let p = m[(i, j)] * z[j];
+                let pe = m[(i, j)].mul_add(z[j], -p);
+                let t = s + p;
+                let bp = t - s;
+                let se = (s - (t - bp)) + (p - bp);
+                s = t;
+                c += pe + se;
+            }
+            s + c
+        });
+        Self::of_pair(lcp, z, &w)
+    }
+
     /// Whether the residual meets [`SOLVED_TOLERANCE`].
     pub fn is_solved(&self) -> bool {
         self.natural <= SOLVED_TOLERANCE

@@ -90,7 +90,11 @@ fn decoder_is_total() {
     for len in 0..64usize {
         for seed in 0..8u8 {
             let bytes: Vec<u8> = (0..len)
-                .map(|i| (i as u8).wrapping_mul(37).wrapping_add(seed.wrapping_mul(91)))
+                .map(|i| {
+                    (i as u8)
+                        .wrapping_mul(37)
+                        .wrapping_add(seed.wrapping_mul(91))
+                })
                 .collect();
             let case = decode::decode(&bytes);
             assert!((1..=decode::MAX_DIM).contains(&case.n));

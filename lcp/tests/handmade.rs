@@ -501,3 +501,53 @@ fn the_qp_cross_check_agrees_on_a_psd_problem() {
     assert!(r.cross_check.is_none());
     assert!(r.solution.status.is_solved());
 }
+
+#[test]
+fn regression_a_tiny_sparse_block_file_cannot_allocate_gigabytes() {
+    // fuzz (parse): 44 bytes declaring n = 20000 made the reader allocate a
+    // 3.2 GB matrix before noticing that the blocks and q are missing.
+    let text = "20000 1 20000 20000 0 1 1 20000 20000 2 0 0 0";
+    let e = parse_siconos(text, "oom.dat").unwrap_err().to_string();
+    assert!(e.contains("need"), "{e}");
+}
+
+#[test]
+fn classification_needs_a_margin_for_definiteness() {
+    // (what, n, M, psd, pd, p)
+    let cases: [(&str, usize, &[f64], bool, bool, bool); 4] = [
+        ("singular PSD", 2, &[1.0, 1.0, 1.0, 1.0], true, false, false),
+        ("SPD", 2, &[2.0, 1.0, 1.0, 2.0], true, true, true),
+        (
+            "triangular P, indefinite symmetric part",
+            2,
+            &[1.0, 0.0, 5.0, 1.0],
+            false,
+            false,
+            true,
+        ),
+        (
+            "skew: PSD, not P",
+            2,
+            &[0.0, 1.0, -1.0, 0.0],
+            true,
+            false,
+            false,
+        ),
+    ];
+    for (what, n, m, psd, pd, p) in cases {
+        let c = lcp::MatrixClass::of(&DMatrix::from_row_slice(n, n, m));
+        assert_eq!(
+            (c.positive_semidefinite, c.positive_definite, c.p_matrix),
+            (psd, pd, p),
+            "{what}"
+        );
+    }
+    // A rank-deficient Gram matrix A^T A whose unshifted Cholesky succeeds
+    // in floating point must not be called definite.
+    let a = DMatrix::from_row_slice(2, 3, &[1.0, 0.1, 0.3, 0.7, 0.2, 0.9]);
+    let c = lcp::MatrixClass::of(&(a.transpose() * &a));
+    assert!(
+        c.positive_semidefinite && !c.positive_definite && !c.p_matrix,
+        "{c:?}"
+    );
+}
