@@ -178,7 +178,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         let solved = sol.status.is_solved();
         let better = match &best {
             None => true,
-            Some(b) => !(sol.residual.natural >= b.residual.natural) && !b.status.is_solved(),
+            Some(b) => sol.is_better_than(b),
         };
         if better {
             best = Some(sol);

@@ -264,7 +264,7 @@ pub fn to_siconos_dense(lcp: &Lcp) -> String {
 /// size `block` (which must divide n); all-zero blocks are left out.
 pub fn to_siconos_sparse_block(lcp: &Lcp, block: usize) -> Result<String, LcpError> {
     let n = lcp.dim();
-    if block == 0 || n % block != 0 {
+    if block == 0 || !n.is_multiple_of(block) {
         return Err(LcpError::InvalidSetting {
             field: "block",
             reason: format!("block size {block} does not divide n = {n}"),

@@ -125,16 +125,14 @@ impl LcpSolver for Lemke {
             CAREFUL_PIVOT_TOLERANCE,
         );
         let second = assemble(status, z, pivots + more);
-        Ok(
-            if second.status.is_solved() || !(first.residual.natural <= second.residual.natural) {
-                second
-            } else {
-                LcpSolution {
-                    pivots: pivots + more,
-                    ..first
-                }
-            },
-        )
+        Ok(if second.is_better_than(&first) {
+            second
+        } else {
+            LcpSolution {
+                pivots: pivots + more,
+                ..first
+            }
+        })
     }
 }
 

@@ -106,6 +106,25 @@ impl LcpSolution {
     }
 }
 
+impl LcpSolution {
+    /// Whether `self` is a better answer than `other`: solved beats not
+    /// solved, then the smaller residual wins; a NaN residual always loses.
+    pub fn is_better_than(&self, other: &LcpSolution) -> bool {
+        match (self.status.is_solved(), other.status.is_solved()) {
+            (true, false) => true,
+            (false, true) => false,
+            _ => match (
+                self.residual.natural.is_nan(),
+                other.residual.natural.is_nan(),
+            ) {
+                (false, true) => true,
+                (true, _) => false,
+                (false, false) => self.residual.natural < other.residual.natural,
+            },
+        }
+    }
+}
+
 /// A method for LCP(q, M), chosen at run time (`Box<dyn LcpSolver>`).
 pub trait LcpSolver {
     /// A short name: `"lemke"`, `"dantzig"`, `"qp"`.
