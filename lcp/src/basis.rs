@@ -89,3 +89,43 @@ pub fn polish(lcp: &Lcp, tableau_z: DVector<f64>, active: &[usize]) -> DVector<f
         tableau_z
     }
 }
+
+/// Polishes an approximate answer `start` (from an interior-point method):
+/// the active set `z_i > w_i` is solved exactly on the data, then corrected
+/// by block principal pivots (indices with `z_i < 0` leave, indices with
+/// `w_i < 0` enter; Judice and Pires 1994) for at most `max_rounds`. Returns
+/// the answer with the smallest residual seen, `start` included.
+pub fn polish_active_set(lcp: &Lcp, start: DVector<f64>, max_rounds: usize) -> DVector<f64> {
+    let n = lcp.dim();
+    let w0 = lcp.w_of(&start);
+    let mut active: Vec<bool> = (0..n).map(|i| start[i] > w0[i]).collect();
+    let mut best_r = Residual::of(lcp, &start).natural;
+    let mut best = start;
+    for _ in 0..max_rounds {
+        let set: Vec<usize> = (0..n).filter(|&i| active[i]).collect();
+        let Some(z) = solve_on_basis_near(lcp, &set, Some(&best)) else {
+            break;
+        };
+        let w = lcp.w_of(&z);
+        let r = Residual::of_pair(lcp, &z, &w).natural;
+        if r < best_r || best_r.is_nan() {
+            best_r = r;
+            best = z.clone();
+        }
+        if Residual::of_pair(lcp, &z, &w).is_solved() {
+            break;
+        }
+        let mut changed = false;
+        for i in 0..n {
+            let flip = if active[i] { z[i] < 0.0 } else { w[i] < 0.0 };
+            if flip {
+                active[i] = !active[i];
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    best
+}

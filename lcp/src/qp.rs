@@ -9,9 +9,9 @@
 //!   set, and an optimal value of 0 certifies a solution.
 //!
 //! An interior-point answer is accurate to about 1e-8; the active set it
-//! reveals (`z_i > w_i`) is then solved exactly on the original data
-//! ("polishing", as for the pivoting methods), which reaches the shared
-//! residual bar whenever the active set is right.
+//! reveals (`z_i > w_i`) is then solved exactly on the original data and
+//! corrected by a few block principal pivots ("polishing"), which reaches
+//! the shared residual bar whenever the active set is right or nearly so.
 
 use std::time::Instant;
 
@@ -21,7 +21,10 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVector};
 
-use crate::basis::polish;
+use crate::basis::polish_active_set;
+
+/// Block principal pivots allowed when polishing the interior-point answer.
+const POLISH_ROUNDS: usize = 8;
 use crate::classify::MatrixClass;
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
@@ -142,8 +145,16 @@ impl LcpSolver for QpSolver {
         if !class.positive_semidefinite {
             return done(LcpStatus::OutsideClass, DVector::zeros(n), 0);
         }
-        let m = lcp.m();
-        let q: Vec<f64> = lcp.q().iter().copied().collect();
+        // Interior-point tolerances are absolute: hand Clarabel the problem
+        // normalised to max |M| = 1 and max |q| = 1 (z = z' ||q|| / ||M||
+        // maps the answers), so the data's units do not matter.
+        let m_scale = lcp.m_norm_max();
+        let q_scale = lcp.q().amax();
+        let q_scale = if q_scale > 0.0 { q_scale } else { 1.0 };
+        let z_scale = q_scale / m_scale;
+        let m_owned = lcp.m() / m_scale;
+        let m = &m_owned;
+        let q: Vec<f64> = lcp.q().iter().map(|v| v / q_scale).collect();
         let (p, a, b, cones) = if class.symmetric {
             let sym = (m + m.transpose()) * 0.5;
             let a = -DMatrix::<f64>::identity(n, n);
@@ -187,7 +198,7 @@ impl LcpSolver for QpSolver {
         solver.solve();
         let sol = &solver.solution;
         let iters = sol.iterations as usize;
-        let z = DVector::from_iterator(n, sol.x.iter().copied());
+        let z = DVector::from_iterator(n, sol.x.iter().map(|v| v * z_scale));
         let status = match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => LcpStatus::Solved,
             // z >= 0, M z + q >= 0 has no point.
@@ -220,9 +231,7 @@ impl LcpSolver for QpSolver {
             return done(status, z, iters);
         }
         let z = if self.settings.polish {
-            let w = lcp.w_of(&z);
-            let active: Vec<usize> = (0..n).filter(|&i| z[i] > w[i]).collect();
-            polish(lcp, z, &active)
+            polish_active_set(lcp, z, POLISH_ROUNDS)
         } else {
             z
         };

@@ -53,3 +53,29 @@ fn spd_sizes_50_to_200() {
         assert_solved(&format!("spd {n}"), &lcp, &z, 1e4);
     }
 }
+
+#[test]
+fn scaling_the_data_does_not_change_the_outcome() {
+    // Tolerances are relative to the data: M and q scaled together by
+    // 1e-8 .. 1e8 give the same z.
+    let rng = &mut Rng::new(21);
+    let (base, z_star) = planted(spd_with_condition(60, 1e3, rng), rng);
+    for scale in [1e-8, 1e-3, 1.0, 1e3, 1e8] {
+        let lcp = lcp::Lcp::new(base.m() * scale, base.q() * scale).unwrap();
+        for s in [
+            &Lemke::default() as &dyn LcpSolver,
+            &Dantzig::default(),
+            &lcp::QpSolver::default(),
+        ] {
+            let sol = s.solve(&lcp).unwrap();
+            assert_eq!(
+                sol.status,
+                LcpStatus::Solved,
+                "scale {scale:e} {}",
+                s.name()
+            );
+            let err = (&sol.z - &z_star).amax();
+            assert!(err <= 1e-10, "scale {scale:e} {}: {err:e}", s.name());
+        }
+    }
+}
