@@ -45,7 +45,12 @@ fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+    #![proptest_config(ProptestConfig {
+        cases: cases(256),
+        // The not-PD family rejects its PSD draws (about one in ten).
+        max_global_rejects: cases(256).max(1024),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn spd_small(lcp in p_problem(Family::Spd, 1..=8)) {
