@@ -274,7 +274,7 @@ fn fail(case: &FuzzCase, target: Target, sol: &LcpSolution, what: String) -> ! {
 ///
 /// - the solver returns `Ok` (default settings are valid) without panicking;
 /// - `z` and `w` have n entries and `w` is `M z + q`;
-/// - a `Solved` answer has `Residual::of(&lcp, &z).natural <= 1e-12`
+/// - a `Solved` answer has `Residual::of_accurate(&lcp, &z).natural <= 1e-12`
 ///   recomputed here, with `z, w >= -1e-12 max(1, |q|)`, and its residual
 ///   with an accurately computed w (`accurate_residual`) is below 1e-8;
 /// - on a P-matrix by construction the status is `Solved` (both methods are
@@ -331,16 +331,9 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
         for i in 0..n {
             let wi: f64 = (0..n).map(|j| case.m[i * n + j] * sol.z[j]).sum::<f64>() + case.q[i];
             let zi = sol.z[i];
-            if !(zi >= -tol) || !(wi >= -tol) {
-                fail(
-                    case,
-                    target,
-                    &sol,
-                    format!("Solved but z[{i}] = {zi:e}, w[{i}] = {wi:e}"),
-                );
-            }
-            // `wi` is rounded differently from the crate's: allow that
-            // rounding (n terms) on top of the bar.
+            // `wi` is rounded differently from the crate's (which computes
+            // w in about double precision): allow that rounding (n terms)
+            // on top of the bar.
             let round = 4.0
                 * (n as f64)
                 * f64::EPSILON
@@ -348,6 +341,14 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
                     .map(|j| (case.m[i * n + j] * sol.z[j]).abs())
                     .sum::<f64>()
                     + case.q[i].abs());
+            if !(zi >= -tol) || !(wi >= -tol - round) {
+                fail(
+                    case,
+                    target,
+                    &sol,
+                    format!("Solved but z[{i}] = {zi:e}, w[{i}] = {wi:e}"),
+                );
+            }
             worst = worst.max((zi.min(wi).abs() - round).max(0.0));
         }
         if !(worst <= tol) {
@@ -358,13 +359,13 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
                 format!("Solved but |min(z, w)|_inf = {worst:e} > {tol:e} (by hand)"),
             );
         }
-        let r = Residual::of(&lcp, &sol.z);
+        let r = Residual::of_accurate(&lcp, &sol.z);
         if !(r.natural <= lcp::SOLVED_TOLERANCE) {
             fail(
                 case,
                 target,
                 &sol,
-                format!("Solved but Residual::of gives r = {:e}", r.natural),
+                format!("Solved but Residual::of_accurate gives r = {:e}", r.natural),
             );
         }
         // The claim must survive an accurate w: a residual that passes by
@@ -380,7 +381,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
                 format!("Solved, but with an accurate w the residual is {accurate:e}"),
             );
         }
-        let w = lcp.w_of(&sol.z);
+        let w = lcp::residual::accurate_w(&lcp, &sol.z);
         if (&w - &sol.w).amax() > 0.0 {
             fail(case, target, &sol, "the returned w is not M z + q".into());
         }

@@ -141,6 +141,10 @@ pub fn solver_by_name(name: &str) -> Result<Box<dyn LcpSolver>, LcpError> {
 
 /// Solves `lcp` with the given options.
 pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, LcpError> {
+    // Every setting is checked, not only those of the methods that run.
+    options.lemke.validate(lcp.dim())?;
+    options.dantzig.validate()?;
+    options.qp.validate()?;
     let class = MatrixClass::of(lcp.m());
     let lemke = Lemke::new(options.lemke.clone());
     let dantzig = Dantzig::new(options.dantzig.clone());

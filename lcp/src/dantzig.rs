@@ -24,7 +24,7 @@ use nalgebra::DVector;
 
 use crate::basis::polish;
 use crate::classify::is_positive_semidefinite;
-use crate::tableau::{Tableau, Var, CAREFUL_PIVOT_TOLERANCE, PIVOT_RELATIVE_TOLERANCE};
+use crate::tableau::{solve_in_two_passes, PivotRule, Tableau, Var};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
 /// Basic values above `-FEASIBILITY_TOLERANCE * ||values||_inf` count as
@@ -91,29 +91,15 @@ impl LcpSolver for Dantzig {
         if (0..n).any(|i| lcp.m()[(i, i)] < 0.0) {
             return Ok(assemble(LcpStatus::OutsideClass, DVector::zeros(n), 0));
         }
-        let (status, z, pivots) =
-            principal_pivoting(lcp, max_pivots, refactor_every, PIVOT_RELATIVE_TOLERANCE);
-        let first = assemble(status, z, pivots);
-        if first.status.is_solved() || first.status == LcpStatus::MaxPivots {
-            return Ok(first);
-        }
-        // No certified answer: pivot again with an exact B^-1 and pivots
-        // kept well above round-off.
-        let (status, z, more) = principal_pivoting(
+        let run = |budget, refactor, rule| principal_pivoting(lcp, budget, refactor, rule);
+        Ok(solve_in_two_passes(
+            self.name(),
             lcp,
+            started,
             max_pivots,
-            Tableau::careful_refactor_period(n),
-            CAREFUL_PIVOT_TOLERANCE,
-        );
-        let second = assemble(status, z, pivots + more);
-        Ok(if second.is_better_than(&first) {
-            second
-        } else {
-            LcpSolution {
-                pivots: pivots + more,
-                ..first
-            }
-        })
+            refactor_every,
+            &run,
+        ))
     }
 }
 
@@ -122,7 +108,7 @@ fn principal_pivoting(
     lcp: &Lcp,
     max_pivots: usize,
     refactor_every: usize,
-    pivot_relative_tolerance: f64,
+    rule: PivotRule,
 ) -> (LcpStatus, DVector<f64>, usize) {
     let n = lcp.dim();
     let done = |status, z, pivots| (status, z, pivots);
@@ -157,18 +143,18 @@ fn principal_pivoting(
                     return done(LcpStatus::NumericalFailure, t.z(), pivots);
                 }
                 let col = t.column(entering);
-                let tol = Tableau::pivot_tolerance(&col, pivot_relative_tolerance);
+                let tol = t.pivot_thresholds(entering, &col, rule);
                 let d_row = t
                     .row_of(distinguished)
                     .expect("the distinguished variable is basic");
                 let values = t.values();
                 // Nonnegative basic variables block when they would decrease.
                 let rows: Vec<usize> = (0..n)
-                    .filter(|&i| i != d_row && values[i] >= feasible && col[i] > tol)
+                    .filter(|&i| i != d_row && values[i] >= feasible && col[i] > tol[i])
                     .collect();
                 let blocking = t.lexicographic_min_ratio(&col, &rows, None);
                 // The distinguished variable rises to zero when col < 0.
-                let d_ratio = if col[d_row] < -tol {
+                let d_ratio = if col[d_row] < -tol[d_row] {
                     Some(values[d_row] / col[d_row])
                 } else {
                     None

@@ -2,9 +2,11 @@
 //! bases, solve each on the original data and keep those that solve the LCP.
 //!
 //! It finds every solution that lies on a nonsingular complementary basis
-//! (all solutions of a P-matrix or nondegenerate LCP). Solutions that exist
-//! only on singular bases (a continuum, some degenerate problems) can be
-//! missed; it never returns a non-solution: a candidate must meet the bar
+//! and meets the shared bar in double precision (all solutions of a
+//! well-conditioned P-matrix or nondegenerate LCP). Solutions that exist
+//! only on singular bases (a continuum, some degenerate problems), or whose
+//! best double representation misses the bar, can be missed; it never
+//! returns an answer that misses the bar: a candidate must meet it
 //! with `w` computed both in working and in about double precision
 //! ([`Residual::of_accurate`]), so a huge `z` from a near-singular basis
 //! cannot pass through rounding alone.

@@ -151,6 +151,23 @@ pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
 
 fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpError> {
     let nbblocks = t.usize("the number of blocks")?;
+    if nbblocks == 0 {
+        // Siconos writes nothing more for an all-zero M: q follows.
+        if t.remaining() < n {
+            return Err(t.err(format!(
+                "q needs {n} numbers, the file has {}",
+                t.remaining()
+            )));
+        }
+        return Ok(DMatrix::zeros(n, n));
+    }
+    // Every block takes at least two tokens (its number and a value).
+    if nbblocks > t.remaining() / 2 {
+        return Err(t.err(format!(
+            "{nbblocks} blocks cannot fit in the {} numbers left in the file",
+            t.remaining()
+        )));
+    }
     let blockrows = t.usize("the number of block rows")?;
     let blockcols = t.usize("the number of block columns")?;
     if blockrows == 0 || blockrows > n || blockcols == 0 || blockcols > n {
@@ -285,6 +302,11 @@ pub fn to_siconos_sparse_block(lcp: &Lcp, block: usize) -> Result<String, LcpErr
         row_ptr.push(blocks.len());
     }
     let ends: Vec<String> = (1..=nb).map(|k| (k * block).to_string()).collect();
+    if blocks.is_empty() {
+        // Siconos' layout for an all-zero M: no block structure at all.
+        let q: Vec<String> = lcp.q().iter().map(|v| format!("{v:e}")).collect();
+        return Ok(format!("{n}\n1\n{n}\n{n}\n0\n{}\n", q.join(" ")));
+    }
     let mut s = format!("{n}\n1\n{n}\n{n}\n{}\n{nb} {nb}\n", blocks.len());
     s.push_str(&format!("{}\n{}\n", ends.join(" "), ends.join(" ")));
     s.push_str(&format!("{} {}\n", nb + 1, blocks.len()));

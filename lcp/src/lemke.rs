@@ -22,7 +22,7 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use crate::basis::polish;
-use crate::tableau::{Tableau, TieBreak, Var, CAREFUL_PIVOT_TOLERANCE, PIVOT_RELATIVE_TOLERANCE};
+use crate::tableau::{solve_in_two_passes, PivotRule, Tableau, TieBreak, Var, VALUE_ROUNDOFF};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
 
 /// Settings of [`Lemke`].
@@ -104,35 +104,15 @@ impl LcpSolver for Lemke {
         if lcp.q().iter().all(|&v| v >= 0.0) {
             return Ok(assemble(LcpStatus::Solved, DVector::zeros(n), 0));
         }
-        let (status, z, pivots) = self.path(
+        let run = |budget, refactor, rule| self.path(lcp, &cover, budget, refactor, rule);
+        Ok(solve_in_two_passes(
+            self.name(),
             lcp,
-            &cover,
+            started,
             max_pivots,
             refactor_every,
-            PIVOT_RELATIVE_TOLERANCE,
-        );
-        let first = assemble(status, z, pivots);
-        if first.status.is_solved() || first.status == LcpStatus::MaxPivots {
-            return Ok(first);
-        }
-        // No certified answer: walk the path again with an exact B^-1 and
-        // pivots kept well above round-off.
-        let (status, z, more) = self.path(
-            lcp,
-            &cover,
-            max_pivots,
-            Tableau::careful_refactor_period(n),
-            CAREFUL_PIVOT_TOLERANCE,
-        );
-        let second = assemble(status, z, pivots + more);
-        Ok(if second.is_better_than(&first) {
-            second
-        } else {
-            LcpSolution {
-                pivots: pivots + more,
-                ..first
-            }
-        })
+            &run,
+        ))
     }
 }
 
@@ -144,7 +124,7 @@ impl Lemke {
         cover: &DVector<f64>,
         max_pivots: usize,
         refactor_every: usize,
-        pivot_relative_tolerance: f64,
+        rule: PivotRule,
     ) -> (LcpStatus, DVector<f64>, usize) {
         let n = lcp.dim();
         let mut t = Tableau::new(lcp, Some(cover));
@@ -173,16 +153,19 @@ impl Lemke {
                 return (LcpStatus::NumericalFailure, t.z(), pivots);
             }
             let col = t.column(entering);
-            let tol = Tableau::pivot_tolerance(&col, pivot_relative_tolerance);
-            let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol).collect();
+            let tol = t.pivot_thresholds(entering, &col, rule);
+            let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol[i]).collect();
             let artificial_row = t.row_of(Var::Artificial);
             let Some(row) = t.min_ratio(&col, &rows, artificial_row, self.settings.tie_break)
             else {
-                // A ray; but when z0 sits at zero (degenerate) the basis may
-                // already hold a solution: let the residual decide.
-                let z = polish(lcp, t.z(), &t.z_basic());
-                if Residual::of(lcp, &z).is_solved() {
-                    return (LcpStatus::Solved, z, pivots);
+                // A ray; but when z0 sits at round-off (degenerate) the
+                // complementary part of the basis may already be a solution.
+                let z0 = artificial_row.map_or(0.0, |r| t.values()[r]);
+                if z0.abs() <= VALUE_ROUNDOFF * t.values().amax() {
+                    let z = polish(lcp, t.z(), &t.z_basic());
+                    if Residual::of_accurate(lcp, &z).is_solved() {
+                        return (LcpStatus::Solved, z, pivots);
+                    }
                 }
                 return (LcpStatus::RayTermination, t.z(), pivots);
             };

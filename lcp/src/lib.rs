@@ -14,8 +14,9 @@
 //!   solution, or to prove that none exists, when M is copositive-plus (for
 //!   instance positive semidefinite) and for P-matrices (unique solution).
 //!   On other matrices a ray termination says only that this path found none.
-//! - [`Dantzig`]: Cottle-Dantzig principal pivoting. Proven for P-matrices
-//!   and for positive semidefinite M; reports `OutsideClass` otherwise.
+//! - [`Dantzig`]: Cottle-Dantzig principal pivoting. Proven for P-matrices;
+//!   on positive semidefinite M it may stall (`RayTermination`, no proof of
+//!   infeasibility); reports `OutsideClass` when M is in neither class.
 //! - [`QpSolver`]: the LCP as a convex QP solved by Clarabel, for positive
 //!   semidefinite M; a cross-check for the pivoting methods.
 //!
@@ -25,12 +26,18 @@
 //!
 //! Every answer is judged by one [`Residual`]:
 //! `r = ||min(z, w)||_inf / max(1, ||q||_inf)`, and `Solved` means
-//! `r <= 1e-12` ([`SOLVED_TOLERANCE`]). The pivoting methods recompute z on
-//! their final basis from the original data with one LU solve and iterative
-//! refinement, so that this bar holds for well-posed problems (P-matrices
-//! up to n = 500 with cond(M) <= 1e8 in our tests). Beyond that the attainable
-//! `r` is about `eps * ||M|| * ||z|| / max(1, ||q||)`: the rounding of `w`
-//! itself, which no method can beat in double precision.
+//! `r <= 1e-12` ([`SOLVED_TOLERANCE`]), with `w = M z + q` computed in
+//! about twice the working precision, so that a large z cannot pass by the
+//! luck of rounding. The pivoting methods recompute z on their final basis
+//! from the original data with one LU solve and iterative refinement, and
+//! walk the path a second time, carefully, when the first walk ends without
+//! a certified answer. The bar is reachable when
+//! `eps * ||M|| * ||z|| / max(1, ||q||)` (the rounding of the best double z)
+//! is well below 1e-12; our tests show it for P-matrices up to n = 500 with
+//! cond(M) = 1e8 and solutions of moderate size. Beyond that expect
+//! `Inaccurate` with r near that bound. For `||q||_inf < 1` the bar is
+//! absolute, so a problem whose data are all below 1e-12 is "solved" by
+//! z = 0: scale such data first.
 //!
 //! ```
 //! use lcp::{solve_lcp, LcpStatus};

@@ -57,11 +57,17 @@ impl Lcp {
 
     /// Builds the problem from a row-major slice of `M` and a slice `q`.
     pub fn from_rows(n: usize, m_row_major: &[f64], q: &[f64]) -> Result<Self, LcpError> {
-        if m_row_major.len() != n * n {
+        let Some(nn) = n.checked_mul(n).filter(|&nn| nn == m_row_major.len()) else {
             return Err(LcpError::InvalidProblem(format!(
-                "M needs {} entries for n = {n}, got {}",
-                n * n,
+                "M needs n * n entries for n = {n}, got {}",
                 m_row_major.len()
+            )));
+        };
+        debug_assert_eq!(nn, m_row_major.len());
+        if q.len() != n {
+            return Err(LcpError::InvalidProblem(format!(
+                "q needs {n} entries, got {}",
+                q.len()
             )));
         }
         Self::new(

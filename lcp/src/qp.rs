@@ -142,13 +142,22 @@ impl LcpSolver for QpSolver {
                 started,
             ))
         };
+        // q >= 0: z = 0 solves it (and M may be zero, which the scaling
+        // below cannot normalise).
+        if lcp.q().iter().all(|&v| v >= 0.0) {
+            return done(LcpStatus::Solved, DVector::zeros(n), 0);
+        }
         if !class.positive_semidefinite {
             return done(LcpStatus::OutsideClass, DVector::zeros(n), 0);
         }
         // Interior-point tolerances are absolute: hand Clarabel the problem
         // normalised to max |M| = 1 and max |q| = 1 (z = z' ||q|| / ||M||
         // maps the answers), so the data's units do not matter.
-        let m_scale = lcp.m_norm_max();
+        let m_scale = match lcp.m().amax() {
+            // M = 0 with some q_i < 0: infeasible, but let Clarabel say so.
+            a if a > 0.0 => a,
+            _ => 1.0,
+        };
         let q_scale = lcp.q().amax();
         let q_scale = if q_scale > 0.0 { q_scale } else { 1.0 };
         let z_scale = q_scale / m_scale;
@@ -201,18 +210,20 @@ impl LcpSolver for QpSolver {
         let z = DVector::from_iterator(n, sol.x.iter().map(|v| v * z_scale));
         let status = match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => LcpStatus::Solved,
-            // z >= 0, M z + q >= 0 has no point.
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            // z >= 0, M z + q >= 0 has no point; an LCP with a P-matrix
+            // always has a solution, so there it can only be round-off.
+            SolverStatus::PrimalInfeasible if !class.p_matrix => LcpStatus::Infeasible,
+            // Unbounded QP: for symmetric PSD M the LCP is infeasible; the
+            // nonsymmetric objective is bounded below, so that is round-off.
+            SolverStatus::DualInfeasible if class.symmetric && !class.p_matrix => {
                 LcpStatus::Infeasible
             }
-            // Unbounded QP: for symmetric PSD M the LCP is infeasible; the
-            // nonsymmetric objective is bounded below, so this is round-off.
-            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-                if class.symmetric {
-                    LcpStatus::Infeasible
-                } else {
-                    LcpStatus::NumericalFailure
-                }
+            SolverStatus::PrimalInfeasible | SolverStatus::DualInfeasible => {
+                LcpStatus::NumericalFailure
+            }
+            // Reduced-accuracy certificates are not proofs.
+            SolverStatus::AlmostPrimalInfeasible | SolverStatus::AlmostDualInfeasible => {
+                LcpStatus::NumericalFailure
             }
             SolverStatus::MaxIterations | SolverStatus::MaxTime => LcpStatus::MaxPivots,
             SolverStatus::NumericalError | SolverStatus::InsufficientProgress => {

@@ -40,18 +40,29 @@ impl Residual {
         let mut min_z = f64::INFINITY;
         let mut min_w = f64::INFINITY;
         let mut comp = 0.0_f64;
+        // f64::max/min drop NaN: a NaN anywhere must make every measure NaN.
+        let mut saw_nan = z.len() != w.len();
         for (&zi, &wi) in z.iter().zip(w.iter()) {
-            let nat = zi.min(wi);
-            // NaN must never pass for small: propagate it.
-            if nat.is_nan() || zi.is_nan() || wi.is_nan() {
-                inf = f64::NAN;
-            } else {
-                inf = inf.max(nat.abs());
+            if zi.is_nan() || wi.is_nan() {
+                saw_nan = true;
+                continue;
             }
+            let nat = zi.min(wi);
+            inf = inf.max(nat.abs());
             two += nat * nat;
             min_z = min_z.min(zi);
             min_w = min_w.min(wi);
             comp = comp.max((zi * wi).abs());
+        }
+        if saw_nan {
+            let nan = f64::NAN;
+            return Self {
+                natural: nan,
+                siconos: nan,
+                min_z: nan,
+                min_w: nan,
+                max_complementarity: nan,
+            };
         }
         let q_inf = lcp.q().amax();
         let q_two = lcp.q().norm();
@@ -69,26 +80,30 @@ impl Residual {
     /// that a huge `z` cannot pass the bar through rounding alone. Used by
     /// the enumeration oracle, which must never return a non-solution.
     pub fn of_accurate(lcp: &Lcp, z: &DVector<f64>) -> Self {
-        let n = lcp.dim();
-        let m = lcp.m();
-        let w = DVector::from_fn(n, |i, _| {
-            let (mut s, mut c) = (lcp.q()[i], 0.0_f64);
-            for j in 0..n {
-                let p = m[(i, j)] * z[j];
-                let pe = m[(i, j)].mul_add(z[j], -p);
-                let t = s + p;
-                let bp = t - s;
-                let se = (s - (t - bp)) + (p - bp);
-                s = t;
-                c += pe + se;
-            }
-            s + c
-        });
-        Self::of_pair(lcp, z, &w)
+        Self::of_pair(lcp, z, &accurate_w(lcp, z))
     }
 
     /// Whether the residual meets [`SOLVED_TOLERANCE`].
     pub fn is_solved(&self) -> bool {
         self.natural <= SOLVED_TOLERANCE
     }
+}
+
+/// `w = M z + q` in about twice the working precision, then rounded.
+pub fn accurate_w(lcp: &Lcp, z: &DVector<f64>) -> DVector<f64> {
+    let n = lcp.dim();
+    let m = lcp.m();
+    DVector::from_fn(n, |i, _| {
+        let (mut s, mut c) = (lcp.q()[i], 0.0_f64);
+        for j in 0..n {
+            let p = m[(i, j)] * z[j];
+            let pe = m[(i, j)].mul_add(z[j], -p);
+            let t = s + p;
+            let bp = t - s;
+            let se = (s - (t - bp)) + (p - bp);
+            s = t;
+            c += pe + se;
+        }
+        s + c
+    })
 }

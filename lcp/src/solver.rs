@@ -15,8 +15,12 @@ use crate::{Lcp, LcpError, Residual};
 pub enum LcpStatus {
     /// `z` solves the problem: `r <= SOLVED_TOLERANCE`.
     Solved,
-    /// Lemke's path ended on a secondary ray: the method found no solution.
-    /// For copositive-plus M this proves that there is none.
+    /// The method found no solution: Lemke's path ended on a secondary ray
+    /// (for copositive-plus M, in exact arithmetic, a proof that there is
+    /// none), Dantzig's driving variable was unblocked on a PSD matrix (no
+    /// proof), or enumeration found no solution on a nonsingular basis.
+    /// Never reported on a proven P-matrix: there it is a
+    /// [`LcpStatus::NumericalFailure`].
     RayTermination,
     /// The problem was proven infeasible (no z >= 0 with M z + q >= 0).
     Infeasible,
@@ -66,7 +70,8 @@ pub struct LcpSolution {
     pub status: LcpStatus,
     /// The candidate answer (the last iterate when not solved).
     pub z: DVector<f64>,
-    /// `w = M z + q`, recomputed from the original data.
+    /// `w = M z + q`, recomputed from the original data in about twice the
+    /// working precision and then rounded.
     pub w: DVector<f64>,
     /// Pivots (Lemke, Dantzig) or interior-point iterations (QP).
     pub pivots: usize,
@@ -88,7 +93,9 @@ impl LcpSolution {
         pivots: usize,
         started: Instant,
     ) -> Self {
-        let w = lcp.w_of(&z);
+        // w in about double precision: a large z must not pass the bar by
+        // the luck of rounding.
+        let w = crate::residual::accurate_w(lcp, &z);
         let residual = Residual::of_pair(lcp, &z, &w);
         let status = match claimed {
             LcpStatus::Solved if !residual.is_solved() => LcpStatus::Inaccurate,

@@ -12,14 +12,28 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::Lcp;
+use std::time::Instant;
+
+use crate::classify::MatrixClass;
+use crate::{Lcp, LcpSolution, LcpStatus};
 
 /// Pivot entries below `PIVOT_RELATIVE_TOLERANCE * ||column||_inf` are zero.
 pub(crate) const PIVOT_RELATIVE_TOLERANCE: f64 = 1024.0 * f64::EPSILON;
-/// The pivot threshold of the careful second pass, taken when the first
-/// pass ends without a certified answer: pivots this close to round-off
-/// are what derails a path on nearly singular data.
-pub(crate) const CAREFUL_PIVOT_TOLERANCE: f64 = 1e-9;
+/// The careful second pass, taken when the first ends without a certified
+/// answer, accepts a pivot entry only above this times `n eps` times its
+/// own round-off bound `(|B^-1| |A_j|)_i`: entries at round-off are what
+/// derails a path on nearly singular data, while a column-relative test
+/// also drops real pivots of badly scaled columns.
+pub(crate) const CAREFUL_ROUNDOFF_FACTOR: f64 = 64.0;
+
+/// How a pivot entry is told from zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PivotRule {
+    /// `|col_i| > PIVOT_RELATIVE_TOLERANCE ||col||_inf`: O(n), first pass.
+    ColumnRelative,
+    /// `|col_i| > CAREFUL_ROUNDOFF_FACTOR n eps (|B^-1| |A_j|)_i`: O(n^2).
+    RoundoffBound,
+}
 /// The careful pass recomputes `B^-1` from scratch this often (pivots),
 /// for n up to `CAREFUL_EXACT_DIM`, and every `n / 16` pivots beyond.
 pub(crate) const CAREFUL_EXACT_DIM: usize = 64;
@@ -149,8 +163,41 @@ impl<'a> Tableau<'a> {
     }
 
     /// The pivot threshold for a column.
-    pub(crate) fn pivot_tolerance(col: &DVector<f64>, relative: f64) -> f64 {
-        relative * col.amax().max(f64::MIN_POSITIVE)
+    /// Per-row thresholds below which an entry of `col` (the column of
+    /// `var`) counts as zero.
+    pub(crate) fn pivot_thresholds(
+        &self,
+        var: Var,
+        col: &DVector<f64>,
+        rule: PivotRule,
+    ) -> DVector<f64> {
+        let n = self.dim();
+        match rule {
+            PivotRule::ColumnRelative => DVector::from_element(
+                n,
+                PIVOT_RELATIVE_TOLERANCE * col.amax().max(f64::MIN_POSITIVE),
+            ),
+            PivotRule::RoundoffBound => {
+                let a = match var {
+                    Var::W(i) => {
+                        let mut e = DVector::zeros(n);
+                        e[i] = 1.0;
+                        e
+                    }
+                    Var::Z(j) => self.lcp.m().column(j).abs(),
+                    Var::Artificial => self
+                        .cover
+                        .expect("the artificial column needs a covering vector")
+                        .abs(),
+                };
+                let factor = CAREFUL_ROUNDOFF_FACTOR * n as f64 * f64::EPSILON;
+                let mut bound = self.binv.abs() * a * factor;
+                for b in bound.iter_mut() {
+                    *b = b.max(f64::MIN_POSITIVE);
+                }
+                bound
+            }
+        }
     }
 
     /// Lexicographic minimum-ratio test over `rows` (each with `col[i] > 0`
@@ -238,15 +285,6 @@ impl<'a> Tableau<'a> {
         }
     }
 
-    /// The careful pass's refactorisation period for dimension `n`.
-    pub(crate) fn careful_refactor_period(n: usize) -> usize {
-        if n <= CAREFUL_EXACT_DIM {
-            1
-        } else {
-            (n / 16).max(1)
-        }
-    }
-
     /// The z of the current basis read off the tableau (artificial ignored).
     pub(crate) fn z(&self) -> DVector<f64> {
         let mut z = DVector::zeros(self.lcp.dim());
@@ -267,5 +305,61 @@ impl<'a> Tableau<'a> {
             .collect();
         a.sort_unstable();
         a
+    }
+}
+
+/// One run of a pivoting method: `(max_pivots, refactor_every, rule)` to
+/// `(claimed status, z, pivots)`.
+pub(crate) type PivotRun<'a> =
+    dyn Fn(usize, usize, PivotRule) -> (LcpStatus, DVector<f64>, usize) + 'a;
+
+/// The two-pass driver shared by Lemke and Dantzig: a fast pass; when it
+/// ends without a certified answer (and not at the pivot limit), a careful
+/// pass with an exact `B^-1` and round-off-bounded pivots, within the
+/// remaining pivot budget. The better answer is kept. A ray on a proven
+/// P-matrix (which always has a solution) is reported as a numerical
+/// failure, not as a ray.
+pub(crate) fn solve_in_two_passes(
+    name: &str,
+    lcp: &Lcp,
+    started: Instant,
+    max_pivots: usize,
+    refactor_every: usize,
+    run: &PivotRun<'_>,
+) -> LcpSolution {
+    let n = lcp.dim();
+    let (status, z, pivots) = run(max_pivots, refactor_every, PivotRule::ColumnRelative);
+    let first = LcpSolution::assemble(name, lcp, status, z, pivots, started);
+    let mut best = if first.status.is_solved()
+        || first.status == LcpStatus::MaxPivots
+        || pivots >= max_pivots
+    {
+        first
+    } else {
+        let budget = max_pivots - pivots;
+        let (status, z, more) = run(budget, careful_refactor_period(n), PivotRule::RoundoffBound);
+        let second = LcpSolution::assemble(name, lcp, status, z, pivots + more, started);
+        if second.is_better_than(&first) {
+            second
+        } else {
+            LcpSolution {
+                pivots: pivots + more,
+                ..first
+            }
+        }
+    };
+    if best.status == LcpStatus::RayTermination && MatrixClass::of(lcp.m()).p_matrix {
+        best.status = LcpStatus::NumericalFailure;
+    }
+    best.seconds = started.elapsed().as_secs_f64();
+    best
+}
+
+/// The careful pass's refactorisation period for dimension `n`.
+fn careful_refactor_period(n: usize) -> usize {
+    if n <= CAREFUL_EXACT_DIM {
+        1
+    } else {
+        (n / 16).max(1)
     }
 }

@@ -74,7 +74,7 @@ fn known_answers_for_every_solver() {
                 s.name(),
                 sol.z
             );
-            assert_eq!(sol.w, p.w_of(&sol.z));
+            assert!((&sol.w - p.w_of(&sol.z)).amax() <= 1e-14 * sol.w.amax().max(1.0));
         }
     }
 }
@@ -550,4 +550,196 @@ fn classification_needs_a_margin_for_definiteness() {
         c.positive_semidefinite && !c.positive_definite && !c.p_matrix,
         "{c:?}"
     );
+}
+
+/// Findings of a review of the crate, each a case that once went wrong.
+mod review_regressions {
+    use super::*;
+
+    #[test]
+    fn nan_anywhere_makes_the_residual_nan() {
+        let p = lcp(2, &[1.0, 0.0, 0.0, 1.0], &[0.0, 0.0]);
+        let z = DVector::from_column_slice(&[1.0, 0.0]);
+        let w = DVector::from_column_slice(&[f64::NAN, 0.0]);
+        let r = lcp::Residual::of_pair(&p, &z, &w);
+        assert!(r.natural.is_nan() && r.min_w.is_nan() && !r.is_solved());
+        // inf - inf in w: the working-precision w is NaN.
+        let p = lcp(
+            3,
+            &[1e308, -1e308, 0., 1., -1., 0., 0., 0., 1.],
+            &[0., -1., 0.],
+        );
+        let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[10.0, 9.0, 0.0]));
+        assert!(!r.is_solved());
+    }
+
+    #[test]
+    fn an_infeasible_problem_with_tiny_q_is_not_a_lemke_solution_by_ray() {
+        // w = -z - 1e-13 < 0 for all z >= 0. The shared bar is absolute for
+        // ||q|| < 1, so z = 0 meets it (r = 1e-13) and solve_lcp may return
+        // it as an approximate solution; but Lemke's path ends on a ray
+        // with z0 = 1e-13 > round-off, and must say so.
+        let p = lcp(1, &[-1.0], &[-1e-13]);
+        assert_eq!(
+            Lemke::default().solve(&p).unwrap().status,
+            LcpStatus::RayTermination
+        );
+    }
+
+    #[test]
+    fn badly_scaled_columns_keep_their_pivots() {
+        // (what, n, M, q): positive definite or diagonal SPD, cond 1 or
+        // tiny entries; a column-relative pivot test dropped real pivots.
+        let cases: [(&str, usize, &[f64], &[f64]); 3] = [
+            (
+                "skew + 1e-14 I",
+                2,
+                &[1e-14, 1.0, -1.0, 1e-14],
+                &[-1.0, -1.0],
+            ),
+            ("diag(1, 1e-14)", 2, &[1.0, 0.0, 0.0, 1e-14], &[-1.0, -1.0]),
+            ("skew + 1e-9 I", 2, &[1e-9, 1.0, -1.0, 1e-9], &[-1.0, -1.0]),
+        ];
+        for (what, n, m, q) in cases {
+            let p = lcp(n, m, q);
+            for s in [&Lemke::default() as &dyn LcpSolver, &Dantzig::default()] {
+                let sol = s.solve(&p).unwrap();
+                // Solved, or at worst an honest failure: never a ray on a P-matrix.
+                assert_ne!(
+                    sol.status,
+                    LcpStatus::RayTermination,
+                    "{what}: {}",
+                    s.name()
+                );
+                assert!(
+                    sol.status.is_solved(),
+                    "{what}: {} gave {}",
+                    s.name(),
+                    sol.status
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_qp_never_calls_a_p_matrix_problem_infeasible() {
+        let p = lcp(2, &[1e-8, 5.0, -5.0, 1e-8], &[-1.0, -1.0]);
+        let s = QpSolver::default().solve(&p).unwrap();
+        assert_ne!(s.status, LcpStatus::Infeasible);
+        let r = solve_lcp(2, &[1e-8, 5.0, -5.0, 1e-8], &[-1.0, -1.0]).unwrap();
+        assert!(r.solution.status.is_solved(), "{:?}", r.attempts);
+    }
+
+    #[test]
+    fn a_zero_matrix_with_nonnegative_q_is_solved_by_every_method() {
+        for q in [[1.0], [0.0]] {
+            let p = lcp(1, &[0.0], &q);
+            for s in solvers() {
+                let sol = s.solve(&p).unwrap();
+                assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
+                assert_eq!(sol.z[0], 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn an_overflowing_size_is_an_error() {
+        assert!(Lcp::from_rows(1usize << 32, &[], &[1.0]).is_err());
+        assert!(solve_lcp(1usize << 33, &[], &[]).is_err());
+    }
+
+    #[test]
+    fn a_huge_block_count_is_an_error_not_an_abort() {
+        let text =
+            "2 1 2 2 1000000000000000000 1 1 2 2 2 1000000000000000000 0 1000000000000000000";
+        assert!(parse_siconos(text, "huge.dat").is_err());
+    }
+
+    #[test]
+    fn an_uneven_nonsymmetric_block_file_is_read_column_major() {
+        // M = [[1, 2, 3], [4, 5, 6], [7, 8, 9]] in blocks of sizes 1 and 2:
+        // block (0,0) = [1]; (0,1) = [2 3]; (1,0) = [4; 7]; (1,1) = [[5,6],[8,9]].
+        let text = "3\n1\n3\n3\n4\n2 2\n1 3\n1 3\n3 4\n0 2 4\n0 1 0 1\n\
+                    0\n1\n1\n2 3\n2\n4 7\n3\n5 8 6 9\n\
+                    -1 -2 -3\n";
+        let p = parse_siconos(text, "uneven.dat").unwrap();
+        let want = DMatrix::from_row_slice(3, 3, &[1., 2., 3., 4., 5., 6., 7., 8., 9.]);
+        assert_eq!(p.m(), &want);
+        assert_eq!(p.q().as_slice(), &[-1.0, -2.0, -3.0]);
+    }
+
+    #[test]
+    fn an_all_zero_block_file_follows_siconos() {
+        let p = Lcp::new(
+            DMatrix::zeros(2, 2),
+            DVector::from_column_slice(&[1.0, 2.0]),
+        )
+        .unwrap();
+        let text = to_siconos_sparse_block(&p, 1).unwrap();
+        assert_eq!(text, "2\n1\n2\n2\n0\n1e0 2e0\n");
+        assert_eq!(parse_siconos(&text, "zero.dat").unwrap(), p);
+    }
+
+    #[test]
+    fn settings_of_methods_that_do_not_run_are_still_checked() {
+        let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+        let options = lcp::SolveOptions {
+            lemke: LemkeSettings {
+                cover: Some(vec![1.0]),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        assert!(lcp::solve_lcp_with(&p, &options).is_err());
+        let d = DantzigSettings {
+            refactor_every: Some(0),
+            ..Default::default()
+        };
+        assert!(Dantzig::new(d).solve(&p).is_err());
+        let q = QpSettings {
+            max_iterations: 0,
+            ..Default::default()
+        };
+        assert!(QpSolver::new(q).solve(&p).is_err());
+    }
+
+    #[test]
+    fn the_second_pass_respects_the_pivot_budget() {
+        let p = lcp(2, &[1e-14, 1.0, -1.0, 1e-14], &[-1.0, -1.0]);
+        let s = Lemke::new(LemkeSettings {
+            max_pivots: Some(2),
+            ..Default::default()
+        })
+        .solve(&p)
+        .unwrap();
+        assert!(s.pivots <= 2, "{}", s.pivots);
+    }
+}
+
+#[test]
+fn regression_a_large_z_cannot_pass_the_bar_by_rounding() {
+    // Review: PD, cond 5.8e6, z ~ 2e6. In exact arithmetic even the
+    // correctly rounded solution has r = 4e-10, but a working-precision w
+    // gave r = 0 and `Solved`. The bar is out of reach: say so.
+    let p = lcp(
+        3,
+        &[1e-6, 3., 0., -3., 1e-6, 5., 0., -5., 1e-6],
+        &[-3., 0., 0.],
+    );
+    for s in solvers() {
+        let sol = s.solve(&p).unwrap();
+        assert_eq!(
+            sol.status,
+            LcpStatus::Inaccurate,
+            "{} r = {:e}",
+            s.name(),
+            sol.residual.natural
+        );
+        assert!(
+            sol.residual.natural < 1e-8,
+            "{}: {:e}",
+            s.name(),
+            sol.residual.natural
+        );
+    }
 }
