@@ -1,13 +1,17 @@
-//! `lcrpim` command line.
-use clap::{Parser, Subcommand};
+//! The `lcrpim` command line: a thin layer over the library.
+
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod lcp_command;
 
 #[derive(Parser)]
 #[command(
     name = "lcrpim",
     version,
-    about = "LC-RPIM meshfree elasticity and contact"
+    about = "LC-RPIM meshfree elasticity, frictional contact and LCP solvers"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -16,7 +20,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Commands {
-    /// Run a scene file and write nodes.csv and <body>.vtk.
+    /// Run a scene file and write nodes.csv and <body>.vtk (and, with
+    /// contact, contact_<interface>_step<k>.csv/.svg and summary.json).
     Run {
         /// Scene file (TOML).
         scene: PathBuf,
@@ -24,6 +29,8 @@ enum Commands {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Solve an LCP read from a Siconos-format file.
+    Lcp(lcp_command::LcpArgs),
 }
 
 fn main() -> ExitCode {
@@ -48,5 +55,6 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
+        Commands::Lcp(args) => lcp_command::run(&args),
     }
 }

@@ -141,6 +141,10 @@ pub fn solver_by_name(name: &str) -> Result<Box<dyn LcpSolver>, LcpError> {
 
 /// Solves `lcp` with the given options.
 pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, LcpError> {
+    // Every setting is checked, not only those of the methods that run.
+    options.lemke.validate(lcp.dim())?;
+    options.dantzig.validate()?;
+    options.qp.validate()?;
     let class = MatrixClass::of(lcp.m());
     let lemke = Lemke::new(options.lemke.clone());
     let dantzig = Dantzig::new(options.dantzig.clone());
@@ -178,7 +182,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         let solved = sol.status.is_solved();
         let better = match &best {
             None => true,
-            Some(b) => !(sol.residual.natural >= b.residual.natural) && !b.status.is_solved(),
+            Some(b) => sol.is_better_than(b),
         };
         if better {
             best = Some(sol);

@@ -24,7 +24,7 @@ use nalgebra::DVector;
 
 use crate::basis::polish;
 use crate::classify::is_positive_semidefinite;
-use crate::tableau::{Tableau, Var};
+use crate::tableau::{solve_in_two_passes, PivotRule, Tableau, Var};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
 /// Basic values above `-FEASIBILITY_TOLERANCE * ||values||_inf` count as
@@ -85,21 +85,34 @@ impl LcpSolver for Dantzig {
         let n = lcp.dim();
         let max_pivots = self.settings.max_pivots.unwrap_or(50 * n + 1000);
         let refactor_every = self.settings.refactor_every.unwrap_or(n.max(100));
-        let done = |status, z, pivots| {
-            Ok(LcpSolution::assemble(
-                self.name(),
-                lcp,
-                status,
-                z,
-                pivots,
-                started,
-            ))
-        };
+        let assemble =
+            |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // Both classes need a nonnegative diagonal.
         if (0..n).any(|i| lcp.m()[(i, i)] < 0.0) {
-            return done(LcpStatus::OutsideClass, DVector::zeros(n), 0);
+            return Ok(assemble(LcpStatus::OutsideClass, DVector::zeros(n), 0));
         }
+        let run = |budget, refactor, rule| principal_pivoting(lcp, budget, refactor, rule);
+        Ok(solve_in_two_passes(
+            self.name(),
+            lcp,
+            started,
+            max_pivots,
+            refactor_every,
+            &run,
+        ))
+    }
+}
 
+/// One run of the Cottle-Dantzig method.
+fn principal_pivoting(
+    lcp: &Lcp,
+    max_pivots: usize,
+    refactor_every: usize,
+    rule: PivotRule,
+) -> (LcpStatus, DVector<f64>, usize) {
+    let n = lcp.dim();
+    let done = |status, z, pivots| (status, z, pivots);
+    {
         let mut t = Tableau::new(lcp, None);
         let mut pivots = 0;
         loop {
@@ -130,18 +143,18 @@ impl LcpSolver for Dantzig {
                     return done(LcpStatus::NumericalFailure, t.z(), pivots);
                 }
                 let col = t.column(entering);
-                let tol = Tableau::pivot_tolerance(&col);
+                let tol = t.pivot_thresholds(entering, &col, rule);
                 let d_row = t
                     .row_of(distinguished)
                     .expect("the distinguished variable is basic");
                 let values = t.values();
                 // Nonnegative basic variables block when they would decrease.
                 let rows: Vec<usize> = (0..n)
-                    .filter(|&i| i != d_row && values[i] >= feasible && col[i] > tol)
+                    .filter(|&i| i != d_row && values[i] >= feasible && col[i] > tol[i])
                     .collect();
                 let blocking = t.lexicographic_min_ratio(&col, &rows, None);
                 // The distinguished variable rises to zero when col < 0.
-                let d_ratio = if col[d_row] < -tol {
+                let d_ratio = if col[d_row] < -tol[d_row] {
                     Some(values[d_row] / col[d_row])
                 } else {
                     None

@@ -151,6 +151,23 @@ pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
 
 fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpError> {
     let nbblocks = t.usize("the number of blocks")?;
+    if nbblocks == 0 {
+        // Siconos writes nothing more for an all-zero M: q follows.
+        if t.remaining() < n {
+            return Err(t.err(format!(
+                "q needs {n} numbers, the file has {}",
+                t.remaining()
+            )));
+        }
+        return Ok(DMatrix::zeros(n, n));
+    }
+    // Every block takes at least two tokens (its number and a value).
+    if nbblocks > t.remaining() / 2 {
+        return Err(t.err(format!(
+            "{nbblocks} blocks cannot fit in the {} numbers left in the file",
+            t.remaining()
+        )));
+    }
     let blockrows = t.usize("the number of block rows")?;
     let blockcols = t.usize("the number of block columns")?;
     if blockrows == 0 || blockrows > n || blockcols == 0 || blockcols > n {
@@ -199,6 +216,21 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
             )));
         }
         col_index.push(c);
+    }
+    // Check that the file holds every block and q before allocating n x n.
+    let mut values_needed = n;
+    for br in 0..blockrows {
+        let rows = row_ends[br] - if br == 0 { 0 } else { row_ends[br - 1] };
+        for &bc in &col_index[row_ptr[br]..row_ptr[br + 1]] {
+            let cols = col_ends[bc] - if bc == 0 { 0 } else { col_ends[bc - 1] };
+            values_needed += 1 + rows * cols;
+        }
+    }
+    if t.remaining() < values_needed {
+        return Err(t.err(format!(
+            "the blocks and q need {values_needed} more numbers, the file has {}",
+            t.remaining()
+        )));
     }
     let mut m = DMatrix::zeros(n, n);
     for br in 0..blockrows {
@@ -249,7 +281,7 @@ pub fn to_siconos_dense(lcp: &Lcp) -> String {
 /// size `block` (which must divide n); all-zero blocks are left out.
 pub fn to_siconos_sparse_block(lcp: &Lcp, block: usize) -> Result<String, LcpError> {
     let n = lcp.dim();
-    if block == 0 || n % block != 0 {
+    if block == 0 || !n.is_multiple_of(block) {
         return Err(LcpError::InvalidSetting {
             field: "block",
             reason: format!("block size {block} does not divide n = {n}"),
@@ -270,6 +302,11 @@ pub fn to_siconos_sparse_block(lcp: &Lcp, block: usize) -> Result<String, LcpErr
         row_ptr.push(blocks.len());
     }
     let ends: Vec<String> = (1..=nb).map(|k| (k * block).to_string()).collect();
+    if blocks.is_empty() {
+        // Siconos' layout for an all-zero M: no block structure at all.
+        let q: Vec<String> = lcp.q().iter().map(|v| format!("{v:e}")).collect();
+        return Ok(format!("{n}\n1\n{n}\n{n}\n0\n{}\n", q.join(" ")));
+    }
     let mut s = format!("{n}\n1\n{n}\n{n}\n{}\n{nb} {nb}\n", blocks.len());
     s.push_str(&format!("{}\n{}\n", ends.join(" "), ends.join(" ")));
     s.push_str(&format!("{} {}\n", nb + 1, blocks.len()));

@@ -22,11 +22,11 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use crate::basis::polish;
-use crate::tableau::{Tableau, Var};
-use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
+use crate::tableau::{solve_in_two_passes, PivotRule, Tableau, TieBreak, Var, VALUE_ROUNDOFF};
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
 
 /// Settings of [`Lemke`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct LemkeSettings {
     /// The covering vector `d` (all entries > 0). Default: `None`, all ones.
     pub cover: Option<Vec<f64>>,
@@ -35,16 +35,8 @@ pub struct LemkeSettings {
     /// Recompute `B^-1` from scratch every this many pivots, to shed the
     /// round-off of rank-one updates. Default: `None`, meaning `max(n, 100)`.
     pub refactor_every: Option<usize>,
-}
-
-impl Default for LemkeSettings {
-    fn default() -> Self {
-        Self {
-            cover: None,
-            max_pivots: None,
-            refactor_every: None,
-        }
-    }
+    /// The rule for ties in the ratio test. Default: lexicographic.
+    pub tie_break: TieBreak,
 }
 
 impl LemkeSettings {
@@ -106,23 +98,36 @@ impl LcpSolver for Lemke {
         let cover = DVector::from_vec(self.settings.cover.clone().unwrap_or_else(|| vec![1.0; n]));
         let max_pivots = self.settings.max_pivots.unwrap_or(50 * n + 1000);
         let refactor_every = self.settings.refactor_every.unwrap_or(n.max(100));
-        let done = |status, z, pivots| {
-            Ok(LcpSolution::assemble(
-                self.name(),
-                lcp,
-                status,
-                z,
-                pivots,
-                started,
-            ))
-        };
-
+        let assemble =
+            |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // q >= 0: z = 0 solves it.
         if lcp.q().iter().all(|&v| v >= 0.0) {
-            return done(LcpStatus::Solved, DVector::zeros(n), 0);
+            return Ok(assemble(LcpStatus::Solved, DVector::zeros(n), 0));
         }
+        let run = |budget, refactor, rule| self.path(lcp, &cover, budget, refactor, rule);
+        Ok(solve_in_two_passes(
+            self.name(),
+            lcp,
+            started,
+            max_pivots,
+            refactor_every,
+            &run,
+        ))
+    }
+}
 
-        let mut t = Tableau::new(lcp, Some(&cover));
+impl Lemke {
+    /// One walk along the almost-complementary path.
+    fn path(
+        &self,
+        lcp: &Lcp,
+        cover: &DVector<f64>,
+        max_pivots: usize,
+        refactor_every: usize,
+        rule: PivotRule,
+    ) -> (LcpStatus, DVector<f64>, usize) {
+        let n = lcp.dim();
+        let mut t = Tableau::new(lcp, Some(cover));
         // First pivot: z0 enters at max_i(-q_i / d_i); among ties the
         // largest index, which is the lexicographic choice for the
         // perturbation q + (eps, eps^2, ...).
@@ -142,24 +147,34 @@ impl LcpSolver for Lemke {
 
         loop {
             if pivots >= max_pivots {
-                return done(LcpStatus::MaxPivots, t.z(), pivots);
+                return (LcpStatus::MaxPivots, t.z(), pivots);
             }
             if pivots % refactor_every == 0 && !t.refactor() {
-                return done(LcpStatus::NumericalFailure, t.z(), pivots);
+                return (LcpStatus::NumericalFailure, t.z(), pivots);
             }
             let col = t.column(entering);
-            let tol = Tableau::pivot_tolerance(&col);
-            let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol).collect();
+            let tol = t.pivot_thresholds(entering, &col, rule);
+            let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol[i]).collect();
             let artificial_row = t.row_of(Var::Artificial);
-            let Some(row) = t.lexicographic_min_ratio(&col, &rows, artificial_row) else {
-                return done(LcpStatus::RayTermination, t.z(), pivots);
+            let Some(row) = t.min_ratio(&col, &rows, artificial_row, self.settings.tie_break)
+            else {
+                // A ray; but when z0 sits at round-off (degenerate) the
+                // complementary part of the basis may already be a solution.
+                let z0 = artificial_row.map_or(0.0, |r| t.values()[r]);
+                if z0.abs() <= VALUE_ROUNDOFF * t.values().amax() {
+                    let z = polish(lcp, t.z(), &t.z_basic());
+                    if Residual::of_accurate(lcp, &z).is_solved() {
+                        return (LcpStatus::Solved, z, pivots);
+                    }
+                }
+                return (LcpStatus::RayTermination, t.z(), pivots);
             };
             let leaving = t.basic()[row];
             t.pivot(row, entering, &col);
             pivots += 1;
             if leaving == Var::Artificial {
                 let z = polish(lcp, t.z(), &t.z_basic());
-                return done(LcpStatus::Solved, z, pivots);
+                return (LcpStatus::Solved, z, pivots);
             }
             entering = leaving.complement();
         }

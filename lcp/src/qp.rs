@@ -9,9 +9,9 @@
 //!   set, and an optimal value of 0 certifies a solution.
 //!
 //! An interior-point answer is accurate to about 1e-8; the active set it
-//! reveals (`z_i > w_i`) is then solved exactly on the original data
-//! ("polishing", as for the pivoting methods), which reaches the shared
-//! residual bar whenever the active set is right.
+//! reveals (`z_i > w_i`) is then solved exactly on the original data and
+//! corrected by a few block principal pivots ("polishing"), which reaches
+//! the shared residual bar whenever the active set is right or nearly so.
 
 use std::time::Instant;
 
@@ -21,7 +21,10 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVector};
 
-use crate::basis::polish;
+use crate::basis::polish_active_set;
+
+/// Block principal pivots allowed when polishing the interior-point answer.
+const POLISH_ROUNDS: usize = 8;
 use crate::classify::MatrixClass;
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
@@ -139,11 +142,28 @@ impl LcpSolver for QpSolver {
                 started,
             ))
         };
+        // q >= 0: z = 0 solves it (and M may be zero, which the scaling
+        // below cannot normalise).
+        if lcp.q().iter().all(|&v| v >= 0.0) {
+            return done(LcpStatus::Solved, DVector::zeros(n), 0);
+        }
         if !class.positive_semidefinite {
             return done(LcpStatus::OutsideClass, DVector::zeros(n), 0);
         }
-        let m = lcp.m();
-        let q: Vec<f64> = lcp.q().iter().copied().collect();
+        // Interior-point tolerances are absolute: hand Clarabel the problem
+        // normalised to max |M| = 1 and max |q| = 1 (z = z' ||q|| / ||M||
+        // maps the answers), so the data's units do not matter.
+        let m_scale = match lcp.m().amax() {
+            // M = 0 with some q_i < 0: infeasible, but let Clarabel say so.
+            a if a > 0.0 => a,
+            _ => 1.0,
+        };
+        let q_scale = lcp.q().amax();
+        let q_scale = if q_scale > 0.0 { q_scale } else { 1.0 };
+        let z_scale = q_scale / m_scale;
+        let m_owned = lcp.m() / m_scale;
+        let m = &m_owned;
+        let q: Vec<f64> = lcp.q().iter().map(|v| v / q_scale).collect();
         let (p, a, b, cones) = if class.symmetric {
             let sym = (m + m.transpose()) * 0.5;
             let a = -DMatrix::<f64>::identity(n, n);
@@ -187,21 +207,23 @@ impl LcpSolver for QpSolver {
         solver.solve();
         let sol = &solver.solution;
         let iters = sol.iterations as usize;
-        let z = DVector::from_iterator(n, sol.x.iter().copied());
+        let z = DVector::from_iterator(n, sol.x.iter().map(|v| v * z_scale));
         let status = match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => LcpStatus::Solved,
-            // z >= 0, M z + q >= 0 has no point.
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            // z >= 0, M z + q >= 0 has no point; an LCP with a P-matrix
+            // always has a solution, so there it can only be round-off.
+            SolverStatus::PrimalInfeasible if !class.p_matrix => LcpStatus::Infeasible,
+            // Unbounded QP: for symmetric PSD M the LCP is infeasible; the
+            // nonsymmetric objective is bounded below, so that is round-off.
+            SolverStatus::DualInfeasible if class.symmetric && !class.p_matrix => {
                 LcpStatus::Infeasible
             }
-            // Unbounded QP: for symmetric PSD M the LCP is infeasible; the
-            // nonsymmetric objective is bounded below, so this is round-off.
-            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-                if class.symmetric {
-                    LcpStatus::Infeasible
-                } else {
-                    LcpStatus::NumericalFailure
-                }
+            SolverStatus::PrimalInfeasible | SolverStatus::DualInfeasible => {
+                LcpStatus::NumericalFailure
+            }
+            // Reduced-accuracy certificates are not proofs.
+            SolverStatus::AlmostPrimalInfeasible | SolverStatus::AlmostDualInfeasible => {
+                LcpStatus::NumericalFailure
             }
             SolverStatus::MaxIterations | SolverStatus::MaxTime => LcpStatus::MaxPivots,
             SolverStatus::NumericalError | SolverStatus::InsufficientProgress => {
@@ -220,9 +242,7 @@ impl LcpSolver for QpSolver {
             return done(status, z, iters);
         }
         let z = if self.settings.polish {
-            let w = lcp.w_of(&z);
-            let active: Vec<usize> = (0..n).filter(|&i| z[i] > w[i]).collect();
-            polish(lcp, z, &active)
+            polish_active_set(lcp, z, POLISH_ROUNDS)
         } else {
             z
         };

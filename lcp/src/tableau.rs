@@ -12,12 +12,46 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::Lcp;
+use std::time::Instant;
+
+use crate::classify::MatrixClass;
+use crate::{Lcp, LcpSolution, LcpStatus};
 
 /// Pivot entries below `PIVOT_RELATIVE_TOLERANCE * ||column||_inf` are zero.
 pub(crate) const PIVOT_RELATIVE_TOLERANCE: f64 = 1024.0 * f64::EPSILON;
+/// The careful second pass, taken when the first ends without a certified
+/// answer, accepts a pivot entry only above this times `n eps` times its
+/// own round-off bound `(|B^-1| |A_j|)_i`: entries at round-off are what
+/// derails a path on nearly singular data, while a column-relative test
+/// also drops real pivots of badly scaled columns.
+pub(crate) const CAREFUL_ROUNDOFF_FACTOR: f64 = 64.0;
+
+/// How a pivot entry is told from zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PivotRule {
+    /// `|col_i| > PIVOT_RELATIVE_TOLERANCE ||col||_inf`: O(n), first pass.
+    ColumnRelative,
+    /// `|col_i| > CAREFUL_ROUNDOFF_FACTOR n eps (|B^-1| |A_j|)_i`: O(n^2).
+    RoundoffBound,
+}
+/// The careful pass recomputes `B^-1` from scratch this often (pivots),
+/// for n up to `CAREFUL_EXACT_DIM`, and every `n / 16` pivots beyond.
+pub(crate) const CAREFUL_EXACT_DIM: usize = 64;
+/// The round-off of a basic value, relative to the largest one.
+pub(crate) const VALUE_ROUNDOFF: f64 = 64.0 * f64::EPSILON;
 /// Two ratios closer than this, relative to their scale, are a tie.
 pub(crate) const RATIO_TIE_TOLERANCE: f64 = 1e-11;
+
+/// How the ratio test breaks ties.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TieBreak {
+    /// Lexicographic: finite on degenerate problems. The default.
+    #[default]
+    Lexicographic,
+    /// The first row among the ties. Can cycle on degenerate problems; kept
+    /// only to show (in tests) why the lexicographic rule is needed.
+    FirstIndex,
+}
 
 /// A variable of the pivoting system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -129,8 +163,41 @@ impl<'a> Tableau<'a> {
     }
 
     /// The pivot threshold for a column.
-    pub(crate) fn pivot_tolerance(col: &DVector<f64>) -> f64 {
-        PIVOT_RELATIVE_TOLERANCE * col.amax().max(f64::MIN_POSITIVE)
+    /// Per-row thresholds below which an entry of `col` (the column of
+    /// `var`) counts as zero.
+    pub(crate) fn pivot_thresholds(
+        &self,
+        var: Var,
+        col: &DVector<f64>,
+        rule: PivotRule,
+    ) -> DVector<f64> {
+        let n = self.dim();
+        match rule {
+            PivotRule::ColumnRelative => DVector::from_element(
+                n,
+                PIVOT_RELATIVE_TOLERANCE * col.amax().max(f64::MIN_POSITIVE),
+            ),
+            PivotRule::RoundoffBound => {
+                let a = match var {
+                    Var::W(i) => {
+                        let mut e = DVector::zeros(n);
+                        e[i] = 1.0;
+                        e
+                    }
+                    Var::Z(j) => self.lcp.m().column(j).abs(),
+                    Var::Artificial => self
+                        .cover
+                        .expect("the artificial column needs a covering vector")
+                        .abs(),
+                };
+                let factor = CAREFUL_ROUNDOFF_FACTOR * n as f64 * f64::EPSILON;
+                let mut bound = self.binv.abs() * a * factor;
+                for b in bound.iter_mut() {
+                    *b = b.max(f64::MIN_POSITIVE);
+                }
+                bound
+            }
+        }
     }
 
     /// Lexicographic minimum-ratio test over `rows` (each with `col[i] > 0`
@@ -144,21 +211,39 @@ impl<'a> Tableau<'a> {
         rows: &[usize],
         preferred: Option<usize>,
     ) -> Option<usize> {
+        self.min_ratio(col, rows, preferred, TieBreak::Lexicographic)
+    }
+
+    /// The minimum-ratio test with the given rule for ties.
+    pub(crate) fn min_ratio(
+        &self,
+        col: &DVector<f64>,
+        rows: &[usize],
+        preferred: Option<usize>,
+        rule: TieBreak,
+    ) -> Option<usize> {
         if rows.is_empty() {
             return None;
         }
         let ratio = |i: usize| self.values[i] / col[i];
         let theta = rows.iter().map(|&i| ratio(i)).fold(f64::INFINITY, f64::min);
-        let scale = theta.abs() + self.values.amax() / col.amax().max(f64::MIN_POSITIVE);
+        // A tie: equal to `RATIO_TIE_TOLERANCE` relative, or within the
+        // round-off of the basic values (a degenerate zero) over the pivot.
+        let value_noise = VALUE_ROUNDOFF * self.values.amax();
         let mut ties: Vec<usize> = rows
             .iter()
             .copied()
-            .filter(|&i| ratio(i) - theta <= RATIO_TIE_TOLERANCE * scale)
+            .filter(|&i| {
+                ratio(i) - theta <= RATIO_TIE_TOLERANCE * theta.abs() + value_noise / col[i]
+            })
             .collect();
         if let Some(p) = preferred {
             if ties.contains(&p) {
                 return Some(p);
             }
+        }
+        if rule == TieBreak::FirstIndex {
+            return ties.first().copied();
         }
         let n = self.dim();
         let mut j = 0;
@@ -220,5 +305,61 @@ impl<'a> Tableau<'a> {
             .collect();
         a.sort_unstable();
         a
+    }
+}
+
+/// One run of a pivoting method: `(max_pivots, refactor_every, rule)` to
+/// `(claimed status, z, pivots)`.
+pub(crate) type PivotRun<'a> =
+    dyn Fn(usize, usize, PivotRule) -> (LcpStatus, DVector<f64>, usize) + 'a;
+
+/// The two-pass driver shared by Lemke and Dantzig: a fast pass; when it
+/// ends without a certified answer (and not at the pivot limit), a careful
+/// pass with an exact `B^-1` and round-off-bounded pivots, within the
+/// remaining pivot budget. The better answer is kept. A ray on a proven
+/// P-matrix (which always has a solution) is reported as a numerical
+/// failure, not as a ray.
+pub(crate) fn solve_in_two_passes(
+    name: &str,
+    lcp: &Lcp,
+    started: Instant,
+    max_pivots: usize,
+    refactor_every: usize,
+    run: &PivotRun<'_>,
+) -> LcpSolution {
+    let n = lcp.dim();
+    let (status, z, pivots) = run(max_pivots, refactor_every, PivotRule::ColumnRelative);
+    let first = LcpSolution::assemble(name, lcp, status, z, pivots, started);
+    let mut best = if first.status.is_solved()
+        || first.status == LcpStatus::MaxPivots
+        || pivots >= max_pivots
+    {
+        first
+    } else {
+        let budget = max_pivots - pivots;
+        let (status, z, more) = run(budget, careful_refactor_period(n), PivotRule::RoundoffBound);
+        let second = LcpSolution::assemble(name, lcp, status, z, pivots + more, started);
+        if second.is_better_than(&first) {
+            second
+        } else {
+            LcpSolution {
+                pivots: pivots + more,
+                ..first
+            }
+        }
+    };
+    if best.status == LcpStatus::RayTermination && MatrixClass::of(lcp.m()).p_matrix {
+        best.status = LcpStatus::NumericalFailure;
+    }
+    best.seconds = started.elapsed().as_secs_f64();
+    best
+}
+
+/// The careful pass's refactorisation period for dimension `n`.
+fn careful_refactor_period(n: usize) -> usize {
+    if n <= CAREFUL_EXACT_DIM {
+        1
+    } else {
+        (n / 16).max(1)
     }
 }

@@ -771,7 +771,7 @@ pub fn run_contact_scene(scene: &Scene, base: &Path, out_dir: &Path) -> Result<R
             let p = out_dir.join(format!("{}.vtk", b.model.name));
             write_atomic(
                 &p,
-                vtk::body_vtk(&b.model.name, &b.model.cells, u, s).as_bytes(),
+                vtk::body_vtk(&b.model.name, &b.model.cells, &b.model.nodes, u, s).as_bytes(),
             )?;
             files.push(p);
         }

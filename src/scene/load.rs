@@ -16,7 +16,13 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, Error> {
     })?;
     validate(&scene)?;
     let names: Vec<String> = scene.bodies.iter().map(|b| b.name.clone()).collect();
-    super::contact::validate(&names, &scene.rigids, &scene.interfaces, &scene.steps, &scene.contact)?;
+    super::contact::validate(
+        &names,
+        &scene.rigids,
+        &scene.interfaces,
+        &scene.steps,
+        &scene.contact,
+    )?;
     Ok(scene)
 }
 

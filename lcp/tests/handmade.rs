@@ -1,0 +1,745 @@
+//! Hand-made problems with known answers, API misuse, problems without a
+//! solution, degenerate problems and the file format.
+
+mod common;
+
+use lcp::io::{parse_siconos, to_siconos_dense, to_siconos_sparse_block};
+use lcp::{
+    solve_lcp, Dantzig, DantzigSettings, Lcp, LcpError, LcpSolver, LcpStatus, Lemke, LemkeSettings,
+    QpSettings, QpSolver, TieBreak,
+};
+use nalgebra::{DMatrix, DVector};
+
+fn lcp(n: usize, m: &[f64], q: &[f64]) -> Lcp {
+    Lcp::from_rows(n, m, q).unwrap()
+}
+
+fn solvers() -> Vec<Box<dyn LcpSolver>> {
+    vec![
+        Box::new(Lemke::default()),
+        Box::new(Dantzig::default()),
+        Box::new(QpSolver::default()),
+    ]
+}
+
+#[test]
+fn known_answers_for_every_solver() {
+    // (what it exercises, n, M row-major, q, z)
+    let cases: [(&str, usize, &[f64], &[f64], &[f64]); 5] = [
+        (
+            "q >= 0: z = 0 without a pivot",
+            2,
+            &[2.0, 1.0, 1.0, 2.0],
+            &[1.0, 0.0],
+            &[0.0, 0.0],
+        ),
+        (
+            "all active",
+            2,
+            &[2.0, 1.0, 1.0, 2.0],
+            &[-5.0, -6.0],
+            &[4.0 / 3.0, 7.0 / 3.0],
+        ),
+        (
+            "one active",
+            2,
+            &[2.0, 1.0, 1.0, 2.0],
+            &[-2.0, 3.0],
+            &[1.0, 0.0],
+        ),
+        (
+            "diagonal",
+            3,
+            &[1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 4.0],
+            &[-1.0, 1.0, -2.0],
+            &[1.0, 0.0, 0.5],
+        ),
+        (
+            "nonsymmetric PD",
+            2,
+            &[1.0, 1.0, -1.0, 1.0],
+            &[-1.0, -1.0],
+            &[0.0, 1.0],
+        ),
+    ];
+    for (what, n, m, q, z) in cases {
+        let p = lcp(n, m, q);
+        for s in solvers() {
+            let sol = s.solve(&p).unwrap();
+            assert_eq!(sol.status, LcpStatus::Solved, "{what}: {}", s.name());
+            let want = DVector::from_column_slice(z);
+            assert!(
+                (&sol.z - &want).amax() < 1e-12,
+                "{what}: {} gave {:?}",
+                s.name(),
+                sol.z
+            );
+            assert!((&sol.w - p.w_of(&sol.z)).amax() <= 1e-14 * sol.w.amax().max(1.0));
+        }
+    }
+}
+
+#[test]
+fn the_doc_example_of_solve_lcp() {
+    let r = solve_lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+    assert_eq!(r.solution.status, LcpStatus::Solved);
+    assert_eq!(r.solution.solver, "dantzig");
+    assert!(r.class.p_matrix && r.class.symmetric);
+}
+
+#[test]
+fn bad_problems_are_errors_not_panics() {
+    let nan = f64::NAN;
+    let bad: [(&str, Result<Lcp, LcpError>); 6] = [
+        ("empty", Lcp::new(DMatrix::zeros(0, 0), DVector::zeros(0))),
+        (
+            "not square",
+            Lcp::new(DMatrix::zeros(2, 3), DVector::zeros(2)),
+        ),
+        (
+            "q too short",
+            Lcp::new(DMatrix::zeros(3, 3), DVector::zeros(2)),
+        ),
+        (
+            "NaN in M",
+            Lcp::from_rows(2, &[1.0, nan, 0.0, 1.0], &[0.0, 0.0]),
+        ),
+        ("inf in q", Lcp::from_rows(1, &[1.0], &[f64::INFINITY])),
+        (
+            "row-major slice of the wrong length",
+            Lcp::from_rows(2, &[1.0, 2.0, 3.0], &[0.0, 0.0]),
+        ),
+    ];
+    for (what, r) in bad {
+        let e = r.expect_err(what);
+        assert!(matches!(e, LcpError::InvalidProblem(_)), "{what}: {e}");
+    }
+    assert!(solve_lcp(2, &[1.0; 3], &[0.0; 2]).is_err());
+}
+
+#[test]
+fn bad_settings_are_errors() {
+    let p = lcp(2, &[1.0, 0.0, 0.0, 1.0], &[-1.0, -1.0]);
+    let bad_lemke = [
+        LemkeSettings {
+            cover: Some(vec![1.0]),
+            ..Default::default()
+        },
+        LemkeSettings {
+            cover: Some(vec![1.0, 0.0]),
+            ..Default::default()
+        },
+        LemkeSettings {
+            cover: Some(vec![1.0, f64::NAN]),
+            ..Default::default()
+        },
+        LemkeSettings {
+            max_pivots: Some(0),
+            ..Default::default()
+        },
+        LemkeSettings {
+            refactor_every: Some(0),
+            ..Default::default()
+        },
+    ];
+    for s in bad_lemke {
+        assert!(
+            matches!(
+                Lemke::new(s.clone()).solve(&p),
+                Err(LcpError::InvalidSetting { .. })
+            ),
+            "{s:?}"
+        );
+    }
+    let d = DantzigSettings {
+        max_pivots: Some(0),
+        ..Default::default()
+    };
+    assert!(Dantzig::new(d).solve(&p).is_err());
+    for tol in [0.0, -1.0, 2.0, f64::NAN] {
+        let s = QpSettings {
+            tolerance: tol,
+            ..Default::default()
+        };
+        assert!(QpSolver::new(s).solve(&p).is_err(), "tolerance {tol}");
+    }
+    assert!(lcp::solver_by_name("simplex").is_err());
+    assert!("newton".parse::<lcp::SolverChoice>().is_err());
+}
+
+#[test]
+fn a_custom_covering_vector_reaches_the_same_answer() {
+    let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+    let s = Lemke::new(LemkeSettings {
+        cover: Some(vec![3.0, 0.5]),
+        ..Default::default()
+    })
+    .solve(&p)
+    .unwrap();
+    assert_eq!(s.status, LcpStatus::Solved);
+    assert!((s.z[0] - 4.0 / 3.0).abs() < 1e-12);
+}
+
+#[test]
+fn problems_without_a_solution_are_never_reported_solved() {
+    // (what, n, M, q): each LCP is infeasible.
+    let cases: [(&str, usize, &[f64], &[f64]); 3] = [
+        ("w = -z - 1 < 0", 1, &[-1.0], &[-1.0]),
+        (
+            "PSD (zero) M with q < 0",
+            2,
+            &[0.0, 0.0, 0.0, 0.0],
+            &[-1.0, 1.0],
+        ),
+        // Siconos 4.4's Lemke reports success here with residual 0.5.
+        (
+            "skew with negative q",
+            2,
+            &[0.0, 1.0, -1.0, 0.0],
+            &[-1.0, -1.0],
+        ),
+    ];
+    for (what, n, m, q) in cases {
+        let p = lcp(n, m, q);
+        assert!(
+            lcp::all_solutions(&p).unwrap().is_empty(),
+            "{what}: the oracle found one"
+        );
+        let l = Lemke::default().solve(&p).unwrap();
+        assert_eq!(l.status, LcpStatus::RayTermination, "{what}");
+        for s in solvers() {
+            assert!(
+                !s.solve(&p).unwrap().status.is_solved(),
+                "{what}: {}",
+                s.name()
+            );
+        }
+        let r = solve_lcp(n, m, q).unwrap();
+        assert!(!r.solution.status.is_solved(), "{what}");
+    }
+    // The QP proves infeasibility where M is PSD.
+    let p = lcp(2, &[0.0, 0.0, 0.0, 0.0], &[-1.0, 1.0]);
+    assert_eq!(
+        QpSolver::default().solve(&p).unwrap().status,
+        LcpStatus::Infeasible
+    );
+}
+
+#[test]
+fn the_pivot_limit_is_reported() {
+    let rng = &mut common::Rng::new(7);
+    let (p, _) = common::planted(common::spd_with_condition(20, 10.0, rng), rng);
+    let s = Lemke::new(LemkeSettings {
+        max_pivots: Some(3),
+        ..Default::default()
+    })
+    .solve(&p)
+    .unwrap();
+    assert_eq!(s.status, LcpStatus::MaxPivots);
+    let s = Dantzig::new(DantzigSettings {
+        max_pivots: Some(3),
+        ..Default::default()
+    })
+    .solve(&p)
+    .unwrap();
+    assert_eq!(s.status, LcpStatus::MaxPivots);
+}
+
+#[test]
+fn dantzig_rejects_a_negative_diagonal() {
+    let p = lcp(2, &[-1.0, 0.0, 0.0, 1.0], &[-1.0, -1.0]);
+    assert_eq!(
+        Dantzig::default().solve(&p).unwrap().status,
+        LcpStatus::OutsideClass
+    );
+}
+
+#[test]
+fn degenerate_problem_cycles_without_the_lexicographic_rule() {
+    // Found by a search over small integer problems with q in {0, -1}:
+    // the first-index tie rule cycles, the lexicographic rule solves it.
+    let m = [
+        -1.0, -1.0, 2.0, 1.0, -2.0, 0.0, 2.0, 0.0, -2.0, 0.0, -2.0, -2.0, 1.0, 2.0, 1.0, -2.0, 0.0,
+        0.0, 1.0, -2.0, 1.0, 2.0, -2.0, -1.0, -1.0,
+    ];
+    let p = lcp(5, &m, &[-1.0, 0.0, -1.0, 0.0, -1.0]);
+    let plain = LemkeSettings {
+        tie_break: TieBreak::FirstIndex,
+        max_pivots: Some(500),
+        ..Default::default()
+    };
+    assert_eq!(
+        Lemke::new(plain).solve(&p).unwrap().status,
+        LcpStatus::MaxPivots
+    );
+    let lex = Lemke::default().solve(&p).unwrap();
+    assert_eq!(lex.status, LcpStatus::Solved);
+    assert!(lex.pivots < 20);
+}
+
+#[test]
+fn degenerate_p_matrix_problems_with_zeros_in_q() {
+    // Repeated ratios: q has zeros and equal entries, M has equal rows
+    // up to the diagonal.
+    let n = 6;
+    let m = DMatrix::from_fn(n, n, |i, j| if i == j { 4.0 } else { 1.0 });
+    let q = DVector::from_column_slice(&[0.0, -1.0, 0.0, -1.0, 0.0, -1.0]);
+    let p = Lcp::new(m, q).unwrap();
+    let oracle = lcp::all_solutions(&p).unwrap();
+    assert_eq!(oracle.len(), 1);
+    for s in solvers() {
+        let sol = s.solve(&p).unwrap();
+        assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
+        assert!((&sol.z - &oracle[0]).amax() < 1e-12, "{}", s.name());
+    }
+}
+
+#[test]
+fn files_round_trip_exactly() {
+    let rng = &mut common::Rng::new(3);
+    let m = DMatrix::from_fn(6, 6, |i, j| {
+        if (i / 2) == (j / 2) || i == j + 2 {
+            rng.uniform()
+        } else {
+            0.0
+        }
+    });
+    let p = Lcp::new(m, DVector::from_fn(6, |_, _| rng.uniform())).unwrap();
+    assert_eq!(parse_siconos(&to_siconos_dense(&p), "dense").unwrap(), p);
+    let block = to_siconos_sparse_block(&p, 2).unwrap();
+    assert_eq!(parse_siconos(&block, "block").unwrap(), p);
+    assert!(to_siconos_sparse_block(&p, 4).is_err());
+}
+
+#[test]
+fn malformed_files_name_the_problem() {
+    // (what, text, words the message must contain)
+    let cases = [
+        ("empty", "", "dimension"),
+        ("n = 0", "0 0 0 0", "dimension"),
+        ("storage 2", "1 2 1 1 1 1 1.0 1.0", "storage"),
+        ("sizes disagree", "2 0 2 3 2 2", "columns"),
+        ("truncated M", "2 0 2 2 2 2 1 0 0", "needs 6 numbers"),
+        ("a word for a number", "1 0 1 1 1 1 x 1.0", "line 1"),
+        ("NaN", "1 0 1 1 1 1 NaN 1.0", "not finite"),
+        ("q missing", "2 0 2 2 2 2\n1 0\n0 1\n1", "needs 6"),
+        (
+            "bad block pointer",
+            "2 1 2 2 1 1 1 2 2 2 1 0 5 0 0 1 0 0 1 1 1",
+            "pointer",
+        ),
+    ];
+    for (what, text, words) in cases {
+        let e = parse_siconos(text, "case.dat").expect_err(what).to_string();
+        assert!(e.contains("case.dat") && e.contains(words), "{what}: {e}");
+    }
+}
+
+#[test]
+fn residual_is_nan_safe_and_zero_at_a_solution() {
+    let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+    let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[f64::NAN, 1.0]));
+    assert!(!r.is_solved());
+    let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[4.0 / 3.0, 7.0 / 3.0]));
+    assert!(r.is_solved() && r.natural < 1e-15);
+}
+
+#[test]
+fn regression_near_singular_gram_matrix_needs_the_careful_pass() {
+    // fuzz: a PSD Gram matrix with a zero row; the first pass pivoted on a
+    // round-off entry and ended on a false ray (z ~ 1e12).
+    let p = lcp(
+        6,
+        &[
+            8.705078125,
+            0.0,
+            1.8125,
+            -0.25,
+            0.8115234375,
+            -2.375, //
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.8125,
+            0.0,
+            0.41064453125,
+            -0.056640625,
+            0.0283203125,
+            0.0, //
+            -0.25,
+            0.0,
+            -0.056640625,
+            0.0078125,
+            -0.00390625,
+            0.0, //
+            0.8115234375,
+            0.0,
+            0.0283203125,
+            -0.00390625,
+            8.67041015625,
+            -2.3125, //
+            -2.375,
+            0.0,
+            0.0,
+            0.0,
+            -2.3125,
+            8.00048828125,
+        ],
+        &[-0.000244140625, 0.062255859375, 0.0, 0.0, 0.0, 0.0],
+    );
+    let s = Lemke::default().solve(&p).unwrap();
+    assert_eq!(s.status, LcpStatus::Solved, "r = {:e}", s.residual.natural);
+}
+
+#[test]
+fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
+    // fuzz: a triangular P-matrix whose solution has z_6 = 2.2e-10; a tie
+    // window scaled by the largest basic value (116) let z0 leave first.
+    let p = lcp(
+        7,
+        &[
+            34.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            31.96075439453125,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            1.2548828125,
+            39.01953125,
+            0.0,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            1.2548828125,
+            1.2548828125,
+            41.529296875,
+            0.0,
+            0.0,
+            0.0, //
+            1.2548828125,
+            1.2548828125,
+            1.2548828125,
+            0.0791015625,
+            41.6875,
+            0.0,
+            0.0, //
+            10.2548828125,
+            -0.248046875,
+            -0.0009765625,
+            -0.0009765625,
+            1.2490234375,
+            57.5078125,
+            0.0, //
+            0.2490234375,
+            0.0,
+            -0.150390625,
+            -0.10546875,
+            -0.0009765625,
+            -0.0009765625,
+            4.60186767578125,
+        ],
+        &[8.0234375, -0.0078125, 115.9921875, 1.984375, 0.0, 0.0, 0.0],
+    );
+    let oracle = lcp::all_solutions(&p).unwrap();
+    assert_eq!(oracle.len(), 1);
+    for s in solvers().iter().take(2) {
+        let sol = s.solve(&p).unwrap();
+        assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
+        assert!((&sol.z - &oracle[0]).amax() < 1e-15, "{}", s.name());
+    }
+}
+
+#[test]
+fn solve_lcp_falls_back_and_reports_every_attempt() {
+    let rng = &mut common::Rng::new(5);
+    let (p, z_star) = common::planted(common::spd_with_condition(12, 100.0, rng), rng);
+    // Dantzig is tried first on a P-matrix; starve it of pivots.
+    let options = lcp::SolveOptions {
+        dantzig: DantzigSettings {
+            max_pivots: Some(1),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    assert_eq!(r.attempts[0].solver, "dantzig");
+    assert_eq!(r.attempts[0].status, LcpStatus::MaxPivots);
+    assert_eq!(r.attempts[1].solver, "lemke");
+    assert_eq!(r.solution.solver, "lemke");
+    assert_eq!(r.solution.status, LcpStatus::Solved);
+    assert!((&r.solution.z - &z_star).amax() < 1e-12);
+}
+
+#[test]
+fn the_qp_cross_check_agrees_on_a_psd_problem() {
+    let rng = &mut common::Rng::new(6);
+    let (p, _) = common::planted(common::spd_with_condition(30, 1e3, rng), rng);
+    let options = lcp::SolveOptions {
+        cross_check: true,
+        ..Default::default()
+    };
+    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    let c = r.cross_check.expect("M is PSD, so the cross-check runs");
+    assert_eq!(c.qp_status, LcpStatus::Solved);
+    assert!(c.z_difference < 1e-10, "{}", c.z_difference);
+    // Not applicable when M is not PSD.
+    let p = lcp(2, &[1.0, 3.0, 0.0, 1.0], &[-1.0, -1.0]);
+    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    assert!(r.cross_check.is_none());
+    assert!(r.solution.status.is_solved());
+}
+
+#[test]
+fn regression_a_tiny_sparse_block_file_cannot_allocate_gigabytes() {
+    // fuzz (parse): 44 bytes declaring n = 20000 made the reader allocate a
+    // 3.2 GB matrix before noticing that the blocks and q are missing.
+    let text = "20000 1 20000 20000 0 1 1 20000 20000 2 0 0 0";
+    let e = parse_siconos(text, "oom.dat").unwrap_err().to_string();
+    assert!(e.contains("need"), "{e}");
+}
+
+#[test]
+fn classification_needs_a_margin_for_definiteness() {
+    // (what, n, M, psd, pd, p)
+    let cases: [(&str, usize, &[f64], bool, bool, bool); 4] = [
+        ("singular PSD", 2, &[1.0, 1.0, 1.0, 1.0], true, false, false),
+        ("SPD", 2, &[2.0, 1.0, 1.0, 2.0], true, true, true),
+        (
+            "triangular P, indefinite symmetric part",
+            2,
+            &[1.0, 0.0, 5.0, 1.0],
+            false,
+            false,
+            true,
+        ),
+        (
+            "skew: PSD, not P",
+            2,
+            &[0.0, 1.0, -1.0, 0.0],
+            true,
+            false,
+            false,
+        ),
+    ];
+    for (what, n, m, psd, pd, p) in cases {
+        let c = lcp::MatrixClass::of(&DMatrix::from_row_slice(n, n, m));
+        assert_eq!(
+            (c.positive_semidefinite, c.positive_definite, c.p_matrix),
+            (psd, pd, p),
+            "{what}"
+        );
+    }
+    // A rank-deficient Gram matrix A^T A whose unshifted Cholesky succeeds
+    // in floating point must not be called definite.
+    let a = DMatrix::from_row_slice(2, 3, &[1.0, 0.1, 0.3, 0.7, 0.2, 0.9]);
+    let c = lcp::MatrixClass::of(&(a.transpose() * &a));
+    assert!(
+        c.positive_semidefinite && !c.positive_definite && !c.p_matrix,
+        "{c:?}"
+    );
+}
+
+/// Findings of a review of the crate, each a case that once went wrong.
+mod review_regressions {
+    use super::*;
+
+    #[test]
+    fn nan_anywhere_makes_the_residual_nan() {
+        let p = lcp(2, &[1.0, 0.0, 0.0, 1.0], &[0.0, 0.0]);
+        let z = DVector::from_column_slice(&[1.0, 0.0]);
+        let w = DVector::from_column_slice(&[f64::NAN, 0.0]);
+        let r = lcp::Residual::of_pair(&p, &z, &w);
+        assert!(r.natural.is_nan() && r.min_w.is_nan() && !r.is_solved());
+        // inf - inf in w: the working-precision w is NaN.
+        let p = lcp(
+            3,
+            &[1e308, -1e308, 0., 1., -1., 0., 0., 0., 1.],
+            &[0., -1., 0.],
+        );
+        let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[10.0, 9.0, 0.0]));
+        assert!(!r.is_solved());
+    }
+
+    #[test]
+    fn an_infeasible_problem_with_tiny_q_is_not_a_lemke_solution_by_ray() {
+        // w = -z - 1e-13 < 0 for all z >= 0. The shared bar is absolute for
+        // ||q|| < 1, so z = 0 meets it (r = 1e-13) and solve_lcp may return
+        // it as an approximate solution; but Lemke's path ends on a ray
+        // with z0 = 1e-13 > round-off, and must say so.
+        let p = lcp(1, &[-1.0], &[-1e-13]);
+        assert_eq!(
+            Lemke::default().solve(&p).unwrap().status,
+            LcpStatus::RayTermination
+        );
+    }
+
+    #[test]
+    fn badly_scaled_columns_keep_their_pivots() {
+        // (what, n, M, q): positive definite or diagonal SPD, cond 1 or
+        // tiny entries; a column-relative pivot test dropped real pivots.
+        let cases: [(&str, usize, &[f64], &[f64]); 3] = [
+            (
+                "skew + 1e-14 I",
+                2,
+                &[1e-14, 1.0, -1.0, 1e-14],
+                &[-1.0, -1.0],
+            ),
+            ("diag(1, 1e-14)", 2, &[1.0, 0.0, 0.0, 1e-14], &[-1.0, -1.0]),
+            ("skew + 1e-9 I", 2, &[1e-9, 1.0, -1.0, 1e-9], &[-1.0, -1.0]),
+        ];
+        for (what, n, m, q) in cases {
+            let p = lcp(n, m, q);
+            for s in [&Lemke::default() as &dyn LcpSolver, &Dantzig::default()] {
+                let sol = s.solve(&p).unwrap();
+                // Solved, or at worst an honest failure: never a ray on a P-matrix.
+                assert_ne!(
+                    sol.status,
+                    LcpStatus::RayTermination,
+                    "{what}: {}",
+                    s.name()
+                );
+                assert!(
+                    sol.status.is_solved(),
+                    "{what}: {} gave {}",
+                    s.name(),
+                    sol.status
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_qp_never_calls_a_p_matrix_problem_infeasible() {
+        let p = lcp(2, &[1e-8, 5.0, -5.0, 1e-8], &[-1.0, -1.0]);
+        let s = QpSolver::default().solve(&p).unwrap();
+        assert_ne!(s.status, LcpStatus::Infeasible);
+        let r = solve_lcp(2, &[1e-8, 5.0, -5.0, 1e-8], &[-1.0, -1.0]).unwrap();
+        assert!(r.solution.status.is_solved(), "{:?}", r.attempts);
+    }
+
+    #[test]
+    fn a_zero_matrix_with_nonnegative_q_is_solved_by_every_method() {
+        for q in [[1.0], [0.0]] {
+            let p = lcp(1, &[0.0], &q);
+            for s in solvers() {
+                let sol = s.solve(&p).unwrap();
+                assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
+                assert_eq!(sol.z[0], 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn an_overflowing_size_is_an_error() {
+        assert!(Lcp::from_rows(1usize << 32, &[], &[1.0]).is_err());
+        assert!(solve_lcp(1usize << 33, &[], &[]).is_err());
+    }
+
+    #[test]
+    fn a_huge_block_count_is_an_error_not_an_abort() {
+        let text =
+            "2 1 2 2 1000000000000000000 1 1 2 2 2 1000000000000000000 0 1000000000000000000";
+        assert!(parse_siconos(text, "huge.dat").is_err());
+    }
+
+    #[test]
+    fn an_uneven_nonsymmetric_block_file_is_read_column_major() {
+        // M = [[1, 2, 3], [4, 5, 6], [7, 8, 9]] in blocks of sizes 1 and 2:
+        // block (0,0) = [1]; (0,1) = [2 3]; (1,0) = [4; 7]; (1,1) = [[5,6],[8,9]].
+        let text = "3\n1\n3\n3\n4\n2 2\n1 3\n1 3\n3 4\n0 2 4\n0 1 0 1\n\
+                    0\n1\n1\n2 3\n2\n4 7\n3\n5 8 6 9\n\
+                    -1 -2 -3\n";
+        let p = parse_siconos(text, "uneven.dat").unwrap();
+        let want = DMatrix::from_row_slice(3, 3, &[1., 2., 3., 4., 5., 6., 7., 8., 9.]);
+        assert_eq!(p.m(), &want);
+        assert_eq!(p.q().as_slice(), &[-1.0, -2.0, -3.0]);
+    }
+
+    #[test]
+    fn an_all_zero_block_file_follows_siconos() {
+        let p = Lcp::new(
+            DMatrix::zeros(2, 2),
+            DVector::from_column_slice(&[1.0, 2.0]),
+        )
+        .unwrap();
+        let text = to_siconos_sparse_block(&p, 1).unwrap();
+        assert_eq!(text, "2\n1\n2\n2\n0\n1e0 2e0\n");
+        assert_eq!(parse_siconos(&text, "zero.dat").unwrap(), p);
+    }
+
+    #[test]
+    fn settings_of_methods_that_do_not_run_are_still_checked() {
+        let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+        let options = lcp::SolveOptions {
+            lemke: LemkeSettings {
+                cover: Some(vec![1.0]),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        assert!(lcp::solve_lcp_with(&p, &options).is_err());
+        let d = DantzigSettings {
+            refactor_every: Some(0),
+            ..Default::default()
+        };
+        assert!(Dantzig::new(d).solve(&p).is_err());
+        let q = QpSettings {
+            max_iterations: 0,
+            ..Default::default()
+        };
+        assert!(QpSolver::new(q).solve(&p).is_err());
+    }
+
+    #[test]
+    fn the_second_pass_respects_the_pivot_budget() {
+        let p = lcp(2, &[1e-14, 1.0, -1.0, 1e-14], &[-1.0, -1.0]);
+        let s = Lemke::new(LemkeSettings {
+            max_pivots: Some(2),
+            ..Default::default()
+        })
+        .solve(&p)
+        .unwrap();
+        assert!(s.pivots <= 2, "{}", s.pivots);
+    }
+}
+
+#[test]
+fn regression_a_large_z_cannot_pass_the_bar_by_rounding() {
+    // Review: PD, cond 5.8e6, z ~ 2e6. In exact arithmetic even the
+    // correctly rounded solution has r = 4e-10, but a working-precision w
+    // gave r = 0 and `Solved`. The bar is out of reach: say so.
+    let p = lcp(
+        3,
+        &[1e-6, 3., 0., -3., 1e-6, 5., 0., -5., 1e-6],
+        &[-3., 0., 0.],
+    );
+    for s in solvers() {
+        let sol = s.solve(&p).unwrap();
+        assert_eq!(
+            sol.status,
+            LcpStatus::Inaccurate,
+            "{} r = {:e}",
+            s.name(),
+            sol.residual.natural
+        );
+        assert!(
+            sol.residual.natural < 1e-8,
+            "{}: {:e}",
+            s.name(),
+            sol.residual.natural
+        );
+    }
+}
