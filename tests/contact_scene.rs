@@ -1,0 +1,110 @@
+//! Contact tables in scene files: misuse is an error naming the field; a
+//! scene without contact builds no LCP; outputs are written.
+
+use std::path::Path;
+
+use lcrpim::contact::run::solve_contact_scene;
+use lcrpim::scene::parse_scene;
+
+const BASE: &str = r#"
+[analysis]
+plane = "plane_stress"
+
+[[body]]
+name = "block"
+material = { E = 100.0, nu = 0.35 }
+geometry = { shape = "rectangle", origin = [0.0, 1.0], width = 4.0, height = 4.0, nx = 6, ny = 6 }
+[[body.bc]]
+edge = "left"
+ux = 0.0
+[[body.bc]]
+edge = "bottom"
+uy = 0.0
+[[body.load]]
+edge = "top"
+pressure = 1.0
+
+[[rigid]]
+name = "foundation"
+origin = [0.0, 0.0]
+width = 5.0
+height = 1.0
+"#;
+
+const IFACE: &str = r#"
+[[interface]]
+name = "base"
+body1 = "foundation"
+edge1 = "top"
+body2 = "block"
+edge2 = "bottom"
+"#;
+
+fn err(extra: &str) -> String {
+    let text = format!("{BASE}{extra}");
+    match parse_scene(&text, Path::new("<test>")) {
+        Ok(_) => panic!("accepted: {extra}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn misuse_names_the_field() {
+    // (extra TOML, part of the message): what branch it exercises.
+    let cases = [
+        (IFACE.replace("body2 = \"block\"", "body2 = \"nope\""), "interface[0].body2"),
+        (IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nmu = -1.0"), "interface[0].mu"),
+        (format!("{IFACE}\n[contact]\nsolver = \"simplex\"\n"), "contact.solver"),
+        (format!("{IFACE}\n[contact]\nalpha_sd = 0.0\n"), "contact.alpha_sd"),
+        (
+            format!("{IFACE}\n[[step]]\nfactor = 1.0\n[[step.move]]\nbody = \"block\"\ndisplacement = [0.0, 1.0]\n"),
+            "step[0].move[0].body",
+        ),
+        ("[[rigid]]\nname = \"block\"\norigin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0\n".to_string(), "rigid[1].name"),
+        (format!("{IFACE}{IFACE}"), "interface[1].name"),
+    ];
+    for (extra, field) in cases {
+        let e = err(&extra);
+        assert!(e.contains(field), "{e} should name {field}");
+    }
+}
+
+#[test]
+fn a_rigid_body_touching_nothing_builds_no_lcp() {
+    // The block is supported on its bottom: with no interface it is a plain
+    // elastic solve, even though a rigid body is present.
+    let scene = parse_scene(BASE, Path::new("<test>")).unwrap();
+    let r = solve_contact_scene(&scene, Path::new(".")).unwrap();
+    assert!(!r.summary.effects.contact);
+    assert_eq!(r.summary.lcp_rows, 0);
+    assert!(r.summary.steps[0].lcp.is_none());
+    assert!(r.summary.steps[0].equilibrium_residual < 1e-12);
+}
+
+#[test]
+fn run_writes_the_contact_outputs() {
+    let dir = std::env::temp_dir().join(format!("lcrpim-contact-{}", std::process::id()));
+    let scene = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/block-frictionless.toml"
+    ));
+    let s = lcrpim::run::run_scene(scene, &dir).unwrap();
+    for f in [
+        "contact_base_step1.csv",
+        "contact_base_step1.svg",
+        "summary.json",
+        "nodes.csv",
+        "block.vtk",
+    ] {
+        assert!(dir.join(f).exists(), "missing {f}");
+    }
+    let csv = std::fs::read_to_string(dir.join("contact_base_step1.csv")).unwrap();
+    assert!(csv.starts_with("pair,x,y,pressure,shear,gap,slip,state\n"));
+    assert_eq!(csv.lines().count(), 22);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(json["lcp_rows"], 21);
+    assert_eq!(json["effects"]["friction"], false);
+    assert!(s.bodies[0].residual < 1e-10);
+    let _ = std::fs::remove_dir_all(&dir);
+}
