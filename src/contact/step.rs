@@ -679,7 +679,7 @@ fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>
         }
     };
     for &c in &normals {
-        if !(S[(c, c)] > 0.0) || d[c] <= DEPENDENT_PIVOT_RTOL * S[(c, c)] {
+        if S[(c, c)].is_nan() || S[(c, c)] <= 0.0 || d[c] <= DEPENDENT_PIVOT_RTOL * S[(c, c)] {
             return Err(ContactError::Singular(format!(
                 "S = G K^-1 G^T is singular at the normal row of component {c}: a pair \
                  touches no deformable body, or two pairs constrain the same motion"

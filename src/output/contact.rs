@@ -48,10 +48,10 @@ pub fn pairs_svg(title: &str, recs: &[PairRecord]) -> String {
         m,
         xml(title)
     );
-    let series: [(&str, Box<dyn Fn(&PairRecord) -> f64>); 3] = [
-        ("pressure", Box::new(|r| r.pressure)),
-        ("shear", Box::new(|r| r.shear)),
-        ("slip", Box::new(|r| r.slip)),
+    let series: [Series; 3] = [
+        ("pressure", |r| r.pressure),
+        ("shear", |r| r.shear),
+        ("slip", |r| r.slip),
     ];
     for (k, (name, f)) in series.iter().enumerate() {
         let y0 = 40.0 + k as f64 * ph;
@@ -95,6 +95,9 @@ pub fn pairs_svg(title: &str, recs: &[PairRecord]) -> String {
     s.push_str("</svg>\n");
     s
 }
+
+/// A named quantity of a pair.
+type Series = (&'static str, fn(&PairRecord) -> f64);
 
 fn xml(t: &str) -> String {
     t.replace('&', "&amp;")
