@@ -126,7 +126,7 @@ pub struct ContactModel {
     condensed: Option<CondensedFlexibility>,
     /// Free rigid-body modes removed exactly: `(R, H = S_perp^-1 G R, Y^-1)`
     /// with `Y = R^T G^T S_perp^-1 G R` (see [`ContactModel::with_rigid_modes`]).
-    rigid: Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)>,
+    rigid: Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, f64)>,
     /// Seconds spent computing `K^-1 G^T` and `S`.
     pub setup_seconds: f64,
 }
@@ -180,7 +180,30 @@ impl ContactModel {
             }
         }
         let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
-        let (Gt0, KinvGt0, S0) = Self::condensed_parts(flex.as_ref(), &pairs, &Layout::new(&laws));
+        let (Gt0, KinvGt0, mut S0) =
+            Self::condensed_parts(flex.as_ref(), &pairs, &Layout::new(&laws));
+        // With free rigid-body modes, S_perp = G F_perp G^T may be singular
+        // (F_perp is blind to D R). Adding z (G R)(G R)^T changes neither the
+        // pair forces, which satisfy (G R)^T f = -R^T F, nor anything but the
+        // modes' amplitude, corrected by -z R^T F (see `step`).
+        let mut z = 0.0;
+        if let Some(R) = rigid_modes
+            .as_ref()
+            .filter(|R| R.ncols() > 0 && S0.nrows() > 0)
+        {
+            if R.nrows() != n {
+                return Err(ContactError::InvalidInput(
+                    "R has the wrong number of rows".into(),
+                ));
+            }
+            let GR = Gt0.transpose() * R;
+            let GRGRt = &GR * GR.transpose();
+            let g = GRGRt.diagonal().max();
+            if g > 0.0 {
+                z = S0.diagonal().max().max(f64::MIN_POSITIVE) / g;
+                S0 += GRGRt * z;
+            }
+        }
         // Drop tangential components that the supports (or the other pairs)
         // already determine, e.g. a pair on a symmetry line with u_x fixed:
         // they make S singular. Such a pair keeps its normal row only.
@@ -255,7 +278,7 @@ impl ContactModel {
                     })?
                     .inverse();
                 let S_inv = perp.S_inv() - &H * &Yinv * H.transpose();
-                rigid = Some((R.clone(), H, Yinv));
+                rigid = Some((R.clone(), H, Yinv, z));
                 Some(CondensedFlexibility::from_inverse(forms, &S_inv)?)
             }
         };
@@ -509,9 +532,9 @@ impl ContactDriver {
             .model
             .rigid
             .as_ref()
-            .map(|(R, _, _)| R.transpose() * &load.force);
+            .map(|(R, _, _, _)| R.transpose() * &load.force);
         let f0 = match (&self.model.rigid, &RtF) {
-            (Some((_, H, Yinv)), Some(rtf)) => -(H * (Yinv * rtf)),
+            (Some((_, H, Yinv, _)), Some(rtf)) => -(H * (Yinv * rtf)),
             _ => DVector::zeros(layout.components()),
         };
         let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
@@ -568,8 +591,8 @@ impl ContactDriver {
         };
 
         let mut u_inc = &KinvF + &self.model.KinvGt * &solve.force;
-        if let (Some((R, H, Yinv)), Some(rtf)) = (&self.model.rigid, &RtF) {
-            let c = Yinv * (H.transpose() * (&solve.gap - &cond.free_gap) + rtf);
+        if let (Some((R, H, Yinv, z)), Some(rtf)) = (&self.model.rigid, &RtF) {
+            let c = Yinv * (H.transpose() * (&solve.gap - &cond.free_gap) + rtf) - rtf * *z;
             u_inc += R * c;
         }
         let d_scale = displacement_scale(&cond.free_gap, &solve.gap);

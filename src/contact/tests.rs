@@ -513,3 +513,84 @@ fn two_coupled_frictional_pairs() {
         assert!((&K * &d.u - f).amax() < 1e-12, "{}", s.name());
     }
 }
+
+/// `F_perp = K_a^-1 (I - R R^T)` followed by the projection off `R`, for
+/// `K_a = K + alpha I` and an orthonormal `R` (so `D R (R^T D R)^-1 = R`).
+struct Projected {
+    chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
+    R: DMatrix<f64>,
+}
+
+impl Flexibility for Projected {
+    fn ndof(&self) -> usize {
+        self.R.nrows()
+    }
+    fn solve_in_place(&self, rhs: &mut DMatrix<f64>) {
+        let rt = self.R.transpose() * &*rhs;
+        *rhs -= &self.R * rt;
+        self.chol.solve_mut(rhs);
+        let c = self.R.transpose() * &*rhs;
+        *rhs -= &self.R * c;
+    }
+}
+
+#[test]
+fn suspended_body_held_only_by_contact() {
+    // Two vertical unknowns joined by a spring 10, no support: K is
+    // singular with the mode R = (1, 1)/sqrt 2. Pairs at both on the rigid
+    // foundation. F = (1, -3): unknown 0 lifts off (u0 - u1 = 0.1), pair 1
+    // carries the net load 2; F = (-1, -2): both closed, pressures 1 and 2.
+    let K = DMatrix::from_row_slice(2, 2, &[10.0, -10.0, -10.0, 10.0]);
+    let R = DMatrix::from_column_slice(2, 1, &[1.0, 1.0]) / 2f64.sqrt();
+    let pair = |dof: usize| PairRows {
+        law: InterfaceLaw::frictionless(),
+        length: 1.0,
+        gap0: 0.0,
+        normal: vec![(dof, 1.0)],
+        tangential: vec![],
+        tangential_fixed: false,
+    };
+    let cases = [
+        ([1.0, -3.0], [0.0, 2.0], [0.1, 0.0]),
+        ([-1.0, -2.0], [1.0, 2.0], [0.0, 0.0]),
+    ];
+    for alpha in [1e-5, 1e-10] {
+        for (f, p, u) in cases {
+            let Ka = &K + DMatrix::identity(2, 2) * alpha;
+            let flex = Projected {
+                chol: Ka.clone().cholesky().unwrap(),
+                R: R.clone(),
+            };
+            let mut free = DMatrix::from_column_slice(2, 1, &f);
+            flex.solve_in_place(&mut free);
+            let model = ContactModel::with_rigid_modes(
+                Box::new(Projected {
+                    chol: Ka.clone().cholesky().unwrap(),
+                    R: R.clone(),
+                }),
+                vec![pair(0), pair(1)],
+                Some(R.clone()),
+            )
+            .unwrap();
+            let mut d = ContactDriver::new(model);
+            let step = StepLoad {
+                force: DVector::from_column_slice(&f),
+                rigid_gap: vec![],
+                free_response: Some(free.column(0).into_owned()),
+            };
+            let r = d.step(&step, &Lemke::default(), None).unwrap();
+            // The alpha-softening of F_perp is O(alpha): no fixed point here.
+            let tol = 1e-12 + 10.0 * alpha;
+            for k in 0..2 {
+                assert!(
+                    close(r.pairs[k].pressure, p[k], tol),
+                    "{alpha} {f:?}: p{k} {}",
+                    r.pairs[k].pressure
+                );
+                assert!(close(d.u[k], u[k], tol), "{alpha} {f:?}: u{k} {}", d.u[k]);
+            }
+            // The contact balances the load exactly.
+            assert!((r.pairs[0].pressure + r.pairs[1].pressure + f[0] + f[1]).abs() < 1e-12);
+        }
+    }
+}
