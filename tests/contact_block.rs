@@ -105,24 +105,6 @@ fn block_frictionless_irregular() {
     check_frictionless(21, 0.4);
 }
 
-#[test]
-#[ignore]
-fn explore_alpha() {
-    for a in [1e-2, 1e-3, 1e-5, 1e-7, 1e-10] {
-        let r = solve(&block_scene(21, 0.0, "", "solver = \"lemke\""), Some(a));
-        let recs = &r.pairs[0][0];
-        let ep = recs
-            .iter()
-            .map(|p| (p.pressure - 1.0).abs())
-            .fold(0.0, f64::max);
-        println!(
-            "alpha {a:e}: |sum-4| {:.3e} max|p-1| {ep:.3e} passes {}",
-            (r.summary.steps[0].normal_force[0] - 4.0).abs(),
-            r.summary.steps[0].sd_passes
-        );
-    }
-}
-
 /// (slip pairs, max shear excess over the bound, max |slip| of stuck pairs).
 fn friction_stats(r: &ContactResults, mu: f64, a_s: f64) -> (usize, f64, f64) {
     let recs = &r.pairs[0][0];
