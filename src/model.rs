@@ -3,7 +3,7 @@
 
 use crate::error::Error;
 use crate::geometry::voronoi::Cells;
-use crate::geometry::{BoundaryMap, Domain, Point};
+use crate::geometry::{BoundaryMap, Domain, Point, Segment};
 use crate::mechanics::ordering::nested_dissection;
 use crate::mechanics::{
     FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
@@ -103,6 +103,34 @@ impl BodyModel {
     /// Nodes on the named edge.
     pub fn nodes_on_edge(&self, name: &str) -> Result<Vec<u32>, Error> {
         Ok(self.boundary.nodes_on_edge(&self.domain, self.edge(name)?))
+    }
+
+    /// The boundary segments of the named edge, in loop order, with their
+    /// global segment indices (as used by [`crate::geometry::PointKind`]).
+    pub fn edge_segments(&self, name: &str) -> Result<Vec<(u32, Segment)>, Error> {
+        let e = self.edge(name)?;
+        Ok(self
+            .domain
+            .segments()
+            .into_iter()
+            .enumerate()
+            .filter(|(_, s)| s.edge == e)
+            .map(|(i, s)| (i as u32, s))
+            .collect())
+    }
+
+    /// Nodes of the named edge ordered along the boundary (the direction
+    /// that keeps the body on the left), each once.
+    pub fn nodes_along_edge(&self, name: &str) -> Result<Vec<u32>, Error> {
+        let mut out: Vec<u32> = Vec::new();
+        for (s, _) in self.edge_segments(name)? {
+            for &(_, k) in &self.boundary.on_segment[s as usize] {
+                if !out.contains(&k) {
+                    out.push(k);
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// Shape function values at an arbitrary point of the body.

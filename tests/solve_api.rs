@@ -86,6 +86,13 @@ fn shape_functions_at_contact_points() {
     assert!(v.nodes.iter().all(|k| top.contains(k)));
     assert!((v.n.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     assert!(m.edge("nope").is_err());
+    // Along the top edge the loop runs right to left.
+    let along = m.nodes_along_edge("top").unwrap();
+    assert_eq!(along.len(), top.len());
+    assert!(along
+        .windows(2)
+        .all(|w| m.nodes[w[0] as usize][0] > m.nodes[w[1] as usize][0]));
+    assert_eq!(m.edge_segments("top").unwrap().len(), 1);
 }
 
 #[test]
@@ -124,7 +131,15 @@ fn body_force_column() {
     use lcrpim::rpim::RpimParams;
     let mat = Material { E: 100.0, nu: 0.0 };
     let (d, s) = nodes::rectangle(0.0, 0.0, 1.0, 4.0, 6, 21).unwrap();
-    let m = lcrpim::BodyModel::new("col", d, s.points, mat, PlaneMode::PlaneStress, RpimParams::default()).unwrap();
+    let m = lcrpim::BodyModel::new(
+        "col",
+        d,
+        s.points,
+        mat,
+        PlaneMode::PlaneStress,
+        RpimParams::default(),
+    )
+    .unwrap();
     let mut f = m.zero_load();
     f.add_body_force(&m.cells, [0.0, -1.0]);
     let total: f64 = f.f.iter().skip(1).step_by(2).sum();
@@ -143,5 +158,9 @@ fn body_force_column() {
     }
     // The clamped bottom (ux = 0) is exact for nu = 0; the error is the
     // discretisation error of a quadratic field.
-    assert!(worst < 5e-3 * exact(4.0).abs(), "max error {worst:e} vs tip {:e}", exact(4.0));
+    assert!(
+        worst < 5e-3 * exact(4.0).abs(),
+        "max error {worst:e} vs tip {:e}",
+        exact(4.0)
+    );
 }
