@@ -95,3 +95,30 @@ fn non_convex_l_shape() {
     nodes::irregularize(&d, &mut s2, 0.4, 9).unwrap();
     check("irregular L-shape", &d, &s2);
 }
+
+#[test]
+fn voronoi_vertex_exactly_on_the_boundary() {
+    // The circumcentre of (0.2, 0), (0.8, 0), (0.5, 0.3) is (0.5, 0): a
+    // Voronoi vertex on the bottom edge.
+    let (d, _) = nodes::rectangle(0.0, 0.0, 1.0, 1.0, 2, 2).unwrap();
+    let pts = vec![
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [1.0, 1.0],
+        [0.0, 1.0],
+        [0.2, 0.0],
+        [0.8, 0.0],
+        [0.5, 0.3],
+        [0.5, 0.75],
+        [0.0, 0.5],
+        [1.0, 0.5],
+        [0.5, 1.0],
+        [0.15, 0.6],
+        [0.85, 0.6],
+    ];
+    let s = NodeSet {
+        points: pts,
+        spacing: [0.3, 0.3],
+    };
+    check("vertex on boundary", &d, &s);
+}

@@ -32,6 +32,9 @@ const WELD_RTOL: f64 = 1e-9;
 /// distance, relative to the cell's size (the clipping crate snaps to about
 /// 1e-9 of the input's extent).
 const MATCH_RTOL: f64 = 1e-5;
+/// Voronoi vertices closer than this (relative to the domain's diameter) to
+/// a boundary segment are moved onto it.
+const SNAP_RTOL: f64 = 1e-12;
 /// Relative tolerance of [`Cells::sanity_check`] on the total area.
 pub const AREA_RTOL: f64 = 1e-10;
 /// Relative tolerance of [`Cells::sanity_check`] on the normal integrals.
@@ -176,6 +179,32 @@ impl Cells {
             let c = f.circumcenter();
             centres[f.fix().index()] = [c.x, c.y];
         }
+        let segs = domain.segments();
+        let seg_tree = RTree::bulk_load(
+            segs.iter()
+                .enumerate()
+                .map(|(i, s)| GeomWithData::new(Line::new(s.a, s.b), i as u32))
+                .collect(),
+        );
+        // Voronoi vertices on the boundary (up to round-off) are put exactly
+        // on it, so that they are not confused with the crossings there.
+        let mut face_on: Vec<Option<(u32, f64)>> = vec![None; nf];
+        {
+            use rstar::PointDistance;
+            for (f, c) in centres.iter_mut().enumerate() {
+                if !c[0].is_finite() {
+                    continue;
+                }
+                if let Some(g) = seg_tree.nearest_neighbor(c) {
+                    if g.distance_2(c).sqrt() <= SNAP_RTOL * diag {
+                        let seg = &segs[g.data as usize];
+                        let t = seg.project(*c).0.clamp(0.0, 1.0);
+                        *c = seg.at(t);
+                        face_on[f] = Some((g.data, t));
+                    }
+                }
+            }
+        }
         // Weld circumcentres of adjacent faces that coincide (co-circular nodes).
         let mut parent: Vec<u32> = (0..nf as u32).collect();
         for e in tri.undirected_edges() {
@@ -198,6 +227,10 @@ impl Cells {
         for i in 0..nf as u32 {
             let r = find(&mut parent, i);
             parent[i as usize] = r;
+            if face_on[r as usize].is_none() && face_on[i as usize].is_some() {
+                face_on[r as usize] = face_on[i as usize];
+                centres[r as usize] = centres[i as usize];
+            }
         }
         // Raw (unclipped) cell polygons as welded face indices, CCW.
         let mut raw: Vec<Vec<u32>> = Vec::with_capacity(n);
@@ -219,13 +252,6 @@ impl Cells {
             }
             raw.push(poly);
         }
-        let segs = domain.segments();
-        let seg_tree = RTree::bulk_load(
-            segs.iter()
-                .enumerate()
-                .map(|(i, s)| GeomWithData::new(Line::new(s.a, s.b), i as u32))
-                .collect(),
-        );
         // Domain vertex j is the start of global segment j.
         let seg_prev: Vec<u32> = {
             let mut v = Vec::with_capacity(segs.len());
@@ -308,6 +334,12 @@ impl Cells {
                                     let (f0, f1) = (poly[k], poly[(k + 1) % poly.len()]);
                                     let (fl, fh) = (f0.min(f1), f0.max(f1));
                                     for &s in &cand {
+                                        if [fl, fh]
+                                            .iter()
+                                            .any(|&f| face_on[f as usize].is_some_and(|o| o.0 == s))
+                                        {
+                                            continue;
+                                        }
                                         let seg = &segs[s as usize];
                                         if let Some(t) = crossing_t(
                                             centres[fl as usize],
@@ -365,7 +397,17 @@ impl Cells {
                 for r in lp {
                     let id = *ids.entry(r).or_insert_with(|| {
                         let (p, k) = match r {
-                            VRef::Face(f) => (centres[f as usize], PointKind::Interior),
+                            VRef::Face(f) => (
+                                centres[f as usize],
+                                match face_on[f as usize] {
+                                    Some((segment, t)) => PointKind::Boundary {
+                                        segment,
+                                        t,
+                                        also: None,
+                                    },
+                                    None => PointKind::Interior,
+                                },
+                            ),
                             VRef::DomainVertex(s) => (
                                 segs[s as usize].a,
                                 PointKind::Boundary {
