@@ -330,8 +330,7 @@ fn rigid_motion_of_the_foundation() {
     }
 }
 
-#[test]
-fn non_matching_deformable_bodies() {
+fn two_deformable_bodies(base_nx: usize) -> (usize, f64, f64) {
     // A 4 x 4 block (11 x 11 nodes) on a 4 x 1 deformable base (16 x 5
     // nodes), frictionless, same material: node-to-projected-point pairs on
     // the finer side. The exact state is a uniform pressure 1.0.
@@ -343,7 +342,7 @@ plane = "plane_stress"
 [[body]]
 name = "base"
 material = {{ E = {E}, nu = {NU} }}
-geometry = {{ shape = "rectangle", origin = [0.0, 0.0], width = 4.0, height = 1.0, nx = 16, ny = 5 }}
+geometry = {{ shape = "rectangle", origin = [0.0, 0.0], width = 4.0, height = 1.0, nx = {base_nx}, ny = 5 }}
 [[body.bc]]
 edge = "bottom"
 uy = 0.0
@@ -372,23 +371,39 @@ edge2 = "bottom"
     );
     let r = solve(&text, None);
     let recs = &r.pairs[0][0];
-    assert_eq!(recs.len(), 16, "pairs on the finer side (the base's top)");
     let ep = recs
         .iter()
         .map(|p| (p.pressure - 1.0).abs())
         .fold(0.0, f64::max);
-    let total = r.summary.steps[0].normal_force[0];
-    println!(
-        "non-matching: {} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {:.3e}",
+    (
         recs.len(),
-        (total - 4.0).abs()
-    );
-    assert!((total - 4.0).abs() < 1e-9);
-    // Not exact: the master's shape functions are integrated with the
-    // slave's tributary points, not with the master's own cell-edge rule, so
-    // a uniform pressure is not exactly its traction load on the master
+        ep,
+        (r.summary.steps[0].normal_force[0] - 4.0).abs(),
+    )
+}
+
+#[test]
+fn matching_deformable_bodies_node_to_node() {
+    // Same nodes on both sides of the joint: the master's cell-edge rule is
+    // the slave's, so the uniform pressure is exact.
+    let (n, ep, ef) = two_deformable_bodies(11);
+    println!("matching: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
+    assert_eq!(n, 11);
+    assert!(ep < 1e-8 && ef < 1e-9, "{ep} {ef}");
+}
+
+#[test]
+fn non_matching_deformable_bodies() {
+    // A finer base (16 nodes on the joint): node-to-projected-point pairs on
+    // the base. Not exact: the master's shape functions are integrated with
+    // the slave's tributary points, not with the master's own cell-edge rule,
+    // so a uniform pressure is not exactly its traction load on the master
     // (about 2.7 % at the ends, 1 % inside). A mortar-type integration on
     // the master would make this exact.
+    let (n, ep, ef) = two_deformable_bodies(16);
+    println!("non-matching: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
+    assert_eq!(n, 16, "pairs on the finer side (the base's top)");
+    assert!(ef < 1e-9);
     assert!(ep < 3e-2, "pressure error {ep}");
 }
 
