@@ -330,10 +330,15 @@ fn rigid_motion_of_the_foundation() {
     }
 }
 
-fn two_deformable_bodies(base_nx: usize) -> (usize, f64, f64) {
-    // A 4 x 4 block (11 x 11 nodes) on a 4 x 1 deformable base (16 x 5
-    // nodes), frictionless, same material: node-to-projected-point pairs on
-    // the finer side. The exact state is a uniform pressure 1.0.
+fn two_deformable_bodies(base_nx: usize, alpha_ir: f64) -> (usize, f64, f64) {
+    // A 4 x 4 block (11 x 11 nodes) on a 4 x 1 deformable base
+    // (base_nx x 5 nodes), frictionless, same material, both optionally
+    // irregular. The exact state is a uniform pressure 1.0.
+    let irr = if alpha_ir > 0.0 {
+        format!("irregularity = {{ alpha_ir = {alpha_ir}, seed = 3 }}\n")
+    } else {
+        String::new()
+    };
     let text = format!(
         r#"
 [analysis]
@@ -343,7 +348,7 @@ plane = "plane_stress"
 name = "base"
 material = {{ E = {E}, nu = {NU} }}
 geometry = {{ shape = "rectangle", origin = [0.0, 0.0], width = 4.0, height = 1.0, nx = {base_nx}, ny = 5 }}
-[[body.bc]]
+{irr}[[body.bc]]
 edge = "bottom"
 uy = 0.0
 [[body.bc]]
@@ -354,7 +359,7 @@ ux = 0.0
 name = "block"
 material = {{ E = {E}, nu = {NU} }}
 geometry = {{ shape = "rectangle", origin = [0.0, 1.0], width = 4.0, height = 4.0, nx = 11, ny = 11 }}
-[[body.bc]]
+{irr}[[body.bc]]
 edge = "left"
 ux = 0.0
 [[body.load]]
@@ -386,7 +391,7 @@ edge2 = "bottom"
 fn matching_deformable_bodies_node_to_node() {
     // Same nodes on both sides of the joint: the master's cell-edge rule is
     // the slave's, so the uniform pressure is exact.
-    let (n, ep, ef) = two_deformable_bodies(11);
+    let (n, ep, ef) = two_deformable_bodies(11, 0.0);
     println!("matching: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
     assert_eq!(n, 11);
     assert!(ep < 1e-8 && ef < 1e-9, "{ep} {ef}");
@@ -395,16 +400,17 @@ fn matching_deformable_bodies_node_to_node() {
 #[test]
 fn non_matching_deformable_bodies() {
     // A finer base (16 nodes on the joint): node-to-projected-point pairs on
-    // the base. Not exact: the master's shape functions are integrated with
-    // the slave's tributary points, not with the master's own cell-edge rule,
-    // so a uniform pressure is not exactly its traction load on the master
-    // (about 2.7 % at the ends, 1 % inside). A mortar-type integration on
-    // the master would make this exact.
-    let (n, ep, ef) = two_deformable_bodies(16);
-    println!("non-matching: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
-    assert_eq!(n, 16, "pairs on the finer side (the base's top)");
-    assert!(ef < 1e-9);
-    assert!(ep < 3e-2, "pressure error {ep}");
+    // the base. The master (the block) is integrated mortar-style: each of
+    // its cell-edge points gives each pair the part of its interval that
+    // the pair's tributary covers, so the master sees its own three-point
+    // rule and a uniform pressure is exact, regular or irregular.
+    for alpha_ir in [0.0, 0.3] {
+        let (n, ep, ef) = two_deformable_bodies(16, alpha_ir);
+        println!("non-matching, alpha_ir {alpha_ir}: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
+        assert_eq!(n, 16, "pairs on the finer side (the base's top)");
+        assert!(ef < 1e-9);
+        assert!(ep < 1e-8, "pressure error {ep}");
+    }
 }
 
 #[test]

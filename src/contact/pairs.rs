@@ -3,25 +3,27 @@
 //!
 //! The slave side is the deformable side (the finer one when both are
 //! deformable); each slave node on the edge gives one pair. Its tributary
-//! segment is the part of its clipped Voronoi cell's boundary lying on the
-//! contact edge, integrated with the same three-point rule (weights
+//! segment `T_k` is the part of its clipped Voronoi cell's boundary lying on
+//! the contact edge, integrated with the same three-point rule (weights
 //! `L/4 (1, 2, 1)`) as the smoothed strains and the traction loads. With the
-//! points `x_p` and weights `w_p` of that segment, `L_c = sum w_p` and the
-//! pair's gap operator is the weighted mean
+//! points `x_p` and weights `w_p` of that segment, `L_c = sum w_p`, and the
+//! pair's gap operator is
 //!
 //! ```text
-//! G_k = (1 / L_c) sum_p w_p Theta [-N^(b1)(x_p'), N^(b2)(x_p)]
+//! G_k = (1 / L_c) Theta [ -sum_m |I_m ∩ T_k| N^(b1)(x_m),  sum_p w_p N^(b2)(x_p) ]
 //! ```
 //!
-//! where `x_p'` is the projection of `x_p` onto the master edge, whose RPIM
-//! shape functions are evaluated there (node-to-projected-point; with
-//! matching discretisations the projection is the master's own node set).
-//! The contact force `C tau = G^T L_c tau` is then exactly the three-point
-//! rule of a traction that is constant on each tributary segment, so gap and
-//! force use the same weights, `M` is symmetric for `mu = 0`, and a uniform
-//! contact pressure loads the body exactly like the equal traction load.
-//! The pair's reference point is the tributary centroid, where the mean of a
-//! linear field equals its value.
+//! (slave = body 2 here). The master side is integrated mortar-style: each
+//! of the master's own cell-edge points `x_m` stands for an interval `I_m`
+//! of the edge as long as its weight, and the pair takes the part of it that
+//! its tributary (projected onto the master) covers. The shares of a master
+//! point add up to its weight, those of a pair to `L_c`. So `C = G^T L_c`
+//! applies to each body exactly its own three-point rule of a traction that
+//! is constant per tributary: a uniform pressure is reproduced exactly, with
+//! matching and non-matching nodes (node-to-node and node-to-projected-point
+//! contact), and `M` is symmetric for `mu = 0`. A rigid master contributes
+//! nothing. The pair's reference point is the tributary centroid, where the
+//! mean of a linear field equals its value.
 //!
 //! The normal `n` points from body 1 into body 2 of the interface (it is the
 //! master edge's outward normal, flipped when the master is body 2); a rigid
@@ -159,6 +161,27 @@ fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Point, P
     Some((k as u32, tc, sg.at(tc), sg.outward_normal()))
 }
 
+/// Arc length at the start of every segment of `edge`, in domain order.
+fn arc_chain(domain: &Domain, edge: usize) -> Vec<(u32, f64, f64)> {
+    let mut s0 = 0.0;
+    let mut out = Vec::new();
+    for (k, sg) in domain.segments().iter().enumerate() {
+        if sg.edge == edge {
+            out.push((k as u32, s0, sg.length()));
+            s0 += sg.length();
+        }
+    }
+    out
+}
+
+/// Arc length along the edge at parameter `t` of segment `seg`.
+fn arc_at(chain: &[(u32, f64, f64)], seg: u32, t: f64) -> f64 {
+    chain
+        .iter()
+        .find(|c| c.0 == seg)
+        .map_or(f64::NAN, |c| c.1 + t * c.2)
+}
+
 fn add_shape(
     row: &mut Vec<(usize, f64)>,
     offset: usize,
@@ -232,6 +255,35 @@ pub fn build_pairs(
     };
     // n = sign * master outward normal, from body 1 into body 2.
     let sign = if slave_is_body2 { 1.0 } else { -1.0 };
+    // A deformable master's cell-edge points on the edge with their
+    // intervals in arc length along the edge.
+    let master_points: Option<Vec<(f64, f64, u32)>> = match master {
+        Side::Deformable { body: mb, .. } => {
+            let chain = arc_chain(&mb.domain, me);
+            let mut v = Vec::new();
+            for (_, t) in tributaries(mb, me) {
+                for tri in t.points.chunks(3) {
+                    let ends: Vec<f64> = [tri[0].0, tri[2].0]
+                        .iter()
+                        .map(|&x| {
+                            project(&mb.domain, me, x)
+                                .map_or(f64::NAN, |p| arc_at(&chain, p.0, p.1))
+                        })
+                        .collect();
+                    let (a, b) = (ends[0], ends[1]);
+                    let q = 0.25 * (b - a);
+                    for (k, (s0, s1)) in [(a, a + q), (a + q, b - q), (b - q, b)]
+                        .into_iter()
+                        .enumerate()
+                    {
+                        v.push((s0.min(s1), s0.max(s1), tri[k].2));
+                    }
+                }
+            }
+            Some(v)
+        }
+        Side::Rigid { .. } => None,
+    };
     let mut pairs = Vec::new();
     for (node, trib) in tributaries(sb, se) {
         let mut length = 0.0;
@@ -239,13 +291,13 @@ pub fn build_pairs(
         let mut nsum = [0.0; 2];
         let mut proj = Vec::with_capacity(trib.points.len());
         for &(x, w, pid) in &trib.points {
-            if let Some((seg, t, xp, nm)) = project(master.domain(), me, x) {
+            if let Some((_, _, xp, nm)) = project(master.domain(), me, x) {
                 length += w;
                 centroid[0] += w * x[0];
                 centroid[1] += w * x[1];
                 nsum[0] += w * nm[0];
                 nsum[1] += w * nm[1];
-                proj.push((x, w, pid, seg, t, xp));
+                proj.push((x, w, pid, xp));
             }
         }
         if proj.is_empty() || length <= 0.0 {
@@ -258,7 +310,7 @@ pub fn build_pairs(
         let mut normal = Vec::new();
         let mut tangential = Vec::new();
         let mut gap0 = 0.0;
-        for &(x, w, pid, seg, t, xp) in &proj {
+        for &(x, w, pid, xp) in &proj {
             let scale = w / length;
             // Gap: (x_slave - x_master) . nu >= 0 when apart.
             gap0 += scale * ((x[0] - xp[0]) * nu[0] + (x[1] - xp[1]) * nu[1]);
@@ -266,14 +318,43 @@ pub fn build_pairs(
             let vs = &sb.strains.point_values[pid as usize];
             add_shape(&mut normal, so, vs, n, sign * scale);
             add_shape(&mut tangential, so, vs, s, sign * scale);
-            if let Side::Deformable {
-                body: mb,
+        }
+        if let (
+            Side::Deformable {
                 dof_offset: mo,
-            } = master
-            {
-                let vm = mb.shapes.eval_on_segment(seg, t, xp)?;
-                add_shape(&mut normal, mo, &vm, n, -sign * scale);
-                add_shape(&mut tangential, mo, &vm, s, -sign * scale);
+                body: mb,
+            },
+            Some(mi),
+        ) = (master, &master_points)
+        {
+            // Mortar-type master side: each master cell-edge point m stands
+            // for an interval I_m of the edge (length = its weight); the pair
+            // takes |I_m ∩ T_k| of it, T_k the pair's tributary projected
+            // onto the master. The shares of a point add up to its weight,
+            // so the master sees exactly its own three-point rule, and the
+            // shares of a pair add up to L_c.
+            let chain = arc_chain(master.domain(), me);
+            let mut tk: Vec<(f64, f64)> = Vec::new();
+            for tri in trib.points.chunks(3) {
+                let (xa, xb) = (tri[0].0, tri[2].0);
+                if let (Some(pa), Some(pb)) = (
+                    project(master.domain(), me, xa),
+                    project(master.domain(), me, xb),
+                ) {
+                    let (a, b) = (arc_at(&chain, pa.0, pa.1), arc_at(&chain, pb.0, pb.1));
+                    tk.push((a.min(b), a.max(b)));
+                }
+            }
+            for &(lo, hi, pid) in mi {
+                let o: f64 = tk
+                    .iter()
+                    .map(|&(a, b)| (hi.min(b) - lo.max(a)).max(0.0))
+                    .sum();
+                if o > 0.0 {
+                    let vm = &mb.strains.point_values[pid as usize];
+                    add_shape(&mut normal, mo, vm, n, -sign * o / length);
+                    add_shape(&mut tangential, mo, vm, s, -sign * o / length);
+                }
             }
         }
         let gap0 = gap0 + gap;
