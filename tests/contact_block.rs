@@ -419,3 +419,38 @@ fn block_frictionless_31() {
     check_frictionless(31, 0.2);
     check_frictionless(31, 0.4);
 }
+
+#[test]
+fn load_steps_carry_tractions_and_gaps() {
+    // mu = 0.7: the whole interface sticks, so the problem is linear and two
+    // half steps must end where one full step does (shear carried over).
+    let one = solve(
+        &block_scene(11, 0.0, "mu = 0.7", "solver = \"lemke\""),
+        None,
+    );
+    let two = solve(
+        &(block_scene(11, 0.0, "mu = 0.7", "solver = \"lemke\"")
+            + "\n[[step]]\nfactor = 0.5\n[[step]]\nfactor = 1.0\n"),
+        None,
+    );
+    let (a, b) = (&one.pairs[0][0], &two.pairs[1][0]);
+    for (p, q) in a.iter().zip(b) {
+        assert!(
+            (p.pressure - q.pressure).abs() < 1e-10,
+            "{} vs {}",
+            p.pressure,
+            q.pressure
+        );
+        assert!(
+            (p.shear - q.shear).abs() < 1e-10,
+            "{} vs {}",
+            p.shear,
+            q.shear
+        );
+        assert_eq!(p.state, q.state);
+    }
+    // The first half step carries half the tractions.
+    for (p, h) in a.iter().zip(&two.pairs[0][0]) {
+        assert!((0.5 * p.pressure - h.pressure).abs() < 1e-10);
+    }
+}

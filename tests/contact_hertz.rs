@@ -80,3 +80,30 @@ fn hertz_against_calculix() {
         assert!((a / a_ref - 1.0).abs() < 0.035, "a {a} vs {a_ref}");
     }
 }
+
+#[test]
+fn hertz_in_steps_ends_where_one_step_does() {
+    // Frictionless contact is path independent: F = 1 in steps 0.4, 1.0
+    // (the contact zone grows; normal gaps and pressures carry over).
+    let one = parse_scene(&hertz_scene(1.0), Path::new("hertz.toml")).unwrap();
+    let one = solve_contact_scene(&one, Path::new(".")).unwrap();
+    let text = hertz_scene(1.0) + "\n[[step]]\nfactor = 0.4\n[[step]]\nfactor = 1.0\n";
+    let two = parse_scene(&text, Path::new("hertz.toml")).unwrap();
+    let two = solve_contact_scene(&two, Path::new(".")).unwrap();
+    let closed =
+        |r: &[lcrpim::contact::run::PairRecord]| r.iter().filter(|p| p.state != "open").count();
+    assert!(
+        closed(&two.pairs[0][0]) < closed(&two.pairs[1][0]),
+        "the contact zone grows"
+    );
+    for (p, q) in one.pairs[0][0].iter().zip(&two.pairs[1][0]) {
+        assert!(
+            (p.pressure - q.pressure).abs() < 1e-9,
+            "x {}: {} vs {}",
+            p.x[0],
+            p.pressure,
+            q.pressure
+        );
+        assert!((p.gap - q.gap).abs() < 1e-12);
+    }
+}
