@@ -107,3 +107,24 @@ fn hertz_in_steps_ends_where_one_step_does() {
         assert!((p.gap - q.gap).abs() < 1e-12);
     }
 }
+
+#[test]
+fn hertz_solvers_agree_and_rows_are_pairs() {
+    let mut results = Vec::new();
+    for s in ["lemke", "dantzig", "qp"] {
+        let text = hertz_scene(1.0).replace("solver = \"auto\"", &format!("solver = \"{s}\""));
+        let scene = parse_scene(&text, Path::new("hertz.toml")).unwrap();
+        let r = solve_contact_scene(&scene, Path::new(".")).unwrap();
+        assert_eq!(
+            r.summary.lcp_rows, r.summary.interfaces[0].pairs,
+            "frictionless: one row per pair"
+        );
+        results.push(r);
+    }
+    let qp = &results[2].pairs[0][0];
+    for r in &results[..2] {
+        for (p, q) in r.pairs[0][0].iter().zip(qp) {
+            assert!((p.pressure - q.pressure).abs() <= 1e-8 * q.pressure.abs().max(1.0));
+        }
+    }
+}
