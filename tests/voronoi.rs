@@ -122,3 +122,29 @@ fn voronoi_vertex_exactly_on_the_boundary() {
     };
     check("vertex on boundary", &d, &s);
 }
+
+#[test]
+fn voronoi_vertex_exactly_on_a_domain_corner() {
+    // No node on the corner (0, 0); the circumcentre of (0.3, 0), (0, 0.3)
+    // and (0.3 cos 45, 0.3 sin 45) is the corner itself.
+    let (d, _) = nodes::rectangle(0.0, 0.0, 1.0, 1.0, 2, 2).unwrap();
+    let c = 0.3 * std::f64::consts::FRAC_1_SQRT_2;
+    let pts = vec![
+        [0.3, 0.0],
+        [0.0, 0.3],
+        [c, c],
+        [0.9, 0.0],
+        [0.0, 0.9],
+        [1.0, 0.1],
+        [1.0, 1.0],
+        [0.1, 1.0],
+        [0.6, 0.6],
+        [0.7, 0.25],
+        [0.25, 0.7],
+    ];
+    let s = NodeSet {
+        points: pts,
+        spacing: [0.3, 0.3],
+    };
+    check("vertex on a corner", &d, &s);
+}

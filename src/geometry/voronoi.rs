@@ -189,6 +189,8 @@ impl Cells {
         // Voronoi vertices on the boundary (up to round-off) are put exactly
         // on it, so that they are not confused with the crossings there.
         let mut face_on: Vec<Option<(u32, f64)>> = vec![None; nf];
+        // Voronoi vertices on a domain vertex become that domain vertex.
+        let mut face_alias: Vec<Option<VRef>> = vec![None; nf];
         {
             use rstar::PointDistance;
             for (f, c) in centres.iter_mut().enumerate() {
@@ -199,8 +201,17 @@ impl Cells {
                     if g.distance_2(c).sqrt() <= SNAP_RTOL * diag {
                         let seg = &segs[g.data as usize];
                         let t = seg.project(*c).0.clamp(0.0, 1.0);
-                        *c = seg.at(t);
-                        face_on[f] = Some((g.data, t));
+                        let teps = SNAP_RTOL * diag / seg.length();
+                        if t <= teps {
+                            *c = seg.a;
+                            face_alias[f] = Some(VRef::DomainVertex(g.data));
+                        } else if t >= 1.0 - teps {
+                            *c = seg.b;
+                            face_alias[f] = Some(VRef::DomainVertex(next_seg(domain, g.data)));
+                        } else {
+                            *c = seg.at(t);
+                            face_on[f] = Some((g.data, t));
+                        }
                     }
                 }
             }
@@ -229,6 +240,10 @@ impl Cells {
             parent[i as usize] = r;
             if face_on[r as usize].is_none() && face_on[i as usize].is_some() {
                 face_on[r as usize] = face_on[i as usize];
+                centres[r as usize] = centres[i as usize];
+            }
+            if face_alias[r as usize].is_none() && face_alias[i as usize].is_some() {
+                face_alias[r as usize] = face_alias[i as usize];
                 centres[r as usize] = centres[i as usize];
             }
         }
@@ -267,6 +282,10 @@ impl Cells {
         };
         let contours = domain.contours();
 
+        let canon = |r: VRef| match r {
+            VRef::Face(f) => face_alias[f as usize].unwrap_or(r),
+            other => other,
+        };
         // Phase A (parallel): each cell as loops of exact point references.
         let loops: Vec<Result<Vec<Vec<VRef>>, Error>> = raw
             .par_iter()
@@ -290,7 +309,12 @@ impl Cells {
                     .map(|g| g.data)
                     .collect();
                 if cand.is_empty() {
-                    return Ok(vec![poly.iter().map(|&f| VRef::Face(f)).collect()]);
+                    let mut lp: Vec<VRef> = poly.iter().map(|&f| canon(VRef::Face(f))).collect();
+                    lp.dedup();
+                    while lp.len() > 1 && lp.first() == lp.last() {
+                        lp.pop();
+                    }
+                    return Ok(vec![lp]);
                 }
                 let shapes = cp.overlay(&contours, OverlayRule::Intersect, FillRule::EvenOdd);
                 if shapes.is_empty() {
@@ -326,7 +350,7 @@ impl Cells {
                             }
                             {
                                 for (k, &f) in poly.iter().enumerate() {
-                                    consider(&mut best, tol, dist(q, cp[k]), VRef::Face(f));
+                                    consider(&mut best, tol, dist(q, cp[k]), canon(VRef::Face(f)));
                                 }
                             }
                             {
@@ -347,12 +371,15 @@ impl Cells {
                                             seg,
                                         ) {
                                             if (-1e-9..=1.0 + 1e-9).contains(&t) {
-                                                consider(
-                                                    &mut best,
-                                                    tol,
-                                                    dist(q, seg.at(t)),
-                                                    VRef::Crossing(fl, fh, s),
-                                                );
+                                                let teps = SNAP_RTOL * diag / seg.length();
+                                                let r = if t <= teps {
+                                                    VRef::DomainVertex(s)
+                                                } else if t >= 1.0 - teps {
+                                                    VRef::DomainVertex(next_seg(domain, s))
+                                                } else {
+                                                    VRef::Crossing(fl, fh, s)
+                                                };
+                                                consider(&mut best, tol, dist(q, seg.at(t)), r);
                                             }
                                         }
                                     }
