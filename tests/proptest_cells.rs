@@ -36,6 +36,61 @@ fn patch_error(m: &BodyModel) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Uniform stress from tractions on every edge, two supports (a pin at the
+/// first node, the y dof of the node farthest from it).
+fn traction_patch_error(m: &BodyModel) -> f64 {
+    let n = m.nodes.len();
+    let lin = |x: [f64; 2]| [1e-2 * (2.0 * x[0] + 0.5 * x[1]), 1e-2 * (0.5 * x[0] - x[1])];
+    let eps = [2e-2, -1e-2, 1e-2];
+    let d = m.material.d_matrix(m.mode);
+    let sig: Vec<f64> = (0..3)
+        .map(|r| (0..3).map(|c| d[r][c] * eps[c]).sum())
+        .collect();
+    let mut f = m.zero_load();
+    for name in m.domain.edge_names.clone() {
+        m.add_traction(&mut f, &name, &|_, nv| {
+            [
+                sig[0] * nv[0] + sig[2] * nv[1],
+                sig[2] * nv[0] + sig[1] * nv[1],
+            ]
+        })
+        .unwrap();
+    }
+    let a = 0;
+    let b = (0..n)
+        .max_by(|&i, &j| {
+            let di =
+                (m.nodes[i][0] - m.nodes[a][0]).powi(2) + (m.nodes[i][1] - m.nodes[a][1]).powi(2);
+            let dj =
+                (m.nodes[j][0] - m.nodes[a][0]).powi(2) + (m.nodes[j][1] - m.nodes[a][1]).powi(2);
+            di.total_cmp(&dj)
+        })
+        .unwrap();
+    let mut fixed = vec![false; 2 * n];
+    let mut up = vec![0.0; 2 * n];
+    let (ua, ub) = (lin(m.nodes[a]), lin(m.nodes[b]));
+    fixed[2 * a] = true;
+    fixed[2 * a + 1] = true;
+    up[2 * a] = ua[0];
+    up[2 * a + 1] = ua[1];
+    // Fix the component of b that stops the rotation about a.
+    let dx = [m.nodes[b][0] - m.nodes[a][0], m.nodes[b][1] - m.nodes[a][1]];
+    let c = if dx[0].abs() >= dx[1].abs() { 1 } else { 0 };
+    fixed[2 * b + c] = true;
+    up[2 * b + c] = ub[c];
+    let u = m.factorize(fixed).unwrap().solve(&f.f, &up);
+    let scale = (0..n)
+        .map(|i| lin(m.nodes[i]))
+        .fold(0.0f64, |s, e| s.max(e[0].abs()).max(e[1].abs()));
+    (0..n)
+        .map(|i| {
+            let e = lin(m.nodes[i]);
+            (u[2 * i] - e[0]).abs().max((u[2 * i + 1] - e[1]).abs())
+        })
+        .fold(0.0, f64::max)
+        / scale
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
     #[test]
@@ -49,7 +104,10 @@ proptest! {
         nodes::irregularize(&d, &mut s, alpha, seed).unwrap();
         let m = BodyModel::new("p", d, s.points, Material { E: 1.0, nu: 0.2 }, PlaneMode::PlaneStrain, RpimParams::default());
         prop_assert!(m.is_ok(), "{:?}", m.err());
-        let e = patch_error(&m.unwrap());
+        let m = m.unwrap();
+        let e = patch_error(&m);
         prop_assert!(e < 1e-11, "patch error {e:e}");
+        let e = traction_patch_error(&m);
+        prop_assert!(e < 1e-10, "relative traction patch error {e:e}");
     }
 }
