@@ -77,3 +77,72 @@ fn failing_scene_writes_nothing() {
     assert!(run_scene(&p, &out).is_err());
     assert!(!out.join("nodes.csv").exists());
 }
+
+#[test]
+fn two_bodies_in_one_scene() {
+    let dir = std::env::temp_dir().join(format!("lcrpim-two-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("two.toml");
+    std::fs::write(
+        &p,
+        r#"
+[analysis]
+plane = "plane_strain"
+
+[[body]]
+name = "block"
+material = { E = 100.0, nu = 0.35 }
+[body.geometry]
+shape = "rectangle"
+origin = [0.0, 1.0]
+width = 4.0
+height = 2.0
+nx = 9
+ny = 5
+[[body.bc]]
+edge = "bottom"
+ux = 0.0
+uy = 0.0
+[[body.load]]
+edge = "top"
+pressure = 1.0
+
+[[body]]
+name = "disk"
+material = { E = 20.0, nu = 0.3 }
+body_force = [0.0, -0.5]
+[body.geometry]
+shape = "sector"
+centre = [0.0, -2.0]
+radius = 1.0
+rings = 4
+arc_nodes = 24
+[[body.bc]]
+point = [0.0, -3.0]
+ux = 0.0
+uy = 0.0
+[[body.bc]]
+point = [0.0, -1.0]
+ux = 0.0
+"#,
+    )
+    .unwrap();
+    let out = out_dir("two");
+    let s = run_scene(&p, &out).unwrap();
+    assert_eq!(s.bodies.len(), 2);
+    let csv = std::fs::read_to_string(out.join("nodes.csv")).unwrap();
+    let blocks = csv.lines().filter(|l| l.starts_with("block,")).count();
+    let disks = csv.lines().filter(|l| l.starts_with("disk,")).count();
+    assert_eq!((blocks, disks), (s.bodies[0].nodes, s.bodies[1].nodes));
+    assert!(out.join("block.vtk").exists() && out.join("disk.vtk").exists());
+    // Uniform pressure on a block clamped at the bottom: syy = -1 away from
+    // the clamped edge (plane strain, lateral edges free).
+    let syy_top: Vec<f64> = csv
+        .lines()
+        .filter(|l| l.starts_with("block,"))
+        .map(|l| l.split(',').map(String::from).collect::<Vec<_>>())
+        .filter(|v| v[3].parse::<f64>().unwrap() > 2.9)
+        .map(|v| v[7].parse::<f64>().unwrap())
+        .collect();
+    assert!(syy_top.iter().all(|s| (s + 1.0).abs() < 0.1), "{syy_top:?}");
+}
