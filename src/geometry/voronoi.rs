@@ -401,7 +401,9 @@ impl Cells {
                         while lp.len() > 1 && lp.first() == lp.last() {
                             lp.pop();
                         }
-                        let lp = restore_collinear_vertices(domain, &segs, &seg_prev, lp, &centres);
+                        let lp = restore_collinear_vertices(
+                            domain, &segs, &seg_prev, lp, &centres, &face_on,
+                        );
                         if lp.len() >= 3 {
                             out.push(lp);
                         }
@@ -616,10 +618,11 @@ fn restore_collinear_vertices(
     seg_prev: &[u32],
     lp: Vec<VRef>,
     centres: &[Point],
+    face_on: &[Option<(u32, f64)>],
 ) -> Vec<VRef> {
     let on = |r: VRef| -> [Option<u32>; 2] {
         match r {
-            VRef::Face(_) => [None, None],
+            VRef::Face(f) => [face_on[f as usize].map(|o| o.0), None],
             VRef::DomainVertex(s) => [Some(s), Some(seg_prev[s as usize])],
             VRef::Crossing(_, _, s) => [Some(s), None],
         }
