@@ -454,3 +454,48 @@ fn load_steps_carry_tractions_and_gaps() {
         assert!((0.5 * p.pressure - h.pressure).abs() < 1e-10);
     }
 }
+
+#[test]
+fn friction_against_calculix() {
+    // mu = 0.7 on 21 x 21 nodes against the CalculiX 20 x 20 run (the same
+    // nodes on the interface). Away from the corner singularity (x <= 3).
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/ccx/block_n20_mu07.csv"
+    ))
+    .unwrap();
+    let reference: Vec<(f64, f64, f64)> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<f64> = l.split(',').take(4).map(|v| v.parse().unwrap()).collect();
+            (c[0], c[2], c[3])
+        })
+        .collect();
+    let r = solve(&block_scene(21, 0.0, "mu = 0.7", "solver = \"auto\""), None);
+    let mut worst: f64 = 0.0;
+    for p in r.pairs[0][0]
+        .iter()
+        .filter(|p| p.x[0] <= 3.0 && p.x[0] > 0.1)
+    {
+        let q = reference
+            .iter()
+            .min_by(|a, b| (a.0 - p.x[0]).abs().total_cmp(&(b.0 - p.x[0]).abs()))
+            .unwrap();
+        let e = (p.pressure / q.1 - 1.0).abs();
+        worst = worst.max(e);
+        assert!(
+            (p.shear + q.2).abs() < 0.02,
+            "x {}: shear {} vs CalculiX {}",
+            p.x[0],
+            p.shear,
+            -q.2
+        );
+        assert_eq!(p.state, "stick");
+    }
+    println!(
+        "mu = 0.7 vs CalculiX, x <= 3: worst pressure difference {:.2} %",
+        100.0 * worst
+    );
+    assert!(worst < 0.02);
+}
