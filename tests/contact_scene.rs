@@ -108,3 +108,39 @@ fn run_writes_the_contact_outputs() {
     assert!(s.bodies[0].residual < 1e-10);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn three_bodies_balance_their_loads() {
+    // scenes/three-bodies.toml (paper Sec. 5.4, dimensions chosen): A and B
+    // have no supports; contact and friction hold them. Per body the contact
+    // forces must balance the loads: Py = 5 on both 2 m tops, Px = 2 on A's
+    // 2 m left side; A pushes B across the 0.002 gap.
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/three-bodies.toml"
+    ));
+    let scene = lcrpim::scene::load_scene(path).unwrap();
+    let r = solve_contact_scene(&scene, path.parent().unwrap()).unwrap();
+    let s = &r.summary.steps[0];
+    let (na, nb, nab) = (s.normal_force[0], s.normal_force[1], s.normal_force[2]);
+    let (ta, tb) = (s.tangential_force[0].abs(), s.tangential_force[1].abs());
+    println!("three bodies: N_A = {na:.6}, N_B = {nb:.6}, N_AB = {nab:.6}, T_A = {ta:.6}, T_B = {tb:.6}, states {:?}", s.states);
+    assert!(r.summary.effects.friction && r.summary.effects.suspended_regularisation);
+    assert!((na + nb - 20.0).abs() < 1e-9, "vertical balance");
+    assert!(
+        (ta + nab - 4.0).abs() < 1e-9,
+        "A: Px = friction on the base + push on B"
+    );
+    assert!((tb - nab).abs() < 1e-9, "B: held by friction on the base");
+    assert!(nab > 0.0, "the gap closed");
+    assert!(s.equilibrium_residual < 1e-10);
+    for (it, recs) in scene.interfaces.iter().zip(&r.pairs[0]) {
+        for p in recs {
+            assert!(
+                p.shear.abs() <= it.mu * p.pressure + 1e-9,
+                "{}: Coulomb bound",
+                it.name
+            );
+        }
+    }
+}
