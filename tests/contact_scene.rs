@@ -144,3 +144,36 @@ fn three_bodies_balance_their_loads() {
         }
     }
 }
+
+#[test]
+fn sandwich_carries_the_load_through_both_interfaces() {
+    // scenes/plate-hole-sandwich.toml (paper Sec. 5.3, dimensions chosen):
+    // the holed plate and the top plate are held only by frictional contact.
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/plate-hole-sandwich.toml"
+    ));
+    let scene = lcrpim::scene::load_scene(path).unwrap();
+    let r = solve_contact_scene(&scene, path.parent().unwrap()).unwrap();
+    let s = &r.summary.steps[0];
+    assert_eq!(
+        r.summary.lcp_rows,
+        3 * (31 + 31),
+        "friction: three rows per pair"
+    );
+    for k in 0..2 {
+        assert!(
+            (s.normal_force[k] - 6.0).abs() < 1e-9,
+            "interface {k}: {}",
+            s.normal_force[k]
+        );
+        assert!(s.tangential_force[k].abs() < 1e-9);
+    }
+    assert!(s.equilibrium_residual < 1e-10);
+    // The hole makes the pressure non-uniform, still compressive everywhere.
+    let upper = &r.pairs[0][1];
+    let (lo, hi) = upper.iter().fold((f64::MAX, 0.0_f64), |(a, b), p| {
+        (a.min(p.pressure), b.max(p.pressure))
+    });
+    assert!(lo > 0.0 && hi > 1.1 && lo < 0.9, "{lo} {hi}");
+}
