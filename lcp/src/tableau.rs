@@ -82,6 +82,10 @@ pub(crate) struct Tableau<'a> {
     binv: DMatrix<f64>,
     values: DVector<f64>,
     basic: Vec<Var>,
+    /// `w_row[k]`: the row of `w_k` when it is basic. Column k of `B^-1`
+    /// is then exactly the unit vector of that row, and products with
+    /// `B^-1` skip it: a pivot costs O(n m), m the number of nonbasic `w`.
+    w_row: Vec<Option<usize>>,
 }
 
 impl<'a> Tableau<'a> {
@@ -94,7 +98,25 @@ impl<'a> Tableau<'a> {
             binv: DMatrix::identity(n, n),
             values: lcp.q().clone(),
             basic: (0..n).map(Var::W).collect(),
+            w_row: (0..n).map(Some).collect(),
         }
+    }
+
+    /// `B^-1 a` for `a` given entrywise, skipping the unit columns.
+    fn times_binv(&self, a: impl Fn(usize) -> f64) -> DVector<f64> {
+        let n = self.dim();
+        let mut out = DVector::zeros(n);
+        for k in 0..n {
+            let ak = a(k);
+            if ak == 0.0 {
+                continue;
+            }
+            match self.w_row[k] {
+                Some(p) => out[p] += ak,
+                None => out.axpy(ak, &self.binv.column(k), 1.0),
+            }
+        }
+        out
     }
 
     pub(crate) fn dim(&self) -> usize {
@@ -120,12 +142,15 @@ impl<'a> Tableau<'a> {
     pub(crate) fn column(&self, var: Var) -> DVector<f64> {
         match var {
             Var::W(i) => self.binv.column(i).into_owned(),
-            Var::Z(j) => -(&self.binv * self.lcp.m().column(j)),
+            Var::Z(j) => {
+                let m = self.lcp.m();
+                -self.times_binv(|k| m[(k, j)])
+            }
             Var::Artificial => {
                 let d = self
                     .cover
                     .expect("the artificial column needs a covering vector");
-                -(&self.binv * d)
+                -self.times_binv(|k| d[k])
             }
         }
     }
@@ -136,28 +161,26 @@ impl<'a> Tableau<'a> {
         let p = col[row];
         let inv_p = 1.0 / p;
         // New pivot row of B^-1 and of the values.
-        for j in 0..n {
-            self.binv[(row, j)] *= inv_p;
-        }
-        self.values[row] *= inv_p;
+        // The pivot row of B^-1 and of the values, divided by the pivot.
+        let pivot_row: Vec<f64> = (0..n).map(|j| self.binv[(row, j)] * inv_p).collect();
+        let value_row = self.values[row] * inv_p;
         // Eliminate the entering column from the other rows, column by
-        // column so that memory is walked in storage order.
-        for j in 0..n {
-            let r = self.binv[(row, j)];
+        // column (storage order, one axpy each, skipping the unit columns
+        // whose pivot-row entry is zero), then restore the pivot row.
+        for (j, &r) in pivot_row.iter().enumerate() {
             if r != 0.0 {
                 let mut c = self.binv.column_mut(j);
-                for i in 0..n {
-                    if i != row {
-                        c[i] -= col[i] * r;
-                    }
-                }
+                c.axpy(-r, col, 1.0);
+                c[row] = r;
             }
         }
-        let vr = self.values[row];
-        for i in 0..n {
-            if i != row {
-                self.values[i] -= col[i] * vr;
-            }
+        self.values.axpy(-value_row, col, 1.0);
+        self.values[row] = value_row;
+        if let Var::W(k) = self.basic[row] {
+            self.w_row[k] = None;
+        }
+        if let Var::W(k) = entering {
+            self.w_row[k] = Some(row);
         }
         self.basic[row] = entering;
     }
@@ -276,7 +299,14 @@ impl<'a> Tableau<'a> {
             }
         }
         match b.lu().try_inverse() {
-            Some(inv) if inv.iter().all(|v| v.is_finite()) => {
+            Some(mut inv) if inv.iter().all(|v| v.is_finite()) => {
+                // The columns of basic w are unit vectors in exact arithmetic.
+                for (k, row) in self.w_row.iter().enumerate() {
+                    if let Some(p) = *row {
+                        inv.column_mut(k).fill(0.0);
+                        inv[(p, k)] = 1.0;
+                    }
+                }
                 self.values = &inv * self.lcp.q();
                 self.binv = inv;
                 true
