@@ -100,24 +100,30 @@ fn suspended_body_with_alpha_sd() {
     // Eq. 4.20: a free body under self-equilibrated tractions; the result
     // must not depend on alpha_sd in 1e-5 .. 1e-10 (up to rigid motion,
     // compared through the strains).
-    let (d, s) = rect(9, 5, 0.2, 3);
-    let m = model("free", d, s, PlaneMode::PlaneStress);
-    let mut f = m.zero_load();
-    m.add_traction(&mut f, "right", &|_, _| [1.0, 0.0]).unwrap();
-    m.add_traction(&mut f, "left", &|_, _| [-1.0, 0.0]).unwrap();
-    let areas: Vec<f64> = m.cells.cells.iter().map(|c| c.area).collect();
-    let mut strains = Vec::new();
-    for alpha_sd in [1e-5, 1e-7, 1e-10] {
-        let mut k = m.stiffness();
-        k.add_suspension(alpha_sd, MAT.E, &areas);
-        let fk = FactorizedStiffness::new(k, vec![false; m.ndof()]).unwrap();
-        let u = fk.solve(&f.f, &vec![0.0; m.ndof()]);
-        strains.push(m.strains_of(&u));
-    }
-    // Uniaxial stress 1: exx = 1/E everywhere.
-    for e in &strains {
-        for x in e {
-            assert!((x[0] - 1.0 / MAT.E).abs() < 1e-4 / MAT.E, "exx {}", x[0]);
+    for (nx, ny) in [(9, 5), (41, 21)] {
+        let (d, s) = rect(nx, ny, 0.2, 3);
+        let m = model("free", d, s, PlaneMode::PlaneStress);
+        let mut f = m.zero_load();
+        m.add_traction(&mut f, "right", &|_, _| [1.0, 0.0]).unwrap();
+        m.add_traction(&mut f, "left", &|_, _| [-1.0, 0.0]).unwrap();
+        let areas: Vec<f64> = m.cells.cells.iter().map(|c| c.area).collect();
+        let mut strains = Vec::new();
+        for alpha_sd in [1e-5, 1e-7, 1e-10] {
+            let mut k = m.stiffness();
+            k.add_suspension(alpha_sd, MAT.E, &areas);
+            let fk = FactorizedStiffness::new(k, vec![false; m.ndof()]).unwrap();
+            let u = fk.solve(&f.f, &vec![0.0; m.ndof()]);
+            strains.push(m.strains_of(&u));
+        }
+        // Uniaxial stress 1: exx = 1/E everywhere.
+        for e in &strains {
+            for x in e {
+                assert!(
+                    (x[0] - 1.0 / MAT.E).abs() < 1e-4 / MAT.E,
+                    "{nx}x{ny}: exx {}",
+                    x[0]
+                );
+            }
         }
     }
 }

@@ -24,6 +24,8 @@ pub struct Stiffness {
     pub row_idx: Vec<usize>,
     /// Values.
     pub values: Vec<f64>,
+    /// Total `alpha_sd` added by [`Stiffness::add_suspension`] (0 if none).
+    pub suspension: f64,
 }
 
 #[allow(non_snake_case)]
@@ -140,6 +142,7 @@ impl Stiffness {
             col_ptr,
             row_idx,
             values,
+            suspension: 0.0,
         }
     }
 
@@ -172,6 +175,7 @@ impl Stiffness {
             );
             self.values[last] += alpha_sd * E * areas[c / 2];
         }
+        self.suspension += alpha_sd;
     }
 
     /// Number of stored (upper) nonzeros.

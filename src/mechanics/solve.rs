@@ -72,6 +72,11 @@ const RIGID_MODE_ULPS: f64 = 64.0;
 /// translation in x (or y), up to round-off, is free to move: report it
 /// instead of relying on the Cholesky to break down on round-off.
 fn check_translations(k: &Stiffness, fixed: &[bool]) -> Result<(), Error> {
+    if k.suspension > 0.0 {
+        // Eq. 4.20 holds the rigid modes, however weakly (alpha_sd down to
+        // 1e-10 is below this test's round-off floor on fine meshes).
+        return Ok(());
+    }
     let abs = Stiffness {
         values: k.values.iter().map(|v| v.abs()).collect(),
         ..k.clone()
