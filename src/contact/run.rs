@@ -354,13 +354,8 @@ pub fn solve_with_alpha(
                 diag[2 * j] = v;
                 diag[2 * j + 1] = v;
             }
-            for col in 0..k.ndof {
-                for p in k.col_ptr[col]..k.col_ptr[col + 1] {
-                    if k.row_idx[p] == col {
-                        k.values[p] += diag[col];
-                    }
-                }
-            }
+            let areas: Vec<f64> = b.model.cells.cells.iter().map(|c| c.area).collect();
+            k.add_suspension(alpha, b.model.material.E, &areas);
         }
         if suspended {
             let D = DVector::from_column_slice(&diag);
