@@ -113,6 +113,19 @@ fn dot_sparse(row: &[(usize, f64)], u: &DVector<f64>) -> f64 {
     row.iter().map(|&(i, v)| v * u[i]).sum()
 }
 
+/// What removes free rigid-body modes exactly (see
+/// [`ContactModel::with_rigid_modes`]).
+struct RigidRemoval {
+    /// The modes, columns over the unknowns.
+    R: DMatrix<f64>,
+    /// `H = S_perp^-1 G R`.
+    H: DMatrix<f64>,
+    /// `Y^-1`, `Y = (G R)^T H`.
+    Yinv: DMatrix<f64>,
+    /// The `z` of the `z (G R)(G R)^T` added to `S_perp`.
+    z: f64,
+}
+
 /// The contact problem with `K` factorised and `K^-1 G^T` computed: fixed
 /// across load steps and debonding iterations.
 pub struct ContactModel {
@@ -126,7 +139,7 @@ pub struct ContactModel {
     condensed: Option<CondensedFlexibility>,
     /// Free rigid-body modes removed exactly: `(R, H = S_perp^-1 G R, Y^-1)`
     /// with `Y = R^T G^T S_perp^-1 G R` (see [`ContactModel::with_rigid_modes`]).
-    rigid: Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, f64)>,
+    rigid: Option<RigidRemoval>,
     /// Seconds spent computing `K^-1 G^T` and `S`.
     pub setup_seconds: f64,
 }
@@ -278,7 +291,12 @@ impl ContactModel {
                     })?
                     .inverse();
                 let S_inv = perp.S_inv() - &H * &Yinv * H.transpose();
-                rigid = Some((R.clone(), H, Yinv, z));
+                rigid = Some(RigidRemoval {
+                    R: R.clone(),
+                    H,
+                    Yinv,
+                    z,
+                });
                 Some(CondensedFlexibility::from_inverse(forms, &S_inv)?)
             }
         };
@@ -532,9 +550,9 @@ impl ContactDriver {
             .model
             .rigid
             .as_ref()
-            .map(|(R, _, _, _)| R.transpose() * &load.force);
+            .map(|rr| rr.R.transpose() * &load.force);
         let f0 = match (&self.model.rigid, &RtF) {
-            (Some((_, H, Yinv, _)), Some(rtf)) => -(H * (Yinv * rtf)),
+            (Some(rr), Some(rtf)) => -(&rr.H * (&rr.Yinv * rtf)),
             _ => DVector::zeros(layout.components()),
         };
         let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
@@ -591,9 +609,10 @@ impl ContactDriver {
         };
 
         let mut u_inc = &KinvF + &self.model.KinvGt * &solve.force;
-        if let (Some((R, H, Yinv, z)), Some(rtf)) = (&self.model.rigid, &RtF) {
-            let c = Yinv * (H.transpose() * (&solve.gap - &cond.free_gap) + rtf) - rtf * *z;
-            u_inc += R * c;
+        if let (Some(rr), Some(rtf)) = (&self.model.rigid, &RtF) {
+            let c =
+                &rr.Yinv * (rr.H.transpose() * (&solve.gap - &cond.free_gap) + rtf) - rtf * rr.z;
+            u_inc += &rr.R * c;
         }
         let d_scale = displacement_scale(&cond.free_gap, &solve.gap);
         let mut t_scale = f64::MIN_POSITIVE;
