@@ -82,6 +82,23 @@ fn a_rigid_body_touching_nothing_builds_no_lcp() {
 }
 
 #[test]
+fn a_suspended_body_with_no_pairs_is_an_error() {
+    // Only ux = 0 on the left edge, a rigid body but no interface: the
+    // y translation is free and nothing holds it. This used to exit Ok with
+    // an equilibrium residual of 0.418.
+    let text = BASE.replace("[[body.bc]]\nedge = \"bottom\"\nuy = 0.0\n", "");
+    assert_ne!(text, BASE);
+    let scene = parse_scene(&text, Path::new("<test>")).unwrap();
+    let e = solve_contact_scene(&scene, Path::new("."))
+        .err()
+        .expect("a suspended body held by nothing must fail")
+        .to_string();
+    assert!(e.contains("body[0] 'block'"), "{e}");
+    assert!(e.contains("translation y"), "{e}");
+    assert!(!e.contains("rotation"), "{e}");
+}
+
+#[test]
 fn run_writes_the_contact_outputs() {
     let dir = std::env::temp_dir().join(format!("lcrpim-contact-{}", std::process::id()));
     let scene = Path::new(concat!(

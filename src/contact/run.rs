@@ -44,6 +44,11 @@ use crate::scene::{build_body, BuiltBody, Scene};
 /// supports fix a node's tangential motion.
 pub const TANGENT_FIXED_TOL: f64 = 1e-12;
 
+/// A run fails when a step's relative equilibrium residual
+/// `||K u - F - C tau|| / ||(F, C tau)||` over the free unknowns exceeds
+/// this: its results would be wrong, so none are written.
+pub const EQUILIBRIUM_RTOL: f64 = 1e-8;
+
 /// Passes of the alpha_sd fixed point at most.
 pub const MAX_SD_PASSES: usize = 8;
 /// The alpha_sd fixed point stops when the displacement increment changes
@@ -140,8 +145,9 @@ pub struct StepSummary {
     pub tangential_force: Vec<f64>,
     /// Pairs per state name.
     pub states: std::collections::BTreeMap<String, usize>,
-    /// Relative equilibrium residual `||K u - F - C tau||` over the free
-    /// unknowns of the deformable bodies, with the unregularised `K`.
+    /// Relative equilibrium residual `||K u - F - C tau|| / ||(F, C tau, E u)||`
+    /// over the free unknowns of the deformable bodies, with the
+    /// unregularised `K`. A run fails when it exceeds [`EQUILIBRIUM_RTOL`].
     pub equilibrium_residual: f64,
 }
 
@@ -301,6 +307,41 @@ fn free_rigid_modes(nodes: &[[f64; 2]], fixed: &[bool]) -> DMatrix<f64> {
     R
 }
 
+/// Names the free rigid-body modes `R` (columns of [`free_rigid_modes`])
+/// for an error message: "translation x", "translation y", "rotation", or
+/// the mix of the three when a mode is not aligned with one of them.
+fn describe_modes(nodes: &[[f64; 2]], R: &DMatrix<f64>) -> String {
+    let n = nodes.len();
+    let c = nodes
+        .iter()
+        .fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
+    let c = [c[0] / n as f64, c[1] / n as f64];
+    let mut names = Vec::new();
+    for k in 0..R.ncols() {
+        // Components along the unit translations and the rotation.
+        let mut a = [0.0; 3];
+        for (j, p) in nodes.iter().enumerate() {
+            let (ux, uy) = (R[(2 * j, k)], R[(2 * j + 1, k)]);
+            a[0] += ux;
+            a[1] += uy;
+            a[2] += -(p[1] - c[1]) * ux + (p[0] - c[0]) * uy;
+        }
+        let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        let labels = ["translation x", "translation y", "rotation"];
+        let main = (0..3).find(|&i| a[i].abs() >= (1.0 - 1e-9) * norm);
+        names.push(match main {
+            Some(i) => labels[i].to_string(),
+            None => format!(
+                "a mix of translation x, translation y and rotation ({:.3}, {:.3}, {:.3})",
+                a[0] / norm,
+                a[1] / norm,
+                a[2] / norm
+            ),
+        });
+    }
+    names.join(", ")
+}
+
 fn body_index(scene: &Scene, name: &str) -> Option<usize> {
     scene.bodies.iter().position(|b| b.name == name)
 }
@@ -411,6 +452,32 @@ pub fn solve_with_alpha(
         ifaces.push(pairs);
     }
     times.pairs = t.elapsed().as_secs_f64();
+
+    // A suspended body must be held by some pair: otherwise nothing fixes
+    // its free modes (and Eq. 4.20 alone would give an alpha_sd-sized answer).
+    for (i, b) in built.iter().enumerate() {
+        if modes[i].ncols() == 0 {
+            continue;
+        }
+        let name = &scene.bodies[i].name;
+        let held: usize = scene
+            .interfaces
+            .iter()
+            .zip(&ifaces)
+            .filter(|(it, _)| &it.body1 == name || &it.body2 == name)
+            .map(|(_, p)| p.len())
+            .sum();
+        if held == 0 {
+            return Err(Error::scene(
+                format!("body[{i}] '{name}'"),
+                format!(
+                    "the supports leave its rigid-body modes free ({}) and no contact pair \
+                     holds it: add a support or an interface",
+                    describe_modes(&b.model.nodes, &modes[i])
+                ),
+            ));
+        }
+    }
 
     let t = Instant::now();
     // A slave node whose tangential motion the supports fix leaves the shear
@@ -630,13 +697,30 @@ pub fn solve_with_alpha(
             let u: Vec<f64> = (0..b.model.ndof()).map(|d| driver.u[o + d]).collect();
             let k0 = b.model.stiffness();
             let ku = k0.mul_vec(&u);
+            let E = b.model.material.E;
             for d in 0..u.len() {
                 if !b.fixed[d] {
                     let f = factor * f_total[o + d];
                     r2 += (ku[d] - f - fc[o + d]).powi(2);
-                    s2 += f * f + fc[o + d].powi(2);
+                    // E u_d: the size of K u (2-D stiffness entries scale
+                    // with E whatever the mesh), so that a step whose loads
+                    // all vanish (a debonded body moved rigidly) is judged
+                    // against its motion, not against round-off.
+                    s2 += f * f + fc[o + d].powi(2) + (E * u[d]).powi(2);
                 }
             }
+        }
+        let equilibrium_residual = if s2 > 0.0 {
+            (r2 / s2).sqrt()
+        } else {
+            r2.sqrt()
+        };
+        if !(equilibrium_residual <= EQUILIBRIUM_RTOL) {
+            return Err(Error::numerical(format!(
+                "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
+                 {EQUILIBRIUM_RTOL:e}; no results are written",
+                k + 1
+            )));
         }
         step_summaries.push(StepSummary {
             step: k + 1,
@@ -646,11 +730,7 @@ pub fn solve_with_alpha(
             normal_force: nf,
             tangential_force: tf,
             states,
-            equilibrium_residual: if s2 > 0.0 {
-                (r2 / s2).sqrt()
-            } else {
-                r2.sqrt()
-            },
+            equilibrium_residual,
         });
         records.push(step_records);
     }

@@ -266,6 +266,11 @@ impl ContactModel {
         tangential_dropped.sort_unstable();
         let mut rigid = None;
         let condensed = match (&rigid_modes, pairs.is_empty()) {
+            (Some(R), true) if R.ncols() > 0 => {
+                return Err(ContactError::Singular(
+                    "free rigid-body modes and no contact pair to hold them".into(),
+                ))
+            }
             (_, true) => None,
             (None, false) => Some(CondensedFlexibility::with_forms(forms, &S)?),
             (Some(R), false) if R.ncols() == 0 => {
