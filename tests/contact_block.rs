@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use lcrpim::contact::run::{solve_with_alpha, ContactResults};
+use lcrpim::contact::run::{solve_with_alpha, solve_with_sd_passes, ContactResults};
 use lcrpim::scene::parse_scene;
 
 const E: f64 = 100.0;
@@ -263,6 +263,24 @@ fn alpha_sd_independence() {
     assert!(a.summary.effects.suspended_regularisation);
     assert!(ab < 1e-6, "1e-5 vs 1e-8 changed tractions by {ab}");
     assert!(ac < 1e-6, "1e-5 vs 1e-10 changed tractions by {ac}");
+    for r in [&a, &b, &c] {
+        assert!(r.summary.steps.iter().all(|s| s.sd_converged));
+    }
+}
+
+#[test]
+fn alpha_sd_fixed_point_that_stops_early_is_an_error() {
+    // The suspended block needs more than one pass at alpha_sd = 1e-5:
+    // capped at one, the run must fail instead of returning the first pass.
+    let text = block_scene(11, 0.2, "mu = 0.3", "solver = \"lemke\"");
+    let scene = parse_scene(&text, Path::new("<test>")).unwrap();
+    let ok = solve_with_sd_passes(&scene, Path::new("."), Some(1e-5), 8).unwrap();
+    assert!(ok.summary.steps[0].sd_passes > 1);
+    let e = solve_with_sd_passes(&scene, Path::new("."), Some(1e-5), 1)
+        .err()
+        .expect("an unconverged fixed point must fail")
+        .to_string();
+    assert!(e.contains("alpha_sd fixed point did not converge"), "{e}");
 }
 
 #[test]

@@ -139,6 +139,10 @@ pub struct StepSummary {
     pub lcp: Option<LcpReport>,
     /// Passes of the alpha_sd fixed point (1 without suspended bodies).
     pub sd_passes: usize,
+    /// Whether the alpha_sd fixed point met [`SD_RTOL`] within
+    /// [`MAX_SD_PASSES`] (true without suspended bodies). A run whose fixed
+    /// point does not converge fails, so a written summary always says true.
+    pub sd_converged: bool,
     /// Total normal contact force `sum L_c tau_n` per interface.
     pub normal_force: Vec<f64>,
     /// Total tangential force `sum L_c tau_s` per interface.
@@ -356,6 +360,17 @@ pub fn solve_with_alpha(
     scene: &Scene,
     base: &Path,
     alpha_override: Option<f64>,
+) -> Result<ContactResults, Error> {
+    solve_with_sd_passes(scene, base, alpha_override, MAX_SD_PASSES)
+}
+
+/// As [`solve_with_alpha`] with the cap on the alpha_sd fixed point's passes
+/// (default [`MAX_SD_PASSES`]); a test lowers it to see the failure.
+pub fn solve_with_sd_passes(
+    scene: &Scene,
+    base: &Path,
+    alpha_override: Option<f64>,
+    max_sd_passes: usize,
 ) -> Result<ContactResults, Error> {
     let mut times = StageTimes::default();
     let t = Instant::now();
@@ -581,6 +596,7 @@ pub fn solve_with_alpha(
         let mut extra = DVector::<f64>::zeros(ndof);
         let mut passes = 0;
         let mut last_u: Option<DVector<f64>> = None;
+        let mut sd_converged = true;
         let report = loop {
             passes += 1;
             let mut force = DVector::zeros(ndof);
@@ -630,7 +646,11 @@ pub fn solve_with_alpha(
                 (&r.u_increment - lu).amax()
                     <= SD_RTOL * r.u_increment.amax().max(f64::MIN_POSITIVE)
             });
-            if done || passes >= MAX_SD_PASSES {
+            if done {
+                break r;
+            }
+            if passes >= max_sd_passes {
+                sd_converged = false;
                 break r;
             }
             // Spring forces of the elastic part only: the free rigid-body
@@ -649,6 +669,13 @@ pub fn solve_with_alpha(
             last_u = Some(r.u_increment.clone());
             driver.restore(start.clone());
         };
+        if !sd_converged {
+            return Err(Error::numerical(format!(
+                "step {}: the alpha_sd fixed point did not converge to {SD_RTOL:e} in \
+                 {max_sd_passes} passes (alpha_sd = {alpha:e}; a smaller alpha_sd converges faster)",
+                k + 1
+            )));
+        }
         if let Some(l) = &report.lcp {
             lcp_seconds += l.seconds;
         }
@@ -727,6 +754,7 @@ pub fn solve_with_alpha(
             factor: *factor,
             lcp: report.lcp.clone(),
             sd_passes: passes,
+            sd_converged,
             normal_force: nf,
             tangential_force: tf,
             states,
