@@ -10,6 +10,7 @@
 pub mod condense;
 pub mod law;
 pub mod pairs;
+pub mod profile;
 pub mod run;
 pub mod solver;
 pub mod step;

@@ -1,0 +1,50 @@
+//! Reading a contact-pressure profile: the Hertz half-width and peak.
+//!
+//! The half-width `a` and peak pressure `p0` of a line contact are taken
+//! from a least-squares fit of the Hertz ellipse `p^2 = p0^2 (1 - x^2/a^2)`,
+//! which is linear in `x^2`, to the closed pairs, leaving out the last
+//! closed one, whose tributary straddles the edge of the contact zone.
+
+/// The fitted Hertz profile of a pressure distribution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzFit {
+    /// Peak pressure: the fit's value at `x = 0`.
+    pub p0: f64,
+    /// Half-width: where the fitted ellipse reaches zero.
+    pub a: f64,
+    /// The largest pair pressure.
+    pub max_pressure: f64,
+    /// Closed pairs given.
+    pub closed: usize,
+}
+
+/// Fits `(x, p)` of the closed pairs, ordered by `x` from the centre.
+/// Needs at least three closed pairs; returns NaN fields otherwise.
+pub fn fit_hertz(closed: &[(f64, f64)]) -> HertzFit {
+    let max_pressure = closed.iter().map(|p| p.1).fold(0.0, f64::max);
+    if closed.len() < 3 {
+        let nan = f64::NAN;
+        return HertzFit {
+            p0: nan,
+            a: nan,
+            max_pressure,
+            closed: closed.len(),
+        };
+    }
+    let used = &closed[..closed.len() - 1];
+    let n = used.len() as f64;
+    let xs: Vec<f64> = used.iter().map(|p| p.0 * p.0).collect();
+    let ys: Vec<f64> = used.iter().map(|p| p.1 * p.1).collect();
+    let mx = xs.iter().sum::<f64>() / n;
+    let my = ys.iter().sum::<f64>() / n;
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    let slope = sxy / sxx;
+    let intercept = my - slope * mx;
+    HertzFit {
+        p0: intercept.sqrt(),
+        a: (-intercept / slope).sqrt(),
+        max_pressure,
+        closed: closed.len(),
+    }
+}
