@@ -20,8 +20,15 @@ use lcrpim::scene::parse_scene;
 /// CalculiX fine run for F = 1.0 MN/m (shared/reference/ccx).
 const P0_CCX: f64 = 2.610;
 const A_CCX: f64 = 0.2426;
-const DENSITIES: [(usize, usize); 6] =
-    [(12, 19), (16, 25), (24, 37), (32, 51), (48, 75), (64, 101)];
+const DENSITIES: [(usize, usize); 7] = [
+    (12, 19),
+    (16, 25),
+    (24, 37),
+    (32, 51),
+    (48, 75),
+    (64, 101),
+    (96, 151),
+];
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
