@@ -2,28 +2,38 @@
 //! another (paper Sec. 3.2, Eq. 3.13).
 //!
 //! The slave side is the deformable side (the finer one when both are
-//! deformable); each slave node on the edge gives one pair. Its tributary
+//! deformable: the smaller mean node spacing on the edge, the shorter edge
+//! on ties); each slave node on the edge gives one pair. Its tributary
 //! segment `T_k` is the part of its clipped Voronoi cell's boundary lying on
 //! the contact edge, integrated with the same three-point rule (weights
 //! `L/4 (1, 2, 1)`) as the smoothed strains and the traction loads. With the
-//! points `x_p` and weights `w_p` of that segment, `L_c = sum w_p`, and the
-//! pair's gap operator is
+//! points `x_p` and weights `w_p` of that segment that project onto the
+//! master edge, `L_c = sum w_p`, and the pair's gap operator is
 //!
 //! ```text
-//! G_k = (1 / L_c) Theta [ -sum_m |I_m ∩ T_k| N^(b1)(x_m),  sum_p w_p N^(b2)(x_p) ]
+//! G_k = (1 / L_c) Theta [ -sum_m pi_km N^(b1)(x_m),  sum_p w_p N^(b2)(x_p) ]
+//! pi_km = sum_p w_p |I_m ∩ J_p| / sum_m' |I_m' ∩ J_p|
 //! ```
 //!
 //! (slave = body 2 here). The master side is integrated mortar-style: each
 //! of the master's own cell-edge points `x_m` stands for an interval `I_m`
-//! of the edge as long as its weight, and the pair takes the part of it that
-//! its tributary (projected onto the master) covers. The shares of a master
-//! point add up to its weight, those of a pair to `L_c`. So `C = G^T L_c`
-//! applies to each body exactly its own three-point rule of a traction that
-//! is constant per tributary: a uniform pressure is reproduced exactly, with
-//! matching and non-matching nodes (node-to-node and node-to-projected-point
-//! contact), and `M` is symmetric for `mu = 0`. A rigid master contributes
-//! nothing. The pair's reference point is the tributary centroid, where the
-//! mean of a linear field equals its value.
+//! of the edge as long as its weight; each slave point `x_p` stands for its
+//! piece of the slave cell edge (as long as `w_p`), `J_p` is that piece
+//! projected onto the master, and `x_p` hands its weight `w_p` to the master
+//! points in proportion to the overlaps. So `sum_m pi_km = L_c` exactly:
+//! both sides of every row are partitions of unity and a rigid translation
+//! of both bodies leaves every gap unchanged, also where the tributary
+//! hangs over the master's end and on curved edges. Where the edges
+//! coincide (`|J_p| = w_p`) the shares of a master point add up to its
+//! weight, so `C = G^T L_c` applies to each body exactly its own three-point
+//! rule of a traction that is constant per tributary: a uniform pressure is
+//! reproduced exactly, with matching and non-matching nodes, and `M` is
+//! symmetric for `mu = 0`. (With non-matching nodes the share-weighted mean
+//! of the `x_m` is not the tributary's centroid, so a rigid rotation `theta`
+//! changes a gap by `O(theta h)`.) A rigid master contributes nothing. Arc
+//! length along an edge follows the edge's segments by connectivity, modulo
+//! the perimeter for a closed loop. The pair's reference point is the
+//! tributary centroid, where the mean of a linear field equals its value.
 //!
 //! The normal `n` points from body 1 into body 2 of the interface (it is the
 //! master edge's outward normal, flipped when the master is body 2); a rigid
@@ -161,25 +171,131 @@ fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Point, P
     Some((k as u32, tc, sg.at(tc), sg.outward_normal()))
 }
 
-/// Arc length at the start of every segment of `edge`, in domain order.
-fn arc_chain(domain: &Domain, edge: usize) -> Vec<(u32, f64, f64)> {
-    let mut s0 = 0.0;
-    let mut out = Vec::new();
+/// The closest point of the named edge to `x`, clamped to the edge's ends:
+/// (segment, t).
+fn project_clamped(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64)> {
+    let mut best: Option<(f64, u32, f64)> = None;
     for (k, sg) in domain.segments().iter().enumerate() {
-        if sg.edge == edge {
-            out.push((k as u32, s0, sg.length()));
-            s0 += sg.length();
+        if sg.edge != edge {
+            continue;
+        }
+        let tc = sg.project(x).0.clamp(0.0, 1.0);
+        let d = crate::geometry::body::dist(x, sg.at(tc));
+        if best.is_none_or(|b| d < b.0) {
+            best = Some((d, k as u32, tc));
         }
     }
-    out
+    best.map(|b| (b.1, b.2))
 }
 
-/// Arc length along the edge at parameter `t` of segment `seg`.
-fn arc_at(chain: &[(u32, f64, f64)], seg: u32, t: f64) -> f64 {
-    chain
-        .iter()
-        .find(|c| c.0 == seg)
-        .map_or(f64::NAN, |c| c.1 + t * c.2)
+/// Arc length along an edge. The edge's segments are ordered by
+/// connectivity (segment `j` follows `i` when `j.a == i.b`), not by their
+/// place in the domain, so an edge that spans the start of its boundary
+/// loop is still one chain; an edge that is a whole closed loop (a hole, a
+/// full disk) is cut once and measured modulo its perimeter.
+struct ArcMap {
+    /// (segment index, arc length at its start, its length).
+    segs: Vec<(u32, f64, f64)>,
+    /// The perimeter when the edge is a closed loop.
+    perimeter: Option<f64>,
+    /// The edge's total length.
+    total: f64,
+}
+
+impl ArcMap {
+    fn new(domain: &Domain, edge: usize) -> Self {
+        let all = domain.segments();
+        let mine: Vec<usize> = (0..all.len()).filter(|&k| all[k].edge == edge).collect();
+        let total: f64 = mine.iter().map(|&k| all[k].length()).sum();
+        let tol = 1e-12 * total.max(f64::MIN_POSITIVE);
+        let same = |p: Point, q: Point| crate::geometry::body::dist(p, q) <= tol;
+        let mut used = vec![false; mine.len()];
+        let mut segs = Vec::with_capacity(mine.len());
+        let mut s0 = 0.0;
+        let mut closed = false;
+        loop {
+            // A chain starts where no other segment of the edge ends; when
+            // only closed loops are left, cut the first one anywhere.
+            let open_start = (0..mine.len()).filter(|&i| !used[i]).find(|&i| {
+                !(0..mine.len()).any(|j| j != i && !used[j] && same(all[mine[j]].b, all[mine[i]].a))
+            });
+            let start = match open_start {
+                Some(i) => i,
+                None => match (0..mine.len()).find(|&i| !used[i]) {
+                    Some(i) => {
+                        closed = true;
+                        i
+                    }
+                    None => break,
+                },
+            };
+            let mut i = start;
+            loop {
+                used[i] = true;
+                let sg = &all[mine[i]];
+                segs.push((mine[i] as u32, s0, sg.length()));
+                s0 += sg.length();
+                match (0..mine.len()).find(|&j| !used[j] && same(all[mine[j]].a, sg.b)) {
+                    Some(j) => i = j,
+                    None => break,
+                }
+            }
+        }
+        // One closed loop and nothing else: arc lengths are modulo it.
+        let perimeter = (closed && segs.len() == mine.len() && {
+            let first = &all[segs[0].0 as usize];
+            let last = &all[segs[segs.len() - 1].0 as usize];
+            same(first.a, last.b)
+        })
+        .then_some(total);
+        ArcMap {
+            segs,
+            perimeter,
+            total,
+        }
+    }
+
+    /// Arc length at parameter `t` of segment `seg`.
+    fn at(&self, seg: u32, t: f64) -> f64 {
+        self.segs
+            .iter()
+            .find(|c| c.0 == seg)
+            .map_or(f64::NAN, |c| c.1 + t * c.2)
+    }
+
+    /// Arc length of the closest point of the edge to `x`.
+    fn of_point(&self, domain: &Domain, edge: usize, x: Point) -> f64 {
+        project_clamped(domain, edge, x).map_or(f64::NAN, |(k, t)| self.at(k, t))
+    }
+
+    /// The signed arc from `a` to `b` (the short way round a closed loop).
+    fn delta(&self, a: f64, b: f64) -> f64 {
+        let d = b - a;
+        match self.perimeter {
+            Some(p) => d - p * (d / p).round(),
+            None => d,
+        }
+    }
+
+    /// An interval `(lo, length)` from `a` along the signed arc `d`.
+    fn interval(&self, a: f64, d: f64) -> (f64, f64) {
+        let lo = if d >= 0.0 { a } else { a + d };
+        let lo = match self.perimeter {
+            Some(p) => lo.rem_euclid(p),
+            None => lo,
+        };
+        (lo, d.abs())
+    }
+
+    /// The length of the intersection of two intervals.
+    fn overlap(&self, i: (f64, f64), j: (f64, f64)) -> f64 {
+        let lin =
+            |a: (f64, f64), b: (f64, f64)| ((a.0 + a.1).min(b.0 + b.1) - a.0.max(b.0)).max(0.0);
+        match self.perimeter {
+            Some(p) => [-p, 0.0, p].iter().map(|&sh| lin((i.0 + sh, i.1), j)).sum(),
+            None => lin(i, j),
+        }
+    }
 }
 
 fn add_shape(
@@ -229,18 +345,41 @@ pub fn build_pairs(
             .ok_or_else(|| Error::geometry(format!("interface: no edge '{name}'")))
     };
     let (e1, e2) = (edge_id(&side1, edge1)?, edge_id(&side2, edge2)?);
-    let count = |s: &Side<'_>, e: &str| match s {
-        Side::Deformable { body, .. } => body.nodes_on_edge(e).map(|v| v.len()).unwrap_or(0),
-        Side::Rigid { .. } => 0,
+    // The slave is the finer deformable side: the smaller mean node spacing
+    // on the edge (edge length over node intervals), the shorter edge on
+    // ties, body 2 on ties of both. A rigid side (or an edge without nodes)
+    // is never the slave.
+    let measure = |s: &Side<'_>, e: usize, name: &str| -> (f64, f64) {
+        let arc = ArcMap::new(s.domain(), e);
+        let n = match s {
+            Side::Deformable { body, .. } => body.nodes_on_edge(name).map(|v| v.len()).unwrap_or(0),
+            Side::Rigid { .. } => 0,
+        };
+        let intervals = if arc.perimeter.is_some() {
+            n
+        } else {
+            n.saturating_sub(1)
+        };
+        let spacing = match n {
+            0 => f64::INFINITY,
+            _ => arc.total / intervals.max(1) as f64,
+        };
+        (spacing, arc.total)
     };
-    let (n1, n2) = (count(&side1, edge1), count(&side2, edge2));
-    if n1 == 0 && n2 == 0 {
+    let ((h1, l1), (h2, l2)) = (measure(&side1, e1, edge1), measure(&side2, e2, edge2));
+    if h1.is_infinite() && h2.is_infinite() {
         return Err(Error::geometry(
             "interface between two rigid edges (or edges without nodes)",
         ));
     }
-    // The slave is the deformable side with more nodes on the edge (body 2 on ties).
-    let slave_is_body2 = n2 >= n1;
+    let rtol = 1e-9;
+    let slave_is_body2 = if h2 < h1 * (1.0 - rtol) {
+        true
+    } else if h1 < h2 * (1.0 - rtol) {
+        false
+    } else {
+        l2 <= l1 * (1.0 + rtol)
+    };
     let (slave, se, master, me) = if slave_is_body2 {
         (side2, e2, side1, e1)
     } else {
@@ -257,26 +396,21 @@ pub fn build_pairs(
     let sign = if slave_is_body2 { 1.0 } else { -1.0 };
     // A deformable master's cell-edge points on the edge with their
     // intervals in arc length along the edge.
-    let master_points: Option<Vec<(f64, f64, u32)>> = match master {
+    let arc = ArcMap::new(master.domain(), me);
+    let master_points: Option<Vec<((f64, f64), u32)>> = match master {
         Side::Deformable { body: mb, .. } => {
-            let chain = arc_chain(&mb.domain, me);
             let mut v = Vec::new();
             for (_, t) in tributaries(mb, me) {
                 for tri in t.points.chunks(3) {
-                    let ends: Vec<f64> = [tri[0].0, tri[2].0]
-                        .iter()
-                        .map(|&x| {
-                            project(&mb.domain, me, x)
-                                .map_or(f64::NAN, |p| arc_at(&chain, p.0, p.1))
-                        })
-                        .collect();
-                    let (a, b) = (ends[0], ends[1]);
-                    let q = 0.25 * (b - a);
-                    for (k, (s0, s1)) in [(a, a + q), (a + q, b - q), (b - q, b)]
+                    let a = arc.of_point(&mb.domain, me, tri[0].0);
+                    let d = arc.delta(a, arc.of_point(&mb.domain, me, tri[2].0));
+                    // Point k of the cell edge stands for the piece
+                    // [f0, f1] of it, as long as its weight (1, 2, 1 over 4).
+                    for (k, (f0, f1)) in [(0.0, 0.25), (0.25, 0.75), (0.75, 1.0)]
                         .into_iter()
                         .enumerate()
                     {
-                        v.push((s0.min(s1), s0.max(s1), tri[k].2));
+                        v.push((arc.interval(a + f0 * d, (f1 - f0) * d), tri[k].2));
                     }
                 }
             }
@@ -328,32 +462,59 @@ pub fn build_pairs(
         ) = (master, &master_points)
         {
             // Mortar-type master side: each master cell-edge point m stands
-            // for an interval I_m of the edge (length = its weight); the pair
-            // takes |I_m ∩ T_k| of it, T_k the pair's tributary projected
-            // onto the master. The shares of a point add up to its weight,
-            // so the master sees exactly its own three-point rule, and the
-            // shares of a pair add up to L_c.
-            let chain = arc_chain(master.domain(), me);
-            let mut tk: Vec<(f64, f64)> = Vec::new();
+            // for an interval I_m of the edge (length = its weight). Each
+            // slave point p that projects onto the master stands for its
+            // own piece of the slave cell edge (weight w_p); that piece,
+            // projected onto the master, is J_p, and p hands its weight to
+            // the master points in proportion to |I_m ∩ J_p|. So every
+            // slave point that counts in L_c has a master counterpart, the
+            // master shares of a pair add up to L_c exactly (a rigid
+            // translation of both bodies leaves the gap unchanged, on
+            // curved edges too), and where the two edges coincide (J_p has
+            // length w_p) the shares of a master point add up to its weight:
+            // the master sees its own three-point rule.
+            let md: &Domain = &mb.domain;
+            let mut share = vec![0.0; mi.len()];
             for tri in trib.points.chunks(3) {
                 let (xa, xb) = (tri[0].0, tri[2].0);
-                if let (Some(pa), Some(pb)) = (
-                    project(master.domain(), me, xa),
-                    project(master.domain(), me, xb),
-                ) {
-                    let (a, b) = (arc_at(&chain, pa.0, pa.1), arc_at(&chain, pb.0, pb.1));
-                    tk.push((a.min(b), a.max(b)));
+                let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+                for (k, (f0, f1)) in [(0.0, 0.25), (0.25, 0.75), (0.75, 1.0)]
+                    .into_iter()
+                    .enumerate()
+                {
+                    let (x, w, _) = tri[k];
+                    if project(md, me, x).is_none() {
+                        continue;
+                    }
+                    let a = arc.of_point(md, me, along(f0));
+                    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
+                    let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
+                    let osum: f64 = o.iter().sum();
+                    if osum > 1e-12 * w {
+                        for (sh, om) in share.iter_mut().zip(&o) {
+                            *sh += w * om / osum;
+                        }
+                    } else {
+                        // J_p has no length (it hangs over the master's
+                        // end): the master point whose interval is nearest
+                        // the projection of x takes all of w.
+                        let sx = arc.of_point(md, me, x);
+                        let dist = |im: (f64, f64)| {
+                            (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0)
+                        };
+                        if let Some(m) =
+                            (0..mi.len()).min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
+                        {
+                            share[m] += w;
+                        }
+                    }
                 }
             }
-            for &(lo, hi, pid) in mi {
-                let o: f64 = tk
-                    .iter()
-                    .map(|&(a, b)| (hi.min(b) - lo.max(a)).max(0.0))
-                    .sum();
-                if o > 0.0 {
+            for (&(_, pid), &sh) in mi.iter().zip(&share) {
+                if sh > 0.0 {
                     let vm = &mb.strains.point_values[pid as usize];
-                    add_shape(&mut normal, mo, vm, n, -sign * o / length);
-                    add_shape(&mut tangential, mo, vm, s, -sign * o / length);
+                    add_shape(&mut normal, mo, vm, n, -sign * sh / length);
+                    add_shape(&mut tangential, mo, vm, s, -sign * sh / length);
                 }
             }
         }
