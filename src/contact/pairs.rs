@@ -548,3 +548,44 @@ pub fn build_pairs(
     });
     Ok(pairs)
 }
+
+#[cfg(test)]
+mod arc_tests {
+    use super::*;
+    use crate::geometry::Loop;
+
+    fn square(edges: Vec<usize>, names: &[&str]) -> Domain {
+        Domain::new(
+            vec![Loop {
+                points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+                edge_of_segment: edges,
+            }],
+            names.iter().map(|s| s.to_string()).collect(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn an_edge_spanning_the_loop_start_is_one_chain() {
+        // Edge 0 = segment 3 ((0,1) -> (0,0)) followed by segment 0.
+        let d = square(vec![0, 1, 1, 0], &["a", "b"]);
+        let m = ArcMap::new(&d, 0);
+        assert!(m.perimeter.is_none());
+        assert!((m.at(3, 0.5) - 0.5).abs() < 1e-15);
+        assert!((m.at(0, 0.5) - 1.5).abs() < 1e-15);
+        assert!((m.of_point(&d, 0, [0.25, -0.1]) - 1.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_closed_edge_is_measured_modulo_its_perimeter() {
+        let d = square(vec![0, 0, 0, 0], &["all"]);
+        let m = ArcMap::new(&d, 0);
+        assert_eq!(m.perimeter, Some(4.0));
+        assert!((m.delta(3.9, 0.1) - 0.2).abs() < 1e-12);
+        let i = m.interval(3.9, 0.2);
+        assert!((i.0 - 3.9).abs() < 1e-12 && (i.1 - 0.2).abs() < 1e-12);
+        assert!((m.overlap(i, (0.0, 0.05)) - 0.05).abs() < 1e-12);
+        assert!((m.overlap(i, (3.8, 0.15)) - 0.05).abs() < 1e-12);
+        assert!((m.overlap(m.interval(0.1, -0.2), i) - 0.2).abs() < 1e-12);
+    }
+}
