@@ -425,9 +425,23 @@ pub struct LcpReport {
     pub symmetric: bool,
     /// Seconds in the LCP solver(s).
     pub seconds: f64,
-    /// For a cross-check: the other solver and the largest traction
-    /// difference relative to the largest traction.
-    pub cross_check: Option<(String, f64)>,
+    /// The QP (or other) cross-check of the final LCP, when asked for and
+    /// `M` is symmetric.
+    pub cross_check: Option<CrossCheck>,
+}
+
+/// A second solver's answer to the final LCP of a step. Its failure is
+/// recorded here and does not fail the step: the step's own solver already
+/// gave an accepted answer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrossCheck {
+    /// The other solver's name.
+    pub solver: String,
+    /// The largest traction difference relative to the largest traction;
+    /// `None` when the other solver failed.
+    pub difference: Option<f64>,
+    /// Why the other solver failed, if it did.
+    pub error: Option<String>,
 }
 
 /// The results of a step.
@@ -603,12 +617,19 @@ impl ContactDriver {
 
         let cross = match cross_check {
             Some(other) if cond.symmetric => {
-                let o = condense::solve(cflex, &inputs, &cond, other)?;
                 let scale = solve.tau.amax().max(f64::MIN_POSITIVE);
-                Some((
-                    o.solution.solver.clone(),
-                    (&o.tau - &solve.tau).amax() / scale,
-                ))
+                Some(match condense::solve(cflex, &inputs, &cond, other) {
+                    Ok(o) => CrossCheck {
+                        solver: o.solution.solver.clone(),
+                        difference: Some((&o.tau - &solve.tau).amax() / scale),
+                        error: None,
+                    },
+                    Err(e) => CrossCheck {
+                        solver: other.name().to_string(),
+                        difference: None,
+                        error: Some(e.to_string()),
+                    },
+                })
             }
             _ => None,
         };

@@ -416,8 +416,10 @@ fn lemke_dantzig_and_qp_agree_on_frictionless_contact() {
             .step(&load(&f), s.as_ref(), Some(&QpSolver::default()))
             .unwrap();
         let lcp = r.lcp.as_ref().unwrap();
-        let (name, diff) = lcp.cross_check.clone().expect("symmetric: cross-checked");
-        assert_eq!(name, "qp");
+        let c = lcp.cross_check.clone().expect("symmetric: cross-checked");
+        assert_eq!(c.solver, "qp");
+        assert_eq!(c.error, None);
+        let diff = c.difference.unwrap();
         assert!(
             diff < 1e-8,
             "{}: QP cross-check differs by {diff}",
@@ -593,4 +595,28 @@ fn suspended_body_held_only_by_contact() {
             assert!((r.pairs[0].pressure + r.pairs[1].pressure + f[0] + f[1]).abs() < 1e-12);
         }
     }
+}
+
+#[test]
+fn a_failing_cross_check_is_recorded_not_fatal() {
+    // The step's own solver succeeds; the cross-checker (Lemke allowed one
+    // pivot) fails. The step must still return its answer, with the
+    // failure in the report. This used to abort the solved step.
+    let f = [-1.0, -0.5, 2.0];
+    let broken = Lemke::new(lcp::LemkeSettings {
+        max_pivots: Some(1),
+        ..Default::default()
+    });
+    let mut d = chain(InterfaceLaw::frictionless(), 0.7, 1.3);
+    let r = d
+        .step(&load(&f), &Lemke::default(), Some(&broken))
+        .expect("the step's own solve succeeded");
+    let c = r
+        .lcp
+        .unwrap()
+        .cross_check
+        .expect("symmetric: cross-checked");
+    assert_eq!(c.solver, "lemke");
+    assert_eq!(c.difference, None);
+    assert!(c.error.as_deref().unwrap().contains("max_pivots"), "{c:?}");
 }
