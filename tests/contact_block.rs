@@ -228,15 +228,14 @@ fn solvers_agree_on_the_block() {
         Path::new("<test>"),
     )
     .unwrap();
-    match solve_with_alpha(&scene, Path::new("."), None) {
-        Ok(dan) => {
-            for (a, b) in trac(&dan).iter().zip(trac(&lem)) {
-                assert!((a.0 - b.0).abs() <= 1e-8 * b.0.abs().max(1.0));
-                assert!((a.1 - b.1).abs() <= 1e-8 * b.0.abs().max(1.0));
-            }
-            println!("frictional block: Dantzig and Lemke agree");
-        }
-        Err(e) => println!("frictional block: Dantzig does not apply here: {e}"),
+    // Dantzig does solve this one (its M is nonsymmetric but it applies):
+    // a failure here is a regression, not "does not apply".
+    let dan = solve_with_alpha(&scene, Path::new("."), None)
+        .expect("Dantzig solves the frictional block");
+    assert_eq!(dan.summary.steps[0].lcp.as_ref().unwrap().solver, "dantzig");
+    for (a, b) in trac(&dan).iter().zip(trac(&lem)) {
+        assert!((a.0 - b.0).abs() <= 1e-8 * b.0.abs().max(1.0));
+        assert!((a.1 - b.1).abs() <= 1e-8 * b.0.abs().max(1.0));
     }
 }
 
