@@ -113,8 +113,42 @@ fn suspended_body_with_alpha_sd() {
             k.add_suspension(alpha_sd, MAT.E, &areas);
             let fk = FactorizedStiffness::new(k, vec![false; m.ndof()]).unwrap();
             let u = fk.solve(&f.f, &vec![0.0; m.ndof()]);
-            strains.push(m.strains_of(&u));
+            // The fixed point K_sd u = f + D u (D = alpha_sd E A_j per node)
+            // removes the O(alpha_sd) softening: for a balanced f, R^T D u =
+            // R^T f = 0, so D u is balanced too and each pass gains a
+            // factor alpha_sd.
+            let mut v = u.clone();
+            for _ in 0..3 {
+                let rhs: Vec<f64> = (0..m.ndof())
+                    .map(|d| f.f[d] + alpha_sd * MAT.E * areas[d / 2] * v[d])
+                    .collect();
+                v = fk.solve(&rhs, &vec![0.0; m.ndof()]);
+            }
+            strains.push((m.strains_of(&u), m.strains_of(&v)));
         }
+        // Largest strain difference relative to exx = 1/E.
+        let diff = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+            a.iter()
+                .zip(b)
+                .flat_map(|(x, y)| (0..3).map(move |c| (x[c] - y[c]).abs()))
+                .fold(0.0, f64::max)
+                * MAT.E
+        };
+        // The plain Eq. 4.20 solve softens by O(alpha_sd): 5.2e-6 measured
+        // between 1e-5 and 1e-10, about 5e-8 between 1e-7 and 1e-10.
+        let raw_5 = diff(&strains[0].0, &strains[2].0);
+        let raw_7 = diff(&strains[1].0, &strains[2].0);
+        assert!(raw_5 < 1e-5, "{nx}x{ny}: raw 1e-5 vs 1e-10: {raw_5:e}");
+        assert!(raw_7 < 1e-6, "{nx}x{ny}: raw 1e-7 vs 1e-10: {raw_7:e}");
+        // With the fixed point the alphas agree to round-off.
+        for k in 0..2 {
+            let d = diff(&strains[k].1, &strains[2].1);
+            assert!(
+                d < 1e-8,
+                "{nx}x{ny}: fixed point, alpha {k} vs 1e-10: {d:e}"
+            );
+        }
+        let strains: Vec<_> = strains.into_iter().map(|s| s.0).collect();
         // Uniaxial stress 1: exx = 1/E everywhere.
         for e in &strains {
             for x in e {
