@@ -231,7 +231,9 @@ pub fn classify(
     let gap_tol = STATE_REL_TOL * d_scale;
     let t_tol = STATE_REL_TOL * t_scale;
     if gap_n > gap_tol {
-        return if debonded || law.has_adhesion() {
+        // Only a pair that was bonded and let go is `debonded`; one that
+        // never closed is plain `open`, adhesive interface or not.
+        return if debonded {
             PairState::Debonded
         } else {
             PairState::Open
@@ -339,7 +341,7 @@ mod tests {
         // (law, debonded, tau_n, tau_s, gap_n, expected): what branch.
         let cases = [
             (fric, false, 0.0, 0.0, 1e-3, PairState::Open), // open, no adhesion
-            (adh, false, 0.0, 0.0, 1e-3, PairState::Debonded), // opens: loses adhesion
+            (adh, false, 0.0, 0.0, 1e-3, PairState::Open),  // open, never bonded
             (adh, true, 0.0, 0.0, 1e-3, PairState::Debonded), // stays debonded
             (adh, false, -0.1, 0.0, 0.0, PairState::Bonded), // held by a_n
             (fric, false, 1.0, 0.2, 0.0, PairState::Stick), // |tau_s| < mu p

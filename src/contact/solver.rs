@@ -20,7 +20,8 @@ impl LcpSolver for AutoSolver {
     }
 }
 
-/// A solver by its scene name: `auto`, `lemke`, `dantzig` or `qp`.
+/// A solver by its scene name: `auto`, `lemke`, `dantzig`, `qp` or
+/// `enumerate` (brute force, at most `lcp::MAX_ENUMERATION_DIM` rows).
 pub fn solver_by_name(name: &str) -> Result<Box<dyn LcpSolver>, LcpError> {
     match name {
         "auto" => Ok(Box::new(AutoSolver::default())),

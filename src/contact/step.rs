@@ -574,6 +574,11 @@ impl ContactDriver {
             (Some(rr), Some(rtf)) => -(&rr.H * (&rr.Yinv * rtf)),
             _ => DVector::zeros(layout.components()),
         };
+        // Adhesion off in the LCP: the pairs debonded for good, and those
+        // that open in this step. An open pair must lose its adhesion in the
+        // solve whether or not it was ever bonded (otherwise it would carry
+        // a tension a_n or a shear a_s across its gap); only a pair that was
+        // closed when the step began is then reported as debonded.
         let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
         let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
         let mut pivots = 0;
@@ -641,6 +646,13 @@ impl ContactDriver {
             u_inc += &rr.R * c;
         }
         let d_scale = displacement_scale(&cond.free_gap, &solve.gap);
+        // Debonded for good: already so, or closed (bonded) at the step's
+        // start and open now. A pair open throughout was never bonded.
+        for (p, deb) in debonded.iter_mut().enumerate() {
+            let old = &self.results[p];
+            let closed_before = old.gap <= STATE_REL_TOL * d_scale;
+            *deb = old.debonded || (*deb && closed_before);
+        }
         let mut t_scale = f64::MIN_POSITIVE;
         let mut new_results = Vec::with_capacity(np);
         for (p, pr) in self.model.pairs.iter().enumerate() {

@@ -620,3 +620,52 @@ fn a_failing_cross_check_is_recorded_not_fatal() {
     assert_eq!(c.difference, None);
     assert!(c.error.as_deref().unwrap().contains("max_pivots"), "{c:?}");
 }
+
+#[test]
+fn a_pair_open_from_the_start_is_open_not_debonded() {
+    // Adhesive law, initial gap 0.1: a pull keeps it open; it was never
+    // bonded, so it is `open` (it used to be marked `debonded` after its
+    // first solve). Pushed shut it bonds, and pulled open again it debonds.
+    let law = InterfaceLaw {
+        mu: 0.0,
+        a_n: 0.5,
+        a_s: 0.0,
+    };
+    let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
+    let pair = PairRows {
+        law,
+        length: 1.0,
+        gap0: 0.1,
+        normal: vec![(1, 1.0)],
+        tangential: vec![(0, -1.0)],
+        tangential_fixed: false,
+    };
+    for s in solvers() {
+        let model = ContactModel::new(
+            Box::new(DenseFlexibility::new(K.clone()).unwrap()),
+            vec![pair.clone()],
+        )
+        .unwrap();
+        let mut d = ContactDriver::new(model);
+        // (incremental F_y, pressure, gap, state, debonded)
+        let steps = [
+            (0.25, 0.0, 0.15, PairState::Open, false), // pulled further open
+            (0.0, 0.0, 0.15, PairState::Open, false),  // nothing: still open
+            (-1.75, 1.0, 0.0, PairState::Slip, false), // pushed shut
+            (1.3, -0.3, 0.0, PairState::Bonded, false), // small pull: held by a_n
+            (0.5, 0.0, 0.16, PairState::Debonded, true), // 0.8 > a_n: lets go
+        ];
+        for (k, (fy, pressure, gap, state, deb)) in steps.into_iter().enumerate() {
+            let r = d.step(&load(&[0.0, fy]), s.as_ref(), None).unwrap();
+            let p = r.pairs[0];
+            assert!(
+                close(p.pressure, pressure, 1e-12),
+                "step {k}: p = {}",
+                p.pressure
+            );
+            assert!(close(p.gap, gap, 1e-12), "step {k}: gap = {}", p.gap);
+            assert_eq!(p.state, state, "{}: step {k}", s.name());
+            assert_eq!(p.debonded, deb, "{}: step {k}", s.name());
+        }
+    }
+}
