@@ -105,16 +105,49 @@ fn run_writes_the_contact_outputs() {
         env!("CARGO_MANIFEST_DIR"),
         "/scenes/block-frictionless.toml"
     ));
+    // Per-step files of an earlier run with more steps must not survive;
+    // other files are left alone.
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in [
+        "contact_base_step7.csv",
+        "nodes_step7.csv",
+        "block_step7.vtk",
+        "notes.txt",
+    ] {
+        std::fs::write(dir.join(f), "stale").unwrap();
+    }
     let s = lcrpim::run::run_scene(scene, &dir).unwrap();
     for f in [
         "contact_base_step1.csv",
         "contact_base_step1.svg",
         "summary.json",
         "nodes.csv",
+        "nodes_step1.csv",
         "block.vtk",
+        "block_step1.vtk",
+        "notes.txt",
     ] {
         assert!(dir.join(f).exists(), "missing {f}");
     }
+    for f in [
+        "contact_base_step7.csv",
+        "nodes_step7.csv",
+        "block_step7.vtk",
+    ] {
+        assert!(!dir.join(f).exists(), "stale {f} survived");
+    }
+    assert_eq!(
+        std::fs::read(dir.join("nodes.csv")).unwrap(),
+        std::fs::read(dir.join("nodes_step1.csv")).unwrap()
+    );
+    // No staging directory is left beside the output.
+    let parent = dir.parent().unwrap();
+    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(std::fs::read_dir(parent).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with(&format!(".{name}."))));
     let csv = std::fs::read_to_string(dir.join("contact_base_step1.csv")).unwrap();
     assert!(csv.starts_with("pair,x,y,pressure,shear,gap,slip,state\n"));
     assert_eq!(csv.lines().count(), 22);

@@ -223,6 +223,8 @@ pub struct ContactResults {
     pub pairs: Vec<Vec<Vec<PairRecord>>>,
     /// Final total displacement per deformable body.
     pub u: Vec<Vec<f64>>,
+    /// `[step][body]`: total displacement per deformable body after each step.
+    pub u_steps: Vec<Vec<Vec<f64>>>,
 }
 
 fn rigid_domain(r: &RigidSpec) -> Result<Domain, Error> {
@@ -565,6 +567,7 @@ pub fn solve_with_sd_passes(
     let mut prev_factor = 0.0;
     let mut step_summaries = Vec::new();
     let mut records = Vec::new();
+    let mut u_steps = Vec::new();
     let mut lcp_seconds = 0.0;
     let f_total: Vec<f64> = built.iter().flat_map(|b| b.f.iter().copied()).collect();
     let sd = DVector::from_vec(sd_diag);
@@ -761,6 +764,15 @@ pub fn solve_with_sd_passes(
             equilibrium_residual,
         });
         records.push(step_records);
+        u_steps.push(
+            (0..built.len())
+                .map(|i| {
+                    (0..built[i].model.ndof())
+                        .map(|d| driver.u[offsets[i] + d])
+                        .collect()
+                })
+                .collect::<Vec<Vec<f64>>>(),
+        );
     }
     times.steps = t.elapsed().as_secs_f64();
     times.lcp = lcp_seconds;
@@ -819,83 +831,87 @@ pub fn solve_with_sd_passes(
         },
         pairs: records,
         u,
+        u_steps,
     })
 }
 
+/// Whether `name` is a per-step output a contact run writes
+/// (`contact_*_step<k>.{csv,svg}`, `nodes_step<k>.csv`, `*_step<k>.vtk`):
+/// such files left by an earlier run with more steps or other interfaces
+/// are removed, so the directory holds one run's results only.
+fn is_step_output(name: &str) -> bool {
+    let Some((stem, ext)) = name.rsplit_once('.') else {
+        return false;
+    };
+    let Some((head, k)) = stem.rsplit_once("_step") else {
+        return false;
+    };
+    let numbered = !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit());
+    numbered
+        && match ext {
+            "csv" => head.starts_with("contact_") || head == "nodes",
+            "svg" => head.starts_with("contact_"),
+            "vtk" => true,
+            _ => false,
+        }
+}
+
 /// Runs a contact scene and writes its outputs into `out_dir`.
+///
+/// Nothing is written unless the solve succeeds. The files are first
+/// written into a staging directory beside `out_dir`; only when all are
+/// written are the per-step outputs of earlier runs removed from `out_dir`
+/// and the new files renamed into it (each rename atomic). A run that fails
+/// before that point leaves `out_dir` as it was.
 pub fn run_contact_scene(scene: &Scene, base: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
     let t0 = Instant::now();
     let mut res = solve_contact_scene(scene, base)?;
     let t = Instant::now();
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    let dir_name = out_dir
+        .file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    let stage = out_dir.with_file_name(format!(".{dir_name}.lcrpim-{}", std::process::id()));
+    if stage.exists() {
+        std::fs::remove_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
+    }
+    std::fs::create_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
+    let written = write_contact_outputs(scene, base, &stage, &mut res, t);
+    let names = match written {
+        Ok(n) => n,
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&stage);
+            return Err(e);
+        }
+    };
+    // All written: drop stale per-step outputs, then move the new ones in.
+    let entries = std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| Error::io(out_dir, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if is_step_output(&name) && !names.contains(&name) {
+            std::fs::remove_file(entry.path()).map_err(|e| Error::io(entry.path(), e))?;
+        }
+    }
     let mut files = Vec::new();
-    for (k, step) in res.pairs.iter().enumerate() {
-        for (it, recs) in scene.interfaces.iter().zip(step) {
-            let p = out_dir.join(format!("contact_{}_step{}.csv", it.name, k + 1));
-            write_atomic(&p, crate::output::contact::pairs_csv(recs).as_bytes())?;
-            files.push(p);
-            let p = out_dir.join(format!("contact_{}_step{}.svg", it.name, k + 1));
-            let title = format!("{} step {}", it.name, k + 1);
-            write_atomic(
-                &p,
-                crate::output::contact::pairs_svg(&title, recs).as_bytes(),
-            )?;
-            files.push(p);
-        }
+    for name in &names {
+        let to = out_dir.join(name);
+        std::fs::rename(stage.join(name), &to).map_err(|e| Error::io(&to, e))?;
+        files.push(to);
     }
-    // Node CSV and VTK with the total displacements (the bodies are rebuilt
-    // for their geometry; the solve kept none of them alive).
-    let built: Vec<BuiltBody> = (0..scene.bodies.len())
-        .map(|i| build_body(scene, i, base))
-        .collect::<Result<_, _>>()?;
-    let stresses: Vec<Vec<[f64; 3]>> = built
-        .iter()
-        .zip(&res.u)
-        .map(|(b, u)| b.model.stresses_of(u))
-        .collect();
-    if scene.output.csv {
-        let rows: Vec<csv::BodyResult<'_>> = built
-            .iter()
-            .zip(&res.u)
-            .zip(&stresses)
-            .map(|((b, u), s)| csv::BodyResult {
-                name: &b.model.name,
-                nodes: &b.model.nodes,
-                u,
-                stress: s,
-            })
-            .collect();
-        let p = out_dir.join("nodes.csv");
-        write_atomic(&p, csv::nodes_csv(&rows).as_bytes())?;
-        files.push(p);
-    }
-    if scene.output.vtk {
-        for ((b, u), s) in built.iter().zip(&res.u).zip(&stresses) {
-            let p = out_dir.join(format!("{}.vtk", b.model.name));
-            write_atomic(
-                &p,
-                vtk::body_vtk(&b.model.name, &b.model.cells, &b.model.nodes, u, s).as_bytes(),
-            )?;
-            files.push(p);
-        }
-    }
-    res.summary.stage_seconds.output = t.elapsed().as_secs_f64();
-    let p = out_dir.join("summary.json");
-    let json = serde_json::to_string_pretty(&res.summary)
-        .map_err(|e| Error::numerical(format!("summary.json: {e}")))?;
-    write_atomic(&p, json.as_bytes())?;
-    files.push(p);
+    let _ = std::fs::remove_dir_all(&stage);
     let r = res
         .summary
         .steps
         .last()
         .map_or(0.0, |s| s.equilibrium_residual);
-    let bodies = built
+    let bodies = scene
+        .bodies
         .iter()
         .zip(&res.u)
         .map(|(b, u)| BodySummary {
-            name: b.model.name.clone(),
-            nodes: b.model.nodes.len(),
+            name: b.name.clone(),
+            nodes: u.len() / 2,
             max_displacement: (0..u.len() / 2)
                 .map(|k| u[2 * k].hypot(u[2 * k + 1]))
                 .fold(0.0, f64::max),
@@ -907,4 +923,82 @@ pub fn run_contact_scene(scene: &Scene, base: &Path, out_dir: &Path) -> Result<R
         files,
         seconds: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// Writes every output of a solved run into `dir`; returns the file names.
+fn write_contact_outputs(
+    scene: &Scene,
+    base: &Path,
+    dir: &Path,
+    res: &mut ContactResults,
+    t: Instant,
+) -> Result<Vec<String>, Error> {
+    let mut names = Vec::new();
+    let mut put = |name: String, contents: &[u8]| -> Result<(), Error> {
+        write_atomic(&dir.join(&name), contents)?;
+        names.push(name);
+        Ok(())
+    };
+    for (k, step) in res.pairs.iter().enumerate() {
+        for (it, recs) in scene.interfaces.iter().zip(step) {
+            put(
+                format!("contact_{}_step{}.csv", it.name, k + 1),
+                crate::output::contact::pairs_csv(recs).as_bytes(),
+            )?;
+            let title = format!("{} step {}", it.name, k + 1);
+            put(
+                format!("contact_{}_step{}.svg", it.name, k + 1),
+                crate::output::contact::pairs_svg(&title, recs).as_bytes(),
+            )?;
+        }
+    }
+    // Node CSV and VTK with the total displacements, per step and final (the
+    // bodies are rebuilt for their geometry; the solve kept none alive).
+    let built: Vec<BuiltBody> = (0..scene.bodies.len())
+        .map(|i| build_body(scene, i, base))
+        .collect::<Result<_, _>>()?;
+    let nsteps = res.u_steps.len();
+    for (k, us) in res.u_steps.iter().enumerate() {
+        let stresses: Vec<Vec<[f64; 3]>> = built
+            .iter()
+            .zip(us)
+            .map(|(b, u)| b.model.stresses_of(u))
+            .collect();
+        let last = k + 1 == nsteps;
+        if scene.output.csv {
+            let rows: Vec<csv::BodyResult<'_>> = built
+                .iter()
+                .zip(us)
+                .zip(&stresses)
+                .map(|((b, u), s)| csv::BodyResult {
+                    name: &b.model.name,
+                    nodes: &b.model.nodes,
+                    u,
+                    stress: s,
+                })
+                .collect();
+            let text = csv::nodes_csv(&rows);
+            put(format!("nodes_step{}.csv", k + 1), text.as_bytes())?;
+            if last {
+                put("nodes.csv".into(), text.as_bytes())?;
+            }
+        }
+        if scene.output.vtk {
+            for ((b, u), s) in built.iter().zip(us).zip(&stresses) {
+                let text = vtk::body_vtk(&b.model.name, &b.model.cells, &b.model.nodes, u, s);
+                put(
+                    format!("{}_step{}.vtk", b.model.name, k + 1),
+                    text.as_bytes(),
+                )?;
+                if last {
+                    put(format!("{}.vtk", b.model.name), text.as_bytes())?;
+                }
+            }
+        }
+    }
+    res.summary.stage_seconds.output = t.elapsed().as_secs_f64();
+    let json = serde_json::to_string_pretty(&res.summary)
+        .map_err(|e| Error::numerical(format!("summary.json: {e}")))?;
+    put("summary.json".into(), json.as_bytes())?;
+    Ok(names)
 }
