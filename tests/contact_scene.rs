@@ -40,6 +40,11 @@ body2 = "block"
 edge2 = "bottom"
 "#;
 
+/// A second rigid body's header, and a polygon for it.
+const R2: &str = "[[rigid]]\nname = \"r2\"\n";
+const POLY: &str =
+    "outer = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]\nouter_edges = [\"a\", \"b\", \"c\"]\n";
+
 fn err(extra: &str) -> String {
     let text = format!("{BASE}{extra}");
     match parse_scene(&text, Path::new("<test>")) {
@@ -62,6 +67,27 @@ fn misuse_names_the_field() {
         ),
         ("[[rigid]]\nname = \"block\"\norigin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0\n".to_string(), "rigid[1].name"),
         (format!("{IFACE}{IFACE}"), "interface[1].name"),
+        // Caught up front, not after the bodies are built:
+        // a misspelt edge (used to be "interface 'base'"),
+        (IFACE.replace("edge2 = \"bottom\"", "edge2 = \"botom\""), "interface[0].edge2"),
+        (IFACE.replace("edge1 = \"top\"", "edge1 = \"hole\""), "interface[0].edge1"),
+        // a NaN rigid origin (used to be "geometry: loop 0: non-finite vertex"),
+        (format!("{R2}origin = [nan, 0.0]\nwidth = 1.0\nheight = 1.0\n"), "rigid[1].origin"),
+        // a rectangle and a polygon at once (outer used to be ignored),
+        (
+            format!("{R2}origin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0\n{POLY}"),
+            "`rigid[1]`: give a rectangle (origin, width, height) or a polygon (outer, outer_edges), not both",
+        ),
+        // a partial rectangle, a partial polygon,
+        (format!("{R2}origin = [0.0, 0.0]\nwidth = 1.0\n"), "rigid[1].height"),
+        (format!("{R2}outer = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]\n"), "rigid[1].outer_edges"),
+        // a non-finite polygon vertex, a bad width.
+        (
+            format!("{R2}{}", POLY.replace("[1.0, 0.0]", "[inf, 0.0]")),
+            "rigid[1].outer[1]",
+        ),
+        (format!("{R2}origin = [0.0, 0.0]\nwidth = -1.0\nheight = 1.0\n"), "rigid[1].width"),
+        (IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\ngap = nan"), "interface[0].gap"),
     ];
     for (extra, field) in cases {
         let e = err(&extra);

@@ -127,15 +127,120 @@ impl Default for ContactSettings {
     }
 }
 
-/// Validates the contact tables against the bodies' names.
+impl RigidSpec {
+    /// Its edge names: bottom, right, top, left for a rectangle, the
+    /// distinct `outer_edges` for a polygon.
+    pub fn edge_names(&self) -> Vec<String> {
+        match &self.outer_edges {
+            Some(e) => {
+                let mut v: Vec<String> = Vec::new();
+                for n in e {
+                    if !v.contains(n) {
+                        v.push(n.clone());
+                    }
+                }
+                v
+            }
+            None => ["bottom", "right", "top", "left"]
+                .map(String::from)
+                .to_vec(),
+        }
+    }
+}
+
+/// Checks one `[[rigid]]` table's geometry: a complete rectangle or a
+/// complete polygon, never parts of both, every number finite.
+fn validate_rigid(f: &str, r: &RigidSpec) -> Result<(), Error> {
+    let rect = [
+        ("origin", r.origin.is_some()),
+        ("width", r.width.is_some()),
+        ("height", r.height.is_some()),
+    ];
+    let poly = [
+        ("outer", r.outer.is_some()),
+        ("outer_edges", r.outer_edges.is_some()),
+    ];
+    let given = |v: &[(&str, bool)]| -> Vec<String> {
+        v.iter().filter(|x| x.1).map(|x| x.0.to_string()).collect()
+    };
+    let (gr, gp) = (given(&rect), given(&poly));
+    if !gr.is_empty() && !gp.is_empty() {
+        return Err(Error::scene(
+            f,
+            format!(
+                "give a rectangle (origin, width, height) or a polygon (outer, outer_edges), \
+                 not both: found {} and {}",
+                gr.join(", "),
+                gp.join(", ")
+            ),
+        ));
+    }
+    if gr.is_empty() && gp.is_empty() {
+        return Err(Error::scene(
+            f,
+            "give either origin, width, height (rectangle) or outer, outer_edges (polygon)",
+        ));
+    }
+    let table: &[(&str, bool)] = if gp.is_empty() { &rect } else { &poly };
+    if let Some((missing, _)) = table.iter().find(|x| !x.1) {
+        return Err(Error::scene(format!("{f}.{missing}"), "missing"));
+    }
+    if let Some(o) = r.origin {
+        if !o.iter().all(|v| v.is_finite()) {
+            return Err(Error::scene(
+                format!("{f}.origin"),
+                format!("must be finite, got {o:?}"),
+            ));
+        }
+    }
+    for (k, v) in [("width", r.width), ("height", r.height)] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::scene(
+                    format!("{f}.{k}"),
+                    format!("must be finite and > 0, got {v}"),
+                ));
+            }
+        }
+    }
+    if let (Some(o), Some(e)) = (&r.outer, &r.outer_edges) {
+        if o.len() < 3 {
+            return Err(Error::scene(
+                format!("{f}.outer"),
+                format!("needs >= 3 vertices, got {}", o.len()),
+            ));
+        }
+        if o.len() != e.len() {
+            return Err(Error::scene(
+                format!("{f}.outer_edges"),
+                format!(
+                    "needs one edge name per vertex ({}), got {}",
+                    o.len(),
+                    e.len()
+                ),
+            ));
+        }
+        if let Some(j) = o.iter().position(|v| !v.iter().all(|x| x.is_finite())) {
+            return Err(Error::scene(
+                format!("{f}.outer[{j}]"),
+                format!("must be finite, got {:?}", o[j]),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Validates the contact tables against the deformable bodies' names and
+/// edge names (`(name, edges)` per `[[body]]`).
 pub fn validate(
-    deformable: &[String],
+    deformable: &[(String, Vec<String>)],
     rigids: &[RigidSpec],
     interfaces: &[InterfaceSpec],
     steps: &[StepSpec],
     settings: &ContactSettings,
 ) -> Result<(), Error> {
-    let mut names: Vec<&str> = deformable.iter().map(|s| s.as_str()).collect();
+    let mut names: Vec<&str> = deformable.iter().map(|s| s.0.as_str()).collect();
+    let mut edges: Vec<Vec<String>> = deformable.iter().map(|s| s.1.clone()).collect();
     for (i, r) in rigids.iter().enumerate() {
         let f = format!("rigid[{i}]");
         if r.name.is_empty() || names.contains(&r.name.as_str()) {
@@ -145,27 +250,8 @@ pub fn validate(
             ));
         }
         names.push(&r.name);
-        let rect = r.origin.is_some() && r.width.is_some() && r.height.is_some();
-        let poly = r.outer.is_some() && r.outer_edges.is_some();
-        if rect == poly {
-            return Err(Error::scene(
-                &f,
-                "give either origin, width, height (rectangle) or outer, outer_edges (polygon)",
-            ));
-        }
-        if let (Some(o), Some(e)) = (&r.outer, &r.outer_edges) {
-            if o.len() < 3 || o.len() != e.len() {
-                return Err(Error::scene(
-                    &f,
-                    "outer needs >= 3 vertices and one edge name each",
-                ));
-            }
-        }
-        for v in [r.width, r.height].into_iter().flatten() {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::scene(&f, "width and height must be > 0"));
-            }
-        }
+        validate_rigid(&f, r)?;
+        edges.push(r.edge_names());
     }
     for (i, it) in interfaces.iter().enumerate() {
         let f = format!("interface[{i}]");
@@ -186,6 +272,21 @@ pub fn validate(
                 return Err(Error::scene(format!("{f}.{k}"), format!("no body '{b}'")));
             }
         }
+        for (k, b, e) in [
+            ("edge1", &it.body1, &it.edge1),
+            ("edge2", &it.body2, &it.edge2),
+        ] {
+            let j = names.iter().position(|n| n == b).expect("checked above");
+            if !edges[j].contains(e) {
+                return Err(Error::scene(
+                    format!("{f}.{k}"),
+                    format!(
+                        "body '{b}' has no edge '{e}' (its edges: {})",
+                        edges[j].join(", ")
+                    ),
+                ));
+            }
+        }
         if it.body1 == it.body2 {
             return Err(Error::scene(&f, "self-contact is not supported"));
         }
@@ -194,8 +295,11 @@ pub fn validate(
                 return Err(Error::scene(format!("{f}.{k}"), "must be finite and >= 0"));
             }
         }
-        if !it.gap.is_finite() || it.max_gap.is_some_and(|g| !g.is_finite()) {
-            return Err(Error::scene(&f, "gap and max_gap must be finite"));
+        if !it.gap.is_finite() {
+            return Err(Error::scene(format!("{f}.gap"), "must be finite"));
+        }
+        if it.max_gap.is_some_and(|g| !g.is_finite()) {
+            return Err(Error::scene(format!("{f}.max_gap"), "must be finite"));
         }
     }
     for (i, s) in steps.iter().enumerate() {

@@ -15,9 +15,13 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, Error> {
         message: e.to_string(),
     })?;
     validate(&scene)?;
-    let names: Vec<String> = scene.bodies.iter().map(|b| b.name.clone()).collect();
+    let bodies: Vec<(String, Vec<String>)> = scene
+        .bodies
+        .iter()
+        .map(|b| (b.name.clone(), edge_names(&b.geometry)))
+        .collect();
     super::contact::validate(
-        &names,
+        &bodies,
         &scene.rigids,
         &scene.interfaces,
         &scene.steps,
