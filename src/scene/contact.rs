@@ -94,7 +94,8 @@ fn one() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSettings {
-    /// `auto` (default), `lemke`, `dantzig` or `qp`.
+    /// `auto` (default), `lemke`, `dantzig`, `qp` or `enumerate` (brute
+    /// force, small LCPs only).
     #[serde(default = "auto")]
     pub solver: String,
     /// Also solve each symmetric (frictionless) LCP by the QP and report the

@@ -1,9 +1,11 @@
 //! The scene schema (TOML, serde, `deny_unknown_fields` everywhere).
 //!
-//! Top level: `[analysis]`, optional `[rpim]` defaults, `[[body]]` tables and
-//! optional `[output]`. Contact will add `[[interface]]`, `kind = "rigid"`
-//! bodies and `analysis.steps` as new optional fields/variants, which keeps
-//! every existing scene valid. See `docs/scenes.md`.
+//! Top level: `[analysis]`, optional `[rpim]` defaults, `[[body]]` tables
+//! (deformable LC-RPIM bodies; `kind = "deformable"` is the only kind) and
+//! optional `[output]`. Contact adds the optional top-level tables
+//! `[[rigid]]` (rigid bodies), `[[interface]]`, `[[step]]` (load steps) and
+//! `[contact]` (solver settings), defined in `scene::contact`; every
+//! elasticity scene stays valid. See `docs/scenes.md` and `docs/contact.md`.
 
 use crate::mechanics::{Material, PlaneMode};
 use crate::rpim::RpimParams;
