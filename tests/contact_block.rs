@@ -276,8 +276,7 @@ fn alpha_sd_fixed_point_that_stops_early_is_an_error() {
     let ok = solve_with_sd_passes(&scene, Path::new("."), Some(1e-5), 8).unwrap();
     assert!(ok.summary.steps[0].sd_passes > 1);
     let e = solve_with_sd_passes(&scene, Path::new("."), Some(1e-5), 1)
-        .err()
-        .expect("an unconverged fixed point must fail")
+        .expect_err("an unconverged fixed point must fail")
         .to_string();
     assert!(e.contains("alpha_sd fixed point did not converge"), "{e}");
 }

@@ -116,8 +116,7 @@ fn a_suspended_body_with_no_pairs_is_an_error() {
     assert_ne!(text, BASE);
     let scene = parse_scene(&text, Path::new("<test>")).unwrap();
     let e = solve_contact_scene(&scene, Path::new("."))
-        .err()
-        .expect("a suspended body held by nothing must fail")
+        .expect_err("a suspended body held by nothing must fail")
         .to_string();
     assert!(e.contains("body[0] 'block'"), "{e}");
     assert!(e.contains("translation y"), "{e}");

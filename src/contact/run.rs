@@ -745,7 +745,7 @@ pub fn solve_with_sd_passes(
         } else {
             r2.sqrt()
         };
-        if !(equilibrium_residual <= EQUILIBRIUM_RTOL) {
+        if equilibrium_residual.is_nan() || equilibrium_residual > EQUILIBRIUM_RTOL {
             return Err(Error::numerical(format!(
                 "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
                  {EQUILIBRIUM_RTOL:e}; no results are written",
