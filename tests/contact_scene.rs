@@ -252,3 +252,25 @@ fn sandwich_carries_the_load_through_both_interfaces() {
     });
     assert!(lo > 0.0 && hi > 1.1 && lo < 0.9, "{lo} {hi}");
 }
+
+#[test]
+fn each_step_writes_its_node_results() {
+    // Two load steps: nodes_step1.csv (half the load) differs from
+    // nodes_step2.csv, which nodes.csv repeats; the same for the VTK.
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/block-frictionless.toml"
+    ));
+    let text = std::fs::read_to_string(path).unwrap()
+        + "\n[[step]]\nfactor = 0.5\n[[step]]\nfactor = 1.0\n";
+    let scene = parse_scene(&text, path).unwrap();
+    let dir = std::env::temp_dir().join(format!("lcrpim-contact-steps-{}", std::process::id()));
+    lcrpim::contact::run::run_contact_scene(&scene, path.parent().unwrap(), &dir).unwrap();
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    assert_ne!(read("nodes_step1.csv"), read("nodes_step2.csv"));
+    assert_eq!(read("nodes_step2.csv"), read("nodes.csv"));
+    assert_eq!(read("block_step2.vtk"), read("block.vtk"));
+    assert!(dir.join("block_step1.vtk").exists());
+    assert!(dir.join("contact_base_step2.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
