@@ -274,3 +274,19 @@ fn each_step_writes_its_node_results() {
     assert!(dir.join("contact_base_step2.csv").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn pairs_that_do_not_hold_a_suspended_body_name_it() {
+    // No support at all and a frictionless interface: the pairs hold y and
+    // the rotation but not the x translation. The error names the body.
+    let text = BASE
+        .replace("[[body.bc]]\nedge = \"bottom\"\nuy = 0.0\n", "")
+        .replace("[[body.bc]]\nedge = \"left\"\nux = 0.0\n", "")
+        + IFACE;
+    let scene = parse_scene(&text, Path::new("<test>")).unwrap();
+    let e = solve_contact_scene(&scene, Path::new("."))
+        .expect_err("nothing holds the x translation")
+        .to_string();
+    assert!(e.contains("body[0] 'block'"), "{e}");
+    assert!(e.contains("translation x"), "{e}");
+}

@@ -539,8 +539,29 @@ pub fn solve_with_sd_passes(
         .zip(&projections)
         .map(|(f, p)| BodyFlex(f.clone(), p.clone()))
         .collect();
-    let model = ContactModel::with_rigid_modes(Box::new(flex), rows, Some(R_global))
-        .map_err(|e| Error::numerical(format!("contact condensation: {e}")))?;
+    // Name the suspended bodies and their free modes: when the pairs do not
+    // hold them, the condensation's error alone cannot say which body.
+    let suspended: Vec<String> = built
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| modes[*i].ncols() > 0)
+        .map(|(i, b)| {
+            format!(
+                "body[{i}] '{}' ({})",
+                scene.bodies[i].name,
+                describe_modes(&b.model.nodes, &modes[i])
+            )
+        })
+        .collect();
+    let model =
+        ContactModel::with_rigid_modes(Box::new(flex), rows, Some(R_global)).map_err(|e| {
+            let held = if suspended.is_empty() {
+                String::new()
+            } else {
+                format!("; suspended: {}", suspended.join(", "))
+            };
+            Error::numerical(format!("contact condensation: {e}{held}"))
+        })?;
     times.condensation = t.elapsed().as_secs_f64();
     let layout_rows = model.lcp_rows();
     let mut driver = ContactDriver::new(model);
