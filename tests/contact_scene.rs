@@ -40,6 +40,11 @@ body2 = "block"
 edge2 = "bottom"
 "#;
 
+/// A second rigid body's header, and a polygon for it.
+const R2: &str = "[[rigid]]\nname = \"r2\"\n";
+const POLY: &str =
+    "outer = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]\nouter_edges = [\"a\", \"b\", \"c\"]\n";
+
 fn err(extra: &str) -> String {
     let text = format!("{BASE}{extra}");
     match parse_scene(&text, Path::new("<test>")) {
@@ -62,6 +67,27 @@ fn misuse_names_the_field() {
         ),
         ("[[rigid]]\nname = \"block\"\norigin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0\n".to_string(), "rigid[1].name"),
         (format!("{IFACE}{IFACE}"), "interface[1].name"),
+        // Caught up front, not after the bodies are built:
+        // a misspelt edge (used to be "interface 'base'"),
+        (IFACE.replace("edge2 = \"bottom\"", "edge2 = \"botom\""), "interface[0].edge2"),
+        (IFACE.replace("edge1 = \"top\"", "edge1 = \"hole\""), "interface[0].edge1"),
+        // a NaN rigid origin (used to be "geometry: loop 0: non-finite vertex"),
+        (format!("{R2}origin = [nan, 0.0]\nwidth = 1.0\nheight = 1.0\n"), "rigid[1].origin"),
+        // a rectangle and a polygon at once (outer used to be ignored),
+        (
+            format!("{R2}origin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0\n{POLY}"),
+            "`rigid[1]`: give a rectangle (origin, width, height) or a polygon (outer, outer_edges), not both",
+        ),
+        // a partial rectangle, a partial polygon,
+        (format!("{R2}origin = [0.0, 0.0]\nwidth = 1.0\n"), "rigid[1].height"),
+        (format!("{R2}outer = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]\n"), "rigid[1].outer_edges"),
+        // a non-finite polygon vertex, a bad width.
+        (
+            format!("{R2}{}", POLY.replace("[1.0, 0.0]", "[inf, 0.0]")),
+            "rigid[1].outer[1]",
+        ),
+        (format!("{R2}origin = [0.0, 0.0]\nwidth = -1.0\nheight = 1.0\n"), "rigid[1].width"),
+        (IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\ngap = nan"), "interface[0].gap"),
     ];
     for (extra, field) in cases {
         let e = err(&extra);
@@ -90,8 +116,7 @@ fn a_suspended_body_with_no_pairs_is_an_error() {
     assert_ne!(text, BASE);
     let scene = parse_scene(&text, Path::new("<test>")).unwrap();
     let e = solve_contact_scene(&scene, Path::new("."))
-        .err()
-        .expect("a suspended body held by nothing must fail")
+        .expect_err("a suspended body held by nothing must fail")
         .to_string();
     assert!(e.contains("body[0] 'block'"), "{e}");
     assert!(e.contains("translation y"), "{e}");
@@ -105,16 +130,49 @@ fn run_writes_the_contact_outputs() {
         env!("CARGO_MANIFEST_DIR"),
         "/scenes/block-frictionless.toml"
     ));
+    // Per-step files of an earlier run with more steps must not survive;
+    // other files are left alone.
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in [
+        "contact_base_step7.csv",
+        "nodes_step7.csv",
+        "block_step7.vtk",
+        "notes.txt",
+    ] {
+        std::fs::write(dir.join(f), "stale").unwrap();
+    }
     let s = lcrpim::run::run_scene(scene, &dir).unwrap();
     for f in [
         "contact_base_step1.csv",
         "contact_base_step1.svg",
         "summary.json",
         "nodes.csv",
+        "nodes_step1.csv",
         "block.vtk",
+        "block_step1.vtk",
+        "notes.txt",
     ] {
         assert!(dir.join(f).exists(), "missing {f}");
     }
+    for f in [
+        "contact_base_step7.csv",
+        "nodes_step7.csv",
+        "block_step7.vtk",
+    ] {
+        assert!(!dir.join(f).exists(), "stale {f} survived");
+    }
+    assert_eq!(
+        std::fs::read(dir.join("nodes.csv")).unwrap(),
+        std::fs::read(dir.join("nodes_step1.csv")).unwrap()
+    );
+    // No staging directory is left beside the output.
+    let parent = dir.parent().unwrap();
+    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(std::fs::read_dir(parent).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with(&format!(".{name}."))));
     let csv = std::fs::read_to_string(dir.join("contact_base_step1.csv")).unwrap();
     assert!(csv.starts_with("pair,x,y,pressure,shear,gap,slip,state\n"));
     assert_eq!(csv.lines().count(), 22);
@@ -193,4 +251,42 @@ fn sandwich_carries_the_load_through_both_interfaces() {
         (a.min(p.pressure), b.max(p.pressure))
     });
     assert!(lo > 0.0 && hi > 1.1 && lo < 0.9, "{lo} {hi}");
+}
+
+#[test]
+fn each_step_writes_its_node_results() {
+    // Two load steps: nodes_step1.csv (half the load) differs from
+    // nodes_step2.csv, which nodes.csv repeats; the same for the VTK.
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/block-frictionless.toml"
+    ));
+    let text = std::fs::read_to_string(path).unwrap()
+        + "\n[[step]]\nfactor = 0.5\n[[step]]\nfactor = 1.0\n";
+    let scene = parse_scene(&text, path).unwrap();
+    let dir = std::env::temp_dir().join(format!("lcrpim-contact-steps-{}", std::process::id()));
+    lcrpim::contact::run::run_contact_scene(&scene, path.parent().unwrap(), &dir).unwrap();
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    assert_ne!(read("nodes_step1.csv"), read("nodes_step2.csv"));
+    assert_eq!(read("nodes_step2.csv"), read("nodes.csv"));
+    assert_eq!(read("block_step2.vtk"), read("block.vtk"));
+    assert!(dir.join("block_step1.vtk").exists());
+    assert!(dir.join("contact_base_step2.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn pairs_that_do_not_hold_a_suspended_body_name_it() {
+    // No support at all and a frictionless interface: the pairs hold y and
+    // the rotation but not the x translation. The error names the body.
+    let text = BASE
+        .replace("[[body.bc]]\nedge = \"bottom\"\nuy = 0.0\n", "")
+        .replace("[[body.bc]]\nedge = \"left\"\nux = 0.0\n", "")
+        + IFACE;
+    let scene = parse_scene(&text, Path::new("<test>")).unwrap();
+    let e = solve_contact_scene(&scene, Path::new("."))
+        .expect_err("nothing holds the x translation")
+        .to_string();
+    assert!(e.contains("body[0] 'block'"), "{e}");
+    assert!(e.contains("translation x"), "{e}");
 }

@@ -425,9 +425,23 @@ pub struct LcpReport {
     pub symmetric: bool,
     /// Seconds in the LCP solver(s).
     pub seconds: f64,
-    /// For a cross-check: the other solver and the largest traction
-    /// difference relative to the largest traction.
-    pub cross_check: Option<(String, f64)>,
+    /// The QP (or other) cross-check of the final LCP, when asked for and
+    /// `M` is symmetric.
+    pub cross_check: Option<CrossCheck>,
+}
+
+/// A second solver's answer to the final LCP of a step. Its failure is
+/// recorded here and does not fail the step: the step's own solver already
+/// gave an accepted answer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrossCheck {
+    /// The other solver's name.
+    pub solver: String,
+    /// The largest traction difference relative to the largest traction;
+    /// `None` when the other solver failed.
+    pub difference: Option<f64>,
+    /// Why the other solver failed, if it did.
+    pub error: Option<String>,
 }
 
 /// The results of a step.
@@ -560,6 +574,11 @@ impl ContactDriver {
             (Some(rr), Some(rtf)) => -(&rr.H * (&rr.Yinv * rtf)),
             _ => DVector::zeros(layout.components()),
         };
+        // Adhesion off in the LCP: the pairs debonded for good, and those
+        // that open in this step. An open pair must lose its adhesion in the
+        // solve whether or not it was ever bonded (otherwise it would carry
+        // a tension a_n or a shear a_s across its gap); only a pair that was
+        // closed when the step began is then reported as debonded.
         let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
         let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
         let mut pivots = 0;
@@ -603,12 +622,19 @@ impl ContactDriver {
 
         let cross = match cross_check {
             Some(other) if cond.symmetric => {
-                let o = condense::solve(cflex, &inputs, &cond, other)?;
                 let scale = solve.tau.amax().max(f64::MIN_POSITIVE);
-                Some((
-                    o.solution.solver.clone(),
-                    (&o.tau - &solve.tau).amax() / scale,
-                ))
+                Some(match condense::solve(cflex, &inputs, &cond, other) {
+                    Ok(o) => CrossCheck {
+                        solver: o.solution.solver.clone(),
+                        difference: Some((&o.tau - &solve.tau).amax() / scale),
+                        error: None,
+                    },
+                    Err(e) => CrossCheck {
+                        solver: other.name().to_string(),
+                        difference: None,
+                        error: Some(e.to_string()),
+                    },
+                })
             }
             _ => None,
         };
@@ -620,6 +646,13 @@ impl ContactDriver {
             u_inc += &rr.R * c;
         }
         let d_scale = displacement_scale(&cond.free_gap, &solve.gap);
+        // Debonded for good: already so, or closed (bonded) at the step's
+        // start and open now. A pair open throughout was never bonded.
+        for (p, deb) in debonded.iter_mut().enumerate() {
+            let old = &self.results[p];
+            let closed_before = old.gap <= STATE_REL_TOL * d_scale;
+            *deb = old.debonded || (*deb && closed_before);
+        }
         let mut t_scale = f64::MIN_POSITIVE;
         let mut new_results = Vec::with_capacity(np);
         for (p, pr) in self.model.pairs.iter().enumerate() {

@@ -416,8 +416,10 @@ fn lemke_dantzig_and_qp_agree_on_frictionless_contact() {
             .step(&load(&f), s.as_ref(), Some(&QpSolver::default()))
             .unwrap();
         let lcp = r.lcp.as_ref().unwrap();
-        let (name, diff) = lcp.cross_check.clone().expect("symmetric: cross-checked");
-        assert_eq!(name, "qp");
+        let c = lcp.cross_check.clone().expect("symmetric: cross-checked");
+        assert_eq!(c.solver, "qp");
+        assert_eq!(c.error, None);
+        let diff = c.difference.unwrap();
         assert!(
             diff < 1e-8,
             "{}: QP cross-check differs by {diff}",
@@ -591,6 +593,79 @@ fn suspended_body_held_only_by_contact() {
             }
             // The contact balances the load exactly.
             assert!((r.pairs[0].pressure + r.pairs[1].pressure + f[0] + f[1]).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn a_failing_cross_check_is_recorded_not_fatal() {
+    // The step's own solver succeeds; the cross-checker (Lemke allowed one
+    // pivot) fails. The step must still return its answer, with the
+    // failure in the report. This used to abort the solved step.
+    let f = [-1.0, -0.5, 2.0];
+    let broken = Lemke::new(lcp::LemkeSettings {
+        max_pivots: Some(1),
+        ..Default::default()
+    });
+    let mut d = chain(InterfaceLaw::frictionless(), 0.7, 1.3);
+    let r = d
+        .step(&load(&f), &Lemke::default(), Some(&broken))
+        .expect("the step's own solve succeeded");
+    let c = r
+        .lcp
+        .unwrap()
+        .cross_check
+        .expect("symmetric: cross-checked");
+    assert_eq!(c.solver, "lemke");
+    assert_eq!(c.difference, None);
+    assert!(c.error.as_deref().unwrap().contains("max_pivots"), "{c:?}");
+}
+
+#[test]
+fn a_pair_open_from_the_start_is_open_not_debonded() {
+    // Adhesive law, initial gap 0.1: a pull keeps it open; it was never
+    // bonded, so it is `open` (it used to be marked `debonded` after its
+    // first solve). Pushed shut it bonds, and pulled open again it debonds.
+    let law = InterfaceLaw {
+        mu: 0.0,
+        a_n: 0.5,
+        a_s: 0.0,
+    };
+    let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
+    let pair = PairRows {
+        law,
+        length: 1.0,
+        gap0: 0.1,
+        normal: vec![(1, 1.0)],
+        tangential: vec![(0, -1.0)],
+        tangential_fixed: false,
+    };
+    for s in solvers() {
+        let model = ContactModel::new(
+            Box::new(DenseFlexibility::new(K.clone()).unwrap()),
+            vec![pair.clone()],
+        )
+        .unwrap();
+        let mut d = ContactDriver::new(model);
+        // (incremental F_y, pressure, gap, state, debonded)
+        let steps = [
+            (0.25, 0.0, 0.15, PairState::Open, false), // pulled further open
+            (0.0, 0.0, 0.15, PairState::Open, false),  // nothing: still open
+            (-1.75, 1.0, 0.0, PairState::Slip, false), // pushed shut
+            (1.3, -0.3, 0.0, PairState::Bonded, false), // small pull: held by a_n
+            (0.5, 0.0, 0.16, PairState::Debonded, true), // 0.8 > a_n: lets go
+        ];
+        for (k, (fy, pressure, gap, state, deb)) in steps.into_iter().enumerate() {
+            let r = d.step(&load(&[0.0, fy]), s.as_ref(), None).unwrap();
+            let p = r.pairs[0];
+            assert!(
+                close(p.pressure, pressure, 1e-12),
+                "step {k}: p = {}",
+                p.pressure
+            );
+            assert!(close(p.gap, gap, 1e-12), "step {k}: gap = {}", p.gap);
+            assert_eq!(p.state, state, "{}: step {k}", s.name());
+            assert_eq!(p.debonded, deb, "{}: step {k}", s.name());
         }
     }
 }
