@@ -10,6 +10,7 @@
 
 use std::path::Path;
 
+use lcrpim::contact::profile::{fit_hertz, HertzFit};
 use lcrpim::contact::run::solve_contact_scene;
 use lcrpim::scene::parse_scene;
 
@@ -33,22 +34,6 @@ fn hertz_scene(f: f64) -> String {
     text.replace("pressure = 0.5", &format!("pressure = {}", f / 2.0))
 }
 
-/// (p0 fit, a fit, max pair pressure, number of closed pairs).
-fn fit(points: &[(f64, f64)]) -> (f64, f64, f64, usize) {
-    let use_ = &points[..points.len() - 1];
-    let n = use_.len() as f64;
-    let xs: Vec<f64> = use_.iter().map(|p| p.0 * p.0).collect();
-    let ys: Vec<f64> = use_.iter().map(|p| p.1 * p.1).collect();
-    let mx = xs.iter().sum::<f64>() / n;
-    let my = ys.iter().sum::<f64>() / n;
-    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-    let b = sxy / sxx;
-    let a0 = my - b * mx;
-    let pmax = points.iter().map(|p| p.1).fold(0.0, f64::max);
-    (a0.sqrt(), (-a0 / b).sqrt(), pmax, points.len())
-}
-
 #[test]
 fn hertz_against_calculix() {
     for (f, p0_ref, a_ref) in CCX {
@@ -65,7 +50,12 @@ fn hertz_against_calculix() {
             .filter(|p| p.state != "open")
             .map(|p| (p.x[0], p.pressure))
             .collect();
-        let (p0, a, pmax, nc) = fit(&closed);
+        let HertzFit {
+            p0,
+            a,
+            max_pressure: pmax,
+            closed: nc,
+        } = fit_hertz(&closed);
         let a_h = 2.0 * (f * (1.0 - NU * NU) / (std::f64::consts::PI * E)).sqrt();
         let p0_h = 2.0 * f / (std::f64::consts::PI * a_h);
         println!(

@@ -236,9 +236,9 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
     for br in 0..blockrows {
         let r0 = if br == 0 { 0 } else { row_ends[br - 1] };
         let r1 = row_ends[br];
-        for b in row_ptr[br]..row_ptr[br + 1] {
+        let blocks = row_ptr[br]..row_ptr[br + 1];
+        for (b, &bc) in blocks.clone().zip(&col_index[blocks]) {
             t.expect_eq("the block number", b)?;
-            let bc = col_index[b];
             let c0 = if bc == 0 { 0 } else { col_ends[bc - 1] };
             let c1 = col_ends[bc];
             for c in c0..c1 {

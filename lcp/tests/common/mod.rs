@@ -147,7 +147,7 @@ pub fn planted(m: DMatrix<f64>, rng: &mut Rng) -> (Lcp, DVector<f64>) {
     let mut w = DVector::zeros(n);
     for i in 0..n {
         let v = 1.0 + 0.5 * rng.uniform();
-        if rng.next_u64() % 2 == 0 {
+        if rng.next_u64().is_multiple_of(2) {
             z[i] = v;
         } else {
             w[i] = v;
