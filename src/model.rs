@@ -6,7 +6,8 @@ use crate::geometry::voronoi::Cells;
 use crate::geometry::{BoundaryMap, Domain, Point, Segment};
 use crate::mechanics::ordering::nested_dissection;
 use crate::mechanics::{
-    FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
+    check_rigid_modes, FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains,
+    Stiffness,
 };
 use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
 use std::time::{Duration, Instant};
@@ -169,8 +170,22 @@ impl BodyModel {
     /// than [`ND_MIN_NODES`] nodes use the geometric nested dissection
     /// ordering, smaller ones faer's AMD (measured faster on each side, see
     /// `docs/elastic-bench.md`).
+    /// The essential conditions must hold all three rigid modes
+    /// ([`check_rigid_modes`]).
     pub fn factorize(&self, fixed: Vec<bool>) -> Result<FactorizedStiffness, Error> {
-        let k = self.stiffness();
+        self.factorize_stiffness(self.stiffness(), fixed)
+    }
+
+    /// Like [`BodyModel::factorize`] for a given stiffness of this body (e.g.
+    /// with the Eq. 4.20 suspension term, which skips the rigid-mode check).
+    pub fn factorize_stiffness(
+        &self,
+        k: Stiffness,
+        fixed: Vec<bool>,
+    ) -> Result<FactorizedStiffness, Error> {
+        if k.suspension <= 0.0 {
+            check_rigid_modes(&self.nodes, &fixed)?;
+        }
         let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&k, &self.nodes));
         FactorizedStiffness::with_ordering(k, fixed, order)
     }

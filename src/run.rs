@@ -39,16 +39,14 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
     let mut results = Vec::new();
     for i in 0..scene.bodies.len() {
         let b = build_body(&scene, i, base)?;
-        let fk = b.model.factorize(b.fixed.clone())?;
-        let u = fk.solve(&b.f, &b.u_prescribed);
-        let ku = fk.stiffness().mul_vec(&u);
-        let (mut r2, mut s2) = (0.0, 0.0);
-        for d in 0..u.len() {
-            if !b.fixed[d] {
-                r2 += (ku[d] - b.f[d]).powi(2);
+        let named = |e: Error| match e {
+            Error::Numerical(m) => {
+                Error::numerical(format!("body '{}': {m}", scene.bodies[i].name))
             }
-            s2 += b.f[d].powi(2) + ku[d].powi(2);
-        }
+            e => e,
+        };
+        let fk = b.model.factorize(b.fixed.clone()).map_err(named)?;
+        let (u, residual) = fk.solve_checked(&b.f, &b.u_prescribed).map_err(named)?;
         let stress = b.model.stresses_of(&u);
         let maxu = (0..u.len() / 2)
             .map(|k| u[2 * k].hypot(u[2 * k + 1]))
@@ -61,11 +59,7 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
                 name: scene.bodies[i].name.clone(),
                 nodes: 0,
                 max_displacement: maxu,
-                residual: if s2 > 0.0 {
-                    (r2 / s2).sqrt()
-                } else {
-                    r2.sqrt()
-                },
+                residual,
             },
         ));
     }

@@ -146,3 +146,44 @@ ux = 0.0
         .collect();
     assert!(syy_top.iter().all(|s| (s + 1.0).abs() < 0.1), "{syy_top:?}");
 }
+
+#[test]
+fn pinned_plate_under_shear_is_an_error() {
+    // The review's case: one node pinned, shear on the right edge; it used
+    // to run with max |u| = 7.5e12 and residual 0.85 and write the results.
+    let dir = std::env::temp_dir().join(format!("lcrpim-pin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("pin.toml");
+    std::fs::write(
+        &p,
+        r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "plate"
+material = { E = 100.0, nu = 0.3 }
+[body.geometry]
+shape = "rectangle"
+origin = [0.0, 0.0]
+width = 2.0
+height = 1.0
+nx = 9
+ny = 5
+[[body.bc]]
+point = [0.0, 0.0]
+ux = 0.0
+uy = 0.0
+[[body.load]]
+edge = "right"
+traction = [0.0, 1.0]
+"#,
+    )
+    .unwrap();
+    let out = out_dir("pin");
+    let e = run_scene(&p, &out).unwrap_err().to_string();
+    assert!(
+        e.contains("body 'plate'") && e.contains("free to rotate"),
+        "{e}"
+    );
+    assert!(!out.join("nodes.csv").exists());
+}

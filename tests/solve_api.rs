@@ -170,3 +170,112 @@ fn body_force_column() {
         exact(4.0)
     );
 }
+
+/// Fixed-dof mask from `(node nearest to point, fix ux, fix uy)` and edges.
+fn mask(
+    m: &lcrpim::BodyModel,
+    points: &[([f64; 2], bool, bool)],
+    edges: &[(&str, bool, bool)],
+) -> Vec<bool> {
+    let mut fixed = vec![false; m.ndof()];
+    for &(p, fx, fy) in points {
+        let k = m.shapes.index().nearest(p).unwrap() as usize;
+        fixed[2 * k] |= fx;
+        fixed[2 * k + 1] |= fy;
+    }
+    for &(e, fx, fy) in edges {
+        for k in m.nodes_on_edge(e).unwrap() {
+            fixed[2 * k as usize] |= fx;
+            fixed[2 * k as usize + 1] |= fy;
+        }
+    }
+    fixed
+}
+
+#[test]
+fn free_rotation_is_an_error() {
+    // The review's case: a 9x5 plate pinned at one node, shear on the right
+    // edge. It used to factorise and return max |u| ~ 1e12, residual 0.85.
+    let (d, s) = rect(9, 5, 0.0, 0);
+    let m = model("pin", d, s, PlaneMode::PlaneStress);
+    let pin = mask(&m, &[([0.0, 0.0], true, true)], &[]);
+    let err = m.factorize(pin.clone()).unwrap_err().to_string();
+    assert!(err.contains("free to rotate about ["), "{err}");
+    // Bypassing the rigid-mode check, the residual check catches it.
+    let mut f = m.zero_load();
+    m.add_traction(&mut f, "right", &|_, _| [0.0, 1.0]).unwrap();
+    let fk = FactorizedStiffness::new(m.stiffness(), pin).unwrap();
+    let err = fk
+        .solve_checked(&f.f, &vec![0.0; m.ndof()])
+        .unwrap_err()
+        .to_string();
+    println!("{err}");
+    assert!(err.contains("residual"), "{err}");
+}
+
+#[test]
+fn rigid_mode_check_table() {
+    let (d, s) = rect(9, 5, 0.2, 3);
+    let m = model("t", d, s, PlaneMode::PlaneStress);
+    let (o, r, tl) = ([0.0, 0.0], [2.0, 0.0], [0.0, 1.0]);
+    let cases: &[(&str, Vec<bool>, Option<&str>)] = &[
+        // pin + roller in y at another x: all three modes held
+        (
+            "pin+roller",
+            mask(&m, &[(o, true, true), (r, false, true)], &[]),
+            None,
+        ),
+        // pin + roller in x at another y: held
+        (
+            "pin+xroller",
+            mask(&m, &[(o, true, true), (tl, true, false)], &[]),
+            None,
+        ),
+        // roller in y at the same x as the pin's x-support (x-translation is held, rotation by the y rollers)
+        (
+            "two y rollers + x",
+            mask(
+                &m,
+                &[(o, true, false), (tl, false, true), (r, false, true)],
+                &[],
+            ),
+            None,
+        ),
+        // clamped edge
+        ("clamped", mask(&m, &[], &[("left", true, true)]), None),
+        // single pin: rotation about the pin
+        ("pin", mask(&m, &[(o, true, true)], &[]), Some("rotate")),
+        // pin + roller in x at the same y: rotation still free about the pin?
+        // no: the x-roller at the same y holds nothing new
+        (
+            "pin+roller same line",
+            mask(&m, &[(o, true, true), (r, true, false)], &[]),
+            Some("rotate"),
+        ),
+        // rollers in y along the bottom: x translation free
+        (
+            "bottom rollers",
+            mask(&m, &[], &[("bottom", false, true)]),
+            Some("translate along [1.000, 0.000]"),
+        ),
+        // rollers in x along the left edge: y translation free
+        (
+            "left rollers",
+            mask(&m, &[], &[("left", true, false)]),
+            Some("translate along [0.000, 1.000]"),
+        ),
+        // nothing fixed
+        ("free", vec![false; m.ndof()], Some("translate and rotate")),
+    ];
+    for (name, fixed, want) in cases {
+        let got = lcrpim::mechanics::check_rigid_modes(&m.nodes, fixed);
+        match (want, got) {
+            (None, Ok(())) => {}
+            (Some(w), Err(e)) => {
+                let e = e.to_string().replace("-0.000", "0.000");
+                assert!(e.contains(w), "{name}: {e}");
+            }
+            (w, g) => panic!("{name}: want {w:?}, got {g:?}"),
+        }
+    }
+}

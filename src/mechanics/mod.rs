@@ -8,4 +8,4 @@ pub mod solve;
 pub use assembly::{LoadVector, Stiffness};
 pub use material::{Material, PlaneMode};
 pub use smoothing::{CellStrain, SmoothedStrains};
-pub use solve::FactorizedStiffness;
+pub use solve::{check_rigid_modes, FactorizedStiffness, MAX_RELATIVE_RESIDUAL};
