@@ -132,3 +132,34 @@ fn traction_patch_rectangle_and_plate() {
         }
     }
 }
+
+#[test]
+fn elongated_grids_pass_both_patch_tests() {
+    // 41 x 5 and 5 x 41 nodes on a 2 x 1 rectangle: d_c follows the short
+    // spacing and its support radius held a single row of nodes, so the
+    // moment matrix was singular ("singular RPIM moment matrix at [0.025,
+    // 0.25] (6 support nodes)") before supports grew to span the plane.
+    for (nx, ny) in [(41, 5), (5, 41), (81, 3)] {
+        for alpha in [0.0, 0.2, 0.4] {
+            for mode in [PlaneMode::PlaneStress, PlaneMode::PlaneStrain] {
+                let (d, s) = rect(nx, ny, alpha, 21);
+                let m = lcrpim::BodyModel::new(
+                    "long",
+                    d,
+                    s.points,
+                    MAT,
+                    mode,
+                    lcrpim::rpim::RpimParams::default(),
+                )
+                .unwrap_or_else(|e| panic!("{nx}x{ny} alpha_ir={alpha}: {e}"));
+                let e = displacement_patch(&m);
+                let (et, se) = traction_patch(&m, mode);
+                println!("{nx}x{ny} {mode:?} alpha_ir={alpha}: {e:e} {et:e} {se:e}");
+                assert!(
+                    e < 1e-10 && et < 1e-10 && se < 1e-10,
+                    "{nx}x{ny} {mode:?} alpha_ir={alpha}: {e:e} {et:e} {se:e}"
+                );
+            }
+        }
+    }
+}

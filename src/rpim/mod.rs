@@ -4,4 +4,4 @@ pub mod shape;
 pub mod support;
 
 pub use shape::{RpimParams, ShapeFunctions, ShapeGradients, ShapeValues};
-pub use support::NodeIndex;
+pub use support::{spans_plane, NodeIndex};
