@@ -82,10 +82,7 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
     if scene.output.vtk {
         for (b, u, s, _) in &results {
             let p = out_dir.join(format!("{}.vtk", b.model.name));
-            write_atomic(
-                &p,
-                vtk::body_vtk(&b.model.name, &b.model.cells, &b.model.nodes, u, s).as_bytes(),
-            )?;
+            write_atomic(&p, vtk::model_vtk(&b.model, u, s).as_bytes())?;
             files.push(p);
         }
     }

@@ -38,6 +38,29 @@ fn l_shape_from_node_file_reproduces_linear_field() {
             && vtk.contains("VECTORS displacement double")
             && vtk.contains("UNSTRUCTURED_GRID")
     );
+    // Point data on every point (cell points and nodes): the displacement
+    // for Warp By Vector, the RPIM interpolation of the linear field, so exact.
+    let lines: Vec<&str> = vtk.lines().collect();
+    let at = |head: &str| lines.iter().position(|l| l.starts_with(head)).unwrap();
+    let np: usize = lines[at("POINTS ")]
+        .split(' ')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(lines[at("POINT_DATA ")], format!("POINT_DATA {np}"));
+    let pd = at("POINT_DATA ");
+    assert_eq!(lines[pd + 1], "VECTORS displacement double");
+    let nums = |l: &str| -> Vec<f64> { l.split(' ').map(|x| x.parse().unwrap()).collect() };
+    let mut worst: f64 = 0.0;
+    for i in 0..np {
+        let (x, d) = (nums(lines[at("POINTS ") + 1 + i]), nums(lines[pd + 2 + i]));
+        let ux = 0.01 + 0.02 * x[0] - 0.01 * x[1];
+        let uy = 0.005 * x[0] + 0.03 * x[1];
+        worst = worst.max((d[0] - ux).abs()).max((d[1] - uy).abs());
+    }
+    assert!(worst < 1e-10 * 0.07, "point displacement error {worst:e}");
+    assert!(lines[pd + 2 + np].starts_with("SCALARS sxx double 1"));
     // No temporary files left behind.
     assert!(std::fs::read_dir(&out).unwrap().all(|e| !e
         .unwrap()

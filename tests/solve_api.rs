@@ -279,3 +279,33 @@ fn rigid_mode_check_table() {
         }
     }
 }
+
+#[test]
+fn vtk_point_data_on_every_point() {
+    // Both writers put POINT_DATA (displacement, stress) on every point, the
+    // nodes last with their own values; model_vtk interpolates cell points.
+    let (d, s) = rect(7, 4, 0.3, 2);
+    let m = model("v", d, s, PlaneMode::PlaneStress);
+    let u: Vec<f64> = m.nodes.iter().flat_map(|p| linear(*p)).collect();
+    let st = m.stresses_of(&u);
+    let np = m.cells.points.len() + m.nodes.len();
+    for text in [
+        lcrpim::output::vtk::body_vtk("v", &m.cells, &m.nodes, &u, &st),
+        lcrpim::output::vtk::model_vtk(&m, &u, &st),
+    ] {
+        let lines: Vec<&str> = text.lines().collect();
+        let pd = lines
+            .iter()
+            .position(|l| *l == format!("POINT_DATA {np}"))
+            .expect("POINT_DATA");
+        assert_eq!(lines[pd + 1], "VECTORS displacement double");
+        for k in 0..m.nodes.len() {
+            let row = lines[pd + 2 + m.cells.points.len() + k];
+            assert_eq!(row, format!("{:e} {:e} 0", u[2 * k], u[2 * k + 1]));
+        }
+        for name in ["sxx", "syy", "sxy"] {
+            let h = format!("SCALARS {name} double 1");
+            assert_eq!(lines.iter().filter(|l| l.starts_with(&h)).count(), 2);
+        }
+    }
+}
