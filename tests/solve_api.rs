@@ -200,7 +200,10 @@ fn free_rotation_is_an_error() {
     let m = model("pin", d, s, PlaneMode::PlaneStress);
     let pin = mask(&m, &[([0.0, 0.0], true, true)], &[]);
     let err = m.factorize(pin.clone()).unwrap_err().to_string();
-    assert!(err.contains("free to rotate about ["), "{err}");
+    assert!(
+        err.contains("free to rotate about [0.000000e0, 0.000000e0]"),
+        "{err}"
+    );
     // Bypassing the rigid-mode check, the residual check catches it.
     let mut f = m.zero_load();
     m.add_traction(&mut f, "right", &|_, _| [0.0, 1.0]).unwrap();

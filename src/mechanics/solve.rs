@@ -156,7 +156,9 @@ pub fn check_rigid_modes(nodes: &[Point], fixed: &[bool]) -> Result<(), Error> {
     let what = if lmax <= 0.0 {
         "no dof is fixed: the body is free to translate and rotate".to_string()
     } else if w.abs() > 1e-6 * a.hypot(b) {
-        let (x0, y0) = (c[0] - b * h / w, c[1] + a * h / w);
+        // Round-off below 1e-12 of the body's size prints as 0.
+        let snap = |v: f64| if v.abs() < 1e-12 * h { 0.0 } else { v };
+        let (x0, y0) = (snap(c[0] - b * h / w), snap(c[1] + a * h / w));
         format!("the body is free to rotate about [{x0:.6e}, {y0:.6e}]")
     } else {
         let s = a.hypot(b);
