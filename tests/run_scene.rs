@@ -38,6 +38,29 @@ fn l_shape_from_node_file_reproduces_linear_field() {
             && vtk.contains("VECTORS displacement double")
             && vtk.contains("UNSTRUCTURED_GRID")
     );
+    // Point data on every point (cell points and nodes): the displacement
+    // for Warp By Vector, the RPIM interpolation of the linear field, so exact.
+    let lines: Vec<&str> = vtk.lines().collect();
+    let at = |head: &str| lines.iter().position(|l| l.starts_with(head)).unwrap();
+    let np: usize = lines[at("POINTS ")]
+        .split(' ')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(lines[at("POINT_DATA ")], format!("POINT_DATA {np}"));
+    let pd = at("POINT_DATA ");
+    assert_eq!(lines[pd + 1], "VECTORS displacement double");
+    let nums = |l: &str| -> Vec<f64> { l.split(' ').map(|x| x.parse().unwrap()).collect() };
+    let mut worst: f64 = 0.0;
+    for i in 0..np {
+        let (x, d) = (nums(lines[at("POINTS ") + 1 + i]), nums(lines[pd + 2 + i]));
+        let ux = 0.01 + 0.02 * x[0] - 0.01 * x[1];
+        let uy = 0.005 * x[0] + 0.03 * x[1];
+        worst = worst.max((d[0] - ux).abs()).max((d[1] - uy).abs());
+    }
+    assert!(worst < 1e-10 * 0.07, "point displacement error {worst:e}");
+    assert!(lines[pd + 2 + np].starts_with("SCALARS sxx double 1"));
     // No temporary files left behind.
     assert!(std::fs::read_dir(&out).unwrap().all(|e| !e
         .unwrap()
@@ -145,4 +168,45 @@ ux = 0.0
         .map(|v| v[7].parse::<f64>().unwrap())
         .collect();
     assert!(syy_top.iter().all(|s| (s + 1.0).abs() < 0.1), "{syy_top:?}");
+}
+
+#[test]
+fn pinned_plate_under_shear_is_an_error() {
+    // The review's case: one node pinned, shear on the right edge; it used
+    // to run with max |u| = 7.5e12 and residual 0.85 and write the results.
+    let dir = std::env::temp_dir().join(format!("lcrpim-pin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("pin.toml");
+    std::fs::write(
+        &p,
+        r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "plate"
+material = { E = 100.0, nu = 0.3 }
+[body.geometry]
+shape = "rectangle"
+origin = [0.0, 0.0]
+width = 2.0
+height = 1.0
+nx = 9
+ny = 5
+[[body.bc]]
+point = [0.0, 0.0]
+ux = 0.0
+uy = 0.0
+[[body.load]]
+edge = "right"
+traction = [0.0, 1.0]
+"#,
+    )
+    .unwrap();
+    let out = out_dir("pin");
+    let e = run_scene(&p, &out).unwrap_err().to_string();
+    assert!(
+        e.contains("body 'plate'") && e.contains("free to rotate"),
+        "{e}"
+    );
+    assert!(!out.join("nodes.csv").exists());
 }
