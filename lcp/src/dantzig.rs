@@ -24,7 +24,7 @@ use nalgebra::DVector;
 
 use crate::basis::polish;
 use crate::classify::is_positive_semidefinite;
-use crate::tableau::{solve_in_two_passes, PivotRule, Tableau, Var};
+use crate::tableau::{solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, Var};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
 /// Basic values above `-FEASIBILITY_TOLERANCE * ||values||_inf` count as
@@ -44,19 +44,7 @@ pub struct DantzigSettings {
 impl DantzigSettings {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), LcpError> {
-        if self.max_pivots == Some(0) {
-            return Err(LcpError::InvalidSetting {
-                field: "max_pivots",
-                reason: "must be > 0".into(),
-            });
-        }
-        if self.refactor_every == Some(0) {
-            return Err(LcpError::InvalidSetting {
-                field: "refactor_every",
-                reason: "must be > 0".into(),
-            });
-        }
-        Ok(())
+        validate_pivot_limits(self.max_pivots, self.refactor_every)
     }
 }
 

@@ -22,7 +22,9 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use crate::basis::polish;
-use crate::tableau::{solve_in_two_passes, PivotRule, Tableau, TieBreak, Var, VALUE_ROUNDOFF};
+use crate::tableau::{
+    solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, TieBreak, Var, VALUE_ROUNDOFF,
+};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
 
 /// Settings of [`Lemke`].
@@ -56,19 +58,7 @@ impl LemkeSettings {
                 });
             }
         }
-        if self.max_pivots == Some(0) {
-            return Err(LcpError::InvalidSetting {
-                field: "max_pivots",
-                reason: "must be > 0".into(),
-            });
-        }
-        if self.refactor_every == Some(0) {
-            return Err(LcpError::InvalidSetting {
-                field: "refactor_every",
-                reason: "must be > 0".into(),
-            });
-        }
-        Ok(())
+        validate_pivot_limits(self.max_pivots, self.refactor_every)
     }
 }
 

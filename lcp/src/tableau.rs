@@ -393,3 +393,23 @@ fn careful_refactor_period(n: usize) -> usize {
         (n / 16).max(1)
     }
 }
+
+/// The checks shared by the pivoting methods' settings: a pivot limit and
+/// a refactorisation period, when given, must be positive.
+pub(crate) fn validate_pivot_limits(
+    max_pivots: Option<usize>,
+    refactor_every: Option<usize>,
+) -> Result<(), crate::LcpError> {
+    for (field, value) in [
+        ("max_pivots", max_pivots),
+        ("refactor_every", refactor_every),
+    ] {
+        if value == Some(0) {
+            return Err(crate::LcpError::InvalidSetting {
+                field,
+                reason: "must be > 0".into(),
+            });
+        }
+    }
+    Ok(())
+}

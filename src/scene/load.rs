@@ -40,6 +40,23 @@ pub fn load_scene(path: &Path) -> Result<Scene, Error> {
 /// factor of 10^5 nodes already takes ~4 GB).
 pub const MAX_NODES: usize = 2_000_000;
 
+/// The fields shared by the rectangle and the plate with a hole.
+fn check_rectangle(
+    g: &str,
+    origin: &[f64; 2],
+    width: f64,
+    height: f64,
+    nx: usize,
+    ny: usize,
+) -> Result<(), Error> {
+    finite(&format!("{g}.origin[0]"), origin[0])?;
+    finite(&format!("{g}.origin[1]"), origin[1])?;
+    positive(&format!("{g}.width"), width)?;
+    positive(&format!("{g}.height"), height)?;
+    at_least(&format!("{g}.nx"), nx, 2)?;
+    at_least(&format!("{g}.ny"), ny, 2)
+}
+
 fn finite(field: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() {
         Ok(())
@@ -170,12 +187,7 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
                 nx,
                 ny,
             } => {
-                finite(&format!("{g}.origin[0]"), origin[0])?;
-                finite(&format!("{g}.origin[1]"), origin[1])?;
-                positive(&format!("{g}.width"), *width)?;
-                positive(&format!("{g}.height"), *height)?;
-                at_least(&format!("{g}.nx"), *nx, 2)?;
-                at_least(&format!("{g}.ny"), *ny, 2)?;
+                check_rectangle(&g, origin, *width, *height, *nx, *ny)?;
             }
             GeometrySpec::PlateWithHole {
                 origin,
@@ -187,12 +199,7 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
                 hole_radius,
                 hole_nodes,
             } => {
-                finite(&format!("{g}.origin[0]"), origin[0])?;
-                finite(&format!("{g}.origin[1]"), origin[1])?;
-                positive(&format!("{g}.width"), *width)?;
-                positive(&format!("{g}.height"), *height)?;
-                at_least(&format!("{g}.nx"), *nx, 2)?;
-                at_least(&format!("{g}.ny"), *ny, 2)?;
+                check_rectangle(&g, origin, *width, *height, *nx, *ny)?;
                 finite(&format!("{g}.hole_centre[0]"), hole_centre[0])?;
                 finite(&format!("{g}.hole_centre[1]"), hole_centre[1])?;
                 positive(&format!("{g}.hole_radius"), *hole_radius)?;
