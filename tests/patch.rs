@@ -6,17 +6,7 @@ use lcrpim::mechanics::PlaneMode;
 
 fn displacement_patch(m: &lcrpim::BodyModel) -> f64 {
     let n = m.nodes.len();
-    let mut fixed = vec![false; 2 * n];
-    let mut up = vec![0.0; 2 * n];
-    for (i, segs) in m.boundary.segments_of_node.iter().enumerate() {
-        if !segs.is_empty() {
-            let u = linear(m.nodes[i]);
-            fixed[2 * i] = true;
-            fixed[2 * i + 1] = true;
-            up[2 * i] = u[0];
-            up[2 * i + 1] = u[1];
-        }
-    }
+    let (fixed, up) = common::boundary_field(m, linear);
     let fk = m.factorize(fixed.clone()).unwrap();
     let u = fk.solve(&vec![0.0; 2 * n], &up);
     let mut err: f64 = 0.0;

@@ -8,6 +8,8 @@ use lcrpim::rpim::RpimParams;
 use lcrpim::BodyModel;
 use proptest::prelude::*;
 
+mod common;
+
 fn patch_error(m: &BodyModel) -> f64 {
     let n = m.nodes.len();
     let lin = |x: [f64; 2]| {
@@ -16,17 +18,7 @@ fn patch_error(m: &BodyModel) -> f64 {
             -0.1 + 0.4 * x[0] + 0.2 * x[1],
         ]
     };
-    let mut fixed = vec![false; 2 * n];
-    let mut up = vec![0.0; 2 * n];
-    for (i, s) in m.boundary.segments_of_node.iter().enumerate() {
-        if !s.is_empty() {
-            let u = lin(m.nodes[i]);
-            fixed[2 * i] = true;
-            fixed[2 * i + 1] = true;
-            up[2 * i] = u[0];
-            up[2 * i + 1] = u[1];
-        }
-    }
+    let (fixed, up) = common::boundary_field(m, lin);
     let u = m.factorize(fixed).unwrap().solve(&vec![0.0; 2 * n], &up);
     (0..n)
         .map(|i| {

@@ -32,3 +32,24 @@ pub fn linear(x: [f64; 2]) -> [f64; 2] {
         1e-3 * (-1.0 + 1.5 * x[0] - 0.5 * x[1]),
     ]
 }
+
+/// Essential conditions imposing `field` on every boundary node: the
+/// `fixed` flags and prescribed values `up`, interleaved per dof.
+pub fn boundary_field(
+    m: &BodyModel,
+    field: impl Fn([f64; 2]) -> [f64; 2],
+) -> (Vec<bool>, Vec<f64>) {
+    let n = m.nodes.len();
+    let mut fixed = vec![false; 2 * n];
+    let mut up = vec![0.0; 2 * n];
+    for (i, segs) in m.boundary.segments_of_node.iter().enumerate() {
+        if !segs.is_empty() {
+            let u = field(m.nodes[i]);
+            fixed[2 * i] = true;
+            fixed[2 * i + 1] = true;
+            up[2 * i] = u[0];
+            up[2 * i + 1] = u[1];
+        }
+    }
+    (fixed, up)
+}
