@@ -23,12 +23,25 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 
 /// Three vertical unknowns on springs `10 * tridiag(-1, 2, -1)` above a rigid
 /// foundation (body 1), pairs at unknowns 0 and 2 with lengths `l0`, `l2`.
-fn chain(law: InterfaceLaw, l0: f64, l2: f64) -> ContactDriver {
-    let K = DMatrix::from_row_slice(
+/// The stiffness of the three-spring chain used by the tests.
+fn chain_stiffness() -> DMatrix<f64> {
+    DMatrix::from_row_slice(
         3,
         3,
         &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0],
-    );
+    )
+}
+
+/// The free response `K^-1 f` of the chain.
+fn chain_response(f: &[f64]) -> DVector<f64> {
+    chain_stiffness()
+        .lu()
+        .solve(&DVector::from_column_slice(f))
+        .unwrap()
+}
+
+fn chain(law: InterfaceLaw, l0: f64, l2: f64) -> ContactDriver {
+    let K = chain_stiffness();
     let pair = |dof: usize, length: f64| PairRows {
         law,
         length,
@@ -100,15 +113,7 @@ fn tension_opens_every_pair() {
         let mut d = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
         let r = d.step(&load(&[0.0, 3.0, 0.0]), s.as_ref(), None).unwrap();
         // Free springs: U = K^-1 F = (0.15, 0.3, 0.15) * 0.5 ... solved below.
-        let K = DMatrix::from_row_slice(
-            3,
-            3,
-            &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0],
-        );
-        let u = K
-            .lu()
-            .solve(&DVector::from_vec(vec![0.0, 3.0, 0.0]))
-            .unwrap();
+        let u = chain_response(&[0.0, 3.0, 0.0]);
         assert!((r.u_increment.clone() - &u).amax() < 1e-14);
         assert!(close(r.pairs[0].gap, u[0], 1e-12) && close(r.pairs[1].gap, u[2], 1e-12));
         assert!(r
@@ -284,15 +289,7 @@ fn debonding_cascades_within_a_step() {
             r.lcp.unwrap().solves >= 3,
             "two debonding rounds and a final check"
         );
-        let K = DMatrix::from_row_slice(
-            3,
-            3,
-            &[20.0, -10.0, 0.0, -10.0, 20.0, -10.0, 0.0, -10.0, 20.0],
-        );
-        let u = K
-            .lu()
-            .solve(&DVector::from_vec(vec![1.2, 0.0, 0.9]))
-            .unwrap();
+        let u = chain_response(&[1.2, 0.0, 0.9]);
         assert!((r.u_increment - u).amax() < 1e-13);
     }
 }
