@@ -24,7 +24,9 @@ use nalgebra::DVector;
 
 use crate::basis::polish;
 use crate::classify::is_positive_semidefinite;
-use crate::tableau::{solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, Var};
+use crate::tableau::{
+    pivot_limits, solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, Var,
+};
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
 
 /// Basic values above `-FEASIBILITY_TOLERANCE * ||values||_inf` count as
@@ -71,8 +73,8 @@ impl LcpSolver for Dantzig {
         let started = Instant::now();
         self.settings.validate()?;
         let n = lcp.dim();
-        let max_pivots = self.settings.max_pivots.unwrap_or(50 * n + 1000);
-        let refactor_every = self.settings.refactor_every.unwrap_or(n.max(100));
+        let (max_pivots, refactor_every) =
+            pivot_limits(self.settings.max_pivots, self.settings.refactor_every, n);
         let assemble =
             |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // Both classes need a nonnegative diagonal.

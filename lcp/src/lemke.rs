@@ -23,7 +23,8 @@ use nalgebra::DVector;
 
 use crate::basis::polish;
 use crate::tableau::{
-    solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, TieBreak, Var, VALUE_ROUNDOFF,
+    pivot_limits, solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, TieBreak, Var,
+    VALUE_ROUNDOFF,
 };
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
 
@@ -86,8 +87,8 @@ impl LcpSolver for Lemke {
         let n = lcp.dim();
         self.settings.validate(n)?;
         let cover = DVector::from_vec(self.settings.cover.clone().unwrap_or_else(|| vec![1.0; n]));
-        let max_pivots = self.settings.max_pivots.unwrap_or(50 * n + 1000);
-        let refactor_every = self.settings.refactor_every.unwrap_or(n.max(100));
+        let (max_pivots, refactor_every) =
+            pivot_limits(self.settings.max_pivots, self.settings.refactor_every, n);
         let assemble =
             |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // q >= 0: z = 0 solves it.

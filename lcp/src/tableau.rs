@@ -413,3 +413,16 @@ pub(crate) fn validate_pivot_limits(
     }
     Ok(())
 }
+
+/// The pivot limit and refactorisation period of the pivoting methods:
+/// the settings' values, or the defaults `50 n + 1000` and `max(n, 100)`.
+pub(crate) fn pivot_limits(
+    max_pivots: Option<usize>,
+    refactor_every: Option<usize>,
+    n: usize,
+) -> (usize, usize) {
+    (
+        max_pivots.unwrap_or(50 * n + 1000),
+        refactor_every.unwrap_or(n.max(100)),
+    )
+}
