@@ -35,6 +35,22 @@ pub enum Error {
     /// A numerical failure (singular moment matrix, factorisation, ...).
     #[error("numerical: {0}")]
     Numerical(String),
+    /// A parameter of a layer below the scene (a material, the RPIM shape
+    /// parameters) is out of range. `name` is the parameter's own name; the
+    /// scene layer turns it into [`Error::Scene`] with the field's path.
+    #[error("parameter `{name}`: {message}")]
+    InvalidParameter {
+        /// The parameter, e.g. `nu`.
+        name: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// The contact frontend failed (condensation, LCP, debonding loop).
+    #[error("contact: {0}")]
+    Contact(#[from] crate::contact::ContactError),
+    /// The LCP crate rejected its input.
+    #[error("LCP: {0}")]
+    Lcp(#[from] lcp::LcpError),
 }
 
 impl Error {
@@ -50,6 +66,13 @@ impl Error {
     pub fn scene(field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Scene {
             field: field.into(),
+            message: message.into(),
+        }
+    }
+    /// Shorthand for [`Error::InvalidParameter`].
+    pub fn invalid_parameter(name: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::InvalidParameter {
+            name: name.into(),
             message: message.into(),
         }
     }
