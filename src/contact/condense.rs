@@ -149,7 +149,7 @@ impl CondensedFlexibility {
     }
 
     /// Wraps a given symmetric `S^-1` (e.g. with rigid-body modes removed,
-    /// see `step::ContactModel::with_rigid_modes`).
+    /// see `model::ContactModel::with_rigid_modes`).
     pub fn from_inverse(forms: Vec<PairForm>, S_inv: &DMatrix<f64>) -> Result<Self, ContactError> {
         let layout = Layout::from_forms(forms);
         let n = layout.components();

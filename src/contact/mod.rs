@@ -1,19 +1,22 @@
 //! Frictional contact between bodies: the modified Coulomb law of a
 //! point-pair ([`law`]), the condensation of the whole contact problem to
 //! LCP(q, M) ([`condense`]) and the load-step driver with the irreversible
-//! debonding loop ([`step`]).
+//! debonding loop ([`driver`]).
 //!
 //! The law knows nothing of RPIM, the condensation knows the law only
 //! through [`law::InterfaceLaw`], and the driver sees the bodies only through
-//! the [`step::Flexibility`] trait (a factorised `K`) and the rows of `G`.
+//! the [`flexibility::Flexibility`] trait (a factorised `K`) and the rows of `G`.
 
 pub mod condense;
+pub mod driver;
+pub mod flexibility;
 pub mod law;
+pub mod model;
 pub mod pairs;
 pub mod profile;
+pub mod report;
 pub mod run;
 pub mod solver;
-pub mod step;
 
 #[cfg(test)]
 mod tests;
@@ -22,11 +25,12 @@ use lcp::{LcpError, LcpStatus};
 use thiserror::Error;
 
 pub use condense::{CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput};
+pub use driver::{ContactDriver, StepLoad};
+pub use flexibility::{BlockFlexibility, DenseFlexibility, Flexibility};
 pub use law::{InterfaceLaw, PairForm, PairState};
-pub use step::{
-    ContactDriver, ContactModel, DenseFlexibility, Flexibility, LcpReport, PairResult, PairRows,
-    StepLoad, StepReport,
-};
+pub use model::ContactModel;
+pub use pairs::PairRows;
+pub use report::{CrossCheck, LcpReport, PairResult, StepReport};
 
 /// What can go wrong in the contact frontend.
 #[derive(Debug, Error)]

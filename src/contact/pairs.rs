@@ -39,12 +39,13 @@
 //! master edge's outward normal, flipped when the master is body 2); a rigid
 //! side has no unknowns, its part of `G` is zero.
 
+use nalgebra::DVector;
+
 use crate::error::Error;
 use crate::geometry::{Domain, Point};
 use crate::model::BodyModel;
 
 use crate::contact::law::InterfaceLaw;
-use crate::contact::step::PairRows;
 
 /// Relative tolerance (of the master edge length) for a projection that
 /// falls just past the master edge's ends.
@@ -547,6 +548,32 @@ pub fn build_pairs(
         key(a).total_cmp(&key(b))
     });
     Ok(pairs)
+}
+
+/// One point-pair: its law, tributary length, initial normal gap and the two
+/// rows of `G_k = Theta [-N^(b1), N^(b2)]` as sparse `(dof, value)` lists
+/// over the global unknowns (a rigid side contributes nothing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairRows {
+    /// The interface's law.
+    pub law: InterfaceLaw,
+    /// Tributary length `L_c`.
+    pub length: f64,
+    /// Initial normal gap (reference configuration).
+    pub gap0: f64,
+    /// `n . (u2 - u1)` as a sparse row.
+    pub normal: Vec<(usize, f64)>,
+    /// `s . (u2 - u1)` as a sparse row.
+    pub tangential: Vec<(usize, f64)>,
+    /// The supports fix the slave node's tangential motion (e.g. on a
+    /// symmetry line): the support carries the shear, the pair keeps only
+    /// its normal row.
+    pub tangential_fixed: bool,
+}
+
+/// `row . u` for a sparse row.
+pub(crate) fn dot_sparse(row: &[(usize, f64)], u: &DVector<f64>) -> f64 {
+    row.iter().map(|&(i, v)| v * u[i]).sum()
 }
 
 #[cfg(test)]

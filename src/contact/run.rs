@@ -28,10 +28,10 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::contact::pairs::{build_pairs, ContactPair, Side};
-use crate::contact::step::{
+use crate::contact::{law::InterfaceLaw, solver::solver_by_name};
+use crate::contact::{
     BlockFlexibility, ContactDriver, ContactModel, Flexibility, LcpReport, StepLoad,
 };
-use crate::contact::{law::InterfaceLaw, solver::solver_by_name};
 use crate::error::Error;
 use crate::geometry::{Domain, Loop};
 use crate::mechanics::FactorizedStiffness;

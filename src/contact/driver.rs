@@ -1,0 +1,372 @@
+//! The load-step driver: per step the condensed LCP solved until the set of
+//! debonded pairs stops changing.
+//!
+//! Between steps the total tractions `tau_t` and the normal gaps carry over;
+//! the tangential gap starts every step at zero, so the tangential slip of a
+//! step is its increment (`NOTES.md` Sec. 4). Displacements, loads and
+//! tractions handed to [`ContactDriver::step`] are increments; the driver
+//! keeps the totals.
+#![allow(non_snake_case)]
+
+use nalgebra::{DMatrix, DVector};
+
+use lcp::LcpSolver;
+
+use crate::contact::condense::{
+    self, CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput,
+};
+use crate::contact::law::{classify, PairForm, PairState, STATE_REL_TOL};
+use crate::contact::model::ContactModel;
+use crate::contact::pairs::dot_sparse;
+use crate::contact::report::{CrossCheck, LcpReport, PairResult, StepReport};
+use crate::contact::ContactError;
+
+/// The incremental load of one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepLoad {
+    /// Incremental external force `F` over the unknowns.
+    pub force: DVector<f64>,
+    /// The contact-free response of this step, when it is not `K^-1 F`
+    /// (e.g. it includes prescribed displacement increments). `None`: the
+    /// driver computes `K^-1 F`.
+    pub free_response: Option<DVector<f64>>,
+    /// Per pair, the local gap increment `[normal, tangential]` caused by
+    /// prescribed rigid-body motions (empty: none).
+    pub rigid_gap: Vec<[f64; 2]>,
+}
+
+impl StepLoad {
+    /// Pair `p`'s gap increment from prescribed rigid motions.
+    fn rigid_shift(&self, p: usize) -> [f64; 2] {
+        self.rigid_gap.get(p).copied().unwrap_or([0.0; 2])
+    }
+}
+
+/// Carries the state of a contact problem through load steps.
+pub struct ContactDriver {
+    model: ContactModel,
+    results: Vec<PairResult>,
+    /// Total displacement.
+    pub u: DVector<f64>,
+}
+
+impl ContactDriver {
+    /// Starts from the unloaded state with the pairs' initial gaps.
+    pub fn new(model: ContactModel) -> Self {
+        let results = model
+            .pairs
+            .iter()
+            .map(|p| PairResult {
+                pressure: 0.0,
+                shear: 0.0,
+                gap: p.gap0,
+                slip_increment: 0.0,
+                slip: 0.0,
+                state: if p.gap0 > 0.0 {
+                    PairState::Open
+                } else {
+                    PairState::Slip
+                },
+                debonded: false,
+            })
+            .collect();
+        let u = DVector::zeros(model.ndof());
+        Self { model, results, u }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &ContactModel {
+        &self.model
+    }
+
+    /// The pairs' current results.
+    pub fn results(&self) -> &[PairResult] {
+        &self.results
+    }
+
+    /// The state between steps, to repeat a step from it.
+    pub fn snapshot(&self) -> (Vec<PairResult>, DVector<f64>) {
+        (self.results.clone(), self.u.clone())
+    }
+
+    /// Goes back to a [`ContactDriver::snapshot`].
+    pub fn restore(&mut self, state: (Vec<PairResult>, DVector<f64>)) {
+        self.results = state.0;
+        self.u = state.1;
+    }
+
+    /// Applies one load increment: solves, re-solves until the debonded set
+    /// stops changing, updates the totals. `cross_check` (used only when `M`
+    /// is symmetric) solves the final LCP again and reports the difference.
+    pub fn step(
+        &mut self,
+        load: &StepLoad,
+        solver: &dyn LcpSolver,
+        cross_check: Option<&dyn LcpSolver>,
+    ) -> Result<StepReport, ContactError> {
+        let KinvF = self.free_response(load)?;
+        let Some(cflex) = self.model.condensed.as_ref() else {
+            self.u += &KinvF;
+            return Ok(StepReport {
+                u_increment: KinvF,
+                pairs: self.results.clone(),
+                lcp: None,
+                newly_debonded: 0,
+            });
+        };
+        let layout = cflex.layout().clone();
+        let GKinvF = self.model.Gt.transpose() * &KinvF; // G K^-1 F
+                                                         // Rigid-body modes held only by the contact: f0 = -H Y^-1 R^T F.
+        let RtF = self
+            .model
+            .rigid
+            .as_ref()
+            .map(|rr| rr.R.transpose() * &load.force);
+        let f0 = match (&self.model.rigid, &RtF) {
+            (Some(rr), Some(rtf)) => -(&rr.H * (&rr.Yinv * rtf)),
+            _ => DVector::zeros(layout.components()),
+        };
+        let settled = self.debonding_loop(load, &GKinvF, &f0, solver)?;
+        let (inputs, cond, solve) = (&settled.inputs, &settled.condensed, &settled.solve);
+        let cross = match cross_check {
+            Some(other) if cond.symmetric => {
+                Some(cross_check_with(cflex, inputs, cond, &solve.tau, other))
+            }
+            _ => None,
+        };
+
+        let mut u_inc = &KinvF + &self.model.KinvGt * &solve.force;
+        if let (Some(rr), Some(rtf)) = (&self.model.rigid, &RtF) {
+            let c =
+                &rr.Yinv * (rr.H.transpose() * (&solve.gap - &cond.free_gap) + rtf) - rtf * rr.z;
+            u_inc += &rr.R * c;
+        }
+        let d_scale = displacement_scale(&cond.free_gap, &solve.gap);
+        let new_results = self.updated_results(load, &layout, &settled, &u_inc, d_scale);
+        let newly = new_results
+            .iter()
+            .zip(&self.results)
+            .filter(|(a, b)| a.debonded && !b.debonded)
+            .count();
+        let lcp = LcpReport {
+            rows: layout.rows(),
+            solver: solve.solution.solver.clone(),
+            status: solve.solution.status,
+            pivots: settled.pivots,
+            residual: solve.solution.residual.natural,
+            solves: settled.solves,
+            symmetric: cond.symmetric,
+            seconds: settled.seconds,
+            cross_check: cross,
+        };
+        self.results = new_results;
+        self.u += &u_inc;
+        Ok(StepReport {
+            u_increment: u_inc,
+            pairs: self.results.clone(),
+            lcp: Some(lcp),
+            newly_debonded: newly,
+        })
+    }
+
+    /// The step's contact-free response `K^-1 F` (or the one the load
+    /// gives), after checking the load's sizes.
+    fn free_response(&self, load: &StepLoad) -> Result<DVector<f64>, ContactError> {
+        let n = self.model.ndof();
+        let np = self.model.pairs.len();
+        if load.force.len() != n {
+            return Err(ContactError::InvalidInput(format!(
+                "load has {} entries, the model {n} unknowns",
+                load.force.len()
+            )));
+        }
+        if !load.rigid_gap.is_empty() && load.rigid_gap.len() != np {
+            return Err(ContactError::InvalidInput(
+                "rigid_gap needs one entry per pair".into(),
+            ));
+        }
+        match &load.free_response {
+            Some(u) if u.len() == n => Ok(u.clone()),
+            Some(_) => Err(ContactError::InvalidInput(
+                "free_response has the wrong size".into(),
+            )),
+            None => {
+                let mut x = DMatrix::from_column_slice(n, 1, load.force.as_slice());
+                self.model.flex.solve_in_place(&mut x);
+                Ok(x.column(0).into_owned())
+            }
+        }
+    }
+
+    /// Solves the condensed LCP until the set of debonded pairs stops
+    /// changing.
+    ///
+    /// Adhesion is off in the LCP for the pairs debonded for good and for
+    /// those that open in this step. An open pair must lose its adhesion in
+    /// the solve whether or not it was ever bonded (otherwise it would carry
+    /// a tension a_n or a shear a_s across its gap); only a pair that was
+    /// closed when the step began is then reported as debonded.
+    fn debonding_loop(
+        &self,
+        load: &StepLoad,
+        GKinvF: &DVector<f64>,
+        f0: &DVector<f64>,
+        solver: &dyn LcpSolver,
+    ) -> Result<SettledSolve, ContactError> {
+        let cflex = self.model.condensed.as_ref().expect("contact present");
+        let layout = cflex.layout();
+        let np = self.model.pairs.len();
+        let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
+        let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
+        let mut pivots = 0;
+        let mut seconds = 0.0;
+        let max_solves = np + 2;
+        let mut solves = 0;
+        loop {
+            inputs.clear();
+            for (p, pr) in self.model.pairs.iter().enumerate() {
+                let r = &self.results[p];
+                let s = load.rigid_shift(p);
+                inputs.push(PairInput {
+                    law: pr.law,
+                    debonded: debonded[p],
+                    length: pr.length,
+                    gap: [r.gap + s[0], s[1]],
+                    tau_t: [r.pressure, r.shear],
+                });
+            }
+            let cond = condense::condense_with_offset(cflex, &inputs, GKinvF, f0)?;
+            let sol = condense::solve(cflex, &inputs, &cond, solver)?;
+            solves += 1;
+            pivots += sol.solution.pivots;
+            seconds += sol.solution.seconds;
+            let d_scale = displacement_scale(&cond.free_gap, &sol.gap);
+            let mut changed = false;
+            for (p, deb) in debonded.iter_mut().enumerate() {
+                let g = sol.gap[layout.comp_offset[p]];
+                if !*deb && self.model.pairs[p].law.has_adhesion() && g > STATE_REL_TOL * d_scale {
+                    *deb = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                return Ok(SettledSolve {
+                    inputs,
+                    condensed: cond,
+                    solve: sol,
+                    debonded,
+                    pivots,
+                    seconds,
+                    solves,
+                });
+            }
+            if solves >= max_solves {
+                return Err(ContactError::DebondingLoop(solves));
+            }
+        }
+    }
+
+    /// The pairs' totals and states after the step's settled solve.
+    fn updated_results(
+        &self,
+        load: &StepLoad,
+        layout: &Layout,
+        settled: &SettledSolve,
+        u_inc: &DVector<f64>,
+        d_scale: f64,
+    ) -> Vec<PairResult> {
+        let solve = &settled.solve;
+        let np = self.model.pairs.len();
+        // Debonded for good: already so, or closed (bonded) at the step's
+        // start and open now. A pair open throughout was never bonded.
+        let debonded: Vec<bool> = (0..np)
+            .map(|p| {
+                let old = &self.results[p];
+                let closed_before = old.gap <= STATE_REL_TOL * d_scale;
+                old.debonded || (settled.debonded[p] && closed_before)
+            })
+            .collect();
+        let mut t_scale = f64::MIN_POSITIVE;
+        let mut new_results = Vec::with_capacity(np);
+        for (p, pr) in self.model.pairs.iter().enumerate() {
+            let c0 = layout.comp_offset[p];
+            let old = &self.results[p];
+            let pressure = old.pressure + solve.tau[c0];
+            let (shear, slip_inc) = match layout.forms[p] {
+                PairForm::Full => (old.shear + solve.tau[c0 + 1], solve.gap[c0 + 1]),
+                PairForm::NormalOnly => (
+                    old.shear,
+                    dot_sparse(&pr.tangential, u_inc) + load.rigid_shift(p)[1],
+                ),
+            };
+            t_scale = t_scale.max(pressure.abs()).max(shear.abs());
+            t_scale = t_scale.max(pr.law.a_n).max(pr.law.a_s);
+            new_results.push(PairResult {
+                pressure,
+                shear,
+                gap: solve.gap[c0],
+                slip_increment: slip_inc,
+                slip: old.slip + slip_inc,
+                state: PairState::Open,
+                debonded: debonded[p],
+            });
+        }
+        for (p, r) in new_results.iter_mut().enumerate() {
+            let law = &self.model.pairs[p].law;
+            r.state = classify(
+                law, r.debonded, r.pressure, r.shear, r.gap, d_scale, t_scale,
+            );
+            // A pair whose tangential row was dropped carries no shear: call it
+            // stuck or slipping by its slip, not by a bound it never meets.
+            let dropped = layout.forms[p] == PairForm::NormalOnly && law.has_tangential();
+            if dropped && matches!(r.state, PairState::Stick | PairState::Slip) {
+                r.state = if r.slip_increment.abs() > STATE_REL_TOL * d_scale {
+                    PairState::Slip
+                } else {
+                    PairState::Stick
+                };
+            }
+        }
+        new_results
+    }
+}
+
+/// The last solve of a step's debonding loop, with what the loop counted.
+struct SettledSolve {
+    inputs: Vec<PairInput>,
+    condensed: CondensedLcp,
+    solve: ContactSolve,
+    /// Adhesion off in the last solve.
+    debonded: Vec<bool>,
+    pivots: usize,
+    seconds: f64,
+    solves: usize,
+}
+
+/// Solves the final LCP of a step again with `other` and reports the
+/// largest traction difference. Its failure is recorded, not raised.
+fn cross_check_with(
+    cflex: &CondensedFlexibility,
+    inputs: &[PairInput],
+    cond: &CondensedLcp,
+    tau: &DVector<f64>,
+    other: &dyn LcpSolver,
+) -> CrossCheck {
+    let scale = tau.amax().max(f64::MIN_POSITIVE);
+    match condense::solve(cflex, inputs, cond, other) {
+        Ok(o) => CrossCheck {
+            solver: o.solution.solver.clone(),
+            difference: Some((&o.tau - tau).amax() / scale),
+            error: None,
+        },
+        Err(e) => CrossCheck {
+            solver: other.name().to_string(),
+            difference: None,
+            error: Some(e.to_string()),
+        },
+    }
+}
+
+fn displacement_scale(free_gap: &DVector<f64>, gap: &DVector<f64>) -> f64 {
+    free_gap.amax().max(gap.amax()).max(f64::MIN_POSITIVE)
+}

@@ -1,0 +1,403 @@
+//! The contact problem with `K` factorised: `G`, `K^-1 G^T` and the
+//! condensed flexibility `S = G K^-1 G^T` (Eq. 4.23), fixed across load
+//! steps and debonding iterations, with the row layout the laws and the
+//! supports call for.
+#![allow(non_snake_case)]
+
+use std::time::Instant;
+
+use nalgebra::{Cholesky, DMatrix};
+
+use crate::contact::condense::{CondensedFlexibility, Layout};
+use crate::contact::flexibility::Flexibility;
+use crate::contact::law::{InterfaceLaw, PairForm};
+use crate::contact::pairs::PairRows;
+use crate::contact::ContactError;
+
+/// What removes free rigid-body modes exactly (see
+/// [`ContactModel::with_rigid_modes`]).
+pub(crate) struct RigidRemoval {
+    /// The modes, columns over the unknowns.
+    pub(crate) R: DMatrix<f64>,
+    /// `H = S_perp^-1 G R`.
+    pub(crate) H: DMatrix<f64>,
+    /// `Y^-1`, `Y = (G R)^T H`.
+    pub(crate) Yinv: DMatrix<f64>,
+    /// The `z` of the `z (G R)(G R)^T` added to `S_perp`.
+    pub(crate) z: f64,
+}
+
+/// The contact problem with `K` factorised and `K^-1 G^T` computed: fixed
+/// across load steps and debonding iterations.
+pub struct ContactModel {
+    pub(crate) flex: Box<dyn Flexibility>,
+    pub(crate) pairs: Vec<PairRows>,
+    tangential_dropped: Vec<usize>,
+    /// `G^T`, one column per emitted component.
+    pub(crate) Gt: DMatrix<f64>,
+    /// `K^-1 G^T`, one column per emitted component.
+    pub(crate) KinvGt: DMatrix<f64>,
+    pub(crate) condensed: Option<CondensedFlexibility>,
+    /// Free rigid-body modes removed exactly: `(R, H = S_perp^-1 G R, Y^-1)`
+    /// with `Y = R^T G^T S_perp^-1 G R` (see [`ContactModel::with_rigid_modes`]).
+    pub(crate) rigid: Option<RigidRemoval>,
+    /// Seconds spent computing `K^-1 G^T` and `S`.
+    pub setup_seconds: f64,
+}
+
+impl ContactModel {
+    /// Builds `G` with only the rows the laws call for, `K^-1 G^T` by one
+    /// multi-right-hand-side solve and `S = G K^-1 G^T`.
+    pub fn new(flex: Box<dyn Flexibility>, pairs: Vec<PairRows>) -> Result<Self, ContactError> {
+        Self::with_rigid_modes(flex, pairs, None)
+    }
+
+    /// As [`ContactModel::new`] for bodies whose supports leave rigid-body
+    /// modes `R` (columns over the unknowns, zero on supported ones) free,
+    /// held only by the contact. `flex` must then apply
+    /// `F_perp = K_sd^-1 (I - D R (R^T D R)^-1 R^T)`, a flexibility that sees
+    /// only loads balanced against `R` (`K_sd` the regularised stiffness of
+    /// Eq. 4.20, `D` its regularising diagonal); the loads handed to
+    /// [`ContactDriver::step`] must be the unbalanced ones, and
+    /// `free_response` their `F_perp` response.
+    ///
+    /// The modes are then removed exactly: with `S_perp = G F_perp G^T`,
+    /// `H = S_perp^-1 G R` and `Y = (G R)^T H`, the condensed stiffness is
+    /// `S^-1 = S_perp^-1 - H Y^-1 H^T`, the pair forces get the offset
+    /// `f0 = -H Y^-1 R^T F` (the contact balances the load: `R^T (F + C tau)
+    /// = 0`), and the modes' amplitude is
+    /// `c = Y^-1 (H^T (gap - free gap) + R^T F)`. None of this divides by
+    /// `alpha_sd`, so the round-off does not grow as it shrinks.
+    pub fn with_rigid_modes(
+        flex: Box<dyn Flexibility>,
+        pairs: Vec<PairRows>,
+        rigid_modes: Option<DMatrix<f64>>,
+    ) -> Result<Self, ContactError> {
+        let started = Instant::now();
+        let n = flex.ndof();
+        check_rows(&pairs, n)?;
+        if let Some(R) = &rigid_modes {
+            if R.nrows() != n {
+                return Err(ContactError::InvalidInput(
+                    "R has the wrong number of rows".into(),
+                ));
+            }
+        }
+        let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
+        let (Gt0, KinvGt0, mut S0) =
+            Self::condensed_parts(flex.as_ref(), &pairs, &Layout::new(&laws));
+        let z = match &rigid_modes {
+            Some(R) => add_mode_penalty(&Gt0, R, &mut S0),
+            None => 0.0,
+        };
+        let kept = keep_independent_rows(&pairs, &laws, Gt0, KinvGt0, S0)?;
+        let mut rigid = None;
+        let condensed = match (&rigid_modes, pairs.is_empty()) {
+            (Some(R), true) if R.ncols() > 0 => {
+                return Err(ContactError::Singular(
+                    "free rigid-body modes and no contact pair to hold them".into(),
+                ))
+            }
+            (_, true) => None,
+            (Some(R), false) if R.ncols() > 0 => {
+                let (removal, condensed) = remove_rigid_modes(&kept, R, z)?;
+                rigid = Some(removal);
+                Some(condensed)
+            }
+            (_, false) => Some(CondensedFlexibility::with_forms(
+                kept.forms.clone(),
+                &kept.S,
+            )?),
+        };
+        Ok(Self {
+            flex,
+            pairs,
+            tangential_dropped: kept.tangential_dropped,
+            Gt: kept.Gt,
+            KinvGt: kept.KinvGt,
+            condensed,
+            rigid,
+            setup_seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// `G^T`, `K^-1 G^T` and `S` for the given layout.
+    fn condensed_parts(
+        flex: &dyn Flexibility,
+        pairs: &[PairRows],
+        layout: &Layout,
+    ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let n = flex.ndof();
+        let nc = layout.components();
+        let mut Gt = DMatrix::zeros(n, nc);
+        for (p, pr) in pairs.iter().enumerate() {
+            let c0 = layout.comp_offset[p];
+            for &(i, v) in &pr.normal {
+                Gt[(i, c0)] += v;
+            }
+            if layout.forms[p] == PairForm::Full {
+                for &(i, v) in &pr.tangential {
+                    Gt[(i, c0 + 1)] += v;
+                }
+            }
+        }
+        let mut KinvGt = Gt.clone();
+        if nc > 0 {
+            flex.solve_in_place(&mut KinvGt);
+        }
+        let S = Gt.transpose() * &KinvGt;
+        (Gt, KinvGt, S)
+    }
+
+    /// Pairs whose tangential component was dropped because the supports
+    /// (or other pairs) already determine their slip; they keep only their
+    /// normal row and carry no shear.
+    pub fn tangential_dropped(&self) -> &[usize] {
+        &self.tangential_dropped
+    }
+
+    /// Number of unknowns.
+    pub fn ndof(&self) -> usize {
+        self.flex.ndof()
+    }
+
+    /// The pairs.
+    pub fn pairs(&self) -> &[PairRows] {
+        &self.pairs
+    }
+
+    /// LCP rows per solve (0 without contact).
+    pub fn lcp_rows(&self) -> usize {
+        self.condensed.as_ref().map_or(0, |c| c.layout().rows())
+    }
+
+    /// The layout of components and rows, if there is contact.
+    pub fn layout(&self) -> Option<&Layout> {
+        self.condensed.as_ref().map(|c| c.layout())
+    }
+}
+
+/// Checks that every pair's rows address existing unknowns and its gap is
+/// finite.
+fn check_rows(pairs: &[PairRows], n: usize) -> Result<(), ContactError> {
+    for (p, pr) in pairs.iter().enumerate() {
+        pr.law.validate()?;
+        if let Some(&(i, _)) = pr
+            .normal
+            .iter()
+            .chain(&pr.tangential)
+            .find(|(i, _)| *i >= n)
+        {
+            return Err(ContactError::InvalidInput(format!(
+                "pair {p}: dof {i} out of range (n = {n})"
+            )));
+        }
+        if !pr.gap0.is_finite() {
+            return Err(ContactError::InvalidInput(format!(
+                "pair {p}: non-finite gap"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// With free rigid-body modes, `S_perp = G F_perp G^T` may be singular
+/// (`F_perp` is blind to `D R`). Adding `z (G R)(G R)^T` changes neither the
+/// pair forces, which satisfy `(G R)^T f = -R^T F`, nor anything but the
+/// modes' amplitude, corrected by `-z R^T F` (see the driver). Returns `z`.
+fn add_mode_penalty(Gt: &DMatrix<f64>, R: &DMatrix<f64>, S: &mut DMatrix<f64>) -> f64 {
+    if R.ncols() == 0 || S.nrows() == 0 {
+        return 0.0;
+    }
+    let GR = Gt.transpose() * R;
+    let GRGRt = &GR * GR.transpose();
+    let g = GRGRt.diagonal().max();
+    if g <= 0.0 {
+        return 0.0;
+    }
+    let z = S.diagonal().max().max(f64::MIN_POSITIVE) / g;
+    *S += GRGRt * z;
+    z
+}
+
+/// The components that stay in the LCP, with `G^T`, `K^-1 G^T` and `S`
+/// restricted to them.
+struct KeptRows {
+    forms: Vec<PairForm>,
+    tangential_dropped: Vec<usize>,
+    Gt: DMatrix<f64>,
+    KinvGt: DMatrix<f64>,
+    S: DMatrix<f64>,
+}
+
+/// Drops tangential components that the supports (or the other pairs)
+/// already determine, e.g. a pair on a symmetry line with `u_x` fixed: they
+/// make `S` singular. Such a pair keeps its normal row only.
+fn keep_independent_rows(
+    pairs: &[PairRows],
+    laws: &[InterfaceLaw],
+    Gt0: DMatrix<f64>,
+    KinvGt0: DMatrix<f64>,
+    S0: DMatrix<f64>,
+) -> Result<KeptRows, ContactError> {
+    let mut forms: Vec<PairForm> = laws.iter().map(|l| l.form()).collect();
+    let mut tangential_dropped = Vec::new();
+    for (p, pr) in pairs.iter().enumerate() {
+        if pr.tangential_fixed && forms[p] == PairForm::Full {
+            forms[p] = PairForm::NormalOnly;
+            tangential_dropped.push(p);
+        }
+    }
+    let layout = Layout::from_forms(forms.clone());
+    if layout.components() == 0 {
+        return Ok(KeptRows {
+            forms,
+            tangential_dropped,
+            Gt: Gt0,
+            KinvGt: KinvGt0,
+            S: S0,
+        });
+    }
+    let layout0 = Layout::new(laws);
+    // Columns of the full layout that remain.
+    let mut cols0 = Vec::new();
+    for p in 0..pairs.len() {
+        cols0.push(layout0.comp_offset[p]);
+        if forms[p] == PairForm::Full {
+            cols0.push(layout0.comp_offset[p] + 1);
+        }
+    }
+    let S = S0.select_rows(&cols0).select_columns(&cols0);
+    let keep = independent_components(&S, &layout)?;
+    let Gt = Gt0.select_columns(&cols0);
+    let KinvGt = KinvGt0.select_columns(&cols0);
+    let mut cols = Vec::new();
+    for p in 0..pairs.len() {
+        let c0 = layout.comp_offset[p];
+        cols.push(c0);
+        if forms[p] == PairForm::Full {
+            if keep[c0 + 1] {
+                cols.push(c0 + 1);
+            } else {
+                forms[p] = PairForm::NormalOnly;
+                tangential_dropped.push(p);
+            }
+        }
+    }
+    tangential_dropped.sort_unstable();
+    Ok(KeptRows {
+        forms,
+        tangential_dropped,
+        Gt: Gt.select_columns(&cols),
+        KinvGt: KinvGt.select_columns(&cols),
+        S: S.select_rows(&cols).select_columns(&cols),
+    })
+}
+
+/// Removes the free rigid-body modes `R` exactly (see
+/// [`ContactModel::with_rigid_modes`]): `S^-1 = S_perp^-1 - H Y^-1 H^T`.
+fn remove_rigid_modes(
+    kept: &KeptRows,
+    R: &DMatrix<f64>,
+    z: f64,
+) -> Result<(RigidRemoval, CondensedFlexibility), ContactError> {
+    let perp = CondensedFlexibility::with_forms(kept.forms.clone(), &kept.S)?;
+    let GR = kept.Gt.transpose() * R;
+    let H = perp.S_inv() * &GR;
+    let Y = GR.transpose() * &H;
+    let Yinv = Cholesky::new((&Y + Y.transpose()) * 0.5)
+        .ok_or_else(|| {
+            ContactError::Singular(
+                "the contact pairs do not hold the free rigid-body modes of a suspended body"
+                    .into(),
+            )
+        })?
+        .inverse();
+    let S_inv = perp.S_inv() - &H * &Yinv * H.transpose();
+    let condensed = CondensedFlexibility::from_inverse(kept.forms.clone(), &S_inv)?;
+    Ok((
+        RigidRemoval {
+            R: R.clone(),
+            H,
+            Yinv,
+            z,
+        },
+        condensed,
+    ))
+}
+
+/// A pivot below this fraction of its diagonal entry marks a component of
+/// `S` as dependent on the ones before it.
+pub const DEPENDENT_PIVOT_RTOL: f64 = 1e-9;
+
+/// Pivoted partial Cholesky of `S`: every normal component first (a normal
+/// component dependent on the others is an error: two pairs on one motion),
+/// then the tangential ones by largest relative pivot; the tangential
+/// components left when the best relative pivot falls below
+/// [`DEPENDENT_PIVOT_RTOL`] are dependent and marked `false`. Choosing by
+/// largest pivot drops the pairs whose slip the supports fix most (on a
+/// symmetry line), not an arbitrary one.
+fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>, ContactError> {
+    let n = S.nrows();
+    let normals: Vec<usize> = (0..layout.pairs()).map(|p| layout.comp_offset[p]).collect();
+    let mut tangentials: Vec<usize> = (0..layout.pairs())
+        .filter(|&p| layout.forms[p] == PairForm::Full)
+        .map(|p| layout.comp_offset[p] + 1)
+        .collect();
+    let mut keep = vec![false; n];
+    let mut d: Vec<f64> = (0..n).map(|i| S[(i, i)]).collect();
+    let mut L = DMatrix::<f64>::zeros(n, n);
+    let mut k = 0;
+    // Right-looking step: eliminate pivot `c` from every component not yet
+    // eliminated (`keep` marks the eliminated ones).
+    let accept = |c: usize, keep: &[bool], d: &mut Vec<f64>, L: &mut DMatrix<f64>, k: usize| {
+        let lc = d[c].sqrt();
+        L[(c, k)] = lc;
+        for i in 0..n {
+            if i == c || keep[i] {
+                continue;
+            }
+            let mut v = S[(i, c)];
+            for j in 0..k {
+                v -= L[(i, j)] * L[(c, j)];
+            }
+            L[(i, k)] = v / lc;
+            d[i] -= L[(i, k)] * L[(i, k)];
+        }
+    };
+    for &c in &normals {
+        if S[(c, c)].is_nan() || S[(c, c)] <= 0.0 || d[c] <= DEPENDENT_PIVOT_RTOL * S[(c, c)] {
+            return Err(ContactError::Singular(format!(
+                "S = G K^-1 G^T is singular at the normal row of component {c}: a pair \
+                 touches no deformable body, or two pairs constrain the same motion"
+            )));
+        }
+        accept(c, &keep, &mut d, &mut L, k);
+        keep[c] = true;
+        k += 1;
+    }
+    while !tangentials.is_empty() {
+        let (pos, rel) = tangentials
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                (
+                    i,
+                    if S[(c, c)] > 0.0 {
+                        d[c] / S[(c, c)]
+                    } else {
+                        0.0
+                    },
+                )
+            })
+            .fold((0, f64::NEG_INFINITY), |b, x| if x.1 > b.1 { x } else { b });
+        if rel <= DEPENDENT_PIVOT_RTOL {
+            break;
+        }
+        let c = tangentials.swap_remove(pos);
+        accept(c, &keep, &mut d, &mut L, k);
+        keep[c] = true;
+        k += 1;
+    }
+    Ok(keep)
+}
