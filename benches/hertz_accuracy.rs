@@ -14,8 +14,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use lcrpim::contact::profile::fit_hertz;
-use lcrpim::contact::run::solve_contact_scene;
 use lcrpim::scene::parse_scene;
+use lcrpim::simulation::simulate as solve_contact_scene;
 
 /// CalculiX fine run for F = 1.0 MN/m (shared/reference/ccx).
 const P0_CCX: f64 = 2.610;

@@ -8,7 +8,7 @@
 //! displacement; the smoothed strain of cell `j` (Eq. 2.11) is
 //! `Btilde_j = 1/(4 A_j) sum_edges L n (N(x_s) + 2 N(x_m) + N(x_e))`, and the
 //! stiffness is `K = sum_j Btilde_j^T D Btilde_j A_j` (Eq. 4.18,
-//! [`mechanics`]). Scenes ([`scene`]) are TOML files; [`run::run_scene`] runs
+//! [`mechanics`]). Scenes ([`scene`]) are TOML files; [`simulation::run_scene`] runs
 //! one and writes CSV and VTK output ([`output`]).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -22,8 +22,8 @@ pub mod mechanics;
 pub mod model;
 pub mod output;
 pub mod rpim;
-pub mod run;
 pub mod scene;
+pub mod simulation;
 
 pub use error::Error;
 pub use model::BodyModel;

@@ -36,7 +36,7 @@ enum Commands {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Commands::Run { scene, out } => match lcrpim::run::run_scene(&scene, &out) {
+        Commands::Run { scene, out } => match lcrpim::simulation::run_scene(&scene, &out) {
             Ok(s) => {
                 for b in &s.bodies {
                     println!(

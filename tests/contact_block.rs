@@ -4,7 +4,29 @@
 
 use std::path::Path;
 
-use lcrpim::contact::run::{solve_with_alpha, solve_with_sd_passes, ContactResults};
+use lcrpim::contact::PairState;
+use lcrpim::simulation::{simulate_with, Results as ContactResults, SimulationOptions};
+
+fn solve_with_alpha(
+    scene: &lcrpim::scene::Scene,
+    base: &Path,
+    alpha_sd: Option<f64>,
+) -> Result<ContactResults, lcrpim::Error> {
+    solve_with_sd_passes(scene, base, alpha_sd, lcrpim::simulation::MAX_SD_PASSES)
+}
+
+fn solve_with_sd_passes(
+    scene: &lcrpim::scene::Scene,
+    base: &Path,
+    alpha_sd: Option<f64>,
+    max_sd_passes: usize,
+) -> Result<ContactResults, lcrpim::Error> {
+    let options = SimulationOptions {
+        alpha_sd,
+        max_sd_passes,
+    };
+    simulate_with(scene, base, &options)
+}
 use lcrpim::scene::parse_scene;
 
 const E: f64 = 100.0;
@@ -88,7 +110,7 @@ fn check_frictionless(n: usize, alpha_ir: f64) {
     );
     assert!(ep <= 1e-6, "pressure error {ep}");
     assert!(es <= 1e-6, "slip error {es}");
-    assert!(recs.iter().all(|p| p.state == "slip"));
+    assert!(recs.iter().all(|p| p.state == PairState::Slip));
 }
 
 #[test]
@@ -108,7 +130,7 @@ fn block_frictionless_irregular() {
 /// (slip pairs, max shear excess over the bound, max |slip| of stuck pairs).
 fn friction_stats(r: &ContactResults, mu: f64, a_s: f64) -> (usize, f64, f64) {
     let recs = &r.pairs[0][0];
-    let slip = recs.iter().filter(|p| p.state == "slip").count();
+    let slip = recs.iter().filter(|p| p.state == PairState::Slip).count();
     let excess = recs
         .iter()
         .map(|p| p.shear.abs() - (a_s + mu * p.pressure))
@@ -119,7 +141,7 @@ fn friction_stats(r: &ContactResults, mu: f64, a_s: f64) -> (usize, f64, f64) {
     assert_eq!(r.summary.interfaces[0].tangential_dropped, 1);
     let stuck = recs[1..]
         .iter()
-        .filter(|p| p.state == "stick")
+        .filter(|p| p.state == PairState::Stick)
         .map(|p| p.slip.abs())
         .fold(0.0, f64::max);
     (slip, excess, stuck)
@@ -303,7 +325,7 @@ fn normal_adhesion_debonds_for_good() {
     ];
     for (k, (state, p, g)) in expect.iter().enumerate() {
         for rec in &r.pairs[k][0] {
-            assert_eq!(rec.state, *state, "step {}", k + 1);
+            assert_eq!(rec.state.as_str(), *state, "step {}", k + 1);
             assert!(
                 (rec.pressure - p).abs() < 1e-8,
                 "step {}: p = {}",
@@ -507,7 +529,7 @@ fn friction_against_calculix() {
             p.shear,
             -q.2
         );
-        assert_eq!(p.state, "stick");
+        assert_eq!(p.state, PairState::Stick);
     }
     println!(
         "mu = 0.7 vs CalculiX, x <= 3: worst pressure difference {:.2} %",

@@ -11,8 +11,8 @@
 use std::path::Path;
 
 use lcrpim::contact::profile::{fit_hertz, HertzFit};
-use lcrpim::contact::run::solve_contact_scene;
 use lcrpim::scene::parse_scene;
+use lcrpim::simulation::simulate as solve_contact_scene;
 
 /// (F, p0, a) of the CalculiX fine runs.
 const CCX: [(f64, f64, f64); 3] = [
@@ -47,7 +47,7 @@ fn hertz_against_calculix() {
         );
         let closed: Vec<(f64, f64)> = r.pairs[0][0]
             .iter()
-            .filter(|p| p.state != "open")
+            .filter(|p| !p.state.is_open())
             .map(|p| (p.x[0], p.pressure))
             .collect();
         let HertzFit {
@@ -101,7 +101,7 @@ fn hertz_in_steps_ends_where_one_step_does() {
     let two = parse_scene(&text, Path::new("hertz.toml")).unwrap();
     let two = solve_contact_scene(&two, Path::new(".")).unwrap();
     let closed =
-        |r: &[lcrpim::contact::run::PairRecord]| r.iter().filter(|p| p.state != "open").count();
+        |r: &[lcrpim::contact::record::PairRecord]| r.iter().filter(|p| !p.state.is_open()).count();
     assert!(
         closed(&two.pairs[0][0]) < closed(&two.pairs[1][0]),
         "the contact zone grows"

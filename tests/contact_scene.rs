@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use lcrpim::contact::run::solve_contact_scene;
 use lcrpim::scene::parse_scene;
+use lcrpim::simulation::simulate as solve_contact_scene;
 
 const BASE: &str = r#"
 [analysis]
@@ -141,7 +141,7 @@ fn run_writes_the_contact_outputs() {
     ] {
         std::fs::write(dir.join(f), "stale").unwrap();
     }
-    let s = lcrpim::run::run_scene(scene, &dir).unwrap();
+    let s = lcrpim::simulation::run_scene(scene, &dir).unwrap();
     for f in [
         "contact_base_step1.csv",
         "contact_base_step1.svg",
@@ -265,7 +265,7 @@ fn each_step_writes_its_node_results() {
         + "\n[[step]]\nfactor = 0.5\n[[step]]\nfactor = 1.0\n";
     let scene = parse_scene(&text, path).unwrap();
     let dir = std::env::temp_dir().join(format!("lcrpim-contact-steps-{}", std::process::id()));
-    lcrpim::contact::run::run_contact_scene(&scene, path.parent().unwrap(), &dir).unwrap();
+    lcrpim::simulation::run(&scene, path.parent().unwrap(), &dir).unwrap();
     let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
     assert_ne!(read("nodes_step1.csv"), read("nodes_step2.csv"));
     assert_eq!(read("nodes_step2.csv"), read("nodes.csv"));

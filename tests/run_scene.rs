@@ -1,7 +1,7 @@
 //! End to end: scene file -> run_scene -> CSV and VTK, for the shipped
 //! example scenes and an L-shaped body read from a node file.
 #![allow(clippy::needless_range_loop)]
-use lcrpim::run::run_scene;
+use lcrpim::simulation::run_scene;
 use std::path::{Path, PathBuf};
 
 fn out_dir(name: &str) -> PathBuf {

@@ -14,8 +14,8 @@ pub mod law;
 pub mod model;
 pub mod pairs;
 pub mod profile;
+pub mod record;
 pub mod report;
-pub mod run;
 pub mod solver;
 
 #[cfg(test)]

@@ -550,6 +550,21 @@ pub fn build_pairs(
     Ok(pairs)
 }
 
+/// A tangent component below this counts as zero when deciding whether the
+/// supports fix a node's tangential motion.
+pub const TANGENT_FIXED_TOL: f64 = 1e-12;
+
+/// Marks `pair` normal-only when the supports fix its slave node's
+/// tangential motion (`fixed` is the slave body's fixed-dof mask): the
+/// support then carries the shear.
+pub fn mark_supported_tangent(pair: &mut ContactPair, fixed: &[bool]) {
+    let j = pair.slave_node as usize;
+    let s = [-pair.normal[1], pair.normal[0]];
+    let free_x = !fixed[2 * j] && s[0].abs() > TANGENT_FIXED_TOL;
+    let free_y = !fixed[2 * j + 1] && s[1].abs() > TANGENT_FIXED_TOL;
+    pair.rows.tangential_fixed = !(free_x || free_y);
+}
+
 /// One point-pair: its law, tributary length, initial normal gap and the two
 /// rows of `G_k = Theta [-N^(b1), N^(b2)]` as sparse `(dof, value)` lists
 /// over the global unknowns (a rigid side contributes nothing).

@@ -2,6 +2,7 @@
 pub mod assembly;
 pub mod material;
 pub mod ordering;
+pub mod rigid_modes;
 pub mod smoothing;
 pub mod solve;
 

@@ -7,7 +7,7 @@
 
 use std::fmt::Write;
 
-use crate::contact::run::PairRecord;
+use crate::contact::record::PairRecord;
 
 /// `pair,x,y,pressure,shear,gap,slip,state`.
 pub fn pairs_csv(recs: &[PairRecord]) -> String {
@@ -16,7 +16,14 @@ pub fn pairs_csv(recs: &[PairRecord]) -> String {
         let _ = writeln!(
             s,
             "{},{:e},{:e},{:e},{:e},{:e},{:e},{}",
-            r.pair, r.x[0], r.x[1], r.pressure, r.shear, r.gap, r.slip, r.state
+            r.pair,
+            r.x[0],
+            r.x[1],
+            r.pressure,
+            r.shear,
+            r.gap,
+            r.slip,
+            r.state.as_str()
         );
     }
     s

@@ -1,0 +1,524 @@
+//! The load-step loop of a scene with contact (or with `[[step]]` tables):
+//! factorise the bodies, build the point-pairs of every interface, condense
+//! once, then per step solve the LCP (with the debonding loop and the
+//! alpha_sd fixed point) and check equilibrium before anything is kept.
+#![allow(non_snake_case)]
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::contact::pairs::{build_pairs, mark_supported_tangent, ContactPair, Side};
+use crate::contact::record::PairRecord;
+use crate::contact::{
+    solver::solver_by_name, BlockFlexibility, ContactDriver, ContactModel, Flexibility, StepLoad,
+    StepReport,
+};
+use crate::error::Error;
+use crate::geometry::Domain;
+use crate::mechanics::rigid_modes::describe_modes;
+use crate::scene::contact::{RigidMove, DEFAULT_ALPHA_SD};
+use crate::scene::{interface_law, load_steps, rigid_domain, BuiltBody, Scene};
+use crate::simulation::summary::{Effects, InterfaceSummary, StageTimes, StepSummary, Summary};
+use crate::simulation::suspension::{spring_fixed_point, FactorisedBodies, SD_RTOL};
+use crate::simulation::{Results, SimulationOptions};
+
+/// A run fails when a step's relative equilibrium residual
+/// `||K u - F - C tau|| / ||(F, C tau, E u)||` over the free unknowns exceeds
+/// this: its results would be wrong, so none are written.
+pub const EQUILIBRIUM_RTOL: f64 = 1e-8;
+
+/// Runs the load steps of `scene` on its built bodies.
+pub fn solve_steps(
+    scene: &Scene,
+    _base: &Path,
+    built: Vec<BuiltBody>,
+    options: &SimulationOptions,
+    mut times: StageTimes,
+) -> Result<Results, Error> {
+    let t = Instant::now();
+    let rigid: Vec<Domain> = scene
+        .rigids
+        .iter()
+        .map(rigid_domain)
+        .collect::<Result<_, _>>()?;
+    let alpha = options
+        .alpha_sd
+        .or(scene.contact.alpha_sd)
+        .unwrap_or(DEFAULT_ALPHA_SD);
+    let bodies = FactorisedBodies::new(&built, alpha)?;
+    times.factorisation = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let mut interfaces = build_interfaces(scene, &built, &rigid, &bodies.offsets)?;
+    times.pairs = t.elapsed().as_secs_f64();
+    check_suspended_held(scene, &built, &bodies, &interfaces)?;
+
+    let t = Instant::now();
+    for (it, pairs) in scene.interfaces.iter().zip(interfaces.iter_mut()) {
+        for p in pairs.iter_mut() {
+            let slave = if p.slave_is_body2 {
+                &it.body2
+            } else {
+                &it.body1
+            };
+            if let Some(bi) = body_index(scene, slave) {
+                mark_supported_tangent(p, &built[bi].fixed);
+            }
+        }
+    }
+    let model = contact_model(scene, &built, &bodies, &interfaces)?;
+    times.condensation = t.elapsed().as_secs_f64();
+    let lcp_rows = model.lcp_rows();
+    let mut driver = ContactDriver::new(model);
+
+    let solver = solver_by_name(&scene.contact.solver)
+        .map_err(|e| Error::scene("contact.solver", e.to_string()))?;
+    let qp = lcp::QpSolver::default();
+    let cross: Option<&dyn lcp::LcpSolver> = scene.contact.qp_cross_check.then_some(&qp as _);
+
+    let steps = load_steps(scene);
+    let t = Instant::now();
+    let mut prev_factor = 0.0;
+    let mut step_summaries = Vec::new();
+    let mut records = Vec::new();
+    let mut u_steps = Vec::new();
+    let mut residual_steps = Vec::new();
+    let mut lcp_seconds = 0.0;
+    for (k, (factor, moves)) in steps.iter().enumerate() {
+        let df = factor - prev_factor;
+        prev_factor = *factor;
+        let rigid_gap = rigid_gaps(scene, &interfaces, moves);
+        let start = driver.snapshot();
+        let fixed_point = spring_fixed_point(
+            bodies.any_suspended(),
+            options.max_sd_passes,
+            SD_RTOL,
+            bodies.ndof,
+            |extra| {
+                driver.restore(start.clone());
+                let load = step_load(&built, &bodies, df, extra, rigid_gap.clone());
+                let r = driver
+                    .step(&load, solver.as_ref(), cross)
+                    .map_err(|e| Error::numerical(format!("step {}: {e}", k + 1)))?;
+                let u = r.u_increment.clone();
+                Ok((r, u))
+            },
+            |u| bodies.spring_forces(u),
+        )?;
+        if !fixed_point.converged {
+            return Err(Error::numerical(format!(
+                "step {}: the alpha_sd fixed point did not converge to {SD_RTOL:e} in \
+                 {} passes (alpha_sd = {alpha:e}; a smaller alpha_sd converges faster)",
+                k + 1,
+                options.max_sd_passes
+            )));
+        }
+        let report = fixed_point.value;
+        if let Some(l) = &report.lcp {
+            lcp_seconds += l.seconds;
+        }
+        let (step_records, totals) = pair_records(&interfaces, &report, bodies.ndof);
+        let u_bodies = split_by_body(&built, &bodies.offsets, &driver.u);
+        let (equilibrium_residual, per_body) =
+            equilibrium_residuals(&built, &u_bodies, *factor, &totals.contact_force);
+        if equilibrium_residual.is_nan() || equilibrium_residual > EQUILIBRIUM_RTOL {
+            return Err(Error::numerical(format!(
+                "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
+                 {EQUILIBRIUM_RTOL:e}; no results are written",
+                k + 1
+            )));
+        }
+        step_summaries.push(StepSummary {
+            step: k + 1,
+            factor: *factor,
+            lcp: report.lcp.clone(),
+            sd_passes: fixed_point.passes,
+            sd_converged: fixed_point.converged,
+            normal_force: totals.normal,
+            tangential_force: totals.tangential,
+            states: totals.states,
+            equilibrium_residual,
+        });
+        records.push(step_records);
+        u_steps.push(u_bodies);
+        residual_steps.push(per_body);
+    }
+    times.steps = t.elapsed().as_secs_f64();
+    times.lcp = lcp_seconds;
+
+    let effects = Effects {
+        contact: !interfaces.is_empty(),
+        friction: scene.interfaces.iter().any(|i| i.mu > 0.0),
+        tangential_adhesion: scene.interfaces.iter().any(|i| i.a_s > 0.0),
+        normal_adhesion: scene.interfaces.iter().any(|i| i.a_n > 0.0),
+        debonding_loop: scene.interfaces.iter().any(|i| i.a_n > 0.0 || i.a_s > 0.0),
+        suspended_regularisation: bodies.any_suspended(),
+        rigid_motion: steps.iter().any(|s| !s.1.is_empty()),
+        steps: steps.len(),
+    };
+    let interface_summaries = interface_summaries(scene, &interfaces, driver.model());
+    Ok(Results {
+        summary: Summary {
+            effects,
+            solver: scene.contact.solver.clone(),
+            lcp_rows,
+            interfaces: interface_summaries,
+            steps: step_summaries,
+            stage_seconds: times,
+            alpha_sd: bodies.any_suspended().then_some(alpha),
+        },
+        pairs: records,
+        u: u_steps.last().cloned().unwrap_or_default(),
+        u_steps,
+        residuals: residual_steps.last().cloned().unwrap_or_default(),
+        stepped: true,
+        bodies: built,
+    })
+}
+
+fn body_index(scene: &Scene, name: &str) -> Option<usize> {
+    scene.bodies.iter().position(|b| b.name == name)
+}
+
+/// The point-pairs of every interface.
+fn build_interfaces(
+    scene: &Scene,
+    built: &[BuiltBody],
+    rigid: &[Domain],
+    offsets: &[usize],
+) -> Result<Vec<Vec<ContactPair>>, Error> {
+    let side = |name: &str| -> Side<'_> {
+        match body_index(scene, name) {
+            Some(i) => Side::Deformable {
+                body: &built[i].model,
+                dof_offset: offsets[i],
+            },
+            None => {
+                let r = scene
+                    .rigids
+                    .iter()
+                    .position(|r| r.name == name)
+                    .expect("validated");
+                Side::Rigid { domain: &rigid[r] }
+            }
+        }
+    };
+    scene
+        .interfaces
+        .iter()
+        .map(|it| {
+            build_pairs(
+                side(&it.body1),
+                &it.edge1,
+                side(&it.body2),
+                &it.edge2,
+                interface_law(it),
+                it.gap,
+                it.max_gap.unwrap_or(f64::INFINITY),
+            )
+            .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))
+        })
+        .collect()
+}
+
+/// A suspended body must be held by some pair: otherwise nothing fixes its
+/// free modes (and Eq. 4.20 alone would give an alpha_sd-sized answer).
+fn check_suspended_held(
+    scene: &Scene,
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    interfaces: &[Vec<ContactPair>],
+) -> Result<(), Error> {
+    for (i, b) in built.iter().enumerate() {
+        if bodies.modes[i].ncols() == 0 {
+            continue;
+        }
+        let name = &scene.bodies[i].name;
+        let held: usize = scene
+            .interfaces
+            .iter()
+            .zip(interfaces)
+            .filter(|(it, _)| &it.body1 == name || &it.body2 == name)
+            .map(|(_, p)| p.len())
+            .sum();
+        if held == 0 {
+            return Err(Error::scene(
+                format!("body[{i}] '{name}'"),
+                format!(
+                    "the supports leave its rigid-body modes free ({}) and no contact pair \
+                     holds it: add a support or an interface",
+                    describe_modes(&b.model.nodes, &bodies.modes[i])
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `G`, `K^-1 G^T` and `S` of all pairs, with the free rigid-body modes of
+/// the suspended bodies removed exactly.
+fn contact_model(
+    scene: &Scene,
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    interfaces: &[Vec<ContactPair>],
+) -> Result<ContactModel, Error> {
+    let rows: Vec<_> = interfaces
+        .iter()
+        .flatten()
+        .map(|p| p.rows.clone())
+        .collect();
+    let flex = BlockFlexibility::new(
+        bodies
+            .flexibilities
+            .iter()
+            .map(|f| Box::new(f.clone()) as Box<dyn Flexibility>)
+            .collect(),
+    );
+    // Name the suspended bodies and their free modes: when the pairs do not
+    // hold them, the condensation's error alone cannot say which body.
+    let suspended: Vec<String> = built
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| bodies.modes[*i].ncols() > 0)
+        .map(|(i, b)| {
+            format!(
+                "body[{i}] '{}' ({})",
+                scene.bodies[i].name,
+                describe_modes(&b.model.nodes, &bodies.modes[i])
+            )
+        })
+        .collect();
+    ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(|e| {
+        let held = if suspended.is_empty() {
+            String::new()
+        } else {
+            format!("; suspended: {}", suspended.join(", "))
+        };
+        Error::numerical(format!("contact condensation: {e}{held}"))
+    })
+}
+
+/// Rigid motions of a step as local gap increments per pair.
+fn rigid_gaps(
+    scene: &Scene,
+    interfaces: &[Vec<ContactPair>],
+    moves: &[RigidMove],
+) -> Vec<[f64; 2]> {
+    let mut rigid_gap = Vec::new();
+    let d = |name: &str| {
+        moves
+            .iter()
+            .filter(|m| m.body == name)
+            .fold([0.0; 2], |a, m| {
+                [a[0] + m.displacement[0], a[1] + m.displacement[1]]
+            })
+    };
+    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+        let (d1, d2) = (d(&it.body1), d(&it.body2));
+        let rel = [d2[0] - d1[0], d2[1] - d1[1]];
+        for p in pairs {
+            let n = p.normal;
+            rigid_gap.push([
+                n[0] * rel[0] + n[1] * rel[1],
+                -n[1] * rel[0] + n[0] * rel[1],
+            ]);
+        }
+    }
+    rigid_gap
+}
+
+/// The load of one pass: the step's increment `df` of the scene's loads and
+/// prescribed displacements plus `extra` (the spring forces of the alpha_sd
+/// fixed point), with its contact-free response.
+fn step_load(
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    df: f64,
+    extra: &DVector<f64>,
+    rigid_gap: Vec<[f64; 2]>,
+) -> StepLoad {
+    let mut force = DVector::zeros(bodies.ndof);
+    let mut free = DVector::zeros(bodies.ndof);
+    for (i, b) in built.iter().enumerate() {
+        let o = bodies.offsets[i];
+        let fb: Vec<f64> = (0..b.f.len()).map(|d| df * b.f[d] + extra[o + d]).collect();
+        let up: Vec<f64> = b.u_prescribed.iter().map(|v| df * v).collect();
+        if bodies.is_suspended(i) {
+            // Unbalanced load of a suspended body: b = f - K u_p on the free
+            // unknowns, response F_perp b + u_p.
+            let kup = bodies.stiffness(i).stiffness().mul_vec(&up);
+            let mut bcol =
+                DMatrix::from_fn(
+                    fb.len(),
+                    1,
+                    |d, _| {
+                        if b.fixed[d] {
+                            0.0
+                        } else {
+                            fb[d] - kup[d]
+                        }
+                    },
+                );
+            for d in 0..fb.len() {
+                force[o + d] = bcol[(d, 0)];
+            }
+            bodies.flexibilities[i].solve_in_place(&mut bcol);
+            for d in 0..fb.len() {
+                free[o + d] = if b.fixed[d] { up[d] } else { bcol[(d, 0)] };
+            }
+        } else {
+            let ub = bodies.stiffness(i).solve(&fb, &up);
+            for d in 0..fb.len() {
+                force[o + d] = fb[d];
+                free[o + d] = ub[d];
+            }
+        }
+    }
+    StepLoad {
+        force,
+        rigid_gap,
+        free_response: Some(free),
+    }
+}
+
+/// What the pairs of a step add up to.
+struct PairTotals {
+    /// `sum L_c tau_n` per interface.
+    normal: Vec<f64>,
+    /// `sum L_c tau_s` per interface.
+    tangential: Vec<f64>,
+    /// Pairs per state name.
+    states: BTreeMap<String, usize>,
+    /// `C tau`: the pair forces over the global unknowns.
+    contact_force: DVector<f64>,
+}
+
+/// Per interface the step's pair records, and their totals.
+fn pair_records(
+    interfaces: &[Vec<ContactPair>],
+    report: &StepReport,
+    ndof: usize,
+) -> (Vec<Vec<PairRecord>>, PairTotals) {
+    let mut off = 0;
+    let mut step_records = Vec::new();
+    let mut totals = PairTotals {
+        normal: Vec::new(),
+        tangential: Vec::new(),
+        states: BTreeMap::new(),
+        contact_force: DVector::zeros(ndof),
+    };
+    let fc = &mut totals.contact_force;
+    for pairs in interfaces {
+        let mut recs = Vec::new();
+        let (mut sn, mut st) = (0.0, 0.0);
+        for (j, p) in pairs.iter().enumerate() {
+            let r = report.pairs[off + j];
+            sn += p.rows.length * r.pressure;
+            st += p.rows.length * r.shear;
+            for &(d, v) in &p.rows.normal {
+                fc[d] += p.rows.length * r.pressure * v;
+            }
+            for &(d, v) in &p.rows.tangential {
+                fc[d] += p.rows.length * r.shear * v;
+            }
+            *totals
+                .states
+                .entry(r.state.as_str().to_string())
+                .or_insert(0) += 1;
+            recs.push(PairRecord {
+                pair: j,
+                x: p.x,
+                pressure: r.pressure,
+                shear: r.shear,
+                gap: r.gap,
+                slip: r.slip,
+                state: r.state,
+                length: p.rows.length,
+            });
+        }
+        off += pairs.len();
+        totals.normal.push(sn);
+        totals.tangential.push(st);
+        step_records.push(recs);
+    }
+    (step_records, totals)
+}
+
+/// The global unknowns split per body.
+fn split_by_body(built: &[BuiltBody], offsets: &[usize], u: &DVector<f64>) -> Vec<Vec<f64>> {
+    built
+        .iter()
+        .zip(offsets)
+        .map(|(b, &o)| (0..b.model.ndof()).map(|d| u[o + d]).collect())
+        .collect()
+}
+
+/// Relative equilibrium residual `||K u - F - C tau|| / ||(F, C tau, E u)||`
+/// over the free unknowns, with the unregularised `K`: for all bodies
+/// together and per body.
+fn equilibrium_residuals(
+    built: &[BuiltBody],
+    u_bodies: &[Vec<f64>],
+    factor: f64,
+    contact_force: &DVector<f64>,
+) -> (f64, Vec<f64>) {
+    let ratio = |r2: f64, s2: f64| {
+        if s2 > 0.0 {
+            (r2 / s2).sqrt()
+        } else {
+            r2.sqrt()
+        }
+    };
+    let (mut r2, mut s2) = (0.0, 0.0);
+    let mut per_body = Vec::new();
+    let mut o = 0;
+    for (b, u) in built.iter().zip(u_bodies) {
+        let ku = b.model.stiffness().mul_vec(u);
+        let E = b.model.material.E;
+        let (mut rb, mut sb) = (0.0, 0.0);
+        for d in 0..u.len() {
+            if !b.fixed[d] {
+                let f = factor * b.f[d];
+                let fc = contact_force[o + d];
+                let r = (ku[d] - f - fc).powi(2);
+                // E u_d: the size of K u (2-D stiffness entries scale with E
+                // whatever the mesh), so that a step whose loads all vanish
+                // (a debonded body moved rigidly) is judged against its
+                // motion, not against round-off.
+                let s = f * f + fc.powi(2) + (E * u[d]).powi(2);
+                (r2, s2, rb, sb) = (r2 + r, s2 + s, rb + r, sb + s);
+            }
+        }
+        per_body.push(ratio(rb, sb));
+        o += u.len();
+    }
+    (ratio(r2, s2), per_body)
+}
+
+/// Per interface: pairs, LCP rows, dropped tangential rows and the law.
+fn interface_summaries(
+    scene: &Scene,
+    interfaces: &[Vec<ContactPair>],
+    model: &ContactModel,
+) -> Vec<InterfaceSummary> {
+    let dropped = model.tangential_dropped();
+    let forms = model.layout().map(|l| l.forms.clone()).unwrap_or_default();
+    let mut first = 0;
+    let mut out = Vec::new();
+    for (it, p) in scene.interfaces.iter().zip(interfaces) {
+        let range = first..first + p.len();
+        out.push(InterfaceSummary {
+            name: it.name.clone(),
+            pairs: p.len(),
+            lcp_rows: forms[range.clone()].iter().map(|f| f.rows()).sum(),
+            tangential_dropped: dropped.iter().filter(|d| range.contains(d)).count(),
+            law: interface_law(it),
+        });
+        first += p.len();
+    }
+    out
+}

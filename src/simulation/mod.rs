@@ -1,0 +1,193 @@
+//! The one driver of every scene, elastic or with contact: a scene in, one
+//! [`Results`] value out ([`simulate`]), written by one writer
+//! ([`write::write_results`]).
+//!
+//! A scene without interfaces, rigid bodies or `[[step]]` tables is solved
+//! body by body (`K u = f`, Eq. 4.18); any of those makes it a load-step
+//! run ([`contact::solve_steps`]): the condensed LCP per step, the
+//! debonding loop and, for suspended bodies, the alpha_sd fixed point
+//! ([`suspension`]).
+
+pub mod contact;
+pub mod summary;
+pub mod suspension;
+pub mod write;
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::contact::record::PairRecord;
+use crate::error::Error;
+use crate::scene::{build_body, load_scene, BuiltBody, Scene};
+
+pub use summary::{
+    BodySummary, Effects, InterfaceSummary, RunSummary, StageTimes, StepSummary, Summary,
+};
+pub use suspension::MAX_SD_PASSES;
+
+/// Settings of a run that are not part of the scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationOptions {
+    /// Overrides the scene's `contact.alpha_sd` (Eq. 4.20).
+    pub alpha_sd: Option<f64>,
+    /// Passes of the alpha_sd fixed point at most.
+    pub max_sd_passes: usize,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        Self {
+            alpha_sd: None,
+            max_sd_passes: MAX_SD_PASSES,
+        }
+    }
+}
+
+/// Everything a run computed, in memory.
+#[derive(Debug, Clone)]
+pub struct Results {
+    /// The summary written to `summary.json`.
+    pub summary: Summary,
+    /// `[step][interface][pair]`.
+    pub pairs: Vec<Vec<Vec<PairRecord>>>,
+    /// Final total displacement per deformable body.
+    pub u: Vec<Vec<f64>>,
+    /// `[step][body]`: total displacement per deformable body after each step.
+    pub u_steps: Vec<Vec<Vec<f64>>>,
+    /// Per body, its relative equilibrium residual after the last step
+    /// (see [`BodySummary::residual`]).
+    pub residuals: Vec<f64>,
+    /// Whether the run went through load steps (per-step outputs are
+    /// written).
+    pub stepped: bool,
+    /// The bodies, for the outputs.
+    pub bodies: Vec<BuiltBody>,
+}
+
+impl Results {
+    /// Per body: name, nodes, largest displacement, residual.
+    pub fn body_summaries(&self) -> Vec<BodySummary> {
+        self.bodies
+            .iter()
+            .zip(&self.u)
+            .zip(&self.residuals)
+            .map(|((b, u), &residual)| BodySummary {
+                name: b.model.name.clone(),
+                nodes: b.model.nodes.len(),
+                max_displacement: (0..u.len() / 2)
+                    .map(|k| u[2 * k].hypot(u[2 * k + 1]))
+                    .fold(0.0, f64::max),
+                residual,
+            })
+            .collect()
+    }
+}
+
+/// Whether a scene needs load steps (and so contact machinery).
+fn needs_load_steps(scene: &Scene) -> bool {
+    !scene.interfaces.is_empty() || !scene.rigids.is_empty() || !scene.steps.is_empty()
+}
+
+/// Solves `scene` (node files relative to `base`) without writing files.
+pub fn simulate(scene: &Scene, base: &Path) -> Result<Results, Error> {
+    simulate_with(scene, base, &SimulationOptions::default())
+}
+
+/// As [`simulate`] with options.
+pub fn simulate_with(
+    scene: &Scene,
+    base: &Path,
+    options: &SimulationOptions,
+) -> Result<Results, Error> {
+    let mut times = StageTimes::default();
+    let t = Instant::now();
+    let built: Vec<BuiltBody> = (0..scene.bodies.len())
+        .map(|i| build_body(scene, i, base))
+        .collect::<Result<_, _>>()?;
+    times.bodies = t.elapsed().as_secs_f64();
+    if needs_load_steps(scene) {
+        contact::solve_steps(scene, base, built, options, times)
+    } else {
+        solve_elastic(scene, built, times)
+    }
+}
+
+/// A scene without contact or steps: each body on its own, `K u = f`.
+fn solve_elastic(
+    scene: &Scene,
+    built: Vec<BuiltBody>,
+    mut times: StageTimes,
+) -> Result<Results, Error> {
+    let t = Instant::now();
+    let mut u_bodies = Vec::new();
+    let mut residuals = Vec::new();
+    for (i, b) in built.iter().enumerate() {
+        let named = |e: Error| match e {
+            Error::Numerical(m) => {
+                Error::numerical(format!("body '{}': {m}", scene.bodies[i].name))
+            }
+            e => e,
+        };
+        let fk = b.model.factorize(b.fixed.clone()).map_err(named)?;
+        let (u, residual) = fk.solve_checked(&b.f, &b.u_prescribed).map_err(named)?;
+        u_bodies.push(u);
+        residuals.push(residual);
+    }
+    times.steps = t.elapsed().as_secs_f64();
+    let summary = Summary {
+        effects: Effects {
+            steps: 1,
+            ..Effects::default()
+        },
+        solver: scene.contact.solver.clone(),
+        lcp_rows: 0,
+        interfaces: Vec::new(),
+        steps: vec![StepSummary {
+            step: 1,
+            factor: 1.0,
+            lcp: None,
+            sd_passes: 1,
+            sd_converged: true,
+            normal_force: Vec::new(),
+            tangential_force: Vec::new(),
+            states: Default::default(),
+            equilibrium_residual: residuals.iter().copied().fold(0.0, f64::max),
+        }],
+        stage_seconds: times,
+        alpha_sd: None,
+    };
+    Ok(Results {
+        summary,
+        pairs: vec![Vec::new()],
+        u_steps: vec![u_bodies.clone()],
+        u: u_bodies,
+        residuals,
+        stepped: false,
+        bodies: built,
+    })
+}
+
+/// Runs the scene at `path` and writes its outputs into `out_dir` (created
+/// if needed): `nodes.csv`, `<body>.vtk`, `summary.json`, and with load
+/// steps the per-step files (see [`write::write_results`]).
+pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
+    let t0 = Instant::now();
+    let scene = load_scene(path)?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let mut summary = run(&scene, base, out_dir)?;
+    summary.seconds = t0.elapsed().as_secs_f64();
+    Ok(summary)
+}
+
+/// As [`run_scene`] for a scene already read (node files relative to
+/// `base`).
+pub fn run(scene: &Scene, base: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
+    let t0 = Instant::now();
+    let mut results = simulate(scene, base)?;
+    let files = write::write_results(scene, &mut results, out_dir)?;
+    Ok(RunSummary {
+        bodies: results.body_summaries(),
+        files,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}

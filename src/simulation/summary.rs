@@ -1,0 +1,138 @@
+//! What a run reports: per body, per interface, per step, and the stage
+//! times. [`Summary`] is written as `summary.json`.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use crate::contact::law::InterfaceLaw;
+use crate::contact::LcpReport;
+
+/// Per-body summary of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySummary {
+    /// Body name.
+    pub name: String,
+    /// Number of nodes.
+    pub nodes: usize,
+    /// Largest displacement magnitude.
+    pub max_displacement: f64,
+    /// Relative equilibrium residual of the body's free unknowns after the
+    /// last step: `||K u - f||` over `||(f, K u)||` for an elastic scene,
+    /// `||K u - F - C tau||` over `||(F, C tau, E u)||` with contact.
+    pub residual: f64,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// One entry per body.
+    pub bodies: Vec<BodySummary>,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// Wall time in seconds.
+    pub seconds: f64,
+}
+
+/// Which effects a run had to model.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Effects {
+    /// Any contact pair.
+    pub contact: bool,
+    /// Some interface has `mu > 0`.
+    pub friction: bool,
+    /// Some interface has tangential adhesion.
+    pub tangential_adhesion: bool,
+    /// Some interface has normal adhesion.
+    pub normal_adhesion: bool,
+    /// Adhesion present: the debonding loop runs.
+    pub debonding_loop: bool,
+    /// Some body needed the Eq. 4.20 regularisation.
+    pub suspended_regularisation: bool,
+    /// Some rigid body moves.
+    pub rigid_motion: bool,
+    /// Number of load steps.
+    pub steps: usize,
+}
+
+/// Per interface in the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct InterfaceSummary {
+    /// Name.
+    pub name: String,
+    /// Point-pairs.
+    pub pairs: usize,
+    /// LCP rows (1 per pair frictionless, 3 otherwise).
+    pub lcp_rows: usize,
+    /// Pairs whose tangential row was dropped because the supports already
+    /// fix their slip (e.g. on a symmetry line); they carry no shear.
+    pub tangential_dropped: usize,
+    /// The law.
+    pub law: InterfaceLaw,
+}
+
+/// Per step in the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepSummary {
+    /// Step number (1-based).
+    pub step: usize,
+    /// Load factor at its end.
+    pub factor: f64,
+    /// The LCP of the last pass.
+    pub lcp: Option<LcpReport>,
+    /// Passes of the alpha_sd fixed point (1 without suspended bodies).
+    pub sd_passes: usize,
+    /// Whether the alpha_sd fixed point met [`SD_RTOL`](crate::simulation::suspension::SD_RTOL) within
+    /// [`MAX_SD_PASSES`](crate::simulation::suspension::MAX_SD_PASSES) (true without suspended bodies). A run whose fixed
+    /// point does not converge fails, so a written summary always says true.
+    pub sd_converged: bool,
+    /// Total normal contact force `sum L_c tau_n` per interface.
+    pub normal_force: Vec<f64>,
+    /// Total tangential force `sum L_c tau_s` per interface.
+    pub tangential_force: Vec<f64>,
+    /// Pairs per state name.
+    pub states: BTreeMap<String, usize>,
+    /// Relative equilibrium residual `||K u - F - C tau|| / ||(F, C tau, E u)||`
+    /// over the free unknowns of the deformable bodies, with the
+    /// unregularised `K`. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::contact::EQUILIBRIUM_RTOL).
+    pub equilibrium_residual: f64,
+}
+
+/// Stage wall times in seconds.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct StageTimes {
+    /// Cells, shape functions, stiffness assembly.
+    pub bodies: f64,
+    /// Sparse Cholesky factorisations.
+    pub factorisation: f64,
+    /// Point-pairs.
+    pub pairs: f64,
+    /// `K^-1 G^T`, `S` and its factorisation.
+    pub condensation: f64,
+    /// Load steps (LCP solves, recovery).
+    pub steps: f64,
+    /// Of which in the LCP solver.
+    pub lcp: f64,
+    /// Writing files.
+    pub output: f64,
+}
+
+/// The `summary.json` of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Active effects.
+    pub effects: Effects,
+    /// The solver named by the scene.
+    pub solver: String,
+    /// LCP size of one solve (rows).
+    pub lcp_rows: usize,
+    /// Interfaces.
+    pub interfaces: Vec<InterfaceSummary>,
+    /// Steps.
+    pub steps: Vec<StepSummary>,
+    /// Stage times.
+    pub stage_seconds: StageTimes,
+    /// alpha_sd used (when a body needed it).
+    pub alpha_sd: Option<f64>,
+}

@@ -1,0 +1,235 @@
+//! Suspended bodies: supports that leave rigid-body modes `R` free.
+//!
+//! Such a body gets the Eq. 4.20 regularisation `alpha_sd E A_j` on node
+//! `j`'s diagonal (the nodal shape functions are Kronecker deltas, so
+//! `N_j^T N_j` at node `j` is the identity on its two unknowns), which makes
+//! `K_sd` factorisable. The free modes are then removed exactly
+//! (`ContactModel::with_rigid_modes`): the body's flexibility only ever sees
+//! loads balanced against `R`, the contact must balance the rest
+//! (`R^T (F + C tau) = 0`), and the modes' amplitude comes from the closed
+//! pairs. What remains of `alpha_sd` is an `O(alpha_sd)` softening of the
+//! elastic part; the step is repeated with the spring forces
+//! `alpha_sd E A u_perp` of the previous pass added to the load
+//! ([`spring_fixed_point`]), a fixed point of `K u = F + C tau`, which
+//! converges at the rate `alpha_sd E A / E` in a few passes. The results
+//! agree to round-off for every `alpha_sd` in the paper's range
+//! 1e-5 .. 1e-10.
+#![allow(non_snake_case)]
+
+use std::rc::Rc;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::contact::Flexibility;
+use crate::error::Error;
+use crate::mechanics::rigid_modes::free_rigid_modes;
+use crate::mechanics::FactorizedStiffness;
+use crate::scene::BuiltBody;
+
+/// Passes of the alpha_sd fixed point at most.
+pub const MAX_SD_PASSES: usize = 8;
+/// The alpha_sd fixed point stops when the displacement increment changes
+/// by less than this, relative to its size.
+pub const SD_RTOL: f64 = 1e-9;
+
+/// The projection that makes a suspended body's flexibility blind to its
+/// free modes: `(R, D R (R^T D R)^-1)`.
+pub type ModeProjection = (DMatrix<f64>, DMatrix<f64>);
+
+/// A body's factorisation as a [`Flexibility`] (fixed unknowns give zero).
+/// For a suspended body the projection makes it
+/// `F_perp = K_sd^-1 (I - D R (R^T D R)^-1 R^T)` (see
+/// `ContactModel::with_rigid_modes`).
+#[derive(Clone)]
+pub struct BodyFlexibility {
+    stiffness: Rc<FactorizedStiffness>,
+    projection: Option<ModeProjection>,
+}
+
+impl Flexibility for BodyFlexibility {
+    fn ndof(&self) -> usize {
+        self.stiffness.ndof()
+    }
+    fn solve_in_place(&self, rhs: &mut DMatrix<f64>) {
+        if let Some((R, DRW)) = &self.projection {
+            let rt = R.transpose() * &*rhs;
+            *rhs -= DRW * rt;
+        }
+        let (n, m) = rhs.shape();
+        let mut x = faer::Mat::<f64>::from_fn(n, m, |i, j| rhs[(i, j)]);
+        self.stiffness.solve_in_place(x.as_mut());
+        for j in 0..m {
+            for i in 0..n {
+                rhs[(i, j)] = x[(i, j)];
+            }
+        }
+        if let Some((R, DRW)) = &self.projection {
+            // Exactly, R^T D u = 0. The solve's round-off error, amplified
+            // by cond(K_sd) ~ 1 / alpha_sd, lies along the soft modes R:
+            // project it out.
+            let c = DRW.transpose() * &*rhs;
+            *rhs -= R * c;
+        }
+    }
+}
+
+/// Every deformable body factorised, suspended ones regularised.
+pub struct FactorisedBodies {
+    /// First global unknown of each body.
+    pub offsets: Vec<usize>,
+    /// Global unknowns.
+    pub ndof: usize,
+    /// Per body.
+    pub flexibilities: Vec<BodyFlexibility>,
+    /// Per body, its free rigid-body modes (zero columns when supported).
+    pub modes: Vec<DMatrix<f64>>,
+    /// The regularising diagonal `alpha_sd E A_j` over the global unknowns
+    /// (zero on bodies that need none).
+    pub springs: DVector<f64>,
+}
+
+impl FactorisedBodies {
+    /// Factorises every body's `K`, adding Eq. 4.20's `alpha_sd E A_j` to
+    /// the bodies whose supports leave rigid-body modes free.
+    pub fn new(bodies: &[BuiltBody], alpha_sd: f64) -> Result<Self, Error> {
+        let mut offsets = Vec::new();
+        let mut ndof = 0;
+        let mut flexibilities = Vec::new();
+        let mut modes = Vec::new();
+        let mut springs: Vec<f64> = Vec::new();
+        for b in bodies {
+            offsets.push(ndof);
+            ndof += b.model.ndof();
+            let mut k = b.model.stiffness();
+            let mut diag = vec![0.0; b.model.ndof()];
+            let R = free_rigid_modes(&b.model.nodes, &b.fixed);
+            let mut projection = None;
+            if R.ncols() > 0 {
+                for (j, c) in b.model.cells.cells.iter().enumerate() {
+                    let v = alpha_sd * b.model.material.E * c.area;
+                    diag[2 * j] = v;
+                    diag[2 * j + 1] = v;
+                }
+                let areas: Vec<f64> = b.model.cells.cells.iter().map(|c| c.area).collect();
+                k.add_suspension(alpha_sd, b.model.material.E, &areas);
+                let D = DVector::from_column_slice(&diag);
+                let DR = DMatrix::from_fn(R.nrows(), R.ncols(), |i, j| D[i] * R[(i, j)]);
+                let W = (R.transpose() * &DR)
+                    .try_inverse()
+                    .ok_or_else(|| Error::numerical("R^T D R is singular"))?;
+                projection = Some((R.clone(), DR * W));
+            }
+            modes.push(R);
+            springs.extend(diag);
+            flexibilities.push(BodyFlexibility {
+                stiffness: Rc::new(FactorizedStiffness::new(k, b.fixed.clone())?),
+                projection,
+            });
+        }
+        Ok(Self {
+            offsets,
+            ndof,
+            flexibilities,
+            modes,
+            springs: DVector::from_vec(springs),
+        })
+    }
+
+    /// Whether some body needed the regularisation.
+    pub fn any_suspended(&self) -> bool {
+        self.modes.iter().any(|m| m.ncols() > 0)
+    }
+
+    /// The free rigid-body modes of all bodies as global columns.
+    pub fn global_modes(&self) -> DMatrix<f64> {
+        let total: usize = self.modes.iter().map(|m| m.ncols()).sum();
+        let mut R = DMatrix::zeros(self.ndof, total);
+        let mut col = 0;
+        for (i, m) in self.modes.iter().enumerate() {
+            R.view_mut((self.offsets[i], col), (m.nrows(), m.ncols()))
+                .copy_from(m);
+            col += m.ncols();
+        }
+        R
+    }
+
+    /// Body `i`'s factorised (regularised) stiffness.
+    pub fn stiffness(&self, i: usize) -> &FactorizedStiffness {
+        &self.flexibilities[i].stiffness
+    }
+
+    /// Whether body `i` is suspended.
+    pub fn is_suspended(&self, i: usize) -> bool {
+        self.flexibilities[i].projection.is_some()
+    }
+
+    /// The spring forces `alpha_sd E A u_perp` of a displacement increment:
+    /// of its elastic part only, since the free rigid-body motion `R c` is
+    /// exact and loads no spring (`K R = 0`).
+    pub fn spring_forces(&self, u: &DVector<f64>) -> DVector<f64> {
+        let mut u_perp = u.clone();
+        for (i, f) in self.flexibilities.iter().enumerate() {
+            if let Some((R, DRW)) = &f.projection {
+                let o = self.offsets[i];
+                let n_b = R.nrows();
+                let ub = u_perp.rows(o, n_b).clone_owned();
+                let c = DRW.transpose() * &ub;
+                u_perp.rows_mut(o, n_b).copy_from(&(ub - R * c));
+            }
+        }
+        self.springs.component_mul(&u_perp)
+    }
+}
+
+/// What [`spring_fixed_point`] ended with.
+#[derive(Debug, Clone)]
+pub struct FixedPoint<T> {
+    /// The last pass's result.
+    pub value: T,
+    /// Passes run.
+    pub passes: usize,
+    /// Whether the increment met `rtol` within the allowed passes.
+    pub converged: bool,
+}
+
+/// The alpha_sd fixed point of `K u = F + C tau`: `pass(extra)` solves the
+/// step with the extra load `extra` and returns its result and displacement
+/// increment; `springs(u)` gives the spring forces of an increment, added to
+/// the next pass. Stops when the increment changes by at most `rtol`
+/// relative to its size, or after `max_passes`. With `suspended == false`
+/// one pass is exact.
+pub fn spring_fixed_point<T>(
+    suspended: bool,
+    max_passes: usize,
+    rtol: f64,
+    n: usize,
+    mut pass: impl FnMut(&DVector<f64>) -> Result<(T, DVector<f64>), Error>,
+    springs: impl Fn(&DVector<f64>) -> DVector<f64>,
+) -> Result<FixedPoint<T>, Error> {
+    let mut extra = DVector::<f64>::zeros(n);
+    let mut last_u: Option<DVector<f64>> = None;
+    let mut passes = 0;
+    loop {
+        passes += 1;
+        let (value, u) = pass(&extra)?;
+        if !suspended {
+            return Ok(FixedPoint {
+                value,
+                passes,
+                converged: true,
+            });
+        }
+        let done = last_u
+            .as_ref()
+            .is_some_and(|lu| (&u - lu).amax() <= rtol * u.amax().max(f64::MIN_POSITIVE));
+        if done || passes >= max_passes {
+            return Ok(FixedPoint {
+                value,
+                passes,
+                converged: done,
+            });
+        }
+        extra = springs(&u);
+        last_u = Some(u);
+    }
+}
