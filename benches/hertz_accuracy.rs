@@ -80,7 +80,7 @@ fn main() {
         let s = &r.summary.stage_seconds;
         let closed: Vec<(f64, f64)> = r.pairs[0][0]
             .iter()
-            .filter(|p| p.state != "open")
+            .filter(|p| !p.state.is_open())
             .map(|p| (p.x[0], p.pressure))
             .collect();
         let fit = fit_hertz(&closed);
