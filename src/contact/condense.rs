@@ -183,7 +183,8 @@ pub struct CondensedLcp {
     pub lcp: Lcp,
     /// `G K^-1 F + G_t` per component.
     pub free_gap: DVector<f64>,
-    /// Whether `M'` is symmetric (every pair frictionless).
+    /// Whether `M'` is symmetric (every LCP row of a pair frictionless or
+    /// normal-only).
     pub symmetric: bool,
     /// A force offset `f0` added to the pair forces, `f = S^-1 (M_g delta -
     /// free_gap) + f0` (non-zero when free rigid-body modes are removed).
@@ -291,7 +292,13 @@ pub fn condense_with_offset(
         ));
     }
     let q = base - &McSinv * &free_gap + &Mc * force_offset;
-    let symmetric = pairs.iter().all(|p| p.law.mu == 0.0);
+    // `M_c = M_g^T` for a normal-only pair and for a full pair with
+    // `mu = 0` (Eq. 4.27): then `M'` is symmetric, whatever the law says of
+    // the rows the layout dropped.
+    let symmetric = pairs
+        .iter()
+        .zip(&layout.forms)
+        .all(|(p, f)| *f == PairForm::NormalOnly || p.law.mu == 0.0);
     let M = if symmetric {
         (&M + M.transpose()) * 0.5
     } else {

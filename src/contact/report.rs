@@ -41,7 +41,8 @@ pub struct LcpReport {
     pub residual: f64,
     /// Solves in the debonding loop (1 when nothing debonded).
     pub solves: usize,
-    /// Whether the scaled `M` is symmetric (every pair frictionless).
+    /// Whether the scaled `M` is symmetric (every pair frictionless or
+    /// normal-only).
     pub symmetric: bool,
     /// Seconds in the LCP solver(s).
     pub seconds: f64,

@@ -666,3 +666,41 @@ fn a_pair_open_from_the_start_is_open_not_debonded() {
         }
     }
 }
+
+#[test]
+fn a_frictional_pair_whose_tangential_row_is_dropped_gives_a_symmetric_lcp() {
+    // The block with mu = 0.5, but the supports fix its slip: the pair keeps
+    // its normal row only, so M is symmetric and the cross-check runs.
+    let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
+    let law = InterfaceLaw {
+        mu: 0.5,
+        a_n: 0.0,
+        a_s: 0.0,
+    };
+    let pair = PairRows {
+        law,
+        length: 1.0,
+        gap0: 0.0,
+        normal: vec![(1, 1.0)],
+        tangential: vec![(0, -1.0)],
+        tangential_fixed: true,
+    };
+    let model = ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap();
+    assert_eq!(model.tangential_dropped(), &[0]);
+    let mut d = ContactDriver::new(model);
+    let qp = QpSolver::default();
+    let r = d
+        .step(&load(&[0.0, -2.0]), &Lemke::default(), Some(&qp))
+        .unwrap();
+    let lcp = r.lcp.as_ref().unwrap();
+    assert!(lcp.symmetric);
+    let cross = lcp.cross_check.as_ref().expect("the cross-check ran");
+    assert!(cross.difference.unwrap() < 1e-10, "{cross:?}");
+    // Frictional and full: not symmetric, no cross-check.
+    let mut full = block(law);
+    let r = full
+        .step(&load(&[1.0, -2.0]), &Lemke::default(), Some(&qp))
+        .unwrap();
+    assert!(!r.lcp.as_ref().unwrap().symmetric);
+    assert!(r.lcp.as_ref().unwrap().cross_check.is_none());
+}
