@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use lcp::{LcpError, LcpStatus};
+
 /// Everything that can go wrong building or solving a scene.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -47,7 +49,26 @@ pub enum Error {
     },
     /// The contact frontend failed (condensation, LCP, debonding loop).
     #[error("contact: {0}")]
-    Contact(#[from] crate::contact::ContactError),
+    Contact(#[from] ContactError),
+    /// A load step's contact solve failed.
+    #[error("step {step}: {source}")]
+    Step {
+        /// The step (1-based).
+        step: usize,
+        /// What failed.
+        #[source]
+        source: ContactError,
+    },
+    /// The condensation `S = G K^-1 G^T` failed; `context` names the
+    /// suspended bodies and their free modes, if any.
+    #[error("contact condensation: {source}{context}")]
+    Condensation {
+        /// What failed.
+        #[source]
+        source: ContactError,
+        /// `"; suspended: ..."` or empty.
+        context: String,
+    },
     /// The LCP crate rejected its input.
     #[error("LCP: {0}")]
     Lcp(#[from] lcp::LcpError),
@@ -83,4 +104,31 @@ impl Error {
             source,
         }
     }
+}
+
+/// What can go wrong in the contact frontend.
+#[derive(Debug, thiserror::Error)]
+pub enum ContactError {
+    /// Inconsistent sizes or parameters.
+    #[error("invalid contact input: {0}")]
+    InvalidInput(String),
+    /// A matrix that must be positive definite is not.
+    #[error("singular contact system: {0}")]
+    Singular(String),
+    /// The LCP solver did not reach an acceptable answer.
+    #[error("LCP solver {solver} ended with status {status} (residual {residual:.3e})")]
+    LcpFailed {
+        /// The solver's name.
+        solver: String,
+        /// Its final status.
+        status: LcpStatus,
+        /// Its natural residual.
+        residual: f64,
+    },
+    /// The debonding loop did not settle.
+    #[error("the debonding loop did not settle after {0} solves")]
+    DebondingLoop(usize),
+    /// Bad input to the LCP crate.
+    #[error(transparent)]
+    Lcp(#[from] LcpError),
 }

@@ -28,7 +28,11 @@ fn exit_code(e: &Error) -> u8 {
         | Error::Io { .. }
         | Error::Geometry(_)
         | Error::InvalidParameter { .. } => 2,
-        Error::Numerical(_) | Error::Contact(_) | Error::Lcp(_) => 1,
+        Error::Numerical(_)
+        | Error::Contact(_)
+        | Error::Step { .. }
+        | Error::Condensation { .. }
+        | Error::Lcp(_) => 1,
     }
 }
 

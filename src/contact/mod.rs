@@ -21,8 +21,7 @@ pub mod solver;
 #[cfg(test)]
 mod tests;
 
-use lcp::{LcpError, LcpStatus};
-use thiserror::Error;
+pub use crate::error::ContactError;
 
 pub use condense::{CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput};
 pub use driver::{ContactDriver, StepLoad};
@@ -31,30 +30,3 @@ pub use law::{InterfaceLaw, PairForm, PairState};
 pub use model::ContactModel;
 pub use pairs::PairRows;
 pub use report::{CrossCheck, LcpReport, PairResult, StepReport};
-
-/// What can go wrong in the contact frontend.
-#[derive(Debug, Error)]
-pub enum ContactError {
-    /// Inconsistent sizes or parameters.
-    #[error("invalid contact input: {0}")]
-    InvalidInput(String),
-    /// A matrix that must be positive definite is not.
-    #[error("singular contact system: {0}")]
-    Singular(String),
-    /// The LCP solver did not reach an acceptable answer.
-    #[error("LCP solver {solver} ended with status {status} (residual {residual:.3e})")]
-    LcpFailed {
-        /// The solver's name.
-        solver: String,
-        /// Its final status.
-        status: LcpStatus,
-        /// Its natural residual.
-        residual: f64,
-    },
-    /// The debonding loop did not settle.
-    #[error("the debonding loop did not settle after {0} solves")]
-    DebondingLoop(usize),
-    /// Bad input to the LCP crate.
-    #[error(transparent)]
-    Lcp(#[from] LcpError),
-}

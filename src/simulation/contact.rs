@@ -102,7 +102,10 @@ pub fn solve_steps(
                 let load = step_load(&built, &bodies, df, extra, rigid_gap.clone());
                 let r = driver
                     .step(&load, solver.as_ref(), cross)
-                    .map_err(|e| Error::numerical(format!("step {}: {e}", k + 1)))?;
+                    .map_err(|source| Error::Step {
+                        step: k + 1,
+                        source,
+                    })?;
                 let u = r.u_increment.clone();
                 Ok((r, u))
             },
@@ -292,14 +295,16 @@ fn contact_model(
             )
         })
         .collect();
-    ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(|e| {
-        let held = if suspended.is_empty() {
-            String::new()
-        } else {
-            format!("; suspended: {}", suspended.join(", "))
-        };
-        Error::numerical(format!("contact condensation: {e}{held}"))
-    })
+    ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(
+        |source| Error::Condensation {
+            source,
+            context: if suspended.is_empty() {
+                String::new()
+            } else {
+                format!("; suspended: {}", suspended.join(", "))
+            },
+        },
+    )
 }
 
 /// Rigid motions of a step as local gap increments per pair.
