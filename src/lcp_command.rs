@@ -1,22 +1,23 @@
-//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|qp] [--json]`.
+//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|qp|enumerate] [--json]`.
 //!
 //! Exit status: 0 solved, 1 no solution found, 2 bad input.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, ValueEnum};
-use lcp::io::read_siconos;
-use lcp::{solve_lcp_with, SolveOptions, SolverChoice};
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::Args;
+use lcp::{read_siconos, solve_lcp_with, Method, SolveOptions};
 
 /// Arguments of `lcrpim lcp`.
 #[derive(Args)]
 pub struct LcpArgs {
     /// A problem in the Siconos LCP format (dense or sparse-block).
     file: PathBuf,
-    /// The method; `auto` chooses from the matrix and falls back on failure.
-    #[arg(long, value_enum, default_value_t = SolverArg::Auto)]
-    solver: SolverArg,
+    /// The method; `auto` chooses from the matrix and falls back on failure;
+    /// `enumerate` (every complementary basis) is limited to n <= 16.
+    #[arg(long, value_parser = method_parser(), default_value_t = Method::Auto)]
+    solver: Method,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     json: bool,
@@ -25,23 +26,13 @@ pub struct LcpArgs {
     cross_check: bool,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum SolverArg {
-    Auto,
-    Lemke,
-    Dantzig,
-    Qp,
-}
-
-impl From<SolverArg> for SolverChoice {
-    fn from(s: SolverArg) -> Self {
-        match s {
-            SolverArg::Auto => SolverChoice::Auto,
-            SolverArg::Lemke => SolverChoice::Lemke,
-            SolverArg::Dantzig => SolverChoice::Dantzig,
-            SolverArg::Qp => SolverChoice::Qp,
-        }
-    }
+/// The names of the `lcp` crate's registry, so that `--help` lists them and
+/// every method that a scene accepts works here too.
+fn method_parser() -> impl clap::builder::TypedValueParser<Value = Method> {
+    PossibleValuesParser::new(Method::names()).map(|name| {
+        name.parse::<Method>()
+            .expect("a possible value is a registered name")
+    })
 }
 
 /// Runs the command and maps the outcome to the exit status.
@@ -54,7 +45,7 @@ pub fn run(args: &LcpArgs) -> ExitCode {
         }
     };
     let options = SolveOptions {
-        solver: args.solver.into(),
+        solver: args.solver,
         cross_check: args.cross_check,
         ..Default::default()
     };

@@ -18,7 +18,7 @@ fn lcrpim(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn json_output_is_one_object_with_the_promised_keys() {
-    for solver in ["auto", "lemke", "dantzig", "qp"] {
+    for solver in ["auto", "lemke", "dantzig", "qp", "enumerate"] {
         let path = data("lcp_CPS_4.dat");
         let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", solver, "--json"]);
         assert_eq!(out.status.code(), Some(0), "{solver}");
@@ -67,4 +67,48 @@ fn exit_status_two_with_a_message_for_bad_input() {
         let err = String::from_utf8(out.stderr).unwrap();
         assert!(err.contains(path), "{err}");
     }
+}
+
+#[test]
+fn every_registered_method_is_accepted_and_others_are_refused_with_the_list() {
+    let path = data("lcp_CPS_4.dat");
+    for name in lcp::Method::names() {
+        let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", name, "--json"]);
+        assert_eq!(out.status.code(), Some(0), "{name}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        if name != "auto" {
+            assert_eq!(v["solver"], name);
+        }
+    }
+    let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", "simplex"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    for name in lcp::Method::names() {
+        assert!(err.contains(name), "{err}");
+    }
+}
+
+#[test]
+fn enumerate_is_refused_beyond_sixteen_rows() {
+    let dir = std::env::temp_dir().join(format!("lcrpim-cli-enum-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("n17.dat");
+    // Dense Siconos format: M = I (column by column), q = -1.
+    let n = lcp::MAX_ENUMERATION_DIM + 1;
+    let mut text = format!("{n}\n0\n{n}\n{n}\n{n} {n}\n");
+    for j in 0..n {
+        let col: Vec<&str> = (0..n).map(|i| if i == j { "1" } else { "0" }).collect();
+        text.push_str(&col.join(" "));
+        text.push('\n');
+    }
+    text.push_str(&vec!["-1"; n].join(" "));
+    text.push('\n');
+    std::fs::write(&f, text).unwrap();
+    let out = lcrpim(&["lcp", f.to_str().unwrap(), "--solver", "enumerate"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("n <= 16"), "{err}");
+    // The same file is solved by the default method.
+    let out = lcrpim(&["lcp", f.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
 }

@@ -381,7 +381,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
                 format!("Solved, but with an accurate w the residual is {accurate:e}"),
             );
         }
-        let w = lcp::residual::accurate_w(&lcp, &sol.z);
+        let w = lcp.w_accurate(&sol.z);
         if (&w - &sol.w).amax() > 0.0 {
             fail(case, target, &sol, "the returned w is not M z + q".into());
         }
@@ -532,11 +532,11 @@ pub fn accurate_residual(case: &FuzzCase, z: &[f64]) -> f64 {
 /// problem is valid and survives a dense round trip exactly.
 pub fn check_parse(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
-    if let Ok(lcp) = lcp::io::parse_siconos(&text, "<fuzz>") {
+    if let Ok(lcp) = lcp::parse_siconos(&text, "<fuzz>") {
         let n = lcp.dim();
         assert!(n >= 1 && lcp.m().nrows() == n && lcp.m().ncols() == n);
         assert!(lcp.m().iter().chain(lcp.q().iter()).all(|v| v.is_finite()));
-        let again = lcp::io::parse_siconos(&lcp::io::to_siconos_dense(&lcp), "<round trip>")
+        let again = lcp::parse_siconos(&lcp::to_siconos_dense(&lcp), "<round trip>")
             .expect("the dense writer's output parses");
         assert!(again == lcp, "the dense round trip changed the problem");
     }

@@ -25,7 +25,7 @@
 //! Lemke/Dantzig ratio of the medians, measured side by side in one run.
 //!
 //! With `LCP_BENCH_WRITE_DIR` set, every problem is also written there in
-//! the dense Siconos format (`<family>_n<n>.dat`, `lcp::io::to_siconos_dense`)
+//! the dense Siconos format (`<family>_n<n>.dat`, `lcp::to_siconos_dense`)
 //! for timing other codes on the same data, e.g.
 //! `/usr/bin/python3 /work/shared/bench/siconos_lemke_time.py DIR/spd_n100.dat`.
 
@@ -173,7 +173,7 @@ fn main() {
             let (lcp, z_star) = problem(family, n, seed);
             if let Some(dir) = &write_dir {
                 let path = dir.join(format!("{}_n{n}.dat", family.file_stem()));
-                std::fs::write(&path, lcp::io::to_siconos_dense(&lcp))
+                std::fs::write(&path, lcp::to_siconos_dense(&lcp))
                     .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             }
             let mut times: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];

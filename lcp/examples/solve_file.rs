@@ -1,6 +1,6 @@
 //! Solves Siconos-format files with every method and prints one line each.
 //! `cargo run --release -p lcp --example solve_file -- FILE...`
-use lcp::{io::read_siconos, solve_lcp_with, solver_by_name, SolveOptions};
+use lcp::{read_siconos, solve_lcp_with, Method, SolveOptions};
 
 fn main() {
     for path in std::env::args().skip(1) {
@@ -11,8 +11,10 @@ fn main() {
                 continue;
             }
         };
-        for name in ["lemke", "dantzig", "qp", "enumerate"] {
-            let s = solver_by_name(name).unwrap().solve(&lcp);
+        // Every single method of the registry; `auto` below, with its choice.
+        for method in Method::ALL.into_iter().filter(|&m| m != Method::Auto) {
+            let name = method.name();
+            let s = method.solver().solve(&lcp);
             match s {
                 Ok(s) => println!(
                     "{path} {name:9} {:18} r={:.2e} piv={} z={:?}",

@@ -20,52 +20,20 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use crate::classify::MatrixClass;
-use crate::enumerate::Enumeration;
 use crate::{
-    Dantzig, DantzigSettings, Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Lemke,
-    LemkeSettings, QpSettings, QpSolver, Residual,
+    Dantzig, DantzigSettings, Enumeration, Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Lemke,
+    LemkeSettings, MatrixClass, Method, QpSettings, QpSolver, Residual,
 };
 
 /// The largest n for which `solve_lcp` falls back to enumeration.
-pub const ENUMERATION_FALLBACK_DIM: usize = 12;
-
-/// Which method `solve_lcp_with` uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SolverChoice {
-    /// Choose from the matrix and fall back on failure.
-    #[default]
-    Auto,
-    /// Lemke only.
-    Lemke,
-    /// Dantzig only.
-    Dantzig,
-    /// The Clarabel QP only.
-    Qp,
-}
-
-impl std::str::FromStr for SolverChoice {
-    type Err = LcpError;
-    fn from_str(s: &str) -> Result<Self, LcpError> {
-        match s {
-            "auto" => Ok(Self::Auto),
-            "lemke" => Ok(Self::Lemke),
-            "dantzig" => Ok(Self::Dantzig),
-            "qp" => Ok(Self::Qp),
-            other => Err(LcpError::InvalidSetting {
-                field: "solver",
-                reason: format!("`{other}` is not one of auto, lemke, dantzig, qp"),
-            }),
-        }
-    }
-}
+pub(crate) const ENUMERATION_FALLBACK_DIM: usize = 12;
 
 /// Options of [`solve_lcp_with`].
 #[derive(Debug, Clone, Default)]
 pub struct SolveOptions {
-    /// The method. Default: `Auto`.
-    pub solver: SolverChoice,
+    /// The method. Default: [`Method::Auto`]. `Enumerate` is limited to
+    /// n <= [`crate::MAX_ENUMERATION_DIM`] (an error beyond).
+    pub solver: Method,
     /// With `Auto`, also solve by the QP (when M is PSD) and report the
     /// difference. Default: false.
     pub cross_check: bool,
@@ -125,21 +93,43 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
     solve_lcp_with(&Lcp::new(m, q)?, &SolveOptions::default())
 }
 
-/// A solver by its command-line name (`lemke`, `dantzig`, `qp`, `enumerate`).
-pub fn solver_by_name(name: &str) -> Result<Box<dyn LcpSolver>, LcpError> {
-    match name {
-        "lemke" => Ok(Box::new(Lemke::default())),
-        "dantzig" => Ok(Box::new(Dantzig::default())),
-        "qp" => Ok(Box::new(QpSolver::default())),
-        "enumerate" => Ok(Box::new(Enumeration)),
-        other => Err(LcpError::InvalidSetting {
-            field: "solver",
-            reason: format!("`{other}` is not one of lemke, dantzig, qp, enumerate"),
-        }),
-    }
-}
-
 /// Solves `lcp` with the given options.
+///
+/// With [`Method::Auto`] it classifies M ([`MatrixClass`]), tries the
+/// methods proven for that class first, verifies every answer with the
+/// shared residual and falls back to the next method when one fails:
+///
+/// | class of M                    | order                              |
+/// |-------------------------------|------------------------------------|
+/// | proven P-matrix               | Dantzig, Lemke, QP (if PSD)        |
+/// | positive semidefinite         | Lemke, Dantzig, QP                 |
+/// | anything else                 | Lemke, Dantzig                     |
+///
+/// then, when all of these fail and n <= 12, enumeration of the
+/// complementary bases. Any other method runs alone. Every setting in
+/// `options` is validated, whichever methods run.
+///
+/// ```
+/// use lcp::{solve_lcp_with, Lcp, Method, SolveOptions};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let options = SolveOptions {
+///     cross_check: true,
+///     ..Default::default()
+/// };
+/// let report = solve_lcp_with(&p, &options).unwrap();
+/// assert!(report.solution.status.is_solved());
+/// assert!(report.class.p_matrix);
+/// assert!(report.cross_check.unwrap().z_difference < 1e-8);
+///
+/// // One method only, by name.
+/// let options = SolveOptions {
+///     solver: "lemke".parse::<Method>().unwrap(),
+///     ..Default::default()
+/// };
+/// let report = solve_lcp_with(&p, &options).unwrap();
+/// assert_eq!(report.solution.solver, "lemke");
+/// assert_eq!(report.attempts.len(), 1);
+/// ```
 pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, LcpError> {
     // Every setting is checked, not only those of the methods that run.
     options.lemke.validate(lcp.dim())?;
@@ -151,10 +141,11 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
     let order: Vec<&dyn LcpSolver> = match options.solver {
-        SolverChoice::Lemke => vec![&lemke],
-        SolverChoice::Dantzig => vec![&dantzig],
-        SolverChoice::Qp => vec![&qp],
-        SolverChoice::Auto => {
+        Method::Lemke => vec![&lemke],
+        Method::Dantzig => vec![&dantzig],
+        Method::Qp => vec![&qp],
+        Method::Enumerate => vec![&enumeration],
+        Method::Auto => {
             let mut v: Vec<&dyn LcpSolver> = if class.p_matrix {
                 vec![&dantzig, &lemke]
             } else {
@@ -193,7 +184,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     }
     let solution = best.expect("at least one method is always tried");
     let cross_check = if options.cross_check
-        && options.solver == SolverChoice::Auto
+        && options.solver == Method::Auto
         && class.positive_semidefinite
         && solution.solver != "qp"
     {
@@ -213,4 +204,31 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         attempts,
         cross_check,
     })
+}
+
+/// [`solve_lcp_with`] behind the trait, so that a caller choosing its solver
+/// at run time can choose `auto`. The returned solution names the method
+/// that produced it; [`LcpSolver::name`] is that of `options.solver`.
+///
+/// ```
+/// use lcp::{AutoSolver, Lcp, LcpSolver};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = AutoSolver::default().solve(&p).unwrap();
+/// assert!(sol.status.is_solved());
+/// assert_eq!(sol.solver, "dantzig"); // first choice on a P-matrix
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct AutoSolver {
+    /// Options handed to [`solve_lcp_with`]. Default: `auto`, no cross-check.
+    pub options: SolveOptions,
+}
+
+impl LcpSolver for AutoSolver {
+    fn name(&self) -> &str {
+        self.options.solver.name()
+    }
+
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        Ok(solve_lcp_with(lcp, &self.options)?.solution)
+    }
 }

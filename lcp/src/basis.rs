@@ -16,13 +16,13 @@ const SNAP_RELATIVE_TOLERANCE: f64 = 16.0 * f64::EPSILON;
 
 /// `z` for the complementary basis with `z` basic on `active`, or `None`
 /// when `M_aa` is numerically singular.
-pub fn solve_on_basis(lcp: &Lcp, active: &[usize]) -> Option<DVector<f64>> {
+pub(crate) fn solve_on_basis(lcp: &Lcp, active: &[usize]) -> Option<DVector<f64>> {
     solve_on_basis_near(lcp, active, None)
 }
 
 /// As [`solve_on_basis`]; when `M_aa` is singular, the solution of the
 /// basis nearest to `start` (default: the minimum-norm one).
-pub fn solve_on_basis_near(
+pub(crate) fn solve_on_basis_near(
     lcp: &Lcp,
     active: &[usize],
     start: Option<&DVector<f64>>,
@@ -77,7 +77,7 @@ pub fn solve_on_basis_near(
 
 /// Whichever of the tableau's `z` and the basis recomputation has the
 /// smaller residual (the recomputation wins ties).
-pub fn polish(lcp: &Lcp, tableau_z: DVector<f64>, active: &[usize]) -> DVector<f64> {
+pub(crate) fn polish(lcp: &Lcp, tableau_z: DVector<f64>, active: &[usize]) -> DVector<f64> {
     let Some(recomputed) = solve_on_basis_near(lcp, active, Some(&tableau_z)) else {
         return tableau_z;
     };
@@ -95,7 +95,7 @@ pub fn polish(lcp: &Lcp, tableau_z: DVector<f64>, active: &[usize]) -> DVector<f
 /// by block principal pivots (indices with `z_i < 0` leave, indices with
 /// `w_i < 0` enter; Judice and Pires 1994) for at most `max_rounds`. Returns
 /// the answer with the smallest residual seen, `start` included.
-pub fn polish_active_set(lcp: &Lcp, start: DVector<f64>, max_rounds: usize) -> DVector<f64> {
+pub(crate) fn polish_active_set(lcp: &Lcp, start: DVector<f64>, max_rounds: usize) -> DVector<f64> {
     let n = lcp.dim();
     let w0 = lcp.w_of(&start);
     let mut active: Vec<bool> = (0..n).map(|i| start[i] > w0[i]).collect();

@@ -4,20 +4,27 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 /// Entries of `M - M^T` below this times `max |M|` count as symmetric.
-pub const SYMMETRY_TOLERANCE: f64 = 1e-12;
+pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-12;
 /// The symmetric part may be negative by this times `n max |M|` and still
 /// count as positive semidefinite (round-off in data built by other codes).
-pub const PSD_TOLERANCE: f64 = 1e-13;
+pub(crate) const PSD_TOLERANCE: f64 = 1e-13;
 
 /// What the cheap checks found out about M.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// let c = lcp::MatrixClass::of(&DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 2.0]));
+/// assert!(c.symmetric && c.positive_definite && c.p_matrix);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct MatrixClass {
-    /// `M = M^T` within [`SYMMETRY_TOLERANCE`].
+    /// `M = M^T`: entries of `M - M^T` at most `1e-12 max |M|`.
     pub symmetric: bool,
-    /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
+    /// `M + M^T` positive semidefinite, allowing a negative part down to
+    /// `-1e-13 n max |M|` (round-off in data built by other codes).
     pub positive_semidefinite: bool,
     /// `M + M^T` positive definite with a margin: its Cholesky succeeds
-    /// after shifting by `-PSD_TOLERANCE * n * max |M|`.
+    /// after shifting by `-1e-13 n max |M|`.
     pub positive_definite: bool,
     /// M is proven a P-matrix: positive definite, or positive diagonal with
     /// strict row diagonal dominance, or triangular with positive diagonal.
@@ -65,13 +72,13 @@ impl MatrixClass {
 }
 
 /// `M = M^T` within [`SYMMETRY_TOLERANCE`] relative to `max |M|`.
-pub fn is_symmetric(m: &DMatrix<f64>) -> bool {
+pub(crate) fn is_symmetric(m: &DMatrix<f64>) -> bool {
     let n = m.nrows();
     let tol = SYMMETRY_TOLERANCE * m.amax();
     (0..n).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= tol))
 }
 
 /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
-pub fn is_positive_semidefinite(m: &DMatrix<f64>) -> bool {
+pub(crate) fn is_positive_semidefinite(m: &DMatrix<f64>) -> bool {
     MatrixClass::of(m).positive_semidefinite
 }

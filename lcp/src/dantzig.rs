@@ -51,6 +51,23 @@ impl DantzigSettings {
 }
 
 /// The Cottle-Dantzig principal pivoting method.
+///
+/// Proven for P-matrices; on positive semidefinite M it may stall
+/// (`RayTermination`, no proof of infeasibility); `OutsideClass` when M is
+/// in neither class.
+///
+/// ```
+/// use lcp::{Dantzig, Lcp, LcpSolver, LcpStatus};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = Dantzig::default().solve(&p).unwrap();
+/// assert_eq!(sol.status, LcpStatus::Solved);
+/// assert!(sol.residual.natural <= lcp::SOLVED_TOLERANCE);
+///
+/// // A negative diagonal entry: neither P nor PSD.
+/// let outside = Lcp::from_rows(1, &[-1.0], &[-1.0]).unwrap();
+/// let status = Dantzig::default().solve(&outside).unwrap().status;
+/// assert_eq!(status, LcpStatus::OutsideClass);
+/// ```
 #[derive(Debug, Clone, Default)]
 pub struct Dantzig {
     /// The settings.

@@ -23,7 +23,17 @@ pub const MAX_ENUMERATION_DIM: usize = 16;
 
 /// Every solution on a nonsingular complementary basis, in the order of the
 /// bases' bit patterns (bit i set: `z_i` basic). Duplicates (a degenerate
-/// solution on several bases) appear once.
+/// solution on several bases) appear once. An exact oracle for n <= 16
+/// ([`MAX_ENUMERATION_DIM`]); it can miss solutions that lie only on
+/// singular bases, and never returns one that misses the residual bar.
+///
+/// ```
+/// // Not a P-matrix: three solutions.
+/// let p = lcp::Lcp::from_rows(2, &[1.0, 2.0, 2.0, 1.0], &[-1.0, -1.0]).unwrap();
+/// let all = lcp::all_solutions(&p).unwrap();
+/// assert_eq!(all.len(), 3);
+/// assert!(all.iter().any(|z| (z[0] - 1.0 / 3.0).abs() < 1e-12 && (z[1] - 1.0 / 3.0).abs() < 1e-12));
+/// ```
 pub fn all_solutions(lcp: &Lcp) -> Result<Vec<DVector<f64>>, LcpError> {
     let n = lcp.dim();
     if n > MAX_ENUMERATION_DIM {
@@ -49,7 +59,19 @@ pub fn all_solutions(lcp: &Lcp) -> Result<Vec<DVector<f64>>, LcpError> {
     Ok(found)
 }
 
-/// Enumeration as a solver: the first solution found, for n <= 16.
+/// Enumeration as a solver: the first solution found, for n <= 16
+/// ([`MAX_ENUMERATION_DIM`]; an [`LcpError::InvalidSetting`] beyond).
+///
+/// ```
+/// use lcp::{Enumeration, Lcp, LcpSolver, LcpStatus};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = Enumeration.solve(&p).unwrap();
+/// assert_eq!(sol.status, LcpStatus::Solved);
+/// assert_eq!(sol.pivots, 4); // bases examined
+///
+/// let big = Lcp::from_rows(17, &vec![0.0; 17 * 17], &[1.0; 17]).unwrap();
+/// assert!(Enumeration.solve(&big).is_err());
+/// ```
 #[derive(Debug, Clone, Default)]
 pub struct Enumeration;
 

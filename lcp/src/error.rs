@@ -6,7 +6,7 @@ use thiserror::Error;
 ///
 /// An algorithm that runs and fails (a ray, a pivot limit) is not an error:
 /// it is a [`crate::LcpStatus`] in the returned solution.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 pub enum LcpError {
     /// The problem data are inconsistent (sizes, NaN, empty).
     #[error("invalid LCP: {0}")]
@@ -28,11 +28,12 @@ pub enum LcpError {
         reason: String,
     },
     /// Reading or writing a file failed.
-    #[error("{path}: {reason}")]
+    #[error("{path}: {source}")]
     Io {
         /// The file.
         path: String,
-        /// The operating system's message.
-        reason: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
     },
 }

@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::{Lcp, LcpError};
 
 /// The largest n a file may declare (a dense M of this size is 3.2 GB).
-pub const MAX_FILE_DIM: usize = 20_000;
+pub(crate) const MAX_FILE_DIM: usize = 20_000;
 
 /// A token with its 1-based line number, for error messages.
 struct Tokens<'a> {
@@ -106,7 +106,17 @@ impl<'a> Tokens<'a> {
     }
 }
 
-/// Parses a problem in the Siconos format; `path` names the source in errors.
+/// Parses a problem in the Siconos format (dense or sparse-block, n at most
+/// 20 000); `path` names the source in errors.
+///
+/// ```
+/// // n, dense storage, the sizes, M column by column, q.
+/// let text = "2\n0\n2\n2\n2 2\n2 1\n1 2\n-5 -6\n";
+/// let p = lcp::parse_siconos(text, "<example>").unwrap();
+/// assert_eq!(p.dim(), 2);
+/// assert_eq!(lcp::parse_siconos(&lcp::to_siconos_dense(&p), "<again>").unwrap(), p);
+/// assert!(lcp::parse_siconos("2\n0\n", "<short>").is_err());
+/// ```
 pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
     let mut t = Tokens::new(text, path);
     let n = t.usize("the dimension n")?;
@@ -251,12 +261,21 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
     Ok(m)
 }
 
-/// Reads a Siconos-format file.
+/// Reads a Siconos-format file ([`parse_siconos`]). A file that cannot be
+/// read is an [`LcpError::Io`] whose source is the `io::Error`.
+///
+/// ```
+/// use std::error::Error;
+/// let e = lcp::read_siconos("no/such/problem.dat".as_ref()).unwrap_err();
+/// assert!(matches!(e, lcp::LcpError::Io { .. }));
+/// let source = e.source().unwrap().downcast_ref::<std::io::Error>().unwrap();
+/// assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
+/// ```
 pub fn read_siconos(path: &Path) -> Result<Lcp, LcpError> {
     let label = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| LcpError::Io {
+    let text = std::fs::read_to_string(path).map_err(|source| LcpError::Io {
         path: label.clone(),
-        reason: e.to_string(),
+        source,
     })?;
     parse_siconos(&text, &label)
 }

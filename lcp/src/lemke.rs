@@ -38,8 +38,6 @@ pub struct LemkeSettings {
     /// Recompute `B^-1` from scratch every this many pivots, to shed the
     /// round-off of rank-one updates. Default: `None`, meaning `max(n, 100)`.
     pub refactor_every: Option<usize>,
-    /// The rule for ties in the ratio test. Default: lexicographic.
-    pub tie_break: TieBreak,
 }
 
 impl LemkeSettings {
@@ -64,16 +62,41 @@ impl LemkeSettings {
 }
 
 /// Lemke's method with a lexicographic ratio test.
+///
+/// Proven for P-matrices (the unique solution) and copositive-plus M, e.g.
+/// positive semidefinite (a solution, or a ray that proves there is none).
+///
+/// ```
+/// use lcp::{Lcp, LcpSolver, LcpStatus, Lemke, LemkeSettings};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = Lemke::default().solve(&p).unwrap();
+/// assert_eq!(sol.status, LcpStatus::Solved);
+/// assert!((sol.z[1] - 7.0 / 3.0).abs() < 1e-12);
+///
+/// // PSD M, no z >= 0 with M z + q >= 0: the ray is a proof.
+/// let none = Lcp::from_rows(1, &[0.0], &[-1.0]).unwrap();
+/// let lemke = Lemke::new(LemkeSettings {
+///     max_pivots: Some(100),
+///     ..Default::default()
+/// });
+/// assert_eq!(lemke.solve(&none).unwrap().status, LcpStatus::RayTermination);
+/// ```
 #[derive(Debug, Clone, Default)]
 pub struct Lemke {
     /// The settings.
     pub settings: LemkeSettings,
+    /// The rule for ties in the ratio test: always lexicographic, except in
+    /// the test that shows why.
+    tie_break: TieBreak,
 }
 
 impl Lemke {
     /// Lemke with the given settings.
     pub fn new(settings: LemkeSettings) -> Self {
-        Self { settings }
+        Self {
+            settings,
+            tie_break: TieBreak::Lexicographic,
+        }
     }
 }
 
@@ -147,8 +170,7 @@ impl Lemke {
             let tol = t.pivot_thresholds(entering, &col, rule);
             let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol[i]).collect();
             let artificial_row = t.row_of(Var::Artificial);
-            let Some(row) = t.min_ratio(&col, &rows, artificial_row, self.settings.tie_break)
-            else {
+            let Some(row) = t.min_ratio(&col, &rows, artificial_row, self.tie_break) else {
                 // A ray; but when z0 sits at round-off (degenerate) the
                 // complementary part of the basis may already be a solution.
                 let z0 = artificial_row.map_or(0.0, |r| t.values()[r]);
@@ -169,5 +191,32 @@ impl Lemke {
             }
             entering = leaving.complement();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn degenerate_problem_cycles_without_the_lexicographic_rule() {
+        // Found by a search over small integer problems with q in {0, -1}:
+        // the first-index tie rule cycles, the lexicographic rule solves it.
+        let m = [
+            -1.0, -1.0, 2.0, 1.0, -2.0, 0.0, 2.0, 0.0, -2.0, 0.0, -2.0, -2.0, 1.0, 2.0, 1.0, -2.0,
+            0.0, 0.0, 1.0, -2.0, 1.0, 2.0, -2.0, -1.0, -1.0,
+        ];
+        let p = Lcp::from_rows(5, &m, &[-1.0, 0.0, -1.0, 0.0, -1.0]).unwrap();
+        let plain = Lemke {
+            settings: LemkeSettings {
+                max_pivots: Some(500),
+                ..Default::default()
+            },
+            tie_break: TieBreak::FirstIndex,
+        };
+        assert_eq!(plain.solve(&p).unwrap().status, LcpStatus::MaxPivots);
+        let lex = Lemke::default().solve(&p).unwrap();
+        assert_eq!(lex.status, LcpStatus::Solved);
+        assert!(lex.pivots < 20);
     }
 }

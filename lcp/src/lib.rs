@@ -6,8 +6,8 @@
 //! z >= 0,   w = M z + q >= 0,   z . w = 0.
 //! ```
 //!
-//! This crate offers three methods behind one object-safe trait,
-//! [`LcpSolver`]:
+//! This crate offers three methods and an exact oracle behind one
+//! object-safe trait, [`LcpSolver`]:
 //!
 //! - [`Lemke`]: complementary pivoting with a covering vector and a
 //!   lexicographic ratio test. Processes every LCP; it is proven to find a
@@ -19,10 +19,16 @@
 //!   infeasibility); reports `OutsideClass` when M is in neither class.
 //! - [`QpSolver`]: the LCP as a convex QP solved by Clarabel, for positive
 //!   semidefinite M; a cross-check for the pivoting methods.
+//! - [`Enumeration`] (and [`all_solutions`]): every complementary basis,
+//!   for n <= [`MAX_ENUMERATION_DIM`]; an exact oracle for small problems.
 //!
-//! and [`solve_lcp`], the entry point for other codes, which picks a method
-//! from cheap checks on M, verifies the answer, and falls back when one
-//! method fails.
+//! and [`solve_lcp`] / [`solve_lcp_with`], the entry point for other codes,
+//! which picks a method from cheap checks on M ([`MatrixClass`]), verifies
+//! the answer, and falls back when one method fails ([`AutoSolver`] is the
+//! same behind the trait). [`Method`] is the one registry of the methods'
+//! names (`auto`, `lemke`, `dantzig`, `qp`, `enumerate`), for choosing one at
+//! run time from a string. [`read_siconos`] and [`to_siconos_dense`] read
+//! and write the Siconos LCP file format.
 //!
 //! Every answer is judged by one [`Residual`]:
 //! `r = ||min(z, w)||_inf / max(1, ||q||_inf)`, and `Solved` means
@@ -47,35 +53,48 @@
 //! assert_eq!(report.solution.status, LcpStatus::Solved);
 //! assert!((report.solution.z[0] - 4.0 / 3.0).abs() < 1e-12);
 //! ```
+//!
+//! Choosing a method by name:
+//!
+//! ```
+//! use lcp::{Lcp, Method};
+//! let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+//! for name in Method::names() {
+//!     let solver = name.parse::<Method>().unwrap().solver();
+//!     assert!(solver.solve(&p).unwrap().status.is_solved(), "{name}");
+//! }
+//! assert!("simplex".parse::<Method>().is_err());
+//! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod error;
-pub mod problem;
-pub mod residual;
-pub mod solver;
-
-pub use error::LcpError;
-pub use problem::Lcp;
-pub use residual::{Residual, SOLVED_TOLERANCE};
-pub use solver::{LcpSolution, LcpSolver, LcpStatus};
-pub mod auto;
-pub mod basis;
-pub mod classify;
-pub mod dantzig;
-pub mod enumerate;
-pub mod io;
-pub mod lemke;
-pub mod qp;
+mod auto;
+mod basis;
+mod classify;
+mod dantzig;
+mod enumerate;
+mod error;
+mod io;
+mod lemke;
+mod method;
+mod problem;
+mod qp;
+mod residual;
+mod solver;
 mod tableau;
-pub use tableau::TieBreak;
 
 pub use auto::{
-    solve_lcp, solve_lcp_dense, solve_lcp_with, solver_by_name, Attempt, CrossCheck, LcpReport,
-    SolveOptions, SolverChoice,
+    solve_lcp, solve_lcp_dense, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport,
+    SolveOptions,
 };
 pub use classify::MatrixClass;
 pub use dantzig::{Dantzig, DantzigSettings};
-pub use enumerate::{all_solutions, Enumeration};
+pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};
+pub use error::LcpError;
+pub use io::{parse_siconos, read_siconos, to_siconos_dense, to_siconos_sparse_block};
 pub use lemke::{Lemke, LemkeSettings};
+pub use method::Method;
+pub use problem::Lcp;
 pub use qp::{QpSettings, QpSolver};
+pub use residual::{Residual, SOLVED_TOLERANCE};
+pub use solver::{LcpSolution, LcpSolver, LcpStatus};

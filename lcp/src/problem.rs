@@ -96,8 +96,11 @@ impl Lcp {
         &self.m * z + &self.q
     }
 
-    /// The largest absolute entry of `M` (at least the smallest normal f64).
-    pub fn m_norm_max(&self) -> f64 {
-        self.m.amax().max(f64::MIN_POSITIVE)
+    /// `w = M z + q` in about twice the working precision, then rounded:
+    /// the `w` that every [`crate::LcpSolution`] carries and that the
+    /// residual judges, so that a large `z` cannot pass by the luck of
+    /// rounding.
+    pub fn w_accurate(&self, z: &DVector<f64>) -> DVector<f64> {
+        crate::residual::accurate_w(self, z)
     }
 }

@@ -69,6 +69,18 @@ impl QpSettings {
 }
 
 /// The QP cross-check (Clarabel interior point), for positive semidefinite M.
+///
+/// The interior-point answer's active set is solved exactly on the
+/// original data ("polishing"), so a `Solved` answer meets the same bar as
+/// the pivoting methods'.
+///
+/// ```
+/// use lcp::{Lcp, LcpSolver, LcpStatus, QpSolver};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = QpSolver::default().solve(&p).unwrap();
+/// assert_eq!(sol.status, LcpStatus::Solved);
+/// assert!((sol.z[0] - 4.0 / 3.0).abs() < 1e-12);
+/// ```
 #[derive(Debug, Clone, Default)]
 pub struct QpSolver {
     /// The settings.

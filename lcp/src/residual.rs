@@ -90,7 +90,7 @@ impl Residual {
 }
 
 /// `w = M z + q` in about twice the working precision, then rounded.
-pub fn accurate_w(lcp: &Lcp, z: &DVector<f64>) -> DVector<f64> {
+pub(crate) fn accurate_w(lcp: &Lcp, z: &DVector<f64>) -> DVector<f64> {
     let n = lcp.dim();
     let m = lcp.m();
     DVector::from_fn(n, |i, _| {

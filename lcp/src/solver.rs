@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::{Lcp, LcpError, Residual};
 
 /// What an algorithm achieved. Only [`LcpStatus::Solved`] means the answer
-/// meets the shared bar `r <= 1e-12` (see [`crate::residual`]).
+/// meets the shared bar `r <= 1e-12` (see [`crate::Residual`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LcpStatus {
@@ -82,9 +82,11 @@ pub struct LcpSolution {
 }
 
 impl LcpSolution {
-    /// Packs `z` with its recomputed `w` and residual. A status the
-    /// algorithm claims as `Solved` is downgraded to `Inaccurate` when the
-    /// residual misses the bar: no solver can report a wrong answer as solved.
+    /// Packs `z` with its recomputed `w` ([`Lcp::w_accurate`]) and residual.
+    /// A status the algorithm claims as `Solved` is downgraded to
+    /// `Inaccurate` when the residual misses the bar: no solver can report a
+    /// wrong answer as solved. Public for implementors of [`LcpSolver`];
+    /// `started` is when the solve began (for [`LcpSolution::seconds`]).
     pub fn assemble(
         solver: &str,
         lcp: &Lcp,
@@ -95,7 +97,7 @@ impl LcpSolution {
     ) -> Self {
         // w in about double precision: a large z must not pass the bar by
         // the luck of rounding.
-        let w = crate::residual::accurate_w(lcp, &z);
+        let w = lcp.w_accurate(&z);
         let residual = Residual::of_pair(lcp, &z, &w);
         let status = match claimed {
             LcpStatus::Solved if !residual.is_solved() => LcpStatus::Inaccurate,
@@ -116,7 +118,7 @@ impl LcpSolution {
 impl LcpSolution {
     /// Whether `self` is a better answer than `other`: solved beats not
     /// solved, then the smaller residual wins; a NaN residual always loses.
-    pub fn is_better_than(&self, other: &LcpSolution) -> bool {
+    pub(crate) fn is_better_than(&self, other: &LcpSolution) -> bool {
         match (self.status.is_solved(), other.status.is_solved()) {
             (true, false) => true,
             (false, true) => false,

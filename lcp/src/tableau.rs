@@ -44,7 +44,7 @@ pub(crate) const RATIO_TIE_TOLERANCE: f64 = 1e-11;
 
 /// How the ratio test breaks ties.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TieBreak {
+pub(crate) enum TieBreak {
     /// Lexicographic: finite on degenerate problems. The default.
     #[default]
     Lexicographic,

@@ -3,10 +3,9 @@
 
 mod common;
 
-use lcp::io::{parse_siconos, to_siconos_dense, to_siconos_sparse_block};
 use lcp::{
-    solve_lcp, Dantzig, DantzigSettings, Lcp, LcpError, LcpSolver, LcpStatus, Lemke, LemkeSettings,
-    QpSettings, QpSolver, TieBreak,
+    parse_siconos, solve_lcp, to_siconos_dense, to_siconos_sparse_block, Dantzig, DantzigSettings,
+    Lcp, LcpError, LcpSolver, LcpStatus, Lemke, LemkeSettings, QpSettings, QpSolver,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -163,8 +162,8 @@ fn bad_settings_are_errors() {
         };
         assert!(QpSolver::new(s).solve(&p).is_err(), "tolerance {tol}");
     }
-    assert!(lcp::solver_by_name("simplex").is_err());
-    assert!("newton".parse::<lcp::SolverChoice>().is_err());
+    assert!("simplex".parse::<lcp::Method>().is_err());
+    assert!("newton".parse::<lcp::Method>().is_err());
 }
 
 #[test]
@@ -252,29 +251,6 @@ fn dantzig_rejects_a_negative_diagonal() {
         Dantzig::default().solve(&p).unwrap().status,
         LcpStatus::OutsideClass
     );
-}
-
-#[test]
-fn degenerate_problem_cycles_without_the_lexicographic_rule() {
-    // Found by a search over small integer problems with q in {0, -1}:
-    // the first-index tie rule cycles, the lexicographic rule solves it.
-    let m = [
-        -1.0, -1.0, 2.0, 1.0, -2.0, 0.0, 2.0, 0.0, -2.0, 0.0, -2.0, -2.0, 1.0, 2.0, 1.0, -2.0, 0.0,
-        0.0, 1.0, -2.0, 1.0, 2.0, -2.0, -1.0, -1.0,
-    ];
-    let p = lcp(5, &m, &[-1.0, 0.0, -1.0, 0.0, -1.0]);
-    let plain = LemkeSettings {
-        tie_break: TieBreak::FirstIndex,
-        max_pivots: Some(500),
-        ..Default::default()
-    };
-    assert_eq!(
-        Lemke::new(plain).solve(&p).unwrap().status,
-        LcpStatus::MaxPivots
-    );
-    let lex = Lemke::default().solve(&p).unwrap();
-    assert_eq!(lex.status, LcpStatus::Solved);
-    assert!(lex.pivots < 20);
 }
 
 #[test]
@@ -742,4 +718,52 @@ fn regression_a_large_z_cannot_pass_the_bar_by_rounding() {
             sol.residual.natural
         );
     }
+}
+
+#[test]
+fn every_registered_method_runs_through_solve_lcp_with() {
+    // Each name of the registry selects exactly that method (auto: the first
+    // method proven for a P-matrix, Dantzig).
+    let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+    for method in lcp::Method::ALL {
+        let options = lcp::SolveOptions {
+            solver: method,
+            ..Default::default()
+        };
+        let r = lcp::solve_lcp_with(&p, &options).unwrap();
+        assert!(r.solution.status.is_solved(), "{method}");
+        let want = if method == lcp::Method::Auto {
+            "dantzig"
+        } else {
+            method.name()
+        };
+        assert_eq!(r.solution.solver, want);
+        assert_eq!(
+            method.solver().solve(&p).unwrap().z,
+            r.solution.z,
+            "{method}"
+        );
+    }
+}
+
+#[test]
+fn enumerate_by_name_is_refused_beyond_its_dimension() {
+    let n = lcp::MAX_ENUMERATION_DIM + 1;
+    let p = Lcp::new(DMatrix::identity(n, n), DVector::from_element(n, -1.0)).unwrap();
+    let options = lcp::SolveOptions {
+        solver: lcp::Method::Enumerate,
+        ..Default::default()
+    };
+    let e = lcp::solve_lcp_with(&p, &options).unwrap_err();
+    assert!(
+        matches!(e, LcpError::InvalidSetting { field: "n", .. }),
+        "{e}"
+    );
+    // auto does not try enumeration there, and solves it.
+    let options = lcp::SolveOptions::default();
+    assert!(lcp::solve_lcp_with(&p, &options)
+        .unwrap()
+        .solution
+        .status
+        .is_solved());
 }

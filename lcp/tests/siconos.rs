@@ -3,14 +3,18 @@
 
 use std::path::PathBuf;
 
-use lcp::io::read_siconos;
-use lcp::{solve_lcp_with, solver_by_name, Lcp, LcpStatus, SolveOptions};
+use lcp::{read_siconos, solve_lcp_with, Lcp, LcpSolver, LcpStatus, Method, SolveOptions};
 
 fn load(name: &str) -> Lcp {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/siconos")
         .join(name);
     read_siconos(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A solver with default settings, through the registry of names.
+fn solver_by_name(name: &str) -> Box<dyn LcpSolver> {
+    name.parse::<Method>().unwrap().solver()
 }
 
 const FILES: [&str; 12] = [
@@ -71,7 +75,7 @@ fn every_solver_gives_its_expected_outcome_on_every_file() {
     for (name, lemke, dantzig, qp) in table {
         let lcp = load(name);
         for (solver, want) in [("lemke", lemke), ("dantzig", dantzig), ("qp", qp)] {
-            let s = solver_by_name(solver).unwrap().solve(&lcp).unwrap();
+            let s = solver_by_name(solver).solve(&lcp).unwrap();
             assert_eq!(
                 s.status, want,
                 "{name} with {solver}: r = {:e}",
@@ -93,7 +97,7 @@ fn the_known_solutions_are_found() {
         ("lcp_inf_sol_perturbed.dat", &[1.0, 0.0, 1e-4]),
     ];
     for (name, want) in cases {
-        let s = solver_by_name("lemke").unwrap().solve(&load(name)).unwrap();
+        let s = solver_by_name("lemke").solve(&load(name)).unwrap();
         for (i, &v) in want.iter().enumerate() {
             assert!(
                 (s.z[i] - v).abs() <= 1e-12 * v.abs().max(1.0),
@@ -105,7 +109,6 @@ fn the_known_solutions_are_found() {
     // lcp_CPS_5 is a continuum z2 = z1 + 1 (the data README lists (0, 1)):
     // the artificial variable must leave on the first-step tie to reach it.
     let s = solver_by_name("lemke")
-        .unwrap()
         .solve(&load("lcp_CPS_5.dat"))
         .unwrap();
     assert!(
@@ -116,7 +119,6 @@ fn the_known_solutions_are_found() {
     // lcp_CPS_1: the set z1 + z2 = 1.
     for solver in ["lemke", "dantzig", "qp"] {
         let s = solver_by_name(solver)
-            .unwrap()
             .solve(&load("lcp_CPS_1.dat"))
             .unwrap();
         assert!((s.z[0] + s.z[1] - 1.0).abs() < 1e-12, "{solver}: {:?}", s.z);
@@ -134,7 +136,7 @@ fn the_murty_problem_ends_at_the_unique_solution() {
     let sols = lcp::all_solutions(&lcp).unwrap();
     assert_eq!(sols.len(), 1);
     for solver in ["lemke", "dantzig", "qp"] {
-        let s = solver_by_name(solver).unwrap().solve(&lcp).unwrap();
+        let s = solver_by_name(solver).solve(&lcp).unwrap();
         assert!((&s.z - &sols[0]).amax() < 1e-12, "{solver}");
     }
 }

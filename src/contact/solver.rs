@@ -1,30 +1,17 @@
-//! Choosing the LCP method by name, including `auto`.
+//! Choosing the LCP method by name, including `auto`: the names are the
+//! `lcp` crate's one registry, [`lcp::Method`].
 
-use lcp::{solve_lcp_with, Lcp, LcpError, LcpSolution, LcpSolver, SolveOptions};
+use lcp::{LcpError, LcpSolver, Method};
 
 /// `auto`: the `lcp` crate's own choice from cheap checks on `M`, with its
 /// fallbacks (`lcp::solve_lcp_with`). The returned solution names the method
 /// that produced it.
-#[derive(Debug, Clone, Default)]
-pub struct AutoSolver {
-    /// Options handed to `solve_lcp_with` (`solver` stays `Auto`).
-    pub options: SolveOptions,
-}
+pub use lcp::AutoSolver;
 
-impl LcpSolver for AutoSolver {
-    fn name(&self) -> &str {
-        "auto"
-    }
-    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
-        Ok(solve_lcp_with(lcp, &self.options)?.solution)
-    }
-}
-
-/// A solver by its scene name: `auto`, `lemke`, `dantzig`, `qp` or
-/// `enumerate` (brute force, at most `lcp::MAX_ENUMERATION_DIM` rows).
+/// A solver by its scene name, one of [`Method::names`]: `auto`, `lemke`,
+/// `dantzig`, `qp` or `enumerate` (brute force, at most
+/// `lcp::MAX_ENUMERATION_DIM` rows). An unknown name is an error that lists
+/// the valid ones.
 pub fn solver_by_name(name: &str) -> Result<Box<dyn LcpSolver>, LcpError> {
-    match name {
-        "auto" => Ok(Box::new(AutoSolver::default())),
-        other => lcp::solver_by_name(other),
-    }
+    Ok(name.parse::<Method>()?.solver())
 }

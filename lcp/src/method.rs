@@ -1,0 +1,150 @@
+//! The one registry of the methods' names.
+//!
+//! Every front end (the options of [`crate::solve_lcp_with`], a scene file,
+//! the command line) names a method by one of these strings, so a method
+//! that works in one works in all.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::Serialize;
+
+use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolver, SolveOptions};
+
+/// A method for LCP(q, M), chosen by name at run time.
+///
+/// ```
+/// use lcp::{Lcp, Method};
+/// let method: Method = "dantzig".parse().unwrap();
+/// assert_eq!(method, Method::Dantzig);
+/// assert_eq!(method.to_string(), "dantzig");
+///
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = method.solver().solve(&p).unwrap();
+/// assert!(sol.status.is_solved());
+///
+/// let err = "simplex".parse::<Method>().unwrap_err().to_string();
+/// assert!(err.contains("auto, lemke, dantzig, qp, enumerate"), "{err}");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// `auto`: choose from the matrix and fall back on failure
+    /// ([`crate::solve_lcp_with`], [`AutoSolver`]). The default.
+    #[default]
+    Auto,
+    /// `lemke`: [`Lemke`] only.
+    Lemke,
+    /// `dantzig`: [`Dantzig`] only.
+    Dantzig,
+    /// `qp`: the Clarabel QP ([`QpSolver`]) only.
+    Qp,
+    /// `enumerate`: the exact oracle ([`Enumeration`]) only; an
+    /// [`LcpError::InvalidSetting`] for n > [`crate::MAX_ENUMERATION_DIM`].
+    Enumerate,
+}
+
+impl Method {
+    /// Every method, in the order of [`Method::names`].
+    pub const ALL: [Method; 5] = [
+        Method::Auto,
+        Method::Lemke,
+        Method::Dantzig,
+        Method::Qp,
+        Method::Enumerate,
+    ];
+
+    /// The name that [`FromStr`] accepts and [`fmt::Display`] prints; also
+    /// the [`LcpSolver::name`] of the solver it builds.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Lemke => "lemke",
+            Method::Dantzig => "dantzig",
+            Method::Qp => "qp",
+            Method::Enumerate => "enumerate",
+        }
+    }
+
+    /// The names of [`Method::ALL`]: `auto`, `lemke`, `dantzig`, `qp`,
+    /// `enumerate`.
+    pub fn names() -> [&'static str; 5] {
+        Self::ALL.map(Method::name)
+    }
+
+    /// The method's solver with default settings.
+    pub fn solver(self) -> Box<dyn LcpSolver> {
+        self.solver_with(&SolveOptions::default())
+    }
+
+    /// The method's solver with the settings in `options` (`options.solver`
+    /// is ignored: `self` is the method).
+    pub fn solver_with(self, options: &SolveOptions) -> Box<dyn LcpSolver> {
+        match self {
+            Method::Auto => Box::new(AutoSolver {
+                options: SolveOptions {
+                    solver: Method::Auto,
+                    ..options.clone()
+                },
+            }),
+            Method::Lemke => Box::new(Lemke::new(options.lemke.clone())),
+            Method::Dantzig => Box::new(Dantzig::new(options.dantzig.clone())),
+            Method::Qp => Box::new(QpSolver::new(options.qp.clone())),
+            Method::Enumerate => Box::new(Enumeration),
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = LcpError;
+
+    /// Parses one of [`Method::names`] (exactly, lower case).
+    fn from_str(s: &str) -> Result<Self, LcpError> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| LcpError::InvalidSetting {
+                field: "solver",
+                reason: format!("`{s}` is not one of {}", Method::names().join(", ")),
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_round_trips_and_names_its_solver() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>().unwrap(), m);
+            assert_eq!(m.to_string(), m.name());
+            assert_eq!(m.solver().name(), m.name());
+        }
+        assert_eq!(Method::names().len(), Method::ALL.len());
+    }
+
+    #[test]
+    fn unknown_names_are_rejected_with_the_list() {
+        // Case and padding matter: names are exact.
+        for bad in ["simplex", "", "Lemke", " qp"] {
+            let e = bad.parse::<Method>().unwrap_err();
+            assert!(matches!(
+                e,
+                LcpError::InvalidSetting {
+                    field: "solver",
+                    ..
+                }
+            ));
+            for name in Method::names() {
+                assert!(e.to_string().contains(name), "{e}");
+            }
+        }
+    }
+}
