@@ -455,7 +455,7 @@ fn frictional_lemke_and_dantzig_agree() {
 
 #[test]
 fn auto_solver_and_names() {
-    for name in ["auto", "lemke", "dantzig", "qp"] {
+    for name in lcp::Method::names() {
         let s = solver::solver_by_name(name).unwrap();
         let mut d = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
         let r = d.step(&load(&[0.0, -3.0, 0.0]), s.as_ref(), None).unwrap();
