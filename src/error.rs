@@ -69,6 +69,15 @@ pub enum Error {
         /// `"; suspended: ..."` or empty.
         context: String,
     },
+    /// The results of a step fail the checks that do not trust the solver
+    /// (the contact law on every pair, every body's balance).
+    #[error("step {step}: the results fail the independent checks, so none are written: {}", failures.join("; "))]
+    Check {
+        /// The step (1-based).
+        step: usize,
+        /// Each failed check with its worst value and place.
+        failures: Vec<String>,
+    },
     /// The LCP crate rejected its input.
     #[error("LCP: {0}")]
     Lcp(#[from] lcp::LcpError),

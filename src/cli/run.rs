@@ -32,6 +32,7 @@ fn exit_code(e: &Error) -> u8 {
         | Error::Contact(_)
         | Error::Step { .. }
         | Error::Condensation { .. }
+        | Error::Check { .. }
         | Error::Lcp(_) => 1,
     }
 }

@@ -23,7 +23,8 @@ use crate::scene::contact::{RigidMove, DEFAULT_ALPHA_SD};
 use crate::scene::{interface_law, load_steps, rigid_domain, BuiltBody, Scene};
 use crate::simulation::summary::{Effects, InterfaceSummary, StageTimes, StepSummary, Summary};
 use crate::simulation::suspension::{spring_fixed_point, FactorisedBodies, SD_RTOL};
-use crate::simulation::{Results, SimulationOptions};
+use crate::simulation::verify::{check_balance, check_pairs, InterfacePairs, StepChecks};
+use crate::simulation::{length_scale, Results, SimulationOptions};
 
 /// A run fails when a step's relative equilibrium residual
 /// `||K u - F - C tau|| / ||(F, C tau, E u)||` over the free unknowns exceeds
@@ -87,10 +88,16 @@ pub fn solve_steps(
     let mut u_steps = Vec::new();
     let mut residual_steps = Vec::new();
     let mut lcp_seconds = 0.0;
+    let length = length_scale(&built);
+    let mut rigid_total = vec![[0.0; 2]; interfaces.iter().map(|p| p.len()).sum()];
     for (k, (factor, moves)) in steps.iter().enumerate() {
         let df = factor - prev_factor;
         prev_factor = *factor;
         let rigid_gap = rigid_gaps(scene, &interfaces, moves);
+        for (total, g) in rigid_total.iter_mut().zip(&rigid_gap) {
+            total[0] += g[0];
+            total[1] += g[1];
+        }
         let start = driver.snapshot();
         let fixed_point = spring_fixed_point(
             bodies.any_suspended(),
@@ -134,7 +141,25 @@ pub fn solve_steps(
                 k + 1
             )));
         }
+        let checks = step_checks(
+            scene,
+            &interfaces,
+            &report,
+            &rigid_total,
+            &driver.u,
+            length,
+            (&built, &bodies.offsets, &u_bodies),
+            (*factor, &totals.contact_force),
+        );
+        let failures = checks.failures();
+        if !failures.is_empty() {
+            return Err(Error::Check {
+                step: k + 1,
+                failures,
+            });
+        }
         step_summaries.push(StepSummary {
+            checks,
             step: k + 1,
             factor: *factor,
             lcp: report.lcp.clone(),
@@ -180,6 +205,39 @@ pub fn solve_steps(
         stepped: true,
         bodies: built,
     })
+}
+
+/// The independent checks of a step ([`crate::simulation::verify`]).
+#[allow(clippy::too_many_arguments)]
+fn step_checks(
+    scene: &Scene,
+    interfaces: &[Vec<ContactPair>],
+    report: &StepReport,
+    rigid_total: &[[f64; 2]],
+    u: &DVector<f64>,
+    length: f64,
+    (built, offsets, u_bodies): (&[BuiltBody], &[usize], &[Vec<f64>]),
+    (factor, contact_force): (f64, &DVector<f64>),
+) -> StepChecks {
+    let mut checks = StepChecks::default();
+    let mut first = 0;
+    let mut views = Vec::new();
+    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+        let range = first..first + pairs.len();
+        views.push(InterfacePairs {
+            name: &it.name,
+            pairs,
+            results: &report.pairs[range.clone()],
+            rigid_shift: &rigid_total[range],
+        });
+        first += pairs.len();
+    }
+    check_pairs(&mut checks, &views, u, length);
+    for ((b, &o), ub) in built.iter().zip(offsets).zip(u_bodies) {
+        let fc = contact_force.as_slice()[o..o + ub.len()].to_vec();
+        check_balance(&mut checks, b, ub, factor, &fc);
+    }
+    checks
 }
 
 fn body_index(scene: &Scene, name: &str) -> Option<usize> {

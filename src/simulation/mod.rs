@@ -11,6 +11,7 @@
 pub mod contact;
 pub mod summary;
 pub mod suspension;
+pub mod verify;
 pub mod write;
 
 use std::path::Path;
@@ -83,6 +84,24 @@ impl Results {
     }
 }
 
+/// The scene's length scale: the largest bounding-box diagonal of its
+/// bodies.
+pub(crate) fn length_scale(bodies: &[BuiltBody]) -> f64 {
+    bodies
+        .iter()
+        .map(|b| {
+            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+            for p in &b.model.nodes {
+                for k in 0..2 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+            (hi[0] - lo[0]).hypot(hi[1] - lo[1])
+        })
+        .fold(0.0, f64::max)
+}
+
 /// Whether a scene needs load steps (and so contact machinery).
 fn needs_load_steps(scene: &Scene) -> bool {
     !scene.interfaces.is_empty() || !scene.rigids.is_empty() || !scene.steps.is_empty()
@@ -134,6 +153,14 @@ fn solve_elastic(
         residuals.push(residual);
     }
     times.steps = t.elapsed().as_secs_f64();
+    let mut checks = verify::StepChecks::default();
+    for (b, u) in built.iter().zip(&u_bodies) {
+        verify::check_balance(&mut checks, b, u, 1.0, &vec![0.0; u.len()]);
+    }
+    let failures = checks.failures();
+    if !failures.is_empty() {
+        return Err(Error::Check { step: 1, failures });
+    }
     let summary = Summary {
         effects: Effects {
             steps: 1,
@@ -151,6 +178,7 @@ fn solve_elastic(
             normal_force: Vec::new(),
             tangential_force: Vec::new(),
             states: Default::default(),
+            checks,
             equilibrium_residual: residuals.iter().copied().fold(0.0, f64::max),
         }],
         stage_seconds: times,

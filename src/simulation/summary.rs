@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use crate::contact::law::InterfaceLaw;
 use crate::contact::LcpReport;
+use crate::simulation::verify::StepChecks;
 
 /// Per-body summary of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,6 +94,9 @@ pub struct StepSummary {
     pub tangential_force: Vec<f64>,
     /// Pairs per state name.
     pub states: BTreeMap<String, usize>,
+    /// The worst value of every independent check of the results
+    /// ([`crate::simulation::verify`]).
+    pub checks: StepChecks,
     /// Relative equilibrium residual `||K u - F - C tau|| / ||(F, C tau, E u)||`
     /// over the free unknowns of the deformable bodies, with the
     /// unregularised `K`. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::contact::EQUILIBRIUM_RTOL).

@@ -1,0 +1,228 @@
+//! Checks of every result that do not trust the solver: after each step,
+//! from the recovered fields (displacements, pair tractions), the contact
+//! law on every pair and the force and moment balance of every body.
+//!
+//! The gap of a pair is recomputed from the displacements,
+//! `g = g_0 + n . (u_2 - u_1)` through its row of `G` (Eq. 3.5) plus the
+//! prescribed rigid motions, not taken from the LCP. Each check is a
+//! dimensionless worst value: tractions over the scene's traction scale,
+//! gaps and slips over its displacement scale, forces over the sum of the
+//! forces on the body. A run whose worst value exceeds the tolerance fails
+//! before anything is written; `summary.json` reports every step's values.
+
+use nalgebra::DVector;
+use serde::Serialize;
+
+use crate::contact::law::PairState;
+use crate::contact::pairs::{dot_sparse, ContactPair};
+use crate::contact::PairResult;
+use crate::scene::BuiltBody;
+
+/// A law check passes below this (relative to the traction or
+/// displacement scale). The LCP is solved to about 1e-12 relative; states
+/// are decided at `STATE_REL_TOL` = 1e-8.
+pub const LAW_RTOL: f64 = 1e-6;
+/// A body's force or moment balance passes below this, relative to the
+/// sum of the magnitudes of the forces on it.
+pub const BALANCE_RTOL: f64 = 1e-8;
+
+/// The worst value of one check and where it occurred.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Worst {
+    /// Dimensionless worst value (0 when nothing was checked).
+    pub value: f64,
+    /// Where: `interface 'base' pair 3 at (1.2, 0)` or `body 'block'`.
+    pub at: Option<String>,
+}
+
+impl Worst {
+    fn record(&mut self, value: f64, at: impl FnOnce() -> String) {
+        if value > self.value || (value.is_nan() && !self.value.is_nan()) {
+            self.value = value;
+            self.at = Some(at());
+        }
+    }
+}
+
+/// The worst value of every check after a step.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct StepChecks {
+    /// Normal tension beyond the adhesion `a_n` (zero once debonded).
+    pub tension: Worst,
+    /// Shear beyond the bound `a_s + mu p`.
+    pub friction: Worst,
+    /// A `bonded` pair on an interface without normal adhesion (1 per pair).
+    pub bonded_without_adhesion: Worst,
+    /// Traction carried by an open pair.
+    pub open_traction: Worst,
+    /// Penetration: a negative gap recomputed from the displacements.
+    pub penetration: Worst,
+    /// The gap of a closed pair, recomputed from the displacements.
+    pub closed_gap: Worst,
+    /// The slip increment of a stuck pair.
+    pub stick_slip: Worst,
+    /// The recomputed gap against the one the pair reports.
+    pub gap_consistency: Worst,
+    /// Per body, the resultant of loads, pair forces and support reactions.
+    pub force_balance: Worst,
+    /// Per body, the moment of loads, pair forces and support reactions
+    /// about the body's centroid.
+    pub moment_balance: Worst,
+}
+
+impl StepChecks {
+    /// The checks that fail, with their values and places.
+    pub fn failures(&self) -> Vec<String> {
+        let law = [
+            ("tension beyond the adhesion", &self.tension),
+            ("shear beyond the Coulomb bound", &self.friction),
+            (
+                "bonded pair without adhesion",
+                &self.bonded_without_adhesion,
+            ),
+            ("traction on an open pair", &self.open_traction),
+            ("penetration", &self.penetration),
+            ("gap of a closed pair", &self.closed_gap),
+            ("slip of a stuck pair", &self.stick_slip),
+            ("gap from the displacements", &self.gap_consistency),
+        ];
+        let balance = [
+            ("force balance", &self.force_balance),
+            ("moment balance", &self.moment_balance),
+        ];
+        let fails = |(name, w): (&str, &Worst), tol: f64| {
+            (w.value.is_nan() || w.value > tol).then(|| {
+                format!(
+                    "{name}: {:.3e} (limit {tol:e}) at {}",
+                    w.value,
+                    w.at.as_deref().unwrap_or("?")
+                )
+            })
+        };
+        law.into_iter()
+            .filter_map(|c| fails(c, LAW_RTOL))
+            .chain(balance.into_iter().filter_map(|c| fails(c, BALANCE_RTOL)))
+            .collect()
+    }
+}
+
+/// One interface's pairs with what a step gave them.
+pub struct InterfacePairs<'a> {
+    /// The interface's name.
+    pub name: &'a str,
+    /// Its pairs.
+    pub pairs: &'a [ContactPair],
+    /// Their results, in the same order.
+    pub results: &'a [PairResult],
+    /// Their accumulated rigid-motion gap shifts `[normal, tangential]`
+    /// (empty: none).
+    pub rigid_shift: &'a [[f64; 2]],
+}
+
+/// Checks the law on every pair. `u` holds the total displacements over
+/// the global unknowns; `length` is the scene's length scale.
+pub fn check_pairs(
+    checks: &mut StepChecks,
+    interfaces: &[InterfacePairs<'_>],
+    u: &DVector<f64>,
+    length: f64,
+) {
+    let mut t_scale = f64::MIN_POSITIVE;
+    for it in interfaces {
+        for (p, r) in it.pairs.iter().zip(it.results) {
+            let law = &p.rows.law;
+            t_scale = t_scale
+                .max(r.pressure.abs())
+                .max(r.shear.abs())
+                .max(law.a_n)
+                .max(law.a_s);
+        }
+    }
+    let d_scale = u.amax().max(1e-12 * length).max(f64::MIN_POSITIVE);
+    for it in interfaces {
+        for (j, (p, r)) in it.pairs.iter().zip(it.results).enumerate() {
+            let at = || {
+                format!(
+                    "interface '{}' pair {j} at ({:.6}, {:.6})",
+                    it.name, p.x[0], p.x[1]
+                )
+            };
+            let law = &p.rows.law;
+            let shift = it.rigid_shift.get(j).copied().unwrap_or([0.0; 2]);
+            let gap = p.rows.gap0 + dot_sparse(&p.rows.normal, u) + shift[0];
+            let a_n = if r.debonded { 0.0 } else { law.a_n };
+            let a_s = if r.debonded { 0.0 } else { law.a_s };
+            checks
+                .tension
+                .record((-r.pressure - a_n).max(0.0) / t_scale, at);
+            let bound = a_s + law.mu * r.pressure.max(0.0);
+            checks
+                .friction
+                .record((r.shear.abs() - bound).max(0.0) / t_scale, at);
+            if r.state == PairState::Bonded && law.a_n == 0.0 {
+                checks.bonded_without_adhesion.record(1.0, at);
+            }
+            checks
+                .gap_consistency
+                .record((gap - r.gap).abs() / d_scale, at);
+            checks.penetration.record((-gap).max(0.0) / d_scale, at);
+            if r.state.is_open() {
+                let traction = r.pressure.abs().max(r.shear.abs());
+                checks.open_traction.record(traction / t_scale, at);
+            } else {
+                checks.closed_gap.record(gap.abs() / d_scale, at);
+            }
+            if r.state == PairState::Stick {
+                checks
+                    .stick_slip
+                    .record(r.slip_increment.abs() / d_scale, at);
+            }
+        }
+    }
+}
+
+/// Checks each body's force and moment balance: loads `factor f`, pair
+/// forces `contact_force` (over the body's unknowns) and the support
+/// reactions `K u - f - C tau` on the fixed unknowns, with the
+/// unregularised `K`.
+pub fn check_balance(
+    checks: &mut StepChecks,
+    body: &BuiltBody,
+    u: &[f64],
+    factor: f64,
+    contact_force: &[f64],
+) {
+    let ku = body.model.stiffness().mul_vec(u);
+    let nodes = &body.model.nodes;
+    let n = nodes.len() as f64;
+    let c = nodes
+        .iter()
+        .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+    let (mut fx, mut fy, mut m) = (0.0, 0.0, 0.0);
+    let (mut f_abs, mut m_abs) = (0.0, 0.0);
+    for (j, p) in nodes.iter().enumerate() {
+        let force = |d: usize| {
+            let applied = factor * body.f[d] + contact_force[d];
+            if body.fixed[d] {
+                ku[d]
+            } else {
+                applied
+            }
+        };
+        let (gx, gy) = (force(2 * j), force(2 * j + 1));
+        let (rx, ry) = (p[0] - c[0], p[1] - c[1]);
+        fx += gx;
+        fy += gy;
+        m += rx * gy - ry * gx;
+        f_abs += gx.abs() + gy.abs();
+        m_abs += (rx * gy).abs() + (ry * gx).abs();
+    }
+    let at = || format!("body '{}'", body.model.name);
+    let f_scale = f_abs.max(f64::MIN_POSITIVE);
+    checks
+        .force_balance
+        .record(fx.abs().max(fy.abs()) / f_scale, at);
+    checks
+        .moment_balance
+        .record(m.abs() / m_abs.max(f64::MIN_POSITIVE), at);
+}
