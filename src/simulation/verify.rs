@@ -184,7 +184,9 @@ pub fn check_pairs(
 /// Checks each body's force and moment balance: loads `factor f`, pair
 /// forces `contact_force` (over the body's unknowns) and the support
 /// reactions `K u - f - C tau` on the fixed unknowns, with the
-/// unregularised `K`.
+/// unregularised `K`. The scale is the sum of the magnitudes of these
+/// forces and of `E |u|`.
+#[allow(non_snake_case)]
 pub fn check_balance(
     checks: &mut StepChecks,
     body: &BuiltBody,
@@ -193,6 +195,7 @@ pub fn check_balance(
     contact_force: &[f64],
 ) {
     let ku = body.model.stiffness().mul_vec(u);
+    let E = body.model.material.E;
     let nodes = &body.model.nodes;
     let n = nodes.len() as f64;
     let c = nodes
@@ -214,8 +217,15 @@ pub fn check_balance(
         fx += gx;
         fy += gy;
         m += rx * gy - ry * gx;
-        f_abs += gx.abs() + gy.abs();
-        m_abs += (rx * gy).abs() + (ry * gx).abs();
+        // E u: the size of K u (2-D stiffness entries scale with E), so a
+        // body moved rigidly with no load is judged against its motion,
+        // not against round-off.
+        let (sx, sy) = (
+            gx.abs() + E * u[2 * j].abs(),
+            gy.abs() + E * u[2 * j + 1].abs(),
+        );
+        f_abs += sx + sy;
+        m_abs += rx.abs() * sy + ry.abs() * sx;
     }
     let at = || format!("body '{}'", body.model.name);
     let f_scale = f_abs.max(f64::MIN_POSITIVE);
