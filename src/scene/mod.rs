@@ -1,7 +1,25 @@
-//! Scene files (TOML): schema and loading.
-pub mod contact;
-pub mod load;
+//! Scene files (TOML), in three stages:
+//!
+//! 1. [`parse_scene`] / [`load_scene`] turn TOML text into the
+//!    [`schema`] types and run [`validate`], which checks every field once
+//!    and names it in the error (`body[0].material.nu`,
+//!    `interface[1].edge2`, `contact.solver`);
+//! 2. [`build_body`] discretises a deformable body with its supports and
+//!    loads;
+//! 3. [`interface_law`], [`rigid_domain`] and [`load_steps`] turn the
+//!    contact tables into the physics' own values, so the simulation driver
+//!    never reads the schema's optional fields itself.
+mod build;
+mod parse;
 pub mod schema;
+mod validate;
 
-pub use load::{build_body, load_scene, parse_scene, BuiltBody};
+pub use build::{build_body, interface_law, load_steps, rigid_domain, BuiltBody};
+pub use parse::{load_scene, parse_scene};
+pub use schema::contact;
 pub use schema::Scene;
+pub use validate::{validate, MAX_NODES};
+
+/// The edges of a rectangle, in segment order from the lower-left corner
+/// (counter-clockwise).
+const RECTANGLE_EDGES: [&str; 4] = ["bottom", "right", "top", "left"];

@@ -4,11 +4,14 @@
 //! (deformable LC-RPIM bodies; `kind = "deformable"` is the only kind) and
 //! optional `[output]`. Contact adds the optional top-level tables
 //! `[[rigid]]` (rigid bodies), `[[interface]]`, `[[step]]` (load steps) and
-//! `[contact]` (solver settings), defined in `scene::contact`; every
+//! `[contact]` (solver settings), defined in [`contact`]; every
 //! elasticity scene stays valid. See `docs/scenes.md` and `docs/contact.md`.
+
+pub mod contact;
 
 use crate::mechanics::{Material, PlaneMode};
 use crate::rpim::RpimParams;
+use crate::scene::RECTANGLE_EDGES;
 use serde::{Deserialize, Serialize};
 
 /// A whole scene.
@@ -28,16 +31,16 @@ pub struct Scene {
     pub output: OutputSpec,
     /// Rigid bodies (contact).
     #[serde(default, rename = "rigid")]
-    pub rigids: Vec<super::contact::RigidSpec>,
+    pub rigids: Vec<contact::RigidSpec>,
     /// Contact interfaces.
     #[serde(default, rename = "interface")]
-    pub interfaces: Vec<super::contact::InterfaceSpec>,
+    pub interfaces: Vec<contact::InterfaceSpec>,
     /// Load steps (default: one step with factor 1).
     #[serde(default, rename = "step")]
-    pub steps: Vec<super::contact::StepSpec>,
+    pub steps: Vec<contact::StepSpec>,
     /// Contact solver settings.
     #[serde(default)]
-    pub contact: super::contact::ContactSettings,
+    pub contact: contact::ContactSettings,
 }
 
 /// `[analysis]`.
@@ -182,6 +185,36 @@ pub enum GeometrySpec {
         /// Node file (`x y` per line), relative to the scene file.
         nodes_file: String,
     },
+}
+
+impl GeometrySpec {
+    /// Its edge names: those of the rectangle (+ `hole`), `arc` (+ `start`,
+    /// `end` for a sector), or a polygon's outer and hole edges in order.
+    pub fn edge_names(&self) -> Vec<String> {
+        let v: Vec<&str> = match self {
+            GeometrySpec::Rectangle { .. } => RECTANGLE_EDGES.to_vec(),
+            GeometrySpec::PlateWithHole { .. } | GeometrySpec::QuarterPlateWithHole { .. } => {
+                RECTANGLE_EDGES.into_iter().chain(["hole"]).collect()
+            }
+            GeometrySpec::Sector { theta0, theta1, .. } => {
+                if (theta1 - theta0 - 360.0).abs() < 1e-12 {
+                    vec!["arc"]
+                } else {
+                    vec!["arc", "start", "end"]
+                }
+            }
+            GeometrySpec::Polygon {
+                outer_edges, holes, ..
+            } => {
+                return outer_edges
+                    .iter()
+                    .cloned()
+                    .chain(holes.iter().map(|h| h.edge.clone()))
+                    .collect()
+            }
+        };
+        v.into_iter().map(String::from).collect()
+    }
 }
 
 fn one() -> f64 {

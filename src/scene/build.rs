@@ -1,0 +1,408 @@
+//! Schema to model objects: the deformable bodies with their supports and
+//! loads, and the contact tables as the physics' own values (interface
+//! laws, rigid domains, load steps), converted once here.
+
+use std::path::Path;
+
+use super::contact::{InterfaceSpec, RigidMove, RigidSpec};
+use super::schema::*;
+use super::RECTANGLE_EDGES;
+use crate::contact::law::InterfaceLaw;
+use crate::error::Error;
+use crate::geometry::nodes::{self, NodeSet};
+use crate::geometry::{Domain, Loop};
+use crate::model::BodyModel;
+use crate::rpim::RpimParams;
+
+/// A traction as a function of the point and the outward normal.
+type TractionFn = Box<dyn Fn([f64; 2], [f64; 2]) -> [f64; 2]>;
+
+/// A body built from its spec, with its essential conditions and loads.
+#[derive(Debug, Clone)]
+pub struct BuiltBody {
+    /// The discretised body.
+    pub model: BodyModel,
+    /// Fixed dof mask.
+    pub fixed: Vec<bool>,
+    /// Prescribed values on the fixed dofs.
+    pub u_prescribed: Vec<f64>,
+    /// Load vector.
+    pub f: Vec<f64>,
+}
+
+/// Builds body `index` of `scene` (node files relative to `base`).
+pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody, Error> {
+    let b = &scene.bodies[index];
+    let p = format!("body[{index}]");
+    let g = format!("{p}.geometry");
+    let wrap = |e: Error| match e {
+        Error::Geometry(m) => Error::scene(&g, m),
+        o => o,
+    };
+    let (domain, mut set) = domain_and_nodes(&b.geometry, base).map_err(wrap)?;
+    if let Some(ir) = &b.irregularity {
+        nodes::irregularize(&domain, &mut set, ir.alpha_ir, ir.seed).map_err(wrap)?;
+    }
+    let params: RpimParams = b.rpim.unwrap_or(scene.rpim);
+    let model = BodyModel::new(
+        &b.name,
+        domain,
+        set.points,
+        b.material,
+        scene.analysis.plane,
+        params,
+    )
+    .map_err(wrap)?;
+    let (fixed, u_prescribed) = essential_conditions(&p, b, &model)?;
+    let f = load_vector(b, &model)?;
+    Ok(BuiltBody {
+        model,
+        fixed,
+        u_prescribed,
+        f,
+    })
+}
+
+/// The domain and the nodes of a `[body.geometry]`.
+fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, NodeSet), Error> {
+    match geometry {
+        GeometrySpec::Rectangle {
+            origin,
+            width,
+            height,
+            nx,
+            ny,
+        } => nodes::rectangle(origin[0], origin[1], *width, *height, *nx, *ny),
+        GeometrySpec::PlateWithHole {
+            origin,
+            width,
+            height,
+            nx,
+            ny,
+            hole_centre,
+            hole_radius,
+            hole_nodes,
+        } => nodes::plate_with_hole(
+            origin[0],
+            origin[1],
+            *width,
+            *height,
+            *nx,
+            *ny,
+            *hole_centre,
+            *hole_radius,
+            *hole_nodes,
+        ),
+        GeometrySpec::QuarterPlateWithHole {
+            side,
+            hole_radius,
+            arc_nodes,
+            radial_nodes,
+            grading,
+        } => {
+            nodes::quarter_plate_with_hole(*side, *hole_radius, *arc_nodes, *radial_nodes, *grading)
+        }
+        GeometrySpec::Sector {
+            centre,
+            radius,
+            theta0,
+            theta1,
+            rings,
+            arc_nodes,
+        } => nodes::sector(
+            *centre,
+            *radius,
+            theta0.to_radians(),
+            theta1.to_radians(),
+            *rings,
+            *arc_nodes,
+        ),
+        GeometrySpec::Polygon {
+            outer,
+            outer_edges,
+            holes,
+            nodes_file,
+        } => polygon(outer, outer_edges, holes, &base.join(nodes_file)),
+    }
+}
+
+/// The index of edge `name` in `names`, appended if new.
+fn edge_id(names: &mut Vec<String>, name: &str) -> usize {
+    match names.iter().position(|x| x == name) {
+        Some(i) => i,
+        None => {
+            names.push(name.to_string());
+            names.len() - 1
+        }
+    }
+}
+
+/// A polygon with holes and its nodes read from `path`; the node spacing is
+/// the square root of the bounding box's area per node.
+fn polygon(
+    outer: &[[f64; 2]],
+    outer_edges: &[String],
+    holes: &[HoleSpec],
+    path: &Path,
+) -> Result<(Domain, NodeSet), Error> {
+    let mut names: Vec<String> = Vec::new();
+    let mut loops = vec![Loop {
+        points: outer.to_vec(),
+        edge_of_segment: outer_edges.iter().map(|n| edge_id(&mut names, n)).collect(),
+    }];
+    for h in holes {
+        let e = edge_id(&mut names, &h.edge);
+        loops.push(Loop {
+            points: h.points.clone(),
+            edge_of_segment: vec![e; h.points.len()],
+        });
+    }
+    let domain = Domain::new(loops, names)?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let pts = nodes::parse_nodes(&text)?;
+    let (lo, hi) = domain.bbox();
+    let h = ((hi[0] - lo[0]) * (hi[1] - lo[1]) / pts.len().max(1) as f64).sqrt();
+    Ok((
+        domain,
+        NodeSet {
+            points: pts,
+            spacing: [h, h],
+        },
+    ))
+}
+
+/// The fixed-dof mask and the prescribed values of body `b` (path `p`).
+fn essential_conditions(
+    p: &str,
+    b: &BodySpec,
+    model: &BodyModel,
+) -> Result<(Vec<bool>, Vec<f64>), Error> {
+    let n = model.nodes.len();
+    let mut fixed = vec![false; 2 * n];
+    let mut up = vec![0.0; 2 * n];
+    for (k, bc) in b.bcs.iter().enumerate() {
+        let list: Vec<u32> = match (&bc.edge, &bc.point) {
+            (Some(e), _) => model
+                .nodes_on_edge(e)
+                .map_err(|e| Error::scene(format!("{p}.bc[{k}].edge"), e.to_string()))?,
+            (None, Some(pt)) => vec![model.shapes.index().nearest(*pt).unwrap_or(0)],
+            _ => unreachable!("validated"),
+        };
+        for i in list {
+            let x = model.nodes[i as usize];
+            for (c, v) in [(0, bc.ux), (1, bc.uy)] {
+                if let Some(v) = v {
+                    fixed[2 * i as usize + c] = true;
+                    up[2 * i as usize + c] = v.at(x);
+                }
+            }
+        }
+    }
+    Ok((fixed, up))
+}
+
+/// The load vector of body `b`: its edge loads and body force.
+fn load_vector(b: &BodySpec, model: &BodyModel) -> Result<Vec<f64>, Error> {
+    let mut f = model.zero_load();
+    for l in &b.loads {
+        let t: TractionFn = if let Some(pr) = l.pressure {
+            Box::new(move |_, n| [-pr * n[0], -pr * n[1]])
+        } else if let Some(t) = l.traction {
+            Box::new(move |_, _| t)
+        } else if let Some(tp) = l.traction_poly {
+            Box::new(move |x, _| tp.at(x))
+        } else {
+            unreachable!("validated")
+        };
+        model.add_traction(&mut f, &l.edge, &*t)?;
+    }
+    if let Some(bf) = b.body_force {
+        f.add_body_force(&model.cells, bf);
+    }
+    Ok(f.f)
+}
+
+/// The contact law of an `[[interface]]`: its friction and adhesion.
+pub fn interface_law(spec: &InterfaceSpec) -> InterfaceLaw {
+    InterfaceLaw {
+        mu: spec.mu,
+        a_n: spec.a_n,
+        a_s: spec.a_s,
+    }
+}
+
+/// The domain of a validated `[[rigid]]` body: a rectangle with edges
+/// bottom, right, top, left, or a polygon whose edges are numbered in order
+/// of first appearance in `outer_edges`.
+pub fn rigid_domain(spec: &RigidSpec) -> Result<Domain, Error> {
+    if let (Some(o), Some(w), Some(h)) = (spec.origin, spec.width, spec.height) {
+        let pts = vec![o, [o[0] + w, o[1]], [o[0] + w, o[1] + h], [o[0], o[1] + h]];
+        return Domain::new(
+            vec![Loop {
+                points: pts,
+                edge_of_segment: vec![0, 1, 2, 3],
+            }],
+            RECTANGLE_EDGES.map(String::from).to_vec(),
+        );
+    }
+    let (outer, edges) = (
+        spec.outer.clone().expect("validated: rectangle or polygon"),
+        spec.outer_edges
+            .clone()
+            .expect("validated: rectangle or polygon"),
+    );
+    let mut names: Vec<String> = Vec::new();
+    let ids = edges.iter().map(|e| edge_id(&mut names, e)).collect();
+    Domain::new(
+        vec![Loop {
+            points: outer,
+            edge_of_segment: ids,
+        }],
+        names,
+    )
+}
+
+/// The load steps as `(total load factor, rigid moves)`: the `[[step]]`
+/// tables, or one step of factor 1 without moves when there are none.
+pub fn load_steps(scene: &Scene) -> Vec<(f64, Vec<RigidMove>)> {
+    if scene.steps.is_empty() {
+        vec![(1.0, vec![])]
+    } else {
+        scene
+            .steps
+            .iter()
+            .map(|s| (s.factor, s.moves.clone()))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::parse_scene;
+
+    /// A block on a rigid foundation; `extra` is appended to the TOML.
+    fn scene(extra: &str) -> Scene {
+        let text = format!(
+            r#"
+[analysis]
+plane = "plane_stress"
+
+[[body]]
+name = "block"
+material = {{ E = 100.0, nu = 0.3 }}
+geometry = {{ shape = "rectangle", origin = [0.0, 1.0], width = 1.0, height = 1.0, nx = 3, ny = 3 }}
+
+[[rigid]]
+name = "foundation"
+origin = [0.0, 0.0]
+width = 2.0
+height = 1.0
+
+[[interface]]
+name = "base"
+body1 = "foundation"
+edge1 = "top"
+body2 = "block"
+edge2 = "bottom"
+mu = 0.3
+a_n = 0.5
+a_s = 0.25
+{extra}
+"#
+        );
+        parse_scene(&text, Path::new("test.toml")).unwrap()
+    }
+
+    fn rigid(toml: &str) -> RigidSpec {
+        toml::from_str(toml).unwrap()
+    }
+
+    #[test]
+    fn interface_law_takes_friction_and_adhesion() {
+        let s = scene("");
+        let law = interface_law(&s.interfaces[0]);
+        assert_eq!(
+            law,
+            InterfaceLaw {
+                mu: 0.3,
+                a_n: 0.5,
+                a_s: 0.25
+            }
+        );
+        // Omitted coefficients default to a frictionless law.
+        let mut it = s.interfaces[0].clone();
+        (it.mu, it.a_n, it.a_s) = (0.0, 0.0, 0.0);
+        assert_eq!(interface_law(&it), InterfaceLaw::frictionless());
+    }
+
+    #[test]
+    fn rigid_domain_of_a_rectangle() {
+        let d = rigid_domain(&rigid(
+            "name = 'r'\norigin = [1.0, 2.0]\nwidth = 3.0\nheight = 0.5",
+        ))
+        .unwrap();
+        assert_eq!(d.edge_names, RECTANGLE_EDGES.map(String::from).to_vec());
+        assert_eq!(d.loops.len(), 1);
+        assert_eq!(
+            d.loops[0].points,
+            vec![[1.0, 2.0], [4.0, 2.0], [4.0, 2.5], [1.0, 2.5]]
+        );
+        assert_eq!(d.loops[0].edge_of_segment, vec![0, 1, 2, 3]);
+        assert_eq!(d.area(), 1.5);
+        assert_eq!(
+            d.edge_names,
+            rigid("name = 'r'\norigin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0").edge_names()
+        );
+    }
+
+    #[test]
+    fn rigid_domain_of_a_polygon_numbers_edges_by_first_use() {
+        let spec = rigid(
+            "name = 'wedge'\n\
+             outer = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]\n\
+             outer_edges = ['base', 'side', 'face', 'side']",
+        );
+        let d = rigid_domain(&spec).unwrap();
+        // A repeated name shares its edge id.
+        assert_eq!(d.edge_names, vec!["base", "side", "face"]);
+        assert_eq!(d.loops[0].edge_of_segment, vec![0, 1, 2, 1]);
+        assert_eq!(d.loops[0].points, spec.outer.clone().unwrap());
+        assert_eq!(d.edge_names, spec.edge_names());
+        assert_eq!(d.area(), 2.0);
+    }
+
+    #[test]
+    fn rigid_domain_rejects_a_clockwise_polygon() {
+        let spec = rigid(
+            "name = 'cw'\n\
+             outer = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]]\n\
+             outer_edges = ['a', 'b', 'c']",
+        );
+        assert!(rigid_domain(&spec).is_err());
+    }
+
+    #[test]
+    fn load_steps_default_to_one_step_of_factor_one() {
+        assert_eq!(load_steps(&scene("")), vec![(1.0, vec![])]);
+    }
+
+    #[test]
+    fn load_steps_follow_the_step_tables() {
+        let s = scene(
+            r#"
+[[step]]
+factor = 0.5
+
+[[step]]
+move = [{ body = "foundation", displacement = [0.0, 0.01] }]
+"#,
+        );
+        let up = RigidMove {
+            body: "foundation".into(),
+            displacement: [0.0, 0.01],
+        };
+        // The second step's factor defaults to 1.
+        assert_eq!(load_steps(&s), vec![(0.5, vec![]), (1.0, vec![up])]);
+    }
+}

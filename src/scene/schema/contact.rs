@@ -1,0 +1,146 @@
+//! The contact part of the scene schema: `[[rigid]]` bodies,
+//! `[[interface]]`s, `[[step]]` load steps and `[contact]` settings. Every
+//! table is optional, so an elasticity-only scene stays valid. The checks
+//! are in `scene::validate`, the conversion to physics in `scene::build`.
+
+use serde::{Deserialize, Serialize};
+
+use super::one;
+use crate::scene::RECTANGLE_EDGES;
+
+/// `[[rigid]]`: a rigid body (no unknowns), a rectangle with edges bottom,
+/// right, top, left, or a polygon with named edges.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidSpec {
+    /// Unique name among all bodies.
+    pub name: String,
+    /// Rectangle: lower-left corner.
+    #[serde(default)]
+    pub origin: Option<[f64; 2]>,
+    /// Rectangle: width.
+    #[serde(default)]
+    pub width: Option<f64>,
+    /// Rectangle: height.
+    #[serde(default)]
+    pub height: Option<f64>,
+    /// Polygon: outer vertices, counter-clockwise.
+    #[serde(default)]
+    pub outer: Option<Vec<[f64; 2]>>,
+    /// Polygon: edge name of each segment.
+    #[serde(default)]
+    pub outer_edges: Option<Vec<String>>,
+}
+
+/// `[[interface]]`: potential contact between an edge of `body1` and an edge
+/// of `body2`; `n` points from body 1 into body 2.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InterfaceSpec {
+    /// Name used in output files.
+    pub name: String,
+    /// First body (deformable or rigid).
+    pub body1: String,
+    /// Its edge.
+    pub edge1: String,
+    /// Second body.
+    pub body2: String,
+    /// Its edge.
+    pub edge2: String,
+    /// Friction coefficient (default 0).
+    #[serde(default)]
+    pub mu: f64,
+    /// Normal adhesion (default 0).
+    #[serde(default)]
+    pub a_n: f64,
+    /// Tangential adhesion (default 0).
+    #[serde(default)]
+    pub a_s: f64,
+    /// Initial gap added to the geometric one (default 0).
+    #[serde(default)]
+    pub gap: f64,
+    /// Pairs whose initial gap exceeds this are left out (default: none is).
+    #[serde(default)]
+    pub max_gap: Option<f64>,
+}
+
+/// A prescribed incremental translation of a rigid body in one step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidMove {
+    /// The rigid body.
+    pub body: String,
+    /// Incremental displacement `[dx, dy]`.
+    pub displacement: [f64; 2],
+}
+
+/// `[[step]]`: one load step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepSpec {
+    /// Total load factor at the end of the step (the bodies' loads and
+    /// prescribed displacements are scaled by it; the step applies the
+    /// increment). Default 1.
+    #[serde(default = "one")]
+    pub factor: f64,
+    /// Rigid-body motions in this step.
+    #[serde(default, rename = "move")]
+    pub moves: Vec<RigidMove>,
+}
+
+/// `[contact]`: solver settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSettings {
+    /// `auto` (default), `lemke`, `dantzig`, `qp` or `enumerate` (brute
+    /// force, small LCPs only).
+    #[serde(default = "auto")]
+    pub solver: String,
+    /// Also solve each symmetric (frictionless) LCP by the QP and report the
+    /// difference. Default false.
+    #[serde(default)]
+    pub qp_cross_check: bool,
+    /// Eq. 4.20 regularisation of bodies without enough supports; default
+    /// [`DEFAULT_ALPHA_SD`]. Its effect is removed by iteration (see
+    /// `contact::run`).
+    #[serde(default)]
+    pub alpha_sd: Option<f64>,
+}
+
+/// Default `alpha_sd` of Eq. 4.20: the top of the paper's range 1e-5 .. 1e-10.
+/// Its effect on the answer is iterated away (`contact::run`), while the
+/// round-off it causes grows like `eps / alpha_sd`, so the largest value wins.
+pub const DEFAULT_ALPHA_SD: f64 = 1e-5;
+
+fn auto() -> String {
+    "auto".into()
+}
+
+impl Default for ContactSettings {
+    fn default() -> Self {
+        Self {
+            solver: auto(),
+            qp_cross_check: false,
+            alpha_sd: None,
+        }
+    }
+}
+
+impl RigidSpec {
+    /// Its edge names: bottom, right, top, left for a rectangle, the
+    /// distinct `outer_edges` for a polygon.
+    pub fn edge_names(&self) -> Vec<String> {
+        match &self.outer_edges {
+            Some(e) => {
+                let mut v: Vec<String> = Vec::new();
+                for n in e {
+                    if !v.contains(n) {
+                        v.push(n.clone());
+                    }
+                }
+                v
+            }
+            None => RECTANGLE_EDGES.map(String::from).to_vec(),
+        }
+    }
+}

@@ -1,0 +1,509 @@
+//! Every check on a parsed scene, table by table. Each error names the
+//! field's path (`body[0].material.nu`, `interface[1].edge2`,
+//! `contact.solver`); the checks run in file order and the first failure is
+//! returned.
+
+use super::contact::{ContactSettings, InterfaceSpec, RigidSpec, StepSpec};
+use super::schema::*;
+use crate::error::Error;
+
+/// Largest node count a scene may ask a generator for (memory guard; the
+/// factor of 10^5 nodes already takes ~4 GB).
+pub const MAX_NODES: usize = 2_000_000;
+
+/// Validates every field of `scene`; the error names the field path.
+pub fn validate(scene: &Scene) -> Result<(), Error> {
+    scene.rpim.validate().map_err(|e| prefix("rpim", e))?;
+    if scene.bodies.is_empty() {
+        return Err(Error::scene("body", "at least one [[body]] is required"));
+    }
+    for (i, b) in scene.bodies.iter().enumerate() {
+        validate_body(i, b, &scene.bodies[..i])?;
+    }
+    // Every body's name and edges, the deformable ones first.
+    let mut bodies: Vec<(&str, Vec<String>)> = scene
+        .bodies
+        .iter()
+        .map(|b| (b.name.as_str(), b.geometry.edge_names()))
+        .collect();
+    for (i, r) in scene.rigids.iter().enumerate() {
+        let f = format!("rigid[{i}]");
+        if r.name.is_empty() || bodies.iter().any(|b| b.0 == r.name) {
+            return Err(Error::scene(
+                format!("{f}.name"),
+                "must be non-empty and unique",
+            ));
+        }
+        bodies.push((&r.name, r.edge_names()));
+        validate_rigid(&f, r)?;
+    }
+    for (i, it) in scene.interfaces.iter().enumerate() {
+        validate_interface(i, it, &scene.interfaces[..i], &bodies)?;
+    }
+    validate_steps(&scene.steps, &scene.rigids)?;
+    validate_contact_settings(&scene.contact)
+}
+
+/// Puts the path `p` in front of a nested error's field or parameter name.
+fn prefix(p: &str, e: Error) -> Error {
+    match e {
+        Error::Scene { field, message } => Error::scene(format!("{p}.{field}"), message),
+        Error::InvalidParameter { name, message } => Error::scene(format!("{p}.{name}"), message),
+        other => other,
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), Error> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::scene(
+            field,
+            format!("must be a finite number, got {v}"),
+        ))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), Error> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::scene(
+            field,
+            format!("must be finite and > 0, got {v}"),
+        ))
+    }
+}
+
+fn at_least(field: &str, v: usize, min: usize) -> Result<(), Error> {
+    if v >= min {
+        Ok(())
+    } else {
+        Err(Error::scene(field, format!("must be >= {min}, got {v}")))
+    }
+}
+
+/// `[[body]]` number `i`; `earlier` are the bodies before it.
+fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Error> {
+    let p = format!("body[{i}]");
+    if b.name.is_empty() || b.name.contains(['/', '\\', ',']) {
+        return Err(Error::scene(
+            format!("{p}.name"),
+            "must be non-empty without '/', '\\' or ','",
+        ));
+    }
+    if earlier.iter().any(|o| o.name == b.name) {
+        return Err(Error::scene(
+            format!("{p}.name"),
+            format!("duplicate body name '{}'", b.name),
+        ));
+    }
+    b.material
+        .validate()
+        .map_err(|e| prefix(&format!("{p}.material"), e))?;
+    if let Some(r) = &b.rpim {
+        r.validate().map_err(|e| prefix(&format!("{p}.rpim"), e))?;
+    }
+    if let Some(ir) = &b.irregularity {
+        if !(ir.alpha_ir.is_finite() && (0.0..0.5).contains(&ir.alpha_ir)) {
+            return Err(Error::scene(
+                format!("{p}.irregularity.alpha_ir"),
+                format!("must be in [0, 0.5), got {}", ir.alpha_ir),
+            ));
+        }
+    }
+    if let Some(bf) = b.body_force {
+        finite(&format!("{p}.body_force[0]"), bf[0])?;
+        finite(&format!("{p}.body_force[1]"), bf[1])?;
+    }
+    validate_geometry(&format!("{p}.geometry"), &b.geometry)?;
+    let names = b.geometry.edge_names();
+    for (k, bc) in b.bcs.iter().enumerate() {
+        validate_bc(&format!("{p}.bc[{k}]"), bc, &b.name, &names)?;
+    }
+    for (k, l) in b.loads.iter().enumerate() {
+        validate_load(&format!("{p}.load[{k}]"), l, &b.name, &names)?;
+    }
+    Ok(())
+}
+
+/// The number of nodes a generator would make (0 for a node file).
+fn node_estimate(geometry: &GeometrySpec) -> f64 {
+    match geometry {
+        GeometrySpec::Rectangle { nx, ny, .. } | GeometrySpec::PlateWithHole { nx, ny, .. } => {
+            *nx as f64 * *ny as f64
+        }
+        GeometrySpec::QuarterPlateWithHole {
+            arc_nodes,
+            radial_nodes,
+            ..
+        } => *arc_nodes as f64 * *radial_nodes as f64,
+        GeometrySpec::Sector {
+            rings, arc_nodes, ..
+        } => *rings as f64 * *arc_nodes as f64,
+        GeometrySpec::Polygon { .. } => 0.0,
+    }
+}
+
+/// The fields shared by the rectangle and the plate with a hole.
+fn check_rectangle(
+    g: &str,
+    origin: &[f64; 2],
+    width: f64,
+    height: f64,
+    nx: usize,
+    ny: usize,
+) -> Result<(), Error> {
+    finite(&format!("{g}.origin[0]"), origin[0])?;
+    finite(&format!("{g}.origin[1]"), origin[1])?;
+    positive(&format!("{g}.width"), width)?;
+    positive(&format!("{g}.height"), height)?;
+    at_least(&format!("{g}.nx"), nx, 2)?;
+    at_least(&format!("{g}.ny"), ny, 2)
+}
+
+/// `[body.geometry]` at path `g`.
+fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
+    let estimate = node_estimate(geometry);
+    if estimate > MAX_NODES as f64 {
+        return Err(Error::scene(
+            g,
+            format!("about {estimate:.0} nodes; at most {MAX_NODES} are allowed"),
+        ));
+    }
+    match geometry {
+        GeometrySpec::Rectangle {
+            origin,
+            width,
+            height,
+            nx,
+            ny,
+        } => {
+            check_rectangle(g, origin, *width, *height, *nx, *ny)?;
+        }
+        GeometrySpec::PlateWithHole {
+            origin,
+            width,
+            height,
+            nx,
+            ny,
+            hole_centre,
+            hole_radius,
+            hole_nodes,
+        } => {
+            check_rectangle(g, origin, *width, *height, *nx, *ny)?;
+            finite(&format!("{g}.hole_centre[0]"), hole_centre[0])?;
+            finite(&format!("{g}.hole_centre[1]"), hole_centre[1])?;
+            positive(&format!("{g}.hole_radius"), *hole_radius)?;
+            at_least(&format!("{g}.hole_nodes"), *hole_nodes, 8)?;
+        }
+        GeometrySpec::Sector {
+            centre,
+            radius,
+            theta0,
+            theta1,
+            rings,
+            arc_nodes,
+        } => {
+            finite(&format!("{g}.centre[0]"), centre[0])?;
+            finite(&format!("{g}.centre[1]"), centre[1])?;
+            positive(&format!("{g}.radius"), *radius)?;
+            finite(&format!("{g}.theta0"), *theta0)?;
+            finite(&format!("{g}.theta1"), *theta1)?;
+            let span = theta1 - theta0;
+            if !(span > 0.0 && span <= 360.0) {
+                return Err(Error::scene(
+                    format!("{g}.theta1"),
+                    "theta1 - theta0 must be in (0, 360] degrees",
+                ));
+            }
+            at_least(&format!("{g}.rings"), *rings, 1)?;
+            at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
+        }
+        GeometrySpec::QuarterPlateWithHole {
+            side,
+            hole_radius,
+            arc_nodes,
+            radial_nodes,
+            grading,
+        } => {
+            positive(&format!("{g}.side"), *side)?;
+            positive(&format!("{g}.hole_radius"), *hole_radius)?;
+            if hole_radius >= side {
+                return Err(Error::scene(
+                    format!("{g}.hole_radius"),
+                    "must be smaller than side",
+                ));
+            }
+            at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
+            if arc_nodes.is_multiple_of(2) {
+                return Err(Error::scene(
+                    format!("{g}.arc_nodes"),
+                    format!("must be odd, got {arc_nodes}"),
+                ));
+            }
+            at_least(&format!("{g}.radial_nodes"), *radial_nodes, 2)?;
+            positive(&format!("{g}.grading"), *grading)?;
+        }
+        GeometrySpec::Polygon {
+            outer,
+            outer_edges,
+            holes,
+            nodes_file,
+        } => {
+            at_least(&format!("{g}.outer"), outer.len(), 3)?;
+            if outer_edges.len() != outer.len() {
+                return Err(Error::scene(
+                    format!("{g}.outer_edges"),
+                    "needs one edge name per outer segment",
+                ));
+            }
+            for (k, v) in outer.iter().enumerate() {
+                finite(&format!("{g}.outer[{k}]"), v[0])?;
+                finite(&format!("{g}.outer[{k}]"), v[1])?;
+            }
+            for (h, hole) in holes.iter().enumerate() {
+                at_least(&format!("{g}.holes[{h}].points"), hole.points.len(), 3)?;
+            }
+            if nodes_file.is_empty() {
+                return Err(Error::scene(format!("{g}.nodes_file"), "must name a file"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `[[body.bc]]` at path `f` of body `body` with edges `names`.
+fn validate_bc(f: &str, bc: &BcSpec, body: &str, names: &[String]) -> Result<(), Error> {
+    match (&bc.edge, &bc.point) {
+        (Some(e), None) => {
+            if !names.contains(e) {
+                return Err(Error::scene(
+                    format!("{f}.edge"),
+                    format!("no edge '{e}' in body '{body}' (edges: {names:?})"),
+                ));
+            }
+        }
+        (None, Some(pt)) => {
+            finite(&format!("{f}.point[0]"), pt[0])?;
+            finite(&format!("{f}.point[1]"), pt[1])?;
+        }
+        _ => return Err(Error::scene(f, "give exactly one of `edge` or `point`")),
+    }
+    if bc.ux.is_none() && bc.uy.is_none() {
+        return Err(Error::scene(f, "give `ux`, `uy` or both"));
+    }
+    for (c, v) in [("ux", bc.ux), ("uy", bc.uy)] {
+        match v {
+            Some(Prescribed::Constant(x)) => finite(&format!("{f}.{c}"), x)?,
+            Some(Prescribed::Linear(a)) => {
+                for x in a {
+                    finite(&format!("{f}.{c}"), x)?
+                }
+            }
+            None => {}
+        }
+    }
+    Ok(())
+}
+
+/// `[[body.load]]` at path `f` of body `body` with edges `names`.
+fn validate_load(f: &str, l: &LoadSpec, body: &str, names: &[String]) -> Result<(), Error> {
+    if !names.contains(&l.edge) {
+        return Err(Error::scene(
+            format!("{f}.edge"),
+            format!("no edge '{}' in body '{body}' (edges: {names:?})", l.edge),
+        ));
+    }
+    let given =
+        l.pressure.is_some() as u8 + l.traction.is_some() as u8 + l.traction_poly.is_some() as u8;
+    if given != 1 {
+        return Err(Error::scene(
+            f,
+            "give exactly one of `pressure`, `traction`, `traction_poly`",
+        ));
+    }
+    if let Some(pr) = l.pressure {
+        finite(&format!("{f}.pressure"), pr)?;
+    }
+    if let Some(t) = l.traction {
+        finite(&format!("{f}.traction"), t[0])?;
+        finite(&format!("{f}.traction"), t[1])?;
+    }
+    if let Some(t) = &l.traction_poly {
+        for x in t.tx.iter().chain(&t.ty) {
+            finite(&format!("{f}.traction_poly"), *x)?;
+        }
+    }
+    Ok(())
+}
+
+/// One `[[rigid]]` table's geometry at path `f`: a complete rectangle or a
+/// complete polygon, never parts of both, every number finite.
+fn validate_rigid(f: &str, r: &RigidSpec) -> Result<(), Error> {
+    let rect = [
+        ("origin", r.origin.is_some()),
+        ("width", r.width.is_some()),
+        ("height", r.height.is_some()),
+    ];
+    let poly = [
+        ("outer", r.outer.is_some()),
+        ("outer_edges", r.outer_edges.is_some()),
+    ];
+    let given = |v: &[(&str, bool)]| -> Vec<String> {
+        v.iter().filter(|x| x.1).map(|x| x.0.to_string()).collect()
+    };
+    let (gr, gp) = (given(&rect), given(&poly));
+    if !gr.is_empty() && !gp.is_empty() {
+        return Err(Error::scene(
+            f,
+            format!(
+                "give a rectangle (origin, width, height) or a polygon (outer, outer_edges), \
+                 not both: found {} and {}",
+                gr.join(", "),
+                gp.join(", ")
+            ),
+        ));
+    }
+    if gr.is_empty() && gp.is_empty() {
+        return Err(Error::scene(
+            f,
+            "give either origin, width, height (rectangle) or outer, outer_edges (polygon)",
+        ));
+    }
+    let table: &[(&str, bool)] = if gp.is_empty() { &rect } else { &poly };
+    if let Some((missing, _)) = table.iter().find(|x| !x.1) {
+        return Err(Error::scene(format!("{f}.{missing}"), "missing"));
+    }
+    if let Some(o) = r.origin {
+        if !o.iter().all(|v| v.is_finite()) {
+            return Err(Error::scene(
+                format!("{f}.origin"),
+                format!("must be finite, got {o:?}"),
+            ));
+        }
+    }
+    for (k, v) in [("width", r.width), ("height", r.height)] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::scene(
+                    format!("{f}.{k}"),
+                    format!("must be finite and > 0, got {v}"),
+                ));
+            }
+        }
+    }
+    if let (Some(o), Some(e)) = (&r.outer, &r.outer_edges) {
+        if o.len() < 3 {
+            return Err(Error::scene(
+                format!("{f}.outer"),
+                format!("needs >= 3 vertices, got {}", o.len()),
+            ));
+        }
+        if o.len() != e.len() {
+            return Err(Error::scene(
+                format!("{f}.outer_edges"),
+                format!(
+                    "needs one edge name per vertex ({}), got {}",
+                    o.len(),
+                    e.len()
+                ),
+            ));
+        }
+        if let Some(j) = o.iter().position(|v| !v.iter().all(|x| x.is_finite())) {
+            return Err(Error::scene(
+                format!("{f}.outer[{j}]"),
+                format!("must be finite, got {:?}", o[j]),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `[[interface]]` number `i`; `earlier` are the interfaces before it and
+/// `bodies` every body's `(name, edges)`.
+fn validate_interface(
+    i: usize,
+    it: &InterfaceSpec,
+    earlier: &[InterfaceSpec],
+    bodies: &[(&str, Vec<String>)],
+) -> Result<(), Error> {
+    let f = format!("interface[{i}]");
+    if it.name.is_empty() || it.name.contains(['/', '\\', ',']) {
+        return Err(Error::scene(
+            format!("{f}.name"),
+            "must be non-empty without '/', '\\', ','",
+        ));
+    }
+    if earlier.iter().any(|o| o.name == it.name) {
+        return Err(Error::scene(
+            format!("{f}.name"),
+            "duplicate interface name",
+        ));
+    }
+    for (k, b) in [("body1", &it.body1), ("body2", &it.body2)] {
+        if !bodies.iter().any(|x| x.0 == b) {
+            return Err(Error::scene(format!("{f}.{k}"), format!("no body '{b}'")));
+        }
+    }
+    for (k, b, e) in [
+        ("edge1", &it.body1, &it.edge1),
+        ("edge2", &it.body2, &it.edge2),
+    ] {
+        let edges = &bodies.iter().find(|x| x.0 == b).expect("checked above").1;
+        if !edges.contains(e) {
+            return Err(Error::scene(
+                format!("{f}.{k}"),
+                format!(
+                    "body '{b}' has no edge '{e}' (its edges: {})",
+                    edges.join(", ")
+                ),
+            ));
+        }
+    }
+    if it.body1 == it.body2 {
+        return Err(Error::scene(&f, "self-contact is not supported"));
+    }
+    for (k, v) in [("mu", it.mu), ("a_n", it.a_n), ("a_s", it.a_s)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(Error::scene(format!("{f}.{k}"), "must be finite and >= 0"));
+        }
+    }
+    if !it.gap.is_finite() {
+        return Err(Error::scene(format!("{f}.gap"), "must be finite"));
+    }
+    if it.max_gap.is_some_and(|g| !g.is_finite()) {
+        return Err(Error::scene(format!("{f}.max_gap"), "must be finite"));
+    }
+    Ok(())
+}
+
+/// `[[step]]`: finite factors, moves of existing rigid bodies.
+fn validate_steps(steps: &[StepSpec], rigids: &[RigidSpec]) -> Result<(), Error> {
+    for (i, s) in steps.iter().enumerate() {
+        if !s.factor.is_finite() {
+            return Err(Error::scene(format!("step[{i}].factor"), "must be finite"));
+        }
+        for (k, m) in s.moves.iter().enumerate() {
+            if !rigids.iter().any(|r| r.name == m.body) {
+                return Err(Error::scene(
+                    format!("step[{i}].move[{k}].body"),
+                    format!("no rigid body '{}'", m.body),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `[contact]`: a known solver, a positive `alpha_sd`.
+fn validate_contact_settings(settings: &ContactSettings) -> Result<(), Error> {
+    crate::contact::solver::solver_by_name(&settings.solver)
+        .map_err(|e| Error::scene("contact.solver", e.to_string()))?;
+    if let Some(a) = settings.alpha_sd {
+        if !(a.is_finite() && a > 0.0) {
+            return Err(Error::scene("contact.alpha_sd", "must be finite and > 0"));
+        }
+    }
+    Ok(())
+}
