@@ -1,7 +1,7 @@
 //! Scene files (TOML), in three stages:
 //!
 //! 1. [`parse_scene`] / [`load_scene`] turn TOML text into the
-//!    [`schema`] types and run [`validate`], which checks every field once
+//!    [`schema`] types and run [`validate()`], which checks every field once
 //!    and names it in the error (`body[0].material.nu`,
 //!    `interface[1].edge2`, `contact.solver`);
 //! 2. [`build_body`] discretises a deformable body with its supports and
