@@ -1,8 +1,9 @@
 //! Geometry: domains, nodes and clipped Voronoi cells (no mechanics here).
-pub mod body;
+pub mod domain;
+pub mod edge;
 pub mod nodes;
 pub mod voronoi;
 
-pub use body::{Domain, Loop, Point, Segment};
+pub use domain::{dist, Domain, Loop, Point, PointKind, Segment, HOLE_EDGE, RECTANGLE_EDGES};
 pub use nodes::{BoundaryMap, NodeSet};
-pub use voronoi::{Cell, CellEdge, Cells, PointKind};
+pub use voronoi::{Cell, CellEdge, Cells};

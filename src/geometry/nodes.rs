@@ -5,7 +5,9 @@
 //! trace of the RPIM interpolation (see `rpim::shape`) uses the nodes of one
 //! segment only.
 
-use super::body::{circle_points, dist, Domain, Loop, Point, Segment};
+use super::domain::{
+    circle_points, dist, Domain, Loop, Point, Segment, HOLE_EDGE, RECTANGLE_EDGES,
+};
 use crate::error::Error;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -115,15 +117,9 @@ pub fn rectangle(
 ) -> Result<(Domain, NodeSet), Error> {
     check_count("nx", nx, 2)?;
     check_count("ny", ny, 2)?;
-    let domain = Domain::new(
-        vec![Loop {
-            points: vec![[x0, y0], [x0 + w, y0], [x0 + w, y0 + h], [x0, y0 + h]],
-            edge_of_segment: vec![0, 1, 2, 3],
-        }],
-        ["bottom", "right", "top", "left"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
+    let domain = Domain::from_named_segments(
+        vec![[x0, y0], [x0 + w, y0], [x0 + w, y0 + h], [x0, y0 + h]],
+        RECTANGLE_EDGES.to_vec(),
     )?;
     let dx = w / (nx - 1) as f64;
     let dy = h / (ny - 1) as f64;
@@ -265,15 +261,10 @@ pub fn plate_with_hole(
         .filter(|p| dist(*p, centre) > radius + keep)
         .collect();
     points.extend(hole.iter().copied());
-    let mut loops = rect.loops;
-    loops.push(Loop {
-        edge_of_segment: vec![4; hole.len()],
-        points: hole,
-    });
-    let mut names = rect.edge_names;
-    names.push("hole".into());
+    let outer = rect.loops[0].points.clone();
+    let hole_names = vec![HOLE_EDGE; hole.len()];
     Ok((
-        Domain::new(loops, names)?,
+        Domain::from_named_loops(vec![(outer, RECTANGLE_EDGES.to_vec()), (hole, hole_names)])?,
         NodeSet {
             points,
             spacing: grid.spacing,
@@ -359,21 +350,12 @@ pub fn quarter_plate_with_hole(
         [0.0, side],
         [0.0, radius],
     ];
-    let mut edges = vec![0usize, 1, 2, 3];
+    let mut edges = RECTANGLE_EDGES.to_vec();
     for i in (1..m).rev() {
         poly.push(hole[i]);
     }
-    edges.extend(std::iter::repeat_n(4, m));
-    let domain = Domain::new(
-        vec![Loop {
-            points: poly,
-            edge_of_segment: edges,
-        }],
-        ["bottom", "right", "top", "left", "hole"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
-    )?;
+    edges.extend(std::iter::repeat_n(HOLE_EDGE, m));
+    let domain = Domain::from_named_segments(poly, edges)?;
     let h = 0.5 * PI * radius / m as f64;
     Ok((
         domain,

@@ -28,13 +28,13 @@ impl Material {
     /// Checks `E > 0` and `0 <= nu < 0.5`; errors name the field.
     pub fn validate(&self) -> Result<(), Error> {
         if !(self.E.is_finite() && self.E > 0.0) {
-            return Err(Error::scene(
+            return Err(Error::invalid_parameter(
                 "E",
                 format!("Young's modulus must be finite and > 0, got {}", self.E),
             ));
         }
         if !(self.nu.is_finite() && (0.0..0.5).contains(&self.nu)) {
-            return Err(Error::scene(
+            return Err(Error::invalid_parameter(
                 "nu",
                 format!(
                     "Poisson's ratio must satisfy 0 <= nu < 0.5, got {}",

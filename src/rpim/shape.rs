@@ -26,7 +26,7 @@
 use super::basis::{mq, mq_dr2};
 use super::support::NodeIndex;
 use crate::error::Error;
-use crate::geometry::voronoi::PointKind;
+use crate::geometry::PointKind;
 use crate::geometry::{BoundaryMap, Domain, Point, Segment};
 use nalgebra::DMatrix;
 use rstar::primitives::{GeomWithData, Line};
@@ -58,19 +58,19 @@ impl RpimParams {
     /// Checks the parameters; the error names the bad field.
     pub fn validate(&self) -> Result<(), Error> {
         if !(self.alpha_s.is_finite() && self.alpha_s > 0.0) {
-            return Err(Error::scene(
+            return Err(Error::invalid_parameter(
                 "alpha_s",
                 format!("must be finite and > 0, got {}", self.alpha_s),
             ));
         }
         if !(self.alpha_c.is_finite() && self.alpha_c > 0.0) {
-            return Err(Error::scene(
+            return Err(Error::invalid_parameter(
                 "alpha_c",
                 format!("must be finite and > 0, got {}", self.alpha_c),
             ));
         }
         if !(self.q.is_finite()) || self.q == 0.0 || (self.q.fract() == 0.0 && self.q > 0.0) {
-            return Err(Error::scene(
+            return Err(Error::invalid_parameter(
                 "q",
                 format!("must be finite and not 0 or a positive integer (the MQ matrix would be singular), got {}", self.q),
             ));

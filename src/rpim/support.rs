@@ -88,7 +88,7 @@ impl NodeIndex {
                     .skip(1)
                     .take(SPACING_NEIGHBOURS)
                 {
-                    s += crate::geometry::body::dist(*p, *e.geom());
+                    s += crate::geometry::dist(*p, *e.geom());
                     k += 1;
                 }
                 if k == 0 {
@@ -149,7 +149,7 @@ impl NodeIndex {
         let mut p = Vec::new();
         let mut reached: Option<f64> = None;
         for e in self.tree.nearest_neighbor_iter(&x) {
-            let d2 = crate::geometry::body::dist(x, *e.geom()).powi(2);
+            let d2 = crate::geometry::dist(x, *e.geom()).powi(2);
             if let Some(r2) = reached {
                 if d2 > r2 * (1.0 + SUPPORT_TIE_RTOL) {
                     break;

@@ -2,8 +2,8 @@
 
 use super::schema::*;
 use crate::error::Error;
-use crate::geometry::body::{Domain, Loop};
 use crate::geometry::nodes;
+use crate::geometry::{Domain, Loop};
 use crate::model::BodyModel;
 use crate::rpim::RpimParams;
 use std::path::Path;
@@ -90,6 +90,7 @@ fn at_least(field: &str, v: usize, min: usize) -> Result<(), Error> {
 fn prefix(p: &str, e: Error) -> Error {
     match e {
         Error::Scene { field, message } => Error::scene(format!("{p}.{field}"), message),
+        Error::InvalidParameter { name, message } => Error::scene(format!("{p}.{name}"), message),
         other => other,
     }
 }

@@ -2,9 +2,18 @@
 //!
 //! A [`Domain`] is an outer loop (counter-clockwise) and any number of holes
 //! (clockwise). Every straight segment of a loop belongs to one named edge;
-//! boundary conditions, loads and (later) contact refer to edges by name.
+//! boundary conditions, loads and contact refer to edges by name. Edge names
+//! are interned once ([`Domain::from_named_loops`]): a loop stores an edge id
+//! per segment and the domain the table of names.
 
 use crate::error::Error;
+
+/// Names of a rectangle's edges, in the order of its segments (from the
+/// lower-left corner, counter-clockwise).
+pub const RECTANGLE_EDGES: [&str; 4] = ["bottom", "right", "top", "left"];
+
+/// Name of the edge of a circular hole in a plate.
+pub const HOLE_EDGE: &str = "hole";
 
 /// A 2D point.
 pub type Point = [f64; 2];
@@ -63,6 +72,41 @@ impl Segment {
     pub fn distance(&self, p: Point) -> f64 {
         let (t, _) = self.project(p);
         dist(p, self.at(t.clamp(0.0, 1.0)))
+    }
+}
+
+/// Where a point lies relative to a domain's boundary (cell points, shape
+/// function evaluation points).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PointKind {
+    /// Inside the domain (or at least not on a boundary segment).
+    Interior,
+    /// On boundary segment `segment` at parameter `t`.
+    Boundary {
+        /// Global segment index (see [`Domain::segments`]).
+        segment: u32,
+        /// Parameter along the segment in [0, 1].
+        t: f64,
+        /// For a domain vertex: the other segment it ends (at `t = 1`).
+        also: Option<u32>,
+    },
+}
+
+impl PointKind {
+    /// Parameter along segment `s` if the point lies on it.
+    pub fn t_on(&self, s: u32) -> Option<f64> {
+        match *self {
+            PointKind::Boundary { segment, t, also } => {
+                if segment == s {
+                    Some(t)
+                } else if also == Some(s) {
+                    Some(1.0)
+                } else {
+                    None
+                }
+            }
+            PointKind::Interior => None,
+        }
     }
 }
 
@@ -126,6 +170,38 @@ impl Domain {
             }
         }
         Ok(Self { loops, edge_names })
+    }
+
+    /// Builds a domain from loops given as vertices and one edge name per
+    /// segment (outer loop first). Names are interned in order of first
+    /// appearance: the first name met gets edge id 0, and so on.
+    pub fn from_named_loops<S: AsRef<str>>(
+        loops: Vec<(Vec<Point>, Vec<S>)>,
+    ) -> Result<Self, Error> {
+        let mut names: Vec<String> = Vec::new();
+        let mut intern = |name: &str| match names.iter().position(|n| n == name) {
+            Some(i) => i,
+            None => {
+                names.push(name.to_string());
+                names.len() - 1
+            }
+        };
+        let loops = loops
+            .into_iter()
+            .map(|(points, segment_names)| Loop {
+                points,
+                edge_of_segment: segment_names.iter().map(|n| intern(n.as_ref())).collect(),
+            })
+            .collect();
+        Self::new(loops, names)
+    }
+
+    /// [`Domain::from_named_loops`] for a domain without holes.
+    pub fn from_named_segments<S: AsRef<str>>(
+        points: Vec<Point>,
+        segment_names: Vec<S>,
+    ) -> Result<Self, Error> {
+        Self::from_named_loops(vec![(points, segment_names)])
     }
 
     /// Area of the domain (outer minus holes).
