@@ -42,6 +42,7 @@
 use crate::error::Error;
 use crate::geometry::edge::{project, ArcMap};
 use crate::geometry::{Domain, Point};
+use crate::mechanics::edge_rule;
 use crate::model::BodyModel;
 
 use crate::contact::law::InterfaceLaw;
@@ -128,9 +129,12 @@ fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)> {
             let t = by_node
                 .entry(owner)
                 .or_insert(Tributary { points: Vec::new() });
-            for (pid, w) in [(e.a, 1.0), (e.m, 2.0), (e.b, 1.0)] {
-                t.points
-                    .push((body.cells.points[pid as usize], 0.25 * l * w, pid));
+            for (pid, w) in edge_rule::points(e) {
+                t.points.push((
+                    body.cells.points[pid as usize],
+                    edge_rule::weight(l, w),
+                    pid,
+                ));
             }
         }
     }
@@ -245,10 +249,7 @@ pub fn build_pairs(
                     let d = arc.delta(a, arc.of_point(&mb.domain, me, tri[2].0));
                     // Point k of the cell edge stands for the piece
                     // [f0, f1] of it, as long as its weight (1, 2, 1 over 4).
-                    for (k, (f0, f1)) in [(0.0, 0.25), (0.25, 0.75), (0.75, 1.0)]
-                        .into_iter()
-                        .enumerate()
-                    {
+                    for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
                         v.push((arc.interval(a + f0 * d, (f1 - f0) * d), tri[k].2));
                     }
                 }
@@ -317,10 +318,7 @@ pub fn build_pairs(
             for tri in trib.points.chunks(3) {
                 let (xa, xb) = (tri[0].0, tri[2].0);
                 let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
-                for (k, (f0, f1)) in [(0.0, 0.25), (0.25, 0.75), (0.75, 1.0)]
-                    .into_iter()
-                    .enumerate()
-                {
+                for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
                     let (x, w, _) = tri[k];
                     if project(md, me, x).is_none() {
                         continue;

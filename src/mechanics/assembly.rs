@@ -6,6 +6,7 @@
 //! form faer's sparse Cholesky reads. Each node's two columns are assembled
 //! independently (in parallel) from the cells whose support contains it.
 
+use super::edge_rule;
 use super::material::{Material, PlaneMode};
 use super::smoothing::SmoothedStrains;
 use crate::geometry::voronoi::Cells;
@@ -200,7 +201,7 @@ impl LoadVector {
     }
 
     /// Adds `int N^T t dGamma` over the named edge `edge`, with the same
-    /// three-point rule (weights 1, 2, 1 over 4) on the same boundary cell
+    /// three-point rule ([`super::edge_rule`], Eq. 2.11) on the same boundary cell
     /// edges as the smoothed strains, so that uniform-stress states are
     /// reproduced exactly. `traction(x, n)` gets the point and the outward
     /// unit normal.
@@ -226,12 +227,13 @@ impl LoadVector {
                     continue;
                 }
                 let n = [(pb[1] - pa[1]) / l, -(pb[0] - pa[0]) / l];
-                for (pid, w) in [(e.a, 1.0), (e.m, 2.0), (e.b, 1.0)] {
+                for (pid, w) in edge_rule::points(e) {
                     let t = traction(cells.points[pid as usize], n);
                     let v = &values[pid as usize];
+                    let wl = edge_rule::weight(l, w);
                     for (k, nk) in v.nodes.iter().zip(&v.n) {
-                        self.f[2 * *k as usize] += 0.25 * l * w * nk * t[0];
-                        self.f[2 * *k as usize + 1] += 0.25 * l * w * nk * t[1];
+                        self.f[2 * *k as usize] += wl * nk * t[0];
+                        self.f[2 * *k as usize + 1] += wl * nk * t[1];
                     }
                 }
             }

@@ -1,11 +1,15 @@
-//! Mechanics: material law, smoothed strains, sparse assembly and solve.
+//! Mechanics: material law, the edge rule and smoothed strains, sparse
+//! assembly, rigid-mode analysis and solve.
 pub mod assembly;
+pub mod edge_rule;
 pub mod material;
 pub mod ordering;
+pub mod rigid_modes;
 pub mod smoothing;
 pub mod solve;
 
 pub use assembly::{LoadVector, Stiffness};
 pub use material::{Material, PlaneMode};
+pub use rigid_modes::{check_rigid_modes, describe_modes, free_rigid_modes, RIGID_MODE_RTOL};
 pub use smoothing::{CellStrain, SmoothedStrains};
-pub use solve::{check_rigid_modes, FactorizedStiffness, MAX_RELATIVE_RESIDUAL};
+pub use solve::{FactorizedStiffness, MAX_RELATIVE_RESIDUAL};

@@ -1,9 +1,10 @@
-//! Smoothed strain matrices (Eq. 2.11):
+//! Smoothed strain matrices (Eq. 2.11, the [`edge_rule`]):
 //! `Btilde_j = 1/(4 A_j) sum_e L_e n_e (N(x_s) + 2 N(x_m) + N(x_e))`.
 //!
 //! `N` is evaluated once per unique cell point (vertices and midpoints are
 //! shared by neighbouring cells), in parallel.
 
+use super::edge_rule;
 use crate::error::Error;
 use crate::geometry::voronoi::Cells;
 use crate::rpim::{ShapeFunctions, ShapeValues};
@@ -62,7 +63,7 @@ impl SmoothedStrains {
                     let pb = cells.points[e.b as usize];
                     // L n = (dy, -dx) for the cell on the left.
                     let ln = [pb[1] - pa[1], -(pb[0] - pa[0])];
-                    for (pid, w) in [(e.a, 1.0), (e.m, 2.0), (e.b, 1.0)] {
+                    for (pid, w) in edge_rule::points(e) {
                         let v = &values[pid as usize];
                         for (k, &nk) in v.nodes.iter().zip(&v.n) {
                             acc.push((*k, w * nk * ln[0], w * nk * ln[1]));
@@ -70,7 +71,8 @@ impl SmoothedStrains {
                     }
                 }
                 acc.sort_unstable_by_key(|a| a.0);
-                let f = 1.0 / (4.0 * c.area);
+                // 1 / (4 A_j): exact for either form (4 A_j and 1/4 are exact).
+                let f = edge_rule::SCALE / c.area;
                 let mut out = CellStrain {
                     area: c.area,
                     ..Default::default()

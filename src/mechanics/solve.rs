@@ -9,7 +9,6 @@
 
 use super::assembly::Stiffness;
 use crate::error::Error;
-use crate::geometry::Point;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
@@ -101,78 +100,9 @@ fn check_translations(k: &Stiffness, fixed: &[bool]) -> Result<(), Error> {
     Ok(())
 }
 
-/// Smallest over largest singular value of the rigid modes restricted to the
-/// fixed dofs below which a combination of them counts as free. An exactly
-/// free mode comes out at round-off (~1e-8 on this ratio, the square root of
-/// the Gram matrix's eigenvalue round-off); two pinned neighbours on a grid of
-/// 10^6 nodes give ~1e-3.
-const RIGID_RANK_TOL: f64 = 1e-6;
-
 /// Largest relative equilibrium residual ([`FactorizedStiffness::residual`])
 /// accepted by [`FactorizedStiffness::solve_checked`].
 pub const MAX_RELATIVE_RESIDUAL: f64 = 1e-8;
-
-/// Checks that the essential conditions (the `fixed` dof mask, dofs
-/// interleaved) hold all three rigid modes of a body with these nodes: the
-/// translations in x and y and the rotation about the nodes' centroid must
-/// have full rank 3 on the fixed dofs. A body held only by the Eq. 4.20
-/// suspension term should not be checked.
-pub fn check_rigid_modes(nodes: &[Point], fixed: &[bool]) -> Result<(), Error> {
-    if fixed.len() != 2 * nodes.len() {
-        return Err(Error::numerical(
-            "fixed mask length differs from the number of dofs",
-        ));
-    }
-    let n = nodes.len().max(1) as f64;
-    let c = nodes
-        .iter()
-        .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
-    let h = nodes
-        .iter()
-        .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
-        .fold(0.0, f64::max);
-    let h = if h > 0.0 { h } else { 1.0 };
-    // Gram matrix A^T A of the rows of [t_x, t_y, r] at the fixed dofs, with
-    // r = (-(y - c_y), x - c_x) / h so that all three columns are O(1).
-    let mut g = nalgebra::Matrix3::<f64>::zeros();
-    for (k, p) in nodes.iter().enumerate() {
-        let (dx, dy) = ((p[0] - c[0]) / h, (p[1] - c[1]) / h);
-        for (dof, row) in [(2 * k, [1.0, 0.0, -dy]), (2 * k + 1, [0.0, 1.0, dx])] {
-            if fixed[dof] {
-                let a = nalgebra::Vector3::from(row);
-                g += a * a.transpose();
-            }
-        }
-    }
-    let eig = g.symmetric_eigen();
-    let (imin, lmin) = eig.eigenvalues.argmin();
-    let lmax = eig.eigenvalues.max();
-    if lmax > 0.0 && lmin > RIGID_RANK_TOL * RIGID_RANK_TOL * lmax {
-        return Ok(());
-    }
-    // The free mode: a + w r is a rotation about a point unless w = 0.
-    let v = eig.eigenvectors.column(imin);
-    let (a, b, w) = (v[0], v[1], v[2]);
-    let what = if lmax <= 0.0 {
-        "no dof is fixed: the body is free to translate and rotate".to_string()
-    } else if w.abs() > 1e-6 * a.hypot(b) {
-        // Round-off below 1e-12 of the body's size prints as 0.
-        let snap = |v: f64| if v.abs() < 1e-12 * h { 0.0 } else { v };
-        let (x0, y0) = (snap(c[0] - b * h / w), snap(c[1] + a * h / w));
-        format!("the body is free to rotate about [{x0:.6e}, {y0:.6e}]")
-    } else {
-        let s = a.hypot(b);
-        format!(
-            "the body is free to translate along [{:.3}, {:.3}]",
-            a / s,
-            b / s
-        )
-    };
-    Err(Error::numerical(format!(
-        "{what} (rigid modes on the {} fixed dofs have rank < 3): fix more dofs or add the Eq. 4.20 suspension term",
-        fixed.iter().filter(|&&f| f).count()
-    )))
-}
 
 impl FactorizedStiffness {
     /// Factorises `k` with the degrees of freedom flagged in `fixed` held.
