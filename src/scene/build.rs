@@ -6,10 +6,10 @@ use std::path::Path;
 
 use super::contact::{InterfaceSpec, RigidMove, RigidSpec};
 use super::schema::*;
-use super::RECTANGLE_EDGES;
 use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
 use crate::geometry::nodes::{self, NodeSet};
+use crate::geometry::RECTANGLE_EDGES;
 use crate::geometry::{Domain, Loop};
 use crate::model::BodyModel;
 use crate::rpim::RpimParams;
@@ -126,17 +126,6 @@ fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, Nod
     }
 }
 
-/// The index of edge `name` in `names`, appended if new.
-fn edge_id(names: &mut Vec<String>, name: &str) -> usize {
-    match names.iter().position(|x| x == name) {
-        Some(i) => i,
-        None => {
-            names.push(name.to_string());
-            names.len() - 1
-        }
-    }
-}
-
 /// A polygon with holes and its nodes read from `path`; the node spacing is
 /// the square root of the bounding box's area per node.
 fn polygon(
@@ -145,19 +134,11 @@ fn polygon(
     holes: &[HoleSpec],
     path: &Path,
 ) -> Result<(Domain, NodeSet), Error> {
-    let mut names: Vec<String> = Vec::new();
-    let mut loops = vec![Loop {
-        points: outer.to_vec(),
-        edge_of_segment: outer_edges.iter().map(|n| edge_id(&mut names, n)).collect(),
-    }];
+    let mut loops = vec![(outer.to_vec(), outer_edges.to_vec())];
     for h in holes {
-        let e = edge_id(&mut names, &h.edge);
-        loops.push(Loop {
-            points: h.points.clone(),
-            edge_of_segment: vec![e; h.points.len()],
-        });
+        loops.push((h.points.clone(), vec![h.edge.clone(); h.points.len()]));
     }
-    let domain = Domain::new(loops, names)?;
+    let domain = Domain::from_named_loops(loops)?;
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let pts = nodes::parse_nodes(&text)?;
     let (lo, hi) = domain.bbox();
@@ -245,21 +226,12 @@ pub fn rigid_domain(spec: &RigidSpec) -> Result<Domain, Error> {
             RECTANGLE_EDGES.map(String::from).to_vec(),
         );
     }
-    let (outer, edges) = (
-        spec.outer.clone().expect("validated: rectangle or polygon"),
-        spec.outer_edges
-            .clone()
-            .expect("validated: rectangle or polygon"),
-    );
-    let mut names: Vec<String> = Vec::new();
-    let ids = edges.iter().map(|e| edge_id(&mut names, e)).collect();
-    Domain::new(
-        vec![Loop {
-            points: outer,
-            edge_of_segment: ids,
-        }],
-        names,
-    )
+    let outer = spec.outer.clone().expect("validated: rectangle or polygon");
+    let edges = spec
+        .outer_edges
+        .clone()
+        .expect("validated: rectangle or polygon");
+    Domain::from_named_segments(outer, edges)
 }
 
 /// The load steps as `(total load factor, rigid moves)`: the `[[step]]`

@@ -19,7 +19,3 @@ pub use parse::{load_scene, parse_scene};
 pub use schema::contact;
 pub use schema::Scene;
 pub use validate::{validate, MAX_NODES};
-
-/// The edges of a rectangle, in segment order from the lower-left corner
-/// (counter-clockwise).
-const RECTANGLE_EDGES: [&str; 4] = ["bottom", "right", "top", "left"];

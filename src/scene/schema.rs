@@ -9,9 +9,9 @@
 
 pub mod contact;
 
+use crate::geometry::{HOLE_EDGE, RECTANGLE_EDGES};
 use crate::mechanics::{Material, PlaneMode};
 use crate::rpim::RpimParams;
-use crate::scene::RECTANGLE_EDGES;
 use serde::{Deserialize, Serialize};
 
 /// A whole scene.
@@ -194,7 +194,7 @@ impl GeometrySpec {
         let v: Vec<&str> = match self {
             GeometrySpec::Rectangle { .. } => RECTANGLE_EDGES.to_vec(),
             GeometrySpec::PlateWithHole { .. } | GeometrySpec::QuarterPlateWithHole { .. } => {
-                RECTANGLE_EDGES.into_iter().chain(["hole"]).collect()
+                RECTANGLE_EDGES.into_iter().chain([HOLE_EDGE]).collect()
             }
             GeometrySpec::Sector { theta0, theta1, .. } => {
                 if (theta1 - theta0 - 360.0).abs() < 1e-12 {

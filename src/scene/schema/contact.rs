@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::one;
-use crate::scene::RECTANGLE_EDGES;
+use crate::geometry::RECTANGLE_EDGES;
 
 /// `[[rigid]]`: a rigid body (no unknowns), a rectangle with edges bottom,
 /// right, top, left, or a polygon with named edges.
