@@ -16,7 +16,6 @@ pub mod pairs;
 pub mod profile;
 pub mod record;
 pub mod report;
-pub mod solver;
 
 #[cfg(test)]
 mod tests;

@@ -456,12 +456,12 @@ fn frictional_lemke_and_dantzig_agree() {
 #[test]
 fn auto_solver_and_names() {
     for name in lcp::Method::names() {
-        let s = solver::solver_by_name(name).unwrap();
+        let s = name.parse::<lcp::Method>().unwrap().solver();
         let mut d = chain(InterfaceLaw::frictionless(), 0.5, 2.0);
         let r = d.step(&load(&[0.0, -3.0, 0.0]), s.as_ref(), None).unwrap();
         assert!(close(r.pairs[0].pressure, 3.0, 1e-8), "{name}");
     }
-    assert!(solver::solver_by_name("simplex").is_err());
+    assert!("simplex".parse::<lcp::Method>().is_err());
 }
 
 #[test]

@@ -498,7 +498,9 @@ fn validate_steps(steps: &[StepSpec], rigids: &[RigidSpec]) -> Result<(), Error>
 
 /// `[contact]`: a known solver, a positive `alpha_sd`.
 fn validate_contact_settings(settings: &ContactSettings) -> Result<(), Error> {
-    crate::contact::solver::solver_by_name(&settings.solver)
+    settings
+        .solver
+        .parse::<lcp::Method>()
         .map_err(|e| Error::scene("contact.solver", e.to_string()))?;
     if let Some(a) = settings.alpha_sd {
         if !(a.is_finite() && a > 0.0) {

@@ -13,7 +13,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::contact::pairs::{build_pairs, mark_supported_tangent, ContactPair, Side};
 use crate::contact::record::PairRecord;
 use crate::contact::{
-    solver::solver_by_name, BlockFlexibility, ContactDriver, ContactModel, Flexibility, StepLoad,
+    BlockFlexibility, ContactDriver, ContactModel, Flexibility, StepLoad,
     StepReport,
 };
 use crate::error::Error;
@@ -75,8 +75,12 @@ pub fn solve_steps(
     let lcp_rows = model.lcp_rows();
     let mut driver = ContactDriver::new(model);
 
-    let solver = solver_by_name(&scene.contact.solver)
-        .map_err(|e| Error::scene("contact.solver", e.to_string()))?;
+    let solver = scene
+        .contact
+        .solver
+        .parse::<lcp::Method>()
+        .map_err(|e| Error::scene("contact.solver", e.to_string()))?
+        .solver();
     let qp = lcp::QpSolver::default();
     let cross: Option<&dyn lcp::LcpSolver> = scene.contact.qp_cross_check.then_some(&qp as _);
 
