@@ -189,41 +189,7 @@ pub fn build_pairs(
             .ok_or_else(|| Error::geometry(format!("interface: no edge '{name}'")))
     };
     let (e1, e2) = (edge_id(&side1, edge1)?, edge_id(&side2, edge2)?);
-    // The slave is the finer deformable side: the smaller mean node spacing
-    // on the edge (edge length over node intervals), the shorter edge on
-    // ties, body 2 on ties of both. A rigid side (or an edge without nodes)
-    // is never the slave.
-    let measure = |s: &Side<'_>, e: usize, name: &str| -> (f64, f64) {
-        let arc = ArcMap::new(s.domain(), e);
-        let n = match s {
-            Side::Deformable { body, .. } => body.nodes_on_edge(name).map(|v| v.len()).unwrap_or(0),
-            Side::Rigid { .. } => 0,
-        };
-        let intervals = if arc.perimeter.is_some() {
-            n
-        } else {
-            n.saturating_sub(1)
-        };
-        let spacing = match n {
-            0 => f64::INFINITY,
-            _ => arc.total / intervals.max(1) as f64,
-        };
-        (spacing, arc.total)
-    };
-    let ((h1, l1), (h2, l2)) = (measure(&side1, e1, edge1), measure(&side2, e2, edge2));
-    if h1.is_infinite() && h2.is_infinite() {
-        return Err(Error::geometry(
-            "interface between two rigid edges (or edges without nodes)",
-        ));
-    }
-    let rtol = 1e-9;
-    let slave_is_body2 = if h2 < h1 * (1.0 - rtol) {
-        true
-    } else if h1 < h2 * (1.0 - rtol) {
-        false
-    } else {
-        l2 <= l1 * (1.0 + rtol)
-    };
+    let slave_is_body2 = slave_is_body2(&side1, e1, edge1, &side2, e2, edge2)?;
     let (slave, se, master, me) = if slave_is_body2 {
         (side2, e2, side1, e1)
     } else {
@@ -238,62 +204,24 @@ pub fn build_pairs(
     };
     // n = sign * master outward normal, from body 1 into body 2.
     let sign = if slave_is_body2 { 1.0 } else { -1.0 };
-    // A deformable master's cell-edge points on the edge with their
-    // intervals in arc length along the edge.
     let arc = ArcMap::new(master.domain(), me);
-    let master_points: Option<Vec<((f64, f64), u32)>> = match master {
-        Side::Deformable { body: mb, .. } => {
-            let mut v = Vec::new();
-            for (_, t) in tributaries(mb, me) {
-                for tri in t.points.chunks(3) {
-                    let a = arc.of_point(&mb.domain, me, tri[0].0);
-                    let d = arc.delta(a, arc.of_point(&mb.domain, me, tri[2].0));
-                    // Point k of the cell edge stands for the piece
-                    // [f0, f1] of it, as long as its weight (1, 2, 1 over 4).
-                    for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
-                        v.push((arc.interval(a + f0 * d, (f1 - f0) * d), tri[k].2));
-                    }
-                }
-            }
-            Some(v)
-        }
+    let master_points = match master {
+        Side::Deformable { body: mb, .. } => Some(master_intervals(mb, me, &arc)),
         Side::Rigid { .. } => None,
     };
     let mut pairs = Vec::new();
     for (node, trib) in tributaries(sb, se) {
-        let mut length = 0.0;
-        let mut centroid = [0.0; 2];
-        let mut nsum = [0.0; 2];
-        let mut proj = Vec::with_capacity(trib.points.len());
-        for &(x, w, pid) in &trib.points {
-            if let Some((_, _, xp, nm)) = project(master.domain(), me, x) {
-                length += w;
-                centroid[0] += w * x[0];
-                centroid[1] += w * x[1];
-                nsum[0] += w * nm[0];
-                nsum[1] += w * nm[1];
-                proj.push((x, w, pid, xp));
-            }
-        }
-        if proj.is_empty() || length <= 0.0 {
+        let Some(slave_part) = slave_rows(master.domain(), me, sb, so, &trib, sign) else {
             continue;
-        }
-        let nl = nsum[0].hypot(nsum[1]);
-        let nu = [nsum[0] / nl, nsum[1] / nl]; // master outward normal
-        let n = [sign * nu[0], sign * nu[1]];
-        let s = [-n[1], n[0]];
-        let mut normal = Vec::new();
-        let mut tangential = Vec::new();
-        let mut gap0 = 0.0;
-        for &(x, w, pid, xp) in &proj {
-            let scale = w / length;
-            // Gap: (x_slave - x_master) . nu >= 0 when apart.
-            gap0 += scale * ((x[0] - xp[0]) * nu[0] + (x[1] - xp[1]) * nu[1]);
-            // u2 - u1: the slave enters with `sign`, the master with `-sign`.
-            let vs = &sb.strains.point_values[pid as usize];
-            add_shape(&mut normal, so, vs, n, sign * scale);
-            add_shape(&mut tangential, so, vs, s, sign * scale);
-        }
+        };
+        let SlaveRows {
+            length,
+            centroid,
+            n,
+            mut normal,
+            mut tangential,
+            gap0,
+        } = slave_part;
         if let (
             Side::Deformable {
                 dof_offset: mo,
@@ -302,52 +230,8 @@ pub fn build_pairs(
             Some(mi),
         ) = (master, &master_points)
         {
-            // Mortar-type master side: each master cell-edge point m stands
-            // for an interval I_m of the edge (length = its weight). Each
-            // slave point p that projects onto the master stands for its
-            // own piece of the slave cell edge (weight w_p); that piece,
-            // projected onto the master, is J_p, and p hands its weight to
-            // the master points in proportion to |I_m ∩ J_p|. So every
-            // slave point that counts in L_c has a master counterpart, the
-            // master shares of a pair add up to L_c exactly (a rigid
-            // translation of both bodies leaves the gap unchanged, on
-            // curved edges too), and where the two edges coincide (J_p has
-            // length w_p) the shares of a master point add up to its weight:
-            // the master sees its own three-point rule.
-            let md: &Domain = &mb.domain;
-            let mut share = vec![0.0; mi.len()];
-            for tri in trib.points.chunks(3) {
-                let (xa, xb) = (tri[0].0, tri[2].0);
-                let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
-                for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
-                    let (x, w, _) = tri[k];
-                    if project(md, me, x).is_none() {
-                        continue;
-                    }
-                    let a = arc.of_point(md, me, along(f0));
-                    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
-                    let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
-                    let osum: f64 = o.iter().sum();
-                    if osum > 1e-12 * w {
-                        for (sh, om) in share.iter_mut().zip(&o) {
-                            *sh += w * om / osum;
-                        }
-                    } else {
-                        // J_p has no length (it hangs over the master's
-                        // end): the master point whose interval is nearest
-                        // the projection of x takes all of w.
-                        let sx = arc.of_point(md, me, x);
-                        let dist = |im: (f64, f64)| {
-                            (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0)
-                        };
-                        if let Some(m) =
-                            (0..mi.len()).min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
-                        {
-                            share[m] += w;
-                        }
-                    }
-                }
-            }
+            let share = master_shares(&mb.domain, me, &arc, &trib, mi);
+            let s = [-n[1], n[0]];
             for (&(_, pid), &sh) in mi.iter().zip(&share) {
                 if sh > 0.0 {
                     let vm = &mb.strains.point_values[pid as usize];
@@ -385,6 +269,190 @@ pub fn build_pairs(
         key(a).total_cmp(&key(b))
     });
     Ok(pairs)
+}
+
+/// Whether body 2 is the slave: the finer deformable side, i.e. the smaller
+/// mean node spacing on the edge (edge length over node intervals), the
+/// shorter edge on ties, body 2 on ties of both. A rigid side (or an edge
+/// without nodes) is never the slave.
+fn slave_is_body2(
+    side1: &Side<'_>,
+    e1: usize,
+    edge1: &str,
+    side2: &Side<'_>,
+    e2: usize,
+    edge2: &str,
+) -> Result<bool, Error> {
+    let measure = |s: &Side<'_>, e: usize, name: &str| -> (f64, f64) {
+        let arc = ArcMap::new(s.domain(), e);
+        let n = match s {
+            Side::Deformable { body, .. } => body.nodes_on_edge(name).map(|v| v.len()).unwrap_or(0),
+            Side::Rigid { .. } => 0,
+        };
+        let intervals = if arc.perimeter.is_some() {
+            n
+        } else {
+            n.saturating_sub(1)
+        };
+        let spacing = match n {
+            0 => f64::INFINITY,
+            _ => arc.total / intervals.max(1) as f64,
+        };
+        (spacing, arc.total)
+    };
+    let ((h1, l1), (h2, l2)) = (measure(side1, e1, edge1), measure(side2, e2, edge2));
+    if h1.is_infinite() && h2.is_infinite() {
+        return Err(Error::geometry(
+            "interface between two rigid edges (or edges without nodes)",
+        ));
+    }
+    let rtol = 1e-9;
+    Ok(if h2 < h1 * (1.0 - rtol) {
+        true
+    } else if h1 < h2 * (1.0 - rtol) {
+        false
+    } else {
+        l2 <= l1 * (1.0 + rtol)
+    })
+}
+
+/// A deformable master's cell-edge points on the edge with their intervals
+/// in arc length along the edge: point k of a cell edge stands for the
+/// piece `[f0, f1]` of it, as long as its weight (1, 2, 1 over 4, Eq. 2.11).
+fn master_intervals(mb: &BodyModel, me: usize, arc: &ArcMap) -> Vec<((f64, f64), u32)> {
+    let mut v = Vec::new();
+    for (_, t) in tributaries(mb, me) {
+        for tri in t.points.chunks(3) {
+            let a = arc.of_point(&mb.domain, me, tri[0].0);
+            let d = arc.delta(a, arc.of_point(&mb.domain, me, tri[2].0));
+            for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
+                v.push((arc.interval(a + f0 * d, (f1 - f0) * d), tri[k].2));
+            }
+        }
+    }
+    v
+}
+
+/// The slave side of one pair: its tributary points that project onto the
+/// master.
+struct SlaveRows {
+    /// `L_c`: the weights of the projecting points.
+    length: f64,
+    /// Weighted sum of the points (divide by `length`).
+    centroid: Point,
+    /// Unit normal from body 1 into body 2.
+    n: Point,
+    /// The slave's part of `n . (u2 - u1)`.
+    normal: Vec<(usize, f64)>,
+    /// The slave's part of `s . (u2 - u1)`.
+    tangential: Vec<(usize, f64)>,
+    /// Initial normal gap (without the interface's `gap`).
+    gap0: f64,
+}
+
+/// The slave node's pair rows, or `None` when none of its tributary points
+/// projects onto the master edge.
+fn slave_rows(
+    master: &Domain,
+    me: usize,
+    sb: &BodyModel,
+    so: usize,
+    trib: &Tributary,
+    sign: f64,
+) -> Option<SlaveRows> {
+    let mut length = 0.0;
+    let mut centroid = [0.0; 2];
+    let mut nsum = [0.0; 2];
+    let mut proj = Vec::with_capacity(trib.points.len());
+    for &(x, w, pid) in &trib.points {
+        if let Some((_, _, xp, nm)) = project(master, me, x) {
+            length += w;
+            centroid[0] += w * x[0];
+            centroid[1] += w * x[1];
+            nsum[0] += w * nm[0];
+            nsum[1] += w * nm[1];
+            proj.push((x, w, pid, xp));
+        }
+    }
+    if proj.is_empty() || length <= 0.0 {
+        return None;
+    }
+    let nl = nsum[0].hypot(nsum[1]);
+    let nu = [nsum[0] / nl, nsum[1] / nl]; // master outward normal
+    let n = [sign * nu[0], sign * nu[1]];
+    let s = [-n[1], n[0]];
+    let mut normal = Vec::new();
+    let mut tangential = Vec::new();
+    let mut gap0 = 0.0;
+    for &(x, w, pid, xp) in &proj {
+        let scale = w / length;
+        // Gap: (x_slave - x_master) . nu >= 0 when apart.
+        gap0 += scale * ((x[0] - xp[0]) * nu[0] + (x[1] - xp[1]) * nu[1]);
+        // u2 - u1: the slave enters with `sign`, the master with `-sign`.
+        let vs = &sb.strains.point_values[pid as usize];
+        add_shape(&mut normal, so, vs, n, sign * scale);
+        add_shape(&mut tangential, so, vs, s, sign * scale);
+    }
+    Some(SlaveRows {
+        length,
+        centroid,
+        n,
+        normal,
+        tangential,
+        gap0,
+    })
+}
+
+/// Mortar-type master side: each master cell-edge point m stands for an
+/// interval I_m of the edge (length = its weight). Each slave point p that
+/// projects onto the master stands for its own piece of the slave cell edge
+/// (weight w_p); that piece, projected onto the master, is J_p, and p hands
+/// its weight to the master points in proportion to |I_m ∩ J_p|. So every
+/// slave point that counts in L_c has a master counterpart, the master
+/// shares of a pair add up to L_c exactly (a rigid translation of both
+/// bodies leaves the gap unchanged, on curved edges too), and where the two
+/// edges coincide (J_p has length w_p) the shares of a master point add up
+/// to its weight: the master sees its own three-point rule.
+fn master_shares(
+    md: &Domain,
+    me: usize,
+    arc: &ArcMap,
+    trib: &Tributary,
+    mi: &[((f64, f64), u32)],
+) -> Vec<f64> {
+    let mut share = vec![0.0; mi.len()];
+    for tri in trib.points.chunks(3) {
+        let (xa, xb) = (tri[0].0, tri[2].0);
+        let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+        for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
+            let (x, w, _) = tri[k];
+            if project(md, me, x).is_none() {
+                continue;
+            }
+            let a = arc.of_point(md, me, along(f0));
+            let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
+            let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
+            let osum: f64 = o.iter().sum();
+            if osum > 1e-12 * w {
+                for (sh, om) in share.iter_mut().zip(&o) {
+                    *sh += w * om / osum;
+                }
+            } else {
+                // J_p has no length (it hangs over the master's end): the
+                // master point whose interval is nearest the projection of
+                // x takes all of w.
+                let sx = arc.of_point(md, me, x);
+                let dist =
+                    |im: (f64, f64)| (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0);
+                if let Some(m) =
+                    (0..mi.len()).min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
+                {
+                    share[m] += w;
+                }
+            }
+        }
+    }
+    share
 }
 
 /// A tangent component below this counts as zero when deciding whether the

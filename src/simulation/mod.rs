@@ -9,6 +9,7 @@
 //! ([`suspension`]).
 
 pub mod contact;
+mod setup;
 pub mod summary;
 pub mod suspension;
 pub mod verify;

@@ -1,0 +1,199 @@
+//! Setting up a load-step run: the bodies factorised (suspended ones
+//! regularised, Eq. 4.20), the point-pairs of every interface, and the
+//! contact condensed once (`S = G K^-1 G^T`).
+
+use std::time::Instant;
+
+use crate::contact::pairs::{build_pairs, mark_supported_tangent, ContactPair, Side};
+use crate::contact::{BlockFlexibility, ContactDriver, ContactModel, Flexibility};
+use crate::error::Error;
+use crate::geometry::Domain;
+use crate::mechanics::rigid_modes::describe_modes;
+use crate::scene::contact::DEFAULT_ALPHA_SD;
+use crate::scene::{interface_law, rigid_domain, BuiltBody, Scene};
+use crate::simulation::summary::StageTimes;
+use crate::simulation::suspension::FactorisedBodies;
+use crate::simulation::SimulationOptions;
+
+/// The bodies factorised, the pairs built and the contact condensed once.
+pub(crate) struct Prepared {
+    pub(crate) bodies: FactorisedBodies,
+    pub(crate) interfaces: Vec<Vec<ContactPair>>,
+    pub(crate) driver: ContactDriver,
+    pub(crate) lcp_rows: usize,
+    pub(crate) alpha: f64,
+}
+
+pub(crate) fn prepare(
+    scene: &Scene,
+    built: &[BuiltBody],
+    options: &SimulationOptions,
+    times: &mut StageTimes,
+) -> Result<Prepared, Error> {
+    let t = Instant::now();
+    let rigid: Vec<Domain> = scene
+        .rigids
+        .iter()
+        .map(rigid_domain)
+        .collect::<Result<_, _>>()?;
+    let alpha = options
+        .alpha_sd
+        .or(scene.contact.alpha_sd)
+        .unwrap_or(DEFAULT_ALPHA_SD);
+    let bodies = FactorisedBodies::new(built, alpha)?;
+    times.factorisation = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let mut interfaces = build_interfaces(scene, built, &rigid, &bodies.offsets)?;
+    times.pairs = t.elapsed().as_secs_f64();
+    check_suspended_held(scene, built, &bodies, &interfaces)?;
+
+    let t = Instant::now();
+    for (it, pairs) in scene.interfaces.iter().zip(interfaces.iter_mut()) {
+        for p in pairs.iter_mut() {
+            let slave = if p.slave_is_body2 {
+                &it.body2
+            } else {
+                &it.body1
+            };
+            if let Some(bi) = body_index(scene, slave) {
+                mark_supported_tangent(p, &built[bi].fixed);
+            }
+        }
+    }
+    let model = contact_model(scene, built, &bodies, &interfaces)?;
+    times.condensation = t.elapsed().as_secs_f64();
+    let lcp_rows = model.lcp_rows();
+    Ok(Prepared {
+        bodies,
+        interfaces,
+        driver: ContactDriver::new(model),
+        lcp_rows,
+        alpha,
+    })
+}
+
+fn body_index(scene: &Scene, name: &str) -> Option<usize> {
+    scene.bodies.iter().position(|b| b.name == name)
+}
+
+/// The point-pairs of every interface.
+fn build_interfaces(
+    scene: &Scene,
+    built: &[BuiltBody],
+    rigid: &[Domain],
+    offsets: &[usize],
+) -> Result<Vec<Vec<ContactPair>>, Error> {
+    let side = |name: &str| -> Side<'_> {
+        match body_index(scene, name) {
+            Some(i) => Side::Deformable {
+                body: &built[i].model,
+                dof_offset: offsets[i],
+            },
+            None => {
+                let r = scene
+                    .rigids
+                    .iter()
+                    .position(|r| r.name == name)
+                    .expect("validated");
+                Side::Rigid { domain: &rigid[r] }
+            }
+        }
+    };
+    scene
+        .interfaces
+        .iter()
+        .map(|it| {
+            build_pairs(
+                side(&it.body1),
+                &it.edge1,
+                side(&it.body2),
+                &it.edge2,
+                interface_law(it),
+                it.gap,
+                it.max_gap.unwrap_or(f64::INFINITY),
+            )
+            .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))
+        })
+        .collect()
+}
+
+/// A suspended body must be held by some pair: otherwise nothing fixes its
+/// free modes (and Eq. 4.20 alone would give an alpha_sd-sized answer).
+fn check_suspended_held(
+    scene: &Scene,
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    interfaces: &[Vec<ContactPair>],
+) -> Result<(), Error> {
+    for (i, b) in built.iter().enumerate() {
+        if bodies.modes[i].ncols() == 0 {
+            continue;
+        }
+        let name = &scene.bodies[i].name;
+        let held: usize = scene
+            .interfaces
+            .iter()
+            .zip(interfaces)
+            .filter(|(it, _)| &it.body1 == name || &it.body2 == name)
+            .map(|(_, p)| p.len())
+            .sum();
+        if held == 0 {
+            return Err(Error::scene(
+                format!("body[{i}] '{name}'"),
+                format!(
+                    "the supports leave its rigid-body modes free ({}) and no contact pair \
+                     holds it: add a support or an interface",
+                    describe_modes(&b.model.nodes, &bodies.modes[i])
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `G`, `K^-1 G^T` and `S` of all pairs, with the free rigid-body modes of
+/// the suspended bodies removed exactly.
+fn contact_model(
+    scene: &Scene,
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    interfaces: &[Vec<ContactPair>],
+) -> Result<ContactModel, Error> {
+    let rows: Vec<_> = interfaces
+        .iter()
+        .flatten()
+        .map(|p| p.rows.clone())
+        .collect();
+    let flex = BlockFlexibility::new(
+        bodies
+            .flexibilities
+            .iter()
+            .map(|f| Box::new(f.clone()) as Box<dyn Flexibility>)
+            .collect(),
+    );
+    // Name the suspended bodies and their free modes: when the pairs do not
+    // hold them, the condensation's error alone cannot say which body.
+    let suspended: Vec<String> = built
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| bodies.modes[*i].ncols() > 0)
+        .map(|(i, b)| {
+            format!(
+                "body[{i}] '{}' ({})",
+                scene.bodies[i].name,
+                describe_modes(&b.model.nodes, &bodies.modes[i])
+            )
+        })
+        .collect();
+    ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(
+        |source| Error::Condensation {
+            source,
+            context: if suspended.is_empty() {
+                String::new()
+            } else {
+                format!("; suspended: {}", suspended.join(", "))
+            },
+        },
+    )
+}
