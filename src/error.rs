@@ -124,6 +124,15 @@ pub enum ContactError {
     /// A matrix that must be positive definite is not.
     #[error("singular contact system: {0}")]
     Singular(String),
+    /// Pair `pair` (an index into the pairs handed to the model) makes `S`
+    /// singular; the caller names its interface, node and edge.
+    #[error("singular contact system at pair {pair}: {reason}")]
+    SingularPair {
+        /// Index of the pair in the model.
+        pair: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// The LCP solver did not reach an acceptable answer.
     #[error("LCP solver {solver} ended with status {status} (residual {residual:.3e})")]
     LcpFailed {

@@ -28,15 +28,10 @@
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
-use lcp::{Lcp, LcpSolution, LcpSolver, LcpStatus};
+use lcp::{Lcp, LcpSolution, LcpSolver};
 
 use crate::contact::law::{InterfaceLaw, PairForm};
 use crate::contact::ContactError;
-
-/// A solution is accepted when the solver says `Solved`, or when its
-/// natural residual (relative to `q`) is below this bar: the pivoting
-/// methods reach `1e-12`, the QP only about its own tolerance.
-pub const ACCEPT_RESIDUAL: f64 = 1e-8;
 
 /// One pair as the condensation sees it.
 #[derive(Debug, Clone, PartialEq)]
@@ -328,20 +323,35 @@ pub struct ContactSolve {
 }
 
 /// Solves the condensed LCP with `solver` and recovers the tractions.
-/// A solve that is neither `Solved` nor within [`ACCEPT_RESIDUAL`] is an
-/// error carrying the status.
+/// A solve whose status is not `Solved` is an error carrying the status:
+/// the `lcp` crate's status is the one meaning of "solved".
 pub fn solve(
     flex: &CondensedFlexibility,
     pairs: &[PairInput],
     condensed: &CondensedLcp,
     solver: &dyn LcpSolver,
 ) -> Result<ContactSolve, ContactError> {
+    solve_accepting(flex, pairs, condensed, solver, None)
+}
+
+/// As [`solve`], but with `accept_residual = Some(r)` (the scene's
+/// `[contact] accept_residual`, an explicit opt-in) an answer that is not
+/// `Solved` is also accepted when its natural residual is at most `r` and
+/// `min z >= -r max(1, |q|)`. The caller reports such an acceptance.
+pub fn solve_accepting(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    condensed: &CondensedLcp,
+    solver: &dyn LcpSolver,
+    accept_residual: Option<f64>,
+) -> Result<ContactSolve, ContactError> {
     let solution = solver.solve(&condensed.lcp)?;
-    let accepted = solution.status == LcpStatus::Solved
-        || (solution.residual.natural.is_finite()
-            && solution.residual.natural <= ACCEPT_RESIDUAL
-            && solution.residual.min_z >= -ACCEPT_RESIDUAL * condensed.lcp.q().amax().max(1.0));
-    if !accepted {
+    let by_residual = accept_residual.is_some_and(|r| {
+        solution.residual.natural.is_finite()
+            && solution.residual.natural <= r
+            && solution.residual.min_z >= -r * condensed.lcp.q().amax().max(1.0)
+    });
+    if !solution.status.is_solved() && !by_residual {
         return Err(ContactError::LcpFailed {
             solver: solution.solver.clone(),
             status: solution.status,

@@ -44,6 +44,9 @@ impl StepLoad {
 
 /// Carries the state of a contact problem through load steps.
 pub struct ContactDriver {
+    /// `[contact] accept_residual`: also accept a non-`Solved` LCP answer
+    /// within this natural residual (default `None`: `Solved` only).
+    pub accept_residual: Option<f64>,
     model: ContactModel,
     results: Vec<PairResult>,
     /// Total displacement.
@@ -71,7 +74,12 @@ impl ContactDriver {
             })
             .collect();
         let u = DVector::zeros(model.ndof());
-        Self { model, results, u }
+        Self {
+            accept_residual: None,
+            model,
+            results,
+            u,
+        }
     }
 
     /// The model.
@@ -152,6 +160,7 @@ impl ContactDriver {
             rows: layout.rows(),
             solver: solve.solution.solver.clone(),
             status: solve.solution.status,
+            accepted_by_residual: !solve.solution.status.is_solved(),
             pivots: settled.pivots,
             residual: solve.solution.residual.natural,
             solves: settled.solves,
@@ -236,7 +245,8 @@ impl ContactDriver {
                 });
             }
             let cond = condense::condense_with_offset(cflex, &inputs, GKinvF, f0)?;
-            let sol = condense::solve(cflex, &inputs, &cond, solver)?;
+            let sol =
+                condense::solve_accepting(cflex, &inputs, &cond, solver, self.accept_residual)?;
             solves += 1;
             pivots += sol.solution.pivots;
             seconds += sol.solution.seconds;
@@ -301,6 +311,9 @@ impl ContactDriver {
             };
             t_scale = t_scale.max(pressure.abs()).max(shear.abs());
             t_scale = t_scale.max(pr.law.a_n).max(pr.law.a_s);
+            // And the tractions the step began with: unloaded to zero, the
+            // round-off left (-1e-15) must not read as tension ("bonded").
+            t_scale = t_scale.max(old.pressure.abs()).max(old.shear.abs());
             new_results.push(PairResult {
                 pressure,
                 shear,

@@ -187,6 +187,11 @@ pub enum PairState {
     /// Closed, shear on the bound (always so for a frictionless pair, whose
     /// bound is zero): the pair may slip.
     Slip,
+    /// Closed, with the slave node's normal motion prescribed by the
+    /// supports against a master that cannot move: the support carries the
+    /// contact reaction, the pair carries no traction (docs/contact.md,
+    /// "Supports on contact nodes").
+    Supported,
 }
 
 impl PairState {
@@ -198,6 +203,7 @@ impl PairState {
             PairState::Bonded => "bonded",
             PairState::Stick => "stick",
             PairState::Slip => "slip",
+            PairState::Supported => "supported",
         }
     }
 

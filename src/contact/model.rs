@@ -330,20 +330,38 @@ fn remove_rigid_modes(
 /// `S` as dependent on the ones before it.
 pub const DEPENDENT_PIVOT_RTOL: f64 = 1e-9;
 
-/// Pivoted partial Cholesky of `S`: every normal component first (a normal
-/// component dependent on the others is an error: two pairs on one motion),
-/// then the tangential ones by largest relative pivot; the tangential
-/// components left when the best relative pivot falls below
-/// [`DEPENDENT_PIVOT_RTOL`] are dependent and marked `false`. Choosing by
-/// largest pivot drops the pairs whose slip the supports fix most (on a
-/// symmetry line), not an arbitrary one.
+/// Pivoted partial Cholesky of `S`: every normal component first, each
+/// time the one with the largest pivot relative to its diagonal (a normal
+/// component left with a relative pivot at or below
+/// [`DEPENDENT_PIVOT_RTOL`] is an error naming its pair: two pairs on one
+/// motion, or supports that leave fewer free unknowns under the pairs than
+/// pairs; pivoting makes the test rank-revealing, whereas in natural order
+/// a near-null vector with a small entry on the last pair slips through),
+/// then the tangential ones the same way; the tangential components left
+/// when the best relative pivot falls below [`DEPENDENT_PIVOT_RTOL`] are
+/// dependent and marked `false`. Choosing by largest pivot drops the pairs
+/// whose slip the supports fix most (on a symmetry line), not an arbitrary
+/// one.
 fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>, ContactError> {
     let n = S.nrows();
-    let normals: Vec<usize> = (0..layout.pairs()).map(|p| layout.comp_offset[p]).collect();
+    // (pair, component) of every normal component.
+    let mut normals: Vec<(usize, usize)> = (0..layout.pairs())
+        .map(|p| (p, layout.comp_offset[p]))
+        .collect();
     let mut tangentials: Vec<usize> = (0..layout.pairs())
         .filter(|&p| layout.forms[p] == PairForm::Full)
         .map(|p| layout.comp_offset[p] + 1)
         .collect();
+    for &(p, c) in &normals {
+        if S[(c, c)].is_nan() || S[(c, c)] <= 0.0 {
+            return Err(ContactError::SingularPair {
+                pair: p,
+                reason: "its normal gap moves with no free unknown (its rows touch only \
+                         supported unknowns or a rigid body)"
+                    .into(),
+            });
+        }
+    }
     let mut keep = vec![false; n];
     let mut d: Vec<f64> = (0..n).map(|i| S[(i, i)]).collect();
     let mut L = DMatrix::<f64>::zeros(n, n);
@@ -365,33 +383,45 @@ fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>
             d[i] -= L[(i, k)] * L[(i, k)];
         }
     };
-    for &c in &normals {
-        if S[(c, c)].is_nan() || S[(c, c)] <= 0.0 || d[c] <= DEPENDENT_PIVOT_RTOL * S[(c, c)] {
-            return Err(ContactError::Singular(format!(
-                "S = G K^-1 G^T is singular at the normal row of component {c}: a pair \
-                 touches no deformable body, or two pairs constrain the same motion"
-            )));
+    let rel = |d: &[f64], c: usize| {
+        if S[(c, c)] > 0.0 {
+            d[c] / S[(c, c)]
+        } else {
+            0.0
         }
+    };
+    while !normals.is_empty() {
+        let (pos, best) = normals
+            .iter()
+            .enumerate()
+            .map(|(i, &(_, c))| (i, rel(&d, c)))
+            .fold((0, f64::NEG_INFINITY), |b, x| if x.1 > b.1 { x } else { b });
+        // The weakest normal component left: if even the best is dependent,
+        // every one left is; name the last in pair order for a stable message.
+        if best.is_nan() || best <= DEPENDENT_PIVOT_RTOL {
+            let (p, c) = normals[pos];
+            return Err(ContactError::SingularPair {
+                pair: p,
+                reason: format!(
+                    "its normal gap depends on the other pairs' (relative pivot {:.1e} of \
+                     S = G K^-1 G^T): two pairs constrain the same motion, or the supports \
+                     leave fewer free unknowns under the pairs than there are pairs",
+                    rel(&d, c).max(0.0)
+                ),
+            });
+        }
+        let (_, c) = normals.swap_remove(pos);
         accept(c, &keep, &mut d, &mut L, k);
         keep[c] = true;
         k += 1;
     }
     while !tangentials.is_empty() {
-        let (pos, rel) = tangentials
+        let (pos, best) = tangentials
             .iter()
             .enumerate()
-            .map(|(i, &c)| {
-                (
-                    i,
-                    if S[(c, c)] > 0.0 {
-                        d[c] / S[(c, c)]
-                    } else {
-                        0.0
-                    },
-                )
-            })
+            .map(|(i, &c)| (i, rel(&d, c)))
             .fold((0, f64::NEG_INFINITY), |b, x| if x.1 > b.1 { x } else { b });
-        if rel <= DEPENDENT_PIVOT_RTOL {
+        if best <= DEPENDENT_PIVOT_RTOL {
             break;
         }
         let c = tangentials.swap_remove(pos);

@@ -35,6 +35,9 @@ pub struct LcpReport {
     pub solver: String,
     /// Status of the last solve.
     pub status: LcpStatus,
+    /// The last solve was not `Solved` and was accepted by
+    /// `[contact] accept_residual`.
+    pub accepted_by_residual: bool,
     /// Pivots (or iterations) summed over the debonding loop.
     pub pivots: usize,
     /// Natural residual of the last solve.

@@ -388,7 +388,7 @@ fn misuse_is_an_error() {
             Box::new(DenseFlexibility::new(K).unwrap()),
             vec![p.clone(), p]
         ),
-        Err(ContactError::Singular(_))
+        Err(ContactError::SingularPair { pair: 0 | 1, .. })
     ));
     let mut d = block(InterfaceLaw::frictionless());
     assert!(d.step(&load(&[1.0]), &Enumeration, None).is_err());

@@ -502,6 +502,14 @@ fn validate_contact_settings(settings: &ContactSettings) -> Result<(), Error> {
         .solver
         .parse::<lcp::Method>()
         .map_err(|e| Error::scene("contact.solver", e.to_string()))?;
+    if let Some(a) = settings.accept_residual {
+        if !(a.is_finite() && a > 0.0 && a < 1.0) {
+            return Err(Error::scene(
+                "contact.accept_residual",
+                "must be finite, > 0 and < 1",
+            ));
+        }
+    }
     if let Some(a) = settings.alpha_sd {
         if !(a.is_finite() && a > 0.0) {
             return Err(Error::scene("contact.alpha_sd", "must be finite and > 0"));

@@ -10,16 +10,19 @@ use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::contact::pairs::ContactPair;
+use crate::contact::law::{PairState, STATE_REL_TOL};
+use crate::contact::pairs::{supported_gap, ContactPair};
 use crate::contact::record::PairRecord;
-use crate::contact::{ContactModel, Flexibility, StepLoad, StepReport};
+use crate::contact::{ContactModel, Flexibility, PairResult, StepLoad, StepReport};
 use crate::error::Error;
 use crate::scene::contact::RigidMove;
 use crate::scene::{interface_law, load_steps, BuiltBody, Scene};
-use crate::simulation::setup::{prepare, Prepared};
+use crate::simulation::setup::{prepare, PairMap, Prepared};
 use crate::simulation::summary::{Effects, InterfaceSummary, StageTimes, StepSummary, Summary};
 use crate::simulation::suspension::{spring_fixed_point, FactorisedBodies, SD_RTOL};
-use crate::simulation::verify::{check_balance, check_pairs, InterfacePairs, StepChecks};
+use crate::simulation::verify::{
+    check_balance, check_pairs, CheckScales, InterfacePairs, StepChecks,
+};
 use crate::simulation::{length_scale, Results, SimulationOptions};
 
 /// A run fails when a step's relative equilibrium residual
@@ -38,10 +41,12 @@ pub fn solve_steps(
     let Prepared {
         bodies,
         interfaces,
+        pair_map,
         mut driver,
         lcp_rows,
         alpha,
     } = prepare(scene, &built, options, &mut times)?;
+    driver.accept_residual = scene.contact.accept_residual;
     let solver = scene
         .contact
         .solver
@@ -60,7 +65,12 @@ pub fn solve_steps(
     let mut residual_steps = Vec::new();
     let mut lcp_seconds = 0.0;
     let length = length_scale(&built);
-    let mut rigid_total = vec![[0.0; 2]; interfaces.iter().map(|p| p.len()).sum()];
+    let mut rigid_total = vec![[0.0; 2]; pair_map.model_of.len()];
+    // The largest equilibrium scales of the steps so far (all bodies, per
+    // body): a step whose loads vanish (unloading to zero) is judged
+    // against them, not against round-off.
+    let mut scales = EquilibriumScales::new(built.len());
+    let mut check_scales = CheckScales::new(built.len());
     for (k, (factor, moves)) in steps.iter().enumerate() {
         let df = factor - prev_factor;
         prev_factor = *factor;
@@ -69,7 +79,16 @@ pub fn solve_steps(
             total[0] += g[0];
             total[1] += g[1];
         }
+        // The driver sees only the LCP pairs.
+        let model_gap: Vec<[f64; 2]> = rigid_gap
+            .iter()
+            .enumerate()
+            .filter(|(g, _)| !pair_map.is_supported(*g))
+            .map(|(_, r)| *r)
+            .collect();
         let start = driver.snapshot();
+        // Whether any pass's LCP answer was accepted by `accept_residual`.
+        let mut accepted_any = false;
         let fixed_point = spring_fixed_point(
             bodies.any_suspended(),
             options.max_sd_passes,
@@ -77,13 +96,14 @@ pub fn solve_steps(
             bodies.ndof,
             |extra| {
                 driver.restore(start.clone());
-                let load = step_load(&built, &bodies, df, extra, rigid_gap.clone());
+                let load = step_load(&built, &bodies, df, extra, model_gap.clone());
                 let r = driver
                     .step(&load, solver.as_ref(), cross)
                     .map_err(|source| Error::Step {
                         step: k + 1,
                         source,
                     })?;
+                accepted_any |= r.lcp.as_ref().is_some_and(|l| l.accepted_by_residual);
                 let u = r.u_increment.clone();
                 Ok((r, u))
             },
@@ -101,10 +121,16 @@ pub fn solve_steps(
         if let Some(l) = &report.lcp {
             lcp_seconds += l.seconds;
         }
-        let (step_records, totals) = pair_records(&interfaces, &report, bodies.ndof);
+        let results = all_pair_results(&interfaces, &pair_map, &report, &driver.u, &rigid_total);
+        let (step_records, totals) = pair_records(&interfaces, &results, bodies.ndof);
         let u_bodies = split_by_body(&built, &bodies.offsets, &driver.u);
-        let (equilibrium_residual, per_body) =
-            equilibrium_residuals(&built, &u_bodies, *factor, &totals.contact_force);
+        let (equilibrium_residual, per_body) = equilibrium_residuals(
+            &built,
+            &u_bodies,
+            *factor,
+            &totals.contact_force,
+            &mut scales,
+        );
         if equilibrium_residual.is_nan() || equilibrium_residual > EQUILIBRIUM_RTOL {
             return Err(Error::numerical(format!(
                 "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
@@ -114,13 +140,13 @@ pub fn solve_steps(
         }
         let checks = step_checks(
             scene,
-            &interfaces,
-            &report,
+            (&interfaces, &pair_map, &results),
             &rigid_total,
             &driver.u,
             length,
             (&built, &bodies.offsets, &u_bodies),
             (*factor, &totals.contact_force),
+            &mut check_scales,
         );
         let failures = checks.failures();
         if !failures.is_empty() {
@@ -133,7 +159,10 @@ pub fn solve_steps(
             checks,
             step: k + 1,
             factor: *factor,
-            lcp: report.lcp.clone(),
+            lcp: report.lcp.clone().map(|mut l| {
+                l.accepted_by_residual |= accepted_any;
+                l
+            }),
             sd_passes: fixed_point.passes,
             sd_converged: fixed_point.converged,
             normal_force: totals.normal,
@@ -149,7 +178,7 @@ pub fn solve_steps(
     times.lcp = lcp_seconds;
 
     let effects = effects(scene, &interfaces, &bodies, &steps);
-    let interface_summaries = interface_summaries(scene, &interfaces, driver.model());
+    let interface_summaries = interface_summaries(scene, &interfaces, &pair_map, driver.model());
     Ok(Results {
         summary: Summary {
             effects,
@@ -159,6 +188,7 @@ pub fn solve_steps(
             steps: step_summaries,
             stage_seconds: times,
             alpha_sd: bodies.any_suspended().then_some(alpha),
+            accept_residual: scene.contact.accept_residual,
         },
         pairs: records,
         u: u_steps.last().cloned().unwrap_or_default(),
@@ -192,13 +222,13 @@ fn effects(
 #[allow(clippy::too_many_arguments)]
 fn step_checks(
     scene: &Scene,
-    interfaces: &[Vec<ContactPair>],
-    report: &StepReport,
+    (interfaces, pair_map, results): (&[Vec<ContactPair>], &PairMap, &[PairResult]),
     rigid_total: &[[f64; 2]],
     u: &DVector<f64>,
     length: f64,
     (built, offsets, u_bodies): (&[BuiltBody], &[usize], &[Vec<f64>]),
     (factor, contact_force): (f64, &DVector<f64>),
+    scales: &mut CheckScales,
 ) -> StepChecks {
     let mut checks = StepChecks::default();
     let mut first = 0;
@@ -208,15 +238,17 @@ fn step_checks(
         views.push(InterfacePairs {
             name: &it.name,
             pairs,
-            results: &report.pairs[range.clone()],
+            results: &results[range.clone()],
+            supported: (range.clone()).map(|g| pair_map.is_supported(g)).collect(),
             rigid_shift: &rigid_total[range],
         });
         first += pairs.len();
     }
-    check_pairs(&mut checks, &views, u, length);
-    for ((b, &o), ub) in built.iter().zip(offsets).zip(u_bodies) {
+    let modulus = built.iter().map(|b| b.model.material.E).fold(0.0, f64::max);
+    check_pairs(&mut checks, &views, u, (length, modulus), scales);
+    for (i, ((b, &o), ub)) in built.iter().zip(offsets).zip(u_bodies).enumerate() {
         let fc = contact_force.as_slice()[o..o + ub.len()].to_vec();
-        check_balance(&mut checks, b, ub, factor, &fc);
+        check_balance(&mut checks, (b, i), ub, factor, &fc, scales);
     }
     checks
 }
@@ -319,7 +351,7 @@ struct PairTotals {
 /// Per interface the step's pair records, and their totals.
 fn pair_records(
     interfaces: &[Vec<ContactPair>],
-    report: &StepReport,
+    results: &[PairResult],
     ndof: usize,
 ) -> (Vec<Vec<PairRecord>>, PairTotals) {
     let mut off = 0;
@@ -335,7 +367,7 @@ fn pair_records(
         let mut recs = Vec::new();
         let (mut sn, mut st) = (0.0, 0.0);
         for (j, p) in pairs.iter().enumerate() {
-            let r = report.pairs[off + j];
+            let r = results[off + j];
             sn += p.rows.length * r.pressure;
             st += p.rows.length * r.shear;
             for &(d, v) in &p.rows.normal {
@@ -376,14 +408,33 @@ fn split_by_body(built: &[BuiltBody], offsets: &[usize], u: &DVector<f64>) -> Ve
         .collect()
 }
 
-/// Relative equilibrium residual `||K u - F - C tau|| / ||(F, C tau, E u)||`
-/// over the free unknowns, with the unregularised `K`: for all bodies
-/// together and per body.
+/// The largest squared equilibrium scales `||(F, C tau, E u)||^2` of the
+/// steps so far: of all bodies, and per body.
+struct EquilibriumScales {
+    all: f64,
+    per_body: Vec<f64>,
+}
+
+impl EquilibriumScales {
+    fn new(bodies: usize) -> Self {
+        Self {
+            all: 0.0,
+            per_body: vec![0.0; bodies],
+        }
+    }
+}
+
+/// Relative equilibrium residual `||K u - F - C tau||` over the free
+/// unknowns, with the unregularised `K`, for all bodies together and per
+/// body, relative to the largest `||(F, C tau, E u)||` of the steps so far
+/// (`scales`, updated): unloading to zero leaves only round-off in this
+/// step's own scale, and the residual relative to it would be O(1).
 fn equilibrium_residuals(
     built: &[BuiltBody],
     u_bodies: &[Vec<f64>],
     factor: f64,
     contact_force: &DVector<f64>,
+    scales: &mut EquilibriumScales,
 ) -> (f64, Vec<f64>) {
     let ratio = |r2: f64, s2: f64| {
         if s2 > 0.0 {
@@ -395,7 +446,7 @@ fn equilibrium_residuals(
     let (mut r2, mut s2) = (0.0, 0.0);
     let mut per_body = Vec::new();
     let mut o = 0;
-    for (b, u) in built.iter().zip(u_bodies) {
+    for (i, (b, u)) in built.iter().zip(u_bodies).enumerate() {
         let ku = b.model.stiffness().mul_vec(u);
         let E = b.model.material.E;
         let (mut rb, mut sb) = (0.0, 0.0);
@@ -412,32 +463,93 @@ fn equilibrium_residuals(
                 (r2, s2, rb, sb) = (r2 + r, s2 + s, rb + r, sb + s);
             }
         }
-        per_body.push(ratio(rb, sb));
+        scales.per_body[i] = scales.per_body[i].max(sb);
+        per_body.push(ratio(rb, scales.per_body[i]));
         o += u.len();
     }
-    (ratio(r2, s2), per_body)
+    scales.all = scales.all.max(s2);
+    (ratio(r2, scales.all), per_body)
 }
 
-/// Per interface: pairs, LCP rows, dropped tangential rows and the law.
+/// Per interface: pairs, LCP rows, dropped tangential rows, supported
+/// pairs and the law.
 fn interface_summaries(
     scene: &Scene,
     interfaces: &[Vec<ContactPair>],
+    pair_map: &PairMap,
     model: &ContactModel,
 ) -> Vec<InterfaceSummary> {
     let dropped = model.tangential_dropped();
     let forms = model.layout().map(|l| l.forms.clone()).unwrap_or_default();
-    let mut first = 0;
+    let (mut first, mut first_model) = (0, 0);
     let mut out = Vec::new();
     for (it, p) in scene.interfaces.iter().zip(interfaces) {
-        let range = first..first + p.len();
+        let global = first..first + p.len();
+        let in_model = global
+            .clone()
+            .filter(|&g| !pair_map.is_supported(g))
+            .count();
+        let range = first_model..first_model + in_model;
+        let notes = global
+            .filter(|&g| pair_map.is_supported(g))
+            .map(|g| {
+                format!(
+                    "{}: the supports prescribe its normal motion, so it has no LCP row and \
+                     carries no traction (state open if its gap is open, else supported: the \
+                     support carries the contact reaction)",
+                    pair_map.where_is[g]
+                )
+            })
+            .collect();
         out.push(InterfaceSummary {
             name: it.name.clone(),
             pairs: p.len(),
             lcp_rows: forms[range.clone()].iter().map(|f| f.rows()).sum(),
             tangential_dropped: dropped.iter().filter(|d| range.contains(d)).count(),
+            supported: p.len() - in_model,
+            notes,
             law: interface_law(it),
         });
         first += p.len();
+        first_model += in_model;
     }
     out
+}
+
+/// Every pair's result in global numbering: the model's for the LCP pairs,
+/// and for the supported ones no traction, with gap and slip from the
+/// prescribed motions ([`supported_gap`]).
+fn all_pair_results(
+    interfaces: &[Vec<ContactPair>],
+    pair_map: &PairMap,
+    report: &StepReport,
+    u: &DVector<f64>,
+    rigid_total: &[[f64; 2]],
+) -> Vec<PairResult> {
+    interfaces
+        .iter()
+        .flatten()
+        .enumerate()
+        .map(|(g, p)| match pair_map.model_of[g] {
+            Some(m) => report.pairs[m],
+            None => {
+                let (slave, master) = pair_map.sides[g].clone();
+                let (gap, slip) = supported_gap(p, u, slave, master, rigid_total[g]);
+                let closed = gap <= STATE_REL_TOL * p.rows.length;
+                PairResult {
+                    pressure: 0.0,
+                    shear: 0.0,
+                    gap,
+                    slip_increment: 0.0,
+                    slip,
+                    state: if closed {
+                        PairState::Supported
+                    } else {
+                        PairState::Open
+                    },
+                    debonded: false,
+                }
+            }
+        })
+        .collect()
 }

@@ -155,8 +155,10 @@ fn solve_elastic(
     }
     times.steps = t.elapsed().as_secs_f64();
     let mut checks = verify::StepChecks::default();
-    for (b, u) in built.iter().zip(&u_bodies) {
-        verify::check_balance(&mut checks, b, u, 1.0, &vec![0.0; u.len()]);
+    let mut scales = verify::CheckScales::new(built.len());
+    for (i, (b, u)) in built.iter().zip(&u_bodies).enumerate() {
+        let no_contact = vec![0.0; u.len()];
+        verify::check_balance(&mut checks, (b, i), u, 1.0, &no_contact, &mut scales);
     }
     let failures = checks.failures();
     if !failures.is_empty() {
@@ -184,6 +186,7 @@ fn solve_elastic(
         }],
         stage_seconds: times,
         alpha_sd: None,
+        accept_residual: None,
     };
     Ok(Results {
         summary,

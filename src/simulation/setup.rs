@@ -4,9 +4,9 @@
 
 use std::time::Instant;
 
-use crate::contact::pairs::{build_pairs, mark_supported_tangent, ContactPair, Side};
+use crate::contact::pairs::{build_pairs, is_supported, mark_supported_tangent, ContactPair, Side};
 use crate::contact::{BlockFlexibility, ContactDriver, ContactModel, Flexibility};
-use crate::error::Error;
+use crate::error::{ContactError, Error};
 use crate::geometry::Domain;
 use crate::mechanics::rigid_modes::describe_modes;
 use crate::scene::contact::DEFAULT_ALPHA_SD;
@@ -16,9 +16,30 @@ use crate::simulation::suspension::FactorisedBodies;
 use crate::simulation::SimulationOptions;
 
 /// The bodies factorised, the pairs built and the contact condensed once.
+/// Where each pair of the run goes: into the LCP model, or supported.
+pub(crate) struct PairMap {
+    /// Per global pair (interfaces in order), its index in the model;
+    /// `None` for a supported pair (no LCP row).
+    pub(crate) model_of: Vec<Option<usize>>,
+    /// Per global pair, where it is, for messages.
+    pub(crate) where_is: Vec<String>,
+    /// Per global pair: the global unknown of its slave node's `u_x`
+    /// (`None` for a rigid slave) and the global range of its master's
+    /// unknowns (`None` for a rigid master).
+    pub(crate) sides: Vec<(Option<usize>, Option<std::ops::Range<usize>>)>,
+}
+
+impl PairMap {
+    /// Whether global pair `g` is supported.
+    pub(crate) fn is_supported(&self, g: usize) -> bool {
+        self.model_of[g].is_none()
+    }
+}
+
 pub(crate) struct Prepared {
     pub(crate) bodies: FactorisedBodies,
     pub(crate) interfaces: Vec<Vec<ContactPair>>,
+    pub(crate) pair_map: PairMap,
     pub(crate) driver: ContactDriver,
     pub(crate) lcp_rows: usize,
     pub(crate) alpha: f64,
@@ -49,24 +70,14 @@ pub(crate) fn prepare(
     check_suspended_held(scene, built, &bodies, &interfaces)?;
 
     let t = Instant::now();
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces.iter_mut()) {
-        for p in pairs.iter_mut() {
-            let slave = if p.slave_is_body2 {
-                &it.body2
-            } else {
-                &it.body1
-            };
-            if let Some(bi) = body_index(scene, slave) {
-                mark_supported_tangent(p, &built[bi].fixed);
-            }
-        }
-    }
-    let model = contact_model(scene, built, &bodies, &interfaces)?;
+    let pair_map = map_pairs(scene, built, &bodies.offsets, &mut interfaces);
+    let model = contact_model(scene, built, &bodies, &interfaces, &pair_map)?;
     times.condensation = t.elapsed().as_secs_f64();
     let lcp_rows = model.lcp_rows();
     Ok(Prepared {
         bodies,
         interfaces,
+        pair_map,
         driver: ContactDriver::new(model),
         lcp_rows,
         alpha,
@@ -159,11 +170,17 @@ fn contact_model(
     built: &[BuiltBody],
     bodies: &FactorisedBodies,
     interfaces: &[Vec<ContactPair>],
+    pair_map: &PairMap,
 ) -> Result<ContactModel, Error> {
     let rows: Vec<_> = interfaces
         .iter()
         .flatten()
-        .map(|p| p.rows.clone())
+        .enumerate()
+        .filter(|(g, _)| !pair_map.is_supported(*g))
+        .map(|(_, p)| p.rows.clone())
+        .collect();
+    let global_of: Vec<usize> = (0..pair_map.model_of.len())
+        .filter(|&g| !pair_map.is_supported(g))
         .collect();
     let flex = BlockFlexibility::new(
         bodies
@@ -187,13 +204,80 @@ fn contact_model(
         })
         .collect();
     ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(
-        |source| Error::Condensation {
-            source,
-            context: if suspended.is_empty() {
+        |source| {
+            let context = if suspended.is_empty() {
                 String::new()
             } else {
                 format!("; suspended: {}", suspended.join(", "))
-            },
+            };
+            // A pair that makes S singular is named by interface, node and
+            // edge, not by its internal index.
+            if let ContactError::SingularPair { pair, reason } = &source {
+                return Error::numerical(format!(
+                    "contact condensation: {}: {reason}{context}",
+                    pair_map.where_is[global_of[*pair]]
+                ));
+            }
+            Error::Condensation { source, context }
         },
     )
+}
+
+/// Marks the pairs whose slave node's tangential motion the supports fix
+/// (normal-only: the support carries the shear) and finds the supported
+/// ones ([`is_supported`]: no LCP row, no traction; open if their gap is
+/// open, else the support carries the contact reaction).
+fn map_pairs(
+    scene: &Scene,
+    built: &[BuiltBody],
+    offsets: &[usize],
+    interfaces: &mut [Vec<ContactPair>],
+) -> PairMap {
+    let mut map = PairMap {
+        model_of: Vec::new(),
+        where_is: Vec::new(),
+        sides: Vec::new(),
+    };
+    let mut in_model = 0;
+    for (it, pairs) in scene.interfaces.iter().zip(interfaces.iter_mut()) {
+        for (k, p) in pairs.iter_mut().enumerate() {
+            let (slave, edge, master) = if p.slave_is_body2 {
+                (&it.body2, &it.edge2, &it.body1)
+            } else {
+                (&it.body1, &it.edge1, &it.body2)
+            };
+            let j = p.slave_node as usize;
+            let master_side = body_index(scene, master).map(|mi| {
+                let range = offsets[mi]..offsets[mi] + built[mi].model.ndof();
+                (range, built[mi].fixed.as_slice())
+            });
+            let mut supported = false;
+            match body_index(scene, slave) {
+                Some(bi) => {
+                    let xj = built[bi].model.nodes[j];
+                    map.where_is.push(format!(
+                        "interface '{}', pair {k}: node {j} at ({}, {}) of body '{slave}' \
+                         on edge '{edge}'",
+                        it.name, xj[0], xj[1]
+                    ));
+                    mark_supported_tangent(p, &built[bi].fixed);
+                    supported = is_supported(p, &built[bi].fixed, master_side.clone());
+                    map.sides
+                        .push((Some(offsets[bi] + 2 * j), master_side.map(|(r, _)| r)));
+                }
+                None => {
+                    map.where_is.push(format!(
+                        "interface '{}', pair {k} at ({}, {}) on edge '{edge}' of '{slave}'",
+                        it.name, p.x[0], p.x[1]
+                    ));
+                    map.sides.push((None, master_side.map(|(r, _)| r)));
+                }
+            }
+            map.model_of.push((!supported).then(|| {
+                in_model += 1;
+                in_model - 1
+            }));
+        }
+    }
+    map
 }

@@ -69,6 +69,12 @@ pub struct InterfaceSummary {
     /// Pairs whose tangential row was dropped because the supports already
     /// fix their slip (e.g. on a symmetry line); they carry no shear.
     pub tangential_dropped: usize,
+    /// Pairs whose slave node's normal motion the supports prescribe
+    /// (against a master that cannot move): no LCP row, no traction; state
+    /// `open` or `supported` (docs/contact.md, "Supports on contact nodes").
+    pub supported: usize,
+    /// One line per supported pair naming its node.
+    pub notes: Vec<String>,
     /// The law.
     pub law: InterfaceLaw,
 }
@@ -97,9 +103,9 @@ pub struct StepSummary {
     /// The worst value of every independent check of the results
     /// ([`crate::simulation::verify`]).
     pub checks: StepChecks,
-    /// Relative equilibrium residual `||K u - F - C tau|| / ||(F, C tau, E u)||`
-    /// over the free unknowns of the deformable bodies, with the
-    /// unregularised `K`. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::contact::EQUILIBRIUM_RTOL).
+    /// Relative equilibrium residual `||K u - F - C tau||` over the free
+    /// unknowns of the deformable bodies, with the unregularised `K`,
+    /// relative to the largest `||(F, C tau, E u)||` of the steps so far. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::contact::EQUILIBRIUM_RTOL).
     pub equilibrium_residual: f64,
 }
 
@@ -139,4 +145,6 @@ pub struct Summary {
     pub stage_seconds: StageTimes,
     /// alpha_sd used (when a body needed it).
     pub alpha_sd: Option<f64>,
+    /// `[contact] accept_residual` (none: only `solved` LCP answers count).
+    pub accept_residual: Option<f64>,
 }

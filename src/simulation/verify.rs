@@ -106,6 +106,34 @@ impl StepChecks {
     }
 }
 
+/// The scales the checks divide by: the largest of the steps so far, so
+/// that a step whose loads vanish (unloading to zero) is judged against the
+/// run's scales, not against its own round-off.
+#[derive(Debug, Clone, Default)]
+pub struct CheckScales {
+    /// Tractions: the largest pair traction, adhesion, and the stress
+    /// `E d / L` of the displacement scale `d` over the length scale `L`.
+    pub traction: f64,
+    /// Displacements: the largest displacement (at least `1e-12 L`).
+    pub displacement: f64,
+    /// Per body, the sum of the magnitudes of the forces on it and `E |u|`.
+    pub force: Vec<f64>,
+    /// Per body, the sum of the magnitudes of their moments.
+    pub moment: Vec<f64>,
+}
+
+impl CheckScales {
+    /// Scales for `bodies` bodies, before the first step.
+    pub fn new(bodies: usize) -> Self {
+        Self {
+            traction: f64::MIN_POSITIVE,
+            displacement: f64::MIN_POSITIVE,
+            force: vec![f64::MIN_POSITIVE; bodies],
+            moment: vec![f64::MIN_POSITIVE; bodies],
+        }
+    }
+}
+
 /// One interface's pairs with what a step gave them.
 pub struct InterfacePairs<'a> {
     /// The interface's name.
@@ -117,17 +145,24 @@ pub struct InterfacePairs<'a> {
     /// Their accumulated rigid-motion gap shifts `[normal, tangential]`
     /// (empty: none).
     pub rigid_shift: &'a [[f64; 2]],
+    /// Per pair, whether the supports prescribe its normal motion (no LCP
+    /// row; its gap comes from the prescribed motions of its own node).
+    pub supported: Vec<bool>,
 }
 
 /// Checks the law on every pair. `u` holds the total displacements over
-/// the global unknowns; `length` is the scene's length scale.
+/// the global unknowns; `length` is the scene's length scale and `modulus`
+/// its largest Young's modulus; `scales` grows with this step's values.
 pub fn check_pairs(
     checks: &mut StepChecks,
     interfaces: &[InterfacePairs<'_>],
     u: &DVector<f64>,
-    length: f64,
+    (length, modulus): (f64, f64),
+    scales: &mut CheckScales,
 ) {
-    let mut t_scale = f64::MIN_POSITIVE;
+    scales.displacement = scales.displacement.max(u.amax()).max(1e-12 * length);
+    let d_scale = scales.displacement;
+    let mut t_scale = scales.traction.max(modulus * d_scale / length);
     for it in interfaces {
         for (p, r) in it.pairs.iter().zip(it.results) {
             let law = &p.rows.law;
@@ -138,7 +173,7 @@ pub fn check_pairs(
                 .max(law.a_s);
         }
     }
-    let d_scale = u.amax().max(1e-12 * length).max(f64::MIN_POSITIVE);
+    scales.traction = t_scale;
     for it in interfaces {
         for (j, (p, r)) in it.pairs.iter().zip(it.results).enumerate() {
             let at = || {
@@ -147,6 +182,13 @@ pub fn check_pairs(
                     it.name, p.x[0], p.x[1]
                 )
             };
+            if it.supported.get(j).copied().unwrap_or(false) {
+                // No row: it carries nothing, and its gap is set by the
+                // supports, not by the solve.
+                let traction = r.pressure.abs().max(r.shear.abs());
+                checks.open_traction.record(traction / t_scale, at);
+                continue;
+            }
             let law = &p.rows.law;
             let shift = it.rigid_shift.get(j).copied().unwrap_or([0.0; 2]);
             let gap = p.rows.gap0 + dot_sparse(&p.rows.normal, u) + shift[0];
@@ -189,10 +231,11 @@ pub fn check_pairs(
 #[allow(non_snake_case)]
 pub fn check_balance(
     checks: &mut StepChecks,
-    body: &BuiltBody,
+    (body, index): (&BuiltBody, usize),
     u: &[f64],
     factor: f64,
     contact_force: &[f64],
+    scales: &mut CheckScales,
 ) {
     let ku = body.model.stiffness().mul_vec(u);
     let E = body.model.material.E;
@@ -228,11 +271,12 @@ pub fn check_balance(
         m_abs += rx.abs() * sy + ry.abs() * sx;
     }
     let at = || format!("body '{}'", body.model.name);
-    let f_scale = f_abs.max(f64::MIN_POSITIVE);
+    scales.force[index] = scales.force[index].max(f_abs);
+    scales.moment[index] = scales.moment[index].max(m_abs);
     checks
         .force_balance
-        .record(fx.abs().max(fy.abs()) / f_scale, at);
+        .record(fx.abs().max(fy.abs()) / scales.force[index], at);
     checks
         .moment_balance
-        .record(m.abs() / m_abs.max(f64::MIN_POSITIVE), at);
+        .record(m.abs() / scales.moment[index], at);
 }

@@ -105,6 +105,13 @@ pub struct ContactSettings {
     /// `contact::run`).
     #[serde(default)]
     pub alpha_sd: Option<f64>,
+    /// Also accept an LCP answer whose status is not `solved` when its
+    /// natural residual is at most this (and `min z` is not below minus
+    /// it, relative to `q`). Default none: only the `lcp` crate's `solved`
+    /// is accepted. `summary.json` reports the value and, per step, whether
+    /// an answer was accepted by it.
+    #[serde(default)]
+    pub accept_residual: Option<f64>,
 }
 
 /// Default `alpha_sd` of Eq. 4.20: the top of the paper's range 1e-5 .. 1e-10.
@@ -122,6 +129,7 @@ impl Default for ContactSettings {
             solver: auto(),
             qp_cross_check: false,
             alpha_sd: None,
+            accept_residual: None,
         }
     }
 }
