@@ -3,6 +3,9 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+mod common;
+use common::fresh_dir;
+
 fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("lcp/tests/data/siconos")
@@ -31,16 +34,16 @@ fn json_output_is_one_object_with_the_promised_keys() {
             assert!(v.get(key).is_some(), "{solver}: missing {key}");
         }
         assert_eq!(v["status"], "solved");
-        assert!(v["residual"].as_f64().unwrap() <= 1e-12);
+        // Reaches 8.4e-17 and 0.
+        assert!(v["residual"].as_f64().unwrap() <= 1e-14);
         let z: Vec<f64> = serde_json::from_value(v["z"].clone()).unwrap();
-        assert!((z[3] - 92.0).abs() < 1e-10, "{solver}: {z:?}");
+        assert!((z[3] - 92.0).abs() < 1e-12, "{solver}: {z:?}");
     }
 }
 
 #[test]
 fn exit_status_one_when_no_solution_is_found() {
-    let dir = std::env::temp_dir().join(format!("lcrpim-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("cli");
     let f = dir.join("infeasible.dat");
     std::fs::write(&f, "1\n0\n1\n1\n1 1\n-1\n-1\n").unwrap();
     let out = lcrpim(&["lcp", f.to_str().unwrap(), "--json"]);
@@ -56,8 +59,7 @@ fn exit_status_one_when_no_solution_is_found() {
 
 #[test]
 fn exit_status_two_with_a_message_for_bad_input() {
-    let dir = std::env::temp_dir().join(format!("lcrpim-cli-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("cli-bad");
     let f = dir.join("bad.dat");
     std::fs::write(&f, "2\n0\n2\n2\n2 2\n1 0\n0 nan\n1 1\n").unwrap();
     for path in [f.to_str().unwrap(), "/no/such/file.dat"] {
@@ -90,8 +92,7 @@ fn every_registered_method_is_accepted_and_others_are_refused_with_the_list() {
 
 #[test]
 fn enumerate_is_refused_beyond_sixteen_rows() {
-    let dir = std::env::temp_dir().join(format!("lcrpim-cli-enum-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("cli-enum");
     let f = dir.join("n17.dat");
     // Dense Siconos format: M = I (column by column), q = -1.
     let n = lcp::MAX_ENUMERATION_DIM + 1;

@@ -41,7 +41,8 @@ fn hertz_against_calculix() {
         let r = solve_contact_scene(&scene, Path::new(".")).unwrap();
         let step = &r.summary.steps[0];
         assert!(
-            (step.normal_force[0] - f / 2.0).abs() < 1e-8,
+            // Reaches 2.0e-15.
+            (step.normal_force[0] - f / 2.0).abs() < 1e-13,
             "load balance {}",
             step.normal_force[0]
         );
@@ -108,13 +109,15 @@ fn hertz_in_steps_ends_where_one_step_does() {
     );
     for (p, q) in one.pairs[0][0].iter().zip(&two.pairs[1][0]) {
         assert!(
-            (p.pressure - q.pressure).abs() < 1e-9,
+            // Reaches 1.1e-14.
+            (p.pressure - q.pressure).abs() < 1e-12,
             "x {}: {} vs {}",
             p.x[0],
             p.pressure,
             q.pressure
         );
-        assert!((p.gap - q.gap).abs() < 1e-12);
+        // Reaches 1.4e-17.
+        assert!((p.gap - q.gap).abs() < 1e-15);
     }
 }
 
@@ -134,7 +137,8 @@ fn hertz_solvers_agree_and_rows_are_pairs() {
     let qp = &results[2].pairs[0][0];
     for r in &results[..2] {
         for (p, q) in r.pairs[0][0].iter().zip(qp) {
-            assert!((p.pressure - q.pressure).abs() <= 1e-8 * q.pressure.abs().max(1.0));
+            // Reaches 0 (the QP answer is identical).
+            assert!((p.pressure - q.pressure).abs() <= 1e-12 * q.pressure.abs().max(1.0));
         }
     }
 }

@@ -131,7 +131,10 @@ fn rotation(x: [f64; 2]) -> [f64; 2] {
     [-(x[1] + 0.7), x[0] - 0.3]
 }
 
-const TOL: f64 = 1e-12;
+/// Translation: reaches 8.6e-16.
+const TOL: f64 = 5e-14;
+/// Rotation where it is exact: reaches 1.3e-15.
+const ROT_TOL: f64 = 1e-13;
 
 struct Case {
     name: &'static str,
@@ -191,7 +194,7 @@ fn two_deformable(
     }
     assert!(t.0 < TOL && t.1 < TOL, "{name}: translation {t:?}");
     if let (Some(true), Some(Some(r))) = (rotation_too, r) {
-        assert!(r.0 < 1e-10 && r.1 < 1e-10, "{name}: rotation {r:?}");
+        assert!(r.0 < ROT_TOL && r.1 < ROT_TOL, "{name}: rotation {r:?}");
     }
 }
 
@@ -349,7 +352,7 @@ fn against_rigid(
     report(&c, t, Some(r));
     assert!(t.0 < TOL && t.1 < TOL, "{name}: translation {t:?}");
     if let Some(r) = r {
-        assert!(r.0 < 1e-10 && r.1 < 1e-10, "{name}: rotation {r:?}");
+        assert!(r.0 < ROT_TOL && r.1 < ROT_TOL, "{name}: rotation {r:?}");
     }
 }
 

@@ -28,17 +28,18 @@ fn displacement_patch_rectangle_and_plate() {
             let (d, s) = rect(11, 6, alpha, 7);
             let e = displacement_patch(&model("rect", d, s, mode));
             println!("rectangle {mode:?} alpha_ir={alpha}: {e:e}");
-            assert!(e < 1e-10, "rectangle {mode:?} alpha_ir={alpha}: {e:e}");
+            // Worst of all cases here 2.4e-15.
+            assert!(e < 1e-13, "rectangle {mode:?} alpha_ir={alpha}: {e:e}");
             let (d, mut s) =
                 lcrpim::geometry::nodes::quarter_plate_with_hole(5.0, 1.0, 13, 9, 1.2).unwrap();
             lcrpim::geometry::nodes::irregularize(&d, &mut s, alpha, 8).unwrap();
             let e = displacement_patch(&model("quarter", d, s, mode));
             println!("quarter plate {mode:?} alpha_ir={alpha}: {e:e}");
-            assert!(e < 1e-10, "quarter plate {mode:?} alpha_ir={alpha}: {e:e}");
+            assert!(e < 1e-13, "quarter plate {mode:?} alpha_ir={alpha}: {e:e}");
             let (d, s) = plate(alpha, 3);
             let e = displacement_patch(&model("plate", d, s, mode));
             println!("plate {mode:?} alpha_ir={alpha}: {e:e}");
-            assert!(e < 1e-10, "plate {mode:?} alpha_ir={alpha}: {e:e}");
+            assert!(e < 1e-13, "plate {mode:?} alpha_ir={alpha}: {e:e}");
         }
     }
 }
@@ -108,15 +109,16 @@ fn traction_patch_rectangle_and_plate() {
             let (d, s) = rect(11, 6, alpha, 11);
             let (e, se) = traction_patch(&model("rect", d, s, mode), mode);
             println!("traction rectangle {mode:?} alpha_ir={alpha}: u {e:e}, stress {se:e}");
+            // Worst of rectangle and plate: u reaches 8.8e-14, stress 4.3e-13.
             assert!(
-                e < 1e-10 && se < 1e-10,
+                e < 5e-12 && se < 2e-11,
                 "rectangle {mode:?} alpha_ir={alpha}: {e:e} {se:e}"
             );
             let (d, s) = plate(alpha, 5);
             let (e, se) = traction_patch(&model("plate", d, s, mode), mode);
             println!("traction plate {mode:?} alpha_ir={alpha}: u {e:e}, stress {se:e}");
             assert!(
-                e < 1e-10 && se < 1e-10,
+                e < 5e-12 && se < 2e-11,
                 "plate {mode:?} alpha_ir={alpha}: {e:e} {se:e}"
             );
         }
@@ -145,8 +147,10 @@ fn elongated_grids_pass_both_patch_tests() {
                 let e = displacement_patch(&m);
                 let (et, se) = traction_patch(&m, mode);
                 println!("{nx}x{ny} {mode:?} alpha_ir={alpha}: {e:e} {et:e} {se:e}");
+                // Reach 5.1e-14 (displacement patch), 3.2e-13 (traction
+                // patch u) and 1.2e-12 (its stress).
                 assert!(
-                    e < 1e-10 && et < 1e-10 && se < 1e-10,
+                    e < 2e-12 && et < 2e-11 && se < 1e-10,
                     "{nx}x{ny} {mode:?} alpha_ir={alpha}: {e:e} {et:e} {se:e}"
                 );
             }

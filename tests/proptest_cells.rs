@@ -98,8 +98,9 @@ proptest! {
         prop_assert!(m.is_ok(), "{:?}", m.err());
         let m = m.unwrap();
         let e = patch_error(&m);
-        prop_assert!(e < 1e-11, "patch error {e:e}");
+        // Worst of 400 random cases: 1.25e-14 and 9.8e-14 (traction).
+        prop_assert!(e < 1e-12, "patch error {e:e}");
         let e = traction_patch_error(&m);
-        prop_assert!(e < 1e-10, "relative traction patch error {e:e}");
+        prop_assert!(e < 1e-11, "relative traction patch error {e:e}");
     }
 }

@@ -1,5 +1,8 @@
-//! Bad scenes give a clear `Err` naming the field, never a panic.
+//! Bad scenes, bodies and contact tables alike, give a clear `Err` naming
+//! the field, never a panic.
 #![allow(clippy::needless_range_loop)]
+mod common;
+use common::*;
 use lcrpim::scene::{build_body, parse_scene};
 use lcrpim::Error;
 use std::path::Path;
@@ -136,4 +139,61 @@ nodes_file = "does-not-exist.txt"
     let e = build_body(&s, 0, Path::new("/nonexistent")).unwrap_err();
     assert!(matches!(e, Error::Io { .. }), "{e}");
     assert!(e.to_string().contains("does-not-exist.txt"));
+}
+
+// Contact tables: rigid bodies, interfaces, `[contact]`, step moves.
+
+/// A second rigid body's header, and a polygon for it.
+const R2: &str = "[[rigid]]\nname = \"r2\"\n";
+const POLY: &str =
+    "outer = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]\nouter_edges = [\"a\", \"b\", \"c\"]\n";
+
+fn contact_err(extra: &str) -> String {
+    let text = format!("{RIGID_BASE}{extra}");
+    match parse_scene(&text, Path::new("<test>")) {
+        Ok(_) => panic!("accepted: {extra}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn contact_misuse_names_the_field() {
+    // (extra TOML, part of the message): what branch it exercises.
+    let cases = [
+        (RIGID_IFACE.replace("body2 = \"block\"", "body2 = \"nope\""), "interface[0].body2"),
+        (RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nmu = -1.0"), "interface[0].mu"),
+        (format!("{RIGID_IFACE}\n[contact]\nsolver = \"simplex\"\n"), "contact.solver"),
+        (format!("{RIGID_IFACE}\n[contact]\nalpha_sd = 0.0\n"), "contact.alpha_sd"),
+        (
+            format!("{RIGID_IFACE}\n[[step]]\nfactor = 1.0\n[[step.move]]\nbody = \"block\"\ndisplacement = [0.0, 1.0]\n"),
+            "step[0].move[0].body",
+        ),
+        ("[[rigid]]\nname = \"block\"\norigin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0\n".to_string(), "rigid[1].name"),
+        (format!("{RIGID_IFACE}{RIGID_IFACE}"), "interface[1].name"),
+        // Caught up front, not after the bodies are built:
+        // a misspelt edge (used to be "interface 'base'"),
+        (RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"botom\""), "interface[0].edge2"),
+        (RIGID_IFACE.replace("edge1 = \"top\"", "edge1 = \"hole\""), "interface[0].edge1"),
+        // a NaN rigid origin (used to be "geometry: loop 0: non-finite vertex"),
+        (format!("{R2}origin = [nan, 0.0]\nwidth = 1.0\nheight = 1.0\n"), "rigid[1].origin"),
+        // a rectangle and a polygon at once (outer used to be ignored),
+        (
+            format!("{R2}origin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0\n{POLY}"),
+            "`rigid[1]`: give a rectangle (origin, width, height) or a polygon (outer, outer_edges), not both",
+        ),
+        // a partial rectangle, a partial polygon,
+        (format!("{R2}origin = [0.0, 0.0]\nwidth = 1.0\n"), "rigid[1].height"),
+        (format!("{R2}outer = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]\n"), "rigid[1].outer_edges"),
+        // a non-finite polygon vertex, a bad width.
+        (
+            format!("{R2}{}", POLY.replace("[1.0, 0.0]", "[inf, 0.0]")),
+            "rigid[1].outer[1]",
+        ),
+        (format!("{R2}origin = [0.0, 0.0]\nwidth = -1.0\nheight = 1.0\n"), "rigid[1].width"),
+        (RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\ngap = nan"), "interface[0].gap"),
+    ];
+    for (extra, field) in cases {
+        let e = contact_err(&extra);
+        assert!(e.contains(field), "{e} should name {field}");
+    }
 }

@@ -1,7 +1,10 @@
-//! RPIM shape function properties.
+//! RPIM shape function properties, on their own and through a body model
+//! (points on an edge).
 #![allow(clippy::needless_range_loop)]
 mod common;
+use common::*;
 use lcrpim::geometry::{nodes, BoundaryMap};
+use lcrpim::mechanics::PlaneMode;
 use lcrpim::rpim::{RpimParams, ShapeFunctions};
 
 fn shapes(alpha_ir: f64) -> ShapeFunctions {
@@ -38,9 +41,10 @@ fn partition_of_unity_and_linear_reproduction() {
                 sx += n * p[0];
                 sy += n * p[1];
             }
-            assert!((s - 1.0).abs() < 1e-12, "PU at {x:?}: {s}");
+            // Reach 5.6e-16 (PU) and 2.2e-16 (linear).
+            assert!((s - 1.0).abs() < 5e-14, "PU at {x:?}: {s}");
             assert!(
-                (sx - x[0]).abs() < 1e-12 && (sy - x[1]).abs() < 1e-12,
+                (sx - x[0]).abs() < 5e-14 && (sy - x[1]).abs() < 5e-14,
                 "linear at {x:?}: {sx} {sy}"
             );
         }
@@ -55,7 +59,8 @@ fn kronecker_delta_at_nodes() {
         let v = sf.eval(x).unwrap();
         for (j, n) in v.nodes.iter().zip(&v.n) {
             let want = if *j as usize == k { 1.0 } else { 0.0 };
-            assert!((n - want).abs() < 1e-10, "N_{j}(x_{k}) = {n}");
+            // Reaches 2.1e-15.
+            assert!((n - want).abs() < 1e-13, "N_{j}(x_{k}) = {n}");
         }
     }
 }
@@ -78,7 +83,8 @@ fn gradient_matches_finite_differences() {
             .zip(&g.dy)
             .map(|(k, d)| d * sf.nodes()[*k as usize][1])
             .sum();
-        assert!((gx - 1.0).abs() < 1e-10 && (gy - 1.0).abs() < 1e-10);
+        // Reaches 2.3e-15.
+        assert!((gx - 1.0).abs() < 2e-13 && (gy - 1.0).abs() < 2e-13);
         let h = 1e-6;
         for (dir, grad) in [(0usize, &g.dx), (1, &g.dy)] {
             let mut xp = x;
@@ -170,8 +176,9 @@ fn elongated_grids_shape_functions() {
                 sx += n * p[0];
                 sy += n * p[1];
             }
+            // Reaches 8.9e-16.
             assert!(
-                (s - 1.0).abs() < 1e-12 && (sx - x[0]).abs() < 1e-12 && (sy - x[1]).abs() < 1e-12,
+                (s - 1.0).abs() < 5e-14 && (sx - x[0]).abs() < 5e-14 && (sy - x[1]).abs() < 5e-14,
                 "{nx}x{ny} alpha_ir={alpha} at {x:?}: {s} {sx} {sy}"
             );
         }
@@ -180,6 +187,7 @@ fn elongated_grids_shape_functions() {
             let v = sf.eval(sf.nodes()[k]).unwrap();
             for (j, n) in v.nodes.iter().zip(&v.n) {
                 let want = if *j as usize == k { 1.0 } else { 0.0 };
+                // Reaches 1.1e-12.
                 assert!((n - want).abs() < 1e-10, "{nx}x{ny}: N_{j}(x_{k}) = {n}");
             }
         }
@@ -199,8 +207,9 @@ fn elongated_grids_shape_functions() {
                 .zip(grad.iter())
                 .map(|(k, d)| d * sf.nodes()[*k as usize][dir])
                 .sum();
+            // Reaches 4.4e-15.
             assert!(
-                (lin - 1.0).abs() < 1e-10,
+                (lin - 1.0).abs() < 2e-13,
                 "{nx}x{ny}: gradient of x_{dir}: {lin}"
             );
             for i in 0..g.nodes.len() {
@@ -236,4 +245,24 @@ fn spans_plane_cases() {
     ] {
         assert_eq!(spans_plane(&pts, 0.19), want, "{name}");
     }
+}
+
+#[test]
+fn shape_functions_at_contact_points() {
+    // A point on the top edge: only top-edge nodes, partition of unity.
+    let (d, s) = rect(9, 5, 0.2, 1);
+    let m = model("c", d, s, PlaneMode::PlaneStress);
+    let top = m.nodes_on_edge("top").unwrap();
+    let v = m.shape_at([0.77, 1.0]).unwrap();
+    assert!(v.nodes.iter().all(|k| top.contains(k)));
+    // Reaches 0 (a few terms).
+    assert!((v.n.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+    assert!(m.edge("nope").is_err());
+    // Along the top edge the loop runs right to left.
+    let along = m.nodes_along_edge("top").unwrap();
+    assert_eq!(along.len(), top.len());
+    assert!(along
+        .windows(2)
+        .all(|w| m.nodes[w[0] as usize][0] > m.nodes[w[1] as usize][0]));
+    assert_eq!(m.edge_segments("top").unwrap().len(), 1);
 }

@@ -1,8 +1,12 @@
 //! Shared helpers for the integration tests.
 #![allow(dead_code)]
+use std::path::{Path, PathBuf};
+
 use lcrpim::geometry::{nodes, Domain, NodeSet};
 use lcrpim::mechanics::{Material, PlaneMode};
 use lcrpim::rpim::RpimParams;
+use lcrpim::scene::parse_scene;
+use lcrpim::simulation::{simulate_with, Results, SimulationOptions, MAX_SD_PASSES};
 use lcrpim::BodyModel;
 
 pub const MAT: Material = Material { E: 100.0, nu: 0.3 };
@@ -52,4 +56,191 @@ pub fn boundary_field(
         }
     }
     (fixed, up)
+}
+
+// ---- Scene text, paths and files shared by the scene-level tests. ----
+
+/// Material of the paper's block (Sec. 5.1).
+pub const BLOCK_E: f64 = 100.0;
+pub const BLOCK_NU: f64 = 0.35;
+
+/// Paper Sec. 5.1: a 4 x 4 block (`n x n` nodes, irregular by `alpha_ir`,
+/// seed 7) on a rigid foundation, `u_x = 0` on its left edge and pressure
+/// 1.0 on its top; `iface` goes into the interface table and `contact` into
+/// `[contact]`. Without friction or supports in y it is held by the contact
+/// only (suspended).
+pub fn block_scene(n: usize, alpha_ir: f64, iface: &str, contact: &str) -> String {
+    let irr = if alpha_ir > 0.0 {
+        format!("irregularity = {{ alpha_ir = {alpha_ir}, seed = 7 }}\n")
+    } else {
+        String::new()
+    };
+    format!(
+        r#"
+[analysis]
+plane = "plane_stress"
+
+[[body]]
+name = "block"
+material = {{ E = {BLOCK_E}, nu = {BLOCK_NU} }}
+geometry = {{ shape = "rectangle", origin = [0.0, 1.0], width = 4.0, height = 4.0, nx = {n}, ny = {n} }}
+{irr}
+[[body.bc]]
+edge = "left"
+ux = 0.0
+
+[[body.load]]
+edge = "top"
+pressure = 1.0
+
+[[rigid]]
+name = "foundation"
+origin = [0.0, 0.0]
+width = 5.0
+height = 1.0
+
+[[interface]]
+name = "base"
+body1 = "foundation"
+edge1 = "top"
+body2 = "block"
+edge2 = "bottom"
+{iface}
+
+[contact]
+{contact}
+"#
+    )
+}
+
+/// A 6 x 6 node block supported on its left (`u_x`) and bottom (`u_y`)
+/// edges beside a rigid foundation, with no interface (append
+/// [`RIGID_IFACE`] for one).
+pub const RIGID_BASE: &str = r#"
+[analysis]
+plane = "plane_stress"
+
+[[body]]
+name = "block"
+material = { E = 100.0, nu = 0.35 }
+geometry = { shape = "rectangle", origin = [0.0, 1.0], width = 4.0, height = 4.0, nx = 6, ny = 6 }
+[[body.bc]]
+edge = "left"
+ux = 0.0
+[[body.bc]]
+edge = "bottom"
+uy = 0.0
+[[body.load]]
+edge = "top"
+pressure = 1.0
+
+[[rigid]]
+name = "foundation"
+origin = [0.0, 0.0]
+width = 5.0
+height = 1.0
+"#;
+
+/// The frictionless interface between [`RIGID_BASE`]'s foundation and block.
+pub const RIGID_IFACE: &str = r#"
+[[interface]]
+name = "base"
+body1 = "foundation"
+edge1 = "top"
+body2 = "block"
+edge2 = "bottom"
+"#;
+
+/// Parses `text` (named `<test>`, node files relative to `.`) and simulates
+/// it with the given `alpha_sd` (None: the default) and pass cap.
+pub fn try_simulate(
+    text: &str,
+    alpha_sd: Option<f64>,
+    max_sd_passes: usize,
+) -> Result<Results, lcrpim::Error> {
+    let scene = parse_scene(text, Path::new("<test>")).unwrap();
+    let options = SimulationOptions {
+        alpha_sd,
+        max_sd_passes,
+    };
+    simulate_with(&scene, Path::new("."), &options)
+}
+
+/// [`try_simulate`] with the default pass cap, which must succeed.
+pub fn simulate_text(text: &str, alpha_sd: Option<f64>) -> Results {
+    try_simulate(text, alpha_sd, MAX_SD_PASSES).unwrap()
+}
+
+/// The block's interface under a shear bound `a_s + mu p`: (slip pairs, max
+/// shear excess over the bound, max |slip| of stuck pairs).
+pub fn friction_stats(r: &Results, mu: f64, a_s: f64) -> (usize, f64, f64) {
+    let recs = &r.pairs[0][0];
+    let slip = recs
+        .iter()
+        .filter(|p| p.state == lcrpim::contact::PairState::Slip)
+        .count();
+    let excess = recs
+        .iter()
+        .map(|p| p.shear.abs() - (a_s + mu * p.pressure))
+        .fold(f64::NEG_INFINITY, f64::max);
+    // Pair 0 sits on the symmetry line x = 0 where u_x is fixed: the support
+    // carries its shear and it has no tangential LCP row (summary:
+    // `tangential_dropped`); its tributary-mean slip is not a friction slip.
+    assert_eq!(r.summary.interfaces[0].tangential_dropped, 1);
+    let stuck = worst(
+        recs[1..]
+            .iter()
+            .filter(|p| p.state == lcrpim::contact::PairState::Stick)
+            .map(|p| p.slip.abs()),
+    );
+    (slip, excess, stuck)
+}
+
+/// `path` under the crate root.
+pub fn crate_path(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+/// A shipped scene, `scenes/{name}.toml`.
+pub fn scene_path(name: &str) -> PathBuf {
+    crate_path(&format!("scenes/{name}.toml"))
+}
+
+/// A fresh path in the temp directory, unique to this test process and
+/// `name`, removed if an earlier run left it (not created).
+pub fn fresh_path(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("lcrpim-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// [`fresh_path`], created empty.
+pub fn fresh_dir(name: &str) -> PathBuf {
+    let d = fresh_path(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A comma-separated file: its header line and the fields of every other line.
+pub fn read_csv(path: &Path) -> (String, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default().to_string();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Field `k` of a CSV row as a number.
+pub fn num(row: &[String], k: usize) -> f64 {
+    row[k]
+        .parse()
+        .unwrap_or_else(|e| panic!("field {k} of {row:?}: {e}"))
+}
+
+/// The largest of `values` (0 for none): the worst error of a test.
+pub fn worst(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().fold(0.0, f64::max)
 }

@@ -1,10 +1,13 @@
-//! The factorised stiffness as the contact layer will use it: many
-//! right-hand sides, reuse of the symbolic factorisation, nested dissection.
+//! The factorised stiffness: many right-hand sides, reuse of the symbolic
+//! factorisation, nested dissection, a body force against the exact column;
+//! supports that leave a rigid-body mode free are an error, at the
+//! factorisation, at the solve and from a scene.
 #![allow(clippy::needless_range_loop)]
 mod common;
 use common::*;
 use lcrpim::mechanics::ordering::nested_dissection;
 use lcrpim::mechanics::{FactorizedStiffness, Material, PlaneMode, Stiffness};
+use lcrpim::simulation::run_scene;
 
 #[test]
 fn multi_rhs_refactor_and_orderings_agree() {
@@ -47,9 +50,11 @@ fn multi_rhs_refactor_and_orderings_agree() {
                 r = r.max((kx[i] - b[(i, j)]).abs());
                 sc = sc.max(b[(i, j)].abs());
             }
-            assert!((x1[(i, j)] - x2[(i, j)]).abs() <= 1e-9 * (1.0 + x1[(i, j)].abs()));
+            // Reaches 8.5e-14.
+            assert!((x1[(i, j)] - x2[(i, j)]).abs() <= 5e-12 * (1.0 + x1[(i, j)].abs()));
         }
-        assert!(r < 1e-10 * sc, "residual {r}");
+        // Reaches 6.4e-14.
+        assert!(r < 5e-12 * sc, "residual {r}");
     }
     // Refactor with a stiffer material: same pattern, solution scales by 1/2.
     let mut f = amd.clone();
@@ -65,100 +70,8 @@ fn multi_rhs_refactor_and_orderings_agree() {
     let mut x3 = b.clone();
     f.solve_in_place(x3.as_mut());
     for i in 0..2 * n {
-        assert!((2.0 * x3[(i, 0)] - x1[(i, 0)]).abs() <= 1e-9 * (1.0 + x1[(i, 0)].abs()));
-    }
-}
-
-#[test]
-fn unsupported_body_is_an_error() {
-    let (d, s) = rect(5, 3, 0.0, 0);
-    let m = model("free", d, s, PlaneMode::PlaneStress);
-    assert!(m.factorize(vec![false; m.ndof()]).is_err());
-}
-
-#[test]
-fn shape_functions_at_contact_points() {
-    // A point on the top edge: only top-edge nodes, partition of unity.
-    let (d, s) = rect(9, 5, 0.2, 1);
-    let m = model("c", d, s, PlaneMode::PlaneStress);
-    let top = m.nodes_on_edge("top").unwrap();
-    let v = m.shape_at([0.77, 1.0]).unwrap();
-    assert!(v.nodes.iter().all(|k| top.contains(k)));
-    assert!((v.n.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-    assert!(m.edge("nope").is_err());
-    // Along the top edge the loop runs right to left.
-    let along = m.nodes_along_edge("top").unwrap();
-    assert_eq!(along.len(), top.len());
-    assert!(along
-        .windows(2)
-        .all(|w| m.nodes[w[0] as usize][0] > m.nodes[w[1] as usize][0]));
-    assert_eq!(m.edge_segments("top").unwrap().len(), 1);
-}
-
-#[test]
-fn suspended_body_with_alpha_sd() {
-    // Eq. 4.20: a free body under self-equilibrated tractions; the result
-    // must not depend on alpha_sd in 1e-5 .. 1e-10 (up to rigid motion,
-    // compared through the strains).
-    for (nx, ny) in [(9, 5), (41, 21)] {
-        let (d, s) = rect(nx, ny, 0.2, 3);
-        let m = model("free", d, s, PlaneMode::PlaneStress);
-        let mut f = m.zero_load();
-        m.add_traction(&mut f, "right", &|_, _| [1.0, 0.0]).unwrap();
-        m.add_traction(&mut f, "left", &|_, _| [-1.0, 0.0]).unwrap();
-        let areas: Vec<f64> = m.cells.cells.iter().map(|c| c.area).collect();
-        let mut strains = Vec::new();
-        for alpha_sd in [1e-5, 1e-7, 1e-10] {
-            let mut k = m.stiffness();
-            k.add_suspension(alpha_sd, MAT.E, &areas);
-            let fk = FactorizedStiffness::new(k, vec![false; m.ndof()]).unwrap();
-            let u = fk.solve(&f.f, &vec![0.0; m.ndof()]);
-            // The fixed point K_sd u = f + D u (D = alpha_sd E A_j per node)
-            // removes the O(alpha_sd) softening: for a balanced f, R^T D u =
-            // R^T f = 0, so D u is balanced too and each pass gains a
-            // factor alpha_sd.
-            let mut v = u.clone();
-            for _ in 0..3 {
-                let rhs: Vec<f64> = (0..m.ndof())
-                    .map(|d| f.f[d] + alpha_sd * MAT.E * areas[d / 2] * v[d])
-                    .collect();
-                v = fk.solve(&rhs, &vec![0.0; m.ndof()]);
-            }
-            strains.push((m.strains_of(&u), m.strains_of(&v)));
-        }
-        // Largest strain difference relative to exx = 1/E.
-        let diff = |a: &[[f64; 3]], b: &[[f64; 3]]| {
-            a.iter()
-                .zip(b)
-                .flat_map(|(x, y)| (0..3).map(move |c| (x[c] - y[c]).abs()))
-                .fold(0.0, f64::max)
-                * MAT.E
-        };
-        // The plain Eq. 4.20 solve softens by O(alpha_sd): 5.2e-6 measured
-        // between 1e-5 and 1e-10, about 5e-8 between 1e-7 and 1e-10.
-        let raw_5 = diff(&strains[0].0, &strains[2].0);
-        let raw_7 = diff(&strains[1].0, &strains[2].0);
-        assert!(raw_5 < 1e-5, "{nx}x{ny}: raw 1e-5 vs 1e-10: {raw_5:e}");
-        assert!(raw_7 < 1e-6, "{nx}x{ny}: raw 1e-7 vs 1e-10: {raw_7:e}");
-        // With the fixed point the alphas agree to round-off.
-        for k in 0..2 {
-            let d = diff(&strains[k].1, &strains[2].1);
-            assert!(
-                d < 1e-8,
-                "{nx}x{ny}: fixed point, alpha {k} vs 1e-10: {d:e}"
-            );
-        }
-        let strains: Vec<_> = strains.into_iter().map(|s| s.0).collect();
-        // Uniaxial stress 1: exx = 1/E everywhere.
-        for e in &strains {
-            for x in e {
-                assert!(
-                    (x[0] - 1.0 / MAT.E).abs() < 1e-4 / MAT.E,
-                    "{nx}x{ny}: exx {}",
-                    x[0]
-                );
-            }
-        }
+        // Reaches 2.3e-14.
+        assert!((2.0 * x3[(i, 0)] - x1[(i, 0)]).abs() <= 2e-12 * (1.0 + x1[(i, 0)].abs()));
     }
 }
 
@@ -183,7 +96,8 @@ fn body_force_column() {
     let mut f = m.zero_load();
     f.add_body_force(&m.cells, [0.0, -1.0]);
     let total: f64 = f.f.iter().skip(1).step_by(2).sum();
-    assert!((total + 4.0).abs() < 1e-12, "total load {total}");
+    // Reaches 8.9e-16.
+    assert!((total + 4.0).abs() < 5e-14, "total load {total}");
     let n = m.nodes.len();
     let mut fixed = vec![false; 2 * n];
     for k in m.nodes_on_edge("bottom").unwrap() {
@@ -197,12 +111,19 @@ fn body_force_column() {
         worst = worst.max((u[2 * k + 1] - exact(m.nodes[k][1])).abs());
     }
     // The clamped bottom (ux = 0) is exact for nu = 0; the error is the
-    // discretisation error of a quadratic field.
+    // discretisation error of a quadratic field (2.97e-3 of the tip).
     assert!(
         worst < 5e-3 * exact(4.0).abs(),
         "max error {worst:e} vs tip {:e}",
         exact(4.0)
     );
+}
+
+#[test]
+fn unsupported_body_is_an_error() {
+    let (d, s) = rect(5, 3, 0.0, 0);
+    let m = model("free", d, s, PlaneMode::PlaneStress);
+    assert!(m.factorize(vec![false; m.ndof()]).is_err());
 }
 
 /// Fixed-dof mask from `(node nearest to point, fix ux, fix uy)` and edges.
@@ -318,31 +239,41 @@ fn rigid_mode_check_table() {
 }
 
 #[test]
-fn vtk_point_data_on_every_point() {
-    // Both writers put POINT_DATA (displacement, stress) on every point, the
-    // nodes last with their own values; model_vtk interpolates cell points.
-    let (d, s) = rect(7, 4, 0.3, 2);
-    let m = model("v", d, s, PlaneMode::PlaneStress);
-    let u: Vec<f64> = m.nodes.iter().flat_map(|p| linear(*p)).collect();
-    let st = m.stresses_of(&u);
-    let np = m.cells.points.len() + m.nodes.len();
-    for text in [
-        lcrpim::output::vtk::body_vtk("v", &m.cells, &m.nodes, &u, &st),
-        lcrpim::output::vtk::model_vtk(&m, &u, &st),
-    ] {
-        let lines: Vec<&str> = text.lines().collect();
-        let pd = lines
-            .iter()
-            .position(|l| *l == format!("POINT_DATA {np}"))
-            .expect("POINT_DATA");
-        assert_eq!(lines[pd + 1], "VECTORS displacement double");
-        for k in 0..m.nodes.len() {
-            let row = lines[pd + 2 + m.cells.points.len() + k];
-            assert_eq!(row, format!("{:e} {:e} 0", u[2 * k], u[2 * k + 1]));
-        }
-        for name in ["sxx", "syy", "sxy"] {
-            let h = format!("SCALARS {name} double 1");
-            assert_eq!(lines.iter().filter(|l| l.starts_with(&h)).count(), 2);
-        }
-    }
+fn pinned_plate_under_shear_is_an_error() {
+    // The review's case: one node pinned, shear on the right edge; it used
+    // to run with max |u| = 7.5e12 and residual 0.85 and write the results.
+    let dir = fresh_dir("pin-scene");
+    let p = dir.join("pin.toml");
+    std::fs::write(
+        &p,
+        r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "plate"
+material = { E = 100.0, nu = 0.3 }
+[body.geometry]
+shape = "rectangle"
+origin = [0.0, 0.0]
+width = 2.0
+height = 1.0
+nx = 9
+ny = 5
+[[body.bc]]
+point = [0.0, 0.0]
+ux = 0.0
+uy = 0.0
+[[body.load]]
+edge = "right"
+traction = [0.0, 1.0]
+"#,
+    )
+    .unwrap();
+    let out = fresh_path("pin");
+    let e = run_scene(&p, &out).unwrap_err().to_string();
+    assert!(
+        e.contains("body 'plate'") && e.contains("free to rotate"),
+        "{e}"
+    );
+    assert!(!out.join("nodes.csv").exists());
 }

@@ -1,0 +1,165 @@
+//! Suspended bodies (Eq. 4.20): bodies whose supports leave rigid-body
+//! modes free are regularised by `alpha_sd E A_j`, and the shipped fixed
+//! point (`simulation::suspension::spring_fixed_point`) removes the
+//! `O(alpha_sd)` softening, so results do not depend on `alpha_sd`. A body
+//! that nothing holds is an error naming it.
+
+mod common;
+use common::*;
+
+use lcrpim::contact::Flexibility;
+use lcrpim::mechanics::PlaneMode;
+use lcrpim::scene::BuiltBody;
+use lcrpim::simulation::suspension::{spring_fixed_point, FactorisedBodies, SD_RTOL};
+use lcrpim::simulation::{Results, MAX_SD_PASSES};
+use nalgebra::{DMatrix, DVector};
+
+#[test]
+fn suspended_body_with_alpha_sd() {
+    // A free body under self-equilibrated tractions; the result must not
+    // depend on alpha_sd in 1e-5 .. 1e-10 (up to rigid motion, compared
+    // through the strains). The body is factorised as the contact layer
+    // does it (`FactorisedBodies`), and the fixed point is the shipped one.
+    for (nx, ny) in [(9, 5), (41, 21)] {
+        let (d, s) = rect(nx, ny, 0.2, 3);
+        let m = model("free", d, s, PlaneMode::PlaneStress);
+        let mut f = m.zero_load();
+        m.add_traction(&mut f, "right", &|_, _| [1.0, 0.0]).unwrap();
+        m.add_traction(&mut f, "left", &|_, _| [-1.0, 0.0]).unwrap();
+        let n = m.ndof();
+        let body = BuiltBody {
+            model: m,
+            fixed: vec![false; n],
+            u_prescribed: vec![0.0; n],
+            f: f.f,
+        };
+        let load = DVector::from_column_slice(&body.f);
+        let mut strains = Vec::new();
+        for alpha_sd in [1e-5, 1e-7, 1e-10] {
+            let bodies = FactorisedBodies::new(std::slice::from_ref(&body), alpha_sd).unwrap();
+            assert!(bodies.is_suspended(0));
+            let solve = |extra: &DVector<f64>| {
+                let mut rhs = DMatrix::from_column_slice(n, 1, (&load + extra).as_slice());
+                bodies.flexibilities[0].solve_in_place(&mut rhs);
+                let u = DVector::from_column_slice(rhs.as_slice());
+                Ok((body.model.strains_of(u.as_slice()), u))
+            };
+            // One pass: the plain Eq. 4.20 solve. Then the fixed point.
+            let raw = spring_fixed_point(true, 1, SD_RTOL, n, solve, |u| bodies.spring_forces(u))
+                .unwrap();
+            assert!(!raw.converged && raw.passes == 1);
+            let fp = spring_fixed_point(true, MAX_SD_PASSES, SD_RTOL, n, solve, |u| {
+                bodies.spring_forces(u)
+            })
+            .unwrap();
+            println!(
+                "{nx}x{ny} alpha_sd {alpha_sd:e}: fixed point in {} passes",
+                fp.passes
+            );
+            assert!(fp.converged, "{nx}x{ny} alpha_sd {alpha_sd:e}");
+            strains.push((raw.value, fp.value));
+        }
+        // Largest strain difference relative to exx = 1/E.
+        let diff = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+            worst(
+                a.iter()
+                    .zip(b)
+                    .flat_map(|(x, y)| (0..3).map(move |c| (x[c] - y[c]).abs())),
+            ) * MAT.E
+        };
+        // The plain Eq. 4.20 solve softens by O(alpha_sd): 5.2e-6 measured
+        // between 1e-5 and 1e-10, about 5e-8 between 1e-7 and 1e-10.
+        let raw_5 = diff(&strains[0].0, &strains[2].0);
+        let raw_7 = diff(&strains[1].0, &strains[2].0);
+        println!("{nx}x{ny}: raw 1e-5 vs 1e-10: {raw_5:.2e}, 1e-7 vs 1e-10: {raw_7:.2e}");
+        assert!(raw_5 < 1e-5, "{nx}x{ny}: raw 1e-5 vs 1e-10: {raw_5:e}");
+        assert!(raw_7 < 1e-6, "{nx}x{ny}: raw 1e-7 vs 1e-10: {raw_7:e}");
+        // With the fixed point the alphas agree to round-off.
+        for k in 0..2 {
+            let d = diff(&strains[k].1, &strains[2].1);
+            println!("{nx}x{ny}: fixed point, alpha {k} vs 1e-10: {d:.2e}");
+            // Reaches 3.4e-14.
+            assert!(
+                d < 2e-12,
+                "{nx}x{ny}: fixed point, alpha {k} vs 1e-10: {d:e}"
+            );
+        }
+        // Uniaxial stress 1: exx = 1/E everywhere, up to the raw solve's
+        // softening (5.3e-6).
+        let e = worst(
+            strains
+                .iter()
+                .flat_map(|s| s.0.iter().map(|x| (x[0] - 1.0 / MAT.E).abs())),
+        ) * MAT.E;
+        println!("{nx}x{ny}: max |exx E - 1| = {e:.2e}");
+        assert!(e < 1e-4, "{nx}x{ny}: exx off by {e:e} / E");
+    }
+}
+
+#[test]
+fn alpha_sd_independence() {
+    // The block is suspended vertically: held only by the contact.
+    let text = block_scene(11, 0.2, "mu = 0.3", "solver = \"lemke\"");
+    let a = simulate_text(&text, Some(1e-5));
+    let b = simulate_text(&text, Some(1e-8));
+    let c = simulate_text(&text, Some(1e-10));
+    let rel = |x: &Results, y: &Results| {
+        worst(x.pairs[0][0].iter().zip(&y.pairs[0][0]).map(|(p, q)| {
+            (p.pressure - q.pressure)
+                .abs()
+                .max((p.shear - q.shear).abs())
+        }))
+    };
+    let (ab, ac) = (rel(&a, &b), rel(&a, &c));
+    println!("alpha_sd 1e-5 vs 1e-8: {ab:.2e}; 1e-5 vs 1e-10: {ac:.2e} (tractions ~1)");
+    assert!(a.summary.effects.suspended_regularisation);
+    // Reach 2.5e-14 and 2.6e-14.
+    assert!(ab < 1e-12, "1e-5 vs 1e-8 changed tractions by {ab}");
+    assert!(ac < 1e-12, "1e-5 vs 1e-10 changed tractions by {ac}");
+    for r in [&a, &b, &c] {
+        assert!(r.summary.steps.iter().all(|s| s.sd_converged));
+    }
+}
+
+#[test]
+fn alpha_sd_fixed_point_that_stops_early_is_an_error() {
+    // The suspended block needs more than one pass at alpha_sd = 1e-5:
+    // capped at one, the run must fail instead of returning the first pass.
+    let text = block_scene(11, 0.2, "mu = 0.3", "solver = \"lemke\"");
+    let ok = try_simulate(&text, Some(1e-5), 8).unwrap();
+    assert!(ok.summary.steps[0].sd_passes > 1);
+    let e = try_simulate(&text, Some(1e-5), 1)
+        .expect_err("an unconverged fixed point must fail")
+        .to_string();
+    assert!(e.contains("alpha_sd fixed point did not converge"), "{e}");
+}
+
+#[test]
+fn a_suspended_body_with_no_pairs_is_an_error() {
+    // Only ux = 0 on the left edge, a rigid body but no interface: the
+    // y translation is free and nothing holds it. This used to exit Ok with
+    // an equilibrium residual of 0.418.
+    let text = RIGID_BASE.replace("[[body.bc]]\nedge = \"bottom\"\nuy = 0.0\n", "");
+    assert_ne!(text, RIGID_BASE);
+    let e = try_simulate(&text, None, MAX_SD_PASSES)
+        .expect_err("a suspended body held by nothing must fail")
+        .to_string();
+    assert!(e.contains("body[0] 'block'"), "{e}");
+    assert!(e.contains("translation y"), "{e}");
+    assert!(!e.contains("rotation"), "{e}");
+}
+
+#[test]
+fn pairs_that_do_not_hold_a_suspended_body_name_it() {
+    // No support at all and a frictionless interface: the pairs hold y and
+    // the rotation but not the x translation. The error names the body.
+    let text = RIGID_BASE
+        .replace("[[body.bc]]\nedge = \"bottom\"\nuy = 0.0\n", "")
+        .replace("[[body.bc]]\nedge = \"left\"\nux = 0.0\n", "")
+        + RIGID_IFACE;
+    let e = try_simulate(&text, None, MAX_SD_PASSES)
+        .expect_err("nothing holds the x translation")
+        .to_string();
+    assert!(e.contains("body[0] 'block'"), "{e}");
+    assert!(e.contains("translation x"), "{e}");
+}
