@@ -1,5 +1,5 @@
 //! Suspended bodies (Eq. 4.20): bodies whose supports leave rigid-body
-//! modes free are regularised by `alpha_sd E A_j`, and the shipped fixed
+//! modes free are regularised by `alpha_sd E A_j / A`, and the shipped fixed
 //! point (`simulation::suspension::spring_fixed_point`) removes the
 //! `O(alpha_sd)` softening, so results do not depend on `alpha_sd`. A body
 //! that nothing holds is an error naming it.
@@ -67,8 +67,8 @@ fn suspended_body_with_alpha_sd() {
                     .flat_map(|(x, y)| (0..3).map(move |c| (x[c] - y[c]).abs())),
             ) * MAT.E
         };
-        // The plain Eq. 4.20 solve softens by O(alpha_sd): 5.2e-6 measured
-        // between 1e-5 and 1e-10, about 5e-8 between 1e-7 and 1e-10.
+        // The plain Eq. 4.20 solve softens by O(alpha_sd): 2.6e-6 measured
+        // between 1e-5 and 1e-10, 2.6e-8 between 1e-7 and 1e-10.
         let raw_5 = diff(&strains[0].0, &strains[2].0);
         let raw_7 = diff(&strains[1].0, &strains[2].0);
         println!("{nx}x{ny}: raw 1e-5 vs 1e-10: {raw_5:.2e}, 1e-7 vs 1e-10: {raw_7:.2e}");

@@ -1,7 +1,8 @@
 //! Suspended bodies: supports that leave rigid-body modes `R` free.
 //!
-//! Such a body gets the Eq. 4.20 regularisation `alpha_sd E A_j` on node
-//! `j`'s diagonal (the nodal shape functions are Kronecker deltas, so
+//! Such a body gets the Eq. 4.20 regularisation `alpha_sd E A_j / A` on
+//! node `j`'s diagonal (`A` the body's area, so that the term is a
+//! stiffness in every unit system) (the nodal shape functions are Kronecker deltas, so
 //! `N_j^T N_j` at node `j` is the identity on its two unknowns), which makes
 //! `K_sd` factorisable. The free modes are then removed exactly
 //! (`ContactModel::with_rigid_modes`): the body's flexibility only ever sees
@@ -105,12 +106,22 @@ impl FactorisedBodies {
             let R = free_rigid_modes(&b.model.nodes, &b.fixed);
             let mut projection = None;
             if R.ncols() > 0 {
-                for (j, c) in b.model.cells.cells.iter().enumerate() {
-                    let v = alpha_sd * b.model.material.E * c.area;
+                // Eq. 4.20's `A_j` as a fraction of the body's area: the
+                // paper's `alpha_sd E A_j` is a stiffness only for bodies of
+                // size near 1 (2-D stiffness entries scale with `E`, areas
+                // with length^2), so in millimetres it was 1e6 times stiffer
+                // and the fixed point did not converge. As a fraction, the
+                // springs add up to `alpha_sd E` in every unit system and
+                // for every node count, and the fixed point converges at
+                // the rate alpha_sd.
+                let cells = &b.model.cells.cells;
+                let body_area: f64 = cells.iter().map(|c| c.area).sum();
+                let areas: Vec<f64> = cells.iter().map(|c| c.area / body_area).collect();
+                for (j, a) in areas.iter().enumerate() {
+                    let v = alpha_sd * b.model.material.E * a;
                     diag[2 * j] = v;
                     diag[2 * j + 1] = v;
                 }
-                let areas: Vec<f64> = b.model.cells.cells.iter().map(|c| c.area).collect();
                 k.add_suspension(alpha_sd, b.model.material.E, &areas);
                 let D = DVector::from_column_slice(&diag);
                 let DR = DMatrix::from_fn(R.nrows(), R.ncols(), |i, j| D[i] * R[(i, j)]);
