@@ -52,7 +52,7 @@ fn normal_adhesion_debonds_for_good() {
         ("bonded", -0.125, 0.0),  // tension 0.125 < a_n: held
         ("debonded", 0.0, 0.02),  // tension 0.5 > a_n: lets go
         ("debonded", 0.0, 0.005), // back to 0.125: stays open
-        ("slip", 0.25, 0.0),      // pushed shut: plain contact
+        ("closed", 0.25, 0.0),    // pushed shut: plain contact
     ];
     for (k, (state, p, g)) in expect.iter().enumerate() {
         for rec in &r.pairs[k][0] {

@@ -39,7 +39,7 @@ fn check_frictionless(n: usize, alpha_ir: f64) {
     );
     assert!(ep <= 5e-12, "pressure error {ep}");
     assert!(es <= 4e-14, "slip error {es}");
-    assert!(recs.iter().all(|p| p.state == PairState::Slip));
+    assert!(recs.iter().all(|p| p.state == PairState::Closed));
 }
 
 #[test]

@@ -123,7 +123,7 @@ fn check_law(out: &Path, mu: f64, what: &str) -> Vec<Pair> {
                     );
                     assert!(p.gap.abs() <= g_tol, "supported pair not closed: {at}");
                 }
-                "stick" | "slip" => {
+                "stick" | "slip" | "closed" => {
                     assert!(p.gap.abs() <= g_tol, "closed across a gap: {at}");
                     assert!(
                         p.shear.abs() <= mu * p.pressure + t_tol,

@@ -15,7 +15,7 @@ use lcp::LcpSolver;
 use crate::contact::condense::{
     self, CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput,
 };
-use crate::contact::law::{classify, PairForm, PairState, STATE_REL_TOL};
+use crate::contact::law::{classify, PairForm, PairState, DROPPED_SLIP_RTOL, STATE_REL_TOL};
 use crate::contact::model::ContactModel;
 use crate::contact::pairs::dot_sparse;
 use crate::contact::report::{CrossCheck, LcpReport, PairResult, StepReport};
@@ -67,8 +67,10 @@ impl ContactDriver {
                 slip: 0.0,
                 state: if p.gap0 > 0.0 {
                     PairState::Open
-                } else {
+                } else if p.law.has_tangential() {
                     PairState::Slip
+                } else {
+                    PairState::Closed
                 },
                 debonded: false,
             })
@@ -333,7 +335,7 @@ impl ContactDriver {
             // stuck or slipping by its slip, not by a bound it never meets.
             let dropped = layout.forms[p] == PairForm::NormalOnly && law.has_tangential();
             if dropped && matches!(r.state, PairState::Stick | PairState::Slip) {
-                r.state = if r.slip_increment.abs() > STATE_REL_TOL * d_scale {
+                r.state = if r.slip_increment.abs() > DROPPED_SLIP_RTOL * d_scale {
                     PairState::Slip
                 } else {
                     PairState::Stick

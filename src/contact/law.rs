@@ -184,9 +184,11 @@ pub enum PairState {
     Bonded,
     /// Closed, shear strictly inside the bound, no slip.
     Stick,
-    /// Closed, shear on the bound (always so for a frictionless pair, whose
-    /// bound is zero): the pair may slip.
+    /// Closed, shear on the bound: the pair may slip.
     Slip,
+    /// Closed, on an interface without tangential rows (`mu = 0`,
+    /// `a_s = 0`): it carries no shear and has no stick or slip.
+    Closed,
     /// Closed, with the slave node's normal motion prescribed by the
     /// supports against a master that cannot move: the support carries the
     /// contact reaction, the pair carries no traction (docs/contact.md,
@@ -203,6 +205,7 @@ impl PairState {
             PairState::Bonded => "bonded",
             PairState::Stick => "stick",
             PairState::Slip => "slip",
+            PairState::Closed => "closed",
             PairState::Supported => "supported",
         }
     }
@@ -219,6 +222,14 @@ impl PairState {
 /// `lcp::SOLVED_TOLERANCE = 1e-12` relative to `q`; this leaves room for
 /// conditioning.
 pub const STATE_REL_TOL: f64 = 1e-8;
+
+/// Relative tolerance for the slip of a pair whose tangential row was
+/// dropped (the supports fix its slave node's slip, e.g. on a symmetry
+/// line): that slip is not an LCP unknown but the RPIM interpolation of the
+/// neighbours' motion at the tributary points, whose residue (1.6e-9 of
+/// the displacement scale on the quarter Hertz symmetry line) is
+/// interpolation error, not motion.
+pub const DROPPED_SLIP_RTOL: f64 = 1e-6;
 
 /// Classifies a pair from its total traction and its gaps.
 ///
@@ -247,6 +258,9 @@ pub fn classify(
     }
     if tau_n < -t_tol {
         return PairState::Bonded;
+    }
+    if !law.has_tangential() {
+        return PairState::Closed;
     }
     let limit = law.shear_limit(tau_n, debonded);
     if tau_s.abs() < limit - t_tol {
@@ -358,8 +372,8 @@ mod tests {
                 1.0,
                 0.0,
                 0.0,
-                PairState::Slip,
-            ), // zero bound
+                PairState::Closed,
+            ), // no tangential rows: closed, not slip
         ];
         for (law, deb, tn, ts, g, want) in cases {
             assert_eq!(

@@ -102,7 +102,7 @@ fn frictionless_compression_unequal_lengths() {
         assert!(r
             .pairs
             .iter()
-            .all(|p| p.state == PairState::Slip && p.gap == 0.0));
+            .all(|p| p.state == PairState::Closed && p.gap == 0.0));
         assert!(r.lcp.as_ref().unwrap().symmetric);
     }
 }
@@ -133,7 +133,7 @@ fn mixed_open_and_closed() {
         assert!(close(r.u_increment[1], u1, 1e-12) && close(r.u_increment[2], u2, 1e-12));
         // Reaction: -10 U1 - tau0 = -1.
         assert!(close(r.pairs[0].pressure, 1.0 - 10.0 * u1, 1e-12));
-        assert_eq!(r.pairs[0].state, PairState::Slip);
+        assert_eq!(r.pairs[0].state, PairState::Closed);
         assert_eq!(r.pairs[1].state, PairState::Open);
         assert!(close(r.pairs[1].gap, u2, 1e-12));
     }
@@ -249,7 +249,7 @@ fn normal_adhesion_holds_then_debonds_for_good() {
             (0.3, -0.3, 0.0, PairState::Bonded, false), // small tension: held
             (0.4, 0.0, 0.14, PairState::Debonded, true), // 0.7 > a_n: lets go
             (-0.4, 0.0, 0.06, PairState::Debonded, true), // back to 0.3: stays open
-            (-1.3, 1.0, 0.0, PairState::Slip, true),    // pushed shut: contact
+            (-1.3, 1.0, 0.0, PairState::Closed, true),  // pushed shut: contact
             (1.3, 0.0, 0.06, PairState::Debonded, true), // 0.3 again: no adhesion
         ];
         for (k, (fy, pressure, gap, state, deb)) in steps.into_iter().enumerate() {
@@ -648,7 +648,7 @@ fn a_pair_open_from_the_start_is_open_not_debonded() {
         let steps = [
             (0.25, 0.0, 0.15, PairState::Open, false), // pulled further open
             (0.0, 0.0, 0.15, PairState::Open, false),  // nothing: still open
-            (-1.75, 1.0, 0.0, PairState::Slip, false), // pushed shut
+            (-1.75, 1.0, 0.0, PairState::Closed, false), // pushed shut
             (1.3, -0.3, 0.0, PairState::Bonded, false), // small pull: held by a_n
             (0.5, 0.0, 0.16, PairState::Debonded, true), // 0.8 > a_n: lets go
         ];
