@@ -142,3 +142,25 @@ fn hertz_solvers_agree_and_rows_are_pairs() {
         }
     }
 }
+
+#[test]
+fn the_symmetry_line_pair_of_a_frictional_cylinder_sticks() {
+    // Its tangential row is dropped (u_x fixed on the symmetry line), so it
+    // carries no shear; its slip is the interpolation residue of the
+    // neighbours' motion (2.0e-9 on the bundled mesh), which must not read
+    // as slip. (On a 16 x 33 mesh the tributary mean slips by 1.3e-5: a
+    // real artefact of the tributary average, not decided here.)
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hertz.toml"))
+        .unwrap()
+        .replace("max_gap = 0.1", "max_gap = 0.1\nmu = 0.3");
+    let scene = lcrpim::scene::parse_scene(&text, Path::new("<hertz mu>")).unwrap();
+    let r = solve_contact_scene(&scene, Path::new(".")).unwrap();
+    let first = &r.pairs[0][0][0];
+    println!(
+        "symmetry-line pair: slip {:e}, state {:?}",
+        first.slip, first.state
+    );
+    assert_eq!(r.summary.interfaces[0].tangential_dropped, 1);
+    assert_eq!(first.shear, 0.0);
+    assert_eq!(first.state, lcrpim::contact::PairState::Stick);
+}
