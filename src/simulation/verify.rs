@@ -280,3 +280,114 @@ pub fn check_balance(
         .moment_balance
         .record(m.abs() / scales.moment[index], at);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::law::InterfaceLaw;
+    use crate::contact::PairRows;
+
+    /// A pair of a rigid foundation and a body whose slave node moves with
+    /// unknown 0 along the normal, initially `gap0` apart.
+    fn pair(gap0: f64) -> ContactPair {
+        ContactPair {
+            slave_node: 0,
+            slave_is_body2: true,
+            x: [0.0, 0.0],
+            normal: [0.0, 1.0],
+            rows: PairRows {
+                law: InterfaceLaw::frictionless(),
+                length: 1.0,
+                gap0,
+                normal: vec![(0, 1.0)],
+                tangential: vec![(1, -1.0)],
+                tangential_fixed: false,
+            },
+        }
+    }
+
+    fn result(pressure: f64, gap: f64, state: PairState) -> PairResult {
+        PairResult {
+            pressure,
+            shear: 0.0,
+            gap,
+            slip_increment: 0.0,
+            slip: 0.0,
+            state,
+            debonded: false,
+        }
+    }
+
+    fn failures(p: ContactPair, r: PairResult, u0: f64) -> Vec<String> {
+        let mut checks = StepChecks::default();
+        let pairs = [p];
+        let results = [r];
+        let view = InterfacePairs {
+            name: "base",
+            pairs: &pairs,
+            results: &results,
+            rigid_shift: &[],
+            supported: vec![false],
+        };
+        let u = DVector::from_vec(vec![u0, 0.0]);
+        check_pairs(
+            &mut checks,
+            &[view],
+            &u,
+            (1.0, 1.0),
+            &mut CheckScales::new(1),
+        );
+        checks.failures()
+    }
+
+    #[test]
+    fn a_consistent_pair_passes() {
+        // Closed: gap0 0.1 closed by u = -0.1, pressure 1.
+        assert!(failures(pair(0.1), result(1.0, 0.0, PairState::Closed), -0.1).is_empty());
+        // Open: gap 0.1 left, no traction.
+        assert!(failures(pair(0.1), result(0.0, 0.1, PairState::Open), 0.0).is_empty());
+    }
+
+    #[test]
+    fn each_violation_of_the_law_is_named() {
+        let cases = [
+            // Tension without adhesion, labelled bonded.
+            (
+                result(-1.0, 0.0, PairState::Bonded),
+                -0.1,
+                vec![
+                    "tension beyond the adhesion",
+                    "bonded pair without adhesion",
+                ],
+            ),
+            // Closed across a gap of 0.1 the displacements leave open.
+            (
+                result(1.0, 0.0, PairState::Closed),
+                0.0,
+                vec!["gap of a closed pair", "gap from the displacements"],
+            ),
+            // Open and carrying a pressure.
+            (
+                result(1.0, 0.1, PairState::Open),
+                0.0,
+                vec!["traction on an open pair"],
+            ),
+            // Penetrating.
+            (
+                result(1.0, 0.0, PairState::Closed),
+                -0.2,
+                vec!["penetration"],
+            ),
+        ];
+        for (r, u0, expected) in cases {
+            let f = failures(pair(0.1), r, u0);
+            for e in expected {
+                assert!(
+                    f.iter()
+                        .any(|m| m.starts_with(e) && m.contains("interface 'base' pair 0")),
+                    "{e} not in {f:?}"
+                );
+            }
+        }
+    }
+}
