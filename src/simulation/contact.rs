@@ -13,7 +13,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::contact::law::{PairState, STATE_REL_TOL};
 use crate::contact::pairs::{supported_gap, ContactPair};
 use crate::contact::record::PairRecord;
-use crate::contact::{ContactModel, Flexibility, PairResult, StepLoad, StepReport};
+use crate::contact::{ContactDriver, ContactModel, Flexibility, PairResult, StepLoad, StepReport};
 use crate::error::Error;
 use crate::scene::contact::RigidMove;
 use crate::scene::{interface_law, load_steps, BuiltBody, Scene};
@@ -86,38 +86,14 @@ pub fn solve_steps(
             .filter(|(g, _)| !pair_map.is_supported(*g))
             .map(|(_, r)| *r)
             .collect();
-        let start = driver.snapshot();
-        // Whether any pass's LCP answer was accepted by `accept_residual`.
-        let mut accepted_any = false;
-        let fixed_point = spring_fixed_point(
-            bodies.any_suspended(),
+        let (report, passes, accepted_any) = solve_step(
+            &mut driver,
+            (&built, &bodies),
+            (solver.as_ref(), cross),
+            (k + 1, df, model_gap),
             options.max_sd_passes,
-            SD_RTOL,
-            bodies.ndof,
-            |extra| {
-                driver.restore(start.clone());
-                let load = step_load(&built, &bodies, df, extra, model_gap.clone());
-                let r = driver
-                    .step(&load, solver.as_ref(), cross)
-                    .map_err(|source| Error::Step {
-                        step: k + 1,
-                        source,
-                    })?;
-                accepted_any |= r.lcp.as_ref().is_some_and(|l| l.accepted_by_residual);
-                let u = r.u_increment.clone();
-                Ok((r, u))
-            },
-            |u| bodies.spring_forces(u),
+            alpha,
         )?;
-        if !fixed_point.converged {
-            return Err(Error::numerical(format!(
-                "step {}: the alpha_sd fixed point did not converge to {SD_RTOL:e} in \
-                 {} passes (alpha_sd = {alpha:e}; a smaller alpha_sd converges faster)",
-                k + 1,
-                options.max_sd_passes
-            )));
-        }
-        let report = fixed_point.value;
         if let Some(l) = &report.lcp {
             lcp_seconds += l.seconds;
         }
@@ -163,8 +139,8 @@ pub fn solve_steps(
                 l.accepted_by_residual |= accepted_any;
                 l
             }),
-            sd_passes: fixed_point.passes,
-            sd_converged: fixed_point.converged,
+            sd_passes: passes,
+            sd_converged: true,
             normal_force: totals.normal,
             tangential_force: totals.tangential,
             states: totals.states,
@@ -197,6 +173,45 @@ pub fn solve_steps(
         stepped: true,
         bodies: built,
     })
+}
+
+/// One load step: the driver's step inside the alpha_sd fixed point.
+/// Returns the report, the passes, and whether any pass's LCP answer was
+/// accepted by `accept_residual`.
+fn solve_step(
+    driver: &mut ContactDriver,
+    (built, bodies): (&[BuiltBody], &FactorisedBodies),
+    (solver, cross): (&dyn lcp::LcpSolver, Option<&dyn lcp::LcpSolver>),
+    (step, df, model_gap): (usize, f64, Vec<[f64; 2]>),
+    max_sd_passes: usize,
+    alpha: f64,
+) -> Result<(StepReport, usize, bool), Error> {
+    let start = driver.snapshot();
+    let mut accepted_any = false;
+    let fixed_point = spring_fixed_point(
+        bodies.any_suspended(),
+        max_sd_passes,
+        SD_RTOL,
+        bodies.ndof,
+        |extra| {
+            driver.restore(start.clone());
+            let load = step_load(built, bodies, df, extra, model_gap.clone());
+            let r = driver
+                .step(&load, solver, cross)
+                .map_err(|source| Error::Step { step, source })?;
+            accepted_any |= r.lcp.as_ref().is_some_and(|l| l.accepted_by_residual);
+            let u = r.u_increment.clone();
+            Ok((r, u))
+        },
+        |u| bodies.spring_forces(u),
+    )?;
+    if !fixed_point.converged {
+        return Err(Error::numerical(format!(
+            "step {step}: the alpha_sd fixed point did not converge to {SD_RTOL:e} in \
+             {max_sd_passes} passes (alpha_sd = {alpha:e}; a smaller alpha_sd converges faster)"
+        )));
+    }
+    Ok((fixed_point.value, fixed_point.passes, accepted_any))
 }
 
 /// Which effects the run had to model.
