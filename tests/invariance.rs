@@ -18,16 +18,8 @@ const INVARIANCE_RTOL: f64 = 1e-10;
 
 /// A block `width x height` at `origin` with `nx x ny` nodes, clamped
 /// bottom, pressure on top and (if `right`) a uniform traction on the
-/// right edge. Lengths are in units of `scale`; pressures stay.
-#[allow(clippy::too_many_arguments)]
-fn block(
-    origin: [f64; 2],
-    width: f64,
-    height: f64,
-    nx: usize,
-    ny: usize,
-    right: bool,
-) -> String {
+/// right edge.
+fn block(origin: [f64; 2], width: f64, height: f64, nx: usize, ny: usize, right: bool) -> String {
     let right = if right {
         "[[body.load]]\nedge = \"right\"\ntraction = [0.3, 0.5]\n"
     } else {

@@ -121,7 +121,12 @@ pub struct Domain {
 
 /// Euclidean distance.
 pub fn dist(a: Point, b: Point) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+    dist2(a, b).sqrt()
+}
+
+/// Squared Euclidean distance.
+pub fn dist2(a: Point, b: Point) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
 
 /// Signed area of a closed polygon (positive if CCW).

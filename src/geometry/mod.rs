@@ -4,6 +4,8 @@ pub mod edge;
 pub mod nodes;
 pub mod voronoi;
 
-pub use domain::{dist, Domain, Loop, Point, PointKind, Segment, HOLE_EDGE, RECTANGLE_EDGES};
+pub use domain::{
+    dist, dist2, Domain, Loop, Point, PointKind, Segment, HOLE_EDGE, RECTANGLE_EDGES,
+};
 pub use nodes::{BoundaryMap, NodeSet};
 pub use voronoi::{Cell, CellEdge, Cells};

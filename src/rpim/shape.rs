@@ -24,7 +24,7 @@
 //! have the Kronecker delta property.
 
 use super::basis::{mq, mq_dr2};
-use super::support::NodeIndex;
+use super::support::{within, NodeIndex};
 use crate::error::Error;
 use crate::geometry::PointKind;
 use crate::geometry::{BoundaryMap, Domain, Point, Segment};
@@ -280,16 +280,22 @@ impl ShapeFunctions {
         let dc = self.index.d_c(x);
         let radius = p.alpha_s * dc;
         let tau = t * len;
-        // Nodes within the radius along the segment, at least the 2 nearest.
+        // Nodes within the radius along the segment (ties included), at
+        // least the 2 nearest and those tied with the second.
+        let d2 = |ti: f64| (ti * len - tau).powi(2);
         let mut chosen: Vec<(f64, u32)> = list
             .iter()
-            .filter(|(ti, _)| (ti * len - tau).abs() <= radius)
+            .filter(|(ti, _)| within(d2(*ti), radius * radius))
             .copied()
             .collect();
         if chosen.len() < 2 {
             let mut all = list.clone();
-            all.sort_by(|a, b| (a.0 * len - tau).abs().total_cmp(&(b.0 * len - tau).abs()));
-            chosen = all[..2].to_vec();
+            all.sort_by(|a, b| d2(a.0).total_cmp(&d2(b.0)));
+            let second = d2(all[1].0);
+            chosen = all
+                .into_iter()
+                .filter(|a| within(d2(a.0), second))
+                .collect();
         }
         let n = chosen.len();
         let s = dc;

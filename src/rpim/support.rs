@@ -9,6 +9,13 @@
 //! (e.g. 41 x 5 nodes on a 2 x 1 rectangle) `d_c` follows the short spacing
 //! and that radius can hold a single row of nodes; such a support is grown by
 //! next-nearest nodes until it spans the plane ([`spans_plane`]).
+//!
+//! On regular grids these choices tie exactly: a point is often equidistant
+//! from several nodes, and nodes lie exactly on the support radius. Every
+//! choice is therefore made with the relative tolerance [`TIE_RTOL`] on
+//! squared distances and includes or weighs tied nodes alike, so that
+//! round-off (a translation, a change of units, a 1e-13 perturbation) does
+//! not decide it and a symmetric layout keeps symmetric supports.
 
 use crate::geometry::Point;
 use rstar::primitives::GeomWithData;
@@ -25,9 +32,16 @@ pub const MIN_SUPPORT: usize = 6;
 /// radius) below which support nodes count as collinear: their `P_M` is
 /// then rank deficient (up to round-off) and the moment matrix singular.
 pub const COLLINEAR_RTOL: f64 = 1e-3;
-/// Relative difference in squared distance under which nodes tie when a
-/// support is grown to span the plane.
-pub const SUPPORT_TIE_RTOL: f64 = 1e-9;
+/// Relative difference in squared distance under which two nodes are
+/// equidistant from a point: far above round-off (1e-16 .. 1e-13), far
+/// below any real difference of distances in a node layout.
+pub const TIE_RTOL: f64 = 1e-9;
+
+/// Whether squared distance `d2` is within the squared radius `r2`, ties
+/// included.
+pub fn within(d2: f64, r2: f64) -> bool {
+    d2 <= r2 * (1.0 + TIE_RTOL)
+}
 
 /// Whether `pts` do not lie on one line: the smallest eigenvalue of their
 /// scatter matrix `sum (p - mean)(p - mean)^T` (the squared distances from
@@ -105,33 +119,76 @@ impl NodeIndex {
         }
     }
 
-    /// Local nodal spacing `d_c` at `x`.
+    /// Local nodal spacing `d_c` at `x`: the mean spacing of its
+    /// [`DC_NODES`] nearest nodes, where the nodes tied with the last of
+    /// them ([`Self::nearest_weighted`]) share its weight.
     pub fn d_c(&self, x: Point) -> f64 {
-        let mut s = 0.0;
-        let mut k = 0;
-        for e in self.tree.nearest_neighbor_iter(&x).take(DC_NODES) {
-            s += self.spacing[e.data as usize];
-            k += 1;
+        let (mut s, mut w) = (0.0, 0.0);
+        for (k, wk) in self.nearest_weighted(x, DC_NODES) {
+            s += wk * self.spacing[k as usize];
+            w += wk;
         }
-        s / k.max(1) as f64
+        if w > 0.0 {
+            s / w
+        } else {
+            1.0
+        }
     }
 
-    /// Nodes within `radius` of `x` (at least [`MIN_SUPPORT`] nearest),
-    /// grown by next-nearest nodes until they do not lie on one line (so
-    /// that `P_M` has rank 3, see [`spans_plane`]), sorted by index.
+    /// The `k` nearest nodes of `x` with weights summing to `k` (fewer if
+    /// there are fewer nodes): weight 1 for the nodes nearer than the
+    /// `k`-th distance, and the nodes tied with it (within [`TIE_RTOL`],
+    /// on either side) share what is left equally. So the result does not
+    /// depend on how round-off orders equidistant nodes.
+    pub fn nearest_weighted(&self, x: Point, k: usize) -> Vec<(u32, f64)> {
+        let mut list: Vec<(u32, f64)> = Vec::with_capacity(k + 4);
+        let mut kth: Option<f64> = None;
+        for e in self.tree.nearest_neighbor_iter(&x) {
+            let d2 = crate::geometry::dist2(x, *e.geom());
+            if let Some(r2) = kth {
+                if !within(d2, r2) {
+                    break;
+                }
+            }
+            list.push((e.data, d2));
+            if list.len() == k {
+                kth = Some(d2);
+            }
+        }
+        let Some(r2) = kth else {
+            return list.into_iter().map(|(i, _)| (i, 1.0)).collect();
+        };
+        let tied = |d2: f64| within(r2, d2);
+        let nearer = list.iter().filter(|a| !tied(a.1)).count();
+        let share = (k - nearer) as f64 / (list.len() - nearer) as f64;
+        list.into_iter()
+            .map(|(i, d2)| (i, if tied(d2) { share } else { 1.0 }))
+            .collect()
+    }
+
+    /// The `k` nearest nodes of `x` and every node tied with the `k`-th
+    /// (within [`TIE_RTOL`]).
+    fn nearest_with_ties(&self, x: Point, k: usize) -> Vec<u32> {
+        self.nearest_weighted(x, k)
+            .into_iter()
+            .map(|a| a.0)
+            .collect()
+    }
+
+    /// Nodes within `radius` of `x` (nodes on the radius up to
+    /// [`TIE_RTOL`] included; at least the [`MIN_SUPPORT`] nearest and the
+    /// nodes tied with the last of them), grown by next-nearest nodes until
+    /// they do not lie on one line (so that `P_M` has rank 3, see
+    /// [`spans_plane`]), sorted by index.
     pub fn support(&self, x: Point, radius: f64) -> Vec<u32> {
+        let r2 = radius * radius * (1.0 + TIE_RTOL);
         let mut v: Vec<u32> = self
             .tree
-            .locate_within_distance(x, radius * radius)
+            .locate_within_distance(x, r2)
             .map(|e| e.data)
             .collect();
         if v.len() < MIN_SUPPORT {
-            v = self
-                .tree
-                .nearest_neighbor_iter(&x)
-                .take(MIN_SUPPORT)
-                .map(|e| e.data)
-                .collect();
+            v = self.nearest_with_ties(x, MIN_SUPPORT);
         }
         let pts: Vec<Point> = v.iter().map(|&k| self.points[k as usize]).collect();
         if !spans_plane(&pts, radius) {
@@ -149,9 +206,9 @@ impl NodeIndex {
         let mut p = Vec::new();
         let mut reached: Option<f64> = None;
         for e in self.tree.nearest_neighbor_iter(&x) {
-            let d2 = crate::geometry::dist(x, *e.geom()).powi(2);
+            let d2 = crate::geometry::dist2(x, *e.geom());
             if let Some(r2) = reached {
-                if d2 > r2 * (1.0 + SUPPORT_TIE_RTOL) {
+                if !within(d2, r2) {
                     break;
                 }
             }
