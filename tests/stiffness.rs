@@ -159,16 +159,28 @@ fn free_rotation_is_an_error() {
         err.contains("free to rotate about [0.000000e0, 0.000000e0]"),
         "{err}"
     );
-    // Bypassing the rigid-mode check, the residual check catches it.
+    // Bypassing the rigid-mode check, the matrix is singular (one exact
+    // zero mode, the rotation): round-off decides whether the Cholesky
+    // meets a non-positive pivot or a tiny positive one, and then the
+    // residual check catches it. Either way it is an error.
     let mut f = m.zero_load();
     m.add_traction(&mut f, "right", &|_, _| [0.0, 1.0]).unwrap();
-    let fk = FactorizedStiffness::new(m.stiffness(), pin).unwrap();
-    let err = fk
-        .solve_checked(&f.f, &vec![0.0; m.ndof()])
-        .unwrap_err()
-        .to_string();
+    let err = match FactorizedStiffness::new(m.stiffness(), pin) {
+        Err(e) => {
+            let e = e.to_string();
+            assert!(e.contains("not positive definite"), "{e}");
+            e
+        }
+        Ok(fk) => {
+            let e = fk
+                .solve_checked(&f.f, &vec![0.0; m.ndof()])
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("residual"), "{e}");
+            e
+        }
+    };
     println!("{err}");
-    assert!(err.contains("residual"), "{err}");
 }
 
 #[test]
