@@ -103,6 +103,18 @@ fn errors_name_the_field() {
             "traction = [1.0, 0.0]\npressure = 1.0",
             "body[0].load[0]",
         ),
+        // names become file names: charset, length, the _step<k> suffix
+        ("name = \"b\"", "name = \"a b\"", "body[0].name"),
+        ("name = \"b\"", "name = \"a\\nb\"", "body[0].name"),
+        ("name = \"b\"", "name = \"a\\u0000\"", "body[0].name"),
+        ("name = \"b\"", "name = \"a,b\"", "body[0].name"),
+        ("name = \"b\"", "name = \"\"", "body[0].name"),
+        (
+            "name = \"b\"",
+            "name = \"ppppppppppppppppppppppppppppppppppppppppppppppppppppppppppppppppp\"",
+            "body[0].name",
+        ),
+        ("name = \"b\"", "name = \"a_step1\"", "_step<digits>"),
         // bad irregularity
         (
             "[[body.bc]]",

@@ -28,7 +28,8 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
         .collect();
     for (i, r) in scene.rigids.iter().enumerate() {
         let f = format!("rigid[{i}]");
-        if r.name.is_empty() || bodies.iter().any(|b| b.0 == r.name) {
+        check_name(&format!("{f}.name"), &r.name)?;
+        if bodies.iter().any(|b| b.0 == r.name) {
             return Err(Error::scene(
                 format!("{f}.name"),
                 "must be non-empty and unique",
@@ -83,15 +84,41 @@ fn at_least(field: &str, v: usize, min: usize) -> Result<(), Error> {
     }
 }
 
+/// Longest name of a body, rigid body or interface.
+pub const MAX_NAME_LEN: usize = 64;
+
+/// Names of bodies, rigid bodies and interfaces become file names
+/// (`<body>.vtk`, `<body>_step<k>.vtk`, `contact_<interface>_step<k>.csv`)
+/// and CSV fields: 1 to [`MAX_NAME_LEN`] characters from `A-Z a-z 0-9 _ -`,
+/// and not ending in `_step<digits>` (body `a_step1` would collide with
+/// step 1 of body `a`).
+fn check_name(field: &str, name: &str) -> Result<(), Error> {
+    let allowed = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    if name.is_empty() || name.len() > MAX_NAME_LEN || !name.chars().all(allowed) {
+        return Err(Error::scene(
+            field,
+            format!(
+                "{name:?}: a name has 1 to {MAX_NAME_LEN} characters from A-Z, a-z, 0-9, '_' \
+                 and '-' (it becomes a file name and a CSV field)"
+            ),
+        ));
+    }
+    let step_suffix = name
+        .rsplit_once("_step")
+        .is_some_and(|(_, k)| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()));
+    if step_suffix {
+        return Err(Error::scene(
+            field,
+            format!("{name:?}: a name must not end in _step<digits> (the per-step files of another body would have its file names)"),
+        ));
+    }
+    Ok(())
+}
+
 /// `[[body]]` number `i`; `earlier` are the bodies before it.
 fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Error> {
     let p = format!("body[{i}]");
-    if b.name.is_empty() || b.name.contains(['/', '\\', ',']) {
-        return Err(Error::scene(
-            format!("{p}.name"),
-            "must be non-empty without '/', '\\' or ','",
-        ));
-    }
+    check_name(&format!("{p}.name"), &b.name)?;
     if earlier.iter().any(|o| o.name == b.name) {
         return Err(Error::scene(
             format!("{p}.name"),
@@ -429,12 +456,7 @@ fn validate_interface(
     bodies: &[(&str, Vec<String>)],
 ) -> Result<(), Error> {
     let f = format!("interface[{i}]");
-    if it.name.is_empty() || it.name.contains(['/', '\\', ',']) {
-        return Err(Error::scene(
-            format!("{f}.name"),
-            "must be non-empty without '/', '\\', ','",
-        ));
-    }
+    check_name(&format!("{f}.name"), &it.name)?;
     if earlier.iter().any(|o| o.name == it.name) {
         return Err(Error::scene(
             format!("{f}.name"),
