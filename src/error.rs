@@ -31,6 +31,14 @@ pub enum Error {
         /// Underlying error.
         source: std::io::Error,
     },
+    /// The output directory cannot be used.
+    #[error("output directory {path}: {message}")]
+    Output {
+        /// The directory given.
+        path: PathBuf,
+        /// Why, and what to do.
+        message: String,
+    },
     /// Invalid geometry (domain, nodes or cells).
     #[error("geometry: {0}")]
     Geometry(String),

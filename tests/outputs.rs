@@ -13,8 +13,8 @@ use lcrpim::simulation::run_scene;
 fn run_writes_the_contact_outputs() {
     let dir = fresh_dir("contact-outputs");
     let scene = scene_path("block-frictionless");
-    // Per-step files of an earlier run with more steps must not survive;
-    // other files are left alone.
+    // The files of an earlier run with more steps (its manifest lists
+    // them) must not survive; other files are left alone.
     for f in [
         "contact_base_step7.csv",
         "nodes_step7.csv",
@@ -23,6 +23,11 @@ fn run_writes_the_contact_outputs() {
     ] {
         std::fs::write(dir.join(f), "stale").unwrap();
     }
+    std::fs::write(
+        dir.join(lcrpim::simulation::write::MANIFEST),
+        r#"["contact_base_step7.csv", "nodes_step7.csv", "block_step7.vtk", "../escape"]"#,
+    )
+    .unwrap();
     let s = run_scene(&scene, &dir).unwrap();
     for f in [
         "contact_base_step1.csv",
@@ -125,4 +130,70 @@ fn vtk_point_data_on_every_point() {
             assert_eq!(lines.iter().filter(|l| l.starts_with(&h)).count(), 2);
         }
     }
+}
+
+/// The files directly in `dir`, sorted.
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_run_owns_its_directory_through_its_manifest() {
+    let dir = fresh_path("manifest");
+    // A contact run, then an elastic one into the same directory: nothing
+    // of the contact run is left but what the elastic run wrote again.
+    run_scene(&scene_path("block-frictionless"), &dir).unwrap();
+    assert!(dir.join("contact_base_step1.csv").exists());
+    run_scene(&scene_path("cantilever"), &dir).unwrap();
+    assert_eq!(
+        listing(&dir),
+        [
+            lcrpim::simulation::write::MANIFEST,
+            "beam.vtk",
+            "nodes.csv",
+            "summary.json"
+        ]
+    );
+    // The same scene with the body renamed and VTK off: the old VTK goes.
+    let text = std::fs::read_to_string(scene_path("cantilever"))
+        .unwrap()
+        .replace("name = \"beam\"", "name = \"girder\"")
+        + "\n[output]\nvtk = false\n";
+    let renamed = dir.with_extension("toml");
+    std::fs::write(&renamed, text).unwrap();
+    run_scene(&renamed, &dir).unwrap();
+    assert_eq!(
+        listing(&dir),
+        [
+            lcrpim::simulation::write::MANIFEST,
+            "nodes.csv",
+            "summary.json"
+        ]
+    );
+    let _ = std::fs::remove_file(&renamed);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_directory_of_other_files_is_refused_unless_forced() {
+    let dir = fresh_dir("foreign");
+    std::fs::write(dir.join("thesis.tex"), "mine").unwrap();
+    let e = run_scene(&scene_path("cantilever"), &dir).unwrap_err();
+    assert!(matches!(e, lcrpim::Error::Output { .. }), "{e}");
+    assert!(e.to_string().contains("--force"), "{e}");
+    assert_eq!(listing(&dir), ["thesis.tex"], "nothing written");
+    let force = lcrpim::simulation::RunOptions { force: true };
+    lcrpim::simulation::run_scene_with(&scene_path("cantilever"), &dir, &force).unwrap();
+    assert!(dir.join("thesis.tex").exists() && dir.join("beam.vtk").exists());
+    // A file as the output directory is refused, whatever the force.
+    let file = dir.join("thesis.tex");
+    let e =
+        lcrpim::simulation::run_scene_with(&scene_path("cantilever"), &file, &force).unwrap_err();
+    assert!(e.to_string().contains("is not a directory"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

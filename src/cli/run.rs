@@ -14,9 +14,13 @@ use lcrpim::Error;
 pub struct RunArgs {
     /// Scene file (TOML).
     scene: PathBuf,
-    /// Output directory.
+    /// Output directory: new, empty, or written by an earlier run (it
+    /// holds `.lcrpim-manifest.json`); the run replaces that run's files.
     #[arg(long, default_value = "out")]
     out: PathBuf,
+    /// Write into a directory that holds other files (they are kept).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Exit status of a failed run: 2 for input the user must fix, 1 for a
@@ -26,6 +30,7 @@ fn exit_code(e: &Error) -> u8 {
         Error::Scene { .. }
         | Error::Parse { .. }
         | Error::Io { .. }
+        | Error::Output { .. }
         | Error::Geometry(_)
         | Error::InvalidParameter { .. } => 2,
         Error::Numerical(_)
@@ -39,7 +44,8 @@ fn exit_code(e: &Error) -> u8 {
 
 /// Runs the scene, prints what was written.
 pub fn run(args: &RunArgs) -> ExitCode {
-    match lcrpim::simulation::run_scene(&args.scene, &args.out) {
+    let options = lcrpim::simulation::RunOptions { force: args.force };
+    match lcrpim::simulation::run_scene_with(&args.scene, &args.out, &options) {
         Ok(s) => {
             for b in &s.bodies {
                 println!(

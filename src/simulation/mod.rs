@@ -199,14 +199,32 @@ fn solve_elastic(
     })
 }
 
+/// How a run treats its output directory.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunOptions {
+    /// Write into a directory that holds files lcrpim did not write (see
+    /// [`write::check_output_dir`]).
+    pub force: bool,
+}
+
 /// Runs the scene at `path` and writes its outputs into `out_dir` (created
 /// if needed): `nodes.csv`, `<body>.vtk`, `summary.json`, and with load
 /// steps the per-step files (see [`write::write_results`]).
 pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
+    run_scene_with(path, out_dir, &RunOptions::default())
+}
+
+/// As [`run_scene`] with options.
+pub fn run_scene_with(
+    path: &Path,
+    out_dir: &Path,
+    options: &RunOptions,
+) -> Result<RunSummary, Error> {
     let t0 = Instant::now();
+    write::check_output_dir(out_dir, options.force)?;
     let scene = load_scene(path)?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let mut summary = run(&scene, base, out_dir)?;
+    let mut summary = run_with(&scene, base, out_dir, options)?;
     summary.seconds = t0.elapsed().as_secs_f64();
     Ok(summary)
 }
@@ -214,7 +232,18 @@ pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
 /// As [`run_scene`] for a scene already read (node files relative to
 /// `base`).
 pub fn run(scene: &Scene, base: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
+    run_with(scene, base, out_dir, &RunOptions::default())
+}
+
+/// As [`run`] with options.
+pub fn run_with(
+    scene: &Scene,
+    base: &Path,
+    out_dir: &Path,
+    options: &RunOptions,
+) -> Result<RunSummary, Error> {
     let t0 = Instant::now();
+    write::check_output_dir(out_dir, options.force)?;
     let mut results = simulate(scene, base)?;
     let files = write::write_results(scene, &mut results, out_dir)?;
     Ok(RunSummary {

@@ -1,11 +1,16 @@
 //! The one writer of results, for every scene.
 //!
-//! Nothing is written unless the solve succeeded. The files are first
-//! written into a staging directory inside `out_dir` (so on its file
-//! system); only when all are written are the per-step outputs of earlier
-//! runs removed from `out_dir` and the new files renamed into it (each
-//! rename atomic). A run that fails before that point leaves `out_dir` as
-//! it was, and the staging directory is removed.
+//! A run owns its output directory through a manifest, [`MANIFEST`], the
+//! list of the files it wrote. Before anything is solved,
+//! [`check_output_dir`] accepts a directory that does not exist, is empty,
+//! or holds a manifest, and refuses any other (a file, or a directory of
+//! files lcrpim did not write) unless forced. Nothing is written unless the
+//! solve and its checks succeeded. The files are first written into a
+//! staging directory inside `out_dir` (so on its file system); only when all
+//! are written are the files of the earlier run's manifest that this run
+//! does not write again removed, the new files renamed in (each rename
+//! atomic) and the new manifest written. A run that fails before that point
+//! leaves `out_dir` as it was, and the staging directory is removed.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -14,6 +19,51 @@ use crate::error::Error;
 use crate::output::{contact as contact_out, csv, vtk, write_atomic};
 use crate::scene::Scene;
 use crate::simulation::Results;
+
+/// The manifest of a run's output directory: a JSON list of the files the
+/// last run wrote there.
+pub const MANIFEST: &str = ".lcrpim-manifest.json";
+
+/// Checks, before a run, that it may write into `out_dir`: absent, empty,
+/// or written by an earlier run (it holds [`MANIFEST`]); with `force`, any
+/// directory. A path that is a file is always refused.
+pub fn check_output_dir(out_dir: &Path, force: bool) -> Result<(), Error> {
+    let refuse = |message: String| Error::Output {
+        path: out_dir.to_path_buf(),
+        message,
+    };
+    if !out_dir.exists() {
+        return Ok(());
+    }
+    if !out_dir.is_dir() {
+        return Err(refuse(
+            "is not a directory: --out names the directory the results go into".into(),
+        ));
+    }
+    if force || out_dir.join(MANIFEST).is_file() {
+        return Ok(());
+    }
+    let mut entries = std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    if entries.next().is_none() {
+        return Ok(());
+    }
+    Err(refuse(format!(
+        "holds files that lcrpim did not write (no {MANIFEST}): choose an empty or new \
+         directory, or pass --force to write into it anyway"
+    )))
+}
+
+/// The files the earlier run's manifest lists (none without one).
+fn earlier_files(out_dir: &Path) -> Vec<String> {
+    std::fs::read(out_dir.join(MANIFEST))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<Vec<String>>(&b).ok())
+        .unwrap_or_default()
+        .into_iter()
+        // Only plain names in the directory itself.
+        .filter(|n| !n.is_empty() && !n.contains(['/', '\\']) && n != ".." && n != ".")
+        .collect()
+}
 
 /// Writes `results` of `scene` into `out_dir`; returns the files written.
 pub fn write_results(
@@ -40,15 +90,13 @@ pub fn write_results(
     committed
 }
 
-/// Drops stale per-step outputs from `out_dir`, then moves the staged
-/// files in.
+/// Removes the earlier run's files that this run does not write again,
+/// moves the staged files in, then records them in the manifest.
 fn commit(out_dir: &Path, stage: &Path, names: &[String]) -> Result<Vec<PathBuf>, Error> {
-    let entries = std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    for entry in entries {
-        let entry = entry.map_err(|e| Error::io(out_dir, e))?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if is_step_output(&name) && !names.contains(&name) {
-            std::fs::remove_file(entry.path()).map_err(|e| Error::io(entry.path(), e))?;
+    for old in earlier_files(out_dir) {
+        let path = out_dir.join(&old);
+        if !names.contains(&old) && path.is_file() {
+            std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
         }
     }
     let mut files = Vec::new();
@@ -57,28 +105,10 @@ fn commit(out_dir: &Path, stage: &Path, names: &[String]) -> Result<Vec<PathBuf>
         std::fs::rename(stage.join(name), &to).map_err(|e| Error::io(&to, e))?;
         files.push(to);
     }
+    let manifest = serde_json::to_vec_pretty(names)
+        .map_err(|e| Error::numerical(format!("{MANIFEST}: {e}")))?;
+    write_atomic(&out_dir.join(MANIFEST), &manifest)?;
     Ok(files)
-}
-
-/// Whether `name` is a per-step output a run writes
-/// (`contact_*_step<k>.{csv,svg}`, `nodes_step<k>.csv`, `*_step<k>.vtk`):
-/// such files left by an earlier run with more steps or other interfaces
-/// are removed, so the directory holds one run's results only.
-fn is_step_output(name: &str) -> bool {
-    let Some((stem, ext)) = name.rsplit_once('.') else {
-        return false;
-    };
-    let Some((head, k)) = stem.rsplit_once("_step") else {
-        return false;
-    };
-    let numbered = !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit());
-    numbered
-        && match ext {
-            "csv" => head.starts_with("contact_") || head == "nodes",
-            "svg" => head.starts_with("contact_"),
-            "vtk" => true,
-            _ => false,
-        }
 }
 
 /// Writes every output of a solved run into `dir`; returns the file names.
