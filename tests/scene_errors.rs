@@ -186,6 +186,12 @@ fn contact_misuse_names_the_field() {
         // a misspelt edge (used to be "interface 'base'"),
         (RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"botom\""), "interface[0].edge2"),
         (RIGID_IFACE.replace("edge1 = \"top\"", "edge1 = \"hole\""), "interface[0].edge1"),
+        // a clockwise rigid polygon (used to be "geometry: loop 0: orientation
+        // must be CCW ..." without the field),
+        (
+            format!("{R2}outer = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]]\nouter_edges = [\"a\", \"b\", \"c\", \"d\"]\n"),
+            "rigid[1].outer",
+        ),
         // a NaN rigid origin (used to be "geometry: loop 0: non-finite vertex"),
         (format!("{R2}origin = [nan, 0.0]\nwidth = 1.0\nheight = 1.0\n"), "rigid[1].origin"),
         // a rectangle and a polygon at once (outer used to be ignored),

@@ -444,6 +444,17 @@ fn validate_rigid(f: &str, r: &RigidSpec) -> Result<(), Error> {
             ));
         }
     }
+    // The domain itself (orientation, self-intersection), named by field.
+    let field = if r.outer.is_some() { "outer" } else { "origin" };
+    super::build::rigid_domain(r).map_err(|e| {
+        let message = match e {
+            Error::Geometry(m) => {
+                m + " (list a polygon's vertices counter-clockwise, the body on their left)"
+            }
+            e => e.to_string(),
+        };
+        Error::scene(format!("{f}.{field}"), message)
+    })?;
     Ok(())
 }
 
