@@ -58,7 +58,7 @@ impl ContactModel {
     /// `F_perp = K_sd^-1 (I - D R (R^T D R)^-1 R^T)`, a flexibility that sees
     /// only loads balanced against `R` (`K_sd` the regularised stiffness of
     /// Eq. 4.20, `D` its regularising diagonal); the loads handed to
-    /// [`ContactDriver::step`] must be the unbalanced ones, and
+    /// [`ContactDriver::step`](crate::contact::ContactDriver::step) must be the unbalanced ones, and
     /// `free_response` their `F_perp` response.
     ///
     /// The modes are then removed exactly: with `S_perp = G F_perp G^T`,

@@ -6,7 +6,7 @@
 //! `i_overlay`. That crate snaps to an integer grid, so its output vertices
 //! are matched back to exact points: a circumcentre, a domain vertex, or the
 //! intersection of a Voronoi edge with a boundary segment, computed once from
-//! the exact inputs (the [`delaunay`] and [`clip`] stages). Every cell vertex and every edge midpoint is stored once
+//! the exact inputs (the `delaunay` and `clip` stages). Every cell vertex and every edge midpoint is stored once
 //! in [`Cells::points`] and referenced by index, so neighbouring cells share
 //! bit-identical edge points (start, mid, end): the condition for the
 //! smoothed strains to pass the patch test exactly.
