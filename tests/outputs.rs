@@ -197,3 +197,26 @@ fn a_directory_of_other_files_is_refused_unless_forced() {
     assert!(e.to_string().contains("is not a directory"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_killed_run_leaves_nothing_that_blocks_the_next() {
+    // A run killed while staging leaves `.lcrpim-staging-<pid>` in a
+    // directory it never committed to: the next run proceeds and removes it.
+    let dir = fresh_dir("killed");
+    // (pid 4194304 is above Linux's pid_max, so no live process has it)
+    let stale = dir.join(".lcrpim-staging-4194304");
+    std::fs::create_dir_all(&stale).unwrap();
+    std::fs::write(stale.join("nodes.csv"), "half").unwrap();
+    run_scene(&scene_path("cantilever"), &dir).unwrap();
+    assert!(!stale.exists());
+    assert_eq!(
+        listing(&dir),
+        [
+            lcrpim::simulation::write::MANIFEST,
+            "beam.vtk",
+            "nodes.csv",
+            "summary.json"
+        ]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -43,8 +43,13 @@ pub fn check_output_dir(out_dir: &Path, force: bool) -> Result<(), Error> {
     if force || out_dir.join(MANIFEST).is_file() {
         return Ok(());
     }
-    let mut entries = std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    if entries.next().is_none() {
+    // A staging directory left by a run that was killed does not count.
+    let mut foreign = false;
+    for entry in std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))? {
+        let entry = entry.map_err(|e| Error::io(out_dir, e))?;
+        foreign |= !is_staging(&entry.file_name().to_string_lossy());
+    }
+    if !foreign {
         return Ok(());
     }
     Err(refuse(format!(
@@ -52,6 +57,26 @@ pub fn check_output_dir(out_dir: &Path, force: bool) -> Result<(), Error> {
          directory, or pass --force to write into it anyway"
     )))
 }
+
+/// Whether `name` is a staging directory of a run ([`write_results`]).
+fn is_staging(name: &str) -> bool {
+    name.starts_with(STAGING_PREFIX)
+}
+
+/// Whether the run that owns staging directory `name` may still be running:
+/// its process exists (`/proc/<pid>`), or this cannot be known (no
+/// `/proc`), in which case its directory is left alone.
+fn run_is_alive(name: &str) -> bool {
+    let proc = Path::new("/proc");
+    match name[STAGING_PREFIX.len()..].parse::<u32>() {
+        Ok(pid) if proc.is_dir() => proc.join(pid.to_string()).exists(),
+        Ok(_) => true,
+        Err(_) => false,
+    }
+}
+
+/// Staging directories are `DIR/.lcrpim-staging-<pid>`.
+const STAGING_PREFIX: &str = ".lcrpim-staging-";
 
 /// The files the earlier run's manifest lists (none without one).
 fn earlier_files(out_dir: &Path) -> Vec<String> {
@@ -73,7 +98,7 @@ pub fn write_results(
 ) -> Result<Vec<PathBuf>, Error> {
     let t = Instant::now();
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    let stage = out_dir.join(format!(".lcrpim-staging-{}", std::process::id()));
+    let stage = out_dir.join(format!("{STAGING_PREFIX}{}", std::process::id()));
     if stage.exists() {
         std::fs::remove_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
     }
@@ -108,6 +133,20 @@ fn commit(out_dir: &Path, stage: &Path, names: &[String]) -> Result<Vec<PathBuf>
     let manifest = serde_json::to_vec_pretty(names)
         .map_err(|e| Error::numerical(format!("{MANIFEST}: {e}")))?;
     write_atomic(&out_dir.join(MANIFEST), &manifest)?;
+    // Staging directories of runs that were killed before they could
+    // remove their own.
+    let own = stage.file_name().map(|n| n.to_string_lossy().into_owned());
+    for entry in std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))? {
+        let entry = entry.map_err(|e| Error::io(out_dir, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if is_staging(&name)
+            && Some(&name) != own.as_ref()
+            && entry.path().is_dir()
+            && !run_is_alive(&name)
+        {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
     Ok(files)
 }
 
