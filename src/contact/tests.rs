@@ -61,6 +61,11 @@ fn chain(law: InterfaceLaw, l0: f64, l2: f64) -> ContactDriver {
 /// One block (u_x, u_y) on springs `diag(4, 5)`, one pair with the rigid
 /// foundation below: `n = (0, 1)`, `s = (-1, 0)`, `L = 1`.
 fn block(law: InterfaceLaw) -> ContactDriver {
+    ContactDriver::new(block_model(law, false))
+}
+
+/// The block's model; `tangential_fixed`: the supports fix its slip.
+fn block_model(law: InterfaceLaw, tangential_fixed: bool) -> ContactModel {
     let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
     let pair = PairRows {
         law,
@@ -68,10 +73,9 @@ fn block(law: InterfaceLaw) -> ContactDriver {
         gap0: 0.0,
         normal: vec![(1, 1.0)],
         tangential: vec![(0, -1.0)],
-        tangential_fixed: false,
+        tangential_fixed,
     };
-    let model = ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap();
-    ContactDriver::new(model)
+    ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap()
 }
 
 fn load(f: &[f64]) -> StepLoad {
@@ -671,21 +675,12 @@ fn a_pair_open_from_the_start_is_open_not_debonded() {
 fn a_frictional_pair_whose_tangential_row_is_dropped_gives_a_symmetric_lcp() {
     // The block with mu = 0.5, but the supports fix its slip: the pair keeps
     // its normal row only, so M is symmetric and the cross-check runs.
-    let K = DMatrix::from_diagonal(&DVector::from_vec(vec![4.0, 5.0]));
     let law = InterfaceLaw {
         mu: 0.5,
         a_n: 0.0,
         a_s: 0.0,
     };
-    let pair = PairRows {
-        law,
-        length: 1.0,
-        gap0: 0.0,
-        normal: vec![(1, 1.0)],
-        tangential: vec![(0, -1.0)],
-        tangential_fixed: true,
-    };
-    let model = ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap();
+    let model = block_model(law, true);
     assert_eq!(model.tangential_dropped(), &[0]);
     let mut d = ContactDriver::new(model);
     let qp = QpSolver::default();

@@ -165,7 +165,9 @@ impl Stiffness {
 
     /// Eq. 4.20 for suspended bodies: adds `alpha_sd E A_j N_j^T N_j`, which
     /// with nodal integration and the Kronecker delta property is
-    /// `alpha_sd E A_j` on both diagonal entries of node `j`.
+    /// `alpha_sd E A_j` on both diagonal entries of node `j`. `areas` are
+    /// the weights `A_j` (the driver passes them as fractions of the body's
+    /// area, so that the term is a stiffness in every unit system).
     #[allow(non_snake_case)]
     pub fn add_suspension(&mut self, alpha_sd: f64, E: f64, areas: &[f64]) {
         for c in 0..self.ndof {

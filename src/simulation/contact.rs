@@ -5,7 +5,6 @@
 #![allow(non_snake_case)]
 
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
@@ -33,7 +32,6 @@ pub const EQUILIBRIUM_RTOL: f64 = 1e-8;
 /// Runs the load steps of `scene` on its built bodies.
 pub fn solve_steps(
     scene: &Scene,
-    _base: &Path,
     built: Vec<BuiltBody>,
     options: &SimulationOptions,
     mut times: StageTimes,
@@ -100,9 +98,12 @@ pub fn solve_steps(
         let results = all_pair_results(&interfaces, &pair_map, &report, &driver.u, &rigid_total);
         let (step_records, totals) = pair_records(&interfaces, &results, bodies.ndof);
         let u_bodies = split_by_body(&built, &bodies.offsets, &driver.u);
+        let ku_bodies: Vec<Vec<f64>> = (0..built.len())
+            .map(|i| bodies.stiffness_times(i, &u_bodies[i]))
+            .collect();
         let (equilibrium_residual, per_body) = equilibrium_residuals(
             &built,
-            &u_bodies,
+            (&u_bodies, &ku_bodies),
             *factor,
             &totals.contact_force,
             &mut scales,
@@ -120,7 +121,8 @@ pub fn solve_steps(
             &rigid_total,
             &driver.u,
             length,
-            (&built, &bodies.offsets, &u_bodies),
+            (&built, &bodies.offsets),
+            (&u_bodies, &ku_bodies),
             (*factor, &totals.contact_force),
             &mut check_scales,
         );
@@ -241,7 +243,8 @@ fn step_checks(
     rigid_total: &[[f64; 2]],
     u: &DVector<f64>,
     length: f64,
-    (built, offsets, u_bodies): (&[BuiltBody], &[usize], &[Vec<f64>]),
+    (built, offsets): (&[BuiltBody], &[usize]),
+    (u_bodies, ku_bodies): (&[Vec<f64>], &[Vec<f64>]),
     (factor, contact_force): (f64, &DVector<f64>),
     scales: &mut CheckScales,
 ) -> StepChecks {
@@ -262,8 +265,8 @@ fn step_checks(
     let modulus = built.iter().map(|b| b.model.material.E).fold(0.0, f64::max);
     check_pairs(&mut checks, &views, u, (length, modulus), scales);
     for (i, ((b, &o), ub)) in built.iter().zip(offsets).zip(u_bodies).enumerate() {
-        let fc = contact_force.as_slice()[o..o + ub.len()].to_vec();
-        check_balance(&mut checks, (b, i), ub, factor, &fc, scales);
+        let fc = &contact_force.as_slice()[o..o + ub.len()];
+        check_balance(&mut checks, (b, i), (ub, &ku_bodies[i]), factor, fc, scales);
     }
     checks
 }
@@ -446,7 +449,7 @@ impl EquilibriumScales {
 /// step's own scale, and the residual relative to it would be O(1).
 fn equilibrium_residuals(
     built: &[BuiltBody],
-    u_bodies: &[Vec<f64>],
+    (u_bodies, ku_bodies): (&[Vec<f64>], &[Vec<f64>]),
     factor: f64,
     contact_force: &DVector<f64>,
     scales: &mut EquilibriumScales,
@@ -462,7 +465,7 @@ fn equilibrium_residuals(
     let mut per_body = Vec::new();
     let mut o = 0;
     for (i, (b, u)) in built.iter().zip(u_bodies).enumerate() {
-        let ku = b.model.stiffness().mul_vec(u);
+        let ku = &ku_bodies[i];
         let E = b.model.material.E;
         let (mut rb, mut sb) = (0.0, 0.0);
         for d in 0..u.len() {

@@ -126,7 +126,7 @@ pub fn simulate_with(
         .collect::<Result<_, _>>()?;
     times.bodies = t.elapsed().as_secs_f64();
     if needs_load_steps(scene) {
-        contact::solve_steps(scene, base, built, options, times)
+        contact::solve_steps(scene, built, options, times)
     } else {
         solve_elastic(scene, built, times)
     }
@@ -140,6 +140,7 @@ fn solve_elastic(
 ) -> Result<Results, Error> {
     let t = Instant::now();
     let mut u_bodies = Vec::new();
+    let mut ku_bodies = Vec::new();
     let mut residuals = Vec::new();
     for (i, b) in built.iter().enumerate() {
         let named = |e: Error| match e {
@@ -150,6 +151,7 @@ fn solve_elastic(
         };
         let fk = b.model.factorize(b.fixed.clone()).map_err(named)?;
         let (u, residual) = fk.solve_checked(&b.f, &b.u_prescribed).map_err(named)?;
+        ku_bodies.push(fk.stiffness().mul_vec(&u));
         u_bodies.push(u);
         residuals.push(residual);
     }
@@ -158,7 +160,8 @@ fn solve_elastic(
     let mut scales = verify::CheckScales::new(built.len());
     for (i, (b, u)) in built.iter().zip(&u_bodies).enumerate() {
         let no_contact = vec![0.0; u.len()];
-        verify::check_balance(&mut checks, (b, i), u, 1.0, &no_contact, &mut scales);
+        let ku = &ku_bodies[i];
+        verify::check_balance(&mut checks, (b, i), (u, ku), 1.0, &no_contact, &mut scales);
     }
     let failures = checks.failures();
     if !failures.is_empty() {
@@ -221,7 +224,6 @@ pub fn run_scene_with(
     options: &RunOptions,
 ) -> Result<RunSummary, Error> {
     let t0 = Instant::now();
-    write::check_output_dir(out_dir, options.force)?;
     let scene = load_scene(path)?;
     let base = path.parent().unwrap_or(Path::new("."));
     let mut summary = run_with(&scene, base, out_dir, options)?;

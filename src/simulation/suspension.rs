@@ -169,6 +169,20 @@ impl FactorisedBodies {
         &self.flexibilities[i].stiffness
     }
 
+    /// `K u` of body `i` with its unregularised `K`, from the stored
+    /// (regularised) one: `K_sd u - D u`, `D` the Eq. 4.20 diagonal. No
+    /// second assembly of `K`.
+    pub fn stiffness_times(&self, i: usize, u: &[f64]) -> Vec<f64> {
+        let mut ku = self.stiffness(i).stiffness().mul_vec(u);
+        if self.is_suspended(i) {
+            let o = self.offsets[i];
+            for (d, v) in ku.iter_mut().enumerate() {
+                *v -= self.springs[o + d] * u[d];
+            }
+        }
+        ku
+    }
+
     /// Whether body `i` is suspended.
     pub fn is_suspended(&self, i: usize) -> bool {
         self.flexibilities[i].projection.is_some()

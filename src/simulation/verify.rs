@@ -225,19 +225,18 @@ pub fn check_pairs(
 
 /// Checks each body's force and moment balance: loads `factor f`, pair
 /// forces `contact_force` (over the body's unknowns) and the support
-/// reactions `K u - f - C tau` on the fixed unknowns, with the
-/// unregularised `K`. The scale is the sum of the magnitudes of these
-/// forces and of `E |u|`.
+/// reactions `K u - f - C tau` on the fixed unknowns, `ku` being `K u`
+/// with the unregularised `K`. The scale is the sum of the magnitudes of
+/// these forces and of `E |u|`.
 #[allow(non_snake_case)]
 pub fn check_balance(
     checks: &mut StepChecks,
     (body, index): (&BuiltBody, usize),
-    u: &[f64],
+    (u, ku): (&[f64], &[f64]),
     factor: f64,
     contact_force: &[f64],
     scales: &mut CheckScales,
 ) {
-    let ku = body.model.stiffness().mul_vec(u);
     let E = body.model.material.E;
     let nodes = &body.model.nodes;
     let n = nodes.len() as f64;
