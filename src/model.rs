@@ -187,7 +187,35 @@ impl BodyModel {
             check_rigid_modes(&self.nodes, &fixed)?;
         }
         let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&k, &self.nodes));
-        FactorizedStiffness::with_ordering(k, fixed, order)
+        FactorizedStiffness::with_ordering(k, fixed, order).map_err(|e| match e {
+            Error::Numerical(m) if m.starts_with("Cholesky failed") => {
+                Error::numerical(format!("{m}; {}", self.mechanism_hint()))
+            }
+            e => e,
+        })
+    }
+
+    /// Why a stiffness whose rigid modes the supports (or Eq. 4.20) hold
+    /// can still be singular: a mechanism of the discretisation, most often
+    /// cells so elongated that the supports, sized by the short spacing,
+    /// do not couple the nodes along the long one.
+    fn mechanism_hint(&self) -> String {
+        let aspect = self.cells.largest_aspect_ratio();
+        if aspect > 20.0 {
+            format!(
+                "the supports (or the Eq. 4.20 springs) hold every rigid-body mode, so the \
+                 discretisation has a \
+                 mechanism: the Voronoi cells are up to {aspect:.1e} times longer than wide, \
+                 and supports sized by the short spacing do not reach the neighbours along \
+                 the long one; use nodes with nearly square cells (e.g. nx / ny close to \
+                 width / height)"
+            )
+        } else {
+            "the supports (or the Eq. 4.20 springs) hold every rigid-body mode, so the \
+             discretisation has a mechanism: \
+             try a larger rpim.alpha_s or a more regular node set"
+                .to_string()
+        }
     }
 
     /// Smoothed strains `[exx, eyy, gxy]` per node.

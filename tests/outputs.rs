@@ -187,7 +187,10 @@ fn a_directory_of_other_files_is_refused_unless_forced() {
     assert!(matches!(e, lcrpim::Error::Output { .. }), "{e}");
     assert!(e.to_string().contains("--force"), "{e}");
     assert_eq!(listing(&dir), ["thesis.tex"], "nothing written");
-    let force = lcrpim::simulation::RunOptions { force: true };
+    let force = lcrpim::simulation::RunOptions {
+        force: true,
+        ..Default::default()
+    };
     lcrpim::simulation::run_scene_with(&scene_path("cantilever"), &dir, &force).unwrap();
     assert!(dir.join("thesis.tex").exists() && dir.join("beam.vtk").exists());
     // A file as the output directory is refused, whatever the force.

@@ -1,6 +1,7 @@
 //! The `lcrpim` command line: a thin layer over the library.
 
 pub mod lcp;
+pub mod progress;
 pub mod run;
 
 use std::process::ExitCode;

@@ -5,9 +5,14 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 
 use clap::Args;
+use lcrpim::simulation::resources::human_bytes;
+use lcrpim::simulation::{RunOptions, RunSummary, SimulationOptions};
 use lcrpim::Error;
+
+use super::progress::{TerminalProgress, Verbosity};
 
 /// Arguments of `lcrpim run`.
 #[derive(Args)]
@@ -21,6 +26,20 @@ pub struct RunArgs {
     /// Write into a directory that holds other files (they are kept).
     #[arg(long)]
     force: bool,
+    /// Memory limit of the resource guard, e.g. `32G` or `500M` (default:
+    /// the memory available on this machine).
+    #[arg(long, value_parser = parse_max_memory)]
+    max_memory: Option<f64>,
+    /// Print errors only.
+    #[arg(long, short, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Print one line per load step.
+    #[arg(long, short)]
+    verbose: bool,
+}
+
+fn parse_max_memory(s: &str) -> Result<f64, String> {
+    lcrpim::simulation::resources::parse_bytes(s)
 }
 
 /// Exit status of a failed run: 2 for input the user must fix, 1 for a
@@ -42,21 +61,31 @@ fn exit_code(e: &Error) -> u8 {
     }
 }
 
-/// Runs the scene, prints what was written.
+/// Runs the scene, prints what was written and where the time went.
 pub fn run(args: &RunArgs) -> ExitCode {
-    let options = lcrpim::simulation::RunOptions { force: args.force };
-    match lcrpim::simulation::run_scene_with(&args.scene, &args.out, &options) {
+    let verbosity = if args.quiet {
+        Verbosity::Quiet
+    } else if args.verbose {
+        Verbosity::Verbose
+    } else {
+        Verbosity::Normal
+    };
+    let progress = Arc::new(TerminalProgress::new(verbosity));
+    let options = RunOptions {
+        force: args.force,
+        simulation: SimulationOptions {
+            max_memory: args.max_memory,
+            progress: progress.clone(),
+            ..SimulationOptions::default()
+        },
+    };
+    let result = lcrpim::simulation::run_scene_with(&args.scene, &args.out, &options);
+    progress.finish();
+    match result {
         Ok(s) => {
-            for b in &s.bodies {
-                println!(
-                    "body {}: {} nodes, max |u| = {:.6e}, residual = {:.2e}",
-                    b.name, b.nodes, b.max_displacement, b.residual
-                );
+            if verbosity > Verbosity::Quiet {
+                print_report(&s);
             }
-            for f in &s.files {
-                println!("wrote {}", f.display());
-            }
-            println!("done in {:.3} s", s.seconds);
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -64,4 +93,44 @@ pub fn run(args: &RunArgs) -> ExitCode {
             ExitCode::from(exit_code(&e))
         }
     }
+}
+
+/// The bodies, the files, and a table of the stage times and LCP sizes.
+fn print_report(s: &RunSummary) {
+    for b in &s.bodies {
+        println!(
+            "body {}: {} nodes, max |u| = {:.6e}, residual = {:.2e}",
+            b.name, b.nodes, b.max_displacement, b.residual
+        );
+    }
+    for f in &s.files {
+        println!("wrote {}", f.display());
+    }
+    let t = &s.stages;
+    println!("stage            seconds");
+    for (name, v) in [
+        ("bodies", t.bodies),
+        ("factorisation", t.factorisation),
+        ("pairs", t.pairs),
+        ("condensation", t.condensation),
+        ("steps", t.steps),
+        ("  of which LCP", t.lcp),
+        ("output", t.output),
+    ] {
+        println!("{name:<16} {v:8.3}");
+    }
+    if s.lcp_rows > 0 {
+        println!(
+            "LCP: {} rows, {} load steps, {} pivots in all",
+            s.lcp_rows, s.steps, s.pivots
+        );
+    }
+    if let Some(peak) = s.memory.peak_bytes {
+        println!(
+            "memory: peak {}, estimated {}",
+            human_bytes(peak),
+            human_bytes(s.memory.estimate_bytes)
+        );
+    }
+    println!("done in {:.3} s", s.seconds);
 }

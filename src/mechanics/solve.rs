@@ -35,10 +35,18 @@ fn numeric(
     let mut mem =
         MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
     symbolic
-        .factorize_numeric_llt(&mut l, a.as_ref(), Side::Upper, Default::default(), par, MemStack::new(&mut mem), Default::default())
+        .factorize_numeric_llt(
+            &mut l,
+            a.as_ref(),
+            Side::Upper,
+            Default::default(),
+            par,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
         .map_err(|e| {
             Error::numerical(format!(
-                "Cholesky failed ({e:?}): the stiffness is not positive definite; is the body free to move (add supports)?"
+                "Cholesky failed ({e:?}): the stiffness is not positive definite"
             ))
         })?;
     Ok(l)

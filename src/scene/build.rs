@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use super::contact::{InterfaceSpec, RigidMove, RigidSpec};
+use super::parse::{read_regular_file, MAX_NODE_FILE_BYTES};
 use super::schema::*;
 use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
@@ -139,7 +140,7 @@ fn polygon(
         loops.push((h.points.clone(), vec![h.edge.clone(); h.points.len()]));
     }
     let domain = Domain::from_named_loops(loops)?;
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = read_regular_file("nodes_file", path, MAX_NODE_FILE_BYTES)?;
     let pts = nodes::parse_nodes(&text)?;
     let (lo, hi) = domain.bbox();
     let h = ((hi[0] - lo[0]) * (hi[1] - lo[1]) / pts.len().max(1) as f64).sqrt();

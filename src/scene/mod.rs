@@ -15,7 +15,9 @@ pub mod schema;
 mod validate;
 
 pub use build::{build_body, interface_law, load_steps, rigid_domain, BuiltBody};
-pub use parse::{load_scene, parse_scene};
+pub use parse::{
+    load_scene, open_regular_file, parse_scene, read_regular_file, MAX_NODE_FILE_BYTES,
+};
 pub use schema::contact;
 pub use schema::Scene;
-pub use validate::{validate, MAX_NODES};
+pub use validate::validate;

@@ -41,6 +41,22 @@ pub struct Scene {
     /// Contact solver settings.
     #[serde(default)]
     pub contact: contact::ContactSettings,
+    /// Unit labels (no conversion: the scene's numbers are used as given).
+    #[serde(default)]
+    pub units: Units,
+}
+
+/// `[units]`: labels of the scene's consistent units, used in
+/// `summary.json` and on plot axes. Nothing is converted.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Units {
+    /// Length, e.g. `m` or `mm`.
+    pub length: Option<String>,
+    /// Stress and pressure, e.g. `MPa`.
+    pub stress: Option<String>,
+    /// Force per unit thickness, e.g. `MN/m`.
+    pub force: Option<String>,
 }
 
 /// `[analysis]`.

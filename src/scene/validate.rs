@@ -7,10 +7,6 @@ use super::contact::{ContactSettings, InterfaceSpec, RigidSpec, StepSpec};
 use super::schema::*;
 use crate::error::Error;
 
-/// Largest node count a scene may ask a generator for (memory guard; the
-/// factor of 10^5 nodes already takes ~4 GB).
-pub const MAX_NODES: usize = 2_000_000;
-
 /// Validates every field of `scene`; the error names the field path.
 pub fn validate(scene: &Scene) -> Result<(), Error> {
     scene.rpim.validate().map_err(|e| prefix("rpim", e))?;
@@ -42,7 +38,30 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
         validate_interface(i, it, &scene.interfaces[..i], &bodies)?;
     }
     validate_steps(&scene.steps, &scene.rigids)?;
-    validate_contact_settings(&scene.contact)
+    validate_contact_settings(&scene.contact)?;
+    validate_units(&scene.units)
+}
+
+/// `[units]`: each label 1 to 16 printable characters, no quote or
+/// control character.
+fn validate_units(units: &Units) -> Result<(), Error> {
+    for (name, label) in [
+        ("length", &units.length),
+        ("stress", &units.stress),
+        ("force", &units.force),
+    ] {
+        if let Some(l) = label {
+            let ok = (1..=16).contains(&l.chars().count())
+                && l.chars().all(|c| !c.is_control() && c != '"' && c != '\\');
+            if !ok {
+                return Err(Error::scene(
+                    format!("units.{name}"),
+                    format!("must be 1 to 16 printable characters without quotes, got {l:?}"),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Puts the path `p` in front of a nested error's field or parameter name.
@@ -154,24 +173,6 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
     Ok(())
 }
 
-/// The number of nodes a generator would make (0 for a node file).
-fn node_estimate(geometry: &GeometrySpec) -> f64 {
-    match geometry {
-        GeometrySpec::Rectangle { nx, ny, .. } | GeometrySpec::PlateWithHole { nx, ny, .. } => {
-            *nx as f64 * *ny as f64
-        }
-        GeometrySpec::QuarterPlateWithHole {
-            arc_nodes,
-            radial_nodes,
-            ..
-        } => *arc_nodes as f64 * *radial_nodes as f64,
-        GeometrySpec::Sector {
-            rings, arc_nodes, ..
-        } => *rings as f64 * *arc_nodes as f64,
-        GeometrySpec::Polygon { .. } => 0.0,
-    }
-}
-
 /// The fields shared by the rectangle and the plate with a hole.
 fn check_rectangle(
     g: &str,
@@ -186,18 +187,29 @@ fn check_rectangle(
     positive(&format!("{g}.width"), width)?;
     positive(&format!("{g}.height"), height)?;
     at_least(&format!("{g}.nx"), nx, 2)?;
-    at_least(&format!("{g}.ny"), ny, 2)
+    at_least(&format!("{g}.ny"), ny, 2)?;
+    let (dx, dy) = (width / (nx - 1) as f64, height / (ny - 1) as f64);
+    let aspect = (dx / dy).max(dy / dx);
+    if aspect > MAX_CELL_ASPECT {
+        let (long, short) = if dx > dy { ("x", "nx") } else { ("y", "ny") };
+        return Err(Error::scene(
+            format!("{g}.{short}"),
+            format!(
+                "the grid's cells are {aspect:.1e} times longer in {long} than across (spacing \
+                 {dx:.3e} x {dy:.3e}); RPIM supports sized by the short spacing do not couple \
+                 the nodes along the long one and K has a mechanism: at most \
+                 {MAX_CELL_ASPECT} (choose nx / ny close to width / height)"
+            ),
+        ));
+    }
+    Ok(())
 }
+
+/// Largest ratio of a generated grid's spacings.
+pub const MAX_CELL_ASPECT: f64 = 100.0;
 
 /// `[body.geometry]` at path `g`.
 fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
-    let estimate = node_estimate(geometry);
-    if estimate > MAX_NODES as f64 {
-        return Err(Error::scene(
-            g,
-            format!("about {estimate:.0} nodes; at most {MAX_NODES} are allowed"),
-        ));
-    }
     match geometry {
         GeometrySpec::Rectangle {
             origin,

@@ -17,7 +17,9 @@ use crate::error::Error;
 use crate::scene::contact::RigidMove;
 use crate::scene::{interface_law, load_steps, BuiltBody, Scene};
 use crate::simulation::setup::{prepare, PairMap, Prepared};
-use crate::simulation::summary::{Effects, InterfaceSummary, StageTimes, StepSummary, Summary};
+use crate::simulation::summary::{
+    Effects, InterfaceProfile, InterfaceSummary, StageTimes, StepSummary, Summary,
+};
 use crate::simulation::suspension::{spring_fixed_point, FactorisedBodies, SD_RTOL};
 use crate::simulation::verify::{
     check_balance, check_pairs, CheckScales, InterfacePairs, StepChecks,
@@ -55,6 +57,10 @@ pub fn solve_steps(
     let cross: Option<&dyn lcp::LcpSolver> = scene.contact.qp_cross_check.then_some(&qp as _);
 
     let steps = load_steps(scene);
+    options.progress.stage(
+        "steps",
+        &format!("{} load steps, {lcp_rows} LCP rows", steps.len()),
+    );
     let t = Instant::now();
     let mut prev_factor = 0.0;
     let mut step_summaries = Vec::new();
@@ -146,8 +152,15 @@ pub fn solve_steps(
             normal_force: totals.normal,
             tangential_force: totals.tangential,
             states: totals.states,
+            profiles: scene
+                .interfaces
+                .iter()
+                .zip(&step_records)
+                .map(|(it, pairs)| InterfaceProfile::from_records(&it.name, pairs))
+                .collect(),
             equilibrium_residual,
         });
+        options.progress.step_done(&step_summaries[k], steps.len());
         records.push(step_records);
         u_steps.push(u_bodies);
         residual_steps.push(per_body);
@@ -167,6 +180,7 @@ pub fn solve_steps(
             stage_seconds: times,
             alpha_sd: bodies.any_suspended().then_some(alpha),
             accept_residual: scene.contact.accept_residual,
+            ..Summary::default()
         },
         pairs: records,
         u: u_steps.last().cloned().unwrap_or_default(),

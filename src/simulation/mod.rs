@@ -9,6 +9,8 @@
 //! ([`suspension`]).
 
 pub mod contact;
+pub mod progress;
+pub mod resources;
 mod setup;
 pub mod summary;
 pub mod suspension;
@@ -16,24 +18,42 @@ pub mod verify;
 pub mod write;
 
 use std::path::Path;
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::contact::record::PairRecord;
 use crate::error::Error;
 use crate::scene::{build_body, load_scene, BuiltBody, Scene};
 
+pub use progress::{Progress, Silent};
 pub use summary::{
-    BodySummary, Effects, InterfaceSummary, RunSummary, StageTimes, StepSummary, Summary,
+    BodySummary, Effects, InterfaceSummary, MemoryReport, RunSummary, StageTimes, StepSummary,
+    Summary,
 };
 pub use suspension::MAX_SD_PASSES;
 
 /// Settings of a run that are not part of the scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct SimulationOptions {
     /// Overrides the scene's `contact.alpha_sd` (Eq. 4.20).
     pub alpha_sd: Option<f64>,
     /// Passes of the alpha_sd fixed point at most.
     pub max_sd_passes: usize,
+    /// Memory limit in bytes for the resource guard (none: the memory
+    /// available on this machine; see [`resources`]).
+    pub max_memory: Option<f64>,
+    /// Told of the stages and steps as they run.
+    pub progress: Arc<dyn Progress>,
+}
+
+impl std::fmt::Debug for SimulationOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SimulationOptions")
+            .field("alpha_sd", &self.alpha_sd)
+            .field("max_sd_passes", &self.max_sd_passes)
+            .field("max_memory", &self.max_memory)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Default for SimulationOptions {
@@ -41,6 +61,8 @@ impl Default for SimulationOptions {
         Self {
             alpha_sd: None,
             max_sd_passes: MAX_SD_PASSES,
+            max_memory: None,
+            progress: Arc::new(Silent),
         }
     }
 }
@@ -119,17 +141,37 @@ pub fn simulate_with(
     base: &Path,
     options: &SimulationOptions,
 ) -> Result<Results, Error> {
+    let estimate = resources::check(scene, base, options.max_memory)?;
     let mut times = StageTimes::default();
     let t = Instant::now();
+    let nodes: u64 = estimate.bodies.iter().map(|b| b.nodes).sum();
+    options.progress.stage(
+        "bodies",
+        &format!(
+            "{} bodies, about {nodes} nodes (estimated memory {} of {})",
+            scene.bodies.len(),
+            resources::human_bytes(estimate.bytes),
+            resources::human_bytes(estimate.limit)
+        ),
+    );
     let built: Vec<BuiltBody> = (0..scene.bodies.len())
         .map(|i| build_body(scene, i, base))
         .collect::<Result<_, _>>()?;
     times.bodies = t.elapsed().as_secs_f64();
-    if needs_load_steps(scene) {
-        contact::solve_steps(scene, built, options, times)
+    let mut results = if needs_load_steps(scene) {
+        contact::solve_steps(scene, built, options, times)?
     } else {
-        solve_elastic(scene, built, times)
-    }
+        solve_elastic(scene, built, times, options.progress.as_ref())?
+    };
+    results.summary.schema_version = summary::SUMMARY_SCHEMA_VERSION;
+    results.summary.units = scene.units.clone();
+    results.summary.bodies = results.body_summaries();
+    results.summary.memory = MemoryReport {
+        estimate_bytes: estimate.bytes,
+        peak_bytes: resources::peak_memory(),
+        limit_bytes: estimate.limit,
+    };
+    Ok(results)
 }
 
 /// A scene without contact or steps: each body on its own, `K u = f`.
@@ -137,7 +179,9 @@ fn solve_elastic(
     scene: &Scene,
     built: Vec<BuiltBody>,
     mut times: StageTimes,
+    progress: &dyn Progress,
 ) -> Result<Results, Error> {
+    progress.stage("factorisation", "K u = f per body");
     let t = Instant::now();
     let mut u_bodies = Vec::new();
     let mut ku_bodies = Vec::new();
@@ -184,12 +228,14 @@ fn solve_elastic(
             normal_force: Vec::new(),
             tangential_force: Vec::new(),
             states: Default::default(),
+            profiles: Vec::new(),
             checks,
             equilibrium_residual: residuals.iter().copied().fold(0.0, f64::max),
         }],
         stage_seconds: times,
         alpha_sd: None,
         accept_residual: None,
+        ..Summary::default()
     };
     Ok(Results {
         summary,
@@ -202,12 +248,14 @@ fn solve_elastic(
     })
 }
 
-/// How a run treats its output directory.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// How a run treats its output directory, and the simulation's options.
+#[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     /// Write into a directory that holds files lcrpim did not write (see
     /// [`write::check_output_dir`]).
     pub force: bool,
+    /// The simulation's options.
+    pub simulation: SimulationOptions,
 }
 
 /// Runs the scene at `path` and writes its outputs into `out_dir` (created
@@ -246,11 +294,25 @@ pub fn run_with(
 ) -> Result<RunSummary, Error> {
     let t0 = Instant::now();
     write::check_output_dir(out_dir, options.force)?;
-    let mut results = simulate(scene, base)?;
+    let mut results = simulate_with(scene, base, &options.simulation)?;
+    options
+        .simulation
+        .progress
+        .stage("output", &out_dir.display().to_string());
     let files = write::write_results(scene, &mut results, out_dir)?;
+    let summary = &results.summary;
     Ok(RunSummary {
         bodies: results.body_summaries(),
         files,
         seconds: t0.elapsed().as_secs_f64(),
+        stages: summary.stage_seconds.clone(),
+        lcp_rows: summary.lcp_rows,
+        steps: summary.steps.len(),
+        pivots: summary
+            .steps
+            .iter()
+            .filter_map(|s| s.lcp.as_ref().map(|l| l.pivots))
+            .sum(),
+        memory: summary.memory.clone(),
     })
 }

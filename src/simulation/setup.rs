@@ -61,15 +61,22 @@ pub(crate) fn prepare(
         .alpha_sd
         .or(scene.contact.alpha_sd)
         .unwrap_or(DEFAULT_ALPHA_SD);
+    options
+        .progress
+        .stage("factorisation", &format!("{} bodies", built.len()));
     let bodies = FactorisedBodies::new(built, alpha)?;
     times.factorisation = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
+    options
+        .progress
+        .stage("pairs", &format!("{} interfaces", scene.interfaces.len()));
     let mut interfaces = build_interfaces(scene, built, &rigid, &bodies.offsets)?;
     times.pairs = t.elapsed().as_secs_f64();
     check_suspended_held(scene, built, &bodies, &interfaces)?;
 
     let t = Instant::now();
+    options.progress.stage("condensation", "S = G K^-1 G^T");
     let pair_map = map_pairs(scene, built, &bodies.offsets, &mut interfaces);
     let model = contact_model(scene, built, &bodies, &interfaces, &pair_map)?;
     times.condensation = t.elapsed().as_secs_f64();
@@ -189,27 +196,24 @@ fn contact_model(
             .map(|f| Box::new(f.clone()) as Box<dyn Flexibility>)
             .collect(),
     );
-    // Name the suspended bodies and their free modes: when the pairs do not
-    // hold them, the condensation's error alone cannot say which body.
-    let suspended: Vec<String> = built
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| bodies.modes[*i].ncols() > 0)
-        .map(|(i, b)| {
-            format!(
-                "body[{i}] '{}' ({})",
-                scene.bodies[i].name,
-                describe_modes(&b.model.nodes, &bodies.modes[i])
-            )
-        })
+    // Name the suspended bodies, their free modes and those no contact row
+    // can hold: when S is singular, the condensation alone cannot say which
+    // body, nor why.
+    let suspended: Vec<String> = (0..built.len())
+        .filter(|&i| bodies.modes[i].ncols() > 0)
+        .map(|i| suspended_note(scene, built, bodies, &rows, i))
         .collect();
+    let cause = shared_slave_nodes(scene, interfaces, pair_map);
     ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(
         |source| {
-            let context = if suspended.is_empty() {
+            let mut context = if suspended.is_empty() {
                 String::new()
             } else {
-                format!("; suspended: {}", suspended.join(", "))
+                format!("; suspended: {}", suspended.join("; "))
             };
+            if let Some(c) = &cause {
+                context.push_str(&format!("; likely cause: {c}"));
+            }
             // A pair that makes S singular is named by interface, node and
             // edge, not by its internal index.
             if let ContactError::SingularPair { pair, reason } = &source {
@@ -221,6 +225,132 @@ fn contact_model(
             Error::Condensation { source, context }
         },
     )
+}
+
+/// Body `i`'s free rigid modes and, of them, those that no contact row of
+/// its pairs can hold (with `mu = 0` only the normal rows count): the
+/// contact problem does not fix them.
+fn suspended_note(
+    scene: &Scene,
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    rows: &[crate::contact::pairs::PairRows],
+    i: usize,
+) -> String {
+    let modes = &bodies.modes[i];
+    let (lo, hi) = (bodies.offsets[i], bodies.offsets[i] + modes.nrows());
+    let nodes = &built[i].model.nodes;
+    // Each contact row restricted to the body, times its modes.
+    let mut held = Vec::new();
+    for r in rows {
+        let mut add = |row: &[(usize, f64)]| {
+            let mut v = vec![0.0; modes.ncols()];
+            let mut any = false;
+            for &(dof, c) in row.iter().filter(|(d, _)| (lo..hi).contains(d)) {
+                any = true;
+                for (k, vk) in v.iter_mut().enumerate() {
+                    *vk += c * modes[(dof - lo, k)];
+                }
+            }
+            if any {
+                held.push(v);
+            }
+        };
+        add(&r.normal);
+        if r.law.has_tangential() && !r.tangential_fixed {
+            add(&r.tangential);
+        }
+    }
+    let free = describe_modes(nodes, modes);
+    let name = &scene.bodies[i].name;
+    let unheld = unheld_modes(modes, &held);
+    if unheld.ncols() == 0 {
+        return format!(
+            "body[{i}] '{name}' (free of supports: {free}; its contact rows can hold them all)"
+        );
+    }
+    format!(
+        "body[{i}] '{name}' (free of supports: {free}; neither a support nor a contact row \
+         holds {}{}, so its position is not unique: add a support that fixes it, e.g. a \
+         [[body.bc]] point)",
+        describe_modes(nodes, &unheld),
+        if rows.iter().any(|r| r.law.has_tangential()) {
+            ""
+        } else {
+            " (the interfaces are frictionless: only their normals hold it)"
+        }
+    )
+}
+
+/// The combinations of the columns of `modes` that every row of `held`
+/// (a row's values on the modes) leaves at zero.
+fn unheld_modes(modes: &nalgebra::DMatrix<f64>, held: &[Vec<f64>]) -> nalgebra::DMatrix<f64> {
+    let k = modes.ncols();
+    if held.is_empty() {
+        return modes.clone();
+    }
+    let a = nalgebra::DMatrix::from_fn(held.len(), k, |r, c| held[r][c]);
+    let gram = a.transpose() * &a;
+    let eig = nalgebra::SymmetricEigen::new(gram);
+    let top = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
+    let null: Vec<usize> = (0..k)
+        .filter(|&j| eig.eigenvalues[j] <= 1e-20 * top.max(f64::MIN_POSITIVE))
+        .collect();
+    let mut out = nalgebra::DMatrix::zeros(modes.nrows(), null.len());
+    for (c, &j) in null.iter().enumerate() {
+        out.set_column(c, &(modes * eig.eigenvectors.column(j)));
+    }
+    out
+}
+
+/// A slave node paired in two interfaces that have no `max_gap`: without
+/// it every node of an edge is paired with the nearest point of the
+/// master, so a body between two others (a disk between two plates) pairs
+/// each node with both, and the pairs constrain the same motion twice.
+fn shared_slave_nodes(
+    scene: &Scene,
+    interfaces: &[Vec<ContactPair>],
+    pair_map: &PairMap,
+) -> Option<String> {
+    let mut first: std::collections::HashMap<usize, usize> = Default::default();
+    let mut g = 0;
+    for (it, pairs) in interfaces.iter().enumerate() {
+        for _ in pairs {
+            if let Some(dof) = pair_map.sides[g].0 {
+                match first.get(&dof) {
+                    Some(&other) if other != it => {
+                        let (a, b) = (&scene.interfaces[other], &scene.interfaces[it]);
+                        let node = &pair_map.where_is[g];
+                        let missing: Vec<&str> = [a, b]
+                            .iter()
+                            .filter(|i| i.max_gap.is_none())
+                            .map(|i| i.name.as_str())
+                            .collect();
+                        let fix = if missing.is_empty() {
+                            "lower their max_gap so that each node pairs with the surface it can touch".to_string()
+                        } else {
+                            format!(
+                                "set max_gap on interface {} to about the largest gap that can \
+                                 close, so that each node pairs only with the surface it can \
+                                 touch (docs/contact.md)",
+                                missing.join(" and ")
+                            )
+                        };
+                        return Some(format!(
+                            "the same node ({node}) is paired in interfaces '{}' and '{}'; {fix}",
+                            a.name, b.name
+                        ));
+                    }
+                    Some(_) => {}
+                    None => {
+                        first.insert(dof, it);
+                    }
+                }
+            }
+            g += 1;
+        }
+    }
+    None
 }
 
 /// Marks the pairs whose slave node's tangential motion the supports fix

@@ -7,11 +7,14 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use crate::contact::law::InterfaceLaw;
+use crate::contact::profile::fit_hertz;
+use crate::contact::record::PairRecord;
 use crate::contact::LcpReport;
+use crate::scene::schema::Units;
 use crate::simulation::verify::StepChecks;
 
 /// Per-body summary of a run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BodySummary {
     /// Body name.
     pub name: String,
@@ -34,6 +37,16 @@ pub struct RunSummary {
     pub files: Vec<PathBuf>,
     /// Wall time in seconds.
     pub seconds: f64,
+    /// Stage times.
+    pub stages: StageTimes,
+    /// LCP rows of one solve (0 without contact).
+    pub lcp_rows: usize,
+    /// Load steps.
+    pub steps: usize,
+    /// Pivots of every LCP solve.
+    pub pivots: usize,
+    /// The resource guard's estimate and the measured peak.
+    pub memory: MemoryReport,
 }
 
 /// Which effects a run had to model.
@@ -100,6 +113,8 @@ pub struct StepSummary {
     pub tangential_force: Vec<f64>,
     /// Pairs per state name.
     pub states: BTreeMap<String, usize>,
+    /// Per interface, its pressure profile.
+    pub profiles: Vec<InterfaceProfile>,
     /// The worst value of every independent check of the results
     /// ([`crate::simulation::verify`]).
     pub checks: StepChecks,
@@ -110,7 +125,7 @@ pub struct StepSummary {
 }
 
 /// Stage wall times in seconds.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct StageTimes {
     /// Cells, shape functions, stiffness assembly.
     pub bodies: f64,
@@ -128,9 +143,85 @@ pub struct StageTimes {
     pub output: f64,
 }
 
+/// Version of the `summary.json` layout; raised when a field changes
+/// meaning or is removed.
+pub const SUMMARY_SCHEMA_VERSION: u32 = 2;
+
+/// Memory of a run: the guard's estimate, the measured peak, the limit.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct MemoryReport {
+    /// The resource guard's estimate before the run (bytes).
+    pub estimate_bytes: f64,
+    /// Peak resident memory of the process (`VmHWM`, bytes; none where
+    /// the system does not report it).
+    pub peak_bytes: Option<f64>,
+    /// The limit the estimate was checked against (bytes).
+    pub limit_bytes: f64,
+}
+
+/// The pressure profile of one interface after a step.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct InterfaceProfile {
+    /// Interface name.
+    pub name: String,
+    /// Largest pair pressure (0 without a pair in compression).
+    pub peak_pressure: f64,
+    /// Where it is (the pair's point; none without a pair in compression).
+    pub peak_at: Option<[f64; 2]>,
+    /// Pairs carrying compression (state `closed`, `stick`, `slip`,
+    /// `bonded` with pressure > 0).
+    pub pairs_in_compression: usize,
+    /// Length in contact: the tributary lengths of those pairs summed.
+    pub contact_length: f64,
+    /// Half-width of the Hertz ellipse fitted to those pairs, distances
+    /// taken from the peak (`contact::profile::fit_hertz`; none with fewer
+    /// than three). Meaningful for a Hertz-like profile only.
+    pub hertz_half_width: Option<f64>,
+    /// Peak of that ellipse.
+    pub hertz_peak: Option<f64>,
+}
+
+impl InterfaceProfile {
+    /// The profile of interface `name` from its pairs after a step.
+    pub fn from_records(name: &str, pairs: &[PairRecord]) -> Self {
+        let pressed: Vec<&PairRecord> = pairs.iter().filter(|p| p.pressure > 0.0).collect();
+        let peak = pressed
+            .iter()
+            .max_by(|a, b| a.pressure.total_cmp(&b.pressure))
+            .copied();
+        let mut profile = InterfaceProfile {
+            name: name.to_string(),
+            peak_pressure: peak.map_or(0.0, |p| p.pressure),
+            peak_at: peak.map(|p| p.x),
+            pairs_in_compression: pressed.len(),
+            contact_length: pressed.iter().map(|p| p.length).sum(),
+            ..Default::default()
+        };
+        if let Some(peak) = peak {
+            let mut from_peak: Vec<(f64, f64)> = pressed
+                .iter()
+                .map(|p| ((p.x[0] - peak.x[0]).hypot(p.x[1] - peak.x[1]), p.pressure))
+                .collect();
+            from_peak.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let fit = fit_hertz(&from_peak);
+            if fit.a.is_finite() && fit.p0.is_finite() {
+                profile.hertz_half_width = Some(fit.a);
+                profile.hertz_peak = Some(fit.p0);
+            }
+        }
+        profile
+    }
+}
+
 /// The `summary.json` of a run.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct Summary {
+    /// [`SUMMARY_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// The deformable bodies.
+    pub bodies: Vec<BodySummary>,
+    /// The scene's `[units]` labels.
+    pub units: Units,
     /// Active effects.
     pub effects: Effects,
     /// The solver named by the scene.
@@ -147,4 +238,6 @@ pub struct Summary {
     pub alpha_sd: Option<f64>,
     /// `[contact] accept_residual` (none: only `solved` LCP answers count).
     pub accept_residual: Option<f64>,
+    /// The resource guard's estimate and the measured peak.
+    pub memory: MemoryReport,
 }

@@ -162,6 +162,7 @@ pub fn try_simulate(
     let options = SimulationOptions {
         alpha_sd,
         max_sd_passes,
+        ..SimulationOptions::default()
     };
     simulate_with(&scene, Path::new("."), &options)
 }

@@ -152,6 +152,31 @@ impl Cells {
         })
     }
 
+    /// The largest ratio of the long to the short side of a cell's
+    /// bounding box (1 for square cells).
+    pub fn largest_aspect_ratio(&self) -> f64 {
+        self.cells
+            .iter()
+            .map(|c| {
+                let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+                for e in &c.edges {
+                    for p in [self.points[e.a as usize], self.points[e.b as usize]] {
+                        for k in 0..2 {
+                            lo[k] = lo[k].min(p[k]);
+                            hi[k] = hi[k].max(p[k]);
+                        }
+                    }
+                }
+                let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
+                if w > 0.0 && h > 0.0 {
+                    (w / h).max(h / w)
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0, f64::max)
+    }
+
     /// Checks the invariants: areas positive and summing to the domain's
     /// area (relative [`AREA_RTOL`]), every cell's normal integral zero
     /// (relative [`NORMAL_RTOL`] of its perimeter), every interior edge shared

@@ -1,0 +1,338 @@
+//! The resource guard: what a scene will need, estimated from the scene
+//! alone before anything is built, compared with what the machine has.
+//!
+//! Per body: the node count (exact for the generators, the line count of a
+//! node file), the support size (nodes within `alpha_s d_c`, at least
+//! [`MIN_SUPPORT`]), the neighbours each node couples to in `K` and, from
+//! them, the fill of the sparse Cholesky factor, which dominates the memory
+//! of large bodies; plus the dense condensation `K^-1 G^T` and `S` of the
+//! contact rows. The fill model is fitted to measured factors (docs/resources.md,
+//! `cargo bench --bench elastic_stages`): `nnz(L) per node = 74 n^0.323`
+//! at 113 coupled neighbours, scaled by `(coupled / 113)^0.85`. A run whose
+//! estimate exceeds the limit (the machine's available memory unless
+//! `--max-memory` says otherwise) is refused with exit status 2 before
+//! anything is allocated.
+
+use std::f64::consts::PI;
+use std::io::Read;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::error::Error;
+use crate::rpim::support::MIN_SUPPORT;
+use crate::scene::schema::GeometrySpec;
+use crate::scene::{open_regular_file, Scene, MAX_NODE_FILE_BYTES};
+
+/// Most nodes in one body (node indices are `u32`, with two unknowns each
+/// and room to spare), whatever the memory limit.
+pub const MAX_NODES: u64 = 100_000_000;
+
+/// Largest support (nodes) a scene may ask for: the RPIM moment matrix of a
+/// support of `s` nodes costs `s^3` per integration point, and a support of
+/// the whole body makes `K` dense. The paper's supports (Table 1,
+/// `alpha_s = 1.5 .. 4`) hold 7 .. 50 nodes.
+pub const MAX_SUPPORT: f64 = 400.0;
+
+/// Bytes per stored entry of the Cholesky factor (value, index, supernodal
+/// workspace), fitted with [`BYTES_PER_NODE`] to the measured peaks.
+const BYTES_PER_FACTOR_ENTRY: f64 = 16.0;
+/// Bytes per node besides the factor (cells, shape functions, `K`).
+const BYTES_PER_NODE: f64 = 6000.0;
+/// The executable and its libraries.
+const BASE_BYTES: f64 = 16e6;
+
+/// What one body needs.
+#[derive(Debug, Clone, Serialize)]
+pub struct BodyEstimate {
+    /// Body name.
+    pub name: String,
+    /// Nodes.
+    pub nodes: u64,
+    /// Nodes per support.
+    pub support: f64,
+    /// Stored entries of the Cholesky factor.
+    pub factor_entries: f64,
+    /// Bytes.
+    pub bytes: f64,
+}
+
+/// What a scene needs.
+#[derive(Debug, Clone, Serialize)]
+pub struct Estimate {
+    /// Per deformable body.
+    pub bodies: Vec<BodyEstimate>,
+    /// Contact LCP rows (1 per pair frictionless, 3 otherwise).
+    pub contact_rows: u64,
+    /// Bytes of the whole run (bodies, condensation, executable).
+    pub bytes: f64,
+    /// The limit it was checked against (bytes).
+    pub limit: f64,
+    /// Where the limit comes from (`available memory`, `--max-memory`).
+    pub limit_source: String,
+}
+
+/// Nodes of a generated geometry, or of a node file relative to `base`.
+fn node_count(field: &str, geometry: &GeometrySpec, base: &Path) -> Result<u64, Error> {
+    let n = match geometry {
+        GeometrySpec::Rectangle { nx, ny, .. } => (*nx as u64).saturating_mul(*ny as u64),
+        GeometrySpec::PlateWithHole {
+            nx, ny, hole_nodes, ..
+        } => (*nx as u64)
+            .saturating_mul(*ny as u64)
+            .saturating_add(*hole_nodes as u64),
+        GeometrySpec::QuarterPlateWithHole {
+            arc_nodes,
+            radial_nodes,
+            ..
+        } => (*arc_nodes as u64).saturating_mul(*radial_nodes as u64),
+        GeometrySpec::Sector {
+            theta0,
+            theta1,
+            rings,
+            arc_nodes,
+            ..
+        } => sector_nodes(*theta1 - *theta0 >= 360.0 - 1e-9, *rings, *arc_nodes),
+        GeometrySpec::Polygon { nodes_file, .. } => {
+            count_lines(&format!("{field}.nodes_file"), &base.join(nodes_file))?
+        }
+    };
+    Ok(n)
+}
+
+/// Nodes of `nodes::sector`: the centre and, on ring `k` of `rings`,
+/// `max(round(segments k / rings), min)` segments; an upper bound when the
+/// rings are too many to count one by one.
+fn sector_nodes(full: bool, rings: usize, arc_nodes: usize) -> u64 {
+    let segments = if full {
+        arc_nodes
+    } else {
+        arc_nodes.saturating_sub(1)
+    } as f64;
+    let (min, extra) = if full { (3.0, 0.0) } else { (1.0, 1.0) };
+    if rings > 10_000_000 {
+        return (rings as f64 * (segments / 2.0 + min + extra + 1.0)).min(u64::MAX as f64) as u64;
+    }
+    let mut n = 1.0;
+    for k in 1..=rings {
+        let m = (segments * k as f64 / rings as f64).round().max(min);
+        n += m + extra;
+    }
+    n as u64
+}
+
+/// Lines of a node file (refused when it is not a regular file or is
+/// larger than [`MAX_NODE_FILE_BYTES`]).
+fn count_lines(field: &str, path: &Path) -> Result<u64, Error> {
+    let file = open_regular_file(field, path, MAX_NODE_FILE_BYTES)?;
+    let mut lines = 0u64;
+    let mut buf = vec![0u8; 1 << 16];
+    let mut reader = std::io::BufReader::new(file);
+    loop {
+        let k = reader.read(&mut buf).map_err(|e| Error::io(path, e))?;
+        if k == 0 {
+            break;
+        }
+        lines += buf[..k].iter().filter(|&&b| b == b'\n').count() as u64;
+    }
+    Ok(lines + 1)
+}
+
+/// Nodes within `alpha_s d_c` of a point on a regular grid (`d_c` = the
+/// spacing), at least [`MIN_SUPPORT`], at most the body.
+fn support_nodes(alpha_s: f64, nodes: f64) -> f64 {
+    (PI * alpha_s * alpha_s).max(MIN_SUPPORT as f64).min(nodes)
+}
+
+/// Stored entries of the Cholesky factor of a body of `nodes` nodes whose
+/// supports have radius `alpha_s d_c`: two nodes couple when their supports
+/// meet at a point of a cell, within about `(2 alpha_s + 1) d_c`.
+fn factor_entries(alpha_s: f64, nodes: f64) -> f64 {
+    let coupled = (PI * (2.0 * alpha_s + 1.0).powi(2)).min(nodes);
+    let per_node = 74.0 * nodes.powf(0.323) * (coupled / 113.0).powf(0.85);
+    let dofs = 2.0 * nodes;
+    (per_node * nodes).min(dofs * (dofs + 1.0) / 2.0)
+}
+
+/// Contact rows of the scene: per interface, the nodes of its slave edge
+/// (a rectangle's edge, a sector's arc, a hole; `4 sqrt(n)` otherwise),
+/// 3 rows each with friction or tangential adhesion, 1 otherwise.
+fn contact_rows(scene: &Scene, nodes: &[(String, u64)]) -> u64 {
+    scene
+        .interfaces
+        .iter()
+        .map(|it| {
+            let (body, edge) = match scene.bodies.iter().position(|b| b.name == it.body2) {
+                Some(i) => (i, &it.edge2),
+                None => match scene.bodies.iter().position(|b| b.name == it.body1) {
+                    Some(i) => (i, &it.edge1),
+                    None => return 0,
+                },
+            };
+            let n = nodes[body].1 as f64;
+            let on_edge = match (&scene.bodies[body].geometry, edge.as_str()) {
+                (GeometrySpec::Rectangle { nx, .. }, "bottom" | "top") => *nx as f64,
+                (GeometrySpec::Rectangle { ny, .. }, _) => *ny as f64,
+                (GeometrySpec::Sector { arc_nodes, .. }, "arc") => *arc_nodes as f64,
+                (GeometrySpec::PlateWithHole { hole_nodes, .. }, "hole") => *hole_nodes as f64,
+                _ => 4.0 * n.sqrt(),
+            };
+            let rows = if it.mu > 0.0 || it.a_s > 0.0 {
+                3.0
+            } else {
+                1.0
+            };
+            (on_edge * rows) as u64
+        })
+        .sum()
+}
+
+/// The estimate of `scene` (node files relative to `base`); `limit` bytes
+/// (none: the machine's available memory).
+pub fn estimate(scene: &Scene, base: &Path, limit: Option<f64>) -> Result<Estimate, Error> {
+    let mut nodes = Vec::new();
+    for (i, b) in scene.bodies.iter().enumerate() {
+        let n = node_count(&format!("body[{i}].geometry"), &b.geometry, base)?;
+        nodes.push((b.name.clone(), n));
+    }
+    let mut bodies = Vec::new();
+    let mut bytes = BASE_BYTES;
+    let mut dofs = 0.0;
+    for (i, (name, n)) in nodes.iter().enumerate() {
+        let alpha_s = scene.bodies[i].rpim.unwrap_or(scene.rpim).alpha_s;
+        let nf = *n as f64;
+        let factor = factor_entries(alpha_s, nf);
+        let body_bytes = BYTES_PER_FACTOR_ENTRY * factor + BYTES_PER_NODE * nf;
+        bytes += body_bytes;
+        dofs += 2.0 * nf;
+        bodies.push(BodyEstimate {
+            name: name.clone(),
+            nodes: *n,
+            support: support_nodes(alpha_s, nf),
+            factor_entries: factor,
+            bytes: body_bytes,
+        });
+    }
+    let rows = contact_rows(scene, &nodes);
+    // K^-1 G^T and G (ndof x rows each), S and its factor (rows^2 each).
+    let m = rows as f64;
+    bytes += 8.0 * (2.0 * dofs * m + 2.0 * m * m);
+    let (limit, limit_source) = match limit {
+        Some(l) => (l, "--max-memory".to_string()),
+        None => match available_memory() {
+            Some(l) => (l, "the memory available on this machine".to_string()),
+            None => (
+                8e9,
+                "a default of 8 GB (available memory unknown)".to_string(),
+            ),
+        },
+    };
+    Ok(Estimate {
+        bodies,
+        contact_rows: rows,
+        bytes,
+        limit,
+        limit_source,
+    })
+}
+
+/// Estimates `scene` and refuses it (exit status 2) when a support would
+/// exceed [`MAX_SUPPORT`] nodes or the memory the limit.
+pub fn check(scene: &Scene, base: &Path, limit: Option<f64>) -> Result<Estimate, Error> {
+    let e = estimate(scene, base, limit)?;
+    for (i, b) in e.bodies.iter().enumerate() {
+        if b.nodes > MAX_NODES {
+            return Err(Error::scene(
+                format!("body[{i}].geometry"),
+                format!(
+                    "about {} nodes in body '{}'; at most {MAX_NODES} per body",
+                    b.nodes, b.name
+                ),
+            ));
+        }
+        if b.support > MAX_SUPPORT {
+            let field = if scene.bodies[i].rpim.is_some() {
+                format!("body[{i}].rpim.alpha_s")
+            } else {
+                "rpim.alpha_s".to_string()
+            };
+            return Err(Error::scene(
+                field,
+                format!(
+                    "supports of about {:.0} nodes in body '{}' ({} nodes): the RPIM moment \
+                     matrix costs s^3 per point and K becomes dense; at most {MAX_SUPPORT} nodes \
+                     per support (the paper's alpha_s = 1.5 .. 4 gives 7 .. 50)",
+                    b.support, b.name, b.nodes
+                ),
+            ));
+        }
+    }
+    if e.bytes > e.limit {
+        let (i, largest) = e
+            .bodies
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.bytes.total_cmp(&b.1.bytes))
+            .expect("a validated scene has a body");
+        return Err(Error::scene(
+            format!("body[{i}].geometry"),
+            format!(
+                "the run needs about {} (body '{}': {} nodes, a Cholesky factor of about \
+                 {:.2e} entries; {} contact rows) but the limit is {} ({}); use fewer \
+                 nodes or raise the limit with --max-memory",
+                human_bytes(e.bytes),
+                largest.name,
+                largest.nodes,
+                largest.factor_entries,
+                e.contact_rows,
+                human_bytes(e.limit),
+                e.limit_source
+            ),
+        ));
+    }
+    Ok(e)
+}
+
+/// `MemAvailable` of `/proc/meminfo`, in bytes.
+pub fn available_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// The peak resident memory of this process so far (`VmHWM`), in bytes.
+pub fn peak_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// `1.2 GB`, `340 MB`.
+pub fn human_bytes(b: f64) -> String {
+    if b >= 1e9 {
+        format!("{:.1} GB", b / 1e9)
+    } else {
+        format!("{:.0} MB", b / 1e6)
+    }
+}
+
+/// Parses `--max-memory`: a number of bytes with an optional `K`, `M`,
+/// `G` or `T` suffix (powers of 1000), e.g. `32G`.
+pub fn parse_bytes(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let (num, mult) = match t.chars().last() {
+        Some('K' | 'k') => (&t[..t.len() - 1], 1e3),
+        Some('M' | 'm') => (&t[..t.len() - 1], 1e6),
+        Some('G' | 'g') => (&t[..t.len() - 1], 1e9),
+        Some('T' | 't') => (&t[..t.len() - 1], 1e12),
+        _ => (t, 1.0),
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * mult),
+        _ => Err(format!(
+            "expected a positive size such as 8G or 500M, got '{s}'"
+        )),
+    }
+}
