@@ -30,6 +30,10 @@ pub struct RunArgs {
     /// the memory available on this machine).
     #[arg(long, value_parser = parse_max_memory)]
     max_memory: Option<f64>,
+    /// Write each load step's condensed contact LCP into this directory
+    /// (`step<k>.dat`, Siconos dense format, readable by `lcrpim lcp`).
+    #[arg(long, value_name = "DIR")]
+    dump_lcp: Option<PathBuf>,
     /// Print errors only.
     #[arg(long, short, conflicts_with = "verbose")]
     quiet: bool,
@@ -70,12 +74,19 @@ pub fn run(args: &RunArgs) -> ExitCode {
     } else {
         Verbosity::Normal
     };
+    if let Some(dir) = &args.dump_lcp {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            eprintln!("error: --dump-lcp {}: {e}", dir.display());
+            return ExitCode::from(2);
+        }
+    }
     let progress = Arc::new(TerminalProgress::new(verbosity));
     let options = RunOptions {
         force: args.force,
         simulation: SimulationOptions {
             max_memory: args.max_memory,
             progress: progress.clone(),
+            dump_lcp: args.dump_lcp.clone(),
             ..SimulationOptions::default()
         },
     };

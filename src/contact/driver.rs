@@ -122,6 +122,7 @@ impl ContactDriver {
                 pairs: self.results.clone(),
                 lcp: None,
                 newly_debonded: 0,
+                problem: None,
             });
         };
         let layout = cflex.layout().clone();
@@ -177,6 +178,7 @@ impl ContactDriver {
             pairs: self.results.clone(),
             lcp: Some(lcp),
             newly_debonded: newly,
+            problem: Some(cond.lcp.clone()),
         })
     }
 

@@ -79,4 +79,7 @@ pub struct StepReport {
     pub lcp: Option<LcpReport>,
     /// Pairs that debonded in this step.
     pub newly_debonded: usize,
+    /// The condensed LCP of the step's last solve (`z = delta`), when
+    /// there is contact (for `--dump-lcp`).
+    pub problem: Option<lcp::Lcp>,
 }

@@ -101,6 +101,9 @@ pub fn solve_steps(
         if let Some(l) = &report.lcp {
             lcp_seconds += l.seconds;
         }
+        if let (Some(dir), Some(problem)) = (&options.dump_lcp, &report.problem) {
+            dump_lcp(dir, k + 1, problem)?;
+        }
         let results = all_pair_results(&interfaces, &pair_map, &report, &driver.u, &rigid_total);
         let (step_records, totals) = pair_records(&interfaces, &results, bodies.ndof);
         let u_bodies = split_by_body(&built, &bodies.offsets, &driver.u);
@@ -189,6 +192,17 @@ pub fn solve_steps(
         stepped: true,
         bodies: built,
     })
+}
+
+/// Writes step `step`'s condensed LCP as `dir/step<k>.dat` (Siconos dense
+/// format; written to a temporary name and renamed, so a file there is
+/// whole).
+fn dump_lcp(dir: &std::path::Path, step: usize, problem: &lcp::Lcp) -> Result<(), Error> {
+    let path = dir.join(format!("step{step}.dat"));
+    let tmp = dir.join(format!(".step{step}.dat.tmp"));
+    std::fs::write(&tmp, lcp::to_siconos_dense(problem))
+        .and_then(|_| std::fs::rename(&tmp, &path))
+        .map_err(|e| Error::io(&path, e))
 }
 
 /// One load step: the driver's step inside the alpha_sd fixed point.

@@ -44,6 +44,9 @@ pub struct SimulationOptions {
     pub max_memory: Option<f64>,
     /// Told of the stages and steps as they run.
     pub progress: Arc<dyn Progress>,
+    /// Write each step's condensed contact LCP (its last solve) into this
+    /// directory as `step<k>.dat`, Siconos dense format (`--dump-lcp`).
+    pub dump_lcp: Option<std::path::PathBuf>,
 }
 
 impl std::fmt::Debug for SimulationOptions {
@@ -52,6 +55,7 @@ impl std::fmt::Debug for SimulationOptions {
             .field("alpha_sd", &self.alpha_sd)
             .field("max_sd_passes", &self.max_sd_passes)
             .field("max_memory", &self.max_memory)
+            .field("dump_lcp", &self.dump_lcp)
             .finish_non_exhaustive()
     }
 }
@@ -63,6 +67,7 @@ impl Default for SimulationOptions {
             max_sd_passes: MAX_SD_PASSES,
             max_memory: None,
             progress: Arc::new(Silent),
+            dump_lcp: None,
         }
     }
 }

@@ -1,4 +1,4 @@
-//! `lcrpim run` refuses, before building anything, what cannot fit or
+//! `lcrpim run` from the command line: it refuses, before building anything, what cannot fit or
 //! cannot be read (the resource guard, `simulation::resources`), and tells
 //! what it does while it runs (stage lines, `-v`, `--quiet`).
 
@@ -391,4 +391,40 @@ traction = [1.0, 0.0]
         "{e}"
     );
     assert!(!e.contains("free to"), "{e}");
+}
+
+#[test]
+fn dump_lcp_writes_each_steps_problem_in_the_siconos_format() {
+    let out = fresh_path("dump-out");
+    let dump = fresh_path("dump-lcp");
+    let arg = dump.display().to_string();
+    let (o, _) = run(
+        &scene_path("three-bodies"),
+        &out,
+        &["--quiet", "--dump-lcp", &arg],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let steps = s["steps"].as_array().unwrap();
+    assert!(!steps.is_empty());
+    for st in steps {
+        let k = st["step"].as_u64().unwrap();
+        let file = dump.join(format!("step{k}.dat"));
+        let problem = lcp::read_siconos(&file).unwrap();
+        assert_eq!(problem.dim() as u64, st["lcp"]["rows"].as_u64().unwrap());
+        let report = lcp::solve_lcp_with(&problem, &Default::default()).unwrap();
+        let status = report.solution.status;
+        assert!(status.is_solved(), "{}: {status:?}", file.display());
+    }
+    // The CLI reads it; a reader that stops early is not a panic.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lcrpim"))
+        .arg("lcp")
+        .arg(dump.join("step1.dat"))
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    assert_ne!(status.code(), Some(101), "panicked on a closed pipe");
 }
