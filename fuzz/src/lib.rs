@@ -3,6 +3,7 @@
 //! `arbitrary` wrapper so that `cargo fuzz fmt` prints a pasteable case.
 
 pub mod decode;
+pub mod scene_check;
 
 use arbitrary::{Arbitrary, Result, Unstructured};
 
