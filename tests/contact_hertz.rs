@@ -164,3 +164,49 @@ fn the_symmetry_line_pair_of_a_frictional_cylinder_sticks() {
     assert_eq!(first.shear, 0.0);
     assert_eq!(first.state, lcrpim::contact::PairState::Stick);
 }
+
+/// A light load (F = 0.1, a/R about 0.08) needs nodes graded towards the
+/// contact: with `refine` (spacing 1/256 at the first contact point,
+/// growing by 0.1 per unit distance to the base 1/16) 920 nodes put a dozen
+/// pairs in contact and meet Hertz's formula (which the light load reaches:
+/// the quarter model's finite size matters less) to 0.5 % in p0 and 1 % in
+/// a; uniform rings of twice the nodes (48 x 75) close 4 pairs and miss p0
+/// by more than 1 %.
+#[test]
+fn graded_nodes_reach_hertz_at_light_load() {
+    let f = 0.1;
+    let e_star = E / (1.0 - NU * NU);
+    let (p0, a) = (
+        (f * e_star / std::f64::consts::PI).sqrt(),
+        (4.0 * f / (std::f64::consts::PI * e_star)).sqrt(),
+    );
+    let profile = |geometry: &str| {
+        let text = hertz_scene(f).replace("rings = 64, arc_nodes = 101", geometry);
+        let scene = parse_scene(&text, Path::new("hertz.toml")).unwrap();
+        let r = solve_contact_scene(&scene, Path::new(".")).unwrap();
+        let nodes = r.summary.bodies[0].nodes;
+        (nodes, r.summary.steps[0].profiles[0].clone())
+    };
+    let (nodes, graded) = profile(
+        "rings = 16, arc_nodes = 26, refine = { point = [0.0, 0.0], spacing = 0.00390625, growth = 0.1 }",
+    );
+    let fit_p0 = graded.hertz_peak.unwrap() / p0 - 1.0;
+    let fit_a = graded.hertz_half_width.unwrap() / a - 1.0;
+    println!(
+        "graded: {nodes} nodes, {} pairs in contact, p0 {:+.3} %, a {:+.3} %",
+        graded.pairs_in_compression,
+        100.0 * fit_p0,
+        100.0 * fit_a
+    );
+    assert!(nodes < 1000, "{nodes}");
+    assert!(graded.pairs_in_compression >= 10, "{graded:?}");
+    assert!(fit_p0.abs() < 0.005 && fit_a.abs() < 0.01, "{graded:?}");
+    let (nodes, uniform) = profile("rings = 48, arc_nodes = 75");
+    let uniform_p0 = uniform.hertz_peak.unwrap() / p0 - 1.0;
+    println!(
+        "uniform: {nodes} nodes, {} pairs in contact, p0 {:+.3} %",
+        uniform.pairs_in_compression,
+        100.0 * uniform_p0
+    );
+    assert!(uniform.pairs_in_compression < 10 && uniform_p0.abs() > 0.01);
+}

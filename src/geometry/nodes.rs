@@ -191,14 +191,27 @@ pub fn sector(
         }
     }
     let h = r / rings as f64;
-    let domain = if full {
+    Ok((
+        sector_domain(c, outer, full)?,
+        NodeSet {
+            points,
+            spacing: [h, h],
+        },
+    ))
+}
+
+/// The domain of a sector around `c` whose arc runs through `outer` (from
+/// `theta0` to `theta1`; all round for a full disk): edges `arc` and, for a
+/// sector, `start` and `end`.
+pub(super) fn sector_domain(c: Point, outer: Vec<Point>, full: bool) -> Result<Domain, Error> {
+    if full {
         Domain::new(
             vec![Loop {
                 edge_of_segment: vec![0; outer.len()],
                 points: outer,
             }],
             vec!["arc".into()],
-        )?
+        )
     } else {
         let mut poly = vec![c];
         let mut edges = vec![1usize];
@@ -211,15 +224,8 @@ pub fn sector(
                 edge_of_segment: edges,
             }],
             vec!["arc".into(), "start".into(), "end".into()],
-        )?
-    };
-    Ok((
-        domain,
-        NodeSet {
-            points,
-            spacing: [h, h],
-        },
-    ))
+        )
+    }
 }
 
 /// Rectangle with a circular hole fully inside it: a regular `nx x ny` grid

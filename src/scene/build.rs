@@ -9,6 +9,7 @@ use super::parse::{read_regular_file, MAX_NODE_FILE_BYTES};
 use super::schema::*;
 use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
+use crate::geometry::grading::{graded_sector, Refinement};
 use crate::geometry::nodes::{self, NodeSet};
 use crate::geometry::RECTANGLE_EDGES;
 use crate::geometry::{Domain, Loop};
@@ -110,20 +111,40 @@ fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, Nod
             theta1,
             rings,
             arc_nodes,
-        } => nodes::sector(
-            *centre,
-            *radius,
-            theta0.to_radians(),
-            theta1.to_radians(),
-            *rings,
-            *arc_nodes,
-        ),
+            refine,
+        } => match refine {
+            None => nodes::sector(
+                *centre,
+                *radius,
+                theta0.to_radians(),
+                theta1.to_radians(),
+                *rings,
+                *arc_nodes,
+            ),
+            Some(z) => graded_sector(
+                *centre,
+                *radius,
+                theta0.to_radians(),
+                theta1.to_radians(),
+                radius / *rings as f64,
+                &refinement(z),
+            ),
+        },
         GeometrySpec::Polygon {
             outer,
             outer_edges,
             holes,
             nodes_file,
         } => polygon(outer, outer_edges, holes, &base.join(nodes_file)),
+    }
+}
+
+/// The geometry's refinement zone from its scene table.
+pub fn refinement(z: &RefineSpec) -> Refinement {
+    Refinement {
+        point: z.point,
+        spacing: z.spacing,
+        growth: z.growth,
     }
 }
 

@@ -154,6 +154,10 @@ pub enum GeometrySpec {
         rings: usize,
         /// Nodes on the outer arc (>= 3).
         arc_nodes: usize,
+        /// Nodes graded towards a point (the base spacing `radius / rings`
+        /// away from it); `arc_nodes` is then unused.
+        #[serde(default)]
+        refine: Option<RefineSpec>,
     },
     /// Rectangle with a circular hole inside; edges bottom, right, top, left, hole.
     PlateWithHole {
@@ -239,6 +243,24 @@ fn one() -> f64 {
 
 fn full_turn() -> f64 {
     360.0
+}
+
+/// `refine = { point, spacing, growth }`: a refinement zone
+/// ([`crate::geometry::grading::Refinement`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RefineSpec {
+    /// The focus, e.g. the first contact point.
+    pub point: [f64; 2],
+    /// Spacing at the focus.
+    pub spacing: f64,
+    /// Growth of the spacing per unit distance (default 0.25).
+    #[serde(default = "quarter")]
+    pub growth: f64,
+}
+
+fn quarter() -> f64 {
+    0.25
 }
 
 /// A polygonal hole of a [`GeometrySpec::Polygon`].

@@ -243,6 +243,7 @@ fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
             theta1,
             rings,
             arc_nodes,
+            refine,
         } => {
             finite(&format!("{g}.centre[0]"), centre[0])?;
             finite(&format!("{g}.centre[1]"), centre[1])?;
@@ -258,6 +259,27 @@ fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
             }
             at_least(&format!("{g}.rings"), *rings, 1)?;
             at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
+            if let Some(z) = refine {
+                let f = format!("{g}.refine");
+                finite(&format!("{f}.point[0]"), z.point[0])?;
+                finite(&format!("{f}.point[1]"), z.point[1])?;
+                let base = radius / *rings as f64;
+                if !(z.spacing > 0.0 && z.spacing <= base) {
+                    return Err(Error::scene(
+                        format!("{f}.spacing"),
+                        format!(
+                            "must be > 0 and at most the base spacing radius / rings = {base:e}, got {}",
+                            z.spacing
+                        ),
+                    ));
+                }
+                if !(z.growth > 0.0 && z.growth <= 1.0) {
+                    return Err(Error::scene(
+                        format!("{f}.growth"),
+                        format!("must be in (0, 1], got {}", z.growth),
+                    ));
+                }
+            }
         }
         GeometrySpec::QuarterPlateWithHole {
             side,

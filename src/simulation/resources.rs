@@ -22,7 +22,7 @@ use serde::Serialize;
 use crate::error::Error;
 use crate::rpim::support::MIN_SUPPORT;
 use crate::scene::schema::GeometrySpec;
-use crate::scene::{open_regular_file, Scene, MAX_NODE_FILE_BYTES};
+use crate::scene::{open_regular_file, refinement, Scene, MAX_NODE_FILE_BYTES};
 
 /// Most nodes in one body (node indices are `u32`, with two unknowns each
 /// and room to spare), whatever the memory limit.
@@ -87,12 +87,25 @@ fn node_count(field: &str, geometry: &GeometrySpec, base: &Path) -> Result<u64, 
             ..
         } => (*arc_nodes as u64).saturating_mul(*radial_nodes as u64),
         GeometrySpec::Sector {
+            centre,
+            radius,
             theta0,
             theta1,
             rings,
             arc_nodes,
-            ..
-        } => sector_nodes(*theta1 - *theta0 >= 360.0 - 1e-9, *rings, *arc_nodes),
+            refine,
+        } => match refine {
+            None => sector_nodes(*theta1 - *theta0 >= 360.0 - 1e-9, *rings, *arc_nodes),
+            Some(z) => refinement(z)
+                .sector_node_estimate(
+                    *centre,
+                    *radius,
+                    theta0.to_radians(),
+                    (theta1 - theta0).to_radians(),
+                    radius / *rings as f64,
+                )
+                .min(u64::MAX as f64) as u64,
+        },
         GeometrySpec::Polygon { nodes_file, .. } => {
             count_lines(&format!("{field}.nodes_file"), &base.join(nodes_file))?
         }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use crate::contact::law::InterfaceLaw;
+use crate::contact::law::{InterfaceLaw, PairState};
 use crate::contact::profile::fit_hertz;
 use crate::contact::record::PairRecord;
 use crate::contact::LcpReport;
@@ -168,8 +168,8 @@ pub struct InterfaceProfile {
     pub peak_pressure: f64,
     /// Where it is (the pair's point; none without a pair in compression).
     pub peak_at: Option<[f64; 2]>,
-    /// Pairs carrying compression (state `closed`, `stick`, `slip`,
-    /// `bonded` with pressure > 0).
+    /// Pairs carrying compression: pressure > 0 in a state other than
+    /// `open` or `debonded`.
     pub pairs_in_compression: usize,
     /// Length in contact: the tributary lengths of those pairs summed.
     pub contact_length: f64,
@@ -184,7 +184,12 @@ pub struct InterfaceProfile {
 impl InterfaceProfile {
     /// The profile of interface `name` from its pairs after a step.
     pub fn from_records(name: &str, pairs: &[PairRecord]) -> Self {
-        let pressed: Vec<&PairRecord> = pairs.iter().filter(|p| p.pressure > 0.0).collect();
+        let pressed: Vec<&PairRecord> = pairs
+            .iter()
+            .filter(|p| {
+                p.pressure > 0.0 && !matches!(p.state, PairState::Open | PairState::Debonded)
+            })
+            .collect();
         let peak = pressed
             .iter()
             .max_by(|a, b| a.pressure.total_cmp(&b.pressure))

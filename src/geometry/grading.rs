@@ -1,0 +1,194 @@
+//! Nodes graded towards a point: the spacing function of a refinement zone
+//! and the graded sector (disk, half or quarter cylinder) built with it.
+//!
+//! The spacing at `p` is `h(p) = min(h_base, h_min + growth |p - focus|)`:
+//! `h_min` at the focus (e.g. the first contact point of a cylinder),
+//! growing linearly with the distance (`growth = 0.25`: each spacing about
+//! a quarter larger than the one before), up to the generator's base
+//! spacing. A graded sector has rings at radii that are equally spaced in
+//! `int dr / h` along the radius through the focus, and on each ring nodes
+//! equally spaced in `int ds / h`: both the rings and the nodes on them
+//! crowd towards the focus, the cells stay nearly square (their aspect
+//! ratio follows the growth, not the ratio `h_base / h_min`).
+
+use super::domain::{Domain, Point};
+use super::nodes::{sector_domain, NodeSet};
+use crate::error::Error;
+use std::f64::consts::PI;
+
+/// Samples per ring or radius for the cumulative integrals.
+const SAMPLES: usize = 4096;
+
+/// A refinement zone: spacing `spacing` at `point`, growing by `growth`
+/// per unit distance up to the base spacing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Refinement {
+    /// The focus.
+    pub point: Point,
+    /// Spacing at the focus (`> 0`).
+    pub spacing: f64,
+    /// Spacing growth per unit distance from the focus (`> 0`).
+    pub growth: f64,
+}
+
+impl Refinement {
+    /// `h(p)` for a generator whose uniform spacing is `base`.
+    pub fn spacing_at(&self, p: Point, base: f64) -> f64 {
+        let d = (p[0] - self.point[0]).hypot(p[1] - self.point[1]);
+        base.min(self.spacing + self.growth * d)
+    }
+
+    /// Nodes a graded sector of radius `r` and angular span `span` would
+    /// get (`int dA / h^2` on a polar grid): what the resource guard counts
+    /// before anything is built.
+    pub fn sector_node_estimate(&self, c: Point, r: f64, theta0: f64, span: f64, base: f64) -> f64 {
+        let (nr, nt) = (200, 200);
+        let mut n = 1.0;
+        for i in 0..nr {
+            let rad = r * (i as f64 + 0.5) / nr as f64;
+            for j in 0..nt {
+                let th = theta0 + span * (j as f64 + 0.5) / nt as f64;
+                let p = [c[0] + rad * th.cos(), c[1] + rad * th.sin()];
+                let h = self.spacing_at(p, base);
+                n += rad * (r / nr as f64) * (span / nt as f64) / (h * h);
+            }
+        }
+        n
+    }
+}
+
+/// `count + 1` abscissae from `a` to `b` equally spaced in `int dt / h(t)`,
+/// with `count = max(round(int dt / h), min)`.
+fn equidistributed(a: f64, b: f64, min: usize, h: impl Fn(f64) -> f64) -> Vec<f64> {
+    let mut cum = Vec::with_capacity(SAMPLES + 1);
+    cum.push(0.0);
+    let dt = (b - a) / SAMPLES as f64;
+    for k in 0..SAMPLES {
+        let t = a + (k as f64 + 0.5) * dt;
+        cum.push(cum[k] + dt / h(t));
+    }
+    let total = cum[SAMPLES];
+    let count = (total.round() as usize).max(min);
+    let mut out = Vec::with_capacity(count + 1);
+    let mut k = 0;
+    for i in 0..=count {
+        let target = total * i as f64 / count as f64;
+        while k + 1 < SAMPLES && cum[k + 1] < target {
+            k += 1;
+        }
+        let w = ((target - cum[k]) / (cum[k + 1] - cum[k])).clamp(0.0, 1.0);
+        out.push(a + (k as f64 + w) * dt);
+    }
+    out[0] = a;
+    out[count] = b;
+    out
+}
+
+/// A sector around `c` of radius `r` from `theta0` to `theta1` (radians)
+/// graded by `refine` from the base spacing `base` (the uniform
+/// generator's `r / rings`). Edges as [`super::nodes::sector`].
+pub fn graded_sector(
+    c: Point,
+    r: f64,
+    theta0: f64,
+    theta1: f64,
+    base: f64,
+    refine: &Refinement,
+) -> Result<(Domain, NodeSet), Error> {
+    let span = theta1 - theta0;
+    if !(span > 0.0 && span <= 2.0 * PI + 1e-12) {
+        return Err(Error::geometry("sector: need 0 < theta1 - theta0 <= 2 pi"));
+    }
+    if !(refine.spacing > 0.0 && refine.growth > 0.0 && base >= refine.spacing) {
+        return Err(Error::geometry(
+            "refinement: need 0 < spacing <= the base spacing and growth > 0",
+        ));
+    }
+    let full = (span - 2.0 * PI).abs() < 1e-12;
+    let at = |rad: f64, th: f64| [c[0] + rad * th.cos(), c[1] + rad * th.sin()];
+    // The focus's direction, inside the span.
+    let (fx, fy) = (refine.point[0] - c[0], refine.point[1] - c[1]);
+    let mut phi = fy.atan2(fx);
+    if !full {
+        phi = theta0 + (phi - theta0).rem_euclid(2.0 * PI);
+        if phi > theta1 {
+            // Outside the span: the nearer end.
+            let (past_end, before_start) = (phi - theta1, theta0 + 2.0 * PI - phi);
+            phi = if past_end <= before_start {
+                theta1
+            } else {
+                theta0
+            };
+        }
+    }
+    let radii = equidistributed(0.0, r, 1, |rad| refine.spacing_at(at(rad, phi), base));
+    let mut points = vec![c];
+    let mut outer = Vec::new();
+    for (k, &rad) in radii.iter().enumerate().skip(1) {
+        let min = if full { 3 } else { 1 };
+        let angles = equidistributed(theta0, theta1, min, |th| {
+            refine.spacing_at(at(rad, th), base) / rad
+        });
+        let take = if full { angles.len() - 1 } else { angles.len() };
+        for &th in &angles[..take] {
+            let p = if k + 1 == radii.len() {
+                at(r, th)
+            } else {
+                at(rad, th)
+            };
+            points.push(p);
+            if k + 1 == radii.len() {
+                outer.push(p);
+            }
+        }
+    }
+    Ok((
+        sector_domain(c, outer, full)?,
+        NodeSet {
+            points,
+            spacing: [base, base],
+        },
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn graded_nodes_crowd_towards_the_focus() {
+        let refine = Refinement {
+            point: [0.0, -1.0],
+            spacing: 1.0 / 256.0,
+            growth: 0.25,
+        };
+        let (_, set) = graded_sector([0.0, 0.0], 1.0, -PI / 2.0, 0.0, 1.0 / 16.0, &refine).unwrap();
+        // The nearest neighbour of the node at the focus is about h_min away,
+        // far from it about the base spacing.
+        let nearest = |p: Point| {
+            set.points
+                .iter()
+                .filter(|q| **q != p)
+                .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let focus = *set
+            .points
+            .iter()
+            .min_by(|a, b| a[1].total_cmp(&b[1]))
+            .unwrap();
+        assert!((focus[1] + 1.0).abs() < 1e-12 && focus[0].abs() < 1e-12);
+        let h0 = nearest(focus);
+        assert!(h0 > 0.5 / 256.0 && h0 < 1.5 / 256.0, "{h0}");
+        let far = [1.0, 0.0];
+        let hf = nearest(far);
+        assert!(hf > 0.5 / 16.0 && hf < 1.5 / 16.0, "{hf}");
+        let estimate =
+            refine.sector_node_estimate([0.0, 0.0], 1.0, -PI / 2.0, PI / 2.0, 1.0 / 16.0);
+        let n = set.points.len() as f64;
+        assert!(
+            estimate > 0.5 * n && estimate < 2.0 * n,
+            "{estimate} vs {n}"
+        );
+    }
+}
