@@ -1,4 +1,4 @@
-//! End to end: scene file -> run_scene -> CSV and VTK, for the shipped
+//! End to end: scene file -> run_scene -> CSV and ParaView files, for the shipped
 //! example scenes, an L-shaped body read from a node file and two bodies
 //! in one scene.
 #![allow(clippy::needless_range_loop)]
@@ -24,38 +24,31 @@ fn l_shape_from_node_file_reproduces_linear_field() {
     println!("l-shape nodes.csv: max displacement error {err:.2e} (field ~0.07)");
     // Reaches 1.4e-16.
     assert!(err < 1e-14, "patch error {err:e}");
-    let vtk = std::fs::read_to_string(out.join("ell.vtk")).unwrap();
-    assert!(vtk.starts_with("# vtk DataFile Version 3.0"));
-    assert!(
-        vtk.contains("CELL_TYPES")
-            && vtk.contains("VECTORS displacement double")
-            && vtk.contains("UNSTRUCTURED_GRID")
-    );
-    // Point data on every point (cell points and nodes): the displacement
-    // for Warp By Vector, the RPIM interpolation of the linear field, so exact.
-    let lines: Vec<&str> = vtk.lines().collect();
-    let at = |head: &str| lines.iter().position(|l| l.starts_with(head)).unwrap();
-    let np: usize = lines[at("POINTS ")]
-        .split(' ')
-        .nth(1)
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert_eq!(lines[at("POINT_DATA ")], format!("POINT_DATA {np}"));
-    let pd = at("POINT_DATA ");
-    assert_eq!(lines[pd + 1], "VECTORS displacement double");
-    let nums = |l: &str| -> Vec<f64> { l.split(' ').map(|x| x.parse().unwrap()).collect() };
+    // The ParaView piece: point data on every point (cell points and
+    // nodes), the displacement for Warp By Vector the RPIM interpolation of
+    // the linear field, so exact; the stress of the linear field uniform.
+    let v = read_vtu(&out.join("ell_step1.vtu"));
+    let d = &v.point_data["displacement"].values;
     let mut ep: f64 = 0.0;
-    for i in 0..np {
-        let (x, d) = (nums(lines[at("POINTS ") + 1 + i]), nums(lines[pd + 2 + i]));
+    for (i, x) in v.points.iter().enumerate() {
         let ux = 0.01 + 0.02 * x[0] - 0.01 * x[1];
         let uy = 0.005 * x[0] + 0.03 * x[1];
-        ep = ep.max((d[0] - ux).abs()).max((d[1] - uy).abs());
+        ep = ep.max((d[3 * i] - ux).abs()).max((d[3 * i + 1] - uy).abs());
+        assert_eq!(d[3 * i + 2], 0.0);
     }
-    println!("l-shape VTK: max point displacement error {ep:.2e}");
+    println!("l-shape .vtu: max point displacement error {ep:.2e}");
     // Reaches 1.4e-16.
     assert!(ep < 1e-14, "point displacement error {ep:e}");
-    assert!(lines[pd + 2 + np].starts_with("SCALARS sxx double 1"));
+    let sxx = &v.point_data["sxx"].values;
+    let spread = worst(sxx.iter().map(|s| (s - sxx[0]).abs()));
+    assert!(
+        spread < 1e-12 * sxx[0].abs().max(1.0),
+        "sxx spread {spread:e}"
+    );
+    assert_eq!(
+        read_pvd(&out.join("results.pvd")),
+        [(1, 0, "ell".to_string(), "ell_step1.vtu".to_string())]
+    );
     // No temporary files left behind.
     assert!(std::fs::read_dir(&out).unwrap().all(|e| !e
         .unwrap()
@@ -140,7 +133,7 @@ ux = 0.0
     let blocks = rows.iter().filter(|v| v[0] == "block").count();
     let disks = rows.iter().filter(|v| v[0] == "disk").count();
     assert_eq!((blocks, disks), (s.bodies[0].nodes, s.bodies[1].nodes));
-    assert!(out.join("block.vtk").exists() && out.join("disk.vtk").exists());
+    assert!(out.join("block_step1.vtu").exists() && out.join("disk_step1.vtu").exists());
     // Uniform pressure on a block clamped at the bottom: syy = -1 away from
     // the clamped edge (plane strain, lateral edges free).
     let syy_top: Vec<f64> = rows

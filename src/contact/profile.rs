@@ -48,3 +48,13 @@ pub fn fit_hertz(closed: &[(f64, f64)]) -> HertzFit {
         closed: closed.len(),
     }
 }
+/// Hertz's line contact of a cylinder of radius `radius` pressed by the
+/// line load `load` (force per unit thickness) with the contact modulus
+/// `e_star` (`1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2` in plane strain,
+/// `1/E1 + 1/E2` in plane stress; a rigid body adds 0): the half-width
+/// `a = 2 sqrt(F R / (pi E*))` and peak pressure `p0 = 2 F / (pi a)`
+/// (Johnson, Contact Mechanics, Sec. 4.3), as `(a, p0)`.
+pub fn hertz_line_contact(load: f64, radius: f64, e_star: f64) -> (f64, f64) {
+    let a = 2.0 * (load * radius / (std::f64::consts::PI * e_star)).sqrt();
+    (a, 2.0 * load / (std::f64::consts::PI * a))
+}

@@ -1,7 +1,10 @@
-//! Output writers (per-node CSV, VTK per body), written atomically.
+//! Output formatting: per-node and per-pair CSV, ParaView files (VTK XML
+//! `.vtu` pieces and a `.pvd` collection), SVG plots of the contact
+//! tractions; each file written atomically.
 pub mod contact;
 pub mod csv;
-pub mod vtk;
+pub mod plot;
+pub mod vtu;
 
 use crate::error::Error;
 use std::path::Path;

@@ -330,7 +330,8 @@ pub struct OutputSpec {
     /// Write `nodes.csv` (default true).
     #[serde(default = "yes")]
     pub csv: bool,
-    /// Write `<body>.vtk` (default true).
+    /// Write the ParaView files: `<body>_step<k>.vtu` per body and step and
+    /// `results.pvd` (default true).
     #[serde(default = "yes")]
     pub vtk: bool,
 }

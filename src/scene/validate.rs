@@ -88,7 +88,7 @@ fn at_least(field: &str, v: usize, min: usize) -> Result<(), Error> {
 pub const MAX_NAME_LEN: usize = 64;
 
 /// Names of bodies, rigid bodies and interfaces become file names
-/// (`<body>.vtk`, `<body>_step<k>.vtk`, `contact_<interface>_step<k>.csv`)
+/// (`<body>_step<k>.vtu`, `contact_<interface>_step<k>.csv`)
 /// and CSV fields: 1 to [`MAX_NAME_LEN`] characters from `A-Z a-z 0-9 _ -`,
 /// and not ending in `_step<digits>` (body `a_step1` would collide with
 /// step 1 of body `a`).
@@ -507,6 +507,13 @@ fn validate_interface(
     }
     if it.max_gap.is_some_and(|g| !g.is_finite()) {
         return Err(Error::scene(format!("{f}.max_gap"), "must be finite"));
+    }
+    if let Some(h) = &it.hertz {
+        positive(&format!("{f}.hertz.radius"), h.radius)?;
+        positive(&format!("{f}.hertz.load"), h.load)?;
+        for v in h.centre {
+            finite(&format!("{f}.hertz.centre"), v)?;
+        }
     }
     Ok(())
 }

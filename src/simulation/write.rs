@@ -15,9 +15,12 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::contact::profile::hertz_line_contact;
+use crate::contact::record::PairRecord;
 use crate::error::Error;
-use crate::output::{contact as contact_out, csv, vtk, write_atomic};
-use crate::scene::Scene;
+use crate::mechanics::PlaneMode;
+use crate::output::{contact as contact_out, csv, plot, vtu, write_atomic};
+use crate::scene::{load_steps, rigid_domain, Scene};
 use crate::simulation::Results;
 
 /// The manifest of a run's output directory: a JSON list of the files the
@@ -150,6 +153,9 @@ fn commit(out_dir: &Path, stage: &Path, names: &[String]) -> Result<Vec<PathBuf>
     Ok(files)
 }
 
+/// The ParaView collection of a run.
+pub const COLLECTION: &str = "results.pvd";
+
 /// Writes every output of a solved run into `dir`; returns the file names.
 fn write_all(
     scene: &Scene,
@@ -163,36 +169,62 @@ fn write_all(
         names.push(name);
         Ok(())
     };
+    let in_memory = |name: &str, e: std::io::Error| Error::io(dir.join(name), e);
+    let steps = load_steps(scene);
+    let factor = |k: usize| steps.get(k).map_or(1.0, |s| s.0);
     if res.stepped {
         for (k, step) in res.pairs.iter().enumerate() {
             for (it, recs) in scene.interfaces.iter().zip(step) {
-                put(
-                    format!("contact_{}_step{}.csv", it.name, k + 1),
-                    contact_out::pairs_csv(recs).as_bytes(),
-                )?;
-                let title = format!("{} step {}", it.name, k + 1);
-                put(
-                    format!("contact_{}_step{}.svg", it.name, k + 1),
-                    contact_out::pairs_svg(&title, recs).as_bytes(),
-                )?;
+                let name = format!("contact_{}_step{}.csv", it.name, k + 1);
+                let bytes = contact_out::pairs_csv(recs).map_err(|e| in_memory(&name, e))?;
+                put(name, &bytes)?;
             }
         }
+        for (i, it) in scene.interfaces.iter().enumerate() {
+            let hertz = hertz_spec_curve(scene, res, i);
+            let per_step: Vec<plot::StepPairs<'_>> = res
+                .pairs
+                .iter()
+                .enumerate()
+                .filter_map(|(k, step)| {
+                    let recs = step.get(i)?;
+                    Some(plot::StepPairs {
+                        step: k + 1,
+                        factor: factor(k),
+                        recs,
+                        hertz: hertz.as_ref().and_then(|h| h(factor(k), recs)),
+                    })
+                })
+                .collect();
+            let name = format!("contact_{}.svg", it.name);
+            let svg = plot::interface_svg(&it.name, &per_step, &plot::PlotUnits::default())
+                .map_err(|e| in_memory(&name, e))?;
+            put(name, svg.as_bytes())?;
+        }
     }
-    // Node CSV and VTK with the total displacements: per step when the run
-    // had load steps, and final.
+    // Node CSV with the total displacements: per step when the run had load
+    // steps, and final.
     let nsteps = res.u_steps.len();
+    let mut collection = Vec::new();
+    let rigid_loops: Vec<Vec<Vec<[f64; 2]>>> = if scene.output.vtk && res.stepped {
+        scene
+            .rigids
+            .iter()
+            .map(|r| rigid_domain(r).map(|d| d.loops.into_iter().map(|l| l.points).collect()))
+            .collect::<Result<_, _>>()?
+    } else {
+        Vec::new()
+    };
+    let mut rigid_total = vec![[0.0; 2]; rigid_loops.len()];
     for (k, us) in res.u_steps.iter().enumerate() {
         let last = k + 1 == nsteps;
-        if !(res.stepped || last) {
-            continue;
-        }
         let stresses: Vec<Vec<[f64; 3]>> = res
             .bodies
             .iter()
             .zip(us)
             .map(|(b, u)| b.model.stresses_of(u))
             .collect();
-        if scene.output.csv {
+        if scene.output.csv && (res.stepped || last) {
             let rows: Vec<csv::BodyResult<'_>> = res
                 .bodies
                 .iter()
@@ -205,32 +237,112 @@ fn write_all(
                     stress: s,
                 })
                 .collect();
-            let text = csv::nodes_csv(&rows);
+            let bytes = csv::nodes_csv(&rows).map_err(|e| in_memory("nodes.csv", e))?;
             if res.stepped {
-                put(format!("nodes_step{}.csv", k + 1), text.as_bytes())?;
+                put(format!("nodes_step{}.csv", k + 1), &bytes)?;
             }
             if last {
-                put("nodes.csv".into(), text.as_bytes())?;
+                put("nodes.csv".into(), &bytes)?;
             }
         }
-        if scene.output.vtk {
-            for ((b, u), s) in res.bodies.iter().zip(us).zip(&stresses) {
-                let text = vtk::model_vtk(&b.model, u, s);
-                if res.stepped {
-                    put(
-                        format!("{}_step{}.vtk", b.model.name, k + 1),
-                        text.as_bytes(),
-                    )?;
-                }
-                if last {
-                    put(format!("{}.vtk", b.model.name), text.as_bytes())?;
-                }
+        if !scene.output.vtk {
+            continue;
+        }
+        // ParaView: one piece per body, rigid body and interface per step.
+        let (step, f) = (k + 1, factor(k));
+        let mut part = 0;
+        let mut piece = |name: &str, file: String, p: &vtu::Piece| -> Result<(), Error> {
+            put(file.clone(), vtu::vtu(p).as_bytes())?;
+            collection.push(vtu::CollectionEntry {
+                step,
+                part,
+                name: name.to_string(),
+                file,
+            });
+            part += 1;
+            Ok(())
+        };
+        for ((b, u), s) in res.bodies.iter().zip(us).zip(&stresses) {
+            let m = &b.model;
+            let strain = m.strains_of(u);
+            let fields = vtu::BodyFields {
+                cells: &m.cells,
+                nodes: &m.nodes,
+                u,
+                stress: s,
+                strain: &strain,
+                point_values: Some(&m.strains.point_values),
+                material: &m.material,
+                mode: m.mode,
+            };
+            let p = vtu::body_piece(&fields, step, f);
+            piece(&m.name, format!("{}_step{step}.vtu", m.name), &p)?;
+        }
+        let moves = steps.get(k).map(|s| s.1.as_slice()).unwrap_or(&[]);
+        for ((r, loops), total) in scene.rigids.iter().zip(&rigid_loops).zip(&mut rigid_total) {
+            for m in moves.iter().filter(|m| m.body == r.name) {
+                total[0] += m.displacement[0];
+                total[1] += m.displacement[1];
+            }
+            let p = vtu::rigid_piece(loops, *total, step, f);
+            piece(&r.name, format!("{}_step{step}.vtu", r.name), &p)?;
+        }
+        if res.stepped {
+            let step_pairs = res.pairs.get(k).map(Vec::as_slice).unwrap_or(&[]);
+            for (it, recs) in scene.interfaces.iter().zip(step_pairs) {
+                let p = vtu::pairs_piece(recs, step, f);
+                let name = format!("contact_{}", it.name);
+                piece(&name, format!("{name}_step{step}.pairs.vtu"), &p)?;
             }
         }
+    }
+    if scene.output.vtk {
+        put(COLLECTION.into(), vtu::pvd(&collection).as_bytes())?;
     }
     res.summary.stage_seconds.output = t.elapsed().as_secs_f64();
     let json = serde_json::to_string_pretty(&res.summary)
         .map_err(|e| Error::numerical(format!("summary.json: {e}")))?;
     put("summary.json".into(), json.as_bytes())?;
     Ok(names)
+}
+
+/// A Hertz curve for one step of interface `i`
+/// (`(load factor, the step's pairs) -> curve`).
+type HertzOfStep = Box<dyn Fn(f64, &[PairRecord]) -> Option<plot::HertzCurve>>;
+
+/// Interface `i`'s Hertz curve per step, when the scene declares one
+/// (`hertz = { radius, load, centre }`): `E*` from the materials of its
+/// deformable bodies (a rigid body adds nothing) and the plane mode; the
+/// load scales with the step's factor; centred at `centre` along the plot's
+/// abscissa of the step's pairs.
+fn hertz_spec_curve(scene: &Scene, res: &Results, i: usize) -> Option<HertzOfStep> {
+    let it = scene.interfaces.get(i)?;
+    let h = it.hertz.clone()?;
+    let mut compliance = 0.0;
+    for name in [&it.body1, &it.body2] {
+        if let Some(b) = res.bodies.iter().find(|b| &b.model.name == name) {
+            let (e, nu) = (b.model.material.E, b.model.material.nu);
+            compliance += match b.model.mode {
+                PlaneMode::PlaneStrain => (1.0 - nu * nu) / e,
+                PlaneMode::PlaneStress => 1.0 / e,
+            };
+        }
+    }
+    if !(compliance > 0.0) {
+        // Two rigid bodies: no elastic contact to compare with.
+        return None;
+    }
+    let e_star = 1.0 / compliance;
+    Some(Box::new(move |factor, recs| {
+        // No curve for a step without load (unloading to zero).
+        let load = h.load * factor;
+        (load > 0.0).then(|| {
+            let (a, p0) = hertz_line_contact(load, h.radius, e_star);
+            plot::HertzCurve {
+                centre: plot::Abscissa::of(recs).coordinate(h.centre),
+                half_width: a,
+                peak: p0,
+            }
+        })
+    }))
 }

@@ -244,3 +244,171 @@ pub fn num(row: &[String], k: usize) -> f64 {
 pub fn worst(values: impl IntoIterator<Item = f64>) -> f64 {
     values.into_iter().fold(0.0, f64::max)
 }
+
+/// One data array of a `.vtu` file, decoded.
+#[derive(Debug, Clone)]
+pub struct VtuArray {
+    pub components: usize,
+    pub values: Vec<f64>,
+}
+
+/// A `.vtu` file as the tests read it: every array decoded from its
+/// base64 binary form, its `UInt64` byte-count header checked against the
+/// data and its type.
+#[derive(Debug, Clone)]
+pub struct Vtu {
+    pub n_points: usize,
+    pub n_cells: usize,
+    pub points: Vec<[f64; 3]>,
+    pub connectivity: Vec<usize>,
+    pub offsets: Vec<usize>,
+    pub types: Vec<u8>,
+    pub point_data: std::collections::BTreeMap<String, VtuArray>,
+    pub cell_data: std::collections::BTreeMap<String, VtuArray>,
+    pub field_data: std::collections::BTreeMap<String, VtuArray>,
+}
+
+fn decode_array(node: roxmltree::Node<'_, '_>) -> (String, VtuArray) {
+    use base64::Engine;
+    assert_eq!(node.attribute("format"), Some("binary"));
+    let name = node.attribute("Name").expect("Name").to_string();
+    let components: usize = node
+        .attribute("NumberOfComponents")
+        .unwrap_or("1")
+        .parse()
+        .unwrap();
+    let text: String = node
+        .text()
+        .unwrap_or("")
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .collect();
+    let raw = base64::engine::general_purpose::STANDARD
+        .decode(text)
+        .unwrap_or_else(|e| panic!("{name}: base64 {e}"));
+    let bytes = u64::from_le_bytes(raw[..8].try_into().unwrap()) as usize;
+    let data = &raw[8..];
+    assert_eq!(bytes, data.len(), "{name}: header byte count");
+    let values: Vec<f64> = match node.attribute("type").expect("type") {
+        "Float64" => data
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect(),
+        "Int64" => data
+            .chunks_exact(8)
+            .map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64)
+            .collect(),
+        "Int32" => data
+            .chunks_exact(4)
+            .map(|c| i32::from_le_bytes(c.try_into().unwrap()) as f64)
+            .collect(),
+        "UInt8" => data.iter().map(|&b| b as f64).collect(),
+        t => panic!("{name}: unexpected type {t}"),
+    };
+    let size = match node.attribute("type").unwrap() {
+        "Float64" | "Int64" => 8,
+        "Int32" => 4,
+        _ => 1,
+    };
+    assert_eq!(values.len() * size, data.len(), "{name}: whole values");
+    (name, VtuArray { components, values })
+}
+
+/// Parses a `.vtu` written by lcrpim and checks its structure: one piece,
+/// every point array `n_points` tuples, every cell array `n_cells`,
+/// offsets increasing to the connectivity length, indices in range.
+pub fn read_vtu(path: &Path) -> Vtu {
+    let text = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "VTKFile");
+    assert_eq!(root.attribute("type"), Some("UnstructuredGrid"));
+    assert_eq!(root.attribute("header_type"), Some("UInt64"));
+    assert_eq!(root.attribute("byte_order"), Some("LittleEndian"));
+    fn find<'a, 'i>(n: roxmltree::Node<'a, 'i>, tag: &str) -> roxmltree::Node<'a, 'i> {
+        n.children()
+            .find(|c| c.has_tag_name(tag))
+            .unwrap_or_else(|| panic!("no <{tag}>"))
+    }
+    let grid = find(root, "UnstructuredGrid");
+    let pieces: Vec<_> = grid
+        .children()
+        .filter(|c| c.has_tag_name("Piece"))
+        .collect();
+    assert_eq!(pieces.len(), 1);
+    let piece = pieces[0];
+    let n_points: usize = piece.attribute("NumberOfPoints").unwrap().parse().unwrap();
+    let n_cells: usize = piece.attribute("NumberOfCells").unwrap().parse().unwrap();
+    let arrays = |n: roxmltree::Node<'_, '_>| {
+        n.children()
+            .filter(|c| c.has_tag_name("DataArray"))
+            .map(decode_array)
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
+    let field_data = grid
+        .children()
+        .find(|c| c.has_tag_name("FieldData"))
+        .map(arrays)
+        .unwrap_or_default();
+    let point_data = arrays(find(piece, "PointData"));
+    let cell_data = arrays(find(piece, "CellData"));
+    for (name, a) in &point_data {
+        assert_eq!(
+            a.values.len(),
+            n_points * a.components,
+            "point array {name}"
+        );
+    }
+    for (name, a) in &cell_data {
+        assert_eq!(a.values.len(), n_cells * a.components, "cell array {name}");
+    }
+    let pts = arrays(find(piece, "Points"));
+    let p = pts.values().next().expect("Points array");
+    assert_eq!((p.components, p.values.len()), (3, 3 * n_points));
+    let points = p
+        .values
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    let cells = arrays(find(piece, "Cells"));
+    let as_usize =
+        |name: &str| -> Vec<usize> { cells[name].values.iter().map(|&v| v as usize).collect() };
+    let connectivity = as_usize("connectivity");
+    let offsets = as_usize("offsets");
+    let types: Vec<u8> = cells["types"].values.iter().map(|&v| v as u8).collect();
+    assert_eq!(offsets.len(), n_cells);
+    assert_eq!(types.len(), n_cells);
+    assert!(offsets.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(offsets.last().copied().unwrap_or(0), connectivity.len());
+    assert!(connectivity.iter().all(|&i| i < n_points));
+    Vtu {
+        n_points,
+        n_cells,
+        points,
+        connectivity,
+        offsets,
+        types,
+        point_data,
+        cell_data,
+        field_data,
+    }
+}
+
+/// The `(timestep, part, name, file)` entries of a `.pvd` collection.
+pub fn read_pvd(path: &Path) -> Vec<(usize, usize, String, String)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let root = doc.root_element();
+    assert_eq!(root.attribute("type"), Some("Collection"));
+    root.descendants()
+        .filter(|n| n.has_tag_name("DataSet"))
+        .map(|n| {
+            (
+                n.attribute("timestep").unwrap().parse().unwrap(),
+                n.attribute("part").unwrap().parse().unwrap(),
+                n.attribute("name").unwrap().to_string(),
+                n.attribute("file").unwrap().to_string(),
+            )
+        })
+        .collect()
+}

@@ -62,6 +62,25 @@ pub struct InterfaceSpec {
     /// Pairs whose initial gap exceeds this are left out (default: none is).
     #[serde(default)]
     pub max_gap: Option<f64>,
+    /// Declares the interface a Hertz line contact, for the plots only: they
+    /// then draw Hertz's pressure (default: none).
+    #[serde(default)]
+    pub hertz: Option<HertzSpec>,
+}
+
+/// `hertz = { radius, load, centre }` of an `[[interface]]`: a cylinder of
+/// radius `radius` pressed by the line load `load` (of the whole cylinder,
+/// at load factor 1; step `k` uses `load` times its factor), first touching
+/// at `centre`. Only the plots use it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HertzSpec {
+    /// Cylinder radius `R`.
+    pub radius: f64,
+    /// Line load `F` at load factor 1.
+    pub load: f64,
+    /// The point of first contact.
+    pub centre: [f64; 2],
 }
 
 /// A prescribed incremental translation of a rigid body in one step.
