@@ -378,3 +378,32 @@ fn a_killed_run_leaves_nothing_that_blocks_the_next() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_hertz_plot_draws_hertz_pressure() {
+    // The bundled Hertz scene, coarser: its interface declares a `hertz`
+    // table, so its plot carries Hertz's curve with the values of the
+    // scene's header (a = 0.2407, p0 = 2.645); the block scene has none.
+    let text = std::fs::read_to_string(scene_path("hertz"))
+        .unwrap()
+        .replace("rings = 64, arc_nodes = 101", "rings = 16, arc_nodes = 25");
+    let path = scene_path("hertz");
+    let scene = parse_scene(&text, &path).unwrap();
+    let dir = fresh_path("hertz-plot");
+    lcrpim::simulation::run(&scene, path.parent().unwrap(), &dir).unwrap();
+    let svg = std::fs::read_to_string(dir.join("contact_contact.svg")).unwrap();
+    assert!(
+        svg.contains("Hertz, step 1: a = 0.2407, p0 = 2.6450"),
+        "no Hertz curve"
+    );
+    assert!(
+        svg.contains("interface &apos;contact&apos;, step 1 (load factor 1)")
+            || svg.contains("interface 'contact', step 1 (load factor 1)")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let dir = fresh_path("block-plot");
+    run_scene(&scene_path("block-frictionless"), &dir).unwrap();
+    let svg = std::fs::read_to_string(dir.join("contact_base.svg")).unwrap();
+    assert!(!svg.contains("Hertz"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -209,6 +209,23 @@ fn contact_misuse_names_the_field() {
         ),
         (format!("{R2}origin = [0.0, 0.0]\nwidth = -1.0\nheight = 1.0\n"), "rigid[1].width"),
         (RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\ngap = nan"), "interface[0].gap"),
+        // the plots' Hertz table: a radius, a load and a centre
+        (
+            RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nhertz = { radius = 0.0, load = 1.0, centre = [0.0, 0.0] }"),
+            "interface[0].hertz.radius",
+        ),
+        (
+            RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nhertz = { radius = 1.0, load = -1.0, centre = [0.0, 0.0] }"),
+            "interface[0].hertz.load",
+        ),
+        (
+            RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nhertz = { radius = 1.0, load = 1.0, centre = [nan, 0.0] }"),
+            "interface[0].hertz.centre",
+        ),
+        (
+            RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nhertz = { radius = 1.0, load = 1.0 }"),
+            "centre",
+        ),
     ];
     for (extra, field) in cases {
         let e = contact_err(&extra);

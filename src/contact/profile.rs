@@ -58,3 +58,20 @@ pub fn hertz_line_contact(load: f64, radius: f64, e_star: f64) -> (f64, f64) {
     let a = 2.0 * (load * radius / (std::f64::consts::PI * e_star)).sqrt();
     (a, 2.0 * load / (std::f64::consts::PI * a))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hertz_line_contact_of_the_bundled_cylinder() {
+        // scenes/hertz.toml: F = 1, R = 1, E = 20, nu = 0.3, plane strain,
+        // on a rigid plane; its header gives Hertz's a = 0.2407, p0 = 2.645.
+        let e_star = 20.0 / (1.0 - 0.3 * 0.3);
+        let (a, p0) = hertz_line_contact(1.0, 1.0, e_star);
+        assert!((a - 0.2407).abs() < 5e-5, "{a}");
+        assert!((p0 - 2.645).abs() < 5e-4, "{p0}");
+        // The pressure integrates to the load: pi a p0 / 2 = F.
+        assert!((std::f64::consts::PI * a * p0 / 2.0 - 1.0).abs() < 1e-15);
+    }
+}

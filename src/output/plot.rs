@@ -225,11 +225,15 @@ fn draw_markers<'a, 'b: 'a>(
     Ok(())
 }
 
-/// A tick label: fixed notation for moderate magnitudes, exponent
-/// notation otherwise.
-fn tick(v: f64) -> String {
+/// A tick label on an axis of length `span`: 0 for round-off of the tick
+/// placement (below 1e-9 of the span), fixed notation for moderate
+/// magnitudes, exponent notation otherwise.
+fn tick(v: f64, span: f64) -> String {
     let a = v.abs();
-    if a == 0.0 || (1e-3..1e4).contains(&a) {
+    if a <= 1e-9 * span.abs() {
+        return "0".into();
+    }
+    if (1e-3..1e4).contains(&a) {
         let t = format!("{v:.4}");
         let t = t.trim_end_matches('0').trim_end_matches('.');
         if t == "-0" {
@@ -294,9 +298,14 @@ fn draw(
         x0 = x0.min(s);
         x1 = x1.max(s);
     }
-    for h in steps.iter().filter_map(|s| s.hertz) {
-        x0 = x0.min(h.centre - h.half_width);
-        x1 = x1.max(h.centre + h.half_width);
+    // Hertz's curve is drawn over the pairs' range (a symmetric half model
+    // shows its half), or whole when there are no pairs.
+    let data_range = (x0, x1);
+    if all.is_empty() {
+        for h in steps.iter().filter_map(|s| s.hertz) {
+            x0 = x0.min(h.centre - h.half_width);
+            x1 = x1.max(h.centre + h.half_width);
+        }
     }
     if !(x1 > x0) {
         let c = if x0.is_finite() { x0 } else { 0.0 };
@@ -320,9 +329,17 @@ fn draw(
     let root = root.titled(&title, ("sans-serif", 20)).map_err(err)?;
     let (top, bottom) = root.split_vertically(400);
     let hertz_pts = |h: HertzCurve| -> Vec<(f64, f64)> {
+        let (mut a, mut b) = (h.centre - h.half_width, h.centre + h.half_width);
+        if !all.is_empty() {
+            a = a.max(data_range.0);
+            b = b.min(data_range.1);
+        }
+        if !(b > a) {
+            return Vec::new();
+        }
         (0..=200)
             .map(|k| {
-                let s = h.centre - h.half_width + 2.0 * h.half_width * k as f64 / 200.0;
+                let s = a + (b - a) * k as f64 / 200.0;
                 (s, h.pressure(s))
             })
             .collect()
@@ -365,8 +382,8 @@ fn draw(
                 if k == 0 { "pressure" } else { "shear" },
                 units.stress
             ))
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
+            .x_label_formatter(&|v| tick(*v, xr.end - xr.start))
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(err)?;
@@ -465,9 +482,15 @@ mod tests {
             (2.5e-5, "2.50e-5"),
             (3.0e6, "3.00e6"),
         ] {
-            assert_eq!(tick(v), t);
-            assert_eq!(tick(v).parse::<f64>().unwrap(), v);
+            assert_eq!(tick(v, 1e-6), t);
+            assert_eq!(tick(v, 1e-6).parse::<f64>().unwrap(), v);
         }
+    }
+
+    #[test]
+    fn round_off_of_the_tick_placement_reads_zero() {
+        assert_eq!(tick(-2.78e-17, 0.7), "0");
+        assert_eq!(tick(2.5e-5, 1e-4), "2.50e-5");
     }
 
     #[test]
