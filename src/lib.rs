@@ -9,7 +9,7 @@
 //! `Btilde_j = 1/(4 A_j) sum_edges L n (N(x_s) + 2 N(x_m) + N(x_e))`, and the
 //! stiffness is `K = sum_j Btilde_j^T D Btilde_j A_j` (Eq. 4.18,
 //! [`mechanics`]). Scenes ([`scene`]) are TOML files; [`simulation::run_scene`] runs
-//! one and writes CSV and VTK output ([`output`]).
+//! one and writes CSV, ParaView (`.vtu`, `.pvd`) and SVG output ([`output`]).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 // Index loops mirror the equations in the numerical kernels.

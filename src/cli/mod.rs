@@ -20,9 +20,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Commands {
-    /// Run a scene file and write nodes.csv, <body>.vtk and summary.json
-    /// (and, with load steps, per-step files and
-    /// contact_<interface>_step<k>.csv/.svg).
+    /// Run a scene file and write nodes.csv, the ParaView files
+    /// (<body>_step<k>.vtu, results.pvd) and summary.json (and, with
+    /// contact or load steps, per-step CSV and contact_<interface>.svg).
     Run(run::RunArgs),
     /// Solve an LCP read from a Siconos-format file.
     Lcp(lcp::LcpArgs),

@@ -211,8 +211,9 @@ pub struct RunOptions {
 }
 
 /// Runs the scene at `path` and writes its outputs into `out_dir` (created
-/// if needed): `nodes.csv`, `<body>.vtk`, `summary.json`, and with load
-/// steps the per-step files (see [`write::write_results`]).
+/// if needed): `nodes.csv`, the ParaView files (`<body>_step<k>.vtu`,
+/// `results.pvd`), `summary.json`, and with load steps the per-step files
+/// (see [`write::write_results`]).
 pub fn run_scene(path: &Path, out_dir: &Path) -> Result<RunSummary, Error> {
     run_scene_with(path, out_dir, &RunOptions::default())
 }

@@ -94,6 +94,14 @@ fn earlier_files(out_dir: &Path) -> Vec<String> {
 }
 
 /// Writes `results` of `scene` into `out_dir`; returns the files written.
+///
+/// The files: `nodes.csv` (and `nodes_step<k>.csv` with load steps); with
+/// `[output] vtk`, per step `k` a `.vtu` per deformable body and rigid body
+/// (`<name>_step<k>.vtu`) and per interface
+/// (`contact_<interface>_step<k>.pairs.vtu`, a name no body can have, as
+/// body names hold no `.`), and [`COLLECTION`] over them all; with load
+/// steps, per interface `contact_<interface>_step<k>.csv` and one plot
+/// `contact_<interface>.svg`; `summary.json`.
 pub fn write_results(
     scene: &Scene,
     results: &mut Results,
