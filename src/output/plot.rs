@@ -248,15 +248,27 @@ fn tick(v: f64, span: f64) -> String {
 
 /// Colour of step `k` of `n` (0-based): one hue per step.
 fn step_color(k: usize, n: usize) -> RGBColor {
+    // Okabe and Ito's colour-blind-safe colours (yellow left out: too pale
+    // on white), then again.
+    const COLORS: [RGBColor; 7] = [
+        RGBColor(0, 114, 178),
+        RGBColor(213, 94, 0),
+        RGBColor(0, 158, 115),
+        RGBColor(204, 121, 167),
+        RGBColor(230, 159, 0),
+        RGBColor(86, 180, 233),
+        RGBColor(0, 0, 0),
+    ];
     if n <= 1 {
-        return RGBColor(31, 95, 168);
+        return COLORS[0];
     }
-    let c = Palette99::pick(k).to_rgba();
-    RGBColor(c.0, c.1, c.2)
+    COLORS[k % COLORS.len()]
 }
 
-/// Lower and upper plot limits holding `vals` and 0, padded by 8 %.
-fn limits(vals: impl Iterator<Item = f64>) -> (f64, f64) {
+/// Lower and upper plot limits holding `vals` and 0, padded by 8 %, with
+/// room at the top for a legend of `entries` lines (about 15 px each on a
+/// panel about 290 px high), so that the legend does not hide the data.
+fn limits(vals: impl Iterator<Item = f64>, entries: usize) -> (f64, f64) {
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
     for v in vals.filter(|v| v.is_finite()) {
         lo = lo.min(v);
@@ -268,7 +280,9 @@ fn limits(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     } else {
         hi.abs().max(1.0)
     };
-    (lo - pad, hi + pad)
+    let (lo, hi) = (lo - pad, hi + pad);
+    let legend = ((15 * entries + 15) as f64 / 290.0).min(0.6);
+    (lo, lo + (hi - lo) / (1.0 - legend))
 }
 
 /// The plot of one interface over the steps; `steps` must share the
@@ -344,12 +358,14 @@ fn draw(
             })
             .collect()
     };
+    let hertz_steps = steps.iter().filter(|s| s.hertz.is_some()).count();
     let p_lim = limits(
         all.iter()
             .map(|r| r.pressure)
             .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
+        steps.len() + hertz_steps,
     );
-    let s_lim = limits(all.iter().map(|r| r.shear));
+    let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + MARKERS.len());
     let panels: [(
         &DrawingArea<SVGBackend, Shift>,
         &str,
