@@ -164,7 +164,8 @@ fn each_step_writes_its_node_results() {
     let worst_uy = (0..b1.n_points)
         .map(|p| (uy(&b2, p) - (2.0 * uy(&b1, p) + 0.001)).abs())
         .fold(0.0, f64::max);
-    // Reaches about 1e-16.
+    println!("two steps with a rigid move: |uy(2) - 2 uy(1) - 0.001| <= {worst_uy:.1e}");
+    // Reaches 3.1e-17.
     assert!(worst_uy < 1e-12, "{worst_uy:e}");
     let f1 = read_vtu(&dir.join("foundation_step1.vtu"));
     let f2 = read_vtu(&dir.join("foundation_step2.vtu"));
@@ -276,8 +277,11 @@ fn vtu_point_data_on_every_point() {
                         .max((pd("displacement")[3 * p + 1] - f[1]).abs())
                 })
                 .fold(0.0, f64::max);
+            println!(
+                "{mode:?}, interpolated {interpolate}: cell-point displacement error {err:.1e}"
+            );
             if interpolate {
-                // Reaches about 1e-18 (the field is ~1e-3).
+                // Reaches 3.5e-18 (the field is ~1e-3).
                 assert!(err < 1e-15, "{mode:?} interpolation error {err:e}");
             } else {
                 assert!(err > 1e-6, "{mode:?} mean of the cells {err:e}");
