@@ -153,6 +153,14 @@ const MARKERS: [(Marker, &str); 6] = [
     (Marker::Ring, "supported"),
 ];
 
+/// A panel: its area, caption, y limits and the plotted value.
+type Panel<'a, 'b> = (
+    &'a DrawingArea<SVGBackend<'b>, Shift>,
+    &'static str,
+    (f64, f64),
+    fn(&PairRecord) -> f64,
+);
+
 type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 fn err(e: impl std::fmt::Display) -> String {
@@ -321,7 +329,7 @@ fn draw(
             x1 = x1.max(h.centre + h.half_width);
         }
     }
-    if !(x1 > x0) {
+    if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
         let c = if x0.is_finite() { x0 } else { 0.0 };
         (x0, x1) = (c - 1.0, c + 1.0);
     }
@@ -348,7 +356,7 @@ fn draw(
             a = a.max(data_range.0);
             b = b.min(data_range.1);
         }
-        if !(b > a) {
+        if b.partial_cmp(&a) != Some(std::cmp::Ordering::Greater) {
             return Vec::new();
         }
         (0..=200)
@@ -366,12 +374,7 @@ fn draw(
         steps.len() + hertz_steps,
     );
     let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + MARKERS.len());
-    let panels: [(
-        &DrawingArea<SVGBackend, Shift>,
-        &str,
-        (f64, f64),
-        fn(&PairRecord) -> f64,
-    ); 2] = [
+    let panels: [Panel<'_, '_>; 2] = [
         (&top, "pressure, positive in compression", p_lim, |r| {
             r.pressure
         }),

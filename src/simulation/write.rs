@@ -336,7 +336,7 @@ fn hertz_spec_curve(scene: &Scene, res: &Results, i: usize) -> Option<HertzOfSte
             };
         }
     }
-    if !(compliance > 0.0) {
+    if compliance.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         // Two rigid bodies: no elastic contact to compare with.
         return None;
     }
