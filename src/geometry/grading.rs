@@ -8,8 +8,11 @@
 //! spacing. A graded sector has rings at radii that are equally spaced in
 //! `int dr / h` along the radius through the focus, and on each ring nodes
 //! equally spaced in `int ds / h`: both the rings and the nodes on them
-//! crowd towards the focus, the cells stay nearly square (their aspect
-//! ratio follows the growth, not the ratio `h_base / h_min`).
+//! crowd towards the focus, where the cells are nearly square. The rings
+//! are circles, so along the arc far from the focus they stay as close as
+//! at the focus while the nodes on them spread: cells there are up to
+//! `h_base / h_min` times longer than wide (a known limit of this layout;
+//! an unstructured graded generator would not have it).
 
 use super::domain::{Domain, Point};
 use super::nodes::{sector_domain, NodeSet};
@@ -164,7 +167,7 @@ mod tests {
         };
         let (_, set) = graded_sector([0.0, 0.0], 1.0, -PI / 2.0, 0.0, 1.0 / 16.0, &refine).unwrap();
         // The nearest neighbour of the node at the focus is about h_min away,
-        // far from it about the base spacing.
+        // inside and far from it about the base spacing.
         let nearest = |p: Point| {
             set.points
                 .iter()
@@ -180,7 +183,17 @@ mod tests {
         assert!((focus[1] + 1.0).abs() < 1e-12 && focus[0].abs() < 1e-12);
         let h0 = nearest(focus);
         assert!(h0 > 0.5 / 256.0 && h0 < 1.5 / 256.0, "{h0}");
-        let far = [1.0, 0.0];
+        // Inside, far from the focus (the rings there are at the base
+        // spacing; on the arc far from the focus they are not, see the
+        // module docs).
+        let far = *set
+            .points
+            .iter()
+            .min_by(|a, b| {
+                let d = |p: &&Point| (p[0] - 0.45).hypot(p[1] + 0.45);
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
         let hf = nearest(far);
         assert!(hf > 0.5 / 16.0 && hf < 1.5 / 16.0, "{hf}");
         let estimate =
