@@ -113,3 +113,54 @@ fn enumerate_is_refused_beyond_sixteen_rows() {
     let out = lcrpim(&["lcp", f.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0));
 }
+
+#[test]
+fn max_pivots_and_tolerance_are_options_and_bad_values_exit_two() {
+    let path = data("lcp_exp_murty.dat");
+    let file = path.to_str().unwrap();
+    // Siconos' Murty file (n = 6, q = -e) takes 2 Lemke pivots.
+    let out = lcrpim(&[
+        "lcp",
+        file,
+        "--solver",
+        "lemke",
+        "--max-pivots",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "max_pivots");
+    assert_eq!(v["pivots"], 1);
+    let out = lcrpim(&[
+        "lcp",
+        file,
+        "--solver",
+        "lemke",
+        "--max-pivots",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let out = lcrpim(&["lcp", file, "--tolerance", "1e-6", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    for bad in [
+        ["--max-pivots", "0"],
+        ["--max-pivots", "-3"],
+        ["--max-pivots", "many"],
+        ["--tolerance", "0"],
+        ["--tolerance", "NaN"],
+        ["--tolerance=-1e-9", ""],
+        ["--tolerance", "2"],
+    ] {
+        let mut args = vec!["lcp", file];
+        args.extend(bad.iter().filter(|a| !a.is_empty()));
+        let out = lcrpim(&args);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert!(out.stdout.is_empty(), "{bad:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        let flag = bad[0].trim_start_matches('-').split('=').next().unwrap();
+        let field = flag.replace('-', "_");
+        assert!(err.contains(flag) || err.contains(&field), "{bad:?}: {err}");
+    }
+}

@@ -20,20 +20,41 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+use crate::residual::validate_tolerance;
 use crate::{
     Dantzig, DantzigSettings, Enumeration, Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Lemke,
-    LemkeSettings, MatrixClass, Method, QpSettings, QpSolver, Residual,
+    LemkeSettings, MatrixClass, Method, QpSettings, QpSolver, Residual, SOLVED_TOLERANCE,
 };
 
 /// The largest n for which `solve_lcp` falls back to enumeration.
 pub(crate) const ENUMERATION_FALLBACK_DIM: usize = 12;
 
 /// Options of [`solve_lcp_with`].
-#[derive(Debug, Clone, Default)]
+///
+/// ```
+/// use lcp::{solve_lcp_with, Lcp, SolveOptions};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let options = SolveOptions {
+///     tolerance: 1e-10,
+///     max_pivots: Some(100),
+///     ..Default::default()
+/// };
+/// assert!(solve_lcp_with(&p, &options).unwrap().solution.status.is_solved());
+/// let bad = SolveOptions { tolerance: f64::NAN, ..Default::default() };
+/// assert!(solve_lcp_with(&p, &bad).is_err());
+/// ```
+#[derive(Debug, Clone)]
 pub struct SolveOptions {
     /// The method. Default: [`Method::Auto`]. `Enumerate` is limited to
     /// n <= [`crate::MAX_ENUMERATION_DIM`] (an error beyond).
     pub solver: Method,
+    /// The bar for `Solved`: `r <= tolerance` (see [`Residual`]), for every
+    /// method; in (0, 1). Default: 1e-12 ([`crate::SOLVED_TOLERANCE`]).
+    pub tolerance: f64,
+    /// The pivot (or iteration) limit of every pivoting method, replacing
+    /// their own settings' `max_pivots` when given; > 0. Default: `None`
+    /// (each method's default, `50 n + 1000` for Lemke and Dantzig).
+    pub max_pivots: Option<usize>,
     /// With `Auto`, also solve by the QP (when M is PSD) and report the
     /// difference. Default: false.
     pub cross_check: bool,
@@ -43,6 +64,55 @@ pub struct SolveOptions {
     pub dantzig: DantzigSettings,
     /// Settings for the QP.
     pub qp: QpSettings,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            solver: Method::Auto,
+            tolerance: SOLVED_TOLERANCE,
+            max_pivots: None,
+            cross_check: false,
+            lemke: LemkeSettings::default(),
+            dantzig: DantzigSettings::default(),
+            qp: QpSettings::default(),
+        }
+    }
+}
+
+impl SolveOptions {
+    /// Checks every setting (those of methods that will not run as well)
+    /// against a problem of dimension `n`.
+    pub fn validate(&self, n: usize) -> Result<(), LcpError> {
+        validate_tolerance("tolerance", self.tolerance)?;
+        if self.max_pivots == Some(0) {
+            return Err(LcpError::InvalidSetting {
+                field: "max_pivots",
+                reason: "must be > 0".into(),
+            });
+        }
+        self.lemke.validate(n)?;
+        self.dantzig.validate()?;
+        self.qp.validate()
+    }
+
+    /// Lemke's settings with the options' pivot limit and tolerance.
+    pub(crate) fn lemke_settings(&self) -> LemkeSettings {
+        LemkeSettings {
+            max_pivots: self.max_pivots.or(self.lemke.max_pivots),
+            tolerance: Some(self.tolerance),
+            ..self.lemke.clone()
+        }
+    }
+
+    /// Dantzig's settings with the options' pivot limit and tolerance.
+    pub(crate) fn dantzig_settings(&self) -> DantzigSettings {
+        DantzigSettings {
+            max_pivots: self.max_pivots.or(self.dantzig.max_pivots),
+            tolerance: Some(self.tolerance),
+            ..self.dantzig.clone()
+        }
+    }
 }
 
 /// One method's outcome during `solve_lcp`.
@@ -132,12 +202,10 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
 /// ```
 pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, LcpError> {
     // Every setting is checked, not only those of the methods that run.
-    options.lemke.validate(lcp.dim())?;
-    options.dantzig.validate()?;
-    options.qp.validate()?;
+    options.validate(lcp.dim())?;
     let class = MatrixClass::of(lcp.m());
-    let lemke = Lemke::new(options.lemke.clone());
-    let dantzig = Dantzig::new(options.dantzig.clone());
+    let lemke = Lemke::new(options.lemke_settings());
+    let dantzig = Dantzig::new(options.dantzig_settings());
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
     let order: Vec<&dyn LcpSolver> = match options.solver {
@@ -163,7 +231,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let mut attempts = Vec::new();
     let mut best: Option<LcpSolution> = None;
     for solver in order {
-        let sol = solver.solve(lcp)?;
+        let sol = solver.solve(lcp)?.judged(options.tolerance);
         attempts.push(Attempt {
             solver: sol.solver.clone(),
             status: sol.status,

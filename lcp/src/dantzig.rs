@@ -24,10 +24,11 @@ use nalgebra::DVector;
 
 use crate::basis::polish;
 use crate::classify::is_positive_semidefinite;
+use crate::residual::validate_tolerance;
 use crate::tableau::{
     pivot_limits, solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, Var,
 };
-use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus};
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, SOLVED_TOLERANCE};
 
 /// Basic values above `-FEASIBILITY_TOLERANCE * ||values||_inf` count as
 /// nonnegative.
@@ -41,11 +42,17 @@ pub struct DantzigSettings {
     /// Recompute `B^-1` from scratch every this many pivots. Default:
     /// `None`, meaning `max(n, 100)`.
     pub refactor_every: Option<usize>,
+    /// The bar for `Solved`: `r <= tolerance`, in (0, 1). Default: `None`,
+    /// meaning [`crate::SOLVED_TOLERANCE`] (1e-12).
+    pub tolerance: Option<f64>,
 }
 
 impl DantzigSettings {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), LcpError> {
+        if let Some(t) = self.tolerance {
+            validate_tolerance("tolerance", t)?;
+        }
         validate_pivot_limits(self.max_pivots, self.refactor_every)
     }
 }
@@ -98,15 +105,12 @@ impl LcpSolver for Dantzig {
         if (0..n).any(|i| lcp.m()[(i, i)] < 0.0) {
             return Ok(assemble(LcpStatus::OutsideClass, DVector::zeros(n), 0));
         }
+        let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
         let run = |budget, refactor, rule| principal_pivoting(lcp, budget, refactor, rule);
-        Ok(solve_in_two_passes(
-            self.name(),
-            lcp,
-            started,
-            max_pivots,
-            refactor_every,
-            &run,
-        ))
+        Ok(
+            solve_in_two_passes(self.name(), lcp, started, max_pivots, refactor_every, &run)
+                .judged(tolerance),
+        )
     }
 }
 

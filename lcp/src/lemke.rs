@@ -22,11 +22,12 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use crate::basis::polish;
+use crate::residual::validate_tolerance;
 use crate::tableau::{
     pivot_limits, solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, TieBreak, Var,
     VALUE_ROUNDOFF,
 };
-use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual, SOLVED_TOLERANCE};
 
 /// Settings of [`Lemke`].
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -38,6 +39,9 @@ pub struct LemkeSettings {
     /// Recompute `B^-1` from scratch every this many pivots, to shed the
     /// round-off of rank-one updates. Default: `None`, meaning `max(n, 100)`.
     pub refactor_every: Option<usize>,
+    /// The bar for `Solved`: `r <= tolerance`, in (0, 1). Default: `None`,
+    /// meaning [`crate::SOLVED_TOLERANCE`] (1e-12).
+    pub tolerance: Option<f64>,
 }
 
 impl LemkeSettings {
@@ -56,6 +60,9 @@ impl LemkeSettings {
                     reason: format!("entry {i} is {}, every entry must be finite and > 0", d[i]),
                 });
             }
+        }
+        if let Some(t) = self.tolerance {
+            validate_tolerance("tolerance", t)?;
         }
         validate_pivot_limits(self.max_pivots, self.refactor_every)
     }
@@ -115,18 +122,15 @@ impl LcpSolver for Lemke {
         let assemble =
             |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // q >= 0: z = 0 solves it.
+        let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
         if lcp.q().iter().all(|&v| v >= 0.0) {
-            return Ok(assemble(LcpStatus::Solved, DVector::zeros(n), 0));
+            return Ok(assemble(LcpStatus::Solved, DVector::zeros(n), 0).judged(tolerance));
         }
         let run = |budget, refactor, rule| self.path(lcp, &cover, budget, refactor, rule);
-        Ok(solve_in_two_passes(
-            self.name(),
-            lcp,
-            started,
-            max_pivots,
-            refactor_every,
-            &run,
-        ))
+        Ok(
+            solve_in_two_passes(self.name(), lcp, started, max_pivots, refactor_every, &run)
+                .judged(tolerance),
+        )
     }
 }
 

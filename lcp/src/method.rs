@@ -87,8 +87,8 @@ impl Method {
                     ..options.clone()
                 },
             }),
-            Method::Lemke => Box::new(Lemke::new(options.lemke.clone())),
-            Method::Dantzig => Box::new(Dantzig::new(options.dantzig.clone())),
+            Method::Lemke => Box::new(Lemke::new(options.lemke_settings())),
+            Method::Dantzig => Box::new(Dantzig::new(options.dantzig_settings())),
             Method::Qp => Box::new(QpSolver::new(options.qp.clone())),
             Method::Enumerate => Box::new(Enumeration),
         }

@@ -4,7 +4,7 @@
 use nalgebra::DVector;
 use serde::Serialize;
 
-use crate::Lcp;
+use crate::{Lcp, LcpError};
 
 /// The bar for [`crate::LcpStatus::Solved`]: `r <= SOLVED_TOLERANCE`.
 pub const SOLVED_TOLERANCE: f64 = 1e-12;
@@ -85,7 +85,25 @@ impl Residual {
 
     /// Whether the residual meets [`SOLVED_TOLERANCE`].
     pub fn is_solved(&self) -> bool {
-        self.natural <= SOLVED_TOLERANCE
+        self.is_solved_to(SOLVED_TOLERANCE)
+    }
+
+    /// Whether the residual meets the bar `r <= tolerance` (false for NaN).
+    pub fn is_solved_to(&self, tolerance: f64) -> bool {
+        self.natural <= tolerance
+    }
+}
+
+/// Checks a "solved" tolerance: finite and in (0, 1). `field` names the
+/// setting in the error.
+pub(crate) fn validate_tolerance(field: &'static str, tolerance: f64) -> Result<(), LcpError> {
+    if tolerance > 0.0 && tolerance < 1.0 {
+        Ok(())
+    } else {
+        Err(LcpError::InvalidSetting {
+            field,
+            reason: format!("{tolerance} is not in (0, 1)"),
+        })
     }
 }
 

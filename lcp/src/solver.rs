@@ -116,6 +116,21 @@ impl LcpSolution {
 }
 
 impl LcpSolution {
+    /// The solution judged by the bar `r <= tolerance` instead of
+    /// [`crate::SOLVED_TOLERANCE`]: an answer the algorithm finished with
+    /// (`Solved` or `Inaccurate`) is `Solved` exactly when its residual
+    /// meets `tolerance`; every other status is kept.
+    pub fn judged(mut self, tolerance: f64) -> Self {
+        if matches!(self.status, LcpStatus::Solved | LcpStatus::Inaccurate) {
+            self.status = if self.residual.is_solved_to(tolerance) {
+                LcpStatus::Solved
+            } else {
+                LcpStatus::Inaccurate
+            };
+        }
+        self
+    }
+
     /// Whether `self` is a better answer than `other`: solved beats not
     /// solved, then the smaller residual wins; a NaN residual always loses.
     pub(crate) fn is_better_than(&self, other: &LcpSolution) -> bool {

@@ -164,6 +164,94 @@ fn bad_settings_are_errors() {
     }
     assert!("simplex".parse::<lcp::Method>().is_err());
     assert!("newton".parse::<lcp::Method>().is_err());
+    // The "solved" tolerance of each method and of solve_lcp: in (0, 1).
+    for tol in [0.0, -1e-12, 1.0, f64::NAN, f64::INFINITY] {
+        let l = LemkeSettings {
+            tolerance: Some(tol),
+            ..Default::default()
+        };
+        assert!(Lemke::new(l).solve(&p).is_err(), "lemke tolerance {tol}");
+        let d = DantzigSettings {
+            tolerance: Some(tol),
+            ..Default::default()
+        };
+        assert!(
+            Dantzig::new(d).solve(&p).is_err(),
+            "dantzig tolerance {tol}"
+        );
+        let o = lcp::SolveOptions {
+            tolerance: tol,
+            ..Default::default()
+        };
+        assert!(
+            matches!(
+                lcp::solve_lcp_with(&p, &o),
+                Err(LcpError::InvalidSetting {
+                    field: "tolerance",
+                    ..
+                })
+            ),
+            "solve_lcp tolerance {tol}"
+        );
+    }
+    let o = lcp::SolveOptions {
+        max_pivots: Some(0),
+        ..Default::default()
+    };
+    assert!(matches!(
+        lcp::solve_lcp_with(&p, &o),
+        Err(LcpError::InvalidSetting {
+            field: "max_pivots",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn the_tolerance_setting_moves_the_bar_both_ways() {
+    // The large-z problem below reaches r = 4e-10 at best: inaccurate at
+    // the default 1e-12, solved at 1e-9 by every method that finishes.
+    let p = lcp(
+        3,
+        &[1e-6, 3., 0., -3., 1e-6, 5., 0., -5., 1e-6],
+        &[-3., 0., 0.],
+    );
+    for method in [lcp::Method::Lemke, lcp::Method::Dantzig, lcp::Method::Auto] {
+        let strict = lcp::solve_lcp_with(
+            &p,
+            &lcp::SolveOptions {
+                solver: method,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(strict.solution.status, LcpStatus::Inaccurate, "{method}");
+        let loose = lcp::solve_lcp_with(
+            &p,
+            &lcp::SolveOptions {
+                solver: method,
+                tolerance: 1e-9,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(loose.solution.status, LcpStatus::Solved, "{method}");
+        assert!(loose.solution.residual.natural <= 1e-9);
+        assert!(loose.solution.residual.natural > 1e-12);
+    }
+    // A solved problem is not solved at a bar below its residual.
+    let q = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+    let sol = Lemke::new(LemkeSettings {
+        tolerance: Some(1e-300),
+        ..Default::default()
+    })
+    .solve(&q)
+    .unwrap();
+    if sol.residual.natural > 1e-300 {
+        assert_eq!(sol.status, LcpStatus::Inaccurate);
+    } else {
+        assert_eq!(sol.status, LcpStatus::Solved);
+    }
 }
 
 #[test]

@@ -1,4 +1,5 @@
-//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|qp|enumerate] [--json]`.
+//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|qp|enumerate] [--json]
+//! [--cross-check] [--max-pivots N] [--tolerance T]`.
 //!
 //! Exit status: 0 solved, 1 no solution found, 2 bad input.
 
@@ -24,6 +25,12 @@ pub struct LcpArgs {
     /// With `auto`: also solve by the QP (PSD M) and report the difference.
     #[arg(long)]
     cross_check: bool,
+    /// The pivot limit of every pivoting method (> 0); default `50 n + 1000`.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    max_pivots: Option<usize>,
+    /// The bar for "solved": residual r <= T, with T in (0, 1); default 1e-12.
+    #[arg(long, value_name = "T", allow_hyphen_values = true, default_value_t = lcp::SOLVED_TOLERANCE)]
+    tolerance: f64,
 }
 
 /// The names of the `lcp` crate's registry, so that `--help` lists them and
@@ -47,6 +54,8 @@ pub fn run(args: &LcpArgs) -> ExitCode {
     let options = SolveOptions {
         solver: args.solver,
         cross_check: args.cross_check,
+        max_pivots: args.max_pivots,
+        tolerance: args.tolerance,
         ..Default::default()
     };
     let report = match solve_lcp_with(&lcp, &options) {
