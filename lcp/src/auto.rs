@@ -17,8 +17,12 @@
 //! and, when all of these fail and n <= 12, exhaustive enumeration of the
 //! complementary bases.
 
+use std::time::Instant;
+
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
+
+use crate::equilibrate::Equilibrated;
 
 use crate::residual::validate_tolerance;
 use crate::{
@@ -58,6 +62,10 @@ pub struct SolveOptions {
     /// With `Auto`, also solve by the QP (when M is PSD) and report the
     /// difference. Default: false.
     pub cross_check: bool,
+    /// Solve an equilibrated problem (rows and columns of M, and q, scaled
+    /// by powers of 2, see the crate docs) and call an answer `Solved` only
+    /// when it meets the bar on it and on the original data. Default: true.
+    pub equilibrate: bool,
     /// Settings for Lemke.
     pub lemke: LemkeSettings,
     /// Settings for Dantzig.
@@ -73,6 +81,7 @@ impl Default for SolveOptions {
             tolerance: SOLVED_TOLERANCE,
             max_pivots: None,
             cross_check: false,
+            equilibrate: true,
             lemke: LemkeSettings::default(),
             dantzig: DantzigSettings::default(),
             qp: QpSettings::default(),
@@ -122,10 +131,14 @@ pub struct Attempt {
     pub solver: String,
     /// Its status.
     pub status: LcpStatus,
-    /// Its residual `r`.
+    /// Its residual `r` on the original data.
     pub residual: f64,
+    /// Its residual on the equilibrated problem, when one was solved.
+    pub residual_equilibrated: Option<f64>,
     /// Its pivots or iterations.
     pub pivots: usize,
+    /// Wall-clock seconds of this attempt (solve, unscaling, residual).
+    pub seconds: f64,
 }
 
 /// The difference between the chosen answer and the QP's.
@@ -135,7 +148,7 @@ pub struct CrossCheck {
     pub qp_status: LcpStatus,
     /// The QP's residual.
     pub qp_residual: f64,
-    /// `||z - z_qp||_inf / max(1, ||z||_inf)`.
+    /// `||z - z_qp||_inf / ||z||_inf` (relative, no absolute floor).
     pub z_difference: f64,
 }
 
@@ -150,6 +163,11 @@ pub struct LcpReport {
     pub attempts: Vec<Attempt>,
     /// The QP cross-check, when asked for and applicable.
     pub cross_check: Option<CrossCheck>,
+    /// Whether the methods ran on an equilibrated problem (false when the
+    /// data were already well scaled, or with `equilibrate: false`).
+    pub equilibrated: bool,
+    /// The chosen answer's residual on the equilibrated problem.
+    pub residual_equilibrated: Option<f64>,
 }
 
 /// Solves LCP(q, M) for a row-major `M` (n x n), choosing the method.
@@ -201,10 +219,33 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
 /// assert_eq!(report.attempts.len(), 1);
 /// ```
 pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, LcpError> {
+    let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
     options.validate(lcp.dim())?;
-    let class = MatrixClass::of(lcp.m());
-    let lemke = Lemke::new(options.lemke_settings());
+    let original_class = MatrixClass::of(lcp.m());
+    // PSD M is scaled symmetrically (stays PSD); any other two-sidedly
+    // (P stays P, and a row-scaled PD matrix may show as PD again).
+    let scaled = Equilibrated::new(lcp, original_class.positive_semidefinite);
+    let equilibrate = options.equilibrate && !scaled.is_identity();
+    let work: &Lcp = if equilibrate { &scaled.lcp } else { lcp };
+    let class = if equilibrate && !original_class.positive_semidefinite {
+        let c = MatrixClass::of(work.m());
+        MatrixClass {
+            p_matrix: c.p_matrix || original_class.p_matrix,
+            ..c
+        }
+    } else {
+        original_class
+    };
+    let mut lemke_settings = options.lemke_settings();
+    if equilibrate {
+        // A caller's covering vector d becomes D1 d (the same path as with d
+        // on the data); the default, e, is e on the equilibrated problem.
+        if let Some(d) = &lemke_settings.cover {
+            lemke_settings.cover = Some(scaled.cover(d));
+        }
+    }
+    let lemke = Lemke::new(lemke_settings);
     let dantzig = Dantzig::new(options.dantzig_settings());
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
@@ -229,48 +270,82 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         }
     };
     let mut attempts = Vec::new();
-    let mut best: Option<LcpSolution> = None;
+    let mut best: Option<(LcpSolution, Option<f64>)> = None;
     for solver in order {
-        let sol = solver.solve(lcp)?.judged(options.tolerance);
+        let attempt_started = Instant::now();
+        let on_work = solver.solve(work)?.judged(options.tolerance);
+        let (sol, r_eq) = if equilibrate {
+            // Solved on both the equilibrated and the original data.
+            let z = scaled.unscale(&on_work.z);
+            let sol = LcpSolution::assemble(
+                &on_work.solver,
+                lcp,
+                on_work.status,
+                z,
+                on_work.pivots,
+                attempt_started,
+            )
+            .judged(options.tolerance);
+            let status = if on_work.status.is_solved() {
+                sol.status
+            } else {
+                on_work.status
+            };
+            let r_eq = on_work.residual.natural;
+            (LcpSolution { status, ..sol }, Some(r_eq))
+        } else {
+            (on_work, None)
+        };
         attempts.push(Attempt {
             solver: sol.solver.clone(),
             status: sol.status,
             residual: sol.residual.natural,
+            residual_equilibrated: r_eq,
             pivots: sol.pivots,
+            seconds: attempt_started.elapsed().as_secs_f64(),
         });
         let solved = sol.status.is_solved();
         let better = match &best {
             None => true,
-            Some(b) => sol.is_better_than(b),
+            Some((b, _)) => sol.is_better_than(b),
         };
         if better {
-            best = Some(sol);
+            best = Some((sol, r_eq));
         }
         if solved {
             break;
         }
     }
-    let solution = best.expect("at least one method is always tried");
+    let (mut solution, residual_equilibrated) = best.expect("at least one method is always tried");
     let cross_check = if options.cross_check
         && options.solver == Method::Auto
         && class.positive_semidefinite
         && solution.solver != "qp"
     {
-        let q_sol = qp.solve(lcp)?;
-        let diff = (&solution.z - &q_sol.z).amax() / solution.z.amax().max(1.0);
+        let q_work = qp.solve(work)?;
+        let q_z = if equilibrate {
+            scaled.unscale(&q_work.z)
+        } else {
+            q_work.z
+        };
+        let diff = (&solution.z - &q_z).amax() / solution.z.amax().max(f64::MIN_POSITIVE);
         Some(CrossCheck {
-            qp_status: q_sol.status,
-            qp_residual: Residual::of(lcp, &q_sol.z).natural,
+            qp_status: q_work.status,
+            qp_residual: Residual::of(lcp, &q_z).natural,
             z_difference: diff,
         })
     } else {
         None
     };
+    // What the caller waited for: classification, scaling, every attempt.
+    solution.seconds = started.elapsed().as_secs_f64();
     Ok(LcpReport {
         solution,
         class,
         attempts,
         cross_check,
+        equilibrated: equilibrate,
+        residual_equilibrated,
     })
 }
 

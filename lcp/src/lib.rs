@@ -31,19 +31,34 @@
 //! and write the Siconos LCP file format.
 //!
 //! Every answer is judged by one [`Residual`]:
-//! `r = ||min(z, w)||_inf / max(1, ||q||_inf)`, and `Solved` means
-//! `r <= 1e-12` ([`SOLVED_TOLERANCE`]), with `w = M z + q` computed in
-//! about twice the working precision, so that a large z cannot pass by the
-//! luck of rounding. The pivoting methods recompute z on their final basis
-//! from the original data with one LU solve and iterative refinement, and
-//! walk the path a second time, carefully, when the first walk ends without
-//! a certified answer. The bar is reachable when
-//! `eps * ||M|| * ||z|| / max(1, ||q||)` (the rounding of the best double z)
-//! is well below 1e-12; our tests show it for P-matrices up to n = 500 with
+//! `r = ||min(z, w)||_inf / ||q||_inf` (for `q = 0`: relative to
+//! `||M||_inf ||z||_inf`), and `Solved` means `r <= tolerance`, 1e-12 by
+//! default ([`SOLVED_TOLERANCE`], a setting of every method and of
+//! [`SolveOptions`]), with `w = M z + q` computed in about twice the working
+//! precision, so that a large z cannot pass by the luck of rounding. The bar
+//! is relative with no absolute floor: on data scaled by 1e-150, `z = 0`
+//! has `r = 1`, not 1e-150. The pivoting methods recompute z on their final
+//! basis from the original data with one LU solve and iterative refinement,
+//! and walk the path a second time, carefully, when the first walk ends
+//! without a certified answer. The bar is reachable when
+//! `eps * ||M|| * ||z|| / ||q||` (the rounding of the best double z) is well
+//! below the tolerance; our tests show it for P-matrices up to n = 500 with
 //! cond(M) = 1e8 and solutions of moderate size. Beyond that expect
-//! `Inaccurate` with r near that bound. For `||q||_inf < 1` the bar is
-//! absolute, so a problem whose data are all below 1e-12 is "solved" by
-//! z = 0: scale such data first.
+//! `Inaccurate` with r near that bound.
+//!
+//! **Equilibration.** [`solve_lcp_with`] hands every method the equivalent
+//! problem `LCP(c D1 q, D1 M D2)`, whose solution is `z' = c D2^-1 z`, with
+//! `D1`, `D2` (Ruiz's row and column scaling) and `c` powers of 2, so the
+//! scaling and the map back are exact; PSD matrices are scaled
+//! symmetrically (`D1 = D2`, which keeps them PSD), other matrices on both
+//! sides (which keeps the P property). Rows, columns and q already near
+//! unit size are left alone. An answer is `Solved` only when it meets the
+//! bar on the equilibrated problem *and* on the original data. Scaling the
+//! data by positive diagonal matrices or by 1e+-150 then gives the same z
+//! (to 1e-10 relative in `tests/scaling.rs`) or an honest non-solved
+//! status. Set [`SolveOptions::equilibrate`] to false to solve the data as
+//! given; the methods called directly through [`LcpSolver`] do not
+//! equilibrate.
 //!
 //! ```
 //! use lcp::{solve_lcp, LcpStatus};
@@ -73,6 +88,7 @@ mod basis;
 mod classify;
 mod dantzig;
 mod enumerate;
+mod equilibrate;
 mod error;
 mod io;
 mod lemke;

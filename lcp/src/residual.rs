@@ -12,8 +12,10 @@ pub const SOLVED_TOLERANCE: f64 = 1e-12;
 /// How far `z` is from solving an LCP.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Residual {
-    /// `r = ||min(z, w)||_inf / max(1, ||q||_inf)`: the natural-map error,
-    /// scaled by the data. Zero exactly at a solution.
+    /// `r = ||min(z, w)||_inf / ||q||_inf`: the natural-map error relative
+    /// to the data (for `q = 0`, relative to `||M||_inf ||z||_inf`). Zero
+    /// exactly at a solution. No absolute floor: on data scaled by 1e-150,
+    /// `z = 0` does not pass.
     pub natural: f64,
     /// Siconos' measure `||min(z, w)||_2 / ||q||_2` (with `||q||_2 = 0`
     /// replaced by 1), reported for comparison with its test suite.
@@ -66,8 +68,21 @@ impl Residual {
         }
         let q_inf = lcp.q().amax();
         let q_two = lcp.q().norm();
+        // Relative to the data, with no absolute floor: z = 0 cannot pass
+        // on tiny data. With q = 0 the scale is ||M||_inf ||z||_inf (and 1
+        // when that is 0 too: then w = M z, and r = 0 unless z < 0).
+        let scale = if q_inf > 0.0 {
+            q_inf
+        } else {
+            let s = matrix_inf_norm(lcp) * z.amax();
+            if s > 0.0 && s.is_finite() {
+                s
+            } else {
+                1.0
+            }
+        };
         Self {
-            natural: inf / q_inf.max(1.0),
+            natural: inf / scale,
             siconos: two.sqrt() / if q_two > 0.0 { q_two } else { 1.0 },
             min_z,
             min_w,
@@ -105,6 +120,14 @@ pub(crate) fn validate_tolerance(field: &'static str, tolerance: f64) -> Result<
             reason: format!("{tolerance} is not in (0, 1)"),
         })
     }
+}
+
+/// `||M||_inf`, the largest row sum of `|M_ij|`.
+pub(crate) fn matrix_inf_norm(lcp: &Lcp) -> f64 {
+    lcp.m()
+        .row_iter()
+        .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }
 
 /// `w = M z + q` in about twice the working precision, then rounded.

@@ -84,6 +84,8 @@ pub fn run(args: &LcpArgs) -> ExitCode {
             "class": report.class,
             "attempts": report.attempts,
             "cross_check": report.cross_check,
+            "equilibrated": report.equilibrated,
+            "residual_equilibrated": report.residual_equilibrated,
         });
         println!("{value}");
     } else {

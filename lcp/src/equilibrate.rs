@@ -1,0 +1,196 @@
+//! Equilibration: an equivalent LCP with rows and columns of M near unit
+//! size, by exact scaling with powers of 2.
+//!
+//! For positive diagonal `D1`, `D2` and `c > 0`,
+//!
+//! ```text
+//! LCP(q, M)  has solution z   iff   LCP(c D1 q, D1 M D2)  has  z' = c D2^-1 z,
+//! ```
+//!
+//! since `w' = c D1 w` and complementarity survives positive scaling. All of
+//! `D1`, `D2` and `c` are powers of 2, so `M'`, `q'` and the map back
+//! `z = D2 z' / c` are exact (barring entries pushed out of the normal
+//! range). `D1` and `D2` come from a few rounds of Ruiz's scaling
+//! (divide each row and column by the square root of its largest entry),
+//! rounded to powers of 2; `c` brings `||q'||_inf` near 1. A matrix whose
+//! symmetric part is positive semidefinite is scaled symmetrically
+//! (`D1 = D2`), which keeps it PSD (and symmetric when it is); any other
+//! matrix gets two-sided scaling, which keeps the P property.
+//!
+//! Rows and columns whose largest entry is in `[1/4, 4]` are left alone,
+//! as is q with `||q||_inf` in `[2^-8, 2^8]`: well-scaled data are solved
+//! as given.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::Lcp;
+
+/// Ruiz rounds at most; each halves the log of the row/column imbalance.
+const MAX_ROUNDS: usize = 64;
+/// A row or column with largest entry in `[2^-DEAD_BAND, 2^DEAD_BAND]`
+/// is not rescaled.
+const DEAD_BAND: f64 = 2.0;
+/// q is not rescaled when `||q||_inf` is in `[2^-Q_DEAD_BAND, 2^Q_DEAD_BAND]`.
+const Q_DEAD_BAND: f64 = 8.0;
+
+/// `2^e`, exactly (clamped to the normal range).
+fn pow2(e: i32) -> f64 {
+    let e = e.clamp(-1022, 1023);
+    f64::from_bits(((e + 1023) as u64) << 52)
+}
+
+/// The exponent of the power of 2 nearest `1 / sqrt(x)`, 0 inside the
+/// dead band or for x = 0.
+fn ruiz_exponent(x: f64) -> i32 {
+    if x == 0.0 || !x.is_finite() {
+        return 0;
+    }
+    let l = x.log2();
+    if l.abs() <= DEAD_BAND {
+        0
+    } else {
+        -((l / 2.0).round() as i32)
+    }
+}
+
+/// An equilibrated problem and the exact map between its answers and the
+/// original's.
+#[derive(Debug, Clone)]
+pub(crate) struct Equilibrated {
+    /// `LCP(c D1 q, D1 M D2)`.
+    pub(crate) lcp: Lcp,
+    /// The exponents of `D1` (rows).
+    row: Vec<i32>,
+    /// The exponents of `D2` (columns).
+    col: Vec<i32>,
+    /// The exponent of `c`.
+    q_exp: i32,
+}
+
+impl Equilibrated {
+    /// Equilibrates `lcp`; `symmetric` asks for `D1 = D2`.
+    pub(crate) fn new(lcp: &Lcp, symmetric: bool) -> Self {
+        let n = lcp.dim();
+        let mut m: DMatrix<f64> = lcp.m().clone();
+        let mut row = vec![0i32; n];
+        let mut col = vec![0i32; n];
+        for _ in 0..MAX_ROUNDS {
+            let row_max: Vec<f64> = (0..n).map(|i| m.row(i).amax()).collect();
+            let col_max: Vec<f64> = (0..n).map(|j| m.column(j).amax()).collect();
+            let (r, c): (Vec<i32>, Vec<i32>) = if symmetric {
+                // max over the row and the column keeps D1 = D2 and
+                // handles a nonsymmetric M with PSD symmetric part.
+                let e: Vec<i32> = (0..n)
+                    .map(|i| ruiz_exponent(row_max[i].max(col_max[i])))
+                    .collect();
+                (e.clone(), e)
+            } else {
+                (
+                    row_max.iter().map(|&x| ruiz_exponent(x)).collect(),
+                    col_max.iter().map(|&x| ruiz_exponent(x)).collect(),
+                )
+            };
+            if r.iter().chain(&c).all(|&e| e == 0) {
+                break;
+            }
+            for j in 0..n {
+                for i in 0..n {
+                    m[(i, j)] *= pow2(r[i]);
+                    m[(i, j)] *= pow2(c[j]);
+                }
+            }
+            for i in 0..n {
+                row[i] += r[i];
+                col[i] += c[i];
+            }
+        }
+        let mut q: DVector<f64> = DVector::from_fn(n, |i, _| lcp.q()[i] * pow2(row[i]));
+        let q_inf = q.amax();
+        let q_exp = if q_inf > 0.0 && q_inf.log2().abs() > Q_DEAD_BAND {
+            -(q_inf.log2().round() as i32)
+        } else {
+            0
+        };
+        q *= pow2(q_exp);
+        let lcp = Lcp::new(m, q).expect("scaling by powers of 2 keeps the data finite");
+        Self {
+            lcp,
+            row,
+            col,
+            q_exp,
+        }
+    }
+
+    /// Whether the scaling is the identity.
+    pub(crate) fn is_identity(&self) -> bool {
+        self.q_exp == 0 && self.row.iter().chain(&self.col).all(|&e| e == 0)
+    }
+
+    /// The original problem's `z = D2 z' / c` from the equilibrated `z'`.
+    pub(crate) fn unscale(&self, z: &DVector<f64>) -> DVector<f64> {
+        DVector::from_fn(z.len(), |j, _| z[j] * pow2(self.col[j]) * pow2(-self.q_exp))
+    }
+
+    /// A covering vector for the equilibrated problem on which Lemke walks
+    /// the same path as with `d` on the original: `D1 d`, divided by a power
+    /// of 2 to bring its largest entry near 1 (a positive multiple of the
+    /// cover gives the same path).
+    pub(crate) fn cover(&self, d: &[f64]) -> Vec<f64> {
+        let scaled: Vec<f64> = d
+            .iter()
+            .zip(&self.row)
+            .map(|(&v, &e)| v * pow2(e))
+            .collect();
+        let top = scaled.iter().fold(0.0_f64, |a, &v| a.max(v));
+        let e = -(top.log2().round() as i32);
+        scaled.iter().map(|&v| v * pow2(e)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn powers_of_two_are_exact() {
+        assert_eq!(pow2(0), 1.0);
+        assert_eq!(pow2(-3), 0.125);
+        assert_eq!(pow2(500), 2f64.powi(500));
+        assert_eq!(pow2(-1022), f64::MIN_POSITIVE);
+    }
+
+    #[test]
+    fn badly_scaled_rows_are_brought_near_one_and_map_back_exactly() {
+        let m = DMatrix::from_row_slice(2, 2, &[1e12, 3e12, 2e-9, 5e-9]);
+        let q = DVector::from_vec(vec![-1e-150, 7e-150]);
+        let lcp = Lcp::new(m, q).unwrap();
+        let e = Equilibrated::new(&lcp, false);
+        assert!(!e.is_identity());
+        for i in 0..2 {
+            let r = e.lcp.m().row(i).amax();
+            assert!((0.25..=4.0).contains(&r), "row {i}: {r:e}");
+        }
+        let qi = e.lcp.q().amax();
+        assert!((2f64.powi(-8)..=2f64.powi(8)).contains(&qi), "{qi:e}");
+        // w' = c D1 (M z + q) with z = D2 z' / c, entry by entry.
+        let zp = DVector::from_vec(vec![0.75, 1.5]);
+        let z = e.unscale(&zp);
+        let w = lcp.w_of(&z);
+        let wp = e.lcp.w_of(&zp);
+        for i in 0..2 {
+            let back = w[i] * pow2(e.row[i]) * pow2(e.q_exp);
+            assert!(
+                (back - wp[i]).abs() <= 1e-15 * wp.amax(),
+                "{back:e} {:e}",
+                wp[i]
+            );
+        }
+    }
+
+    #[test]
+    fn well_scaled_data_are_left_alone() {
+        let lcp = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+        assert!(Equilibrated::new(&lcp, true).is_identity());
+        assert!(Equilibrated::new(&lcp, false).is_identity());
+    }
+}
