@@ -18,9 +18,21 @@
 //!    block-column index                          (filled2 values)
 //!    for each block: its number, then its values column-major
 //! q                    n values
-//! anything else        ignored (comments)
+//! anything else        ignored (comments), on the lines after q
 //! ```
+//!
+//! The reader is strict where a slip would shift values silently: a record
+//! (a column of a dense M, a block's values, q) that starts on a line of its
+//! own must end at the end of a line, so an extra or missing token is an
+//! error naming its line (free-form text, e.g. everything on one line, is
+//! still read); nothing may follow q on its line; a block given twice is
+//! an error. [`read_siconos`] reads only regular files (a FIFO would block,
+//! `/dev/zero` never ends), streams them line by line, and checks the
+//! declared sizes against the bytes left before allocating M, so a tiny
+//! file cannot declare a huge n.
 
+use std::collections::VecDeque;
+use std::io::{BufRead, BufReader};
 use std::path::Path;
 
 use nalgebra::{DMatrix, DVector};
@@ -30,23 +42,30 @@ use crate::{Lcp, LcpError};
 /// The largest n a file may declare (a dense M of this size is 3.2 GB).
 pub(crate) const MAX_FILE_DIM: usize = 20_000;
 
-/// A token with its 1-based line number, for error messages.
+/// A streaming tokenizer: whitespace-separated tokens with their 1-based
+/// line numbers, read one line at a time (memory: one line), and the
+/// number of bytes not yet read, for size checks before any allocation.
 struct Tokens<'a> {
-    items: Vec<(usize, &'a str)>,
-    next: usize,
+    reader: Box<dyn BufRead + 'a>,
+    /// The unread tokens of the current line.
+    line_tokens: VecDeque<String>,
+    /// The current line's number (1-based; 0 before the first).
+    line: usize,
+    /// Bytes of the input not yet read into `line_tokens`.
+    unread_bytes: u64,
+    /// A read error, kept for the caller (it has the `io::Error`).
+    io_error: Option<std::io::Error>,
     path: &'a str,
 }
 
 impl<'a> Tokens<'a> {
-    fn new(text: &'a str, path: &'a str) -> Self {
-        let items = text
-            .lines()
-            .enumerate()
-            .flat_map(|(l, line)| line.split_whitespace().map(move |t| (l + 1, t)))
-            .collect();
+    fn new(reader: Box<dyn BufRead + 'a>, len: u64, path: &'a str) -> Self {
         Self {
-            items,
-            next: 0,
+            reader,
+            line_tokens: VecDeque::new(),
+            line: 0,
+            unread_bytes: len,
+            io_error: None,
             path,
         }
     }
@@ -58,18 +77,61 @@ impl<'a> Tokens<'a> {
         }
     }
 
-    fn remaining(&self) -> usize {
-        self.items.len() - self.next
+    /// Reads lines until one has a token; false at the end of the input.
+    fn fill(&mut self) -> Result<bool, LcpError> {
+        let mut buf = Vec::new();
+        while self.line_tokens.is_empty() {
+            buf.clear();
+            let got = match self.reader.read_until(b'\n', &mut buf) {
+                Ok(k) => k,
+                Err(e) => {
+                    let reason = format!("cannot read after line {}: {e}", self.line);
+                    self.io_error = Some(e);
+                    return Err(self.err(reason));
+                }
+            };
+            if got == 0 {
+                return Ok(false);
+            }
+            self.line += 1;
+            self.unread_bytes = self.unread_bytes.saturating_sub(got as u64);
+            let text = std::str::from_utf8(&buf)
+                .map_err(|_| self.err(format!("line {}: not UTF-8 text", self.line)))?;
+            self.line_tokens = text.split_whitespace().map(str::to_string).collect();
+        }
+        Ok(true)
     }
 
-    fn raw(&mut self, what: &str) -> Result<(usize, &'a str), LcpError> {
-        let t = self
-            .items
-            .get(self.next)
-            .copied()
-            .ok_or_else(|| self.err(format!("unexpected end of file: expected {what}")))?;
-        self.next += 1;
-        Ok(t)
+    /// An upper bound on the tokens left: each takes at least one byte and
+    /// one separator.
+    fn max_tokens_left(&self) -> u64 {
+        self.line_tokens.len() as u64 + self.unread_bytes.div_ceil(2)
+    }
+
+    /// Whether the next token starts a new line (nothing left on this one).
+    fn at_line_start(&self) -> bool {
+        self.line_tokens.is_empty()
+    }
+
+    /// Errors when the current line holds more tokens: `what` just ended.
+    fn expect_line_end(&self, what: &str) -> Result<(), LcpError> {
+        match self.line_tokens.front() {
+            None => Ok(()),
+            Some(extra) => Err(self.err(format!(
+                "line {}: `{extra}` after the end of {what}: this line holds {} value(s) \
+                 too many (or a value is missing on this or an earlier line of it)",
+                self.line,
+                self.line_tokens.len()
+            ))),
+        }
+    }
+
+    fn raw(&mut self, what: &str) -> Result<(usize, String), LcpError> {
+        if !self.fill()? {
+            return Err(self.err(format!("unexpected end of file: expected {what}")));
+        }
+        let t = self.line_tokens.pop_front().expect("fill found a token");
+        Ok((self.line, t))
     }
 
     fn usize(&mut self, what: &str) -> Result<usize, LcpError> {
@@ -97,10 +159,44 @@ impl<'a> Tokens<'a> {
     }
 
     fn expect_eq(&mut self, what: &str, want: usize) -> Result<(), LcpError> {
-        let line = self.items.get(self.next).map(|t| t.0).unwrap_or(0);
         let got = self.usize(what)?;
         if got != want {
-            return Err(self.err(format!("line {line}: {what} is {got}, expected {want}")));
+            return Err(self.err(format!(
+                "line {}: {what} is {got}, expected {want}",
+                self.line
+            )));
+        }
+        Ok(())
+    }
+
+    /// Errors unless `count` more numbers can fit in what is left.
+    fn expect_room(&self, count: u64, what: &str) -> Result<(), LcpError> {
+        let left = self.max_tokens_left();
+        if left < count {
+            return Err(self.err(format!(
+                "{what} needs {count} numbers, the rest of the file has room for at most {left}"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Reads `count` values of one record (a column of M, a block, q); when
+    /// the record starts on a new line it must also end its last line, so
+    /// that an extra or missing token is caught on the line where it is.
+    fn record(
+        &mut self,
+        count: usize,
+        what: &str,
+        mut store: impl FnMut(usize, f64),
+        name: impl Fn(usize) -> String,
+    ) -> Result<(), LcpError> {
+        let own_lines = self.at_line_start();
+        for k in 0..count {
+            let v = self.f64(&name(k))?;
+            store(k, v);
+        }
+        if own_lines {
+            self.expect_line_end(what)?;
         }
         Ok(())
     }
@@ -118,7 +214,12 @@ impl<'a> Tokens<'a> {
 /// assert!(lcp::parse_siconos("2\n0\n", "<short>").is_err());
 /// ```
 pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
-    let mut t = Tokens::new(text, path);
+    let len = text.len() as u64;
+    parse_stream(&mut Tokens::new(Box::new(text.as_bytes()), len, path))
+}
+
+/// The parser behind [`parse_siconos`] and [`read_siconos`].
+fn parse_stream(t: &mut Tokens<'_>) -> Result<Lcp, LcpError> {
     let n = t.usize("the dimension n")?;
     if n == 0 || n > MAX_FILE_DIM {
         return Err(t.err(format!(
@@ -132,20 +233,20 @@ pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
         0 => {
             t.expect_eq("the number of rows of M (repeated)", n)?;
             t.expect_eq("the number of columns of M (repeated)", n)?;
-            if t.remaining() < n * n + n {
-                return Err(t.err(format!(
-                    "a dense problem with n = {n} needs {} numbers for M and q, the file has {}",
-                    n * n + n,
-                    t.remaining()
-                )));
-            }
+            // Before allocating n x n: the file must be large enough.
+            t.expect_room((n * n + n) as u64, &format!("a dense problem with n = {n}"))?;
             let mut m = DMatrix::zeros(n, n);
-            for k in 0..n * n {
-                m[(k % n, k / n)] = t.f64(&format!("M[{}][{}]", k % n, k / n))?;
+            for j in 0..n {
+                t.record(
+                    n,
+                    &format!("column {j} of M"),
+                    |i, v| m[(i, j)] = v,
+                    |i| format!("M[{i}][{j}]"),
+                )?;
             }
             m
         }
-        1 => parse_sparse_block(&mut t, n)?,
+        1 => parse_sparse_block(t, n)?,
         other => {
             return Err(t.err(format!(
                 "storage type {other} is neither 0 (dense) nor 1 (sparse block)"
@@ -153,9 +254,10 @@ pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
         }
     };
     let mut q = DVector::zeros(n);
-    for i in 0..n {
-        q[i] = t.f64(&format!("q[{i}]"))?;
-    }
+    t.record(n, "q", |i, v| q[i] = v, |i| format!("q[{i}]"))?;
+    // Comments may follow on later lines, never on q's own line: a token
+    // there means that a value was added or lost somewhere above.
+    t.expect_line_end("q")?;
     Lcp::new(m, q).map_err(|e| t.err(e.to_string()))
 }
 
@@ -163,19 +265,14 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
     let nbblocks = t.usize("the number of blocks")?;
     if nbblocks == 0 {
         // Siconos writes nothing more for an all-zero M: q follows.
-        if t.remaining() < n {
-            return Err(t.err(format!(
-                "q needs {n} numbers, the file has {}",
-                t.remaining()
-            )));
-        }
+        t.expect_room(n as u64, "q")?;
         return Ok(DMatrix::zeros(n, n));
     }
     // Every block takes at least two tokens (its number and a value).
-    if nbblocks > t.remaining() / 2 {
+    if nbblocks as u64 > t.max_tokens_left() / 2 {
         return Err(t.err(format!(
-            "{nbblocks} blocks cannot fit in the {} numbers left in the file",
-            t.remaining()
+            "{nbblocks} blocks cannot fit in the at most {} numbers left in the file",
+            t.max_tokens_left()
         )));
     }
     let blockrows = t.usize("the number of block rows")?;
@@ -227,6 +324,22 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
         }
         col_index.push(c);
     }
+    // A block given twice would silently overwrite the first.
+    for br in 0..blockrows {
+        let mut seen = vec![false; blockcols];
+        for (k, &c) in col_index
+            .iter()
+            .enumerate()
+            .take(row_ptr[br + 1])
+            .skip(row_ptr[br])
+        {
+            if std::mem::replace(&mut seen[c], true) {
+                return Err(t.err(format!(
+                    "block {k} repeats block ({br}, {c}) (block row {br}, block column {c})"
+                )));
+            }
+        }
+    }
     // Check that the file holds every block and q before allocating n x n.
     let mut values_needed = n;
     for br in 0..blockrows {
@@ -236,12 +349,7 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
             values_needed += 1 + rows * cols;
         }
     }
-    if t.remaining() < values_needed {
-        return Err(t.err(format!(
-            "the blocks and q need {values_needed} more numbers, the file has {}",
-            t.remaining()
-        )));
-    }
+    t.expect_room(values_needed as u64, "the blocks and q")?;
     let mut m = DMatrix::zeros(n, n);
     for br in 0..blockrows {
         let r0 = if br == 0 { 0 } else { row_ends[br - 1] };
@@ -251,11 +359,13 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
             t.expect_eq("the block number", b)?;
             let c0 = if bc == 0 { 0 } else { col_ends[bc - 1] };
             let c1 = col_ends[bc];
-            for c in c0..c1 {
-                for r in r0..r1 {
-                    m[(r, c)] = t.f64(&format!("block {b} entry M[{r}][{c}]"))?;
-                }
-            }
+            let rows = r1 - r0;
+            t.record(
+                rows * (c1 - c0),
+                &format!("block {b}"),
+                |k, v| m[(r0 + k % rows, c0 + k / rows)] = v,
+                |k| format!("block {b} entry M[{}][{}]", r0 + k % rows, c0 + k / rows),
+            )?;
         }
     }
     Ok(m)
@@ -273,11 +383,29 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
 /// ```
 pub fn read_siconos(path: &Path) -> Result<Lcp, LcpError> {
     let label = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| LcpError::Io {
+    let io = |source| LcpError::Io {
         path: label.clone(),
         source,
-    })?;
-    parse_siconos(&text, &label)
+    };
+    // A FIFO would block and /dev/zero never ends: regular files only,
+    // checked before opening (opening a FIFO blocks too).
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(LcpError::Parse {
+            path: label.clone(),
+            reason: "not a regular file (a directory, device, FIFO or socket)".into(),
+        });
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    // The length from the open file, in case it changed since.
+    let len = file.metadata().map_err(io)?.len();
+    let mut t = Tokens::new(Box::new(BufReader::new(file)), len, &label);
+    let result = parse_stream(&mut t);
+    match (result, t.io_error.take()) {
+        // A read error keeps its `io::Error` as the source.
+        (Err(_), Some(source)) => Err(io(source)),
+        (result, _) => result,
+    }
 }
 
 /// Writes a problem in the dense Siconos format (each line a column of M),

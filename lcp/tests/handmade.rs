@@ -639,10 +639,9 @@ mod review_regressions {
 
     #[test]
     fn an_infeasible_problem_with_tiny_q_is_not_a_lemke_solution_by_ray() {
-        // w = -z - 1e-13 < 0 for all z >= 0. The shared bar is absolute for
-        // ||q|| < 1, so z = 0 meets it (r = 1e-13) and solve_lcp may return
-        // it as an approximate solution; but Lemke's path ends on a ray
-        // with z0 = 1e-13 > round-off, and must say so.
+        // w = -z - 1e-13 < 0 for all z >= 0. When the bar was absolute for
+        // ||q|| < 1, z = 0 met it (r = 1e-13); it is relative now (r = 1),
+        // and Lemke's path ends on a ray with z0 = 1e-13 > round-off.
         let p = lcp(1, &[-1.0], &[-1e-13]);
         assert_eq!(
             Lemke::default().solve(&p).unwrap().status,
