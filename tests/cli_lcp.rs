@@ -21,7 +21,7 @@ fn lcrpim(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn json_output_is_one_object_with_the_promised_keys() {
-    for solver in ["auto", "lemke", "dantzig", "qp", "enumerate"] {
+    for solver in ["auto", "lemke", "dantzig", "bpp", "qp", "enumerate"] {
         let path = data("lcp_CPS_4.dat");
         let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", solver, "--json"]);
         assert_eq!(out.status.code(), Some(0), "{solver}");
@@ -78,7 +78,12 @@ fn every_registered_method_is_accepted_and_others_are_refused_with_the_list() {
         let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", name, "--json"]);
         assert_eq!(out.status.code(), Some(0), "{name}");
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        if name != "auto" {
+        if name == "bpp" {
+            // CPS_4 has a singular principal block: block pivoting misses
+            // and Lemke, its fallback, solves it.
+            assert_eq!(v["attempts"][0]["solver"], "bpp");
+            assert_eq!(v["solver"], "lemke");
+        } else if name != "auto" {
             assert_eq!(v["solver"], name);
         }
     }

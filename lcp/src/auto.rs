@@ -8,11 +8,11 @@
 //!
 //! Order of attempts:
 //!
-//! | class of M                    | order                              |
+//! | class of M (equilibrated)     | order                              |
 //! |-------------------------------|------------------------------------|
-//! | proven P-matrix               | Dantzig, Lemke, QP (if PSD)        |
-//! | positive semidefinite         | Lemke, Dantzig, QP                 |
-//! | anything else                 | Lemke, Dantzig                     |
+//! | proven P-matrix               | BPP, Lemke, Dantzig, QP (if PSD)   |
+//! | positive semidefinite         | BPP, Lemke, Dantzig, QP            |
+//! | anything else                 | Lemke, Dantzig, BPP                |
 //!
 //! and, when all of these fail and n <= 12, exhaustive enumeration of the
 //! complementary bases.
@@ -26,8 +26,9 @@ use crate::equilibrate::Equilibrated;
 
 use crate::residual::validate_tolerance;
 use crate::{
-    Dantzig, DantzigSettings, Enumeration, Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Lemke,
-    LemkeSettings, MatrixClass, Method, QpSettings, QpSolver, Residual, SOLVED_TOLERANCE,
+    BlockPivoting, BlockPivotingSettings, Dantzig, DantzigSettings, Enumeration, Lcp, LcpError,
+    LcpSolution, LcpSolver, LcpStatus, Lemke, LemkeSettings, MatrixClass, Method, QpSettings,
+    QpSolver, Residual, SOLVED_TOLERANCE,
 };
 
 /// The largest n for which `solve_lcp` falls back to enumeration.
@@ -55,9 +56,9 @@ pub struct SolveOptions {
     /// The bar for `Solved`: `r <= tolerance` (see [`Residual`]), for every
     /// method; in (0, 1). Default: 1e-12 ([`crate::SOLVED_TOLERANCE`]).
     pub tolerance: f64,
-    /// The pivot (or iteration) limit of every pivoting method, replacing
-    /// their own settings' `max_pivots` when given; > 0. Default: `None`
-    /// (each method's default, `50 n + 1000` for Lemke and Dantzig).
+    /// The pivot limit of Lemke and Dantzig, replacing their own settings'
+    /// `max_pivots` when given; > 0. Default: `None` (their default,
+    /// `50 n + 1000`). Block pivoting keeps its own iteration limit.
     pub max_pivots: Option<usize>,
     /// With `Auto`, also solve by the QP (when M is PSD) and report the
     /// difference. Default: false.
@@ -70,6 +71,8 @@ pub struct SolveOptions {
     pub lemke: LemkeSettings,
     /// Settings for Dantzig.
     pub dantzig: DantzigSettings,
+    /// Settings for block principal pivoting.
+    pub bpp: BlockPivotingSettings,
     /// Settings for the QP.
     pub qp: QpSettings,
 }
@@ -84,6 +87,7 @@ impl Default for SolveOptions {
             equilibrate: true,
             lemke: LemkeSettings::default(),
             dantzig: DantzigSettings::default(),
+            bpp: BlockPivotingSettings::default(),
             qp: QpSettings::default(),
         }
     }
@@ -102,6 +106,7 @@ impl SolveOptions {
         }
         self.lemke.validate(n)?;
         self.dantzig.validate()?;
+        self.bpp.validate()?;
         self.qp.validate()
     }
 
@@ -111,6 +116,15 @@ impl SolveOptions {
             max_pivots: self.max_pivots.or(self.lemke.max_pivots),
             tolerance: Some(self.tolerance),
             ..self.lemke.clone()
+        }
+    }
+
+    /// Block pivoting's settings with the options' tolerance (its iteration
+    /// limit is its own: one factorisation per iteration).
+    pub(crate) fn bpp_settings(&self) -> BlockPivotingSettings {
+        BlockPivotingSettings {
+            tolerance: Some(self.tolerance),
+            ..self.bpp.clone()
         }
     }
 
@@ -187,14 +201,17 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
 /// methods proven for that class first, verifies every answer with the
 /// shared residual and falls back to the next method when one fails:
 ///
-/// | class of M                    | order                              |
+/// | class of M (equilibrated)     | order                              |
 /// |-------------------------------|------------------------------------|
-/// | proven P-matrix               | Dantzig, Lemke, QP (if PSD)        |
-/// | positive semidefinite         | Lemke, Dantzig, QP                 |
-/// | anything else                 | Lemke, Dantzig                     |
+/// | proven P-matrix               | BPP, Lemke, Dantzig, QP (if PSD)   |
+/// | positive semidefinite         | BPP, Lemke, Dantzig, QP            |
+/// | anything else                 | Lemke, Dantzig, BPP                |
 ///
 /// then, when all of these fail and n <= 12, enumeration of the
-/// complementary bases. Any other method runs alone. Every setting in
+/// complementary bases. `bpp` is followed by Lemke when it fails; any other
+/// method runs alone. The fastest proven method comes first: block pivoting
+/// (a few dense factorisations), then Lemke, then Dantzig (slower than
+/// Lemke at large n). Every setting in
 /// `options` is validated, whichever methods run.
 ///
 /// ```
@@ -247,18 +264,23 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     }
     let lemke = Lemke::new(lemke_settings);
     let dantzig = Dantzig::new(options.dantzig_settings());
+    let bpp = BlockPivoting::new(options.bpp_settings());
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
     let order: Vec<&dyn LcpSolver> = match options.solver {
         Method::Lemke => vec![&lemke],
         Method::Dantzig => vec![&dantzig],
+        // Lemke takes over when block pivoting stalls.
+        Method::Bpp => vec![&bpp, &lemke],
         Method::Qp => vec![&qp],
         Method::Enumerate => vec![&enumeration],
         Method::Auto => {
-            let mut v: Vec<&dyn LcpSolver> = if class.p_matrix {
-                vec![&dantzig, &lemke]
+            // Fastest first; block pivoting is proven for P-matrices and
+            // tried on PSD ones (a stall costs at most its iteration limit).
+            let mut v: Vec<&dyn LcpSolver> = if class.p_matrix || class.positive_semidefinite {
+                vec![&bpp, &lemke, &dantzig]
             } else {
-                vec![&lemke, &dantzig]
+                vec![&lemke, &dantzig, &bpp]
             };
             if class.positive_semidefinite {
                 v.push(&qp);
@@ -358,7 +380,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = AutoSolver::default().solve(&p).unwrap();
 /// assert!(sol.status.is_solved());
-/// assert_eq!(sol.solver, "dantzig"); // first choice on a P-matrix
+/// assert_eq!(sol.solver, "bpp"); // first choice on a P-matrix
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct AutoSolver {

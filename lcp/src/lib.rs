@@ -85,6 +85,7 @@
 
 mod auto;
 mod basis;
+mod bpp;
 mod classify;
 mod dantzig;
 mod enumerate;
@@ -103,6 +104,7 @@ pub use auto::{
     solve_lcp, solve_lcp_dense, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport,
     SolveOptions,
 };
+pub use bpp::{BlockPivoting, BlockPivotingSettings};
 pub use classify::MatrixClass;
 pub use dantzig::{Dantzig, DantzigSettings};
 pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};

@@ -9,7 +9,10 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
-use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolver, SolveOptions};
+use crate::{
+    AutoSolver, BlockPivoting, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolver,
+    SolveOptions,
+};
 
 /// A method for LCP(q, M), chosen by name at run time.
 ///
@@ -24,7 +27,7 @@ use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolv
 /// assert!(sol.status.is_solved());
 ///
 /// let err = "simplex".parse::<Method>().unwrap_err().to_string();
-/// assert!(err.contains("auto, lemke, dantzig, qp, enumerate"), "{err}");
+/// assert!(err.contains("auto, lemke, dantzig, bpp, qp, enumerate"), "{err}");
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -37,6 +40,9 @@ pub enum Method {
     Lemke,
     /// `dantzig`: [`Dantzig`] only.
     Dantzig,
+    /// `bpp`: block principal pivoting ([`BlockPivoting`]); through
+    /// [`crate::solve_lcp_with`], Lemke follows when it fails.
+    Bpp,
     /// `qp`: the Clarabel QP ([`QpSolver`]) only.
     Qp,
     /// `enumerate`: the exact oracle ([`Enumeration`]) only; an
@@ -46,10 +52,11 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order of [`Method::names`].
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Auto,
         Method::Lemke,
         Method::Dantzig,
+        Method::Bpp,
         Method::Qp,
         Method::Enumerate,
     ];
@@ -61,14 +68,15 @@ impl Method {
             Method::Auto => "auto",
             Method::Lemke => "lemke",
             Method::Dantzig => "dantzig",
+            Method::Bpp => "bpp",
             Method::Qp => "qp",
             Method::Enumerate => "enumerate",
         }
     }
 
-    /// The names of [`Method::ALL`]: `auto`, `lemke`, `dantzig`, `qp`,
-    /// `enumerate`.
-    pub fn names() -> [&'static str; 5] {
+    /// The names of [`Method::ALL`]: `auto`, `lemke`, `dantzig`, `bpp`,
+    /// `qp`, `enumerate`.
+    pub fn names() -> [&'static str; 6] {
         Self::ALL.map(Method::name)
     }
 
@@ -89,6 +97,7 @@ impl Method {
             }),
             Method::Lemke => Box::new(Lemke::new(options.lemke_settings())),
             Method::Dantzig => Box::new(Dantzig::new(options.dantzig_settings())),
+            Method::Bpp => Box::new(BlockPivoting::new(options.bpp_settings())),
             Method::Qp => Box::new(QpSolver::new(options.qp.clone())),
             Method::Enumerate => Box::new(Enumeration),
         }

@@ -5,11 +5,15 @@
 mod common;
 
 use common::{planted, spd_with_condition, Rng};
-use lcp::{Dantzig, LcpSolver, LcpStatus, Lemke};
+use lcp::{BlockPivoting, Dantzig, LcpSolver, LcpStatus, Lemke};
 use nalgebra::DMatrix;
 
 fn assert_solved(name: &str, lcp: &lcp::Lcp, z_star: &nalgebra::DVector<f64>, cond: f64) {
-    for s in [&Lemke::default() as &dyn LcpSolver, &Dantzig::default()] {
+    for s in [
+        &Lemke::default() as &dyn LcpSolver,
+        &Dantzig::default(),
+        &BlockPivoting::default(),
+    ] {
         let sol = s.solve(lcp).unwrap();
         assert_eq!(
             sol.status,

@@ -82,7 +82,7 @@ fn known_answers_for_every_solver() {
 fn the_doc_example_of_solve_lcp() {
     let r = solve_lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
     assert_eq!(r.solution.status, LcpStatus::Solved);
-    assert_eq!(r.solution.solver, "dantzig");
+    assert_eq!(r.solution.solver, "bpp");
     assert!(r.class.p_matrix && r.class.symmetric);
 }
 
@@ -530,16 +530,16 @@ fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
 fn solve_lcp_falls_back_and_reports_every_attempt() {
     let rng = &mut common::Rng::new(5);
     let (p, z_star) = common::planted(common::spd_with_condition(12, 100.0, rng), rng);
-    // Dantzig is tried first on a P-matrix; starve it of pivots.
+    // Block pivoting is tried first on a P-matrix; starve it of iterations.
     let options = lcp::SolveOptions {
-        dantzig: DantzigSettings {
+        bpp: lcp::BlockPivotingSettings {
             max_pivots: Some(1),
             ..Default::default()
         },
         ..Default::default()
     };
     let r = lcp::solve_lcp_with(&p, &options).unwrap();
-    assert_eq!(r.attempts[0].solver, "dantzig");
+    assert_eq!(r.attempts[0].solver, "bpp");
     assert_eq!(r.attempts[0].status, LcpStatus::MaxPivots);
     assert_eq!(r.attempts[1].solver, "lemke");
     assert_eq!(r.solution.solver, "lemke");
@@ -810,7 +810,7 @@ fn regression_a_large_z_cannot_pass_the_bar_by_rounding() {
 #[test]
 fn every_registered_method_runs_through_solve_lcp_with() {
     // Each name of the registry selects exactly that method (auto: the first
-    // method proven for a P-matrix, Dantzig).
+    // method proven for a P-matrix, block pivoting).
     let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
     for method in lcp::Method::ALL {
         let options = lcp::SolveOptions {
@@ -820,7 +820,7 @@ fn every_registered_method_runs_through_solve_lcp_with() {
         let r = lcp::solve_lcp_with(&p, &options).unwrap();
         assert!(r.solution.status.is_solved(), "{method}");
         let want = if method == lcp::Method::Auto {
-            "dantzig"
+            "bpp"
         } else {
             method.name()
         };

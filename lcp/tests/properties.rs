@@ -8,7 +8,7 @@
 mod common;
 
 use common::{cases, p_problem, Family};
-use lcp::{all_solutions, Dantzig, Lcp, LcpSolver, LcpStatus, Lemke, QpSolver};
+use lcp::{all_solutions, BlockPivoting, Dantzig, Lcp, LcpSolver, LcpStatus, Lemke, QpSolver};
 use proptest::prelude::*;
 
 /// Solutions of a P-matrix LCP agree to this, relative to `max(1, ||z||)`.
@@ -54,22 +54,22 @@ proptest! {
 
     #[test]
     fn spd_small(lcp in p_problem(Family::Spd, 1..=8)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
     }
 
     #[test]
     fn spd_medium(lcp in p_problem(Family::Spd, 9..=40)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
     }
 
     #[test]
     fn nonsymmetric_pd_small(lcp in p_problem(Family::NonsymmetricPd, 1..=8)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
     }
 
     #[test]
     fn nonsymmetric_pd_medium(lcp in p_problem(Family::NonsymmetricPd, 9..=40)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
     }
 
     #[test]
@@ -77,16 +77,16 @@ proptest! {
         // The family is meant to be outside PD: check that it is, mostly.
         let class = lcp::MatrixClass::of(lcp.m());
         prop_assume!(!class.positive_semidefinite);
-        check(&lcp, &[&Lemke::default(), &Dantzig::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &BlockPivoting::default()])?;
     }
 
     #[test]
     fn triangular_p_medium(lcp in p_problem(Family::TriangularP, 9..=30)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &BlockPivoting::default()])?;
     }
 
     #[test]
     fn dominant_p(lcp in p_problem(Family::DominantP, 1..=30)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &BlockPivoting::default()])?;
     }
 }

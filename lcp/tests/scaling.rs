@@ -1,8 +1,9 @@
 //! Scale invariance: the same problem scaled by positive diagonal matrices
 //! (`LCP(D1 q, D1 M D2)` has the solution `D2^-1 z`) and by 1e+-150 gives
 //! the same z to 1e-10 relative through `solve_lcp_with`, for every method,
-//! or an honest non-solved status. Lemke (proven for every P-matrix) and
-//! `auto` must solve every case, so the test cannot pass by giving up.
+//! or an honest non-solved status. Lemke (proven for every P-matrix),
+//! `bpp` (Lemke its fallback) and `auto` must solve every case, so the test
+//! cannot pass by giving up.
 
 mod common;
 
@@ -57,7 +58,8 @@ fn check(
 }
 
 fn must_solve(what: &str, method: Method, status: LcpStatus) {
-    if matches!(method, Method::Auto | Method::Lemke) {
+    // Bpp has Lemke as its fallback in solve_lcp_with.
+    if matches!(method, Method::Auto | Method::Lemke | Method::Bpp) {
         assert_eq!(status, LcpStatus::Solved, "{what} {method}");
     }
 }
@@ -125,7 +127,13 @@ fn diagonal_and_extreme_scalings_give_the_same_z_for_every_method() {
                     1.0,
                 ),
             ];
-            let mut methods = vec![Method::Auto, Method::Lemke, Method::Dantzig, Method::Qp];
+            let mut methods = vec![
+                Method::Auto,
+                Method::Lemke,
+                Method::Dantzig,
+                Method::Qp,
+                Method::Bpp,
+            ];
             if n <= 12 {
                 methods.push(Method::Enumerate);
             }
@@ -152,7 +160,13 @@ fn tiny_data_are_not_solved_by_z_near_zero() {
     let tiny = Lcp::new(base.m() * 1e-150, base.q() * 1e-150).unwrap();
     let zero = lcp::Residual::of(&tiny, &DVector::zeros(20));
     assert!(zero.natural > 0.1, "{:e}", zero.natural);
-    for method in [Method::Auto, Method::Lemke, Method::Dantzig, Method::Qp] {
+    for method in [
+        Method::Auto,
+        Method::Lemke,
+        Method::Dantzig,
+        Method::Qp,
+        Method::Bpp,
+    ] {
         let status = check("tiny", &tiny, method, &z_star, |z| z.clone());
         assert_eq!(status, LcpStatus::Solved, "{method}");
     }
@@ -175,7 +189,13 @@ fn a_row_scaled_p_matrix_with_cond_1e14_is_solved_accurately_or_not_at_all() {
     let m = DMatrix::from_diagonal(&d) * s;
     assert!(common::condition(&m) > 1e13);
     let (lcp, z_star) = planted(m, rng);
-    for method in [Method::Auto, Method::Lemke, Method::Dantzig, Method::Qp] {
+    for method in [
+        Method::Auto,
+        Method::Lemke,
+        Method::Dantzig,
+        Method::Qp,
+        Method::Bpp,
+    ] {
         let status = check("row-scaled", &lcp, method, &z_star, |z| z.clone());
         must_solve("row-scaled", method, status);
     }
@@ -192,7 +212,13 @@ fn an_spd_matrix_with_one_huge_diagonal_entry_is_not_called_infeasible() {
     let mut m = spd_with_condition(n, 10.0, rng);
     m[(0, 0)] = 1e12;
     let (lcp, z_star) = planted(m, rng);
-    for method in [Method::Auto, Method::Lemke, Method::Dantzig, Method::Qp] {
+    for method in [
+        Method::Auto,
+        Method::Lemke,
+        Method::Dantzig,
+        Method::Qp,
+        Method::Bpp,
+    ] {
         let status = check("huge diagonal", &lcp, method, &z_star, |z| z.clone());
         assert_ne!(status, LcpStatus::Infeasible, "{method}");
         assert_eq!(status, LcpStatus::Solved, "{method}");

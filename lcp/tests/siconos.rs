@@ -54,27 +54,53 @@ fn solve_lcp_solves_every_file_to_the_shared_bar() {
 #[test]
 fn every_solver_gives_its_expected_outcome_on_every_file() {
     use LcpStatus::*;
-    // (file, lemke, dantzig, qp)
+    // (file, lemke, dantzig, qp, bpp)
     let table = [
-        ("lcp_trivial.dat", Solved, Solved, Solved),
-        ("lcp_deudeu.dat", Solved, Solved, Solved),
-        ("lcp_deudeu_block.dat", Solved, Solved, Solved),
-        ("lcp_ortiz.dat", Solved, Solved, Solved),
-        ("lcp_exp_murty.dat", Solved, Solved, Solved),
+        ("lcp_trivial.dat", Solved, Solved, Solved, Solved),
+        ("lcp_deudeu.dat", Solved, Solved, Solved, Solved),
+        ("lcp_deudeu_block.dat", Solved, Solved, Solved, Solved),
+        ("lcp_ortiz.dat", Solved, Solved, Solved, Solved),
+        ("lcp_exp_murty.dat", Solved, Solved, Solved, Solved),
         // P0 with a zero diagonal: Dantzig's ray shows it is outside its
         // class; M + M^T is indefinite, so the QP does not apply.
-        ("lcp_enum_fails.dat", Solved, Solved, OutsideClass),
-        ("lcp_CPS_1.dat", Solved, Solved, Solved),
-        ("lcp_CPS_2.dat", Solved, OutsideClass, OutsideClass),
-        ("lcp_CPS_4.dat", Solved, Solved, Solved),
-        ("lcp_CPS_5.dat", Solved, Solved, Solved),
-        ("lcp_Pang_isolated_sol.dat", Solved, Solved, OutsideClass),
+        ("lcp_enum_fails.dat", Solved, Solved, OutsideClass, Solved),
+        ("lcp_CPS_1.dat", Solved, Solved, Solved, Solved),
+        // Block pivoting is proven for P-matrices only: on these singular
+        // M_FF its least-squares step misses (an honest `inaccurate`) or
+        // it cycles to its limit; solve_lcp then hands over to Lemke.
+        (
+            "lcp_CPS_2.dat",
+            Solved,
+            OutsideClass,
+            OutsideClass,
+            MaxPivots,
+        ),
+        ("lcp_CPS_4.dat", Solved, Solved, Solved, Inaccurate),
+        ("lcp_CPS_5.dat", Solved, Solved, Solved, Solved),
+        (
+            "lcp_Pang_isolated_sol.dat",
+            Solved,
+            Solved,
+            OutsideClass,
+            Inaccurate,
+        ),
         // PSD (skew-symmetric): the most-negative rule stalls at once.
-        ("lcp_inf_sol_perturbed.dat", Solved, RayTermination, Solved),
+        (
+            "lcp_inf_sol_perturbed.dat",
+            Solved,
+            RayTermination,
+            Solved,
+            MaxPivots,
+        ),
     ];
-    for (name, lemke, dantzig, qp) in table {
+    for (name, lemke, dantzig, qp, bpp) in table {
         let lcp = load(name);
-        for (solver, want) in [("lemke", lemke), ("dantzig", dantzig), ("qp", qp)] {
+        for (solver, want) in [
+            ("lemke", lemke),
+            ("dantzig", dantzig),
+            ("qp", qp),
+            ("bpp", bpp),
+        ] {
             let s = solver_by_name(solver).solve(&lcp).unwrap();
             assert_eq!(
                 s.status, want,
@@ -135,7 +161,7 @@ fn the_murty_problem_ends_at_the_unique_solution() {
     let lcp = load("lcp_exp_murty.dat");
     let sols = lcp::all_solutions(&lcp).unwrap();
     assert_eq!(sols.len(), 1);
-    for solver in ["lemke", "dantzig", "qp"] {
+    for solver in ["lemke", "dantzig", "qp", "bpp"] {
         let s = solver_by_name(solver).solve(&lcp).unwrap();
         assert!((&s.z - &sols[0]).amax() < 1e-12, "{solver}");
     }

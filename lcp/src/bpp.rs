@@ -1,0 +1,235 @@
+//! Block principal pivoting (Judice and Pires 1994, after Kostreva 1978),
+//! with Murty's single principal pivot as the anti-cycling fallback.
+//!
+//! A complementary basis is a set F of indices with `z` basic:
+//!
+//! ```text
+//! M_FF z_F = -q_F,   z_G = 0,   w_F = 0,   w_G = M_GF z_F + q_G,   G = not F.
+//! ```
+//!
+//! Each iteration solves that system with one dense factorisation (faer's
+//! Cholesky when M is symmetric, else LU with partial pivoting: BLAS-3 work)
+//! and then exchanges every infeasible index at once: `i in F` with
+//! `z_i < 0` leaves F, `i in G` with `w_i < 0` enters. Block exchanges can
+//! cycle, so (Judice-Pires) when the number of infeasible indices has not
+//! dropped below its best for `patience` iterations, only the largest
+//! infeasible index is exchanged (Murty's rule, finite for P-matrices,
+//! Cottle, Pang and Stone Sec. 4.2). The final basis is certified by the
+//! shared residual; a run that reaches its iteration limit, meets a
+//! singular `M_FF` or ends short of the bar says so (`MaxPivots`,
+//! `NumericalFailure`, `Inaccurate`), and [`crate::solve_lcp_with`] then
+//! tries Lemke.
+
+use std::time::Instant;
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
+use nalgebra::{DMatrix, DVector};
+
+use crate::basis::{polish, solve_on_basis};
+use crate::classify::is_symmetric;
+use crate::residual::validate_tolerance;
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, SOLVED_TOLERANCE};
+
+/// Values of z or w above `-FEASIBILITY_ROUNDOFF` times their scale count
+/// as nonnegative (round-off of a degenerate zero).
+const FEASIBILITY_ROUNDOFF: f64 = 64.0 * f64::EPSILON;
+/// Block exchanges allowed without a new best count of infeasibilities
+/// before Murty's single pivots take over (Judice and Pires' p = 10).
+const DEFAULT_PATIENCE: usize = 10;
+/// The default iteration limit: block pivoting needs few iterations when
+/// it works (under 20 on our random families up to n = 2000); a stall
+/// is better handed to Lemke than paid for in factorisations.
+const DEFAULT_MAX_ITERATIONS: usize = 100;
+
+/// Settings of [`BlockPivoting`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BlockPivotingSettings {
+    /// The iteration limit (one factorisation each). Default: `None`,
+    /// meaning 100.
+    pub max_pivots: Option<usize>,
+    /// The bar for `Solved`: `r <= tolerance`, in (0, 1). Default: `None`,
+    /// meaning [`crate::SOLVED_TOLERANCE`] (1e-12).
+    pub tolerance: Option<f64>,
+}
+
+impl BlockPivotingSettings {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), LcpError> {
+        if let Some(t) = self.tolerance {
+            validate_tolerance("tolerance", t)?;
+        }
+        if self.max_pivots == Some(0) {
+            return Err(LcpError::InvalidSetting {
+                field: "max_pivots",
+                reason: "must be > 0".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Block principal pivoting with dense factorisations (faer), for
+/// P-matrices; `pivots` in its solution counts factorisations.
+///
+/// ```
+/// use lcp::{BlockPivoting, Lcp, LcpSolver, LcpStatus};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = BlockPivoting::default().solve(&p).unwrap();
+/// assert_eq!(sol.status, LcpStatus::Solved);
+/// assert!((sol.z[0] - 4.0 / 3.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct BlockPivoting {
+    /// The settings.
+    pub settings: BlockPivotingSettings,
+}
+
+impl BlockPivoting {
+    /// Block pivoting with the given settings.
+    pub fn new(settings: BlockPivotingSettings) -> Self {
+        Self { settings }
+    }
+}
+
+impl LcpSolver for BlockPivoting {
+    fn name(&self) -> &str {
+        "bpp"
+    }
+
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        let started = Instant::now();
+        self.settings.validate()?;
+        let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
+        let max_iterations = self.settings.max_pivots.unwrap_or(DEFAULT_MAX_ITERATIONS);
+        let (status, z, active, iterations) = block_pivoting(lcp, max_iterations);
+        let z = if status == LcpStatus::Solved {
+            let sol = LcpSolution::assemble(self.name(), lcp, status, z.clone(), 0, started);
+            if sol.residual.is_solved_to(tolerance) {
+                z
+            } else {
+                // One more solve on the basis with nalgebra's LU and
+                // refinement (or least squares when singular).
+                polish(lcp, z, &active)
+            }
+        } else {
+            z
+        };
+        Ok(
+            LcpSolution::assemble(self.name(), lcp, status, z, iterations, started)
+                .judged(tolerance),
+        )
+    }
+}
+
+/// A factorisation of `M_FF`.
+enum Factor {
+    Llt(faer::linalg::solvers::Llt<f64>),
+    Lu(faer::linalg::solvers::PartialPivLu<f64>),
+}
+
+impl Factor {
+    fn solve(&self, rhs: &Mat<f64>) -> Mat<f64> {
+        match self {
+            Factor::Llt(f) => f.solve(rhs),
+            Factor::Lu(f) => f.solve(rhs),
+        }
+    }
+}
+
+/// Solves `M_FF z_F = -q_F` with one step of iterative refinement; `None`
+/// when the answer is not finite (singular `M_FF`).
+fn solve_on(m: &DMatrix<f64>, q: &DVector<f64>, f: &[usize], symmetric: bool) -> Option<Vec<f64>> {
+    let k = f.len();
+    if k == 0 {
+        return Some(Vec::new());
+    }
+    let a = Mat::<f64>::from_fn(k, k, |r, c| m[(f[r], f[c])]);
+    let b = Mat::<f64>::from_fn(k, 1, |r, _| -q[f[r]]);
+    let factor = if symmetric {
+        match a.llt(Side::Lower) {
+            Ok(l) => Factor::Llt(l),
+            Err(_) => Factor::Lu(a.partial_piv_lu()),
+        }
+    } else {
+        Factor::Lu(a.partial_piv_lu())
+    };
+    let mut x = factor.solve(&b);
+    // One refinement step: r = b - A x.
+    let r = &b - &a * &x;
+    let dx = factor.solve(&r);
+    x += &dx;
+    let out: Vec<f64> = (0..k).map(|i| x[(i, 0)]).collect();
+    out.iter().all(|v| v.is_finite()).then_some(out)
+}
+
+/// The block pivoting iteration: `(claimed status, z, F, iterations)`.
+fn block_pivoting(
+    lcp: &Lcp,
+    max_iterations: usize,
+) -> (LcpStatus, DVector<f64>, Vec<usize>, usize) {
+    let n = lcp.dim();
+    let m = lcp.m();
+    let q = lcp.q();
+    let symmetric = is_symmetric(m);
+    let q_scale = q.amax();
+    let mut in_f = vec![false; n];
+    let mut best_count = usize::MAX;
+    let mut patience = DEFAULT_PATIENCE;
+    let mut z = DVector::zeros(n);
+    for iteration in 1..=max_iterations {
+        let f: Vec<usize> = (0..n).filter(|&i| in_f[i]).collect();
+        // A singular M_FF (PSD M, a face of a solution set): the
+        // minimum-norm least-squares solution on that basis instead.
+        let Some(z_f) = solve_on(m, q, &f, symmetric)
+            .or_else(|| solve_on_basis(lcp, &f).map(|full| f.iter().map(|&i| full[i]).collect()))
+        else {
+            return (LcpStatus::NumericalFailure, z, f, iteration);
+        };
+        z.fill(0.0);
+        for (r, &i) in f.iter().enumerate() {
+            z[i] = z_f[r];
+        }
+        // w = q + M_{:,F} z_F (only the G rows matter).
+        let mut w = q.clone();
+        for (r, &j) in f.iter().enumerate() {
+            w.axpy(z_f[r], &m.column(j), 1.0);
+        }
+        let z_tol = FEASIBILITY_ROUNDOFF * z.amax();
+        let w_tol = FEASIBILITY_ROUNDOFF * q_scale.max(w.amax());
+        let infeasible: Vec<usize> = (0..n)
+            .filter(|&i| {
+                if in_f[i] {
+                    z[i] < -z_tol
+                } else {
+                    w[i] < -w_tol
+                }
+            })
+            .collect();
+        if infeasible.is_empty() {
+            for v in z.iter_mut() {
+                *v = v.max(0.0);
+            }
+            return (LcpStatus::Solved, z, f, iteration);
+        }
+        let count = infeasible.len();
+        if count < best_count {
+            best_count = count;
+            patience = DEFAULT_PATIENCE;
+            for &i in &infeasible {
+                in_f[i] = !in_f[i];
+            }
+        } else if patience > 0 {
+            patience -= 1;
+            for &i in &infeasible {
+                in_f[i] = !in_f[i];
+            }
+        } else {
+            // Murty's rule: exchange the largest infeasible index only.
+            let i = *infeasible.last().expect("not empty");
+            in_f[i] = !in_f[i];
+        }
+    }
+    let f = (0..n).filter(|&i| in_f[i]).collect();
+    (LcpStatus::MaxPivots, z, f, max_iterations)
+}
