@@ -1,9 +1,12 @@
-//! Lemke vs Cottle-Dantzig on well-conditioned random problems.
+//! Lemke, Cottle-Dantzig, block principal pivoting and `solve_lcp` (auto,
+//! the whole call: classification, equilibration, every attempt) on
+//! well-conditioned random problems, side by side in one run.
 //!
 //! ```text
 //! cargo bench -p lcp --bench pivoting                 # n = 50 .. 1000
 //! cargo bench -p lcp --bench pivoting -- --quick      # n = 50, 100, 200
 //! LCP_BENCH_SIZES=100,500 LCP_BENCH_REPS=3 cargo bench -p lcp --bench pivoting
+//! LCP_BENCH_SOLVERS=bpp,auto cargo bench -p lcp --bench pivoting  # Lemke and these
 //! LCP_BENCH_WRITE_DIR=out/bench cargo bench -p lcp --bench pivoting
 //! ```
 //!
@@ -20,9 +23,10 @@
 //! q has mixed signs and the unique solution is `z*`.
 //!
 //! Each problem is solved `reps` times (5; 3 when one solve takes over 2 s),
-//! Lemke and Dantzig alternating, and the table shows the median wall time,
-//! the pivots, the shared residual `r` of the answer, `|z - z*|_inf` and the
-//! Lemke/Dantzig ratio of the medians, measured side by side in one run.
+//! the solvers alternating, and the table shows the median wall time, the
+//! pivots (factorisations for bpp), the shared residual `r` of the answer,
+//! `|z - z*|_inf` and each median over Lemke's, measured side by side in
+//! one run. `auto:bpp` is `solve_lcp` and the method whose answer it kept.
 //!
 //! With `LCP_BENCH_WRITE_DIR` set, every problem is also written there in
 //! the dense Siconos format (`<family>_n<n>.dat`, `lcp::to_siconos_dense`)
@@ -31,7 +35,7 @@
 
 use std::time::{Duration, Instant};
 
-use lcp::{Dantzig, Lcp, LcpSolution, LcpSolver, Lemke};
+use lcp::{AutoSolver, BlockPivoting, Dantzig, Lcp, LcpSolution, LcpSolver, Lemke};
 use nalgebra::{DMatrix, DVector};
 
 /// SplitMix64 (Steele, Lea and Flood 2014): small, seeded, no dependency.
@@ -153,20 +157,29 @@ fn main() {
     }
     let seed = 20_261_212_u64;
 
-    let solvers: [Box<dyn LcpSolver>; 2] =
-        [Box::new(Lemke::default()), Box::new(Dantzig::default())];
+    let all: Vec<Box<dyn LcpSolver>> = vec![
+        Box::new(Lemke::default()),
+        Box::new(Dantzig::default()),
+        Box::new(BlockPivoting::default()),
+        Box::new(AutoSolver::default()),
+    ];
+    // LCP_BENCH_SOLVERS=lemke,bpp picks some; Lemke always runs first (the
+    // ratios are to it).
+    let wanted: Option<Vec<String>> = std::env::var("LCP_BENCH_SOLVERS")
+        .ok()
+        .map(|v| v.split(',').map(|t| t.trim().to_string()).collect());
+    let solvers: Vec<Box<dyn LcpSolver>> = all
+        .into_iter()
+        .filter(|s| {
+            s.name() == "lemke"
+                || wanted
+                    .as_ref()
+                    .is_none_or(|w| w.iter().any(|x| x == s.name()))
+        })
+        .collect();
     println!(
-        "{:<8} {:>5} {:<8} {:>4} {:>11} {:>7} {:>10} {:>10} {:<8} {:>13}",
-        "family",
-        "n",
-        "solver",
-        "reps",
-        "median_ms",
-        "pivots",
-        "r",
-        "|z-z*|",
-        "status",
-        "lemke/dantzig"
+        "{:<8} {:>5} {:<12} {:>4} {:>11} {:>7} {:>10} {:>10} {:<8} {:>8}",
+        "family", "n", "solver", "reps", "median_ms", "pivots", "r", "|z-z*|", "status", "x/lemke"
     );
     for family in [Family::Spd, Family::PdSkew] {
         for &n in &sizes {
@@ -176,8 +189,8 @@ fn main() {
                 std::fs::write(&path, lcp::to_siconos_dense(&lcp))
                     .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             }
-            let mut times: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
-            let mut last: [Option<LcpSolution>; 2] = [None, None];
+            let mut times: Vec<Vec<Duration>> = vec![Vec::new(); solvers.len()];
+            let mut last: Vec<Option<LcpSolution>> = vec![None; solvers.len()];
             let mut reps = reps_wanted;
             let mut rep = 0;
             while rep < reps {
@@ -201,14 +214,20 @@ fn main() {
                     last: l.expect("at least one rep"),
                 })
                 .collect();
-            let ratio = stats[0].median.as_secs_f64() / stats[1].median.as_secs_f64();
-            for st in &stats {
+            let lemke_median = stats[0].median.as_secs_f64();
+            for (k, st) in stats.iter().enumerate() {
                 let s = &st.last;
+                let name = if solvers[k].name() == "auto" {
+                    format!("auto:{}", s.solver)
+                } else {
+                    s.solver.clone()
+                };
+                let ratio = st.median.as_secs_f64() / lemke_median;
                 println!(
-                    "{:<8} {:>5} {:<8} {:>4} {:>11.3} {:>7} {:>10.2e} {:>10.2e} {:<8} {:>13.2}",
+                    "{:<8} {:>5} {:<12} {:>4} {:>11.3} {:>7} {:>10.2e} {:>10.2e} {:<8} {:>8.3}",
                     family.name(),
                     n,
-                    s.solver,
+                    name,
                     reps,
                     st.median.as_secs_f64() * 1e3,
                     s.pivots,

@@ -103,18 +103,14 @@ impl LcpSolver for BlockPivoting {
         let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
         let max_iterations = self.settings.max_pivots.unwrap_or(DEFAULT_MAX_ITERATIONS);
         let (status, z, active, iterations) = block_pivoting(lcp, max_iterations);
-        let z = if status == LcpStatus::Solved {
-            let sol = LcpSolution::assemble(self.name(), lcp, status, z.clone(), 0, started);
-            if sol.residual.is_solved_to(tolerance) {
-                z
-            } else {
-                // One more solve on the basis with nalgebra's LU and
-                // refinement (or least squares when singular).
-                polish(lcp, z, &active)
-            }
-        } else {
-            z
-        };
+        let sol = LcpSolution::assemble(self.name(), lcp, status, z, iterations, started)
+            .judged(tolerance);
+        if status != LcpStatus::Solved || sol.status.is_solved() {
+            return Ok(sol);
+        }
+        // Short of the bar: one more solve on the basis with nalgebra's LU
+        // and refinement (or least squares when singular).
+        let z = polish(lcp, sol.z, &active);
         Ok(
             LcpSolution::assemble(self.name(), lcp, status, z, iterations, started)
                 .judged(tolerance),

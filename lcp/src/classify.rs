@@ -42,13 +42,11 @@ impl MatrixClass {
         let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
         let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
         let (positive_semidefinite, positive_definite) = if nonnegative_diagonal {
-            let sym = (m + m.transpose()) * 0.5;
             let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
-            let identity = DMatrix::<f64>::identity(n, n);
             // Definite only with a margin above round-off: an unshifted
             // Cholesky succeeds on some exactly singular matrices.
-            let pd = (&sym - &identity * shift).cholesky().is_some();
-            let psd = pd || (sym + identity * shift).cholesky().is_some();
+            let pd = shifted_cholesky_succeeds(m, -shift);
+            let psd = pd || shifted_cholesky_succeeds(m, shift);
             (psd, pd)
         } else {
             (false, false)
@@ -68,6 +66,28 @@ impl MatrixClass {
             p_matrix: positive_definite || dominant || triangular,
             nonnegative_diagonal,
         }
+    }
+}
+
+/// Whether `(M + M^T) / 2 + shift I` has a Cholesky factor (faer's
+/// blocked factorisation: this is the O(n^3) part of the classification).
+fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
+    let n = m.nrows();
+    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| {
+        let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+        if i == j {
+            v + shift
+        } else {
+            v
+        }
+    });
+    match a.llt(faer::Side::Lower) {
+        // faer stops at a nonpositive pivot; a NaN pivot must not pass.
+        Ok(l) => {
+            let factor = l.L();
+            (0..n).all(|i| factor[(i, i)].is_finite() && factor[(i, i)] > 0.0)
+        }
+        Err(_) => false,
     }
 }
 

@@ -8,11 +8,24 @@
 mod common;
 
 use common::{cases, p_problem, Family};
-use lcp::{all_solutions, BlockPivoting, Dantzig, Lcp, LcpSolver, LcpStatus, Lemke, QpSolver};
+use lcp::{
+    all_solutions, AutoSolver, BlockPivoting, Dantzig, Lcp, LcpSolver, LcpStatus, Lemke, Method,
+    QpSolver, SolveOptions,
+};
 use proptest::prelude::*;
 
 /// Solutions of a P-matrix LCP agree to this, relative to `max(1, ||z||)`.
 const AGREEMENT: f64 = 1e-9;
+
+/// `bpp` as `solve_lcp` runs it: Lemke takes over when it stalls.
+fn bpp_then_lemke() -> AutoSolver {
+    AutoSolver {
+        options: SolveOptions {
+            solver: Method::Bpp,
+            ..Default::default()
+        },
+    }
+}
 
 fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
     // The documented envelope of the bar r <= 1e-12.
@@ -35,6 +48,19 @@ fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
         let d = (z - &answers[0].1).amax() / scale;
         prop_assert!(d <= AGREEMENT, "{} vs {}: {:e}", name, answers[0].0, d);
     }
+    // Block pivoting alone may stop at its iteration limit (Murty's rule is
+    // finite on P-matrices but not fast); when it says solved, it is right.
+    let alone = BlockPivoting::default().solve(lcp).unwrap();
+    if alone.status.is_solved() {
+        let d = (&alone.z - &answers[0].1).amax() / scale;
+        prop_assert!(d <= AGREEMENT, "bpp alone vs {}: {:e}", answers[0].0, d);
+    } else {
+        prop_assert!(
+            matches!(alone.status, LcpStatus::MaxPivots | LcpStatus::Inaccurate),
+            "bpp alone: {}",
+            alone.status
+        );
+    }
     if lcp.dim() <= 8 {
         let oracle = all_solutions(lcp).unwrap();
         prop_assert_eq!(oracle.len(), 1, "a P-matrix LCP has exactly one solution");
@@ -54,22 +80,22 @@ proptest! {
 
     #[test]
     fn spd_small(lcp in p_problem(Family::Spd, 1..=8)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &bpp_then_lemke()])?;
     }
 
     #[test]
     fn spd_medium(lcp in p_problem(Family::Spd, 9..=40)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &bpp_then_lemke()])?;
     }
 
     #[test]
     fn nonsymmetric_pd_small(lcp in p_problem(Family::NonsymmetricPd, 1..=8)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &bpp_then_lemke()])?;
     }
 
     #[test]
     fn nonsymmetric_pd_medium(lcp in p_problem(Family::NonsymmetricPd, 9..=40)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &BlockPivoting::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &QpSolver::default(), &bpp_then_lemke()])?;
     }
 
     #[test]
@@ -77,16 +103,16 @@ proptest! {
         // The family is meant to be outside PD: check that it is, mostly.
         let class = lcp::MatrixClass::of(lcp.m());
         prop_assume!(!class.positive_semidefinite);
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &BlockPivoting::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &bpp_then_lemke()])?;
     }
 
     #[test]
     fn triangular_p_medium(lcp in p_problem(Family::TriangularP, 9..=30)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &BlockPivoting::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &bpp_then_lemke()])?;
     }
 
     #[test]
     fn dominant_p(lcp in p_problem(Family::DominantP, 1..=30)) {
-        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &BlockPivoting::default()])?;
+        check(&lcp, &[&Lemke::default(), &Dantzig::default(), &bpp_then_lemke()])?;
     }
 }
