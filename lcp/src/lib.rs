@@ -6,7 +6,7 @@
 //! z >= 0,   w = M z + q >= 0,   z . w = 0.
 //! ```
 //!
-//! This crate offers three methods and an exact oracle behind one
+//! This crate offers four methods and an exact oracle behind one
 //! object-safe trait, [`LcpSolver`]:
 //!
 //! - [`Lemke`]: complementary pivoting with a covering vector and a
@@ -17,6 +17,9 @@
 //! - [`Dantzig`]: Cottle-Dantzig principal pivoting. Proven for P-matrices;
 //!   on positive semidefinite M it may stall (`RayTermination`, no proof of
 //!   infeasibility); reports `OutsideClass` when M is in neither class.
+//! - [`BlockPivoting`]: block principal pivoting (Judice-Pires, with
+//!   Murty's single pivot against cycling), one dense faer factorisation per
+//!   active set; proven for P-matrices, the fastest exact method at large n.
 //! - [`QpSolver`]: the LCP as a convex QP solved by Clarabel, for positive
 //!   semidefinite M; a cross-check for the pivoting methods.
 //! - [`Enumeration`] (and [`all_solutions`]): every complementary basis,
@@ -26,7 +29,7 @@
 //! which picks a method from cheap checks on M ([`MatrixClass`]), verifies
 //! the answer, and falls back when one method fails ([`AutoSolver`] is the
 //! same behind the trait). [`Method`] is the one registry of the methods'
-//! names (`auto`, `lemke`, `dantzig`, `qp`, `enumerate`), for choosing one at
+//! names (`auto`, `lemke`, `dantzig`, `bpp`, `qp`, `enumerate`), for choosing one at
 //! run time from a string. [`read_siconos`] and [`to_siconos_dense`] read
 //! and write the Siconos LCP file format.
 //!

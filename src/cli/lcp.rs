@@ -1,4 +1,4 @@
-//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|qp|enumerate] [--json]
+//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|bpp|qp|enumerate] [--json]
 //! [--cross-check] [--max-pivots N] [--tolerance T]`.
 //!
 //! Exit status: 0 solved, 1 no solution found, 2 bad input.
@@ -16,6 +16,7 @@ pub struct LcpArgs {
     /// A problem in the Siconos LCP format (dense or sparse-block).
     file: PathBuf,
     /// The method; `auto` chooses from the matrix and falls back on failure;
+    /// `bpp` (block pivoting) is followed by Lemke when it fails;
     /// `enumerate` (every complementary basis) is limited to n <= 16.
     #[arg(long, value_parser = method_parser(), default_value_t = Method::Auto)]
     solver: Method,
