@@ -288,20 +288,28 @@ fn unloading_a_suspended_block_to_zero() {
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
     let s: serde_json::Value = serde_json::from_str(&summary).unwrap();
     assert_eq!(s["accept_residual"].as_f64(), Some(1e-12));
-    // An alpha_sd pass of step 2 needed it (Lemke on a degenerate ray).
+    // Step 2 once needed the opt-in (Lemke ended on a degenerate ray with
+    // a z that met the bar). Since the lcp crate equilibrates the data and
+    // judges on a relative bar (issue 10), its LCP is solved outright, on a
+    // bar that is stricter for this small q than the old absolute one.
+    assert_eq!(s["steps"][1]["lcp"]["status"].as_str(), Some("solved"));
     assert_eq!(
         s["steps"][1]["lcp"]["accepted_by_residual"].as_bool(),
-        Some(true)
+        Some(false)
     );
+    assert!(s["steps"][1]["lcp"]["residual"].as_f64().unwrap() <= 1e-12);
     let r = s["steps"][1]["equilibrium_residual"].as_f64().unwrap();
     assert!(r <= 1e-8, "step 2 equilibrium residual {r}");
-    // Without the opt-in the same scene fails, naming the status: the LCP
-    // status alone says "solved".
+    // So the same scene without the opt-in runs too, with the same answer.
     let text = std::fs::read_to_string(data("unload-suspended.toml")).unwrap();
     let strict = out.join("strict.toml");
     std::fs::write(&strict, text.replace("accept_residual = 1e-12", "")).unwrap();
-    let msg = run(&strict, &out.join("strict")).unwrap_err();
-    assert!(msg.contains("step 2") && msg.contains("status"), "{msg}");
+    run(&strict, &out.join("strict")).unwrap();
+    let strict_pairs = read_pairs(&out.join("strict").join("contact_base_step2.csv"));
+    assert_eq!(strict_pairs.len(), pairs.len());
+    for p in &strict_pairs {
+        assert!(p.pressure.abs() <= 1e-8 && p.shear.abs() <= 1e-8, "{p:?}");
+    }
 }
 
 /// A pair that makes `S` singular (here: two interfaces on one pair of
