@@ -9,10 +9,7 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
-use crate::{
-    AutoSolver, BlockPivoting, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolver,
-    SolveOptions,
-};
+use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolver, SolveOptions};
 
 /// A method for LCP(q, M), chosen by name at run time.
 ///
@@ -40,8 +37,9 @@ pub enum Method {
     Lemke,
     /// `dantzig`: [`Dantzig`] only.
     Dantzig,
-    /// `bpp`: block principal pivoting ([`BlockPivoting`]); through
-    /// [`crate::solve_lcp_with`], Lemke follows when it fails.
+    /// `bpp`: block principal pivoting ([`crate::BlockPivoting`]) on the
+    /// equilibrated problem, then Lemke when it fails (its solver is an
+    /// [`AutoSolver`] with this method).
     Bpp,
     /// `qp`: the Clarabel QP ([`QpSolver`]) only.
     Qp,
@@ -97,7 +95,15 @@ impl Method {
             }),
             Method::Lemke => Box::new(Lemke::new(options.lemke_settings())),
             Method::Dantzig => Box::new(Dantzig::new(options.dantzig_settings())),
-            Method::Bpp => Box::new(BlockPivoting::new(options.bpp_settings())),
+            // Block pivoting with its fallback, as solve_lcp_with runs it, so
+            // that `bpp` means the same in a scene, on the command line and
+            // in SolveOptions (`BlockPivoting` alone is in the crate root).
+            Method::Bpp => Box::new(AutoSolver {
+                options: SolveOptions {
+                    solver: Method::Bpp,
+                    ..options.clone()
+                },
+            }),
             Method::Qp => Box::new(QpSolver::new(options.qp.clone())),
             Method::Enumerate => Box::new(Enumeration),
         }

@@ -54,7 +54,7 @@ fn solve_lcp_solves_every_file_to_the_shared_bar() {
 #[test]
 fn every_solver_gives_its_expected_outcome_on_every_file() {
     use LcpStatus::*;
-    // (file, lemke, dantzig, qp, bpp)
+    // (file, lemke, dantzig, qp, bpp alone)
     let table = [
         ("lcp_trivial.dat", Solved, Solved, Solved, Solved),
         ("lcp_deudeu.dat", Solved, Solved, Solved, Solved),
@@ -99,9 +99,15 @@ fn every_solver_gives_its_expected_outcome_on_every_file() {
             ("lemke", lemke),
             ("dantzig", dantzig),
             ("qp", qp),
-            ("bpp", bpp),
+            ("bpp alone", bpp),
+            // By name, bpp has Lemke after it.
+            ("bpp", Solved),
         ] {
-            let s = solver_by_name(solver).solve(&lcp).unwrap();
+            let s = if solver == "bpp alone" {
+                lcp::BlockPivoting::default().solve(&lcp).unwrap()
+            } else {
+                solver_by_name(solver).solve(&lcp).unwrap()
+            };
             assert_eq!(
                 s.status, want,
                 "{name} with {solver}: r = {:e}",
