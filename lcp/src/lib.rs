@@ -22,6 +22,9 @@
 //!   active set; proven for P-matrices, the fastest exact method at large n.
 //! - [`QpSolver`]: the LCP as a convex QP solved by Clarabel, for positive
 //!   semidefinite M; a cross-check for the pivoting methods.
+//! - [`ProjectedGaussSeidel`]: projected Gauss-Seidel / SOR, the fast
+//!   approximate end, with a tolerance and a sweep limit and an honest
+//!   status; not used by `auto`.
 //! - [`Enumeration`] (and [`all_solutions`]): every complementary basis,
 //!   for n <= [`MAX_ENUMERATION_DIM`]; an exact oracle for small problems.
 //!
@@ -97,6 +100,7 @@ mod error;
 mod io;
 mod lemke;
 mod method;
+mod pgs;
 mod problem;
 mod qp;
 mod residual;
@@ -115,6 +119,7 @@ pub use error::LcpError;
 pub use io::{parse_siconos, read_siconos, to_siconos_dense, to_siconos_sparse_block};
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;
+pub use pgs::{PgsSettings, ProjectedGaussSeidel};
 pub use problem::Lcp;
 pub use qp::{QpSettings, QpSolver};
 pub use residual::{Residual, SOLVED_TOLERANCE};

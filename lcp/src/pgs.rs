@@ -1,0 +1,143 @@
+//! Projected Gauss-Seidel / SOR: the fast, approximate end.
+//!
+//! One sweep updates each unknown in turn,
+//!
+//! ```text
+//! z_i <- max(0, z_i - omega (q_i + M_i. z) / M_ii),     omega in (0, 2),
+//! ```
+//!
+//! using the newest values (omega = 1 is projected Gauss-Seidel, other
+//! values SOR). It converges for symmetric positive definite M (Cottle,
+//! Pang and Stone Sec. 5.2) and may stall or diverge otherwise. After every
+//! sweep the shared residual is checked; the method reports `Solved` only
+//! when it meets the tolerance, `MaxPivots` when the sweep limit comes
+//! first, `NumericalFailure` when the iterate overflows and `OutsideClass`
+//! without a positive diagonal. It is not one of `auto`'s methods (nor in
+//! [`crate::Method`]): it proves nothing, and at the default tolerance
+//! 1e-12 it is rarely the fastest; pass a looser `tolerance` to trade
+//! accuracy for time.
+
+use std::time::Instant;
+
+use nalgebra::DVector;
+
+use crate::residual::validate_tolerance;
+use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual, SOLVED_TOLERANCE};
+
+/// The default sweep limit.
+const DEFAULT_MAX_SWEEPS: usize = 10_000;
+
+/// Settings of [`ProjectedGaussSeidel`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PgsSettings {
+    /// The bar for `Solved` and the stopping test: `r <= tolerance`, in
+    /// (0, 1). Default: `None`, meaning [`crate::SOLVED_TOLERANCE`] (1e-12).
+    pub tolerance: Option<f64>,
+    /// The sweep limit (reported in `pivots`). Default: `None`, meaning
+    /// 10 000.
+    pub max_pivots: Option<usize>,
+    /// The relaxation omega, in (0, 2). Default: 1 (Gauss-Seidel).
+    pub relaxation: f64,
+}
+
+impl Default for PgsSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: None,
+            max_pivots: None,
+            relaxation: 1.0,
+        }
+    }
+}
+
+impl PgsSettings {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), LcpError> {
+        if let Some(t) = self.tolerance {
+            validate_tolerance("tolerance", t)?;
+        }
+        if self.max_pivots == Some(0) {
+            return Err(LcpError::InvalidSetting {
+                field: "max_pivots",
+                reason: "must be > 0".into(),
+            });
+        }
+        if !(self.relaxation > 0.0 && self.relaxation < 2.0) {
+            return Err(LcpError::InvalidSetting {
+                field: "relaxation",
+                reason: format!("{} is not in (0, 2)", self.relaxation),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Projected Gauss-Seidel / SOR with a tolerance and a sweep limit.
+///
+/// ```
+/// use lcp::{Lcp, LcpSolver, LcpStatus, PgsSettings, ProjectedGaussSeidel};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let sol = ProjectedGaussSeidel::default().solve(&p).unwrap();
+/// assert_eq!(sol.status, LcpStatus::Solved);
+/// assert!((sol.z[0] - 4.0 / 3.0).abs() < 1e-11);
+/// // Two sweeps are not enough for 1e-12: said so.
+/// let short = ProjectedGaussSeidel::new(PgsSettings {
+///     max_pivots: Some(2),
+///     ..Default::default()
+/// });
+/// assert_eq!(short.solve(&p).unwrap().status, LcpStatus::MaxPivots);
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct ProjectedGaussSeidel {
+    /// The settings.
+    pub settings: PgsSettings,
+}
+
+impl ProjectedGaussSeidel {
+    /// PGS/SOR with the given settings.
+    pub fn new(settings: PgsSettings) -> Self {
+        Self { settings }
+    }
+}
+
+impl LcpSolver for ProjectedGaussSeidel {
+    fn name(&self) -> &str {
+        "pgs"
+    }
+
+    fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        let started = Instant::now();
+        self.settings.validate()?;
+        let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
+        let max_sweeps = self.settings.max_pivots.unwrap_or(DEFAULT_MAX_SWEEPS);
+        let omega = self.settings.relaxation;
+        let n = lcp.dim();
+        let m = lcp.m();
+        let q = lcp.q();
+        let done = |status, z, sweeps| {
+            LcpSolution::assemble(self.name(), lcp, status, z, sweeps, started).judged(tolerance)
+        };
+        if (0..n).any(|i| m[(i, i)] <= 0.0) {
+            return Ok(done(LcpStatus::OutsideClass, DVector::zeros(n), 0));
+        }
+        let mt = m.transpose(); // rows of M as contiguous columns
+        let mut z = DVector::zeros(n);
+        if Residual::of(lcp, &z).is_solved_to(tolerance) {
+            return Ok(done(LcpStatus::Solved, z, 0));
+        }
+        for sweep in 1..=max_sweeps {
+            for i in 0..n {
+                let s = q[i] + mt.column(i).dot(&z);
+                z[i] = (z[i] - omega * s / m[(i, i)]).max(0.0);
+            }
+            if !z.iter().all(|v| v.is_finite()) {
+                return Ok(done(LcpStatus::NumericalFailure, DVector::zeros(n), sweep));
+            }
+            if Residual::of(lcp, &z).is_solved_to(tolerance) {
+                // Judged again with w in double-double by `assemble`.
+                return Ok(done(LcpStatus::Solved, z, sweep));
+            }
+        }
+        Ok(done(LcpStatus::MaxPivots, z, max_sweeps))
+    }
+}
