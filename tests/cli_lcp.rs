@@ -21,7 +21,7 @@ fn lcrpim(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn json_output_is_one_object_with_the_promised_keys() {
-    for solver in ["auto", "lemke", "dantzig", "qp", "enumerate"] {
+    for solver in ["auto", "lemke", "dantzig", "bpp", "qp", "enumerate"] {
         let path = data("lcp_CPS_4.dat");
         let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", solver, "--json"]);
         assert_eq!(out.status.code(), Some(0), "{solver}");
@@ -78,7 +78,12 @@ fn every_registered_method_is_accepted_and_others_are_refused_with_the_list() {
         let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", name, "--json"]);
         assert_eq!(out.status.code(), Some(0), "{name}");
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        if name != "auto" {
+        if name == "bpp" {
+            // CPS_4 has a singular principal block: block pivoting misses
+            // and Lemke, its fallback, solves it.
+            assert_eq!(v["attempts"][0]["solver"], "bpp");
+            assert_eq!(v["solver"], "lemke");
+        } else if name != "auto" {
             assert_eq!(v["solver"], name);
         }
     }
@@ -112,4 +117,55 @@ fn enumerate_is_refused_beyond_sixteen_rows() {
     // The same file is solved by the default method.
     let out = lcrpim(&["lcp", f.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0));
+}
+
+#[test]
+fn max_pivots_and_tolerance_are_options_and_bad_values_exit_two() {
+    let path = data("lcp_exp_murty.dat");
+    let file = path.to_str().unwrap();
+    // Siconos' Murty file (n = 6, q = -e) takes 2 Lemke pivots.
+    let out = lcrpim(&[
+        "lcp",
+        file,
+        "--solver",
+        "lemke",
+        "--max-pivots",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "max_pivots");
+    assert_eq!(v["pivots"], 1);
+    let out = lcrpim(&[
+        "lcp",
+        file,
+        "--solver",
+        "lemke",
+        "--max-pivots",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let out = lcrpim(&["lcp", file, "--tolerance", "1e-6", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    for bad in [
+        ["--max-pivots", "0"],
+        ["--max-pivots", "-3"],
+        ["--max-pivots", "many"],
+        ["--tolerance", "0"],
+        ["--tolerance", "NaN"],
+        ["--tolerance=-1e-9", ""],
+        ["--tolerance", "2"],
+    ] {
+        let mut args = vec!["lcp", file];
+        args.extend(bad.iter().filter(|a| !a.is_empty()));
+        let out = lcrpim(&args);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert!(out.stdout.is_empty(), "{bad:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        let flag = bad[0].trim_start_matches('-').split('=').next().unwrap();
+        let field = flag.replace('-', "_");
+        assert!(err.contains(flag) || err.contains(&field), "{bad:?}: {err}");
+    }
 }

@@ -8,41 +8,134 @@
 //!
 //! Order of attempts:
 //!
-//! | class of M                    | order                              |
+//! | class of M (equilibrated)     | order                              |
 //! |-------------------------------|------------------------------------|
-//! | proven P-matrix               | Dantzig, Lemke, QP (if PSD)        |
-//! | positive semidefinite         | Lemke, Dantzig, QP                 |
-//! | anything else                 | Lemke, Dantzig                     |
+//! | proven P-matrix               | BPP, Lemke, Dantzig, QP (if PSD)   |
+//! | positive semidefinite         | BPP, Lemke, Dantzig, QP            |
+//! | anything else                 | Lemke, Dantzig, BPP                |
 //!
 //! and, when all of these fail and n <= 12, exhaustive enumeration of the
 //! complementary bases.
 
+use std::time::Instant;
+
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+use crate::equilibrate::Equilibrated;
+
+use crate::residual::validate_tolerance;
 use crate::{
-    Dantzig, DantzigSettings, Enumeration, Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Lemke,
-    LemkeSettings, MatrixClass, Method, QpSettings, QpSolver, Residual,
+    BlockPivoting, BlockPivotingSettings, Dantzig, DantzigSettings, Enumeration, Lcp, LcpError,
+    LcpSolution, LcpSolver, LcpStatus, Lemke, LemkeSettings, MatrixClass, Method, QpSettings,
+    QpSolver, Residual, SOLVED_TOLERANCE,
 };
 
 /// The largest n for which `solve_lcp` falls back to enumeration.
 pub(crate) const ENUMERATION_FALLBACK_DIM: usize = 12;
 
 /// Options of [`solve_lcp_with`].
-#[derive(Debug, Clone, Default)]
+///
+/// ```
+/// use lcp::{solve_lcp_with, Lcp, SolveOptions};
+/// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// let options = SolveOptions {
+///     tolerance: 1e-10,
+///     max_pivots: Some(100),
+///     ..Default::default()
+/// };
+/// assert!(solve_lcp_with(&p, &options).unwrap().solution.status.is_solved());
+/// let bad = SolveOptions { tolerance: f64::NAN, ..Default::default() };
+/// assert!(solve_lcp_with(&p, &bad).is_err());
+/// ```
+#[derive(Debug, Clone)]
 pub struct SolveOptions {
     /// The method. Default: [`Method::Auto`]. `Enumerate` is limited to
     /// n <= [`crate::MAX_ENUMERATION_DIM`] (an error beyond).
     pub solver: Method,
+    /// The bar for `Solved`: `r <= tolerance` (see [`Residual`]), for every
+    /// method; in (0, 1). Default: 1e-12 ([`crate::SOLVED_TOLERANCE`]).
+    pub tolerance: f64,
+    /// The pivot limit of Lemke and Dantzig, replacing their own settings'
+    /// `max_pivots` when given; > 0. Default: `None` (their default,
+    /// `50 n + 1000`). Block pivoting keeps its own iteration limit.
+    pub max_pivots: Option<usize>,
     /// With `Auto`, also solve by the QP (when M is PSD) and report the
     /// difference. Default: false.
     pub cross_check: bool,
+    /// Solve an equilibrated problem (rows and columns of M, and q, scaled
+    /// by powers of 2, see the crate docs) and call an answer `Solved` only
+    /// when it meets the bar on it and on the original data. Default: true.
+    pub equilibrate: bool,
     /// Settings for Lemke.
     pub lemke: LemkeSettings,
     /// Settings for Dantzig.
     pub dantzig: DantzigSettings,
+    /// Settings for block principal pivoting.
+    pub bpp: BlockPivotingSettings,
     /// Settings for the QP.
     pub qp: QpSettings,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            solver: Method::Auto,
+            tolerance: SOLVED_TOLERANCE,
+            max_pivots: None,
+            cross_check: false,
+            equilibrate: true,
+            lemke: LemkeSettings::default(),
+            dantzig: DantzigSettings::default(),
+            bpp: BlockPivotingSettings::default(),
+            qp: QpSettings::default(),
+        }
+    }
+}
+
+impl SolveOptions {
+    /// Checks every setting (those of methods that will not run as well)
+    /// against a problem of dimension `n`.
+    pub fn validate(&self, n: usize) -> Result<(), LcpError> {
+        validate_tolerance("tolerance", self.tolerance)?;
+        if self.max_pivots == Some(0) {
+            return Err(LcpError::InvalidSetting {
+                field: "max_pivots",
+                reason: "must be > 0".into(),
+            });
+        }
+        self.lemke.validate(n)?;
+        self.dantzig.validate()?;
+        self.bpp.validate()?;
+        self.qp.validate()
+    }
+
+    /// Lemke's settings with the options' pivot limit and tolerance.
+    pub(crate) fn lemke_settings(&self) -> LemkeSettings {
+        LemkeSettings {
+            max_pivots: self.max_pivots.or(self.lemke.max_pivots),
+            tolerance: Some(self.tolerance),
+            ..self.lemke.clone()
+        }
+    }
+
+    /// Block pivoting's settings with the options' tolerance (its iteration
+    /// limit is its own: one factorisation per iteration).
+    pub(crate) fn bpp_settings(&self) -> BlockPivotingSettings {
+        BlockPivotingSettings {
+            tolerance: Some(self.tolerance),
+            ..self.bpp.clone()
+        }
+    }
+
+    /// Dantzig's settings with the options' pivot limit and tolerance.
+    pub(crate) fn dantzig_settings(&self) -> DantzigSettings {
+        DantzigSettings {
+            max_pivots: self.max_pivots.or(self.dantzig.max_pivots),
+            tolerance: Some(self.tolerance),
+            ..self.dantzig.clone()
+        }
+    }
 }
 
 /// One method's outcome during `solve_lcp`.
@@ -52,10 +145,14 @@ pub struct Attempt {
     pub solver: String,
     /// Its status.
     pub status: LcpStatus,
-    /// Its residual `r`.
+    /// Its residual `r` on the original data.
     pub residual: f64,
+    /// Its residual on the equilibrated problem, when one was solved.
+    pub residual_equilibrated: Option<f64>,
     /// Its pivots or iterations.
     pub pivots: usize,
+    /// Wall-clock seconds of this attempt (solve, unscaling, residual).
+    pub seconds: f64,
 }
 
 /// The difference between the chosen answer and the QP's.
@@ -65,7 +162,7 @@ pub struct CrossCheck {
     pub qp_status: LcpStatus,
     /// The QP's residual.
     pub qp_residual: f64,
-    /// `||z - z_qp||_inf / max(1, ||z||_inf)`.
+    /// `||z - z_qp||_inf / ||z||_inf` (relative, no absolute floor).
     pub z_difference: f64,
 }
 
@@ -80,6 +177,11 @@ pub struct LcpReport {
     pub attempts: Vec<Attempt>,
     /// The QP cross-check, when asked for and applicable.
     pub cross_check: Option<CrossCheck>,
+    /// Whether the methods ran on an equilibrated problem (false when the
+    /// data were already well scaled, or with `equilibrate: false`).
+    pub equilibrated: bool,
+    /// The chosen answer's residual on the equilibrated problem.
+    pub residual_equilibrated: Option<f64>,
 }
 
 /// Solves LCP(q, M) for a row-major `M` (n x n), choosing the method.
@@ -99,14 +201,17 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
 /// methods proven for that class first, verifies every answer with the
 /// shared residual and falls back to the next method when one fails:
 ///
-/// | class of M                    | order                              |
+/// | class of M (equilibrated)     | order                              |
 /// |-------------------------------|------------------------------------|
-/// | proven P-matrix               | Dantzig, Lemke, QP (if PSD)        |
-/// | positive semidefinite         | Lemke, Dantzig, QP                 |
-/// | anything else                 | Lemke, Dantzig                     |
+/// | proven P-matrix               | BPP, Lemke, Dantzig, QP (if PSD)   |
+/// | positive semidefinite         | BPP, Lemke, Dantzig, QP            |
+/// | anything else                 | Lemke, Dantzig, BPP                |
 ///
 /// then, when all of these fail and n <= 12, enumeration of the
-/// complementary bases. Any other method runs alone. Every setting in
+/// complementary bases. `bpp` is followed by Lemke when it fails; any other
+/// method runs alone. The fastest proven method comes first: block pivoting
+/// (a few dense factorisations), then Lemke, then Dantzig (slower than
+/// Lemke at large n). Every setting in
 /// `options` is validated, whichever methods run.
 ///
 /// ```
@@ -131,25 +236,51 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
 /// assert_eq!(report.attempts.len(), 1);
 /// ```
 pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, LcpError> {
+    let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
-    options.lemke.validate(lcp.dim())?;
-    options.dantzig.validate()?;
-    options.qp.validate()?;
-    let class = MatrixClass::of(lcp.m());
-    let lemke = Lemke::new(options.lemke.clone());
-    let dantzig = Dantzig::new(options.dantzig.clone());
+    options.validate(lcp.dim())?;
+    let original_class = MatrixClass::of(lcp.m());
+    // PSD M is scaled symmetrically (stays PSD); any other two-sidedly
+    // (P stays P, and a row-scaled PD matrix may show as PD again).
+    let scaled = Equilibrated::new(lcp, original_class.positive_semidefinite);
+    let equilibrate = options.equilibrate && !scaled.is_identity();
+    let work: &Lcp = if equilibrate { &scaled.lcp } else { lcp };
+    let class = if equilibrate && !original_class.positive_semidefinite {
+        let c = MatrixClass::of(work.m());
+        MatrixClass {
+            p_matrix: c.p_matrix || original_class.p_matrix,
+            ..c
+        }
+    } else {
+        original_class
+    };
+    let mut lemke_settings = options.lemke_settings();
+    if equilibrate {
+        // A caller's covering vector d becomes D1 d (the same path as with d
+        // on the data); the default, e, is e on the equilibrated problem.
+        if let Some(d) = &lemke_settings.cover {
+            lemke_settings.cover = Some(scaled.cover(d));
+        }
+    }
+    let lemke = Lemke::new(lemke_settings);
+    let dantzig = Dantzig::new(options.dantzig_settings());
+    let bpp = BlockPivoting::new(options.bpp_settings());
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
     let order: Vec<&dyn LcpSolver> = match options.solver {
         Method::Lemke => vec![&lemke],
         Method::Dantzig => vec![&dantzig],
+        // Lemke takes over when block pivoting stalls.
+        Method::Bpp => vec![&bpp, &lemke],
         Method::Qp => vec![&qp],
         Method::Enumerate => vec![&enumeration],
         Method::Auto => {
-            let mut v: Vec<&dyn LcpSolver> = if class.p_matrix {
-                vec![&dantzig, &lemke]
+            // Fastest first; block pivoting is proven for P-matrices and
+            // tried on PSD ones (a stall costs at most its iteration limit).
+            let mut v: Vec<&dyn LcpSolver> = if class.p_matrix || class.positive_semidefinite {
+                vec![&bpp, &lemke, &dantzig]
             } else {
-                vec![&lemke, &dantzig]
+                vec![&lemke, &dantzig, &bpp]
             };
             if class.positive_semidefinite {
                 v.push(&qp);
@@ -161,48 +292,82 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         }
     };
     let mut attempts = Vec::new();
-    let mut best: Option<LcpSolution> = None;
+    let mut best: Option<(LcpSolution, Option<f64>)> = None;
     for solver in order {
-        let sol = solver.solve(lcp)?;
+        let attempt_started = Instant::now();
+        let on_work = solver.solve(work)?.judged(options.tolerance);
+        let (sol, r_eq) = if equilibrate {
+            // Solved on both the equilibrated and the original data.
+            let z = scaled.unscale(&on_work.z);
+            let sol = LcpSolution::assemble(
+                &on_work.solver,
+                lcp,
+                on_work.status,
+                z,
+                on_work.pivots,
+                attempt_started,
+            )
+            .judged(options.tolerance);
+            let status = if on_work.status.is_solved() {
+                sol.status
+            } else {
+                on_work.status
+            };
+            let r_eq = on_work.residual.natural;
+            (LcpSolution { status, ..sol }, Some(r_eq))
+        } else {
+            (on_work, None)
+        };
         attempts.push(Attempt {
             solver: sol.solver.clone(),
             status: sol.status,
             residual: sol.residual.natural,
+            residual_equilibrated: r_eq,
             pivots: sol.pivots,
+            seconds: attempt_started.elapsed().as_secs_f64(),
         });
         let solved = sol.status.is_solved();
         let better = match &best {
             None => true,
-            Some(b) => sol.is_better_than(b),
+            Some((b, _)) => sol.is_better_than(b),
         };
         if better {
-            best = Some(sol);
+            best = Some((sol, r_eq));
         }
         if solved {
             break;
         }
     }
-    let solution = best.expect("at least one method is always tried");
+    let (mut solution, residual_equilibrated) = best.expect("at least one method is always tried");
     let cross_check = if options.cross_check
         && options.solver == Method::Auto
         && class.positive_semidefinite
         && solution.solver != "qp"
     {
-        let q_sol = qp.solve(lcp)?;
-        let diff = (&solution.z - &q_sol.z).amax() / solution.z.amax().max(1.0);
+        let q_work = qp.solve(work)?;
+        let q_z = if equilibrate {
+            scaled.unscale(&q_work.z)
+        } else {
+            q_work.z
+        };
+        let diff = (&solution.z - &q_z).amax() / solution.z.amax().max(f64::MIN_POSITIVE);
         Some(CrossCheck {
-            qp_status: q_sol.status,
-            qp_residual: Residual::of(lcp, &q_sol.z).natural,
+            qp_status: q_work.status,
+            qp_residual: Residual::of(lcp, &q_z).natural,
             z_difference: diff,
         })
     } else {
         None
     };
+    // What the caller waited for: classification, scaling, every attempt.
+    solution.seconds = started.elapsed().as_secs_f64();
     Ok(LcpReport {
         solution,
         class,
         attempts,
         cross_check,
+        equilibrated: equilibrate,
+        residual_equilibrated,
     })
 }
 
@@ -215,7 +380,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = AutoSolver::default().solve(&p).unwrap();
 /// assert!(sol.status.is_solved());
-/// assert_eq!(sol.solver, "dantzig"); // first choice on a P-matrix
+/// assert_eq!(sol.solver, "bpp"); // first choice on a P-matrix
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct AutoSolver {

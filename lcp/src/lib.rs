@@ -6,7 +6,7 @@
 //! z >= 0,   w = M z + q >= 0,   z . w = 0.
 //! ```
 //!
-//! This crate offers three methods and an exact oracle behind one
+//! This crate offers four methods and an exact oracle behind one
 //! object-safe trait, [`LcpSolver`]:
 //!
 //! - [`Lemke`]: complementary pivoting with a covering vector and a
@@ -17,8 +17,14 @@
 //! - [`Dantzig`]: Cottle-Dantzig principal pivoting. Proven for P-matrices;
 //!   on positive semidefinite M it may stall (`RayTermination`, no proof of
 //!   infeasibility); reports `OutsideClass` when M is in neither class.
+//! - [`BlockPivoting`]: block principal pivoting (Judice-Pires, with
+//!   Murty's single pivot against cycling), one dense faer factorisation per
+//!   active set; proven for P-matrices, the fastest exact method at large n.
 //! - [`QpSolver`]: the LCP as a convex QP solved by Clarabel, for positive
 //!   semidefinite M; a cross-check for the pivoting methods.
+//! - [`ProjectedGaussSeidel`]: projected Gauss-Seidel / SOR, the fast
+//!   approximate end, with a tolerance and a sweep limit and an honest
+//!   status; not used by `auto`.
 //! - [`Enumeration`] (and [`all_solutions`]): every complementary basis,
 //!   for n <= [`MAX_ENUMERATION_DIM`]; an exact oracle for small problems.
 //!
@@ -26,24 +32,39 @@
 //! which picks a method from cheap checks on M ([`MatrixClass`]), verifies
 //! the answer, and falls back when one method fails ([`AutoSolver`] is the
 //! same behind the trait). [`Method`] is the one registry of the methods'
-//! names (`auto`, `lemke`, `dantzig`, `qp`, `enumerate`), for choosing one at
+//! names (`auto`, `lemke`, `dantzig`, `bpp`, `qp`, `enumerate`), for choosing one at
 //! run time from a string. [`read_siconos`] and [`to_siconos_dense`] read
 //! and write the Siconos LCP file format.
 //!
 //! Every answer is judged by one [`Residual`]:
-//! `r = ||min(z, w)||_inf / max(1, ||q||_inf)`, and `Solved` means
-//! `r <= 1e-12` ([`SOLVED_TOLERANCE`]), with `w = M z + q` computed in
-//! about twice the working precision, so that a large z cannot pass by the
-//! luck of rounding. The pivoting methods recompute z on their final basis
-//! from the original data with one LU solve and iterative refinement, and
-//! walk the path a second time, carefully, when the first walk ends without
-//! a certified answer. The bar is reachable when
-//! `eps * ||M|| * ||z|| / max(1, ||q||)` (the rounding of the best double z)
-//! is well below 1e-12; our tests show it for P-matrices up to n = 500 with
+//! `r = ||min(z, w)||_inf / ||q||_inf` (for `q = 0`: relative to
+//! `||M||_inf ||z||_inf`), and `Solved` means `r <= tolerance`, 1e-12 by
+//! default ([`SOLVED_TOLERANCE`], a setting of every method and of
+//! [`SolveOptions`]), with `w = M z + q` computed in about twice the working
+//! precision, so that a large z cannot pass by the luck of rounding. The bar
+//! is relative with no absolute floor: on data scaled by 1e-150, `z = 0`
+//! has `r = 1`, not 1e-150. The pivoting methods recompute z on their final
+//! basis from the original data with one LU solve and iterative refinement,
+//! and walk the path a second time, carefully, when the first walk ends
+//! without a certified answer. The bar is reachable when
+//! `eps * ||M|| * ||z|| / ||q||` (the rounding of the best double z) is well
+//! below the tolerance; our tests show it for P-matrices up to n = 500 with
 //! cond(M) = 1e8 and solutions of moderate size. Beyond that expect
-//! `Inaccurate` with r near that bound. For `||q||_inf < 1` the bar is
-//! absolute, so a problem whose data are all below 1e-12 is "solved" by
-//! z = 0: scale such data first.
+//! `Inaccurate` with r near that bound.
+//!
+//! **Equilibration.** [`solve_lcp_with`] hands every method the equivalent
+//! problem `LCP(c D1 q, D1 M D2)`, whose solution is `z' = c D2^-1 z`, with
+//! `D1`, `D2` (Ruiz's row and column scaling) and `c` powers of 2, so the
+//! scaling and the map back are exact; PSD matrices are scaled
+//! symmetrically (`D1 = D2`, which keeps them PSD), other matrices on both
+//! sides (which keeps the P property). Rows, columns and q already near
+//! unit size are left alone. An answer is `Solved` only when it meets the
+//! bar on the equilibrated problem *and* on the original data. Scaling the
+//! data by positive diagonal matrices or by 1e+-150 then gives the same z
+//! (to 1e-10 relative in `tests/scaling.rs`) or an honest non-solved
+//! status. Set [`SolveOptions::equilibrate`] to false to solve the data as
+//! given; the methods called directly through [`LcpSolver`] do not
+//! equilibrate.
 //!
 //! ```
 //! use lcp::{solve_lcp, LcpStatus};
@@ -70,13 +91,16 @@
 
 mod auto;
 mod basis;
+mod bpp;
 mod classify;
 mod dantzig;
 mod enumerate;
+mod equilibrate;
 mod error;
 mod io;
 mod lemke;
 mod method;
+mod pgs;
 mod problem;
 mod qp;
 mod residual;
@@ -87,6 +111,7 @@ pub use auto::{
     solve_lcp, solve_lcp_dense, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport,
     SolveOptions,
 };
+pub use bpp::{BlockPivoting, BlockPivotingSettings};
 pub use classify::MatrixClass;
 pub use dantzig::{Dantzig, DantzigSettings};
 pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};
@@ -94,6 +119,7 @@ pub use error::LcpError;
 pub use io::{parse_siconos, read_siconos, to_siconos_dense, to_siconos_sparse_block};
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;
+pub use pgs::{PgsSettings, ProjectedGaussSeidel};
 pub use problem::Lcp;
 pub use qp::{QpSettings, QpSolver};
 pub use residual::{Residual, SOLVED_TOLERANCE};

@@ -24,7 +24,7 @@ use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolv
 /// assert!(sol.status.is_solved());
 ///
 /// let err = "simplex".parse::<Method>().unwrap_err().to_string();
-/// assert!(err.contains("auto, lemke, dantzig, qp, enumerate"), "{err}");
+/// assert!(err.contains("auto, lemke, dantzig, bpp, qp, enumerate"), "{err}");
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -37,6 +37,10 @@ pub enum Method {
     Lemke,
     /// `dantzig`: [`Dantzig`] only.
     Dantzig,
+    /// `bpp`: block principal pivoting ([`crate::BlockPivoting`]) on the
+    /// equilibrated problem, then Lemke when it fails (its solver is an
+    /// [`AutoSolver`] with this method).
+    Bpp,
     /// `qp`: the Clarabel QP ([`QpSolver`]) only.
     Qp,
     /// `enumerate`: the exact oracle ([`Enumeration`]) only; an
@@ -46,10 +50,11 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order of [`Method::names`].
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Auto,
         Method::Lemke,
         Method::Dantzig,
+        Method::Bpp,
         Method::Qp,
         Method::Enumerate,
     ];
@@ -61,14 +66,15 @@ impl Method {
             Method::Auto => "auto",
             Method::Lemke => "lemke",
             Method::Dantzig => "dantzig",
+            Method::Bpp => "bpp",
             Method::Qp => "qp",
             Method::Enumerate => "enumerate",
         }
     }
 
-    /// The names of [`Method::ALL`]: `auto`, `lemke`, `dantzig`, `qp`,
-    /// `enumerate`.
-    pub fn names() -> [&'static str; 5] {
+    /// The names of [`Method::ALL`]: `auto`, `lemke`, `dantzig`, `bpp`,
+    /// `qp`, `enumerate`.
+    pub fn names() -> [&'static str; 6] {
         Self::ALL.map(Method::name)
     }
 
@@ -87,8 +93,17 @@ impl Method {
                     ..options.clone()
                 },
             }),
-            Method::Lemke => Box::new(Lemke::new(options.lemke.clone())),
-            Method::Dantzig => Box::new(Dantzig::new(options.dantzig.clone())),
+            Method::Lemke => Box::new(Lemke::new(options.lemke_settings())),
+            Method::Dantzig => Box::new(Dantzig::new(options.dantzig_settings())),
+            // Block pivoting with its fallback, as solve_lcp_with runs it, so
+            // that `bpp` means the same in a scene, on the command line and
+            // in SolveOptions (`BlockPivoting` alone is in the crate root).
+            Method::Bpp => Box::new(AutoSolver {
+                options: SolveOptions {
+                    solver: Method::Bpp,
+                    ..options.clone()
+                },
+            }),
             Method::Qp => Box::new(QpSolver::new(options.qp.clone())),
             Method::Enumerate => Box::new(Enumeration),
         }

@@ -82,7 +82,7 @@ fn known_answers_for_every_solver() {
 fn the_doc_example_of_solve_lcp() {
     let r = solve_lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
     assert_eq!(r.solution.status, LcpStatus::Solved);
-    assert_eq!(r.solution.solver, "dantzig");
+    assert_eq!(r.solution.solver, "bpp");
     assert!(r.class.p_matrix && r.class.symmetric);
 }
 
@@ -164,6 +164,94 @@ fn bad_settings_are_errors() {
     }
     assert!("simplex".parse::<lcp::Method>().is_err());
     assert!("newton".parse::<lcp::Method>().is_err());
+    // The "solved" tolerance of each method and of solve_lcp: in (0, 1).
+    for tol in [0.0, -1e-12, 1.0, f64::NAN, f64::INFINITY] {
+        let l = LemkeSettings {
+            tolerance: Some(tol),
+            ..Default::default()
+        };
+        assert!(Lemke::new(l).solve(&p).is_err(), "lemke tolerance {tol}");
+        let d = DantzigSettings {
+            tolerance: Some(tol),
+            ..Default::default()
+        };
+        assert!(
+            Dantzig::new(d).solve(&p).is_err(),
+            "dantzig tolerance {tol}"
+        );
+        let o = lcp::SolveOptions {
+            tolerance: tol,
+            ..Default::default()
+        };
+        assert!(
+            matches!(
+                lcp::solve_lcp_with(&p, &o),
+                Err(LcpError::InvalidSetting {
+                    field: "tolerance",
+                    ..
+                })
+            ),
+            "solve_lcp tolerance {tol}"
+        );
+    }
+    let o = lcp::SolveOptions {
+        max_pivots: Some(0),
+        ..Default::default()
+    };
+    assert!(matches!(
+        lcp::solve_lcp_with(&p, &o),
+        Err(LcpError::InvalidSetting {
+            field: "max_pivots",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn the_tolerance_setting_moves_the_bar_both_ways() {
+    // The large-z problem below reaches r = 4e-10 at best: inaccurate at
+    // the default 1e-12, solved at 1e-9 by every method that finishes.
+    let p = lcp(
+        3,
+        &[1e-6, 3., 0., -3., 1e-6, 5., 0., -5., 1e-6],
+        &[-3., 0., 0.],
+    );
+    for method in [lcp::Method::Lemke, lcp::Method::Dantzig, lcp::Method::Auto] {
+        let strict = lcp::solve_lcp_with(
+            &p,
+            &lcp::SolveOptions {
+                solver: method,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(strict.solution.status, LcpStatus::Inaccurate, "{method}");
+        let loose = lcp::solve_lcp_with(
+            &p,
+            &lcp::SolveOptions {
+                solver: method,
+                tolerance: 1e-9,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(loose.solution.status, LcpStatus::Solved, "{method}");
+        assert!(loose.solution.residual.natural <= 1e-9);
+        assert!(loose.solution.residual.natural > 1e-12);
+    }
+    // A solved problem is not solved at a bar below its residual.
+    let q = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
+    let sol = Lemke::new(LemkeSettings {
+        tolerance: Some(1e-300),
+        ..Default::default()
+    })
+    .solve(&q)
+    .unwrap();
+    if sol.residual.natural > 1e-300 {
+        assert_eq!(sol.status, LcpStatus::Inaccurate);
+    } else {
+        assert_eq!(sol.status, LcpStatus::Solved);
+    }
 }
 
 #[test]
@@ -442,16 +530,16 @@ fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
 fn solve_lcp_falls_back_and_reports_every_attempt() {
     let rng = &mut common::Rng::new(5);
     let (p, z_star) = common::planted(common::spd_with_condition(12, 100.0, rng), rng);
-    // Dantzig is tried first on a P-matrix; starve it of pivots.
+    // Block pivoting is tried first on a P-matrix; starve it of iterations.
     let options = lcp::SolveOptions {
-        dantzig: DantzigSettings {
+        bpp: lcp::BlockPivotingSettings {
             max_pivots: Some(1),
             ..Default::default()
         },
         ..Default::default()
     };
     let r = lcp::solve_lcp_with(&p, &options).unwrap();
-    assert_eq!(r.attempts[0].solver, "dantzig");
+    assert_eq!(r.attempts[0].solver, "bpp");
     assert_eq!(r.attempts[0].status, LcpStatus::MaxPivots);
     assert_eq!(r.attempts[1].solver, "lemke");
     assert_eq!(r.solution.solver, "lemke");
@@ -551,10 +639,9 @@ mod review_regressions {
 
     #[test]
     fn an_infeasible_problem_with_tiny_q_is_not_a_lemke_solution_by_ray() {
-        // w = -z - 1e-13 < 0 for all z >= 0. The shared bar is absolute for
-        // ||q|| < 1, so z = 0 meets it (r = 1e-13) and solve_lcp may return
-        // it as an approximate solution; but Lemke's path ends on a ray
-        // with z0 = 1e-13 > round-off, and must say so.
+        // w = -z - 1e-13 < 0 for all z >= 0. When the bar was absolute for
+        // ||q|| < 1, z = 0 met it (r = 1e-13); it is relative now (r = 1),
+        // and Lemke's path ends on a ray with z0 = 1e-13 > round-off.
         let p = lcp(1, &[-1.0], &[-1e-13]);
         assert_eq!(
             Lemke::default().solve(&p).unwrap().status,
@@ -723,7 +810,7 @@ fn regression_a_large_z_cannot_pass_the_bar_by_rounding() {
 #[test]
 fn every_registered_method_runs_through_solve_lcp_with() {
     // Each name of the registry selects exactly that method (auto: the first
-    // method proven for a P-matrix, Dantzig).
+    // method proven for a P-matrix, block pivoting).
     let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
     for method in lcp::Method::ALL {
         let options = lcp::SolveOptions {
@@ -733,7 +820,7 @@ fn every_registered_method_runs_through_solve_lcp_with() {
         let r = lcp::solve_lcp_with(&p, &options).unwrap();
         assert!(r.solution.status.is_solved(), "{method}");
         let want = if method == lcp::Method::Auto {
-            "dantzig"
+            "bpp"
         } else {
             method.name()
         };

@@ -1,4 +1,5 @@
-//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|qp|enumerate] [--json]`.
+//! `lcrpim lcp FILE [--solver auto|lemke|dantzig|bpp|qp|enumerate] [--json]
+//! [--cross-check] [--max-pivots N] [--tolerance T]`.
 //!
 //! Exit status: 0 solved, 1 no solution found, 2 bad input.
 
@@ -15,6 +16,7 @@ pub struct LcpArgs {
     /// A problem in the Siconos LCP format (dense or sparse-block).
     file: PathBuf,
     /// The method; `auto` chooses from the matrix and falls back on failure;
+    /// `bpp` (block pivoting) is followed by Lemke when it fails;
     /// `enumerate` (every complementary basis) is limited to n <= 16.
     #[arg(long, value_parser = method_parser(), default_value_t = Method::Auto)]
     solver: Method,
@@ -24,6 +26,12 @@ pub struct LcpArgs {
     /// With `auto`: also solve by the QP (PSD M) and report the difference.
     #[arg(long)]
     cross_check: bool,
+    /// The pivot limit of every pivoting method (> 0); default `50 n + 1000`.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    max_pivots: Option<usize>,
+    /// The bar for "solved": residual r <= T, with T in (0, 1); default 1e-12.
+    #[arg(long, value_name = "T", allow_hyphen_values = true, default_value_t = lcp::SOLVED_TOLERANCE)]
+    tolerance: f64,
 }
 
 /// The names of the `lcp` crate's registry, so that `--help` lists them and
@@ -47,6 +55,8 @@ pub fn run(args: &LcpArgs) -> ExitCode {
     let options = SolveOptions {
         solver: args.solver,
         cross_check: args.cross_check,
+        max_pivots: args.max_pivots,
+        tolerance: args.tolerance,
         ..Default::default()
     };
     let report = match solve_lcp_with(&lcp, &options) {
@@ -75,6 +85,8 @@ pub fn run(args: &LcpArgs) -> ExitCode {
             "class": report.class,
             "attempts": report.attempts,
             "cross_check": report.cross_check,
+            "equilibrated": report.equilibrated,
+            "residual_equilibrated": report.residual_equilibrated,
         });
         println!("{value}");
     } else {
