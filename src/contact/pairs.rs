@@ -1,6 +1,8 @@
 //! Contact point-pairs between a named edge of one body and a named edge of
 //! another (paper Sec. 3.2, Eq. 3.13).
 //!
+//! ## Tributary pairs (the default, [`PairScheme::Tributary`])
+//!
 //! The slave side is the deformable side (the finer one when both are
 //! deformable: the smaller mean node spacing on the edge, the shorter edge
 //! on ties); each slave node on the edge gives one pair. Its tributary
@@ -35,6 +37,70 @@
 //! the perimeter for a closed loop. The pair's reference point is the
 //! tributary centroid, where the mean of a linear field equals its value.
 //!
+//! ## Dual-mortar pairs (`pairs = "dual"`, [`PairScheme::Dual`])
+//!
+//! Over the slave points `x_p` (weights `w_p`) that project onto the
+//! master, with the slave's shape functions `N_k` on the edge,
+//!
+//! ```text
+//! D_k = sum_p w_p N_k(x_p),   M_kj = sum_p w_p N_k(x_p) N_j(x_p)
+//! psi_k = sum_j (D M^-1)_kj N_j             (sum_p w_p psi_k N_j = D_k delta_kj)
+//! L_c = sum_p w_p psi_k(x_p)
+//! G_k = Theta [ -sum_m pi_km N^(b1)(x_m) / L_c,  N^(b2) at node k ]
+//! pi_km = sum_p psi_k(x_p) w_p |I_m ∩ J_p| / sum_m' |I_m' ∩ J_p|
+//! ```
+//!
+//! (slave = body 2 here; `k, j` run over the nodes with pairs). The dual
+//! functions `psi_k` make the slave side of the weighted gap
+//! `int psi_k (u2 - u1) / L_c` the nodal value (biorthogonality; RPIM is
+//! Kronecker at nodes), so the gap is measured at the node and the pressure
+//! acts there: there is no averaging over the neighbours, which gave an
+//! alternating pressure mode about a quarter of the flexibility of a smooth
+//! one and a zigzag of the pressure (issue 8, item 7). The master side is
+//! integrated mortar-style: each of the master's own cell-edge points `x_m`
+//! stands for an interval `I_m` of the edge as long as its weight, each
+//! slave point for its piece of the slave cell edge, `J_p` is that piece
+//! projected onto the master, and `x_p` hands `psi_k(x_p) w_p` to the master
+//! points in proportion to the overlaps. So `sum_m pi_km = L_c` and a rigid
+//! translation leaves every gap unchanged, also where the tributary hangs
+//! over the master's end and on curved edges. Where the edges coincide
+//! (`|J_p| = w_p`) the master side is `int psi_k N^(b1) / L_c`: since
+//! `sum_k psi_k = 1` the master receives exactly its own three-point rule of
+//! the traction `sum_k tau_k psi_k` and the slave `tau_k D_k` at node `k`,
+//! so a uniform pressure is reproduced exactly with matching and
+//! non-matching nodes and `M` is symmetric for `mu = 0`; and since the
+//! master reproduces linear fields, the master side of a linear field is
+//! `int psi_k u / L_c = u(x_k)`: a rigid rotation leaves the gaps of closed
+//! pairs unchanged with matching nodes. With non-matching nodes (`J_p`
+//! straddles master intervals) a rotation `theta` changes a gap by
+//! `O(theta h)`. Where slave nodes are left out (beyond the master's end,
+//! or `D_k` under [`MIN_LENGTH_FRACTION`] of the tributary) the
+//! biorthogonality is over the nodes kept, and `L_c` differs from `D_k` by
+//! the part of `psi_k` on the nodes left out. A rigid master contributes
+//! nothing. Arc length along an edge follows the edge's segments by
+//! connectivity, modulo the perimeter for a closed loop. The pair's
+//! reference point is its slave node.
+//!
+//! ### Which one, and why the tributary pairs stay the default
+//!
+//! The tributary mean averages the slave's motion over the neighbours: an
+//! alternating pressure mode meets about a quarter of the flexibility of
+//! a smooth one, so the pressure zigzags from pair to pair. The dual pairs
+//! remove that (tests/oscillation.rs has the figures: the flat punch, the
+//! non-matching two bodies). Against a rigid master a dual pair is a nodal
+//! constraint and its pressure is the node's reaction force over `L_c`,
+//! i.e. the pressure averaged with the weight `N_k` over two spacings;
+//! what is left of the oscillation there is the stiffness's own (the
+//! nodal reactions of `K` under the same prescribed motion oscillate the
+//! same way, tests/oscillation.rs). At the edge of a contact zone that
+//! average lies below the point value of a square-root profile (Hertz,
+//! F = 1: 0.633 at the second-to-last closed node, the N_k-weighted mean
+//! of the CalculiX ellipse there is 0.651 and its point value 0.710), so
+//! the Hertz half-width fitted to the pair pressures moves by -0.49 %
+//! from CalculiX (the tributary pairs: within 0.07 %). So the
+//! tributary pairs stay the default and the dual ones are chosen per
+//! interface.
+//!
 //! The normal `n` points from body 1 into body 2 of the interface (it is the
 //! master edge's outward normal, flipped when the master is body 2); a rigid
 //! side has no unknowns, its part of `G` is zero.
@@ -50,6 +116,18 @@ use crate::model::BodyModel;
 use crate::contact::law::InterfaceLaw;
 
 pub use crate::geometry::edge::PROJECTION_RTOL;
+
+/// How an interface's pairs measure the gap (module docs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PairScheme {
+    /// The gap is the mean over the slave node's tributary segment.
+    #[default]
+    Tributary,
+    /// Dual mortar: the gap at the slave node, the pressure with the
+    /// biorthogonal weight `psi_k`.
+    Dual,
+}
 
 /// One side of an interface.
 #[derive(Clone, Copy)]
@@ -84,7 +162,9 @@ pub struct ContactPair {
     pub slave_node: u32,
     /// Whether the slave is body 2 of the interface.
     pub slave_is_body2: bool,
-    /// Reference point: the tributary centroid on the slave edge.
+    /// Reference point: the tributary centroid on the slave edge
+    /// ([`PairScheme::Tributary`]) or the slave node, where the gap is
+    /// measured ([`PairScheme::Dual`]).
     pub x: Point,
     /// Unit normal from body 1 into body 2.
     pub normal: Point,
@@ -170,11 +250,35 @@ fn compress(row: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
     out
 }
 
-/// Builds the pairs of one interface. `gap` is added to every pair's
-/// geometric gap; pairs whose initial gap exceeds `max_gap` are left out
-/// (they cannot close under small deformation).
-#[allow(clippy::too_many_arguments)]
+/// Builds the pairs of one interface with the [`PairScheme::Tributary`]
+/// pairs ([`build_pairs_with`]).
 pub fn build_pairs(
+    side1: Side<'_>,
+    edge1: &str,
+    side2: Side<'_>,
+    edge2: &str,
+    law: InterfaceLaw,
+    gap: f64,
+    max_gap: f64,
+) -> Result<Vec<ContactPair>, Error> {
+    build_pairs_with(
+        PairScheme::Tributary,
+        side1,
+        edge1,
+        side2,
+        edge2,
+        law,
+        gap,
+        max_gap,
+    )
+}
+
+/// Builds the pairs of one interface with the given scheme. `gap` is added
+/// to every pair's geometric gap; pairs whose initial gap exceeds `max_gap`
+/// are left out (they cannot close under small deformation).
+#[allow(clippy::too_many_arguments)]
+pub fn build_pairs_with(
+    scheme: PairScheme,
     side1: Side<'_>,
     edge1: &str,
     side2: Side<'_>,
@@ -209,56 +313,128 @@ pub fn build_pairs(
         Side::Deformable { body: mb, .. } => Some(master_intervals(mb, me, &arc)),
         Side::Rigid { .. } => None,
     };
-    let mut pairs = Vec::new();
-    for (node, trib) in tributaries(sb, se) {
-        let Some(slave_part) = slave_rows(master.domain(), me, sb, so, &trib, sign) else {
-            continue;
-        };
-        let SlaveRows {
-            length,
-            centroid,
-            n,
-            mut normal,
-            mut tangential,
-            gap0,
-        } = slave_part;
-        if let (
-            Side::Deformable {
-                dof_offset: mo,
-                body: mb,
-            },
-            Some(mi),
-        ) = (master, &master_points)
-        {
-            let share = master_shares(&mb.domain, me, &arc, &trib, mi);
-            let s = [-n[1], n[0]];
-            for (&(_, pid), &sh) in mi.iter().zip(&share) {
-                if sh > 0.0 {
-                    let vm = &mb.strains.point_values[pid as usize];
-                    add_shape(&mut normal, mo, vm, n, -sign * sh / length);
-                    add_shape(&mut tangential, mo, vm, s, -sign * sh / length);
+    let mut pairs = match scheme {
+        PairScheme::Tributary => {
+            let mut pairs = Vec::new();
+            for (node, trib) in tributaries(sb, se) {
+                let Some(slave_part) = slave_rows(master.domain(), me, sb, so, &trib, sign) else {
+                    continue;
+                };
+                let SlaveRows {
+                    length,
+                    centroid,
+                    n,
+                    mut normal,
+                    mut tangential,
+                    gap0,
+                } = slave_part;
+                if let (
+                    Side::Deformable {
+                        dof_offset: mo,
+                        body: mb,
+                    },
+                    Some(mi),
+                ) = (master, &master_points)
+                {
+                    let share = master_shares(&mb.domain, me, &arc, &trib, mi);
+                    let s = [-n[1], n[0]];
+                    for (&(_, pid), &sh) in mi.iter().zip(&share) {
+                        if sh > 0.0 {
+                            let vm = &mb.strains.point_values[pid as usize];
+                            add_shape(&mut normal, mo, vm, n, -sign * sh / length);
+                            add_shape(&mut tangential, mo, vm, s, -sign * sh / length);
+                        }
+                    }
                 }
+                let gap0 = gap0 + gap;
+                if gap0 > max_gap {
+                    continue;
+                }
+                pairs.push(ContactPair {
+                    slave_node: node,
+                    slave_is_body2,
+                    x: [centroid[0] / length, centroid[1] / length],
+                    normal: n,
+                    rows: PairRows {
+                        law,
+                        length,
+                        gap0,
+                        normal: compress(normal),
+                        tangential: compress(tangential),
+                        tangential_fixed: false,
+                    },
+                });
             }
+            pairs
         }
-        let gap0 = gap0 + gap;
-        if gap0 > max_gap {
-            continue;
+        PairScheme::Dual => {
+            let tribs = tributaries(sb, se);
+            let weights = slave_weights(
+                master.domain(),
+                me,
+                sb,
+                &tribs,
+                &arc,
+                master_points.as_deref(),
+            )?;
+            let mut pairs = Vec::new();
+            for (node, _) in &tribs {
+                let node = *node;
+                // A node that does not project onto the master (beyond its end), or
+                // sees it only through the tails of its shape function, has no pair.
+                let Some(wt) = weights.get(&node) else {
+                    continue;
+                };
+                let xk = sb.nodes[node as usize];
+                let Some((_, _, xp, _)) = project(master.domain(), me, xk) else {
+                    continue;
+                };
+                let nl = wt.nsum[0].hypot(wt.nsum[1]);
+                let nu = [wt.nsum[0] / nl, wt.nsum[1] / nl]; // master outward normal
+                let n = [sign * nu[0], sign * nu[1]];
+                let s = [-n[1], n[0]];
+                // Gap: (x_slave - x_master) . nu >= 0 when apart.
+                let gap0 = (xk[0] - xp[0]) * nu[0] + (xk[1] - xp[1]) * nu[1] + gap;
+                if gap0 > max_gap {
+                    continue;
+                }
+                // Slave side: the nodal value (Kronecker delta, biorthogonality);
+                // u2 - u1: the slave enters with `sign`, the master with `-sign`.
+                let d = so + 2 * node as usize;
+                let mut normal = vec![(d, sign * n[0]), (d + 1, sign * n[1])];
+                let mut tangential = vec![(d, sign * s[0]), (d + 1, sign * s[1])];
+                if let (
+                    Side::Deformable {
+                        dof_offset: mo,
+                        body: mb,
+                    },
+                    Some(mi),
+                ) = (master, &master_points)
+                {
+                    for (&m, &sh) in &wt.share {
+                        let vm = &mb.strains.point_values[mi[m].1 as usize];
+                        add_shape(&mut normal, mo, vm, n, -sign * sh / wt.length);
+                        add_shape(&mut tangential, mo, vm, s, -sign * sh / wt.length);
+                    }
+                }
+                pairs.push(ContactPair {
+                    slave_node: node,
+                    slave_is_body2,
+                    x: xk,
+                    normal: n,
+                    rows: PairRows {
+                        law,
+                        length: wt.length,
+                        gap0,
+                        normal: compress(normal),
+                        tangential: compress(tangential),
+                        tangential_fixed: false,
+                    },
+                });
+            }
+            pairs
         }
-        pairs.push(ContactPair {
-            slave_node: node,
-            slave_is_body2,
-            x: [centroid[0] / length, centroid[1] / length],
-            normal: n,
-            rows: PairRows {
-                law,
-                length,
-                gap0,
-                normal: compress(normal),
-                tangential: compress(tangential),
-                tangential_fixed: false,
-            },
-        });
-    }
+    };
     if pairs.is_empty() {
         return Err(Error::geometry(
             "interface produced no contact pairs: do the edges face each other?",
@@ -331,6 +507,188 @@ fn master_intervals(mb: &BodyModel, me: usize, arc: &ArcMap) -> Vec<((f64, f64),
         }
     }
     v
+}
+
+/// A pair whose `L_c` is below this fraction of its node's tributary length
+/// is left out: its node sees the master only through the tails of its shape
+/// function, and its traction (a force over `L_c`) would mean nothing.
+pub const MIN_LENGTH_FRACTION: f64 = 1e-3;
+
+/// What the slave points hand to one slave node with a pair.
+#[derive(Default)]
+struct NodeWeights {
+    /// `L_c = sum_p w_p psi_k(x_p)` over the points that project.
+    length: f64,
+    /// `sum_p w_p N_k(x_p) n_p` (`n_p`: master outward normal at the
+    /// projection of `x_p`); only its direction is used.
+    nsum: Point,
+    /// `sum_p psi_k(x_p) pi_mp` per master point `m` (index into the master
+    /// intervals).
+    share: std::collections::BTreeMap<usize, f64>,
+}
+
+/// One slave cell-edge point that projects onto the master.
+struct SlavePoint<'a> {
+    w: f64,
+    values: &'a crate::rpim::ShapeValues,
+    normal: Point,
+    /// `(m, pi_mp)`, adding up to `w` (empty for a rigid master).
+    shares: Vec<(usize, f64)>,
+}
+
+/// The weights of the slave nodes on the edge that get a pair (dual
+/// mortar). With the slave points `x_p` that project onto the master, the
+/// mass matrix `M_kj = sum_p w_p N_k(x_p) N_j(x_p)` over the pair nodes
+/// `P` and `D_k = sum_p w_p N_k(x_p)`, the dual functions
+/// `psi_k = sum_j (D M^-1)_kj N_j` are biorthogonal to the slave's shape
+/// functions, `sum_p w_p psi_k N_j = D_k delta_kj` for `j` in `P`. A node is
+/// in `P` when it projects onto the master and `D_k` exceeds
+/// [`MIN_LENGTH_FRACTION`] of its tributary length `own`.
+fn slave_weights(
+    md: &Domain,
+    me: usize,
+    sb: &BodyModel,
+    tribs: &[(u32, Tributary)],
+    arc: &ArcMap,
+    mi: Option<&[((f64, f64), u32)]>,
+) -> Result<std::collections::BTreeMap<u32, NodeWeights>, Error> {
+    use std::collections::BTreeMap;
+    let mut points = Vec::new();
+    for (_, trib) in tribs {
+        for tri in trib.points.chunks(3) {
+            for (k, &(x, w, pid)) in tri.iter().enumerate() {
+                let Some((_, _, _, nm)) = project(md, me, x) else {
+                    continue;
+                };
+                points.push(SlavePoint {
+                    w,
+                    values: &sb.strains.point_values[pid as usize],
+                    normal: nm,
+                    shares: mi
+                        .map(|mi| point_shares(md, me, arc, tri, k, mi))
+                        .unwrap_or_default(),
+                });
+            }
+        }
+    }
+    let mut d: BTreeMap<u32, f64> = BTreeMap::new();
+    let mut nsum: BTreeMap<u32, Point> = BTreeMap::new();
+    for p in &points {
+        for (&j, &nj) in p.values.nodes.iter().zip(&p.values.n) {
+            *d.entry(j).or_insert(0.0) += p.w * nj;
+            let s = nsum.entry(j).or_insert([0.0; 2]);
+            s[0] += p.w * nj * p.normal[0];
+            s[1] += p.w * nj * p.normal[1];
+        }
+    }
+    let pair_nodes: Vec<u32> = tribs
+        .iter()
+        .filter(|(j, t)| {
+            let own: f64 = t.points.iter().map(|p| p.1).sum();
+            let nl = nsum.get(j).map_or(0.0, |s| s[0].hypot(s[1]));
+            d.get(j).is_some_and(|&dj| dj > MIN_LENGTH_FRACTION * own)
+                && nl > 0.0
+                && project(md, me, sb.nodes[*j as usize]).is_some()
+        })
+        .map(|(j, _)| *j)
+        .collect();
+    let local: BTreeMap<u32, usize> = pair_nodes
+        .iter()
+        .enumerate()
+        .map(|(i, &j)| (j, i))
+        .collect();
+    let np = pair_nodes.len();
+    let mut mass = nalgebra::DMatrix::<f64>::zeros(np, np);
+    for p in &points {
+        let v = p.values;
+        for (a, na) in v.nodes.iter().zip(&v.n) {
+            let Some(&ia) = local.get(a) else { continue };
+            for (b, nb) in v.nodes.iter().zip(&v.n) {
+                if let Some(&ib) = local.get(b) {
+                    mass[(ia, ib)] += p.w * na * nb;
+                }
+            }
+        }
+    }
+    let inv = mass
+        .clone()
+        .cholesky()
+        .map(|c| c.inverse())
+        .ok_or_else(|| {
+            Error::numerical(format!(
+                "interface: the slave mass matrix of {np} contact nodes is not positive definite"
+            ))
+        })?;
+    // A = D M^-1: psi_k = sum_j A_kj N_j.
+    let a = nalgebra::DMatrix::from_fn(np, np, |k, j| d[&pair_nodes[k]] * inv[(k, j)]);
+    let mut acc: Vec<NodeWeights> = (0..np)
+        .map(|k| NodeWeights {
+            nsum: nsum[&pair_nodes[k]],
+            ..Default::default()
+        })
+        .collect();
+    for p in &points {
+        let v = p.values;
+        let on: Vec<(usize, f64)> = v
+            .nodes
+            .iter()
+            .zip(&v.n)
+            .filter_map(|(j, &nj)| local.get(j).map(|&i| (i, nj)))
+            .collect();
+        for (k, nw) in acc.iter_mut().enumerate() {
+            let psi: f64 = on.iter().map(|&(i, nj)| a[(k, i)] * nj).sum();
+            if psi == 0.0 {
+                continue;
+            }
+            nw.length += p.w * psi;
+            for &(m, sh) in &p.shares {
+                *nw.share.entry(m).or_insert(0.0) += psi * sh;
+            }
+        }
+    }
+    let out = pair_nodes.into_iter().zip(acc).collect();
+    Ok(out)
+}
+
+/// Mortar-type master side of slave point `k` of the cell edge `tri`: it
+/// stands for its piece of the slave cell edge (weight `w_p`); that piece,
+/// projected onto the master, is `J_p`, and `x_p` hands `w_p` to the master
+/// points in proportion to `|I_m ∩ J_p|`. So the shares add up to `w_p`, and
+/// where the two edges coincide (`J_p` has length `w_p`) the shares of a
+/// master point over all slave points add up to its weight: the master sees
+/// its own three-point rule.
+fn point_shares(
+    md: &Domain,
+    me: usize,
+    arc: &ArcMap,
+    tri: &[(Point, f64, u32)],
+    k: usize,
+    mi: &[((f64, f64), u32)],
+) -> Vec<(usize, f64)> {
+    let (xa, xb) = (tri[0].0, tri[2].0);
+    let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+    let (f0, f1) = edge_rule::PIECES[k];
+    let (x, w, _) = tri[k];
+    let a = arc.of_point(md, me, along(f0));
+    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
+    let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
+    let osum: f64 = o.iter().sum();
+    if osum > 1e-12 * w {
+        return o
+            .iter()
+            .enumerate()
+            .filter(|(_, &om)| om > 0.0)
+            .map(|(m, &om)| (m, w * om / osum))
+            .collect();
+    }
+    // J_p has no length (it hangs over the master's end): the master point
+    // whose interval is nearest the projection of x takes all of w.
+    let sx = arc.of_point(md, me, x);
+    let dist = |im: (f64, f64)| (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0);
+    (0..mi.len())
+        .min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
+        .map(|m| vec![(m, w)])
+        .unwrap_or_default()
 }
 
 /// The slave side of one pair: its tributary points that project onto the

@@ -4,7 +4,9 @@
 
 use std::time::Instant;
 
-use crate::contact::pairs::{build_pairs, is_supported, mark_supported_tangent, ContactPair, Side};
+use crate::contact::pairs::{
+    build_pairs_with, is_supported, mark_supported_tangent, ContactPair, Side,
+};
 use crate::contact::{BlockFlexibility, ContactDriver, ContactModel, Flexibility};
 use crate::error::{ContactError, Error};
 use crate::geometry::Domain;
@@ -115,7 +117,8 @@ fn build_interfaces(
         .interfaces
         .iter()
         .map(|it| {
-            build_pairs(
+            build_pairs_with(
+                it.pairs,
                 side(&it.body1),
                 &it.edge1,
                 side(&it.body2),

@@ -62,6 +62,10 @@ pub struct InterfaceSpec {
     /// Pairs whose initial gap exceeds this are left out (default: none is).
     #[serde(default)]
     pub max_gap: Option<f64>,
+    /// How the pairs measure the gap: `"tributary"` (default) or `"dual"`
+    /// (dual mortar, no pair-to-pair zigzag; `src/contact/pairs.rs`).
+    #[serde(default)]
+    pub pairs: crate::contact::pairs::PairScheme,
 }
 
 /// A prescribed incremental translation of a rigid body in one step.
