@@ -175,8 +175,9 @@ fn supports() -> Vec<(&'static str, Vec<(String, &'static str)>)> {
     ]
 }
 
-/// One sweep configuration as a scene file.
-fn sweep_scene(sides: &[&str], bcs: &[(String, &str)], gap: f64, mu: f64) -> String {
+/// One sweep configuration as a scene file, with the interface's pair
+/// scheme `pairs` (`tributary` or `dual`).
+fn sweep_scene(sides: &[&str], bcs: &[(String, &str)], gap: f64, mu: f64, pairs: &str) -> String {
     let mut s = format!(
         "[analysis]\nplane = \"plane_stress\"\n[[body]]\nname = \"block\"\n\
          material = {{ E = 100.0, nu = 0.35 }}\n\
@@ -193,15 +194,16 @@ fn sweep_scene(sides: &[&str], bcs: &[(String, &str)], gap: f64, mu: f64) -> Str
           [[rigid]]\nname = \"foundation\"\norigin = [-0.5, 0.0]\nwidth = 5.0\nheight = 1.0\n\
           [[interface]]\nname = \"base\"\nbody1 = \"foundation\"\nedge1 = \"top\"\n\
           body2 = \"block\"\nedge2 = \"bottom\"\n";
-    s += &format!("mu = {mu}\n");
+    s += &format!("mu = {mu}\npairs = \"{pairs}\"\n");
     s
 }
 
 /// Issue 8 item 1, the sweep: supports meeting a contact edge, on the left,
 /// the right or both sides, touching the foundation from the start (gap 0)
 /// or not (gap 0.05, which the sagging block may close), frictionless or
-/// with friction: 32 configurations. Each either runs and obeys the contact
-/// law on every pair, or fails with an error that says which pair.
+/// with friction: 32 configurations, with each pair scheme (tributary, the
+/// default, and dual). Each either runs and obeys the contact law on every
+/// pair, or fails with an error that says which pair.
 #[test]
 fn supports_on_contact_nodes_give_the_law_or_a_clear_error() {
     let dir = scratch("sweep");
@@ -217,31 +219,33 @@ fn supports_on_contact_nodes_give_the_law_or_a_clear_error() {
     let mut n = 0;
     let mut failed = Vec::new();
     for (name, sides, bcs) in &configs {
-        for gap in [0.0, 0.05] {
-            for mu in [0.0, 0.3] {
-                let what = format!("{name} {sides:?} gap {gap} mu {mu}");
-                let tag = format!("{name}-{}-{gap}-{mu}", sides.join("+"));
-                let scene = dir.join(format!("{tag}.toml"));
-                std::fs::write(&scene, sweep_scene(sides, bcs, gap, mu)).unwrap();
-                let out = dir.join(&tag);
-                n += 1;
-                let result = std::panic::catch_unwind(|| match run(&scene, &out) {
-                    Ok(()) => {
-                        check_law(&out, mu, &what);
-                    }
-                    Err(msg) => check_error_names_the_pair(&msg, &what),
-                });
-                if let Err(e) = result {
-                    let msg = e
-                        .downcast_ref::<String>()
-                        .cloned()
-                        .unwrap_or_else(|| "panic".into());
-                    failed.push(msg);
+        for (gap, mu, pairs) in [0.0, 0.05]
+            .into_iter()
+            .flat_map(|g| [(g, 0.0), (g, 0.3)])
+            .flat_map(|(g, m)| [(g, m, "tributary"), (g, m, "dual")])
+        {
+            let what = format!("{name} {sides:?} gap {gap} mu {mu} {pairs}");
+            let tag = format!("{name}-{}-{gap}-{mu}-{pairs}", sides.join("+"));
+            let scene = dir.join(format!("{tag}.toml"));
+            std::fs::write(&scene, sweep_scene(sides, bcs, gap, mu, pairs)).unwrap();
+            let out = dir.join(&tag);
+            n += 1;
+            let result = std::panic::catch_unwind(|| match run(&scene, &out) {
+                Ok(()) => {
+                    check_law(&out, mu, &what);
                 }
+                Err(msg) => check_error_names_the_pair(&msg, &what),
+            });
+            if let Err(e) = result {
+                let msg = e
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .unwrap_or_else(|| "panic".into());
+                failed.push(msg);
             }
         }
     }
-    assert_eq!(n, 32);
+    assert_eq!(n, 64);
     assert!(
         failed.is_empty(),
         "{} of {n} configurations wrong:\n{}",

@@ -136,3 +136,15 @@ fn a_suspended_block_is_the_same_in_every_unit_system() {
 fn the_hertz_cylinder_is_the_same_in_every_unit_system() {
     check(hertz, "Hertz cylinder");
 }
+
+/// `text` with its interface on the dual-mortar pairs.
+fn dual(text: String) -> String {
+    assert_eq!(text.matches("edge2 = ").count(), 1);
+    text.replace("edge2 = ", "pairs = \"dual\"\nedge2 = ")
+}
+
+#[test]
+fn with_dual_pairs_too() {
+    check(|l, s| dual(suspended_block(l, s)), "suspended block, dual");
+    check(|l, s| dual(hertz(l, s)), "Hertz cylinder, dual");
+}
