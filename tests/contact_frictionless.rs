@@ -134,7 +134,7 @@ fn rigid_motion_of_the_foundation() {
     }
 }
 
-fn two_deformable_bodies(base_nx: usize, alpha_ir: f64) -> (usize, f64, f64) {
+fn two_deformable_bodies(base_nx: usize, alpha_ir: f64, pairs: &str) -> (usize, f64, f64) {
     // A 4 x 4 block (11 x 11 nodes) on a 4 x 1 deformable base
     // (base_nx x 5 nodes), frictionless, same material, both optionally
     // irregular. The exact state is a uniform pressure 1.0.
@@ -176,6 +176,7 @@ body1 = "base"
 edge1 = "top"
 body2 = "block"
 edge2 = "bottom"
+pairs = "{pairs}"
 "#
     );
     let r = simulate_text(&text, None);
@@ -192,7 +193,7 @@ edge2 = "bottom"
 fn matching_deformable_bodies_node_to_node() {
     // Same nodes on both sides of the joint: the master's cell-edge rule is
     // the slave's, so the uniform pressure is exact.
-    let (n, ep, ef) = two_deformable_bodies(11, 0.0);
+    let (n, ep, ef) = two_deformable_bodies(11, 0.0, "tributary");
     println!("matching: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
     assert_eq!(n, 11);
     // Reaches 5.1e-15 and 8.9e-16.
@@ -207,10 +208,25 @@ fn non_matching_deformable_bodies() {
     // the pair's tributary covers, so the master sees its own three-point
     // rule and a uniform pressure is exact, regular or irregular.
     for alpha_ir in [0.0, 0.3] {
-        let (n, ep, ef) = two_deformable_bodies(16, alpha_ir);
+        let (n, ep, ef) = two_deformable_bodies(16, alpha_ir, "tributary");
         println!("non-matching, alpha_ir {alpha_ir}: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
         assert_eq!(n, 16, "pairs on the finer side (the base's top)");
         // Reaches 8.9e-16 and 2.4e-14.
+        assert!(ef < 1e-13);
+        assert!(ep < 2e-12, "pressure error {ep}");
+    }
+}
+
+#[test]
+fn non_matching_deformable_bodies_dual_pairs() {
+    // The same with `pairs = "dual"`: the master rows are corrected so that
+    // the master gets the transfer's loads (src/contact/pairs.rs,
+    // corrected_master); without the correction, the master's shape
+    // functions at the slave points give |p - 1| up to 3.6e-2.
+    for (base_nx, alpha_ir) in [(11, 0.0), (16, 0.0), (11, 0.3), (16, 0.3)] {
+        let (n, ep, ef) = two_deformable_bodies(base_nx, alpha_ir, "dual");
+        println!("dual, base {base_nx}, alpha_ir {alpha_ir}: {n} pairs, max |p - 1| = {ep:.3e}, |sum - 4| = {ef:.3e}");
+        // Reach 1.3e-14 and 1.3e-15.
         assert!(ef < 1e-13);
         assert!(ep < 2e-12, "pressure error {ep}");
     }

@@ -46,40 +46,49 @@
 //! D_k = sum_p w_p N_k(x_p),   M_kj = sum_p w_p N_k(x_p) N_j(x_p)
 //! psi_k = sum_j (D M^-1)_kj N_j             (sum_p w_p psi_k N_j = D_k delta_kj)
 //! L_c = sum_p w_p psi_k(x_p)
-//! G_k = Theta [ -sum_m pi_km N^(b1)(x_m) / L_c,  N^(b2) at node k ]
-//! pi_km = sum_p psi_k(x_p) w_p |I_m ∩ J_p| / sum_m' |I_m' ∩ J_p|
+//! G_k = Theta [ -sum_j (ex_kj + E_kj) N^(b1)_j,  N^(b2) at node k ]
+//! ex_kj = sum_p w_p psi_k(x_p) N^(b1)_j(x_p') / L_c   (x_p' the projection of x_p)
 //! ```
 //!
-//! (slave = body 2 here; `k, j` run over the nodes with pairs). The dual
-//! functions `psi_k` make the slave side of the weighted gap
-//! `int psi_k (u2 - u1) / L_c` the nodal value (biorthogonality; RPIM is
-//! Kronecker at nodes), so the gap is measured at the node and the pressure
-//! acts there: there is no averaging over the neighbours, which gave an
-//! alternating pressure mode about a quarter of the flexibility of a smooth
-//! one and a zigzag of the pressure (issue 8, item 7). The master side is
-//! integrated mortar-style: each of the master's own cell-edge points `x_m`
-//! stands for an interval `I_m` of the edge as long as its weight, each
-//! slave point for its piece of the slave cell edge, `J_p` is that piece
-//! projected onto the master, and `x_p` hands `psi_k(x_p) w_p` to the master
-//! points in proportion to the overlaps. So `sum_m pi_km = L_c` and a rigid
-//! translation leaves every gap unchanged, also where the tributary hangs
-//! over the master's end and on curved edges. Where the edges coincide
-//! (`|J_p| = w_p`) the master side is `int psi_k N^(b1) / L_c`: since
-//! `sum_k psi_k = 1` the master receives exactly its own three-point rule of
-//! the traction `sum_k tau_k psi_k` and the slave `tau_k D_k` at node `k`,
-//! so a uniform pressure is reproduced exactly with matching and
-//! non-matching nodes and `M` is symmetric for `mu = 0`; and since the
-//! master reproduces linear fields, the master side of a linear field is
-//! `int psi_k u / L_c = u(x_k)`: a rigid rotation leaves the gaps of closed
-//! pairs unchanged with matching nodes. With non-matching nodes (`J_p`
-//! straddles master intervals) a rotation `theta` changes a gap by
-//! `O(theta h)`. Where slave nodes are left out (beyond the master's end,
-//! or `D_k` under [`MIN_LENGTH_FRACTION`] of the tributary) the
-//! biorthogonality is over the nodes kept, and `L_c` differs from `D_k` by
-//! the part of `psi_k` on the nodes left out. A rigid master contributes
-//! nothing. Arc length along an edge follows the edge's segments by
-//! connectivity, modulo the perimeter for a closed loop. The pair's
-//! reference point is its slave node.
+//! (slave = body 2 here; `k` runs over the nodes with pairs, `j` over the
+//! master's nodes). The dual functions `psi_k` make the slave side of the
+//! weighted gap `int psi_k (u2 - u1) / L_c` the nodal value
+//! (biorthogonality; RPIM is Kronecker at nodes), so the gap is measured at
+//! the node and the pressure acts there: there is no averaging over the
+//! neighbours, which gave an alternating pressure mode about a quarter of
+//! the flexibility of a smooth one and a zigzag of the pressure (issue 8,
+//! item 7).
+//!
+//! The master side `ex` measures the master where the slave points are:
+//! each row adds up to 1 (a rigid translation leaves every gap unchanged)
+//! and, the master reproducing linear fields, gives a linear field its
+//! value at the slave node, matching nodes or not. Alone it would not
+//! reproduce a uniform pressure on non-matching nodes (errors of 2 to
+//! 3.6 %): the master's stiffness is in equilibrium with its own
+//! three-point rule, not with the slave points' quadrature of its shape
+//! functions. So each row gets the smallest correction `E`
+//! ([`corrected_master`]) that keeps its sum and its measure of a field
+//! linear along the edge and gives the master, summed over the pairs with
+//! their `L_c`, the loads of the overlap transfer: each of the master's
+//! own cell-edge points `x_m` stands for an interval `I_m` of the edge as
+//! long as its weight, each slave point for its piece of the slave cell
+//! edge, `J_p` is that piece projected onto the master, and `x_p` hands
+//! `psi_k(x_p) w_p` to the master points in proportion to
+//! `|I_m ∩ J_p|`. Where the edges coincide these shares of a master point
+//! add up to its weight, and since `sum_k psi_k = 1` the master receives
+//! exactly its own three-point rule of a uniform traction and the slave
+//! `tau D_k` at node `k`: a uniform pressure is reproduced exactly with
+//! matching and non-matching nodes, and `M` is symmetric for `mu = 0`.
+//! (The transfer alone as the master side samples the master at its own
+//! cell points, off by up to half a piece; on the bending master of
+//! `scenes/plate-hole-sandwich.toml` that made a beat of the two spacings,
+//! 3.5 % against 0.8 % with the correction.) Where slave nodes are left out
+//! (beyond the master's end, or `D_k` under [`MIN_LENGTH_FRACTION`] of the
+//! tributary) the biorthogonality is over the nodes kept, and `L_c` differs
+//! from `D_k` by the part of `psi_k` on the nodes left out. A rigid master
+//! contributes nothing. Arc length along an edge follows the edge's
+//! segments by connectivity, modulo the perimeter for a closed loop. The
+//! pair's reference point is its slave node.
 //!
 //! ### Which one, and why the tributary pairs stay the default
 //!
@@ -87,7 +96,7 @@
 //! alternating pressure mode meets about a quarter of the flexibility of
 //! a smooth one, so the pressure zigzags from pair to pair. The dual pairs
 //! remove that (tests/oscillation.rs has the figures: the flat punch, the
-//! non-matching two bodies). Against a rigid master a dual pair is a nodal
+//! non-matching two bodies, the plate-hole sandwich). Against a rigid master a dual pair is a nodal
 //! constraint and its pressure is the node's reaction force over `L_c`,
 //! i.e. the pressure averaged with the weight `N_k` over two spacings;
 //! what is left of the oscillation there is the stiffness's own (the
@@ -376,8 +385,13 @@ pub fn build_pairs_with(
                 &tribs,
                 &arc,
                 master_points.as_deref(),
+                match master {
+                    Side::Deformable { body: mb, .. } => Some(&mb.shapes),
+                    Side::Rigid { .. } => None,
+                },
             )?;
-            let mut pairs = Vec::new();
+            let mut pairs: Vec<ContactPair> = Vec::new();
+            let mut mrows: Vec<MasterRows> = Vec::new();
             for (node, _) in &tribs {
                 let node = *node;
                 // A node that does not project onto the master (beyond its end), or
@@ -401,21 +415,19 @@ pub fn build_pairs_with(
                 // Slave side: the nodal value (Kronecker delta, biorthogonality);
                 // u2 - u1: the slave enters with `sign`, the master with `-sign`.
                 let d = so + 2 * node as usize;
-                let mut normal = vec![(d, sign * n[0]), (d + 1, sign * n[1])];
-                let mut tangential = vec![(d, sign * s[0]), (d + 1, sign * s[1])];
-                if let (
-                    Side::Deformable {
-                        dof_offset: mo,
-                        body: mb,
-                    },
-                    Some(mi),
-                ) = (master, &master_points)
-                {
+                let normal = vec![(d, sign * n[0]), (d + 1, sign * n[1])];
+                let tangential = vec![(d, sign * s[0]), (d + 1, sign * s[1])];
+                if let (Side::Deformable { body: mb, .. }, Some(mi)) = (master, &master_points) {
+                    let mut tr: std::collections::BTreeMap<u32, f64> = Default::default();
                     for (&m, &sh) in &wt.share {
                         let vm = &mb.strains.point_values[mi[m].1 as usize];
-                        add_shape(&mut normal, mo, vm, n, -sign * sh / wt.length);
-                        add_shape(&mut tangential, mo, vm, s, -sign * sh / wt.length);
+                        for (&j, &nj) in vm.nodes.iter().zip(&vm.n) {
+                            *tr.entry(j).or_insert(0.0) += sh / wt.length * nj;
+                        }
                     }
+                    let ex: std::collections::BTreeMap<u32, f64> =
+                        wt.exact.iter().map(|(&j, &c)| (j, c / wt.length)).collect();
+                    mrows.push((tr, ex, wt.length, xk));
                 }
                 pairs.push(ContactPair {
                     slave_node: node,
@@ -432,6 +444,28 @@ pub fn build_pairs_with(
                     },
                 });
             }
+            if let Side::Deformable {
+                dof_offset: mo,
+                body: mb,
+            } = master
+            {
+                let rows = corrected_master(&mrows, &mb.nodes, &arc, &mb.domain, me)?;
+                for (pair, row) in pairs.iter_mut().zip(&rows) {
+                    let n = pair.normal;
+                    let t = [-n[1], n[0]];
+                    let mut normal = std::mem::take(&mut pair.rows.normal);
+                    let mut tangential = std::mem::take(&mut pair.rows.tangential);
+                    for (&j, &c) in row {
+                        let dm = mo + 2 * j as usize;
+                        normal.push((dm, -sign * c * n[0]));
+                        normal.push((dm + 1, -sign * c * n[1]));
+                        tangential.push((dm, -sign * c * t[0]));
+                        tangential.push((dm + 1, -sign * c * t[1]));
+                    }
+                    pair.rows.normal = compress(normal);
+                    pair.rows.tangential = compress(tangential);
+                }
+            }
             pairs
         }
     };
@@ -445,6 +479,118 @@ pub fn build_pairs_with(
         key(a).total_cmp(&key(b))
     });
     Ok(pairs)
+}
+
+/// A pair's master side before [`corrected_master`]: the transfer row
+/// `tr` and the exact row `ex` (master node -> coefficient, both adding up
+/// to 1), `L_c` and the slave node.
+type MasterRows = (
+    std::collections::BTreeMap<u32, f64>,
+    std::collections::BTreeMap<u32, f64>,
+    f64,
+    Point,
+);
+
+/// The dual pairs' master side: each pair's exact row
+/// `ex_kj = sum_p w_p psi_k(x_p) N_j(x_p') / L_c` (the master's shape
+/// functions at the projections `x_p'` of the slave points) plus the
+/// smallest correction `E` (least squares over the rows' joint pattern)
+/// such that
+///
+/// - `sum_k L_k (ex + E)_kj = sum_k L_k tr_kj` for every master node `j`:
+///   under a uniform traction the master gets the loads of the transfer
+///   rows `tr` (the overlap transfer to its own cell-edge points, so its
+///   own three-point rule where the edges coincide: a uniform pressure
+///   stays exact with non-matching nodes);
+/// - `sum_j E_kj = 0` and `sum_j E_kj s_j = 0` (`s_j` the master node's
+///   arc length): a row still adds up to 1 (translations) and measures a
+///   field linear along the edge as the exact row does.
+///
+/// The exact rows alone measure the master's motion where the slave
+/// points are, but give a uniform pressure errors of 2 to 3.6 % on
+/// non-matching nodes (the slave points' quadrature of the master's shape
+/// functions is not the master's rule); the transfer rows alone sample the
+/// master at its own cell points, off by up to half a master piece, which
+/// a bending master turns into a beat of the two spacings
+/// (`scenes/plate-hole-sandwich.toml`: 3.5 % against 0.8 % here). With
+/// `E = L_k alpha_j + beta_k + gamma_k s_j` on the pattern, the
+/// conditions are one symmetric system in `(alpha, beta, gamma)`, rank
+/// deficient by the one dependent condition (the first set summed over
+/// `j` is the second weighted by `L_k`), solved by SVD. Dense: its size is
+/// the master nodes in the rows plus twice the pairs.
+fn corrected_master(
+    mrows: &[MasterRows],
+    mnodes: &[Point],
+    arc: &ArcMap,
+    md: &Domain,
+    me: usize,
+) -> Result<Vec<std::collections::BTreeMap<u32, f64>>, Error> {
+    use std::collections::BTreeMap;
+    let nk = mrows.len();
+    if nk == 0 {
+        return Ok(Vec::new());
+    }
+    let mut jl: BTreeMap<u32, usize> = BTreeMap::new();
+    let mut pattern: Vec<Vec<u32>> = Vec::with_capacity(nk);
+    for (tr, ex, _, _) in mrows {
+        let mut v: Vec<u32> = tr.keys().chain(ex.keys()).copied().collect();
+        v.sort_unstable();
+        v.dedup();
+        for &j in &v {
+            let next = jl.len();
+            jl.entry(j).or_insert(next);
+        }
+        pattern.push(v);
+    }
+    let nj = jl.len();
+    // Scale-free unknowns: lengths over the mean L_c, arc lengths over the
+    // mean pair spacing (the mean L_c).
+    let lbar = mrows.iter().map(|r| r.2).sum::<f64>() / nk as f64;
+    let sk: Vec<f64> = mrows.iter().map(|r| arc.of_point(md, me, r.3)).collect();
+    let sj: BTreeMap<u32, f64> = jl
+        .keys()
+        .map(|&j| (j, arc.of_point(md, me, mnodes[j as usize])))
+        .collect();
+    let s_of = |k: usize, j: u32| arc.delta(sk[k], sj[&j]) / lbar;
+    // The residual of the exact rows, -sum_k L_k (ex - tr) / lbar.
+    let mut rhs = nalgebra::DVector::<f64>::zeros(nj + 2 * nk);
+    for (tr, ex, l, _) in mrows {
+        for (j, c) in ex {
+            rhs[jl[j]] -= l / lbar * c;
+        }
+        for (j, c) in tr {
+            rhs[jl[j]] += l / lbar * c;
+        }
+    }
+    let mut a = nalgebra::DMatrix::<f64>::zeros(nj + 2 * nk, nj + 2 * nk);
+    for (k, (_, _, l, _)) in mrows.iter().enumerate() {
+        let lk = l / lbar;
+        for &j in &pattern[k] {
+            let c = [(jl[&j], lk), (nj + k, 1.0), (nj + nk + k, s_of(k, j))];
+            for &(r, rw) in &c {
+                for &(q, qw) in &c {
+                    a[(r, q)] += rw * qw;
+                }
+            }
+        }
+    }
+    let svd = a.svd(true, true);
+    let smax = svd.singular_values.max();
+    let sol = svd
+        .solve(&rhs, 1e-12 * smax)
+        .map_err(|e| Error::numerical(format!("interface: dual master rows: {e}")))?;
+    Ok(mrows
+        .iter()
+        .enumerate()
+        .map(|(k, (_, ex, l, _))| {
+            let mut out = ex.clone();
+            for &j in &pattern[k] {
+                let e = l / lbar * sol[jl[&j]] + sol[nj + k] + sol[nj + nk + k] * s_of(k, j);
+                *out.entry(j).or_insert(0.0) += e;
+            }
+            out
+        })
+        .collect())
 }
 
 /// Whether body 2 is the slave: the finer deformable side, i.e. the smaller
@@ -525,6 +671,9 @@ struct NodeWeights {
     /// `sum_p psi_k(x_p) pi_mp` per master point `m` (index into the master
     /// intervals).
     share: std::collections::BTreeMap<usize, f64>,
+    /// `sum_p w_p psi_k(x_p) N_j(x_p')` per master node `j` (`x_p'`: the
+    /// projection of `x_p`; empty for a rigid master).
+    exact: std::collections::BTreeMap<u32, f64>,
 }
 
 /// One slave cell-edge point that projects onto the master.
@@ -534,6 +683,9 @@ struct SlavePoint<'a> {
     normal: Point,
     /// `(m, pi_mp)`, adding up to `w` (empty for a rigid master).
     shares: Vec<(usize, f64)>,
+    /// The master's shape functions at the projection (`None` for a rigid
+    /// master).
+    mvals: Option<crate::rpim::ShapeValues>,
 }
 
 /// The weights of the slave nodes on the edge that get a pair (dual
@@ -543,7 +695,9 @@ struct SlavePoint<'a> {
 /// `psi_k = sum_j (D M^-1)_kj N_j` are biorthogonal to the slave's shape
 /// functions, `sum_p w_p psi_k N_j = D_k delta_kj` for `j` in `P`. A node is
 /// in `P` when it projects onto the master and `D_k` exceeds
-/// [`MIN_LENGTH_FRACTION`] of its tributary length `own`.
+/// [`MIN_LENGTH_FRACTION`] of its tributary length `own`. `mi` and `msh`
+/// are a deformable master's cell-edge intervals and shape functions
+/// (`None` for a rigid master).
 fn slave_weights(
     md: &Domain,
     me: usize,
@@ -551,16 +705,22 @@ fn slave_weights(
     tribs: &[(u32, Tributary)],
     arc: &ArcMap,
     mi: Option<&[((f64, f64), u32)]>,
+    msh: Option<&crate::rpim::ShapeFunctions>,
 ) -> Result<std::collections::BTreeMap<u32, NodeWeights>, Error> {
     use std::collections::BTreeMap;
     let mut points = Vec::new();
     for (_, trib) in tribs {
         for tri in trib.points.chunks(3) {
             for (k, &(x, w, pid)) in tri.iter().enumerate() {
-                let Some((_, _, _, nm)) = project(md, me, x) else {
+                let Some((sg, tt, xq, nm)) = project(md, me, x) else {
                     continue;
                 };
+                let mvals = match msh {
+                    Some(m) => Some(m.eval_on_segment(sg, tt, xq)?),
+                    None => None,
+                };
                 points.push(SlavePoint {
+                    mvals,
                     w,
                     values: &sb.strains.point_values[pid as usize],
                     normal: nm,
@@ -643,6 +803,11 @@ fn slave_weights(
             nw.length += p.w * psi;
             for &(m, sh) in &p.shares {
                 *nw.share.entry(m).or_insert(0.0) += psi * sh;
+            }
+            if let Some(mv) = &p.mvals {
+                for (&j, &nj) in mv.nodes.iter().zip(&mv.n) {
+                    *nw.exact.entry(j).or_insert(0.0) += psi * p.w * nj;
+                }
             }
         }
     }
