@@ -236,9 +236,11 @@ fn a_run_tells_its_stages_steps_and_times() {
 
 #[test]
 fn the_summary_records_memory_units_and_profiles() {
-    let text = std::fs::read_to_string(scene_path("block-frictionless"))
-        .unwrap();
-    assert!(text.contains("[units]"), "the bundled scene declares its units");
+    let text = std::fs::read_to_string(scene_path("block-frictionless")).unwrap();
+    assert!(
+        text.contains("[units]"),
+        "the bundled scene declares its units"
+    );
     let scene = scene_file("summary-fields", &text);
     let out = fresh_path("summary-fields-out");
     let (o, _) = run(&scene, &out, &["--quiet"]);

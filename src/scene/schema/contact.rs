@@ -66,6 +66,10 @@ pub struct InterfaceSpec {
     /// then draw Hertz's pressure (default: none).
     #[serde(default)]
     pub hertz: Option<HertzSpec>,
+    /// How the pairs measure the gap: `"tributary"` (default) or `"dual"`
+    /// (dual mortar, no pair-to-pair zigzag; `src/contact/pairs.rs`).
+    #[serde(default)]
+    pub pairs: crate::contact::pairs::PairScheme,
 }
 
 /// `hertz = { radius, load, centre }` of an `[[interface]]`: a cylinder of
