@@ -329,6 +329,7 @@ fn a_dependent_pair_is_named() {
         "node ",
         "edge 'bottom'",
         "two pairs constrain",
+        "join the same edges",
     ] {
         assert!(msg.contains(part), "no {part:?} in: {msg}");
     }

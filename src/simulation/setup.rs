@@ -329,6 +329,14 @@ fn shared_slave_nodes(
                             .filter(|i| i.max_gap.is_none())
                             .map(|i| i.name.as_str())
                             .collect();
+                        let same_edges = (&a.body1, &a.edge1, &a.body2, &a.edge2)
+                            == (&b.body1, &b.edge1, &b.body2, &b.edge2);
+                        if same_edges {
+                            return Some(format!(
+                                "interfaces '{}' and '{}' join the same edges ({node}); keep one",
+                                a.name, b.name
+                            ));
+                        }
                         let fix = if missing.is_empty() {
                             "lower their max_gap so that each node pairs with the surface it can touch".to_string()
                         } else {
