@@ -1,6 +1,7 @@
 //! Builds `examples/solve.c` with the system C compiler against the
 //! staticlib and against the cdylib, runs it and checks what it prints.
-//! Without a C compiler (`$CC`, else `cc`) the test prints why and passes,
+//! Without a C compiler (`$LCP_CAPI_CC`, else `cc`; not `$CC`, which
+//! would also reach the dependencies' build scripts) the test prints why and passes,
 //! unless `LCP_REQUIRE_CC=1` is set (as in CI): then it fails.
 #![cfg(unix)]
 
@@ -8,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn compiler() -> Option<String> {
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let cc = std::env::var("LCP_CAPI_CC").unwrap_or_else(|_| "cc".into());
     let ok = Command::new(&cc)
         .arg("--version")
         .output()
@@ -16,11 +17,13 @@ fn compiler() -> Option<String> {
     ok.then_some(cc)
 }
 
-/// target/<profile>, where cargo puts liblcp_capi.a and .so for this test
-/// run (the test binary is target/<profile>/deps/c_example-<hash>).
-fn profile_dir() -> PathBuf {
+/// target/<profile>/deps, where `cargo test` puts the liblcp_capi.a and
+/// .so it builds with this test (the test binary is
+/// target/<profile>/deps/c_example-<hash>; only `cargo build` copies them
+/// up to target/<profile>, so that copy may be stale).
+fn lib_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
-    exe.parent().unwrap().parent().unwrap().to_path_buf()
+    exe.parent().unwrap().to_path_buf()
 }
 
 fn run(cmd: &mut Command) -> String {
@@ -98,13 +101,13 @@ fn check_output(output: &str) {
 fn the_c_example_compiles_links_and_prints_the_solutions() {
     let Some(cc) = compiler() else {
         if std::env::var("LCP_REQUIRE_CC").is_ok_and(|v| v == "1") {
-            panic!("no C compiler found ($CC or cc) and LCP_REQUIRE_CC=1");
+            panic!("no C compiler found ($LCP_CAPI_CC or cc) and LCP_REQUIRE_CC=1");
         }
-        println!("SKIPPED: no C compiler found ($CC or cc); set LCP_REQUIRE_CC=1 to fail instead");
+        println!("SKIPPED: no C compiler found ($LCP_CAPI_CC or cc); set LCP_REQUIRE_CC=1 to fail instead");
         return;
     };
     let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let lib_dir = profile_dir();
+    let lib_dir = lib_dir();
     let staticlib = lib_dir.join("liblcp_capi.a");
     assert!(
         staticlib.is_file(),
