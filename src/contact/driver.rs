@@ -47,6 +47,9 @@ pub struct ContactDriver {
     /// `[contact] accept_residual`: also accept a non-`Solved` LCP answer
     /// within this natural residual (default `None`: `Solved` only).
     pub accept_residual: Option<f64>,
+    /// Keep each step's condensed LCP in its report
+    /// ([`StepReport::problem`]; default false: it is not copied).
+    pub keep_problem: bool,
     model: ContactModel,
     results: Vec<PairResult>,
     /// Total displacement.
@@ -78,6 +81,7 @@ impl ContactDriver {
         let u = DVector::zeros(model.ndof());
         Self {
             accept_residual: None,
+            keep_problem: false,
             model,
             results,
             u,
@@ -178,7 +182,7 @@ impl ContactDriver {
             pairs: self.results.clone(),
             lcp: Some(lcp),
             newly_debonded: newly,
-            problem: Some(cond.lcp.clone()),
+            problem: self.keep_problem.then(|| cond.lcp.clone()),
         })
     }
 

@@ -80,6 +80,6 @@ pub struct StepReport {
     /// Pairs that debonded in this step.
     pub newly_debonded: usize,
     /// The condensed LCP of the step's last solve (`z = delta`), when
-    /// there is contact (for `--dump-lcp`).
+    /// there is contact and the driver keeps it (`--dump-lcp`).
     pub problem: Option<lcp::Lcp>,
 }

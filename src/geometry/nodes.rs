@@ -171,15 +171,10 @@ pub fn sector(
     let full = (span - 2.0 * PI).abs() < 1e-12;
     let mut points = vec![c];
     let at = |rad: f64, th: f64| [c[0] + rad * th.cos(), c[1] + rad * th.sin()];
-    let outer_segments = if full { arc_nodes } else { arc_nodes - 1 };
     let mut outer = Vec::new();
     for k in 1..=rings {
         let rk = r * k as f64 / rings as f64;
-        let m = ((outer_segments as f64 * k as f64 / rings as f64).round() as usize).max(if full {
-            3
-        } else {
-            1
-        });
+        let m = sector_ring_segments(full, rings, arc_nodes, k);
         let count = if full { m } else { m + 1 };
         for i in 0..count {
             let th = theta0 + span * i as f64 / m as f64;
@@ -198,6 +193,32 @@ pub fn sector(
             spacing: [h, h],
         },
     ))
+}
+
+/// Segments of ring `k` of `rings` in [`sector`]: the outer ring's
+/// `arc_nodes` (less one for a sector) scaled by `k / rings`, at least 3
+/// (disk) or 1 (sector).
+fn sector_ring_segments(full: bool, rings: usize, arc_nodes: usize, k: usize) -> usize {
+    let outer_segments = if full { arc_nodes } else { arc_nodes - 1 };
+    ((outer_segments as f64 * k as f64 / rings as f64).round() as usize).max(if full {
+        3
+    } else {
+        1
+    })
+}
+
+/// The nodes [`sector`] makes (the centre and every ring's), counted
+/// without making them.
+pub fn sector_node_count(full: bool, rings: usize, arc_nodes: usize) -> u64 {
+    let ring = |k| {
+        let m = sector_ring_segments(full, rings, arc_nodes, k) as u64;
+        if full {
+            m
+        } else {
+            m + 1
+        }
+    };
+    1 + (1..=rings).map(ring).sum::<u64>()
 }
 
 /// The domain of a sector around `c` whose arc runs through `outer` (from
@@ -475,6 +496,21 @@ pub fn irregularize(
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn sector_node_count_is_what_sector_makes() {
+        for (theta1, rings, arc) in [
+            (2.0 * PI, 8, 48),
+            (PI / 2.0, 64, 101),
+            (PI, 3, 4),
+            (0.3, 17, 5),
+        ] {
+            let (_, set) = sector([0.0, 0.0], 1.0, 0.0, theta1, rings, arc).unwrap();
+            let full = (theta1 - 2.0 * PI).abs() < 1e-12;
+            assert_eq!(sector_node_count(full, rings, arc), set.points.len() as u64);
+        }
+    }
+
     use super::*;
 
     #[test]

@@ -221,6 +221,28 @@ pub fn describe_modes(nodes: &[Point], R: &DMatrix<f64>) -> String {
     names.join(", ")
 }
 
+/// The combinations of the columns of `modes` that every row of `held`
+/// (a constraint row's values on the modes, e.g. contact rows of `G`)
+/// leaves at zero: the modes those rows cannot hold.
+pub fn modes_not_held(modes: &DMatrix<f64>, held: &[Vec<f64>]) -> DMatrix<f64> {
+    let k = modes.ncols();
+    if held.is_empty() {
+        return modes.clone();
+    }
+    let a = DMatrix::from_fn(held.len(), k, |r, c| held[r][c]);
+    let gram = a.transpose() * &a;
+    let eig = nalgebra::SymmetricEigen::new(gram);
+    let top = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
+    let null: Vec<usize> = (0..k)
+        .filter(|&j| eig.eigenvalues[j] <= 1e-20 * top.max(f64::MIN_POSITIVE))
+        .collect();
+    let mut out = DMatrix::zeros(modes.nrows(), null.len());
+    for (c, &j) in null.iter().enumerate() {
+        out.set_column(c, &(modes * eig.eigenvectors.column(j)));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -47,6 +47,7 @@ pub fn solve_steps(
         alpha,
     } = prepare(scene, &built, options, &mut times)?;
     driver.accept_residual = scene.contact.accept_residual;
+    driver.keep_problem = options.dump_lcp.is_some();
     let solver = scene
         .contact
         .solver

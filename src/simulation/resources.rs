@@ -20,6 +20,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::error::Error;
+use crate::geometry::nodes;
 use crate::rpim::support::MIN_SUPPORT;
 use crate::scene::schema::GeometrySpec;
 use crate::scene::{open_regular_file, refinement, Scene, MAX_NODE_FILE_BYTES};
@@ -113,25 +114,15 @@ fn node_count(field: &str, geometry: &GeometrySpec, base: &Path) -> Result<u64, 
     Ok(n)
 }
 
-/// Nodes of `nodes::sector`: the centre and, on ring `k` of `rings`,
-/// `max(round(segments k / rings), min)` segments; an upper bound when the
-/// rings are too many to count one by one.
+/// Nodes of `nodes::sector`, counted ring by ring; an upper bound when
+/// the rings are too many to count one by one (each ring has at most half
+/// the outer ring's segments on average plus the minimum and one).
 fn sector_nodes(full: bool, rings: usize, arc_nodes: usize) -> u64 {
-    let segments = if full {
-        arc_nodes
-    } else {
-        arc_nodes.saturating_sub(1)
-    } as f64;
-    let (min, extra) = if full { (3.0, 0.0) } else { (1.0, 1.0) };
     if rings > 10_000_000 {
-        return (rings as f64 * (segments / 2.0 + min + extra + 1.0)).min(u64::MAX as f64) as u64;
+        let bound = rings as f64 * (arc_nodes as f64 / 2.0 + 5.0);
+        return bound.min(u64::MAX as f64) as u64;
     }
-    let mut n = 1.0;
-    for k in 1..=rings {
-        let m = (segments * k as f64 / rings as f64).round().max(min);
-        n += m + extra;
-    }
-    n as u64
+    nodes::sector_node_count(full, rings, arc_nodes)
 }
 
 /// Lines of a node file (refused when it is not a regular file or is

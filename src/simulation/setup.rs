@@ -10,7 +10,7 @@ use crate::contact::pairs::{
 use crate::contact::{BlockFlexibility, ContactDriver, ContactModel, Flexibility};
 use crate::error::{ContactError, Error};
 use crate::geometry::Domain;
-use crate::mechanics::rigid_modes::describe_modes;
+use crate::mechanics::rigid_modes::{describe_modes, modes_not_held};
 use crate::scene::contact::DEFAULT_ALPHA_SD;
 use crate::scene::{interface_law, rigid_domain, BuiltBody, Scene};
 use crate::simulation::summary::StageTimes;
@@ -266,7 +266,7 @@ fn suspended_note(
     }
     let free = describe_modes(nodes, modes);
     let name = &scene.bodies[i].name;
-    let unheld = unheld_modes(modes, &held);
+    let unheld = modes_not_held(modes, &held);
     if unheld.ncols() == 0 {
         return format!(
             "body[{i}] '{name}' (free of supports: {free}; its contact rows can hold them all)"
@@ -283,27 +283,6 @@ fn suspended_note(
             " (the interfaces are frictionless: only their normals hold it)"
         }
     )
-}
-
-/// The combinations of the columns of `modes` that every row of `held`
-/// (a row's values on the modes) leaves at zero.
-fn unheld_modes(modes: &nalgebra::DMatrix<f64>, held: &[Vec<f64>]) -> nalgebra::DMatrix<f64> {
-    let k = modes.ncols();
-    if held.is_empty() {
-        return modes.clone();
-    }
-    let a = nalgebra::DMatrix::from_fn(held.len(), k, |r, c| held[r][c]);
-    let gram = a.transpose() * &a;
-    let eig = nalgebra::SymmetricEigen::new(gram);
-    let top = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
-    let null: Vec<usize> = (0..k)
-        .filter(|&j| eig.eigenvalues[j] <= 1e-20 * top.max(f64::MIN_POSITIVE))
-        .collect();
-    let mut out = nalgebra::DMatrix::zeros(modes.nrows(), null.len());
-    for (c, &j) in null.iter().enumerate() {
-        out.set_column(c, &(modes * eig.eigenvectors.column(j)));
-    }
-    out
 }
 
 /// A slave node paired in two interfaces that have no `max_gap`: without
