@@ -50,7 +50,7 @@ fn one(n_target: usize) {
         params.alpha_s = a;
     }
     let sf = ShapeFunctions::new(&d, &s.points, &map, params).unwrap();
-    let st = SmoothedStrains::new(&cells, &sf).unwrap();
+    let st = SmoothedStrains::new(&cells, &sf, 0.0).unwrap();
     let t_shape = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let k = Stiffness::assemble(&st, &Material { E: 100.0, nu: 0.3 }, PlaneMode::PlaneStress);

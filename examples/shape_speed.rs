@@ -16,7 +16,7 @@ fn main() {
     let cells = Cells::build(&d, &s.points).unwrap();
     let t = Instant::now();
     let sf = ShapeFunctions::new(&d, &s.points, &map, RpimParams::default()).unwrap();
-    let st = SmoothedStrains::new(&cells, &sf).unwrap();
+    let st = SmoothedStrains::new(&cells, &sf, 0.0).unwrap();
     println!(
         "{} nodes, {} points: {:.3} s",
         s.points.len(),

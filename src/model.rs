@@ -71,7 +71,7 @@ impl BodyModel {
         cells.sanity_check(&domain)?;
         let t2 = Instant::now();
         let shapes = ShapeFunctions::new(&domain, &nodes, &boundary, params)?;
-        let strains = SmoothedStrains::new(&cells, &shapes)?;
+        let strains = SmoothedStrains::new(&cells, &shapes, params.subcell_weight)?;
         let t3 = Instant::now();
         Ok(Self {
             name: name.into(),

@@ -2,7 +2,8 @@
 //! the interior of a smooth pressure field, and the interior pressure
 //! against the CalculiX 2.20 reference runs (`tests/data/oscillation/`,
 //! copied from `shared/reference/ccx/`, see the README there), for both
-//! pair schemes (`pairs = "tributary"`, the default, and `pairs = "dual"`,
+//! pair schemes (`pairs = "tributary"`, the default against a rigid body,
+//! and `pairs = "dual"`, the default between two deformable bodies,
 //! `src/contact/pairs.rs`).
 //!
 //! The measures, over the closed pairs whose `x` lies in a fixed interior
@@ -132,6 +133,10 @@ fn scene(file: &str, scheme: &str, replace: &[(&str, String)]) -> String {
         text = text.replace(a, b);
     }
     assert!(text.contains("mu = 0.0\n"));
+    if scheme == "auto" {
+        // The default.
+        return text;
+    }
     text.replacen(
         "mu = 0.0\n",
         &format!("mu = 0.0\npairs = \"{scheme}\"\n"),
@@ -218,59 +223,79 @@ fn check(name: &str, f: &Figures, bars: (f64, f64)) {
 // oscillation under 1 % and an error under 2 %, converging.
 
 #[test]
-fn punch_tributary() {
-    // Reach (6.93 %, 5.84 %) and (3.22 %, 2.20 %): the alternating mode
-    // the tributary mean gives a quarter of the flexibility.
-    check(
-        "punch 41, tributary",
-        &punch(41, "tributary"),
-        (0.09, 0.076),
-    );
-    check(
-        "punch 81, tributary",
-        &punch(81, "tributary"),
-        (0.042, 0.029),
-    );
+fn punch_default_pairs() {
+    // The default: tributary pairs against the rigid punch (`pairs =
+    // "auto"`), sub-cell weight 0.1. Reach (2.58 %, 2.51 %), (0.23 %,
+    // 0.24 %) and (0.038 %, 0.24 %) at 41, 81 and 161 nodes across (with
+    // SCNI alone: (6.93 %, 5.84 %) and (3.22 %, 2.20 %) at 41 and 81).
+    let f = [punch(41, "auto"), punch(81, "auto"), punch(161, "auto")];
+    check("punch 41, default", &f[0], (0.034, 0.033));
+    check("punch 81, default", &f[1], (0.0031, 0.0031));
+    check("punch 161, default", &f[2], (0.0005, 0.0031));
+    for w in f.windows(2) {
+        assert!(w[1].oscillation < 0.3 * w[0].oscillation, "{w:?}");
+    }
+}
+
+/// The mechanism: SCNI (`subcell_weight = 0`, the paper's integration)
+/// gives no energy to a displacement that alternates from node to node on
+/// a regular grid (its interpolant vanishes at the cell vertices and edge
+/// midpoints, where the smoothed strains sample it), so the stiffness lets
+/// a zigzag of the punch pressure through; the sub-cells see it.
+#[test]
+fn punch_zigzag_is_the_scni_mode() {
+    let scni = |nx: usize| {
+        let text = punch_text(nx, "tributary") + "\n[rpim]\nsubcell_weight = 0.0\n";
+        let r = simulate_text(&text, None);
+        let (lo, hi) = PUNCH_WINDOW;
+        let f = figures(&closed_pairs(&r), lo, hi, &reference("punch_n160_mu0"), 0.0);
+        println!("punch {nx}, SCNI: {f:?}");
+        f
+    };
+    // Reach 3.22 % with SCNI, 0.23 % with the default sub-cells.
+    let (before, after) = (scni(81), punch(81, "tributary"));
+    assert!(before.oscillation > 0.025, "{before:?}");
+    assert!(after.oscillation < 0.1 * before.oscillation, "{after:?}");
 }
 
 #[test]
 fn punch_dual_converges() {
-    // Reach (2.56 %, 2.33 %), (1.43 %, 0.99 %) and (0.73 %, 0.68 %): first
-    // order in h, the stiffness's own oscillation (next test).
+    // Reach (0.80 %, 0.84 %), (0.17 %, 0.09 %) and (0.04 %, 0.16 %): the
+    // oscillation at the reference's own floor (printed) from 81 on; the
+    // error at 161 is that of the finest reference mesh (n160) itself.
     let f = [punch(41, "dual"), punch(81, "dual"), punch(161, "dual")];
-    check("punch 41, dual", &f[0], (0.033, 0.030));
-    check("punch 81, dual", &f[1], (0.0186, 0.0129));
-    check("punch 161, dual", &f[2], (0.0095, 0.0088));
+    check("punch 41, dual", &f[0], (0.0105, 0.011));
+    check("punch 81, dual", &f[1], (0.0022, 0.0013));
+    check("punch 161, dual", &f[2], (0.00046, 0.0021));
     for w in f.windows(2) {
-        assert!(w[1].oscillation < 0.6 * w[0].oscillation, "{w:?}");
-        assert!(w[1].reference_error < 0.75 * w[0].reference_error, "{w:?}");
+        assert!(w[1].oscillation < 0.3 * w[0].oscillation, "{w:?}");
     }
 }
 
 #[test]
 fn twobody_tributary() {
-    // Reach (0.68 %, 1.41 %), (0.43 %, 1.22 %) and, matching, (0.14 %,
-    // 0.13 %).
+    // Reach (0.34 %, 0.75 %), (0.29 %, 0.62 %) and, matching, (0.18 %,
+    // 0.26 %) (with SCNI: (0.68 %, 1.41 %), (0.43 %, 1.22 %), (0.14 %,
+    // 0.13 %)).
     let n = "two bodies, tributary";
-    check(n, &twobody(81, 34, "tributary"), (0.0088, 0.0183));
-    check(n, &twobody(161, 67, "tributary"), (0.0056, 0.0158));
-    check(n, &twobody(81, 21, "tributary"), (0.0018, 0.0017));
+    check(n, &twobody(81, 34, "tributary"), (0.0045, 0.0098));
+    check(n, &twobody(161, 67, "tributary"), (0.0038, 0.0081));
+    check(n, &twobody(81, 21, "tributary"), (0.0024, 0.0034));
 }
 
 #[test]
-fn twobody_dual_converges() {
-    // Reach (0.26 %, 0.41 %), (0.19 %, 0.45 %) and, matching, (0.11 %,
-    // 0.14 %): the goal (under 1 % and 2 %) on both non-matching meshes.
-    // The error does not shrink from h = 0.05 to 0.025: at 0.4 % it is at
-    // the level of the reference's own node-to-node scatter (about 0.5 %,
-    // shared/reference/ccx/README.md), which the window of one spacing
-    // only partly removes.
-    let n = "two bodies, dual";
-    let (f05, f025) = (twobody(81, 34, "dual"), twobody(161, 67, "dual"));
-    check(n, &f05, (0.0034, 0.0054));
-    check(n, &f025, (0.0025, 0.0059));
-    check(n, &twobody(81, 21, "dual"), (0.0015, 0.0018));
+fn twobody_default_pairs_converge() {
+    // The default between two deformable bodies: dual pairs. Reach
+    // (0.073 %, 0.30 %), (0.010 %, 0.16 %) and, matching, (0.11 %, 0.22 %):
+    // the goal (under 1 % and 2 %) on both non-matching meshes, the
+    // oscillation below the reference's own (printed).
+    let n = "two bodies, default (dual)";
+    let (f05, f025) = (twobody(81, 34, "auto"), twobody(161, 67, "auto"));
+    check(n, &f05, (0.00095, 0.0039));
+    check(n, &f025, (0.00014, 0.0022));
+    check(n, &twobody(81, 21, "auto"), (0.0015, 0.0029));
     assert!(f025.oscillation < f05.oscillation);
+    assert!(f025.reference_error < f05.reference_error);
 }
 
 /// `scenes/plate-hole-sandwich.toml` (mu = 0.5, two suspended bodies), the
@@ -300,14 +325,16 @@ fn sandwich(scheme: &str, refined: bool) -> f64 {
 
 #[test]
 fn sandwich_upper_interface() {
-    // Reach 6.01 % and 0.79 %, and with both densities doubled 6.54 % and
-    // 0.21 %: the dual pairs with friction and suspended bodies. (With the master sampled at its own cell points
-    // alone, the transfer rows of `corrected_master`, the dual pairs gave
-    // 3.54 % and 3.29 %: a beat of the 0.2 and 0.25 spacings.)
-    let (t, d) = (sandwich("tributary", false), sandwich("dual", false));
-    let (tr, dr) = (sandwich("tributary", true), sandwich("dual", true));
-    assert!(t < 0.078 && tr < 0.086, "tributary {t}, {tr}");
-    assert!(d < 0.0103 && dr < 0.0028, "dual {d}, {dr}");
+    // Reach 6.48 % and 0.79 %, and with both densities doubled 7.04 % and
+    // 0.17 %: tributary pairs, then the default (dual between the two
+    // deformable plates), with friction and suspended bodies. The
+    // tributary zigzag here is the pairs' (the mean over a tributary
+    // segment that straddles master cells of another spacing), not the
+    // stiffness's: the sub-cells leave it (6.01 % with SCNI).
+    let (t, d) = (sandwich("tributary", false), sandwich("auto", false));
+    let (tr, dr) = (sandwich("tributary", true), sandwich("auto", true));
+    assert!(t < 0.085 && tr < 0.092, "tributary {t}, {tr}");
+    assert!(d < 0.0103 && dr < 0.0023, "default {d}, {dr}");
     assert!(dr < d);
 }
 
@@ -315,8 +342,9 @@ fn sandwich_upper_interface() {
 fn hertz_with_dual_pairs() {
     // The dual pairs' Hertz half-width: within the acceptance bars of
     // tests/contact_hertz.rs (2 % on p0, 3.5 % on a), not its regression
-    // bars (0.3 %): a is -0.49 %, -0.23 %, -0.06 % from CalculiX at F = 1,
-    // 1.5, 2 (the tributary pairs: within 0.07 %); p0 within 0.04 %. The
+    // bars (0.3 %): a is -0.40 %, -0.22 %, -0.07 % from CalculiX at F = 1,
+    // 1.5, 2 (the tributary pairs, the default against a rigid body:
+    // within 0.1 %); p0 within 0.05 %. The
     // pressure of the closed pairs next to the contact edge is the nodal
     // reaction over `L_c`, an average over two spacings (src/contact/pairs.rs).
     let text = std::fs::read_to_string(crate_path("scenes/hertz.toml")).unwrap();

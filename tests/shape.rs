@@ -134,6 +134,10 @@ fn bad_parameters_are_errors() {
             q: 1.0,
             ..Default::default()
         },
+        RpimParams {
+            subcell_weight: 1.5,
+            ..Default::default()
+        },
     ] {
         assert!(p.validate().is_err());
     }

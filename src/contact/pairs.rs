@@ -1,7 +1,11 @@
 //! Contact point-pairs between a named edge of one body and a named edge of
 //! another (paper Sec. 3.2, Eq. 3.13).
 //!
-//! ## Tributary pairs (the default, [`PairScheme::Tributary`])
+//! The scheme is an interface setting, `pairs = "auto"` by default
+//! ([`PairScheme::Auto`]: dual pairs between two deformable bodies,
+//! tributary pairs against a rigid body).
+//!
+//! ## Tributary pairs (`pairs = "tributary"`, [`PairScheme::Tributary`])
 //!
 //! The slave side is the deformable side (the finer one when both are
 //! deformable: the smaller mean node spacing on the edge, the shorter edge
@@ -131,11 +135,31 @@ pub use crate::geometry::edge::PROJECTION_RTOL;
 #[serde(rename_all = "snake_case")]
 pub enum PairScheme {
     /// The gap is the mean over the slave node's tributary segment.
-    #[default]
     Tributary,
     /// Dual mortar: the gap at the slave node, the pressure with the
     /// biorthogonal weight `psi_k`.
     Dual,
+    /// `Dual` between two deformable bodies (whose nodes need not match),
+    /// `Tributary` against a rigid body (whose surface is exact, so the
+    /// pairing has nothing to reconcile). Measured in `tests/oscillation.rs`
+    /// and `tests/contact_hertz.rs`: dual pairs remove the zigzag of a
+    /// non-matching interface (`scenes/plate-hole-sandwich.toml`, 6.5 % to
+    /// 0.8 %), tributary pairs fit Hertz's half-width closer against a
+    /// rigid plane.
+    #[default]
+    Auto,
+}
+
+impl PairScheme {
+    /// The scheme an interface uses: `Auto` resolved by whether the master
+    /// side is rigid.
+    pub fn resolve(self, master_is_rigid: bool) -> Self {
+        match self {
+            Self::Auto if master_is_rigid => Self::Tributary,
+            Self::Auto => Self::Dual,
+            s => s,
+        }
+    }
 }
 
 /// One side of an interface.
@@ -322,7 +346,9 @@ pub fn build_pairs_with(
         Side::Deformable { body: mb, .. } => Some(master_intervals(mb, me, &arc)),
         Side::Rigid { .. } => None,
     };
+    let scheme = scheme.resolve(matches!(master, Side::Rigid { .. }));
     let mut pairs = match scheme {
+        PairScheme::Auto => unreachable!("resolved above"),
         PairScheme::Tributary => {
             let mut pairs = Vec::new();
             for (node, trib) in tributaries(sb, se) {

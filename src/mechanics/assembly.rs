@@ -46,9 +46,12 @@ impl Stiffness {
     pub fn assemble(strains: &SmoothedStrains, material: &Material, mode: PlaneMode) -> Self {
         let D = material.d_matrix(mode);
         let n = strains.cells.len();
-        // Cells containing each node in their strain support.
+        // The integration cells (the cells, and their sub-cells where the
+        // scene asks for them) with their weights `A`.
+        let quad = strains.integration_cells();
+        // Integration cells containing each node in their strain support.
         let mut count = vec![0usize; n + 1];
-        for c in &strains.cells {
+        for (c, _) in &quad {
             for &k in &c.nodes {
                 count[k as usize + 1] += 1;
             }
@@ -58,7 +61,7 @@ impl Stiffness {
         }
         let mut inv = vec![0u32; count[n]];
         let mut fill = count.clone();
-        for (j, c) in strains.cells.iter().enumerate() {
+        for (j, (c, _)) in quad.iter().enumerate() {
             for &k in &c.nodes {
                 inv[fill[k as usize]] = j as u32;
                 fill[k as usize] += 1;
@@ -73,7 +76,7 @@ impl Stiffness {
                     let cj = &inv[count[k]..count[k + 1]];
                     let mut nb: Vec<u32> = cj
                         .iter()
-                        .flat_map(|&j| strains.cells[j as usize].nodes.iter().copied())
+                        .flat_map(|&j| quad[j as usize].0.nodes.iter().copied())
                         .filter(|&l| l as usize <= k)
                         .collect();
                     nb.sort_unstable();
@@ -84,7 +87,7 @@ impl Stiffness {
                     // blocks[i] = 2x2 block K_(l,k) for l = nb[i]
                     let mut blocks = vec![[[0.0f64; 2]; 2]; nb.len()];
                     for &j in cj {
-                        let c = &strains.cells[j as usize];
+                        let (c, area) = quad[j as usize];
                         let a = c
                             .nodes
                             .binary_search(&(k as u32))
@@ -94,7 +97,7 @@ impl Stiffness {
                             if l as usize > k {
                                 continue;
                             }
-                            let (bx, by) = (c.bx[b] * c.area, c.by[b] * c.area);
+                            let (bx, by) = (c.bx[b] * area, c.by[b] * area);
                             let blk = &mut blocks[pos[l as usize] as usize];
                             // B_l^T (D B_k): rows of B_l^T are [bx, 0, by] and [0, by, bx].
                             for col in 0..2 {

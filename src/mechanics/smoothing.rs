@@ -3,10 +3,34 @@
 //!
 //! `N` is evaluated once per unique cell point (vertices and midpoints are
 //! shared by neighbouring cells), in parallel.
+//!
+//! **Sub-cells** (`[rpim] subcell_weight = beta`): each interior cell is
+//! cut into the triangles `T_e` from its node `x_j` to each edge `e`, and
+//! each triangle gets its own smoothed gradient
+//! `B_e = 1/A_e sum_{dT_e} N n L` (the cell edge with its three points and
+//! weights, the two rays from `x_j` with the trapezoid rule on `N(x_j)`,
+//! which is `delta_(k, j)` exactly, and `N` at the vertex). No new point is
+//! evaluated and no node joins the stencil. The stiffness becomes
+//! `sum_j [(1 - beta) A_j B_j^T D B_j + beta sum_e A_e B_e^T D B_e]`.
+//! The rays are shared by neighbouring triangles of a cell with opposite
+//! normals and the same points, so `sum_e A_e B_e = A_j B_j`, and each
+//! `B_e` is exact for linear fields: the patch test still passes. What it
+//! adds is energy for the mode SCNI cannot see: on a regular grid the
+//! interpolant of a field alternating from node to node vanishes at the
+//! cell vertices and edge midpoints (halfway between nodes), so `B_j` of
+//! that field is zero and the stiffness lets it through; it was the
+//! pair-to-pair zigzag of the contact pressure under a flat punch and on
+//! non-matching interfaces (`tests/oscillation.rs`). The rays see the
+//! node's own value. Boundary cells (whose node lies on their edges) are
+//! integrated as one; the interior cells hold the mode. This is a
+//! sub-domain stabilisation of nodal integration in the spirit of the
+//! modified SCNI variants of the meshfree literature; `beta = 0` is the
+//! paper's SCNI.
 
 use super::edge_rule;
 use crate::error::Error;
-use crate::geometry::voronoi::Cells;
+use crate::geometry::voronoi::{Cell, Cells};
+use crate::geometry::Point;
 use crate::rpim::{ShapeFunctions, ShapeValues};
 use rayon::prelude::*;
 
@@ -33,11 +57,18 @@ pub struct SmoothedStrains {
     pub cells: Vec<CellStrain>,
     /// `N` at every point of [`Cells::points`].
     pub point_values: Vec<ShapeValues>,
+    /// Per cell, the smoothed strains of its centroid triangles (empty for
+    /// cells integrated as one: all of them when `subcell_weight` is 0,
+    /// and cells whose triangles are not all positive).
+    pub subcells: Vec<Vec<CellStrain>>,
+    /// `beta` of the module documentation.
+    pub subcell_weight: f64,
 }
 
 impl SmoothedStrains {
-    /// Evaluates the shape functions at all cell points and forms Eq. 2.11.
-    pub fn new(cells: &Cells, shapes: &ShapeFunctions) -> Result<Self, Error> {
+    /// Evaluates the shape functions at all cell points and forms Eq. 2.11
+    /// (and, for `subcell_weight > 0`, the sub-cell strains).
+    pub fn new(cells: &Cells, shapes: &ShapeFunctions, subcell_weight: f64) -> Result<Self, Error> {
         let point_values: Vec<ShapeValues> = cells
             .points
             .par_iter()
@@ -45,10 +76,41 @@ impl SmoothedStrains {
             .map(|(p, k)| shapes.eval_kind(*p, *k))
             .collect::<Result<_, _>>()?;
         let strains = Self::from_point_values(cells, &point_values);
+        let subcells = if subcell_weight > 0.0 {
+            cells
+                .cells
+                .par_iter()
+                .enumerate()
+                .map(|(j, c)| subcell_strains(cells, j, c, &point_values, shapes))
+                .collect()
+        } else {
+            vec![Vec::new(); cells.cells.len()]
+        };
         Ok(Self {
             cells: strains,
             point_values,
+            subcells,
+            subcell_weight,
         })
+    }
+
+    /// The integration cells of the stiffness with their weights (areas
+    /// times `1 - beta` or `beta`): each cell, and the sub-cells of the
+    /// cells that have them.
+    pub fn integration_cells(&self) -> Vec<(&CellStrain, f64)> {
+        let beta = self.subcell_weight;
+        let mut out = Vec::with_capacity(self.cells.len());
+        for (c, sub) in self.cells.iter().zip(&self.subcells) {
+            if sub.is_empty() {
+                out.push((c, c.area));
+                continue;
+            }
+            if beta < 1.0 {
+                out.push((c, (1.0 - beta) * c.area));
+            }
+            out.extend(sub.iter().map(|s| (s, beta * s.area)));
+        }
+        out
     }
 
     /// Eq. 2.11 from precomputed point values.
@@ -57,37 +119,15 @@ impl SmoothedStrains {
             .cells
             .par_iter()
             .map(|c| {
-                let mut acc: Vec<(u32, f64, f64)> = Vec::new();
+                let mut terms: Vec<(&ShapeValues, f64, [f64; 2])> = Vec::new();
                 for e in &c.edges {
                     let pa = cells.points[e.a as usize];
                     let pb = cells.points[e.b as usize];
-                    // L n = (dy, -dx) for the cell on the left.
-                    let ln = [pb[1] - pa[1], -(pb[0] - pa[0])];
                     for (pid, w) in edge_rule::points(e) {
-                        let v = &values[pid as usize];
-                        for (k, &nk) in v.nodes.iter().zip(&v.n) {
-                            acc.push((*k, w * nk * ln[0], w * nk * ln[1]));
-                        }
+                        terms.push((&values[pid as usize], w, outward_ln(pa, pb)));
                     }
                 }
-                acc.sort_unstable_by_key(|a| a.0);
-                // 1 / (4 A_j): exact for either form (4 A_j and 1/4 are exact).
-                let f = edge_rule::SCALE / c.area;
-                let mut out = CellStrain {
-                    area: c.area,
-                    ..Default::default()
-                };
-                for (k, x, y) in acc {
-                    if out.nodes.last() == Some(&k) {
-                        *out.bx.last_mut().unwrap() += f * x;
-                        *out.by.last_mut().unwrap() += f * y;
-                    } else {
-                        out.nodes.push(k);
-                        out.bx.push(f * x);
-                        out.by.push(f * y);
-                    }
-                }
-                out
+                gather(&terms, c.area)
             })
             .collect()
     }
@@ -109,4 +149,97 @@ impl SmoothedStrains {
             })
             .collect()
     }
+}
+
+/// `L n = (dy, -dx)` of the segment `a -> b`, for the region on its left.
+fn outward_ln(a: Point, b: Point) -> [f64; 2] {
+    [b[1] - a[1], -(b[0] - a[0])]
+}
+
+/// `1/(4 A) sum w N L n` over the terms `(N at a point, w, L n)`, summed
+/// per node.
+fn gather(terms: &[(&ShapeValues, f64, [f64; 2])], area: f64) -> CellStrain {
+    let mut acc: Vec<(u32, f64, f64)> = Vec::new();
+    for (v, w, ln) in terms {
+        for (k, &nk) in v.nodes.iter().zip(&v.n) {
+            acc.push((*k, w * nk * ln[0], w * nk * ln[1]));
+        }
+    }
+    acc.sort_unstable_by_key(|a| a.0);
+    // 1 / (4 A_j): exact for either form (4 A_j and 1/4 are exact).
+    let f = edge_rule::SCALE / area;
+    let mut out = CellStrain {
+        area,
+        ..Default::default()
+    };
+    for (k, x, y) in acc {
+        if out.nodes.last() == Some(&k) {
+            *out.bx.last_mut().unwrap() += f * x;
+            *out.by.last_mut().unwrap() += f * y;
+        } else {
+            out.nodes.push(k);
+            out.bx.push(f * x);
+            out.by.push(f * y);
+        }
+    }
+    out
+}
+
+/// Below this fraction of the cell area a node triangle counts as
+/// degenerate, and the cell is integrated as one.
+const SLIVER: f64 = 1e-8;
+
+/// The smoothed strains of the triangles from the node of an interior
+/// `cell` to each of its edges (module documentation); empty for a cell on
+/// the boundary (its node lies on the cell's own edges) or with a triangle
+/// that is not positive (a cell clipped by a hole).
+fn subcell_strains(
+    cells: &Cells,
+    node: usize,
+    cell: &Cell,
+    values: &[ShapeValues],
+    shapes: &ShapeFunctions,
+) -> Vec<CellStrain> {
+    if cell.edges.iter().any(|e| e.segment.is_some()) {
+        return Vec::new();
+    }
+    let point = |i: u32| cells.points[i as usize];
+    let c = shapes.nodes()[node];
+    let areas: Vec<f64> = cell
+        .edges
+        .iter()
+        .map(|e| {
+            let (a, b) = (point(e.a), point(e.b));
+            0.5 * ((a[0] - c[0]) * (b[1] - c[1]) - (b[0] - c[0]) * (a[1] - c[1]))
+        })
+        .collect();
+    if areas.iter().any(|&a| !(a > SLIVER * cell.area)) {
+        return Vec::new();
+    }
+    // The Kronecker delta property: N_k(x_node) = delta_(k, node), exactly.
+    let at_node = ShapeValues {
+        nodes: vec![node as u32],
+        n: vec![1.0],
+    };
+    // The rays are straight segments between two points whose N is known;
+    // the trapezoid rule (weights 2, 2 of the rule's 1/4 L) is exact for
+    // linear fields, as the patch test needs.
+    cell.edges
+        .iter()
+        .zip(&areas)
+        .map(|(e, &area)| {
+            let (pa, pb) = (point(e.a), point(e.b));
+            let mut terms: Vec<(&ShapeValues, f64, [f64; 2])> = Vec::with_capacity(7);
+            for (pid, w) in edge_rule::points(e) {
+                terms.push((&values[pid as usize], w, outward_ln(pa, pb)));
+            }
+            let ray_in = outward_ln(pb, c);
+            terms.push((&values[e.b as usize], 2.0, ray_in));
+            terms.push((&at_node, 2.0, ray_in));
+            let ray_out = outward_ln(c, pa);
+            terms.push((&at_node, 2.0, ray_out));
+            terms.push((&values[e.a as usize], 2.0, ray_out));
+            gather(&terms, area)
+        })
+        .collect()
 }

@@ -66,8 +66,9 @@ pub struct InterfaceSpec {
     /// then draw Hertz's pressure (default: none).
     #[serde(default)]
     pub hertz: Option<HertzSpec>,
-    /// How the pairs measure the gap: `"tributary"` (default) or `"dual"`
-    /// (dual mortar, no pair-to-pair zigzag; `src/contact/pairs.rs`).
+    /// How the pairs measure the gap: `"auto"` (default: dual between two
+    /// deformable bodies, tributary against a rigid one), `"tributary"` or
+    /// `"dual"` (dual mortar; `src/contact/pairs.rs`).
     #[serde(default)]
     pub pairs: crate::contact::pairs::PairScheme,
 }
