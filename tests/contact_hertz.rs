@@ -210,3 +210,27 @@ fn graded_nodes_reach_hertz_at_light_load() {
     );
     assert!(uniform.pairs_in_compression < 10 && uniform_p0.abs() > 0.01);
 }
+
+/// The sub-cell weight (`[rpim] subcell_weight`, default 0.1) against the
+/// graded light-load case: the default keeps Hertz's half-width (+0.05 %),
+/// a weight of 0.5 stiffens the elongated graded cells and misses it by
+/// 6.7 %, which is why the default is small.
+#[test]
+fn graded_nodes_and_the_subcell_weight() {
+    let f = 0.1;
+    let e_star = E / (1.0 - NU * NU);
+    let a = (4.0 * f / (std::f64::consts::PI * e_star)).sqrt();
+    let fit_a = |weight: f64| {
+        let text = hertz_scene(f).replace(
+            "rings = 64, arc_nodes = 101",
+            "rings = 16, arc_nodes = 26, refine = { point = [0.0, 0.0], spacing = 0.00390625, growth = 0.1 }",
+        ) + &format!("\n[rpim]\nsubcell_weight = {weight}\n");
+        let scene = parse_scene(&text, Path::new("hertz.toml")).unwrap();
+        let r = solve_contact_scene(&scene, Path::new(".")).unwrap();
+        let e = r.summary.steps[0].profiles[0].hertz_half_width.unwrap() / a - 1.0;
+        println!("graded, subcell_weight {weight}: a {:+.3} %", 100.0 * e);
+        e
+    };
+    assert!(fit_a(0.1).abs() < 0.01);
+    assert!(fit_a(0.5) < -0.03);
+}

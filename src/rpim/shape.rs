@@ -47,10 +47,10 @@ pub struct RpimParams {
     /// integrates the interior cells on their node triangles alone.
     /// Default 0.1: enough to hold the alternating mode SCNI lets through
     /// (a flat punch's pressure zigzag from 3.2 % to 0.23 %), small enough
-    /// to leave graded and coarse node sets as accurate as SCNI (larger
-    /// values stiffen elongated cells: Hertz at F = 0.1 on graded nodes
-    /// misses a by 2 % at 0.25, 8 % at 0.5). An integration setting; the
-    /// shape functions do not use it.
+    /// to leave graded node sets as accurate as SCNI (larger values stiffen
+    /// elongated cells: Hertz at F = 0.1 on graded nodes misses a by 6.7 %
+    /// at 0.5, `tests/contact_hertz.rs`). An integration setting; the shape
+    /// functions do not use it.
     pub subcell_weight: f64,
 }
 
