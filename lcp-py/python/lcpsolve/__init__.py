@@ -1,0 +1,233 @@
+"""lcpsolve: the linear complementarity problem LCP(q, M) from Python.
+
+Find z >= 0 with w = M z + q >= 0 and z . w = 0. The solvers are the Rust
+crate ``lcp`` (Lemke, Dantzig, block principal pivoting, a Clarabel QP,
+enumeration, and the ``auto`` choice among them), called through a native
+extension; the GIL is released while a problem is solved.
+
+>>> import numpy as np, lcpsolve
+>>> r = lcpsolve.solve_lcp(np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-5.0, -6.0]))
+>>> r.status is lcpsolve.Status.SOLVED, r.z.round(6).tolist()
+(True, [1.333333, 2.333333])
+"""
+
+from __future__ import annotations
+
+import enum
+import operator
+import os
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple, Union
+
+import numpy as np
+
+from . import _lcpsolve
+from ._lcpsolve import LcpError, __version__
+
+__all__ = [
+    "solve_lcp",
+    "read_siconos",
+    "write_siconos",
+    "methods",
+    "Status",
+    "LcpResult",
+    "Attempt",
+    "LcpError",
+    "__version__",
+]
+
+
+class Status(str, enum.Enum):
+    """What a solve achieved; the values are the Rust crate's status names
+    (``lcp::LcpStatus::as_str``). Only ``SOLVED`` means that
+    ``residual <= tolerance``."""
+
+    SOLVED = "solved"
+    """z solves the problem to the tolerance."""
+    RAY_TERMINATION = "ray_termination"
+    """The method found no solution (Lemke's secondary ray: for
+    copositive-plus M a proof that none exists; Dantzig stalled on a PSD M)."""
+    INFEASIBLE = "infeasible"
+    """The problem was proven infeasible."""
+    MAX_PIVOTS = "max_pivots"
+    """The pivot (or iteration) limit was reached."""
+    OUTSIDE_CLASS = "outside_class"
+    """M is outside the class the method handles."""
+    INACCURATE = "inaccurate"
+    """The method ended, but its answer misses the residual bar."""
+    NUMERICAL_FAILURE = "numerical_failure"
+    """A pivot or factorisation broke down in floating point."""
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One method tried by ``solve_lcp`` (``auto`` may try several)."""
+
+    method: str
+    status: Status
+    residual: float
+    pivots: int
+    seconds: float
+
+
+@dataclass(frozen=True)
+class LcpResult:
+    """The answer of :func:`solve_lcp`.
+
+    ``z`` and ``w = M z + q`` (``w`` computed in about twice the working
+    precision) are float64 arrays, also when not solved (the best
+    candidate). ``residual`` is ``||min(z, w)||_inf / ||q||_inf`` on the
+    original data (for q = 0 relative to ``||M||_inf ||z||_inf``);
+    ``method`` is the method that produced z, ``pivots`` its pivot count,
+    ``seconds`` the whole solve, ``attempts`` every method tried."""
+
+    z: np.ndarray
+    w: np.ndarray
+    status: Status
+    residual: float
+    pivots: int
+    method: str
+    seconds: float
+    attempts: List[Attempt] = field(default_factory=list)
+
+    @property
+    def solved(self) -> bool:
+        """Whether ``status`` is ``Status.SOLVED``."""
+        return self.status is Status.SOLVED
+
+
+def methods() -> List[str]:
+    """The method names :func:`solve_lcp` accepts:
+    ``['auto', 'lemke', 'dantzig', 'bpp', 'qp', 'enumerate']``."""
+    return list(_lcpsolve.method_names())
+
+
+def _is_sparse(a) -> bool:
+    # scipy.sparse matrices and arrays, without importing scipy when the
+    # caller does not use it.
+    module = type(a).__module__ or ""
+    return module.startswith("scipy.sparse") and hasattr(a, "tocsc")
+
+
+def _real_array(a, name: str) -> np.ndarray:
+    try:
+        arr = np.asarray(a)
+    except Exception as e:  # ragged lists and the like
+        raise LcpError(f"{name} is not an array of numbers: {e}") from None
+    if arr.dtype.kind not in "biuf":
+        raise LcpError(
+            f"{name} must hold real numbers, its dtype is {arr.dtype}"
+        )
+    return arr.astype(np.float64, copy=False)
+
+
+def _matrix(m, name: str = "M") -> np.ndarray:
+    if _is_sparse(m):
+        if m.ndim != 2:
+            raise LcpError(f"{name} must be 2-D, it has shape {m.shape}")
+        csc = m.tocsc()
+        if csc.dtype.kind not in "biuf":
+            raise LcpError(
+                f"{name} must hold real numbers, its dtype is {csc.dtype}"
+            )
+        return _lcpsolve.densify_csc(
+            (int(csc.shape[0]), int(csc.shape[1])),
+            np.asarray(csc.indptr, dtype=np.int64),
+            np.asarray(csc.indices, dtype=np.int64),
+            np.asarray(csc.data, dtype=np.float64),
+        )
+    arr = _real_array(m, name)
+    if arr.ndim != 2:
+        raise LcpError(f"{name} must be a 2-D array, it has shape {arr.shape}")
+    return arr
+
+
+def _vector(q, name: str = "q") -> np.ndarray:
+    if _is_sparse(q):
+        raise LcpError(f"{name} must be a dense 1-D array, not a sparse matrix")
+    arr = _real_array(q, name)
+    if arr.ndim != 1:
+        raise LcpError(f"{name} must be a 1-D array, it has shape {arr.shape}")
+    return arr
+
+
+def solve_lcp(
+    M,
+    q,
+    method: str = "auto",
+    tolerance: float = 1e-12,
+    max_pivots: Optional[int] = None,
+) -> LcpResult:
+    """Solve LCP(q, M): z >= 0, w = M z + q >= 0, z . w = 0.
+
+    ``M``: a square 2-D array-like of real numbers (any numeric dtype and
+    memory order; converted to float64) or a scipy sparse matrix or array
+    (CSR, CSC, COO, ...; densified). ``q``: a 1-D array-like of the same
+    length. ``method``: one of :func:`methods`. ``tolerance``: the bar
+    ``residual <= tolerance`` for ``Status.SOLVED``, in (0, 1).
+    ``max_pivots``: the pivot limit of Lemke and Dantzig (default
+    ``50 n + 1000``).
+
+    An algorithm that runs and fails is a status, not an exception; bad
+    input (shapes, NaN or infinite entries, unknown method, tolerance out of
+    range) raises :class:`LcpError`, a ``ValueError``.
+    """
+    m = _matrix(M)
+    qv = _vector(q)
+    if not isinstance(method, str):
+        raise TypeError(f"method must be a str, got {type(method).__name__}")
+    try:
+        tol = float(tolerance)
+    except (TypeError, ValueError):
+        raise LcpError(f"tolerance must be a number, got {tolerance!r}") from None
+    pivots: Optional[int] = None
+    if max_pivots is not None:
+        if isinstance(max_pivots, bool):
+            raise LcpError("max_pivots must be a positive integer, got a bool")
+        try:
+            pivots = operator.index(max_pivots)
+        except TypeError:
+            raise LcpError(
+                f"max_pivots must be a positive integer, got {max_pivots!r}"
+            ) from None
+        if pivots <= 0:
+            raise LcpError(f"max_pivots must be a positive integer, got {pivots}")
+    d = _lcpsolve.solve(m, qv, method, tol, pivots)
+    return LcpResult(
+        z=d["z"],
+        w=d["w"],
+        status=Status(d["status"]),
+        residual=d["residual"],
+        pivots=d["pivots"],
+        method=d["method"],
+        seconds=d["seconds"],
+        attempts=[
+            Attempt(
+                method=a["method"],
+                status=Status(a["status"]),
+                residual=a["residual"],
+                pivots=a["pivots"],
+                seconds=a["seconds"],
+            )
+            for a in d["attempts"]
+        ],
+    )
+
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def read_siconos(path: PathLike) -> Tuple[np.ndarray, np.ndarray]:
+    """Read a Siconos LCP file (dense or sparse-block storage) as
+    ``(M, q)``, float64 arrays. A malformed file raises :class:`LcpError`
+    naming the line; a missing one ``FileNotFoundError``."""
+    return _lcpsolve.read_siconos(os.fspath(path))
+
+
+def write_siconos(path: PathLike, M, q) -> None:
+    """Write LCP(q, M) as a dense Siconos file (values round-trip exactly).
+    ``M`` and ``q`` as for :func:`solve_lcp`."""
+    _lcpsolve.write_siconos(os.fspath(path), _matrix(M), _vector(q))

@@ -1,0 +1,180 @@
+//! The one module of the bindings that touches the `lcp` crate's Rust API.
+//!
+//! Everything here takes and returns plain Rust data (slices, `Vec<f64>`,
+//! strings), so that a change of the crate's types (nalgebra vectors
+//! becoming `Vec<f64>`, say) is absorbed here and nowhere else. `z` and `w`
+//! are read with `.iter().copied()`, which works for both.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::Path;
+
+use lcp::{Lcp, LcpError, Method, SolveOptions};
+
+/// Why a call failed.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input (a problem, a setting, a file's contents): the message
+    /// names the place.
+    BadInput(String),
+    /// A file could not be read or written.
+    Io {
+        /// The operating system's error kind.
+        kind: std::io::ErrorKind,
+        /// The message, with the path.
+        message: String,
+    },
+    /// A panic inside the solver, caught here (a bug).
+    Internal(String),
+}
+
+impl From<LcpError> for Failure {
+    fn from(e: LcpError) -> Self {
+        match &e {
+            LcpError::Io { source, .. } => Failure::Io {
+                kind: source.kind(),
+                message: e.to_string(),
+            },
+            _ => Failure::BadInput(e.to_string()),
+        }
+    }
+}
+
+/// One method tried by the solve.
+#[derive(Debug, Clone)]
+pub struct AttemptData {
+    pub method: String,
+    pub status: &'static str,
+    pub residual: f64,
+    pub pivots: usize,
+    pub seconds: f64,
+}
+
+/// The outcome of a solve, in plain data.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub z: Vec<f64>,
+    pub w: Vec<f64>,
+    pub status: &'static str,
+    pub residual: f64,
+    pub pivots: usize,
+    pub method: String,
+    pub seconds: f64,
+    pub attempts: Vec<AttemptData>,
+}
+
+/// The names of the methods (`auto`, `lemke`, ...), as `Method` parses them.
+pub fn method_names() -> Vec<&'static str> {
+    Method::names().to_vec()
+}
+
+/// The names of every status, as `LcpStatus::as_str` gives them.
+pub fn status_names() -> Vec<&'static str> {
+    use lcp::LcpStatus::*;
+    [
+        Solved,
+        RayTermination,
+        Infeasible,
+        MaxPivots,
+        OutsideClass,
+        Inaccurate,
+        NumericalFailure,
+    ]
+    .iter()
+    .map(|s| s.as_str())
+    .collect()
+}
+
+fn catch<T>(what: &str, f: impl FnOnce() -> Result<T, Failure>) -> Result<T, Failure> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(result) => result,
+        Err(payload) => {
+            let text = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic without a message".into());
+            Err(Failure::Internal(format!(
+                "internal error in {what} (a bug in lcp, please report it): {text}"
+            )))
+        }
+    }
+}
+
+/// Solves LCP(q, M) with `M` given row-major (n x n).
+pub fn solve(
+    n: usize,
+    m_row_major: &[f64],
+    q: &[f64],
+    method: &str,
+    tolerance: f64,
+    max_pivots: Option<usize>,
+) -> Result<Outcome, Failure> {
+    let solver: Method = method.parse()?;
+    let options = SolveOptions {
+        solver,
+        tolerance,
+        max_pivots,
+        ..SolveOptions::default()
+    };
+    let lcp = Lcp::from_rows(n, m_row_major, q)?;
+    catch("solve_lcp", || {
+        let report = lcp::solve_lcp_with(&lcp, &options)?;
+        let s = &report.solution;
+        Ok(Outcome {
+            z: s.z.iter().copied().collect(),
+            w: s.w.iter().copied().collect(),
+            status: s.status.as_str(),
+            residual: s.residual.natural,
+            pivots: s.pivots,
+            method: s.solver.clone(),
+            seconds: s.seconds,
+            attempts: report
+                .attempts
+                .iter()
+                .map(|a| AttemptData {
+                    method: a.solver.clone(),
+                    status: a.status.as_str(),
+                    residual: a.residual,
+                    pivots: a.pivots,
+                    seconds: a.seconds,
+                })
+                .collect(),
+        })
+    })
+}
+
+/// A problem as plain data: n, `M` row-major, `q`.
+pub struct Problem {
+    pub n: usize,
+    pub m_row_major: Vec<f64>,
+    pub q: Vec<f64>,
+}
+
+/// Reads a Siconos LCP file (dense or sparse-block storage).
+pub fn read_siconos(path: &Path) -> Result<Problem, Failure> {
+    let lcp = catch("read_siconos", || Ok(lcp::read_siconos(path)?))?;
+    let n = lcp.dim();
+    let m = lcp.m();
+    let mut m_row_major = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            m_row_major.push(m[(i, j)]);
+        }
+    }
+    Ok(Problem {
+        n,
+        m_row_major,
+        q: lcp.q().iter().copied().collect(),
+    })
+}
+
+/// Writes LCP(q, M) (`M` row-major) as a dense Siconos file whose values
+/// round-trip exactly.
+pub fn write_siconos(path: &Path, n: usize, m_row_major: &[f64], q: &[f64]) -> Result<(), Failure> {
+    let lcp = Lcp::from_rows(n, m_row_major, q)?;
+    let text = lcp::to_siconos_dense(&lcp);
+    std::fs::write(path, text).map_err(|e| Failure::Io {
+        kind: e.kind(),
+        message: format!("{}: {e}", path.display()),
+    })
+}

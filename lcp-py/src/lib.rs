@@ -1,0 +1,242 @@
+//! `lcpsolve._lcpsolve`: the native half of the Python package `lcpsolve`.
+//!
+//! The Python half (`python/lcpsolve/__init__.py`) turns whatever the caller
+//! passes (lists, any numeric dtype or memory order, scipy sparse matrices)
+//! into the exact types taken here: C-contiguous or not, `float64` arrays,
+//! and the CSC arrays of a sparse matrix. This file converts between numpy
+//! and plain Rust data; [`api`] is the only module that calls the `lcp`
+//! crate. Every failure becomes a Python exception: [`LcpError`] (a
+//! `ValueError`) for bad input, `OSError` (or a subclass) for a file that
+//! cannot be read or written; a panic inside the solver is caught in
+//! [`api`] and raised as `LcpError` with "internal error" in its message.
+
+mod api;
+
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::{
+    PyFileExistsError, PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError,
+    PyValueError,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use api::Failure;
+
+pyo3::create_exception!(
+    _lcpsolve,
+    LcpError,
+    PyValueError,
+    "Bad input to lcpsolve: a malformed problem (shape, NaN or infinite \
+     entry, empty), an unknown method, a setting out of range, or a file \
+     that is not a valid Siconos LCP file. The message names the place."
+);
+
+fn to_py(failure: Failure) -> PyErr {
+    use std::io::ErrorKind;
+    match failure {
+        Failure::BadInput(m) | Failure::Internal(m) => LcpError::new_err(m),
+        Failure::Io { kind, message } => match kind {
+            ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
+            ErrorKind::PermissionDenied => PyPermissionError::new_err(message),
+            ErrorKind::AlreadyExists => PyFileExistsError::new_err(message),
+            ErrorKind::IsADirectory => PyIsADirectoryError::new_err(message),
+            _ => PyOSError::new_err(message),
+        },
+    }
+}
+
+fn bad(message: String) -> PyErr {
+    LcpError::new_err(message)
+}
+
+/// `M` (checked square) as a row-major vector, and `q` (checked of length n).
+fn problem_data(
+    m: &PyReadonlyArray2<'_, f64>,
+    q: &PyReadonlyArray1<'_, f64>,
+) -> PyResult<(usize, Vec<f64>, Vec<f64>)> {
+    let m = m.as_array();
+    let q = q.as_array();
+    let (rows, cols) = m.dim();
+    if rows != cols {
+        return Err(bad(format!("M must be square, it is {rows} x {cols}")));
+    }
+    if q.len() != rows {
+        return Err(bad(format!(
+            "q has {} entries but M is {rows} x {rows}",
+            q.len()
+        )));
+    }
+    if rows == 0 {
+        return Err(bad("the problem is empty (n = 0)".into()));
+    }
+    // `iter` walks the view in logical (row-major) order whatever its strides.
+    Ok((
+        rows,
+        m.iter().copied().collect(),
+        q.iter().copied().collect(),
+    ))
+}
+
+/// solve(M, q, method, tolerance, max_pivots) -> dict; M a 2-D float64
+/// array, q a 1-D one. Releases the GIL while it solves.
+#[pyfunction]
+#[pyo3(signature = (m, q, method, tolerance, max_pivots))]
+fn solve<'py>(
+    py: Python<'py>,
+    m: PyReadonlyArray2<'py, f64>,
+    q: PyReadonlyArray1<'py, f64>,
+    method: &str,
+    tolerance: f64,
+    max_pivots: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (n, m, q) = problem_data(&m, &q)?;
+    let method = method.to_owned();
+    let outcome = py
+        .detach(move || api::solve(n, &m, &q, &method, tolerance, max_pivots))
+        .map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("z", PyArray1::from_vec(py, outcome.z))?;
+    d.set_item("w", PyArray1::from_vec(py, outcome.w))?;
+    d.set_item("status", outcome.status)?;
+    d.set_item("residual", outcome.residual)?;
+    d.set_item("pivots", outcome.pivots)?;
+    d.set_item("method", outcome.method)?;
+    d.set_item("seconds", outcome.seconds)?;
+    let attempts: Vec<Bound<'py, PyDict>> = outcome
+        .attempts
+        .into_iter()
+        .map(|a| -> PyResult<_> {
+            let e = PyDict::new(py);
+            e.set_item("method", a.method)?;
+            e.set_item("status", a.status)?;
+            e.set_item("residual", a.residual)?;
+            e.set_item("pivots", a.pivots)?;
+            e.set_item("seconds", a.seconds)?;
+            Ok(e)
+        })
+        .collect::<PyResult<_>>()?;
+    d.set_item("attempts", attempts)?;
+    Ok(d)
+}
+
+/// densify_csc(shape, indptr, indices, data) -> 2-D float64 array: the
+/// dense copy of a CSC matrix (duplicate entries are summed, as scipy does).
+#[pyfunction]
+fn densify_csc<'py>(
+    py: Python<'py>,
+    shape: (usize, usize),
+    indptr: PyReadonlyArray1<'py, i64>,
+    indices: PyReadonlyArray1<'py, i64>,
+    data: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (rows, cols) = shape;
+    let indptr = indptr.as_array();
+    let indices = indices.as_array();
+    let data = data.as_array();
+    if indptr.len() != cols + 1 {
+        return Err(bad(format!(
+            "sparse M: indptr has {} entries, a CSC matrix with {cols} columns needs {}",
+            indptr.len(),
+            cols + 1
+        )));
+    }
+    if indices.len() != data.len() {
+        return Err(bad(format!(
+            "sparse M: {} row indices but {} values",
+            indices.len(),
+            data.len()
+        )));
+    }
+    let nnz = data.len() as i64;
+    if indptr[0] != 0 || indptr[cols] != nnz {
+        return Err(bad(format!(
+            "sparse M: indptr must run from 0 to {nnz}, it runs from {} to {}",
+            indptr[0], indptr[cols]
+        )));
+    }
+    let len = rows
+        .checked_mul(cols)
+        .ok_or_else(|| bad(format!("sparse M: {rows} x {cols} does not fit in memory")))?;
+    let mut dense: Vec<f64> = Vec::new();
+    dense.try_reserve_exact(len).map_err(|_| {
+        bad(format!(
+            "sparse M: a dense {rows} x {cols} copy ({len} values) cannot be allocated"
+        ))
+    })?;
+    dense.resize(len, 0.0);
+    for j in 0..cols {
+        let (start, end) = (indptr[j], indptr[j + 1]);
+        if end < start {
+            return Err(bad(format!(
+                "sparse M: indptr decreases at column {j} ({start} then {end})"
+            )));
+        }
+        for k in start as usize..end as usize {
+            let i = indices[k];
+            if i < 0 || i as usize >= rows {
+                return Err(bad(format!(
+                    "sparse M: row index {i} of column {j} is outside 0..{rows}"
+                )));
+            }
+            let v = data[k];
+            if !v.is_finite() {
+                return Err(bad(format!(
+                    "invalid LCP: M[{i}][{j}] = {v} is not finite (a stored entry of the sparse matrix)"
+                )));
+            }
+            dense[i as usize * cols + j] += v;
+        }
+    }
+    let array = PyArray1::from_vec(py, dense);
+    Ok(array.reshape([rows, cols])?)
+}
+
+/// read_siconos(path) -> (M, q) as float64 arrays (M C-ordered n x n).
+#[pyfunction]
+fn read_siconos<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let p = py.detach(|| api::read_siconos(&path)).map_err(to_py)?;
+    let m = PyArray1::from_vec(py, p.m_row_major).reshape([p.n, p.n])?;
+    Ok((m, PyArray1::from_vec(py, p.q)))
+}
+
+/// write_siconos(path, M, q): the dense Siconos format, values that
+/// round-trip exactly.
+#[pyfunction]
+fn write_siconos(
+    path: PathBuf,
+    m: PyReadonlyArray2<'_, f64>,
+    q: PyReadonlyArray1<'_, f64>,
+) -> PyResult<()> {
+    let (n, m, q) = problem_data(&m, &q)?;
+    api::write_siconos(&path, n, &m, &q).map_err(to_py)
+}
+
+/// The method names `solve` accepts.
+#[pyfunction]
+fn method_names() -> Vec<&'static str> {
+    api::method_names()
+}
+
+/// The status names `solve` returns.
+#[pyfunction]
+fn status_names() -> Vec<&'static str> {
+    api::status_names()
+}
+
+#[pymodule]
+fn _lcpsolve(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("LcpError", m.py().get_type::<LcpError>())?;
+    m.add_function(wrap_pyfunction!(solve, m)?)?;
+    m.add_function(wrap_pyfunction!(densify_csc, m)?)?;
+    m.add_function(wrap_pyfunction!(read_siconos, m)?)?;
+    m.add_function(wrap_pyfunction!(write_siconos, m)?)?;
+    m.add_function(wrap_pyfunction!(method_names, m)?)?;
+    m.add_function(wrap_pyfunction!(status_names, m)?)?;
+    Ok(())
+}
