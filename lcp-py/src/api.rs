@@ -109,15 +109,15 @@ pub fn solve(
     tolerance: f64,
     max_pivots: Option<usize>,
 ) -> Result<Outcome, Failure> {
-    let solver: Method = method.parse()?;
-    let options = SolveOptions {
-        solver,
-        tolerance,
-        max_pivots,
-        ..SolveOptions::default()
-    };
-    let lcp = Lcp::from_rows(n, m_row_major, q)?;
     catch("solve_lcp", || {
+        let solver: Method = method.parse()?;
+        let options = SolveOptions {
+            solver,
+            tolerance,
+            max_pivots,
+            ..SolveOptions::default()
+        };
+        let lcp = Lcp::from_rows(n, m_row_major, q)?;
         let report = lcp::solve_lcp_with(&lcp, &options)?;
         let s = &report.solution;
         Ok(Outcome {
@@ -152,27 +152,30 @@ pub struct Problem {
 
 /// Reads a Siconos LCP file (dense or sparse-block storage).
 pub fn read_siconos(path: &Path) -> Result<Problem, Failure> {
-    let lcp = catch("read_siconos", || Ok(lcp::read_siconos(path)?))?;
-    let n = lcp.dim();
-    let m = lcp.m();
-    let mut m_row_major = Vec::with_capacity(n * n);
-    for i in 0..n {
-        for j in 0..n {
-            m_row_major.push(m[(i, j)]);
+    catch("read_siconos", || {
+        let lcp = lcp::read_siconos(path)?;
+        let n = lcp.dim();
+        let m = lcp.m();
+        let mut m_row_major = Vec::with_capacity(n * n);
+        for i in 0..n {
+            for j in 0..n {
+                m_row_major.push(m[(i, j)]);
+            }
         }
-    }
-    Ok(Problem {
-        n,
-        m_row_major,
-        q: lcp.q().iter().copied().collect(),
+        Ok(Problem {
+            n,
+            m_row_major,
+            q: lcp.q().iter().copied().collect(),
+        })
     })
 }
 
 /// Writes LCP(q, M) (`M` row-major) as a dense Siconos file whose values
 /// round-trip exactly.
 pub fn write_siconos(path: &Path, n: usize, m_row_major: &[f64], q: &[f64]) -> Result<(), Failure> {
-    let lcp = Lcp::from_rows(n, m_row_major, q)?;
-    let text = lcp::to_siconos_dense(&lcp);
+    let text = catch("write_siconos", || {
+        Ok(lcp::to_siconos_dense(&Lcp::from_rows(n, m_row_major, q)?))
+    })?;
     std::fs::write(path, text).map_err(|e| Failure::Io {
         kind: e.kind(),
         message: format!("{}: {e}", path.display()),
