@@ -21,6 +21,7 @@ pub mod geometry;
 pub mod mechanics;
 pub mod model;
 pub mod output;
+pub mod reproduce;
 pub mod rpim;
 pub mod scene;
 pub mod simulation;

@@ -1,5 +1,5 @@
 //! The root crate's layers import one way only (README, "Architecture"):
-//! `cli -> simulation -> {scene, contact, output} -> model -> mechanics ->
+//! `cli -> reproduce -> simulation -> {scene, contact, output} -> model -> mechanics ->
 //! rpim -> geometry`, with `error` beside every layer, importing none. This
 //! reads every `crate::` path in `src/` (outside test modules) and fails on
 //! an import that runs upwards or sideways.
@@ -15,7 +15,8 @@ fn rank(module: &str) -> Option<u32> {
         "model" => 3,
         "contact" | "scene" | "output" => 4,
         "simulation" => 5,
-        "cli" => 6,
+        "reproduce" => 6,
+        "cli" => 7,
         _ => return None,
     })
 }

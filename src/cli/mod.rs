@@ -2,6 +2,7 @@
 
 pub mod lcp;
 pub mod progress;
+pub mod reproduce;
 pub mod run;
 
 use std::process::ExitCode;
@@ -27,6 +28,9 @@ enum Commands {
     Run(run::RunArgs),
     /// Solve an LCP read from a Siconos-format file.
     Lcp(lcp::LcpArgs),
+    /// Run the paper's Section 5 studies (scenes/paper/studies.toml) and
+    /// write DIR/report.md with its plots and tables.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Parses the arguments and runs the command.
@@ -34,5 +38,6 @@ pub fn main() -> ExitCode {
     match Cli::parse().command {
         Commands::Run(args) => run::run(&args),
         Commands::Lcp(args) => lcp::run(&args),
+        Commands::Reproduce(args) => reproduce::run(&args),
     }
 }

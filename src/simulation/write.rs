@@ -126,6 +126,38 @@ pub fn write_results(
     committed
 }
 
+/// Writes files given in memory (`(name, contents)`, plain names) into
+/// `out_dir` the way [`write_results`] writes a run: staged inside
+/// `out_dir`, renamed in when all are written, the earlier manifest's
+/// files that are not written again removed, a new [`MANIFEST`]. Call
+/// [`check_output_dir`] first.
+pub fn write_files(out_dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>, Error> {
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    let stage = out_dir.join(format!("{STAGING_PREFIX}{}", std::process::id()));
+    if stage.exists() {
+        std::fs::remove_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
+    }
+    std::fs::create_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
+    let mut names = Vec::new();
+    for (name, contents) in files {
+        if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
+            let _ = std::fs::remove_dir_all(&stage);
+            return Err(Error::Output {
+                path: out_dir.join(name),
+                message: "an output name must be a plain file name".into(),
+            });
+        }
+        if let Err(e) = write_atomic(&stage.join(name), contents) {
+            let _ = std::fs::remove_dir_all(&stage);
+            return Err(e);
+        }
+        names.push(name.clone());
+    }
+    let committed = commit(out_dir, &stage, &names);
+    let _ = std::fs::remove_dir_all(&stage);
+    committed
+}
+
 /// Removes the earlier run's files that this run does not write again,
 /// moves the staged files in, then records them in the manifest.
 fn commit(out_dir: &Path, stage: &Path, names: &[String]) -> Result<Vec<PathBuf>, Error> {

@@ -1,0 +1,284 @@
+//! Generic line figures (SVG, `plotters`): one or more panels stacked
+//! vertically, each a set of labelled series drawn as lines, dashed lines
+//! or markers, optionally on log-log axes. Used by `lcrpim reproduce` for
+//! the paper's figures (several cases overlaid, reference curves dashed)
+//! and for the convergence plots.
+
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A solid line with a small circle at each point.
+    Line,
+    /// A dashed line (references, analytical curves).
+    Dashed,
+    /// Markers only (crosses).
+    Markers,
+}
+
+/// One labelled curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// `(x, y)` points, drawn in the order given.
+    pub points: Vec<(f64, f64)>,
+    /// How it is drawn.
+    pub style: Style,
+}
+
+/// One panel of a figure.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    /// Caption above the panel.
+    pub caption: String,
+    /// Abscissa label.
+    pub x_label: String,
+    /// Ordinate label.
+    pub y_label: String,
+    /// Log-log axes (points with a non-positive coordinate are left out).
+    pub log: bool,
+    /// The curves.
+    pub series: Vec<Series>,
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// The colour of series `k` (a fixed palette; references are black or
+/// grey: see [`Style::Dashed`]).
+fn color(k: usize) -> RGBColor {
+    const PALETTE: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(23, 190, 207),
+    ];
+    PALETTE[k % PALETTE.len()]
+}
+
+fn tick(v: f64, log: bool) -> String {
+    let v = if log {
+        // Three significant digits of the value the log tick stands for.
+        let v = 10f64.powf(v);
+        let k = 2 - v.log10().floor() as i32;
+        let s = 10f64.powi(k);
+        (v * s).round() / s
+    } else {
+        v
+    };
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e4).contains(&a) {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
+/// The figure as an SVG document: `title` on top, the panels below it,
+/// `width` pixels wide and 380 per panel high.
+pub fn figure_svg(title: &str, panels: &[Panel], width: u32) -> Result<String, String> {
+    let mut buf = String::new();
+    {
+        let height = 40 + 380 * panels.len().max(1) as u32;
+        let root = SVGBackend::with_string(&mut buf, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.titled(title, ("sans-serif", 20)).map_err(err)?;
+        let areas = root.split_evenly((panels.len().max(1), 1));
+        for (panel, area) in panels.iter().zip(&areas) {
+            draw_panel(panel, area)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(buf)
+}
+
+fn draw_panel(
+    panel: &Panel,
+    area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+) -> Result<(), String> {
+    let map = |(x, y): (f64, f64)| -> Option<(f64, f64)> {
+        if !x.is_finite() || !y.is_finite() {
+            return None;
+        }
+        if panel.log {
+            (x > 0.0 && y > 0.0).then(|| (x.log10(), y.log10()))
+        } else {
+            Some((x, y))
+        }
+    };
+    let series: Vec<(&Series, Vec<(f64, f64)>)> = panel
+        .series
+        .iter()
+        .map(|s| (s, s.points.iter().filter_map(|&p| map(p)).collect()))
+        .collect();
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (_, pts) in &series {
+        for &(x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
+        let c = if x0.is_finite() { x0 } else { 0.0 };
+        (x0, x1) = (c - 1.0, c + 1.0);
+    }
+    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
+        let c = if y0.is_finite() { y0 } else { 0.0 };
+        let d = if c == 0.0 { 1.0 } else { 0.1 * c.abs() };
+        (y0, y1) = (c - d, c + d);
+    }
+    let (xp, yp) = (0.03 * (x1 - x0), 0.08 * (y1 - y0));
+    // Room for the legend above the curves.
+    let legend = (0.06 * series.len() as f64).min(0.5);
+    let ytop = y1 + yp + (y1 - y0 + 2.0 * yp) * legend / (1.0 - legend);
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .caption(&panel.caption, ("sans-serif", 15))
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d((x0 - xp)..(x1 + xp), (y0 - yp)..ytop)
+        .map_err(err)?;
+    let log = panel.log;
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .x_label_formatter(&|v| tick(*v, log))
+        .y_label_formatter(&|v| tick(*v, log))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    let mut solid = 0;
+    let mut dashed = 0;
+    for (s, pts) in series {
+        match s.style {
+            Style::Line | Style::Markers => {
+                let c = color(solid);
+                solid += 1;
+                if s.style == Style::Line {
+                    chart
+                        .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                        .map_err(err)?;
+                    chart
+                        .draw_series(pts.iter().map(|&p| Circle::new(p, 2, c.filled())))
+                        .map_err(err)?
+                        .label(&s.label)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
+                } else {
+                    chart
+                        .draw_series(pts.iter().map(|&p| Cross::new(p, 4, c.stroke_width(2))))
+                        .map_err(err)?
+                        .label(&s.label)
+                        .legend(move |(x, y)| Cross::new((x + 10, y), 4, c.stroke_width(2)));
+                }
+            }
+            Style::Dashed => {
+                let c = if dashed == 0 {
+                    RGBColor(0, 0, 0)
+                } else {
+                    RGBColor(
+                        (40 * dashed).min(160) as u8,
+                        (40 * dashed).min(160) as u8,
+                        (40 * dashed).min(160) as u8,
+                    )
+                };
+                let width = if dashed % 2 == 0 { 2 } else { 1 };
+                dashed += 1;
+                chart
+                    .draw_series(std::iter::once(DashedPathElement::new(
+                        pts,
+                        6,
+                        4,
+                        c.stroke_width(width),
+                    )))
+                    .map_err(err)?
+                    .label(&s.label)
+                    .legend(move |(x, y)| {
+                        DashedPathElement::new(
+                            vec![(x, y), (x + 20, y)],
+                            4,
+                            3,
+                            c.stroke_width(width),
+                        )
+                    });
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_figure_holds_its_labels_and_log_ticks() {
+        let panels = [
+            Panel {
+                caption: "pressure".into(),
+                x_label: "x (m)".into(),
+                y_label: "p (MPa)".into(),
+                log: false,
+                series: vec![
+                    Series {
+                        label: "ours".into(),
+                        points: vec![(0.0, 1.0), (1.0, 2.0)],
+                        style: Style::Line,
+                    },
+                    Series {
+                        label: "CalculiX".into(),
+                        points: vec![(0.0, 1.1), (1.0, 2.1)],
+                        style: Style::Dashed,
+                    },
+                ],
+            },
+            Panel {
+                caption: "error".into(),
+                log: true,
+                series: vec![Series {
+                    label: "err".into(),
+                    points: vec![(100.0, 0.1), (1000.0, 0.01), (0.0, 1.0)],
+                    style: Style::Markers,
+                }],
+                ..Panel::default()
+            },
+        ];
+        let svg = figure_svg("t", &panels, 800).unwrap();
+        assert!(svg.starts_with("<svg"));
+        for s in ["ours", "CalculiX", "pressure", "x (m)", "err"] {
+            assert!(svg.contains(s), "{s}");
+        }
+        // The log panel's ticks are values, not logarithms.
+        assert!(svg.contains(">1000<") || svg.contains(">100<"), "{svg}");
+    }
+}

@@ -1,0 +1,154 @@
+//! `lcrpim reproduce`: the paper's Section 5 from one manifest
+//! (`scenes/paper/studies.toml`, see [`manifest`]): every case of every
+//! study simulated, then one report (`report.md`, an SVG per figure, a CSV
+//! per table) written the way a run writes its outputs (staged, then
+//! renamed in, with a manifest; [`crate::simulation::write`]).
+//!
+//! A case that fails (a check refuses it, the LCP is not solved) does not
+//! stop the others: the report says which failed and why.
+
+pub mod manifest;
+mod report;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crate::error::Error;
+use crate::simulation::{simulate_with, write, Results, SimulationOptions};
+
+pub use manifest::{load_manifest, Analysis, Manifest, Study, MANIFEST_FILE};
+
+/// Told of the cases as they run.
+pub trait CaseProgress: Send + Sync {
+    /// Case `k` of `n` (0-based) starts.
+    fn case_start(&self, _study: &str, _case: &str, _k: usize, _n: usize) {}
+    /// It ended after `seconds`; `error` is its failure, if it failed.
+    fn case_done(&self, _study: &str, _case: &str, _seconds: f64, _error: Option<&str>) {}
+}
+
+/// Tells nothing.
+pub struct Quiet;
+impl CaseProgress for Quiet {}
+
+/// One case's outcome.
+#[derive(Debug)]
+pub struct CaseRun {
+    /// Study index in the manifest.
+    pub study: usize,
+    /// Case index in the study.
+    pub case: usize,
+    /// The scene it ran.
+    pub scene: crate::scene::Scene,
+    /// Its results, or the error that stopped it.
+    pub results: Result<Results, String>,
+    /// Wall time of `simulate` (bodies, factorisation, contact; no output).
+    pub seconds: f64,
+}
+
+impl CaseRun {
+    /// Nodes over all deformable bodies.
+    pub fn nodes(&self) -> usize {
+        self.results
+            .as_ref()
+            .map_or(0, |r| r.bodies.iter().map(|b| b.model.nodes.len()).sum())
+    }
+}
+
+/// What `reproduce` did.
+#[derive(Debug)]
+pub struct ReproduceSummary {
+    /// Studies run.
+    pub studies: usize,
+    /// Cases run, and of them failed.
+    pub cases: usize,
+    /// Cases that failed.
+    pub failed: usize,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// Wall time of the cases.
+    pub seconds: f64,
+}
+
+/// Runs the studies of the manifest at `manifest_path` (only the study
+/// named `only`, when given), one case after another.
+pub fn run_studies(
+    manifest_path: &Path,
+    only: Option<&str>,
+    progress: &dyn CaseProgress,
+) -> Result<(Manifest, Vec<CaseRun>), Error> {
+    let (manifest, prepared) = load_manifest(manifest_path)?;
+    if let Some(name) = only {
+        if !manifest.study.iter().any(|s| s.name == name) {
+            let names: Vec<&str> = manifest.study.iter().map(|s| s.name.as_str()).collect();
+            return Err(Error::scene(
+                "--only",
+                format!(
+                    "no study '{name}' in {}; studies: {}",
+                    manifest_path.display(),
+                    names.join(", ")
+                ),
+            ));
+        }
+    }
+    let base = manifest_path.parent().unwrap_or(Path::new("."));
+    let chosen: Vec<_> = prepared
+        .into_iter()
+        .filter(|p| only.is_none_or(|n| manifest.study[p.study].name == n))
+        .collect();
+    let n = chosen.len();
+    let mut runs = Vec::new();
+    for (k, p) in chosen.into_iter().enumerate() {
+        let st = &manifest.study[p.study];
+        let case = &st.case[p.case];
+        progress.case_start(&st.name, &case.name, k, n);
+        let t = Instant::now();
+        let results =
+            simulate_with(&p.scene, base, &SimulationOptions::default()).map_err(|e| e.to_string());
+        let seconds = t.elapsed().as_secs_f64();
+        progress.case_done(
+            &st.name,
+            &case.name,
+            seconds,
+            results.as_ref().err().map(|s| s.as_str()),
+        );
+        runs.push(CaseRun {
+            study: p.study,
+            case: p.case,
+            scene: p.scene,
+            results,
+            seconds,
+        });
+    }
+    Ok((manifest, runs))
+}
+
+/// Runs the studies and writes the report into `out_dir` (refused when it
+/// holds files lcrpim did not write, unless `force`).
+pub fn reproduce(
+    manifest_path: &Path,
+    only: Option<&str>,
+    out_dir: &Path,
+    force: bool,
+    progress: &dyn CaseProgress,
+) -> Result<ReproduceSummary, Error> {
+    write::check_output_dir(out_dir, force)?;
+    let t = Instant::now();
+    let (manifest, runs) = run_studies(manifest_path, only, progress)?;
+    let seconds = t.elapsed().as_secs_f64();
+    let base = manifest_path.parent().unwrap_or(Path::new("."));
+    let files = report::build(&manifest, &runs, base, seconds)?;
+    let written = write::write_files(out_dir, &files)?;
+    Ok(ReproduceSummary {
+        studies: {
+            let mut s: Vec<usize> = runs.iter().map(|r| r.study).collect();
+            s.dedup();
+            s.len()
+        },
+        cases: runs.len(),
+        failed: runs.iter().filter(|r| r.results.is_err()).count(),
+        files: written,
+        seconds,
+    })
+}
+
+pub use report::{case_metrics, read_reference, CaseMetrics, ReferenceCurve};
