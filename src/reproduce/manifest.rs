@@ -254,7 +254,18 @@ pub fn load_manifest(path: &Path) -> Result<(Manifest, Vec<PreparedCase>), Error
                 st.name,
                 case.name
             ));
-            let scene = parse_scene(&text, &label)?;
+            let scene = parse_scene(&text, &label).map_err(|e| match e {
+                Error::Scene { field, message } => Error::Scene {
+                    field: format!(
+                        "{} [{} / {}]: {field}",
+                        base_path.display(),
+                        st.name,
+                        case.name
+                    ),
+                    message,
+                },
+                e => e,
+            })?;
             prepared.push(PreparedCase {
                 study: si,
                 case: ci,

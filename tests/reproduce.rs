@@ -1,0 +1,371 @@
+//! Paper Sec. 5 through `scenes/paper/studies.toml` (issue 11): the cheap
+//! cases of the studies that `lcrpim reproduce` runs, checked against the
+//! CalculiX 2.20 references (`scenes/paper/reference/`, copied from
+//! `shared/reference/ccx`), and the command end to end. Each figure the
+//! README quotes is printed under `--nocapture`.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{crate_path, fresh_dir, fresh_path};
+use lcrpim::contact::law::PairState;
+use lcrpim::reproduce::manifest::PreparedCase;
+use lcrpim::reproduce::{case_metrics, load_manifest, read_reference, Manifest};
+use lcrpim::scene::Scene;
+use lcrpim::simulation::{simulate, Results};
+
+fn manifest_path() -> PathBuf {
+    crate_path("scenes/paper/studies.toml")
+}
+
+/// The manifest and its prepared cases (every case's scene validated).
+fn manifest() -> (Manifest, Vec<PreparedCase>) {
+    load_manifest(&manifest_path()).unwrap()
+}
+
+/// Runs case `case` of study `study`.
+fn run(m: &(Manifest, Vec<PreparedCase>), study: &str, case: &str) -> (Scene, Results) {
+    let si = m.0.study.iter().position(|s| s.name == study).unwrap();
+    let ci = m.0.study[si]
+        .case
+        .iter()
+        .position(|c| c.name == case)
+        .unwrap_or_else(|| panic!("no case {case} in {study}"));
+    let p = m.1.iter().find(|p| p.study == si && p.case == ci).unwrap();
+    let r = simulate(&p.scene, &crate_path("scenes/paper")).unwrap();
+    (p.scene.clone(), r)
+}
+
+fn reference(file: &str) -> lcrpim::reproduce::ReferenceCurve {
+    read_reference(&crate_path(&format!("scenes/paper/reference/{file}")), -1.0).unwrap()
+}
+
+#[test]
+fn hertz_three_loads_against_calculix_at_the_bundled_density() {
+    let m = manifest();
+    for (case, file) in [
+        ("F = 1", "hertz_fine_F1p0.csv"),
+        ("F = 1.5", "hertz_fine_F1p5.csv"),
+        ("F = 2", "hertz_fine_F2p0.csv"),
+    ] {
+        let (scene, r) = run(&m, "hertz", case);
+        let json = reference(file).json.unwrap();
+        let p0_ref = json["p0"].as_f64().unwrap();
+        let a_ref = json["a"].as_f64().unwrap();
+        let (p0, a) = case_metrics(&scene, &r)[0].hertz.unwrap();
+        println!(
+            "{case}: p0 {p0:.4} ({:+.3} % vs CalculiX {p0_ref:.4}), a {a:.4} ({:+.3} % vs CalculiX {a_ref:.4})",
+            100.0 * (p0 / p0_ref - 1.0),
+            100.0 * (a / a_ref - 1.0)
+        );
+        // Issue 11's bars.
+        assert!(
+            (p0 / p0_ref - 1.0).abs() < 0.002,
+            "{case}: p0 {p0} vs {p0_ref}"
+        );
+        assert!((a / a_ref - 1.0).abs() < 0.005, "{case}: a {a} vs {a_ref}");
+    }
+}
+
+#[test]
+fn block_frictionless_and_mu07_against_calculix_at_each_density() {
+    // There is no CalculiX block with mu = 0.2 (only mu = 0 and 0.7), so
+    // the slip-zone comparison is made where references exist: mu = 0,
+    // where CalculiX has every node sliding with slip 0.0035 x, and
+    // mu = 0.7, where every node sticks in CalculiX.
+    let m = manifest();
+    for (n, f0, f7) in [
+        ("21x21", "block_n20_mu0.csv", "block_n20_mu07.csv"),
+        ("41x41", "block_n40_mu0.csv", "block_n40_mu07.csv"),
+    ] {
+        let (_, r) = run(&m, "block-density", n);
+        let ref0 = reference(f0);
+        let mut worst_slip: f64 = 0.0;
+        for p in &r.pairs[0][0] {
+            // Our pairs sit on the block's nodes (and the tributary
+            // centroid next to x = 0): compare at CalculiX's nodes.
+            if let Some(k) = ref0.x.iter().position(|x| (x - p.x[0]).abs() < 1e-9) {
+                worst_slip = worst_slip.max((p.slip - ref0.slip[k]).abs());
+                assert_eq!(ref0.status.as_ref().unwrap()[k], "slip");
+            }
+            assert_eq!(
+                p.state,
+                PairState::Closed,
+                "frictionless: closed, no tangential rows"
+            );
+            assert!((p.pressure - 1.0).abs() < 1e-12);
+        }
+        let (_, r) = run(&m, "block-mu07", n);
+        let ref7 = reference(f7);
+        assert!(ref7.status.as_ref().unwrap().iter().all(|s| s == "stick"));
+        assert_eq!(ref7.slip_start(), None);
+        let recs = &r.pairs[0][0];
+        assert!(
+            recs.iter().all(|p| p.state == PairState::Stick),
+            "mu = 0.7 at {n}: every pair sticks, as in CalculiX"
+        );
+        let worst_p = recs
+            .iter()
+            .filter(|p| p.x[0] <= 3.5)
+            .map(|p| (p.pressure / ref7.pressure_at(p.x[0]).unwrap() - 1.0).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "{n}: mu = 0 slip vs CalculiX {worst_slip:.1e}; mu = 0.7 all {} pairs stick, \
+             pressure (x <= 3.5) within {:.2} % of CalculiX",
+            recs.len(),
+            100.0 * worst_p
+        );
+        assert!(worst_slip < 1e-6, "slip {worst_slip}");
+        // Regression bar: measured 2.34 % (21x21) and 1.70 % (41x41), the
+        // largest next to the corner singularity.
+        assert!(worst_p < 0.025, "pressure {worst_p}");
+    }
+}
+
+#[test]
+fn table1_spread_over_c0_to_c8_is_bounded() {
+    let m = manifest();
+    let cases = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8"];
+    let runs: Vec<(Scene, Results)> = cases.iter().map(|c| run(&m, "block-table1", c)).collect();
+    let metric = |k: usize| case_metrics(&runs[k].0, &runs[k].1)[0].clone();
+    let c0 = metric(0);
+    // C4 as printed equals C0: the same answer.
+    for (p, q) in runs[0].1.pairs[0][0].iter().zip(&runs[4].1.pairs[0][0]) {
+        assert_eq!(p.pressure, q.pressure);
+        assert_eq!(p.slip, q.slip);
+    }
+    let (mut regular_p, mut irregular_p, mut slip): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for (k, name) in cases.iter().enumerate() {
+        let mk = metric(k);
+        let dp = (mk.peak_pressure / c0.peak_pressure - 1.0).abs();
+        let ds = (mk.max_slip / c0.max_slip - 1.0).abs();
+        println!(
+            "{name}: peak pressure {:.4} ({:+.2} % vs C0), max |slip| {:.4e} ({:+.2} %), slip from x = {:?}",
+            mk.peak_pressure,
+            100.0 * (mk.peak_pressure / c0.peak_pressure - 1.0),
+            mk.max_slip,
+            100.0 * (mk.max_slip / c0.max_slip - 1.0),
+            mk.slip_start
+        );
+        if k <= 6 {
+            regular_p = regular_p.max(dp);
+        } else {
+            irregular_p = irregular_p.max(dp);
+        }
+        slip = slip.max(ds);
+    }
+    println!(
+        "spread of the peak pressure: regular nodes (C0 .. C6) {:.2} %, irregular (C7, C8) {:.2} %; of the largest slip {:.2} %",
+        100.0 * regular_p,
+        100.0 * irregular_p,
+        100.0 * slip
+    );
+    // Measured: 0.38 %, 3.96 %, 2.24 %.
+    assert!(regular_p < 0.005, "{regular_p}");
+    assert!(irregular_p < 0.05, "{irregular_p}");
+    assert!(slip < 0.03, "{slip}");
+}
+
+/// The worst force or moment imbalance of any body in the last step, and
+/// the law checks' worst value.
+fn checks(r: &Results) -> (f64, f64) {
+    let c = &r.summary.steps.last().unwrap().checks;
+    let law = [
+        &c.tension,
+        &c.friction,
+        &c.open_traction,
+        &c.penetration,
+        &c.closed_gap,
+        &c.stick_slip,
+        &c.gap_consistency,
+    ]
+    .iter()
+    .map(|w| w.value)
+    .fold(0.0, f64::max);
+    (c.force_balance.value.max(c.moment_balance.value), law)
+}
+
+fn totals_change(study: &str, coarse: &str, fine: &str) -> f64 {
+    let m = manifest();
+    let (sc, rc) = run(&m, study, coarse);
+    let (sf, rf) = run(&m, study, fine);
+    let mut worst: f64 = 0.0;
+    for (r, name) in [(&rc, coarse), (&rf, fine)] {
+        let (balance, law) = checks(r);
+        println!("{study} {name}: worst balance {balance:.1e}, worst law check {law:.1e}");
+        assert!(balance < 1e-8, "{study} {name}: balance {balance}");
+        assert!(law < 1e-6, "{study} {name}: law {law}");
+        assert!(r.summary.steps.last().unwrap().checks.failures().is_empty());
+    }
+    for (a, b) in case_metrics(&sc, &rc).iter().zip(&case_metrics(&sf, &rf)) {
+        let dn = (b.normal_force / a.normal_force - 1.0).abs();
+        let dt = (b.tangential_force - a.tangential_force).abs() / a.normal_force.abs();
+        let dp = (b.peak_pressure / a.peak_pressure - 1.0).abs();
+        println!(
+            "{study} '{}': normal {:.5} -> {:.5} ({:.3} %), tangential {:.5} -> {:.5} ({:.3} % of the normal), peak pressure {:.3} %",
+            a.interface,
+            a.normal_force,
+            b.normal_force,
+            100.0 * dn,
+            a.tangential_force,
+            b.tangential_force,
+            100.0 * dt,
+            100.0 * dp
+        );
+        worst = worst.max(dn).max(dt);
+    }
+    worst
+}
+
+#[test]
+fn sandwich_bodies_balance_and_refinement_changes_totals_under_one_percent() {
+    // M2 -> M3. The normal totals of this symmetric sandwich are fixed by
+    // statics (6.0 on both interfaces) and the tangential ones are zero by
+    // symmetry, so the peak pressure is printed too.
+    let worst = totals_change("sandwich", "M2", "M3");
+    assert!(worst < 0.01, "{worst}");
+}
+
+#[test]
+fn three_bodies_balance_and_refinement_changes_totals_under_one_percent() {
+    // The split of the load between A_base and B_base, and the force
+    // across the closed part of the gap (A_B), are statically
+    // indeterminate. Measured: 0.07 %, 0.40 %, tangential 0.75 % of the
+    // normal on A_B.
+    let worst = totals_change("three-bodies", "coarse", "fine");
+    assert!(worst < 0.01, "{worst}");
+}
+
+#[test]
+fn every_paper_scene_runs_with_lcrpim_run() {
+    let dir = crate_path("scenes/paper");
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml") && !p.ends_with("studies.toml"))
+        .collect();
+    scenes.sort();
+    assert!(scenes.len() >= 6, "{scenes:?}");
+    for s in &scenes {
+        let out = fresh_path(&format!(
+            "paper-scene-{}",
+            s.file_stem().unwrap().to_string_lossy()
+        ));
+        let o = Command::new(env!("CARGO_BIN_EXE_lcrpim"))
+            .args(["run", "--quiet", "--out"])
+            .arg(&out)
+            .arg(s)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            s.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(out.join("summary.json").is_file());
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
+
+fn reproduce(args: &[&str], out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lcrpim"))
+        .arg("reproduce")
+        .arg("--manifest")
+        .arg(manifest_path())
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn reproduce_only_a_cheap_study_writes_the_report_with_its_plots() {
+    let out = fresh_path("reproduce-mu07");
+    let o = reproduce(&["--only", "block-mu07"], &out);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    // Progress over the cases on stderr.
+    assert!(stderr.contains("case 1/4: block-mu07 / 11x11"), "{stderr}");
+    assert!(stderr.contains("case 4/4: block-mu07 / 41x41"), "{stderr}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## 5.1.1 Block on a rigid foundation, nodal density, mu = 0.7"));
+    assert!(report.contains("![") && report.contains("(block-mu07-base.svg)"));
+    assert!(report.contains("CalculiX n40"));
+    assert!(!report.contains("failed**"), "{report}");
+    let svg = std::fs::read_to_string(out.join("block-mu07-base.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("CalculiX n20") && svg.contains("41x41"));
+    let csv = std::fs::read_to_string(out.join("block-mu07.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    // Other studies are not in it.
+    assert!(!report.contains("Hertz"));
+    // Running again into its own output directory replaces it.
+    let o = reproduce(&["--only", "block-adhesion"], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.join("block-mu07-base.svg").exists());
+    assert!(out.join("block-adhesion-base.svg").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn reproduce_refuses_a_foreign_directory_and_an_unknown_study() {
+    let out = fresh_dir("reproduce-foreign");
+    std::fs::write(out.join("mine.txt"), "keep").unwrap();
+    let o = reproduce(&["--only", "block-adhesion"], &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--force"), "{err}");
+    assert!(!out.join("report.md").exists());
+    let o = reproduce(&["--only", "block-adhesion", "--force"], &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("report.md").exists() && out.join("mine.txt").exists());
+    let o = reproduce(&["--only", "no-such-study"], &fresh_path("reproduce-none"));
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no study 'no-such-study'") && err.contains("hertz"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_bad_override_names_the_study_case_and_key() {
+    let dir = fresh_dir("reproduce-bad-manifest");
+    std::fs::copy(
+        crate_path("scenes/paper/block.toml"),
+        dir.join("block.toml"),
+    )
+    .unwrap();
+    let manifest = |set: &str| {
+        format!(
+            "[[study]]\nname = \"s\"\nsection = \"5.1\"\ntitle = \"t\"\nscene = \"block.toml\"\n\
+             analysis = \"profiles\"\nplots = [\"pressure\"]\n[[study.case]]\nname = \"c\"\nset = {{ {set} }}\n"
+        )
+    };
+    for (set, want) in [
+        (
+            "\"body.3.geometry.nx\" = 5",
+            "index 3 past the array's 1 elements",
+        ),
+        ("\"body.0.geometry.nx.y\" = 5", "is a value"),
+        ("\"body.0.geometry.nx\" = -5", "integer `-5`"),
+        ("\"interface.0.mu\" = -0.5", "mu"),
+    ] {
+        std::fs::write(dir.join("studies.toml"), manifest(set)).unwrap();
+        let e = load_manifest(&dir.join("studies.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(want), "{set}: {e}");
+        if want.starts_with("index") || want == "is a value" {
+            assert!(e.contains("study[0].case[0].set"), "{e}");
+        } else {
+            // The scene's own error, with the study and case in its name.
+            assert!(e.contains("[s / c]"), "{e}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
