@@ -369,3 +369,28 @@ fn a_bad_override_names_the_study_case_and_key() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn block_mu02_slip_zone_start_converges_within_one_spacing() {
+    // No CalculiX run has mu = 0.2 (shared/reference/ccx has mu = 0 and
+    // 0.7 only), so the start of the slip zone at 21x21 and 41x41 is
+    // compared with our 61x61 run: within one nodal spacing of the
+    // coarser grid. Measured: 2.80, 2.80 and 2.73.
+    let m = manifest();
+    let start = |n: &str| {
+        let (s, r) = run(&m, "block-mu02-convergence", n);
+        let mk = case_metrics(&s, &r)[0].clone();
+        (
+            mk.slip_start.unwrap(),
+            mk.spacing,
+            mk.states.get("slip").copied().unwrap_or(0),
+        )
+    };
+    let (fine, _, _) = start("61x61");
+    for n in ["21x21", "41x41"] {
+        let (x, h, slipping) = start(n);
+        println!("mu = 0.2, {n}: slip zone from x = {x:.4} ({slipping} pairs slip), 61x61: {fine:.4}, spacing {h:.3}");
+        assert!(slipping > 0);
+        assert!((x - fine).abs() <= h + 1e-12, "{n}: {x} vs {fine}");
+    }
+}

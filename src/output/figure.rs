@@ -278,7 +278,11 @@ mod tests {
         for s in ["ours", "CalculiX", "pressure", "x (m)", "err"] {
             assert!(svg.contains(s), "{s}");
         }
-        // The log panel's ticks are values, not logarithms.
-        assert!(svg.contains(">1000<") || svg.contains(">100<"), "{svg}");
+        // The log panel's ticks are values (three digits), not logarithms.
+        assert_eq!(tick(3.0, true), "1000");
+        assert_eq!(tick(1584.8932_f64.log10(), true), "1580");
+        assert_eq!(tick(-2.0, true), "0.01");
+        assert_eq!(tick(0.5, false), "0.5");
+        assert_eq!(tick(2.5e-5, false), "2.5e-5");
     }
 }

@@ -503,7 +503,11 @@ fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> R
         }
         out.figure(
             &format!("{}-{iname}.svg", st.name),
-            &format!("{} ({}): interface '{iname}'", st.title, st.figure),
+            &if st.figure.is_empty() {
+                format!("{}: interface '{iname}'", st.title)
+            } else {
+                format!("{} ({}): interface '{iname}'", st.title, st.figure)
+            },
             &panels,
         )?;
     }
