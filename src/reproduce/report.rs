@@ -799,6 +799,9 @@ fn refinement_table(
     )
 }
 
+/// A convergence curve: its label, (nodes, error) and (seconds, error).
+type ConvergenceCurve = (String, Vec<(f64, f64)>, Vec<(f64, f64)>);
+
 fn convergence(
     out: &mut Out,
     st: &Study,
@@ -836,7 +839,7 @@ fn convergence(
     };
     let mut t = Table::new(&["run", "nodes", "wall s", "error"]);
     // One curve per `series` of the cases, in their order.
-    let mut ours: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
+    let mut ours: Vec<ConvergenceCurve> = Vec::new();
     for (run, res) in ok {
         if Some(run.case) == ours_to_skip {
             continue;
