@@ -4,6 +4,7 @@
 
 pub mod decode;
 pub mod scene_check;
+pub mod solve;
 
 use arbitrary::{Arbitrary, Result, Unstructured};
 

@@ -4,11 +4,13 @@
 //! Every file under `fuzz/corpus-seed/<target>/` (committed), and under
 //! `fuzz/corpus/<target>/` and `fuzz/artifacts/<target>/` when present
 //! (local, gitignored), is decoded and checked, where `<target>` is
-//! `lemke`, `dantzig` or `parse`. A failing file is reported with a
+//! `lemke`, `dantzig`, `parse` or `solve_lcp` (`fuzz/src/solve.rs`). A failing file is reported with a
 //! pasteable reproduction; all failures are listed before the test fails.
 
 #[path = "../../fuzz/src/decode.rs"]
 mod decode;
+#[path = "../../fuzz/src/solve.rs"]
+mod solve;
 
 use std::panic;
 use std::path::{Path, PathBuf};
@@ -52,17 +54,21 @@ fn fuzz_corpora_keep_the_invariants() {
     let mut failures = Vec::new();
     let mut counts = std::collections::BTreeMap::<String, usize>::new();
     for (dir, path) in &all {
-        let Some(target) = decode::target_of_dir(dir) else {
-            continue;
-        };
         let bytes = std::fs::read(path).expect("readable corpus file");
-        let outcome = panic::catch_unwind(|| match target {
-            Some(t) => {
-                let case = decode::decode(&bytes);
-                decode::check(t, &case);
-            }
-            None => decode::check_parse(&bytes),
-        });
+        let outcome = if dir == "solve_lcp" {
+            panic::catch_unwind(|| solve::check_bytes(&bytes))
+        } else {
+            let Some(target) = decode::target_of_dir(dir) else {
+                continue;
+            };
+            panic::catch_unwind(|| match target {
+                Some(t) => {
+                    let case = decode::decode(&bytes);
+                    decode::check(t, &case);
+                }
+                None => decode::check_parse(&bytes),
+            })
+        };
         *counts.entry(dir.clone()).or_default() += 1;
         if let Err(e) = outcome {
             let msg = e
@@ -82,6 +88,54 @@ fn fuzz_corpora_keep_the_invariants() {
         all.len(),
         failures.join("\n\n")
     );
+}
+
+/// The `solve_lcp` seeds cover every scaling mode and factor, and P, PSD
+/// and arbitrary matrices (so the replay above exercises them all).
+#[test]
+fn solve_lcp_seeds_cover_the_scalings() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus-seed/solve_lcp");
+    let mut scalings = std::collections::BTreeSet::new();
+    let mut families = std::collections::BTreeSet::new();
+    let mut factors = std::collections::BTreeSet::new();
+    for f in std::fs::read_dir(&dir).expect("solve_lcp seeds").flatten() {
+        let case = solve::decode(&std::fs::read(f.path()).unwrap());
+        scalings.insert(format!("{:?}", case.scaling));
+        families.insert(format!("{:?}", case.base.family));
+        factors.insert(format!("{:e}/{:e}", case.c_m, case.c_q));
+    }
+    assert_eq!(scalings.len(), 4, "{scalings:?}");
+    assert_eq!(families.len(), 6, "{families:?}");
+    assert!(factors.len() >= 5, "{factors:?}");
+}
+
+/// The `solve_lcp` decoder is total and its scaling is what it says.
+#[test]
+fn solve_decoder_is_total() {
+    for len in [0usize, 1, 2, 30, 60, 200, 400] {
+        for seed in 0..16u8 {
+            let bytes: Vec<u8> = (0..len)
+                .map(|i| {
+                    (i as u8)
+                        .wrapping_mul(53)
+                        .wrapping_add(seed.wrapping_mul(29))
+                })
+                .collect();
+            let case = solve::decode(&bytes);
+            let n = case.base.n;
+            assert_eq!(case.m.len(), n * n);
+            assert!(case.m.iter().chain(&case.q).all(|v| v.is_finite()));
+            for i in 0..n {
+                for j in 0..n {
+                    assert_eq!(
+                        case.m[i * n + j],
+                        case.c_m * (case.d1[i] * case.base.m[i * n + j] * case.d2[j])
+                    );
+                }
+            }
+            let _ = case.lcp();
+        }
+    }
 }
 
 /// The decoder is total and stays in range (n in 1..=12, finite entries).
