@@ -51,11 +51,20 @@ impl MatrixClass {
         } else {
             (false, false)
         };
-        let dominant = positive_diagonal
-            && (0..n).all(|i| {
-                let off: f64 = (0..n).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum();
-                m[(i, i)] > off
-            });
+        let dominant = positive_diagonal && {
+            // Row sums of |m_ij|, j != i, accumulated column by column (M is
+            // column-major: contiguous reads), in the same order of j as a
+            // row-wise sum, hence the same rounding.
+            let mut off = vec![0.0_f64; n];
+            for j in 0..n {
+                for (i, o) in off.iter_mut().enumerate() {
+                    if i != j {
+                        *o += m[(i, j)].abs();
+                    }
+                }
+            }
+            (0..n).all(|i| m[(i, i)] > off[i])
+        };
         let triangular = positive_diagonal
             && ((0..n).all(|i| (i + 1..n).all(|j| m[(i, j)] == 0.0))
                 || (0..n).all(|i| (0..i).all(|j| m[(i, j)] == 0.0)));
@@ -73,14 +82,17 @@ impl MatrixClass {
 /// blocked factorisation: this is the O(n^3) part of the classification).
 fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
     let n = m.nrows();
-    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| {
-        let v = 0.5 * (m[(i, j)] + m[(j, i)]);
-        if i == j {
-            v + shift
-        } else {
-            v
+    // (M + M^T) / 2 + shift I, filled in tiles so that both M and M^T are
+    // read in cache-sized blocks (a plain `from_fn` reads M^T with stride n).
+    let mut a = faer::Mat::<f64>::zeros(n, n);
+    for (i0, j0) in tiles(n) {
+        for j in j0..(j0 + TILE).min(n) {
+            for i in i0..(i0 + TILE).min(n) {
+                let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+                a[(i, j)] = if i == j { v + shift } else { v };
+            }
         }
-    });
+    }
     match a.llt(faer::Side::Lower) {
         // faer stops at a nonpositive pivot; a NaN pivot must not pass.
         Ok(l) => {
@@ -95,7 +107,24 @@ fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
 pub(crate) fn is_symmetric(m: &DMatrix<f64>) -> bool {
     let n = m.nrows();
     let tol = SYMMETRY_TOLERANCE * m.amax();
-    (0..n).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= tol))
+    // Tile by tile below the diagonal: the same comparisons as row by row,
+    // with M^T read in cache-sized blocks.
+    tiles(n).filter(|&(i0, j0)| j0 <= i0).all(|(i0, j0)| {
+        (j0..(j0 + TILE).min(n)).all(|j| {
+            (i0.max(j + 1)..(i0 + TILE).min(n)).all(|i| (m[(i, j)] - m[(j, i)]).abs() <= tol)
+        })
+    })
+}
+
+/// The side of the square tiles in which M and M^T are traversed together.
+const TILE: usize = 64;
+
+/// The top-left corners `(i0, j0)` of the TILE x TILE tiles of an n x n
+/// matrix, column of tiles by column of tiles.
+fn tiles(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..n)
+        .step_by(TILE)
+        .flat_map(move |j0| (0..n).step_by(TILE).map(move |i0| (i0, j0)))
 }
 
 /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].

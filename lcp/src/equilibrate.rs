@@ -75,8 +75,16 @@ impl Equilibrated {
         let mut row = vec![0i32; n];
         let mut col = vec![0i32; n];
         for _ in 0..MAX_ROUNDS {
-            let row_max: Vec<f64> = (0..n).map(|i| m.row(i).amax()).collect();
-            let col_max: Vec<f64> = (0..n).map(|j| m.column(j).amax()).collect();
+            // Both maxima in one pass over the columns (contiguous reads).
+            let mut row_max = vec![0.0_f64; n];
+            let mut col_max = vec![0.0_f64; n];
+            for j in 0..n {
+                for (i, r) in row_max.iter_mut().enumerate() {
+                    let a = m[(i, j)].abs();
+                    *r = r.max(a);
+                    col_max[j] = col_max[j].max(a);
+                }
+            }
             let (r, c): (Vec<i32>, Vec<i32>) = if symmetric {
                 // max over the row and the column keeps D1 = D2 and
                 // handles a nonsymmetric M with PSD symmetric part.

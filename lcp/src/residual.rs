@@ -134,17 +134,23 @@ pub(crate) fn matrix_inf_norm(lcp: &Lcp) -> f64 {
 pub(crate) fn accurate_w(lcp: &Lcp, z: &DVector<f64>) -> DVector<f64> {
     let n = lcp.dim();
     let m = lcp.m();
-    DVector::from_fn(n, |i, _| {
-        let (mut s, mut c) = (lcp.q()[i], 0.0_f64);
-        for j in 0..n {
-            let p = m[(i, j)] * z[j];
-            let pe = m[(i, j)].mul_add(z[j], -p);
-            let t = s + p;
-            let bp = t - s;
-            let se = (s - (t - bp)) + (p - bp);
-            s = t;
-            c += pe + se;
+    // Every row's Dot2 sum advanced column by column (M is column-major, so
+    // the reads are contiguous); for each row the operations and their order
+    // over j are those of a row-wise loop, hence the same result.
+    let mut s: Vec<f64> = lcp.q().iter().copied().collect();
+    let mut c = vec![0.0_f64; n];
+    for j in 0..n {
+        let zj = z[j];
+        for (i, (si, ci)) in s.iter_mut().zip(c.iter_mut()).enumerate() {
+            let a = m[(i, j)];
+            let p = a * zj;
+            let pe = a.mul_add(zj, -p);
+            let t = *si + p;
+            let bp = t - *si;
+            let se = (*si - (t - bp)) + (p - bp);
+            *si = t;
+            *ci += pe + se;
         }
-        s + c
-    })
+    }
+    DVector::from_fn(n, |i, _| s[i] + c[i])
 }
