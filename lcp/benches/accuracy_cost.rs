@@ -20,6 +20,9 @@
 //! - `LCP_BENCH_REPS`: repetitions (default 3; a method whose first solve
 //!   takes over `LCP_BENCH_MAX_SECS`, default 5 s, runs once);
 //! - `LCP_BENCH_PGS_SWEEPS`: PGS's sweep limit (default 1000);
+//! - `LCP_BENCH_QP_MAX_N`: the QP runs only up to this n (default 500:
+//!   Clarabel factorises the dense KKT system, 1-9 s per solve at n = 500
+//!   on the 2-core machine, growing as n^3);
 //! - `LCP_BENCH_METHODS`: any of `lemke,dantzig,bpp,auto,qp,pgs` (default all);
 //! - `LCP_BENCH_WRITE=0`: do not write the problems (large n);
 //! - `LCP_BENCH_MEMORY=1`: print, for every solve, the peak resident memory
@@ -224,6 +227,11 @@ struct Case {
     solver: Box<dyn Fn(&Lcp) -> LcpSolution>,
 }
 
+/// Whether a case runs on a problem of dimension n.
+fn runs_at(c: &Case, n: usize, qp_max_n: usize) -> bool {
+    c.method != "qp" || n <= qp_max_n
+}
+
 fn cases(pgs_sweeps: usize) -> Vec<Case> {
     let mut v: Vec<Case> = vec![
         Case {
@@ -349,8 +357,10 @@ fn run_problem(
     cases: &[Case],
     reps: usize,
     max_secs: f64,
+    qp_max_n: usize,
 ) -> Vec<Row> {
     let n = lcp.dim();
+    let cases: Vec<&Case> = cases.iter().filter(|c| runs_at(c, n, qp_max_n)).collect();
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); cases.len()];
     let mut last: Vec<Option<LcpSolution>> = vec![None; cases.len()];
     for rep in 0..reps {
@@ -746,6 +756,7 @@ fn main() {
     };
     let max_secs = env_num("LCP_BENCH_MAX_SECS", 5.0f64);
     let sweeps = env_num("LCP_BENCH_PGS_SWEEPS", 1000usize).max(1);
+    let qp_max_n = env_num("LCP_BENCH_QP_MAX_N", 500usize);
     let tag = std::env::var("LCP_BENCH_TAG").unwrap_or("run".into());
     let methods = env_list("LCP_BENCH_METHODS");
     let cases: Vec<Case> = cases(sweeps)
@@ -780,7 +791,15 @@ fn main() {
             if std::env::var("LCP_BENCH_PARTS").is_ok_and(|v| v != "0") {
                 parts(f, &lcp, reps);
             }
-            rows.extend(run_problem(f, &lcp, Some(&z_star), &cases, reps, max_secs));
+            rows.extend(run_problem(
+                f,
+                &lcp,
+                Some(&z_star),
+                &cases,
+                reps,
+                max_secs,
+                qp_max_n,
+            ));
         }
     }
     if let Some(dir) = std::env::var_os("LCP_BENCH_FILES").filter(|d| !d.is_empty()) {
@@ -793,7 +812,9 @@ fn main() {
             };
             let family = file_family(&path);
             eprintln!("{family}: n = {}", lcp.dim());
-            rows.extend(run_problem(&family, &lcp, None, &cases, reps, max_secs));
+            rows.extend(run_problem(
+                &family, &lcp, None, &cases, reps, max_secs, qp_max_n,
+            ));
         }
     }
     print_rows(&rows);

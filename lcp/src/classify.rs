@@ -41,16 +41,17 @@ impl MatrixClass {
         let symmetric = is_symmetric(m);
         let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
         let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
-        let (positive_semidefinite, positive_definite) = if nonnegative_diagonal {
-            let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
-            // Definite only with a margin above round-off: an unshifted
-            // Cholesky succeeds on some exactly singular matrices.
-            let pd = shifted_cholesky_succeeds(m, -shift);
-            let psd = pd || shifted_cholesky_succeeds(m, shift);
-            (psd, pd)
-        } else {
-            (false, false)
-        };
+        let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
+        let (positive_semidefinite, positive_definite) =
+            if nonnegative_diagonal && !indefinite_2x2(m, shift) {
+                // Definite only with a margin above round-off: an unshifted
+                // Cholesky succeeds on some exactly singular matrices.
+                let pd = shifted_cholesky_succeeds(m, -shift);
+                let psd = pd || shifted_cholesky_succeeds(m, shift);
+                (psd, pd)
+            } else {
+                (false, false)
+            };
         let dominant = positive_diagonal && {
             // Row sums of |m_ij|, j != i, accumulated column by column (M is
             // column-major: contiguous reads), in the same order of j as a
@@ -101,6 +102,27 @@ fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
         }
         Err(_) => false,
     }
+}
+
+/// Whether a 2 x 2 principal submatrix of `(M + M^T) / 2 + shift I` is
+/// indefinite by a wide margin: `s_ij^2 > (1 + 1e-6) (s_ii + shift)
+/// (s_jj + shift)`. Then `M + M^T` is not PSD within the tolerance and both
+/// Cholesky factorisations of [`MatrixClass::of`] would fail (a Cholesky
+/// that succeeds is exact for a matrix within about `n eps |S|` of S, far
+/// inside the 1e-6 margin), so they are skipped: O(n^2) instead of O(n^3)
+/// on, e.g., frictional contact matrices (zero diagonal beside a nonzero
+/// coupling).
+fn indefinite_2x2(m: &DMatrix<f64>, shift: f64) -> bool {
+    let n = m.nrows();
+    let d: Vec<f64> = (0..n).map(|i| m[(i, i)] + shift).collect();
+    tiles(n).filter(|&(i0, j0)| j0 <= i0).any(|(i0, j0)| {
+        (j0..(j0 + TILE).min(n)).any(|j| {
+            (i0.max(j + 1)..(i0 + TILE).min(n)).any(|i| {
+                let s = 0.5 * (m[(i, j)] + m[(j, i)]);
+                s * s > (1.0 + 1e-6) * d[i] * d[j]
+            })
+        })
+    })
 }
 
 /// `M = M^T` within [`SYMMETRY_TOLERANCE`] relative to `max |M|`.
