@@ -160,21 +160,29 @@ fn decoder_is_total() {
     }
 }
 
-/// Found by the first `solve_lcp` campaign (crash-c2cbf68d...): a
-/// triangular P-matrix (n = 12) with rows and columns scaled by 2^-40 ..
-/// 2^40, M by 1e-100 and q by 1e100. `solve_lcp` says `Solved` (bpp, r =
-/// 1.2e-17 on the data as given), but component 11 of the answer mapped
-/// back is 0 where the unscaled problem's is 0.093: the row of that
-/// component is about 1e-22 of `||q||_inf`, so the relative bar
-/// `|min(z, w)|_inf / |q|_inf` cannot see it. Not fixed yet (the bar, or
-/// the equilibration of q with M, has to change): ignored until then, run
-/// with `cargo test --release -p lcp --test fuzz_corpus_replay -- --ignored`.
+/// Found by the first `solve_lcp` campaign, both open (not fixed yet),
+/// hence ignored; run with `cargo test --release -p lcp --test
+/// fuzz_corpus_replay -- --ignored`:
+///
+/// - `triangular_n12_both_1e-100_1e100_row_scale_invariance`: a triangular
+///   P-matrix (n = 12), rows and columns scaled by 2^-40 .. 2^40, M by
+///   1e-100, q by 1e100. `solve_lcp` says `Solved` (bpp, r = 1.2e-17 on the
+///   data as given) but component 11 mapped back is 0 where the unscaled
+///   answer's is 0.093: that row is about 1e-22 of `||q||_inf`, so the
+///   relative bar `|min(z, w)|_inf / |q|_inf` cannot see it.
+/// - `triangular_n9_cols_1_1e-100_p_matrix_not_solved`: a triangular
+///   P-matrix (n = 9), columns scaled by 2^-40 .. 2^40, q by 1e-100: every
+///   method fails, the best answer is Dantzig's `inaccurate` with r =
+///   3.4e-5 (rounding floor 4.6e-113).
 #[test]
-#[ignore = "open: solve_lcp answer not invariant under 2^+-40 row scaling (fuzz/regressions/solve_lcp)"]
-fn solve_lcp_regression_row_scale_invariance() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(
-        "../fuzz/regressions/solve_lcp/triangular_n12_both_1e-100_1e100_row_scale_invariance",
-    );
-    let bytes = std::fs::read(&path).expect("the regression file");
-    solve::check_bytes(&bytes);
+#[ignore = "open: two solve_lcp findings under extreme scaling (fuzz/regressions/solve_lcp)"]
+fn solve_lcp_regressions() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
+    for name in [
+        "triangular_n12_both_1e-100_1e100_row_scale_invariance",
+        "triangular_n9_cols_1_1e-100_p_matrix_not_solved",
+    ] {
+        let bytes = std::fs::read(dir.join(name)).expect("the regression file");
+        solve::check_bytes(&bytes);
+    }
 }
