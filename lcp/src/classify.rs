@@ -41,21 +41,31 @@ impl MatrixClass {
         let symmetric = is_symmetric(m);
         let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
         let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
-        let (positive_semidefinite, positive_definite) = if nonnegative_diagonal {
-            let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
-            // Definite only with a margin above round-off: an unshifted
-            // Cholesky succeeds on some exactly singular matrices.
-            let pd = shifted_cholesky_succeeds(m, -shift);
-            let psd = pd || shifted_cholesky_succeeds(m, shift);
-            (psd, pd)
-        } else {
-            (false, false)
+        let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
+        let (positive_semidefinite, positive_definite) =
+            if nonnegative_diagonal && !indefinite_2x2(m, shift) {
+                // Definite only with a margin above round-off: an unshifted
+                // Cholesky succeeds on some exactly singular matrices.
+                let pd = shifted_cholesky_succeeds(m, -shift);
+                let psd = pd || shifted_cholesky_succeeds(m, shift);
+                (psd, pd)
+            } else {
+                (false, false)
+            };
+        let dominant = positive_diagonal && {
+            // Row sums of |m_ij|, j != i, accumulated column by column (M is
+            // column-major: contiguous reads), in the same order of j as a
+            // row-wise sum, hence the same rounding.
+            let mut off = vec![0.0_f64; n];
+            for j in 0..n {
+                for (i, o) in off.iter_mut().enumerate() {
+                    if i != j {
+                        *o += m[(i, j)].abs();
+                    }
+                }
+            }
+            (0..n).all(|i| m[(i, i)] > off[i])
         };
-        let dominant = positive_diagonal
-            && (0..n).all(|i| {
-                let off: f64 = (0..n).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum();
-                m[(i, i)] > off
-            });
         let triangular = positive_diagonal
             && ((0..n).all(|i| (i + 1..n).all(|j| m[(i, j)] == 0.0))
                 || (0..n).all(|i| (0..i).all(|j| m[(i, j)] == 0.0)));
@@ -73,14 +83,17 @@ impl MatrixClass {
 /// blocked factorisation: this is the O(n^3) part of the classification).
 fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
     let n = m.nrows();
-    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| {
-        let v = 0.5 * (m[(i, j)] + m[(j, i)]);
-        if i == j {
-            v + shift
-        } else {
-            v
+    // (M + M^T) / 2 + shift I, filled in tiles so that both M and M^T are
+    // read in cache-sized blocks (a plain `from_fn` reads M^T with stride n).
+    let mut a = faer::Mat::<f64>::zeros(n, n);
+    for (i0, j0) in tiles(n) {
+        for j in j0..(j0 + TILE).min(n) {
+            for i in i0..(i0 + TILE).min(n) {
+                let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+                a[(i, j)] = if i == j { v + shift } else { v };
+            }
         }
-    });
+    }
     match a.llt(faer::Side::Lower) {
         // faer stops at a nonpositive pivot; a NaN pivot must not pass.
         Ok(l) => {
@@ -91,11 +104,49 @@ fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
     }
 }
 
+/// Whether a 2 x 2 principal submatrix of `(M + M^T) / 2 + shift I` is
+/// indefinite by a wide margin: `s_ij^2 > (1 + 1e-6) (s_ii + shift)
+/// (s_jj + shift)`. Then `M + M^T` is not PSD within the tolerance and both
+/// Cholesky factorisations of [`MatrixClass::of`] would fail (a Cholesky
+/// that succeeds is exact for a matrix within about `n eps |S|` of S, far
+/// inside the 1e-6 margin), so they are skipped: O(n^2) instead of O(n^3)
+/// on, e.g., frictional contact matrices (zero diagonal beside a nonzero
+/// coupling).
+fn indefinite_2x2(m: &DMatrix<f64>, shift: f64) -> bool {
+    let n = m.nrows();
+    let d: Vec<f64> = (0..n).map(|i| m[(i, i)] + shift).collect();
+    tiles(n).filter(|&(i0, j0)| j0 <= i0).any(|(i0, j0)| {
+        (j0..(j0 + TILE).min(n)).any(|j| {
+            (i0.max(j + 1)..(i0 + TILE).min(n)).any(|i| {
+                let s = 0.5 * (m[(i, j)] + m[(j, i)]);
+                s * s > (1.0 + 1e-6) * d[i] * d[j]
+            })
+        })
+    })
+}
+
 /// `M = M^T` within [`SYMMETRY_TOLERANCE`] relative to `max |M|`.
 pub(crate) fn is_symmetric(m: &DMatrix<f64>) -> bool {
     let n = m.nrows();
     let tol = SYMMETRY_TOLERANCE * m.amax();
-    (0..n).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= tol))
+    // Tile by tile below the diagonal: the same comparisons as row by row,
+    // with M^T read in cache-sized blocks.
+    tiles(n).filter(|&(i0, j0)| j0 <= i0).all(|(i0, j0)| {
+        (j0..(j0 + TILE).min(n)).all(|j| {
+            (i0.max(j + 1)..(i0 + TILE).min(n)).all(|i| (m[(i, j)] - m[(j, i)]).abs() <= tol)
+        })
+    })
+}
+
+/// The side of the square tiles in which M and M^T are traversed together.
+const TILE: usize = 64;
+
+/// The top-left corners `(i0, j0)` of the TILE x TILE tiles of an n x n
+/// matrix, column of tiles by column of tiles.
+fn tiles(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..n)
+        .step_by(TILE)
+        .flat_map(move |j0| (0..n).step_by(TILE).map(move |i0| (i0, j0)))
 }
 
 /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].

@@ -4,11 +4,13 @@
 //! Every file under `fuzz/corpus-seed/<target>/` (committed), and under
 //! `fuzz/corpus/<target>/` and `fuzz/artifacts/<target>/` when present
 //! (local, gitignored), is decoded and checked, where `<target>` is
-//! `lemke`, `dantzig` or `parse`. A failing file is reported with a
+//! `lemke`, `dantzig`, `parse` or `solve_lcp` (`fuzz/src/solve.rs`). A failing file is reported with a
 //! pasteable reproduction; all failures are listed before the test fails.
 
 #[path = "../../fuzz/src/decode.rs"]
 mod decode;
+#[path = "../../fuzz/src/solve.rs"]
+mod solve;
 
 use std::panic;
 use std::path::{Path, PathBuf};
@@ -52,17 +54,21 @@ fn fuzz_corpora_keep_the_invariants() {
     let mut failures = Vec::new();
     let mut counts = std::collections::BTreeMap::<String, usize>::new();
     for (dir, path) in &all {
-        let Some(target) = decode::target_of_dir(dir) else {
-            continue;
-        };
         let bytes = std::fs::read(path).expect("readable corpus file");
-        let outcome = panic::catch_unwind(|| match target {
-            Some(t) => {
-                let case = decode::decode(&bytes);
-                decode::check(t, &case);
-            }
-            None => decode::check_parse(&bytes),
-        });
+        let outcome = if dir == "solve_lcp" {
+            panic::catch_unwind(|| solve::check_bytes(&bytes))
+        } else {
+            let Some(target) = decode::target_of_dir(dir) else {
+                continue;
+            };
+            panic::catch_unwind(|| match target {
+                Some(t) => {
+                    let case = decode::decode(&bytes);
+                    decode::check(t, &case);
+                }
+                None => decode::check_parse(&bytes),
+            })
+        };
         *counts.entry(dir.clone()).or_default() += 1;
         if let Err(e) = outcome {
             let msg = e
@@ -84,6 +90,54 @@ fn fuzz_corpora_keep_the_invariants() {
     );
 }
 
+/// The `solve_lcp` seeds cover every scaling mode and factor, and P, PSD
+/// and arbitrary matrices (so the replay above exercises them all).
+#[test]
+fn solve_lcp_seeds_cover_the_scalings() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus-seed/solve_lcp");
+    let mut scalings = std::collections::BTreeSet::new();
+    let mut families = std::collections::BTreeSet::new();
+    let mut factors = std::collections::BTreeSet::new();
+    for f in std::fs::read_dir(&dir).expect("solve_lcp seeds").flatten() {
+        let case = solve::decode(&std::fs::read(f.path()).unwrap());
+        scalings.insert(format!("{:?}", case.scaling));
+        families.insert(format!("{:?}", case.base.family));
+        factors.insert(format!("{:e}/{:e}", case.c_m, case.c_q));
+    }
+    assert_eq!(scalings.len(), 4, "{scalings:?}");
+    assert_eq!(families.len(), 6, "{families:?}");
+    assert!(factors.len() >= 5, "{factors:?}");
+}
+
+/// The `solve_lcp` decoder is total and its scaling is what it says.
+#[test]
+fn solve_decoder_is_total() {
+    for len in [0usize, 1, 2, 30, 60, 200, 400] {
+        for seed in 0..16u8 {
+            let bytes: Vec<u8> = (0..len)
+                .map(|i| {
+                    (i as u8)
+                        .wrapping_mul(53)
+                        .wrapping_add(seed.wrapping_mul(29))
+                })
+                .collect();
+            let case = solve::decode(&bytes);
+            let n = case.base.n;
+            assert_eq!(case.m.len(), n * n);
+            assert!(case.m.iter().chain(&case.q).all(|v| v.is_finite()));
+            for i in 0..n {
+                for j in 0..n {
+                    assert_eq!(
+                        case.m[i * n + j],
+                        case.c_m * (case.d1[i] * case.base.m[i * n + j] * case.d2[j])
+                    );
+                }
+            }
+            let _ = case.lcp();
+        }
+    }
+}
+
 /// The decoder is total and stays in range (n in 1..=12, finite entries).
 #[test]
 fn decoder_is_total() {
@@ -103,5 +157,32 @@ fn decoder_is_total() {
             assert!(case.m.iter().chain(&case.q).all(|v| v.is_finite()));
             let _ = case.lcp();
         }
+    }
+}
+
+/// Found by the first `solve_lcp` campaign, both open (not fixed yet),
+/// hence ignored; run with `cargo test --release -p lcp --test
+/// fuzz_corpus_replay -- --ignored`:
+///
+/// - `triangular_n12_both_1e-100_1e100_row_scale_invariance`: a triangular
+///   P-matrix (n = 12), rows and columns scaled by 2^-40 .. 2^40, M by
+///   1e-100, q by 1e100. `solve_lcp` says `Solved` (bpp, r = 1.2e-17 on the
+///   data as given) but component 11 mapped back is 0 where the unscaled
+///   answer's is 0.093: that row is about 1e-22 of `||q||_inf`, so the
+///   relative bar `|min(z, w)|_inf / |q|_inf` cannot see it.
+/// - `triangular_n9_cols_1_1e-100_p_matrix_not_solved`: a triangular
+///   P-matrix (n = 9), columns scaled by 2^-40 .. 2^40, q by 1e-100: every
+///   method fails, the best answer is Dantzig's `inaccurate` with r =
+///   3.4e-5 (rounding floor 4.6e-113).
+#[test]
+#[ignore = "open: two solve_lcp findings under extreme scaling (fuzz/regressions/solve_lcp)"]
+fn solve_lcp_regressions() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
+    for name in [
+        "triangular_n12_both_1e-100_1e100_row_scale_invariance",
+        "triangular_n9_cols_1_1e-100_p_matrix_not_solved",
+    ] {
+        let bytes = std::fs::read(dir.join(name)).expect("the regression file");
+        solve::check_bytes(&bytes);
     }
 }
