@@ -118,7 +118,7 @@ fn block_frictionless_and_mu07_against_calculix_at_each_density() {
             100.0 * worst_p
         );
         assert!(worst_slip < 1e-6, "slip {worst_slip}");
-        // Regression bar: measured 2.34 % (21x21) and 1.70 % (41x41), the
+        // Regression bar: measured 2.01 % (21x21) and 1.23 % (41x41), the
         // largest next to the corner singularity.
         assert!(worst_p < 0.025, "pressure {worst_p}");
     }
@@ -162,7 +162,7 @@ fn table1_spread_over_c0_to_c8_is_bounded() {
         100.0 * irregular_p,
         100.0 * slip
     );
-    // Measured: 0.38 %, 3.96 %, 2.24 %.
+    // Measured: 0.32 %, 4.13 %, 2.16 %.
     assert!(regular_p < 0.005, "{regular_p}");
     assert!(irregular_p < 0.05, "{irregular_p}");
     assert!(slip < 0.03, "{slip}");
@@ -232,8 +232,8 @@ fn sandwich_bodies_balance_and_refinement_changes_totals_under_one_percent() {
 fn three_bodies_balance_and_refinement_changes_totals_under_one_percent() {
     // The split of the load between A_base and B_base, and the force
     // across the closed part of the gap (A_B), are statically
-    // indeterminate. Measured: 0.07 %, 0.40 %, tangential 0.75 % of the
-    // normal on A_B.
+    // indeterminate. Measured: 0.08 %, 0.25 %, tangential 0.85 % of the
+    // normal on A_B (tributary pairs there: scenes/paper/three-bodies.toml).
     let worst = totals_change("three-bodies", "coarse", "fine");
     assert!(worst < 0.01, "{worst}");
 }
