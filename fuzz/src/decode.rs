@@ -246,7 +246,7 @@ impl FuzzCase {
     /// Whether M is a P-matrix: by construction, or proven by the crate's
     /// cheap checks.
     pub fn is_p_matrix(&self, lcp: &Lcp) -> bool {
-        self.family.is_p_matrix() || lcp::MatrixClass::of(lcp.m()).p_matrix
+        self.family.is_p_matrix() || lcp::MatrixClass::of(lcp).p_matrix
     }
 }
 
@@ -382,7 +382,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
             );
         }
         let w = lcp.w_accurate(&sol.z);
-        if (&w - &sol.w).amax() > 0.0 {
+        if dist(w.as_slice(), sol.w.as_slice()) > 0.0 {
             fail(case, target, &sol, "the returned w is not M z + q".into());
         }
     }
@@ -416,7 +416,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
             // computed w count: on a near-singular basis the oracle can
             // return a huge z whose rounded w passes the bar by rounding
             // alone, which exact arithmetic refutes.
-            let certified: Vec<&nalgebra::DVector<f64>> = oracle
+            let certified: Vec<&Vec<f64>> = oracle
                 .iter()
                 .filter(|o| accurate_residual(case, o.as_slice()) <= lcp::SOLVED_TOLERANCE)
                 .collect();
@@ -438,8 +438,9 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
                     );
                 }
                 if let [o] = certified.as_slice() {
-                    let zs = sol.z.amax().max(o.amax()).max(1.0);
-                    if (*o - &sol.z).amax() > 1e-6 * zs {
+                    let amax = |v: &[f64]| v.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+                    let zs = amax(&sol.z).max(amax(o)).max(1.0);
+                    if dist(o.as_slice(), sol.z.as_slice()) > 1e-6 * zs {
                         fail(
                             case,
                             target,
@@ -535,7 +536,11 @@ pub fn check_parse(data: &[u8]) {
     if let Ok(lcp) = lcp::parse_siconos(&text, "<fuzz>") {
         let n = lcp.dim();
         assert!(n >= 1 && lcp.m().nrows() == n && lcp.m().ncols() == n);
-        assert!(lcp.m().iter().chain(lcp.q().iter()).all(|v| v.is_finite()));
+        assert!(lcp
+            .m_col_major()
+            .iter()
+            .chain(lcp.q().iter())
+            .all(|v| v.is_finite()));
         let again = lcp::parse_siconos(&lcp::to_siconos_dense(&lcp), "<round trip>")
             .expect("the dense writer's output parses");
         assert!(again == lcp, "the dense round trip changed the problem");
@@ -551,4 +556,12 @@ pub fn target_of_dir(dir: &str) -> Option<Option<Target>> {
         "parse" => Some(None),
         _ => None,
     }
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

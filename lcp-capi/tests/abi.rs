@@ -352,7 +352,7 @@ fn the_version_is_the_crates() {
 }
 
 fn row_major(lcp: &Lcp) -> Vec<f64> {
-    lcp.m().transpose().as_slice().to_vec()
+    lcp.m_row_major()
 }
 
 #[test]
@@ -375,7 +375,7 @@ fn siconos_files_through_the_abi_match_solve_lcp_with() {
         let lcp = read_siconos(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
         let n = lcp.dim();
         let m = row_major(&lcp);
-        let q = lcp.q().as_slice().to_vec();
+        let q = lcp.q().to_vec();
         for (code, method) in methods {
             let expected = solve_lcp_with(
                 &lcp,

@@ -232,7 +232,7 @@ fn main() {
                     st.median.as_secs_f64() * 1e3,
                     s.pivots,
                     s.residual.natural,
-                    (&s.z - &z_star).amax(),
+                    dist(s.z.as_slice(), z_star.as_slice()),
                     s.status.as_str(),
                     ratio
                 );
@@ -242,4 +242,12 @@ fn main() {
     if let Some(dir) = &write_dir {
         println!("problems written to {}", dir.display());
     }
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

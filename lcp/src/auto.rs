@@ -15,39 +15,71 @@
 //! | anything else                 | Lemke, Dantzig, BPP                |
 //!
 //! and, when all of these fail and n <= 12, exhaustive enumeration of the
-//! complementary bases.
+//! complementary bases. Without the `qp` feature the QP is left out of the
+//! order (see [`SolveOptions`]).
 
 use std::time::Instant;
 
-use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::equilibrate::Equilibrated;
 
+use crate::bpp::validate_warm_start;
 use crate::residual::validate_tolerance;
 use crate::{
     BlockPivoting, BlockPivotingSettings, Dantzig, DantzigSettings, Enumeration, Lcp, LcpError,
-    LcpSolution, LcpSolver, LcpStatus, Lemke, LemkeSettings, MatrixClass, Method, QpSettings,
-    QpSolver, Residual, SOLVED_TOLERANCE,
+    LcpSolution, LcpSolver, LcpStatus, Lemke, LemkeSettings, MatrixClass, Method, SOLVED_TOLERANCE,
 };
+#[cfg(feature = "qp")]
+use crate::{QpSettings, QpSolver, Residual};
 
 /// The largest n for which `solve_lcp` falls back to enumeration.
 pub(crate) const ENUMERATION_FALLBACK_DIM: usize = 12;
 
-/// Options of [`solve_lcp_with`].
+/// Options of [`solve_lcp_with`]: the method, the tolerance, the pivot
+/// limit, a warm start, equilibration, and each method's own settings.
+/// Build it with `..Default::default()` (new fields may be added); every
+/// setting is validated by [`solve_lcp_with`], an invalid one is an
+/// [`LcpError::InvalidSetting`] naming the field.
 ///
 /// ```
-/// use lcp::{solve_lcp_with, Lcp, SolveOptions};
+/// use lcp::{solve_lcp_with, Lcp, Method, SolveOptions};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let options = SolveOptions {
+///     solver: Method::Auto,
 ///     tolerance: 1e-10,
 ///     max_pivots: Some(100),
 ///     ..Default::default()
 /// };
-/// assert!(solve_lcp_with(&p, &options).unwrap().solution.status.is_solved());
+/// let report = solve_lcp_with(&p, &options).unwrap();
+/// assert!(report.solution.status.is_solved());
+///
+/// // A warm start: the indices expected to have z_i > 0 (both, here).
+/// let warm = SolveOptions {
+///     warm_start: Some(vec![true, true]),
+///     ..Default::default()
+/// };
+/// let again = solve_lcp_with(&p, &warm).unwrap();
+/// assert_eq!(again.solution.solver, "bpp");
+/// assert_eq!(again.solution.pivots, 1); // one factorisation, certified
+///
 /// let bad = SolveOptions { tolerance: f64::NAN, ..Default::default() };
 /// assert!(solve_lcp_with(&p, &bad).is_err());
+/// let short = SolveOptions { warm_start: Some(vec![true]), ..Default::default() };
+/// assert!(solve_lcp_with(&p, &short).unwrap_err().to_string().contains("warm_start"));
 /// ```
+///
+/// **Without the `qp` feature** (`default-features = false`): the field
+/// `qp` does not exist, [`Method::Qp`] and `cross_check: true` are an
+/// [`LcpError::InvalidSetting`] ("needs the `qp` feature"), and `auto`
+/// leaves the QP out of its order. On a proven P-matrix nothing changes
+/// (block pivoting and Lemke are proven there and come first). On a PSD
+/// matrix that is not proven P, an answer that only the QP found
+/// (after block pivoting, Lemke and Dantzig all failed: a `max_pivots`,
+/// `ray_termination`, `numerical_failure` or `inaccurate` attempt) is
+/// reported with the best of the other attempts' statuses instead of
+/// `solved` (or the QP's `infeasible`); for n <= 12 enumeration still runs
+/// after them.
 #[derive(Debug, Clone)]
 pub struct SolveOptions {
     /// The method. Default: [`Method::Auto`]. `Enumerate` is limited to
@@ -67,13 +99,23 @@ pub struct SolveOptions {
     /// by powers of 2, see the crate docs) and call an answer `Solved` only
     /// when it meets the bar on it and on the original data. Default: true.
     pub equilibrate: bool,
+    /// A starting active set, n entries: `warm_start[i]` true when `z_i`
+    /// is expected to be positive, e.g. from the previous solve of a
+    /// nearby problem (`z_i > 0` of its answer). Used by block pivoting
+    /// (`bpp`, and `auto` when it tries block pivoting), which starts from
+    /// it instead of the empty set; a wrong guess costs iterations, not the
+    /// answer (the same certification). Lemke, Dantzig, the QP and
+    /// enumeration cannot use it and ignore it. It overrides
+    /// `bpp.warm_start`. Default: `None`.
+    pub warm_start: Option<Vec<bool>>,
     /// Settings for Lemke.
     pub lemke: LemkeSettings,
     /// Settings for Dantzig.
     pub dantzig: DantzigSettings,
     /// Settings for block principal pivoting.
     pub bpp: BlockPivotingSettings,
-    /// Settings for the QP.
+    /// Settings for the QP (feature `qp`).
+    #[cfg(feature = "qp")]
     pub qp: QpSettings,
 }
 
@@ -85,9 +127,11 @@ impl Default for SolveOptions {
             max_pivots: None,
             cross_check: false,
             equilibrate: true,
+            warm_start: None,
             lemke: LemkeSettings::default(),
             dantzig: DantzigSettings::default(),
             bpp: BlockPivotingSettings::default(),
+            #[cfg(feature = "qp")]
             qp: QpSettings::default(),
         }
     }
@@ -104,10 +148,25 @@ impl SolveOptions {
                 reason: "must be > 0".into(),
             });
         }
+        validate_warm_start(self.warm_start.as_deref(), n)?;
         self.lemke.validate(n)?;
         self.dantzig.validate()?;
-        self.bpp.validate()?;
-        self.qp.validate()
+        self.bpp.validate_for(n)?;
+        #[cfg(feature = "qp")]
+        self.qp.validate()?;
+        #[cfg(not(feature = "qp"))]
+        {
+            if self.solver == Method::Qp {
+                return Err(crate::method::qp_unavailable());
+            }
+            if self.cross_check {
+                return Err(LcpError::InvalidSetting {
+                    field: "cross_check",
+                    reason: "the QP cross-check needs the `qp` feature of the lcp crate".into(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Lemke's settings with the options' pivot limit and tolerance.
@@ -124,6 +183,10 @@ impl SolveOptions {
     pub(crate) fn bpp_settings(&self) -> BlockPivotingSettings {
         BlockPivotingSettings {
             tolerance: Some(self.tolerance),
+            warm_start: self
+                .warm_start
+                .clone()
+                .or_else(|| self.bpp.warm_start.clone()),
             ..self.bpp.clone()
         }
     }
@@ -190,8 +253,13 @@ pub fn solve_lcp(n: usize, m_row_major: &[f64], q: &[f64]) -> Result<LcpReport, 
     solve_lcp_with(&lcp, &SolveOptions::default())
 }
 
-/// Solves LCP(q, M) for nalgebra data, choosing the method.
-pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, LcpError> {
+/// Solves LCP(q, M) for nalgebra data, choosing the method (feature
+/// `nalgebra`).
+#[cfg(feature = "nalgebra")]
+pub fn solve_lcp_dense(
+    m: nalgebra::DMatrix<f64>,
+    q: nalgebra::DVector<f64>,
+) -> Result<LcpReport, LcpError> {
     solve_lcp_with(&Lcp::new(m, q)?, &SolveOptions::default())
 }
 
@@ -217,6 +285,8 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
 /// ```
 /// use lcp::{solve_lcp_with, Lcp, Method, SolveOptions};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+/// # #[cfg(feature = "qp")]
+/// # {
 /// let options = SolveOptions {
 ///     cross_check: true,
 ///     ..Default::default()
@@ -225,6 +295,7 @@ pub fn solve_lcp_dense(m: DMatrix<f64>, q: DVector<f64>) -> Result<LcpReport, Lc
 /// assert!(report.solution.status.is_solved());
 /// assert!(report.class.p_matrix);
 /// assert!(report.cross_check.unwrap().z_difference < 1e-8);
+/// # }
 ///
 /// // One method only, by name.
 /// let options = SolveOptions {
@@ -239,14 +310,14 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
     options.validate(lcp.dim())?;
-    let original_class = MatrixClass::of(lcp.m());
+    let original_class = MatrixClass::of(lcp);
     // PSD M is scaled symmetrically (stays PSD); any other two-sidedly
     // (P stays P, and a row-scaled PD matrix may show as PD again).
     let scaled = Equilibrated::new(lcp, original_class.positive_semidefinite);
     let equilibrate = options.equilibrate && !scaled.is_identity();
     let work: &Lcp = if equilibrate { &scaled.lcp } else { lcp };
     let class = if equilibrate && !original_class.positive_semidefinite {
-        let c = MatrixClass::of(work.m());
+        let c = MatrixClass::of(work);
         MatrixClass {
             p_matrix: c.p_matrix || original_class.p_matrix,
             ..c
@@ -265,6 +336,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let lemke = Lemke::new(lemke_settings);
     let dantzig = Dantzig::new(options.dantzig_settings());
     let bpp = BlockPivoting::new(options.bpp_settings());
+    #[cfg(feature = "qp")]
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
     let order: Vec<&dyn LcpSolver> = match options.solver {
@@ -272,7 +344,10 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         Method::Dantzig => vec![&dantzig],
         // Lemke takes over when block pivoting stalls.
         Method::Bpp => vec![&bpp, &lemke],
+        #[cfg(feature = "qp")]
         Method::Qp => vec![&qp],
+        #[cfg(not(feature = "qp"))]
+        Method::Qp => return Err(crate::method::qp_unavailable()),
         Method::Enumerate => vec![&enumeration],
         Method::Auto => {
             // Fastest first; block pivoting is proven for P-matrices and
@@ -282,6 +357,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
             } else {
                 vec![&lemke, &dantzig, &bpp]
             };
+            #[cfg(feature = "qp")]
             if class.positive_semidefinite {
                 v.push(&qp);
             }
@@ -339,6 +415,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         }
     }
     let (mut solution, residual_equilibrated) = best.expect("at least one method is always tried");
+    #[cfg(feature = "qp")]
     let cross_check = if options.cross_check
         && options.solver == Method::Auto
         && class.positive_semidefinite
@@ -350,7 +427,12 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         } else {
             q_work.z
         };
-        let diff = (&solution.z - &q_z).amax() / solution.z.amax().max(f64::MIN_POSITIVE);
+        let diff = solution
+            .z
+            .iter()
+            .zip(&q_z)
+            .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+            / crate::dense::amax(&solution.z).max(f64::MIN_POSITIVE);
         Some(CrossCheck {
             qp_status: q_work.status,
             qp_residual: Residual::of(lcp, &q_z).natural,
@@ -359,6 +441,8 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     } else {
         None
     };
+    #[cfg(not(feature = "qp"))]
+    let cross_check = None;
     // What the caller waited for: classification, scaling, every attempt.
     solution.seconds = started.elapsed().as_secs_f64();
     Ok(LcpReport {

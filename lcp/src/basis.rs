@@ -5,8 +5,7 @@
 //! system once with LU plus one step of iterative refinement removes the
 //! round-off that many tableau updates accumulate.
 
-use nalgebra::{DMatrix, DVector};
-
+use crate::dense::{amax, svd_solve, Dense, Lu};
 use crate::{Lcp, Residual};
 
 /// Singular values below this times `max |M_aa|` are treated as zero.
@@ -16,7 +15,7 @@ const SNAP_RELATIVE_TOLERANCE: f64 = 16.0 * f64::EPSILON;
 
 /// `z` for the complementary basis with `z` basic on `active`, or `None`
 /// when `M_aa` is numerically singular.
-pub(crate) fn solve_on_basis(lcp: &Lcp, active: &[usize]) -> Option<DVector<f64>> {
+pub(crate) fn solve_on_basis(lcp: &Lcp, active: &[usize]) -> Option<Vec<f64>> {
     solve_on_basis_near(lcp, active, None)
 }
 
@@ -25,24 +24,30 @@ pub(crate) fn solve_on_basis(lcp: &Lcp, active: &[usize]) -> Option<DVector<f64>
 pub(crate) fn solve_on_basis_near(
     lcp: &Lcp,
     active: &[usize],
-    start: Option<&DVector<f64>>,
-) -> Option<DVector<f64>> {
+    start: Option<&[f64]>,
+) -> Option<Vec<f64>> {
     let n = lcp.dim();
     let k = active.len();
-    let mut z = DVector::zeros(n);
+    let mut z = vec![0.0; n];
     if k == 0 {
         return Some(z);
     }
-    let m = lcp.m();
-    let m_aa = DMatrix::from_fn(k, k, |r, c| m[(active[r], active[c])]);
-    let rhs = DVector::from_fn(k, |r, _| -lcp.q()[active[r]]);
-    let lu = m_aa.clone().lu();
+    let m = lcp.dense();
+    let m_aa = Dense::from_fn(k, k, |r, c| m[(active[r], active[c])]);
+    let rhs: Vec<f64> = active.iter().map(|&i| -lcp.q()[i]).collect();
+    let residual_of = |x: &[f64]| -> Vec<f64> {
+        let ax = m_aa.mul_vec(x);
+        rhs.iter().zip(&ax).map(|(b, a)| b - a).collect()
+    };
+    let lu = Lu::new(m_aa.clone());
     let mut x = match lu.solve(&rhs) {
         Some(x) if x.iter().all(|v| v.is_finite()) => {
             // One step of iterative refinement.
-            let r = &rhs - &m_aa * &x;
+            let r = residual_of(&x);
             match lu.solve(&r) {
-                Some(dx) if dx.iter().all(|v| v.is_finite()) => x + dx,
+                Some(dx) if dx.iter().all(|v| v.is_finite()) => {
+                    x.iter().zip(&dx).map(|(a, b)| a + b).collect()
+                }
                 _ => x,
             }
         }
@@ -51,19 +56,20 @@ pub(crate) fn solve_on_basis_near(
         // on this basis with z_a in the row space.
         _ => {
             let eps = SINGULAR_RELATIVE_TOLERANCE * m_aa.amax().max(f64::MIN_POSITIVE);
-            let x0 = match start {
-                Some(s) => DVector::from_fn(k, |r, _| s[active[r]]),
-                None => DVector::zeros(k),
+            let x0: Vec<f64> = match start {
+                Some(s) => active.iter().map(|&i| s[i]).collect(),
+                None => vec![0.0; k],
             };
-            let r = &rhs - &m_aa * &x0;
-            x0 + m_aa.clone().svd(true, true).solve(&r, eps).ok()?
+            let r = residual_of(&x0);
+            let dx = svd_solve(&m_aa, &r, eps)?;
+            x0.iter().zip(&dx).map(|(a, b)| a + b).collect()
         }
     };
     if !x.iter().all(|v| v.is_finite()) {
         return None;
     }
     // Snap round-off negatives of a degenerate basic variable to zero.
-    let snap = SNAP_RELATIVE_TOLERANCE * x.amax();
+    let snap = SNAP_RELATIVE_TOLERANCE * amax(&x);
     for v in x.iter_mut() {
         if *v < 0.0 && *v > -snap {
             *v = 0.0;
@@ -77,7 +83,7 @@ pub(crate) fn solve_on_basis_near(
 
 /// Whichever of the tableau's `z` and the basis recomputation has the
 /// smaller residual (the recomputation wins ties).
-pub(crate) fn polish(lcp: &Lcp, tableau_z: DVector<f64>, active: &[usize]) -> DVector<f64> {
+pub(crate) fn polish(lcp: &Lcp, tableau_z: Vec<f64>, active: &[usize]) -> Vec<f64> {
     let Some(recomputed) = solve_on_basis_near(lcp, active, Some(&tableau_z)) else {
         return tableau_z;
     };
@@ -95,7 +101,8 @@ pub(crate) fn polish(lcp: &Lcp, tableau_z: DVector<f64>, active: &[usize]) -> DV
 /// by block principal pivots (indices with `z_i < 0` leave, indices with
 /// `w_i < 0` enter; Judice and Pires 1994) for at most `max_rounds`. Returns
 /// the answer with the smallest residual seen, `start` included.
-pub(crate) fn polish_active_set(lcp: &Lcp, start: DVector<f64>, max_rounds: usize) -> DVector<f64> {
+#[cfg(feature = "qp")]
+pub(crate) fn polish_active_set(lcp: &Lcp, start: Vec<f64>, max_rounds: usize) -> Vec<f64> {
     let n = lcp.dim();
     let w0 = lcp.w_of(&start);
     let mut active: Vec<bool> = (0..n).map(|i| start[i] > w0[i]).collect();

@@ -24,10 +24,10 @@ use std::time::Instant;
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
-use nalgebra::{DMatrix, DVector};
 
 use crate::basis::{polish, solve_on_basis};
 use crate::classify::is_symmetric;
+use crate::dense::{amax, axpy, Dense};
 use crate::residual::validate_tolerance;
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, SOLVED_TOLERANCE};
 
@@ -51,10 +51,24 @@ pub struct BlockPivotingSettings {
     /// The bar for `Solved`: `r <= tolerance`, in (0, 1). Default: `None`,
     /// meaning [`crate::SOLVED_TOLERANCE`] (1e-12).
     pub tolerance: Option<f64>,
+    /// A starting active set: `warm_start[i]` true when `z_i` is expected
+    /// to be positive (basic) in the solution, for instance the previous
+    /// solve's answer on a nearby problem. The iteration starts from it
+    /// instead of the empty set; a wrong guess costs iterations, never the
+    /// answer (the final basis is certified the same way). Must have n
+    /// entries. Default: `None` (the empty set, `z = 0`).
+    pub warm_start: Option<Vec<bool>>,
 }
 
 impl BlockPivotingSettings {
-    /// Checks the settings.
+    /// Checks the settings against a problem of dimension `n` (the length
+    /// of `warm_start`).
+    pub fn validate_for(&self, n: usize) -> Result<(), LcpError> {
+        validate_warm_start(self.warm_start.as_deref(), n)?;
+        self.validate()
+    }
+
+    /// Checks the settings that do not depend on the problem.
     pub fn validate(&self) -> Result<(), LcpError> {
         if let Some(t) = self.tolerance {
             validate_tolerance("tolerance", t)?;
@@ -99,10 +113,11 @@ impl LcpSolver for BlockPivoting {
 
     fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
         let started = Instant::now();
-        self.settings.validate()?;
+        self.settings.validate_for(lcp.dim())?;
         let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
         let max_iterations = self.settings.max_pivots.unwrap_or(DEFAULT_MAX_ITERATIONS);
-        let (status, z, active, iterations) = block_pivoting(lcp, max_iterations);
+        let (status, z, active, iterations) =
+            block_pivoting(lcp, max_iterations, self.settings.warm_start.as_deref());
         let sol = LcpSolution::assemble(self.name(), lcp, status, z, iterations, started)
             .judged(tolerance);
         if status != LcpStatus::Solved || sol.status.is_solved() {
@@ -135,7 +150,7 @@ impl Factor {
 
 /// Solves `M_FF z_F = -q_F` with one step of iterative refinement; `None`
 /// when the answer is not finite (singular `M_FF`).
-fn solve_on(m: &DMatrix<f64>, q: &DVector<f64>, f: &[usize], symmetric: bool) -> Option<Vec<f64>> {
+fn solve_on(m: &Dense, q: &[f64], f: &[usize], symmetric: bool) -> Option<Vec<f64>> {
     let k = f.len();
     if k == 0 {
         return Some(Vec::new());
@@ -163,16 +178,17 @@ fn solve_on(m: &DMatrix<f64>, q: &DVector<f64>, f: &[usize], symmetric: bool) ->
 fn block_pivoting(
     lcp: &Lcp,
     max_iterations: usize,
-) -> (LcpStatus, DVector<f64>, Vec<usize>, usize) {
+    warm_start: Option<&[bool]>,
+) -> (LcpStatus, Vec<f64>, Vec<usize>, usize) {
     let n = lcp.dim();
-    let m = lcp.m();
+    let m = lcp.dense();
     let q = lcp.q();
     let symmetric = is_symmetric(m);
-    let q_scale = q.amax();
-    let mut in_f = vec![false; n];
+    let q_scale = amax(q);
+    let mut in_f = warm_start.map_or_else(|| vec![false; n], <[bool]>::to_vec);
     let mut best_count = usize::MAX;
     let mut patience = DEFAULT_PATIENCE;
-    let mut z = DVector::zeros(n);
+    let mut z = vec![0.0; n];
     for iteration in 1..=max_iterations {
         let f: Vec<usize> = (0..n).filter(|&i| in_f[i]).collect();
         // A singular M_FF (PSD M, a face of a solution set): the
@@ -187,12 +203,12 @@ fn block_pivoting(
             z[i] = z_f[r];
         }
         // w = q + M_{:,F} z_F (only the G rows matter).
-        let mut w = q.clone();
+        let mut w = q.to_vec();
         for (r, &j) in f.iter().enumerate() {
-            w.axpy(z_f[r], &m.column(j), 1.0);
+            axpy(&mut w, z_f[r], m.col(j));
         }
-        let z_tol = FEASIBILITY_ROUNDOFF * z.amax();
-        let w_tol = FEASIBILITY_ROUNDOFF * q_scale.max(w.amax());
+        let z_tol = FEASIBILITY_ROUNDOFF * amax(&z);
+        let w_tol = FEASIBILITY_ROUNDOFF * q_scale.max(amax(&w));
         let infeasible: Vec<usize> = (0..n)
             .filter(|&i| {
                 if in_f[i] {
@@ -228,4 +244,15 @@ fn block_pivoting(
     }
     let f = (0..n).filter(|&i| in_f[i]).collect();
     (LcpStatus::MaxPivots, z, f, max_iterations)
+}
+
+/// A warm start, when given, must have one entry per index.
+pub(crate) fn validate_warm_start(warm_start: Option<&[bool]>, n: usize) -> Result<(), LcpError> {
+    match warm_start {
+        Some(w) if w.len() != n => Err(LcpError::InvalidSetting {
+            field: "warm_start",
+            reason: format!("has {} entries, the problem has n = {n}", w.len()),
+        }),
+        _ => Ok(()),
+    }
 }

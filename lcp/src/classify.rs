@@ -1,7 +1,9 @@
 //! Cheap checks on M that decide which methods are proven for it.
 
-use nalgebra::DMatrix;
 use serde::Serialize;
+
+use crate::dense::Dense;
+use crate::Lcp;
 
 /// Entries of `M - M^T` below this times `max |M|` count as symmetric.
 pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-12;
@@ -12,8 +14,8 @@ pub(crate) const PSD_TOLERANCE: f64 = 1e-13;
 /// What the cheap checks found out about M.
 ///
 /// ```
-/// use nalgebra::DMatrix;
-/// let c = lcp::MatrixClass::of(&DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 2.0]));
+/// let p = lcp::Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-1.0, 1.0]).unwrap();
+/// let c = lcp::MatrixClass::of(&p);
 /// assert!(c.symmetric && c.positive_definite && c.p_matrix);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -34,8 +36,13 @@ pub struct MatrixClass {
 }
 
 impl MatrixClass {
-    /// Classifies `m` (square, finite) in O(n^3) at most (one Cholesky).
-    pub fn of(m: &DMatrix<f64>) -> Self {
+    /// Classifies the problem's M in O(n^3) at most (one Cholesky).
+    pub fn of(lcp: &Lcp) -> Self {
+        Self::of_dense(lcp.dense())
+    }
+
+    /// Classifies `m` (square, finite).
+    pub(crate) fn of_dense(m: &Dense) -> Self {
         let n = m.nrows();
         let scale = m.amax();
         let symmetric = is_symmetric(m);
@@ -71,7 +78,7 @@ impl MatrixClass {
 
 /// Whether `(M + M^T) / 2 + shift I` has a Cholesky factor (faer's
 /// blocked factorisation: this is the O(n^3) part of the classification).
-fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
+fn shifted_cholesky_succeeds(m: &Dense, shift: f64) -> bool {
     let n = m.nrows();
     let a = faer::Mat::<f64>::from_fn(n, n, |i, j| {
         let v = 0.5 * (m[(i, j)] + m[(j, i)]);
@@ -92,13 +99,13 @@ fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
 }
 
 /// `M = M^T` within [`SYMMETRY_TOLERANCE`] relative to `max |M|`.
-pub(crate) fn is_symmetric(m: &DMatrix<f64>) -> bool {
+pub(crate) fn is_symmetric(m: &Dense) -> bool {
     let n = m.nrows();
     let tol = SYMMETRY_TOLERANCE * m.amax();
     (0..n).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= tol))
 }
 
 /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
-pub(crate) fn is_positive_semidefinite(m: &DMatrix<f64>) -> bool {
-    MatrixClass::of(m).positive_semidefinite
+pub(crate) fn is_positive_semidefinite(m: &Dense) -> bool {
+    MatrixClass::of_dense(m).positive_semidefinite
 }

@@ -20,8 +20,6 @@
 
 use std::time::Instant;
 
-use nalgebra::DVector;
-
 use crate::basis::polish;
 use crate::classify::is_positive_semidefinite;
 use crate::residual::validate_tolerance;
@@ -102,8 +100,8 @@ impl LcpSolver for Dantzig {
         let assemble =
             |status, z, pivots| LcpSolution::assemble(self.name(), lcp, status, z, pivots, started);
         // Both classes need a nonnegative diagonal.
-        if (0..n).any(|i| lcp.m()[(i, i)] < 0.0) {
-            return Ok(assemble(LcpStatus::OutsideClass, DVector::zeros(n), 0));
+        if (0..n).any(|i| lcp.m_entry(i, i) < 0.0) {
+            return Ok(assemble(LcpStatus::OutsideClass, vec![0.0; n], 0));
         }
         let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
         let run = |budget, refactor, rule| principal_pivoting(lcp, budget, refactor, rule);
@@ -120,14 +118,14 @@ fn principal_pivoting(
     max_pivots: usize,
     refactor_every: usize,
     rule: PivotRule,
-) -> (LcpStatus, DVector<f64>, usize) {
+) -> (LcpStatus, Vec<f64>, usize) {
     let n = lcp.dim();
     let done = |status, z, pivots| (status, z, pivots);
     {
         let mut t = Tableau::new(lcp, None);
         let mut pivots = 0;
         loop {
-            let scale = t.values().amax();
+            let scale = crate::dense::amax(t.values());
             let feasible = -FEASIBILITY_TOLERANCE * scale;
             // The most negative basic variable is the distinguished one.
             let (d_row, d_val) =
@@ -177,7 +175,7 @@ fn principal_pivoting(
                         // the most-negative rule can stall on a solvable
                         // problem (Siconos' lcp_inf_sol_perturbed), so no
                         // infeasibility is claimed.
-                        let status = if is_positive_semidefinite(lcp.m()) {
+                        let status = if is_positive_semidefinite(lcp.dense()) {
                             LcpStatus::RayTermination
                         } else {
                             LcpStatus::OutsideClass

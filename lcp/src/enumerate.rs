@@ -13,8 +13,6 @@
 
 use std::time::Instant;
 
-use nalgebra::DVector;
-
 use crate::basis::solve_on_basis;
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual};
 
@@ -34,7 +32,7 @@ pub const MAX_ENUMERATION_DIM: usize = 16;
 /// assert_eq!(all.len(), 3);
 /// assert!(all.iter().any(|z| (z[0] - 1.0 / 3.0).abs() < 1e-12 && (z[1] - 1.0 / 3.0).abs() < 1e-12));
 /// ```
-pub fn all_solutions(lcp: &Lcp) -> Result<Vec<DVector<f64>>, LcpError> {
+pub fn all_solutions(lcp: &Lcp) -> Result<Vec<Vec<f64>>, LcpError> {
     let n = lcp.dim();
     if n > MAX_ENUMERATION_DIM {
         return Err(LcpError::InvalidSetting {
@@ -42,7 +40,7 @@ pub fn all_solutions(lcp: &Lcp) -> Result<Vec<DVector<f64>>, LcpError> {
             reason: format!("enumeration is limited to n <= {MAX_ENUMERATION_DIM}, got {n}"),
         });
     }
-    let mut found: Vec<DVector<f64>> = Vec::new();
+    let mut found: Vec<Vec<f64>> = Vec::new();
     for mask in 0u32..(1u32 << n) {
         let active: Vec<usize> = (0..n).filter(|&i| mask & (1 << i) != 0).collect();
         let Some(z) = solve_on_basis(lcp, &active) else {
@@ -51,8 +49,13 @@ pub fn all_solutions(lcp: &Lcp) -> Result<Vec<DVector<f64>>, LcpError> {
         if !Residual::of(lcp, &z).is_solved() || !Residual::of_accurate(lcp, &z).is_solved() {
             continue;
         }
-        let scale = z.amax().max(1.0);
-        if !found.iter().any(|f| (f - &z).amax() <= 1e-9 * scale) {
+        let scale = crate::dense::amax(&z).max(1.0);
+        let differs = |f: &Vec<f64>| {
+            f.iter()
+                .zip(&z)
+                .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+        };
+        if !found.iter().any(|f| differs(f) <= 1e-9 * scale) {
             found.push(z);
         }
     }
@@ -94,7 +97,7 @@ impl LcpSolver for Enumeration {
                 self.name(),
                 lcp,
                 LcpStatus::RayTermination,
-                DVector::zeros(n),
+                vec![0.0; n],
                 bases,
                 started,
             ),

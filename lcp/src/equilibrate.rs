@@ -21,8 +21,7 @@
 //! as is q with `||q||_inf` in `[2^-8, 2^8]`: well-scaled data are solved
 //! as given.
 
-use nalgebra::{DMatrix, DVector};
-
+use crate::dense::{amax, Dense};
 use crate::Lcp;
 
 /// Ruiz rounds at most; each halves the log of the row/column imbalance.
@@ -71,12 +70,14 @@ impl Equilibrated {
     /// Equilibrates `lcp`; `symmetric` asks for `D1 = D2`.
     pub(crate) fn new(lcp: &Lcp, symmetric: bool) -> Self {
         let n = lcp.dim();
-        let mut m: DMatrix<f64> = lcp.m().clone();
+        let mut m: Dense = lcp.dense().clone();
         let mut row = vec![0i32; n];
         let mut col = vec![0i32; n];
         for _ in 0..MAX_ROUNDS {
-            let row_max: Vec<f64> = (0..n).map(|i| m.row(i).amax()).collect();
-            let col_max: Vec<f64> = (0..n).map(|j| m.column(j).amax()).collect();
+            let row_max: Vec<f64> = (0..n)
+                .map(|i| (0..n).fold(0.0_f64, |a, j| a.max(m[(i, j)].abs())))
+                .collect();
+            let col_max: Vec<f64> = (0..n).map(|j| amax(m.col(j))).collect();
             let (r, c): (Vec<i32>, Vec<i32>) = if symmetric {
                 // max over the row and the column keeps D1 = D2 and
                 // handles a nonsymmetric M with PSD symmetric part.
@@ -104,15 +105,17 @@ impl Equilibrated {
                 col[i] += c[i];
             }
         }
-        let mut q: DVector<f64> = DVector::from_fn(n, |i, _| lcp.q()[i] * pow2(row[i]));
-        let q_inf = q.amax();
+        let mut q: Vec<f64> = (0..n).map(|i| lcp.q()[i] * pow2(row[i])).collect();
+        let q_inf = amax(&q);
         let q_exp = if q_inf > 0.0 && q_inf.log2().abs() > Q_DEAD_BAND {
             -(q_inf.log2().round() as i32)
         } else {
             0
         };
-        q *= pow2(q_exp);
-        let lcp = Lcp::new(m, q).expect("scaling by powers of 2 keeps the data finite");
+        for v in q.iter_mut() {
+            *v *= pow2(q_exp);
+        }
+        let lcp = Lcp::from_dense(m, q).expect("scaling by powers of 2 keeps the data finite");
         Self {
             lcp,
             row,
@@ -127,8 +130,10 @@ impl Equilibrated {
     }
 
     /// The original problem's `z = D2 z' / c` from the equilibrated `z'`.
-    pub(crate) fn unscale(&self, z: &DVector<f64>) -> DVector<f64> {
-        DVector::from_fn(z.len(), |j, _| z[j] * pow2(self.col[j]) * pow2(-self.q_exp))
+    pub(crate) fn unscale(&self, z: &[f64]) -> Vec<f64> {
+        (0..z.len())
+            .map(|j| z[j] * pow2(self.col[j]) * pow2(-self.q_exp))
+            .collect()
     }
 
     /// A covering vector for the equilibrated problem on which Lemke walks
@@ -161,26 +166,24 @@ mod tests {
 
     #[test]
     fn badly_scaled_rows_are_brought_near_one_and_map_back_exactly() {
-        let m = DMatrix::from_row_slice(2, 2, &[1e12, 3e12, 2e-9, 5e-9]);
-        let q = DVector::from_vec(vec![-1e-150, 7e-150]);
-        let lcp = Lcp::new(m, q).unwrap();
+        let lcp = Lcp::from_rows(2, &[1e12, 3e12, 2e-9, 5e-9], &[-1e-150, 7e-150]).unwrap();
         let e = Equilibrated::new(&lcp, false);
         assert!(!e.is_identity());
         for i in 0..2 {
-            let r = e.lcp.m().row(i).amax();
+            let r = e.lcp.m_entry(i, 0).abs().max(e.lcp.m_entry(i, 1).abs());
             assert!((0.25..=4.0).contains(&r), "row {i}: {r:e}");
         }
-        let qi = e.lcp.q().amax();
+        let qi = e.lcp.q_amax();
         assert!((2f64.powi(-8)..=2f64.powi(8)).contains(&qi), "{qi:e}");
         // w' = c D1 (M z + q) with z = D2 z' / c, entry by entry.
-        let zp = DVector::from_vec(vec![0.75, 1.5]);
+        let zp = vec![0.75, 1.5];
         let z = e.unscale(&zp);
         let w = lcp.w_of(&z);
         let wp = e.lcp.w_of(&zp);
         for i in 0..2 {
             let back = w[i] * pow2(e.row[i]) * pow2(e.q_exp);
             assert!(
-                (back - wp[i]).abs() <= 1e-15 * wp.amax(),
+                (back - wp[i]).abs() <= 1e-15 * amax(&wp),
                 "{back:e} {:e}",
                 wp[i]
             );

@@ -35,8 +35,7 @@ use std::collections::VecDeque;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use nalgebra::{DMatrix, DVector};
-
+use crate::dense::Dense;
 use crate::{Lcp, LcpError};
 
 /// The largest n a file may declare (a dense M of this size is 3.2 GB).
@@ -235,7 +234,7 @@ fn parse_stream(t: &mut Tokens<'_>) -> Result<Lcp, LcpError> {
             t.expect_eq("the number of columns of M (repeated)", n)?;
             // Before allocating n x n: the file must be large enough.
             t.expect_room((n * n + n) as u64, &format!("a dense problem with n = {n}"))?;
-            let mut m = DMatrix::zeros(n, n);
+            let mut m = Dense::zeros(n, n);
             for j in 0..n {
                 t.record(
                     n,
@@ -253,20 +252,20 @@ fn parse_stream(t: &mut Tokens<'_>) -> Result<Lcp, LcpError> {
             )))
         }
     };
-    let mut q = DVector::zeros(n);
+    let mut q = vec![0.0; n];
     t.record(n, "q", |i, v| q[i] = v, |i| format!("q[{i}]"))?;
     // Comments may follow on later lines, never on q's own line: a token
     // there means that a value was added or lost somewhere above.
     t.expect_line_end("q")?;
-    Lcp::new(m, q).map_err(|e| t.err(e.to_string()))
+    Lcp::from_dense(m, q).map_err(|e| t.err(e.to_string()))
 }
 
-fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpError> {
+fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<Dense, LcpError> {
     let nbblocks = t.usize("the number of blocks")?;
     if nbblocks == 0 {
         // Siconos writes nothing more for an all-zero M: q follows.
         t.expect_room(n as u64, "q")?;
-        return Ok(DMatrix::zeros(n, n));
+        return Ok(Dense::zeros(n, n));
     }
     // Every block takes at least two tokens (its number and a value).
     if nbblocks as u64 > t.max_tokens_left() / 2 {
@@ -350,7 +349,7 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<DMatrix<f64>, LcpE
         }
     }
     t.expect_room(values_needed as u64, "the blocks and q")?;
-    let mut m = DMatrix::zeros(n, n);
+    let mut m = Dense::zeros(n, n);
     for br in 0..blockrows {
         let r0 = if br == 0 { 0 } else { row_ends[br - 1] };
         let r1 = row_ends[br];
@@ -414,7 +413,7 @@ pub fn to_siconos_dense(lcp: &Lcp) -> String {
     let n = lcp.dim();
     let mut s = format!("{n}\n0\n{n}\n{n}\n{n}\t{n}\n");
     for j in 0..n {
-        let col: Vec<String> = (0..n).map(|i| format!("{:e}", lcp.m()[(i, j)])).collect();
+        let col: Vec<String> = (0..n).map(|i| format!("{:e}", lcp.m_entry(i, j))).collect();
         s.push_str(&col.join(" "));
         s.push('\n');
     }
@@ -435,7 +434,7 @@ pub fn to_siconos_sparse_block(lcp: &Lcp, block: usize) -> Result<String, LcpErr
         });
     }
     let nb = n / block;
-    let m = lcp.m();
+    let m = lcp.dense();
     let mut blocks = Vec::new();
     let mut row_ptr = vec![0];
     for br in 0..nb {

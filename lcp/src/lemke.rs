@@ -19,8 +19,6 @@
 
 use std::time::Instant;
 
-use nalgebra::DVector;
-
 use crate::basis::polish;
 use crate::residual::validate_tolerance;
 use crate::tableau::{
@@ -116,7 +114,7 @@ impl LcpSolver for Lemke {
         let started = Instant::now();
         let n = lcp.dim();
         self.settings.validate(n)?;
-        let cover = DVector::from_vec(self.settings.cover.clone().unwrap_or_else(|| vec![1.0; n]));
+        let cover = self.settings.cover.clone().unwrap_or_else(|| vec![1.0; n]);
         let (max_pivots, refactor_every) =
             pivot_limits(self.settings.max_pivots, self.settings.refactor_every, n);
         let assemble =
@@ -124,7 +122,7 @@ impl LcpSolver for Lemke {
         // q >= 0: z = 0 solves it.
         let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
         if lcp.q().iter().all(|&v| v >= 0.0) {
-            return Ok(assemble(LcpStatus::Solved, DVector::zeros(n), 0).judged(tolerance));
+            return Ok(assemble(LcpStatus::Solved, vec![0.0; n], 0).judged(tolerance));
         }
         let run = |budget, refactor, rule| self.path(lcp, &cover, budget, refactor, rule);
         Ok(
@@ -139,11 +137,11 @@ impl Lemke {
     fn path(
         &self,
         lcp: &Lcp,
-        cover: &DVector<f64>,
+        cover: &[f64],
         max_pivots: usize,
         refactor_every: usize,
         rule: PivotRule,
-    ) -> (LcpStatus, DVector<f64>, usize) {
+    ) -> (LcpStatus, Vec<f64>, usize) {
         let n = lcp.dim();
         let mut t = Tableau::new(lcp, Some(cover));
         // First pivot: z0 enters at max_i(-q_i / d_i); among ties the
@@ -178,7 +176,7 @@ impl Lemke {
                 // A ray; but when z0 sits at round-off (degenerate) the
                 // complementary part of the basis may already be a solution.
                 let z0 = artificial_row.map_or(0.0, |r| t.values()[r]);
-                if z0.abs() <= VALUE_ROUNDOFF * t.values().amax() {
+                if z0.abs() <= VALUE_ROUNDOFF * crate::dense::amax(t.values()) {
                     let z = polish(lcp, t.z(), &t.z_basic());
                     if Residual::of_accurate(lcp, &z).is_solved() {
                         return (LcpStatus::Solved, z, pivots);

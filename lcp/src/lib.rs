@@ -81,7 +81,11 @@
 //! use lcp::{Lcp, Method};
 //! let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 //! for name in Method::names() {
-//!     let solver = name.parse::<Method>().unwrap().solver();
+//!     let method = name.parse::<Method>().unwrap();
+//!     if !method.is_available() {
+//!         continue; // `qp` without the `qp` feature
+//!     }
+//!     let solver = method.solver();
 //!     assert!(solver.solve(&p).unwrap().status.is_solved(), "{name}");
 //! }
 //! assert!("simplex".parse::<Method>().is_err());
@@ -94,6 +98,7 @@ mod basis;
 mod bpp;
 mod classify;
 mod dantzig;
+mod dense;
 mod enumerate;
 mod equilibrate;
 mod error;
@@ -102,14 +107,16 @@ mod lemke;
 mod method;
 mod pgs;
 mod problem;
+#[cfg(feature = "qp")]
 mod qp;
 mod residual;
 mod solver;
 mod tableau;
 
+#[cfg(feature = "nalgebra")]
+pub use auto::solve_lcp_dense;
 pub use auto::{
-    solve_lcp, solve_lcp_dense, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport,
-    SolveOptions,
+    solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport, SolveOptions,
 };
 pub use bpp::{BlockPivoting, BlockPivotingSettings};
 pub use classify::MatrixClass;
@@ -121,6 +128,7 @@ pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;
 pub use pgs::{PgsSettings, ProjectedGaussSeidel};
 pub use problem::Lcp;
+#[cfg(feature = "qp")]
 pub use qp::{QpSettings, QpSolver};
 pub use residual::{Residual, SOLVED_TOLERANCE};
 pub use solver::{LcpSolution, LcpSolver, LcpStatus};

@@ -9,7 +9,11 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
-use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, QpSolver, SolveOptions};
+#[cfg(feature = "qp")]
+use crate::QpSolver;
+use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, SolveOptions};
+#[cfg(not(feature = "qp"))]
+use crate::{Lcp, LcpSolution};
 
 /// A method for LCP(q, M), chosen by name at run time.
 ///
@@ -41,7 +45,9 @@ pub enum Method {
     /// equilibrated problem, then Lemke when it fails (its solver is an
     /// [`AutoSolver`] with this method).
     Bpp,
-    /// `qp`: the Clarabel QP ([`QpSolver`]) only.
+    /// `qp`: the Clarabel QP (`QpSolver`) only. Needs the `qp` feature
+    /// (on by default); without it, solving by it is an
+    /// [`LcpError::InvalidSetting`] and [`Method::is_available`] is false.
     Qp,
     /// `enumerate`: the exact oracle ([`Enumeration`]) only; an
     /// [`LcpError::InvalidSetting`] for n > [`crate::MAX_ENUMERATION_DIM`].
@@ -78,6 +84,12 @@ impl Method {
         Self::ALL.map(Method::name)
     }
 
+    /// Whether this build of the crate has the method: all but
+    /// [`Method::Qp`] always, `Qp` with the `qp` feature.
+    pub fn is_available(self) -> bool {
+        self != Method::Qp || cfg!(feature = "qp")
+    }
+
     /// The method's solver with default settings.
     pub fn solver(self) -> Box<dyn LcpSolver> {
         self.solver_with(&SolveOptions::default())
@@ -104,7 +116,10 @@ impl Method {
                     ..options.clone()
                 },
             }),
+            #[cfg(feature = "qp")]
             Method::Qp => Box::new(QpSolver::new(options.qp.clone())),
+            #[cfg(not(feature = "qp"))]
+            Method::Qp => Box::new(Unavailable("qp")),
             Method::Enumerate => Box::new(Enumeration),
         }
     }
@@ -131,6 +146,30 @@ impl FromStr for Method {
     }
 }
 
+/// The error of a method this build does not have.
+#[cfg(not(feature = "qp"))]
+pub(crate) fn qp_unavailable() -> LcpError {
+    LcpError::InvalidSetting {
+        field: "solver",
+        reason: "`qp` needs the `qp` feature of the lcp crate (built without it)".into(),
+    }
+}
+
+/// A method left out of this build: every solve is an error.
+#[cfg(not(feature = "qp"))]
+struct Unavailable(&'static str);
+
+#[cfg(not(feature = "qp"))]
+impl LcpSolver for Unavailable {
+    fn name(&self) -> &str {
+        self.0
+    }
+
+    fn solve(&self, _lcp: &Lcp) -> Result<LcpSolution, LcpError> {
+        Err(qp_unavailable())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,6 +178,7 @@ mod tests {
     fn every_name_round_trips_and_names_its_solver() {
         for m in Method::ALL {
             assert_eq!(m.name().parse::<Method>().unwrap(), m);
+            assert_eq!(m.is_available(), m != Method::Qp || cfg!(feature = "qp"));
             assert_eq!(m.to_string(), m.name());
             assert_eq!(m.solver().name(), m.name());
         }

@@ -19,8 +19,6 @@
 
 use std::time::Instant;
 
-use nalgebra::DVector;
-
 use crate::residual::validate_tolerance;
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, Residual, SOLVED_TOLERANCE};
 
@@ -112,26 +110,26 @@ impl LcpSolver for ProjectedGaussSeidel {
         let max_sweeps = self.settings.max_pivots.unwrap_or(DEFAULT_MAX_SWEEPS);
         let omega = self.settings.relaxation;
         let n = lcp.dim();
-        let m = lcp.m();
+        let m = lcp.dense();
         let q = lcp.q();
         let done = |status, z, sweeps| {
             LcpSolution::assemble(self.name(), lcp, status, z, sweeps, started).judged(tolerance)
         };
         if (0..n).any(|i| m[(i, i)] <= 0.0) {
-            return Ok(done(LcpStatus::OutsideClass, DVector::zeros(n), 0));
+            return Ok(done(LcpStatus::OutsideClass, vec![0.0; n], 0));
         }
         let mt = m.transpose(); // rows of M as contiguous columns
-        let mut z = DVector::zeros(n);
+        let mut z = vec![0.0; n];
         if Residual::of(lcp, &z).is_solved_to(tolerance) {
             return Ok(done(LcpStatus::Solved, z, 0));
         }
         for sweep in 1..=max_sweeps {
             for i in 0..n {
-                let s = q[i] + mt.column(i).dot(&z);
+                let s = q[i] + dot(mt.col(i), &z);
                 z[i] = (z[i] - omega * s / m[(i, i)]).max(0.0);
             }
             if !z.iter().all(|v| v.is_finite()) {
-                return Ok(done(LcpStatus::NumericalFailure, DVector::zeros(n), sweep));
+                return Ok(done(LcpStatus::NumericalFailure, vec![0.0; n], sweep));
             }
             if Residual::of(lcp, &z).is_solved_to(tolerance) {
                 // Judged again with w in double-double by `assemble`.
@@ -140,4 +138,27 @@ impl LcpSolver for ProjectedGaussSeidel {
         }
         Ok(done(LcpStatus::MaxPivots, z, max_sweeps))
     }
+}
+
+/// `x . y`, accumulated in eight interleaved partial sums (the order of
+/// nalgebra's `dot`, which this method used before).
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len();
+    let mut acc = [0.0_f64; 8];
+    let chunks = n / 8;
+    for c in 0..chunks {
+        for (k, a) in acc.iter_mut().enumerate() {
+            let i = c * 8 + k;
+            *a += x[i] * y[i];
+        }
+    }
+    let mut res = 0.0;
+    res += acc[0] + acc[4];
+    res += acc[1] + acc[5];
+    res += acc[2] + acc[6];
+    res += acc[3] + acc[7];
+    for i in chunks * 8..n {
+        res += x[i] * y[i];
+    }
+    res
 }

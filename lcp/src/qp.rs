@@ -15,13 +15,12 @@
 
 use std::time::Instant;
 
+use crate::basis::polish_active_set;
+use crate::dense::Dense;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
-use nalgebra::{DMatrix, DVector};
-
-use crate::basis::polish_active_set;
 
 /// Block principal pivots allowed when polishing the interior-point answer.
 const POLISH_ROUNDS: usize = 8;
@@ -95,7 +94,7 @@ impl QpSolver {
 }
 
 /// The upper triangle of a dense symmetric matrix, as Clarabel reads it.
-fn upper_triangle_csc(p: &DMatrix<f64>) -> CscMatrix<f64> {
+fn upper_triangle_csc(p: &Dense) -> CscMatrix<f64> {
     let n = p.nrows();
     let mut colptr = Vec::with_capacity(n + 1);
     let mut rowval = Vec::new();
@@ -115,8 +114,8 @@ fn upper_triangle_csc(p: &DMatrix<f64>) -> CscMatrix<f64> {
 }
 
 /// A dense matrix in compressed-column form (all nonzeros).
-fn dense_csc(a: &DMatrix<f64>) -> CscMatrix<f64> {
-    let (m, n) = a.shape();
+fn dense_csc(a: &Dense) -> CscMatrix<f64> {
+    let (m, n) = (a.nrows(), a.ncols());
     let mut colptr = Vec::with_capacity(n + 1);
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();
@@ -143,7 +142,7 @@ impl LcpSolver for QpSolver {
         let started = Instant::now();
         self.settings.validate()?;
         let n = lcp.dim();
-        let class = MatrixClass::of(lcp.m());
+        let class = MatrixClass::of(lcp);
         let done = |status, z, iters| {
             Ok(LcpSolution::assemble(
                 self.name(),
@@ -157,28 +156,28 @@ impl LcpSolver for QpSolver {
         // q >= 0: z = 0 solves it (and M may be zero, which the scaling
         // below cannot normalise).
         if lcp.q().iter().all(|&v| v >= 0.0) {
-            return done(LcpStatus::Solved, DVector::zeros(n), 0);
+            return done(LcpStatus::Solved, vec![0.0; n], 0);
         }
         if !class.positive_semidefinite {
-            return done(LcpStatus::OutsideClass, DVector::zeros(n), 0);
+            return done(LcpStatus::OutsideClass, vec![0.0; n], 0);
         }
         // Interior-point tolerances are absolute: hand Clarabel the problem
         // normalised to max |M| = 1 and max |q| = 1 (z = z' ||q|| / ||M||
         // maps the answers), so the data's units do not matter.
-        let m_scale = match lcp.m().amax() {
+        let m_scale = match lcp.dense().amax() {
             // M = 0 with some q_i < 0: infeasible, but let Clarabel say so.
             a if a > 0.0 => a,
             _ => 1.0,
         };
-        let q_scale = lcp.q().amax();
+        let q_scale = lcp.q_amax();
         let q_scale = if q_scale > 0.0 { q_scale } else { 1.0 };
         let z_scale = q_scale / m_scale;
-        let m_owned = lcp.m() / m_scale;
+        let m_owned = Dense::from_fn(n, n, |i, j| lcp.m_entry(i, j) / m_scale);
         let m = &m_owned;
         let q: Vec<f64> = lcp.q().iter().map(|v| v / q_scale).collect();
         let (p, a, b, cones) = if class.symmetric {
-            let sym = (m + m.transpose()) * 0.5;
-            let a = -DMatrix::<f64>::identity(n, n);
+            let sym = Dense::from_fn(n, n, |i, j| (m[(i, j)] + m[(j, i)]) * 0.5);
+            let a = Dense::from_fn(n, n, |i, j| if i == j { -1.0 } else { 0.0 });
             (
                 upper_triangle_csc(&sym),
                 dense_csc(&a),
@@ -186,11 +185,18 @@ impl LcpSolver for QpSolver {
                 vec![SupportedConeT::NonnegativeConeT(n)],
             )
         } else {
-            let sym = m + m.transpose();
-            let mut a = DMatrix::<f64>::zeros(2 * n, n);
-            a.view_mut((0, 0), (n, n))
-                .copy_from(&(-DMatrix::<f64>::identity(n, n)));
-            a.view_mut((n, 0), (n, n)).copy_from(&(-m));
+            let sym = Dense::from_fn(n, n, |i, j| m[(i, j)] + m[(j, i)]);
+            let a = Dense::from_fn(2 * n, n, |i, j| {
+                if i < n {
+                    if i == j {
+                        -1.0
+                    } else {
+                        0.0
+                    }
+                } else {
+                    -m[(i - n, j)]
+                }
+            });
             let mut b = vec![0.0; n];
             b.extend_from_slice(&q);
             (
@@ -214,12 +220,12 @@ impl LcpSolver for QpSolver {
             })?;
         let mut solver = match DefaultSolver::new(&p, &q, &a, &b, &cones, settings) {
             Ok(s) => s,
-            Err(_) => return done(LcpStatus::NumericalFailure, DVector::zeros(n), 0),
+            Err(_) => return done(LcpStatus::NumericalFailure, vec![0.0; n], 0),
         };
         solver.solve();
         let sol = &solver.solution;
         let iters = sol.iterations as usize;
-        let z = DVector::from_iterator(n, sol.x.iter().map(|v| v * z_scale));
+        let z: Vec<f64> = sol.x.iter().map(|v| v * z_scale).collect();
         let status = match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => LcpStatus::Solved,
             // z >= 0, M z + q >= 0 has no point; an LCP with a P-matrix
@@ -249,7 +255,7 @@ impl LcpSolver for QpSolver {
             let z = if z.iter().all(|v| v.is_finite()) {
                 z
             } else {
-                DVector::zeros(n)
+                vec![0.0; n]
             };
             return done(status, z, iters);
         }

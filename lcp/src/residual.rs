@@ -1,7 +1,6 @@
 //! The one residual by which every solver, test, bench and frontend judges an
 //! answer, so that "solved" means the same thing everywhere.
 
-use nalgebra::DVector;
 use serde::Serialize;
 
 use crate::{Lcp, LcpError};
@@ -30,13 +29,13 @@ pub struct Residual {
 
 impl Residual {
     /// The residual of `z` for `lcp`, with `w = M z + q` recomputed here.
-    pub fn of(lcp: &Lcp, z: &DVector<f64>) -> Self {
+    pub fn of(lcp: &Lcp, z: &[f64]) -> Self {
         let w = lcp.w_of(z);
         Self::of_pair(lcp, z, &w)
     }
 
     /// The residual of a pair `(z, w)`; `w` must be `M z + q`.
-    pub fn of_pair(lcp: &Lcp, z: &DVector<f64>, w: &DVector<f64>) -> Self {
+    pub fn of_pair(lcp: &Lcp, z: &[f64], w: &[f64]) -> Self {
         let mut inf = 0.0_f64;
         let mut two = 0.0_f64;
         let mut min_z = f64::INFINITY;
@@ -66,15 +65,15 @@ impl Residual {
                 max_complementarity: nan,
             };
         }
-        let q_inf = lcp.q().amax();
-        let q_two = lcp.q().norm();
+        let q_inf = lcp.q_amax();
+        let q_two = crate::dense::norm2(lcp.q());
         // Relative to the data, with no absolute floor: z = 0 cannot pass
         // on tiny data. With q = 0 the scale is ||M||_inf ||z||_inf (and 1
         // when that is 0 too: then w = M z, and r = 0 unless z < 0).
         let scale = if q_inf > 0.0 {
             q_inf
         } else {
-            let s = matrix_inf_norm(lcp) * z.amax();
+            let s = matrix_inf_norm(lcp) * crate::dense::amax(z);
             if s > 0.0 && s.is_finite() {
                 s
             } else {
@@ -94,7 +93,7 @@ impl Residual {
     /// precision (error-free products and sums, Ogita-Rump-Oishi Dot2), so
     /// that a huge `z` cannot pass the bar through rounding alone. Used by
     /// the enumeration oracle, which must never return a non-solution.
-    pub fn of_accurate(lcp: &Lcp, z: &DVector<f64>) -> Self {
+    pub fn of_accurate(lcp: &Lcp, z: &[f64]) -> Self {
         Self::of_pair(lcp, z, &accurate_w(lcp, z))
     }
 
@@ -124,27 +123,29 @@ pub(crate) fn validate_tolerance(field: &'static str, tolerance: f64) -> Result<
 
 /// `||M||_inf`, the largest row sum of `|M_ij|`.
 pub(crate) fn matrix_inf_norm(lcp: &Lcp) -> f64 {
-    lcp.m()
-        .row_iter()
-        .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+    let m = lcp.dense();
+    (0..lcp.dim())
+        .map(|i| (0..lcp.dim()).map(|j| m[(i, j)].abs()).sum::<f64>())
         .fold(0.0, f64::max)
 }
 
 /// `w = M z + q` in about twice the working precision, then rounded.
-pub(crate) fn accurate_w(lcp: &Lcp, z: &DVector<f64>) -> DVector<f64> {
+pub(crate) fn accurate_w(lcp: &Lcp, z: &[f64]) -> Vec<f64> {
     let n = lcp.dim();
-    let m = lcp.m();
-    DVector::from_fn(n, |i, _| {
-        let (mut s, mut c) = (lcp.q()[i], 0.0_f64);
-        for j in 0..n {
-            let p = m[(i, j)] * z[j];
-            let pe = m[(i, j)].mul_add(z[j], -p);
-            let t = s + p;
-            let bp = t - s;
-            let se = (s - (t - bp)) + (p - bp);
-            s = t;
-            c += pe + se;
-        }
-        s + c
-    })
+    let m = lcp.dense();
+    (0..n)
+        .map(|i| {
+            let (mut s, mut c) = (lcp.q()[i], 0.0_f64);
+            for j in 0..n {
+                let p = m[(i, j)] * z[j];
+                let pe = m[(i, j)].mul_add(z[j], -p);
+                let t = s + p;
+                let bp = t - s;
+                let se = (s - (t - bp)) + (p - bp);
+                s = t;
+                c += pe + se;
+            }
+            s + c
+        })
+        .collect()
 }

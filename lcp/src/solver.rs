@@ -3,7 +3,6 @@
 use std::fmt;
 use std::time::Instant;
 
-use nalgebra::DVector;
 use serde::Serialize;
 
 use crate::{Lcp, LcpError, Residual};
@@ -69,10 +68,10 @@ pub struct LcpSolution {
     /// What the solver achieved.
     pub status: LcpStatus,
     /// The candidate answer (the last iterate when not solved).
-    pub z: DVector<f64>,
+    pub z: Vec<f64>,
     /// `w = M z + q`, recomputed from the original data in about twice the
     /// working precision and then rounded.
-    pub w: DVector<f64>,
+    pub w: Vec<f64>,
     /// Pivots (Lemke, Dantzig) or interior-point iterations (QP).
     pub pivots: usize,
     /// The shared residual of `z`.
@@ -91,7 +90,7 @@ impl LcpSolution {
         solver: &str,
         lcp: &Lcp,
         claimed: LcpStatus,
-        z: DVector<f64>,
+        z: Vec<f64>,
         pivots: usize,
         started: Instant,
     ) -> Self {

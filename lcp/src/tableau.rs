@@ -10,9 +10,9 @@
 //! values `B^-1 q`. A pivot costs one matrix-vector product (the entering
 //! column) and one rank-one update, both O(n^2).
 
-use nalgebra::{DMatrix, DVector};
-
 use std::time::Instant;
+
+use crate::dense::{amax, axpy, Dense, Lu};
 
 use crate::classify::MatrixClass;
 use crate::{Lcp, LcpSolution, LcpStatus};
@@ -78,9 +78,9 @@ impl Var {
 /// The tableau state: basis, its inverse and the basic values.
 pub(crate) struct Tableau<'a> {
     lcp: &'a Lcp,
-    cover: Option<&'a DVector<f64>>,
-    binv: DMatrix<f64>,
-    values: DVector<f64>,
+    cover: Option<&'a [f64]>,
+    binv: Dense,
+    values: Vec<f64>,
     basic: Vec<Var>,
     /// `w_row[k]`: the row of `w_k` when it is basic. Column k of `B^-1`
     /// is then exactly the unit vector of that row, and products with
@@ -90,22 +90,22 @@ pub(crate) struct Tableau<'a> {
 
 impl<'a> Tableau<'a> {
     /// The starting basis: all `w` basic, `B = I`, values `q`.
-    pub(crate) fn new(lcp: &'a Lcp, cover: Option<&'a DVector<f64>>) -> Self {
+    pub(crate) fn new(lcp: &'a Lcp, cover: Option<&'a [f64]>) -> Self {
         let n = lcp.dim();
         Self {
             lcp,
             cover,
-            binv: DMatrix::identity(n, n),
-            values: lcp.q().clone(),
+            binv: Dense::identity(n),
+            values: lcp.q().to_vec(),
             basic: (0..n).map(Var::W).collect(),
             w_row: (0..n).map(Some).collect(),
         }
     }
 
     /// `B^-1 a` for `a` given entrywise, skipping the unit columns.
-    fn times_binv(&self, a: impl Fn(usize) -> f64) -> DVector<f64> {
+    fn times_binv(&self, a: impl Fn(usize) -> f64) -> Vec<f64> {
         let n = self.dim();
-        let mut out = DVector::zeros(n);
+        let mut out = vec![0.0; n];
         for k in 0..n {
             let ak = a(k);
             if ak == 0.0 {
@@ -113,7 +113,7 @@ impl<'a> Tableau<'a> {
             }
             match self.w_row[k] {
                 Some(p) => out[p] += ak,
-                None => out.axpy(ak, &self.binv.column(k), 1.0),
+                None => axpy(&mut out, ak, self.binv.col(k)),
             }
         }
         out
@@ -129,7 +129,7 @@ impl<'a> Tableau<'a> {
     }
 
     /// The current basic values `B^-1 q`.
-    pub(crate) fn values(&self) -> &DVector<f64> {
+    pub(crate) fn values(&self) -> &[f64] {
         &self.values
     }
 
@@ -139,24 +139,25 @@ impl<'a> Tableau<'a> {
     }
 
     /// The tableau column `B^-1 A_var` of a nonbasic variable.
-    pub(crate) fn column(&self, var: Var) -> DVector<f64> {
+    pub(crate) fn column(&self, var: Var) -> Vec<f64> {
+        let negate = |v: Vec<f64>| v.into_iter().map(|x| -x).collect();
         match var {
-            Var::W(i) => self.binv.column(i).into_owned(),
+            Var::W(i) => self.binv.col(i).to_vec(),
             Var::Z(j) => {
-                let m = self.lcp.m();
-                -self.times_binv(|k| m[(k, j)])
+                let m = self.lcp.dense().col(j);
+                negate(self.times_binv(|k| m[k]))
             }
             Var::Artificial => {
                 let d = self
                     .cover
                     .expect("the artificial column needs a covering vector");
-                -self.times_binv(|k| d[k])
+                negate(self.times_binv(|k| d[k]))
             }
         }
     }
 
     /// Brings `entering` (with tableau column `col`) into the basis in `row`.
-    pub(crate) fn pivot(&mut self, row: usize, entering: Var, col: &DVector<f64>) {
+    pub(crate) fn pivot(&mut self, row: usize, entering: Var, col: &[f64]) {
         let n = self.dim();
         let p = col[row];
         let inv_p = 1.0 / p;
@@ -169,12 +170,12 @@ impl<'a> Tableau<'a> {
         // whose pivot-row entry is zero), then restore the pivot row.
         for (j, &r) in pivot_row.iter().enumerate() {
             if r != 0.0 {
-                let mut c = self.binv.column_mut(j);
-                c.axpy(-r, col, 1.0);
+                let c = self.binv.col_mut(j);
+                axpy(c, -r, col);
                 c[row] = r;
             }
         }
-        self.values.axpy(-value_row, col, 1.0);
+        axpy(&mut self.values, -value_row, col);
         self.values[row] = value_row;
         if let Var::W(k) = self.basic[row] {
             self.w_row[k] = None;
@@ -188,33 +189,37 @@ impl<'a> Tableau<'a> {
     /// The pivot threshold for a column.
     /// Per-row thresholds below which an entry of `col` (the column of
     /// `var`) counts as zero.
-    pub(crate) fn pivot_thresholds(
-        &self,
-        var: Var,
-        col: &DVector<f64>,
-        rule: PivotRule,
-    ) -> DVector<f64> {
+    pub(crate) fn pivot_thresholds(&self, var: Var, col: &[f64], rule: PivotRule) -> Vec<f64> {
         let n = self.dim();
         match rule {
-            PivotRule::ColumnRelative => DVector::from_element(
-                n,
-                PIVOT_RELATIVE_TOLERANCE * col.amax().max(f64::MIN_POSITIVE),
-            ),
+            PivotRule::ColumnRelative => {
+                vec![PIVOT_RELATIVE_TOLERANCE * amax(col).max(f64::MIN_POSITIVE); n]
+            }
             PivotRule::RoundoffBound => {
-                let a = match var {
+                let a: Vec<f64> = match var {
                     Var::W(i) => {
-                        let mut e = DVector::zeros(n);
+                        let mut e = vec![0.0; n];
                         e[i] = 1.0;
                         e
                     }
-                    Var::Z(j) => self.lcp.m().column(j).abs(),
+                    Var::Z(j) => self.lcp.dense().col(j).iter().map(|v| v.abs()).collect(),
                     Var::Artificial => self
                         .cover
                         .expect("the artificial column needs a covering vector")
-                        .abs(),
+                        .iter()
+                        .map(|v| v.abs())
+                        .collect(),
                 };
                 let factor = CAREFUL_ROUNDOFF_FACTOR * n as f64 * f64::EPSILON;
-                let mut bound = self.binv.abs() * a * factor;
+                let mut bound = vec![0.0; n];
+                for (k, &ak) in a.iter().enumerate() {
+                    for (b, &v) in bound.iter_mut().zip(self.binv.col(k)) {
+                        *b += ak * v.abs();
+                    }
+                }
+                for b in bound.iter_mut() {
+                    *b *= factor;
+                }
                 for b in bound.iter_mut() {
                     *b = b.max(f64::MIN_POSITIVE);
                 }
@@ -230,7 +235,7 @@ impl<'a> Tableau<'a> {
     /// cycle. A row in `preferred` wins every tie it takes part in.
     pub(crate) fn lexicographic_min_ratio(
         &self,
-        col: &DVector<f64>,
+        col: &[f64],
         rows: &[usize],
         preferred: Option<usize>,
     ) -> Option<usize> {
@@ -240,7 +245,7 @@ impl<'a> Tableau<'a> {
     /// The minimum-ratio test with the given rule for ties.
     pub(crate) fn min_ratio(
         &self,
-        col: &DVector<f64>,
+        col: &[f64],
         rows: &[usize],
         preferred: Option<usize>,
         rule: TieBreak,
@@ -252,7 +257,7 @@ impl<'a> Tableau<'a> {
         let theta = rows.iter().map(|&i| ratio(i)).fold(f64::INFINITY, f64::min);
         // A tie: equal to `RATIO_TIE_TOLERANCE` relative, or within the
         // round-off of the basic values (a degenerate zero) over the pivot.
-        let value_noise = VALUE_ROUNDOFF * self.values.amax();
+        let value_noise = VALUE_ROUNDOFF * amax(&self.values);
         let mut ties: Vec<usize> = rows
             .iter()
             .copied()
@@ -285,29 +290,35 @@ impl<'a> Tableau<'a> {
     /// basis matrix is numerically singular (the old inverse is kept).
     pub(crate) fn refactor(&mut self) -> bool {
         let n = self.dim();
-        let mut b = DMatrix::zeros(n, n);
+        let mut b = Dense::zeros(n, n);
         for (k, &var) in self.basic.iter().enumerate() {
             match var {
                 Var::W(i) => b[(i, k)] = 1.0,
-                Var::Z(j) => b.set_column(k, &(-self.lcp.m().column(j))),
+                Var::Z(j) => {
+                    for (dst, &v) in b.col_mut(k).iter_mut().zip(self.lcp.dense().col(j)) {
+                        *dst = -v;
+                    }
+                }
                 Var::Artificial => {
                     let d = self
                         .cover
                         .expect("the artificial column needs a covering vector");
-                    b.set_column(k, &(-d));
+                    for (dst, &v) in b.col_mut(k).iter_mut().zip(d) {
+                        *dst = -v;
+                    }
                 }
             }
         }
-        match b.lu().try_inverse() {
-            Some(mut inv) if inv.iter().all(|v| v.is_finite()) => {
+        match Lu::new(b).inverse() {
+            Some(mut inv) if inv.as_slice().iter().all(|v| v.is_finite()) => {
                 // The columns of basic w are unit vectors in exact arithmetic.
                 for (k, row) in self.w_row.iter().enumerate() {
                     if let Some(p) = *row {
-                        inv.column_mut(k).fill(0.0);
+                        inv.col_mut(k).fill(0.0);
                         inv[(p, k)] = 1.0;
                     }
                 }
-                self.values = &inv * self.lcp.q();
+                self.values = inv.mul_vec(self.lcp.q());
                 self.binv = inv;
                 true
             }
@@ -316,8 +327,8 @@ impl<'a> Tableau<'a> {
     }
 
     /// The z of the current basis read off the tableau (artificial ignored).
-    pub(crate) fn z(&self) -> DVector<f64> {
-        let mut z = DVector::zeros(self.lcp.dim());
+    pub(crate) fn z(&self) -> Vec<f64> {
+        let mut z = vec![0.0; self.lcp.dim()];
         for (row, &var) in self.basic.iter().enumerate() {
             if let Var::Z(j) = var {
                 z[j] = self.values[row];
@@ -340,8 +351,7 @@ impl<'a> Tableau<'a> {
 
 /// One run of a pivoting method: `(max_pivots, refactor_every, rule)` to
 /// `(claimed status, z, pivots)`.
-pub(crate) type PivotRun<'a> =
-    dyn Fn(usize, usize, PivotRule) -> (LcpStatus, DVector<f64>, usize) + 'a;
+pub(crate) type PivotRun<'a> = dyn Fn(usize, usize, PivotRule) -> (LcpStatus, Vec<f64>, usize) + 'a;
 
 /// The two-pass driver shared by Lemke and Dantzig: a fast pass; when it
 /// ends without a certified answer (and not at the pivot limit), a careful
@@ -378,7 +388,7 @@ pub(crate) fn solve_in_two_passes(
             }
         }
     };
-    if best.status == LcpStatus::RayTermination && MatrixClass::of(lcp.m()).p_matrix {
+    if best.status == LcpStatus::RayTermination && MatrixClass::of(lcp).p_matrix {
         best.status = LcpStatus::NumericalFailure;
     }
     best.seconds = started.elapsed().as_secs_f64();

@@ -23,7 +23,7 @@ fn assert_solved(name: &str, lcp: &lcp::Lcp, z_star: &nalgebra::DVector<f64>, co
             sol.residual.natural
         );
         // Forward error is bounded by cond * eps (with margin).
-        let err = (&sol.z - z_star).amax() / z_star.amax().max(1.0);
+        let err = dist(sol.z.as_slice(), z_star.as_slice()) / z_star.amax().max(1.0);
         assert!(
             err <= cond * 1e-13,
             "{name} {}: forward error {err:e}",
@@ -65,7 +65,7 @@ fn scaling_the_data_does_not_change_the_outcome() {
     let rng = &mut Rng::new(21);
     let (base, z_star) = planted(spd_with_condition(60, 1e3, rng), rng);
     for scale in [1e-8, 1e-3, 1.0, 1e3, 1e8] {
-        let lcp = lcp::Lcp::new(base.m() * scale, base.q() * scale).unwrap();
+        let lcp = lcp::Lcp::new(base.m_nalgebra() * scale, base.q_nalgebra() * scale).unwrap();
         for s in [
             &Lemke::default() as &dyn LcpSolver,
             &Dantzig::default(),
@@ -78,8 +78,16 @@ fn scaling_the_data_does_not_change_the_outcome() {
                 "scale {scale:e} {}",
                 s.name()
             );
-            let err = (&sol.z - &z_star).amax();
+            let err = dist(sol.z.as_slice(), z_star.as_slice());
             assert!(err <= 1e-10, "scale {scale:e} {}: {err:e}", s.name());
         }
     }
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

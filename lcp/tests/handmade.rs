@@ -68,12 +68,15 @@ fn known_answers_for_every_solver() {
             assert_eq!(sol.status, LcpStatus::Solved, "{what}: {}", s.name());
             let want = DVector::from_column_slice(z);
             assert!(
-                (&sol.z - &want).amax() < 1e-12,
+                dist(sol.z.as_slice(), want.as_slice()) < 1e-12,
                 "{what}: {} gave {:?}",
                 s.name(),
                 sol.z
             );
-            assert!((&sol.w - p.w_of(&sol.z)).amax() <= 1e-14 * sol.w.amax().max(1.0));
+            assert!(
+                dist(sol.w.as_slice(), p.w_of(&sol.z).as_slice())
+                    <= 1e-14 * dist(&sol.w, &vec![0.0; sol.w.len()]).max(1.0)
+            );
         }
     }
 }
@@ -354,7 +357,11 @@ fn degenerate_p_matrix_problems_with_zeros_in_q() {
     for s in solvers() {
         let sol = s.solve(&p).unwrap();
         assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
-        assert!((&sol.z - &oracle[0]).amax() < 1e-12, "{}", s.name());
+        assert!(
+            dist(sol.z.as_slice(), oracle[0].as_slice()) < 1e-12,
+            "{}",
+            s.name()
+        );
     }
 }
 
@@ -402,9 +409,9 @@ fn malformed_files_name_the_problem() {
 #[test]
 fn residual_is_nan_safe_and_zero_at_a_solution() {
     let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
-    let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[f64::NAN, 1.0]));
+    let r = lcp::Residual::of(&p, &[f64::NAN, 1.0]);
     assert!(!r.is_solved());
-    let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[4.0 / 3.0, 7.0 / 3.0]));
+    let r = lcp::Residual::of(&p, &[4.0 / 3.0, 7.0 / 3.0]);
     assert!(r.is_solved() && r.natural < 1e-15);
 }
 
@@ -522,7 +529,11 @@ fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
     for s in solvers().iter().take(2) {
         let sol = s.solve(&p).unwrap();
         assert_eq!(sol.status, LcpStatus::Solved, "{}", s.name());
-        assert!((&sol.z - &oracle[0]).amax() < 1e-15, "{}", s.name());
+        assert!(
+            dist(sol.z.as_slice(), oracle[0].as_slice()) < 1e-15,
+            "{}",
+            s.name()
+        );
     }
 }
 
@@ -544,7 +555,7 @@ fn solve_lcp_falls_back_and_reports_every_attempt() {
     assert_eq!(r.attempts[1].solver, "lemke");
     assert_eq!(r.solution.solver, "lemke");
     assert_eq!(r.solution.status, LcpStatus::Solved);
-    assert!((&r.solution.z - &z_star).amax() < 1e-12);
+    assert!(dist(r.solution.z.as_slice(), z_star.as_slice()) < 1e-12);
 }
 
 #[test]
@@ -599,7 +610,7 @@ fn classification_needs_a_margin_for_definiteness() {
         ),
     ];
     for (what, n, m, psd, pd, p) in cases {
-        let c = lcp::MatrixClass::of(&DMatrix::from_row_slice(n, n, m));
+        let c = lcp::MatrixClass::of(&lcp::Lcp::from_rows(n, m, &vec![1.0; n]).unwrap());
         assert_eq!(
             (c.positive_semidefinite, c.positive_definite, c.p_matrix),
             (psd, pd, p),
@@ -609,7 +620,9 @@ fn classification_needs_a_margin_for_definiteness() {
     // A rank-deficient Gram matrix A^T A whose unshifted Cholesky succeeds
     // in floating point must not be called definite.
     let a = DMatrix::from_row_slice(2, 3, &[1.0, 0.1, 0.3, 0.7, 0.2, 0.9]);
-    let c = lcp::MatrixClass::of(&(a.transpose() * &a));
+    let c = lcp::MatrixClass::of(
+        &lcp::Lcp::new(a.transpose() * &a, DVector::from_element(3, 1.0)).unwrap(),
+    );
     assert!(
         c.positive_semidefinite && !c.positive_definite && !c.p_matrix,
         "{c:?}"
@@ -623,8 +636,8 @@ mod review_regressions {
     #[test]
     fn nan_anywhere_makes_the_residual_nan() {
         let p = lcp(2, &[1.0, 0.0, 0.0, 1.0], &[0.0, 0.0]);
-        let z = DVector::from_column_slice(&[1.0, 0.0]);
-        let w = DVector::from_column_slice(&[f64::NAN, 0.0]);
+        let z = [1.0, 0.0];
+        let w = [f64::NAN, 0.0];
         let r = lcp::Residual::of_pair(&p, &z, &w);
         assert!(r.natural.is_nan() && r.min_w.is_nan() && !r.is_solved());
         // inf - inf in w: the working-precision w is NaN.
@@ -633,7 +646,7 @@ mod review_regressions {
             &[1e308, -1e308, 0., 1., -1., 0., 0., 0., 1.],
             &[0., -1., 0.],
         );
-        let r = lcp::Residual::of(&p, &DVector::from_column_slice(&[10.0, 9.0, 0.0]));
+        let r = lcp::Residual::of(&p, &[10.0, 9.0, 0.0]);
         assert!(!r.is_solved());
     }
 
@@ -727,8 +740,8 @@ mod review_regressions {
                     -1 -2 -3\n";
         let p = parse_siconos(text, "uneven.dat").unwrap();
         let want = DMatrix::from_row_slice(3, 3, &[1., 2., 3., 4., 5., 6., 7., 8., 9.]);
-        assert_eq!(p.m(), &want);
-        assert_eq!(p.q().as_slice(), &[-1.0, -2.0, -3.0]);
+        assert_eq!(p.m_nalgebra(), want);
+        assert_eq!(p.q(), &[-1.0, -2.0, -3.0]);
     }
 
     #[test]
@@ -853,4 +866,12 @@ fn enumerate_by_name_is_refused_beyond_its_dimension() {
         .solution
         .status
         .is_solved());
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

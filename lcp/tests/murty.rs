@@ -53,7 +53,7 @@ fn assert_exact_walk(n: usize) {
     assert_eq!(sol.status, LcpStatus::Solved, "n = {n}");
     assert_eq!(sol.pivots, 1 << n, "n = {n}: the path was not followed");
     assert!(sol.residual.natural <= 1e-12, "{:e}", sol.residual.natural);
-    assert_eq!(sol.z, z_star, "n = {n}");
+    assert_eq!(sol.z.as_slice(), z_star.as_slice(), "n = {n}");
     println!(
         "murty n = {n}: {} pivots in {:.1} ms, {:.3} us per pivot",
         sol.pivots,

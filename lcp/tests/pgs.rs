@@ -26,7 +26,7 @@ fn spd_problems_reach_each_tolerance_and_the_answer_is_right() {
             assert_eq!(sol.status, LcpStatus::Solved, "tol {tol:e} omega {omega}");
             assert!(sol.residual.natural <= tol);
             // Forward error within cond x tolerance (cond 10, with margin).
-            let err = (&sol.z - &z_star).amax() / z_star.amax();
+            let err = dist(sol.z.as_slice(), z_star.as_slice()) / z_star.amax();
             assert!(err <= 1e3 * tol, "tol {tol:e} omega {omega}: {err:e}");
             if omega == 1.0 {
                 sweeps.push(sol.pivots);
@@ -91,4 +91,12 @@ fn bad_settings_are_errors() {
         assert!(pgs(tol, 1.0, None).solve(&p).is_err());
     }
     assert!(pgs(1e-12, 1.0, Some(0)).solve(&p).is_err());
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

@@ -29,7 +29,7 @@ fn bpp_then_lemke() -> AutoSolver {
 
 fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
     // The documented envelope of the bar r <= 1e-12.
-    prop_assume!(common::condition(lcp.m()) <= 1e8);
+    prop_assume!(common::condition(&lcp.m_nalgebra().clone_owned()) <= 1e8);
     let mut answers = Vec::new();
     for s in solvers {
         let sol = s.solve(lcp).unwrap();
@@ -43,16 +43,16 @@ fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
         prop_assert!(sol.residual.natural <= 1e-12);
         answers.push((s.name().to_string(), sol.z));
     }
-    let scale = answers[0].1.amax().max(1.0);
+    let scale = dist(&answers[0].1, &vec![0.0; answers[0].1.len()]).max(1.0);
     for (name, z) in &answers[1..] {
-        let d = (z - &answers[0].1).amax() / scale;
+        let d = dist(z.as_slice(), answers[0].1.as_slice()) / scale;
         prop_assert!(d <= AGREEMENT, "{} vs {}: {:e}", name, answers[0].0, d);
     }
     // Block pivoting alone may stop at its iteration limit (Murty's rule is
     // finite on P-matrices but not fast); when it says solved, it is right.
     let alone = BlockPivoting::default().solve(lcp).unwrap();
     if alone.status.is_solved() {
-        let d = (&alone.z - &answers[0].1).amax() / scale;
+        let d = dist(alone.z.as_slice(), answers[0].1.as_slice()) / scale;
         prop_assert!(d <= AGREEMENT, "bpp alone vs {}: {:e}", answers[0].0, d);
     } else {
         prop_assert!(
@@ -64,7 +64,7 @@ fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
     if lcp.dim() <= 8 {
         let oracle = all_solutions(lcp).unwrap();
         prop_assert_eq!(oracle.len(), 1, "a P-matrix LCP has exactly one solution");
-        let d = (&answers[0].1 - &oracle[0]).amax() / scale;
+        let d = dist(answers[0].1.as_slice(), oracle[0].as_slice()) / scale;
         prop_assert!(d <= AGREEMENT, "oracle: {:e}", d);
     }
     Ok(())
@@ -101,7 +101,7 @@ proptest! {
     #[test]
     fn triangular_p_not_pd(lcp in p_problem(Family::TriangularP, 2..=8)) {
         // The family is meant to be outside PD: check that it is, mostly.
-        let class = lcp::MatrixClass::of(lcp.m());
+        let class = lcp::MatrixClass::of(&lcp);
         prop_assume!(!class.positive_semidefinite);
         check(&lcp, &[&Lemke::default(), &Dantzig::default(), &bpp_then_lemke()])?;
     }
@@ -115,4 +115,12 @@ proptest! {
     fn dominant_p(lcp in p_problem(Family::DominantP, 1..=30)) {
         check(&lcp, &[&Lemke::default(), &Dantzig::default(), &bpp_then_lemke()])?;
     }
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

@@ -41,8 +41,8 @@ fn check(
     let report = solve_lcp_with(lcp, &options).unwrap();
     let s = &report.solution;
     if s.status.is_solved() {
-        let z = back(&s.z);
-        let err = (&z - z_star).amax() / z_star.amax();
+        let z = back(&DVector::from_column_slice(&s.z));
+        let err = dist(z.as_slice(), z_star.as_slice()) / z_star.amax();
         assert!(
             err <= SAME_Z,
             "{what} {method} ({}): solved with r = {:e} but z is off by {err:e}",
@@ -78,8 +78,8 @@ fn diagonal_and_extreme_scalings_give_the_same_z_for_every_method() {
             let (base, z_star) = random_p_problem(family, n, rng);
             let d1 = diagonal(n, 6.0, rng);
             let d2 = diagonal(n, 6.0, rng);
-            let m = base.m();
-            let q = base.q();
+            let m = &base.m_nalgebra().clone_owned();
+            let q = &base.q_nalgebra().clone_owned();
             let cases: Vec<(String, Lcp, DVector<f64>, f64)> = vec![
                 // (what, problem, D2 (z = D2 z'), z scale)
                 (
@@ -157,8 +157,8 @@ fn tiny_data_are_not_solved_by_z_near_zero() {
     // r = 1 and every method finds the real solution.
     let rng = &mut Rng::new(7);
     let (base, z_star) = random_p_problem(Family::Spd, 20, rng);
-    let tiny = Lcp::new(base.m() * 1e-150, base.q() * 1e-150).unwrap();
-    let zero = lcp::Residual::of(&tiny, &DVector::zeros(20));
+    let tiny = Lcp::new(base.m_nalgebra() * 1e-150, base.q_nalgebra() * 1e-150).unwrap();
+    let zero = lcp::Residual::of(&tiny, &[0.0; 20]);
     assert!(zero.natural > 0.1, "{:e}", zero.natural);
     for method in [
         Method::Auto,
@@ -230,4 +230,12 @@ fn an_spd_matrix_with_one_huge_diagonal_entry_is_not_called_infeasible() {
     let c = solve_lcp_with(&lcp, &options).unwrap().cross_check.unwrap();
     assert_eq!(c.qp_status, LcpStatus::Solved);
     assert!(c.z_difference <= SAME_Z, "{:e}", c.z_difference);
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

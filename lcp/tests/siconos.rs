@@ -169,6 +169,14 @@ fn the_murty_problem_ends_at_the_unique_solution() {
     assert_eq!(sols.len(), 1);
     for solver in ["lemke", "dantzig", "qp", "bpp"] {
         let s = solver_by_name(solver).solve(&lcp).unwrap();
-        assert!((&s.z - &sols[0]).amax() < 1e-12, "{solver}");
+        assert!(dist(s.z.as_slice(), sols[0].as_slice()) < 1e-12, "{solver}");
     }
+}
+
+/// `max_i |a_i - b_i|`.
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }

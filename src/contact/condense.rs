@@ -349,7 +349,7 @@ pub fn solve_accepting(
     let by_residual = accept_residual.is_some_and(|r| {
         solution.residual.natural.is_finite()
             && solution.residual.natural <= r
-            && solution.residual.min_z >= -r * condensed.lcp.q().amax().max(1.0)
+            && solution.residual.min_z >= -r * condensed.lcp.q_nalgebra().amax().max(1.0)
     });
     if !solution.status.is_solved() && !by_residual {
         return Err(ContactError::LcpFailed {
@@ -371,7 +371,7 @@ pub fn recover(
     let layout = flex.layout();
     let (_, Mg, _) = law_blocks(layout, pairs);
     // Clip round-off negatives: delta >= 0 is part of the law.
-    let delta = solution.z.map(|v| v.max(0.0));
+    let delta = DVector::from_iterator(solution.z.len(), solution.z.iter().map(|v| v.max(0.0)));
     let gap = &Mg * &delta;
     let force = flex.S_inv() * (&gap - &condensed.free_gap) + &condensed.force_offset;
     let mut tau = force.clone();
