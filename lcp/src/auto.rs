@@ -480,4 +480,17 @@ impl LcpSolver for AutoSolver {
     fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
         Ok(solve_lcp_with(lcp, &self.options)?.solution)
     }
+
+    fn solve_warm(&self, lcp: &Lcp, warm_start: Option<&[bool]>) -> Result<LcpSolution, LcpError> {
+        match warm_start {
+            None => self.solve(lcp),
+            Some(w) => {
+                let options = SolveOptions {
+                    warm_start: Some(w.to_vec()),
+                    ..self.options.clone()
+                };
+                Ok(solve_lcp_with(lcp, &options)?.solution)
+            }
+        }
+    }
 }

@@ -111,6 +111,17 @@ impl LcpSolver for BlockPivoting {
         "bpp"
     }
 
+    fn solve_warm(&self, lcp: &Lcp, warm_start: Option<&[bool]>) -> Result<LcpSolution, LcpError> {
+        match warm_start {
+            None => self.solve(lcp),
+            Some(w) => BlockPivoting::new(BlockPivotingSettings {
+                warm_start: Some(w.to_vec()),
+                ..self.settings.clone()
+            })
+            .solve(lcp),
+        }
+    }
+
     fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError> {
         let started = Instant::now();
         self.settings.validate_for(lcp.dim())?;

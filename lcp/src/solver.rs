@@ -156,4 +156,16 @@ pub trait LcpSolver {
     /// Solves `lcp`. `Err` only for bad settings; an algorithm that fails
     /// returns `Ok` with a status other than `Solved`.
     fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError>;
+
+    /// Solves `lcp` starting from an active set (`warm_start[i]` true when
+    /// `z_i` is expected to be positive, n entries), for a method that can
+    /// use one: block pivoting ([`crate::BlockPivoting`], and
+    /// [`crate::AutoSolver`] for `auto` and `bpp`). The default, used by
+    /// Lemke, Dantzig, the QP, PGS and enumeration, ignores the warm start
+    /// and calls [`LcpSolver::solve`]. A warm start changes the work, not
+    /// the certification: a wrong guess still gives a certified answer.
+    fn solve_warm(&self, lcp: &Lcp, warm_start: Option<&[bool]>) -> Result<LcpSolution, LcpError> {
+        let _ = warm_start;
+        self.solve(lcp)
+    }
 }

@@ -34,6 +34,10 @@ pub struct RunArgs {
     /// (`step<k>.dat`, Siconos dense format, readable by `lcrpim lcp`).
     #[arg(long, value_name = "DIR")]
     dump_lcp: Option<PathBuf>,
+    /// Solve every load step's LCP from scratch instead of starting from
+    /// the previous step's active set (overrides `[contact] warm_start`).
+    #[arg(long)]
+    no_warm_start: bool,
     /// Print errors only.
     #[arg(long, short, conflicts_with = "verbose")]
     quiet: bool,
@@ -87,6 +91,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
             max_memory: args.max_memory,
             progress: progress.clone(),
             dump_lcp: args.dump_lcp.clone(),
+            no_warm_start: args.no_warm_start,
             ..SimulationOptions::default()
         },
     };

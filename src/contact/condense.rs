@@ -345,7 +345,21 @@ pub fn solve_accepting(
     solver: &dyn LcpSolver,
     accept_residual: Option<f64>,
 ) -> Result<ContactSolve, ContactError> {
-    let solution = solver.solve(&condensed.lcp)?;
+    solve_warm(flex, pairs, condensed, solver, accept_residual, None)
+}
+
+/// As [`solve_accepting`], starting the solver from `warm_start` (the LCP
+/// rows expected to have `z_i > 0`; used by block pivoting, ignored by the
+/// methods that cannot use it, see [`LcpSolver::solve_warm`]).
+pub fn solve_warm(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    condensed: &CondensedLcp,
+    solver: &dyn LcpSolver,
+    accept_residual: Option<f64>,
+    warm_start: Option<&[bool]>,
+) -> Result<ContactSolve, ContactError> {
+    let solution = solver.solve_warm(&condensed.lcp, warm_start)?;
     let by_residual = accept_residual.is_some_and(|r| {
         solution.residual.natural.is_finite()
             && solution.residual.natural <= r

@@ -50,6 +50,13 @@ pub struct ContactDriver {
     /// Keep each step's condensed LCP in its report
     /// ([`StepReport::problem`]; default false: it is not copied).
     pub keep_problem: bool,
+    /// Start each LCP solve from the active set (`z_i > 0`) of the previous
+    /// solve when the row layout is the same (`[contact] warm_start`,
+    /// `--no-warm-start`; default true). Block pivoting uses it (`auto`,
+    /// `bpp`); the other methods ignore it.
+    pub warm_start: bool,
+    /// The last solve's row layout and active set.
+    last_active: Option<(Layout, Vec<bool>)>,
     model: ContactModel,
     results: Vec<PairResult>,
     /// Total displacement.
@@ -82,6 +89,8 @@ impl ContactDriver {
         Self {
             accept_residual: None,
             keep_problem: false,
+            warm_start: true,
+            last_active: None,
             model,
             results,
             u,
@@ -141,7 +150,14 @@ impl ContactDriver {
             (Some(rr), Some(rtf)) => -(&rr.H * (&rr.Yinv * rtf)),
             _ => DVector::zeros(layout.components()),
         };
-        let settled = self.debonding_loop(load, &GKinvF, &f0, solver)?;
+        let warm = match &self.last_active {
+            Some((l, active)) if self.warm_start && *l == layout => Some(active.clone()),
+            _ => None,
+        };
+        let settled = self.debonding_loop(load, &GKinvF, &f0, solver, warm)?;
+        if self.warm_start {
+            self.last_active = Some((layout.clone(), settled.active.clone()));
+        }
         let (inputs, cond, solve) = (&settled.inputs, &settled.condensed, &settled.solve);
         let cross = match cross_check {
             Some(other) if cond.symmetric => {
@@ -229,6 +245,7 @@ impl ContactDriver {
         GKinvF: &DVector<f64>,
         f0: &DVector<f64>,
         solver: &dyn LcpSolver,
+        mut warm: Option<Vec<bool>>,
     ) -> Result<SettledSolve, ContactError> {
         let cflex = self.model.condensed.as_ref().expect("contact present");
         let layout = cflex.layout();
@@ -253,8 +270,20 @@ impl ContactDriver {
                 });
             }
             let cond = condense::condense_with_offset(cflex, &inputs, GKinvF, f0)?;
-            let sol =
-                condense::solve_accepting(cflex, &inputs, &cond, solver, self.accept_residual)?;
+            let sol = condense::solve_warm(
+                cflex,
+                &inputs,
+                &cond,
+                solver,
+                self.accept_residual,
+                warm.as_deref(),
+            )?;
+            // The next solve (a debonding re-solve, or the next step) on
+            // the same rows starts from this answer's active set.
+            let active: Vec<bool> = sol.solution.z.iter().map(|&v| v > 0.0).collect();
+            if self.warm_start {
+                warm = Some(active.clone());
+            }
             solves += 1;
             pivots += sol.solution.pivots;
             seconds += sol.solution.seconds;
@@ -276,6 +305,7 @@ impl ContactDriver {
                     pivots,
                     seconds,
                     solves,
+                    active,
                 });
             }
             if solves >= max_solves {
@@ -362,6 +392,8 @@ struct SettledSolve {
     pivots: usize,
     seconds: f64,
     solves: usize,
+    /// The last solve's active set (`z_i > 0`).
+    active: Vec<bool>,
 }
 
 /// Solves the final LCP of a step again with `other` and reports the

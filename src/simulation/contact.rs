@@ -48,6 +48,7 @@ pub fn solve_steps(
     } = prepare(scene, &built, options, &mut times)?;
     driver.accept_residual = scene.contact.accept_residual;
     driver.keep_problem = options.dump_lcp.is_some();
+    driver.warm_start = scene.contact.warm_start && !options.no_warm_start;
     let solver = scene
         .contact
         .solver

@@ -47,6 +47,9 @@ pub struct SimulationOptions {
     /// Write each step's condensed contact LCP (its last solve) into this
     /// directory as `step<k>.dat`, Siconos dense format (`--dump-lcp`).
     pub dump_lcp: Option<std::path::PathBuf>,
+    /// Turns the warm start of the load steps' LCP solves off, whatever
+    /// the scene's `[contact] warm_start` says (`--no-warm-start`).
+    pub no_warm_start: bool,
 }
 
 impl std::fmt::Debug for SimulationOptions {
@@ -56,6 +59,7 @@ impl std::fmt::Debug for SimulationOptions {
             .field("max_sd_passes", &self.max_sd_passes)
             .field("max_memory", &self.max_memory)
             .field("dump_lcp", &self.dump_lcp)
+            .field("no_warm_start", &self.no_warm_start)
             .finish_non_exhaustive()
     }
 }
@@ -68,6 +72,7 @@ impl Default for SimulationOptions {
             max_memory: None,
             progress: Arc::new(Silent),
             dump_lcp: None,
+            no_warm_start: false,
         }
     }
 }

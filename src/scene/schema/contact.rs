@@ -135,6 +135,17 @@ pub struct ContactSettings {
     /// an answer was accepted by it.
     #[serde(default)]
     pub accept_residual: Option<f64>,
+    /// Start each load step's LCP solve from the previous step's active
+    /// set (`z_i > 0`) when its rows are the same (block pivoting, that is
+    /// `auto` and `bpp`, uses it; other methods ignore it). Changes the
+    /// pivots, not the answer. Default true; `--no-warm-start` turns it off
+    /// too.
+    #[serde(default = "yes")]
+    pub warm_start: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// Default `alpha_sd` of Eq. 4.20: the top of the paper's range 1e-5 .. 1e-10.
@@ -153,6 +164,7 @@ impl Default for ContactSettings {
             qp_cross_check: false,
             alpha_sd: None,
             accept_residual: None,
+            warm_start: true,
         }
     }
 }
