@@ -8,29 +8,57 @@ use serde::Serialize;
 use crate::{Lcp, LcpError, Residual};
 
 /// What an algorithm achieved. Only [`LcpStatus::Solved`] means the answer
-/// meets the shared bar `r <= 1e-12` (see [`crate::Residual`]).
+/// meets the bar `r <= tolerance` (1e-12 by default, see
+/// [`crate::Residual`]); every other status comes with the best candidate
+/// `z` found, which the caller should not use as a solution.
+///
+/// ```
+/// use lcp::{solve_lcp, LcpStatus};
+/// // M = [0], q = [-1]: no z >= 0 has w = 0 z - 1 >= 0.
+/// let report = solve_lcp(1, &[0.0], &[-1.0]).unwrap();
+/// match report.solution.status {
+///     LcpStatus::Solved => println!("z = {:?}", report.solution.z),
+///     LcpStatus::Infeasible | LcpStatus::RayTermination => {
+///         println!("no solution found: {}", report.solution.status)
+///     }
+///     other => println!("try another method or settings: {other}"),
+/// }
+/// assert!(!report.solution.status.is_solved());
+/// assert_eq!(LcpStatus::MaxPivots.as_str(), "max_pivots");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LcpStatus {
-    /// `z` solves the problem: `r <= SOLVED_TOLERANCE`.
+    /// `z` solves the problem: `r <= tolerance`. Use `z` (and `w`).
     Solved,
     /// The method found no solution: Lemke's path ended on a secondary ray
     /// (for copositive-plus M, in exact arithmetic, a proof that there is
     /// none), Dantzig's driving variable was unblocked on a PSD matrix (no
     /// proof), or enumeration found no solution on a nonsingular basis.
     /// Never reported on a proven P-matrix: there it is a
-    /// [`LcpStatus::NumericalFailure`].
+    /// [`LcpStatus::NumericalFailure`]. What to do: for copositive-plus M
+    /// (e.g. PSD) from Lemke, treat the problem as having no solution;
+    /// otherwise try another method (`auto` already tries them in turn).
     RayTermination,
     /// The problem was proven infeasible (no z >= 0 with M z + q >= 0).
+    /// What to do: fix the model (q, M); no method will solve it.
     Infeasible,
-    /// The pivot (or iteration) limit was reached.
+    /// The pivot (or iteration) limit was reached. What to do: raise
+    /// `SolveOptions::max_pivots` (or the method's own limit), or use
+    /// `auto`, which moves on to the next method.
     MaxPivots,
     /// The algorithm met a situation that its matrix class excludes (for
     /// Dantzig: a matrix that is neither P nor positive semidefinite).
+    /// What to do: use a method proven for the matrix (Lemke, or `auto`).
     OutsideClass,
-    /// The algorithm ended, but its answer misses the residual bar.
+    /// The algorithm ended, but its answer misses the residual bar. What to
+    /// do: look at `residual`; loosen `tolerance` if that accuracy is
+    /// enough for you (the bar is reachable when `eps ||M|| ||z|| / ||q||`
+    /// is well below it), or rescale the problem.
     Inaccurate,
-    /// A pivot or factorisation broke down in floating point.
+    /// A pivot or factorisation broke down in floating point. What to do:
+    /// the data are near singular or badly scaled; keep equilibration on,
+    /// try another method, or regularise M.
     NumericalFailure,
 }
 

@@ -9,8 +9,8 @@ mod common;
 
 use common::{cases, p_problem, Family};
 use lcp::{
-    all_solutions, AutoSolver, BlockPivoting, Dantzig, Lcp, LcpSolver, LcpStatus, Lemke, Method,
-    QpSolver, SolveOptions,
+    all_solutions, solve_lcp_with, AutoSolver, BlockPivoting, BlockPivotingSettings, Dantzig, Lcp,
+    LcpSolver, LcpStatus, Lemke, Method, QpSolver, SolveOptions,
 };
 use proptest::prelude::*;
 
@@ -68,6 +68,86 @@ fn check(lcp: &Lcp, solvers: &[&dyn LcpSolver]) -> Result<(), TestCaseError> {
         prop_assert!(d <= AGREEMENT, "oracle: {:e}", d);
     }
     Ok(())
+}
+
+/// Warm starts (issue 10): whatever the starting active set (a random
+/// guess, its complement, everything, the true one), `bpp` and `auto`
+/// give Lemke's answer, certified; the true active set takes block
+/// pivoting one factorisation.
+fn check_warm_starts(lcp: &Lcp, guess: &[bool]) -> Result<(), TestCaseError> {
+    prop_assume!(common::condition(&lcp.m_nalgebra().clone_owned()) <= 1e8);
+    let n = lcp.dim();
+    let cold = Lemke::default().solve(lcp).unwrap();
+    prop_assert!(cold.status.is_solved());
+    let scale = dist(&cold.z, &vec![0.0; n]).max(1.0);
+    let truth: Vec<bool> = cold.z.iter().map(|&v| v > 0.0).collect();
+    let complement: Vec<bool> = guess.iter().map(|b| !b).collect();
+    for (what, start) in [
+        ("random", guess.to_vec()),
+        ("complement", complement),
+        ("all", vec![true; n]),
+        ("true", truth.clone()),
+    ] {
+        for method in [Method::Bpp, Method::Auto] {
+            let options = SolveOptions {
+                solver: method,
+                warm_start: Some(start.clone()),
+                ..Default::default()
+            };
+            let sol = solve_lcp_with(lcp, &options).unwrap().solution;
+            prop_assert_eq!(sol.status, LcpStatus::Solved, "{} {}", what, method);
+            let d = dist(&sol.z, &cold.z) / scale;
+            prop_assert!(d <= AGREEMENT, "{} {}: {:e}", what, method, d);
+        }
+    }
+    // Started on the true active set (nondegenerate answers), block
+    // pivoting certifies it with its first factorisation.
+    let margin = 1e-6 * scale;
+    let w = lcp.w_of(&cold.z);
+    if (0..n).all(|i| cold.z[i] > margin || w[i] > margin) {
+        let warm = BlockPivoting::new(BlockPivotingSettings {
+            warm_start: Some(truth),
+            ..Default::default()
+        })
+        .solve(lcp)
+        .unwrap();
+        prop_assert_eq!(warm.status, LcpStatus::Solved);
+        prop_assert_eq!(warm.pivots, 1);
+    }
+    Ok(())
+}
+
+fn warm_case(
+    family: Family,
+    dims: std::ops::RangeInclusive<usize>,
+) -> impl Strategy<Value = (Lcp, Vec<bool>)> {
+    p_problem(family, dims).prop_flat_map(|lcp| {
+        let n = lcp.dim();
+        (Just(lcp), prop::collection::vec(any::<bool>(), n))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: cases(256),
+        max_global_rejects: cases(256).max(1024),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn warm_starts_spd((lcp, guess) in warm_case(Family::Spd, 1..=30)) {
+        check_warm_starts(&lcp, &guess)?;
+    }
+
+    #[test]
+    fn warm_starts_nonsymmetric_pd((lcp, guess) in warm_case(Family::NonsymmetricPd, 1..=30)) {
+        check_warm_starts(&lcp, &guess)?;
+    }
+
+    #[test]
+    fn warm_starts_triangular_p((lcp, guess) in warm_case(Family::TriangularP, 2..=20)) {
+        check_warm_starts(&lcp, &guess)?;
+    }
 }
 
 proptest! {
