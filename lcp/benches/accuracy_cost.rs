@@ -334,7 +334,7 @@ fn parts(family: &str, lcp: &Lcp, reps: usize) {
         BlockPivoting::default().solve(lcp).expect("valid");
     });
     let class = time(&|| {
-        MatrixClass::of(lcp.m());
+        MatrixClass::of(&lcp);
     });
     let residual = time(&|| {
         lcp::Residual::of_accurate(lcp, &z);
@@ -408,7 +408,10 @@ fn run_problem(
                 reps: t.len(),
                 median_s: median(t),
                 residual: sol.residual.natural,
-                forward: z_star.map(|z| (&sol.z - z).amax() / z_inf.unwrap_or(1.0)),
+                forward: z_star.map(|z| {
+                    sol.z.iter().zip(z.iter()).fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+                        / z_inf.unwrap_or(1.0)
+                }),
                 status: sol.status.as_str().into(),
                 pivots: sol.pivots,
             }
@@ -783,7 +786,7 @@ fn main() {
                 let zs: String = z_star.iter().map(|v| format!("{v:e}\n")).collect();
                 std::fs::write(path.with_extension("zstar"), zs).expect("zstar");
             }
-            let class = MatrixClass::of(lcp.m());
+            let class = MatrixClass::of(&lcp);
             eprintln!(
                 "{f} n = {n}: positive definite {}, P {}, symmetric {}",
                 class.positive_definite, class.p_matrix, class.symmetric

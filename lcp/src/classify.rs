@@ -1,7 +1,9 @@
 //! Cheap checks on M that decide which methods are proven for it.
 
-use nalgebra::DMatrix;
 use serde::Serialize;
+
+use crate::dense::Dense;
+use crate::Lcp;
 
 /// Entries of `M - M^T` below this times `max |M|` count as symmetric.
 pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-12;
@@ -12,8 +14,8 @@ pub(crate) const PSD_TOLERANCE: f64 = 1e-13;
 /// What the cheap checks found out about M.
 ///
 /// ```
-/// use nalgebra::DMatrix;
-/// let c = lcp::MatrixClass::of(&DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 2.0]));
+/// let p = lcp::Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-1.0, 1.0]).unwrap();
+/// let c = lcp::MatrixClass::of(&p);
 /// assert!(c.symmetric && c.positive_definite && c.p_matrix);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -34,8 +36,13 @@ pub struct MatrixClass {
 }
 
 impl MatrixClass {
-    /// Classifies `m` (square, finite) in O(n^3) at most (one Cholesky).
-    pub fn of(m: &DMatrix<f64>) -> Self {
+    /// Classifies the problem's M in O(n^3) at most (one Cholesky).
+    pub fn of(lcp: &Lcp) -> Self {
+        Self::of_dense(lcp.dense())
+    }
+
+    /// Classifies `m` (square, finite).
+    pub(crate) fn of_dense(m: &Dense) -> Self {
         let n = m.nrows();
         let scale = m.amax();
         let symmetric = is_symmetric(m);
@@ -81,7 +88,7 @@ impl MatrixClass {
 
 /// Whether `(M + M^T) / 2 + shift I` has a Cholesky factor (faer's
 /// blocked factorisation: this is the O(n^3) part of the classification).
-fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
+fn shifted_cholesky_succeeds(m: &Dense, shift: f64) -> bool {
     let n = m.nrows();
     // (M + M^T) / 2 + shift I, filled in tiles so that both M and M^T are
     // read in cache-sized blocks (a plain `from_fn` reads M^T with stride n).
@@ -112,7 +119,7 @@ fn shifted_cholesky_succeeds(m: &DMatrix<f64>, shift: f64) -> bool {
 /// inside the 1e-6 margin), so they are skipped: O(n^2) instead of O(n^3)
 /// on, e.g., frictional contact matrices (zero diagonal beside a nonzero
 /// coupling).
-fn indefinite_2x2(m: &DMatrix<f64>, shift: f64) -> bool {
+fn indefinite_2x2(m: &Dense, shift: f64) -> bool {
     let n = m.nrows();
     let d: Vec<f64> = (0..n).map(|i| m[(i, i)] + shift).collect();
     tiles(n).filter(|&(i0, j0)| j0 <= i0).any(|(i0, j0)| {
@@ -126,7 +133,7 @@ fn indefinite_2x2(m: &DMatrix<f64>, shift: f64) -> bool {
 }
 
 /// `M = M^T` within [`SYMMETRY_TOLERANCE`] relative to `max |M|`.
-pub(crate) fn is_symmetric(m: &DMatrix<f64>) -> bool {
+pub(crate) fn is_symmetric(m: &Dense) -> bool {
     let n = m.nrows();
     let tol = SYMMETRY_TOLERANCE * m.amax();
     // Tile by tile below the diagonal: the same comparisons as row by row,
@@ -150,6 +157,6 @@ fn tiles(n: usize) -> impl Iterator<Item = (usize, usize)> {
 }
 
 /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
-pub(crate) fn is_positive_semidefinite(m: &DMatrix<f64>) -> bool {
-    MatrixClass::of(m).positive_semidefinite
+pub(crate) fn is_positive_semidefinite(m: &Dense) -> bool {
+    MatrixClass::of_dense(m).positive_semidefinite
 }

@@ -3,35 +3,62 @@
 use std::fmt;
 use std::time::Instant;
 
-use nalgebra::DVector;
 use serde::Serialize;
 
 use crate::{Lcp, LcpError, Residual};
 
 /// What an algorithm achieved. Only [`LcpStatus::Solved`] means the answer
-/// meets the shared bar `r <= 1e-12` (see [`crate::Residual`]).
+/// meets the bar `r <= tolerance` (1e-12 by default, see
+/// [`crate::Residual`]); every other status comes with the best candidate
+/// `z` found, which the caller should not use as a solution.
+///
+/// ```
+/// use lcp::{solve_lcp, LcpStatus};
+/// // M = [0], q = [-1]: no z >= 0 has w = 0 z - 1 >= 0.
+/// let report = solve_lcp(1, &[0.0], &[-1.0]).unwrap();
+/// match report.solution.status {
+///     LcpStatus::Solved => println!("z = {:?}", report.solution.z),
+///     LcpStatus::Infeasible | LcpStatus::RayTermination => {
+///         println!("no solution found: {}", report.solution.status)
+///     }
+///     other => println!("try another method or settings: {other}"),
+/// }
+/// assert!(!report.solution.status.is_solved());
+/// assert_eq!(LcpStatus::MaxPivots.as_str(), "max_pivots");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LcpStatus {
-    /// `z` solves the problem: `r <= SOLVED_TOLERANCE`.
+    /// `z` solves the problem: `r <= tolerance`. Use `z` (and `w`).
     Solved,
     /// The method found no solution: Lemke's path ended on a secondary ray
     /// (for copositive-plus M, in exact arithmetic, a proof that there is
     /// none), Dantzig's driving variable was unblocked on a PSD matrix (no
     /// proof), or enumeration found no solution on a nonsingular basis.
     /// Never reported on a proven P-matrix: there it is a
-    /// [`LcpStatus::NumericalFailure`].
+    /// [`LcpStatus::NumericalFailure`]. What to do: for copositive-plus M
+    /// (e.g. PSD) from Lemke, treat the problem as having no solution;
+    /// otherwise try another method (`auto` already tries them in turn).
     RayTermination,
     /// The problem was proven infeasible (no z >= 0 with M z + q >= 0).
+    /// What to do: fix the model (q, M); no method will solve it.
     Infeasible,
-    /// The pivot (or iteration) limit was reached.
+    /// The pivot (or iteration) limit was reached. What to do: raise
+    /// `SolveOptions::max_pivots` (or the method's own limit), or use
+    /// `auto`, which moves on to the next method.
     MaxPivots,
     /// The algorithm met a situation that its matrix class excludes (for
     /// Dantzig: a matrix that is neither P nor positive semidefinite).
+    /// What to do: use a method proven for the matrix (Lemke, or `auto`).
     OutsideClass,
-    /// The algorithm ended, but its answer misses the residual bar.
+    /// The algorithm ended, but its answer misses the residual bar. What to
+    /// do: look at `residual`; loosen `tolerance` if that accuracy is
+    /// enough for you (the bar is reachable when `eps ||M|| ||z|| / ||q||`
+    /// is well below it), or rescale the problem.
     Inaccurate,
-    /// A pivot or factorisation broke down in floating point.
+    /// A pivot or factorisation broke down in floating point. What to do:
+    /// the data are near singular or badly scaled; keep equilibration on,
+    /// try another method, or regularise M.
     NumericalFailure,
 }
 
@@ -69,10 +96,10 @@ pub struct LcpSolution {
     /// What the solver achieved.
     pub status: LcpStatus,
     /// The candidate answer (the last iterate when not solved).
-    pub z: DVector<f64>,
+    pub z: Vec<f64>,
     /// `w = M z + q`, recomputed from the original data in about twice the
     /// working precision and then rounded.
-    pub w: DVector<f64>,
+    pub w: Vec<f64>,
     /// Pivots (Lemke, Dantzig) or interior-point iterations (QP).
     pub pivots: usize,
     /// The shared residual of `z`.
@@ -91,7 +118,7 @@ impl LcpSolution {
         solver: &str,
         lcp: &Lcp,
         claimed: LcpStatus,
-        z: DVector<f64>,
+        z: Vec<f64>,
         pivots: usize,
         started: Instant,
     ) -> Self {
@@ -157,4 +184,16 @@ pub trait LcpSolver {
     /// Solves `lcp`. `Err` only for bad settings; an algorithm that fails
     /// returns `Ok` with a status other than `Solved`.
     fn solve(&self, lcp: &Lcp) -> Result<LcpSolution, LcpError>;
+
+    /// Solves `lcp` starting from an active set (`warm_start[i]` true when
+    /// `z_i` is expected to be positive, n entries), for a method that can
+    /// use one: block pivoting ([`crate::BlockPivoting`], and
+    /// [`crate::AutoSolver`] for `auto` and `bpp`). The default, used by
+    /// Lemke, Dantzig, the QP, PGS and enumeration, ignores the warm start
+    /// and calls [`LcpSolver::solve`]. A warm start changes the work, not
+    /// the certification: a wrong guess still gives a certified answer.
+    fn solve_warm(&self, lcp: &Lcp, warm_start: Option<&[bool]>) -> Result<LcpSolution, LcpError> {
+        let _ = warm_start;
+        self.solve(lcp)
+    }
 }

@@ -345,11 +345,25 @@ pub fn solve_accepting(
     solver: &dyn LcpSolver,
     accept_residual: Option<f64>,
 ) -> Result<ContactSolve, ContactError> {
-    let solution = solver.solve(&condensed.lcp)?;
+    solve_warm(flex, pairs, condensed, solver, accept_residual, None)
+}
+
+/// As [`solve_accepting`], starting the solver from `warm_start` (the LCP
+/// rows expected to have `z_i > 0`; used by block pivoting, ignored by the
+/// methods that cannot use it, see [`LcpSolver::solve_warm`]).
+pub fn solve_warm(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    condensed: &CondensedLcp,
+    solver: &dyn LcpSolver,
+    accept_residual: Option<f64>,
+    warm_start: Option<&[bool]>,
+) -> Result<ContactSolve, ContactError> {
+    let solution = solver.solve_warm(&condensed.lcp, warm_start)?;
     let by_residual = accept_residual.is_some_and(|r| {
         solution.residual.natural.is_finite()
             && solution.residual.natural <= r
-            && solution.residual.min_z >= -r * condensed.lcp.q().amax().max(1.0)
+            && solution.residual.min_z >= -r * condensed.lcp.q_nalgebra().amax().max(1.0)
     });
     if !solution.status.is_solved() && !by_residual {
         return Err(ContactError::LcpFailed {
@@ -371,7 +385,7 @@ pub fn recover(
     let layout = flex.layout();
     let (_, Mg, _) = law_blocks(layout, pairs);
     // Clip round-off negatives: delta >= 0 is part of the law.
-    let delta = solution.z.map(|v| v.max(0.0));
+    let delta = DVector::from_iterator(solution.z.len(), solution.z.iter().map(|v| v.max(0.0)));
     let gap = &Mg * &delta;
     let force = flex.S_inv() * (&gap - &condensed.free_gap) + &condensed.force_offset;
     let mut tau = force.clone();
