@@ -22,7 +22,7 @@ SICONOS=${SICONOS:-1}
 if [ "${1:-}" = "--quick" ]; then SIZES=${SIZES_QUICK:-50 100}; REPS=1; fi
 mkdir -p "$OUT"
 rm -f "$OUT"/*.csv
-bench() { LCP_BENCH_OUT=$OUT LCP_BENCH_REPS=$REPS cargo bench -q -p lcp --bench accuracy_cost; }
+bench() { LCP_BENCH_OUT=$OUT LCP_BENCH_REPS=$REPS cargo bench -q -p lcpsolve --bench accuracy_cost; }
 siconos() { # tag files...
   tag=$1; shift
   [ "$SICONOS" = 0 ] && return 0
@@ -46,4 +46,4 @@ fi
 echo "== files in $LCPS" >&2
 LCP_BENCH_SIZES= LCP_BENCH_FILES=$LCPS LCP_BENCH_TAG=files bench > /dev/null
 siconos files $(find "$LCPS" -name '*.dat' | sort)
-LCP_BENCH_OUT=$OUT LCP_BENCH_MERGE=1 cargo bench -q -p lcp --bench accuracy_cost
+LCP_BENCH_OUT=$OUT LCP_BENCH_MERGE=1 cargo bench -q -p lcpsolve --bench accuracy_cost

@@ -4,11 +4,11 @@
 //! log-log SVG plot of error against time.
 //!
 //! ```text
-//! cargo bench -p lcp --bench accuracy_cost                  # n = 100, 500, 1000, 2000
-//! cargo bench -p lcp --bench accuracy_cost -- --quick       # n = 50, 100; 1 rep
-//! LCP_BENCH_SIZES=100,500 LCP_BENCH_REPS=3 cargo bench -p lcp --bench accuracy_cost
-//! LCP_BENCH_FILES=/tmp/lcp-dumps LCP_BENCH_SIZES= cargo bench -p lcp --bench accuracy_cost
-//! LCP_BENCH_MERGE=1 cargo bench -p lcp --bench accuracy_cost   # table + plot of OUT/*.csv
+//! cargo bench -p lcpsolve --bench accuracy_cost                  # n = 100, 500, 1000, 2000
+//! cargo bench -p lcpsolve --bench accuracy_cost -- --quick       # n = 50, 100; 1 rep
+//! LCP_BENCH_SIZES=100,500 LCP_BENCH_REPS=3 cargo bench -p lcpsolve --bench accuracy_cost
+//! LCP_BENCH_FILES=/tmp/lcp-dumps LCP_BENCH_SIZES= cargo bench -p lcpsolve --bench accuracy_cost
+//! LCP_BENCH_MERGE=1 cargo bench -p lcpsolve --bench accuracy_cost   # table + plot of OUT/*.csv
 //! ```
 //!
 //! Environment (all optional):

@@ -3,11 +3,11 @@
 //! well-conditioned random problems, side by side in one run.
 //!
 //! ```text
-//! cargo bench -p lcp --bench pivoting                 # n = 50 .. 1000
-//! cargo bench -p lcp --bench pivoting -- --quick      # n = 50, 100, 200
-//! LCP_BENCH_SIZES=100,500 LCP_BENCH_REPS=3 cargo bench -p lcp --bench pivoting
-//! LCP_BENCH_SOLVERS=bpp,auto cargo bench -p lcp --bench pivoting  # Lemke and these
-//! LCP_BENCH_WRITE_DIR=out/bench cargo bench -p lcp --bench pivoting
+//! cargo bench -p lcpsolve --bench pivoting                 # n = 50 .. 1000
+//! cargo bench -p lcpsolve --bench pivoting -- --quick      # n = 50, 100, 200
+//! LCP_BENCH_SIZES=100,500 LCP_BENCH_REPS=3 cargo bench -p lcpsolve --bench pivoting
+//! LCP_BENCH_SOLVERS=bpp,auto cargo bench -p lcpsolve --bench pivoting  # Lemke and these
+//! LCP_BENCH_WRITE_DIR=out/bench cargo bench -p lcpsolve --bench pivoting
 //! ```
 //!
 //! Two families, each with a planted solution so that half the constraints
