@@ -409,7 +409,10 @@ fn run_problem(
                 median_s: median(t),
                 residual: sol.residual.natural,
                 forward: z_star.map(|z| {
-                    sol.z.iter().zip(z.iter()).fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+                    sol.z
+                        .iter()
+                        .zip(z.iter())
+                        .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
                         / z_inf.unwrap_or(1.0)
                 }),
                 status: sol.status.as_str().into(),
