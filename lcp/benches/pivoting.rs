@@ -38,29 +38,9 @@ use std::time::{Duration, Instant};
 use lcp::{AutoSolver, BlockPivoting, Dantzig, Lcp, LcpSolution, LcpSolver, Lemke};
 use nalgebra::{DMatrix, DVector};
 
-/// SplitMix64 (Steele, Lea and Flood 2014): small, seeded, no dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// Uniform in [lo, hi).
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn matrix(&mut self, n: usize) -> DMatrix<f64> {
-        DMatrix::from_fn(n, n, |_, _| self.range(-1.0, 1.0))
-    }
-}
+#[path = "common/rng.rs"]
+mod rng;
+use rng::Rng;
 
 #[derive(Clone, Copy, PartialEq)]
 enum Family {

@@ -153,18 +153,6 @@ pub struct CaseMetrics {
     pub contact_length: f64,
 }
 
-fn state_name(s: PairState) -> &'static str {
-    match s {
-        PairState::Open => "open",
-        PairState::Debonded => "debonded",
-        PairState::Bonded => "bonded",
-        PairState::Stick => "stick",
-        PairState::Slip => "slip",
-        PairState::Closed => "closed",
-        _ => "supported",
-    }
-}
-
 /// The metrics of every interface of a finished case.
 pub fn case_metrics(scene: &Scene, r: &crate::simulation::Results) -> Vec<CaseMetrics> {
     let last = r.pairs.len().saturating_sub(1);
@@ -185,7 +173,7 @@ pub fn case_metrics(scene: &Scene, r: &crate::simulation::Results) -> Vec<CaseMe
                 ..Default::default()
             };
             for p in &sorted {
-                *m.states.entry(state_name(p.state).into()).or_default() += 1;
+                *m.states.entry(p.state.as_str().into()).or_default() += 1;
                 if p.pressure > m.peak_pressure {
                     m.peak_pressure = p.pressure;
                     m.peak_x = p.x[0];
