@@ -1,12 +1,14 @@
-/* Solves two small LCPs through the C ABI of lcp-capi, then shows how bad
- * input is reported. Build (from the repository root):
+/* Solves two small LCPs through the C ABI of lcp-capi, shows how bad
+ * input is reported, and, given a file, solves a Siconos LCP file.
+ * Build (from the repository root):
  *   cargo build --release -p lcp-capi
  *   cc lcp-capi/examples/solve.c -Ilcp-capi/include \
  *      target/release/liblcp_capi.a -lm -lpthread -ldl -o solve
- *   ./solve
+ *   ./solve [lcp/tests/data/siconos/lcp_deudeu.dat]
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "lcp.h"
 
@@ -15,7 +17,36 @@ static void print_vector(const char *label, const double *v, size_t n) {
   for (size_t i = 0; i < n; i++) printf(i ? ",%.17g" : "%.17g", v[i]);
 }
 
-int main(void) {
+/* Reads a Siconos file (size first, then the data) and solves it. */
+static int solve_file(const char *path) {
+  size_t n = 0;
+  if (lcp_read_siconos(path, &n, NULL, NULL, 0) != LCP_OK) {
+    printf("file error=%s\n", lcp_last_error());
+    return 1;
+  }
+  double *m = malloc(n * n * sizeof *m);
+  double *q = malloc(n * sizeof *q);
+  double *z = malloc(n * sizeof *z);
+  if (!m || !q || !z) return 1;
+  int status = lcp_read_siconos(path, &n, m, q, n);
+  if (status == LCP_OK) {
+    LcpResult r = {0};
+    r.z = z;
+    status = lcp_solve(n, m, q, NULL, &r);
+    printf("file n=%zu status=%s method=%s residual=%g", n,
+           lcp_status_name(status), r.method, r.residual);
+    print_vector("z", z, n);
+    printf("\n");
+  } else {
+    printf("file error=%s\n", lcp_last_error());
+  }
+  free(m);
+  free(q);
+  free(z);
+  return 0;
+}
+
+int main(int argc, char **argv) {
   printf("version %s\n", lcp_version());
 
   /* 2x2, default options (NULL): z = (4/3, 7/3), w = 0. */
@@ -58,5 +89,6 @@ int main(void) {
   status = lcp_solve(2, m2, q2, NULL, NULL);
   printf("null status=%s error=%s\n", lcp_status_name(status),
          lcp_last_error());
+  if (argc > 1) return solve_file(argv[1]);
   return 0;
 }

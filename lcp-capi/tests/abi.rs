@@ -418,3 +418,61 @@ fn siconos_files_through_the_abi_match_solve_lcp_with() {
     }
     assert!(solved >= 12, "{solved} of 20 solved");
 }
+
+/// `lcp_read_siconos`: the size query, the data equal to the Rust reader's,
+/// and each misuse a named bad-input error.
+#[test]
+fn read_siconos_in_two_calls_and_its_errors() {
+    let file =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../lcp/tests/data/siconos/lcp_deudeu.dat");
+    let path = std::ffi::CString::new(file.to_str().unwrap()).unwrap();
+    let rust = read_siconos(&file).unwrap();
+    let last_error = || {
+        unsafe { CStr::from_ptr(lcp_last_error()) }
+            .to_str()
+            .unwrap()
+            .to_owned()
+    };
+    let mut n = 0usize;
+    let status = unsafe { lcp_read_siconos(path.as_ptr(), &mut n, null_mut(), null_mut(), 0) };
+    assert_eq!((status, n), (LCP_OK, rust.dim()));
+    let (mut m, mut q) = (vec![0.0; n * n], vec![0.0; n]);
+    let status =
+        unsafe { lcp_read_siconos(path.as_ptr(), &mut n, m.as_mut_ptr(), q.as_mut_ptr(), n) };
+    assert_eq!(status, LCP_OK);
+    assert_eq!(q, rust.q());
+    for i in 0..n {
+        for j in 0..n {
+            assert_eq!(m[i * n + j], rust.m()[(i, j)]);
+        }
+    }
+    // Too small, one array only, NULL path, a missing file.
+    let status =
+        unsafe { lcp_read_siconos(path.as_ptr(), &mut n, m.as_mut_ptr(), q.as_mut_ptr(), 1) };
+    assert_eq!(status, LCP_STATUS_BAD_INPUT);
+    assert!(
+        last_error().contains("exceeds capacity = 1"),
+        "{}",
+        last_error()
+    );
+    let status = unsafe { lcp_read_siconos(path.as_ptr(), &mut n, m.as_mut_ptr(), null_mut(), n) };
+    assert_eq!(status, LCP_STATUS_BAD_INPUT);
+    assert!(
+        last_error().contains("both m_row_major and q"),
+        "{}",
+        last_error()
+    );
+    let status = unsafe { lcp_read_siconos(null(), &mut n, null_mut(), null_mut(), 0) };
+    assert_eq!(
+        (status, last_error().as_str()),
+        (LCP_STATUS_BAD_INPUT, "path is NULL")
+    );
+    let missing = std::ffi::CString::new("/nonexistent/lcp.dat").unwrap();
+    let status = unsafe { lcp_read_siconos(missing.as_ptr(), &mut n, null_mut(), null_mut(), 0) };
+    assert_eq!(status, LCP_STATUS_BAD_INPUT);
+    assert!(
+        last_error().starts_with("/nonexistent/lcp.dat: "),
+        "{}",
+        last_error()
+    );
+}

@@ -97,6 +97,30 @@ fn check_output(output: &str) {
     assert_eq!(l, "null status=bad_input error=out is NULL");
 }
 
+/// The example given a Siconos file: read through `lcp_read_siconos`,
+/// solved by `lcp_solve`, the same answer as the Rust crate's on that file;
+/// a missing file is a named error.
+fn check_file(exe: &Path) {
+    let file =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../lcp/tests/data/siconos/lcp_deudeu.dat");
+    let output = run(Command::new(exe).arg(&file));
+    let l = line(&output, "file");
+    assert_eq!(field(l, "status"), "solved", "{l}");
+    let expected =
+        lcp::solve_lcp_with(&lcp::read_siconos(&file).unwrap(), &Default::default()).unwrap();
+    assert_eq!(field(l, "n"), expected.solution.z.len().to_string(), "{l}");
+    assert_eq!(numbers(field(l, "z")), expected.solution.z, "{l}");
+    // A missing file: a named error and a non-zero exit.
+    let missing = Command::new(exe)
+        .arg("/nonexistent/lcp.dat")
+        .output()
+        .unwrap();
+    assert!(!missing.status.success());
+    let output = String::from_utf8(missing.stdout).unwrap();
+    let l = line(&output, "file");
+    assert!(l.starts_with("file error=/nonexistent/lcp.dat: "), "{l}");
+}
+
 #[test]
 fn the_c_example_compiles_links_and_prints_the_solutions() {
     let Some(cc) = compiler() else {
@@ -132,6 +156,7 @@ fn the_c_example_compiles_links_and_prints_the_solutions() {
         .arg("-o")
         .arg(&exe));
     check_output(&run(&mut Command::new(&exe)));
+    check_file(&exe);
 
     // Shared: -L and -l as the README shows, with an rpath to find it.
     let exe = out_dir.join("solve_shared");
