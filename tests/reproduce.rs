@@ -222,10 +222,53 @@ fn totals_change(study: &str, coarse: &str, fine: &str) -> f64 {
 #[test]
 fn sandwich_bodies_balance_and_refinement_changes_totals_under_one_percent() {
     // M2 -> M3. The normal totals of this symmetric sandwich are fixed by
-    // statics (6.0 on both interfaces) and the tangential ones are zero by
+    // statics (9.0 on both interfaces) and the tangential ones are zero by
     // symmetry, so the peak pressure is printed too.
     let worst = totals_change("sandwich", "M2", "M3");
     assert!(worst < 0.01, "{worst}");
+}
+
+/// Sec. 5.3.2: with a_s = 10, mu = 0, the normal adhesion turns partly
+/// open interfaces into bonded ones step by step (a_n = 0, 0.3, 0.5): at
+/// 0 both interfaces open over their middle, at 0.3 the upper one is
+/// bonded and the lower one still partly open, at 0.5 both are bonded.
+#[test]
+fn sandwich_normal_adhesion_bonds_the_interfaces_step_by_step() {
+    let m = manifest();
+    let count = |r: &Results, interface: usize, state: PairState| {
+        r.pairs.last().unwrap()[interface]
+            .iter()
+            .filter(|p| p.state == state)
+            .count()
+    };
+    let mut debonded = Vec::new();
+    for case in ["a_n = 0", "a_n = 0.3", "a_n = 0.5"] {
+        let (_, r) = run(&m, "sandwich-adhesion", case);
+        let (balance, law) = checks(&r);
+        assert!(balance < 1e-8 && law < 1e-6, "{case}: {balance} {law}");
+        let row = [0, 1].map(|i| {
+            (
+                count(&r, i, PairState::Debonded) + count(&r, i, PairState::Open),
+                count(&r, i, PairState::Bonded),
+            )
+        });
+        println!(
+            "{case}: lower {} open, {} bonded; upper {} open, {} bonded (of {} / {} pairs)",
+            row[0].0,
+            row[0].1,
+            row[1].0,
+            row[1].1,
+            r.pairs.last().unwrap()[0].len(),
+            r.pairs.last().unwrap()[1].len()
+        );
+        debonded.push([row[0].0, row[1].0]);
+        if case == "a_n = 0" {
+            assert!(row[0].1 == 0 && row[1].1 == 0, "no adhesion, no bonded pair");
+        }
+    }
+    assert!(debonded[0][0] > 0 && debonded[0][1] > 0, "{debonded:?}");
+    assert!(debonded[1][0] > 0 && debonded[1][1] == 0, "{debonded:?}");
+    assert!(debonded[2] == [0, 0], "{debonded:?}");
 }
 
 #[test]
