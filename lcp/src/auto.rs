@@ -1,22 +1,30 @@
 //! `solve_lcp`: the entry point for other codes.
 //!
-//! It classifies M with cheap checks ([`MatrixClass`]), tries the methods
-//! proven for that class first, verifies every answer with the shared
-//! residual, falls back to the next method when one fails, and can
-//! cross-check a pivoting answer against the QP. The report says which
-//! solver produced the answer and what every attempt gave.
+//! It screens M with O(n^2) checks, tries block pivoting first when M may
+//! be P or PSD, classifies M ([`MatrixClass`]) only when that attempt
+//! fails, tries the methods proven for the class next, verifies every
+//! answer with the shared residual, and can cross-check a pivoting answer
+//! against the QP. The report says which solver produced the answer and
+//! what every attempt gave.
 //!
 //! Order of attempts:
 //!
-//! | class of M (equilibrated)     | order                              |
-//! |-------------------------------|------------------------------------|
-//! | proven P-matrix               | BPP, Lemke, Dantzig, QP (if PSD)   |
-//! | positive semidefinite         | BPP, Lemke, Dantzig, QP            |
-//! | anything else                 | Lemke, Dantzig, BPP                |
+//! | M (equilibrated)                                   | order                           |
+//! |----------------------------------------------------|---------------------------------|
+//! | may be P or PSD (O(n^2) screen, see below)         | BPP; then Lemke, Dantzig, QP (if PSD) |
+//! | anything else                                      | Lemke, Dantzig, BPP             |
 //!
-//! and, when all of these fail and n <= 12, exhaustive enumeration of the
-//! complementary bases. Without the `qp` feature the QP is left out of the
-//! order (see [`SolveOptions`]).
+//! The screen: every diagonal entry and 2 x 2 principal minor of M
+//! positive (necessary for P), or nonnegative diagonal and no 2 x 2
+//! principal minor of `(M + M^T)/2` indefinite (necessary for PSD). Block
+//! pivoting's answer is certified like every other, so on these matrices
+//! the classification's Cholesky (about n^3/3 flops, more than block
+//! pivoting's few factorisations of the free set) is paid only when block
+//! pivoting fails; unless M is proven P without a factorisation (diagonal
+//! dominance, triangular), a stall of the block exchanges ends it
+//! ([`BlockPivotingSettings::stop_at_stall`]). When all of these fail and
+//! n <= 12, exhaustive enumeration of the complementary bases follows.
+//! Without the `qp` feature the QP is left out (see [`SolveOptions`]).
 
 use std::time::Instant;
 
@@ -25,6 +33,7 @@ use serde::Serialize;
 use crate::equilibrate::Equilibrated;
 
 use crate::bpp::validate_warm_start;
+use crate::classify::Screen;
 use crate::residual::validate_tolerance;
 use crate::{
     BlockPivoting, BlockPivotingSettings, Dantzig, DantzigSettings, Enumeration, Lcp, LcpError,
@@ -99,6 +108,10 @@ pub struct SolveOptions {
     /// by powers of 2, see the crate docs) and call an answer `Solved` only
     /// when it meets the bar on it and on the original data. Default: true.
     pub equilibrate: bool,
+    /// Classify M ([`MatrixClass::of`], one Cholesky of `(M + M^T)/2`:
+    /// about n^3 / 3 flops) even when the order of attempts does not need
+    /// it, so that [`LcpReport::class`] is always there. Default: false.
+    pub classify: bool,
     /// A starting active set, n entries: `warm_start[i]` true when `z_i`
     /// is expected to be positive, e.g. from the previous solve of a
     /// nearby problem (`z_i > 0` of its answer). Used by block pivoting
@@ -127,6 +140,7 @@ impl Default for SolveOptions {
             max_pivots: None,
             cross_check: false,
             equilibrate: true,
+            classify: false,
             warm_start: None,
             lemke: LemkeSettings::default(),
             dantzig: DantzigSettings::default(),
@@ -234,8 +248,13 @@ pub struct CrossCheck {
 pub struct LcpReport {
     /// The best answer found (solved, or the smallest residual if none was).
     pub solution: LcpSolution,
-    /// What the cheap checks found out about M.
-    pub class: MatrixClass,
+    /// What the classification found out about M ([`MatrixClass::of`]),
+    /// when it ran: always with `classify` or `cross_check`, otherwise
+    /// only when the order of attempts needed it. `auto` does not classify
+    /// when its first attempt, block pivoting, is certified (it goes first
+    /// whenever O(n^2) checks allow M to be P or PSD), nor does a single
+    /// named method: `None` then.
+    pub class: Option<MatrixClass>,
     /// Every method tried, in order.
     pub attempts: Vec<Attempt>,
     /// The QP cross-check, when asked for and applicable.
@@ -265,22 +284,15 @@ pub fn solve_lcp_dense(
 
 /// Solves `lcp` with the given options.
 ///
-/// With [`Method::Auto`] it classifies M ([`MatrixClass`]), tries the
-/// methods proven for that class first, verifies every answer with the
-/// shared residual and falls back to the next method when one fails:
-///
-/// | class of M (equilibrated)     | order                              |
-/// |-------------------------------|------------------------------------|
-/// | proven P-matrix               | BPP, Lemke, Dantzig, QP (if PSD)   |
-/// | positive semidefinite         | BPP, Lemke, Dantzig, QP            |
-/// | anything else                 | Lemke, Dantzig, BPP                |
-///
-/// then, when all of these fail and n <= 12, enumeration of the
-/// complementary bases. `bpp` is followed by Lemke when it fails; any other
-/// method runs alone. The fastest proven method comes first: block pivoting
-/// (a few dense factorisations), then Lemke, then Dantzig (slower than
-/// Lemke at large n). Every setting in
-/// `options` is validated, whichever methods run.
+/// With [`Method::Auto`] it tries block pivoting first when O(n^2) checks
+/// allow M to be P or PSD, classifies M ([`MatrixClass`]) only when that
+/// fails, verifies every answer with the shared residual and falls back to
+/// the next method when one fails (the order is in the module docs:
+/// block pivoting, a few dense factorisations, then Lemke, then Dantzig,
+/// slower than Lemke at large n; the QP on PSD matrices; enumeration for
+/// n <= 12). `bpp` is followed by Lemke when it fails; any other method
+/// runs alone. Every setting in `options` is validated, whichever methods
+/// run.
 ///
 /// ```
 /// use lcp::{solve_lcp_with, Lcp, Method, SolveOptions};
@@ -293,7 +305,7 @@ pub fn solve_lcp_dense(
 /// };
 /// let report = solve_lcp_with(&p, &options).unwrap();
 /// assert!(report.solution.status.is_solved());
-/// assert!(report.class.p_matrix);
+/// assert!(report.class.unwrap().p_matrix); // classified for the cross-check
 /// assert!(report.cross_check.unwrap().z_difference < 1e-8);
 /// # }
 ///
@@ -310,21 +322,37 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
     options.validate(lcp.dim())?;
-    let original_class = MatrixClass::of(lcp);
-    // PSD M is scaled symmetrically (stays PSD); any other two-sidedly
-    // (P stays P, and a row-scaled PD matrix may show as PD again).
-    let scaled = Equilibrated::new(lcp, original_class.positive_semidefinite);
+    let screen = Screen::of(lcp.dense());
+    // Symmetric scaling keeps PSD (and P) and is used whenever M may be
+    // PSD; two-sided scaling keeps P only (and a row-scaled PD matrix may
+    // show as PD again).
+    let scaled = Equilibrated::new(lcp, screen.psd_possible);
     let equilibrate = options.equilibrate && !scaled.is_identity();
     let work: &Lcp = if equilibrate { &scaled.lcp } else { lcp };
-    let class = if equilibrate && !original_class.positive_semidefinite {
-        let c = MatrixClass::of(work);
-        MatrixClass {
-            p_matrix: c.p_matrix || original_class.p_matrix,
-            ..c
+    let work_screen = if equilibrate {
+        let s = Screen::of(work.dense());
+        Screen {
+            p_proven: s.p_proven || screen.p_proven,
+            ..s
         }
     } else {
-        original_class
+        screen
     };
+    let full_class = || {
+        let original_class = MatrixClass::of(lcp);
+        if equilibrate && !original_class.positive_semidefinite {
+            let c = MatrixClass::of(work);
+            MatrixClass {
+                p_matrix: c.p_matrix || original_class.p_matrix,
+                ..c
+            }
+        } else {
+            original_class
+        }
+    };
+    let mut class: Option<MatrixClass> = (options.classify
+        || (options.cross_check && options.solver == Method::Auto))
+        .then(full_class);
     let mut lemke_settings = options.lemke_settings();
     if equilibrate {
         // A caller's covering vector d becomes D1 d (the same path as with d
@@ -336,89 +364,108 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let lemke = Lemke::new(lemke_settings);
     let dantzig = Dantzig::new(options.dantzig_settings());
     let bpp = BlockPivoting::new(options.bpp_settings());
+    // Tried first by `auto` whenever the O(n^2) screen allows P or PSD:
+    // its answer is certified like every other, so the classification's
+    // Cholesky (about n^3 / 3 flops, more than block pivoting's few
+    // factorisations of the free set) is paid for only when it fails.
+    // Unless M is proven P, a stall ends it (no Murty pivots).
+    let bpp_first = BlockPivoting::new(BlockPivotingSettings {
+        stop_at_stall: !work_screen.p_proven,
+        ..options.bpp_settings()
+    });
     #[cfg(feature = "qp")]
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
-    let order: Vec<&dyn LcpSolver> = match options.solver {
-        Method::Lemke => vec![&lemke],
-        Method::Dantzig => vec![&dantzig],
-        // Lemke takes over when block pivoting stalls.
-        Method::Bpp => vec![&bpp, &lemke],
-        #[cfg(feature = "qp")]
-        Method::Qp => vec![&qp],
-        #[cfg(not(feature = "qp"))]
-        Method::Qp => return Err(crate::method::qp_unavailable()),
-        Method::Enumerate => vec![&enumeration],
-        Method::Auto => {
-            // Fastest first; block pivoting is proven for P-matrices and
-            // tried on PSD ones (a stall costs at most its iteration limit).
-            let mut v: Vec<&dyn LcpSolver> = if class.p_matrix || class.positive_semidefinite {
-                vec![&bpp, &lemke, &dantzig]
-            } else {
-                vec![&lemke, &dantzig, &bpp]
-            };
-            #[cfg(feature = "qp")]
-            if class.positive_semidefinite {
-                v.push(&qp);
-            }
-            if lcp.dim() <= ENUMERATION_FALLBACK_DIM {
-                v.push(&enumeration);
-            }
-            v
-        }
-    };
     let mut attempts = Vec::new();
     let mut best: Option<(LcpSolution, Option<f64>)> = None;
-    for solver in order {
-        let attempt_started = Instant::now();
-        let on_work = solver.solve(work)?.judged(options.tolerance);
-        let (sol, r_eq) = if equilibrate {
-            // Solved on both the equilibrated and the original data.
-            let z = scaled.unscale(&on_work.z);
-            let sol = LcpSolution::assemble(
-                &on_work.solver,
-                lcp,
-                on_work.status,
-                z,
-                on_work.pivots,
-                attempt_started,
-            )
-            .judged(options.tolerance);
-            let status = if on_work.status.is_solved() {
-                sol.status
+    let mut run = |solvers: &[&dyn LcpSolver]| -> Result<bool, LcpError> {
+        for &solver in solvers {
+            let attempt_started = Instant::now();
+            let on_work = solver.solve(work)?.judged(options.tolerance);
+            let (sol, r_eq) = if equilibrate {
+                // Solved on both the equilibrated and the original data.
+                let z = scaled.unscale(&on_work.z);
+                let sol = LcpSolution::assemble(
+                    &on_work.solver,
+                    lcp,
+                    on_work.status,
+                    z,
+                    on_work.pivots,
+                    attempt_started,
+                )
+                .judged(options.tolerance);
+                let status = if on_work.status.is_solved() {
+                    sol.status
+                } else {
+                    on_work.status
+                };
+                let r_eq = on_work.residual.natural;
+                (LcpSolution { status, ..sol }, Some(r_eq))
             } else {
-                on_work.status
+                (on_work, None)
             };
-            let r_eq = on_work.residual.natural;
-            (LcpSolution { status, ..sol }, Some(r_eq))
-        } else {
-            (on_work, None)
-        };
-        attempts.push(Attempt {
-            solver: sol.solver.clone(),
-            status: sol.status,
-            residual: sol.residual.natural,
-            residual_equilibrated: r_eq,
-            pivots: sol.pivots,
-            seconds: attempt_started.elapsed().as_secs_f64(),
-        });
-        let solved = sol.status.is_solved();
-        let better = match &best {
-            None => true,
-            Some((b, _)) => sol.is_better_than(b),
-        };
-        if better {
-            best = Some((sol, r_eq));
+            attempts.push(Attempt {
+                solver: sol.solver.clone(),
+                status: sol.status,
+                residual: sol.residual.natural,
+                residual_equilibrated: r_eq,
+                pivots: sol.pivots,
+                seconds: attempt_started.elapsed().as_secs_f64(),
+            });
+            let solved = sol.status.is_solved();
+            let better = match &best {
+                None => true,
+                Some((b, _)) => sol.is_better_than(b),
+            };
+            if better {
+                best = Some((sol, r_eq));
+            }
+            if solved {
+                return Ok(true);
+            }
         }
-        if solved {
-            break;
+        Ok(false)
+    };
+    match options.solver {
+        Method::Lemke => run(&[&lemke])?,
+        Method::Dantzig => run(&[&dantzig])?,
+        // Lemke takes over when block pivoting stalls.
+        Method::Bpp => run(&[&bpp, &lemke])?,
+        #[cfg(feature = "qp")]
+        Method::Qp => run(&[&qp])?,
+        #[cfg(not(feature = "qp"))]
+        Method::Qp => return Err(crate::method::qp_unavailable()),
+        Method::Enumerate => run(&[&enumeration])?,
+        Method::Auto => {
+            let tried_bpp = work_screen.block_pivoting_first();
+            if tried_bpp && run(&[&bpp_first])? {
+                true
+            } else {
+                // The classification decides the rest of the order.
+                let c = *class.get_or_insert_with(full_class);
+                let mut v: Vec<&dyn LcpSolver> = if tried_bpp {
+                    vec![&lemke, &dantzig]
+                } else if c.p_matrix || c.positive_semidefinite {
+                    vec![&bpp, &lemke, &dantzig]
+                } else {
+                    vec![&lemke, &dantzig, &bpp]
+                };
+                #[cfg(feature = "qp")]
+                if c.positive_semidefinite {
+                    v.push(&qp);
+                }
+                if lcp.dim() <= ENUMERATION_FALLBACK_DIM {
+                    v.push(&enumeration);
+                }
+                run(&v)?
+            }
         }
-    }
+    };
     let (mut solution, residual_equilibrated) = best.expect("at least one method is always tried");
     #[cfg(feature = "qp")]
     let cross_check = if options.cross_check
         && options.solver == Method::Auto
-        && class.positive_semidefinite
+        && class.is_some_and(|c| c.positive_semidefinite)
         && solution.solver != "qp"
     {
         let q_work = qp.solve(work)?;

@@ -58,6 +58,12 @@ pub struct BlockPivotingSettings {
     /// answer (the final basis is certified the same way). Must have n
     /// entries. Default: `None` (the empty set, `z = 0`).
     pub warm_start: Option<Vec<bool>>,
+    /// Stop with `MaxPivots` when the block exchanges stall, instead of
+    /// going on with Murty's single pivots (finite only for P-matrices,
+    /// one factorisation each). [`crate::solve_lcp_with`] sets it when it
+    /// tries block pivoting on a matrix not proven P, so that a stall is
+    /// handed to Lemke early. Default: false.
+    pub stop_at_stall: bool,
 }
 
 impl BlockPivotingSettings {
@@ -127,8 +133,12 @@ impl LcpSolver for BlockPivoting {
         self.settings.validate_for(lcp.dim())?;
         let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
         let max_iterations = self.settings.max_pivots.unwrap_or(DEFAULT_MAX_ITERATIONS);
-        let (status, z, active, iterations) =
-            block_pivoting(lcp, max_iterations, self.settings.warm_start.as_deref());
+        let (status, z, active, iterations) = block_pivoting(
+            lcp,
+            max_iterations,
+            self.settings.warm_start.as_deref(),
+            self.settings.stop_at_stall,
+        );
         let sol = LcpSolution::assemble(self.name(), lcp, status, z, iterations, started)
             .judged(tolerance);
         if status != LcpStatus::Solved || sol.status.is_solved() {
@@ -190,6 +200,7 @@ fn block_pivoting(
     lcp: &Lcp,
     max_iterations: usize,
     warm_start: Option<&[bool]>,
+    stop_at_stall: bool,
 ) -> (LcpStatus, Vec<f64>, Vec<usize>, usize) {
     let n = lcp.dim();
     let m = lcp.dense();
@@ -247,6 +258,9 @@ fn block_pivoting(
             for &i in &infeasible {
                 in_f[i] = !in_f[i];
             }
+        } else if stop_at_stall {
+            let f = (0..n).filter(|&i| in_f[i]).collect();
+            return (LcpStatus::MaxPivots, z, f, iteration);
         } else {
             // Murty's rule: exchange the largest infeasible index only.
             let i = *infeasible.last().expect("not empty");

@@ -59,23 +59,8 @@ impl MatrixClass {
             } else {
                 (false, false)
             };
-        let dominant = positive_diagonal && {
-            // Row sums of |m_ij|, j != i, accumulated column by column (M is
-            // column-major: contiguous reads), in the same order of j as a
-            // row-wise sum, hence the same rounding.
-            let mut off = vec![0.0_f64; n];
-            for j in 0..n {
-                for (i, o) in off.iter_mut().enumerate() {
-                    if i != j {
-                        *o += m[(i, j)].abs();
-                    }
-                }
-            }
-            (0..n).all(|i| m[(i, i)] > off[i])
-        };
-        let triangular = positive_diagonal
-            && ((0..n).all(|i| (i + 1..n).all(|j| m[(i, j)] == 0.0))
-                || (0..n).all(|i| (0..i).all(|j| m[(i, j)] == 0.0)));
+        let dominant = positive_diagonal && diagonally_dominant(m);
+        let triangular = positive_diagonal && is_triangular(m);
         Self {
             symmetric,
             positive_semidefinite,
@@ -84,6 +69,84 @@ impl MatrixClass {
             nonnegative_diagonal,
         }
     }
+}
+
+/// What O(n^2) checks on M say, before any factorisation: enough for
+/// [`crate::solve_lcp_with`] to decide whether block pivoting goes first
+/// (its answer is certified by the residual whatever the class, so the
+/// Cholesky of [`MatrixClass::of`] is only paid for when it fails).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Screen {
+    /// Proven a P-matrix without a factorisation: positive diagonal and
+    /// strict row diagonal dominance, or triangular with positive diagonal.
+    pub(crate) p_proven: bool,
+    /// Every diagonal entry and every 2 x 2 principal minor of M is
+    /// positive: necessary for a P-matrix.
+    pub(crate) p_possible: bool,
+    /// Nonnegative diagonal and no 2 x 2 principal minor of `(M + M^T)/2`
+    /// indefinite by a margin: necessary for PSD within the tolerance of
+    /// [`MatrixClass`].
+    pub(crate) psd_possible: bool,
+}
+
+impl Screen {
+    /// The O(n^2) checks on `m` (square, finite).
+    pub(crate) fn of(m: &Dense) -> Self {
+        let n = m.nrows();
+        let scale = m.amax();
+        let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
+        let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
+        let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
+        let p_proven = positive_diagonal && (diagonally_dominant(m) || is_triangular(m));
+        let p_possible = positive_diagonal && positive_2x2_minors(m);
+        Self {
+            p_proven,
+            p_possible: p_proven || p_possible,
+            psd_possible: nonnegative_diagonal && !indefinite_2x2(m, shift),
+        }
+    }
+
+    /// Whether block pivoting is worth trying before the classification:
+    /// M may be P or PSD.
+    pub(crate) fn block_pivoting_first(&self) -> bool {
+        self.p_possible || self.psd_possible
+    }
+}
+
+/// Strict row diagonal dominance, `m_ii > sum_{j != i} |m_ij|`.
+fn diagonally_dominant(m: &Dense) -> bool {
+    let n = m.nrows();
+    // Row sums of |m_ij|, j != i, accumulated column by column (M is
+    // column-major: contiguous reads), in the same order of j as a
+    // row-wise sum, hence the same rounding.
+    let mut off = vec![0.0_f64; n];
+    for j in 0..n {
+        for (i, o) in off.iter_mut().enumerate() {
+            if i != j {
+                *o += m[(i, j)].abs();
+            }
+        }
+    }
+    (0..n).all(|i| m[(i, i)] > off[i])
+}
+
+/// Lower or upper triangular.
+fn is_triangular(m: &Dense) -> bool {
+    let n = m.nrows();
+    (0..n).all(|i| (i + 1..n).all(|j| m[(i, j)] == 0.0))
+        || (0..n).all(|i| (0..i).all(|j| m[(i, j)] == 0.0))
+}
+
+/// Every 2 x 2 principal minor `m_ii m_jj - m_ij m_ji` is positive
+/// (computed as a comparison of products, so that no cancellation decides).
+fn positive_2x2_minors(m: &Dense) -> bool {
+    let n = m.nrows();
+    tiles(n).filter(|&(i0, j0)| j0 <= i0).all(|(i0, j0)| {
+        (j0..(j0 + TILE).min(n)).all(|j| {
+            (i0.max(j + 1)..(i0 + TILE).min(n))
+                .all(|i| m[(i, i)] * m[(j, j)] > m[(i, j)] * m[(j, i)])
+        })
+    })
 }
 
 /// Whether `(M + M^T) / 2 + shift I` has a Cholesky factor (faer's

@@ -4,8 +4,9 @@
 mod common;
 
 use lcp::{
-    parse_siconos, solve_lcp, to_siconos_dense, to_siconos_sparse_block, Dantzig, DantzigSettings,
-    Lcp, LcpError, LcpSolver, LcpStatus, Lemke, LemkeSettings, QpSettings, QpSolver,
+    parse_siconos, solve_lcp, solve_lcp_with, to_siconos_dense, to_siconos_sparse_block, Dantzig,
+    DantzigSettings, Lcp, LcpError, LcpSolver, LcpStatus, Lemke, LemkeSettings, QpSettings,
+    QpSolver, SolveOptions,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -86,7 +87,12 @@ fn the_doc_example_of_solve_lcp() {
     let r = solve_lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
     assert_eq!(r.solution.status, LcpStatus::Solved);
     assert_eq!(r.solution.solver, "bpp");
-    assert!(r.class.p_matrix && r.class.symmetric);
+    // Block pivoting went first and was certified: no Cholesky was needed.
+    assert!(r.class.is_none());
+    assert_eq!(r.attempts.len(), 1);
+    let p = lcp::Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+    let class = lcp::MatrixClass::of(&p);
+    assert!(class.p_matrix && class.symmetric);
 }
 
 #[test]
@@ -874,4 +880,64 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+}
+
+/// `auto` tries block pivoting first on a P-matrix that it cannot prove P
+/// without a factorisation (not PD, not dominant, not triangular), and
+/// needs no classification when that answer is certified.
+#[test]
+fn auto_tries_block_pivoting_first_on_a_p_matrix_that_is_not_pd() {
+    // det = 0.6, positive diagonal: P; (M + M^T)/2 has det 1 - 2.05^2 < 0.
+    let p = lcp(2, &[1.0, 4.0, 0.1, 1.0], &[-1.0, -1.0]);
+    let class = lcp::MatrixClass::of(&p);
+    assert!(!class.positive_semidefinite && !class.p_matrix);
+    let r = solve_lcp_with(&p, &SolveOptions::default()).unwrap();
+    assert_eq!(r.solution.status, LcpStatus::Solved);
+    assert_eq!(r.solution.solver, "bpp");
+    assert!(r.class.is_none());
+    // Asked for, the class is there and the answer the same.
+    let classified = solve_lcp_with(
+        &p,
+        &SolveOptions {
+            classify: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(classified.class, Some(class));
+    assert_eq!(classified.solution.z, r.solution.z);
+}
+
+/// Every 2 x 2 principal minor positive but det < 0: not P, not PSD, so
+/// block pivoting goes first without Murty's pivots; where it does not
+/// certify an answer, the classification runs and Lemke follows.
+#[test]
+fn a_stalled_first_attempt_is_followed_by_the_classified_order() {
+    let m = [1.0, -2.0, 0.0, 0.0, 1.0, -2.0, -2.0, 0.0, 1.0];
+    let mut stalled = 0;
+    for (k, q) in [
+        [-1.0, -1.0, -1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+        [-1.0, -1.0, 1.0],
+        [-1.0, 2.0, 3.0],
+        [-3.0, -1.0, 2.0],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let p = lcp(3, &m, q);
+        let r = solve_lcp_with(&p, &SolveOptions::default()).unwrap();
+        assert_eq!(r.attempts[0].solver, "bpp", "case {k}");
+        if r.attempts[0].status.is_solved() {
+            assert_eq!(r.attempts.len(), 1, "case {k}");
+            assert!(r.class.is_none(), "case {k}");
+        } else {
+            stalled += 1;
+            let class = r.class.expect("classified after the failed attempt");
+            assert!(!class.p_matrix && !class.positive_semidefinite, "case {k}");
+            assert_eq!(r.attempts[1].solver, "lemke", "case {k}: {:?}", r.attempts);
+        }
+    }
+    assert!(stalled > 0, "no case exercised the fallback");
 }

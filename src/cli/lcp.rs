@@ -1,5 +1,5 @@
 //! `lcrpim lcp FILE [--solver auto|lemke|dantzig|bpp|qp|enumerate] [--json]
-//! [--cross-check] [--max-pivots N] [--tolerance T]`.
+//! [--cross-check] [--classify] [--max-pivots N] [--tolerance T]`.
 //!
 //! Exit status: 0 solved, 1 no solution found, 2 bad input.
 
@@ -26,6 +26,10 @@ pub struct LcpArgs {
     /// With `auto`: also solve by the QP (PSD M) and report the difference.
     #[arg(long)]
     cross_check: bool,
+    /// Classify M (symmetric, PSD, PD, P) even when the method order does
+    /// not need it (one Cholesky of size n); reported as `class`.
+    #[arg(long)]
+    classify: bool,
     /// The pivot limit of every pivoting method (> 0); default `50 n + 1000`.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     max_pivots: Option<usize>,
@@ -55,6 +59,7 @@ pub fn run(args: &LcpArgs) -> ExitCode {
     let options = SolveOptions {
         solver: args.solver,
         cross_check: args.cross_check,
+        classify: args.classify,
         max_pivots: args.max_pivots,
         tolerance: args.tolerance,
         ..Default::default()
