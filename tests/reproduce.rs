@@ -263,7 +263,10 @@ fn sandwich_normal_adhesion_bonds_the_interfaces_step_by_step() {
         );
         debonded.push([row[0].0, row[1].0]);
         if case == "a_n = 0" {
-            assert!(row[0].1 == 0 && row[1].1 == 0, "no adhesion, no bonded pair");
+            assert!(
+                row[0].1 == 0 && row[1].1 == 0,
+                "no adhesion, no bonded pair"
+            );
         }
     }
     assert!(debonded[0][0] > 0 && debonded[0][1] > 0, "{debonded:?}");

@@ -328,7 +328,10 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     // show as PD again).
     let scaled = Equilibrated::new(lcp, screen.psd_possible);
     let equilibrate = options.equilibrate && !scaled.is_identity();
-    let work: &Lcp = if equilibrate { &scaled.lcp } else { lcp };
+    let work: &Lcp = match scaled.lcp() {
+        Some(s) if equilibrate => s,
+        _ => lcp,
+    };
     let work_screen = if equilibrate {
         let s = Screen::of(work.dense());
         Screen {

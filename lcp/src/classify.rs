@@ -98,11 +98,12 @@ impl Screen {
         let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
         let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
         let p_proven = positive_diagonal && (diagonally_dominant(m) || is_triangular(m));
-        let p_possible = positive_diagonal && positive_2x2_minors(m);
+        let (p_minors, psd_minors) =
+            two_by_two_minors(m, shift, positive_diagonal, nonnegative_diagonal);
         Self {
             p_proven,
-            p_possible: p_proven || p_possible,
-            psd_possible: nonnegative_diagonal && !indefinite_2x2(m, shift),
+            p_possible: p_proven || (positive_diagonal && p_minors),
+            psd_possible: nonnegative_diagonal && psd_minors,
         }
     }
 
@@ -137,16 +138,32 @@ fn is_triangular(m: &Dense) -> bool {
         || (0..n).all(|i| (0..i).all(|j| m[(i, j)] == 0.0))
 }
 
-/// Every 2 x 2 principal minor `m_ii m_jj - m_ij m_ji` is positive
-/// (computed as a comparison of products, so that no cancellation decides).
-fn positive_2x2_minors(m: &Dense) -> bool {
+/// In one pass over the tiles below the diagonal (stopping when both are
+/// decided): whether every 2 x 2 principal minor `m_ii m_jj - m_ij m_ji`
+/// is positive (compared as products, so that no cancellation decides;
+/// checked only when `p_wanted`), and whether none of `(M + M^T)/2` is
+/// indefinite by the margin of [`indefinite_2x2`] (only when
+/// `psd_wanted`). A check not wanted comes back false.
+fn two_by_two_minors(m: &Dense, shift: f64, p_wanted: bool, psd_wanted: bool) -> (bool, bool) {
     let n = m.nrows();
-    tiles(n).filter(|&(i0, j0)| j0 <= i0).all(|(i0, j0)| {
-        (j0..(j0 + TILE).min(n)).all(|j| {
-            (i0.max(j + 1)..(i0 + TILE).min(n))
-                .all(|i| m[(i, i)] * m[(j, j)] > m[(i, j)] * m[(j, i)])
-        })
-    })
+    let d: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
+    let mut p_ok = p_wanted;
+    let mut psd_ok = psd_wanted;
+    for (i0, j0) in tiles(n).filter(|&(i0, j0)| j0 <= i0) {
+        if !p_ok && !psd_ok {
+            break;
+        }
+        for j in j0..(j0 + TILE).min(n) {
+            let col_j = m.col(j);
+            for i in i0.max(j + 1)..(i0 + TILE).min(n) {
+                let (a_ij, a_ji) = (col_j[i], m[(j, i)]);
+                p_ok &= d[i] * d[j] > a_ij * a_ji;
+                let s = 0.5 * (a_ij + a_ji);
+                psd_ok &= s * s <= (1.0 + 1e-6) * (d[i] + shift) * (d[j] + shift);
+            }
+        }
+    }
+    (p_ok, psd_ok)
 }
 
 /// Whether `(M + M^T) / 2 + shift I` has a Cholesky factor (faer's

@@ -56,8 +56,8 @@ fn ruiz_exponent(x: f64) -> i32 {
 /// original's.
 #[derive(Debug, Clone)]
 pub(crate) struct Equilibrated {
-    /// `LCP(c D1 q, D1 M D2)`.
-    pub(crate) lcp: Lcp,
+    /// `LCP(c D1 q, D1 M D2)`, unless that is the original problem.
+    scaled: Option<Lcp>,
     /// The exponents of `D1` (rows).
     row: Vec<i32>,
     /// The exponents of `D2` (columns).
@@ -70,10 +70,13 @@ impl Equilibrated {
     /// Equilibrates `lcp`; `symmetric` asks for `D1 = D2`.
     pub(crate) fn new(lcp: &Lcp, symmetric: bool) -> Self {
         let n = lcp.dim();
-        let mut m: Dense = lcp.dense().clone();
+        // Copied on the first rescaling only: well-scaled data (the common
+        // case) cost one pass over M and no copy.
+        let mut scaled_m: Option<Dense> = None;
         let mut row = vec![0i32; n];
         let mut col = vec![0i32; n];
         for _ in 0..MAX_ROUNDS {
+            let m = scaled_m.as_ref().unwrap_or(lcp.dense());
             // Both maxima in one pass over the columns (contiguous reads).
             let mut row_max = vec![0.0_f64; n];
             let mut col_max = vec![0.0_f64; n];
@@ -100,6 +103,7 @@ impl Equilibrated {
             if r.iter().chain(&c).all(|&e| e == 0) {
                 break;
             }
+            let m = scaled_m.get_or_insert_with(|| lcp.dense().clone());
             for j in 0..n {
                 for i in 0..n {
                     m[(i, j)] *= pow2(r[i]);
@@ -121,18 +125,28 @@ impl Equilibrated {
         for v in q.iter_mut() {
             *v *= pow2(q_exp);
         }
-        let lcp = Lcp::from_dense(m, q).expect("scaling by powers of 2 keeps the data finite");
+        let identity = q_exp == 0 && scaled_m.is_none();
+        let scaled = (!identity).then(|| {
+            let m = scaled_m.unwrap_or_else(|| lcp.dense().clone());
+            Lcp::from_dense(m, q).expect("scaling by powers of 2 keeps the data finite")
+        });
         Self {
-            lcp,
+            scaled,
             row,
             col,
             q_exp,
         }
     }
 
+    /// The equilibrated problem; `None` when the scaling is the identity
+    /// (the original problem is solved as given).
+    pub(crate) fn lcp(&self) -> Option<&Lcp> {
+        self.scaled.as_ref()
+    }
+
     /// Whether the scaling is the identity.
     pub(crate) fn is_identity(&self) -> bool {
-        self.q_exp == 0 && self.row.iter().chain(&self.col).all(|&e| e == 0)
+        self.scaled.is_none()
     }
 
     /// The original problem's `z = D2 z' / c` from the equilibrated `z'`.
@@ -176,16 +190,21 @@ mod tests {
         let e = Equilibrated::new(&lcp, false);
         assert!(!e.is_identity());
         for i in 0..2 {
-            let r = e.lcp.m_entry(i, 0).abs().max(e.lcp.m_entry(i, 1).abs());
+            let r = e
+                .lcp()
+                .unwrap()
+                .m_entry(i, 0)
+                .abs()
+                .max(e.lcp().unwrap().m_entry(i, 1).abs());
             assert!((0.25..=4.0).contains(&r), "row {i}: {r:e}");
         }
-        let qi = e.lcp.q_amax();
+        let qi = e.lcp().unwrap().q_amax();
         assert!((2f64.powi(-8)..=2f64.powi(8)).contains(&qi), "{qi:e}");
         // w' = c D1 (M z + q) with z = D2 z' / c, entry by entry.
         let zp = vec![0.75, 1.5];
         let z = e.unscale(&zp);
         let w = lcp.w_of(&z);
-        let wp = e.lcp.w_of(&zp);
+        let wp = e.lcp().unwrap().w_of(&zp);
         for i in 0..2 {
             let back = w[i] * pow2(e.row[i]) * pow2(e.q_exp);
             assert!(
