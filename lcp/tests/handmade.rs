@@ -938,6 +938,13 @@ fn a_stalled_first_attempt_is_followed_by_the_classified_order() {
             assert!(!class.p_matrix && !class.positive_semidefinite, "case {k}");
             assert_eq!(r.attempts[1].solver, "lemke", "case {k}: {:?}", r.attempts);
         }
+        println!(
+            "case {k}: {:?}",
+            r.attempts
+                .iter()
+                .map(|a| (&a.solver, a.status, a.pivots))
+                .collect::<Vec<_>>()
+        );
     }
     assert!(stalled > 0, "no case exercised the fallback");
 }
