@@ -332,14 +332,7 @@ unsafe fn guarded(
     let (status, message) = match catch_unwind(AssertUnwindSafe(|| body(out))) {
         Ok(Ok(status)) => return status,
         Ok(Err(BadInput(message))) => (LCP_STATUS_BAD_INPUT, message),
-        Err(payload) => {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "(no message)".into());
-            (LCP_STATUS_INTERNAL_ERROR, format!("internal error: {what}"))
-        }
+        Err(payload) => (LCP_STATUS_INTERNAL_ERROR, internal_error(&*payload)),
     };
     // A panicking payload's drop could panic again; it is dropped above,
     // inside the match, which is fine for the payloads of panic!().
@@ -419,17 +412,20 @@ pub unsafe extern "C" fn lcp_read_siconos(
     let (status, message) = match result {
         Ok(Ok(())) => (LCP_OK, String::new()),
         Ok(Err(BadInput(message))) => (LCP_STATUS_BAD_INPUT, message),
-        Err(payload) => {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "(no message)".into());
-            (LCP_STATUS_INTERNAL_ERROR, format!("internal error: {what}"))
-        }
+        Err(payload) => (LCP_STATUS_INTERNAL_ERROR, internal_error(&*payload)),
     };
     set_last_error(&message);
     status
+}
+
+/// The message of a panic caught at the boundary.
+fn internal_error(payload: &(dyn std::any::Any + Send)) -> String {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".into());
+    format!("internal error: {what}")
 }
 
 /// The file name of a C path (bytes on Unix, UTF-8 elsewhere).

@@ -92,20 +92,7 @@ fn problem(family: &str, n: usize, seed: u64) -> (Lcp, DVector<f64>) {
             m.row_mut(i).scale_mut(s);
         }
     }
-    let mut idx: Vec<usize> = (0..n).collect();
-    for i in (1..n).rev() {
-        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
-        idx.swap(i, j);
-    }
-    let mut z = DVector::zeros(n);
-    let mut w = DVector::zeros(n);
-    for (k, &i) in idx.iter().enumerate() {
-        if k < n / 2 {
-            z[i] = rng.range(0.5, 1.5);
-        } else {
-            w[i] = rng.range(0.5, 1.5);
-        }
-    }
+    let (z, w) = rng.planted_half(n);
     let q = &w - &m * &z;
     (Lcp::new(m, q).expect("finite data"), z)
 }
@@ -447,6 +434,17 @@ fn env_num<T: std::str::FromStr>(name: &str, default: T) -> T {
     }
 }
 
+/// The CSV of `rows`, with its header.
+fn rows_csv(rows: &[Row]) -> String {
+    let mut csv = String::from(HEADER);
+    csv.push('\n');
+    for r in rows {
+        csv.push_str(&r.csv());
+        csv.push('\n');
+    }
+    csv
+}
+
 fn print_rows(rows: &[Row]) {
     // Siconos' medians per problem: lexicolemke, and PGS per tolerance.
     let mut lemke: BTreeMap<(String, usize), f64> = BTreeMap::new();
@@ -687,12 +685,7 @@ fn merge(out: &Path) {
         ))
     });
     print_rows(&rows);
-    let mut csv = String::from(HEADER);
-    csv.push('\n');
-    for r in &rows {
-        csv.push_str(&r.csv());
-        csv.push('\n');
-    }
+    let csv = rows_csv(&rows);
     let csv_path = out.join("accuracy_cost.csv");
     std::fs::write(&csv_path, csv).unwrap_or_else(|e| panic!("{}: {e}", csv_path.display()));
     let svg_path = out.join("accuracy_cost.svg");
@@ -806,12 +799,7 @@ fn main() {
         }
     }
     print_rows(&rows);
-    let mut csv = String::from(HEADER);
-    csv.push('\n');
-    for r in &rows {
-        csv.push_str(&r.csv());
-        csv.push('\n');
-    }
+    let csv = rows_csv(&rows);
     let path = out.join(format!("ours-{tag}.csv"));
     std::fs::write(&path, csv).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     println!("wrote {} ({} rows)", path.display(), rows.len());

@@ -73,20 +73,7 @@ fn problem(family: Family, n: usize, seed: u64) -> (Lcp, DVector<f64>) {
         m += (&b - b.transpose()) / (2.0 * (n as f64).sqrt());
     }
     // A random half of the indices is active (z* > 0, w* = 0).
-    let mut idx: Vec<usize> = (0..n).collect();
-    for i in (1..n).rev() {
-        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
-        idx.swap(i, j);
-    }
-    let mut z = DVector::zeros(n);
-    let mut w = DVector::zeros(n);
-    for (k, &i) in idx.iter().enumerate() {
-        if k < n / 2 {
-            z[i] = rng.range(0.5, 1.5);
-        } else {
-            w[i] = rng.range(0.5, 1.5);
-        }
-    }
+    let (z, w) = rng.planted_half(n);
     let q = &w - &m * &z;
     (Lcp::new(m, q).expect("finite data"), z)
 }
