@@ -170,6 +170,42 @@ pub fn residual_on(data: &FuzzCase, z: &[f64]) -> f64 {
     r / scale
 }
 
+/// The row-relative error as the crate defines it
+/// (`Residual::row_relative`), recomputed here on `data` with an accurate
+/// `w`: each `w_i` against `s_i = |q_i| + sum_j |M_ij| |z_j|`, each `z_i`
+/// against `t_i = min_k s_k / |M_ki|`.
+pub fn row_relative_on(data: &FuzzCase, z: &[f64]) -> f64 {
+    let n = data.n;
+    let w = decode::accurate_w(data, z);
+    let s: Vec<f64> = (0..n)
+        .map(|i| {
+            data.q[i].abs()
+                + (0..n)
+                    .map(|j| (data.m[i * n + j] * z[j]).abs())
+                    .sum::<f64>()
+        })
+        .collect();
+    let ratio = |x: f64, size: f64| if x > 0.0 { x / size } else { 0.0 };
+    let mut worst = 0.0_f64;
+    for i in 0..n {
+        let mut t = f64::INFINITY;
+        for k in 0..n {
+            let a = data.m[k * n + i].abs();
+            if a != 0.0 {
+                t = t.min(s[k] / a);
+            }
+        }
+        let e = ratio(-w[i], s[i])
+            .max(ratio(-z[i], t))
+            .max(ratio(z[i], t).min(ratio(w[i], s[i])));
+        if e.is_nan() {
+            return f64::NAN;
+        }
+        worst = worst.max(e.min(1.0));
+    }
+    worst
+}
+
 /// The rounding of the accurate `w` itself, relative as the residual: the
 /// allowance between our residual and the crate's.
 fn accurate_rounding(data: &FuzzCase, z: &[f64]) -> f64 {
@@ -215,7 +251,8 @@ fn fail(case: &SolveCase, report: Option<&LcpReport>, what: String) -> ! {
 ///
 /// - `Ok` on this valid input (an `Err` only for invalid input);
 /// - a `Solved` answer meets the bar on the ORIGINAL (scaled, as given) data,
-///   with `w` recomputed here in about twice the working precision;
+///   with `w` recomputed here in about twice the working precision: the
+///   normwise residual and the row-relative error;
 /// - on a P-matrix by construction the status is `Solved`, or `Inaccurate`
 ///   only where the bar is below the rounding floor of `w` in double;
 /// - invariance: on a P-matrix, when both are solved, the scaled answer
@@ -243,6 +280,16 @@ pub fn check(case: &SolveCase) -> LcpReport {
                 case,
                 Some(&report),
                 format!("Solved, but the residual on the original data is {r:e}"),
+            );
+        }
+        // The row-relative part of the bar; w's own rounding is about
+        // eps relative to each s_i, far below the tolerance.
+        let rho = row_relative_on(&data, z);
+        if !(rho <= options.tolerance * (1.0 + 1e-6) + 4.0 * f64::EPSILON) {
+            fail(
+                case,
+                Some(&report),
+                format!("Solved, but the row-relative error on the original data is {rho:e}"),
             );
         }
     }

@@ -206,7 +206,6 @@ fn block_pivoting(
     let m = lcp.dense();
     let q = lcp.q();
     let symmetric = is_symmetric(m);
-    let q_scale = amax(q);
     let mut in_f = warm_start.map_or_else(|| vec![false; n], <[bool]>::to_vec);
     let mut best_count = usize::MAX;
     let mut patience = DEFAULT_PATIENCE;
@@ -229,14 +228,21 @@ fn block_pivoting(
         for (r, &j) in f.iter().enumerate() {
             axpy(&mut w, z_f[r], m.col(j));
         }
+        // Row-relative round-off of w_i: the size of the terms summed into
+        // it, |q_i| + sum_j |M_ij| |z_j|. A normwise allowance would accept
+        // a w_i < 0 in a row that is tiny beside the others (badly scaled
+        // rows), and so a wrong basis.
+        let mut w_size: Vec<f64> = q.iter().map(|v| v.abs()).collect();
+        for (r, &j) in f.iter().enumerate() {
+            axpy_abs(&mut w_size, z_f[r].abs(), m.col(j));
+        }
         let z_tol = FEASIBILITY_ROUNDOFF * amax(&z);
-        let w_tol = FEASIBILITY_ROUNDOFF * q_scale.max(amax(&w));
         let infeasible: Vec<usize> = (0..n)
             .filter(|&i| {
                 if in_f[i] {
                     z[i] < -z_tol
                 } else {
-                    w[i] < -w_tol
+                    w[i] < -FEASIBILITY_ROUNDOFF * w_size[i]
                 }
             })
             .collect();
@@ -279,5 +285,12 @@ pub(crate) fn validate_warm_start(warm_start: Option<&[bool]>, n: usize) -> Resu
             reason: format!("has {} entries, the problem has n = {n}", w.len()),
         }),
         _ => Ok(()),
+    }
+}
+
+/// `y += a |x|` entry by entry (`a >= 0`).
+fn axpy_abs(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi.abs();
     }
 }

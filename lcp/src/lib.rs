@@ -43,7 +43,11 @@
 //! [`SolveOptions`]), with `w = M z + q` computed in about twice the working
 //! precision, so that a large z cannot pass by the luck of rounding. The bar
 //! is relative with no absolute floor: on data scaled by 1e-150, `z = 0`
-//! has `r = 1`, not 1e-150. The pivoting methods recompute z on their final
+//! has `r = 1`, not 1e-150. A normwise `r` cannot see a row that is tiny
+//! beside the others, so `Solved` also needs the row-relative error
+//! [`Residual::row_relative`] (each `w_i` against the terms summed into it,
+//! each `z_i` against the size that would change some `w_k`; unchanged by
+//! any row or column scaling) to meet the same tolerance. The pivoting methods recompute z on their final
 //! basis from the original data with one LU solve and iterative refinement,
 //! and walk the path a second time, carefully, when the first walk ends
 //! without a certified answer. The bar is reachable when

@@ -25,6 +25,15 @@ pub struct Residual {
     pub min_w: f64,
     /// `max_i |z_i w_i|` (complementarity).
     pub max_complementarity: f64,
+    /// The row-relative (componentwise) error, unchanged when rows or
+    /// columns of the data are scaled: `max_i` of `w_i^- / s_i`,
+    /// `z_i^- / t_i` and `min(z_i^+ / t_i, w_i^+ / s_i)`, where
+    /// `s_i = |q_i| + sum_j |M_ij| |z_j|` is the size of the terms summed
+    /// into `w_i` and `t_i = min_k s_k / |M_ki|` the size of `z_i` that
+    /// changes no `w_k` by more than its own terms. In `[0, 1]`; it sees
+    /// a component lost in a row that is tiny beside the others, which the
+    /// normwise `natural` cannot.
+    pub row_relative: f64,
 }
 
 impl Residual {
@@ -63,6 +72,7 @@ impl Residual {
                 min_z: nan,
                 min_w: nan,
                 max_complementarity: nan,
+                row_relative: nan,
             };
         }
         let q_inf = lcp.q_amax();
@@ -86,6 +96,7 @@ impl Residual {
             min_z,
             min_w,
             max_complementarity: comp,
+            row_relative: row_relative(lcp, z, w),
         }
     }
 
@@ -102,9 +113,13 @@ impl Residual {
         self.is_solved_to(SOLVED_TOLERANCE)
     }
 
-    /// Whether the residual meets the bar `r <= tolerance` (false for NaN).
+    /// Whether the residual meets the bar: `natural <= tolerance` and
+    /// `row_relative <= tolerance` (false for NaN). The second part makes
+    /// the bar blind to neither a tiny row nor a tiny column: an answer
+    /// that is exact for the big rows but wrong in a row 1e-22 the size of
+    /// the others is not `Solved`.
     pub fn is_solved_to(&self, tolerance: f64) -> bool {
-        self.natural <= tolerance
+        self.natural <= tolerance && self.row_relative <= tolerance
     }
 }
 
@@ -119,6 +134,40 @@ pub(crate) fn validate_tolerance(field: &'static str, tolerance: f64) -> Result<
             reason: format!("{tolerance} is not in (0, 1)"),
         })
     }
+}
+
+/// [`Residual::row_relative`] of `(z, w)` (finite, `w = M z + q`).
+fn row_relative(lcp: &Lcp, z: &[f64], w: &[f64]) -> f64 {
+    let n = lcp.dim();
+    let m = lcp.dense();
+    // s_i = |q_i| + sum_j |M_ij| |z_j|, column by column (contiguous).
+    let mut s: Vec<f64> = lcp.q().iter().map(|v| v.abs()).collect();
+    for (j, &zj) in z.iter().enumerate() {
+        let a = zj.abs();
+        if a > 0.0 {
+            for (si, mij) in s.iter_mut().zip(m.col(j)) {
+                *si += mij.abs() * a;
+            }
+        }
+    }
+    // 0 / 0 (an empty row, or z_i = 0 in an empty column) is 0.
+    let ratio = |x: f64, size: f64| if x > 0.0 { x / size } else { 0.0 };
+    let mut worst = 0.0_f64;
+    for i in 0..n {
+        let t = m
+            .col(i)
+            .iter()
+            .zip(&s)
+            .filter(|(mki, _)| **mki != 0.0)
+            .map(|(mki, sk)| sk / mki.abs())
+            .fold(f64::INFINITY, f64::min);
+        let (zi, wi) = (z[i], w[i]);
+        let e = ratio(-wi, s[i])
+            .max(ratio(-zi, t))
+            .max(ratio(zi, t).min(ratio(wi, s[i])));
+        worst = worst.max(e.min(1.0));
+    }
+    worst
 }
 
 /// `||M||_inf`, the largest row sum of `|M_ij|`.

@@ -160,29 +160,99 @@ fn decoder_is_total() {
     }
 }
 
-/// Found by the first `solve_lcp` campaign, both open (not fixed yet),
-/// hence ignored; run with `cargo test --release -p lcp --test
-/// fuzz_corpus_replay -- --ignored`:
-///
-/// - `triangular_n12_both_1e-100_1e100_row_scale_invariance`: a triangular
-///   P-matrix (n = 12), rows and columns scaled by 2^-40 .. 2^40, M by
-///   1e-100, q by 1e100. `solve_lcp` says `Solved` (bpp, r = 1.2e-17 on the
-///   data as given) but component 11 mapped back is 0 where the unscaled
-///   answer's is 0.093: that row is about 1e-22 of `||q||_inf`, so the
-///   relative bar `|min(z, w)|_inf / |q|_inf` cannot see it.
-/// - `triangular_n9_cols_1_1e-100_p_matrix_not_solved`: a triangular
-///   P-matrix (n = 9), columns scaled by 2^-40 .. 2^40, q by 1e-100: every
-///   method fails, the best answer is Dantzig's `inaccurate` with r =
-///   3.4e-5 (rounding floor 4.6e-113).
-#[test]
-#[ignore = "open: two solve_lcp findings under extreme scaling (fuzz/regressions/solve_lcp)"]
-fn solve_lcp_regressions() {
+/// Replays one `solve_lcp` crash kept in `fuzz/regressions/solve_lcp/`
+/// and prints what `solve_lcp` answered (`--nocapture`).
+fn replay_solve_lcp_regression(name: &str) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
+    let bytes = std::fs::read(dir.join(name)).expect("the regression file");
+    let report = solve::check(&solve::decode(&bytes));
+    let sol = &report.solution;
+    println!(
+        "{name}: {:?} by {}, r = {:e}, attempts {:?}",
+        sol.status,
+        sol.solver,
+        sol.residual.natural,
+        report
+            .attempts
+            .iter()
+            .map(|a| (a.solver.clone(), a.status))
+            .collect::<Vec<_>>()
+    );
+}
+
+/// Found by the first `solve_lcp` campaign: a triangular P-matrix (n = 12),
+/// rows and columns scaled by 2^-40 .. 2^40, M by 1e-100, q by 1e100.
+/// `solve_lcp` said `Solved` (bpp, r = 1.2e-17 on the data as given) but
+/// component 11 mapped back was 0 where the unscaled answer's is 0.093:
+/// block pivoting accepted `w_11 < 0` because its allowance was normwise
+/// and that row is about 1e-22 of `||q||_inf`. Fixed: the allowance is now
+/// row-relative (`|q_i| + sum_j |M_ij| |z_j|`, `src/bpp.rs`).
+#[test]
+fn solve_lcp_regression_triangular_rows_and_columns_scaled_keeps_every_component() {
+    replay_solve_lcp_regression("triangular_n12_both_1e-100_1e100_row_scale_invariance");
+}
+
+/// Found by the first `solve_lcp` campaign: a triangular P-matrix (n = 9),
+/// columns scaled by 2^-40 .. 2^40, q by 1e-100. Every method failed, the
+/// best answer was Dantzig's `inaccurate` (r = 3.4e-5) on a problem with a
+/// unique, well-conditioned solution. The same fix (row-relative
+/// feasibility in block pivoting) solves it.
+#[test]
+fn solve_lcp_regression_triangular_columns_scaled_is_solved() {
+    replay_solve_lcp_regression("triangular_n9_cols_1_1e-100_p_matrix_not_solved");
+}
+
+/// On both regressions every method, with and without equilibration, is
+/// honest: `Solved` only with the unique solution (mapped back, to 1e-10
+/// relative). Lemke on the equilibrated n = 12 case ends at z_11 = 0 with
+/// the normwise r = 1.0e-17: only the row-relative part of the bar
+/// (`Residual::row_relative` = 1 there) keeps that from `Solved`.
+#[test]
+fn every_method_is_honest_on_the_solve_lcp_regressions() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
+    let methods: &[&str] = if lcp::Method::Qp.is_available() {
+        &["lemke", "dantzig", "bpp", "qp", "auto"]
+    } else {
+        &["lemke", "dantzig", "bpp", "auto"]
+    };
     for name in [
         "triangular_n12_both_1e-100_1e100_row_scale_invariance",
         "triangular_n9_cols_1_1e-100_p_matrix_not_solved",
     ] {
-        let bytes = std::fs::read(dir.join(name)).expect("the regression file");
-        solve::check_bytes(&bytes);
+        let case = solve::decode(&std::fs::read(dir.join(name)).expect("the regression file"));
+        let base = lcp::solve_lcp_with(&case.base.lcp(), &lcp::SolveOptions::default())
+            .expect("valid")
+            .solution;
+        assert!(base.status.is_solved(), "{name}: the unscaled case");
+        let n = case.base.n;
+        for &method in methods {
+            for equilibrate in [true, false] {
+                let options = lcp::SolveOptions {
+                    solver: method.parse().expect("a method"),
+                    equilibrate,
+                    ..Default::default()
+                };
+                let sol = lcp::solve_lcp_with(&case.lcp(), &options)
+                    .expect("valid")
+                    .solution;
+                let back: Vec<f64> = (0..n)
+                    .map(|j| (sol.z[j] * case.c_m) / case.c_q * case.d2[j])
+                    .collect();
+                let size = base.z.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+                let diff = base
+                    .z
+                    .iter()
+                    .zip(&back)
+                    .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()));
+                println!(
+                    "{name} {method} equilibrate={equilibrate}: {:?}, r = {:.1e}, row-relative {:.1e}, |z - z0| = {diff:.1e}",
+                    sol.status, sol.residual.natural, sol.residual.row_relative
+                );
+                assert!(
+                    !sol.status.is_solved() || diff <= 1e-10 * size,
+                    "{name} {method} equilibrate={equilibrate}: Solved with |z - z0| = {diff:e}"
+                );
+            }
+        }
     }
 }
