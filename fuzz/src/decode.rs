@@ -471,22 +471,37 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
 }
 
 /// The worst-case rounding of `w = M z + q` in double precision, scaled as
-/// the residual: `n eps max_i (sum_j |m_ij z_j| + |q_i|) / max(1, |q|_inf)`.
-/// A residual below it certifies nothing.
+/// the crate's residual (no absolute floor):
+/// `n eps max_i (sum_j |m_ij z_j| + |q_i|) / |q|_inf` (for q = 0, over
+/// `|M|_inf |z|_inf`, or 1). A residual below it certifies nothing. (It
+/// used to divide by `max(1, |q|_inf)`, the bar's old absolute floor,
+/// which excused nothing on tiny data: fuzz finding
+/// `triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved`.)
 pub fn rounding_floor(case: &FuzzCase, z: &[f64]) -> f64 {
     let n = case.n;
     let q_inf = case.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
-    (0..n)
+    let terms = (0..n)
         .map(|i| {
             (0..n)
                 .map(|j| (case.m[i * n + j] * z[j]).abs())
                 .sum::<f64>()
                 + case.q[i].abs()
         })
-        .fold(0.0_f64, f64::max)
-        * (n as f64)
-        * f64::EPSILON
-        / q_inf.max(1.0)
+        .fold(0.0_f64, f64::max);
+    let scale = if q_inf > 0.0 {
+        q_inf
+    } else {
+        let m_inf = (0..n)
+            .map(|i| (0..n).map(|j| case.m[i * n + j].abs()).sum::<f64>())
+            .fold(0.0_f64, f64::max);
+        let s = m_inf * z.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
+        if s > 0.0 && s.is_finite() {
+            s
+        } else {
+            1.0
+        }
+    };
+    terms * (n as f64) * f64::EPSILON / scale
 }
 
 /// `w = M z + q` computed as if in twice the working precision (Ogita,

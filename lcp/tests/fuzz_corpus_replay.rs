@@ -256,3 +256,43 @@ fn every_method_is_honest_on_the_solve_lcp_regressions() {
         }
     }
 }
+
+/// Found by the second `solve_lcp` campaign: a triangular P-matrix (n = 7),
+/// rows scaled by 2^-32 .. 2^17, M and q by 1e-100, q zero in five rows.
+/// Every method ends at the unique solution (z equal to the unscaled
+/// answer mapped back, to 1e-15; row-relative error 5e-17) with the
+/// normwise r = 1.4e-6: `|q|_inf` is 1e-9 of `|M| |z|` in the big rows,
+/// whose w is rounding there, so the bar relative to `|q|_inf` is below the
+/// rounding floor of w (6.9e-5) and `Inaccurate` is the honest status.
+/// The harness excused it wrongly: its rounding floor still divided by
+/// `max(1, |q|_inf)`, the old absolute floor (fixed in `fuzz/src/decode.rs`).
+#[test]
+fn solve_lcp_regression_tiny_q_beside_big_rows_is_inaccurate_below_the_rounding_floor() {
+    replay_solve_lcp_regression("triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
+    let bytes = std::fs::read(dir.join("triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved"))
+        .expect("the regression file");
+    let case = solve::decode(&bytes);
+    let sol = lcp::solve_lcp_with(&case.lcp(), &lcp::SolveOptions::default())
+        .expect("valid")
+        .solution;
+    let base = lcp::solve_lcp_with(&case.base.lcp(), &lcp::SolveOptions::default())
+        .expect("valid")
+        .solution;
+    let n = case.base.n;
+    let size = base.z.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    for j in 0..n {
+        let back = (sol.z[j] * case.c_m) / case.c_q * case.d2[j];
+        assert!(
+            (back - base.z[j]).abs() <= 1e-12 * size,
+            "z_{j}: {back} vs {}",
+            base.z[j]
+        );
+    }
+    assert_eq!(sol.status, lcp::LcpStatus::Inaccurate);
+    assert!(
+        sol.residual.row_relative <= 1e-15,
+        "{:e}",
+        sol.residual.row_relative
+    );
+}
