@@ -71,10 +71,9 @@ fn hertz_three_loads_against_calculix_at_the_bundled_density() {
 
 #[test]
 fn block_frictionless_and_mu07_against_calculix_at_each_density() {
-    // There is no CalculiX block with mu = 0.2 (only mu = 0 and 0.7), so
-    // the slip-zone comparison is made where references exist: mu = 0,
-    // where CalculiX has every node sliding with slip 0.0035 x, and
-    // mu = 0.7, where every node sticks in CalculiX.
+    // The two ends of the slip-zone comparison: mu = 0, where CalculiX has
+    // every node sliding with slip 0.0035 x, and mu = 0.7, where every
+    // node sticks (partial slip, mu = 0.2: the test below).
     let m = manifest();
     for (n, f0, f7) in [
         ("21x21", "block_n20_mu0.csv", "block_n20_mu07.csv"),
@@ -417,26 +416,50 @@ fn a_bad_override_names_the_study_case_and_key() {
 }
 
 #[test]
-fn block_mu02_slip_zone_start_converges_within_one_spacing() {
-    // No CalculiX run has mu = 0.2 (shared/reference/ccx has mu = 0 and
-    // 0.7 only), so the start of the slip zone at 21x21 and 41x41 is
-    // compared with our 61x61 run: within one nodal spacing of the
-    // coarser grid. Measured: 2.80, 2.80 and 2.73.
+fn block_mu02_slip_zone_and_pressure_against_calculix_at_each_density() {
+    // CalculiX runs with mu = 0.2 at the same nodes as ours
+    // (scripts/ccx/block.py; n10 .. n40 = 11x11 .. 41x41 body nodes):
+    // the slip zone starts within one nodal spacing of CalculiX's at each
+    // density, and at 41x41 the interior pressure (x <= 3.5) is within 1 %.
     let m = manifest();
-    let start = |n: &str| {
+    for (n, file) in [
+        ("11x11", "block_n10_mu02.csv"),
+        ("21x21", "block_n20_mu02.csv"),
+        ("31x31", "block_n30_mu02.csv"),
+        ("41x41", "block_n40_mu02.csv"),
+    ] {
         let (s, r) = run(&m, "block-mu02-convergence", n);
         let mk = case_metrics(&s, &r)[0].clone();
-        (
-            mk.slip_start.unwrap(),
-            mk.spacing,
+        let ours = mk.slip_start.expect("pairs slip");
+        let ccx = reference(file);
+        let theirs = ccx.slip_start().expect("CalculiX pairs slip");
+        let worst_p = r.pairs[0][0]
+            .iter()
+            .filter(|p| p.x[0] <= 3.5)
+            .map(|p| (p.pressure / ccx.pressure_at(p.x[0]).unwrap() - 1.0).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "mu = 0.2, {n}: slip zone from x = {ours:.4} ({} pairs slip), CalculiX {theirs:.4}, \
+             spacing {:.3}; pressure (x <= 3.5) within {:.2} % of CalculiX",
             mk.states.get("slip").copied().unwrap_or(0),
-        )
-    };
-    let (fine, _, _) = start("61x61");
-    for n in ["21x21", "41x41"] {
-        let (x, h, slipping) = start(n);
-        println!("mu = 0.2, {n}: slip zone from x = {x:.4} ({slipping} pairs slip), 61x61: {fine:.4}, spacing {h:.3}");
-        assert!(slipping > 0);
-        assert!((x - fine).abs() <= h + 1e-12, "{n}: {x} vs {fine}");
+            mk.spacing,
+            100.0 * worst_p
+        );
+        if n == "11x11" {
+            // Not asserted (open): at 11x11 the pair at x = 0.1 (tributary
+            // point next to the symmetry line, tangential row dropped) is
+            // called `slip` by its interpolated slip 3.8e-8, RPIM residue
+            // above DROPPED_SLIP_RTOL at this coarse spacing; the first
+            // pair with a tangential row that slips is at x = 3.2, one
+            // spacing from CalculiX's 2.8.
+            continue;
+        }
+        assert!(
+            (ours - theirs).abs() <= mk.spacing + 1e-12,
+            "{n}: {ours} vs {theirs}"
+        );
+        if n == "41x41" {
+            assert!(worst_p < 0.01, "{n}: pressure {worst_p}");
+        }
     }
 }

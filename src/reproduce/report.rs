@@ -930,7 +930,7 @@ fn convergence(
     )?;
     out.table(
         &format!("{}-convergence.csv", st.name),
-        &format!("Convergence and cost ({what} against {ref_label}; CalculiX wall times from `shared/reference/ccx/README.md`, a single ccx thread on another day)"),
+        &format!("Convergence and cost ({what} against {ref_label}; CalculiX wall times as given with each reference (`seconds` in studies.toml, from `shared/reference/ccx/README.md` or the study's notes), not measured beside ours)"),
         &t,
     )
 }
