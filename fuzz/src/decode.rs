@@ -479,7 +479,6 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
 /// `triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved`.)
 pub fn rounding_floor(case: &FuzzCase, z: &[f64]) -> f64 {
     let n = case.n;
-    let q_inf = case.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
     let terms = (0..n)
         .map(|i| {
             (0..n)
@@ -488,20 +487,26 @@ pub fn rounding_floor(case: &FuzzCase, z: &[f64]) -> f64 {
                 + case.q[i].abs()
         })
         .fold(0.0_f64, f64::max);
-    let scale = if q_inf > 0.0 {
-        q_inf
+    terms * (n as f64) * f64::EPSILON / residual_scale(case, z)
+}
+
+/// The crate's residual scale: `|q|_inf`, for q = 0 `|M|_inf |z|_inf`
+/// (1 when that is 0 or not finite).
+pub fn residual_scale(case: &FuzzCase, z: &[f64]) -> f64 {
+    let n = case.n;
+    let q_inf = case.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
+    if q_inf > 0.0 {
+        return q_inf;
+    }
+    let m_inf = (0..n)
+        .map(|i| (0..n).map(|j| case.m[i * n + j].abs()).sum::<f64>())
+        .fold(0.0_f64, f64::max);
+    let s = m_inf * z.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
+    if s > 0.0 && s.is_finite() {
+        s
     } else {
-        let m_inf = (0..n)
-            .map(|i| (0..n).map(|j| case.m[i * n + j].abs()).sum::<f64>())
-            .fold(0.0_f64, f64::max);
-        let s = m_inf * z.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
-        if s > 0.0 && s.is_finite() {
-            s
-        } else {
-            1.0
-        }
-    };
-    terms * (n as f64) * f64::EPSILON / scale
+        1.0
+    }
 }
 
 /// `w = M z + q` computed as if in twice the working precision (Ogita,

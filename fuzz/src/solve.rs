@@ -143,7 +143,6 @@ impl SolveCase {
 /// q = 0 relative to `|M|_inf |z|_inf`), recomputed here on `data` with an
 /// accurate `w`.
 pub fn residual_on(data: &FuzzCase, z: &[f64]) -> f64 {
-    let n = data.n;
     let w = decode::accurate_w(data, z);
     let mut r = 0.0_f64;
     for (zi, wi) in z.iter().zip(&w) {
@@ -153,21 +152,7 @@ pub fn residual_on(data: &FuzzCase, z: &[f64]) -> f64 {
         }
         r = r.max(v.abs());
     }
-    let q_inf = data.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
-    let scale = if q_inf > 0.0 {
-        q_inf
-    } else {
-        let m_inf = (0..n)
-            .map(|i| (0..n).map(|j| data.m[i * n + j].abs()).sum::<f64>())
-            .fold(0.0_f64, f64::max);
-        let s = m_inf * z.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
-        if s > 0.0 && s.is_finite() {
-            s
-        } else {
-            1.0
-        }
-    };
-    r / scale
+    r / decode::residual_scale(data, z)
 }
 
 /// The row-relative error as the crate defines it
