@@ -47,7 +47,8 @@
 //! beside the others, so `Solved` also needs the row-relative error
 //! [`Residual::row_relative`] (each `w_i` against the terms summed into it,
 //! each `z_i` against the size that would change some `w_k`; unchanged by
-//! any row or column scaling) to meet the same tolerance. The pivoting methods recompute z on their final
+//! any row or column scaling) to meet the same tolerance. The pivoting
+//! methods recompute z on their final
 //! basis from the original data with one LU solve and iterative refinement,
 //! and walk the path a second time, carefully, when the first walk ends
 //! without a certified answer. The bar is reachable when

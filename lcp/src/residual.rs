@@ -51,7 +51,7 @@ impl Residual {
         let mut min_w = f64::INFINITY;
         let mut comp = 0.0_f64;
         // f64::max/min drop NaN: a NaN anywhere must make every measure NaN.
-        let mut saw_nan = z.len() != w.len();
+        let mut saw_nan = z.len() != w.len() || z.len() != lcp.dim();
         for (&zi, &wi) in z.iter().zip(w.iter()) {
             if zi.is_nan() || wi.is_nan() {
                 saw_nan = true;
@@ -201,4 +201,56 @@ pub(crate) fn accurate_w(lcp: &Lcp, z: &[f64]) -> Vec<f64> {
         }
     }
     s.iter().zip(&c).map(|(si, ci)| si + ci).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// LCP(q, M) with M = [[2, 1], [1, 2]] (solution z = (4/3, 7/3)) and
+    /// its second row scaled by `d`.
+    fn scaled(d: f64) -> Lcp {
+        Lcp::from_rows(2, &[2.0, 1.0, d, 2.0 * d], &[-5.0, -6.0 * d]).unwrap()
+    }
+
+    #[test]
+    fn row_relative_sees_a_lost_component_in_a_tiny_row() {
+        let exact = [4.0 / 3.0, 7.0 / 3.0];
+        // z_1 lost: row 1 is 1e-22 of row 0, so the normwise r is tiny;
+        // w_1 = -3.5e-22 against s_1 = 8.5e-22: row-relative 0.41.
+        let lost = [2.5, 0.0];
+        let tiny = scaled(1e-22);
+        let r = Residual::of_accurate(&tiny, &lost);
+        assert!(r.natural < 1e-20, "{:e}", r.natural);
+        assert!(r.row_relative > 0.4, "{:e}", r.row_relative);
+        assert!(!r.is_solved());
+        assert!(Residual::of_accurate(&tiny, &exact).is_solved());
+    }
+
+    #[test]
+    fn row_relative_is_unchanged_by_row_and_column_scaling() {
+        let z = [1.3, 2.4];
+        let base = Residual::of_accurate(&scaled(1.0), &z).row_relative;
+        // Rows scaled by 2^-70, columns by 2^40 (z by 2^-40): exact in f64.
+        let (d, c) = (2f64.powi(-70), 2f64.powi(40));
+        let lcp = Lcp::from_rows(
+            2,
+            &[2.0 * c, 1.0 * c, d * c, 2.0 * d * c],
+            &[-5.0, -6.0 * d],
+        )
+        .unwrap();
+        let zs = [z[0] / c, z[1] / c];
+        let other = Residual::of_accurate(&lcp, &zs).row_relative;
+        assert!(base > 0.0);
+        assert!(
+            (other - base).abs() <= 1e-15 * base,
+            "{other:e} vs {base:e}"
+        );
+    }
+
+    #[test]
+    fn a_z_of_the_wrong_length_is_nan_not_a_panic() {
+        let r = Residual::of_pair(&scaled(1.0), &[1.0], &[1.0]);
+        assert!(r.natural.is_nan() && r.row_relative.is_nan());
+    }
 }
