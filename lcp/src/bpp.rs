@@ -27,7 +27,7 @@ use faer::{Mat, Side};
 
 use crate::basis::{polish, solve_on_basis};
 use crate::classify::is_symmetric;
-use crate::dense::{amax, axpy, Dense};
+use crate::dense::{amax, Dense};
 use crate::residual::validate_tolerance;
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, SOLVED_TOLERANCE};
 
@@ -223,18 +223,19 @@ fn block_pivoting(
         for (r, &i) in f.iter().enumerate() {
             z[i] = z_f[r];
         }
-        // w = q + M_{:,F} z_F (only the G rows matter).
+        // w = q + M_{:,F} z_F (only the G rows matter) and, in the same
+        // pass over M_{:,F}, the row-relative round-off of w_i: the size of
+        // the terms summed into it, |q_i| + sum_j |M_ij| |z_j|. A normwise
+        // allowance would accept a w_i < 0 in a row that is tiny beside
+        // the others (badly scaled rows), and so a wrong basis.
         let mut w = q.to_vec();
-        for (r, &j) in f.iter().enumerate() {
-            axpy(&mut w, z_f[r], m.col(j));
-        }
-        // Row-relative round-off of w_i: the size of the terms summed into
-        // it, |q_i| + sum_j |M_ij| |z_j|. A normwise allowance would accept
-        // a w_i < 0 in a row that is tiny beside the others (badly scaled
-        // rows), and so a wrong basis.
         let mut w_size: Vec<f64> = q.iter().map(|v| v.abs()).collect();
         for (r, &j) in f.iter().enumerate() {
-            axpy_abs(&mut w_size, z_f[r].abs(), m.col(j));
+            let (a, a_abs) = (z_f[r], z_f[r].abs());
+            for ((wi, si), &mij) in w.iter_mut().zip(w_size.iter_mut()).zip(m.col(j)) {
+                *wi += a * mij;
+                *si += a_abs * mij.abs();
+            }
         }
         let z_tol = FEASIBILITY_ROUNDOFF * amax(&z);
         let infeasible: Vec<usize> = (0..n)
@@ -285,12 +286,5 @@ pub(crate) fn validate_warm_start(warm_start: Option<&[bool]>, n: usize) -> Resu
             reason: format!("has {} entries, the problem has n = {n}", w.len()),
         }),
         _ => Ok(()),
-    }
-}
-
-/// `y += a |x|` entry by entry (`a >= 0`).
-fn axpy_abs(y: &mut [f64], a: f64, x: &[f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi.abs();
     }
 }

@@ -152,20 +152,27 @@ fn row_relative(lcp: &Lcp, z: &[f64], w: &[f64]) -> f64 {
     }
     // 0 / 0 (an empty row, or z_i = 0 in an empty column) is 0.
     let ratio = |x: f64, size: f64| if x > 0.0 { x / size } else { 0.0 };
-    let mut worst = 0.0_f64;
+    // w_i^- / s_i first: it needs no t_i.
+    let mut worst = w
+        .iter()
+        .zip(&s)
+        .map(|(&wi, &si)| ratio(-wi, si).min(1.0))
+        .fold(0.0_f64, f64::max);
     for i in 0..n {
-        let t = m
-            .col(i)
-            .iter()
-            .zip(&s)
-            .filter(|(mki, _)| **mki != 0.0)
-            .map(|(mki, sk)| sk / mki.abs())
-            .fold(f64::INFINITY, f64::min);
         let (zi, wi) = (z[i], w[i]);
-        let e = ratio(-wi, s[i])
-            .max(ratio(-zi, t))
-            .max(ratio(zi, t).min(ratio(wi, s[i])));
-        worst = worst.max(e.min(1.0));
+        // t_i (a pass over column i) matters only for z_i < 0, or for
+        // z_i > 0 when w_i^+ / s_i could raise the worst so far.
+        if zi < 0.0 || (zi > 0.0 && ratio(wi, s[i]) > worst) {
+            let t = m
+                .col(i)
+                .iter()
+                .zip(&s)
+                .filter(|(mki, _)| **mki != 0.0)
+                .map(|(mki, sk)| sk / mki.abs())
+                .fold(f64::INFINITY, f64::min);
+            let e = ratio(-zi, t).max(ratio(zi, t).min(ratio(wi, s[i])));
+            worst = worst.max(e.min(1.0));
+        }
     }
     worst
 }

@@ -161,11 +161,13 @@ fn decoder_is_total() {
 }
 
 /// Replays one `solve_lcp` crash kept in `fuzz/regressions/solve_lcp/`
-/// and prints what `solve_lcp` answered (`--nocapture`).
-fn replay_solve_lcp_regression(name: &str) {
+/// (the target's invariants), prints what `solve_lcp` answered
+/// (`--nocapture`) and returns the case and the report.
+fn replay_solve_lcp_regression(name: &str) -> (solve::SolveCase, lcp::LcpReport) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
     let bytes = std::fs::read(dir.join(name)).expect("the regression file");
-    let report = solve::check(&solve::decode(&bytes));
+    let case = solve::decode(&bytes);
+    let report = solve::check(&case);
     let sol = &report.solution;
     println!(
         "{name}: {:?} by {}, r = {:e}, attempts {:?}",
@@ -178,6 +180,7 @@ fn replay_solve_lcp_regression(name: &str) {
             .map(|a| (a.solver.clone(), a.status))
             .collect::<Vec<_>>()
     );
+    (case, report)
 }
 
 /// Found by the first `solve_lcp` campaign: a triangular P-matrix (n = 12),
@@ -189,7 +192,7 @@ fn replay_solve_lcp_regression(name: &str) {
 /// row-relative (`|q_i| + sum_j |M_ij| |z_j|`, `src/bpp.rs`).
 #[test]
 fn solve_lcp_regression_triangular_rows_and_columns_scaled_keeps_every_component() {
-    replay_solve_lcp_regression("triangular_n12_both_1e-100_1e100_row_scale_invariance");
+    let _ = replay_solve_lcp_regression("triangular_n12_both_1e-100_1e100_row_scale_invariance");
 }
 
 /// Found by the first `solve_lcp` campaign: a triangular P-matrix (n = 9),
@@ -199,7 +202,7 @@ fn solve_lcp_regression_triangular_rows_and_columns_scaled_keeps_every_component
 /// feasibility in block pivoting) solves it.
 #[test]
 fn solve_lcp_regression_triangular_columns_scaled_is_solved() {
-    replay_solve_lcp_regression("triangular_n9_cols_1_1e-100_p_matrix_not_solved");
+    let _ = replay_solve_lcp_regression("triangular_n9_cols_1_1e-100_p_matrix_not_solved");
 }
 
 /// On both regressions every method, with and without equilibration, is
@@ -268,14 +271,9 @@ fn every_method_is_honest_on_the_solve_lcp_regressions() {
 /// `max(1, |q|_inf)`, the old absolute floor (fixed in `fuzz/src/decode.rs`).
 #[test]
 fn solve_lcp_regression_tiny_q_beside_big_rows_is_inaccurate_below_the_rounding_floor() {
-    replay_solve_lcp_regression("triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved");
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
-    let bytes = std::fs::read(dir.join("triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved"))
-        .expect("the regression file");
-    let case = solve::decode(&bytes);
-    let sol = lcp::solve_lcp_with(&case.lcp(), &lcp::SolveOptions::default())
-        .expect("valid")
-        .solution;
+    let (case, report) =
+        replay_solve_lcp_regression("triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved");
+    let sol = report.solution;
     let base = lcp::solve_lcp_with(&case.base.lcp(), &lcp::SolveOptions::default())
         .expect("valid")
         .solution;

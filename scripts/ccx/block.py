@@ -69,10 +69,9 @@ def deck(n, mu, k_stick=K_STICK, direct=True):
     slave_nodes = [body[i, 0] for i in range(n + 1)]
     lines = ["*HEADING", f"block n{n} mu {mu}", "*NODE"]
     lines += [f"{k}, {x:.12g}, {y:.12g}" for k, (x, y) in nodes.items()]
-    lines.append("*ELEMENT, TYPE=CPE4, ELSET=EBODY")
-    lines += [f"{e}, {a}, {b}, {c}, {d}" for e, (a, b, c, d) in elems.items() if e in set(body_el)]
-    lines.append("*ELEMENT, TYPE=CPE4, ELSET=EFOUND")
-    lines += [f"{e}, {a}, {b}, {c}, {d}" for e, (a, b, c, d) in elems.items() if e in set(found_el)]
+    for elset, ids in (("EBODY", body_el), ("EFOUND", found_el)):
+        lines.append(f"*ELEMENT, TYPE=CPE4, ELSET={elset}")
+        lines += [f"{e}, {a}, {b}, {c}, {d}" for e in ids for (a, b, c, d) in [elems[e]]]
 
     def nset(name, ids):
         out = [f"*NSET, NSET={name}"]
