@@ -7,13 +7,13 @@
 //! HERTZ_BENCH_REPS=1 cargo bench --bench hertz_accuracy
 //! ```
 //!
-//! The half-width `a` and the peak pressure `p0` are extracted as in
-//! `tests/contact_hertz.rs` ([`lcrpim::contact::profile::fit_hertz`]).
+//! The half-width `a` and the peak pressure `p0` are the run summary's
+//! (`InterfaceProfile::hertz_half_width`, `hertz_peak`), as in
+//! `tests/contact_hertz.rs` and the reproduce report.
 
 use std::path::Path;
 use std::time::Instant;
 
-use lcrpim::contact::profile::fit_hertz;
 use lcrpim::scene::parse_scene;
 use lcrpim::simulation::simulate as solve_contact_scene;
 
@@ -78,12 +78,12 @@ fn main() {
         }
         let r = last.unwrap();
         let s = &r.summary.stage_seconds;
-        let closed: Vec<(f64, f64)> = r.pairs[0][0]
-            .iter()
-            .filter(|p| !p.state.is_open())
-            .map(|p| (p.x[0], p.pressure))
-            .collect();
-        let fit = fit_hertz(&closed);
+        let profile = &r.summary.steps[0].profiles[0];
+        let nan = f64::NAN;
+        let (fit_p0, fit_a) = (
+            profile.hertz_peak.unwrap_or(nan),
+            profile.hertz_half_width.unwrap_or(nan),
+        );
         let rows: usize = r.summary.interfaces.iter().map(|i| i.lcp_rows).sum();
         println!(
             "{:>5} {:>5} {:>6} {:>5} {:>5} {:>9.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>+9.2} {:>+9.2} {:>+9.2} {:>+9.2}",
@@ -98,10 +98,10 @@ fn main() {
             s.pairs,
             s.condensation,
             s.lcp,
-            100.0 * (fit.p0 / P0_CCX - 1.0),
-            100.0 * (fit.a / A_CCX - 1.0),
-            100.0 * (fit.p0 / p0_h - 1.0),
-            100.0 * (fit.a / a_h - 1.0),
+            100.0 * (fit_p0 / P0_CCX - 1.0),
+            100.0 * (fit_a / A_CCX - 1.0),
+            100.0 * (fit_p0 / p0_h - 1.0),
+            100.0 * (fit_a / a_h - 1.0),
         );
     }
 }

@@ -445,15 +445,6 @@ fn block_mu02_slip_zone_and_pressure_against_calculix_at_each_density() {
             mk.spacing,
             100.0 * worst_p
         );
-        if n == "11x11" {
-            // Not asserted (open): at 11x11 the pair at x = 0.1 (tributary
-            // point next to the symmetry line, tangential row dropped) is
-            // called `slip` by its interpolated slip 3.8e-8, RPIM residue
-            // above DROPPED_SLIP_RTOL at this coarse spacing; the first
-            // pair with a tangential row that slips is at x = 3.2, one
-            // spacing from CalculiX's 2.8.
-            continue;
-        }
         assert!(
             (ours - theirs).abs() <= mk.spacing + 1e-12,
             "{n}: {ours} vs {theirs}"

@@ -342,10 +342,16 @@ impl ContactDriver {
             let pressure = old.pressure + solve.tau[c0];
             let (shear, slip_inc) = match layout.forms[p] {
                 PairForm::Full => (old.shear + solve.tau[c0 + 1], solve.gap[c0 + 1]),
-                PairForm::NormalOnly => (
-                    old.shear,
-                    dot_sparse(&pr.tangential, u_inc) + load.rigid_shift(p)[1],
-                ),
+                PairForm::NormalOnly => {
+                    // A frictional pair the supports hold slips as its node
+                    // does; a frictionless one slides with the body at its
+                    // point (the interpolation there).
+                    let row = match &pr.held_slip {
+                        Some(held) if pr.law.has_tangential() => held,
+                        _ => &pr.tangential,
+                    };
+                    (old.shear, dot_sparse(row, u_inc) + load.rigid_shift(p)[1])
+                }
             };
             t_scale = t_scale.max(pressure.abs()).max(shear.abs());
             t_scale = t_scale.max(pr.law.a_n).max(pr.law.a_s);

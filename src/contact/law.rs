@@ -224,10 +224,10 @@ impl PairState {
 pub const STATE_REL_TOL: f64 = 1e-8;
 
 /// Relative tolerance for the slip of a pair whose tangential row was
-/// dropped (the supports fix its slave node's slip, e.g. on a symmetry
-/// line): that slip is not an LCP unknown but the RPIM interpolation of the
-/// neighbours' motion at the tributary points, whose residue (1.6e-9 of
-/// the displacement scale on the quarter Hertz symmetry line) is
+/// dropped. A pair held by the supports reports its slave node's own
+/// motion ([`crate::contact::pairs::PairRows::held_slip`]), exact up to
+/// round-off; a pair dropped because the other pairs already determine its
+/// slip reports the RPIM interpolation of their motion, whose residue is
 /// interpolation error, not motion.
 pub const DROPPED_SLIP_RTOL: f64 = 1e-6;
 

@@ -243,7 +243,7 @@ fn keep_independent_rows(
     let mut forms: Vec<PairForm> = laws.iter().map(|l| l.form()).collect();
     let mut tangential_dropped = Vec::new();
     for (p, pr) in pairs.iter().enumerate() {
-        if pr.tangential_fixed && forms[p] == PairForm::Full {
+        if pr.tangential_fixed() && forms[p] == PairForm::Full {
             forms[p] = PairForm::NormalOnly;
             tangential_dropped.push(p);
         }

@@ -396,7 +396,7 @@ pub fn build_pairs_with(
                         gap0,
                         normal: compress(normal),
                         tangential: compress(tangential),
-                        tangential_fixed: false,
+                        held_slip: None,
                     },
                 });
             }
@@ -466,7 +466,7 @@ pub fn build_pairs_with(
                         gap0,
                         normal: compress(normal),
                         tangential: compress(tangential),
-                        tangential_fixed: false,
+                        held_slip: None,
                     },
                 });
             }
@@ -1010,13 +1010,37 @@ pub const TANGENT_FIXED_TOL: f64 = 1e-12;
 
 /// Marks `pair` normal-only when the supports fix its slave node's
 /// tangential motion (`fixed` is the slave body's fixed-dof mask): the
-/// support then carries the shear.
-pub fn mark_supported_tangent(pair: &mut ContactPair, fixed: &[bool]) {
+/// support then carries the shear. Its slip is then the slave node's own
+/// motion (global unknowns from `slave_dof0`) against the master's part of
+/// the tangential row (the unknowns in `master_range`), not the
+/// interpolation at the tributary point: that point's neighbours move
+/// while the node is held.
+pub fn mark_supported_tangent(
+    pair: &mut ContactPair,
+    fixed: &[bool],
+    slave_dof0: usize,
+    master_range: Option<std::ops::Range<usize>>,
+) {
     let j = pair.slave_node as usize;
     let s = [-pair.normal[1], pair.normal[0]];
     let free_x = !fixed[2 * j] && s[0].abs() > TANGENT_FIXED_TOL;
     let free_y = !fixed[2 * j + 1] && s[1].abs() > TANGENT_FIXED_TOL;
-    pair.rows.tangential_fixed = !(free_x || free_y);
+    if free_x || free_y {
+        pair.rows.held_slip = None;
+        return;
+    }
+    let sign = if pair.slave_is_body2 { 1.0 } else { -1.0 };
+    let mut row = vec![(slave_dof0, sign * s[0]), (slave_dof0 + 1, sign * s[1])];
+    if let Some(range) = master_range {
+        row.extend(
+            pair.rows
+                .tangential
+                .iter()
+                .filter(|(d, _)| range.contains(d))
+                .copied(),
+        );
+    }
+    pair.rows.held_slip = Some(row);
 }
 
 /// Whether the supports prescribe `pair`'s normal motion: every component
@@ -1102,10 +1126,20 @@ pub struct PairRows {
     pub normal: Vec<(usize, f64)>,
     /// `s . (u2 - u1)` as a sparse row.
     pub tangential: Vec<(usize, f64)>,
-    /// The supports fix the slave node's tangential motion (e.g. on a
-    /// symmetry line): the support carries the shear, the pair keeps only
-    /// its normal row.
-    pub tangential_fixed: bool,
+    /// `Some` when the supports fix the slave node's tangential motion
+    /// (e.g. on a symmetry line): the support carries the shear and the
+    /// pair keeps only its normal row. The row is the slip of a frictional
+    /// pair, `s . (u2 - u1)` with the slave node's own motion
+    /// ([`mark_supported_tangent`]); a frictionless pair's slip stays the
+    /// `tangential` row's.
+    pub held_slip: Option<Vec<(usize, f64)>>,
+}
+
+impl PairRows {
+    /// The supports fix the slave node's tangential motion.
+    pub fn tangential_fixed(&self) -> bool {
+        self.held_slip.is_some()
+    }
 }
 
 /// `row . u` for a sparse row.

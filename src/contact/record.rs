@@ -12,6 +12,9 @@ pub struct PairRecord {
     pub pair: usize,
     /// Reference point.
     pub x: [f64; 2],
+    /// Unit normal `n` (from body 1 into body 2; the master's, sign
+    /// included).
+    pub normal: [f64; 2],
     /// Pressure (positive in compression).
     pub pressure: f64,
     /// Shear on body 2 along `s = (-n_y, n_x)`.

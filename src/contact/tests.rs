@@ -48,7 +48,7 @@ fn chain(law: InterfaceLaw, l0: f64, l2: f64) -> ContactDriver {
         gap0: 0.0,
         normal: vec![(dof, 1.0)],
         tangential: vec![],
-        tangential_fixed: false,
+        held_slip: None,
     };
     let model = ContactModel::new(
         Box::new(DenseFlexibility::new(K).unwrap()),
@@ -73,7 +73,8 @@ fn block_model(law: InterfaceLaw, tangential_fixed: bool) -> ContactModel {
         gap0: 0.0,
         normal: vec![(1, 1.0)],
         tangential: vec![(0, -1.0)],
-        tangential_fixed,
+        // Held: the node's own u_x, which the support prescribes.
+        held_slip: tangential_fixed.then(|| vec![(0, -1.0)]),
     };
     ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap()
 }
@@ -335,7 +336,7 @@ fn initial_gap_closes_only_under_enough_load() {
         gap0: 0.1,
         normal: vec![(1, 1.0)],
         tangential: vec![(0, -1.0)],
-        tangential_fixed: false,
+        held_slip: None,
     };
     let mut d = ContactDriver::new(
         ContactModel::new(Box::new(DenseFlexibility::new(K).unwrap()), vec![pair]).unwrap(),
@@ -371,7 +372,7 @@ fn misuse_is_an_error() {
         gap0: 0.0,
         normal: vec![(7, 1.0)],
         tangential: vec![],
-        tangential_fixed: false,
+        held_slip: None,
     };
     assert!(ContactModel::new(
         Box::new(DenseFlexibility::new(K.clone()).unwrap()),
@@ -385,7 +386,7 @@ fn misuse_is_an_error() {
         gap0: 0.0,
         normal: vec![(1, 1.0)],
         tangential: vec![],
-        tangential_fixed: false,
+        held_slip: None,
     };
     assert!(matches!(
         ContactModel::new(
@@ -489,7 +490,7 @@ fn two_coupled_frictional_pairs() {
         gap0: 0.0,
         normal: vec![(uy, 1.0)],
         tangential: vec![(ux, -1.0)],
-        tangential_fixed: false,
+        held_slip: None,
     };
     for s in solvers() {
         let model = ContactModel::new(
@@ -551,7 +552,7 @@ fn suspended_body_held_only_by_contact() {
         gap0: 0.0,
         normal: vec![(dof, 1.0)],
         tangential: vec![],
-        tangential_fixed: false,
+        held_slip: None,
     };
     let cases = [
         ([1.0, -3.0], [0.0, 2.0], [0.1, 0.0]),
@@ -639,7 +640,7 @@ fn a_pair_open_from_the_start_is_open_not_debonded() {
         gap0: 0.1,
         normal: vec![(1, 1.0)],
         tangential: vec![(0, -1.0)],
-        tangential_fixed: false,
+        held_slip: None,
     };
     for s in solvers() {
         let model = ContactModel::new(

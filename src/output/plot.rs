@@ -479,6 +479,7 @@ mod tests {
         PairRecord {
             pair,
             x: [x, 0.0],
+            normal: [0.0, 1.0],
             pressure,
             shear: 0.1 * pressure,
             gap: 0.0,

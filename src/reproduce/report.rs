@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::contact::law::PairState;
-use crate::contact::profile::{fit_hertz, hertz_line_contact};
+use crate::contact::profile::hertz_line_contact;
 use crate::contact::record::PairRecord;
 use crate::error::Error;
 use crate::mechanics::PlaneMode;
@@ -147,7 +147,8 @@ pub struct CaseMetrics {
     pub slip_start: Option<f64>,
     /// Largest pair spacing (for "within one spacing").
     pub spacing: f64,
-    /// Hertz fit of the closed pairs `(p0, a)`, by `x` from the smallest.
+    /// Hertz fit of the pairs in compression `(p0, a)`: the summary's
+    /// (`InterfaceProfile::hertz_peak`, `hertz_half_width`).
     pub hertz: Option<(f64, f64)>,
     /// Pairs in compression and their length.
     pub contact_length: f64,
@@ -196,15 +197,11 @@ pub fn case_metrics(scene: &Scene, r: &crate::simulation::Results) -> Vec<CaseMe
                 m.last_pressure = l.pressure;
                 m.last_shear = l.shear;
             }
-            let closed: Vec<(f64, f64)> = sorted
-                .iter()
-                .filter(|p| !p.state.is_open())
-                .map(|p| (p.x[0], p.pressure))
-                .collect();
-            let fit = fit_hertz(&closed);
-            if fit.p0.is_finite() && fit.a.is_finite() {
-                m.hertz = Some((fit.p0, fit.a));
-            }
+            // The run summary's fit, so that report and summary.json agree.
+            m.hertz = step
+                .profiles
+                .get(i)
+                .and_then(|pr| pr.hertz_peak.zip(pr.hertz_half_width));
             m
         })
         .collect()
@@ -674,7 +671,7 @@ fn hertz_tables(
     }
     out.table(
         &format!("{}-table2.csv", st.name),
-        "Table 2, peak pressure p0 (ours: the least-squares Hertz ellipse through the closed pairs; CalculiX: its `p0`)",
+        "Table 2, peak pressure p0 (ours: the least-squares Hertz ellipse through the pairs in compression, distances from the first contact point, as in summary.json; CalculiX: its `p0`)",
         &t2,
     )?;
     out.table(

@@ -161,7 +161,10 @@ pub fn solve_steps(
                 .interfaces
                 .iter()
                 .zip(&step_records)
-                .map(|(it, pairs)| InterfaceProfile::from_records(&it.name, pairs))
+                .map(|(it, pairs)| {
+                    let centre = it.hertz.as_ref().map(|h| h.centre);
+                    InterfaceProfile::from_records(&it.name, pairs, centre)
+                })
                 .collect(),
             equilibrium_residual,
         });
@@ -431,6 +434,7 @@ fn pair_records(
             recs.push(PairRecord {
                 pair: j,
                 x: p.x,
+                normal: p.normal,
                 pressure: r.pressure,
                 shear: r.shear,
                 gap: r.gap,

@@ -27,8 +27,8 @@ use crate::scene::{build_body, load_scene, BuiltBody, Scene};
 
 pub use progress::{Progress, Silent};
 pub use summary::{
-    BodySummary, Effects, InterfaceSummary, MemoryReport, RunSummary, StageTimes, StepSummary,
-    Summary,
+    BodySummary, Effects, InterfaceProfile, InterfaceSummary, MemoryReport, RunSummary, StageTimes,
+    StepSummary, Summary,
 };
 pub use suspension::MAX_SD_PASSES;
 

@@ -260,7 +260,7 @@ fn suspended_note(
             }
         };
         add(&r.normal);
-        if r.law.has_tangential() && !r.tangential_fixed {
+        if r.law.has_tangential() && !r.tangential_fixed() {
             add(&r.tangential);
         }
     }
@@ -380,7 +380,12 @@ fn map_pairs(
                          on edge '{edge}'",
                         it.name, xj[0], xj[1]
                     ));
-                    mark_supported_tangent(p, &built[bi].fixed);
+                    mark_supported_tangent(
+                        p,
+                        &built[bi].fixed,
+                        offsets[bi] + 2 * j,
+                        master_side.as_ref().map(|(r, _)| r.clone()),
+                    );
                     supported = is_supported(p, &built[bi].fixed, master_side.clone());
                     map.sides
                         .push((Some(offsets[bi] + 2 * j), master_side.map(|(r, _)| r)));

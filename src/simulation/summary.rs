@@ -145,7 +145,7 @@ pub struct StageTimes {
 
 /// Version of the `summary.json` layout; raised when a field changes
 /// meaning or is removed.
-pub const SUMMARY_SCHEMA_VERSION: u32 = 2;
+pub const SUMMARY_SCHEMA_VERSION: u32 = 3;
 
 /// Memory of a run: the guard's estimate, the measured peak, the limit.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -174,16 +174,21 @@ pub struct InterfaceProfile {
     /// Length in contact: the tributary lengths of those pairs summed.
     pub contact_length: f64,
     /// Half-width of the Hertz ellipse fitted to those pairs, distances
-    /// taken from the peak (`contact::profile::fit_hertz`; none with fewer
-    /// than three). Meaningful for a Hertz-like profile only.
+    /// taken along each pair's tangent (on the master surface, where a
+    /// closed pair lies) from the interface's declared point of first
+    /// contact (`hertz.centre`), or from the peak pair when it declares
+    /// none (`contact::profile::fit_hertz`; none with fewer than three).
+    /// Meaningful for a Hertz-like profile only.
     pub hertz_half_width: Option<f64>,
     /// Peak of that ellipse.
     pub hertz_peak: Option<f64>,
 }
 
 impl InterfaceProfile {
-    /// The profile of interface `name` from its pairs after a step.
-    pub fn from_records(name: &str, pairs: &[PairRecord]) -> Self {
+    /// The profile of interface `name` from its pairs after a step;
+    /// `centre` is the point of first contact the Hertz fit measures from
+    /// (`None`: the peak pair, up to half a pair spacing off the centre).
+    pub fn from_records(name: &str, pairs: &[PairRecord], centre: Option<[f64; 2]>) -> Self {
         let pressed: Vec<&PairRecord> = pairs
             .iter()
             .filter(|p| {
@@ -203,12 +208,17 @@ impl InterfaceProfile {
             ..Default::default()
         };
         if let Some(peak) = peak {
-            let mut from_peak: Vec<(f64, f64)> = pressed
+            let c = centre.unwrap_or(peak.x);
+            let mut from_centre: Vec<(f64, f64)> = pressed
                 .iter()
-                .map(|p| ((p.x[0] - peak.x[0]).hypot(p.x[1] - peak.x[1]), p.pressure))
+                .map(|p| {
+                    let s = [-p.normal[1], p.normal[0]];
+                    let along = (p.x[0] - c[0]) * s[0] + (p.x[1] - c[1]) * s[1];
+                    (along.abs(), p.pressure)
+                })
                 .collect();
-            from_peak.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let fit = fit_hertz(&from_peak);
+            from_centre.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let fit = fit_hertz(&from_centre);
             if fit.a.is_finite() && fit.p0.is_finite() {
                 profile.hertz_half_width = Some(fit.a);
                 profile.hertz_peak = Some(fit.p0);
@@ -245,4 +255,60 @@ pub struct Summary {
     pub accept_residual: Option<f64>,
     /// The resource guard's estimate and the measured peak.
     pub memory: MemoryReport,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pairs sampling the Hertz ellipse `p0 sqrt(1 - x^2 / a^2)` at points
+    /// of a unit circle over the plane `y = 0` (as a cylinder's reference
+    /// arc), every pair with the plane's normal.
+    fn ellipse_on_an_arc(p0: f64, a: f64, h: f64) -> Vec<PairRecord> {
+        (0..)
+            .map(|k| (k as f64 + 0.25) * h)
+            .take_while(|&x| x < 1.5 * a)
+            .enumerate()
+            .map(|(pair, x)| {
+                let inside = x < a;
+                PairRecord {
+                    pair,
+                    x: [x, 1.0 - (1.0 - x * x).sqrt()],
+                    normal: [0.0, 1.0],
+                    pressure: if inside {
+                        p0 * (1.0 - (x / a).powi(2)).sqrt()
+                    } else {
+                        0.0
+                    },
+                    shear: 0.0,
+                    gap: if inside { 0.0 } else { 1e-3 },
+                    slip: 0.0,
+                    state: if inside {
+                        PairState::Closed
+                    } else {
+                        PairState::Open
+                    },
+                    length: h,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_hertz_fit_measures_along_the_master_from_the_declared_centre() {
+        // The arc is 0.046 above the plane at x = a = 0.3: chords from the
+        // centre would read a too wide, distances from the peak pair (at
+        // h / 4) too narrow.
+        let (p0, a, h) = (2.0, 0.3, 0.01);
+        let recs = ellipse_on_an_arc(p0, a, h);
+        let declared = InterfaceProfile::from_records("c", &recs, Some([0.0, 0.0]));
+        let (fa, fp) = (
+            declared.hertz_half_width.unwrap(),
+            declared.hertz_peak.unwrap(),
+        );
+        assert!((fa / a - 1.0).abs() < 1e-12, "a {fa}");
+        assert!((fp / p0 - 1.0).abs() < 1e-12, "p0 {fp}");
+        let from_peak = InterfaceProfile::from_records("c", &recs, None);
+        assert!(from_peak.hertz_half_width.unwrap() < a - 0.2 * h);
+    }
 }

@@ -300,7 +300,7 @@ mod tests {
                 gap0,
                 normal: vec![(0, 1.0)],
                 tangential: vec![(1, -1.0)],
-                tangential_fixed: false,
+                held_slip: None,
             },
         }
     }

@@ -186,11 +186,10 @@ pub fn friction_stats(r: &Results, mu: f64, a_s: f64) -> (usize, f64, f64) {
         .fold(f64::NEG_INFINITY, f64::max);
     // Pair 0 sits on the symmetry line x = 0 where u_x is fixed: the support
     // carries its shear and it has no tangential LCP row (summary:
-    // `tangential_dropped`); its tributary-mean slip is not a friction slip.
+    // `tangential_dropped`); its slip is its node's, which the support holds.
     assert_eq!(r.summary.interfaces[0].tangential_dropped, 1);
     let stuck = worst(
-        recs[1..]
-            .iter()
+        recs.iter()
             .filter(|p| p.state == lcrpim::contact::PairState::Stick)
             .map(|p| p.slip.abs()),
     );
