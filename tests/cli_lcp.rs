@@ -29,13 +29,22 @@ fn json_output_is_one_object_with_the_promised_keys() {
         assert_eq!(text.trim().lines().count(), 1);
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         for key in [
-            "solver", "status", "z", "w", "pivots", "residual", "seconds",
+            "solver",
+            "status",
+            "z",
+            "w",
+            "pivots",
+            "residual",
+            "residual_row_relative",
+            "seconds",
         ] {
             assert!(v.get(key).is_some(), "{solver}: missing {key}");
         }
         assert_eq!(v["status"], "solved");
         // Reaches 8.4e-17 and 0.
         assert!(v["residual"].as_f64().unwrap() <= 1e-14);
+        // Solved means both bars (lcp::Residual::is_solved_to).
+        assert!(v["residual_row_relative"].as_f64().unwrap() <= 1e-12);
         let z: Vec<f64> = serde_json::from_value(v["z"].clone()).unwrap();
         assert!((z[3] - 92.0).abs() < 1e-12, "{solver}: {z:?}");
     }

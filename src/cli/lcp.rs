@@ -82,6 +82,7 @@ pub fn run(args: &LcpArgs) -> ExitCode {
             "w": s.w.as_slice(),
             "pivots": s.pivots,
             "residual": s.residual.natural,
+            "residual_row_relative": s.residual.row_relative,
             "residual_siconos": s.residual.siconos,
             "min_z": s.residual.min_z,
             "min_w": s.residual.min_w,
@@ -101,8 +102,9 @@ pub fn run(args: &LcpArgs) -> ExitCode {
         println!("status    {}", s.status);
         println!("pivots    {}", s.pivots);
         println!(
-            "residual  {:.3e}  (siconos {:.3e}, min z {:.3e}, min w {:.3e}, max |z w| {:.3e})",
+            "residual  {:.3e}  (row-relative {:.3e}, siconos {:.3e}, min z {:.3e}, min w {:.3e}, max |z w| {:.3e})",
             s.residual.natural,
+            s.residual.row_relative,
             s.residual.siconos,
             s.residual.min_z,
             s.residual.min_w,
