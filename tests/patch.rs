@@ -157,3 +157,26 @@ fn elongated_grids_pass_both_patch_tests() {
         }
     }
 }
+
+#[test]
+fn graded_rectangles_pass_the_displacement_patch_test() {
+    // Tensor grids graded towards a corner, an edge point and an interior
+    // point (`refine` on the rectangle generator): their cells range from
+    // 0.02 to the base 0.2, up to 10 times longer than wide.
+    for point in [[4.0, 0.0], [2.0, 0.0], [1.3, 2.7]] {
+        let refine = lcrpim::geometry::grading::Refinement {
+            point,
+            spacing: 0.02,
+            growth: 0.25,
+        };
+        let (d, s) =
+            lcrpim::geometry::grading::graded_rectangle([0.0, 0.0], 4.0, 4.0, [0.2, 0.2], &refine)
+                .unwrap();
+        let n = s.points.len();
+        for mode in [PlaneMode::PlaneStress, PlaneMode::PlaneStrain] {
+            let e = displacement_patch(&model("graded", d.clone(), s.clone(), mode));
+            println!("graded rectangle towards {point:?} ({n} nodes) {mode:?}: {e:e}");
+            assert!(e < 1e-13, "graded towards {point:?} {mode:?}: {e:e}");
+        }
+    }
+}

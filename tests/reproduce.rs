@@ -454,3 +454,25 @@ fn block_mu02_slip_zone_and_pressure_against_calculix_at_each_density() {
         }
     }
 }
+
+#[test]
+fn a_punch_graded_towards_its_edge_is_within_half_a_percent_with_fewer_nodes() {
+    // The punch study's graded case: the 41 x 21 grid graded towards the
+    // punch edge (1, 2) against the uniform 41 x 21 and 81 x 41, all over
+    // x <= 0.5 against CalculiX n160 (the edge itself is singular).
+    let m = manifest();
+    let n160 = reference("punch_n160_mu0.csv");
+    let error = |case: &str| {
+        let (_, r) = run(&m, "punch", case);
+        let e = lcrpim::reproduce::pressure_error(&r.pairs[0][0], &n160, [0.0, 0.5]);
+        let nodes = r.summary.bodies[0].nodes;
+        println!("punch {case}: {nodes} nodes, error {:.3} %", 100.0 * e);
+        (nodes, e)
+    };
+    let (n_graded, graded) = error("tributary 41x21 graded, h 0.0125 at the punch edge");
+    let (n_coarse, coarse) = error("tributary 41x21");
+    let (n_fine, fine) = error("tributary 81x41");
+    assert!(n_coarse < n_graded && n_graded < n_fine / 2);
+    assert!(graded < coarse / 5.0, "{graded} vs {coarse}");
+    assert!(graded < 0.005 && fine < 0.005, "{graded}, {fine}");
+}

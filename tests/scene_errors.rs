@@ -50,6 +50,30 @@ fn good_scene_parses_and_builds() {
 }
 
 #[test]
+fn a_graded_rectangle_builds_the_nodes_the_guard_counted() {
+    let text = GOOD.replacen(
+        "ny = 3",
+        "ny = 3\nrefine = { point = [2.0, 0.0], spacing = 0.05, growth = 0.5 }",
+        1,
+    );
+    let s = parse_scene(&text, Path::new("graded.toml")).unwrap();
+    let body = build_body(&s, 0, Path::new(".")).unwrap();
+    let estimate = lcrpim::simulation::resources::estimate(&s, Path::new("."), None).unwrap();
+    let n = body.model.nodes.len();
+    assert_eq!(estimate.bodies[0].nodes, n as u64);
+    // Finer than the uniform 5 x 3 towards the corner (2, 0).
+    assert!(n > 15, "{n}");
+    let corner = body
+        .model
+        .nodes
+        .iter()
+        .filter(|p| **p != [2.0, 0.0])
+        .map(|p| (p[0] - 2.0).hypot(p[1]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(corner < 0.075, "{corner}");
+}
+
+#[test]
 fn errors_name_the_field() {
     // (replace this, by that, the message must contain)
     let cases: &[(&str, &str, &str)] = &[
@@ -120,6 +144,34 @@ fn errors_name_the_field() {
             "[[body.bc]]",
             "[body.irregularity]\nalpha_ir = 0.7\n[[body.bc]]",
             "alpha_ir",
+        ),
+        // a graded rectangle: spacing above the base (0.5), cells more
+        // than 100 times longer than wide, no growth, NaN focus, and the
+        // irregularity of Eq. 5.1 (sized by the base spacing)
+        (
+            "ny = 3",
+            "ny = 3\nrefine = { point = [2.0, 0.0], spacing = 0.6 }",
+            "body[0].geometry.refine.spacing",
+        ),
+        (
+            "ny = 3",
+            "ny = 3\nrefine = { point = [2.0, 0.0], spacing = 0.001 }",
+            "times longer than across",
+        ),
+        (
+            "ny = 3",
+            "ny = 3\nrefine = { point = [2.0, 0.0], spacing = 0.1, growth = 0.0 }",
+            "body[0].geometry.refine.growth",
+        ),
+        (
+            "ny = 3",
+            "ny = 3\nrefine = { point = [nan, 0.0], spacing = 0.1 }",
+            "body[0].geometry.refine.point[0]",
+        ),
+        (
+            "ny = 3",
+            "ny = 3\nrefine = { point = [2.0, 0.0], spacing = 0.1 }\n[body.irregularity]\nalpha_ir = 0.2",
+            "body[0].irregularity",
         ),
     ];
     for (from, to, want) in cases {

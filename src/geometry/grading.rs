@@ -1,5 +1,13 @@
 //! Nodes graded towards a point: the spacing function of a refinement zone
-//! and the graded sector (disk, half or quarter cylinder) built with it.
+//! and the graded sector (disk, half or quarter cylinder) and rectangle
+//! built with it.
+//!
+//! A graded rectangle is a tensor grid: its columns are equally spaced in
+//! `int dx / h` along the row through the focus, its rows in `int dy / h`
+//! along the column through it (the "bias" of a finite-element seed in
+//! each direction). Cells in the focus's row far from it are `h_base`
+//! long and `h_min` high; [`Refinement::rectangle_aspect`] is their ratio,
+//! which the scene check bounds as for any grid.
 //!
 //! The spacing at `p` is `h(p) = min(h_base, h_min + growth |p - focus|)`:
 //! `h_min` at the focus (e.g. the first contact point of a cylinder),
@@ -15,7 +23,7 @@
 //! an unstructured graded generator would not have it).
 
 use super::domain::{Domain, Point};
-use super::nodes::{sector_domain, NodeSet};
+use super::nodes::{rectangle_domain, sector_domain, NodeSet};
 use crate::error::Error;
 use std::f64::consts::PI;
 
@@ -58,6 +66,48 @@ impl Refinement {
         }
         n
     }
+}
+
+impl Refinement {
+    /// The abscissae of a graded rectangle's columns, from `x0` to `x1`
+    /// (`base`: the uniform grid's spacing along x).
+    pub fn columns(&self, x0: f64, x1: f64, base: f64) -> Vec<f64> {
+        equidistributed(x0, x1, 1, |x| self.spacing_at([x, self.point[1]], base))
+    }
+
+    /// The ordinates of its rows, from `y0` to `y1`.
+    pub fn rows(&self, y0: f64, y1: f64, base: f64) -> Vec<f64> {
+        equidistributed(y0, y1, 1, |y| self.spacing_at([self.point[0], y], base))
+    }
+
+    /// How many columns [`Self::columns`] places, without placing them
+    /// (for the resource guard).
+    pub fn column_count(&self, x0: f64, x1: f64, base: f64) -> usize {
+        intervals(x0, x1, 1, |x| self.spacing_at([x, self.point[1]], base)) + 1
+    }
+
+    /// How many rows [`Self::rows`] places.
+    pub fn row_count(&self, y0: f64, y1: f64, base: f64) -> usize {
+        intervals(y0, y1, 1, |y| self.spacing_at([self.point[0], y], base)) + 1
+    }
+
+    /// The largest ratio of a graded rectangle's cell sides: the base
+    /// spacings over the smallest spacing of the other direction.
+    pub fn rectangle_aspect(&self, base: [f64; 2]) -> f64 {
+        let hx = self.spacing.min(base[0]);
+        let hy = self.spacing.min(base[1]);
+        (base[0] / hy).max(base[1] / hx)
+    }
+}
+
+/// `max(round(int_a^b dt / h(t)), min)`: the intervals [`equidistributed`]
+/// places (the same midpoint sums).
+fn intervals(a: f64, b: f64, min: usize, h: impl Fn(f64) -> f64) -> usize {
+    let dt = (b - a) / SAMPLES as f64;
+    let total: f64 = (0..SAMPLES)
+        .map(|k| dt / h(a + (k as f64 + 0.5) * dt))
+        .sum();
+    (total.round() as usize).max(min)
 }
 
 /// `count + 1` abscissae from `a` to `b` equally spaced in `int dt / h(t)`,
@@ -154,6 +204,36 @@ pub fn graded_sector(
     ))
 }
 
+/// The rectangle `[x0, x0 + w] x [y0, y0 + h]` graded by `refine` from the
+/// base spacings `base` (the uniform grid's `w / (nx - 1)`, `h / (ny - 1)`).
+/// Edges as [`super::nodes::rectangle`]; boundary nodes lie exactly on them.
+pub fn graded_rectangle(
+    [x0, y0]: Point,
+    w: f64,
+    h: f64,
+    base: [f64; 2],
+    refine: &Refinement,
+) -> Result<(Domain, NodeSet), Error> {
+    if !(refine.spacing > 0.0 && refine.growth > 0.0) {
+        return Err(Error::geometry(
+            "refinement: need spacing > 0 and growth > 0",
+        ));
+    }
+    let xs = refine.columns(x0, x0 + w, base[0]);
+    let ys = refine.rows(y0, y0 + h, base[1]);
+    let points = ys
+        .iter()
+        .flat_map(|&y| xs.iter().map(move |&x| [x, y]))
+        .collect();
+    Ok((
+        rectangle_domain(x0, y0, w, h)?,
+        NodeSet {
+            points,
+            spacing: base,
+        },
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -203,5 +283,44 @@ mod tests {
             estimate > 0.5 * n && estimate < 2.0 * n,
             "{estimate} vs {n}"
         );
+    }
+}
+
+#[cfg(test)]
+mod rectangle_tests {
+    use super::*;
+
+    #[test]
+    fn a_graded_rectangle_is_a_tensor_grid_crowding_towards_the_focus() {
+        // The block of Sec. 5.1 (4 x 4, base 0.2) graded towards its free
+        // bottom corner (4, 0): spacing 0.02 there.
+        let refine = Refinement {
+            point: [4.0, 0.0],
+            spacing: 0.02,
+            growth: 0.25,
+        };
+        let base = [0.2, 0.2];
+        let (domain, set) = graded_rectangle([0.0, 0.0], 4.0, 4.0, base, &refine).unwrap();
+        let xs = refine.columns(0.0, 4.0, base[0]);
+        let ys = refine.rows(0.0, 4.0, base[1]);
+        assert_eq!(set.points.len(), xs.len() * ys.len());
+        assert_eq!(xs.len(), refine.column_count(0.0, 4.0, base[0]));
+        assert_eq!(ys.len(), refine.row_count(0.0, 4.0, base[1]));
+        // Exact ends: the boundary nodes lie on the edges.
+        assert_eq!((xs[0], *xs.last().unwrap()), (0.0, 4.0));
+        assert_eq!((ys[0], *ys.last().unwrap()), (0.0, 4.0));
+        assert!(set
+            .points
+            .iter()
+            .all(|&p| domain.contains(p) || domain.boundary_distance(p) < 1e-12));
+        // The spacing follows h: about 0.02 at the corner, the base far away.
+        let n = xs.len();
+        let near = xs[n - 1] - xs[n - 2];
+        let far = xs[1] - xs[0];
+        assert!(near > 0.5 * 0.02 && near < 1.5 * 0.02, "{near}");
+        assert!((far - 0.2).abs() < 0.05, "{far}");
+        assert!(xs.windows(2).all(|w| w[1] > w[0]));
+        // Cells in the focus's row: 0.2 long, 0.02 high.
+        assert!((refine.rectangle_aspect(base) - 10.0).abs() < 1e-12);
     }
 }

@@ -105,6 +105,15 @@ fn check_count(name: &str, n: usize, min: usize) -> Result<(), Error> {
     Ok(())
 }
 
+/// The domain `[x0, x0 + w] x [y0, y0 + h]`; edges `bottom`, `right`,
+/// `top`, `left`.
+pub(super) fn rectangle_domain(x0: f64, y0: f64, w: f64, h: f64) -> Result<Domain, Error> {
+    Domain::from_named_segments(
+        vec![[x0, y0], [x0 + w, y0], [x0 + w, y0 + h], [x0, y0 + h]],
+        RECTANGLE_EDGES.to_vec(),
+    )
+}
+
 /// Rectangle `[x0, x0 + w] x [y0, y0 + h]` with a regular `nx x ny` grid.
 /// Edges: `bottom`, `right`, `top`, `left`.
 pub fn rectangle(
@@ -117,10 +126,7 @@ pub fn rectangle(
 ) -> Result<(Domain, NodeSet), Error> {
     check_count("nx", nx, 2)?;
     check_count("ny", ny, 2)?;
-    let domain = Domain::from_named_segments(
-        vec![[x0, y0], [x0 + w, y0], [x0 + w, y0 + h], [x0, y0 + h]],
-        RECTANGLE_EDGES.to_vec(),
-    )?;
+    let domain = rectangle_domain(x0, y0, w, h)?;
     let dx = w / (nx - 1) as f64;
     let dy = h / (ny - 1) as f64;
     let mut points = Vec::with_capacity(nx * ny);

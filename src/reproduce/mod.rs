@@ -151,4 +151,4 @@ pub fn reproduce(
     })
 }
 
-pub use report::{case_metrics, read_reference, CaseMetrics, ReferenceCurve};
+pub use report::{case_metrics, pressure_error, read_reference, CaseMetrics, ReferenceCurve};

@@ -9,7 +9,7 @@ use super::parse::{read_regular_file, MAX_NODE_FILE_BYTES};
 use super::schema::*;
 use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
-use crate::geometry::grading::{graded_sector, Refinement};
+use crate::geometry::grading::{graded_rectangle, graded_sector, Refinement};
 use crate::geometry::nodes::{self, NodeSet};
 use crate::geometry::RECTANGLE_EDGES;
 use crate::geometry::{Domain, Loop};
@@ -74,7 +74,17 @@ fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, Nod
             height,
             nx,
             ny,
-        } => nodes::rectangle(origin[0], origin[1], *width, *height, *nx, *ny),
+            refine,
+        } => match refine {
+            None => nodes::rectangle(origin[0], origin[1], *width, *height, *nx, *ny),
+            Some(z) => graded_rectangle(
+                *origin,
+                *width,
+                *height,
+                rectangle_base(*width, *height, *nx, *ny),
+                &refinement(z),
+            ),
+        },
         GeometrySpec::PlateWithHole {
             origin,
             width,
@@ -137,6 +147,12 @@ fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, Nod
             nodes_file,
         } => polygon(outer, outer_edges, holes, &base.join(nodes_file)),
     }
+}
+
+/// The base spacings `[width / (nx - 1), height / (ny - 1)]` of a
+/// rectangle's grid (`nx, ny >= 2`).
+pub fn rectangle_base(width: f64, height: f64, nx: usize, ny: usize) -> [f64; 2] {
+    [width / (nx - 1) as f64, height / (ny - 1) as f64]
 }
 
 /// The geometry's refinement zone from its scene table.

@@ -14,7 +14,9 @@ mod parse;
 pub mod schema;
 mod validate;
 
-pub use build::{build_body, interface_law, load_steps, refinement, rigid_domain, BuiltBody};
+pub use build::{
+    build_body, interface_law, load_steps, rectangle_base, refinement, rigid_domain, BuiltBody,
+};
 pub use parse::{
     load_scene, open_regular_file, parse_scene, read_regular_file, MAX_NODE_FILE_BYTES,
 };

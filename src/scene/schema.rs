@@ -137,6 +137,11 @@ pub enum GeometrySpec {
         nx: usize,
         /// Nodes along y (>= 2).
         ny: usize,
+        /// A tensor grid graded towards a point (the base spacings
+        /// `width / (nx - 1)`, `height / (ny - 1)` away from it); `nx` and
+        /// `ny` then set only those.
+        #[serde(default)]
+        refine: Option<RefineSpec>,
     },
     /// Disk or sector by rings; edges arc (+ start, end for a sector).
     Sector {

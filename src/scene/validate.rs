@@ -3,6 +3,7 @@
 //! `contact.solver`); the checks run in file order and the first failure is
 //! returned.
 
+use super::build::{rectangle_base, refinement};
 use super::contact::{ContactSettings, InterfaceSpec, RigidSpec, StepSpec};
 use super::schema::*;
 use crate::error::Error;
@@ -157,6 +158,25 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
                 format!("must be in [0, 0.5), got {}", ir.alpha_ir),
             ));
         }
+        let graded = matches!(
+            b.geometry,
+            GeometrySpec::Rectangle {
+                refine: Some(_),
+                ..
+            } | GeometrySpec::Sector {
+                refine: Some(_),
+                ..
+            }
+        );
+        if graded && ir.alpha_ir > 0.0 {
+            // Eq. 5.1 shifts by alpha_ir times the base spacing, which
+            // would throw the fine nodes near the focus across each other.
+            return Err(Error::scene(
+                format!("{p}.irregularity"),
+                "not supported with a graded geometry (`refine`): the shift of Eq. 5.1 is \
+                 sized by the base spacing, larger than the graded spacing near the focus",
+            ));
+        }
     }
     if let Some(bf) = b.body_force {
         finite(&format!("{p}.body_force[0]"), bf[0])?;
@@ -169,6 +189,29 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
     }
     for (k, l) in b.loads.iter().enumerate() {
         validate_load(&format!("{p}.load[{k}]"), l, &b.name, &names)?;
+    }
+    Ok(())
+}
+
+/// A refinement zone at path `f` of a generator whose base spacing
+/// (`base_name`) is `base`.
+fn check_refine(f: &str, z: &RefineSpec, base: f64, base_name: &str) -> Result<(), Error> {
+    finite(&format!("{f}.point[0]"), z.point[0])?;
+    finite(&format!("{f}.point[1]"), z.point[1])?;
+    if !(z.spacing > 0.0 && z.spacing <= base) {
+        return Err(Error::scene(
+            format!("{f}.spacing"),
+            format!(
+                "must be > 0 and at most the base spacing {base_name} = {base:e}, got {}",
+                z.spacing
+            ),
+        ));
+    }
+    if !(z.growth > 0.0 && z.growth <= 1.0) {
+        return Err(Error::scene(
+            format!("{f}.growth"),
+            format!("must be in (0, 1], got {}", z.growth),
+        ));
     }
     Ok(())
 }
@@ -217,8 +260,31 @@ fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
             height,
             nx,
             ny,
+            refine,
         } => {
             check_rectangle(g, origin, *width, *height, *nx, *ny)?;
+            if let Some(z) = refine {
+                let f = format!("{g}.refine");
+                let base = rectangle_base(*width, *height, *nx, *ny);
+                check_refine(
+                    &f,
+                    z,
+                    base[0].min(base[1]),
+                    "min(width / (nx - 1), height / (ny - 1))",
+                )?;
+                let aspect = refinement(z).rectangle_aspect(base);
+                if aspect > MAX_CELL_ASPECT {
+                    return Err(Error::scene(
+                        format!("{f}.spacing"),
+                        format!(
+                            "the graded grid's cells in the focus's row and column are up to \
+                             {aspect:.1e} times longer than across (base spacing {:.3e} x {:.3e} \
+                             against {:e}): at most {MAX_CELL_ASPECT}",
+                            base[0], base[1], z.spacing
+                        ),
+                    ));
+                }
+            }
         }
         GeometrySpec::PlateWithHole {
             origin,
@@ -260,25 +326,12 @@ fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
             at_least(&format!("{g}.rings"), *rings, 1)?;
             at_least(&format!("{g}.arc_nodes"), *arc_nodes, 3)?;
             if let Some(z) = refine {
-                let f = format!("{g}.refine");
-                finite(&format!("{f}.point[0]"), z.point[0])?;
-                finite(&format!("{f}.point[1]"), z.point[1])?;
-                let base = radius / *rings as f64;
-                if !(z.spacing > 0.0 && z.spacing <= base) {
-                    return Err(Error::scene(
-                        format!("{f}.spacing"),
-                        format!(
-                            "must be > 0 and at most the base spacing radius / rings = {base:e}, got {}",
-                            z.spacing
-                        ),
-                    ));
-                }
-                if !(z.growth > 0.0 && z.growth <= 1.0) {
-                    return Err(Error::scene(
-                        format!("{f}.growth"),
-                        format!("must be in (0, 1], got {}", z.growth),
-                    ));
-                }
+                check_refine(
+                    &format!("{g}.refine"),
+                    z,
+                    radius / *rings as f64,
+                    "radius / rings",
+                )?;
             }
         }
         GeometrySpec::QuarterPlateWithHole {

@@ -23,7 +23,8 @@ use crate::error::Error;
 use crate::geometry::nodes;
 use crate::rpim::support::MIN_SUPPORT;
 use crate::scene::schema::GeometrySpec;
-use crate::scene::{open_regular_file, refinement, Scene, MAX_NODE_FILE_BYTES};
+use crate::scene::schema::RefineSpec;
+use crate::scene::{open_regular_file, rectangle_base, refinement, Scene, MAX_NODE_FILE_BYTES};
 
 /// Most nodes in one body (node indices are `u32`, with two unknowns each
 /// and room to spare), whatever the memory limit.
@@ -76,6 +77,17 @@ pub struct Estimate {
 /// Nodes of a generated geometry, or of a node file relative to `base`.
 fn node_count(field: &str, geometry: &GeometrySpec, base: &Path) -> Result<u64, Error> {
     let n = match geometry {
+        GeometrySpec::Rectangle {
+            refine: Some(z),
+            origin,
+            width,
+            height,
+            nx,
+            ny,
+        } => {
+            let (cols, rows) = graded_axes(z, *origin, *width, *height, *nx, *ny);
+            (cols as u64).saturating_mul(rows as u64)
+        }
         GeometrySpec::Rectangle { nx, ny, .. } => (*nx as u64).saturating_mul(*ny as u64),
         GeometrySpec::PlateWithHole {
             nx, ny, hole_nodes, ..
@@ -158,6 +170,24 @@ fn factor_entries(alpha_s: f64, nodes: f64) -> f64 {
     (per_node * nodes).min(dofs * (dofs + 1.0) / 2.0)
 }
 
+/// The columns and rows of a graded rectangle (validated: `nx, ny >= 2`),
+/// as [`crate::geometry::grading::graded_rectangle`] places them.
+fn graded_axes(
+    z: &RefineSpec,
+    origin: [f64; 2],
+    width: f64,
+    height: f64,
+    nx: usize,
+    ny: usize,
+) -> (usize, usize) {
+    let r = refinement(z);
+    let base = rectangle_base(width, height, nx, ny);
+    (
+        r.column_count(origin[0], origin[0] + width, base[0]),
+        r.row_count(origin[1], origin[1] + height, base[1]),
+    )
+}
+
 /// Contact rows of the scene: per interface, the nodes of its slave edge
 /// (a rectangle's edge, a sector's arc, a hole; `4 sqrt(n)` otherwise),
 /// 3 rows each with friction or tangential adhesion, 1 otherwise.
@@ -175,6 +205,24 @@ fn contact_rows(scene: &Scene, nodes: &[(String, u64)]) -> u64 {
             };
             let n = nodes[body].1 as f64;
             let on_edge = match (&scene.bodies[body].geometry, edge.as_str()) {
+                (
+                    GeometrySpec::Rectangle {
+                        refine: Some(z),
+                        origin,
+                        width,
+                        height,
+                        nx,
+                        ny,
+                    },
+                    e,
+                ) => {
+                    let (cols, rows) = graded_axes(z, *origin, *width, *height, *nx, *ny);
+                    if matches!(e, "bottom" | "top") {
+                        cols as f64
+                    } else {
+                        rows as f64
+                    }
+                }
                 (GeometrySpec::Rectangle { nx, .. }, "bottom" | "top") => *nx as f64,
                 (GeometrySpec::Rectangle { ny, .. }, _) => *ny as f64,
                 (GeometrySpec::Sector { arc_nodes, .. }, "arc") => *arc_nodes as f64,
