@@ -23,7 +23,6 @@ use crate::error::Error;
 use crate::geometry::nodes;
 use crate::rpim::support::MIN_SUPPORT;
 use crate::scene::schema::GeometrySpec;
-use crate::scene::schema::RefineSpec;
 use crate::scene::{open_regular_file, rectangle_base, refinement, Scene, MAX_NODE_FILE_BYTES};
 
 /// Most nodes in one body (node indices are `u32`, with two unknowns each
@@ -77,18 +76,10 @@ pub struct Estimate {
 /// Nodes of a generated geometry, or of a node file relative to `base`.
 fn node_count(field: &str, geometry: &GeometrySpec, base: &Path) -> Result<u64, Error> {
     let n = match geometry {
-        GeometrySpec::Rectangle {
-            refine: Some(z),
-            origin,
-            width,
-            height,
-            nx,
-            ny,
-        } => {
-            let (cols, rows) = graded_axes(z, *origin, *width, *height, *nx, *ny);
+        GeometrySpec::Rectangle { .. } => {
+            let (cols, rows) = rectangle_grid(geometry).unwrap_or((0, 0));
             (cols as u64).saturating_mul(rows as u64)
         }
-        GeometrySpec::Rectangle { nx, ny, .. } => (*nx as u64).saturating_mul(*ny as u64),
         GeometrySpec::PlateWithHole {
             nx, ny, hole_nodes, ..
         } => (*nx as u64)
@@ -170,22 +161,32 @@ fn factor_entries(alpha_s: f64, nodes: f64) -> f64 {
     (per_node * nodes).min(dofs * (dofs + 1.0) / 2.0)
 }
 
-/// The columns and rows of a graded rectangle (validated: `nx, ny >= 2`),
-/// as [`crate::geometry::grading::graded_rectangle`] places them.
-fn graded_axes(
-    z: &RefineSpec,
-    origin: [f64; 2],
-    width: f64,
-    height: f64,
-    nx: usize,
-    ny: usize,
-) -> (usize, usize) {
-    let r = refinement(z);
-    let base = rectangle_base(width, height, nx, ny);
-    (
-        r.column_count(origin[0], origin[0] + width, base[0]),
-        r.row_count(origin[1], origin[1] + height, base[1]),
-    )
+/// The columns and rows of a rectangle's grid (validated: `nx, ny >= 2`),
+/// graded as [`crate::geometry::grading::graded_rectangle`] places them;
+/// `None` for other geometries.
+fn rectangle_grid(geometry: &GeometrySpec) -> Option<(usize, usize)> {
+    let GeometrySpec::Rectangle {
+        origin,
+        width,
+        height,
+        nx,
+        ny,
+        refine,
+    } = geometry
+    else {
+        return None;
+    };
+    Some(match refine {
+        None => (*nx, *ny),
+        Some(z) => {
+            let r = refinement(z);
+            let base = rectangle_base(*width, *height, *nx, *ny);
+            (
+                r.column_count(origin[0], origin[0] + width, base[0]),
+                r.row_count(origin[1], origin[1] + height, base[1]),
+            )
+        }
+    })
 }
 
 /// Contact rows of the scene: per interface, the nodes of its slave edge
@@ -205,26 +206,14 @@ fn contact_rows(scene: &Scene, nodes: &[(String, u64)]) -> u64 {
             };
             let n = nodes[body].1 as f64;
             let on_edge = match (&scene.bodies[body].geometry, edge.as_str()) {
-                (
-                    GeometrySpec::Rectangle {
-                        refine: Some(z),
-                        origin,
-                        width,
-                        height,
-                        nx,
-                        ny,
-                    },
-                    e,
-                ) => {
-                    let (cols, rows) = graded_axes(z, *origin, *width, *height, *nx, *ny);
+                (g @ GeometrySpec::Rectangle { .. }, e) => {
+                    let (cols, rows) = rectangle_grid(g).unwrap_or((0, 0));
                     if matches!(e, "bottom" | "top") {
                         cols as f64
                     } else {
                         rows as f64
                     }
                 }
-                (GeometrySpec::Rectangle { nx, .. }, "bottom" | "top") => *nx as f64,
-                (GeometrySpec::Rectangle { ny, .. }, _) => *ny as f64,
                 (GeometrySpec::Sector { arc_nodes, .. }, "arc") => *arc_nodes as f64,
                 (GeometrySpec::PlateWithHole { hole_nodes, .. }, "hole") => *hole_nodes as f64,
                 _ => 4.0 * n.sqrt(),
