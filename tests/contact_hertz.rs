@@ -225,21 +225,30 @@ fn graded_nodes_reach_hertz_at_light_load() {
 /// The price of the sub-cell weight (`[rpim] subcell_weight`, default
 /// 0.1) on graded nodes, whose cells near the arc are elongated: from SCNI
 /// (0) to 0.5 the light-load p0 stays within 0.5 % and a within 1 % of
-/// Hertz's formula. (A fit measured from the peak pair, half a spacing off
-/// the centre, once read this as -6.7 % in a at 0.5.)
+/// Hertz's formula at growth 0.05; at growth 0.1 (coarser at the contact
+/// edge, a +1.7 %) the weight moves a by under 1 % too. (A fit measured
+/// from the peak pair, half a spacing off the centre, once read this as
+/// -6.7 % in a at 0.5.)
 #[test]
 fn graded_nodes_and_the_subcell_weight() {
     let (p0, a) = hertz_formula(0.1);
-    for weight in [0.0, 0.1, 0.5] {
+    let fit = |growth: f64, weight: f64| {
         let extra = format!("\n[rpim]\nsubcell_weight = {weight}\n");
-        let (_, profile) = light_load(&graded(0.05), &extra);
+        let (_, profile) = light_load(&graded(growth), &extra);
         let e_p0 = profile.hertz_peak.unwrap() / p0 - 1.0;
         let e_a = profile.hertz_half_width.unwrap() / a - 1.0;
         println!(
-            "graded, subcell_weight {weight}: p0 {:+.3} %, a {:+.3} %",
+            "graded, growth {growth}, subcell_weight {weight}: p0 {:+.3} %, a {:+.3} %",
             100.0 * e_p0,
             100.0 * e_a
         );
-        assert!(e_p0.abs() < 0.005 && e_a.abs() < 0.01, "{profile:?}");
+        (e_p0, e_a)
+    };
+    for weight in [0.0, 0.1, 0.5] {
+        let (e_p0, e_a) = fit(0.05, weight);
+        assert!(e_p0.abs() < 0.005 && e_a.abs() < 0.01, "weight {weight}");
     }
+    let (_, a_default) = fit(0.1, 0.1);
+    let (_, a_half) = fit(0.1, 0.5);
+    assert!((a_half - a_default).abs() < 0.01, "{a_default} vs {a_half}");
 }

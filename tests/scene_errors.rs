@@ -61,8 +61,8 @@ fn a_graded_rectangle_builds_the_nodes_the_guard_counted() {
     let estimate = lcrpim::simulation::resources::estimate(&s, Path::new("."), None).unwrap();
     let n = body.model.nodes.len();
     assert_eq!(estimate.bodies[0].nodes, n as u64);
-    // Finer than the uniform 5 x 3 towards the corner (2, 0).
-    assert!(n > 15, "{n}");
+    // Finer than the uniform 5 x 3 (spacing 0.5) towards the corner (2, 0):
+    // its neighbour is about 0.05 away.
     let corner = body
         .model
         .nodes
@@ -71,6 +71,26 @@ fn a_graded_rectangle_builds_the_nodes_the_guard_counted() {
         .map(|p| (p[0] - 2.0).hypot(p[1]))
         .fold(f64::INFINITY, f64::min);
     assert!(corner < 0.075, "{corner}");
+}
+
+#[test]
+fn a_graded_rectangle_of_astronomical_size_is_refused_by_the_guard() {
+    // 2e17 x 2e17 base nodes graded to a hundredth of the base spacing:
+    // 2e19 columns, more than usize holds. The count saturates (it used
+    // to wrap to 0 and pass) and the guard refuses it before anything is
+    // built.
+    let text = GOOD
+        .replacen("nx = 5", "nx = 200000000000000000", 1)
+        .replacen(
+            "ny = 3",
+            "ny = 200000000000000000\nrefine = { point = [0.0, 0.0], spacing = 1.01e-19, growth = 1e-300 }",
+            1,
+        );
+    let s = parse_scene(&text, Path::new("huge.toml")).unwrap();
+    let e = lcrpim::simulation::resources::check(&s, Path::new("."), None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("body[0].geometry") && e.contains("nodes"), "{e}");
 }
 
 #[test]
@@ -167,6 +187,12 @@ fn errors_name_the_field() {
             "ny = 3",
             "ny = 3\nrefine = { point = [nan, 0.0], spacing = 0.1 }",
             "body[0].geometry.refine.point[0]",
+        ),
+        // the far corner beyond f64::MAX
+        (
+            "origin = [0.0, 0.0]\nwidth = 2.0",
+            "origin = [1e308, 0.0]\nwidth = 1e308",
+            "body[0].geometry.width",
         ),
         (
             "ny = 3",

@@ -186,6 +186,7 @@ fn check_rows(pairs: &[PairRows], n: usize) -> Result<(), ContactError> {
             .normal
             .iter()
             .chain(&pr.tangential)
+            .chain(pr.held_slip.iter().flatten())
             .find(|(i, _)| *i >= n)
         {
             return Err(ContactError::InvalidInput(format!(

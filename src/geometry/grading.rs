@@ -71,24 +71,34 @@ impl Refinement {
 impl Refinement {
     /// The abscissae of a graded rectangle's columns, from `x0` to `x1`
     /// (`base`: the uniform grid's spacing along x).
-    pub fn columns(&self, x0: f64, x1: f64, base: f64) -> Vec<f64> {
-        equidistributed(x0, x1, 1, |x| self.spacing_at([x, self.point[1]], base))
+    pub fn columns(&self, x0: f64, x1: f64, base: f64) -> Result<Vec<f64>, Error> {
+        equidistributed(x0, x1, 1, self.spacing, |x| {
+            self.spacing_at([x, self.point[1]], base)
+        })
     }
 
     /// The ordinates of its rows, from `y0` to `y1`.
-    pub fn rows(&self, y0: f64, y1: f64, base: f64) -> Vec<f64> {
-        equidistributed(y0, y1, 1, |y| self.spacing_at([self.point[0], y], base))
+    pub fn rows(&self, y0: f64, y1: f64, base: f64) -> Result<Vec<f64>, Error> {
+        equidistributed(y0, y1, 1, self.spacing, |y| {
+            self.spacing_at([self.point[0], y], base)
+        })
     }
 
     /// How many columns [`Self::columns`] places, without placing them
-    /// (for the resource guard).
+    /// (for the resource guard; [`MAX_INTERVALS`] + 1 at most).
     pub fn column_count(&self, x0: f64, x1: f64, base: f64) -> usize {
-        intervals(x0, x1, 1, |x| self.spacing_at([x, self.point[1]], base)) + 1
+        let total = cumulative(x0, x1, self.spacing, |x| {
+            self.spacing_at([x, self.point[1]], base)
+        });
+        intervals(total.last().copied().unwrap_or(0.0), 1) + 1
     }
 
     /// How many rows [`Self::rows`] places.
     pub fn row_count(&self, y0: f64, y1: f64, base: f64) -> usize {
-        intervals(y0, y1, 1, |y| self.spacing_at([self.point[0], y], base)) + 1
+        let total = cumulative(y0, y1, self.spacing, |y| {
+            self.spacing_at([self.point[0], y], base)
+        });
+        intervals(total.last().copied().unwrap_or(0.0), 1) + 1
     }
 
     /// The largest ratio of a graded rectangle's cell sides: the base
@@ -100,33 +110,68 @@ impl Refinement {
     }
 }
 
-/// `max(round(int_a^b dt / h(t)), min)`: the intervals [`equidistributed`]
-/// places (the same midpoint sums).
-fn intervals(a: f64, b: f64, min: usize, h: impl Fn(f64) -> f64) -> usize {
-    let dt = (b - a) / SAMPLES as f64;
-    let total: f64 = (0..SAMPLES)
-        .map(|k| dt / h(a + (k as f64 + 0.5) * dt))
-        .sum();
-    (total.round() as usize).max(min)
-}
+/// Most intervals along one graded axis: a count that reaches it is
+/// refused (the resource guard refuses bodies of far fewer nodes).
+pub const MAX_INTERVALS: usize = 1_000_000_000;
 
-/// `count + 1` abscissae from `a` to `b` equally spaced in `int dt / h(t)`,
-/// with `count = max(round(int dt / h), min)`.
-fn equidistributed(a: f64, b: f64, min: usize, h: impl Fn(f64) -> f64) -> Vec<f64> {
-    let mut cum = Vec::with_capacity(SAMPLES + 1);
+/// Most samples of the cumulative integral of `1 / h`.
+const MAX_SAMPLES: usize = 1 << 20;
+
+/// The midpoint sums of `int_a^t ds / h(s)` at `samples + 1` equally
+/// spaced `t`: at least [`SAMPLES`], and 8 per `finest` (the smallest
+/// spacing) up to [`MAX_SAMPLES`], so that the finest cells are resolved.
+fn cumulative(a: f64, b: f64, finest: f64, h: impl Fn(f64) -> f64) -> Vec<f64> {
+    let wanted = 8.0 * (b - a) / finest;
+    let samples = if wanted.is_finite() {
+        (wanted.ceil() as usize).clamp(SAMPLES, MAX_SAMPLES)
+    } else {
+        MAX_SAMPLES
+    };
+    let dt = (b - a) / samples as f64;
+    let mut cum = Vec::with_capacity(samples + 1);
     cum.push(0.0);
-    let dt = (b - a) / SAMPLES as f64;
-    for k in 0..SAMPLES {
+    for k in 0..samples {
         let t = a + (k as f64 + 0.5) * dt;
         cum.push(cum[k] + dt / h(t));
     }
-    let total = cum[SAMPLES];
-    let count = (total.round() as usize).max(min);
+    cum
+}
+
+/// `max(round(total), min)`, saturated at [`MAX_INTERVALS`] (also for a
+/// total that is not finite).
+fn intervals(total: f64, min: usize) -> usize {
+    if total.is_finite() && total < MAX_INTERVALS as f64 {
+        (total.round() as usize).max(min)
+    } else {
+        MAX_INTERVALS
+    }
+}
+
+/// `count + 1` abscissae from `a` to `b` equally spaced in `int dt / h(t)`,
+/// with `count = max(round(int dt / h), min)` ([`cumulative`]; `finest`
+/// is the smallest `h`). Refuses [`MAX_INTERVALS`] or more.
+fn equidistributed(
+    a: f64,
+    b: f64,
+    min: usize,
+    finest: f64,
+    h: impl Fn(f64) -> f64,
+) -> Result<Vec<f64>, Error> {
+    let cum = cumulative(a, b, finest, h);
+    let samples = cum.len() - 1;
+    let dt = (b - a) / samples as f64;
+    let total = cum[samples];
+    let count = intervals(total, min);
+    if count >= MAX_INTERVALS {
+        return Err(Error::geometry(format!(
+            "refinement: {total:.3e} nodes along one direction (at most {MAX_INTERVALS})"
+        )));
+    }
     let mut out = Vec::with_capacity(count + 1);
     let mut k = 0;
     for i in 0..=count {
         let target = total * i as f64 / count as f64;
-        while k + 1 < SAMPLES && cum[k + 1] < target {
+        while k + 1 < samples && cum[k + 1] < target {
             k += 1;
         }
         let w = ((target - cum[k]) / (cum[k + 1] - cum[k])).clamp(0.0, 1.0);
@@ -134,7 +179,7 @@ fn equidistributed(a: f64, b: f64, min: usize, h: impl Fn(f64) -> f64) -> Vec<f6
     }
     out[0] = a;
     out[count] = b;
-    out
+    Ok(out)
 }
 
 /// A sector around `c` of radius `r` from `theta0` to `theta1` (radians)
@@ -174,14 +219,16 @@ pub fn graded_sector(
             };
         }
     }
-    let radii = equidistributed(0.0, r, 1, |rad| refine.spacing_at(at(rad, phi), base));
+    let radii = equidistributed(0.0, r, 1, refine.spacing, |rad| {
+        refine.spacing_at(at(rad, phi), base)
+    })?;
     let mut points = vec![c];
     let mut outer = Vec::new();
     for (k, &rad) in radii.iter().enumerate().skip(1) {
         let min = if full { 3 } else { 1 };
-        let angles = equidistributed(theta0, theta1, min, |th| {
+        let angles = equidistributed(theta0, theta1, min, refine.spacing / rad, |th| {
             refine.spacing_at(at(rad, th), base) / rad
-        });
+        })?;
         let take = if full { angles.len() - 1 } else { angles.len() };
         for &th in &angles[..take] {
             let p = if k + 1 == radii.len() {
@@ -219,8 +266,8 @@ pub fn graded_rectangle(
             "refinement: need spacing > 0 and growth > 0",
         ));
     }
-    let xs = refine.columns(x0, x0 + w, base[0]);
-    let ys = refine.rows(y0, y0 + h, base[1]);
+    let xs = refine.columns(x0, x0 + w, base[0])?;
+    let ys = refine.rows(y0, y0 + h, base[1])?;
     let points = ys
         .iter()
         .flat_map(|&y| xs.iter().map(move |&x| [x, y]))
@@ -301,8 +348,8 @@ mod rectangle_tests {
         };
         let base = [0.2, 0.2];
         let (domain, set) = graded_rectangle([0.0, 0.0], 4.0, 4.0, base, &refine).unwrap();
-        let xs = refine.columns(0.0, 4.0, base[0]);
-        let ys = refine.rows(0.0, 4.0, base[1]);
+        let xs = refine.columns(0.0, 4.0, base[0]).unwrap();
+        let ys = refine.rows(0.0, 4.0, base[1]).unwrap();
         assert_eq!(set.points.len(), xs.len() * ys.len());
         assert_eq!(xs.len(), refine.column_count(0.0, 4.0, base[0]));
         assert_eq!(ys.len(), refine.row_count(0.0, 4.0, base[1]));

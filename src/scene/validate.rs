@@ -229,6 +229,15 @@ fn check_rectangle(
     finite(&format!("{g}.origin[1]"), origin[1])?;
     positive(&format!("{g}.width"), width)?;
     positive(&format!("{g}.height"), height)?;
+    // The far corner too: origin + size overflows to infinity near f64::MAX.
+    for (name, o, size) in [("width", origin[0], width), ("height", origin[1], height)] {
+        if !(o + size).is_finite() {
+            return Err(Error::scene(
+                format!("{g}.{name}"),
+                format!("origin + {name} = {o:e} + {size:e} is not a finite number"),
+            ));
+        }
+    }
     at_least(&format!("{g}.nx"), nx, 2)?;
     at_least(&format!("{g}.ny"), ny, 2)?;
     let (dx, dy) = (width / (nx - 1) as f64, height / (ny - 1) as f64);

@@ -76,7 +76,8 @@ pub struct InterfaceSpec {
 /// `hertz = { radius, load, centre }` of an `[[interface]]`: a cylinder of
 /// radius `radius` pressed by the line load `load` (of the whole cylinder,
 /// at load factor 1; step `k` uses `load` times its factor), first touching
-/// at `centre`. Only the plots use it.
+/// at `centre`. The plots draw Hertz's curve from it, and the summary's
+/// Hertz fit measures its distances from `centre`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HertzSpec {
