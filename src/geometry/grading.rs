@@ -69,36 +69,42 @@ impl Refinement {
 }
 
 impl Refinement {
+    /// `h` along the focus's row (`axis` 0) or column (`axis` 1): the
+    /// spacing a graded rectangle's columns or rows follow.
+    fn along(&self, axis: usize, base: f64) -> impl Fn(f64) -> f64 + '_ {
+        move |t| {
+            let mut p = self.point;
+            p[axis] = t;
+            self.spacing_at(p, base)
+        }
+    }
+
     /// The abscissae of a graded rectangle's columns, from `x0` to `x1`
     /// (`base`: the uniform grid's spacing along x).
     pub fn columns(&self, x0: f64, x1: f64, base: f64) -> Result<Vec<f64>, Error> {
-        equidistributed(x0, x1, 1, self.spacing, |x| {
-            self.spacing_at([x, self.point[1]], base)
-        })
+        equidistributed(x0, x1, 1, self.spacing, self.along(0, base))
     }
 
     /// The ordinates of its rows, from `y0` to `y1`.
     pub fn rows(&self, y0: f64, y1: f64, base: f64) -> Result<Vec<f64>, Error> {
-        equidistributed(y0, y1, 1, self.spacing, |y| {
-            self.spacing_at([self.point[0], y], base)
-        })
+        equidistributed(y0, y1, 1, self.spacing, self.along(1, base))
     }
 
     /// How many columns [`Self::columns`] places, without placing them
     /// (for the resource guard; [`MAX_INTERVALS`] + 1 at most).
     pub fn column_count(&self, x0: f64, x1: f64, base: f64) -> usize {
-        let total = cumulative(x0, x1, self.spacing, |x| {
-            self.spacing_at([x, self.point[1]], base)
-        });
-        intervals(total.last().copied().unwrap_or(0.0), 1) + 1
+        self.count(x0, x1, self.along(0, base))
     }
 
     /// How many rows [`Self::rows`] places.
     pub fn row_count(&self, y0: f64, y1: f64, base: f64) -> usize {
-        let total = cumulative(y0, y1, self.spacing, |y| {
-            self.spacing_at([self.point[0], y], base)
-        });
-        intervals(total.last().copied().unwrap_or(0.0), 1) + 1
+        self.count(y0, y1, self.along(1, base))
+    }
+
+    /// Points [`equidistributed`] places from `a` to `b` with spacing `h`.
+    fn count(&self, a: f64, b: f64, h: impl Fn(f64) -> f64) -> usize {
+        let cum = cumulative(a, b, self.spacing, h);
+        intervals(cum.last().copied().unwrap_or(0.0), 1) + 1
     }
 
     /// The largest ratio of a graded rectangle's cell sides: the base
