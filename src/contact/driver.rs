@@ -344,12 +344,9 @@ impl ContactDriver {
                 PairForm::Full => (old.shear + solve.tau[c0 + 1], solve.gap[c0 + 1]),
                 PairForm::NormalOnly => {
                     // A frictional pair the supports hold slips as its node
-                    // does; a frictionless one slides with the body at its
-                    // point (the interpolation there).
-                    let row = match &pr.held_slip {
-                        Some(held) if pr.law.has_tangential() => held,
-                        _ => &pr.tangential,
-                    };
+                    // does (`held_slip`); any other slides with the body at
+                    // its point (the interpolation there).
+                    let row = pr.held_slip.as_ref().unwrap_or(&pr.tangential);
                     (old.shear, dot_sparse(row, u_inc) + load.rigid_shift(p)[1])
                 }
             };

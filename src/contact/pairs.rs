@@ -1008,8 +1008,9 @@ fn master_shares(
 /// supports fix a node's tangential motion.
 pub const TANGENT_FIXED_TOL: f64 = 1e-12;
 
-/// Marks `pair` normal-only when the supports fix its slave node's
-/// tangential motion (`fixed` is the slave body's fixed-dof mask): the
+/// Marks a frictional or tangentially adhesive `pair` normal-only when the
+/// supports fix its slave node's tangential motion (`fixed` is the slave
+/// body's fixed-dof mask): the
 /// support then carries the shear. Its slip is then the slave node's own
 /// motion (global unknowns from `slave_dof0`) against the master's part of
 /// the tangential row (the unknowns in `master_range`), not the
@@ -1025,7 +1026,9 @@ pub fn mark_supported_tangent(
     let s = [-pair.normal[1], pair.normal[0]];
     let free_x = !fixed[2 * j] && s[0].abs() > TANGENT_FIXED_TOL;
     let free_y = !fixed[2 * j + 1] && s[1].abs() > TANGENT_FIXED_TOL;
-    if free_x || free_y {
+    // A frictionless pair has no tangential row to drop and slides with
+    // the body at its point.
+    if free_x || free_y || !pair.rows.law.has_tangential() {
         pair.rows.held_slip = None;
         return;
     }
@@ -1126,9 +1129,9 @@ pub struct PairRows {
     pub normal: Vec<(usize, f64)>,
     /// `s . (u2 - u1)` as a sparse row.
     pub tangential: Vec<(usize, f64)>,
-    /// `Some` when the supports fix the slave node's tangential motion
-    /// (e.g. on a symmetry line): the support carries the shear and the
-    /// pair keeps only its normal row. The row is the slip of a frictional
+    /// `Some` when the law has a tangential part and the supports fix the
+    /// slave node's tangential motion (e.g. on a symmetry line): the
+    /// support carries the shear and the pair keeps only its normal row. The row is the slip of a frictional
     /// pair, `s . (u2 - u1)` with the slave node's own motion
     /// ([`mark_supported_tangent`]); a frictionless pair's slip stays the
     /// `tangential` row's.
@@ -1136,7 +1139,8 @@ pub struct PairRows {
 }
 
 impl PairRows {
-    /// The supports fix the slave node's tangential motion.
+    /// The supports fix the slave node's tangential motion and the law has
+    /// a tangential part ([`Self::held_slip`]).
     pub fn tangential_fixed(&self) -> bool {
         self.held_slip.is_some()
     }
