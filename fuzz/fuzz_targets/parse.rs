@@ -1,4 +1,4 @@
-//! `lcp::parse_siconos` on arbitrary text: never panics, and what it
+//! `lcpsolve::parse_siconos` on arbitrary text: never panics, and what it
 //! accepts survives a dense round trip.
 #![no_main]
 

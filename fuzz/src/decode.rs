@@ -31,11 +31,11 @@ use std::fmt;
 
 use nalgebra::DMatrix;
 
-use lcp::{Lcp, LcpSolution, LcpStatus, Residual};
+use lcpsolve::{Lcp, LcpSolution, LcpStatus, Residual};
 
 /// The largest n a fuzz case has.
 pub const MAX_DIM: usize = 12;
-/// The oracle (`lcp::all_solutions`, 2^n bases) is consulted for n <= this.
+/// The oracle (`lcpsolve::all_solutions`, 2^n bases) is consulted for n <= this.
 pub const ORACLE_DIM: usize = 8;
 
 /// How M is built from the bytes.
@@ -115,7 +115,7 @@ impl fmt::Debug for FuzzCase {
             "// FuzzCase {{ family: {:?}, n: {} }}",
             self.family, self.n
         )?;
-        writeln!(f, "let lcp = lcp::Lcp::from_rows(")?;
+        writeln!(f, "let lcp = lcpsolve::Lcp::from_rows(")?;
         writeln!(f, "    {},", self.n)?;
         writeln!(f, "    &[")?;
         for row in self.m.chunks(self.n) {
@@ -246,16 +246,16 @@ impl FuzzCase {
     /// Whether M is a P-matrix: by construction, or proven by the crate's
     /// cheap checks.
     pub fn is_p_matrix(&self, lcp: &Lcp) -> bool {
-        self.family.is_p_matrix() || lcp::MatrixClass::of(lcp).p_matrix
+        self.family.is_p_matrix() || lcpsolve::MatrixClass::of(lcp).p_matrix
     }
 }
 
 /// Which solver a target exercises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
-    /// `lcp::Lemke::default()`.
+    /// `lcpsolve::Lemke::default()`.
     Lemke,
-    /// `lcp::Dantzig::default()`.
+    /// `lcpsolve::Dantzig::default()`.
     Dantzig,
 }
 
@@ -288,12 +288,12 @@ fn fail(case: &FuzzCase, target: Target, sol: &LcpSolution, what: String) -> ! {
 ///
 /// Returns the solution for the caller's statistics.
 pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
-    use lcp::LcpSolver;
+    use lcpsolve::LcpSolver;
     let lcp = case.lcp();
     let n = case.n;
     let result = match target {
-        Target::Lemke => lcp::Lemke::default().solve(&lcp),
-        Target::Dantzig => lcp::Dantzig::default().solve(&lcp),
+        Target::Lemke => lcpsolve::Lemke::default().solve(&lcp),
+        Target::Dantzig => lcpsolve::Dantzig::default().solve(&lcp),
     };
     let sol = match result {
         Ok(s) => s,
@@ -324,7 +324,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
     }
     let q_inf = case.q.iter().fold(0.0_f64, |a, &v| a.max(v.abs()));
     let scale = q_inf.max(1.0);
-    let tol = lcp::SOLVED_TOLERANCE * scale;
+    let tol = lcpsolve::SOLVED_TOLERANCE * scale;
     if sol.status == LcpStatus::Solved {
         // Recomputed independently, by hand and through the crate.
         let mut worst = 0.0_f64;
@@ -360,7 +360,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
             );
         }
         let r = Residual::of_accurate(&lcp, &sol.z);
-        if !(r.natural <= lcp::SOLVED_TOLERANCE) {
+        if !(r.natural <= lcpsolve::SOLVED_TOLERANCE) {
             fail(
                 case,
                 target,
@@ -392,7 +392,7 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
         // `n eps max_i sum_j |m_ij z_j|`), which no method can beat.
         let floor = rounding_floor(case, sol.z.as_slice());
         let excused = sol.status == LcpStatus::Inaccurate
-            && floor >= 0.1 * lcp::SOLVED_TOLERANCE
+            && floor >= 0.1 * lcpsolve::SOLVED_TOLERANCE
             && sol.residual.natural <= 100.0 * floor;
         if !excused {
             fail(
@@ -411,14 +411,14 @@ pub fn check(target: Target, case: &FuzzCase) -> LcpSolution {
             && case.family.is_psd()
             && sol.status == LcpStatus::RayTermination;
         if check_p || check_infeasible || check_ray {
-            let oracle = lcp::all_solutions(&lcp).expect("n <= 16");
+            let oracle = lcpsolve::all_solutions(&lcp).expect("n <= 16");
             // Only oracle answers that pass the bar with an accurately
             // computed w count: on a near-singular basis the oracle can
             // return a huge z whose rounded w passes the bar by rounding
             // alone, which exact arithmetic refutes.
             let certified: Vec<&Vec<f64>> = oracle
                 .iter()
-                .filter(|o| accurate_residual(case, o.as_slice()) <= lcp::SOLVED_TOLERANCE)
+                .filter(|o| accurate_residual(case, o.as_slice()) <= lcpsolve::SOLVED_TOLERANCE)
                 .collect();
             if check_p {
                 // A P-matrix has one solution. No certified oracle answer is
@@ -553,7 +553,7 @@ pub fn accurate_residual(case: &FuzzCase, z: &[f64]) -> f64 {
 /// problem is valid and survives a dense round trip exactly.
 pub fn check_parse(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
-    if let Ok(lcp) = lcp::parse_siconos(&text, "<fuzz>") {
+    if let Ok(lcp) = lcpsolve::parse_siconos(&text, "<fuzz>") {
         let n = lcp.dim();
         assert!(n >= 1 && lcp.m().nrows() == n && lcp.m().ncols() == n);
         assert!(lcp
@@ -561,7 +561,7 @@ pub fn check_parse(data: &[u8]) {
             .iter()
             .chain(lcp.q().iter())
             .all(|v| v.is_finite()));
-        let again = lcp::parse_siconos(&lcp::to_siconos_dense(&lcp), "<round trip>")
+        let again = lcpsolve::parse_siconos(&lcpsolve::to_siconos_dense(&lcp), "<round trip>")
             .expect("the dense writer's output parses");
         assert!(again == lcp, "the dense round trip changed the problem");
     }

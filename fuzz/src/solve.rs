@@ -30,7 +30,7 @@
 )]
 
 use super::decode::{self, FuzzCase, MAX_DIM};
-use lcp::{Lcp, LcpReport, LcpStatus, SolveOptions};
+use lcpsolve::{Lcp, LcpReport, LcpStatus, SolveOptions};
 
 /// Bytes before the base case.
 pub const HEADER: usize = 2 + 2 * MAX_DIM;
@@ -246,7 +246,7 @@ fn fail(case: &SolveCase, report: Option<&LcpReport>, what: String) -> ! {
 pub fn check(case: &SolveCase) -> LcpReport {
     let lcp = case.lcp();
     let options = SolveOptions::default();
-    let report = match lcp::solve_lcp_with(&lcp, &options) {
+    let report = match lcpsolve::solve_lcp_with(&lcp, &options) {
         Ok(r) => r,
         Err(e) => fail(case, None, format!("Err({e}) on valid input")),
     };
@@ -293,7 +293,7 @@ pub fn check(case: &SolveCase) -> LcpReport {
         }
     }
     if p_matrix && sol.status == LcpStatus::Solved && case.scaling_is_nontrivial() {
-        let base_report = match lcp::solve_lcp_with(&case.base.lcp(), &options) {
+        let base_report = match lcpsolve::solve_lcp_with(&case.base.lcp(), &options) {
             Ok(r) => r,
             Err(e) => fail(case, None, format!("Err({e}) on the base case")),
         };

@@ -121,8 +121,8 @@ pub fn solve(
         let report = lcp::solve_lcp_with(&lcp, &options)?;
         let s = &report.solution;
         Ok(Outcome {
-            z: s.z.iter().copied().collect(),
-            w: s.w.iter().copied().collect(),
+            z: s.z.to_vec(),
+            w: s.w.to_vec(),
             status: s.status.as_str(),
             residual: s.residual.natural,
             pivots: s.pivots,
@@ -165,7 +165,7 @@ pub fn read_siconos(path: &Path) -> Result<Problem, Failure> {
         Ok(Problem {
             n,
             m_row_major,
-            q: lcp.q().iter().copied().collect(),
+            q: lcp.q().to_vec(),
         })
     })
 }

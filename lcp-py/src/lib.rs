@@ -4,11 +4,11 @@
 //! passes (lists, any numeric dtype or memory order, scipy sparse matrices)
 //! into the exact types taken here: C-contiguous or not, `float64` arrays,
 //! and the CSC arrays of a sparse matrix. This file converts between numpy
-//! and plain Rust data; [`api`] is the only module that calls the `lcp`
+//! and plain Rust data; `api` is the only module that calls the `lcp`
 //! crate. Every failure becomes a Python exception: [`LcpError`] (a
 //! `ValueError`) for bad input, `OSError` (or a subclass) for a file that
 //! cannot be read or written; a panic inside the solver is caught in
-//! [`api`] and raised as `LcpError` with "internal error" in its message.
+//! `api` and raised as `LcpError` with "internal error" in its message.
 
 mod api;
 
@@ -190,15 +190,15 @@ fn densify_csc<'py>(
         }
     }
     let array = PyArray1::from_vec(py, dense);
-    Ok(array.reshape([rows, cols])?)
+    array.reshape([rows, cols])
 }
+
+/// An LCP's `(M, q)` as numpy arrays.
+type MatrixAndVector<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// read_siconos(path) -> (M, q) as float64 arrays (M C-ordered n x n).
 #[pyfunction]
-fn read_siconos<'py>(
-    py: Python<'py>,
-    path: PathBuf,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+fn read_siconos<'py>(py: Python<'py>, path: PathBuf) -> PyResult<MatrixAndVector<'py>> {
     let p = py.detach(|| api::read_siconos(&path)).map_err(to_py)?;
     let m = PyArray1::from_vec(py, p.m_row_major).reshape([p.n, p.n])?;
     Ok((m, PyArray1::from_vec(py, p.q)))

@@ -59,7 +59,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use lcp::{
+use lcpsolve::{
     BlockPivoting, Dantzig, Lcp, LcpSolution, LcpSolver, Lemke, MatrixClass, PgsSettings,
     ProjectedGaussSeidel, QpSettings, QpSolver, SolveOptions,
 };
@@ -222,7 +222,7 @@ fn cases(pgs_sweeps: usize) -> Vec<Case> {
             method: "auto",
             tolerance: None,
             solver: Box::new(|p| {
-                lcp::solve_lcp_with(p, &SolveOptions::default())
+                lcpsolve::solve_lcp_with(p, &SolveOptions::default())
                     .expect("valid settings")
                     .solution
             }),
@@ -297,16 +297,16 @@ fn parts(family: &str, lcp: &Lcp, reps: usize) {
     };
     let z = BlockPivoting::default().solve(lcp).expect("valid").z;
     let auto = time(&|| {
-        lcp::solve_lcp_with(lcp, &SolveOptions::default()).expect("valid");
+        lcpsolve::solve_lcp_with(lcp, &SolveOptions::default()).expect("valid");
     });
     let bpp = time(&|| {
         BlockPivoting::default().solve(lcp).expect("valid");
     });
     let class = time(&|| {
-        MatrixClass::of(&lcp);
+        MatrixClass::of(lcp);
     });
     let residual = time(&|| {
-        lcp::Residual::of_accurate(lcp, &z);
+        lcpsolve::Residual::of_accurate(lcp, &z);
     });
     eprintln!(
         "parts {family} n = {}: auto {:.1} ms, bpp {:.1} ms, classification {:.1} ms, accurate residual {:.1} ms",
@@ -612,6 +612,7 @@ fn plot(rows: &[Row], path: &Path) {
                 .y_label_formatter(&|v| format!("{v:.0e}"))
                 .draw()
                 .expect("svg");
+            #[allow(clippy::type_complexity)] // series index -> (name, ((cost, error), certified))
             let mut by: BTreeMap<usize, (String, Vec<((f64, f64), bool)>)> = BTreeMap::new();
             for r in &mine {
                 let s = series_of(&r.label());
@@ -759,7 +760,7 @@ fn main() {
             let stem = FAMILIES.iter().find(|g| g.0 == f).expect("family").1;
             if write {
                 let path = problems_dir.join(format!("{stem}_n{n}.dat"));
-                std::fs::write(&path, lcp::to_siconos_dense(&lcp))
+                std::fs::write(&path, lcpsolve::to_siconos_dense(&lcp))
                     .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 let zs: String = z_star.iter().map(|v| format!("{v:e}\n")).collect();
                 std::fs::write(path.with_extension("zstar"), zs).expect("zstar");
@@ -787,7 +788,7 @@ fn main() {
         let mut files = Vec::new();
         dat_files(Path::new(&dir), &mut files);
         for path in files {
-            let lcp = match lcp::read_siconos(&path) {
+            let lcp = match lcpsolve::read_siconos(&path) {
                 Ok(l) => l,
                 Err(e) => panic!("{}: {e}", path.display()),
             };

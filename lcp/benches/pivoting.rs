@@ -29,13 +29,13 @@
 //! one run. `auto:bpp` is `solve_lcp` and the method whose answer it kept.
 //!
 //! With `LCP_BENCH_WRITE_DIR` set, every problem is also written there in
-//! the dense Siconos format (`<family>_n<n>.dat`, `lcp::to_siconos_dense`)
+//! the dense Siconos format (`<family>_n<n>.dat`, `lcpsolve::to_siconos_dense`)
 //! for timing other codes on the same data, e.g.
 //! `/usr/bin/python3 /work/shared/bench/siconos_lemke_time.py DIR/spd_n100.dat`.
 
 use std::time::{Duration, Instant};
 
-use lcp::{AutoSolver, BlockPivoting, Dantzig, Lcp, LcpSolution, LcpSolver, Lemke};
+use lcpsolve::{AutoSolver, BlockPivoting, Dantzig, Lcp, LcpSolution, LcpSolver, Lemke};
 use nalgebra::{DMatrix, DVector};
 
 #[path = "common/rng.rs"]
@@ -153,7 +153,7 @@ fn main() {
             let (lcp, z_star) = problem(family, n, seed);
             if let Some(dir) = &write_dir {
                 let path = dir.join(format!("{}_n{n}.dat", family.file_stem()));
-                std::fs::write(&path, lcp::to_siconos_dense(&lcp))
+                std::fs::write(&path, lcpsolve::to_siconos_dense(&lcp))
                     .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             }
             let mut times: Vec<Vec<Duration>> = vec![Vec::new(); solvers.len()];

@@ -1,6 +1,6 @@
 //! Solves Siconos-format files with every method and prints one line each.
 //! `cargo run --release -p lcp --example solve_file -- FILE...`
-use lcp::{read_siconos, solve_lcp_with, Method, SolveOptions};
+use lcpsolve::{read_siconos, solve_lcp_with, Method, SolveOptions};
 
 fn main() {
     for path in std::env::args().skip(1) {

@@ -52,7 +52,7 @@ pub(crate) const ENUMERATION_FALLBACK_DIM: usize = 12;
 /// [`LcpError::InvalidSetting`] naming the field.
 ///
 /// ```
-/// use lcp::{solve_lcp_with, Lcp, Method, SolveOptions};
+/// use lcpsolve::{solve_lcp_with, Lcp, Method, SolveOptions};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let options = SolveOptions {
 ///     solver: Method::Auto,
@@ -295,7 +295,7 @@ pub fn solve_lcp_dense(
 /// run.
 ///
 /// ```
-/// use lcp::{solve_lcp_with, Lcp, Method, SolveOptions};
+/// use lcpsolve::{solve_lcp_with, Lcp, Method, SolveOptions};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// # #[cfg(feature = "qp")]
 /// # {
@@ -510,7 +510,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
 /// that produced it; [`LcpSolver::name`] is that of `options.solver`.
 ///
 /// ```
-/// use lcp::{AutoSolver, Lcp, LcpSolver};
+/// use lcpsolve::{AutoSolver, Lcp, LcpSolver};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = AutoSolver::default().solve(&p).unwrap();
 /// assert!(sol.status.is_solved());

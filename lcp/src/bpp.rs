@@ -93,7 +93,7 @@ impl BlockPivotingSettings {
 /// P-matrices; `pivots` in its solution counts factorisations.
 ///
 /// ```
-/// use lcp::{BlockPivoting, Lcp, LcpSolver, LcpStatus};
+/// use lcpsolve::{BlockPivoting, Lcp, LcpSolver, LcpStatus};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = BlockPivoting::default().solve(&p).unwrap();
 /// assert_eq!(sol.status, LcpStatus::Solved);

@@ -14,8 +14,8 @@ pub(crate) const PSD_TOLERANCE: f64 = 1e-13;
 /// What the cheap checks found out about M.
 ///
 /// ```
-/// let p = lcp::Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-1.0, 1.0]).unwrap();
-/// let c = lcp::MatrixClass::of(&p);
+/// let p = lcpsolve::Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-1.0, 1.0]).unwrap();
+/// let c = lcpsolve::MatrixClass::of(&p);
 /// assert!(c.symmetric && c.positive_definite && c.p_matrix);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

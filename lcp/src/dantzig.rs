@@ -62,11 +62,11 @@ impl DantzigSettings {
 /// in neither class.
 ///
 /// ```
-/// use lcp::{Dantzig, Lcp, LcpSolver, LcpStatus};
+/// use lcpsolve::{Dantzig, Lcp, LcpSolver, LcpStatus};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = Dantzig::default().solve(&p).unwrap();
 /// assert_eq!(sol.status, LcpStatus::Solved);
-/// assert!(sol.residual.natural <= lcp::SOLVED_TOLERANCE);
+/// assert!(sol.residual.natural <= lcpsolve::SOLVED_TOLERANCE);
 ///
 /// // A negative diagonal entry: neither P nor PSD.
 /// let outside = Lcp::from_rows(1, &[-1.0], &[-1.0]).unwrap();

@@ -27,8 +27,8 @@ pub const MAX_ENUMERATION_DIM: usize = 16;
 ///
 /// ```
 /// // Not a P-matrix: three solutions.
-/// let p = lcp::Lcp::from_rows(2, &[1.0, 2.0, 2.0, 1.0], &[-1.0, -1.0]).unwrap();
-/// let all = lcp::all_solutions(&p).unwrap();
+/// let p = lcpsolve::Lcp::from_rows(2, &[1.0, 2.0, 2.0, 1.0], &[-1.0, -1.0]).unwrap();
+/// let all = lcpsolve::all_solutions(&p).unwrap();
 /// assert_eq!(all.len(), 3);
 /// assert!(all.iter().any(|z| (z[0] - 1.0 / 3.0).abs() < 1e-12 && (z[1] - 1.0 / 3.0).abs() < 1e-12));
 /// ```
@@ -66,7 +66,7 @@ pub fn all_solutions(lcp: &Lcp) -> Result<Vec<Vec<f64>>, LcpError> {
 /// ([`MAX_ENUMERATION_DIM`]; an [`LcpError::InvalidSetting`] beyond).
 ///
 /// ```
-/// use lcp::{Enumeration, Lcp, LcpSolver, LcpStatus};
+/// use lcpsolve::{Enumeration, Lcp, LcpSolver, LcpStatus};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = Enumeration.solve(&p).unwrap();
 /// assert_eq!(sol.status, LcpStatus::Solved);

@@ -207,10 +207,10 @@ impl<'a> Tokens<'a> {
 /// ```
 /// // n, dense storage, the sizes, M column by column, q.
 /// let text = "2\n0\n2\n2\n2 2\n2 1\n1 2\n-5 -6\n";
-/// let p = lcp::parse_siconos(text, "<example>").unwrap();
+/// let p = lcpsolve::parse_siconos(text, "<example>").unwrap();
 /// assert_eq!(p.dim(), 2);
-/// assert_eq!(lcp::parse_siconos(&lcp::to_siconos_dense(&p), "<again>").unwrap(), p);
-/// assert!(lcp::parse_siconos("2\n0\n", "<short>").is_err());
+/// assert_eq!(lcpsolve::parse_siconos(&lcpsolve::to_siconos_dense(&p), "<again>").unwrap(), p);
+/// assert!(lcpsolve::parse_siconos("2\n0\n", "<short>").is_err());
 /// ```
 pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
     let len = text.len() as u64;
@@ -375,8 +375,8 @@ fn parse_sparse_block(t: &mut Tokens<'_>, n: usize) -> Result<Dense, LcpError> {
 ///
 /// ```
 /// use std::error::Error;
-/// let e = lcp::read_siconos("no/such/problem.dat".as_ref()).unwrap_err();
-/// assert!(matches!(e, lcp::LcpError::Io { .. }));
+/// let e = lcpsolve::read_siconos("no/such/problem.dat".as_ref()).unwrap_err();
+/// assert!(matches!(e, lcpsolve::LcpError::Io { .. }));
 /// let source = e.source().unwrap().downcast_ref::<std::io::Error>().unwrap();
 /// assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
 /// ```

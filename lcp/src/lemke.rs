@@ -72,7 +72,7 @@ impl LemkeSettings {
 /// positive semidefinite (a solution, or a ray that proves there is none).
 ///
 /// ```
-/// use lcp::{Lcp, LcpSolver, LcpStatus, Lemke, LemkeSettings};
+/// use lcpsolve::{Lcp, LcpSolver, LcpStatus, Lemke, LemkeSettings};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = Lemke::default().solve(&p).unwrap();
 /// assert_eq!(sol.status, LcpStatus::Solved);
@@ -149,8 +149,8 @@ impl Lemke {
         // perturbation q + (eps, eps^2, ...).
         let mut first = 0;
         let mut best = f64::NEG_INFINITY;
-        for i in 0..n {
-            let r = -lcp.q()[i] / cover[i];
+        for (i, (&qi, &di)) in lcp.q().iter().zip(cover.iter()).enumerate() {
+            let r = -qi / di;
             if r >= best {
                 best = r;
                 first = i;

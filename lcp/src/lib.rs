@@ -72,7 +72,7 @@
 //! equilibrate.
 //!
 //! ```
-//! use lcp::{solve_lcp, LcpStatus};
+//! use lcpsolve::{solve_lcp, LcpStatus};
 //! let m = [2.0, 1.0, 1.0, 2.0]; // row-major
 //! let q = [-5.0, -6.0];
 //! let report = solve_lcp(2, &m, &q).unwrap();
@@ -83,7 +83,7 @@
 //! Choosing a method by name:
 //!
 //! ```
-//! use lcp::{Lcp, Method};
+//! use lcpsolve::{Lcp, Method};
 //! let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 //! for name in Method::names() {
 //!     let method = name.parse::<Method>().unwrap();

@@ -18,7 +18,7 @@ use crate::{Lcp, LcpSolution};
 /// A method for LCP(q, M), chosen by name at run time.
 ///
 /// ```
-/// use lcp::{Lcp, Method};
+/// use lcpsolve::{Lcp, Method};
 /// let method: Method = "dantzig".parse().unwrap();
 /// assert_eq!(method, Method::Dantzig);
 /// assert_eq!(method.to_string(), "dantzig");

@@ -73,7 +73,7 @@ impl PgsSettings {
 /// Projected Gauss-Seidel / SOR with a tolerance and a sweep limit.
 ///
 /// ```
-/// use lcp::{Lcp, LcpSolver, LcpStatus, PgsSettings, ProjectedGaussSeidel};
+/// use lcpsolve::{Lcp, LcpSolver, LcpStatus, PgsSettings, ProjectedGaussSeidel};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = ProjectedGaussSeidel::default().solve(&p).unwrap();
 /// assert_eq!(sol.status, LcpStatus::Solved);

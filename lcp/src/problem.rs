@@ -20,7 +20,7 @@ use crate::LcpError;
 /// M is stored densely, column by column ([`Lcp::m_col_major`]).
 ///
 /// ```
-/// use lcp::Lcp;
+/// use lcpsolve::Lcp;
 /// // M = [2 1; 1 3] in three layouts.
 /// let a = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 3.0], &[-1.0, -1.0]).unwrap();
 /// let b = Lcp::from_columns(2, &[2.0, 1.0, 1.0, 3.0], &[-1.0, -1.0]).unwrap();
@@ -141,9 +141,9 @@ impl Lcp {
     ///
     /// ```
     /// // M = [4 0; 1 5]
-    /// let p = lcp::Lcp::from_csc(2, &[0, 2, 3], &[0, 1, 1], &[4.0, 1.0, 5.0], &[-1.0, -1.0]).unwrap();
+    /// let p = lcpsolve::Lcp::from_csc(2, &[0, 2, 3], &[0, 1, 1], &[4.0, 1.0, 5.0], &[-1.0, -1.0]).unwrap();
     /// assert_eq!(p.m_row_major(), vec![4.0, 0.0, 1.0, 5.0]);
-    /// let dup = lcp::Lcp::from_csc(2, &[0, 2, 3], &[1, 1, 1], &[4.0, 1.0, 5.0], &[-1.0, -1.0]);
+    /// let dup = lcpsolve::Lcp::from_csc(2, &[0, 2, 3], &[1, 1, 1], &[4.0, 1.0, 5.0], &[-1.0, -1.0]);
     /// assert!(dup.unwrap_err().to_string().contains("column 0"));
     /// ```
     pub fn from_csc(
@@ -166,7 +166,7 @@ impl Lcp {
     ///
     /// ```
     /// // M = [4 0; 1 5]
-    /// let p = lcp::Lcp::from_csr(2, &[0, 1, 3], &[0, 0, 1], &[4.0, 1.0, 5.0], &[-1.0, -1.0]).unwrap();
+    /// let p = lcpsolve::Lcp::from_csr(2, &[0, 1, 3], &[0, 0, 1], &[4.0, 1.0, 5.0], &[-1.0, -1.0]).unwrap();
     /// assert_eq!(p.m_row_major(), vec![4.0, 0.0, 1.0, 5.0]);
     /// ```
     pub fn from_csr(
@@ -382,6 +382,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::type_complexity)] // a table of cases
     fn sparse_inputs_are_checked_with_the_place_named() {
         let cases: [(&[usize], &[usize], &[f64], &str); 7] = [
             (&[0, 2], &[0, 1], &[1.0, 1.0], "n + 1 = 3"),

@@ -74,7 +74,7 @@ impl QpSettings {
 /// the pivoting methods'.
 ///
 /// ```
-/// use lcp::{Lcp, LcpSolver, LcpStatus, QpSolver};
+/// use lcpsolve::{Lcp, LcpSolver, LcpStatus, QpSolver};
 /// let p = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
 /// let sol = QpSolver::default().solve(&p).unwrap();
 /// assert_eq!(sol.status, LcpStatus::Solved);

@@ -192,7 +192,7 @@ pub(crate) fn accurate_w(lcp: &Lcp, z: &[f64]) -> Vec<f64> {
     // Every row's Dot2 sum advanced column by column (M is column-major, so
     // the reads are contiguous); for each row the operations and their order
     // over j are those of a row-wise loop, hence the same result.
-    let mut s: Vec<f64> = lcp.q().iter().copied().collect();
+    let mut s: Vec<f64> = lcp.q().to_vec();
     let mut c = vec![0.0_f64; n];
     for j in 0..n {
         let zj = z[j];

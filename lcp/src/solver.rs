@@ -13,7 +13,7 @@ use crate::{Lcp, LcpError, Residual};
 /// `z` found, which the caller should not use as a solution.
 ///
 /// ```
-/// use lcp::{solve_lcp, LcpStatus};
+/// use lcpsolve::{solve_lcp, LcpStatus};
 /// // M = [0], q = [-1]: no z >= 0 has w = 0 z - 1 >= 0.
 /// let report = solve_lcp(1, &[0.0], &[-1.0]).unwrap();
 /// match report.solution.status {

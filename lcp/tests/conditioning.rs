@@ -5,10 +5,10 @@
 mod common;
 
 use common::{planted, spd_with_condition, Rng};
-use lcp::{BlockPivoting, Dantzig, LcpSolver, LcpStatus, Lemke};
+use lcpsolve::{BlockPivoting, Dantzig, LcpSolver, LcpStatus, Lemke};
 use nalgebra::DMatrix;
 
-fn assert_solved(name: &str, lcp: &lcp::Lcp, z_star: &nalgebra::DVector<f64>, cond: f64) {
+fn assert_solved(name: &str, lcp: &lcpsolve::Lcp, z_star: &nalgebra::DVector<f64>, cond: f64) {
     for s in [
         &Lemke::default() as &dyn LcpSolver,
         &Dantzig::default(),
@@ -65,11 +65,11 @@ fn scaling_the_data_does_not_change_the_outcome() {
     let rng = &mut Rng::new(21);
     let (base, z_star) = planted(spd_with_condition(60, 1e3, rng), rng);
     for scale in [1e-8, 1e-3, 1.0, 1e3, 1e8] {
-        let lcp = lcp::Lcp::new(base.m_nalgebra() * scale, base.q_nalgebra() * scale).unwrap();
+        let lcp = lcpsolve::Lcp::new(base.m_nalgebra() * scale, base.q_nalgebra() * scale).unwrap();
         for s in [
             &Lemke::default() as &dyn LcpSolver,
             &Dantzig::default(),
-            &lcp::QpSolver::default(),
+            &lcpsolve::QpSolver::default(),
         ] {
             let sol = s.solve(&lcp).unwrap();
             assert_eq!(

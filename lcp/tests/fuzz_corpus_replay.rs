@@ -163,7 +163,7 @@ fn decoder_is_total() {
 /// Replays one `solve_lcp` crash kept in `fuzz/regressions/solve_lcp/`
 /// (the target's invariants), prints what `solve_lcp` answered
 /// (`--nocapture`) and returns the case and the report.
-fn replay_solve_lcp_regression(name: &str) -> (solve::SolveCase, lcp::LcpReport) {
+fn replay_solve_lcp_regression(name: &str) -> (solve::SolveCase, lcpsolve::LcpReport) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
     let bytes = std::fs::read(dir.join(name)).expect("the regression file");
     let case = solve::decode(&bytes);
@@ -213,7 +213,7 @@ fn solve_lcp_regression_triangular_columns_scaled_is_solved() {
 #[test]
 fn every_method_is_honest_on_the_solve_lcp_regressions() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/solve_lcp");
-    let methods: &[&str] = if lcp::Method::Qp.is_available() {
+    let methods: &[&str] = if lcpsolve::Method::Qp.is_available() {
         &["lemke", "dantzig", "bpp", "qp", "auto"]
     } else {
         &["lemke", "dantzig", "bpp", "auto"]
@@ -223,19 +223,19 @@ fn every_method_is_honest_on_the_solve_lcp_regressions() {
         "triangular_n9_cols_1_1e-100_p_matrix_not_solved",
     ] {
         let case = solve::decode(&std::fs::read(dir.join(name)).expect("the regression file"));
-        let base = lcp::solve_lcp_with(&case.base.lcp(), &lcp::SolveOptions::default())
+        let base = lcpsolve::solve_lcp_with(&case.base.lcp(), &lcpsolve::SolveOptions::default())
             .expect("valid")
             .solution;
         assert!(base.status.is_solved(), "{name}: the unscaled case");
         let n = case.base.n;
         for &method in methods {
             for equilibrate in [true, false] {
-                let options = lcp::SolveOptions {
+                let options = lcpsolve::SolveOptions {
                     solver: method.parse().expect("a method"),
                     equilibrate,
                     ..Default::default()
                 };
-                let sol = lcp::solve_lcp_with(&case.lcp(), &options)
+                let sol = lcpsolve::solve_lcp_with(&case.lcp(), &options)
                     .expect("valid")
                     .solution;
                 let back: Vec<f64> = (0..n)
@@ -274,7 +274,7 @@ fn solve_lcp_regression_tiny_q_beside_big_rows_is_inaccurate_below_the_rounding_
     let (case, report) =
         replay_solve_lcp_regression("triangular_n7_rows_1e-100_1e-100_p_matrix_not_solved");
     let sol = report.solution;
-    let base = lcp::solve_lcp_with(&case.base.lcp(), &lcp::SolveOptions::default())
+    let base = lcpsolve::solve_lcp_with(&case.base.lcp(), &lcpsolve::SolveOptions::default())
         .expect("valid")
         .solution;
     let n = case.base.n;
@@ -287,7 +287,7 @@ fn solve_lcp_regression_tiny_q_beside_big_rows_is_inaccurate_below_the_rounding_
             base.z[j]
         );
     }
-    assert_eq!(sol.status, lcp::LcpStatus::Inaccurate);
+    assert_eq!(sol.status, lcpsolve::LcpStatus::Inaccurate);
     assert!(
         sol.residual.row_relative <= 1e-15,
         "{:e}",

@@ -3,7 +3,7 @@
 
 mod common;
 
-use lcp::{
+use lcpsolve::{
     parse_siconos, solve_lcp, solve_lcp_with, to_siconos_dense, to_siconos_sparse_block, Dantzig,
     DantzigSettings, Lcp, LcpError, LcpSolver, LcpStatus, Lemke, LemkeSettings, QpSettings,
     QpSolver, SolveOptions,
@@ -23,6 +23,7 @@ fn solvers() -> Vec<Box<dyn LcpSolver>> {
 }
 
 #[test]
+#[allow(clippy::type_complexity)] // a table of cases
 fn known_answers_for_every_solver() {
     // (what it exercises, n, M row-major, q, z)
     let cases: [(&str, usize, &[f64], &[f64], &[f64]); 5] = [
@@ -90,8 +91,8 @@ fn the_doc_example_of_solve_lcp() {
     // Block pivoting went first and was certified: no Cholesky was needed.
     assert!(r.class.is_none());
     assert_eq!(r.attempts.len(), 1);
-    let p = lcp::Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
-    let class = lcp::MatrixClass::of(&p);
+    let p = lcpsolve::Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
+    let class = lcpsolve::MatrixClass::of(&p);
     assert!(class.p_matrix && class.symmetric);
 }
 
@@ -171,8 +172,8 @@ fn bad_settings_are_errors() {
         };
         assert!(QpSolver::new(s).solve(&p).is_err(), "tolerance {tol}");
     }
-    assert!("simplex".parse::<lcp::Method>().is_err());
-    assert!("newton".parse::<lcp::Method>().is_err());
+    assert!("simplex".parse::<lcpsolve::Method>().is_err());
+    assert!("newton".parse::<lcpsolve::Method>().is_err());
     // The "solved" tolerance of each method and of solve_lcp: in (0, 1).
     for tol in [0.0, -1e-12, 1.0, f64::NAN, f64::INFINITY] {
         let l = LemkeSettings {
@@ -188,13 +189,13 @@ fn bad_settings_are_errors() {
             Dantzig::new(d).solve(&p).is_err(),
             "dantzig tolerance {tol}"
         );
-        let o = lcp::SolveOptions {
+        let o = lcpsolve::SolveOptions {
             tolerance: tol,
             ..Default::default()
         };
         assert!(
             matches!(
-                lcp::solve_lcp_with(&p, &o),
+                lcpsolve::solve_lcp_with(&p, &o),
                 Err(LcpError::InvalidSetting {
                     field: "tolerance",
                     ..
@@ -203,12 +204,12 @@ fn bad_settings_are_errors() {
             "solve_lcp tolerance {tol}"
         );
     }
-    let o = lcp::SolveOptions {
+    let o = lcpsolve::SolveOptions {
         max_pivots: Some(0),
         ..Default::default()
     };
     assert!(matches!(
-        lcp::solve_lcp_with(&p, &o),
+        lcpsolve::solve_lcp_with(&p, &o),
         Err(LcpError::InvalidSetting {
             field: "max_pivots",
             ..
@@ -225,19 +226,23 @@ fn the_tolerance_setting_moves_the_bar_both_ways() {
         &[1e-6, 3., 0., -3., 1e-6, 5., 0., -5., 1e-6],
         &[-3., 0., 0.],
     );
-    for method in [lcp::Method::Lemke, lcp::Method::Dantzig, lcp::Method::Auto] {
-        let strict = lcp::solve_lcp_with(
+    for method in [
+        lcpsolve::Method::Lemke,
+        lcpsolve::Method::Dantzig,
+        lcpsolve::Method::Auto,
+    ] {
+        let strict = lcpsolve::solve_lcp_with(
             &p,
-            &lcp::SolveOptions {
+            &lcpsolve::SolveOptions {
                 solver: method,
                 ..Default::default()
             },
         )
         .unwrap();
         assert_eq!(strict.solution.status, LcpStatus::Inaccurate, "{method}");
-        let loose = lcp::solve_lcp_with(
+        let loose = lcpsolve::solve_lcp_with(
             &p,
-            &lcp::SolveOptions {
+            &lcpsolve::SolveOptions {
                 solver: method,
                 tolerance: 1e-9,
                 ..Default::default()
@@ -298,7 +303,7 @@ fn problems_without_a_solution_are_never_reported_solved() {
     for (what, n, m, q) in cases {
         let p = lcp(n, m, q);
         assert!(
-            lcp::all_solutions(&p).unwrap().is_empty(),
+            lcpsolve::all_solutions(&p).unwrap().is_empty(),
             "{what}: the oracle found one"
         );
         let l = Lemke::default().solve(&p).unwrap();
@@ -358,7 +363,7 @@ fn degenerate_p_matrix_problems_with_zeros_in_q() {
     let m = DMatrix::from_fn(n, n, |i, j| if i == j { 4.0 } else { 1.0 });
     let q = DVector::from_column_slice(&[0.0, -1.0, 0.0, -1.0, 0.0, -1.0]);
     let p = Lcp::new(m, q).unwrap();
-    let oracle = lcp::all_solutions(&p).unwrap();
+    let oracle = lcpsolve::all_solutions(&p).unwrap();
     assert_eq!(oracle.len(), 1);
     for s in solvers() {
         let sol = s.solve(&p).unwrap();
@@ -415,9 +420,9 @@ fn malformed_files_name_the_problem() {
 #[test]
 fn residual_is_nan_safe_and_zero_at_a_solution() {
     let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
-    let r = lcp::Residual::of(&p, &[f64::NAN, 1.0]);
+    let r = lcpsolve::Residual::of(&p, &[f64::NAN, 1.0]);
     assert!(!r.is_solved());
-    let r = lcp::Residual::of(&p, &[4.0 / 3.0, 7.0 / 3.0]);
+    let r = lcpsolve::Residual::of(&p, &[4.0 / 3.0, 7.0 / 3.0]);
     assert!(r.is_solved() && r.natural < 1e-15);
 }
 
@@ -530,7 +535,7 @@ fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
         ],
         &[8.0234375, -0.0078125, 115.9921875, 1.984375, 0.0, 0.0, 0.0],
     );
-    let oracle = lcp::all_solutions(&p).unwrap();
+    let oracle = lcpsolve::all_solutions(&p).unwrap();
     assert_eq!(oracle.len(), 1);
     for s in solvers().iter().take(2) {
         let sol = s.solve(&p).unwrap();
@@ -548,14 +553,14 @@ fn solve_lcp_falls_back_and_reports_every_attempt() {
     let rng = &mut common::Rng::new(5);
     let (p, z_star) = common::planted(common::spd_with_condition(12, 100.0, rng), rng);
     // Block pivoting is tried first on a P-matrix; starve it of iterations.
-    let options = lcp::SolveOptions {
-        bpp: lcp::BlockPivotingSettings {
+    let options = lcpsolve::SolveOptions {
+        bpp: lcpsolve::BlockPivotingSettings {
             max_pivots: Some(1),
             ..Default::default()
         },
         ..Default::default()
     };
-    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    let r = lcpsolve::solve_lcp_with(&p, &options).unwrap();
     assert_eq!(r.attempts[0].solver, "bpp");
     assert_eq!(r.attempts[0].status, LcpStatus::MaxPivots);
     assert_eq!(r.attempts[1].solver, "lemke");
@@ -568,17 +573,17 @@ fn solve_lcp_falls_back_and_reports_every_attempt() {
 fn the_qp_cross_check_agrees_on_a_psd_problem() {
     let rng = &mut common::Rng::new(6);
     let (p, _) = common::planted(common::spd_with_condition(30, 1e3, rng), rng);
-    let options = lcp::SolveOptions {
+    let options = lcpsolve::SolveOptions {
         cross_check: true,
         ..Default::default()
     };
-    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    let r = lcpsolve::solve_lcp_with(&p, &options).unwrap();
     let c = r.cross_check.expect("M is PSD, so the cross-check runs");
     assert_eq!(c.qp_status, LcpStatus::Solved);
     assert!(c.z_difference < 1e-10, "{}", c.z_difference);
     // Not applicable when M is not PSD.
     let p = lcp(2, &[1.0, 3.0, 0.0, 1.0], &[-1.0, -1.0]);
-    let r = lcp::solve_lcp_with(&p, &options).unwrap();
+    let r = lcpsolve::solve_lcp_with(&p, &options).unwrap();
     assert!(r.cross_check.is_none());
     assert!(r.solution.status.is_solved());
 }
@@ -593,6 +598,7 @@ fn regression_a_tiny_sparse_block_file_cannot_allocate_gigabytes() {
 }
 
 #[test]
+#[allow(clippy::type_complexity)] // a table of cases
 fn classification_needs_a_margin_for_definiteness() {
     // (what, n, M, psd, pd, p)
     let cases: [(&str, usize, &[f64], bool, bool, bool); 4] = [
@@ -616,7 +622,7 @@ fn classification_needs_a_margin_for_definiteness() {
         ),
     ];
     for (what, n, m, psd, pd, p) in cases {
-        let c = lcp::MatrixClass::of(&lcp::Lcp::from_rows(n, m, &vec![1.0; n]).unwrap());
+        let c = lcpsolve::MatrixClass::of(&lcpsolve::Lcp::from_rows(n, m, &vec![1.0; n]).unwrap());
         assert_eq!(
             (c.positive_semidefinite, c.positive_definite, c.p_matrix),
             (psd, pd, p),
@@ -626,8 +632,8 @@ fn classification_needs_a_margin_for_definiteness() {
     // A rank-deficient Gram matrix A^T A whose unshifted Cholesky succeeds
     // in floating point must not be called definite.
     let a = DMatrix::from_row_slice(2, 3, &[1.0, 0.1, 0.3, 0.7, 0.2, 0.9]);
-    let c = lcp::MatrixClass::of(
-        &lcp::Lcp::new(a.transpose() * &a, DVector::from_element(3, 1.0)).unwrap(),
+    let c = lcpsolve::MatrixClass::of(
+        &lcpsolve::Lcp::new(a.transpose() * &a, DVector::from_element(3, 1.0)).unwrap(),
     );
     assert!(
         c.positive_semidefinite && !c.positive_definite && !c.p_matrix,
@@ -644,7 +650,7 @@ mod review_regressions {
         let p = lcp(2, &[1.0, 0.0, 0.0, 1.0], &[0.0, 0.0]);
         let z = [1.0, 0.0];
         let w = [f64::NAN, 0.0];
-        let r = lcp::Residual::of_pair(&p, &z, &w);
+        let r = lcpsolve::Residual::of_pair(&p, &z, &w);
         assert!(r.natural.is_nan() && r.min_w.is_nan() && !r.is_solved());
         // inf - inf in w: the working-precision w is NaN.
         let p = lcp(
@@ -652,7 +658,7 @@ mod review_regressions {
             &[1e308, -1e308, 0., 1., -1., 0., 0., 0., 1.],
             &[0., -1., 0.],
         );
-        let r = lcp::Residual::of(&p, &[10.0, 9.0, 0.0]);
+        let r = lcpsolve::Residual::of(&p, &[10.0, 9.0, 0.0]);
         assert!(!r.is_solved());
     }
 
@@ -765,14 +771,14 @@ mod review_regressions {
     #[test]
     fn settings_of_methods_that_do_not_run_are_still_checked() {
         let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
-        let options = lcp::SolveOptions {
+        let options = lcpsolve::SolveOptions {
             lemke: LemkeSettings {
                 cover: Some(vec![1.0]),
                 ..Default::default()
             },
             ..Default::default()
         };
-        assert!(lcp::solve_lcp_with(&p, &options).is_err());
+        assert!(lcpsolve::solve_lcp_with(&p, &options).is_err());
         let d = DantzigSettings {
             refactor_every: Some(0),
             ..Default::default()
@@ -831,14 +837,14 @@ fn every_registered_method_runs_through_solve_lcp_with() {
     // Each name of the registry selects exactly that method (auto: the first
     // method proven for a P-matrix, block pivoting).
     let p = lcp(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]);
-    for method in lcp::Method::ALL {
-        let options = lcp::SolveOptions {
+    for method in lcpsolve::Method::ALL {
+        let options = lcpsolve::SolveOptions {
             solver: method,
             ..Default::default()
         };
-        let r = lcp::solve_lcp_with(&p, &options).unwrap();
+        let r = lcpsolve::solve_lcp_with(&p, &options).unwrap();
         assert!(r.solution.status.is_solved(), "{method}");
-        let want = if method == lcp::Method::Auto {
+        let want = if method == lcpsolve::Method::Auto {
             "bpp"
         } else {
             method.name()
@@ -854,20 +860,20 @@ fn every_registered_method_runs_through_solve_lcp_with() {
 
 #[test]
 fn enumerate_by_name_is_refused_beyond_its_dimension() {
-    let n = lcp::MAX_ENUMERATION_DIM + 1;
+    let n = lcpsolve::MAX_ENUMERATION_DIM + 1;
     let p = Lcp::new(DMatrix::identity(n, n), DVector::from_element(n, -1.0)).unwrap();
-    let options = lcp::SolveOptions {
-        solver: lcp::Method::Enumerate,
+    let options = lcpsolve::SolveOptions {
+        solver: lcpsolve::Method::Enumerate,
         ..Default::default()
     };
-    let e = lcp::solve_lcp_with(&p, &options).unwrap_err();
+    let e = lcpsolve::solve_lcp_with(&p, &options).unwrap_err();
     assert!(
         matches!(e, LcpError::InvalidSetting { field: "n", .. }),
         "{e}"
     );
     // auto does not try enumeration there, and solves it.
-    let options = lcp::SolveOptions::default();
-    assert!(lcp::solve_lcp_with(&p, &options)
+    let options = lcpsolve::SolveOptions::default();
+    assert!(lcpsolve::solve_lcp_with(&p, &options)
         .unwrap()
         .solution
         .status
@@ -889,7 +895,7 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
 fn auto_tries_block_pivoting_first_on_a_p_matrix_that_is_not_pd() {
     // det = 0.6, positive diagonal: P; (M + M^T)/2 has det 1 - 2.05^2 < 0.
     let p = lcp(2, &[1.0, 4.0, 0.1, 1.0], &[-1.0, -1.0]);
-    let class = lcp::MatrixClass::of(&p);
+    let class = lcpsolve::MatrixClass::of(&p);
     assert!(!class.positive_semidefinite && !class.p_matrix);
     let r = solve_lcp_with(&p, &SolveOptions::default()).unwrap();
     assert_eq!(r.solution.status, LcpStatus::Solved);

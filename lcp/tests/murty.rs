@@ -9,7 +9,9 @@
 //! pivot lost to drift in `B^-1` (the periodic refactorisation is what keeps
 //! it exact) would end the walk on another basis or at another count.
 
-use lcp::{solve_lcp_with, Lcp, LcpSolver, LcpStatus, Lemke, LemkeSettings, Method, SolveOptions};
+use lcpsolve::{
+    solve_lcp_with, Lcp, LcpSolver, LcpStatus, Lemke, LemkeSettings, Method, SolveOptions,
+};
 use nalgebra::{DMatrix, DVector};
 
 fn murty(n: usize) -> Lcp {

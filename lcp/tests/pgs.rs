@@ -5,7 +5,7 @@
 mod common;
 
 use common::{planted, spd_with_condition, Rng};
-use lcp::{Lcp, LcpError, LcpSolver, LcpStatus, Lemke, PgsSettings, ProjectedGaussSeidel};
+use lcpsolve::{Lcp, LcpError, LcpSolver, LcpStatus, Lemke, PgsSettings, ProjectedGaussSeidel};
 
 fn pgs(tolerance: f64, relaxation: f64, max_pivots: Option<usize>) -> ProjectedGaussSeidel {
     ProjectedGaussSeidel::new(PgsSettings {

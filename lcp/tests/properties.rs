@@ -8,7 +8,7 @@
 mod common;
 
 use common::{cases, p_problem, Family};
-use lcp::{
+use lcpsolve::{
     all_solutions, solve_lcp_with, AutoSolver, BlockPivoting, BlockPivotingSettings, Dantzig, Lcp,
     LcpSolver, LcpStatus, Lemke, Method, QpSolver, SolveOptions,
 };
@@ -181,7 +181,7 @@ proptest! {
     #[test]
     fn triangular_p_not_pd(lcp in p_problem(Family::TriangularP, 2..=8)) {
         // The family is meant to be outside PD: check that it is, mostly.
-        let class = lcp::MatrixClass::of(&lcp);
+        let class = lcpsolve::MatrixClass::of(&lcp);
         prop_assume!(!class.positive_semidefinite);
         check(&lcp, &[&Lemke::default(), &Dantzig::default(), &bpp_then_lemke()])?;
     }

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use lcp::{parse_siconos, read_siconos, LcpError};
+use lcpsolve::{parse_siconos, read_siconos, LcpError};
 
 /// `lcp_deudeu.dat` as bundled: n = 2, one column of M per line, then q.
 const DEUDEU: &str = "2\n0\n2\n2\n2 2\n2 1\n1 2\n-5 -6\n";
@@ -84,7 +84,7 @@ fn a_tiny_file_cannot_declare_a_huge_problem() {
 }
 
 /// Runs `read_siconos` on `path` in a thread: a hang fails the test.
-fn read_with_timeout(path: &Path) -> Result<lcp::Lcp, LcpError> {
+fn read_with_timeout(path: &Path) -> Result<lcpsolve::Lcp, LcpError> {
     let (tx, rx) = mpsc::channel();
     let p = path.to_path_buf();
     std::thread::spawn(move || {

@@ -8,7 +8,7 @@
 mod common;
 
 use common::{build_matrix, planted, spd_with_condition, Family, Rng};
-use lcp::{solve_lcp_with, Lcp, LcpStatus, Method, SolveOptions};
+use lcpsolve::{solve_lcp_with, Lcp, LcpStatus, Method, SolveOptions};
 use nalgebra::{DMatrix, DVector};
 
 /// Agreement of z with the known solution, relative to `||z*||_inf`.
@@ -158,7 +158,7 @@ fn tiny_data_are_not_solved_by_z_near_zero() {
     let rng = &mut Rng::new(7);
     let (base, z_star) = random_p_problem(Family::Spd, 20, rng);
     let tiny = Lcp::new(base.m_nalgebra() * 1e-150, base.q_nalgebra() * 1e-150).unwrap();
-    let zero = lcp::Residual::of(&tiny, &[0.0; 20]);
+    let zero = lcpsolve::Residual::of(&tiny, &[0.0; 20]);
     assert!(zero.natural > 0.1, "{:e}", zero.natural);
     for method in [
         Method::Auto,

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use lcp::{read_siconos, solve_lcp_with, Lcp, LcpSolver, LcpStatus, Method, SolveOptions};
+use lcpsolve::{read_siconos, solve_lcp_with, Lcp, LcpSolver, LcpStatus, Method, SolveOptions};
 
 fn load(name: &str) -> Lcp {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -104,7 +104,7 @@ fn every_solver_gives_its_expected_outcome_on_every_file() {
             ("bpp", Solved),
         ] {
             let s = if solver == "bpp alone" {
-                lcp::BlockPivoting::default().solve(&lcp).unwrap()
+                lcpsolve::BlockPivoting::default().solve(&lcp).unwrap()
             } else {
                 solver_by_name(solver).solve(&lcp).unwrap()
             };
@@ -165,7 +165,7 @@ fn the_block_file_reads_as_the_dense_one() {
 #[test]
 fn the_murty_problem_ends_at_the_unique_solution() {
     let lcp = load("lcp_exp_murty.dat");
-    let sols = lcp::all_solutions(&lcp).unwrap();
+    let sols = lcpsolve::all_solutions(&lcp).unwrap();
     assert_eq!(sols.len(), 1);
     for solver in ["lemke", "dantzig", "qp", "bpp"] {
         let s = solver_by_name(solver).solve(&lcp).unwrap();

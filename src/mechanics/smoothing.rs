@@ -213,7 +213,7 @@ fn subcell_strains(
             0.5 * ((a[0] - c[0]) * (b[1] - c[1]) - (b[0] - c[0]) * (a[1] - c[1]))
         })
         .collect();
-    if areas.iter().any(|&a| !(a > SLIVER * cell.area)) {
+    if areas.iter().any(|&a| a.is_nan() || a <= SLIVER * cell.area) {
         return Vec::new();
     }
     // The Kronecker delta property: N_k(x_node) = delta_(k, node), exactly.

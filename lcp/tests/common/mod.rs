@@ -2,7 +2,7 @@
 //! P-matrix families, and problems with a planted solution.
 #![allow(dead_code)]
 
-use lcp::Lcp;
+use lcpsolve::Lcp;
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 
