@@ -97,6 +97,28 @@ impl ContactDriver {
         }
     }
 
+    /// Starts from the total displacements `u` with each pair's results
+    /// carried over (`results`, one per model pair): the pairs were found
+    /// again on the current configuration. The settings are `settings`'s.
+    pub fn with_state(
+        model: ContactModel,
+        u: DVector<f64>,
+        results: Vec<PairResult>,
+        settings: &ContactDriver,
+    ) -> Self {
+        assert_eq!(results.len(), model.pairs.len(), "one result per pair");
+        assert_eq!(u.len(), model.ndof(), "one displacement per unknown");
+        Self {
+            accept_residual: settings.accept_residual,
+            keep_problem: settings.keep_problem,
+            warm_start: settings.warm_start,
+            last_active: None,
+            model,
+            results,
+            u,
+        }
+    }
+
     /// The model.
     pub fn model(&self) -> &ContactModel {
         &self.model

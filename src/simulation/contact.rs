@@ -16,7 +16,11 @@ use crate::contact::{ContactDriver, ContactModel, Flexibility, PairResult, StepL
 use crate::error::Error;
 use crate::scene::contact::RigidMove;
 use crate::scene::{interface_law, load_steps, BuiltBody, Scene};
-use crate::simulation::setup::{prepare, PairMap, Prepared};
+use crate::simulation::detection;
+use crate::simulation::overlap::SceneOutlines;
+use crate::simulation::setup::{
+    candidate_pairs, condense, prepare, within_search, PairMap, Prepared,
+};
 use crate::simulation::summary::{
     Effects, InterfaceProfile, InterfaceSummary, StageTimes, StepSummary, Summary,
 };
@@ -40,11 +44,12 @@ pub fn solve_steps(
 ) -> Result<Results, Error> {
     let Prepared {
         bodies,
-        interfaces,
-        pair_map,
+        mut interfaces,
+        mut pair_map,
         mut driver,
-        lcp_rows,
+        mut lcp_rows,
         alpha,
+        rigid,
     } = prepare(scene, &built, options, &mut times)?;
     driver.accept_residual = scene.contact.accept_residual;
     driver.keep_problem = options.dump_lcp.is_some();
@@ -72,6 +77,9 @@ pub fn solve_steps(
     let mut lcp_seconds = 0.0;
     let length = length_scale(&built);
     let mut rigid_total = vec![[0.0; 2]; pair_map.model_of.len()];
+    let mut outlines = SceneOutlines::new(scene, &built)?;
+    let detect = detection::needed(scene, &steps);
+    let mut rigid_position = vec![[0.0; 2]; scene.rigids.len()];
     // The largest equilibrium scales of the steps so far (all bodies, per
     // body): a step whose loads vanish (unloading to zero) is judged
     // against them, not against round-off.
@@ -80,26 +88,76 @@ pub fn solve_steps(
     for (k, (factor, moves)) in steps.iter().enumerate() {
         let df = factor - prev_factor;
         prev_factor = *factor;
-        let rigid_gap = rigid_gaps(scene, &interfaces, moves);
+        let mut rigid_gap = rigid_gaps(scene, &interfaces, moves);
+        outlines.move_rigid(moves);
+        for m in moves {
+            if let Some(r) = scene.rigids.iter().position(|r| r.name == m.body) {
+                rigid_position[r][0] += m.displacement[0];
+                rigid_position[r][1] += m.displacement[1];
+            }
+        }
         for (total, g) in rigid_total.iter_mut().zip(&rigid_gap) {
             total[0] += g[0];
             total[1] += g[1];
         }
-        // The driver sees only the LCP pairs.
-        let model_gap: Vec<[f64; 2]> = rigid_gap
-            .iter()
-            .enumerate()
-            .filter(|(g, _)| !pair_map.is_supported(*g))
-            .map(|(_, r)| *r)
-            .collect();
-        let (report, passes, accepted_any) = solve_step(
-            &mut driver,
-            (&built, &bodies),
-            (solver.as_ref(), cross),
-            (k + 1, df, model_gap),
-            options.max_sd_passes,
-            alpha,
-        )?;
+        let step_start = driver.snapshot();
+        let mut detection_passes = 0;
+        let (report, passes, accepted_any) = loop {
+            detection_passes += 1;
+            // The driver sees only the LCP pairs.
+            let model_gap: Vec<[f64; 2]> = rigid_gap
+                .iter()
+                .enumerate()
+                .filter(|(g, _)| !pair_map.is_supported(*g))
+                .map(|(_, r)| *r)
+                .collect();
+            let solved = solve_step(
+                &mut driver,
+                (&built, &bodies),
+                (solver.as_ref(), cross),
+                (k + 1, df, model_gap),
+                options.max_sd_passes,
+                alpha,
+            )?;
+            if !detect {
+                break solved;
+            }
+            // The pairs of the configuration reached.
+            let masters = detection::moved(&rigid, &rigid_position);
+            let candidates = candidate_pairs(scene, &built, &masters, &bodies.offsets)?;
+            let taken = detection::in_contact(&interfaces, &candidates, &driver.u);
+            let next = within_search(scene, candidates, &taken);
+            if detection::same_pairing(&interfaces, &rigid_total, &next, length) {
+                break solved;
+            }
+            if detection_passes >= detection::MAX_DETECTION_PASSES {
+                return Err(Error::numerical(format!(
+                    "step {}: the contact pairs still change after {} detection passes \
+                     (the pairs found on the deformed configuration differ from those \
+                     solved with)",
+                    k + 1,
+                    detection::MAX_DETECTION_PASSES
+                )));
+            }
+            let found = condense(scene, &built, &bodies, next)?;
+            let results = detection::carried_over(
+                (&interfaces, &pair_map, &step_start.0),
+                (&found.interfaces, &found.pair_map),
+                &step_start.1,
+            );
+            driver = ContactDriver::with_state(found.model, step_start.1.clone(), results, &driver);
+            lcp_rows = lcp_rows.max(driver.model().lcp_rows());
+            // The new pairs measure their gaps from the masters where the
+            // step leaves them: of the step's rigid motion only the
+            // tangential part is left (the slip it drives).
+            rigid_gap = rigid_gaps(scene, &found.interfaces, moves)
+                .into_iter()
+                .map(|g| [0.0, g[1]])
+                .collect();
+            rigid_total = rigid_gap.clone();
+            interfaces = found.interfaces;
+            pair_map = found.pair_map;
+        };
         if let Some(l) = &report.lcp {
             lcp_seconds += l.seconds;
         }
@@ -126,7 +184,7 @@ pub fn solve_steps(
                 k + 1
             )));
         }
-        let checks = step_checks(
+        let mut checks = step_checks(
             scene,
             (&interfaces, &pair_map, &results),
             &rigid_total,
@@ -137,6 +195,7 @@ pub fn solve_steps(
             (*factor, &totals.contact_force),
             &mut check_scales,
         );
+        checks.overlap = outlines.check(&u_bodies, length, &mut check_scales);
         let failures = checks.failures();
         if !failures.is_empty() {
             return Err(Error::Check {
@@ -153,6 +212,8 @@ pub fn solve_steps(
                 l
             }),
             sd_passes: passes,
+            detection_passes,
+            pairs: interfaces.iter().map(Vec::len).collect(),
             sd_converged: true,
             normal_force: totals.normal,
             tangential_force: totals.tangential,

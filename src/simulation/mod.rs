@@ -9,6 +9,8 @@
 //! ([`suspension`]).
 
 pub mod contact;
+mod detection;
+mod overlap;
 pub mod progress;
 pub mod resources;
 mod setup;
@@ -234,6 +236,8 @@ fn solve_elastic(
             factor: 1.0,
             lcp: None,
             sd_passes: 1,
+            detection_passes: 1,
+            pairs: Vec::new(),
             sd_converged: true,
             normal_force: Vec::new(),
             tangential_force: Vec::new(),

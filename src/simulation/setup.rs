@@ -45,6 +45,15 @@ pub(crate) struct Prepared {
     pub(crate) driver: ContactDriver,
     pub(crate) lcp_rows: usize,
     pub(crate) alpha: f64,
+    /// The rigid bodies' domains at their reference positions.
+    pub(crate) rigid: Vec<Domain>,
+}
+
+/// The pairs of every interface in use, their map and the condensed model.
+pub(crate) struct Condensed {
+    pub(crate) interfaces: Vec<Vec<ContactPair>>,
+    pub(crate) pair_map: PairMap,
+    pub(crate) model: ContactModel,
 }
 
 pub(crate) fn prepare(
@@ -73,14 +82,17 @@ pub(crate) fn prepare(
     options
         .progress
         .stage("pairs", &format!("{} interfaces", scene.interfaces.len()));
-    let mut interfaces = build_interfaces(scene, built, &rigid, &bodies.offsets)?;
+    let candidates = build_interfaces(scene, built, &rigid, &bodies.offsets)?;
+    let interfaces = within_search(scene, candidates, &[]);
     times.pairs = t.elapsed().as_secs_f64();
-    check_suspended_held(scene, built, &bodies, &interfaces)?;
 
     let t = Instant::now();
     options.progress.stage("condensation", "S = G K^-1 G^T");
-    let pair_map = map_pairs(scene, built, &bodies.offsets, &mut interfaces);
-    let model = contact_model(scene, built, &bodies, &interfaces, &pair_map)?;
+    let Condensed {
+        interfaces,
+        pair_map,
+        model,
+    } = condense(scene, built, &bodies, interfaces)?;
     times.condensation = t.elapsed().as_secs_f64();
     let lcp_rows = model.lcp_rows();
     Ok(Prepared {
@@ -90,7 +102,61 @@ pub(crate) fn prepare(
         driver: ContactDriver::new(model),
         lcp_rows,
         alpha,
+        rigid,
     })
+}
+
+/// Maps the pairs (supports on contact nodes) and condenses them.
+pub(crate) fn condense(
+    scene: &Scene,
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    mut interfaces: Vec<Vec<ContactPair>>,
+) -> Result<Condensed, Error> {
+    check_suspended_held(scene, built, bodies, &interfaces)?;
+    let pair_map = map_pairs(scene, built, &bodies.offsets, &mut interfaces);
+    let model = contact_model(scene, built, bodies, &interfaces, &pair_map)?;
+    Ok(Condensed {
+        interfaces,
+        pair_map,
+        model,
+    })
+}
+
+/// Every candidate pair of every interface (no `max_gap` cut) with the
+/// rigid bodies at `rigid` (their current positions).
+pub(crate) fn candidate_pairs(
+    scene: &Scene,
+    built: &[BuiltBody],
+    rigid: &[Domain],
+    offsets: &[usize],
+) -> Result<Vec<Vec<ContactPair>>, Error> {
+    build_interfaces(scene, built, rigid, offsets)
+}
+
+/// The candidates in use: those within the interface's `max_gap` (a search
+/// radius, not a limit) and, per interface, the slave nodes of `taken`
+/// (pairs the detection has brought in: they stay).
+pub(crate) fn within_search(
+    scene: &Scene,
+    candidates: Vec<Vec<ContactPair>>,
+    taken: &[std::collections::BTreeSet<u32>],
+) -> Vec<Vec<ContactPair>> {
+    scene
+        .interfaces
+        .iter()
+        .zip(candidates)
+        .enumerate()
+        .map(|(i, (it, pairs))| {
+            let radius = it.max_gap.unwrap_or(f64::INFINITY);
+            pairs
+                .into_iter()
+                .filter(|p| {
+                    p.rows.gap0 <= radius || taken.get(i).is_some_and(|t| t.contains(&p.slave_node))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 fn body_index(scene: &Scene, name: &str) -> Option<usize> {
@@ -132,7 +198,7 @@ fn build_interfaces(
                 &it.edge2,
                 interface_law(it),
                 it.gap,
-                it.max_gap.unwrap_or(f64::INFINITY),
+                f64::INFINITY,
             )
             .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))
         })

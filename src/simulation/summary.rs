@@ -103,6 +103,12 @@ pub struct StepSummary {
     pub lcp: Option<LcpReport>,
     /// Passes of the alpha_sd fixed point (1 without suspended bodies).
     pub sd_passes: usize,
+    /// Solves of the step with the pairs found again on the configuration
+    /// it reached ([`crate::simulation::detection`]): 1 when the first
+    /// pairing stood.
+    pub detection_passes: usize,
+    /// Pairs in use at the step's end, per interface.
+    pub pairs: Vec<usize>,
     /// Whether the alpha_sd fixed point met [`SD_RTOL`](crate::simulation::suspension::SD_RTOL) within
     /// [`MAX_SD_PASSES`](crate::simulation::suspension::MAX_SD_PASSES) (true without suspended bodies). A run whose fixed
     /// point does not converge fails, so a written summary always says true.

@@ -68,6 +68,10 @@ pub struct StepChecks {
     /// Per body, the moment of loads, pair forces and support reactions
     /// about the body's centroid.
     pub moment_balance: Worst,
+    /// The deepest boundary point of any body inside another, found from
+    /// the displacements alone without the pairs
+    /// ([`crate::simulation::overlap`]), over its bar (fails above 1).
+    pub overlap: Worst,
 }
 
 impl StepChecks {
@@ -102,6 +106,10 @@ impl StepChecks {
         law.into_iter()
             .filter_map(|c| fails(c, LAW_RTOL))
             .chain(balance.into_iter().filter_map(|c| fails(c, BALANCE_RTOL)))
+            .chain(fails(
+                ("a body inside another (depth over its bar)", &self.overlap),
+                1.0,
+            ))
             .collect()
     }
 }
@@ -120,6 +128,9 @@ pub struct CheckScales {
     pub force: Vec<f64>,
     /// Per body, the sum of the magnitudes of their moments.
     pub moment: Vec<f64>,
+    /// The largest deformation of a body (its nodes' displacements
+    /// relative to its mean one).
+    pub deformation: f64,
 }
 
 impl CheckScales {
@@ -130,6 +141,7 @@ impl CheckScales {
             displacement: f64::MIN_POSITIVE,
             force: vec![f64::MIN_POSITIVE; bodies],
             moment: vec![f64::MIN_POSITIVE; bodies],
+            deformation: 0.0,
         }
     }
 }

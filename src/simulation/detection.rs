@@ -1,0 +1,182 @@
+//! Contact detection on the configuration a step reaches: the pairs of
+//! every interface are found again with the rigid bodies where the step
+//! moves them, and where a slave point outside the pairs in use has come
+//! into contact (its gap from the displacements is negative). When the set
+//! of pairs or their projections change, the step is solved again from its
+//! start with the new pairs (each pair's history carried over by its slave
+//! node), until they are stable: as an FE code searches contact again
+//! within an increment.
+//!
+//! Small strain stays: the slave edge is paired in its reference geometry,
+//! so a rigid master may slide by any distance, a deformable one only by a
+//! fraction of the spacing. `max_gap` is the initial search radius: a pair
+//! beyond it comes in when it closes, never is a closing pair left out.
+
+use std::collections::BTreeSet;
+
+use nalgebra::DVector;
+
+use crate::contact::law::PairState;
+use crate::contact::pairs::{dot_sparse, ContactPair};
+use crate::contact::PairResult;
+use crate::geometry::domain::Loop;
+use crate::geometry::{Domain, Point};
+use crate::scene::contact::RigidMove;
+use crate::scene::Scene;
+use crate::simulation::setup::PairMap;
+
+/// A step whose pairs are still changing after this many solves fails.
+pub const MAX_DETECTION_PASSES: usize = 12;
+/// Two pairings are the same when their rows agree to this (relative to
+/// the largest coefficient) and their gaps to this times the length scale.
+const SAME_RTOL: f64 = 1e-12;
+
+/// Whether the run needs detection: an interface with a search radius
+/// (`max_gap`) or a rigid body that moves. Otherwise the pairs, built once
+/// on the reference geometry, are those of every configuration.
+pub fn needed(scene: &Scene, steps: &[(f64, Vec<RigidMove>)]) -> bool {
+    scene.interfaces.iter().any(|i| i.max_gap.is_some())
+        || steps
+            .iter()
+            .any(|s| s.1.iter().any(|m| m.displacement != [0.0, 0.0]))
+}
+
+/// The rigid bodies' domains translated by `shift` (one per rigid body).
+pub fn moved(domains: &[Domain], shift: &[Point]) -> Vec<Domain> {
+    domains
+        .iter()
+        .zip(shift)
+        .map(|(d, s)| Domain {
+            loops: d
+                .loops
+                .iter()
+                .map(|l| Loop {
+                    points: l
+                        .points
+                        .iter()
+                        .map(|p| [p[0] + s[0], p[1] + s[1]])
+                        .collect(),
+                    edge_of_segment: l.edge_of_segment.clone(),
+                })
+                .collect(),
+            edge_names: d.edge_names.clone(),
+        })
+        .collect()
+}
+
+/// Per interface, the slave nodes of the pairs in use plus those of the
+/// candidates that penetrate with the displacements `u` (their gaps from
+/// the candidates' own rows, built with the masters where the step left
+/// them).
+pub fn in_contact(
+    current: &[Vec<ContactPair>],
+    candidates: &[Vec<ContactPair>],
+    u: &DVector<f64>,
+) -> Vec<BTreeSet<u32>> {
+    current
+        .iter()
+        .zip(candidates)
+        .map(|(cur, cand)| {
+            let mut taken: BTreeSet<u32> = cur.iter().map(|p| p.slave_node).collect();
+            for c in cand {
+                if c.rows.gap0 + dot_sparse(&c.rows.normal, u) < 0.0 {
+                    taken.insert(c.slave_node);
+                }
+            }
+            taken
+        })
+        .collect()
+}
+
+/// Whether `next` pairs the same slave nodes as `current`, with the same
+/// rows and the same gaps once `current`'s rigid shifts (`rigid_total`, per
+/// global pair) are added: then the pairing in use is that of the
+/// configuration reached, and the step stands.
+pub fn same_pairing(
+    current: &[Vec<ContactPair>],
+    rigid_total: &[[f64; 2]],
+    next: &[Vec<ContactPair>],
+    length: f64,
+) -> bool {
+    let same_row = |a: &[(usize, f64)], b: &[(usize, f64)]| {
+        let scale = a.iter().chain(b).fold(0.0_f64, |m, e| m.max(e.1.abs()));
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| x.0 == y.0 && (x.1 - y.1).abs() <= SAME_RTOL * scale)
+    };
+    let mut g = 0;
+    for (cur, nxt) in current.iter().zip(next) {
+        if cur.len() != nxt.len() {
+            return false;
+        }
+        for (c, n) in cur.iter().zip(nxt) {
+            let shift = rigid_total.get(g).map_or(0.0, |s| s[0]);
+            g += 1;
+            if c.slave_node != n.slave_node
+                || (c.rows.gap0 + shift - n.rows.gap0).abs() > SAME_RTOL * length
+                || !same_row(&c.rows.normal, &n.rows.normal)
+                || !same_row(&c.rows.tangential, &n.rows.tangential)
+            {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The results to start a step again from with new pairs: each model pair
+/// of `next` takes the tractions, slip, state and bond of the pair of
+/// `current` on the same interface and slave node (`start`, the results at
+/// the step's start, over `current`'s model pairs); its gap is its own
+/// `gap0 + G u` with the displacements `u` at the step's start. A new pair
+/// starts unloaded.
+pub fn carried_over(
+    (current, current_map, start): (&[Vec<ContactPair>], &PairMap, &[PairResult]),
+    (next, next_map): (&[Vec<ContactPair>], &PairMap),
+    u: &DVector<f64>,
+) -> Vec<PairResult> {
+    let mut old = std::collections::HashMap::new();
+    let mut g = 0;
+    for (i, pairs) in current.iter().enumerate() {
+        for p in pairs {
+            if let Some(m) = current_map.model_of[g] {
+                old.insert((i, p.slave_node), m);
+            }
+            g += 1;
+        }
+    }
+    let mut out = Vec::new();
+    let mut g = 0;
+    for (i, pairs) in next.iter().enumerate() {
+        for p in pairs {
+            if next_map.model_of[g].is_some() {
+                let gap = p.rows.gap0 + dot_sparse(&p.rows.normal, u);
+                let r = match old.get(&(i, p.slave_node)) {
+                    Some(&m) => PairResult {
+                        gap,
+                        ..start[m]
+                    },
+                    None => PairResult {
+                        pressure: 0.0,
+                        shear: 0.0,
+                        gap,
+                        slip_increment: 0.0,
+                        slip: 0.0,
+                        state: if gap > 0.0 {
+                            PairState::Open
+                        } else if p.rows.law.has_tangential() {
+                            PairState::Slip
+                        } else {
+                            PairState::Closed
+                        },
+                        debonded: false,
+                    },
+                };
+                out.push(r);
+            }
+            g += 1;
+        }
+    }
+    out
+}

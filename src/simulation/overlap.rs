@@ -1,0 +1,516 @@
+//! The geometric check of every result: nothing passes through anything,
+//! judged from the displacements alone, without the contact pairs.
+//!
+//! Each deformable body's boundary is sampled once, in loop order: its
+//! boundary nodes (RPIM is Kronecker there, so the node moves by its nodal
+//! value), the polygon vertices, and the midpoint between each two
+//! neighbouring samples, where the boundary moves by the RPIM interpolation
+//! `x + sum_j N_j(x) u_j` (Eq. 2.4). A rigid body's outline is its polygon
+//! moved by the prescribed translations, its edges sampled at the finest
+//! deformable boundary spacing. After a step every sample of a body is
+//! tested against the deformed polygon of every other body whose bounding
+//! box it can reach (even-odd rule, holes included); the depth of a sample
+//! inside another body is its distance to that body's deformed boundary.
+//!
+//! The check passes when the deepest sample is within [`OVERLAP_RTOL`] of
+//! the deformation scale (the largest displacement of a deformable body's
+//! node relative to the body's mean displacement: a scale that rigid-body
+//! travel does not change) plus round-off of the coordinates. The pairs
+//! close the gap at their own points (tributary means, or the nodes); the
+//! boundary between them can sink by the discretisation error, `O(h^2)` of
+//! the deformed surface's curvature, which the tolerance admits; an unpaired
+//! stretch of boundary that sinks as deep as the bodies deform does not
+//! pass.
+
+use crate::error::Error;
+use crate::geometry::{Domain, Point};
+use crate::model::BodyModel;
+use crate::scene::contact::RigidMove;
+use crate::scene::{rigid_domain, BuiltBody, Scene};
+use crate::simulation::verify::{CheckScales, Worst};
+
+/// A sample may lie this far inside another body relative to the
+/// deformation scale ...
+pub const OVERLAP_RTOL: f64 = 0.1;
+/// ... and relative to the local spacing of the boundary samples (the
+/// larger of the penetrating sample's and the penetrated segment's), the
+/// smaller of the two bars applying.
+pub const SPACING_RTOL: f64 = 0.05;
+/// On a curved boundary a pair closes the gap on average over its
+/// tributary (or at its node), and the boundary between sags by the
+/// curvature: a sample may also lie `CURVATURE_RTOL h theta` deep, `theta`
+/// the angle the boundary turns over one spacing `h` either side of it
+/// (`h^2 / (24 R)` is the mean-to-node sag of a tributary on a circle of
+/// radius `R`, `h theta / 48`). Only where the boundary is smooth (`theta`
+/// below [`SMOOTH_TURN`]): a corner gets no such allowance.
+pub const CURVATURE_RTOL: f64 = 1.0 / 8.0;
+/// A turn above this (radians, over two spacings) is a corner.
+const SMOOTH_TURN: f64 = 0.5;
+/// Round-off of the coordinates: relative to the scene's length plus the
+/// largest displacement.
+pub const COORDINATE_RTOL: f64 = 1e-10;
+/// At most this many samples per rigid segment.
+const MAX_RIGID_SAMPLES: usize = 100_000;
+
+/// A point of a boundary and how it moves: `x + sum_k n_k u(nodes_k)`
+/// (no nodes: it does not deform).
+#[derive(Debug, Clone)]
+struct Sample {
+    x: Point,
+    nodes: Vec<u32>,
+    n: Vec<f64>,
+}
+
+/// A body's boundary as samples, loop by loop in loop order.
+#[derive(Debug, Clone)]
+pub struct BoundarySamples {
+    /// The body's name, for messages.
+    pub name: String,
+    /// Whether it is rigid.
+    pub rigid: bool,
+    loops: Vec<Vec<Sample>>,
+}
+
+/// The samples of a body at its current position.
+#[derive(Debug, Clone)]
+pub struct DeformedOutline {
+    loops: Vec<Vec<Point>>,
+    /// Per point, the curvature allowance of the reference boundary there.
+    sag: Vec<Vec<f64>>,
+    /// Per point, the reference length of the segment to the next one.
+    spacing: Vec<Vec<f64>>,
+    lo: Point,
+    hi: Point,
+}
+
+impl BoundarySamples {
+    /// A deformable body's boundary: nodes, vertices and midpoints.
+    pub fn deformable(body: &BodyModel) -> Result<Self, Error> {
+        let segments = body.domain.segments();
+        let mut loops: Vec<Vec<Sample>> = vec![Vec::new(); body.domain.loops.len()];
+        let on_node = |k: u32| Sample {
+            x: body.nodes[k as usize],
+            nodes: vec![k],
+            n: vec![1.0],
+        };
+        let interpolated = |x: Point| -> Result<Sample, Error> {
+            let s = body.shape_at(x)?;
+            Ok(Sample {
+                x,
+                nodes: s.nodes,
+                n: s.n,
+            })
+        };
+        for (s, seg) in segments.iter().enumerate() {
+            let on = &body.boundary.on_segment[s];
+            let out = &mut loops[seg.loop_index];
+            // The vertex at t = 0: a node when one sits there.
+            match on.first() {
+                Some(&(t, k)) if t <= 1e-12 => out.push(on_node(k)),
+                _ => out.push(interpolated(seg.a)?),
+            }
+            for &(t, k) in on.iter().filter(|(t, _)| *t > 1e-12 && *t < 1.0 - 1e-12) {
+                let _ = t;
+                out.push(on_node(k));
+            }
+        }
+        // Midpoints between neighbouring samples, through the RPIM field.
+        let mut refined = Vec::with_capacity(loops.len());
+        for l in loops {
+            let mut r = Vec::with_capacity(2 * l.len());
+            for i in 0..l.len() {
+                let (a, b) = (l[i].x, l[(i + 1) % l.len()].x);
+                r.push(l[i].clone());
+                r.push(interpolated([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0])?);
+            }
+            refined.push(r);
+        }
+        Ok(Self {
+            name: body.name.clone(),
+            rigid: false,
+            loops: refined,
+        })
+    }
+
+    /// A rigid body's outline, its segments cut into pieces of at most
+    /// `spacing`.
+    pub fn rigid(name: &str, domain: &Domain, spacing: f64) -> Self {
+        let loops = domain
+            .loops
+            .iter()
+            .map(|l| {
+                let mut out = Vec::new();
+                for i in 0..l.points.len() {
+                    let (a, b) = (l.points[i], l.points[(i + 1) % l.points.len()]);
+                    let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+                    let pieces = ((len / spacing).ceil() as usize).clamp(1, MAX_RIGID_SAMPLES);
+                    for j in 0..pieces {
+                        let t = j as f64 / pieces as f64;
+                        out.push(Sample {
+                            x: [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])],
+                            nodes: Vec::new(),
+                            n: Vec::new(),
+                        });
+                    }
+                }
+                out
+            })
+            .collect();
+        Self {
+            name: name.to_string(),
+            rigid: true,
+            loops,
+        }
+    }
+
+    /// The smallest distance between neighbouring samples.
+    pub fn min_spacing(&self) -> f64 {
+        let mut h = f64::INFINITY;
+        for l in &self.loops {
+            for i in 0..l.len() {
+                let (a, b) = (l[i].x, l[(i + 1) % l.len()].x);
+                let d = (b[0] - a[0]).hypot(b[1] - a[1]);
+                if d > 0.0 {
+                    h = h.min(d);
+                }
+            }
+        }
+        h
+    }
+
+    /// The outline moved by the body's displacements `u` (2 per node) or,
+    /// for a rigid body, by the translation `shift`.
+    pub fn deformed(&self, u: &[f64], shift: Point) -> DeformedOutline {
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        let spacing = self
+            .loops
+            .iter()
+            .map(|l| {
+                (0..l.len())
+                    .map(|i| {
+                        let (a, b) = (l[i].x, l[(i + 1) % l.len()].x);
+                        (b[0] - a[0]).hypot(b[1] - a[1])
+                    })
+                    .collect()
+            })
+            .collect();
+        let loops = self
+            .loops
+            .iter()
+            .map(|l| {
+                l.iter()
+                    .map(|s| {
+                        let mut p = [s.x[0] + shift[0], s.x[1] + shift[1]];
+                        for (&k, &nk) in s.nodes.iter().zip(&s.n) {
+                            p[0] += nk * u[2 * k as usize];
+                            p[1] += nk * u[2 * k as usize + 1];
+                        }
+                        for d in 0..2 {
+                            lo[d] = lo[d].min(p[d]);
+                            hi[d] = hi[d].max(p[d]);
+                        }
+                        p
+                    })
+                    .collect()
+            })
+            .collect();
+        DeformedOutline {
+            loops,
+            sag: self.loops.iter().map(|l| curvature_sag(l)).collect(),
+            spacing,
+            lo,
+            hi,
+        }
+    }
+}
+
+impl DeformedOutline {
+    /// Whether `p` lies inside (even-odd rule over every loop).
+    fn contains(&self, p: Point) -> bool {
+        let mut inside = false;
+        for l in &self.loops {
+            for i in 0..l.len() {
+                let (a, b) = (l[i], l[(i + 1) % l.len()]);
+                if (a[1] > p[1]) != (b[1] > p[1]) {
+                    let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+                    if p[0] < x {
+                        inside = !inside;
+                    }
+                }
+            }
+        }
+        inside
+    }
+
+    /// The distance from `p` to the outline, the reference length of the
+    /// nearest segment and the curvature allowance at its start.
+    fn distance(&self, p: Point) -> (f64, f64, f64) {
+        let mut d2 = f64::INFINITY;
+        let (mut h, mut sag) = (0.0, 0.0);
+        for ((l, hl), sl) in self.loops.iter().zip(&self.spacing).zip(&self.sag) {
+            for i in 0..l.len() {
+                let (a, b) = (l[i], l[(i + 1) % l.len()]);
+                let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                let len2 = ex * ex + ey * ey;
+                let t = if len2 > 0.0 {
+                    (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let (dx, dy) = (a[0] + t * ex - p[0], a[1] + t * ey - p[1]);
+                if dx * dx + dy * dy < d2 {
+                    d2 = dx * dx + dy * dy;
+                    h = hl[i];
+                    sag = sl[i].max(sl[(i + 1) % sl.len()]);
+                }
+            }
+        }
+        (d2.sqrt(), h, sag)
+    }
+
+    /// The reference spacing around point `i` of loop `l` (the mean of its
+    /// two segments).
+    fn spacing_at(&self, l: usize, i: usize) -> f64 {
+        let s = &self.spacing[l];
+        (s[i] + s[(i + s.len() - 1) % s.len()]) / 2.0
+    }
+
+    fn reaches(&self, p: Point) -> bool {
+        p[0] >= self.lo[0] && p[0] <= self.hi[0] && p[1] >= self.lo[1] && p[1] <= self.hi[1]
+    }
+}
+
+/// Per sample of a loop, the curvature allowance `CURVATURE_RTOL h theta`
+/// of the reference boundary (zero at corners and on straight stretches).
+fn curvature_sag(l: &[Sample]) -> Vec<f64> {
+    let n = l.len();
+    (0..n)
+        .map(|i| {
+            if n < 5 {
+                return 0.0;
+            }
+            // Samples alternate nodes and midpoints: two samples are one
+            // spacing.
+            let (a, c, b) = (l[(i + n - 2) % n].x, l[i].x, l[(i + 2) % n].x);
+            let (u, v) = ([c[0] - a[0], c[1] - a[1]], [b[0] - c[0], b[1] - c[1]]);
+            let (lu, lv) = (u[0].hypot(u[1]), v[0].hypot(v[1]));
+            if lu == 0.0 || lv == 0.0 {
+                return 0.0;
+            }
+            let turn = (u[0] * v[1] - u[1] * v[0])
+                .atan2(u[0] * v[0] + u[1] * v[1])
+                .abs();
+            if turn > SMOOTH_TURN {
+                0.0
+            } else {
+                CURVATURE_RTOL * (lu + lv) / 2.0 * turn
+            }
+        })
+        .collect()
+}
+
+/// The worst sample of one body inside another.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overlap {
+    /// Its depth over its bar.
+    pub ratio: f64,
+    /// `boundary point (x, y) of body 'a' lies d inside body 'b' (bar b)`.
+    pub at: Option<String>,
+}
+
+/// The sample of any body inside any other whose depth is the largest
+/// against its bar: `min(deformation_bar, SPACING_RTOL h) + floor`, `h`
+/// the local spacing. Two rigid bodies are not compared (their motions are
+/// prescribed).
+pub fn worst_overlap(
+    bodies: &[BoundarySamples],
+    outlines: &[DeformedOutline],
+    deformation_bar: f64,
+    floor: f64,
+) -> Overlap {
+    let mut worst = Overlap::default();
+    for (a, (ba, oa)) in bodies.iter().zip(outlines).enumerate() {
+        for (b, (bb, ob)) in bodies.iter().zip(outlines).enumerate() {
+            if a == b || (ba.rigid && bb.rigid) {
+                continue;
+            }
+            for (l, pts) in oa.loops.iter().enumerate() {
+                for (i, &p) in pts.iter().enumerate() {
+                    if !ob.reaches(p) || !ob.contains(p) {
+                        continue;
+                    }
+                    let (depth, h_b, sag_b) = ob.distance(p);
+                    let h = oa.spacing_at(l, i).max(h_b);
+                    let sag = oa.sag[l][i].max(sag_b);
+                    let bar = deformation_bar.min(SPACING_RTOL * h) + sag + floor;
+                    if depth / bar > worst.ratio {
+                        let x = ba.loops[l][i].x;
+                        worst = Overlap {
+                            ratio: depth / bar,
+                            at: Some(format!(
+                                "the boundary point of body '{}' at ({:.6}, {:.6}) (reference \
+                                 ({:.6}, {:.6})) lies {depth:.3e} inside body '{}' (bar {bar:.3e})",
+                                ba.name, p[0], p[1], x[0], x[1], bb.name
+                            )),
+                        };
+                    }
+                }
+            }
+        }
+    }
+    worst
+}
+
+/// Every body of a scene as boundary samples, the rigid ones with their
+/// translations so far.
+pub struct SceneOutlines {
+    samples: Vec<BoundarySamples>,
+    rigid_shift: Vec<Point>,
+}
+
+impl SceneOutlines {
+    /// The deformable bodies (in order) then the rigid ones.
+    pub fn new(scene: &Scene, built: &[BuiltBody]) -> Result<Self, Error> {
+        let mut samples = built
+            .iter()
+            .map(|b| BoundarySamples::deformable(&b.model))
+            .collect::<Result<Vec<_>, _>>()?;
+        let spacing = samples
+            .iter()
+            .map(BoundarySamples::min_spacing)
+            .fold(f64::INFINITY, f64::min);
+        for r in &scene.rigids {
+            let domain = rigid_domain(r)?;
+            let (lo, hi) = domain.bbox();
+            let h = if spacing.is_finite() {
+                spacing
+            } else {
+                (hi[0] - lo[0]).hypot(hi[1] - lo[1]) / 100.0
+            };
+            samples.push(BoundarySamples::rigid(&r.name, &domain, h));
+        }
+        Ok(Self {
+            rigid_shift: vec![[0.0; 2]; scene.rigids.len()],
+            samples,
+        })
+    }
+
+    /// Adds a step's prescribed rigid translations.
+    pub fn move_rigid(&mut self, moves: &[RigidMove]) {
+        let first = self.samples.len() - self.rigid_shift.len();
+        for m in moves {
+            if let Some(r) = self.samples[first..].iter().position(|s| s.name == m.body) {
+                self.rigid_shift[r][0] += m.displacement[0];
+                self.rigid_shift[r][1] += m.displacement[1];
+            }
+        }
+    }
+
+    /// The worst overlap with the deformable bodies' total displacements
+    /// `u_bodies`, over its bar: the smaller of `OVERLAP_RTOL` times the
+    /// largest deformation of the run so far and `SPACING_RTOL` times the
+    /// local spacing, plus the round-off of the coordinates (`length` the
+    /// scene's length scale).
+    pub fn check(&self, u_bodies: &[Vec<f64>], length: f64, scales: &mut CheckScales) -> Worst {
+        let n_deformable = self.samples.len() - self.rigid_shift.len();
+        let mut travel: f64 = 0.0;
+        let outlines: Vec<DeformedOutline> = self
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                if i < n_deformable {
+                    travel = travel.max(u_bodies[i].iter().fold(0.0, |m, v| m.max(v.abs())));
+                    s.deformed(&u_bodies[i], [0.0; 2])
+                } else {
+                    let d = self.rigid_shift[i - n_deformable];
+                    travel = travel.max(d[0].abs()).max(d[1].abs());
+                    s.deformed(&[], d)
+                }
+            })
+            .collect();
+        for u in u_bodies {
+            scales.deformation = scales.deformation.max(deformation_scale(u));
+        }
+        let worst = worst_overlap(
+            &self.samples,
+            &outlines,
+            OVERLAP_RTOL * scales.deformation,
+            COORDINATE_RTOL * (length + travel),
+        );
+        Worst {
+            value: worst.ratio,
+            at: worst.at,
+        }
+    }
+}
+
+/// The deformation scale of a body: the largest displacement of a node
+/// relative to the body's mean displacement (rigid travel drops out).
+pub fn deformation_scale(u: &[f64]) -> f64 {
+    let n = (u.len() / 2).max(1) as f64;
+    let mean = u
+        .chunks(2)
+        .fold([0.0, 0.0], |m, c| [m[0] + c[0] / n, m[1] + c[1] / n]);
+    u.chunks(2)
+        .map(|c| (c[0] - mean[0]).hypot(c[1] - mean[1]))
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::domain::Loop;
+
+    fn square(origin: Point, side: f64) -> Domain {
+        let o = origin;
+        Domain::new(
+            vec![Loop {
+                points: vec![
+                    o,
+                    [o[0] + side, o[1]],
+                    [o[0] + side, o[1] + side],
+                    [o[0], o[1] + side],
+                ],
+                edge_of_segment: vec![0, 0, 0, 0],
+            }],
+            vec!["all".into()],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_corner_pushed_into_a_body_is_found_at_its_depth() {
+        let a = BoundarySamples::rigid("a", &square([0.0, 0.0], 1.0), 0.25);
+        let b = BoundarySamples::rigid("b", &square([0.0, 1.0], 1.0), 0.25);
+        // Touching: nothing inside.
+        let mut b_flex = b.clone();
+        b_flex.rigid = false;
+        let bodies = [a.clone(), b_flex.clone()];
+        let touching = [a.deformed(&[], [0.0, 0.0]), b.deformed(&[], [0.0, 0.0])];
+        assert!(worst_overlap(&bodies, &touching, 1.0, 1e-12).ratio < 1e-3);
+        // b moved 0.1 down: a's top edge lies 0.1 inside b; the bar is
+        // the smaller of 1.0 and SPACING_RTOL times the spacing 0.25.
+        let moved = [a.deformed(&[], [0.0, 0.0]), b.deformed(&[], [0.0, -0.1])];
+        let o = worst_overlap(&bodies, &moved, 1.0, 0.0);
+        assert!(
+            (o.ratio - 0.1 / (SPACING_RTOL * 0.25)).abs() < 1e-9,
+            "{o:?}"
+        );
+        assert!(o.at.unwrap().contains("lies 1.000e-1 inside body 'b'"));
+        let o = worst_overlap(&bodies, &moved, 1e-3, 0.0);
+        assert!((o.ratio - 100.0).abs() < 1e-9, "{o:?}");
+        // Two rigid bodies are not compared.
+        let rigid = [a, b];
+        assert_eq!(worst_overlap(&rigid, &moved, 1.0, 0.0).ratio, 0.0);
+    }
+
+    #[test]
+    fn rigid_travel_is_not_deformation() {
+        let u = [5.0, -3.0, 5.0, -3.0, 5.0, -3.0];
+        assert_eq!(deformation_scale(&u), 0.0);
+        let u = [0.0, 0.0, 0.0, -0.2];
+        assert!((deformation_scale(&u) - 0.1).abs() < 1e-15);
+    }
+}

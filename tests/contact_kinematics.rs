@@ -1,0 +1,126 @@
+//! Contact that follows the bodies: the pairs are found again on the
+//! configuration a step reaches (`max_gap` is a search radius, a rigid
+//! master may slide by many spacings), and a geometric check that does
+//! not use the pairs fails a run in which a body passes through another.
+//! Scenes in `tests/data/kinematics/` (README there).
+
+mod common;
+use common::*;
+
+use lcrpim::scene::parse_scene;
+use lcrpim::simulation::{simulate, Results};
+
+fn data(name: &str) -> String {
+    std::fs::read_to_string(crate_path(&format!("tests/data/kinematics/{name}"))).unwrap()
+}
+
+fn run(text: &str) -> Results {
+    let scene = parse_scene(text, std::path::Path::new("<test>")).unwrap();
+    simulate(&scene, std::path::Path::new(".")).unwrap()
+}
+
+/// The largest pressure of the last step and the closed pairs.
+fn peak(r: &Results) -> (f64, usize) {
+    let last = r.pairs.last().unwrap();
+    let p = worst(last[0].iter().map(|p| p.pressure));
+    (p, last[0].iter().filter(|p| !p.state.is_open()).count())
+}
+
+#[test]
+fn a_contact_zone_that_grows_past_max_gap_takes_in_the_pairs_it_reaches() {
+    // Issue 19 item 1: the coarse Hertz cylinder under 3.0 with
+    // max_gap = 0.1 closed all 11 pairs in reach, the arc beyond sank 0.04
+    // into the plane and the peak read 9.60 (6.17 without max_gap).
+    let with = data("hertz-growing-zone.toml");
+    let without: String = with
+        .lines()
+        .filter(|l| !l.starts_with("max_gap"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_ne!(with, without);
+    let (a, b) = (run(&with), run(&without));
+    let ((pa, na), (pb, nb)) = (peak(&a), peak(&b));
+    println!("max_gap = 0.1: peak {pa:.6} on {na} pairs; without: {pb:.6} on {nb} pairs");
+    assert!((pa - pb).abs() <= 1e-8 * pb, "{pa} against {pb}");
+    assert_eq!(na, nb);
+    let step = &a.summary.steps[0];
+    assert!(step.detection_passes >= 2, "the zone grew: {step:?}");
+    assert!(
+        step.pairs[0] > 11,
+        "pairs beyond the first 11: {:?}",
+        step.pairs
+    );
+    assert!(step.checks.overlap.value <= 1.0);
+}
+
+#[test]
+fn a_rigid_punch_slid_by_many_spacings_ends_where_it_would_if_placed_there() {
+    // Issue 19 item 2: moved by [3.0, -0.01] the punch pressed where it
+    // had started (x = 0..1); it must press over x = 3..4.
+    let slid = run(&data("punch-slid.toml"));
+    let placed = run(&data("punch-placed.toml"));
+    let (s, p) = (&slid.pairs[0][0], &placed.pairs[0][0]);
+    assert_eq!(s.len(), p.len());
+    let scale = worst(p.iter().map(|r| r.pressure));
+    assert!(scale > 1.0);
+    for (a, b) in s.iter().zip(p) {
+        assert!(
+            (a.x[0] - b.x[0]).abs() < 1e-12 && a.x[0] >= 2.9,
+            "{:?} {:?}",
+            a.x,
+            b.x
+        );
+        assert!(
+            (a.pressure - b.pressure).abs() <= 1e-8 * scale,
+            "at x = {}: {} against {}",
+            a.x[0],
+            a.pressure,
+            b.pressure
+        );
+    }
+    let block = |r: &Results| r.u[0].clone();
+    let (us, up) = (block(&slid), block(&placed));
+    let d = us
+        .iter()
+        .zip(&up)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(d <= 1e-8 * 0.01, "displacements differ by {d}");
+    assert_eq!(slid.summary.steps[0].detection_passes, 2);
+}
+
+#[test]
+fn a_body_pushed_through_another_without_an_interface_fails_the_geometric_check() {
+    // No pairs at all: only the geometric check can see the block pass
+    // into the foundation.
+    let text = r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "block"
+material = { E = 100.0, nu = 0.3 }
+geometry = { shape = "rectangle", origin = [0.0, 1.01], width = 4.0, height = 4.0, nx = 11, ny = 11 }
+[[body.bc]]
+edge = "top"
+ux = 0.0
+uy = -0.05
+[[rigid]]
+name = "foundation"
+origin = [-0.5, 0.0]
+width = 5.0
+height = 1.0
+"#;
+    let scene = parse_scene(text, std::path::Path::new("<test>")).unwrap();
+    let err = simulate(&scene, std::path::Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("a body inside another") && err.contains("inside body 'foundation'"),
+        "{err}"
+    );
+    // Stopped short of it: the same block 0.02 above passes.
+    let short = text.replace("uy = -0.05", "uy = -0.008");
+    let scene = parse_scene(&short, std::path::Path::new("<test>")).unwrap();
+    let r = simulate(&scene, std::path::Path::new(".")).unwrap();
+    assert_eq!(r.summary.steps[0].checks.overlap.value, 0.0);
+}
