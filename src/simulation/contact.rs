@@ -34,6 +34,13 @@ use crate::simulation::{length_scale, Results, SimulationOptions};
 /// `||K u - F - C tau|| / ||(F, C tau, E u)||` over the free unknowns exceeds
 /// this: its results would be wrong, so none are written.
 pub const EQUILIBRIUM_RTOL: f64 = 1e-8;
+/// Displacements are known to this fraction of their largest value (a
+/// hundred units of round-off).
+pub const DISPLACEMENT_ROUNDOFF: f64 = 1e-14;
+/// The equilibrium and balance scales include `E` times this fraction of a
+/// body's travel: round-off of the travel at the 1e-8 bars, not the
+/// travel itself.
+pub const TRAVEL_FLOOR: f64 = 1e-6;
 
 /// Runs the load steps of `scene` on its built bodies.
 pub fn solve_steps(
@@ -167,12 +174,21 @@ pub fn solve_steps(
         let results = all_pair_results(&interfaces, &pair_map, &report, &driver.u, &rigid_total);
         let (step_records, totals) = pair_records(&interfaces, &results, bodies.ndof);
         let u_bodies = split_by_body(&built, &bodies.offsets, &driver.u);
+        // K u from the deformation alone (u less the body's mean
+        // translation, which K does not see): a body that travels far is
+        // judged on its deformation, not on the round-off of its travel.
+        let deformed: Vec<Vec<f64>> = u_bodies.iter().map(|u| without_translation(u)).collect();
         let ku_bodies: Vec<Vec<f64>> = (0..built.len())
-            .map(|i| bodies.stiffness_times(i, &u_bodies[i]))
+            .map(|i| bodies.stiffness_times(i, &deformed[i]))
             .collect();
+        for u in &deformed {
+            let d = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            check_scales.deformation = check_scales.deformation.max(d);
+        }
+        resolvable(&built, &u_bodies, *factor, k + 1)?;
         let (equilibrium_residual, per_body) = equilibrium_residuals(
             &built,
-            (&u_bodies, &ku_bodies),
+            (&u_bodies, &deformed, &ku_bodies),
             *factor,
             &totals.contact_force,
             &mut scales,
@@ -181,7 +197,7 @@ pub fn solve_steps(
             return Err(Error::numerical(format!(
                 "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
                  {EQUILIBRIUM_RTOL:e}; no results are written",
-                k + 1
+                k + 1,
             )));
         }
         let mut checks = step_checks(
@@ -191,11 +207,11 @@ pub fn solve_steps(
             &driver.u,
             length,
             (&built, &bodies.offsets),
-            (&u_bodies, &ku_bodies),
+            (&deformed, &ku_bodies),
             (*factor, &totals.contact_force),
             &mut check_scales,
         );
-        checks.overlap = outlines.check(&u_bodies, length, &mut check_scales);
+        checks.overlap = outlines.check(&u_bodies, length, &check_scales);
         let failures = checks.failures();
         if !failures.is_empty() {
             return Err(Error::Check {
@@ -310,6 +326,49 @@ fn solve_step(
     Ok((fixed_point.value, fixed_point.passes, accepted_any))
 }
 
+/// The forces of a body are known to about `E` times the round-off of
+/// its displacements, `DISPLACEMENT_ROUNDOFF` of its travel: a run whose
+/// applied loads that does not resolve to `EQUILIBRIUM_RTOL` fails (a very
+/// stiff body that travels far), instead of passing on a balance it cannot
+/// have. (Prescribed motions without loads are judged by the balance
+/// checks, whose scales admit this round-off.)
+fn resolvable(
+    built: &[BuiltBody],
+    u_bodies: &[Vec<f64>],
+    factor: f64,
+    step: usize,
+) -> Result<(), Error> {
+    for (b, u) in built.iter().zip(u_bodies) {
+        let travel = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let loads: f64 = b.f.iter().map(|f| (factor * f).abs()).sum();
+        let precision = b.model.material.E * DISPLACEMENT_ROUNDOFF * travel;
+        if loads > 0.0 && precision > EQUILIBRIUM_RTOL * loads {
+            return Err(Error::numerical(format!(
+                "step {step}: body '{}' travels {travel:.3e}, so with E = {:e} its forces are \
+                 known only to about {precision:.1e} against loads of {loads:.3e}: double \
+                 precision cannot resolve its deformation beside its travel; start it nearer \
+                 to where it comes to rest, or make it less stiff",
+                b.model.name, b.model.material.E
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// One vector per deformable body.
+type PerBody<'a> = &'a [Vec<f64>];
+
+/// A body's displacements less their mean (its rigid translation).
+fn without_translation(u: &[f64]) -> Vec<f64> {
+    let n = (u.len() / 2).max(1) as f64;
+    let mean = u
+        .chunks(2)
+        .fold([0.0, 0.0], |m, c| [m[0] + c[0] / n, m[1] + c[1] / n]);
+    u.chunks(2)
+        .flat_map(|c| [c[0] - mean[0], c[1] - mean[1]])
+        .collect()
+}
+
 /// Which effects the run had to model.
 fn effects(
     scene: &Scene,
@@ -360,7 +419,15 @@ fn step_checks(
     check_pairs(&mut checks, &views, u, (length, modulus), scales);
     for (i, ((b, &o), ub)) in built.iter().zip(offsets).zip(u_bodies).enumerate() {
         let fc = &contact_force.as_slice()[o..o + ub.len()];
-        check_balance(&mut checks, (b, i), (ub, &ku_bodies[i]), factor, fc, scales);
+        let travel = u.rows(o, ub.len()).amax();
+        check_balance(
+            &mut checks,
+            (b, i),
+            (ub, &ku_bodies[i], travel),
+            factor,
+            fc,
+            scales,
+        );
     }
     checks
 }
@@ -544,7 +611,7 @@ impl EquilibriumScales {
 /// step's own scale, and the residual relative to it would be O(1).
 fn equilibrium_residuals(
     built: &[BuiltBody],
-    (u_bodies, ku_bodies): (&[Vec<f64>], &[Vec<f64>]),
+    (u_bodies, deformed, ku_bodies): (PerBody<'_>, PerBody<'_>, PerBody<'_>),
     factor: f64,
     contact_force: &DVector<f64>,
     scales: &mut EquilibriumScales,
@@ -559,20 +626,23 @@ fn equilibrium_residuals(
     let (mut r2, mut s2) = (0.0, 0.0);
     let mut per_body = Vec::new();
     let mut o = 0;
-    for (i, (b, u)) in built.iter().zip(u_bodies).enumerate() {
+    for (i, (b, u)) in built.iter().zip(deformed).enumerate() {
         let ku = &ku_bodies[i];
         let E = b.model.material.E;
+        let travel = u_bodies[i].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let floor = (E * TRAVEL_FLOOR * travel).powi(2);
         let (mut rb, mut sb) = (0.0, 0.0);
         for d in 0..u.len() {
             if !b.fixed[d] {
                 let f = factor * b.f[d];
                 let fc = contact_force[o + d];
                 let r = (ku[d] - f - fc).powi(2);
-                // E u_d: the size of K u (2-D stiffness entries scale with E
-                // whatever the mesh), so that a step whose loads all vanish
-                // (a debonded body moved rigidly) is judged against its
-                // motion, not against round-off.
-                let s = f * f + fc.powi(2) + (E * u[d]).powi(2);
+                // E u_d of the deformation: the size of K u (2-D stiffness
+                // entries scale with E whatever the mesh), so that a step
+                // whose loads all vanish is judged against its deformation,
+                // and the round-off of the travel (`floor`), not against
+                // the travel itself.
+                let s = f * f + fc.powi(2) + (E * u[d]).powi(2) + floor;
                 (r2, s2, rb, sb) = (r2 + r, s2 + s, rb + r, sb + s);
             }
         }

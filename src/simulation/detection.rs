@@ -153,10 +153,7 @@ pub fn carried_over(
             if next_map.model_of[g].is_some() {
                 let gap = p.rows.gap0 + dot_sparse(&p.rows.normal, u);
                 let r = match old.get(&(i, p.slave_node)) {
-                    Some(&m) => PairResult {
-                        gap,
-                        ..start[m]
-                    },
+                    Some(&m) => PairResult { gap, ..start[m] },
                     None => PairResult {
                         pressure: 0.0,
                         shear: 0.0,

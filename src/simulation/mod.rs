@@ -217,7 +217,15 @@ fn solve_elastic(
     for (i, (b, u)) in built.iter().zip(&u_bodies).enumerate() {
         let no_contact = vec![0.0; u.len()];
         let ku = &ku_bodies[i];
-        verify::check_balance(&mut checks, (b, i), (u, ku), 1.0, &no_contact, &mut scales);
+        let travel = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        verify::check_balance(
+            &mut checks,
+            (b, i),
+            (u, ku, travel),
+            1.0,
+            &no_contact,
+            &mut scales,
+        );
     }
     let failures = checks.failures();
     if !failures.is_empty() {

@@ -412,7 +412,7 @@ impl SceneOutlines {
     /// largest deformation of the run so far and `SPACING_RTOL` times the
     /// local spacing, plus the round-off of the coordinates (`length` the
     /// scene's length scale).
-    pub fn check(&self, u_bodies: &[Vec<f64>], length: f64, scales: &mut CheckScales) -> Worst {
+    pub fn check(&self, u_bodies: &[Vec<f64>], length: f64, scales: &CheckScales) -> Worst {
         let n_deformable = self.samples.len() - self.rigid_shift.len();
         let mut travel: f64 = 0.0;
         let outlines: Vec<DeformedOutline> = self
@@ -430,9 +430,6 @@ impl SceneOutlines {
                 }
             })
             .collect();
-        for u in u_bodies {
-            scales.deformation = scales.deformation.max(deformation_scale(u));
-        }
         let worst = worst_overlap(
             &self.samples,
             &outlines,
@@ -444,18 +441,6 @@ impl SceneOutlines {
             at: worst.at,
         }
     }
-}
-
-/// The deformation scale of a body: the largest displacement of a node
-/// relative to the body's mean displacement (rigid travel drops out).
-pub fn deformation_scale(u: &[f64]) -> f64 {
-    let n = (u.len() / 2).max(1) as f64;
-    let mean = u
-        .chunks(2)
-        .fold([0.0, 0.0], |m, c| [m[0] + c[0] / n, m[1] + c[1] / n]);
-    u.chunks(2)
-        .map(|c| (c[0] - mean[0]).hypot(c[1] - mean[1]))
-        .fold(0.0, f64::max)
 }
 
 #[cfg(test)]
@@ -504,13 +489,5 @@ mod tests {
         // Two rigid bodies are not compared.
         let rigid = [a, b];
         assert_eq!(worst_overlap(&rigid, &moved, 1.0, 0.0).ratio, 0.0);
-    }
-
-    #[test]
-    fn rigid_travel_is_not_deformation() {
-        let u = [5.0, -3.0, 5.0, -3.0, 5.0, -3.0];
-        assert_eq!(deformation_scale(&u), 0.0);
-        let u = [0.0, 0.0, 0.0, -0.2];
-        assert!((deformation_scale(&u) - 0.1).abs() < 1e-15);
     }
 }

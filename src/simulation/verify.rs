@@ -122,14 +122,15 @@ pub struct CheckScales {
     /// Tractions: the largest pair traction, adhesion, and the stress
     /// `E d / L` of the displacement scale `d` over the length scale `L`.
     pub traction: f64,
-    /// Displacements: the largest displacement (at least `1e-12 L`).
+    /// Displacements: the largest deformation plus `1e-5` of the largest
+    /// displacement (at least `1e-12 L`): rigid travel does not blind it.
     pub displacement: f64,
     /// Per body, the sum of the magnitudes of the forces on it and `E |u|`.
     pub force: Vec<f64>,
     /// Per body, the sum of the magnitudes of their moments.
     pub moment: Vec<f64>,
     /// The largest deformation of a body (its nodes' displacements
-    /// relative to its mean one).
+    /// relative to its mean one), set by the caller before the checks.
     pub deformation: f64,
 }
 
@@ -172,7 +173,13 @@ pub fn check_pairs(
     (length, modulus): (f64, f64),
     scales: &mut CheckScales,
 ) {
-    scales.displacement = scales.displacement.max(u.amax()).max(1e-12 * length);
+    // The deformation, plus 1e-5 of the travel: gaps are sums of numbers
+    // as large as the travel, so their round-off (and the LCP's 1e-12 of
+    // them) is not the deformation's; LAW_RTOL of this is 1e-11 of it.
+    scales.displacement = scales
+        .displacement
+        .max(scales.deformation + 1e-5 * u.amax())
+        .max(1e-12 * length);
     let d_scale = scales.displacement;
     let mut t_scale = scales.traction.max(modulus * d_scale / length);
     for it in interfaces {
@@ -238,18 +245,23 @@ pub fn check_pairs(
 /// Checks each body's force and moment balance: loads `factor f`, pair
 /// forces `contact_force` (over the body's unknowns) and the support
 /// reactions `K u - f - C tau` on the fixed unknowns, `ku` being `K u`
-/// with the unregularised `K`. The scale is the sum of the magnitudes of
-/// these forces and of `E |u|`.
+/// with the unregularised `K`. `u` is the body's deformation (its
+/// displacements less their mean translation, which `K` does not see), so
+/// the scale, the sum of the magnitudes of these forces and of `E |u|`, is
+/// not blinded by rigid travel; `travel` (the body's largest displacement)
+/// adds `E 1e-6 travel` per unknown, its round-off at the 1e-8 bar.
 #[allow(non_snake_case)]
 pub fn check_balance(
     checks: &mut StepChecks,
     (body, index): (&BuiltBody, usize),
-    (u, ku): (&[f64], &[f64]),
+    (u, ku, travel): (&[f64], &[f64], f64),
     factor: f64,
     contact_force: &[f64],
     scales: &mut CheckScales,
 ) {
     let E = body.model.material.E;
+    // The round-off of the travel (crate::simulation::contact::TRAVEL_FLOOR).
+    let floor = E * 1e-6 * travel;
     let nodes = &body.model.nodes;
     let n = nodes.len() as f64;
     let c = nodes
@@ -275,8 +287,8 @@ pub fn check_balance(
         // body moved rigidly with no load is judged against its motion,
         // not against round-off.
         let (sx, sy) = (
-            gx.abs() + E * u[2 * j].abs(),
-            gy.abs() + E * u[2 * j + 1].abs(),
+            gx.abs() + E * u[2 * j].abs() + floor,
+            gy.abs() + E * u[2 * j + 1].abs() + floor,
         );
         f_abs += sx + sy;
         m_abs += rx.abs() * sy + ry.abs() * sx;

@@ -1,0 +1,42 @@
+//! The independent checks' bars do not grow with rigid travel: gaps are
+//! judged on the deformation (plus 1e-5 of the travel, which their
+//! round-off needs), and a body's balance on `K` times its deformation, not
+//! on `E` times its travel. Scenes in `tests/data/scales/`.
+
+mod common;
+use common::*;
+
+use lcrpim::scene::parse_scene;
+use lcrpim::simulation::simulate;
+
+fn run(name: &str, text: Option<String>) -> Result<lcrpim::simulation::Results, String> {
+    let text = text.unwrap_or_else(|| {
+        std::fs::read_to_string(crate_path(&format!("tests/data/scales/{name}"))).unwrap()
+    });
+    let scene = parse_scene(&text, std::path::Path::new(name)).unwrap();
+    simulate(&scene, std::path::Path::new(".")).map_err(|e| e.to_string())
+}
+
+#[test]
+fn a_stiff_body_that_travels_far_is_not_judged_on_its_travel() {
+    // It used to pass with a contact force of 3.99 against the load 4.0
+    // (force balance 6e-19: E |u| with |u| = 1.0 was its scale).
+    let err = run("stiff-block-travels.toml", None).unwrap_err();
+    assert!(err.contains("its forces are known only to about"), "{err}");
+    assert!(
+        err.contains("cannot resolve its deformation beside its travel"),
+        "{err}"
+    );
+}
+
+#[test]
+fn penetration_is_judged_on_the_deformation_whatever_the_travel() {
+    let far =
+        std::fs::read_to_string(crate_path("tests/data/scales/strip-far-above.toml")).unwrap();
+    let near = far.replace("origin = [0.0, 1001.0]", "origin = [0.0, 1.0]");
+    assert_ne!(far, near);
+    for (what, text) in [("on the floor", near), ("1000 above", far)] {
+        let err = run(what, Some(text)).unwrap_err();
+        assert!(err.contains("penetration"), "{what}: {err}");
+    }
+}
