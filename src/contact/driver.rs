@@ -272,7 +272,22 @@ impl ContactDriver {
         let cflex = self.model.condensed.as_ref().expect("contact present");
         let layout = cflex.layout();
         let np = self.model.pairs.len();
-        let mut debonded: Vec<bool> = self.results.iter().map(|r| r.debonded).collect();
+        // Adhesion is a bond between surfaces in contact: a pair carries it
+        // only when it was closed as the step began (from the start, or at
+        // the end of an earlier step). An open pair has none in this
+        // solve, so it cannot pull the bodies across its gap; if it closes
+        // it bonds from the next step on.
+        let start_scale = self
+            .results
+            .iter()
+            .map(|r| r.gap.abs())
+            .fold(GKinvF.amax(), f64::max)
+            .max(f64::MIN_POSITIVE);
+        let mut debonded: Vec<bool> = self
+            .results
+            .iter()
+            .map(|r| r.debonded || r.gap > STATE_REL_TOL * start_scale)
+            .collect();
         let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
         let mut pivots = 0;
         let mut seconds = 0.0;

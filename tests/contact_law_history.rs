@@ -1,0 +1,68 @@
+//! The contact law over time: adhesion is a bond between surfaces in
+//! contact (a pair carries it only once closed, from the start or at the
+//! end of an earlier step), and a body that nothing holds is named.
+//! Scenes in `tests/data/adhesion/`.
+
+mod common;
+use common::*;
+
+use lcrpim::scene::parse_scene;
+use lcrpim::simulation::{simulate, Results};
+
+fn run(name: &str) -> Result<Results, String> {
+    let text = std::fs::read_to_string(crate_path(&format!("tests/data/adhesion/{name}"))).unwrap();
+    let scene = parse_scene(&text, std::path::Path::new(name)).unwrap();
+    simulate(&scene, std::path::Path::new(".")).map_err(|e| e.to_string())
+}
+
+#[test]
+fn adhesion_does_not_pull_bodies_across_an_open_gap() {
+    // It reported 11 bonded pairs in tension and the block stretched 0.01
+    // down onto the floor.
+    let r = run("gap-no-load.toml").unwrap();
+    let pairs = &r.pairs[0][0];
+    assert_eq!(pairs.len(), 11);
+    for p in pairs {
+        assert_eq!(p.state.as_str(), "open", "{p:?}");
+        assert!(
+            p.pressure.abs() < 1e-12 && (p.gap - 0.01).abs() < 1e-12,
+            "{p:?}"
+        );
+    }
+    assert!(worst(r.u[0].iter().map(|v| v.abs())) < 1e-12);
+}
+
+#[test]
+fn a_pair_that_closes_bonds_from_the_next_step() {
+    // The clamped block's top moved down 0.02 (closing the gap of 0.01 in
+    // the first step, without adhesion), then back up: in the second step
+    // the pairs are bonded and hold the tension a_n allows.
+    let text = std::fs::read_to_string(crate_path("tests/data/adhesion/gap-no-load.toml"))
+        .unwrap()
+        .replace("ux = 0.0\nuy = 0.0", "ux = 0.0\nuy = -0.02")
+        + "\n[[step]]\nfactor = 1.0\n[[step]]\nfactor = 0.45\n";
+    let scene = parse_scene(&text, std::path::Path::new("<test>")).unwrap();
+    let r = simulate(&scene, std::path::Path::new(".")).unwrap();
+    let states =
+        |k: usize| -> Vec<&str> { r.pairs[k][0].iter().map(|p| p.state.as_str()).collect() };
+    assert!(states(0).iter().all(|s| *s == "closed"), "{:?}", states(0));
+    // Top at -0.009: 0.001 of stretch over the height 4 (E = 100): a
+    // tension of about 0.025 < a_n = 0.5 holds.
+    assert!(states(1).iter().all(|s| *s == "bonded"), "{:?}", states(1));
+    assert!(r.pairs[1][0]
+        .iter()
+        .all(|p| p.pressure < 0.0 && p.gap.abs() < 1e-12));
+}
+
+#[test]
+fn a_body_pulled_off_its_only_contact_is_named_with_its_load() {
+    // It used to end with only "lemke ray_termination".
+    let err = run("suspended-pulled.toml").unwrap_err();
+    for w in [
+        "body 'block' has no support",
+        "net load (0.0000e0, 1.2000e0)",
+        "nothing holds it",
+    ] {
+        assert!(err.contains(w), "'{w}' missing in {err}");
+    }
+}
