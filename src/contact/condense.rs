@@ -320,6 +320,10 @@ pub struct ContactSolve {
     pub gap: DVector<f64>,
     /// `delta`, the LCP unknown.
     pub delta: DVector<f64>,
+    /// The solver's answer was not `Solved` on this LCP's own data but its
+    /// natural residual meets the bar relative to the run's scale
+    /// ([`solve_on_run_scale`]).
+    pub on_run_scale: bool,
 }
 
 /// Solves the condensed LCP with `solver` and recovers the tractions.
@@ -345,7 +349,7 @@ pub fn solve_accepting(
     solver: &dyn LcpSolver,
     accept_residual: Option<f64>,
 ) -> Result<ContactSolve, ContactError> {
-    solve_warm(flex, pairs, condensed, solver, accept_residual, None)
+    solve_on_run_scale(flex, pairs, condensed, solver, (accept_residual, 0.0), None)
 }
 
 /// As [`solve_accepting`], starting the solver from `warm_start` (the LCP
@@ -359,20 +363,72 @@ pub fn solve_warm(
     accept_residual: Option<f64>,
     warm_start: Option<&[bool]>,
 ) -> Result<ContactSolve, ContactError> {
-    let solution = solver.solve_warm(&condensed.lcp, warm_start)?;
+    solve_on_run_scale(
+        flex,
+        pairs,
+        condensed,
+        solver,
+        (accept_residual, 0.0),
+        warm_start,
+    )
+}
+
+/// As [`solve_warm`], and with `run_scale > 0` (the largest `|q|_inf` of
+/// the run's LCPs so far) an answer that is not `Solved` on this LCP's own
+/// data is still a solution when its natural residual
+/// `|min(z, M z + q)|_inf` is at most `SOLVED_TOLERANCE` of the run's
+/// scale; `z = 0` is tried too. So a step whose `q` vanishes (unloading to
+/// zero: every pair at zero gap and zero traction, a degenerate LCP) is
+/// judged against the data of the run, not against its own round-off.
+pub fn solve_on_run_scale(
+    flex: &CondensedFlexibility,
+    pairs: &[PairInput],
+    condensed: &CondensedLcp,
+    solver: &dyn LcpSolver,
+    (accept_residual, run_scale): (Option<f64>, f64),
+    warm_start: Option<&[bool]>,
+) -> Result<ContactSolve, ContactError> {
+    let mut solution = solver.solve_warm(&condensed.lcp, warm_start)?;
     let by_residual = accept_residual.is_some_and(|r| {
         solution.residual.natural.is_finite()
             && solution.residual.natural <= r
             && solution.residual.min_z >= -r * condensed.lcp.q_nalgebra().amax().max(1.0)
     });
-    if !solution.status.is_solved() && !by_residual {
+    let mut on_run_scale = false;
+    if !solution.status.is_solved() && !by_residual && run_scale > 0.0 {
+        let lcp = &condensed.lcp;
+        let natural = |z: &[f64]| {
+            lcp.w_accurate(z)
+                .iter()
+                .zip(z)
+                .map(|(w, z)| w.min(*z).abs())
+                .fold(0.0, f64::max)
+        };
+        let zero = vec![0.0; lcp.dim()];
+        let (r_solver, r_zero) = (natural(&solution.z), natural(&zero));
+        let bar = lcpsolve_tolerance() * run_scale;
+        if r_zero <= bar && (r_zero <= r_solver || !r_solver.is_finite()) {
+            solution.z = zero;
+            on_run_scale = true;
+        } else if r_solver <= bar {
+            on_run_scale = true;
+        }
+    }
+    if !solution.status.is_solved() && !by_residual && !on_run_scale {
         return Err(ContactError::LcpFailed {
             solver: solution.solver.clone(),
             status: solution.status,
             residual: solution.residual.natural,
         });
     }
-    Ok(recover(flex, pairs, condensed, solution))
+    let mut solve = recover(flex, pairs, condensed, solution);
+    solve.on_run_scale = on_run_scale;
+    Ok(solve)
+}
+
+/// The `lcp` crate's bar for `Solved`.
+fn lcpsolve_tolerance() -> f64 {
+    lcp::SOLVED_TOLERANCE
 }
 
 /// Recovers `f`, `tau` and the gaps from an LCP answer (Eq. 4.26).
@@ -401,5 +457,6 @@ pub fn recover(
         tau,
         gap,
         delta,
+        on_run_scale: false,
     }
 }

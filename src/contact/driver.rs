@@ -57,6 +57,9 @@ pub struct ContactDriver {
     pub warm_start: bool,
     /// The last solve's row layout and active set.
     last_active: Option<(Layout, Vec<bool>)>,
+    /// The largest `|q|_inf` of the run's LCPs so far (a cell: the
+    /// debonding loop borrows the driver shared).
+    run_scale: std::cell::Cell<f64>,
     model: ContactModel,
     results: Vec<PairResult>,
     /// Total displacement.
@@ -91,6 +94,7 @@ impl ContactDriver {
             keep_problem: false,
             warm_start: true,
             last_active: None,
+            run_scale: std::cell::Cell::new(0.0),
             model,
             results,
             u,
@@ -113,6 +117,7 @@ impl ContactDriver {
             keep_problem: settings.keep_problem,
             warm_start: settings.warm_start,
             last_active: None,
+            run_scale: settings.run_scale.clone(),
             model,
             results,
             u,
@@ -205,7 +210,8 @@ impl ContactDriver {
             rows: layout.rows(),
             solver: solve.solution.solver.clone(),
             status: solve.solution.status,
-            accepted_by_residual: !solve.solution.status.is_solved(),
+            accepted_by_residual: !solve.solution.status.is_solved() && !solve.on_run_scale,
+            judged_on_run_scale: solve.on_run_scale,
             pivots: settled.pivots,
             residual: solve.solution.residual.natural,
             solves: settled.solves,
@@ -307,12 +313,14 @@ impl ContactDriver {
                 });
             }
             let cond = condense::condense_with_offset(cflex, &inputs, GKinvF, f0)?;
-            let sol = condense::solve_warm(
+            self.run_scale
+                .set(self.run_scale.get().max(cond.lcp.q_nalgebra().amax()));
+            let sol = condense::solve_on_run_scale(
                 cflex,
                 &inputs,
                 &cond,
                 solver,
-                self.accept_residual,
+                (self.accept_residual, self.run_scale.get()),
                 warm.as_deref(),
             )?;
             // The next solve (a debonding re-solve, or the next step) on

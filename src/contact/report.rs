@@ -38,6 +38,9 @@ pub struct LcpReport {
     /// The last solve was not `Solved` and was accepted by
     /// `[contact] accept_residual`.
     pub accepted_by_residual: bool,
+    /// The last solve was not `Solved` on its own data (a `q` that
+    /// vanishes: unloading to zero) and met the bar on the run's scale.
+    pub judged_on_run_scale: bool,
     /// Pivots (or iterations) summed over the debonding loop.
     pub pivots: usize,
     /// Natural residual of the last solve.

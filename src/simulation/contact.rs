@@ -109,7 +109,7 @@ pub fn solve_steps(
         }
         let step_start = driver.snapshot();
         let mut detection_passes = 0;
-        let (report, passes, accepted_any) = loop {
+        let (report, passes, (accepted_any, judged_any)) = loop {
             detection_passes += 1;
             // The driver sees only the LCP pairs.
             let model_gap: Vec<[f64; 2]> = rigid_gap
@@ -226,6 +226,7 @@ pub fn solve_steps(
             factor: *factor,
             lcp: report.lcp.clone().map(|mut l| {
                 l.accepted_by_residual |= accepted_any;
+                l.judged_on_run_scale |= judged_any;
                 l
             }),
             sd_passes: passes,
@@ -290,7 +291,8 @@ fn dump_lcp(dir: &std::path::Path, step: usize, problem: &lcp::Lcp) -> Result<()
 
 /// One load step: the driver's step inside the alpha_sd fixed point.
 /// Returns the report, the passes, and whether any pass's LCP answer was
-/// accepted by `accept_residual`.
+/// accepted by `accept_residual`, and whether any was judged on the run's
+/// scale.
 fn solve_step(
     driver: &mut ContactDriver,
     (built, bodies): (&[BuiltBody], &FactorisedBodies),
@@ -298,9 +300,9 @@ fn solve_step(
     (step, df, model_gap): (usize, f64, Vec<[f64; 2]>),
     max_sd_passes: usize,
     alpha: f64,
-) -> Result<(StepReport, usize, bool), Error> {
+) -> Result<(StepReport, usize, (bool, bool)), Error> {
     let start = driver.snapshot();
-    let mut accepted_any = false;
+    let (mut accepted_any, mut judged_any) = (false, false);
     let fixed_point = spring_fixed_point(
         bodies.any_suspended(),
         max_sd_passes,
@@ -313,6 +315,7 @@ fn solve_step(
                 .step(&load, solver, cross)
                 .map_err(|source| Error::Step { step, source })?;
             accepted_any |= r.lcp.as_ref().is_some_and(|l| l.accepted_by_residual);
+            judged_any |= r.lcp.as_ref().is_some_and(|l| l.judged_on_run_scale);
             let u = r.u_increment.clone();
             Ok((r, u))
         },
@@ -324,7 +327,11 @@ fn solve_step(
              {max_sd_passes} passes (alpha_sd = {alpha:e}; a smaller alpha_sd converges faster)"
         )));
     }
-    Ok((fixed_point.value, fixed_point.passes, accepted_any))
+    Ok((
+        fixed_point.value,
+        fixed_point.passes,
+        (accepted_any, judged_any),
+    ))
 }
 
 /// The forces of a body are known to about `E` times the round-off of
@@ -382,12 +389,17 @@ fn with_free_body_hint(
         let c = nodes
             .iter()
             .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
-        let (mut fx, mut fy, mut m) = (0.0, 0.0, 0.0);
+        let (mut fx, mut fy, mut m, mut total) = (0.0, 0.0, 0.0, 0.0);
         for (j, p) in nodes.iter().enumerate() {
             let (gx, gy) = (factor * b.f[2 * j], factor * b.f[2 * j + 1]);
             fx += gx;
             fy += gy;
             m += (p[0] - c[0]) * gy - (p[1] - c[1]) * gx;
+            total += gx.abs() + gy.abs();
+        }
+        // Balanced (or no) load: nothing pulls it anywhere.
+        if fx.hypot(fy) <= 1e-12 * total && total > 0.0 || total == 0.0 {
+            continue;
         }
         hints.push(format!(
             "body '{}' has no support that fixes it and carries a net load ({fx:.4e}, {fy:.4e}) \
