@@ -56,10 +56,21 @@ fn a_contact_zone_that_grows_past_max_gap_takes_in_the_pairs_it_reaches() {
 #[test]
 fn a_rigid_punch_slid_by_many_spacings_ends_where_it_would_if_placed_there() {
     // Issue 19 item 2: moved by [3.0, -0.01] the punch pressed where it
-    // had started (x = 0..1); it must press over x = 3..4.
-    let slid = run(&data("punch-slid.toml"));
+    // had started (x = 0..1); it must press over x = 3..4. Started beside
+    // the block (no pair at all) and moved onto it, it was refused.
     let placed = run(&data("punch-placed.toml"));
+    for scene in ["punch-slid.toml", "punch-from-beside.toml"] {
+        same_as_placed(&run(&data(scene)), &placed, scene);
+    }
+}
+
+fn same_as_placed(slid: &Results, placed: &Results, scene: &str) {
     let (s, p) = (&slid.pairs[0][0], &placed.pairs[0][0]);
+    println!(
+        "{scene}: {} pairs, detection passes {}",
+        s.len(),
+        slid.summary.steps[0].detection_passes
+    );
     assert_eq!(s.len(), p.len());
     let scale = worst(p.iter().map(|r| r.pressure));
     assert!(scale > 1.0);
@@ -79,14 +90,14 @@ fn a_rigid_punch_slid_by_many_spacings_ends_where_it_would_if_placed_there() {
         );
     }
     let block = |r: &Results| r.u[0].clone();
-    let (us, up) = (block(&slid), block(&placed));
+    let (us, up) = (block(slid), block(placed));
     let d = us
         .iter()
         .zip(&up)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
-    assert!(d <= 1e-8 * 0.01, "displacements differ by {d}");
-    assert_eq!(slid.summary.steps[0].detection_passes, 2);
+    assert!(d <= 1e-8 * 0.01, "{scene}: displacements differ by {d}");
+    assert_eq!(slid.summary.steps[0].detection_passes, 2, "{scene}");
 }
 
 #[test]

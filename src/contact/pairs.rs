@@ -308,7 +308,8 @@ pub fn build_pairs(
 
 /// Builds the pairs of one interface with the given scheme. `gap` is added
 /// to every pair's geometric gap; pairs whose initial gap exceeds `max_gap`
-/// are left out (they cannot close under small deformation).
+/// are left out. None is not an error here: a rigid master may be moved
+/// over the slave later (the caller decides).
 #[allow(clippy::too_many_arguments)]
 pub fn build_pairs_with(
     scheme: PairScheme,
@@ -495,11 +496,6 @@ pub fn build_pairs_with(
             pairs
         }
     };
-    if pairs.is_empty() {
-        return Err(Error::geometry(
-            "interface produced no contact pairs: do the edges face each other?",
-        ));
-    }
     pairs.sort_by(|a, b| {
         let key = |p: &ContactPair| p.x[0] * p.normal[1] - p.x[1] * p.normal[0];
         key(a).total_cmp(&key(b))

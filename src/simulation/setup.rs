@@ -186,11 +186,18 @@ fn build_interfaces(
             }
         }
     };
+    let steps = crate::scene::load_steps(scene);
+    let moved: std::collections::BTreeSet<&str> = steps
+        .iter()
+        .flat_map(|s| s.1.iter())
+        .filter(|m| m.displacement != [0.0, 0.0])
+        .map(|m| m.body.as_str())
+        .collect();
     scene
         .interfaces
         .iter()
         .map(|it| {
-            build_pairs_with(
+            let pairs = build_pairs_with(
                 it.pairs,
                 side(&it.body1),
                 &it.edge1,
@@ -200,7 +207,18 @@ fn build_interfaces(
                 it.gap,
                 f64::INFINITY,
             )
-            .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))
+            .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))?;
+            // No pair may come later only where a rigid body moves.
+            if pairs.is_empty()
+                && !moved.contains(it.body1.as_str())
+                && !moved.contains(it.body2.as_str())
+            {
+                return Err(Error::scene(
+                    format!("interface '{}'", it.name),
+                    "interface produced no contact pairs: do the edges face each other?",
+                ));
+            }
+            Ok(pairs)
         })
         .collect()
 }
