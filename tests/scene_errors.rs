@@ -188,11 +188,12 @@ fn errors_name_the_field() {
             "ny = 3\nrefine = { point = [nan, 0.0], spacing = 0.1 }",
             "body[0].geometry.refine.point[0]",
         ),
-        // the far corner beyond f64::MAX
+        // the far corner beyond f64::MAX: refused at the origin, beyond
+        // the magnitude every scene number keeps (1e100)
         (
             "origin = [0.0, 0.0]\nwidth = 2.0",
             "origin = [1e308, 0.0]\nwidth = 1e308",
-            "body[0].geometry.width",
+            "body[0].geometry.origin[0]",
         ),
         (
             "ny = 3",
@@ -308,5 +309,34 @@ fn contact_misuse_names_the_field() {
     for (extra, field) in cases {
         let e = contact_err(&extra);
         assert!(e.contains(field), "{e} should name {field}");
+    }
+}
+
+#[test]
+fn absurd_but_finite_numbers_are_refused_naming_the_field() {
+    // Issue 20 item 7: these ran into NaN or "bonded pair without
+    // adhesion" (exit 1). Every scene number is at most 1e100 in size.
+    let punch = std::fs::read_to_string(crate_path("scenes/paper/punch.toml")).unwrap();
+    let cases = [
+        ("E = 100.0", "E = 1e200", "body[0].material.E"),
+        ("E = 100.0", "E = 1e-200", "body[0].material.E"),
+        ("mu = 0.0", "mu = 1e308", "interface[0].mu"),
+        ("mu = 0.0", "mu = 0.0\ngap = 1e308", "interface[0].gap"),
+        ("[0.0, -0.01]", "[0.0, inf]", "step[0].move[0].displacement"),
+        (
+            "[0.0, -0.01]",
+            "[1e300, -0.01]",
+            "step[0].move[0].displacement",
+        ),
+        ("factor = 1.0", "factor = 1e150", "step[0].factor"),
+    ];
+    for (from, to, field) in cases {
+        let text = punch.replacen(from, to, 1);
+        assert_ne!(text, punch, "{from}");
+        let e = match parse_scene(&text, Path::new("punch.toml")) {
+            Ok(_) => panic!("accepted: {to}"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains(field) && e.contains("1e100"), "{to}: {e}");
     }
 }

@@ -74,24 +74,33 @@ fn prefix(p: &str, e: Error) -> Error {
     }
 }
 
+/// Every number of a scene is at most this in magnitude (and a positive
+/// one at least its inverse), so that a product of two stays finite and
+/// nonzero: `E = 1e200` or `mu = 1e308` would overflow the arithmetic
+/// into NaN.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
 fn finite(field: &str, v: f64) -> Result<(), Error> {
-    if v.is_finite() {
+    if v.is_finite() && v.abs() <= MAX_MAGNITUDE {
         Ok(())
     } else {
         Err(Error::scene(
             field,
-            format!("must be a finite number, got {v}"),
+            format!("must be a finite number of magnitude at most {MAX_MAGNITUDE:e}, got {v:e}"),
         ))
     }
 }
 
 fn positive(field: &str, v: f64) -> Result<(), Error> {
-    if v.is_finite() && v > 0.0 {
+    if v.is_finite() && (1.0 / MAX_MAGNITUDE..=MAX_MAGNITUDE).contains(&v) {
         Ok(())
     } else {
         Err(Error::scene(
             field,
-            format!("must be finite and > 0, got {v}"),
+            format!(
+                "must be finite and in [{:e}, {MAX_MAGNITUDE:e}], got {v:e}",
+                1.0 / MAX_MAGNITUDE
+            ),
         ))
     }
 }
@@ -148,6 +157,7 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
     b.material
         .validate()
         .map_err(|e| prefix(&format!("{p}.material"), e))?;
+    positive(&format!("{p}.material.E"), b.material.E)?;
     if let Some(r) = &b.rpim {
         r.validate().map_err(|e| prefix(&format!("{p}.rpim"), e))?;
     }
@@ -597,12 +607,11 @@ fn validate_interface(
         if !(v.is_finite() && v >= 0.0) {
             return Err(Error::scene(format!("{f}.{k}"), "must be finite and >= 0"));
         }
+        finite(&format!("{f}.{k}"), v)?;
     }
-    if !it.gap.is_finite() {
-        return Err(Error::scene(format!("{f}.gap"), "must be finite"));
-    }
-    if it.max_gap.is_some_and(|g| !g.is_finite()) {
-        return Err(Error::scene(format!("{f}.max_gap"), "must be finite"));
+    finite(&format!("{f}.gap"), it.gap)?;
+    if let Some(g) = it.max_gap {
+        finite(&format!("{f}.max_gap"), g)?;
     }
     if let Some(h) = &it.hertz {
         positive(&format!("{f}.hertz.radius"), h.radius)?;
@@ -617,10 +626,11 @@ fn validate_interface(
 /// `[[step]]`: finite factors, moves of existing rigid bodies.
 fn validate_steps(steps: &[StepSpec], rigids: &[RigidSpec]) -> Result<(), Error> {
     for (i, s) in steps.iter().enumerate() {
-        if !s.factor.is_finite() {
-            return Err(Error::scene(format!("step[{i}].factor"), "must be finite"));
-        }
+        finite(&format!("step[{i}].factor"), s.factor)?;
         for (k, m) in s.moves.iter().enumerate() {
+            for v in m.displacement {
+                finite(&format!("step[{i}].move[{k}].displacement"), v)?;
+            }
             if !rigids.iter().any(|r| r.name == m.body) {
                 return Err(Error::scene(
                     format!("step[{i}].move[{k}].body"),
