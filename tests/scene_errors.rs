@@ -340,3 +340,33 @@ fn absurd_but_finite_numbers_are_refused_naming_the_field() {
         assert!(e.contains(field) && e.contains("1e100"), "{to}: {e}");
     }
 }
+
+#[test]
+fn points_far_from_the_body_are_refused_naming_the_field() {
+    // Issue 20 item 9: a point support snapped to the nearest node from
+    // [100, -50] on a 2 x 1 body, and a refine focus far outside was
+    // accepted.
+    let point = GOOD.replace(
+        "[[body.bc]]\nedge = \"left\"\nux = 0.0\nuy = 0.0",
+        "[[body.bc]]\nedge = \"left\"\nux = 0.0\n[[body.bc]]\npoint = [100.0, -50.0]\nuy = 0.0",
+    );
+    assert_ne!(point, GOOD);
+    let e = err(&point);
+    assert!(
+        e.contains("body[0].bc[1].point") && e.contains("from the nearest node"),
+        "{e}"
+    );
+    // On the body it is fine.
+    let on = point.replace("[100.0, -50.0]", "[0.0, 0.0]");
+    let scene = parse_scene(&on, Path::new("test.toml")).unwrap();
+    build_body(&scene, 0, Path::new(".")).unwrap();
+    let far = GOOD.replace(
+        "ny = 3",
+        "ny = 3\nrefine = { point = [50.0, 0.5], spacing = 0.1 }",
+    );
+    let e = err(&far);
+    assert!(
+        e.contains("body[0].geometry.refine.point") && e.contains("outside the body"),
+        "{e}"
+    );
+}

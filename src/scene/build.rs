@@ -204,7 +204,23 @@ fn essential_conditions(
             (Some(e), _) => model
                 .nodes_on_edge(e)
                 .map_err(|e| Error::scene(format!("{p}.bc[{k}].edge"), e.to_string()))?,
-            (None, Some(pt)) => vec![model.shapes.index().nearest(*pt).unwrap_or(0)],
+            (None, Some(pt)) => {
+                let i = model.shapes.index().nearest(*pt).unwrap_or(0);
+                // Within a spacing of the body, not snapped from afar.
+                let spacing = (model.domain.area().abs() / n as f64).sqrt();
+                let d = crate::geometry::dist(*pt, model.nodes[i as usize]);
+                if d > spacing {
+                    return Err(Error::scene(
+                        format!("{p}.bc[{k}].point"),
+                        format!(
+                            "({}, {}) is {d:.3e} from the nearest node of body '{}', more than \
+                             its mean spacing {spacing:.3e}: put the point on the body",
+                            pt[0], pt[1], b.name
+                        ),
+                    ));
+                }
+                vec![i]
+            }
             _ => unreachable!("validated"),
         };
         for i in list {

@@ -205,9 +205,30 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
 
 /// A refinement zone at path `f` of a generator whose base spacing
 /// (`base_name`) is `base`.
-fn check_refine(f: &str, z: &RefineSpec, base: f64, base_name: &str) -> Result<(), Error> {
+fn check_refine(
+    f: &str,
+    z: &RefineSpec,
+    (base, base_name): (f64, &str),
+    (lo, hi): ([f64; 2], [f64; 2]),
+) -> Result<(), Error> {
     finite(&format!("{f}.point[0]"), z.point[0])?;
     finite(&format!("{f}.point[1]"), z.point[1])?;
+    // The focus must be in the body or within a base spacing of its box.
+    let outside = [
+        (lo[0] - z.point[0]).max(z.point[0] - hi[0]).max(0.0),
+        (lo[1] - z.point[1]).max(z.point[1] - hi[1]).max(0.0),
+    ];
+    let d = outside[0].hypot(outside[1]);
+    if d > base {
+        return Err(Error::scene(
+            format!("{f}.point"),
+            format!(
+                "({}, {}) lies {d:.3e} outside the body's extent [{}, {}] x [{}, {}], more \
+                 than its base spacing {base:.3e}: the grading would refine nothing",
+                z.point[0], z.point[1], lo[0], hi[0], lo[1], hi[1]
+            ),
+        ));
+    }
     if !(z.spacing > 0.0 && z.spacing <= base) {
         return Err(Error::scene(
             format!("{f}.spacing"),
@@ -288,8 +309,11 @@ fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
                 check_refine(
                     &f,
                     z,
-                    base[0].min(base[1]),
-                    "min(width / (nx - 1), height / (ny - 1))",
+                    (
+                        base[0].min(base[1]),
+                        "min(width / (nx - 1), height / (ny - 1))",
+                    ),
+                    (*origin, [origin[0] + width, origin[1] + height]),
                 )?;
                 let aspect = refinement(z).rectangle_aspect(base);
                 if aspect > MAX_CELL_ASPECT {
@@ -348,8 +372,11 @@ fn validate_geometry(g: &str, geometry: &GeometrySpec) -> Result<(), Error> {
                 check_refine(
                     &format!("{g}.refine"),
                     z,
-                    radius / *rings as f64,
-                    "radius / rings",
+                    (radius / *rings as f64, "radius / rings"),
+                    (
+                        [centre[0] - radius, centre[1] - radius],
+                        [centre[0] + radius, centre[1] + radius],
+                    ),
                 )?;
             }
         }

@@ -104,7 +104,7 @@ pub struct StepSummary {
     /// Passes of the alpha_sd fixed point (1 without suspended bodies).
     pub sd_passes: usize,
     /// Solves of the step with the pairs found again on the configuration
-    /// it reached ([`crate::simulation::detection`]): 1 when the first
+    /// it reached (`simulation::detection`): 1 when the first
     /// pairing stood.
     pub detection_passes: usize,
     /// Pairs in use at the step's end, per interface.

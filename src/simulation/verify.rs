@@ -70,7 +70,7 @@ pub struct StepChecks {
     pub moment_balance: Worst,
     /// The deepest boundary point of any body inside another, found from
     /// the displacements alone without the pairs
-    /// ([`crate::simulation::overlap`]), over its bar (fails above 1).
+    /// (`simulation::overlap`), over its bar (fails above 1).
     pub overlap: Worst,
 }
 
