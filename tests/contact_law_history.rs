@@ -66,3 +66,58 @@ fn a_body_pulled_off_its_only_contact_is_named_with_its_load() {
         assert!(err.contains(w), "'{w}' missing in {err}");
     }
 }
+
+#[test]
+fn what_holds_nothing_is_said_with_what_to_add() {
+    // Issue 20 item 8. An elastic body without supports was told to "add
+    // the Eq. 4.20 suspension term", which a scene cannot set.
+    let elastic = r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "free"
+material = { E = 100.0, nu = 0.3 }
+geometry = { shape = "rectangle", origin = [0.0, 0.0], width = 2.0, height = 1.0, nx = 5, ny = 3 }
+[[body.load]]
+edge = "right"
+traction = [1.0, 0.0]
+"#;
+    let scene = parse_scene(elastic, std::path::Path::new("<test>")).unwrap();
+    let e = simulate(&scene, std::path::Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains("Eq. 4.20") && e.contains("[[body.bc]]"), "{e}");
+    // Two suspended bodies in frictional contact with each other only were
+    // told "its contact rows can hold them all".
+    let pair = r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "lower"
+material = { E = 100.0, nu = 0.3 }
+geometry = { shape = "rectangle", origin = [0.0, 0.0], width = 2.0, height = 1.0, nx = 9, ny = 5 }
+[[body]]
+name = "upper"
+material = { E = 100.0, nu = 0.3 }
+geometry = { shape = "rectangle", origin = [0.0, 1.0], width = 2.0, height = 1.0, nx = 9, ny = 5 }
+[[body.load]]
+edge = "top"
+pressure = 1.0
+[[interface]]
+name = "joint"
+body1 = "lower"
+edge1 = "top"
+body2 = "upper"
+edge2 = "bottom"
+mu = 0.3
+"#;
+    let scene = parse_scene(pair, std::path::Path::new("<test>")).unwrap();
+    let e = simulate(&scene, std::path::Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bodies 'lower', 'upper' have no support")
+            && e.contains("together they are free"),
+        "{e}"
+    );
+}

@@ -129,7 +129,9 @@ pub fn check_rigid_modes(nodes: &[Point], fixed: &[bool]) -> Result<(), Error> {
         .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
         .fold(modes.radius, f64::max);
     Err(Error::numerical(format!(
-        "{} (rigid modes on the {} fixed dofs have rank < 3): fix more dofs or add the Eq. 4.20 suspension term",
+        "{} (rigid modes on the {} fixed dofs have rank < 3): nothing holds it; add a \
+         [[body.bc]] that fixes it (e.g. a `point` with ux or uy), or an [[interface]] \
+         that presses it against another body",
         modes.describe_weakest(extent),
         fixed.iter().filter(|&&f| f).count()
     )))

@@ -100,7 +100,10 @@ fn check_translations(k: &Stiffness, fixed: &[bool]) -> Result<(), Error> {
         let (kt, akt) = (norm(k.mul_vec(&t)), norm(abs.mul_vec(&t)));
         if kt <= RIGID_MODE_ULPS * f64::EPSILON * akt {
             return Err(Error::numerical(format!(
-                "the body is free to translate in {} (||K t|| = {kt:.1e}): fix a dof or add the Eq. 4.20 suspension term",
+                "the body is free to translate in {} (||K t|| = {kt:.1e}): nothing holds it; \
+                 add a [[body.bc]] that fixes u{} somewhere (e.g. a `point`), or an \
+                 [[interface]] that presses it against another body",
+                ["x", "y"][dir],
                 ["x", "y"][dir]
             )));
         }

@@ -290,7 +290,8 @@ fn contact_model(
         .filter(|&i| bodies.modes[i].ncols() > 0)
         .map(|i| suspended_note(scene, built, bodies, &rows, i))
         .collect();
-    let cause = shared_slave_nodes(scene, interfaces, pair_map);
+    let cause =
+        shared_slave_nodes(scene, interfaces, pair_map).or_else(|| free_group(scene, bodies));
     ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(
         |source| {
             let mut context = if suspended.is_empty() {
@@ -353,7 +354,9 @@ fn suspended_note(
     let unheld = modes_not_held(modes, &held);
     if unheld.ncols() == 0 {
         return format!(
-            "body[{i}] '{name}' (free of supports: {free}; its contact rows can hold them all)"
+            "body[{i}] '{name}' (free of supports: {free}; its contact rows could hold them, \
+             but with the loads and gaps of this scene the contact system is singular: \
+             check that each of its contact edges touches, or add a support)"
         );
     }
     format!(
@@ -367,6 +370,58 @@ fn suspended_note(
             " (the interfaces are frictionless: only their normals hold it)"
         }
     )
+}
+
+/// Suspended bodies whose interfaces join them only to one another (no
+/// rigid body, no supported body among them): whatever their contact rows,
+/// the group moves as one and nothing holds it.
+fn free_group(scene: &Scene, bodies: &FactorisedBodies) -> Option<String> {
+    let n = scene.bodies.len();
+    // Union-find over the deformable bodies; a rigid body anchors.
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], i: usize) -> usize {
+        let mut r = i;
+        while p[r] != r {
+            r = p[r];
+        }
+        p[i] = r;
+        r
+    }
+    let mut anchored = vec![false; n];
+    for (i, a) in anchored.iter_mut().enumerate() {
+        *a = bodies.modes[i].ncols() == 0;
+    }
+    for it in &scene.interfaces {
+        match (body_index(scene, &it.body1), body_index(scene, &it.body2)) {
+            (Some(a), Some(b)) => {
+                let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+                parent[ra] = rb;
+            }
+            (Some(a), None) | (None, Some(a)) => anchored[a] = true,
+            (None, None) => {}
+        }
+    }
+    let mut held = vec![false; n];
+    for i in 0..n {
+        if anchored[i] {
+            let r = root(&mut parent, i);
+            held[r] = true;
+        }
+    }
+    let mut groups: std::collections::BTreeMap<usize, Vec<&str>> = Default::default();
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        if !held[r] {
+            groups.entry(r).or_default().push(&scene.bodies[i].name);
+        }
+    }
+    let group = groups.into_values().next()?;
+    Some(format!(
+        "bodies '{}' have no support and their interfaces join them only to one another: \
+         together they are free, whatever their contact rows hold between them; add a \
+         support to one of them, or an interface with a supported or rigid body",
+        group.join("', '")
+    ))
 }
 
 /// A slave node paired in two interfaces that have no `max_gap`: without
