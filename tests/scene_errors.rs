@@ -370,3 +370,58 @@ fn points_far_from_the_body_are_refused_naming_the_field() {
         "{e}"
     );
 }
+
+#[test]
+fn nodes_given_twice_are_refused_naming_both() {
+    // Issue 20 item 6: nodes 1e-10 .. 1e-6 apart ended in "Cholesky
+    // failed" or an equilibrium residual (exit 1).
+    let dir = fresh_dir("coincident-nodes");
+    for gap in [1e-10, 1e-8, 1e-6] {
+        let mut nodes = String::new();
+        for j in 0..5 {
+            for i in 0..5 {
+                nodes.push_str(&format!("{} {}\n", i as f64 * 0.25, j as f64 * 0.25));
+            }
+        }
+        nodes.push_str(&format!("{} 0.5\n", 0.5 + gap));
+        std::fs::write(dir.join("nodes.txt"), &nodes).unwrap();
+        let text = r#"
+[analysis]
+plane = "plane_strain"
+[[body]]
+name = "p"
+material = { E = 1.0, nu = 0.2 }
+[body.geometry]
+shape = "polygon"
+outer = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+outer_edges = ["b", "r", "t", "l"]
+nodes_file = "nodes.txt"
+"#;
+        let s = parse_scene(text, &dir.join("p.toml")).unwrap();
+        let e = build_body(&s, 0, &dir).unwrap_err().to_string();
+        assert!(
+            e.contains("body[0].geometry")
+                && e.contains("nodes 12 at (0.5, 0.5) and 25")
+                && e.contains("given twice"),
+            "{gap}: {e}"
+        );
+    }
+    // A quarter of the spacing apart is a node of its own.
+    let mut nodes = String::new();
+    for j in 0..5 {
+        for i in 0..5 {
+            nodes.push_str(&format!("{} {}\n", i as f64 * 0.25, j as f64 * 0.25));
+        }
+    }
+    assert!(lcrpim::geometry::nodes::coincident_nodes(
+        &nodes
+            .lines()
+            .map(|l| {
+                let v: Vec<f64> = l.split(' ').map(|x| x.parse().unwrap()).collect();
+                [v[0], v[1]]
+            })
+            .chain([[0.5625, 0.5]])
+            .collect::<Vec<_>>()
+    )
+    .is_none());
+}

@@ -500,6 +500,40 @@ pub fn irregularize(
     Ok(())
 }
 
+/// Two nodes nearer to each other than this fraction of the distance to
+/// their next neighbour are one node given twice (their shape functions
+/// coincide and `K` is singular to round-off).
+pub const COINCIDENT_RTOL: f64 = 1e-4;
+
+/// The pair of nodes `(i, j)` whose distance `d1` is the smallest against
+/// the distance `d2` from `i` to its next neighbour, when
+/// `d1 < COINCIDENT_RTOL d2`: `(i, j, d1, d2)`.
+pub fn coincident_nodes(points: &[Point]) -> Option<(usize, usize, f64, f64)> {
+    use rstar::primitives::GeomWithData;
+    let tree = rstar::RTree::bulk_load(
+        points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| GeomWithData::new(*p, i))
+            .collect(),
+    );
+    let mut worst: Option<(usize, usize, f64, f64)> = None;
+    for (i, p) in points.iter().enumerate() {
+        let near: Vec<(usize, f64)> = tree
+            .nearest_neighbor_iter(p)
+            .filter(|e| e.data != i)
+            .take(2)
+            .map(|e| (e.data, dist(*p, *e.geom())))
+            .collect();
+        if let [(j, d1), (_, d2)] = near[..] {
+            if d1 < COINCIDENT_RTOL * d2 && worst.is_none_or(|w| d1 / d2 < w.2 / w.3) {
+                worst = Some((i.min(j), i.max(j), d1, d2));
+            }
+        }
+    }
+    worst
+}
+
 #[cfg(test)]
 mod tests {
 

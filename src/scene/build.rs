@@ -45,6 +45,22 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
     if let Some(ir) = &b.irregularity {
         nodes::irregularize(&domain, &mut set, ir.alpha_ir, ir.seed).map_err(wrap)?;
     }
+    if let Some((i, j, d1, d2)) = nodes::coincident_nodes(&set.points) {
+        let (a, c) = (set.points[i], set.points[j]);
+        return Err(Error::scene(
+            &g,
+            format!(
+                "nodes {i} at ({}, {}) and {j} at ({}, {}) are {d1:.3e} apart, less than \
+                 {:e} of the distance {d2:.3e} to the next node: they are one node given \
+                 twice; remove one or move it apart",
+                a[0],
+                a[1],
+                c[0],
+                c[1],
+                nodes::COINCIDENT_RTOL
+            ),
+        ));
+    }
     let params: RpimParams = b.rpim.unwrap_or(scene.rpim);
     let model = BodyModel::new(
         &b.name,
