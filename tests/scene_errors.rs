@@ -425,3 +425,26 @@ nodes_file = "nodes.txt"
     )
     .is_none());
 }
+
+#[test]
+fn a_graded_disk_keeps_its_nodes_inside_its_own_domain() {
+    // Issue 20 item 9: graded towards its rim at spacing 3e-4 (growth 0.25)
+    // the full disk put ring nodes outside the polygon through its rim
+    // nodes, then refused them ("node 1457 ... lies outside the domain").
+    for (spacing, growth) in [(3e-4, 0.25), (3e-4, 0.5), (1e-3, 0.25)] {
+        let text = format!(
+            r#"
+[analysis]
+plane = "plane_strain"
+[[body]]
+name = "disk"
+material = {{ E = 200.0, nu = 0.3 }}
+geometry = {{ shape = "sector", centre = [0.0, 1.0], radius = 1.0, rings = 8, arc_nodes = 48, refine = {{ point = [0.0, 0.0], spacing = {spacing}, growth = {growth} }} }}
+"#
+        );
+        let s = parse_scene(&text, Path::new("disk.toml")).unwrap();
+        let b = build_body(&s, 0, Path::new("."))
+            .unwrap_or_else(|e| panic!("spacing {spacing}, growth {growth}: {e}"));
+        assert!(b.model.nodes.len() > 400);
+    }
+}

@@ -228,19 +228,26 @@ pub fn graded_sector(
     let radii = equidistributed(0.0, r, 1, refine.spacing, |rad| {
         refine.spacing_at(at(rad, phi), base)
     })?;
+    let min = if full { 3 } else { 1 };
+    let ring_angles = |rad: f64| {
+        equidistributed(theta0, theta1, min, refine.spacing / rad, |th| {
+            refine.spacing_at(at(rad, th), base) / rad
+        })
+    };
+    // The boundary is the polygon through the outer ring's nodes, whose
+    // chords lie inside the circle: an inner ring near the rim is drawn in
+    // towards them, so that no node lies outside the domain.
+    let rim = InscribedRim::new(&ring_angles(r)?, r);
     let mut points = vec![c];
     let mut outer = Vec::new();
     for (k, &rad) in radii.iter().enumerate().skip(1) {
-        let min = if full { 3 } else { 1 };
-        let angles = equidistributed(theta0, theta1, min, refine.spacing / rad, |th| {
-            refine.spacing_at(at(rad, th), base) / rad
-        })?;
+        let angles = ring_angles(rad)?;
         let take = if full { angles.len() - 1 } else { angles.len() };
         for &th in &angles[..take] {
             let p = if k + 1 == radii.len() {
                 at(r, th)
             } else {
-                at(rad, th)
+                at(rim.radius(rad, th), th)
             };
             points.push(p);
             if k + 1 == radii.len() {
@@ -255,6 +262,52 @@ pub fn graded_sector(
             spacing: [base, base],
         },
     ))
+}
+
+/// The polygon through the rim nodes of a graded sector (at angles `a_i`
+/// on radius `r`): its radius along a direction `th` is `r cos(d / 2) /
+/// cos(th - m)` on the chord of angular width `d` and middle `m`. Inner
+/// radii above the polygon's inscribed radius `r_in` are drawn in
+/// smoothly, `rad (1 - (1 - rho / r) w)` with `w = (rad - r_in) / (r -
+/// r_in)`: monotone along a ray (the sag `1 - rho / r` is small), on the
+/// chord at `rad = r`, unchanged below `r_in`.
+struct InscribedRim {
+    angles: Vec<f64>,
+    r: f64,
+    r_in: f64,
+}
+
+impl InscribedRim {
+    fn new(angles: &[f64], r: f64) -> Self {
+        let widest = angles
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(0.0_f64, f64::max);
+        Self {
+            angles: angles.to_vec(),
+            r,
+            r_in: r * (widest / 2.0).cos(),
+        }
+    }
+
+    /// The polygon's radius along `th`.
+    fn chord_radius(&self, th: f64) -> f64 {
+        let i = self
+            .angles
+            .partition_point(|&a| a <= th)
+            .clamp(1, self.angles.len() - 1);
+        let (a, b) = (self.angles[i - 1], self.angles[i]);
+        self.r * ((b - a) / 2.0).cos() / (th - (a + b) / 2.0).cos()
+    }
+
+    fn radius(&self, rad: f64, th: f64) -> f64 {
+        if rad <= self.r_in || self.r <= self.r_in {
+            return rad;
+        }
+        let w = (rad - self.r_in) / (self.r - self.r_in);
+        let sag = (1.0 - self.chord_radius(th) / self.r).max(0.0);
+        rad * (1.0 - sag * w)
+    }
 }
 
 /// The rectangle `[x0, x0 + w] x [y0, y0 + h]` graded by `refine` from the
