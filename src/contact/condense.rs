@@ -406,7 +406,7 @@ pub fn solve_on_run_scale(
         };
         let zero = vec![0.0; lcp.dim()];
         let (r_solver, r_zero) = (natural(&solution.z), natural(&zero));
-        let bar = lcpsolve_tolerance() * run_scale;
+        let bar = lcp::SOLVED_TOLERANCE * run_scale;
         if r_zero <= bar && (r_zero <= r_solver || !r_solver.is_finite()) {
             solution.z = zero;
             on_run_scale = true;
@@ -424,11 +424,6 @@ pub fn solve_on_run_scale(
     let mut solve = recover(flex, pairs, condensed, solution);
     solve.on_run_scale = on_run_scale;
     Ok(solve)
-}
-
-/// The `lcp` crate's bar for `Solved`.
-fn lcpsolve_tolerance() -> f64 {
-    lcp::SOLVED_TOLERANCE
 }
 
 /// Recovers `f`, `tau` and the gaps from an LCP answer (Eq. 4.26).

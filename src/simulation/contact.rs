@@ -19,7 +19,7 @@ use crate::scene::{interface_law, load_steps, BuiltBody, Scene};
 use crate::simulation::detection;
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::setup::{
-    candidate_pairs, condense, prepare, within_search, PairMap, Prepared,
+    build_interfaces, condense, prepare, within_search, PairMap, Prepared,
 };
 use crate::simulation::summary::{
     Effects, InterfaceProfile, InterfaceSummary, StageTimes, StepSummary, Summary,
@@ -86,7 +86,6 @@ pub fn solve_steps(
     let mut rigid_total = vec![[0.0; 2]; pair_map.model_of.len()];
     let mut outlines = SceneOutlines::new(scene, &built)?;
     let detect = detection::needed(scene, &steps);
-    let mut rigid_position = vec![[0.0; 2]; scene.rigids.len()];
     // The largest equilibrium scales of the steps so far (all bodies, per
     // body): a step whose loads vanish (unloading to zero) is judged
     // against them, not against round-off.
@@ -97,12 +96,6 @@ pub fn solve_steps(
         prev_factor = *factor;
         let mut rigid_gap = rigid_gaps(scene, &interfaces, moves);
         outlines.move_rigid(moves);
-        for m in moves {
-            if let Some(r) = scene.rigids.iter().position(|r| r.name == m.body) {
-                rigid_position[r][0] += m.displacement[0];
-                rigid_position[r][1] += m.displacement[1];
-            }
-        }
         for (total, g) in rigid_total.iter_mut().zip(&rigid_gap) {
             total[0] += g[0];
             total[1] += g[1];
@@ -131,8 +124,8 @@ pub fn solve_steps(
                 break solved;
             }
             // The pairs of the configuration reached.
-            let masters = detection::moved(&rigid, &rigid_position);
-            let candidates = candidate_pairs(scene, &built, &masters, &bodies.offsets)?;
+            let masters = detection::moved(&rigid, outlines.rigid_shift());
+            let candidates = build_interfaces(scene, &built, &masters, &bodies.offsets)?;
             let taken = detection::in_contact(&interfaces, &candidates, &driver.u);
             let next = within_search(scene, candidates, &taken);
             if detection::same_pairing(&interfaces, &rigid_total, &next, length) {

@@ -109,8 +109,7 @@ impl BoundarySamples {
                 Some(&(t, k)) if t <= 1e-12 => out.push(on_node(k)),
                 _ => out.push(interpolated(seg.a)?),
             }
-            for &(t, k) in on.iter().filter(|(t, _)| *t > 1e-12 && *t < 1.0 - 1e-12) {
-                let _ = t;
+            for &(_, k) in on.iter().filter(|(t, _)| *t > 1e-12 && *t < 1.0 - 1e-12) {
                 out.push(on_node(k));
             }
         }
@@ -394,6 +393,11 @@ impl SceneOutlines {
             rigid_shift: vec![[0.0; 2]; scene.rigids.len()],
             samples,
         })
+    }
+
+    /// The rigid bodies' translations so far (scene order).
+    pub fn rigid_shift(&self) -> &[Point] {
+        &self.rigid_shift
     }
 
     /// Adds a step's prescribed rigid translations.

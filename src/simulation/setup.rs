@@ -123,17 +123,6 @@ pub(crate) fn condense(
     })
 }
 
-/// Every candidate pair of every interface (no `max_gap` cut) with the
-/// rigid bodies at `rigid` (their current positions).
-pub(crate) fn candidate_pairs(
-    scene: &Scene,
-    built: &[BuiltBody],
-    rigid: &[Domain],
-    offsets: &[usize],
-) -> Result<Vec<Vec<ContactPair>>, Error> {
-    build_interfaces(scene, built, rigid, offsets)
-}
-
 /// The candidates in use: those within the interface's `max_gap` (a search
 /// radius, not a limit) and, per interface, the slave nodes of `taken`
 /// (pairs the detection has brought in: they stay).
@@ -163,8 +152,10 @@ fn body_index(scene: &Scene, name: &str) -> Option<usize> {
     scene.bodies.iter().position(|b| b.name == name)
 }
 
-/// The point-pairs of every interface.
-fn build_interfaces(
+/// Every candidate pair of every interface (no `max_gap` cut: see
+/// [`within_search`]) with the rigid bodies at `rigid` (their reference or
+/// current positions).
+pub(crate) fn build_interfaces(
     scene: &Scene,
     built: &[BuiltBody],
     rigid: &[Domain],
