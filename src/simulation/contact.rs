@@ -4,43 +4,33 @@
 //! alpha_sd fixed point) and check equilibrium before anything is kept.
 #![allow(non_snake_case)]
 
-use std::collections::BTreeMap;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::contact::law::{PairState, STATE_REL_TOL};
-use crate::contact::pairs::{supported_gap, ContactPair};
-use crate::contact::record::PairRecord;
-use crate::contact::{ContactDriver, ContactModel, Flexibility, PairResult, StepLoad, StepReport};
+use crate::contact::pairs::ContactPair;
+use crate::contact::{ContactDriver, Flexibility, PairResult, StepLoad, StepReport};
 use crate::error::Error;
 use crate::scene::contact::RigidMove;
-use crate::scene::{interface_law, load_steps, BuiltBody, Scene};
+use crate::scene::{load_steps, BuiltBody, Scene};
 use crate::simulation::detection;
+pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
+use crate::simulation::equilibrium::{
+    equilibrium_residuals, resolvable, without_translation, EquilibriumScales,
+};
 use crate::simulation::overlap::SceneOutlines;
+use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
 use crate::simulation::setup::{
     build_interfaces, condense, prepare, within_search, PairMap, Prepared,
 };
-use crate::simulation::summary::{
-    Effects, InterfaceProfile, InterfaceSummary, StageTimes, StepSummary, Summary,
+use crate::simulation::summary::{Effects, InterfaceProfile, StageTimes, StepSummary, Summary};
+use crate::simulation::suspension::{
+    spring_fixed_point, with_free_body_hint, FactorisedBodies, SD_RTOL,
 };
-use crate::simulation::suspension::{spring_fixed_point, FactorisedBodies, SD_RTOL};
 use crate::simulation::verify::{
     check_balance, check_pairs, CheckScales, InterfacePairs, StepChecks,
 };
 use crate::simulation::{length_scale, Results, SimulationOptions};
-
-/// A run fails when a step's relative equilibrium residual
-/// `||K u - F - C tau|| / ||(F, C tau, E u)||` over the free unknowns exceeds
-/// this: its results would be wrong, so none are written.
-pub const EQUILIBRIUM_RTOL: f64 = 1e-8;
-/// Displacements are known to this fraction of their largest value (a
-/// hundred units of round-off).
-pub const DISPLACEMENT_ROUNDOFF: f64 = 1e-14;
-/// The equilibrium and balance scales include `E` times this fraction of a
-/// body's travel: round-off of the travel at the 1e-8 bars, not the
-/// travel itself.
-pub const TRAVEL_FLOOR: f64 = 1e-6;
 
 /// Runs the load steps of `scene` on its built bodies.
 pub fn solve_steps(
@@ -327,101 +317,6 @@ fn solve_step(
     ))
 }
 
-/// The forces of a body are known to about `E` times the round-off of
-/// its displacements, `DISPLACEMENT_ROUNDOFF` of its travel: a run whose
-/// applied loads that does not resolve to `EQUILIBRIUM_RTOL` fails (a very
-/// stiff body that travels far), instead of passing on a balance it cannot
-/// have. (Prescribed motions without loads are judged by the balance
-/// checks, whose scales admit this round-off.)
-fn resolvable(
-    built: &[BuiltBody],
-    u_bodies: &[Vec<f64>],
-    factor: f64,
-    step: usize,
-) -> Result<(), Error> {
-    for (b, u) in built.iter().zip(u_bodies) {
-        let travel = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let loads: f64 = b.f.iter().map(|f| (factor * f).abs()).sum();
-        let precision = b.model.material.E * DISPLACEMENT_ROUNDOFF * travel;
-        if loads > 0.0 && precision > EQUILIBRIUM_RTOL * loads {
-            return Err(Error::numerical(format!(
-                "step {step}: body '{}' travels {travel:.3e}, so with E = {:e} its forces are \
-                 known only to about {precision:.1e} against loads of {loads:.3e}: double \
-                 precision cannot resolve its deformation beside its travel; start it nearer \
-                 to where it comes to rest, or make it less stiff",
-                b.model.name, b.model.material.E
-            )));
-        }
-    }
-    Ok(())
-}
-
-/// An LCP that fails with a suspended body often means that nothing holds
-/// it (pulled away from its only contact, or slid off it): name each such
-/// body with the net load its contacts must balance.
-fn with_free_body_hint(
-    e: Error,
-    built: &[BuiltBody],
-    bodies: &FactorisedBodies,
-    factor: f64,
-) -> Error {
-    let Error::Step {
-        step,
-        source: source @ crate::error::ContactError::LcpFailed { .. },
-    } = e
-    else {
-        return e;
-    };
-    let mut hints = Vec::new();
-    for (i, b) in built.iter().enumerate() {
-        if !bodies.is_suspended(i) {
-            continue;
-        }
-        let nodes = &b.model.nodes;
-        let n = nodes.len() as f64;
-        let c = nodes
-            .iter()
-            .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
-        let (mut fx, mut fy, mut m, mut total) = (0.0, 0.0, 0.0, 0.0);
-        for (j, p) in nodes.iter().enumerate() {
-            let (gx, gy) = (factor * b.f[2 * j], factor * b.f[2 * j + 1]);
-            fx += gx;
-            fy += gy;
-            m += (p[0] - c[0]) * gy - (p[1] - c[1]) * gx;
-            total += gx.abs() + gy.abs();
-        }
-        // Balanced (or no) load: nothing pulls it anywhere.
-        if fx.hypot(fy) <= 1e-12 * total && total > 0.0 || total == 0.0 {
-            continue;
-        }
-        hints.push(format!(
-            "body '{}' has no support that fixes it and carries a net load ({fx:.4e}, {fy:.4e}) \
-             with moment {m:.4e} about its centroid, which only its contacts can balance: if \
-             that load pulls it away from them or slides it beyond their friction, nothing \
-             holds it (add a support, or a contact on the side the load points to)",
-            b.model.name
-        ));
-    }
-    if hints.is_empty() {
-        return Error::Step { step, source };
-    }
-    Error::numerical(format!("step {step}: {source}; {}", hints.join("; ")))
-}
-
-/// One vector per deformable body.
-type PerBody<'a> = &'a [Vec<f64>];
-
-/// A body's displacements less their mean (its rigid translation).
-fn without_translation(u: &[f64]) -> Vec<f64> {
-    let n = (u.len() / 2).max(1) as f64;
-    let mean = u
-        .chunks(2)
-        .fold([0.0, 0.0], |m, c| [m[0] + c[0] / n, m[1] + c[1] / n]);
-    u.chunks(2)
-        .flat_map(|c| [c[0] - mean[0], c[1] - mean[1]])
-        .collect()
-}
-
 /// Which effects the run had to model.
 fn effects(
     scene: &Scene,
@@ -568,224 +463,11 @@ fn step_load(
     }
 }
 
-/// What the pairs of a step add up to.
-struct PairTotals {
-    /// `sum L_c tau_n` per interface.
-    normal: Vec<f64>,
-    /// `sum L_c tau_s` per interface.
-    tangential: Vec<f64>,
-    /// Pairs per state name.
-    states: BTreeMap<String, usize>,
-    /// `C tau`: the pair forces over the global unknowns.
-    contact_force: DVector<f64>,
-}
-
-/// Per interface the step's pair records, and their totals.
-fn pair_records(
-    interfaces: &[Vec<ContactPair>],
-    results: &[PairResult],
-    ndof: usize,
-) -> (Vec<Vec<PairRecord>>, PairTotals) {
-    let mut off = 0;
-    let mut step_records = Vec::new();
-    let mut totals = PairTotals {
-        normal: Vec::new(),
-        tangential: Vec::new(),
-        states: BTreeMap::new(),
-        contact_force: DVector::zeros(ndof),
-    };
-    let fc = &mut totals.contact_force;
-    for pairs in interfaces {
-        let mut recs = Vec::new();
-        let (mut sn, mut st) = (0.0, 0.0);
-        for (j, p) in pairs.iter().enumerate() {
-            let r = results[off + j];
-            sn += p.rows.length * r.pressure;
-            st += p.rows.length * r.shear;
-            for &(d, v) in &p.rows.normal {
-                fc[d] += p.rows.length * r.pressure * v;
-            }
-            for &(d, v) in &p.rows.tangential {
-                fc[d] += p.rows.length * r.shear * v;
-            }
-            *totals
-                .states
-                .entry(r.state.as_str().to_string())
-                .or_insert(0) += 1;
-            recs.push(PairRecord {
-                pair: j,
-                x: p.x,
-                normal: p.normal,
-                pressure: r.pressure,
-                shear: r.shear,
-                gap: r.gap,
-                slip: r.slip,
-                state: r.state,
-                length: p.rows.length,
-            });
-        }
-        off += pairs.len();
-        totals.normal.push(sn);
-        totals.tangential.push(st);
-        step_records.push(recs);
-    }
-    (step_records, totals)
-}
-
 /// The global unknowns split per body.
 fn split_by_body(built: &[BuiltBody], offsets: &[usize], u: &DVector<f64>) -> Vec<Vec<f64>> {
     built
         .iter()
         .zip(offsets)
         .map(|(b, &o)| (0..b.model.ndof()).map(|d| u[o + d]).collect())
-        .collect()
-}
-
-/// The largest squared equilibrium scales `||(F, C tau, E u)||^2` of the
-/// steps so far: of all bodies, and per body.
-struct EquilibriumScales {
-    all: f64,
-    per_body: Vec<f64>,
-}
-
-impl EquilibriumScales {
-    fn new(bodies: usize) -> Self {
-        Self {
-            all: 0.0,
-            per_body: vec![0.0; bodies],
-        }
-    }
-}
-
-/// Relative equilibrium residual `||K u - F - C tau||` over the free
-/// unknowns, with the unregularised `K`, for all bodies together and per
-/// body, relative to the largest `||(F, C tau, E u)||` of the steps so far
-/// (`scales`, updated): unloading to zero leaves only round-off in this
-/// step's own scale, and the residual relative to it would be O(1).
-fn equilibrium_residuals(
-    built: &[BuiltBody],
-    (u_bodies, deformed, ku_bodies): (PerBody<'_>, PerBody<'_>, PerBody<'_>),
-    factor: f64,
-    contact_force: &DVector<f64>,
-    scales: &mut EquilibriumScales,
-) -> (f64, Vec<f64>) {
-    let ratio = |r2: f64, s2: f64| {
-        if s2 > 0.0 {
-            (r2 / s2).sqrt()
-        } else {
-            r2.sqrt()
-        }
-    };
-    let (mut r2, mut s2) = (0.0, 0.0);
-    let mut per_body = Vec::new();
-    let mut o = 0;
-    for (i, (b, u)) in built.iter().zip(deformed).enumerate() {
-        let ku = &ku_bodies[i];
-        let E = b.model.material.E;
-        let travel = u_bodies[i].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let floor = (E * TRAVEL_FLOOR * travel).powi(2);
-        let (mut rb, mut sb) = (0.0, 0.0);
-        for d in 0..u.len() {
-            if !b.fixed[d] {
-                let f = factor * b.f[d];
-                let fc = contact_force[o + d];
-                let r = (ku[d] - f - fc).powi(2);
-                // E u_d of the deformation: the size of K u (2-D stiffness
-                // entries scale with E whatever the mesh), so that a step
-                // whose loads all vanish is judged against its deformation,
-                // and the round-off of the travel (`floor`), not against
-                // the travel itself.
-                let s = f * f + fc.powi(2) + (E * u[d]).powi(2) + floor;
-                (r2, s2, rb, sb) = (r2 + r, s2 + s, rb + r, sb + s);
-            }
-        }
-        scales.per_body[i] = scales.per_body[i].max(sb);
-        per_body.push(ratio(rb, scales.per_body[i]));
-        o += u.len();
-    }
-    scales.all = scales.all.max(s2);
-    (ratio(r2, scales.all), per_body)
-}
-
-/// Per interface: pairs, LCP rows, dropped tangential rows, supported
-/// pairs and the law.
-fn interface_summaries(
-    scene: &Scene,
-    interfaces: &[Vec<ContactPair>],
-    pair_map: &PairMap,
-    model: &ContactModel,
-) -> Vec<InterfaceSummary> {
-    let dropped = model.tangential_dropped();
-    let forms = model.layout().map(|l| l.forms.clone()).unwrap_or_default();
-    let (mut first, mut first_model) = (0, 0);
-    let mut out = Vec::new();
-    for (it, p) in scene.interfaces.iter().zip(interfaces) {
-        let global = first..first + p.len();
-        let in_model = global
-            .clone()
-            .filter(|&g| !pair_map.is_supported(g))
-            .count();
-        let range = first_model..first_model + in_model;
-        let notes = global
-            .filter(|&g| pair_map.is_supported(g))
-            .map(|g| {
-                format!(
-                    "{}: the supports prescribe its normal motion, so it has no LCP row and \
-                     carries no traction (state open if its gap is open, else supported: the \
-                     support carries the contact reaction)",
-                    pair_map.where_is[g]
-                )
-            })
-            .collect();
-        out.push(InterfaceSummary {
-            name: it.name.clone(),
-            pairs: p.len(),
-            lcp_rows: forms[range.clone()].iter().map(|f| f.rows()).sum(),
-            tangential_dropped: dropped.iter().filter(|d| range.contains(d)).count(),
-            supported: p.len() - in_model,
-            notes,
-            law: interface_law(it),
-        });
-        first += p.len();
-        first_model += in_model;
-    }
-    out
-}
-
-/// Every pair's result in global numbering: the model's for the LCP pairs,
-/// and for the supported ones no traction, with gap and slip from the
-/// prescribed motions ([`supported_gap`]).
-fn all_pair_results(
-    interfaces: &[Vec<ContactPair>],
-    pair_map: &PairMap,
-    report: &StepReport,
-    u: &DVector<f64>,
-    rigid_total: &[[f64; 2]],
-) -> Vec<PairResult> {
-    interfaces
-        .iter()
-        .flatten()
-        .enumerate()
-        .map(|(g, p)| match pair_map.model_of[g] {
-            Some(m) => report.pairs[m],
-            None => {
-                let (slave, master) = pair_map.sides[g].clone();
-                let (gap, slip) = supported_gap(p, u, slave, master, rigid_total[g]);
-                let closed = gap <= STATE_REL_TOL * p.rows.length;
-                PairResult {
-                    pressure: 0.0,
-                    shear: 0.0,
-                    gap,
-                    slip_increment: 0.0,
-                    slip,
-                    state: if closed {
-                        PairState::Supported
-                    } else {
-                        PairState::Open
-                    },
-                    debonded: false,
-                }
-            }
-        })
         .collect()
 }

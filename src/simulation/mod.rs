@@ -10,7 +10,9 @@
 
 pub mod contact;
 mod detection;
+mod equilibrium;
 mod overlap;
+mod pair_results;
 pub mod progress;
 pub mod resources;
 mod setup;

@@ -258,3 +258,55 @@ pub fn spring_fixed_point<T>(
         last_u = Some(u);
     }
 }
+
+/// An LCP that fails with a suspended body often means that nothing holds
+/// it (pulled away from its only contact, or slid off it): name each such
+/// body with the net load its contacts must balance.
+pub(crate) fn with_free_body_hint(
+    e: Error,
+    built: &[BuiltBody],
+    bodies: &FactorisedBodies,
+    factor: f64,
+) -> Error {
+    let Error::Step {
+        step,
+        source: source @ crate::error::ContactError::LcpFailed { .. },
+    } = e
+    else {
+        return e;
+    };
+    let mut hints = Vec::new();
+    for (i, b) in built.iter().enumerate() {
+        if !bodies.is_suspended(i) {
+            continue;
+        }
+        let nodes = &b.model.nodes;
+        let n = nodes.len() as f64;
+        let c = nodes
+            .iter()
+            .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+        let (mut fx, mut fy, mut m, mut total) = (0.0, 0.0, 0.0, 0.0);
+        for (j, p) in nodes.iter().enumerate() {
+            let (gx, gy) = (factor * b.f[2 * j], factor * b.f[2 * j + 1]);
+            fx += gx;
+            fy += gy;
+            m += (p[0] - c[0]) * gy - (p[1] - c[1]) * gx;
+            total += gx.abs() + gy.abs();
+        }
+        // Balanced (or no) load: nothing pulls it anywhere.
+        if fx.hypot(fy) <= 1e-12 * total && total > 0.0 || total == 0.0 {
+            continue;
+        }
+        hints.push(format!(
+            "body '{}' has no support that fixes it and carries a net load ({fx:.4e}, {fy:.4e}) \
+             with moment {m:.4e} about its centroid, which only its contacts can balance: if \
+             that load pulls it away from them or slides it beyond their friction, nothing \
+             holds it (add a support, or a contact on the side the load points to)",
+            b.model.name
+        ));
+    }
+    if hints.is_empty() {
+        return Error::Step { step, source };
+    }
+    Error::numerical(format!("step {step}: {source}; {}", hints.join("; ")))
+}
