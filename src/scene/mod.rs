@@ -10,9 +10,11 @@
 //!    contact tables into the physics' own values, so the simulation driver
 //!    never reads the schema's optional fields itself.
 mod build;
+mod numbers;
 mod parse;
 pub mod schema;
 mod validate;
+mod validate_geometry;
 
 pub use build::{
     build_body, interface_law, load_steps, rectangle_base, refinement, rigid_domain, BuiltBody,
