@@ -227,9 +227,14 @@ pub const STATE_REL_TOL: f64 = 1e-8;
 /// dropped. A pair held by the supports reports its slave node's own
 /// motion ([`crate::contact::pairs::PairRows::held_slip`]), exact up to
 /// round-off; a pair dropped because the other pairs already determine its
-/// slip reports the RPIM interpolation of their motion, whose residue is
-/// interpolation error, not motion.
-pub const DROPPED_SLIP_RTOL: f64 = 1e-6;
+/// slip reports the RPIM interpolation of their motion. A slip above this
+/// (relative to the step's displacement scale, which counts the open
+/// pairs' gaps and so can be far above the deformation) is reported as
+/// slip: the checks judge a stuck pair's slip against the deformation, so
+/// a looser bar here called a pair stuck that the checks then found
+/// slipping (a held pair on a symmetry line against a deformable master,
+/// whose row spreads over the master's free neighbours: 1e-8 of slip).
+pub const DROPPED_SLIP_RTOL: f64 = 1e-9;
 
 /// Classifies a pair from its total traction and its gaps.
 ///

@@ -207,6 +207,8 @@ pub struct ContactPair {
 
 struct Tributary {
     points: Vec<(Point, f64, u32)>, // (x, weight, cell point index)
+    /// The slave edge's outward normal at each point.
+    normals: Vec<Point>,
 }
 
 /// The tributary points of every node on the edge. A piece of the edge
@@ -240,10 +242,13 @@ fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)> {
                     None => continue,
                 }
             };
-            let t = by_node
-                .entry(owner)
-                .or_insert(Tributary { points: Vec::new() });
+            let t = by_node.entry(owner).or_insert(Tributary {
+                points: Vec::new(),
+                normals: Vec::new(),
+            });
+            let own_normal = segs[s as usize].outward_normal();
             for (pid, w) in edge_rule::points(e) {
+                t.normals.push(own_normal);
                 t.points.push((
                     body.cells.points[pid as usize],
                     edge_rule::weight(l, w),
@@ -347,13 +352,16 @@ pub fn build_pairs_with(
         Side::Deformable { body: mb, .. } => Some(master_intervals(mb, me, &arc)),
         Side::Rigid { .. } => None,
     };
-    let scheme = scheme.resolve(matches!(master, Side::Rigid { .. }));
+    let master_deforms = matches!(master, Side::Deformable { .. });
+    let scheme = scheme.resolve(!master_deforms);
     let mut pairs = match scheme {
         PairScheme::Auto => unreachable!("resolved above"),
         PairScheme::Tributary => {
             let mut pairs = Vec::new();
             for (node, trib) in tributaries(sb, se) {
-                let Some(slave_part) = slave_rows(master.domain(), me, sb, so, &trib, sign) else {
+                let Some(slave_part) =
+                    slave_rows(master.domain(), me, sb, so, &trib, sign, master_deforms)
+                else {
                     continue;
                 };
                 let SlaveRows {
@@ -430,8 +438,9 @@ pub fn build_pairs_with(
                 let Some((_, _, xp, _)) = project(master.domain(), me, xk) else {
                     continue;
                 };
-                let nl = wt.nsum[0].hypot(wt.nsum[1]);
-                let nu = [wt.nsum[0] / nl, wt.nsum[1] / nl]; // master outward normal
+                let Some(nu) = contact_normal(wt.nsum, wt.own_sum, master_deforms) else {
+                    continue;
+                };
                 let n = [sign * nu[0], sign * nu[1]];
                 let s = [-n[1], n[0]];
                 // Gap: (x_slave - x_master) . nu >= 0 when apart.
@@ -690,6 +699,9 @@ struct NodeWeights {
     /// `sum_p w_p N_k(x_p) n_p` (`n_p`: master outward normal at the
     /// projection of `x_p`); only its direction is used.
     nsum: Point,
+    /// `sum_p w_p N_k(x_p) o_p` (`o_p`: the slave's own outward normal at
+    /// `x_p`); only its direction is used.
+    own_sum: Point,
     /// `sum_p psi_k(x_p) pi_mp` per master point `m` (index into the master
     /// intervals).
     share: std::collections::BTreeMap<usize, f64>,
@@ -703,6 +715,8 @@ struct SlavePoint<'a> {
     w: f64,
     values: &'a crate::rpim::ShapeValues,
     normal: Point,
+    /// The slave's own outward normal at the point.
+    own_normal: Point,
     /// `(m, pi_mp)`, adding up to `w` (empty for a rigid master).
     shares: Vec<(usize, f64)>,
     /// The master's shape functions at the projection (`None` for a rigid
@@ -732,7 +746,7 @@ fn slave_weights(
     use std::collections::BTreeMap;
     let mut points = Vec::new();
     for (_, trib) in tribs {
-        for tri in trib.points.chunks(3) {
+        for (tri, own) in trib.points.chunks(3).zip(trib.normals.chunks(3)) {
             for (k, &(x, w, pid)) in tri.iter().enumerate() {
                 let Some((sg, tt, xq, nm)) = project(md, me, x) else {
                     continue;
@@ -746,6 +760,7 @@ fn slave_weights(
                     w,
                     values: &sb.strains.point_values[pid as usize],
                     normal: nm,
+                    own_normal: own[k],
                     shares: mi
                         .map(|mi| point_shares(md, me, arc, tri, k, mi))
                         .unwrap_or_default(),
@@ -755,12 +770,16 @@ fn slave_weights(
     }
     let mut d: BTreeMap<u32, f64> = BTreeMap::new();
     let mut nsum: BTreeMap<u32, Point> = BTreeMap::new();
+    let mut own_sum: BTreeMap<u32, Point> = BTreeMap::new();
     for p in &points {
         for (&j, &nj) in p.values.nodes.iter().zip(&p.values.n) {
             *d.entry(j).or_insert(0.0) += p.w * nj;
             let s = nsum.entry(j).or_insert([0.0; 2]);
             s[0] += p.w * nj * p.normal[0];
             s[1] += p.w * nj * p.normal[1];
+            let o = own_sum.entry(j).or_insert([0.0; 2]);
+            o[0] += p.w * nj * p.own_normal[0];
+            o[1] += p.w * nj * p.own_normal[1];
         }
     }
     let pair_nodes: Vec<u32> = tribs
@@ -806,6 +825,7 @@ fn slave_weights(
     let mut acc: Vec<NodeWeights> = (0..np)
         .map(|k| NodeWeights {
             nsum: nsum[&pair_nodes[k]],
+            own_sum: own_sum[&pair_nodes[k]],
             ..Default::default()
         })
         .collect();
@@ -895,6 +915,37 @@ struct SlaveRows {
     gap0: f64,
 }
 
+/// The unit normal of a pair on the master's side (pointing out of the
+/// master), from the master's mean outward normal at the projections
+/// (`master`) and the slave's own mean outward normal (`slave`); only their
+/// directions count. Against a rigid master it is the master's: its surface
+/// is exact and does not deform. Between two deformable bodies it is the
+/// bisector of the master's normal and the reversed slave normal, one frame
+/// that treats both surfaces alike. On non-conforming curved surfaces the
+/// master's normal alone is tilted against the surface the two bodies share
+/// once pressed together (for two equal cylinders by the angle of the slave
+/// point, while the shared surface is flat), so the tangential gap along its
+/// tangent read the normal approach as slip: a shear of 0.2 to 0.4 mu p0
+/// under a purely normal load (issue 19, item 4; `tests/curved_contact.rs`).
+/// On coincident or conforming surfaces the two normals are opposite and the
+/// bisector is the master's normal. `None` when the master's normal vanishes
+/// or the two surfaces do not face each other.
+fn contact_normal(master: Point, slave: Point, master_deforms: bool) -> Option<Point> {
+    let unit = |v: Point| {
+        let l = v[0].hypot(v[1]);
+        (l > 0.0 && l.is_finite()).then(|| [v[0] / l, v[1] / l])
+    };
+    let m = unit(master)?;
+    if !master_deforms {
+        return Some(m);
+    }
+    match unit(slave) {
+        // The surfaces face each other: the bisector of m and -o.
+        Some(o) if m[0] * o[0] + m[1] * o[1] < 0.0 => unit([m[0] - o[0], m[1] - o[1]]),
+        _ => Some(m),
+    }
+}
+
 /// The slave node's pair rows, or `None` when none of its tributary points
 /// projects onto the master edge.
 fn slave_rows(
@@ -904,26 +955,29 @@ fn slave_rows(
     so: usize,
     trib: &Tributary,
     sign: f64,
+    master_deforms: bool,
 ) -> Option<SlaveRows> {
     let mut length = 0.0;
     let mut centroid = [0.0; 2];
     let mut nsum = [0.0; 2];
+    let mut own_sum = [0.0; 2];
     let mut proj = Vec::with_capacity(trib.points.len());
-    for &(x, w, pid) in &trib.points {
+    for (&(x, w, pid), own) in trib.points.iter().zip(&trib.normals) {
         if let Some((_, _, xp, nm)) = project(master, me, x) {
             length += w;
             centroid[0] += w * x[0];
             centroid[1] += w * x[1];
             nsum[0] += w * nm[0];
             nsum[1] += w * nm[1];
+            own_sum[0] += w * own[0];
+            own_sum[1] += w * own[1];
             proj.push((x, w, pid, xp));
         }
     }
     if proj.is_empty() || length <= 0.0 {
         return None;
     }
-    let nl = nsum[0].hypot(nsum[1]);
-    let nu = [nsum[0] / nl, nsum[1] / nl]; // master outward normal
+    let nu = contact_normal(nsum, own_sum, master_deforms)?; // master side outward
     let n = [sign * nu[0], sign * nu[1]];
     let s = [-n[1], n[0]];
     let mut normal = Vec::new();
@@ -1002,7 +1056,7 @@ fn master_shares(
 
 /// A tangent component below this counts as zero when deciding whether the
 /// supports fix a node's tangential motion.
-pub const TANGENT_FIXED_TOL: f64 = 1e-12;
+pub const TANGENT_FIXED_TOL: f64 = 1e-8;
 
 /// Marks a frictional or tangentially adhesive `pair` normal-only when the
 /// supports fix its slave node's tangential motion (`fixed` is the slave

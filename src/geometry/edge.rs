@@ -10,35 +10,96 @@ pub const PROJECTION_RTOL: f64 = 1e-9;
 
 /// The closest point of the named edge to `x`: (segment, t, point, outward
 /// normal), or `None` if it falls past the edge's free ends.
+///
+/// Ties are decided by geometry, not by round-off (issue 19, items 3 and
+/// 6). Two segments meeting at a vertex both clamp a point in the vertex's
+/// wedge to the vertex, at distances equal to round-off: the segment onto
+/// which the point projects with the smaller overshoot `|t - t_clamped|`
+/// wins (the lower index on an exact tie), the foot is the vertex itself
+/// (not `a + 1 (b - a)`, which can miss it by an ulp, and then a free end
+/// was read: a slave node next to the first touching point of two curved
+/// bodies lost its pair), and the normal at a vertex is the direction from
+/// the vertex to `x` (continuous: it is the segment's normal on the
+/// segment's end normal line), or for a point on the vertex itself the
+/// bisector of the two segments' normals, the same for a mirror image.
 pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Point, Point)> {
     let segs = domain.segments();
-    let mut best: Option<(f64, usize, f64, f64)> = None; // (distance, seg, t clamped, t)
+    // (distance, overshoot, segment, t clamped)
+    let mut best: Option<(f64, f64, usize, f64)> = None;
     for (k, sg) in segs.iter().enumerate() {
         if sg.edge != edge {
             continue;
         }
         let (t, _) = sg.project(x);
         let tc = t.clamp(0.0, 1.0);
-        let d = dist(x, sg.at(tc));
-        if best.is_none_or(|b| d < b.0) {
-            best = Some((d, k, tc, t));
+        let d = dist(x, foot(sg, tc));
+        let over = (t - tc).abs();
+        let tie = TIE_RTOL * sg.length().max(d);
+        let better = match best {
+            None => true,
+            Some((bd, bo, _, _)) => d < bd - tie || (d <= bd + tie && over < bo),
+        };
+        if better {
+            best = Some((d, over, k, tc));
         }
     }
-    let (_, k, tc, t) = best?;
+    let (d, over, k, tc) = best?;
     let sg = segs[k];
-    if (t - tc).abs() > PROJECTION_RTOL {
-        // Past an end of this segment: fine if another segment of the edge
-        // continues there (a corner of a polyline edge), else off the edge.
-        let end = sg.at(tc);
-        let joined = segs
-            .iter()
-            .enumerate()
-            .any(|(j, o)| j != k && o.edge == edge && (o.a == end || o.b == end));
-        if !joined {
-            return None;
-        }
+    let at_end = tc == 0.0 || tc == 1.0;
+    let vertex = foot(&sg, tc);
+    let same = |p: Point| dist(p, vertex) <= TIE_RTOL * sg.length();
+    // The other segment of the edge that meets this one at the vertex.
+    let neighbour = at_end
+        .then(|| {
+            segs.iter()
+                .enumerate()
+                .find(|&(j, o)| j != k && o.edge == edge && (same(o.a) || same(o.b)))
+        })
+        .flatten();
+    if over > PROJECTION_RTOL && neighbour.is_none() {
+        // Past a free end of the edge.
+        return None;
     }
-    Some((k as u32, tc, sg.at(tc), sg.outward_normal()))
+    let normal = match neighbour {
+        None => sg.outward_normal(),
+        Some((_, o)) => {
+            let (na, nb) = (sg.outward_normal(), o.outward_normal());
+            let mean = unit([na[0] + nb[0], na[1] + nb[1]]).unwrap_or(na);
+            let away = [x[0] - vertex[0], x[1] - vertex[1]];
+            match unit(away) {
+                Some(v) if d > TIE_RTOL * sg.length() => {
+                    // Outward: a point inside a reflex corner is reached
+                    // from the vertex against the normals.
+                    let s = if v[0] * mean[0] + v[1] * mean[1] < 0.0 {
+                        -1.0
+                    } else {
+                        1.0
+                    };
+                    [s * v[0], s * v[1]]
+                }
+                _ => mean,
+            }
+        }
+    };
+    Some((k as u32, tc, vertex, normal))
+}
+
+/// Distances (relative to the segment length) within this are equal, and
+/// points this close are the same vertex.
+const TIE_RTOL: f64 = 1e-12;
+
+/// The point at `t` on `sg`, exactly its end point at `t = 0` and `t = 1`.
+fn foot(sg: &super::domain::Segment, t: f64) -> Point {
+    match t {
+        0.0 => sg.a,
+        1.0 => sg.b,
+        _ => sg.at(t),
+    }
+}
+
+fn unit(v: Point) -> Option<Point> {
+    let l = v[0].hypot(v[1]);
+    (l > 0.0 && l.is_finite()).then(|| [v[0] / l, v[1] / l])
 }
 
 /// The closest point of the named edge to `x`, clamped to the edge's ends:

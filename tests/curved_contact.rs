@@ -1,0 +1,97 @@
+//! Contact between two deformable curved bodies: one contact frame for
+//! both sides (no shear from a normal load between identical bodies) and
+//! projections whose ties are decided by geometry (no pair lost where two
+//! arcs first touch between nodes). Scenes in `tests/data/curved/`
+//! (README there); issue 19, items 3 and 4.
+
+mod common;
+use common::*;
+
+use lcrpim::contact::record::PairRecord;
+use lcrpim::scene::parse_scene;
+use lcrpim::simulation::{simulate, Results};
+
+fn data(name: &str) -> String {
+    std::fs::read_to_string(crate_path(&format!("tests/data/curved/{name}"))).unwrap()
+}
+
+fn run(text: &str) -> Results {
+    let scene = parse_scene(text, std::path::Path::new("<test>")).unwrap();
+    simulate(&scene, std::path::Path::new(".")).unwrap()
+}
+
+fn closed(r: &Results) -> Vec<PairRecord> {
+    let last = r.pairs.last().unwrap();
+    last[0]
+        .iter()
+        .filter(|p| !p.state.is_open())
+        .cloned()
+        .collect()
+}
+
+/// The largest shear of the closed pairs over `mu p0`, and `a / R`.
+fn shear_over_mu_p0(name: &str) -> (f64, f64) {
+    let r = run(&data(name));
+    let pairs = closed(&r);
+    let p0 = worst(pairs.iter().map(|p| p.pressure));
+    let a = worst(pairs.iter().map(|p| p.x[0].abs()));
+    let t = worst(pairs.iter().map(|p| p.shear.abs()));
+    (t / (0.3 * p0), a)
+}
+
+#[test]
+fn identical_cylinders_under_a_normal_load_carry_no_shear() {
+    // Item 4: 0.35 and 0.12 mu p0 at a/R = 0.069 and 0.0245 with the
+    // master's normal as the frame; 0.0015 with the shared one.
+    for name in ["cylinders-normal-large.toml", "cylinders-normal-small.toml"] {
+        let (ratio, a) = shear_over_mu_p0(name);
+        println!("{name}: a/R = {a:.4}, max |shear| = {ratio:.2e} mu p0");
+        assert!(a > 0.02, "{name}: the zone closed ({a})");
+        assert!(ratio < 0.01, "{name}: shear {ratio} mu p0");
+    }
+}
+
+/// Pressures of the closed pairs by position, left to right.
+fn profile(text: &str) -> Vec<(f64, f64)> {
+    let mut v: Vec<(f64, f64)> = closed(&run(text))
+        .iter()
+        .map(|p| (p.x[0], p.pressure))
+        .collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    v
+}
+
+#[test]
+fn arcs_touching_between_nodes_keep_every_pair_and_their_mirror_symmetry() {
+    // Item 3: a slave node next to the first touching point projected onto
+    // the master's vertex, where two segments tie; the one that won by
+    // round-off missed the vertex by an ulp and read a free end, so the
+    // node lost its pair (dual: the geometric check then failed the run) or
+    // a share of its tributary (tributary: 0.460 against 0.295).
+    let text = data("half-disks-midway.toml");
+    for scheme in ["dual", "tributary"] {
+        let scene = text.replace(
+            "max_gap = 0.05",
+            &format!("max_gap = 0.05\npairs = \"{scheme}\""),
+        );
+        assert_ne!(scene, text);
+        let p = profile(&scene);
+        println!("{scheme}: {p:?}");
+        assert!(
+            p.len() >= 6 && p.len() % 2 == 0,
+            "{scheme}: {} pairs",
+            p.len()
+        );
+        let peak = worst(p.iter().map(|q| q.1));
+        for (l, r) in p.iter().zip(p.iter().rev()) {
+            assert!((l.0 + r.0).abs() < 1e-12, "{scheme}: positions {l:?} {r:?}");
+            assert!(
+                (l.1 - r.1).abs() <= 1e-8 * peak,
+                "{scheme}: mirror pressures {l:?} {r:?}"
+            );
+        }
+        // The profile rises to the middle and falls: no node lost between.
+        let half = &p[..p.len() / 2];
+        assert!(half.windows(2).all(|w| w[1].1 > w[0].1), "{scheme}: {p:?}");
+    }
+}
