@@ -95,3 +95,32 @@ fn arcs_touching_between_nodes_keep_every_pair_and_their_mirror_symmetry() {
         assert!(half.windows(2).all(|w| w[1].1 > w[0].1), "{scheme}: {p:?}");
     }
 }
+
+#[test]
+fn a_pin_in_a_hole_with_points_on_its_vertices_keeps_its_mirror_symmetry() {
+    // Item 6: a slave point on a vertex of the master polygon projected to
+    // t = 1 - 1e-16 on one segment (that segment's normal) or to the
+    // vertex (the bisector), by round-off: 7.8e-2 of the peak between
+    // mirror pairs, now 9e-13.
+    let r = run(&data("pin-in-hole.toml"));
+    let pairs = &r.pairs.last().unwrap()[0];
+    let peak = worst(pairs.iter().map(|p| p.pressure.abs()));
+    let mut worst_asym: f64 = 0.0;
+    for p in pairs {
+        let mirror = pairs
+            .iter()
+            .min_by(|a, b| {
+                let d = |q: &&PairRecord| (q.x[0] - (6.0 - p.x[0])).hypot(q.x[1] - p.x[1]);
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        assert!((mirror.x[0] - (6.0 - p.x[0])).hypot(mirror.x[1] - p.x[1]) < 1e-9);
+        worst_asym = worst_asym.max((p.pressure - mirror.pressure).abs() / peak);
+    }
+    println!(
+        "{} pairs, peak {peak:.6}, mirror asymmetry {worst_asym:.2e}",
+        pairs.len()
+    );
+    assert!(pairs.iter().filter(|p| !p.state.is_open()).count() > 10);
+    assert!(worst_asym < 1e-10, "{worst_asym}");
+}

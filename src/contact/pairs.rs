@@ -246,9 +246,14 @@ fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)> {
                 points: Vec::new(),
                 normals: Vec::new(),
             });
-            let own_normal = segs[s as usize].outward_normal();
             for (pid, w) in edge_rule::points(e) {
-                t.normals.push(own_normal);
+                // The edge's own normal where the master's is measured: at
+                // a vertex of the edge the bisector of its two segments, as
+                // `project` gives the master's there.
+                let x = body.cells.points[pid as usize];
+                let own = project(&body.domain, edge, x)
+                    .map_or(segs[s as usize].outward_normal(), |p| p.3);
+                t.normals.push(own);
                 t.points.push((
                     body.cells.points[pid as usize],
                     edge_rule::weight(l, w),

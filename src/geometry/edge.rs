@@ -31,7 +31,13 @@ pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Poin
             continue;
         }
         let (t, _) = sg.project(x);
-        let tc = t.clamp(0.0, 1.0);
+        // A foot within round-off of an end is the end: a point on a
+        // vertex projects to t = 1 - 1e-16 as often as to t = 1.
+        let tc = match t.clamp(0.0, 1.0) {
+            t if t <= TIE_RTOL => 0.0,
+            t if t >= 1.0 - TIE_RTOL => 1.0,
+            t => t,
+        };
         let d = dist(x, foot(sg, tc));
         let over = (t - tc).abs();
         let tie = TIE_RTOL * sg.length().max(d);
