@@ -32,6 +32,7 @@ fn suspended_body_with_alpha_sd() {
             fixed: vec![false; n],
             u_prescribed: vec![0.0; n],
             f: f.f,
+            parts: Vec::new(),
         };
         let load = DVector::from_column_slice(&body.f);
         let mut strains = Vec::new();

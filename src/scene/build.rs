@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use super::amplitude;
 use super::contact::{InterfaceSpec, RigidMove, RigidSpec};
 use super::parse::{read_regular_file, MAX_NODE_FILE_BYTES};
 use super::schema::*;
@@ -26,10 +27,72 @@ pub struct BuiltBody {
     pub model: BodyModel,
     /// Fixed dof mask.
     pub fixed: Vec<bool>,
-    /// Prescribed values on the fixed dofs.
+    /// Prescribed values on the fixed dofs of the conditions that follow
+    /// the steps' `factor`.
     pub u_prescribed: Vec<f64>,
-    /// Load vector.
+    /// Load vector of the loads that follow the steps' `factor`.
     pub f: Vec<f64>,
+    /// The loads and conditions with their own `amplitude`.
+    pub parts: Vec<AmplitudePart>,
+}
+
+/// A load or a condition that follows its own curve over the steps.
+#[derive(Debug, Clone)]
+pub struct AmplitudePart {
+    /// The total factor at the end of each step.
+    pub curve: Vec<f64>,
+    /// Its load vector (zero for a condition).
+    pub f: Vec<f64>,
+    /// Its prescribed values (zero for a load).
+    pub u: Vec<f64>,
+}
+
+impl BuiltBody {
+    /// The total load vector at the end of step `k` (0-based) whose
+    /// `factor` is `factor`.
+    pub fn load_at(&self, k: usize, factor: f64) -> Vec<f64> {
+        self.combine(&self.f, |p| &p.f, |c| c[k], factor)
+    }
+
+    /// The total prescribed values at the end of step `k`.
+    pub fn prescribed_at(&self, k: usize, factor: f64) -> Vec<f64> {
+        self.combine(&self.u_prescribed, |p| &p.u, |c| c[k], factor)
+    }
+
+    /// The load increment of step `k`: `df` of the steps' factor, the
+    /// change of each part's curve.
+    pub fn load_increment(&self, k: usize, df: f64) -> Vec<f64> {
+        self.combine(&self.f, |p| &p.f, |c| increment(c, k), df)
+    }
+
+    /// The increment of the prescribed values in step `k`.
+    pub fn prescribed_increment(&self, k: usize, df: f64) -> Vec<f64> {
+        self.combine(&self.u_prescribed, |p| &p.u, |c| increment(c, k), df)
+    }
+
+    /// `factor base + sum_p weight(curve_p) part_p`; exactly `factor base`
+    /// without parts.
+    fn combine(
+        &self,
+        base: &[f64],
+        part: impl Fn(&AmplitudePart) -> &Vec<f64>,
+        weight: impl Fn(&[f64]) -> f64,
+        factor: f64,
+    ) -> Vec<f64> {
+        let mut v: Vec<f64> = base.iter().map(|x| factor * x).collect();
+        for p in &self.parts {
+            let w = weight(&p.curve);
+            for (vi, x) in v.iter_mut().zip(part(p)) {
+                *vi += w * x;
+            }
+        }
+        v
+    }
+}
+
+/// The change of `curve` in step `k` (from 0 before the first step).
+fn increment(curve: &[f64], k: usize) -> f64 {
+    curve[k] - if k == 0 { 0.0 } else { curve[k - 1] }
 }
 
 /// Builds body `index` of `scene` (node files relative to `base`).
@@ -71,13 +134,15 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
         params,
     )
     .map_err(wrap)?;
-    let (fixed, u_prescribed) = essential_conditions(&p, b, &model)?;
-    let f = load_vector(b, &model)?;
+    let (fixed, u_prescribed, mut parts) = essential_conditions(scene, &p, b, &model)?;
+    let (f, load_parts) = load_vector(scene, b, &model)?;
+    parts.extend(load_parts);
     Ok(BuiltBody {
         model,
         fixed,
         u_prescribed,
         f,
+        parts,
     })
 }
 
@@ -206,16 +271,25 @@ fn polygon(
     ))
 }
 
-/// The fixed-dof mask and the prescribed values of body `b` (path `p`).
+/// The fixed-dof mask and the prescribed values of body `b` (path `p`):
+/// those that follow the steps' factor, and one part per condition with
+/// its own amplitude.
 fn essential_conditions(
+    scene: &Scene,
     p: &str,
     b: &BodySpec,
     model: &BodyModel,
-) -> Result<(Vec<bool>, Vec<f64>), Error> {
+) -> Result<(Vec<bool>, Vec<f64>, Vec<AmplitudePart>), Error> {
     let n = model.nodes.len();
     let mut fixed = vec![false; 2 * n];
-    let mut up = vec![0.0; 2 * n];
+    let mut base = vec![0.0; 2 * n];
+    let mut parts = Vec::new();
     for (k, bc) in b.bcs.iter().enumerate() {
+        let mut own = bc.amplitude.as_ref().map(|a| AmplitudePart {
+            curve: amplitude::curve(scene, a),
+            f: vec![0.0; 2 * n],
+            u: vec![0.0; 2 * n],
+        });
         let list: Vec<u32> = match (&bc.edge, &bc.point) {
             (Some(e), _) => model
                 .nodes_on_edge(e)
@@ -243,18 +317,36 @@ fn essential_conditions(
             let x = model.nodes[i as usize];
             for (c, v) in [(0, bc.ux), (1, bc.uy)] {
                 if let Some(v) = v {
-                    fixed[2 * i as usize + c] = true;
-                    up[2 * i as usize + c] = v.at(x);
+                    let d = 2 * i as usize + c;
+                    fixed[d] = true;
+                    // A later condition on the same unknown replaces it.
+                    base[d] = 0.0;
+                    for q in parts.iter_mut() {
+                        let q: &mut AmplitudePart = q;
+                        q.u[d] = 0.0;
+                    }
+                    match own.as_mut() {
+                        Some(q) => q.u[d] = v.at(x),
+                        None => base[d] = v.at(x),
+                    }
                 }
             }
         }
+        parts.extend(own);
     }
-    Ok((fixed, up))
+    Ok((fixed, base, parts))
 }
 
-/// The load vector of body `b`: its edge loads and body force.
-fn load_vector(b: &BodySpec, model: &BodyModel) -> Result<Vec<f64>, Error> {
+/// The load vector of body `b` that follows the steps' factor (its edge
+/// loads without an amplitude, and its body force), and one part per load
+/// with its own amplitude.
+fn load_vector(
+    scene: &Scene,
+    b: &BodySpec,
+    model: &BodyModel,
+) -> Result<(Vec<f64>, Vec<AmplitudePart>), Error> {
     let mut f = model.zero_load();
+    let mut parts = Vec::new();
     for l in &b.loads {
         let t: TractionFn = if let Some(pr) = l.pressure {
             Box::new(move |_, n| [-pr * n[0], -pr * n[1]])
@@ -265,12 +357,23 @@ fn load_vector(b: &BodySpec, model: &BodyModel) -> Result<Vec<f64>, Error> {
         } else {
             unreachable!("validated")
         };
-        model.add_traction(&mut f, &l.edge, &*t)?;
+        match &l.amplitude {
+            None => model.add_traction(&mut f, &l.edge, &*t)?,
+            Some(a) => {
+                let mut own = model.zero_load();
+                model.add_traction(&mut own, &l.edge, &*t)?;
+                parts.push(AmplitudePart {
+                    curve: amplitude::curve(scene, a),
+                    u: vec![0.0; own.f.len()],
+                    f: own.f,
+                });
+            }
+        }
     }
     if let Some(bf) = b.body_force {
         f.add_body_force(&model.cells, bf);
     }
-    Ok(f.f)
+    Ok((f.f, parts))
 }
 
 /// The contact law of an `[[interface]]`: its friction and adhesion.

@@ -9,6 +9,7 @@
 //! 3. [`interface_law`], [`rigid_domain`] and [`load_steps`] turn the
 //!    contact tables into the physics' own values, so the simulation driver
 //!    never reads the schema's optional fields itself.
+mod amplitude;
 mod build;
 mod numbers;
 mod parse;

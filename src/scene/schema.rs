@@ -44,6 +44,32 @@ pub struct Scene {
     /// Unit labels (no conversion: the scene's numbers are used as given).
     #[serde(default)]
     pub units: Units,
+    /// Named load curves over the steps (`[[amplitude]]`), for loads and
+    /// boundary conditions that do not follow the steps' `factor`.
+    #[serde(default, rename = "amplitude")]
+    pub amplitudes: Vec<AmplitudeSpec>,
+}
+
+/// `[[amplitude]]`: a named curve of total factors, one per step (as
+/// ABAQUS' and CalculiX' `*AMPLITUDE`, tabulated at the steps' ends).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AmplitudeSpec {
+    /// Unique name, used by `amplitude = "name"` of a load or a condition.
+    pub name: String,
+    /// The total factor at the end of each step (as many as steps).
+    pub factors: Vec<f64>,
+}
+
+/// The `amplitude` of a load or a boundary condition: the name of an
+/// `[[amplitude]]`, or its factors inline, one per step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum AmplitudeRef {
+    /// A named `[[amplitude]]`.
+    Named(String),
+    /// The total factor at the end of each step.
+    Factors(Vec<f64>),
 }
 
 /// `[units]`: labels of the scene's consistent units, used in
@@ -327,6 +353,9 @@ pub struct BcSpec {
     /// Prescribed `u_y`.
     #[serde(default)]
     pub uy: Option<Prescribed>,
+    /// Its own curve over the steps (default: the steps' `factor`).
+    #[serde(default)]
+    pub amplitude: Option<AmplitudeRef>,
 }
 
 /// `[[body.load]]` on a named edge: exactly one of `pressure`, `traction`,
@@ -345,6 +374,9 @@ pub struct LoadSpec {
     /// Quadratic traction: each component `[c0, cx, cy, cxx, cxy, cyy]`.
     #[serde(default)]
     pub traction_poly: Option<TractionPoly>,
+    /// Its own curve over the steps (default: the steps' `factor`).
+    #[serde(default)]
+    pub amplitude: Option<AmplitudeRef>,
 }
 
 /// Quadratic traction components.

@@ -84,6 +84,8 @@ pub fn solve_steps(
     for (k, (factor, moves)) in steps.iter().enumerate() {
         let df = factor - prev_factor;
         prev_factor = *factor;
+        // Each body's total loads at the end of the step.
+        let loads: Vec<Vec<f64>> = built.iter().map(|b| b.load_at(k, *factor)).collect();
         let mut rigid_gap = rigid_gaps(scene, &interfaces, moves);
         outlines.move_rigid(moves);
         for (total, g) in rigid_total.iter_mut().zip(&rigid_gap) {
@@ -109,7 +111,7 @@ pub fn solve_steps(
                 options.max_sd_passes,
                 alpha,
             )
-            .map_err(|e| with_free_body_hint(e, &built, &bodies, *factor))?;
+            .map_err(|e| with_free_body_hint(e, &built, &bodies, &loads))?;
             if !detect {
                 break solved;
             }
@@ -169,11 +171,11 @@ pub fn solve_steps(
             let d = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             check_scales.deformation = check_scales.deformation.max(d);
         }
-        resolvable(&built, &u_bodies, *factor, k + 1)?;
+        resolvable(&built, &u_bodies, &loads, k + 1)?;
         let (equilibrium_residual, per_body) = equilibrium_residuals(
             &built,
             (&u_bodies, &deformed, &ku_bodies),
-            *factor,
+            &loads,
             &totals.contact_force,
             &mut scales,
         );
@@ -192,7 +194,7 @@ pub fn solve_steps(
             length,
             (&built, &bodies.offsets),
             (&deformed, &ku_bodies),
-            (*factor, &totals.contact_force),
+            (&loads, &totals.contact_force),
             &mut check_scales,
         );
         checks.overlap = outlines.check(&u_bodies, length, &check_scales);
@@ -293,7 +295,7 @@ fn solve_step(
         bodies.ndof,
         |extra| {
             driver.restore(start.clone());
-            let load = step_load(built, bodies, df, extra, model_gap.clone());
+            let load = step_load(built, bodies, (step - 1, df), extra, model_gap.clone());
             let r = driver
                 .step(&load, solver, cross)
                 .map_err(|source| Error::Step { step, source })?;
@@ -346,7 +348,7 @@ fn step_checks(
     length: f64,
     (built, offsets): (&[BuiltBody], &[usize]),
     (u_bodies, ku_bodies): (&[Vec<f64>], &[Vec<f64>]),
-    (factor, contact_force): (f64, &DVector<f64>),
+    (loads, contact_force): (&[Vec<f64>], &DVector<f64>),
     scales: &mut CheckScales,
 ) -> StepChecks {
     let mut checks = StepChecks::default();
@@ -372,7 +374,7 @@ fn step_checks(
             &mut checks,
             (b, i),
             (ub, &ku_bodies[i], travel),
-            factor,
+            &loads[i],
             fc,
             scales,
         );
@@ -409,13 +411,14 @@ fn rigid_gaps(
     rigid_gap
 }
 
-/// The load of one pass: the step's increment `df` of the scene's loads and
-/// prescribed displacements plus `extra` (the spring forces of the alpha_sd
-/// fixed point), with its contact-free response.
+/// The load of one pass: the increment in step `step` (0-based) of the
+/// scene's loads and prescribed displacements (`df` of the steps' factor,
+/// each amplitude's own change) plus `extra` (the spring forces of the
+/// alpha_sd fixed point), with its contact-free response.
 fn step_load(
     built: &[BuiltBody],
     bodies: &FactorisedBodies,
-    df: f64,
+    (step, df): (usize, f64),
     extra: &DVector<f64>,
     rigid_gap: Vec<[f64; 2]>,
 ) -> StepLoad {
@@ -423,8 +426,13 @@ fn step_load(
     let mut free = DVector::zeros(bodies.ndof);
     for (i, b) in built.iter().enumerate() {
         let o = bodies.offsets[i];
-        let fb: Vec<f64> = (0..b.f.len()).map(|d| df * b.f[d] + extra[o + d]).collect();
-        let up: Vec<f64> = b.u_prescribed.iter().map(|v| df * v).collect();
+        let fb: Vec<f64> = b
+            .load_increment(step, df)
+            .iter()
+            .enumerate()
+            .map(|(d, f)| f + extra[o + d])
+            .collect();
+        let up: Vec<f64> = b.prescribed_increment(step, df);
         if bodies.is_suspended(i) {
             // Unbalanced load of a suspended body: b = f - K u_p on the free
             // unknowns, response F_perp b + u_p.

@@ -33,12 +33,12 @@ pub const TRAVEL_FLOOR: f64 = 1e-6;
 pub(crate) fn resolvable(
     built: &[BuiltBody],
     u_bodies: &[Vec<f64>],
-    factor: f64,
+    step_loads: &[Vec<f64>],
     step: usize,
 ) -> Result<(), Error> {
-    for (b, u) in built.iter().zip(u_bodies) {
+    for ((b, u), f) in built.iter().zip(u_bodies).zip(step_loads) {
         let travel = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let loads: f64 = b.f.iter().map(|f| (factor * f).abs()).sum();
+        let loads: f64 = f.iter().map(|f| f.abs()).sum();
         let precision = b.model.material.E * DISPLACEMENT_ROUNDOFF * travel;
         if loads > 0.0 && precision > EQUILIBRIUM_RTOL * loads {
             return Err(Error::numerical(format!(
@@ -91,7 +91,7 @@ impl EquilibriumScales {
 pub(crate) fn equilibrium_residuals(
     built: &[BuiltBody],
     (u_bodies, deformed, ku_bodies): (PerBody<'_>, PerBody<'_>, PerBody<'_>),
-    factor: f64,
+    step_loads: &[Vec<f64>],
     contact_force: &DVector<f64>,
     scales: &mut EquilibriumScales,
 ) -> (f64, Vec<f64>) {
@@ -113,7 +113,7 @@ pub(crate) fn equilibrium_residuals(
         let (mut rb, mut sb) = (0.0, 0.0);
         for d in 0..u.len() {
             if !b.fixed[d] {
-                let f = factor * b.f[d];
+                let f = step_loads[i][d];
                 let fc = contact_force[o + d];
                 let r = (ku[d] - f - fc).powi(2);
                 // E u_d of the deformation: the size of K u (2-D stiffness

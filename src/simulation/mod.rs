@@ -200,6 +200,7 @@ fn solve_elastic(
     let mut u_bodies = Vec::new();
     let mut ku_bodies = Vec::new();
     let mut residuals = Vec::new();
+    let mut loads = Vec::new();
     for (i, b) in built.iter().enumerate() {
         let named = |e: Error| match e {
             Error::Numerical(m) => {
@@ -208,9 +209,11 @@ fn solve_elastic(
             e => e,
         };
         let fk = b.model.factorize(b.fixed.clone()).map_err(named)?;
-        let (u, residual) = fk.solve_checked(&b.f, &b.u_prescribed).map_err(named)?;
+        let (f, up) = (b.load_at(0, 1.0), b.prescribed_at(0, 1.0));
+        let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
         ku_bodies.push(fk.stiffness().mul_vec(&u));
         u_bodies.push(u);
+        loads.push(f);
         residuals.push(residual);
     }
     times.steps = t.elapsed().as_secs_f64();
@@ -224,7 +227,7 @@ fn solve_elastic(
             &mut checks,
             (b, i),
             (u, ku, travel),
-            1.0,
+            &loads[i],
             &no_contact,
             &mut scales,
         );

@@ -266,7 +266,7 @@ pub(crate) fn with_free_body_hint(
     e: Error,
     built: &[BuiltBody],
     bodies: &FactorisedBodies,
-    factor: f64,
+    step_loads: &[Vec<f64>],
 ) -> Error {
     let Error::Step {
         step,
@@ -287,7 +287,7 @@ pub(crate) fn with_free_body_hint(
             .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
         let (mut fx, mut fy, mut m, mut total) = (0.0, 0.0, 0.0, 0.0);
         for (j, p) in nodes.iter().enumerate() {
-            let (gx, gy) = (factor * b.f[2 * j], factor * b.f[2 * j + 1]);
+            let (gx, gy) = (step_loads[i][2 * j], step_loads[i][2 * j + 1]);
             fx += gx;
             fy += gy;
             m += (p[0] - c[0]) * gy - (p[1] - c[1]) * gx;

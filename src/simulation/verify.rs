@@ -255,7 +255,7 @@ pub fn check_balance(
     checks: &mut StepChecks,
     (body, index): (&BuiltBody, usize),
     (u, ku, travel): (&[f64], &[f64], f64),
-    factor: f64,
+    load: &[f64],
     contact_force: &[f64],
     scales: &mut CheckScales,
 ) {
@@ -271,7 +271,7 @@ pub fn check_balance(
     let (mut f_abs, mut m_abs) = (0.0, 0.0);
     for (j, p) in nodes.iter().enumerate() {
         let force = |d: usize| {
-            let applied = factor * body.f[d] + contact_force[d];
+            let applied = load[d] + contact_force[d];
             if body.fixed[d] {
                 ku[d]
             } else {
