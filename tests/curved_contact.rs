@@ -78,7 +78,7 @@ fn arcs_touching_between_nodes_keep_every_pair_and_their_mirror_symmetry() {
         let p = profile(&scene);
         println!("{scheme}: {p:?}");
         assert!(
-            p.len() >= 6 && p.len() % 2 == 0,
+            p.len() >= 6 && p.len().is_multiple_of(2),
             "{scheme}: {} pairs",
             p.len()
         );

@@ -45,16 +45,17 @@ pub fn validate_amplitudes(scene: &Scene) -> Result<(), Error> {
             match r {
                 None => {}
                 Some(AmplitudeRef::Factors(v)) => factors(&f, v, steps)?,
-                Some(AmplitudeRef::Named(name)) => {
-                    if !scene.amplitudes.iter().any(|a| &a.name == name) {
-                        let known: Vec<&str> =
-                            scene.amplitudes.iter().map(|a| a.name.as_str()).collect();
-                        return Err(Error::scene(
-                            f,
-                            format!("no [[amplitude]] named '{name}' (defined: {known:?})"),
-                        ));
-                    }
+                Some(AmplitudeRef::Named(name))
+                    if !scene.amplitudes.iter().any(|a| &a.name == name) =>
+                {
+                    let known: Vec<&str> =
+                        scene.amplitudes.iter().map(|a| a.name.as_str()).collect();
+                    return Err(Error::scene(
+                        f,
+                        format!("no [[amplitude]] named '{name}' (defined: {known:?})"),
+                    ));
                 }
+                Some(AmplitudeRef::Named(_)) => {}
             }
         }
     }

@@ -271,6 +271,10 @@ fn polygon(
     ))
 }
 
+/// A body's fixed-dof mask, the prescribed values that follow the steps'
+/// factor, and the conditions with their own amplitude.
+type Essential = (Vec<bool>, Vec<f64>, Vec<AmplitudePart>);
+
 /// The fixed-dof mask and the prescribed values of body `b` (path `p`):
 /// those that follow the steps' factor, and one part per condition with
 /// its own amplitude.
@@ -279,7 +283,7 @@ fn essential_conditions(
     p: &str,
     b: &BodySpec,
     model: &BodyModel,
-) -> Result<(Vec<bool>, Vec<f64>, Vec<AmplitudePart>), Error> {
+) -> Result<Essential, Error> {
     let n = model.nodes.len();
     let mut fixed = vec![false; 2 * n];
     let mut base = vec![0.0; 2 * n];

@@ -1,0 +1,445 @@
+//! Dual-mortar pairs ([`super::PairScheme::Dual`], the module docs of
+//! [`super`]): the gap at the slave node, the pressure with the biorthogonal
+//! weight `psi_k`.
+
+use crate::contact::pairs::tributary::{tributaries, Tributary};
+use crate::contact::pairs::{compress, contact_normal, ContactPair, PairRows, Setting, Side};
+use crate::error::Error;
+use crate::geometry::edge::{project, ArcMap};
+use crate::geometry::{Domain, Point};
+use crate::mechanics::edge_rule;
+use crate::model::BodyModel;
+
+/// The [`super::PairScheme::Dual`] pairs of one interface.
+pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
+    let Setting {
+        master,
+        me,
+        sb,
+        so,
+        se,
+        sign,
+        master_deforms,
+        law,
+        gap,
+        max_gap,
+        slave_is_body2,
+        ..
+    } = *s;
+    let (arc, master_points) = (&s.arc, &s.master_points);
+    let tribs = tributaries(sb, se);
+    let weights = slave_weights(
+        master.domain(),
+        me,
+        sb,
+        &tribs,
+        arc,
+        master_points.as_deref(),
+        match master {
+            Side::Deformable { body: mb, .. } => Some(&mb.shapes),
+            Side::Rigid { .. } => None,
+        },
+    )?;
+    let mut pairs: Vec<ContactPair> = Vec::new();
+    let mut mrows: Vec<MasterRows> = Vec::new();
+    for (node, _) in &tribs {
+        let node = *node;
+        // A node that does not project onto the master (beyond its end), or
+        // sees it only through the tails of its shape function, has no pair.
+        let Some(wt) = weights.get(&node) else {
+            continue;
+        };
+        let xk = sb.nodes[node as usize];
+        let Some((_, _, xp, _)) = project(master.domain(), me, xk) else {
+            continue;
+        };
+        let Some(nu) = contact_normal(wt.nsum, wt.own_sum, master_deforms) else {
+            continue;
+        };
+        let n = [sign * nu[0], sign * nu[1]];
+        let s = [-n[1], n[0]];
+        // Gap: (x_slave - x_master) . nu >= 0 when apart.
+        let gap0 = (xk[0] - xp[0]) * nu[0] + (xk[1] - xp[1]) * nu[1] + gap;
+        if gap0 > max_gap {
+            continue;
+        }
+        // Slave side: the nodal value (Kronecker delta, biorthogonality);
+        // u2 - u1: the slave enters with `sign`, the master with `-sign`.
+        let d = so + 2 * node as usize;
+        let normal = vec![(d, sign * n[0]), (d + 1, sign * n[1])];
+        let tangential = vec![(d, sign * s[0]), (d + 1, sign * s[1])];
+        if let (Side::Deformable { body: mb, .. }, Some(mi)) = (master, &master_points) {
+            let mut tr: std::collections::BTreeMap<u32, f64> = Default::default();
+            for (&m, &sh) in &wt.share {
+                let vm = &mb.strains.point_values[mi[m].1 as usize];
+                for (&j, &nj) in vm.nodes.iter().zip(&vm.n) {
+                    *tr.entry(j).or_insert(0.0) += sh / wt.length * nj;
+                }
+            }
+            let ex: std::collections::BTreeMap<u32, f64> =
+                wt.exact.iter().map(|(&j, &c)| (j, c / wt.length)).collect();
+            mrows.push((tr, ex, wt.length, xk));
+        }
+        pairs.push(ContactPair {
+            slave_node: node,
+            slave_is_body2,
+            x: xk,
+            normal: n,
+            rows: PairRows {
+                law,
+                length: wt.length,
+                gap0,
+                normal: compress(normal),
+                tangential: compress(tangential),
+                held_slip: None,
+            },
+        });
+    }
+    if let Side::Deformable {
+        dof_offset: mo,
+        body: mb,
+    } = master
+    {
+        let rows = corrected_master(&mrows, &mb.nodes, arc, &mb.domain, me)?;
+        for (pair, row) in pairs.iter_mut().zip(&rows) {
+            let n = pair.normal;
+            let t = [-n[1], n[0]];
+            let mut normal = std::mem::take(&mut pair.rows.normal);
+            let mut tangential = std::mem::take(&mut pair.rows.tangential);
+            for (&j, &c) in row {
+                let dm = mo + 2 * j as usize;
+                normal.push((dm, -sign * c * n[0]));
+                normal.push((dm + 1, -sign * c * n[1]));
+                tangential.push((dm, -sign * c * t[0]));
+                tangential.push((dm + 1, -sign * c * t[1]));
+            }
+            pair.rows.normal = compress(normal);
+            pair.rows.tangential = compress(tangential);
+        }
+    }
+    Ok(pairs)
+}
+
+/// A pair's master side before [`corrected_master`]: the transfer row
+/// `tr` and the exact row `ex` (master node -> coefficient, both adding up
+/// to 1), `L_c` and the slave node.
+type MasterRows = (
+    std::collections::BTreeMap<u32, f64>,
+    std::collections::BTreeMap<u32, f64>,
+    f64,
+    Point,
+);
+
+/// The dual pairs' master side: each pair's exact row
+/// `ex_kj = sum_p w_p psi_k(x_p) N_j(x_p') / L_c` (the master's shape
+/// functions at the projections `x_p'` of the slave points) plus the
+/// smallest correction `E` (least squares over the rows' joint pattern)
+/// such that
+///
+/// - `sum_k L_k (ex + E)_kj = sum_k L_k tr_kj` for every master node `j`:
+///   under a uniform traction the master gets the loads of the transfer
+///   rows `tr` (the overlap transfer to its own cell-edge points, so its
+///   own three-point rule where the edges coincide: a uniform pressure
+///   stays exact with non-matching nodes);
+/// - `sum_j E_kj = 0` and `sum_j E_kj s_j = 0` (`s_j` the master node's
+///   arc length): a row still adds up to 1 (translations) and measures a
+///   field linear along the edge as the exact row does.
+///
+/// The exact rows alone measure the master's motion where the slave
+/// points are, but give a uniform pressure errors of 2 to 3.6 % on
+/// non-matching nodes (the slave points' quadrature of the master's shape
+/// functions is not the master's rule); the transfer rows alone sample the
+/// master at its own cell points, off by up to half a master piece, which
+/// a bending master turns into a beat of the two spacings
+/// (`scenes/plate-hole-sandwich.toml`: 3.5 % against 0.8 % here). With
+/// `E = L_k alpha_j + beta_k + gamma_k s_j` on the pattern, the
+/// conditions are one symmetric system in `(alpha, beta, gamma)`, rank
+/// deficient by the one dependent condition (the first set summed over
+/// `j` is the second weighted by `L_k`), solved by SVD. Dense: its size is
+/// the master nodes in the rows plus twice the pairs.
+fn corrected_master(
+    mrows: &[MasterRows],
+    mnodes: &[Point],
+    arc: &ArcMap,
+    md: &Domain,
+    me: usize,
+) -> Result<Vec<std::collections::BTreeMap<u32, f64>>, Error> {
+    use std::collections::BTreeMap;
+    let nk = mrows.len();
+    if nk == 0 {
+        return Ok(Vec::new());
+    }
+    let mut jl: BTreeMap<u32, usize> = BTreeMap::new();
+    let mut pattern: Vec<Vec<u32>> = Vec::with_capacity(nk);
+    for (tr, ex, _, _) in mrows {
+        let mut v: Vec<u32> = tr.keys().chain(ex.keys()).copied().collect();
+        v.sort_unstable();
+        v.dedup();
+        for &j in &v {
+            let next = jl.len();
+            jl.entry(j).or_insert(next);
+        }
+        pattern.push(v);
+    }
+    let nj = jl.len();
+    // Scale-free unknowns: lengths over the mean L_c, arc lengths over the
+    // mean pair spacing (the mean L_c).
+    let lbar = mrows.iter().map(|r| r.2).sum::<f64>() / nk as f64;
+    let sk: Vec<f64> = mrows.iter().map(|r| arc.of_point(md, me, r.3)).collect();
+    let sj: BTreeMap<u32, f64> = jl
+        .keys()
+        .map(|&j| (j, arc.of_point(md, me, mnodes[j as usize])))
+        .collect();
+    let s_of = |k: usize, j: u32| arc.delta(sk[k], sj[&j]) / lbar;
+    // The residual of the exact rows, -sum_k L_k (ex - tr) / lbar.
+    let mut rhs = nalgebra::DVector::<f64>::zeros(nj + 2 * nk);
+    for (tr, ex, l, _) in mrows {
+        for (j, c) in ex {
+            rhs[jl[j]] -= l / lbar * c;
+        }
+        for (j, c) in tr {
+            rhs[jl[j]] += l / lbar * c;
+        }
+    }
+    let mut a = nalgebra::DMatrix::<f64>::zeros(nj + 2 * nk, nj + 2 * nk);
+    for (k, (_, _, l, _)) in mrows.iter().enumerate() {
+        let lk = l / lbar;
+        for &j in &pattern[k] {
+            let c = [(jl[&j], lk), (nj + k, 1.0), (nj + nk + k, s_of(k, j))];
+            for &(r, rw) in &c {
+                for &(q, qw) in &c {
+                    a[(r, q)] += rw * qw;
+                }
+            }
+        }
+    }
+    let svd = a.svd(true, true);
+    let smax = svd.singular_values.max();
+    let sol = svd
+        .solve(&rhs, 1e-12 * smax)
+        .map_err(|e| Error::numerical(format!("interface: dual master rows: {e}")))?;
+    Ok(mrows
+        .iter()
+        .enumerate()
+        .map(|(k, (_, ex, l, _))| {
+            let mut out = ex.clone();
+            for &j in &pattern[k] {
+                let e = l / lbar * sol[jl[&j]] + sol[nj + k] + sol[nj + nk + k] * s_of(k, j);
+                *out.entry(j).or_insert(0.0) += e;
+            }
+            out
+        })
+        .collect())
+}
+
+/// A pair whose `L_c` is below this fraction of its node's tributary length
+/// is left out: its node sees the master only through the tails of its shape
+/// function, and its traction (a force over `L_c`) would mean nothing.
+pub const MIN_LENGTH_FRACTION: f64 = 1e-3;
+
+/// What the slave points hand to one slave node with a pair.
+#[derive(Default)]
+struct NodeWeights {
+    /// `L_c = sum_p w_p psi_k(x_p)` over the points that project.
+    length: f64,
+    /// `sum_p w_p N_k(x_p) n_p` (`n_p`: master outward normal at the
+    /// projection of `x_p`); only its direction is used.
+    nsum: Point,
+    /// `sum_p w_p N_k(x_p) o_p` (`o_p`: the slave's own outward normal at
+    /// `x_p`); only its direction is used.
+    own_sum: Point,
+    /// `sum_p psi_k(x_p) pi_mp` per master point `m` (index into the master
+    /// intervals).
+    share: std::collections::BTreeMap<usize, f64>,
+    /// `sum_p w_p psi_k(x_p) N_j(x_p')` per master node `j` (`x_p'`: the
+    /// projection of `x_p`; empty for a rigid master).
+    exact: std::collections::BTreeMap<u32, f64>,
+}
+
+/// One slave cell-edge point that projects onto the master.
+struct SlavePoint<'a> {
+    w: f64,
+    values: &'a crate::rpim::ShapeValues,
+    normal: Point,
+    /// The slave's own outward normal at the point.
+    own_normal: Point,
+    /// `(m, pi_mp)`, adding up to `w` (empty for a rigid master).
+    shares: Vec<(usize, f64)>,
+    /// The master's shape functions at the projection (`None` for a rigid
+    /// master).
+    mvals: Option<crate::rpim::ShapeValues>,
+}
+
+/// The weights of the slave nodes on the edge that get a pair (dual
+/// mortar). With the slave points `x_p` that project onto the master, the
+/// mass matrix `M_kj = sum_p w_p N_k(x_p) N_j(x_p)` over the pair nodes
+/// `P` and `D_k = sum_p w_p N_k(x_p)`, the dual functions
+/// `psi_k = sum_j (D M^-1)_kj N_j` are biorthogonal to the slave's shape
+/// functions, `sum_p w_p psi_k N_j = D_k delta_kj` for `j` in `P`. A node is
+/// in `P` when it projects onto the master and `D_k` exceeds
+/// [`MIN_LENGTH_FRACTION`] of its tributary length `own`. `mi` and `msh`
+/// are a deformable master's cell-edge intervals and shape functions
+/// (`None` for a rigid master).
+fn slave_weights(
+    md: &Domain,
+    me: usize,
+    sb: &BodyModel,
+    tribs: &[(u32, Tributary)],
+    arc: &ArcMap,
+    mi: Option<&[((f64, f64), u32)]>,
+    msh: Option<&crate::rpim::ShapeFunctions>,
+) -> Result<std::collections::BTreeMap<u32, NodeWeights>, Error> {
+    use std::collections::BTreeMap;
+    let mut points = Vec::new();
+    for (_, trib) in tribs {
+        for (tri, own) in trib.points.chunks(3).zip(trib.normals.chunks(3)) {
+            for (k, &(x, w, pid)) in tri.iter().enumerate() {
+                let Some((sg, tt, xq, nm)) = project(md, me, x) else {
+                    continue;
+                };
+                let mvals = match msh {
+                    Some(m) => Some(m.eval_on_segment(sg, tt, xq)?),
+                    None => None,
+                };
+                points.push(SlavePoint {
+                    mvals,
+                    w,
+                    values: &sb.strains.point_values[pid as usize],
+                    normal: nm,
+                    own_normal: own[k],
+                    shares: mi
+                        .map(|mi| point_shares(md, me, arc, tri, k, mi))
+                        .unwrap_or_default(),
+                });
+            }
+        }
+    }
+    let mut d: BTreeMap<u32, f64> = BTreeMap::new();
+    let mut nsum: BTreeMap<u32, Point> = BTreeMap::new();
+    let mut own_sum: BTreeMap<u32, Point> = BTreeMap::new();
+    for p in &points {
+        for (&j, &nj) in p.values.nodes.iter().zip(&p.values.n) {
+            *d.entry(j).or_insert(0.0) += p.w * nj;
+            let s = nsum.entry(j).or_insert([0.0; 2]);
+            s[0] += p.w * nj * p.normal[0];
+            s[1] += p.w * nj * p.normal[1];
+            let o = own_sum.entry(j).or_insert([0.0; 2]);
+            o[0] += p.w * nj * p.own_normal[0];
+            o[1] += p.w * nj * p.own_normal[1];
+        }
+    }
+    let pair_nodes: Vec<u32> = tribs
+        .iter()
+        .filter(|(j, t)| {
+            let own: f64 = t.points.iter().map(|p| p.1).sum();
+            let nl = nsum.get(j).map_or(0.0, |s| s[0].hypot(s[1]));
+            d.get(j).is_some_and(|&dj| dj > MIN_LENGTH_FRACTION * own)
+                && nl > 0.0
+                && project(md, me, sb.nodes[*j as usize]).is_some()
+        })
+        .map(|(j, _)| *j)
+        .collect();
+    let local: BTreeMap<u32, usize> = pair_nodes
+        .iter()
+        .enumerate()
+        .map(|(i, &j)| (j, i))
+        .collect();
+    let np = pair_nodes.len();
+    let mut mass = nalgebra::DMatrix::<f64>::zeros(np, np);
+    for p in &points {
+        let v = p.values;
+        for (a, na) in v.nodes.iter().zip(&v.n) {
+            let Some(&ia) = local.get(a) else { continue };
+            for (b, nb) in v.nodes.iter().zip(&v.n) {
+                if let Some(&ib) = local.get(b) {
+                    mass[(ia, ib)] += p.w * na * nb;
+                }
+            }
+        }
+    }
+    let inv = mass
+        .clone()
+        .cholesky()
+        .map(|c| c.inverse())
+        .ok_or_else(|| {
+            Error::numerical(format!(
+                "interface: the slave mass matrix of {np} contact nodes is not positive definite"
+            ))
+        })?;
+    // A = D M^-1: psi_k = sum_j A_kj N_j.
+    let a = nalgebra::DMatrix::from_fn(np, np, |k, j| d[&pair_nodes[k]] * inv[(k, j)]);
+    let mut acc: Vec<NodeWeights> = (0..np)
+        .map(|k| NodeWeights {
+            nsum: nsum[&pair_nodes[k]],
+            own_sum: own_sum[&pair_nodes[k]],
+            ..Default::default()
+        })
+        .collect();
+    for p in &points {
+        let v = p.values;
+        let on: Vec<(usize, f64)> = v
+            .nodes
+            .iter()
+            .zip(&v.n)
+            .filter_map(|(j, &nj)| local.get(j).map(|&i| (i, nj)))
+            .collect();
+        for (k, nw) in acc.iter_mut().enumerate() {
+            let psi: f64 = on.iter().map(|&(i, nj)| a[(k, i)] * nj).sum();
+            if psi == 0.0 {
+                continue;
+            }
+            nw.length += p.w * psi;
+            for &(m, sh) in &p.shares {
+                *nw.share.entry(m).or_insert(0.0) += psi * sh;
+            }
+            if let Some(mv) = &p.mvals {
+                for (&j, &nj) in mv.nodes.iter().zip(&mv.n) {
+                    *nw.exact.entry(j).or_insert(0.0) += psi * p.w * nj;
+                }
+            }
+        }
+    }
+    let out = pair_nodes.into_iter().zip(acc).collect();
+    Ok(out)
+}
+
+/// Mortar-type master side of slave point `k` of the cell edge `tri`: it
+/// stands for its piece of the slave cell edge (weight `w_p`); that piece,
+/// projected onto the master, is `J_p`, and `x_p` hands `w_p` to the master
+/// points in proportion to `|I_m ∩ J_p|`. So the shares add up to `w_p`, and
+/// where the two edges coincide (`J_p` has length `w_p`) the shares of a
+/// master point over all slave points add up to its weight: the master sees
+/// its own three-point rule.
+fn point_shares(
+    md: &Domain,
+    me: usize,
+    arc: &ArcMap,
+    tri: &[(Point, f64, u32)],
+    k: usize,
+    mi: &[((f64, f64), u32)],
+) -> Vec<(usize, f64)> {
+    let (xa, xb) = (tri[0].0, tri[2].0);
+    let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+    let (f0, f1) = edge_rule::PIECES[k];
+    let (x, w, _) = tri[k];
+    let a = arc.of_point(md, me, along(f0));
+    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
+    let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
+    let osum: f64 = o.iter().sum();
+    if osum > 1e-12 * w {
+        return o
+            .iter()
+            .enumerate()
+            .filter(|(_, &om)| om > 0.0)
+            .map(|(m, &om)| (m, w * om / osum))
+            .collect();
+    }
+    // J_p has no length (it hangs over the master's end): the master point
+    // whose interval is nearest the projection of x takes all of w.
+    let sx = arc.of_point(md, me, x);
+    let dist = |im: (f64, f64)| (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0);
+    (0..mi.len())
+        .min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
+        .map(|m| vec![(m, w)])
+        .unwrap_or_default()
+}
