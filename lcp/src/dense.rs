@@ -196,6 +196,13 @@ impl Lu {
         (0..self.lu.nrows()).all(|i| self.lu[(i, i)] != 0.0)
     }
 
+    /// The number of pivots `|U_ii|` above `tol` (an estimate of the rank).
+    pub(crate) fn pivots_above(&self, tol: f64) -> usize {
+        (0..self.lu.nrows())
+            .filter(|&i| self.lu[(i, i)].abs() > tol)
+            .count()
+    }
+
     /// Solves `A x = b` in place; false when a pivot is zero.
     fn solve_mut(&self, b: &mut [f64]) -> bool {
         let n = self.lu.nrows();

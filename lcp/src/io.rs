@@ -44,21 +44,21 @@ pub(crate) const MAX_FILE_DIM: usize = 20_000;
 /// A streaming tokenizer: whitespace-separated tokens with their 1-based
 /// line numbers, read one line at a time (memory: one line), and the
 /// number of bytes not yet read, for size checks before any allocation.
-struct Tokens<'a> {
+pub(crate) struct Tokens<'a> {
     reader: Box<dyn BufRead + 'a>,
     /// The unread tokens of the current line.
     line_tokens: VecDeque<String>,
     /// The current line's number (1-based; 0 before the first).
-    line: usize,
+    pub(crate) line: usize,
     /// Bytes of the input not yet read into `line_tokens`.
     unread_bytes: u64,
     /// A read error, kept for the caller (it has the `io::Error`).
-    io_error: Option<std::io::Error>,
+    pub(crate) io_error: Option<std::io::Error>,
     path: &'a str,
 }
 
 impl<'a> Tokens<'a> {
-    fn new(reader: Box<dyn BufRead + 'a>, len: u64, path: &'a str) -> Self {
+    pub(crate) fn new(reader: Box<dyn BufRead + 'a>, len: u64, path: &'a str) -> Self {
         Self {
             reader,
             line_tokens: VecDeque::new(),
@@ -69,7 +69,7 @@ impl<'a> Tokens<'a> {
         }
     }
 
-    fn err(&self, reason: String) -> LcpError {
+    pub(crate) fn err(&self, reason: String) -> LcpError {
         LcpError::Parse {
             path: self.path.to_string(),
             reason,
@@ -77,7 +77,7 @@ impl<'a> Tokens<'a> {
     }
 
     /// Reads lines until one has a token; false at the end of the input.
-    fn fill(&mut self) -> Result<bool, LcpError> {
+    pub(crate) fn fill(&mut self) -> Result<bool, LcpError> {
         let mut buf = Vec::new();
         while self.line_tokens.is_empty() {
             buf.clear();
@@ -108,12 +108,12 @@ impl<'a> Tokens<'a> {
     }
 
     /// Whether the next token starts a new line (nothing left on this one).
-    fn at_line_start(&self) -> bool {
+    pub(crate) fn at_line_start(&self) -> bool {
         self.line_tokens.is_empty()
     }
 
     /// Errors when the current line holds more tokens: `what` just ended.
-    fn expect_line_end(&self, what: &str) -> Result<(), LcpError> {
+    pub(crate) fn expect_line_end(&self, what: &str) -> Result<(), LcpError> {
         match self.line_tokens.front() {
             None => Ok(()),
             Some(extra) => Err(self.err(format!(
@@ -125,7 +125,7 @@ impl<'a> Tokens<'a> {
         }
     }
 
-    fn raw(&mut self, what: &str) -> Result<(usize, String), LcpError> {
+    pub(crate) fn raw(&mut self, what: &str) -> Result<(usize, String), LcpError> {
         if !self.fill()? {
             return Err(self.err(format!("unexpected end of file: expected {what}")));
         }
@@ -133,7 +133,7 @@ impl<'a> Tokens<'a> {
         Ok((self.line, t))
     }
 
-    fn usize(&mut self, what: &str) -> Result<usize, LcpError> {
+    pub(crate) fn usize(&mut self, what: &str) -> Result<usize, LcpError> {
         let (line, tok) = self.raw(what)?;
         tok.parse::<usize>().map_err(|_| {
             self.err(format!(
@@ -142,7 +142,7 @@ impl<'a> Tokens<'a> {
         })
     }
 
-    fn f64(&mut self, what: &str) -> Result<f64, LcpError> {
+    pub(crate) fn f64(&mut self, what: &str) -> Result<f64, LcpError> {
         let (line, tok) = self.raw(what)?;
         let v = tok.parse::<f64>().map_err(|_| {
             self.err(format!(
@@ -157,7 +157,7 @@ impl<'a> Tokens<'a> {
         Ok(v)
     }
 
-    fn expect_eq(&mut self, what: &str, want: usize) -> Result<(), LcpError> {
+    pub(crate) fn expect_eq(&mut self, what: &str, want: usize) -> Result<(), LcpError> {
         let got = self.usize(what)?;
         if got != want {
             return Err(self.err(format!(
@@ -169,7 +169,7 @@ impl<'a> Tokens<'a> {
     }
 
     /// Errors unless `count` more numbers can fit in what is left.
-    fn expect_room(&self, count: u64, what: &str) -> Result<(), LcpError> {
+    pub(crate) fn expect_room(&self, count: u64, what: &str) -> Result<(), LcpError> {
         let left = self.max_tokens_left();
         if left < count {
             return Err(self.err(format!(
@@ -182,7 +182,7 @@ impl<'a> Tokens<'a> {
     /// Reads `count` values of one record (a column of M, a block, q); when
     /// the record starts on a new line it must also end its last line, so
     /// that an extra or missing token is caught on the line where it is.
-    fn record(
+    pub(crate) fn record(
         &mut self,
         count: usize,
         what: &str,

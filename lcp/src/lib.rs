@@ -115,6 +115,7 @@ mod error;
 mod io;
 mod lemke;
 mod method;
+mod mlcp;
 mod pgs;
 mod problem;
 #[cfg(feature = "qp")]
@@ -136,6 +137,11 @@ pub use error::LcpError;
 pub use io::{parse_siconos, read_siconos, to_siconos_dense, to_siconos_sparse_block};
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;
+pub use mlcp::{
+    parse_mlcp, parse_mlcp_with, read_mlcp, read_mlcp_with, solve_mlcp, to_siconos_mlcp, Mlcp,
+    MlcpAttempt, MlcpMethod, MlcpOptions, MlcpReport, MlcpResidual, ReadLimits,
+    MAX_PIVOT_CONDITION,
+};
 pub use pgs::{PgsSettings, ProjectedGaussSeidel};
 pub use problem::Lcp;
 #[cfg(feature = "qp")]

@@ -185,17 +185,31 @@ pub(crate) fn matrix_inf_norm(lcp: &Lcp) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The largest row sum of `|m_ij|` over the block `rows x cols` of `m`.
+pub(crate) fn matrix_inf_norm_of(
+    m: &crate::dense::Dense,
+    rows: std::ops::Range<usize>,
+    cols: std::ops::Range<usize>,
+) -> f64 {
+    rows.map(|i| cols.clone().map(|j| m[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
 /// `w = M z + q` in about twice the working precision, then rounded.
 pub(crate) fn accurate_w(lcp: &Lcp, z: &[f64]) -> Vec<f64> {
-    let n = lcp.dim();
-    let m = lcp.dense();
+    accurate_affine(lcp.dense(), z, lcp.q())
+}
+
+/// `m x + q` (`m` of any shape, `x` of `m.ncols()`, `q` of `m.nrows()`
+/// entries) in about twice the working precision, then rounded.
+pub(crate) fn accurate_affine(m: &crate::dense::Dense, z: &[f64], q: &[f64]) -> Vec<f64> {
+    let n = m.nrows();
     // Every row's Dot2 sum advanced column by column (M is column-major, so
     // the reads are contiguous); for each row the operations and their order
     // over j are those of a row-wise loop, hence the same result.
-    let mut s: Vec<f64> = lcp.q().to_vec();
+    let mut s: Vec<f64> = q.to_vec();
     let mut c = vec![0.0_f64; n];
-    for j in 0..n {
-        let zj = z[j];
+    for (j, &zj) in z.iter().enumerate().take(m.ncols()) {
         for (i, (si, ci)) in s.iter_mut().zip(c.iter_mut()).enumerate() {
             let a = m[(i, j)];
             let p = a * zj;
