@@ -105,6 +105,7 @@ pub struct ReadmeDoctests;
 
 mod auto;
 mod basis;
+mod boxed;
 mod bpp;
 mod classify;
 mod dantzig;
@@ -128,6 +129,10 @@ mod tableau;
 pub use auto::solve_lcp_dense;
 pub use auto::{
     solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport, SolveOptions,
+};
+pub use boxed::{
+    parse_relay, parse_relay_with, read_relay, read_relay_with, solve_boxed, to_siconos_relay,
+    BoxedAttempt, BoxedLcp, BoxedMethod, BoxedOptions, BoxedReport, BoxedResidual,
 };
 pub use bpp::{BlockPivoting, BlockPivotingSettings};
 pub use classify::MatrixClass;

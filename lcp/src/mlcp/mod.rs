@@ -37,6 +37,7 @@ use serde::Serialize;
 
 use crate::residual::validate_tolerance;
 use crate::{solve_lcp_with, LcpError, LcpStatus, SolveOptions, SOLVED_TOLERANCE};
+pub(crate) use io::{dense_matrix, with_file};
 pub use io::{parse_mlcp, parse_mlcp_with, read_mlcp, read_mlcp_with, to_siconos_mlcp, ReadLimits};
 use pivot::{choose, solve_on_active, Pivoted};
 pub use problem::Mlcp;
