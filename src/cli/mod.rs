@@ -1,6 +1,7 @@
 //! The `lcrpim` command line: a thin layer over the library.
 
 pub mod lcp;
+pub mod mlcp;
 pub mod progress;
 pub mod reproduce;
 pub mod run;
@@ -28,6 +29,10 @@ enum Commands {
     Run(run::RunArgs),
     /// Solve an LCP read from a Siconos-format file.
     Lcp(lcp::LcpArgs),
+    /// Solve a mixed LCP read from a Siconos MLCP file.
+    Mlcp(mlcp::MlcpArgs),
+    /// Solve a boxed LCP read from a Siconos relay file.
+    Boxed(mlcp::BoxedArgs),
     /// Run the paper's Section 5 studies (scenes/paper/studies.toml) and
     /// write DIR/report.md with its plots and tables.
     Reproduce(reproduce::ReproduceArgs),
@@ -38,6 +43,8 @@ pub fn main() -> ExitCode {
     match Cli::parse().command {
         Commands::Run(args) => run::run(&args),
         Commands::Lcp(args) => lcp::run(&args),
+        Commands::Mlcp(args) => mlcp::run_mlcp(&args),
+        Commands::Boxed(args) => mlcp::run_boxed(&args),
         Commands::Reproduce(args) => reproduce::run(&args),
     }
 }
