@@ -36,6 +36,16 @@
 //! run time from a string. [`read_siconos`] and [`to_siconos_dense`] read
 //! and write the Siconos LCP file format.
 //!
+//! **Mixed and boxed LCPs.** [`solve_mlcp`] solves an [`Mlcp`] (free `u`,
+//! complementary `v`: `A u + C v + a = 0`, `w = D u + B v + b >= 0`,
+//! `v . w = 0`) by a principal pivot that eliminates `u` (the Schur
+//! complement when A is invertible, a pivot on a complementary set too
+//! when it is not) and [`solve_lcp_with`] on the LCP that remains, judged
+//! by [`MlcpResidual`]; [`solve_boxed`] solves a [`BoxedLcp`]
+//! (`lo <= z <= hi`) by block pivoting with bounds, the MLCP rewriting or
+//! projected Gauss-Seidel, judged by [`BoxedResidual`]. [`read_mlcp`] and
+//! [`read_relay`] read the Siconos MLCP and relay formats.
+//!
 //! Every answer is judged by one [`Residual`]:
 //! `r = ||min(z, w)||_inf / ||q||_inf` (for `q = 0`: relative to
 //! `||M||_inf ||z||_inf`), and `Solved` means `r <= tolerance`, 1e-12 by
