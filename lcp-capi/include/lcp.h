@@ -97,6 +97,42 @@
 #define LCP_METHOD_NAME_LEN 32
 
 /*
+ `auto` for `lcp_solve_mlcp`: `schur`, then `pivot`.
+ */
+#define LCP_MLCP_AUTO 0
+
+/*
+ `schur`: eliminate u through an LU of A (A invertible).
+ */
+#define LCP_MLCP_SCHUR 1
+
+/*
+ `pivot`: pivot on the free rows and a complementary set (A singular).
+ */
+#define LCP_MLCP_PIVOT 2
+
+/*
+ `auto` for `lcp_solve_boxed`: `bpp`, then `mlcp`.
+ */
+#define LCP_BOXED_AUTO 0
+
+/*
+ `bpp`: block principal pivoting with bounds.
+ */
+#define LCP_BOXED_BPP 1
+
+/*
+ `mlcp`: the problem rewritten as a mixed LCP.
+ */
+#define LCP_BOXED_MLCP 2
+
+/*
+ `pgs`: projected Gauss-Seidel (approximate; `max_pivots` is its sweep
+ limit).
+ */
+#define LCP_BOXED_PGS 3
+
+/*
  Options of `lcp_solve`. Zero-initialised (`LcpOptions o = {0};`) means
  the defaults, as does passing NULL.
  */
@@ -241,6 +277,68 @@ const char *lcp_version(void);
  on this thread; do not free it.
  */
 const char *lcp_last_error(void);
+
+/*
+ Solves the mixed LCP `A u + C v + a = 0`, `w = D u + B v + b >= 0`,
+ `v >= 0`, `v . w = 0` (Siconos' form; `lcpsolve::solve_mlcp`).
+
+ - `n`, `m`: the sizes of u and v (`n + m >= 1`; `n = 0` is an LCP,
+   `A = 0` is allowed, e.g. a force-controlled rigid body).
+ - `a_block` (n * n), `c_block` (n * m), `d_block` (m * n), `b_block`
+   (m * m): the blocks row by row; `a_vec` (n), `b_vec` (m). A pointer
+   may be NULL when its length is 0.
+ - `mlcp_method`: `LCP_MLCP_AUTO`, `_SCHUR` or `_PIVOT`.
+ - `options`: NULL or an `LcpOptions`: `tolerance` (the bar on the MLCP
+   residual), `method` and `max_pivots` (for the reduced LCP).
+ - `u_out`: NULL or n doubles for u.
+ - `out`: required; `out->z` (m doubles for v) and `out->w` (m doubles
+   for w) may be NULL; `out->method` gets `"schur"` or `"pivot"`,
+   `out->residual` the MLCP residual (`MlcpResidual::natural`).
+
+ Returns the status code as `lcp_solve` does.
+
+ # Safety
+ The non-NULL pointers point to as many readable or writable elements
+ as stated above.
+ */
+int lcp_solve_mlcp(size_t n,
+                   size_t m,
+                   const double *a_block,
+                   const double *c_block,
+                   const double *d_block,
+                   const double *b_block,
+                   const double *a_vec,
+                   const double *b_vec,
+                   int mlcp_method,
+                   const struct LcpOptions *options,
+                   double *u_out,
+                   struct LcpResult *out);
+
+/*
+ Solves the boxed LCP `lo <= z <= hi`, `w = M z + q`, with `w >= 0`
+ where `z = lo`, `w <= 0` where `z = hi`, `w = 0` between
+ (`lcpsolve::solve_boxed`). Bounds may be `-INFINITY` / `INFINITY` and
+ equal; `lo > hi` or NaN is bad input.
+
+ - `m_row_major` (n * n), `q`, `lo`, `hi` (n each).
+ - `boxed_method`: `LCP_BOXED_AUTO`, `_BPP`, `_MLCP` or `_PGS`.
+ - `options`: NULL or an `LcpOptions`: `tolerance`, `max_pivots` (the
+   iteration limit of `bpp` and the sweep limit of `pgs`), `method` (for
+   the LCP of the `mlcp` route).
+ - `out`: as for `lcp_solve` (`out->z`, `out->w`: n doubles or NULL).
+
+ # Safety
+ The non-NULL pointers point to as many readable or writable elements
+ as stated above.
+ */
+int lcp_solve_boxed(size_t n,
+                    const double *m_row_major,
+                    const double *q,
+                    const double *lo,
+                    const double *hi,
+                    int boxed_method,
+                    const struct LcpOptions *options,
+                    struct LcpResult *out);
 
 #ifdef __cplusplus
 }  // extern "C"

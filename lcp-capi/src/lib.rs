@@ -26,6 +26,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use lcp::{solve_lcp_with, Lcp, LcpStatus, Method, SolveOptions};
 
+mod mixed;
+pub use mixed::*;
+
 /// `z` solves the problem to the tolerance (`lcp::LcpStatus::Solved`).
 pub const LCP_STATUS_SOLVED: c_int = 0;
 /// The method found no solution: Lemke's path ended on a secondary ray
@@ -126,9 +129,9 @@ fn set_last_error(message: &str) {
 }
 
 /// A failed call: bad input, with the message for `lcp_last_error`.
-struct BadInput(String);
+pub(crate) struct BadInput(pub(crate) String);
 
-fn bad(message: impl Into<String>) -> BadInput {
+pub(crate) fn bad(message: impl Into<String>) -> BadInput {
     BadInput(message.into())
 }
 
@@ -137,7 +140,11 @@ fn bad(message: impl Into<String>) -> BadInput {
 /// # Safety
 /// When `ptr` is non-NULL and aligned, the caller of the C function
 /// promises `len` readable values behind it.
-unsafe fn input_slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a [T], BadInput> {
+pub(crate) unsafe fn input_slice<'a, T>(
+    ptr: *const T,
+    len: usize,
+    what: &str,
+) -> Result<&'a [T], BadInput> {
     if ptr.is_null() {
         return Err(bad(format!("{what} is NULL")));
     }
@@ -156,7 +163,7 @@ unsafe fn input_slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'
 }
 
 /// Checks an output array pointer (NULL allowed).
-fn check_output(ptr: *mut f64, n: usize, what: &str) -> Result<(), BadInput> {
+pub(crate) fn check_output(ptr: *mut f64, n: usize, what: &str) -> Result<(), BadInput> {
     if ptr.is_null() {
         return Ok(());
     }
@@ -171,7 +178,7 @@ fn check_output(ptr: *mut f64, n: usize, what: &str) -> Result<(), BadInput> {
     Ok(())
 }
 
-fn method_of(code: c_int) -> Result<Method, BadInput> {
+pub(crate) fn method_of(code: c_int) -> Result<Method, BadInput> {
     Ok(match code {
         LCP_METHOD_AUTO => Method::Auto,
         LCP_METHOD_LEMKE => Method::Lemke,
@@ -201,7 +208,7 @@ pub fn status_code(status: LcpStatus) -> c_int {
 }
 
 /// The `SolveOptions` of C options (NULL: the defaults).
-fn solve_options(options: Option<&LcpOptions>) -> Result<SolveOptions, BadInput> {
+pub(crate) fn solve_options(options: Option<&LcpOptions>) -> Result<SolveOptions, BadInput> {
     let o = options.copied().unwrap_or_default();
     let mut s = SolveOptions {
         solver: method_of(o.method)?,
@@ -316,7 +323,7 @@ unsafe fn solve_into(
 /// # Safety
 /// `out` is NULL or points to a writable `LcpResult` (checked here for
 /// NULL and alignment).
-unsafe fn guarded(
+pub(crate) unsafe fn guarded(
     out: *mut LcpResult,
     body: impl FnOnce(*mut LcpResult) -> Result<c_int, BadInput>,
 ) -> c_int {
