@@ -181,3 +181,89 @@ pub fn write_siconos(path: &Path, n: usize, m_row_major: &[f64], q: &[f64]) -> R
         message: format!("{}: {e}", path.display()),
     })
 }
+
+/// The outcome of `solve_mlcp`, in plain data.
+#[derive(Debug, Clone)]
+pub struct MlcpOutcome {
+    pub u: Vec<f64>,
+    pub v: Vec<f64>,
+    pub w: Vec<f64>,
+    pub status: &'static str,
+    pub residual: f64,
+    pub residual_row_relative: f64,
+    pub pivots: usize,
+    pub method: String,
+    pub seconds: f64,
+}
+
+/// Solves the MLCP of the row-major blocks (`lcp::solve_mlcp`).
+#[allow(clippy::too_many_arguments)]
+pub fn solve_mlcp(
+    n: usize,
+    m: usize,
+    blocks: [&[f64]; 6],
+    method: &str,
+    tolerance: f64,
+) -> Result<MlcpOutcome, Failure> {
+    catch("solve_mlcp", || {
+        let [a, c, d, b, av, bv] = blocks;
+        let p = lcp::Mlcp::from_blocks(n, m, a, c, d, b, av, bv)?;
+        let options = lcp::MlcpOptions {
+            method: method.parse()?,
+            tolerance,
+            ..Default::default()
+        };
+        let r = lcp::solve_mlcp(&p, &options)?;
+        Ok(MlcpOutcome {
+            status: r.status.as_str(),
+            residual: r.residual.natural,
+            residual_row_relative: r.residual.row_relative,
+            pivots: r.pivots,
+            method: r.method,
+            seconds: r.seconds,
+            u: r.u,
+            v: r.v,
+            w: r.w,
+        })
+    })
+}
+
+/// Solves the boxed LCP `lo <= z <= hi` (`lcp::solve_boxed`), `M` row-major.
+pub fn solve_boxed(
+    n: usize,
+    m_row_major: &[f64],
+    q: &[f64],
+    bounds: (&[f64], &[f64]),
+    method: &str,
+    tolerance: f64,
+) -> Result<Outcome, Failure> {
+    catch("solve_boxed", || {
+        let p = lcp::BoxedLcp::from_rows(n, m_row_major, q, bounds.0, bounds.1)?;
+        let options = lcp::BoxedOptions {
+            method: method.parse()?,
+            tolerance,
+            ..Default::default()
+        };
+        let r = lcp::solve_boxed(&p, &options)?;
+        Ok(Outcome {
+            status: r.status.as_str(),
+            residual: r.residual.natural,
+            pivots: r.pivots,
+            method: r.method,
+            seconds: r.seconds,
+            attempts: r
+                .attempts
+                .iter()
+                .map(|a| AttemptData {
+                    method: a.method.clone(),
+                    status: a.status.as_str(),
+                    residual: a.residual,
+                    pivots: a.pivots,
+                    seconds: a.seconds,
+                })
+                .collect(),
+            z: r.z,
+            w: r.w,
+        })
+    })
+}

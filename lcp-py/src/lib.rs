@@ -121,6 +121,101 @@ fn solve<'py>(
     Ok(d)
 }
 
+/// A 2-D float64 array of the given shape, row-major (an empty block may
+/// be given with either dimension 0).
+fn block(
+    a: &PyReadonlyArray2<'_, f64>,
+    rows: usize,
+    cols: usize,
+    name: &str,
+) -> PyResult<Vec<f64>> {
+    let a = a.as_array();
+    let (r, c) = a.dim();
+    if (r, c) != (rows, cols) && !(rows * cols == 0 && r * c == 0) {
+        return Err(bad(format!(
+            "{name} is {r} x {c}, expected {rows} x {cols}"
+        )));
+    }
+    Ok(a.iter().copied().collect())
+}
+
+/// solve_mlcp(A, C, D, B, a, b, method, tolerance) -> dict; the blocks as
+/// 2-D float64 arrays (A n x n, C n x m, D m x n, B m x m). Releases the
+/// GIL while it solves.
+#[pyfunction]
+#[pyo3(signature = (a, c, d, b, a_vec, b_vec, method, tolerance))]
+#[allow(clippy::too_many_arguments)]
+fn solve_mlcp<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray2<'py, f64>,
+    c: PyReadonlyArray2<'py, f64>,
+    d: PyReadonlyArray2<'py, f64>,
+    b: PyReadonlyArray2<'py, f64>,
+    a_vec: PyReadonlyArray1<'py, f64>,
+    b_vec: PyReadonlyArray1<'py, f64>,
+    method: &str,
+    tolerance: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (n, m) = (a_vec.as_array().len(), b_vec.as_array().len());
+    let blocks = [
+        block(&a, n, n, "A")?,
+        block(&c, n, m, "C")?,
+        block(&d, m, n, "D")?,
+        block(&b, m, m, "B")?,
+        a_vec.as_array().iter().copied().collect(),
+        b_vec.as_array().iter().copied().collect(),
+    ];
+    let method = method.to_owned();
+    let o = py
+        .detach(move || {
+            let [a, c, d, b, av, bv] = &blocks;
+            api::solve_mlcp(n, m, [a, c, d, b, av, bv], &method, tolerance)
+        })
+        .map_err(to_py)?;
+    let dict = PyDict::new(py);
+    dict.set_item("u", PyArray1::from_vec(py, o.u))?;
+    dict.set_item("v", PyArray1::from_vec(py, o.v))?;
+    dict.set_item("w", PyArray1::from_vec(py, o.w))?;
+    dict.set_item("status", o.status)?;
+    dict.set_item("residual", o.residual)?;
+    dict.set_item("residual_row_relative", o.residual_row_relative)?;
+    dict.set_item("pivots", o.pivots)?;
+    dict.set_item("method", o.method)?;
+    dict.set_item("seconds", o.seconds)?;
+    Ok(dict)
+}
+
+/// solve_boxed(M, q, lo, hi, method, tolerance) -> dict (the keys of
+/// `solve`). Releases the GIL while it solves.
+#[pyfunction]
+#[pyo3(signature = (m, q, lo, hi, method, tolerance))]
+fn solve_boxed<'py>(
+    py: Python<'py>,
+    m: PyReadonlyArray2<'py, f64>,
+    q: PyReadonlyArray1<'py, f64>,
+    lo: PyReadonlyArray1<'py, f64>,
+    hi: PyReadonlyArray1<'py, f64>,
+    method: &str,
+    tolerance: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (n, m, q) = problem_data(&m, &q)?;
+    let lo: Vec<f64> = lo.as_array().iter().copied().collect();
+    let hi: Vec<f64> = hi.as_array().iter().copied().collect();
+    let method = method.to_owned();
+    let o = py
+        .detach(move || api::solve_boxed(n, &m, &q, (&lo, &hi), &method, tolerance))
+        .map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("z", PyArray1::from_vec(py, o.z))?;
+    d.set_item("w", PyArray1::from_vec(py, o.w))?;
+    d.set_item("status", o.status)?;
+    d.set_item("residual", o.residual)?;
+    d.set_item("pivots", o.pivots)?;
+    d.set_item("method", o.method)?;
+    d.set_item("seconds", o.seconds)?;
+    Ok(d)
+}
+
 /// densify_csc(shape, indptr, indices, data) -> 2-D float64 array: the
 /// dense copy of a CSC matrix (duplicate entries are summed, as scipy does).
 #[pyfunction]
@@ -233,6 +328,8 @@ fn _lcpsolve(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("LcpError", m.py().get_type::<LcpError>())?;
     m.add_function(wrap_pyfunction!(solve, m)?)?;
+    m.add_function(wrap_pyfunction!(solve_mlcp, m)?)?;
+    m.add_function(wrap_pyfunction!(solve_boxed, m)?)?;
     m.add_function(wrap_pyfunction!(densify_csc, m)?)?;
     m.add_function(wrap_pyfunction!(read_siconos, m)?)?;
     m.add_function(wrap_pyfunction!(write_siconos, m)?)?;

@@ -26,6 +26,9 @@ from ._lcpsolve import LcpError, __version__
 
 __all__ = [
     "solve_lcp",
+    "solve_mlcp",
+    "solve_boxed",
+    "MlcpResult",
     "read_siconos",
     "write_siconos",
     "methods",
@@ -231,3 +234,113 @@ def write_siconos(path: PathLike, M, q) -> None:
     """Write LCP(q, M) as a dense Siconos file (values round-trip exactly).
     ``M`` and ``q`` as for :func:`solve_lcp`."""
     _lcpsolve.write_siconos(os.fspath(path), _matrix(M), _vector(q))
+
+
+@dataclass(frozen=True)
+class MlcpResult:
+    """The answer of :func:`solve_mlcp`: the free ``u``, the complementary
+    ``v`` and ``w = D u + B v + b`` (float64 arrays, also when not solved),
+    ``residual`` and ``residual_row_relative`` (``MlcpResidual`` of the
+    Rust crate: the equality and complementarity errors relative to the
+    data), ``method`` (``schur`` or ``pivot``), ``pivots``, ``seconds``."""
+
+    u: np.ndarray
+    v: np.ndarray
+    w: np.ndarray
+    status: Status
+    residual: float
+    residual_row_relative: float
+    pivots: int
+    method: str
+    seconds: float
+
+    @property
+    def solved(self) -> bool:
+        """Whether ``status`` is ``Status.SOLVED``."""
+        return self.status is Status.SOLVED
+
+
+def _tolerance(tolerance) -> float:
+    try:
+        return float(tolerance)
+    except (TypeError, ValueError):
+        raise LcpError(f"tolerance must be a number, got {tolerance!r}") from None
+
+
+def _block(a, name: str, rows: int, cols: int) -> np.ndarray:
+    """A 2-D block; ``None`` or an empty array-like for an empty block."""
+    if a is None:
+        return np.zeros((rows, cols))
+    arr = _real_array(a, name)
+    if arr.size == 0 and rows * cols == 0:
+        return np.zeros((rows, cols))
+    if arr.ndim != 2:
+        raise LcpError(f"{name} must be a 2-D array, it has shape {arr.shape}")
+    return arr
+
+
+def solve_mlcp(
+    A, C, D, B, a, b, method: str = "auto", tolerance: float = 1e-12
+) -> MlcpResult:
+    """Solve the mixed LCP (Siconos' form): free ``u`` (n) and ``v >= 0``
+    (m) with ``A u + C v + a = 0``, ``w = D u + B v + b >= 0``,
+    ``v . w = 0``. ``A`` n x n (may be singular, e.g. zero), ``C`` n x m,
+    ``D`` m x n, ``B`` m x m, ``a`` (n), ``b`` (m); the blocks of an empty
+    side (n = 0 or m = 0) may be ``None``. ``method``: ``auto``, ``schur``
+    (A invertible) or ``pivot`` (A singular). Bad input raises
+    :class:`LcpError`."""
+    av, bv = _vector(a, "a"), _vector(b, "b")
+    n, m = len(av), len(bv)
+    if not isinstance(method, str):
+        raise TypeError(f"method must be a str, got {type(method).__name__}")
+    d = _lcpsolve.solve_mlcp(
+        _block(A, "A", n, n),
+        _block(C, "C", n, m),
+        _block(D, "D", m, n),
+        _block(B, "B", m, m),
+        av,
+        bv,
+        method,
+        _tolerance(tolerance),
+    )
+    return MlcpResult(
+        u=d["u"],
+        v=d["v"],
+        w=d["w"],
+        status=Status(d["status"]),
+        residual=d["residual"],
+        residual_row_relative=d["residual_row_relative"],
+        pivots=d["pivots"],
+        method=d["method"],
+        seconds=d["seconds"],
+    )
+
+
+def solve_boxed(
+    M, q, lo, hi, method: str = "auto", tolerance: float = 1e-12
+) -> LcpResult:
+    """Solve the boxed LCP: ``lo <= z <= hi``, ``w = M z + q`` with
+    ``w >= 0`` where ``z = lo``, ``w <= 0`` where ``z = hi``, ``w = 0``
+    between. Bounds may be ``-inf``/``inf`` and equal; ``lo > hi`` or NaN
+    raises :class:`LcpError`. ``method``: ``auto``, ``bpp``, ``mlcp`` or
+    ``pgs``. ``residual`` is the box's natural-map error relative to the
+    data (``BoxedResidual`` of the Rust crate)."""
+    if not isinstance(method, str):
+        raise TypeError(f"method must be a str, got {type(method).__name__}")
+    d = _lcpsolve.solve_boxed(
+        _matrix(M),
+        _vector(q),
+        _vector(lo, "lo"),
+        _vector(hi, "hi"),
+        method,
+        _tolerance(tolerance),
+    )
+    return LcpResult(
+        z=d["z"],
+        w=d["w"],
+        status=Status(d["status"]),
+        residual=d["residual"],
+        pivots=d["pivots"],
+        method=d["method"],
+        seconds=d["seconds"],
+    )
