@@ -61,7 +61,7 @@ fn every_exact_method_certifies_every_file_to_1e_12_but_relay1() {
                 // answer is exact row by row (row-relative <= 1e-12) and
                 // `inaccurate` normwise, below that floor.
                 let floor = rounding_floor(&p, &r.z);
-                assert!(floor > 1e-11, "{floor:e}");
+                assert!((4.4e-11..4.6e-11).contains(&floor), "{floor:e}");
                 assert_eq!(r.status, LcpStatus::Inaccurate, "{name} {method}");
                 assert!(
                     res.natural > 1e-12 && res.natural < floor,

@@ -3,7 +3,9 @@
 //! - `bpp`: block principal pivoting with bounds (`pivoting.rs`), one LU
 //!   of the free block per iteration, Murty's single exchange against
 //!   cycling; exact when it ends (the final partition is recomputed from
-//!   the data with refinement), proven for P-matrices.
+//!   the data with refinement). Murty's rule is finite for the LCP on
+//!   P-matrices; for the box no finiteness proof is claimed here: an
+//!   iteration limit ends it, and `auto` then takes the `mlcp` route.
 //! - `mlcp`: the problem rewritten as an MLCP (`reduce.rs`: one free
 //!   unknown per doubly infinite bound, one complementary pair per finite
 //!   bound) and solved by [`crate::solve_mlcp`], so by block pivoting,
