@@ -36,6 +36,16 @@
 //! run time from a string. [`read_siconos`] and [`to_siconos_dense`] read
 //! and write the Siconos LCP file format.
 //!
+//! **Mixed and boxed LCPs.** [`solve_mlcp`] solves an [`Mlcp`] (free `u`,
+//! complementary `v`: `A u + C v + a = 0`, `w = D u + B v + b >= 0`,
+//! `v . w = 0`) by a principal pivot that eliminates `u` (the Schur
+//! complement when A is invertible, a pivot on a complementary set too
+//! when it is not) and [`solve_lcp_with`] on the LCP that remains, judged
+//! by [`MlcpResidual`]; [`solve_boxed`] solves a [`BoxedLcp`]
+//! (`lo <= z <= hi`) by block pivoting with bounds, the MLCP rewriting or
+//! projected Gauss-Seidel, judged by [`BoxedResidual`]. [`read_mlcp`] and
+//! [`read_relay`] read the Siconos MLCP and relay formats.
+//!
 //! Every answer is judged by one [`Residual`]:
 //! `r = ||min(z, w)||_inf / ||q||_inf` (for `q = 0`: relative to
 //! `||M||_inf ||z||_inf`), and `Solved` means `r <= tolerance`, 1e-12 by
@@ -105,6 +115,7 @@ pub struct ReadmeDoctests;
 
 mod auto;
 mod basis;
+mod boxed;
 mod bpp;
 mod classify;
 mod dantzig;
@@ -115,6 +126,7 @@ mod error;
 mod io;
 mod lemke;
 mod method;
+mod mlcp;
 mod pgs;
 mod problem;
 #[cfg(feature = "qp")]
@@ -128,6 +140,10 @@ pub use auto::solve_lcp_dense;
 pub use auto::{
     solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport, SolveOptions,
 };
+pub use boxed::{
+    parse_relay, parse_relay_with, read_relay, read_relay_with, solve_boxed, to_siconos_relay,
+    BoxedAttempt, BoxedLcp, BoxedMethod, BoxedOptions, BoxedReport, BoxedResidual,
+};
 pub use bpp::{BlockPivoting, BlockPivotingSettings};
 pub use classify::MatrixClass;
 pub use dantzig::{Dantzig, DantzigSettings};
@@ -136,6 +152,11 @@ pub use error::LcpError;
 pub use io::{parse_siconos, read_siconos, to_siconos_dense, to_siconos_sparse_block};
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;
+pub use mlcp::{
+    parse_mlcp, parse_mlcp_with, read_mlcp, read_mlcp_with, solve_mlcp, to_siconos_mlcp, Mlcp,
+    MlcpAttempt, MlcpMethod, MlcpOptions, MlcpReport, MlcpResidual, ReadLimits,
+    MAX_PIVOT_CONDITION,
+};
 pub use pgs::{PgsSettings, ProjectedGaussSeidel};
 pub use problem::Lcp;
 #[cfg(feature = "qp")]
