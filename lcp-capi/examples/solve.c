@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "lcp.h"
+#include "lcpsolve.h"
 
 static void print_vector(const char *label, const double *v, size_t n) {
   printf(" %s=", label);

@@ -5,7 +5,7 @@
 //! (one per [`lcp::LcpStatus`] variant plus [`LCP_STATUS_BAD_INPUT`] and
 //! [`LCP_STATUS_INTERNAL_ERROR`]), their names ([`lcp_status_name`]), the
 //! version ([`lcp_version`]) and the message of the last failed call on the
-//! calling thread ([`lcp_last_error`]). The header `include/lcp.h` is
+//! calling thread ([`lcp_last_error`]). The header `include/lcpsolve.h` is
 //! generated from this file by cbindgen and committed.
 //!
 //! Nothing is allocated for the caller: `z` and `w` go into arrays the

@@ -204,3 +204,89 @@ fn the_c_example_compiles_links_and_prints_the_solutions() {
     );
     std::fs::remove_dir_all(&out_dir).ok();
 }
+
+/// The header compiles as C89 (pedantic) and as C++.
+#[test]
+fn the_header_is_c89_and_cpp_clean() {
+    let Some(cc) = compiler() else {
+        if std::env::var("LCP_REQUIRE_CC").is_ok_and(|v| v == "1") {
+            panic!("no C compiler found ($LCP_CAPI_CC or cc) and LCP_REQUIRE_CC=1");
+        }
+        println!("SKIPPED: no C compiler found");
+        return;
+    };
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("lcp-capi-c89-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let source = dir.join("c89.c");
+    std::fs::write(&source, "#include \"lcpsolve.h\"\nint main(void) { return 0; }\n").unwrap();
+    let include = crate_dir.join("include");
+    for lang in [["-x", "c", "-std=c89"], ["-x", "c++", "-std=c++11"]] {
+        run(Command::new(&cc)
+            .args(lang)
+            .args(["-pedantic", "-Wall", "-Wextra", "-Werror", "-fsyntax-only"])
+            .arg("-I")
+            .arg(&include)
+            .arg(&source));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `install.sh` installs the stripped libraries, the header and
+/// `lcpsolve.pc`; the example builds with `pkg-config` alone (static and
+/// shared) and prints what it prints from the build tree.
+#[test]
+fn the_installed_library_builds_through_pkg_config() {
+    let have = |tool: &str| {
+        Command::new(tool)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    let Some(cc) = compiler().filter(|_| have("pkg-config") && have("strip")) else {
+        if std::env::var("LCP_REQUIRE_CC").is_ok_and(|v| v == "1") {
+            panic!("no C compiler, pkg-config or strip found and LCP_REQUIRE_CC=1");
+        }
+        println!("SKIPPED: no C compiler, pkg-config or strip found");
+        return;
+    };
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let prefix = std::env::temp_dir().join(format!("lcp-capi-prefix-{}", std::process::id()));
+    run(Command::new("sh")
+        .arg(crate_dir.join("install.sh"))
+        .arg(&prefix)
+        .arg(lib_dir()));
+    let pc = std::fs::read_to_string(prefix.join("lib/pkgconfig/lcpsolve.pc")).unwrap();
+    assert!(pc.contains(&format!("Version: {}", env!("CARGO_PKG_VERSION"))), "{pc}");
+    let flags = |extra: &[&str]| -> Vec<String> {
+        let out = run(Command::new("pkg-config")
+            .env("PKG_CONFIG_PATH", prefix.join("lib/pkgconfig"))
+            .args(["--cflags", "--libs"])
+            .args(extra)
+            .arg("lcpsolve"));
+        out.split_whitespace().map(String::from).collect()
+    };
+    let source = crate_dir.join("examples/solve.c");
+    // Static: only the archive in the link (the shared library moved away).
+    let exe = prefix.join("solve_static");
+    let mut static_flags = flags(&["--static"]);
+    let lib = prefix.join("lib");
+    static_flags.retain(|f| f != "-llcp_capi");
+    run(Command::new(&cc)
+        .arg(&source)
+        .args(static_flags)
+        .arg(lib.join("liblcp_capi.a"))
+        .args(["-lm", "-lpthread", "-ldl"])
+        .arg("-o")
+        .arg(&exe));
+    check_output(&run(&mut Command::new(&exe)));
+    let exe = prefix.join("solve_shared");
+    run(Command::new(&cc)
+        .arg(&source)
+        .args(flags(&[]))
+        .arg(format!("-Wl,-rpath,{}", lib.display()))
+        .arg("-o")
+        .arg(&exe));
+    check_output(&run(&mut Command::new(&exe)));
+    std::fs::remove_dir_all(&prefix).ok();
+}

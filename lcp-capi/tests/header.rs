@@ -1,4 +1,4 @@
-//! `include/lcp.h` is committed; this test checks that it is exactly what
+//! `include/lcpsolve.h` is committed; this test checks that it is exactly what
 //! cbindgen generates from `src/lib.rs` and `cbindgen.toml` now, so the
 //! header cannot drift from the ABI. After changing the ABI, regenerate it
 //! with `LCP_CAPI_BLESS=1` set for this test.
@@ -15,16 +15,22 @@ fn generate() -> String {
         .unwrap_or_else(|e| panic!("cbindgen: {e}"));
     let mut bytes = Vec::new();
     bindings.write(&mut bytes);
-    String::from_utf8(bytes).unwrap()
+    // cbindgen closes its `extern "C"` guard with a C++ comment; the header
+    // stays C89-clean (tests/c_example.rs compiles it with -std=c89).
+    String::from_utf8(bytes)
+        .unwrap()
+        .replace("// __cplusplus", "/* __cplusplus */")
+        .replace("// extern \"C\"", "/* extern \"C\" */")
 }
 
 #[test]
 fn the_committed_header_is_what_cbindgen_generates() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("include/lcp.h");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("include/lcpsolve.h");
     let generated = generate();
     if std::env::var_os("LCP_CAPI_BLESS").is_some() {
         std::fs::write(&path, &generated).unwrap();
     }
+    assert!(!generated.contains("//"), "a C++ comment in the header");
     let committed = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("{}: {e} (set LCP_CAPI_BLESS=1 to write it)", path.display()));
     assert!(
