@@ -8,7 +8,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
-use lcp::{Lcp, LcpError, Method, SolveOptions};
+use lcp::{Lcp, LcpError, LcpSolver, Method, PgsSettings, ProjectedGaussSeidel, SolveOptions};
 
 /// Why a call failed.
 #[derive(Debug)]
@@ -100,24 +100,53 @@ fn catch<T>(what: &str, f: impl FnOnce() -> Result<T, Failure>) -> Result<T, Fai
     }
 }
 
-/// Solves LCP(q, M) with `M` given row-major (n x n).
-pub fn solve(
-    n: usize,
-    m_row_major: &[f64],
-    q: &[f64],
-    method: &str,
-    tolerance: f64,
-    max_pivots: Option<usize>,
-) -> Result<Outcome, Failure> {
+/// What `solve` is asked besides the problem.
+pub struct Settings {
+    pub method: String,
+    pub tolerance: f64,
+    pub max_pivots: Option<usize>,
+    pub equilibrate: bool,
+    pub warm_start: Option<Vec<bool>>,
+    /// Projected Gauss-Seidel's relaxation (`method = "pgs"` only).
+    pub relaxation: f64,
+}
+
+/// Solves LCP(q, M) with `M` given row-major (n x n): through
+/// `solve_lcp_with` for the methods of the registry, or by projected
+/// Gauss-Seidel (`"pgs"`, the fast approximate end, which `solve_lcp_with`
+/// does not offer: no equilibration, no warm start, its sweep limit is
+/// `max_pivots`).
+pub fn solve(n: usize, m_row_major: &[f64], q: &[f64], set: Settings) -> Result<Outcome, Failure> {
     catch("solve_lcp", || {
-        let solver: Method = method.parse()?;
+        let lcp = Lcp::from_rows(n, m_row_major, q)?;
+        if let Some(w) = &set.warm_start {
+            if w.len() != n {
+                return Err(LcpError::InvalidSetting {
+                    field: "warm_start",
+                    reason: format!("has {} entries, expected n = {n}", w.len()),
+                }
+                .into());
+            }
+        }
+        if set.method == "pgs" {
+            return pgs(&lcp, &set);
+        }
+        // The Rust field is `SolveOptions::solver`; here it is `method`.
+        let solver: Method = set.method.parse().map_err(|e| match e {
+            LcpError::InvalidSetting { reason, .. } => LcpError::InvalidSetting {
+                field: "method",
+                reason,
+            },
+            e => e,
+        })?;
         let options = SolveOptions {
             solver,
-            tolerance,
-            max_pivots,
+            tolerance: set.tolerance,
+            max_pivots: set.max_pivots,
+            equilibrate: set.equilibrate,
+            warm_start: set.warm_start.clone(),
             ..SolveOptions::default()
         };
-        let lcp = Lcp::from_rows(n, m_row_major, q)?;
         let report = lcp::solve_lcp_with(&lcp, &options)?;
         let s = &report.solution;
         Ok(Outcome {
@@ -140,6 +169,35 @@ pub fn solve(
                 })
                 .collect(),
         })
+    })
+}
+
+/// Projected Gauss-Seidel on `lcp` as given (its residual is the same
+/// certificate as every method's).
+fn pgs(lcp: &Lcp, set: &Settings) -> Result<Outcome, Failure> {
+    if set.warm_start.is_some() {
+        return Err(LcpError::InvalidSetting {
+            field: "warm_start",
+            reason: "pgs takes no warm start".into(),
+        }
+        .into());
+    }
+    let settings = PgsSettings {
+        tolerance: Some(set.tolerance),
+        max_pivots: set.max_pivots,
+        relaxation: set.relaxation,
+    };
+    settings.validate()?;
+    let s = ProjectedGaussSeidel::new(settings).solve(lcp)?;
+    Ok(Outcome {
+        z: s.z.to_vec(),
+        w: s.w.to_vec(),
+        status: s.status.as_str(),
+        residual: s.residual.natural,
+        pivots: s.pivots,
+        method: s.solver.clone(),
+        seconds: s.seconds,
+        attempts: Vec::new(),
     })
 }
 

@@ -79,10 +79,12 @@ fn problem_data(
     ))
 }
 
-/// solve(M, q, method, tolerance, max_pivots) -> dict; M a 2-D float64
-/// array, q a 1-D one. Releases the GIL while it solves.
+/// solve(M, q, method, tolerance, max_pivots, equilibrate, warm_start,
+/// relaxation) -> dict; M a 2-D float64 array, q a 1-D one, warm_start a
+/// list of bool or None. Releases the GIL while it solves.
 #[pyfunction]
-#[pyo3(signature = (m, q, method, tolerance, max_pivots))]
+#[pyo3(signature = (m, q, method, tolerance, max_pivots, equilibrate, warm_start, relaxation))]
+#[allow(clippy::too_many_arguments)]
 fn solve<'py>(
     py: Python<'py>,
     m: PyReadonlyArray2<'py, f64>,
@@ -90,11 +92,21 @@ fn solve<'py>(
     method: &str,
     tolerance: f64,
     max_pivots: Option<usize>,
+    equilibrate: bool,
+    warm_start: Option<Vec<bool>>,
+    relaxation: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (n, m, q) = problem_data(&m, &q)?;
-    let method = method.to_owned();
+    let settings = api::Settings {
+        method: method.to_owned(),
+        tolerance,
+        max_pivots,
+        equilibrate,
+        warm_start,
+        relaxation,
+    };
     let outcome = py
-        .detach(move || api::solve(n, &m, &q, &method, tolerance, max_pivots))
+        .detach(move || api::solve(n, &m, &q, settings))
         .map_err(to_py)?;
     let d = PyDict::new(py);
     d.set_item("z", PyArray1::from_vec(py, outcome.z))?;

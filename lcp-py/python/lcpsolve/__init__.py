@@ -163,16 +163,26 @@ def solve_lcp(
     method: str = "auto",
     tolerance: float = 1e-12,
     max_pivots: Optional[int] = None,
+    equilibrate: bool = True,
+    warm_start=None,
+    relaxation: float = 1.0,
 ) -> LcpResult:
     """Solve LCP(q, M): z >= 0, w = M z + q >= 0, z . w = 0.
 
     ``M``: a square 2-D array-like of real numbers (any numeric dtype and
     memory order; converted to float64) or a scipy sparse matrix or array
     (CSR, CSC, COO, ...; densified). ``q``: a 1-D array-like of the same
-    length. ``method``: one of :func:`methods`. ``tolerance``: the bar
-    ``residual <= tolerance`` for ``Status.SOLVED``, in (0, 1).
-    ``max_pivots``: the pivot limit of Lemke and Dantzig (default
-    ``50 n + 1000``).
+    length. ``method``: one of :func:`methods`, or ``"pgs"`` (projected
+    Gauss-Seidel / SOR, the fast approximate end: the data as given, its
+    sweep limit ``max_pivots``, default 10 000, and its ``relaxation`` omega
+    in (0, 2)). ``tolerance``: the bar ``residual <= tolerance`` for
+    ``Status.SOLVED``, in (0, 1). ``max_pivots``: the pivot limit of Lemke
+    and Dantzig (default ``50 n + 1000``). ``equilibrate``: solve the
+    problem scaled by powers of 2 and certify on both (the Rust
+    ``SolveOptions::equilibrate``). ``warm_start``: n booleans, the
+    expected ``z_i > 0`` (e.g. of the previous solve of a nearby problem),
+    used by block pivoting (``bpp`` and ``auto``); a wrong guess costs
+    iterations, not the answer.
 
     An algorithm that runs and fails is a status, not an exception; bad
     input (shapes, NaN or infinite entries, unknown method, tolerance out of
@@ -198,7 +208,21 @@ def solve_lcp(
             ) from None
         if pivots <= 0:
             raise LcpError(f"max_pivots must be a positive integer, got {pivots}")
-    d = _lcpsolve.solve(m, qv, method, tol, pivots)
+    if not isinstance(equilibrate, bool):
+        raise LcpError(f"equilibrate must be a bool, got {equilibrate!r}")
+    start: Optional[List[bool]] = None
+    if warm_start is not None:
+        ws = np.asarray(warm_start)
+        if ws.ndim != 1 or ws.dtype != np.bool_:
+            raise LcpError(
+                f"warm_start must be a 1-D sequence of bool, got {ws.dtype} of shape {ws.shape}"
+            )
+        start = [bool(v) for v in ws]
+    try:
+        omega = float(relaxation)
+    except (TypeError, ValueError):
+        raise LcpError(f"relaxation must be a number, got {relaxation!r}") from None
+    d = _lcpsolve.solve(m, qv, method, tol, pivots, equilibrate, start, omega)
     return LcpResult(
         z=d["z"],
         w=d["w"],

@@ -8,7 +8,8 @@ __version__: str
 class LcpError(ValueError): ...
 
 def solve(
-    m: np.ndarray, q: np.ndarray, method: str, tolerance: float, max_pivots: Optional[int]
+    m: np.ndarray, q: np.ndarray, method: str, tolerance: float, max_pivots: Optional[int],
+    equilibrate: bool, warm_start: Optional[List[bool]], relaxation: float
 ) -> Dict[str, Any]: ...
 def solve_mlcp(
     a: np.ndarray, c: np.ndarray, d: np.ndarray, b: np.ndarray,
