@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Cattaneo-Mindlin under refinement: runs scenes/cattaneo-mindlin.toml at
-three gradings and prints, per step, Q/(mu P), the stick zone's half-width
+three gradings and prints, per loading step (2 to 4), Q/(mu P), the stick zone's half-width
 c (fitted to the slip deficit of the stuck pairs, as tests/cattaneo_mindlin.rs
 does) against a sqrt(1 - Q/(mu P)), and the largest shear error against the
 Cattaneo-Mindlin profile over mu p0 in the slip zones and the stick zone
@@ -18,7 +18,9 @@ GRIDS = [("0.002", "0.08"), ("0.0015", "0.05"), ("0.001", "0.03")]
 
 def analyse(out):
     summary = json.load(open(os.path.join(out, "summary.json")))
-    for st in summary["steps"][1:]:
+    # The loading steps 2 to 4 (step 5 takes the load back: its
+    # Mindlin-Deresiewicz profile is checked in tests/cattaneo_mindlin.rs).
+    for st in summary["steps"][1:4]:
         k, p, q = st["step"], st["normal_force"][0], st["tangential_force"][0]
         rows = [(float(r["x"]), float(r["pressure"]), float(r["shear"]), r["state"])
                 for r in csv.DictReader(open(os.path.join(out, f"contact_contact_step{k}.csv")))]

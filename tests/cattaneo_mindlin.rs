@@ -11,12 +11,22 @@ use common::*;
 use lcrpim::contact::law::PairState;
 use lcrpim::contact::record::PairRecord;
 use lcrpim::scene::parse_scene;
-use lcrpim::simulation::simulate;
+use lcrpim::simulation::{simulate, Results};
 
 const MU: f64 = 0.3;
 const E: f64 = 20.0;
 const NU: f64 = 0.3;
 const R: f64 = 1.0;
+
+/// The bundled scene's results, solved once for both tests (7 s).
+fn results() -> &'static Results {
+    static RESULTS: std::sync::OnceLock<Results> = std::sync::OnceLock::new();
+    RESULTS.get_or_init(|| {
+        let text = std::fs::read_to_string(crate_path("scenes/cattaneo-mindlin.toml")).unwrap();
+        let scene = parse_scene(&text, std::path::Path::new("<test>")).unwrap();
+        simulate(&scene, std::path::Path::new(".")).unwrap()
+    })
+}
 
 /// Hertz's half-width and peak pressure for two equal cylinders under `p`.
 fn hertz(p: f64) -> (f64, f64) {
@@ -49,9 +59,7 @@ fn stick_half_width(pairs: &[PairRecord]) -> f64 {
 
 #[test]
 fn the_stick_zone_shrinks_as_cattaneo_and_mindlin_say() {
-    let text = std::fs::read_to_string(crate_path("scenes/cattaneo-mindlin.toml")).unwrap();
-    let scene = parse_scene(&text, std::path::Path::new("<test>")).unwrap();
-    let r = simulate(&scene, std::path::Path::new(".")).unwrap();
+    let r = results();
     for (k, want_ratio) in [(0, 0.0), (1, 0.27), (2, 0.5), (3, 0.8)] {
         let step = &r.summary.steps[k];
         let (p, q) = (step.normal_force[0], step.tangential_force[0]);
@@ -92,4 +100,62 @@ fn the_stick_zone_shrinks_as_cattaneo_and_mindlin_say() {
         );
         assert!(shear_error <= 0.02, "step {}: {shear_error}", k + 1);
     }
+}
+
+#[test]
+fn taking_the_load_back_reverses_the_slip_at_the_edges() {
+    // Mindlin-Deresiewicz: taking Q* down to Q subtracts a Cattaneo
+    // distribution of twice the friction, so the shear is
+    // mu p0 (2 f(c*) - sqrt(1 - x^2/a^2) - f(c)), f(r) = r/a sqrt(1 - x^2/r^2)
+    // for |x| < r, with c from Q* and c* = a sqrt(1 - (Q* - Q) / (2 mu P)):
+    // reversed slip (-mu p) beyond c*.
+    let r = results();
+    let (peak, back) = (&r.summary.steps[3], &r.summary.steps[4]);
+    let p = back.normal_force[0];
+    let (q_star, q) = (
+        peak.tangential_force[0].abs(),
+        back.tangential_force[0].abs(),
+    );
+    assert!(q < 0.9 * q_star && q > 0.3 * q_star, "{q} after {q_star}");
+    let (a, p0) = hertz(p);
+    let c = a * (1.0 - q_star / (MU * p)).sqrt();
+    let c_star = a * (1.0 - (q_star - q) / (2.0 * MU * p)).sqrt();
+    // The direction of the load: the sign of the central shear at Q*.
+    let centre = r.pairs[3][0]
+        .iter()
+        .min_by(|x, y| x.x[0].abs().total_cmp(&y.x[0].abs()))
+        .unwrap();
+    let sign = centre.shear.signum();
+    let f = |rad: f64, x: f64| {
+        if x.abs() < rad {
+            rad / a * (1.0 - x * x / (rad * rad)).sqrt()
+        } else {
+            0.0
+        }
+    };
+    let pairs = &r.pairs[4][0];
+    let mut error: f64 = 0.0;
+    let mut reversed = 0;
+    for pr in pairs.iter().filter(|pr| pr.x[0].abs() < a) {
+        let x = pr.x[0];
+        let tau = MU * p0 * (2.0 * f(c_star, x) - (1.0 - x * x / (a * a)).sqrt() - f(c, x));
+        if x.abs() > c_star && pr.state == PairState::Slip {
+            reversed += 1;
+            assert!(
+                sign * pr.shear < 0.0,
+                "reversed slip at x = {x}: {}",
+                pr.shear
+            );
+        }
+        // Away from the new kink at c* (one pair spacing there).
+        if (x.abs() - c_star).abs() > 0.1 * a {
+            error = error.max((sign * pr.shear - tau).abs() / (MU * p0));
+        }
+    }
+    println!(
+        "Q* = {q_star:.5}, Q = {q:.5}: c = {c:.5}, c* = {c_star:.5}, {reversed} pairs in \
+         reversed slip, shear off the theory by {error:.4} mu p0 away from c*"
+    );
+    assert!(reversed >= 2, "{reversed} pairs in reversed slip");
+    assert!(error <= 0.02, "{error}");
 }
