@@ -178,3 +178,31 @@ fn max_pivots_and_tolerance_are_options_and_bad_values_exit_two() {
         assert!(err.contains(flag) || err.contains(&field), "{bad:?}: {err}");
     }
 }
+
+#[test]
+fn a_huge_sparse_file_under_an_address_limit_is_bad_input_not_a_panic() {
+    // 0 blocks, n = 20 000, q = -1: 60 KB declaring 3.2 GB per dense copy.
+    // Under a 6 GB address-space limit this panicked in faer (exit 101).
+    let dir = fresh_dir("lcp-huge-sparse");
+    let file = dir.join("zero.dat");
+    let n = 20_000;
+    std::fs::write(
+        &file,
+        format!("{n}\n1\n{n}\n{n}\n0\n{}\n", vec!["-1"; n].join(" ")),
+    )
+    .unwrap();
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 6000000 && exec \"$0\" lcp \"$1\"")
+        .arg(env!("CARGO_BIN_EXE_lcrpim"))
+        .arg(&file)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("zero.dat") && e.contains("12.8 GB") && e.contains("address-space limit"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

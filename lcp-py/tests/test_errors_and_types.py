@@ -133,3 +133,28 @@ def test_the_result_says_what_ran():
     assert r.method == "lemke" and r.pivots >= 1 and r.seconds >= 0
     assert [a.method for a in r.attempts] == ["lemke"]
     assert r.attempts[0].status is lcpsolve.Status.SOLVED
+
+
+def test_a_huge_sparse_file_under_an_address_limit_is_an_lcp_error(tmp_path):
+    # 0 blocks, n = 20000, q = -1: 60 KB that declare 3.2 GB per dense copy
+    # of M; refused by the reader of the Rust crate before it allocates.
+    import subprocess
+    import sys
+
+    n = 20000
+    path = tmp_path / "zero.dat"
+    path.write_text(f"{n}\n1\n{n}\n{n}\n0\n" + " ".join(["-1"] * n) + "\n")
+    child = (
+        "import resource, sys\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (6_000_000_000, 6_000_000_000))\n"
+        "import lcpsolve\n"
+        "try:\n"
+        "    lcpsolve.read_siconos(sys.argv[1])\n"
+        "except lcpsolve.LcpError as e:\n"
+        "    print('LcpError:', e)\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", child, str(path)], capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr
+    assert "LcpError:" in out.stdout and "12.8 GB" in out.stdout, out.stdout

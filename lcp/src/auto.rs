@@ -25,6 +25,12 @@
 //! ([`BlockPivotingSettings::stop_at_stall`]). When all of these fail and
 //! n <= 12, exhaustive enumeration of the complementary bases follows.
 //! Without the `qp` feature the QP is left out (see [`SolveOptions`]).
+//!
+//! Before all of these, one O(n^2) pass finds a row that no `z >= 0` can
+//! make feasible ([`infeasible_row`]: `q_i < 0` and no positive entry in
+//! row i of M); such a problem is reported `infeasible` at once. When no
+//! attempt solves the problem and one proved it infeasible (the QP), the
+//! report says `infeasible`.
 
 use std::time::Instant;
 
@@ -322,6 +328,11 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
     options.validate(lcp.dim())?;
+    if options.solver == Method::Auto {
+        if let Some(report) = trivially_infeasible(lcp, started) {
+            return Ok(report);
+        }
+    }
     let screen = Screen::of(lcp.dense());
     // Symmetric scaling keeps PSD (and P) and is used whenever M may be
     // PSD; two-sided scaling keeps P only (and a row-scaled PD matrix may
@@ -465,6 +476,12 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         }
     };
     let (mut solution, residual_equilibrated) = best.expect("at least one method is always tried");
+    // The strongest status an attempt proved: when none solved it, an
+    // attempt that proved it infeasible (the QP's certificate) says more
+    // than the best residual's `inaccurate` or `max_pivots`.
+    if !solution.status.is_solved() && attempts.iter().any(|a| a.status == LcpStatus::Infeasible) {
+        solution.status = LcpStatus::Infeasible;
+    }
     #[cfg(feature = "qp")]
     let cross_check = if options.cross_check
         && options.solver == Method::Auto
@@ -502,6 +519,57 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         cross_check,
         equilibrated: equilibrate,
         residual_equilibrated,
+    })
+}
+
+/// The name under which [`solve_lcp_with`] reports a problem that its
+/// O(n^2) screen found infeasible.
+pub const INFEASIBLE_SCREEN: &str = "screen";
+
+/// The first row `i` that no `z >= 0` can make feasible: `q_i < 0` and no
+/// positive entry in row `i` of M, so that `w_i = q_i + sum_j M_ij z_j <=
+/// q_i < 0` for every `z >= 0` (the largest `(M z)_i` over `z >= 0` is 0
+/// exactly when the row has no positive entry, else it is unbounded).
+/// O(n^2), one pass over M.
+pub fn infeasible_row(lcp: &Lcp) -> Option<usize> {
+    let n = lcp.dim();
+    let m = lcp.dense();
+    let mut raisable = vec![false; n];
+    for j in 0..n {
+        for (i, r) in raisable.iter_mut().enumerate() {
+            *r |= m[(i, j)] > 0.0;
+        }
+    }
+    (0..n).find(|&i| lcp.q()[i] < 0.0 && !raisable[i])
+}
+
+/// The report of a problem [`infeasible_row`] proves infeasible: status
+/// `infeasible`, `z = 0`, one attempt named [`INFEASIBLE_SCREEN`].
+fn trivially_infeasible(lcp: &Lcp, started: Instant) -> Option<LcpReport> {
+    infeasible_row(lcp)?;
+    let mut solution = LcpSolution::assemble(
+        INFEASIBLE_SCREEN,
+        lcp,
+        LcpStatus::Infeasible,
+        vec![0.0; lcp.dim()],
+        0,
+        started,
+    );
+    solution.seconds = started.elapsed().as_secs_f64();
+    Some(LcpReport {
+        attempts: vec![Attempt {
+            solver: solution.solver.clone(),
+            status: solution.status,
+            residual: solution.residual.natural,
+            residual_equilibrated: None,
+            pivots: 0,
+            seconds: solution.seconds,
+        }],
+        solution,
+        class: None,
+        cross_check: None,
+        equilibrated: false,
+        residual_equilibrated: None,
     })
 }
 

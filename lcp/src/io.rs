@@ -41,6 +41,59 @@ use crate::{Lcp, LcpError};
 /// The largest n a file may declare (a dense M of this size is 3.2 GB).
 pub(crate) const MAX_FILE_DIM: usize = 20_000;
 
+/// Dense `n x n` copies that reading and solving a problem may hold at
+/// once: M, its equilibrated copy, and Lemke's tableau (`n x 2n`), the
+/// largest of the methods' work arrays.
+pub const DENSE_COPIES: u64 = 4;
+
+/// Bytes that reading and solving a problem of dimension `n` may need:
+/// [`DENSE_COPIES`] dense copies of `8 n^2` bytes.
+///
+/// ```
+/// assert_eq!(lcpsolve::dense_bytes(20_000), 12_800_000_000);
+/// ```
+pub fn dense_bytes(n: usize) -> u64 {
+    DENSE_COPIES.saturating_mul(8u64.saturating_mul((n as u64).saturating_mul(n as u64)))
+}
+
+/// The memory this process may use for a problem, in bytes, and where the
+/// figure comes from: the smaller of the memory available on the machine
+/// (`MemAvailable`) and the process's address-space limit (`ulimit -v`),
+/// where Linux tells them (`/proc`); `None` elsewhere. [`read_siconos`]
+/// and [`parse_siconos`] refuse a file whose [`dense_bytes`] exceed it
+/// before allocating M.
+pub fn memory_limit() -> Option<(u64, &'static str)> {
+    let available = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
+        let line = t.lines().find(|l| l.starts_with("MemAvailable:"))?;
+        let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some((
+            kb.saturating_mul(1024),
+            "the memory available on this machine",
+        ))
+    });
+    let address_space = std::fs::read_to_string("/proc/self/limits")
+        .ok()
+        .and_then(|t| {
+            let line = t.lines().find(|l| l.starts_with("Max address space"))?;
+            let soft = line["Max address space".len()..]
+                .split_whitespace()
+                .next()?;
+            Some((
+                soft.parse::<u64>().ok()?,
+                "this process's address-space limit",
+            ))
+        });
+    match (available, address_space) {
+        (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
+        (a, b) => a.or(b),
+    }
+}
+
+/// `3.2 GB`.
+fn gigabytes(b: u64) -> String {
+    format!("{:.1} GB", b as f64 / 1e9)
+}
+
 /// A streaming tokenizer: whitespace-separated tokens with their 1-based
 /// line numbers, read one line at a time (memory: one line), and the
 /// number of bytes not yet read, for size checks before any allocation.
@@ -202,7 +255,8 @@ impl<'a> Tokens<'a> {
 }
 
 /// Parses a problem in the Siconos format (dense or sparse-block, n at most
-/// 20 000); `path` names the source in errors.
+/// 20 000, and [`dense_bytes`] of n within [`memory_limit`]); `path` names
+/// the source in errors.
 ///
 /// ```
 /// // n, dense storage, the sizes, M column by column, q.
@@ -213,17 +267,51 @@ impl<'a> Tokens<'a> {
 /// assert!(lcpsolve::parse_siconos("2\n0\n", "<short>").is_err());
 /// ```
 pub fn parse_siconos(text: &str, path: &str) -> Result<Lcp, LcpError> {
+    parse_siconos_within(text, path, memory_limit())
+}
+
+/// As [`parse_siconos`] with the memory limit `limit` (bytes, and where the
+/// figure comes from; `None`: no limit but n <= 20 000).
+///
+/// ```
+/// // A sparse-block file of 0 blocks (M = 0) declares n = 20 000 in a few bytes.
+/// let text = format!("20000\n1\n20000\n20000\n0\n{}\n", vec!["-1"; 20_000].join(" "));
+/// let e = lcpsolve::parse_siconos_within(&text, "<zero>", Some((6_000_000_000, "a test"))).unwrap_err();
+/// assert!(e.to_string().contains("12.8 GB"), "{e}");
+/// ```
+pub fn parse_siconos_within(
+    text: &str,
+    path: &str,
+    limit: Option<(u64, &str)>,
+) -> Result<Lcp, LcpError> {
     let len = text.len() as u64;
-    parse_stream(&mut Tokens::new(Box::new(text.as_bytes()), len, path))
+    parse_stream(
+        &mut Tokens::new(Box::new(text.as_bytes()), len, path),
+        limit,
+    )
 }
 
 /// The parser behind [`parse_siconos`] and [`read_siconos`].
-fn parse_stream(t: &mut Tokens<'_>) -> Result<Lcp, LcpError> {
+fn parse_stream(t: &mut Tokens<'_>, limit: Option<(u64, &str)>) -> Result<Lcp, LcpError> {
     let n = t.usize("the dimension n")?;
     if n == 0 || n > MAX_FILE_DIM {
         return Err(t.err(format!(
             "the dimension n = {n} is not in 1..={MAX_FILE_DIM}"
         )));
+    }
+    // Before anything of size n x n is allocated (the sparse-block format
+    // declares a large zero M in a few bytes).
+    if let Some((bytes, source)) = limit {
+        let needed = dense_bytes(n);
+        if needed > bytes {
+            return Err(t.err(format!(
+                "n = {n}: its dense M and the solvers' copies of it need about {} \
+                 ({DENSE_COPIES} x 8 n^2 bytes), more than the {} this process may use \
+                 ({source})",
+                gigabytes(needed),
+                gigabytes(bytes)
+            )));
+        }
     }
     let storage = t.usize("the storage type (0 dense, 1 sparse block)")?;
     t.expect_eq("the number of rows of M", n)?;
@@ -399,7 +487,7 @@ pub fn read_siconos(path: &Path) -> Result<Lcp, LcpError> {
     // The length from the open file, in case it changed since.
     let len = file.metadata().map_err(io)?.len();
     let mut t = Tokens::new(Box::new(BufReader::new(file)), len, &label);
-    let result = parse_stream(&mut t);
+    let result = parse_stream(&mut t, memory_limit());
     match (result, t.io_error.take()) {
         // A read error keeps its `io::Error` as the source.
         (Err(_), Some(source)) => Err(io(source)),

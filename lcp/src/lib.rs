@@ -126,14 +126,18 @@ mod tableau;
 #[cfg(feature = "nalgebra")]
 pub use auto::solve_lcp_dense;
 pub use auto::{
-    solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport, SolveOptions,
+    infeasible_row, solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport,
+    SolveOptions, INFEASIBLE_SCREEN,
 };
 pub use bpp::{BlockPivoting, BlockPivotingSettings};
 pub use classify::MatrixClass;
 pub use dantzig::{Dantzig, DantzigSettings};
 pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};
 pub use error::LcpError;
-pub use io::{parse_siconos, read_siconos, to_siconos_dense, to_siconos_sparse_block};
+pub use io::{
+    dense_bytes, memory_limit, parse_siconos, parse_siconos_within, read_siconos, to_siconos_dense,
+    to_siconos_sparse_block, DENSE_COPIES,
+};
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;
 pub use pgs::{PgsSettings, ProjectedGaussSeidel};

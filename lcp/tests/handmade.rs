@@ -954,3 +954,59 @@ fn a_stalled_first_attempt_is_followed_by_the_classified_order() {
     }
     assert!(stalled > 0, "no case exercised the fallback");
 }
+
+#[test]
+fn a_row_that_no_z_can_raise_is_infeasible_up_front() {
+    // M = 0, q = -1 (issue 23, item 8): 3.4 s and `inaccurate` at n = 1000
+    // before the O(n^2) screen.
+    let n = 1000;
+    let p = lcp(n, &vec![0.0; n * n], &vec![-1.0; n]);
+    let t = std::time::Instant::now();
+    let report = solve_lcp_with(&p, &SolveOptions::default()).unwrap();
+    assert!(
+        t.elapsed() < std::time::Duration::from_millis(500),
+        "{:?}",
+        t.elapsed()
+    );
+    assert_eq!(report.solution.status, LcpStatus::Infeasible);
+    assert_eq!(report.solution.solver, lcpsolve::INFEASIBLE_SCREEN);
+    // The rows the screen looks for, case by case (row 1 of a 3 x 3).
+    // (what, row 1 of M, q_1, infeasible)
+    let cases: [(&str, [f64; 3], f64, bool); 5] = [
+        ("zero row, q < 0", [0.0, 0.0, 0.0], -1.0, true),
+        ("nonpositive row, q < 0", [-1.0, 0.0, -3.0], -1.0, true),
+        (
+            "one positive entry can raise it",
+            [-1.0, 1e-300, -3.0],
+            -1.0,
+            false,
+        ),
+        ("q = 0 is met by z = 0", [-1.0, 0.0, 0.0], 0.0, false),
+        ("positive diagonal", [0.0, 2.0, 0.0], -1.0, false),
+    ];
+    for (what, row, q1, infeasible) in cases {
+        let m = [1.0, 0.0, 0.0, row[0], row[1], row[2], 0.0, 0.0, 1.0];
+        let p = lcp(3, &m, &[1.0, q1, 1.0]);
+        let found = lcpsolve::infeasible_row(&p);
+        assert_eq!(found, infeasible.then_some(1), "{what}");
+        // The oracle: no complementary basis solves an infeasible one.
+        if infeasible {
+            assert!(lcpsolve::all_solutions(&p).unwrap().is_empty(), "{what}");
+        }
+    }
+}
+
+#[test]
+fn the_strongest_status_an_attempt_proved_is_reported() {
+    // M = [[1, -1], [-1, 1]] (PSD), q = (-1, -1): w_1 + w_2 = -2 for every
+    // z, so infeasible; every row has a positive entry (the screen cannot
+    // tell). Lemke ends on a ray, the QP proves infeasibility.
+    let p = lcp(2, &[1.0, -1.0, -1.0, 1.0], &[-1.0, -1.0]);
+    assert_eq!(lcpsolve::infeasible_row(&p), None);
+    let report = solve_lcp_with(&p, &SolveOptions::default()).unwrap();
+    assert!(report
+        .attempts
+        .iter()
+        .any(|a| a.solver == "qp" && a.status == LcpStatus::Infeasible));
+    assert_eq!(report.solution.status, LcpStatus::Infeasible);
+}

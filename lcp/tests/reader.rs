@@ -114,3 +114,29 @@ fn non_regular_files_are_refused_without_reading_them() {
     let e = read_with_timeout(&fifo).unwrap_err().to_string();
     assert!(e.contains("not a regular file"), "{e}");
 }
+
+/// A sparse-block file of 0 blocks (M = 0) with n = 20 000 and q = -1:
+/// 60 KB that declare 3.2 GB per dense copy of M (issue 23, item 7).
+fn zero_blocks(n: usize) -> String {
+    format!("{n}\n1\n{n}\n{n}\n0\n{}\n", vec!["-1"; n].join(" "))
+}
+
+#[test]
+fn a_file_whose_dense_copies_exceed_the_memory_limit_is_refused_before_allocating() {
+    let text = zero_blocks(20_000);
+    assert!(text.len() < 70_000);
+    let limit = Some((6_000_000_000, "a 6 GB test limit"));
+    let e = lcpsolve::parse_siconos_within(&text, "zero.dat", limit)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("zero.dat")
+            && e.contains("12.8 GB")
+            && e.contains("more than the 6.0 GB this process may use (a 6 GB test limit)"),
+        "{e}"
+    );
+    // Within the limit it is read: 4 copies of n = 1000 are 32 MB.
+    let small = lcpsolve::parse_siconos_within(&zero_blocks(1000), "small.dat", limit).unwrap();
+    assert_eq!(small.dim(), 1000);
+    assert_eq!(lcpsolve::dense_bytes(1000), 32_000_000);
+}

@@ -33,9 +33,31 @@ enum Commands {
     Reproduce(reproduce::ReproduceArgs),
 }
 
+/// On SIGINT or SIGTERM: removes the staging directories of the open
+/// output directories (a commit in progress finishes first) and ends the
+/// process with status 128 + the signal (130, 143), as a shell reports it.
+#[cfg(unix)]
+fn clean_up_on_signals() {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            lcrpim::output::dir::remove_staging_dirs();
+            std::process::exit(128 + signal);
+        }
+    });
+}
+
 /// Parses the arguments and runs the command.
 pub fn main() -> ExitCode {
-    match Cli::parse().command {
+    let cli = Cli::parse();
+    #[cfg(unix)]
+    if !matches!(cli.command, Commands::Lcp(_)) {
+        clean_up_on_signals();
+    }
+    match cli.command {
         Commands::Run(args) => run::run(&args),
         Commands::Lcp(args) => lcp::run(&args),
         Commands::Reproduce(args) => reproduce::run(&args),

@@ -66,6 +66,12 @@ impl Progress for TerminalProgress {
         }
     }
 
+    fn note(&self, message: &str) {
+        if self.verbosity >= Verbosity::Normal {
+            self.line(&format!("note: {message}"));
+        }
+    }
+
     fn step_done(&self, step: &StepSummary, steps: usize) {
         if self.verbosity == Verbosity::Quiet {
             return;

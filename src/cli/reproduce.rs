@@ -48,6 +48,11 @@ impl CaseProgress for Lines {
             );
         }
     }
+    fn note(&self, message: &str) {
+        if !self.quiet {
+            eprintln!("note: {message}");
+        }
+    }
     fn case_done(&self, study: &str, case: &str, seconds: f64, error: Option<&str>) {
         match error {
             Some(e) => eprintln!("  {study} / {case} FAILED after {seconds:.2} s: {e}"),

@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use clap::Args;
 use lcrpim::simulation::resources::human_bytes;
+use lcrpim::simulation::volume::VolumeLimits;
 use lcrpim::simulation::{RunOptions, RunSummary, SimulationOptions};
 use lcrpim::Error;
 
@@ -30,8 +31,18 @@ pub struct RunArgs {
     /// the memory available on this machine).
     #[arg(long, value_parser = parse_max_memory)]
     max_memory: Option<f64>,
+    /// Most files the run may write (default 100000); a run that would
+    /// write more is refused before it starts.
+    #[arg(long, value_name = "N")]
+    max_files: Option<u64>,
+    /// Most bytes the run may write, e.g. `10G` (default: the free space of
+    /// the output directory's file system).
+    #[arg(long, value_name = "SIZE", value_parser = parse_max_memory)]
+    max_output: Option<f64>,
     /// Write each load step's condensed contact LCP into this directory
-    /// (`step<k>.dat`, Siconos dense format, readable by `lcrpim lcp`).
+    /// (`step<k>.dat`, Siconos dense format, readable by `lcrpim lcp`) and,
+    /// when a step fails, its LCP as `step<k>-failed.dat`; the directory
+    /// has the rules of `--out` (a manifest, `--force`).
     #[arg(long, value_name = "DIR")]
     dump_lcp: Option<PathBuf>,
     /// Solve every load step's LCP from scratch instead of starting from
@@ -78,19 +89,18 @@ pub fn run(args: &RunArgs) -> ExitCode {
     } else {
         Verbosity::Normal
     };
-    if let Some(dir) = &args.dump_lcp {
-        if let Err(e) = std::fs::create_dir_all(dir) {
-            eprintln!("error: --dump-lcp {}: {e}", dir.display());
-            return ExitCode::from(2);
-        }
-    }
     let progress = Arc::new(TerminalProgress::new(verbosity));
     let options = RunOptions {
         force: args.force,
+        volume: VolumeLimits {
+            max_files: args.max_files,
+            max_bytes: args.max_output,
+        },
         simulation: SimulationOptions {
             max_memory: args.max_memory,
             progress: progress.clone(),
             dump_lcp: args.dump_lcp.clone(),
+            dump_lcp_force: args.force,
             no_warm_start: args.no_warm_start,
             ..SimulationOptions::default()
         },

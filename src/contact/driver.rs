@@ -60,6 +60,9 @@ pub struct ContactDriver {
     /// The largest `|q|_inf` of the run's LCPs so far (a cell: the
     /// debonding loop borrows the driver shared).
     run_scale: std::cell::Cell<f64>,
+    /// With `keep_problem`: the last condensed LCP handed to the solver,
+    /// kept for a dump when the step fails ([`ContactDriver::take_last_problem`]).
+    last_problem: std::cell::RefCell<Option<lcp::Lcp>>,
     model: ContactModel,
     results: Vec<PairResult>,
     /// Total displacement.
@@ -95,6 +98,7 @@ impl ContactDriver {
             warm_start: true,
             last_active: None,
             run_scale: std::cell::Cell::new(0.0),
+            last_problem: std::cell::RefCell::new(None),
             model,
             results,
             u,
@@ -118,10 +122,17 @@ impl ContactDriver {
             warm_start: settings.warm_start,
             last_active: None,
             run_scale: settings.run_scale.clone(),
+            last_problem: std::cell::RefCell::new(None),
             model,
             results,
             u,
         }
+    }
+
+    /// With [`ContactDriver::keep_problem`]: the last condensed LCP handed
+    /// to the solver (the one that failed, after a failed step), taken.
+    pub fn take_last_problem(&self) -> Option<lcp::Lcp> {
+        self.last_problem.take()
     }
 
     /// The model.
@@ -315,6 +326,9 @@ impl ContactDriver {
             let cond = condense::condense_with_offset(cflex, &inputs, GKinvF, f0)?;
             self.run_scale
                 .set(self.run_scale.get().max(cond.lcp.q_nalgebra().amax()));
+            if self.keep_problem {
+                self.last_problem.replace(Some(cond.lcp.clone()));
+            }
             let sol = condense::solve_on_run_scale(
                 cflex,
                 &inputs,

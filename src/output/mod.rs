@@ -3,6 +3,7 @@
 //! tractions; each file written atomically.
 pub mod contact;
 pub mod csv;
+pub mod dir;
 pub mod figure;
 pub mod plot;
 pub mod vtu;

@@ -24,6 +24,9 @@ pub trait CaseProgress: Send + Sync {
     fn case_start(&self, _study: &str, _case: &str, _k: usize, _n: usize) {}
     /// It ended after `seconds`; `error` is its failure, if it failed.
     fn case_done(&self, _study: &str, _case: &str, _seconds: f64, _error: Option<&str>) {}
+    /// Something the user should know that is not an error (a stale
+    /// staging directory removed).
+    fn note(&self, _message: &str) {}
 }
 
 /// Tells nothing.
@@ -131,13 +134,17 @@ pub fn reproduce(
     force: bool,
     progress: &dyn CaseProgress,
 ) -> Result<ReproduceSummary, Error> {
-    write::check_output_dir(out_dir, force)?;
+    // Checked and locked before the cases run.
+    let out = write::OutputDir::open(out_dir, force)?;
+    for note in out.stale_notes() {
+        progress.note(&note);
+    }
     let t = Instant::now();
     let (manifest, runs) = run_studies(manifest_path, only, progress)?;
     let seconds = t.elapsed().as_secs_f64();
     let base = manifest_path.parent().unwrap_or(Path::new("."));
     let files = report::build(&manifest, &runs, base, seconds)?;
-    let written = write::write_files(out_dir, &files)?;
+    let written = write::write_files(out, &files)?;
     Ok(ReproduceSummary {
         studies: {
             let mut s: Vec<usize> = runs.iter().map(|r| r.study).collect();

@@ -11,9 +11,11 @@ use nalgebra::{DMatrix, DVector};
 use crate::contact::pairs::ContactPair;
 use crate::contact::{ContactDriver, Flexibility, PairResult, StepLoad, StepReport};
 use crate::error::Error;
+use crate::output::dir::OutputDir;
 use crate::scene::contact::RigidMove;
 use crate::scene::{load_steps, BuiltBody, Scene};
 use crate::simulation::detection;
+use crate::simulation::dump::LcpDump;
 pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
 use crate::simulation::equilibrium::{
     equilibrium_residuals, resolvable, without_translation, EquilibriumScales,
@@ -32,12 +34,36 @@ use crate::simulation::verify::{
 };
 use crate::simulation::{length_scale, Results, SimulationOptions};
 
-/// Runs the load steps of `scene` on its built bodies.
+/// Runs the load steps of `scene` on its built bodies; with `dump`, writes
+/// each step's LCP there ([`super::dump`]), and the failing step's too
+/// when the run fails.
 pub fn solve_steps(
     scene: &Scene,
     built: Vec<BuiltBody>,
     options: &SimulationOptions,
+    times: StageTimes,
+    dump: Option<OutputDir>,
+) -> Result<Results, Error> {
+    let mut dump = dump.map(LcpDump::new);
+    let result = solve_steps_dumping(scene, built, options, times, &mut dump);
+    match (dump, &result) {
+        (Some(d), Ok(_)) => {
+            d.finish()?;
+        }
+        // The run's own error is the one to report.
+        (Some(d), Err(_)) => drop(d.finish_failed()),
+        (None, _) => {}
+    }
+    result
+}
+
+/// [`solve_steps`] with the dump in progress.
+fn solve_steps_dumping(
+    scene: &Scene,
+    built: Vec<BuiltBody>,
+    options: &SimulationOptions,
     mut times: StageTimes,
+    dump: &mut Option<LcpDump>,
 ) -> Result<Results, Error> {
     let Prepared {
         bodies,
@@ -49,7 +75,7 @@ pub fn solve_steps(
         rigid,
     } = prepare(scene, &built, options, &mut times)?;
     driver.accept_residual = scene.contact.accept_residual;
-    driver.keep_problem = options.dump_lcp.is_some();
+    driver.keep_problem = dump.is_some();
     driver.warm_start = scene.contact.warm_start && !options.no_warm_start;
     let solver = scene
         .contact
@@ -109,7 +135,12 @@ pub fn solve_steps(
                 options.max_sd_passes,
                 alpha,
             )
-            .map_err(|e| with_free_body_hint(e, &built, &bodies, *factor))?;
+            .map_err(|e| {
+                if let Some(d) = dump.as_mut() {
+                    d.pending(k + 1, driver.take_last_problem());
+                }
+                with_free_body_hint(e, &built, &bodies, *factor)
+            })?;
             if !detect {
                 break solved;
             }
@@ -152,8 +183,8 @@ pub fn solve_steps(
         if let Some(l) = &report.lcp {
             lcp_seconds += l.seconds;
         }
-        if let (Some(dir), Some(problem)) = (&options.dump_lcp, &report.problem) {
-            dump_lcp(dir, k + 1, problem)?;
+        if let Some(d) = dump.as_mut() {
+            d.pending(k + 1, report.problem.clone());
         }
         let results = all_pair_results(&interfaces, &pair_map, &report, &driver.u, &rigid_total);
         let (step_records, totals) = pair_records(&interfaces, &results, bodies.ndof);
@@ -231,6 +262,9 @@ pub fn solve_steps(
             equilibrium_residual,
         });
         options.progress.step_done(&step_summaries[k], steps.len());
+        if let Some(d) = dump.as_mut() {
+            d.step_done()?;
+        }
         records.push(step_records);
         u_steps.push(u_bodies);
         residual_steps.push(per_body);
@@ -259,17 +293,6 @@ pub fn solve_steps(
         stepped: true,
         bodies: built,
     })
-}
-
-/// Writes step `step`'s condensed LCP as `dir/step<k>.dat` (Siconos dense
-/// format; written to a temporary name and renamed, so a file there is
-/// whole).
-fn dump_lcp(dir: &std::path::Path, step: usize, problem: &lcp::Lcp) -> Result<(), Error> {
-    let path = dir.join(format!("step{step}.dat"));
-    let tmp = dir.join(format!(".step{step}.dat.tmp"));
-    std::fs::write(&tmp, lcp::to_siconos_dense(problem))
-        .and_then(|_| std::fs::rename(&tmp, &path))
-        .map_err(|e| Error::io(&path, e))
 }
 
 /// One load step: the driver's step inside the alpha_sd fixed point.

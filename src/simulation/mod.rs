@@ -10,6 +10,7 @@
 
 pub mod contact;
 mod detection;
+mod dump;
 mod equilibrium;
 mod overlap;
 mod pair_results;
@@ -19,6 +20,7 @@ mod setup;
 pub mod summary;
 pub mod suspension;
 pub mod verify;
+pub mod volume;
 pub mod write;
 
 use std::path::Path;
@@ -27,6 +29,7 @@ use std::time::Instant;
 
 use crate::contact::record::PairRecord;
 use crate::error::Error;
+use crate::output::dir::OutputDir;
 use crate::scene::{build_body, load_scene, BuiltBody, Scene};
 
 pub use progress::{Progress, Silent};
@@ -49,8 +52,13 @@ pub struct SimulationOptions {
     /// Told of the stages and steps as they run.
     pub progress: Arc<dyn Progress>,
     /// Write each step's condensed contact LCP (its last solve) into this
-    /// directory as `step<k>.dat`, Siconos dense format (`--dump-lcp`).
+    /// directory as `step<k>.dat`, Siconos dense format, and the failing
+    /// step's as `step<k>-failed.dat` (`--dump-lcp`); the directory has the
+    /// rules of an output directory ([`OutputDir`]).
     pub dump_lcp: Option<std::path::PathBuf>,
+    /// Accept a `dump_lcp` directory that holds files lcrpim did not write
+    /// (`--force`).
+    pub dump_lcp_force: bool,
     /// Turns the warm start of the load steps' LCP solves off, whatever
     /// the scene's `[contact] warm_start` says (`--no-warm-start`).
     pub no_warm_start: bool,
@@ -63,6 +71,7 @@ impl std::fmt::Debug for SimulationOptions {
             .field("max_sd_passes", &self.max_sd_passes)
             .field("max_memory", &self.max_memory)
             .field("dump_lcp", &self.dump_lcp)
+            .field("dump_lcp_force", &self.dump_lcp_force)
             .field("no_warm_start", &self.no_warm_start)
             .finish_non_exhaustive()
     }
@@ -76,6 +85,7 @@ impl Default for SimulationOptions {
             max_memory: None,
             progress: Arc::new(Silent),
             dump_lcp: None,
+            dump_lcp_force: false,
             no_warm_start: false,
         }
     }
@@ -156,6 +166,28 @@ pub fn simulate_with(
     options: &SimulationOptions,
 ) -> Result<Results, Error> {
     let estimate = resources::check(scene, base, options.max_memory)?;
+    simulate_estimated(scene, base, options, &estimate)
+}
+
+/// As [`simulate_with`], for a scene whose estimate `estimate` passed the
+/// resource guard.
+fn simulate_estimated(
+    scene: &Scene,
+    base: &Path,
+    options: &SimulationOptions,
+    estimate: &resources::Estimate,
+) -> Result<Results, Error> {
+    // Opened (checked, locked) before the work starts.
+    let dump = match &options.dump_lcp {
+        Some(d) => {
+            let out = OutputDir::open(d, options.dump_lcp_force)?;
+            for note in out.stale_notes() {
+                options.progress.note(&note);
+            }
+            Some(out)
+        }
+        None => None,
+    };
     let mut times = StageTimes::default();
     let t = Instant::now();
     let nodes: u64 = estimate.bodies.iter().map(|b| b.nodes).sum();
@@ -173,9 +205,14 @@ pub fn simulate_with(
         .collect::<Result<_, _>>()?;
     times.bodies = t.elapsed().as_secs_f64();
     let mut results = if needs_load_steps(scene) {
-        contact::solve_steps(scene, built, options, times)?
+        contact::solve_steps(scene, built, options, times, dump)?
     } else {
-        solve_elastic(scene, built, times, options.progress.as_ref())?
+        let results = solve_elastic(scene, built, times, options.progress.as_ref())?;
+        // No LCP to dump: an empty manifest.
+        if let Some(d) = dump {
+            d.commit()?;
+        }
+        results
     };
     results.summary.schema_version = summary::SUMMARY_SCHEMA_VERSION;
     results.summary.units = scene.units.clone();
@@ -272,12 +309,22 @@ fn solve_elastic(
     })
 }
 
+/// Whether `a` and `b` name one directory (both existing).
+fn same_directory(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
 /// How a run treats its output directory, and the simulation's options.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     /// Write into a directory that holds files lcrpim did not write (see
-    /// [`write::check_output_dir`]).
+    /// [`OutputDir::open`]).
     pub force: bool,
+    /// The limits of the output volume guard ([`volume`]).
+    pub volume: volume::VolumeLimits,
     /// The simulation's options.
     pub simulation: SimulationOptions,
 }
@@ -318,13 +365,26 @@ pub fn run_with(
     options: &RunOptions,
 ) -> Result<RunSummary, Error> {
     let t0 = Instant::now();
-    write::check_output_dir(out_dir, options.force)?;
-    let mut results = simulate_with(scene, base, &options.simulation)?;
-    options
-        .simulation
-        .progress
-        .stage("output", &out_dir.display().to_string());
-    let files = write::write_results(scene, &mut results, out_dir)?;
+    let progress = &options.simulation.progress;
+    let out = OutputDir::open(out_dir, options.force)?;
+    for note in out.stale_notes() {
+        progress.note(&note);
+    }
+    if let Some(d) = &options.simulation.dump_lcp {
+        if same_directory(d, out_dir) {
+            return Err(Error::Output {
+                path: d.clone(),
+                message: "--dump-lcp names the --out directory: give the LCPs a directory \
+                          of their own"
+                    .into(),
+            });
+        }
+    }
+    let estimate = resources::check(scene, base, options.simulation.max_memory)?;
+    volume::check(scene, &estimate, out_dir, &options.volume)?;
+    let mut results = simulate_estimated(scene, base, &options.simulation, &estimate)?;
+    progress.stage("output", &out_dir.display().to_string());
+    let files = write::write_results(scene, &mut results, out)?;
     let summary = &results.summary;
     Ok(RunSummary {
         bodies: results.body_summaries(),

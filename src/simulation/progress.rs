@@ -13,6 +13,9 @@ pub trait Progress: Send + Sync {
     fn stage(&self, _name: &str, _detail: &str) {}
     /// Load step `step.step` of `steps` is done.
     fn step_done(&self, _step: &StepSummary, _steps: usize) {}
+    /// Something the user should know that is not an error (a stale
+    /// staging directory removed).
+    fn note(&self, _message: &str) {}
 }
 
 /// Tells nothing.

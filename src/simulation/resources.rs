@@ -1,7 +1,7 @@
 //! The resource guard: what a scene will need, estimated from the scene
 //! alone before anything is built, compared with what the machine has.
 //!
-//! Per body: the node count (exact for the generators, the line count of a
+//! Per body: the node count (exact for the generators, the node lines of a
 //! node file), the support size (nodes within `alpha_s d_c`, at least
 //! [`MIN_SUPPORT`]), the neighbours each node couples to in `K` and, from
 //! them, the fill of the sparse Cholesky factor, which dominates the memory
@@ -111,7 +111,7 @@ fn node_count(field: &str, geometry: &GeometrySpec, base: &Path) -> Result<u64, 
                 .min(u64::MAX as f64) as u64,
         },
         GeometrySpec::Polygon { nodes_file, .. } => {
-            count_lines(&format!("{field}.nodes_file"), &base.join(nodes_file))?
+            node_lines(&format!("{field}.nodes_file"), &base.join(nodes_file))?
         }
     };
     Ok(n)
@@ -128,11 +128,14 @@ fn sector_nodes(full: bool, rings: usize, arc_nodes: usize) -> u64 {
     nodes::sector_node_count(full, rings, arc_nodes)
 }
 
-/// Lines of a node file (refused when it is not a regular file or is
-/// larger than [`MAX_NODE_FILE_BYTES`]).
-fn count_lines(field: &str, path: &Path) -> Result<u64, Error> {
+/// The nodes of a node file as [`crate::geometry::nodes::parse_nodes`]
+/// reads them: the lines with something before a `#` (comment and blank
+/// lines are not nodes). Refused when it is not a regular file, is larger
+/// than [`MAX_NODE_FILE_BYTES`] or holds a NUL byte (a binary file, found in
+/// its first block of bytes, not after reading it all).
+fn node_lines(field: &str, path: &Path) -> Result<u64, Error> {
     let file = open_regular_file(field, path, MAX_NODE_FILE_BYTES)?;
-    let mut lines = 0u64;
+    let mut counter = NodeLineCounter::default();
     let mut buf = vec![0u8; 1 << 16];
     let mut reader = std::io::BufReader::new(file);
     loop {
@@ -140,9 +143,57 @@ fn count_lines(field: &str, path: &Path) -> Result<u64, Error> {
         if k == 0 {
             break;
         }
-        lines += buf[..k].iter().filter(|&&b| b == b'\n').count() as u64;
+        counter.feed(&buf[..k]).map_err(|at| {
+            Error::scene(
+                field,
+                format!(
+                    "{}: a NUL byte at byte {at}: not a text file of 'x y' lines",
+                    path.display()
+                ),
+            )
+        })?;
     }
-    Ok(lines + 1)
+    Ok(counter.finish())
+}
+
+/// Counts the node lines of a node file fed in blocks of bytes.
+#[derive(Debug, Default)]
+struct NodeLineCounter {
+    nodes: u64,
+    /// Bytes fed so far.
+    offset: u64,
+    /// The current line is past a `#`.
+    in_comment: bool,
+    /// The current line has a character other than white space before any
+    /// `#`.
+    has_content: bool,
+}
+
+impl NodeLineCounter {
+    /// Feeds the next bytes; `Err(offset)` at a NUL byte.
+    fn feed(&mut self, bytes: &[u8]) -> Result<(), u64> {
+        for (i, &b) in bytes.iter().enumerate() {
+            match b {
+                0 => return Err(self.offset + i as u64),
+                b'\n' => {
+                    self.nodes += u64::from(self.has_content);
+                    self.in_comment = false;
+                    self.has_content = false;
+                }
+                _ if self.in_comment => {}
+                b'#' => self.in_comment = true,
+                _ if b.is_ascii_whitespace() => {}
+                _ => self.has_content = true,
+            }
+        }
+        self.offset += bytes.len() as u64;
+        Ok(())
+    }
+
+    /// The node lines, the last one included.
+    fn finish(&self) -> u64 {
+        self.nodes + u64::from(self.has_content)
+    }
 }
 
 /// Nodes within `alpha_s d_c` of a point on a regular grid (`d_c` = the
@@ -375,5 +426,49 @@ pub fn parse_bytes(s: &str) -> Result<f64, String> {
         _ => Err(format!(
             "expected a positive size such as 8G or 500M, got '{s}'"
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::NodeLineCounter;
+
+    fn count(text: &[u8]) -> Result<u64, u64> {
+        let mut c = NodeLineCounter::default();
+        // Fed in two blocks, split inside a line.
+        let (a, b) = text.split_at(text.len() / 2);
+        c.feed(a)?;
+        c.feed(b)?;
+        Ok(c.finish())
+    }
+
+    #[test]
+    fn node_lines_are_those_the_parser_reads() {
+        // (what, text, nodes): each case a branch of the counter.
+        let cases: [(&str, &[u8], u64); 6] = [
+            ("plain lines", b"0 0\n1 0\n0 1\n", 3),
+            ("no final newline", b"0 0\n1 0", 2),
+            (
+                "comments and blanks",
+                b"# header\n\n   \n0 0 # a node\n#1 1\n\t\n1 0\n",
+                2,
+            ),
+            ("CRLF", b"0 0\r\n1 0\r\n", 2),
+            ("only comments", b"#\n#\n#\n", 0),
+            ("empty", b"", 0),
+        ];
+        for (what, text, nodes) in cases {
+            let parsed = crate::geometry::nodes::parse_nodes(std::str::from_utf8(text).unwrap())
+                .unwrap()
+                .len() as u64;
+            assert_eq!(parsed, nodes, "{what}: the parser");
+            assert_eq!(count(text), Ok(nodes), "{what}");
+        }
+    }
+
+    #[test]
+    fn a_nul_byte_is_refused_where_it_is() {
+        assert_eq!(count(b"0 0\n\0\0\0"), Err(4));
+        assert_eq!(count(&[0u8; 1000]), Err(0));
     }
 }

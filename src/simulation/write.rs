@@ -1,99 +1,26 @@
 //! The one writer of results, for every scene.
 //!
-//! A run owns its output directory through a manifest, [`MANIFEST`], the
-//! list of the files it wrote. Before anything is solved,
-//! [`check_output_dir`] accepts a directory that does not exist, is empty,
-//! or holds a manifest, and refuses any other (a file, or a directory of
-//! files lcrpim did not write) unless forced. Nothing is written unless the
-//! solve and its checks succeeded. The files are first written into a
-//! staging directory inside `out_dir` (so on its file system); only when all
-//! are written are the files of the earlier run's manifest that this run
-//! does not write again removed, the new files renamed in (each rename
-//! atomic) and the new manifest written. A run that fails before that point
-//! leaves `out_dir` as it was, and the staging directory is removed.
+//! A run owns its output directory ([`OutputDir`]): opened, checked and
+//! locked before anything is solved, the files staged inside it, and put
+//! in place with a manifest ([`MANIFEST`]) only when the solve and its
+//! checks succeeded and every file is written. A run that fails before
+//! that point leaves the directory as it was.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::contact::profile::hertz_line_contact;
 use crate::contact::record::PairRecord;
 use crate::error::Error;
 use crate::mechanics::PlaneMode;
-use crate::output::{contact as contact_out, csv, plot, vtu, write_atomic};
+use crate::output::{contact as contact_out, csv, plot, vtu};
 use crate::scene::{load_steps, rigid_domain, Scene};
 use crate::simulation::Results;
 
-/// The manifest of a run's output directory: a JSON list of the files the
-/// last run wrote there.
-pub const MANIFEST: &str = ".lcrpim-manifest.json";
+pub use crate::output::dir::{check_output_dir, OutputDir, MANIFEST};
 
-/// Checks, before a run, that it may write into `out_dir`: absent, empty,
-/// or written by an earlier run (it holds [`MANIFEST`]); with `force`, any
-/// directory. A path that is a file is always refused.
-pub fn check_output_dir(out_dir: &Path, force: bool) -> Result<(), Error> {
-    let refuse = |message: String| Error::Output {
-        path: out_dir.to_path_buf(),
-        message,
-    };
-    if !out_dir.exists() {
-        return Ok(());
-    }
-    if !out_dir.is_dir() {
-        return Err(refuse(
-            "is not a directory: --out names the directory the results go into".into(),
-        ));
-    }
-    if force || out_dir.join(MANIFEST).is_file() {
-        return Ok(());
-    }
-    // A staging directory left by a run that was killed does not count.
-    let mut foreign = false;
-    for entry in std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))? {
-        let entry = entry.map_err(|e| Error::io(out_dir, e))?;
-        foreign |= !is_staging(&entry.file_name().to_string_lossy());
-    }
-    if !foreign {
-        return Ok(());
-    }
-    Err(refuse(format!(
-        "holds files that lcrpim did not write (no {MANIFEST}): choose an empty or new \
-         directory, or pass --force to write into it anyway"
-    )))
-}
-
-/// Whether `name` is a staging directory of a run ([`write_results`]).
-fn is_staging(name: &str) -> bool {
-    name.starts_with(STAGING_PREFIX)
-}
-
-/// Whether the run that owns staging directory `name` may still be running:
-/// its process exists (`/proc/<pid>`), or this cannot be known (no
-/// `/proc`), in which case its directory is left alone.
-fn run_is_alive(name: &str) -> bool {
-    let proc = Path::new("/proc");
-    match name[STAGING_PREFIX.len()..].parse::<u32>() {
-        Ok(pid) if proc.is_dir() => proc.join(pid.to_string()).exists(),
-        Ok(_) => true,
-        Err(_) => false,
-    }
-}
-
-/// Staging directories are `DIR/.lcrpim-staging-<pid>`.
-const STAGING_PREFIX: &str = ".lcrpim-staging-";
-
-/// The files the earlier run's manifest lists (none without one).
-fn earlier_files(out_dir: &Path) -> Vec<String> {
-    std::fs::read(out_dir.join(MANIFEST))
-        .ok()
-        .and_then(|b| serde_json::from_slice::<Vec<String>>(&b).ok())
-        .unwrap_or_default()
-        .into_iter()
-        // Only plain names in the directory itself.
-        .filter(|n| !n.is_empty() && !n.contains(['/', '\\']) && n != ".." && n != ".")
-        .collect()
-}
-
-/// Writes `results` of `scene` into `out_dir`; returns the files written.
+/// Writes `results` of `scene` into `out` and commits them; returns the
+/// files written.
 ///
 /// The files: `nodes.csv` (and `nodes_step<k>.csv` with load steps); with
 /// `[output] vtk`, per step `k` a `.vtu` per deformable body and rigid body
@@ -105,110 +32,34 @@ fn earlier_files(out_dir: &Path) -> Vec<String> {
 pub fn write_results(
     scene: &Scene,
     results: &mut Results,
-    out_dir: &Path,
+    mut out: OutputDir,
 ) -> Result<Vec<PathBuf>, Error> {
     let t = Instant::now();
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    let stage = out_dir.join(format!("{STAGING_PREFIX}{}", std::process::id()));
-    if stage.exists() {
-        std::fs::remove_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
-    }
-    std::fs::create_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
-    let names = match write_all(scene, results, &stage, t) {
-        Ok(n) => n,
-        Err(e) => {
-            let _ = std::fs::remove_dir_all(&stage);
-            return Err(e);
-        }
-    };
-    let committed = commit(out_dir, &stage, &names);
-    let _ = std::fs::remove_dir_all(&stage);
-    committed
+    write_all(scene, results, &mut out, t)?;
+    out.commit()
 }
 
 /// Writes files given in memory (`(name, contents)`, plain names) into
-/// `out_dir` the way [`write_results`] writes a run: staged inside
-/// `out_dir`, renamed in when all are written, the earlier manifest's
-/// files that are not written again removed, a new [`MANIFEST`]. Call
-/// [`check_output_dir`] first.
-pub fn write_files(out_dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>, Error> {
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    let stage = out_dir.join(format!("{STAGING_PREFIX}{}", std::process::id()));
-    if stage.exists() {
-        std::fs::remove_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
-    }
-    std::fs::create_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
-    let mut names = Vec::new();
+/// `out` the way [`write_results`] writes a run, and commits them.
+pub fn write_files(mut out: OutputDir, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>, Error> {
     for (name, contents) in files {
-        if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
-            let _ = std::fs::remove_dir_all(&stage);
-            return Err(Error::Output {
-                path: out_dir.join(name),
-                message: "an output name must be a plain file name".into(),
-            });
-        }
-        if let Err(e) = write_atomic(&stage.join(name), contents) {
-            let _ = std::fs::remove_dir_all(&stage);
-            return Err(e);
-        }
-        names.push(name.clone());
+        out.put(name, contents)?;
     }
-    let committed = commit(out_dir, &stage, &names);
-    let _ = std::fs::remove_dir_all(&stage);
-    committed
-}
-
-/// Removes the earlier run's files that this run does not write again,
-/// moves the staged files in, then records them in the manifest.
-fn commit(out_dir: &Path, stage: &Path, names: &[String]) -> Result<Vec<PathBuf>, Error> {
-    for old in earlier_files(out_dir) {
-        let path = out_dir.join(&old);
-        if !names.contains(&old) && path.is_file() {
-            std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
-        }
-    }
-    let mut files = Vec::new();
-    for name in names {
-        let to = out_dir.join(name);
-        std::fs::rename(stage.join(name), &to).map_err(|e| Error::io(&to, e))?;
-        files.push(to);
-    }
-    let manifest = serde_json::to_vec_pretty(names)
-        .map_err(|e| Error::numerical(format!("{MANIFEST}: {e}")))?;
-    write_atomic(&out_dir.join(MANIFEST), &manifest)?;
-    // Staging directories of runs that were killed before they could
-    // remove their own.
-    let own = stage.file_name().map(|n| n.to_string_lossy().into_owned());
-    for entry in std::fs::read_dir(out_dir).map_err(|e| Error::io(out_dir, e))? {
-        let entry = entry.map_err(|e| Error::io(out_dir, e))?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if is_staging(&name)
-            && Some(&name) != own.as_ref()
-            && entry.path().is_dir()
-            && !run_is_alive(&name)
-        {
-            let _ = std::fs::remove_dir_all(entry.path());
-        }
-    }
-    Ok(files)
+    out.commit()
 }
 
 /// The ParaView collection of a run.
 pub const COLLECTION: &str = "results.pvd";
 
-/// Writes every output of a solved run into `dir`; returns the file names.
+/// Stages every output of a solved run in `out`.
 fn write_all(
     scene: &Scene,
     res: &mut Results,
-    dir: &Path,
+    out: &mut OutputDir,
     t: Instant,
-) -> Result<Vec<String>, Error> {
-    let mut names = Vec::new();
-    let mut put = |name: String, contents: &[u8]| -> Result<(), Error> {
-        write_atomic(&dir.join(&name), contents)?;
-        names.push(name);
-        Ok(())
-    };
+) -> Result<(), Error> {
+    let dir = out.path().to_path_buf();
+    let mut put = |name: String, contents: &[u8]| out.put(&name, contents);
     let in_memory = |name: &str, e: std::io::Error| Error::io(dir.join(name), e);
     let steps = load_steps(scene);
     let factor = |k: usize| steps.get(k).map_or(1.0, |s| s.0);
@@ -347,8 +198,7 @@ fn write_all(
     res.summary.stage_seconds.output = t.elapsed().as_secs_f64();
     let json = serde_json::to_string_pretty(&res.summary)
         .map_err(|e| Error::numerical(format!("summary.json: {e}")))?;
-    put("summary.json".into(), json.as_bytes())?;
-    Ok(names)
+    put("summary.json".into(), json.as_bytes())
 }
 
 /// A Hertz curve for one step of interface `i`
