@@ -8,7 +8,7 @@
 //! ```
 //!
 //! The half-width `a` and the peak pressure `p0` are the run summary's
-//! (`InterfaceProfile::hertz_half_width`, `hertz_peak`), as in
+//! (`InterfaceProfile::hertz_fit`), as in
 //! `tests/contact_hertz.rs` and the reproduce report.
 
 use std::path::Path;
@@ -81,8 +81,8 @@ fn main() {
         let profile = &r.summary.steps[0].profiles[0];
         let nan = f64::NAN;
         let (fit_p0, fit_a) = (
-            profile.hertz_peak.unwrap_or(nan),
-            profile.hertz_half_width.unwrap_or(nan),
+            profile.hertz_fit.map_or(nan, |f| f.peak),
+            profile.hertz_fit.map_or(nan, |f| f.half_width),
         );
         let rows: usize = r.summary.interfaces.iter().map(|i| i.lcp_rows).sum();
         println!(

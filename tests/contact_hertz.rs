@@ -3,7 +3,7 @@
 //! (`shared/reference/ccx/`, `hertz_fine_F*.json`).
 //!
 //! The contact half-width `a` and peak `p0` are the run summary's
-//! (`InterfaceProfile::hertz_half_width`, `hertz_peak`): the Hertz ellipse
+//! (`InterfaceProfile::hertz_fit`): the Hertz ellipse
 //! `p^2 = p0^2 (1 - x^2 / a^2)` (linear in `x^2`) fitted by least squares
 //! to the pairs in compression, `x` along the plane from the scene's
 //! declared first contact point, leaving out the last pair, whose
@@ -50,8 +50,8 @@ fn hertz_against_calculix() {
         // The run summary's fit (`summary.json`, the report's tables).
         let profile = &step.profiles[0];
         let (p0, a) = (
-            profile.hertz_peak.unwrap(),
-            profile.hertz_half_width.unwrap(),
+            profile.hertz_fit.unwrap().peak,
+            profile.hertz_fit.unwrap().half_width,
         );
         let (pmax, nc) = (profile.peak_pressure, profile.pairs_in_compression);
         let a_h = 2.0 * (f * (1.0 - NU * NU) / (std::f64::consts::PI * E)).sqrt();
@@ -201,8 +201,8 @@ fn light_load(geometry: &str, extra: &str) -> (usize, lcrpim::simulation::Interf
 fn graded_nodes_reach_hertz_at_light_load() {
     let (p0, a) = hertz_formula(0.1);
     let (nodes, graded) = light_load(&graded(0.05), "");
-    let fit_p0 = graded.hertz_peak.unwrap() / p0 - 1.0;
-    let fit_a = graded.hertz_half_width.unwrap() / a - 1.0;
+    let fit_p0 = graded.hertz_fit.unwrap().peak / p0 - 1.0;
+    let fit_a = graded.hertz_fit.unwrap().half_width / a - 1.0;
     println!(
         "graded: {nodes} nodes, {} pairs in contact, p0 {:+.3} %, a {:+.3} %",
         graded.pairs_in_compression,
@@ -213,7 +213,7 @@ fn graded_nodes_reach_hertz_at_light_load() {
     assert!(graded.pairs_in_compression >= 10, "{graded:?}");
     assert!(fit_p0.abs() < 0.005 && fit_a.abs() < 0.01, "{graded:?}");
     let (nodes, uniform) = light_load("rings = 48, arc_nodes = 75", "");
-    let uniform_p0 = uniform.hertz_peak.unwrap() / p0 - 1.0;
+    let uniform_p0 = uniform.hertz_fit.unwrap().peak / p0 - 1.0;
     println!(
         "uniform: {nodes} nodes, {} pairs in contact, p0 {:+.3} %",
         uniform.pairs_in_compression,
@@ -235,8 +235,8 @@ fn graded_nodes_and_the_subcell_weight() {
     let fit = |growth: f64, weight: f64| {
         let extra = format!("\n[rpim]\nsubcell_weight = {weight}\n");
         let (_, profile) = light_load(&graded(growth), &extra);
-        let e_p0 = profile.hertz_peak.unwrap() / p0 - 1.0;
-        let e_a = profile.hertz_half_width.unwrap() / a - 1.0;
+        let e_p0 = profile.hertz_fit.unwrap().peak / p0 - 1.0;
+        let e_a = profile.hertz_fit.unwrap().half_width / a - 1.0;
         println!(
             "graded, growth {growth}, subcell_weight {weight}: p0 {:+.3} %, a {:+.3} %",
             100.0 * e_p0,

@@ -414,3 +414,46 @@ fn the_hertz_plot_draws_hertz_pressure() {
     assert!(!svg.contains("Hertz"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn summary_names_the_hertz_fit_and_the_formula_apart() {
+    // The Hertz scene, coarser: its interface declares `hertz`, so its
+    // profile has the fitted ellipse and the formula (a = 0.2407,
+    // p0 = 2.6450, the scene's header); the flat block has neither (its fit
+    // was reported as a half-width of 13382611).
+    let text = std::fs::read_to_string(scene_path("hertz"))
+        .unwrap()
+        .replace("rings = 64, arc_nodes = 101", "rings = 16, arc_nodes = 25");
+    let path = scene_path("hertz");
+    let scene = parse_scene(&text, &path).unwrap();
+    let dir = fresh_path("hertz-summary");
+    lcrpim::simulation::run(&scene, path.parent().unwrap(), &dir).unwrap();
+    let summary = |dir: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+    };
+    let s = summary(&dir);
+    assert_eq!(s["schema_version"], 4);
+    let profile = &s["steps"][0]["profiles"][0];
+    assert!(profile.get("hertz_peak").is_none() && profile.get("hertz_half_width").is_none());
+    let formula = &profile["hertz_formula"];
+    assert_eq!(
+        format!("{:.4}", formula["half_width"].as_f64().unwrap()),
+        "0.2407"
+    );
+    assert_eq!(
+        format!("{:.4}", formula["peak"].as_f64().unwrap()),
+        "2.6450"
+    );
+    let fit = &profile["hertz_fit"];
+    assert!(
+        (fit["peak"].as_f64().unwrap() / 2.645 - 1.0).abs() < 0.1,
+        "{fit}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let dir = fresh_path("block-summary");
+    run_scene(&scene_path("block-frictionless"), &dir).unwrap();
+    let profile = &summary(&dir)["steps"][0]["profiles"][0];
+    assert!(profile["hertz_fit"].is_null(), "{profile}");
+    assert!(profile["hertz_formula"].is_null(), "{profile}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -48,6 +48,28 @@ pub fn fit_hertz(closed: &[(f64, f64)]) -> HertzFit {
         closed: closed.len(),
     }
 }
+/// How far a Hertz-like profile's pairs may lie from the fitted ellipse, as
+/// a fraction of its peak ([`is_hertz_like`]).
+pub const HERTZ_LIKE_RTOL: f64 = 0.1;
+
+/// Whether `closed` (as [`fit_hertz`] takes them) has a Hertz-like profile
+/// by this test: the fit's ellipse closes (finite `a` and `p0`), within
+/// twice the farthest pair's distance, and every pair the fit used (all
+/// but the farthest) lies within [`HERTZ_LIKE_RTOL`] of `p0` of it. A flat
+/// punch or block (pressure level or rising towards the edge) fails it.
+pub fn is_hertz_like(closed: &[(f64, f64)], fit: &HertzFit) -> bool {
+    let (Some(last), true) = (closed.last(), fit.a.is_finite() && fit.p0.is_finite()) else {
+        return false;
+    };
+    if fit.a <= 0.0 || fit.p0 <= 0.0 || fit.a > 2.0 * last.0 {
+        return false;
+    }
+    closed[..closed.len() - 1].iter().all(|&(x, p)| {
+        let on_ellipse = fit.p0 * (1.0 - (x / fit.a).powi(2)).max(0.0).sqrt();
+        (p - on_ellipse).abs() <= HERTZ_LIKE_RTOL * fit.p0
+    })
+}
+
 /// Hertz's line contact of a cylinder of radius `radius` pressed by the
 /// line load `load` (force per unit thickness) with the contact modulus
 /// `e_star` (`1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2` in plane strain,

@@ -27,8 +27,27 @@ pub(crate) fn finish(w: ::csv::Writer<Vec<u8>>) -> std::io::Result<Vec<u8>> {
         .map_err(|e| std::io::Error::other(e.to_string()))
 }
 
-/// Formats the CSV for several bodies. Numbers are written with `{:e}`
-/// (shortest round-trip exponent form). Fails only if the CSV writer does.
+/// A number as a CSV field: the shortest decimal that reads back as the
+/// same `f64` (`2.612625900570244`, `0`, `-0.5`), in plain notation from
+/// [`PLAIN_MIN`] up to [`PLAIN_MAX`] in magnitude and in exponent notation
+/// beyond (`1.5e-12`, `3e20`), where plain digits would run to dozens of
+/// zeros; `NaN`, `inf` and `-inf` as Rust writes them. Lossless either way.
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (PLAIN_MIN..PLAIN_MAX).contains(&a) || !a.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// The smallest magnitude [`number`] writes in plain notation.
+pub const PLAIN_MIN: f64 = 1e-6;
+/// The magnitude from which [`number`] writes exponent notation.
+pub const PLAIN_MAX: f64 = 1e16;
+
+/// Formats the CSV for several bodies, numbers by [`number`]. Fails only if
+/// the CSV writer does.
 pub fn nodes_csv(bodies: &[BodyResult<'_>]) -> std::io::Result<Vec<u8>> {
     let mut w = memory_writer();
     w.write_record(["body", "node", "x", "y", "ux", "uy", "sxx", "syy", "sxy"])?;
@@ -37,7 +56,7 @@ pub fn nodes_csv(bodies: &[BodyResult<'_>]) -> std::io::Result<Vec<u8>> {
             let st = b.stress[i];
             let nums = [p[0], p[1], b.u[2 * i], b.u[2 * i + 1], st[0], st[1], st[2]];
             let mut row = vec![b.name.to_string(), i.to_string()];
-            row.extend(nums.iter().map(|v| format!("{v:e}")));
+            row.extend(nums.iter().map(|&v| number(v)));
             w.write_record(&row)?;
         }
     }
@@ -86,7 +105,43 @@ mod tests {
         .unwrap();
         assert_eq!(
             String::from_utf8(bytes).unwrap(),
-            "body,node,x,y,ux,uy,sxx,syy,sxy\nblock_1,0,1e0,2e0,0e0,0e0,0e0,0e0,0e0\n"
+            "body,node,x,y,ux,uy,sxx,syy,sxy\nblock_1,0,1,2,0,0,0,0,0\n"
         );
+    }
+
+    #[test]
+    fn numbers_are_shortest_plain_decimals_and_round_trip() {
+        // (value, text): each case a branch of `number`.
+        let cases = [
+            (2.612625900570244, "2.612625900570244"),
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (-0.5, "-0.5"),
+            (7.570619e-4, "0.0007570619"),
+            (1e-6, "0.000001"),
+            (9.99e-7, "9.99e-7"),
+            (1.5e-12, "1.5e-12"),
+            (123456789012345.6, "123456789012345.6"),
+            (1e16, "1e16"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (f64::MIN_POSITIVE, "2.2250738585072014e-308"),
+            (f64::INFINITY, "inf"),
+        ];
+        for (v, text) in cases {
+            assert_eq!(number(v), text);
+            let back: f64 = text.parse().unwrap();
+            assert_eq!(back.to_bits(), v.to_bits(), "{text}");
+        }
+        // Lossless over many magnitudes and digits.
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                assert_eq!(number(v).parse::<f64>().unwrap().to_bits(), v.to_bits());
+            }
+        }
     }
 }

@@ -7,8 +7,13 @@
 //! A case that fails (a check refuses it, the LCP is not solved) does not
 //! stop the others: the report says which failed and why.
 
+mod convergence;
 pub mod manifest;
+mod metrics;
+mod reference;
 mod report;
+mod table;
+mod tables;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -158,4 +163,5 @@ pub fn reproduce(
     })
 }
 
-pub use report::{case_metrics, pressure_error, read_reference, CaseMetrics, ReferenceCurve};
+pub use metrics::{case_metrics, CaseMetrics};
+pub use reference::{pressure_error, read_reference, ReferenceCurve};

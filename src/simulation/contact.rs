@@ -25,7 +25,9 @@ use crate::simulation::pair_results::{all_pair_results, interface_summaries, pai
 use crate::simulation::setup::{
     build_interfaces, condense, prepare, within_search, PairMap, Prepared,
 };
-use crate::simulation::summary::{Effects, InterfaceProfile, StageTimes, StepSummary, Summary};
+use crate::simulation::summary::{
+    Effects, HertzEllipse, InterfaceProfile, StageTimes, StepSummary, Summary,
+};
 use crate::simulation::suspension::{
     spring_fixed_point, with_free_body_hint, FactorisedBodies, SD_RTOL,
 };
@@ -254,9 +256,16 @@ fn solve_steps_dumping(
                 .interfaces
                 .iter()
                 .zip(&step_records)
-                .map(|(it, pairs)| {
+                .enumerate()
+                .map(|(i, (it, pairs))| {
                     let centre = it.hertz.as_ref().map(|h| h.centre);
-                    InterfaceProfile::from_records(&it.name, pairs, centre)
+                    let mut profile = InterfaceProfile::from_records(&it.name, pairs, centre);
+                    profile.hertz_formula = super::write::hertz_formula(scene, &built, i, *factor)
+                        .map(|(a, p0)| HertzEllipse {
+                            half_width: a,
+                            peak: p0,
+                        });
+                    profile
                 })
                 .collect(),
             equilibrium_residual,

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use crate::contact::law::{InterfaceLaw, PairState};
-use crate::contact::profile::fit_hertz;
+use crate::contact::profile::{fit_hertz, is_hertz_like};
 use crate::contact::record::PairRecord;
 use crate::contact::LcpReport;
 use crate::scene::schema::Units;
@@ -151,7 +151,7 @@ pub struct StageTimes {
 
 /// Version of the `summary.json` layout; raised when a field changes
 /// meaning or is removed.
-pub const SUMMARY_SCHEMA_VERSION: u32 = 3;
+pub const SUMMARY_SCHEMA_VERSION: u32 = 4;
 
 /// Memory of a run: the guard's estimate, the measured peak, the limit.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -179,15 +179,28 @@ pub struct InterfaceProfile {
     pub pairs_in_compression: usize,
     /// Length in contact: the tributary lengths of those pairs summed.
     pub contact_length: f64,
-    /// Half-width of the Hertz ellipse fitted to those pairs, distances
-    /// taken along each pair's tangent (on the master surface, where a
-    /// closed pair lies) from the interface's declared point of first
-    /// contact (`hertz.centre`), or from the peak pair when it declares
-    /// none (`contact::profile::fit_hertz`; none with fewer than three).
-    /// Meaningful for a Hertz-like profile only.
-    pub hertz_half_width: Option<f64>,
-    /// Peak of that ellipse.
-    pub hertz_peak: Option<f64>,
+    /// The Hertz ellipse fitted to those pairs, distances taken along each
+    /// pair's tangent (on the master surface, where a closed pair lies)
+    /// from the interface's declared point of first contact
+    /// (`hertz.centre`), or from the peak pair when it declares none
+    /// (`contact::profile::fit_hertz`). Reported when the interface
+    /// declares a `hertz` table, or otherwise when the profile passes
+    /// `contact::profile::is_hertz_like` (a flat block's does not); none
+    /// with fewer than three pairs in compression.
+    pub hertz_fit: Option<HertzEllipse>,
+    /// Hertz's formula (`a = 2 sqrt(F R / (pi E*))`, `p0 = 2 F / (pi a)`)
+    /// for the interface's declared `hertz` table at the step's load, what
+    /// the plot draws; none without one.
+    pub hertz_formula: Option<HertzEllipse>,
+}
+
+/// A Hertz pressure profile `p0 sqrt(1 - (x / a)^2)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HertzEllipse {
+    /// `a`.
+    pub half_width: f64,
+    /// `p0`.
+    pub peak: f64,
 }
 
 impl InterfaceProfile {
@@ -225,9 +238,15 @@ impl InterfaceProfile {
                 .collect();
             from_centre.sort_by(|a, b| a.0.total_cmp(&b.0));
             let fit = fit_hertz(&from_centre);
-            if fit.a.is_finite() && fit.p0.is_finite() {
-                profile.hertz_half_width = Some(fit.a);
-                profile.hertz_peak = Some(fit.p0);
+            let declared = centre.is_some();
+            if fit.a.is_finite()
+                && fit.p0.is_finite()
+                && (declared || is_hertz_like(&from_centre, &fit))
+            {
+                profile.hertz_fit = Some(HertzEllipse {
+                    half_width: fit.a,
+                    peak: fit.p0,
+                });
             }
         }
         profile
@@ -308,13 +327,29 @@ mod tests {
         let (p0, a, h) = (2.0, 0.3, 0.01);
         let recs = ellipse_on_an_arc(p0, a, h);
         let declared = InterfaceProfile::from_records("c", &recs, Some([0.0, 0.0]));
-        let (fa, fp) = (
-            declared.hertz_half_width.unwrap(),
-            declared.hertz_peak.unwrap(),
-        );
+        let fit = declared.hertz_fit.unwrap();
+        let (fa, fp) = (fit.half_width, fit.peak);
         assert!((fa / a - 1.0).abs() < 1e-12, "a {fa}");
         assert!((fp / p0 - 1.0).abs() < 1e-12, "p0 {fp}");
         let from_peak = InterfaceProfile::from_records("c", &recs, None);
-        assert!(from_peak.hertz_half_width.unwrap() < a - 0.2 * h);
+        assert!(from_peak.hertz_fit.unwrap().half_width < a - 0.2 * h);
+    }
+
+    #[test]
+    fn a_flat_profile_reports_no_hertz_fit() {
+        // A block's pressure, nearly level: the fitted "ellipse" closes far
+        // beyond the pairs (13382611 in the block scene); only a declared
+        // `hertz` interface reports it.
+        let mut recs = ellipse_on_an_arc(1.0, 0.5, 0.02);
+        for (k, r) in recs.iter_mut().enumerate() {
+            r.pressure = 1.0 - 1e-4 * k as f64;
+        }
+        assert_eq!(
+            InterfaceProfile::from_records("c", &recs, None).hertz_fit,
+            None
+        );
+        assert!(InterfaceProfile::from_records("c", &recs, Some([0.0, 0.0]))
+            .hertz_fit
+            .is_some());
     }
 }

@@ -14,7 +14,7 @@ use crate::contact::record::PairRecord;
 use crate::error::Error;
 use crate::mechanics::PlaneMode;
 use crate::output::{contact as contact_out, csv, plot, vtu};
-use crate::scene::{load_steps, rigid_domain, Scene};
+use crate::scene::{load_steps, rigid_domain, BuiltBody, Scene};
 use crate::simulation::Results;
 
 pub use crate::output::dir::{check_output_dir, OutputDir, MANIFEST};
@@ -205,17 +205,30 @@ fn write_all(
 /// (`(load factor, the step's pairs) -> curve`).
 type HertzOfStep = Box<dyn Fn(f64, &[PairRecord]) -> Option<plot::HertzCurve>>;
 
-/// Interface `i`'s Hertz curve per step, when the scene declares one
-/// (`hertz = { radius, load, centre }`): `E*` from the materials of its
-/// deformable bodies (a rigid body adds nothing) and the plane mode; the
-/// load scales with the step's factor; centred at `centre` along the plot's
-/// abscissa of the step's pairs.
-fn hertz_spec_curve(scene: &Scene, res: &Results, i: usize) -> Option<HertzOfStep> {
+/// Hertz's formula `(a, p0)` for interface `i` of `scene` at load factor
+/// `factor`, when it declares a `hertz` table (`{ radius, load, centre }`),
+/// `E*` by [`hertz_e_star`], the load scaled by the factor. None without a
+/// table, between two rigid bodies or at no load (unloading to zero).
+pub(crate) fn hertz_formula(
+    scene: &Scene,
+    bodies: &[BuiltBody],
+    i: usize,
+    factor: f64,
+) -> Option<(f64, f64)> {
+    let h = scene.interfaces.get(i)?.hertz.as_ref()?;
+    let e_star = hertz_e_star(scene, bodies, i)?;
+    let load = h.load * factor;
+    (load > 0.0).then(|| hertz_line_contact(load, h.radius, e_star))
+}
+
+/// `E*` of interface `i` from the materials of its deformable bodies (a
+/// rigid body adds nothing) and the plane mode; none between two rigid
+/// bodies.
+fn hertz_e_star(scene: &Scene, bodies: &[BuiltBody], i: usize) -> Option<f64> {
     let it = scene.interfaces.get(i)?;
-    let h = it.hertz.clone()?;
     let mut compliance = 0.0;
     for name in [&it.body1, &it.body2] {
-        if let Some(b) = res.bodies.iter().find(|b| &b.model.name == name) {
+        if let Some(b) = bodies.iter().find(|b| &b.model.name == name) {
             let (e, nu) = (b.model.material.E, b.model.material.nu);
             compliance += match b.model.mode {
                 PlaneMode::PlaneStrain => (1.0 - nu * nu) / e,
@@ -223,13 +236,15 @@ fn hertz_spec_curve(scene: &Scene, res: &Results, i: usize) -> Option<HertzOfSte
             };
         }
     }
-    if compliance.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-        // Two rigid bodies: no elastic contact to compare with.
-        return None;
-    }
-    let e_star = 1.0 / compliance;
+    (compliance.partial_cmp(&0.0) == Some(std::cmp::Ordering::Greater)).then(|| 1.0 / compliance)
+}
+
+/// Interface `i`'s Hertz curve per step ([`hertz_formula`]), centred at
+/// the declared `centre` along the plot's abscissa of the step's pairs.
+fn hertz_spec_curve(scene: &Scene, res: &Results, i: usize) -> Option<HertzOfStep> {
+    let h = scene.interfaces.get(i)?.hertz.clone()?;
+    let e_star = hertz_e_star(scene, &res.bodies, i)?;
     Some(Box::new(move |factor, recs| {
-        // No curve for a step without load (unloading to zero).
         let load = h.load * factor;
         (load > 0.0).then(|| {
             let (a, p0) = hertz_line_contact(load, h.radius, e_star);
