@@ -230,6 +230,9 @@ fn vtu_point_data_on_every_point() {
             assert_eq!(
                 names,
                 [
+                    "S",
+                    "S_Mises",
+                    "S_Principal",
                     "displacement",
                     "exx",
                     "exy",
@@ -241,6 +244,14 @@ fn vtu_point_data_on_every_point() {
                     "von_mises"
                 ]
             );
+            // As ccx2paraview writes CalculiX's stress: S in the order
+            // SXX SYY SZZ SXY SYZ SZX, S_Mises, S_Principal Min Mid Max Worst.
+            assert_eq!(v.point_data["S"].components, 6);
+            assert_eq!(v.point_data["S_Principal"].components, 4);
+            let text = std::fs::read_to_string(&path).unwrap();
+            assert!(text.contains(
+                r#"Name="S" NumberOfComponents="6" ComponentName0="SXX" ComponentName1="SYY" ComponentName2="SZZ" ComponentName3="SXY" ComponentName4="SYZ" ComponentName5="SZX""#
+            ));
             assert_eq!(v.field_data["step"].values, [3.0]);
             assert_eq!(v.field_data["load_factor"].values, [0.25]);
             let pd = |n: &str| &v.point_data[n].values;
@@ -262,6 +273,23 @@ fn vtu_point_data_on_every_point() {
                 let (a, b, c) = (st[k][0] - st[k][1], st[k][1] - szz, szz - st[k][0]);
                 let vm = (0.5 * (a * a + b * b + c * c) + 3.0 * st[k][2] * st[k][2]).sqrt();
                 assert!((pd("von_mises")[p] - vm).abs() <= 1e-15 * vm.max(1.0));
+                let tensor = &pd("S")[6 * p..6 * p + 6];
+                assert_eq!(tensor, [st[k][0], st[k][1], szz, st[k][2], 0.0, 0.0]);
+                assert_eq!(pd("S_Mises")[p], pd("von_mises")[p]);
+                // The principal stresses: the eigenvalues of S, ascending.
+                let pr = &pd("S_Principal")[4 * p..4 * p + 4];
+                let centre = 0.5 * (st[k][0] + st[k][1]);
+                let radius = (0.5 * (st[k][0] - st[k][1])).hypot(st[k][2]);
+                let mut want = [centre - radius, centre + radius, szz];
+                want.sort_by(f64::total_cmp);
+                assert_eq!(&pr[..3], want);
+                assert!(pr[0] <= pr[1] && pr[1] <= pr[2]);
+                let worst = if want[0].abs() > want[2].abs() {
+                    want[0]
+                } else {
+                    want[2]
+                };
+                assert_eq!(pr[3], worst);
                 assert_eq!(
                     (v.points[p][0], v.points[p][1]),
                     (m.nodes[k][0], m.nodes[k][1])

@@ -6,6 +6,7 @@ pub mod csv;
 pub mod dir;
 pub mod figure;
 pub mod plot;
+pub mod stress;
 pub mod vtu;
 
 use crate::error::Error;

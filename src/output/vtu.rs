@@ -14,7 +14,9 @@
 //!   and edge midpoints) followed by the nodes. Cell data `kind` (0 cell,
 //!   1 node) and `node`; point data `displacement` (z = 0), `sxx`, `syy`,
 //!   `sxy`, `szz`, `von_mises`, `exx`, `eyy`, `exy` (tensor shear strain,
-//!   half the engineering `gxy`). At a node they are its own values; at a
+//!   half the engineering `gxy`), and as ccx2paraview writes CalculiX's
+//!   results, `S` (6 components `SXX SYY SZZ SXY SYZ SZX`), `S_Mises` and
+//!   `S_Principal` (`Min Mid Max Worst`). At a node they are its own values; at a
 //!   cell point the displacement is the RPIM interpolation and the stress
 //!   and strain the mean of the cells sharing the point (the smoothed
 //!   strain is constant per cell).
@@ -37,6 +39,9 @@ use crate::contact::record::PairRecord;
 use crate::geometry::voronoi::Cells;
 use crate::geometry::Point;
 use crate::mechanics::{Material, PlaneMode};
+pub use crate::output::stress::{
+    principal_stresses, szz, von_mises, S_COMPONENTS, S_PRINCIPAL_COMPONENTS,
+};
 use crate::rpim::ShapeValues;
 
 /// VTK cell type of a single point.
@@ -112,6 +117,9 @@ pub struct Array {
     pub components: usize,
     /// The values, tuple after tuple.
     pub values: Values,
+    /// `ComponentName0`, `ComponentName1`, ...: the components' names
+    /// (none: ParaView numbers them).
+    pub component_names: Vec<&'static str>,
 }
 
 impl Array {
@@ -121,6 +129,17 @@ impl Array {
             name: name.into(),
             components: 1,
             values: Values::F64(v),
+            component_names: Vec::new(),
+        }
+    }
+
+    /// A `Float64` array of `names.len()` named components per tuple.
+    pub fn tuples(name: &str, names: &[&'static str], v: Vec<f64>) -> Self {
+        Self {
+            name: name.into(),
+            components: names.len(),
+            values: Values::F64(v),
+            component_names: names.to_vec(),
         }
     }
 
@@ -130,6 +149,7 @@ impl Array {
             name: name.into(),
             components: 3,
             values: Values::F64(v.iter().flat_map(|p| [p[0], p[1], 0.0]).collect()),
+            component_names: Vec::new(),
         }
     }
 
@@ -139,6 +159,7 @@ impl Array {
             name: name.into(),
             components: 1,
             values: Values::I32(v),
+            component_names: Vec::new(),
         }
     }
 }
@@ -180,9 +201,15 @@ fn write_array(s: &mut String, a: &Array, tuples_attr: bool) {
     } else {
         String::new()
     };
+    let names: String = a
+        .component_names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| format!(r#" ComponentName{k}="{}""#, xml_attr(n)))
+        .collect();
     let _ = writeln!(
         s,
-        r#"<DataArray type="{}" Name="{}" NumberOfComponents="{}"{tuples} format="binary">"#,
+        r#"<DataArray type="{}" Name="{}" NumberOfComponents="{}"{names}{tuples} format="binary">"#,
         a.values.type_name(),
         xml_attr(&a.name),
         a.components
@@ -234,16 +261,19 @@ pub fn vtu(piece: &Piece) -> String {
             name: "connectivity".into(),
             components: 1,
             values: Values::I64(connectivity),
+            component_names: Vec::new(),
         },
         Array {
             name: "offsets".into(),
             components: 1,
             values: Values::I64(offsets),
+            component_names: Vec::new(),
         },
         Array {
             name: "types".into(),
             components: 1,
             values: Values::U8(piece.cells.iter().map(|c| c.0).collect()),
+            component_names: Vec::new(),
         },
     ];
     section(&mut s, "Cells", &cells);
@@ -285,20 +315,6 @@ pub fn pvd(entries: &[CollectionEntry]) -> String {
     }
     s.push_str("</Collection>\n</VTKFile>\n");
     s
-}
-
-/// `szz`: `nu (sxx + syy)` in plane strain, 0 in plane stress.
-pub fn szz(s: [f64; 3], material: &Material, mode: PlaneMode) -> f64 {
-    match mode {
-        PlaneMode::PlaneStrain => material.nu * (s[0] + s[1]),
-        PlaneMode::PlaneStress => 0.0,
-    }
-}
-
-/// The von Mises stress of `(sxx, syy, sxy)` with `szz`.
-pub fn von_mises(s: [f64; 3], szz: f64) -> f64 {
-    let (a, b, c) = (s[0] - s[1], s[1] - szz, szz - s[0]);
-    (0.5 * (a * a + b * b + c * c) + 3.0 * s[2] * s[2]).sqrt()
 }
 
 /// A deformable body's fields after a step.
@@ -414,6 +430,8 @@ pub fn body_piece(b: &BodyFields<'_>, step: usize, factor: f64) -> Piece {
         Array::scalars("eyy", component(&strain, 1, 1.0)),
         Array::scalars("exy", component(&strain, 2, 0.5)),
     ];
+    let mut point_data = point_data;
+    point_data.extend(crate::output::stress::ccx_stress_arrays(&stress, &zz));
     let owner: Vec<usize> = polys.iter().map(|p| p.0).chain(0..nn).collect();
     let mut cells: Vec<(u8, Vec<usize>)> = polys
         .into_iter()
@@ -504,23 +522,6 @@ fn xml_attr(t: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn von_mises_of_known_states() {
-        // Uniaxial: sigma. Pure shear: sqrt(3) tau. Plane strain
-        // hydrostatic in-plane with nu = 0.5 would be 0; with szz = sxx =
-        // syy it is 0 exactly.
-        assert_eq!(von_mises([2.0, 0.0, 0.0], 0.0), 2.0);
-        assert!((von_mises([0.0, 0.0, 1.0], 0.0) - 3f64.sqrt()).abs() < 1e-15);
-        assert_eq!(von_mises([1.5, 1.5, 0.0], 1.5), 0.0);
-    }
-
-    #[test]
-    fn szz_by_plane_mode() {
-        let m = Material { E: 1.0, nu: 0.25 };
-        assert_eq!(szz([1.0, 3.0, 7.0], &m, PlaneMode::PlaneStrain), 1.0);
-        assert_eq!(szz([1.0, 3.0, 7.0], &m, PlaneMode::PlaneStress), 0.0);
-    }
 
     #[test]
     fn binary_array_is_header_then_little_endian_values() {

@@ -23,7 +23,7 @@ pub const DEFAULT_MAX_FILES: u64 = 100_000;
 /// Bytes of a node's row of `nodes.csv`.
 const NODE_CSV_BYTES: f64 = 200.0;
 /// Bytes per node of a body's `.vtu`.
-const NODE_VTU_BYTES: f64 = 1200.0;
+const NODE_VTU_BYTES: f64 = 2000.0;
 /// Bytes of a pair's row of `contact_<interface>_step<k>.csv`.
 const PAIR_CSV_BYTES: f64 = 160.0;
 /// Bytes per pair of `contact_<interface>_step<k>.pairs.vtu`.
