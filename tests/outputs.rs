@@ -435,6 +435,13 @@ fn the_hertz_plot_draws_hertz_pressure() {
         svg.contains("interface &apos;contact&apos;, step 1 (load factor 1)")
             || svg.contains("interface 'contact', step 1 (load factor 1)")
     );
+    // Frictionless: no panel of zero shear, and the legend lists the
+    // states that occur (closed, open), not all six.
+    assert!(!svg.contains("shear on body 2"), "a panel of zero shear");
+    assert!(svg.contains("closed (no tangential row)"));
+    for absent in [">stick<", ">slip<", ">bonded<", ">supported<"] {
+        assert!(!svg.contains(absent), "legend lists {absent}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
     let dir = fresh_path("block-plot");
     run_scene(&scene_path("block-frictionless"), &dir).unwrap();

@@ -94,11 +94,41 @@ mod plots {
             })
             .collect();
         assert!(!svgs.is_empty());
+        let read = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
         for name in &svgs {
-            let svg = std::fs::read_to_string(out.join(name)).unwrap();
-            // No axis without a unit where the scene gives one.
-            assert!(!svg.contains("scene stress unit"), "{name}");
-            let _ = svg;
+            let svg = read(name);
+            // Every paper scene states its units: no axis says "(stress)"
+            // or "(length)" instead.
+            assert!(
+                !svg.contains("(stress)") && !svg.contains("(length)"),
+                "{name}: an axis without its unit"
+            );
+        }
+        // The punch: m and MPa; the x axis spans the contact zone (0 .. 1 and
+        // a margin), not the block's 0 .. 4; the edge spike is clipped, and
+        // the caption says so.
+        let punch = read("punch-punch.svg");
+        assert!(punch.contains("x (m)") && punch.contains("pressure (MPa)"));
+        assert!(
+            punch.contains("clipped above"),
+            "the spike sets the y range"
+        );
+        assert!(
+            !punch.contains(">4<") && !punch.contains(">3.5<"),
+            "x runs to 4"
+        );
+        // Log axes: 1-2-5 ticks, never 0.0631 or 1580.
+        for name in svgs.iter().filter(|n| n.ends_with("-convergence.svg")) {
+            let svg = read(name);
+            for bad in [">0.0631<", ">0.0398<", ">1580<", ">2510<", ">0.0251<"] {
+                assert!(!svg.contains(bad), "{name}: tick {bad}");
+            }
+        }
+        // The CalculiX curves take the colours of their cases, not black
+        // and greys (F = 1 and F = 2 were both black dashed).
+        let hertz = read("hertz-contact.svg");
+        for grey in ["#282828", "#505050", "#787878"] {
+            assert!(!hertz.contains(grey), "a grey reference curve {grey}");
         }
     }
 }

@@ -4,6 +4,7 @@
 //! the paper's figures (several cases overlaid, reference curves dashed)
 //! and for the convergence plots.
 
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
@@ -16,6 +17,12 @@ pub enum Style {
     Dashed,
     /// Markers only (crosses).
     Markers,
+    /// A dashed line in the colour of solid series `k` (a reference that
+    /// belongs to that case).
+    DashedLike(usize),
+    /// A dotted line in the colour of solid series `k` (a formula that
+    /// belongs to that case).
+    DottedLike(usize),
 }
 
 /// One labelled curve.
@@ -64,6 +71,132 @@ fn color(k: usize) -> RGBColor {
     PALETTE[k % PALETTE.len()]
 }
 
+/// Tick positions on a linear axis over `[lo, hi]`: multiples of a 1-2-5
+/// step, about six of them.
+fn linear_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let raw = (hi - lo) / 6.0;
+    let decade = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * decade)
+        .find(|&s| s >= raw)
+        .unwrap_or(10.0 * decade);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// Tick positions on a log axis (in `log10` units) over `[lo, hi]`: the
+/// 1-2-5 values of every decade (1, 2, 5, 10, 20, ...), or only the
+/// decades when more than six of them are shown; a linear 1-2-5 step in
+/// `log10` when the range holds fewer than two of them.
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let mantissas: &[f64] = if hi - lo > 6.0 {
+        &[1.0]
+    } else {
+        &[1.0, 2.0, 5.0]
+    };
+    let ticks: Vec<f64> = (lo.floor() as i64..=hi.ceil() as i64)
+        .flat_map(|d| mantissas.iter().map(move |m| d as f64 + m.log10()))
+        .filter(|t| (lo..=hi).contains(t))
+        .collect();
+    if ticks.len() >= 2 {
+        ticks
+    } else {
+        linear_ticks(lo, hi)
+    }
+}
+
+/// The x range of a linear panel: where some series is nonzero (more
+/// than a thousandth of the largest `|y|`), with a margin, when that is
+/// less than 70 % of the data's range (a contact zone on a long
+/// interface); the data's range otherwise.
+fn x_of_interest(series: &[(&Series, Vec<(f64, f64)>)], x0: f64, x1: f64) -> (f64, f64) {
+    let ymax = series
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|q| q.1.abs()))
+        .fold(0.0, f64::max);
+    let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, pts) in series {
+        for &(x, y) in pts {
+            if y.abs() > 1e-3 * ymax {
+                a = a.min(x);
+                b = b.max(x);
+            }
+        }
+    }
+    if !(a < b) || b - a >= 0.7 * (x1 - x0) {
+        return (x0, x1);
+    }
+    let margin = 0.15 * (b - a);
+    ((a - margin).max(x0), (b + margin).min(x1))
+}
+
+/// The y range of a linear panel over its x range: the data's, unless a
+/// single point of a series rises above twice what every series reaches
+/// without its one largest point (an edge singularity at one pair); then
+/// the top is clipped at 1.25 times that, returned as the second value.
+fn y_of_interest(series: &[(&Series, Vec<(f64, f64)>)], xr: (f64, f64)) -> (f64, f64, Option<f64>) {
+    let (mut y0, mut y1, mut robust) = (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for (_, pts) in series {
+        let mut ys: Vec<f64> = pts
+            .iter()
+            .filter(|p| (xr.0..=xr.1).contains(&p.0))
+            .map(|p| p.1)
+            .collect();
+        ys.sort_by(f64::total_cmp);
+        for &y in &ys {
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+        if let Some(&second) = ys.iter().rev().nth(1) {
+            robust = robust.max(second);
+        }
+    }
+    if robust > 0.0 && y1 > 2.0 * robust {
+        return (y0, 1.25 * robust, Some(y1));
+    }
+    (y0, y1, None)
+}
+
+/// A linear axis over `range` whose ticks are `ticks` (plotters chooses
+/// its own otherwise, which on a log axis are not 1-2-5 values).
+struct Ticked {
+    range: (f64, f64),
+    ticks: Vec<f64>,
+}
+
+impl Ticked {
+    fn new(range: (f64, f64), ticks: Vec<f64>) -> Self {
+        Self { range, ticks }
+    }
+}
+
+impl Ranged for Ticked {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        let t = (v - self.range.0) / (self.range.1 - self.range.0);
+        let px = f64::from(limit.0) + t * f64::from(limit.1 - limit.0);
+        px.round().clamp(-1e9, 1e9) as i32
+    }
+
+    fn key_points<H: KeyPointHint>(&self, _hint: H) -> Vec<f64> {
+        self.ticks.clone()
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.range.0..self.range.1
+    }
+}
+
+impl ValueFormatter<f64> for Ticked {
+    fn format(v: &f64) -> String {
+        tick(*v, false)
+    }
+}
+
 fn tick(v: f64, log: bool) -> String {
     let v = if log {
         // Three significant digits of the value the log tick stands for.
@@ -78,7 +211,7 @@ fn tick(v: f64, log: bool) -> String {
         return "0".into();
     }
     let a = v.abs();
-    if (1e-3..1e4).contains(&a) {
+    if (1e-3..1e6).contains(&a) {
         let s = format!("{v:.4}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
         s.to_string()
@@ -147,16 +280,42 @@ fn draw_panel(
         let d = if c == 0.0 { 1.0 } else { 0.1 * c.abs() };
         (y0, y1) = (c - d, c + d);
     }
+    let mut caption = panel.caption.clone();
+    if !panel.log {
+        (x0, x1) = x_of_interest(&series, x0, x1);
+        let (a, b, clipped) = y_of_interest(&series, (x0, x1));
+        if a < b {
+            (y0, y1) = (a, b);
+        }
+        if let Some(top) = clipped {
+            caption = format!(
+                "{caption} (clipped above {}; the edge pairs reach up to {})",
+                tick(y1, false),
+                tick(top, false)
+            );
+        }
+    }
     let (xp, yp) = (0.03 * (x1 - x0), 0.08 * (y1 - y0));
     // Room for the legend above the curves.
     let legend = (0.06 * series.len() as f64).min(0.5);
     let ytop = y1 + yp + (y1 - y0 + 2.0 * yp) * legend / (1.0 - legend);
+    let (xr, yr) = ((x0 - xp, x1 + xp), (y0 - yp, ytop));
+    let ticks = |lo: f64, hi: f64| {
+        if panel.log {
+            log_ticks(lo, hi)
+        } else {
+            linear_ticks(lo, hi)
+        }
+    };
     let mut chart = ChartBuilder::on(area)
         .margin(12)
-        .caption(&panel.caption, ("sans-serif", 15))
+        .caption(&caption, ("sans-serif", 15))
         .x_label_area_size(45)
         .y_label_area_size(80)
-        .build_cartesian_2d((x0 - xp)..(x1 + xp), (y0 - yp)..ytop)
+        .build_cartesian_2d(
+            Ticked::new(xr, ticks(xr.0, xr.1)),
+            Ticked::new(yr, ticks(yr.0, y1 + yp)),
+        )
         .map_err(err)?;
     let log = panel.log;
     chart
@@ -193,6 +352,30 @@ fn draw_panel(
                         .label(&s.label)
                         .legend(move |(x, y)| Cross::new((x + 10, y), 4, c.stroke_width(2)));
                 }
+            }
+            Style::DashedLike(k) | Style::DottedLike(k) => {
+                let c = color(k);
+                let (dash, gap, width) = match s.style {
+                    Style::DashedLike(_) => (7, 4, 2),
+                    _ => (2, 3, 1),
+                };
+                chart
+                    .draw_series(std::iter::once(DashedPathElement::new(
+                        pts,
+                        dash,
+                        gap,
+                        c.stroke_width(width),
+                    )))
+                    .map_err(err)?
+                    .label(&s.label)
+                    .legend(move |(x, y)| {
+                        DashedPathElement::new(
+                            vec![(x, y), (x + 20, y)],
+                            dash,
+                            gap,
+                            c.stroke_width(width),
+                        )
+                    });
             }
             Style::Dashed => {
                 let c = if dashed == 0 {
@@ -278,6 +461,28 @@ mod tests {
         for s in ["ours", "CalculiX", "pressure", "x (m)", "err"] {
             assert!(svg.contains(s), "{s}");
         }
+        // 1-2-5 ticks: decades and their 2 and 5 (not 0.0631 or 1580).
+        let values: Vec<String> = log_ticks(-2.3, 0.1)
+            .iter()
+            .map(|&t| tick(t, true))
+            .collect();
+        assert_eq!(values, ["0.01", "0.02", "0.05", "0.1", "0.2", "0.5", "1"]);
+        let values: Vec<String> = log_ticks(2.9, 4.2).iter().map(|&t| tick(t, true)).collect();
+        assert_eq!(values, ["1000", "2000", "5000", "10000"]);
+        assert_eq!(linear_ticks(-0.1, 4.1), [0.0, 1.0, 2.0, 3.0, 4.0]);
+        let fine: Vec<String> = linear_ticks(0.0, 0.0125)
+            .iter()
+            .map(|&t| tick(t, false))
+            .collect();
+        assert_eq!(fine, ["0", "0.005", "0.01"]);
+        let fine: Vec<String> = linear_ticks(0.0, 0.012)
+            .iter()
+            .map(|&t| tick(t, false))
+            .collect();
+        assert_eq!(
+            fine,
+            ["0", "0.002", "0.004", "0.006", "0.008", "0.01", "0.012"]
+        );
         // The log panel's ticks are values (three digits), not logarithms.
         assert_eq!(tick(3.0, true), "1000");
         assert_eq!(tick(1584.8932_f64.log10(), true), "1580");

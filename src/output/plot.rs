@@ -346,10 +346,18 @@ fn draw(
             a.step, b.step
         ),
     };
-    let root = SVGBackend::with_string(buf, (900, 820)).into_drawing_area();
+    // A frictionless interface carries no shear: no panel of zeros.
+    let shear_panel = all.iter().any(|r| r.shear != 0.0);
+    let height = if shear_panel { 820 } else { 420 };
+    let root = SVGBackend::with_string(buf, (900, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(&title, ("sans-serif", 20)).map_err(err)?;
     let (top, bottom) = root.split_vertically(400);
+    // The states' legend lists the states that occur.
+    let markers: Vec<(Marker, &str)> = MARKERS
+        .into_iter()
+        .filter(|(m, _)| all.iter().any(|r| marker(r.state) == *m))
+        .collect();
     let hertz_pts = |h: HertzCurve| -> Vec<(f64, f64)> {
         let (mut a, mut b) = (h.centre - h.half_width, h.centre + h.half_width);
         if !all.is_empty() {
@@ -373,8 +381,18 @@ fn draw(
             .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
         steps.len() + hertz_steps,
     );
-    let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + MARKERS.len());
-    let panels: [Panel<'_, '_>; 2] = [
+    let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + markers.len());
+    let p_lim = if shear_panel {
+        p_lim
+    } else {
+        limits(
+            all.iter()
+                .map(|r| r.pressure)
+                .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
+            steps.len() + hertz_steps + markers.len(),
+        )
+    };
+    let mut panels: Vec<Panel<'_, '_>> = vec![
         (&top, "pressure, positive in compression", p_lim, |r| {
             r.pressure
         }),
@@ -385,6 +403,10 @@ fn draw(
             |r| r.shear,
         ),
     ];
+    if !shear_panel {
+        panels.pop();
+    }
+    let last = panels.len() - 1;
     for (k, (area, what, (y0, y1), value)) in panels.into_iter().enumerate() {
         let mut chart = ChartBuilder::on(area)
             .margin(12)
@@ -452,9 +474,9 @@ fn draw(
                 }
             }
         }
-        if k == 1 {
-            // The state markers' legend, on the shear panel.
-            for (m, name) in MARKERS {
+        if k == last {
+            // The state markers' legend, on the last panel.
+            for &(m, name) in &markers {
                 draw_markers(&mut chart, &[], m, BLACK, Some(name))?;
             }
         }

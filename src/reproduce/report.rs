@@ -1,6 +1,7 @@
 //! The report of `lcrpim reproduce`: `report.md`, one SVG per figure and
 //! convergence plot, one CSV per table.
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -190,10 +191,14 @@ fn interface_figures(
                 _ => p.gap,
             };
             let mut series = Vec::new();
+            // The colour (solid series) of each case, for its reference
+            // and its Hertz curve.
+            let mut colour_of = BTreeMap::new();
             for (run, res) in ok {
                 let Some(recs) = res.pairs.last().and_then(|s| s.get(*ii)) else {
                     continue;
                 };
+                colour_of.insert(run.case, series.len());
                 let mut pts: Vec<(f64, f64)> = recs.iter().map(|p| (p.x[0], value(p))).collect();
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
                 series.push(Series {
@@ -202,7 +207,11 @@ fn interface_figures(
                     style: Style::Line,
                 });
             }
-            for (r, curve) in refs {
+            for (k, (r, curve)) in refs.iter().enumerate() {
+                let case = ok
+                    .iter()
+                    .find(|(run, _)| st.case[run.case].reference == Some(k))
+                    .and_then(|(run, _)| colour_of.get(&run.case));
                 let ys = match q.as_str() {
                     "pressure" => Some(&curve.pressure),
                     "shear" => Some(&curve.shear),
@@ -213,7 +222,7 @@ fn interface_figures(
                     series.push(Series {
                         label: r.label.clone(),
                         points: curve.x.iter().copied().zip(ys.iter().copied()).collect(),
-                        style: Style::Dashed,
+                        style: case.map_or(Style::Dashed, |&c| Style::DashedLike(c)),
                     });
                 }
             }
@@ -234,10 +243,17 @@ fn interface_figures(
                                     (x, p0 * (1.0 - (x / a).powi(2)).max(0.0).sqrt())
                                 })
                                 .collect(),
-                            style: Style::Dashed,
+                            style: colour_of
+                                .get(&run.case)
+                                .map_or(Style::Dashed, |&c| Style::DottedLike(c)),
                         });
                     }
                 }
+            }
+            // A quantity that is zero everywhere (shear on a frictionless
+            // interface) gets no panel of zeros.
+            if series.iter().all(|s| s.points.iter().all(|p| p.1 == 0.0)) {
+                continue;
             }
             panels.push(Panel {
                 caption: format!("{q} along '{iname}'"),
