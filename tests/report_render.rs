@@ -117,6 +117,8 @@ mod plots {
             !punch.contains(">4<") && !punch.contains(">3.5<"),
             "x runs to 4"
         );
+        // A vertical interface is plotted along y, not at one x.
+        assert!(read("three-bodies-A_B.svg").contains("y (m)"));
         // Log axes: 1-2-5 ticks, never 0.0631 or 1580.
         for name in svgs.iter().filter(|n| n.ends_with("-convergence.svg")) {
             let svg = read(name);

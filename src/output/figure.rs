@@ -125,7 +125,7 @@ fn x_of_interest(series: &[(&Series, Vec<(f64, f64)>)], x0: f64, x1: f64) -> (f6
             }
         }
     }
-    if !(a < b) || b - a >= 0.7 * (x1 - x0) {
+    if a.partial_cmp(&b) != Some(std::cmp::Ordering::Less) || b - a >= 0.7 * (x1 - x0) {
         return (x0, x1);
     }
     let margin = 0.15 * (b - a);
@@ -133,28 +133,28 @@ fn x_of_interest(series: &[(&Series, Vec<(f64, f64)>)], x0: f64, x1: f64) -> (f6
 }
 
 /// The y range of a linear panel over its x range: the data's, unless a
-/// single point of a series rises above twice what every series reaches
-/// without its one largest point (an edge singularity at one pair); then
-/// the top is clipped at 1.25 times that, returned as the second value.
+/// single point of a series rises above four times what every series
+/// reaches without its one largest point (an edge singularity at one pair,
+/// as at a flat punch's corner); then the top is clipped at twice that and
+/// the true top returned as the third value. A concentration over several
+/// pairs (a block's edge) is not clipped.
 fn y_of_interest(series: &[(&Series, Vec<(f64, f64)>)], xr: (f64, f64)) -> (f64, f64, Option<f64>) {
-    let (mut y0, mut y1, mut robust) = (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let (mut y0, mut y1, mut robust) = (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64);
     for (_, pts) in series {
-        let mut ys: Vec<f64> = pts
-            .iter()
-            .filter(|p| (xr.0..=xr.1).contains(&p.0))
-            .map(|p| p.1)
-            .collect();
-        ys.sort_by(f64::total_cmp);
-        for &y in &ys {
-            y0 = y0.min(y);
-            y1 = y1.max(y);
+        let mut mags: Vec<f64> = Vec::new();
+        for p in pts.iter().filter(|p| (xr.0..=xr.1).contains(&p.0)) {
+            y0 = y0.min(p.1);
+            y1 = y1.max(p.1);
+            mags.push(p.1.abs());
         }
-        if let Some(&second) = ys.iter().rev().nth(1) {
+        mags.sort_by(f64::total_cmp);
+        if let Some(&second) = mags.iter().rev().nth(1) {
             robust = robust.max(second);
         }
     }
-    if robust > 0.0 && y1 > 2.0 * robust {
-        return (y0, 1.25 * robust, Some(y1));
+    // Magnitudes: a curve of either sign is judged by its size.
+    if robust > 0.0 && y1 > 4.0 * robust && y1 >= -y0 {
+        return (y0, 2.0 * robust, Some(y1));
     }
     (y0, y1, None)
 }

@@ -182,6 +182,18 @@ fn interface_figures(
     let lu = units.length.clone().unwrap_or_else(|| "length".into());
     let su = units.stress.clone().unwrap_or_else(|| "stress".into());
     for (ii, iname) in &interfaces {
+        // Along x, or along y for an interface that runs vertically (the
+        // coordinate of the pairs' larger spread).
+        let spread = |d: usize| {
+            let v = ok
+                .iter()
+                .filter_map(|(_, res)| res.pairs.last()?.get(*ii))
+                .flatten()
+                .map(|p| p.x[d]);
+            v.clone().fold(f64::NEG_INFINITY, f64::max) - v.fold(f64::INFINITY, f64::min)
+        };
+        let axis = usize::from(spread(1) > spread(0));
+        let axis_name = ["x", "y"][axis];
         let mut panels = Vec::new();
         for q in &st.plots {
             let value = |p: &PairRecord| match q.as_str() {
@@ -199,7 +211,7 @@ fn interface_figures(
                     continue;
                 };
                 colour_of.insert(run.case, series.len());
-                let mut pts: Vec<(f64, f64)> = recs.iter().map(|p| (p.x[0], value(p))).collect();
+                let mut pts: Vec<(f64, f64)> = recs.iter().map(|p| (p.x[axis], value(p))).collect();
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
                 series.push(Series {
                     label: st.case[run.case].name.clone(),
@@ -257,7 +269,7 @@ fn interface_figures(
             }
             panels.push(Panel {
                 caption: format!("{q} along '{iname}'"),
-                x_label: format!("x ({lu})"),
+                x_label: format!("{axis_name} ({lu})"),
                 y_label: if q == "slip" || q == "gap" {
                     format!("{q} ({lu})")
                 } else {

@@ -37,7 +37,7 @@ use crate::simulation::verify::{
 use crate::simulation::{length_scale, Results, SimulationOptions};
 
 /// Runs the load steps of `scene` on its built bodies; with `dump`, writes
-/// each step's LCP there ([`super::dump`]), and the failing step's too
+/// each step's LCP there (`--dump-lcp`: `step<k>.dat`), and the failing step's too
 /// when the run fails.
 pub fn solve_steps(
     scene: &Scene,
