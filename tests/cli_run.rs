@@ -247,7 +247,7 @@ fn the_summary_records_memory_units_and_profiles() {
     assert!(o.status.success(), "{}", stderr(&o));
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(s["schema_version"], 3);
+    assert_eq!(s["schema_version"], 4);
     assert_eq!(s["units"]["length"], "m");
     assert_eq!(s["units"]["stress"], "MPa");
     let m = &s["memory"];
