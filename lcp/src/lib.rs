@@ -112,6 +112,7 @@ mod dense;
 mod enumerate;
 mod equilibrate;
 mod error;
+mod infeasible;
 mod io;
 mod lemke;
 mod method;
@@ -126,14 +127,14 @@ mod tableau;
 #[cfg(feature = "nalgebra")]
 pub use auto::solve_lcp_dense;
 pub use auto::{
-    infeasible_row, solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport,
-    SolveOptions, INFEASIBLE_SCREEN,
+    solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport, SolveOptions,
 };
 pub use bpp::{BlockPivoting, BlockPivotingSettings};
 pub use classify::MatrixClass;
 pub use dantzig::{Dantzig, DantzigSettings};
 pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};
 pub use error::LcpError;
+pub use infeasible::{infeasible_row, INFEASIBLE_SCREEN};
 pub use io::{
     dense_bytes, memory_limit, parse_siconos, parse_siconos_within, read_siconos, to_siconos_dense,
     to_siconos_sparse_block, DENSE_COPIES,

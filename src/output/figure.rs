@@ -238,6 +238,51 @@ pub fn figure_svg(title: &str, panels: &[Panel], width: u32) -> Result<String, S
     Ok(buf)
 }
 
+/// The data range of a panel's (mapped) series, `(x0, x1, y0, y1)`,
+/// narrowed on a linear panel to what is of interest ([`x_of_interest`],
+/// [`y_of_interest`]), and its caption (saying when the top is clipped).
+fn frame(panel: &Panel, series: &[(&Series, Vec<(f64, f64)>)]) -> ((f64, f64, f64, f64), String) {
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (_, pts) in series {
+        for &(x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
+        let c = if x0.is_finite() { x0 } else { 0.0 };
+        (x0, x1) = (c - 1.0, c + 1.0);
+    }
+    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
+        let c = if y0.is_finite() { y0 } else { 0.0 };
+        let d = if c == 0.0 { 1.0 } else { 0.1 * c.abs() };
+        (y0, y1) = (c - d, c + d);
+    }
+    let mut caption = panel.caption.clone();
+    if !panel.log {
+        (x0, x1) = x_of_interest(series, x0, x1);
+        let (a, b, clipped) = y_of_interest(series, (x0, x1));
+        if a < b {
+            (y0, y1) = (a, b);
+        }
+        if let Some(top) = clipped {
+            caption = format!(
+                "{caption} (clipped above {}; the edge pairs reach up to {})",
+                tick(y1, false),
+                tick(top, false)
+            );
+        }
+    }
+    ((x0, x1, y0, y1), caption)
+}
+
 fn draw_panel(
     panel: &Panel,
     area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
@@ -257,44 +302,7 @@ fn draw_panel(
         .iter()
         .map(|s| (s, s.points.iter().filter_map(|&p| map(p)).collect()))
         .collect();
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for (_, pts) in &series {
-        for &(x, y) in pts {
-            x0 = x0.min(x);
-            x1 = x1.max(x);
-            y0 = y0.min(y);
-            y1 = y1.max(y);
-        }
-    }
-    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
-        let c = if x0.is_finite() { x0 } else { 0.0 };
-        (x0, x1) = (c - 1.0, c + 1.0);
-    }
-    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
-        let c = if y0.is_finite() { y0 } else { 0.0 };
-        let d = if c == 0.0 { 1.0 } else { 0.1 * c.abs() };
-        (y0, y1) = (c - d, c + d);
-    }
-    let mut caption = panel.caption.clone();
-    if !panel.log {
-        (x0, x1) = x_of_interest(&series, x0, x1);
-        let (a, b, clipped) = y_of_interest(&series, (x0, x1));
-        if a < b {
-            (y0, y1) = (a, b);
-        }
-        if let Some(top) = clipped {
-            caption = format!(
-                "{caption} (clipped above {}; the edge pairs reach up to {})",
-                tick(y1, false),
-                tick(top, false)
-            );
-        }
-    }
+    let ((x0, x1, y0, y1), caption) = frame(panel, &series);
     let (xp, yp) = (0.03 * (x1 - x0), 0.08 * (y1 - y0));
     // Room for the legend above the curves.
     let legend = (0.06 * series.len() as f64).min(0.5);

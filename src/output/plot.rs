@@ -293,6 +293,25 @@ fn limits(vals: impl Iterator<Item = f64>, entries: usize) -> (f64, f64) {
     (lo, lo + (hi - lo) / (1.0 - legend))
 }
 
+/// The y ranges of the pressure and the shear panel, each with room for its
+/// legend: a line per step, per Hertz curve (pressure), and `extra` lines
+/// (the states' legend: `(on pressure, on shear)`).
+fn panel_limits(
+    all: &[&PairRecord],
+    steps: &[StepPairs<'_>],
+    extra: (usize, usize),
+) -> ((f64, f64), (f64, f64)) {
+    let hertz_steps = steps.iter().filter(|s| s.hertz.is_some()).count();
+    let p_lim = limits(
+        all.iter()
+            .map(|r| r.pressure)
+            .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
+        steps.len() + hertz_steps + extra.0,
+    );
+    let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + extra.1);
+    (p_lim, s_lim)
+}
+
 /// The plot of one interface over the steps; `steps` must share the
 /// interface (the same pairs).
 pub fn interface_svg(
@@ -374,23 +393,11 @@ fn draw(
             })
             .collect()
     };
-    let hertz_steps = steps.iter().filter(|s| s.hertz.is_some()).count();
-    let p_lim = limits(
-        all.iter()
-            .map(|r| r.pressure)
-            .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
-        steps.len() + hertz_steps,
-    );
-    let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + markers.len());
-    let p_lim = if shear_panel {
-        p_lim
+    // The legend of the states goes on the last panel.
+    let (p_lim, s_lim) = if shear_panel {
+        panel_limits(&all, steps, (0, markers.len()))
     } else {
-        limits(
-            all.iter()
-                .map(|r| r.pressure)
-                .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
-            steps.len() + hertz_steps + markers.len(),
-        )
+        panel_limits(&all, steps, (markers.len(), 0))
     };
     let mut panels: Vec<Panel<'_, '_>> = vec![
         (&top, "pressure, positive in compression", p_lim, |r| {
