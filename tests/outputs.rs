@@ -230,6 +230,9 @@ fn vtu_point_data_on_every_point() {
             assert_eq!(
                 names,
                 [
+                    "S",
+                    "S_Mises",
+                    "S_Principal",
                     "displacement",
                     "exx",
                     "exy",
@@ -241,6 +244,14 @@ fn vtu_point_data_on_every_point() {
                     "von_mises"
                 ]
             );
+            // As ccx2paraview writes CalculiX's stress: S in the order
+            // SXX SYY SZZ SXY SYZ SZX, S_Mises, S_Principal Min Mid Max Worst.
+            assert_eq!(v.point_data["S"].components, 6);
+            assert_eq!(v.point_data["S_Principal"].components, 4);
+            let text = std::fs::read_to_string(&path).unwrap();
+            assert!(text.contains(
+                r#"Name="S" NumberOfComponents="6" ComponentName0="SXX" ComponentName1="SYY" ComponentName2="SZZ" ComponentName3="SXY" ComponentName4="SYZ" ComponentName5="SZX""#
+            ));
             assert_eq!(v.field_data["step"].values, [3.0]);
             assert_eq!(v.field_data["load_factor"].values, [0.25]);
             let pd = |n: &str| &v.point_data[n].values;
@@ -262,6 +273,23 @@ fn vtu_point_data_on_every_point() {
                 let (a, b, c) = (st[k][0] - st[k][1], st[k][1] - szz, szz - st[k][0]);
                 let vm = (0.5 * (a * a + b * b + c * c) + 3.0 * st[k][2] * st[k][2]).sqrt();
                 assert!((pd("von_mises")[p] - vm).abs() <= 1e-15 * vm.max(1.0));
+                let tensor = &pd("S")[6 * p..6 * p + 6];
+                assert_eq!(tensor, [st[k][0], st[k][1], szz, st[k][2], 0.0, 0.0]);
+                assert_eq!(pd("S_Mises")[p], pd("von_mises")[p]);
+                // The principal stresses: the eigenvalues of S, ascending.
+                let pr = &pd("S_Principal")[4 * p..4 * p + 4];
+                let centre = 0.5 * (st[k][0] + st[k][1]);
+                let radius = (0.5 * (st[k][0] - st[k][1])).hypot(st[k][2]);
+                let mut want = [centre - radius, centre + radius, szz];
+                want.sort_by(f64::total_cmp);
+                assert_eq!(&pr[..3], want);
+                assert!(pr[0] <= pr[1] && pr[1] <= pr[2]);
+                let worst = if want[0].abs() > want[2].abs() {
+                    want[0]
+                } else {
+                    want[2]
+                };
+                assert_eq!(pr[3], worst);
                 assert_eq!(
                     (v.points[p][0], v.points[p][1]),
                     (m.nodes[k][0], m.nodes[k][1])
@@ -407,10 +435,60 @@ fn the_hertz_plot_draws_hertz_pressure() {
         svg.contains("interface &apos;contact&apos;, step 1 (load factor 1)")
             || svg.contains("interface 'contact', step 1 (load factor 1)")
     );
+    // Frictionless: no panel of zero shear, and the legend lists the
+    // states that occur (closed, open), not all six.
+    assert!(!svg.contains("shear on body 2"), "a panel of zero shear");
+    assert!(svg.contains("closed (no tangential row)"));
+    for absent in [">stick<", ">slip<", ">bonded<", ">supported<"] {
+        assert!(!svg.contains(absent), "legend lists {absent}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
     let dir = fresh_path("block-plot");
     run_scene(&scene_path("block-frictionless"), &dir).unwrap();
     let svg = std::fs::read_to_string(dir.join("contact_base.svg")).unwrap();
     assert!(!svg.contains("Hertz"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn summary_names_the_hertz_fit_and_the_formula_apart() {
+    // The Hertz scene, coarser: its interface declares `hertz`, so its
+    // profile has the fitted ellipse and the formula (a = 0.2407,
+    // p0 = 2.6450, the scene's header); the flat block has neither (its fit
+    // was reported as a half-width of 13382611).
+    let text = std::fs::read_to_string(scene_path("hertz"))
+        .unwrap()
+        .replace("rings = 64, arc_nodes = 101", "rings = 16, arc_nodes = 25");
+    let path = scene_path("hertz");
+    let scene = parse_scene(&text, &path).unwrap();
+    let dir = fresh_path("hertz-summary");
+    lcrpim::simulation::run(&scene, path.parent().unwrap(), &dir).unwrap();
+    let summary = |dir: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+    };
+    let s = summary(&dir);
+    assert_eq!(s["schema_version"], 4);
+    let profile = &s["steps"][0]["profiles"][0];
+    assert!(profile.get("hertz_peak").is_none() && profile.get("hertz_half_width").is_none());
+    let formula = &profile["hertz_formula"];
+    assert_eq!(
+        format!("{:.4}", formula["half_width"].as_f64().unwrap()),
+        "0.2407"
+    );
+    assert_eq!(
+        format!("{:.4}", formula["peak"].as_f64().unwrap()),
+        "2.6450"
+    );
+    let fit = &profile["hertz_fit"];
+    assert!(
+        (fit["peak"].as_f64().unwrap() / 2.645 - 1.0).abs() < 0.1,
+        "{fit}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let dir = fresh_path("block-summary");
+    run_scene(&scene_path("block-frictionless"), &dir).unwrap();
+    let profile = &summary(&dir)["steps"][0]["profiles"][0];
+    assert!(profile["hertz_fit"].is_null(), "{profile}");
+    assert!(profile["hertz_formula"].is_null(), "{profile}");
     let _ = std::fs::remove_dir_all(&dir);
 }

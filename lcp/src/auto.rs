@@ -25,12 +25,19 @@
 //! ([`BlockPivotingSettings::stop_at_stall`]). When all of these fail and
 //! n <= 12, exhaustive enumeration of the complementary bases follows.
 //! Without the `qp` feature the QP is left out (see [`SolveOptions`]).
+//!
+//! Before all of these, one O(n^2) pass finds a row that no `z >= 0` can
+//! make feasible ([`infeasible_row`]: `q_i < 0` and no positive entry in
+//! row i of M); such a problem is reported `infeasible` at once. When no
+//! attempt solves the problem and one proved it infeasible (the QP), the
+//! report says `infeasible`.
 
 use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::equilibrate::Equilibrated;
+use crate::infeasible::{strongest_status, trivially_infeasible};
 
 use crate::bpp::validate_warm_start;
 use crate::classify::Screen;
@@ -322,6 +329,11 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
     options.validate(lcp.dim())?;
+    if options.solver == Method::Auto {
+        if let Some(report) = trivially_infeasible(lcp, started) {
+            return Ok(report);
+        }
+    }
     let screen = Screen::of(lcp.dense());
     // Symmetric scaling keeps PSD (and P) and is used whenever M may be
     // PSD; two-sided scaling keeps P only (and a row-scaled PD matrix may
@@ -465,6 +477,8 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         }
     };
     let (mut solution, residual_equilibrated) = best.expect("at least one method is always tried");
+    // The strongest status an attempt proved (an infeasibility proof).
+    solution.status = strongest_status(solution.status, &attempts);
     #[cfg(feature = "qp")]
     let cross_check = if options.cross_check
         && options.solver == Method::Auto

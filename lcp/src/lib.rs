@@ -123,6 +123,7 @@ mod dense;
 mod enumerate;
 mod equilibrate;
 mod error;
+mod infeasible;
 mod io;
 mod lemke;
 mod method;
@@ -149,7 +150,11 @@ pub use classify::MatrixClass;
 pub use dantzig::{Dantzig, DantzigSettings};
 pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};
 pub use error::LcpError;
-pub use io::{parse_siconos, read_siconos, to_siconos_dense, to_siconos_sparse_block};
+pub use infeasible::{infeasible_row, INFEASIBLE_SCREEN};
+pub use io::{
+    dense_bytes, memory_limit, parse_siconos, parse_siconos_within, read_siconos, to_siconos_dense,
+    to_siconos_sparse_block, DENSE_COPIES,
+};
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;
 pub use mlcp::{

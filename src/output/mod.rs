@@ -3,8 +3,10 @@
 //! tractions; each file written atomically.
 pub mod contact;
 pub mod csv;
+pub mod dir;
 pub mod figure;
 pub mod plot;
+pub mod stress;
 pub mod vtu;
 
 use crate::error::Error;

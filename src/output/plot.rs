@@ -293,6 +293,25 @@ fn limits(vals: impl Iterator<Item = f64>, entries: usize) -> (f64, f64) {
     (lo, lo + (hi - lo) / (1.0 - legend))
 }
 
+/// The y ranges of the pressure and the shear panel, each with room for its
+/// legend: a line per step, per Hertz curve (pressure), and `extra` lines
+/// (the states' legend: `(on pressure, on shear)`).
+fn panel_limits(
+    all: &[&PairRecord],
+    steps: &[StepPairs<'_>],
+    extra: (usize, usize),
+) -> ((f64, f64), (f64, f64)) {
+    let hertz_steps = steps.iter().filter(|s| s.hertz.is_some()).count();
+    let p_lim = limits(
+        all.iter()
+            .map(|r| r.pressure)
+            .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
+        steps.len() + hertz_steps + extra.0,
+    );
+    let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + extra.1);
+    (p_lim, s_lim)
+}
+
 /// The plot of one interface over the steps; `steps` must share the
 /// interface (the same pairs).
 pub fn interface_svg(
@@ -346,10 +365,18 @@ fn draw(
             a.step, b.step
         ),
     };
-    let root = SVGBackend::with_string(buf, (900, 820)).into_drawing_area();
+    // A frictionless interface carries no shear: no panel of zeros.
+    let shear_panel = all.iter().any(|r| r.shear != 0.0);
+    let height = if shear_panel { 820 } else { 420 };
+    let root = SVGBackend::with_string(buf, (900, height)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(&title, ("sans-serif", 20)).map_err(err)?;
     let (top, bottom) = root.split_vertically(400);
+    // The states' legend lists the states that occur.
+    let markers: Vec<(Marker, &str)> = MARKERS
+        .into_iter()
+        .filter(|(m, _)| all.iter().any(|r| marker(r.state) == *m))
+        .collect();
     let hertz_pts = |h: HertzCurve| -> Vec<(f64, f64)> {
         let (mut a, mut b) = (h.centre - h.half_width, h.centre + h.half_width);
         if !all.is_empty() {
@@ -366,15 +393,13 @@ fn draw(
             })
             .collect()
     };
-    let hertz_steps = steps.iter().filter(|s| s.hertz.is_some()).count();
-    let p_lim = limits(
-        all.iter()
-            .map(|r| r.pressure)
-            .chain(steps.iter().filter_map(|s| s.hertz.map(|h| h.peak))),
-        steps.len() + hertz_steps,
-    );
-    let s_lim = limits(all.iter().map(|r| r.shear), steps.len() + MARKERS.len());
-    let panels: [Panel<'_, '_>; 2] = [
+    // The legend of the states goes on the last panel.
+    let (p_lim, s_lim) = if shear_panel {
+        panel_limits(&all, steps, (0, markers.len()))
+    } else {
+        panel_limits(&all, steps, (markers.len(), 0))
+    };
+    let mut panels: Vec<Panel<'_, '_>> = vec![
         (&top, "pressure, positive in compression", p_lim, |r| {
             r.pressure
         }),
@@ -385,6 +410,10 @@ fn draw(
             |r| r.shear,
         ),
     ];
+    if !shear_panel {
+        panels.pop();
+    }
+    let last = panels.len() - 1;
     for (k, (area, what, (y0, y1), value)) in panels.into_iter().enumerate() {
         let mut chart = ChartBuilder::on(area)
             .margin(12)
@@ -452,9 +481,9 @@ fn draw(
                 }
             }
         }
-        if k == 1 {
-            // The state markers' legend, on the shear panel.
-            for (m, name) in MARKERS {
+        if k == last {
+            // The state markers' legend, on the last panel.
+            for &(m, name) in &markers {
                 draw_markers(&mut chart, &[], m, BLACK, Some(name))?;
             }
         }
