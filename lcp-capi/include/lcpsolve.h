@@ -231,29 +231,6 @@ int lcp_solve(size_t n,
               struct LcpResult *out);
 
 /*
- Reads a Siconos LCP file (dense or sparse-block storage, the format of
- the Rust crate's `read_siconos`, checked as strictly) in two calls:
-
- 1. `lcp_read_siconos(path, &n, NULL, NULL, 0)` writes the dimension to
-    `*n`;
- 2. with `m_row_major` (n * n doubles, M row by row) and `q` (n doubles)
-    allocated by the caller, `lcp_read_siconos(path, &n, m, q, n)` fills
-    them. `capacity` is the n the arrays were sized for; a file with a
-    larger n is `LCP_STATUS_BAD_INPUT` and nothing is written.
-
- Returns `LCP_OK` (0), `LCP_STATUS_BAD_INPUT` (a NULL or misaligned
- pointer, only one of `m_row_major` and `q` given, a file that cannot be
- read or is malformed: `lcp_last_error` names the file and the place) or
- `LCP_STATUS_INTERNAL_ERROR` (a caught panic).
-
- # Safety
- `path` is NULL or a NUL-terminated string; the non-NULL `n`,
- `m_row_major` and `q` point to 1, `capacity * capacity` and `capacity`
- writable elements.
- */
-int lcp_read_siconos(const char *path, size_t *n, double *m_row_major, double *q, size_t capacity);
-
-/*
  The name of a status code, a static NUL-terminated string:
  `"solved"`, `"ray_termination"`, `"infeasible"`, `"max_pivots"`,
  `"outside_class"`, `"inaccurate"`, `"numerical_failure"` (the names of
@@ -339,6 +316,29 @@ int lcp_solve_boxed(size_t n,
                     int boxed_method,
                     const struct LcpOptions *options,
                     struct LcpResult *out);
+
+/*
+ Reads a Siconos LCP file (dense or sparse-block storage, the format of
+ the Rust crate's `read_siconos`, checked as strictly) in two calls:
+
+ 1. `lcp_read_siconos(path, &n, NULL, NULL, 0)` writes the dimension to
+    `*n`;
+ 2. with `m_row_major` (n * n doubles, M row by row) and `q` (n doubles)
+    allocated by the caller, `lcp_read_siconos(path, &n, m, q, n)` fills
+    them. `capacity` is the n the arrays were sized for; a file with a
+    larger n is `LCP_STATUS_BAD_INPUT` and nothing is written.
+
+ Returns `LCP_OK` (0), `LCP_STATUS_BAD_INPUT` (a NULL or misaligned
+ pointer, only one of `m_row_major` and `q` given, a file that cannot be
+ read or is malformed: `lcp_last_error` names the file and the place) or
+ `LCP_STATUS_INTERNAL_ERROR` (a caught panic).
+
+ # Safety
+ `path` is NULL or a NUL-terminated string; the non-NULL `n`,
+ `m_row_major` and `q` point to 1, `capacity * capacity` and `capacity`
+ writable elements.
+ */
+int lcp_read_siconos(const char *path, size_t *n, double *m_row_major, double *q, size_t capacity);
 
 #ifdef __cplusplus
 }  /* extern "C" */
