@@ -51,6 +51,10 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
+/// A linear panel whose data vary by less than this, relative to their
+/// size, is drawn over +-10 % of its value.
+const FLAT_RTOL: f64 = 1e-6;
+
 fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
@@ -272,6 +276,14 @@ fn frame(panel: &Panel, series: &[(&Series, Vec<(f64, f64)>)]) -> ((f64, f64, f6
         if a < b {
             (y0, y1) = (a, b);
         }
+        // Series that agree to round-off (a uniform pressure reproduced to
+        // 1e-13) are drawn as the constant they are, not magnified until
+        // every tick reads the same number.
+        let size = y0.abs().max(y1.abs());
+        if y1 - y0 <= FLAT_RTOL * size {
+            let c = 0.5 * (y0 + y1);
+            (y0, y1) = (c - 0.1 * c.abs(), c + 0.1 * c.abs());
+        }
         if let Some(top) = clipped {
             caption = format!(
                 "{caption} (clipped above {}; the edge pairs reach up to {})",
@@ -297,11 +309,16 @@ fn draw_panel(
             Some((x, y))
         }
     };
-    let series: Vec<(&Series, Vec<(f64, f64)>)> = panel
-        .series
-        .iter()
-        .map(|s| (s, s.points.iter().filter_map(|&p| map(p)).collect()))
-        .collect();
+    let mut series: Vec<(&Series, Vec<(f64, f64)>)> = Vec::new();
+    for s in &panel.series {
+        let pts: Vec<(f64, f64)> = s.points.iter().filter_map(|&p| map(p)).collect();
+        // Nothing to draw, or a curve drawn already under the same label
+        // (a formula repeated per grid): no legend entry of its own.
+        let repeated = series.iter().any(|(o, q)| o.label == s.label && *q == pts);
+        if !pts.is_empty() && !repeated {
+            series.push((s, pts));
+        }
+    }
     let ((x0, x1, y0, y1), caption) = frame(panel, &series);
     let (xp, yp) = (0.03 * (x1 - x0), 0.08 * (y1 - y0));
     // Room for the legend above the curves.
