@@ -515,4 +515,39 @@ mod tests {
         assert_eq!(tick(0.5, false), "0.5");
         assert_eq!(tick(2.5e-5, false), "2.5e-5");
     }
+
+    #[test]
+    fn round_off_is_drawn_flat_and_a_repeated_curve_has_one_legend_entry() {
+        let flat = |k: usize| Series {
+            label: format!("grid {k}"),
+            points: (0..5)
+                .map(|i| (i as f64, 1.0 + 1e-13 * (i * k) as f64))
+                .collect(),
+            style: Style::Line,
+        };
+        let panel = Panel {
+            caption: "pressure".into(),
+            series: vec![flat(1), flat(2)],
+            ..Panel::default()
+        };
+        let series: Vec<(&Series, Vec<(f64, f64)>)> =
+            panel.series.iter().map(|s| (s, s.points.clone())).collect();
+        let ((_, _, y0, y1), _) = frame(&panel, &series);
+        assert!(
+            (y0 - 0.9).abs() < 1e-12 && (y1 - 1.1).abs() < 1e-12,
+            "{y0} {y1}"
+        );
+        let formula = Series {
+            label: "Hertz, F = 1".into(),
+            points: vec![(0.0, 1.0), (1.0, 0.0)],
+            style: Style::DottedLike(1),
+        };
+        let twice = Panel {
+            caption: "p".into(),
+            series: vec![flat(1), formula.clone(), flat(2), formula],
+            ..Panel::default()
+        };
+        let svg = figure_svg("t", &[twice], 600).unwrap();
+        assert_eq!(svg.matches("Hertz, F = 1").count(), 1, "{svg}");
+    }
 }
