@@ -219,7 +219,11 @@ fn the_header_is_c89_and_cpp_clean() {
     let dir = std::env::temp_dir().join(format!("lcp-capi-c89-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let source = dir.join("c89.c");
-    std::fs::write(&source, "#include \"lcpsolve.h\"\nint main(void) { return 0; }\n").unwrap();
+    std::fs::write(
+        &source,
+        "#include \"lcpsolve.h\"\nint main(void) { return 0; }\n",
+    )
+    .unwrap();
     let include = crate_dir.join("include");
     for lang in [["-x", "c", "-std=c89"], ["-x", "c++", "-std=c++11"]] {
         run(Command::new(&cc)
@@ -257,7 +261,10 @@ fn the_installed_library_builds_through_pkg_config() {
         .arg(&prefix)
         .arg(lib_dir()));
     let pc = std::fs::read_to_string(prefix.join("lib/pkgconfig/lcpsolve.pc")).unwrap();
-    assert!(pc.contains(&format!("Version: {}", env!("CARGO_PKG_VERSION"))), "{pc}");
+    assert!(
+        pc.contains(&format!("Version: {}", env!("CARGO_PKG_VERSION"))),
+        "{pc}"
+    );
     let flags = |extra: &[&str]| -> Vec<String> {
         let out = run(Command::new("pkg-config")
             .env("PKG_CONFIG_PATH", prefix.join("lib/pkgconfig"))
