@@ -33,6 +33,9 @@ pub struct StepLoad {
     /// Per pair, the local gap increment `[normal, tangential]` caused by
     /// prescribed rigid-body motions (empty: none).
     pub rigid_gap: Vec<[f64; 2]>,
+    /// The increments of the forces applied to the free rigid translations
+    /// of the model ([`ContactModel::with_free_translations`]; empty: none).
+    pub rigid_force: Vec<f64>,
 }
 
 impl StepLoad {
@@ -163,6 +166,7 @@ impl ContactDriver {
                 lcp: None,
                 newly_debonded: 0,
                 problem: None,
+                rigid_motion: Vec::new(),
             });
         };
         let layout = cflex.layout().clone();
@@ -173,9 +177,15 @@ impl ContactDriver {
             .rigid
             .as_ref()
             .map(|rr| rr.R.transpose() * &load.force);
-        let f0 = match (&self.model.rigid, &RtF) {
+        let f1 = match (&self.model.rigid, &RtF) {
             (Some(rr), Some(rtf)) => -(&rr.H * (&rr.Yinv * rtf)),
             _ => DVector::zeros(layout.components()),
+        };
+        // Free rigid translations driven by forces: their offset on top.
+        let rigid_force = self.rigid_force(load)?;
+        let f0 = match &self.model.free {
+            Some(fr) => fr.offset(&f1, &rigid_force),
+            None => f1.clone(),
         };
         let warm = match &self.last_active {
             Some((l, active)) if self.warm_start && *l == layout => Some(active.clone()),
@@ -194,12 +204,35 @@ impl ContactDriver {
         };
 
         let mut u_inc = &KinvF + &self.model.KinvGt * &solve.force;
+        // The free gap with the free rigid translations' part `W rho`.
+        let (rigid_motion, free_gap) = match &self.model.free {
+            Some(fr) => {
+                let rho = fr.motion(&(&solve.gap - &cond.free_gap), &f1, &rigid_force);
+                let full = &cond.free_gap + &fr.W * &rho;
+                (rho, full)
+            }
+            None => (DVector::zeros(0), cond.free_gap.clone()),
+        };
         if let (Some(rr), Some(rtf)) = (&self.model.rigid, &RtF) {
-            let c =
-                &rr.Yinv * (rr.H.transpose() * (&solve.gap - &cond.free_gap) + rtf) - rtf * rr.z;
+            let c = &rr.Yinv * (rr.H.transpose() * (&solve.gap - &free_gap) + rtf) - rtf * rr.z;
             u_inc += &rr.R * c;
         }
-        let d_scale = displacement_scale(&cond.free_gap, &solve.gap);
+        let d_scale = displacement_scale(&free_gap, &solve.gap);
+        let moved;
+        let load = match &self.model.free {
+            Some(fr) => {
+                let mut l = load.clone();
+                l.rigid_gap = (0..self.model.pairs.len())
+                    .map(|p| {
+                        let (s, w) = (load.rigid_shift(p), fr.pair_shift(p, &rigid_motion));
+                        [s[0] + w[0], s[1] + w[1]]
+                    })
+                    .collect();
+                moved = l;
+                &moved
+            }
+            None => load,
+        };
         let new_results = self.updated_results(load, &layout, &settled, &u_inc, d_scale);
         let newly = new_results
             .iter()
@@ -227,7 +260,23 @@ impl ContactDriver {
             lcp: Some(lcp),
             newly_debonded: newly,
             problem: self.keep_problem.then(|| cond.lcp.clone()),
+            rigid_motion: rigid_motion.iter().copied().collect(),
         })
+    }
+
+    /// The load's forces on the free rigid translations, checked against
+    /// the model's count.
+    fn rigid_force(&self, load: &StepLoad) -> Result<DVector<f64>, ContactError> {
+        let m = self.model.free_translations();
+        match load.rigid_force.len() {
+            0 => Ok(DVector::zeros(m)),
+            k if k == m && load.rigid_force.iter().all(|v| v.is_finite()) => {
+                Ok(DVector::from_column_slice(&load.rigid_force))
+            }
+            k => Err(ContactError::InvalidInput(format!(
+                "rigid_force has {k} entries (finite), the model {m} free translations"
+            ))),
+        }
     }
 
     /// The step's contact-free response `K^-1 F` (or the one the load

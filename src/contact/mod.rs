@@ -10,6 +10,7 @@
 pub mod condense;
 pub mod driver;
 pub mod flexibility;
+pub mod free_rigid;
 pub mod law;
 pub mod model;
 pub mod pairs;

@@ -10,6 +10,7 @@ use nalgebra::{Cholesky, DMatrix};
 
 use crate::contact::condense::{CondensedFlexibility, Layout};
 use crate::contact::flexibility::Flexibility;
+use crate::contact::free_rigid::FreeTranslations;
 use crate::contact::law::{InterfaceLaw, PairForm};
 use crate::contact::pairs::PairRows;
 use crate::contact::ContactError;
@@ -41,6 +42,9 @@ pub struct ContactModel {
     /// Free rigid-body modes removed exactly: `(R, H = S_perp^-1 G R, Y^-1)`
     /// with `Y = R^T G^T S_perp^-1 G R` (see [`ContactModel::with_rigid_modes`]).
     pub(crate) rigid: Option<RigidRemoval>,
+    /// Free rigid translations of force-controlled rigid bodies, eliminated
+    /// exactly (see [`ContactModel::with_free_translations`]).
+    pub(crate) free: Option<FreeTranslations>,
     /// Seconds spent computing `K^-1 G^T` and `S`.
     pub setup_seconds: f64,
 }
@@ -117,6 +121,7 @@ impl ContactModel {
             KinvGt: kept.KinvGt,
             condensed,
             rigid,
+            free: None,
             setup_seconds: started.elapsed().as_secs_f64(),
         })
     }

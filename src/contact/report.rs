@@ -85,4 +85,7 @@ pub struct StepReport {
     /// The condensed LCP of the step's last solve (`z = delta`), when
     /// there is contact and the driver keeps it (`--dump-lcp`).
     pub problem: Option<lcp::Lcp>,
+    /// The step's increments of the free rigid translations (empty
+    /// without force-controlled rigid bodies).
+    pub rigid_motion: Vec<f64>,
 }

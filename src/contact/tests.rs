@@ -84,6 +84,7 @@ fn load(f: &[f64]) -> StepLoad {
         force: DVector::from_column_slice(f),
         rigid_gap: vec![],
         free_response: None,
+        rigid_force: vec![],
     }
 }
 
@@ -357,6 +358,7 @@ fn prescribed_rigid_motion_enters_the_gap() {
         force: DVector::zeros(2),
         rigid_gap: vec![[-0.02, 0.0]],
         free_response: None,
+        rigid_force: vec![],
     };
     let r = d.step(&step, &Enumeration, None).unwrap();
     assert!(close(r.pairs[0].pressure, 0.1, 1e-12));
@@ -581,6 +583,7 @@ fn suspended_body_held_only_by_contact() {
                 force: DVector::from_column_slice(&f),
                 rigid_gap: vec![],
                 free_response: Some(free.column(0).into_owned()),
+                rigid_force: vec![],
             };
             let r = d.step(&step, &Lemke::default(), None).unwrap();
             // The alpha-softening of F_perp is O(alpha): no fixed point here.

@@ -15,6 +15,7 @@ mod numbers;
 mod parse;
 pub mod schema;
 mod validate;
+mod validate_free;
 mod validate_geometry;
 
 pub use build::{
@@ -26,3 +27,4 @@ pub use parse::{
 pub use schema::contact;
 pub use schema::Scene;
 pub use validate::validate;
+pub use validate_free::free_direction;

@@ -40,6 +40,7 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
         validate_interface(i, it, &scene.interfaces[..i], &bodies)?;
     }
     validate_steps(&scene.steps, &scene.rigids)?;
+    super::validate_free::validate_free_rigids(scene)?;
     super::amplitude::validate_amplitudes(scene)?;
     validate_contact_settings(&scene.contact)?;
     validate_units(&scene.units)

@@ -18,6 +18,9 @@ pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
 use crate::simulation::equilibrium::{
     equilibrium_residuals, resolvable, without_translation, EquilibriumScales,
 };
+use crate::simulation::free_rigid::{
+    apply_motion, force_increments, repairing_error, rigid_body_steps, rigid_gaps,
+};
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
 use crate::simulation::setup::{
@@ -107,11 +110,17 @@ pub fn solve_steps(
                 &mut driver,
                 (&built, &bodies),
                 (solver.as_ref(), cross),
-                (k + 1, df, model_gap),
+                (k + 1, df, model_gap, force_increments(scene, k)),
                 options.max_sd_passes,
                 alpha,
             )
             .map_err(|e| with_free_body_hint(e, &built, &bodies, &loads))?;
+            let free_moved = apply_motion(
+                scene,
+                (&interfaces, &solved.0.rigid_motion),
+                &mut outlines,
+                &mut rigid_total,
+            );
             if !detect {
                 break solved;
             }
@@ -122,6 +131,9 @@ pub fn solve_steps(
             let next = within_search(scene, candidates, &taken);
             if detection::same_pairing(&interfaces, &rigid_total, &next, length) {
                 break solved;
+            }
+            if free_moved {
+                return Err(repairing_error(k + 1));
             }
             if detection_passes >= detection::MAX_DETECTION_PASSES {
                 return Err(Error::numerical(format!(
@@ -198,6 +210,13 @@ pub fn solve_steps(
             &mut check_scales,
         );
         checks.overlap = outlines.check(&u_bodies, length, &check_scales);
+        let rigid_bodies = rigid_body_steps(
+            scene,
+            k,
+            (&interfaces, &results),
+            outlines.rigid_shift(),
+            &mut checks,
+        );
         let failures = checks.failures();
         if !failures.is_empty() {
             return Err(Error::Check {
@@ -231,6 +250,7 @@ pub fn solve_steps(
                 })
                 .collect(),
             equilibrium_residual,
+            rigid_bodies,
         });
         options.progress.step_done(&step_summaries[k], steps.len());
         records.push(step_records);
@@ -282,7 +302,7 @@ fn solve_step(
     driver: &mut ContactDriver,
     (built, bodies): (&[BuiltBody], &FactorisedBodies),
     (solver, cross): (&dyn lcp::LcpSolver, Option<&dyn lcp::LcpSolver>),
-    (step, df, model_gap): (usize, f64, Vec<[f64; 2]>),
+    (step, df, model_gap, rigid_force): (usize, f64, Vec<[f64; 2]>, Vec<f64>),
     max_sd_passes: usize,
     alpha: f64,
 ) -> Result<(StepReport, usize, (bool, bool)), Error> {
@@ -295,7 +315,8 @@ fn solve_step(
         bodies.ndof,
         |extra| {
             driver.restore(start.clone());
-            let load = step_load(built, bodies, (step - 1, df), extra, model_gap.clone());
+            let mut load = step_load(built, bodies, (step - 1, df), extra, model_gap.clone());
+            load.rigid_force = rigid_force.clone();
             let r = driver
                 .step(&load, solver, cross)
                 .map_err(|source| Error::Step { step, source })?;
@@ -382,35 +403,6 @@ fn step_checks(
     checks
 }
 
-/// Rigid motions of a step as local gap increments per pair.
-fn rigid_gaps(
-    scene: &Scene,
-    interfaces: &[Vec<ContactPair>],
-    moves: &[RigidMove],
-) -> Vec<[f64; 2]> {
-    let mut rigid_gap = Vec::new();
-    let d = |name: &str| {
-        moves
-            .iter()
-            .filter(|m| m.body == name)
-            .fold([0.0; 2], |a, m| {
-                [a[0] + m.displacement[0], a[1] + m.displacement[1]]
-            })
-    };
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
-        let (d1, d2) = (d(&it.body1), d(&it.body2));
-        let rel = [d2[0] - d1[0], d2[1] - d1[1]];
-        for p in pairs {
-            let n = p.normal;
-            rigid_gap.push([
-                n[0] * rel[0] + n[1] * rel[1],
-                -n[1] * rel[0] + n[0] * rel[1],
-            ]);
-        }
-    }
-    rigid_gap
-}
-
 /// The load of one pass: the increment in step `step` (0-based) of the
 /// scene's loads and prescribed displacements (`df` of the steps' factor,
 /// each amplitude's own change) plus `extra` (the spring forces of the
@@ -468,6 +460,7 @@ fn step_load(
         force,
         rigid_gap,
         free_response: Some(free),
+        rigid_force: Vec::new(),
     }
 }
 

@@ -32,10 +32,12 @@ pub const MAX_DETECTION_PASSES: usize = 12;
 const SAME_RTOL: f64 = 1e-12;
 
 /// Whether the run needs detection: an interface with a search radius
-/// (`max_gap`) or a rigid body that moves. Otherwise the pairs, built once
+/// (`max_gap`), a rigid body that moves or a force-controlled one.
+/// Otherwise the pairs, built once
 /// on the reference geometry, are those of every configuration.
 pub fn needed(scene: &Scene, steps: &[(f64, Vec<RigidMove>)]) -> bool {
     scene.interfaces.iter().any(|i| i.max_gap.is_some())
+        || scene.rigids.iter().any(|r| !r.free.is_empty())
         || steps
             .iter()
             .any(|s| s.1.iter().any(|m| m.displacement != [0.0, 0.0]))

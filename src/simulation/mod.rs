@@ -11,6 +11,7 @@
 pub mod contact;
 mod detection;
 mod equilibrium;
+mod free_rigid;
 mod overlap;
 mod pair_results;
 pub mod progress;
@@ -258,6 +259,7 @@ fn solve_elastic(
             profiles: Vec::new(),
             checks,
             equilibrium_residual: residuals.iter().copied().fold(0.0, f64::max),
+            rigid_bodies: Vec::new(),
         }],
         stage_seconds: times,
         alpha_sd: None,

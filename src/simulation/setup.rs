@@ -116,6 +116,8 @@ pub(crate) fn condense(
     check_suspended_held(scene, built, bodies, &interfaces)?;
     let pair_map = map_pairs(scene, built, &bodies.offsets, &mut interfaces);
     let model = contact_model(scene, built, bodies, &interfaces, &pair_map)?;
+    let model =
+        crate::simulation::free_rigid::free_translations(scene, &interfaces, &pair_map, model)?;
     Ok(Condensed {
         interfaces,
         pair_map,

@@ -128,6 +128,28 @@ pub struct StepSummary {
     /// unknowns of the deformable bodies, with the unregularised `K`,
     /// relative to the largest `||(F, C tau, E u)||` of the steps so far. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::contact::EQUILIBRIUM_RTOL).
     pub equilibrium_residual: f64,
+    /// Each force-controlled rigid body (`[[rigid]] free`): its motion, the
+    /// applied force and the contact force on it (absent without one).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub rigid_bodies: Vec<RigidBodyStep>,
+}
+
+/// A force-controlled rigid body at the end of a step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RigidBodyStep {
+    /// The rigid body.
+    pub name: String,
+    /// Its free directions, `"x"` and/or `"y"`.
+    pub free: Vec<String>,
+    /// Its total displacement `[ux, uy]` (solved in the free directions,
+    /// prescribed in the others).
+    pub displacement: [f64; 2],
+    /// The total applied force `[fx, fy]` on its free directions.
+    pub applied_force: [f64; 2],
+    /// The total force of the contact pairs on it, `[fx, fy]` (balances
+    /// the applied one in the free directions; in the prescribed ones it
+    /// is the reaction of the motion).
+    pub contact_force: [f64; 2],
 }
 
 /// Stage wall times in seconds.

@@ -36,7 +36,7 @@ pub struct Worst {
 }
 
 impl Worst {
-    fn record(&mut self, value: f64, at: impl FnOnce() -> String) {
+    pub(crate) fn record(&mut self, value: f64, at: impl FnOnce() -> String) {
         if value > self.value || (value.is_nan() && !self.value.is_nan()) {
             self.value = value;
             self.at = Some(at());

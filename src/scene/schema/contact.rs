@@ -30,6 +30,12 @@ pub struct RigidSpec {
     /// Polygon: edge name of each segment.
     #[serde(default)]
     pub outer_edges: Option<Vec<String>>,
+    /// Translations left free (`"x"`, `"y"`), driven by the forces of the
+    /// steps' `[[step.force]]` tables and solved with the contact; the
+    /// others (and the rotation) are prescribed by `[[step.move]]`.
+    /// Default none: the body is moved only.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub free: Vec<String>,
 }
 
 /// `[[interface]]`: potential contact between an edge of `body1` and an edge
@@ -99,6 +105,18 @@ pub struct RigidMove {
     pub displacement: [f64; 2],
 }
 
+/// The force on a force-controlled rigid body at the end of a step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidForce {
+    /// The rigid body (with `free` translations).
+    pub body: String,
+    /// Total applied force `[fx, fy]` at the end of the step (a step
+    /// without one keeps the previous step's; zero before the first); only
+    /// its free directions may be non-zero.
+    pub force: [f64; 2],
+}
+
 /// `[[step]]`: one load step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -111,6 +129,9 @@ pub struct StepSpec {
     /// Rigid-body motions in this step.
     #[serde(default, rename = "move")]
     pub moves: Vec<RigidMove>,
+    /// Forces on force-controlled rigid bodies at the end of this step.
+    #[serde(default, rename = "force", skip_serializing_if = "Vec::is_empty")]
+    pub forces: Vec<RigidForce>,
 }
 
 /// `[contact]`: solver settings.
