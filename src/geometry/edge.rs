@@ -31,13 +31,7 @@ pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Poin
             continue;
         }
         let (t, _) = sg.project(x);
-        // A foot within round-off of an end is the end: a point on a
-        // vertex projects to t = 1 - 1e-16 as often as to t = 1.
-        let tc = match t.clamp(0.0, 1.0) {
-            t if t <= TIE_RTOL => 0.0,
-            t if t >= 1.0 - TIE_RTOL => 1.0,
-            t => t,
-        };
+        let tc = snapped(t);
         let d = dist(x, foot(sg, tc));
         let over = (t - tc).abs();
         let tie = TIE_RTOL * sg.length().max(d);
@@ -51,43 +45,85 @@ pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Poin
     }
     let (d, over, k, tc) = best?;
     let sg = segs[k];
-    let at_end = tc == 0.0 || tc == 1.0;
     let vertex = foot(&sg, tc);
-    let same = |p: Point| dist(p, vertex) <= TIE_RTOL * sg.length();
-    // The other segment of the edge that meets this one at the vertex.
-    let neighbour = at_end
-        .then(|| {
-            segs.iter()
-                .enumerate()
-                .find(|&(j, o)| j != k && o.edge == edge && (same(o.a) || same(o.b)))
-        })
-        .flatten();
+    let neighbour = corner(&segs, edge, k, tc);
     if over > PROJECTION_RTOL && neighbour.is_none() {
         // Past a free end of the edge.
         return None;
     }
-    let normal = match neighbour {
-        None => sg.outward_normal(),
-        Some((_, o)) => {
-            let (na, nb) = (sg.outward_normal(), o.outward_normal());
-            let mean = unit([na[0] + nb[0], na[1] + nb[1]]).unwrap_or(na);
-            let away = [x[0] - vertex[0], x[1] - vertex[1]];
-            match unit(away) {
-                Some(v) if d > TIE_RTOL * sg.length() => {
-                    // Outward: a point inside a reflex corner is reached
-                    // from the vertex against the normals.
-                    let s = if v[0] * mean[0] + v[1] * mean[1] < 0.0 {
-                        -1.0
-                    } else {
-                        1.0
-                    };
-                    [s * v[0], s * v[1]]
-                }
-                _ => mean,
-            }
-        }
-    };
+    let normal = normal_at(&sg, neighbour, (vertex, x), d);
     Some((k as u32, tc, vertex, normal))
+}
+
+/// The outward normal of a domain's edge at `x`, a point of its own
+/// segment `k` of `segs` (the domain's segments; a cell point of the
+/// edge): what [`project`] gives there, without the search over the
+/// edge's segments.
+pub fn normal_on_segment(segs: &[super::domain::Segment], k: usize, x: Point) -> Point {
+    let sg = &segs[k];
+    let tc = snapped(sg.project(x).0);
+    let f = foot(sg, tc);
+    normal_at(sg, corner(segs, sg.edge, k, tc), (f, x), dist(x, f))
+}
+
+/// `t` clamped to the segment, and within round-off of an end the end: a
+/// point on a vertex projects to t = 1 - 1e-16 as often as to t = 1.
+fn snapped(t: f64) -> f64 {
+    match t.clamp(0.0, 1.0) {
+        t if t <= TIE_RTOL => 0.0,
+        t if t >= 1.0 - TIE_RTOL => 1.0,
+        t => t,
+    }
+}
+
+/// The other segment of `edge` that meets segment `k` at its end `tc`
+/// (0 or 1), if the foot is at an end.
+fn corner(
+    segs: &[super::domain::Segment],
+    edge: usize,
+    k: usize,
+    tc: f64,
+) -> Option<&super::domain::Segment> {
+    if tc != 0.0 && tc != 1.0 {
+        return None;
+    }
+    let sg = &segs[k];
+    let vertex = foot(sg, tc);
+    let same = |p: Point| dist(p, vertex) <= TIE_RTOL * sg.length();
+    segs.iter()
+        .enumerate()
+        .find(|&(j, o)| j != k && o.edge == edge && (same(o.a) || same(o.b)))
+        .map(|(_, o)| o)
+}
+
+/// The outward normal at the foot `vertex` of `x` on `sg` (`d` away): the
+/// segment's, or at a vertex shared with `neighbour` the direction from
+/// the vertex to `x` (the bisector of the two normals for a point on it).
+fn normal_at(
+    sg: &super::domain::Segment,
+    neighbour: Option<&super::domain::Segment>,
+    (vertex, x): (Point, Point),
+    d: f64,
+) -> Point {
+    let Some(o) = neighbour else {
+        return sg.outward_normal();
+    };
+    let (na, nb) = (sg.outward_normal(), o.outward_normal());
+    let mean = unit([na[0] + nb[0], na[1] + nb[1]]).unwrap_or(na);
+    let away = [x[0] - vertex[0], x[1] - vertex[1]];
+    match unit(away) {
+        Some(v) if d > TIE_RTOL * sg.length() => {
+            // Outward: a point inside a reflex corner is reached from the
+            // vertex against the normals.
+            let s = if v[0] * mean[0] + v[1] * mean[1] < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            [s * v[0], s * v[1]]
+        }
+        _ => mean,
+    }
 }
 
 /// Distances (relative to the segment length) within this are equal, and
@@ -103,7 +139,8 @@ fn foot(sg: &super::domain::Segment, t: f64) -> Point {
     }
 }
 
-fn unit(v: Point) -> Option<Point> {
+/// `v` over its length, if it has one.
+pub(crate) fn unit(v: Point) -> Option<Point> {
     let l = v[0].hypot(v[1]);
     (l > 0.0 && l.is_finite()).then(|| [v[0] / l, v[1] / l])
 }

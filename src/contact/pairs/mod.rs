@@ -127,7 +127,7 @@ use nalgebra::DVector;
 
 use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
-use crate::geometry::edge::ArcMap;
+use crate::geometry::edge::{unit, ArcMap};
 use crate::geometry::{Domain, Point};
 use crate::mechanics::edge_rule;
 use crate::model::BodyModel;
@@ -428,10 +428,6 @@ fn master_intervals(mb: &BodyModel, me: usize, arc: &ArcMap) -> Vec<((f64, f64),
 /// bisector is the master's normal. `None` when the master's normal vanishes
 /// or the two surfaces do not face each other.
 fn contact_normal(master: Point, slave: Point, master_deforms: bool) -> Option<Point> {
-    let unit = |v: Point| {
-        let l = v[0].hypot(v[1]);
-        (l > 0.0 && l.is_finite()).then(|| [v[0] / l, v[1] / l])
-    };
     let m = unit(master)?;
     if !master_deforms {
         return Some(m);

@@ -5,7 +5,7 @@
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, ContactPair, PairRows, Setting, Side,
 };
-use crate::geometry::edge::{project, ArcMap};
+use crate::geometry::edge::{normal_on_segment, project, ArcMap};
 use crate::geometry::{Domain, Point};
 use crate::mechanics::edge_rule;
 use crate::model::BodyModel;
@@ -56,9 +56,7 @@ pub(super) fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)
                 // a vertex of the edge the bisector of its two segments, as
                 // `project` gives the master's there.
                 let x = body.cells.points[pid as usize];
-                let own = project(&body.domain, edge, x)
-                    .map_or(segs[s as usize].outward_normal(), |p| p.3);
-                t.normals.push(own);
+                t.normals.push(normal_on_segment(&segs, s as usize, x));
                 t.points.push((
                     body.cells.points[pid as usize],
                     edge_rule::weight(l, w),
