@@ -128,6 +128,7 @@ mod io;
 mod lemke;
 mod method;
 mod mlcp;
+mod named;
 mod pgs;
 mod problem;
 #[cfg(feature = "qp")]

@@ -24,12 +24,11 @@ pub(crate) mod problem;
 mod reduce;
 pub(crate) mod residual;
 
-use std::fmt;
-use std::str::FromStr;
 use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::named::named_methods;
 use crate::residual::validate_tolerance;
 use crate::{solve_mlcp, LcpError, LcpStatus, MlcpOptions, PgsSettings, SOLVED_TOLERANCE};
 pub use io::{parse_relay, parse_relay_with, read_relay, read_relay_with, to_siconos_relay};
@@ -60,50 +59,12 @@ pub enum BoxedMethod {
     Pgs,
 }
 
-impl BoxedMethod {
-    /// Every method.
-    pub const ALL: [BoxedMethod; 4] = [
-        BoxedMethod::Auto,
-        BoxedMethod::Bpp,
-        BoxedMethod::Mlcp,
-        BoxedMethod::Pgs,
-    ];
-
-    /// The name [`FromStr`] accepts.
-    pub fn name(self) -> &'static str {
-        match self {
-            BoxedMethod::Auto => "auto",
-            BoxedMethod::Bpp => "bpp",
-            BoxedMethod::Mlcp => "mlcp",
-            BoxedMethod::Pgs => "pgs",
-        }
-    }
-
-    /// The names of [`BoxedMethod::ALL`].
-    pub fn names() -> [&'static str; 4] {
-        Self::ALL.map(BoxedMethod::name)
-    }
-}
-
-impl fmt::Display for BoxedMethod {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for BoxedMethod {
-    type Err = LcpError;
-
-    fn from_str(s: &str) -> Result<Self, LcpError> {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| LcpError::InvalidSetting {
-                field: "method",
-                reason: format!("`{s}` is not one of {}", Self::names().join(", ")),
-            })
-    }
-}
+named_methods!(BoxedMethod, 4, [
+    Auto => "auto",
+    Bpp => "bpp",
+    Mlcp => "mlcp",
+    Pgs => "pgs",
+]);
 
 /// Options of [`solve_boxed`]. Build with `..Default::default()`.
 #[derive(Debug, Clone)]

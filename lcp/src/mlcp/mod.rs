@@ -29,12 +29,11 @@ mod pivot;
 pub(crate) mod problem;
 pub(crate) mod residual;
 
-use std::fmt;
-use std::str::FromStr;
 use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::named::named_methods;
 use crate::residual::validate_tolerance;
 use crate::{solve_lcp_with, LcpError, LcpStatus, SolveOptions, SOLVED_TOLERANCE};
 pub(crate) use io::{dense_matrix, with_file};
@@ -66,44 +65,11 @@ pub enum MlcpMethod {
     Pivot,
 }
 
-impl MlcpMethod {
-    /// Every method.
-    pub const ALL: [MlcpMethod; 3] = [MlcpMethod::Auto, MlcpMethod::Schur, MlcpMethod::Pivot];
-
-    /// The name [`FromStr`] accepts.
-    pub fn name(self) -> &'static str {
-        match self {
-            MlcpMethod::Auto => "auto",
-            MlcpMethod::Schur => "schur",
-            MlcpMethod::Pivot => "pivot",
-        }
-    }
-
-    /// The names of [`MlcpMethod::ALL`].
-    pub fn names() -> [&'static str; 3] {
-        Self::ALL.map(MlcpMethod::name)
-    }
-}
-
-impl fmt::Display for MlcpMethod {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for MlcpMethod {
-    type Err = LcpError;
-
-    fn from_str(s: &str) -> Result<Self, LcpError> {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| LcpError::InvalidSetting {
-                field: "method",
-                reason: format!("`{s}` is not one of {}", Self::names().join(", ")),
-            })
-    }
-}
+named_methods!(MlcpMethod, 3, [
+    Auto => "auto",
+    Schur => "schur",
+    Pivot => "pivot",
+]);
 
 /// Options of [`solve_mlcp`]. Build with `..Default::default()`.
 #[derive(Debug, Clone)]
