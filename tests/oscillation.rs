@@ -225,15 +225,47 @@ fn check(name: &str, f: &Figures, bars: (f64, f64)) {
 #[test]
 fn punch_default_pairs() {
     // The default: tributary pairs against the rigid punch (`pairs =
-    // "auto"`), sub-cell weight 0.1. Reach (2.58 %, 2.51 %), (0.23 %,
-    // 0.24 %) and (0.038 %, 0.24 %) at 41, 81 and 161 nodes across (with
+    // "auto"`), sub-cell weight 0.1. Reach (1.92 %, 2.30 %), (0.22 %,
+    // 0.34 %) and (0.038 %, 0.30 %) at 41, 81 and 161 nodes across (with
     // SCNI alone: (6.93 %, 5.84 %) and (3.22 %, 2.20 %) at 41 and 81).
+    // Before the tributaries were cut at the punch edge (issue 19, item 5):
+    // (2.58 %, 2.51 %), (0.23 %, 0.24 %), (0.038 %, 0.24 %); the wider
+    // window below gained more than this one lost.
     let f = [punch(41, "auto"), punch(81, "auto"), punch(161, "auto")];
     check("punch 41, default", &f[0], (0.034, 0.033));
-    check("punch 81, default", &f[1], (0.0031, 0.0031));
-    check("punch 161, default", &f[2], (0.0005, 0.0031));
+    check("punch 81, default", &f[1], (0.0031, 0.0045));
+    check("punch 161, default", &f[2], (0.0005, 0.0040));
     for w in f.windows(2) {
         assert!(w[1].oscillation < 0.3 * w[0].oscillation, "{w:?}");
+    }
+}
+
+/// Issue 19, item 7: the same figures over 0.2 <= x <= 0.8 of the half
+/// width, towards the singular edge. Reach (8.57 %, 5.13 %), (3.26 %,
+/// 3.51 %) and (0.42 %, 1.46 %) at 41, 81 and 161 nodes across; before the
+/// tributaries were cut at the punch edge (16.6 %, 12.7 %), (4.48 %,
+/// 3.60 %) and (0.47 %, 1.22 %). The issue's goal (under 1 % and 2 % from
+/// 81 nodes on) is met at 161, not at 81.
+#[test]
+fn punch_towards_the_edge() {
+    let wide = |nx: usize| {
+        let r = simulate_text(&punch_text(nx, "auto"), None);
+        let f = figures(
+            &closed_pairs(&r),
+            0.2,
+            0.8,
+            &reference("punch_n160_mu0"),
+            0.0,
+        );
+        println!("punch {nx}, auto, x <= 0.8: {f:?}");
+        f
+    };
+    let f = [wide(41), wide(81), wide(161)];
+    check("punch 41, x <= 0.8", &f[0], (0.11, 0.067));
+    check("punch 81, x <= 0.8", &f[1], (0.043, 0.046));
+    check("punch 161, x <= 0.8", &f[2], (0.0055, 0.019));
+    for w in f.windows(2) {
+        assert!(w[1].oscillation < 0.5 * w[0].oscillation, "{w:?}");
     }
 }
 

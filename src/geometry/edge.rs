@@ -55,6 +55,17 @@ pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Poin
     Some((k as u32, tc, vertex, normal))
 }
 
+/// Whether `x` projects onto a free end of the named edge (an end that no
+/// other segment of the edge continues): onto the end vertex itself, or
+/// past it within [`PROJECTION_RTOL`].
+pub fn at_free_end(domain: &Domain, edge: usize, x: Point) -> bool {
+    let Some((k, tc, _, _)) = project(domain, edge, x) else {
+        return false;
+    };
+    let segs = domain.segments();
+    (tc == 0.0 || tc == 1.0) && corner(&segs, edge, k as usize, tc).is_none()
+}
+
 /// The outward normal of a domain's edge at `x`, a point of its own
 /// segment `k` of `segs` (the domain's segments; a cell point of the
 /// edge): what [`project`] gives there, without the search over the

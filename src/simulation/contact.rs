@@ -242,7 +242,8 @@ fn solve_steps_dumping(
             (&loads, &totals.contact_force),
             &mut check_scales,
         );
-        checks.overlap = outlines.check(&u_bodies, length, &check_scales);
+        let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
+        checks.overlap = outlines.check((&models, &u_bodies), length, &check_scales);
         let rigid_bodies = rigid_body_steps(
             scene,
             k,

@@ -243,11 +243,19 @@ impl DeformedOutline {
     }
 
     /// The distance from `p` to the outline, the reference length of the
-    /// nearest segment and the curvature allowance at its start.
-    fn distance(&self, p: Point) -> (f64, f64, f64) {
+    /// nearest segment, the curvature allowance at its start and the
+    /// segment (loop, index).
+    fn distance(&self, p: Point) -> (f64, f64, f64, (usize, usize)) {
         let mut d2 = f64::INFINITY;
         let (mut h, mut sag) = (0.0, 0.0);
-        for ((l, hl), sl) in self.loops.iter().zip(&self.spacing).zip(&self.sag) {
+        let mut at = (0, 0);
+        for (li, ((l, hl), sl)) in self
+            .loops
+            .iter()
+            .zip(&self.spacing)
+            .zip(&self.sag)
+            .enumerate()
+        {
             for i in 0..l.len() {
                 let (a, b) = (l[i], l[(i + 1) % l.len()]);
                 let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
@@ -262,10 +270,11 @@ impl DeformedOutline {
                     d2 = dx * dx + dy * dy;
                     h = hl[i];
                     sag = sl[i].max(sl[(i + 1) % sl.len()]);
+                    at = (li, i);
                 }
             }
         }
-        (d2.sqrt(), h, sag)
+        (d2.sqrt(), h, sag, at)
     }
 
     /// The reference spacing around point `i` of loop `l` (the mean of its
@@ -318,6 +327,69 @@ pub struct Overlap {
     pub at: Option<String>,
 }
 
+/// The deformed position of a reference point of a deformable body (its
+/// index among the bodies), through the RPIM interpolation; `None` where it
+/// cannot be evaluated.
+pub type DeformedAt<'a> = dyn Fn(usize, Point) -> Option<Point> + 'a;
+
+/// A depth over this fraction of its bar is measured again on the RPIM
+/// surface ([`refined_depth`]).
+const REFINE_FRACTION: f64 = 0.25;
+/// Pieces per sample interval of the RPIM surface in [`refined_depth`].
+const REFINE_PIECES: usize = 16;
+
+/// The depth of `p` inside body `b` measured on its RPIM surface rather
+/// than on the chords between its samples: the three sample intervals
+/// around the nearest one, `near`, each cut into [`REFINE_PIECES`] pieces
+/// whose ends are moved by the interpolated displacements. Where the
+/// deformed surface turns sharply between two samples (beside the corner
+/// of a rigid punch, where it rises as the square root of the distance)
+/// the chord lies below it by more than the pairs can control; the surface
+/// itself is what the bodies share. Inside when `p` is on the interior
+/// side (the left, loops run with the interior on their left) of the
+/// nearest piece; 0 when outside. `INFINITY` when the surface cannot be
+/// evaluated (the chords' depth stands).
+fn refined_depth(
+    bb: &BoundarySamples,
+    b: usize,
+    (l, i): (usize, usize),
+    p: Point,
+    deformed_at: &DeformedAt<'_>,
+) -> f64 {
+    let ring = &bb.loops[l];
+    let n = ring.len();
+    let mut best = (f64::INFINITY, true);
+    for j in [i + n - 1, i, i + 1] {
+        let (xa, xb) = (ring[j % n].x, ring[(j + 1) % n].x);
+        let mut prev: Option<Point> = None;
+        for k in 0..=REFINE_PIECES {
+            let f = k as f64 / REFINE_PIECES as f64;
+            let x = [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+            let Some(y) = deformed_at(b, x) else {
+                return f64::INFINITY;
+            };
+            if let Some(a) = prev {
+                let (ex, ey) = (y[0] - a[0], y[1] - a[1]);
+                let len2 = ex * ex + ey * ey;
+                let t = if len2 > 0.0 {
+                    (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let d = (a[0] + t * ex - p[0]).hypot(a[1] + t * ey - p[1]);
+                if d < best.0 {
+                    best = (d, ex * (p[1] - a[1]) - ey * (p[0] - a[0]) > 0.0);
+                }
+            }
+            prev = Some(y);
+        }
+    }
+    match best {
+        (d, true) => d,
+        _ => 0.0,
+    }
+}
+
 /// The sample of any body inside any other whose depth is the largest
 /// against its bar: `min(deformation_bar, SPACING_RTOL h) + floor`, `h`
 /// the local spacing. Two rigid bodies are not compared (their motions are
@@ -325,8 +397,8 @@ pub struct Overlap {
 pub fn worst_overlap(
     bodies: &[BoundarySamples],
     outlines: &[DeformedOutline],
-    deformation_bar: f64,
-    floor: f64,
+    (deformation_bar, floor): (f64, f64),
+    deformed_at: &DeformedAt<'_>,
 ) -> Overlap {
     let mut worst = Overlap::default();
     for (a, (ba, oa)) in bodies.iter().zip(outlines).enumerate() {
@@ -339,10 +411,16 @@ pub fn worst_overlap(
                     if !ob.reaches(p) || !ob.contains(p) {
                         continue;
                     }
-                    let (depth, h_b, sag_b) = ob.distance(p);
+                    let (mut depth, h_b, sag_b, near) = ob.distance(p);
                     let h = oa.spacing_at(l, i).max(h_b);
                     let sag = oa.sag[l][i].max(sag_b);
                     let bar = deformation_bar.min(SPACING_RTOL * h) + sag + floor;
+                    if !bb.rigid && depth > REFINE_FRACTION * bar {
+                        let surface = refined_depth(bb, b, near, p, deformed_at);
+                        if surface.is_finite() {
+                            depth = surface;
+                        }
+                    }
                     if depth / bar > worst.ratio {
                         let x = ba.loops[l][i].x;
                         worst = Overlap {
@@ -416,7 +494,12 @@ impl SceneOutlines {
     /// largest deformation of the run so far and `SPACING_RTOL` times the
     /// local spacing, plus the round-off of the coordinates (`length` the
     /// scene's length scale).
-    pub fn check(&self, u_bodies: &[Vec<f64>], length: f64, scales: &CheckScales) -> Worst {
+    pub fn check(
+        &self,
+        (models, u_bodies): (&[&BodyModel], &[Vec<f64>]),
+        length: f64,
+        scales: &CheckScales,
+    ) -> Worst {
         let n_deformable = self.samples.len() - self.rigid_shift.len();
         let mut travel: f64 = 0.0;
         let outlines: Vec<DeformedOutline> = self
@@ -434,11 +517,24 @@ impl SceneOutlines {
                 }
             })
             .collect();
+        let deformed_at = |b: usize, x: Point| -> Option<Point> {
+            let s = models.get(b)?.shape_at(x).ok()?;
+            let u = u_bodies.get(b)?;
+            let mut y = x;
+            for (&k, &nk) in s.nodes.iter().zip(&s.n) {
+                y[0] += nk * u[2 * k as usize];
+                y[1] += nk * u[2 * k as usize + 1];
+            }
+            Some(y)
+        };
         let worst = worst_overlap(
             &self.samples,
             &outlines,
-            OVERLAP_RTOL * scales.deformation,
-            COORDINATE_RTOL * (length + travel),
+            (
+                OVERLAP_RTOL * scales.deformation,
+                COORDINATE_RTOL * (length + travel),
+            ),
+            &deformed_at,
         );
         Worst {
             value: worst.ratio,
@@ -478,20 +574,23 @@ mod tests {
         b_flex.rigid = false;
         let bodies = [a.clone(), b_flex.clone()];
         let touching = [a.deformed(&[], [0.0, 0.0]), b.deformed(&[], [0.0, 0.0])];
-        assert!(worst_overlap(&bodies, &touching, 1.0, 1e-12).ratio < 1e-3);
+        assert!(worst_overlap(&bodies, &touching, (1.0, 1e-12), &|_, _| None).ratio < 1e-3);
         // b moved 0.1 down: a's top edge lies 0.1 inside b; the bar is
         // the smaller of 1.0 and SPACING_RTOL times the spacing 0.25.
         let moved = [a.deformed(&[], [0.0, 0.0]), b.deformed(&[], [0.0, -0.1])];
-        let o = worst_overlap(&bodies, &moved, 1.0, 0.0);
+        let o = worst_overlap(&bodies, &moved, (1.0, 0.0), &|_, _| None);
         assert!(
             (o.ratio - 0.1 / (SPACING_RTOL * 0.25)).abs() < 1e-9,
             "{o:?}"
         );
         assert!(o.at.unwrap().contains("lies 1.000e-1 inside body 'b'"));
-        let o = worst_overlap(&bodies, &moved, 1e-3, 0.0);
+        let o = worst_overlap(&bodies, &moved, (1e-3, 0.0), &|_, _| None);
         assert!((o.ratio - 100.0).abs() < 1e-9, "{o:?}");
         // Two rigid bodies are not compared.
         let rigid = [a, b];
-        assert_eq!(worst_overlap(&rigid, &moved, 1.0, 0.0).ratio, 0.0);
+        assert_eq!(
+            worst_overlap(&rigid, &moved, (1.0, 0.0), &|_, _| None).ratio,
+            0.0
+        );
     }
 }

@@ -2,12 +2,11 @@
 //! [`super`]): the gap at the slave node, the pressure with the biorthogonal
 //! weight `psi_k`.
 
-use crate::contact::pairs::tributary::{tributaries, Tributary};
+use crate::contact::pairs::tributary::{clipped, point_shares, tributaries, Tributary};
 use crate::contact::pairs::{compress, contact_normal, ContactPair, PairRows, Setting, Side};
 use crate::error::Error;
 use crate::geometry::edge::{project, ArcMap};
 use crate::geometry::{Domain, Point};
-use crate::mechanics::edge_rule;
 use crate::model::BodyModel;
 
 /// The [`super::PairScheme::Dual`] pairs of one interface.
@@ -284,17 +283,21 @@ fn slave_weights(
     md: &Domain,
     me: usize,
     sb: &BodyModel,
-    tribs: &[(u32, Tributary)],
+    tribs: &[(u32, Tributary<'_>)],
     arc: &ArcMap,
     mi: Option<&[((f64, f64), u32)]>,
     msh: Option<&crate::rpim::ShapeFunctions>,
 ) -> Result<std::collections::BTreeMap<u32, NodeWeights>, Error> {
     use std::collections::BTreeMap;
     let mut points = Vec::new();
-    for (_, trib) in tribs {
-        for (tri, own) in trib.points.chunks(3).zip(trib.normals.chunks(3)) {
-            for (k, &(x, w, pid)) in tri.iter().enumerate() {
-                let Some((sg, tt, xq, nm)) = project(md, me, x) else {
+    let over: Vec<Tributary<'_>> = tribs
+        .iter()
+        .map(|(_, t)| clipped(t, md, me, sb))
+        .collect::<Result<_, _>>()?;
+    for trib in &over {
+        for tri in trib.points.chunks(3) {
+            for (k, p) in tri.iter().enumerate() {
+                let Some((sg, tt, xq, nm)) = project(md, me, p.x) else {
                     continue;
                 };
                 let mvals = match msh {
@@ -303,10 +306,10 @@ fn slave_weights(
                 };
                 points.push(SlavePoint {
                     mvals,
-                    w,
-                    values: &sb.strains.point_values[pid as usize],
+                    w: p.w,
+                    values: &p.values,
                     normal: nm,
-                    own_normal: own[k],
+                    own_normal: p.normal,
                     shares: mi
                         .map(|mi| point_shares(md, me, arc, tri, k, mi))
                         .unwrap_or_default(),
@@ -331,7 +334,7 @@ fn slave_weights(
     let pair_nodes: Vec<u32> = tribs
         .iter()
         .filter(|(j, t)| {
-            let own: f64 = t.points.iter().map(|p| p.1).sum();
+            let own = t.length();
             let nl = nsum.get(j).map_or(0.0, |s| s[0].hypot(s[1]));
             d.get(j).is_some_and(|&dj| dj > MIN_LENGTH_FRACTION * own)
                 && nl > 0.0
@@ -401,45 +404,4 @@ fn slave_weights(
     }
     let out = pair_nodes.into_iter().zip(acc).collect();
     Ok(out)
-}
-
-/// Mortar-type master side of slave point `k` of the cell edge `tri`: it
-/// stands for its piece of the slave cell edge (weight `w_p`); that piece,
-/// projected onto the master, is `J_p`, and `x_p` hands `w_p` to the master
-/// points in proportion to `|I_m ∩ J_p|`. So the shares add up to `w_p`, and
-/// where the two edges coincide (`J_p` has length `w_p`) the shares of a
-/// master point over all slave points add up to its weight: the master sees
-/// its own three-point rule.
-fn point_shares(
-    md: &Domain,
-    me: usize,
-    arc: &ArcMap,
-    tri: &[(Point, f64, u32)],
-    k: usize,
-    mi: &[((f64, f64), u32)],
-) -> Vec<(usize, f64)> {
-    let (xa, xb) = (tri[0].0, tri[2].0);
-    let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
-    let (f0, f1) = edge_rule::PIECES[k];
-    let (x, w, _) = tri[k];
-    let a = arc.of_point(md, me, along(f0));
-    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
-    let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
-    let osum: f64 = o.iter().sum();
-    if osum > 1e-12 * w {
-        return o
-            .iter()
-            .enumerate()
-            .filter(|(_, &om)| om > 0.0)
-            .map(|(m, &om)| (m, w * om / osum))
-            .collect();
-    }
-    // J_p has no length (it hangs over the master's end): the master point
-    // whose interval is nearest the projection of x takes all of w.
-    let sx = arc.of_point(md, me, x);
-    let dist = |im: (f64, f64)| (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0);
-    (0..mi.len())
-        .min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
-        .map(|m| vec![(m, w)])
-        .unwrap_or_default()
 }

@@ -340,7 +340,7 @@ pub fn build_pairs_with(
     };
     let mut pairs = match scheme {
         PairScheme::Auto => unreachable!("resolved above"),
-        PairScheme::Tributary => tributary::pairs(&setting),
+        PairScheme::Tributary => tributary::pairs(&setting)?,
         PairScheme::Dual => dual::pairs(&setting)?,
     };
     pairs.sort_by(|a, b| {
@@ -402,10 +402,13 @@ fn master_intervals(mb: &BodyModel, me: usize, arc: &ArcMap) -> Vec<((f64, f64),
     let mut v = Vec::new();
     for (_, t) in tributaries(mb, me) {
         for tri in t.points.chunks(3) {
-            let a = arc.of_point(&mb.domain, me, tri[0].0);
-            let d = arc.delta(a, arc.of_point(&mb.domain, me, tri[2].0));
+            let a = arc.of_point(&mb.domain, me, tri[0].x);
+            let d = arc.delta(a, arc.of_point(&mb.domain, me, tri[2].x));
             for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
-                v.push((arc.interval(a + f0 * d, (f1 - f0) * d), tri[k].2));
+                // A master's own tributaries are never clipped: every point
+                // is a cell point.
+                let pid = tri[k].cell_point.expect("an unclipped tributary");
+                v.push((arc.interval(a + f0 * d, (f1 - f0) * d), pid));
             }
         }
     }

@@ -2,18 +2,47 @@
 //! [`super`]): each slave node's gap is the mean over its tributary segment
 //! of the contact edge.
 
+use std::borrow::Cow;
+
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, ContactPair, PairRows, Setting, Side,
 };
-use crate::geometry::edge::{normal_on_segment, project, ArcMap};
-use crate::geometry::{Domain, Point};
+use crate::error::Error;
+use crate::geometry::edge::{at_free_end, normal_on_segment, project, ArcMap};
+use crate::geometry::{dist, Domain, Point};
 use crate::mechanics::edge_rule;
 use crate::model::BodyModel;
+use crate::rpim::ShapeValues;
 
-pub(super) struct Tributary {
-    pub(super) points: Vec<(Point, f64, u32)>, // (x, weight, cell point index)
-    /// The slave edge's outward normal at each point.
-    pub(super) normals: Vec<Point>,
+/// One point of the three-point rule (Eq. 2.11) on a piece of a slave edge.
+#[derive(Clone)]
+pub(super) struct EdgePoint<'a> {
+    pub(super) x: Point,
+    /// Its absolute weight.
+    pub(super) w: f64,
+    /// The cell point it is; `None` for a point of a piece cut where the
+    /// projection leaves the master ([`clipped`]).
+    pub(super) cell_point: Option<u32>,
+    /// The slave's shape functions there.
+    pub(super) values: Cow<'a, ShapeValues>,
+    /// The slave edge's outward normal there.
+    pub(super) normal: Point,
+}
+
+/// A node's tributary segment: pieces of cell edges on the contact edge,
+/// three points per piece (start, mid, end).
+#[derive(Clone)]
+pub(super) struct Tributary<'a> {
+    pub(super) points: Vec<EdgePoint<'a>>,
+    /// The slave segment of each piece.
+    pub(super) segments: Vec<u32>,
+}
+
+impl Tributary<'_> {
+    /// The tributary's length (the sum of its weights).
+    pub(super) fn length(&self) -> f64 {
+        self.points.iter().map(|p| p.w).sum()
+    }
 }
 
 /// The tributary points of every node on the edge. A piece of the edge
@@ -21,7 +50,7 @@ pub(super) struct Tributary {
 /// boundary) goes to the nearest node on the edge: on the edge only the edge
 /// nodes' boundary trace is non-zero, so such a node would repeat another
 /// pair's motion, and its piece must not be lost from the integration.
-pub(super) fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)> {
+pub(super) fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary<'_>)> {
     let segs = body.domain.segments();
     let on_edge = body.boundary.nodes_on_edge(&body.domain, edge);
     let mut by_node: std::collections::BTreeMap<u32, Tributary> = Default::default();
@@ -41,7 +70,7 @@ pub(super) fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)
                 i as u32
             } else {
                 let pm = body.cells.points[e.m as usize];
-                let d = |k: &u32| crate::geometry::dist(body.nodes[*k as usize], pm);
+                let d = |k: &u32| dist(body.nodes[*k as usize], pm);
                 match on_edge.iter().min_by(|a, b| d(a).total_cmp(&d(b))) {
                     Some(&k) => k,
                     None => continue,
@@ -49,27 +78,117 @@ pub(super) fn tributaries(body: &BodyModel, edge: usize) -> Vec<(u32, Tributary)
             };
             let t = by_node.entry(owner).or_insert(Tributary {
                 points: Vec::new(),
-                normals: Vec::new(),
+                segments: Vec::new(),
             });
+            t.segments.push(s);
             for (pid, w) in edge_rule::points(e) {
                 // The edge's own normal where the master's is measured: at
                 // a vertex of the edge the bisector of its two segments, as
                 // `project` gives the master's there.
                 let x = body.cells.points[pid as usize];
-                t.normals.push(normal_on_segment(&segs, s as usize, x));
-                t.points.push((
-                    body.cells.points[pid as usize],
-                    edge_rule::weight(l, w),
-                    pid,
-                ));
+                t.points.push(EdgePoint {
+                    x,
+                    w: edge_rule::weight(l, w),
+                    cell_point: Some(pid),
+                    values: Cow::Borrowed(&body.strains.point_values[pid as usize]),
+                    normal: normal_on_segment(&segs, s as usize, x),
+                });
             }
         }
     }
     by_node.into_iter().collect()
 }
 
-/// The [`super::PairScheme::Tributary`] pairs of one interface.
-pub(super) fn pairs(s: &Setting<'_>) -> Vec<ContactPair> {
+/// Bisection steps that place the cut of a piece at the master's end (to
+/// 2^-60 of the piece, below round-off).
+const CUT_STEPS: usize = 60;
+/// A cut piece shorter than this fraction of the piece is dropped (a piece
+/// that only touches the master's end).
+const CUT_RTOL: f64 = 1e-9;
+
+/// The part of a tributary over the master edge `me` of `master`: pieces
+/// wholly over it as they are, pieces off it dropped, and a piece that
+/// hangs over the master's end cut where the projection leaves the master
+/// (found by bisection along the piece) and integrated by the same rule on
+/// the part that remains, with the slave's shape functions evaluated there.
+/// So a pair's `L_c` is the length of its tributary over the master,
+/// continuous in where the master ends, instead of the weights of the cell
+/// points that happen to project (which snapped the contact edge of a flat
+/// punch to the slave's cell points: issue 19, item 5).
+pub(super) fn clipped<'a>(
+    trib: &Tributary<'a>,
+    master: &Domain,
+    me: usize,
+    sb: &'a BodyModel,
+) -> Result<Tributary<'a>, Error> {
+    let segs = sb.domain.segments();
+    let mut out = Tributary {
+        points: Vec::with_capacity(trib.points.len()),
+        segments: Vec::with_capacity(trib.segments.len()),
+    };
+    for (piece, &s) in trib.points.chunks(3).zip(&trib.segments) {
+        let over: Vec<bool> = piece
+            .iter()
+            .map(|p| project(master, me, p.x).is_some())
+            .collect();
+        if over.iter().all(|&o| o) {
+            out.points.extend_from_slice(piece);
+            out.segments.push(s);
+            continue;
+        }
+        let (xa, xb) = (piece[0].x, piece[2].x);
+        let at = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+        let projects = |f: f64| project(master, me, at(f)).is_some();
+        // The boundary between `inside` (projects) and `outside` (does not).
+        let cut = |mut inside: f64, mut outside: f64| {
+            for _ in 0..CUT_STEPS {
+                let mid = 0.5 * (inside + outside);
+                if projects(mid) {
+                    inside = mid;
+                } else {
+                    outside = mid;
+                }
+            }
+            inside
+        };
+        let (lo, hi) = match over[..] {
+            [true, _, false] if over[1] => (0.0, cut(0.5, 1.0)),
+            [true, _, false] => (0.0, cut(0.0, 0.5)),
+            [false, _, true] if over[1] => (cut(0.5, 0.0), 1.0),
+            [false, _, true] => (cut(1.0, 0.5), 1.0),
+            [false, true, false] => (cut(0.5, 0.0), cut(0.5, 1.0)),
+            [false, false, false] => continue,
+            // Both ends over the master, the middle not (a master shorter
+            // than the gap it bridges): the points that project count.
+            _ => {
+                out.points.extend_from_slice(piece);
+                out.segments.push(s);
+                continue;
+            }
+        };
+        let l = dist(xa, xb) * (hi - lo);
+        if l <= CUT_RTOL * dist(xa, xb) {
+            continue;
+        }
+        out.segments.push(s);
+        for (k, f) in [lo, 0.5 * (lo + hi), hi].into_iter().enumerate() {
+            let x = at(f);
+            let t = segs[s as usize].project(x).0.clamp(0.0, 1.0);
+            out.points.push(EdgePoint {
+                x,
+                w: edge_rule::weight(l, edge_rule::WEIGHTS[k]),
+                cell_point: None,
+                values: Cow::Owned(sb.shapes.eval_on_segment(s, t, x)?),
+                normal: normal_on_segment(&segs, s as usize, x),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The [`super::PairScheme::Tributary`] pairs of one interface, on the
+/// tributaries [`over_master`] gives.
+pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
     let Setting {
         master,
         me,
@@ -86,9 +205,17 @@ pub(super) fn pairs(s: &Setting<'_>) -> Vec<ContactPair> {
     } = *s;
     let (arc, master_points) = (&s.arc, &s.master_points);
     let mut pairs = Vec::new();
-    for (node, trib) in tributaries(sb, se) {
-        let Some(slave_part) = slave_rows(master.domain(), me, sb, so, &trib, sign, master_deforms)
-        else {
+    for (node, trib, own) in over_master(s)? {
+        let at = (sb.nodes[node as usize], own);
+        let Some(slave_part) = slave_rows(
+            master.domain(),
+            me,
+            (sb, se),
+            so,
+            (&trib, at),
+            sign,
+            master_deforms,
+        ) else {
             continue;
         };
         let SlaveRows {
@@ -98,7 +225,9 @@ pub(super) fn pairs(s: &Setting<'_>) -> Vec<ContactPair> {
             mut normal,
             mut tangential,
             gap0,
+            at_end,
         } = slave_part;
+        let on_mean = at_end.map_or(1.0, |e| 1.0 - e.4);
         if let (
             Side::Deformable {
                 dof_offset: mo,
@@ -107,13 +236,21 @@ pub(super) fn pairs(s: &Setting<'_>) -> Vec<ContactPair> {
             Some(mi),
         ) = (master, &master_points)
         {
-            let share = master_shares(&mb.domain, me, arc, &trib, mi);
             let s = [-n[1], n[0]];
-            for (&(_, pid), &sh) in mi.iter().zip(&share) {
-                if sh > 0.0 {
-                    let vm = &mb.strains.point_values[pid as usize];
-                    add_shape(&mut normal, mo, vm, n, -sign * sh / length);
-                    add_shape(&mut tangential, mo, vm, s, -sign * sh / length);
+            if let Some((sg, t, xq, _, theta)) = at_end {
+                let vm = mb.shapes.eval_on_segment(sg, t, xq)?;
+                add_shape(&mut normal, mo, &vm, n, -sign * theta);
+                add_shape(&mut tangential, mo, &vm, s, -sign * theta);
+            }
+            if on_mean > 0.0 {
+                let share = master_shares(&mb.domain, me, arc, &trib, mi);
+                for (&(_, pid), &sh) in mi.iter().zip(&share) {
+                    if sh > 0.0 {
+                        let vm = &mb.strains.point_values[pid as usize];
+                        let c = -sign * on_mean * sh / length;
+                        add_shape(&mut normal, mo, vm, n, c);
+                        add_shape(&mut tangential, mo, vm, s, c);
+                    }
                 }
             }
         }
@@ -124,7 +261,17 @@ pub(super) fn pairs(s: &Setting<'_>) -> Vec<ContactPair> {
         pairs.push(ContactPair {
             slave_node: node,
             slave_is_body2,
-            x: [centroid[0] / length, centroid[1] / length],
+            // Where the gap is measured: a linear field's value there is
+            // the measure's.
+            x: {
+                let c = [centroid[0] / length, centroid[1] / length];
+                match at_end {
+                    Some((_, _, _, e, theta)) => {
+                        [on_mean * c[0] + theta * e[0], on_mean * c[1] + theta * e[1]]
+                    }
+                    None => c,
+                }
+            },
             normal: n,
             rows: PairRows {
                 law,
@@ -136,7 +283,82 @@ pub(super) fn pairs(s: &Setting<'_>) -> Vec<ContactPair> {
             },
         });
     }
-    pairs
+    Ok(pairs)
+}
+
+/// A node beyond the master's end keeps the part of its tributary over the
+/// master as its own pair when it is at least this fraction of the whole
+/// ([`over_master`]). Measured on the flat punch on graded grids (refine
+/// spacings 0.02 .. 0.0075 at the punch edge, growth 0.25 and 1): at 0.5
+/// and above the merged edge pairs reach 1.6 spacings and, measured at the
+/// punch corner, let the surface inside bulge through the punch face
+/// (1.1e-3, against a bar of 3.6e-4); at 0.25 every case passes with no
+/// open pair.
+const KEPT_FRACTION: f64 = 0.25;
+
+/// The slave nodes' tributaries over the master ([`clipped`]). A node that
+/// is not over the master itself (beyond its end) and has less than
+/// [`KEPT_FRACTION`] of its tributary over it gives that part to the
+/// nearest node over the master whose tributary adjoins its own, so that a
+/// sliver of a tributary past the last node inside does not become a pair
+/// of its own. Such a sliver, constrained on a piece much
+/// shorter than the spacing at the master's corner, carried the corner's
+/// force alone and pushed its neighbour's mean gap open (a flat punch on a
+/// graded grid: an open pair between closed ones carrying 26.1 and 2.94;
+/// issue 19, item 5). The mortar methods treat the slave's boundary nodes
+/// the same way (their multipliers merged into the neighbour's). A node
+/// without such a neighbour keeps its part (a master narrower than the
+/// slave's spacing still meets a pair).
+fn over_master<'a>(s: &Setting<'a>) -> Result<Vec<(u32, Tributary<'a>, f64)>, Error> {
+    let (md, me, sb) = (s.master.domain(), s.me, s.sb);
+    let full = tributaries(sb, s.se);
+    let mut parts = Vec::with_capacity(full.len());
+    for (node, trib) in &full {
+        parts.push((*node, clipped(trib, md, me, sb)?));
+    }
+    let inside: Vec<bool> = full
+        .iter()
+        .map(|(node, _)| project(md, me, sb.nodes[*node as usize]).is_some())
+        .collect();
+    // Two tributaries adjoin when they share an end point.
+    let adjoin = |a: &Tributary<'_>, b: &Tributary<'_>| {
+        let tol = 1e-9 * a.length().max(b.length());
+        a.points
+            .iter()
+            .any(|p| b.points.iter().any(|q| dist(p.x, q.x) <= tol))
+    };
+    for i in 0..parts.len() {
+        if inside[i] || parts[i].1.points.is_empty() {
+            continue;
+        }
+        if parts[i].1.length() >= KEPT_FRACTION * full[i].1.length() {
+            continue;
+        }
+        let xi = sb.nodes[full[i].0 as usize];
+        let to = (0..parts.len())
+            .filter(|&j| inside[j] && adjoin(&full[i].1, &full[j].1))
+            .min_by(|&a, &b| {
+                let d = |j: usize| dist(xi, sb.nodes[full[j].0 as usize]);
+                d(a).total_cmp(&d(b))
+            });
+        if let Some(j) = to {
+            let given = std::mem::replace(
+                &mut parts[i].1,
+                Tributary {
+                    points: Vec::new(),
+                    segments: Vec::new(),
+                },
+            );
+            parts[j].1.points.extend(given.points);
+            parts[j].1.segments.extend(given.segments);
+        }
+    }
+    Ok(parts
+        .into_iter()
+        .zip(&full)
+        .filter(|((_, t), _)| !t.points.is_empty())
+        .map(|((node, t), (_, whole))| (node, t, whole.length()))
+        .collect())
 }
 
 /// The slave side of one pair: its tributary points that project onto the
@@ -154,6 +376,11 @@ struct SlaveRows {
     tangential: Vec<(usize, f64)>,
     /// Initial normal gap (without the interface's `gap`).
     gap0: f64,
+    /// Where the gap is measured when it is at the master's end rather
+    /// than the mean over the tributary: the projection onto the master
+    /// (segment, parameter, point), the slave's point there and its
+    /// weight theta beside `1 - theta` on the mean.
+    at_end: Option<(u32, f64, Point, Point, f64)>,
 }
 
 /// The slave node's pair rows, or `None` when none of its tributary points
@@ -161,9 +388,9 @@ struct SlaveRows {
 fn slave_rows(
     master: &Domain,
     me: usize,
-    sb: &BodyModel,
+    (sb, se): (&BodyModel, usize),
     so: usize,
-    trib: &Tributary,
+    (trib, node): (&Tributary<'_>, (Point, f64)),
     sign: f64,
     master_deforms: bool,
 ) -> Option<SlaveRows> {
@@ -172,7 +399,8 @@ fn slave_rows(
     let mut nsum = [0.0; 2];
     let mut own_sum = [0.0; 2];
     let mut proj = Vec::with_capacity(trib.points.len());
-    for (&(x, w, pid), own) in trib.points.iter().zip(&trib.normals) {
+    for p in &trib.points {
+        let (x, w, own) = (p.x, p.w, p.normal);
         if let Some((_, _, xp, nm)) = project(master, me, x) {
             length += w;
             centroid[0] += w * x[0];
@@ -181,7 +409,7 @@ fn slave_rows(
             nsum[1] += w * nm[1];
             own_sum[0] += w * own[0];
             own_sum[1] += w * own[1];
-            proj.push((x, w, pid, xp));
+            proj.push((x, w, &*p.values, xp));
         }
     }
     if proj.is_empty() || length <= 0.0 {
@@ -193,12 +421,31 @@ fn slave_rows(
     let mut normal = Vec::new();
     let mut tangential = Vec::new();
     let mut gap0 = 0.0;
-    for &(x, w, pid, xp) in &proj {
+    // A tributary that ends where the master does (a corner of the master
+    // over the slave edge) measures its gap there, so that the master's
+    // corner does not sink into the slave between the pairs: with the
+    // weight theta = 2 d / T (at most 1; d the distance from the node to
+    // the corner, T its whole tributary), beside 1 - theta on the mean. A
+    // node at the corner keeps the mean (its nodal value holds the corner),
+    // a tributary that reaches half a tributary or more past its node
+    // measures at the corner alone, and the measure is continuous in where
+    // the master ends.
+    let mut at_end = None;
+    if let Some(end) = master_corner(master, me, sb, se, trib) {
+        if let Some((sg, t, xp, _)) = project(master, me, end.x) {
+            let theta = (2.0 * dist(node.0, end.x) / node.1).min(1.0);
+            for e in proj.iter_mut() {
+                e.1 *= 1.0 - theta;
+            }
+            proj.push((end.x, theta * length, &*end.values, xp));
+            at_end = Some((sg, t, xp, end.x, theta));
+        }
+    }
+    for &(x, w, vs, xp) in &proj {
         let scale = w / length;
         // Gap: (x_slave - x_master) . nu >= 0 when apart.
         gap0 += scale * ((x[0] - xp[0]) * nu[0] + (x[1] - xp[1]) * nu[1]);
         // u2 - u1: the slave enters with `sign`, the master with `-sign`.
-        let vs = &sb.strains.point_values[pid as usize];
         add_shape(&mut normal, so, vs, n, sign * scale);
         add_shape(&mut tangential, so, vs, s, sign * scale);
     }
@@ -209,7 +456,36 @@ fn slave_rows(
         normal,
         tangential,
         gap0,
+        at_end,
     })
+}
+
+/// The point of a tributary where the master's edge ends over the slave's
+/// (a corner of the master pressed into the slave edge): its one point
+/// whose projection is a free end of the master edge and that is not an
+/// end of the slave edge itself (a master and a slave ending together, as
+/// on a symmetry line, make no corner). `None` when there is no such point
+/// or more than one place.
+fn master_corner<'t, 'a>(
+    master: &Domain,
+    me: usize,
+    sb: &BodyModel,
+    se: usize,
+    trib: &'t Tributary<'a>,
+) -> Option<&'t EdgePoint<'a>> {
+    let tol = CUT_RTOL * trib.length();
+    let mut found: Option<&EdgePoint<'a>> = None;
+    for p in &trib.points {
+        if !at_free_end(master, me, p.x) || at_free_end(&sb.domain, se, p.x) {
+            continue;
+        }
+        match found {
+            Some(q) if dist(q.x, p.x) > tol => return None,
+            Some(_) => {}
+            None => found = Some(p),
+        }
+    }
+    found
 }
 
 /// Mortar-type master side: each master cell-edge point m stands for an
@@ -226,40 +502,60 @@ fn master_shares(
     md: &Domain,
     me: usize,
     arc: &ArcMap,
-    trib: &Tributary,
+    trib: &Tributary<'_>,
     mi: &[((f64, f64), u32)],
 ) -> Vec<f64> {
     let mut share = vec![0.0; mi.len()];
     for tri in trib.points.chunks(3) {
-        let (xa, xb) = (tri[0].0, tri[2].0);
-        let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
-        for (k, (f0, f1)) in edge_rule::PIECES.into_iter().enumerate() {
-            let (x, w, _) = tri[k];
-            if project(md, me, x).is_none() {
+        for k in 0..tri.len() {
+            if project(md, me, tri[k].x).is_none() {
                 continue;
             }
-            let a = arc.of_point(md, me, along(f0));
-            let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
-            let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
-            let osum: f64 = o.iter().sum();
-            if osum > 1e-12 * w {
-                for (sh, om) in share.iter_mut().zip(&o) {
-                    *sh += w * om / osum;
-                }
-            } else {
-                // J_p has no length (it hangs over the master's end): the
-                // master point whose interval is nearest the projection of
-                // x takes all of w.
-                let sx = arc.of_point(md, me, x);
-                let dist =
-                    |im: (f64, f64)| (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0);
-                if let Some(m) =
-                    (0..mi.len()).min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
-                {
-                    share[m] += w;
-                }
+            for (m, sh) in point_shares(md, me, arc, tri, k, mi) {
+                share[m] += sh;
             }
         }
     }
     share
+}
+
+/// Mortar-type master side of slave point `k` of the cell edge `tri`: it
+/// stands for its piece of the slave cell edge (weight `w_p`); that piece,
+/// projected onto the master, is `J_p`, and `x_p` hands `w_p` to the master
+/// points in proportion to `|I_m ∩ J_p|`. So the shares add up to `w_p`, and
+/// where the two edges coincide (`J_p` has length `w_p`) the shares of a
+/// master point over all slave points add up to its weight: the master sees
+/// its own three-point rule.
+pub(super) fn point_shares(
+    md: &Domain,
+    me: usize,
+    arc: &ArcMap,
+    tri: &[EdgePoint<'_>],
+    k: usize,
+    mi: &[((f64, f64), u32)],
+) -> Vec<(usize, f64)> {
+    let (xa, xb) = (tri[0].x, tri[2].x);
+    let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+    let (f0, f1) = edge_rule::PIECES[k];
+    let (x, w) = (tri[k].x, tri[k].w);
+    let a = arc.of_point(md, me, along(f0));
+    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
+    let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
+    let osum: f64 = o.iter().sum();
+    if osum > 1e-12 * w {
+        return o
+            .iter()
+            .enumerate()
+            .filter(|(_, &om)| om > 0.0)
+            .map(|(m, &om)| (m, w * om / osum))
+            .collect();
+    }
+    // J_p has no length (it hangs over the master's end): the master point
+    // whose interval is nearest the projection of x takes all of w.
+    let sx = arc.of_point(md, me, x);
+    let dist = |im: (f64, f64)| (arc.delta(sx, im.0 + 0.5 * im.1).abs() - 0.5 * im.1).max(0.0);
+    (0..mi.len())
+        .min_by(|&i, &j| dist(mi[i].0).total_cmp(&dist(mi[j].0)))
+        .map(|m| vec![(m, w)])
+        .unwrap_or_default()
 }
