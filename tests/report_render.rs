@@ -105,13 +105,14 @@ mod plots {
             );
         }
         // The punch: m and MPa; the x axis spans the contact zone (0 .. 1 and
-        // a margin), not the block's 0 .. 4; the edge spike is clipped, and
-        // the caption says so.
+        // a margin), not the block's 0 .. 4. Its edge pairs no longer spike
+        // (issue 19, item 5: tributaries cut at the punch edge), so nothing
+        // is clipped; a spike's clipping is tested in `output::figure`.
         let punch = read("punch-punch.svg");
         assert!(punch.contains("x (m)") && punch.contains("pressure (MPa)"));
         assert!(
-            punch.contains("clipped above"),
-            "the spike sets the y range"
+            !punch.contains("clipped above"),
+            "a spike at the punch edge"
         );
         assert!(
             !punch.contains(">4<") && !punch.contains(">3.5<"),

@@ -450,6 +450,36 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_spike_at_the_edge_is_clipped_and_said_so() {
+        let spiky = Series {
+            label: "pairs".into(),
+            points: vec![(0.0, 1.0), (0.5, 1.1), (0.9, 1.5), (1.0, 30.0)],
+            style: Style::Markers,
+        };
+        let panel = Panel {
+            caption: "punch".into(),
+            series: vec![spiky.clone()],
+            ..Panel::default()
+        };
+        let mapped = vec![(&spiky, spiky.points.clone())];
+        let ((_, _, _, y1), caption) = frame(&panel, &mapped);
+        assert_eq!(y1, 3.0, "twice the second largest");
+        assert!(
+            caption.contains("clipped above") && caption.contains("30"),
+            "{caption}"
+        );
+        // No spike (the largest under 4 times the second): the whole range.
+        let smooth = Series {
+            points: vec![(0.0, 1.0), (0.5, 1.1), (0.9, 1.5), (1.0, 5.0)],
+            ..spiky
+        };
+        let mapped = vec![(&smooth, smooth.points.clone())];
+        let ((_, _, _, y1), caption) = frame(&panel, &mapped);
+        assert_eq!(y1, 5.0);
+        assert!(!caption.contains("clipped"), "{caption}");
+    }
+
+    #[test]
     fn a_figure_holds_its_labels_and_log_ticks() {
         let panels = [
             Panel {
