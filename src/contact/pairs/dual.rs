@@ -3,10 +3,12 @@
 //! weight `psi_k`.
 
 use crate::contact::pairs::tributary::{clipped, point_shares, tributaries, Tributary};
-use crate::contact::pairs::{compress, contact_normal, ContactPair, PairRows, Setting, Side};
+use crate::contact::pairs::{
+    add_shape, compress, contact_normal, ContactPair, PairRows, Setting, Side,
+};
 use crate::error::Error;
-use crate::geometry::edge::{project, ArcMap};
-use crate::geometry::{Domain, Point};
+use crate::geometry::edge::{at_free_end, project, ArcMap};
+use crate::geometry::{dist, Domain, Point};
 use crate::model::BodyModel;
 
 /// The [`super::PairScheme::Dual`] pairs of one interface.
@@ -94,12 +96,22 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
             },
         });
     }
+    let corners = corner_blends(s, &tribs, &mut pairs)?;
     if let Side::Deformable {
         dof_offset: mo,
         body: mb,
     } = master
     {
-        let rows = corrected_master(&mrows, &mb.nodes, arc, &mb.domain, me)?;
+        let mut rows = corrected_master(&mrows, &mb.nodes, arc, &mb.domain, me)?;
+        for (k, theta, at_corner) in corners {
+            let row = &mut rows[k];
+            row.values_mut().for_each(|c| *c *= 1.0 - theta);
+            if let Some(v) = at_corner {
+                for (&j, &nj) in v.nodes.iter().zip(&v.n) {
+                    *row.entry(j).or_insert(0.0) += theta * nj;
+                }
+            }
+        }
         for (pair, row) in pairs.iter_mut().zip(&rows) {
             let n = pair.normal;
             let t = [-n[1], n[0]];
@@ -117,6 +129,78 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
         }
     }
     Ok(pairs)
+}
+
+/// Where a free end of the master edge (its corner) lies over the slave
+/// edge, not at the slave edge's own end (a punch edge): the pair nearest
+/// to it measures its gap with the weight `theta = 2 d / T` (at most 1;
+/// `d` the distance from its node to the corner's projection onto the slave
+/// edge, `T` its node's tributary length) there and `1 - theta` at its
+/// node, as the tributary pairs do (`tributary::slave_rows`), so that the
+/// corner does not sink into the slave between the nodes. Returns the
+/// blended pairs (index, theta, the master's shape functions at the corner
+/// for a deformable master), whose master rows get the same blend.
+fn corner_blends(
+    s: &Setting<'_>,
+    tribs: &[(u32, Tributary<'_>)],
+    pairs: &mut [ContactPair],
+) -> Result<Vec<(usize, f64, Option<crate::rpim::ShapeValues>)>, Error> {
+    let (md, me, sb, se) = (s.master.domain(), s.me, s.sb, s.se);
+    let mut out = Vec::new();
+    let segs = md.segments();
+    for sg in segs.iter().filter(|g| g.edge == me) {
+        for v in [sg.a, sg.b] {
+            if !at_free_end(md, me, v) {
+                continue;
+            }
+            let Some((ss, st, foot, _)) = project(&sb.domain, se, v) else {
+                continue;
+            };
+            if at_free_end(&sb.domain, se, foot) {
+                continue;
+            }
+            let d = |p: &ContactPair| dist(p.x, foot);
+            let Some(k) = (0..pairs.len()).min_by(|&i, &j| d(&pairs[i]).total_cmp(&d(&pairs[j])))
+            else {
+                continue;
+            };
+            let Some((_, own)) = tribs.iter().find(|(j, _)| *j == pairs[k].slave_node) else {
+                continue;
+            };
+            let theta = (2.0 * d(&pairs[k]) / own.length()).min(1.0);
+            let Some((ms, mt, xp, _)) = project(md, me, foot) else {
+                continue;
+            };
+            if theta <= 0.0 {
+                continue;
+            }
+            let p = &mut pairs[k];
+            let values = sb.shapes.eval_on_segment(ss, st, foot)?;
+            let n = p.normal;
+            let t = [-n[1], n[0]];
+            let nu = [s.sign * n[0], s.sign * n[1]];
+            let g = (foot[0] - xp[0]) * nu[0] + (foot[1] - xp[1]) * nu[1] + s.gap;
+            p.rows.gap0 = (1.0 - theta) * p.rows.gap0 + theta * g;
+            let scaled =
+                |row: &mut Vec<(usize, f64)>| row.iter_mut().for_each(|e| e.1 *= 1.0 - theta);
+            scaled(&mut p.rows.normal);
+            scaled(&mut p.rows.tangential);
+            add_shape(&mut p.rows.normal, s.so, &values, n, s.sign * theta);
+            add_shape(&mut p.rows.tangential, s.so, &values, t, s.sign * theta);
+            p.rows.normal = compress(std::mem::take(&mut p.rows.normal));
+            p.rows.tangential = compress(std::mem::take(&mut p.rows.tangential));
+            p.x = [
+                (1.0 - theta) * p.x[0] + theta * foot[0],
+                (1.0 - theta) * p.x[1] + theta * foot[1],
+            ];
+            let at_corner = match s.master {
+                Side::Deformable { body: mb, .. } => Some(mb.shapes.eval_on_segment(ms, mt, xp)?),
+                Side::Rigid { .. } => None,
+            };
+            out.push((k, theta, at_corner));
+        }
+    }
+    Ok(out)
 }
 
 /// A pair's master side before [`corrected_master`]: the transfer row
