@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The README's two accuracy-cost tables from OUT/accuracy_cost.csv.
+"""The two accuracy-cost tables of docs/lcp-benchmarks.md from OUT/accuracy_cost.csv.
 
     python3 scripts/accuracy_cost_tables.py docs/accuracy-cost.csv
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The fuzz campaign of the README's Fuzzing section: at low priority (nice 19,
+# The fuzz campaign of the Fuzzing section of docs/testing.md: at low priority (nice 19,
 # idle CPU only), the five targets in parallel for SECS each (default 720 s):
 # an hour of fuzzing in all. Logs in LOGDIR (default /tmp), corpora in fuzz/corpus/<target>,
 # crashes in fuzz/artifacts/<target>. Needs cargo-fuzz and a nightly toolchain.

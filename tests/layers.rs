@@ -1,4 +1,4 @@
-//! The root crate's layers import one way only (README, "Architecture"):
+//! The root crate's layers import one way only (docs/architecture.md):
 //! `cli -> reproduce -> simulation -> {scene, contact, output} -> model -> mechanics ->
 //! rpim -> geometry`, with `error` beside every layer, importing none. This
 //! reads every `crate::` path in `src/` (outside test modules) and fails on

@@ -1,8 +1,8 @@
 //! Paper Sec. 5 through `scenes/paper/studies.toml` (issue 11): the cheap
 //! cases of the studies that `lcrpim reproduce` runs, checked against the
 //! CalculiX 2.20 references (`scenes/paper/reference/`, copied from
-//! `shared/reference/ccx`), and the command end to end. Each figure the
-//! README quotes is printed under `--nocapture`.
+//! `shared/reference/ccx`), and the command end to end. Each figure
+//! docs/results.md and docs/reproduce.md quote is printed under `--nocapture`.
 
 mod common;
 

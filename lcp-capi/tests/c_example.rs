@@ -176,14 +176,14 @@ fn the_c_example_compiles_links_and_prints_the_solutions() {
     // The README's example, as printed there.
     let readme = std::fs::read_to_string(crate_dir.join("../README.md")).unwrap();
     let section = readme
-        .split("## Calling the solver from C\n")
+        .split("## Quick start: C\n")
         .nth(1)
-        .expect("README has the C section");
+        .expect("README has the section \"Quick start: C\"");
     let code = section
         .split("```c\n")
         .nth(1)
         .and_then(|s| s.split("```").next())
-        .expect("a C block in the README's C section");
+        .expect("a C block in the README's C quick start");
     let readme_source = out_dir.join("example.c");
     std::fs::write(&readme_source, code).unwrap();
     let exe = out_dir.join("example");

@@ -1,7 +1,7 @@
 """The README's Python example runs, and prints what the README says it prints.
 
 The code is taken from the README itself (the first ```python block of the
-section "Calling the solver from Python", and the ```text block after it),
+section "Quick start: Python", and the ```text block after it),
 so the documentation cannot drift from the module."""
 
 import contextlib
@@ -29,7 +29,7 @@ def run(code):
 
 def test_the_readme_example_prints_what_the_readme_shows():
     text = (REPO / "README.md").read_text()
-    code, shown = blocks_after(text, "## Calling the solver from Python")
+    code, shown = blocks_after(text, "## Quick start: Python")
     assert len(code.strip().splitlines()) <= 6, code
     assert shown is not None, "the README shows no output of the example"
     assert run(code) == shown

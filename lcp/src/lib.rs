@@ -113,6 +113,14 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+/// The Rust quick start of the workspace's README (its only ```rust block),
+/// run as a doctest from the repository. Outside the repository (the
+/// packaged crate) `cfg(doctest)` is never set by a build, so the path is not
+/// read.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+pub struct WorkspaceReadmeDoctests;
+
 mod auto;
 mod basis;
 mod boxed;
