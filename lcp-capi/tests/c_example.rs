@@ -158,7 +158,7 @@ fn the_c_example_compiles_links_and_prints_the_solutions() {
     check_output(&run(&mut Command::new(&exe)));
     check_file(&exe);
 
-    // Shared: -L and -l as the README shows, with an rpath to find it.
+    // Shared: -L and -l as docs/c.md shows, with an rpath to find it.
     let exe = out_dir.join("solve_shared");
     run(Command::new(&cc)
         .args(flags)
