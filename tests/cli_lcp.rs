@@ -21,10 +21,13 @@ fn lcrpim(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn json_output_is_one_object_with_the_promised_keys() {
-    for solver in ["auto", "lemke", "dantzig", "bpp", "qp", "enumerate"] {
+    for solver in ["auto", "lemke", "dantzig", "bpp", "qp", "enumerate", "pgs"] {
         let path = data("lcp_CPS_4.dat");
         let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", solver, "--json"]);
-        assert_eq!(out.status.code(), Some(0), "{solver}");
+        // CPS_4 has a zero on M's diagonal: projected Gauss-Seidel cannot
+        // run (`outside_class`, exit 1) and says so in the same object.
+        let want = if solver == "pgs" { 1 } else { 0 };
+        assert_eq!(out.status.code(), Some(want), "{solver}");
         let text = String::from_utf8(out.stdout).unwrap();
         assert_eq!(text.trim().lines().count(), 1);
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -39,6 +42,10 @@ fn json_output_is_one_object_with_the_promised_keys() {
             "seconds",
         ] {
             assert!(v.get(key).is_some(), "{solver}: missing {key}");
+        }
+        if solver == "pgs" {
+            assert_eq!(v["status"], "outside_class");
+            continue;
         }
         assert_eq!(v["status"], "solved");
         // Reaches 8.4e-17 and 0.
@@ -85,8 +92,14 @@ fn every_registered_method_is_accepted_and_others_are_refused_with_the_list() {
     let path = data("lcp_CPS_4.dat");
     for name in lcp::Method::names() {
         let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", name, "--json"]);
-        assert_eq!(out.status.code(), Some(0), "{name}");
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        if name == "pgs" {
+            // A zero on CPS_4's diagonal: PGS is outside its class there.
+            assert_eq!(out.status.code(), Some(1), "{name}");
+            assert_eq!(v["status"], "outside_class");
+        } else {
+            assert_eq!(out.status.code(), Some(0), "{name}");
+        }
         if name == "bpp" {
             // CPS_4 has a singular principal block: block pivoting misses
             // and Lemke, its fallback, solves it.
@@ -205,4 +218,27 @@ fn a_huge_sparse_file_under_an_address_limit_is_bad_input_not_a_panic() {
         "{e}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn max_pivots_is_the_sweep_limit_of_pgs() {
+    let path = data("lcp_deudeu.dat");
+    let out = lcrpim(&[
+        "lcp",
+        path.to_str().unwrap(),
+        "--solver",
+        "pgs",
+        "--max-pivots",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((v["solver"].as_str(), v["status"].as_str()), (Some("pgs"), Some("max_pivots")));
+    assert_eq!(v["pivots"], 3);
+    // Unlimited, it converges on this SPD matrix.
+    let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", "pgs", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "solved");
 }

@@ -92,6 +92,19 @@
 #define LCP_METHOD_QP 4
 
 /*
+ `enumerate`: the exact enumeration oracle, for n <= 16 (bad input
+ beyond).
+ */
+#define LCP_METHOD_ENUMERATE 5
+
+/*
+ `pgs`: projected Gauss-Seidel, with `LcpOptions::max_pivots` as its
+ sweep limit (default 10 000); it proves nothing and is not one of
+ `auto`'s methods.
+ */
+#define LCP_METHOD_PGS 6
+
+/*
  The length of `LcpResult::method`, NUL included.
  */
 #define LCP_METHOD_NAME_LEN 32
@@ -147,8 +160,9 @@ typedef struct LcpOptions {
    */
   double tolerance;
   /*
-   The pivot limit of Lemke and Dantzig; 0 means the default
-   (50 n + 1000).
+   The pivot limit of Lemke and Dantzig (0 means the default,
+   50 n + 1000), and with `LCP_METHOD_PGS` the sweep limit of projected
+   Gauss-Seidel (0 means the default, 10 000).
    */
   size_t max_pivots;
 } LcpOptions;
@@ -188,7 +202,7 @@ typedef struct LcpResult {
   double *w;
   /*
    The name of the method that produced z (`"bpp"`, `"lemke"`,
-   `"dantzig"`, `"qp"`, `"enumerate"`), NUL-terminated; empty when
+   `"dantzig"`, `"qp"`, `"enumerate"`, `"pgs"`), NUL-terminated; empty when
    nothing was solved.
    */
   char method[LCP_METHOD_NAME_LEN];

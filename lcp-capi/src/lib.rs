@@ -74,6 +74,13 @@ pub const LCP_METHOD_DANTZIG: c_int = 2;
 pub const LCP_METHOD_BPP: c_int = 3;
 /// `qp`: the LCP as a convex QP (Clarabel), for positive semidefinite M.
 pub const LCP_METHOD_QP: c_int = 4;
+/// `enumerate`: the exact enumeration oracle, for n <= 16 (bad input
+/// beyond).
+pub const LCP_METHOD_ENUMERATE: c_int = 5;
+/// `pgs`: projected Gauss-Seidel, with `LcpOptions::max_pivots` as its
+/// sweep limit (default 10 000); it proves nothing and is not one of
+/// `auto`'s methods.
+pub const LCP_METHOD_PGS: c_int = 6;
 
 /// The length of `LcpResult::method`, NUL included.
 pub const LCP_METHOD_NAME_LEN: usize = 32;
@@ -88,8 +95,9 @@ pub struct LcpOptions {
     /// The bar for `LCP_STATUS_SOLVED`: residual <= tolerance, in (0, 1);
     /// 0 means the default, 1e-12. Negative, >= 1 or NaN: bad input.
     pub tolerance: f64,
-    /// The pivot limit of Lemke and Dantzig; 0 means the default
-    /// (50 n + 1000).
+    /// The pivot limit of Lemke and Dantzig (0 means the default,
+    /// 50 n + 1000), and with `LCP_METHOD_PGS` the sweep limit of projected
+    /// Gauss-Seidel (0 means the default, 10 000).
     pub max_pivots: usize,
 }
 
@@ -115,7 +123,7 @@ pub struct LcpResult {
     /// not overlap `z`.
     pub w: *mut f64,
     /// The name of the method that produced z (`"bpp"`, `"lemke"`,
-    /// `"dantzig"`, `"qp"`, `"enumerate"`), NUL-terminated; empty when
+    /// `"dantzig"`, `"qp"`, `"enumerate"`, `"pgs"`), NUL-terminated; empty when
     /// nothing was solved.
     pub method: [c_char; LCP_METHOD_NAME_LEN],
 }
@@ -187,10 +195,12 @@ pub(crate) fn method_of(code: c_int) -> Result<Method, BadInput> {
         LCP_METHOD_DANTZIG => Method::Dantzig,
         LCP_METHOD_BPP => Method::Bpp,
         LCP_METHOD_QP => Method::Qp,
+        LCP_METHOD_ENUMERATE => Method::Enumerate,
+        LCP_METHOD_PGS => Method::Pgs,
         other => {
             return Err(bad(format!(
                 "method {other} is not one of LCP_METHOD_AUTO (0), _LEMKE (1), \
-                 _DANTZIG (2), _BPP (3), _QP (4)"
+                 _DANTZIG (2), _BPP (3), _QP (4), _ENUMERATE (5), _PGS (6)"
             )))
         }
     })
@@ -222,6 +232,7 @@ pub(crate) fn solve_options(options: Option<&LcpOptions>) -> Result<SolveOptions
     }
     if o.max_pivots != 0 {
         s.max_pivots = Some(o.max_pivots);
+        s.pgs.max_sweeps = Some(o.max_pivots);
     }
     Ok(s)
 }
@@ -452,6 +463,17 @@ pub(crate) fn internal_error(payload: &(dyn std::any::Any + Send)) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_method_has_one_code_and_no_other_code_is_a_method() {
+        let codes: Vec<Method> = (LCP_METHOD_AUTO..=LCP_METHOD_PGS)
+            .map(|c| method_of(c).map_err(|_| c).unwrap())
+            .collect();
+        assert_eq!(codes, Method::ALL.to_vec());
+        for bad in [-1, LCP_METHOD_PGS + 1, 100] {
+            assert!(method_of(bad).is_err(), "{bad}");
+        }
+    }
 
     fn empty_result() -> LcpResult {
         LcpResult {

@@ -259,7 +259,7 @@ pub unsafe extern "C" fn lcp_solve_boxed(
             tolerance: lcp_options.tolerance,
             max_iterations: limit,
             pgs: PgsSettings {
-                max_pivots: limit,
+                max_sweeps: limit,
                 ..Default::default()
             },
             mlcp: MlcpOptions {

@@ -205,7 +205,7 @@ fn nan_and_infinite_entries_are_bad_input() {
 #[test]
 fn unknown_methods_and_bad_tolerances_are_bad_input() {
     let (mut z, mut w) = ([SENTINEL; 2], [SENTINEL; 2]);
-    for method in [5, -1, 42, c_int::MAX] {
+    for method in [LCP_METHOD_PGS + 1, -1, 42, c_int::MAX] {
         let mut out = result(&mut z, &mut w);
         let options = LcpOptions {
             method,
@@ -364,6 +364,8 @@ fn siconos_files_through_the_abi_match_solve_lcp_with() {
         (LCP_METHOD_DANTZIG, Method::Dantzig),
         (LCP_METHOD_BPP, Method::Bpp),
         (LCP_METHOD_QP, Method::Qp),
+        (LCP_METHOD_ENUMERATE, Method::Enumerate),
+        (LCP_METHOD_PGS, Method::Pgs),
     ];
     let mut solved = 0;
     for name in [
@@ -416,7 +418,7 @@ fn siconos_files_through_the_abi_match_solve_lcp_with() {
             "{name}"
         );
     }
-    assert!(solved >= 12, "{solved} of 20 solved");
+    assert!(solved >= 12, "{solved} of 28 solved");
 }
 
 /// `lcp_read_siconos`: the size query, the data equal to the Rust reader's,

@@ -8,7 +8,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
-use lcp::{Lcp, LcpError, LcpSolver, Method, PgsSettings, ProjectedGaussSeidel, SolveOptions};
+use lcp::{Lcp, LcpError, Method, PgsSettings, SolveOptions};
 
 /// Why a call failed.
 #[derive(Debug)]
@@ -111,11 +111,11 @@ pub struct Settings {
     pub relaxation: f64,
 }
 
-/// Solves LCP(q, M) with `M` given row-major (n x n): through
-/// `solve_lcp_with` for the methods of the registry, or by projected
-/// Gauss-Seidel (`"pgs"`, the fast approximate end, which `solve_lcp_with`
-/// does not offer: no equilibration, no warm start, its sweep limit is
-/// `max_pivots`).
+/// Solves LCP(q, M) with `M` given row-major (n x n) through
+/// `solve_lcp_with`, by any method of the registry. For projected
+/// Gauss-Seidel (`"pgs"`) `max_pivots` is the sweep limit
+/// (`PgsSettings::max_sweeps`) and `relaxation` its omega; it takes no warm
+/// start.
 pub fn solve(n: usize, m_row_major: &[f64], q: &[f64], set: Settings) -> Result<Outcome, Failure> {
     catch("solve_lcp", || {
         let lcp = Lcp::from_rows(n, m_row_major, q)?;
@@ -128,8 +128,13 @@ pub fn solve(n: usize, m_row_major: &[f64], q: &[f64], set: Settings) -> Result<
                 .into());
             }
         }
-        if set.method == "pgs" {
-            return pgs(&lcp, &set);
+        let is_pgs = set.method == "pgs";
+        if is_pgs && set.warm_start.is_some() {
+            return Err(LcpError::InvalidSetting {
+                field: "warm_start",
+                reason: "pgs takes no warm start".into(),
+            }
+            .into());
         }
         // The Rust field is `SolveOptions::solver`; here it is `method`.
         let solver: Method = set.method.parse().map_err(|e| match e {
@@ -145,6 +150,17 @@ pub fn solve(n: usize, m_row_major: &[f64], q: &[f64], set: Settings) -> Result<
             max_pivots: set.max_pivots,
             equilibrate: set.equilibrate,
             warm_start: set.warm_start.clone(),
+            // The sweep limit and relaxation matter to `pgs` only (and are
+            // checked only then, as before).
+            pgs: if is_pgs {
+                PgsSettings {
+                    max_sweeps: set.max_pivots,
+                    relaxation: set.relaxation,
+                    ..PgsSettings::default()
+                }
+            } else {
+                PgsSettings::default()
+            },
             ..SolveOptions::default()
         };
         let report = lcp::solve_lcp_with(&lcp, &options)?;
@@ -169,35 +185,6 @@ pub fn solve(n: usize, m_row_major: &[f64], q: &[f64], set: Settings) -> Result<
                 })
                 .collect(),
         })
-    })
-}
-
-/// Projected Gauss-Seidel on `lcp` as given (its residual is the same
-/// certificate as every method's).
-fn pgs(lcp: &Lcp, set: &Settings) -> Result<Outcome, Failure> {
-    if set.warm_start.is_some() {
-        return Err(LcpError::InvalidSetting {
-            field: "warm_start",
-            reason: "pgs takes no warm start".into(),
-        }
-        .into());
-    }
-    let settings = PgsSettings {
-        tolerance: Some(set.tolerance),
-        max_pivots: set.max_pivots,
-        relaxation: set.relaxation,
-    };
-    settings.validate()?;
-    let s = ProjectedGaussSeidel::new(settings).solve(lcp)?;
-    Ok(Outcome {
-        z: s.z.to_vec(),
-        w: s.w.to_vec(),
-        status: s.status.as_str(),
-        residual: s.residual.natural,
-        pivots: s.pivots,
-        method: s.solver.clone(),
-        seconds: s.seconds,
-        attempts: Vec::new(),
     })
 }
 

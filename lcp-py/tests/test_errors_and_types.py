@@ -46,7 +46,7 @@ def test_unknown_method_lists_the_methods():
     with pytest.raises(lcpsolve.LcpError) as e:
         lcpsolve.solve_lcp(M2, Q2, method="simplex")
     assert "simplex" in str(e.value)
-    assert "auto, lemke, dantzig, bpp, qp, enumerate" in str(e.value)
+    assert "auto, lemke, dantzig, bpp, qp, enumerate, pgs" in str(e.value)
     with pytest.raises(TypeError, match="method must be a str"):
         lcpsolve.solve_lcp(M2, Q2, method=1)
 
@@ -122,7 +122,7 @@ def test_the_status_enum_is_the_rust_status_list():
 
 
 def test_methods_and_version():
-    assert lcpsolve.methods() == ["auto", "lemke", "dantzig", "bpp", "qp", "enumerate"]
+    assert lcpsolve.methods() == ["auto", "lemke", "dantzig", "bpp", "qp", "enumerate", "pgs"]
     cargo = (REPO / "lcp-py" / "Cargo.toml").read_text()
     version = re.search(r'^version = "([^"]+)"', cargo, re.M).group(1)
     assert lcpsolve.__version__ == version

@@ -251,8 +251,9 @@ fn cases(pgs_sweeps: usize) -> Vec<Case> {
             solver: Box::new(move |p| {
                 ProjectedGaussSeidel::new(PgsSettings {
                     tolerance: Some(t),
-                    max_pivots: Some(pgs_sweeps),
+                    max_sweeps: Some(pgs_sweeps),
                     relaxation: 1.0,
+                    ..Default::default()
                 })
                 .solve(p)
                 .expect("valid settings")

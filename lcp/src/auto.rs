@@ -44,7 +44,8 @@ use crate::classify::Screen;
 use crate::residual::validate_tolerance;
 use crate::{
     BlockPivoting, BlockPivotingSettings, Dantzig, DantzigSettings, Enumeration, Lcp, LcpError,
-    LcpSolution, LcpSolver, LcpStatus, Lemke, LemkeSettings, MatrixClass, Method, SOLVED_TOLERANCE,
+    LcpSolution, LcpSolver, LcpStatus, Lemke, LemkeSettings, MatrixClass, Method, PgsSettings,
+    ProjectedGaussSeidel, SOLVED_TOLERANCE,
 };
 #[cfg(feature = "qp")]
 use crate::{QpSettings, QpSolver, Residual};
@@ -106,7 +107,8 @@ pub struct SolveOptions {
     pub tolerance: f64,
     /// The pivot limit of Lemke and Dantzig, replacing their own settings'
     /// `max_pivots` when given; > 0. Default: `None` (their default,
-    /// `50 n + 1000`). Block pivoting keeps its own iteration limit.
+    /// `50 n + 1000`). Block pivoting keeps its own iteration limit, and
+    /// projected Gauss-Seidel its sweep limit (`pgs.max_sweeps`).
     pub max_pivots: Option<usize>,
     /// With `Auto`, also solve by the QP (when M is PSD) and report the
     /// difference. Default: false.
@@ -134,6 +136,10 @@ pub struct SolveOptions {
     pub dantzig: DantzigSettings,
     /// Settings for block principal pivoting.
     pub bpp: BlockPivotingSettings,
+    /// Settings for projected Gauss-Seidel / SOR ([`Method::Pgs`]): its
+    /// sweep limit `max_sweeps` and its `relaxation`; its bar is
+    /// `tolerance` above.
+    pub pgs: PgsSettings,
     /// Settings for the QP (feature `qp`).
     #[cfg(feature = "qp")]
     pub qp: QpSettings,
@@ -152,6 +158,7 @@ impl Default for SolveOptions {
             lemke: LemkeSettings::default(),
             dantzig: DantzigSettings::default(),
             bpp: BlockPivotingSettings::default(),
+            pgs: PgsSettings::default(),
             #[cfg(feature = "qp")]
             qp: QpSettings::default(),
         }
@@ -173,6 +180,7 @@ impl SolveOptions {
         self.lemke.validate(n)?;
         self.dantzig.validate()?;
         self.bpp.validate_for(n)?;
+        self.pgs.validate()?;
         #[cfg(feature = "qp")]
         self.qp.validate()?;
         #[cfg(not(feature = "qp"))]
@@ -209,6 +217,15 @@ impl SolveOptions {
                 .clone()
                 .or_else(|| self.bpp.warm_start.clone()),
             ..self.bpp.clone()
+        }
+    }
+
+    /// Projected Gauss-Seidel's settings with the options' tolerance (its
+    /// sweep limit is its own).
+    pub(crate) fn pgs_settings(&self) -> PgsSettings {
+        PgsSettings {
+            tolerance: Some(self.tolerance),
+            ..self.pgs.clone()
         }
     }
 
@@ -391,6 +408,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     #[cfg(feature = "qp")]
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
+    let pgs = ProjectedGaussSeidel::new(options.pgs_settings());
     let mut attempts = Vec::new();
     let mut best: Option<(LcpSolution, Option<f64>)> = None;
     let mut run = |solvers: &[&dyn LcpSolver]| -> Result<bool, LcpError> {
@@ -451,6 +469,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         #[cfg(not(feature = "qp"))]
         Method::Qp => return Err(crate::method::qp_unavailable()),
         Method::Enumerate => run(&[&enumeration])?,
+        Method::Pgs => run(&[&pgs])?,
         Method::Auto => {
             let tried_bpp = work_screen.block_pivoting_first();
             if tried_bpp && run(&[&bpp_first])? {

@@ -11,7 +11,10 @@ use serde::Serialize;
 
 #[cfg(feature = "qp")]
 use crate::QpSolver;
-use crate::{AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, SolveOptions};
+use crate::{
+    AutoSolver, Dantzig, Enumeration, LcpError, LcpSolver, Lemke, ProjectedGaussSeidel,
+    SolveOptions,
+};
 #[cfg(not(feature = "qp"))]
 use crate::{Lcp, LcpSolution};
 
@@ -28,7 +31,7 @@ use crate::{Lcp, LcpSolution};
 /// assert!(sol.status.is_solved());
 ///
 /// let err = "simplex".parse::<Method>().unwrap_err().to_string();
-/// assert!(err.contains("auto, lemke, dantzig, bpp, qp, enumerate"), "{err}");
+/// assert!(err.contains("auto, lemke, dantzig, bpp, qp, enumerate, pgs"), "{err}");
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -52,17 +55,22 @@ pub enum Method {
     /// `enumerate`: the exact oracle ([`Enumeration`]) only; an
     /// [`LcpError::InvalidSetting`] for n > [`crate::MAX_ENUMERATION_DIM`].
     Enumerate,
+    /// `pgs`: projected Gauss-Seidel / SOR ([`ProjectedGaussSeidel`]) only,
+    /// with [`SolveOptions::pgs`] (sweep limit, relaxation). Not one of
+    /// `auto`'s methods: it proves nothing.
+    Pgs,
 }
 
 impl Method {
     /// Every method, in the order of [`Method::names`].
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 7] = [
         Method::Auto,
         Method::Lemke,
         Method::Dantzig,
         Method::Bpp,
         Method::Qp,
         Method::Enumerate,
+        Method::Pgs,
     ];
 
     /// The name that [`FromStr`] accepts and [`fmt::Display`] prints; also
@@ -75,12 +83,13 @@ impl Method {
             Method::Bpp => "bpp",
             Method::Qp => "qp",
             Method::Enumerate => "enumerate",
+            Method::Pgs => "pgs",
         }
     }
 
     /// The names of [`Method::ALL`]: `auto`, `lemke`, `dantzig`, `bpp`,
-    /// `qp`, `enumerate`.
-    pub fn names() -> [&'static str; 6] {
+    /// `qp`, `enumerate`, `pgs`.
+    pub fn names() -> [&'static str; 7] {
         Self::ALL.map(Method::name)
     }
 
@@ -121,6 +130,7 @@ impl Method {
             #[cfg(not(feature = "qp"))]
             Method::Qp => Box::new(Unavailable("qp")),
             Method::Enumerate => Box::new(Enumeration),
+            Method::Pgs => Box::new(ProjectedGaussSeidel::new(options.pgs_settings())),
         }
     }
 }

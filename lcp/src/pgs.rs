@@ -12,8 +12,8 @@
 //! sweep the shared residual is checked; the method reports `Solved` only
 //! when it meets the tolerance, `MaxPivots` when the sweep limit comes
 //! first, `NumericalFailure` when the iterate overflows and `OutsideClass`
-//! without a positive diagonal. It is not one of `auto`'s methods (nor in
-//! [`crate::Method`]): it proves nothing, and at the default tolerance
+//! without a positive diagonal. It is [`crate::Method::Pgs`] (`pgs`) but not
+//! one of `auto`'s methods: it proves nothing, and at the default tolerance
 //! 1e-12 it is rarely the fastest; pass a looser `tolerance` to trade
 //! accuracy for time.
 
@@ -31,17 +31,23 @@ pub struct PgsSettings {
     /// The bar for `Solved` and the stopping test: `r <= tolerance`, in
     /// (0, 1). Default: `None`, meaning [`crate::SOLVED_TOLERANCE`] (1e-12).
     pub tolerance: Option<f64>,
-    /// The sweep limit (reported in `pivots`). Default: `None`, meaning
+    /// The sweep limit (the sweeps are reported in `pivots`, and running
+    /// out of them is the status `MaxPivots`). Default: `None`, meaning
     /// 10 000.
+    pub max_sweeps: Option<usize>,
+    /// The sweep limit's former name, honoured when `max_sweeps` is `None`.
+    #[deprecated(note = "PGS counts sweeps, not pivots: use `max_sweeps`")]
     pub max_pivots: Option<usize>,
     /// The relaxation omega, in (0, 2). Default: 1 (Gauss-Seidel).
     pub relaxation: f64,
 }
 
+#[allow(deprecated)] // sets `max_pivots`, the former name
 impl Default for PgsSettings {
     fn default() -> Self {
         Self {
             tolerance: None,
+            max_sweeps: None,
             max_pivots: None,
             relaxation: 1.0,
         }
@@ -49,16 +55,28 @@ impl Default for PgsSettings {
 }
 
 impl PgsSettings {
+    /// The sweep limit in force: `max_sweeps`, else the deprecated
+    /// `max_pivots`, else 10 000.
+    pub fn sweep_limit(&self) -> usize {
+        #[allow(deprecated)]
+        let former = self.max_pivots;
+        self.max_sweeps.or(former).unwrap_or(DEFAULT_MAX_SWEEPS)
+    }
+
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), LcpError> {
         if let Some(t) = self.tolerance {
             validate_tolerance("tolerance", t)?;
         }
-        if self.max_pivots == Some(0) {
-            return Err(LcpError::InvalidSetting {
-                field: "max_pivots",
-                reason: "must be > 0".into(),
-            });
+        #[allow(deprecated)]
+        let former = self.max_pivots;
+        for (field, limit) in [("max_sweeps", self.max_sweeps), ("max_pivots", former)] {
+            if limit == Some(0) {
+                return Err(LcpError::InvalidSetting {
+                    field,
+                    reason: "must be > 0".into(),
+                });
+            }
         }
         if !(self.relaxation > 0.0 && self.relaxation < 2.0) {
             return Err(LcpError::InvalidSetting {
@@ -80,7 +98,7 @@ impl PgsSettings {
 /// assert!((sol.z[0] - 4.0 / 3.0).abs() < 1e-11);
 /// // Two sweeps are not enough for 1e-12: said so.
 /// let short = ProjectedGaussSeidel::new(PgsSettings {
-///     max_pivots: Some(2),
+///     max_sweeps: Some(2),
 ///     ..Default::default()
 /// });
 /// assert_eq!(short.solve(&p).unwrap().status, LcpStatus::MaxPivots);
@@ -107,7 +125,7 @@ impl LcpSolver for ProjectedGaussSeidel {
         let started = Instant::now();
         self.settings.validate()?;
         let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
-        let max_sweeps = self.settings.max_pivots.unwrap_or(DEFAULT_MAX_SWEEPS);
+        let max_sweeps = self.settings.sweep_limit();
         let omega = self.settings.relaxation;
         let n = lcp.dim();
         let m = lcp.dense();
@@ -161,4 +179,56 @@ fn dot(x: &[f64], y: &[f64]) -> f64 {
         res += x[i] * y[i];
     }
     res
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spd() -> Lcp {
+        Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap()
+    }
+
+    #[test]
+    fn the_sweep_limit_is_max_sweeps_and_the_former_name_still_works() {
+        let short = PgsSettings {
+            max_sweeps: Some(2),
+            ..Default::default()
+        };
+        assert_eq!(short.sweep_limit(), 2);
+        let s = ProjectedGaussSeidel::new(short).solve(&spd()).unwrap();
+        assert_eq!((s.status, s.pivots), (LcpStatus::MaxPivots, 2));
+        #[allow(deprecated)]
+        let former = PgsSettings {
+            max_pivots: Some(3),
+            ..Default::default()
+        };
+        assert_eq!(former.sweep_limit(), 3);
+        let s = ProjectedGaussSeidel::new(former.clone()).solve(&spd()).unwrap();
+        assert_eq!((s.status, s.pivots), (LcpStatus::MaxPivots, 3));
+        // The new name wins when both are given.
+        let both = PgsSettings {
+            max_sweeps: Some(2),
+            ..former
+        };
+        assert_eq!(both.sweep_limit(), 2);
+        assert_eq!(PgsSettings::default().sweep_limit(), DEFAULT_MAX_SWEEPS);
+    }
+
+    #[test]
+    fn a_zero_sweep_limit_is_refused_under_either_name() {
+        let zero = PgsSettings {
+            max_sweeps: Some(0),
+            ..Default::default()
+        };
+        let e = zero.validate().unwrap_err();
+        assert!(matches!(e, LcpError::InvalidSetting { field: "max_sweeps", .. }), "{e}");
+        #[allow(deprecated)]
+        let zero = PgsSettings {
+            max_pivots: Some(0),
+            ..Default::default()
+        };
+        let e = zero.validate().unwrap_err();
+        assert!(matches!(e, LcpError::InvalidSetting { field: "max_pivots", .. }), "{e}");
+    }
 }

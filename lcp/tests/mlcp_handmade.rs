@@ -124,7 +124,7 @@ fn boxed_known_answers_per_bound_type() {
     let short = BoxedOptions {
         method: BoxedMethod::Pgs,
         pgs: lcpsolve::PgsSettings {
-            max_pivots: Some(1),
+            max_sweeps: Some(1),
             ..Default::default()
         },
         ..Default::default()

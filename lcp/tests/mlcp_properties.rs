@@ -361,7 +361,7 @@ fn check_boxed(p: &BoxedLcp, planted: &[f64]) -> Result<(), TestCaseError> {
             method: BoxedMethod::Pgs,
             tolerance,
             pgs: lcpsolve::PgsSettings {
-                max_pivots: Some(200),
+                max_sweeps: Some(200),
                 ..Default::default()
             },
             ..Default::default()

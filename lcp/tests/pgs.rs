@@ -7,11 +7,12 @@ mod common;
 use common::{planted, spd_with_condition, Rng};
 use lcpsolve::{Lcp, LcpError, LcpSolver, LcpStatus, Lemke, PgsSettings, ProjectedGaussSeidel};
 
-fn pgs(tolerance: f64, relaxation: f64, max_pivots: Option<usize>) -> ProjectedGaussSeidel {
+fn pgs(tolerance: f64, relaxation: f64, max_sweeps: Option<usize>) -> ProjectedGaussSeidel {
     ProjectedGaussSeidel::new(PgsSettings {
         tolerance: Some(tolerance),
-        max_pivots,
+        max_sweeps,
         relaxation,
+        ..Default::default()
     })
 }
 

@@ -17,7 +17,9 @@ pub struct LcpArgs {
     file: PathBuf,
     /// The method; `auto` chooses from the matrix and falls back on failure;
     /// `bpp` (block pivoting) is followed by Lemke when it fails;
-    /// `enumerate` (every complementary basis) is limited to n <= 16.
+    /// `enumerate` (every complementary basis) is limited to n <= 16;
+    /// `pgs` (projected Gauss-Seidel) proves nothing and is not tried by
+    /// `auto`.
     #[arg(long, value_parser = method_parser(), default_value_t = Method::Auto)]
     solver: Method,
     /// Print exactly one JSON object on stdout.
@@ -31,6 +33,7 @@ pub struct LcpArgs {
     #[arg(long)]
     classify: bool,
     /// The pivot limit of every pivoting method (> 0); default `50 n + 1000`.
+    /// With `--solver pgs`, its sweep limit; default 10 000.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     max_pivots: Option<usize>,
     /// The bar for "solved": residual r <= T, with T in (0, 1); default 1e-12.
@@ -62,6 +65,10 @@ pub fn run(args: &LcpArgs) -> ExitCode {
         classify: args.classify,
         max_pivots: args.max_pivots,
         tolerance: args.tolerance,
+        pgs: lcp::PgsSettings {
+            max_sweeps: args.max_pivots,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let report = match solve_lcp_with(&lcp, &options) {

@@ -104,7 +104,7 @@ class LcpResult:
 
 def methods() -> List[str]:
     """The method names :func:`solve_lcp` accepts:
-    ``['auto', 'lemke', 'dantzig', 'bpp', 'qp', 'enumerate']``."""
+    ``['auto', 'lemke', 'dantzig', 'bpp', 'qp', 'enumerate', 'pgs']``."""
     return list(_lcpsolve.method_names())
 
 
@@ -172,10 +172,11 @@ def solve_lcp(
     ``M``: a square 2-D array-like of real numbers (any numeric dtype and
     memory order; converted to float64) or a scipy sparse matrix or array
     (CSR, CSC, COO, ...; densified). ``q``: a 1-D array-like of the same
-    length. ``method``: one of :func:`methods`, or ``"pgs"`` (projected
-    Gauss-Seidel / SOR, the fast approximate end: the data as given, its
-    sweep limit ``max_pivots``, default 10 000, and its ``relaxation`` omega
-    in (0, 2)). ``tolerance``: the bar ``residual <= tolerance`` for
+    length. ``method``: one of :func:`methods`; ``"pgs"`` is projected
+    Gauss-Seidel / SOR, the fast approximate end (not one of ``auto``'s
+    methods: it proves nothing), with its sweep limit in ``max_pivots``
+    (default 10 000), its ``relaxation`` omega in (0, 2) and no warm start.
+    ``tolerance``: the bar ``residual <= tolerance`` for
     ``Status.SOLVED``, in (0, 1). ``max_pivots``: the pivot limit of Lemke
     and Dantzig (default ``50 n + 1000``). ``equilibrate``: solve the
     problem scaled by powers of 2 and certify on both (the Rust

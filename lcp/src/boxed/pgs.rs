@@ -14,13 +14,10 @@
 
 use crate::{BoxedLcp, BoxedResidual, LcpStatus, PgsSettings, SOLVED_TOLERANCE};
 
-/// The default sweep limit.
-const DEFAULT_MAX_SWEEPS: usize = 10_000;
-
 /// The sweeps: `(status, z, sweeps)`; the status is judged on the residual.
 pub(crate) fn pgs(p: &BoxedLcp, settings: &PgsSettings) -> (LcpStatus, Vec<f64>, usize) {
     let tolerance = settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
-    let max_sweeps = settings.max_pivots.unwrap_or(DEFAULT_MAX_SWEEPS);
+    let max_sweeps = settings.sweep_limit();
     let omega = settings.relaxation;
     let n = p.dim();
     let m = p.dense();
