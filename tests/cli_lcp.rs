@@ -234,7 +234,10 @@ fn max_pivots_is_the_sweep_limit_of_pgs() {
     ]);
     assert_eq!(out.status.code(), Some(1));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!((v["solver"].as_str(), v["status"].as_str()), (Some("pgs"), Some("max_pivots")));
+    assert_eq!(
+        (v["solver"].as_str(), v["status"].as_str()),
+        (Some("pgs"), Some("max_pivots"))
+    );
     assert_eq!(v["pivots"], 3);
     // Unlimited, it converges on this SPD matrix.
     let out = lcrpim(&["lcp", path.to_str().unwrap(), "--solver", "pgs", "--json"]);

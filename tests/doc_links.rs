@@ -64,9 +64,8 @@ fn parse(text: &str) -> (Vec<String>, BTreeSet<String>) {
     let mut heading: Option<String> = None;
     for event in Parser::new_ext(text, Options::ENABLE_TABLES) {
         match event {
-            Event::Start(Tag::Link { dest_url, .. }) | Event::Start(Tag::Image { dest_url, .. }) => {
-                links.push(dest_url.to_string())
-            }
+            Event::Start(Tag::Link { dest_url, .. })
+            | Event::Start(Tag::Image { dest_url, .. }) => links.push(dest_url.to_string()),
             Event::Start(Tag::Heading { .. }) => heading = Some(String::new()),
             Event::Text(t) | Event::Code(t) => {
                 if let Some(h) = heading.as_mut() {
@@ -96,7 +95,11 @@ fn every_relative_link_points_to_a_file_and_heading_of_the_repository() {
     for page in pages() {
         let text = std::fs::read_to_string(&page).unwrap();
         let (links, own_anchors) = parse(&text);
-        let name = page.strip_prefix(&root).unwrap_or(&page).display().to_string();
+        let name = page
+            .strip_prefix(&root)
+            .unwrap_or(&page)
+            .display()
+            .to_string();
         for dest in links {
             if dest.contains("://") || dest.starts_with("mailto:") {
                 continue;
@@ -150,7 +153,10 @@ fn the_docs_index_links_every_page() {
         .into_iter()
         .filter(|p| p.starts_with(&docs) && !p.ends_with("docs/README.md") && !linked.contains(p))
         .collect();
-    assert!(missing.is_empty(), "docs/README.md does not link {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "docs/README.md does not link {missing:?}"
+    );
 }
 
 #[test]

@@ -204,7 +204,9 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(former.sweep_limit(), 3);
-        let s = ProjectedGaussSeidel::new(former.clone()).solve(&spd()).unwrap();
+        let s = ProjectedGaussSeidel::new(former.clone())
+            .solve(&spd())
+            .unwrap();
         assert_eq!((s.status, s.pivots), (LcpStatus::MaxPivots, 3));
         // The new name wins when both are given.
         let both = PgsSettings {
@@ -222,13 +224,31 @@ mod tests {
             ..Default::default()
         };
         let e = zero.validate().unwrap_err();
-        assert!(matches!(e, LcpError::InvalidSetting { field: "max_sweeps", .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                LcpError::InvalidSetting {
+                    field: "max_sweeps",
+                    ..
+                }
+            ),
+            "{e}"
+        );
         #[allow(deprecated)]
         let zero = PgsSettings {
             max_pivots: Some(0),
             ..Default::default()
         };
         let e = zero.validate().unwrap_err();
-        assert!(matches!(e, LcpError::InvalidSetting { field: "max_pivots", .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                LcpError::InvalidSetting {
+                    field: "max_pivots",
+                    ..
+                }
+            ),
+            "{e}"
+        );
     }
 }
