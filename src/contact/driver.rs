@@ -181,8 +181,8 @@ impl ContactDriver {
             });
         };
         let layout = cflex.layout().clone();
-        let GKinvF = self.model.Gt.transpose() * &KinvF; // G K^-1 F
-                                                         // Rigid-body modes held only by the contact: f0 = -H Y^-1 R^T F.
+        let GKinvF = self.model.g_times(&KinvF); // G K^-1 F
+                                                 // Rigid-body modes held only by the contact: f0 = -H Y^-1 R^T F.
         let RtF = self
             .model
             .rigid
@@ -214,7 +214,14 @@ impl ContactDriver {
             _ => None,
         };
 
-        let mut u_inc = &KinvF + &self.model.KinvGt * &solve.force;
+        // u = K^-1 (F + G^T f): the pair forces' response by one solve.
+        let mut contact = DMatrix::from_column_slice(
+            self.model.ndof(),
+            1,
+            self.model.gt_times(&solve.force).as_slice(),
+        );
+        self.model.flex.solve_in_place(&mut contact);
+        let mut u_inc = &KinvF + contact.column(0);
         // The free gap with the free rigid translations' part `W rho`.
         let (rigid_motion, free_gap) = match &self.model.free {
             Some(fr) => {

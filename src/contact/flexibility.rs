@@ -6,6 +6,48 @@ use nalgebra::{Cholesky, DMatrix, Dyn};
 
 use crate::contact::ContactError;
 
+/// Sparse columns over the unknowns, `(unknown, value)` each (the columns
+/// of `G^T`, one per traction component).
+pub type SparseColumns = Vec<Vec<(usize, f64)>>;
+
+/// How `S = G K^-1 G^T` was formed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CondensationPath {
+    /// From the dense trailing block of the sparse Cholesky factor on the
+    /// unknowns the contact rows touch (ordered last): one triangular solve
+    /// on that block and one product, no solve per row of `G`
+    /// (`FactorizedStiffness::condensed_flexibility`).
+    TrailingBlock,
+    /// `K^-1 G^T` by a multi-right-hand-side solve over every unknown, then
+    /// `G (K^-1 G^T)`.
+    MultiRhs,
+    /// Some bodies one way, some the other.
+    Mixed,
+    /// No contact row.
+    None,
+}
+
+impl CondensationPath {
+    /// The name written to `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::TrailingBlock => "trailing_block",
+            Self::MultiRhs => "multi_rhs",
+            Self::Mixed => "mixed",
+            Self::None => "none",
+        }
+    }
+
+    /// The path of two parts together.
+    pub fn and(self, other: Self) -> Self {
+        match (self, other) {
+            (Self::None, o) | (o, Self::None) => o,
+            (a, b) if a == b => a,
+            _ => Self::Mixed,
+        }
+    }
+}
+
 /// A factorised stiffness `K` (symmetric positive definite): applies `K^-1`
 /// to many right-hand sides at once. Never forms `K^-1`.
 pub trait Flexibility {
@@ -13,6 +55,46 @@ pub trait Flexibility {
     fn ndof(&self) -> usize;
     /// Overwrites every column `b` of `rhs` with `K^-1 b`.
     fn solve_in_place(&self, rhs: &mut DMatrix<f64>);
+    /// `G K^-1 G^T` for the sparse columns `gt` of `G^T`, and how it was
+    /// formed. By default by [`multi_rhs_flexibility`].
+    fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
+        (multi_rhs_flexibility(self, gt), CondensationPath::MultiRhs)
+    }
+}
+
+/// `G K^-1 G^T` by one multi-right-hand-side solve `K^-1 G^T` (dense
+/// columns over every unknown), then the sparse product with `G`.
+pub fn multi_rhs_flexibility<F: Flexibility + ?Sized>(
+    flex: &F,
+    gt: &[Vec<(usize, f64)>],
+) -> DMatrix<f64> {
+    let nc = gt.len();
+    if nc == 0 {
+        return DMatrix::zeros(0, 0);
+    }
+    let mut x = dense_columns(flex.ndof(), gt);
+    flex.solve_in_place(&mut x);
+    DMatrix::from_fn(nc, nc, |i, j| {
+        gt[i].iter().map(|&(d, v)| v * x[(d, j)]).sum()
+    })
+}
+
+/// The sparse columns as a dense `n x columns` matrix.
+pub fn dense_columns(n: usize, gt: &[Vec<(usize, f64)>]) -> DMatrix<f64> {
+    let mut x = DMatrix::zeros(n, gt.len());
+    for (c, col) in gt.iter().enumerate() {
+        for &(d, v) in col {
+            x[(d, c)] += v;
+        }
+    }
+    x
+}
+
+/// `G x` for the sparse columns `gt` of `G^T`.
+pub fn transpose_times(gt: &[Vec<(usize, f64)>], x: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(gt.len(), x.ncols(), |i, j| {
+        gt[i].iter().map(|&(d, v)| v * x[(d, j)]).sum()
+    })
 }
 
 /// A dense Cholesky factorisation, for small systems and tests.
@@ -72,5 +154,39 @@ impl Flexibility for BlockFlexibility {
             f.solve_in_place(&mut part);
             rhs.rows_mut(*off, n).copy_from(&part);
         }
+    }
+    /// `G K^-1 G^T = sum_i G_i K_i^-1 G_i^T` over the bodies, each by its
+    /// own path.
+    fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
+        let nc = gt.len();
+        let mut s = DMatrix::zeros(nc, nc);
+        let mut path = CondensationPath::None;
+        for (off, f) in &self.blocks {
+            let range = *off..*off + f.ndof();
+            let mut cols = Vec::new();
+            let mut local: SparseColumns = Vec::new();
+            for (c, col) in gt.iter().enumerate() {
+                let part: Vec<(usize, f64)> = col
+                    .iter()
+                    .filter(|(d, _)| range.contains(d))
+                    .map(|&(d, v)| (d - off, v))
+                    .collect();
+                if !part.is_empty() {
+                    cols.push(c);
+                    local.push(part);
+                }
+            }
+            if cols.is_empty() {
+                continue;
+            }
+            let (sb, p) = f.flexibility_of(&local);
+            path = path.and(p);
+            for (a, &ca) in cols.iter().enumerate() {
+                for (b, &cb) in cols.iter().enumerate() {
+                    s[(ca, cb)] += sb[(a, b)];
+                }
+            }
+        }
+        (s, path)
     }
 }

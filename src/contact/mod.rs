@@ -25,7 +25,9 @@ pub use crate::error::ContactError;
 
 pub use condense::{CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput};
 pub use driver::{ContactDriver, StepLoad};
-pub use flexibility::{BlockFlexibility, DenseFlexibility, Flexibility};
+pub use flexibility::{
+    BlockFlexibility, CondensationPath, DenseFlexibility, Flexibility, SparseColumns,
+};
 pub use law::{InterfaceLaw, PairForm, PairState};
 pub use model::ContactModel;
 pub use pairs::PairRows;

@@ -9,7 +9,7 @@ use std::time::Instant;
 use nalgebra::{Cholesky, DMatrix};
 
 use crate::contact::condense::{CondensedFlexibility, Layout};
-use crate::contact::flexibility::Flexibility;
+use crate::contact::flexibility::{transpose_times, CondensationPath, Flexibility, SparseColumns};
 use crate::contact::free_rigid::FreeTranslations;
 use crate::contact::law::{InterfaceLaw, PairForm};
 use crate::contact::pairs::PairRows;
@@ -34,10 +34,10 @@ pub struct ContactModel {
     pub(crate) flex: Box<dyn Flexibility>,
     pub(crate) pairs: Vec<PairRows>,
     tangential_dropped: Vec<usize>,
-    /// `G^T`, one column per emitted component.
-    pub(crate) Gt: DMatrix<f64>,
-    /// `K^-1 G^T`, one column per emitted component.
-    pub(crate) KinvGt: DMatrix<f64>,
+    /// `G^T`, one sparse column per emitted component.
+    pub(crate) Gt: SparseColumns,
+    /// How `S` was formed.
+    pub condensation_path: CondensationPath,
     pub(crate) condensed: Option<CondensedFlexibility>,
     /// Free rigid-body modes removed exactly: `(R, H = S_perp^-1 G R, Y^-1)`
     /// with `Y = R^T G^T S_perp^-1 G R` (see [`ContactModel::with_rigid_modes`]).
@@ -45,13 +45,15 @@ pub struct ContactModel {
     /// Free rigid translations of force-controlled rigid bodies, eliminated
     /// exactly (see [`ContactModel::with_free_translations`]).
     pub(crate) free: Option<FreeTranslations>,
-    /// Seconds spent computing `K^-1 G^T` and `S`.
+    /// Seconds spent computing `S`.
     pub setup_seconds: f64,
 }
 
 impl ContactModel {
-    /// Builds `G` with only the rows the laws call for, `K^-1 G^T` by one
-    /// multi-right-hand-side solve and `S = G K^-1 G^T`.
+    /// Builds `G` with only the rows the laws call for and
+    /// `S = G K^-1 G^T` ([`Flexibility::flexibility_of`]: from the factor's
+    /// trailing block where it can, else by one multi-right-hand-side
+    /// solve).
     pub fn new(flex: Box<dyn Flexibility>, pairs: Vec<PairRows>) -> Result<Self, ContactError> {
         Self::with_rigid_modes(flex, pairs, None)
     }
@@ -88,13 +90,13 @@ impl ContactModel {
             }
         }
         let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
-        let (Gt0, KinvGt0, mut S0) =
+        let (Gt0, mut S0, condensation_path) =
             Self::condensed_parts(flex.as_ref(), &pairs, &Layout::new(&laws));
         let z = match &rigid_modes {
             Some(R) => add_mode_penalty(&Gt0, R, &mut S0),
             None => 0.0,
         };
-        let kept = keep_independent_rows(&pairs, &laws, Gt0, KinvGt0, S0)?;
+        let kept = keep_independent_rows(&pairs, &laws, Gt0, S0)?;
         let mut rigid = None;
         let condensed = match (&rigid_modes, pairs.is_empty()) {
             (Some(R), true) if R.ncols() > 0 => {
@@ -118,7 +120,7 @@ impl ContactModel {
             pairs,
             tangential_dropped: kept.tangential_dropped,
             Gt: kept.Gt,
-            KinvGt: kept.KinvGt,
+            condensation_path,
             condensed,
             rigid,
             free: None,
@@ -126,32 +128,48 @@ impl ContactModel {
         })
     }
 
-    /// `G^T`, `K^-1 G^T` and `S` for the given layout.
+    /// `G^T` (sparse) and `S` for the given layout, with the path `S`
+    /// took.
     fn condensed_parts(
         flex: &dyn Flexibility,
         pairs: &[PairRows],
         layout: &Layout,
-    ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
-        let n = flex.ndof();
+    ) -> (SparseColumns, DMatrix<f64>, CondensationPath) {
         let nc = layout.components();
-        let mut Gt = DMatrix::zeros(n, nc);
+        let mut Gt: SparseColumns = vec![Vec::new(); nc];
         for (p, pr) in pairs.iter().enumerate() {
             let c0 = layout.comp_offset[p];
-            for &(i, v) in &pr.normal {
-                Gt[(i, c0)] += v;
-            }
+            add_entries(&mut Gt[c0], &pr.normal);
             if layout.forms[p] == PairForm::Full {
-                for &(i, v) in &pr.tangential {
-                    Gt[(i, c0 + 1)] += v;
-                }
+                add_entries(&mut Gt[c0 + 1], &pr.tangential);
             }
         }
-        let mut KinvGt = Gt.clone();
-        if nc > 0 {
-            flex.solve_in_place(&mut KinvGt);
+        if nc == 0 {
+            return (Gt, DMatrix::zeros(0, 0), CondensationPath::None);
         }
-        let S = Gt.transpose() * &KinvGt;
-        (Gt, KinvGt, S)
+        let (S, path) = flex.flexibility_of(&Gt);
+        (Gt, S, path)
+    }
+
+    /// `G x` for a vector over the unknowns.
+    pub(crate) fn g_times(&self, x: &nalgebra::DVector<f64>) -> nalgebra::DVector<f64> {
+        nalgebra::DVector::from_iterator(
+            self.Gt.len(),
+            self.Gt
+                .iter()
+                .map(|c| c.iter().map(|&(d, v)| v * x[d]).sum()),
+        )
+    }
+
+    /// `G^T f` over the unknowns.
+    pub(crate) fn gt_times(&self, f: &nalgebra::DVector<f64>) -> nalgebra::DVector<f64> {
+        let mut out = nalgebra::DVector::zeros(self.ndof());
+        for (c, col) in self.Gt.iter().enumerate() {
+            for &(d, v) in col {
+                out[d] += v * f[c];
+            }
+        }
+        out
     }
 
     /// Pairs whose tangential component was dropped because the supports
@@ -179,6 +197,17 @@ impl ContactModel {
     /// The layout of components and rows, if there is contact.
     pub fn layout(&self) -> Option<&Layout> {
         self.condensed.as_ref().map(|c| c.layout())
+    }
+}
+
+/// Adds `entries` to a sparse column, merging repeated unknowns; keeps it
+/// sorted by unknown.
+fn add_entries(col: &mut Vec<(usize, f64)>, entries: &[(usize, f64)]) {
+    for &(i, v) in entries {
+        match col.binary_search_by_key(&i, |e| e.0) {
+            Ok(k) => col[k].1 += v,
+            Err(k) => col.insert(k, (i, v)),
+        }
     }
 }
 
@@ -211,11 +240,11 @@ fn check_rows(pairs: &[PairRows], n: usize) -> Result<(), ContactError> {
 /// (`F_perp` is blind to `D R`). Adding `z (G R)(G R)^T` changes neither the
 /// pair forces, which satisfy `(G R)^T f = -R^T F`, nor anything but the
 /// modes' amplitude, corrected by `-z R^T F` (see the driver). Returns `z`.
-fn add_mode_penalty(Gt: &DMatrix<f64>, R: &DMatrix<f64>, S: &mut DMatrix<f64>) -> f64 {
+fn add_mode_penalty(Gt: &SparseColumns, R: &DMatrix<f64>, S: &mut DMatrix<f64>) -> f64 {
     if R.ncols() == 0 || S.nrows() == 0 {
         return 0.0;
     }
-    let GR = Gt.transpose() * R;
+    let GR = transpose_times(Gt, R);
     let GRGRt = &GR * GR.transpose();
     let g = GRGRt.diagonal().max();
     if g <= 0.0 {
@@ -226,13 +255,12 @@ fn add_mode_penalty(Gt: &DMatrix<f64>, R: &DMatrix<f64>, S: &mut DMatrix<f64>) -
     z
 }
 
-/// The components that stay in the LCP, with `G^T`, `K^-1 G^T` and `S`
-/// restricted to them.
+/// The components that stay in the LCP, with `G^T` and `S` restricted to
+/// them.
 struct KeptRows {
     forms: Vec<PairForm>,
     tangential_dropped: Vec<usize>,
-    Gt: DMatrix<f64>,
-    KinvGt: DMatrix<f64>,
+    Gt: SparseColumns,
     S: DMatrix<f64>,
 }
 
@@ -242,8 +270,7 @@ struct KeptRows {
 fn keep_independent_rows(
     pairs: &[PairRows],
     laws: &[InterfaceLaw],
-    Gt0: DMatrix<f64>,
-    KinvGt0: DMatrix<f64>,
+    Gt0: SparseColumns,
     S0: DMatrix<f64>,
 ) -> Result<KeptRows, ContactError> {
     let mut forms: Vec<PairForm> = laws.iter().map(|l| l.form()).collect();
@@ -260,7 +287,6 @@ fn keep_independent_rows(
             forms,
             tangential_dropped,
             Gt: Gt0,
-            KinvGt: KinvGt0,
             S: S0,
         });
     }
@@ -275,8 +301,7 @@ fn keep_independent_rows(
     }
     let S = S0.select_rows(&cols0).select_columns(&cols0);
     let keep = independent_components(&S, &layout)?;
-    let Gt = Gt0.select_columns(&cols0);
-    let KinvGt = KinvGt0.select_columns(&cols0);
+    let Gt: SparseColumns = cols0.iter().map(|&c| Gt0[c].clone()).collect();
     let mut cols = Vec::new();
     for p in 0..pairs.len() {
         let c0 = layout.comp_offset[p];
@@ -294,8 +319,7 @@ fn keep_independent_rows(
     Ok(KeptRows {
         forms,
         tangential_dropped,
-        Gt: Gt.select_columns(&cols),
-        KinvGt: KinvGt.select_columns(&cols),
+        Gt: cols.iter().map(|&c| Gt[c].clone()).collect(),
         S: S.select_rows(&cols).select_columns(&cols),
     })
 }
@@ -308,7 +332,7 @@ fn remove_rigid_modes(
     z: f64,
 ) -> Result<(RigidRemoval, CondensedFlexibility), ContactError> {
     let perp = CondensedFlexibility::with_forms(kept.forms.clone(), &kept.S)?;
-    let GR = kept.Gt.transpose() * R;
+    let GR = transpose_times(&kept.Gt, R);
     let H = perp.S_inv() * &GR;
     let Y = GR.transpose() * &H;
     let Yinv = Cholesky::new((&Y + Y.transpose()) * 0.5)

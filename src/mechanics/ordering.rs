@@ -75,12 +75,86 @@ fn dissect(ids: &mut [u32], pts: &[Point], adj: &[Vec<u32>], side: &mut [u8], ou
 
 /// Fill-reducing ordering of the dofs: `order[new] = old`.
 pub fn nested_dissection(k: &Stiffness, points: &[Point]) -> Vec<usize> {
+    nested_dissection_of(k, points, &vec![false; points.len()])
+}
+
+/// Nested dissection of the nodes not flagged in `last`, then the flagged
+/// ones in their own order.
+fn nested_dissection_of(k: &Stiffness, points: &[Point], last: &[bool]) -> Vec<usize> {
     let adj = node_graph(k);
-    let mut ids: Vec<u32> = (0..points.len() as u32).collect();
+    let mut ids: Vec<u32> = (0..points.len() as u32)
+        .filter(|&i| !last[i as usize])
+        .collect();
     let mut side = vec![0u8; points.len()];
     let mut out = Vec::with_capacity(points.len());
     dissect(&mut ids, points, &adj, &mut side, &mut out);
+    out.extend((0..points.len() as u32).filter(|&i| last[i as usize]));
     out.iter()
         .flat_map(|&i| [2 * i as usize, 2 * i as usize + 1])
         .collect()
+}
+
+/// faer's AMD on the dofs of the nodes not flagged in `last` (the pattern
+/// of `K` restricted to them), then the flagged nodes' dofs in their own
+/// order.
+fn amd_of(k: &Stiffness, last: &[bool]) -> Vec<usize> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    let mut sub = vec![usize::MAX; k.ndof];
+    let mut kept = Vec::new();
+    for d in 0..k.ndof {
+        if !last[d / 2] {
+            sub[d] = kept.len();
+            kept.push(d);
+        }
+    }
+    let ns = kept.len();
+    let mut col_ptr = vec![0usize];
+    let mut row_idx = Vec::new();
+    for &c in &kept {
+        for p in k.col_ptr[c]..k.col_ptr[c + 1] {
+            let r = sub[k.row_idx[p]];
+            if r != usize::MAX {
+                row_idx.push(r);
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let nnz = row_idx.len();
+    let sym = faer::sparse::SymbolicSparseColMat::new_checked(ns, ns, col_ptr, None, row_idx);
+    let (mut fwd, mut inv) = (vec![0usize; ns], vec![0usize; ns]);
+    let mut mem = MemBuffer::new(faer::sparse::linalg::amd::order_maybe_unsorted_scratch::<
+        usize,
+    >(ns, nnz));
+    let ordered = faer::sparse::linalg::amd::order_maybe_unsorted(
+        &mut fwd,
+        &mut inv,
+        sym.as_ref(),
+        Default::default(),
+        MemStack::new(&mut mem),
+    );
+    let mut out: Vec<usize> = match ordered {
+        Ok(_) => fwd.iter().map(|&i| kept[i]).collect(),
+        Err(_) => kept.clone(),
+    };
+    out.extend((0..k.ndof).filter(|&d| last[d / 2]));
+    out
+}
+
+/// The fill-reducing ordering of a body with contact (`order[new] = old`):
+/// the nodes flagged in `contact` (those the contact rows touch) last, the
+/// others ordered by nested dissection above `nd_min_nodes` nodes, by AMD
+/// below. With them last, the trailing block of the Cholesky factor on
+/// their dofs gives `G K^-1 G^T` without a solve per row of `G`
+/// ([`super::FactorizedStiffness::condensed_flexibility`]).
+pub fn contact_last(
+    k: &Stiffness,
+    points: &[Point],
+    contact: &[bool],
+    nd_min_nodes: usize,
+) -> Vec<usize> {
+    if points.len() > nd_min_nodes {
+        nested_dissection_of(k, points, contact)
+    } else {
+        amd_of(k, contact)
+    }
 }

@@ -11,10 +11,11 @@ use super::assembly::Stiffness;
 use crate::error::Error;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, supernodal::SupernodalLltRef, LltRef, SymbolicCholesky,
+    SymbolicCholeskyRaw, SymmetricOrdering,
 };
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{Conj, MatMut, Side};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side};
 use std::sync::Arc;
 
 /// A factorised stiffness with its fixed degrees of freedom.
@@ -169,6 +170,205 @@ impl FactorizedStiffness {
     /// Number of nonzeros of the Cholesky factor.
     pub fn factor_nnz(&self) -> usize {
         self.l_values.len()
+    }
+
+    /// Whether the factor is supernodal (else simplicial).
+    pub fn is_supernodal(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))
+    }
+
+    /// The position of each dof in the factor's order (`inv[old] = new`).
+    fn position(&self) -> Vec<usize> {
+        match self.symbolic.perm() {
+            Some(p) => p.arrays().1.to_vec(),
+            None => (0..self.k.ndof).collect(),
+        }
+    }
+
+    /// The trailing diagonal block `L[t.., t..]` of the factor, dense.
+    fn trailing_block(&self, t: usize) -> Mat<f64> {
+        let n = self.k.ndof;
+        let m = n - t;
+        let mut l = Mat::<f64>::zeros(m, m);
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(sym) => {
+                let (cp, ri) = (sym.col_ptr(), sym.row_idx());
+                for j in t..n {
+                    for p in cp[j]..cp[j + 1] {
+                        l[(ri[p] - t, j - t)] = self.l_values[p];
+                    }
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(sym) => {
+                let lref = SupernodalLltRef::new(sym, &self.l_values);
+                let ends = sym.supernode_end();
+                let first = ends.partition_point(|&e| e <= t);
+                for s in first..sym.n_supernodes() {
+                    let node = lref.supernode(s);
+                    let (start, val, pattern) = (node.start(), node.val(), node.pattern());
+                    let size = val.ncols();
+                    for jj in t.saturating_sub(start)..size {
+                        let j = start + jj - t;
+                        for ii in jj..size {
+                            l[(start + ii - t, j)] = val[(ii, jj)];
+                        }
+                        for (idx, &r) in pattern.iter().enumerate() {
+                            l[(r - t, j)] = val[(size + idx, jj)];
+                        }
+                    }
+                }
+            }
+        }
+        l
+    }
+
+    /// `L^-1 P x` over all rows for dense columns `x` (rows in the dofs'
+    /// order; the result in the factor's order).
+    fn forward_solve(&self, x: MatRef<'_, f64>) -> Mat<f64> {
+        let n = self.k.ndof;
+        let fwd: Vec<usize> = match self.symbolic.perm() {
+            Some(p) => p.arrays().0.to_vec(),
+            None => (0..n).collect(),
+        };
+        let mut y = Mat::<f64>::from_fn(n, x.ncols(), |i, j| x[(fwd[i], j)]);
+        let par = faer::get_global_parallelism();
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(sym) => {
+                let l = SparseColMatRef::<usize, f64>::new(sym.factor(), &self.l_values);
+                faer::sparse::linalg::triangular_solve::solve_lower_triangular_in_place(
+                    l,
+                    Conj::No,
+                    y.as_mut(),
+                    par,
+                );
+            }
+            SymbolicCholeskyRaw::Supernodal(sym) => {
+                let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(x.ncols(), par));
+                SupernodalLltRef::new(sym, &self.l_values).l_solve_with_conj(
+                    Conj::No,
+                    y.as_mut(),
+                    par,
+                    MemStack::new(&mut mem),
+                );
+            }
+        }
+        y
+    }
+
+    /// `B^T K^-1 B` from the factor, without solving for every column of
+    /// `B`: with `B = G^T - A Q` (`gt` the sparse columns of `G^T`, entries
+    /// on fixed dofs ignored; `A Q` an optional dense low-rank part, `A`
+    /// `ndof x k` and `Q` `k x columns`) and `K = P^T L L^T P`, the columns
+    /// of `P G^T` vanish above the first position `t` any of their dofs
+    /// takes in the factor's order, so `L^-1 P G^T` is `L_tt^-1 (P G^T)_t`
+    /// with `L_tt` the dense trailing block `L[t.., t..]`, and
+    /// `B^T K^-1 B = W^T W` with `W = L^-1 P B`. `W`'s rows from `t` on are
+    /// formed densely (one triangular solve, multithreaded BLAS-3), its
+    /// rows before `t` are those of `-(L^-1 P A) Q`. With the contact dofs
+    /// ordered last ([`super::ordering::contact_last`]), `L_tt` is only as
+    /// large as they are. `None` when the trailing block would exceed
+    /// `max_block` rows (the dofs are not last in the order): the caller
+    /// falls back to solves.
+    pub fn condensed_flexibility(
+        &self,
+        gt: &[Vec<(usize, f64)>],
+        low_rank: Option<(&nalgebra::DMatrix<f64>, &nalgebra::DMatrix<f64>)>,
+        max_block: usize,
+    ) -> Option<nalgebra::DMatrix<f64>> {
+        let n = self.k.ndof;
+        let nc = gt.len();
+        let inv = self.position();
+        let t = gt
+            .iter()
+            .flatten()
+            .filter(|(d, _)| !self.fixed[*d])
+            .map(|(d, _)| inv[*d])
+            .min()
+            .unwrap_or(n);
+        let m = n - t;
+        if m > max_block {
+            return None;
+        }
+        let par = faer::get_global_parallelism();
+        let mut y = Mat::<f64>::zeros(m, nc);
+        for (c, col) in gt.iter().enumerate() {
+            for &(d, v) in col {
+                if !self.fixed[d] {
+                    y[(inv[d] - t, c)] += v;
+                }
+            }
+        }
+        if m > 0 {
+            let l = self.trailing_block(t);
+            faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                l.as_ref(),
+                y.as_mut(),
+                par,
+            );
+        }
+        let mut s = Mat::<f64>::zeros(nc, nc);
+        if let Some((a, q)) = low_rank {
+            let k = a.ncols();
+            let a0 = Mat::<f64>::from_fn(n, k, |i, j| if self.fixed[i] { 0.0 } else { a[(i, j)] });
+            let ya = self.forward_solve(a0.as_ref());
+            let qf = Mat::<f64>::from_fn(k, nc, |i, j| q[(i, j)]);
+            // Rows from t: W_t = Y_t - (L^-1 P A)_t Q.
+            faer::linalg::matmul::matmul(
+                y.as_mut(),
+                Accum::Add,
+                ya.as_ref().subrows(t, m),
+                qf.as_ref(),
+                -1.0,
+                par,
+            );
+            // Rows before t: Q^T (Ya_0^T Ya_0) Q.
+            let head = ya.as_ref().subrows(0, t);
+            let mut g = Mat::<f64>::zeros(k, k);
+            faer::linalg::matmul::matmul(
+                g.as_mut(),
+                Accum::Replace,
+                head.transpose(),
+                head,
+                1.0,
+                par,
+            );
+            let mut gq = Mat::<f64>::zeros(k, nc);
+            faer::linalg::matmul::matmul(
+                gq.as_mut(),
+                Accum::Replace,
+                g.as_ref(),
+                qf.as_ref(),
+                1.0,
+                par,
+            );
+            faer::linalg::matmul::matmul(
+                s.as_mut(),
+                Accum::Replace,
+                qf.transpose(),
+                gq.as_ref(),
+                1.0,
+                par,
+            );
+            faer::linalg::matmul::matmul(
+                s.as_mut(),
+                Accum::Add,
+                y.transpose(),
+                y.as_ref(),
+                1.0,
+                par,
+            );
+        } else {
+            faer::linalg::matmul::matmul(
+                s.as_mut(),
+                Accum::Replace,
+                y.transpose(),
+                y.as_ref(),
+                1.0,
+                par,
+            );
+        }
+        let _ = Par::Seq;
+        Some(nalgebra::DMatrix::from_fn(nc, nc, |i, j| s[(i, j)]))
     }
 
     /// Refactorises with new values of the same sparsity pattern, reusing the

@@ -62,7 +62,6 @@ pub(crate) fn prepare(
     options: &SimulationOptions,
     times: &mut StageTimes,
 ) -> Result<Prepared, Error> {
-    let t = Instant::now();
     let rigid: Vec<Domain> = scene
         .rigids
         .iter()
@@ -72,19 +71,37 @@ pub(crate) fn prepare(
         .alpha_sd
         .or(scene.contact.alpha_sd)
         .unwrap_or(DEFAULT_ALPHA_SD);
-    options
-        .progress
-        .stage("factorisation", &format!("{} bodies", built.len()));
-    let bodies = FactorisedBodies::new(built, alpha)?;
-    times.factorisation = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
+    // The pairs first (they need only the unknowns' offsets), so that the
+    // factorisation orders the nodes their rows touch last; an error in
+    // them is reported after the factorisation's own, as before.
+    let tp = Instant::now();
     options
         .progress
         .stage("pairs", &format!("{} interfaces", scene.interfaces.len()));
-    let candidates = build_interfaces(scene, built, &rigid, &bodies.offsets)?;
-    let interfaces = within_search(scene, candidates, &[]);
-    times.pairs = t.elapsed().as_secs_f64();
+    let offsets: Vec<usize> = built
+        .iter()
+        .scan(0, |o, b| {
+            let first = *o;
+            *o += b.model.ndof();
+            Some(first)
+        })
+        .collect();
+    let candidates = build_interfaces(scene, built, &rigid, &offsets);
+    let contact = candidates
+        .as_ref()
+        .map(|c| contact_nodes(built, &offsets, c))
+        .unwrap_or_default();
+    times.pairs = tp.elapsed().as_secs_f64();
+    options
+        .progress
+        .stage("factorisation", &format!("{} bodies", built.len()));
+    let t = Instant::now();
+    let bodies = FactorisedBodies::with_contact_nodes(built, alpha, &contact)?;
+    times.factorisation = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let interfaces = within_search(scene, candidates?, &[]);
+    times.pairs += t.elapsed().as_secs_f64();
 
     let t = Instant::now();
     options.progress.stage("condensation", "S = G K^-1 G^T");
@@ -104,6 +121,31 @@ pub(crate) fn prepare(
         alpha,
         rigid,
     })
+}
+
+/// Per body, the nodes that some candidate pair's rows touch.
+fn contact_nodes(
+    built: &[BuiltBody],
+    offsets: &[usize],
+    interfaces: &[Vec<ContactPair>],
+) -> Vec<Vec<bool>> {
+    let mut out: Vec<Vec<bool>> = built
+        .iter()
+        .map(|b| vec![false; b.model.nodes.len()])
+        .collect();
+    for p in interfaces.iter().flatten() {
+        let r = &p.rows;
+        for &(dof, _) in r
+            .normal
+            .iter()
+            .chain(&r.tangential)
+            .chain(r.held_slip.iter().flatten())
+        {
+            let i = offsets.partition_point(|&o| o <= dof) - 1;
+            out[i][(dof - offsets[i]) / 2] = true;
+        }
+    }
+    out
 }
 
 /// Maps the pairs (supports on contact nodes) and condenses them.

@@ -21,10 +21,12 @@ use std::rc::Rc;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::contact::Flexibility;
+use crate::contact::{CondensationPath, Flexibility};
 use crate::error::Error;
+use crate::mechanics::ordering::contact_last;
 use crate::mechanics::rigid_modes::free_rigid_modes;
 use crate::mechanics::FactorizedStiffness;
+use crate::model::ND_MIN_NODES;
 use crate::scene::BuiltBody;
 
 /// Passes of the alpha_sd fixed point at most.
@@ -72,7 +74,43 @@ impl Flexibility for BodyFlexibility {
             *rhs -= R * c;
         }
     }
+    /// From the factor's trailing block
+    /// ([`FactorizedStiffness::condensed_flexibility`]) where it is small
+    /// enough, else by solves. For a suspended body
+    /// `G F_perp G^T = B^T K_sd^-1 B` with `B = G^T - D R W (R^T G^T)`, the
+    /// low-rank part passed along.
+    fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
+        let n = self.ndof();
+        // The trailing block may be as large as the dense columns of the
+        // solves would be, and no larger than MAX_TRAILING_BLOCK.
+        let entries: usize = gt.iter().map(Vec::len).sum();
+        let max_block = ((n * gt.len()) as f64)
+            .sqrt()
+            .max(4.0 * entries as f64)
+            .min(MAX_TRAILING_BLOCK as f64) as usize;
+        let s = match &self.projection {
+            None => self.stiffness.condensed_flexibility(gt, None, max_block),
+            Some((R, DRW)) => {
+                let Q = DMatrix::from_fn(R.ncols(), gt.len(), |k, c| {
+                    gt[c].iter().map(|&(d, v)| v * R[(d, k)]).sum()
+                });
+                self.stiffness
+                    .condensed_flexibility(gt, Some((DRW, &Q)), max_block)
+            }
+        };
+        match s {
+            Some(s) => (s, CondensationPath::TrailingBlock),
+            None => (
+                crate::contact::flexibility::multi_rhs_flexibility(self, gt),
+                CondensationPath::MultiRhs,
+            ),
+        }
+    }
 }
+
+/// Rows of the dense trailing block of the factor beyond which the
+/// condensation solves instead (8192 rows: 512 MB).
+pub const MAX_TRAILING_BLOCK: usize = 8192;
 
 /// Every deformable body factorised, suspended ones regularised.
 pub struct FactorisedBodies {
@@ -93,6 +131,18 @@ impl FactorisedBodies {
     /// Factorises every body's `K`, adding Eq. 4.20's `alpha_sd E A_j` to
     /// the bodies whose supports leave rigid-body modes free.
     pub fn new(bodies: &[BuiltBody], alpha_sd: f64) -> Result<Self, Error> {
+        Self::with_contact_nodes(bodies, alpha_sd, &[])
+    }
+
+    /// As [`FactorisedBodies::new`], with the nodes that contact rows touch
+    /// (`contact[i]` per node of body `i`; missing or all `false`: none)
+    /// ordered last in the factorisation ([`contact_last`]), so that the
+    /// condensation takes the factor's trailing block.
+    pub fn with_contact_nodes(
+        bodies: &[BuiltBody],
+        alpha_sd: f64,
+        contact: &[Vec<bool>],
+    ) -> Result<Self, Error> {
         let mut offsets = Vec::new();
         let mut ndof = 0;
         let mut flexibilities = Vec::new();
@@ -132,8 +182,16 @@ impl FactorisedBodies {
             }
             modes.push(R);
             springs.extend(diag);
+            let order = contact
+                .get(flexibilities.len())
+                .filter(|c| c.iter().any(|&x| x))
+                .map(|c| contact_last(&k, &b.model.nodes, c, ND_MIN_NODES));
             flexibilities.push(BodyFlexibility {
-                stiffness: Rc::new(FactorizedStiffness::new(k, b.fixed.clone())?),
+                stiffness: Rc::new(FactorizedStiffness::with_ordering(
+                    k,
+                    b.fixed.clone(),
+                    order,
+                )?),
                 projection,
             });
         }
