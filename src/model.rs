@@ -187,12 +187,14 @@ impl BodyModel {
             check_rigid_modes(&self.nodes, &fixed)?;
         }
         let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&k, &self.nodes));
-        FactorizedStiffness::with_ordering(k, fixed, order).map_err(|e| match e {
-            Error::Numerical(m) if m.starts_with("Cholesky failed") => {
-                Error::numerical(format!("{m}; {}", self.mechanism_hint()))
-            }
-            e => e,
-        })
+        FactorizedStiffness::with_named_ordering(k, fixed, order, "nested_dissection").map_err(
+            |e| match e {
+                Error::Numerical(m) if m.starts_with("Cholesky failed") => {
+                    Error::numerical(format!("{m}; {}", self.mechanism_hint()))
+                }
+                e => e,
+            },
+        )
     }
 
     /// Why a stiffness whose rigid modes the supports (or Eq. 4.20) hold

@@ -146,15 +146,20 @@ fn amd_of(k: &Stiffness, last: &[bool]) -> Vec<usize> {
 /// below. With them last, the trailing block of the Cholesky factor on
 /// their dofs gives `G K^-1 G^T` without a solve per row of `G`
 /// ([`super::FactorizedStiffness::condensed_flexibility`]).
+/// Returns the ordering and its name (`contact_last_nested_dissection` or
+/// `contact_last_amd`).
 pub fn contact_last(
     k: &Stiffness,
     points: &[Point],
     contact: &[bool],
     nd_min_nodes: usize,
-) -> Vec<usize> {
+) -> (Vec<usize>, &'static str) {
     if points.len() > nd_min_nodes {
-        nested_dissection_of(k, points, contact)
+        (
+            nested_dissection_of(k, points, contact),
+            "contact_last_nested_dissection",
+        )
     } else {
-        amd_of(k, contact)
+        (amd_of(k, contact), "contact_last_amd")
     }
 }

@@ -15,7 +15,7 @@ use faer::sparse::linalg::cholesky::{
     SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
-use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side};
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Side};
 use std::sync::Arc;
 
 /// A factorised stiffness with its fixed degrees of freedom.
@@ -25,6 +25,7 @@ pub struct FactorizedStiffness {
     fixed: Vec<bool>,
     symbolic: Arc<SymbolicCholesky<usize>>,
     l_values: Vec<f64>,
+    ordering: &'static str,
 }
 
 fn numeric(
@@ -130,6 +131,20 @@ impl FactorizedStiffness {
         fixed: Vec<bool>,
         order: Option<Vec<usize>>,
     ) -> Result<Self, Error> {
+        let name = if order.is_some() { "custom" } else { "amd" };
+        Self::with_named_ordering(k, fixed, order, name)
+    }
+
+    /// Like [`FactorizedStiffness::with_ordering`], naming the ordering for
+    /// [`FactorizedStiffness::ordering`] (`None` is faer's AMD whatever the
+    /// name).
+    pub fn with_named_ordering(
+        k: Stiffness,
+        fixed: Vec<bool>,
+        order: Option<Vec<usize>>,
+        name: &'static str,
+    ) -> Result<Self, Error> {
+        let ordering = if order.is_some() { name } else { "amd" };
         if fixed.len() != k.ndof {
             return Err(Error::numerical(
                 "fixed mask length differs from the number of dofs",
@@ -164,12 +179,19 @@ impl FactorizedStiffness {
             fixed,
             symbolic: Arc::new(symbolic),
             l_values,
+            ordering,
         })
     }
 
     /// Number of nonzeros of the Cholesky factor.
     pub fn factor_nnz(&self) -> usize {
         self.l_values.len()
+    }
+
+    /// The fill-reducing ordering: `amd`, `nested_dissection`,
+    /// `contact_last_amd`, `contact_last_nested_dissection` or `custom`.
+    pub fn ordering(&self) -> &'static str {
+        self.ordering
     }
 
     /// Whether the factor is supernodal (else simplicial).
@@ -367,7 +389,6 @@ impl FactorizedStiffness {
                 par,
             );
         }
-        let _ = Par::Seq;
         Some(nalgebra::DMatrix::from_fn(nc, nc, |i, j| s[(i, j)]))
     }
 

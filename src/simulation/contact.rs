@@ -29,7 +29,7 @@ use crate::simulation::setup::{
     build_interfaces, condense, prepare, within_search, PairMap, Prepared,
 };
 use crate::simulation::summary::{
-    Effects, HertzEllipse, InterfaceProfile, StageTimes, StepSummary, Summary,
+    Effects, HertzEllipse, InterfaceProfile, LinearSolverReport, StageTimes, StepSummary, Summary,
 };
 use crate::simulation::suspension::{
     spring_fixed_point, with_free_body_hint, FactorisedBodies, SD_RTOL,
@@ -315,6 +315,12 @@ fn solve_steps_dumping(
             stage_seconds: times,
             alpha_sd: bodies.any_suspended().then_some(alpha),
             accept_residual: scene.contact.accept_residual,
+            linear_solver: built
+                .iter()
+                .enumerate()
+                .map(|(i, b)| LinearSolverReport::of(&b.model.name, bodies.stiffness(i)))
+                .collect(),
+            condensation_path: Some(driver.model().condensation_path.name().to_string()),
             ..Summary::default()
         },
         pairs: records,

@@ -35,8 +35,8 @@ use crate::scene::{build_body, load_scene, BuiltBody, Scene};
 
 pub use progress::{Progress, Silent};
 pub use summary::{
-    BodySummary, Effects, InterfaceProfile, InterfaceSummary, MemoryReport, RunSummary, StageTimes,
-    StepSummary, Summary,
+    BodySummary, Effects, InterfaceProfile, InterfaceSummary, LinearSolverReport, MemoryReport,
+    RunSummary, StageTimes, StepSummary, Summary,
 };
 pub use suspension::MAX_SD_PASSES;
 
@@ -239,6 +239,7 @@ fn solve_elastic(
     let mut ku_bodies = Vec::new();
     let mut residuals = Vec::new();
     let mut loads = Vec::new();
+    let mut solvers = Vec::new();
     for (i, b) in built.iter().enumerate() {
         let named = |e: Error| match e {
             Error::Numerical(m) => {
@@ -250,6 +251,7 @@ fn solve_elastic(
         let (f, up) = (b.load_at(0, 1.0), b.prescribed_at(0, 1.0));
         let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
         ku_bodies.push(fk.stiffness().mul_vec(&u));
+        solvers.push(summary::LinearSolverReport::of(&b.model.name, &fk));
         u_bodies.push(u);
         loads.push(f);
         residuals.push(residual);
@@ -301,6 +303,7 @@ fn solve_elastic(
         stage_seconds: times,
         alpha_sd: None,
         accept_residual: None,
+        linear_solver: solvers,
         ..Summary::default()
     };
     Ok(Results {

@@ -171,6 +171,39 @@ pub struct StageTimes {
     pub output: f64,
 }
 
+/// How one body's `K u = f` was solved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearSolverReport {
+    /// Body name.
+    pub body: String,
+    /// `sparse_cholesky` (faer).
+    pub method: String,
+    /// `supernodal` or `simplicial`.
+    pub factor: String,
+    /// The fill-reducing ordering (`FactorizedStiffness::ordering`).
+    pub ordering: String,
+    /// Nonzeros of the Cholesky factor.
+    pub factor_nnz: usize,
+}
+
+impl LinearSolverReport {
+    /// The report of body `name`'s factorisation.
+    pub fn of(name: &str, k: &crate::mechanics::FactorizedStiffness) -> Self {
+        Self {
+            body: name.to_string(),
+            method: "sparse_cholesky".into(),
+            factor: if k.is_supernodal() {
+                "supernodal"
+            } else {
+                "simplicial"
+            }
+            .into(),
+            ordering: k.ordering().into(),
+            factor_nnz: k.factor_nnz(),
+        }
+    }
+}
+
 /// Version of the `summary.json` layout; raised when a field changes
 /// meaning or is removed.
 pub const SUMMARY_SCHEMA_VERSION: u32 = 4;
@@ -302,6 +335,14 @@ pub struct Summary {
     pub accept_residual: Option<f64>,
     /// The resource guard's estimate and the measured peak.
     pub memory: MemoryReport,
+    /// Per body, how its stiffness was solved.
+    pub linear_solver: Vec<LinearSolverReport>,
+    /// How the contact flexibility `S = G K^-1 G^T` was formed:
+    /// `trailing_block` (from the Cholesky factor's trailing block on the
+    /// contact unknowns, ordered last), `multi_rhs` (a solve per row of
+    /// `G`), `mixed` (bodies differ) or `none` (no contact row); absent
+    /// without contact.
+    pub condensation_path: Option<String>,
 }
 
 #[cfg(test)]

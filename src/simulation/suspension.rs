@@ -88,7 +88,9 @@ impl Flexibility for BodyFlexibility {
             .sqrt()
             .max(4.0 * entries as f64)
             .min(MAX_TRAILING_BLOCK as f64) as usize;
+        let forced = std::env::var("LCRPIM_CONDENSATION").is_ok_and(|v| v == "multi_rhs");
         let s = match &self.projection {
+            _ if forced => None,
             None => self.stiffness.condensed_flexibility(gt, None, max_block),
             Some((R, DRW)) => {
                 let Q = DMatrix::from_fn(R.ncols(), gt.len(), |k, c| {
@@ -107,6 +109,14 @@ impl Flexibility for BodyFlexibility {
         }
     }
 }
+
+/// Environment knobs, for benchmarks and round-off studies only:
+/// `LCRPIM_CONDENSATION=multi_rhs` forces the multi-right-hand-side
+/// condensation, `LCRPIM_CONTACT_ORDER=amd` faer's AMD on every unknown
+/// (the contact nodes not last; the trailing block then covers most of the
+/// factor, so the condensation falls back to solves on all but tiny
+/// bodies).
+pub const ENV_KNOBS: [&str; 2] = ["LCRPIM_CONDENSATION", "LCRPIM_CONTACT_ORDER"];
 
 /// Rows of the dense trailing block of the factor beyond which the
 /// condensation solves instead (8192 rows: 512 MB).
@@ -182,15 +192,23 @@ impl FactorisedBodies {
             }
             modes.push(R);
             springs.extend(diag);
-            let order = contact
+            let plain = std::env::var("LCRPIM_CONTACT_ORDER").is_ok_and(|v| v == "amd");
+            let (order, name) = match contact
                 .get(flexibilities.len())
-                .filter(|c| c.iter().any(|&x| x))
-                .map(|c| contact_last(&k, &b.model.nodes, c, ND_MIN_NODES));
+                .filter(|c| !plain && c.iter().any(|&x| x))
+            {
+                Some(c) => {
+                    let (o, name) = contact_last(&k, &b.model.nodes, c, ND_MIN_NODES);
+                    (Some(o), name)
+                }
+                None => (None, "amd"),
+            };
             flexibilities.push(BodyFlexibility {
-                stiffness: Rc::new(FactorizedStiffness::with_ordering(
+                stiffness: Rc::new(FactorizedStiffness::with_named_ordering(
                     k,
                     b.fixed.clone(),
                     order,
+                    name,
                 )?),
                 projection,
             });
