@@ -248,6 +248,15 @@ fn the_summary_records_memory_units_and_profiles() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["schema_version"], 4);
+    // How the run solved: the contact flexibility from the factor's
+    // trailing block (the contact nodes ordered last), one sparse Cholesky
+    // per body.
+    assert_eq!(s["condensation_path"], "trailing_block", "{s}");
+    let ls = &s["linear_solver"][0];
+    assert_eq!(ls["body"], "block");
+    assert_eq!(ls["method"], "sparse_cholesky");
+    assert_eq!(ls["ordering"], "contact_last_amd");
+    assert!(ls["factor_nnz"].as_u64().unwrap() > 0);
     assert_eq!(s["units"]["length"], "m");
     assert_eq!(s["units"]["stress"], "MPa");
     let m = &s["memory"];

@@ -5,8 +5,9 @@
 //! node file), the support size (nodes within `alpha_s d_c`, at least
 //! [`MIN_SUPPORT`]), the neighbours each node couples to in `K` and, from
 //! them, the fill of the sparse Cholesky factor, which dominates the memory
-//! of large bodies; plus the dense condensation `K^-1 G^T` and `S` of the
-//! contact rows. The fill model is fitted to measured factors (docs/resources.md,
+//! of large bodies; plus the dense condensation of the contact rows (the
+//! factor's trailing block on the unknowns they touch, `S` and the LCP).
+//! The fill model is fitted to measured factors (docs/resources.md,
 //! `cargo bench --bench elastic_stages`): `nnz(L) per node = 74 n^0.323`
 //! at 113 coupled neighbours, scaled by `(coupled / 113)^0.85`. A run whose
 //! estimate exceeds the limit (the machine's available memory unless
@@ -240,10 +241,23 @@ fn rectangle_grid(geometry: &GeometrySpec) -> Option<(usize, usize)> {
     })
 }
 
-/// Contact rows of the scene: per interface, the nodes of its slave edge
-/// (a rectangle's edge, a sector's arc, a hole; `4 sqrt(n)` otherwise),
-/// 3 rows each with friction or tangential adhesion, 1 otherwise.
-fn contact_rows(scene: &Scene, nodes: &[(String, u64)]) -> u64 {
+/// The sizes of one interface's condensation: its LCP rows per pair are
+/// the nodes of its slave edge (a rectangle's edge, a sector's arc, a
+/// hole; `4 sqrt(n)` otherwise), 3 rows each with friction or tangential
+/// adhesion, 1 otherwise.
+#[derive(Debug, Clone, Copy)]
+struct ContactSize {
+    /// LCP rows.
+    rows: u64,
+    /// Traction components (rows of `G`).
+    components: f64,
+    /// Unknowns the rows of `G` touch (the trailing block of the factor):
+    /// the slave nodes' two, and with a deformable master its support
+    /// nodes along the edge, a band about `alpha_s + 1` nodes deep.
+    touched: f64,
+}
+
+fn contact_sizes(scene: &Scene, nodes: &[(String, u64)]) -> Vec<ContactSize> {
     scene
         .interfaces
         .iter()
@@ -252,9 +266,20 @@ fn contact_rows(scene: &Scene, nodes: &[(String, u64)]) -> u64 {
                 Some(i) => (i, &it.edge2),
                 None => match scene.bodies.iter().position(|b| b.name == it.body1) {
                     Some(i) => (i, &it.edge1),
-                    None => return 0,
+                    None => {
+                        return ContactSize {
+                            rows: 0,
+                            components: 0.0,
+                            touched: 0.0,
+                        }
+                    }
                 },
             };
+            let master = scene
+                .bodies
+                .iter()
+                .position(|b| b.name == it.body1 || b.name == it.body2)
+                .filter(|&m| m != body);
             let n = nodes[body].1 as f64;
             let on_edge = match (&scene.bodies[body].geometry, edge.as_str()) {
                 (g @ GeometrySpec::Rectangle { .. }, e) => {
@@ -269,14 +294,32 @@ fn contact_rows(scene: &Scene, nodes: &[(String, u64)]) -> u64 {
                 (GeometrySpec::PlateWithHole { hole_nodes, .. }, "hole") => *hole_nodes as f64,
                 _ => 4.0 * n.sqrt(),
             };
-            let rows = if it.mu > 0.0 || it.a_s > 0.0 {
-                3.0
-            } else {
-                1.0
-            };
-            (on_edge * rows) as u64
+            let tangential = it.mu > 0.0 || it.a_s > 0.0;
+            let rows = if tangential { 3.0 } else { 1.0 };
+            let band = master.map_or(0.0, |m| {
+                scene.bodies[m].rpim.unwrap_or(scene.rpim).alpha_s + 1.0
+            });
+            ContactSize {
+                rows: (on_edge * rows) as u64,
+                components: on_edge * if tangential { 2.0 } else { 1.0 },
+                touched: 2.0 * on_edge * (1.0 + band),
+            }
         })
-        .sum()
+        .collect()
+}
+
+/// Bytes of the condensation from the factor's trailing block
+/// (`FactorizedStiffness::condensed_flexibility`): the dense block on the
+/// touched unknowns `c` (`c^2`) and `L_cc^-1 G_c^T` (`c x components`),
+/// then the dense matrices of the components (`S`, its factor and
+/// inverse, the independence test, the rigid-mode removal: about 8 of
+/// them) and of the LCP rows (`M`, the law blocks, the solver's copies:
+/// about 6).
+fn condensation_bytes(sizes: &[ContactSize]) -> f64 {
+    let c: f64 = sizes.iter().map(|s| s.touched).sum();
+    let nc: f64 = sizes.iter().map(|s| s.components).sum();
+    let rows: f64 = sizes.iter().map(|s| s.rows as f64).sum();
+    8.0 * (c * c + c * nc + 8.0 * nc * nc + 6.0 * rows * rows)
 }
 
 /// The estimate of `scene` (node files relative to `base`); `limit` bytes
@@ -289,14 +332,12 @@ pub fn estimate(scene: &Scene, base: &Path, limit: Option<f64>) -> Result<Estima
     }
     let mut bodies = Vec::new();
     let mut bytes = BASE_BYTES;
-    let mut dofs = 0.0;
     for (i, (name, n)) in nodes.iter().enumerate() {
         let alpha_s = scene.bodies[i].rpim.unwrap_or(scene.rpim).alpha_s;
         let nf = *n as f64;
         let factor = factor_entries(alpha_s, nf);
         let body_bytes = BYTES_PER_FACTOR_ENTRY * factor + BYTES_PER_NODE * nf;
         bytes += body_bytes;
-        dofs += 2.0 * nf;
         bodies.push(BodyEstimate {
             name: name.clone(),
             nodes: *n,
@@ -305,10 +346,9 @@ pub fn estimate(scene: &Scene, base: &Path, limit: Option<f64>) -> Result<Estima
             bytes: body_bytes,
         });
     }
-    let rows = contact_rows(scene, &nodes);
-    // K^-1 G^T and G (ndof x rows each), S and its factor (rows^2 each).
-    let m = rows as f64;
-    bytes += 8.0 * (2.0 * dofs * m + 2.0 * m * m);
+    let sizes = contact_sizes(scene, &nodes);
+    let rows = sizes.iter().map(|s| s.rows).sum();
+    bytes += condensation_bytes(&sizes);
     let (limit, limit_source) = match limit {
         Some(l) => (l, "--max-memory".to_string()),
         None => match available_memory() {

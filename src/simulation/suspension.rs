@@ -81,13 +81,11 @@ impl Flexibility for BodyFlexibility {
     /// low-rank part passed along.
     fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
         let n = self.ndof();
-        // The trailing block may be as large as the dense columns of the
-        // solves would be, and no larger than MAX_TRAILING_BLOCK.
+        // The trailing block may hold as many entries as the dense columns
+        // of the solves would (it is smaller still when the contact nodes
+        // come last: then it has about as many rows as the rows of G touch).
         let entries: usize = gt.iter().map(Vec::len).sum();
-        let max_block = ((n * gt.len()) as f64)
-            .sqrt()
-            .max(4.0 * entries as f64)
-            .min(MAX_TRAILING_BLOCK as f64) as usize;
+        let max_block = ((n * gt.len()) as f64).sqrt().max(4.0 * entries as f64) as usize;
         let forced = std::env::var("LCRPIM_CONDENSATION").is_ok_and(|v| v == "multi_rhs");
         let s = match &self.projection {
             _ if forced => None,
@@ -117,10 +115,6 @@ impl Flexibility for BodyFlexibility {
 /// factor, so the condensation falls back to solves on all but tiny
 /// bodies).
 pub const ENV_KNOBS: [&str; 2] = ["LCRPIM_CONDENSATION", "LCRPIM_CONTACT_ORDER"];
-
-/// Rows of the dense trailing block of the factor beyond which the
-/// condensation solves instead (8192 rows: 512 MB).
-pub const MAX_TRAILING_BLOCK: usize = 8192;
 
 /// Every deformable body factorised, suspended ones regularised.
 pub struct FactorisedBodies {
