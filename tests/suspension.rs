@@ -164,3 +164,60 @@ fn pairs_that_do_not_hold_a_suspended_body_name_it() {
     assert!(e.contains("body[0] 'block'"), "{e}");
     assert!(e.contains("translation x"), "{e}");
 }
+
+#[test]
+fn the_trailing_block_condensation_matches_the_solves() {
+    // G K^-1 G^T from the factor's trailing block (the contact nodes
+    // ordered last) against one multi-right-hand-side solve, for a body
+    // held on its left edge and for a free one (suspended: the projection
+    // folded in as a low-rank part), with G on the bottom edge's nodes and
+    // columns mixing two nodes.
+    use lcrpim::contact::flexibility::multi_rhs_flexibility;
+    use lcrpim::contact::CondensationPath;
+    for held in [true, false] {
+        let (d, s) = rect(21, 11, 0.2, 5);
+        let m = model("b", d, s, PlaneMode::PlaneStress);
+        let n = m.ndof();
+        let mut fixed = vec![false; n];
+        if held {
+            for k in m.nodes_on_edge("left").unwrap() {
+                fixed[2 * k as usize] = true;
+                fixed[2 * k as usize + 1] = true;
+            }
+        }
+        let bottom = m.nodes_on_edge("bottom").unwrap();
+        let mut contact = vec![false; m.nodes.len()];
+        let mut gt = Vec::new();
+        for w in bottom.windows(2) {
+            let (a, b) = (w[0] as usize, w[1] as usize);
+            contact[a] = true;
+            contact[b] = true;
+            gt.push(vec![(2 * a + 1, 0.7), (2 * b + 1, 0.3)]);
+            gt.push(vec![(2 * a, 1.0)]);
+        }
+        let body = BuiltBody {
+            model: m,
+            fixed,
+            u_prescribed: vec![0.0; n],
+            f: vec![0.0; n],
+            parts: Vec::new(),
+        };
+        for alpha_sd in [1e-5, 1e-10] {
+            let bodies = FactorisedBodies::with_contact_nodes(
+                std::slice::from_ref(&body),
+                alpha_sd,
+                &[contact.clone()],
+            )
+            .unwrap();
+            assert_eq!(bodies.is_suspended(0), !held);
+            let flex = &bodies.flexibilities[0];
+            let (fast, path) = flex.flexibility_of(&gt);
+            assert_eq!(path, CondensationPath::TrailingBlock);
+            let slow = multi_rhs_flexibility(flex, &gt);
+            let scale = slow.amax();
+            let diff = (&fast - &slow).amax() / scale;
+            println!("held {held}, alpha_sd {alpha_sd:e}: |fast - solves| / |S| = {diff:.1e}");
+            assert!(diff < 1e-11, "held {held}, alpha_sd {alpha_sd:e}: {diff:e}");
+        }
+    }
+}

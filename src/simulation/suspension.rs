@@ -113,7 +113,9 @@ impl Flexibility for BodyFlexibility {
 /// condensation, `LCRPIM_CONTACT_ORDER=amd` faer's AMD on every unknown
 /// (the contact nodes not last; the trailing block then covers most of the
 /// factor, so the condensation falls back to solves on all but tiny
-/// bodies).
+/// bodies), `LCRPIM_CONTACT_ORDER=contact_last_amd` or
+/// `contact_last_nested_dissection` the contact nodes last with that
+/// ordering of the others at every size.
 pub const ENV_KNOBS: [&str; 2] = ["LCRPIM_CONDENSATION", "LCRPIM_CONTACT_ORDER"];
 
 /// Every deformable body factorised, suspended ones regularised.
@@ -186,13 +188,19 @@ impl FactorisedBodies {
             }
             modes.push(R);
             springs.extend(diag);
-            let plain = std::env::var("LCRPIM_CONTACT_ORDER").is_ok_and(|v| v == "amd");
+            let knob = std::env::var("LCRPIM_CONTACT_ORDER").unwrap_or_default();
+            let plain = knob == "amd";
+            let nd_min = match knob.as_str() {
+                "contact_last_amd" => usize::MAX,
+                "contact_last_nested_dissection" => 0,
+                _ => ND_MIN_NODES,
+            };
             let (order, name) = match contact
                 .get(flexibilities.len())
                 .filter(|c| !plain && c.iter().any(|&x| x))
             {
                 Some(c) => {
-                    let (o, name) = contact_last(&k, &b.model.nodes, c, ND_MIN_NODES);
+                    let (o, name) = contact_last(&k, &b.model.nodes, c, nd_min);
                     (Some(o), name)
                 }
                 None => (None, "amd"),
