@@ -161,7 +161,8 @@ pub struct StageTimes {
     pub factorisation: f64,
     /// Point-pairs.
     pub pairs: f64,
-    /// `K^-1 G^T`, `S` and its factorisation.
+    /// `S = G K^-1 G^T` (from the factor's trailing block, or by solves)
+    /// and its factorisation.
     pub condensation: f64,
     /// Load steps (LCP solves, recovery).
     pub steps: f64,
