@@ -171,11 +171,16 @@ fn the_trailing_block_condensation_matches_the_solves() {
     // ordered last) against one multi-right-hand-side solve, for a body
     // held on its left edge and for a free one (suspended: the projection
     // folded in as a low-rank part), with G on the bottom edge's nodes and
-    // columns mixing two nodes.
+    // columns mixing two nodes; a small body (a simplicial factor) and a
+    // larger one (supernodal), so that both layouts of the factor are read.
     use lcrpim::contact::flexibility::multi_rhs_flexibility;
     use lcrpim::contact::CondensationPath;
-    for held in [true, false] {
-        let (d, s) = rect(21, 11, 0.2, 5);
+    let mut kinds = Vec::new();
+    for (held, (nx, ny)) in [true, false]
+        .into_iter()
+        .flat_map(|h| [(h, (7, 4)), (h, (21, 11))])
+    {
+        let (d, s) = rect(nx, ny, 0.2, 5);
         let m = model("b", d, s, PlaneMode::PlaneStress);
         let n = m.ndof();
         let mut fixed = vec![false; n];
@@ -210,14 +215,18 @@ fn the_trailing_block_condensation_matches_the_solves() {
             )
             .unwrap();
             assert_eq!(bodies.is_suspended(0), !held);
+            kinds.push(bodies.stiffness(0).is_supernodal());
             let flex = &bodies.flexibilities[0];
             let (fast, path) = flex.flexibility_of(&gt);
             assert_eq!(path, CondensationPath::TrailingBlock);
             let slow = multi_rhs_flexibility(flex, &gt);
             let scale = slow.amax();
             let diff = (&fast - &slow).amax() / scale;
-            println!("held {held}, alpha_sd {alpha_sd:e}: |fast - solves| / |S| = {diff:.1e}");
+            println!(
+                "{nx}x{ny} held {held}, alpha_sd {alpha_sd:e}: |fast - solves| / |S| = {diff:.1e}"
+            );
             assert!(diff < 1e-11, "held {held}, alpha_sd {alpha_sd:e}: {diff:e}");
         }
     }
+    assert!(kinds.contains(&true) && kinds.contains(&false), "{kinds:?}");
 }

@@ -341,8 +341,8 @@ pub struct Summary {
     /// How the contact flexibility `S = G K^-1 G^T` was formed:
     /// `trailing_block` (from the Cholesky factor's trailing block on the
     /// contact unknowns, ordered last), `multi_rhs` (a solve per row of
-    /// `G`), `mixed` (bodies differ) or `none` (no contact row); absent
-    /// without contact.
+    /// `G`), `mixed` (bodies differ) or `none` (no contact row); `null`
+    /// for a run without contact.
     pub condensation_path: Option<String>,
 }
 
