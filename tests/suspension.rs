@@ -10,7 +10,7 @@ use common::*;
 use lcrpim::contact::Flexibility;
 use lcrpim::mechanics::PlaneMode;
 use lcrpim::scene::BuiltBody;
-use lcrpim::simulation::suspension::{spring_fixed_point, FactorisedBodies, SD_RTOL};
+use lcrpim::simulation::suspension::{spring_fixed_point, FactorisedBodies, FixedPoint, SD_RTOL};
 use lcrpim::simulation::{Results, MAX_SD_PASSES};
 use nalgebra::{DMatrix, DVector};
 
@@ -229,4 +229,33 @@ fn the_trailing_block_condensation_matches_the_solves() {
         }
     }
     assert!(kinds.contains(&true) && kinds.contains(&false), "{kinds:?}");
+}
+
+#[test]
+fn an_unconverged_fixed_point_says_what_to_change() {
+    // Issue 20, item 4: the message said "a smaller alpha_sd converges
+    // faster" also where the passes stalled at round-off, which a smaller
+    // alpha_sd makes worse.
+    let slow = FixedPoint {
+        value: (),
+        passes: 5,
+        converged: false,
+        changes: vec![1e-2, 8e-3, 6.4e-3, 5.1e-3],
+    };
+    let d = slow.diagnosis(1e-5);
+    assert!(
+        d.contains("slow contraction") && d.contains("smaller alpha_sd"),
+        "{d}"
+    );
+    let stalled = FixedPoint {
+        value: (),
+        passes: 8,
+        converged: false,
+        changes: vec![1e-4, 2e-6, 3e-8, 2.9e-8, 3.1e-8, 3.0e-8, 3.0e-8],
+    };
+    let d = stalled.diagnosis(1e-7);
+    assert!(
+        d.contains("round-off") && d.contains("larger alpha_sd"),
+        "{d}"
+    );
 }

@@ -369,7 +369,8 @@ fn solve_step(
     if !fixed_point.converged {
         return Err(Error::numerical(format!(
             "step {step}: the alpha_sd fixed point did not converge to {SD_RTOL:e} in \
-             {max_sd_passes} passes (alpha_sd = {alpha:e}; a smaller alpha_sd converges faster)"
+             {max_sd_passes} passes: {}",
+            fixed_point.diagnosis(alpha)
         )));
     }
     Ok((

@@ -293,6 +293,43 @@ pub struct FixedPoint<T> {
     pub passes: usize,
     /// Whether the increment met `rtol` within the allowed passes.
     pub converged: bool,
+    /// The change of the increment between passes, relative to its size,
+    /// pass by pass (empty after one pass).
+    pub changes: Vec<f64>,
+}
+
+impl<T> FixedPoint<T> {
+    /// Why it did not converge, and what to change: the changes shrinking
+    /// by less than a factor 2 per pass is a slow contraction (`alpha_sd E`
+    /// against a soft elastic mode of the body: a smaller `alpha_sd`
+    /// contracts faster), changes that stop shrinking are the round-off of
+    /// the regularised stiffness, which grows as `alpha_sd` shrinks (a
+    /// larger `alpha_sd`, or a support, lowers it).
+    pub fn diagnosis(&self, alpha_sd: f64) -> String {
+        let c = &self.changes;
+        let shown: Vec<String> = c.iter().map(|v| format!("{v:.1e}")).collect();
+        let last = c.len();
+        let stalled = last >= 3 && c[last - 1] >= 0.5 * c[last - 3];
+        let rate = match last {
+            0 | 1 => f64::NAN,
+            _ => c[last - 1] / c[last - 2],
+        };
+        let what = if stalled && rate > 0.9 {
+            format!(
+                "the changes stall at {:.1e}: the round-off of Eq. 4.20's regularised \
+                 stiffness, which grows as alpha_sd shrinks; take a larger alpha_sd (now \
+                 {alpha_sd:e}) or give the body a support that holds its rigid motion",
+                c[last - 1]
+            )
+        } else {
+            format!(
+                "the changes shrink by {rate:.2} per pass: a slow contraction, alpha_sd E \
+                 against a soft elastic mode of the body (a slender one bends easily); take \
+                 a smaller alpha_sd (now {alpha_sd:e}), more passes, or give the body a support"
+            )
+        };
+        format!("changes per pass {}; {what}", shown.join(", "))
+    }
 }
 
 /// The alpha_sd fixed point of `K u = F + C tau`: `pass(extra)` solves the
@@ -312,6 +349,7 @@ pub fn spring_fixed_point<T>(
     let mut extra = DVector::<f64>::zeros(n);
     let mut last_u: Option<DVector<f64>> = None;
     let mut passes = 0;
+    let mut changes = Vec::new();
     loop {
         passes += 1;
         let (value, u) = pass(&extra)?;
@@ -320,16 +358,22 @@ pub fn spring_fixed_point<T>(
                 value,
                 passes,
                 converged: true,
+                changes,
             });
         }
-        let done = last_u
-            .as_ref()
-            .is_some_and(|lu| (&u - lu).amax() <= rtol * u.amax().max(f64::MIN_POSITIVE));
+        let size = u.amax().max(f64::MIN_POSITIVE);
+        let mut done = false;
+        if let Some(lu) = &last_u {
+            let change = (&u - lu).amax();
+            done = change <= rtol * size;
+            changes.push(change / size);
+        }
         if done || passes >= max_passes {
             return Ok(FixedPoint {
                 value,
                 passes,
                 converged: done,
+                changes,
             });
         }
         extra = springs(&u);
