@@ -1,6 +1,6 @@
 //! The `lcrpim` command line: a thin layer over the library.
 
-pub mod lcp;
+pub mod lcp_file;
 pub mod mlcp;
 pub mod progress;
 pub mod reproduce;
@@ -28,7 +28,7 @@ enum Commands {
     /// contact or load steps, per-step CSV and contact_<interface>.svg).
     Run(run::RunArgs),
     /// Solve an LCP read from a Siconos-format file.
-    Lcp(lcp::LcpArgs),
+    Lcp(lcp_file::LcpArgs),
     /// Solve a mixed LCP read from a Siconos MLCP file.
     Mlcp(mlcp::MlcpArgs),
     /// Solve a boxed LCP read from a Siconos relay file.
@@ -64,7 +64,7 @@ pub fn main() -> ExitCode {
     }
     match cli.command {
         Commands::Run(args) => run::run(&args),
-        Commands::Lcp(args) => lcp::run(&args),
+        Commands::Lcp(args) => lcp_file::run(&args),
         Commands::Mlcp(args) => mlcp::run_mlcp(&args),
         Commands::Boxed(args) => mlcp::run_boxed(&args),
         Commands::Reproduce(args) => reproduce::run(&args),

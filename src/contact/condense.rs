@@ -144,7 +144,7 @@ impl CondensedFlexibility {
     }
 
     /// Wraps a given symmetric `S^-1` (e.g. with rigid-body modes removed,
-    /// see `model::ContactModel::with_rigid_modes`).
+    /// see `system::ContactModel::with_rigid_modes`).
     pub fn from_inverse(forms: Vec<PairForm>, S_inv: &DMatrix<f64>) -> Result<Self, ContactError> {
         let layout = Layout::from_forms(forms);
         let n = layout.components();

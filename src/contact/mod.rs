@@ -12,11 +12,11 @@ pub mod driver;
 pub mod flexibility;
 pub mod free_rigid;
 pub mod law;
-pub mod model;
+pub mod system;
 pub mod pairs;
 pub mod profile;
 pub mod record;
-pub mod report;
+pub mod results;
 
 #[cfg(test)]
 mod tests;
@@ -29,6 +29,6 @@ pub use flexibility::{
     BlockFlexibility, CondensationPath, DenseFlexibility, Flexibility, SparseColumns,
 };
 pub use law::{InterfaceLaw, PairForm, PairState};
-pub use model::ContactModel;
+pub use system::ContactModel;
 pub use pairs::PairRows;
-pub use report::{CrossCheck, LcpReport, PairResult, StepReport};
+pub use results::{CrossCheck, LcpReport, PairResult, StepReport};

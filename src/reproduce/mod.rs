@@ -11,7 +11,7 @@ mod convergence;
 pub mod manifest;
 mod metrics;
 mod reference;
-mod report;
+mod markdown;
 mod table;
 mod tables;
 
@@ -148,7 +148,7 @@ pub fn reproduce(
     let (manifest, runs) = run_studies(manifest_path, only, progress)?;
     let seconds = t.elapsed().as_secs_f64();
     let base = manifest_path.parent().unwrap_or(Path::new("."));
-    let files = report::build(&manifest, &runs, base, seconds)?;
+    let files = markdown::build(&manifest, &runs, base, seconds)?;
     let written = write::write_files(out, &files)?;
     Ok(ReproduceSummary {
         studies: {

@@ -5,7 +5,7 @@ use crate::error::Error;
 use crate::reproduce::manifest::{Reference, Study};
 use crate::reproduce::metrics::{case_metrics, CaseMetrics};
 use crate::reproduce::reference::{records_curve, ReferenceCurve};
-use crate::reproduce::report::{e_star, Out};
+use crate::reproduce::markdown::{e_star, Out};
 use crate::reproduce::table::{num, pct, Table};
 use crate::reproduce::CaseRun;
 

@@ -4,11 +4,11 @@
 //!
 //! A scene without interfaces, rigid bodies or `[[step]]` tables is solved
 //! body by body (`K u = f`, Eq. 4.18); any of those makes it a load-step
-//! run ([`contact::solve_steps`]): the condensed LCP per step, the
+//! run ([`stepping::solve_steps`]): the condensed LCP per step, the
 //! debonding loop and, for suspended bodies, the alpha_sd fixed point
 //! ([`suspension`]).
 
-pub mod contact;
+pub mod stepping;
 mod detection;
 mod dump;
 mod equilibrium;
@@ -206,7 +206,7 @@ fn simulate_estimated(
         .collect::<Result<_, _>>()?;
     times.bodies = t.elapsed().as_secs_f64();
     let mut results = if needs_load_steps(scene) {
-        contact::solve_steps(scene, built, options, times, dump)?
+        stepping::solve_steps(scene, built, options, times, dump)?
     } else {
         let results = solve_elastic(scene, built, times, options.progress.as_ref())?;
         // No LCP to dump: an empty manifest.

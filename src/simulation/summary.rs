@@ -126,7 +126,7 @@ pub struct StepSummary {
     pub checks: StepChecks,
     /// Relative equilibrium residual `||K u - F - C tau||` over the free
     /// unknowns of the deformable bodies, with the unregularised `K`,
-    /// relative to the largest `||(F, C tau, E u)||` of the steps so far. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::contact::EQUILIBRIUM_RTOL).
+    /// relative to the largest `||(F, C tau, E u)||` of the steps so far. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::stepping::EQUILIBRIUM_RTOL).
     pub equilibrium_residual: f64,
     /// Each force-controlled rigid body (`[[rigid]] free`): its motion, the
     /// applied force and the contact force on it (absent without one).

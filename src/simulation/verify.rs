@@ -260,7 +260,7 @@ pub fn check_balance(
     scales: &mut CheckScales,
 ) {
     let E = body.model.material.E;
-    // The round-off of the travel (crate::simulation::contact::TRAVEL_FLOOR).
+    // The round-off of the travel (crate::simulation::stepping::TRAVEL_FLOOR).
     let floor = E * 1e-6 * travel;
     let nodes = &body.model.nodes;
     let n = nodes.len() as f64;
