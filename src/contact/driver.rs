@@ -16,9 +16,9 @@ use crate::contact::condense::{
     self, CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput,
 };
 use crate::contact::law::{classify, PairForm, PairState, DROPPED_SLIP_RTOL, STATE_REL_TOL};
-use crate::contact::system::ContactModel;
 use crate::contact::pairs::dot_sparse;
 use crate::contact::results::{CrossCheck, LcpReport, PairResult, StepReport};
+use crate::contact::system::ContactModel;
 use crate::contact::ContactError;
 
 /// The incremental load of one step.

@@ -12,11 +12,11 @@ pub mod driver;
 pub mod flexibility;
 pub mod free_rigid;
 pub mod law;
-pub mod system;
 pub mod pairs;
 pub mod profile;
 pub mod record;
 pub mod results;
+pub mod system;
 
 #[cfg(test)]
 mod tests;
@@ -29,6 +29,6 @@ pub use flexibility::{
     BlockFlexibility, CondensationPath, DenseFlexibility, Flexibility, SparseColumns,
 };
 pub use law::{InterfaceLaw, PairForm, PairState};
-pub use system::ContactModel;
 pub use pairs::PairRows;
 pub use results::{CrossCheck, LcpReport, PairResult, StepReport};
+pub use system::ContactModel;

@@ -4,9 +4,9 @@
 use crate::error::Error;
 use crate::output::figure::{Panel, Series, Style};
 use crate::reproduce::manifest::{Reference, Study};
+use crate::reproduce::markdown::Out;
 use crate::reproduce::metrics::case_metrics;
 use crate::reproduce::reference::{pressure_error, records_curve, ReferenceCurve};
-use crate::reproduce::markdown::Out;
 use crate::reproduce::table::Table;
 use crate::reproduce::CaseRun;
 

@@ -9,9 +9,9 @@
 
 mod convergence;
 pub mod manifest;
+mod markdown;
 mod metrics;
 mod reference;
-mod markdown;
 mod table;
 mod tables;
 

@@ -3,9 +3,9 @@
 use crate::contact::profile::hertz_line_contact;
 use crate::error::Error;
 use crate::reproduce::manifest::{Reference, Study};
+use crate::reproduce::markdown::{e_star, Out};
 use crate::reproduce::metrics::{case_metrics, CaseMetrics};
 use crate::reproduce::reference::{records_curve, ReferenceCurve};
-use crate::reproduce::markdown::{e_star, Out};
 use crate::reproduce::table::{num, pct, Table};
 use crate::reproduce::CaseRun;
 

@@ -8,7 +8,6 @@
 //! debonding loop and, for suspended bodies, the alpha_sd fixed point
 //! ([`suspension`]).
 
-pub mod stepping;
 mod detection;
 mod dump;
 mod equilibrium;
@@ -18,6 +17,7 @@ mod pair_results;
 pub mod progress;
 pub mod resources;
 mod setup;
+pub mod stepping;
 pub mod summary;
 pub mod suspension;
 pub mod verify;
