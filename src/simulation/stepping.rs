@@ -11,6 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::contact::pairs::ContactPair;
 use crate::contact::{ContactDriver, Flexibility, PairResult, StepLoad, StepReport};
 use crate::error::Error;
+use crate::geometry::Domain;
 use crate::output::dir::OutputDir;
 use crate::scene::contact::RigidMove;
 use crate::scene::{load_steps, BuiltBody, Scene};
@@ -72,16 +73,22 @@ fn solve_steps_dumping(
 ) -> Result<Results, Error> {
     let Prepared {
         bodies,
-        mut interfaces,
-        mut pair_map,
+        interfaces,
+        pair_map,
         mut driver,
-        mut lcp_rows,
+        lcp_rows,
         alpha,
         rigid,
     } = prepare(scene, &built, options, &mut times)?;
     driver.accept_residual = scene.contact.accept_residual;
     driver.keep_problem = dump.is_some();
     driver.warm_start = scene.contact.warm_start && !options.no_warm_start;
+    let mut pairing = Pairing {
+        interfaces,
+        pair_map,
+        driver,
+        lcp_rows,
+    };
     let solver = scene
         .contact
         .solver
@@ -94,7 +101,7 @@ fn solve_steps_dumping(
     let steps = load_steps(scene);
     options.progress.stage(
         "steps",
-        &format!("{} load steps, {lcp_rows} LCP rows", steps.len()),
+        &format!("{} load steps, {} LCP rows", steps.len(), pairing.lcp_rows),
     );
     let t = Instant::now();
     let mut prev_factor = 0.0;
@@ -104,7 +111,7 @@ fn solve_steps_dumping(
     let mut residual_steps = Vec::new();
     let mut lcp_seconds = 0.0;
     let length = length_scale(&built);
-    let mut rigid_total = vec![[0.0; 2]; pair_map.model_of.len()];
+    let mut rigid_total = vec![[0.0; 2]; pairing.pair_map.model_of.len()];
     let mut outlines = SceneOutlines::new(scene, &built)?;
     let detect = detection::needed(scene, &steps);
     // The largest equilibrium scales of the steps so far (all bodies, per
@@ -117,147 +124,47 @@ fn solve_steps_dumping(
         prev_factor = *factor;
         // Each body's total loads at the end of the step.
         let loads: Vec<Vec<f64>> = built.iter().map(|b| b.load_at(k, *factor)).collect();
-        let mut rigid_gap = rigid_gaps(scene, &interfaces, moves);
+        let mut rigid_gap = rigid_gaps(scene, &pairing.interfaces, moves);
         outlines.move_rigid(moves);
         for (total, g) in rigid_total.iter_mut().zip(&rigid_gap) {
             total[0] += g[0];
             total[1] += g[1];
         }
-        let step_start = driver.snapshot();
-        let mut detection_passes = 0;
-        let (report, passes, (accepted_any, judged_any)) = loop {
-            detection_passes += 1;
-            // The driver sees only the LCP pairs.
-            let model_gap: Vec<[f64; 2]> = rigid_gap
-                .iter()
-                .enumerate()
-                .filter(|(g, _)| !pair_map.is_supported(*g))
-                .map(|(_, r)| *r)
-                .collect();
-            let solved = solve_step(
-                &mut driver,
-                (&built, &bodies),
-                (solver.as_ref(), cross),
-                (k + 1, df, model_gap, force_increments(scene, k)),
-                options.max_sd_passes,
-                alpha,
-            )
-            .map_err(|e| {
-                if let Some(d) = dump.as_mut() {
-                    d.pending(k + 1, driver.take_last_problem());
-                }
-                with_free_body_hint(e, &built, &bodies, &loads)
-            })?;
-            let free_moved = apply_motion(
-                scene,
-                (&interfaces, &solved.0.rigid_motion),
-                &mut outlines,
-                &mut rigid_total,
-            );
-            if !detect {
-                break solved;
-            }
-            // The pairs of the configuration reached.
-            let masters = detection::moved(&rigid, outlines.rigid_shift());
-            let candidates = build_interfaces(scene, &built, &masters, &bodies.offsets)?;
-            let taken = detection::in_contact(&interfaces, &candidates, &driver.u);
-            let next = within_search(scene, candidates, &taken);
-            if detection::same_pairing(&interfaces, &rigid_total, &next, length) {
-                break solved;
-            }
-            if free_moved {
-                return Err(repairing_error(k + 1));
-            }
-            if detection_passes >= detection::MAX_DETECTION_PASSES {
-                return Err(Error::numerical(format!(
-                    "step {}: the contact pairs still change after {} detection passes \
-                     (the pairs found on the deformed configuration differ from those \
-                     solved with)",
-                    k + 1,
-                    detection::MAX_DETECTION_PASSES
-                )));
-            }
-            let found = condense(scene, &built, &bodies, next)?;
-            let results = detection::carried_over(
-                (&interfaces, &pair_map, &step_start.0),
-                (&found.interfaces, &found.pair_map),
-                &step_start.1,
-            );
-            driver = ContactDriver::with_state(found.model, step_start.1.clone(), results, &driver);
-            lcp_rows = lcp_rows.max(driver.model().lcp_rows());
-            // The new pairs measure their gaps from the masters where the
-            // step leaves them: of the step's rigid motion only the
-            // tangential part is left (the slip it drives).
-            rigid_gap = rigid_gaps(scene, &found.interfaces, moves)
-                .into_iter()
-                .map(|g| [0.0, g[1]])
-                .collect();
-            rigid_total = rigid_gap.clone();
-            interfaces = found.interfaces;
-            pair_map = found.pair_map;
-        };
+        let (report, passes, (accepted_any, judged_any), detection_passes) = solve_with_detection(
+            &mut pairing,
+            (scene, &built, &bodies, &rigid),
+            (solver.as_ref(), cross),
+            (k, df, moves, &loads),
+            (options.max_sd_passes, alpha, detect, length),
+            (&mut rigid_gap, &mut rigid_total, &mut outlines),
+            dump,
+        )?;
         if let Some(l) = &report.lcp {
             lcp_seconds += l.seconds;
         }
         if let Some(d) = dump.as_mut() {
             d.pending(k + 1, report.problem.clone());
         }
-        let results = all_pair_results(&interfaces, &pair_map, &report, &driver.u, &rigid_total);
-        let (step_records, totals) = pair_records(&interfaces, &results, bodies.ndof);
-        let u_bodies = split_by_body(&built, &bodies.offsets, &driver.u);
-        // K u from the deformation alone (u less the body's mean
-        // translation, which K does not see): a body that travels far is
-        // judged on its deformation, not on the round-off of its travel.
-        let deformed: Vec<Vec<f64>> = u_bodies.iter().map(|u| without_translation(u)).collect();
-        let ku_bodies: Vec<Vec<f64>> = (0..built.len())
-            .map(|i| bodies.stiffness_times(i, &deformed[i]))
-            .collect();
-        for u in &deformed {
-            let d = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            check_scales.deformation = check_scales.deformation.max(d);
-        }
-        resolvable(&built, &u_bodies, &loads, k + 1)?;
-        let (equilibrium_residual, per_body) = equilibrium_residuals(
-            &built,
-            (&u_bodies, &deformed, &ku_bodies),
-            &loads,
-            &totals.contact_force,
-            &mut scales,
-        );
-        if equilibrium_residual.is_nan() || equilibrium_residual > EQUILIBRIUM_RTOL {
-            return Err(Error::numerical(format!(
-                "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
-                 {EQUILIBRIUM_RTOL:e}; no results are written",
-                k + 1,
-            )));
-        }
-        let mut checks = step_checks(
-            scene,
-            (&interfaces, &pair_map, &results),
+        let results = all_pair_results(
+            &pairing.interfaces,
+            &pairing.pair_map,
+            &report,
+            &pairing.driver.u,
             &rigid_total,
-            &driver.u,
-            length,
-            (&built, &bodies.offsets),
-            (&deformed, &ku_bodies),
-            (&loads, &totals.contact_force),
-            &mut check_scales,
         );
-        let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
-        checks.overlap = outlines.check((&models, &u_bodies), length, &check_scales);
-        let rigid_bodies = rigid_body_steps(
-            scene,
-            k,
-            (&interfaces, &results),
-            outlines.rigid_shift(),
-            &mut checks,
-        );
-        let failures = checks.failures();
-        if !failures.is_empty() {
-            return Err(Error::Check {
-                step: k + 1,
-                failures,
-            });
-        }
+        let (step_records, totals) = pair_records(&pairing.interfaces, &results, bodies.ndof);
+        let Verified {
+            u_bodies,
+            per_body,
+            equilibrium_residual,
+            checks,
+            rigid_bodies,
+        } = verified(
+            (scene, &built, &bodies, &pairing),
+            (&results, &totals.contact_force, &rigid_total),
+            (k, &loads, length, &outlines),
+            (&mut scales, &mut check_scales),
+        )?;
         step_summaries.push(StepSummary {
             checks,
             step: k + 1,
@@ -269,27 +176,12 @@ fn solve_steps_dumping(
             }),
             sd_passes: passes,
             detection_passes,
-            pairs: interfaces.iter().map(Vec::len).collect(),
+            pairs: pairing.interfaces.iter().map(Vec::len).collect(),
             sd_converged: true,
             normal_force: totals.normal,
             tangential_force: totals.tangential,
             states: totals.states,
-            profiles: scene
-                .interfaces
-                .iter()
-                .zip(&step_records)
-                .enumerate()
-                .map(|(i, (it, pairs))| {
-                    let centre = it.hertz.as_ref().map(|h| h.centre);
-                    let mut profile = InterfaceProfile::from_records(&it.name, pairs, centre);
-                    profile.hertz_formula = super::write::hertz_formula(scene, &built, i, *factor)
-                        .map(|(a, p0)| HertzEllipse {
-                            half_width: a,
-                            peak: p0,
-                        });
-                    profile
-                })
-                .collect(),
+            profiles: step_profiles(scene, &built, &step_records, *factor),
             equilibrium_residual,
             rigid_bodies,
         });
@@ -304,26 +196,15 @@ fn solve_steps_dumping(
     times.steps = t.elapsed().as_secs_f64();
     times.lcp = lcp_seconds;
 
-    let effects = effects(scene, &interfaces, &bodies, &steps);
-    let interface_summaries = interface_summaries(scene, &interfaces, &pair_map, driver.model());
+    let summary = run_summary(
+        (scene, &built, &bodies, &pairing),
+        &steps,
+        step_summaries,
+        times,
+        alpha,
+    );
     Ok(Results {
-        summary: Summary {
-            effects,
-            solver: scene.contact.solver.clone(),
-            lcp_rows,
-            interfaces: interface_summaries,
-            steps: step_summaries,
-            stage_seconds: times,
-            alpha_sd: bodies.any_suspended().then_some(alpha),
-            accept_residual: scene.contact.accept_residual,
-            linear_solver: built
-                .iter()
-                .enumerate()
-                .map(|(i, b)| LinearSolverReport::of(&b.model.name, bodies.stiffness(i)))
-                .collect(),
-            condensation_path: Some(driver.model().condensation_path.name().to_string()),
-            ..Summary::default()
-        },
+        summary,
         pairs: records,
         u: u_steps.last().cloned().unwrap_or_default(),
         u_steps,
@@ -331,6 +212,252 @@ fn solve_steps_dumping(
         stepped: true,
         bodies: built,
     })
+}
+
+/// The run's `summary.json` from its steps.
+fn run_summary(
+    (scene, built, bodies, pairing): (&Scene, &[BuiltBody], &FactorisedBodies, &Pairing),
+    steps: &[(f64, Vec<RigidMove>)],
+    step_summaries: Vec<StepSummary>,
+    times: StageTimes,
+    alpha: f64,
+) -> Summary {
+    let effects = effects(scene, &pairing.interfaces, bodies, steps);
+    let interface_summaries = interface_summaries(
+        scene,
+        &pairing.interfaces,
+        &pairing.pair_map,
+        pairing.driver.model(),
+    );
+    Summary {
+        effects,
+        solver: scene.contact.solver.clone(),
+        lcp_rows: pairing.lcp_rows,
+        interfaces: interface_summaries,
+        steps: step_summaries,
+        stage_seconds: times,
+        alpha_sd: bodies.any_suspended().then_some(alpha),
+        accept_residual: scene.contact.accept_residual,
+        linear_solver: built
+            .iter()
+            .enumerate()
+            .map(|(i, b)| LinearSolverReport::of(&b.model.name, bodies.stiffness(i)))
+            .collect(),
+        condensation_path: Some(pairing.driver.model().condensation_path.name().to_string()),
+        ..Summary::default()
+    }
+}
+
+/// Each interface's pressure profile after a step (`factor` its load
+/// factor), with Hertz's where the interface asks for it.
+fn step_profiles(
+    scene: &Scene,
+    built: &[BuiltBody],
+    step_records: &[Vec<crate::contact::record::PairRecord>],
+    factor: f64,
+) -> Vec<InterfaceProfile> {
+    scene
+        .interfaces
+        .iter()
+        .zip(step_records)
+        .enumerate()
+        .map(|(i, (it, pairs))| {
+            let centre = it.hertz.as_ref().map(|h| h.centre);
+            let mut profile = InterfaceProfile::from_records(&it.name, pairs, centre);
+            profile.hertz_formula =
+                super::write::hertz_formula(scene, built, i, factor).map(|(a, p0)| HertzEllipse {
+                    half_width: a,
+                    peak: p0,
+                });
+            profile
+        })
+        .collect()
+}
+
+/// What the independent checks of a step found, with the displacements
+/// per body and the equilibrium residual (overall and per body).
+struct Verified {
+    u_bodies: Vec<Vec<f64>>,
+    per_body: Vec<f64>,
+    equilibrium_residual: f64,
+    checks: StepChecks,
+    rigid_bodies: Vec<crate::simulation::summary::RigidBodyStep>,
+}
+
+/// The independent checks of step `k` (0-based) on what it reached:
+/// equilibrium of every body against its loads, the contact law on every
+/// pair, the geometry of the deformed bodies ([`crate::simulation::verify`],
+/// [`SceneOutlines`]). A failing check is the step's error.
+fn verified(
+    (scene, built, bodies, pairing): (&Scene, &[BuiltBody], &FactorisedBodies, &Pairing),
+    (results, contact_force, rigid_total): (&[PairResult], &DVector<f64>, &[[f64; 2]]),
+    (k, loads, length, outlines): (usize, &[Vec<f64>], f64, &SceneOutlines),
+    (scales, check_scales): (&mut EquilibriumScales, &mut CheckScales),
+) -> Result<Verified, Error> {
+    let u_bodies = split_by_body(built, &bodies.offsets, &pairing.driver.u);
+    // K u from the deformation alone (u less the body's mean
+    // translation, which K does not see): a body that travels far is
+    // judged on its deformation, not on the round-off of its travel.
+    let deformed: Vec<Vec<f64>> = u_bodies.iter().map(|u| without_translation(u)).collect();
+    let ku_bodies: Vec<Vec<f64>> = (0..built.len())
+        .map(|i| bodies.stiffness_times(i, &deformed[i]))
+        .collect();
+    for u in &deformed {
+        let d = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        check_scales.deformation = check_scales.deformation.max(d);
+    }
+    resolvable(built, &u_bodies, loads, k + 1)?;
+    let (equilibrium_residual, per_body) = equilibrium_residuals(
+        built,
+        (&u_bodies, &deformed, &ku_bodies),
+        loads,
+        contact_force,
+        scales,
+    );
+    if equilibrium_residual.is_nan() || equilibrium_residual > EQUILIBRIUM_RTOL {
+        return Err(Error::numerical(format!(
+            "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
+             {EQUILIBRIUM_RTOL:e}; no results are written",
+            k + 1,
+        )));
+    }
+    let mut checks = step_checks(
+        scene,
+        (&pairing.interfaces, &pairing.pair_map, results),
+        rigid_total,
+        &pairing.driver.u,
+        length,
+        (built, &bodies.offsets),
+        (&deformed, &ku_bodies),
+        (loads, contact_force),
+        check_scales,
+    );
+    let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
+    checks.overlap = outlines.check((&models, &u_bodies), length, check_scales);
+    let rigid_bodies = rigid_body_steps(
+        scene,
+        k,
+        (&pairing.interfaces, results),
+        outlines.rigid_shift(),
+        &mut checks,
+    );
+    let failures = checks.failures();
+    if !failures.is_empty() {
+        return Err(Error::Check {
+            step: k + 1,
+            failures,
+        });
+    }
+    Ok(Verified {
+        u_bodies,
+        per_body,
+        equilibrium_residual,
+        checks,
+        rigid_bodies,
+    })
+}
+
+/// The pairs in use and what they condense to.
+struct Pairing {
+    interfaces: Vec<Vec<ContactPair>>,
+    pair_map: PairMap,
+    driver: ContactDriver,
+    /// The most LCP rows of any pairing so far.
+    lcp_rows: usize,
+}
+
+/// One load step (`k`, 0-based) solved, and with detection solved again
+/// from its start on the pairs of the configuration it reaches until they
+/// stand ([`detection`]). Returns the report, the alpha_sd passes, whether
+/// an answer was accepted by `accept_residual` or judged on the run's
+/// scale, and the detection passes.
+#[allow(clippy::type_complexity)]
+fn solve_with_detection(
+    p: &mut Pairing,
+    (scene, built, bodies, rigid): (&Scene, &[BuiltBody], &FactorisedBodies, &[Domain]),
+    (solver, cross): (&dyn lcp::LcpSolver, Option<&dyn lcp::LcpSolver>),
+    (k, df, moves, loads): (usize, f64, &[RigidMove], &[Vec<f64>]),
+    (max_sd_passes, alpha, detect, length): (usize, f64, bool, f64),
+    (rigid_gap, rigid_total, outlines): (
+        &mut Vec<[f64; 2]>,
+        &mut Vec<[f64; 2]>,
+        &mut SceneOutlines,
+    ),
+    dump: &mut Option<LcpDump>,
+) -> Result<(StepReport, usize, (bool, bool), usize), Error> {
+    let step_start = p.driver.snapshot();
+    let mut detection_passes = 0;
+    loop {
+        detection_passes += 1;
+        // The driver sees only the LCP pairs.
+        let model_gap: Vec<[f64; 2]> = rigid_gap
+            .iter()
+            .enumerate()
+            .filter(|(g, _)| !p.pair_map.is_supported(*g))
+            .map(|(_, r)| *r)
+            .collect();
+        let solved = solve_step(
+            &mut p.driver,
+            (built, bodies),
+            (solver, cross),
+            (k + 1, df, model_gap, force_increments(scene, k)),
+            max_sd_passes,
+            alpha,
+        )
+        .map_err(|e| {
+            if let Some(d) = dump.as_mut() {
+                d.pending(k + 1, p.driver.take_last_problem());
+            }
+            with_free_body_hint(e, built, bodies, loads)
+        })?;
+        let free_moved = apply_motion(
+            scene,
+            (&p.interfaces, &solved.0.rigid_motion),
+            outlines,
+            rigid_total,
+        );
+        if !detect {
+            return Ok((solved.0, solved.1, solved.2, detection_passes));
+        }
+        // The pairs of the configuration reached.
+        let masters = detection::moved(rigid, outlines.rigid_shift());
+        let candidates = build_interfaces(scene, built, &masters, &bodies.offsets)?;
+        let taken = detection::in_contact(&p.interfaces, &candidates, &p.driver.u);
+        let next = within_search(scene, candidates, &taken);
+        if detection::same_pairing(&p.interfaces, rigid_total, &next, length) {
+            return Ok((solved.0, solved.1, solved.2, detection_passes));
+        }
+        if free_moved {
+            return Err(repairing_error(k + 1));
+        }
+        if detection_passes >= detection::MAX_DETECTION_PASSES {
+            return Err(Error::numerical(format!(
+                "step {}: the contact pairs still change after {} detection passes \
+                 (the pairs found on the deformed configuration differ from those \
+                 solved with)",
+                k + 1,
+                detection::MAX_DETECTION_PASSES
+            )));
+        }
+        let found = condense(scene, built, bodies, next)?;
+        let results = detection::carried_over(
+            (&p.interfaces, &p.pair_map, &step_start.0),
+            (&found.interfaces, &found.pair_map),
+            &step_start.1,
+        );
+        p.driver = ContactDriver::with_state(found.model, step_start.1.clone(), results, &p.driver);
+        p.lcp_rows = p.lcp_rows.max(p.driver.model().lcp_rows());
+        // The new pairs measure their gaps from the masters where the
+        // step leaves them: of the step's rigid motion only the
+        // tangential part is left (the slip it drives).
+        *rigid_gap = rigid_gaps(scene, &found.interfaces, moves)
+            .into_iter()
+            .map(|g| [0.0, g[1]])
+            .collect();
+        *rigid_total = rigid_gap.clone();
+        p.interfaces = found.interfaces;
+        p.pair_map = found.pair_map;
+    }
 }
 
 /// One load step: the driver's step inside the alpha_sd fixed point.
