@@ -351,24 +351,10 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
             return Ok(report);
         }
     }
-    let screen = Screen::of(lcp.dense());
-    // Symmetric scaling keeps PSD (and P) and is used whenever M may be
-    // PSD; two-sided scaling keeps P only (and a row-scaled PD matrix may
-    // show as PD again).
-    let scaled = Equilibrated::new(lcp, screen.psd_possible);
-    let equilibrate = options.equilibrate && !scaled.is_identity();
+    let (scaled, equilibrate, work_screen) = working_data(lcp, options.equilibrate);
     let work: &Lcp = match scaled.lcp() {
         Some(s) if equilibrate => s,
         _ => lcp,
-    };
-    let work_screen = if equilibrate {
-        let s = Screen::of(work.dense());
-        Screen {
-            p_proven: s.p_proven || screen.p_proven,
-            ..s
-        }
-    } else {
-        screen
     };
     let full_class = || {
         let original_class = MatrixClass::of(lcp);
@@ -413,38 +399,13 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let mut best: Option<(LcpSolution, Option<f64>)> = None;
     let mut run = |solvers: &[&dyn LcpSolver]| -> Result<bool, LcpError> {
         for &solver in solvers {
-            let attempt_started = Instant::now();
-            let on_work = solver.solve(work)?.judged(options.tolerance);
-            let (sol, r_eq) = if equilibrate {
-                // Solved on both the equilibrated and the original data.
-                let z = scaled.unscale(&on_work.z);
-                let sol = LcpSolution::assemble(
-                    &on_work.solver,
-                    lcp,
-                    on_work.status,
-                    z,
-                    on_work.pivots,
-                    attempt_started,
-                )
-                .judged(options.tolerance);
-                let status = if on_work.status.is_solved() {
-                    sol.status
-                } else {
-                    on_work.status
-                };
-                let r_eq = on_work.residual.natural;
-                (LcpSolution { status, ..sol }, Some(r_eq))
-            } else {
-                (on_work, None)
-            };
-            attempts.push(Attempt {
-                solver: sol.solver.clone(),
-                status: sol.status,
-                residual: sol.residual.natural,
-                residual_equilibrated: r_eq,
-                pivots: sol.pivots,
-                seconds: attempt_started.elapsed().as_secs_f64(),
-            });
+            let (sol, r_eq, attempt) = attempt(
+                solver,
+                (lcp, work),
+                equilibrate.then_some(&scaled),
+                options.tolerance,
+            )?;
+            attempts.push(attempt);
             let solved = sol.status.is_solved();
             let better = match &best {
                 None => true,
@@ -504,23 +465,12 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         && class.is_some_and(|c| c.positive_semidefinite)
         && solution.solver != "qp"
     {
-        let q_work = qp.solve(work)?;
-        let q_z = if equilibrate {
-            scaled.unscale(&q_work.z)
-        } else {
-            q_work.z
-        };
-        let diff = solution
-            .z
-            .iter()
-            .zip(&q_z)
-            .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
-            / crate::dense::amax(&solution.z).max(f64::MIN_POSITIVE);
-        Some(CrossCheck {
-            qp_status: q_work.status,
-            qp_residual: Residual::of(lcp, &q_z).natural,
-            z_difference: diff,
-        })
+        Some(qp_cross_check(
+            &qp,
+            (lcp, work),
+            equilibrate.then_some(&scaled),
+            &solution.z,
+        )?)
     } else {
         None
     };
@@ -535,6 +485,102 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         cross_check,
         equilibrated: equilibrate,
         residual_equilibrated,
+    })
+}
+
+/// The data the methods work on: `lcp` equilibrated (symmetric scaling,
+/// which keeps PSD and P, whenever the O(n^2) screen allows PSD; two-sided
+/// scaling, which keeps P only, otherwise) when `equilibrate` asks and the
+/// scaling is not the identity; whether it is; and the screen of the
+/// working data (a P proof of the original carries over).
+fn working_data(lcp: &Lcp, equilibrate: bool) -> (Equilibrated, bool, Screen) {
+    let screen = Screen::of(lcp.dense());
+    let scaled = Equilibrated::new(lcp, screen.psd_possible);
+    let equilibrate = equilibrate && !scaled.is_identity();
+    let work_screen = match scaled.lcp() {
+        Some(work) if equilibrate => {
+            let s = Screen::of(work.dense());
+            Screen {
+                p_proven: s.p_proven || screen.p_proven,
+                ..s
+            }
+        }
+        _ => screen,
+    };
+    (scaled, equilibrate, work_screen)
+}
+
+/// One method's attempt on the working data `work` (`lcp` equilibrated by
+/// `scaled`, or `lcp` itself): its solution judged on the original data
+/// (status `solved` only when both the equilibrated and the original
+/// residual meet `tolerance`), the equilibrated residual, and the attempt's
+/// record.
+fn attempt(
+    solver: &dyn LcpSolver,
+    (lcp, work): (&Lcp, &Lcp),
+    scaled: Option<&Equilibrated>,
+    tolerance: f64,
+) -> Result<(LcpSolution, Option<f64>, Attempt), LcpError> {
+    let attempt_started = Instant::now();
+    let on_work = solver.solve(work)?.judged(tolerance);
+    let (sol, r_eq) = match scaled {
+        Some(scaled) => {
+            // Solved on both the equilibrated and the original data.
+            let z = scaled.unscale(&on_work.z);
+            let sol = LcpSolution::assemble(
+                &on_work.solver,
+                lcp,
+                on_work.status,
+                z,
+                on_work.pivots,
+                attempt_started,
+            )
+            .judged(tolerance);
+            let status = if on_work.status.is_solved() {
+                sol.status
+            } else {
+                on_work.status
+            };
+            let r_eq = on_work.residual.natural;
+            (LcpSolution { status, ..sol }, Some(r_eq))
+        }
+        None => (on_work, None),
+    };
+    let record = Attempt {
+        solver: sol.solver.clone(),
+        status: sol.status,
+        residual: sol.residual.natural,
+        residual_equilibrated: r_eq,
+        pivots: sol.pivots,
+        seconds: attempt_started.elapsed().as_secs_f64(),
+    };
+    Ok((sol, r_eq, record))
+}
+
+/// The QP's answer beside `z` (the answer of `auto`), on the same working
+/// data: its status, its residual on the original data, and the largest
+/// difference of the two `z` relative to `z`'s largest entry.
+#[cfg(feature = "qp")]
+fn qp_cross_check(
+    qp: &QpSolver,
+    (lcp, work): (&Lcp, &Lcp),
+    scaled: Option<&Equilibrated>,
+    z: &[f64],
+) -> Result<CrossCheck, LcpError> {
+    let q_work = qp.solve(work)?;
+    let q_z = match scaled {
+        Some(scaled) => scaled.unscale(&q_work.z),
+        None => q_work.z,
+    };
+    let diff = z
+        .iter()
+        .zip(&q_z)
+        .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+        / crate::dense::amax(z).max(f64::MIN_POSITIVE);
+    Ok(CrossCheck {
+        qp_status: q_work.status,
+        qp_residual: Residual::of(lcp, &q_z).natural,
+        z_difference: diff,
     })
 }
 
