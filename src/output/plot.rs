@@ -324,23 +324,20 @@ pub fn interface_svg(
     Ok(buf)
 }
 
-fn draw(
-    buf: &mut String,
-    interface: &str,
+/// The abscissa's range (the pairs' range with a margin; Hertz's whole
+/// zone when there are no pairs) and the pairs' own range, over which
+/// Hertz's curve is drawn (a symmetric half model shows its half).
+fn x_range(
+    all: &[&PairRecord],
     steps: &[StepPairs<'_>],
-    units: &PlotUnits,
-) -> Result<(), String> {
-    let all: Vec<&PairRecord> = steps.iter().flat_map(|s| s.recs).collect();
-    let owned: Vec<PairRecord> = all.iter().map(|r| (*r).clone()).collect();
-    let axis = Abscissa::of(&owned);
+    axis: &Abscissa,
+) -> (std::ops::Range<f64>, (f64, f64)) {
     let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
-    for r in &all {
+    for r in all {
         let s = axis.coordinate(r.x);
         x0 = x0.min(s);
         x1 = x1.max(s);
     }
-    // Hertz's curve is drawn over the pairs' range (a symmetric half model
-    // shows its half), or whole when there are no pairs.
     let data_range = (x0, x1);
     if all.is_empty() {
         for h in steps.iter().filter_map(|s| s.hertz) {
@@ -353,8 +350,12 @@ fn draw(
         (x0, x1) = (c - 1.0, c + 1.0);
     }
     let xpad = 0.03 * (x1 - x0);
-    let xr = (x0 - xpad)..(x1 + xpad);
-    let title = match steps {
+    ((x0 - xpad)..(x1 + xpad), data_range)
+}
+
+/// The plot's title: the interface and its step or steps.
+fn title(interface: &str, steps: &[StepPairs<'_>]) -> String {
+    match steps {
         [] => format!("interface '{interface}': no steps"),
         [s] => format!(
             "interface '{interface}', step {} (load factor {})",
@@ -364,7 +365,20 @@ fn draw(
             "interface '{interface}', steps {} to {} overlaid",
             a.step, b.step
         ),
-    };
+    }
+}
+
+fn draw(
+    buf: &mut String,
+    interface: &str,
+    steps: &[StepPairs<'_>],
+    units: &PlotUnits,
+) -> Result<(), String> {
+    let all: Vec<&PairRecord> = steps.iter().flat_map(|s| s.recs).collect();
+    let owned: Vec<PairRecord> = all.iter().map(|r| (*r).clone()).collect();
+    let axis = Abscissa::of(&owned);
+    let (xr, data_range) = x_range(&all, steps, &axis);
+    let title = title(interface, steps);
     // A frictionless interface carries no shear: no panel of zeros.
     let shear_panel = all.iter().any(|r| r.shear != 0.0);
     let height = if shear_panel { 820 } else { 420 };
