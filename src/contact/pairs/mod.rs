@@ -13,8 +13,12 @@
 //! segment `T_k` is the part of its clipped Voronoi cell's boundary lying on
 //! the contact edge, integrated with the same three-point rule (weights
 //! `L/4 (1, 2, 1)`) as the smoothed strains and the traction loads. With the
-//! points `x_p` and weights `w_p` of that segment that project onto the
-//! master edge, `L_c = sum w_p`, and the pair's gap operator is
+//! points `x_p` and weights `w_p` of the part of that segment over the
+//! master edge (a piece that hangs over the master's end is cut there and
+//! integrated by the same rule on what is left; a node beyond the master's
+//! end with less than a quarter of its tributary over it hands that part
+//! to its neighbour inside; `tributary::over_master`), `L_c = sum w_p`, and
+//! the pair's gap operator is
 //!
 //! ```text
 //! G_k = (1 / L_c) Theta [ -sum_m pi_km N^(b1)(x_m),  sum_p w_p N^(b2)(x_p) ]
@@ -40,6 +44,12 @@
 //! length along an edge follows the edge's segments by connectivity, modulo
 //! the perimeter for a closed loop. The pair's reference point is the
 //! tributary centroid, where the mean of a linear field equals its value.
+//! The pair whose tributary ends at a corner of the master (a free end of
+//! the master edge over the slave edge, as at a punch edge) measures its
+//! gap with the weight `theta = 2 d / T` at the corner and `1 - theta` as
+//! the mean (`d` the node's distance to the corner, `T` its tributary), so
+//! that the corner does not sink into the slave; its reference point is the
+//! same blend (`docs/contact.md`).
 //!
 //! ## Dual-mortar pairs (`pairs = "dual"`, [`PairScheme::Dual`])
 //!
