@@ -137,6 +137,7 @@ mod lemke;
 mod method;
 mod mlcp;
 mod named;
+mod options;
 mod pgs;
 mod problem;
 #[cfg(feature = "qp")]
@@ -147,9 +148,7 @@ mod tableau;
 
 #[cfg(feature = "nalgebra")]
 pub use auto::solve_lcp_dense;
-pub use auto::{
-    solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport, SolveOptions,
-};
+pub use auto::{solve_lcp, solve_lcp_with, Attempt, AutoSolver, CrossCheck, LcpReport};
 pub use boxed::{
     parse_relay, parse_relay_with, read_relay, read_relay_with, solve_boxed, to_siconos_relay,
     BoxedAttempt, BoxedLcp, BoxedMethod, BoxedOptions, BoxedReport, BoxedResidual,
@@ -171,6 +170,7 @@ pub use mlcp::{
     MlcpAttempt, MlcpMethod, MlcpOptions, MlcpReport, MlcpResidual, ReadLimits,
     MAX_PIVOT_CONDITION,
 };
+pub use options::SolveOptions;
 pub use pgs::{PgsSettings, ProjectedGaussSeidel};
 pub use problem::Lcp;
 #[cfg(feature = "qp")]

@@ -17,6 +17,7 @@ mod pair_results;
 pub mod progress;
 pub mod resources;
 mod setup;
+mod step_checks;
 pub mod stepping;
 pub mod summary;
 pub mod suspension;

@@ -9,7 +9,7 @@ use std::time::Instant;
 use nalgebra::{DMatrix, DVector};
 
 use crate::contact::pairs::ContactPair;
-use crate::contact::{ContactDriver, Flexibility, PairResult, StepLoad, StepReport};
+use crate::contact::{ContactDriver, Flexibility, StepLoad, StepReport};
 use crate::error::Error;
 use crate::geometry::Domain;
 use crate::output::dir::OutputDir;
@@ -17,27 +17,22 @@ use crate::scene::contact::RigidMove;
 use crate::scene::{load_steps, BuiltBody, Scene};
 use crate::simulation::detection;
 use crate::simulation::dump::LcpDump;
+use crate::simulation::equilibrium::EquilibriumScales;
 pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
-use crate::simulation::equilibrium::{
-    equilibrium_residuals, resolvable, without_translation, EquilibriumScales,
-};
-use crate::simulation::free_rigid::{
-    apply_motion, force_increments, repairing_error, rigid_body_steps, rigid_gaps,
-};
+use crate::simulation::free_rigid::{apply_motion, force_increments, repairing_error, rigid_gaps};
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
 use crate::simulation::setup::{
     build_interfaces, condense, prepare, within_search, PairMap, Prepared,
 };
+use crate::simulation::step_checks::{verified, Verified};
 use crate::simulation::summary::{
     Effects, HertzEllipse, InterfaceProfile, LinearSolverReport, StageTimes, StepSummary, Summary,
 };
 use crate::simulation::suspension::{
     spring_fixed_point, with_free_body_hint, FactorisedBodies, SD_RTOL,
 };
-use crate::simulation::verify::{
-    check_balance, check_pairs, CheckScales, InterfacePairs, StepChecks,
-};
+use crate::simulation::verify::CheckScales;
 use crate::simulation::{length_scale, Results, SimulationOptions};
 
 /// Runs the load steps of `scene` on its built bodies; with `dump`, writes
@@ -274,96 +269,13 @@ fn step_profiles(
         .collect()
 }
 
-/// What the independent checks of a step found, with the displacements
-/// per body and the equilibrium residual (overall and per body).
-struct Verified {
-    u_bodies: Vec<Vec<f64>>,
-    per_body: Vec<f64>,
-    equilibrium_residual: f64,
-    checks: StepChecks,
-    rigid_bodies: Vec<crate::simulation::summary::RigidBodyStep>,
-}
-
-/// The independent checks of step `k` (0-based) on what it reached:
-/// equilibrium of every body against its loads, the contact law on every
-/// pair, the geometry of the deformed bodies ([`crate::simulation::verify`],
-/// [`SceneOutlines`]). A failing check is the step's error.
-fn verified(
-    (scene, built, bodies, pairing): (&Scene, &[BuiltBody], &FactorisedBodies, &Pairing),
-    (results, contact_force, rigid_total): (&[PairResult], &DVector<f64>, &[[f64; 2]]),
-    (k, loads, length, outlines): (usize, &[Vec<f64>], f64, &SceneOutlines),
-    (scales, check_scales): (&mut EquilibriumScales, &mut CheckScales),
-) -> Result<Verified, Error> {
-    let u_bodies = split_by_body(built, &bodies.offsets, &pairing.driver.u);
-    // K u from the deformation alone (u less the body's mean
-    // translation, which K does not see): a body that travels far is
-    // judged on its deformation, not on the round-off of its travel.
-    let deformed: Vec<Vec<f64>> = u_bodies.iter().map(|u| without_translation(u)).collect();
-    let ku_bodies: Vec<Vec<f64>> = (0..built.len())
-        .map(|i| bodies.stiffness_times(i, &deformed[i]))
-        .collect();
-    for u in &deformed {
-        let d = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        check_scales.deformation = check_scales.deformation.max(d);
-    }
-    resolvable(built, &u_bodies, loads, k + 1)?;
-    let (equilibrium_residual, per_body) = equilibrium_residuals(
-        built,
-        (&u_bodies, &deformed, &ku_bodies),
-        loads,
-        contact_force,
-        scales,
-    );
-    if equilibrium_residual.is_nan() || equilibrium_residual > EQUILIBRIUM_RTOL {
-        return Err(Error::numerical(format!(
-            "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
-             {EQUILIBRIUM_RTOL:e}; no results are written",
-            k + 1,
-        )));
-    }
-    let mut checks = step_checks(
-        scene,
-        (&pairing.interfaces, &pairing.pair_map, results),
-        rigid_total,
-        &pairing.driver.u,
-        length,
-        (built, &bodies.offsets),
-        (&deformed, &ku_bodies),
-        (loads, contact_force),
-        check_scales,
-    );
-    let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
-    checks.overlap = outlines.check((&models, &u_bodies), length, check_scales);
-    let rigid_bodies = rigid_body_steps(
-        scene,
-        k,
-        (&pairing.interfaces, results),
-        outlines.rigid_shift(),
-        &mut checks,
-    );
-    let failures = checks.failures();
-    if !failures.is_empty() {
-        return Err(Error::Check {
-            step: k + 1,
-            failures,
-        });
-    }
-    Ok(Verified {
-        u_bodies,
-        per_body,
-        equilibrium_residual,
-        checks,
-        rigid_bodies,
-    })
-}
-
 /// The pairs in use and what they condense to.
-struct Pairing {
-    interfaces: Vec<Vec<ContactPair>>,
-    pair_map: PairMap,
-    driver: ContactDriver,
+pub(super) struct Pairing {
+    pub(super) interfaces: Vec<Vec<ContactPair>>,
+    pub(super) pair_map: PairMap,
+    pub(super) driver: ContactDriver,
     /// The most LCP rows of any pairing so far.
-    lcp_rows: usize,
+    pub(super) lcp_rows: usize,
 }
 
 /// One load step (`k`, 0-based) solved, and with detection solved again
@@ -526,50 +438,6 @@ fn effects(
     }
 }
 
-/// The independent checks of a step ([`crate::simulation::verify`]).
-#[allow(clippy::too_many_arguments)]
-fn step_checks(
-    scene: &Scene,
-    (interfaces, pair_map, results): (&[Vec<ContactPair>], &PairMap, &[PairResult]),
-    rigid_total: &[[f64; 2]],
-    u: &DVector<f64>,
-    length: f64,
-    (built, offsets): (&[BuiltBody], &[usize]),
-    (u_bodies, ku_bodies): (&[Vec<f64>], &[Vec<f64>]),
-    (loads, contact_force): (&[Vec<f64>], &DVector<f64>),
-    scales: &mut CheckScales,
-) -> StepChecks {
-    let mut checks = StepChecks::default();
-    let mut first = 0;
-    let mut views = Vec::new();
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
-        let range = first..first + pairs.len();
-        views.push(InterfacePairs {
-            name: &it.name,
-            pairs,
-            results: &results[range.clone()],
-            supported: (range.clone()).map(|g| pair_map.is_supported(g)).collect(),
-            rigid_shift: &rigid_total[range],
-        });
-        first += pairs.len();
-    }
-    let modulus = built.iter().map(|b| b.model.material.E).fold(0.0, f64::max);
-    check_pairs(&mut checks, &views, u, (length, modulus), scales);
-    for (i, ((b, &o), ub)) in built.iter().zip(offsets).zip(u_bodies).enumerate() {
-        let fc = &contact_force.as_slice()[o..o + ub.len()];
-        let travel = u.rows(o, ub.len()).amax();
-        check_balance(
-            &mut checks,
-            (b, i),
-            (ub, &ku_bodies[i], travel),
-            &loads[i],
-            fc,
-            scales,
-        );
-    }
-    checks
-}
-
 /// The load of one pass: the increment in step `step` (0-based) of the
 /// scene's loads and prescribed displacements (`df` of the steps' factor,
 /// each amplitude's own change) plus `extra` (the spring forces of the
@@ -632,7 +500,11 @@ fn step_load(
 }
 
 /// The global unknowns split per body.
-fn split_by_body(built: &[BuiltBody], offsets: &[usize], u: &DVector<f64>) -> Vec<Vec<f64>> {
+pub(super) fn split_by_body(
+    built: &[BuiltBody],
+    offsets: &[usize],
+    u: &DVector<f64>,
+) -> Vec<Vec<f64>> {
     built
         .iter()
         .zip(offsets)

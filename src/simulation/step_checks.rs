@@ -1,0 +1,149 @@
+//! The independent checks of one load step on what it reached
+//! ([`crate::simulation::verify`] for the contact law and the balance,
+//! [`SceneOutlines`] for the geometry), and the equilibrium of every body:
+//! a failing check is the step's error, and nothing is written.
+
+use nalgebra::DVector;
+
+use crate::contact::pairs::ContactPair;
+use crate::contact::PairResult;
+use crate::error::Error;
+use crate::scene::{BuiltBody, Scene};
+use crate::simulation::equilibrium::{
+    equilibrium_residuals, resolvable, without_translation, EquilibriumScales, EQUILIBRIUM_RTOL,
+};
+use crate::simulation::free_rigid::rigid_body_steps;
+use crate::simulation::overlap::SceneOutlines;
+use crate::simulation::setup::PairMap;
+use crate::simulation::stepping::{split_by_body, Pairing};
+use crate::simulation::suspension::FactorisedBodies;
+use crate::simulation::verify::{
+    check_balance, check_pairs, CheckScales, InterfacePairs, StepChecks,
+};
+
+/// What the independent checks of a step found, with the displacements
+/// per body and the equilibrium residual (overall and per body).
+pub(super) struct Verified {
+    pub(super) u_bodies: Vec<Vec<f64>>,
+    pub(super) per_body: Vec<f64>,
+    pub(super) equilibrium_residual: f64,
+    pub(super) checks: StepChecks,
+    pub(super) rigid_bodies: Vec<crate::simulation::summary::RigidBodyStep>,
+}
+
+/// The independent checks of step `k` (0-based) on what it reached:
+/// equilibrium of every body against its loads, the contact law on every
+/// pair, the geometry of the deformed bodies ([`crate::simulation::verify`],
+/// [`SceneOutlines`]). A failing check is the step's error.
+pub(super) fn verified(
+    (scene, built, bodies, pairing): (&Scene, &[BuiltBody], &FactorisedBodies, &Pairing),
+    (results, contact_force, rigid_total): (&[PairResult], &DVector<f64>, &[[f64; 2]]),
+    (k, loads, length, outlines): (usize, &[Vec<f64>], f64, &SceneOutlines),
+    (scales, check_scales): (&mut EquilibriumScales, &mut CheckScales),
+) -> Result<Verified, Error> {
+    let u_bodies = split_by_body(built, &bodies.offsets, &pairing.driver.u);
+    // K u from the deformation alone (u less the body's mean
+    // translation, which K does not see): a body that travels far is
+    // judged on its deformation, not on the round-off of its travel.
+    let deformed: Vec<Vec<f64>> = u_bodies.iter().map(|u| without_translation(u)).collect();
+    let ku_bodies: Vec<Vec<f64>> = (0..built.len())
+        .map(|i| bodies.stiffness_times(i, &deformed[i]))
+        .collect();
+    for u in &deformed {
+        let d = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        check_scales.deformation = check_scales.deformation.max(d);
+    }
+    resolvable(built, &u_bodies, loads, k + 1)?;
+    let (equilibrium_residual, per_body) = equilibrium_residuals(
+        built,
+        (&u_bodies, &deformed, &ku_bodies),
+        loads,
+        contact_force,
+        scales,
+    );
+    if equilibrium_residual.is_nan() || equilibrium_residual > EQUILIBRIUM_RTOL {
+        return Err(Error::numerical(format!(
+            "step {}: relative equilibrium residual {equilibrium_residual:.3e} exceeds \
+             {EQUILIBRIUM_RTOL:e}; no results are written",
+            k + 1,
+        )));
+    }
+    let mut checks = step_checks(
+        scene,
+        (&pairing.interfaces, &pairing.pair_map, results),
+        rigid_total,
+        &pairing.driver.u,
+        length,
+        (built, &bodies.offsets),
+        (&deformed, &ku_bodies),
+        (loads, contact_force),
+        check_scales,
+    );
+    let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
+    checks.overlap = outlines.check((&models, &u_bodies), length, check_scales);
+    let rigid_bodies = rigid_body_steps(
+        scene,
+        k,
+        (&pairing.interfaces, results),
+        outlines.rigid_shift(),
+        &mut checks,
+    );
+    let failures = checks.failures();
+    if !failures.is_empty() {
+        return Err(Error::Check {
+            step: k + 1,
+            failures,
+        });
+    }
+    Ok(Verified {
+        u_bodies,
+        per_body,
+        equilibrium_residual,
+        checks,
+        rigid_bodies,
+    })
+}
+
+/// The independent checks of a step ([`crate::simulation::verify`]).
+#[allow(clippy::too_many_arguments)]
+fn step_checks(
+    scene: &Scene,
+    (interfaces, pair_map, results): (&[Vec<ContactPair>], &PairMap, &[PairResult]),
+    rigid_total: &[[f64; 2]],
+    u: &DVector<f64>,
+    length: f64,
+    (built, offsets): (&[BuiltBody], &[usize]),
+    (u_bodies, ku_bodies): (&[Vec<f64>], &[Vec<f64>]),
+    (loads, contact_force): (&[Vec<f64>], &DVector<f64>),
+    scales: &mut CheckScales,
+) -> StepChecks {
+    let mut checks = StepChecks::default();
+    let mut first = 0;
+    let mut views = Vec::new();
+    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+        let range = first..first + pairs.len();
+        views.push(InterfacePairs {
+            name: &it.name,
+            pairs,
+            results: &results[range.clone()],
+            supported: (range.clone()).map(|g| pair_map.is_supported(g)).collect(),
+            rigid_shift: &rigid_total[range],
+        });
+        first += pairs.len();
+    }
+    let modulus = built.iter().map(|b| b.model.material.E).fold(0.0, f64::max);
+    check_pairs(&mut checks, &views, u, (length, modulus), scales);
+    for (i, ((b, &o), ub)) in built.iter().zip(offsets).zip(u_bodies).enumerate() {
+        let fc = &contact_force.as_slice()[o..o + ub.len()];
+        let travel = u.rows(o, ub.len()).amax();
+        check_balance(
+            &mut checks,
+            (b, i),
+            (ub, &ku_bodies[i], travel),
+            &loads[i],
+            fc,
+            scales,
+        );
+    }
+    checks
+}
