@@ -4,7 +4,7 @@
 
 use crate::contact::pairs::tributary::{clipped, point_shares, tributaries, Tributary};
 use crate::contact::pairs::{
-    add_shape, compress, contact_normal, ContactPair, PairRows, Setting, Side,
+    add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
 };
 use crate::error::Error;
 use crate::geometry::edge::{at_free_end, project, ArcMap};
@@ -167,7 +167,7 @@ fn corner_blends(
             let Some((_, own)) = tribs.iter().find(|(j, _)| *j == pairs[k].slave_node) else {
                 continue;
             };
-            let theta = (2.0 * d(&pairs[k]) / own.length()).min(1.0);
+            let theta = corner_weight(d(&pairs[k]), own.length());
             let Some((ms, mt, xp, _)) = project(md, me, foot) else {
                 continue;
             };

@@ -452,6 +452,13 @@ fn contact_normal(master: Point, slave: Point, master_deforms: bool) -> Option<P
     }
 }
 
+/// The weight on the master's corner of the gap of the pair nearest to it
+/// (both schemes; module docs): `theta = 2 d / T`, at most 1, `d` the
+/// distance from the pair's node to the corner, `T` its tributary length.
+fn corner_weight(distance: f64, tributary: f64) -> f64 {
+    (2.0 * distance / tributary).min(1.0)
+}
+
 /// One point-pair: its law, tributary length, initial normal gap and the two
 /// rows of `G_k = Theta [-N^(b1), N^(b2)]` as sparse `(dof, value)` lists
 /// over the global unknowns (a rigid side contributes nothing).

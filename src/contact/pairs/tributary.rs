@@ -5,7 +5,7 @@
 use std::borrow::Cow;
 
 use crate::contact::pairs::{
-    add_shape, compress, contact_normal, ContactPair, PairRows, Setting, Side,
+    add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
 };
 use crate::error::Error;
 use crate::geometry::edge::{at_free_end, normal_on_segment, project, ArcMap};
@@ -433,7 +433,7 @@ fn slave_rows(
     let mut at_end = None;
     if let Some(end) = master_corner(master, me, sb, se, trib) {
         if let Some((sg, t, xp, _)) = project(master, me, end.x) {
-            let theta = (2.0 * dist(node.0, end.x) / node.1).min(1.0);
+            let theta = corner_weight(dist(node.0, end.x), node.1);
             for e in proj.iter_mut() {
                 e.1 *= 1.0 - theta;
             }
