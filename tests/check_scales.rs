@@ -31,12 +31,30 @@ fn a_stiff_body_that_travels_far_is_not_judged_on_its_travel() {
 
 #[test]
 fn penetration_is_judged_on_the_deformation_whatever_the_travel() {
+    // The strip used to fail its checks on the floor and pass 1000 above
+    // it with 3.7e-6 of penetration: the bar grew with the travel. Now the
+    // bar is the deformation plus 1e-5 of the travel (the round-off of
+    // gaps that are differences of numbers 1000 large), and both runs pass
+    // with the same pressures; a planted penetration 1000 above fails
+    // (`simulation::verify` unit tests).
     let far =
         std::fs::read_to_string(crate_path("tests/data/scales/strip-far-above.toml")).unwrap();
     let near = far.replace("origin = [0.0, 1001.0]", "origin = [0.0, 1.0]");
     assert_ne!(far, near);
+    let mut pressures = Vec::new();
     for (what, text) in [("on the floor", near), ("1000 above", far)] {
-        let err = run(what, Some(text)).unwrap_err();
-        assert!(err.contains("penetration"), "{what}: {err}");
+        let r = run(what, Some(text)).unwrap_or_else(|e| panic!("{what}: {e}"));
+        let checks = &r.summary.steps[0].checks;
+        println!(
+            "{what}: penetration {:.1e}, gap of a closed pair {:.1e} (of the bar)",
+            checks.penetration.value, checks.closed_gap.value
+        );
+        pressures.push(r.pairs[0][0].iter().map(|p| p.pressure).collect::<Vec<_>>());
     }
+    let d = pressures[0]
+        .iter()
+        .zip(&pressures[1])
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(d < 1e-7, "the travel changed the pressures by {d:e}");
 }

@@ -259,3 +259,51 @@ fn an_unconverged_fixed_point_says_what_to_change() {
         "{d}"
     );
 }
+
+#[test]
+fn a_slender_suspended_strip_runs_at_every_alpha_sd() {
+    // Issue 20, item 4: a 4 x 0.06 strip held only by its frictional
+    // contact failed the checks at every alpha_sd (a closed pair's gap from
+    // the displacements 1.1e-4 at the default, 3e-6 at 1e-3). The step's
+    // defect correction makes the LCP's gaps agree with the displacements'.
+    // Under a uniform pressure the floor pushes back with the same
+    // pressure away from the ends (their effect decays over a few
+    // thicknesses), whatever alpha_sd.
+    let text =
+        std::fs::read_to_string(crate_path("tests/data/scales/strip-on-floor.toml")).unwrap();
+    let mut middle = Vec::new();
+    for alpha_sd in [None, Some(1e-3), Some(1e-8), Some(1e-10)] {
+        let r = try_simulate(&text, alpha_sd, MAX_SD_PASSES)
+            .unwrap_or_else(|e| panic!("alpha_sd {alpha_sd:?}: {e}"));
+        let pairs = &r.pairs[0][0];
+        let p: Vec<f64> = pairs.iter().map(|q| q.pressure).collect();
+        let inner = &p[75..126];
+        let worst = inner.iter().map(|v| (v - 1.0).abs()).fold(0.0, f64::max);
+        println!("alpha_sd {alpha_sd:?}: |p - 1| over the middle quarter {worst:.1e}");
+        assert!(worst < 1e-8, "alpha_sd {alpha_sd:?}: {worst:e}");
+        middle.push(p);
+    }
+    for p in &middle[1..] {
+        let d = p
+            .iter()
+            .zip(&middle[0])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 1e-8, "pressures differ by {d:e} between alpha_sd");
+    }
+    // Slenderer still: 8 x 0.04 on 401 x 3 nodes (aspect ratio 200).
+    let slender = text
+        .replace(
+            "width = 4.0, height = 0.06, nx = 201, ny = 4",
+            "width = 8.0, height = 0.04, nx = 401, ny = 3",
+        )
+        .replace("width = 5.0", "width = 9.0");
+    assert_ne!(slender, text);
+    let r = try_simulate(&slender, None, MAX_SD_PASSES).unwrap_or_else(|e| panic!("8 x 0.04: {e}"));
+    let p = &r.pairs[0][0];
+    let worst = p[100..301]
+        .iter()
+        .map(|q| (q.pressure - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-7, "8 x 0.04: {worst:e}");
+}

@@ -21,6 +21,8 @@ use crate::contact::results::{CrossCheck, LcpReport, PairResult, StepReport};
 use crate::contact::system::ContactModel;
 use crate::contact::ContactError;
 
+mod defect;
+
 /// The incremental load of one step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepLoad {
@@ -60,6 +62,10 @@ pub struct ContactDriver {
     pub warm_start: bool,
     /// The last solve's row layout and active set.
     last_active: Option<(Layout, Vec<bool>)>,
+    /// The last step's defect correction of the free gap, with its layout:
+    /// the next solve starts from it (a repeated alpha_sd pass has nearly
+    /// the same defect).
+    last_correction: std::cell::RefCell<Option<(Layout, DVector<f64>)>>,
     /// The largest `|q|_inf` of the run's LCPs so far (a cell: the
     /// debonding loop borrows the driver shared).
     run_scale: std::cell::Cell<f64>,
@@ -100,6 +106,7 @@ impl ContactDriver {
             keep_problem: false,
             warm_start: true,
             last_active: None,
+            last_correction: std::cell::RefCell::new(None),
             run_scale: std::cell::Cell::new(0.0),
             last_problem: std::cell::RefCell::new(None),
             model,
@@ -124,6 +131,7 @@ impl ContactDriver {
             keep_problem: settings.keep_problem,
             warm_start: settings.warm_start,
             last_active: None,
+            last_correction: std::cell::RefCell::new(None),
             run_scale: settings.run_scale.clone(),
             last_problem: std::cell::RefCell::new(None),
             model,
@@ -202,7 +210,18 @@ impl ContactDriver {
             Some((l, active)) if self.warm_start && *l == layout => Some(active.clone()),
             _ => None,
         };
-        let settled = self.debonding_loop(load, &GKinvF, &f0, solver, warm)?;
+        let (settled, u_inc, rigid_motion, free_gap) = self.corrected_solve(
+            load,
+            (&KinvF, &GKinvF),
+            &defect::Offsets {
+                f0: &f0,
+                f1: &f1,
+                rigid_force: &rigid_force,
+                RtF: RtF.as_ref(),
+            },
+            solver,
+            warm,
+        )?;
         if self.warm_start {
             self.last_active = Some((layout.clone(), settled.active.clone()));
         }
@@ -213,28 +232,6 @@ impl ContactDriver {
             }
             _ => None,
         };
-
-        // u = K^-1 (F + G^T f): the pair forces' response by one solve.
-        let mut contact = DMatrix::from_column_slice(
-            self.model.ndof(),
-            1,
-            self.model.gt_times(&solve.force).as_slice(),
-        );
-        self.model.flex.solve_in_place(&mut contact);
-        let mut u_inc = &KinvF + contact.column(0);
-        // The free gap with the free rigid translations' part `W rho`.
-        let (rigid_motion, free_gap) = match &self.model.free {
-            Some(fr) => {
-                let rho = fr.motion(&(&solve.gap - &cond.free_gap), &f1, &rigid_force);
-                let full = &cond.free_gap + &fr.W * &rho;
-                (rho, full)
-            }
-            None => (DVector::zeros(0), cond.free_gap.clone()),
-        };
-        if let (Some(rr), Some(rtf)) = (&self.model.rigid, &RtF) {
-            let c = &rr.Yinv * (rr.H.transpose() * (&solve.gap - &free_gap) + rtf) - rtf * rr.z;
-            u_inc += &rr.R * c;
-        }
         let d_scale = displacement_scale(&free_gap, &solve.gap);
         let moved;
         let load = match &self.model.free {

@@ -34,6 +34,14 @@ pub const MAX_SD_PASSES: usize = 8;
 /// The alpha_sd fixed point stops when the displacement increment changes
 /// by less than this, relative to its size.
 pub const SD_RTOL: f64 = 1e-9;
+/// Or when its last [`SD_ROUND_OFF_PASSES`] changes all stayed below this:
+/// the round-off of a slender body's solves (its bending flexibility is
+/// `(L/t)^3` times its contact compliance) lets the passes wander at
+/// 1e-9 .. 1e-7 of the increment without converging further. The
+/// independent checks then judge the last pass.
+pub const SD_ROUND_OFF_RTOL: f64 = 1e-7;
+/// See [`SD_ROUND_OFF_RTOL`].
+pub const SD_ROUND_OFF_PASSES: usize = 3;
 
 /// The projection that makes a suspended body's flexibility blind to its
 /// free modes: `(R, D R (R^T D R)^-1)`.
@@ -336,8 +344,9 @@ impl<T> FixedPoint<T> {
 /// step with the extra load `extra` and returns its result and displacement
 /// increment; `springs(u)` gives the spring forces of an increment, added to
 /// the next pass. Stops when the increment changes by at most `rtol`
-/// relative to its size, or after `max_passes`. With `suspended == false`
-/// one pass is exact.
+/// relative to its size, or its last [`SD_ROUND_OFF_PASSES`] changes stayed
+/// below [`SD_ROUND_OFF_RTOL`] (settled at round-off), or after
+/// `max_passes`. With `suspended == false` one pass is exact.
 pub fn spring_fixed_point<T>(
     suspended: bool,
     max_passes: usize,
@@ -365,8 +374,12 @@ pub fn spring_fixed_point<T>(
         let mut done = false;
         if let Some(lu) = &last_u {
             let change = (&u - lu).amax();
-            done = change <= rtol * size;
             changes.push(change / size);
+            let settled = changes.len() >= SD_ROUND_OFF_PASSES
+                && changes[changes.len() - SD_ROUND_OFF_PASSES..]
+                    .iter()
+                    .all(|&c| c <= SD_ROUND_OFF_RTOL);
+            done = change <= rtol * size || settled;
         }
         if done || passes >= max_passes {
             return Ok(FixedPoint {

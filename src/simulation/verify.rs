@@ -364,6 +364,35 @@ mod tests {
     }
 
     #[test]
+    fn travel_does_not_blind_the_gap_bars() {
+        // Issue 20, item 2: a pair 1000 above the floor closed by a travel
+        // of 1000 and a deformation of 1e-3 (the strip of
+        // `tests/data/scales/`). Its bar is 1e-6 of the deformation plus
+        // 1e-5 of the travel, about 1.1e-8: 1e-7 of penetration (1e-4 of the
+        // deformation) fails, 1e-9 passes.
+        let run = |penetration: f64| {
+            let mut checks = StepChecks::default();
+            let pairs = [pair(1000.0)];
+            let results = [result(1.0, 0.0, PairState::Closed)];
+            let view = InterfacePairs {
+                name: "base",
+                pairs: &pairs,
+                results: &results,
+                rigid_shift: &[],
+                supported: vec![false],
+            };
+            let u = DVector::from_vec(vec![-1000.0 - penetration, 0.0]);
+            let mut scales = CheckScales::new(1);
+            scales.deformation = 1e-3;
+            check_pairs(&mut checks, &[view], &u, (1.0, 1.0), &mut scales);
+            checks.failures()
+        };
+        let f = run(1e-7);
+        assert!(f.iter().any(|m| m.starts_with("penetration")), "{f:?}");
+        assert!(run(1e-9).is_empty(), "{:?}", run(1e-9));
+    }
+
+    #[test]
     fn a_consistent_pair_passes() {
         // Closed: gap0 0.1 closed by u = -0.1, pressure 1.
         assert!(failures(pair(0.1), result(1.0, 0.0, PairState::Closed), -0.1).is_empty());
