@@ -76,6 +76,17 @@ fn every_table_and_plot_of_the_full_report() {
             .any(|t| t[0].iter().any(|h| h == "max |slip|")),
         "no table has the header cell `max |slip|`"
     );
+    // Cattaneo-Mindlin: every step of its two default grids (the fine one
+    // runs only with --fine): four loading steps each, one unloading.
+    let stick = csv_table(&out.join("cattaneo-mindlin-stick-zone.csv"));
+    assert_eq!(stick.len(), 1 + 2 * 4, "{stick:?}");
+    assert!(stick[1..]
+        .iter()
+        .all(|r| r[0] != "focus 0.001, growth 0.03"));
+    assert_eq!(stick[0][8], "c / c_theory - 1");
+    assert!(stick[1..].iter().all(|r| r[8].ends_with(" %")), "{stick:?}");
+    let unloading = csv_table(&out.join("cattaneo-mindlin-unloading.csv"));
+    assert_eq!(unloading.len(), 1 + 2, "{unloading:?}");
     plots::check(&out, &md);
     let _ = std::fs::remove_dir_all(&out);
 }
@@ -126,6 +137,19 @@ mod plots {
             for bad in [">0.0631<", ">0.0398<", ">1580<", ">2510<", ">0.0251<"] {
                 assert!(!svg.contains(bad), "{name}: tick {bad}");
             }
+        }
+        // Cattaneo-Mindlin: shear over mu p0 against x / a, each step with
+        // its theory, loading and unloading.
+        let cm = read("cattaneo-mindlin-shear.svg");
+        for want in [
+            "x / a",
+            "shear / (mu p0)",
+            "loading: Cattaneo-Mindlin",
+            "unloading: Mindlin-Deresiewicz",
+            "theory, step 4",
+            "theory, step 5",
+        ] {
+            assert!(cm.contains(want), "cattaneo-mindlin-shear.svg: no {want}");
         }
         // The CalculiX curves take the colours of their cases, not black
         // and greys (F = 1 and F = 2 were both black dashed).

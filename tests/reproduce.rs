@@ -476,3 +476,75 @@ fn a_punch_graded_towards_its_edge_is_within_half_a_percent_with_fewer_nodes() {
     assert!(graded < coarse / 5.0, "{graded} vs {coarse}");
     assert!(graded < 0.005 && fine < 0.005, "{graded}, {fine}");
 }
+
+/// A study manifest beside a copy of `scenes/paper/block.toml`: one study
+/// `s` with the given analysis and cases (TOML of `[[study.case]]`s).
+fn block_manifest(name: &str, analysis: &str, cases: &str) -> PathBuf {
+    let dir = fresh_dir(name);
+    std::fs::copy(
+        crate_path("scenes/paper/block.toml"),
+        dir.join("block.toml"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("studies.toml"),
+        format!(
+            "[[study]]\nname = \"s\"\nsection = \"5.1\"\ntitle = \"t\"\nscene = \"block.toml\"\n\
+             analysis = \"{analysis}\"\nplots = [\"pressure\"]\n{cases}"
+        ),
+    )
+    .unwrap();
+    dir
+}
+
+fn reproduce_with(manifest: &Path, args: &[&str], out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lcrpim"))
+        .args(["reproduce", "--manifest"])
+        .arg(manifest)
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_fine_case_runs_only_with_fine() {
+    let dir = block_manifest(
+        "reproduce-fine",
+        "profiles",
+        "[[study.case]]\nname = \"coarse\"\n\
+         [[study.case]]\nname = \"fine\"\nfine = true\n",
+    );
+    let manifest = dir.join("studies.toml");
+    let o = reproduce_with(&manifest, &[], &dir.join("out"));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(stderr.contains("case 1/1: s / coarse"), "{stderr}");
+    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
+    assert!(report.contains("| coarse |") && !report.contains("| fine |"));
+    let o = reproduce_with(&manifest, &["--fine"], &dir.join("out"));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(stderr.contains("case 2/2: s / fine"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cattaneo_mindlin_on_a_block_is_refused_with_the_study_named() {
+    // The analysis needs two cylinders: the block on its rigid foundation
+    // is an error naming the study, not a panic or a table of NaN.
+    let dir = block_manifest(
+        "reproduce-cm-block",
+        "cattaneo_mindlin",
+        "[[study.case]]\nname = \"c\"\n",
+    );
+    let o = reproduce_with(&dir.join("studies.toml"), &[], &dir.join("out"));
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("study 's'") && err.contains("two elastic bodies"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -21,6 +21,9 @@ pub struct ReproduceArgs {
     /// Run only this study (its `name` in the manifest).
     #[arg(long)]
     only: Option<String>,
+    /// Also run the fine grids (cases marked `fine = true`; longer).
+    #[arg(long)]
+    fine: bool,
     /// Output directory: new, empty, or written by an earlier run.
     #[arg(long)]
     out: PathBuf,
@@ -70,7 +73,10 @@ pub fn run(args: &ReproduceArgs) -> ExitCode {
     };
     match lcrpim::reproduce::reproduce(
         &args.manifest,
-        args.only.as_deref(),
+        lcrpim::reproduce::Selection {
+            only: args.only.as_deref(),
+            fine: args.fine,
+        },
         &args.out,
         args.force,
         &progress,

@@ -7,6 +7,7 @@
 //! through [`law::InterfaceLaw`], and the driver sees the bodies only through
 //! the [`flexibility::Flexibility`] trait (a factorised `K`) and the rows of `G`.
 
+pub mod cattaneo_mindlin;
 pub mod condense;
 pub mod driver;
 pub mod flexibility;

@@ -27,6 +27,9 @@ pub enum Analysis {
     /// Each case a refinement of the one before: the change of the
     /// interface totals.
     Refinement,
+    /// Two cylinders pressed, then sheared and unloaded: the stick zone and
+    /// shear against Cattaneo-Mindlin and Mindlin-Deresiewicz, per step.
+    CattaneoMindlin,
 }
 
 /// A reference curve (CalculiX CSV: columns `x`, `pressure`, `shear`,
@@ -73,6 +76,10 @@ pub struct Case {
     /// "LC-RPIM").
     #[serde(default)]
     pub series: Option<String>,
+    /// A fine grid, run only with `lcrpim reproduce --fine` (it would
+    /// take the default run past its time budget).
+    #[serde(default)]
+    pub fine: bool,
 }
 
 /// A convergence plot: error against the finest reference versus nodes

@@ -10,6 +10,7 @@ use crate::contact::record::PairRecord;
 use crate::error::Error;
 use crate::mechanics::PlaneMode;
 use crate::output::figure::{figure_svg, Panel, Series, Style};
+use crate::reproduce::cattaneo::cattaneo_mindlin_tables;
 use crate::reproduce::convergence::convergence;
 use crate::reproduce::manifest::{Analysis, Manifest, Reference, Study};
 use crate::reproduce::metrics::case_metrics;
@@ -62,6 +63,22 @@ pub(crate) fn e_star(scene: &Scene) -> f64 {
     }
 }
 
+/// A study's base scene as a path from the repository root (`scene` is
+/// relative to `scenes/paper/`, where the manifest is).
+fn scene_shown(scene: &str) -> String {
+    let mut parts = vec!["scenes", "paper"];
+    for part in scene.split('/') {
+        match part {
+            ".." => {
+                parts.pop();
+            }
+            "." => {}
+            _ => parts.push(part),
+        }
+    }
+    parts.join("/")
+}
+
 /// The files of the report: `report.md` first.
 pub fn build(
     manifest: &Manifest,
@@ -110,7 +127,7 @@ pub fn build(
 fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> Result<(), Error> {
     let _ = writeln!(
         out.md,
-        "## {} {} ({})\n\nStudy `{}`, base scene `scenes/paper/{}`{}.\n\n{}\n",
+        "## {} {} ({})\n\nStudy `{}`, base scene `{}`{}.\n\n{}\n",
         st.section,
         st.title,
         if st.figure.is_empty() {
@@ -119,7 +136,7 @@ fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> R
             &st.figure
         },
         st.name,
-        st.scene,
+        scene_shown(&st.scene),
         if st.figure.is_empty() {
             String::new()
         } else {
@@ -154,6 +171,7 @@ fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> R
         Analysis::Hertz => hertz_tables(out, st, &ok, &refs)?,
         Analysis::Spread => spread_table(out, st, &ok)?,
         Analysis::Refinement => refinement_table(out, st, &ok)?,
+        Analysis::CattaneoMindlin => cattaneo_mindlin_tables(out, st, &ok)?,
     }
     if st.convergence.is_some() {
         convergence(out, st, &ok, &refs)?;

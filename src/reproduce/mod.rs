@@ -7,6 +7,7 @@
 //! A case that fails (a check refuses it, the LCP is not solved) does not
 //! stop the others: the report says which failed and why.
 
+mod cattaneo;
 mod convergence;
 pub mod manifest;
 mod markdown;
@@ -77,13 +78,23 @@ pub struct ReproduceSummary {
     pub seconds: f64,
 }
 
-/// Runs the studies of the manifest at `manifest_path` (only the study
-/// named `only`, when given), one case after another.
+/// Which studies and cases run.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Selection<'a> {
+    /// Only the study of this name (all when `None`).
+    pub only: Option<&'a str>,
+    /// Also the cases marked `fine = true`.
+    pub fine: bool,
+}
+
+/// Runs the studies of the manifest at `manifest_path` that `selection`
+/// picks, one case after another.
 pub fn run_studies(
     manifest_path: &Path,
-    only: Option<&str>,
+    selection: Selection<'_>,
     progress: &dyn CaseProgress,
 ) -> Result<(Manifest, Vec<CaseRun>), Error> {
+    let only = selection.only;
     let (manifest, prepared) = load_manifest(manifest_path)?;
     if let Some(name) = only {
         if !manifest.study.iter().any(|s| s.name == name) {
@@ -102,6 +113,7 @@ pub fn run_studies(
     let chosen: Vec<_> = prepared
         .into_iter()
         .filter(|p| only.is_none_or(|n| manifest.study[p.study].name == n))
+        .filter(|p| selection.fine || !manifest.study[p.study].case[p.case].fine)
         .collect();
     let n = chosen.len();
     let mut runs = Vec::new();
@@ -130,11 +142,11 @@ pub fn run_studies(
     Ok((manifest, runs))
 }
 
-/// Runs the studies and writes the report into `out_dir` (refused when it
+/// Runs the studies `selection` picks and writes the report into `out_dir` (refused when it
 /// holds files lcrpim did not write, unless `force`).
 pub fn reproduce(
     manifest_path: &Path,
-    only: Option<&str>,
+    selection: Selection<'_>,
     out_dir: &Path,
     force: bool,
     progress: &dyn CaseProgress,
@@ -145,7 +157,7 @@ pub fn reproduce(
         progress.note(&note);
     }
     let t = Instant::now();
-    let (manifest, runs) = run_studies(manifest_path, only, progress)?;
+    let (manifest, runs) = run_studies(manifest_path, selection, progress)?;
     let seconds = t.elapsed().as_secs_f64();
     let base = manifest_path.parent().unwrap_or(Path::new("."));
     let files = markdown::build(&manifest, &runs, base, seconds)?;
