@@ -21,7 +21,6 @@ pub mod geometry;
 pub mod mechanics;
 pub mod model;
 pub mod output;
-pub mod reproduce;
 pub mod rpim;
 pub mod scene;
 pub mod simulation;

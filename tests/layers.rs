@@ -1,12 +1,20 @@
-//! The root crate's layers import one way only (docs/architecture.md):
-//! `cli -> reproduce -> simulation -> {scene, contact, output} -> model -> mechanics ->
-//! rpim -> geometry`, with `error` beside every layer, importing none. This
-//! reads every `crate::` path in `src/` (outside test modules) and fails on
-//! an import that runs upwards or sideways.
+//! The root crate's layers import one way only (docs/architecture.md): the
+//! library's `simulation -> {scene, contact, output} -> model -> mechanics
+//! -> rpim -> geometry`, with `error` beside every layer, importing none;
+//! the binary (`src/main.rs`, `src/cli/`, `lcrpim reproduce` included) on
+//! top, reaching the library through `lcrpim::`.
+//!
+//! It reads what the compiler reads: comments and string literals are
+//! blanked, `#[cfg(test)]` items (inline test modules, and the files of
+//! `#[cfg(test)] mod name;`) are left out wherever they are in a file, use
+//! trees are expanded (`crate::{a, b::{c, d}}`), and `super::` chains that
+//! climb to the crate root are resolved. It fails on an import that runs
+//! upwards, or sideways except into the submodules named in [`SIDEWAYS`].
 
-use std::path::Path;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
 
-/// The layer of a top-level module; siblings share a rank.
+/// The layer of a top-level module of the library; siblings share a rank.
 fn rank(module: &str) -> Option<u32> {
     Some(match module {
         "geometry" => 0,
@@ -15,17 +23,21 @@ fn rank(module: &str) -> Option<u32> {
         "model" => 3,
         "contact" | "scene" | "output" => 4,
         "simulation" => 5,
-        "reproduce" => 6,
-        "cli" => 7,
         _ => return None,
     })
 }
 
-/// Sideways imports between siblings that the layout allows: the scene
-/// builds the contact laws, the output formats the pair records.
-const SIDEWAYS: [(&str, &str); 2] = [("scene", "contact"), ("output", "contact")];
+/// Sideways imports between siblings that the layout allows, by submodule
+/// (never a whole module): the scene builds the contact laws and names the
+/// pair scheme, the output formats the pair records and states.
+const SIDEWAYS: [(&str, &str, &str); 4] = [
+    ("scene", "contact", "law"),
+    ("scene", "contact", "pairs"),
+    ("output", "contact", "law"),
+    ("output", "contact", "record"),
+];
 
-fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
         if path.is_dir() {
@@ -36,47 +48,372 @@ fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
+/// Whether `rel` (relative to `src/`) is in the binary rather than the
+/// library.
+fn in_binary(rel: &Path) -> bool {
+    rel == Path::new("main.rs") || rel.starts_with("cli")
+}
+
+/// The module path of the file `rel`: `contact/pairs.rs` -> [contact,
+/// pairs], `contact/mod.rs` -> [contact], `lib.rs` and `main.rs` -> [].
+fn module_path(rel: &Path) -> Vec<String> {
+    let mut parts: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    let last = parts.pop().unwrap();
+    match last.as_str() {
+        "mod.rs" | "lib.rs" | "main.rs" => {}
+        _ => parts.push(last.trim_end_matches(".rs").to_string()),
+    }
+    parts
+}
+
+/// The directory that holds the files of the submodules of `rel`.
+fn submodule_dir(rel: &Path) -> PathBuf {
+    let name = rel.file_name().unwrap().to_string_lossy();
+    let dir = rel.parent().unwrap_or(Path::new("")).to_path_buf();
+    match name.as_ref() {
+        "mod.rs" | "lib.rs" | "main.rs" => dir,
+        _ => dir.join(name.trim_end_matches(".rs")),
+    }
+}
+
+/// `text` with comments, string literals and character literals replaced
+/// by spaces (newlines kept), so that only code remains.
+fn code_only(text: &str) -> String {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let blank = |out: &mut String, ch: char| out.push(if ch == '\n' { '\n' } else { ' ' });
+    let mut i = 0;
+    while i < c.len() {
+        let next = c.get(i + 1).copied();
+        if c[i] == '/' && next == Some('/') {
+            while i < c.len() && c[i] != '\n' {
+                blank(&mut out, c[i]);
+                i += 1;
+            }
+        } else if c[i] == '/' && next == Some('*') {
+            let mut depth = 0;
+            while i < c.len() {
+                if c[i] == '/' && c.get(i + 1) == Some(&'*') {
+                    depth += 1;
+                    out.push_str("  ");
+                    i += 2;
+                } else if c[i] == '*' && c.get(i + 1) == Some(&'/') {
+                    depth -= 1;
+                    out.push_str("  ");
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    blank(&mut out, c[i]);
+                    i += 1;
+                }
+            }
+        } else if c[i] == 'r'
+            && (next == Some('"') || next == Some('#'))
+            && (i == 0 || !is_ident(c[i - 1]))
+        {
+            // A raw string r"..." or r#"..."#.
+            let mut j = i + 1;
+            while c.get(j) == Some(&'#') {
+                j += 1;
+            }
+            if c.get(j) != Some(&'"') {
+                out.push(c[i]);
+                i += 1;
+                continue;
+            }
+            let hashes = j - i - 1;
+            j += 1;
+            while j < c.len() && !(c[j] == '"' && (1..=hashes).all(|h| c.get(j + h) == Some(&'#')))
+            {
+                j += 1;
+            }
+            let end = (j + 1 + hashes).min(c.len());
+            for &ch in &c[i..end] {
+                blank(&mut out, ch);
+            }
+            i = end;
+        } else if c[i] == '"' {
+            blank(&mut out, c[i]);
+            i += 1;
+            while i < c.len() && c[i] != '"' {
+                if c[i] == '\\' {
+                    blank(&mut out, c[i]);
+                    i += 1;
+                }
+                if i < c.len() {
+                    blank(&mut out, c[i]);
+                    i += 1;
+                }
+            }
+            if i < c.len() {
+                blank(&mut out, c[i]);
+                i += 1;
+            }
+        } else if c[i] == '\'' {
+            // A character literal ('x', '\n', '\u{..}'), not a lifetime.
+            let end = if next == Some('\\') {
+                (i + 2..c.len()).find(|&j| c[j] == '\'')
+            } else if c.get(i + 2) == Some(&'\'') {
+                Some(i + 2)
+            } else {
+                None
+            };
+            match end {
+                Some(e) => {
+                    for &ch in &c[i..=e] {
+                        blank(&mut out, ch);
+                    }
+                    i = e + 1;
+                }
+                None => {
+                    out.push(c[i]);
+                    i += 1;
+                }
+            }
+        } else {
+            out.push(c[i]);
+            i += 1;
+        }
+    }
+    out
+}
+
+fn is_ident(ch: char) -> bool {
+    ch.is_ascii_alphanumeric() || ch == '_'
+}
+
+/// The `#[cfg(test)]` items of `code` (as [`code_only`] leaves it): their
+/// byte ranges, and the names of those that are `mod name;` (a file).
+fn test_items(code: &str) -> (Vec<(usize, usize)>, Vec<String>) {
+    let b = code.as_bytes();
+    let (mut ranges, mut files) = (Vec::new(), Vec::new());
+    let mut from = 0;
+    while let Some(k) = code[from..].find("#[cfg(test)]") {
+        let start = from + k;
+        let mut i = start + "#[cfg(test)]".len();
+        // Further attributes, then the item up to `;` or its closing brace.
+        let item_start = loop {
+            while i < b.len() && b[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            if code[i..].starts_with("#[") {
+                let mut depth = 0;
+                while i < b.len() {
+                    match b[i] {
+                        b'[' => depth += 1,
+                        b']' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                i += 1;
+                                break;
+                            }
+                        }
+                        _ => {}
+                    }
+                    i += 1;
+                }
+            } else {
+                break i;
+            }
+        };
+        let mut depth = 0i32;
+        let mut end = b.len();
+        while i < b.len() {
+            match b[i] {
+                b'(' | b'[' | b'{' => depth += 1,
+                b')' | b']' => depth -= 1,
+                b'}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = i + 1;
+                        break;
+                    }
+                }
+                b';' if depth == 0 => {
+                    end = i + 1;
+                    let item: Vec<&str> = code[item_start..i].split_whitespace().collect();
+                    if let ["mod", name] | ["pub", "mod", name] | ["pub(crate)", "mod", name] =
+                        item.as_slice()
+                    {
+                        files.push(name.to_string());
+                    }
+                    break;
+                }
+                _ => {}
+            }
+            i += 1;
+        }
+        ranges.push((start, end));
+        from = end;
+    }
+    (ranges, files)
+}
+
+/// `code` without its test items.
+fn without_test_items(code: &str) -> String {
+    let (ranges, _) = test_items(code);
+    let mut out = code.to_string();
+    for (s, e) in ranges.into_iter().rev() {
+        let blanked: String = code[s..e]
+            .chars()
+            .map(|ch| if ch == '\n' { '\n' } else { ' ' })
+            .collect();
+        out.replace_range(s..e, &blanked);
+    }
+    out
+}
+
+/// Expands the use tree (or path) at the start of `s` into its paths:
+/// `a::{b, c::d}` -> [a, b], [a, c, d]; `a::*` -> [a].
+fn expand(s: &str, prefix: &[String], out: &mut Vec<Vec<String>>) -> usize {
+    let b = s.as_bytes();
+    let mut i = 0;
+    let mut path = prefix.to_vec();
+    loop {
+        while i < b.len() && b[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        if i < b.len() && b[i] == b'{' {
+            i += 1;
+            loop {
+                while i < b.len() && (b[i].is_ascii_whitespace() || b[i] == b',') {
+                    i += 1;
+                }
+                if i >= b.len() || b[i] == b'}' {
+                    return i + 1;
+                }
+                // `*` adds the path so far and consumes nothing.
+                i += expand(&s[i..], &path, out).max(1);
+            }
+        }
+        let start = i;
+        while i < b.len() && is_ident(b[i] as char) {
+            i += 1;
+        }
+        if i > start && &s[start..i] != "self" {
+            path.push(s[start..i].to_string());
+        }
+        let rest = &s[i..];
+        let gap = rest.len() - rest.trim_start().len();
+        if i > start && rest.trim_start().starts_with("::") {
+            i += gap + 2;
+            continue;
+        }
+        if !path.is_empty() {
+            out.push(path);
+        }
+        return i;
+    }
+}
+
+/// The crate-root paths named in `code` by the file whose module path is
+/// `module`: after `crate::`, or after enough `super::` to climb to the
+/// root.
+fn root_paths(code: &str, module: &[String]) -> Vec<Vec<String>> {
+    let mut paths = Vec::new();
+    let b = code.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        let boundary = i == 0 || !(is_ident(b[i - 1] as char) || b[i - 1] == b':');
+        if boundary && code[i..].starts_with("crate::") {
+            i += "crate::".len();
+            i += expand(&code[i..], &[], &mut paths).max(1);
+        } else if boundary && code[i..].starts_with("super::") {
+            let mut here = module.to_vec();
+            while code[i..].starts_with("super::") {
+                here.pop();
+                i += "super::".len();
+            }
+            let mut found = Vec::new();
+            i += expand(&code[i..], &here, &mut found).max(1);
+            paths.extend(found);
+        } else {
+            i += 1;
+        }
+    }
+    paths
+}
+
+/// The imports of one library file against the layers, as
+/// `file -> target` lines.
+fn violations(rel: &Path, text: &str) -> (usize, Vec<String>) {
+    let module = module_path(rel);
+    let Some(top) = module.first() else {
+        return (0, Vec::new());
+    };
+    let code = without_test_items(&code_only(text));
+    let mut wrong = Vec::new();
+    let mut edges = 0;
+    for path in root_paths(&code, &module) {
+        let Some(target) = path.first() else { continue };
+        if target == top {
+            continue;
+        }
+        edges += 1;
+        let sideways = |p: &[String]| {
+            SIDEWAYS
+                .iter()
+                .any(|&(from, to, sub)| from == top && p.len() >= 2 && p[0] == to && p[1] == sub)
+        };
+        let ok = match (rank(top), rank(target)) {
+            _ if target == "error" => top != "error",
+            (Some(a), Some(b)) => b < a || (a == b && sideways(&path)),
+            _ => false,
+        };
+        if !ok {
+            wrong.push(format!("{} -> {}", rel.display(), path.join("::")));
+        }
+    }
+    (edges, wrong)
+}
+
+/// The files of `#[cfg(test)] mod name;` and everything below them.
+fn test_files(src: &Path, files: &[PathBuf]) -> BTreeSet<PathBuf> {
+    let mut dirs = Vec::new();
+    let mut out = BTreeSet::new();
+    for file in files {
+        let rel = file.strip_prefix(src).unwrap();
+        let code = code_only(&std::fs::read_to_string(file).unwrap());
+        for name in test_items(&code).1 {
+            let dir = submodule_dir(rel);
+            out.insert(dir.join(format!("{name}.rs")));
+            dirs.push(dir.join(&name));
+        }
+    }
+    for file in files {
+        let rel = file.strip_prefix(src).unwrap();
+        if dirs.iter().any(|d| rel.starts_with(d)) {
+            out.insert(rel.to_path_buf());
+        }
+    }
+    out
+}
+
 #[test]
 fn imports_run_one_way() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
+    let tests = test_files(&src, &files);
+    assert!(
+        tests.contains(Path::new("contact/tests.rs")),
+        "the test files are not found: {tests:?}"
+    );
     let mut wrong = Vec::new();
     let mut edges = 0;
     for file in &files {
         let rel = file.strip_prefix(&src).unwrap();
-        let top = rel
-            .components()
-            .next()
-            .unwrap()
-            .as_os_str()
-            .to_string_lossy()
-            .trim_end_matches(".rs")
-            .to_string();
-        if rel.file_name().is_some_and(|n| n == "tests.rs") {
+        if tests.contains(rel) || in_binary(rel) {
             continue;
         }
-        let text = std::fs::read_to_string(file).unwrap();
-        // Test modules may reach anywhere.
-        let code = text.split("#[cfg(test)]\nmod ").next().unwrap();
-        for (i, _) in code.match_indices("crate::") {
-            let target: String = code[i + 7..]
-                .chars()
-                .take_while(|c| c.is_ascii_lowercase() || *c == '_')
-                .collect();
-            if target == top || target.is_empty() {
-                continue;
-            }
-            edges += 1;
-            let ok = match (rank(&top), rank(&target)) {
-                _ if target == "error" => top != "error",
-                (Some(a), Some(b)) => b < a || SIDEWAYS.contains(&(top.as_str(), target.as_str())),
-                _ => false,
-            };
-            if !ok {
-                wrong.push(format!("{} -> {target}", rel.display()));
-            }
-        }
+        let (e, w) = violations(rel, &std::fs::read_to_string(file).unwrap());
+        edges += e;
+        wrong.extend(w);
     }
     assert!(
         edges > 50,
@@ -88,5 +425,62 @@ fn imports_run_one_way() {
         wrong.is_empty(),
         "imports against the layers:\n{}",
         wrong.join("\n")
+    );
+}
+
+#[test]
+fn the_library_does_not_hold_the_reproduce_application() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    assert!(!src.join("reproduce").exists());
+    let lib = code_only(&std::fs::read_to_string(src.join("lib.rs")).unwrap());
+    assert!(!lib.contains("mod reproduce"), "lib.rs declares reproduce");
+    assert!(src.join("cli/reproduce/mod.rs").is_file());
+}
+
+/// Planted violations, one per way the reading could miss one.
+#[test]
+fn planted_violations_are_seen() {
+    let wrong = |rel: &str, text: &str| violations(Path::new(rel), text).1;
+    // Upwards in a use tree, beside an allowed import.
+    assert_eq!(
+        wrong(
+            "contact/law.rs",
+            "use crate::{geometry::Domain, simulation::Results};"
+        ),
+        ["contact/law.rs -> simulation::Results"]
+    );
+    // Nested trees.
+    assert_eq!(
+        wrong("model.rs", "use crate::{rpim, output::{csv, vtu::X}};").len(),
+        2
+    );
+    // super::super climbing to the root.
+    assert_eq!(
+        wrong("contact/pairs.rs", "use super::super::simulation::x;"),
+        ["contact/pairs.rs -> simulation::x"]
+    );
+    assert!(wrong("contact/pairs.rs", "use super::law::X;").is_empty());
+    assert!(wrong("contact/pairs/tributary.rs", "use super::super::law::X;").is_empty());
+    // Sideways: the named submodule only, not the whole module.
+    assert!(wrong("output/plot.rs", "use crate::contact::record::PairRecord;").is_empty());
+    assert_eq!(
+        wrong("output/plot.rs", "use crate::contact::PairState;"),
+        ["output/plot.rs -> contact::PairState"]
+    );
+    assert_eq!(wrong("output/plot.rs", "use crate::contact;").len(), 1);
+    // Code after a test module is read; the test module and comments and
+    // strings are not.
+    let text = "#[cfg(test)]\nmod tests {\n use crate::simulation::x;\n}\n\
+                // crate::simulation in a comment\n\
+                const S: &str = \"crate::simulation\";\n\
+                fn f() { crate::simulation::run(); }\n";
+    assert_eq!(
+        wrong("scene/build.rs", text),
+        ["scene/build.rs -> simulation::run"]
+    );
+    // A lifetime is not a character literal.
+    assert_eq!(
+        wrong("rpim/mod.rs", "fn f<'a>(x: &'a crate::model::B) {}"),
+        ["rpim/mod.rs -> model::B"]
     );
 }

@@ -1,28 +1,19 @@
-//! `lcrpim reproduce`: the paper's Section 5 from one manifest
-//! (`scenes/paper/studies.toml`, see [`manifest`]): every case of every
-//! study simulated, then one report (`report.md`, an SVG per figure, a CSV
-//! per table) written the way a run writes its outputs (staged, then
-//! renamed in, with a manifest; [`crate::simulation::write`]).
+//! Running the studies: every case of the chosen studies simulated, one
+//! after another, then the report written the way a run writes its outputs
+//! (staged, then renamed in, with a manifest;
+//! [`lcrpim::simulation::write`]).
 //!
 //! A case that fails (a check refuses it, the LCP is not solved) does not
 //! stop the others: the report says which failed and why.
 
-mod cattaneo;
-mod convergence;
-pub mod manifest;
-mod markdown;
-mod metrics;
-mod reference;
-mod table;
-mod tables;
-
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::error::Error;
-use crate::simulation::{simulate_with, write, Results, SimulationOptions};
+use lcrpim::error::Error;
+use lcrpim::simulation::{simulate_with, write, Results, SimulationOptions};
 
-pub use manifest::{load_manifest, Analysis, Manifest, Study, MANIFEST_FILE};
+use super::manifest::{load_manifest, Manifest};
+use super::markdown;
 
 /// Told of the cases as they run.
 pub trait CaseProgress: Send + Sync {
@@ -35,10 +26,6 @@ pub trait CaseProgress: Send + Sync {
     fn note(&self, _message: &str) {}
 }
 
-/// Tells nothing.
-pub struct Quiet;
-impl CaseProgress for Quiet {}
-
 /// One case's outcome.
 #[derive(Debug)]
 pub struct CaseRun {
@@ -47,7 +34,7 @@ pub struct CaseRun {
     /// Case index in the study.
     pub case: usize,
     /// The scene it ran.
-    pub scene: crate::scene::Scene,
+    pub scene: lcrpim::scene::Scene,
     /// Its results, or the error that stopped it.
     pub results: Result<Results, String>,
     /// Wall time of `simulate` (bodies, factorisation, contact; no output).
@@ -174,6 +161,3 @@ pub fn reproduce(
         seconds,
     })
 }
-
-pub use metrics::{case_metrics, CaseMetrics};
-pub use reference::{pressure_error, read_reference, ReferenceCurve};

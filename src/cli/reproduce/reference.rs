@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use crate::contact::record::PairRecord;
-use crate::error::Error;
+use lcrpim::contact::record::PairRecord;
+use lcrpim::error::Error;
 
 /// A reference curve read from a CalculiX CSV (and its JSON beside it).
 #[derive(Debug, Clone, Default)]

@@ -2,9 +2,9 @@
 
 use std::collections::BTreeMap;
 
-use crate::contact::law::PairState;
-use crate::contact::record::PairRecord;
-use crate::scene::Scene;
+use lcrpim::contact::law::PairState;
+use lcrpim::contact::record::PairRecord;
+use lcrpim::scene::Scene;
 
 /// What the report reads off one interface of a case (last step).
 #[derive(Debug, Clone, Default)]
@@ -43,7 +43,7 @@ pub struct CaseMetrics {
 }
 
 /// The metrics of every interface of a finished case.
-pub fn case_metrics(scene: &Scene, r: &crate::simulation::Results) -> Vec<CaseMetrics> {
+pub fn case_metrics(scene: &Scene, r: &lcrpim::simulation::Results) -> Vec<CaseMetrics> {
     let last = r.pairs.len().saturating_sub(1);
     let step = &r.summary.steps[r.summary.steps.len() - 1];
     scene

@@ -1,14 +1,14 @@
 //! The convergence studies: error against a reference vs nodes and wall
 //! time, a plot and a table.
 
-use crate::error::Error;
-use crate::output::figure::{Panel, Series, Style};
-use crate::reproduce::manifest::{Reference, Study};
-use crate::reproduce::markdown::Out;
-use crate::reproduce::metrics::case_metrics;
-use crate::reproduce::reference::{pressure_error, records_curve, ReferenceCurve};
-use crate::reproduce::table::Table;
-use crate::reproduce::CaseRun;
+use crate::cli::reproduce::manifest::{Reference, Study};
+use crate::cli::reproduce::markdown::Out;
+use crate::cli::reproduce::metrics::case_metrics;
+use crate::cli::reproduce::reference::{pressure_error, records_curve, ReferenceCurve};
+use crate::cli::reproduce::table::Table;
+use crate::cli::reproduce::CaseRun;
+use lcrpim::error::Error;
+use lcrpim::output::figure::{Panel, Series, Style};
 
 /// A convergence curve: its label, (nodes, error) and (seconds, error).
 type ConvergenceCurve = (String, Vec<(f64, f64)>, Vec<(f64, f64)>);
@@ -16,7 +16,7 @@ type ConvergenceCurve = (String, Vec<(f64, f64)>, Vec<(f64, f64)>);
 pub(crate) fn convergence(
     out: &mut Out,
     st: &Study,
-    ok: &[(&CaseRun, &crate::simulation::Results)],
+    ok: &[(&CaseRun, &lcrpim::simulation::Results)],
     refs: &[(&Reference, ReferenceCurve)],
 ) -> Result<(), Error> {
     let Some(c) = &st.convergence else {
@@ -40,7 +40,7 @@ pub(crate) fn convergence(
         .and_then(|j| j.get("p0"))
         .and_then(|v| v.as_f64())
         .unwrap_or(f64::NAN);
-    let error = |res: &crate::simulation::Results, run: &CaseRun| -> f64 {
+    let error = |res: &lcrpim::simulation::Results, run: &CaseRun| -> f64 {
         match c.metric.as_str() {
             "hertz_p0" => case_metrics(&run.scene, res)[0]
                 .hertz

@@ -1,18 +1,18 @@
 //! The tables of the Hertz, spread (Table 1) and refinement studies.
 
-use crate::contact::profile::hertz_line_contact;
-use crate::error::Error;
-use crate::reproduce::manifest::{Reference, Study};
-use crate::reproduce::markdown::{e_star, Out};
-use crate::reproduce::metrics::{case_metrics, CaseMetrics};
-use crate::reproduce::reference::{records_curve, ReferenceCurve};
-use crate::reproduce::table::{num, pct, Table};
-use crate::reproduce::CaseRun;
+use crate::cli::reproduce::manifest::{Reference, Study};
+use crate::cli::reproduce::markdown::{e_star, Out};
+use crate::cli::reproduce::metrics::{case_metrics, CaseMetrics};
+use crate::cli::reproduce::reference::{records_curve, ReferenceCurve};
+use crate::cli::reproduce::table::{num, pct, Table};
+use crate::cli::reproduce::CaseRun;
+use lcrpim::contact::profile::hertz_line_contact;
+use lcrpim::error::Error;
 
 pub(crate) fn hertz_tables(
     out: &mut Out,
     st: &Study,
-    ok: &[(&CaseRun, &crate::simulation::Results)],
+    ok: &[(&CaseRun, &lcrpim::simulation::Results)],
     refs: &[(&Reference, ReferenceCurve)],
 ) -> Result<(), Error> {
     let mut t2 = Table::new(&[
@@ -107,7 +107,7 @@ pub(crate) fn hertz_tables(
 pub(crate) fn spread_table(
     out: &mut Out,
     st: &Study,
-    ok: &[(&CaseRun, &crate::simulation::Results)],
+    ok: &[(&CaseRun, &lcrpim::simulation::Results)],
 ) -> Result<(), Error> {
     let Some((c0, r0)) = ok.first() else {
         return Ok(());
@@ -161,7 +161,7 @@ pub(crate) fn spread_table(
 pub(crate) fn refinement_table(
     out: &mut Out,
     st: &Study,
-    ok: &[(&CaseRun, &crate::simulation::Results)],
+    ok: &[(&CaseRun, &lcrpim::simulation::Results)],
 ) -> Result<(), Error> {
     let mut t = Table::new(&[
         "case",

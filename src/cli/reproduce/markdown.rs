@@ -5,23 +5,23 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::contact::profile::hertz_line_contact;
-use crate::contact::record::PairRecord;
-use crate::error::Error;
-use crate::mechanics::PlaneMode;
-use crate::output::figure::{figure_svg, Panel, Series, Style};
-use crate::reproduce::cattaneo::cattaneo_mindlin_tables;
-use crate::reproduce::convergence::convergence;
-use crate::reproduce::manifest::{Analysis, Manifest, Reference, Study};
-use crate::reproduce::metrics::case_metrics;
-use crate::reproduce::reference::{pressure_error, read_reference, ReferenceCurve};
-use crate::reproduce::table::{num, pct, Table};
-use crate::reproduce::tables::{hertz_tables, refinement_table, spread_table};
-use crate::reproduce::CaseRun;
-use crate::scene::Scene;
+use crate::cli::reproduce::cattaneo::cattaneo_mindlin_tables;
+use crate::cli::reproduce::convergence::convergence;
+use crate::cli::reproduce::manifest::{Analysis, Manifest, Reference, Study};
+use crate::cli::reproduce::metrics::case_metrics;
+use crate::cli::reproduce::reference::{pressure_error, read_reference, ReferenceCurve};
+use crate::cli::reproduce::table::{num, pct, Table};
+use crate::cli::reproduce::tables::{hertz_tables, refinement_table, spread_table};
+use crate::cli::reproduce::CaseRun;
+use lcrpim::contact::profile::hertz_line_contact;
+use lcrpim::contact::record::PairRecord;
+use lcrpim::error::Error;
+use lcrpim::mechanics::PlaneMode;
+use lcrpim::output::figure::{figure_svg, Panel, Series, Style};
+use lcrpim::scene::Scene;
 
 /// A study's runs that succeeded, with their results.
-type Solved<'a> = [(&'a CaseRun, &'a crate::simulation::Results)];
+type Solved<'a> = [(&'a CaseRun, &'a lcrpim::simulation::Results)];
 /// The report being written: `report.md` and the files beside it.
 pub(crate) struct Out {
     md: String,
@@ -149,7 +149,7 @@ fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> R
         .iter()
         .map(|r| Ok((r, read_reference(&base.join(&r.file), r.tangential_sign)?)))
         .collect::<Result<_, Error>>()?;
-    let ok: Vec<(&CaseRun, &crate::simulation::Results)> = runs
+    let ok: Vec<(&CaseRun, &lcrpim::simulation::Results)> = runs
         .iter()
         .filter_map(|r| r.results.as_ref().ok().map(|res| (*r, res)))
         .collect();

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use crate::error::Error;
+use lcrpim::error::Error;
 
 /// A relative difference in percent with its sign, `+0.57 %`; `-` when not
 /// finite.

@@ -8,11 +8,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::error::Error;
-use crate::scene::{parse_scene, Scene};
-
-/// The manifest file's name beside the scenes.
-pub const MANIFEST_FILE: &str = "studies.toml";
+use lcrpim::error::Error;
+use lcrpim::scene::{parse_scene, Scene};
 
 /// What the report computes for a study beyond the common table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

@@ -1,5 +1,10 @@
-//! `lcrpim reproduce [--only NAME] --out DIR [--force]`: the paper's
-//! Section 5 from `scenes/paper/studies.toml`, one report.
+//! `lcrpim reproduce [--only NAME] [--fine] --out DIR [--force]`: the
+//! paper's Section 5 (and Cattaneo-Mindlin) from one manifest,
+//! `scenes/paper/studies.toml` (see [`manifest`]): every case of every
+//! study simulated ([`studies`]), then one report (`report.md`, an SVG per
+//! figure, a CSV per table; [`markdown`]). An application of its own on
+//! top of the library, beside the other commands: the library does not
+//! export it.
 //!
 //! Exit status: 0 every case ran; 1 a case failed (the report says which
 //! and why, and is written all the same); 2 bad input (the manifest, a
@@ -10,7 +15,20 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
-use lcrpim::reproduce::CaseProgress;
+
+mod cattaneo;
+mod convergence;
+mod manifest;
+mod markdown;
+mod metrics;
+mod reference;
+mod studies;
+mod table;
+mod tables;
+#[cfg(test)]
+mod tests;
+
+pub use studies::{reproduce, CaseProgress, CaseRun, Selection};
 
 /// Arguments of `lcrpim reproduce`.
 #[derive(Args)]
@@ -71,9 +89,9 @@ pub fn run(args: &ReproduceArgs) -> ExitCode {
         start: Instant::now(),
         quiet: args.quiet,
     };
-    match lcrpim::reproduce::reproduce(
+    match reproduce(
         &args.manifest,
-        lcrpim::reproduce::Selection {
+        Selection {
             only: args.only.as_deref(),
             fine: args.fine,
         },

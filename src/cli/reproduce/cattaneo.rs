@@ -1,23 +1,23 @@
 //! The Cattaneo-Mindlin study: per case (a grid) and step, the stick zone
 //! fitted to the stuck pairs against `a sqrt(1 - Q / (mu P))`, the shear
 //! against Cattaneo-Mindlin, the unloading step against Mindlin-Deresiewicz
-//! (all through [`crate::contact::cattaneo_mindlin`], as the scene's test),
+//! (all through [`lcrpim::contact::cattaneo_mindlin`], as the scene's test),
 //! and a plot of `shear / (mu p0)` against `x / a` with the theory.
 
-use crate::contact::cattaneo_mindlin::{
+use crate::cli::reproduce::manifest::Study;
+use crate::cli::reproduce::markdown::Out;
+use crate::cli::reproduce::table::{num, pct, Table};
+use crate::cli::reproduce::CaseRun;
+use lcrpim::contact::cattaneo_mindlin::{
     loading_shear, loading_step, unloading_shear, unloading_step, CattaneoContact, LoadingStep,
     UnloadingStep,
 };
-use crate::error::Error;
-use crate::mechanics::PlaneMode;
-use crate::output::figure::{Panel, Series, Style};
-use crate::reproduce::manifest::Study;
-use crate::reproduce::markdown::Out;
-use crate::reproduce::table::{num, pct, Table};
-use crate::reproduce::CaseRun;
-use crate::scene::schema::GeometrySpec;
-use crate::scene::Scene;
-use crate::simulation::Results;
+use lcrpim::error::Error;
+use lcrpim::mechanics::PlaneMode;
+use lcrpim::output::figure::{Panel, Series, Style};
+use lcrpim::scene::schema::GeometrySpec;
+use lcrpim::scene::Scene;
+use lcrpim::simulation::Results;
 
 /// A step of a case, read against the theory.
 enum StepReading {
