@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
-"""The two accuracy-cost tables of docs/lcp-benchmarks.md from OUT/accuracy_cost.csv.
+"""The tables of one accuracy-cost run (scripts/accuracy_cost.sh writes them
+to OUT/tables.md): the two LCP tables of docs/lcp-benchmarks.md from
+OUT/accuracy_cost.csv, the MLCP and relay table of docs/mlcp-siconos.md from
+OUT/mlcp_siconos.csv (scripts/mlcp_siconos_time.py), and the load average
+over the run from OUT/loadavg.csv.
 
-    python3 scripts/accuracy_cost_tables.py docs/accuracy-cost.csv
+    python3 scripts/accuracy_cost_tables.py ACCURACY_COST_CSV [MLCP_CSV [LOADAVG_CSV]]
 
-Times are the CSV's medians in milliseconds; the ratios are taken within
-the file (one run, ours and Siconos side by side).
+LCP times are the CSV's medians in milliseconds, MLCP times in
+microseconds; the ratios are taken within the file (one run, ours and
+Siconos side by side).
 """
 import csv
 import sys
@@ -68,5 +73,59 @@ def main(path):
               f" ({bp['status'] if bp else '-'}) | {fmt(ms(a))} ({how}) | {fmt(ms(si))}{st(si)} | {pgs} |")
 
 
+SICONOS_MLCP = ("siconos_enum", "siconos_direct_enum", "siconos_lcp_lemke", "siconos_pgs")
+
+
+def mlcp_table(path):
+    """One row per file: ours (its method, time, status, residual) and each
+    Siconos MLCP solver (time, info, the same residual recomputed)."""
+    rows = list(csv.DictReader(open(path)))
+    files = []
+    for r in rows:
+        if r["file"] not in files:
+            files.append(r["file"])
+    us = lambda r: f"{float(r['median_s']) * 1e6:.3g}" if r["median_s"] else "-"
+    res = lambda r: f"{float(r['residual']):.1e}" if r["residual"] else "-"
+    print("| file | kind | n, m | ours: method, us (status, r) | "
+          + " | ".join(f"{s[len('siconos_'):]} us (info, r)" for s in SICONOS_MLCP) + " |")
+    print("|---|---|---|---|" + "---|" * len(SICONOS_MLCP))
+    for f in files:
+        mine = [r for r in rows if r["file"] == f and r["solver"].startswith("ours")]
+        theirs = {r["solver"]: r for r in rows if r["file"] == f and r["solver"].startswith("siconos")}
+        o = mine[0] if mine else None
+        if not o:
+            ours = "-"
+        elif not o["median_s"]:
+            ours = o["status"]
+        else:
+            ours = f"{o['solver'][len('ours_'):]}, {us(o)} ({o['status']}, {res(o)})"
+        cells = []
+        for s in SICONOS_MLCP:
+            t = theirs.get(s)
+            if t:
+                cells.append(f"{us(t)} ({t['status'].replace('info=', '')}, {res(t)})")
+            elif "siconos" in theirs:
+                cells.append(theirs["siconos"]["status"])
+            else:
+                cells.append("not timed" if (o and o["kind"] == "boxed") else "-")
+        kind = (o["kind"] if o else "") or next((t["kind"] for t in theirs.values()), "-")
+        nm = (o["n"] + (f", {o['m']}" if o["m"] else "")) if o and o["n"] else "-"
+        print(f"| {f} | {kind} | {nm} | {ours} | " + " | ".join(cells) + " |")
+
+
+def load_line(path):
+    rows = list(csv.DictReader(open(path)))
+    loads = [float(r["load1"]) for r in rows]
+    print(f"Load average (1 minute) over the run: {min(loads):.2f} to {max(loads):.2f} "
+          f"({len(rows)} samples, {rows[0]['time_utc']} to {rows[-1]['time_utc']} UTC: "
+          + ", ".join(f"{r['stage']} {float(r['load1']):.2f}" for r in rows) + ").")
+
+
 if __name__ == "__main__":
+    if len(sys.argv) > 3:
+        load_line(sys.argv[3])
+        print()
     main(sys.argv[1])
+    if len(sys.argv) > 2:
+        print()
+        mlcp_table(sys.argv[2])

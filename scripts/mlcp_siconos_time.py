@@ -25,8 +25,13 @@ Needs python3-siconos (apt-get install -y python3-siconos), runs under
 /usr/bin/python3, and the built example (cargo build --release -p lcpsolve
 --example mlcp_time).
 
-usage: mlcp_siconos_time.py [--reps K] [--ours PATH] FILE...
-    (a FILE under a directory named `relay` is read as a relay problem)
+usage: mlcp_siconos_time.py [--reps K] [--ours PATH] [--ours-only] FILE...
+    (a FILE under a directory named `relay` is read as a relay problem;
+    --ours-only: no Siconos rows, and no need for Siconos or numpy)
+
+scripts/accuracy_cost.sh runs it on the shared files after the LCP
+benchmark, in the same run, and scripts/accuracy_cost_tables.py makes its
+table.
 """
 import os
 import statistics
@@ -34,15 +39,22 @@ import subprocess
 import sys
 import time
 
-import numpy as np
-import siconos.numerics as sn
-
+# Siconos and numpy are imported only when Siconos is timed (not with
+# --ours-only), so that the accuracy-cost run works without them.
+np = sn = None
 SICONOS_MLCP = [
-    ("siconos_enum", sn.SICONOS_MLCP_ENUM),
-    ("siconos_direct_enum", sn.SICONOS_MLCP_DIRECT_ENUM),
-    ("siconos_lcp_lemke", sn.SICONOS_MLCP_LCP_LEMKE),
-    ("siconos_pgs", sn.SICONOS_MLCP_PGS),
+    ("siconos_enum", "SICONOS_MLCP_ENUM"),
+    ("siconos_direct_enum", "SICONOS_MLCP_DIRECT_ENUM"),
+    ("siconos_lcp_lemke", "SICONOS_MLCP_LCP_LEMKE"),
+    ("siconos_pgs", "SICONOS_MLCP_PGS"),
 ]
+
+
+def import_siconos():
+    global np, sn
+    import numpy
+    import siconos.numerics
+    np, sn = numpy, siconos.numerics
 
 
 def natural(n, m, M, q, z):
@@ -75,7 +87,8 @@ def siconos_rows(path, reps):
     n, m = probe.n, probe.m
     M, q = dense_mq(probe)
     rows = []
-    for name, sid in SICONOS_MLCP:
+    for name, constant in SICONOS_MLCP:
+        sid = getattr(sn, constant)
         times, info, err, z = [], None, float("nan"), None
         for _ in range(reps):
             p = sn.MLCP()
@@ -102,10 +115,13 @@ def ours(binary, path, reps):
 
 
 def main(argv):
-    reps, binary, files = 11, None, []
+    reps, binary, files, siconos = 11, None, [], True
     i = 0
     while i < len(argv):
-        if argv[i] == "--reps":
+        if argv[i] == "--ours-only":
+            siconos = False
+            i += 1
+        elif argv[i] == "--reps":
             reps = int(argv[i + 1])
             i += 2
         elif argv[i] == "--ours":
@@ -118,6 +134,8 @@ def main(argv):
         root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
         target = os.environ.get("CARGO_TARGET_DIR", os.path.join(root, "target"))
         binary = os.path.join(target, "release", "examples", "mlcp_time")
+    if siconos:
+        import_siconos()
     print("file,kind,n,m,solver,median_s,reps,status,residual,residual_siconos")
     for path in files:
         mine = ours(binary, path, reps)
@@ -127,7 +145,7 @@ def main(argv):
             # Rectangular_mlcp.dat: Siconos' own suite leaves it out (its
             # storages disagree in size) and its reader crashes on it here.
             print(f"{os.path.basename(path)},mlcp,,,siconos,,{reps},not run,,")
-        elif not relay:
+        elif siconos and not relay:
             sys.stdout.flush()
             # Siconos prints its diagnostics on the C stdout: keep the CSV clean.
             saved = os.dup(1)

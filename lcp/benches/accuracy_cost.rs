@@ -35,7 +35,8 @@
 //!   `OUT/problems/<stem>_n<n>.dat` (Siconos dense format) with their
 //!   planted solutions in `.zstar`, so that `scripts/siconos_time.py` times
 //!   Siconos on the same data;
-//! - `LCP_BENCH_MERGE=1`: solve nothing; read every `OUT/*.csv` row (ours
+//! - `LCP_BENCH_MERGE=1`: solve nothing; read every `OUT/ours-*.csv` and
+//!   `OUT/siconos-*.csv` row (ours
 //!   and Siconos', same columns), print one table with the ratios to
 //!   Siconos, write `OUT/accuracy_cost.csv` and `OUT/accuracy_cost.svg`.
 //!
@@ -659,8 +660,10 @@ fn merge(out: &Path) {
         .flatten()
         .map(|e| e.path())
         .filter(|p| {
-            p.extension().is_some_and(|e| e == "csv")
-                && p.file_name().is_some_and(|f| f != "accuracy_cost.csv")
+            // The rows of ours and of scripts/siconos_time.py, not the
+            // other CSVs of the run (the MLCP timings, the load average).
+            let name = p.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
+            name.ends_with(".csv") && (name.starts_with("ours-") || name.starts_with("siconos-"))
         })
         .collect();
     files.sort();
