@@ -662,7 +662,9 @@ fn merge(out: &Path) {
         .filter(|p| {
             // The rows of ours and of scripts/siconos_time.py, not the
             // other CSVs of the run (the MLCP timings, the load average).
-            let name = p.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
+            let name = p
+                .file_name()
+                .map_or(String::new(), |f| f.to_string_lossy().into_owned());
             name.ends_with(".csv") && (name.starts_with("ours-") || name.starts_with("siconos-"))
         })
         .collect();
