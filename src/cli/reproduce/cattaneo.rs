@@ -203,6 +203,16 @@ pub(crate) fn cattaneo_mindlin_tables(
     Ok(())
 }
 
+/// One step's curve in the plot: its panel (0 loading, 1 unloading),
+/// Hertz's `a` and `p0`, its legend, and the theory's `tau / (mu p0)` at `x`.
+struct StepCurve {
+    panel: usize,
+    a: f64,
+    p0: f64,
+    label: String,
+    theory: Box<dyn Fn(f64) -> f64>,
+}
+
 /// Below this `Q / (mu P)` a step has no tangential load (round-off).
 const NO_TANGENTIAL_LOAD: f64 = 1e-6;
 
@@ -221,41 +231,47 @@ fn profile_panels(
     let mut sign = 1.0;
     for (k, reading) in readings.iter().enumerate() {
         let pairs = &res.pairs[k][0];
-        let (panel, a, p0, label, theory): (usize, f64, f64, String, Box<dyn Fn(f64) -> f64>) =
-            match reading {
-                StepReading::Loading(s) if s.ratio > NO_TANGENTIAL_LOAD => {
-                    if let Some(centre) = pairs
-                        .iter()
-                        .min_by(|x, y| x.x[0].abs().total_cmp(&y.x[0].abs()))
-                    {
-                        sign = centre.shear.signum();
-                    }
-                    let (a, c) = (s.a, s.c_theory);
-                    (
-                        0,
-                        s.a,
-                        s.p0,
-                        format!("step {}, Q/(mu P) = {:.2}", k + 1, s.ratio),
-                        Box::new(move |x| loading_shear(a, c, x)),
-                    )
+        let curve = match reading {
+            StepReading::Loading(s) if s.ratio > NO_TANGENTIAL_LOAD => {
+                if let Some(centre) = pairs
+                    .iter()
+                    .min_by(|x, y| x.x[0].abs().total_cmp(&y.x[0].abs()))
+                {
+                    sign = centre.shear.signum();
                 }
-                StepReading::Unloading(u) => {
-                    let (a, c, c_star) = (u.a, u.c, u.c_star);
-                    (
-                        1,
-                        u.a,
-                        u.p0,
-                        format!(
-                            "step {}, Q/(mu P) = {:.2} after {:.2}",
-                            k + 1,
-                            u.ratio,
-                            u.peak_ratio
-                        ),
-                        Box::new(move |x| unloading_shear(a, c, c_star, x)),
-                    )
+                let (a, c) = (s.a, s.c_theory);
+                StepCurve {
+                    panel: 0,
+                    a,
+                    p0: s.p0,
+                    label: format!("step {}, Q/(mu P) = {:.2}", k + 1, s.ratio),
+                    theory: Box::new(move |x| loading_shear(a, c, x)),
                 }
-                _ => continue,
-            };
+            }
+            StepReading::Unloading(u) => {
+                let (a, c, c_star) = (u.a, u.c, u.c_star);
+                StepCurve {
+                    panel: 1,
+                    a,
+                    p0: u.p0,
+                    label: format!(
+                        "step {}, Q/(mu P) = {:.2} after {:.2}",
+                        k + 1,
+                        u.ratio,
+                        u.peak_ratio
+                    ),
+                    theory: Box::new(move |x| unloading_shear(a, c, c_star, x)),
+                }
+            }
+            _ => continue,
+        };
+        let StepCurve {
+            panel,
+            a,
+            p0,
+            label,
+            theory,
+        } = curve;
         let mut points: Vec<(f64, f64)> = pairs
             .iter()
             .filter(|pr| pr.x[0].abs() <= 1.2 * a)
