@@ -1,27 +1,19 @@
-//! `lcrpim reproduce`: the paper's Section 5 from one manifest
-//! (`scenes/paper/studies.toml`, see [`manifest`]): every case of every
-//! study simulated, then one report (`report.md`, an SVG per figure, a CSV
-//! per table) written the way a run writes its outputs (staged, then
-//! renamed in, with a manifest; [`crate::simulation::write`]).
+//! Running the studies: every case of the chosen studies simulated, one
+//! after another, then the report written the way a run writes its outputs
+//! (staged, then renamed in, with a manifest;
+//! [`lcrpim::simulation::write`]).
 //!
 //! A case that fails (a check refuses it, the LCP is not solved) does not
 //! stop the others: the report says which failed and why.
 
-mod convergence;
-pub mod manifest;
-mod markdown;
-mod metrics;
-mod reference;
-mod table;
-mod tables;
-
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::error::Error;
-use crate::simulation::{simulate_with, write, Results, SimulationOptions};
+use lcrpim::error::Error;
+use lcrpim::simulation::{simulate_with, write, Results, SimulationOptions};
 
-pub use manifest::{load_manifest, Analysis, Manifest, Study, MANIFEST_FILE};
+use super::manifest::{load_manifest, Manifest};
+use super::markdown;
 
 /// Told of the cases as they run.
 pub trait CaseProgress: Send + Sync {
@@ -34,10 +26,6 @@ pub trait CaseProgress: Send + Sync {
     fn note(&self, _message: &str) {}
 }
 
-/// Tells nothing.
-pub struct Quiet;
-impl CaseProgress for Quiet {}
-
 /// One case's outcome.
 #[derive(Debug)]
 pub struct CaseRun {
@@ -46,7 +34,7 @@ pub struct CaseRun {
     /// Case index in the study.
     pub case: usize,
     /// The scene it ran.
-    pub scene: crate::scene::Scene,
+    pub scene: lcrpim::scene::Scene,
     /// Its results, or the error that stopped it.
     pub results: Result<Results, String>,
     /// Wall time of `simulate` (bodies, factorisation, contact; no output).
@@ -77,13 +65,23 @@ pub struct ReproduceSummary {
     pub seconds: f64,
 }
 
-/// Runs the studies of the manifest at `manifest_path` (only the study
-/// named `only`, when given), one case after another.
+/// Which studies and cases run.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Selection<'a> {
+    /// Only the study of this name (all when `None`).
+    pub only: Option<&'a str>,
+    /// Also the cases marked `fine = true`.
+    pub fine: bool,
+}
+
+/// Runs the studies of the manifest at `manifest_path` that `selection`
+/// picks, one case after another.
 pub fn run_studies(
     manifest_path: &Path,
-    only: Option<&str>,
+    selection: Selection<'_>,
     progress: &dyn CaseProgress,
 ) -> Result<(Manifest, Vec<CaseRun>), Error> {
+    let only = selection.only;
     let (manifest, prepared) = load_manifest(manifest_path)?;
     if let Some(name) = only {
         if !manifest.study.iter().any(|s| s.name == name) {
@@ -102,6 +100,7 @@ pub fn run_studies(
     let chosen: Vec<_> = prepared
         .into_iter()
         .filter(|p| only.is_none_or(|n| manifest.study[p.study].name == n))
+        .filter(|p| selection.fine || !manifest.study[p.study].case[p.case].fine)
         .collect();
     let n = chosen.len();
     let mut runs = Vec::new();
@@ -130,11 +129,11 @@ pub fn run_studies(
     Ok((manifest, runs))
 }
 
-/// Runs the studies and writes the report into `out_dir` (refused when it
+/// Runs the studies `selection` picks and writes the report into `out_dir` (refused when it
 /// holds files lcrpim did not write, unless `force`).
 pub fn reproduce(
     manifest_path: &Path,
-    only: Option<&str>,
+    selection: Selection<'_>,
     out_dir: &Path,
     force: bool,
     progress: &dyn CaseProgress,
@@ -145,7 +144,7 @@ pub fn reproduce(
         progress.note(&note);
     }
     let t = Instant::now();
-    let (manifest, runs) = run_studies(manifest_path, only, progress)?;
+    let (manifest, runs) = run_studies(manifest_path, selection, progress)?;
     let seconds = t.elapsed().as_secs_f64();
     let base = manifest_path.parent().unwrap_or(Path::new("."));
     let files = markdown::build(&manifest, &runs, base, seconds)?;
@@ -162,6 +161,3 @@ pub fn reproduce(
         seconds,
     })
 }
-
-pub use metrics::{case_metrics, CaseMetrics};
-pub use reference::{pressure_error, read_reference, ReferenceCurve};

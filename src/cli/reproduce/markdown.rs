@@ -5,22 +5,23 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::contact::profile::hertz_line_contact;
-use crate::contact::record::PairRecord;
-use crate::error::Error;
-use crate::mechanics::PlaneMode;
-use crate::output::figure::{figure_svg, Panel, Series, Style};
-use crate::reproduce::convergence::convergence;
-use crate::reproduce::manifest::{Analysis, Manifest, Reference, Study};
-use crate::reproduce::metrics::case_metrics;
-use crate::reproduce::reference::{pressure_error, read_reference, ReferenceCurve};
-use crate::reproduce::table::{num, pct, Table};
-use crate::reproduce::tables::{hertz_tables, refinement_table, spread_table};
-use crate::reproduce::CaseRun;
-use crate::scene::Scene;
+use crate::cli::reproduce::cattaneo::cattaneo_mindlin_tables;
+use crate::cli::reproduce::convergence::convergence;
+use crate::cli::reproduce::manifest::{Analysis, Manifest, Reference, Study};
+use crate::cli::reproduce::metrics::case_metrics;
+use crate::cli::reproduce::reference::{pressure_error, read_reference, ReferenceCurve};
+use crate::cli::reproduce::table::{num, pct, Table};
+use crate::cli::reproduce::tables::{hertz_tables, refinement_table, spread_table};
+use crate::cli::reproduce::CaseRun;
+use lcrpim::contact::profile::hertz_line_contact;
+use lcrpim::contact::record::PairRecord;
+use lcrpim::error::Error;
+use lcrpim::mechanics::PlaneMode;
+use lcrpim::output::figure::{figure_svg, Panel, Series, Style};
+use lcrpim::scene::Scene;
 
 /// A study's runs that succeeded, with their results.
-type Solved<'a> = [(&'a CaseRun, &'a crate::simulation::Results)];
+type Solved<'a> = [(&'a CaseRun, &'a lcrpim::simulation::Results)];
 /// The report being written: `report.md` and the files beside it.
 pub(crate) struct Out {
     md: String,
@@ -60,6 +61,22 @@ pub(crate) fn e_star(scene: &Scene) -> f64 {
         PlaneMode::PlaneStrain => m.E / (1.0 - m.nu * m.nu),
         _ => m.E,
     }
+}
+
+/// A study's base scene as a path from the repository root (`scene` is
+/// relative to `scenes/paper/`, where the manifest is).
+fn scene_shown(scene: &str) -> String {
+    let mut parts = vec!["scenes", "paper"];
+    for part in scene.split('/') {
+        match part {
+            ".." => {
+                parts.pop();
+            }
+            "." => {}
+            _ => parts.push(part),
+        }
+    }
+    parts.join("/")
 }
 
 /// The files of the report: `report.md` first.
@@ -110,7 +127,7 @@ pub fn build(
 fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> Result<(), Error> {
     let _ = writeln!(
         out.md,
-        "## {} {} ({})\n\nStudy `{}`, base scene `scenes/paper/{}`{}.\n\n{}\n",
+        "## {} {} ({})\n\nStudy `{}`, base scene `{}`{}.\n\n{}\n",
         st.section,
         st.title,
         if st.figure.is_empty() {
@@ -119,7 +136,7 @@ fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> R
             &st.figure
         },
         st.name,
-        st.scene,
+        scene_shown(&st.scene),
         if st.figure.is_empty() {
             String::new()
         } else {
@@ -132,7 +149,7 @@ fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> R
         .iter()
         .map(|r| Ok((r, read_reference(&base.join(&r.file), r.tangential_sign)?)))
         .collect::<Result<_, Error>>()?;
-    let ok: Vec<(&CaseRun, &crate::simulation::Results)> = runs
+    let ok: Vec<(&CaseRun, &lcrpim::simulation::Results)> = runs
         .iter()
         .filter_map(|r| r.results.as_ref().ok().map(|res| (*r, res)))
         .collect();
@@ -154,6 +171,7 @@ fn study_section(out: &mut Out, st: &Study, runs: &[&CaseRun], base: &Path) -> R
         Analysis::Hertz => hertz_tables(out, st, &ok, &refs)?,
         Analysis::Spread => spread_table(out, st, &ok)?,
         Analysis::Refinement => refinement_table(out, st, &ok)?,
+        Analysis::CattaneoMindlin => cattaneo_mindlin_tables(out, st, &ok)?,
     }
     if st.convergence.is_some() {
         convergence(out, st, &ok, &refs)?;

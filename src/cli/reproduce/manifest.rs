@@ -8,11 +8,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::error::Error;
-use crate::scene::{parse_scene, Scene};
-
-/// The manifest file's name beside the scenes.
-pub const MANIFEST_FILE: &str = "studies.toml";
+use lcrpim::error::Error;
+use lcrpim::scene::{parse_scene, Scene};
 
 /// What the report computes for a study beyond the common table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -27,6 +24,9 @@ pub enum Analysis {
     /// Each case a refinement of the one before: the change of the
     /// interface totals.
     Refinement,
+    /// Two cylinders pressed, then sheared and unloaded: the stick zone and
+    /// shear against Cattaneo-Mindlin and Mindlin-Deresiewicz, per step.
+    CattaneoMindlin,
 }
 
 /// A reference curve (CalculiX CSV: columns `x`, `pressure`, `shear`,
@@ -73,6 +73,10 @@ pub struct Case {
     /// "LC-RPIM").
     #[serde(default)]
     pub series: Option<String>,
+    /// A fine grid, run only with `lcrpim reproduce --fine` (it would
+    /// take the default run past its time budget).
+    #[serde(default)]
+    pub fine: bool,
 }
 
 /// A convergence plot: error against the finest reference versus nodes
