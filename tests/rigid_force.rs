@@ -170,19 +170,13 @@ fn bad_input_names_the_field() {
             "free = [\"y\"]\n",
             "",
             "step[0].force[0].body",
-            "no free translation",
-        ),
-        (
-            "mu = 0.0",
-            "mu = 0.2",
-            "interface[0].mu",
-            "not supported yet",
+            "no free motion",
         ),
         (
             "force = [0.0, -0.2]",
             "force = [0.0, -0.2]\n[[step.move]]\nbody = \"punch\"\ndisplacement = [0.0, -0.001]",
             "step[0].move[0].displacement",
-            "driven by [[step.force]]",
+            "'y' motion free there",
         ),
     ];
     for (from, to, field, words) in cases {

@@ -2,7 +2,8 @@
 //! total factors over the steps instead of the steps' `factor` (ABAQUS' and
 //! CalculiX' `*AMPLITUDE`, tabulated at the steps' ends), so that a normal
 //! load can be held while a tangential one grows (Cattaneo-Mindlin).
-//! Rigid bodies' moves are given per step already.
+//! Rigid bodies' moves are given per step already; a force-controlled
+//! rigid body's `[[rigid.load]]` follows one too.
 
 use super::numbers::finite;
 use super::schema::{AmplitudeRef, Scene};
@@ -41,22 +42,41 @@ pub fn validate_amplitudes(scene: &Scene) -> Result<(), Error> {
                     .enumerate()
                     .map(|(k, l)| (format!("body[{i}].load[{k}].amplitude"), &l.amplitude)),
             );
-        for (f, r) in refs {
-            match r {
-                None => {}
-                Some(AmplitudeRef::Factors(v)) => factors(&f, v, steps)?,
-                Some(AmplitudeRef::Named(name))
-                    if !scene.amplitudes.iter().any(|a| &a.name == name) =>
-                {
-                    let known: Vec<&str> =
-                        scene.amplitudes.iter().map(|a| a.name.as_str()).collect();
-                    return Err(Error::scene(
-                        f,
-                        format!("no [[amplitude]] named '{name}' (defined: {known:?})"),
-                    ));
-                }
-                Some(AmplitudeRef::Named(_)) => {}
+        check_refs(scene, refs, steps)?;
+    }
+    for (i, r) in scene.rigids.iter().enumerate() {
+        let refs = r
+            .loads
+            .iter()
+            .enumerate()
+            .map(|(k, l)| (format!("rigid[{i}].load[{k}].amplitude"), &l.amplitude));
+        check_refs(scene, refs, steps)?;
+    }
+    Ok(())
+}
+
+/// Each `(field, amplitude)`: inline factors one per step, or the name of
+/// an `[[amplitude]]` that exists.
+fn check_refs<'a>(
+    scene: &Scene,
+    refs: impl Iterator<Item = (String, &'a Option<AmplitudeRef>)>,
+    steps: usize,
+) -> Result<(), Error> {
+    for (f, r) in refs {
+        match r {
+            None => {}
+            Some(AmplitudeRef::Factors(v)) => factors(&f, v, steps)?,
+            Some(AmplitudeRef::Named(name))
+                if !scene.amplitudes.iter().any(|a| &a.name == name) =>
+            {
+                let known: Vec<&str> =
+                    scene.amplitudes.iter().map(|a| a.name.as_str()).collect();
+                return Err(Error::scene(
+                    f,
+                    format!("no [[amplitude]] named '{name}' (defined: {known:?})"),
+                ));
             }
+            Some(AmplitudeRef::Named(_)) => {}
         }
     }
     Ok(())

@@ -550,6 +550,7 @@ move = [{ body = "foundation", displacement = [0.0, 0.01] }]
         let up = RigidMove {
             body: "foundation".into(),
             displacement: [0.0, 0.01],
+            rotation: 0.0,
         };
         // The second step's factor defaults to 1.
         assert_eq!(load_steps(&s), vec![(0.5, vec![]), (1.0, vec![up])]);

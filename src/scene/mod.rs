@@ -9,7 +9,7 @@
 //! 3. [`interface_law`], [`rigid_domain`] and [`load_steps`] turn the
 //!    contact tables into the physics' own values, so the simulation driver
 //!    never reads the schema's optional fields itself.
-mod amplitude;
+pub(crate) mod amplitude;
 mod build;
 mod numbers;
 mod parse;
@@ -27,4 +27,4 @@ pub use parse::{
 pub use schema::contact;
 pub use schema::Scene;
 pub use validate::validate;
-pub use validate_free::free_direction;
+pub use validate_free::{free_direction, MOTION_NAMES};

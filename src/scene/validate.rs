@@ -383,6 +383,7 @@ fn validate_steps(steps: &[StepSpec], rigids: &[RigidSpec]) -> Result<(), Error>
             for v in m.displacement {
                 finite(&format!("step[{i}].move[{k}].displacement"), v)?;
             }
+            finite(&format!("step[{i}].move[{k}].rotation"), m.rotation)?;
             if !rigids.iter().any(|r| r.name == m.body) {
                 return Err(Error::scene(
                     format!("step[{i}].move[{k}].body"),

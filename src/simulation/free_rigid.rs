@@ -8,18 +8,18 @@ use crate::contact::pairs::ContactPair;
 use crate::contact::{ContactModel, PairResult};
 use crate::error::Error;
 use crate::scene::contact::RigidMove;
-use crate::scene::{free_direction, Scene};
-use crate::simulation::overlap::SceneOutlines;
+use crate::scene::{amplitude, free_direction, Scene, MOTION_NAMES};
+use crate::simulation::overlap::{rigid_displacement, SceneOutlines};
 use crate::simulation::setup::PairMap;
 use crate::simulation::summary::RigidBodyStep;
 use crate::simulation::verify::StepChecks;
 
-/// The free translations of the scene: `(rigid body, direction)`, rigid
-/// bodies in file order, x before y.
+/// The free motions of the scene: `(rigid body, motion)` with motion 0, 1,
+/// 2 the x and y translations and the rotation, rigid bodies in file order.
 pub(crate) fn free_dofs(scene: &Scene) -> Vec<(usize, usize)> {
     let mut dofs = Vec::new();
     for (r, spec) in scene.rigids.iter().enumerate() {
-        for d in 0..2 {
+        for d in 0..3 {
             if spec.free.iter().any(|n| free_direction(n) == Some(d)) {
                 dofs.push((r, d));
             }
@@ -28,43 +28,63 @@ pub(crate) fn free_dofs(scene: &Scene) -> Vec<(usize, usize)> {
     dofs
 }
 
-/// The rigid motions `rho` (one per free translation) as moves.
+/// The rigid motions `rho` (one per free motion) as moves.
 pub(crate) fn moves_of(scene: &Scene, rho: &[f64]) -> Vec<RigidMove> {
     free_dofs(scene)
         .iter()
         .zip(rho)
         .map(|(&(r, d), &v)| {
             let mut displacement = [0.0; 2];
-            displacement[d] = v;
+            let mut rotation = 0.0;
+            if d == 2 {
+                rotation = v;
+            } else {
+                displacement[d] = v;
+            }
             RigidMove {
                 body: scene.rigids[r].name.clone(),
                 displacement,
+                rotation,
             }
         })
         .collect()
 }
 
-/// The total applied force on each free translation at the end of step
-/// `k` (0-based): the last `[[step.force]]` up to it, zero before any.
+/// The total applied force or moment on each free motion at the end of
+/// step `k` (0-based): the last `[[step.force]]` up to it (zero before
+/// any) plus each `[[rigid.load]]` times its amplitude's factor of step
+/// `k` (default the step's `factor`).
 pub(crate) fn total_forces(scene: &Scene, k: usize) -> Vec<f64> {
+    let k = k.min(amplitude::step_count(scene) - 1);
+    let step_factor = scene.steps.get(k).map_or(1.0, |s| s.factor);
     free_dofs(scene)
         .iter()
         .map(|&(r, d)| {
-            let name = &scene.rigids[r].name;
-            scene.steps[..=k.min(scene.steps.len().saturating_sub(1))]
+            let spec = &scene.rigids[r];
+            let component = |force: [f64; 2], moment: f64| [force[0], force[1], moment][d];
+            let stepped = scene.steps[..(k + 1).min(scene.steps.len())]
                 .iter()
                 .rev()
-                .find_map(|s| s.forces.iter().find(|f| &f.body == name))
-                .map_or(0.0, |f| f.force[d])
+                .find_map(|s| s.forces.iter().find(|f| f.body == spec.name))
+                .map_or(0.0, |f| component(f.force, f.moment));
+            let curved: f64 = spec
+                .loads
+                .iter()
+                .map(|l| {
+                    let factor = l
+                        .amplitude
+                        .as_ref()
+                        .map_or(step_factor, |a| amplitude::curve(scene, a)[k]);
+                    factor * component(l.force, l.moment)
+                })
+                .sum();
+            stepped + curved
         })
         .collect()
 }
 
 /// The increments of the applied forces in step `k` (0-based).
 pub(crate) fn force_increments(scene: &Scene, k: usize) -> Vec<f64> {
-    if scene.steps.is_empty() {
-        return vec![0.0; free_dofs(scene).len()];
-    }
     let now = total_forces(scene, k);
     if k == 0 {
         return now;
@@ -106,25 +126,39 @@ pub(crate) fn repairing_error(step: usize) -> Error {
     ))
 }
 
-/// Rigid motions of a step as local gap increments per pair.
+/// Rigid motions of a step as local gap increments per pair: the
+/// relative displacement of body 2 against body 1 at the pair's point
+/// `x`, each rigid body's `d + theta e_z x (x - c)` (small rotation about
+/// its reference point `c`), along the pair's `[n, s]`.
 pub(crate) fn rigid_gaps(
     scene: &Scene,
     interfaces: &[Vec<ContactPair>],
     moves: &[RigidMove],
 ) -> Vec<[f64; 2]> {
     let mut rigid_gap = Vec::new();
-    let d = |name: &str| {
-        moves
+    let motion = |name: &str| {
+        let (d, theta) = moves.iter().filter(|m| m.body == name).fold(
+            ([0.0; 2], 0.0),
+            |(a, t), m| {
+                (
+                    [a[0] + m.displacement[0], a[1] + m.displacement[1]],
+                    t + m.rotation,
+                )
+            },
+        );
+        let c = scene
+            .rigids
             .iter()
-            .filter(|m| m.body == name)
-            .fold([0.0; 2], |a, m| {
-                [a[0] + m.displacement[0], a[1] + m.displacement[1]]
-            })
+            .find(|r| r.name == name)
+            .map_or([0.0; 2], |r| r.reference_point());
+        (d, theta, c)
     };
     for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
-        let (d1, d2) = (d(&it.body1), d(&it.body2));
-        let rel = [d2[0] - d1[0], d2[1] - d1[1]];
+        let (m1, m2) = (motion(&it.body1), motion(&it.body2));
         for p in pairs {
+            let d1 = rigid_displacement(m1.0, m1.1, m1.2, p.x);
+            let d2 = rigid_displacement(m2.0, m2.1, m2.2, p.x);
+            let rel = [d2[0] - d1[0], d2[1] - d1[1]];
             let n = p.normal;
             rigid_gap.push([
                 n[0] * rel[0] + n[1] * rel[1],
@@ -149,20 +183,26 @@ pub(crate) fn free_translations(
     if dofs.is_empty() {
         return Ok(model);
     }
+    check_holdable_forces(scene, interfaces)?;
     let np = pair_map.model_of.len();
+    let tangential: Vec<bool> = interfaces
+        .iter()
+        .flatten()
+        .map(|p| p.rows.law.has_tangential())
+        .collect();
     let mut rows = vec![[vec![0.0; dofs.len()], vec![0.0; dofs.len()]]; model.pairs().len()];
     for (j, &(r, d)) in dofs.iter().enumerate() {
         let mut unit = vec![0.0; dofs.len()];
         unit[j] = 1.0;
         let w = rigid_gaps(scene, interfaces, &moves_of(scene, &unit));
-        let (name, axis) = (&scene.rigids[r].name, ["x", "y"][d]);
+        let (name, axis) = (&scene.rigids[r].name, MOTION_NAMES[d]);
         let mut held = false;
         for g in 0..np {
             match pair_map.model_of[g] {
                 Some(p) => {
                     rows[p][0][j] = w[g][0];
                     rows[p][1][j] = w[g][1];
-                    held |= w[g][0] != 0.0;
+                    held |= w[g][0] != 0.0 || (tangential[g] && w[g][1] != 0.0);
                 }
                 None if w[g] != [0.0, 0.0] => {
                     return Err(Error::scene(
@@ -180,11 +220,20 @@ pub(crate) fn free_translations(
         if !held {
             return Err(Error::scene(
                 format!("rigid[{r}].free"),
-                format!(
-                    "nothing holds the free '{axis}' translation of rigid body '{name}': no \
-                     contact pair in reach has a normal with an '{axis}' component (the \
-                     body's interfaces have no pair in reach, or they are normal to '{axis}')"
-                ),
+                if d == 2 {
+                    format!(
+                        "nothing holds the free rotation of rigid body '{name}': no contact \
+                         pair in reach has a normal with a moment arm about its reference point \
+                         (the body's interfaces have no pair in reach, or their normals pass \
+                         through it)"
+                    )
+                } else {
+                    format!(
+                        "nothing holds the free '{axis}' translation of rigid body '{name}': no \
+                         contact pair in reach has a normal with an '{axis}' component (the \
+                         body's interfaces have no pair in reach, or they are normal to '{axis}')"
+                    )
+                },
             ));
         }
     }
@@ -206,14 +255,16 @@ pub(crate) fn free_translations(
 }
 
 /// Every force-controlled rigid body's state after step `k` (0-based),
-/// with its force balance (the contact force on it from the pairs'
-/// tractions against the applied force, relative to the larger of the two
-/// sums of magnitudes) recorded in `checks.force_balance`.
+/// with its balance (the contact force and moment on it from the pairs'
+/// tractions and positions against the applied ones, relative to the
+/// larger of the two sums of magnitudes) recorded in
+/// `checks.force_balance`. `shift` and `rotation` are the rigid bodies'
+/// motions so far.
 pub(crate) fn rigid_body_steps(
     scene: &Scene,
     k: usize,
     (interfaces, results): (&[Vec<ContactPair>], &[PairResult]),
-    shift: &[[f64; 2]],
+    (shift, rotation): (&[[f64; 2]], &[f64]),
     checks: &mut StepChecks,
 ) -> Vec<RigidBodyStep> {
     let totals = total_forces(scene, k);
@@ -223,42 +274,66 @@ pub(crate) fn rigid_body_steps(
         if spec.free.is_empty() {
             continue;
         }
-        let mut applied = [0.0; 2];
+        let mut applied = [0.0; 3];
         for (j, &(rr, d)) in dofs.iter().enumerate() {
             if rr == r {
                 applied[d] = totals[j];
             }
         }
-        let (contact, scale) = contact_force_on(scene, &spec.name, interfaces, results);
-        let scale = scale.max(applied[0].abs() + applied[1].abs());
-        for (j, &(rr, d)) in dofs.iter().enumerate() {
-            if rr == r && scale > 0.0 {
-                let rel = (contact[d] + totals[j]).abs() / scale;
-                checks
-                    .force_balance
-                    .record(rel, || format!("rigid body '{}'", spec.name));
+        let reference = spec.reference_point();
+        let on = contact_load_on(scene, (&spec.name, reference), interfaces, results);
+        let scale = [
+            on.force_scale.max(applied[0].abs() + applied[1].abs()),
+            on.force_scale.max(applied[0].abs() + applied[1].abs()),
+            on.moment_scale.max(applied[2].abs()),
+        ];
+        let contact = [on.force[0], on.force[1], on.moment];
+        for &(rr, d) in &dofs {
+            if rr == r && scale[d] > 0.0 {
+                let rel = (contact[d] + applied[d]).abs() / scale[d];
+                checks.force_balance.record(rel, || {
+                    format!("rigid body '{}' ({})", spec.name, MOTION_NAMES[d])
+                });
             }
         }
         out.push(RigidBodyStep {
             name: spec.name.clone(),
             free: spec.free.clone(),
             displacement: shift[r],
-            applied_force: applied,
-            contact_force: contact,
+            rotation: rotation[r],
+            reference,
+            applied_force: [applied[0], applied[1]],
+            applied_moment: applied[2],
+            contact_force: on.force,
+            contact_moment: on.moment,
         });
     }
     out
 }
 
-/// The force of the pairs' total tractions on rigid body `name` and the
-/// sum of their magnitudes.
-fn contact_force_on(
+/// The pairs' total load on a rigid body, with the sums of magnitudes its
+/// balance is judged against.
+struct ContactLoad {
+    force: [f64; 2],
+    moment: f64,
+    force_scale: f64,
+    moment_scale: f64,
+}
+
+/// The force of the pairs' total tractions on rigid body `name` and their
+/// moment about `c`, each pair's force acting at its point `x`.
+fn contact_load_on(
     scene: &Scene,
-    name: &str,
+    (name, c): (&str, [f64; 2]),
     interfaces: &[Vec<ContactPair>],
     results: &[PairResult],
-) -> ([f64; 2], f64) {
-    let (mut force, mut scale) = ([0.0; 2], 0.0);
+) -> ContactLoad {
+    let mut load = ContactLoad {
+        force: [0.0; 2],
+        moment: 0.0,
+        force_scale: 0.0,
+        moment_scale: 0.0,
+    };
     let mut g = 0;
     for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
         // The gap grows with the motion of body 2 along n (`rigid_gaps`).
@@ -277,11 +352,173 @@ fn contact_force_on(
             }
             let (n, t) = (p.normal, [-p.normal[1], p.normal[0]]);
             let (fn_, ft) = (p.rows.length * r.pressure, p.rows.length * r.shear);
-            for d in 0..2 {
-                force[d] += sign * (fn_ * n[d] + ft * t[d]);
-            }
-            scale += fn_.abs() + ft.abs();
+            let f = [
+                sign * (fn_ * n[0] + ft * t[0]),
+                sign * (fn_ * n[1] + ft * t[1]),
+            ];
+            let arm = [p.x[0] - c[0], p.x[1] - c[1]];
+            load.force[0] += f[0];
+            load.force[1] += f[1];
+            load.moment += arm[0] * f[1] - arm[1] * f[0];
+            load.force_scale += fn_.abs() + ft.abs();
+            load.moment_scale += (fn_.abs() + ft.abs()) * arm[0].hypot(arm[1]);
         }
     }
-    (force, scale)
+    load
+}
+
+/// `rigid_total` less the part of the rigid bodies' rotations so far
+/// (`rotation`, scene order): the shifts detection sees, which moves the
+/// masters by their translations only (the small rotation enters the gaps
+/// of the pairs in use linearly).
+pub(crate) fn translation_part(
+    scene: &Scene,
+    interfaces: &[Vec<ContactPair>],
+    rigid_total: &[[f64; 2]],
+    rotation: &[f64],
+) -> Vec<[f64; 2]> {
+    let turns: Vec<RigidMove> = scene
+        .rigids
+        .iter()
+        .zip(rotation)
+        .filter(|(_, &t)| t != 0.0)
+        .map(|(r, &t)| RigidMove {
+            body: r.name.clone(),
+            displacement: [0.0; 2],
+            rotation: t,
+        })
+        .collect();
+    if turns.is_empty() {
+        return rigid_total.to_vec();
+    }
+    let turned = rigid_gaps(scene, interfaces, &turns);
+    rigid_total
+        .iter()
+        .zip(&turned)
+        .map(|(a, b)| [a[0] - b[0], a[1] - b[1]])
+        .collect()
+}
+
+/// The error of a step whose pairs change once a rigid body has rotated
+/// (not supported yet: detection moves the masters by translations only).
+pub(crate) fn rotated_repairing_error(step: usize) -> Error {
+    Error::numerical(format!(
+        "step {step}: the contact pairs change while a rigid body is rotated; detection \
+         with rotated rigid bodies is not supported yet (the pairs in use must hold)"
+    ))
+}
+
+/// Refuses, before any solve, a force on a force-controlled rigid body
+/// with both translations free that its contacts cannot hold: when all of
+/// its pairs share one normal and its interfaces have no adhesion, the
+/// contact force `-F` needs a normal part `N = -F . m > 0` (`m` the
+/// direction the pairs push it) and a tangential part `|T| < mu N`, `mu`
+/// the largest of its interfaces' (at `|T| = mu N` every pair slips and
+/// the slide is undetermined). Other bodies are left to the LCP.
+pub(crate) fn check_holdable_forces(
+    scene: &Scene,
+    interfaces: &[Vec<ContactPair>],
+) -> Result<(), Error> {
+    for (r, spec) in scene.rigids.iter().enumerate() {
+        let free = |a: &str| spec.free.iter().any(|n| n == a);
+        if !(free("x") && free("y")) {
+            continue;
+        }
+        let Some((m, mu)) = common_contact_normal(scene, &spec.name, interfaces) else {
+            continue;
+        };
+        let t = [-m[1], m[0]];
+        for k in 0..amplitude::step_count(scene) {
+            let dofs = free_dofs(scene);
+            let totals = total_forces(scene, k);
+            let mut f = [0.0; 2];
+            for (j, &(rr, d)) in dofs.iter().enumerate() {
+                if rr == r && d < 2 {
+                    f[d] = totals[j];
+                }
+            }
+            let normal = -(f[0] * m[0] + f[1] * m[1]);
+            let tangential = -(f[0] * t[0] + f[1] * t[1]);
+            // Round-off of a tangential part that is zero is no push.
+            let pushed = tangential.abs() > 1e-12 * f[0].hypot(f[1]);
+            if f == [0.0; 2] || normal > 0.0 && !(pushed && tangential.abs() >= mu * normal) {
+                continue;
+            }
+            let along = if t[1] == 0.0 {
+                "x".to_string()
+            } else if t[0] == 0.0 {
+                "y".to_string()
+            } else {
+                format!("({:.4}, {:.4})", t[0], t[1])
+            };
+            let why = if normal <= 0.0 {
+                format!(
+                    "it pulls the body off them (the normal force they would carry, {normal:.6e}, \
+                     must press: > 0); nothing holds the body"
+                )
+            } else {
+                format!(
+                    "it needs a tangential force {:.6e} along {along} where the friction holds \
+                     less than mu N = {mu} x {normal:.6e} (N the normal force the contacts \
+                     carry); nothing holds the body from sliding",
+                    tangential.abs()
+                )
+            };
+            return Err(Error::scene(
+                applied_field(scene, r, k),
+                format!(
+                    "step {}: the force ({:.6e}, {:.6e}) on rigid body '{}' cannot be held by \
+                     its contacts: {why}",
+                    k + 1,
+                    f[0],
+                    f[1],
+                    spec.name,
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The direction `m` the pairs of rigid body `name` push it, when all of
+/// them share one normal and its interfaces have no adhesion, with the
+/// largest friction coefficient of its interfaces.
+fn common_contact_normal(
+    scene: &Scene,
+    name: &str,
+    interfaces: &[Vec<ContactPair>],
+) -> Option<([f64; 2], f64)> {
+    let (mut m, mut mu): (Option<[f64; 2]>, f64) = (None, 0.0);
+    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+        let sign = match (it.body1 == name, it.body2 == name) {
+            (_, true) => 1.0,
+            (true, false) => -1.0,
+            _ => continue,
+        };
+        if it.a_n != 0.0 || it.a_s != 0.0 {
+            return None;
+        }
+        mu = mu.max(it.mu);
+        for p in pairs {
+            let n = [sign * p.normal[0], sign * p.normal[1]];
+            match m {
+                None => m = Some(n),
+                Some(m0) if (m0[0] - n[0]).hypot(m0[1] - n[1]) > 1e-12 => return None,
+                Some(_) => {}
+            }
+        }
+    }
+    m.map(|m| (m, mu))
+}
+
+/// The field that sets rigid body `r`'s applied force at step `k`: the
+/// last `[[step.force]]` up to it, else its `[[rigid.load]]`.
+fn applied_field(scene: &Scene, r: usize, k: usize) -> String {
+    let name = &scene.rigids[r].name;
+    for s in (0..=k.min(scene.steps.len().saturating_sub(1))).rev() {
+        if let Some(j) = scene.steps.get(s).and_then(|st| st.forces.iter().position(|f| &f.body == name)) {
+            return format!("step[{s}].force[{j}].force");
+        }
+    }
+    format!("rigid[{r}].load")
 }

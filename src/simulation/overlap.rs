@@ -180,6 +180,12 @@ impl BoundarySamples {
     /// The outline moved by the body's displacements `u` (2 per node) or,
     /// for a rigid body, by the translation `shift`.
     pub fn deformed(&self, u: &[f64], shift: Point) -> DeformedOutline {
+        self.deformed_with(u, &|_| shift)
+    }
+
+    /// The outline moved by `u` and by the rigid displacement `rigid(x)`
+    /// of each of its points `x`.
+    pub fn deformed_with(&self, u: &[f64], rigid: &dyn Fn(Point) -> Point) -> DeformedOutline {
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
         let spacing = self
@@ -200,6 +206,7 @@ impl BoundarySamples {
             .map(|l| {
                 l.iter()
                     .map(|s| {
+                        let shift = rigid(s.x);
                         let mut p = [s.x[0] + shift[0], s.x[1] + shift[1]];
                         for (&k, &nk) in s.nodes.iter().zip(&s.n) {
                             p[0] += nk * u[2 * k as usize];
@@ -444,6 +451,8 @@ pub fn worst_overlap(
 pub struct SceneOutlines {
     samples: Vec<BoundarySamples>,
     rigid_shift: Vec<Point>,
+    /// The rigid bodies' small rotations so far and their reference points.
+    rigid_rotation: Vec<(f64, Point)>,
 }
 
 impl SceneOutlines {
@@ -469,6 +478,7 @@ impl SceneOutlines {
         }
         Ok(Self {
             rigid_shift: vec![[0.0; 2]; scene.rigids.len()],
+            rigid_rotation: scene.rigids.iter().map(|r| (0.0, r.reference_point())).collect(),
             samples,
         })
     }
@@ -478,13 +488,19 @@ impl SceneOutlines {
         &self.rigid_shift
     }
 
-    /// Adds a step's prescribed rigid translations.
+    /// The rigid bodies' rotations so far (scene order).
+    pub fn rigid_rotation(&self) -> Vec<f64> {
+        self.rigid_rotation.iter().map(|r| r.0).collect()
+    }
+
+    /// Adds a step's rigid translations and rotations.
     pub fn move_rigid(&mut self, moves: &[RigidMove]) {
         let first = self.samples.len() - self.rigid_shift.len();
         for m in moves {
             if let Some(r) = self.samples[first..].iter().position(|s| s.name == m.body) {
                 self.rigid_shift[r][0] += m.displacement[0];
                 self.rigid_shift[r][1] += m.displacement[1];
+                self.rigid_rotation[r].0 += m.rotation;
             }
         }
     }
@@ -512,8 +528,9 @@ impl SceneOutlines {
                     s.deformed(&u_bodies[i], [0.0; 2])
                 } else {
                     let d = self.rigid_shift[i - n_deformable];
+                    let (theta, c) = self.rigid_rotation[i - n_deformable];
                     travel = travel.max(d[0].abs()).max(d[1].abs());
-                    s.deformed(&[], d)
+                    s.deformed_with(&[], &|x| rigid_displacement(d, theta, c, x))
                 }
             })
             .collect();
@@ -543,54 +560,11 @@ impl SceneOutlines {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::domain::Loop;
-
-    fn square(origin: Point, side: f64) -> Domain {
-        let o = origin;
-        Domain::new(
-            vec![Loop {
-                points: vec![
-                    o,
-                    [o[0] + side, o[1]],
-                    [o[0] + side, o[1] + side],
-                    [o[0], o[1] + side],
-                ],
-                edge_of_segment: vec![0, 0, 0, 0],
-            }],
-            vec!["all".into()],
-        )
-        .unwrap()
-    }
-
-    #[test]
-    fn a_corner_pushed_into_a_body_is_found_at_its_depth() {
-        let a = BoundarySamples::rigid("a", &square([0.0, 0.0], 1.0), 0.25);
-        let b = BoundarySamples::rigid("b", &square([0.0, 1.0], 1.0), 0.25);
-        // Touching: nothing inside.
-        let mut b_flex = b.clone();
-        b_flex.rigid = false;
-        let bodies = [a.clone(), b_flex.clone()];
-        let touching = [a.deformed(&[], [0.0, 0.0]), b.deformed(&[], [0.0, 0.0])];
-        assert!(worst_overlap(&bodies, &touching, (1.0, 1e-12), &|_, _| None).ratio < 1e-3);
-        // b moved 0.1 down: a's top edge lies 0.1 inside b; the bar is
-        // the smaller of 1.0 and SPACING_RTOL times the spacing 0.25.
-        let moved = [a.deformed(&[], [0.0, 0.0]), b.deformed(&[], [0.0, -0.1])];
-        let o = worst_overlap(&bodies, &moved, (1.0, 0.0), &|_, _| None);
-        assert!(
-            (o.ratio - 0.1 / (SPACING_RTOL * 0.25)).abs() < 1e-9,
-            "{o:?}"
-        );
-        assert!(o.at.unwrap().contains("lies 1.000e-1 inside body 'b'"));
-        let o = worst_overlap(&bodies, &moved, (1e-3, 0.0), &|_, _| None);
-        assert!((o.ratio - 100.0).abs() < 1e-9, "{o:?}");
-        // Two rigid bodies are not compared.
-        let rigid = [a, b];
-        assert_eq!(
-            worst_overlap(&rigid, &moved, (1.0, 0.0), &|_, _| None).ratio,
-            0.0
-        );
-    }
+/// A rigid body's displacement at `x` under the translation `d` and the
+/// small rotation `theta` about `c`: `d + theta e_z x (x - c)`.
+pub fn rigid_displacement(d: Point, theta: f64, c: Point, x: Point) -> Point {
+    [d[0] - theta * (x[1] - c[1]), d[1] + theta * (x[0] - c[0])]
 }
+
+#[cfg(test)]
+mod tests;

@@ -85,7 +85,7 @@ pub(super) fn verified(
         scene,
         k,
         (&pairing.interfaces, results),
-        outlines.rigid_shift(),
+        (outlines.rigid_shift(), &outlines.rigid_rotation()),
         &mut checks,
     );
     let failures = checks.failures();

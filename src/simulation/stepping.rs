@@ -19,7 +19,10 @@ use crate::simulation::detection;
 use crate::simulation::dump::LcpDump;
 use crate::simulation::equilibrium::EquilibriumScales;
 pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
-use crate::simulation::free_rigid::{apply_motion, force_increments, repairing_error, rigid_gaps};
+use crate::simulation::free_rigid::{
+    apply_motion, force_increments, repairing_error, rigid_gaps, rotated_repairing_error,
+    translation_part,
+};
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
 use crate::simulation::setup::{
@@ -336,11 +339,16 @@ fn solve_with_detection(
         let candidates = build_interfaces(scene, built, &masters, &bodies.offsets)?;
         let taken = detection::in_contact(&p.interfaces, &candidates, &p.driver.u);
         let next = within_search(scene, candidates, &taken);
-        if detection::same_pairing(&p.interfaces, rigid_total, &next, length) {
+        let rotation = outlines.rigid_rotation();
+        let seen = translation_part(scene, &p.interfaces, rigid_total, &rotation);
+        if detection::same_pairing(&p.interfaces, &seen, &next, length) {
             return Ok((solved.0, solved.1, solved.2, detection_passes));
         }
         if free_moved {
             return Err(repairing_error(k + 1));
+        }
+        if rotation.iter().any(|t| *t != 0.0) {
+            return Err(rotated_repairing_error(k + 1));
         }
         if detection_passes >= detection::MAX_DETECTION_PASSES {
             return Err(Error::numerical(format!(

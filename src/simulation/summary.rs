@@ -139,17 +139,28 @@ pub struct StepSummary {
 pub struct RigidBodyStep {
     /// The rigid body.
     pub name: String,
-    /// Its free directions, `"x"` and/or `"y"`.
+    /// Its free motions, `"x"`, `"y"` and/or `"rotation"`.
     pub free: Vec<String>,
     /// Its total displacement `[ux, uy]` (solved in the free directions,
     /// prescribed in the others).
     pub displacement: [f64; 2],
+    /// Its total small rotation (radians, counter-clockwise) about
+    /// `reference`.
+    pub rotation: f64,
+    /// The reference point (reference configuration).
+    pub reference: [f64; 2],
     /// The total applied force `[fx, fy]` on its free directions.
     pub applied_force: [f64; 2],
+    /// The total applied moment about `reference` (0 unless the rotation
+    /// is free).
+    pub applied_moment: f64,
     /// The total force of the contact pairs on it, `[fx, fy]` (balances
     /// the applied one in the free directions; in the prescribed ones it
     /// is the reaction of the motion).
     pub contact_force: [f64; 2],
+    /// The moment of the pairs' forces about `reference`, from the pairs'
+    /// positions (balances the applied one when the rotation is free).
+    pub contact_moment: f64,
 }
 
 /// Stage wall times in seconds.

@@ -30,12 +30,40 @@ pub struct RigidSpec {
     /// Polygon: edge name of each segment.
     #[serde(default)]
     pub outer_edges: Option<Vec<String>>,
-    /// Translations left free (`"x"`, `"y"`), driven by the forces of the
-    /// steps' `[[step.force]]` tables and solved with the contact; the
-    /// others (and the rotation) are prescribed by `[[step.move]]`.
-    /// Default none: the body is moved only.
+    /// Motions left free (`"x"`, `"y"`, `"rotation"` about `reference`),
+    /// driven by the forces and moments of the steps' `[[step.force]]`
+    /// tables and of `[[rigid.load]]`, solved with the contact; the others
+    /// are prescribed by `[[step.move]]`. Default none: the body is moved
+    /// only.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub free: Vec<String>,
+    /// The point the body rotates about and moments are taken about
+    /// (default: the centre of its rectangle, the area centroid of its
+    /// polygon; [`RigidSpec::reference_point`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<[f64; 2]>,
+    /// Forces and moments on a force-controlled body scaled by their own
+    /// curve over the steps (default: the steps' `factor`), like
+    /// `[[body.load]]`; they add to the `[[step.force]]` totals.
+    #[serde(default, rename = "load", skip_serializing_if = "Vec::is_empty")]
+    pub loads: Vec<RigidLoad>,
+}
+
+/// `[[rigid.load]]`: a force and moment on a force-controlled rigid body
+/// at load factor 1; step `k` applies them times its amplitude's factor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidLoad {
+    /// Force `[fx, fy]` (default zero); non-zero only in free directions.
+    #[serde(default)]
+    pub force: [f64; 2],
+    /// Moment about the reference point, counter-clockwise (default 0);
+    /// non-zero only when the rotation is free.
+    #[serde(default)]
+    pub moment: f64,
+    /// Its own curve over the steps (default: the steps' `factor`).
+    #[serde(default)]
+    pub amplitude: Option<super::AmplitudeRef>,
 }
 
 /// `[[interface]]`: potential contact between an edge of `body1` and an edge
@@ -95,26 +123,42 @@ pub struct HertzSpec {
     pub centre: [f64; 2],
 }
 
-/// A prescribed incremental translation of a rigid body in one step.
+/// A prescribed incremental motion of a rigid body in one step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigidMove {
     /// The rigid body.
     pub body: String,
-    /// Incremental displacement `[dx, dy]`.
+    /// Incremental displacement `[dx, dy]` (default zero).
+    #[serde(default)]
     pub displacement: [f64; 2],
+    /// Incremental small rotation (radians, counter-clockwise) about the
+    /// body's reference point (default 0): a point `x` moves by
+    /// `rotation * (-(y - c_y), x - c_x)` (small-rotation kinematics).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub rotation: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The force on a force-controlled rigid body at the end of a step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigidForce {
-    /// The rigid body (with `free` translations).
+    /// The rigid body (with `free` motions).
     pub body: String,
     /// Total applied force `[fx, fy]` at the end of the step (a step
     /// without one keeps the previous step's; zero before the first); only
-    /// its free directions may be non-zero.
+    /// its free directions may be non-zero. Default zero.
+    #[serde(default)]
     pub force: [f64; 2],
+    /// Total applied moment about the reference point (counter-clockwise)
+    /// at the end of the step, like `force`; non-zero only when the
+    /// rotation is free. Default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub moment: f64,
 }
 
 /// `[[step]]`: one load step.
@@ -193,6 +237,33 @@ impl Default for ContactSettings {
 }
 
 impl RigidSpec {
+    /// The reference point: `reference`, else the centre of the
+    /// rectangle or the area centroid of the polygon (of its vertices'
+    /// mean when its area vanishes).
+    pub fn reference_point(&self) -> [f64; 2] {
+        if let Some(c) = self.reference {
+            return c;
+        }
+        if let (Some(o), Some(w), Some(h)) = (self.origin, self.width, self.height) {
+            return [o[0] + 0.5 * w, o[1] + 0.5 * h];
+        }
+        let v = self.outer.as_deref().unwrap_or(&[]);
+        let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
+        for (i, p) in v.iter().enumerate() {
+            let q = v[(i + 1) % v.len()];
+            let cross = p[0] * q[1] - q[0] * p[1];
+            a += cross;
+            cx += (p[0] + q[0]) * cross;
+            cy += (p[1] + q[1]) * cross;
+        }
+        if a.abs() > 0.0 {
+            [cx / (3.0 * a), cy / (3.0 * a)]
+        } else {
+            let n = v.len().max(1) as f64;
+            v.iter().fold([0.0, 0.0], |m, p| [m[0] + p[0] / n, m[1] + p[1] / n])
+        }
+    }
+
     /// Its edge names: bottom, right, top, left for a rectangle, the
     /// distinct `outer_edges` for a polygon.
     pub fn edge_names(&self) -> Vec<String> {
