@@ -101,7 +101,10 @@ fn assert_matches_motion(forced: &Results, moved: &Results) {
         );
         assert!(dp <= 1e-8 && shear_diff <= 1e-8, "step {}", k + 1);
         let states = |r: &Results| -> Vec<String> {
-            r.pairs[k][0].iter().map(|p| format!("{:?}", p.state)).collect()
+            r.pairs[k][0]
+                .iter()
+                .map(|p| format!("{:?}", p.state))
+                .collect()
         };
         assert_eq!(states(forced), states(moved), "step {}", k + 1);
         let rb = &s.rigid_bodies[0];
@@ -120,7 +123,10 @@ fn assert_matches_motion(forced: &Results, moved: &Results) {
                 (m + rb.applied_moment).abs() <= 1e-8 * rb.applied_moment.abs(),
                 "{m} {rb:?}"
             );
-            assert!((m - rb.contact_moment).abs() <= 1e-12 * m.abs(), "{m} {rb:?}");
+            assert!(
+                (m - rb.contact_moment).abs() <= 1e-12 * m.abs(),
+                "{m} {rb:?}"
+            );
         }
         eprintln!(
             "step {}: force {f:?} (applied {:?}), moment {m:.12e} (applied {:.12e}), \
@@ -171,7 +177,10 @@ fn a_centred_force_does_not_turn_the_punch() {
         let rb = &s.rigid_bodies[0];
         // The rotation against the tilt a 1e-16 relative force would make.
         let turn = rb.rotation.abs() * 0.5 / rb.displacement[1].abs();
-        eprintln!("step {}: rotation {:.3e}, {turn:.1e} of uy / half-width", s.step, rb.rotation);
+        eprintln!(
+            "step {}: rotation {:.3e}, {turn:.1e} of uy / half-width",
+            s.step, rb.rotation
+        );
         assert!(turn <= 1e-12, "{rb:?}");
         assert!(rb.contact_moment.abs() <= 1e-12 * rb.contact_force[1].abs());
     }
@@ -215,7 +224,12 @@ fn a_push_beyond_friction_is_refused_naming_the_body_and_direction() {
     let f = dir.join("bad.toml");
     std::fs::write(&f, &bad).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_lcrpim"))
-        .args(["run", f.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()])
+        .args([
+            "run",
+            f.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
@@ -244,18 +258,33 @@ fn an_amplitude_on_the_rigid_force_gives_the_per_step_totals() {
             &format!("{load}amplitude = \"ramp\"\n"),
             "[[amplitude]]\nname = \"ramp\"\nfactors = [0.5, 1.0]\n[[step]]\n[[step]]\n",
         ),
-        with_rigid_load(&format!("{load}amplitude = [0.5, 1.0]\n"), "[[step]]\n[[step]]\n"),
+        with_rigid_load(
+            &format!("{load}amplitude = [0.5, 1.0]\n"),
+            "[[step]]\n[[step]]\n",
+        ),
         // Default: the steps' factor.
         with_rigid_load(load, "[[step]]\nfactor = 0.5\n[[step]]\n"),
     ];
     for s in &cases {
         let r = run(s);
         for k in 0..2 {
-            let (a, b) = (&r.summary.steps[k].rigid_bodies[0], &totals.summary.steps[k].rigid_bodies[0]);
-            assert_eq!((a.applied_force, a.applied_moment), (b.applied_force, b.applied_moment));
-            let d = rel_diff(&field(&r, k, |p| p.pressure), &field(&totals, k, |p| p.pressure));
+            let (a, b) = (
+                &r.summary.steps[k].rigid_bodies[0],
+                &totals.summary.steps[k].rigid_bodies[0],
+            );
+            assert_eq!(
+                (a.applied_force, a.applied_moment),
+                (b.applied_force, b.applied_moment)
+            );
+            let d = rel_diff(
+                &field(&r, k, |p| p.pressure),
+                &field(&totals, k, |p| p.pressure),
+            );
             let dr = (a.rotation - b.rotation).abs() / b.rotation.abs();
-            eprintln!("step {}: pressures {d:.1e}, rotation {dr:.1e} relative", k + 1);
+            eprintln!(
+                "step {}: pressures {d:.1e}, rotation {dr:.1e} relative",
+                k + 1
+            );
             assert!(d <= 1e-12 && dr <= 1e-12, "{a:?} {b:?}");
         }
     }
@@ -266,9 +295,18 @@ fn an_amplitude_on_the_rigid_force_gives_the_per_step_totals() {
          [[step]]\n[[step.force]]\nbody = \"punch\"\nforce = [0.0, -0.2]\nmoment = -0.04\n",
     );
     let r = run(&both);
-    assert_eq!(r.summary.steps[0].rigid_bodies[0].applied_force, [0.0, -0.2]);
-    assert_eq!(r.summary.steps[1].rigid_bodies[0].applied_force, [0.0, -0.4]);
-    let d = rel_diff(&field(&r, 1, |p| p.pressure), &field(&totals, 1, |p| p.pressure));
+    assert_eq!(
+        r.summary.steps[0].rigid_bodies[0].applied_force,
+        [0.0, -0.2]
+    );
+    assert_eq!(
+        r.summary.steps[1].rigid_bodies[0].applied_force,
+        [0.0, -0.4]
+    );
+    let d = rel_diff(
+        &field(&r, 1, |p| p.pressure),
+        &field(&totals, 1, |p| p.pressure),
+    );
     assert!(d <= 1e-12, "{d:e}");
 }
 
@@ -287,35 +325,97 @@ fn bad_input_names_the_field() {
         assert!(tilt.contains(from), "{from}");
         tilt.replacen(from, to, 1)
     };
-    let load = |l: &str| edit("free = [\"y\", \"rotation\"]", &format!("free = [\"y\", \"rotation\"]\n[[rigid.load]]\n{l}"));
+    let load = |l: &str| {
+        edit(
+            "free = [\"y\", \"rotation\"]",
+            &format!("free = [\"y\", \"rotation\"]\n[[rigid.load]]\n{l}"),
+        )
+    };
     let cases = [
-        (load("force = [0.0, -1.0]\namplitude = \"nope\""), "rigid[0].load[0].amplitude", "no [[amplitude]] named 'nope'"),
-        (load("force = [0.0, -1.0]\namplitude = [1.0]"), "rigid[0].load[0].amplitude", "one factor per step"),
+        (
+            load("force = [0.0, -1.0]\namplitude = \"nope\""),
+            "rigid[0].load[0].amplitude",
+            "no [[amplitude]] named 'nope'",
+        ),
+        (
+            load("force = [0.0, -1.0]\namplitude = [1.0]"),
+            "rigid[0].load[0].amplitude",
+            "one factor per step",
+        ),
         (load("moment = nan"), "rigid[0].load[0].moment", "finite"),
-        (load("force = [1.0, 0.0]"), "rigid[0].load[0].force", "does not have 'x' free"),
-        (edit("moment = -0.02", "moment = nan"), "step[0].force[0].moment", "finite"),
+        (
+            load("force = [1.0, 0.0]"),
+            "rigid[0].load[0].force",
+            "does not have 'x' free",
+        ),
+        (
+            edit("moment = -0.02", "moment = nan"),
+            "step[0].force[0].moment",
+            "finite",
+        ),
         (
             edit("free = [\"y\", \"rotation\"]", "free = [\"y\"]"),
             "step[0].force[0].moment",
             "does not have 'rotation' free",
         ),
-        (edit("free = [\"y\", \"rotation\"]", "free = [\"y\", \"rotation\"]\nreference = [0.0, nan]"), "rigid[0].reference", "finite"),
-        (edit("free = [\"y\", \"rotation\"]", "free = [\"rotation\", \"rotation\"]"), "rigid[0].free", "twice"),
-        (edit("free = [\"y\", \"rotation\"]", "free = [\"spin\"]"), "rigid[0].free", "\"rotation\""),
         (
-            edit("moment = -0.02", "moment = -0.02\n[[step.move]]\nbody = \"punch\"\nrotation = 0.001"),
+            edit(
+                "free = [\"y\", \"rotation\"]",
+                "free = [\"y\", \"rotation\"]\nreference = [0.0, nan]",
+            ),
+            "rigid[0].reference",
+            "finite",
+        ),
+        (
+            edit(
+                "free = [\"y\", \"rotation\"]",
+                "free = [\"rotation\", \"rotation\"]",
+            ),
+            "rigid[0].free",
+            "twice",
+        ),
+        (
+            edit("free = [\"y\", \"rotation\"]", "free = [\"spin\"]"),
+            "rigid[0].free",
+            "\"rotation\"",
+        ),
+        (
+            edit(
+                "moment = -0.02",
+                "moment = -0.02\n[[step.move]]\nbody = \"punch\"\nrotation = 0.001",
+            ),
             "step[0].move[0].rotation",
             "'rotation' motion free",
         ),
         (
-            edit("free = [\"y\", \"rotation\"]", "free = [\"y\"]").replace("moment = -0.02", "[[step.move]]\nbody = \"punch\"\nrotation = nan").replace("moment = -0.04", ""),
+            edit("free = [\"y\", \"rotation\"]", "free = [\"y\"]")
+                .replace(
+                    "moment = -0.02",
+                    "[[step.move]]\nbody = \"punch\"\nrotation = nan",
+                )
+                .replace("moment = -0.04", ""),
             "step[0].move[0].rotation",
             "finite",
         ),
         (
-            edit("free = [\"y\", \"rotation\"]\n", "[[rigid.load]]\nforce = [0.0, -1.0]\n"),
+            edit(
+                "free = [\"y\", \"rotation\"]\n",
+                "[[rigid.load]]\nforce = [0.0, -1.0]\n",
+            ),
             "rigid[0].load[0]",
             "no free motion",
+        ),
+        // e = 0.7 beyond the punch's half-width 0.5: it would tip over.
+        (
+            edit("moment = -0.02", "moment = -0.14"),
+            "step[0].force[0].moment",
+            "tips the body over",
+        ),
+        // Pulled up: its contact cannot pull.
+        (
+            edit("force = [0.0, -0.2]", "force = [0.0, 0.2]"),
+            "step[0].force[0].force",
+            "pulls the body off",
         ),
         // Lifted out of the interface's reach: nothing holds the rotation.
         (
@@ -330,14 +430,22 @@ fn bad_input_names_the_field() {
     ];
     for (t, field, words) in &cases {
         let e = error_of(t);
-        assert!(e.contains(&format!("`{field}`")) && e.contains(words), "{field}: {e}");
+        assert!(
+            e.contains(&format!("`{field}`")) && e.contains(words),
+            "{field}: {e}"
+        );
     }
     // The CLI: exit status 2, the field named, no panic.
     let dir = fresh_dir("rigid-force-free-bad");
     let f = dir.join("bad.toml");
     std::fs::write(&f, &cases[0].0).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_lcrpim"))
-        .args(["run", f.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()])
+        .args([
+            "run",
+            f.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

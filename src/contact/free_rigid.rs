@@ -1,16 +1,19 @@
-//! Force-controlled rigid bodies: free rigid translations `rho`, driven by
-//! given forces, eliminated exactly from the mixed LCP.
+//! Force-controlled rigid bodies: free rigid motions `rho` (translations
+//! and small rotations; the contact layer sees only their columns of
+//! `W`), driven by given forces and moments, eliminated exactly from the
+//! mixed LCP.
 //!
-//! A pair against a rigid body whose translation is free sees the gap
-//! increment `W rho` (`W`, components x free translations, the gap's
-//! derivative in `rho`), so its force is
+//! A pair against a rigid body whose motion is free sees the gap
+//! increment `W rho` (`W`, components x free motions, the gap's
+//! derivative in `rho`, normal and, where the pair has them, tangential
+//! rows), so its force is
 //! `f = S1^-1 (M_g delta - b - W rho) + f1` (`S1^-1` the condensed
 //! stiffness, with the suspended bodies' modes
 //! already removed, `f1` their force offset, `b` the rest of the free
 //! gap). The rigid body is in equilibrium, `W^T f + F = 0` (`W^T f` is the
-//! contact force on `rho`, `F` the applied one): the free rows of the mixed
-//! LCP, with `A = W^T S1^-1 W` symmetric positive definite when the pairs
-//! hold every free translation. Eliminating `rho` (a Schur complement,
+//! contact force or moment on `rho`, `F` the applied one): the free rows
+//! of the mixed LCP, with `A = W^T S1^-1 W` symmetric positive definite
+//! when the pairs hold every free motion. Eliminating `rho` (a Schur complement,
 //! exactly as [`ContactModel::with_rigid_modes`] does for the modes of a
 //! suspended body) leaves an LCP of the same form:
 //!

@@ -69,8 +69,7 @@ fn check_refs<'a>(
             Some(AmplitudeRef::Named(name))
                 if !scene.amplitudes.iter().any(|a| &a.name == name) =>
             {
-                let known: Vec<&str> =
-                    scene.amplitudes.iter().map(|a| a.name.as_str()).collect();
+                let known: Vec<&str> = scene.amplitudes.iter().map(|a| a.name.as_str()).collect();
                 return Err(Error::scene(
                     f,
                     format!("no [[amplitude]] named '{name}' (defined: {known:?})"),

@@ -133,7 +133,10 @@ fn loaded_only_where_free(
         let (field, what) = if d == 2 {
             ("moment", "must be 0".to_string())
         } else {
-            ("force", format!("its {} component must be 0", MOTION_NAMES[d]))
+            (
+                "force",
+                format!("its {} component must be 0", MOTION_NAMES[d]),
+            )
         };
         return Err(Error::scene(
             format!("{f}.{field}"),

@@ -137,15 +137,16 @@ pub(crate) fn rigid_gaps(
 ) -> Vec<[f64; 2]> {
     let mut rigid_gap = Vec::new();
     let motion = |name: &str| {
-        let (d, theta) = moves.iter().filter(|m| m.body == name).fold(
-            ([0.0; 2], 0.0),
-            |(a, t), m| {
-                (
-                    [a[0] + m.displacement[0], a[1] + m.displacement[1]],
-                    t + m.rotation,
-                )
-            },
-        );
+        let (d, theta) =
+            moves
+                .iter()
+                .filter(|m| m.body == name)
+                .fold(([0.0; 2], 0.0), |(a, t), m| {
+                    (
+                        [a[0] + m.displacement[0], a[1] + m.displacement[1]],
+                        t + m.rotation,
+                    )
+                });
         let c = scene
             .rigids
             .iter()
@@ -183,7 +184,7 @@ pub(crate) fn free_translations(
     if dofs.is_empty() {
         return Ok(model);
     }
-    check_holdable_forces(scene, interfaces)?;
+    crate::simulation::rigid_hold::check_holdable_forces(scene, interfaces)?;
     let np = pair_map.model_of.len();
     let tangential: Vec<bool> = interfaces
         .iter()
@@ -406,119 +407,4 @@ pub(crate) fn rotated_repairing_error(step: usize) -> Error {
         "step {step}: the contact pairs change while a rigid body is rotated; detection \
          with rotated rigid bodies is not supported yet (the pairs in use must hold)"
     ))
-}
-
-/// Refuses, before any solve, a force on a force-controlled rigid body
-/// with both translations free that its contacts cannot hold: when all of
-/// its pairs share one normal and its interfaces have no adhesion, the
-/// contact force `-F` needs a normal part `N = -F . m > 0` (`m` the
-/// direction the pairs push it) and a tangential part `|T| < mu N`, `mu`
-/// the largest of its interfaces' (at `|T| = mu N` every pair slips and
-/// the slide is undetermined). Other bodies are left to the LCP.
-pub(crate) fn check_holdable_forces(
-    scene: &Scene,
-    interfaces: &[Vec<ContactPair>],
-) -> Result<(), Error> {
-    for (r, spec) in scene.rigids.iter().enumerate() {
-        let free = |a: &str| spec.free.iter().any(|n| n == a);
-        if !(free("x") && free("y")) {
-            continue;
-        }
-        let Some((m, mu)) = common_contact_normal(scene, &spec.name, interfaces) else {
-            continue;
-        };
-        let t = [-m[1], m[0]];
-        for k in 0..amplitude::step_count(scene) {
-            let dofs = free_dofs(scene);
-            let totals = total_forces(scene, k);
-            let mut f = [0.0; 2];
-            for (j, &(rr, d)) in dofs.iter().enumerate() {
-                if rr == r && d < 2 {
-                    f[d] = totals[j];
-                }
-            }
-            let normal = -(f[0] * m[0] + f[1] * m[1]);
-            let tangential = -(f[0] * t[0] + f[1] * t[1]);
-            // Round-off of a tangential part that is zero is no push.
-            let pushed = tangential.abs() > 1e-12 * f[0].hypot(f[1]);
-            if f == [0.0; 2] || normal > 0.0 && !(pushed && tangential.abs() >= mu * normal) {
-                continue;
-            }
-            let along = if t[1] == 0.0 {
-                "x".to_string()
-            } else if t[0] == 0.0 {
-                "y".to_string()
-            } else {
-                format!("({:.4}, {:.4})", t[0], t[1])
-            };
-            let why = if normal <= 0.0 {
-                format!(
-                    "it pulls the body off them (the normal force they would carry, {normal:.6e}, \
-                     must press: > 0); nothing holds the body"
-                )
-            } else {
-                format!(
-                    "it needs a tangential force {:.6e} along {along} where the friction holds \
-                     less than mu N = {mu} x {normal:.6e} (N the normal force the contacts \
-                     carry); nothing holds the body from sliding",
-                    tangential.abs()
-                )
-            };
-            return Err(Error::scene(
-                applied_field(scene, r, k),
-                format!(
-                    "step {}: the force ({:.6e}, {:.6e}) on rigid body '{}' cannot be held by \
-                     its contacts: {why}",
-                    k + 1,
-                    f[0],
-                    f[1],
-                    spec.name,
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// The direction `m` the pairs of rigid body `name` push it, when all of
-/// them share one normal and its interfaces have no adhesion, with the
-/// largest friction coefficient of its interfaces.
-fn common_contact_normal(
-    scene: &Scene,
-    name: &str,
-    interfaces: &[Vec<ContactPair>],
-) -> Option<([f64; 2], f64)> {
-    let (mut m, mut mu): (Option<[f64; 2]>, f64) = (None, 0.0);
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
-        let sign = match (it.body1 == name, it.body2 == name) {
-            (_, true) => 1.0,
-            (true, false) => -1.0,
-            _ => continue,
-        };
-        if it.a_n != 0.0 || it.a_s != 0.0 {
-            return None;
-        }
-        mu = mu.max(it.mu);
-        for p in pairs {
-            let n = [sign * p.normal[0], sign * p.normal[1]];
-            match m {
-                None => m = Some(n),
-                Some(m0) if (m0[0] - n[0]).hypot(m0[1] - n[1]) > 1e-12 => return None,
-                Some(_) => {}
-            }
-        }
-    }
-    m.map(|m| (m, mu))
-}
-
-/// The field that sets rigid body `r`'s applied force at step `k`: the
-/// last `[[step.force]]` up to it, else its `[[rigid.load]]`.
-fn applied_field(scene: &Scene, r: usize, k: usize) -> String {
-    let name = &scene.rigids[r].name;
-    for s in (0..=k.min(scene.steps.len().saturating_sub(1))).rev() {
-        if let Some(j) = scene.steps.get(s).and_then(|st| st.forces.iter().position(|f| &f.body == name)) {
-            return format!("step[{s}].force[{j}].force");
-        }
-    }
-    format!("rigid[{r}].load")
 }

@@ -16,6 +16,7 @@ mod overlap;
 mod pair_results;
 pub mod progress;
 pub mod resources;
+mod rigid_hold;
 mod setup;
 mod step_checks;
 pub mod stepping;

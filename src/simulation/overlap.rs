@@ -478,7 +478,11 @@ impl SceneOutlines {
         }
         Ok(Self {
             rigid_shift: vec![[0.0; 2]; scene.rigids.len()],
-            rigid_rotation: scene.rigids.iter().map(|r| (0.0, r.reference_point())).collect(),
+            rigid_rotation: scene
+                .rigids
+                .iter()
+                .map(|r| (0.0, r.reference_point()))
+                .collect(),
             samples,
         })
     }

@@ -25,6 +25,7 @@ use crate::simulation::free_rigid::{
 };
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
+use crate::simulation::rigid_hold::with_free_rigid_hint;
 use crate::simulation::setup::{
     build_interfaces, condense, prepare, within_search, PairMap, Prepared,
 };
@@ -323,7 +324,10 @@ fn solve_with_detection(
             if let Some(d) = dump.as_mut() {
                 d.pending(k + 1, p.driver.take_last_problem());
             }
-            with_free_body_hint(e, built, bodies, loads)
+            match with_free_rigid_hint(e, scene, k) {
+                e @ Error::Step { .. } => with_free_body_hint(e, built, bodies, loads),
+                hinted => hinted,
+            }
         })?;
         let free_moved = apply_motion(
             scene,

@@ -260,7 +260,8 @@ impl RigidSpec {
             [cx / (3.0 * a), cy / (3.0 * a)]
         } else {
             let n = v.len().max(1) as f64;
-            v.iter().fold([0.0, 0.0], |m, p| [m[0] + p[0] / n, m[1] + p[1] / n])
+            v.iter()
+                .fold([0.0, 0.0], |m, p| [m[0] + p[0] / n, m[1] + p[1] / n])
         }
     }
 
