@@ -59,19 +59,22 @@ fn motion_controlled(mut s: Scene, forced: &Results) -> Scene {
 }
 
 /// The force and the moment about `c` of the pairs on the punch (body 1
-/// of the interface: the pairs push it along `-n`), from the records.
-fn load_on_punch(records: &[PairRecord], c: [f64; 2]) -> ([f64; 2], f64) {
-    let (mut f, mut m) = ([0.0; 2], 0.0);
+/// of the interface: the pairs push it along `-n`), from the records, with
+/// the sum of the pairs' moment magnitudes.
+fn load_on_punch(records: &[PairRecord], c: [f64; 2]) -> ([f64; 2], f64, f64) {
+    let (mut f, mut m, mut m_scale) = ([0.0; 2], 0.0, 0.0);
     for p in records {
         let (n, t) = (p.normal, [-p.normal[1], p.normal[0]]);
         let g = [
             -p.length * (p.pressure * n[0] + p.shear * t[0]),
             -p.length * (p.pressure * n[1] + p.shear * t[1]),
         ];
+        let arm = [p.x[0] - c[0], p.x[1] - c[1]];
         f = [f[0] + g[0], f[1] + g[1]];
-        m += (p.x[0] - c[0]) * g[1] - (p.x[1] - c[1]) * g[0];
+        m += arm[0] * g[1] - arm[1] * g[0];
+        m_scale += arm[0].hypot(arm[1]) * g[0].hypot(g[1]);
     }
-    (f, m)
+    (f, m, m_scale)
 }
 
 /// Same pressures (and shears) as the motion-controlled run, force and
@@ -108,7 +111,7 @@ fn assert_matches_motion(forced: &Results, moved: &Results) {
         };
         assert_eq!(states(forced), states(moved), "step {}", k + 1);
         let rb = &s.rigid_bodies[0];
-        let (f, m) = load_on_punch(&forced.pairs[k][0], rb.reference);
+        let (f, m, m_scale) = load_on_punch(&forced.pairs[k][0], rb.reference);
         let scale = rb.applied_force[0].hypot(rb.applied_force[1]);
         for d in 0..2 {
             if rb.free.iter().any(|n| n == ["x", "y"][d]) {
@@ -119,14 +122,10 @@ fn assert_matches_motion(forced: &Results, moved: &Results) {
             }
         }
         if rb.free.iter().any(|n| n == "rotation") {
-            assert!(
-                (m + rb.applied_moment).abs() <= 1e-8 * rb.applied_moment.abs(),
-                "{m} {rb:?}"
-            );
-            assert!(
-                (m - rb.contact_moment).abs() <= 1e-12 * m.abs(),
-                "{m} {rb:?}"
-            );
+            // Against the applied moment, or the pairs' moments when it is 0.
+            let scale = rb.applied_moment.abs().max(m_scale);
+            assert!((m + rb.applied_moment).abs() <= 1e-8 * scale, "{m} {rb:?}");
+            assert!((m - rb.contact_moment).abs() <= 1e-12 * scale, "{m} {rb:?}");
         }
         eprintln!(
             "step {}: force {f:?} (applied {:?}), moment {m:.12e} (applied {:.12e}), \
@@ -162,6 +161,34 @@ fn an_off_centre_force_tilts_the_punch_as_the_motion_it_finds() {
     assert!(side(true) > 1.2 * side(false), "{p:?}");
     let moved = run(&motion_controlled(scene("punch-tilt-motion"), &forced));
     assert_matches_motion(&forced, &moved);
+    // The outline written is the punch moved and turned: its corners at
+    // p + d + theta e_z x (p - c).
+    let out = fresh_dir("rigid-force-tilt");
+    let scene_file = crate_path("tests/data/rigid-force/punch-tilt-force.toml");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_lcrpim"))
+        .args([
+            "run",
+            scene_file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{status:?}");
+    let vtu = read_vtu(&out.join("punch_step2.vtu"));
+    let (d, theta, c) = (rb.displacement, rb.rotation, rb.reference);
+    let corners = [[-0.5, 2.0], [0.5, 2.0], [0.5, 2.5], [-0.5, 2.5]];
+    assert_eq!(vtu.points.len(), 4);
+    for (q, p) in vtu.points.iter().zip(corners) {
+        let want = [
+            p[0] + d[0] - theta * (p[1] - c[1]),
+            p[1] + d[1] + theta * (p[0] - c[0]),
+        ];
+        assert!(
+            (q[0] - want[0]).abs() <= 1e-15 && (q[1] - want[1]).abs() <= 1e-15,
+            "{q:?} {want:?}"
+        );
+    }
 }
 
 #[test]
@@ -199,6 +226,29 @@ fn a_plate_pressed_then_pushed_within_friction_matches_the_motion_it_finds() {
     assert!(rb.displacement[0] > 0.0, "{rb:?}");
     assert!((forced.summary.steps[1].tangential_force[0].abs() - 0.06).abs() <= 1e-8 * 0.06);
     let moved = run(&motion_controlled(scene("punch-slide-force"), &forced));
+    assert_matches_motion(&forced, &moved);
+}
+
+#[test]
+fn a_plate_free_in_all_three_motions_with_friction_matches_the_motion_it_finds() {
+    // Pushed at its reference point 0.25 above the contact, the plate also
+    // turns: the friction and the pressures hold its moment.
+    let s = parse_scene(
+        &text("punch-slide-force").replace(
+            "free = [\"x\", \"y\"]",
+            "free = [\"x\", \"y\", \"rotation\"]",
+        ),
+        std::path::Path::new("<test>"),
+    )
+    .unwrap();
+    let forced = run(&s);
+    let rb = &forced.summary.steps[1].rigid_bodies[0];
+    eprintln!(
+        "step 2: {rb:?}, states {:?}",
+        forced.summary.steps[1].states
+    );
+    assert!(rb.rotation < 0.0 && rb.displacement[0] > 0.0, "{rb:?}");
+    let moved = run(&motion_controlled(s, &forced));
     assert_matches_motion(&forced, &moved);
 }
 

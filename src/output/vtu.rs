@@ -22,8 +22,9 @@
 //!   strain is constant per cell).
 //! - a rigid body ([`rigid_piece`]): each segment of its outline a
 //!   `VTK_LINE` (not one `VTK_POLY_LINE` per loop, which meshio cannot
-//!   read), drawn where the body is after the step; point data
-//!   `translation`, its accumulated prescribed translation.
+//!   read), drawn where the body is after the step (translated, and
+//!   turned by its small rotation); point data `translation`, its
+//!   accumulated translation (prescribed or, force-controlled, solved).
 //! - an interface's contact pairs ([`pairs_piece`]): one `VTK_VERTEX` per
 //!   pair at its reference point, point data `pair`, `pressure`, `shear`,
 //!   `gap`, `slip` and `state` ([`state_code`]).
@@ -462,16 +463,33 @@ pub fn body_piece(b: &BodyFields<'_>, step: usize, factor: f64) -> Piece {
 }
 
 /// The piece of a rigid body: each segment of its outline's loops,
-/// translated by `translation`, as a line.
-pub fn rigid_piece(loops: &[Vec<Point>], translation: [f64; 2], step: usize, factor: f64) -> Piece {
+/// moved by its rigid motion, as a line.
+///
+/// `rotation` is its small rotation `theta` about its reference point `c`:
+/// a point `p` moves by `translation + theta e_z x (p - c)`; the
+/// `translation` array is that of `c`.
+pub fn rigid_piece(
+    loops: &[Vec<Point>],
+    (translation, rotation): ([f64; 2], (f64, Point)),
+    step: usize,
+    factor: f64,
+) -> Piece {
+    let (theta, c) = rotation;
     let mut points = Vec::new();
     let mut cells = Vec::new();
     for l in loops.iter().filter(|l| !l.is_empty()) {
         let first = points.len();
-        points.extend(
-            l.iter()
-                .map(|p| [p[0] + translation[0], p[1] + translation[1]]),
-        );
+        points.extend(l.iter().map(|p| {
+            let moved = [p[0] + translation[0], p[1] + translation[1]];
+            if theta == 0.0 {
+                moved
+            } else {
+                [
+                    moved[0] - theta * (p[1] - c[1]),
+                    moved[1] + theta * (p[0] - c[0]),
+                ]
+            }
+        }));
         let last = points.len() - 1;
         cells.extend(
             (first..=last).map(|a| (VTK_LINE, vec![a, if a == last { first } else { a + 1 }])),

@@ -111,7 +111,7 @@ fn write_all(
     } else {
         Vec::new()
     };
-    let mut rigid_total = vec![[0.0; 2]; rigid_loops.len()];
+    let mut rigid_total = vec![([0.0; 2], 0.0); rigid_loops.len()];
     for (k, us) in res.u_steps.iter().enumerate() {
         let last = k + 1 == nsteps;
         let stresses: Vec<Vec<[f64; 3]>> = res
@@ -177,10 +177,19 @@ fn write_all(
         let moves = steps.get(k).map(|s| s.1.as_slice()).unwrap_or(&[]);
         for ((r, loops), total) in scene.rigids.iter().zip(&rigid_loops).zip(&mut rigid_total) {
             for m in moves.iter().filter(|m| m.body == r.name) {
-                total[0] += m.displacement[0];
-                total[1] += m.displacement[1];
+                total.0[0] += m.displacement[0];
+                total.0[1] += m.displacement[1];
+                total.1 += m.rotation;
             }
-            let p = vtu::rigid_piece(loops, *total, step, f);
+            // A force-controlled body's total motion, its free part solved.
+            let solved = res.summary.steps.get(k).and_then(|s| {
+                s.rigid_bodies
+                    .iter()
+                    .find(|b| b.name == r.name)
+                    .map(|b| (b.displacement, b.rotation))
+            });
+            let (d, theta) = solved.unwrap_or(*total);
+            let p = vtu::rigid_piece(loops, (d, (theta, r.reference_point())), step, f);
             piece(&r.name, format!("{}_step{step}.vtu", r.name), &p)?;
         }
         if res.stepped {
