@@ -31,10 +31,11 @@ use crate::contact::condense::CondensedFlexibility;
 use crate::contact::law::PairForm;
 use crate::contact::{ContactError, ContactModel};
 
-/// The free rigid translations eliminated from the contact problem.
+/// The free rigid motions (translations, rotations) eliminated from the
+/// contact problem.
 pub(crate) struct FreeTranslations {
     /// Per model pair, `[normal, tangential]` rows of `W` over the free
-    /// translations (the tangential row also where the layout dropped it).
+    /// motions (the tangential row also where the layout dropped it).
     pub(crate) pair_rows: Vec<[Vec<f64>; 2]>,
     /// `W` over the layout's components.
     pub(crate) W: DMatrix<f64>,
@@ -45,7 +46,7 @@ pub(crate) struct FreeTranslations {
 }
 
 impl FreeTranslations {
-    /// Number of free translations.
+    /// Number of free motions.
     pub(crate) fn len(&self) -> usize {
         self.W.ncols()
     }
@@ -55,7 +56,7 @@ impl FreeTranslations {
         f1 - &self.H * (&self.Ainv * (self.W.transpose() * f1 + force))
     }
 
-    /// The translations `rho = A^-1 (H^T (gap - b) + W^T f1 + F)`.
+    /// The motions `rho = A^-1 (H^T (gap - b) + W^T f1 + F)`.
     pub(crate) fn motion(
         &self,
         gap_minus_free: &DVector<f64>,
@@ -74,7 +75,8 @@ impl FreeTranslations {
 }
 
 impl ContactModel {
-    /// Frees `m` rigid translations held by the contact: `pair_rows[p]` are
+    /// Frees `m` rigid motions held by the contact (translations or small
+    /// rotations: only their columns of `W` matter): `pair_rows[p]` are
     /// pair `p`'s `[normal, tangential]` gap derivatives in them (module
     /// docs). An error when the pairs do not hold every one of them.
     pub fn with_free_translations(

@@ -1,7 +1,8 @@
-//! Force-controlled rigid bodies in the step loop: their free
-//! translations as columns of `W` (the pairs' gap derivatives), the forces
-//! of the steps, the motion solved with the contact, and the report and
-//! balance of each such body (`docs/contact.md`, "Force-controlled rigid
+//! Force-controlled rigid bodies in the step loop: their free motions
+//! (translations and the small rotation about the reference point) as
+//! columns of `W` (the pairs' gap derivatives), the forces and moments of
+//! the steps, the motion solved with the contact, and the report and
+//! balance (force and moment) of each such body (`docs/contact.md`, "Force-controlled rigid
 //! bodies").
 
 use crate::contact::pairs::ContactPair;
@@ -10,6 +11,7 @@ use crate::error::Error;
 use crate::scene::contact::RigidMove;
 use crate::scene::{amplitude, free_direction, Scene, MOTION_NAMES};
 use crate::simulation::overlap::{rigid_displacement, SceneOutlines};
+use crate::simulation::rigid_hold::check_holdable_forces;
 use crate::simulation::setup::PairMap;
 use crate::simulation::summary::RigidBodyStep;
 use crate::simulation::verify::StepChecks;
@@ -170,10 +172,12 @@ pub(crate) fn rigid_gaps(
     rigid_gap
 }
 
-/// Frees the scene's free rigid translations in `model`: each pair's gap
+/// Frees the scene's free rigid motions in `model`: each pair's gap
 /// derivatives in them, then the exact elimination
-/// ([`ContactModel::with_free_translations`]). An error names the rigid
-/// body whose translation no pair holds.
+/// ([`ContactModel::with_free_translations`], which sees them as columns
+/// of `W` only). A load the contacts cannot hold is refused first
+/// ([`check_holdable_forces`]); an error names the rigid body whose motion
+/// no pair holds.
 pub(crate) fn free_translations(
     scene: &Scene,
     interfaces: &[Vec<ContactPair>],
@@ -184,7 +188,7 @@ pub(crate) fn free_translations(
     if dofs.is_empty() {
         return Ok(model);
     }
-    crate::simulation::rigid_hold::check_holdable_forces(scene, interfaces)?;
+    check_holdable_forces(scene, interfaces)?;
     let np = pair_map.model_of.len();
     let tangential: Vec<bool> = interfaces
         .iter()
@@ -248,7 +252,7 @@ pub(crate) fn free_translations(
         Error::scene(
             format!("rigid[{}].free", dofs[0].0),
             format!(
-                "the contact pairs do not hold the free translations of {} ({e})",
+                "the contact pairs do not hold the free motions of {} ({e})",
                 names.join(", ")
             ),
         )
