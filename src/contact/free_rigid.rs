@@ -1,16 +1,19 @@
-//! Force-controlled rigid bodies: free rigid translations `rho`, driven by
-//! given forces, eliminated exactly from the mixed LCP.
+//! Force-controlled rigid bodies: free rigid motions `rho` (translations
+//! and small rotations; the contact layer sees only their columns of
+//! `W`), driven by given forces and moments, eliminated exactly from the
+//! mixed LCP.
 //!
-//! A pair against a rigid body whose translation is free sees the gap
-//! increment `W rho` (`W`, components x free translations, the gap's
-//! derivative in `rho`), so its force is
+//! A pair against a rigid body whose motion is free sees the gap
+//! increment `W rho` (`W`, components x free motions, the gap's
+//! derivative in `rho`, normal and, where the pair has them, tangential
+//! rows), so its force is
 //! `f = S1^-1 (M_g delta - b - W rho) + f1` (`S1^-1` the condensed
 //! stiffness, with the suspended bodies' modes
 //! already removed, `f1` their force offset, `b` the rest of the free
 //! gap). The rigid body is in equilibrium, `W^T f + F = 0` (`W^T f` is the
-//! contact force on `rho`, `F` the applied one): the free rows of the mixed
-//! LCP, with `A = W^T S1^-1 W` symmetric positive definite when the pairs
-//! hold every free translation. Eliminating `rho` (a Schur complement,
+//! contact force or moment on `rho`, `F` the applied one): the free rows
+//! of the mixed LCP, with `A = W^T S1^-1 W` symmetric positive definite
+//! when the pairs hold every free motion. Eliminating `rho` (a Schur complement,
 //! exactly as [`ContactModel::with_rigid_modes`] does for the modes of a
 //! suspended body) leaves an LCP of the same form:
 //!
@@ -28,10 +31,11 @@ use crate::contact::condense::CondensedFlexibility;
 use crate::contact::law::PairForm;
 use crate::contact::{ContactError, ContactModel};
 
-/// The free rigid translations eliminated from the contact problem.
+/// The free rigid motions (translations, rotations) eliminated from the
+/// contact problem.
 pub(crate) struct FreeTranslations {
     /// Per model pair, `[normal, tangential]` rows of `W` over the free
-    /// translations (the tangential row also where the layout dropped it).
+    /// motions (the tangential row also where the layout dropped it).
     pub(crate) pair_rows: Vec<[Vec<f64>; 2]>,
     /// `W` over the layout's components.
     pub(crate) W: DMatrix<f64>,
@@ -42,7 +46,7 @@ pub(crate) struct FreeTranslations {
 }
 
 impl FreeTranslations {
-    /// Number of free translations.
+    /// Number of free motions.
     pub(crate) fn len(&self) -> usize {
         self.W.ncols()
     }
@@ -52,7 +56,7 @@ impl FreeTranslations {
         f1 - &self.H * (&self.Ainv * (self.W.transpose() * f1 + force))
     }
 
-    /// The translations `rho = A^-1 (H^T (gap - b) + W^T f1 + F)`.
+    /// The motions `rho = A^-1 (H^T (gap - b) + W^T f1 + F)`.
     pub(crate) fn motion(
         &self,
         gap_minus_free: &DVector<f64>,
@@ -71,7 +75,8 @@ impl FreeTranslations {
 }
 
 impl ContactModel {
-    /// Frees `m` rigid translations held by the contact: `pair_rows[p]` are
+    /// Frees `m` rigid motions held by the contact (translations or small
+    /// rotations: only their columns of `W` matter): `pair_rows[p]` are
     /// pair `p`'s `[normal, tangential]` gap derivatives in them (module
     /// docs). An error when the pairs do not hold every one of them.
     pub fn with_free_translations(

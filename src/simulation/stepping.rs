@@ -19,9 +19,13 @@ use crate::simulation::detection;
 use crate::simulation::dump::LcpDump;
 use crate::simulation::equilibrium::EquilibriumScales;
 pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
-use crate::simulation::free_rigid::{apply_motion, force_increments, repairing_error, rigid_gaps};
+use crate::simulation::free_rigid::{
+    apply_motion, force_increments, repairing_error, rigid_gaps, rotated_repairing_error,
+    translation_part,
+};
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
+use crate::simulation::rigid_hold::with_free_rigid_hint;
 use crate::simulation::setup::{
     build_interfaces, condense, prepare, within_search, PairMap, Prepared,
 };
@@ -320,7 +324,10 @@ fn solve_with_detection(
             if let Some(d) = dump.as_mut() {
                 d.pending(k + 1, p.driver.take_last_problem());
             }
-            with_free_body_hint(e, built, bodies, loads)
+            match with_free_rigid_hint(e, scene, k) {
+                e @ Error::Step { .. } => with_free_body_hint(e, built, bodies, loads),
+                hinted => hinted,
+            }
         })?;
         let free_moved = apply_motion(
             scene,
@@ -336,11 +343,16 @@ fn solve_with_detection(
         let candidates = build_interfaces(scene, built, &masters, &bodies.offsets)?;
         let taken = detection::in_contact(&p.interfaces, &candidates, &p.driver.u);
         let next = within_search(scene, candidates, &taken);
-        if detection::same_pairing(&p.interfaces, rigid_total, &next, length) {
+        let rotation = outlines.rigid_rotation();
+        let seen = translation_part(scene, &p.interfaces, rigid_total, &rotation);
+        if detection::same_pairing(&p.interfaces, &seen, &next, length) {
             return Ok((solved.0, solved.1, solved.2, detection_passes));
         }
         if free_moved {
             return Err(repairing_error(k + 1));
+        }
+        if rotation.iter().any(|t| *t != 0.0) {
+            return Err(rotated_repairing_error(k + 1));
         }
         if detection_passes >= detection::MAX_DETECTION_PASSES {
             return Err(Error::numerical(format!(
