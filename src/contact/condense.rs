@@ -209,6 +209,56 @@ fn law_blocks(layout: &Layout, pairs: &[PairInput]) -> (DMatrix<f64>, DMatrix<f6
     (Mc, Mg, base)
 }
 
+/// `M_c S^-1` with `M_c` block-diagonal (one 3 x 2 or 1 x 1 block per
+/// pair): `O(rows x components)` instead of a dense product. Each entry sums
+/// its block's terms from zero in the order of the components, as the
+/// dense product did, so the values are the same to the bit.
+fn block_rows_times(layout: &Layout, pairs: &[PairInput], S_inv: &DMatrix<f64>) -> DMatrix<f64> {
+    let (nr, nc) = (layout.rows(), layout.components());
+    let blocks: Vec<DMatrix<f64>> = pairs
+        .iter()
+        .zip(&layout.forms)
+        .map(|(pair, &form)| pair.law.M_c_in(form))
+        .collect();
+    let mut out = DMatrix::zeros(nr, nc);
+    for j in 0..nc {
+        let s = S_inv.column(j);
+        for (p, mc) in blocks.iter().enumerate() {
+            let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
+            for r in 0..mc.nrows() {
+                let mut acc = 0.0;
+                for k in 0..mc.ncols() {
+                    acc += mc[(r, k)] * s[c0 + k];
+                }
+                out[(r0 + r, j)] = acc;
+            }
+        }
+    }
+    out
+}
+
+/// `A M_g` with `M_g` block-diagonal (one 2 x 3 or 1 x 1 block per pair),
+/// summed as [`block_rows_times`] does.
+fn times_block_columns(layout: &Layout, A: &DMatrix<f64>) -> DMatrix<f64> {
+    let nr = layout.rows();
+    let mut out = DMatrix::zeros(A.nrows(), nr);
+    for (p, &form) in layout.forms.iter().enumerate() {
+        let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
+        let mg = form.M_g();
+        for r in 0..mg.ncols() {
+            let mut col = out.column_mut(r0 + r);
+            for i in 0..A.nrows() {
+                let mut acc = 0.0;
+                for k in 0..mg.nrows() {
+                    acc += A[(i, c0 + k)] * mg[(k, r)];
+                }
+                col[i] = acc;
+            }
+        }
+    }
+    out
+}
+
 fn check_pairs(flex: &CondensedFlexibility, pairs: &[PairInput]) -> Result<(), ContactError> {
     let layout = flex.layout();
     if pairs.len() != layout.pairs() {
@@ -271,7 +321,7 @@ pub fn condense_with_offset(
             layout.components()
         )));
     }
-    let (Mc, Mg, base) = law_blocks(layout, pairs);
+    let (Mc, _, base) = law_blocks(layout, pairs);
     let mut free_gap = GKinvF.clone();
     for (p, pair) in pairs.iter().enumerate() {
         let c0 = layout.comp_offset[p];
@@ -279,8 +329,8 @@ pub fn condense_with_offset(
             free_gap[c0 + c] += pair.gap[c];
         }
     }
-    let McSinv = &Mc * flex.S_inv();
-    let M = &McSinv * &Mg; // Eq. 4.27, rows scaled by L
+    let McSinv = block_rows_times(layout, pairs, flex.S_inv());
+    let M = times_block_columns(layout, &McSinv); // Eq. 4.27, rows scaled by L
     if force_offset.len() != layout.components() {
         return Err(ContactError::InvalidInput(
             "force offset has the wrong size".into(),
