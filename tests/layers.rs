@@ -484,3 +484,147 @@ fn planted_violations_are_seen() {
         ["rpim/mod.rs -> model::B"]
     );
 }
+
+/// The library's files as module paths, without test files.
+fn library_modules(src: &Path) -> Vec<(PathBuf, Vec<String>, String)> {
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    let tests = test_files(src, &files);
+    files
+        .iter()
+        .filter_map(|file| {
+            let rel = file.strip_prefix(src).unwrap().to_path_buf();
+            if tests.contains(&rel) || in_binary(&rel) {
+                return None;
+            }
+            let code = without_test_items(&code_only(&std::fs::read_to_string(file).unwrap()));
+            Some((rel.clone(), module_path(&rel), code))
+        })
+        .collect()
+}
+
+/// Imports between files as module paths, re-exports (`pub use sub::x`
+/// in a parent) followed to the file that defines them, parent and child
+/// edges left out (a parent declares and re-exports its children).
+fn file_imports(modules: &[(PathBuf, Vec<String>, String)]) -> Vec<(Vec<String>, Vec<String>)> {
+    let known: BTreeSet<Vec<String>> = modules.iter().map(|m| m.1.clone()).collect();
+    let mut reexport = std::collections::BTreeMap::new();
+    for (_, module, code) in modules {
+        let mut from = 0;
+        while let Some(k) = code[from..].find("pub use ") {
+            let at = from + k + "pub use ".len();
+            let mut paths = Vec::new();
+            from = at + expand(&code[at..], module, &mut paths).max(1);
+            for p in paths {
+                if p.len() == module.len() + 2 && known.contains(&p[..module.len() + 1]) {
+                    let mut key = module.clone();
+                    key.push(p.last().unwrap().clone());
+                    reexport.insert(key, p);
+                }
+            }
+        }
+    }
+    let resolve = |mut path: Vec<String>| {
+        for _ in 0..8 {
+            let hit = (2..=path.len()).rev().find_map(|k| {
+                reexport
+                    .get(&path[..k])
+                    .map(|to: &Vec<String>| (k, to.clone()))
+            });
+            match hit {
+                Some((k, to)) if to != path[..k] => {
+                    path = to.into_iter().chain(path[k..].iter().cloned()).collect();
+                }
+                _ => break,
+            }
+        }
+        (1..=path.len())
+            .rev()
+            .map(|k| path[..k].to_vec())
+            .find(|p| known.contains(p))
+    };
+    let mut edges = Vec::new();
+    for (_, module, code) in modules {
+        for path in root_paths(code, module) {
+            let Some(target) = resolve(path) else {
+                continue;
+            };
+            let related = target.starts_with(module) || module.starts_with(&target);
+            if !related {
+                edges.push((module.clone(), target));
+            }
+        }
+    }
+    edges.sort();
+    edges.dedup();
+    edges
+}
+
+/// One import circle of `edges`, if any, as its files in order.
+fn a_circle(edges: &[(Vec<String>, Vec<String>)]) -> Option<Vec<String>> {
+    let nodes: BTreeSet<&Vec<String>> = edges.iter().flat_map(|(a, b)| [a, b]).collect();
+    // 0 unvisited, 1 on the path, 2 done.
+    let mut state: std::collections::BTreeMap<&Vec<String>, u8> =
+        nodes.iter().map(|&n| (n, 0)).collect();
+    fn visit<'a>(
+        n: &'a Vec<String>,
+        edges: &'a [(Vec<String>, Vec<String>)],
+        state: &mut std::collections::BTreeMap<&'a Vec<String>, u8>,
+        path: &mut Vec<&'a Vec<String>>,
+    ) -> Option<Vec<String>> {
+        state.insert(n, 1);
+        path.push(n);
+        for (_, b) in edges.iter().filter(|(a, _)| a == n) {
+            match state[b] {
+                1 => {
+                    let start = path.iter().position(|p| *p == b).unwrap();
+                    let mut c: Vec<String> = path[start..].iter().map(|p| p.join("::")).collect();
+                    c.push(b.join("::"));
+                    return Some(c);
+                }
+                0 => {
+                    if let Some(c) = visit(b, edges, state, path) {
+                        return Some(c);
+                    }
+                }
+                _ => {}
+            }
+        }
+        path.pop();
+        state.insert(n, 2);
+        None
+    }
+    for &n in &nodes {
+        if state[n] == 0 {
+            if let Some(c) = visit(n, edges, &mut state, &mut Vec::new()) {
+                return Some(c);
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn no_two_files_import_each_other_in_a_circle() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let edges = file_imports(&library_modules(&src));
+    assert!(edges.len() > 50, "too few imports seen ({})", edges.len());
+    // The re-exports are followed: `scene::build` imports
+    // `scene::shapes` (through `crate::scene::rigid_domain` or directly).
+    assert!(
+        edges
+            .iter()
+            .any(|(a, b)| a.join("::") == "scene::build" && b.join("::") == "scene::shapes"),
+        "{edges:?}"
+    );
+    if let Some(c) = a_circle(&edges) {
+        panic!("an import circle: {}", c.join(" -> "));
+    }
+    // A planted circle is seen.
+    let mut planted = edges.clone();
+    planted.push((
+        vec!["scene".into(), "shapes".into()],
+        vec!["scene".into(), "build".into()],
+    ));
+    assert!(a_circle(&planted).is_some());
+}

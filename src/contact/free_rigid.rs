@@ -14,7 +14,7 @@
 //! contact force or moment on `rho`, `F` the applied one): the free rows
 //! of the mixed LCP, with `A = W^T S1^-1 W` symmetric positive definite
 //! when the pairs hold every free motion. Eliminating `rho` (a Schur complement,
-//! exactly as [`ContactModel::with_rigid_modes`] does for the modes of a
+//! exactly as [`ContactModel::with_rigid_modes`](crate::contact::ContactModel::with_rigid_modes) does for the modes of a
 //! suspended body) leaves an LCP of the same form:
 //!
 //! ```text
@@ -29,7 +29,7 @@ use nalgebra::{Cholesky, DMatrix, DVector};
 
 use crate::contact::condense::CondensedFlexibility;
 use crate::contact::law::PairForm;
-use crate::contact::{ContactError, ContactModel};
+use crate::contact::ContactError;
 
 /// The free rigid motions (translations, rotations) eliminated from the
 /// contact problem.
@@ -74,28 +74,29 @@ impl FreeTranslations {
     }
 }
 
-impl ContactModel {
+impl FreeTranslations {
     /// Frees `m` rigid motions held by the contact (translations or small
-    /// rotations: only their columns of `W` matter): `pair_rows[p]` are
-    /// pair `p`'s `[normal, tangential]` gap derivatives in them (module
-    /// docs). An error when the pairs do not hold every one of them.
-    pub fn with_free_translations(
-        mut self,
+    /// rotations: only their columns of `W` matter) from the condensed
+    /// problem `cond` of `pairs` pairs: `pair_rows[p]` are pair `p`'s
+    /// `[normal, tangential]` gap derivatives in them (module docs). The
+    /// eliminated motions and the condensed problem left, `None` when
+    /// there are none; an error when the pairs do not hold every one.
+    pub(crate) fn eliminate(
+        cond: Option<&CondensedFlexibility>,
+        pairs: usize,
         pair_rows: Vec<[Vec<f64>; 2]>,
-    ) -> Result<Self, ContactError> {
+    ) -> Result<Option<(Self, CondensedFlexibility)>, ContactError> {
         let m = pair_rows.first().map_or(0, |r| r[0].len());
-        if pair_rows.len() != self.pairs.len()
-            || pair_rows.iter().any(|r| r.iter().any(|v| v.len() != m))
-        {
+        if pair_rows.len() != pairs || pair_rows.iter().any(|r| r.iter().any(|v| v.len() != m)) {
             return Err(ContactError::InvalidInput(
                 "free translations: one [normal, tangential] row pair of equal length per pair"
                     .into(),
             ));
         }
         if m == 0 {
-            return Ok(self);
+            return Ok(None);
         }
-        let Some(cond) = self.condensed.as_ref() else {
+        let Some(cond) = cond else {
             return Err(ContactError::Singular(
                 "free rigid translations and no contact pair to hold them".into(),
             ));
@@ -123,21 +124,13 @@ impl ContactModel {
             })?
             .inverse();
         let S_inv = cond.S_inv() - &H * &Ainv * H.transpose();
-        self.condensed = Some(CondensedFlexibility::from_inverse(
-            layout.forms.clone(),
-            &S_inv,
-        )?);
-        self.free = Some(FreeTranslations {
+        let condensed = CondensedFlexibility::from_inverse(layout.forms.clone(), &S_inv)?;
+        let free = Self {
             pair_rows,
             W,
             H,
             Ainv,
-        });
-        Ok(self)
-    }
-
-    /// Number of free rigid translations.
-    pub fn free_translations(&self) -> usize {
-        self.free.as_ref().map_or(0, FreeTranslations::len)
+        };
+        Ok(Some((free, condensed)))
     }
 }

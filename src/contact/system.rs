@@ -128,6 +128,29 @@ impl ContactModel {
         })
     }
 
+    /// Frees `m` rigid motions held by the contact (translations or small
+    /// rotations: only their columns of `W` matter): `pair_rows[p]` are
+    /// pair `p`'s `[normal, tangential]` gap derivatives in them
+    /// ([`crate::contact::free_rigid`]). An error when the pairs do not hold
+    /// every one of them.
+    pub fn with_free_translations(
+        mut self,
+        pair_rows: Vec<[Vec<f64>; 2]>,
+    ) -> Result<Self, ContactError> {
+        let freed =
+            FreeTranslations::eliminate(self.condensed.as_ref(), self.pairs.len(), pair_rows)?;
+        if let Some((free, condensed)) = freed {
+            self.condensed = Some(condensed);
+            self.free = Some(free);
+        }
+        Ok(self)
+    }
+
+    /// Number of free rigid translations.
+    pub fn free_translations(&self) -> usize {
+        self.free.as_ref().map_or(0, FreeTranslations::len)
+    }
+
     /// `G^T` (sparse) and `S` for the given layout, with the path `S`
     /// took.
     fn condensed_parts(

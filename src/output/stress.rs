@@ -4,7 +4,6 @@
 //! `S_Principal`).
 
 use crate::mechanics::{Material, PlaneMode};
-use crate::output::vtu::Array;
 
 /// `szz`: `nu (sxx + syy)` in plane strain, 0 in plane stress.
 pub fn szz(s: [f64; 3], material: &Material, mode: PlaneMode) -> f64 {
@@ -23,33 +22,6 @@ pub const S_COMPONENTS: [&str; 6] = ["SXX", "SYY", "SZZ", "SXY", "SYZ", "SZX"];
 /// them: the eigenvalues of `S` ascending, and the one of largest
 /// magnitude.
 pub const S_PRINCIPAL_COMPONENTS: [&str; 4] = ["Min", "Mid", "Max", "Worst"];
-
-/// The stress arrays a CalculiX user's ParaView state reads
-/// (ccx2paraview's names): `S` (6 components, [`S_COMPONENTS`], `SYZ =
-/// SZX = 0` in the plane), `S_Mises` and `S_Principal`
-/// ([`S_PRINCIPAL_COMPONENTS`]); `szz` per point.
-pub(crate) fn ccx_stress_arrays(stress: &[[f64; 3]], szz: &[f64]) -> Vec<Array> {
-    let mut tensor = Vec::with_capacity(6 * stress.len());
-    let mut principal = Vec::with_capacity(4 * stress.len());
-    for (s, &z) in stress.iter().zip(szz) {
-        tensor.extend([s[0], s[1], z, s[2], 0.0, 0.0]);
-        let [min, mid, max] = principal_stresses(*s, z);
-        let worst = if min.abs() > max.abs() { min } else { max };
-        principal.extend([min, mid, max, worst]);
-    }
-    vec![
-        Array::tuples("S", &S_COMPONENTS, tensor),
-        Array::scalars(
-            "S_Mises",
-            stress
-                .iter()
-                .zip(szz)
-                .map(|(s, z)| von_mises(*s, *z))
-                .collect(),
-        ),
-        Array::tuples("S_Principal", &S_PRINCIPAL_COMPONENTS, principal),
-    ]
-}
 
 /// The principal stresses of `(sxx, syy, sxy)` with `szz` (a principal
 /// stress itself: the plane carries no `syz`, `szx`), ascending: the

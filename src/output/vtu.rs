@@ -45,6 +45,33 @@ pub use crate::output::stress::{
 };
 use crate::rpim::ShapeValues;
 
+/// The stress arrays a CalculiX user's ParaView state reads
+/// (ccx2paraview's names): `S` (6 components, [`S_COMPONENTS`], `SYZ =
+/// SZX = 0` in the plane), `S_Mises` and `S_Principal`
+/// ([`S_PRINCIPAL_COMPONENTS`]); `szz` per point.
+pub(crate) fn ccx_stress_arrays(stress: &[[f64; 3]], szz: &[f64]) -> Vec<Array> {
+    let mut tensor = Vec::with_capacity(6 * stress.len());
+    let mut principal = Vec::with_capacity(4 * stress.len());
+    for (s, &z) in stress.iter().zip(szz) {
+        tensor.extend([s[0], s[1], z, s[2], 0.0, 0.0]);
+        let [min, mid, max] = principal_stresses(*s, z);
+        let worst = if min.abs() > max.abs() { min } else { max };
+        principal.extend([min, mid, max, worst]);
+    }
+    vec![
+        Array::tuples("S", &S_COMPONENTS, tensor),
+        Array::scalars(
+            "S_Mises",
+            stress
+                .iter()
+                .zip(szz)
+                .map(|(s, z)| von_mises(*s, *z))
+                .collect(),
+        ),
+        Array::tuples("S_Principal", &S_PRINCIPAL_COMPONENTS, principal),
+    ]
+}
+
 /// VTK cell type of a single point.
 pub const VTK_VERTEX: u8 = 1;
 /// VTK cell type of a line segment.
@@ -432,7 +459,7 @@ pub fn body_piece(b: &BodyFields<'_>, step: usize, factor: f64) -> Piece {
         Array::scalars("exy", component(&strain, 2, 0.5)),
     ];
     let mut point_data = point_data;
-    point_data.extend(crate::output::stress::ccx_stress_arrays(&stress, &zz));
+    point_data.extend(ccx_stress_arrays(&stress, &zz));
     let owner: Vec<usize> = polys.iter().map(|p| p.0).chain(0..nn).collect();
     let mut cells: Vec<(u8, Vec<usize>)> = polys
         .into_iter()

@@ -5,15 +5,15 @@
 use std::path::Path;
 
 use super::amplitude;
-use super::contact::{InterfaceSpec, RigidMove, RigidSpec};
-use super::parse::{read_regular_file, MAX_NODE_FILE_BYTES};
+use super::contact::{InterfaceSpec, RigidMove};
+use super::files::{read_regular_file, MAX_NODE_FILE_BYTES};
 use super::schema::*;
+use super::shapes::{rectangle_base, refinement};
 use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
-use crate::geometry::grading::{graded_rectangle, graded_sector, Refinement};
+use crate::geometry::grading::{graded_rectangle, graded_sector};
 use crate::geometry::nodes::{self, NodeSet};
-use crate::geometry::RECTANGLE_EDGES;
-use crate::geometry::{Domain, Loop};
+use crate::geometry::Domain;
 use crate::model::BodyModel;
 use crate::rpim::RpimParams;
 
@@ -230,21 +230,6 @@ fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, Nod
     }
 }
 
-/// The base spacings `[width / (nx - 1), height / (ny - 1)]` of a
-/// rectangle's grid (`nx, ny >= 2`).
-pub fn rectangle_base(width: f64, height: f64, nx: usize, ny: usize) -> [f64; 2] {
-    [width / (nx - 1) as f64, height / (ny - 1) as f64]
-}
-
-/// The geometry's refinement zone from its scene table.
-pub fn refinement(z: &RefineSpec) -> Refinement {
-    Refinement {
-        point: z.point,
-        spacing: z.spacing,
-        growth: z.growth,
-    }
-}
-
 /// A polygon with holes and its nodes read from `path`; the node spacing is
 /// the square root of the bounding box's area per node.
 fn polygon(
@@ -389,28 +374,6 @@ pub fn interface_law(spec: &InterfaceSpec) -> InterfaceLaw {
     }
 }
 
-/// The domain of a validated `[[rigid]]` body: a rectangle with edges
-/// bottom, right, top, left, or a polygon whose edges are numbered in order
-/// of first appearance in `outer_edges`.
-pub fn rigid_domain(spec: &RigidSpec) -> Result<Domain, Error> {
-    if let (Some(o), Some(w), Some(h)) = (spec.origin, spec.width, spec.height) {
-        let pts = vec![o, [o[0] + w, o[1]], [o[0] + w, o[1] + h], [o[0], o[1] + h]];
-        return Domain::new(
-            vec![Loop {
-                points: pts,
-                edge_of_segment: vec![0, 1, 2, 3],
-            }],
-            RECTANGLE_EDGES.map(String::from).to_vec(),
-        );
-    }
-    let outer = spec.outer.clone().expect("validated: rectangle or polygon");
-    let edges = spec
-        .outer_edges
-        .clone()
-        .expect("validated: rectangle or polygon");
-    Domain::from_named_segments(outer, edges)
-}
-
 /// The load steps as `(total load factor, rigid moves)`: the `[[step]]`
 /// tables, or one step of factor 1 without moves when there are none.
 pub fn load_steps(scene: &Scene) -> Vec<(f64, Vec<RigidMove>)> {
@@ -428,7 +391,9 @@ pub fn load_steps(scene: &Scene) -> Vec<(f64, Vec<RigidMove>)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::parse_scene;
+    use crate::geometry::RECTANGLE_EDGES;
+    use crate::scene::contact::RigidSpec;
+    use crate::scene::{parse_scene, rigid_domain};
 
     /// A block on a rigid foundation; `extra` is appended to the TOML.
     fn scene(extra: &str) -> Scene {

@@ -9,22 +9,26 @@
 //! 3. [`interface_law`], [`rigid_domain`] and [`load_steps`] turn the
 //!    contact tables into the physics' own values, so the simulation driver
 //!    never reads the schema's optional fields itself.
+//!
+//! The files form a pipeline without circles: `parse -> validate ->
+//! shapes`, `build -> shapes`, both reading through `files`
+//! (`tests/layers.rs`).
 pub(crate) mod amplitude;
 mod build;
+mod files;
 mod numbers;
 mod parse;
 pub mod schema;
+mod shapes;
 mod validate;
 mod validate_free;
 mod validate_geometry;
 
-pub use build::{
-    build_body, interface_law, load_steps, rectangle_base, refinement, rigid_domain, BuiltBody,
-};
-pub use parse::{
-    load_scene, open_regular_file, parse_scene, read_regular_file, MAX_NODE_FILE_BYTES,
-};
+pub use build::{build_body, interface_law, load_steps, BuiltBody};
+pub use files::{open_regular_file, read_regular_file, MAX_NODE_FILE_BYTES};
+pub use parse::{load_scene, parse_scene};
 pub use schema::contact;
 pub use schema::Scene;
+pub use shapes::{rectangle_base, refinement, rigid_domain};
 pub use validate::validate;
 pub use validate_free::{free_direction, MOTION_NAMES};

@@ -304,7 +304,7 @@ fn validate_rigid(f: &str, r: &RigidSpec) -> Result<(), Error> {
     }
     // The domain itself (orientation, self-intersection), named by field.
     let field = if r.outer.is_some() { "outer" } else { "origin" };
-    super::build::rigid_domain(r).map_err(|e| {
+    super::shapes::rigid_domain(r).map_err(|e| {
         let message = match e {
             Error::Geometry(m) => {
                 m + " (list a polygon's vertices counter-clockwise, the body on their left)"

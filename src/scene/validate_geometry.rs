@@ -2,9 +2,9 @@
 //! generator's sizes, counts and grading, and the cell aspect of graded
 //! grids; each error names the field.
 
-use super::build::{rectangle_base, refinement};
 use super::numbers::{at_least, finite, positive};
 use super::schema::*;
+use super::shapes::{rectangle_base, refinement};
 use crate::error::Error;
 
 /// A refinement zone at path `f` of a generator whose base spacing

@@ -23,7 +23,7 @@ use crate::geometry::domain::Loop;
 use crate::geometry::{Domain, Point};
 use crate::scene::contact::RigidMove;
 use crate::scene::Scene;
-use crate::simulation::setup::PairMap;
+use crate::simulation::pairing::PairMap;
 
 /// A step whose pairs are still changing after this many solves fails.
 pub const MAX_DETECTION_PASSES: usize = 12;

@@ -11,7 +11,7 @@ use crate::contact::pairs::{supported_gap, ContactPair};
 use crate::contact::record::PairRecord;
 use crate::contact::{ContactModel, PairResult, StepReport};
 use crate::scene::{interface_law, Scene};
-use crate::simulation::setup::PairMap;
+use crate::simulation::pairing::PairMap;
 use crate::simulation::summary::InterfaceSummary;
 
 /// What the pairs of a step add up to.

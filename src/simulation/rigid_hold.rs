@@ -7,7 +7,7 @@
 use crate::contact::pairs::ContactPair;
 use crate::error::Error;
 use crate::scene::{amplitude, Scene};
-use crate::simulation::free_rigid::{free_dofs, total_forces};
+use crate::simulation::rigid_loads::{free_dofs, total_forces};
 
 /// Refuses, before any solve, a load on a force-controlled rigid body that
 /// its contacts cannot hold, where the loads alone decide it: all of its

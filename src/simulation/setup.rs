@@ -13,31 +13,12 @@ use crate::geometry::Domain;
 use crate::mechanics::rigid_modes::{describe_modes, modes_not_held};
 use crate::scene::contact::DEFAULT_ALPHA_SD;
 use crate::scene::{interface_law, rigid_domain, BuiltBody, Scene};
+use crate::simulation::pairing::PairMap;
 use crate::simulation::summary::StageTimes;
 use crate::simulation::suspension::FactorisedBodies;
 use crate::simulation::SimulationOptions;
 
 /// The bodies factorised, the pairs built and the contact condensed once.
-/// Where each pair of the run goes: into the LCP model, or supported.
-pub(crate) struct PairMap {
-    /// Per global pair (interfaces in order), its index in the model;
-    /// `None` for a supported pair (no LCP row).
-    pub(crate) model_of: Vec<Option<usize>>,
-    /// Per global pair, where it is, for messages.
-    pub(crate) where_is: Vec<String>,
-    /// Per global pair: the global unknown of its slave node's `u_x`
-    /// (`None` for a rigid slave) and the global range of its master's
-    /// unknowns (`None` for a rigid master).
-    pub(crate) sides: Vec<(Option<usize>, Option<std::ops::Range<usize>>)>,
-}
-
-impl PairMap {
-    /// Whether global pair `g` is supported.
-    pub(crate) fn is_supported(&self, g: usize) -> bool {
-        self.model_of[g].is_none()
-    }
-}
-
 pub(crate) struct Prepared {
     pub(crate) bodies: FactorisedBodies,
     pub(crate) interfaces: Vec<Vec<ContactPair>>,

@@ -14,8 +14,8 @@ use crate::simulation::equilibrium::{
 };
 use crate::simulation::free_rigid::rigid_body_steps;
 use crate::simulation::overlap::SceneOutlines;
-use crate::simulation::setup::PairMap;
-use crate::simulation::stepping::{split_by_body, Pairing};
+use crate::simulation::pairing::PairMap;
+use crate::simulation::pairing::{split_by_body, Pairing};
 use crate::simulation::suspension::FactorisedBodies;
 use crate::simulation::verify::{
     check_balance, check_pairs, CheckScales, InterfacePairs, StepChecks,

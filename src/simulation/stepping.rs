@@ -20,15 +20,14 @@ use crate::simulation::dump::LcpDump;
 use crate::simulation::equilibrium::EquilibriumScales;
 pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
 use crate::simulation::free_rigid::{
-    apply_motion, force_increments, repairing_error, rigid_gaps, rotated_repairing_error,
-    translation_part,
+    apply_motion, repairing_error, rigid_gaps, rotated_repairing_error, translation_part,
 };
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
+use crate::simulation::pairing::Pairing;
 use crate::simulation::rigid_hold::with_free_rigid_hint;
-use crate::simulation::setup::{
-    build_interfaces, condense, prepare, within_search, PairMap, Prepared,
-};
+use crate::simulation::rigid_loads::force_increments;
+use crate::simulation::setup::{build_interfaces, condense, prepare, within_search, Prepared};
 use crate::simulation::step_checks::{verified, Verified};
 use crate::simulation::summary::{
     Effects, HertzEllipse, InterfaceProfile, LinearSolverReport, StageTimes, StepSummary, Summary,
@@ -273,15 +272,6 @@ fn step_profiles(
         .collect()
 }
 
-/// The pairs in use and what they condense to.
-pub(super) struct Pairing {
-    pub(super) interfaces: Vec<Vec<ContactPair>>,
-    pub(super) pair_map: PairMap,
-    pub(super) driver: ContactDriver,
-    /// The most LCP rows of any pairing so far.
-    pub(super) lcp_rows: usize,
-}
-
 /// One load step (`k`, 0-based) solved, and with detection solved again
 /// from its start on the pairs of the configuration it reaches until they
 /// stand ([`detection`]). Returns the report, the alpha_sd passes, whether
@@ -509,17 +499,4 @@ fn step_load(
         free_response: Some(free),
         rigid_force: Vec::new(),
     }
-}
-
-/// The global unknowns split per body.
-pub(super) fn split_by_body(
-    built: &[BuiltBody],
-    offsets: &[usize],
-    u: &DVector<f64>,
-) -> Vec<Vec<f64>> {
-    built
-        .iter()
-        .zip(offsets)
-        .map(|(b, &o)| (0..b.model.ndof()).map(|d| u[o + d]).collect())
-        .collect()
 }

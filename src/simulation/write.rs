@@ -64,38 +64,8 @@ fn write_all(
     let steps = load_steps(scene);
     let factor = |k: usize| steps.get(k).map_or(1.0, |s| s.0);
     if res.stepped {
-        for (k, step) in res.pairs.iter().enumerate() {
-            for (it, recs) in scene.interfaces.iter().zip(step) {
-                let name = format!("contact_{}_step{}.csv", it.name, k + 1);
-                let bytes = contact_out::pairs_csv(recs).map_err(|e| in_memory(&name, e))?;
-                put(name, &bytes)?;
-            }
-        }
-        for (i, it) in scene.interfaces.iter().enumerate() {
-            let hertz = hertz_spec_curve(scene, res, i);
-            let per_step: Vec<plot::StepPairs<'_>> = res
-                .pairs
-                .iter()
-                .enumerate()
-                .filter_map(|(k, step)| {
-                    let recs = step.get(i)?;
-                    Some(plot::StepPairs {
-                        step: k + 1,
-                        factor: factor(k),
-                        recs,
-                        hertz: hertz.as_ref().and_then(|h| h(factor(k), recs)),
-                    })
-                })
-                .collect();
-            let name = format!("contact_{}.svg", it.name);
-            let defaults = plot::PlotUnits::default();
-            let units = plot::PlotUnits {
-                length: scene.units.length.clone().unwrap_or(defaults.length),
-                stress: scene.units.stress.clone().unwrap_or(defaults.stress),
-            };
-            let svg = plot::interface_svg(&it.name, &per_step, &units)
-                .map_err(|e| in_memory(&name, e))?;
-            put(name, svg.as_bytes())?;
+        for (name, bytes) in contact_files(scene, res, &dir)? {
+            put(name, &bytes)?;
         }
     }
     // Node CSV with the total displacements: per step when the run had load
@@ -208,6 +178,53 @@ fn write_all(
     let json = serde_json::to_string_pretty(&res.summary)
         .map_err(|e| Error::numerical(format!("summary.json: {e}")))?;
     put("summary.json".into(), json.as_bytes())
+}
+
+/// The contact CSVs per interface and step and each interface's plot,
+/// as `(file name, contents)`.
+fn contact_files(
+    scene: &Scene,
+    res: &Results,
+    dir: &std::path::Path,
+) -> Result<Vec<(String, Vec<u8>)>, Error> {
+    let in_memory = |name: &str, e: std::io::Error| Error::io(dir.join(name), e);
+    let steps = load_steps(scene);
+    let factor = |k: usize| steps.get(k).map_or(1.0, |s| s.0);
+    let mut files = Vec::new();
+    for (k, step) in res.pairs.iter().enumerate() {
+        for (it, recs) in scene.interfaces.iter().zip(step) {
+            let name = format!("contact_{}_step{}.csv", it.name, k + 1);
+            let bytes = contact_out::pairs_csv(recs).map_err(|e| in_memory(&name, e))?;
+            files.push((name, bytes));
+        }
+    }
+    for (i, it) in scene.interfaces.iter().enumerate() {
+        let hertz = hertz_spec_curve(scene, res, i);
+        let per_step: Vec<plot::StepPairs<'_>> = res
+            .pairs
+            .iter()
+            .enumerate()
+            .filter_map(|(k, step)| {
+                let recs = step.get(i)?;
+                Some(plot::StepPairs {
+                    step: k + 1,
+                    factor: factor(k),
+                    recs,
+                    hertz: hertz.as_ref().and_then(|h| h(factor(k), recs)),
+                })
+            })
+            .collect();
+        let name = format!("contact_{}.svg", it.name);
+        let defaults = plot::PlotUnits::default();
+        let units = plot::PlotUnits {
+            length: scene.units.length.clone().unwrap_or(defaults.length),
+            stress: scene.units.stress.clone().unwrap_or(defaults.stress),
+        };
+        let svg =
+            plot::interface_svg(&it.name, &per_step, &units).map_err(|e| in_memory(&name, e))?;
+        files.push((name, svg.into_bytes()));
+    }
+    Ok(files)
 }
 
 /// A Hertz curve for one step of interface `i`
