@@ -5,6 +5,7 @@ use crate::error::Error;
 use crate::geometry::voronoi::Cells;
 use crate::geometry::{BoundaryMap, Domain, Point, Segment};
 use crate::mechanics::ordering::nested_dissection;
+use crate::mechanics::smoothing::{validate_subcell_weight, DEFAULT_SUBCELL_WEIGHT};
 use crate::mechanics::{
     check_rigid_modes, FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains,
     Stiffness,
@@ -62,7 +63,31 @@ impl BodyModel {
         mode: PlaneMode,
         params: RpimParams,
     ) -> Result<Self, Error> {
+        Self::with_subcell_weight(
+            name,
+            domain,
+            nodes,
+            material,
+            mode,
+            params,
+            DEFAULT_SUBCELL_WEIGHT,
+        )
+    }
+
+    /// As [`BodyModel::new`] with the stiffness's sub-cell weight `beta`
+    /// ([`crate::mechanics::smoothing`]; the default is
+    /// [`DEFAULT_SUBCELL_WEIGHT`]).
+    pub fn with_subcell_weight(
+        name: impl Into<String>,
+        domain: Domain,
+        nodes: Vec<Point>,
+        material: Material,
+        mode: PlaneMode,
+        params: RpimParams,
+        subcell_weight: f64,
+    ) -> Result<Self, Error> {
         material.validate()?;
+        validate_subcell_weight(subcell_weight)?;
         let t0 = Instant::now();
         let boundary = BoundaryMap::new(&domain, &nodes);
         boundary.check(&domain)?;
@@ -71,7 +96,7 @@ impl BodyModel {
         cells.sanity_check(&domain)?;
         let t2 = Instant::now();
         let shapes = ShapeFunctions::new(&domain, &nodes, &boundary, params)?;
-        let strains = SmoothedStrains::new(&cells, &shapes, params.subcell_weight)?;
+        let strains = SmoothedStrains::new(&cells, &shapes, subcell_weight)?;
         let t3 = Instant::now();
         Ok(Self {
             name: name.into(),

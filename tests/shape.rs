@@ -134,13 +134,12 @@ fn bad_parameters_are_errors() {
             q: 1.0,
             ..Default::default()
         },
-        RpimParams {
-            subcell_weight: 1.5,
-            ..Default::default()
-        },
     ] {
         assert!(p.validate().is_err());
     }
+    // The sub-cell weight is the stiffness's setting, checked there.
+    assert!(lcrpim::mechanics::smoothing::validate_subcell_weight(1.5).is_err());
+    assert!(lcrpim::mechanics::smoothing::validate_subcell_weight(0.1).is_ok());
 }
 
 // Elongated grids (41 x 5, 5 x 41, 81 x 3 nodes on 2 x 1), regular and

@@ -3,8 +3,7 @@
 use crate::error::Error;
 
 /// Plane stress or plane strain.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlaneMode {
     /// `sigma_zz = 0`.
     PlaneStress,
@@ -13,12 +12,10 @@ pub enum PlaneMode {
 }
 
 /// Young's modulus and Poisson's ratio.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[allow(non_snake_case)]
 pub struct Material {
     /// Young's modulus, > 0.
-    #[serde(rename = "E")]
     pub E: f64,
     /// Poisson's ratio, 0 <= nu < 0.5.
     pub nu: f64,

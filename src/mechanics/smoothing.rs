@@ -49,6 +49,27 @@ pub struct CellStrain {
     pub area: f64,
 }
 
+/// Default sub-cell weight `beta` (module docs): enough to hold the
+/// alternating mode SCNI lets through (a flat punch's pressure zigzag from
+/// 3.2 % to 0.23 %), small enough to leave graded node sets as accurate as
+/// SCNI (larger values stiffen elongated cells: Hertz at F = 0.1 on graded
+/// nodes misses a by 6.7 % at 0.5, `tests/contact_hertz.rs`). An
+/// integration setting; the shape functions do not use it.
+pub const DEFAULT_SUBCELL_WEIGHT: f64 = 0.1;
+
+/// Checks a sub-cell weight `beta`: in [0, 1] (0 is the paper's SCNI, 1
+/// integrates the interior cells on their node triangles alone); the error
+/// names the field.
+pub fn validate_subcell_weight(beta: f64) -> Result<(), Error> {
+    if !(0.0..=1.0).contains(&beta) {
+        return Err(Error::invalid_parameter(
+            "subcell_weight",
+            format!("must be in [0, 1], got {beta}"),
+        ));
+    }
+    Ok(())
+}
+
 /// The smoothed strain matrices of all cells, plus the shape function values
 /// at every cell point (reused for boundary loads).
 #[derive(Debug, Clone)]

@@ -33,8 +33,7 @@ use rstar::primitives::{GeomWithData, Line};
 use rstar::RTree;
 
 /// RPIM parameters (paper's Table 1; defaults are case C0).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RpimParams {
     /// Support radius factor: support = nodes within `alpha_s d_c`. Default 2.5.
     pub alpha_s: f64,
@@ -42,16 +41,6 @@ pub struct RpimParams {
     pub alpha_c: f64,
     /// MQ exponent `q`. Default 1.05.
     pub q: f64,
-    /// Weight `beta` of the sub-cell strains in the stiffness (the
-    /// smoothing module of the mechanics layer): 0 is the paper's SCNI, 1
-    /// integrates the interior cells on their node triangles alone.
-    /// Default 0.1: enough to hold the alternating mode SCNI lets through
-    /// (a flat punch's pressure zigzag from 3.2 % to 0.23 %), small enough
-    /// to leave graded node sets as accurate as SCNI (larger values stiffen
-    /// elongated cells: Hertz at F = 0.1 on graded nodes misses a by 6.7 %
-    /// at 0.5, `tests/contact_hertz.rs`). An integration setting; the shape
-    /// functions do not use it.
-    pub subcell_weight: f64,
 }
 
 impl Default for RpimParams {
@@ -60,7 +49,6 @@ impl Default for RpimParams {
             alpha_s: 2.5,
             alpha_c: 0.1,
             q: 1.05,
-            subcell_weight: 0.1,
         }
     }
 }
@@ -84,12 +72,6 @@ impl RpimParams {
             return Err(Error::invalid_parameter(
                 "q",
                 format!("must be finite and not 0 or a positive integer (the MQ matrix would be singular), got {}", self.q),
-            ));
-        }
-        if !(0.0..=1.0).contains(&self.subcell_weight) {
-            return Err(Error::invalid_parameter(
-                "subcell_weight",
-                format!("must be in [0, 1], got {}", self.subcell_weight),
             ));
         }
         Ok(())

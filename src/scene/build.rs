@@ -15,7 +15,6 @@ use crate::geometry::grading::{graded_rectangle, graded_sector};
 use crate::geometry::nodes::{self, NodeSet};
 use crate::geometry::Domain;
 use crate::model::BodyModel;
-use crate::rpim::RpimParams;
 
 /// A traction as a function of the point and the outward normal.
 type TractionFn = Box<dyn Fn([f64; 2], [f64; 2]) -> [f64; 2]>;
@@ -124,14 +123,15 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
             ),
         ));
     }
-    let params: RpimParams = b.rpim.unwrap_or(scene.rpim);
-    let model = BodyModel::new(
+    let rpim = b.rpim.unwrap_or(scene.rpim);
+    let model = BodyModel::with_subcell_weight(
         &b.name,
         domain,
         set.points,
-        b.material,
-        scene.analysis.plane,
-        params,
+        b.material.material(),
+        scene.analysis.plane.mode(),
+        rpim.params(),
+        rpim.subcell_weight,
     )
     .map_err(wrap)?;
     let (fixed, u_prescribed, mut parts) = essential_conditions(scene, &p, b, &model)?;

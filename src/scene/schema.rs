@@ -8,10 +8,11 @@
 //! elasticity scene stays valid. See `docs/scenes.md` and `docs/contact.md`.
 
 pub mod contact;
+pub mod physics;
+
+pub use physics::{MaterialSpec, PairSchemeSpec, PlaneSpec, RpimSpec};
 
 use crate::geometry::{HOLE_EDGE, RECTANGLE_EDGES};
-use crate::mechanics::{Material, PlaneMode};
-use crate::rpim::RpimParams;
 use serde::{Deserialize, Serialize};
 
 /// A whole scene.
@@ -22,7 +23,7 @@ pub struct Scene {
     pub analysis: Analysis,
     /// Default RPIM parameters for every body (case C0 if absent).
     #[serde(default)]
-    pub rpim: RpimParams,
+    pub rpim: RpimSpec,
     /// The bodies.
     #[serde(rename = "body")]
     pub bodies: Vec<BodySpec>,
@@ -93,7 +94,7 @@ pub struct Analysis {
     #[serde(default = "default_analysis_kind")]
     pub kind: AnalysisKind,
     /// `"plane_stress"` or `"plane_strain"`.
-    pub plane: PlaneMode,
+    pub plane: PlaneSpec,
 }
 
 fn default_analysis_kind() -> AnalysisKind {
@@ -127,7 +128,7 @@ pub struct BodySpec {
     #[serde(default)]
     pub kind: BodyKind,
     /// Material.
-    pub material: Material,
+    pub material: MaterialSpec,
     /// Domain and nodes.
     pub geometry: GeometrySpec,
     /// Eq. 5.1 node irregularity.
@@ -135,7 +136,7 @@ pub struct BodySpec {
     pub irregularity: Option<IrregularitySpec>,
     /// Per-body RPIM parameters (override `[rpim]`).
     #[serde(default)]
-    pub rpim: Option<RpimParams>,
+    pub rpim: Option<RpimSpec>,
     /// Uniform body force per unit area `[bx, by]`.
     #[serde(default)]
     pub body_force: Option<[f64; 2]>,

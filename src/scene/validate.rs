@@ -110,6 +110,7 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
         ));
     }
     b.material
+        .material()
         .validate()
         .map_err(|e| prefix(&format!("{p}.material"), e))?;
     positive(&format!("{p}.material.E"), b.material.E)?;

@@ -214,7 +214,7 @@ pub(crate) fn build_interfaces(
         .iter()
         .map(|it| {
             let pairs = build_pairs_with(
-                it.pairs,
+                it.pairs.scheme(),
                 side(&it.body1),
                 &it.edge1,
                 side(&it.body2),

@@ -56,7 +56,7 @@ fn contact_of(scene: &Scene, study: &str) -> Result<CattaneoContact, Error> {
             ));
         };
         let m = &body.material;
-        compliance += match scene.analysis.plane {
+        compliance += match scene.analysis.plane.mode() {
             PlaneMode::PlaneStrain => (1.0 - m.nu * m.nu) / m.E,
             _ => 1.0 / m.E,
         };

@@ -57,7 +57,7 @@ impl Out {
 /// `E*` of the scene's first body (plane strain: `E / (1 - nu^2)`).
 pub(crate) fn e_star(scene: &Scene) -> f64 {
     let m = &scene.bodies[0].material;
-    match scene.analysis.plane {
+    match scene.analysis.plane.mode() {
         PlaneMode::PlaneStrain => m.E / (1.0 - m.nu * m.nu),
         _ => m.E,
     }

@@ -147,8 +147,7 @@ pub use dual::MIN_LENGTH_FRACTION;
 pub use supports::{is_supported, mark_supported_tangent, supported_gap, TANGENT_FIXED_TOL};
 
 /// How an interface's pairs measure the gap (module docs).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum PairScheme {
     /// The gap is the mean over the slave node's tributary segment.
     Tributary,

@@ -104,7 +104,7 @@ pub struct InterfaceSpec {
     /// deformable bodies, tributary against a rigid one), `"tributary"` or
     /// `"dual"` (dual mortar; `src/contact/pairs.rs`).
     #[serde(default)]
-    pub pairs: crate::contact::pairs::PairScheme,
+    pub pairs: super::PairSchemeSpec,
 }
 
 /// `hertz = { radius, load, centre }` of an `[[interface]]`: a cylinder of
