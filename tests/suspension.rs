@@ -307,3 +307,30 @@ fn a_slender_suspended_strip_runs_at_every_alpha_sd() {
         .fold(0.0, f64::max);
     assert!(worst < 1e-7, "8 x 0.04: {worst:e}");
 }
+
+#[test]
+fn a_slender_suspended_strip_on_an_elastic_base_runs() {
+    // The strip of the test above on a clamped elastic block: before the
+    // defect correction a closed pair's gap from the displacements was 1.7
+    // times its bar, with and without adhesion. The base carries the
+    // whole load, 4.0, and the gaps agree far inside their bar.
+    let text = std::fs::read_to_string(crate_path("tests/data/scales/strip-on-elastic-base.toml"))
+        .unwrap();
+    let adhesive = text.replace("mu = 0.3", "mu = 0.3\na_n = 0.5\na_s = 0.1");
+    assert_ne!(adhesive, text);
+    for (what, t) in [("frictional", text), ("adhesive", adhesive)] {
+        let r = try_simulate(&t, None, MAX_SD_PASSES).unwrap_or_else(|e| panic!("{what}: {e}"));
+        let step = &r.summary.steps[0];
+        let force = step.normal_force[0];
+        println!(
+            "{what}: normal force {force}, closed gap {:.1e} of its bar",
+            step.checks.closed_gap.value
+        );
+        assert!((force - 4.0).abs() < 1e-10, "{what}: {force}");
+        assert!(
+            step.checks.closed_gap.value < 1e-3,
+            "{what}: {}",
+            step.checks.closed_gap.value
+        );
+    }
+}
