@@ -398,10 +398,7 @@ fn validate_steps(steps: &[StepSpec], rigids: &[RigidSpec]) -> Result<(), Error>
 
 /// `[contact]`: a known solver, a positive `alpha_sd`.
 fn validate_contact_settings(settings: &ContactSettings) -> Result<(), Error> {
-    settings
-        .solver
-        .parse::<lcp::Method>()
-        .map_err(|e| Error::scene("contact.solver", e.to_string()))?;
+    settings.method()?;
     if let Some(a) = settings.accept_residual {
         if !(a.is_finite() && a > 0.0 && a < 1.0) {
             return Err(Error::scene(

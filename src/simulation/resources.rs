@@ -294,14 +294,14 @@ fn contact_sizes(scene: &Scene, nodes: &[(String, u64)]) -> Vec<ContactSize> {
                 (GeometrySpec::PlateWithHole { hole_nodes, .. }, "hole") => *hole_nodes as f64,
                 _ => 4.0 * n.sqrt(),
             };
-            let tangential = it.mu > 0.0 || it.a_s > 0.0;
-            let rows = if tangential { 3.0 } else { 1.0 };
+            // The contact layer's own row layout of the interface's law.
+            let form = crate::scene::interface_law(it).form();
             let band = master.map_or(0.0, |m| {
                 scene.bodies[m].rpim.unwrap_or(scene.rpim).alpha_s + 1.0
             });
             ContactSize {
-                rows: (on_edge * rows) as u64,
-                components: on_edge * if tangential { 2.0 } else { 1.0 },
+                rows: (on_edge * form.rows() as f64) as u64,
+                components: on_edge * form.components() as f64,
                 touched: 2.0 * on_edge * (1.0 + band),
             }
         })

@@ -87,12 +87,7 @@ fn solve_steps_dumping(
         driver,
         lcp_rows,
     };
-    let solver = scene
-        .contact
-        .solver
-        .parse::<lcp::Method>()
-        .map_err(|e| Error::scene("contact.solver", e.to_string()))?
-        .solver();
+    let solver = scene.contact.method()?.solver();
     let qp = lcp::QpSolver::default();
     let cross: Option<&dyn lcp::LcpSolver> = scene.contact.qp_cross_check.then_some(&qp as _);
 

@@ -224,6 +224,15 @@ fn auto() -> String {
     "auto".into()
 }
 
+impl ContactSettings {
+    /// The LCP method `solver` names; the error names `contact.solver`.
+    pub fn method(&self) -> Result<lcp::Method, crate::error::Error> {
+        self.solver
+            .parse::<lcp::Method>()
+            .map_err(|e| crate::error::Error::scene("contact.solver", e.to_string()))
+    }
+}
+
 impl Default for ContactSettings {
     fn default() -> Self {
         Self {
