@@ -294,18 +294,8 @@ fn check_pairs(flex: &CondensedFlexibility, pairs: &[PairInput]) -> Result<(), C
     Ok(())
 }
 
-/// Builds the row-scaled LCP (module docs) from `G K^-1 F` (per component).
-pub fn condense(
-    flex: &CondensedFlexibility,
-    pairs: &[PairInput],
-    GKinvF: &DVector<f64>,
-) -> Result<CondensedLcp, ContactError> {
-    let zero = DVector::zeros(GKinvF.len());
-    condense_with_offset(flex, pairs, GKinvF, &zero)
-}
-
-/// As [`condense`] with a force offset `f0` (see [`CondensedLcp::force_offset`]):
-/// `q' += M_c f0`.
+/// Builds the row-scaled LCP (module docs) from `G K^-1 F` (per component)
+/// with a force offset `f0` (see [`CondensedLcp::force_offset`]): `q' += M_c f0`.
 pub fn condense_with_offset(
     flex: &CondensedFlexibility,
     pairs: &[PairInput],
@@ -372,7 +362,7 @@ pub struct ContactSolve {
     pub delta: DVector<f64>,
     /// The solver's answer was not `Solved` on this LCP's own data but its
     /// natural residual meets the bar relative to the run's scale
-    /// ([`solve_on_run_scale`]).
+    /// (`solve_on_run_scale`).
     pub on_run_scale: bool,
 }
 
@@ -404,26 +394,7 @@ pub fn solve_accepting(
 
 /// As [`solve_accepting`], starting the solver from `warm_start` (the LCP
 /// rows expected to have `z_i > 0`; used by block pivoting, ignored by the
-/// methods that cannot use it, see [`LcpSolver::solve_warm`]).
-pub fn solve_warm(
-    flex: &CondensedFlexibility,
-    pairs: &[PairInput],
-    condensed: &CondensedLcp,
-    solver: &dyn LcpSolver,
-    accept_residual: Option<f64>,
-    warm_start: Option<&[bool]>,
-) -> Result<ContactSolve, ContactError> {
-    solve_on_run_scale(
-        flex,
-        pairs,
-        condensed,
-        solver,
-        (accept_residual, 0.0),
-        warm_start,
-    )
-}
-
-/// As [`solve_warm`], and with `run_scale > 0` (the largest `|q|_inf` of
+/// methods that cannot use it, see [`LcpSolver::solve_warm`]), and with `run_scale > 0` (the largest `|q|_inf` of
 /// the run's LCPs so far) an answer that is not `Solved` on this LCP's own
 /// data is still a solution when its natural residual
 /// `|min(z, M z + q)|_inf` is at most `SOLVED_TOLERANCE` of the run's

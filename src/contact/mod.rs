@@ -1,23 +1,23 @@
 //! Frictional contact between bodies: the modified Coulomb law of a
 //! point-pair ([`law`]), the condensation of the whole contact problem to
-//! LCP(q, M) ([`condense`]) and the load-step driver with the irreversible
-//! debonding loop ([`driver`]).
+//! LCP(q, M) (`condense`) and the load-step driver with the irreversible
+//! debonding loop (`driver`).
 //!
 //! The law knows nothing of RPIM, the condensation knows the law only
 //! through [`law::InterfaceLaw`], and the driver sees the bodies only through
 //! the [`flexibility::Flexibility`] trait (a factorised `K`) and the rows of `G`.
 
 pub mod cattaneo_mindlin;
-pub mod condense;
-pub mod driver;
+pub(crate) mod condense;
+pub(crate) mod driver;
 pub mod flexibility;
-pub mod free_rigid;
+pub(crate) mod free_rigid;
 pub mod law;
 pub mod pairs;
 pub mod profile;
 pub mod record;
-pub mod results;
-pub mod system;
+pub(crate) mod results;
+pub(crate) mod system;
 
 #[cfg(test)]
 mod tests;

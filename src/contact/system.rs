@@ -131,7 +131,7 @@ impl ContactModel {
     /// Frees `m` rigid motions held by the contact (translations or small
     /// rotations: only their columns of `W` matter): `pair_rows[p]` are
     /// pair `p`'s `[normal, tangential]` gap derivatives in them
-    /// ([`crate::contact::free_rigid`]). An error when the pairs do not hold
+    /// (`crate::contact::free_rigid`). An error when the pairs do not hold
     /// every one of them.
     pub fn with_free_translations(
         mut self,

@@ -1,6 +1,6 @@
 //! Geometry: domains, nodes and clipped Voronoi cells (no mechanics here).
-pub mod domain;
-pub mod edge;
+pub(crate) mod domain;
+pub(crate) mod edge;
 pub mod grading;
 pub mod nodes;
 pub mod voronoi;

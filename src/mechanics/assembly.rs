@@ -206,7 +206,7 @@ impl LoadVector {
     }
 
     /// Adds `int N^T t dGamma` over the named edge `edge`, with the same
-    /// three-point rule ([`super::edge_rule`], Eq. 2.11) on the same boundary cell
+    /// three-point rule (`super::edge_rule`, Eq. 2.11) on the same boundary cell
     /// edges as the smoothed strains, so that uniform-stress states are
     /// reproduced exactly. `traction(x, n)` gets the point and the outward
     /// unit normal.

@@ -1,12 +1,12 @@
 //! Mechanics: material law, the edge rule and smoothed strains, sparse
 //! assembly, rigid-mode analysis and solve.
-pub mod assembly;
-pub mod edge_rule;
-pub mod material;
+pub(crate) mod assembly;
+pub(crate) mod edge_rule;
+pub(crate) mod material;
 pub mod ordering;
-pub mod rigid_modes;
+pub(crate) mod rigid_modes;
 pub mod smoothing;
-pub mod solve;
+pub(crate) mod solve;
 
 pub use assembly::{LoadVector, Stiffness};
 pub use material::{Material, PlaneMode};

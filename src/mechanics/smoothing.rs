@@ -1,4 +1,4 @@
-//! Smoothed strain matrices (Eq. 2.11, the [`edge_rule`]):
+//! Smoothed strain matrices (Eq. 2.11, the `edge_rule`):
 //! `Btilde_j = 1/(4 A_j) sum_e L_e n_e (N(x_s) + 2 N(x_m) + N(x_e))`.
 //!
 //! `N` is evaluated once per unique cell point (vertices and midpoints are

@@ -1,12 +1,12 @@
 //! Output formatting: per-node and per-pair CSV, ParaView files (VTK XML
 //! `.vtu` pieces and a `.pvd` collection), SVG plots of the contact
 //! tractions; each file written atomically.
-pub mod contact;
-pub mod csv;
+pub(crate) mod contact;
+pub(crate) mod csv;
 pub mod dir;
 pub mod figure;
-pub mod plot;
-pub mod stress;
+pub(crate) mod plot;
+pub(crate) mod stress;
 pub mod vtu;
 
 use crate::error::Error;

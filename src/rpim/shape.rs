@@ -158,7 +158,7 @@ impl ShapeFunctions {
         &self.index
     }
 
-    /// Where `x` lies: on a boundary segment (within [`LOCATE_RTOL`] `d_c`)
+    /// Where `x` lies: on a boundary segment (within `LOCATE_RTOL` `d_c`)
     /// or in the interior.
     pub fn locate(&self, x: Point) -> PointKind {
         let tol = LOCATE_RTOL * self.index.d_c(x);

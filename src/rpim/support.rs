@@ -120,7 +120,7 @@ impl NodeIndex {
     }
 
     /// Local nodal spacing `d_c` at `x`: the mean spacing of its
-    /// [`DC_NODES`] nearest nodes, where the nodes tied with the last of
+    /// `DC_NODES` nearest nodes, where the nodes tied with the last of
     /// them ([`Self::nearest_weighted`]) share its weight.
     pub fn d_c(&self, x: Point) -> f64 {
         let (mut s, mut w) = (0.0, 0.0);
@@ -137,7 +137,7 @@ impl NodeIndex {
 
     /// The `k` nearest nodes of `x` with weights summing to `k` (fewer if
     /// there are fewer nodes): weight 1 for the nodes nearer than the
-    /// `k`-th distance, and the nodes tied with it (within [`TIE_RTOL`],
+    /// `k`-th distance, and the nodes tied with it (within `TIE_RTOL`,
     /// on either side) share what is left equally. So the result does not
     /// depend on how round-off orders equidistant nodes.
     pub fn nearest_weighted(&self, x: Point, k: usize) -> Vec<(u32, f64)> {
@@ -176,7 +176,7 @@ impl NodeIndex {
     }
 
     /// Nodes within `radius` of `x` (nodes on the radius up to
-    /// [`TIE_RTOL`] included; at least the [`MIN_SUPPORT`] nearest and the
+    /// `TIE_RTOL` included; at least the `MIN_SUPPORT` nearest and the
     /// nodes tied with the last of them), grown by next-nearest nodes until
     /// they do not lie on one line (so that `P_M` has rank 3, see
     /// [`spans_plane`]), sorted by index.

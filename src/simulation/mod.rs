@@ -4,7 +4,7 @@
 //!
 //! A scene without interfaces, rigid bodies or `[[step]]` tables is solved
 //! body by body (`K u = f`, Eq. 4.18); any of those makes it a load-step
-//! run ([`stepping::solve_steps`]): the condensed LCP per step, the
+//! run (`stepping::solve_steps`): the condensed LCP per step, the
 //! debonding loop and, for suspended bodies, the alpha_sd fixed point
 //! ([`suspension`]).
 
@@ -15,16 +15,16 @@ mod free_rigid;
 mod overlap;
 mod pair_results;
 mod pairing;
-pub mod progress;
+pub(crate) mod progress;
 pub mod resources;
 mod rigid_hold;
 mod rigid_loads;
 mod setup;
 mod step_checks;
-pub mod stepping;
-pub mod summary;
+pub(crate) mod stepping;
+pub(crate) mod summary;
 pub mod suspension;
-pub mod verify;
+pub(crate) mod verify;
 pub mod volume;
 pub mod write;
 
@@ -37,6 +37,7 @@ use crate::error::Error;
 use crate::output::dir::OutputDir;
 use crate::scene::{build_body, load_scene, BuiltBody, Scene};
 
+pub use equilibrium::EQUILIBRIUM_RTOL;
 pub use progress::{Progress, Silent};
 pub use summary::{
     BodySummary, Effects, InterfaceProfile, InterfaceSummary, LinearSolverReport, MemoryReport,

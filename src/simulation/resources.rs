@@ -3,7 +3,7 @@
 //!
 //! Per body: the node count (exact for the generators, the node lines of a
 //! node file), the support size (nodes within `alpha_s d_c`, at least
-//! [`MIN_SUPPORT`]), the neighbours each node couples to in `K` and, from
+//! `MIN_SUPPORT`), the neighbours each node couples to in `K` and, from
 //! them, the fill of the sparse Cholesky factor, which dominates the memory
 //! of large bodies; plus the dense condensation of the contact rows (the
 //! factor's trailing block on the unknowns they touch, `S` and the LCP).

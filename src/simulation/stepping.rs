@@ -18,7 +18,6 @@ use crate::scene::{load_steps, BuiltBody, Scene};
 use crate::simulation::detection;
 use crate::simulation::dump::LcpDump;
 use crate::simulation::equilibrium::EquilibriumScales;
-pub use crate::simulation::equilibrium::EQUILIBRIUM_RTOL;
 use crate::simulation::free_rigid::{
     apply_motion, repairing_error, rigid_gaps, rotated_repairing_error, translation_part,
 };

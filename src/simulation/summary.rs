@@ -122,11 +122,11 @@ pub struct StepSummary {
     /// Per interface, its pressure profile.
     pub profiles: Vec<InterfaceProfile>,
     /// The worst value of every independent check of the results
-    /// ([`crate::simulation::verify`]).
+    /// (`crate::simulation::verify`).
     pub checks: StepChecks,
     /// Relative equilibrium residual `||K u - F - C tau||` over the free
     /// unknowns of the deformable bodies, with the unregularised `K`,
-    /// relative to the largest `||(F, C tau, E u)||` of the steps so far. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::stepping::EQUILIBRIUM_RTOL).
+    /// relative to the largest `||(F, C tau, E u)||` of the steps so far. A run fails when it exceeds [`EQUILIBRIUM_RTOL`](crate::simulation::EQUILIBRIUM_RTOL).
     pub equilibrium_residual: f64,
     /// Each force-controlled rigid body (`[[rigid]] free`): its motion, the
     /// applied force and the contact force on it (absent without one).
@@ -323,7 +323,7 @@ impl InterfaceProfile {
 /// The `summary.json` of a run.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct Summary {
-    /// [`SUMMARY_SCHEMA_VERSION`].
+    /// `SUMMARY_SCHEMA_VERSION`.
     pub schema_version: u32,
     /// The deformable bodies.
     pub bodies: Vec<BodySummary>,
