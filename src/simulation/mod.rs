@@ -12,6 +12,7 @@ mod detection;
 mod dump;
 mod equilibrium;
 mod free_rigid;
+mod hertz;
 mod overlap;
 mod pair_results;
 mod pairing;

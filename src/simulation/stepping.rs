@@ -257,7 +257,7 @@ fn step_profiles(
             let centre = it.hertz.as_ref().map(|h| h.centre);
             let mut profile = InterfaceProfile::from_records(&it.name, pairs, centre);
             profile.hertz_formula =
-                super::write::hertz_formula(scene, built, i, factor).map(|(a, p0)| HertzEllipse {
+                super::hertz::hertz_formula(scene, built, i, factor).map(|(a, p0)| HertzEllipse {
                     half_width: a,
                     peak: p0,
                 });

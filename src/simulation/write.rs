@@ -9,12 +9,10 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use crate::contact::profile::hertz_line_contact;
 use crate::contact::record::PairRecord;
 use crate::error::Error;
-use crate::mechanics::PlaneMode;
 use crate::output::{contact as contact_out, csv, plot, vtu};
-use crate::scene::{load_steps, rigid_domain, BuiltBody, Scene};
+use crate::scene::{load_steps, rigid_domain, Scene};
 use crate::simulation::Results;
 
 pub use crate::output::dir::{check_output_dir, OutputDir, MANIFEST};
@@ -199,7 +197,6 @@ fn contact_files(
         }
     }
     for (i, it) in scene.interfaces.iter().enumerate() {
-        let hertz = hertz_spec_curve(scene, res, i);
         let per_step: Vec<plot::StepPairs<'_>> = res
             .pairs
             .iter()
@@ -210,7 +207,7 @@ fn contact_files(
                     step: k + 1,
                     factor: factor(k),
                     recs,
-                    hertz: hertz.as_ref().and_then(|h| h(factor(k), recs)),
+                    hertz: hertz_curve(scene, res, i, k, recs),
                 })
             })
             .collect();
@@ -227,58 +224,28 @@ fn contact_files(
     Ok(files)
 }
 
-/// A Hertz curve for one step of interface `i`
-/// (`(load factor, the step's pairs) -> curve`).
-type HertzOfStep = Box<dyn Fn(f64, &[PairRecord]) -> Option<plot::HertzCurve>>;
-
-/// Hertz's formula `(a, p0)` for interface `i` of `scene` at load factor
-/// `factor`, when it declares a `hertz` table (`{ radius, load, centre }`),
-/// `E*` by [`hertz_e_star`], the load scaled by the factor. None without a
-/// table, between two rigid bodies or at no load (unloading to zero).
-pub(crate) fn hertz_formula(
+/// Interface `i`'s Hertz curve at step `k` (0-based) for its plot: the
+/// formula's `(a, p0)` of the step's summary profile, centred at the
+/// interface's declared first contact point.
+fn hertz_curve(
     scene: &Scene,
-    bodies: &[BuiltBody],
+    res: &Results,
     i: usize,
-    factor: f64,
-) -> Option<(f64, f64)> {
-    let h = scene.interfaces.get(i)?.hertz.as_ref()?;
-    let e_star = hertz_e_star(scene, bodies, i)?;
-    let load = h.load * factor;
-    (load > 0.0).then(|| hertz_line_contact(load, h.radius, e_star))
-}
-
-/// `E*` of interface `i` from the materials of its deformable bodies (a
-/// rigid body adds nothing) and the plane mode; none between two rigid
-/// bodies.
-fn hertz_e_star(scene: &Scene, bodies: &[BuiltBody], i: usize) -> Option<f64> {
-    let it = scene.interfaces.get(i)?;
-    let mut compliance = 0.0;
-    for name in [&it.body1, &it.body2] {
-        if let Some(b) = bodies.iter().find(|b| &b.model.name == name) {
-            let (e, nu) = (b.model.material.E, b.model.material.nu);
-            compliance += match b.model.mode {
-                PlaneMode::PlaneStrain => (1.0 - nu * nu) / e,
-                PlaneMode::PlaneStress => 1.0 / e,
-            };
-        }
-    }
-    (compliance.partial_cmp(&0.0) == Some(std::cmp::Ordering::Greater)).then(|| 1.0 / compliance)
-}
-
-/// Interface `i`'s Hertz curve per step ([`hertz_formula`]), centred at
-/// the declared `centre` along the plot's abscissa of the step's pairs.
-fn hertz_spec_curve(scene: &Scene, res: &Results, i: usize) -> Option<HertzOfStep> {
-    let h = scene.interfaces.get(i)?.hertz.clone()?;
-    let e_star = hertz_e_star(scene, &res.bodies, i)?;
-    Some(Box::new(move |factor, recs| {
-        let load = h.load * factor;
-        (load > 0.0).then(|| {
-            let (a, p0) = hertz_line_contact(load, h.radius, e_star);
-            plot::HertzCurve {
-                centre: plot::Abscissa::of(recs).coordinate(h.centre),
-                half_width: a,
-                peak: p0,
-            }
-        })
-    }))
+    k: usize,
+    recs: &[PairRecord],
+) -> Option<plot::HertzCurve> {
+    let centre = scene.interfaces.get(i)?.hertz.as_ref()?.centre;
+    let h = res
+        .summary
+        .steps
+        .get(k)?
+        .profiles
+        .get(i)?
+        .hertz_formula
+        .as_ref()?;
+    Some(plot::HertzCurve {
+        centre: plot::Abscissa::of(recs).coordinate(centre),
+        half_width: h.half_width,
+        peak: h.peak,
+    })
 }
