@@ -162,3 +162,37 @@ fn bad_amplitudes_are_named() {
         assert!(msg.contains(field), "{field}: {msg}");
     }
 }
+
+#[test]
+fn a_body_force_follows_its_own_amplitude() {
+    // Every load may follow its own curve, the body force too: the block
+    // under its weight with `body_force_amplitude = [0.25, 1.0]` and a
+    // pressure on the steps' factor (1, then 1) has, in step 1, the
+    // pressure's response plus a quarter of the weight's.
+    let scene = |weight: &str, steps: usize| {
+        let no_shear = if steps == 2 {
+            "amplitude = [0.0, 0.0]"
+        } else {
+            "amplitude = [0.0]"
+        };
+        block("", no_shear, "", steps).replace(
+            "geometry = {",
+            &format!("body_force = [0.0, -2.0]\n{weight}\ngeometry = {{"),
+        )
+    };
+    let curved = run(&scene("body_force_amplitude = [0.25, 1.0]", 2));
+    let quarter = run(&scene("body_force_amplitude = [0.25]", 1));
+    let full = run(&scene("", 1));
+    let d1 = max_diff(&curved.u_steps[0][0], &quarter.u[0]);
+    let d2 = max_diff(&curved.u_steps[1][0], &full.u[0]);
+    let size = full.u[0].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    println!("body force amplitude: step 1 {d1:.1e}, step 2 {d2:.1e} of {size:.3e}");
+    assert!(d1 <= 1e-10 * size && d2 <= 1e-10 * size, "{d1:e} {d2:e}");
+    assert!(max_diff(&curved.u_steps[0][0], &full.u[0]) > 1e-3 * size);
+    // Without a body force to scale, the curve is an error naming it.
+    let text =
+        block("", "", "", 1).replace("geometry = {", "body_force_amplitude = [1.0]\ngeometry = {");
+    let scene = parse_scene(&text, std::path::Path::new("<test>"));
+    let e = scene.expect_err("no body force").to_string();
+    assert!(e.contains("body[0].body_force_amplitude"), "{e}");
+}

@@ -41,8 +41,18 @@ pub fn validate_amplitudes(scene: &Scene) -> Result<(), Error> {
                     .iter()
                     .enumerate()
                     .map(|(k, l)| (format!("body[{i}].load[{k}].amplitude"), &l.amplitude)),
-            );
+            )
+            .chain(std::iter::once((
+                format!("body[{i}].body_force_amplitude"),
+                &b.body_force_amplitude,
+            )));
         check_refs(scene, refs, steps)?;
+        if b.body_force_amplitude.is_some() && b.body_force.is_none() {
+            return Err(Error::scene(
+                format!("body[{i}].body_force_amplitude"),
+                "is given without a body_force",
+            ));
+        }
     }
     for (i, r) in scene.rigids.iter().enumerate() {
         let refs = r

@@ -359,8 +359,18 @@ fn load_vector(
             }
         }
     }
-    if let Some(bf) = b.body_force {
-        f.add_body_force(&model.cells, bf);
+    match (b.body_force, &b.body_force_amplitude) {
+        (Some(bf), None) => f.add_body_force(&model.cells, bf),
+        (Some(bf), Some(a)) => {
+            let mut own = model.zero_load();
+            own.add_body_force(&model.cells, bf);
+            parts.push(AmplitudePart {
+                curve: amplitude::curve(scene, a),
+                u: vec![0.0; own.f.len()],
+                f: own.f,
+            });
+        }
+        (None, _) => {}
     }
     Ok((f.f, parts))
 }

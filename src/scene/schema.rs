@@ -140,6 +140,10 @@ pub struct BodySpec {
     /// Uniform body force per unit area `[bx, by]`.
     #[serde(default)]
     pub body_force: Option<[f64; 2]>,
+    /// The body force's own curve over the steps (default: the steps'
+    /// `factor`), like a load's `amplitude`.
+    #[serde(default)]
+    pub body_force_amplitude: Option<AmplitudeRef>,
     /// Essential boundary conditions.
     #[serde(default, rename = "bc")]
     pub bcs: Vec<BcSpec>,
