@@ -13,7 +13,7 @@ use crate::scene::{Scene, MOTION_NAMES};
 use crate::simulation::overlap::{rigid_displacement, SceneOutlines};
 use crate::simulation::pairing::PairMap;
 use crate::simulation::rigid_hold::check_holdable_forces;
-use crate::simulation::rigid_loads::{free_dofs, moves_of, total_forces};
+use crate::simulation::rigid_loads::{applied_loads, free_dofs, moves_of};
 use crate::simulation::summary::RigidBodyStep;
 use crate::simulation::verify::StepChecks;
 
@@ -194,19 +194,14 @@ pub(crate) fn rigid_body_steps(
     (shift, rotation): (&[[f64; 2]], &[f64]),
     checks: &mut StepChecks,
 ) -> Vec<RigidBodyStep> {
-    let totals = total_forces(scene, k);
+    let loads = applied_loads(scene, k);
     let dofs = free_dofs(scene);
     let mut out = Vec::new();
     for (r, spec) in scene.rigids.iter().enumerate() {
         if spec.free.is_empty() {
             continue;
         }
-        let mut applied = [0.0; 3];
-        for (j, &(rr, d)) in dofs.iter().enumerate() {
-            if rr == r {
-                applied[d] = totals[j];
-            }
-        }
+        let applied = loads[r];
         let reference = spec.reference_point();
         let on = contact_load_on(scene, (&spec.name, reference), interfaces, results);
         let scale = [

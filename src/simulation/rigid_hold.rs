@@ -7,7 +7,7 @@
 use crate::contact::pairs::ContactPair;
 use crate::error::Error;
 use crate::scene::{amplitude, Scene};
-use crate::simulation::rigid_loads::{free_dofs, total_forces};
+use crate::simulation::rigid_loads::applied_loads;
 
 /// Refuses, before any solve, a load on a force-controlled rigid body that
 /// its contacts cannot hold, where the loads alone decide it: all of its
@@ -24,7 +24,6 @@ pub(crate) fn check_holdable_forces(
     scene: &Scene,
     interfaces: &[Vec<ContactPair>],
 ) -> Result<(), Error> {
-    let dofs = free_dofs(scene);
     for (r, spec) in scene.rigids.iter().enumerate() {
         let free = |a: &str| spec.free.iter().any(|n| n == a);
         let Some(contact) = common_contact_normal(scene, r, interfaces) else {
@@ -38,13 +37,7 @@ pub(crate) fn check_holdable_forces(
         }
         let t = [-m[1], m[0]];
         for k in 0..amplitude::step_count(scene) {
-            let totals = total_forces(scene, k);
-            let mut f = [0.0; 3];
-            for (j, &(rr, d)) in dofs.iter().enumerate() {
-                if rr == r {
-                    f[d] = totals[j];
-                }
-            }
+            let f = applied_loads(scene, k)[r];
             let normal = -(f[0] * m[0] + f[1] * m[1]);
             let tangential = -(f[0] * t[0] + f[1] * t[1]);
             // Round-off of a tangential part that is zero is no push.
@@ -185,19 +178,13 @@ pub(crate) fn with_free_rigid_hint(e: Error, scene: &Scene, k: usize) -> Error {
     else {
         return e;
     };
-    let totals = total_forces(scene, k);
-    let dofs = free_dofs(scene);
+    let loads = applied_loads(scene, k);
     let mut hints = Vec::new();
     for (r, spec) in scene.rigids.iter().enumerate() {
         if spec.free.is_empty() {
             continue;
         }
-        let mut applied = [0.0; 3];
-        for (j, &(rr, d)) in dofs.iter().enumerate() {
-            if rr == r {
-                applied[d] = totals[j];
-            }
-        }
+        let applied = loads[r];
         let c = spec.reference_point();
         hints.push(format!(
             "rigid body '{}' is force-controlled (free {}) with the force ({:.4e}, {:.4e}) \

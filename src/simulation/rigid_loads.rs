@@ -83,3 +83,14 @@ pub(crate) fn force_increments(scene: &Scene, k: usize) -> Vec<f64> {
     let before = total_forces(scene, k - 1);
     now.iter().zip(&before).map(|(a, b)| a - b).collect()
 }
+
+/// Per rigid body, the total applied `[fx, fy, moment]` at the end of step
+/// `k` (0-based) on its free motions ([`total_forces`]); zero on the
+/// prescribed ones and for bodies with nothing free.
+pub(crate) fn applied_loads(scene: &Scene, k: usize) -> Vec<[f64; 3]> {
+    let mut out = vec![[0.0; 3]; scene.rigids.len()];
+    for (&(r, d), v) in free_dofs(scene).iter().zip(total_forces(scene, k)) {
+        out[r][d] = v;
+    }
+    out
+}

@@ -342,6 +342,11 @@ mod tests {
     }
 
     fn failures(p: ContactPair, r: PairResult, u0: f64) -> Vec<String> {
+        failures_at(p, r, u0, 0.0)
+    }
+
+    /// As [`failures`] with the run's largest deformation `deformation`.
+    fn failures_at(p: ContactPair, r: PairResult, u0: f64, deformation: f64) -> Vec<String> {
         let mut checks = StepChecks::default();
         let pairs = [p];
         let results = [r];
@@ -353,13 +358,9 @@ mod tests {
             supported: vec![false],
         };
         let u = DVector::from_vec(vec![u0, 0.0]);
-        check_pairs(
-            &mut checks,
-            &[view],
-            &u,
-            (1.0, 1.0),
-            &mut CheckScales::new(1),
-        );
+        let mut scales = CheckScales::new(1);
+        scales.deformation = deformation;
+        check_pairs(&mut checks, &[view], &u, (1.0, 1.0), &mut scales);
         checks.failures()
     }
 
@@ -371,21 +372,8 @@ mod tests {
         // 1e-5 of the travel, about 1.1e-8: 1e-7 of penetration (1e-4 of the
         // deformation) fails, 1e-9 passes.
         let run = |penetration: f64| {
-            let mut checks = StepChecks::default();
-            let pairs = [pair(1000.0)];
-            let results = [result(1.0, 0.0, PairState::Closed)];
-            let view = InterfacePairs {
-                name: "base",
-                pairs: &pairs,
-                results: &results,
-                rigid_shift: &[],
-                supported: vec![false],
-            };
-            let u = DVector::from_vec(vec![-1000.0 - penetration, 0.0]);
-            let mut scales = CheckScales::new(1);
-            scales.deformation = 1e-3;
-            check_pairs(&mut checks, &[view], &u, (1.0, 1.0), &mut scales);
-            checks.failures()
+            let closed = result(1.0, 0.0, PairState::Closed);
+            failures_at(pair(1000.0), closed, -1000.0 - penetration, 1e-3)
         };
         let f = run(1e-7);
         assert!(f.iter().any(|m| m.starts_with("penetration")), "{f:?}");
