@@ -5,7 +5,9 @@ use crate::error::Error;
 use crate::geometry::voronoi::Cells;
 use crate::geometry::{BoundaryMap, Domain, Point, Segment};
 use crate::mechanics::ordering::nested_dissection;
-use crate::mechanics::smoothing::{validate_subcell_weight, DEFAULT_SUBCELL_WEIGHT};
+use crate::mechanics::smoothing::{
+    validate_contact_subcell_weight, validate_subcell_weight, Integration, DEFAULT_SUBCELL_WEIGHT,
+};
 use crate::mechanics::{
     check_rigid_modes, FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains,
     Stiffness,
@@ -86,8 +88,30 @@ impl BodyModel {
         params: RpimParams,
         subcell_weight: f64,
     ) -> Result<Self, Error> {
+        let integration = Integration {
+            subcell_weight,
+            ..Integration::without_contact()
+        };
+        Self::with_integration(name, domain, nodes, material, mode, params, &integration)
+    }
+
+    /// As [`BodyModel::new`] with the stiffness integrated as `integration`
+    /// says (the sub-cell weights, [`crate::mechanics::smoothing`], and the
+    /// edges whose cells take the contact weight).
+    pub fn with_integration(
+        name: impl Into<String>,
+        domain: Domain,
+        nodes: Vec<Point>,
+        material: Material,
+        mode: PlaneMode,
+        params: RpimParams,
+        integration: &Integration,
+    ) -> Result<Self, Error> {
         material.validate()?;
-        validate_subcell_weight(subcell_weight)?;
+        validate_subcell_weight(integration.subcell_weight)?;
+        if let Some(beta_c) = integration.contact_subcell_weight {
+            validate_contact_subcell_weight(beta_c)?;
+        }
         let t0 = Instant::now();
         let boundary = BoundaryMap::new(&domain, &nodes);
         boundary.check(&domain)?;
@@ -96,7 +120,17 @@ impl BodyModel {
         cells.sanity_check(&domain)?;
         let t2 = Instant::now();
         let shapes = ShapeFunctions::new(&domain, &nodes, &boundary, params)?;
-        let strains = SmoothedStrains::new(&cells, &shapes, subcell_weight)?;
+        let on_contact = contact_cells(&domain, &cells, &integration.contact_edges);
+        let contact = integration
+            .contact_subcell_weight
+            .filter(|_| !integration.contact_edges.is_empty())
+            .map(|beta_c| (beta_c, &on_contact[..]));
+        let strains = SmoothedStrains::with_contact_cells(
+            &cells,
+            &shapes,
+            integration.subcell_weight,
+            contact,
+        )?;
         let t3 = Instant::now();
         Ok(Self {
             name: name.into(),
@@ -264,4 +298,20 @@ impl BodyModel {
             })
             .collect()
     }
+}
+
+/// Per cell, whether one of its edges lies on one of `edges` (its node is
+/// on a contact edge).
+fn contact_cells(domain: &Domain, cells: &Cells, edges: &[usize]) -> Vec<bool> {
+    let segments = domain.segments();
+    cells
+        .cells
+        .iter()
+        .map(|c| {
+            c.edges.iter().any(|e| {
+                e.segment
+                    .is_some_and(|s| edges.contains(&segments[s as usize].edge))
+            })
+        })
+        .collect()
 }

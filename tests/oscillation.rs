@@ -269,6 +269,54 @@ fn punch_towards_the_edge() {
     }
 }
 
+/// Issue 19, item 7, with the contact cells on their sub-cells
+/// (`[rpim] contact_subcell_weight = 1`, opt-in; `mechanics::smoothing`):
+/// over 0.2 <= x <= 0.8 the issue's goal (oscillation under 1 %, error
+/// under 2 % against the finest CalculiX mesh) is met from 81 nodes
+/// across on. Reach (0.63 %, 1.56 %) at 81 and (0.19 %, 1.12 %) at 161,
+/// against (3.26 %, 3.51 %) and (0.42 %, 1.46 %) at the default above;
+/// over x <= 0.5, (0.14 %, 0.25 %) and (0.04 %, 0.21 %). The error at
+/// x = 0.8 is the tributary mean's next to the singular edge (the dual
+/// pairs reach 0.14 % there at 81).
+#[test]
+fn punch_towards_the_edge_with_contact_cells() {
+    let run = |nx: usize| {
+        let text = punch_text(nx, "auto") + "\n[rpim]\ncontact_subcell_weight = 1.0\n";
+        let r = simulate_text(&text, None);
+        let p = closed_pairs(&r);
+        let reference = reference("punch_n160_mu0");
+        let wide = figures(&p, 0.2, 0.8, &reference, 0.0);
+        let (lo, hi) = PUNCH_WINDOW;
+        let inner = figures(&p, lo, hi, &reference, 0.0);
+        println!("punch {nx}, contact cells, x <= 0.8: {wide:?}");
+        println!("punch {nx}, contact cells, x <= 0.5: {inner:?}");
+        (wide, inner)
+    };
+    let default_81 = figures(
+        &closed_pairs(&simulate_text(&punch_text(81, "auto"), None)),
+        0.2,
+        0.8,
+        &reference("punch_n160_mu0"),
+        0.0,
+    );
+    for nx in [81, 161] {
+        let (wide, inner) = run(nx);
+        check(
+            &format!("punch {nx}, contact cells, x <= 0.8"),
+            &wide,
+            (0.01, 0.02),
+        );
+        check(
+            &format!("punch {nx}, contact cells, x <= 0.5"),
+            &inner,
+            (0.01, 0.005),
+        );
+        if nx == 81 {
+            assert!(wide.oscillation < 0.3 * default_81.oscillation);
+        }
+    }
+}
+
 /// The mechanism: SCNI (`subcell_weight = 0`, the paper's integration)
 /// gives no energy to a displacement that alternates from node to node on
 /// a regular grid (its interpolant vanishes at the cell vertices and edge

@@ -180,3 +180,62 @@ fn graded_rectangles_pass_the_displacement_patch_test() {
         }
     }
 }
+
+/// The contact cells on their sub-cells (`[rpim] contact_subcell_weight`,
+/// `mechanics::smoothing::Integration`): every edge a contact edge, so that
+/// every boundary cell takes the triangles from its centroid. Each
+/// triangle's smoothed gradient is exact for linear fields and its rays
+/// cancel against the neighbours', so both patch tests still pass, on
+/// irregular nodes and around a hole.
+#[test]
+fn contact_cells_pass_both_patch_tests() {
+    for alpha in [0.0, 0.3] {
+        for (label, (d, s)) in [
+            ("rect", rect(11, 6, alpha, 31)),
+            ("plate", plate(alpha, 32)),
+        ] {
+            for beta_c in [0.5, 1.0] {
+                let integration = lcrpim::mechanics::smoothing::Integration {
+                    subcell_weight: 0.1,
+                    contact_subcell_weight: Some(beta_c),
+                    contact_edges: (0..d.edge_names.len()).collect(),
+                };
+                let mode = PlaneMode::PlaneStrain;
+                let m = lcrpim::BodyModel::with_integration(
+                    label,
+                    d.clone(),
+                    s.points.clone(),
+                    MAT,
+                    mode,
+                    lcrpim::rpim::RpimParams::default(),
+                    &integration,
+                )
+                .unwrap();
+                let with_subcells = m.strains.subcells.iter().filter(|c| !c.is_empty()).count();
+                let e = displacement_patch(&m);
+                let (et, se) = traction_patch(&m, mode);
+                println!(
+                    "{label} alpha_ir={alpha} beta_c={beta_c}: {with_subcells} of {} cells \
+                     with sub-cells; {e:e} {et:e} {se:e}",
+                    m.nodes.len()
+                );
+                // The boundary cells have sub-cells too (the interior ones
+                // have them at any weight).
+                let boundary = m
+                    .cells
+                    .cells
+                    .iter()
+                    .zip(&m.strains.subcells)
+                    .filter(|(c, sub)| {
+                        c.edges.iter().any(|e| e.segment.is_some()) && !sub.is_empty()
+                    })
+                    .count();
+                assert!(boundary > 0, "{label}: no boundary cell has sub-cells");
+                assert!(
+                    e < 1e-12 && et < 2e-11 && se < 1e-10,
+                    "{label} alpha_ir={alpha} beta_c={beta_c}: {e:e} {et:e} {se:e}"
+                );
+            }
+        }
+    }
+}

@@ -135,6 +135,12 @@ fn errors_name_the_field() {
         ),
         // integer MQ exponent
         ("[analysis]", "[rpim]\nq = 1.0\n[analysis]", "rpim.q"),
+        // contact cells' weight out of [0, 1]
+        (
+            "[analysis]",
+            "[rpim]\ncontact_subcell_weight = 1.5\n[analysis]",
+            "rpim.contact_subcell_weight",
+        ),
         // traction with NaN
         (
             "traction = [1.0, 0.0]",

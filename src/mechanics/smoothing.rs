@@ -57,13 +57,58 @@ pub struct CellStrain {
 /// integration setting; the shape functions do not use it.
 pub const DEFAULT_SUBCELL_WEIGHT: f64 = 0.1;
 
+/// How a body's stiffness is integrated (module docs).
+///
+/// **Contact cells** (`[rpim] contact_subcell_weight = beta_c`, opt-in):
+/// the cells whose node lies on a contact edge get sub-cells too (a
+/// boundary cell's triangles run from its centroid, where `N` is
+/// evaluated, so that every ray stays inside the cell) and the weight
+/// `beta_c`. A contact pair constrains the surface nodes one by one, and
+/// the alternating mode of those nodes is held only by the cells at the
+/// surface: at `beta_c = 1` a flat punch's pressure zigzags by 0.63 %
+/// instead of 3.3 % over 0.2 <= x <= 0.8 of its half width at 81 x 41
+/// nodes (issue 19, item 7, `tests/oscillation.rs`). It is not the
+/// default: at 1 the tributary pairs between two deformable bodies
+/// oscillate more (a sandwich 6.5 % -> 11.9 %), and the block on its
+/// rigid floor moves 0.6 % further from CalculiX next to its corner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Integration {
+    /// `beta` of every cell not on a contact edge.
+    pub subcell_weight: f64,
+    /// `beta_c` of the cells whose node lies on a contact edge (`None`:
+    /// they are integrated as the others).
+    pub contact_subcell_weight: Option<f64>,
+    /// The body's contact edges (indices into its domain's edges).
+    pub contact_edges: Vec<usize>,
+}
+
+impl Integration {
+    /// The default weight, no contact cells.
+    pub fn without_contact() -> Self {
+        Self {
+            subcell_weight: DEFAULT_SUBCELL_WEIGHT,
+            contact_subcell_weight: None,
+            contact_edges: Vec::new(),
+        }
+    }
+}
+
 /// Checks a sub-cell weight `beta`: in [0, 1] (0 is the paper's SCNI, 1
 /// integrates the interior cells on their node triangles alone); the error
 /// names the field.
 pub fn validate_subcell_weight(beta: f64) -> Result<(), Error> {
+    validate_weight("subcell_weight", beta)
+}
+
+/// Checks the contact cells' weight as [`validate_subcell_weight`] does.
+pub fn validate_contact_subcell_weight(beta: f64) -> Result<(), Error> {
+    validate_weight("contact_subcell_weight", beta)
+}
+
+fn validate_weight(field: &str, beta: f64) -> Result<(), Error> {
     if !(0.0..=1.0).contains(&beta) {
         return Err(Error::invalid_parameter(
-            "subcell_weight",
+            field,
             format!("must be in [0, 1], got {beta}"),
         ));
     }
@@ -84,12 +129,28 @@ pub struct SmoothedStrains {
     pub subcells: Vec<Vec<CellStrain>>,
     /// `beta` of the module documentation.
     pub subcell_weight: f64,
+    /// Per cell, its own `beta` where it is not `subcell_weight` (the
+    /// cells on a contact edge, [`SmoothedStrains::with_contact_cells`]).
+    pub cell_weights: Vec<Option<f64>>,
 }
 
 impl SmoothedStrains {
     /// Evaluates the shape functions at all cell points and forms Eq. 2.11
     /// (and, for `subcell_weight > 0`, the sub-cell strains).
     pub fn new(cells: &Cells, shapes: &ShapeFunctions, subcell_weight: f64) -> Result<Self, Error> {
+        Self::with_contact_cells(cells, shapes, subcell_weight, None)
+    }
+
+    /// As [`SmoothedStrains::new`], with the cells flagged in `contact`
+    /// (`(beta_c, per cell)`: those whose node lies on a contact edge)
+    /// integrated on sub-cells with their own weight `beta_c`
+    /// ([`Integration`]).
+    pub fn with_contact_cells(
+        cells: &Cells,
+        shapes: &ShapeFunctions,
+        subcell_weight: f64,
+        contact: Option<(f64, &[bool])>,
+    ) -> Result<Self, Error> {
         let point_values: Vec<ShapeValues> = cells
             .points
             .par_iter()
@@ -97,12 +158,21 @@ impl SmoothedStrains {
             .map(|(p, k)| shapes.eval_kind(*p, *k))
             .collect::<Result<_, _>>()?;
         let strains = Self::from_point_values(cells, &point_values);
-        let subcells = if subcell_weight > 0.0 {
+        let subcells = if subcell_weight > 0.0 || contact.is_some_and(|c| c.0 > 0.0) {
             cells
                 .cells
                 .par_iter()
                 .enumerate()
-                .map(|(j, c)| subcell_strains(cells, j, c, &point_values, shapes))
+                .map(|(j, c)| {
+                    // A boundary cell has sub-cells only where it takes the
+                    // contact weight; elsewhere it is integrated as one.
+                    let on_contact = contact.is_some_and(|(_, on)| on[j]);
+                    let on_boundary = c.edges.iter().any(|e| e.segment.is_some());
+                    if on_boundary && !on_contact {
+                        return Vec::new();
+                    }
+                    subcell_strains(cells, j, c, &point_values, shapes)
+                })
                 .collect()
         } else {
             vec![Vec::new(); cells.cells.len()]
@@ -112,6 +182,10 @@ impl SmoothedStrains {
             point_values,
             subcells,
             subcell_weight,
+            cell_weights: match contact {
+                Some((beta_c, on)) => on.iter().map(|&c| c.then_some(beta_c)).collect(),
+                None => vec![None; cells.cells.len()],
+            },
         })
     }
 
@@ -121,7 +195,13 @@ impl SmoothedStrains {
     pub fn integration_cells(&self) -> Vec<(&CellStrain, f64)> {
         let beta = self.subcell_weight;
         let mut out = Vec::with_capacity(self.cells.len());
-        for (c, sub) in self.cells.iter().zip(&self.subcells) {
+        for ((c, sub), own) in self
+            .cells
+            .iter()
+            .zip(&self.subcells)
+            .zip(&self.cell_weights)
+        {
+            let beta = own.unwrap_or(beta);
             if sub.is_empty() {
                 out.push((c, c.area));
                 continue;
@@ -206,14 +286,19 @@ fn gather(terms: &[(&ShapeValues, f64, [f64; 2])], area: f64) -> CellStrain {
     out
 }
 
-/// Below this fraction of the cell area a node triangle counts as
+/// Below this fraction of the cell area a sub-cell triangle counts as
 /// degenerate, and the cell is integrated as one.
 const SLIVER: f64 = 1e-8;
 
-/// The smoothed strains of the triangles from the node of an interior
-/// `cell` to each of its edges (module documentation); empty for a cell on
-/// the boundary (its node lies on the cell's own edges) or with a triangle
-/// that is not positive (a cell clipped by a hole).
+/// The smoothed strains of the triangles from a cell's centre to each of
+/// its edges (module documentation). The centre is the cell's node for an
+/// interior cell (`N` there is the Kronecker delta, nothing new is
+/// evaluated); for a cell on the boundary, whose node lies on its own
+/// edges, it is the cell's centroid, with `N` evaluated there, so that
+/// every ray runs inside the cell and cancels against its neighbour's (the
+/// boundary edges keep their three-point rule, as the loads have it).
+/// Empty when a triangle is not positive (a cell clipped by a hole, a
+/// non-convex cell) or the centroid's `N` cannot be formed.
 fn subcell_strains(
     cells: &Cells,
     node: usize,
@@ -221,11 +306,24 @@ fn subcell_strains(
     values: &[ShapeValues],
     shapes: &ShapeFunctions,
 ) -> Vec<CellStrain> {
-    if cell.edges.iter().any(|e| e.segment.is_some()) {
-        return Vec::new();
-    }
     let point = |i: u32| cells.points[i as usize];
-    let c = shapes.nodes()[node];
+    let on_boundary = cell.edges.iter().any(|e| e.segment.is_some());
+    let (c, at_centre) = if on_boundary {
+        let Some(c) = centroid(cells, cell) else {
+            return Vec::new();
+        };
+        match shapes.eval_interior(c) {
+            Ok(v) => (c, v),
+            Err(_) => return Vec::new(),
+        }
+    } else {
+        // The Kronecker delta property: N_k(x_node) = delta_(k, node), exactly.
+        let at_node = ShapeValues {
+            nodes: vec![node as u32],
+            n: vec![1.0],
+        };
+        (shapes.nodes()[node], at_node)
+    };
     let areas: Vec<f64> = cell
         .edges
         .iter()
@@ -237,11 +335,6 @@ fn subcell_strains(
     if areas.iter().any(|&a| a.is_nan() || a <= SLIVER * cell.area) {
         return Vec::new();
     }
-    // The Kronecker delta property: N_k(x_node) = delta_(k, node), exactly.
-    let at_node = ShapeValues {
-        nodes: vec![node as u32],
-        n: vec![1.0],
-    };
     // The rays are straight segments between two points whose N is known;
     // the trapezoid rule (weights 2, 2 of the rule's 1/4 L) is exact for
     // linear fields, as the patch test needs.
@@ -256,11 +349,30 @@ fn subcell_strains(
             }
             let ray_in = outward_ln(pb, c);
             terms.push((&values[e.b as usize], 2.0, ray_in));
-            terms.push((&at_node, 2.0, ray_in));
+            terms.push((&at_centre, 2.0, ray_in));
             let ray_out = outward_ln(c, pa);
-            terms.push((&at_node, 2.0, ray_out));
+            terms.push((&at_centre, 2.0, ray_out));
             terms.push((&values[e.a as usize], 2.0, ray_out));
             gather(&terms, area)
         })
         .collect()
+}
+
+/// The area centroid of a cell with one loop; `None` for a cell with holes
+/// or no area.
+fn centroid(cells: &Cells, cell: &Cell) -> Option<Point> {
+    let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for (k, e) in cell.edges.iter().enumerate() {
+        let (p, q) = (cells.points[e.a as usize], cells.points[e.b as usize]);
+        // One closed loop: each edge starts where the previous one ends.
+        let prev = cell.edges[(k + cell.edges.len() - 1) % cell.edges.len()];
+        if prev.b != e.a {
+            return None;
+        }
+        let cross = p[0] * q[1] - q[0] * p[1];
+        a += cross;
+        cx += (p[0] + q[0]) * cross;
+        cy += (p[1] + q[1]) * cross;
+    }
+    (a > 0.0).then(|| [cx / (3.0 * a), cy / (3.0 * a)])
 }

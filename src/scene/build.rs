@@ -14,6 +14,7 @@ use crate::error::Error;
 use crate::geometry::grading::{graded_rectangle, graded_sector};
 use crate::geometry::nodes::{self, NodeSet};
 use crate::geometry::Domain;
+use crate::mechanics::smoothing::Integration;
 use crate::model::BodyModel;
 
 /// A traction as a function of the point and the outward normal.
@@ -124,14 +125,19 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
         ));
     }
     let rpim = b.rpim.unwrap_or(scene.rpim);
-    let model = BodyModel::with_subcell_weight(
+    let integration = Integration {
+        subcell_weight: rpim.subcell_weight,
+        contact_subcell_weight: rpim.contact_subcell_weight,
+        contact_edges: contact_edges(scene, &b.name, &domain),
+    };
+    let model = BodyModel::with_integration(
         &b.name,
         domain,
         set.points,
         b.material.material(),
         scene.analysis.plane.mode(),
         rpim.params(),
-        rpim.subcell_weight,
+        &integration,
     )
     .map_err(wrap)?;
     let (fixed, u_prescribed, mut parts) = essential_conditions(scene, &p, b, &model)?;
@@ -530,4 +536,20 @@ move = [{ body = "foundation", displacement = [0.0, 0.01] }]
         // The second step's factor defaults to 1.
         assert_eq!(load_steps(&s), vec![(0.5, vec![]), (1.0, vec![up])]);
     }
+}
+
+/// The edges of body `name` that an interface names (indices into its
+/// domain's edges; a name the domain lacks is reported where the
+/// interface is built).
+fn contact_edges(scene: &Scene, name: &str, domain: &Domain) -> Vec<usize> {
+    let mut edges: Vec<usize> = scene
+        .interfaces
+        .iter()
+        .flat_map(|i| [(&i.body1, &i.edge1), (&i.body2, &i.edge2)])
+        .filter(|(body, _)| body.as_str() == name)
+        .filter_map(|(_, edge)| domain.edge_id(edge))
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges
 }

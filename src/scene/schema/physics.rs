@@ -8,7 +8,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::contact::pairs::PairScheme;
 use crate::error::Error;
-use crate::mechanics::smoothing::{validate_subcell_weight, DEFAULT_SUBCELL_WEIGHT};
+use crate::mechanics::smoothing::{
+    validate_contact_subcell_weight, validate_subcell_weight, DEFAULT_SUBCELL_WEIGHT,
+};
 use crate::mechanics::{Material, PlaneMode};
 use crate::rpim::RpimParams;
 
@@ -68,6 +70,10 @@ pub struct RpimSpec {
     pub q: f64,
     /// Sub-cell weight `beta` of the stiffness (0: the paper's SCNI).
     pub subcell_weight: f64,
+    /// Sub-cell weight of the cells on a contact edge (opt-in; absent:
+    /// they are integrated as the others, `mechanics::smoothing::Integration`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_subcell_weight: Option<f64>,
 }
 
 impl Default for RpimSpec {
@@ -78,6 +84,7 @@ impl Default for RpimSpec {
             alpha_c: p.alpha_c,
             q: p.q,
             subcell_weight: DEFAULT_SUBCELL_WEIGHT,
+            contact_subcell_weight: None,
         }
     }
 }
@@ -87,7 +94,9 @@ impl RpimSpec {
     /// error names the field.
     pub fn validate(&self) -> Result<(), Error> {
         self.params().validate()?;
-        validate_subcell_weight(self.subcell_weight)
+        validate_subcell_weight(self.subcell_weight)?;
+        self.contact_subcell_weight
+            .map_or(Ok(()), validate_contact_subcell_weight)
     }
 
     /// The shape functions' parameters.
