@@ -12,7 +12,7 @@
 //! fraction of the spacing. `max_gap` is the initial search radius: a pair
 //! beyond it comes in when it closes, never is a closing pair left out.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 
 use nalgebra::DVector;
 
@@ -127,27 +127,38 @@ pub fn same_pairing(
     true
 }
 
-/// The results to start a step again from with new pairs: each model pair
-/// of `next` takes the tractions, slip, state and bond of the pair of
-/// `current` on the same interface and slave node (`start`, the results at
-/// the step's start, over `current`'s model pairs); its gap is its own
-/// `gap0 + G u` with the displacements `u` at the step's start. A new pair
-/// starts unloaded.
-pub fn carried_over(
-    (current, current_map, start): (&[Vec<ContactPair>], &PairMap, &[PairResult]),
-    (next, next_map): (&[Vec<ContactPair>], &PairMap),
-    u: &DVector<f64>,
-) -> Vec<PairResult> {
-    let mut old = std::collections::HashMap::new();
+/// Per interface and slave node, the model index of its pair in the
+/// pairing `current` (supported pairs have none): where a pair's history
+/// is found in results over `current`'s model pairs.
+pub fn model_index(
+    current: &[Vec<ContactPair>],
+    current_map: &PairMap,
+) -> HashMap<(usize, u32), usize> {
+    let mut index = HashMap::new();
     let mut g = 0;
     for (i, pairs) in current.iter().enumerate() {
         for p in pairs {
             if let Some(m) = current_map.model_of[g] {
-                old.insert((i, p.slave_node), m);
+                index.insert((i, p.slave_node), m);
             }
             g += 1;
         }
     }
+    index
+}
+
+/// The results to start a step again from with new pairs: each model pair
+/// of `next` takes the tractions, slip, state and bond of the pair on the
+/// same interface and slave node at the step's start (`start`, the results
+/// over the model pairs of the pairing the step started with, found
+/// through its [`model_index`]: not those of an intermediate pass, whose
+/// pairs `start` does not hold); its gap is its own `gap0 + G u` with the
+/// displacements `u` at the step's start. A new pair starts unloaded.
+pub fn carried_over(
+    (old, start): (&HashMap<(usize, u32), usize>, &[PairResult]),
+    (next, next_map): (&[Vec<ContactPair>], &PairMap),
+    u: &DVector<f64>,
+) -> Vec<PairResult> {
     let mut out = Vec::new();
     let mut g = 0;
     for (i, pairs) in next.iter().enumerate() {

@@ -286,6 +286,7 @@ fn solve_with_detection(
     dump: &mut Option<LcpDump>,
 ) -> Result<(StepReport, usize, (bool, bool), usize), Error> {
     let step_start = p.driver.snapshot();
+    let start_index = detection::model_index(&p.interfaces, &p.pair_map);
     let mut detection_passes = 0;
     loop {
         detection_passes += 1;
@@ -349,7 +350,7 @@ fn solve_with_detection(
         }
         let found = condense(scene, built, bodies, next)?;
         let results = detection::carried_over(
-            (&p.interfaces, &p.pair_map, &step_start.0),
+            (&start_index, &step_start.0),
             (&found.interfaces, &found.pair_map),
             &step_start.1,
         );
