@@ -41,6 +41,7 @@ use crate::infeasible::{strongest_status, trivially_infeasible};
 use crate::options::SolveOptions;
 
 use crate::classify::Screen;
+use crate::scan::ColumnScan;
 use crate::{
     BlockPivoting, BlockPivotingSettings, Dantzig, Enumeration, Lcp, LcpError, LcpSolution,
     LcpSolver, LcpStatus, Lemke, MatrixClass, Method, ProjectedGaussSeidel,
@@ -158,26 +159,40 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
     options.validate(lcp.dim())?;
+    // One pass over M for the screens, the first round of equilibration
+    // and the infeasibility screen.
+    let scan = ColumnScan::of(lcp.dense());
     if options.solver == Method::Auto {
-        if let Some(report) = trivially_infeasible(lcp, started) {
+        if let Some(report) = trivially_infeasible(lcp, &scan.raisable, started) {
             return Ok(report);
         }
     }
-    let (scaled, equilibrate, work_screen) = working_data(lcp, options.equilibrate);
+    let (scaled, equilibrate, screens) = working_data(lcp, &scan, options.equilibrate);
     let work: &Lcp = match scaled.lcp() {
         Some(s) if equilibrate => s,
         _ => lcp,
     };
+    // The screen of the working data (a P proof of the original carries
+    // over).
+    let work_screen = match screens.work {
+        Some(s) => Screen {
+            p_proven: s.p_proven || screens.original.p_proven,
+            ..s
+        },
+        None => screens.original,
+    };
+    // The classification reuses the screens' O(n^2) checks.
     let full_class = || {
-        let original_class = MatrixClass::of(lcp);
-        if equilibrate && !original_class.positive_semidefinite {
-            let c = MatrixClass::of(work);
-            MatrixClass {
-                p_matrix: c.p_matrix || original_class.p_matrix,
-                ..c
+        let original_class = MatrixClass::from_screen(lcp.dense(), &screens.original);
+        match &screens.work {
+            Some(ws) if !original_class.positive_semidefinite => {
+                let c = MatrixClass::from_screen(work.dense(), ws);
+                MatrixClass {
+                    p_matrix: c.p_matrix || original_class.p_matrix,
+                    ..c
+                }
             }
-        } else {
-            original_class
+            _ => original_class,
         }
     };
     let mut class: Option<MatrixClass> = (options.classify
@@ -300,26 +315,33 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     })
 }
 
+/// The screens of the original data and, when the methods work on an
+/// equilibrated copy, of that copy.
+struct Screens {
+    original: Screen,
+    work: Option<Screen>,
+}
+
 /// The data the methods work on: `lcp` equilibrated (symmetric scaling,
 /// which keeps PSD and P, whenever the O(n^2) screen allows PSD; two-sided
 /// scaling, which keeps P only, otherwise) when `equilibrate` asks and the
-/// scaling is not the identity; whether it is; and the screen of the
-/// working data (a P proof of the original carries over).
-fn working_data(lcp: &Lcp, equilibrate: bool) -> (Equilibrated, bool, Screen) {
-    let screen = Screen::of(lcp.dense());
-    let scaled = Equilibrated::new(lcp, screen.psd_possible);
+/// scaling is not the identity; whether it is; and the screens.
+fn working_data(lcp: &Lcp, scan: &ColumnScan, equilibrate: bool) -> (Equilibrated, bool, Screens) {
+    let screen = Screen::from_scan(lcp.dense(), scan);
+    let scaled = Equilibrated::new(lcp, screen.psd_possible, scan);
     let equilibrate = equilibrate && !scaled.is_identity();
-    let work_screen = match scaled.lcp() {
-        Some(work) if equilibrate => {
-            let s = Screen::of(work.dense());
-            Screen {
-                p_proven: s.p_proven || screen.p_proven,
-                ..s
-            }
-        }
-        _ => screen,
+    let work = match (scaled.lcp(), scaled.scan()) {
+        (Some(work), Some(s)) if equilibrate => Some(Screen::from_scan(work.dense(), s)),
+        _ => None,
     };
-    (scaled, equilibrate, work_screen)
+    (
+        scaled,
+        equilibrate,
+        Screens {
+            original: screen,
+            work,
+        },
+    )
 }
 
 /// One method's attempt on the working data `work` (`lcp` equilibrated by

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use crate::dense::Dense;
+use crate::scan::ColumnScan;
 use crate::Lcp;
 
 /// Entries of `M - M^T` below this times `max |M|` count as symmetric.
@@ -41,6 +42,31 @@ impl MatrixClass {
         Self::of_dense(lcp.dense())
     }
 
+    /// Classifies `m` (square, finite) from its [`Screen`] (which must be
+    /// `Screen::of(m)`): the same answer as [`MatrixClass::of_dense`]
+    /// without repeating the screen's O(n^2) checks (the diagonal, the
+    /// dominance, the triangular shape and the 2 x 2 minors, whose PSD test
+    /// is the negation of [`indefinite_2x2`]'s); only the symmetry check
+    /// and, when the screen allows PSD, the Cholesky factorisations remain.
+    pub(crate) fn from_screen(m: &Dense, screen: &Screen) -> Self {
+        let n = m.nrows();
+        let (positive_semidefinite, positive_definite) = if screen.psd_possible {
+            let shift = PSD_TOLERANCE * (n as f64) * screen.amax.max(f64::MIN_POSITIVE);
+            let pd = shifted_cholesky_succeeds(m, -shift);
+            let psd = pd || shifted_cholesky_succeeds(m, shift);
+            (psd, pd)
+        } else {
+            (false, false)
+        };
+        Self {
+            symmetric: is_symmetric_within(m, screen.amax),
+            positive_semidefinite,
+            positive_definite,
+            p_matrix: positive_definite || screen.p_proven,
+            nonnegative_diagonal: screen.nonnegative_diagonal,
+        }
+    }
+
     /// Classifies `m` (square, finite).
     pub(crate) fn of_dense(m: &Dense) -> Self {
         let n = m.nrows();
@@ -75,7 +101,7 @@ impl MatrixClass {
 /// [`crate::solve_lcp_with`] to decide whether block pivoting goes first
 /// (its answer is certified by the residual whatever the class, so the
 /// Cholesky of [`MatrixClass::of`] is only paid for when it fails).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Screen {
     /// Proven a P-matrix without a factorisation: positive diagonal and
     /// strict row diagonal dominance, or triangular with positive diagonal.
@@ -87,23 +113,31 @@ pub(crate) struct Screen {
     /// indefinite by a margin: necessary for PSD within the tolerance of
     /// [`MatrixClass`].
     pub(crate) psd_possible: bool,
+    /// Every diagonal entry is >= 0.
+    pub(crate) nonnegative_diagonal: bool,
+    /// `max |m_ij|`.
+    pub(crate) amax: f64,
 }
 
 impl Screen {
-    /// The O(n^2) checks on `m` (square, finite).
-    pub(crate) fn of(m: &Dense) -> Self {
+    /// The checks on `m` given its [`ColumnScan`] (`ColumnScan::of(m)`):
+    /// the dominance comes from the scan's row sums, the 2 x 2 minors and
+    /// the triangular shape from one more pass at most.
+    pub(crate) fn from_scan(m: &Dense, scan: &ColumnScan) -> Self {
         let n = m.nrows();
-        let scale = m.amax();
-        let shift = PSD_TOLERANCE * (n as f64) * scale.max(f64::MIN_POSITIVE);
+        let shift = PSD_TOLERANCE * (n as f64) * scan.amax.max(f64::MIN_POSITIVE);
         let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
         let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
-        let p_proven = positive_diagonal && (diagonally_dominant(m) || is_triangular(m));
+        let dominant = (0..n).all(|i| m[(i, i)] > scan.off_row_sum[i]);
+        let p_proven = positive_diagonal && (dominant || is_triangular(m));
         let (p_minors, psd_minors) =
             two_by_two_minors(m, shift, positive_diagonal, nonnegative_diagonal);
         Self {
             p_proven,
             p_possible: p_proven || (positive_diagonal && p_minors),
             psd_possible: nonnegative_diagonal && psd_minors,
+            nonnegative_diagonal,
+            amax: scan.amax,
         }
     }
 
@@ -214,8 +248,13 @@ fn indefinite_2x2(m: &Dense, shift: f64) -> bool {
 
 /// `M = M^T` within [`SYMMETRY_TOLERANCE`] relative to `max |M|`.
 pub(crate) fn is_symmetric(m: &Dense) -> bool {
+    is_symmetric_within(m, m.amax())
+}
+
+/// [`is_symmetric`] for `m` with `max |m_ij|` = `amax`.
+fn is_symmetric_within(m: &Dense, amax: f64) -> bool {
     let n = m.nrows();
-    let tol = SYMMETRY_TOLERANCE * m.amax();
+    let tol = SYMMETRY_TOLERANCE * amax;
     // Tile by tile below the diagonal: the same comparisons as row by row,
     // with M^T read in cache-sized blocks.
     tiles(n).filter(|&(i0, j0)| j0 <= i0).all(|(i0, j0)| {
@@ -239,4 +278,49 @@ fn tiles(n: usize) -> impl Iterator<Item = (usize, usize)> {
 /// `M + M^T` positive semidefinite within [`PSD_TOLERANCE`].
 pub(crate) fn is_positive_semidefinite(m: &Dense) -> bool {
     MatrixClass::of_dense(m).positive_semidefinite
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Small matrices of every kind the screens tell apart.
+    fn cases() -> Vec<Dense> {
+        let mut out = vec![
+            Dense::from_fn(3, 3, |i, j| if i == j { 2.0 } else { 1.0 }), // PD
+            Dense::from_fn(3, 3, |i, j| if i == j { 1.0 } else { -0.5 }), // PSD, singular
+            Dense::from_fn(3, 3, |i, j| if i == j { 0.0 } else { 1.0 }), // indefinite
+            Dense::from_fn(3, 3, |i, j| if i >= j { 1.0 + j as f64 } else { 0.0 }), // triangular
+            Dense::from_fn(
+                3,
+                3,
+                |i, j| if i == j { 4.0 } else { (i as f64) - (j as f64) },
+            ), // PD + skew
+            Dense::from_fn(2, 2, |i, j| [[1.0, 4.0], [0.0, 1.0]][i][j]), // P, not PD
+        ];
+        // Pseudo-random 6 x 6 matrices with a growing diagonal.
+        for k in 0..8_usize {
+            let h = |i: usize, j: usize| ((i * 31 + j * 17 + k * 7) % 23) as f64 / 23.0;
+            out.push(Dense::from_fn(6, 6, |i, j| {
+                if i == j {
+                    k as f64 * 0.8 + h(i, j)
+                } else {
+                    h(i, j) - 0.5
+                }
+            }));
+        }
+        out
+    }
+
+    #[test]
+    fn the_class_from_the_screen_is_the_full_classification() {
+        for m in cases() {
+            let screen = Screen::from_scan(&m, &ColumnScan::of(&m));
+            assert_eq!(
+                MatrixClass::from_screen(&m, &screen),
+                MatrixClass::of_dense(&m),
+                "{m:?}"
+            );
+        }
+    }
 }

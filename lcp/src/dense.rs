@@ -82,7 +82,10 @@ impl Dense {
     pub(crate) fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.rows];
         for (j, &xj) in x.iter().enumerate() {
-            axpy(&mut y, xj, self.col(j));
+            // A zero x_j adds zeros (finite data): skipped.
+            if xj != 0.0 {
+                axpy(&mut y, xj, self.col(j));
+            }
         }
         y
     }

@@ -22,6 +22,7 @@
 //! as given.
 
 use crate::dense::{amax, Dense};
+use crate::scan::ColumnScan;
 use crate::Lcp;
 
 /// Ruiz rounds at most; each halves the log of the row/column imbalance.
@@ -52,12 +53,52 @@ fn ruiz_exponent(x: f64) -> i32 {
     }
 }
 
+/// The largest `|m_ij| 2^(row_i + col_j)` of each row and each column, in
+/// one pass over the columns of `m` (contiguous reads).
+fn max_of_scaled(
+    m: &Dense,
+    (row, col): (&[i32], &[i32]),
+    (row_max, col_max): (&mut [f64], &mut [f64]),
+) {
+    let rs: Vec<f64> = row.iter().map(|&e| pow2(e)).collect();
+    row_max.fill(0.0);
+    for (j, cm) in col_max.iter_mut().enumerate() {
+        let cj = pow2(col[j]);
+        let mut c = 0.0_f64;
+        // The data are finite: `a > r` is the maximum (and vectorises).
+        for ((r, &ri), &v) in row_max.iter_mut().zip(&rs).zip(m.col(j)) {
+            let a = v.abs() * ri * cj;
+            *r = if a > *r { a } else { *r };
+            c = if a > c { a } else { c };
+        }
+        *cm = c;
+    }
+}
+
+/// `D1 M D2` (`D1 = 2^row`, `D2 = 2^col`) in one pass that writes it (no
+/// copy first) and scans each column while it is in cache.
+fn scaled_matrix(m: &Dense, row: &[i32], col: &[i32]) -> (Dense, ColumnScan) {
+    let n = m.nrows();
+    let rs: Vec<f64> = row.iter().map(|&e| pow2(e)).collect();
+    let mut data = Vec::with_capacity(n * n);
+    let mut scan = ColumnScan::empty(n);
+    for (j, &e) in col.iter().enumerate() {
+        let cj = pow2(e);
+        let start = data.len();
+        data.extend(m.col(j).iter().zip(&rs).map(|(&v, &ri)| v * ri * cj));
+        scan.add_column(j, &data[start..]);
+    }
+    (Dense::from_col_major(n, n, data), scan.finish())
+}
+
 /// An equilibrated problem and the exact map between its answers and the
 /// original's.
 #[derive(Debug, Clone)]
 pub(crate) struct Equilibrated {
     /// `LCP(c D1 q, D1 M D2)`, unless that is the original problem.
     scaled: Option<Lcp>,
+    /// The scan of the scaled M, written in the same pass.
+    scan: Option<ColumnScan>,
     /// The exponents of `D1` (rows).
     row: Vec<i32>,
     /// The exponents of `D2` (columns).
@@ -67,25 +108,28 @@ pub(crate) struct Equilibrated {
 }
 
 impl Equilibrated {
-    /// Equilibrates `lcp`; `symmetric` asks for `D1 = D2`.
-    pub(crate) fn new(lcp: &Lcp, symmetric: bool) -> Self {
+    /// Equilibrates `lcp`; `symmetric` asks for `D1 = D2`; `scan` is
+    /// `ColumnScan::of(lcp.dense())` (its row and column maxima are the
+    /// first round's).
+    ///
+    /// The rounds keep only the exponents: each later round reads the
+    /// original M once, scaling each entry on the fly by `2^row_i 2^col_j`
+    /// (exact: powers of 2, so the maxima are those of the matrix scaled so
+    /// far), and the scaled matrix is written once at the end, only when
+    /// some exponent is not zero, with its own scan in the same pass.
+    /// Well-scaled data (the common case) cost no pass beyond `scan` and
+    /// no copy.
+    pub(crate) fn new(lcp: &Lcp, symmetric: bool, scan: &ColumnScan) -> Self {
         let n = lcp.dim();
-        // Copied on the first rescaling only: well-scaled data (the common
-        // case) cost one pass over M and no copy.
-        let mut scaled_m: Option<Dense> = None;
+        let m = lcp.dense();
         let mut row = vec![0i32; n];
         let mut col = vec![0i32; n];
-        for _ in 0..MAX_ROUNDS {
-            let m = scaled_m.as_ref().unwrap_or(lcp.dense());
-            // Both maxima in one pass over the columns (contiguous reads).
-            let mut row_max = vec![0.0_f64; n];
-            let mut col_max = vec![0.0_f64; n];
-            for j in 0..n {
-                for (i, r) in row_max.iter_mut().enumerate() {
-                    let a = m[(i, j)].abs();
-                    *r = r.max(a);
-                    col_max[j] = col_max[j].max(a);
-                }
+        let mut row_max = scan.row_max.clone();
+        let mut col_max = scan.col_max.clone();
+        let mut rescaled = false;
+        for round in 0..MAX_ROUNDS {
+            if round > 0 {
+                max_of_scaled(m, (&row, &col), (&mut row_max, &mut col_max));
             }
             let (r, c): (Vec<i32>, Vec<i32>) = if symmetric {
                 // max over the row and the column keeps D1 = D2 and
@@ -103,13 +147,7 @@ impl Equilibrated {
             if r.iter().chain(&c).all(|&e| e == 0) {
                 break;
             }
-            let m = scaled_m.get_or_insert_with(|| lcp.dense().clone());
-            for j in 0..n {
-                for i in 0..n {
-                    m[(i, j)] *= pow2(r[i]);
-                    m[(i, j)] *= pow2(c[j]);
-                }
-            }
+            rescaled = true;
             for i in 0..n {
                 row[i] += r[i];
                 col[i] += c[i];
@@ -125,17 +163,36 @@ impl Equilibrated {
         for v in q.iter_mut() {
             *v *= pow2(q_exp);
         }
-        let identity = q_exp == 0 && scaled_m.is_none();
-        let scaled = (!identity).then(|| {
-            let m = scaled_m.unwrap_or_else(|| lcp.dense().clone());
-            Lcp::from_dense(m, q).expect("scaling by powers of 2 keeps the data finite")
-        });
+        let identity = q_exp == 0 && !rescaled;
+        let (scaled, scaled_scan) = if identity {
+            (None, None)
+        } else if rescaled {
+            let (m, s) = scaled_matrix(m, &row, &col);
+            // Finite unless a power of 2 overflowed, which the scan's
+            // maximum shows (no NaN can arise from finite data).
+            assert!(
+                s.amax.is_finite() && q.iter().all(|v| v.is_finite()),
+                "scaling by powers of 2 keeps the data finite"
+            );
+            let lcp = Lcp::from_finite(m, q);
+            (Some(lcp), Some(s))
+        } else {
+            // Only q is scaled: M and its scan are the original's.
+            let lcp = Lcp::from_dense(m.clone(), q).expect("scaling q by a power of 2");
+            (Some(lcp), Some(scan.clone()))
+        };
         Self {
             scaled,
+            scan: scaled_scan,
             row,
             col,
             q_exp,
         }
+    }
+
+    /// The [`ColumnScan`] of the equilibrated matrix, when there is one.
+    pub(crate) fn scan(&self) -> Option<&ColumnScan> {
+        self.scan.as_ref()
     }
 
     /// The equilibrated problem; `None` when the scaling is the identity
@@ -187,7 +244,7 @@ mod tests {
     #[test]
     fn badly_scaled_rows_are_brought_near_one_and_map_back_exactly() {
         let lcp = Lcp::from_rows(2, &[1e12, 3e12, 2e-9, 5e-9], &[-1e-150, 7e-150]).unwrap();
-        let e = Equilibrated::new(&lcp, false);
+        let e = Equilibrated::new(&lcp, false, &ColumnScan::of(lcp.dense()));
         assert!(!e.is_identity());
         for i in 0..2 {
             let r = e
@@ -218,7 +275,7 @@ mod tests {
     #[test]
     fn well_scaled_data_are_left_alone() {
         let lcp = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
-        assert!(Equilibrated::new(&lcp, true).is_identity());
-        assert!(Equilibrated::new(&lcp, false).is_identity());
+        assert!(Equilibrated::new(&lcp, true, &ColumnScan::of(lcp.dense())).is_identity());
+        assert!(Equilibrated::new(&lcp, false, &ColumnScan::of(lcp.dense())).is_identity());
     }
 }

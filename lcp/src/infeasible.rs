@@ -16,21 +16,23 @@ pub const INFEASIBLE_SCREEN: &str = "screen";
 /// exactly when the row has no positive entry, else it is unbounded).
 /// O(n^2), one pass over M.
 pub fn infeasible_row(lcp: &Lcp) -> Option<usize> {
-    let n = lcp.dim();
-    let m = lcp.dense();
-    let mut raisable = vec![false; n];
-    for j in 0..n {
-        for (i, r) in raisable.iter_mut().enumerate() {
-            *r |= m[(i, j)] > 0.0;
-        }
-    }
-    (0..n).find(|&i| lcp.q()[i] < 0.0 && !raisable[i])
+    infeasible_row_of(lcp, &crate::scan::ColumnScan::of(lcp.dense()).raisable)
+}
+
+/// [`infeasible_row`] given which rows have a positive entry.
+fn infeasible_row_of(lcp: &Lcp, raisable: &[bool]) -> Option<usize> {
+    (0..lcp.dim()).find(|&i| lcp.q()[i] < 0.0 && !raisable[i])
 }
 
 /// The report of a problem [`infeasible_row`] proves infeasible: status
 /// `infeasible`, `z = 0`, one attempt named [`INFEASIBLE_SCREEN`].
-pub(crate) fn trivially_infeasible(lcp: &Lcp, started: Instant) -> Option<LcpReport> {
-    infeasible_row(lcp)?;
+/// `raisable[i]`: whether row i of M has a positive entry.
+pub(crate) fn trivially_infeasible(
+    lcp: &Lcp,
+    raisable: &[bool],
+    started: Instant,
+) -> Option<LcpReport> {
+    infeasible_row_of(lcp, raisable)?;
     let mut solution = LcpSolution::assemble(
         INFEASIBLE_SCREEN,
         lcp,

@@ -143,6 +143,7 @@ mod problem;
 #[cfg(feature = "qp")]
 mod qp;
 mod residual;
+mod scan;
 mod solver;
 mod tableau;
 

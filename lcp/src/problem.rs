@@ -76,6 +76,14 @@ impl Lcp {
         Ok(Self { m, q })
     }
 
+    /// Wraps `M` and `q` known to be finite and of matching sizes (checked
+    /// in debug builds only): the equilibrated copy of a validated problem.
+    pub(crate) fn from_finite(m: Dense, q: Vec<f64>) -> Self {
+        debug_assert!(m.nrows() == q.len() && m.ncols() == q.len() && !q.is_empty());
+        debug_assert!(m.as_slice().iter().chain(&q).all(|v| v.is_finite()));
+        Self { m, q }
+    }
+
     /// Checks `m.len() == n * n` and `q.len() == n`.
     fn check_lengths(n: usize, m_len: usize, q: &[f64]) -> Result<(), LcpError> {
         if n.checked_mul(n) != Some(m_len) {

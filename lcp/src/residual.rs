@@ -209,9 +209,14 @@ pub(crate) fn accurate_affine(m: &crate::dense::Dense, z: &[f64], q: &[f64]) -> 
     // over j are those of a row-wise loop, hence the same result.
     let mut s: Vec<f64> = q.to_vec();
     let mut c = vec![0.0_f64; n];
+    // A zero z_j adds nothing (products and error terms are zeros), so its
+    // column is skipped: O(n nnz(z)) work, e.g. for contact answers with a
+    // few active rows.
     for (j, &zj) in z.iter().enumerate().take(m.ncols()) {
-        for (i, (si, ci)) in s.iter_mut().zip(c.iter_mut()).enumerate() {
-            let a = m[(i, j)];
+        if zj == 0.0 {
+            continue;
+        }
+        for (si, (ci, &a)) in s.iter_mut().zip(c.iter_mut().zip(m.col(j))) {
             let p = a * zj;
             let pe = a.mul_add(zj, -p);
             let t = *si + p;
