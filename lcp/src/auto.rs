@@ -67,6 +67,11 @@ pub struct Attempt {
     pub pivots: usize,
     /// Wall-clock seconds of this attempt (solve, unscaling, residual).
     pub seconds: f64,
+    /// Wall-clock seconds inside the method itself: its solve of the
+    /// working data, with its own judgement of its answer on that data,
+    /// but without the unscaling and the judgement on the original data
+    /// (the rest of `seconds`).
+    pub method_seconds: f64,
 }
 
 /// The difference between the chosen answer and the QP's.
@@ -357,6 +362,7 @@ fn attempt(
 ) -> Result<(LcpSolution, Option<f64>, Attempt), LcpError> {
     let attempt_started = Instant::now();
     let on_work = solver.solve(work)?.judged(tolerance);
+    let method_seconds = attempt_started.elapsed().as_secs_f64();
     let (sol, r_eq) = match scaled {
         Some(scaled) => {
             // Solved on both the equilibrated and the original data.
@@ -387,6 +393,7 @@ fn attempt(
         residual_equilibrated: r_eq,
         pivots: sol.pivots,
         seconds: attempt_started.elapsed().as_secs_f64(),
+        method_seconds,
     };
     Ok((sol, r_eq, record))
 }

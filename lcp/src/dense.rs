@@ -50,6 +50,11 @@ impl Dense {
         Self { rows, cols, data }
     }
 
+    /// The column-major data, taken.
+    pub(crate) fn into_data(self) -> Vec<f64> {
+        self.data
+    }
+
     pub(crate) fn nrows(&self) -> usize {
         self.rows
     }

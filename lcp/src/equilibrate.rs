@@ -53,34 +53,19 @@ fn ruiz_exponent(x: f64) -> i32 {
     }
 }
 
-/// The largest `|m_ij| 2^(row_i + col_j)` of each row and each column, in
-/// one pass over the columns of `m` (contiguous reads).
-fn max_of_scaled(
-    m: &Dense,
-    (row, col): (&[i32], &[i32]),
-    (row_max, col_max): (&mut [f64], &mut [f64]),
-) {
-    let rs: Vec<f64> = row.iter().map(|&e| pow2(e)).collect();
-    row_max.fill(0.0);
-    for (j, cm) in col_max.iter_mut().enumerate() {
-        let cj = pow2(col[j]);
-        let mut c = 0.0_f64;
-        // The data are finite: `a > r` is the maximum (and vectorises).
-        for ((r, &ri), &v) in row_max.iter_mut().zip(&rs).zip(m.col(j)) {
-            let a = v.abs() * ri * cj;
-            *r = if a > *r { a } else { *r };
-            c = if a > c { a } else { c };
-        }
-        *cm = c;
-    }
-}
-
 /// `D1 M D2` (`D1 = 2^row`, `D2 = 2^col`) in one pass that writes it (no
-/// copy first) and scans each column while it is in cache.
-fn scaled_matrix(m: &Dense, row: &[i32], col: &[i32]) -> (Dense, ColumnScan) {
+/// copy first, into `buffer` when given) and scans each column while it is
+/// in cache.
+fn scaled_matrix(
+    m: &Dense,
+    row: &[i32],
+    col: &[i32],
+    buffer: Option<Vec<f64>>,
+) -> (Dense, ColumnScan) {
     let n = m.nrows();
     let rs: Vec<f64> = row.iter().map(|&e| pow2(e)).collect();
-    let mut data = Vec::with_capacity(n * n);
+    let mut data = buffer.unwrap_or_else(|| Vec::with_capacity(n * n));
+    data.clear();
     let mut scan = ColumnScan::empty(n);
     for (j, &e) in col.iter().enumerate() {
         let cj = pow2(e);
@@ -112,26 +97,18 @@ impl Equilibrated {
     /// `ColumnScan::of(lcp.dense())` (its row and column maxima are the
     /// first round's).
     ///
-    /// The rounds keep only the exponents: each later round reads the
-    /// original M once, scaling each entry on the fly by `2^row_i 2^col_j`
-    /// (exact: powers of 2, so the maxima are those of the matrix scaled so
-    /// far), and the scaled matrix is written once at the end, only when
-    /// some exponent is not zero, with its own scan in the same pass.
-    /// Well-scaled data (the common case) cost no pass beyond `scan` and
-    /// no copy.
+    /// Each later round writes the scaled matrix from the original M and
+    /// the exponents so far (exact: powers of 2) and scans it in the same
+    /// pass, each column while it is in cache: the scan's maxima give the
+    /// next round's exponents, and when those are all zero (after one
+    /// rewrite on most data) the matrix written is the answer, with its
+    /// scan. Well-scaled data (the common case) cost no pass beyond `scan`
+    /// and no copy.
     pub(crate) fn new(lcp: &Lcp, symmetric: bool, scan: &ColumnScan) -> Self {
         let n = lcp.dim();
         let m = lcp.dense();
-        let mut row = vec![0i32; n];
-        let mut col = vec![0i32; n];
-        let mut row_max = scan.row_max.clone();
-        let mut col_max = scan.col_max.clone();
-        let mut rescaled = false;
-        for round in 0..MAX_ROUNDS {
-            if round > 0 {
-                max_of_scaled(m, (&row, &col), (&mut row_max, &mut col_max));
-            }
-            let (r, c): (Vec<i32>, Vec<i32>) = if symmetric {
+        let exponents = |row_max: &[f64], col_max: &[f64]| -> (Vec<i32>, Vec<i32>) {
+            if symmetric {
                 // max over the row and the column keeps D1 = D2 and
                 // handles a nonsymmetric M with PSD symmetric part.
                 let e: Vec<i32> = (0..n)
@@ -143,16 +120,25 @@ impl Equilibrated {
                     row_max.iter().map(|&x| ruiz_exponent(x)).collect(),
                     col_max.iter().map(|&x| ruiz_exponent(x)).collect(),
                 )
-            };
-            if r.iter().chain(&c).all(|&e| e == 0) {
-                break;
             }
-            rescaled = true;
+        };
+        let mut row = vec![0i32; n];
+        let mut col = vec![0i32; n];
+        let (mut r, mut c) = exponents(&scan.row_max, &scan.col_max);
+        let mut written: Option<(Dense, ColumnScan)> = None;
+        let mut rounds = 0;
+        while rounds < MAX_ROUNDS && !r.iter().chain(&c).all(|&e| e == 0) {
             for i in 0..n {
                 row[i] += r[i];
                 col[i] += c[i];
             }
+            rounds += 1;
+            let buffer = written.take().map(|(d, _)| d.into_data());
+            let (d, s) = scaled_matrix(m, &row, &col, buffer);
+            (r, c) = exponents(&s.row_max, &s.col_max);
+            written = Some((d, s));
         }
+        let rescaled = written.is_some();
         let mut q: Vec<f64> = (0..n).map(|i| lcp.q()[i] * pow2(row[i])).collect();
         let q_inf = amax(&q);
         let q_exp = if q_inf > 0.0 && q_inf.log2().abs() > Q_DEAD_BAND {
@@ -166,8 +152,7 @@ impl Equilibrated {
         let identity = q_exp == 0 && !rescaled;
         let (scaled, scaled_scan) = if identity {
             (None, None)
-        } else if rescaled {
-            let (m, s) = scaled_matrix(m, &row, &col);
+        } else if let Some((m, s)) = written {
             // Finite unless a power of 2 overflowed, which the scan's
             // maximum shows (no NaN can arise from finite data).
             assert!(

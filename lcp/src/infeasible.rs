@@ -50,6 +50,7 @@ pub(crate) fn trivially_infeasible(
             residual_equilibrated: None,
             pivots: 0,
             seconds: solution.seconds,
+            method_seconds: solution.seconds,
         }],
         solution,
         class: None,

@@ -49,21 +49,29 @@ impl ColumnScan {
     /// loops, one per fact, so that each vectorises (the data are finite:
     /// `a > r` is the maximum).
     pub(crate) fn add_column(&mut self, j: usize, col: &[f64]) {
-        for (r, &v) in self.row_max.iter_mut().zip(col) {
+        let (below, diag) = (0..j, j);
+        self.visit(below, col, true);
+        self.visit(diag..diag + 1, col, false);
+        self.visit(j + 1..col.len(), col, true);
+        self.col_max[j] = abs_max(col);
+    }
+
+    /// One loop over the rows `range` of a column: maxima, positive
+    /// entries and (when `off`) the off-diagonal sums.
+    #[inline]
+    fn visit(&mut self, range: std::ops::Range<usize>, col: &[f64], off: bool) {
+        let rows = self.row_max[range.clone()]
+            .iter_mut()
+            .zip(&mut self.raisable[range.clone()])
+            .zip(&mut self.off_row_sum[range.clone()]);
+        for (((r, up), o), &v) in rows.zip(&col[range]) {
             let a = v.abs();
             *r = if a > *r { a } else { *r };
-        }
-        for (up, &v) in self.raisable.iter_mut().zip(col) {
             *up |= v > 0.0;
+            if off {
+                *o += a;
+            }
         }
-        let (above, rest) = self.off_row_sum.split_at_mut(j);
-        for (o, &v) in above.iter_mut().zip(&col[..j]) {
-            *o += v.abs();
-        }
-        for (o, &v) in rest[1..].iter_mut().zip(&col[j + 1..]) {
-            *o += v.abs();
-        }
-        self.col_max[j] = abs_max(col);
     }
 
     /// The scan once every column is in.
