@@ -265,7 +265,22 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         Method::Pgs => run(&[&pgs])?,
         Method::Auto => {
             let tried_bpp = work_screen.block_pivoting_first();
-            if tried_bpp && run(&[&bpp_first])? {
+            // Without a caller's warm start, a few projected sweeps guess
+            // the active set (one factorisation instead of two to four on
+            // well-conditioned problems); when block pivoting fails from
+            // the guess it runs again from the empty set.
+            let guessed = (tried_bpp && bpp_first.settings.warm_start.is_none())
+                .then(|| crate::guess::pgs_active_set(work))
+                .flatten()
+                .map(|g| {
+                    BlockPivoting::new(BlockPivotingSettings {
+                        warm_start: Some(g),
+                        ..bpp_first.settings.clone()
+                    })
+                });
+            if tried_bpp
+                && (guessed.as_ref().map_or(Ok(false), |g| run(&[g]))? || run(&[&bpp_first])?)
+            {
                 true
             } else {
                 // The classification decides the rest of the order.
@@ -336,7 +351,9 @@ fn working_data(lcp: &Lcp, scan: &ColumnScan, equilibrate: bool) -> (Equilibrate
     let scaled = Equilibrated::new(lcp, screen.psd_possible, scan);
     let equilibrate = equilibrate && !scaled.is_identity();
     let work = match (scaled.lcp(), scaled.scan()) {
-        (Some(work), Some(s)) if equilibrate => Some(Screen::from_scan(work.dense(), s)),
+        (Some(work), Some(s)) if equilibrate => {
+            Some(Screen::from_scaled_scan(work.dense(), s, screen.p_minors))
+        }
         _ => None,
     };
     (

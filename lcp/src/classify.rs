@@ -115,6 +115,9 @@ pub(crate) struct Screen {
     pub(crate) psd_possible: bool,
     /// Every diagonal entry is >= 0.
     pub(crate) nonnegative_diagonal: bool,
+    /// The 2 x 2 P-minor test (every `m_ii m_jj > m_ij m_ji`), when the
+    /// diagonal is positive (false otherwise).
+    pub(crate) p_minors: bool,
     /// `max |m_ij|`.
     pub(crate) amax: f64,
 }
@@ -124,15 +127,36 @@ impl Screen {
     /// the dominance comes from the scan's row sums, the 2 x 2 minors and
     /// the triangular shape from one more pass at most.
     pub(crate) fn from_scan(m: &Dense, scan: &ColumnScan) -> Self {
+        Self::from_scan_with(m, scan, None)
+    }
+
+    /// [`Screen::from_scan`] for `m = D1 M D2` (positive powers of 2 on
+    /// the diagonals, as equilibration makes it) given the result of the 2 x 2
+    /// P-minor test on M, `p_minors_of_original`: each side of
+    /// `m_ii m_jj > m_ij m_ji` is the original's times the same power of 2,
+    /// `2^(r_i + c_i + r_j + c_j)`, so the test gives the same answer
+    /// (products in the normal range) and is not repeated; only the PSD
+    /// part of the pass runs, and it stops at the first indefinite minor.
+    pub(crate) fn from_scaled_scan(
+        m: &Dense,
+        scan: &ColumnScan,
+        p_minors_of_original: bool,
+    ) -> Self {
+        Self::from_scan_with(m, scan, Some(p_minors_of_original))
+    }
+
+    fn from_scan_with(m: &Dense, scan: &ColumnScan, p_minors_known: Option<bool>) -> Self {
         let n = m.nrows();
         let shift = PSD_TOLERANCE * (n as f64) * scan.amax.max(f64::MIN_POSITIVE);
         let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
         let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
         let dominant = (0..n).all(|i| m[(i, i)] > scan.off_row_sum[i]);
         let p_proven = positive_diagonal && (dominant || is_triangular(m));
-        let (p_minors, psd_minors) =
-            two_by_two_minors(m, shift, positive_diagonal, nonnegative_diagonal);
+        let p_wanted = positive_diagonal && p_minors_known.is_none();
+        let (p_tested, psd_minors) = two_by_two_minors(m, shift, p_wanted, nonnegative_diagonal);
+        let p_minors = p_minors_known.unwrap_or(p_tested);
         Self {
+            p_minors,
             p_proven,
             p_possible: p_proven || (positive_diagonal && p_minors),
             psd_possible: nonnegative_diagonal && psd_minors,

@@ -131,6 +131,7 @@ mod dense;
 mod enumerate;
 mod equilibrate;
 mod error;
+mod guess;
 mod infeasible;
 mod io;
 mod lemke;

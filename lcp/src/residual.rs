@@ -202,7 +202,37 @@ pub(crate) fn accurate_w(lcp: &Lcp, z: &[f64]) -> Vec<f64> {
 
 /// `m x + q` (`m` of any shape, `x` of `m.ncols()`, `q` of `m.nrows()`
 /// entries) in about twice the working precision, then rounded.
+///
+/// The error of each product `a z_j` is `fma(a, z_j, -p)`, or the same
+/// number by Dekker's exact product (Veltkamp's split into 26-bit halves)
+/// where the target has no FMA instruction and `mul_add` would be a
+/// library call per entry: both are exactly `a z_j - fl(a z_j)` whenever
+/// the split does not overflow and the product does not underflow (below
+/// about 2^-969, where both round the error term at the subnormal level).
+/// An overflowing split shows as a non-finite sum, and the FMA form is then
+/// used for the whole vector.
 pub(crate) fn accurate_affine(m: &crate::dense::Dense, z: &[f64], q: &[f64]) -> Vec<f64> {
+    if !cfg!(target_feature = "fma") {
+        let w = dot2_columns::<true>(m, z, q);
+        if w.iter().all(|v| v.is_finite()) {
+            return w;
+        }
+    }
+    dot2_columns::<false>(m, z, q)
+}
+
+/// Veltkamp's split of `x` into a high part of 26 bits and the rest.
+#[inline]
+fn split(x: f64) -> (f64, f64) {
+    const FACTOR: f64 = 134_217_729.0; // 2^27 + 1
+    let c = FACTOR * x;
+    let hi = c - (c - x);
+    (hi, x - hi)
+}
+
+/// [`accurate_affine`] with the product errors by Dekker's split
+/// (`DEKKER`) or by `mul_add`.
+fn dot2_columns<const DEKKER: bool>(m: &crate::dense::Dense, z: &[f64], q: &[f64]) -> Vec<f64> {
     let n = m.nrows();
     // Every row's Dot2 sum advanced column by column (M is column-major, so
     // the reads are contiguous); for each row the operations and their order
@@ -216,9 +246,15 @@ pub(crate) fn accurate_affine(m: &crate::dense::Dense, z: &[f64], q: &[f64]) -> 
         if zj == 0.0 {
             continue;
         }
+        let (zh, zl) = split(zj);
         for (si, (ci, &a)) in s.iter_mut().zip(c.iter_mut().zip(m.col(j))) {
             let p = a * zj;
-            let pe = a.mul_add(zj, -p);
+            let pe = if DEKKER {
+                let (ah, al) = split(a);
+                al * zl - (((p - ah * zh) - al * zh) - ah * zl)
+            } else {
+                a.mul_add(zj, -p)
+            };
             let t = *si + p;
             let bp = t - *si;
             let se = (*si - (t - bp)) + (p - bp);
@@ -272,6 +308,24 @@ mod tests {
             (other - base).abs() <= 1e-15 * base,
             "{other:e} vs {base:e}"
         );
+    }
+
+    #[test]
+    fn dekker_and_fma_product_errors_agree_bit_for_bit() {
+        let n = 7;
+        let m = crate::dense::Dense::from_fn(n, n, |i, j| {
+            let k = (i * 13 + j * 7 + 3) % 17;
+            (k as f64 - 8.0) / 3.0 * 10f64.powi((i as i32 % 5) * 20 - 40)
+        });
+        let z: Vec<f64> = (0..n).map(|j| (j as f64 + 0.1) / 7.0).collect();
+        let q: Vec<f64> = (0..n).map(|i| -(i as f64) / 11.0).collect();
+        let a = dot2_columns::<true>(&m, &z, &q);
+        let b = dot2_columns::<false>(&m, &z, &q);
+        assert_eq!(a, b);
+        // A split that overflows falls back to the FMA form.
+        let big = crate::dense::Dense::from_fn(1, 1, |_, _| 1e300);
+        let w = accurate_affine(&big, &[2.0], &[0.0]);
+        assert_eq!(w, vec![2e300]);
     }
 
     #[test]

@@ -552,12 +552,15 @@ fn regression_tiny_blocking_value_is_not_a_tie_with_the_artificial() {
 fn solve_lcp_falls_back_and_reports_every_attempt() {
     let rng = &mut common::Rng::new(5);
     let (p, z_star) = common::planted(common::spd_with_condition(12, 100.0, rng), rng);
-    // Block pivoting is tried first on a P-matrix; starve it of iterations.
+    // Block pivoting is tried first on a P-matrix; starve it of iterations,
+    // from the empty set (a caller's warm start: no projected-sweep guess,
+    // from which one iteration can be enough).
     let options = lcpsolve::SolveOptions {
         bpp: lcpsolve::BlockPivotingSettings {
             max_pivots: Some(1),
             ..Default::default()
         },
+        warm_start: Some(vec![false; 12]),
         ..Default::default()
     };
     let r = lcpsolve::solve_lcp_with(&p, &options).unwrap();
@@ -934,15 +937,22 @@ fn a_stalled_first_attempt_is_followed_by_the_classified_order() {
     {
         let p = lcp(3, &m, q);
         let r = solve_lcp_with(&p, &SolveOptions::default()).unwrap();
-        assert_eq!(r.attempts[0].solver, "bpp", "case {k}");
-        if r.attempts[0].status.is_solved() {
-            assert_eq!(r.attempts.len(), 1, "case {k}");
+        // Block pivoting from the projected-sweep guess (when there is
+        // one), then from the empty set when that fails.
+        let bpp_attempts = r.attempts.iter().take_while(|a| a.solver == "bpp").count();
+        assert!((1..=2).contains(&bpp_attempts), "case {k}: {:?}", r.attempts);
+        if r.attempts[bpp_attempts - 1].status.is_solved() {
+            assert_eq!(r.attempts.len(), bpp_attempts, "case {k}");
             assert!(r.class.is_none(), "case {k}");
         } else {
             stalled += 1;
             let class = r.class.expect("classified after the failed attempt");
             assert!(!class.p_matrix && !class.positive_semidefinite, "case {k}");
-            assert_eq!(r.attempts[1].solver, "lemke", "case {k}: {:?}", r.attempts);
+            assert_eq!(
+                r.attempts[bpp_attempts].solver, "lemke",
+                "case {k}: {:?}",
+                r.attempts
+            );
         }
         println!(
             "case {k}: {:?}",
