@@ -61,6 +61,36 @@ struct Measured {
     reference: Vec<(String, String, f64, f64, i64)>,
 }
 
+/// The 1-minute load average and the UTC time of day (`HH:MM:SS`).
+fn load_now() -> (f64, String) {
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .unwrap_or(f64::NAN);
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+        % 86_400;
+    let hms = format!("{:02}:{:02}:{:02}", secs / 3600, secs / 60 % 60, secs % 60);
+    (load, hms)
+}
+
+/// One line on the load over the run, from samples taken before each
+/// problem and at the end.
+fn load_line(samples: &[(f64, String)]) -> String {
+    let lo = samples.iter().map(|s| s.0).fold(f64::INFINITY, f64::min);
+    let hi = samples
+        .iter()
+        .map(|s| s.0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (first, last) = (&samples[0].1, &samples[samples.len() - 1].1);
+    format!(
+        "Load average (1 minute) over the run: {lo:.2} to {hi:.2} ({} samples, {first} to {last} UTC; {} cores).",
+        samples.len(),
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    )
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -297,12 +327,14 @@ fn main() {
     let problems = out.join("problems");
     std::fs::create_dir_all(&problems).expect("output directory");
     let mut rows = Vec::new();
+    let mut loads = Vec::new();
     for &n in &sizes {
         for f in &families {
             let (lcp, _) = problem(f, n, 20_261_216);
             let stem = FAMILIES.iter().find(|g| g.0 == f).expect("family").1;
             let path = problems.join(format!("{stem}_n{n}.dat"));
             std::fs::write(&path, lcpsolve::to_siconos_dense(&lcp)).expect("write problem");
+            loads.push(load_now());
             let m = measure(f, &lcp, &path, reps, siconos);
             eprintln!(
                 "{f} n = {n}: auto {} ms ({}), method {} ms",
@@ -326,6 +358,7 @@ fn main() {
                 .map_or("".into(), |s| s.to_string_lossy()),
             path.file_stem().map_or("".into(), |s| s.to_string_lossy())
         );
+        loads.push(load_now());
         let m = measure(&name, &lcp, &path, reps, siconos);
         eprintln!(
             "{name}: auto {} ms ({}), method {} ms",
@@ -335,7 +368,8 @@ fn main() {
         );
         rows.push(m);
     }
-    let t = table(&rows);
+    loads.push(load_now());
+    let t = format!("{}\n{}\n", table(&rows), load_line(&loads));
     println!("{t}");
     std::fs::write(out.join("overhead.md"), &t).expect("write table");
     std::fs::write(out.join("overhead.csv"), csv(&rows)).expect("write csv");

@@ -11,7 +11,7 @@
 //!
 //! | M (equilibrated)                                   | order                           |
 //! |----------------------------------------------------|---------------------------------|
-//! | may be P or PSD (O(n^2) screen, see below)         | BPP; then Lemke, Dantzig, QP (if PSD) |
+//! | may be P or PSD (O(n^2) screen, see below)         | BPP (from a guess, then from the empty set); then Lemke, Dantzig, QP (if PSD) |
 //! | anything else                                      | Lemke, Dantzig, BPP             |
 //!
 //! The screen: every diagonal entry and 2 x 2 principal minor of M
@@ -25,6 +25,14 @@
 //! ([`BlockPivotingSettings::stop_at_stall`]). When all of these fail and
 //! n <= 12, exhaustive enumeration of the complementary bases follows.
 //! Without the `qp` feature the QP is left out (see [`SolveOptions`]).
+//!
+//! The guess: without a caller's warm start, and when M has a positive
+//! diagonal, a few projected Gauss-Seidel sweeps from `z = 0` (at most 8,
+//! one pass over M each, stopping when the set of `z_i > 0` has not changed
+//! for two sweeps) give block pivoting its starting set: one factorisation
+//! instead of two to four on well-conditioned problems. Block pivoting from
+//! the guess is certified like every attempt; when it fails, block
+//! pivoting runs again from the empty set, then the order goes on.
 //!
 //! Before all of these, one O(n^2) pass finds a row that no `z >= 0` can
 //! make feasible ([`infeasible_row`]: `q_i < 0` and no positive entry in
