@@ -185,29 +185,8 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         Some(s) if equilibrate => s,
         _ => lcp,
     };
-    // The screen of the working data (a P proof of the original carries
-    // over).
-    let work_screen = match screens.work {
-        Some(s) => Screen {
-            p_proven: s.p_proven || screens.original.p_proven,
-            ..s
-        },
-        None => screens.original,
-    };
-    // The classification reuses the screens' O(n^2) checks.
-    let full_class = || {
-        let original_class = MatrixClass::from_screen(lcp.dense(), &screens.original);
-        match &screens.work {
-            Some(ws) if !original_class.positive_semidefinite => {
-                let c = MatrixClass::from_screen(work.dense(), ws);
-                MatrixClass {
-                    p_matrix: c.p_matrix || original_class.p_matrix,
-                    ..c
-                }
-            }
-            _ => original_class,
-        }
-    };
+    let work_screen = screens.work_screen();
+    let full_class = || screens.class(lcp, work);
     let mut class: Option<MatrixClass> = (options.classify
         || (options.cross_check && options.solver == Method::Auto))
         .then(full_class);
@@ -273,19 +252,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         Method::Pgs => run(&[&pgs])?,
         Method::Auto => {
             let tried_bpp = work_screen.block_pivoting_first();
-            // Without a caller's warm start, a few projected sweeps guess
-            // the active set (one factorisation instead of two to four on
-            // well-conditioned problems); when block pivoting fails from
-            // the guess it runs again from the empty set.
-            let guessed = (tried_bpp && bpp_first.settings.warm_start.is_none())
-                .then(|| crate::guess::pgs_active_set(work))
-                .flatten()
-                .map(|g| {
-                    BlockPivoting::new(BlockPivotingSettings {
-                        warm_start: Some(g),
-                        ..bpp_first.settings.clone()
-                    })
-                });
+            let guessed = tried_bpp.then(|| guessed_start(work, &bpp_first)).flatten();
             if tried_bpp
                 && (guessed.as_ref().map_or(Ok(false), |g| run(&[g]))? || run(&[&bpp_first])?)
             {
@@ -348,6 +315,52 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
 struct Screens {
     original: Screen,
     work: Option<Screen>,
+}
+
+impl Screens {
+    /// The screen of the working data (a P proof of the original carries
+    /// over).
+    fn work_screen(&self) -> Screen {
+        match self.work {
+            Some(s) => Screen {
+                p_proven: s.p_proven || self.original.p_proven,
+                ..s
+            },
+            None => self.original,
+        }
+    }
+
+    /// The classification of `lcp` and its working data `work`, reusing
+    /// the screens' O(n^2) checks.
+    fn class(&self, lcp: &Lcp, work: &Lcp) -> MatrixClass {
+        let original_class = MatrixClass::from_screen(lcp.dense(), &self.original);
+        match &self.work {
+            Some(ws) if !original_class.positive_semidefinite => {
+                let c = MatrixClass::from_screen(work.dense(), ws);
+                MatrixClass {
+                    p_matrix: c.p_matrix || original_class.p_matrix,
+                    ..c
+                }
+            }
+            _ => original_class,
+        }
+    }
+}
+
+/// Without a caller's warm start, `bpp_first` started from the active set
+/// that a few projected sweeps on `work` guess (one factorisation instead
+/// of two to four on well-conditioned problems); `None` without a guess.
+/// When block pivoting fails from the guess, `auto` runs it again from the
+/// empty set.
+fn guessed_start(work: &Lcp, bpp_first: &BlockPivoting) -> Option<BlockPivoting> {
+    if bpp_first.settings.warm_start.is_some() {
+        return None;
+    }
+    let guess = crate::guess::pgs_active_set(work)?;
+    Some(BlockPivoting::new(BlockPivotingSettings {
+        warm_start: Some(guess),
+        ..bpp_first.settings.clone()
+    }))
 }
 
 /// The data the methods work on: `lcp` equilibrated (symmetric scaling,

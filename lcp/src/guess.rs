@@ -5,7 +5,8 @@
 //! from the empty set it needs 2-4 dense factorisations on our random
 //! families, and the last of them is the only one that the answer needs.
 //! A sweep costs one pass over M (about n^2 multiply-adds, less than a
-//! factorisation of a free set of n / 2 indices by a factor of about n / 12),
+//! factorisation of a free set of n / 2 indices by a factor of n / 24 to
+//! n / 12),
 //! and on well-conditioned problems the indices with `z_i > 0` settle
 //! after a few sweeps, long before the values are accurate. Block pivoting
 //! then starts from that set; a wrong guess costs iterations, never the
