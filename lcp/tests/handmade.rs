@@ -940,7 +940,11 @@ fn a_stalled_first_attempt_is_followed_by_the_classified_order() {
         // Block pivoting from the projected-sweep guess (when there is
         // one), then from the empty set when that fails.
         let bpp_attempts = r.attempts.iter().take_while(|a| a.solver == "bpp").count();
-        assert!((1..=2).contains(&bpp_attempts), "case {k}: {:?}", r.attempts);
+        assert!(
+            (1..=2).contains(&bpp_attempts),
+            "case {k}: {:?}",
+            r.attempts
+        );
         if r.attempts[bpp_attempts - 1].status.is_solved() {
             assert_eq!(r.attempts.len(), bpp_attempts, "case {k}");
             assert!(r.class.is_none(), "case {k}");
