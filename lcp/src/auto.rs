@@ -11,7 +11,7 @@
 //!
 //! | M (equilibrated)                                   | order                           |
 //! |----------------------------------------------------|---------------------------------|
-//! | may be P or PSD (O(n^2) screen, see below)         | BPP; then Lemke, Dantzig, QP (if PSD) |
+//! | may be P or PSD (O(n^2) screen, see below)         | BPP (from a guess, then from the empty set); then Lemke, Dantzig, QP (if PSD) |
 //! | anything else                                      | Lemke, Dantzig, BPP             |
 //!
 //! The screen: every diagonal entry and 2 x 2 principal minor of M
@@ -25,6 +25,14 @@
 //! ([`BlockPivotingSettings::stop_at_stall`]). When all of these fail and
 //! n <= 12, exhaustive enumeration of the complementary bases follows.
 //! Without the `qp` feature the QP is left out (see [`SolveOptions`]).
+//!
+//! The guess: without a caller's warm start, and when M has a positive
+//! diagonal, a few projected Gauss-Seidel sweeps from `z = 0` (at most 8,
+//! one pass over M each, stopping when the set of `z_i > 0` has not changed
+//! for two sweeps) give block pivoting its starting set: one factorisation
+//! instead of two to four on well-conditioned problems. Block pivoting from
+//! the guess is certified like every attempt; when it fails, block
+//! pivoting runs again from the empty set, then the order goes on.
 //!
 //! Before all of these, one O(n^2) pass finds a row that no `z >= 0` can
 //! make feasible ([`infeasible_row`]: `q_i < 0` and no positive entry in
@@ -41,6 +49,7 @@ use crate::infeasible::{strongest_status, trivially_infeasible};
 use crate::options::SolveOptions;
 
 use crate::classify::Screen;
+use crate::scan::ColumnScan;
 use crate::{
     BlockPivoting, BlockPivotingSettings, Dantzig, Enumeration, Lcp, LcpError, LcpSolution,
     LcpSolver, LcpStatus, Lemke, MatrixClass, Method, ProjectedGaussSeidel,
@@ -66,6 +75,11 @@ pub struct Attempt {
     pub pivots: usize,
     /// Wall-clock seconds of this attempt (solve, unscaling, residual).
     pub seconds: f64,
+    /// Wall-clock seconds inside the method itself: its solve of the
+    /// working data, with its own judgement of its answer on that data,
+    /// but without the unscaling and the judgement on the original data
+    /// (the rest of `seconds`).
+    pub method_seconds: f64,
 }
 
 /// The difference between the chosen answer and the QP's.
@@ -158,28 +172,21 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let started = Instant::now();
     // Every setting is checked, not only those of the methods that run.
     options.validate(lcp.dim())?;
+    // One pass over M for the screens, the first round of equilibration
+    // and the infeasibility screen.
+    let scan = ColumnScan::of(lcp.dense());
     if options.solver == Method::Auto {
-        if let Some(report) = trivially_infeasible(lcp, started) {
+        if let Some(report) = trivially_infeasible(lcp, &scan.raisable, started) {
             return Ok(report);
         }
     }
-    let (scaled, equilibrate, work_screen) = working_data(lcp, options.equilibrate);
+    let (scaled, equilibrate, screens) = working_data(lcp, &scan, options.equilibrate);
     let work: &Lcp = match scaled.lcp() {
         Some(s) if equilibrate => s,
         _ => lcp,
     };
-    let full_class = || {
-        let original_class = MatrixClass::of(lcp);
-        if equilibrate && !original_class.positive_semidefinite {
-            let c = MatrixClass::of(work);
-            MatrixClass {
-                p_matrix: c.p_matrix || original_class.p_matrix,
-                ..c
-            }
-        } else {
-            original_class
-        }
-    };
+    let work_screen = screens.work_screen();
+    let full_class = || screens.class(lcp, work);
     let mut class: Option<MatrixClass> = (options.classify
         || (options.cross_check && options.solver == Method::Auto))
         .then(full_class);
@@ -245,7 +252,10 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         Method::Pgs => run(&[&pgs])?,
         Method::Auto => {
             let tried_bpp = work_screen.block_pivoting_first();
-            if tried_bpp && run(&[&bpp_first])? {
+            let guessed = tried_bpp.then(|| guessed_start(work, &bpp_first)).flatten();
+            if tried_bpp
+                && (guessed.as_ref().map_or(Ok(false), |g| run(&[g]))? || run(&[&bpp_first])?)
+            {
                 true
             } else {
                 // The classification decides the rest of the order.
@@ -300,26 +310,81 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     })
 }
 
+/// The screens of the original data and, when the methods work on an
+/// equilibrated copy, of that copy.
+struct Screens {
+    original: Screen,
+    work: Option<Screen>,
+}
+
+impl Screens {
+    /// The screen of the working data (a P proof of the original carries
+    /// over).
+    fn work_screen(&self) -> Screen {
+        match self.work {
+            Some(s) => Screen {
+                p_proven: s.p_proven || self.original.p_proven,
+                ..s
+            },
+            None => self.original,
+        }
+    }
+
+    /// The classification of `lcp` and its working data `work`, reusing
+    /// the screens' O(n^2) checks.
+    fn class(&self, lcp: &Lcp, work: &Lcp) -> MatrixClass {
+        let original_class = MatrixClass::from_screen(lcp.dense(), &self.original);
+        match &self.work {
+            Some(ws) if !original_class.positive_semidefinite => {
+                let c = MatrixClass::from_screen(work.dense(), ws);
+                MatrixClass {
+                    p_matrix: c.p_matrix || original_class.p_matrix,
+                    ..c
+                }
+            }
+            _ => original_class,
+        }
+    }
+}
+
+/// Without a caller's warm start, `bpp_first` started from the active set
+/// that a few projected sweeps on `work` guess (one factorisation instead
+/// of two to four on well-conditioned problems); `None` without a guess.
+/// When block pivoting fails from the guess, `auto` runs it again from the
+/// empty set.
+fn guessed_start(work: &Lcp, bpp_first: &BlockPivoting) -> Option<BlockPivoting> {
+    if bpp_first.settings.warm_start.is_some() {
+        return None;
+    }
+    let guess = crate::guess::pgs_active_set(work)?;
+    Some(BlockPivoting::new(BlockPivotingSettings {
+        warm_start: Some(guess),
+        ..bpp_first.settings.clone()
+    }))
+}
+
 /// The data the methods work on: `lcp` equilibrated (symmetric scaling,
 /// which keeps PSD and P, whenever the O(n^2) screen allows PSD; two-sided
 /// scaling, which keeps P only, otherwise) when `equilibrate` asks and the
-/// scaling is not the identity; whether it is; and the screen of the
-/// working data (a P proof of the original carries over).
-fn working_data(lcp: &Lcp, equilibrate: bool) -> (Equilibrated, bool, Screen) {
-    let screen = Screen::of(lcp.dense());
-    let scaled = Equilibrated::new(lcp, screen.psd_possible);
+/// scaling is not the identity; whether it is; and the screens.
+fn working_data(lcp: &Lcp, scan: &ColumnScan, equilibrate: bool) -> (Equilibrated, bool, Screens) {
+    let screen = Screen::from_scan(lcp.dense(), scan);
+    let scaled = Equilibrated::new(lcp, screen.psd_possible, scan);
     let equilibrate = equilibrate && !scaled.is_identity();
-    let work_screen = match scaled.lcp() {
-        Some(work) if equilibrate => {
-            let s = Screen::of(work.dense());
-            Screen {
-                p_proven: s.p_proven || screen.p_proven,
-                ..s
-            }
+    let work = match (scaled.lcp(), scaled.scan()) {
+        (Some(work), Some(s)) if equilibrate => {
+            Some(Screen::from_scaled_scan(work.dense(), s, screen.p_minors))
         }
-        _ => screen,
+        _ => None,
     };
-    (scaled, equilibrate, work_screen)
+    (
+        scaled,
+        equilibrate,
+        Screens {
+            original: screen,
+            work,
+        },
+    )
 }
 
 /// One method's attempt on the working data `work` (`lcp` equilibrated by
@@ -335,6 +400,7 @@ fn attempt(
 ) -> Result<(LcpSolution, Option<f64>, Attempt), LcpError> {
     let attempt_started = Instant::now();
     let on_work = solver.solve(work)?.judged(tolerance);
+    let method_seconds = attempt_started.elapsed().as_secs_f64();
     let (sol, r_eq) = match scaled {
         Some(scaled) => {
             // Solved on both the equilibrated and the original data.
@@ -365,6 +431,7 @@ fn attempt(
         residual_equilibrated: r_eq,
         pivots: sol.pivots,
         seconds: attempt_started.elapsed().as_secs_f64(),
+        method_seconds,
     };
     Ok((sol, r_eq, record))
 }

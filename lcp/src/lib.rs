@@ -131,6 +131,7 @@ mod dense;
 mod enumerate;
 mod equilibrate;
 mod error;
+mod guess;
 mod infeasible;
 mod io;
 mod lemke;
@@ -143,6 +144,7 @@ mod problem;
 #[cfg(feature = "qp")]
 mod qp;
 mod residual;
+mod scan;
 mod solver;
 mod tableau;
 
