@@ -503,10 +503,12 @@ fn library_modules(src: &Path) -> Vec<(PathBuf, Vec<String>, String)> {
         .collect()
 }
 
-/// Imports between files as module paths, re-exports (`pub use sub::x`
-/// in a parent) followed to the file that defines them, parent and child
-/// edges left out (a parent declares and re-exports its children).
-fn file_imports(modules: &[(PathBuf, Vec<String>, String)]) -> Vec<(Vec<String>, Vec<String>)> {
+/// Every crate-root path each library file names, re-exports (`pub use
+/// sub::x` in a parent) followed to the file that defines them: `(file's
+/// module, resolved path, the path's longest prefix that is a file)`.
+fn resolved_paths(
+    modules: &[(PathBuf, Vec<String>, String)],
+) -> Vec<(Vec<String>, Vec<String>, Vec<String>)> {
     let known: BTreeSet<Vec<String>> = modules.iter().map(|m| m.1.clone()).collect();
     let mut reexport = std::collections::BTreeMap::new();
     for (_, module, code) in modules {
@@ -538,26 +540,99 @@ fn file_imports(modules: &[(PathBuf, Vec<String>, String)]) -> Vec<(Vec<String>,
                 _ => break,
             }
         }
-        (1..=path.len())
+        let file = (1..=path.len())
             .rev()
             .map(|k| path[..k].to_vec())
-            .find(|p| known.contains(p))
+            .find(|p| known.contains(p))?;
+        Some((path, file))
     };
-    let mut edges = Vec::new();
+    let mut out = Vec::new();
     for (_, module, code) in modules {
         for path in root_paths(code, module) {
-            let Some(target) = resolve(path) else {
-                continue;
-            };
-            let related = target.starts_with(module) || module.starts_with(&target);
-            if !related {
-                edges.push((module.clone(), target));
+            if let Some((path, file)) = resolve(path) {
+                out.push((module.clone(), path, file));
             }
         }
     }
+    out
+}
+
+/// Imports between files as module paths, re-exports followed to the file
+/// that defines them, parent and child edges left out (a parent declares
+/// and re-exports its children).
+fn file_imports(modules: &[(PathBuf, Vec<String>, String)]) -> Vec<(Vec<String>, Vec<String>)> {
+    let mut edges: Vec<_> = resolved_paths(modules)
+        .into_iter()
+        .filter(|(module, _, target)| !(target.starts_with(module) || module.starts_with(target)))
+        .map(|(module, _, target)| (module, target))
+        .collect();
     edges.sort();
     edges.dedup();
     edges
+}
+
+/// The schema items `simulation` and `output` name (re-exports followed):
+/// they read the resolved `scene::Problem`, never the schema. The one
+/// exception is the driver's front door, `simulation/mod.rs`, whose entry
+/// points take a `Scene` and resolve it once.
+fn schema_reads(modules: &[(PathBuf, Vec<String>, String)]) -> Vec<String> {
+    let schema = ["scene".to_string(), "schema".to_string()];
+    let front_door = |module: &[String], path: &[String]| {
+        module == ["simulation"] && path == ["scene", "schema", "Scene"]
+    };
+    let mut out: Vec<String> = resolved_paths(modules)
+        .into_iter()
+        .filter(|(module, path, _)| {
+            matches!(
+                module.first().map(String::as_str),
+                Some("simulation" | "output")
+            ) && path.starts_with(&schema)
+                && !front_door(module, path)
+        })
+        .map(|(module, path, _)| format!("{} -> {}", module.join("::"), path.join("::")))
+        .collect();
+    out.sort();
+    out.dedup();
+    out
+}
+
+#[test]
+fn simulation_and_output_read_the_problem_not_the_schema() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut modules = library_modules(&src);
+    let reads = schema_reads(&modules);
+    assert!(
+        reads.is_empty(),
+        "schema read below the problem:\n{}",
+        reads.join("\n")
+    );
+    // The front door is seen, and a planted read through a re-export
+    // (`scene::contact` is `scene::schema::contact`) and a direct one are
+    // caught, in both layers.
+    assert!(resolved_paths(&modules)
+        .iter()
+        .any(|(m, p, _)| m == &["simulation"] && p == &["scene", "schema", "Scene"]));
+    let plant = |rel: &str, code: &str| {
+        let rel = PathBuf::from(rel);
+        (rel.clone(), module_path(&rel), code.to_string())
+    };
+    modules.push(plant(
+        "simulation/planted.rs",
+        "use crate::scene::{Problem, contact::RigidSpec};",
+    ));
+    modules.push(plant(
+        "output/planted.rs",
+        "fn f(s: &crate::scene::schema::GeometrySpec) {}",
+    ));
+    modules.push(plant("simulation/other.rs", "use crate::scene::Scene;"));
+    assert_eq!(
+        schema_reads(&modules),
+        [
+            "output::planted -> scene::schema::GeometrySpec",
+            "simulation::other -> scene::schema::Scene",
+            "simulation::planted -> scene::schema::contact::RigidSpec",
+        ]
+    );
 }
 
 /// One import circle of `edges`, if any, as its files in order.
@@ -609,12 +684,12 @@ fn no_two_files_import_each_other_in_a_circle() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let edges = file_imports(&library_modules(&src));
     assert!(edges.len() > 50, "too few imports seen ({})", edges.len());
-    // The re-exports are followed: `scene::build` imports
+    // The re-exports are followed: `scene::problem` imports
     // `scene::shapes` (through `crate::scene::rigid_domain` or directly).
     assert!(
         edges
             .iter()
-            .any(|(a, b)| a.join("::") == "scene::build" && b.join("::") == "scene::shapes"),
+            .any(|(a, b)| a.join("::") == "scene::problem" && b.join("::") == "scene::shapes"),
         "{edges:?}"
     );
     if let Some(c) = a_circle(&edges) {
@@ -624,7 +699,7 @@ fn no_two_files_import_each_other_in_a_circle() {
     let mut planted = edges.clone();
     planted.push((
         vec!["scene".into(), "shapes".into()],
-        vec!["scene".into(), "build".into()],
+        vec!["scene".into(), "problem".into()],
     ));
     assert!(a_circle(&planted).is_some());
 }

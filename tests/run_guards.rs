@@ -279,15 +279,10 @@ fn the_output_volume_guard_refuses_what_exceeds_its_limits() {
     let (o, _) = run(&scene_path("hertz"), &out, &["-q"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let scene = lcrpim::scene::load_scene(&scene_path("hertz")).unwrap();
-    let est = lcrpim::simulation::resources::estimate(
-        &scene,
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenes")
-            .as_path(),
-        None,
-    )
-    .unwrap();
-    let v = lcrpim::simulation::volume::volume(&scene, &est);
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let problem = lcrpim::scene::Problem::from_scene(&scene, &scenes).unwrap();
+    let est = lcrpim::simulation::resources::estimate(&problem, None).unwrap();
+    let v = lcrpim::simulation::volume::volume(&problem, &est);
     let written: u64 = listing(&out)
         .iter()
         .map(|n| std::fs::metadata(out.join(n)).unwrap().len())
@@ -333,7 +328,8 @@ fn the_memory_guard_counts_the_nodes_the_parser_reads() {
     text.push_str("\n\n   \n");
     let scene_file = node_file_scene(&dir, text.as_bytes());
     let scene = lcrpim::scene::load_scene(&scene_file).unwrap();
-    let est = lcrpim::simulation::resources::estimate(&scene, &dir, None).unwrap();
+    let problem = lcrpim::scene::Problem::from_scene(&scene, &dir).unwrap();
+    let est = lcrpim::simulation::resources::estimate(&problem, None).unwrap();
     assert_eq!(est.bodies[0].nodes, 361);
     // It runs within a limit the comment lines would exceed.
     let (o, _) = run(

@@ -58,7 +58,8 @@ fn a_graded_rectangle_builds_the_nodes_the_guard_counted() {
     );
     let s = parse_scene(&text, Path::new("graded.toml")).unwrap();
     let body = build_body(&s, 0, Path::new(".")).unwrap();
-    let estimate = lcrpim::simulation::resources::estimate(&s, Path::new("."), None).unwrap();
+    let problem = lcrpim::scene::Problem::from_scene(&s, Path::new(".")).unwrap();
+    let estimate = lcrpim::simulation::resources::estimate(&problem, None).unwrap();
     let n = body.model.nodes.len();
     assert_eq!(estimate.bodies[0].nodes, n as u64);
     // Finer than the uniform 5 x 3 (spacing 0.5) towards the corner (2, 0):
@@ -87,7 +88,8 @@ fn a_graded_rectangle_of_astronomical_size_is_refused_by_the_guard() {
             1,
         );
     let s = parse_scene(&text, Path::new("huge.toml")).unwrap();
-    let e = lcrpim::simulation::resources::check(&s, Path::new("."), None)
+    let problem = lcrpim::scene::Problem::from_scene(&s, Path::new(".")).unwrap();
+    let e = lcrpim::simulation::resources::check(&problem, None)
         .unwrap_err()
         .to_string();
     assert!(e.contains("body[0].geometry") && e.contains("nodes"), "{e}");

@@ -17,9 +17,10 @@ pub fn check_scene(data: &[u8]) {
     let Ok(scene) = lcrpim::scene::parse_scene(text, Path::new("<fuzz>")) else {
         return;
     };
-    let Ok(estimate) =
-        lcrpim::simulation::resources::check(&scene, Path::new("/nonexistent"), Some(2e9))
-    else {
+    let Ok(problem) = lcrpim::scene::Problem::from_scene(&scene, Path::new("/nonexistent")) else {
+        return;
+    };
+    let Ok(estimate) = lcrpim::simulation::resources::check(&problem, Some(2e9)) else {
         return;
     };
     let nodes: u64 = estimate.bodies.iter().map(|b| b.nodes).sum();

@@ -1,19 +1,13 @@
-//! Schema to model objects: the deformable bodies with their supports and
-//! loads, and the contact tables as the physics' own values (interface
-//! laws, rigid domains, load steps), converted once here.
+//! The discretisation of a deformable body: its geometry kind's domain
+//! and nodes ([`super::kinds`]), its model, supports and loads.
 
 use std::path::Path;
 
 use super::amplitude;
-use super::contact::{InterfaceSpec, RigidMove};
-use super::files::{read_regular_file, MAX_NODE_FILE_BYTES};
+use super::kinds;
 use super::schema::*;
-use super::shapes::{rectangle_base, refinement};
-use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
-use crate::geometry::grading::{graded_rectangle, graded_sector};
-use crate::geometry::nodes::{self, NodeSet};
-use crate::geometry::Domain;
+use crate::geometry::nodes;
 use crate::model::BodyModel;
 
 /// A traction as a function of the point and the outward normal.
@@ -103,7 +97,9 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
         Error::Geometry(m) => Error::scene(&g, m),
         o => o,
     };
-    let (domain, mut set) = domain_and_nodes(&b.geometry, base).map_err(wrap)?;
+    let (domain, mut set) = kinds::of(&b.geometry)
+        .domain_and_nodes(base)
+        .map_err(wrap)?;
     if let Some(ir) = &b.irregularity {
         nodes::irregularize(&domain, &mut set, ir.alpha_ir, ir.seed).map_err(wrap)?;
     }
@@ -144,116 +140,6 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
         f,
         parts,
     })
-}
-
-/// The domain and the nodes of a `[body.geometry]`.
-fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, NodeSet), Error> {
-    match geometry {
-        GeometrySpec::Rectangle {
-            origin,
-            width,
-            height,
-            nx,
-            ny,
-            refine,
-        } => match refine {
-            None => nodes::rectangle(origin[0], origin[1], *width, *height, *nx, *ny),
-            Some(z) => graded_rectangle(
-                *origin,
-                *width,
-                *height,
-                rectangle_base(*width, *height, *nx, *ny),
-                &refinement(z),
-            ),
-        },
-        GeometrySpec::PlateWithHole {
-            origin,
-            width,
-            height,
-            nx,
-            ny,
-            hole_centre,
-            hole_radius,
-            hole_nodes,
-        } => nodes::plate_with_hole(
-            origin[0],
-            origin[1],
-            *width,
-            *height,
-            *nx,
-            *ny,
-            *hole_centre,
-            *hole_radius,
-            *hole_nodes,
-        ),
-        GeometrySpec::QuarterPlateWithHole {
-            side,
-            hole_radius,
-            arc_nodes,
-            radial_nodes,
-            grading,
-        } => {
-            nodes::quarter_plate_with_hole(*side, *hole_radius, *arc_nodes, *radial_nodes, *grading)
-        }
-        GeometrySpec::Sector {
-            centre,
-            radius,
-            theta0,
-            theta1,
-            rings,
-            arc_nodes,
-            refine,
-        } => match refine {
-            None => nodes::sector(
-                *centre,
-                *radius,
-                theta0.to_radians(),
-                theta1.to_radians(),
-                *rings,
-                *arc_nodes,
-            ),
-            Some(z) => graded_sector(
-                *centre,
-                *radius,
-                theta0.to_radians(),
-                theta1.to_radians(),
-                radius / *rings as f64,
-                &refinement(z),
-            ),
-        },
-        GeometrySpec::Polygon {
-            outer,
-            outer_edges,
-            holes,
-            nodes_file,
-        } => polygon(outer, outer_edges, holes, &base.join(nodes_file)),
-    }
-}
-
-/// A polygon with holes and its nodes read from `path`; the node spacing is
-/// the square root of the bounding box's area per node.
-fn polygon(
-    outer: &[[f64; 2]],
-    outer_edges: &[String],
-    holes: &[HoleSpec],
-    path: &Path,
-) -> Result<(Domain, NodeSet), Error> {
-    let mut loops = vec![(outer.to_vec(), outer_edges.to_vec())];
-    for h in holes {
-        loops.push((h.points.clone(), vec![h.edge.clone(); h.points.len()]));
-    }
-    let domain = Domain::from_named_loops(loops)?;
-    let text = read_regular_file("nodes_file", path, MAX_NODE_FILE_BYTES)?;
-    let pts = nodes::parse_nodes(&text)?;
-    let (lo, hi) = domain.bbox();
-    let h = ((hi[0] - lo[0]) * (hi[1] - lo[1]) / pts.len().max(1) as f64).sqrt();
-    Ok((
-        domain,
-        NodeSet {
-            points: pts,
-            spacing: [h, h],
-        },
-    ))
 }
 
 /// A body's fixed-dof mask, the prescribed values that follow the steps'
@@ -373,161 +259,4 @@ fn load_vector(
         (None, _) => {}
     }
     Ok((f.f, parts))
-}
-
-/// The contact law of an `[[interface]]`: its friction and adhesion.
-pub fn interface_law(spec: &InterfaceSpec) -> InterfaceLaw {
-    InterfaceLaw {
-        mu: spec.mu,
-        a_n: spec.a_n,
-        a_s: spec.a_s,
-    }
-}
-
-/// The load steps as `(total load factor, rigid moves)`: the `[[step]]`
-/// tables, or one step of factor 1 without moves when there are none.
-pub fn load_steps(scene: &Scene) -> Vec<(f64, Vec<RigidMove>)> {
-    if scene.steps.is_empty() {
-        vec![(1.0, vec![])]
-    } else {
-        scene
-            .steps
-            .iter()
-            .map(|s| (s.factor, s.moves.clone()))
-            .collect()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::RECTANGLE_EDGES;
-    use crate::scene::contact::RigidSpec;
-    use crate::scene::{parse_scene, rigid_domain};
-
-    /// A block on a rigid foundation; `extra` is appended to the TOML.
-    fn scene(extra: &str) -> Scene {
-        let text = format!(
-            r#"
-[analysis]
-plane = "plane_stress"
-
-[[body]]
-name = "block"
-material = {{ E = 100.0, nu = 0.3 }}
-geometry = {{ shape = "rectangle", origin = [0.0, 1.0], width = 1.0, height = 1.0, nx = 3, ny = 3 }}
-
-[[rigid]]
-name = "foundation"
-origin = [0.0, 0.0]
-width = 2.0
-height = 1.0
-
-[[interface]]
-name = "base"
-body1 = "foundation"
-edge1 = "top"
-body2 = "block"
-edge2 = "bottom"
-mu = 0.3
-a_n = 0.5
-a_s = 0.25
-{extra}
-"#
-        );
-        parse_scene(&text, Path::new("test.toml")).unwrap()
-    }
-
-    fn rigid(toml: &str) -> RigidSpec {
-        toml::from_str(toml).unwrap()
-    }
-
-    #[test]
-    fn interface_law_takes_friction_and_adhesion() {
-        let s = scene("");
-        let law = interface_law(&s.interfaces[0]);
-        assert_eq!(
-            law,
-            InterfaceLaw {
-                mu: 0.3,
-                a_n: 0.5,
-                a_s: 0.25
-            }
-        );
-        // Omitted coefficients default to a frictionless law.
-        let mut it = s.interfaces[0].clone();
-        (it.mu, it.a_n, it.a_s) = (0.0, 0.0, 0.0);
-        assert_eq!(interface_law(&it), InterfaceLaw::frictionless());
-    }
-
-    #[test]
-    fn rigid_domain_of_a_rectangle() {
-        let d = rigid_domain(&rigid(
-            "name = 'r'\norigin = [1.0, 2.0]\nwidth = 3.0\nheight = 0.5",
-        ))
-        .unwrap();
-        assert_eq!(d.edge_names, RECTANGLE_EDGES.map(String::from).to_vec());
-        assert_eq!(d.loops.len(), 1);
-        assert_eq!(
-            d.loops[0].points,
-            vec![[1.0, 2.0], [4.0, 2.0], [4.0, 2.5], [1.0, 2.5]]
-        );
-        assert_eq!(d.loops[0].edge_of_segment, vec![0, 1, 2, 3]);
-        assert_eq!(d.area(), 1.5);
-        assert_eq!(
-            d.edge_names,
-            rigid("name = 'r'\norigin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0").edge_names()
-        );
-    }
-
-    #[test]
-    fn rigid_domain_of_a_polygon_numbers_edges_by_first_use() {
-        let spec = rigid(
-            "name = 'wedge'\n\
-             outer = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]\n\
-             outer_edges = ['base', 'side', 'face', 'side']",
-        );
-        let d = rigid_domain(&spec).unwrap();
-        // A repeated name shares its edge id.
-        assert_eq!(d.edge_names, vec!["base", "side", "face"]);
-        assert_eq!(d.loops[0].edge_of_segment, vec![0, 1, 2, 1]);
-        assert_eq!(d.loops[0].points, spec.outer.clone().unwrap());
-        assert_eq!(d.edge_names, spec.edge_names());
-        assert_eq!(d.area(), 2.0);
-    }
-
-    #[test]
-    fn rigid_domain_rejects_a_clockwise_polygon() {
-        let spec = rigid(
-            "name = 'cw'\n\
-             outer = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]]\n\
-             outer_edges = ['a', 'b', 'c']",
-        );
-        assert!(rigid_domain(&spec).is_err());
-    }
-
-    #[test]
-    fn load_steps_default_to_one_step_of_factor_one() {
-        assert_eq!(load_steps(&scene("")), vec![(1.0, vec![])]);
-    }
-
-    #[test]
-    fn load_steps_follow_the_step_tables() {
-        let s = scene(
-            r#"
-[[step]]
-factor = 0.5
-
-[[step]]
-move = [{ body = "foundation", displacement = [0.0, 0.01] }]
-"#,
-        );
-        let up = RigidMove {
-            body: "foundation".into(),
-            displacement: [0.0, 0.01],
-            rotation: 0.0,
-        };
-        // The second step's factor defaults to 1.
-        assert_eq!(load_steps(&s), vec![(0.5, vec![]), (1.0, vec![up])]);
-    }
 }

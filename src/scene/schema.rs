@@ -12,7 +12,6 @@ pub mod physics;
 
 pub use physics::{MaterialSpec, PairSchemeSpec, PlaneSpec, RpimSpec};
 
-use crate::geometry::{HOLE_EDGE, RECTANGLE_EDGES};
 use serde::{Deserialize, Serialize};
 
 /// A whole scene.
@@ -241,36 +240,6 @@ pub enum GeometrySpec {
         /// Node file (`x y` per line), relative to the scene file.
         nodes_file: String,
     },
-}
-
-impl GeometrySpec {
-    /// Its edge names: those of the rectangle (+ `hole`), `arc` (+ `start`,
-    /// `end` for a sector), or a polygon's outer and hole edges in order.
-    pub fn edge_names(&self) -> Vec<String> {
-        let v: Vec<&str> = match self {
-            GeometrySpec::Rectangle { .. } => RECTANGLE_EDGES.to_vec(),
-            GeometrySpec::PlateWithHole { .. } | GeometrySpec::QuarterPlateWithHole { .. } => {
-                RECTANGLE_EDGES.into_iter().chain([HOLE_EDGE]).collect()
-            }
-            GeometrySpec::Sector { theta0, theta1, .. } => {
-                if (theta1 - theta0 - 360.0).abs() < 1e-12 {
-                    vec!["arc"]
-                } else {
-                    vec!["arc", "start", "end"]
-                }
-            }
-            GeometrySpec::Polygon {
-                outer_edges, holes, ..
-            } => {
-                return outer_edges
-                    .iter()
-                    .cloned()
-                    .chain(holes.iter().map(|h| h.edge.clone()))
-                    .collect()
-            }
-        };
-        v.into_iter().map(String::from).collect()
-    }
 }
 
 fn one() -> f64 {

@@ -4,9 +4,9 @@
 //! returned.
 
 use super::contact::{ContactSettings, InterfaceSpec, RigidSpec, StepSpec};
+use super::kinds;
 use super::numbers::{finite, positive, prefix};
 use super::schema::*;
-use super::validate_geometry::validate_geometry;
 use crate::error::Error;
 
 /// Validates every field of `scene`; the error names the field path.
@@ -22,7 +22,7 @@ pub fn validate(scene: &Scene) -> Result<(), Error> {
     let mut bodies: Vec<(&str, Vec<String>)> = scene
         .bodies
         .iter()
-        .map(|b| (b.name.as_str(), b.geometry.edge_names()))
+        .map(|b| (b.name.as_str(), kinds::of(&b.geometry).edge_names()))
         .collect();
     for (i, r) in scene.rigids.iter().enumerate() {
         let f = format!("rigid[{i}]");
@@ -124,16 +124,7 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
                 format!("must be in [0, 0.5), got {}", ir.alpha_ir),
             ));
         }
-        let graded = matches!(
-            b.geometry,
-            GeometrySpec::Rectangle {
-                refine: Some(_),
-                ..
-            } | GeometrySpec::Sector {
-                refine: Some(_),
-                ..
-            }
-        );
+        let graded = kinds::of(&b.geometry).graded();
         if graded && ir.alpha_ir > 0.0 {
             // Eq. 5.1 shifts by alpha_ir times the base spacing, which
             // would throw the fine nodes near the focus across each other.
@@ -148,8 +139,9 @@ fn validate_body(i: usize, b: &BodySpec, earlier: &[BodySpec]) -> Result<(), Err
         finite(&format!("{p}.body_force[0]"), bf[0])?;
         finite(&format!("{p}.body_force[1]"), bf[1])?;
     }
-    validate_geometry(&format!("{p}.geometry"), &b.geometry)?;
-    let names = b.geometry.edge_names();
+    let geometry = kinds::of(&b.geometry);
+    geometry.validate(&format!("{p}.geometry"))?;
+    let names = geometry.edge_names();
     for (k, bc) in b.bcs.iter().enumerate() {
         validate_bc(&format!("{p}.bc[{k}]"), bc, &b.name, &names)?;
     }

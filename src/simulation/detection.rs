@@ -21,8 +21,8 @@ use crate::contact::pairs::{dot_sparse, ContactPair};
 use crate::contact::PairResult;
 use crate::geometry::domain::Loop;
 use crate::geometry::{Domain, Point};
-use crate::scene::contact::RigidMove;
-use crate::scene::Scene;
+use crate::scene::Problem;
+use crate::scene::RigidMove;
 use crate::simulation::pairing::PairMap;
 
 /// A step whose pairs are still changing after this many solves fails.
@@ -35,9 +35,9 @@ const SAME_RTOL: f64 = 1e-12;
 /// (`max_gap`), a rigid body that moves or a force-controlled one.
 /// Otherwise the pairs, built once
 /// on the reference geometry, are those of every configuration.
-pub fn needed(scene: &Scene, steps: &[(f64, Vec<RigidMove>)]) -> bool {
-    scene.interfaces.iter().any(|i| i.max_gap.is_some())
-        || scene.rigids.iter().any(|r| !r.free.is_empty())
+pub fn needed(problem: &Problem, steps: &[(f64, Vec<RigidMove>)]) -> bool {
+    problem.interfaces.iter().any(|i| i.max_gap.is_some())
+        || problem.rigids.iter().any(|r| !r.free.is_empty())
         || steps
             .iter()
             .any(|s| s.1.iter().any(|m| m.displacement != [0.0, 0.0]))

@@ -8,8 +8,8 @@
 use crate::contact::pairs::ContactPair;
 use crate::contact::{ContactModel, PairResult};
 use crate::error::Error;
-use crate::scene::contact::RigidMove;
-use crate::scene::{Scene, MOTION_NAMES};
+use crate::scene::RigidMove;
+use crate::scene::{Problem, MOTION_NAMES};
 use crate::simulation::overlap::{rigid_displacement, SceneOutlines};
 use crate::simulation::pairing::PairMap;
 use crate::simulation::rigid_hold::check_holdable_forces;
@@ -21,19 +21,19 @@ use crate::simulation::verify::StepChecks;
 /// with the contact, as a prescribed motion moves them: their outlines and
 /// the pairs' totals `rigid_total`. Whether there is any.
 pub(crate) fn apply_motion(
-    scene: &Scene,
+    problem: &Problem,
     (interfaces, rho): (&[Vec<ContactPair>], &[f64]),
     outlines: &mut SceneOutlines,
     rigid_total: &mut [[f64; 2]],
 ) -> bool {
-    let moves = moves_of(scene, rho);
+    let moves = moves_of(problem, rho);
     if moves.is_empty() {
         return false;
     }
     outlines.move_rigid(&moves);
     for (total, g) in rigid_total
         .iter_mut()
-        .zip(rigid_gaps(scene, interfaces, &moves))
+        .zip(rigid_gaps(problem, interfaces, &moves))
     {
         total[0] += g[0];
         total[1] += g[1];
@@ -55,7 +55,7 @@ pub(crate) fn repairing_error(step: usize) -> Error {
 /// `x`, each rigid body's `d + theta e_z x (x - c)` (small rotation about
 /// its reference point `c`), along the pair's `[n, s]`.
 pub(crate) fn rigid_gaps(
-    scene: &Scene,
+    problem: &Problem,
     interfaces: &[Vec<ContactPair>],
     moves: &[RigidMove],
 ) -> Vec<[f64; 2]> {
@@ -71,14 +71,14 @@ pub(crate) fn rigid_gaps(
                         t + m.rotation,
                     )
                 });
-        let c = scene
+        let c = problem
             .rigids
             .iter()
             .find(|r| r.name == name)
-            .map_or([0.0; 2], |r| r.reference_point());
+            .map_or([0.0; 2], |r| r.reference);
         (d, theta, c)
     };
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+    for (it, pairs) in problem.interfaces.iter().zip(interfaces) {
         let (m1, m2) = (motion(&it.body1), motion(&it.body2));
         for p in pairs {
             let d1 = rigid_displacement(m1.0, m1.1, m1.2, p.x);
@@ -101,16 +101,16 @@ pub(crate) fn rigid_gaps(
 /// ([`check_holdable_forces`]); an error names the rigid body whose motion
 /// no pair holds.
 pub(crate) fn free_translations(
-    scene: &Scene,
+    problem: &Problem,
     interfaces: &[Vec<ContactPair>],
     pair_map: &PairMap,
     model: ContactModel,
 ) -> Result<ContactModel, Error> {
-    let dofs = free_dofs(scene);
+    let dofs = free_dofs(problem);
     if dofs.is_empty() {
         return Ok(model);
     }
-    check_holdable_forces(scene, interfaces)?;
+    check_holdable_forces(problem, interfaces)?;
     let np = pair_map.model_of.len();
     let tangential: Vec<bool> = interfaces
         .iter()
@@ -121,8 +121,8 @@ pub(crate) fn free_translations(
     for (j, &(r, d)) in dofs.iter().enumerate() {
         let mut unit = vec![0.0; dofs.len()];
         unit[j] = 1.0;
-        let w = rigid_gaps(scene, interfaces, &moves_of(scene, &unit));
-        let (name, axis) = (&scene.rigids[r].name, MOTION_NAMES[d]);
+        let w = rigid_gaps(problem, interfaces, &moves_of(problem, &unit));
+        let (name, axis) = (&problem.rigids[r].name, MOTION_NAMES[d]);
         let mut held = false;
         for g in 0..np {
             match pair_map.model_of[g] {
@@ -165,7 +165,7 @@ pub(crate) fn free_translations(
         }
     }
     model.with_free_translations(rows).map_err(|e| {
-        let names: Vec<&str> = scene
+        let names: Vec<&str> = problem
             .rigids
             .iter()
             .filter(|r| !r.free.is_empty())
@@ -188,22 +188,22 @@ pub(crate) fn free_translations(
 /// `checks.force_balance`. `shift` and `rotation` are the rigid bodies'
 /// motions so far.
 pub(crate) fn rigid_body_steps(
-    scene: &Scene,
+    problem: &Problem,
     k: usize,
     (interfaces, results): (&[Vec<ContactPair>], &[PairResult]),
     (shift, rotation): (&[[f64; 2]], &[f64]),
     checks: &mut StepChecks,
 ) -> Vec<RigidBodyStep> {
-    let loads = applied_loads(scene, k);
-    let dofs = free_dofs(scene);
+    let loads = applied_loads(problem, k);
+    let dofs = free_dofs(problem);
     let mut out = Vec::new();
-    for (r, spec) in scene.rigids.iter().enumerate() {
+    for (r, spec) in problem.rigids.iter().enumerate() {
         if spec.free.is_empty() {
             continue;
         }
         let applied = loads[r];
-        let reference = spec.reference_point();
-        let on = contact_load_on(scene, (&spec.name, reference), interfaces, results);
+        let reference = spec.reference;
+        let on = contact_load_on(problem, (&spec.name, reference), interfaces, results);
         let scale = [
             on.force_scale.max(applied[0].abs() + applied[1].abs()),
             on.force_scale.max(applied[0].abs() + applied[1].abs()),
@@ -245,7 +245,7 @@ struct ContactLoad {
 /// The force of the pairs' total tractions on rigid body `name` and their
 /// moment about `c`, each pair's force acting at its point `x`.
 fn contact_load_on(
-    scene: &Scene,
+    problem: &Problem,
     (name, c): (&str, [f64; 2]),
     interfaces: &[Vec<ContactPair>],
     results: &[PairResult],
@@ -257,7 +257,7 @@ fn contact_load_on(
         moment_scale: 0.0,
     };
     let mut g = 0;
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+    for (it, pairs) in problem.interfaces.iter().zip(interfaces) {
         // The gap grows with the motion of body 2 along n (`rigid_gaps`).
         let sign = if it.body2 == name {
             1.0
@@ -294,12 +294,12 @@ fn contact_load_on(
 /// masters by their translations only (the small rotation enters the gaps
 /// of the pairs in use linearly).
 pub(crate) fn translation_part(
-    scene: &Scene,
+    problem: &Problem,
     interfaces: &[Vec<ContactPair>],
     rigid_total: &[[f64; 2]],
     rotation: &[f64],
 ) -> Vec<[f64; 2]> {
-    let turns: Vec<RigidMove> = scene
+    let turns: Vec<RigidMove> = problem
         .rigids
         .iter()
         .zip(rotation)
@@ -313,7 +313,7 @@ pub(crate) fn translation_part(
     if turns.is_empty() {
         return rigid_total.to_vec();
     }
-    let turned = rigid_gaps(scene, interfaces, &turns);
+    let turned = rigid_gaps(problem, interfaces, &turns);
     rigid_total
         .iter()
         .zip(&turned)

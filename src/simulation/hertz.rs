@@ -3,20 +3,20 @@
 
 use crate::contact::profile::hertz_line_contact;
 use crate::mechanics::PlaneMode;
-use crate::scene::{BuiltBody, Scene};
+use crate::scene::{BuiltBody, Problem};
 
 /// Hertz's formula `(a, p0)` for interface `i` of `scene` at load factor
 /// `factor`, when it declares a `hertz` table (`{ radius, load, centre }`),
 /// `E*` by [`hertz_e_star`], the load scaled by the factor. None without a
 /// table, between two rigid bodies or at no load (unloading to zero).
 pub(crate) fn hertz_formula(
-    scene: &Scene,
+    problem: &Problem,
     bodies: &[BuiltBody],
     i: usize,
     factor: f64,
 ) -> Option<(f64, f64)> {
-    let h = scene.interfaces.get(i)?.hertz.as_ref()?;
-    let e_star = hertz_e_star(scene, bodies, i)?;
+    let h = problem.interfaces.get(i)?.hertz.as_ref()?;
+    let e_star = hertz_e_star(problem, bodies, i)?;
     let load = h.load * factor;
     (load > 0.0).then(|| hertz_line_contact(load, h.radius, e_star))
 }
@@ -24,8 +24,8 @@ pub(crate) fn hertz_formula(
 /// `E*` of interface `i` from the materials of its deformable bodies (a
 /// rigid body adds nothing) and the plane mode; none between two rigid
 /// bodies.
-fn hertz_e_star(scene: &Scene, bodies: &[BuiltBody], i: usize) -> Option<f64> {
-    let it = scene.interfaces.get(i)?;
+fn hertz_e_star(problem: &Problem, bodies: &[BuiltBody], i: usize) -> Option<f64> {
+    let it = problem.interfaces.get(i)?;
     let mut compliance = 0.0;
     for name in [&it.body1, &it.body2] {
         if let Some(b) = bodies.iter().find(|b| &b.model.name == name) {

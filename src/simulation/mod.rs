@@ -36,7 +36,7 @@ use std::time::Instant;
 use crate::contact::record::PairRecord;
 use crate::error::Error;
 use crate::output::dir::OutputDir;
-use crate::scene::{build_body, load_scene, BuiltBody, Scene};
+use crate::scene::{load_scene, BuiltBody, Problem, Scene};
 
 pub use equilibrium::EQUILIBRIUM_RTOL;
 pub use progress::{Progress, Silent};
@@ -156,11 +156,6 @@ pub(crate) fn length_scale(bodies: &[BuiltBody]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Whether a scene needs load steps (and so contact machinery).
-fn needs_load_steps(scene: &Scene) -> bool {
-    !scene.interfaces.is_empty() || !scene.rigids.is_empty() || !scene.steps.is_empty()
-}
-
 /// Solves `scene` (node files relative to `base`) without writing files.
 pub fn simulate(scene: &Scene, base: &Path) -> Result<Results, Error> {
     simulate_with(scene, base, &SimulationOptions::default())
@@ -172,15 +167,15 @@ pub fn simulate_with(
     base: &Path,
     options: &SimulationOptions,
 ) -> Result<Results, Error> {
-    let estimate = resources::check(scene, base, options.max_memory)?;
-    simulate_estimated(scene, base, options, &estimate)
+    let problem = Problem::from_scene(scene, base)?;
+    let estimate = resources::check(&problem, options.max_memory)?;
+    simulate_estimated(&problem, options, &estimate)
 }
 
 /// As [`simulate_with`], for a scene whose estimate `estimate` passed the
 /// resource guard.
 fn simulate_estimated(
-    scene: &Scene,
-    base: &Path,
+    problem: &Problem,
     options: &SimulationOptions,
     estimate: &resources::Estimate,
 ) -> Result<Results, Error> {
@@ -202,19 +197,19 @@ fn simulate_estimated(
         "bodies",
         &format!(
             "{} bodies, about {nodes} nodes (estimated memory {} of {})",
-            scene.bodies.len(),
+            problem.bodies.len(),
             resources::human_bytes(estimate.bytes),
             resources::human_bytes(estimate.limit)
         ),
     );
-    let built: Vec<BuiltBody> = (0..scene.bodies.len())
-        .map(|i| build_body(scene, i, base))
+    let built: Vec<BuiltBody> = (0..problem.bodies.len())
+        .map(|i| problem.build_body(i))
         .collect::<Result<_, _>>()?;
     times.bodies = t.elapsed().as_secs_f64();
-    let mut results = if needs_load_steps(scene) {
-        stepping::solve_steps(scene, built, options, times, dump)?
+    let mut results = if problem.has_load_steps() {
+        stepping::solve_steps(problem, built, options, times, dump)?
     } else {
-        let results = solve_elastic(scene, built, times, options.progress.as_ref())?;
+        let results = solve_elastic(problem, built, times, options.progress.as_ref())?;
         // No LCP to dump: an empty manifest.
         if let Some(d) = dump {
             d.commit()?;
@@ -222,7 +217,7 @@ fn simulate_estimated(
         results
     };
     results.summary.schema_version = summary::SUMMARY_SCHEMA_VERSION;
-    results.summary.units = scene.units.clone();
+    results.summary.units = problem.units.clone();
     results.summary.bodies = results.body_summaries();
     results.summary.memory = MemoryReport {
         estimate_bytes: estimate.bytes,
@@ -234,7 +229,7 @@ fn simulate_estimated(
 
 /// A scene without contact or steps: each body on its own, `K u = f`.
 fn solve_elastic(
-    scene: &Scene,
+    problem: &Problem,
     built: Vec<BuiltBody>,
     mut times: StageTimes,
     progress: &dyn Progress,
@@ -249,7 +244,7 @@ fn solve_elastic(
     for (i, b) in built.iter().enumerate() {
         let named = |e: Error| match e {
             Error::Numerical(m) => {
-                Error::numerical(format!("body '{}': {m}", scene.bodies[i].name))
+                Error::numerical(format!("body '{}': {m}", problem.bodies[i].name))
             }
             e => e,
         };
@@ -287,7 +282,7 @@ fn solve_elastic(
             steps: 1,
             ..Effects::default()
         },
-        solver: scene.contact.solver.clone(),
+        solver: problem.contact.solver.clone(),
         lcp_rows: 0,
         interfaces: Vec::new(),
         steps: vec![StepSummary {
@@ -394,11 +389,12 @@ pub fn run_with(
             });
         }
     }
-    let estimate = resources::check(scene, base, options.simulation.max_memory)?;
-    volume::check(scene, &estimate, out_dir, &options.volume)?;
-    let mut results = simulate_estimated(scene, base, &options.simulation, &estimate)?;
+    let problem = Problem::from_scene(scene, base)?;
+    let estimate = resources::check(&problem, options.simulation.max_memory)?;
+    volume::check(&problem, &estimate, out_dir, &options.volume)?;
+    let mut results = simulate_estimated(&problem, &options.simulation, &estimate)?;
     progress.stage("output", &out_dir.display().to_string());
-    let files = write::write_results(scene, &mut results, out)?;
+    let files = write::write_results(&problem, &mut results, out)?;
     let summary = &results.summary;
     Ok(RunSummary {
         bodies: results.body_summaries(),

@@ -25,8 +25,8 @@
 use crate::error::Error;
 use crate::geometry::{Domain, Point};
 use crate::model::BodyModel;
-use crate::scene::contact::RigidMove;
-use crate::scene::{rigid_domain, BuiltBody, Scene};
+use crate::scene::RigidMove;
+use crate::scene::{BuiltBody, Problem};
 use crate::simulation::verify::{CheckScales, Worst};
 
 /// A sample may lie this far inside another body relative to the
@@ -457,7 +457,7 @@ pub struct SceneOutlines {
 
 impl SceneOutlines {
     /// The deformable bodies (in order) then the rigid ones.
-    pub fn new(scene: &Scene, built: &[BuiltBody]) -> Result<Self, Error> {
+    pub fn new(problem: &Problem, built: &[BuiltBody]) -> Result<Self, Error> {
         let mut samples = built
             .iter()
             .map(|b| BoundarySamples::deformable(&b.model))
@@ -466,23 +466,19 @@ impl SceneOutlines {
             .iter()
             .map(BoundarySamples::min_spacing)
             .fold(f64::INFINITY, f64::min);
-        for r in &scene.rigids {
-            let domain = rigid_domain(r)?;
+        for r in &problem.rigids {
+            let domain = &r.domain;
             let (lo, hi) = domain.bbox();
             let h = if spacing.is_finite() {
                 spacing
             } else {
                 (hi[0] - lo[0]).hypot(hi[1] - lo[1]) / 100.0
             };
-            samples.push(BoundarySamples::rigid(&r.name, &domain, h));
+            samples.push(BoundarySamples::rigid(&r.name, domain, h));
         }
         Ok(Self {
-            rigid_shift: vec![[0.0; 2]; scene.rigids.len()],
-            rigid_rotation: scene
-                .rigids
-                .iter()
-                .map(|r| (0.0, r.reference_point()))
-                .collect(),
+            rigid_shift: vec![[0.0; 2]; problem.rigids.len()],
+            rigid_rotation: problem.rigids.iter().map(|r| (0.0, r.reference)).collect(),
             samples,
         })
     }

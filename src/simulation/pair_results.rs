@@ -10,7 +10,7 @@ use crate::contact::law::{PairState, STATE_REL_TOL};
 use crate::contact::pairs::{supported_gap, ContactPair};
 use crate::contact::record::PairRecord;
 use crate::contact::{ContactModel, PairResult, StepReport};
-use crate::scene::{interface_law, Scene};
+use crate::scene::Problem;
 use crate::simulation::pairing::PairMap;
 use crate::simulation::summary::InterfaceSummary;
 
@@ -81,7 +81,7 @@ pub(crate) fn pair_records(
 /// Per interface: pairs, LCP rows, dropped tangential rows, supported
 /// pairs and the law.
 pub(crate) fn interface_summaries(
-    scene: &Scene,
+    problem: &Problem,
     interfaces: &[Vec<ContactPair>],
     pair_map: &PairMap,
     model: &ContactModel,
@@ -90,7 +90,7 @@ pub(crate) fn interface_summaries(
     let forms = model.layout().map(|l| l.forms.clone()).unwrap_or_default();
     let (mut first, mut first_model) = (0, 0);
     let mut out = Vec::new();
-    for (it, p) in scene.interfaces.iter().zip(interfaces) {
+    for (it, p) in problem.interfaces.iter().zip(interfaces) {
         let global = first..first + p.len();
         let in_model = global
             .clone()
@@ -115,7 +115,7 @@ pub(crate) fn interface_summaries(
             tangential_dropped: dropped.iter().filter(|d| range.contains(d)).count(),
             supported: p.len() - in_model,
             notes,
-            law: interface_law(it),
+            law: it.law,
         });
         first += p.len();
         first_model += in_model;

@@ -6,7 +6,7 @@
 
 use crate::contact::pairs::ContactPair;
 use crate::error::Error;
-use crate::scene::{amplitude, Scene};
+use crate::scene::Problem;
 use crate::simulation::rigid_loads::applied_loads;
 
 /// Refuses, before any solve, a load on a force-controlled rigid body that
@@ -21,12 +21,12 @@ use crate::simulation::rigid_loads::applied_loads;
 /// what pressures at the pairs' points can make, `-M` in `N [min, max]` of
 /// the pairs' arms `(x_p - c) x m`. Other bodies are left to the LCP.
 pub(crate) fn check_holdable_forces(
-    scene: &Scene,
+    problem: &Problem,
     interfaces: &[Vec<ContactPair>],
 ) -> Result<(), Error> {
-    for (r, spec) in scene.rigids.iter().enumerate() {
+    for (r, spec) in problem.rigids.iter().enumerate() {
         let free = |a: &str| spec.free.iter().any(|n| n == a);
-        let Some(contact) = common_contact_normal(scene, r, interfaces) else {
+        let Some(contact) = common_contact_normal(problem, r, interfaces) else {
             continue;
         };
         let (m, mu) = (contact.m, contact.mu);
@@ -36,8 +36,8 @@ pub(crate) fn check_holdable_forces(
             continue;
         }
         let t = [-m[1], m[0]];
-        for k in 0..amplitude::step_count(scene) {
-            let f = applied_loads(scene, k)[r];
+        for k in 0..problem.step_count() {
+            let f = applied_loads(problem, k)[r];
             let normal = -(f[0] * m[0] + f[1] * m[1]);
             let tangential = -(f[0] * t[0] + f[1] * t[1]);
             // Round-off of a tangential part that is zero is no push.
@@ -82,7 +82,7 @@ pub(crate) fn check_holdable_forces(
                 continue;
             };
             return Err(Error::scene(
-                applied_field(scene, r, k, component),
+                applied_field(problem, r, k, component),
                 format!(
                     "step {}: the force ({:.6e}, {:.6e}) and moment {:.6e} on rigid body '{}' \
                      cannot be held by its contacts: {why}",
@@ -112,24 +112,24 @@ struct CommonContact {
 /// Rigid body `r`'s contact, when all of its pairs share one normal and
 /// its interfaces have no adhesion.
 fn common_contact_normal(
-    scene: &Scene,
+    problem: &Problem,
     r: usize,
     interfaces: &[Vec<ContactPair>],
 ) -> Option<CommonContact> {
-    let name = &scene.rigids[r].name;
-    let c = scene.rigids[r].reference_point();
+    let name = &problem.rigids[r].name;
+    let c = problem.rigids[r].reference;
     let mut out: Option<CommonContact> = None;
     let mut mu: f64 = 0.0;
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+    for (it, pairs) in problem.interfaces.iter().zip(interfaces) {
         let sign = match (&it.body1 == name, &it.body2 == name) {
             (_, true) => 1.0,
             (true, false) => -1.0,
             _ => continue,
         };
-        if it.a_n != 0.0 || it.a_s != 0.0 {
+        if it.law.a_n != 0.0 || it.law.a_s != 0.0 {
             return None;
         }
-        mu = mu.max(it.mu);
+        mu = mu.max(it.law.mu);
         for p in pairs {
             let n = [sign * p.normal[0], sign * p.normal[1]];
             let arm = (p.x[0] - c[0]) * n[1] - (p.x[1] - c[1]) * n[0];
@@ -152,10 +152,10 @@ fn common_contact_normal(
 /// The field that sets rigid body `r`'s applied `component` (`force` or
 /// `moment`) at step `k`: the last `[[step.force]]` up to it, else its
 /// `[[rigid.load]]`.
-fn applied_field(scene: &Scene, r: usize, k: usize, component: &str) -> String {
-    let name = &scene.rigids[r].name;
-    for s in (0..=k.min(scene.steps.len().saturating_sub(1))).rev() {
-        if let Some(j) = scene
+fn applied_field(problem: &Problem, r: usize, k: usize, component: &str) -> String {
+    let name = &problem.rigids[r].name;
+    for s in (0..=k.min(problem.steps.len().saturating_sub(1))).rev() {
+        if let Some(j) = problem
             .steps
             .get(s)
             .and_then(|st| st.forces.iter().position(|f| &f.body == name))
@@ -170,7 +170,7 @@ fn applied_field(scene: &Scene, r: usize, k: usize, component: &str) -> String {
 /// the error with, per such body, its applied force and moment at step `k`
 /// (0-based), which its contacts may be unable to balance. Other errors
 /// and scenes without such bodies pass through.
-pub(crate) fn with_free_rigid_hint(e: Error, scene: &Scene, k: usize) -> Error {
+pub(crate) fn with_free_rigid_hint(e: Error, problem: &Problem, k: usize) -> Error {
     let Error::Step {
         step,
         source: source @ crate::error::ContactError::LcpFailed { .. },
@@ -178,14 +178,14 @@ pub(crate) fn with_free_rigid_hint(e: Error, scene: &Scene, k: usize) -> Error {
     else {
         return e;
     };
-    let loads = applied_loads(scene, k);
+    let loads = applied_loads(problem, k);
     let mut hints = Vec::new();
-    for (r, spec) in scene.rigids.iter().enumerate() {
+    for (r, spec) in problem.rigids.iter().enumerate() {
         if spec.free.is_empty() {
             continue;
         }
         let applied = loads[r];
-        let c = spec.reference_point();
+        let c = spec.reference;
         hints.push(format!(
             "rigid body '{}' is force-controlled (free {}) with the force ({:.4e}, {:.4e}) \
              and the moment {:.4e} about its reference point ({}, {}): if its contacts \

@@ -2,16 +2,16 @@
 //! forces and moments its steps apply to them (`[[step.force]]`,
 //! `[[rigid.load]]` with their amplitudes).
 
-use crate::scene::contact::RigidMove;
-use crate::scene::{amplitude, free_direction, Scene};
+use crate::scene::Problem;
+use crate::scene::RigidMove;
 
 /// The free motions of the scene: `(rigid body, motion)` with motion 0, 1,
 /// 2 the x and y translations and the rotation, rigid bodies in file order.
-pub(crate) fn free_dofs(scene: &Scene) -> Vec<(usize, usize)> {
+pub(crate) fn free_dofs(problem: &Problem) -> Vec<(usize, usize)> {
     let mut dofs = Vec::new();
-    for (r, spec) in scene.rigids.iter().enumerate() {
+    for (r, spec) in problem.rigids.iter().enumerate() {
         for d in 0..3 {
-            if spec.free.iter().any(|n| free_direction(n) == Some(d)) {
+            if spec.is_free(d) {
                 dofs.push((r, d));
             }
         }
@@ -20,8 +20,8 @@ pub(crate) fn free_dofs(scene: &Scene) -> Vec<(usize, usize)> {
 }
 
 /// The rigid motions `rho` (one per free motion) as moves.
-pub(crate) fn moves_of(scene: &Scene, rho: &[f64]) -> Vec<RigidMove> {
-    free_dofs(scene)
+pub(crate) fn moves_of(problem: &Problem, rho: &[f64]) -> Vec<RigidMove> {
+    free_dofs(problem)
         .iter()
         .zip(rho)
         .map(|(&(r, d), &v)| {
@@ -33,7 +33,7 @@ pub(crate) fn moves_of(scene: &Scene, rho: &[f64]) -> Vec<RigidMove> {
                 displacement[d] = v;
             }
             RigidMove {
-                body: scene.rigids[r].name.clone(),
+                body: problem.rigids[r].name.clone(),
                 displacement,
                 rotation,
             }
@@ -45,15 +45,15 @@ pub(crate) fn moves_of(scene: &Scene, rho: &[f64]) -> Vec<RigidMove> {
 /// step `k` (0-based): the last `[[step.force]]` up to it (zero before
 /// any) plus each `[[rigid.load]]` times its amplitude's factor of step
 /// `k` (default the step's `factor`).
-pub(crate) fn total_forces(scene: &Scene, k: usize) -> Vec<f64> {
-    let k = k.min(amplitude::step_count(scene) - 1);
-    let step_factor = scene.steps.get(k).map_or(1.0, |s| s.factor);
-    free_dofs(scene)
+pub(crate) fn total_forces(problem: &Problem, k: usize) -> Vec<f64> {
+    let k = k.min(problem.step_count() - 1);
+    let step_factor = problem.steps.get(k).map_or(1.0, |s| s.factor);
+    free_dofs(problem)
         .iter()
         .map(|&(r, d)| {
-            let spec = &scene.rigids[r];
+            let spec = &problem.rigids[r];
             let component = |force: [f64; 2], moment: f64| [force[0], force[1], moment][d];
-            let stepped = scene.steps[..(k + 1).min(scene.steps.len())]
+            let stepped = problem.steps[..(k + 1).min(problem.steps.len())]
                 .iter()
                 .rev()
                 .find_map(|s| s.forces.iter().find(|f| f.body == spec.name))
@@ -62,10 +62,7 @@ pub(crate) fn total_forces(scene: &Scene, k: usize) -> Vec<f64> {
                 .loads
                 .iter()
                 .map(|l| {
-                    let factor = l
-                        .amplitude
-                        .as_ref()
-                        .map_or(step_factor, |a| amplitude::curve(scene, a)[k]);
+                    let factor = l.curve.as_ref().map_or(step_factor, |c| c[k]);
                     factor * component(l.force, l.moment)
                 })
                 .sum();
@@ -75,21 +72,21 @@ pub(crate) fn total_forces(scene: &Scene, k: usize) -> Vec<f64> {
 }
 
 /// The increments of the applied forces in step `k` (0-based).
-pub(crate) fn force_increments(scene: &Scene, k: usize) -> Vec<f64> {
-    let now = total_forces(scene, k);
+pub(crate) fn force_increments(problem: &Problem, k: usize) -> Vec<f64> {
+    let now = total_forces(problem, k);
     if k == 0 {
         return now;
     }
-    let before = total_forces(scene, k - 1);
+    let before = total_forces(problem, k - 1);
     now.iter().zip(&before).map(|(a, b)| a - b).collect()
 }
 
 /// Per rigid body, the total applied `[fx, fy, moment]` at the end of step
 /// `k` (0-based) on its free motions ([`total_forces`]); zero on the
 /// prescribed ones and for bodies with nothing free.
-pub(crate) fn applied_loads(scene: &Scene, k: usize) -> Vec<[f64; 3]> {
-    let mut out = vec![[0.0; 3]; scene.rigids.len()];
-    for (&(r, d), v) in free_dofs(scene).iter().zip(total_forces(scene, k)) {
+pub(crate) fn applied_loads(problem: &Problem, k: usize) -> Vec<[f64; 3]> {
+    let mut out = vec![[0.0; 3]; problem.rigids.len()];
+    for (&(r, d), v) in free_dofs(problem).iter().zip(total_forces(problem, k)) {
         out[r][d] = v;
     }
     out

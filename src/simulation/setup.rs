@@ -11,8 +11,7 @@ use crate::contact::{BlockFlexibility, ContactDriver, ContactModel, Flexibility}
 use crate::error::{ContactError, Error};
 use crate::geometry::Domain;
 use crate::mechanics::rigid_modes::{describe_modes, modes_not_held};
-use crate::scene::contact::DEFAULT_ALPHA_SD;
-use crate::scene::{interface_law, rigid_domain, BuiltBody, Scene};
+use crate::scene::{BuiltBody, Problem};
 use crate::simulation::pairing::PairMap;
 use crate::simulation::summary::StageTimes;
 use crate::simulation::suspension::FactorisedBodies;
@@ -38,27 +37,20 @@ pub(crate) struct Condensed {
 }
 
 pub(crate) fn prepare(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     options: &SimulationOptions,
     times: &mut StageTimes,
 ) -> Result<Prepared, Error> {
-    let rigid: Vec<Domain> = scene
-        .rigids
-        .iter()
-        .map(rigid_domain)
-        .collect::<Result<_, _>>()?;
-    let alpha = options
-        .alpha_sd
-        .or(scene.contact.alpha_sd)
-        .unwrap_or(DEFAULT_ALPHA_SD);
+    let rigid: Vec<Domain> = problem.rigids.iter().map(|r| r.domain.clone()).collect();
+    let alpha = options.alpha_sd.unwrap_or(problem.contact.alpha_sd);
     // The pairs first (they need only the unknowns' offsets), so that the
     // factorisation orders the nodes their rows touch last; an error in
     // them is reported after the factorisation's own, as before.
     let tp = Instant::now();
     options
         .progress
-        .stage("pairs", &format!("{} interfaces", scene.interfaces.len()));
+        .stage("pairs", &format!("{} interfaces", problem.interfaces.len()));
     let offsets: Vec<usize> = built
         .iter()
         .scan(0, |o, b| {
@@ -67,7 +59,7 @@ pub(crate) fn prepare(
             Some(first)
         })
         .collect();
-    let candidates = build_interfaces(scene, built, &rigid, &offsets);
+    let candidates = build_interfaces(problem, built, &rigid, &offsets);
     let contact = candidates
         .as_ref()
         .map(|c| contact_nodes(built, &offsets, c))
@@ -81,7 +73,7 @@ pub(crate) fn prepare(
     times.factorisation = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let interfaces = within_search(scene, candidates?, &[]);
+    let interfaces = within_search(problem, candidates?, &[]);
     times.pairs += t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -90,7 +82,7 @@ pub(crate) fn prepare(
         interfaces,
         pair_map,
         model,
-    } = condense(scene, built, &bodies, interfaces)?;
+    } = condense(problem, built, &bodies, interfaces)?;
     times.condensation = t.elapsed().as_secs_f64();
     let lcp_rows = model.lcp_rows();
     Ok(Prepared {
@@ -131,16 +123,16 @@ fn contact_nodes(
 
 /// Maps the pairs (supports on contact nodes) and condenses them.
 pub(crate) fn condense(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     bodies: &FactorisedBodies,
     mut interfaces: Vec<Vec<ContactPair>>,
 ) -> Result<Condensed, Error> {
-    check_suspended_held(scene, built, bodies, &interfaces)?;
-    let pair_map = map_pairs(scene, built, &bodies.offsets, &mut interfaces);
-    let model = contact_model(scene, built, bodies, &interfaces, &pair_map)?;
+    check_suspended_held(problem, built, bodies, &interfaces)?;
+    let pair_map = map_pairs(problem, built, &bodies.offsets, &mut interfaces);
+    let model = contact_model(problem, built, bodies, &interfaces, &pair_map)?;
     let model =
-        crate::simulation::free_rigid::free_translations(scene, &interfaces, &pair_map, model)?;
+        crate::simulation::free_rigid::free_translations(problem, &interfaces, &pair_map, model)?;
     Ok(Condensed {
         interfaces,
         pair_map,
@@ -152,11 +144,11 @@ pub(crate) fn condense(
 /// radius, not a limit) and, per interface, the slave nodes of `taken`
 /// (pairs the detection has brought in: they stay).
 pub(crate) fn within_search(
-    scene: &Scene,
+    problem: &Problem,
     candidates: Vec<Vec<ContactPair>>,
     taken: &[std::collections::BTreeSet<u32>],
 ) -> Vec<Vec<ContactPair>> {
-    scene
+    problem
         .interfaces
         .iter()
         .zip(candidates)
@@ -173,27 +165,23 @@ pub(crate) fn within_search(
         .collect()
 }
 
-fn body_index(scene: &Scene, name: &str) -> Option<usize> {
-    scene.bodies.iter().position(|b| b.name == name)
-}
-
 /// Every candidate pair of every interface (no `max_gap` cut: see
 /// [`within_search`]) with the rigid bodies at `rigid` (their reference or
 /// current positions).
 pub(crate) fn build_interfaces(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     rigid: &[Domain],
     offsets: &[usize],
 ) -> Result<Vec<Vec<ContactPair>>, Error> {
     let side = |name: &str| -> Side<'_> {
-        match body_index(scene, name) {
+        match problem.body_index(name) {
             Some(i) => Side::Deformable {
                 body: &built[i].model,
                 dof_offset: offsets[i],
             },
             None => {
-                let r = scene
+                let r = problem
                     .rigids
                     .iter()
                     .position(|r| r.name == name)
@@ -202,24 +190,24 @@ pub(crate) fn build_interfaces(
             }
         }
     };
-    let steps = crate::scene::load_steps(scene);
+    let steps = problem.load_steps();
     let moved: std::collections::BTreeSet<&str> = steps
         .iter()
         .flat_map(|s| s.1.iter())
         .filter(|m| m.displacement != [0.0, 0.0])
         .map(|m| m.body.as_str())
         .collect();
-    scene
+    problem
         .interfaces
         .iter()
         .map(|it| {
             let pairs = build_pairs_with(
-                it.pairs.scheme(),
+                it.scheme,
                 side(&it.body1),
                 &it.edge1,
                 side(&it.body2),
                 &it.edge2,
-                interface_law(it),
+                it.law,
                 it.gap,
                 f64::INFINITY,
             )
@@ -242,7 +230,7 @@ pub(crate) fn build_interfaces(
 /// A suspended body must be held by some pair: otherwise nothing fixes its
 /// free modes (and Eq. 4.20 alone would give an alpha_sd-sized answer).
 fn check_suspended_held(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     bodies: &FactorisedBodies,
     interfaces: &[Vec<ContactPair>],
@@ -251,8 +239,8 @@ fn check_suspended_held(
         if bodies.modes[i].ncols() == 0 {
             continue;
         }
-        let name = &scene.bodies[i].name;
-        let held: usize = scene
+        let name = &problem.bodies[i].name;
+        let held: usize = problem
             .interfaces
             .iter()
             .zip(interfaces)
@@ -276,7 +264,7 @@ fn check_suspended_held(
 /// `G`, `K^-1 G^T` and `S` of all pairs, with the free rigid-body modes of
 /// the suspended bodies removed exactly.
 fn contact_model(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     bodies: &FactorisedBodies,
     interfaces: &[Vec<ContactPair>],
@@ -304,10 +292,10 @@ fn contact_model(
     // body, nor why.
     let suspended: Vec<String> = (0..built.len())
         .filter(|&i| bodies.modes[i].ncols() > 0)
-        .map(|i| suspended_note(scene, built, bodies, &rows, i))
+        .map(|i| suspended_note(problem, built, bodies, &rows, i))
         .collect();
     let cause =
-        shared_slave_nodes(scene, interfaces, pair_map).or_else(|| free_group(scene, bodies));
+        shared_slave_nodes(problem, interfaces, pair_map).or_else(|| free_group(problem, bodies));
     ContactModel::with_rigid_modes(Box::new(flex), rows, Some(bodies.global_modes())).map_err(
         |source| {
             let mut context = if suspended.is_empty() {
@@ -335,7 +323,7 @@ fn contact_model(
 /// its pairs can hold (with `mu = 0` only the normal rows count): the
 /// contact problem does not fix them.
 fn suspended_note(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     bodies: &FactorisedBodies,
     rows: &[crate::contact::pairs::PairRows],
@@ -366,7 +354,7 @@ fn suspended_note(
         }
     }
     let free = describe_modes(nodes, modes);
-    let name = &scene.bodies[i].name;
+    let name = &problem.bodies[i].name;
     let unheld = modes_not_held(modes, &held);
     if unheld.ncols() == 0 {
         return format!(
@@ -391,8 +379,8 @@ fn suspended_note(
 /// Suspended bodies whose interfaces join them only to one another (no
 /// rigid body, no supported body among them): whatever their contact rows,
 /// the group moves as one and nothing holds it.
-fn free_group(scene: &Scene, bodies: &FactorisedBodies) -> Option<String> {
-    let n = scene.bodies.len();
+fn free_group(problem: &Problem, bodies: &FactorisedBodies) -> Option<String> {
+    let n = problem.bodies.len();
     // Union-find over the deformable bodies; a rigid body anchors.
     let mut parent: Vec<usize> = (0..n).collect();
     fn root(p: &mut [usize], i: usize) -> usize {
@@ -407,8 +395,8 @@ fn free_group(scene: &Scene, bodies: &FactorisedBodies) -> Option<String> {
     for (i, a) in anchored.iter_mut().enumerate() {
         *a = bodies.modes[i].ncols() == 0;
     }
-    for it in &scene.interfaces {
-        match (body_index(scene, &it.body1), body_index(scene, &it.body2)) {
+    for it in &problem.interfaces {
+        match (problem.body_index(&it.body1), problem.body_index(&it.body2)) {
             (Some(a), Some(b)) => {
                 let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
                 parent[ra] = rb;
@@ -428,7 +416,7 @@ fn free_group(scene: &Scene, bodies: &FactorisedBodies) -> Option<String> {
     for i in 0..n {
         let r = root(&mut parent, i);
         if !held[r] {
-            groups.entry(r).or_default().push(&scene.bodies[i].name);
+            groups.entry(r).or_default().push(&problem.bodies[i].name);
         }
     }
     let group = groups.into_values().next()?;
@@ -445,7 +433,7 @@ fn free_group(scene: &Scene, bodies: &FactorisedBodies) -> Option<String> {
 /// master, so a body between two others (a disk between two plates) pairs
 /// each node with both, and the pairs constrain the same motion twice.
 fn shared_slave_nodes(
-    scene: &Scene,
+    problem: &Problem,
     interfaces: &[Vec<ContactPair>],
     pair_map: &PairMap,
 ) -> Option<String> {
@@ -456,7 +444,7 @@ fn shared_slave_nodes(
             if let Some(dof) = pair_map.sides[g].0 {
                 match first.get(&dof) {
                     Some(&other) if other != it => {
-                        let (a, b) = (&scene.interfaces[other], &scene.interfaces[it]);
+                        let (a, b) = (&problem.interfaces[other], &problem.interfaces[it]);
                         let node = &pair_map.where_is[g];
                         let missing: Vec<&str> = [a, b]
                             .iter()
@@ -503,7 +491,7 @@ fn shared_slave_nodes(
 /// ones ([`is_supported`]: no LCP row, no traction; open if their gap is
 /// open, else the support carries the contact reaction).
 fn map_pairs(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     offsets: &[usize],
     interfaces: &mut [Vec<ContactPair>],
@@ -514,7 +502,7 @@ fn map_pairs(
         sides: Vec::new(),
     };
     let mut in_model = 0;
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces.iter_mut()) {
+    for (it, pairs) in problem.interfaces.iter().zip(interfaces.iter_mut()) {
         for (k, p) in pairs.iter_mut().enumerate() {
             let (slave, edge, master) = if p.slave_is_body2 {
                 (&it.body2, &it.edge2, &it.body1)
@@ -522,12 +510,12 @@ fn map_pairs(
                 (&it.body1, &it.edge1, &it.body2)
             };
             let j = p.slave_node as usize;
-            let master_side = body_index(scene, master).map(|mi| {
+            let master_side = problem.body_index(master).map(|mi| {
                 let range = offsets[mi]..offsets[mi] + built[mi].model.ndof();
                 (range, built[mi].fixed.as_slice())
             });
             let mut supported = false;
-            match body_index(scene, slave) {
+            match problem.body_index(slave) {
                 Some(bi) => {
                     let xj = built[bi].model.nodes[j];
                     map.where_is.push(format!(

@@ -8,7 +8,7 @@ use nalgebra::DVector;
 use crate::contact::pairs::ContactPair;
 use crate::contact::PairResult;
 use crate::error::Error;
-use crate::scene::{BuiltBody, Scene};
+use crate::scene::{BuiltBody, Problem};
 use crate::simulation::equilibrium::{
     equilibrium_residuals, resolvable, without_translation, EquilibriumScales, EQUILIBRIUM_RTOL,
 };
@@ -36,7 +36,7 @@ pub(super) struct Verified {
 /// pair, the geometry of the deformed bodies ([`crate::simulation::verify`],
 /// [`SceneOutlines`]). A failing check is the step's error.
 pub(super) fn verified(
-    (scene, built, bodies, pairing): (&Scene, &[BuiltBody], &FactorisedBodies, &Pairing),
+    (problem, built, bodies, pairing): (&Problem, &[BuiltBody], &FactorisedBodies, &Pairing),
     (results, contact_force, rigid_total): (&[PairResult], &DVector<f64>, &[[f64; 2]]),
     (k, loads, length, outlines): (usize, &[Vec<f64>], f64, &SceneOutlines),
     (scales, check_scales): (&mut EquilibriumScales, &mut CheckScales),
@@ -69,7 +69,7 @@ pub(super) fn verified(
         )));
     }
     let mut checks = step_checks(
-        scene,
+        problem,
         (&pairing.interfaces, &pairing.pair_map, results),
         rigid_total,
         &pairing.driver.u,
@@ -82,7 +82,7 @@ pub(super) fn verified(
     let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
     checks.overlap = outlines.check((&models, &u_bodies), length, check_scales);
     let rigid_bodies = rigid_body_steps(
-        scene,
+        problem,
         k,
         (&pairing.interfaces, results),
         (outlines.rigid_shift(), &outlines.rigid_rotation()),
@@ -107,7 +107,7 @@ pub(super) fn verified(
 /// The independent checks of a step ([`crate::simulation::verify`]).
 #[allow(clippy::too_many_arguments)]
 fn step_checks(
-    scene: &Scene,
+    problem: &Problem,
     (interfaces, pair_map, results): (&[Vec<ContactPair>], &PairMap, &[PairResult]),
     rigid_total: &[[f64; 2]],
     u: &DVector<f64>,
@@ -120,7 +120,7 @@ fn step_checks(
     let mut checks = StepChecks::default();
     let mut first = 0;
     let mut views = Vec::new();
-    for (it, pairs) in scene.interfaces.iter().zip(interfaces) {
+    for (it, pairs) in problem.interfaces.iter().zip(interfaces) {
         let range = first..first + pairs.len();
         views.push(InterfacePairs {
             name: &it.name,

@@ -13,8 +13,8 @@ use crate::contact::{ContactDriver, Flexibility, StepLoad, StepReport};
 use crate::error::Error;
 use crate::geometry::Domain;
 use crate::output::dir::OutputDir;
-use crate::scene::contact::RigidMove;
-use crate::scene::{load_steps, BuiltBody, Scene};
+use crate::scene::RigidMove;
+use crate::scene::{BuiltBody, Problem};
 use crate::simulation::detection;
 use crate::simulation::dump::LcpDump;
 use crate::simulation::equilibrium::EquilibriumScales;
@@ -41,14 +41,14 @@ use crate::simulation::{length_scale, Results, SimulationOptions};
 /// each step's LCP there (`--dump-lcp`: `step<k>.dat`), and the failing step's too
 /// when the run fails.
 pub fn solve_steps(
-    scene: &Scene,
+    problem: &Problem,
     built: Vec<BuiltBody>,
     options: &SimulationOptions,
     times: StageTimes,
     dump: Option<OutputDir>,
 ) -> Result<Results, Error> {
     let mut dump = dump.map(LcpDump::new);
-    let result = solve_steps_dumping(scene, built, options, times, &mut dump);
+    let result = solve_steps_dumping(problem, built, options, times, &mut dump);
     match (dump, &result) {
         (Some(d), Ok(_)) => {
             d.finish()?;
@@ -62,7 +62,7 @@ pub fn solve_steps(
 
 /// [`solve_steps`] with the dump in progress.
 fn solve_steps_dumping(
-    scene: &Scene,
+    problem: &Problem,
     built: Vec<BuiltBody>,
     options: &SimulationOptions,
     mut times: StageTimes,
@@ -76,21 +76,21 @@ fn solve_steps_dumping(
         lcp_rows,
         alpha,
         rigid,
-    } = prepare(scene, &built, options, &mut times)?;
-    driver.accept_residual = scene.contact.accept_residual;
+    } = prepare(problem, &built, options, &mut times)?;
+    driver.accept_residual = problem.contact.accept_residual;
     driver.keep_problem = dump.is_some();
-    driver.warm_start = scene.contact.warm_start && !options.no_warm_start;
+    driver.warm_start = problem.contact.warm_start && !options.no_warm_start;
     let mut pairing = Pairing {
         interfaces,
         pair_map,
         driver,
         lcp_rows,
     };
-    let solver = scene.contact.method()?.solver();
+    let solver = problem.contact.method.solver();
     let qp = lcp::QpSolver::default();
-    let cross: Option<&dyn lcp::LcpSolver> = scene.contact.qp_cross_check.then_some(&qp as _);
+    let cross: Option<&dyn lcp::LcpSolver> = problem.contact.qp_cross_check.then_some(&qp as _);
 
-    let steps = load_steps(scene);
+    let steps = problem.load_steps();
     options.progress.stage(
         "steps",
         &format!("{} load steps, {} LCP rows", steps.len(), pairing.lcp_rows),
@@ -104,8 +104,8 @@ fn solve_steps_dumping(
     let mut lcp_seconds = 0.0;
     let length = length_scale(&built);
     let mut rigid_total = vec![[0.0; 2]; pairing.pair_map.model_of.len()];
-    let mut outlines = SceneOutlines::new(scene, &built)?;
-    let detect = detection::needed(scene, &steps);
+    let mut outlines = SceneOutlines::new(problem, &built)?;
+    let detect = detection::needed(problem, &steps);
     // The largest equilibrium scales of the steps so far (all bodies, per
     // body): a step whose loads vanish (unloading to zero) is judged
     // against them, not against round-off.
@@ -116,7 +116,7 @@ fn solve_steps_dumping(
         prev_factor = *factor;
         // Each body's total loads at the end of the step.
         let loads: Vec<Vec<f64>> = built.iter().map(|b| b.load_at(k, *factor)).collect();
-        let mut rigid_gap = rigid_gaps(scene, &pairing.interfaces, moves);
+        let mut rigid_gap = rigid_gaps(problem, &pairing.interfaces, moves);
         outlines.move_rigid(moves);
         for (total, g) in rigid_total.iter_mut().zip(&rigid_gap) {
             total[0] += g[0];
@@ -124,7 +124,7 @@ fn solve_steps_dumping(
         }
         let (report, passes, (accepted_any, judged_any), detection_passes) = solve_with_detection(
             &mut pairing,
-            (scene, &built, &bodies, &rigid),
+            (problem, &built, &bodies, &rigid),
             (solver.as_ref(), cross),
             (k, df, moves, &loads),
             (options.max_sd_passes, alpha, detect, length),
@@ -152,7 +152,7 @@ fn solve_steps_dumping(
             checks,
             rigid_bodies,
         } = verified(
-            (scene, &built, &bodies, &pairing),
+            (problem, &built, &bodies, &pairing),
             (&results, &totals.contact_force, &rigid_total),
             (k, &loads, length, &outlines),
             (&mut scales, &mut check_scales),
@@ -173,7 +173,7 @@ fn solve_steps_dumping(
             normal_force: totals.normal,
             tangential_force: totals.tangential,
             states: totals.states,
-            profiles: step_profiles(scene, &built, &step_records, *factor),
+            profiles: step_profiles(problem, &built, &step_records, *factor),
             equilibrium_residual,
             rigid_bodies,
         });
@@ -189,7 +189,7 @@ fn solve_steps_dumping(
     times.lcp = lcp_seconds;
 
     let summary = run_summary(
-        (scene, &built, &bodies, &pairing),
+        (problem, &built, &bodies, &pairing),
         &steps,
         step_summaries,
         times,
@@ -208,28 +208,28 @@ fn solve_steps_dumping(
 
 /// The run's `summary.json` from its steps.
 fn run_summary(
-    (scene, built, bodies, pairing): (&Scene, &[BuiltBody], &FactorisedBodies, &Pairing),
+    (problem, built, bodies, pairing): (&Problem, &[BuiltBody], &FactorisedBodies, &Pairing),
     steps: &[(f64, Vec<RigidMove>)],
     step_summaries: Vec<StepSummary>,
     times: StageTimes,
     alpha: f64,
 ) -> Summary {
-    let effects = effects(scene, &pairing.interfaces, bodies, steps);
+    let effects = effects(problem, &pairing.interfaces, bodies, steps);
     let interface_summaries = interface_summaries(
-        scene,
+        problem,
         &pairing.interfaces,
         &pairing.pair_map,
         pairing.driver.model(),
     );
     Summary {
         effects,
-        solver: scene.contact.solver.clone(),
+        solver: problem.contact.solver.clone(),
         lcp_rows: pairing.lcp_rows,
         interfaces: interface_summaries,
         steps: step_summaries,
         stage_seconds: times,
         alpha_sd: bodies.any_suspended().then_some(alpha),
-        accept_residual: scene.contact.accept_residual,
+        accept_residual: problem.contact.accept_residual,
         linear_solver: built
             .iter()
             .enumerate()
@@ -243,12 +243,12 @@ fn run_summary(
 /// Each interface's pressure profile after a step (`factor` its load
 /// factor), with Hertz's where the interface asks for it.
 fn step_profiles(
-    scene: &Scene,
+    problem: &Problem,
     built: &[BuiltBody],
     step_records: &[Vec<crate::contact::record::PairRecord>],
     factor: f64,
 ) -> Vec<InterfaceProfile> {
-    scene
+    problem
         .interfaces
         .iter()
         .zip(step_records)
@@ -257,9 +257,11 @@ fn step_profiles(
             let centre = it.hertz.as_ref().map(|h| h.centre);
             let mut profile = InterfaceProfile::from_records(&it.name, pairs, centre);
             profile.hertz_formula =
-                super::hertz::hertz_formula(scene, built, i, factor).map(|(a, p0)| HertzEllipse {
-                    half_width: a,
-                    peak: p0,
+                super::hertz::hertz_formula(problem, built, i, factor).map(|(a, p0)| {
+                    HertzEllipse {
+                        half_width: a,
+                        peak: p0,
+                    }
                 });
             profile
         })
@@ -274,7 +276,7 @@ fn step_profiles(
 #[allow(clippy::type_complexity)]
 fn solve_with_detection(
     p: &mut Pairing,
-    (scene, built, bodies, rigid): (&Scene, &[BuiltBody], &FactorisedBodies, &[Domain]),
+    (problem, built, bodies, rigid): (&Problem, &[BuiltBody], &FactorisedBodies, &[Domain]),
     (solver, cross): (&dyn lcp::LcpSolver, Option<&dyn lcp::LcpSolver>),
     (k, df, moves, loads): (usize, f64, &[RigidMove], &[Vec<f64>]),
     (max_sd_passes, alpha, detect, length): (usize, f64, bool, f64),
@@ -300,7 +302,7 @@ fn solve_with_detection(
             &mut p.driver,
             (built, bodies),
             (solver, cross),
-            (k + 1, df, model_gap, force_increments(scene, k)),
+            (k + 1, df, model_gap, force_increments(problem, k)),
             max_sd_passes,
             alpha,
         )
@@ -308,13 +310,13 @@ fn solve_with_detection(
             if let Some(d) = dump.as_mut() {
                 d.pending(k + 1, p.driver.take_last_problem());
             }
-            match with_free_rigid_hint(e, scene, k) {
+            match with_free_rigid_hint(e, problem, k) {
                 e @ Error::Step { .. } => with_free_body_hint(e, built, bodies, loads),
                 hinted => hinted,
             }
         })?;
         let free_moved = apply_motion(
-            scene,
+            problem,
             (&p.interfaces, &solved.0.rigid_motion),
             outlines,
             rigid_total,
@@ -324,11 +326,11 @@ fn solve_with_detection(
         }
         // The pairs of the configuration reached.
         let masters = detection::moved(rigid, outlines.rigid_shift());
-        let candidates = build_interfaces(scene, built, &masters, &bodies.offsets)?;
+        let candidates = build_interfaces(problem, built, &masters, &bodies.offsets)?;
         let taken = detection::in_contact(&p.interfaces, &candidates, &p.driver.u);
-        let next = within_search(scene, candidates, &taken);
+        let next = within_search(problem, candidates, &taken);
         let rotation = outlines.rigid_rotation();
-        let seen = translation_part(scene, &p.interfaces, rigid_total, &rotation);
+        let seen = translation_part(problem, &p.interfaces, rigid_total, &rotation);
         if detection::same_pairing(&p.interfaces, &seen, &next, length) {
             return Ok((solved.0, solved.1, solved.2, detection_passes));
         }
@@ -347,7 +349,7 @@ fn solve_with_detection(
                 detection::MAX_DETECTION_PASSES
             )));
         }
-        let found = condense(scene, built, bodies, next)?;
+        let found = condense(problem, built, bodies, next)?;
         let results = detection::carried_over(
             (&p.interfaces, &p.pair_map, &step_start.0),
             (&found.interfaces, &found.pair_map),
@@ -358,7 +360,7 @@ fn solve_with_detection(
         // The new pairs measure their gaps from the masters where the
         // step leaves them: of the step's rigid motion only the
         // tangential part is left (the slip it drives).
-        *rigid_gap = rigid_gaps(scene, &found.interfaces, moves)
+        *rigid_gap = rigid_gaps(problem, &found.interfaces, moves)
             .into_iter()
             .map(|g| [0.0, g[1]])
             .collect();
@@ -417,17 +419,20 @@ fn solve_step(
 
 /// Which effects the run had to model.
 fn effects(
-    scene: &Scene,
+    problem: &Problem,
     interfaces: &[Vec<ContactPair>],
     bodies: &FactorisedBodies,
     steps: &[(f64, Vec<RigidMove>)],
 ) -> Effects {
     Effects {
         contact: !interfaces.is_empty(),
-        friction: scene.interfaces.iter().any(|i| i.mu > 0.0),
-        tangential_adhesion: scene.interfaces.iter().any(|i| i.a_s > 0.0),
-        normal_adhesion: scene.interfaces.iter().any(|i| i.a_n > 0.0),
-        debonding_loop: scene.interfaces.iter().any(|i| i.a_n > 0.0 || i.a_s > 0.0),
+        friction: problem.interfaces.iter().any(|i| i.law.mu > 0.0),
+        tangential_adhesion: problem.interfaces.iter().any(|i| i.law.a_s > 0.0),
+        normal_adhesion: problem.interfaces.iter().any(|i| i.law.a_n > 0.0),
+        debonding_loop: problem
+            .interfaces
+            .iter()
+            .any(|i| i.law.a_n > 0.0 || i.law.a_s > 0.0),
         suspended_regularisation: bodies.any_suspended(),
         rigid_motion: steps.iter().any(|s| !s.1.is_empty()),
         steps: steps.len(),

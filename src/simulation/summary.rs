@@ -10,7 +10,7 @@ use crate::contact::law::{InterfaceLaw, PairState};
 use crate::contact::profile::{fit_hertz, is_hertz_like};
 use crate::contact::record::PairRecord;
 use crate::contact::LcpReport;
-use crate::scene::schema::Units;
+use crate::scene::Units;
 use crate::simulation::verify::StepChecks;
 
 /// Per-body summary of a run.

@@ -14,7 +14,7 @@
 use std::path::Path;
 
 use crate::error::Error;
-use crate::scene::{load_steps, Scene};
+use crate::scene::Problem;
 use crate::simulation::resources::{human_bytes, Estimate};
 
 /// The file limit unless `--max-files` sets another.
@@ -56,28 +56,28 @@ pub struct Volume {
 
 /// The files and bytes `scene` will write, from the resource guard's
 /// `estimate` of its nodes and contact rows.
-pub fn volume(scene: &Scene, estimate: &Estimate) -> Volume {
+pub fn volume(problem: &Problem, estimate: &Estimate) -> Volume {
     let stepped =
-        !scene.interfaces.is_empty() || !scene.rigids.is_empty() || !scene.steps.is_empty();
-    let steps = load_steps(scene).len() as u64;
+        !problem.interfaces.is_empty() || !problem.rigids.is_empty() || !problem.steps.is_empty();
+    let steps = problem.load_steps().len() as u64;
     let nodes: f64 = estimate.bodies.iter().map(|b| b.nodes as f64).sum();
     // A pair has 1 or 3 rows: the rows bound the pairs.
     let pairs = estimate.contact_rows as f64;
     let (bodies, rigids, interfaces) = (
-        scene.bodies.len() as u64,
-        scene.rigids.len() as u64,
-        scene.interfaces.len() as u64,
+        problem.bodies.len() as u64,
+        problem.rigids.len() as u64,
+        problem.interfaces.len() as u64,
     );
     let mut files = 2; // summary.json, the manifest
     let mut bytes = 2.0 * FILE_BYTES + steps as f64 * FILE_BYTES;
     let s = steps as f64;
-    if scene.output.csv {
+    if problem.output.csv {
         let per_file = NODE_CSV_BYTES * nodes + FILE_BYTES;
         let count = 1 + if stepped { steps } else { 0 };
         files += count;
         bytes += count as f64 * per_file;
     }
-    if scene.output.vtk {
+    if problem.output.vtk {
         let per_step = bodies + rigids + if stepped { interfaces } else { 0 };
         files += steps * per_step + 1;
         bytes += s * (NODE_VTU_BYTES * nodes + per_step as f64 * FILE_BYTES);
@@ -101,12 +101,12 @@ pub fn volume(scene: &Scene, estimate: &Estimate) -> Volume {
 /// Refuses `scene` when what it will write into `out_dir` exceeds
 /// `limits`; returns the volume otherwise.
 pub fn check(
-    scene: &Scene,
+    problem: &Problem,
     estimate: &Estimate,
     out_dir: &Path,
     limits: &VolumeLimits,
 ) -> Result<Volume, Error> {
-    let v = volume(scene, estimate);
+    let v = volume(problem, estimate);
     let max_files = limits.max_files.unwrap_or(DEFAULT_MAX_FILES);
     let (max_bytes, source) = match limits.max_bytes {
         Some(b) => (b, "--max-output".to_string()),

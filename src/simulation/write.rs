@@ -12,7 +12,7 @@ use std::time::Instant;
 use crate::contact::record::PairRecord;
 use crate::error::Error;
 use crate::output::{contact as contact_out, csv, plot, vtu};
-use crate::scene::{load_steps, rigid_domain, Scene};
+use crate::scene::Problem;
 use crate::simulation::Results;
 
 pub use crate::output::dir::{check_output_dir, OutputDir, MANIFEST};
@@ -28,12 +28,12 @@ pub use crate::output::dir::{check_output_dir, OutputDir, MANIFEST};
 /// steps, per interface `contact_<interface>_step<k>.csv` and one plot
 /// `contact_<interface>.svg`; `summary.json`.
 pub fn write_results(
-    scene: &Scene,
+    problem: &Problem,
     results: &mut Results,
     mut out: OutputDir,
 ) -> Result<Vec<PathBuf>, Error> {
     let t = Instant::now();
-    write_all(scene, results, &mut out, t)?;
+    write_all(problem, results, &mut out, t)?;
     out.commit()
 }
 
@@ -51,7 +51,7 @@ pub const COLLECTION: &str = "results.pvd";
 
 /// Stages every output of a solved run in `out`.
 fn write_all(
-    scene: &Scene,
+    problem: &Problem,
     res: &mut Results,
     out: &mut OutputDir,
     t: Instant,
@@ -59,10 +59,10 @@ fn write_all(
     let dir = out.path().to_path_buf();
     let mut put = |name: String, contents: &[u8]| out.put(&name, contents);
     let in_memory = |name: &str, e: std::io::Error| Error::io(dir.join(name), e);
-    let steps = load_steps(scene);
+    let steps = problem.load_steps();
     let factor = |k: usize| steps.get(k).map_or(1.0, |s| s.0);
     if res.stepped {
-        for (name, bytes) in contact_files(scene, res, &dir)? {
+        for (name, bytes) in contact_files(problem, res, &dir)? {
             put(name, &bytes)?;
         }
     }
@@ -70,12 +70,12 @@ fn write_all(
     // steps, and final.
     let nsteps = res.u_steps.len();
     let mut collection = Vec::new();
-    let rigid_loops: Vec<Vec<Vec<[f64; 2]>>> = if scene.output.vtk && res.stepped {
-        scene
+    let rigid_loops: Vec<Vec<Vec<[f64; 2]>>> = if problem.output.vtk && res.stepped {
+        problem
             .rigids
             .iter()
-            .map(|r| rigid_domain(r).map(|d| d.loops.into_iter().map(|l| l.points).collect()))
-            .collect::<Result<_, _>>()?
+            .map(|r| r.domain.loops.iter().map(|l| l.points.clone()).collect())
+            .collect()
     } else {
         Vec::new()
     };
@@ -88,7 +88,7 @@ fn write_all(
             .zip(us)
             .map(|(b, u)| b.model.stresses_of(u))
             .collect();
-        if scene.output.csv && (res.stepped || last) {
+        if problem.output.csv && (res.stepped || last) {
             let rows: Vec<csv::BodyResult<'_>> = res
                 .bodies
                 .iter()
@@ -109,7 +109,7 @@ fn write_all(
                 put("nodes.csv".into(), &bytes)?;
             }
         }
-        if !scene.output.vtk {
+        if !problem.output.vtk {
             continue;
         }
         // ParaView: one piece per body, rigid body and interface per step.
@@ -143,7 +143,12 @@ fn write_all(
             piece(&m.name, format!("{}_step{step}.vtu", m.name), &p)?;
         }
         let moves = steps.get(k).map(|s| s.1.as_slice()).unwrap_or(&[]);
-        for ((r, loops), total) in scene.rigids.iter().zip(&rigid_loops).zip(&mut rigid_total) {
+        for ((r, loops), total) in problem
+            .rigids
+            .iter()
+            .zip(&rigid_loops)
+            .zip(&mut rigid_total)
+        {
             for m in moves.iter().filter(|m| m.body == r.name) {
                 total.0[0] += m.displacement[0];
                 total.0[1] += m.displacement[1];
@@ -157,19 +162,19 @@ fn write_all(
                     .map(|b| (b.displacement, b.rotation))
             });
             let (d, theta) = solved.unwrap_or(*total);
-            let p = vtu::rigid_piece(loops, (d, (theta, r.reference_point())), step, f);
+            let p = vtu::rigid_piece(loops, (d, (theta, r.reference)), step, f);
             piece(&r.name, format!("{}_step{step}.vtu", r.name), &p)?;
         }
         if res.stepped {
             let step_pairs = res.pairs.get(k).map(Vec::as_slice).unwrap_or(&[]);
-            for (it, recs) in scene.interfaces.iter().zip(step_pairs) {
+            for (it, recs) in problem.interfaces.iter().zip(step_pairs) {
                 let p = vtu::pairs_piece(recs, step, f);
                 let name = format!("contact_{}", it.name);
                 piece(&name, format!("{name}_step{step}.pairs.vtu"), &p)?;
             }
         }
     }
-    if scene.output.vtk {
+    if problem.output.vtk {
         put(COLLECTION.into(), vtu::pvd(&collection).as_bytes())?;
     }
     res.summary.stage_seconds.output = t.elapsed().as_secs_f64();
@@ -181,22 +186,22 @@ fn write_all(
 /// The contact CSVs per interface and step and each interface's plot,
 /// as `(file name, contents)`.
 fn contact_files(
-    scene: &Scene,
+    problem: &Problem,
     res: &Results,
     dir: &std::path::Path,
 ) -> Result<Vec<(String, Vec<u8>)>, Error> {
     let in_memory = |name: &str, e: std::io::Error| Error::io(dir.join(name), e);
-    let steps = load_steps(scene);
+    let steps = problem.load_steps();
     let factor = |k: usize| steps.get(k).map_or(1.0, |s| s.0);
     let mut files = Vec::new();
     for (k, step) in res.pairs.iter().enumerate() {
-        for (it, recs) in scene.interfaces.iter().zip(step) {
+        for (it, recs) in problem.interfaces.iter().zip(step) {
             let name = format!("contact_{}_step{}.csv", it.name, k + 1);
             let bytes = contact_out::pairs_csv(recs).map_err(|e| in_memory(&name, e))?;
             files.push((name, bytes));
         }
     }
-    for (i, it) in scene.interfaces.iter().enumerate() {
+    for (i, it) in problem.interfaces.iter().enumerate() {
         let per_step: Vec<plot::StepPairs<'_>> = res
             .pairs
             .iter()
@@ -207,15 +212,15 @@ fn contact_files(
                     step: k + 1,
                     factor: factor(k),
                     recs,
-                    hertz: hertz_curve(scene, res, i, k, recs),
+                    hertz: hertz_curve(problem, res, i, k, recs),
                 })
             })
             .collect();
         let name = format!("contact_{}.svg", it.name);
         let defaults = plot::PlotUnits::default();
         let units = plot::PlotUnits {
-            length: scene.units.length.clone().unwrap_or(defaults.length),
-            stress: scene.units.stress.clone().unwrap_or(defaults.stress),
+            length: problem.units.length.clone().unwrap_or(defaults.length),
+            stress: problem.units.stress.clone().unwrap_or(defaults.stress),
         };
         let svg =
             plot::interface_svg(&it.name, &per_step, &units).map_err(|e| in_memory(&name, e))?;
@@ -228,13 +233,13 @@ fn contact_files(
 /// formula's `(a, p0)` of the step's summary profile, centred at the
 /// interface's declared first contact point.
 fn hertz_curve(
-    scene: &Scene,
+    problem: &Problem,
     res: &Results,
     i: usize,
     k: usize,
     recs: &[PairRecord],
 ) -> Option<plot::HertzCurve> {
-    let centre = scene.interfaces.get(i)?.hertz.as_ref()?.centre;
+    let centre = problem.interfaces.get(i)?.hertz.as_ref()?.centre;
     let h = res
         .summary
         .steps
