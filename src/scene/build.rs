@@ -8,7 +8,9 @@ use super::kinds;
 use super::schema::*;
 use crate::error::Error;
 use crate::geometry::nodes;
+use crate::mechanics::{Material, PlaneMode};
 use crate::model::BodyModel;
+use crate::rpim::RpimParams;
 
 /// A traction as a function of the point and the outward normal.
 type TractionFn = Box<dyn Fn([f64; 2], [f64; 2]) -> [f64; 2]>;
@@ -88,19 +90,132 @@ fn increment(curve: &[f64], k: usize) -> f64 {
     curve[k] - if k == 0 { 0.0 } else { curve[k - 1] }
 }
 
+/// What a deformable body is made of: its material and plane mode, and
+/// the integration settings of its stiffness (RPIM parameters and the
+/// sub-cell weight).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodySettings {
+    /// Material.
+    pub material: Material,
+    /// Plane stress or plane strain.
+    pub plane: PlaneMode,
+    /// Shape functions' parameters.
+    pub rpim: RpimParams,
+    /// Sub-cell weight `beta` of the stiffness (0: the paper's SCNI).
+    pub subcell_weight: f64,
+}
+
+/// What a body's discretisation needs beyond its settings, its defaults
+/// applied and its amplitudes resolved to factors.
+#[derive(Debug, Clone)]
+pub(super) struct Recipe {
+    /// The body's index in the scene (its errors name `body[index]`).
+    index: usize,
+    geometry: GeometrySpec,
+    irregularity: Option<IrregularitySpec>,
+    conditions: Vec<Condition>,
+    loads: Vec<EdgeLoad>,
+    /// The body force and its own curve over the steps.
+    body_force: Option<([f64; 2], Option<Vec<f64>>)>,
+}
+
+/// An essential condition on an edge or on the node nearest a point.
+#[derive(Debug, Clone)]
+struct Condition {
+    edge: Option<String>,
+    point: Option<[f64; 2]>,
+    ux: Option<Prescribed>,
+    uy: Option<Prescribed>,
+    curve: Option<Vec<f64>>,
+}
+
+/// An edge load.
+#[derive(Debug, Clone)]
+struct EdgeLoad {
+    edge: String,
+    traction: Traction,
+    curve: Option<Vec<f64>>,
+}
+
+/// A traction's form.
+#[derive(Debug, Clone, Copy)]
+enum Traction {
+    Pressure(f64),
+    Uniform([f64; 2]),
+    Quadratic(TractionPoly),
+}
+
+/// Body `index` of `scene`: its settings, its name and its recipe.
+pub(super) fn resolve_body(scene: &Scene, index: usize) -> (String, BodySettings, Recipe) {
+    let b = &scene.bodies[index];
+    let rpim = b.rpim.unwrap_or(scene.rpim);
+    let curve = |a: &Option<AmplitudeRef>| a.as_ref().map(|a| amplitude::curve(scene, a));
+    let settings = BodySettings {
+        material: b.material.material(),
+        plane: scene.analysis.plane.mode(),
+        rpim: rpim.params(),
+        subcell_weight: rpim.subcell_weight,
+    };
+    let conditions = b
+        .bcs
+        .iter()
+        .map(|bc| Condition {
+            edge: bc.edge.clone(),
+            point: bc.point,
+            ux: bc.ux,
+            uy: bc.uy,
+            curve: curve(&bc.amplitude),
+        })
+        .collect();
+    let loads = b
+        .loads
+        .iter()
+        .map(|l| EdgeLoad {
+            edge: l.edge.clone(),
+            traction: match (l.pressure, l.traction, l.traction_poly) {
+                (Some(p), _, _) => Traction::Pressure(p),
+                (None, Some(t), _) => Traction::Uniform(t),
+                (None, None, Some(tp)) => Traction::Quadratic(tp),
+                _ => unreachable!("validated"),
+            },
+            curve: curve(&l.amplitude),
+        })
+        .collect();
+    let recipe = Recipe {
+        index,
+        geometry: b.geometry.clone(),
+        irregularity: b.irregularity,
+        conditions,
+        loads,
+        body_force: b.body_force.map(|bf| (bf, curve(&b.body_force_amplitude))),
+    };
+    (b.name.clone(), settings, recipe)
+}
+
 /// Builds body `index` of `scene` (node files relative to `base`).
 pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody, Error> {
-    let b = &scene.bodies[index];
-    let p = format!("body[{index}]");
+    let (name, settings, recipe) = resolve_body(scene, index);
+    discretise(&name, &settings, &recipe, base)
+}
+
+/// Discretises the body `name` of `settings` and `recipe` (node files
+/// relative to `base`) with its supports and loads.
+pub(super) fn discretise(
+    name: &str,
+    settings: &BodySettings,
+    recipe: &Recipe,
+    base: &Path,
+) -> Result<BuiltBody, Error> {
+    let p = format!("body[{}]", recipe.index);
     let g = format!("{p}.geometry");
     let wrap = |e: Error| match e {
         Error::Geometry(m) => Error::scene(&g, m),
         o => o,
     };
-    let (domain, mut set) = kinds::of(&b.geometry)
+    let (domain, mut set) = kinds::of(&recipe.geometry)
         .domain_and_nodes(base)
         .map_err(wrap)?;
-    if let Some(ir) = &b.irregularity {
+    if let Some(ir) = &recipe.irregularity {
         nodes::irregularize(&domain, &mut set, ir.alpha_ir, ir.seed).map_err(wrap)?;
     }
     if let Some((i, j, d1, d2)) = nodes::coincident_nodes(&set.points) {
@@ -119,19 +234,18 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
             ),
         ));
     }
-    let rpim = b.rpim.unwrap_or(scene.rpim);
     let model = BodyModel::with_subcell_weight(
-        &b.name,
+        name,
         domain,
         set.points,
-        b.material.material(),
-        scene.analysis.plane.mode(),
-        rpim.params(),
-        rpim.subcell_weight,
+        settings.material,
+        settings.plane,
+        settings.rpim,
+        settings.subcell_weight,
     )
     .map_err(wrap)?;
-    let (fixed, u_prescribed, mut parts) = essential_conditions(scene, &p, b, &model)?;
-    let (f, load_parts) = load_vector(scene, b, &model)?;
+    let (fixed, u_prescribed, mut parts) = essential_conditions(&p, name, recipe, &model)?;
+    let (f, load_parts) = load_vector(recipe, &model)?;
     parts.extend(load_parts);
     Ok(BuiltBody {
         model,
@@ -146,22 +260,23 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
 /// factor, and the conditions with their own amplitude.
 type Essential = (Vec<bool>, Vec<f64>, Vec<AmplitudePart>);
 
-/// The fixed-dof mask and the prescribed values of body `b` (path `p`):
+/// The fixed-dof mask and the prescribed values of the body `name` (path
+/// `p`) of `recipe`:
 /// those that follow the steps' factor, and one part per condition with
 /// its own amplitude.
 fn essential_conditions(
-    scene: &Scene,
     p: &str,
-    b: &BodySpec,
+    name: &str,
+    recipe: &Recipe,
     model: &BodyModel,
 ) -> Result<Essential, Error> {
     let n = model.nodes.len();
     let mut fixed = vec![false; 2 * n];
     let mut base = vec![0.0; 2 * n];
     let mut parts = Vec::new();
-    for (k, bc) in b.bcs.iter().enumerate() {
-        let mut own = bc.amplitude.as_ref().map(|a| AmplitudePart {
-            curve: amplitude::curve(scene, a),
+    for (k, bc) in recipe.conditions.iter().enumerate() {
+        let mut own = bc.curve.as_ref().map(|curve| AmplitudePart {
+            curve: curve.clone(),
             f: vec![0.0; 2 * n],
             u: vec![0.0; 2 * n],
         });
@@ -180,7 +295,7 @@ fn essential_conditions(
                         format!(
                             "({}, {}) is {d:.3e} from the nearest node of body '{}', more than \
                              its mean spacing {spacing:.3e}: put the point on the body",
-                            pt[0], pt[1], b.name
+                            pt[0], pt[1], name
                         ),
                     ));
                 }
@@ -212,51 +327,46 @@ fn essential_conditions(
     Ok((fixed, base, parts))
 }
 
-/// The load vector of body `b` that follows the steps' factor (its edge
+/// The load vector of the body of `recipe` that follows the steps' factor (its edge
 /// loads without an amplitude, and its body force), and one part per load
 /// with its own amplitude.
 fn load_vector(
-    scene: &Scene,
-    b: &BodySpec,
+    recipe: &Recipe,
     model: &BodyModel,
 ) -> Result<(Vec<f64>, Vec<AmplitudePart>), Error> {
     let mut f = model.zero_load();
     let mut parts = Vec::new();
-    for l in &b.loads {
-        let t: TractionFn = if let Some(pr) = l.pressure {
-            Box::new(move |_, n| [-pr * n[0], -pr * n[1]])
-        } else if let Some(t) = l.traction {
-            Box::new(move |_, _| t)
-        } else if let Some(tp) = l.traction_poly {
-            Box::new(move |x, _| tp.at(x))
-        } else {
-            unreachable!("validated")
+    for l in &recipe.loads {
+        let t: TractionFn = match l.traction {
+            Traction::Pressure(pr) => Box::new(move |_, n| [-pr * n[0], -pr * n[1]]),
+            Traction::Uniform(t) => Box::new(move |_, _| t),
+            Traction::Quadratic(tp) => Box::new(move |x, _| tp.at(x)),
         };
-        match &l.amplitude {
+        match &l.curve {
             None => model.add_traction(&mut f, &l.edge, &*t)?,
-            Some(a) => {
+            Some(curve) => {
                 let mut own = model.zero_load();
                 model.add_traction(&mut own, &l.edge, &*t)?;
                 parts.push(AmplitudePart {
-                    curve: amplitude::curve(scene, a),
+                    curve: curve.clone(),
                     u: vec![0.0; own.f.len()],
                     f: own.f,
                 });
             }
         }
     }
-    match (b.body_force, &b.body_force_amplitude) {
-        (Some(bf), None) => f.add_body_force(&model.cells, bf),
-        (Some(bf), Some(a)) => {
+    match &recipe.body_force {
+        Some((bf, None)) => f.add_body_force(&model.cells, *bf),
+        Some((bf, Some(curve))) => {
             let mut own = model.zero_load();
-            own.add_body_force(&model.cells, bf);
+            own.add_body_force(&model.cells, *bf);
             parts.push(AmplitudePart {
-                curve: amplitude::curve(scene, a),
+                curve: curve.clone(),
                 u: vec![0.0; own.f.len()],
                 f: own.f,
             });
         }
-        (None, _) => {}
+        None => {}
     }
     Ok((f.f, parts))
 }

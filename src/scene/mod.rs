@@ -28,7 +28,7 @@ mod shapes;
 mod validate;
 mod validate_free;
 
-pub use build::{build_body, BuiltBody};
+pub use build::{build_body, BodySettings, BuiltBody};
 pub use files::{open_regular_file, read_regular_file, MAX_NODE_FILE_BYTES};
 pub use parse::{load_scene, parse_scene};
 pub use problem::{

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::build::{build_body, BuiltBody};
+use super::build::{discretise, resolve_body, BodySettings, BuiltBody, Recipe};
 use super::schema::contact::{self as spec, DEFAULT_ALPHA_SD};
 use super::schema::{self, Scene};
 use super::shapes::rigid_domain;
@@ -36,29 +36,29 @@ pub struct Problem {
     pub output: Outputs,
     /// The labels of the scene's units.
     pub units: Units,
-    /// The scene the bodies are discretised from (node files relative to
-    /// `base`): the discretisation is the scene's own business, done after
-    /// the resource guard.
-    source: Scene,
+    /// The directory the node files are relative to.
     base: PathBuf,
 }
 
-/// A deformable body before its discretisation: its name and what the
-/// resource estimate needs.
+/// A deformable body before its discretisation ([`Problem::build_body`],
+/// after the resource guard): its name, material and integration
+/// settings, and what the resource estimate needs.
 #[derive(Debug, Clone)]
 pub struct Body {
     /// Unique name.
     pub name: String,
+    /// Material, plane mode, RPIM parameters and sub-cell weight.
+    pub settings: BodySettings,
     /// The nodes its geometry will have (exact for the generators, the node
     /// lines of a node file).
     pub nodes: u64,
     /// Nodes on each edge whose count the geometry knows.
     pub edge_nodes: Vec<(String, f64)>,
-    /// Support radius factor of its RPIM parameters.
-    pub alpha_s: f64,
-    /// The field that sets `alpha_s` (`body[i].rpim.alpha_s` or
+    /// The field that sets its `alpha_s` (`body[i].rpim.alpha_s` or
     /// `rpim.alpha_s`).
     pub alpha_s_field: String,
+    /// Its geometry, supports and loads.
+    recipe: Recipe,
 }
 
 impl Body {
@@ -251,14 +251,14 @@ impl Problem {
                 stress: scene.units.stress.clone(),
                 force: scene.units.force.clone(),
             },
-            source: scene.clone(),
             base: base.to_path_buf(),
         })
     }
 
     /// Discretises body `index` with its supports and loads.
     pub fn build_body(&self, index: usize) -> Result<BuiltBody, Error> {
-        build_body(&self.source, index, &self.base)
+        let b = &self.bodies[index];
+        discretise(&b.name, &b.settings, &b.recipe, &self.base)
     }
 
     /// Whether the run goes through load steps (and so the contact
@@ -295,11 +295,14 @@ impl Problem {
 fn body(scene: &Scene, i: usize, b: &schema::BodySpec, base: &Path) -> Result<Body, Error> {
     let field = format!("body[{i}].geometry");
     let kind = kinds::of(&b.geometry);
+    let nodes = kind.node_estimate(&field, base)?;
+    let (name, settings, recipe) = resolve_body(scene, i);
     Ok(Body {
-        name: b.name.clone(),
-        nodes: kind.node_estimate(&field, base)?,
+        name,
+        settings,
+        nodes,
         edge_nodes: kind.edge_nodes(),
-        alpha_s: b.rpim.unwrap_or(scene.rpim).alpha_s,
+        recipe,
         alpha_s_field: if b.rpim.is_some() {
             format!("body[{i}].rpim.alpha_s")
         } else {

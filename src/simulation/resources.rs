@@ -128,7 +128,7 @@ fn contact_sizes(problem: &Problem) -> Vec<ContactSize> {
             let on_edge = problem.bodies[body].nodes_on(edge);
             // The contact layer's own row layout of the interface's law.
             let form = it.law.form();
-            let band = master.map_or(0.0, |m| problem.bodies[m].alpha_s + 1.0);
+            let band = master.map_or(0.0, |m| problem.bodies[m].settings.rpim.alpha_s + 1.0);
             ContactSize {
                 rows: (on_edge * form.rows() as f64) as u64,
                 components: on_edge * form.components() as f64,
@@ -159,13 +159,14 @@ pub fn estimate(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error
     let mut bytes = BASE_BYTES;
     for b in &problem.bodies {
         let nf = b.nodes as f64;
-        let factor = factor_entries(b.alpha_s, nf);
+        let alpha_s = b.settings.rpim.alpha_s;
+        let factor = factor_entries(alpha_s, nf);
         let body_bytes = BYTES_PER_FACTOR_ENTRY * factor + BYTES_PER_NODE * nf;
         bytes += body_bytes;
         bodies.push(BodyEstimate {
             name: b.name.clone(),
             nodes: b.nodes,
-            support: support_nodes(b.alpha_s, nf),
+            support: support_nodes(alpha_s, nf),
             factor_entries: factor,
             bytes: body_bytes,
         });
