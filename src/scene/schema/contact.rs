@@ -1,7 +1,7 @@
 //! The contact part of the scene schema: `[[rigid]]` bodies,
 //! `[[interface]]`s, `[[step]]` load steps and `[contact]` settings. Every
 //! table is optional, so an elasticity-only scene stays valid. The checks
-//! are in `scene::validate`, the conversion to physics in `scene::build`.
+//! are in `scene::validate`, the conversion to physics in `scene::problem`.
 
 use serde::{Deserialize, Serialize};
 
