@@ -179,8 +179,9 @@ pub struct RigidForce {
 pub struct ContactOptions {
     /// The method as the scene names it (`auto`, `lemke`, ...).
     pub solver: String,
-    /// The method.
-    pub method: lcp::Method,
+    /// The LCP solver's options: the scene's method, the rest the
+    /// solver's defaults.
+    pub lcp: lcp::SolveOptions,
     /// Cross-check each solve with the QP solver.
     pub qp_cross_check: bool,
     /// Suspended-body regularisation alpha_sd (Eq. 4.20; the default
@@ -236,7 +237,10 @@ impl Problem {
             steps: scene.steps.iter().map(step).collect(),
             contact: ContactOptions {
                 solver: c.solver.clone(),
-                method: c.method()?,
+                lcp: lcp::SolveOptions {
+                    solver: c.method()?,
+                    ..lcp::SolveOptions::default()
+                },
                 qp_cross_check: c.qp_cross_check,
                 alpha_sd: c.alpha_sd.unwrap_or(DEFAULT_ALPHA_SD),
                 accept_residual: c.accept_residual,

@@ -86,7 +86,8 @@ fn solve_steps_dumping(
         driver,
         lcp_rows,
     };
-    let solver = problem.contact.method.solver();
+    let lcp_options = &problem.contact.lcp;
+    let solver = lcp_options.solver.solver_with(lcp_options);
     let qp = lcp::QpSolver::default();
     let cross: Option<&dyn lcp::LcpSolver> = problem.contact.qp_cross_check.then_some(&qp as _);
 
