@@ -21,8 +21,7 @@ use crate::contact::pairs::{dot_sparse, ContactPair};
 use crate::contact::PairResult;
 use crate::geometry::domain::Loop;
 use crate::geometry::{Domain, Point};
-use crate::scene::Problem;
-use crate::scene::RigidMove;
+use crate::scene::{Problem, RigidMove};
 use crate::simulation::pairing::PairMap;
 
 /// A step whose pairs are still changing after this many solves fails.

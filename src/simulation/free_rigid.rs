@@ -8,8 +8,7 @@
 use crate::contact::pairs::ContactPair;
 use crate::contact::{ContactModel, PairResult};
 use crate::error::Error;
-use crate::scene::RigidMove;
-use crate::scene::{Problem, MOTION_NAMES};
+use crate::scene::{Problem, RigidMove, MOTION_NAMES};
 use crate::simulation::overlap::{rigid_displacement, SceneOutlines};
 use crate::simulation::pairing::PairMap;
 use crate::simulation::rigid_hold::check_holdable_forces;

@@ -25,8 +25,7 @@
 use crate::error::Error;
 use crate::geometry::{Domain, Point};
 use crate::model::BodyModel;
-use crate::scene::RigidMove;
-use crate::scene::{BuiltBody, Problem};
+use crate::scene::{BuiltBody, Problem, RigidMove};
 use crate::simulation::verify::{CheckScales, Worst};
 
 /// A sample may lie this far inside another body relative to the

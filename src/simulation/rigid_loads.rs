@@ -2,8 +2,7 @@
 //! forces and moments its steps apply to them (`[[step.force]]`,
 //! `[[rigid.load]]` with their amplitudes).
 
-use crate::scene::Problem;
-use crate::scene::RigidMove;
+use crate::scene::{Problem, RigidMove};
 
 /// The free motions of the scene: `(rigid body, motion)` with motion 0, 1,
 /// 2 the x and y translations and the rotation, rigid bodies in file order.
