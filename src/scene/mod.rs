@@ -16,7 +16,7 @@
 //! validates its table, generates its nodes and estimates their number.
 //! The files form a pipeline without circles: `parse -> validate ->
 //! kinds -> shapes`, `problem -> build -> kinds`, reading through `files`.
-pub(crate) mod amplitude;
+mod amplitude;
 mod build;
 mod files;
 mod kinds;
