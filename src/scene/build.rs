@@ -1,21 +1,17 @@
-//! Schema to model objects: the deformable bodies with their supports and
-//! loads, and the contact tables as the physics' own values (interface
-//! laws, rigid domains, load steps), converted once here.
+//! The discretisation of a deformable body: its geometry kind's domain
+//! and nodes ([`super::kinds`]), its model, supports and loads.
 
 use std::path::Path;
 
 use super::amplitude;
-use super::contact::{InterfaceSpec, RigidMove};
-use super::files::{read_regular_file, MAX_NODE_FILE_BYTES};
+use super::kinds;
 use super::schema::*;
-use super::shapes::{rectangle_base, refinement};
-use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
-use crate::geometry::grading::{graded_rectangle, graded_sector};
-use crate::geometry::nodes::{self, NodeSet};
-use crate::geometry::Domain;
+use crate::geometry::nodes;
 use crate::mechanics::smoothing::Integration;
+use crate::mechanics::{Material, PlaneMode};
 use crate::model::BodyModel;
+use crate::rpim::RpimParams;
 
 /// A traction as a function of the point and the outward normal.
 type TractionFn = Box<dyn Fn([f64; 2], [f64; 2]) -> [f64; 2]>;
@@ -95,17 +91,139 @@ fn increment(curve: &[f64], k: usize) -> f64 {
     curve[k] - if k == 0 { 0.0 } else { curve[k - 1] }
 }
 
+/// What a deformable body is made of: its material and plane mode, and
+/// the integration settings of its stiffness (RPIM parameters and the
+/// sub-cell weights).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySettings {
+    /// Material.
+    pub material: Material,
+    /// Plane stress or plane strain.
+    pub plane: PlaneMode,
+    /// Shape functions' parameters.
+    pub rpim: RpimParams,
+    /// Sub-cell weight `beta` of the stiffness (0: the paper's SCNI).
+    pub subcell_weight: f64,
+    /// Sub-cell weight of the cells on a contact edge (`None`: as the
+    /// others; `mechanics::smoothing::Integration`).
+    pub contact_subcell_weight: Option<f64>,
+    /// The body's edges that an interface names.
+    pub contact_edges: Vec<String>,
+}
+
+/// What a body's discretisation needs beyond its settings, its defaults
+/// applied and its amplitudes resolved to factors.
+#[derive(Debug, Clone)]
+pub(super) struct Recipe {
+    /// The body's index in the scene (its errors name `body[index]`).
+    index: usize,
+    geometry: GeometrySpec,
+    irregularity: Option<IrregularitySpec>,
+    conditions: Vec<Condition>,
+    loads: Vec<EdgeLoad>,
+    /// The body force and its own curve over the steps.
+    body_force: Option<([f64; 2], Option<Vec<f64>>)>,
+}
+
+/// An essential condition on an edge or on the node nearest a point.
+#[derive(Debug, Clone)]
+struct Condition {
+    edge: Option<String>,
+    point: Option<[f64; 2]>,
+    ux: Option<Prescribed>,
+    uy: Option<Prescribed>,
+    curve: Option<Vec<f64>>,
+}
+
+/// An edge load.
+#[derive(Debug, Clone)]
+struct EdgeLoad {
+    edge: String,
+    traction: Traction,
+    curve: Option<Vec<f64>>,
+}
+
+/// A traction's form.
+#[derive(Debug, Clone, Copy)]
+enum Traction {
+    Pressure(f64),
+    Uniform([f64; 2]),
+    Quadratic(TractionPoly),
+}
+
+/// Body `index` of `scene`: its settings, its name and its recipe.
+pub(super) fn resolve_body(scene: &Scene, index: usize) -> (String, BodySettings, Recipe) {
+    let b = &scene.bodies[index];
+    let rpim = b.rpim.unwrap_or(scene.rpim);
+    let curve = |a: &Option<AmplitudeRef>| a.as_ref().map(|a| amplitude::curve(scene, a));
+    let settings = BodySettings {
+        material: b.material.material(),
+        plane: scene.analysis.plane.mode(),
+        rpim: rpim.params(),
+        subcell_weight: rpim.subcell_weight,
+        contact_subcell_weight: rpim.contact_subcell_weight,
+        contact_edges: contact_edges(scene, &b.name),
+    };
+    let conditions = b
+        .bcs
+        .iter()
+        .map(|bc| Condition {
+            edge: bc.edge.clone(),
+            point: bc.point,
+            ux: bc.ux,
+            uy: bc.uy,
+            curve: curve(&bc.amplitude),
+        })
+        .collect();
+    let loads = b
+        .loads
+        .iter()
+        .map(|l| EdgeLoad {
+            edge: l.edge.clone(),
+            traction: match (l.pressure, l.traction, l.traction_poly) {
+                (Some(p), _, _) => Traction::Pressure(p),
+                (None, Some(t), _) => Traction::Uniform(t),
+                (None, None, Some(tp)) => Traction::Quadratic(tp),
+                _ => unreachable!("validated"),
+            },
+            curve: curve(&l.amplitude),
+        })
+        .collect();
+    let recipe = Recipe {
+        index,
+        geometry: b.geometry.clone(),
+        irregularity: b.irregularity,
+        conditions,
+        loads,
+        body_force: b.body_force.map(|bf| (bf, curve(&b.body_force_amplitude))),
+    };
+    (b.name.clone(), settings, recipe)
+}
+
 /// Builds body `index` of `scene` (node files relative to `base`).
 pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody, Error> {
-    let b = &scene.bodies[index];
-    let p = format!("body[{index}]");
+    let (name, settings, recipe) = resolve_body(scene, index);
+    discretise(&name, &settings, &recipe, base)
+}
+
+/// Discretises the body `name` of `settings` and `recipe` (node files
+/// relative to `base`) with its supports and loads.
+pub(super) fn discretise(
+    name: &str,
+    settings: &BodySettings,
+    recipe: &Recipe,
+    base: &Path,
+) -> Result<BuiltBody, Error> {
+    let p = format!("body[{}]", recipe.index);
     let g = format!("{p}.geometry");
     let wrap = |e: Error| match e {
         Error::Geometry(m) => Error::scene(&g, m),
         o => o,
     };
-    let (domain, mut set) = domain_and_nodes(&b.geometry, base).map_err(wrap)?;
-    if let Some(ir) = &b.irregularity {
+    let (domain, mut set) = kinds::of(&recipe.geometry)
+        .domain_and_nodes(base)
+        .map_err(wrap)?;
+    if let Some(ir) = &recipe.irregularity {
         nodes::irregularize(&domain, &mut set, ir.alpha_ir, ir.seed).map_err(wrap)?;
     }
     if let Some((i, j, d1, d2)) = nodes::coincident_nodes(&set.points) {
@@ -124,24 +242,27 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
             ),
         ));
     }
-    let rpim = b.rpim.unwrap_or(scene.rpim);
     let integration = Integration {
-        subcell_weight: rpim.subcell_weight,
-        contact_subcell_weight: rpim.contact_subcell_weight,
-        contact_edges: contact_edges(scene, &b.name, &domain),
+        subcell_weight: settings.subcell_weight,
+        contact_subcell_weight: settings.contact_subcell_weight,
+        contact_edges: settings
+            .contact_edges
+            .iter()
+            .filter_map(|e| domain.edge_id(e))
+            .collect(),
     };
     let model = BodyModel::with_integration(
-        &b.name,
+        name,
         domain,
         set.points,
-        b.material.material(),
-        scene.analysis.plane.mode(),
-        rpim.params(),
+        settings.material,
+        settings.plane,
+        settings.rpim,
         &integration,
     )
     .map_err(wrap)?;
-    let (fixed, u_prescribed, mut parts) = essential_conditions(scene, &p, b, &model)?;
-    let (f, load_parts) = load_vector(scene, b, &model)?;
+    let (fixed, u_prescribed, mut parts) = essential_conditions(&p, name, recipe, &model)?;
+    let (f, load_parts) = load_vector(recipe, &model)?;
     parts.extend(load_parts);
     Ok(BuiltBody {
         model,
@@ -152,136 +273,27 @@ pub fn build_body(scene: &Scene, index: usize, base: &Path) -> Result<BuiltBody,
     })
 }
 
-/// The domain and the nodes of a `[body.geometry]`.
-fn domain_and_nodes(geometry: &GeometrySpec, base: &Path) -> Result<(Domain, NodeSet), Error> {
-    match geometry {
-        GeometrySpec::Rectangle {
-            origin,
-            width,
-            height,
-            nx,
-            ny,
-            refine,
-        } => match refine {
-            None => nodes::rectangle(origin[0], origin[1], *width, *height, *nx, *ny),
-            Some(z) => graded_rectangle(
-                *origin,
-                *width,
-                *height,
-                rectangle_base(*width, *height, *nx, *ny),
-                &refinement(z),
-            ),
-        },
-        GeometrySpec::PlateWithHole {
-            origin,
-            width,
-            height,
-            nx,
-            ny,
-            hole_centre,
-            hole_radius,
-            hole_nodes,
-        } => nodes::plate_with_hole(
-            origin[0],
-            origin[1],
-            *width,
-            *height,
-            *nx,
-            *ny,
-            *hole_centre,
-            *hole_radius,
-            *hole_nodes,
-        ),
-        GeometrySpec::QuarterPlateWithHole {
-            side,
-            hole_radius,
-            arc_nodes,
-            radial_nodes,
-            grading,
-        } => {
-            nodes::quarter_plate_with_hole(*side, *hole_radius, *arc_nodes, *radial_nodes, *grading)
-        }
-        GeometrySpec::Sector {
-            centre,
-            radius,
-            theta0,
-            theta1,
-            rings,
-            arc_nodes,
-            refine,
-        } => match refine {
-            None => nodes::sector(
-                *centre,
-                *radius,
-                theta0.to_radians(),
-                theta1.to_radians(),
-                *rings,
-                *arc_nodes,
-            ),
-            Some(z) => graded_sector(
-                *centre,
-                *radius,
-                theta0.to_radians(),
-                theta1.to_radians(),
-                radius / *rings as f64,
-                &refinement(z),
-            ),
-        },
-        GeometrySpec::Polygon {
-            outer,
-            outer_edges,
-            holes,
-            nodes_file,
-        } => polygon(outer, outer_edges, holes, &base.join(nodes_file)),
-    }
-}
-
-/// A polygon with holes and its nodes read from `path`; the node spacing is
-/// the square root of the bounding box's area per node.
-fn polygon(
-    outer: &[[f64; 2]],
-    outer_edges: &[String],
-    holes: &[HoleSpec],
-    path: &Path,
-) -> Result<(Domain, NodeSet), Error> {
-    let mut loops = vec![(outer.to_vec(), outer_edges.to_vec())];
-    for h in holes {
-        loops.push((h.points.clone(), vec![h.edge.clone(); h.points.len()]));
-    }
-    let domain = Domain::from_named_loops(loops)?;
-    let text = read_regular_file("nodes_file", path, MAX_NODE_FILE_BYTES)?;
-    let pts = nodes::parse_nodes(&text)?;
-    let (lo, hi) = domain.bbox();
-    let h = ((hi[0] - lo[0]) * (hi[1] - lo[1]) / pts.len().max(1) as f64).sqrt();
-    Ok((
-        domain,
-        NodeSet {
-            points: pts,
-            spacing: [h, h],
-        },
-    ))
-}
-
 /// A body's fixed-dof mask, the prescribed values that follow the steps'
 /// factor, and the conditions with their own amplitude.
 type Essential = (Vec<bool>, Vec<f64>, Vec<AmplitudePart>);
 
-/// The fixed-dof mask and the prescribed values of body `b` (path `p`):
+/// The fixed-dof mask and the prescribed values of the body `name` (path
+/// `p`) of `recipe`:
 /// those that follow the steps' factor, and one part per condition with
 /// its own amplitude.
 fn essential_conditions(
-    scene: &Scene,
     p: &str,
-    b: &BodySpec,
+    name: &str,
+    recipe: &Recipe,
     model: &BodyModel,
 ) -> Result<Essential, Error> {
     let n = model.nodes.len();
     let mut fixed = vec![false; 2 * n];
     let mut base = vec![0.0; 2 * n];
     let mut parts = Vec::new();
-    for (k, bc) in b.bcs.iter().enumerate() {
-        let mut own = bc.amplitude.as_ref().map(|a| AmplitudePart {
-            curve: amplitude::curve(scene, a),
+    for (k, bc) in recipe.conditions.iter().enumerate() {
+        let mut own = bc.curve.as_ref().map(|curve| AmplitudePart {
+            curve: curve.clone(),
             f: vec![0.0; 2 * n],
             u: vec![0.0; 2 * n],
         });
@@ -300,7 +312,7 @@ fn essential_conditions(
                         format!(
                             "({}, {}) is {d:.3e} from the nearest node of body '{}', more than \
                              its mean spacing {spacing:.3e}: put the point on the body",
-                            pt[0], pt[1], b.name
+                            pt[0], pt[1], name
                         ),
                     ));
                 }
@@ -332,222 +344,58 @@ fn essential_conditions(
     Ok((fixed, base, parts))
 }
 
-/// The load vector of body `b` that follows the steps' factor (its edge
+/// The load vector of the body of `recipe` that follows the steps' factor (its edge
 /// loads without an amplitude, and its body force), and one part per load
 /// with its own amplitude.
 fn load_vector(
-    scene: &Scene,
-    b: &BodySpec,
+    recipe: &Recipe,
     model: &BodyModel,
 ) -> Result<(Vec<f64>, Vec<AmplitudePart>), Error> {
     let mut f = model.zero_load();
     let mut parts = Vec::new();
-    for l in &b.loads {
-        let t: TractionFn = if let Some(pr) = l.pressure {
-            Box::new(move |_, n| [-pr * n[0], -pr * n[1]])
-        } else if let Some(t) = l.traction {
-            Box::new(move |_, _| t)
-        } else if let Some(tp) = l.traction_poly {
-            Box::new(move |x, _| tp.at(x))
-        } else {
-            unreachable!("validated")
+    for l in &recipe.loads {
+        let t: TractionFn = match l.traction {
+            Traction::Pressure(pr) => Box::new(move |_, n| [-pr * n[0], -pr * n[1]]),
+            Traction::Uniform(t) => Box::new(move |_, _| t),
+            Traction::Quadratic(tp) => Box::new(move |x, _| tp.at(x)),
         };
-        match &l.amplitude {
+        match &l.curve {
             None => model.add_traction(&mut f, &l.edge, &*t)?,
-            Some(a) => {
+            Some(curve) => {
                 let mut own = model.zero_load();
                 model.add_traction(&mut own, &l.edge, &*t)?;
                 parts.push(AmplitudePart {
-                    curve: amplitude::curve(scene, a),
+                    curve: curve.clone(),
                     u: vec![0.0; own.f.len()],
                     f: own.f,
                 });
             }
         }
     }
-    match (b.body_force, &b.body_force_amplitude) {
-        (Some(bf), None) => f.add_body_force(&model.cells, bf),
-        (Some(bf), Some(a)) => {
+    match &recipe.body_force {
+        Some((bf, None)) => f.add_body_force(&model.cells, *bf),
+        Some((bf, Some(curve))) => {
             let mut own = model.zero_load();
-            own.add_body_force(&model.cells, bf);
+            own.add_body_force(&model.cells, *bf);
             parts.push(AmplitudePart {
-                curve: amplitude::curve(scene, a),
+                curve: curve.clone(),
                 u: vec![0.0; own.f.len()],
                 f: own.f,
             });
         }
-        (None, _) => {}
+        None => {}
     }
     Ok((f.f, parts))
 }
 
-/// The contact law of an `[[interface]]`: its friction and adhesion.
-pub fn interface_law(spec: &InterfaceSpec) -> InterfaceLaw {
-    InterfaceLaw {
-        mu: spec.mu,
-        a_n: spec.a_n,
-        a_s: spec.a_s,
-    }
-}
-
-/// The load steps as `(total load factor, rigid moves)`: the `[[step]]`
-/// tables, or one step of factor 1 without moves when there are none.
-pub fn load_steps(scene: &Scene) -> Vec<(f64, Vec<RigidMove>)> {
-    if scene.steps.is_empty() {
-        vec![(1.0, vec![])]
-    } else {
-        scene
-            .steps
-            .iter()
-            .map(|s| (s.factor, s.moves.clone()))
-            .collect()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::RECTANGLE_EDGES;
-    use crate::scene::contact::RigidSpec;
-    use crate::scene::{parse_scene, rigid_domain};
-
-    /// A block on a rigid foundation; `extra` is appended to the TOML.
-    fn scene(extra: &str) -> Scene {
-        let text = format!(
-            r#"
-[analysis]
-plane = "plane_stress"
-
-[[body]]
-name = "block"
-material = {{ E = 100.0, nu = 0.3 }}
-geometry = {{ shape = "rectangle", origin = [0.0, 1.0], width = 1.0, height = 1.0, nx = 3, ny = 3 }}
-
-[[rigid]]
-name = "foundation"
-origin = [0.0, 0.0]
-width = 2.0
-height = 1.0
-
-[[interface]]
-name = "base"
-body1 = "foundation"
-edge1 = "top"
-body2 = "block"
-edge2 = "bottom"
-mu = 0.3
-a_n = 0.5
-a_s = 0.25
-{extra}
-"#
-        );
-        parse_scene(&text, Path::new("test.toml")).unwrap()
-    }
-
-    fn rigid(toml: &str) -> RigidSpec {
-        toml::from_str(toml).unwrap()
-    }
-
-    #[test]
-    fn interface_law_takes_friction_and_adhesion() {
-        let s = scene("");
-        let law = interface_law(&s.interfaces[0]);
-        assert_eq!(
-            law,
-            InterfaceLaw {
-                mu: 0.3,
-                a_n: 0.5,
-                a_s: 0.25
-            }
-        );
-        // Omitted coefficients default to a frictionless law.
-        let mut it = s.interfaces[0].clone();
-        (it.mu, it.a_n, it.a_s) = (0.0, 0.0, 0.0);
-        assert_eq!(interface_law(&it), InterfaceLaw::frictionless());
-    }
-
-    #[test]
-    fn rigid_domain_of_a_rectangle() {
-        let d = rigid_domain(&rigid(
-            "name = 'r'\norigin = [1.0, 2.0]\nwidth = 3.0\nheight = 0.5",
-        ))
-        .unwrap();
-        assert_eq!(d.edge_names, RECTANGLE_EDGES.map(String::from).to_vec());
-        assert_eq!(d.loops.len(), 1);
-        assert_eq!(
-            d.loops[0].points,
-            vec![[1.0, 2.0], [4.0, 2.0], [4.0, 2.5], [1.0, 2.5]]
-        );
-        assert_eq!(d.loops[0].edge_of_segment, vec![0, 1, 2, 3]);
-        assert_eq!(d.area(), 1.5);
-        assert_eq!(
-            d.edge_names,
-            rigid("name = 'r'\norigin = [0.0, 0.0]\nwidth = 1.0\nheight = 1.0").edge_names()
-        );
-    }
-
-    #[test]
-    fn rigid_domain_of_a_polygon_numbers_edges_by_first_use() {
-        let spec = rigid(
-            "name = 'wedge'\n\
-             outer = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]\n\
-             outer_edges = ['base', 'side', 'face', 'side']",
-        );
-        let d = rigid_domain(&spec).unwrap();
-        // A repeated name shares its edge id.
-        assert_eq!(d.edge_names, vec!["base", "side", "face"]);
-        assert_eq!(d.loops[0].edge_of_segment, vec![0, 1, 2, 1]);
-        assert_eq!(d.loops[0].points, spec.outer.clone().unwrap());
-        assert_eq!(d.edge_names, spec.edge_names());
-        assert_eq!(d.area(), 2.0);
-    }
-
-    #[test]
-    fn rigid_domain_rejects_a_clockwise_polygon() {
-        let spec = rigid(
-            "name = 'cw'\n\
-             outer = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]]\n\
-             outer_edges = ['a', 'b', 'c']",
-        );
-        assert!(rigid_domain(&spec).is_err());
-    }
-
-    #[test]
-    fn load_steps_default_to_one_step_of_factor_one() {
-        assert_eq!(load_steps(&scene("")), vec![(1.0, vec![])]);
-    }
-
-    #[test]
-    fn load_steps_follow_the_step_tables() {
-        let s = scene(
-            r#"
-[[step]]
-factor = 0.5
-
-[[step]]
-move = [{ body = "foundation", displacement = [0.0, 0.01] }]
-"#,
-        );
-        let up = RigidMove {
-            body: "foundation".into(),
-            displacement: [0.0, 0.01],
-            rotation: 0.0,
-        };
-        // The second step's factor defaults to 1.
-        assert_eq!(load_steps(&s), vec![(0.5, vec![]), (1.0, vec![up])]);
-    }
-}
-
-/// The edges of body `name` that an interface names (indices into its
-/// domain's edges; a name the domain lacks is reported where the
-/// interface is built).
-fn contact_edges(scene: &Scene, name: &str, domain: &Domain) -> Vec<usize> {
-    let mut edges: Vec<usize> = scene
+/// The edges of body `name` that an interface names.
+fn contact_edges(scene: &Scene, name: &str) -> Vec<String> {
+    let mut edges: Vec<String> = scene
         .interfaces
         .iter()
         .flat_map(|i| [(&i.body1, &i.edge1), (&i.body2, &i.edge2)])
         .filter(|(body, _)| body.as_str() == name)
-        .filter_map(|(_, edge)| domain.edge_id(edge))
+        .map(|(_, edge)| edge.clone())
         .collect();
     edges.sort_unstable();
     edges.dedup();
