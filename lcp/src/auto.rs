@@ -13,6 +13,7 @@
 //! |----------------------------------------------------|---------------------------------|
 //! | may be P or PSD (O(n^2) screen, see below)         | BPP (from a guess, then from the empty set); then Lemke, Dantzig, QP (if PSD) |
 //! | anything else                                      | Lemke, Dantzig, BPP             |
+//! | (every order, when all fail and M's diagonal is positive) | then PGS                 |
 //!
 //! The screen: every diagonal entry and 2 x 2 principal minor of M
 //! positive (necessary for P), or nonnegative diagonal and no 2 x 2
@@ -25,6 +26,13 @@
 //! ([`BlockPivotingSettings::stop_at_stall`]). When all of these fail and
 //! n <= 12, exhaustive enumeration of the complementary bases follows.
 //! Without the `qp` feature the QP is left out (see [`SolveOptions`]).
+//! Last, when M has a positive diagonal and no attempt proved that there
+//! is no solution, projected Gauss-Seidel (at most
+//! [`LAST_RESORT_SWEEPS`] sweeps unless its settings give a limit): it
+//! proves nothing when it fails, but an answer it reaches is certified like
+//! every other. A frictional contact LCP of a suspended block
+//! (`tests/data/contact/hold-and-pull-step3.dat`: not P, not PSD) ended Lemke
+//! on a ray and block pivoting inaccurate; 93 sweeps solve it to 2.6e-13.
 //!
 //! The guess: without a caller's warm start, and when M has a positive
 //! diagonal, a few projected Gauss-Seidel sweeps from `z = 0` (at most 8,
@@ -52,7 +60,7 @@ use crate::classify::Screen;
 use crate::scan::ColumnScan;
 use crate::{
     BlockPivoting, BlockPivotingSettings, Dantzig, Enumeration, Lcp, LcpError, LcpSolution,
-    LcpSolver, LcpStatus, Lemke, MatrixClass, Method, ProjectedGaussSeidel,
+    LcpSolver, LcpStatus, Lemke, MatrixClass, Method, PgsSettings, ProjectedGaussSeidel,
 };
 #[cfg(feature = "qp")]
 use crate::{QpSolver, Residual};
@@ -214,8 +222,14 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let qp = QpSolver::new(options.qp.clone());
     let enumeration = Enumeration;
     let pgs = ProjectedGaussSeidel::new(options.pgs_settings());
+    let pgs_last = ProjectedGaussSeidel::new(PgsSettings {
+        max_sweeps: Some(options.pgs.max_sweeps.unwrap_or(LAST_RESORT_SWEEPS)),
+        ..options.pgs_settings()
+    });
     let mut attempts = Vec::new();
     let mut best: Option<(LcpSolution, Option<f64>)> = None;
+    // Whether an attempt proved that there is no solution.
+    let proven_infeasible = std::cell::Cell::new(false);
     let mut run = |solvers: &[&dyn LcpSolver]| -> Result<bool, LcpError> {
         for &solver in solvers {
             let (sol, r_eq, attempt) = attempt(
@@ -224,6 +238,9 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
                 equilibrate.then_some(&scaled),
                 options.tolerance,
             )?;
+            if attempt.status == LcpStatus::Infeasible {
+                proven_infeasible.set(true);
+            }
             attempts.push(attempt);
             let solved = sol.status.is_solved();
             let better = match &best {
@@ -275,6 +292,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
                     v.push(&enumeration);
                 }
                 run(&v)?
+                    || (!proven_infeasible.get() && positive_diagonal(work) && run(&[&pgs_last])?)
             }
         }
     };
@@ -308,6 +326,18 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         equilibrated: equilibrate,
         residual_equilibrated,
     })
+}
+
+/// The sweep limit of `auto`'s last resort, projected Gauss-Seidel, when
+/// its settings give none: about as many passes over M as a factorisation
+/// of order 3000 costs in flops at n = 1000.
+pub const LAST_RESORT_SWEEPS: usize = 1000;
+
+/// Whether every diagonal entry of `lcp`'s M is positive (projected
+/// Gauss-Seidel divides by them).
+fn positive_diagonal(lcp: &Lcp) -> bool {
+    let m = lcp.dense();
+    (0..lcp.dim()).all(|i| m[(i, i)] > 0.0)
 }
 
 /// The screens of the original data and, when the methods work on an

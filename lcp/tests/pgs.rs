@@ -101,3 +101,44 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
         .zip(b)
         .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }
+
+/// `auto`'s last resort: a frictional contact LCP (63 rows, a suspended
+/// block held by friction, dumped by `lcrpim run --dump-lcp` from
+/// `tests/data/amplitude/hold-and-pull.toml` with `[rpim]
+/// contact_subcell_weight = 0.5`) on which every pivoting method fails:
+/// block pivoting is inaccurate, Lemke ends on a ray, Dantzig and the QP
+/// find it outside their class. Projected Gauss-Seidel solves it, and its
+/// answer is certified like the others'.
+#[test]
+fn auto_falls_back_on_projected_gauss_seidel_last() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/contact/hold-and-pull-step3.dat");
+    let lcp = lcpsolve::read_siconos(&path).unwrap();
+    let report = lcpsolve::solve_lcp_with(&lcp, &lcpsolve::SolveOptions::default()).unwrap();
+    let methods: Vec<String> = report
+        .attempts
+        .iter()
+        .map(|a| format!("{} {:?}", a.solver, a.status))
+        .collect();
+    println!(
+        "{methods:?}, residual {:e}",
+        report.solution.residual.natural
+    );
+    assert_eq!(report.solution.status, LcpStatus::Solved, "{methods:?}");
+    assert!(report.solution.residual.natural <= 1e-12);
+    let (last, before) = report.attempts.split_last().unwrap();
+    assert_eq!(last.solver, "pgs", "{methods:?}");
+    assert!(before.len() >= 2 && before.iter().all(|a| a.status != LcpStatus::Solved));
+    // Checked here on the original data, independently of the method.
+    let (z, m) = (&report.solution.z, lcp.m());
+    let w: Vec<f64> = (0..lcp.dim())
+        .map(|i| lcp.q()[i] + (0..lcp.dim()).map(|j| m[(i, j)] * z[j]).sum::<f64>())
+        .collect();
+    let scale = lcp.q().iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+    assert!(z.iter().all(|&x| x >= 0.0));
+    assert!(w.iter().all(|&x| x >= -1e-10 * scale));
+    assert!(z
+        .iter()
+        .zip(&w)
+        .all(|(a, b)| (a * b).abs() <= 1e-10 * scale * a.max(1.0)));
+}

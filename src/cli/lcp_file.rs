@@ -18,8 +18,8 @@ pub struct LcpArgs {
     /// The method; `auto` chooses from the matrix and falls back on failure;
     /// `bpp` (block pivoting) is followed by Lemke when it fails;
     /// `enumerate` (every complementary basis) is limited to n <= 16;
-    /// `pgs` (projected Gauss-Seidel) proves nothing and is not tried by
-    /// `auto`.
+    /// `pgs` (projected Gauss-Seidel) proves nothing when it fails, and
+    /// `auto` tries it last.
     #[arg(long, value_parser = method_parser(), default_value_t = Method::Auto)]
     solver: Method,
     /// Print exactly one JSON object on stdout.
