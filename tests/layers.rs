@@ -487,6 +487,16 @@ fn planted_violations_are_seen() {
 
 /// The library's files as module paths, without test files.
 fn library_modules(src: &Path) -> Vec<(PathBuf, Vec<String>, String)> {
+    crate_modules(src, false)
+}
+
+/// As [`library_modules`], for the binary's files (`main.rs`, `cli/`)
+/// instead: their `crate::` paths name the binary's modules.
+fn binary_modules(src: &Path) -> Vec<(PathBuf, Vec<String>, String)> {
+    crate_modules(src, true)
+}
+
+fn crate_modules(src: &Path, binary: bool) -> Vec<(PathBuf, Vec<String>, String)> {
     let mut files = Vec::new();
     rust_files(src, &mut files);
     let tests = test_files(src, &files);
@@ -494,7 +504,7 @@ fn library_modules(src: &Path) -> Vec<(PathBuf, Vec<String>, String)> {
         .iter()
         .filter_map(|file| {
             let rel = file.strip_prefix(src).unwrap().to_path_buf();
-            if tests.contains(&rel) || in_binary(&rel) {
+            if tests.contains(&rel) || in_binary(&rel) != binary {
                 return None;
             }
             let code = without_test_items(&code_only(&std::fs::read_to_string(file).unwrap()));
@@ -700,6 +710,31 @@ fn no_two_files_import_each_other_in_a_circle() {
     planted.push((
         vec!["scene".into(), "shapes".into()],
         vec!["scene".into(), "problem".into()],
+    ));
+    assert!(a_circle(&planted).is_some());
+}
+
+#[test]
+fn no_two_files_of_the_binary_import_each_other_in_a_circle() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let edges = file_imports(&binary_modules(&src));
+    // The report's sections write into its `Out`, which the report owns.
+    let names = |e: &(Vec<String>, Vec<String>)| (e.0.join("::"), e.1.join("::"));
+    assert!(
+        edges.iter().any(|e| names(e)
+            == (
+                "cli::reproduce::tables".into(),
+                "cli::reproduce::out".into()
+            )),
+        "{edges:?}"
+    );
+    if let Some(c) = a_circle(&edges) {
+        panic!("an import circle: {}", c.join(" -> "));
+    }
+    let mut planted = edges.clone();
+    planted.push((
+        vec!["cli".into(), "reproduce".into(), "out".into()],
+        vec!["cli".into(), "reproduce".into(), "tables".into()],
     ));
     assert!(a_circle(&planted).is_some());
 }

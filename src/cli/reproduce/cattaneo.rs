@@ -5,7 +5,7 @@
 //! and a plot of `shear / (mu p0)` against `x / a` with the theory.
 
 use crate::cli::reproduce::manifest::Study;
-use crate::cli::reproduce::markdown::Out;
+use crate::cli::reproduce::out::Out;
 use crate::cli::reproduce::table::{num, pct, Table};
 use crate::cli::reproduce::CaseRun;
 use lcrpim::contact::cattaneo_mindlin::{

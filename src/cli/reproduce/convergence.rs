@@ -2,8 +2,8 @@
 //! time, a plot and a table.
 
 use crate::cli::reproduce::manifest::{Reference, Study};
-use crate::cli::reproduce::markdown::Out;
 use crate::cli::reproduce::metrics::case_metrics;
+use crate::cli::reproduce::out::Out;
 use crate::cli::reproduce::reference::{pressure_error, records_curve, ReferenceCurve};
 use crate::cli::reproduce::table::Table;
 use crate::cli::reproduce::CaseRun;

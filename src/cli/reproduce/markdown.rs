@@ -9,6 +9,7 @@ use crate::cli::reproduce::cattaneo::cattaneo_mindlin_tables;
 use crate::cli::reproduce::convergence::convergence;
 use crate::cli::reproduce::manifest::{Analysis, Manifest, Reference, Study};
 use crate::cli::reproduce::metrics::case_metrics;
+use crate::cli::reproduce::out::{e_star, Out};
 use crate::cli::reproduce::reference::{pressure_error, read_reference, ReferenceCurve};
 use crate::cli::reproduce::table::{num, pct, Table};
 use crate::cli::reproduce::tables::{hertz_tables, refinement_table, spread_table};
@@ -16,53 +17,10 @@ use crate::cli::reproduce::CaseRun;
 use lcrpim::contact::profile::hertz_line_contact;
 use lcrpim::contact::record::PairRecord;
 use lcrpim::error::Error;
-use lcrpim::mechanics::PlaneMode;
-use lcrpim::output::figure::{figure_svg, Panel, Series, Style};
-use lcrpim::scene::Scene;
+use lcrpim::output::figure::{Panel, Series, Style};
 
 /// A study's runs that succeeded, with their results.
 type Solved<'a> = [(&'a CaseRun, &'a lcrpim::simulation::Results)];
-/// The report being written: `report.md` and the files beside it.
-pub(crate) struct Out {
-    md: String,
-    files: Vec<(String, Vec<u8>)>,
-}
-
-impl Out {
-    pub(crate) fn table(&mut self, name: &str, caption: &str, t: &Table) -> Result<(), Error> {
-        let _ = writeln!(
-            self.md,
-            "{caption} ([`{name}`]({name})):\n\n{}",
-            t.markdown()
-        );
-        self.files.push((name.to_string(), t.csv()?));
-        Ok(())
-    }
-    pub(crate) fn figure(
-        &mut self,
-        name: &str,
-        title: &str,
-        panels: &[Panel],
-    ) -> Result<(), Error> {
-        let svg = figure_svg(title, panels, 900).map_err(|e| Error::Output {
-            path: name.into(),
-            message: e,
-        })?;
-        let _ = writeln!(self.md, "![{title}]({name})\n");
-        self.files.push((name.to_string(), svg.into_bytes()));
-        Ok(())
-    }
-}
-
-/// `E*` of the scene's first body (plane strain: `E / (1 - nu^2)`).
-pub(crate) fn e_star(scene: &Scene) -> f64 {
-    let m = &scene.bodies[0].material;
-    match scene.analysis.plane.mode() {
-        PlaneMode::PlaneStrain => m.E / (1.0 - m.nu * m.nu),
-        _ => m.E,
-    }
-}
-
 /// A study's base scene as a path from the repository root (`scene` is
 /// relative to `scenes/paper/`, where the manifest is).
 fn scene_shown(scene: &str) -> String {

@@ -16,11 +16,13 @@ use std::time::Instant;
 
 use clap::Args;
 
+mod case;
 mod cattaneo;
 mod convergence;
 mod manifest;
 mod markdown;
 mod metrics;
+mod out;
 mod reference;
 mod studies;
 mod table;
@@ -28,7 +30,8 @@ mod tables;
 #[cfg(test)]
 mod tests;
 
-pub use studies::{reproduce, CaseProgress, CaseRun, Selection};
+pub use case::CaseRun;
+pub use studies::{reproduce, CaseProgress, Selection};
 
 /// Arguments of `lcrpim reproduce`.
 #[derive(Args)]

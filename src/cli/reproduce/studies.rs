@@ -10,8 +10,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use lcrpim::error::Error;
-use lcrpim::simulation::{simulate_with, write, Results, SimulationOptions};
+use lcrpim::simulation::{simulate_with, write, SimulationOptions};
 
+use super::case::CaseRun;
 use super::manifest::{load_manifest, Manifest};
 use super::markdown;
 
@@ -24,30 +25,6 @@ pub trait CaseProgress: Send + Sync {
     /// Something the user should know that is not an error (a stale
     /// staging directory removed).
     fn note(&self, _message: &str) {}
-}
-
-/// One case's outcome.
-#[derive(Debug)]
-pub struct CaseRun {
-    /// Study index in the manifest.
-    pub study: usize,
-    /// Case index in the study.
-    pub case: usize,
-    /// The scene it ran.
-    pub scene: lcrpim::scene::Scene,
-    /// Its results, or the error that stopped it.
-    pub results: Result<Results, String>,
-    /// Wall time of `simulate` (bodies, factorisation, contact; no output).
-    pub seconds: f64,
-}
-
-impl CaseRun {
-    /// Nodes over all deformable bodies.
-    pub fn nodes(&self) -> usize {
-        self.results
-            .as_ref()
-            .map_or(0, |r| r.bodies.iter().map(|b| b.model.nodes.len()).sum())
-    }
 }
 
 /// What `reproduce` did.

@@ -1,8 +1,8 @@
 //! The tables of the Hertz, spread (Table 1) and refinement studies.
 
 use crate::cli::reproduce::manifest::{Reference, Study};
-use crate::cli::reproduce::markdown::{e_star, Out};
 use crate::cli::reproduce::metrics::{case_metrics, CaseMetrics};
+use crate::cli::reproduce::out::{e_star, Out};
 use crate::cli::reproduce::reference::{records_curve, ReferenceCurve};
 use crate::cli::reproduce::table::{num, pct, Table};
 use crate::cli::reproduce::CaseRun;
