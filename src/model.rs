@@ -6,7 +6,7 @@ use crate::geometry::voronoi::Cells;
 use crate::geometry::{BoundaryMap, Domain, Point, Segment};
 use crate::mechanics::ordering::nested_dissection;
 use crate::mechanics::smoothing::{
-    validate_contact_subcell_weight, validate_subcell_weight, Integration, DEFAULT_SUBCELL_WEIGHT,
+    validate_contact_subcell_weight, validate_subcell_weight, Integration,
 };
 use crate::mechanics::{
     check_rigid_modes, FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains,
@@ -65,20 +65,13 @@ impl BodyModel {
         mode: PlaneMode,
         params: RpimParams,
     ) -> Result<Self, Error> {
-        Self::with_subcell_weight(
-            name,
-            domain,
-            nodes,
-            material,
-            mode,
-            params,
-            DEFAULT_SUBCELL_WEIGHT,
-        )
+        let integration = Integration::without_contact();
+        Self::with_integration(name, domain, nodes, material, mode, params, &integration)
     }
 
     /// As [`BodyModel::new`] with the stiffness's sub-cell weight `beta`
     /// ([`crate::mechanics::smoothing`]; the default is
-    /// [`DEFAULT_SUBCELL_WEIGHT`]).
+    /// [`crate::mechanics::smoothing::DEFAULT_SUBCELL_WEIGHT`]).
     pub fn with_subcell_weight(
         name: impl Into<String>,
         domain: Domain,

@@ -292,7 +292,9 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
                     v.push(&enumeration);
                 }
                 run(&v)?
-                    || (!proven_infeasible.get() && positive_diagonal(work) && run(&[&pgs_last])?)
+                    || (!proven_infeasible.get()
+                        && work.has_positive_diagonal()
+                        && run(&[&pgs_last])?)
             }
         }
     };
@@ -332,13 +334,6 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
 /// its settings give none: about as many passes over M as a factorisation
 /// of order 3000 costs in flops at n = 1000.
 pub const LAST_RESORT_SWEEPS: usize = 1000;
-
-/// Whether every diagonal entry of `lcp`'s M is positive (projected
-/// Gauss-Seidel divides by them).
-fn positive_diagonal(lcp: &Lcp) -> bool {
-    let m = lcp.dense();
-    (0..lcp.dim()).all(|i| m[(i, i)] > 0.0)
-}
 
 /// The screens of the original data and, when the methods work on an
 /// equilibrated copy, of that copy.

@@ -32,10 +32,10 @@ const SETTLED_SWEEPS: usize = 2;
 pub(crate) fn pgs_active_set(lcp: &Lcp) -> Option<Vec<bool>> {
     let n = lcp.dim();
     let m = lcp.dense();
-    let diag: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
-    if diag.iter().any(|&d| d <= 0.0) {
+    if !lcp.has_positive_diagonal() {
         return None;
     }
+    let diag: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
     let mut z = vec![0.0; n];
     let mut w = lcp.q().to_vec();
     let mut active = vec![false; n];

@@ -133,7 +133,7 @@ impl LcpSolver for ProjectedGaussSeidel {
         let done = |status, z, sweeps| {
             LcpSolution::assemble(self.name(), lcp, status, z, sweeps, started).judged(tolerance)
         };
-        if (0..n).any(|i| m[(i, i)] <= 0.0) {
+        if !lcp.has_positive_diagonal() {
             return Ok(done(LcpStatus::OutsideClass, vec![0.0; n], 0));
         }
         let mt = m.transpose(); // rows of M as contiguous columns

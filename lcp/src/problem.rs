@@ -214,6 +214,13 @@ impl Lcp {
         &self.m
     }
 
+    /// Whether every diagonal entry of M is positive (projected
+    /// Gauss-Seidel divides by them).
+    pub(crate) fn has_positive_diagonal(&self) -> bool {
+        let m = self.dense();
+        (0..self.dim()).all(|i| m[(i, i)] > 0.0)
+    }
+
     /// The vector `q`.
     pub fn q(&self) -> &[f64] {
         &self.q

@@ -167,11 +167,7 @@ impl SmoothedStrains {
                     // A boundary cell has sub-cells only where it takes the
                     // contact weight; elsewhere it is integrated as one.
                     let on_contact = contact.is_some_and(|(_, on)| on[j]);
-                    let on_boundary = c.edges.iter().any(|e| e.segment.is_some());
-                    if on_boundary && !on_contact {
-                        return Vec::new();
-                    }
-                    subcell_strains(cells, j, c, &point_values, shapes)
+                    subcell_strains(cells, (j, c, on_contact), &point_values, shapes)
                 })
                 .collect()
         } else {
@@ -298,16 +294,19 @@ const SLIVER: f64 = 1e-8;
 /// every ray runs inside the cell and cancels against its neighbour's (the
 /// boundary edges keep their three-point rule, as the loads have it).
 /// Empty when a triangle is not positive (a cell clipped by a hole, a
-/// non-convex cell) or the centroid's `N` cannot be formed.
+/// non-convex cell) or the centroid's `N` cannot be formed, and for a
+/// boundary cell unless `boundary_too` (it is a contact cell).
 fn subcell_strains(
     cells: &Cells,
-    node: usize,
-    cell: &Cell,
+    (node, cell, boundary_too): (usize, &Cell, bool),
     values: &[ShapeValues],
     shapes: &ShapeFunctions,
 ) -> Vec<CellStrain> {
     let point = |i: u32| cells.points[i as usize];
     let on_boundary = cell.edges.iter().any(|e| e.segment.is_some());
+    if on_boundary && !boundary_too {
+        return Vec::new();
+    }
     let (c, at_centre) = if on_boundary {
         let Some(c) = centroid(cells, cell) else {
             return Vec::new();

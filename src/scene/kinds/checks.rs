@@ -92,3 +92,13 @@ pub(super) fn check_rectangle(
 
 /// Largest ratio of a generated grid's spacings.
 pub const MAX_CELL_ASPECT: f64 = 100.0;
+
+/// The edges of a rectangle with a hole (the plate and the quarter plate):
+/// the rectangle's four, then the hole.
+pub(super) fn edges_with_hole() -> Vec<String> {
+    crate::geometry::RECTANGLE_EDGES
+        .into_iter()
+        .chain([crate::geometry::HOLE_EDGE])
+        .map(String::from)
+        .collect()
+}

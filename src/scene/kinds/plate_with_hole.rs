@@ -3,11 +3,11 @@
 
 use std::path::Path;
 
-use super::checks::check_rectangle;
+use super::checks::{check_rectangle, edges_with_hole};
 use super::GeometryKind;
 use crate::error::Error;
 use crate::geometry::nodes::{self, NodeSet};
-use crate::geometry::{Domain, HOLE_EDGE, RECTANGLE_EDGES};
+use crate::geometry::{Domain, HOLE_EDGE};
 use crate::scene::numbers::{at_least, finite, positive};
 
 pub(super) struct PlateWithHole {
@@ -56,10 +56,6 @@ impl GeometryKind for PlateWithHole {
     }
 
     fn edge_names(&self) -> Vec<String> {
-        RECTANGLE_EDGES
-            .into_iter()
-            .chain([HOLE_EDGE])
-            .map(String::from)
-            .collect()
+        edges_with_hole()
     }
 }

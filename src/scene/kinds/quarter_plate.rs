@@ -4,10 +4,11 @@
 
 use std::path::Path;
 
+use super::checks::edges_with_hole;
 use super::GeometryKind;
 use crate::error::Error;
 use crate::geometry::nodes::{self, NodeSet};
-use crate::geometry::{Domain, HOLE_EDGE, RECTANGLE_EDGES};
+use crate::geometry::Domain;
 use crate::scene::numbers::{at_least, positive};
 
 pub(super) struct QuarterPlateWithHole {
@@ -60,10 +61,6 @@ impl GeometryKind for QuarterPlateWithHole {
     }
 
     fn edge_names(&self) -> Vec<String> {
-        RECTANGLE_EDGES
-            .into_iter()
-            .chain([HOLE_EDGE])
-            .map(String::from)
-            .collect()
+        edges_with_hole()
     }
 }
