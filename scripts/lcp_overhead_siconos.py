@@ -13,20 +13,17 @@ whose first run takes over --max-secs runs once. Needs Debian's python3-siconos
 
 usage: lcp_overhead_siconos.py [--reps K] [--max-secs S] [--tols 1e-10,1e-12]
                                [--sweeps N] FILE"""
-import sys, time, statistics
+import os, sys, time, statistics
 import numpy as np
 import siconos.numerics as sn
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from siconos_time import read as read_dense  # noqa: E402  the Siconos dense reader
+
 
 def read(path):
-    tok = open(path).read().split()
-    n, st = int(tok[0]), int(tok[1])
-    if st != 0:
-        raise SystemExit(f"{path}: only dense storage is supported here")
-    vals = np.array(tok[6:6 + n * n + n], dtype=float)
-    if len(vals) != n * n + n:
-        raise SystemExit(f"{path}: expected {n * n + n} values, found {len(vals)}")
-    return np.asfortranarray(vals[:n * n].reshape(n, n, order="F")), vals[n * n:]
+    M, q = read_dense(path)
+    return np.asfortranarray(M), q
 
 
 def residual(M, q, z):
