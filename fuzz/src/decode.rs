@@ -555,7 +555,7 @@ pub fn check_parse(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
     if let Ok(lcp) = lcpsolve::parse_siconos(&text, "<fuzz>") {
         let n = lcp.dim();
-        assert!(n >= 1 && lcp.m().nrows() == n && lcp.m().ncols() == n);
+        assert!(n >= 1 && lcp.dim() == n && lcp.m_col_major().len() == n * n);
         assert!(lcp
             .m_col_major()
             .iter()

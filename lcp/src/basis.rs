@@ -5,7 +5,8 @@
 //! system once with LU plus one step of iterative refinement removes the
 //! round-off that many tableau updates accumulate.
 
-use crate::dense::{amax, svd_solve, Dense, Lu};
+use crate::dense::{amax, Dense, Lu};
+use crate::factor::svd_solve;
 use crate::{Lcp, Residual};
 
 /// Singular values below this times `max |M_aa|` are treated as zero.

@@ -7,8 +7,9 @@
 //! M_FF z_F = -q_F,   z_G = 0,   w_F = 0,   w_G = M_GF z_F + q_G,   G = not F.
 //! ```
 //!
-//! Each iteration solves that system with one dense factorisation (faer's
-//! Cholesky when M is symmetric, else LU with partial pivoting: BLAS-3 work)
+//! Each iteration solves that system with one dense factorisation (Cholesky
+//! when M is symmetric, else LU with partial pivoting; faer's BLAS-3 ones
+//! with the `faer` feature, [`crate::factor`])
 //! and then exchanges every infeasible index at once: `i in F` with
 //! `z_i < 0` leaves F, `i in G` with `w_i < 0` enters. Block exchanges can
 //! cycle, so (Judice-Pires) when the number of infeasible indices has not
@@ -22,12 +23,10 @@
 
 use std::time::Instant;
 
-use faer::linalg::solvers::Solve;
-use faer::{Mat, Side};
-
 use crate::basis::{polish, solve_on_basis};
 use crate::classify::is_symmetric;
 use crate::dense::{amax, Dense};
+use crate::factor::solve_refined;
 use crate::residual::validate_tolerance;
 use crate::{Lcp, LcpError, LcpSolution, LcpSolver, LcpStatus, SOLVED_TOLERANCE};
 
@@ -154,21 +153,6 @@ impl LcpSolver for BlockPivoting {
     }
 }
 
-/// A factorisation of `M_FF`.
-enum Factor {
-    Llt(faer::linalg::solvers::Llt<f64>),
-    Lu(faer::linalg::solvers::PartialPivLu<f64>),
-}
-
-impl Factor {
-    fn solve(&self, rhs: &Mat<f64>) -> Mat<f64> {
-        match self {
-            Factor::Llt(f) => f.solve(rhs),
-            Factor::Lu(f) => f.solve(rhs),
-        }
-    }
-}
-
 /// Solves `M_FF z_F = -q_F` with one step of iterative refinement; `None`
 /// when the answer is not finite (singular `M_FF`).
 fn solve_on(m: &Dense, q: &[f64], f: &[usize], symmetric: bool) -> Option<Vec<f64>> {
@@ -176,22 +160,8 @@ fn solve_on(m: &Dense, q: &[f64], f: &[usize], symmetric: bool) -> Option<Vec<f6
     if k == 0 {
         return Some(Vec::new());
     }
-    let a = Mat::<f64>::from_fn(k, k, |r, c| m[(f[r], f[c])]);
-    let b = Mat::<f64>::from_fn(k, 1, |r, _| -q[f[r]]);
-    let factor = if symmetric {
-        match a.llt(Side::Lower) {
-            Ok(l) => Factor::Llt(l),
-            Err(_) => Factor::Lu(a.partial_piv_lu()),
-        }
-    } else {
-        Factor::Lu(a.partial_piv_lu())
-    };
-    let mut x = factor.solve(&b);
-    // One refinement step: r = b - A x.
-    let r = &b - &a * &x;
-    let dx = factor.solve(&r);
-    x += &dx;
-    let out: Vec<f64> = (0..k).map(|i| x[(i, 0)]).collect();
+    let b: Vec<f64> = f.iter().map(|&i| -q[i]).collect();
+    let out = solve_refined(k, |r, c| m[(f[r], f[c])], &b, symmetric)?;
     out.iter().all(|v| v.is_finite()).then_some(out)
 }
 

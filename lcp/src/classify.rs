@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use crate::dense::Dense;
+use crate::factor::has_cholesky;
 use crate::scan::ColumnScan;
 use crate::Lcp;
 
@@ -225,12 +226,13 @@ fn two_by_two_minors(m: &Dense, shift: f64, p_wanted: bool, psd_wanted: bool) ->
 }
 
 /// Whether `(M + M^T) / 2 + shift I` has a Cholesky factor (faer's
-/// blocked factorisation: this is the O(n^3) part of the classification).
+/// blocked factorisation with the `faer` feature: this is the O(n^3) part
+/// of the classification).
 fn shifted_cholesky_succeeds(m: &Dense, shift: f64) -> bool {
     let n = m.nrows();
     // (M + M^T) / 2 + shift I, filled in tiles so that both M and M^T are
     // read in cache-sized blocks (a plain `from_fn` reads M^T with stride n).
-    let mut a = faer::Mat::<f64>::zeros(n, n);
+    let mut a = Dense::zeros(n, n);
     for (i0, j0) in tiles(n) {
         for j in j0..(j0 + TILE).min(n) {
             for i in i0..(i0 + TILE).min(n) {
@@ -239,14 +241,7 @@ fn shifted_cholesky_succeeds(m: &Dense, shift: f64) -> bool {
             }
         }
     }
-    match a.llt(faer::Side::Lower) {
-        // faer stops at a nonpositive pivot; a NaN pivot must not pass.
-        Ok(l) => {
-            let factor = l.L();
-            (0..n).all(|i| factor[(i, i)].is_finite() && factor[(i, i)] > 0.0)
-        }
-        Err(_) => false,
-    }
+    has_cholesky(a)
 }
 
 /// Whether a 2 x 2 principal submatrix of `(M + M^T) / 2 + shift I` is

@@ -101,13 +101,9 @@ impl Dense {
     }
 
     /// The matrix as a faer view.
+    #[cfg(feature = "faer")]
     pub(crate) fn as_faer(&self) -> faer::MatRef<'_, f64> {
         faer::MatRef::from_column_major_slice(&self.data, self.rows, self.cols)
-    }
-
-    /// A copy into a faer matrix.
-    pub(crate) fn to_faer(&self) -> faer::Mat<f64> {
-        self.as_faer().to_owned()
     }
 }
 
@@ -261,33 +257,6 @@ impl Lu {
     }
 }
 
-/// The minimum-norm least-squares solution of `A x = b` through the SVD,
-/// singular values at or below `eps` treated as zero; `None` when the SVD
-/// fails.
-pub(crate) fn svd_solve(a: &Dense, b: &[f64], eps: f64) -> Option<Vec<f64>> {
-    let svd = a.to_faer().thin_svd().ok()?;
-    let u = svd.U();
-    let v = svd.V();
-    let s = svd.S().column_vector();
-    let k = s.nrows();
-    let mut x = vec![0.0; a.ncols()];
-    for r in 0..k {
-        let sr = s[r];
-        if sr <= eps {
-            continue;
-        }
-        let mut ub = 0.0;
-        for i in 0..a.nrows() {
-            ub += u[(i, r)] * b[i];
-        }
-        let c = ub / sr;
-        for (j, xj) in x.iter_mut().enumerate() {
-            *xj += c * v[(j, r)];
-        }
-    }
-    Some(x)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,13 +281,5 @@ mod tests {
         }
         let singular = Dense::from_fn(2, 2, |i, _| i as f64);
         assert!(Lu::new(singular).solve(&[1.0, 1.0]).is_none());
-    }
-
-    #[test]
-    fn svd_gives_the_minimum_norm_solution() {
-        // [1 1; 1 1] x = [2; 2]: x = (1, 1).
-        let a = Dense::from_fn(2, 2, |_, _| 1.0);
-        let x = svd_solve(&a, &[2.0, 2.0], 1e-12).unwrap();
-        assert!((x[0] - 1.0).abs() < 1e-14 && (x[1] - 1.0).abs() < 1e-14);
     }
 }

@@ -18,7 +18,8 @@
 //!   on positive semidefinite M it may stall (`RayTermination`, no proof of
 //!   infeasibility); reports `OutsideClass` when M is in neither class.
 //! - [`BlockPivoting`]: block principal pivoting (Judice-Pires, with
-//!   Murty's single pivot against cycling), one dense faer factorisation per
+//!   Murty's single pivot against cycling), one dense factorisation (faer's
+//!   with the default `faer` feature) per
 //!   active set; proven for P-matrices, the fastest exact method at large n.
 //! - [`QpSolver`]: the LCP as a convex QP solved by Clarabel, for positive
 //!   semidefinite M; a cross-check for the pivoting methods.
@@ -131,6 +132,7 @@ mod dense;
 mod enumerate;
 mod equilibrate;
 mod error;
+mod factor;
 mod guess;
 mod infeasible;
 mod io;

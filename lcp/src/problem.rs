@@ -13,7 +13,7 @@ use crate::LcpError;
 /// |---|---|
 /// | [`Lcp::from_rows`] | a row-major slice of n * n values |
 /// | [`Lcp::from_columns`] | a column-major slice of n * n values |
-/// | [`Lcp::from_faer`] | a `faer::MatRef` |
+/// | `Lcp::from_faer` | a `faer::MatRef` (feature `faer`) |
 /// | [`Lcp::from_csc`], [`Lcp::from_csr`] | compressed sparse columns or rows (densified) |
 /// | `Lcp::new`, `Lcp::from_nalgebra` | nalgebra `DMatrix` (feature `nalgebra`) |
 ///
@@ -121,7 +121,9 @@ impl Lcp {
         )
     }
 
-    /// Builds the problem from a faer matrix (any strides) and a slice `q`.
+    /// Builds the problem from a faer matrix (any strides) and a slice `q`
+    /// (feature `faer`).
+    #[cfg(feature = "faer")]
     pub fn from_faer(m: faer::MatRef<'_, f64>, q: &[f64]) -> Result<Self, LcpError> {
         if m.nrows() != m.ncols() || m.nrows() != q.len() {
             return Err(LcpError::InvalidProblem(format!(
@@ -193,7 +195,9 @@ impl Lcp {
         self.m[(i, j)]
     }
 
-    /// `M` as a faer view (column-major, no copy); index it as `m[(i, j)]`.
+    /// `M` as a faer view (column-major, no copy); index it as `m[(i, j)]`
+    /// (feature `faer`).
+    #[cfg(feature = "faer")]
     pub fn m(&self) -> faer::MatRef<'_, f64> {
         self.m.as_faer()
     }
@@ -446,6 +450,7 @@ mod tests {
         assert_eq!(dense, csr);
         let cols: Vec<f64> = dense.m_col_major().to_vec();
         assert_eq!(Lcp::from_columns(3, &cols, &q).unwrap(), dense);
+        #[cfg(feature = "faer")]
         assert_eq!(Lcp::from_faer(dense.m(), &q).unwrap(), dense);
         assert_eq!(dense.m_row_major(), rows.to_vec());
     }

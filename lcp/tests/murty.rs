@@ -31,7 +31,7 @@ fn murty_solution(lcp: &Lcp) -> DVector<f64> {
     let n = lcp.dim();
     let mut z = DVector::zeros(n);
     for i in (0..n).rev() {
-        let s: f64 = lcp.q()[i] + (i + 1..n).map(|j| lcp.m()[(i, j)] * z[j]).sum::<f64>();
+        let s: f64 = lcp.q()[i] + (i + 1..n).map(|j| lcp.m_entry(i, j) * z[j]).sum::<f64>();
         z[i] = (-s).max(0.0);
     }
     z

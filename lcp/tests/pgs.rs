@@ -108,8 +108,14 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
 /// contact_subcell_weight = 0.5`) on which every pivoting method fails:
 /// block pivoting is inaccurate, Lemke ends on a ray, Dantzig and the QP
 /// find it outside their class. Projected Gauss-Seidel solves it, and its
-/// answer is certified like the others'.
+/// answer is certified like the others'. Block pivoting's failure is
+/// faer's round-off: the crate's own factorisations (no `faer` feature)
+/// solve it, so the fallback is not reached there.
 #[test]
+#[cfg_attr(
+    not(feature = "faer"),
+    ignore = "block pivoting with the crate's own factorisations solves it"
+)]
 fn auto_falls_back_on_projected_gauss_seidel_last() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/contact/hold-and-pull-step3.dat");
@@ -130,9 +136,14 @@ fn auto_falls_back_on_projected_gauss_seidel_last() {
     assert_eq!(last.solver, "pgs", "{methods:?}");
     assert!(before.len() >= 2 && before.iter().all(|a| a.status != LcpStatus::Solved));
     // Checked here on the original data, independently of the method.
-    let (z, m) = (&report.solution.z, lcp.m());
+    let z = &report.solution.z;
     let w: Vec<f64> = (0..lcp.dim())
-        .map(|i| lcp.q()[i] + (0..lcp.dim()).map(|j| m[(i, j)] * z[j]).sum::<f64>())
+        .map(|i| {
+            lcp.q()[i]
+                + (0..lcp.dim())
+                    .map(|j| lcp.m_entry(i, j) * z[j])
+                    .sum::<f64>()
+        })
         .collect();
     let scale = lcp.q().iter().fold(0.0_f64, |a, b| a.max(b.abs()));
     assert!(z.iter().all(|&x| x >= 0.0));

@@ -24,7 +24,7 @@ fn parse_err(text: &str) -> String {
 #[test]
 fn the_bundled_layout_parses_and_so_does_free_form_text() {
     let p = parse_siconos(DEUDEU, "deudeu").unwrap();
-    assert_eq!(p.m()[(0, 1)], 1.0);
+    assert_eq!(p.m_entry(0, 1), 1.0);
     // Everything on one line (no line structure to check), and comments on
     // later lines, are accepted.
     let one_line = parse_siconos("2 0 2 2 2 2 2 1 1 2 -5 -6", "one").unwrap();
