@@ -49,23 +49,70 @@ impl Refinement {
         base.min(self.spacing + self.growth * d)
     }
 
-    /// Nodes a graded sector of radius `r` and angular span `span` would
-    /// get (`int dA / h^2` on a polar grid): what the resource guard counts
-    /// before anything is built.
+    /// Nodes a graded sector of radius `r` and angular span `span` places
+    /// ([`graded_sector`]), without placing them: what the resource guard
+    /// counts before anything is built. The layout, not the area: rings
+    /// spaced by `h` along the ray through the focus, and on each ring
+    /// nodes spaced by `h` along it, so `1 + int dr / h(r, phi) * n(r)`
+    /// with `n(r) = int r dtheta / h(r, theta)` (on a 400 x 400 grid). An
+    /// area count `int dA / h^2` missed the rings that the focus's spacing
+    /// packs where the nodes on them spread (Cattaneo-Mindlin's two graded
+    /// half-disks: 8,468 counted, 18,200 placed).
     pub fn sector_node_estimate(&self, c: Point, r: f64, theta0: f64, span: f64, base: f64) -> f64 {
-        let (nr, nt) = (200, 200);
+        let nr = 400;
+        let full = (span - 2.0 * PI).abs() < 1e-12;
+        let phi = focus_direction(c, self.point, theta0, theta0 + span, full);
+        let at = |rad: f64, th: f64| [c[0] + rad * th.cos(), c[1] + rad * th.sin()];
         let mut n = 1.0;
         for i in 0..nr {
             let rad = r * (i as f64 + 0.5) / nr as f64;
-            for j in 0..nt {
-                let th = theta0 + span * (j as f64 + 0.5) / nt as f64;
-                let p = [c[0] + rad * th.cos(), c[1] + rad * th.sin()];
-                let h = self.spacing_at(p, base);
-                n += rad * (r / nr as f64) * (span / nt as f64) / (h * h);
-            }
+            let rings = (r / nr as f64) / self.spacing_at(at(rad, phi), base);
+            n += rings * self.ring_node_estimate(c, rad, theta0, span, base);
         }
         n
     }
+
+    /// Nodes a graded sector places on its arc of radius `r` (the rim).
+    pub fn sector_rim_estimate(&self, c: Point, r: f64, theta0: f64, span: f64, base: f64) -> f64 {
+        self.ring_node_estimate(c, r, theta0, span, base)
+    }
+
+    /// Nodes on one ring of a graded sector: `int r dtheta / h`, at least
+    /// 3 on a full circle, and the end node of an open arc.
+    fn ring_node_estimate(&self, c: Point, rad: f64, theta0: f64, span: f64, base: f64) -> f64 {
+        let nt = 400;
+        let full = (span - 2.0 * PI).abs() < 1e-12;
+        let mut intervals = 0.0;
+        for j in 0..nt {
+            let th = theta0 + span * (j as f64 + 0.5) / nt as f64;
+            let p = [c[0] + rad * th.cos(), c[1] + rad * th.sin()];
+            intervals += rad * (span / nt as f64) / self.spacing_at(p, base);
+        }
+        if full {
+            intervals.max(3.0)
+        } else {
+            intervals.max(1.0) + 1.0
+        }
+    }
+}
+
+/// The direction from `c` towards the focus `point`, inside the span
+/// `theta0 .. theta1` (outside it, the nearer end).
+fn focus_direction(c: Point, point: Point, theta0: f64, theta1: f64, full: bool) -> f64 {
+    let (fx, fy) = (point[0] - c[0], point[1] - c[1]);
+    let mut phi = fy.atan2(fx);
+    if !full {
+        phi = theta0 + (phi - theta0).rem_euclid(2.0 * PI);
+        if phi > theta1 {
+            let (past_end, before_start) = (phi - theta1, theta0 + 2.0 * PI - phi);
+            phi = if past_end <= before_start {
+                theta1
+            } else {
+                theta0
+            };
+        }
+    }
+    phi
 }
 
 impl Refinement {
@@ -211,20 +258,7 @@ pub fn graded_sector(
     let full = (span - 2.0 * PI).abs() < 1e-12;
     let at = |rad: f64, th: f64| [c[0] + rad * th.cos(), c[1] + rad * th.sin()];
     // The focus's direction, inside the span.
-    let (fx, fy) = (refine.point[0] - c[0], refine.point[1] - c[1]);
-    let mut phi = fy.atan2(fx);
-    if !full {
-        phi = theta0 + (phi - theta0).rem_euclid(2.0 * PI);
-        if phi > theta1 {
-            // Outside the span: the nearer end.
-            let (past_end, before_start) = (phi - theta1, theta0 + 2.0 * PI - phi);
-            phi = if past_end <= before_start {
-                theta1
-            } else {
-                theta0
-            };
-        }
-    }
+    let phi = focus_direction(c, refine.point, theta0, theta1, full);
     let radii = equidistributed(0.0, r, 1, refine.spacing, |rad| {
         refine.spacing_at(at(rad, phi), base)
     })?;
@@ -343,6 +377,62 @@ pub fn graded_rectangle(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sector_estimate_follows_the_layout() {
+        // Cattaneo-Mindlin's lower half-disk, Hertz's graded study, a full
+        // disk and a quarter with the focus off its arc.
+        let cases = [
+            (
+                [0.0, -1.0],
+                1.0,
+                0.0,
+                PI,
+                1.0 / 40.0,
+                [0.0, 0.0],
+                0.0015,
+                0.05,
+            ),
+            (
+                [0.0, 1.0],
+                1.0,
+                -PI,
+                PI,
+                1.0 / 16.0,
+                [0.0, 0.0],
+                0.00390625,
+                0.1,
+            ),
+            ([0.0, 0.0], 2.0, 0.0, 2.0 * PI, 0.1, [0.0, -2.0], 0.01, 0.25),
+            ([1.0, 1.0], 1.5, 0.0, 0.5 * PI, 0.1, [3.0, 1.0], 0.02, 0.5),
+        ];
+        for (c, r, t0, span, base, point, spacing, growth) in cases {
+            let z = Refinement {
+                point,
+                spacing,
+                growth,
+            };
+            let (_, nodes) = graded_sector(c, r, t0, t0 + span, base, &z).unwrap();
+            let placed = nodes.points.len() as f64;
+            let estimate = z.sector_node_estimate(c, r, t0, span, base);
+            // Within the rounding of the ring count and of each ring's
+            // (half a node per ring; a coarse sector has few rings).
+            assert!(
+                (estimate / placed - 1.0).abs() < 0.08,
+                "{estimate} for {placed}"
+            );
+            let on_arc = nodes
+                .points
+                .iter()
+                .filter(|p| ((p[0] - c[0]).hypot(p[1] - c[1]) - r).abs() < 1e-9 * r)
+                .count() as f64;
+            let rim_estimate = z.sector_rim_estimate(c, r, t0, span, base);
+            assert!(
+                (rim_estimate / on_arc - 1.0).abs() < 0.05,
+                "{rim_estimate} for {on_arc}"
+            );
+        }
+    }
 
     #[test]
     fn graded_nodes_crowd_towards_the_focus() {

@@ -106,7 +106,17 @@ impl GeometryKind for Sector<'_> {
     }
 
     fn edge_nodes(&self) -> Vec<(String, f64)> {
-        vec![("arc".to_string(), self.arc_nodes as f64)]
+        let on_arc = match self.refine {
+            None => self.arc_nodes as f64,
+            Some(z) => refinement(z).sector_rim_estimate(
+                self.centre,
+                self.radius,
+                self.theta0.to_radians(),
+                (self.theta1 - self.theta0).to_radians(),
+                self.radius / self.rings as f64,
+            ),
+        };
+        vec![("arc".to_string(), on_arc)]
     }
 
     fn edge_names(&self) -> Vec<String> {
