@@ -1,8 +1,9 @@
 //! Contact between two deformable curved bodies: one contact frame for
 //! both sides (no shear from a normal load between identical bodies) and
 //! projections whose ties are decided by geometry (no pair lost where two
-//! arcs first touch between nodes). Scenes in `tests/data/curved/`
-//! (README there); issue 19, items 3 and 4.
+//! arcs first touch between nodes, no mirror-symmetric pin in a hole that
+//! loses its symmetry). Scenes in `tests/data/curved/` (README there);
+//! issue 19, items 3, 4 and 6.
 
 mod common;
 use common::*;
@@ -96,6 +97,20 @@ fn arcs_touching_between_nodes_keep_every_pair_and_their_mirror_symmetry() {
     }
 }
 
+/// The largest difference of a pair's pressure from its mirror image's
+/// (about x = 3) over the peak, and the peak; every pair has a mirror image.
+fn mirror_asymmetry(pairs: &[PairRecord]) -> (f64, f64) {
+    let peak = worst(pairs.iter().map(|p| p.pressure.abs()));
+    let mut worst_asym: f64 = 0.0;
+    for p in pairs {
+        let d = |q: &PairRecord| (q.x[0] - (6.0 - p.x[0])).hypot(q.x[1] - p.x[1]);
+        let mirror = pairs.iter().min_by(|a, b| d(a).total_cmp(&d(b))).unwrap();
+        assert!(d(mirror) < 1e-9, "no mirror image of {:?}", p.x);
+        worst_asym = worst_asym.max((p.pressure - mirror.pressure).abs() / peak);
+    }
+    (worst_asym, peak)
+}
+
 #[test]
 fn a_pin_in_a_hole_with_points_on_its_vertices_keeps_its_mirror_symmetry() {
     // Item 6: a slave point on a vertex of the master polygon projected to
@@ -104,23 +119,61 @@ fn a_pin_in_a_hole_with_points_on_its_vertices_keeps_its_mirror_symmetry() {
     // mirror pairs, now 9e-13.
     let r = run(&data("pin-in-hole.toml"));
     let pairs = &r.pairs.last().unwrap()[0];
-    let peak = worst(pairs.iter().map(|p| p.pressure.abs()));
-    let mut worst_asym: f64 = 0.0;
-    for p in pairs {
-        let mirror = pairs
-            .iter()
-            .min_by(|a, b| {
-                let d = |q: &&PairRecord| (q.x[0] - (6.0 - p.x[0])).hypot(q.x[1] - p.x[1]);
-                d(a).total_cmp(&d(b))
-            })
-            .unwrap();
-        assert!((mirror.x[0] - (6.0 - p.x[0])).hypot(mirror.x[1] - p.x[1]) < 1e-9);
-        worst_asym = worst_asym.max((p.pressure - mirror.pressure).abs() / peak);
-    }
+    let (worst_asym, peak) = mirror_asymmetry(pairs);
     println!(
         "{} pairs, peak {peak:.6}, mirror asymmetry {worst_asym:.2e}",
         pairs.len()
     );
     assert!(pairs.iter().filter(|p| !p.state.is_open()).count() > 10);
     assert!(worst_asym < 1e-10, "{worst_asym}");
+}
+
+#[test]
+fn pins_in_holes_of_other_polygons_keep_their_mirror_symmetry() {
+    // Item 6 with non-matching polygons. A slave point on the ray of a
+    // master vertex, on the side where its two segments meet at less than
+    // 180 degrees, is as close to both: round-off chose one, its normal,
+    // foot and arc length (now each gets half the point). And the dual
+    // pairs' master correction measured a master node half the loop away
+    // as +p/2 or -p/2 along the edge by round-off (now 0). Before, mirror
+    // pairs differed by (dual, tributary) 2.0e-2 and 3.5e-2 of the peak at
+    // 64 / 96 pulled, 6.2e-3 and 3e-13 at 32 / 80 pushed, 4.0e-6 and 1e-12
+    // at 96 / 64 (the hole the slave), 1.8e-2 with tributary pairs at
+    // 96 / 64 pulled by 0.01 (dual pairs there fail the geometric check,
+    // symmetric or not: the pin's polygon, the coarser master, sinks
+    // between the hole's nodes); now all below 6e-12.
+    let a = data("pin-in-hole-64-96.toml");
+    let b = data("pin-in-hole-96-64.toml");
+    let pushed = a
+        .replace("hole_nodes = 64", "hole_nodes = 32")
+        .replace("arc_nodes = 96", "arc_nodes = 80")
+        .replace("uy = 0.01", "uy = -0.01");
+    let pulled = b.replace("uy = 0.004", "uy = 0.01");
+    let cases: [(&str, &String, &[&str]); 4] = [
+        ("64 / 96 pulled", &a, &["auto", "dual", "tributary"]),
+        ("32 / 80 pushed", &pushed, &["dual", "tributary"]),
+        ("96 / 64", &b, &["dual", "tributary"]),
+        ("96 / 64 pulled by 0.01", &pulled, &["tributary"]),
+    ];
+    for (name, text, schemes) in cases {
+        for &scheme in schemes {
+            let scene = match scheme {
+                "auto" => text.to_string(),
+                s => format!("{text}pairs = \"{s}\"\n"),
+            };
+            let r = run(&scene);
+            let pairs = &r.pairs.last().unwrap()[0];
+            let closed = pairs.iter().filter(|p| !p.state.is_open()).count();
+            let (asym, peak) = mirror_asymmetry(pairs);
+            println!(
+                "{name}, {scheme}: {} pairs, {closed} closed, peak {peak:.5}, mirror asymmetry {asym:.2e}",
+                pairs.len()
+            );
+            assert!(
+                closed > 10 && closed < pairs.len(),
+                "{name}, {scheme}: {closed} closed"
+            );
+            assert!(asym < 1e-10, "{name}, {scheme}: {asym:.3e}");
+        }
+    }
 }

@@ -8,8 +8,14 @@ use super::domain::{dist, Domain, Point};
 /// falls just past the master edge's ends.
 pub const PROJECTION_RTOL: f64 = 1e-9;
 
+/// A closest point of an edge to a point: (segment, t, point, outward
+/// normal).
+pub type Foot = (u32, f64, Point, Point);
+
 /// The closest point of the named edge to `x`: (segment, t, point, outward
-/// normal), or `None` if it falls past the edge's free ends.
+/// normal), or `None` if it falls past the edge's free ends. Where two
+/// feet are equally close ([`project_all`]) the first of them: callers
+/// that integrate over the slave points or measure a gap take all.
 ///
 /// Ties are decided by geometry, not by round-off (issue 19, items 3 and
 /// 6). Two segments meeting at a vertex both clamp a point in the vertex's
@@ -22,7 +28,24 @@ pub const PROJECTION_RTOL: f64 = 1e-9;
 /// the vertex to `x` (continuous: it is the segment's normal on the
 /// segment's end normal line), or for a point on the vertex itself the
 /// bisector of the two segments' normals, the same for a mirror image.
-pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Point, Point)> {
+pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<Foot> {
+    project_all(domain, edge, x).into_iter().next()
+}
+
+/// Every closest point of the named edge to `x` that is not past a free
+/// end ([`project`] for one): one foot, or several equally close ones at
+/// different places. A point on the bisector of a vertex, on the side
+/// where the two segments meet at less than 180 degrees (inside a convex
+/// master, as a slave point pressed into a pin's polygon; outside a
+/// concave one, as a slave point in a hole's), is as far from both
+/// segments, with one foot on each side of the vertex; which of the two
+/// was the closest was decided by round-off, and so were the normal, the
+/// foot and its arc length: a mirror-symmetric pin in a hole of another
+/// polygon read pressures 2 to 3.5 % of the peak off their mirror images
+/// (issue 19, item 6). The first foot is the one [`project`] always chose;
+/// the others follow by segment index, and the callers give each an equal
+/// part. Empty when `x` falls past the edge's free ends.
+pub fn project_all(domain: &Domain, edge: usize, x: Point) -> Vec<Foot> {
     let segs = domain.segments();
     // (distance, overshoot, segment, t clamped)
     let mut best: Option<(f64, f64, usize, f64)> = None;
@@ -43,16 +66,70 @@ pub fn project(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Poin
             best = Some((d, over, k, tc));
         }
     }
-    let (d, over, k, tc) = best?;
-    let sg = segs[k];
-    let vertex = foot(&sg, tc);
-    let neighbour = corner(&segs, edge, k, tc);
-    if over > PROJECTION_RTOL && neighbour.is_none() {
-        // Past a free end of the edge.
-        return None;
+    let Some((d, over, k, tc)) = best else {
+        return Vec::new();
+    };
+    let mut feet = vec![(k, tc, over)];
+    feet.extend(
+        tied(&segs, edge, x, (k, tc, d), snapped)
+            .into_iter()
+            .map(|(j, t, tj)| (j, tj, (t - tj).abs())),
+    );
+    feet.into_iter()
+        .filter_map(|(k, tc, over)| {
+            let sg = segs[k];
+            let vertex = foot(&sg, tc);
+            let neighbour = corner(&segs, edge, k, tc);
+            if over > PROJECTION_RTOL && neighbour.is_none() {
+                // Past a free end of the edge.
+                return None;
+            }
+            let normal = normal_at(&sg, neighbour, (vertex, x), d);
+            Some((k as u32, tc, vertex, normal))
+        })
+        .collect()
+}
+
+/// The segments of `edge` other than the closest one (`k`, its foot at
+/// `tc`, `d` from `x`) whose foot `clamp(t)` is as close to `x` (within
+/// round-off) and elsewhere: (segment, t, t clamped). A foot is elsewhere
+/// when it is off the other foot's segment and the other foot off its own
+/// segment: a foot clamped to a vertex of the closest segment (a point
+/// just inside that segment's end normal line) is a point of that segment
+/// no closer than its own foot, the same closest point, not a second one.
+fn tied(
+    segs: &[super::domain::Segment],
+    edge: usize,
+    x: Point,
+    (k, tc, d): (usize, f64, f64),
+    clamp: fn(f64) -> f64,
+) -> Vec<(usize, f64, f64)> {
+    let mut out: Vec<(usize, f64, f64)> = Vec::new();
+    for (j, sg) in segs.iter().enumerate() {
+        if sg.edge != edge || j == k {
+            continue;
+        }
+        let (t, _) = sg.project(x);
+        let tj = clamp(t);
+        let f = foot(sg, tj);
+        if (dist(x, f) - d).abs() > TIE_RTOL * sg.length().max(d) {
+            continue;
+        }
+        let apart = |(i, ti): (usize, f64)| {
+            let o = &segs[i];
+            let tol = TIE_RTOL * o.length().max(sg.length());
+            off(o, f) > tol && off(sg, foot(o, ti)) > tol
+        };
+        if apart((k, tc)) && out.iter().all(|&(i, _, ti)| apart((i, ti))) {
+            out.push((j, t, tj));
+        }
     }
-    let normal = normal_at(&sg, neighbour, (vertex, x), d);
-    Some((k as u32, tc, vertex, normal))
+    out
+}
+
+/// The distance from `p` to the segment `sg`.
+fn off(sg: &super::domain::Segment, p: Point) -> f64 {
+    dist(p, foot(sg, sg.project(p).0.clamp(0.0, 1.0)))
 }
 
 /// Whether `x` projects onto a free end of the named edge (an end that no
@@ -156,22 +233,38 @@ pub(crate) fn unit(v: Point) -> Option<Point> {
     (l > 0.0 && l.is_finite()).then(|| [v[0] / l, v[1] / l])
 }
 
-/// The closest point of the named edge to `x`, clamped to the edge's ends:
-/// (segment, t).
-pub fn project_clamped(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64)> {
-    let mut best: Option<(f64, u32, f64)> = None;
-    for (k, sg) in domain.segments().iter().enumerate() {
+/// The closest points of the named edge to `x`, clamped to the edge's
+/// ends: (segment, t) of the closest (the lowest index on an exact tie),
+/// then any equally close foot elsewhere ([`project_all`]).
+fn clamped_feet(domain: &Domain, edge: usize, x: Point) -> Vec<(u32, f64)> {
+    let segs = domain.segments();
+    let mut best: Option<(f64, usize, f64)> = None;
+    for (k, sg) in segs.iter().enumerate() {
         if sg.edge != edge {
             continue;
         }
         let tc = sg.project(x).0.clamp(0.0, 1.0);
         let d = dist(x, sg.at(tc));
         if best.is_none_or(|b| d < b.0) {
-            best = Some((d, k as u32, tc));
+            best = Some((d, k, tc));
         }
     }
-    best.map(|b| (b.1, b.2))
+    let Some((d, k, tc)) = best else {
+        return Vec::new();
+    };
+    let mut out = vec![(k as u32, tc)];
+    let clamp01 = |t: f64| t.clamp(0.0, 1.0);
+    out.extend(
+        tied(&segs, edge, x, (k, tc, d), clamp01)
+            .into_iter()
+            .map(|(j, _, tj)| (j as u32, tj)),
+    );
+    out
 }
+
+/// Two points of a closed loop within this fraction of its perimeter of
+/// half the perimeter apart are opposite ([`ArcMap::centred_delta`]).
+pub const HALF_LOOP_RTOL: f64 = 1e-9;
 
 /// Arc length along an edge. The edge's segments are ordered by
 /// connectivity (segment `j` follows `i` when `j.a == i.b`), not by their
@@ -249,9 +342,28 @@ impl ArcMap {
             .map_or(f64::NAN, |c| c.1 + t * c.2)
     }
 
-    /// Arc length of the closest point of the edge to `x`.
+    /// Arc length of the closest point of the edge to `x`; where several
+    /// feet are equally close ([`project_all`]), their mean (for a point on
+    /// the bisector of a vertex the vertex's, up to round-off), not
+    /// the one round-off picks.
     pub fn of_point(&self, domain: &Domain, edge: usize, x: Point) -> f64 {
-        project_clamped(domain, edge, x).map_or(f64::NAN, |(k, t)| self.at(k, t))
+        let feet = clamped_feet(domain, edge, x);
+        let Some(&(k, t)) = feet.first() else {
+            return f64::NAN;
+        };
+        let s0 = self.at(k, t);
+        if feet.len() == 1 {
+            return s0;
+        }
+        let mean = feet
+            .iter()
+            .map(|&(j, tj)| self.delta(s0, self.at(j, tj)))
+            .sum::<f64>()
+            / feet.len() as f64;
+        match self.perimeter {
+            Some(p) => (s0 + mean).rem_euclid(p),
+            None => s0 + mean,
+        }
     }
 
     /// The signed arc from `a` to `b` (the short way round a closed loop).
@@ -260,6 +372,18 @@ impl ArcMap {
         match self.perimeter {
             Some(p) => d - p * (d / p).round(),
             None => d,
+        }
+    }
+
+    /// [`Self::delta`] as a coordinate centred on `a`: on a closed loop,
+    /// where both ways round are as long (`b` opposite `a`, within
+    /// [`HALF_LOOP_RTOL`] of the perimeter) the sawtooth `delta` jumps from
+    /// `p / 2` to `-p / 2` and round-off chose; there it is their mean, 0.
+    pub fn centred_delta(&self, a: f64, b: f64) -> f64 {
+        let d = self.delta(a, b);
+        match self.perimeter {
+            Some(p) if (d.abs() - 0.5 * p).abs() <= HALF_LOOP_RTOL * p => 0.0,
+            _ => d,
         }
     }
 
@@ -322,5 +446,29 @@ mod tests {
         assert!((m.overlap(i, (0.0, 0.05)) - 0.05).abs() < 1e-12);
         assert!((m.overlap(i, (3.8, 0.15)) - 0.05).abs() < 1e-12);
         assert!((m.overlap(m.interval(0.1, -0.2), i) - 0.2).abs() < 1e-12);
+        // Half the loop apart is neither way round.
+        assert_eq!(m.centred_delta(0.5, 2.5), 0.0);
+        assert!((m.centred_delta(0.5, 2.4) - 1.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_point_on_the_bisector_inside_a_corner_has_two_feet() {
+        // (0.9, 0.9) is 0.1 from the right side and the top: both feet, in
+        // index order, and the arc length of the corner between them.
+        let d = square(vec![0, 0, 0, 0], &["all"]);
+        let feet = project_all(&d, 0, [0.9, 0.9]);
+        assert_eq!(feet.len(), 2, "{feet:?}");
+        assert_eq!((feet[0].0, feet[1].0), (1, 2));
+        assert!(dist(feet[0].2, [1.0, 0.9]) < 1e-15 && dist(feet[1].2, [0.9, 1.0]) < 1e-15);
+        assert_eq!(feet[0].3, [1.0, 0.0]);
+        let m = ArcMap::new(&d, 0);
+        assert!((m.of_point(&d, 0, [0.9, 0.9]) - 2.0).abs() < 1e-15);
+        // Just inside the right side's end normal line, beyond the corner
+        // (1, 0): the bottom's foot (the corner) is as close to round-off
+        // but a point of the right side, not a second foot.
+        let x = [1.0 + 1e-7, 5e-11];
+        let feet = project_all(&d, 0, x);
+        assert_eq!(feet.len(), 1, "{feet:?}");
+        assert_eq!(clamped_feet(&d, 0, x).len(), 1);
     }
 }

@@ -7,7 +7,7 @@ use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
 };
 use crate::error::Error;
-use crate::geometry::edge::{at_free_end, project, ArcMap};
+use crate::geometry::edge::{at_free_end, project, project_all, ArcMap};
 use crate::geometry::{dist, Domain, Point};
 use crate::model::BodyModel;
 
@@ -51,9 +51,13 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
             continue;
         };
         let xk = sb.nodes[node as usize];
-        let Some((_, _, xp, _)) = project(master.domain(), me, xk) else {
+        // The gap to the mean of the node's equally close feet (one but on
+        // the bisector of a vertex of the master, `project_all`).
+        let feet = project_all(master.domain(), me, xk);
+        if feet.is_empty() {
             continue;
-        };
+        }
+        let xp = mean_point(feet.iter().map(|f| f.2));
         let Some(nu) = contact_normal(wt.nsum, wt.own_sum, master_deforms) else {
             continue;
         };
@@ -129,6 +133,19 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
         }
     }
     Ok(pairs)
+}
+
+/// The mean of some points (the point itself for one).
+fn mean_point(points: impl Iterator<Item = Point>) -> Point {
+    let (mut sum, mut n) = ([0.0; 2], 0.0);
+    for p in points {
+        sum = [sum[0] + p[0], sum[1] + p[1]];
+        n += 1.0;
+    }
+    match n {
+        1.0 => sum,
+        _ => [sum[0] / n, sum[1] / n],
+    }
 }
 
 /// Where a free end of the master edge (its corner) lies over the slave
@@ -273,7 +290,7 @@ fn corrected_master(
         .keys()
         .map(|&j| (j, arc.of_point(md, me, mnodes[j as usize])))
         .collect();
-    let s_of = |k: usize, j: u32| arc.delta(sk[k], sj[&j]) / lbar;
+    let s_of = |k: usize, j: u32| arc.centred_delta(sk[k], sj[&j]) / lbar;
     // The residual of the exact rows, -sum_k L_k (ex - tr) / lbar.
     let mut rhs = nalgebra::DVector::<f64>::zeros(nj + 2 * nk);
     for (tr, ex, l, _) in mrows {
@@ -381,23 +398,32 @@ fn slave_weights(
     for trib in &over {
         for tri in trib.points.chunks(3) {
             for (k, p) in tri.iter().enumerate() {
-                let Some((sg, tt, xq, nm)) = project(md, me, p.x) else {
+                // A point with several equally close feet on the master (on
+                // the bisector of a vertex) is one point per foot,
+                // each with an equal part of its weight and its shares:
+                // geometry decides, not round-off (`project_all`).
+                let feet = project_all(md, me, p.x);
+                if feet.is_empty() {
                     continue;
-                };
-                let mvals = match msh {
-                    Some(m) => Some(m.eval_on_segment(sg, tt, xq)?),
-                    None => None,
-                };
-                points.push(SlavePoint {
-                    mvals,
-                    w: p.w,
-                    values: &p.values,
-                    normal: nm,
-                    own_normal: p.normal,
-                    shares: mi
-                        .map(|mi| point_shares(md, me, arc, tri, k, mi))
-                        .unwrap_or_default(),
-                });
+                }
+                let part = 1.0 / feet.len() as f64;
+                let shares = mi
+                    .map(|mi| point_shares(md, me, arc, tri, k, mi))
+                    .unwrap_or_default();
+                for (sg, tt, xq, nm) in feet {
+                    let mvals = match msh {
+                        Some(m) => Some(m.eval_on_segment(sg, tt, xq)?),
+                        None => None,
+                    };
+                    points.push(SlavePoint {
+                        mvals,
+                        w: part * p.w,
+                        values: &p.values,
+                        normal: nm,
+                        own_normal: p.normal,
+                        shares: shares.iter().map(|&(m, sh)| (m, part * sh)).collect(),
+                    });
+                }
             }
         }
     }

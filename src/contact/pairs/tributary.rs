@@ -8,7 +8,7 @@ use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
 };
 use crate::error::Error;
-use crate::geometry::edge::{at_free_end, normal_on_segment, project, ArcMap};
+use crate::geometry::edge::{at_free_end, normal_on_segment, project, project_all, ArcMap};
 use crate::geometry::{dist, Domain, Point};
 use crate::mechanics::edge_rule;
 use crate::model::BodyModel;
@@ -401,15 +401,23 @@ fn slave_rows(
     let mut proj = Vec::with_capacity(trib.points.len());
     for p in &trib.points {
         let (x, w, own) = (p.x, p.w, p.normal);
-        if let Some((_, _, xp, nm)) = project(master, me, x) {
-            length += w;
-            centroid[0] += w * x[0];
-            centroid[1] += w * x[1];
-            nsum[0] += w * nm[0];
-            nsum[1] += w * nm[1];
-            own_sum[0] += w * own[0];
-            own_sum[1] += w * own[1];
-            proj.push((x, w, &*p.values, xp));
+        // A point with several equally close feet on the master (on the
+        // bisector of a vertex) gives each an equal part of its
+        // weight: geometry decides, not round-off (`project_all`).
+        let feet = project_all(master, me, x);
+        if feet.is_empty() {
+            continue;
+        }
+        length += w;
+        centroid[0] += w * x[0];
+        centroid[1] += w * x[1];
+        own_sum[0] += w * own[0];
+        own_sum[1] += w * own[1];
+        let wf = w / feet.len() as f64;
+        for (_, _, xp, nm) in feet {
+            nsum[0] += wf * nm[0];
+            nsum[1] += wf * nm[1];
+            proj.push((x, wf, &*p.values, xp));
         }
     }
     if proj.is_empty() || length <= 0.0 {
