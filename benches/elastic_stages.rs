@@ -119,6 +119,8 @@ fn main() {
     } else {
         args.iter().filter_map(|a| a.parse().ok()).collect()
     };
+    println!("Load average (1, 5, 15 min) before: {}", load_average());
+    println!();
     println!("| nodes | nodes [s] | cells [s] | shape fns + Eq. 2.11 [s] | assembly [s] | factorisation [s] | solve [s] | total [s] | nnz(K upper) | nnz(L) | VmHWM [MB] | max abs u |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let exe = std::env::current_exe().unwrap();
@@ -131,4 +133,13 @@ fn main() {
             println!("| {n} | failed: {st} |");
         }
     }
+    println!();
+    println!("Load average after: {}", load_average());
+}
+
+/// The 1, 5 and 15 minute load averages (`/proc/loadavg`; "unknown" elsewhere).
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
 }

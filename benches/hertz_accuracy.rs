@@ -3,7 +3,7 @@
 //! the run time of each stage.
 //!
 //! ```text
-//! cargo bench --bench hertz_accuracy            # F = 1.0 MN/m, 6 densities
+//! cargo bench --bench hertz_accuracy            # F = 1.0 MN/m, 7 densities, a markdown table
 //! HERTZ_BENCH_REPS=1 cargo bench --bench hertz_accuracy
 //! ```
 //!
@@ -46,23 +46,15 @@ fn main() {
     let a_h = 2.0 * (f * (1.0 - nu * nu) / (std::f64::consts::PI * e)).sqrt();
     let p0_h = 2.0 * f / (std::f64::consts::PI * a_h);
     println!(
-        "{:>5} {:>5} {:>6} {:>5} {:>5} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9}",
-        "rings",
-        "arc",
-        "nodes",
-        "pairs",
-        "rows",
-        "total_s",
-        "bodies",
-        "factor",
-        "pairs_s",
-        "condense",
-        "lcp",
-        "p0_ccx%",
-        "a_ccx%",
-        "p0_hz%",
-        "a_hz%"
+        "Load average (1, 5, 15 min) before: {}; {reps} runs per density, medians.",
+        load_average()
     );
+    println!();
+    println!(
+        "| rings x arc nodes | nodes | pairs | LCP rows | total s (median) | stages of the last run: bodies s | factorisation s | \
+         pairs s | condensation s | LCP s | p0 vs CalculiX | a vs CalculiX | p0 vs Hertz | a vs Hertz |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (rings, arc) in DENSITIES {
         let text = base
             .replace("rings = 64", &format!("rings = {rings}"))
@@ -86,7 +78,7 @@ fn main() {
         );
         let rows: usize = r.summary.interfaces.iter().map(|i| i.lcp_rows).sum();
         println!(
-            "{:>5} {:>5} {:>6} {:>5} {:>5} {:>9.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>+9.2} {:>+9.2} {:>+9.2} {:>+9.2}",
+            "| {} x {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.4} | {:+.2} % | {:+.2} % | {:+.2} % | {:+.2} % |",
             rings,
             arc,
             r.u[0].len() / 2,
@@ -104,4 +96,13 @@ fn main() {
             100.0 * (fit_a / a_h - 1.0),
         );
     }
+    println!();
+    println!("Load average after: {}", load_average());
+}
+
+/// The 1, 5 and 15 minute load averages (`/proc/loadavg`; "unknown" elsewhere).
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
 }

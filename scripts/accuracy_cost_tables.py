@@ -126,6 +126,7 @@ if __name__ == "__main__":
         load_line(sys.argv[3])
         print()
     main(sys.argv[1])
-    if len(sys.argv) > 2:
+    # "-": without the MLCP table.
+    if len(sys.argv) > 2 and sys.argv[2] != "-":
         print()
         mlcp_table(sys.argv[2])

@@ -28,7 +28,7 @@ for r in $(seq "$rounds"); do
     bin=$with
     [ "$b" = without ] && bin=$without
     LCP_BENCH_SIZES=$sizes LCP_BENCH_REPS=1 LCP_BENCH_SOLVERS=bpp,auto "$bin" --bench |
-      awk -v b="$b" '$3 == "bpp" || $3 ~ /^auto/ { print b, $1, $2, $3, $5 }' >> "$tmp/times"
+      awk -F' [|] ' -v b="$b" '$3 == "bpp" || $3 ~ /^auto/ { sub(/^[|] /, "", $1); print b, $1, $2, $3, $5 }' >> "$tmp/times"
   done
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -11,6 +11,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 sizes=("$@")
 [ ${#sizes[@]} -eq 0 ] && sizes=(41 81 121 161 201)
+echo "Load average (1, 5, 15 min) before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo
 echo "| scene | nodes | estimate MB | peak MB | estimate / peak |"
 echo "|---|---|---|---|---|"
 report() {
@@ -32,3 +34,5 @@ for s in scenes/*.toml; do
   "$bin" run "$s" --out "$tmp/$name" --quiet
   report "$name" "$tmp/$name"
 done
+echo
+echo "Load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -99,7 +99,9 @@ def main():
     args = ap.parse_args()
     files = args.files or sorted((REPO / "lcp" / "tests" / "data" / "siconos").glob("*.dat"))
     print(f"lcpsolve {lcpsolve.__version__}, median of {args.reps}, times in ms, "
-          "r = ||min(z, Mz+q)||_inf / ||q||_inf recomputed in numpy")
+          "r = ||min(z, Mz+q)||_inf / ||q||_inf recomputed in numpy; "
+          f"load average (1, 5, 15 min) before: {load_average()}")
+    print()
     print("| problem | n | auto ms | auto: method, status | auto r "
           "| lemke ms | lemke in Rust ms | lemke status | lemke r | Siconos ms | Siconos info | Siconos r "
           "| lemke/Siconos | auto/Siconos |")
@@ -110,6 +112,16 @@ def main():
     for n in [int(s) for s in args.random.split(",") if s]:
         M, q = random_spd(n, args.seed + n)
         print(bench(f"random SPD (seed {args.seed + n})", M, q, args.reps), flush=True)
+    print()
+    print(f"Load average after: {load_average()}")
+
+
+def load_average():
+    """The 1, 5 and 15 minute load averages ("unknown" off Linux)."""
+    try:
+        return " ".join(open("/proc/loadavg").read().split()[:3])
+    except OSError:
+        return "unknown"
 
 
 if __name__ == "__main__":

@@ -26,7 +26,7 @@
 //! the solvers alternating, and the table shows the median wall time, the
 //! pivots (factorisations for bpp), the shared residual `r` of the answer,
 //! `|z - z*|_inf` and each median over Lemke's, measured side by side in
-//! one run. `auto:bpp` is `solve_lcp` and the method whose answer it kept.
+//! one run, as a markdown table with the load average. `auto:bpp` is `solve_lcp` and the method whose answer it kept.
 //!
 //! With `LCP_BENCH_WRITE_DIR` set, every problem is also written there in
 //! the dense Siconos format (`<family>_n<n>.dat`, `lcpsolve::to_siconos_dense`)
@@ -144,10 +144,10 @@ fn main() {
                     .is_none_or(|w| w.iter().any(|x| x == s.name()))
         })
         .collect();
-    println!(
-        "{:<8} {:>5} {:<12} {:>4} {:>11} {:>7} {:>10} {:>10} {:<8} {:>8}",
-        "family", "n", "solver", "reps", "median_ms", "pivots", "r", "|z-z*|", "status", "x/lemke"
-    );
+    println!("Load average (1, 5, 15 min) before: {}", load_average());
+    println!();
+    println!("| family | n | method | reps | median ms | pivots | r | max abs(z - z*) | status | time / Lemke's |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for family in [Family::Spd, Family::PdSkew] {
         for &n in &sizes {
             let (lcp, z_star) = problem(family, n, seed);
@@ -191,7 +191,7 @@ fn main() {
                 };
                 let ratio = st.median.as_secs_f64() / lemke_median;
                 println!(
-                    "{:<8} {:>5} {:<12} {:>4} {:>11.3} {:>7} {:>10.2e} {:>10.2e} {:<8} {:>8.3}",
+                    "| {} | {} | {} | {} | {:.3} | {} | {:.2e} | {:.2e} | {} | {:.3} |",
                     family.name(),
                     n,
                     name,
@@ -206,9 +206,18 @@ fn main() {
             }
         }
     }
+    println!();
+    println!("Load average after: {}", load_average());
     if let Some(dir) = &write_dir {
-        println!("problems written to {}", dir.display());
+        eprintln!("problems written to {}", dir.display());
     }
+}
+
+/// The 1, 5 and 15 minute load averages (`/proc/loadavg`; "unknown" elsewhere).
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
 }
 
 /// `max_i |a_i - b_i|`.
