@@ -189,12 +189,12 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         }
     }
     let (scaled, equilibrate, screens) = working_data(lcp, &scan, options.equilibrate);
-    let work: &Lcp = match scaled.lcp() {
-        Some(s) if equilibrate => s,
-        _ => lcp,
-    };
+    // The equilibrated problem, written when a method needs it (Lemke reads
+    // the columns it pivots on through the scaling instead).
+    let scaled = equilibrate.then_some(&scaled);
+    let work = || scaled.and_then(Equilibrated::lcp).unwrap_or(lcp);
     let work_screen = screens.work_screen();
-    let full_class = || screens.class(lcp, work);
+    let full_class = || screens.class(lcp, scaled);
     let mut class: Option<MatrixClass> = (options.classify
         || (options.cross_check && options.solver == Method::Auto))
         .then(full_class);
@@ -202,8 +202,8 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     if equilibrate {
         // A caller's covering vector d becomes D1 d (the same path as with d
         // on the data); the default, e, is e on the equilibrated problem.
-        if let Some(d) = &lemke_settings.cover {
-            lemke_settings.cover = Some(scaled.cover(d));
+        if let (Some(d), Some(s)) = (&lemke_settings.cover, scaled) {
+            lemke_settings.cover = Some(s.cover(d));
         }
     }
     let lemke = Lemke::new(lemke_settings);
@@ -232,12 +232,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
     let proven_infeasible = std::cell::Cell::new(false);
     let mut run = |solvers: &[&dyn LcpSolver]| -> Result<bool, LcpError> {
         for &solver in solvers {
-            let (sol, r_eq, attempt) = attempt(
-                solver,
-                (lcp, work),
-                equilibrate.then_some(&scaled),
-                options.tolerance,
-            )?;
+            let (sol, r_eq, attempt) = attempt(solver, &lemke, lcp, scaled, options.tolerance)?;
             if attempt.status == LcpStatus::Infeasible {
                 proven_infeasible.set(true);
             }
@@ -269,7 +264,9 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         Method::Pgs => run(&[&pgs])?,
         Method::Auto => {
             let tried_bpp = work_screen.block_pivoting_first();
-            let guessed = tried_bpp.then(|| guessed_start(work, &bpp_first)).flatten();
+            let guessed = tried_bpp
+                .then(|| guessed_start(work(), &bpp_first))
+                .flatten();
             if tried_bpp
                 && (guessed.as_ref().map_or(Ok(false), |g| run(&[g]))? || run(&[&bpp_first])?)
             {
@@ -293,7 +290,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
                 }
                 run(&v)?
                     || (!proven_infeasible.get()
-                        && work.has_positive_diagonal()
+                        && work().has_positive_diagonal()
                         && run(&[&pgs_last])?)
             }
         }
@@ -307,12 +304,7 @@ pub fn solve_lcp_with(lcp: &Lcp, options: &SolveOptions) -> Result<LcpReport, Lc
         && class.is_some_and(|c| c.positive_semidefinite)
         && solution.solver != "qp"
     {
-        Some(qp_cross_check(
-            &qp,
-            (lcp, work),
-            equilibrate.then_some(&scaled),
-            &solution.z,
-        )?)
+        Some(qp_cross_check(&qp, (lcp, work()), scaled, &solution.z)?)
     } else {
         None
     };
@@ -355,13 +347,19 @@ impl Screens {
         }
     }
 
-    /// The classification of `lcp` and its working data `work`, reusing
+    /// The classification of `lcp` and its working data (`scaled`, when
+    /// the methods work on an equilibrated problem), reusing
     /// the screens' O(n^2) checks.
-    fn class(&self, lcp: &Lcp, work: &Lcp) -> MatrixClass {
+    fn class(&self, lcp: &Lcp, scaled: Option<&Equilibrated>) -> MatrixClass {
         let original_class = MatrixClass::from_screen(lcp.dense(), &self.original);
-        match &self.work {
-            Some(ws) if !original_class.positive_semidefinite => {
-                let c = MatrixClass::from_screen(work.dense(), ws);
+        match (&self.work, scaled) {
+            (Some(ws), Some(scaled)) if !original_class.positive_semidefinite => {
+                let c = match scaled.written() {
+                    Some(w) => MatrixClass::from_screen(w.dense(), ws),
+                    None => MatrixClass::from_screen_of(&scaled.view(), ws, || {
+                        scaled.lcp().expect("an equilibrated problem").dense()
+                    }),
+                };
                 MatrixClass {
                     p_matrix: c.p_matrix || original_class.p_matrix,
                     ..c
@@ -391,15 +389,23 @@ fn guessed_start(work: &Lcp, bpp_first: &BlockPivoting) -> Option<BlockPivoting>
 /// The data the methods work on: `lcp` equilibrated (symmetric scaling,
 /// which keeps PSD and P, whenever the O(n^2) screen allows PSD; two-sided
 /// scaling, which keeps P only, otherwise) when `equilibrate` asks and the
-/// scaling is not the identity; whether it is; and the screens.
-fn working_data(lcp: &Lcp, scan: &ColumnScan, equilibrate: bool) -> (Equilibrated, bool, Screens) {
+/// scaling is not the identity; whether it is; and the screens. The
+/// scaled matrix is written at once when block pivoting will go first
+/// (its factorisations need it), otherwise only when a method asks for it.
+fn working_data<'a>(
+    lcp: &'a Lcp,
+    scan: &ColumnScan,
+    equilibrate: bool,
+) -> (Equilibrated<'a>, bool, Screens) {
     let screen = Screen::from_scan(lcp.dense(), scan);
-    let scaled = Equilibrated::new(lcp, screen.psd_possible, scan);
+    let write = equilibrate && screen.block_pivoting_first();
+    let scaled = Equilibrated::new(lcp, screen.psd_possible, scan, write);
     let equilibrate = equilibrate && !scaled.is_identity();
-    let work = match (scaled.lcp(), scaled.scan()) {
-        (Some(work), Some(s)) if equilibrate => {
-            Some(Screen::from_scaled_scan(work.dense(), s, screen.p_minors))
-        }
+    let work = match scaled.scan() {
+        Some(s) if equilibrate => Some(match scaled.written() {
+            Some(w) => Screen::from_scaled_scan(w.dense(), s, screen.p_minors),
+            None => Screen::from_scaled_scan(&scaled.view(), s, screen.p_minors),
+        }),
         _ => None,
     };
     (
@@ -412,19 +418,34 @@ fn working_data(lcp: &Lcp, scan: &ColumnScan, equilibrate: bool) -> (Equilibrate
     )
 }
 
-/// One method's attempt on the working data `work` (`lcp` equilibrated by
+/// One method's attempt on the working data (`lcp` equilibrated by
 /// `scaled`, or `lcp` itself): its solution judged on the original data
 /// (status `solved` only when both the equilibrated and the original
 /// residual meet `tolerance`), the equilibrated residual, and the attempt's
-/// record.
+/// record. Lemke (`lemke`, the instance `auto` runs) on an equilibrated
+/// problem first walks through the scaling without the scaled copy
+/// ([`Lemke::solve_scaled`]: the same answer, bit for bit); only when that
+/// gives no certified answer is the copy written and solved as usual.
 fn attempt(
     solver: &dyn LcpSolver,
-    (lcp, work): (&Lcp, &Lcp),
+    lemke: &Lemke,
+    lcp: &Lcp,
     scaled: Option<&Equilibrated>,
     tolerance: f64,
 ) -> Result<(LcpSolution, Option<f64>, Attempt), LcpError> {
     let attempt_started = Instant::now();
-    let on_work = solver.solve(work)?.judged(tolerance);
+    let viewed = match scaled {
+        Some(s) if solver.name() == lemke.name() => {
+            let (q, scale) = s.scaling();
+            lemke.solve_scaled(lcp, q, scale)?
+        }
+        _ => None,
+    };
+    let on_work = match viewed {
+        Some(sol) => sol,
+        None => solver.solve(scaled.and_then(Equilibrated::lcp).unwrap_or(lcp))?,
+    }
+    .judged(tolerance);
     let method_seconds = attempt_started.elapsed().as_secs_f64();
     let (sol, r_eq) = match scaled {
         Some(scaled) => {

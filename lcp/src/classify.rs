@@ -13,6 +13,26 @@ pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-12;
 /// count as positive semidefinite (round-off in data built by other codes).
 pub(crate) const PSD_TOLERANCE: f64 = 1e-13;
 
+/// Read access to the entries of a square matrix: a [`Dense`] matrix, or
+/// a scaled view of one whose copy is never written.
+pub(crate) trait Entries {
+    /// The order n.
+    fn order(&self) -> usize;
+    /// Entry `(i, j)`.
+    fn at(&self, i: usize, j: usize) -> f64;
+}
+
+impl Entries for Dense {
+    fn order(&self) -> usize {
+        self.nrows()
+    }
+
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> f64 {
+        self[(i, j)]
+    }
+}
+
 /// What the cheap checks found out about M.
 ///
 /// ```
@@ -50,11 +70,23 @@ impl MatrixClass {
     /// is the negation of [`indefinite_2x2`]'s); only the symmetry check
     /// and, when the screen allows PSD, the Cholesky factorisations remain.
     pub(crate) fn from_screen(m: &Dense, screen: &Screen) -> Self {
-        let n = m.nrows();
+        Self::from_screen_of(m, screen, || m)
+    }
+
+    /// [`MatrixClass::from_screen`] for a matrix read through `m`, whose
+    /// dense form `dense` is asked for only by the Cholesky factorisations
+    /// (when the screen allows PSD).
+    pub(crate) fn from_screen_of<'d, E: Entries + ?Sized>(
+        m: &E,
+        screen: &Screen,
+        dense: impl FnOnce() -> &'d Dense,
+    ) -> Self {
+        let n = m.order();
         let (positive_semidefinite, positive_definite) = if screen.psd_possible {
+            let d = dense();
             let shift = PSD_TOLERANCE * (n as f64) * screen.amax.max(f64::MIN_POSITIVE);
-            let pd = shifted_cholesky_succeeds(m, -shift);
-            let psd = pd || shifted_cholesky_succeeds(m, shift);
+            let pd = shifted_cholesky_succeeds(d, -shift);
+            let psd = pd || shifted_cholesky_succeeds(d, shift);
             (psd, pd)
         } else {
             (false, false)
@@ -138,20 +170,24 @@ impl Screen {
     /// `2^(r_i + c_i + r_j + c_j)`, so the test gives the same answer
     /// (products in the normal range) and is not repeated; only the PSD
     /// part of the pass runs, and it stops at the first indefinite minor.
-    pub(crate) fn from_scaled_scan(
-        m: &Dense,
+    pub(crate) fn from_scaled_scan<E: Entries + ?Sized>(
+        m: &E,
         scan: &ColumnScan,
         p_minors_of_original: bool,
     ) -> Self {
         Self::from_scan_with(m, scan, Some(p_minors_of_original))
     }
 
-    fn from_scan_with(m: &Dense, scan: &ColumnScan, p_minors_known: Option<bool>) -> Self {
-        let n = m.nrows();
+    fn from_scan_with<E: Entries + ?Sized>(
+        m: &E,
+        scan: &ColumnScan,
+        p_minors_known: Option<bool>,
+    ) -> Self {
+        let n = m.order();
         let shift = PSD_TOLERANCE * (n as f64) * scan.amax.max(f64::MIN_POSITIVE);
-        let nonnegative_diagonal = (0..n).all(|i| m[(i, i)] >= 0.0);
-        let positive_diagonal = (0..n).all(|i| m[(i, i)] > 0.0);
-        let dominant = (0..n).all(|i| m[(i, i)] > scan.off_row_sum[i]);
+        let nonnegative_diagonal = (0..n).all(|i| m.at(i, i) >= 0.0);
+        let positive_diagonal = (0..n).all(|i| m.at(i, i) > 0.0);
+        let dominant = (0..n).all(|i| m.at(i, i) > scan.off_row_sum[i]);
         let p_proven = positive_diagonal && (dominant || is_triangular(m));
         let p_wanted = positive_diagonal && p_minors_known.is_none();
         let (p_tested, psd_minors) = two_by_two_minors(m, shift, p_wanted, nonnegative_diagonal);
@@ -191,10 +227,10 @@ fn diagonally_dominant(m: &Dense) -> bool {
 }
 
 /// Lower or upper triangular.
-fn is_triangular(m: &Dense) -> bool {
-    let n = m.nrows();
-    (0..n).all(|i| (i + 1..n).all(|j| m[(i, j)] == 0.0))
-        || (0..n).all(|i| (0..i).all(|j| m[(i, j)] == 0.0))
+fn is_triangular<E: Entries + ?Sized>(m: &E) -> bool {
+    let n = m.order();
+    (0..n).all(|i| (i + 1..n).all(|j| m.at(i, j) == 0.0))
+        || (0..n).all(|i| (0..i).all(|j| m.at(i, j) == 0.0))
 }
 
 /// In one pass over the tiles below the diagonal (stopping when both are
@@ -203,9 +239,14 @@ fn is_triangular(m: &Dense) -> bool {
 /// checked only when `p_wanted`), and whether none of `(M + M^T)/2` is
 /// indefinite by the margin of [`indefinite_2x2`] (only when
 /// `psd_wanted`). A check not wanted comes back false.
-fn two_by_two_minors(m: &Dense, shift: f64, p_wanted: bool, psd_wanted: bool) -> (bool, bool) {
-    let n = m.nrows();
-    let d: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
+fn two_by_two_minors<E: Entries + ?Sized>(
+    m: &E,
+    shift: f64,
+    p_wanted: bool,
+    psd_wanted: bool,
+) -> (bool, bool) {
+    let n = m.order();
+    let d: Vec<f64> = (0..n).map(|i| m.at(i, i)).collect();
     let mut p_ok = p_wanted;
     let mut psd_ok = psd_wanted;
     for (i0, j0) in tiles(n).filter(|&(i0, j0)| j0 <= i0) {
@@ -213,9 +254,8 @@ fn two_by_two_minors(m: &Dense, shift: f64, p_wanted: bool, psd_wanted: bool) ->
             break;
         }
         for j in j0..(j0 + TILE).min(n) {
-            let col_j = m.col(j);
             for i in i0.max(j + 1)..(i0 + TILE).min(n) {
-                let (a_ij, a_ji) = (col_j[i], m[(j, i)]);
+                let (a_ij, a_ji) = (m.at(i, j), m.at(j, i));
                 p_ok &= d[i] * d[j] > a_ij * a_ji;
                 let s = 0.5 * (a_ij + a_ji);
                 psd_ok &= s * s <= (1.0 + 1e-6) * (d[i] + shift) * (d[j] + shift);
@@ -271,14 +311,14 @@ pub(crate) fn is_symmetric(m: &Dense) -> bool {
 }
 
 /// [`is_symmetric`] for `m` with `max |m_ij|` = `amax`.
-fn is_symmetric_within(m: &Dense, amax: f64) -> bool {
-    let n = m.nrows();
+fn is_symmetric_within<E: Entries + ?Sized>(m: &E, amax: f64) -> bool {
+    let n = m.order();
     let tol = SYMMETRY_TOLERANCE * amax;
     // Tile by tile below the diagonal: the same comparisons as row by row,
     // with M^T read in cache-sized blocks.
     tiles(n).filter(|&(i0, j0)| j0 <= i0).all(|(i0, j0)| {
         (j0..(j0 + TILE).min(n)).all(|j| {
-            (i0.max(j + 1)..(i0 + TILE).min(n)).all(|i| (m[(i, j)] - m[(j, i)]).abs() <= tol)
+            (i0.max(j + 1)..(i0 + TILE).min(n)).all(|i| (m.at(i, j) - m.at(j, i)).abs() <= tol)
         })
     })
 }

@@ -21,6 +21,9 @@
 //! as is q with `||q||_inf` in `[2^-8, 2^8]`: well-scaled data are solved
 //! as given.
 
+use std::cell::OnceCell;
+
+use crate::classify::Entries;
 use crate::dense::{amax, Dense};
 use crate::scan::ColumnScan;
 use crate::Lcp;
@@ -76,12 +79,65 @@ fn scaled_matrix(
     (Dense::from_col_major(n, n, data), scan.finish())
 }
 
+/// The [`ColumnScan`] of `D1 M D2` (`D1 = 2^row`, `D2 = 2^col`) without
+/// writing it: each scaled column (the entries `scaled_matrix` writes) is
+/// formed in a buffer of n and scanned.
+fn scaled_scan(m: &Dense, row: &[i32], col: &[i32]) -> ColumnScan {
+    let n = m.nrows();
+    let rs: Vec<f64> = row.iter().map(|&e| pow2(e)).collect();
+    let mut buffer = vec![0.0; n];
+    let mut scan = ColumnScan::empty(n);
+    for (j, &e) in col.iter().enumerate() {
+        let cj = pow2(e);
+        for (b, (&v, &ri)) in buffer.iter_mut().zip(m.col(j).iter().zip(&rs)) {
+            *b = v * ri * cj;
+        }
+        scan.add_column(j, &buffer);
+    }
+    scan.finish()
+}
+
+/// `D1 M D2` read entry by entry from M and the diagonals, never written.
+pub(crate) struct ScaledView<'a> {
+    m: &'a Dense,
+    d1: &'a [f64],
+    d2: &'a [f64],
+}
+
+impl Entries for ScaledView<'_> {
+    fn order(&self) -> usize {
+        self.m.nrows()
+    }
+
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> f64 {
+        // The expression of `scaled_matrix`, hence the same bits.
+        self.m[(i, j)] * self.d1[i] * self.d2[j]
+    }
+}
+
 /// An equilibrated problem and the exact map between its answers and the
 /// original's.
+///
+/// The scaled matrix is written only when a method asks for the scaled
+/// problem ([`Equilibrated::lcp`]); the screens read it through
+/// [`Equilibrated::view`] and Lemke through [`Equilibrated::scaling`].
 #[derive(Debug, Clone)]
-pub(crate) struct Equilibrated {
-    /// `LCP(c D1 q, D1 M D2)`, unless that is the original problem.
-    scaled: Option<Lcp>,
+pub(crate) struct Equilibrated<'a> {
+    /// The original problem.
+    original: &'a Lcp,
+    /// `LCP(c D1 q, D1 M D2)`, once written (never when that is the
+    /// original problem).
+    scaled: OnceCell<Lcp>,
+    /// Whether the scaling is the identity.
+    identity: bool,
+    /// Whether M is rescaled (else only q is).
+    rescaled: bool,
+    /// `c D1 q`.
+    q: Vec<f64>,
+    /// The diagonals of `D1` and `D2`.
+    d1: Vec<f64>,
+    d2: Vec<f64>,
     /// The scan of the scaled M, written in the same pass.
     scan: Option<ColumnScan>,
     /// The exponents of `D1` (rows).
@@ -92,19 +148,21 @@ pub(crate) struct Equilibrated {
     q_exp: i32,
 }
 
-impl Equilibrated {
+impl<'a> Equilibrated<'a> {
     /// Equilibrates `lcp`; `symmetric` asks for `D1 = D2`; `scan` is
     /// `ColumnScan::of(lcp.dense())` (its row and column maxima are the
-    /// first round's).
+    /// first round's); `write` asks for the scaled matrix now (when the
+    /// methods that will run need it: one pass that writes and scans),
+    /// otherwise it is written on demand.
     ///
-    /// Each later round writes the scaled matrix from the original M and
-    /// the exponents so far (exact: powers of 2) and scans it in the same
-    /// pass, each column while it is in cache: the scan's maxima give the
-    /// next round's exponents, and when those are all zero (after one
-    /// rewrite on most data) the matrix written is the answer, with its
-    /// scan. Well-scaled data (the common case) cost no pass beyond `scan`
-    /// and no copy.
-    pub(crate) fn new(lcp: &Lcp, symmetric: bool, scan: &ColumnScan) -> Self {
+    /// Each later round scans the scaled matrix, formed from the original M
+    /// and the exponents so far (exact: powers of 2), each column while it
+    /// is in cache (with `write`, writing it in the same pass): the scan's
+    /// maxima give the next round's exponents, and when those are all zero
+    /// (after one round on most data) the scan is the scaled matrix's.
+    /// Well-scaled data (the common case) cost no pass beyond `scan` and
+    /// no copy.
+    pub(crate) fn new(lcp: &'a Lcp, symmetric: bool, scan: &ColumnScan, write: bool) -> Self {
         let n = lcp.dim();
         let m = lcp.dense();
         let exponents = |row_max: &[f64], col_max: &[f64]| -> (Vec<i32>, Vec<i32>) {
@@ -125,7 +183,8 @@ impl Equilibrated {
         let mut row = vec![0i32; n];
         let mut col = vec![0i32; n];
         let (mut r, mut c) = exponents(&scan.row_max, &scan.col_max);
-        let mut written: Option<(Dense, ColumnScan)> = None;
+        let mut written: Option<Dense> = None;
+        let mut scaled_scan_so_far: Option<ColumnScan> = None;
         let mut rounds = 0;
         while rounds < MAX_ROUNDS && !r.iter().chain(&c).all(|&e| e == 0) {
             for i in 0..n {
@@ -133,12 +192,18 @@ impl Equilibrated {
                 col[i] += c[i];
             }
             rounds += 1;
-            let buffer = written.take().map(|(d, _)| d.into_data());
-            let (d, s) = scaled_matrix(m, &row, &col, buffer);
+            let s = if write {
+                let buffer = written.take().map(Dense::into_data);
+                let (d, s) = scaled_matrix(m, &row, &col, buffer);
+                written = Some(d);
+                s
+            } else {
+                scaled_scan(m, &row, &col)
+            };
             (r, c) = exponents(&s.row_max, &s.col_max);
-            written = Some((d, s));
+            scaled_scan_so_far = Some(s);
         }
-        let rescaled = written.is_some();
+        let rescaled = scaled_scan_so_far.is_some();
         let mut q: Vec<f64> = (0..n).map(|i| lcp.q()[i] * pow2(row[i])).collect();
         let q_inf = amax(&q);
         let q_exp = if q_inf > 0.0 && q_inf.log2().abs() > Q_DEAD_BAND {
@@ -150,24 +215,32 @@ impl Equilibrated {
             *v *= pow2(q_exp);
         }
         let identity = q_exp == 0 && !rescaled;
-        let (scaled, scaled_scan) = if identity {
-            (None, None)
-        } else if let Some((m, s)) = written {
-            // Finite unless a power of 2 overflowed, which the scan's
-            // maximum shows (no NaN can arise from finite data).
+        // Finite unless a power of 2 overflowed, which the scan's maximum
+        // shows (no NaN can arise from finite data).
+        if let Some(s) = &scaled_scan_so_far {
             assert!(
                 s.amax.is_finite() && q.iter().all(|v| v.is_finite()),
                 "scaling by powers of 2 keeps the data finite"
             );
-            let lcp = Lcp::from_finite(m, q);
-            (Some(lcp), Some(s))
+        }
+        let scaled = OnceCell::new();
+        if let Some(m) = written {
+            let _ = scaled.set(Lcp::from_finite(m, q.clone()));
+        }
+        let scaled_scan = if identity {
+            None
         } else {
-            // Only q is scaled: M and its scan are the original's.
-            let lcp = Lcp::from_dense(m.clone(), q).expect("scaling q by a power of 2");
-            (Some(lcp), Some(scan.clone()))
+            // Only q scaled: M and its scan are the original's.
+            Some(scaled_scan_so_far.unwrap_or_else(|| scan.clone()))
         };
         Self {
+            original: lcp,
             scaled,
+            identity,
+            rescaled,
+            q,
+            d1: row.iter().map(|&e| pow2(e)).collect(),
+            d2: col.iter().map(|&e| pow2(e)).collect(),
             scan: scaled_scan,
             row,
             col,
@@ -180,15 +253,46 @@ impl Equilibrated {
         self.scan.as_ref()
     }
 
-    /// The equilibrated problem; `None` when the scaling is the identity
-    /// (the original problem is solved as given).
+    /// The equilibrated problem, written on the first call; `None` when the
+    /// scaling is the identity (the original problem is solved as given).
     pub(crate) fn lcp(&self) -> Option<&Lcp> {
-        self.scaled.as_ref()
+        if self.identity {
+            return None;
+        }
+        Some(self.scaled.get_or_init(|| {
+            let m = self.original.dense();
+            if self.rescaled {
+                let (d, _) = scaled_matrix(m, &self.row, &self.col, None);
+                Lcp::from_finite(d, self.q.clone())
+            } else {
+                Lcp::from_dense(m.clone(), self.q.clone()).expect("scaling q by a power of 2")
+            }
+        }))
+    }
+
+    /// The equilibrated problem if it has been written.
+    pub(crate) fn written(&self) -> Option<&Lcp> {
+        self.scaled.get()
+    }
+
+    /// The equilibrated matrix read through the original (no copy).
+    pub(crate) fn view(&self) -> ScaledView<'_> {
+        ScaledView {
+            m: self.original.dense(),
+            d1: &self.d1,
+            d2: &self.d2,
+        }
+    }
+
+    /// The equilibrated `q` and the diagonals `(D1, D2)`: the problem is
+    /// `LCP(q, D1 M D2)` with M the original's.
+    pub(crate) fn scaling(&self) -> (&[f64], (&[f64], &[f64])) {
+        (&self.q, (&self.d1, &self.d2))
     }
 
     /// Whether the scaling is the identity.
     pub(crate) fn is_identity(&self) -> bool {
-        self.scaled.is_none()
+        self.identity
     }
 
     /// The original problem's `z = D2 z' / c` from the equilibrated `z'`.
@@ -229,7 +333,7 @@ mod tests {
     #[test]
     fn badly_scaled_rows_are_brought_near_one_and_map_back_exactly() {
         let lcp = Lcp::from_rows(2, &[1e12, 3e12, 2e-9, 5e-9], &[-1e-150, 7e-150]).unwrap();
-        let e = Equilibrated::new(&lcp, false, &ColumnScan::of(lcp.dense()));
+        let e = Equilibrated::new(&lcp, false, &ColumnScan::of(lcp.dense()), false);
         assert!(!e.is_identity());
         for i in 0..2 {
             let r = e
@@ -260,7 +364,7 @@ mod tests {
     #[test]
     fn well_scaled_data_are_left_alone() {
         let lcp = Lcp::from_rows(2, &[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0]).unwrap();
-        assert!(Equilibrated::new(&lcp, true, &ColumnScan::of(lcp.dense())).is_identity());
-        assert!(Equilibrated::new(&lcp, false, &ColumnScan::of(lcp.dense())).is_identity());
+        assert!(Equilibrated::new(&lcp, true, &ColumnScan::of(lcp.dense()), true).is_identity());
+        assert!(Equilibrated::new(&lcp, false, &ColumnScan::of(lcp.dense()), false).is_identity());
     }
 }

@@ -20,6 +20,7 @@
 use std::time::Instant;
 
 use crate::basis::polish;
+use crate::dense::Dense;
 use crate::residual::validate_tolerance;
 use crate::tableau::{
     pivot_limits, solve_in_two_passes, validate_pivot_limits, PivotRule, Tableau, TieBreak, Var,
@@ -132,6 +133,17 @@ impl LcpSolver for Lemke {
     }
 }
 
+/// How a walk along the path ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum End {
+    /// `z0` left the basis: the complementary basis solves the problem.
+    Z0Left,
+    /// No variable blocks the entering one.
+    Ray,
+    /// The pivot limit, or a singular refactorisation.
+    Stopped(LcpStatus),
+}
+
 impl Lemke {
     /// One walk along the almost-complementary path.
     fn path(
@@ -142,14 +154,47 @@ impl Lemke {
         refactor_every: usize,
         rule: PivotRule,
     ) -> (LcpStatus, Vec<f64>, usize) {
-        let n = lcp.dim();
         let mut t = Tableau::new(lcp, Some(cover));
+        let (end, pivots) = self.walk(&mut t, lcp.q(), cover, (max_pivots, refactor_every), rule);
+        match end {
+            End::Z0Left => {
+                let z = polish(lcp, t.z(), &t.z_basic());
+                (LcpStatus::Solved, z, pivots)
+            }
+            End::Ray => {
+                // A ray; but when z0 sits at round-off (degenerate) the
+                // complementary part of the basis may already be a solution.
+                let z0 = t.row_of(Var::Artificial).map_or(0.0, |r| t.values()[r]);
+                if z0.abs() <= VALUE_ROUNDOFF * crate::dense::amax(t.values()) {
+                    let z = polish(lcp, t.z(), &t.z_basic());
+                    if Residual::of_accurate(lcp, &z).is_solved() {
+                        return (LcpStatus::Solved, z, pivots);
+                    }
+                }
+                (LcpStatus::RayTermination, t.z(), pivots)
+            }
+            End::Stopped(status) => (status, t.z(), pivots),
+        }
+    }
+
+    /// The pivots of one walk on `t` (the starting tableau of the problem
+    /// with this `q`), with `(max_pivots, refactor_every)`: how it ended
+    /// and the pivots made.
+    fn walk(
+        &self,
+        t: &mut Tableau<'_>,
+        q: &[f64],
+        cover: &[f64],
+        (max_pivots, refactor_every): (usize, usize),
+        rule: PivotRule,
+    ) -> (End, usize) {
+        let n = q.len();
         // First pivot: z0 enters at max_i(-q_i / d_i); among ties the
         // largest index, which is the lexicographic choice for the
         // perturbation q + (eps, eps^2, ...).
         let mut first = 0;
         let mut best = f64::NEG_INFINITY;
-        for (i, (&qi, &di)) in lcp.q().iter().zip(cover.iter()).enumerate() {
+        for (i, (&qi, &di)) in q.iter().zip(cover.iter()).enumerate() {
             let r = -qi / di;
             if r >= best {
                 best = r;
@@ -163,36 +208,80 @@ impl Lemke {
 
         loop {
             if pivots >= max_pivots {
-                return (LcpStatus::MaxPivots, t.z(), pivots);
+                return (End::Stopped(LcpStatus::MaxPivots), pivots);
             }
             if pivots % refactor_every == 0 && !t.refactor() {
-                return (LcpStatus::NumericalFailure, t.z(), pivots);
+                return (End::Stopped(LcpStatus::NumericalFailure), pivots);
             }
             let col = t.column(entering);
             let tol = t.pivot_thresholds(entering, &col, rule);
             let rows: Vec<usize> = (0..n).filter(|&i| col[i] > tol[i]).collect();
             let artificial_row = t.row_of(Var::Artificial);
             let Some(row) = t.min_ratio(&col, &rows, artificial_row, self.tie_break) else {
-                // A ray; but when z0 sits at round-off (degenerate) the
-                // complementary part of the basis may already be a solution.
-                let z0 = artificial_row.map_or(0.0, |r| t.values()[r]);
-                if z0.abs() <= VALUE_ROUNDOFF * crate::dense::amax(t.values()) {
-                    let z = polish(lcp, t.z(), &t.z_basic());
-                    if Residual::of_accurate(lcp, &z).is_solved() {
-                        return (LcpStatus::Solved, z, pivots);
-                    }
-                }
-                return (LcpStatus::RayTermination, t.z(), pivots);
+                return (End::Ray, pivots);
             };
             let leaving = t.basic()[row];
             t.pivot(row, entering, &col);
             pivots += 1;
             if leaving == Var::Artificial {
-                let z = polish(lcp, t.z(), &t.z_basic());
-                return (LcpStatus::Solved, z, pivots);
+                return (End::Z0Left, pivots);
             }
             entering = leaving.complement();
         }
+    }
+
+    /// [`LcpSolver::solve`] on `LCP(q, D1 M D2)` (M from `lcp`, `scale` =
+    /// `(D1, D2)`, powers of 2) without its scaled copy: the tableau forms
+    /// the columns it reads, and the answer is judged on a matrix holding
+    /// only the columns of its basis (all that the polish and the residual
+    /// read; the other columns are never written). The same answer, bit
+    /// for bit, as `solve` on the scaled copy when the first walk ends with
+    /// `z0` leaving and its answer meets the bar; `None` otherwise (and for
+    /// `q >= 0`), when the caller solves the scaled copy instead.
+    pub(crate) fn solve_scaled(
+        &self,
+        lcp: &Lcp,
+        q: &[f64],
+        scale: (&[f64], &[f64]),
+    ) -> Result<Option<LcpSolution>, LcpError> {
+        let started = Instant::now();
+        let n = lcp.dim();
+        self.settings.validate(n)?;
+        if q.iter().all(|&v| v >= 0.0) {
+            return Ok(None);
+        }
+        let cover = self.settings.cover.clone().unwrap_or_else(|| vec![1.0; n]);
+        let limits = pivot_limits(self.settings.max_pivots, self.settings.refactor_every, n);
+        let mut t = Tableau::of_scaled(lcp, q, Some(scale), Some(&cover));
+        let (end, pivots) = self.walk(&mut t, q, &cover, limits, PivotRule::ColumnRelative);
+        if end != End::Z0Left {
+            return Ok(None);
+        }
+        let basis = t.z_basic();
+        let (d1, d2) = scale;
+        let mut m = Dense::zeros(n, n);
+        for &j in &basis {
+            let cj = d2[j];
+            for ((dst, &v), &ri) in m.col_mut(j).iter_mut().zip(lcp.dense().col(j)).zip(d1) {
+                *dst = v * ri * cj;
+            }
+        }
+        let on_basis = Lcp::from_finite(m, q.to_vec());
+        let z = polish(&on_basis, t.z(), &basis);
+        let mut sol = LcpSolution::assemble(
+            self.name(),
+            &on_basis,
+            LcpStatus::Solved,
+            z,
+            pivots,
+            started,
+        );
+        if !sol.status.is_solved() {
+            return Ok(None);
+        }
+        sol.seconds = started.elapsed().as_secs_f64();
+        let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
+        Ok(Some(sol.judged(tolerance)))
     }
 }
 

@@ -10,6 +10,7 @@
 //! values `B^-1 q`. A pivot costs one matrix-vector product (the entering
 //! column) and one rank-one update, both O(n^2).
 
+use std::borrow::Cow;
 use std::time::Instant;
 
 use crate::dense::{amax, axpy, Dense, Lu};
@@ -77,7 +78,14 @@ impl Var {
 
 /// The tableau state: basis, its inverse and the basic values.
 pub(crate) struct Tableau<'a> {
+    /// M (the original data when `scale` is given).
     lcp: &'a Lcp,
+    /// The problem's q (the scaled one when `scale` is given).
+    q: &'a [f64],
+    /// `(D1, D2)`: the tableau is that of `LCP(q, D1 M D2)`, whose columns
+    /// are formed when read (the entries `m_ij d1_i d2_j`, exactly those of
+    /// the scaled copy), so that no scaled copy of M is written.
+    scale: Option<(&'a [f64], &'a [f64])>,
     cover: Option<&'a [f64]>,
     binv: Dense,
     values: Vec<f64>,
@@ -91,12 +99,25 @@ pub(crate) struct Tableau<'a> {
 impl<'a> Tableau<'a> {
     /// The starting basis: all `w` basic, `B = I`, values `q`.
     pub(crate) fn new(lcp: &'a Lcp, cover: Option<&'a [f64]>) -> Self {
+        Self::of_scaled(lcp, lcp.q(), None, cover)
+    }
+
+    /// The starting basis of `LCP(q, D1 M D2)` (M from `lcp`, `scale` =
+    /// `(D1, D2)` when given, else M itself).
+    pub(crate) fn of_scaled(
+        lcp: &'a Lcp,
+        q: &'a [f64],
+        scale: Option<(&'a [f64], &'a [f64])>,
+        cover: Option<&'a [f64]>,
+    ) -> Self {
         let n = lcp.dim();
         Self {
             lcp,
+            q,
+            scale,
             cover,
             binv: Dense::identity(n),
-            values: lcp.q().to_vec(),
+            values: q.to_vec(),
             basic: (0..n).map(Var::W).collect(),
             w_row: (0..n).map(Some).collect(),
         }
@@ -123,6 +144,18 @@ impl<'a> Tableau<'a> {
         self.basic.len()
     }
 
+    /// Column j of the problem's M (`D1 M D2` when scaled).
+    fn m_col(&self, j: usize) -> Cow<'a, [f64]> {
+        let col = self.lcp.dense().col(j);
+        match self.scale {
+            None => Cow::Borrowed(col),
+            Some((d1, d2)) => {
+                let cj = d2[j];
+                Cow::Owned(col.iter().zip(d1).map(|(&v, &ri)| v * ri * cj).collect())
+            }
+        }
+    }
+
     /// The basic variable of each row.
     pub(crate) fn basic(&self) -> &[Var] {
         &self.basic
@@ -144,7 +177,7 @@ impl<'a> Tableau<'a> {
         match var {
             Var::W(i) => self.binv.col(i).to_vec(),
             Var::Z(j) => {
-                let m = self.lcp.dense().col(j);
+                let m = self.m_col(j);
                 negate(self.times_binv(|k| m[k]))
             }
             Var::Artificial => {
@@ -202,7 +235,7 @@ impl<'a> Tableau<'a> {
                         e[i] = 1.0;
                         e
                     }
-                    Var::Z(j) => self.lcp.dense().col(j).iter().map(|v| v.abs()).collect(),
+                    Var::Z(j) => self.m_col(j).iter().map(|v| v.abs()).collect(),
                     Var::Artificial => self
                         .cover
                         .expect("the artificial column needs a covering vector")
@@ -295,7 +328,7 @@ impl<'a> Tableau<'a> {
             match var {
                 Var::W(i) => b[(i, k)] = 1.0,
                 Var::Z(j) => {
-                    for (dst, &v) in b.col_mut(k).iter_mut().zip(self.lcp.dense().col(j)) {
+                    for (dst, &v) in b.col_mut(k).iter_mut().zip(self.m_col(j).iter()) {
                         *dst = -v;
                     }
                 }
@@ -318,7 +351,7 @@ impl<'a> Tableau<'a> {
                         inv[(p, k)] = 1.0;
                     }
                 }
-                self.values = inv.mul_vec(self.lcp.q());
+                self.values = inv.mul_vec(self.q);
                 self.binv = inv;
                 true
             }
