@@ -27,15 +27,26 @@ pub(crate) fn solve_on_basis_near(
     active: &[usize],
     start: Option<&[f64]>,
 ) -> Option<Vec<f64>> {
-    let n = lcp.dim();
+    let m = lcp.dense();
+    solve_on_basis_by(lcp.q(), |i, j| m[(i, j)], active, start)
+}
+
+/// [`solve_on_basis_near`] for `LCP(q, M)` with `m(i, j) = M_ij` (asked
+/// for only on `active x active`).
+pub(crate) fn solve_on_basis_by(
+    q: &[f64],
+    m: impl Fn(usize, usize) -> f64,
+    active: &[usize],
+    start: Option<&[f64]>,
+) -> Option<Vec<f64>> {
+    let n = q.len();
     let k = active.len();
     let mut z = vec![0.0; n];
     if k == 0 {
         return Some(z);
     }
-    let m = lcp.dense();
-    let m_aa = Dense::from_fn(k, k, |r, c| m[(active[r], active[c])]);
-    let rhs: Vec<f64> = active.iter().map(|&i| -lcp.q()[i]).collect();
+    let m_aa = Dense::from_fn(k, k, |r, c| m(active[r], active[c]));
+    let rhs: Vec<f64> = active.iter().map(|&i| -q[i]).collect();
     let residual_of = |x: &[f64]| -> Vec<f64> {
         let ax = m_aa.mul_vec(x);
         rhs.iter().zip(&ax).map(|(b, a)| b - a).collect()

@@ -19,7 +19,7 @@
 
 use std::time::Instant;
 
-use crate::basis::polish;
+use crate::basis::{polish, solve_on_basis_by};
 use crate::dense::Dense;
 use crate::residual::validate_tolerance;
 use crate::tableau::{
@@ -258,30 +258,103 @@ impl Lemke {
             return Ok(None);
         }
         let basis = t.z_basic();
-        let (d1, d2) = scale;
-        let mut m = Dense::zeros(n, n);
-        for &j in &basis {
+        let on_basis = BasisColumns::new(lcp, scale, &basis);
+        let z = on_basis.polish(q, t.z(), &basis);
+        let w = on_basis.w_accurate(q, &z);
+        let residual = on_basis.residual(q, &z, &w);
+        if !residual.is_solved() {
+            return Ok(None);
+        }
+        let sol = LcpSolution {
+            solver: self.name().to_string(),
+            status: LcpStatus::Solved,
+            z,
+            w,
+            pivots,
+            residual,
+            seconds: started.elapsed().as_secs_f64(),
+        };
+        let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
+        Ok(Some(sol.judged(tolerance)))
+    }
+}
+
+/// The columns of `D1 M D2` on a basis (in increasing order), all that the
+/// polish and the residual of an answer with `z` basic there read: the
+/// same sums, in the same order, as on the whole scaled matrix.
+struct BasisColumns {
+    /// Column k is column `basis[k]` of `D1 M D2`.
+    m: Dense,
+    /// `position[j]`: the column of index j in `m`.
+    position: Vec<usize>,
+}
+
+impl BasisColumns {
+    fn new(lcp: &Lcp, (d1, d2): (&[f64], &[f64]), basis: &[usize]) -> Self {
+        let n = lcp.dim();
+        let mut sorted = basis.to_vec();
+        sorted.sort_unstable();
+        let mut m = Dense::zeros(n, sorted.len());
+        let mut position = vec![usize::MAX; n];
+        for (k, &j) in sorted.iter().enumerate() {
+            position[j] = k;
             let cj = d2[j];
-            for ((dst, &v), &ri) in m.col_mut(j).iter_mut().zip(lcp.dense().col(j)).zip(d1) {
+            for ((dst, &v), &ri) in m.col_mut(k).iter_mut().zip(lcp.dense().col(j)).zip(d1) {
                 *dst = v * ri * cj;
             }
         }
-        let on_basis = Lcp::from_finite(m, q.to_vec());
-        let z = polish(&on_basis, t.z(), &basis);
-        let mut sol = LcpSolution::assemble(
-            self.name(),
-            &on_basis,
-            LcpStatus::Solved,
-            z,
-            pivots,
-            started,
-        );
-        if !sol.status.is_solved() {
-            return Ok(None);
+        Self { m, position }
+    }
+
+    fn col(&self, j: usize) -> &[f64] {
+        self.m.col(self.position[j])
+    }
+
+    /// `z` on the basis columns (zero elsewhere, as every `z` here is).
+    fn compact(&self, z: &[f64]) -> Vec<f64> {
+        let mut x = vec![0.0; self.m.ncols()];
+        for (j, &zj) in z.iter().enumerate() {
+            if zj != 0.0 {
+                x[self.position[j]] = zj;
+            }
         }
-        sol.seconds = started.elapsed().as_secs_f64();
-        let tolerance = self.settings.tolerance.unwrap_or(SOLVED_TOLERANCE);
-        Ok(Some(sol.judged(tolerance)))
+        x
+    }
+
+    /// [`crate::Lcp::w_accurate`].
+    fn w_accurate(&self, q: &[f64], z: &[f64]) -> Vec<f64> {
+        crate::residual::accurate_affine(&self.m, &self.compact(z), q)
+    }
+
+    /// [`Residual::of_pair`] (q has a negative entry, so `||M||_inf` is
+    /// never needed).
+    fn residual(&self, q: &[f64], z: &[f64], w: &[f64]) -> Residual {
+        let unused = || unreachable!("q has a negative entry");
+        Residual::of_pair_by(q, z, w, unused, &|j| self.col(j))
+    }
+
+    /// [`Residual::of`]: `w = M z`, then `+ q`, as [`crate::Lcp::w_of`].
+    fn residual_of(&self, q: &[f64], z: &[f64]) -> Residual {
+        let mut w = self.m.mul_vec(&self.compact(z));
+        for (wi, qi) in w.iter_mut().zip(q) {
+            *wi += qi;
+        }
+        self.residual(q, z, &w)
+    }
+
+    /// [`polish`] on the basis `active`.
+    fn polish(&self, q: &[f64], tableau_z: Vec<f64>, active: &[usize]) -> Vec<f64> {
+        let entry = |i: usize, j: usize| self.m[(i, self.position[j])];
+        let Some(recomputed) = solve_on_basis_by(q, entry, active, Some(&tableau_z)) else {
+            return tableau_z;
+        };
+        let r_new = self.residual_of(q, &recomputed).natural;
+        let r_old = self.residual_of(q, &tableau_z).natural;
+        if r_new <= r_old || r_old.is_nan() {
+            recomputed
+        } else {
+            tableau_z
+        }
     }
 }
 
@@ -309,5 +382,35 @@ mod tests {
         let lex = Lemke::default().solve(&p).unwrap();
         assert_eq!(lex.status, LcpStatus::Solved);
         assert!(lex.pivots < 20);
+    }
+
+    #[test]
+    fn the_walk_through_the_scaling_is_the_walk_on_the_scaled_copy() {
+        // A nonsymmetric P-matrix (positive diagonal, strictly dominant
+        // rows) and power-of-2 diagonals D1, D2.
+        let n = 4;
+        let m = [
+            4.0, 1.0, 0.0, 2.0, -1.0, 3.0, 1.0, 0.5, 0.0, 2.0, 5.0, 1.0, 1.0, 0.0, -1.5, 3.0,
+        ];
+        let q = [-1.0, 0.5, -2.0, -0.25];
+        let (d1, d2) = ([0.5, 2.0, 0.25, 1.0], [4.0, 0.5, 1.0, 0.125]);
+        let lcp = Lcp::from_rows(n, &m, &q).unwrap();
+        let scaled_m: Vec<f64> = (0..n * n).map(|k| m[k] * d1[k / n] * d2[k % n]).collect();
+        let scaled_q: Vec<f64> = (0..n).map(|i| q[i] * d1[i]).collect();
+        let scaled = Lcp::from_rows(n, &scaled_m, &scaled_q).unwrap();
+        let copy = Lemke::default().solve(&scaled).unwrap();
+        let viewed = Lemke::default()
+            .solve_scaled(&lcp, &scaled_q, (&d1, &d2))
+            .unwrap()
+            .expect("a certified walk");
+        assert_eq!(copy.status, LcpStatus::Solved);
+        assert_eq!(viewed.status, copy.status);
+        assert_eq!(viewed.pivots, copy.pivots);
+        assert_eq!(viewed.z, copy.z);
+        assert_eq!(viewed.w, copy.w);
+        assert_eq!(viewed.residual, copy.residual);
+        // q >= 0: no walk, the caller solves the copy.
+        let none = Lemke::default().solve_scaled(&lcp, &[1.0; 4], (&d1, &d2));
+        assert!(none.unwrap().is_none());
     }
 }

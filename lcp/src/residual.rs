@@ -45,13 +45,27 @@ impl Residual {
 
     /// The residual of a pair `(z, w)`; `w` must be `M z + q`.
     pub fn of_pair(lcp: &Lcp, z: &[f64], w: &[f64]) -> Self {
+        let m = lcp.dense();
+        Self::of_pair_by(lcp.q(), z, w, || matrix_inf_norm(lcp), &|j: usize| m.col(j))
+    }
+
+    /// [`Residual::of_pair`] for `LCP(q, M)` with M given by `col` (column
+    /// j of M, asked for only where `z_j != 0`) and `inf_norm` (`||M||_inf`,
+    /// asked for only when `q = 0`).
+    pub(crate) fn of_pair_by<'m>(
+        q: &[f64],
+        z: &[f64],
+        w: &[f64],
+        inf_norm: impl FnOnce() -> f64,
+        col: &dyn Fn(usize) -> &'m [f64],
+    ) -> Self {
         let mut inf = 0.0_f64;
         let mut two = 0.0_f64;
         let mut min_z = f64::INFINITY;
         let mut min_w = f64::INFINITY;
         let mut comp = 0.0_f64;
         // f64::max/min drop NaN: a NaN anywhere must make every measure NaN.
-        let mut saw_nan = z.len() != w.len() || z.len() != lcp.dim();
+        let mut saw_nan = z.len() != w.len() || z.len() != q.len();
         for (&zi, &wi) in z.iter().zip(w.iter()) {
             if zi.is_nan() || wi.is_nan() {
                 saw_nan = true;
@@ -75,15 +89,15 @@ impl Residual {
                 row_relative: nan,
             };
         }
-        let q_inf = lcp.q_amax();
-        let q_two = crate::dense::norm2(lcp.q());
+        let q_inf = crate::dense::amax(q);
+        let q_two = crate::dense::norm2(q);
         // Relative to the data, with no absolute floor: z = 0 cannot pass
         // on tiny data. With q = 0 the scale is ||M||_inf ||z||_inf (and 1
         // when that is 0 too: then w = M z, and r = 0 unless z < 0).
         let scale = if q_inf > 0.0 {
             q_inf
         } else {
-            let s = matrix_inf_norm(lcp) * crate::dense::amax(z);
+            let s = inf_norm() * crate::dense::amax(z);
             if s > 0.0 && s.is_finite() {
                 s
             } else {
@@ -96,7 +110,7 @@ impl Residual {
             min_z,
             min_w,
             max_complementarity: comp,
-            row_relative: row_relative(lcp, z, w),
+            row_relative: row_relative(q, z, w, col),
         }
     }
 
@@ -137,15 +151,15 @@ pub(crate) fn validate_tolerance(field: &'static str, tolerance: f64) -> Result<
 }
 
 /// [`Residual::row_relative`] of `(z, w)` (finite, `w = M z + q`).
-fn row_relative(lcp: &Lcp, z: &[f64], w: &[f64]) -> f64 {
-    let n = lcp.dim();
-    let m = lcp.dense();
+/// `col(j)` is column j of M, asked for only where `z_j != 0`.
+fn row_relative<'m>(q: &[f64], z: &[f64], w: &[f64], col: &dyn Fn(usize) -> &'m [f64]) -> f64 {
+    let n = q.len();
     // s_i = |q_i| + sum_j |M_ij| |z_j|, column by column (contiguous).
-    let mut s: Vec<f64> = lcp.q().iter().map(|v| v.abs()).collect();
+    let mut s: Vec<f64> = q.iter().map(|v| v.abs()).collect();
     for (j, &zj) in z.iter().enumerate() {
         let a = zj.abs();
         if a > 0.0 {
-            for (si, mij) in s.iter_mut().zip(m.col(j)) {
+            for (si, mij) in s.iter_mut().zip(col(j)) {
                 *si += mij.abs() * a;
             }
         }
@@ -163,8 +177,7 @@ fn row_relative(lcp: &Lcp, z: &[f64], w: &[f64]) -> f64 {
         // t_i (a pass over column i) matters only for z_i < 0, or for
         // z_i > 0 when w_i^+ / s_i could raise the worst so far.
         if zi < 0.0 || (zi > 0.0 && ratio(wi, s[i]) > worst) {
-            let t = m
-                .col(i)
+            let t = col(i)
                 .iter()
                 .zip(&s)
                 .filter(|(mki, _)| **mki != 0.0)
