@@ -59,6 +59,12 @@ def run(doc, name):
     result = subprocess.run(["bash", "-c", command], cwd=ROOT, stdout=subprocess.PIPE, text=True)
     if result.returncode != 0:
         sys.exit(f"{doc}, table {name}: the command failed (exit {result.returncode}); {doc} unchanged")
+    # Read again: the page may have been edited while the command ran.
+    text = open(path).read()
+    found = [b for b in blocks(text) if b[0] == name]
+    if not found:
+        sys.exit(f"{doc}: the block {name} went away while its command ran")
+    _, _, first, end = found[0]
     lines = text.split("\n")
     body = result.stdout.strip("\n").split("\n")
     open(path, "w").write("\n".join(lines[:first] + body + lines[end:]))

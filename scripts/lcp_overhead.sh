@@ -6,17 +6,17 @@
 # 2101 rows), problem by problem: our auto call, the time in its method,
 # one faer LU of M, and (scripts/lcp_overhead_siconos.py) one numpy/LAPACK LU
 # and Siconos' Lemke, PGS and PSOR on the same file. The table, with the load
-# average over the run, goes to OUT/overhead.md and replaces the part of
-# docs/lcp-benchmarks.md between the markers `<!-- overhead table -->` and
-# `<!-- end overhead table -->` (DOC=0 leaves the docs alone).
+# average over the run, goes to OUT/overhead.md and to stdout (everything
+# else to stderr): `scripts/doc_table.py run docs/lcp-benchmarks.md overhead`
+# writes it into the docs.
 #
 #   scripts/lcp_overhead.sh
-#   SIZES=1000 REPS=3 SICONOS=0 DOC=0 scripts/lcp_overhead.sh
+#   SIZES=1000 REPS=3 SICONOS=0 scripts/lcp_overhead.sh
 #
 # Environment: SIZES (default 1000,2000), REPS (5), OUT (out/overhead), LCPS
 # (a directory of Siconos files instead of the dumps), LCRPIM (the binary;
-# default target/release/lcrpim, built if missing), SICONOS (0: ours only),
-# DOC (0: do not edit the docs). Siconos: apt-get install -y python3-siconos.
+# default target/release/lcrpim, built if missing), SICONOS (0: ours only).
+# Siconos: apt-get install -y python3-siconos.
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -24,12 +24,11 @@ OUT=${OUT:-$ROOT/out/overhead}
 SIZES=${SIZES:-1000,2000}
 REPS=${REPS:-5}
 SICONOS=${SICONOS:-1}
-DOC=${DOC:-1}
 mkdir -p "$OUT"
 if [ -z "${LCPS:-}" ]; then
   LCPS=$OUT/lcps
   LCRPIM=${LCRPIM:-$ROOT/target/release/lcrpim}
-  [ -x "$LCRPIM" ] || cargo build --release --bin lcrpim
+  [ -x "$LCRPIM" ] || cargo build --release --bin lcrpim >&2
   mkdir -p "$OUT/scenes"
   for g in "161 161" "321 21"; do
     set -- $g
@@ -37,21 +36,11 @@ if [ -z "${LCPS:-}" ]; then
     sed -e "s/nx = 21, ny = 21/nx = $1, ny = $2/" -e 's/^mu = 0.0$/mu = 0.3/' \
       scenes/paper/block.toml > "$scene"
     "$LCRPIM" run "$scene" --out "$OUT/runs/block_mu03_$1x$2" -q \
-      --dump-lcp "$LCPS/block_mu03_$1x$2"
+      --dump-lcp "$LCPS/block_mu03_$1x$2" >&2
   done
   "$LCRPIM" run benches/block-friction-large.toml --out "$OUT/runs/large" -q \
-    --dump-lcp "$LCPS/block-friction-large"
+    --dump-lcp "$LCPS/block-friction-large" >&2
 fi
 LCP_BENCH_OUT=$OUT LCP_BENCH_SIZES=$SIZES LCP_BENCH_REPS=$REPS LCP_BENCH_FILES=$LCPS \
-  LCP_BENCH_SICONOS=$SICONOS cargo bench -q -p lcpsolve --bench overhead
-if [ "$DOC" != 0 ]; then
-  python3 - "$OUT/overhead.md" docs/lcp-benchmarks.md <<'PY'
-import sys
-table, doc = open(sys.argv[1]).read().strip(), sys.argv[2]
-text = open(doc).read()
-begin, end = "<!-- overhead table -->", "<!-- end overhead table -->"
-a, b = text.index(begin) + len(begin), text.index(end)
-open(doc, "w").write(text[:a] + "\n" + table + "\n" + text[b:])
-PY
-  echo "docs/lcp-benchmarks.md: table replaced from $OUT/overhead.md"
-fi
+  LCP_BENCH_SICONOS=$SICONOS cargo bench -q -p lcpsolve --bench overhead >&2
+cat "$OUT/overhead.md"
