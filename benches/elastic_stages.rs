@@ -18,6 +18,10 @@ use lcrpim::mechanics::{
 use lcrpim::rpim::{RpimParams, ShapeFunctions};
 use std::time::Instant;
 
+#[path = "../lcp/benches/common/load.rs"]
+mod load;
+use load::load_average;
+
 fn vm_hwm_mb() -> f64 {
     let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     s.lines()
@@ -135,11 +139,4 @@ fn main() {
     }
     println!();
     println!("Load average after: {}", load_average());
-}
-
-/// The 1, 5 and 15 minute load averages (`/proc/loadavg`; "unknown" elsewhere).
-fn load_average() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "unknown".into())
 }

@@ -17,6 +17,10 @@ use std::time::Instant;
 use lcrpim::scene::parse_scene;
 use lcrpim::simulation::simulate as solve_contact_scene;
 
+#[path = "../lcp/benches/common/load.rs"]
+mod load;
+use load::load_average;
+
 /// CalculiX fine run for F = 1.0 MN/m (shared/reference/ccx).
 const P0_CCX: f64 = 2.610;
 const A_CCX: f64 = 0.2426;
@@ -98,11 +102,4 @@ fn main() {
     }
     println!();
     println!("Load average after: {}", load_average());
-}
-
-/// The 1, 5 and 15 minute load averages (`/proc/loadavg`; "unknown" elsewhere).
-fn load_average() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "unknown".into())
 }

@@ -42,6 +42,10 @@ use nalgebra::{DMatrix, DVector};
 mod rng;
 use rng::Rng;
 
+#[path = "common/load.rs"]
+mod load;
+use load::load_average;
+
 #[derive(Clone, Copy, PartialEq)]
 enum Family {
     Spd,
@@ -211,13 +215,6 @@ fn main() {
     if let Some(dir) = &write_dir {
         eprintln!("problems written to {}", dir.display());
     }
-}
-
-/// The 1, 5 and 15 minute load averages (`/proc/loadavg`; "unknown" elsewhere).
-fn load_average() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "unknown".into())
 }
 
 /// `max_i |a_i - b_i|`.
