@@ -33,8 +33,7 @@ if [ -z "${LCPS:-}" ]; then
   for g in "161 161" "321 21"; do
     set -- $g
     scene=$OUT/scenes/block_mu03_$1x$2.toml
-    sed -e "s/nx = 21, ny = 21/nx = $1, ny = $2/" -e 's/^mu = 0.0$/mu = 0.3/' \
-      scenes/paper/block.toml > "$scene"
+    scripts/frictional_block.sh "$1" "$2" "$scene"
     "$LCRPIM" run "$scene" --out "$OUT/runs/block_mu03_$1x$2" -q \
       --dump-lcp "$LCPS/block_mu03_$1x$2" >&2
   done

@@ -35,9 +35,7 @@ rows="$tmp/rows.tsv"
 : > "$rows"
 load0=$(cut -d' ' -f1-3 /proc/loadavg)
 for n in "${sizes[@]}"; do
-  sed -e "s/nx = 21, ny = 21/nx = $n, ny = $n/" -e 's/^mu = 0.0$/mu = 0.3/' \
-    scenes/paper/block.toml > "$tmp/block$n.toml"
-  grep -q "mu = 0.3" "$tmp/block$n.toml"
+  scripts/frictional_block.sh "$n" "$n" "$tmp/block$n.toml"
 done
 bins=(new)
 [ "$old" != none ] && bins=(old new)

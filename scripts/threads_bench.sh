@@ -24,9 +24,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 load0=$(cut -d' ' -f1-3 /proc/loadavg)
 for n in "${sizes[@]}"; do
-  sed -e "s/nx = 21, ny = 21/nx = $n, ny = $n/" -e 's/^mu = 0.0$/mu = 0.3/' \
-    scenes/paper/block.toml > "$tmp/block$n.toml"
-  grep -q "mu = 0.3" "$tmp/block$n.toml"
+  scripts/frictional_block.sh "$n" "$n" "$tmp/block$n.toml"
 done
 for rep in $(seq "$reps"); do
   for n in "${sizes[@]}"; do
