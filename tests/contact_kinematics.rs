@@ -97,7 +97,15 @@ fn same_as_placed(slid: &Results, placed: &Results, scene: &str) {
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     assert!(d <= 1e-8 * 0.01, "{scene}: displacements differ by {d}");
-    assert_eq!(slid.summary.steps[0].detection_passes, 2, "{scene}");
+    // The slave is paired where it moves (the block's surface slides
+    // under the punch's corner), so even the placed punch repeats its step
+    // until the pairs of the displacements it reaches stand; the slid one
+    // needs one pass more, to find the punch where it went.
+    assert_eq!(
+        slid.summary.steps[0].detection_passes,
+        placed.summary.steps[0].detection_passes + 1,
+        "{scene}"
+    );
 }
 
 #[test]

@@ -43,7 +43,7 @@ fn pairs(text: &str) -> Result<Vec<(f64, f64, bool)>, lcrpim::Error> {
 #[test]
 fn graded_grids_have_no_open_pair_between_closed_ones() {
     for growth in [0.25, 1.0] {
-        for spacing in [0.02, 0.015, 0.0125, 0.01, 0.0075] {
+        for spacing in [0.02, 0.015, 0.0125, 0.01, 0.0075, 0.005] {
             let g = format!(
                 "nx = 41, ny = 21, refine = {{ point = [1.0, 2.0], spacing = {spacing}, growth = {growth} }}"
             );

@@ -91,12 +91,17 @@ fn the_bundled_force_scene_runs_and_reports_the_punch() {
         assert!((rb.contact_force[1] - total).abs() <= 1e-12 * total);
         assert!(rb.displacement[1] < 0.0);
     }
-    // Linear: twice the force, twice the motion.
+    // Twice the force, nearly twice the motion: the block's surface is
+    // paired where it moves, so the part of it under the punch's corner
+    // grows as the surface slides inwards with the load (2.1e-4 of the
+    // motion here). The strict comparison is with the punch moved to
+    // the same force (above).
     let (u1, u2) = (
         r.summary.steps[0].rigid_bodies[0].displacement[1],
         r.summary.steps[1].rigid_bodies[0].displacement[1],
     );
-    assert!((u2 - 2.0 * u1).abs() <= 1e-10 * u2.abs(), "{u1} {u2}");
+    let nonlinear = (u2 - 2.0 * u1).abs() / u2.abs();
+    assert!(nonlinear > 1e-6 && nonlinear <= 1e-3, "{u1} {u2}");
     // The summary file carries them.
     let out = fresh_dir("rigid-force");
     let scene_file = crate_path("tests/data/rigid-force/punch-force.toml");

@@ -22,6 +22,7 @@ use crate::contact::system::ContactModel;
 use crate::contact::ContactError;
 
 mod defect;
+mod repair;
 
 /// The incremental load of one step.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,6 +77,30 @@ pub struct ContactDriver {
     results: Vec<PairResult>,
     /// Total displacement.
     pub u: DVector<f64>,
+    /// `G^T f` applied so far: the contact forces `u` balances.
+    contact_force: DVector<f64>,
+    /// The out-of-balance force of pairs found again, applied with the
+    /// next step's load ([`repair`]).
+    repair: Option<DVector<f64>>,
+    /// `W^T f` so far: the pairs' force on the free rigid motions, which
+    /// the applied forces on them balance.
+    rigid_held: DVector<f64>,
+    /// The out-of-balance force on the free rigid motions of pairs found
+    /// again, applied with the next step's forces on them ([`repair`]).
+    rigid_repair: Option<DVector<f64>>,
+}
+
+/// The driver's state between steps ([`ContactDriver::snapshot`]).
+#[derive(Debug, Clone)]
+pub struct DriverState {
+    /// Each pair's results.
+    pub results: Vec<PairResult>,
+    /// Total displacement.
+    pub u: DVector<f64>,
+    contact_force: DVector<f64>,
+    repair: Option<DVector<f64>>,
+    rigid_held: DVector<f64>,
+    rigid_repair: Option<DVector<f64>>,
 }
 
 impl ContactDriver {
@@ -101,6 +126,8 @@ impl ContactDriver {
             })
             .collect();
         let u = DVector::zeros(model.ndof());
+        let contact_force = DVector::zeros(model.ndof());
+        let rigid_held = DVector::zeros(model.free_translations());
         Self {
             accept_residual: None,
             keep_problem: false,
@@ -112,20 +139,28 @@ impl ContactDriver {
             model,
             results,
             u,
+            contact_force,
+            repair: None,
+            rigid_held,
+            rigid_repair: None,
         }
     }
 
-    /// Starts from the total displacements `u` with each pair's results
-    /// carried over (`results`, one per model pair): the pairs were found
-    /// again on the current configuration. The settings are `settings`'s.
+    /// Starts from the state `start` (its displacements and the contact
+    /// forces they balance) with each pair's results carried over
+    /// (`results`, one per model pair): the pairs were found again on the
+    /// current configuration, and the next step applies their
+    /// out-of-balance force ([`repair`]). The settings are `settings`'s.
     pub fn with_state(
         model: ContactModel,
-        u: DVector<f64>,
+        start: &DriverState,
         results: Vec<PairResult>,
         settings: &ContactDriver,
     ) -> Self {
         assert_eq!(results.len(), model.pairs.len(), "one result per pair");
-        assert_eq!(u.len(), model.ndof(), "one displacement per unknown");
+        assert_eq!(start.u.len(), model.ndof(), "one displacement per unknown");
+        let repair = repair::out_of_balance(&model, &results, &start.contact_force);
+        let rigid_repair = repair::rigid_out_of_balance(&model, &results, &start.rigid_held);
         Self {
             accept_residual: settings.accept_residual,
             keep_problem: settings.keep_problem,
@@ -136,7 +171,11 @@ impl ContactDriver {
             last_problem: std::cell::RefCell::new(None),
             model,
             results,
-            u,
+            u: start.u.clone(),
+            contact_force: start.contact_force.clone(),
+            repair,
+            rigid_held: start.rigid_held.clone(),
+            rigid_repair,
         }
     }
 
@@ -157,14 +196,25 @@ impl ContactDriver {
     }
 
     /// The state between steps, to repeat a step from it.
-    pub fn snapshot(&self) -> (Vec<PairResult>, DVector<f64>) {
-        (self.results.clone(), self.u.clone())
+    pub fn snapshot(&self) -> DriverState {
+        DriverState {
+            results: self.results.clone(),
+            u: self.u.clone(),
+            contact_force: self.contact_force.clone(),
+            repair: self.repair.clone(),
+            rigid_held: self.rigid_held.clone(),
+            rigid_repair: self.rigid_repair.clone(),
+        }
     }
 
     /// Goes back to a [`ContactDriver::snapshot`].
-    pub fn restore(&mut self, state: (Vec<PairResult>, DVector<f64>)) {
-        self.results = state.0;
-        self.u = state.1;
+    pub fn restore(&mut self, state: DriverState) {
+        self.results = state.results;
+        self.u = state.u;
+        self.contact_force = state.contact_force;
+        self.repair = state.repair;
+        self.rigid_held = state.rigid_held;
+        self.rigid_repair = state.rigid_repair;
     }
 
     /// Applies one load increment: solves, re-solves until the debonded set
@@ -176,6 +226,14 @@ impl ContactDriver {
         solver: &dyn LcpSolver,
         cross_check: Option<&dyn LcpSolver>,
     ) -> Result<StepReport, ContactError> {
+        let repaired;
+        let load = match (&self.repair, &self.rigid_repair) {
+            (None, None) => load,
+            (extra, rigid) => {
+                repaired = repair::with_forces(&self.model, load, (extra.as_ref(), rigid.as_ref()));
+                &repaired
+            }
+        };
         let KinvF = self.free_response(load)?;
         let Some(cflex) = self.model.condensed.as_ref() else {
             self.u += &KinvF;
@@ -269,6 +327,16 @@ impl ContactDriver {
         };
         self.results = new_results;
         self.u += &u_inc;
+        self.contact_force += self.model.gt_times(&solve.force);
+        if let Some(extra) = self.repair.take() {
+            self.contact_force += extra;
+        }
+        if let Some(fr) = &self.model.free {
+            self.rigid_held += fr.W.transpose() * &solve.force;
+        }
+        if let Some(extra) = self.rigid_repair.take() {
+            self.rigid_held += extra;
+        }
         Ok(StepReport {
             u_increment: u_inc,
             pairs: self.results.clone(),

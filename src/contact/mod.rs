@@ -25,7 +25,7 @@ mod tests;
 pub use crate::error::ContactError;
 
 pub use condense::{CondensedFlexibility, CondensedLcp, ContactSolve, Layout, PairInput};
-pub use driver::{ContactDriver, StepLoad};
+pub use driver::{ContactDriver, DriverState, StepLoad};
 pub use flexibility::{
     BlockFlexibility, CondensationPath, DenseFlexibility, Flexibility, SparseColumns,
 };

@@ -7,9 +7,11 @@
 //! node), until they are stable: as an FE code searches contact again
 //! within an increment.
 //!
-//! Small strain stays: the slave edge is paired in its reference geometry,
-//! so a rigid master may slide by any distance, a deformable one only by a
-//! fraction of the spacing. `max_gap` is the initial search radius: a pair
+//! Small strain stays. A rigid master may slide by any distance, and
+//! against one that is not force-controlled the slave is paired where the
+//! displacements put it (`pairs::build_pairs_on`); a deformable master pairs
+//! the slave in its reference geometry and may slide by a fraction of the
+//! spacing only. `max_gap` is the initial search radius: a pair
 //! beyond it comes in when it closes, never is a closing pair left out.
 
 use std::collections::{BTreeSet, HashMap};
@@ -67,20 +69,24 @@ pub fn moved(domains: &[Domain], shift: &[Point]) -> Vec<Domain> {
 
 /// Per interface, the slave nodes of the pairs in use plus those of the
 /// candidates that penetrate with the displacements `u` (their gaps from
-/// the candidates' own rows, built with the masters where the step left
-/// them).
+/// the candidates' own rows, built with the masters translated to where
+/// the step left them, plus `turned`, per candidate, the normal gap of the
+/// rigid bodies' rotations so far).
 pub fn in_contact(
     current: &[Vec<ContactPair>],
-    candidates: &[Vec<ContactPair>],
+    (candidates, turned): (&[Vec<ContactPair>], &[[f64; 2]]),
     u: &DVector<f64>,
 ) -> Vec<BTreeSet<u32>> {
+    let mut g = 0;
     current
         .iter()
         .zip(candidates)
         .map(|(cur, cand)| {
             let mut taken: BTreeSet<u32> = cur.iter().map(|p| p.slave_node).collect();
             for c in cand {
-                if c.rows.gap0 + dot_sparse(&c.rows.normal, u) < 0.0 {
+                let rotated = turned.get(g).map_or(0.0, |t| t[0]);
+                g += 1;
+                if c.rows.gap0 + rotated + dot_sparse(&c.rows.normal, u) < 0.0 {
                     taken.insert(c.slave_node);
                 }
             }

@@ -40,15 +40,6 @@ pub(crate) fn apply_motion(
     true
 }
 
-/// The error of a step whose pairs change as force-controlled rigid
-/// bodies move (not supported yet).
-pub(crate) fn repairing_error(step: usize) -> Error {
-    Error::numerical(format!(
-        "step {step}: the contact pairs change as the force-controlled rigid bodies move; \
-         detection with them is not supported yet (smaller steps keep the pairs)"
-    ))
-}
-
 /// Rigid motions of a step as local gap increments per pair: the
 /// relative displacement of body 2 against body 1 at the pair's point
 /// `x`, each rigid body's `d + theta e_z x (x - c)` (small rotation about
@@ -298,17 +289,7 @@ pub(crate) fn translation_part(
     rigid_total: &[[f64; 2]],
     rotation: &[f64],
 ) -> Vec<[f64; 2]> {
-    let turns: Vec<RigidMove> = problem
-        .rigids
-        .iter()
-        .zip(rotation)
-        .filter(|(_, &t)| t != 0.0)
-        .map(|(r, &t)| RigidMove {
-            body: r.name.clone(),
-            displacement: [0.0; 2],
-            rotation: t,
-        })
-        .collect();
+    let turns = turns(problem, rotation, None);
     if turns.is_empty() {
         return rigid_total.to_vec();
     }
@@ -320,11 +301,25 @@ pub(crate) fn translation_part(
         .collect()
 }
 
-/// The error of a step whose pairs change once a rigid body has rotated
-/// (not supported yet: detection moves the masters by translations only).
-pub(crate) fn rotated_repairing_error(step: usize) -> Error {
-    Error::numerical(format!(
-        "step {step}: the contact pairs change while a rigid body is rotated; detection \
-         with rotated rigid bodies is not supported yet (the pairs in use must hold)"
-    ))
+/// The moves that turn each rigid body by `rotation` (scene order) and,
+/// with `shift = (to, from)`, translate it by `to - from`; bodies with
+/// neither are left out.
+pub(crate) fn turns(
+    problem: &Problem,
+    rotation: &[f64],
+    shift: Option<(&[[f64; 2]], &[[f64; 2]])>,
+) -> Vec<RigidMove> {
+    problem
+        .rigids
+        .iter()
+        .enumerate()
+        .map(|(r, spec)| RigidMove {
+            body: spec.name.clone(),
+            displacement: shift.map_or([0.0; 2], |(to, from)| {
+                [to[r][0] - from[r][0], to[r][1] - from[r][1]]
+            }),
+            rotation: rotation[r],
+        })
+        .filter(|m| m.rotation != 0.0 || m.displacement != [0.0; 2])
+        .collect()
 }

@@ -492,6 +492,19 @@ impl SceneOutlines {
         self.rigid_rotation.iter().map(|r| r.0).collect()
     }
 
+    /// The rigid bodies' translations and rotations so far, to go back to
+    /// ([`SceneOutlines::place_rigid`]).
+    pub fn rigid_placement(&self) -> (Vec<Point>, Vec<(f64, Point)>) {
+        (self.rigid_shift.clone(), self.rigid_rotation.clone())
+    }
+
+    /// Puts the rigid bodies back where a [`SceneOutlines::rigid_placement`]
+    /// had them.
+    pub fn place_rigid(&mut self, (shift, rotation): (Vec<Point>, Vec<(f64, Point)>)) {
+        self.rigid_shift = shift;
+        self.rigid_rotation = rotation;
+    }
+
     /// Adds a step's rigid translations and rotations.
     pub fn move_rigid(&mut self, moves: &[RigidMove]) {
         let first = self.samples.len() - self.rigid_shift.len();

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use crate::contact::pairs::{
-    build_pairs_with, is_supported, mark_supported_tangent, ContactPair, Side,
+    build_pairs_on, is_supported, mark_supported_tangent, ContactPair, Side,
 };
 use crate::contact::{BlockFlexibility, ContactDriver, ContactModel, Flexibility};
 use crate::error::{ContactError, Error};
@@ -59,7 +59,7 @@ pub(crate) fn prepare(
             Some(first)
         })
         .collect();
-    let candidates = build_interfaces(problem, built, &rigid, &offsets);
+    let candidates = build_interfaces(problem, built, (&rigid, &offsets), None);
     let contact = candidates
         .as_ref()
         .map(|c| contact_nodes(built, &offsets, c))
@@ -167,12 +167,13 @@ pub(crate) fn within_search(
 
 /// Every candidate pair of every interface (no `max_gap` cut: see
 /// [`within_search`]) with the rigid bodies at `rigid` (their reference or
-/// current positions).
+/// current positions) and the slaves where the global displacements `u`
+/// put them (`None`: in their reference geometry; `build_pairs_on`).
 pub(crate) fn build_interfaces(
     problem: &Problem,
     built: &[BuiltBody],
-    rigid: &[Domain],
-    offsets: &[usize],
+    (rigid, offsets): (&[Domain], &[usize]),
+    u: Option<&[f64]>,
 ) -> Result<Vec<Vec<ContactPair>>, Error> {
     let side = |name: &str| -> Side<'_> {
         match problem.body_index(name) {
@@ -201,15 +202,13 @@ pub(crate) fn build_interfaces(
         .interfaces
         .iter()
         .map(|it| {
-            let pairs = build_pairs_with(
+            let pairs = build_pairs_on(
                 it.scheme,
-                side(&it.body1),
-                &it.edge1,
-                side(&it.body2),
-                &it.edge2,
+                (side(&it.body1), &it.edge1),
+                (side(&it.body2), &it.edge2),
                 it.law,
-                it.gap,
-                f64::INFINITY,
+                (it.gap, f64::INFINITY),
+                u,
             )
             .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))?;
             // No pair may come later only where a rigid body moves.

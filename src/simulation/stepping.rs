@@ -18,7 +18,7 @@ use crate::simulation::detection;
 use crate::simulation::dump::LcpDump;
 use crate::simulation::equilibrium::EquilibriumScales;
 use crate::simulation::free_rigid::{
-    apply_motion, repairing_error, rigid_gaps, rotated_repairing_error, translation_part,
+    apply_motion, rigid_gaps, translation_part, turns,
 };
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
@@ -289,6 +289,9 @@ fn solve_with_detection(
 ) -> Result<(StepReport, usize, (bool, bool), usize), Error> {
     let step_start = p.driver.snapshot();
     let start_index = detection::model_index(&p.interfaces, &p.pair_map);
+    // The outlines with the step's prescribed moves: each pass moves the
+    // force-controlled rigid bodies from here by the motion it solves.
+    let placement_start = outlines.rigid_placement();
     let mut detection_passes = 0;
     loop {
         detection_passes += 1;
@@ -316,7 +319,7 @@ fn solve_with_detection(
                 hinted => hinted,
             }
         })?;
-        let free_moved = apply_motion(
+        apply_motion(
             problem,
             (&p.interfaces, &solved.0.rigid_motion),
             outlines,
@@ -327,19 +330,21 @@ fn solve_with_detection(
         }
         // The pairs of the configuration reached.
         let masters = detection::moved(rigid, outlines.rigid_shift());
-        let candidates = build_interfaces(problem, built, &masters, &bodies.offsets)?;
-        let taken = detection::in_contact(&p.interfaces, &candidates, &p.driver.u);
-        let next = within_search(problem, candidates, &taken);
+        let candidates = build_interfaces(
+            problem,
+            built,
+            (&masters, &bodies.offsets),
+            Some(p.driver.u.as_slice()),
+        )?;
         let rotation = outlines.rigid_rotation();
+        // The masters are moved by their translations: the rotations so
+        // far enter the candidates' gaps linearly, as the pairs' in use.
+        let turned = rigid_gaps(problem, &candidates, &turns(problem, &rotation, None));
+        let taken = detection::in_contact(&p.interfaces, (&candidates, &turned), &p.driver.u);
+        let next = within_search(problem, candidates, &taken);
         let seen = translation_part(problem, &p.interfaces, rigid_total, &rotation);
         if detection::same_pairing(&p.interfaces, &seen, &next, length) {
             return Ok((solved.0, solved.1, solved.2, detection_passes));
-        }
-        if free_moved {
-            return Err(repairing_error(k + 1));
-        }
-        if rotation.iter().any(|t| *t != 0.0) {
-            return Err(rotated_repairing_error(k + 1));
         }
         if detection_passes >= detection::MAX_DETECTION_PASSES {
             return Err(Error::numerical(format!(
@@ -352,20 +357,32 @@ fn solve_with_detection(
         }
         let found = condense(problem, built, bodies, next)?;
         let results = detection::carried_over(
-            (&start_index, &step_start.0),
+            (&start_index, &step_start.results),
             (&found.interfaces, &found.pair_map),
-            &step_start.1,
+            &step_start.u,
         );
-        p.driver = ContactDriver::with_state(found.model, step_start.1.clone(), results, &p.driver);
+        p.driver = ContactDriver::with_state(found.model, &step_start, results, &p.driver);
         p.lcp_rows = p.lcp_rows.max(p.driver.model().lcp_rows());
-        // The new pairs measure their gaps from the masters where the
-        // step leaves them: of the step's rigid motion only the
-        // tangential part is left (the slip it drives).
-        *rigid_gap = rigid_gaps(problem, &found.interfaces, moves)
+        // The new pairs measure their gaps from the masters translated to
+        // where this pass left them. The step's increment on them: in the
+        // normal, the rotations so far (with the step's prescribed one)
+        // and, for a force-controlled body, back by this pass's
+        // translation (the next pass solves its own); in the tangent, the
+        // step's prescribed motion (the slip it drives).
+        let (start_shift, start_rotation) = &placement_start;
+        let start_rotation: Vec<f64> = start_rotation.iter().map(|r| r.0).collect();
+        let back = turns(
+            problem,
+            &start_rotation,
+            Some((start_shift, outlines.rigid_shift())),
+        );
+        *rigid_gap = rigid_gaps(problem, &found.interfaces, &back)
             .into_iter()
-            .map(|g| [0.0, g[1]])
+            .zip(rigid_gaps(problem, &found.interfaces, moves))
+            .map(|(n, t)| [n[0], t[1]])
             .collect();
         *rigid_total = rigid_gap.clone();
+        outlines.place_rigid(placement_start.clone());
         p.interfaces = found.interfaces;
         p.pair_map = found.pair_map;
     }

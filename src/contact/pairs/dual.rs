@@ -184,7 +184,7 @@ fn corner_blends(
             let Some((_, own)) = tribs.iter().find(|(j, _)| *j == pairs[k].slave_node) else {
                 continue;
             };
-            let theta = corner_weight(d(&pairs[k]), own.length());
+            let theta = corner_weight(d(&pairs[k]), own.length(), 1.0);
             let Some((ms, mt, xp, _)) = project(md, me, foot) else {
                 continue;
             };
@@ -393,7 +393,7 @@ fn slave_weights(
     let mut points = Vec::new();
     let over: Vec<Tributary<'_>> = tribs
         .iter()
-        .map(|(_, t)| clipped(t, md, me, sb))
+        .map(|(_, t)| clipped(t, md, me, sb, None))
         .collect::<Result<_, _>>()?;
     for trib in &over {
         for tri in trib.points.chunks(3) {

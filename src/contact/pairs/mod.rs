@@ -236,6 +236,35 @@ pub(super) struct Setting<'a> {
     gap: f64,
     max_gap: f64,
     slave_is_body2: bool,
+    /// Where the slave is ([`build_pairs_on`]): its points are projected
+    /// onto a rigid master where these displacements put them.
+    slave_motion: Option<SlaveMotion<'a>>,
+}
+
+/// A slave body's displacements: its unknowns start at `offset` in `u`.
+#[derive(Clone, Copy)]
+pub(super) struct SlaveMotion<'a> {
+    u: &'a [f64],
+    offset: usize,
+}
+
+impl SlaveMotion<'_> {
+    /// The point `x`, whose shape function values are `values`, displaced.
+    pub(super) fn moved(&self, x: Point, values: &crate::rpim::ShapeValues) -> Point {
+        let mut y = x;
+        for (k, nk) in values.nodes.iter().zip(&values.n) {
+            let d = self.offset + 2 * *k as usize;
+            y[0] += nk * self.u[d];
+            y[1] += nk * self.u[d + 1];
+        }
+        y
+    }
+
+    /// Node `k`'s position `x` displaced (the Kronecker delta property).
+    pub(super) fn moved_node(&self, x: Point, k: u32) -> Point {
+        let d = self.offset + 2 * k as usize;
+        [x[0] + self.u[d], x[1] + self.u[d + 1]]
+    }
 }
 
 fn add_shape(
@@ -304,6 +333,33 @@ pub fn build_pairs_with(
     gap: f64,
     max_gap: f64,
 ) -> Result<Vec<ContactPair>, Error> {
+    build_pairs_on(
+        scheme,
+        (side1, edge1),
+        (side2, edge2),
+        law,
+        (gap, max_gap),
+        None,
+    )
+}
+
+/// As [`build_pairs_with`], with the slave where the global displacements
+/// `u` put it: against a rigid master, tributary pairs take the part of the
+/// slave edge that is over the master once displaced (a slave point that
+/// slides past the master's end under it, or from beyond it under it), so
+/// that the contact zone follows finite tangential motion of the slave
+/// against the master's corner. The rows stay linear in the displacement
+/// increment (small strain); only where the pairs are is decided on the
+/// displaced slave. A deformable master, and dual pairs, pair the slave in
+/// its reference geometry.
+pub fn build_pairs_on(
+    scheme: PairScheme,
+    (side1, edge1): (Side<'_>, &str),
+    (side2, edge2): (Side<'_>, &str),
+    law: InterfaceLaw,
+    (gap, max_gap): (f64, f64),
+    u: Option<&[f64]>,
+) -> Result<Vec<ContactPair>, Error> {
     let edge_id = |s: &Side<'_>, name: &str| {
         s.domain()
             .edge_id(name)
@@ -346,6 +402,9 @@ pub fn build_pairs_with(
         gap,
         max_gap,
         slave_is_body2,
+        slave_motion: u
+            .filter(|_| !master_deforms)
+            .map(|u| SlaveMotion { u, offset: so }),
     };
     let mut pairs = match scheme {
         PairScheme::Auto => unreachable!("resolved above"),
@@ -452,10 +511,10 @@ fn contact_normal(master: Point, slave: Point, master_deforms: bool) -> Option<P
 }
 
 /// The weight on the master's corner of the gap of the pair nearest to it
-/// (both schemes; module docs): `theta = 2 d / T`, at most 1, `d` the
+/// (both schemes; module docs): `theta = 2 d / T`, at most `cap`, `d` the
 /// distance from the pair's node to the corner, `T` its tributary length.
-fn corner_weight(distance: f64, tributary: f64) -> f64 {
-    (2.0 * distance / tributary).min(1.0)
+fn corner_weight(distance: f64, tributary: f64, cap: f64) -> f64 {
+    (2.0 * distance / tributary).min(cap)
 }
 
 /// One point-pair: its law, tributary length, initial normal gap and the two

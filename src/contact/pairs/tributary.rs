@@ -6,6 +6,7 @@ use std::borrow::Cow;
 
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
+    SlaveMotion,
 };
 use crate::error::Error;
 use crate::geometry::edge::{at_free_end, normal_on_segment, project, project_all, ArcMap};
@@ -120,8 +121,22 @@ pub(super) fn clipped<'a>(
     master: &Domain,
     me: usize,
     sb: &'a BodyModel,
+    motion: Option<SlaveMotion<'_>>,
 ) -> Result<Tributary<'a>, Error> {
     let segs = sb.domain.segments();
+    // Where a point of the slave edge is: displaced by `motion`.
+    let placed = |s: u32, x: Point, values: Option<&ShapeValues>| -> Result<Point, Error> {
+        let Some(m) = motion else {
+            return Ok(x);
+        };
+        Ok(match values {
+            Some(v) => m.moved(x, v),
+            None => {
+                let t = segs[s as usize].project(x).0.clamp(0.0, 1.0);
+                m.moved(x, &sb.shapes.eval_on_segment(s, t, x)?)
+            }
+        })
+    };
     let mut out = Tributary {
         points: Vec::with_capacity(trib.points.len()),
         segments: Vec::with_capacity(trib.segments.len()),
@@ -129,8 +144,8 @@ pub(super) fn clipped<'a>(
     for (piece, &s) in trib.points.chunks(3).zip(&trib.segments) {
         let over: Vec<bool> = piece
             .iter()
-            .map(|p| project(master, me, p.x).is_some())
-            .collect();
+            .map(|p| Ok(project(master, me, placed(s, p.x, Some(&p.values))?).is_some()))
+            .collect::<Result<_, Error>>()?;
         if over.iter().all(|&o| o) {
             out.points.extend_from_slice(piece);
             out.segments.push(s);
@@ -138,25 +153,27 @@ pub(super) fn clipped<'a>(
         }
         let (xa, xb) = (piece[0].x, piece[2].x);
         let at = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
-        let projects = |f: f64| project(master, me, at(f)).is_some();
+        let projects = |f: f64| -> Result<bool, Error> {
+            Ok(project(master, me, placed(s, at(f), None)?).is_some())
+        };
         // The boundary between `inside` (projects) and `outside` (does not).
-        let cut = |mut inside: f64, mut outside: f64| {
+        let cut = |mut inside: f64, mut outside: f64| -> Result<f64, Error> {
             for _ in 0..CUT_STEPS {
                 let mid = 0.5 * (inside + outside);
-                if projects(mid) {
+                if projects(mid)? {
                     inside = mid;
                 } else {
                     outside = mid;
                 }
             }
-            inside
+            Ok(inside)
         };
         let (lo, hi) = match over[..] {
-            [true, _, false] if over[1] => (0.0, cut(0.5, 1.0)),
-            [true, _, false] => (0.0, cut(0.0, 0.5)),
-            [false, _, true] if over[1] => (cut(0.5, 0.0), 1.0),
-            [false, _, true] => (cut(1.0, 0.5), 1.0),
-            [false, true, false] => (cut(0.5, 0.0), cut(0.5, 1.0)),
+            [true, _, false] if over[1] => (0.0, cut(0.5, 1.0)?),
+            [true, _, false] => (0.0, cut(0.0, 0.5)?),
+            [false, _, true] if over[1] => (cut(0.5, 0.0)?, 1.0),
+            [false, _, true] => (cut(1.0, 0.5)?, 1.0),
+            [false, true, false] => (cut(0.5, 0.0)?, cut(0.5, 1.0)?),
             [false, false, false] => continue,
             // Both ends over the master, the middle not (a master shorter
             // than the gap it bridges): the points that project count.
@@ -208,10 +225,9 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
     for (node, trib, own) in over_master(s)? {
         let at = (sb.nodes[node as usize], own);
         let Some(slave_part) = slave_rows(
-            master.domain(),
-            me,
+            (master.domain(), me),
             (sb, se),
-            so,
+            (so, s.slave_motion),
             (&trib, at),
             sign,
             master_deforms,
@@ -286,6 +302,15 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
     Ok(pairs)
 }
 
+/// The largest weight of a tributary pair's gap at the master's corner:
+/// the pair keeps at least half of its measure on its mean, so that its
+/// node's part of the surface stays held. At 1 a pair whose tributary had
+/// taken a neighbour's sliver past the corner ([`over_master`]) measured
+/// at the corner alone, and its node rose through the punch face (a flat
+/// punch on a block graded to spacing 0.01 at its edge, growth 0.25: 4.5e-4
+/// against a bar of 3.0e-4, with the slave paired where it moves).
+const MAX_CORNER_WEIGHT: f64 = 0.5;
+
 /// A node beyond the master's end keeps the part of its tributary over the
 /// master as its own pair when it is at least this fraction of the whole
 /// ([`over_master`]). Measured on the flat punch on graded grids (refine
@@ -314,11 +339,15 @@ fn over_master<'a>(s: &Setting<'a>) -> Result<Vec<(u32, Tributary<'a>, f64)>, Er
     let full = tributaries(sb, s.se);
     let mut parts = Vec::with_capacity(full.len());
     for (node, trib) in &full {
-        parts.push((*node, clipped(trib, md, me, sb)?));
+        parts.push((*node, clipped(trib, md, me, sb, s.slave_motion)?));
     }
     let inside: Vec<bool> = full
         .iter()
-        .map(|(node, _)| project(md, me, sb.nodes[*node as usize]).is_some())
+        .map(|(node, _)| {
+            let x = sb.nodes[*node as usize];
+            let x = s.slave_motion.map_or(x, |m| m.moved_node(x, *node));
+            project(md, me, x).is_some()
+        })
         .collect();
     // Two tributaries adjoin when they share an end point.
     let adjoin = |a: &Tributary<'_>, b: &Tributary<'_>| {
@@ -386,14 +415,32 @@ struct SlaveRows {
 /// The slave node's pair rows, or `None` when none of its tributary points
 /// projects onto the master edge.
 fn slave_rows(
-    master: &Domain,
-    me: usize,
+    (master, me): (&Domain, usize),
     (sb, se): (&BodyModel, usize),
-    so: usize,
+    (so, motion): (usize, Option<SlaveMotion<'_>>),
     (trib, node): (&Tributary<'_>, (Point, f64)),
     sign: f64,
     master_deforms: bool,
 ) -> Option<SlaveRows> {
+    // The master point a slave point faces: where it is displaced by
+    // `motion`, it must be over the master; the foot is its reference
+    // position's when that projects too (the same pair as without motion),
+    // else its displaced position's.
+    let facing = |x: Point, values: &ShapeValues| match motion {
+        None => project_all(master, me, x),
+        Some(m) => {
+            let y = m.moved(x, values);
+            if project(master, me, y).is_none() {
+                return Vec::new();
+            }
+            let feet = project_all(master, me, x);
+            if feet.is_empty() {
+                project_all(master, me, y)
+            } else {
+                feet
+            }
+        }
+    };
     let mut length = 0.0;
     let mut centroid = [0.0; 2];
     let mut nsum = [0.0; 2];
@@ -404,7 +451,7 @@ fn slave_rows(
         // A point with several equally close feet on the master (on the
         // bisector of a vertex) gives each an equal part of its
         // weight: geometry decides, not round-off (`project_all`).
-        let feet = project_all(master, me, x);
+        let feet = facing(x, &p.values);
         if feet.is_empty() {
             continue;
         }
@@ -439,9 +486,10 @@ fn slave_rows(
     // measures at the corner alone, and the measure is continuous in where
     // the master ends.
     let mut at_end = None;
-    if let Some(end) = master_corner(master, me, sb, se, trib) {
-        if let Some((sg, t, xp, _)) = project(master, me, end.x) {
-            let theta = corner_weight(dist(node.0, end.x), node.1);
+    if let Some(end) = master_corner((master, me), (sb, se), trib, motion) {
+        let at = motion.map_or(end.x, |m| m.moved(end.x, &end.values));
+        if let Some((sg, t, xp, _)) = project(master, me, at) {
+            let theta = corner_weight(dist(node.0, end.x), node.1, MAX_CORNER_WEIGHT);
             for e in proj.iter_mut() {
                 e.1 *= 1.0 - theta;
             }
@@ -475,16 +523,16 @@ fn slave_rows(
 /// on a symmetry line, make no corner). `None` when there is no such point
 /// or more than one place.
 fn master_corner<'t, 'a>(
-    master: &Domain,
-    me: usize,
-    sb: &BodyModel,
-    se: usize,
+    (master, me): (&Domain, usize),
+    (sb, se): (&BodyModel, usize),
     trib: &'t Tributary<'a>,
+    motion: Option<SlaveMotion<'_>>,
 ) -> Option<&'t EdgePoint<'a>> {
     let tol = CUT_RTOL * trib.length();
     let mut found: Option<&EdgePoint<'a>> = None;
     for p in &trib.points {
-        if !at_free_end(master, me, p.x) || at_free_end(&sb.domain, se, p.x) {
+        let at = motion.map_or(p.x, |m| m.moved(p.x, &p.values));
+        if !at_free_end(master, me, at) || at_free_end(&sb.domain, se, p.x) {
             continue;
         }
         match found {

@@ -1,0 +1,91 @@
+//! Pairs found again within an incremental run. The pairs that detection
+//! builds on the deformed configuration (`simulation::detection`) carry
+//! the tractions of the step's start, but their rows `G` differ from the
+//! rows whose forces `G^T f` the start's displacements balance. The
+//! difference `G_new^T f_start - (contact force applied so far)` is the
+//! start's out-of-balance force on the new pairs; the next step applies it
+//! with its load, so that at the step's end `K u = F + G^T f` holds on the
+//! pairs that report `f` (what the equilibrium check verifies), as a
+//! Newton step carries the out-of-balance force of the last iterate.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::contact::driver::StepLoad;
+use crate::contact::law::PairForm;
+use crate::contact::results::PairResult;
+use crate::contact::system::ContactModel;
+
+/// The total pair forces `f = L tau` of `results` over the components of
+/// `model`'s layout (`None` without a contact LCP).
+fn pair_forces(model: &ContactModel, results: &[PairResult]) -> Option<DVector<f64>> {
+    let cflex = model.condensed.as_ref()?;
+    let layout = cflex.layout();
+    let mut f = DVector::zeros(layout.components());
+    for (p, (pair, r)) in model.pairs.iter().zip(results).enumerate() {
+        let c0 = layout.comp_offset[p];
+        f[c0] = pair.length * r.pressure;
+        if layout.forms[p] == PairForm::Full {
+            f[c0 + 1] = pair.length * r.shear;
+        }
+    }
+    Some(f)
+}
+
+/// `G^T f` over the unknowns of the total pair forces of `results` on
+/// `model`'s rows (zero without a contact LCP).
+fn contact_force(model: &ContactModel, results: &[PairResult]) -> DVector<f64> {
+    pair_forces(model, results).map_or_else(|| DVector::zeros(model.ndof()), |f| model.gt_times(&f))
+}
+
+/// The out-of-balance force of `results` carried onto `model`'s pairs
+/// from a state that applied `applied`; `None` when it is exactly zero
+/// (the same rows, or no traction yet).
+pub(super) fn out_of_balance(
+    model: &ContactModel,
+    results: &[PairResult],
+    applied: &DVector<f64>,
+) -> Option<DVector<f64>> {
+    let r = contact_force(model, results) - applied;
+    r.iter().any(|v| *v != 0.0).then_some(r)
+}
+
+/// The same on the free rigid motions: `W_new^T f` of `results` on
+/// `model`'s pairs less `held`, the force on them the start balanced.
+pub(super) fn rigid_out_of_balance(
+    model: &ContactModel,
+    results: &[PairResult],
+    held: &DVector<f64>,
+) -> Option<DVector<f64>> {
+    let fr = model.free.as_ref()?;
+    let f = pair_forces(model, results)?;
+    let r = fr.W.transpose() * f - held;
+    r.iter().any(|v| *v != 0.0).then_some(r)
+}
+
+/// `load` with the force `extra` added on the unknowns (and its response
+/// to the free response, when the load gives one) and `rigid` on the free
+/// rigid motions.
+pub(super) fn with_forces(
+    model: &ContactModel,
+    load: &StepLoad,
+    (extra, rigid): (Option<&DVector<f64>>, Option<&DVector<f64>>),
+) -> StepLoad {
+    let mut out = load.clone();
+    if let Some(extra) = extra {
+        out.force += extra;
+        if let Some(u) = out.free_response.as_mut() {
+            let mut x = DMatrix::from_column_slice(extra.len(), 1, extra.as_slice());
+            model.flex.solve_in_place(&mut x);
+            *u += x.column(0);
+        }
+    }
+    if let Some(rigid) = rigid {
+        if out.rigid_force.is_empty() {
+            out.rigid_force = vec![0.0; rigid.len()];
+        }
+        for (a, b) in out.rigid_force.iter_mut().zip(rigid.iter()) {
+            *a += b;
+        }
+    }
+    out
+}
