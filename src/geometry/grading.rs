@@ -129,29 +129,38 @@ impl Refinement {
     /// The abscissae of a graded rectangle's columns, from `x0` to `x1`
     /// (`base`: the uniform grid's spacing along x).
     pub fn columns(&self, x0: f64, x1: f64, base: f64) -> Result<Vec<f64>, Error> {
-        equidistributed(x0, x1, 1, self.spacing, self.along(0, base))
+        let focus = self.point[0];
+        anchored(x0, x1, focus, 1, self.spacing, self.along(0, base))
     }
 
     /// The ordinates of its rows, from `y0` to `y1`.
     pub fn rows(&self, y0: f64, y1: f64, base: f64) -> Result<Vec<f64>, Error> {
-        equidistributed(y0, y1, 1, self.spacing, self.along(1, base))
+        let focus = self.point[1];
+        anchored(y0, y1, focus, 1, self.spacing, self.along(1, base))
     }
 
     /// How many columns [`Self::columns`] places, without placing them
     /// (for the resource guard; [`MAX_INTERVALS`] + 1 at most).
     pub fn column_count(&self, x0: f64, x1: f64, base: f64) -> usize {
-        self.count(x0, x1, self.along(0, base))
+        self.count(x0, x1, self.point[0], self.along(0, base))
     }
 
     /// How many rows [`Self::rows`] places.
     pub fn row_count(&self, y0: f64, y1: f64, base: f64) -> usize {
-        self.count(y0, y1, self.along(1, base))
+        self.count(y0, y1, self.point[1], self.along(1, base))
     }
 
-    /// Points [`equidistributed`] places from `a` to `b` with spacing `h`.
-    fn count(&self, a: f64, b: f64, h: impl Fn(f64) -> f64) -> usize {
-        let cum = cumulative(a, b, self.spacing, h);
-        intervals(cum.last().copied().unwrap_or(0.0), 1) + 1
+    /// Points [`anchored`] places from `a` to `b` with spacing `h`.
+    fn count(&self, a: f64, b: f64, focus: f64, h: impl Fn(f64) -> f64) -> usize {
+        let pieces = pieces(a, b, focus, self.spacing);
+        let interval_count: usize = pieces
+            .windows(2)
+            .map(|p| {
+                let cum = cumulative(p[0], p[1], self.spacing, &h);
+                intervals(cum.last().copied().unwrap_or(0.0), 1)
+            })
+            .sum();
+        interval_count.min(MAX_INTERVALS) + 1
     }
 
     /// The largest ratio of a graded rectangle's cell sides: the base
@@ -198,6 +207,44 @@ fn intervals(total: f64, min: usize) -> usize {
     } else {
         MAX_INTERVALS
     }
+}
+
+/// The ends of the pieces that [`anchored`] grades one by one: `[a, b]`,
+/// or `[a, focus, b]` when the focus lies inside by at least half the
+/// finest spacing (nearer an end, that end is the node at the focus).
+fn pieces(a: f64, b: f64, focus: f64, finest: f64) -> Vec<f64> {
+    if focus - a >= 0.5 * finest && b - focus >= 0.5 * finest {
+        vec![a, focus, b]
+    } else {
+        vec![a, b]
+    }
+}
+
+/// As [`equidistributed`], with a node at `focus` when it lies inside
+/// ([`pieces`]): each side graded on its own, as a finite-element seed
+/// places a node at the point it is biased towards. So a refinement
+/// towards a feature (a punch corner, the first contact point) has a node
+/// on it, whatever the spacing, and the node nearest the feature does not
+/// wander with the spacing. At least `min` intervals in all.
+fn anchored(
+    a: f64,
+    b: f64,
+    focus: f64,
+    min: usize,
+    finest: f64,
+    h: impl Fn(f64) -> f64,
+) -> Result<Vec<f64>, Error> {
+    let ends = pieces(a, b, focus, finest);
+    if ends.len() == 2 {
+        return equidistributed(a, b, min, finest, h);
+    }
+    let mut out = equidistributed(a, focus, 1, finest, &h)?;
+    let right = equidistributed(focus, b, 1, finest, &h)?;
+    out.extend_from_slice(&right[1..]);
+    if out.len() - 1 < min {
+        return equidistributed(a, b, min, finest, h);
+    }
+    Ok(out)
 }
 
 /// `count + 1` abscissae from `a` to `b` equally spaced in `int dt / h(t)`,
