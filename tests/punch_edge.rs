@@ -40,15 +40,25 @@ fn pairs(text: &str) -> Result<Vec<(f64, f64, bool)>, lcrpim::Error> {
     Ok(v)
 }
 
+/// The punch scene on the 41 x 21 grid graded to `spacing` at the punch
+/// edge, with the pair scheme `scheme`.
+fn graded_scene(spacing: f64, growth: f64, scheme: &str) -> String {
+    let g = format!(
+        "nx = 41, ny = 21, refine = {{ point = [1.0, 2.0], spacing = {spacing}, growth = {growth} }}"
+    );
+    let text = punch_scene(&g, 1.0);
+    assert!(text.contains("mu = 0.0\n"));
+    text.replace("mu = 0.0\n", &format!("mu = 0.0\npairs = \"{scheme}\"\n"))
+}
+
 #[test]
 fn graded_grids_have_no_open_pair_between_closed_ones() {
     for growth in [0.25, 1.0] {
+        let mut peaks = Vec::new();
         for spacing in [0.02, 0.015, 0.0125, 0.01, 0.0075, 0.005] {
-            let g = format!(
-                "nx = 41, ny = 21, refine = {{ point = [1.0, 2.0], spacing = {spacing}, growth = {growth} }}"
-            );
             let name = format!("refine spacing {spacing}, growth {growth}");
-            let p = pairs(&punch_scene(&g, 1.0)).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let p = pairs(&graded_scene(spacing, growth, "auto"))
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
             let closed: Vec<usize> = (0..p.len()).filter(|&i| !p[i].2).collect();
             let (first, last) = (closed[0], *closed.last().unwrap());
             let open_between: Vec<f64> =
@@ -71,7 +81,57 @@ fn graded_grids_have_no_open_pair_between_closed_ones() {
             );
             // No spike: the edge pair within a few times its neighbour.
             assert!(peak < 12.0, "{name}: peak {peak}");
+            peaks.push(peak);
         }
+        // The corner is singular: the edge pair's pressure grows as the
+        // spacing there shrinks (it wandered with the nearest node's
+        // distance to the corner before the grid put a node on it and the
+        // pairs followed the surface sliding under it: 5.12, 5.91, 7.67,
+        // 6.14, 6.75, 9.64 at growth 0.25).
+        assert!(
+            peaks.windows(2).all(|w| w[1] > w[0]),
+            "growth {growth}: peaks {peaks:?}"
+        );
+    }
+}
+
+/// Tributary (the default against a rigid master) and dual pairs on the
+/// graded grids agree away from the punch edge: within 2 % over
+/// x <= 0.5 of the half width (measured: 0.11-0.24 %; over x <= 0.8
+/// 0.27-2.39 %, `scripts/punch_edge_study.sh graded`).
+#[test]
+fn tributary_and_dual_pairs_agree_away_from_the_edge() {
+    let closed = |text: &str| -> Vec<(f64, f64)> {
+        pairs(text)
+            .unwrap()
+            .into_iter()
+            .filter(|p| !p.2)
+            .map(|p| (p.0, p.1))
+            .collect()
+    };
+    for (spacing, growth) in [(0.02, 0.25), (0.01, 0.25), (0.0075, 0.25), (0.01, 1.0)] {
+        let t = closed(&graded_scene(spacing, growth, "tributary"));
+        let d = closed(&graded_scene(spacing, growth, "dual"));
+        // The dual pressure at the tributary pair's x, linearly between
+        // the dual pairs around it.
+        let at = |x: f64| {
+            let k = d.partition_point(|q| q.0 < x).clamp(1, d.len() - 1);
+            let ((xa, pa), (xb, pb)) = (d[k - 1], d[k]);
+            pa + (pb - pa) * (x - xa) / (xb - xa)
+        };
+        let worst = |hi: f64| {
+            t.iter()
+                .filter(|q| q.0 <= hi)
+                .map(|q| (q.1 / at(q.0) - 1.0).abs())
+                .fold(0.0, f64::max)
+        };
+        let (inner, wide) = (worst(0.5), worst(0.8));
+        println!(
+            "spacing {spacing}, growth {growth}: tributary against dual x <= 0.5 {:.2} %, x <= 0.8 {:.2} %",
+            100.0 * inner,
+            100.0 * wide
+        );
+        assert!(inner <= 0.02, "spacing {spacing}, growth {growth}: {inner}");
     }
 }
 
