@@ -225,8 +225,8 @@ fn check(name: &str, f: &Figures, bars: (f64, f64)) {
 #[test]
 fn punch_default_pairs() {
     // The default: tributary pairs against the rigid punch (`pairs =
-    // "auto"`), sub-cell weight 0.1. Reach (1.92 %, 2.30 %), (0.22 %,
-    // 0.34 %) and (0.038 %, 0.30 %) at 41, 81 and 161 nodes across (with
+    // "auto"`), sub-cell weight 0.1. Reach (2.05 %, 2.36 %), (0.23 %,
+    // 0.30 %) and (0.038 %, 0.25 %) at 41, 81 and 161 nodes across (with
     // SCNI alone: (6.93 %, 5.84 %) and (3.22 %, 2.20 %) at 41 and 81).
     // Before the tributaries were cut at the punch edge (issue 19, item 5):
     // (2.58 %, 2.51 %), (0.23 %, 0.24 %), (0.038 %, 0.24 %); the wider
@@ -241,10 +241,11 @@ fn punch_default_pairs() {
 }
 
 /// Issue 19, item 7: the same figures over 0.2 <= x <= 0.8 of the half
-/// width, towards the singular edge. Reach (8.57 %, 5.13 %), (3.26 %,
-/// 3.51 %) and (0.42 %, 1.46 %) at 41, 81 and 161 nodes across; before the
-/// tributaries were cut at the punch edge (16.6 %, 12.7 %), (4.48 %,
-/// 3.60 %) and (0.47 %, 1.22 %). The issue's goal (under 1 % and 2 % from
+/// width, towards the singular edge. Reach (10.4 %, 6.24 %), (3.81 %,
+/// 3.58 %) and (0.46 %, 1.27 %) at 41, 81 and 161 nodes across (with the
+/// slave paired in its reference geometry (8.57 %, 5.13 %), (3.26 %,
+/// 3.51 %), (0.42 %, 1.46 %)); before the tributaries were cut at the
+/// punch edge (16.6 %, 12.7 %), (4.48 %, 3.60 %) and (0.47 %, 1.22 %). The issue's goal (under 1 % and 2 % from
 /// 81 nodes on) is met at 161, not at 81.
 #[test]
 fn punch_towards_the_edge() {
@@ -273,9 +274,9 @@ fn punch_towards_the_edge() {
 /// (`[rpim] contact_subcell_weight = 1`, opt-in; `mechanics::smoothing`):
 /// over 0.2 <= x <= 0.8 the issue's goal (oscillation under 1 %, error
 /// under 2 % against the finest CalculiX mesh) is met from 81 nodes
-/// across on. Reach (0.63 %, 1.56 %) at 81 and (0.19 %, 1.12 %) at 161,
-/// against (3.26 %, 3.51 %) and (0.42 %, 1.46 %) at the default above;
-/// over x <= 0.5, (0.14 %, 0.25 %) and (0.04 %, 0.21 %). The error at
+/// across on. Reach (0.73 %, 0.89 %) at 81 and (0.19 %, 0.85 %) at 161,
+/// against (3.81 %, 3.58 %) and (0.46 %, 1.27 %) at the default above;
+/// over x <= 0.5, (0.14 %, 0.21 %) and (0.035 %, 0.16 %). The error at
 /// x = 0.8 is the tributary mean's next to the singular edge (the dual
 /// pairs reach 0.14 % there at 81).
 #[test]

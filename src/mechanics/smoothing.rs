@@ -65,8 +65,8 @@ pub const DEFAULT_SUBCELL_WEIGHT: f64 = 0.1;
 /// evaluated, so that every ray stays inside the cell) and the weight
 /// `beta_c`. A contact pair constrains the surface nodes one by one, and
 /// the alternating mode of those nodes is held only by the cells at the
-/// surface: at `beta_c = 1` a flat punch's pressure zigzags by 0.63 %
-/// instead of 3.3 % over 0.2 <= x <= 0.8 of its half width at 81 x 41
+/// surface: at `beta_c = 1` a flat punch's pressure zigzags by 0.73 %
+/// instead of 3.8 % over 0.2 <= x <= 0.8 of its half width at 81 x 41
 /// nodes (issue 19, item 7, `tests/oscillation.rs`). It is not the
 /// default: at 1 the tributary pairs between two deformable bodies
 /// oscillate more (a sandwich 6.5 % -> 11.9 %), and the block on its
