@@ -289,7 +289,7 @@ pub(crate) fn translation_part(
     rigid_total: &[[f64; 2]],
     rotation: &[f64],
 ) -> Vec<[f64; 2]> {
-    let turns = turns(problem, rotation, None);
+    let turns = turns(problem, rotation, &[]);
     if turns.is_empty() {
         return rigid_total.to_vec();
     }
@@ -301,23 +301,17 @@ pub(crate) fn translation_part(
         .collect()
 }
 
-/// The moves that turn each rigid body by `rotation` (scene order) and,
-/// with `shift = (to, from)`, translate it by `to - from`; bodies with
-/// neither are left out.
-pub(crate) fn turns(
-    problem: &Problem,
-    rotation: &[f64],
-    shift: Option<(&[[f64; 2]], &[[f64; 2]])>,
-) -> Vec<RigidMove> {
+/// The moves that turn each rigid body by `rotation` and translate it by
+/// `shift` (scene order; an empty `shift`: none); bodies with neither are
+/// left out.
+pub(crate) fn turns(problem: &Problem, rotation: &[f64], shift: &[[f64; 2]]) -> Vec<RigidMove> {
     problem
         .rigids
         .iter()
         .enumerate()
         .map(|(r, spec)| RigidMove {
             body: spec.name.clone(),
-            displacement: shift.map_or([0.0; 2], |(to, from)| {
-                [to[r][0] - from[r][0], to[r][1] - from[r][1]]
-            }),
+            displacement: shift.get(r).copied().unwrap_or([0.0; 2]),
             rotation: rotation[r],
         })
         .filter(|m| m.rotation != 0.0 || m.displacement != [0.0; 2])

@@ -445,6 +445,22 @@ pub fn worst_overlap(
     worst
 }
 
+/// Where the rigid bodies are ([`SceneOutlines::rigid_placement`]).
+#[derive(Debug, Clone)]
+pub struct RigidPlacement {
+    /// Their translations so far (scene order).
+    pub shift: Vec<Point>,
+    /// Their small rotations so far and their reference points.
+    rotation: Vec<(f64, Point)>,
+}
+
+impl RigidPlacement {
+    /// The rotations so far (scene order).
+    pub fn rotation(&self) -> Vec<f64> {
+        self.rotation.iter().map(|r| r.0).collect()
+    }
+}
+
 /// Every body of a scene as boundary samples, the rigid ones with their
 /// translations so far.
 pub struct SceneOutlines {
@@ -492,17 +508,19 @@ impl SceneOutlines {
         self.rigid_rotation.iter().map(|r| r.0).collect()
     }
 
-    /// The rigid bodies' translations and rotations so far, to go back to
-    /// ([`SceneOutlines::place_rigid`]).
-    pub fn rigid_placement(&self) -> (Vec<Point>, Vec<(f64, Point)>) {
-        (self.rigid_shift.clone(), self.rigid_rotation.clone())
+    /// Where the rigid bodies are, to go back to ([`Self::place_rigid`]).
+    pub fn rigid_placement(&self) -> RigidPlacement {
+        RigidPlacement {
+            shift: self.rigid_shift.clone(),
+            rotation: self.rigid_rotation.clone(),
+        }
     }
 
     /// Puts the rigid bodies back where a [`SceneOutlines::rigid_placement`]
     /// had them.
-    pub fn place_rigid(&mut self, (shift, rotation): (Vec<Point>, Vec<(f64, Point)>)) {
-        self.rigid_shift = shift;
-        self.rigid_rotation = rotation;
+    pub fn place_rigid(&mut self, placement: RigidPlacement) {
+        self.rigid_shift = placement.shift;
+        self.rigid_rotation = placement.rotation;
     }
 
     /// Adds a step's rigid translations and rotations.

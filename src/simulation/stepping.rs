@@ -339,7 +339,7 @@ fn solve_with_detection(
         let rotation = outlines.rigid_rotation();
         // The masters are moved by their translations: the rotations so
         // far enter the candidates' gaps linearly, as the pairs' in use.
-        let turned = rigid_gaps(problem, &candidates, &turns(problem, &rotation, None));
+        let turned = rigid_gaps(problem, &candidates, &turns(problem, &rotation, &[]));
         let taken = detection::in_contact(&p.interfaces, (&candidates, &turned), &p.driver.u);
         let next = within_search(problem, candidates, &taken);
         let seen = translation_part(problem, &p.interfaces, rigid_total, &rotation);
@@ -369,13 +369,13 @@ fn solve_with_detection(
         // and, for a force-controlled body, back by this pass's
         // translation (the next pass solves its own); in the tangent, the
         // step's prescribed motion (the slip it drives).
-        let (start_shift, start_rotation) = &placement_start;
-        let start_rotation: Vec<f64> = start_rotation.iter().map(|r| r.0).collect();
-        let back = turns(
-            problem,
-            &start_rotation,
-            Some((start_shift, outlines.rigid_shift())),
-        );
+        let back: Vec<[f64; 2]> = placement_start
+            .shift
+            .iter()
+            .zip(outlines.rigid_shift())
+            .map(|(to, from)| [to[0] - from[0], to[1] - from[1]])
+            .collect();
+        let back = turns(problem, &placement_start.rotation(), &back);
         *rigid_gap = rigid_gaps(problem, &found.interfaces, &back)
             .into_iter()
             .zip(rigid_gaps(problem, &found.interfaces, moves))

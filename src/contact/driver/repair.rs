@@ -10,7 +10,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::contact::driver::StepLoad;
+use crate::contact::driver::{ContactDriver, DriverState, StepLoad};
 use crate::contact::law::PairForm;
 use crate::contact::results::PairResult;
 use crate::contact::system::ContactModel;
@@ -88,4 +88,39 @@ pub(super) fn with_forces(
         }
     }
     out
+}
+
+impl ContactDriver {
+    /// Starts from the state `start` (its displacements and the contact
+    /// forces they balance) with each pair's results carried over
+    /// (`results`, one per model pair): the pairs were found again on the
+    /// current configuration, and the next step applies their
+    /// out-of-balance force (module docs). The settings are `settings`'s.
+    pub fn with_state(
+        model: ContactModel,
+        start: &DriverState,
+        results: Vec<PairResult>,
+        settings: &ContactDriver,
+    ) -> Self {
+        assert_eq!(results.len(), model.pairs.len(), "one result per pair");
+        assert_eq!(start.u.len(), model.ndof(), "one displacement per unknown");
+        let repair = out_of_balance(&model, &results, &start.contact_force);
+        let rigid_repair = rigid_out_of_balance(&model, &results, &start.rigid_held);
+        Self {
+            accept_residual: settings.accept_residual,
+            keep_problem: settings.keep_problem,
+            warm_start: settings.warm_start,
+            last_active: None,
+            last_correction: std::cell::RefCell::new(None),
+            run_scale: settings.run_scale.clone(),
+            last_problem: std::cell::RefCell::new(None),
+            model,
+            results,
+            u: start.u.clone(),
+            contact_force: start.contact_force.clone(),
+            repair,
+            rigid_held: start.rigid_held.clone(),
+            rigid_repair,
+        }
+    }
 }

@@ -2,7 +2,8 @@
 //! [`super`]): the gap at the slave node, the pressure with the biorthogonal
 //! weight `psi_k`.
 
-use crate::contact::pairs::tributary::{clipped, point_shares, tributaries, Tributary};
+use crate::contact::pairs::slave_edge::{clipped, tributaries, Tributary};
+use crate::contact::pairs::tributary::point_shares;
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
 };

@@ -128,10 +128,11 @@
 //! master edge's outward normal, flipped when the master is body 2); a rigid
 //! side has no unknowns, its part of `G` is zero.
 mod dual;
+mod slave_edge;
 mod supports;
 mod tributary;
 
-use tributary::tributaries;
+use slave_edge::tributaries;
 
 use nalgebra::DVector;
 
