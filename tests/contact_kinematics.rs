@@ -143,3 +143,65 @@ height = 1.0
     let r = simulate(&scene, std::path::Path::new(".")).unwrap();
     assert_eq!(r.summary.steps[0].checks.overlap.value, 0.0);
 }
+
+#[test]
+fn a_slide_between_deformable_bodies_beyond_small_sliding_is_refused() {
+    // Pairs between two deformable bodies are built in the reference
+    // geometry by default (`sliding = "small"`). The block slid by three
+    // spacings along its foundation was refused by the geometric check
+    // alone (the foundation beyond the pairs passed into the block), with
+    // no word of the cause.
+    let text = data("block-slid-on-block.toml");
+    let error = |text: &str| {
+        let scene = parse_scene(text, std::path::Path::new("<test>")).unwrap();
+        simulate(&scene, std::path::Path::new("."))
+            .unwrap_err()
+            .to_string()
+    };
+    for ux in ["0.3", "0.05"] {
+        let err = error(&text.replace("ux = 0.3", &format!("ux = {ux}")));
+        assert!(
+            err.contains("beyond small sliding")
+                && err.contains("interface 'slide'")
+                && err.contains("`sliding = \"finite\"`"),
+            "ux = {ux}: {err}"
+        );
+    }
+    let small = run(&text.replace("ux = 0.3", "ux = 0.001"));
+    let slide = &small.summary.steps[0].checks.small_sliding;
+    assert!(slide.value > 0.0 && slide.value < 1.0, "{slide:?}");
+}
+
+#[test]
+fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_there() {
+    // With `sliding = "finite"` the pairs are found where both bodies move:
+    // each point of the block faces the foundation's material point under
+    // it. Slid by three spacings it gives the pressures of the block
+    // placed there (measured: 3.5e-7 of the peak; the rows are linear in
+    // the displacements, the foundation's point under each slave point a
+    // fixed point).
+    let finite = data("block-slid-on-block.toml").replace(
+        "mu = 0.0\n",
+        "mu = 0.0\nsliding = \"finite\"\n",
+    );
+    let placed = finite
+        .replace("origin = [0.0, 1.0]", "origin = [0.3, 1.0]")
+        .replace("ux = 0.3\n", "ux = 0.0\n");
+    assert_ne!(finite, placed);
+    let (slid, placed) = (run(&finite), run(&placed));
+    let (s, p) = (&slid.pairs[0][0], &placed.pairs[0][0]);
+    assert_eq!(s.len(), p.len());
+    let scale = worst(p.iter().map(|r| r.pressure));
+    let d = s
+        .iter()
+        .zip(p)
+        .map(|(a, b)| (a.pressure - b.pressure).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "block slid by 0.3: pressures {:.2e} of the peak off the placed block's, {} detection passes",
+        d / scale,
+        slid.summary.steps[0].detection_passes
+    );
+    assert!(d <= 1e-5 * scale, "{d} against {scale}");
+    assert!(slid.summary.steps[0].detection_passes > 1);
+}

@@ -128,6 +128,9 @@ pub struct Interface {
     pub hertz: Option<Hertz>,
     /// How the pairs are built.
     pub scheme: PairScheme,
+    /// Between two deformable bodies: pairs found again where both move
+    /// (`sliding = "finite"`), not those of the reference geometry.
+    pub finite_sliding: bool,
 }
 
 /// A Hertz cylinder-on-flat reference.
@@ -358,6 +361,7 @@ fn interface(it: &spec::InterfaceSpec) -> Interface {
             centre: h.centre,
         }),
         scheme: it.pairs.scheme(),
+        finite_sliding: it.sliding == schema::SlidingSpec::Finite,
     }
 }
 

@@ -10,7 +10,7 @@
 pub mod contact;
 pub mod physics;
 
-pub use physics::{MaterialSpec, PairSchemeSpec, PlaneSpec, RpimSpec};
+pub use physics::{MaterialSpec, PairSchemeSpec, PlaneSpec, RpimSpec, SlidingSpec};
 
 use serde::{Deserialize, Serialize};
 

@@ -33,11 +33,15 @@ pub const MAX_DETECTION_PASSES: usize = 12;
 const SAME_RTOL: f64 = 1e-12;
 
 /// Whether the run needs detection: an interface with a search radius
-/// (`max_gap`), a rigid body that moves or a force-controlled one.
+/// (`max_gap`) or finite sliding, a rigid body that moves or a
+/// force-controlled one.
 /// Otherwise the pairs, built once
 /// on the reference geometry, are those of every configuration.
 pub fn needed(problem: &Problem, steps: &[(f64, Vec<RigidMove>)]) -> bool {
-    problem.interfaces.iter().any(|i| i.max_gap.is_some())
+    problem
+        .interfaces
+        .iter()
+        .any(|i| i.max_gap.is_some() || i.finite_sliding)
         || problem.rigids.iter().any(|r| !r.free.is_empty())
         || steps
             .iter()

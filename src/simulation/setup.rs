@@ -208,7 +208,7 @@ pub(crate) fn build_interfaces(
                 (side(&it.body2), &it.edge2),
                 it.law,
                 (it.gap, f64::INFINITY),
-                u,
+                (u, it.finite_sliding),
             )
             .map_err(|e| Error::scene(format!("interface '{}'", it.name), e.to_string()))?;
             // No pair may come later only where a rigid body moves.

@@ -128,6 +128,9 @@ fn step_checks(
             results: &results[range.clone()],
             supported: (range.clone()).map(|g| pair_map.is_supported(g)).collect(),
             rigid_shift: &rigid_total[range],
+            small_sliding: !it.finite_sliding
+                && problem.body_index(&it.body1).is_some()
+                && problem.body_index(&it.body2).is_some(),
         });
         first += pairs.len();
     }

@@ -25,6 +25,15 @@ pub const LAW_RTOL: f64 = 1e-6;
 /// A body's force or moment balance passes below this, relative to the
 /// sum of the magnitudes of the forces on it.
 pub const BALANCE_RTOL: f64 = 1e-8;
+/// A closed pair between two deformable bodies with `sliding = "small"`
+/// may slide along its master by its length `L_c` or by this fraction of
+/// the interface's contact zone (the closed pairs' total length), the
+/// larger: its master point and shape functions are those of the
+/// reference geometry, so a slide `delta` moves its load on the master by
+/// `delta`, an error of about `delta / zone` in the pressure profile (and
+/// none that a finer mesh removes). Within its own length it is the
+/// discretisation's. A rigid master is paired where the slave moves.
+pub const SMALL_SLIDING_RTOL: f64 = 0.02;
 
 /// The worst value of one check and where it occurred.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -72,6 +81,12 @@ pub struct StepChecks {
     /// the displacements alone without the pairs
     /// (`simulation::overlap`), over its bar (fails above 1).
     pub overlap: Worst,
+    /// The largest slide of a closed pair between two deformable bodies
+    /// with small sliding (its tangential relative displacement from the
+    /// reference, through its row), over the larger of its length and
+    /// [`SMALL_SLIDING_RTOL`] of the contact zone (fails above 1): such
+    /// pairs are built in the reference geometry.
+    pub small_sliding: Worst,
 }
 
 impl StepChecks {
@@ -108,6 +123,15 @@ impl StepChecks {
             .chain(balance.into_iter().filter_map(|c| fails(c, BALANCE_RTOL)))
             .chain(fails(
                 ("a body inside another (depth over its bar)", &self.overlap),
+                1.0,
+            ))
+            .chain(fails(
+                (
+                    "a slide between two deformable bodies beyond small sliding \
+                     (over its bar; the interface's `sliding = \"finite\"` finds the \
+                     pairs where the bodies move)",
+                    &self.small_sliding,
+                ),
                 1.0,
             ))
             .collect()
@@ -161,6 +185,9 @@ pub struct InterfacePairs<'a> {
     /// Per pair, whether the supports prescribe its normal motion (no LCP
     /// row; its gap comes from the prescribed motions of its own node).
     pub supported: Vec<bool>,
+    /// Whether both bodies deform and the pairs are those of the reference
+    /// geometry (`sliding = "small"`: [`StepChecks::small_sliding`]).
+    pub small_sliding: bool,
 }
 
 /// Checks the law on every pair. `u` holds the total displacements over
@@ -194,6 +221,14 @@ pub fn check_pairs(
     }
     scales.traction = t_scale;
     for it in interfaces {
+        // The contact zone: the closed pairs' total length.
+        let zone: f64 = it
+            .pairs
+            .iter()
+            .zip(it.results)
+            .filter(|(_, r)| !r.state.is_open())
+            .map(|(p, _)| p.rows.length)
+            .sum();
         for (j, (p, r)) in it.pairs.iter().zip(it.results).enumerate() {
             let at = || {
                 format!(
@@ -232,6 +267,11 @@ pub fn check_pairs(
                 checks.open_traction.record(traction / t_scale, at);
             } else {
                 checks.closed_gap.record(gap.abs() / d_scale, at);
+                if it.small_sliding {
+                    let slide = dot_sparse(&p.rows.tangential, u) + shift[1];
+                    let bar = p.rows.length.max(SMALL_SLIDING_RTOL * zone);
+                    checks.small_sliding.record(slide.abs() / bar, at);
+                }
             }
             if r.state == PairState::Stick {
                 checks
@@ -356,6 +396,7 @@ mod tests {
             results: &results,
             rigid_shift: &[],
             supported: vec![false],
+            small_sliding: false,
         };
         let u = DVector::from_vec(vec![u0, 0.0]);
         let mut scales = CheckScales::new(1);

@@ -6,6 +6,7 @@ use crate::contact::pairs::slave_edge::{clipped, tributaries, Tributary};
 use crate::contact::pairs::tributary::point_shares;
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
+    SlaveMotion,
 };
 use crate::error::Error;
 use crate::geometry::edge::{at_free_end, project, project_all, ArcMap};
@@ -31,9 +32,8 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
     let (arc, master_points) = (&s.arc, &s.master_points);
     let tribs = tributaries(sb, se);
     let weights = slave_weights(
-        master.domain(),
-        me,
-        sb,
+        (master.domain(), me),
+        (sb, s.slave_motion),
         &tribs,
         arc,
         master_points.as_deref(),
@@ -53,8 +53,10 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
         };
         let xk = sb.nodes[node as usize];
         // The gap to the mean of the node's equally close feet (one but on
-        // the bisector of a vertex of the master, `project_all`).
-        let feet = project_all(master.domain(), me, xk);
+        // the bisector of a vertex of the master, `project_all`), with the
+        // node where it moves (finite sliding).
+        let at = s.slave_motion.map_or(xk, |m| m.moved_node(xk, node));
+        let feet = project_all(master.domain(), me, at);
         if feet.is_empty() {
             continue;
         }
@@ -382,9 +384,8 @@ struct SlavePoint<'a> {
 /// are a deformable master's cell-edge intervals and shape functions
 /// (`None` for a rigid master).
 fn slave_weights(
-    md: &Domain,
-    me: usize,
-    sb: &BodyModel,
+    (md, me): (&Domain, usize),
+    (sb, motion): (&BodyModel, Option<SlaveMotion<'_>>),
     tribs: &[(u32, Tributary<'_>)],
     arc: &ArcMap,
     mi: Option<&[((f64, f64), u32)]>,
@@ -394,7 +395,7 @@ fn slave_weights(
     let mut points = Vec::new();
     let over: Vec<Tributary<'_>> = tribs
         .iter()
-        .map(|(_, t)| clipped(t, md, me, sb, None))
+        .map(|(_, t)| clipped(t, md, me, sb, motion))
         .collect::<Result<_, _>>()?;
     for trib in &over {
         for tri in trib.points.chunks(3) {
@@ -403,13 +404,16 @@ fn slave_weights(
                 // the bisector of a vertex) is one point per foot,
                 // each with an equal part of its weight and its shares:
                 // geometry decides, not round-off (`project_all`).
-                let feet = project_all(md, me, p.x);
+                // Where the point is against the master (finite sliding).
+                let y = motion.map_or(p.x, |m| m.moved(p.x, &p.values));
+                let feet = project_all(md, me, y);
                 if feet.is_empty() {
                     continue;
                 }
                 let part = 1.0 / feet.len() as f64;
+                let shift = [y[0] - p.x[0], y[1] - p.x[1]];
                 let shares = mi
-                    .map(|mi| point_shares(md, me, arc, tri, k, mi))
+                    .map(|mi| point_shares(md, me, arc, tri, (k, shift), mi))
                     .unwrap_or_default();
                 for (sg, tt, xq, nm) in feet {
                     let mvals = match msh {
@@ -449,7 +453,11 @@ fn slave_weights(
             let nl = nsum.get(j).map_or(0.0, |s| s[0].hypot(s[1]));
             d.get(j).is_some_and(|&dj| dj > MIN_LENGTH_FRACTION * own)
                 && nl > 0.0
-                && project(md, me, sb.nodes[*j as usize]).is_some()
+                && project(md, me, {
+                    let x = sb.nodes[*j as usize];
+                    motion.map_or(x, |m| m.moved_node(x, *j))
+                })
+                .is_some()
         })
         .map(|(j, _)| *j)
         .collect();

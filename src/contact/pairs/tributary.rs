@@ -31,7 +31,7 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
         slave_is_body2,
         ..
     } = *s;
-    let (arc, master_points) = (&s.arc, &s.master_points);
+    let (arc, master_points, motion) = (&s.arc, &s.master_points, s.slave_motion);
     let mut pairs = Vec::new();
     for (node, trib, own) in over_master(s)? {
         let at = (sb.nodes[node as usize], own);
@@ -70,7 +70,7 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
                 add_shape(&mut tangential, mo, &vm, s, -sign * theta);
             }
             if on_mean > 0.0 {
-                let share = master_shares(&mb.domain, me, arc, &trib, mi);
+                let share = master_shares((&mb.domain, me, arc), &trib, mi, motion);
                 for (&(_, pid), &sh) in mi.iter().zip(&share) {
                     if sh > 0.0 {
                         let vm = &mb.strains.point_values[pid as usize];
@@ -234,11 +234,13 @@ fn slave_rows(
     master_deforms: bool,
 ) -> Option<SlaveRows> {
     // The master point a slave point faces: where it is displaced by
-    // `motion`, it must be over the master; the foot is its reference
-    // position's when that projects too (the same pair as without motion),
-    // else its displaced position's.
+    // `motion`, it must be over the master; the foot is, on a rigid
+    // master, its reference position's when that projects too (the same
+    // pair as without motion; the face is rigid), else its displaced
+    // position's; on a deformable one the master point under it.
     let facing = |x: Point, values: &ShapeValues| match motion {
         None => project_all(master, me, x),
+        Some(m) if m.master_deforms() => project_all(master, me, m.moved(x, values)),
         Some(m) => {
             let y = m.moved(x, values);
             if project(master, me, y).is_none() {
@@ -366,19 +368,21 @@ fn master_corner<'t, 'a>(
 /// edges coincide (J_p has length w_p) the shares of a master point add up
 /// to its weight: the master sees its own three-point rule.
 fn master_shares(
-    md: &Domain,
-    me: usize,
-    arc: &ArcMap,
+    (md, me, arc): (&Domain, usize, &ArcMap),
     trib: &Tributary<'_>,
     mi: &[((f64, f64), u32)],
+    motion: Option<SlaveMotion<'_>>,
 ) -> Vec<f64> {
     let mut share = vec![0.0; mi.len()];
     for tri in trib.points.chunks(3) {
         for k in 0..tri.len() {
-            if project(md, me, tri[k].x).is_none() {
+            let x = tri[k].x;
+            let y = motion.map_or(x, |m| m.moved(x, &tri[k].values));
+            if project(md, me, y).is_none() {
                 continue;
             }
-            for (m, sh) in point_shares(md, me, arc, tri, k, mi) {
+            let shift = [y[0] - x[0], y[1] - x[1]];
+            for (m, sh) in point_shares(md, me, arc, tri, (k, shift), mi) {
                 share[m] += sh;
             }
         }
@@ -398,13 +402,21 @@ pub(super) fn point_shares(
     me: usize,
     arc: &ArcMap,
     tri: &[EdgePoint<'_>],
-    k: usize,
+    (k, shift): (usize, Point),
     mi: &[((f64, f64), u32)],
 ) -> Vec<(usize, f64)> {
+    // The piece where it is against the master: moved by its point's
+    // `shift` (finite sliding; zero in the reference geometry).
     let (xa, xb) = (tri[0].x, tri[2].x);
-    let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+    let along = |f: f64| {
+        [
+            xa[0] + f * (xb[0] - xa[0]) + shift[0],
+            xa[1] + f * (xb[1] - xa[1]) + shift[1],
+        ]
+    };
     let (f0, f1) = edge_rule::PIECES[k];
     let (x, w) = (tri[k].x, tri[k].w);
+    let x = [x[0] + shift[0], x[1] + shift[1]];
     let a = arc.of_point(md, me, along(f0));
     let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
     let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();

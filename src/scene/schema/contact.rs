@@ -105,6 +105,12 @@ pub struct InterfaceSpec {
     /// `"dual"` (dual mortar; `src/contact/pairs.rs`).
     #[serde(default)]
     pub pairs: super::PairSchemeSpec,
+    /// Between two deformable bodies: `"small"` (default: the pairs of the
+    /// reference geometry, a slide of at most a pair's length) or
+    /// `"finite"` (the pairs found again where both bodies move). Against
+    /// a rigid body the slave is always paired where it moves.
+    #[serde(default)]
+    pub sliding: super::SlidingSpec,
 }
 
 /// `hertz = { radius, load, centre }` of an `[[interface]]`: a cylinder of

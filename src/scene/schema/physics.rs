@@ -109,6 +109,19 @@ impl RpimSpec {
     }
 }
 
+/// `sliding = "small" | "finite"` of an `[[interface]]` between two
+/// deformable bodies.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SlidingSpec {
+    /// The pairs of the reference geometry; a closed pair may slide along
+    /// its master by at most its length (`checks.small_sliding`).
+    #[default]
+    Small,
+    /// The pairs found again where the bodies move, every step.
+    Finite,
+}
+
 /// `pairs = "auto" | "tributary" | "dual"` of an `[[interface]]`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
