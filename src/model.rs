@@ -9,8 +9,8 @@ use crate::mechanics::smoothing::{
     validate_contact_subcell_weight, validate_subcell_weight, Integration,
 };
 use crate::mechanics::{
-    check_rigid_modes, FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains,
-    Stiffness,
+    check_rigid_modes, FactorSize, FactorizedStiffness, LoadVector, Material, PlaneMode,
+    SmoothedStrains, Stiffness,
 };
 use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
 use std::time::{Duration, Instant};
@@ -225,7 +225,18 @@ impl BodyModel {
     /// The essential conditions must hold all three rigid modes
     /// ([`check_rigid_modes`]).
     pub fn factorize(&self, fixed: Vec<bool>) -> Result<FactorizedStiffness, Error> {
-        self.factorize_stiffness(self.stiffness(), fixed)
+        self.factorize_checked(fixed, &mut |_| Ok(()))
+    }
+
+    /// Like [`BodyModel::factorize`], calling `before_numeric` with the
+    /// factor's exact size before the numeric factorisation allocates it
+    /// ([`FactorizedStiffness::with_named_ordering_checked`]).
+    pub fn factorize_checked(
+        &self,
+        fixed: Vec<bool>,
+        before_numeric: &mut dyn FnMut(FactorSize) -> Result<(), Error>,
+    ) -> Result<FactorizedStiffness, Error> {
+        self.factorize_stiffness_checked(self.stiffness(), fixed, before_numeric)
     }
 
     /// Like [`BodyModel::factorize`] for a given stiffness of this body (e.g.
@@ -235,18 +246,32 @@ impl BodyModel {
         k: Stiffness,
         fixed: Vec<bool>,
     ) -> Result<FactorizedStiffness, Error> {
+        self.factorize_stiffness_checked(k, fixed, &mut |_| Ok(()))
+    }
+
+    fn factorize_stiffness_checked(
+        &self,
+        k: Stiffness,
+        fixed: Vec<bool>,
+        before_numeric: &mut dyn FnMut(FactorSize) -> Result<(), Error>,
+    ) -> Result<FactorizedStiffness, Error> {
         if k.suspension <= 0.0 {
             check_rigid_modes(&self.nodes, &fixed)?;
         }
         let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&k, &self.nodes));
-        FactorizedStiffness::with_named_ordering(k, fixed, order, "nested_dissection").map_err(
-            |e| match e {
-                Error::Numerical(m) if m.starts_with("Cholesky failed") => {
-                    Error::numerical(format!("{m}; {}", self.mechanism_hint()))
-                }
-                e => e,
-            },
+        FactorizedStiffness::with_named_ordering_checked(
+            k,
+            fixed,
+            order,
+            "nested_dissection",
+            before_numeric,
         )
+        .map_err(|e| match e {
+            Error::Numerical(m) if m.starts_with("Cholesky failed") => {
+                Error::numerical(format!("{m}; {}", self.mechanism_hint()))
+            }
+            e => e,
+        })
     }
 
     /// Why a stiffness whose rigid modes the supports (or Eq. 4.20) hold

@@ -12,4 +12,4 @@ pub use assembly::{LoadVector, Stiffness};
 pub use material::{Material, PlaneMode};
 pub use rigid_modes::{check_rigid_modes, describe_modes, free_rigid_modes, RIGID_MODE_RTOL};
 pub use smoothing::{CellStrain, SmoothedStrains};
-pub use solve::{FactorizedStiffness, MAX_RELATIVE_RESIDUAL};
+pub use solve::{FactorSize, FactorizedStiffness, SymbolicStiffness, MAX_RELATIVE_RESIDUAL};

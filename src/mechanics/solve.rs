@@ -14,9 +14,109 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, supernodal::SupernodalLltRef, LltRef, SymbolicCholesky,
     SymbolicCholeskyRaw, SymmetricOrdering,
 };
-use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Side};
 use std::sync::Arc;
+
+/// The numeric factorisation's memory, known from the symbolic one before
+/// it is allocated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FactorSize {
+    /// Stored entries of the Cholesky factor (8 bytes each).
+    pub entries: usize,
+    /// Bytes of the numeric factorisation's workspace.
+    pub scratch_bytes: usize,
+    /// Bytes of the copy of `K` it factorises (the fixed unknowns
+    /// eliminated), freed with the workspace once it is done.
+    pub reduced_bytes: usize,
+}
+
+/// A stiffness with its fixed degrees of freedom whose symbolic Cholesky
+/// factorisation is done: the factor's size is known
+/// ([`SymbolicStiffness::size`]), its values not yet allocated
+/// ([`SymbolicStiffness::factorize`]).
+#[derive(Debug)]
+pub struct SymbolicStiffness {
+    k: Stiffness,
+    fixed: Vec<bool>,
+    symbolic: SymbolicCholesky<usize>,
+    ordering: &'static str,
+}
+
+impl SymbolicStiffness {
+    /// The symbolic factorisation of `k` with the dofs flagged in `fixed`
+    /// held, in the ordering `order` (`order[new] = old`, named `name`;
+    /// `None`: faer's AMD), as for [`FactorizedStiffness::with_named_ordering`].
+    pub fn new(
+        k: Stiffness,
+        fixed: Vec<bool>,
+        order: Option<Vec<usize>>,
+        name: &'static str,
+    ) -> Result<Self, Error> {
+        let ordering = if order.is_some() { name } else { "amd" };
+        if fixed.len() != k.ndof {
+            return Err(Error::numerical(
+                "fixed mask length differs from the number of dofs",
+            ));
+        }
+        check_translations(&k, &fixed)?;
+        let inv: Option<Vec<usize>> = order.as_ref().map(|o| {
+            let mut inv = vec![0; o.len()];
+            for (new, &old) in o.iter().enumerate() {
+                inv[old] = new;
+            }
+            inv
+        });
+        let ord = match (&order, &inv) {
+            (Some(o), Some(i)) => {
+                if o.len() != k.ndof {
+                    return Err(Error::numerical(
+                        "ordering length differs from the number of dofs",
+                    ));
+                }
+                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, k.ndof))
+            }
+            _ => SymmetricOrdering::Amd,
+        };
+        // The reduced matrix keeps K's pattern.
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(k.ndof, k.ndof, &k.col_ptr, None, &k.row_idx);
+        let symbolic = factorize_symbolic_cholesky(pattern, Side::Upper, ord, Default::default())
+            .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
+        Ok(Self {
+            k,
+            fixed,
+            symbolic,
+            ordering,
+        })
+    }
+
+    /// What the numeric factorisation will allocate.
+    pub fn size(&self) -> FactorSize {
+        let scratch = self.symbolic.factorize_numeric_llt_scratch::<f64>(
+            faer::get_global_parallelism(),
+            Default::default(),
+        );
+        FactorSize {
+            entries: self.symbolic.len_val(),
+            scratch_bytes: scratch.size_bytes(),
+            reduced_bytes: 16 * self.k.values.len() + 8 * (self.k.ndof + 1),
+        }
+    }
+
+    /// The numeric factorisation.
+    pub fn factorize(self) -> Result<FactorizedStiffness, Error> {
+        let a = reduced(&self.k, &self.fixed);
+        let l_values = numeric(&self.symbolic, &a)?;
+        Ok(FactorizedStiffness {
+            k: self.k,
+            fixed: self.fixed,
+            symbolic: Arc::new(self.symbolic),
+            l_values,
+            ordering: self.ordering,
+        })
+    }
+}
 
 /// A factorised stiffness with its fixed degrees of freedom.
 #[derive(Debug, Clone)]
@@ -144,43 +244,24 @@ impl FactorizedStiffness {
         order: Option<Vec<usize>>,
         name: &'static str,
     ) -> Result<Self, Error> {
-        let ordering = if order.is_some() { name } else { "amd" };
-        if fixed.len() != k.ndof {
-            return Err(Error::numerical(
-                "fixed mask length differs from the number of dofs",
-            ));
-        }
-        check_translations(&k, &fixed)?;
-        let a = reduced(&k, &fixed);
-        let inv: Option<Vec<usize>> = order.as_ref().map(|o| {
-            let mut inv = vec![0; o.len()];
-            for (new, &old) in o.iter().enumerate() {
-                inv[old] = new;
-            }
-            inv
-        });
-        let ord = match (&order, &inv) {
-            (Some(o), Some(i)) => {
-                if o.len() != k.ndof {
-                    return Err(Error::numerical(
-                        "ordering length differs from the number of dofs",
-                    ));
-                }
-                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, k.ndof))
-            }
-            _ => SymmetricOrdering::Amd,
-        };
-        let symbolic =
-            factorize_symbolic_cholesky(a.symbolic(), Side::Upper, ord, Default::default())
-                .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
-        let l_values = numeric(&symbolic, &a)?;
-        Ok(Self {
-            k,
-            fixed,
-            symbolic: Arc::new(symbolic),
-            l_values,
-            ordering,
-        })
+        Self::with_named_ordering_checked(k, fixed, order, name, &mut |_| Ok(()))
+    }
+
+    /// Like [`FactorizedStiffness::with_named_ordering`], calling
+    /// `before_numeric` with the factor's exact size once the symbolic
+    /// factorisation has given it and before the numeric factorisation
+    /// allocates it: an error there (the resource guard's second check,
+    /// `simulation::resources::Guard`) is returned without factorising.
+    pub fn with_named_ordering_checked(
+        k: Stiffness,
+        fixed: Vec<bool>,
+        order: Option<Vec<usize>>,
+        name: &'static str,
+        before_numeric: &mut dyn FnMut(FactorSize) -> Result<(), Error>,
+    ) -> Result<Self, Error> {
+        let s = SymbolicStiffness::new(k, fixed, order, name)?;
+        before_numeric(s.size())?;
+        s.factorize()
     }
 
     /// Number of nonzeros of the Cholesky factor.

@@ -54,6 +54,10 @@ pub struct Body {
     pub nodes: u64,
     /// Nodes on each edge whose count the geometry knows.
     pub edge_nodes: Vec<(String, f64)>,
+    /// Whether its nodes lie on rings about a centre without grading (a
+    /// sector or quarter plate without `refine`), which the resource
+    /// estimate counts with more memory per node.
+    pub polar: bool,
     /// The field that sets its `alpha_s` (`body[i].rpim.alpha_s` or
     /// `rpim.alpha_s`).
     pub alpha_s_field: String,
@@ -306,6 +310,7 @@ fn body(scene: &Scene, i: usize, b: &schema::BodySpec, base: &Path) -> Result<Bo
         settings,
         nodes,
         edge_nodes: kind.edge_nodes(),
+        polar: kind.polar() && !kind.graded(),
         recipe,
         alpha_s_field: if b.rpim.is_some() {
             format!("body[{i}].rpim.alpha_s")

@@ -206,10 +206,11 @@ fn simulate_estimated(
         .map(|i| problem.build_body(i))
         .collect::<Result<_, _>>()?;
     times.bodies = t.elapsed().as_secs_f64();
+    let mut guard = resources::Guard::new(estimate);
     let mut results = if problem.has_load_steps() {
-        stepping::solve_steps(problem, built, options, times, dump)?
+        stepping::solve_steps(problem, built, options, times, dump, &mut guard)?
     } else {
-        let results = solve_elastic(problem, built, times, options.progress.as_ref())?;
+        let results = solve_elastic(problem, built, times, options.progress.as_ref(), &mut guard)?;
         // No LCP to dump: an empty manifest.
         if let Some(d) = dump {
             d.commit()?;
@@ -219,11 +220,7 @@ fn simulate_estimated(
     results.summary.schema_version = summary::SUMMARY_SCHEMA_VERSION;
     results.summary.units = problem.units.clone();
     results.summary.bodies = results.body_summaries();
-    results.summary.memory = MemoryReport {
-        estimate_bytes: estimate.bytes,
-        peak_bytes: resources::peak_memory(),
-        limit_bytes: estimate.limit,
-    };
+    results.summary.memory = guard.report();
     Ok(results)
 }
 
@@ -233,6 +230,7 @@ fn solve_elastic(
     built: Vec<BuiltBody>,
     mut times: StageTimes,
     progress: &dyn Progress,
+    guard: &mut resources::Guard,
 ) -> Result<Results, Error> {
     progress.stage("factorisation", "K u = f per body");
     let t = Instant::now();
@@ -248,7 +246,13 @@ fn solve_elastic(
             }
             e => e,
         };
-        let fk = b.model.factorize(b.fixed.clone()).map_err(named)?;
+        let fk = b
+            .model
+            .factorize_checked(b.fixed.clone(), &mut |size| {
+                // Each body's factor is dropped before the next one's.
+                guard.before_numeric(&[(i, size)])
+            })
+            .map_err(named)?;
         let (f, up) = (b.load_at(0, 1.0), b.prescribed_at(0, 1.0));
         let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
         ku_bodies.push(fk.stiffness().mul_vec(&u));

@@ -13,6 +13,7 @@ use crate::geometry::Domain;
 use crate::mechanics::rigid_modes::{describe_modes, modes_not_held};
 use crate::scene::{BuiltBody, Problem};
 use crate::simulation::pairing::PairMap;
+use crate::simulation::resources::Guard;
 use crate::simulation::summary::StageTimes;
 use crate::simulation::suspension::FactorisedBodies;
 use crate::simulation::SimulationOptions;
@@ -41,6 +42,7 @@ pub(crate) fn prepare(
     built: &[BuiltBody],
     options: &SimulationOptions,
     times: &mut StageTimes,
+    guard: &mut Guard,
 ) -> Result<Prepared, Error> {
     let rigid: Vec<Domain> = problem.rigids.iter().map(|r| r.domain.clone()).collect();
     let alpha = options.alpha_sd.unwrap_or(problem.contact.alpha_sd);
@@ -65,11 +67,18 @@ pub(crate) fn prepare(
         .map(|c| contact_nodes(built, &offsets, c))
         .unwrap_or_default();
     times.pairs = tp.elapsed().as_secs_f64();
+    if let Ok(c) = &candidates {
+        let forms = c.iter().flatten().map(|p| p.rows.law.form());
+        guard.contact_sizes(
+            forms.clone().map(|f| f.rows()).sum(),
+            forms.map(|f| f.components()).sum(),
+        );
+    }
     options
         .progress
         .stage("factorisation", &format!("{} bodies", built.len()));
     let t = Instant::now();
-    let bodies = FactorisedBodies::with_contact_nodes(built, alpha, &contact)?;
+    let bodies = FactorisedBodies::with_contact_nodes_guarded(built, alpha, &contact, Some(guard))?;
     times.factorisation = t.elapsed().as_secs_f64();
 
     let t = Instant::now();

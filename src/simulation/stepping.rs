@@ -23,6 +23,7 @@ use crate::simulation::free_rigid::{
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
 use crate::simulation::pairing::Pairing;
+use crate::simulation::resources::Guard;
 use crate::simulation::rigid_hold::with_free_rigid_hint;
 use crate::simulation::rigid_loads::force_increments;
 use crate::simulation::setup::{build_interfaces, condense, prepare, within_search, Prepared};
@@ -45,9 +46,10 @@ pub fn solve_steps(
     options: &SimulationOptions,
     times: StageTimes,
     dump: Option<OutputDir>,
+    guard: &mut Guard,
 ) -> Result<Results, Error> {
     let mut dump = dump.map(LcpDump::new);
-    let result = solve_steps_dumping(problem, built, options, times, &mut dump);
+    let result = solve_steps_dumping(problem, built, options, times, &mut dump, guard);
     match (dump, &result) {
         (Some(d), Ok(_)) => {
             d.finish()?;
@@ -66,6 +68,7 @@ fn solve_steps_dumping(
     options: &SimulationOptions,
     mut times: StageTimes,
     dump: &mut Option<LcpDump>,
+    guard: &mut Guard,
 ) -> Result<Results, Error> {
     let Prepared {
         bodies,
@@ -75,7 +78,7 @@ fn solve_steps_dumping(
         lcp_rows,
         alpha,
         rigid,
-    } = prepare(problem, &built, options, &mut times)?;
+    } = prepare(problem, &built, options, &mut times, guard)?;
     driver.accept_residual = problem.contact.accept_residual;
     driver.keep_problem = dump.is_some();
     driver.warm_start = problem.contact.warm_start && !options.no_warm_start;

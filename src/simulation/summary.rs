@@ -223,8 +223,14 @@ pub const SUMMARY_SCHEMA_VERSION: u32 = 4;
 /// Memory of a run: the guard's estimate, the measured peak, the limit.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct MemoryReport {
-    /// The resource guard's estimate before the run (bytes).
+    /// The resource guard's estimate of the peak (bytes): its second check's,
+    /// made once the factors' exact sizes were known and before they were
+    /// allocated (`resources::Guard`); the early one where no body was
+    /// factorised.
     pub estimate_bytes: f64,
+    /// The guard's early estimate, from the scene alone before anything was
+    /// built (bytes).
+    pub initial_estimate_bytes: f64,
     /// Peak resident memory of the process (`VmHWM`, bytes; none where
     /// the system does not report it).
     pub peak_bytes: Option<f64>,

@@ -25,9 +25,10 @@ use crate::contact::{CondensationPath, Flexibility};
 use crate::error::Error;
 use crate::mechanics::ordering::contact_last;
 use crate::mechanics::rigid_modes::free_rigid_modes;
-use crate::mechanics::FactorizedStiffness;
+use crate::mechanics::{FactorSize, FactorizedStiffness, SymbolicStiffness};
 use crate::model::ND_MIN_NODES;
 use crate::scene::BuiltBody;
+use crate::simulation::resources::Guard;
 
 /// Passes of the alpha_sd fixed point at most.
 pub const MAX_SD_PASSES: usize = 8;
@@ -157,9 +158,24 @@ impl FactorisedBodies {
         alpha_sd: f64,
         contact: &[Vec<bool>],
     ) -> Result<Self, Error> {
+        Self::with_contact_nodes_guarded(bodies, alpha_sd, contact, None)
+    }
+
+    /// As [`FactorisedBodies::with_contact_nodes`], with the resource
+    /// guard's second check ([`Guard::before_numeric`]) before each body's
+    /// numeric factorisation.
+    pub fn with_contact_nodes_guarded(
+        bodies: &[BuiltBody],
+        alpha_sd: f64,
+        contact: &[Vec<bool>],
+        guard: Option<&mut Guard>,
+    ) -> Result<Self, Error> {
         let mut offsets = Vec::new();
         let mut ndof = 0;
-        let mut flexibilities = Vec::new();
+        // Every body's symbolic factorisation first, so that the guard
+        // checks the exact sizes of all the factors before any is
+        // allocated.
+        let mut symbolic = Vec::new();
         let mut modes = Vec::new();
         let mut springs: Vec<f64> = Vec::new();
         for b in bodies {
@@ -204,7 +220,7 @@ impl FactorisedBodies {
                 _ => ND_MIN_NODES,
             };
             let (order, name) = match contact
-                .get(flexibilities.len())
+                .get(symbolic.len())
                 .filter(|c| !plain && c.iter().any(|&x| x))
             {
                 Some(c) => {
@@ -213,13 +229,32 @@ impl FactorisedBodies {
                 }
                 None => (None, "amd"),
             };
+            let trailing = match &order {
+                Some(_) => 2 * contact[symbolic.len()].iter().filter(|&&x| x).count(),
+                None => 0,
+            };
+            symbolic.push((
+                SymbolicStiffness::new(k, b.fixed.clone(), order, name)?,
+                trailing,
+                projection,
+            ));
+        }
+        if let Some(g) = guard {
+            let sizes: Vec<(usize, FactorSize)> = symbolic
+                .iter()
+                .enumerate()
+                .map(|(i, (s, _, _))| (i, s.size()))
+                .collect();
+            // The contact nodes' two unknowns each, ordered last: the
+            // trailing blocks of the condensation.
+            let trailing: Vec<usize> = symbolic.iter().map(|(_, t, _)| *t).collect();
+            g.trailing_blocks(&trailing);
+            g.before_numeric(&sizes)?;
+        }
+        let mut flexibilities = Vec::new();
+        for (s, _, projection) in symbolic {
             flexibilities.push(BodyFlexibility {
-                stiffness: Rc::new(FactorizedStiffness::with_named_ordering(
-                    k,
-                    b.fixed.clone(),
-                    order,
-                    name,
-                )?),
+                stiffness: Rc::new(s.factorize()?),
                 projection,
             });
         }

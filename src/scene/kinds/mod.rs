@@ -35,6 +35,11 @@ pub(super) trait GeometryKind {
     fn graded(&self) -> bool {
         false
     }
+    /// Whether its nodes lie on rings about a centre (a sector, a quarter
+    /// plate): the resource estimate counts more memory per node.
+    fn polar(&self) -> bool {
+        false
+    }
 }
 
 /// The owner of `geometry`'s kind.

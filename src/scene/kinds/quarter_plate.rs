@@ -63,4 +63,8 @@ impl GeometryKind for QuarterPlateWithHole {
     fn edge_names(&self) -> Vec<String> {
         edges_with_hole()
     }
+
+    fn polar(&self) -> bool {
+        true
+    }
 }

@@ -131,4 +131,8 @@ impl GeometryKind for Sector<'_> {
     fn graded(&self) -> bool {
         self.refine.is_some()
     }
+
+    fn polar(&self) -> bool {
+        true
+    }
 }
