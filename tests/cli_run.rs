@@ -135,6 +135,101 @@ fn what_cannot_fit_is_refused_before_it_is_built() {
     );
 }
 
+/// The memory report of a run's `summary.json`: (early estimate, refined
+/// estimate, peak, limit).
+fn memory_of(out: &Path) -> (f64, f64, f64, f64) {
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let m = &s["memory"];
+    let f = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("memory.{k} in {m}"));
+    (
+        f("initial_estimate_bytes"),
+        f("estimate_bytes"),
+        f("peak_bytes"),
+        f("limit_bytes"),
+    )
+}
+
+#[test]
+fn the_second_check_refuses_before_the_factor_is_allocated() {
+    // The bundled Hertz cylinder: early estimate 125 MB, within the early
+    // check's tolerance of a 110 MB limit (1.25 x); the refined estimate,
+    // from the exact factor of its symbolic factorisation, is 127 MB (peak
+    // 121 MB): refused there, before the numeric factorisation, naming the
+    // limit, with nothing written.
+    let text = std::fs::read_to_string(scene_path("hertz")).unwrap();
+    refused(
+        "second-check",
+        &text,
+        &["--max-memory", "110M"],
+        "body[0].geometry",
+        &[
+            "needs about",
+            "4656764 entries (from its symbolic factorisation)",
+            "limit is 110 MB (--max-memory)",
+        ],
+    );
+    // Where the early estimate is more than 1.25 x the limit, the early
+    // check refuses before anything is built (no exact factor size).
+    refused(
+        "early-check",
+        &text,
+        &["--max-memory", "90M"],
+        "body[0].geometry",
+        &[
+            "a Cholesky factor of about",
+            "limit is 90 MB (--max-memory)",
+        ],
+    );
+}
+
+#[test]
+fn what_fits_is_admitted_though_the_early_estimate_exceeds_the_limit() {
+    // Cattaneo-Mindlin's two graded half-disks: the early estimate (623 MB)
+    // overcounts their fill, the refined one is 511 MB, the peak 486 MB. A
+    // 570 MB limit admits the run: the early check only refuses beyond
+    // 1.25 x the limit, the second finds it fits.
+    let out = fresh_path("admitted-out");
+    let (o, _) = run(
+        &scene_path("cattaneo-mindlin"),
+        &out,
+        &["-q", "--max-memory", "570M"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (early, refined, peak, limit) = memory_of(&out);
+    assert_eq!(limit, 570e6);
+    assert!(early > limit, "early {early} would have refused it alone");
+    assert!(refined <= limit && peak <= limit, "{refined} {peak}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_refined_estimate_is_within_the_band_of_the_peak() {
+    // Goal 5 of issue 22 (0.9 to 1.2 of the peak) on a contact run whose
+    // early estimate used to be 0.72 of it (the polar grid's fill and
+    // per-node memory): the bundled Hertz cylinder, and the frictionless
+    // block at 41 x 41.
+    let block = std::fs::read_to_string(scene_path("block-frictionless"))
+        .unwrap()
+        .replace("nx = 21, ny = 21", "nx = 41, ny = 41");
+    for (name, scene) in [
+        ("band-hertz", scene_path("hertz")),
+        ("band-block", scene_file("band-block", &block)),
+    ] {
+        let out = fresh_path(&format!("{name}-out"));
+        let (o, _) = run(&scene, &out, &["-q"]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let (early, refined, peak, _) = memory_of(&out);
+        for (what, e) in [("early", early), ("refined", refined)] {
+            assert!(
+                (0.9..=1.2).contains(&(e / peak)),
+                "{name}: {what} estimate {e:.3e} against the peak {peak:.3e}"
+            );
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
+
 #[test]
 fn a_bad_limit_is_a_usage_error() {
     let out = fresh_path("bad-limit-out");
@@ -265,6 +360,8 @@ fn the_summary_records_memory_units_and_profiles() {
         m["peak_bytes"].as_f64().unwrap(),
     );
     assert!(est > 0.0 && peak > 0.0 && m["limit_bytes"].as_f64().unwrap() > est);
+    // The early estimate (from the scene alone) beside the refined one.
+    assert!(m["initial_estimate_bytes"].as_f64().unwrap() > 0.0, "{m}");
     // The frictionless block carries the uniform pressure 1.0 on its whole
     // 4 m base.
     let p = &s["steps"][0]["profiles"][0];
