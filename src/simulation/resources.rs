@@ -326,7 +326,7 @@ fn refusal(e: &Estimate, bytes: f64, rows: u64, i: usize, factor: &str) -> Error
 /// factorisation's transients beyond its workspace, the allocator's slack
 /// and the steps' vectors (up to 6 % of the peak in `VmRSS` traces of the
 /// blocks and bundled scenes of docs/resources.md).
-const REFINED_MARGIN: f64 = 1.03;
+pub const REFINED_MARGIN: f64 = 1.03;
 
 /// The guard's second check, once the bodies are built and the symbolic
 /// Cholesky factorisations of all of them have given the factors' exact

@@ -132,13 +132,13 @@ mod slave_edge;
 mod supports;
 mod tributary;
 
-use slave_edge::tributaries;
+use slave_edge::{tributaries, SlaveMotion};
 
 use nalgebra::DVector;
 
 use crate::contact::law::InterfaceLaw;
 use crate::error::Error;
-use crate::geometry::edge::{self, unit, ArcMap};
+use crate::geometry::edge::{unit, ArcMap};
 use crate::geometry::{Domain, Point};
 use crate::mechanics::edge_rule;
 use crate::model::BodyModel;
@@ -240,84 +240,6 @@ pub(super) struct Setting<'a> {
     /// Where the slave is ([`build_pairs_on`]): its points are projected
     /// onto the master where these displacements put them.
     slave_motion: Option<SlaveMotion<'a>>,
-}
-
-/// The displacements the pairs are found with: the slave body's unknowns
-/// start at `offset` in `u`, a deformable master's at `master.1`.
-#[derive(Clone, Copy)]
-pub(super) struct SlaveMotion<'a> {
-    u: &'a [f64],
-    offset: usize,
-    /// A deformable master (finite sliding): its body, the offset of its
-    /// unknowns and its contact edge.
-    master: Option<(&'a BodyModel, usize, usize)>,
-}
-
-/// Fixed-point passes that find the master point under a displaced slave
-/// point on a deformable master ([`SlaveMotion::relative`]).
-const MASTER_POINT_PASSES: usize = 4;
-
-impl SlaveMotion<'_> {
-    /// Whether the master deforms (its points move too).
-    pub(super) fn master_deforms(&self) -> bool {
-        self.master.is_some()
-    }
-
-    /// The displacement at a point of the body whose unknowns start at
-    /// `offset`, its shape function values `values`.
-    fn at(&self, offset: usize, values: &crate::rpim::ShapeValues) -> Point {
-        let mut d = [0.0; 2];
-        for (k, nk) in values.nodes.iter().zip(&values.n) {
-            let i = offset + 2 * *k as usize;
-            d[0] += nk * self.u[i];
-            d[1] += nk * self.u[i + 1];
-        }
-        d
-    }
-
-    /// The point `x` of the slave, whose shape function values are
-    /// `values`, where it is relative to the master, in the master's
-    /// reference frame: displaced, less the displacement of the master
-    /// point under it (a rigid master is moved by the caller). Its
-    /// projection onto the master's reference edge is the material point
-    /// of the master it faces.
-    pub(super) fn moved(&self, x: Point, values: &crate::rpim::ShapeValues) -> Point {
-        let d = self.at(self.offset, values);
-        self.relative([x[0] + d[0], x[1] + d[1]])
-    }
-
-    /// Node `k`'s position `x` displaced (the Kronecker delta property),
-    /// relative to the master as [`Self::moved`].
-    pub(super) fn moved_node(&self, x: Point, k: u32) -> Point {
-        let d = self.offset + 2 * k as usize;
-        self.relative([x[0] + self.u[d], x[1] + self.u[d + 1]])
-    }
-
-    /// `y` less the displacement of the master point `X` that moves onto
-    /// it, `X + u_m(X)` nearest `y` (a fixed point from the projection of
-    /// `y`; small strain, so it settles in a pass or two).
-    fn relative(&self, y: Point) -> Point {
-        let Some((mb, mo, me)) = self.master else {
-            return y;
-        };
-        let mut z = y;
-        for _ in 0..MASTER_POINT_PASSES {
-            let Some((seg, t, xp, _)) = edge::project(&mb.domain, me, z) else {
-                break;
-            };
-            let Ok(values) = mb.shapes.eval_on_segment(seg, t, xp) else {
-                break;
-            };
-            let um = self.at(mo, &values);
-            let next = [y[0] - um[0], y[1] - um[1]];
-            let settled = (next[0] - z[0]).abs() + (next[1] - z[1]).abs();
-            z = next;
-            if settled == 0.0 {
-                break;
-            }
-        }
-        z
-    }
 }
 
 fn add_shape(
