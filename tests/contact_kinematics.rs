@@ -204,4 +204,24 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
     );
     assert!(d <= 1e-5 * scale, "{d} against {scale}");
     assert!(slid.summary.steps[0].detection_passes > 1);
+    // Slid in three steps, each re-paired where the block has gone (the
+    // pairs found again carry the step's out-of-balance force): the same
+    // end, each step in equilibrium (measured: 3.5e-7, 8e-14).
+    let stepped = run(&format!(
+        "{finite}\n[[step]]\nfactor = {}\n[[step]]\nfactor = {}\n[[step]]\nfactor = 1.0\n",
+        1.0 / 3.0,
+        2.0 / 3.0
+    ));
+    let last = stepped.pairs.last().unwrap();
+    let d = last[0]
+        .iter()
+        .zip(p)
+        .map(|(a, b)| (a.pressure - b.pressure).abs())
+        .fold(0.0, f64::max);
+    println!("block slid by 0.3 in three steps: pressures {:.2e} of the peak off", d / scale);
+    assert!(d <= 1e-5 * scale, "three steps: {d} against {scale}");
+    for s in &stepped.summary.steps {
+        assert!(s.equilibrium_residual <= 1e-12, "{s:?}");
+        assert!(s.detection_passes > 1, "{s:?}");
+    }
 }
