@@ -180,10 +180,8 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
     // placed there (measured: 3.5e-7 of the peak; the rows are linear in
     // the displacements, the foundation's point under each slave point a
     // fixed point).
-    let finite = data("block-slid-on-block.toml").replace(
-        "mu = 0.0\n",
-        "mu = 0.0\nsliding = \"finite\"\n",
-    );
+    let finite =
+        data("block-slid-on-block.toml").replace("mu = 0.0\n", "mu = 0.0\nsliding = \"finite\"\n");
     let placed = finite
         .replace("origin = [0.0, 1.0]", "origin = [0.3, 1.0]")
         .replace("ux = 0.3\n", "ux = 0.0\n");
@@ -218,7 +216,10 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
         .zip(p)
         .map(|(a, b)| (a.pressure - b.pressure).abs())
         .fold(0.0, f64::max);
-    println!("block slid by 0.3 in three steps: pressures {:.2e} of the peak off", d / scale);
+    println!(
+        "block slid by 0.3 in three steps: pressures {:.2e} of the peak off",
+        d / scale
+    );
     assert!(d <= 1e-5 * scale, "three steps: {d} against {scale}");
     for s in &stepped.summary.steps {
         assert!(s.equilibrium_residual <= 1e-12, "{s:?}");

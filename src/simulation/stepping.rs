@@ -17,9 +17,7 @@ use crate::scene::{BuiltBody, Problem, RigidMove};
 use crate::simulation::detection;
 use crate::simulation::dump::LcpDump;
 use crate::simulation::equilibrium::EquilibriumScales;
-use crate::simulation::free_rigid::{
-    apply_motion, rigid_gaps, translation_part, turns,
-};
+use crate::simulation::free_rigid::{apply_motion, rigid_gaps, translation_part, turns};
 use crate::simulation::overlap::SceneOutlines;
 use crate::simulation::pair_results::{all_pair_results, interface_summaries, pair_records};
 use crate::simulation::pairing::Pairing;

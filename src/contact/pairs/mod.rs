@@ -378,14 +378,16 @@ pub fn build_pairs_on(
         gap,
         max_gap,
         slave_is_body2,
-        slave_motion: u.filter(|_| !master_deforms || finite).map(|u| SlaveMotion {
-            u,
-            offset: so,
-            master: match master {
-                Side::Deformable { body, dof_offset } => Some((body, dof_offset, me)),
-                Side::Rigid { .. } => None,
-            },
-        }),
+        slave_motion: u
+            .filter(|_| !master_deforms || finite)
+            .map(|u| SlaveMotion {
+                u,
+                offset: so,
+                master: match master {
+                    Side::Deformable { body, dof_offset } => Some((body, dof_offset, me)),
+                    Side::Rigid { .. } => None,
+                },
+            }),
     };
     let mut pairs = match scheme {
         PairScheme::Auto => unreachable!("resolved above"),
