@@ -177,7 +177,7 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
     // With `sliding = "finite"` the pairs are found where both bodies move:
     // each point of the block faces the foundation's material point under
     // it. Slid by three spacings it gives the pressures of the block
-    // placed there (measured: 3.5e-7 of the peak; the rows are linear in
+    // placed there (measured: 2.7e-8 of the peak; the rows are linear in
     // the displacements, the foundation's point under each slave point a
     // fixed point).
     let finite =
@@ -200,11 +200,11 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
         d / scale,
         slid.summary.steps[0].detection_passes
     );
-    assert!(d <= 1e-5 * scale, "{d} against {scale}");
+    assert!(d <= 1e-6 * scale, "{d} against {scale}");
     assert!(slid.summary.steps[0].detection_passes > 1);
     // Slid in three steps, each re-paired where the block has gone (the
     // pairs found again carry the step's out-of-balance force): the same
-    // end, each step in equilibrium (measured: 3.5e-7, 8e-14).
+    // end, each step in equilibrium (measured: 2.7e-8, 8e-14).
     let stepped = run(&format!(
         "{finite}\n[[step]]\nfactor = {}\n[[step]]\nfactor = {}\n[[step]]\nfactor = 1.0\n",
         1.0 / 3.0,
@@ -220,7 +220,7 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
         "block slid by 0.3 in three steps: pressures {:.2e} of the peak off",
         d / scale
     );
-    assert!(d <= 1e-5 * scale, "three steps: {d} against {scale}");
+    assert!(d <= 1e-6 * scale, "three steps: {d} against {scale}");
     for s in &stepped.summary.steps {
         assert!(s.equilibrium_residual <= 1e-12, "{s:?}");
         assert!(s.detection_passes > 1, "{s:?}");

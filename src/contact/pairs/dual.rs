@@ -2,7 +2,7 @@
 //! [`super`]): the gap at the slave node, the pressure with the biorthogonal
 //! weight `psi_k`.
 
-use crate::contact::pairs::slave_edge::{clipped, tributaries, Tributary};
+use crate::contact::pairs::slave_edge::{clipped, moved_piece, tributaries, Tributary};
 use crate::contact::pairs::tributary::point_shares;
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
@@ -398,22 +398,21 @@ fn slave_weights(
         .map(|(_, t)| clipped(t, md, me, sb, motion))
         .collect::<Result<_, _>>()?;
     for trib in &over {
-        for tri in trib.points.chunks(3) {
+        for (tri, &seg) in trib.points.chunks(3).zip(&trib.segments) {
             for (k, p) in tri.iter().enumerate() {
                 // A point with several equally close feet on the master (on
                 // the bisector of a vertex) is one point per foot,
                 // each with an equal part of its weight and its shares:
                 // geometry decides, not round-off (`project_all`).
-                // Where the point is against the master (finite sliding).
-                let y = motion.map_or(p.x, |m| m.moved(p.x, &p.values));
-                let feet = project_all(md, me, y);
+                // Where the piece is against the master (finite sliding).
+                let moved = moved_piece(motion, sb, (seg, tri, k))?;
+                let feet = project_all(md, me, moved.map_or(p.x, |q| q[2]));
                 if feet.is_empty() {
                     continue;
                 }
                 let part = 1.0 / feet.len() as f64;
-                let shift = [y[0] - p.x[0], y[1] - p.x[1]];
                 let shares = mi
-                    .map(|mi| point_shares(md, me, arc, tri, (k, shift), mi))
+                    .map(|mi| point_shares(md, me, arc, tri, (k, moved), mi))
                     .unwrap_or_default();
                 for (sg, tt, xq, nm) in feet {
                     let mvals = match msh {

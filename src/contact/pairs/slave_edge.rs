@@ -277,3 +277,26 @@ impl SlaveMotion<'_> {
         z
     }
 }
+
+/// Piece `k` of the slave cell edge `tri` (on segment `seg`) where
+/// `motion` puts it against the master: its two ends and its point, each
+/// displaced through the slave's shape functions there (so that the
+/// pieces of a tributary still tile once moved). `None` without motion.
+pub(super) fn moved_piece(
+    motion: Option<SlaveMotion<'_>>,
+    sb: &BodyModel,
+    (seg, tri, k): (u32, &[EdgePoint<'_>], usize),
+) -> Result<Option<[Point; 3]>, Error> {
+    let Some(m) = motion else {
+        return Ok(None);
+    };
+    let segs = sb.domain.segments();
+    let (xa, xb) = (tri[0].x, tri[2].x);
+    let at = |f: f64| -> Result<Point, Error> {
+        let x = [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
+        let t = segs[seg as usize].project(x).0.clamp(0.0, 1.0);
+        Ok(m.moved(x, &sb.shapes.eval_on_segment(seg, t, x)?))
+    };
+    let (f0, f1) = edge_rule::PIECES[k];
+    Ok(Some([at(f0)?, at(f1)?, m.moved(tri[k].x, &tri[k].values)]))
+}

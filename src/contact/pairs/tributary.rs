@@ -2,7 +2,9 @@
 //! [`super`]): each slave node's gap is the mean over its tributary segment
 //! of the contact edge.
 
-use crate::contact::pairs::slave_edge::{clipped, tributaries, EdgePoint, Tributary, CUT_RTOL};
+use crate::contact::pairs::slave_edge::{
+    clipped, moved_piece, tributaries, EdgePoint, Tributary, CUT_RTOL,
+};
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
     SlaveMotion,
@@ -70,7 +72,7 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
                 add_shape(&mut tangential, mo, &vm, s, -sign * theta);
             }
             if on_mean > 0.0 {
-                let share = master_shares((&mb.domain, me, arc), &trib, mi, motion);
+                let share = master_shares((&mb.domain, me, arc), (sb, &trib), mi, motion)?;
                 for (&(_, pid), &sh) in mi.iter().zip(&share) {
                     if sh > 0.0 {
                         let vm = &mb.strains.point_values[pid as usize];
@@ -369,25 +371,23 @@ fn master_corner<'t, 'a>(
 /// to its weight: the master sees its own three-point rule.
 fn master_shares(
     (md, me, arc): (&Domain, usize, &ArcMap),
-    trib: &Tributary<'_>,
+    (sb, trib): (&BodyModel, &Tributary<'_>),
     mi: &[((f64, f64), u32)],
     motion: Option<SlaveMotion<'_>>,
-) -> Vec<f64> {
+) -> Result<Vec<f64>, Error> {
     let mut share = vec![0.0; mi.len()];
-    for tri in trib.points.chunks(3) {
+    for (tri, &seg) in trib.points.chunks(3).zip(&trib.segments) {
         for k in 0..tri.len() {
-            let x = tri[k].x;
-            let y = motion.map_or(x, |m| m.moved(x, &tri[k].values));
-            if project(md, me, y).is_none() {
+            let moved = moved_piece(motion, sb, (seg, tri, k))?;
+            if project(md, me, moved.map_or(tri[k].x, |p| p[2])).is_none() {
                 continue;
             }
-            let shift = [y[0] - x[0], y[1] - x[1]];
-            for (m, sh) in point_shares(md, me, arc, tri, (k, shift), mi) {
+            for (m, sh) in point_shares(md, me, arc, tri, (k, moved), mi) {
                 share[m] += sh;
             }
         }
     }
-    share
+    Ok(share)
 }
 
 /// Mortar-type master side of slave point `k` of the cell edge `tri`: it
@@ -402,23 +402,19 @@ pub(super) fn point_shares(
     me: usize,
     arc: &ArcMap,
     tri: &[EdgePoint<'_>],
-    (k, shift): (usize, Point),
+    (k, moved): (usize, Option<[Point; 3]>),
     mi: &[((f64, f64), u32)],
 ) -> Vec<(usize, f64)> {
-    // The piece where it is against the master: moved by its point's
-    // `shift` (finite sliding; zero in the reference geometry).
+    // The piece's ends and point: where `moved` puts them against the
+    // master (finite sliding, `slave_edge::moved_piece`), else in the
+    // reference geometry.
     let (xa, xb) = (tri[0].x, tri[2].x);
-    let along = |f: f64| {
-        [
-            xa[0] + f * (xb[0] - xa[0]) + shift[0],
-            xa[1] + f * (xb[1] - xa[1]) + shift[1],
-        ]
-    };
+    let along = |f: f64| [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
     let (f0, f1) = edge_rule::PIECES[k];
-    let (x, w) = (tri[k].x, tri[k].w);
-    let x = [x[0] + shift[0], x[1] + shift[1]];
-    let a = arc.of_point(md, me, along(f0));
-    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, along(f1))));
+    let w = tri[k].w;
+    let [ya, yb, x] = moved.unwrap_or([along(f0), along(f1), tri[k].x]);
+    let a = arc.of_point(md, me, ya);
+    let jp = arc.interval(a, arc.delta(a, arc.of_point(md, me, yb)));
     let o: Vec<f64> = mi.iter().map(|&(im, _)| arc.overlap(im, jp)).collect();
     let osum: f64 = o.iter().sum();
     if osum > 1e-12 * w {
