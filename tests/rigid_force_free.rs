@@ -149,6 +149,18 @@ fn an_off_centre_force_tilts_the_punch_as_the_motion_it_finds() {
     // The force right of the centre turns the punch clockwise, down on
     // the right: more pressure there.
     assert!(rb.rotation < 0.0, "{rb:?}");
+    // The block's surface slides under the punch's corners, so the pairs
+    // change within each step while the punch turns and moves by the
+    // motion it solves (an error before re-pairing with force-controlled
+    // and rotated bodies).
+    for st in &forced.summary.steps {
+        assert!(
+            st.detection_passes > 1,
+            "step {}: {}",
+            st.step,
+            st.detection_passes
+        );
+    }
     let p = field(&forced, 1, |p| p.pressure);
     let x = field(&forced, 1, |p| p.x[0]);
     let side = |right: bool| -> f64 {
