@@ -7,6 +7,7 @@
 mod common;
 use common::*;
 
+use lcrpim::contact::record::PairRecord;
 use lcrpim::scene::parse_scene;
 use lcrpim::simulation::{simulate, Results};
 
@@ -190,11 +191,7 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
     let (s, p) = (&slid.pairs[0][0], &placed.pairs[0][0]);
     assert_eq!(s.len(), p.len());
     let scale = worst(p.iter().map(|r| r.pressure));
-    let d = s
-        .iter()
-        .zip(p)
-        .map(|(a, b)| (a.pressure - b.pressure).abs())
-        .fold(0.0, f64::max);
+    let d = pressure_difference(s, p);
     println!(
         "block slid by 0.3: pressures {:.2e} of the peak off the placed block's, {} detection passes",
         d / scale,
@@ -210,12 +207,7 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
         1.0 / 3.0,
         2.0 / 3.0
     ));
-    let last = stepped.pairs.last().unwrap();
-    let d = last[0]
-        .iter()
-        .zip(p)
-        .map(|(a, b)| (a.pressure - b.pressure).abs())
-        .fold(0.0, f64::max);
+    let d = pressure_difference(&stepped.pairs.last().unwrap()[0], p);
     println!(
         "block slid by 0.3 in three steps: pressures {:.2e} of the peak off",
         d / scale
@@ -225,4 +217,13 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
         assert!(s.equilibrium_residual <= 1e-12, "{s:?}");
         assert!(s.detection_passes > 1, "{s:?}");
     }
+}
+
+/// The largest difference of the pressures of two pair lists, pair by pair.
+fn pressure_difference(a: &[PairRecord], b: &[PairRecord]) -> f64 {
+    worst(
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x.pressure - y.pressure).abs()),
+    )
 }

@@ -31,34 +31,27 @@ fn pair_forces(model: &ContactModel, results: &[PairResult]) -> Option<DVector<f
     Some(f)
 }
 
-/// `G^T f` over the unknowns of the total pair forces of `results` on
-/// `model`'s rows (zero without a contact LCP).
-fn contact_force(model: &ContactModel, results: &[PairResult]) -> DVector<f64> {
-    pair_forces(model, results).map_or_else(|| DVector::zeros(model.ndof()), |f| model.gt_times(&f))
-}
-
-/// The out-of-balance force of `results` carried onto `model`'s pairs
-/// from a state that applied `applied`; `None` when it is exactly zero
-/// (the same rows, or no traction yet).
-pub(super) fn out_of_balance(
+/// The out-of-balance force of the pair forces `f` (`pair_forces`, over
+/// `model`'s rows) from a state that applied `applied`: `G^T f - applied`;
+/// `None` when it is exactly zero (the same rows, or no traction yet).
+fn out_of_balance(
     model: &ContactModel,
-    results: &[PairResult],
+    f: Option<&DVector<f64>>,
     applied: &DVector<f64>,
 ) -> Option<DVector<f64>> {
-    let r = contact_force(model, results) - applied;
+    let r = f.map_or_else(|| DVector::zeros(model.ndof()), |f| model.gt_times(f)) - applied;
     r.iter().any(|v| *v != 0.0).then_some(r)
 }
 
-/// The same on the free rigid motions: `W_new^T f` of `results` on
-/// `model`'s pairs less `held`, the force on them the start balanced.
-pub(super) fn rigid_out_of_balance(
+/// The same on the free rigid motions: `W_new^T f` less `held`, the force
+/// on them the start balanced.
+fn rigid_out_of_balance(
     model: &ContactModel,
-    results: &[PairResult],
+    f: Option<&DVector<f64>>,
     held: &DVector<f64>,
 ) -> Option<DVector<f64>> {
     let fr = model.free.as_ref()?;
-    let f = pair_forces(model, results)?;
-    let r = fr.W.transpose() * f - held;
+    let r = fr.W.transpose() * f? - held;
     r.iter().any(|v| *v != 0.0).then_some(r)
 }
 
@@ -104,8 +97,9 @@ impl ContactDriver {
     ) -> Self {
         assert_eq!(results.len(), model.pairs.len(), "one result per pair");
         assert_eq!(start.u.len(), model.ndof(), "one displacement per unknown");
-        let repair = out_of_balance(&model, &results, &start.contact_force);
-        let rigid_repair = rigid_out_of_balance(&model, &results, &start.rigid_held);
+        let f = pair_forces(&model, &results);
+        let repair = out_of_balance(&model, f.as_ref(), &start.contact_force);
+        let rigid_repair = rigid_out_of_balance(&model, f.as_ref(), &start.rigid_held);
         Self {
             accept_residual: settings.accept_residual,
             keep_problem: settings.keep_problem,

@@ -403,17 +403,23 @@ fn slave_weights(
                 // A point with several equally close feet on the master (on
                 // the bisector of a vertex) is one point per foot,
                 // each with an equal part of its weight and its shares:
-                // geometry decides, not round-off (`project_all`).
-                // Where the piece is against the master (finite sliding).
-                let moved = moved_piece(motion, sb, (seg, tri, k))?;
-                let feet = project_all(md, me, moved.map_or(p.x, |q| q[2]));
+                // geometry decides, not round-off (`project_all`). The
+                // point is where the displacements put it (with motion);
+                // its piece's ends are moved only for a deformable
+                // master's shares.
+                let at = motion.map_or(p.x, |m| m.moved(p.x, &p.values));
+                let feet = project_all(md, me, at);
                 if feet.is_empty() {
                     continue;
                 }
                 let part = 1.0 / feet.len() as f64;
-                let shares = mi
-                    .map(|mi| point_shares(md, me, arc, tri, (k, moved), mi))
-                    .unwrap_or_default();
+                let shares = match mi {
+                    Some(mi) => {
+                        let moved = moved_piece(motion, sb, (seg, tri, k))?;
+                        point_shares(md, me, arc, tri, (k, moved), mi)
+                    }
+                    None => Vec::new(),
+                };
                 for (sg, tt, xq, nm) in feet {
                     let mvals = match msh {
                         Some(m) => Some(m.eval_on_segment(sg, tt, xq)?),
