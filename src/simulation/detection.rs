@@ -7,11 +7,12 @@
 //! node), until they are stable: as an FE code searches contact again
 //! within an increment.
 //!
-//! Small strain stays. A rigid master may slide by any distance, and
-//! against one that is not force-controlled the slave is paired where the
-//! displacements put it (`pairs::build_pairs_on`); a deformable master pairs
-//! the slave in its reference geometry and may slide by a fraction of the
-//! spacing only. `max_gap` is the initial search radius: a pair
+//! Small strain stays. A rigid master (moved, rotated or force-controlled)
+//! may slide by any distance: the slave is paired where the displacements
+//! put it (`pairs::build_pairs_on`). Against a deformable master it is so
+//! only with `sliding = "finite"`; otherwise it is paired in its reference
+//! geometry and may slide little (`verify::SMALL_SLIDING_RTOL`). `max_gap`
+//! is the initial search radius: a pair
 //! beyond it comes in when it closes, never is a closing pair left out.
 
 use std::collections::{BTreeSet, HashMap};

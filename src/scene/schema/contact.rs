@@ -106,7 +106,8 @@ pub struct InterfaceSpec {
     #[serde(default)]
     pub pairs: super::PairSchemeSpec,
     /// Between two deformable bodies: `"small"` (default: the pairs of the
-    /// reference geometry, a slide of at most a pair's length) or
+    /// reference geometry, a slide of a pair's length or 2 % of the contact
+    /// zone at most) or
     /// `"finite"` (the pairs found again where both bodies move). Against
     /// a rigid body the slave is always paired where it moves.
     #[serde(default)]

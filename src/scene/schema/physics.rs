@@ -115,7 +115,8 @@ impl RpimSpec {
 #[serde(rename_all = "snake_case")]
 pub enum SlidingSpec {
     /// The pairs of the reference geometry; a closed pair may slide along
-    /// its master by at most its length (`checks.small_sliding`).
+    /// its master by its length or 2 % of the contact zone, the larger
+    /// (`checks.small_sliding`).
     #[default]
     Small,
     /// The pairs found again where the bodies move, every step.
