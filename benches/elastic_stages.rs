@@ -13,7 +13,8 @@
 use lcrpim::geometry::voronoi::Cells;
 use lcrpim::geometry::{nodes, BoundaryMap};
 use lcrpim::mechanics::{
-    FactorizedStiffness, LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
+    linear_triangles, FactorizedStiffness, IterativeStiffness, LoadVector, Material, PlaneMode,
+    SmoothedStrains, Stiffness,
 };
 use lcrpim::rpim::{RpimParams, ShapeFunctions};
 use std::time::Instant;
@@ -54,7 +55,11 @@ fn one(n_target: usize) {
         params.alpha_s = a;
     }
     let sf = ShapeFunctions::new(&d, &s.points, &map, params).unwrap();
-    let st = SmoothedStrains::new(&cells, &sf, 0.0).unwrap();
+    let subcell_weight = std::env::var("ELASTIC_SUBCELL_WEIGHT")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.0);
+    let st = SmoothedStrains::new(&cells, &sf, subcell_weight).unwrap();
     let t_shape = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let k = Stiffness::assemble(&st, &Material { E: 100.0, nu: 0.3 }, PlaneMode::PlaneStress);
@@ -74,23 +79,53 @@ fn one(n_target: usize) {
         fixed[2 * i as usize + 1] = true;
     }
     let t = Instant::now();
-    let order = match std::env::var("ELASTIC_ORDER").as_deref() {
-        Ok("nd") => Some(lcrpim::mechanics::ordering::nested_dissection(
-            &k, &s.points,
-        )),
+    let iterative = std::env::var("ELASTIC_SOLVER").is_ok_and(|v| v == "iterative");
+    let order_of = |k: &Stiffness| match std::env::var("ELASTIC_ORDER").as_deref() {
+        Ok("nd") => Some(lcrpim::mechanics::ordering::nested_dissection(k, &s.points)),
         Ok("amd") => None,
         // The policy of BodyModel::factorize.
         _ => (s.points.len() > lcrpim::model::ND_MIN_NODES)
-            .then(|| lcrpim::mechanics::ordering::nested_dissection(&k, &s.points)),
+            .then(|| lcrpim::mechanics::ordering::nested_dissection(k, &s.points)),
     };
-    let fk = FactorizedStiffness::with_ordering(k, fixed, order).unwrap();
-    let t_fact = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    let u = fk.solve(&f.f, &vec![0.0; fk.ndof()]);
-    let t_solve = t.elapsed().as_secs_f64();
+    let (u, t_fact, t_solve, factor_nnz, iterations) = if iterative {
+        let tris = linear_triangles::triangles(&s.points, &d).unwrap();
+        let material = Material { E: 100.0, nu: 0.3 };
+        let p1 =
+            linear_triangles::stiffness(&s.points, &tris, &material, PlaneMode::PlaneStress, &k);
+        let order = order_of(&p1);
+        let pre = FactorizedStiffness::with_ordering(p1, fixed, order).unwrap();
+        let solver = IterativeStiffness::new(k, pre).unwrap();
+        let t_fact = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let (u, report) = solver.solve(&f.f, &vec![0.0; 2 * s.points.len()]).unwrap();
+        let t_solve = t.elapsed().as_secs_f64();
+        (
+            u,
+            t_fact,
+            t_solve,
+            solver.preconditioner_nnz(),
+            format!(
+                "{} (cond {:.0})",
+                report.iterations, report.condition_estimate
+            ),
+        )
+    } else {
+        let order = order_of(&k);
+        let fk = FactorizedStiffness::with_ordering(k, fixed, order).unwrap();
+        let t_fact = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let u = fk.solve(&f.f, &vec![0.0; fk.ndof()]);
+        (
+            u,
+            t_fact,
+            t.elapsed().as_secs_f64(),
+            fk.factor_nnz(),
+            "-".to_string(),
+        )
+    };
     let total = t_nodes + t_cells + t_shape + t_asm + t_fact + t_solve;
     println!(
-        "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {:.0} | {:.3e} |",
+        "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {:.0} | {:.3e} |",
         s.points.len(),
         t_nodes,
         t_cells,
@@ -100,7 +135,8 @@ fn one(n_target: usize) {
         t_solve,
         total,
         nnz,
-        fk.factor_nnz(),
+        factor_nnz,
+        iterations,
         vm_hwm_mb(),
         u.iter().fold(0.0f64, |a, b| a.max(b.abs()))
     );
@@ -125,8 +161,8 @@ fn main() {
     };
     println!("Load average (1, 5, 15 min) before: {}", load_average());
     println!();
-    println!("| nodes | nodes [s] | cells [s] | shape fns + Eq. 2.11 [s] | assembly [s] | factorisation [s] | solve [s] | total [s] | nnz(K upper) | nnz(L) | VmHWM [MB] | max abs u |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| nodes | nodes [s] | cells [s] | shape fns + Eq. 2.11 [s] | assembly [s] | factorisation [s] | solve [s] | total [s] | nnz(K upper) | nnz(L) | CG iterations | VmHWM [MB] | max abs u |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let exe = std::env::current_exe().unwrap();
     for n in sizes {
         let st = std::process::Command::new(&exe)

@@ -9,8 +9,8 @@ use crate::mechanics::smoothing::{
     validate_contact_subcell_weight, validate_subcell_weight, Integration,
 };
 use crate::mechanics::{
-    check_rigid_modes, FactorSize, FactorizedStiffness, LoadVector, Material, PlaneMode,
-    SmoothedStrains, Stiffness,
+    check_rigid_modes, linear_triangles, FactorSize, FactorizedStiffness, IterativeStiffness,
+    LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
 };
 use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
 use std::time::{Duration, Instant};
@@ -272,6 +272,32 @@ impl BodyModel {
             }
             e => e,
         })
+    }
+
+    /// The stiffness for the conjugate-gradient solve
+    /// ([`IterativeStiffness`]): `K` with `fixed` held and the factorised
+    /// linear-triangle preconditioner of the same nodes
+    /// ([`crate::mechanics::linear_triangles`]); `before_numeric` sees the
+    /// preconditioner factor's size before it is allocated.
+    pub fn iterative_checked(
+        &self,
+        fixed: Vec<bool>,
+        before_numeric: &mut dyn FnMut(FactorSize) -> Result<(), Error>,
+    ) -> Result<IterativeStiffness, Error> {
+        check_rigid_modes(&self.nodes, &fixed)?;
+        let k = self.stiffness();
+        let triangles = linear_triangles::triangles(&self.nodes, &self.domain)?;
+        let p1 =
+            linear_triangles::stiffness(&self.nodes, &triangles, &self.material, self.mode, &k);
+        let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&p1, &self.nodes));
+        let preconditioner = FactorizedStiffness::with_named_ordering_checked(
+            p1,
+            fixed,
+            order,
+            "nested_dissection",
+            before_numeric,
+        )?;
+        IterativeStiffness::new(k, preconditioner)
     }
 
     /// Why a stiffness whose rigid modes the supports (or Eq. 4.20) hold

@@ -2,6 +2,8 @@
 //! assembly, rigid-mode analysis and solve.
 pub(crate) mod assembly;
 pub(crate) mod edge_rule;
+pub mod iterative;
+pub mod linear_triangles;
 pub(crate) mod material;
 pub mod ordering;
 pub(crate) mod rigid_modes;
@@ -9,6 +11,7 @@ pub mod smoothing;
 pub(crate) mod solve;
 
 pub use assembly::{LoadVector, Stiffness};
+pub use iterative::{IterativeReport, IterativeStiffness};
 pub use material::{Material, PlaneMode};
 pub use rigid_modes::{check_rigid_modes, describe_modes, free_rigid_modes, RIGID_MODE_RTOL};
 pub use smoothing::{CellStrain, SmoothedStrains};

@@ -36,7 +36,7 @@ pub use problem::{
     RigidLoad, RigidMove, Step, Units,
 };
 pub use schema::contact;
-pub use schema::Scene;
+pub use schema::{LinearSolverSpec, Scene};
 pub use shapes::{rectangle_base, refinement, rigid_domain};
 pub use validate::validate;
 pub use validate_free::{free_direction, MOTION_NAMES};

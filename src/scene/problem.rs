@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::build::{discretise, resolve_body, BodySettings, BuiltBody, Recipe};
 use super::schema::contact::{self as spec, DEFAULT_ALPHA_SD};
-use super::schema::{self, Scene};
+use super::schema::{self, LinearSolverSpec, Scene};
 use super::shapes::rigid_domain;
 use super::{amplitude, free_direction, kinds};
 use crate::contact::law::InterfaceLaw;
@@ -36,6 +36,8 @@ pub struct Problem {
     pub output: Outputs,
     /// The labels of the scene's units.
     pub units: Units,
+    /// `analysis.linear_solver`.
+    pub linear_solver: LinearSolverSpec,
     /// The directory the node files are relative to.
     base: PathBuf,
 }
@@ -262,6 +264,7 @@ impl Problem {
                 stress: scene.units.stress.clone(),
                 force: scene.units.force.clone(),
             },
+            linear_solver: scene.analysis.linear_solver,
             base: base.to_path_buf(),
         })
     }

@@ -94,6 +94,25 @@ pub struct Analysis {
     pub kind: AnalysisKind,
     /// `"plane_stress"` or `"plane_strain"`.
     pub plane: PlaneSpec,
+    /// How each body's `K u = f` is solved.
+    #[serde(default)]
+    pub linear_solver: LinearSolverSpec,
+}
+
+/// `analysis.linear_solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearSolverSpec {
+    /// Conjugate gradients where a body qualifies for them and is large
+    /// (or its factor would not fit), the sparse Cholesky otherwise
+    /// (`simulation::linear_solver`).
+    #[default]
+    Auto,
+    /// The sparse Cholesky factorisation.
+    Direct,
+    /// Conjugate gradients preconditioned by the linear-triangle stiffness
+    /// (bodies without contact in scenes without steps).
+    Iterative,
 }
 
 fn default_analysis_kind() -> AnalysisKind {

@@ -13,6 +13,7 @@ mod dump;
 mod equilibrium;
 mod free_rigid;
 mod hertz;
+pub mod linear_solver;
 mod overlap;
 mod pair_results;
 mod pairing;
@@ -246,17 +247,37 @@ fn solve_elastic(
             }
             e => e,
         };
-        let fk = b
-            .model
-            .factorize_checked(b.fixed.clone(), &mut |size| {
-                // Each body's factor is dropped before the next one's.
-                guard.before_numeric(&[(i, size)])
-            })
-            .map_err(named)?;
         let (f, up) = (b.load_at(0, 1.0), b.prescribed_at(0, 1.0));
-        let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
-        ku_bodies.push(fk.stiffness().mul_vec(&u));
-        solvers.push(summary::LinearSolverReport::of(&b.model.name, &fk));
+        // Each body's factor is dropped before the next one's.
+        let method = guard.early().bodies[i].linear_solver;
+        let mut check = |size| guard.before_numeric(&[(i, size)]);
+        let (u, ku, residual, report) = match method {
+            linear_solver::LinearMethod::Direct => {
+                let fk = b
+                    .model
+                    .factorize_checked(b.fixed.clone(), &mut check)
+                    .map_err(named)?;
+                let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
+                let ku = fk.stiffness().mul_vec(&u);
+                (
+                    u,
+                    ku,
+                    residual,
+                    summary::LinearSolverReport::of(&b.model.name, &fk),
+                )
+            }
+            linear_solver::LinearMethod::Iterative => {
+                let k = b
+                    .model
+                    .iterative_checked(b.fixed.clone(), &mut check)
+                    .map_err(named)?;
+                let (u, ku, residual, report) = k.solve_checked(&f, &up).map_err(named)?;
+                let report = summary::LinearSolverReport::of_iterative(&b.model.name, &k, report);
+                (u, ku, residual, report)
+            }
+        };
+        ku_bodies.push(ku);
+        solvers.push(report);
         u_bodies.push(u);
         loads.push(f);
         residuals.push(residual);

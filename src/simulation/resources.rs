@@ -23,6 +23,7 @@ use std::f64::consts::PI;
 
 use serde::Serialize;
 
+use super::linear_solver::{self, LinearMethod};
 use crate::error::Error;
 use crate::mechanics::FactorSize;
 use crate::model::ND_MIN_NODES;
@@ -53,6 +54,12 @@ const FACTORISATION_BYTES_PER_NODE: f64 = 13000.0;
 /// Of which freed once the factor is computed (the copy of `K`, the
 /// numeric workspace), before the condensation allocates its dense blocks.
 const FREED_BYTES_PER_NODE: f64 = 6500.0;
+/// Bytes per node of the conjugate-gradient solve besides the
+/// preconditioner's factor: `K` (value and row index per entry, about 200
+/// entries per node, no reduced copy), the linear-triangle stiffness and its
+/// factorisation's workspace, the iteration's vectors and the threads'
+/// accumulators, measured (docs/elastic-bench.md).
+const ITERATIVE_BYTES_PER_NODE: f64 = 5000.0;
 /// A polar grid (an ungraded sector or quarter plate) against a
 /// rectangle's: memory per node and fill, measured on the Hertz cylinder
 /// at 3,317 and 13,033 nodes.
@@ -71,10 +78,13 @@ pub struct BodyEstimate {
     pub nodes: u64,
     /// Nodes per support.
     pub support: f64,
-    /// Stored entries of the Cholesky factor.
+    /// Stored entries of the Cholesky factor (of `K`, or of the
+    /// preconditioner's linear-triangle stiffness with conjugate gradients).
     pub factor_entries: f64,
     /// Bytes.
     pub bytes: f64,
+    /// The solver its `K u = f` takes ([`linear_solver::choose`]).
+    pub linear_solver: LinearMethod,
 }
 
 /// What a scene needs.
@@ -122,6 +132,14 @@ fn factor_entries(alpha_s: f64, nodes: f64) -> f64 {
     let per_node = at_113 * (coupled / 113.0).powf(0.85);
     let dofs = 2.0 * nodes;
     (per_node * nodes).min(dofs * (dofs + 1.0) / 2.0)
+}
+
+/// Stored entries of the Cholesky factor of the linear-triangle stiffness
+/// of `nodes` nodes (the conjugate gradients' preconditioner, about 7
+/// neighbours per node), fitted to the elastic square's factors
+/// (docs/elastic-bench.md): `nnz(L) per node = 22 n^0.21`.
+fn linear_triangle_factor_entries(nodes: f64) -> f64 {
+    22.0 * nodes.powf(0.21) * nodes
 }
 
 /// The sizes of one interface's condensation: its LCP rows per pair are
@@ -200,33 +218,6 @@ pub fn estimate(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error
     let mut bytes = BASE_BYTES;
     // Freed by the last factorisation before the condensation allocates.
     let mut freed: f64 = 0.0;
-    for b in &problem.bodies {
-        let nf = b.nodes as f64;
-        let alpha_s = b.settings.rpim.alpha_s;
-        let (fill, per_node) = if b.polar {
-            (POLAR_FILL, POLAR_BYTES_PER_NODE)
-        } else {
-            (1.0, 1.0)
-        };
-        let factor = (fill * factor_entries(alpha_s, nf)).min(nf * (2.0 * nf + 1.0));
-        let body_bytes = BYTES_PER_FACTOR_ENTRY * factor
-            + per_node * (BUILT_BYTES_PER_NODE + FACTORISATION_BYTES_PER_NODE) * nf;
-        freed += per_node * FREED_BYTES_PER_NODE * nf;
-        bytes += body_bytes;
-        bodies.push(BodyEstimate {
-            name: b.name.clone(),
-            nodes: b.nodes,
-            support: support_nodes(alpha_s, nf),
-            factor_entries: factor,
-            bytes: body_bytes,
-        });
-    }
-    let sizes = contact_sizes(problem);
-    let rows = sizes.iter().map(|s| s.rows).sum();
-    let components: f64 = sizes.iter().map(|s| s.components).sum();
-    let touched: f64 = sizes.iter().map(|s| s.touched).sum();
-    // The condensation's blocks reuse what the factorisations freed.
-    bytes += (condensation_bytes(&[touched], components, rows as f64) - freed).max(0.0);
     let (limit, limit_source) = match limit {
         Some(l) => (l, "--max-memory".to_string()),
         None => match available_memory() {
@@ -237,6 +228,50 @@ pub fn estimate(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error
             ),
         },
     };
+    for (i, b) in problem.bodies.iter().enumerate() {
+        let nf = b.nodes as f64;
+        let alpha_s = b.settings.rpim.alpha_s;
+        let (fill, per_node) = if b.polar {
+            (POLAR_FILL, POLAR_BYTES_PER_NODE)
+        } else {
+            (1.0, 1.0)
+        };
+        let factor = (fill * factor_entries(alpha_s, nf)).min(nf * (2.0 * nf + 1.0));
+        let direct = BYTES_PER_FACTOR_ENTRY * factor
+            + per_node * (BUILT_BYTES_PER_NODE + FACTORISATION_BYTES_PER_NODE) * nf;
+        let p1_factor = linear_triangle_factor_entries(nf);
+        let iterative = BYTES_PER_FACTOR_ENTRY * p1_factor
+            + per_node * (BUILT_BYTES_PER_NODE + ITERATIVE_BYTES_PER_NODE) * nf;
+        let method = linear_solver::choose(
+            problem,
+            i,
+            BASE_BYTES + direct,
+            BASE_BYTES + iterative,
+            limit,
+        )?;
+        let (factor, body_bytes) = match method {
+            LinearMethod::Direct => {
+                freed += per_node * FREED_BYTES_PER_NODE * nf;
+                (factor, direct)
+            }
+            LinearMethod::Iterative => (p1_factor, iterative),
+        };
+        bytes += body_bytes;
+        bodies.push(BodyEstimate {
+            name: b.name.clone(),
+            nodes: b.nodes,
+            support: support_nodes(alpha_s, nf),
+            factor_entries: factor,
+            bytes: body_bytes,
+            linear_solver: method,
+        });
+    }
+    let sizes = contact_sizes(problem);
+    let rows = sizes.iter().map(|s| s.rows).sum();
+    let components: f64 = sizes.iter().map(|s| s.components).sum();
+    let touched: f64 = sizes.iter().map(|s| s.touched).sum();
+    // The condensation's blocks reuse what the factorisations freed.
+    bytes += (condensation_bytes(&[touched], components, rows as f64) - freed).max(0.0);
     Ok(Estimate {
         bodies,
         contact_rows: rows,

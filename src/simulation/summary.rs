@@ -188,14 +188,29 @@ pub struct StageTimes {
 pub struct LinearSolverReport {
     /// Body name.
     pub body: String,
-    /// `sparse_cholesky` (faer).
+    /// `sparse_cholesky` (faer) or `conjugate_gradients`.
     pub method: String,
-    /// `supernodal` or `simplicial`.
+    /// `supernodal` or `simplicial` (of the preconditioner's factor with
+    /// conjugate gradients).
     pub factor: String,
     /// The fill-reducing ordering (`FactorizedStiffness::ordering`).
     pub ordering: String,
-    /// Nonzeros of the Cholesky factor.
+    /// Nonzeros of the Cholesky factor (of `K`, or of the preconditioner).
     pub factor_nnz: usize,
+    /// Conjugate gradients: the preconditioner (`linear_triangles`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preconditioner: Option<String>,
+    /// Conjugate gradients: the iterations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+    /// Conjugate gradients: `||F - K U|| / ||F - K_fp u_p||` on the free
+    /// unknowns at the end (`mechanics::iterative::PCG_RTOL`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_residual: Option<f64>,
+    /// Conjugate gradients: the preconditioned stiffness' condition number
+    /// as the iterations estimated it (`IterativeReport::condition_estimate`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition_estimate: Option<f64>,
 }
 
 impl LinearSolverReport {
@@ -212,6 +227,34 @@ impl LinearSolverReport {
             .into(),
             ordering: k.ordering().into(),
             factor_nnz: k.factor_nnz(),
+            preconditioner: None,
+            iterations: None,
+            relative_residual: None,
+            condition_estimate: None,
+        }
+    }
+
+    /// The report of body `name`'s conjugate-gradient solve.
+    pub fn of_iterative(
+        name: &str,
+        k: &crate::mechanics::IterativeStiffness,
+        report: crate::mechanics::IterativeReport,
+    ) -> Self {
+        Self {
+            body: name.to_string(),
+            method: "conjugate_gradients".into(),
+            factor: if k.is_supernodal() {
+                "supernodal"
+            } else {
+                "simplicial"
+            }
+            .into(),
+            ordering: k.ordering().into(),
+            factor_nnz: k.preconditioner_nnz(),
+            preconditioner: Some("linear_triangles".into()),
+            iterations: Some(report.iterations),
+            relative_residual: Some(report.relative_residual),
+            condition_estimate: Some(report.condition_estimate),
         }
     }
 }

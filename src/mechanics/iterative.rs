@@ -1,0 +1,284 @@
+//! Preconditioned conjugate gradients for `K U = F` with essential
+//! conditions on nodal values, for bodies whose Cholesky factor would not
+//! fit or would take too long (the wide LC-RPIM stencil fills it about 15
+//! times more than the same nodes' linear triangles do).
+//!
+//! The fixed unknowns are eliminated as in the direct solve
+//! ([`super::solve`]): `u_p` on them, `F - K_fp u_p` on the others. The
+//! preconditioner is the Cholesky factor of the linear-triangle stiffness of
+//! the same nodes with the same unknowns fixed
+//! ([`super::linear_triangles`]). `K` is applied from its upper triangle on
+//! every thread (each thread's columns into its own accumulator).
+
+use super::assembly::Stiffness;
+use super::solve::FactorizedStiffness;
+use crate::error::Error;
+use rayon::prelude::*;
+
+/// The iteration stops when `||F - K U||` on the free unknowns is at most
+/// this fraction of `||F - K_fp u_p||` (its value at `U = 0`): two decades
+/// below the direct solve's acceptance bar ([`super::MAX_RELATIVE_RESIDUAL`],
+/// relative to `||(F, K U)||`).
+pub const PCG_RTOL: f64 = 1e-10;
+/// Iterations at most, beyond which the solve is an error.
+pub const PCG_MAX_ITERATIONS: usize = 5000;
+
+/// How an iterative solve went.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterativeReport {
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+    /// `||F - K U|| / ||F - K_fp u_p||` on the free unknowns at the end.
+    pub relative_residual: f64,
+    /// The condition number of the preconditioned stiffness as the
+    /// iterations saw it (extreme eigenvalues of their Lanczos matrix):
+    /// independent of the node count when the preconditioner is equivalent.
+    pub condition_estimate: f64,
+}
+
+/// `K` with its fixed unknowns and the factorised linear-triangle
+/// preconditioner.
+#[derive(Debug, Clone)]
+pub struct IterativeStiffness {
+    k: Stiffness,
+    fixed: Vec<bool>,
+    preconditioner: FactorizedStiffness,
+}
+
+impl IterativeStiffness {
+    /// `k` with `fixed` held, preconditioned by the factorised
+    /// `preconditioner` (the same unknowns fixed).
+    pub fn new(k: Stiffness, preconditioner: FactorizedStiffness) -> Result<Self, Error> {
+        if preconditioner.ndof() != k.ndof {
+            return Err(Error::numerical(
+                "the preconditioner's unknowns differ from the stiffness'",
+            ));
+        }
+        let fixed = preconditioner.fixed().to_vec();
+        Ok(Self {
+            k,
+            fixed,
+            preconditioner,
+        })
+    }
+
+    /// The stiffness.
+    pub fn stiffness(&self) -> &Stiffness {
+        &self.k
+    }
+
+    /// Nonzeros of the preconditioner's Cholesky factor.
+    pub fn preconditioner_nnz(&self) -> usize {
+        self.preconditioner.factor_nnz()
+    }
+
+    /// Whether the preconditioner's factor is supernodal.
+    pub fn is_supernodal(&self) -> bool {
+        self.preconditioner.is_supernodal()
+    }
+
+    /// The preconditioner's fill-reducing ordering.
+    pub fn ordering(&self) -> &'static str {
+        self.preconditioner.ordering()
+    }
+
+    /// `y = K x` from the upper triangle, in parallel over column blocks.
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        parallel_mul(&self.k, x)
+    }
+
+    /// [`IterativeStiffness::solve`], then the direct solve's acceptance
+    /// test ([`super::MAX_RELATIVE_RESIDUAL`] on `||K U - F||` over the free
+    /// unknowns relative to `||(F, K U)||`): returns `(U, K U, that
+    /// residual, the report)`.
+    pub fn solve_checked(
+        &self,
+        f: &[f64],
+        u_prescribed: &[f64],
+    ) -> Result<(Vec<f64>, Vec<f64>, f64, IterativeReport), Error> {
+        let (u, report) = self.solve(f, u_prescribed)?;
+        let ku = self.apply(&u);
+        let (mut r2, mut s2) = (0.0, 0.0);
+        for d in 0..u.len() {
+            if !self.fixed[d] {
+                r2 += (ku[d] - f[d]).powi(2);
+            }
+            s2 += f[d].powi(2) + ku[d].powi(2);
+        }
+        let r = if s2 > 0.0 {
+            (r2 / s2).sqrt()
+        } else {
+            r2.sqrt()
+        };
+        if r.is_finite() && r <= super::MAX_RELATIVE_RESIDUAL {
+            Ok((u, ku, r, report))
+        } else {
+            Err(Error::numerical(format!(
+                "relative equilibrium residual {r:.2e} after conjugate gradients exceeds {:e}",
+                super::MAX_RELATIVE_RESIDUAL
+            )))
+        }
+    }
+
+    /// Solves `K U = F` with `U = u_prescribed` on the fixed unknowns to
+    /// [`PCG_RTOL`]; an error if it does not get there in
+    /// [`PCG_MAX_ITERATIONS`].
+    pub fn solve(
+        &self,
+        f: &[f64],
+        u_prescribed: &[f64],
+    ) -> Result<(Vec<f64>, IterativeReport), Error> {
+        let n = self.k.ndof;
+        let mut u: Vec<f64> = (0..n)
+            .map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 })
+            .collect();
+        let ku = self.apply(&u);
+        let mut r: Vec<f64> = (0..n)
+            .map(|i| if self.fixed[i] { 0.0 } else { f[i] - ku[i] })
+            .collect();
+        let norm0 = norm(&r);
+        if norm0 == 0.0 {
+            return Ok((
+                u,
+                IterativeReport {
+                    iterations: 0,
+                    relative_residual: 0.0,
+                    condition_estimate: 1.0,
+                },
+            ));
+        }
+        let mut z = self.precondition(&r);
+        let mut p = z.clone();
+        let mut rz = dot(&r, &z);
+        let mut rel = 1.0;
+        let mut coeffs: Vec<(f64, f64)> = Vec::new();
+        for it in 1..=PCG_MAX_ITERATIONS {
+            let mut q = self.apply(&p);
+            for (i, qi) in q.iter_mut().enumerate() {
+                if self.fixed[i] {
+                    *qi = 0.0;
+                }
+            }
+            let pq = dot(&p, &q);
+            if pq.is_nan() || pq <= 0.0 {
+                return Err(Error::numerical(format!(
+                    "conjugate gradients broke down at iteration {it} (p^T K p = {pq:.3e}): \
+                     the stiffness is not positive definite on the free unknowns"
+                )));
+            }
+            let alpha = rz / pq;
+            axpy(alpha, &p, &mut u);
+            axpy(-alpha, &q, &mut r);
+            rel = norm(&r) / norm0;
+            if rel <= PCG_RTOL {
+                coeffs.push((alpha, 0.0));
+                return Ok((
+                    u,
+                    IterativeReport {
+                        iterations: it,
+                        relative_residual: rel,
+                        condition_estimate: lanczos_condition(&coeffs),
+                    },
+                ));
+            }
+            z = self.precondition(&r);
+            let rz_new = dot(&r, &z);
+            let beta = rz_new / rz;
+            coeffs.push((alpha, beta));
+            rz = rz_new;
+            p.par_iter_mut()
+                .zip(&z)
+                .for_each(|(pi, zi)| *pi = zi + beta * *pi);
+        }
+        Err(Error::numerical(format!(
+            "conjugate gradients did not converge in {PCG_MAX_ITERATIONS} iterations \
+             (relative residual {rel:.2e}, wanted {PCG_RTOL:e}): set \
+             analysis.linear_solver = \"direct\""
+        )))
+    }
+
+    fn precondition(&self, r: &[f64]) -> Vec<f64> {
+        let mut z = faer::Mat::<f64>::from_fn(r.len(), 1, |i, _| r[i]);
+        self.preconditioner.solve_in_place(z.as_mut());
+        (0..r.len()).map(|i| z[(i, 0)]).collect()
+    }
+}
+
+/// `lambda_max / lambda_min` of the Lanczos tridiagonal of the iterations'
+/// `(alpha_j, beta_j)`: `T_jj = 1 / alpha_j + beta_{j-1} / alpha_{j-1}`,
+/// `T_j,j+1 = sqrt(beta_j) / alpha_j`.
+fn lanczos_condition(coeffs: &[(f64, f64)]) -> f64 {
+    let m = coeffs.len();
+    let mut t = nalgebra::DMatrix::<f64>::zeros(m, m);
+    for (j, &(a, b)) in coeffs.iter().enumerate() {
+        t[(j, j)] = 1.0 / a;
+        if j > 0 {
+            let (pa, pb) = coeffs[j - 1];
+            t[(j, j)] += pb / pa;
+        }
+        if j + 1 < m {
+            t[(j, j + 1)] = b.sqrt() / a;
+            t[(j + 1, j)] = b.sqrt() / a;
+        }
+    }
+    let e = t.symmetric_eigenvalues();
+    e.max() / e.min()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.par_iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    y.par_iter_mut()
+        .zip(x)
+        .for_each(|(yi, xi)| *yi += alpha * xi);
+}
+
+/// `K x` from the upper triangle: the columns in one block per thread, each
+/// into its own accumulator, then summed.
+pub fn parallel_mul(k: &Stiffness, x: &[f64]) -> Vec<f64> {
+    let n = k.ndof;
+    let blocks = rayon::current_num_threads().max(1);
+    if blocks == 1 || n < 4096 {
+        return k.mul_vec(x);
+    }
+    // Blocks of about equal nonzeros.
+    let nnz = k.col_ptr[n];
+    let mut bounds = vec![0];
+    for b in 1..blocks {
+        let target = nnz * b / blocks;
+        let c = k.col_ptr.partition_point(|&p| p < target).min(n);
+        bounds.push(c.max(*bounds.last().unwrap_or(&0)));
+    }
+    bounds.push(n);
+    let parts: Vec<Vec<f64>> = (0..blocks)
+        .into_par_iter()
+        .map(|b| {
+            let mut y = vec![0.0; n];
+            for c in bounds[b]..bounds[b + 1] {
+                let mut yc = 0.0;
+                let xc = x[c];
+                for p in k.col_ptr[c]..k.col_ptr[c + 1] {
+                    let r = k.row_idx[p];
+                    let v = k.values[p];
+                    yc += v * x[r];
+                    if r != c {
+                        y[r] += v * xc;
+                    }
+                }
+                y[c] += yc;
+            }
+            y
+        })
+        .collect();
+    let mut y = vec![0.0; n];
+    y.par_iter_mut().enumerate().for_each(|(i, yi)| {
+        *yi = parts.iter().map(|p| p[i]).sum();
+    });
+    y
+}
