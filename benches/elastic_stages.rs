@@ -14,7 +14,7 @@ use lcrpim::geometry::voronoi::Cells;
 use lcrpim::geometry::{nodes, BoundaryMap};
 use lcrpim::mechanics::{
     linear_triangles, FactorizedStiffness, IterativeStiffness, LoadVector, Material, PlaneMode,
-    SmoothedStrains, Stiffness,
+    Preconditioner, SmoothedStrains, Stiffness,
 };
 use lcrpim::rpim::{RpimParams, ShapeFunctions};
 use std::time::Instant;
@@ -93,8 +93,9 @@ fn one(n_target: usize) {
         let p1 =
             linear_triangles::stiffness(&s.points, &tris, &material, PlaneMode::PlaneStress, &k);
         let order = order_of(&p1);
-        let pre = FactorizedStiffness::with_ordering(p1, fixed, order).unwrap();
-        let solver = IterativeStiffness::new(k, pre).unwrap();
+        let pre =
+            Preconditioner::new(&p1, fixed.clone(), order, "custom", &mut |_| Ok(())).unwrap();
+        let solver = IterativeStiffness::new(k, fixed, pre).unwrap();
         let t_fact = t.elapsed().as_secs_f64();
         let t = Instant::now();
         let (u, report) = solver.solve(&f.f, &vec![0.0; 2 * s.points.len()]).unwrap();

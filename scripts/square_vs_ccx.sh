@@ -2,8 +2,8 @@
 # Our elastic solve against CalculiX on the plain elastic square of
 # benches/elastic_stages.rs: unit square, regular M x M nodes, left edge
 # clamped, uniform traction (1, 0) on the right edge, plane stress, E = 100,
-# nu = 0.3, RPIM alpha_s 2.5, alpha_c 0.1, q 1.05, subcell_weight 0 (as the
-# bench's SmoothedStrains::new(.., 0.0)); CalculiX solves CPS4 elements on
+# nu = 0.3, the scene defaults (RPIM alpha_s 2.5, alpha_c 0.1, q 1.05,
+# subcell_weight 0.1; `lcrpim run` picks its linear solver, `auto`); CalculiX solves CPS4 elements on
 # the same nodes (scripts/ccx/square.py; a different discretisation, so the
 # displacements differ by the discretisation errors of both). For each M the
 # two run interleaved REPS times, each under /usr/bin/time -v; prints a
@@ -14,10 +14,15 @@
 #
 # Usage: scripts/square_vs_ccx.sh [-r REPS] [-b BIN] M ...
 #   default REPS 3, BIN target/release/lcrpim. EXTRA_TOML (if set) is
-#   appended to our scene (e.g. EXTRA_TOML=$'[solver]\n...'); it cannot
-#   repeat keys of the tables written here. Our VTK output is off (ccx only
-#   writes its .dat). ccx uses 1 thread unless OMP_NUM_THREADS is set.
+#   appended to our scene, which ends in [analysis]: bare keys go there
+#   (EXTRA_TOML='linear_solver = "iterative"'), tables may follow; it cannot
+#   repeat the keys or tables written here. Our VTK output is off (ccx only
+#   writes its .dat). ccx gets every core, as ours does (OMP_NUM_THREADS and
+#   CCX_NPROC_EQUATION_SOLVER default to nproc; the table says how many its
+#   solver used).
 set -euo pipefail
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-$(nproc)}"
+export CCX_NPROC_EQUATION_SOLVER="${CCX_NPROC_EQUATION_SOLVER:-$(nproc)}"
 cd "$(dirname "$0")/.."
 reps=3
 bin=target/release/lcrpim
@@ -38,14 +43,10 @@ rows="$tmp/rows.tsv"
 : > "$rows"
 for m in "$@"; do
   cat > "$tmp/square$m.toml" <<EOF
-[analysis]
-plane = "plane_stress"
-
 [rpim]
 alpha_s = 2.5
 alpha_c = 0.1
 q = 1.05
-subcell_weight = 0.0
 
 [output]
 vtk = false
@@ -70,6 +71,9 @@ uy = 0.0
 [[body.load]]
 edge = "right"
 traction = [1.0, 0.0]
+
+[analysis]
+plane = "plane_stress"
 EOF
   [ -n "${EXTRA_TOML:-}" ] && printf '\n%s\n' "$EXTRA_TOML" >> "$tmp/square$m.toml"
   mkdir -p "$tmp/ccx$m"
@@ -127,7 +131,9 @@ for m in map(int, ms):
     umax_c = max(math.hypot(*b) for _, b in pairs)
     diff = max(math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in pairs)
     ls = json.load(open(f"{tmp}/out{m}/summary.json")).get("linear_solver") or [{}]
-    solver = "/".join(str(v) for k, v in ls[0].items() if k not in ("body", "factor_nnz"))
+    solver = "/".join(str(ls[0][k]) for k in ("method", "factor", "ordering") if k in ls[0])
+    if "iterations" in ls[0]:
+        solver += f", {ls[0]['iterations']} it., res. {ls[0].get('relative_residual', float('nan')):.1e}"
     (to, ro), (tc, rc) = [(st.median(s for s, _ in runs[w, m]), st.median(r for _, r in runs[w, m]))
                           for w in ("ours", "ccx")]
     print(f"| {m} | {m * m} | {to:.2f} | {ro / 1e6:.0f} | {tc:.2f} | {rc / 1e6:.0f} | {to / tc:.2f} | "

@@ -10,7 +10,7 @@ use crate::mechanics::smoothing::{
 };
 use crate::mechanics::{
     check_rigid_modes, linear_triangles, FactorSize, FactorizedStiffness, IterativeStiffness,
-    LoadVector, Material, PlaneMode, SmoothedStrains, Stiffness,
+    LoadVector, Material, PlaneMode, Preconditioner, SmoothedStrains, Stiffness,
 };
 use crate::rpim::{RpimParams, ShapeFunctions, ShapeValues};
 use std::time::{Duration, Instant};
@@ -290,14 +290,14 @@ impl BodyModel {
         let p1 =
             linear_triangles::stiffness(&self.nodes, &triangles, &self.material, self.mode, &k);
         let order = (self.nodes.len() > ND_MIN_NODES).then(|| nested_dissection(&p1, &self.nodes));
-        let preconditioner = FactorizedStiffness::with_named_ordering_checked(
-            p1,
-            fixed,
+        let preconditioner = Preconditioner::new(
+            &p1,
+            fixed.clone(),
             order,
             "nested_dissection",
             before_numeric,
         )?;
-        IterativeStiffness::new(k, preconditioner)
+        IterativeStiffness::new(k, fixed, preconditioner)
     }
 
     /// Why a stiffness whose rigid modes the supports (or Eq. 4.20) hold

@@ -14,6 +14,15 @@ use crate::geometry::{Domain, Point};
 use crate::rpim::ShapeValues;
 use rayon::prelude::*;
 
+/// Nodes assembled at a time ([`Stiffness::assemble`]).
+const ASSEMBLY_BATCH: usize = 1 << 16;
+
+thread_local! {
+    /// Each thread's position of a node in the column being assembled
+    /// (`u32::MAX`: absent), kept between columns.
+    static POSITIONS: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Upper triangle of the symmetric stiffness, compressed sparse columns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stiffness {
@@ -67,79 +76,98 @@ impl Stiffness {
                 fill[k as usize] += 1;
             }
         }
-        // Per node: the two columns 2k and 2k+1 (upper part).
-        let cols: Vec<(Vec<usize>, Vec<f64>, Vec<f64>)> = (0..n)
-            .into_par_iter()
-            .map_init(
-                || vec![u32::MAX; n],
-                |pos, k| {
-                    let cj = &inv[count[k]..count[k + 1]];
-                    let mut nb: Vec<u32> = cj
-                        .iter()
-                        .flat_map(|&j| quad[j as usize].0.nodes.iter().copied())
-                        .filter(|&l| l as usize <= k)
-                        .collect();
-                    nb.sort_unstable();
-                    nb.dedup();
-                    for (i, &l) in nb.iter().enumerate() {
-                        pos[l as usize] = i as u32;
+        // Per node: the two columns 2k and 2k+1 (upper part), in batches
+        // of nodes so that the per-node columns never hold more than a
+        // batch's share of `K` beside it.
+        let column = |pos: &mut Vec<u32>, k: usize| -> (Vec<usize>, Vec<f64>, Vec<f64>) {
+            let cj = &inv[count[k]..count[k + 1]];
+            let mut nb: Vec<u32> = cj
+                .iter()
+                .flat_map(|&j| quad[j as usize].0.nodes.iter().copied())
+                .filter(|&l| l as usize <= k)
+                .collect();
+            nb.sort_unstable();
+            nb.dedup();
+            for (i, &l) in nb.iter().enumerate() {
+                pos[l as usize] = i as u32;
+            }
+            // blocks[i] = 2x2 block K_(l,k) for l = nb[i]
+            let mut blocks = vec![[[0.0f64; 2]; 2]; nb.len()];
+            for &j in cj {
+                let (c, area) = quad[j as usize];
+                let a = c
+                    .nodes
+                    .binary_search(&(k as u32))
+                    .expect("node in its cell support");
+                let dbk = db(&D, c.bx[a], c.by[a]);
+                for (b, &l) in c.nodes.iter().enumerate() {
+                    if l as usize > k {
+                        continue;
                     }
-                    // blocks[i] = 2x2 block K_(l,k) for l = nb[i]
-                    let mut blocks = vec![[[0.0f64; 2]; 2]; nb.len()];
-                    for &j in cj {
-                        let (c, area) = quad[j as usize];
-                        let a = c
-                            .nodes
-                            .binary_search(&(k as u32))
-                            .expect("node in its cell support");
-                        let dbk = db(&D, c.bx[a], c.by[a]);
-                        for (b, &l) in c.nodes.iter().enumerate() {
-                            if l as usize > k {
-                                continue;
-                            }
-                            let (bx, by) = (c.bx[b] * area, c.by[b] * area);
-                            let blk = &mut blocks[pos[l as usize] as usize];
-                            // B_l^T (D B_k): rows of B_l^T are [bx, 0, by] and [0, by, bx].
-                            for col in 0..2 {
-                                blk[0][col] += bx * dbk[0][col] + by * dbk[2][col];
-                                blk[1][col] += by * dbk[1][col] + bx * dbk[2][col];
-                            }
-                        }
+                    let (bx, by) = (c.bx[b] * area, c.by[b] * area);
+                    let blk = &mut blocks[pos[l as usize] as usize];
+                    // B_l^T (D B_k): rows of B_l^T are [bx, 0, by] and [0, by, bx].
+                    for col in 0..2 {
+                        blk[0][col] += bx * dbk[0][col] + by * dbk[2][col];
+                        blk[1][col] += by * dbk[1][col] + bx * dbk[2][col];
                     }
-                    for &l in &nb {
-                        pos[l as usize] = u32::MAX;
-                    }
-                    let mut rows = Vec::with_capacity(2 * nb.len());
-                    let mut v0 = Vec::with_capacity(2 * nb.len());
-                    let mut v1 = Vec::with_capacity(2 * nb.len());
-                    for (i, &l) in nb.iter().enumerate() {
-                        let l = l as usize;
-                        rows.push(2 * l);
-                        rows.push(2 * l + 1);
-                        v0.push(blocks[i][0][0]);
-                        v0.push(blocks[i][1][0]);
-                        v1.push(blocks[i][0][1]);
-                        v1.push(blocks[i][1][1]);
-                    }
-                    (rows, v0, v1)
-                },
-            )
-            .collect();
+                }
+            }
+            for &l in &nb {
+                pos[l as usize] = u32::MAX;
+            }
+            let mut rows = Vec::with_capacity(2 * nb.len());
+            let mut v0 = Vec::with_capacity(2 * nb.len());
+            let mut v1 = Vec::with_capacity(2 * nb.len());
+            for (i, &l) in nb.iter().enumerate() {
+                let l = l as usize;
+                rows.push(2 * l);
+                rows.push(2 * l + 1);
+                v0.push(blocks[i][0][0]);
+                v0.push(blocks[i][1][0]);
+                v1.push(blocks[i][0][1]);
+                v1.push(blocks[i][1][1]);
+            }
+            (rows, v0, v1)
+        };
         let mut col_ptr = Vec::with_capacity(2 * n + 1);
         col_ptr.push(0);
-        let nnz: usize = cols.iter().map(|c| 2 * c.0.len() - 1).sum();
-        let mut row_idx = Vec::with_capacity(nnz);
-        let mut values = Vec::with_capacity(nnz);
-        for (k, (rows, v0, v1)) in cols.into_iter().enumerate() {
-            // Column 2k: rows up to 2k (drop the last row 2k+1).
-            let m = rows.len() - 1;
-            row_idx.extend_from_slice(&rows[..m]);
-            values.extend_from_slice(&v0[..m]);
-            col_ptr.push(row_idx.len());
-            row_idx.extend_from_slice(&rows);
-            values.extend_from_slice(&v1);
-            col_ptr.push(row_idx.len());
-            debug_assert_eq!(rows[m], 2 * k + 1);
+        let mut row_idx: Vec<usize> = Vec::new();
+        let mut values: Vec<f64> = Vec::new();
+        let mut start = 0;
+        while start < n {
+            let end = (start + ASSEMBLY_BATCH).min(n);
+            let cols: Vec<(Vec<usize>, Vec<f64>, Vec<f64>)> = (start..end)
+                .into_par_iter()
+                .map(|k| {
+                    POSITIONS.with(|p| {
+                        let mut pos = p.borrow_mut();
+                        if pos.len() < n {
+                            *pos = vec![u32::MAX; n];
+                        }
+                        column(&mut pos, k)
+                    })
+                })
+                .collect();
+            let batch: usize = cols.iter().map(|c| 2 * c.0.len() - 1).sum();
+            if start == 0 {
+                // The first batch's density for the whole body, 10 % over.
+                let total = batch as f64 * n as f64 / end as f64 * 1.1;
+                row_idx.reserve(total as usize);
+                values.reserve(total as usize);
+            }
+            for (k, (rows, v0, v1)) in (start..end).zip(cols) {
+                // Column 2k: rows up to 2k (drop the last row 2k+1).
+                let m = rows.len() - 1;
+                row_idx.extend_from_slice(&rows[..m]);
+                values.extend_from_slice(&v0[..m]);
+                col_ptr.push(row_idx.len());
+                row_idx.extend_from_slice(&rows);
+                values.extend_from_slice(&v1);
+                col_ptr.push(row_idx.len());
+                debug_assert_eq!(rows[m], 2 * k + 1);
+            }
+            start = end;
         }
         Self {
             ndof: 2 * n,

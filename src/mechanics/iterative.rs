@@ -11,7 +11,8 @@
 //! every thread (each thread's columns into its own accumulator).
 
 use super::assembly::Stiffness;
-use super::solve::FactorizedStiffness;
+use super::node_blocks::NodeBlocks;
+use super::preconditioner::Preconditioner;
 use crate::error::Error;
 use rayon::prelude::*;
 
@@ -36,35 +37,47 @@ pub struct IterativeReport {
     pub condition_estimate: f64,
 }
 
+/// How `K x` is formed.
+#[derive(Debug, Clone)]
+enum Operator {
+    /// By node blocks (the stiffness as assembled).
+    Blocks(NodeBlocks),
+    /// From the upper triangle's columns (any other pattern).
+    Columns(Stiffness),
+}
+
 /// `K` with its fixed unknowns and the factorised linear-triangle
 /// preconditioner.
 #[derive(Debug, Clone)]
 pub struct IterativeStiffness {
-    k: Stiffness,
+    k: Operator,
     fixed: Vec<bool>,
-    preconditioner: FactorizedStiffness,
+    preconditioner: Preconditioner,
 }
 
 impl IterativeStiffness {
     /// `k` with `fixed` held, preconditioned by the factorised
     /// `preconditioner` (the same unknowns fixed).
-    pub fn new(k: Stiffness, preconditioner: FactorizedStiffness) -> Result<Self, Error> {
-        if preconditioner.ndof() != k.ndof {
+    pub fn new(
+        k: Stiffness,
+        fixed: Vec<bool>,
+        preconditioner: Preconditioner,
+    ) -> Result<Self, Error> {
+        if fixed.len() != k.ndof {
             return Err(Error::numerical(
-                "the preconditioner's unknowns differ from the stiffness'",
+                "the fixed mask's length differs from the number of unknowns",
             ));
         }
-        let fixed = preconditioner.fixed().to_vec();
+        // The node blocks replace the columns (freed here).
+        let k = match NodeBlocks::new(&k) {
+            Some(b) => Operator::Blocks(b),
+            None => Operator::Columns(k),
+        };
         Ok(Self {
             k,
             fixed,
             preconditioner,
         })
-    }
-
-    /// The stiffness.
-    pub fn stiffness(&self) -> &Stiffness {
-        &self.k
     }
 
     /// Nonzeros of the preconditioner's Cholesky factor.
@@ -82,9 +95,12 @@ impl IterativeStiffness {
         self.preconditioner.ordering()
     }
 
-    /// `y = K x` from the upper triangle, in parallel over column blocks.
+    /// `y = K x`, in parallel over column blocks.
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
-        parallel_mul(&self.k, x)
+        match &self.k {
+            Operator::Blocks(b) => b.mul(x),
+            Operator::Columns(k) => parallel_mul(k, x),
+        }
     }
 
     /// [`IterativeStiffness::solve`], then the direct solve's acceptance
@@ -128,7 +144,7 @@ impl IterativeStiffness {
         f: &[f64],
         u_prescribed: &[f64],
     ) -> Result<(Vec<f64>, IterativeReport), Error> {
-        let n = self.k.ndof;
+        let n = self.fixed.len();
         let mut u: Vec<f64> = (0..n)
             .map(|i| if self.fixed[i] { u_prescribed[i] } else { 0.0 })
             .collect();
@@ -198,9 +214,12 @@ impl IterativeStiffness {
     }
 
     fn precondition(&self, r: &[f64]) -> Vec<f64> {
-        let mut z = faer::Mat::<f64>::from_fn(r.len(), 1, |i, _| r[i]);
-        self.preconditioner.solve_in_place(z.as_mut());
-        (0..r.len()).map(|i| z[(i, 0)]).collect()
+        self.preconditioner.apply(r)
+    }
+
+    /// Whether the preconditioner's factor is in single precision.
+    pub fn is_single_precision(&self) -> bool {
+        self.preconditioner.is_single()
     }
 }
 
