@@ -133,7 +133,7 @@ fn estimated(text: &str, limit: f64) -> Result<(LinearMethod, f64), lcrpim::Erro
 fn auto_takes_conjugate_gradients_for_large_bodies_and_where_only_they_fit() {
     let plenty = 1e12;
     assert_eq!(
-        chosen(&square(101, ""), plenty).unwrap(),
+        chosen(&square(71, ""), plenty).unwrap(),
         LinearMethod::Direct
     );
     assert_eq!(
@@ -145,20 +145,20 @@ fn auto_takes_conjugate_gradients_for_large_bodies_and_where_only_they_fit() {
         LinearMethod::Direct
     );
     assert_eq!(
-        chosen(&square(101, "linear_solver = \"iterative\""), plenty).unwrap(),
+        chosen(&square(71, "linear_solver = \"iterative\""), plenty).unwrap(),
         LinearMethod::Iterative
     );
     // Between the direct solve's estimate and the iterative one's, only
     // conjugate gradients fit.
-    let direct = estimated(&square(101, ""), plenty).unwrap().1;
-    let iterative = estimated(&square(101, "linear_solver = \"iterative\""), plenty)
+    let direct = estimated(&square(71, ""), plenty).unwrap().1;
+    let iterative = estimated(&square(71, "linear_solver = \"iterative\""), plenty)
         .unwrap()
         .1;
-    println!("101 x 101: direct {direct:.3e} bytes, iterative {iterative:.3e}");
+    println!("71 x 71: direct {direct:.3e} bytes, iterative {iterative:.3e}");
     assert!(iterative < 0.7 * direct);
     let between = 0.5 * (direct + iterative);
     assert_eq!(
-        chosen(&square(101, ""), between).unwrap(),
+        chosen(&square(71, ""), between).unwrap(),
         LinearMethod::Iterative
     );
     // The paper's SCNI (sub-cell weight 0) keeps the Cholesky while it fits.
@@ -217,4 +217,20 @@ fn the_node_blocks_and_the_threads_multiply_as_the_columns_do() {
     let mut odd = k.clone();
     odd.row_idx[odd.col_ptr[3]] = 1;
     assert!(NodeBlocks::new(&odd).is_none());
+}
+
+#[test]
+fn a_refused_direct_solve_names_the_iterative_one() {
+    use lcrpim::simulation::resources::check;
+    let text = square(301, "linear_solver = \"direct\"");
+    let scene = parse_scene(&text, Path::new("<test>")).unwrap();
+    let problem = Problem::from_scene(&scene, Path::new(".")).unwrap();
+    let err = check(&problem, Some(1e9)).unwrap_err().to_string();
+    assert!(err.contains("linear_solver = \"iterative\""), "{err}");
+    // `auto` takes conjugate gradients there, which fit.
+    let auto = square(301, "");
+    let scene = parse_scene(&auto, Path::new("<test>")).unwrap();
+    let problem = Problem::from_scene(&scene, Path::new(".")).unwrap();
+    let e = check(&problem, Some(1e9)).unwrap();
+    assert_eq!(e.bodies[0].linear_solver, LinearMethod::Iterative);
 }

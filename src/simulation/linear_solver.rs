@@ -12,11 +12,13 @@ use crate::error::Error;
 use crate::scene::{LinearSolverSpec, Problem};
 use serde::Serialize;
 
-/// Above this many nodes `auto` takes conjugate gradients where a body
-/// qualifies: measured on the elastic square (docs/elastic-bench.md), the
-/// two cost about the same at 10^4 nodes and conjugate gradients are 2.5
-/// times faster at 10^5.
-pub const ITERATIVE_MIN_NODES: u64 = 30_000;
+/// From this many nodes `auto` takes conjugate gradients where a body
+/// qualifies: measured on the elastic square at the default sub-cell
+/// weight (docs/elastic-bench.md#conjugate-gradients), the two cost the
+/// same at 10^3 nodes, conjugate gradients take 0.63 of the Cholesky's
+/// time at 10^4 nodes, 0.47 at 3 * 10^4 and 0.33 at 10^5 (and 0.4, 0.33,
+/// 0.28 of its memory).
+pub const ITERATIVE_MIN_NODES: u64 = 10_000;
 
 /// How a body is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -330,10 +330,23 @@ pub fn check(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error> {
             e.bytes,
             e.contact_rows,
             i,
-            &format!(
-                "a Cholesky factor of about {:.2e} entries",
-                largest.factor_entries
-            ),
+            &match largest.linear_solver {
+                LinearMethod::Iterative => format!(
+                    "conjugate gradients with a preconditioner factor of about {:.2e} entries",
+                    largest.factor_entries
+                ),
+                LinearMethod::Direct => {
+                    let hint = if linear_solver::iterative_excluded(problem).is_none() {
+                        " (analysis.linear_solver = \"iterative\" needs far less)"
+                    } else {
+                        ""
+                    };
+                    format!(
+                        "a Cholesky factor of about {:.2e} entries{hint}",
+                        largest.factor_entries
+                    )
+                }
+            },
         ));
     }
     Ok(e)
