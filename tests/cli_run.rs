@@ -72,13 +72,16 @@ fn refused(name: &str, text: &str, extra: &[&str], field: &str, words: &[&str]) 
 #[test]
 fn what_cannot_fit_is_refused_before_it_is_built() {
     // 2e6 nodes: today's guard let it through and it aborted after 161 s.
+    // Conjugate gradients need about 28 GB there (a 10^6-node square peaks
+    // at 12 GB), the Cholesky far more: refused under a limit of 16 GB on
+    // any machine.
     refused(
         "huge-grid",
         &block_scene(
             r#"{ shape = "rectangle", origin = [0.0, 0.0], width = 4.0, height = 4.0, nx = 1414, ny = 1414 }"#,
             "",
         ),
-        &[],
+        &["--max-memory", "16G"],
         "body[0].geometry",
         &[
             "needs about",

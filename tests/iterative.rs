@@ -225,12 +225,12 @@ fn a_refused_direct_solve_names_the_iterative_one() {
     let text = square(301, "linear_solver = \"direct\"");
     let scene = parse_scene(&text, Path::new("<test>")).unwrap();
     let problem = Problem::from_scene(&scene, Path::new(".")).unwrap();
-    let err = check(&problem, Some(1e9)).unwrap_err().to_string();
+    let err = check(&problem, Some(2e9)).unwrap_err().to_string();
     assert!(err.contains("linear_solver = \"iterative\""), "{err}");
     // `auto` takes conjugate gradients there, which fit.
     let auto = square(301, "");
     let scene = parse_scene(&auto, Path::new("<test>")).unwrap();
     let problem = Problem::from_scene(&scene, Path::new(".")).unwrap();
-    let e = check(&problem, Some(1e9)).unwrap();
+    let e = check(&problem, Some(2e9)).unwrap();
     assert_eq!(e.bodies[0].linear_solver, LinearMethod::Iterative);
 }

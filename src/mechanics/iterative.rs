@@ -4,11 +4,12 @@
 //! times more than the same nodes' linear triangles do).
 //!
 //! The fixed unknowns are eliminated as in the direct solve
-//! ([`super::solve`]): `u_p` on them, `F - K_fp u_p` on the others. The
-//! preconditioner is the Cholesky factor of the linear-triangle stiffness of
-//! the same nodes with the same unknowns fixed
-//! ([`super::linear_triangles`]). `K` is applied from its upper triangle on
-//! every thread (each thread's columns into its own accumulator).
+//! (`mechanics::solve`): `u_p` on them, `F - K_fp u_p` on the others. The
+//! preconditioner is the single-precision Cholesky factor of the
+//! linear-triangle stiffness of the same nodes with the same unknowns fixed
+//! ([`super::linear_triangles`], [`super::preconditioner`]). `K x` reads
+//! `K` by 2 x 2 node blocks ([`super::node_blocks`]) on every thread (each
+//! thread's columns into its own accumulator).
 
 use super::assembly::Stiffness;
 use super::node_blocks::NodeBlocks;

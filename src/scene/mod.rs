@@ -32,11 +32,11 @@ pub use build::{build_body, BodySettings, BuiltBody};
 pub use files::{open_regular_file, read_regular_file, MAX_NODE_FILE_BYTES};
 pub use parse::{load_scene, parse_scene};
 pub use problem::{
-    interface_law, Body, ContactOptions, Hertz, Interface, Outputs, Problem, Rigid, RigidForce,
-    RigidLoad, RigidMove, Step, Units,
+    interface_law, Body, ContactOptions, Hertz, Interface, LinearSolverChoice, Outputs, Problem,
+    Rigid, RigidForce, RigidLoad, RigidMove, Step, Units,
 };
 pub use schema::contact;
-pub use schema::{LinearSolverSpec, Scene};
+pub use schema::Scene;
 pub use shapes::{rectangle_base, refinement, rigid_domain};
 pub use validate::validate;
 pub use validate_free::{free_direction, MOTION_NAMES};

@@ -37,9 +37,22 @@ pub struct Problem {
     /// The labels of the scene's units.
     pub units: Units,
     /// `analysis.linear_solver`.
-    pub linear_solver: LinearSolverSpec,
+    pub linear_solver: LinearSolverChoice,
     /// The directory the node files are relative to.
     base: PathBuf,
+}
+
+/// How the bodies' `K u = f` are solved (`analysis.linear_solver`;
+/// `simulation::linear_solver` decides `Auto`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinearSolverChoice {
+    /// Conjugate gradients where a body qualifies and is large, or only
+    /// they fit; the Cholesky otherwise.
+    Auto,
+    /// The sparse Cholesky.
+    Direct,
+    /// Conjugate gradients.
+    Iterative,
 }
 
 /// A deformable body before its discretisation ([`Problem::build_body`],
@@ -264,7 +277,11 @@ impl Problem {
                 stress: scene.units.stress.clone(),
                 force: scene.units.force.clone(),
             },
-            linear_solver: scene.analysis.linear_solver,
+            linear_solver: match scene.analysis.linear_solver {
+                LinearSolverSpec::Auto => LinearSolverChoice::Auto,
+                LinearSolverSpec::Direct => LinearSolverChoice::Direct,
+                LinearSolverSpec::Iterative => LinearSolverChoice::Iterative,
+            },
             base: base.to_path_buf(),
         })
     }

@@ -9,7 +9,7 @@
 //! they serve the scenes without contact and without steps.
 
 use crate::error::Error;
-use crate::scene::{LinearSolverSpec, Problem};
+use crate::scene::{LinearSolverChoice, Problem};
 use serde::Serialize;
 
 /// From this many nodes `auto` takes conjugate gradients where a body
@@ -55,12 +55,12 @@ pub fn choose(
 ) -> Result<LinearMethod, Error> {
     let excluded = iterative_excluded(problem);
     match problem.linear_solver {
-        LinearSolverSpec::Direct => Ok(LinearMethod::Direct),
-        LinearSolverSpec::Iterative => match excluded {
+        LinearSolverChoice::Direct => Ok(LinearMethod::Direct),
+        LinearSolverChoice::Iterative => match excluded {
             Some(why) => Err(Error::scene("analysis.linear_solver", why)),
             None => Ok(LinearMethod::Iterative),
         },
-        LinearSolverSpec::Auto => {
+        LinearSolverChoice::Auto => {
             let b = &problem.bodies[i];
             let large = b.nodes >= ITERATIVE_MIN_NODES && b.settings.subcell_weight > 0.0;
             let only_fit = direct_bytes > limit && iterative_bytes <= limit;

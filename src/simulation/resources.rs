@@ -291,9 +291,17 @@ pub fn estimate(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error
 /// bodies built by then hold about a third of the peak.
 pub const EARLY_TOLERANCE: f64 = 1.25;
 
+/// [`EARLY_TOLERANCE`] for a run with a body solved by conjugate gradients,
+/// whose early estimate is closer: 0.93 of the peak at 10^5 nodes and 1.13
+/// at 10^6 (docs/elastic-bench.md#conjugate-gradients), so that a run put
+/// 10 % over the limit may still fit, and one 20 % over (a square of
+/// 2 * 10^6 nodes on a machine of 24 GB) is refused before it is built.
+pub const ITERATIVE_EARLY_TOLERANCE: f64 = 1.1;
+
 /// Estimates `problem` and refuses it (exit status 2) when a support would
 /// exceed [`MAX_SUPPORT`] nodes or the early memory estimate the limit by
-/// more than [`EARLY_TOLERANCE`].
+/// more than [`EARLY_TOLERANCE`] ([`ITERATIVE_EARLY_TOLERANCE`] with
+/// conjugate gradients).
 pub fn check(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error> {
     let e = estimate(problem, limit)?;
     for (i, b) in e.bodies.iter().enumerate() {
@@ -318,7 +326,16 @@ pub fn check(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error> {
             ));
         }
     }
-    if e.bytes > e.limit * EARLY_TOLERANCE {
+    let iterative = e
+        .bodies
+        .iter()
+        .any(|b| b.linear_solver == LinearMethod::Iterative);
+    let tolerance = if iterative {
+        ITERATIVE_EARLY_TOLERANCE
+    } else {
+        EARLY_TOLERANCE
+    };
+    if e.bytes > e.limit * tolerance {
         let (i, largest) = e
             .bodies
             .iter()
