@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One `lcrpim run SCENE` under /usr/bin/time -v: prints a markdown table of
-# its wall time, peak RSS, the stage seconds and memory estimates of its
+# its wall time, peak RSS, the stage seconds (solve: factorisation, pairs,
+# condensation and steps), memory estimates and LCP rows of its
 # summary.json and the linear solver of each body, with the load average
 # before and after.
 #
@@ -33,8 +34,8 @@ rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1))
 s = json.load(open(f"{tmp}/out/summary.json"))
 st, mem = s["stage_seconds"], s["memory"]
 print(f"Load average (1, 5, 15 min) before: {load0}; after: {load1}.\n")
-print("| scene | nodes | wall s | bodies s | solve s | output s | peak MB | estimate MB (early, refined) | linear solver |")
-print("|---|---|---|---|---|---|---|---|---|")
+print("| scene | nodes | wall s | bodies s | solve s | of which condensation s | output s | peak MB | estimate MB (early, refined) | LCP rows | linear solver |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 nodes = sum(b["nodes"] for b in s["bodies"])
 solvers = "; ".join(
     f"{l['body']}: {l['method']}"
@@ -42,6 +43,8 @@ solvers = "; ".join(
        if "iterations" in l else "")
     + f", factor {l['factor_nnz']:.3e} entries"
     for l in s["linear_solver"])
-print(f"| {scene} | {nodes} | {secs:.1f} | {st['bodies']:.1f} | {st['steps'] + st['factorisation']:.1f} | "
-      f"{st['output']:.1f} | {rss:.0f} | {mem['initial_estimate_bytes'] / 1e6:.0f}, {mem['estimate_bytes'] / 1e6:.0f} | {solvers} |")
+solve = st["factorisation"] + st["pairs"] + st["condensation"] + st["steps"]
+print(f"| {scene} | {nodes} | {secs:.1f} | {st['bodies']:.1f} | {solve:.1f} | {st['condensation']:.1f} | "
+      f"{st['output']:.1f} | {rss:.0f} | {mem['initial_estimate_bytes'] / 1e6:.0f}, {mem['estimate_bytes'] / 1e6:.0f} | "
+      f"{s.get('lcp_rows', 0)} | {solvers} |")
 PY

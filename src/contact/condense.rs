@@ -98,6 +98,12 @@ impl Layout {
     }
 }
 
+/// From this many traction components `S^-1` comes from faer's blocked,
+/// multithreaded Cholesky and inverse instead of nalgebra's unblocked ones
+/// (half of a 2,001-pair frictional run's time went to nalgebra's at 4,000
+/// components; the bundled scenes stay below and keep their round-off).
+pub const FAER_DENSE_MIN: usize = 1000;
+
 /// The factorised condensed flexibility of a contact system: built once per
 /// set of pairs and reused across load steps and debonding iterations.
 #[derive(Debug, Clone)]
@@ -131,14 +137,23 @@ impl CondensedFlexibility {
             ));
         }
         let sym = (S + S.transpose()) * 0.5;
-        let chol = Cholesky::<f64, Dyn>::new(sym).ok_or_else(|| {
+        let singular = || {
             ContactError::Singular(
                 "S = G K^-1 G^T is not positive definite: a pair touches no deformable \
                  body, or two pairs constrain the same motion"
                     .into(),
             )
-        })?;
-        let inv = chol.inverse();
+        };
+        let inv = if n >= FAER_DENSE_MIN {
+            let a = faer::Mat::<f64>::from_fn(n, n, |i, j| sym[(i, j)]);
+            let llt = a.llt(faer::Side::Lower).map_err(|_| singular())?;
+            let inv = faer::linalg::solvers::DenseSolveCore::inverse(&llt);
+            DMatrix::from_fn(n, n, |i, j| inv[(i, j)])
+        } else {
+            Cholesky::<f64, Dyn>::new(sym)
+                .ok_or_else(singular)?
+                .inverse()
+        };
         let S_inv = (&inv + inv.transpose()) * 0.5;
         Ok(Self { layout, S_inv })
     }

@@ -383,6 +383,47 @@ fn remove_rigid_modes(
 /// `S` as dependent on the ones before it.
 pub const DEPENDENT_PIVOT_RTOL: f64 = 1e-9;
 
+/// From this many components [`independent_components`] first tries
+/// [`beyond_doubt_independent`]: the pivoted partial Cholesky below is
+/// unblocked and single-threaded (minutes at 10^4 components), faer's
+/// blocked Cholesky takes seconds there.
+pub const FAST_INDEPENDENCE_MIN: usize = 1000;
+
+/// Whether the components `c` of `S` are independent beyond doubt: the
+/// unit-diagonal scaling `A = D^-1/2 S_cc D^-1/2` less twice
+/// [`DEPENDENT_PIVOT_RTOL`] on its diagonal has a Cholesky factor (faer,
+/// blocked). Then `lambda_min(A) > 2 DEPENDENT_PIVOT_RTOL` up to round-off,
+/// and every pivot of every elimination order of `A` (the relative pivots
+/// of [`independent_components`]) is at least `lambda_min(A)` (a pivot is
+/// `1 / (A_k^-1)_kk` of a leading block `A_k`, whose eigenvalues interlace
+/// `A`'s), so the pivoted elimination would keep every one of them. A
+/// factor that fails says nothing: the pivoted elimination decides.
+pub(crate) fn beyond_doubt_independent(S: &DMatrix<f64>, c: &[usize]) -> bool {
+    let m = c.len();
+    if c.iter().any(|&i| S[(i, i)].is_nan() || S[(i, i)] <= 0.0) {
+        return false;
+    }
+    let scale: Vec<f64> = c.iter().map(|&i| 1.0 / S[(i, i)].sqrt()).collect();
+    let a = faer::Mat::<f64>::from_fn(m, m, |i, j| {
+        let v = S[(c[i], c[j])] * scale[i] * scale[j];
+        if i == j {
+            v - 2.0 * DEPENDENT_PIVOT_RTOL
+        } else {
+            v
+        }
+    });
+    if a.col_iter().any(|col| col.iter().any(|v| !v.is_finite())) {
+        return false;
+    }
+    match a.llt(faer::Side::Lower) {
+        Ok(l) => {
+            let f = l.L();
+            (0..m).all(|i| f[(i, i)].is_finite() && f[(i, i)] > 0.0)
+        }
+        Err(_) => false,
+    }
+}
+
 /// Pivoted partial Cholesky of `S`: every normal component first, each
 /// time the one with the largest pivot relative to its diagonal (a normal
 /// component left with a relative pivot at or below
@@ -416,6 +457,19 @@ fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>
         }
     }
     let mut keep = vec![false; n];
+    if n >= FAST_INDEPENDENCE_MIN {
+        let candidates: Vec<usize> = normals
+            .iter()
+            .map(|&(_, c)| c)
+            .chain(tangentials.iter().copied())
+            .collect();
+        if beyond_doubt_independent(S, &candidates) {
+            for c in candidates {
+                keep[c] = true;
+            }
+            return Ok(keep);
+        }
+    }
     let mut d: Vec<f64> = (0..n).map(|i| S[(i, i)]).collect();
     let mut L = DMatrix::<f64>::zeros(n, n);
     let mut k = 0;

@@ -703,3 +703,49 @@ fn a_frictional_pair_whose_tangential_row_is_dropped_gives_a_symmetric_lcp() {
     assert!(!r.lcp.as_ref().unwrap().symmetric);
     assert!(r.lcp.as_ref().unwrap().cross_check.is_none());
 }
+
+/// The fast independence test keeps every component of a well-conditioned
+/// `S` and says nothing (false) where a component depends on the others
+/// within the pivoted elimination's tolerance, at any scaling.
+#[test]
+fn the_fast_independence_test_is_sure_or_silent() {
+    use super::system::{beyond_doubt_independent, DEPENDENT_PIVOT_RTOL};
+    let n = 40;
+    // A graded SPD matrix: B^T B + I with rows scaled from 1e-6 to 1e6.
+    let b = DMatrix::from_fn(n, n, |i, j| (((i * 31 + j * 17) % 23) as f64 - 11.0) / 11.0);
+    let mut s = b.transpose() * &b + DMatrix::identity(n, n);
+    let scale: Vec<f64> = (0..n)
+        .map(|i| 10f64.powf(-6.0 + 12.0 * i as f64 / n as f64))
+        .collect();
+    for i in 0..n {
+        for j in 0..n {
+            s[(i, j)] *= scale[i] * scale[j];
+        }
+    }
+    let all: Vec<usize> = (0..n).collect();
+    assert!(beyond_doubt_independent(&s, &all));
+    // Component 7 a combination of 3 and 5 up to a relative pivot of
+    // 1e-10: dependent for the pivoted elimination, so not sure here.
+    let mut d = s.clone();
+    let (a, c) = (3, 5);
+    for k in 0..n {
+        let v = 0.6 * d[(a, k)] / scale[a] + 0.8 * d[(c, k)] / scale[c];
+        d[(7, k)] = v * scale[7];
+        d[(k, 7)] = v * scale[7];
+    }
+    let v77 = (0.36 * s[(a, a)] / scale[a].powi(2)
+        + 0.64 * s[(c, c)] / scale[c].powi(2)
+        + 0.96 * s[(a, c)] / (scale[a] * scale[c]))
+        * scale[7].powi(2);
+    d[(7, 7)] = v77 * (1.0 + 0.1 * DEPENDENT_PIVOT_RTOL);
+    assert!(!beyond_doubt_independent(&d, &all));
+    // Without component 7 the rest is sure again.
+    let rest: Vec<usize> = (0..n).filter(|&i| i != 7).collect();
+    assert!(beyond_doubt_independent(&d, &rest));
+    // A zero or NaN diagonal is never sure.
+    let mut z = s.clone();
+    z[(4, 4)] = 0.0;
+    assert!(!beyond_doubt_independent(&z, &all));
+    z[(4, 4)] = f64::NAN;
+    assert!(!beyond_doubt_independent(&z, &all));
+}
