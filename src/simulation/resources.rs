@@ -197,10 +197,8 @@ fn contact_sizes(problem: &Problem) -> Vec<ContactSize> {
 /// Bytes of the condensation from the factor's trailing block
 /// (`FactorizedStiffness::condensed_flexibility`): the dense block on the
 /// touched unknowns `c` (`c^2`) and `L_cc^-1 G_c^T` (`c x components`),
-/// then the dense matrices of the components (`S`, its factor and
-/// inverse, the independence test, the rigid-mode removal: about 8 of
-/// them) and of the LCP rows (`M`, the law blocks, the solver's copies:
-/// about 6).
+/// then the dense matrices of the components and of the LCP rows held at
+/// once ([`DENSE_COMPONENT_COPIES`], [`DENSE_ROW_COPIES`]).
 ///
 /// `touched` holds the trailing block's unknowns per block (one figure for
 /// the early estimate, which does not split them by body; per body once
@@ -208,8 +206,19 @@ fn contact_sizes(problem: &Problem) -> Vec<ContactSize> {
 fn condensation_bytes(touched: &[f64], nc: f64, rows: f64) -> f64 {
     let c: f64 = touched.iter().sum();
     let blocks: f64 = touched.iter().map(|t| t * t).sum();
-    8.0 * (blocks + c * nc + 8.0 * nc * nc + 6.0 * rows * rows)
+    8.0 * (blocks + c * nc + DENSE_COMPONENT_COPIES * nc * nc + DENSE_ROW_COPIES * rows * rows)
 }
+
+/// Dense `components x components` matrices held at once at the
+/// condensation's peak (`S`, its factor and inverse), and dense
+/// `rows x rows` ones (`M` and the LCP solver's working copy), fitted to
+/// the peaks of the 2,001- and 5,001-pair frictional blocks
+/// (`benches/block-friction-{2000,5000}.toml`, docs/scale.md: 1.9 and 8.2
+/// GB), where these terms dominate; they were 8 and 6, which put those
+/// runs at 2.0 and 2.6 times their peaks.
+const DENSE_COMPONENT_COPIES: f64 = 2.0;
+/// See [`DENSE_COMPONENT_COPIES`].
+const DENSE_ROW_COPIES: f64 = 2.0;
 
 /// The estimate of `problem`; `limit` bytes (none: the machine's
 /// available memory).
