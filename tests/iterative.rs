@@ -64,6 +64,16 @@ fn conjugate_gradients_equal_the_cholesky_on_the_cantilever() {
 }
 
 #[test]
+fn conjugate_gradients_equal_the_cholesky_with_prescribed_motions_and_curved_edges() {
+    // The patch test's linear field prescribed on the whole boundary
+    // (`F - K_fp u_p` the only load), Kirsch's quarter plate (an arc, the
+    // symmetry rollers) and the polar grid of the cylinder.
+    for name in ["patch-rectangle", "kirsch", "cylinder"] {
+        agree_with_direct(name);
+    }
+}
+
+#[test]
 fn the_paper_scni_converges_more_slowly_but_to_the_same_answer() {
     // Sub-cell weight 0 (the paper's SCNI): modes of near-zero energy that
     // linear triangles do not have; the iterations grow as the spacing

@@ -15,9 +15,15 @@ use crate::error::Error;
 use crate::geometry::{Domain, Point};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
+/// A triangle whose doubled area is at most this fraction of its longest
+/// edge squared is a sliver of round-off (three nodes on a line up to it,
+/// e.g. a polar grid's nodes on a straight edge from `sin(pi)`): its
+/// gradients, and so its stiffness, would be about `1 / area`.
+const SLIVER_RTOL: f64 = 1e-8;
+
 /// The triangles of the Delaunay triangulation of `nodes` whose centroid
 /// lies in `domain` (a concave outline or a hole leaves no triangle across
-/// it), counter-clockwise.
+/// it) and that are not slivers ([`SLIVER_RTOL`]), counter-clockwise.
 pub fn triangles(nodes: &[Point], domain: &Domain) -> Result<Vec<[u32; 3]>, Error> {
     let pts: Vec<Point2<f64>> = nodes.iter().map(|p| Point2::new(p[0], p[1])).collect();
     let tri = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(pts)
@@ -31,11 +37,21 @@ pub fn triangles(nodes: &[Point], domain: &Domain) -> Result<Vec<[u32; 3]>, Erro
         .inner_faces()
         .map(|f| f.vertices().map(|v| v.fix().index() as u32))
         .filter(|t| {
-            let c = t.iter().fold([0.0, 0.0], |c, &i| {
-                let p = nodes[i as usize];
-                [c[0] + p[0] / 3.0, c[1] + p[1] / 3.0]
-            });
-            domain.contains(c)
+            let p = t.map(|i| nodes[i as usize]);
+            let area2 = ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1])
+                - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]))
+                .abs();
+            let longest = (0..3)
+                .map(|i| {
+                    let (a, b) = (p[i], p[(i + 1) % 3]);
+                    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+                })
+                .fold(0.0, f64::max);
+            let c = [
+                (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+                (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+            ];
+            area2 > SLIVER_RTOL * longest && domain.contains(c)
         })
         .collect())
 }

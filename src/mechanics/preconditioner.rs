@@ -83,8 +83,9 @@ impl Preconditioner {
             Some(l) => Values::Single(l),
             None => Values::Double(factorize::<f64>(&symbolic, k, &fixed).ok_or_else(|| {
                 Error::numerical(
-                    "the linear-triangle preconditioner is not positive definite \
-                     (a node set whose triangles leave a node free)",
+                    "the linear-triangle preconditioner of conjugate gradients is not \
+                     positive definite (the nodes' triangles leave a group of nodes free \
+                     that K holds): set analysis.linear_solver = \"direct\"",
                 )
             })?),
         };
