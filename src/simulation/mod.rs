@@ -36,8 +36,9 @@ use std::time::Instant;
 
 use crate::contact::record::PairRecord;
 use crate::error::Error;
+use crate::mechanics::FactorSize;
 use crate::output::dir::OutputDir;
-use crate::scene::{load_scene, BuiltBody, Problem, Scene};
+use crate::scene::{load_scene, BuiltBody, LinearSolverChoice, Problem, Scene};
 
 pub use equilibrium::EQUILIBRIUM_RTOL;
 pub use progress::{Progress, Silent};
@@ -251,30 +252,39 @@ fn solve_elastic(
         // Each body's factor is dropped before the next one's.
         let method = guard.early().bodies[i].linear_solver;
         let mut check = |size| guard.before_numeric(&[(i, size)]);
+        let direct = |check: &mut dyn FnMut(FactorSize) -> Result<(), Error>| {
+            let fk = b
+                .model
+                .factorize_checked(b.fixed.clone(), check)
+                .map_err(named)?;
+            let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
+            let ku = fk.stiffness().mul_vec(&u);
+            let report = summary::LinearSolverReport::of(&b.model.name, &fk);
+            Ok::<_, Error>((u, ku, residual, report))
+        };
+        let iterative = |check: &mut dyn FnMut(FactorSize) -> Result<(), Error>| {
+            let k = b
+                .model
+                .iterative_checked(b.fixed.clone(), check)
+                .map_err(named)?;
+            let (u, ku, residual, report) = k.solve_checked(&f, &up).map_err(named)?;
+            let report = summary::LinearSolverReport::of_iterative(&b.model.name, &k, report);
+            Ok::<_, Error>((u, ku, residual, report))
+        };
         let (u, ku, residual, report) = match method {
-            linear_solver::LinearMethod::Direct => {
-                let fk = b
-                    .model
-                    .factorize_checked(b.fixed.clone(), &mut check)
-                    .map_err(named)?;
-                let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
-                let ku = fk.stiffness().mul_vec(&u);
-                (
-                    u,
-                    ku,
-                    residual,
-                    summary::LinearSolverReport::of(&b.model.name, &fk),
-                )
-            }
-            linear_solver::LinearMethod::Iterative => {
-                let k = b
-                    .model
-                    .iterative_checked(b.fixed.clone(), &mut check)
-                    .map_err(named)?;
-                let (u, ku, residual, report) = k.solve_checked(&f, &up).map_err(named)?;
-                let report = summary::LinearSolverReport::of_iterative(&b.model.name, &k, report);
-                (u, ku, residual, report)
-            }
+            linear_solver::LinearMethod::Direct => direct(&mut check)?,
+            linear_solver::LinearMethod::Iterative => match iterative(&mut check) {
+                Ok(x) => x,
+                // `auto` chose them: where they fail (a preconditioner that
+                // is not definite, no convergence), the Cholesky decides,
+                // and the summary says why.
+                Err(Error::Numerical(why)) if problem.linear_solver == LinearSolverChoice::Auto => {
+                    let (u, ku, residual, mut report) = direct(&mut check)?;
+                    report.fallback = Some(why);
+                    (u, ku, residual, report)
+                }
+                Err(e) => return Err(e),
+            },
         };
         ku_bodies.push(ku);
         solvers.push(report);

@@ -211,6 +211,10 @@ pub struct LinearSolverReport {
     /// as the iterations estimated it (`IterativeReport::condition_estimate`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub condition_estimate: Option<f64>,
+    /// Why conjugate gradients, which `auto` chose, gave way to the
+    /// Cholesky (none: they did not).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fallback: Option<String>,
 }
 
 impl LinearSolverReport {
@@ -231,6 +235,7 @@ impl LinearSolverReport {
             iterations: None,
             relative_residual: None,
             condition_estimate: None,
+            fallback: None,
         }
     }
 
@@ -255,6 +260,7 @@ impl LinearSolverReport {
             iterations: Some(report.iterations),
             relative_residual: Some(report.relative_residual),
             condition_estimate: Some(report.condition_estimate),
+            fallback: None,
         }
     }
 }
