@@ -19,7 +19,7 @@ use spade::{DelaunayTriangulation, Point2, Triangulation};
 /// edge squared is a sliver of round-off (three nodes on a line up to it,
 /// e.g. a polar grid's nodes on a straight edge from `sin(pi)`): its
 /// gradients, and so its stiffness, would be about `1 / area`.
-const SLIVER_RTOL: f64 = 1e-8;
+pub const SLIVER_RTOL: f64 = 1e-8;
 
 /// The triangles of the Delaunay triangulation of `nodes` whose centroid
 /// lies in `domain` (a concave outline or a hole leaves no triangle across
