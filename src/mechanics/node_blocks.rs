@@ -80,21 +80,9 @@ impl NodeBlocks {
     }
 
     /// `K x`, the node columns in one block per thread, each into its own
-    /// accumulator, then summed.
+    /// accumulator, then summed ([`in_column_parts`]).
     pub fn mul(&self, x: &[f64]) -> Vec<f64> {
         let n = self.nodes;
-        let threads = rayon::current_num_threads().max(1);
-        let parts = if n < 2048 { 1 } else { threads };
-        let nnz = self.col_ptr[n];
-        let mut bounds = vec![0];
-        for b in 1..parts {
-            let c = self
-                .col_ptr
-                .partition_point(|&p| p < nnz * b / parts)
-                .min(n);
-            bounds.push(c.max(*bounds.last().unwrap_or(&0)));
-        }
-        bounds.push(n);
         let accumulate = |range: std::ops::Range<usize>, y: &mut [f64]| {
             for k in range {
                 let (xk0, xk1) = (x[2 * k], x[2 * k + 1]);
@@ -114,23 +102,46 @@ impl NodeBlocks {
                 y[2 * k + 1] += yk1 + d[2] * xk0 + d[3] * xk1;
             }
         };
-        if parts == 1 {
+        if n < 2048 || rayon::current_num_threads() <= 1 {
             let mut y = vec![0.0; 2 * n];
             accumulate(0..n, &mut y);
             return y;
         }
-        let partial: Vec<Vec<f64>> = (0..parts)
-            .into_par_iter()
-            .map(|b| {
-                let mut y = vec![0.0; 2 * n];
-                accumulate(bounds[b]..bounds[b + 1], &mut y);
-                y
-            })
-            .collect();
-        let mut y = vec![0.0; 2 * n];
-        y.par_iter_mut().enumerate().for_each(|(i, yi)| {
-            *yi = partial.iter().map(|p| p[i]).sum();
-        });
-        y
+        in_column_parts(2 * n, &self.col_ptr, accumulate)
     }
+}
+
+/// A symmetric product from the upper triangle's columns on every thread:
+/// the columns (`col_ptr`, compressed) split into one part of about equal
+/// entries per thread, `accumulate` adds each part's contribution into its
+/// own vector of `len`, and the parts are summed.
+pub(super) fn in_column_parts(
+    len: usize,
+    col_ptr: &[usize],
+    accumulate: impl Fn(std::ops::Range<usize>, &mut [f64]) + Sync,
+) -> Vec<f64> {
+    let columns = col_ptr.len() - 1;
+    let parts = rayon::current_num_threads().max(1);
+    let nnz = col_ptr[columns];
+    let mut bounds = vec![0];
+    for b in 1..parts {
+        let c = col_ptr
+            .partition_point(|&p| p < nnz * b / parts)
+            .min(columns);
+        bounds.push(c.max(*bounds.last().unwrap_or(&0)));
+    }
+    bounds.push(columns);
+    let partial: Vec<Vec<f64>> = (0..parts)
+        .into_par_iter()
+        .map(|b| {
+            let mut y = vec![0.0; len];
+            accumulate(bounds[b]..bounds[b + 1], &mut y);
+            y
+        })
+        .collect();
+    let mut y = vec![0.0; len];
+    y.par_iter_mut().enumerate().for_each(|(i, yi)| {
+        *yi = partial.iter().map(|p| p[i]).sum();
+    });
+    y
 }

@@ -11,14 +11,11 @@
 //! that `cond(K_P1) eps_32 > 1`), the factor is computed in double.
 
 use super::assembly::Stiffness;
-use super::solve::FactorSize;
+use super::solve::{numeric, reduced, symbolic_cholesky, FactorSize, ToPrecision};
 use crate::error::Error;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
-};
-use faer::sparse::{SparseColMat, SymbolicSparseColMat, SymbolicSparseColMatRef};
-use faer::{Conj, Side};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, SymbolicCholeskyRaw};
+use faer::Conj;
 use std::sync::Arc;
 
 /// The factor's values, in the precision it was computed in.
@@ -55,22 +52,7 @@ impl Preconditioner {
                 "preconditioner: the fixed mask or the ordering has the wrong length",
             ));
         }
-        let inv = order.as_ref().map(|o| {
-            let mut inv = vec![0; n];
-            for (new, &old) in o.iter().enumerate() {
-                inv[old] = new;
-            }
-            inv
-        });
-        let ord = match (&order, &inv) {
-            (Some(o), Some(i)) => {
-                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, n))
-            }
-            _ => SymmetricOrdering::Amd,
-        };
-        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &k.col_ptr, None, &k.row_idx);
-        let symbolic = factorize_symbolic_cholesky(pattern, Side::Upper, ord, Default::default())
-            .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
+        let symbolic = symbolic_cholesky(k, order.as_deref())?;
         let par = faer::get_global_parallelism();
         let scratch = symbolic.factorize_numeric_llt_scratch::<f32>(par, Default::default());
         before_numeric(FactorSize {
@@ -151,8 +133,8 @@ impl Preconditioner {
     }
 }
 
-/// The numeric factor of `k` with `fixed` eliminated (rows and columns
-/// zeroed, unit diagonal) in precision `T`; `None` if it breaks down.
+/// The numeric factor of `k` with `fixed` eliminated in precision `T`;
+/// `None` if it breaks down.
 fn factorize<T: faer::traits::RealField + Copy + From<f32> + Into<f64>>(
     symbolic: &SymbolicCholesky<usize>,
     k: &Stiffness,
@@ -161,45 +143,7 @@ fn factorize<T: faer::traits::RealField + Copy + From<f32> + Into<f64>>(
 where
     f64: ToPrecision<T>,
 {
-    let mut vals: Vec<T> = Vec::with_capacity(k.values.len());
-    for c in 0..k.ndof {
-        for p in k.col_ptr[c]..k.col_ptr[c + 1] {
-            let r = k.row_idx[p];
-            let v = if fixed[r] || fixed[c] {
-                if r == c {
-                    1.0
-                } else {
-                    0.0
-                }
-            } else {
-                k.values[p]
-            };
-            vals.push(v.to_precision());
-        }
-    }
-    let sym = SymbolicSparseColMat::new_checked(
-        k.ndof,
-        k.ndof,
-        k.col_ptr.clone(),
-        None,
-        k.row_idx.clone(),
-    );
-    let a = SparseColMat::new(sym, vals);
-    let par = faer::get_global_parallelism();
-    let mut l = vec![T::from(0.0f32); symbolic.len_val()];
-    let mut mem =
-        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<T>(par, Default::default()));
-    symbolic
-        .factorize_numeric_llt(
-            &mut l,
-            a.as_ref(),
-            Side::Upper,
-            Default::default(),
-            par,
-            MemStack::new(&mut mem),
-            Default::default(),
-        )
-        .ok()?;
+    let l = numeric(symbolic, &reduced::<T>(k, fixed)).ok()?;
     l.iter().all(|&v| v.into().is_finite()).then_some(l)
 }
 
@@ -211,22 +155,4 @@ fn solve<T: faer::traits::RealField + Copy>(
     let par = faer::get_global_parallelism();
     let mut mem = MemBuffer::new(symbolic.solve_in_place_scratch::<T>(rhs.ncols(), par));
     LltRef::new(symbolic, l).solve_in_place_with_conj(Conj::No, rhs, par, MemStack::new(&mut mem));
-}
-
-/// `f64` to the factor's precision.
-pub trait ToPrecision<T> {
-    /// The value in `T`.
-    fn to_precision(self) -> T;
-}
-
-impl ToPrecision<f32> for f64 {
-    fn to_precision(self) -> f32 {
-        self as f32
-    }
-}
-
-impl ToPrecision<f64> for f64 {
-    fn to_precision(self) -> f64 {
-        self
-    }
 }

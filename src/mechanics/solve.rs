@@ -60,29 +60,7 @@ impl SymbolicStiffness {
             ));
         }
         check_translations(&k, &fixed)?;
-        let inv: Option<Vec<usize>> = order.as_ref().map(|o| {
-            let mut inv = vec![0; o.len()];
-            for (new, &old) in o.iter().enumerate() {
-                inv[old] = new;
-            }
-            inv
-        });
-        let ord = match (&order, &inv) {
-            (Some(o), Some(i)) => {
-                if o.len() != k.ndof {
-                    return Err(Error::numerical(
-                        "ordering length differs from the number of dofs",
-                    ));
-                }
-                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, k.ndof))
-            }
-            _ => SymmetricOrdering::Amd,
-        };
-        // The reduced matrix keeps K's pattern.
-        let pattern =
-            SymbolicSparseColMatRef::new_checked(k.ndof, k.ndof, &k.col_ptr, None, &k.row_idx);
-        let symbolic = factorize_symbolic_cholesky(pattern, Side::Upper, ord, Default::default())
-            .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))?;
+        let symbolic = symbolic_cholesky(&k, order.as_deref())?;
         Ok(Self {
             k,
             fixed,
@@ -128,14 +106,63 @@ pub struct FactorizedStiffness {
     ordering: &'static str,
 }
 
-fn numeric(
+/// The symbolic Cholesky factorisation of `k`'s pattern (the reduced
+/// matrix keeps it) in the ordering `order` (`order[new] = old`; `None`:
+/// faer's AMD).
+pub(super) fn symbolic_cholesky(
+    k: &Stiffness,
+    order: Option<&[usize]>,
+) -> Result<SymbolicCholesky<usize>, Error> {
+    let inv: Option<Vec<usize>> = order.map(|o| {
+        let mut inv = vec![0; o.len()];
+        for (new, &old) in o.iter().enumerate() {
+            inv[old] = new;
+        }
+        inv
+    });
+    let ord = match (order, &inv) {
+        (Some(o), Some(i)) => {
+            if o.len() != k.ndof {
+                return Err(Error::numerical(
+                    "ordering length differs from the number of dofs",
+                ));
+            }
+            SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, i, k.ndof))
+        }
+        _ => SymmetricOrdering::Amd,
+    };
+    let pattern =
+        SymbolicSparseColMatRef::new_checked(k.ndof, k.ndof, &k.col_ptr, None, &k.row_idx);
+    factorize_symbolic_cholesky(pattern, Side::Upper, ord, Default::default())
+        .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))
+}
+
+/// `f64` to a factor's precision.
+pub(super) trait ToPrecision<T> {
+    /// The value in `T`.
+    fn to_precision(self) -> T;
+}
+
+impl ToPrecision<f32> for f64 {
+    fn to_precision(self) -> f32 {
+        self as f32
+    }
+}
+
+impl ToPrecision<f64> for f64 {
+    fn to_precision(self) -> f64 {
+        self
+    }
+}
+
+pub(super) fn numeric<T: faer::traits::RealField + Copy + From<f32>>(
     symbolic: &SymbolicCholesky<usize>,
-    a: &SparseColMat<usize, f64>,
-) -> Result<Vec<f64>, Error> {
+    a: &SparseColMat<usize, T>,
+) -> Result<Vec<T>, Error> {
     let par = faer::get_global_parallelism();
-    let mut l = vec![0.0; symbolic.len_val()];
+    let mut l = vec![T::from(0.0); symbolic.len_val()];
     let mut mem =
-        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<T>(par, Default::default()));
     symbolic
         .factorize_numeric_llt(
             &mut l,
@@ -154,14 +181,26 @@ fn numeric(
     Ok(l)
 }
 
-fn reduced(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, f64> {
-    let mut vals = k.values.clone();
+/// `k` with the `fixed` unknowns eliminated (rows and columns zeroed, unit
+/// diagonal), in precision `T`.
+pub(super) fn reduced<T>(k: &Stiffness, fixed: &[bool]) -> SparseColMat<usize, T>
+where
+    f64: ToPrecision<T>,
+{
+    let mut vals = Vec::with_capacity(k.values.len());
     for c in 0..k.ndof {
         for p in k.col_ptr[c]..k.col_ptr[c + 1] {
             let r = k.row_idx[p];
-            if fixed[r] || fixed[c] {
-                vals[p] = if r == c { 1.0 } else { 0.0 };
-            }
+            let v = if fixed[r] || fixed[c] {
+                if r == c {
+                    1.0
+                } else {
+                    0.0
+                }
+            } else {
+                k.values[p]
+            };
+            vals.push(v.to_precision());
         }
     }
     let sym = SymbolicSparseColMat::new_checked(

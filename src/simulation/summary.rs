@@ -217,18 +217,23 @@ pub struct LinearSolverReport {
     pub fallback: Option<String>,
 }
 
+/// `supernodal` or `simplicial`.
+fn factor_kind(supernodal: bool) -> String {
+    if supernodal {
+        "supernodal"
+    } else {
+        "simplicial"
+    }
+    .into()
+}
+
 impl LinearSolverReport {
     /// The report of body `name`'s factorisation.
     pub fn of(name: &str, k: &crate::mechanics::FactorizedStiffness) -> Self {
         Self {
             body: name.to_string(),
             method: "sparse_cholesky".into(),
-            factor: if k.is_supernodal() {
-                "supernodal"
-            } else {
-                "simplicial"
-            }
-            .into(),
+            factor: factor_kind(k.is_supernodal()),
             ordering: k.ordering().into(),
             factor_nnz: k.factor_nnz(),
             preconditioner: None,
@@ -248,12 +253,7 @@ impl LinearSolverReport {
         Self {
             body: name.to_string(),
             method: "conjugate_gradients".into(),
-            factor: if k.is_supernodal() {
-                "supernodal"
-            } else {
-                "simplicial"
-            }
-            .into(),
+            factor: factor_kind(k.is_supernodal()),
             ordering: k.ordering().into(),
             factor_nnz: k.preconditioner_nnz(),
             preconditioner: Some("linear_triangles".into()),
