@@ -12,7 +12,7 @@
 //! thread's columns into its own accumulator).
 
 use super::assembly::Stiffness;
-use super::node_blocks::NodeBlocks;
+use super::node_blocks::{in_column_parts, NodeBlocks};
 use super::preconditioner::Preconditioner;
 use crate::error::Error;
 use rayon::prelude::*;
@@ -245,8 +245,19 @@ fn lanczos_condition(coeffs: &[(f64, f64)]) -> f64 {
     e.max() / e.min()
 }
 
+/// Entries per part of [`dot`]: fixed, so that the sum's order, and the
+/// answer, do not depend on how the threads split the work.
+const DOT_CHUNK: usize = 1 << 14;
+
+/// `a . b`, the parts on every thread, summed in order (reproducible bit
+/// for bit: a parallel sum would depend on the threads' scheduling).
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.par_iter().zip(b).map(|(x, y)| x * y).sum()
+    let parts: Vec<f64> = a
+        .par_chunks(DOT_CHUNK)
+        .zip(b.par_chunks(DOT_CHUNK))
+        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>())
+        .collect();
+    parts.iter().sum()
 }
 
 fn norm(a: &[f64]) -> f64 {
@@ -263,42 +274,22 @@ fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
 /// into its own accumulator, then summed.
 pub fn parallel_mul(k: &Stiffness, x: &[f64]) -> Vec<f64> {
     let n = k.ndof;
-    let blocks = rayon::current_num_threads().max(1);
-    if blocks == 1 || n < 4096 {
+    if rayon::current_num_threads() <= 1 || n < 4096 {
         return k.mul_vec(x);
     }
-    // Blocks of about equal nonzeros.
-    let nnz = k.col_ptr[n];
-    let mut bounds = vec![0];
-    for b in 1..blocks {
-        let target = nnz * b / blocks;
-        let c = k.col_ptr.partition_point(|&p| p < target).min(n);
-        bounds.push(c.max(*bounds.last().unwrap_or(&0)));
-    }
-    bounds.push(n);
-    let parts: Vec<Vec<f64>> = (0..blocks)
-        .into_par_iter()
-        .map(|b| {
-            let mut y = vec![0.0; n];
-            for c in bounds[b]..bounds[b + 1] {
-                let mut yc = 0.0;
-                let xc = x[c];
-                for p in k.col_ptr[c]..k.col_ptr[c + 1] {
-                    let r = k.row_idx[p];
-                    let v = k.values[p];
-                    yc += v * x[r];
-                    if r != c {
-                        y[r] += v * xc;
-                    }
+    in_column_parts(n, &k.col_ptr, |range, y: &mut [f64]| {
+        for c in range {
+            let mut yc = 0.0;
+            let xc = x[c];
+            for p in k.col_ptr[c]..k.col_ptr[c + 1] {
+                let r = k.row_idx[p];
+                let v = k.values[p];
+                yc += v * x[r];
+                if r != c {
+                    y[r] += v * xc;
                 }
-                y[c] += yc;
             }
-            y
-        })
-        .collect();
-    let mut y = vec![0.0; n];
-    y.par_iter_mut().enumerate().for_each(|(i, yi)| {
-        *yi = parts.iter().map(|p| p[i]).sum();
-    });
-    y
+            y[c] += yc;
+        }
+    })
 }
