@@ -80,7 +80,7 @@ impl NodeBlocks {
     }
 
     /// `K x`, the node columns in one block per thread, each into its own
-    /// accumulator, then summed ([`in_column_parts`]).
+    /// accumulator, then summed (`in_column_parts`).
     pub fn mul(&self, x: &[f64]) -> Vec<f64> {
         let n = self.nodes;
         let accumulate = |range: std::ops::Range<usize>, y: &mut [f64]| {
