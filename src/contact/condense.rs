@@ -104,6 +104,59 @@ impl Layout {
 /// components; the bundled scenes stay below and keep their round-off).
 pub const FAER_DENSE_MIN: usize = 1000;
 
+/// Side of the square tiles in which [`faer_inverse`] reads and writes a
+/// matrix with its transpose (column-major both ways).
+const TILE: usize = 64;
+
+/// `S^-1` by faer's blocked, multithreaded Cholesky and inverse, with
+/// `||A^-1||_inf` of the unit-diagonal `A = D^-1/2 sym(S) D^-1/2`
+/// (`D = diag(S)`, `sym(S) = (S + S^T) / 2`) it factorises: an upper bound
+/// on `1 / lambda_min(A)` (`A^-1` is symmetric). `S^-1 = D^-1/2 A^-1
+/// D^-1/2`, exactly symmetric. `None` when a diagonal entry is not positive
+/// or `A` has no Cholesky factor.
+pub(crate) fn faer_inverse(S: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
+    let n = S.nrows();
+    if (0..n).any(|i| !(S[(i, i)].is_finite() && S[(i, i)] > 0.0)) {
+        return None;
+    }
+    let scale: Vec<f64> = (0..n).map(|i| 1.0 / S[(i, i)].sqrt()).collect();
+    let mut a = faer::Mat::<f64>::zeros(n, n);
+    for_tiles(n, |i, j| {
+        a[(i, j)] = 0.5 * (S[(i, j)] + S[(j, i)]) * scale[i] * scale[j];
+    });
+    if a.col_iter().any(|col| col.iter().any(|v| !v.is_finite())) {
+        return None;
+    }
+    let llt = a.llt(faer::Side::Lower).ok()?;
+    let inv = faer::linalg::solvers::DenseSolveCore::inverse(&llt);
+    let mut out = DMatrix::<f64>::zeros(n, n);
+    for_tiles(n, |i, j| {
+        let v = 0.5 * (inv[(i, j)] + inv[(j, i)]);
+        out[(i, j)] = v * scale[i] * scale[j];
+        out[(j, i)] = v * scale[i] * scale[j];
+    });
+    let norm = (0..n)
+        .map(|j| inv.col_as_slice(j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    if !norm.is_finite() || out.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    Some((out, norm))
+}
+
+/// Calls `f(i, j)` for every `i >= j` of an `n x n` matrix, tile by tile.
+fn for_tiles(n: usize, mut f: impl FnMut(usize, usize)) {
+    for j0 in (0..n).step_by(TILE) {
+        for i0 in (j0..n).step_by(TILE) {
+            for j in j0..(j0 + TILE).min(n) {
+                for i in i0.max(j)..(i0 + TILE).min(n) {
+                    f(i, j);
+                }
+            }
+        }
+    }
+}
+
 /// The factorised condensed flexibility of a contact system: built once per
 /// set of pairs and reused across load steps and debonding iterations.
 #[derive(Debug, Clone)]
@@ -136,7 +189,6 @@ impl CondensedFlexibility {
                 "S has non-finite entries".into(),
             ));
         }
-        let sym = (S + S.transpose()) * 0.5;
         let singular = || {
             ContactError::Singular(
                 "S = G K^-1 G^T is not positive definite: a pair touches no deformable \
@@ -144,18 +196,24 @@ impl CondensedFlexibility {
                     .into(),
             )
         };
-        let inv = if n >= FAER_DENSE_MIN {
-            let a = faer::Mat::<f64>::from_fn(n, n, |i, j| sym[(i, j)]);
-            let llt = a.llt(faer::Side::Lower).map_err(|_| singular())?;
-            let inv = faer::linalg::solvers::DenseSolveCore::inverse(&llt);
-            DMatrix::from_fn(n, n, |i, j| inv[(i, j)])
-        } else {
-            Cholesky::<f64, Dyn>::new(sym)
-                .ok_or_else(singular)?
-                .inverse()
-        };
+        if n >= FAER_DENSE_MIN {
+            let (S_inv, _) = faer_inverse(S).ok_or_else(singular)?;
+            return Ok(Self { layout, S_inv });
+        }
+        let sym = (S + S.transpose()) * 0.5;
+        let inv = Cholesky::<f64, Dyn>::new(sym)
+            .ok_or_else(singular)?
+            .inverse();
         let S_inv = (&inv + inv.transpose()) * 0.5;
         Ok(Self { layout, S_inv })
+    }
+
+    /// Wraps `S^-1` from [`faer_inverse`] (symmetric, checked there).
+    pub(crate) fn from_faer_inverse(forms: Vec<PairForm>, S_inv: DMatrix<f64>) -> Self {
+        Self {
+            layout: Layout::from_forms(forms),
+            S_inv,
+        }
     }
 
     /// Wraps a given symmetric `S^-1` (e.g. with rigid-body modes removed,
@@ -201,77 +259,114 @@ pub struct CondensedLcp {
     pub force_offset: DVector<f64>,
 }
 
-/// The stacked block-diagonal `M_c` (rows x components) and `M_g`
-/// (components x rows) and the per-row vector `L (k + M_c tau_t)`.
-fn law_blocks(layout: &Layout, pairs: &[PairInput]) -> (DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
-    let (nc, nr) = (layout.components(), layout.rows());
-    let mut Mc = DMatrix::zeros(nr, nc);
-    let mut Mg = DMatrix::zeros(nc, nr);
-    let mut base = DVector::zeros(nr);
-    for (p, pair) in pairs.iter().enumerate() {
-        let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
-        let form = layout.forms[p];
-        let mc = pair.law.M_c_in(form);
-        let mg = form.M_g();
-        Mc.view_mut((r0, c0), (form.rows(), form.components()))
-            .copy_from(&mc);
-        Mg.view_mut((c0, r0), (form.components(), form.rows()))
-            .copy_from(&mg);
-        let tau_t = DVector::from_column_slice(&pair.tau_t[..form.components()]);
-        let b = (pair.law.k_in(form, pair.debonded) + &mc * tau_t) * pair.length;
-        base.rows_mut(r0, form.rows()).copy_from(&b);
-    }
-    (Mc, Mg, base)
+/// The per-pair blocks of the block-diagonal `M_c` (rows x components) and
+/// `M_g` (components x rows), and the per-row vector `L (k + M_c tau_t)`.
+struct LawBlocks {
+    M_c: Vec<DMatrix<f64>>,
+    M_g: Vec<DMatrix<f64>>,
+    base: DVector<f64>,
 }
 
-/// `M_c S^-1` with `M_c` block-diagonal (one 3 x 2 or 1 x 1 block per
-/// pair): `O(rows x components)` instead of a dense product. Each entry sums
-/// its block's terms from zero in the order of the components, as the
-/// dense product did, so the values are the same to the bit.
-fn block_rows_times(layout: &Layout, pairs: &[PairInput], S_inv: &DMatrix<f64>) -> DMatrix<f64> {
-    let (nr, nc) = (layout.rows(), layout.components());
-    let blocks: Vec<DMatrix<f64>> = pairs
-        .iter()
-        .zip(&layout.forms)
-        .map(|(pair, &form)| pair.law.M_c_in(form))
-        .collect();
-    let mut out = DMatrix::zeros(nr, nc);
-    for j in 0..nc {
-        let s = S_inv.column(j);
-        for (p, mc) in blocks.iter().enumerate() {
+impl LawBlocks {
+    fn new(layout: &Layout, pairs: &[PairInput]) -> Self {
+        let mut base = DVector::zeros(layout.rows());
+        let (mut M_c, mut M_g) = (Vec::new(), Vec::new());
+        for (p, pair) in pairs.iter().enumerate() {
+            let r0 = layout.row_offset[p];
+            let form = layout.forms[p];
+            let mc = pair.law.M_c_in(form);
+            let tau_t = DVector::from_column_slice(&pair.tau_t[..form.components()]);
+            let b = (pair.law.k_in(form, pair.debonded) + &mc * tau_t) * pair.length;
+            base.rows_mut(r0, form.rows()).copy_from(&b);
+            M_c.push(mc);
+            M_g.push(form.M_g());
+        }
+        Self { M_c, M_g, base }
+    }
+
+    /// `M_c x` for `x` over the components, into `out` over the rows.
+    fn rows_times(&self, layout: &Layout, x: &[f64], out: &mut [f64]) {
+        for (p, mc) in self.M_c.iter().enumerate() {
             let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
             for r in 0..mc.nrows() {
                 let mut acc = 0.0;
                 for k in 0..mc.ncols() {
-                    acc += mc[(r, k)] * s[c0 + k];
+                    acc += mc[(r, k)] * x[c0 + k];
                 }
-                out[(r0 + r, j)] = acc;
+                out[r0 + r] = acc;
             }
         }
     }
-    out
+
+    /// `M_g x` for `x` over the rows, over the components.
+    fn gaps_of(&self, layout: &Layout, x: &DVector<f64>) -> DVector<f64> {
+        let mut out = DVector::zeros(layout.components());
+        for (p, mg) in self.M_g.iter().enumerate() {
+            let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
+            for k in 0..mg.nrows() {
+                let mut acc = 0.0;
+                for r in 0..mg.ncols() {
+                    acc += mg[(k, r)] * x[r0 + r];
+                }
+                out[c0 + k] = acc;
+            }
+        }
+        out
+    }
+
+    /// `M' = M_c S^-1 M_g` (rows x rows, Eq. 4.27 with the rows scaled by
+    /// `L`): each column `S^-1 M_g e_r`, then `M_c` of it, one thread per
+    /// share of the columns.
+    fn matrix(&self, layout: &Layout, S_inv: &DMatrix<f64>) -> DMatrix<f64> {
+        use rayon::prelude::*;
+        let (nr, nc) = (layout.rows(), layout.components());
+        // The row's pair and its column of `M_g`.
+        let mut column_of = Vec::with_capacity(nr);
+        for (p, mg) in self.M_g.iter().enumerate() {
+            for r in 0..mg.ncols() {
+                column_of.push((p, r));
+            }
+        }
+        let mut M = DMatrix::<f64>::zeros(nr, nr);
+        M.as_mut_slice()
+            .par_chunks_mut(nr.max(1))
+            .zip(column_of.par_iter())
+            .for_each_init(
+                || vec![0.0; nc],
+                |v, (col, &(p, r))| {
+                    let (c0, mg) = (layout.comp_offset[p], &self.M_g[p]);
+                    v.iter_mut().for_each(|x| *x = 0.0);
+                    for k in 0..mg.nrows() {
+                        let g = mg[(k, r)];
+                        if g != 0.0 {
+                            let s = S_inv.column(c0 + k);
+                            for (vi, si) in v.iter_mut().zip(s.iter()) {
+                                *vi += g * si;
+                            }
+                        }
+                    }
+                    self.rows_times(layout, v, col);
+                },
+            );
+        M
+    }
 }
 
-/// `A M_g` with `M_g` block-diagonal (one 2 x 3 or 1 x 1 block per pair),
-/// summed as [`block_rows_times`] does.
-fn times_block_columns(layout: &Layout, A: &DMatrix<f64>) -> DMatrix<f64> {
-    let nr = layout.rows();
-    let mut out = DMatrix::zeros(A.nrows(), nr);
-    for (p, &form) in layout.forms.iter().enumerate() {
-        let (c0, r0) = (layout.comp_offset[p], layout.row_offset[p]);
-        let mg = form.M_g();
-        for r in 0..mg.ncols() {
-            let mut col = out.column_mut(r0 + r);
-            for i in 0..A.nrows() {
-                let mut acc = 0.0;
-                for k in 0..mg.nrows() {
-                    acc += A[(i, c0 + k)] * mg[(k, r)];
+/// `(A + A^T) / 2` in place, tile by tile.
+fn symmetrise(A: &mut DMatrix<f64>) {
+    const TILE: usize = 64;
+    let n = A.nrows();
+    for j0 in (0..n).step_by(TILE) {
+        for i0 in (j0..n).step_by(TILE) {
+            for j in j0..(j0 + TILE).min(n) {
+                for i in i0.max(j + 1)..(i0 + TILE).min(n) {
+                    let v = 0.5 * (A[(i, j)] + A[(j, i)]);
+                    A[(i, j)] = v;
+                    A[(j, i)] = v;
                 }
-                col[i] = acc;
             }
         }
     }
-    out
 }
 
 fn check_pairs(flex: &CondensedFlexibility, pairs: &[PairInput]) -> Result<(), ContactError> {
@@ -326,7 +421,7 @@ pub fn condense_with_offset(
             layout.components()
         )));
     }
-    let (Mc, _, base) = law_blocks(layout, pairs);
+    let blocks = LawBlocks::new(layout, pairs);
     let mut free_gap = GKinvF.clone();
     for (p, pair) in pairs.iter().enumerate() {
         let c0 = layout.comp_offset[p];
@@ -334,14 +429,17 @@ pub fn condense_with_offset(
             free_gap[c0 + c] += pair.gap[c];
         }
     }
-    let McSinv = block_rows_times(layout, pairs, flex.S_inv());
-    let M = times_block_columns(layout, &McSinv); // Eq. 4.27, rows scaled by L
     if force_offset.len() != layout.components() {
         return Err(ContactError::InvalidInput(
             "force offset has the wrong size".into(),
         ));
     }
-    let q = base - &McSinv * &free_gap + &Mc * force_offset;
+    let mut M = blocks.matrix(layout, flex.S_inv()); // Eq. 4.27, rows scaled by L
+                                                     // q' = L (k + M_c tau_t) + M_c (f0 - S^-1 free_gap).
+    let offset = force_offset - flex.S_inv() * &free_gap;
+    let mut q = DVector::zeros(layout.rows());
+    blocks.rows_times(layout, offset.as_slice(), q.as_mut_slice());
+    q += &blocks.base;
     // `M_c = M_g^T` for a normal-only pair and for a full pair with
     // `mu = 0` (Eq. 4.27): then `M'` is symmetric, whatever the law says of
     // the rows the layout dropped.
@@ -349,11 +447,9 @@ pub fn condense_with_offset(
         .iter()
         .zip(&layout.forms)
         .all(|(p, f)| *f == PairForm::NormalOnly || p.law.mu == 0.0);
-    let M = if symmetric {
-        (&M + M.transpose()) * 0.5
-    } else {
-        M
-    };
+    if symmetric {
+        symmetrise(&mut M);
+    }
     Ok(CondensedLcp {
         lcp: Lcp::new(M, q)?,
         free_gap,
@@ -470,10 +566,10 @@ pub fn recover(
     solution: LcpSolution,
 ) -> ContactSolve {
     let layout = flex.layout();
-    let (_, Mg, _) = law_blocks(layout, pairs);
+    let blocks = LawBlocks::new(layout, pairs);
     // Clip round-off negatives: delta >= 0 is part of the law.
     let delta = DVector::from_iterator(solution.z.len(), solution.z.iter().map(|v| v.max(0.0)));
-    let gap = &Mg * &delta;
+    let gap = blocks.gaps_of(layout, &delta);
     let force = flex.S_inv() * (&gap - &condensed.free_gap) + &condensed.force_offset;
     let mut tau = force.clone();
     for (p, pair) in pairs.iter().enumerate() {

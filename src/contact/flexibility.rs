@@ -181,8 +181,11 @@ impl Flexibility for BlockFlexibility {
             }
             let (sb, p) = f.flexibility_of(&local);
             path = path.and(p);
-            for (a, &ca) in cols.iter().enumerate() {
-                for (b, &cb) in cols.iter().enumerate() {
+            if cols.len() == nc && self.blocks.len() == 1 {
+                return (sb, path);
+            }
+            for (b, &cb) in cols.iter().enumerate() {
+                for (a, &ca) in cols.iter().enumerate() {
                     s[(ca, cb)] += sb[(a, b)];
                 }
             }

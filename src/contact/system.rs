@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use nalgebra::{Cholesky, DMatrix};
 
-use crate::contact::condense::{CondensedFlexibility, Layout};
+use crate::contact::condense::{faer_inverse, CondensedFlexibility, Layout};
 use crate::contact::flexibility::{transpose_times, CondensationPath, Flexibility, SparseColumns};
 use crate::contact::free_rigid::FreeTranslations;
 use crate::contact::law::{InterfaceLaw, PairForm};
@@ -110,10 +110,10 @@ impl ContactModel {
                 rigid = Some(removal);
                 Some(condensed)
             }
-            (_, false) => Some(CondensedFlexibility::with_forms(
-                kept.forms.clone(),
-                &kept.S,
-            )?),
+            (_, false) => Some(match kept.S_inv {
+                Some(S_inv) => CondensedFlexibility::from_faer_inverse(kept.forms, S_inv),
+                None => CondensedFlexibility::with_forms(kept.forms, &kept.S)?,
+            }),
         };
         Ok(Self {
             flex,
@@ -285,6 +285,8 @@ struct KeptRows {
     tangential_dropped: Vec<usize>,
     Gt: SparseColumns,
     S: DMatrix<f64>,
+    /// `S^-1`, where the independence test computed it.
+    S_inv: Option<DMatrix<f64>>,
 }
 
 /// Drops tangential components that the supports (or the other pairs)
@@ -311,6 +313,7 @@ fn keep_independent_rows(
             tangential_dropped,
             Gt: Gt0,
             S: S0,
+            S_inv: None,
         });
     }
     let layout0 = Layout::new(laws);
@@ -322,8 +325,8 @@ fn keep_independent_rows(
             cols0.push(layout0.comp_offset[p] + 1);
         }
     }
-    let S = S0.select_rows(&cols0).select_columns(&cols0);
-    let keep = independent_components(&S, &layout)?;
+    let S = principal_submatrix(S0, &cols0);
+    let (keep, S_inv) = independent_components(&S, &layout)?;
     let Gt: SparseColumns = cols0.iter().map(|&c| Gt0[c].clone()).collect();
     let mut cols = Vec::new();
     for p in 0..pairs.len() {
@@ -339,12 +342,23 @@ fn keep_independent_rows(
         }
     }
     tangential_dropped.sort_unstable();
+    let S_inv = S_inv.filter(|_| cols.len() == S.nrows());
     Ok(KeptRows {
         forms,
         tangential_dropped,
         Gt: cols.iter().map(|&c| Gt[c].clone()).collect(),
-        S: S.select_rows(&cols).select_columns(&cols),
+        S: principal_submatrix(S, &cols),
+        S_inv,
     })
+}
+
+/// The rows and columns `cols` (ascending) of `S`: `S` itself when they
+/// are all of them.
+fn principal_submatrix(S: DMatrix<f64>, cols: &[usize]) -> DMatrix<f64> {
+    if cols.len() == S.nrows() {
+        return S;
+    }
+    DMatrix::from_fn(cols.len(), cols.len(), |i, j| S[(cols[i], cols[j])])
 }
 
 /// Removes the free rigid-body modes `R` exactly (see
@@ -354,7 +368,10 @@ fn remove_rigid_modes(
     R: &DMatrix<f64>,
     z: f64,
 ) -> Result<(RigidRemoval, CondensedFlexibility), ContactError> {
-    let perp = CondensedFlexibility::with_forms(kept.forms.clone(), &kept.S)?;
+    let perp = match &kept.S_inv {
+        Some(S_inv) => CondensedFlexibility::from_faer_inverse(kept.forms.clone(), S_inv.clone()),
+        None => CondensedFlexibility::with_forms(kept.forms.clone(), &kept.S)?,
+    };
     let GR = transpose_times(&kept.Gt, R);
     let H = perp.S_inv() * &GR;
     let Y = GR.transpose() * &H;
@@ -384,44 +401,25 @@ fn remove_rigid_modes(
 pub const DEPENDENT_PIVOT_RTOL: f64 = 1e-9;
 
 /// From this many components [`independent_components`] first tries
-/// [`beyond_doubt_independent`]: the pivoted partial Cholesky below is
-/// unblocked and single-threaded (minutes at 10^4 components), faer's
-/// blocked Cholesky takes seconds there.
+/// [`sure_inverse`]: the pivoted partial Cholesky below is unblocked and
+/// single-threaded (minutes at 10^4 components), faer's blocked Cholesky
+/// takes seconds there.
 pub const FAST_INDEPENDENCE_MIN: usize = 1000;
 
-/// Whether the components `c` of `S` are independent beyond doubt: the
-/// unit-diagonal scaling `A = D^-1/2 S_cc D^-1/2` less twice
-/// [`DEPENDENT_PIVOT_RTOL`] on its diagonal has a Cholesky factor (faer,
-/// blocked). Then `lambda_min(A) > 2 DEPENDENT_PIVOT_RTOL` up to round-off,
-/// and every pivot of every elimination order of `A` (the relative pivots
-/// of [`independent_components`]) is at least `lambda_min(A)` (a pivot is
+/// `S^-1` when the components of `S` are independent beyond doubt, else
+/// `None` (which says nothing: the pivoted elimination decides). With the
+/// unit-diagonal `A = D^-1/2 S D^-1/2` factorised and inverted by faer
+/// ([`faer_inverse`]), `lambda_min(A) >= 1 / ||A^-1||_inf`, and every
+/// pivot of every elimination order of `A` (the relative pivots of
+/// [`independent_components`]) is at least `lambda_min(A)` (a pivot is
 /// `1 / (A_k^-1)_kk` of a leading block `A_k`, whose eigenvalues interlace
-/// `A`'s), so the pivoted elimination would keep every one of them. A
-/// factor that fails says nothing: the pivoted elimination decides.
-pub(crate) fn beyond_doubt_independent(S: &DMatrix<f64>, c: &[usize]) -> bool {
-    let m = c.len();
-    if c.iter().any(|&i| S[(i, i)].is_nan() || S[(i, i)] <= 0.0) {
-        return false;
-    }
-    let scale: Vec<f64> = c.iter().map(|&i| 1.0 / S[(i, i)].sqrt()).collect();
-    let a = faer::Mat::<f64>::from_fn(m, m, |i, j| {
-        let v = S[(c[i], c[j])] * scale[i] * scale[j];
-        if i == j {
-            v - 2.0 * DEPENDENT_PIVOT_RTOL
-        } else {
-            v
-        }
-    });
-    if a.col_iter().any(|col| col.iter().any(|v| !v.is_finite())) {
-        return false;
-    }
-    match a.llt(faer::Side::Lower) {
-        Ok(l) => {
-            let f = l.L();
-            (0..m).all(|i| f[(i, i)].is_finite() && f[(i, i)] > 0.0)
-        }
-        Err(_) => false,
-    }
+/// `A`'s). Sure when that bound is at least four times
+/// [`DEPENDENT_PIVOT_RTOL`] (twice for the inverse's own round-off): the
+/// pivoted elimination would keep every component. The inverse is the
+/// one the condensation needs, so the test costs nothing more.
+pub(crate) fn sure_inverse(S: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let (S_inv, norm) = faer_inverse(S)?;
+    (norm * 4.0 * DEPENDENT_PIVOT_RTOL <= 1.0).then_some(S_inv)
 }
 
 /// Pivoted partial Cholesky of `S`: every normal component first, each
@@ -436,7 +434,11 @@ pub(crate) fn beyond_doubt_independent(S: &DMatrix<f64>, c: &[usize]) -> bool {
 /// dependent and marked `false`. Choosing by largest pivot drops the pairs
 /// whose slip the supports fix most (on a symmetry line), not an arbitrary
 /// one.
-fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>, ContactError> {
+/// Returns the kept components, and `S^-1` where [`sure_inverse`] decided.
+fn independent_components(
+    S: &DMatrix<f64>,
+    layout: &Layout,
+) -> Result<(Vec<bool>, Option<DMatrix<f64>>), ContactError> {
     let n = S.nrows();
     // (pair, component) of every normal component.
     let mut normals: Vec<(usize, usize)> = (0..layout.pairs())
@@ -458,16 +460,8 @@ fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>
     }
     let mut keep = vec![false; n];
     if n >= FAST_INDEPENDENCE_MIN {
-        let candidates: Vec<usize> = normals
-            .iter()
-            .map(|&(_, c)| c)
-            .chain(tangentials.iter().copied())
-            .collect();
-        if beyond_doubt_independent(S, &candidates) {
-            for c in candidates {
-                keep[c] = true;
-            }
-            return Ok(keep);
+        if let Some(S_inv) = sure_inverse(S) {
+            return Ok((vec![true; n], Some(S_inv)));
         }
     }
     let mut d: Vec<f64> = (0..n).map(|i| S[(i, i)]).collect();
@@ -536,5 +530,5 @@ fn independent_components(S: &DMatrix<f64>, layout: &Layout) -> Result<Vec<bool>
         keep[c] = true;
         k += 1;
     }
-    Ok(keep)
+    Ok((keep, None))
 }

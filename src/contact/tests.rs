@@ -705,11 +705,12 @@ fn a_frictional_pair_whose_tangential_row_is_dropped_gives_a_symmetric_lcp() {
 }
 
 /// The fast independence test keeps every component of a well-conditioned
-/// `S` and says nothing (false) where a component depends on the others
-/// within the pivoted elimination's tolerance, at any scaling.
+/// `S` (and gives its inverse) and says nothing (`None`) where a component
+/// depends on the others within the pivoted elimination's tolerance, at any
+/// scaling.
 #[test]
 fn the_fast_independence_test_is_sure_or_silent() {
-    use super::system::{beyond_doubt_independent, DEPENDENT_PIVOT_RTOL};
+    use super::system::{sure_inverse, DEPENDENT_PIVOT_RTOL};
     let n = 40;
     // A graded SPD matrix: B^T B + I with rows scaled from 1e-6 to 1e6.
     let b = DMatrix::from_fn(n, n, |i, j| (((i * 31 + j * 17) % 23) as f64 - 11.0) / 11.0);
@@ -722,8 +723,20 @@ fn the_fast_independence_test_is_sure_or_silent() {
             s[(i, j)] *= scale[i] * scale[j];
         }
     }
-    let all: Vec<usize> = (0..n).collect();
-    assert!(beyond_doubt_independent(&s, &all));
+    let inv = sure_inverse(&s).expect("independent");
+    // The inverse is S^-1: S S^-1 = I, row by row relative to the scaling.
+    let product = &s * &inv;
+    for i in 0..n {
+        for j in 0..n {
+            let expected = if i == j { 1.0 } else { 0.0 };
+            let bar = 1e-9 * scale[i] / scale[j];
+            assert!(
+                (product[(i, j)] - expected).abs() <= bar.max(1e-9),
+                "({i}, {j})"
+            );
+        }
+    }
+    assert_eq!(inv, inv.transpose());
     // Component 7 a combination of 3 and 5 up to a relative pivot of
     // 1e-10: dependent for the pivoted elimination, so not sure here.
     let mut d = s.clone();
@@ -738,14 +751,15 @@ fn the_fast_independence_test_is_sure_or_silent() {
         + 0.96 * s[(a, c)] / (scale[a] * scale[c]))
         * scale[7].powi(2);
     d[(7, 7)] = v77 * (1.0 + 0.1 * DEPENDENT_PIVOT_RTOL);
-    assert!(!beyond_doubt_independent(&d, &all));
+    assert!(sure_inverse(&d).is_none());
     // Without component 7 the rest is sure again.
     let rest: Vec<usize> = (0..n).filter(|&i| i != 7).collect();
-    assert!(beyond_doubt_independent(&d, &rest));
+    let without = DMatrix::from_fn(n - 1, n - 1, |i, j| d[(rest[i], rest[j])]);
+    assert!(sure_inverse(&without).is_some());
     // A zero or NaN diagonal is never sure.
     let mut z = s.clone();
     z[(4, 4)] = 0.0;
-    assert!(!beyond_doubt_independent(&z, &all));
+    assert!(sure_inverse(&z).is_none());
     z[(4, 4)] = f64::NAN;
-    assert!(!beyond_doubt_independent(&z, &all));
+    assert!(sure_inverse(&z).is_none());
 }

@@ -350,12 +350,13 @@ impl FactorizedStiffness {
                     let (start, val, pattern) = (node.start(), node.val(), node.pattern());
                     let size = val.ncols();
                     for jj in t.saturating_sub(start)..size {
-                        let j = start + jj - t;
+                        let col = l.col_as_slice_mut(start + jj - t);
+                        let v = val.col(jj);
                         for ii in jj..size {
-                            l[(start + ii - t, j)] = val[(ii, jj)];
+                            col[start + ii - t] = v[ii];
                         }
                         for (idx, &r) in pattern.iter().enumerate() {
-                            l[(r - t, j)] = val[(size + idx, jj)];
+                            col[r - t] = v[size + idx];
                         }
                     }
                 }
@@ -420,41 +421,57 @@ impl FactorizedStiffness {
         let n = self.k.ndof;
         let nc = gt.len();
         let inv = self.position();
-        let t = gt
+        // Each column's first row in the factor's order (`n`: no free dof).
+        let first: Vec<usize> = gt
             .iter()
-            .flatten()
-            .filter(|(d, _)| !self.fixed[*d])
-            .map(|(d, _)| inv[*d])
-            .min()
-            .unwrap_or(n);
+            .map(|col| {
+                col.iter()
+                    .filter(|(d, _)| !self.fixed[*d])
+                    .map(|(d, _)| inv[*d])
+                    .min()
+                    .unwrap_or(n)
+            })
+            .collect();
+        let t = first.iter().copied().min().unwrap_or(n);
         let m = n - t;
         if m > max_block {
             return None;
         }
         let par = faer::get_global_parallelism();
+        // The columns sorted by their first row: `y`'s column `k` is `G^T`'s
+        // column `order[k]`, zero above `lead[k]` (rows from `t`), and so is
+        // `L_tt^-1` of it.
+        let mut order: Vec<usize> = (0..nc).collect();
+        order.sort_by_key(|&c| (first[c], c));
+        let lead: Vec<usize> = order.iter().map(|&c| first[c].min(n) - t).collect();
         let mut y = Mat::<f64>::zeros(m, nc);
-        for (c, col) in gt.iter().enumerate() {
-            for &(d, v) in col {
+        for (k, &c) in order.iter().enumerate() {
+            for &(d, v) in &gt[c] {
                 if !self.fixed[d] {
-                    y[(inv[d] - t, c)] += v;
+                    y[(inv[d] - t, k)] += v;
                 }
             }
         }
+        let blocks = leading_zero_blocks(&lead, m);
         if m > 0 {
             let l = self.trailing_block(t);
-            faer::linalg::triangular_solve::solve_lower_triangular_in_place(
-                l.as_ref(),
-                y.as_mut(),
-                par,
-            );
+            for &(k0, k1, r) in &blocks {
+                faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                    l.as_ref().submatrix(r, r, m - r, m - r),
+                    y.as_mut().submatrix_mut(r, k0, m - r, k1 - k0),
+                    par,
+                );
+            }
         }
+        // `s` in the sorted order: `Y^T Y` plus the low-rank part's terms.
         let mut s = Mat::<f64>::zeros(nc, nc);
-        if let Some((a, q)) = low_rank {
+        let blocks = if let Some((a, q)) = low_rank {
             let k = a.ncols();
             let a0 = Mat::<f64>::from_fn(n, k, |i, j| if self.fixed[i] { 0.0 } else { a[(i, j)] });
             let ya = self.forward_solve(a0.as_ref());
-            let qf = Mat::<f64>::from_fn(k, nc, |i, j| q[(i, j)]);
-            // Rows from t: W_t = Y_t - (L^-1 P A)_t Q.
+            let qf = Mat::<f64>::from_fn(k, nc, |i, j| q[(i, order[j])]);
+            // Rows from t: W_t = Y_t - (L^-1 P A)_t Q (dense: no leading
+            // zeros left).
             faer::linalg::matmul::matmul(
                 y.as_mut(),
                 Accum::Add,
@@ -491,25 +508,44 @@ impl FactorizedStiffness {
                 1.0,
                 par,
             );
-            faer::linalg::matmul::matmul(
-                s.as_mut(),
-                Accum::Add,
-                y.transpose(),
-                y.as_ref(),
-                1.0,
-                par,
-            );
+            leading_zero_blocks(&vec![0; nc], m)
         } else {
+            blocks
+        };
+        // Block column `[k0, k1)` against every column before `k1`: their
+        // products vanish above the later column's first row, `r`.
+        for &(k0, k1, r) in &blocks {
             faer::linalg::matmul::matmul(
-                s.as_mut(),
-                Accum::Replace,
-                y.transpose(),
-                y.as_ref(),
+                s.as_mut().submatrix_mut(0, k0, k1, k1 - k0),
+                Accum::Add,
+                y.as_ref().submatrix(r, 0, m - r, k1).transpose(),
+                y.as_ref().submatrix(r, k0, m - r, k1 - k0),
                 1.0,
                 par,
             );
         }
-        Some(nalgebra::DMatrix::from_fn(nc, nc, |i, j| s[(i, j)]))
+        // The part below the blocks mirrored (tile by tile), then back to
+        // the columns' order.
+        const TILE: usize = 64;
+        for &(k0, k1, _) in &blocks {
+            for j0 in (k0..k1).step_by(TILE) {
+                for i0 in (k1..nc).step_by(TILE) {
+                    for j in j0..(j0 + TILE).min(k1) {
+                        for i in i0..(i0 + TILE).min(nc) {
+                            s[(i, j)] = s[(j, i)];
+                        }
+                    }
+                }
+            }
+        }
+        let mut out = nalgebra::DMatrix::<f64>::zeros(nc, nc);
+        for (kb, &cb) in order.iter().enumerate() {
+            let (from, mut to) = (s.col_as_slice(kb), out.column_mut(cb));
+            for (v, &ca) in from.iter().zip(&order) {
+                to[ca] = *v;
+            }
+        }
+        Some(out)
     }
 
     /// Refactorises with new values of the same sparsity pattern, reusing the
@@ -618,3 +654,21 @@ impl FactorizedStiffness {
             .collect()
     }
 }
+
+/// Columns `lead`-sorted (each zero above its `lead` row, ascending) cut
+/// into blocks `(k0, k1, r)` of at most [`LEADING_ZERO_BLOCK`] columns, `r`
+/// the block's first nonzero row (`lead[k0]`, at most `m`).
+fn leading_zero_blocks(lead: &[usize], m: usize) -> Vec<(usize, usize, usize)> {
+    (0..lead.len())
+        .step_by(LEADING_ZERO_BLOCK)
+        .map(|k0| {
+            let k1 = (k0 + LEADING_ZERO_BLOCK).min(lead.len());
+            (k0, k1, lead[k0].min(m))
+        })
+        .collect()
+}
+
+/// Columns per block of the condensation's triangular solve and product
+/// (wide enough for BLAS-3 speed, narrow enough that a block's leading
+/// zeros are shared by most of its columns).
+const LEADING_ZERO_BLOCK: usize = 256;
