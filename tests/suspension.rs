@@ -191,12 +191,16 @@ fn the_trailing_block_condensation_matches_the_solves() {
             }
         }
         let bottom = m.nodes_on_edge("bottom").unwrap();
-        let mut contact = vec![false; m.nodes.len()];
+        // The contact nodes in the order the rows first touch them.
+        let mut contact: Vec<u32> = Vec::new();
         let mut gt = Vec::new();
         for w in bottom.windows(2) {
             let (a, b) = (w[0] as usize, w[1] as usize);
-            contact[a] = true;
-            contact[b] = true;
+            for node in [a, b] {
+                if !contact.contains(&(node as u32)) {
+                    contact.push(node as u32);
+                }
+            }
             gt.push(vec![(2 * a + 1, 0.7), (2 * b + 1, 0.3)]);
             gt.push(vec![(2 * a, 1.0)]);
         }

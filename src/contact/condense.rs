@@ -128,7 +128,9 @@ pub(crate) fn faer_inverse(S: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
         return None;
     }
     let llt = a.llt(faer::Side::Lower).ok()?;
+    drop(a);
     let inv = faer::linalg::solvers::DenseSolveCore::inverse(&llt);
+    drop(llt);
     let mut out = DMatrix::<f64>::zeros(n, n);
     for_tiles(n, |i, j| {
         let v = 0.5 * (inv[(i, j)] + inv[(j, i)]);

@@ -75,34 +75,35 @@ fn dissect(ids: &mut [u32], pts: &[Point], adj: &[Vec<u32>], side: &mut [u8], ou
 
 /// Fill-reducing ordering of the dofs: `order[new] = old`.
 pub fn nested_dissection(k: &Stiffness, points: &[Point]) -> Vec<usize> {
-    nested_dissection_of(k, points, &vec![false; points.len()])
+    nested_dissection_of(k, points, &[])
 }
 
-/// Nested dissection of the nodes not flagged in `last`, then the flagged
-/// ones in their own order.
-fn nested_dissection_of(k: &Stiffness, points: &[Point], last: &[bool]) -> Vec<usize> {
+/// Nested dissection of the nodes not in `last`, then those of `last` in
+/// its order.
+fn nested_dissection_of(k: &Stiffness, points: &[Point], last: &[u32]) -> Vec<usize> {
     let adj = node_graph(k);
+    let flagged = flags(points.len(), last);
     let mut ids: Vec<u32> = (0..points.len() as u32)
-        .filter(|&i| !last[i as usize])
+        .filter(|&i| !flagged[i as usize])
         .collect();
     let mut side = vec![0u8; points.len()];
     let mut out = Vec::with_capacity(points.len());
     dissect(&mut ids, points, &adj, &mut side, &mut out);
-    out.extend((0..points.len() as u32).filter(|&i| last[i as usize]));
+    out.extend_from_slice(last);
     out.iter()
         .flat_map(|&i| [2 * i as usize, 2 * i as usize + 1])
         .collect()
 }
 
-/// faer's AMD on the dofs of the nodes not flagged in `last` (the pattern
-/// of `K` restricted to them), then the flagged nodes' dofs in their own
-/// order.
-fn amd_of(k: &Stiffness, last: &[bool]) -> Vec<usize> {
+/// faer's AMD on the dofs of the nodes not in `last` (the pattern of `K`
+/// restricted to them), then the dofs of those of `last` in its order.
+fn amd_of(k: &Stiffness, last: &[u32]) -> Vec<usize> {
     use faer::dyn_stack::{MemBuffer, MemStack};
+    let flagged = flags(k.ndof / 2, last);
     let mut sub = vec![usize::MAX; k.ndof];
     let mut kept = Vec::new();
     for d in 0..k.ndof {
-        if !last[d / 2] {
+        if !flagged[d / 2] {
             sub[d] = kept.len();
             kept.push(d);
         }
@@ -136,12 +137,24 @@ fn amd_of(k: &Stiffness, last: &[bool]) -> Vec<usize> {
         Ok(_) => fwd.iter().map(|&i| kept[i]).collect(),
         Err(_) => kept.clone(),
     };
-    out.extend((0..k.ndof).filter(|&d| last[d / 2]));
+    out.extend(
+        last.iter()
+            .flat_map(|&i| [2 * i as usize, 2 * i as usize + 1]),
+    );
     out
 }
 
+/// `n` flags, set on the nodes of `nodes`.
+fn flags(n: usize, nodes: &[u32]) -> Vec<bool> {
+    let mut f = vec![false; n];
+    for &i in nodes {
+        f[i as usize] = true;
+    }
+    f
+}
+
 /// The fill-reducing ordering of a body with contact (`order[new] = old`):
-/// the nodes flagged in `contact` (those the contact rows touch) last, the
+/// the nodes of `contact` (those the contact rows touch) last in its order, the
 /// others ordered by nested dissection above `nd_min_nodes` nodes, by AMD
 /// below. With them last, the trailing block of the Cholesky factor on
 /// their dofs gives `G K^-1 G^T` without a solve per row of `G`
@@ -151,7 +164,7 @@ fn amd_of(k: &Stiffness, last: &[bool]) -> Vec<usize> {
 pub fn contact_last(
     k: &Stiffness,
     points: &[Point],
-    contact: &[bool],
+    contact: &[u32],
     nd_min_nodes: usize,
 ) -> (Vec<usize>, &'static str) {
     if points.len() > nd_min_nodes {

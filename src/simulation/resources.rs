@@ -195,10 +195,12 @@ fn contact_sizes(problem: &Problem) -> Vec<ContactSize> {
 }
 
 /// Bytes of the condensation from the factor's trailing block
-/// (`FactorizedStiffness::condensed_flexibility`): the dense block on the
-/// touched unknowns `c` (`c^2`) and `L_cc^-1 G_c^T` (`c x components`),
-/// then the dense matrices of the components and of the LCP rows held at
-/// once ([`DENSE_COMPONENT_COPIES`], [`DENSE_ROW_COPIES`]).
+/// (`FactorizedStiffness::condensed_flexibility`) at the larger of its two
+/// peaks: while `S` is formed and inverted (the dense block on the touched
+/// unknowns `c`, `c^2`, beside `L_cc^-1 G_c^T`, `c x components`; then
+/// `Y`, `S` in the factor's and in the pairs' order; then
+/// [`INVERSE_COPIES`] `components^2` matrices), and during the steps (`S^-1`
+/// beside [`LCP_ROW_COPIES`] `rows^2` ones).
 ///
 /// `touched` holds the trailing block's unknowns per block (one figure for
 /// the early estimate, which does not split them by body; per body once
@@ -206,19 +208,21 @@ fn contact_sizes(problem: &Problem) -> Vec<ContactSize> {
 fn condensation_bytes(touched: &[f64], nc: f64, rows: f64) -> f64 {
     let c: f64 = touched.iter().sum();
     let blocks: f64 = touched.iter().map(|t| t * t).sum();
-    8.0 * (blocks + c * nc + DENSE_COMPONENT_COPIES * nc * nc + DENSE_ROW_COPIES * rows * rows)
+    let forming = (blocks + c * nc)
+        .max(c * nc + 2.0 * nc * nc)
+        .max(INVERSE_COPIES * nc * nc);
+    let stepping = nc * nc + LCP_ROW_COPIES * rows * rows;
+    8.0 * forming.max(stepping)
 }
 
-/// Dense `components x components` matrices held at once at the
-/// condensation's peak (`S`, its factor and inverse), and dense
-/// `rows x rows` ones (`M` and the LCP solver's working copy), fitted to
-/// the peaks of the 2,001- and 5,001-pair frictional blocks
-/// (`benches/block-friction-{2000,5000}.toml`, docs/scale.md: 1.9 and 8.2
-/// GB), where these terms dominate; they were 8 and 6, which put those
-/// runs at 2.0 and 2.6 times their peaks.
-const DENSE_COMPONENT_COPIES: f64 = 2.0;
-/// See [`DENSE_COMPONENT_COPIES`].
-const DENSE_ROW_COPIES: f64 = 2.0;
+/// Dense `components x components` matrices held at once while `S^-1` is
+/// formed (`S`, its Cholesky factor, the factor's inverse and `S^-1`).
+/// Measured (peak RSS per stage) on the 2,001- and 5,001-pair frictional
+/// blocks (`benches/block-friction-{2000,5000}.toml`, docs/scale.md).
+const INVERSE_COPIES: f64 = 4.0;
+/// Dense `rows x rows` matrices held at once during a step: `M` and the
+/// LCP solver's working copy (Lemke's basis inverse).
+const LCP_ROW_COPIES: f64 = 2.0;
 
 /// The estimate of `problem`; `limit` bytes (none: the machine's
 /// available memory).

@@ -105,16 +105,21 @@ pub(crate) fn prepare(
     })
 }
 
-/// Per body, the nodes that some candidate pair's rows touch.
+/// Per body, the nodes that some candidate pair's rows touch, in the order
+/// the pairs (along each interface) first touch them: ordered so, the
+/// columns of `G^T` start further down the factor's trailing block the
+/// later their pair, and the condensation skips their leading zeros
+/// (`FactorizedStiffness::condensed_flexibility`).
 fn contact_nodes(
     built: &[BuiltBody],
     offsets: &[usize],
     interfaces: &[Vec<ContactPair>],
-) -> Vec<Vec<bool>> {
-    let mut out: Vec<Vec<bool>> = built
+) -> Vec<Vec<u32>> {
+    let mut seen: Vec<Vec<bool>> = built
         .iter()
         .map(|b| vec![false; b.model.nodes.len()])
         .collect();
+    let mut out = vec![Vec::new(); built.len()];
     for p in interfaces.iter().flatten() {
         let r = &p.rows;
         for &(dof, _) in r
@@ -124,7 +129,11 @@ fn contact_nodes(
             .chain(r.held_slip.iter().flatten())
         {
             let i = offsets.partition_point(|&o| o <= dof) - 1;
-            out[i][(dof - offsets[i]) / 2] = true;
+            let node = (dof - offsets[i]) / 2;
+            if !seen[i][node] {
+                seen[i][node] = true;
+                out[i].push(node as u32);
+            }
         }
     }
     out

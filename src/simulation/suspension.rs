@@ -150,13 +150,14 @@ impl FactorisedBodies {
     }
 
     /// As [`FactorisedBodies::new`], with the nodes that contact rows touch
-    /// (`contact[i]` per node of body `i`; missing or all `false`: none)
-    /// ordered last in the factorisation ([`contact_last`]), so that the
-    /// condensation takes the factor's trailing block.
+    /// (`contact[i]`: body `i`'s, in the order the pairs first touch them;
+    /// missing or empty: none) ordered last in the factorisation
+    /// ([`contact_last`]), so that the condensation takes the factor's
+    /// trailing block.
     pub fn with_contact_nodes(
         bodies: &[BuiltBody],
         alpha_sd: f64,
-        contact: &[Vec<bool>],
+        contact: &[Vec<u32>],
     ) -> Result<Self, Error> {
         Self::with_contact_nodes_guarded(bodies, alpha_sd, contact, None)
     }
@@ -167,7 +168,7 @@ impl FactorisedBodies {
     pub fn with_contact_nodes_guarded(
         bodies: &[BuiltBody],
         alpha_sd: f64,
-        contact: &[Vec<bool>],
+        contact: &[Vec<u32>],
         guard: Option<&mut Guard>,
     ) -> Result<Self, Error> {
         let mut offsets = Vec::new();
@@ -221,7 +222,7 @@ impl FactorisedBodies {
             };
             let (order, name) = match contact
                 .get(symbolic.len())
-                .filter(|c| !plain && c.iter().any(|&x| x))
+                .filter(|c| !plain && !c.is_empty())
             {
                 Some(c) => {
                     let (o, name) = contact_last(&k, &b.model.nodes, c, nd_min);
@@ -230,7 +231,7 @@ impl FactorisedBodies {
                 None => (None, "amd"),
             };
             let trailing = match &order {
-                Some(_) => 2 * contact[symbolic.len()].iter().filter(|&&x| x).count(),
+                Some(_) => 2 * contact[symbolic.len()].len(),
                 None => 0,
             };
             symbolic.push((
