@@ -5,6 +5,7 @@
 use nalgebra::{Cholesky, DMatrix, Dyn};
 
 use crate::contact::ContactError;
+use crate::mechanics::condensed_factor::CondensedFactor;
 
 /// Sparse columns over the unknowns, `(unknown, value)` each (the columns
 /// of `G^T`, one per traction component).
@@ -18,6 +19,11 @@ pub enum CondensationPath {
     /// on that block and one product, no solve per row of `G`
     /// (`FactorizedStiffness::condensed_flexibility`).
     TrailingBlock,
+    /// From the same trailing block, the Cholesky factor of `S` by a QL
+    /// factorisation of `L_tt^-1 G_c^T` without forming `S`
+    /// ([`Flexibility::condensed_factor`]: a single body whose contact rows
+    /// touch a few unknowns each, as against a rigid master).
+    TrailingBlockQl,
     /// `K^-1 G^T` by a multi-right-hand-side solve over every unknown, then
     /// `G (K^-1 G^T)`.
     MultiRhs,
@@ -32,6 +38,7 @@ impl CondensationPath {
     pub fn name(self) -> &'static str {
         match self {
             Self::TrailingBlock => "trailing_block",
+            Self::TrailingBlockQl => "trailing_block_ql",
             Self::MultiRhs => "multi_rhs",
             Self::Mixed => "mixed",
             Self::None => "none",
@@ -59,6 +66,12 @@ pub trait Flexibility {
     /// formed. By default by [`multi_rhs_flexibility`].
     fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
         (multi_rhs_flexibility(self, gt), CondensationPath::MultiRhs)
+    }
+    /// The Cholesky factor of `G K^-1 G^T` where it comes cheaply without
+    /// forming it ([`CondensedFactor`], from the factor's trailing block);
+    /// `None` (the default) where it does not.
+    fn condensed_factor(&self, _gt: &[Vec<(usize, f64)>]) -> Option<CondensedFactor> {
+        None
     }
 }
 
@@ -153,6 +166,13 @@ impl Flexibility for BlockFlexibility {
             let mut part = rhs.rows(*off, n).clone_owned();
             f.solve_in_place(&mut part);
             rhs.rows_mut(*off, n).copy_from(&part);
+        }
+    }
+    /// One body's factor, where there is one body.
+    fn condensed_factor(&self, gt: &[Vec<(usize, f64)>]) -> Option<CondensedFactor> {
+        match self.blocks.as_slice() {
+            [(0, f)] => f.condensed_factor(gt),
+            _ => None,
         }
     }
     /// `G K^-1 G^T = sum_i G_i K_i^-1 G_i^T` over the bodies, each by its

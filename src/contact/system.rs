@@ -90,6 +90,23 @@ impl ContactModel {
             }
         }
         let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
+        if rigid_modes.as_ref().is_none_or(|R| R.ncols() == 0) {
+            if let Some((Gt, tangential_dropped, condensed)) =
+                condensed_by_factor(flex.as_ref(), &pairs, &laws)
+            {
+                return Ok(Self {
+                    flex,
+                    pairs,
+                    tangential_dropped,
+                    Gt,
+                    condensation_path: CondensationPath::TrailingBlockQl,
+                    condensed: Some(condensed),
+                    rigid: None,
+                    free: None,
+                    setup_seconds: started.elapsed().as_secs_f64(),
+                });
+            }
+        }
         let (Gt0, mut S0, condensation_path) =
             Self::condensed_parts(flex.as_ref(), &pairs, &Layout::new(&laws));
         let z = match &rigid_modes {
@@ -159,14 +176,7 @@ impl ContactModel {
         layout: &Layout,
     ) -> (SparseColumns, DMatrix<f64>, CondensationPath) {
         let nc = layout.components();
-        let mut Gt: SparseColumns = vec![Vec::new(); nc];
-        for (p, pr) in pairs.iter().enumerate() {
-            let c0 = layout.comp_offset[p];
-            add_entries(&mut Gt[c0], &pr.normal);
-            if layout.forms[p] == PairForm::Full {
-                add_entries(&mut Gt[c0 + 1], &pr.tangential);
-            }
-        }
+        let Gt = g_columns(pairs, layout);
         if nc == 0 {
             return (Gt, DMatrix::zeros(0, 0), CondensationPath::None);
         }
@@ -221,6 +231,62 @@ impl ContactModel {
     pub fn layout(&self) -> Option<&Layout> {
         self.condensed.as_ref().map(|c| c.layout())
     }
+}
+
+/// The sparse columns of `G^T` in `layout`.
+fn g_columns(pairs: &[PairRows], layout: &Layout) -> SparseColumns {
+    let mut Gt: SparseColumns = vec![Vec::new(); layout.components()];
+    for (p, pr) in pairs.iter().enumerate() {
+        let c0 = layout.comp_offset[p];
+        add_entries(&mut Gt[c0], &pr.normal);
+        if layout.forms[p] == PairForm::Full {
+            add_entries(&mut Gt[c0 + 1], &pr.tangential);
+        }
+    }
+    Gt
+}
+
+/// The forms of the pairs with the tangential components that the supports
+/// fix dropped (see [`keep_independent_rows`]), and those pairs.
+fn tangential_fixed_dropped(
+    pairs: &[PairRows],
+    laws: &[InterfaceLaw],
+) -> (Vec<PairForm>, Vec<usize>) {
+    let mut forms: Vec<PairForm> = laws.iter().map(|l| l.form()).collect();
+    let mut dropped = Vec::new();
+    for (p, pr) in pairs.iter().enumerate() {
+        if pr.tangential_fixed() && forms[p] == PairForm::Full {
+            forms[p] = PairForm::NormalOnly;
+            dropped.push(p);
+        }
+    }
+    (forms, dropped)
+}
+
+/// `S^-1` from the Cholesky factor of `S` that the flexibility gives without
+/// forming `S` ([`Flexibility::condensed_factor`]: a QL factorisation of
+/// `L_tt^-1 G_c^T`), for at least [`FAST_INDEPENDENCE_MIN`] components that
+/// are independent beyond doubt (the bound of [`sure_inverse`], with the
+/// factor's `D = diag(S)`). `None` sends the caller to the general path,
+/// which forms `S` and decides the components by the pivoted elimination.
+fn condensed_by_factor(
+    flex: &dyn Flexibility,
+    pairs: &[PairRows],
+    laws: &[InterfaceLaw],
+) -> Option<(SparseColumns, Vec<usize>, CondensedFlexibility)> {
+    let (forms, dropped) = tangential_fixed_dropped(pairs, laws);
+    let layout = Layout::from_forms(forms);
+    if layout.components() < FAST_INDEPENDENCE_MIN {
+        return None;
+    }
+    let Gt = g_columns(pairs, &layout);
+    let factor = flex.condensed_factor(&Gt)?;
+    let (S_inv, norm) = factor.inverse()?;
+    if norm * 4.0 * DEPENDENT_PIVOT_RTOL > 1.0 {
+        return None;
+    }
+    let condensed = CondensedFlexibility::from_faer_inverse(layout.forms, S_inv);
+    Some((Gt, dropped, condensed))
 }
 
 /// Adds `entries` to a sparse column, merging repeated unknowns; keeps it
@@ -298,14 +364,7 @@ fn keep_independent_rows(
     Gt0: SparseColumns,
     S0: DMatrix<f64>,
 ) -> Result<KeptRows, ContactError> {
-    let mut forms: Vec<PairForm> = laws.iter().map(|l| l.form()).collect();
-    let mut tangential_dropped = Vec::new();
-    for (p, pr) in pairs.iter().enumerate() {
-        if pr.tangential_fixed() && forms[p] == PairForm::Full {
-            forms[p] = PairForm::NormalOnly;
-            tangential_dropped.push(p);
-        }
-    }
+    let (mut forms, mut tangential_dropped) = tangential_fixed_dropped(pairs, laws);
     let layout = Layout::from_forms(forms.clone());
     if layout.components() == 0 {
         return Ok(KeptRows {

@@ -1,6 +1,7 @@
 //! Mechanics: material law, the edge rule and smoothed strains, sparse
 //! assembly, rigid-mode analysis and solve.
 pub(crate) mod assembly;
+pub mod condensed_factor;
 pub(crate) mod edge_rule;
 pub mod iterative;
 pub mod linear_triangles;

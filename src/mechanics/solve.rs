@@ -8,6 +8,7 @@
 //! (new values, same pattern: load steps, new materials).
 
 use super::assembly::Stiffness;
+use super::condensed_factor::{ql_pays, CondensedFactor};
 use crate::error::Error;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
@@ -420,49 +421,15 @@ impl FactorizedStiffness {
     ) -> Option<nalgebra::DMatrix<f64>> {
         let n = self.k.ndof;
         let nc = gt.len();
-        let inv = self.position();
-        // Each column's first row in the factor's order (`n`: no free dof).
-        let first: Vec<usize> = gt
-            .iter()
-            .map(|col| {
-                col.iter()
-                    .filter(|(d, _)| !self.fixed[*d])
-                    .map(|(d, _)| inv[*d])
-                    .min()
-                    .unwrap_or(n)
-            })
-            .collect();
-        let t = first.iter().copied().min().unwrap_or(n);
-        let m = n - t;
-        if m > max_block {
-            return None;
-        }
         let par = faer::get_global_parallelism();
-        // The columns sorted by their first row: `y`'s column `k` is `G^T`'s
-        // column `order[k]`, zero above `lead[k]` (rows from `t`), and so is
-        // `L_tt^-1` of it.
-        let mut order: Vec<usize> = (0..nc).collect();
-        order.sort_by_key(|&c| (first[c], c));
-        let lead: Vec<usize> = order.iter().map(|&c| first[c].min(n) - t).collect();
-        let mut y = Mat::<f64>::zeros(m, nc);
-        for (k, &c) in order.iter().enumerate() {
-            for &(d, v) in &gt[c] {
-                if !self.fixed[d] {
-                    y[(inv[d] - t, k)] += v;
-                }
-            }
-        }
+        let SortedSolve {
+            mut y,
+            order,
+            lead,
+            t,
+            m,
+        } = self.sorted_trailing_solve(gt, max_block)?;
         let blocks = leading_zero_blocks(&lead, m);
-        if m > 0 {
-            let l = self.trailing_block(t);
-            for &(k0, k1, r) in &blocks {
-                faer::linalg::triangular_solve::solve_lower_triangular_in_place(
-                    l.as_ref().submatrix(r, r, m - r, m - r),
-                    y.as_mut().submatrix_mut(r, k0, m - r, k1 - k0),
-                    par,
-                );
-            }
-        }
         // `s` in the sorted order: `Y^T Y` plus the low-rank part's terms.
         let mut s = Mat::<f64>::zeros(nc, nc);
         let blocks = if let Some((a, q)) = low_rank {
@@ -546,6 +513,91 @@ impl FactorizedStiffness {
             }
         }
         Some(out)
+    }
+
+    /// The Cholesky factor of `G K^-1 G^T` straight from `Y = L_tt^-1 G_c^T`
+    /// by a QL factorisation ([`super::condensed_factor`]), where `Y`'s
+    /// staircase makes it cheap (a contact node's unknowns per pair, as
+    /// against a rigid master); `None` otherwise, or as
+    /// [`FactorizedStiffness::condensed_flexibility`] says.
+    pub fn condensed_factor(
+        &self,
+        gt: &[Vec<(usize, f64)>],
+        max_block: usize,
+    ) -> Option<CondensedFactor> {
+        let (n, inv) = (self.k.ndof, self.position());
+        let first = self.first_rows(gt, &inv);
+        let t = first.iter().copied().min().unwrap_or(n);
+        let mut lead: Vec<usize> = first.iter().map(|&f| f.min(n) - t).collect();
+        lead.sort_unstable();
+        if !ql_pays(&lead, n - t) {
+            return None;
+        }
+        let SortedSolve { y, order, lead, .. } = self.sorted_trailing_solve(gt, max_block)?;
+        Some(CondensedFactor::from_staircase(y, order, &lead))
+    }
+
+    /// Each column's first row in the factor's order (`n`: no free dof).
+    fn first_rows(&self, gt: &[Vec<(usize, f64)>], inv: &[usize]) -> Vec<usize> {
+        gt.iter()
+            .map(|col| {
+                col.iter()
+                    .filter(|(d, _)| !self.fixed[*d])
+                    .map(|(d, _)| inv[*d])
+                    .min()
+                    .unwrap_or(self.k.ndof)
+            })
+            .collect()
+    }
+
+    /// `Y = L_tt^-1 (P G^T)_t` with the columns sorted by their first row
+    /// (`y`'s column `k` is `G^T`'s column `order[k]`, zero above `lead[k]`,
+    /// rows counted from `t`, and so is `L_tt^-1` of it): each block of
+    /// columns solved from its first nonzero row on. `None` when the
+    /// trailing block would exceed `max_block` rows.
+    fn sorted_trailing_solve(
+        &self,
+        gt: &[Vec<(usize, f64)>],
+        max_block: usize,
+    ) -> Option<SortedSolve> {
+        let n = self.k.ndof;
+        let nc = gt.len();
+        let inv = self.position();
+        let first = self.first_rows(gt, &inv);
+        let t = first.iter().copied().min().unwrap_or(n);
+        let m = n - t;
+        if m > max_block {
+            return None;
+        }
+        let par = faer::get_global_parallelism();
+        let mut order: Vec<usize> = (0..nc).collect();
+        order.sort_by_key(|&c| (first[c], c));
+        let lead: Vec<usize> = order.iter().map(|&c| first[c].min(n) - t).collect();
+        let mut y = Mat::<f64>::zeros(m, nc);
+        for (k, &c) in order.iter().enumerate() {
+            for &(d, v) in &gt[c] {
+                if !self.fixed[d] {
+                    y[(inv[d] - t, k)] += v;
+                }
+            }
+        }
+        if m > 0 {
+            let l = self.trailing_block(t);
+            for &(k0, k1, r) in &leading_zero_blocks(&lead, m) {
+                faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                    l.as_ref().submatrix(r, r, m - r, m - r),
+                    y.as_mut().submatrix_mut(r, k0, m - r, k1 - k0),
+                    par,
+                );
+            }
+        }
+        Some(SortedSolve {
+            y,
+            order,
+            lead,
+            t,
+            m,
+        })
     }
 
     /// Refactorises with new values of the same sparsity pattern, reusing the
@@ -672,3 +724,12 @@ fn leading_zero_blocks(lead: &[usize], m: usize) -> Vec<(usize, usize, usize)> {
 /// (wide enough for BLAS-3 speed, narrow enough that a block's leading
 /// zeros are shared by most of its columns).
 const LEADING_ZERO_BLOCK: usize = 256;
+
+/// [`FactorizedStiffness::sorted_trailing_solve`]'s answer.
+struct SortedSolve {
+    y: Mat<f64>,
+    order: Vec<usize>,
+    lead: Vec<usize>,
+    t: usize,
+    m: usize,
+}

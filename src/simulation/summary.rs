@@ -406,7 +406,10 @@ pub struct Summary {
     pub linear_solver: Vec<LinearSolverReport>,
     /// How the contact flexibility `S = G K^-1 G^T` was formed:
     /// `trailing_block` (from the Cholesky factor's trailing block on the
-    /// contact unknowns, ordered last), `multi_rhs` (a solve per row of
+    /// contact unknowns, ordered last), `trailing_block_ql` (from the same
+    /// block, `S`'s Cholesky factor by a QL factorisation, `S` never
+    /// formed: one body, at least 1,000 components, each row touching a
+    /// few unknowns), `multi_rhs` (a solve per row of
     /// `G`), `mixed` (bodies differ) or `none` (no contact row); `null`
     /// for a run without contact.
     pub condensation_path: Option<String>,

@@ -23,6 +23,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::contact::{CondensationPath, Flexibility};
 use crate::error::Error;
+use crate::mechanics::condensed_factor::CondensedFactor;
 use crate::mechanics::ordering::contact_last;
 use crate::mechanics::rigid_modes::free_rigid_modes;
 use crate::mechanics::{FactorSize, FactorizedStiffness, SymbolicStiffness};
@@ -88,14 +89,19 @@ impl Flexibility for BodyFlexibility {
     /// enough, else by solves. For a suspended body
     /// `G F_perp G^T = B^T K_sd^-1 B` with `B = G^T - D R W (R^T G^T)`, the
     /// low-rank part passed along.
+    /// Without a low-rank part (a held body), by a QL factorisation of
+    /// `L_tt^-1 G_c^T` where it is cheap
+    /// ([`FactorizedStiffness::condensed_factor`]).
+    fn condensed_factor(&self, gt: &[Vec<(usize, f64)>]) -> Option<CondensedFactor> {
+        if self.projection.is_some() || forced_multi_rhs() {
+            return None;
+        }
+        self.stiffness
+            .condensed_factor(gt, self.max_trailing_block(gt))
+    }
     fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
-        let n = self.ndof();
-        // The trailing block may hold as many entries as the dense columns
-        // of the solves would (it is smaller still when the contact nodes
-        // come last: then it has about as many rows as the rows of G touch).
-        let entries: usize = gt.iter().map(Vec::len).sum();
-        let max_block = ((n * gt.len()) as f64).sqrt().max(4.0 * entries as f64) as usize;
-        let forced = std::env::var("LCRPIM_CONDENSATION").is_ok_and(|v| v == "multi_rhs");
+        let max_block = self.max_trailing_block(gt);
+        let forced = forced_multi_rhs();
         let s = match &self.projection {
             _ if forced => None,
             None => self.stiffness.condensed_flexibility(gt, None, max_block),
@@ -115,6 +121,23 @@ impl Flexibility for BodyFlexibility {
             ),
         }
     }
+}
+
+impl BodyFlexibility {
+    /// The trailing block may hold as many entries as the dense columns of
+    /// the solves would (it is smaller still when the contact nodes come
+    /// last: then it has about as many rows as the rows of G touch).
+    fn max_trailing_block(&self, gt: &[Vec<(usize, f64)>]) -> usize {
+        let entries: usize = gt.iter().map(Vec::len).sum();
+        ((self.ndof() * gt.len()) as f64)
+            .sqrt()
+            .max(4.0 * entries as f64) as usize
+    }
+}
+
+/// `LCRPIM_CONDENSATION=multi_rhs` (see [`ENV_KNOBS`]).
+fn forced_multi_rhs() -> bool {
+    std::env::var("LCRPIM_CONDENSATION").is_ok_and(|v| v == "multi_rhs")
 }
 
 /// Environment knobs, for benchmarks and round-off studies only:
