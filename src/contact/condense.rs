@@ -30,6 +30,8 @@ use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
 use lcp::{Lcp, LcpSolution, LcpSolver};
 
+use crate::mechanics::condensed_factor::for_lower_tiles;
+
 use crate::contact::law::{InterfaceLaw, PairForm};
 use crate::contact::ContactError;
 
@@ -104,10 +106,6 @@ impl Layout {
 /// components; the bundled scenes stay below and keep their round-off).
 pub const FAER_DENSE_MIN: usize = 1000;
 
-/// Side of the square tiles in which [`faer_inverse`] reads and writes a
-/// matrix with its transpose (column-major both ways).
-const TILE: usize = 64;
-
 /// `S^-1` by faer's blocked, multithreaded Cholesky and inverse, with
 /// `||A^-1||_inf` of the unit-diagonal `A = D^-1/2 sym(S) D^-1/2`
 /// (`D = diag(S)`, `sym(S) = (S + S^T) / 2`) it factorises: an upper bound
@@ -121,7 +119,7 @@ pub(crate) fn faer_inverse(S: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
     }
     let scale: Vec<f64> = (0..n).map(|i| 1.0 / S[(i, i)].sqrt()).collect();
     let mut a = faer::Mat::<f64>::zeros(n, n);
-    for_tiles(n, |i, j| {
+    for_lower_tiles(n, |i, j| {
         a[(i, j)] = 0.5 * (S[(i, j)] + S[(j, i)]) * scale[i] * scale[j];
     });
     if a.col_iter().any(|col| col.iter().any(|v| !v.is_finite())) {
@@ -132,7 +130,7 @@ pub(crate) fn faer_inverse(S: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
     let inv = faer::linalg::solvers::DenseSolveCore::inverse(&llt);
     drop(llt);
     let mut out = DMatrix::<f64>::zeros(n, n);
-    for_tiles(n, |i, j| {
+    for_lower_tiles(n, |i, j| {
         let v = 0.5 * (inv[(i, j)] + inv[(j, i)]);
         out[(i, j)] = v * scale[i] * scale[j];
         out[(j, i)] = v * scale[i] * scale[j];
@@ -144,19 +142,6 @@ pub(crate) fn faer_inverse(S: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
         return None;
     }
     Some((out, norm))
-}
-
-/// Calls `f(i, j)` for every `i >= j` of an `n x n` matrix, tile by tile.
-fn for_tiles(n: usize, mut f: impl FnMut(usize, usize)) {
-    for j0 in (0..n).step_by(TILE) {
-        for i0 in (j0..n).step_by(TILE) {
-            for j in j0..(j0 + TILE).min(n) {
-                for i in i0.max(j)..(i0 + TILE).min(n) {
-                    f(i, j);
-                }
-            }
-        }
-    }
 }
 
 /// The factorised condensed flexibility of a contact system: built once per
@@ -356,19 +341,11 @@ impl LawBlocks {
 
 /// `(A + A^T) / 2` in place, tile by tile.
 fn symmetrise(A: &mut DMatrix<f64>) {
-    const TILE: usize = 64;
-    let n = A.nrows();
-    for j0 in (0..n).step_by(TILE) {
-        for i0 in (j0..n).step_by(TILE) {
-            for j in j0..(j0 + TILE).min(n) {
-                for i in i0.max(j + 1)..(i0 + TILE).min(n) {
-                    let v = 0.5 * (A[(i, j)] + A[(j, i)]);
-                    A[(i, j)] = v;
-                    A[(j, i)] = v;
-                }
-            }
-        }
-    }
+    for_lower_tiles(A.nrows(), |i, j| {
+        let v = 0.5 * (A[(i, j)] + A[(j, i)]);
+        A[(i, j)] = v;
+        A[(j, i)] = v;
+    });
 }
 
 fn check_pairs(flex: &CondensedFlexibility, pairs: &[PairInput]) -> Result<(), ContactError> {

@@ -240,8 +240,9 @@ impl CondensedFactor {
     }
 }
 
-/// Calls `f(i, j)` for every `i >= j` of an `n x n` matrix, in tiles.
-fn for_lower_tiles(n: usize, mut f: impl FnMut(usize, usize)) {
+/// Calls `f(i, j)` for every `i >= j` of an `n x n` matrix, tile by tile
+/// (a matrix read or written with its transpose stays in cache).
+pub(crate) fn for_lower_tiles(n: usize, mut f: impl FnMut(usize, usize)) {
     const TILE: usize = 64;
     for j0 in (0..n).step_by(TILE) {
         for i0 in (j0..n).step_by(TILE) {
