@@ -413,8 +413,9 @@ pub fn condense_with_offset(
             "force offset has the wrong size".into(),
         ));
     }
-    let mut M = blocks.matrix(layout, flex.S_inv()); // Eq. 4.27, rows scaled by L
-                                                     // q' = L (k + M_c tau_t) + M_c (f0 - S^-1 free_gap).
+    // Eq. 4.27, rows scaled by L: M' = M_c S^-1 M_g and
+    // q' = L (k + M_c tau_t) + M_c (f0 - S^-1 free_gap).
+    let mut M = blocks.matrix(layout, flex.S_inv());
     let offset = force_offset - flex.S_inv() * &free_gap;
     let mut q = DVector::zeros(layout.rows());
     blocks.rows_times(layout, offset.as_slice(), q.as_mut_slice());
