@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Two builds of `lcrpim` on the same scenes, interleaved (old, new, old,
 # new, ... per scene and repetition), each run under /usr/bin/time -v:
-# prints one markdown table of the wall time, the condensation's stage
-# seconds, the peak RSS, the guard's estimates and their ratio to the peak,
+# prints one markdown table of the wall time, the pairs' and the
+# condensation's stage seconds, the peak RSS, the guard's estimates and their ratio to the peak,
 # and the condensation path, with the load average before and after.
 #
 # Usage: scripts/run_before_after.sh [-r REPS] -o OLD_BIN [-n NEW_BIN] SCENE...
@@ -51,7 +51,7 @@ rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1))
 s = json.load(open(summary))
 st, mem = s["stage_seconds"], s["memory"]
 refined = mem["estimate_bytes"] / 1e6
-print(f"| {scene} | {which} | {rep} | {secs:.1f} | {st['condensation']:.1f} | {st['steps']:.1f} | "
+print(f"| {scene} | {which} | {rep} | {secs:.1f} | {st['pairs']:.1f} | {st['condensation']:.1f} | {st['steps']:.1f} | "
       f"{rss:.0f} | {mem['initial_estimate_bytes'] / 1e6:.0f}, {refined:.0f} | {refined / rss:.2f} | "
       f"{s.get('condensation_path')} |")
 PY
@@ -61,6 +61,6 @@ done
 load1=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "Load average (1, 5, 15 min) before: $load0; after: $load1. old: $old, new: $new."
 echo
-echo "| scene | build | run | wall s | condensation s | steps s | peak MB | estimate MB (early, refined) | refined / peak | condensation path |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| scene | build | run | wall s | pairs s | condensation s | steps s | peak MB | estimate MB (early, refined) | refined / peak | condensation path |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 cat "$runs"

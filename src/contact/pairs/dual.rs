@@ -2,6 +2,8 @@
 //! [`super`]): the gap at the slave node, the pressure with the biorthogonal
 //! weight `psi_k`.
 
+use crate::contact::pairs::band::Band;
+use crate::contact::pairs::master_correction::{corrected_master, MasterRows};
 use crate::contact::pairs::slave_edge::{clipped, moved_piece, tributaries, Tributary};
 use crate::contact::pairs::tributary::point_shares;
 use crate::contact::pairs::{
@@ -223,118 +225,6 @@ fn corner_blends(
     Ok(out)
 }
 
-/// A pair's master side before [`corrected_master`]: the transfer row
-/// `tr` and the exact row `ex` (master node -> coefficient, both adding up
-/// to 1), `L_c` and the slave node.
-type MasterRows = (
-    std::collections::BTreeMap<u32, f64>,
-    std::collections::BTreeMap<u32, f64>,
-    f64,
-    Point,
-);
-
-/// The dual pairs' master side: each pair's exact row
-/// `ex_kj = sum_p w_p psi_k(x_p) N_j(x_p') / L_c` (the master's shape
-/// functions at the projections `x_p'` of the slave points) plus the
-/// smallest correction `E` (least squares over the rows' joint pattern)
-/// such that
-///
-/// - `sum_k L_k (ex + E)_kj = sum_k L_k tr_kj` for every master node `j`:
-///   under a uniform traction the master gets the loads of the transfer
-///   rows `tr` (the overlap transfer to its own cell-edge points, so its
-///   own three-point rule where the edges coincide: a uniform pressure
-///   stays exact with non-matching nodes);
-/// - `sum_j E_kj = 0` and `sum_j E_kj s_j = 0` (`s_j` the master node's
-///   arc length): a row still adds up to 1 (translations) and measures a
-///   field linear along the edge as the exact row does.
-///
-/// The exact rows alone measure the master's motion where the slave
-/// points are, but give a uniform pressure errors of 2 to 3.6 % on
-/// non-matching nodes (the slave points' quadrature of the master's shape
-/// functions is not the master's rule); the transfer rows alone sample the
-/// master at its own cell points, off by up to half a master piece, which
-/// a bending master turns into a beat of the two spacings
-/// (`scenes/plate-hole-sandwich.toml`: 3.5 % against 0.8 % here). With
-/// `E = L_k alpha_j + beta_k + gamma_k s_j` on the pattern, the
-/// conditions are one symmetric system in `(alpha, beta, gamma)`, rank
-/// deficient by the one dependent condition (the first set summed over
-/// `j` is the second weighted by `L_k`), solved by SVD. Dense: its size is
-/// the master nodes in the rows plus twice the pairs.
-fn corrected_master(
-    mrows: &[MasterRows],
-    mnodes: &[Point],
-    arc: &ArcMap,
-    md: &Domain,
-    me: usize,
-) -> Result<Vec<std::collections::BTreeMap<u32, f64>>, Error> {
-    use std::collections::BTreeMap;
-    let nk = mrows.len();
-    if nk == 0 {
-        return Ok(Vec::new());
-    }
-    let mut jl: BTreeMap<u32, usize> = BTreeMap::new();
-    let mut pattern: Vec<Vec<u32>> = Vec::with_capacity(nk);
-    for (tr, ex, _, _) in mrows {
-        let mut v: Vec<u32> = tr.keys().chain(ex.keys()).copied().collect();
-        v.sort_unstable();
-        v.dedup();
-        for &j in &v {
-            let next = jl.len();
-            jl.entry(j).or_insert(next);
-        }
-        pattern.push(v);
-    }
-    let nj = jl.len();
-    // Scale-free unknowns: lengths over the mean L_c, arc lengths over the
-    // mean pair spacing (the mean L_c).
-    let lbar = mrows.iter().map(|r| r.2).sum::<f64>() / nk as f64;
-    let sk: Vec<f64> = mrows.iter().map(|r| arc.of_point(md, me, r.3)).collect();
-    let sj: BTreeMap<u32, f64> = jl
-        .keys()
-        .map(|&j| (j, arc.of_point(md, me, mnodes[j as usize])))
-        .collect();
-    let s_of = |k: usize, j: u32| arc.centred_delta(sk[k], sj[&j]) / lbar;
-    // The residual of the exact rows, -sum_k L_k (ex - tr) / lbar.
-    let mut rhs = nalgebra::DVector::<f64>::zeros(nj + 2 * nk);
-    for (tr, ex, l, _) in mrows {
-        for (j, c) in ex {
-            rhs[jl[j]] -= l / lbar * c;
-        }
-        for (j, c) in tr {
-            rhs[jl[j]] += l / lbar * c;
-        }
-    }
-    let mut a = nalgebra::DMatrix::<f64>::zeros(nj + 2 * nk, nj + 2 * nk);
-    for (k, (_, _, l, _)) in mrows.iter().enumerate() {
-        let lk = l / lbar;
-        for &j in &pattern[k] {
-            let c = [(jl[&j], lk), (nj + k, 1.0), (nj + nk + k, s_of(k, j))];
-            for &(r, rw) in &c {
-                for &(q, qw) in &c {
-                    a[(r, q)] += rw * qw;
-                }
-            }
-        }
-    }
-    let svd = a.svd(true, true);
-    let smax = svd.singular_values.max();
-    let sol = svd
-        .solve(&rhs, 1e-12 * smax)
-        .map_err(|e| Error::numerical(format!("interface: dual master rows: {e}")))?;
-    Ok(mrows
-        .iter()
-        .enumerate()
-        .map(|(k, (_, ex, l, _))| {
-            let mut out = ex.clone();
-            for &j in &pattern[k] {
-                let e = l / lbar * sol[jl[&j]] + sol[nj + k] + sol[nj + nk + k] * s_of(k, j);
-                *out.entry(j).or_insert(0.0) += e;
-            }
-            out
-        })
-        .collect())
-}
-
 /// A pair whose `L_c` is below this fraction of its node's tributary length
 /// is left out: its node sees the master only through the tails of its shape
 /// function, and its traction (a force over `L_c`) would mean nothing.
@@ -472,29 +362,58 @@ fn slave_weights(
         .map(|(i, &j)| (j, i))
         .collect();
     let np = pair_nodes.len();
-    let mut mass = nalgebra::DMatrix::<f64>::zeros(np, np);
-    for p in &points {
-        let v = p.values;
-        for (a, na) in v.nodes.iter().zip(&v.n) {
-            let Some(&ia) = local.get(a) else { continue };
-            for (b, nb) in v.nodes.iter().zip(&v.n) {
-                if let Some(&ib) = local.get(b) {
-                    mass[(ia, ib)] += p.w * na * nb;
-                }
+    // Each point's shape functions of the pair nodes.
+    let on_pairs: Vec<Vec<(usize, f64)>> = points
+        .iter()
+        .map(|p| {
+            let v = p.values;
+            v.nodes
+                .iter()
+                .zip(&v.n)
+                .filter_map(|(j, &nj)| local.get(j).map(|&i| (i, nj)))
+                .collect()
+        })
+        .collect();
+    // The mass matrix, banded along the edge.
+    let width = on_pairs
+        .iter()
+        .filter_map(|on| {
+            let lo = on.iter().map(|e| e.0).min()?;
+            Some(on.iter().map(|e| e.0).max()? - lo)
+        })
+        .max()
+        .unwrap_or(0);
+    let mut mass = Band::zeros(np, width);
+    for (p, on) in points.iter().zip(&on_pairs) {
+        for &(ia, na) in on {
+            for &(ib, nb) in on.iter().filter(|e| e.0 <= ia) {
+                mass.add(ia, ib, p.w * na * nb);
             }
         }
     }
-    let inv = mass
-        .clone()
-        .cholesky()
-        .map(|c| c.inverse())
-        .ok_or_else(|| {
-            Error::numerical(format!(
-                "interface: the slave mass matrix of {np} contact nodes is not positive definite"
-            ))
-        })?;
-    // A = D M^-1: psi_k = sum_j A_kj N_j.
-    let a = nalgebra::DMatrix::from_fn(np, np, |k, j| d[&pair_nodes[k]] * inv[(k, j)]);
+    let mass = mass.cholesky(0.0).ok_or_else(|| {
+        Error::numerical(format!(
+            "interface: the slave mass matrix of {np} contact nodes is not positive definite"
+        ))
+    })?;
+    // A = D M^-1, psi_k = sum_j A_kj N_j, by columns. Row k of M^-1 is its
+    // column k (a banded solve, O(np w)). It decays geometrically away from
+    // the diagonal (1e-17 of the diagonal 40 nodes away), but every
+    // nonzero is kept: the master correction's pattern is where the rows
+    // do not vanish, and its least-norm answer changes with that pattern
+    // (cut at 1e-17, by 0.7 to 1.4 % on `benches/two-blocks-friction-481`).
+    let mut by_column: Vec<Vec<(usize, f64)>> = vec![Vec::new(); np];
+    let mut row = vec![0.0; np];
+    for (k, node) in pair_nodes.iter().enumerate() {
+        row.fill(0.0);
+        row[k] = 1.0;
+        mass.solve(&mut row);
+        for (j, &v) in row.iter().enumerate() {
+            if v != 0.0 {
+                by_column[j].push((k, d[node] * v));
+            }
+        }
+    }
     let mut acc: Vec<NodeWeights> = (0..np)
         .map(|k| NodeWeights {
             nsum: nsum[&pair_nodes[k]],
@@ -502,19 +421,25 @@ fn slave_weights(
             ..Default::default()
         })
         .collect();
-    for p in &points {
-        let v = p.values;
-        let on: Vec<(usize, f64)> = v
-            .nodes
-            .iter()
-            .zip(&v.n)
-            .filter_map(|(j, &nj)| local.get(j).map(|&i| (i, nj)))
-            .collect();
-        for (k, nw) in acc.iter_mut().enumerate() {
-            let psi: f64 = on.iter().map(|&(i, nj)| a[(k, i)] * nj).sum();
+    let mut psi_of = vec![0.0; np];
+    let mut touched: Vec<usize> = Vec::new();
+    for (p, on) in points.iter().zip(&on_pairs) {
+        for &(i, nj) in on {
+            for &(k, a) in &by_column[i] {
+                if psi_of[k] == 0.0 {
+                    touched.push(k);
+                }
+                psi_of[k] += a * nj;
+            }
+        }
+        touched.sort_unstable();
+        touched.dedup();
+        for &k in &touched {
+            let psi = std::mem::take(&mut psi_of[k]);
             if psi == 0.0 {
                 continue;
             }
+            let nw = &mut acc[k];
             nw.length += p.w * psi;
             for &(m, sh) in &p.shares {
                 *nw.share.entry(m).or_insert(0.0) += psi * sh;
@@ -525,6 +450,7 @@ fn slave_weights(
                 }
             }
         }
+        touched.clear();
     }
     let out = pair_nodes.into_iter().zip(acc).collect();
     Ok(out)

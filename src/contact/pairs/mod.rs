@@ -127,7 +127,9 @@
 //! The normal `n` points from body 1 into body 2 of the interface (it is the
 //! master edge's outward normal, flipped when the master is body 2); a rigid
 //! side has no unknowns, its part of `G` is zero.
+mod band;
 mod dual;
+mod master_correction;
 mod slave_edge;
 mod supports;
 mod tributary;

@@ -1,0 +1,133 @@
+//! The master correction's elimination against the dense SVD.
+
+use super::*;
+
+/// A deterministic pseudo-random number in [-1, 1).
+fn noise(i: usize) -> f64 {
+    let x = (i as f64 * 12.9898 + 78.233).sin() * 43758.5453;
+    2.0 * (x - x.floor()) - 1.0
+}
+
+/// Master nodes at `node_s` (arc positions), pairs at `pair_s` with the
+/// nodes within `radius` as their pattern (arc offsets by `delta`),
+/// weights near 1 and a right-hand side of pseudo-random values.
+fn system(
+    node_s: &[f64],
+    pair_s: &[f64],
+    radius: f64,
+    delta: impl Fn(f64, f64) -> f64,
+) -> CorrectionSystem {
+    let mut pattern = Vec::new();
+    let mut offsets = Vec::new();
+    for &sk in pair_s {
+        let p: Vec<usize> = (0..node_s.len())
+            .filter(|&j| delta(sk, node_s[j]).abs() <= radius)
+            .collect();
+        offsets.push(p.iter().map(|&j| delta(sk, node_s[j])).collect());
+        pattern.push(p);
+    }
+    CorrectionSystem {
+        node_ids: (0..node_s.len() as u32).collect(),
+        pattern,
+        offsets,
+        weight: (0..pair_s.len()).map(|k| 1.0 + 0.3 * noise(k)).collect(),
+        rhs: (0..node_s.len()).map(|j| noise(1000 + j)).collect(),
+    }
+}
+
+fn largest_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+}
+
+fn scale_of(e: &[Vec<f64>]) -> f64 {
+    e.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+#[test]
+fn elimination_equals_the_svd() {
+    // (what the case exercises, nodes, pairs, radius)
+    let open = |a: f64, b: f64| b - a;
+    let cases: Vec<(&str, Vec<f64>, Vec<f64>)> = vec![
+        // non-matching spacings along an open edge: one stretch, two
+        // null vectors, the inconsistent linear moment projected off
+        (
+            "open edge",
+            (0..60).map(|j| j as f64 * 0.8).collect(),
+            (0..70).map(|k| 0.35 + k as f64 * 0.66).collect(),
+        ),
+        // two contact zones that share no master node: two stretches
+        (
+            "two zones",
+            (0..60).map(|j| j as f64).collect(),
+            (0..12)
+                .map(|k| 2.0 + k as f64 * 0.9)
+                .chain((0..15).map(|k| 35.3 + k as f64 * 0.85))
+                .collect(),
+        ),
+        // graded nodes
+        (
+            "graded",
+            (0..50).map(|j| (j as f64 * 0.1).powf(1.6)).collect(),
+            (0..40).map(|k| 0.2 + (k as f64 * 0.11).powf(1.6)).collect(),
+        ),
+    ];
+    for (name, nodes, pairs) in &cases {
+        let sys = system(nodes, pairs, 2.5, open);
+        let fast = sys.by_elimination().unwrap_or_else(|| panic!("{name}"));
+        let svd = sys.by_svd().unwrap();
+        let d = largest_difference(&fast, &svd);
+        assert!(d <= 1e-10 * scale_of(&svd), "{name}: {d:e}");
+    }
+}
+
+#[test]
+fn a_closed_ring_has_only_the_constant_null_vector() {
+    // Pairs all round a loop of perimeter 40: the offsets wrap, no arc
+    // coordinate is consistent, one null vector, one pinned node.
+    let perimeter = 40.0;
+    let wrap = |a: f64, b: f64| {
+        let d = (b - a).rem_euclid(perimeter);
+        if d > perimeter / 2.0 {
+            d - perimeter
+        } else {
+            d
+        }
+    };
+    let nodes: Vec<f64> = (0..40).map(|j| j as f64).collect();
+    let pairs: Vec<f64> = (0..46).map(|k| 0.2 + k as f64 * perimeter / 46.0).collect();
+    let sys = system(&nodes, &pairs, 2.5, wrap);
+    let st = sys.stretch(sys.stretches().remove(0)).unwrap();
+    assert_eq!(st.basis.len(), 1);
+    let fast = sys.by_elimination().expect("ring");
+    let svd = sys.by_svd().unwrap();
+    assert!(largest_difference(&fast, &svd) <= 1e-10 * scale_of(&svd));
+}
+
+#[test]
+fn the_elimination_refuses_what_it_cannot_be_sure_of() {
+    // A pair whose pattern is one node: its 2 x 2 block is singular.
+    let sys = system(&[0.0, 5.0, 10.0], &[0.1, 5.2], 1.0, |a, b| b - a);
+    assert!(sys.by_elimination().is_none());
+    // Two groups of pairs joined by a single shared node: an extra
+    // null direction (each side's slope on its own): the pinned system
+    // is singular.
+    let nodes: Vec<f64> = vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+    let mut sys = system(&nodes, &[1.0, 1.5, 4.5, 5.0], 1.1, |a, b| b - a);
+    sys.pattern = vec![
+        vec![0, 1, 2, 3],
+        vec![0, 1, 2, 3],
+        vec![3, 4, 5, 6],
+        vec![3, 4, 5, 6],
+    ];
+    sys.offsets = vec![
+        vec![-1.0, 0.0, 1.0, 2.0],
+        vec![-1.5, -0.5, 0.5, 1.5],
+        vec![-1.5, -0.5, 0.5, 1.5],
+        vec![-2.0, -1.0, 0.0, 1.0],
+    ];
+    assert!(sys.by_elimination().is_none());
+    assert!(sys.by_svd().is_ok());
+}
