@@ -367,7 +367,9 @@ fn twobody_tributary() {
 #[test]
 fn twobody_default_pairs_converge() {
     // The default between two deformable bodies: dual pairs. Reach
-    // (0.073 %, 0.30 %), (0.010 %, 0.16 %) and, matching, (0.11 %, 0.22 %):
+    // (0.065 %, 0.27 %), (0.013 %, 0.16 %) and, matching, (0.12 %, 0.22 %)
+    // (before the master correction weighed its entries, docs/scale.md:
+    // (0.073 %, 0.30 %), (0.010 %, 0.16 %), (0.11 %, 0.22 %)):
     // the goal (under 1 % and 2 %) on both non-matching meshes, the
     // oscillation below the reference's own (printed).
     let n = "two bodies, default (dual)";
@@ -406,7 +408,8 @@ fn sandwich(scheme: &str, refined: bool) -> f64 {
 
 #[test]
 fn sandwich_upper_interface() {
-    // Reach 6.48 % and 0.79 %, and with both densities doubled 7.04 % and
+    // Reach 6.48 % and 0.80 % (0.79 % before the master correction
+    // weighed its entries), and with both densities doubled 7.04 % and
     // 0.17 %: tributary pairs, then the default (dual between the two
     // deformable plates), with friction and suspended bodies. The
     // tributary zigzag here is the pairs' (the mean over a tributary

@@ -230,6 +230,11 @@ fn corner_blends(
 /// function, and its traction (a force over `L_c`) would mean nothing.
 pub const MIN_LENGTH_FRACTION: f64 = 1e-3;
 
+/// Entries of a row of the inverse slave mass matrix below this fraction
+/// of its largest are left out of the dual functions (cut at 1e-17 or
+/// 1e-12 instead, the 481-pair bench moves by 2e-12 and 4e-12).
+const DUAL_DROP_RTOL: f64 = 1e-14;
+
 /// What the slave points hand to one slave node with a pair.
 #[derive(Default)]
 struct NodeWeights {
@@ -397,19 +402,21 @@ fn slave_weights(
         ))
     })?;
     // A = D M^-1, psi_k = sum_j A_kj N_j, by columns. Row k of M^-1 is its
-    // column k (a banded solve, O(np w)). It decays geometrically away from
-    // the diagonal (1e-17 of the diagonal 40 nodes away), but every
-    // nonzero is kept: the master correction's pattern is where the rows
-    // do not vanish, and its least-norm answer changes with that pattern
-    // (cut at 1e-17, by 0.7 to 1.4 % on `benches/two-blocks-friction-481`).
+    // column k (a banded solve, O(np w)); it decays geometrically away from
+    // the diagonal (1e-17 of it 40 nodes away on
+    // `benches/two-blocks-friction-481`), and its entries below
+    // `DUAL_DROP_RTOL` of its largest are left out, so that the rows stay
+    // local (the master correction weighs each entry by its size, so what
+    // is left out would have got no correction either).
     let mut by_column: Vec<Vec<(usize, f64)>> = vec![Vec::new(); np];
     let mut row = vec![0.0; np];
     for (k, node) in pair_nodes.iter().enumerate() {
         row.fill(0.0);
         row[k] = 1.0;
         mass.solve(&mut row);
+        let largest = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for (j, &v) in row.iter().enumerate() {
-            if v != 0.0 {
+            if v.abs() > DUAL_DROP_RTOL * largest {
                 by_column[j].push((k, d[node] * v));
             }
         }

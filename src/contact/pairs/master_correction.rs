@@ -3,34 +3,44 @@
 //! the master loads of the transfer rows and keeps each row's sum and its
 //! measure of a field linear along the edge.
 //!
-//! With `E_kj = l_k alpha_j + beta_k + gamma_k s_kj` on each pair's pattern
-//! (`l_k = L_k / mean L_c`, `s_kj` the arc from pair `k`'s node to master
-//! node `j` over the mean `L_c`), the conditions are the symmetric positive
-//! semi-definite system `A (alpha, beta, gamma) = r`,
-//! `A = sum_kj c_kj c_kj^T` with `c_kj = l_k e_alpha_j + e_beta_k +
-//! s_kj e_gamma_k`. `A` is singular: on every connected stretch of pairs
-//! (pairs joined through shared master nodes) the vectors
+//! "Smallest" is weighed by the size of each entry: `E` minimises
+//! `sum_kj E_kj^2 / c_kj` with `c_kj = |ex_kj| + |tr_kj|` over the row's
+//! largest, so `E_kj = c_kj (l_k alpha_j + beta_k + gamma_k s_kj)` on each
+//! pair's pattern (`l_k = L_k / mean L_c`, `s_kj` the arc from pair `k`'s
+//! node to master node `j` over the mean `L_c`). An entry of the rows'
+//! geometric tails (the dual functions reach along the whole interface,
+//! decaying geometrically) gets a correction as small as itself, so where
+//! the tails are cut does not matter (at 1e-17, 1e-14 or 1e-12 of a row:
+//! 2e-12 on `benches/two-blocks-friction-481`). Unweighted, the least-norm
+//! answer spread over every entry the rows reached, so it changed by
+//! 0.7-1.4 % with the cut and the rows had to be global (`O(n^2)`).
+//!
+//! The conditions are the symmetric positive semi-definite system
+//! `A (alpha, beta, gamma) = r`, `A = sum_kj c_kj h_kj h_kj^T` with
+//! `h_kj = l_k e_alpha_j + e_beta_k + s_kj e_gamma_k`. `A` is singular: on
+//! every connected stretch of pairs (pairs joined through shared master
+//! nodes) the vectors
 //!
 //! - `alpha_j = 1, beta_k = -l_k, gamma_k = 0` and
 //! - `alpha_j = t_j, beta_k = -l_k t_k, gamma_k = -l_k` (`t` the arc
 //!   coordinate along the stretch, `s_kj = t_j - t_k`)
 //!
-//! give `c_kj^T v = 0` on every entry. `r` need not be orthogonal to the
+//! give `h_kj^T v = 0` on every entry. `r` need not be orthogonal to the
 //! second (the transfer and exact rows measure a linear field differently),
 //! so the answer is the least-squares one, `A lambda = P r` with `P` the
 //! projection onto the range of `A`; `E` does not depend on which such
-//! `lambda` is taken (the null space of `A` is that of the `c^T`).
+//! `lambda` is taken (the null space of `A` is that of the `h^T`).
 //!
 //! [`CorrectionSystem::by_elimination`] solves it in `O(n b^2)`: `r` is
 //! projected off the null vectors above, each pair's `(beta_k, gamma_k)`
 //! (a 2 x 2 block) is eliminated, leaving a system in `alpha` that is banded
 //! in arc order; the null directions are fixed by setting `alpha` to zero
-//! at the stretch's two ends, and a banded Cholesky solves the rest. Where
-//! any step of that is not sure (a pair whose pattern does not span two arc
-//! positions, a pivot that is not clearly positive, a residual that is not
-//! at round-off: a null space other than the one above),
-//! [`CorrectionSystem::by_svd`] solves the dense system (`O((nj + 2 nk)^3)`,
-//! as before: 15 s at 481 pairs).
+//! at the stretch's two ends, a banded Cholesky solves the rest, and two
+//! steps of refinement on the defect follow. Where any step of that is not
+//! sure (a pair whose pattern does not span two arc positions, a pivot that
+//! is not clearly positive, a residual that is not at round-off: a null
+//! space other than the one above), [`CorrectionSystem::by_svd`] solves the
+//! dense system (`O((nj + 2 nk)^3)`: 31-37 s at 481 pairs).
 
 use std::collections::BTreeMap;
 
@@ -58,6 +68,10 @@ const BLOCK_DET_RTOL: f64 = 1e-12;
 /// relative to `||r||_inf`; otherwise the SVD decides.
 const RESIDUAL_RTOL: f64 = 1e-10;
 
+/// Refinement steps of each stretch's solve (each one solve with the same
+/// system on the defect).
+const REFINEMENTS: usize = 2;
+
 /// The arc coordinates `t` of a stretch are consistent (`s_kj = t_j - t_k`)
 /// to this fraction of the stretch's extent (round-off of the walk).
 const ARC_RTOL: f64 = 1e-9;
@@ -65,8 +79,8 @@ const ARC_RTOL: f64 = 1e-9;
 /// The dual pairs' master side: each pair's exact row
 /// `ex_kj = sum_p w_p psi_k(x_p) N_j(x_p') / L_c` (the master's shape
 /// functions at the projections `x_p'` of the slave points) plus the
-/// smallest correction `E` (least squares over the rows' joint pattern)
-/// such that
+/// smallest correction `E` (least squares over the rows' joint pattern,
+/// each entry weighed by its size: module docs) such that
 ///
 /// - `sum_k L_k (ex + E)_kj = sum_k L_k tr_kj` for every master node `j`:
 ///   under a uniform traction the master gets the loads of the transfer
@@ -97,7 +111,7 @@ pub(super) fn corrected_master(
         Some(e) => e,
         None => system.by_svd()?,
     };
-    Ok(mrows
+    let out: Vec<BTreeMap<u32, f64>> = mrows
         .iter()
         .zip(&system.pattern)
         .zip(&correction)
@@ -108,7 +122,8 @@ pub(super) fn corrected_master(
             }
             out
         })
-        .collect())
+        .collect();
+    Ok(out)
 }
 
 /// The correction's system in scale-free unknowns (lengths over the mean
@@ -122,6 +137,9 @@ pub(super) struct CorrectionSystem {
     offsets: Vec<Vec<f64>>,
     /// Per pair, `l_k`.
     weight: Vec<f64>,
+    /// Per pair and pattern entry, the weight `c_kj` of the entry in the
+    /// least-norm objective (`E_kj = c_kj (...)`).
+    capacity: Vec<Vec<f64>>,
     /// The `alpha` part of `r`, `-sum_k l_k (ex - tr)_kj` (its `beta` and
     /// `gamma` parts are zero).
     rhs: Vec<f64>,
@@ -130,20 +148,37 @@ pub(super) struct CorrectionSystem {
 impl CorrectionSystem {
     fn new(mrows: &[MasterRows], mnodes: &[Point], arc: &ArcMap, md: &Domain, me: usize) -> Self {
         let nk = mrows.len();
+        // Per row, its entries and their weights `|ex_kj| + |tr_kj|` over
+        // the row's largest (entries of weight zero are not in the
+        // pattern).
+        let entries: Vec<Vec<(u32, f64)>> = mrows
+            .iter()
+            .map(|(tr, ex, _, _)| {
+                let mut ids: Vec<u32> = tr.keys().chain(ex.keys()).copied().collect();
+                ids.sort_unstable();
+                ids.dedup();
+                let c: Vec<(u32, f64)> = ids
+                    .iter()
+                    .map(|j| {
+                        let size =
+                            ex.get(j).map_or(0.0, |v| v.abs()) + tr.get(j).map_or(0.0, |v| v.abs());
+                        (*j, size)
+                    })
+                    .filter(|e| e.1 > 0.0)
+                    .collect();
+                let top = c.iter().fold(0.0f64, |m, e| m.max(e.1));
+                c.into_iter().map(|(j, v)| (j, v / top)).collect()
+            })
+            .collect();
         let mut local: BTreeMap<u32, usize> = BTreeMap::new();
         let mut node_ids = Vec::new();
-        let mut pattern_ids: Vec<Vec<u32>> = Vec::with_capacity(nk);
-        for (tr, ex, _, _) in mrows {
-            let mut v: Vec<u32> = tr.keys().chain(ex.keys()).copied().collect();
-            v.sort_unstable();
-            v.dedup();
-            for &j in &v {
+        for row in &entries {
+            for &(j, _) in row {
                 local.entry(j).or_insert_with(|| {
                     node_ids.push(j);
                     node_ids.len() - 1
                 });
             }
-            pattern_ids.push(v);
         }
         let lbar = mrows.iter().map(|r| r.2).sum::<f64>() / nk.max(1) as f64;
         let node_arc: Vec<f64> = node_ids
@@ -152,23 +187,31 @@ impl CorrectionSystem {
             .collect();
         let mut pattern = Vec::with_capacity(nk);
         let mut offsets = Vec::with_capacity(nk);
-        for (row, ids) in mrows.iter().zip(&pattern_ids) {
+        let mut capacity = Vec::with_capacity(nk);
+        for (row, e) in mrows.iter().zip(&entries) {
             let sk = arc.of_point(md, me, row.3);
-            let p: Vec<usize> = ids.iter().map(|j| local[j]).collect();
+            let p: Vec<usize> = e.iter().map(|(j, _)| local[j]).collect();
             offsets.push(
                 p.iter()
                     .map(|&j| arc.centred_delta(sk, node_arc[j]) / lbar)
                     .collect(),
             );
+            capacity.push(e.iter().map(|x| x.1).collect());
             pattern.push(p);
         }
+        // Entries of weight zero are zero in both rows: only pattern nodes
+        // have a right-hand side.
         let mut rhs = vec![0.0; node_ids.len()];
         for (tr, ex, l, _) in mrows {
             for (j, c) in ex {
-                rhs[local[j]] -= l / lbar * c;
+                if let Some(&i) = local.get(j) {
+                    rhs[i] -= l / lbar * c;
+                }
             }
             for (j, c) in tr {
-                rhs[local[j]] += l / lbar * c;
+                if let Some(&i) = local.get(j) {
+                    rhs[i] += l / lbar * c;
+                }
             }
         }
         let weight = mrows.iter().map(|r| r.2 / lbar).collect();
@@ -177,6 +220,7 @@ impl CorrectionSystem {
             pattern,
             offsets,
             weight,
+            capacity,
             rhs,
         }
     }
@@ -188,7 +232,8 @@ impl CorrectionSystem {
                 self.pattern[k]
                     .iter()
                     .zip(&self.offsets[k])
-                    .map(|(&j, &s)| self.weight[k] * alpha[j] + beta[k] + gamma[k] * s)
+                    .zip(&self.capacity[k])
+                    .map(|((&j, &s), &c)| c * (self.weight[k] * alpha[j] + beta[k] + gamma[k] * s))
                     .collect()
             })
             .collect()
@@ -206,11 +251,15 @@ impl CorrectionSystem {
         rhs.rows_mut(0, nj).copy_from_slice(&self.rhs);
         let mut a = nalgebra::DMatrix::<f64>::zeros(n, n);
         for k in 0..nk {
-            for (&j, &s) in self.pattern[k].iter().zip(&self.offsets[k]) {
+            for ((&j, &s), &cap) in self.pattern[k]
+                .iter()
+                .zip(&self.offsets[k])
+                .zip(&self.capacity[k])
+            {
                 let c = [(j, self.weight[k]), (nj + k, 1.0), (nj + nk + k, s)];
                 for &(r, rw) in &c {
                     for &(q, qw) in &c {
-                        a[(r, q)] += rw * qw;
+                        a[(r, q)] += cap * rw * qw;
                     }
                 }
             }
@@ -239,8 +288,28 @@ impl CorrectionSystem {
             .into_iter()
             .map(|pairs| self.stretch(pairs))
             .collect::<Option<_>>()?;
-        for stretch in &stretches {
-            self.solve_stretch(stretch, &mut alpha, &mut beta, &mut gamma)?;
+        for st in &stretches {
+            // r projected off the null vectors, solved, then refined (a long
+            // stretch's pinned system is conditioned like a 1D Laplacian).
+            let mut r = StretchVector {
+                alpha: st.nodes.iter().map(|&j| self.rhs[j]).collect(),
+                beta: vec![0.0; st.pairs.len()],
+                gamma: vec![0.0; st.pairs.len()],
+            };
+            st.project_off_null(&mut r);
+            let mut x = self.solve_stretch(st, &r)?;
+            for _ in 0..REFINEMENTS {
+                let mut defect = r.clone();
+                defect.axpy(-1.0, &self.apply_on_stretch(st, &x));
+                st.project_off_null(&mut defect);
+                x.axpy(1.0, &self.solve_stretch(st, &defect)?);
+            }
+            for (i, &j) in st.nodes.iter().enumerate() {
+                alpha[j] = x.alpha[i];
+            }
+            for (p, &k) in st.pairs.iter().enumerate() {
+                (beta[k], gamma[k]) = (x.beta[p], x.gamma[p]);
+            }
         }
         let r_norm = self.rhs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let residual = self.projected_residual(&stretches, &alpha, &beta, &gamma);
@@ -327,22 +396,9 @@ impl CorrectionSystem {
 
     /// Solves one stretch's part of `A lambda = P r` into `alpha`, `beta`
     /// and `gamma`; `None` where the elimination is not sure.
-    fn solve_stretch(
-        &self,
-        st: &Stretch,
-        alpha: &mut [f64],
-        beta: &mut [f64],
-        gamma: &mut [f64],
-    ) -> Option<()> {
+    fn solve_stretch(&self, st: &Stretch, r: &StretchVector) -> Option<StretchVector> {
         let (nodes, pairs, order) = (&st.nodes, &st.pairs, &st.order);
         let np = pairs.len();
-        // r projected off the null vectors.
-        let mut r = StretchVector {
-            alpha: nodes.iter().map(|&j| self.rhs[j]).collect(),
-            beta: vec![0.0; np],
-            gamma: vec![0.0; np],
-        };
-        st.project_off_null(&mut r);
         // Pinned (alpha = 0): the stretch's ends (two null vectors) or its
         // first node (one); the rest are the unknowns, in arc order.
         let pinned: Vec<usize> = match st.basis.len() {
@@ -365,9 +421,10 @@ impl CorrectionSystem {
         let mut blocks = Vec::with_capacity(np);
         for &k in pairs {
             let s = &self.offsets[k];
-            let n0 = s.len() as f64;
-            let s1 = s.iter().sum::<f64>();
-            let s2 = s.iter().map(|v| v * v).sum::<f64>();
+            let c = &self.capacity[k];
+            let n0 = c.iter().sum::<f64>();
+            let s1 = s.iter().zip(c).map(|(v, c)| c * v).sum::<f64>();
+            let s2 = s.iter().zip(c).map(|(v, c)| c * v * v).sum::<f64>();
             let det = n0 * s2 - s1 * s1;
             if det.is_nan() || det <= BLOCK_DET_RTOL * n0 * s2 {
                 return None;
@@ -396,18 +453,19 @@ impl CorrectionSystem {
         for (p, &k) in pairs.iter().enumerate() {
             let lk = self.weight[k];
             let inv = blocks[p];
-            let u: Vec<(Option<usize>, [f64; 2])> = self.pattern[k]
+            let u: Vec<(Option<usize>, [f64; 2], f64)> = self.pattern[k]
                 .iter()
                 .zip(&self.offsets[k])
-                .map(|(&j, &s)| (unknown(j), [lk, lk * s]))
+                .zip(&self.capacity[k])
+                .map(|((&j, &s), &c)| (unknown(j), [c * lk, c * lk * s], c))
                 .collect();
             let y = apply(inv, [r.beta[p], r.gamma[p]]);
-            for &(a, ua) in &u {
+            for &(a, ua, ca) in &u {
                 let Some(a) = a else { continue };
-                band.add(a, a, lk * lk);
+                band.add(a, a, ca * lk * lk);
                 b[a] -= ua[0] * y[0] + ua[1] * y[1];
                 let wa = apply(inv, ua);
-                for &(c, uc) in &u {
+                for &(c, uc, _) in &u {
                     match c {
                         Some(c) if c <= a => band.add(a, c, -(uc[0] * wa[0] + uc[1] * wa[1])),
                         _ => {}
@@ -417,23 +475,55 @@ impl CorrectionSystem {
         }
         let mut x = b;
         band.cholesky(PIVOT_RTOL)?.solve(&mut x);
-        for (i, &j) in nodes.iter().enumerate() {
-            alpha[j] = match reduced[i] {
-                usize::MAX => 0.0,
-                red => x[red],
-            };
-        }
+        let mut out = StretchVector {
+            alpha: reduced
+                .iter()
+                .map(|&red| if red == usize::MAX { 0.0 } else { x[red] })
+                .collect(),
+            beta: vec![0.0; np],
+            gamma: vec![0.0; np],
+        };
         // (beta_k, gamma_k) = B_k^-1 (r_k - U_k^T alpha).
         for (p, &k) in pairs.iter().enumerate() {
             let lk = self.weight[k];
             let (mut rb, mut rg) = (r.beta[p], r.gamma[p]);
-            for (&j, &s) in self.pattern[k].iter().zip(&self.offsets[k]) {
-                rb -= lk * alpha[j];
-                rg -= lk * s * alpha[j];
+            for ((&j, &s), &c) in self.pattern[k]
+                .iter()
+                .zip(&self.offsets[k])
+                .zip(&self.capacity[k])
+            {
+                let a = out.alpha[st.position(j)];
+                rb -= c * lk * a;
+                rg -= c * lk * s * a;
             }
-            [beta[k], gamma[k]] = apply(blocks[p], [rb, rg]);
+            [out.beta[p], out.gamma[p]] = apply(blocks[p], [rb, rg]);
         }
-        Some(())
+        Some(out)
+    }
+
+    /// `A x` on one stretch.
+    fn apply_on_stretch(&self, st: &Stretch, x: &StretchVector) -> StretchVector {
+        let np = st.pairs.len();
+        let mut out = StretchVector {
+            alpha: vec![0.0; st.nodes.len()],
+            beta: vec![0.0; np],
+            gamma: vec![0.0; np],
+        };
+        for (p, &k) in st.pairs.iter().enumerate() {
+            let lk = self.weight[k];
+            for ((&j, &s), &c) in self.pattern[k]
+                .iter()
+                .zip(&self.offsets[k])
+                .zip(&self.capacity[k])
+            {
+                let i = st.position(j);
+                let e = c * (lk * x.alpha[i] + x.beta[p] + x.gamma[p] * s);
+                out.alpha[i] += lk * e;
+                out.beta[p] += e;
+                out.gamma[p] += s * e;
+            }
+        }
+        out
     }
 
     /// The arc coordinates `t` of a stretch's nodes (in `nodes` order) and

@@ -80,8 +80,8 @@
 //! reproduce a uniform pressure on non-matching nodes (errors of 2 to
 //! 3.6 %): the master's stiffness is in equilibrium with its own
 //! three-point rule, not with the slave points' quadrature of its shape
-//! functions. So each row gets the smallest correction `E`
-//! (`corrected_master`) that keeps its sum and its measure of a field
+//! functions. So each row gets the smallest correction `E`, each entry
+//! weighed by its size (`master_correction::corrected_master`), that keeps its sum and its measure of a field
 //! linear along the edge and gives the master, summed over the pairs with
 //! their `L_c`, the loads of the overlap transfer: each of the master's
 //! own cell-edge points `x_m` stands for an interval `I_m` of the edge as

@@ -26,11 +26,23 @@ fn system(
         offsets.push(p.iter().map(|&j| delta(sk, node_s[j])).collect());
         pattern.push(p);
     }
+    // Entry weights as the rows' own sizes: 1 at the pair, falling off
+    // along the edge to 1e-4 at the pattern's ends (smaller weights make
+    // the SVD, the oracle here, truncate directions that are not null).
+    let capacity = offsets
+        .iter()
+        .map(|o: &Vec<f64>| {
+            o.iter()
+                .map(|s| (-9.2 * (s.abs() / radius).powi(2)).exp())
+                .collect()
+        })
+        .collect();
     CorrectionSystem {
         node_ids: (0..node_s.len() as u32).collect(),
         pattern,
         offsets,
         weight: (0..pair_s.len()).map(|k| 1.0 + 0.3 * noise(k)).collect(),
+        capacity,
         rhs: (0..node_s.len()).map(|j| noise(1000 + j)).collect(),
     }
 }
