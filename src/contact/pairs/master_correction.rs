@@ -147,6 +147,22 @@ pub(super) struct CorrectionSystem {
 
 impl CorrectionSystem {
     fn new(mrows: &[MasterRows], mnodes: &[Point], arc: &ArcMap, md: &Domain, me: usize) -> Self {
+        Self::from_rows(
+            mrows,
+            mnodes,
+            |x| arc.of_point(md, me, x),
+            |a, b| arc.centred_delta(a, b),
+        )
+    }
+
+    /// The system of `mrows` with the arc length of a point `arc_of` and the
+    /// arc from `a` to `b` `delta(a, b)`.
+    fn from_rows(
+        mrows: &[MasterRows],
+        mnodes: &[Point],
+        arc_of: impl Fn(Point) -> f64,
+        delta: impl Fn(f64, f64) -> f64,
+    ) -> Self {
         let nk = mrows.len();
         // Per row, its entries and their weights `|ex_kj| + |tr_kj|` over
         // the row's largest (entries of weight zero are not in the
@@ -183,19 +199,15 @@ impl CorrectionSystem {
         let lbar = mrows.iter().map(|r| r.2).sum::<f64>() / nk.max(1) as f64;
         let node_arc: Vec<f64> = node_ids
             .iter()
-            .map(|&j| arc.of_point(md, me, mnodes[j as usize]))
+            .map(|&j| arc_of(mnodes[j as usize]))
             .collect();
         let mut pattern = Vec::with_capacity(nk);
         let mut offsets = Vec::with_capacity(nk);
         let mut capacity = Vec::with_capacity(nk);
         for (row, e) in mrows.iter().zip(&entries) {
-            let sk = arc.of_point(md, me, row.3);
+            let sk = arc_of(row.3);
             let p: Vec<usize> = e.iter().map(|(j, _)| local[j]).collect();
-            offsets.push(
-                p.iter()
-                    .map(|&j| arc.centred_delta(sk, node_arc[j]) / lbar)
-                    .collect(),
-            );
+            offsets.push(p.iter().map(|&j| delta(sk, node_arc[j]) / lbar).collect());
             capacity.push(e.iter().map(|x| x.1).collect());
             pattern.push(p);
         }

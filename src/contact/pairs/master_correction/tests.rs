@@ -1,6 +1,7 @@
 //! The master correction's elimination against the dense SVD.
 
 use super::*;
+use crate::geometry::Point;
 
 /// A deterministic pseudo-random number in [-1, 1).
 fn noise(i: usize) -> f64 {
@@ -142,4 +143,88 @@ fn the_elimination_refuses_what_it_cannot_be_sure_of() {
     ];
     assert!(sys.by_elimination().is_none());
     assert!(sys.by_svd().is_ok());
+}
+
+/// Rows with geometric tails along a straight edge (nodes at `x = j`, pairs
+/// at `x = 0.37 + 0.83 k`), as the dual functions give: `ex` decaying as
+/// `exp(-1.2 |d|)`, `tr` as `exp(-1.3 |d - 0.1|)`, each adding up to 1;
+/// entries below `cut` of their row's largest left out.
+fn tailed_rows(cut: f64) -> (Vec<MasterRows>, Vec<Point>) {
+    let nodes: Vec<Point> = (0..60).map(|j| [j as f64, 0.0]).collect();
+    let row = |xk: f64, rate: f64, shift: f64, seed: usize| {
+        let raw: Vec<f64> = (0..nodes.len())
+            .map(|j| {
+                let d = nodes[j][0] - xk - shift;
+                (-rate * d.abs()).exp() * (1.0 + 0.1 * noise(seed + j))
+            })
+            .collect();
+        let total: f64 = raw.iter().sum();
+        let top = raw.iter().fold(0.0f64, |m, v| m.max(*v));
+        raw.iter()
+            .enumerate()
+            .filter(|(_, v)| **v >= cut * top)
+            .map(|(j, v)| (j as u32, v / total))
+            .collect::<BTreeMap<u32, f64>>()
+    };
+    let rows = (0..70)
+        .map(|k| {
+            let xk = 0.37 + 0.83 * k as f64;
+            let length = 0.83 * (1.0 + 0.2 * noise(5000 + k));
+            (
+                row(xk, 1.3, 0.1, 7000 + 100 * k),
+                row(xk, 1.2, 0.0, 100 * k),
+                length,
+                [xk, 0.0],
+            )
+        })
+        .collect();
+    (rows, nodes)
+}
+
+#[test]
+fn the_correction_does_not_depend_on_where_the_tails_end() {
+    // Entries are weighed by their size, so a tail entry gets a correction
+    // about as small as itself: cutting the tails at 1e-10 of each row
+    // (down from about 1e-30) moves the corrected rows by 5.4e-8. With
+    // every entry weighed alike (as before) the least-norm correction
+    // spreads over the whole tail: 2.5e-3 here, and 0.7-1.4 % with the
+    // cut on a real interface (docs/scale.md).
+    let corrected = |cut: f64, weighed: bool| {
+        let (rows, nodes) = tailed_rows(cut);
+        let mut sys = CorrectionSystem::from_rows(&rows, &nodes, |x| x[0], |a, b| b - a);
+        if !weighed {
+            sys.capacity.iter_mut().flatten().for_each(|c| *c = 1.0);
+        }
+        let e = sys.by_elimination().expect("elimination");
+        let svd = sys.by_svd().unwrap();
+        assert!(
+            largest_difference(&e, &svd) <= 1e-8 * scale_of(&svd),
+            "cut {cut}"
+        );
+        rows.iter()
+            .zip(&sys.pattern)
+            .zip(&e)
+            .map(|(((_, ex, _, _), p), e)| {
+                let mut out = ex.clone();
+                for (&j, &v) in p.iter().zip(e) {
+                    *out.entry(sys.node_ids[j]).or_insert(0.0) += v;
+                }
+                out
+            })
+            .collect::<Vec<_>>()
+    };
+    let moved = |weighed: bool| {
+        let (full, cut) = (corrected(0.0, weighed), corrected(1e-10, weighed));
+        let mut worst = 0.0f64;
+        for (a, b) in full.iter().zip(&cut) {
+            for (j, v) in a {
+                worst = worst.max((v - b.get(j).copied().unwrap_or(0.0)).abs());
+            }
+        }
+        worst
+    };
+    let (weighed, alike) = (moved(true), moved(false));
+    println!("cut at 1e-10: rows moved by {weighed:e} weighed, {alike:e} alike");
+    assert!(weighed < 1e-6, "weighed: {weighed:e}");
+    assert!(alike > 1e3 * weighed, "alike: {alike:e}");
 }
