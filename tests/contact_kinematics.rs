@@ -227,3 +227,39 @@ fn pressure_difference(a: &[PairRecord], b: &[PairRecord]) -> f64 {
             .map(|(x, y)| (x.pressure - y.pressure).abs()),
     )
 }
+
+/// A slave corner between two master nodes (issue 19): the block of
+/// `block-slid-on-block.toml` with `mu = 0.3` and its corner 0.25-0.75 of
+/// the 0.1 spacing past a foundation node failed the geometric check
+/// (1.01-1.14 times its bar; frictionless it passed at 0.78-0.89); slid
+/// there with finite sliding, 1.41. The dual pair at a slave corner now
+/// takes part of the master's displacement at the corner itself where no
+/// master node is there (`pairs::dual`, `slave_end_row`): at every offset
+/// the corner stays out with margin (measured: 0.24-0.41 of the bar
+/// placed, 0.48 slid). Frictionless and `mu = 0.3`, the block placed at
+/// offsets across one spacing, and slid there.
+#[test]
+fn a_slave_corner_between_master_nodes_does_not_sink_into_the_master() {
+    let base = data("block-slid-on-block.toml").replace("ux = 0.3\n", "ux = 0.0\n");
+    let mut worst_ratio: f64 = 0.0;
+    for mu in ["0.0", "0.3"] {
+        let with_mu = base.replace("mu = 0.0\n", &format!("mu = {mu}\n"));
+        for offset in [0.0, 0.01, 0.025, 0.04, 0.05, 0.06, 0.075, 0.09] {
+            let placed =
+                with_mu.replace("origin = [0.0, 1.0]", &format!("origin = [{offset}, 1.0]"));
+            let r = run(&placed);
+            let o = r.summary.steps[0].checks.overlap.value;
+            println!("mu {mu}, corner {offset} past a foundation node: {o:.3} of the bar");
+            worst_ratio = worst_ratio.max(o);
+        }
+    }
+    // Slid by 0.15 (the corner from a node to halfway) with finite sliding.
+    let slid = data("block-slid-on-block.toml")
+        .replace("mu = 0.0\n", "mu = 0.3\nsliding = \"finite\"\n")
+        .replace("ux = 0.3\n", "ux = 0.15\n");
+    let r = run(&slid);
+    let o = r.summary.steps[0].checks.overlap.value;
+    println!("mu 0.3, slid by 0.15: {o:.3} of the bar");
+    worst_ratio = worst_ratio.max(o);
+    assert!(worst_ratio <= 0.6, "{worst_ratio}");
+}

@@ -112,8 +112,8 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
     } = master
     {
         let mut rows = corrected_master(&mrows, &mb.nodes, arc, &mb.domain, me)?;
-        for (k, theta, at_corner) in corners {
-            let row = &mut rows[k];
+        for (k, theta, at_corner) in &corners {
+            let row = &mut rows[*k];
             row.values_mut().for_each(|c| *c *= 1.0 - theta);
             if let Some(v) = at_corner {
                 for (&j, &nj) in v.nodes.iter().zip(&v.n) {
@@ -121,15 +121,31 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
                 }
             }
         }
-        for (pair, row) in pairs.iter_mut().zip(&rows) {
+        let mut normal_rows = rows.clone();
+        for (k, pair) in pairs.iter().enumerate() {
+            if corners.iter().any(|c| c.0 == k) {
+                continue;
+            }
+            if let Some((theta, at_foot)) = slave_end_row(s, mb, pair)? {
+                let row = &mut normal_rows[k];
+                row.values_mut().for_each(|c| *c *= 1.0 - theta);
+                for (j, c) in at_foot {
+                    *row.entry(j).or_insert(0.0) += theta * c;
+                }
+            }
+        }
+        for ((pair, row), normal_row) in pairs.iter_mut().zip(&rows).zip(&normal_rows) {
             let n = pair.normal;
             let t = [-n[1], n[0]];
             let mut normal = std::mem::take(&mut pair.rows.normal);
             let mut tangential = std::mem::take(&mut pair.rows.tangential);
-            for (&j, &c) in row {
+            for (&j, &c) in normal_row {
                 let dm = mo + 2 * j as usize;
                 normal.push((dm, -sign * c * n[0]));
                 normal.push((dm + 1, -sign * c * n[1]));
+            }
+            for (&j, &c) in row {
+                let dm = mo + 2 * j as usize;
                 tangential.push((dm, -sign * c * t[0]));
                 tangential.push((dm + 1, -sign * c * t[1]));
             }
@@ -138,6 +154,73 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
         }
     }
     Ok(pairs)
+}
+
+/// A master row: master node -> coefficient.
+type MasterRow = std::collections::BTreeMap<u32, f64>;
+
+/// The largest weight a slave corner's normal row puts on the master at
+/// the corner itself ([`slave_end_row`]). At 1 (the corner's row wholly
+/// pointwise halfway between master nodes) two slave corners over nearly
+/// the same master point, tied by a third interface, get nearly dependent
+/// rows: `scenes/three-bodies.toml` (the corners of A and B 0.002 apart
+/// over the base) read its law checks at 1e-12 instead of 1e-16 and its
+/// Coulomb bound exceeded by 1.4e-12. At 0.5 both stay at round-off and
+/// the corner stays out of the master with margin (at most 0.48 of the
+/// geometric check's bar, `tests/contact_kinematics.rs`).
+const SLAVE_END_CAP: f64 = 0.5;
+
+/// The blend of the normal master row of a pair whose slave node ends the
+/// slave edge (a corner of the slave) over the master's interior: `theta`
+/// on the master's displacement at the node's foot and `1 - theta` on its
+/// mortar mean over the node's tributary, `theta = min(2 d / h,`
+/// [`SLAVE_END_CAP`]`)`, `d` the distance along the master from the foot
+/// to its nearest master node and `h` the spacing of the two master nodes
+/// around it (0 on a master node, continuous as the corner slides). Under
+/// a slave corner the master is indented most at the corner itself; where
+/// no master node is there to take the indentation, the mortar mean let
+/// the corner sink into the master between its nodes (an elastic block on
+/// an elastic foundation with `mu = 0.3`, its corner 0.25-0.75 of a
+/// spacing past a foundation node: 1.01-1.14 times the geometric check's
+/// bar; slid there with finite sliding, 1.41). The tangential row keeps
+/// the mortar mean (slip is measured as before). Both rows reproduce a
+/// linear field, so a uniform pressure stays exact. `None` for every other
+/// pair.
+fn slave_end_row(
+    s: &Setting<'_>,
+    mb: &BodyModel,
+    pair: &ContactPair,
+) -> Result<Option<(f64, MasterRow)>, Error> {
+    let (md, me) = (s.master.domain(), s.me);
+    let xk = s.sb.nodes[pair.slave_node as usize];
+    if !at_free_end(&s.sb.domain, s.se, xk) {
+        return Ok(None);
+    }
+    let at = s
+        .slave_motion
+        .map_or(xk, |m| m.moved_node(xk, pair.slave_node));
+    let feet = project_all(md, me, at);
+    if feet.is_empty() || feet.iter().any(|f| at_free_end(md, me, f.2)) {
+        return Ok(None);
+    }
+    let mut row = std::collections::BTreeMap::new();
+    let (mut theta, share) = (0.0, 1.0 / feet.len() as f64);
+    for (seg, t, foot, _) in &feet {
+        let on = &mb.boundary.on_segment[*seg as usize];
+        let below = on.iter().rev().find(|(ti, _)| ti <= t).map(|e| e.0);
+        let above = on.iter().find(|(ti, _)| ti >= t).map(|e| e.0);
+        let (Some(ta), Some(tb)) = (below, above) else {
+            return Ok(None);
+        };
+        if tb > ta {
+            theta += share * corner_weight((t - ta).min(tb - t), tb - ta, SLAVE_END_CAP);
+        }
+        let v = mb.shapes.eval_on_segment(*seg, *t, *foot)?;
+        for (&j, &nj) in v.nodes.iter().zip(&v.n) {
+            *row.entry(j).or_insert(0.0) += share * nj;
+        }
+    }
+    Ok((theta > 0.0).then_some((theta, row)))
 }
 
 /// The mean of some points (the point itself for one).
