@@ -177,3 +177,36 @@ fn pins_in_holes_of_other_polygons_keep_their_mirror_symmetry() {
         }
     }
 }
+
+/// A pin in a hole of another count, the finer hole the slave (dual
+/// pairs): closing the hole's nodes onto the pin's chords puts the pin's
+/// vertices into the hole's chords by both chords' sags, which the
+/// geometric check now adds (`simulation::overlap`). 96 hole / 64 pin
+/// nodes pulled by 0.01 and 70 / 48 pushed by 0.01 failed it before (1.15
+/// and 1.32 times the bar with one sag); measured now 0.84 and 0.94. The
+/// same runs without the interface, the bodies passing through each
+/// other, fail it (1.1e-2 deep against bars of 2.6e-3 and 4.7e-3; a
+/// scene without any interface was not checked before, and this one was
+/// refused as near singular: the plate is translated by its supports).
+#[test]
+fn a_pin_closed_in_a_hole_of_another_polygon_passes_and_one_without_contact_fails() {
+    let base = data("pin-in-hole-96-64.toml");
+    for (hole, pin, uy) in [(96, 64, "0.01"), (70, 48, "-0.01")] {
+        let text = base
+            .replace("uy = 0.004", &format!("uy = {uy}"))
+            .replace("hole_nodes = 96", &format!("hole_nodes = {hole}"))
+            .replace("arc_nodes = 64", &format!("arc_nodes = {pin}"));
+        let r = run(&text);
+        let o = r.summary.steps[0].checks.overlap.value;
+        println!("hole {hole} / pin {pin}, plate moved {uy}: {o:.3} of the bar");
+        assert!(o < 1.0, "{o}");
+        let without = &text[..text.find("[[interface]]").unwrap()];
+        let scene = parse_scene(without, std::path::Path::new("<test>")).unwrap();
+        let err = simulate(&scene, std::path::Path::new("."))
+            .err()
+            .unwrap_or_else(|| panic!("hole {hole} / pin {pin} without contact passed"))
+            .to_string();
+        println!("  without the interface: {err}");
+        assert!(err.contains("inside body"), "{err}");
+    }
+}

@@ -289,3 +289,27 @@ traction = [0.0, 1.0]
     );
     assert!(!out.join("nodes.csv").exists());
 }
+
+/// A body its supports move without straining it (the whole bottom edge
+/// displaced by (0.1, 0.2), no load) is a rigid translation, not a near
+/// singular stiffness: `f` and `K u` are round-off there, and over them
+/// alone the residual read 0.71 and the run was refused. The residual's
+/// scale now counts the forces the prescribed displacements put on the
+/// free dofs (`FactorizedStiffness::residual`); an unsupported body and a
+/// free rotation under load are still refused (the tests above).
+#[test]
+fn a_body_translated_by_its_supports_is_solved() {
+    let (d, s) = rect(11, 6, 0.0, 0);
+    let m = model("moved", d, s, PlaneMode::PlaneStress);
+    let fixed = mask(&m, &[], &[("bottom", true, true)]);
+    let k = m.factorize(fixed.clone()).unwrap();
+    let up: Vec<f64> = (0..m.ndof())
+        .map(|d| if d % 2 == 0 { 0.1 } else { 0.2 })
+        .collect();
+    let f = vec![0.0; m.ndof()];
+    let (u, r) = k.solve_checked(&f, &up).unwrap();
+    let off = (0..m.ndof()).fold(0.0_f64, |w, d| w.max((u[d] - up[d]).abs()));
+    println!("translated by its supports: residual {r:.1e}, u off the translation by {off:.1e}");
+    assert!(r <= 1e-12, "{r}");
+    assert!(off <= 1e-12, "{off}");
+}

@@ -194,6 +194,23 @@ impl Stiffness {
         y
     }
 
+    /// `y = |K| |x|` (entry by entry; the size of the terms that make up
+    /// `K x`).
+    pub fn mul_abs_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.ndof];
+        for c in 0..self.ndof {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = self.row_idx[p];
+                let v = self.values[p].abs();
+                y[r] += v * x[c].abs();
+                if r != c {
+                    y[c] += v * x[r].abs();
+                }
+            }
+        }
+        y
+    }
+
     /// Eq. 4.20 for suspended bodies: adds `alpha_sd E A_j N_j^T N_j`, which
     /// with nodal integration and the Kronecker delta property is
     /// `alpha_sd E A_j` on both diagonal entries of node `j`. `areas` are

@@ -377,15 +377,25 @@ impl FactorizedStiffness {
     }
 
     /// Relative equilibrium residual of `u`: `||K u - f||` on the free dofs
-    /// over `||(f, K u)||` on all dofs (absolute if both vanish).
+    /// over `||(f, K u, |K| |u_p|)||` on all dofs (absolute if all vanish),
+    /// `u_p` the prescribed displacements. The last term is the size of the
+    /// forces the prescribed displacements put on the free dofs: a body
+    /// that its supports move without straining it (a rigid translation)
+    /// has `f` and `K u` at round-off, and over them alone its round-off
+    /// read as a relative residual near 1 ("near singular"). A free rigid
+    /// mode under a load still has `f` as its scale.
     pub fn residual(&self, f: &[f64], u: &[f64]) -> f64 {
         let ku = self.k.mul_vec(u);
+        let up: Vec<f64> = (0..u.len())
+            .map(|d| if self.fixed[d] { u[d] } else { 0.0 })
+            .collect();
+        let kup = self.k.mul_abs_vec(&up);
         let (mut r2, mut s2) = (0.0, 0.0);
         for d in 0..u.len() {
             if !self.fixed[d] {
                 r2 += (ku[d] - f[d]).powi(2);
             }
-            s2 += f[d].powi(2) + ku[d].powi(2);
+            s2 += f[d].powi(2) + ku[d].powi(2) + kup[d].powi(2);
         }
         if s2 > 0.0 {
             (r2 / s2).sqrt()

@@ -308,6 +308,19 @@ fn solve_elastic(
             &mut scales,
         );
     }
+    // Bodies with no interface between them may still pass through each
+    // other: the geometric check looks at every pair of bodies.
+    if built.len() + problem.rigids.len() > 1 {
+        for u in &u_bodies {
+            let d = equilibrium::without_translation(u)
+                .iter()
+                .fold(0.0_f64, |m, v| m.max(v.abs()));
+            scales.deformation = scales.deformation.max(d);
+        }
+        let outlines = overlap::SceneOutlines::new(problem, &built)?;
+        let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
+        checks.overlap = outlines.check((&models, &u_bodies), length_scale(&built), &scales);
+    }
     let failures = checks.failures();
     if !failures.is_empty() {
         return Err(Error::Check { step: 1, failures });

@@ -41,7 +41,13 @@ pub const SPACING_RTOL: f64 = 0.05;
 /// the angle the boundary turns over one spacing `h` either side of it
 /// (`h^2 / (24 R)` is the mean-to-node sag of a tributary on a circle of
 /// radius `R`, `h theta / 48`). Only where the boundary is smooth (`theta`
-/// below [`SMOOTH_TURN`]): a corner gets no such allowance.
+/// below [`SMOOTH_TURN`]): a corner gets no such allowance. The sample's
+/// allowance and the penetrated outline's add: two curved outlines that
+/// conform (a pin's polygon in a hole's of another count, the hole's nodes
+/// closed onto the pin's chords) overlap by the sag of the pin's chord
+/// under the hole's nodes plus the sag of the hole's chord over the pin's
+/// vertex (96 hole nodes on 64 pin nodes pulled by 0.01: 2.5e-3, against
+/// 1.8e-3 and 0.8e-3).
 pub const CURVATURE_RTOL: f64 = 1.0 / 8.0;
 /// A turn above this (radians, over two spacings) is a corner.
 const SMOOTH_TURN: f64 = 0.5;
@@ -419,7 +425,10 @@ pub fn worst_overlap(
                     }
                     let (mut depth, h_b, sag_b, near) = ob.distance(p);
                     let h = oa.spacing_at(l, i).max(h_b);
-                    let sag = oa.sag[l][i].max(sag_b);
+                    // Both outlines are chords of their curves: where two
+                    // curved boundaries conform, a vertex of one meets the
+                    // chord of the other, and both sags add.
+                    let sag = oa.sag[l][i] + sag_b;
                     let bar = deformation_bar.min(SPACING_RTOL * h) + sag + floor;
                     if !bb.rigid && depth > REFINE_FRACTION * bar {
                         let surface = refined_depth(bb, b, near, p, deformed_at);
