@@ -263,3 +263,93 @@ fn a_slave_corner_between_master_nodes_does_not_sink_into_the_master() {
     worst_ratio = worst_ratio.max(o);
     assert!(worst_ratio <= 0.6, "{worst_ratio}");
 }
+
+/// A block on a foundation as `scripts/two_body_sweep.py` writes it.
+#[allow(clippy::too_many_arguments)]
+fn block_on_foundation(
+    (fnx, bnx): (usize, usize),
+    (x0, w, h): (f64, f64, f64),
+    mu: f64,
+    e_block: f64,
+    load: &str,
+    sliding: &str,
+) -> String {
+    format!(
+        r#"[analysis]
+plane = "plane_strain"
+[[body]]
+name = "foundation"
+material = {{ E = 100.0, nu = 0.3 }}
+geometry = {{ shape = "rectangle", origin = [-1.0, 0.0], width = 4.0, height = 1.0, nx = {fnx}, ny = {fny} }}
+[[body.bc]]
+edge = "bottom"
+ux = 0.0
+uy = 0.0
+[[body]]
+name = "block"
+material = {{ E = {e_block}, nu = 0.3 }}
+geometry = {{ shape = "rectangle", origin = [{x0}, 1.0], width = {w}, height = {h}, nx = {bnx}, ny = {bny} }}
+{load}
+[[interface]]
+name = "c"
+body1 = "foundation"
+edge1 = "top"
+body2 = "block"
+edge2 = "bottom"
+mu = {mu}
+sliding = "{sliding}"
+"#,
+        fny = (fnx - 1) / 4 + 1,
+        bny = ((bnx as f64 * h / w) as usize + 1).max(3),
+    )
+}
+
+/// Blocks on a foundation that failed the geometric check, of the kind the
+/// sweep of `scripts/two_body_sweep.py` found (6 of 60 before): a master
+/// node beside the master's corner pressed through a slave of about its
+/// own spacing (the longer foundation was the slave for being finer by
+/// 2-33 %), and the slave node nearest a master corner, whose dual pair
+/// measured at the corner alone, rose into the master (the fourth case,
+/// the foundation finer by 1.9). Before: 8.7, 11.5, 7.1, 1.8 and 14.7
+/// times the bar. Now the shorter edge is the slave where the spacings are
+/// within a factor 1.5 (`pairs::slave_is_body2`), and a dual pair keeps at
+/// least half of its measure on its own node (`MAX_CORNER_WEIGHT`):
+/// measured 0.17-0.59.
+#[test]
+fn blocks_on_a_foundation_of_about_their_spacing_stay_out_of_it() {
+    let pressure =
+        "[[body.bc]]\nedge = \"top\"\nux = 0.0\n[[body.load]]\nedge = \"top\"\npressure = 0.5";
+    let slid = "[[body.bc]]\nedge = \"top\"\nux = 0.05\nuy = -0.005";
+    let cases = [
+        ((41, 6), (0.01, 0.601, 0.4), 0.0, 100.0, pressure, "finite"),
+        ((41, 15), (0.008, 1.465, 0.5), 0.0, 50.0, slid, "finite"),
+        (
+            (31, 11),
+            (0.627, 1.373, 0.6),
+            0.0,
+            400.0,
+            pressure,
+            "finite",
+        ),
+        (
+            (61, 11),
+            (-0.042, 1.266, 0.5),
+            0.0,
+            400.0,
+            pressure,
+            "small",
+        ),
+        ((21, 6), (0.441, 1.142, 0.5), 0.0, 50.0, pressure, "finite"),
+    ];
+    for (nodes, shape, mu, e, load, sliding) in cases {
+        let text = block_on_foundation(nodes, shape, mu, e, load, sliding);
+        let scene = parse_scene(&text, std::path::Path::new("<test>")).unwrap();
+        let r = simulate(&scene, std::path::Path::new("."));
+        let o = r
+            .as_ref()
+            .map(|r| r.summary.steps[0].checks.overlap.value)
+            .map_err(|e| e.to_string());
+        println!("{nodes:?} {shape:?} {sliding}: {o:?}");
+        assert!(matches!(o, Ok(v) if v < 1.0), "{nodes:?} {shape:?}: {o:?}");
+    }
+}

@@ -5,7 +5,7 @@
 use crate::contact::pairs::band::Band;
 use crate::contact::pairs::master_correction::{corrected_master, MasterRows};
 use crate::contact::pairs::slave_edge::{clipped, moved_piece, tributaries, Tributary};
-use crate::contact::pairs::tributary::point_shares;
+use crate::contact::pairs::tributary::{point_shares, MAX_CORNER_WEIGHT};
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
     SlaveMotion,
@@ -238,7 +238,8 @@ fn mean_point(points: impl Iterator<Item = Point>) -> Point {
 
 /// Where a free end of the master edge (its corner) lies over the slave
 /// edge, not at the slave edge's own end (a punch edge): the pair nearest
-/// to it measures its gap with the weight `theta = 2 d / T` (at most 1;
+/// to it measures its gap with the weight `theta = 2 d / T` (at most
+/// [`MAX_CORNER_WEIGHT`], so that the node keeps half of its own measure;
 /// `d` the distance from its node to the corner's projection onto the slave
 /// edge, `T` its node's tributary length) there and `1 - theta` at its
 /// node, as the tributary pairs do (`tributary::slave_rows`), so that the
@@ -272,7 +273,7 @@ fn corner_blends(
             let Some((_, own)) = tribs.iter().find(|(j, _)| *j == pairs[k].slave_node) else {
                 continue;
             };
-            let theta = corner_weight(d(&pairs[k]), own.length(), 1.0);
+            let theta = corner_weight(d(&pairs[k]), own.length(), MAX_CORNER_WEIGHT);
             let Some((ms, mt, xp, _)) = project(md, me, foot) else {
                 continue;
             };

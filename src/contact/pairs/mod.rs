@@ -7,9 +7,9 @@
 //!
 //! ## Tributary pairs (`pairs = "tributary"`, [`PairScheme::Tributary`])
 //!
-//! The slave side is the deformable side (the finer one when both are
-//! deformable: the smaller mean node spacing on the edge, the shorter edge
-//! on ties); each slave node on the edge gives one pair. Its tributary
+//! The slave side is the deformable side (when both are deformable, the
+//! shorter edge if the mean node spacings on the edges are within a factor
+//! 1.5, else the finer one: [`slave_is_body2`]); each slave node on the edge gives one pair. Its tributary
 //! segment `T_k` is the part of its clipped Voronoi cell's boundary lying on
 //! the contact edge, integrated with the same three-point rule (weights
 //! `L/4 (1, 2, 1)`) as the smoothed strains and the traction loads. With the
@@ -403,10 +403,26 @@ pub fn build_pairs_on(
     Ok(pairs)
 }
 
-/// Whether body 2 is the slave: the finer deformable side, i.e. the smaller
-/// mean node spacing on the edge (edge length over node intervals), the
-/// shorter edge on ties, body 2 on ties of both. A rigid side (or an edge
-/// without nodes) is never the slave.
+/// A deformable side is the slave for being finer only where its mean node
+/// spacing on the edge is below the other's by more than this factor;
+/// within it the shorter edge is the slave ([`slave_is_body2`]).
+pub const SLAVE_SPACING_RATIO: f64 = 1.5;
+
+/// An edge shorter than the other by more than this fraction of the longer
+/// is the smaller surface ([`slave_is_body2`]); two closed loops (a pin in
+/// its hole) are never that different.
+pub const SMALLER_SURFACE_RTOL: f64 = 0.1;
+
+/// Whether body 2 is the slave. Between two deformable sides: the shorter
+/// edge (the smaller surface, by more than [`SMALLER_SURFACE_RTOL`]) where
+/// the mean node spacings on the edges (edge length over node intervals)
+/// are within [`SLAVE_SPACING_RATIO`] of each other, else the finer side; the finer on equal lengths, body 2 on
+/// ties of both. The longer edge as the slave puts the master's corners
+/// over it, and master nodes beside a corner pressed through a slave of
+/// about their own spacing: of 120 random blocks on a foundation
+/// (`scripts/two_body_sweep.py`, seeds 1 to 4; dual pairs) 10 failed the
+/// geometric check with the finer side as the slave, 2 this way. A rigid
+/// side (or an edge without nodes) is never the slave.
 fn slave_is_body2(
     side1: &Side<'_>,
     e1: usize,
@@ -439,6 +455,11 @@ fn slave_is_body2(
         ));
     }
     let rtol = 1e-9;
+    if h1.max(h2) <= SLAVE_SPACING_RATIO * h1.min(h2)
+        && (l1 - l2).abs() > SMALLER_SURFACE_RTOL * l1.max(l2)
+    {
+        return Ok(l2 < l1);
+    }
     Ok(if h2 < h1 * (1.0 - rtol) {
         true
     } else if h1 < h2 * (1.0 - rtol) {

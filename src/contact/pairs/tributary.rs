@@ -121,8 +121,11 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
 /// taken a neighbour's sliver past the corner ([`over_master`]) measured
 /// at the corner alone, and its node rose through the punch face (a flat
 /// punch on a block graded to spacing 0.01 at its edge, growth 0.25: 4.5e-4
-/// against a bar of 3.0e-4, with the slave paired where it moves).
-const MAX_CORNER_WEIGHT: f64 = 0.5;
+/// against a bar of 3.0e-4, with the slave paired where it moves). The
+/// dual pairs take the same cap (`dual::corner_blends`): at 1 the slave
+/// node nearest a block's corner on an elastic foundation rose into the
+/// block (1.8 times the bar, `tests/contact_kinematics.rs`).
+pub(super) const MAX_CORNER_WEIGHT: f64 = 0.5;
 
 /// A node beyond the master's end keeps the part of its tributary over the
 /// master as its own pair when it is at least this fraction of the whole
