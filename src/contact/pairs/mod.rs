@@ -9,8 +9,8 @@
 //!
 //! The slave side is the deformable side (when both are deformable, the
 //! shorter edge if the mean node spacings on the edges are within a factor
-//! 1.5, else the finer one: [`slave_is_body2`]); each slave node on the edge gives one pair. Its tributary
-//! segment `T_k` is the part of its clipped Voronoi cell's boundary lying on
+//! 1.5, else the finer one: `slave_is_body2`); each slave node on the
+//! edge gives one pair. Its tributary segment `T_k` is the part of its clipped Voronoi cell's boundary lying on
 //! the contact edge, integrated with the same three-point rule (weights
 //! `L/4 (1, 2, 1)`) as the smoothed strains and the traction loads. With the
 //! points `x_p` and weights `w_p` of the part of that segment over the
