@@ -405,11 +405,11 @@ pub fn build_pairs_on(
 
 /// A deformable side is the slave for being finer only where its mean node
 /// spacing on the edge is below the other's by more than this factor;
-/// within it the shorter edge is the slave ([`slave_is_body2`]).
+/// within it the shorter edge is the slave (`slave_is_body2`).
 pub const SLAVE_SPACING_RATIO: f64 = 1.5;
 
 /// An edge shorter than the other by more than this fraction of the longer
-/// is the smaller surface ([`slave_is_body2`]); two closed loops (a pin in
+/// is the smaller surface (`slave_is_body2`); two closed loops (a pin in
 /// its hole) are never that different.
 pub const SMALLER_SURFACE_RTOL: f64 = 0.1;
 
