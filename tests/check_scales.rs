@@ -37,24 +37,34 @@ fn penetration_is_judged_on_the_deformation_whatever_the_travel() {
     // gaps that are differences of numbers 1000 large), and both runs pass
     // with the same pressures; a planted penetration 1000 above fails
     // (`simulation::verify` unit tests).
-    let far =
+    // With the contact cells on their sub-cells too (opt-in): their
+    // centroids were summed about the origin, and 1000 above it the
+    // pressures moved by 3.3e-5; summed about each cell's vertex, 2.3e-9.
+    let scene =
         std::fs::read_to_string(crate_path("tests/data/scales/strip-far-above.toml")).unwrap();
-    let near = far.replace("origin = [0.0, 1001.0]", "origin = [0.0, 1.0]");
-    assert_ne!(far, near);
-    let mut pressures = Vec::new();
-    for (what, text) in [("on the floor", near), ("1000 above", far)] {
-        let r = run(what, Some(text)).unwrap_or_else(|e| panic!("{what}: {e}"));
-        let checks = &r.summary.steps[0].checks;
-        println!(
-            "{what}: penetration {:.1e}, gap of a closed pair {:.1e} (of the bar)",
-            checks.penetration.value, checks.closed_gap.value
+    for extra in ["", "\n[rpim]\ncontact_subcell_weight = 1.0\n"] {
+        let far = format!("{scene}{extra}");
+        let near = far.replace("origin = [0.0, 1001.0]", "origin = [0.0, 1.0]");
+        assert_ne!(far, near);
+        let mut pressures = Vec::new();
+        for (what, text) in [("on the floor", near), ("1000 above", far)] {
+            let r = run(what, Some(text)).unwrap_or_else(|e| panic!("{what}: {e}"));
+            let checks = &r.summary.steps[0].checks;
+            println!(
+                "{what}{extra:?}: penetration {:.1e}, gap of a closed pair {:.1e} (of the bar)",
+                checks.penetration.value, checks.closed_gap.value
+            );
+            pressures.push(r.pairs[0][0].iter().map(|p| p.pressure).collect::<Vec<_>>());
+        }
+        let d = pressures[0]
+            .iter()
+            .zip(&pressures[1])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        println!("the travel changed the pressures by {d:.1e}");
+        assert!(
+            d < 1e-7,
+            "{extra:?}: the travel changed the pressures by {d:e}"
         );
-        pressures.push(r.pairs[0][0].iter().map(|p| p.pressure).collect::<Vec<_>>());
     }
-    let d = pressures[0]
-        .iter()
-        .zip(&pressures[1])
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    assert!(d < 1e-7, "the travel changed the pressures by {d:e}");
 }

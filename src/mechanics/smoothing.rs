@@ -358,11 +358,19 @@ fn subcell_strains(
 }
 
 /// The area centroid of a cell with one loop; `None` for a cell with holes
-/// or no area.
+/// or no area. Summed about the cell's first vertex, so that a body far
+/// from the origin gets the centroid of one at the origin (about the
+/// origin the cross products cancel: a block 1000 above it read pressures
+/// 3.3e-5 off with `contact_subcell_weight = 1`).
 fn centroid(cells: &Cells, cell: &Cell) -> Option<Point> {
     let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    let o = cells.points[cell.edges.first()?.a as usize];
+    let local = |i: u32| {
+        let p = cells.points[i as usize];
+        [p[0] - o[0], p[1] - o[1]]
+    };
     for (k, e) in cell.edges.iter().enumerate() {
-        let (p, q) = (cells.points[e.a as usize], cells.points[e.b as usize]);
+        let (p, q) = (local(e.a), local(e.b));
         // One closed loop: each edge starts where the previous one ends.
         let prev = cell.edges[(k + cell.edges.len() - 1) % cell.edges.len()];
         if prev.b != e.a {
@@ -373,5 +381,5 @@ fn centroid(cells: &Cells, cell: &Cell) -> Option<Point> {
         cx += (p[0] + q[0]) * cross;
         cy += (p[1] + q[1]) * cross;
     }
-    (a > 0.0).then(|| [cx / (3.0 * a), cy / (3.0 * a)])
+    (a > 0.0).then(|| [o[0] + cx / (3.0 * a), o[1] + cy / (3.0 * a)])
 }
