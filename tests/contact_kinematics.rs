@@ -234,7 +234,7 @@ fn pressure_difference(a: &[PairRecord], b: &[PairRecord]) -> f64 {
 /// (1.01-1.14 times its bar; frictionless it passed at 0.78-0.89); slid
 /// there with finite sliding, 1.41. The dual pair at a slave corner now
 /// takes part of the master's displacement at the corner itself where no
-/// master node is there (`pairs::dual`, `slave_end_row`): at every offset
+/// master node is there (`pairs::dual`, `slave_end_blends`): at every offset
 /// the corner stays out with margin (measured: 0.24-0.41 of the bar
 /// placed, 0.48 slid). Frictionless and `mu = 0.3`, the block placed at
 /// offsets across one spacing, and slid there.

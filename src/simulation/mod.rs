@@ -312,10 +312,7 @@ fn solve_elastic(
     // other: the geometric check looks at every pair of bodies.
     if built.len() + problem.rigids.len() > 1 {
         for u in &u_bodies {
-            let d = equilibrium::without_translation(u)
-                .iter()
-                .fold(0.0_f64, |m, v| m.max(v.abs()));
-            scales.deformation = scales.deformation.max(d);
+            scales.include_deformation(&equilibrium::without_translation(u));
         }
         let outlines = overlap::SceneOutlines::new(problem, &built)?;
         let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();

@@ -50,8 +50,7 @@ pub(super) fn verified(
         .map(|i| bodies.stiffness_times(i, &deformed[i]))
         .collect();
     for u in &deformed {
-        let d = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        check_scales.deformation = check_scales.deformation.max(d);
+        check_scales.include_deformation(u);
     }
     resolvable(built, &u_bodies, loads, k + 1)?;
     let (equilibrium_residual, per_body) = equilibrium_residuals(

@@ -159,6 +159,13 @@ pub struct CheckScales {
 }
 
 impl CheckScales {
+    /// Takes a body's deformation (its displacements less its mean
+    /// translation) into [`CheckScales::deformation`].
+    pub fn include_deformation(&mut self, deformed: &[f64]) {
+        let d = deformed.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        self.deformation = self.deformation.max(d);
+    }
+
     /// Scales for `bodies` bodies, before the first step.
     pub fn new(bodies: usize) -> Self {
         Self {

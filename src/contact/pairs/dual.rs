@@ -113,28 +113,23 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
     {
         let mut rows = corrected_master(&mrows, &mb.nodes, arc, &mb.domain, me)?;
         for (k, theta, at_corner) in &corners {
-            let row = &mut rows[*k];
-            row.values_mut().for_each(|c| *c *= 1.0 - theta);
-            if let Some(v) = at_corner {
-                for (&j, &nj) in v.nodes.iter().zip(&v.n) {
-                    *row.entry(j).or_insert(0.0) += theta * nj;
-                }
-            }
+            let at = at_corner
+                .iter()
+                .flat_map(|v| v.nodes.iter().copied().zip(v.n.iter().copied()));
+            blend(&mut rows[*k], *theta, at);
         }
-        let mut normal_rows = rows.clone();
-        for (k, pair) in pairs.iter().enumerate() {
+        // The slave corners' normal rows (the tangential ones keep `rows`).
+        let mut normal_rows: std::collections::BTreeMap<usize, MasterRow> = Default::default();
+        for (k, theta, at_foot) in slave_end_blends(s, mb, &pairs)? {
             if corners.iter().any(|c| c.0 == k) {
                 continue;
             }
-            if let Some((theta, at_foot)) = slave_end_row(s, mb, pair)? {
-                let row = &mut normal_rows[k];
-                row.values_mut().for_each(|c| *c *= 1.0 - theta);
-                for (j, c) in at_foot {
-                    *row.entry(j).or_insert(0.0) += theta * c;
-                }
-            }
+            let mut row = rows[k].clone();
+            blend(&mut row, theta, at_foot.into_iter());
+            normal_rows.insert(k, row);
         }
-        for ((pair, row), normal_row) in pairs.iter_mut().zip(&rows).zip(&normal_rows) {
+        for (k, (pair, row)) in pairs.iter_mut().zip(&rows).enumerate() {
+            let normal_row = normal_rows.get(&k).unwrap_or(row);
             let n = pair.normal;
             let t = [-n[1], n[0]];
             let mut normal = std::mem::take(&mut pair.rows.normal);
@@ -160,7 +155,7 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
 type MasterRow = std::collections::BTreeMap<u32, f64>;
 
 /// The largest weight a slave corner's normal row puts on the master at
-/// the corner itself ([`slave_end_row`]). At 1 (the corner's row wholly
+/// the corner itself ([`slave_end_blends`]). At 1 (the corner's row wholly
 /// pointwise halfway between master nodes) two slave corners over nearly
 /// the same master point, tied by a third interface, get nearly dependent
 /// rows: `scenes/three-bodies.toml` (the corners of A and B 0.002 apart
@@ -170,57 +165,88 @@ type MasterRow = std::collections::BTreeMap<u32, f64>;
 /// geometric check's bar, `tests/contact_kinematics.rs`).
 const SLAVE_END_CAP: f64 = 0.5;
 
-/// The blend of the normal master row of a pair whose slave node ends the
-/// slave edge (a corner of the slave) over the master's interior: `theta`
-/// on the master's displacement at the node's foot and `1 - theta` on its
-/// mortar mean over the node's tributary, `theta = min(2 d / h,`
-/// [`SLAVE_END_CAP`]`)`, `d` the distance along the master from the foot
-/// to its nearest master node and `h` the spacing of the two master nodes
-/// around it (0 on a master node, continuous as the corner slides). Under
-/// a slave corner the master is indented most at the corner itself; where
-/// no master node is there to take the indentation, the mortar mean let
-/// the corner sink into the master between its nodes (an elastic block on
-/// an elastic foundation with `mu = 0.3`, its corner 0.25-0.75 of a
-/// spacing past a foundation node: 1.01-1.14 times the geometric check's
-/// bar; slid there with finite sliding, 1.41). The tangential row keeps
-/// the mortar mean (slip is measured as before). Both rows reproduce a
-/// linear field, so a uniform pressure stays exact. `None` for every other
-/// pair.
-fn slave_end_row(
+/// `row <- (1 - theta) row + theta at`.
+fn blend(row: &mut MasterRow, theta: f64, at: impl Iterator<Item = (u32, f64)>) {
+    row.values_mut().for_each(|c| *c *= 1.0 - theta);
+    for (j, c) in at {
+        *row.entry(j).or_insert(0.0) += theta * c;
+    }
+}
+
+/// The blends of the normal master rows of the pairs whose slave node ends
+/// the slave edge (a corner of the slave) over the master's interior:
+/// (pair index, `theta`, the master's shape functions at the node's foot),
+/// to weigh `theta` against `1 - theta` on the row's mortar mean over the
+/// node's tributary, `theta = min(2 d / h,` [`SLAVE_END_CAP`]`)`, `d` the
+/// distance along the master from the foot to its nearest master node and
+/// `h` the spacing of the two master nodes around it (0 on a master node,
+/// continuous as the corner slides). Under a slave corner the master is
+/// indented most at the corner itself; where no master node is there to
+/// take the indentation, the mortar mean let the corner sink into the
+/// master between its nodes (an elastic block on an elastic foundation
+/// with `mu = 0.3`, its corner 0.25-0.75 of a spacing past a foundation
+/// node: 1.01-1.14 times the geometric check's bar; slid there with finite
+/// sliding, 1.41). The tangential row keeps the mortar mean (slip is
+/// measured as before). Both rows reproduce a linear field, so a uniform
+/// pressure stays exact. The slave edge's free ends are found once, as
+/// [`corner_blends`] finds the master's, and each is matched to the pair
+/// whose node is nearest to it.
+fn slave_end_blends(
     s: &Setting<'_>,
     mb: &BodyModel,
-    pair: &ContactPair,
-) -> Result<Option<(f64, MasterRow)>, Error> {
-    let (md, me) = (s.master.domain(), s.me);
-    let xk = s.sb.nodes[pair.slave_node as usize];
-    if !at_free_end(&s.sb.domain, s.se, xk) {
-        return Ok(None);
-    }
-    let at = s
-        .slave_motion
-        .map_or(xk, |m| m.moved_node(xk, pair.slave_node));
-    let feet = project_all(md, me, at);
-    if feet.is_empty() || feet.iter().any(|f| at_free_end(md, me, f.2)) {
-        return Ok(None);
-    }
-    let mut row = std::collections::BTreeMap::new();
-    let (mut theta, share) = (0.0, 1.0 / feet.len() as f64);
-    for (seg, t, foot, _) in &feet {
-        let on = &mb.boundary.on_segment[*seg as usize];
-        let below = on.iter().rev().find(|(ti, _)| ti <= t).map(|e| e.0);
-        let above = on.iter().find(|(ti, _)| ti >= t).map(|e| e.0);
-        let (Some(ta), Some(tb)) = (below, above) else {
-            return Ok(None);
-        };
-        if tb > ta {
-            theta += share * corner_weight((t - ta).min(tb - t), tb - ta, SLAVE_END_CAP);
+    pairs: &[ContactPair],
+) -> Result<Vec<(usize, f64, MasterRow)>, Error> {
+    let (md, me, sb, se) = (s.master.domain(), s.me, s.sb, s.se);
+    let mut out = Vec::new();
+    let segs = sb.domain.segments();
+    for sg in segs.iter().filter(|g| g.edge == se) {
+        for v in [sg.a, sg.b] {
+            if !at_free_end(&sb.domain, se, v) {
+                continue;
+            }
+            let node_at = |p: &ContactPair| dist(sb.nodes[p.slave_node as usize], v);
+            let Some(k) =
+                (0..pairs.len()).min_by(|&i, &j| node_at(&pairs[i]).total_cmp(&node_at(&pairs[j])))
+            else {
+                continue;
+            };
+            let node = pairs[k].slave_node;
+            let xk = sb.nodes[node as usize];
+            if out.iter().any(|e: &(usize, f64, MasterRow)| e.0 == k)
+                || !at_free_end(&sb.domain, se, xk)
+            {
+                continue;
+            }
+            let at = s.slave_motion.map_or(xk, |m| m.moved_node(xk, node));
+            let feet = project_all(md, me, at);
+            if feet.is_empty() || feet.iter().any(|f| at_free_end(md, me, f.2)) {
+                continue;
+            }
+            let mut row = MasterRow::new();
+            let (mut theta, share) = (0.0, 1.0 / feet.len() as f64);
+            let mut bracketed = true;
+            for (seg, t, foot, _) in &feet {
+                let on = &mb.boundary.on_segment[*seg as usize];
+                let below = on.iter().rev().find(|(ti, _)| ti <= t).map(|e| e.0);
+                let above = on.iter().find(|(ti, _)| ti >= t).map(|e| e.0);
+                let (Some(ta), Some(tb)) = (below, above) else {
+                    bracketed = false;
+                    break;
+                };
+                if tb > ta {
+                    theta += share * corner_weight((t - ta).min(tb - t), tb - ta, SLAVE_END_CAP);
+                }
+                let values = mb.shapes.eval_on_segment(*seg, *t, *foot)?;
+                for (&j, &nj) in values.nodes.iter().zip(&values.n) {
+                    *row.entry(j).or_insert(0.0) += share * nj;
+                }
+            }
+            if bracketed && theta > 0.0 {
+                out.push((k, theta, row));
+            }
         }
-        let v = mb.shapes.eval_on_segment(*seg, *t, *foot)?;
-        for (&j, &nj) in v.nodes.iter().zip(&v.n) {
-            *row.entry(j).or_insert(0.0) += share * nj;
-        }
     }
-    Ok((theta > 0.0).then_some((theta, row)))
+    Ok(out)
 }
 
 /// The mean of some points (the point itself for one).
