@@ -5,7 +5,7 @@
 use nalgebra::{Cholesky, DMatrix, Dyn};
 
 use crate::contact::ContactError;
-use crate::mechanics::condensed_factor::CondensedFactor;
+use crate::mechanics::condensed_factor::CondensedInverse;
 
 /// Sparse columns over the unknowns, `(unknown, value)` each (the columns
 /// of `G^T`, one per traction component).
@@ -21,9 +21,15 @@ pub enum CondensationPath {
     TrailingBlock,
     /// From the same trailing block, the Cholesky factor of `S` by a QL
     /// factorisation of `L_tt^-1 G_c^T` without forming `S`
-    /// ([`Flexibility::condensed_factor`]: a single body whose contact rows
-    /// touch a few unknowns each, as against a rigid master).
+    /// ([`Flexibility::condensed_inverse`]: a single body whose contact rows
+    /// touch a few unknowns each, as against a rigid master), then `S^-1`
+    /// from that factor.
     TrailingBlockQl,
+    /// From the same trailing block, `S^-1` straight from the Schur
+    /// complement `L_tt L_tt^T` of `K` on the contact unknowns, without
+    /// forming or inverting `S` ([`Flexibility::condensed_inverse`]: a
+    /// single body whose contact rows read one node each).
+    TrailingBlockSchur,
     /// `K^-1 G^T` by a multi-right-hand-side solve over every unknown, then
     /// `G (K^-1 G^T)`.
     MultiRhs,
@@ -39,6 +45,7 @@ impl CondensationPath {
         match self {
             Self::TrailingBlock => "trailing_block",
             Self::TrailingBlockQl => "trailing_block_ql",
+            Self::TrailingBlockSchur => "trailing_block_schur",
             Self::MultiRhs => "multi_rhs",
             Self::Mixed => "mixed",
             Self::None => "none",
@@ -67,10 +74,10 @@ pub trait Flexibility {
     fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
         (multi_rhs_flexibility(self, gt), CondensationPath::MultiRhs)
     }
-    /// The Cholesky factor of `G K^-1 G^T` where it comes cheaply without
-    /// forming it ([`CondensedFactor`], from the factor's trailing block);
+    /// `(G K^-1 G^T)^-1` where it comes cheaply without forming
+    /// `G K^-1 G^T` ([`CondensedInverse`], from the factor's trailing block);
     /// `None` (the default) where it does not.
-    fn condensed_factor(&self, _gt: &[Vec<(usize, f64)>]) -> Option<CondensedFactor> {
+    fn condensed_inverse(&self, _gt: &[Vec<(usize, f64)>]) -> Option<CondensedInverse> {
         None
     }
 }
@@ -169,9 +176,9 @@ impl Flexibility for BlockFlexibility {
         }
     }
     /// One body's factor, where there is one body.
-    fn condensed_factor(&self, gt: &[Vec<(usize, f64)>]) -> Option<CondensedFactor> {
+    fn condensed_inverse(&self, gt: &[Vec<(usize, f64)>]) -> Option<CondensedInverse> {
         match self.blocks.as_slice() {
-            [(0, f)] => f.condensed_factor(gt),
+            [(0, f)] => f.condensed_inverse(gt),
             _ => None,
         }
     }

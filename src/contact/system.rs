@@ -91,7 +91,7 @@ impl ContactModel {
         }
         let laws: Vec<InterfaceLaw> = pairs.iter().map(|p| p.law).collect();
         if rigid_modes.as_ref().is_none_or(|R| R.ncols() == 0) {
-            if let Some((Gt, tangential_dropped, condensed)) =
+            if let Some((Gt, tangential_dropped, condensed, condensation_path)) =
                 condensed_by_factor(flex.as_ref(), &pairs, &laws)
             {
                 return Ok(Self {
@@ -99,7 +99,7 @@ impl ContactModel {
                     pairs,
                     tangential_dropped,
                     Gt,
-                    condensation_path: CondensationPath::TrailingBlockQl,
+                    condensation_path,
                     condensed: Some(condensed),
                     rigid: None,
                     free: None,
@@ -263,30 +263,41 @@ fn tangential_fixed_dropped(
     (forms, dropped)
 }
 
-/// `S^-1` from the Cholesky factor of `S` that the flexibility gives without
-/// forming `S` ([`Flexibility::condensed_factor`]: a QL factorisation of
-/// `L_tt^-1 G_c^T`), for at least [`FAST_INDEPENDENCE_MIN`] components that
-/// are independent beyond doubt (the bound of [`sure_inverse`], with the
-/// factor's `D = diag(S)`). `None` sends the caller to the general path,
-/// which forms `S` and decides the components by the pivoted elimination.
+/// `S^-1` as the flexibility gives it without forming `S`
+/// ([`Flexibility::condensed_inverse`]: from the Schur complement of `K` on
+/// the contact unknowns, or from a QL factorisation of `L_tt^-1 G_c^T`),
+/// for at least [`FAST_INDEPENDENCE_MIN`] components that are independent
+/// beyond doubt (the bound of [`sure_inverse`], with `D = diag(S)` from
+/// `L_tt^-1 G_c^T`), and the path it took. `None` sends the caller to the
+/// general path, which forms `S` and decides the components by the pivoted
+/// elimination.
 fn condensed_by_factor(
     flex: &dyn Flexibility,
     pairs: &[PairRows],
     laws: &[InterfaceLaw],
-) -> Option<(SparseColumns, Vec<usize>, CondensedFlexibility)> {
+) -> Option<(
+    SparseColumns,
+    Vec<usize>,
+    CondensedFlexibility,
+    CondensationPath,
+)> {
     let (forms, dropped) = tangential_fixed_dropped(pairs, laws);
     let layout = Layout::from_forms(forms);
     if layout.components() < FAST_INDEPENDENCE_MIN {
         return None;
     }
     let Gt = g_columns(pairs, &layout);
-    let factor = flex.condensed_factor(&Gt)?;
-    let (S_inv, norm) = factor.inverse()?;
-    if norm * 4.0 * DEPENDENT_PIVOT_RTOL > 1.0 {
+    let inverse = flex.condensed_inverse(&Gt)?;
+    if inverse.norm * 4.0 * DEPENDENT_PIVOT_RTOL > 1.0 {
         return None;
     }
-    let condensed = CondensedFlexibility::from_faer_inverse(layout.forms, S_inv);
-    Some((Gt, dropped, condensed))
+    let path = if inverse.schur {
+        CondensationPath::TrailingBlockSchur
+    } else {
+        CondensationPath::TrailingBlockQl
+    };
+    let condensed = CondensedFlexibility::from_faer_inverse(layout.forms, inverse.s_inv);
+    Some((Gt, dropped, condensed, path))
 }
 
 /// Adds `entries` to a sparse column, merging repeated unknowns; keeps it

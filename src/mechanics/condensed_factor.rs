@@ -27,6 +27,21 @@ const PANEL: usize = 32;
 /// the product's speed: short vectors, one column at a time).
 const QL_COST_FRACTION: f64 = 0.05;
 
+/// `S^-1` for the contact components (in their order, exactly symmetric)
+/// with `norm = ||A^-1||_inf` of the unit-diagonal `A = D^-1/2 S D^-1/2`
+/// (`D = diag(S)`): an upper bound on `1 / lambda_min(A)`.
+#[derive(Debug, Clone)]
+pub struct CondensedInverse {
+    /// `S^-1`.
+    pub s_inv: DMatrix<f64>,
+    /// `||A^-1||_inf`.
+    pub norm: f64,
+    /// Whether it came from the Schur complement of `K` on the contact
+    /// unknowns (`crate::mechanics::solve`'s `schur_inverse`), not from the
+    /// QL factor of `S`.
+    pub schur: bool,
+}
+
 /// `S = P^T L^T L P` for the contact components: `L` lower triangular in
 /// the sorted order `order` (`order[k]` the component at position `k`).
 pub struct CondensedFactor {

@@ -409,7 +409,10 @@ pub struct Summary {
     /// contact unknowns, ordered last), `trailing_block_ql` (from the same
     /// block, `S`'s Cholesky factor by a QL factorisation, `S` never
     /// formed: one body, at least 1,000 components, each row touching a
-    /// few unknowns), `multi_rhs` (a solve per row of
+    /// few unknowns), `trailing_block_schur` (from the same block, `S^-1`
+    /// straight from the Schur complement `L_tt L_tt^T`, `S` neither formed
+    /// nor inverted: as `trailing_block_ql`, and `G_c G_c^T` banded with a
+    /// null space of at most 5 % of the components), `multi_rhs` (a solve per row of
     /// `G`), `mixed` (bodies differ) or `none` (no contact row); `null`
     /// for a run without contact.
     pub condensation_path: Option<String>,

@@ -23,7 +23,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::contact::{CondensationPath, Flexibility};
 use crate::error::Error;
-use crate::mechanics::condensed_factor::CondensedFactor;
+use crate::mechanics::condensed_factor::CondensedInverse;
 use crate::mechanics::ordering::contact_last;
 use crate::mechanics::rigid_modes::free_rigid_modes;
 use crate::mechanics::{FactorSize, FactorizedStiffness, SymbolicStiffness};
@@ -91,13 +91,14 @@ impl Flexibility for BodyFlexibility {
     /// low-rank part passed along.
     /// Without a low-rank part (a held body), by a QL factorisation of
     /// `L_tt^-1 G_c^T` where it is cheap
-    /// ([`FactorizedStiffness::condensed_factor`]).
-    fn condensed_factor(&self, gt: &[Vec<(usize, f64)>]) -> Option<CondensedFactor> {
+    /// ([`FactorizedStiffness::condensed_inverse`]; the Schur complement
+    /// route unless `LCRPIM_CONDENSATION=ql`).
+    fn condensed_inverse(&self, gt: &[Vec<(usize, f64)>]) -> Option<CondensedInverse> {
         if self.projection.is_some() || forced_multi_rhs() {
             return None;
         }
         self.stiffness
-            .condensed_factor(gt, self.max_trailing_block(gt))
+            .condensed_inverse(gt, self.max_trailing_block(gt), !forced_ql())
     }
     fn flexibility_of(&self, gt: &[Vec<(usize, f64)>]) -> (DMatrix<f64>, CondensationPath) {
         let max_block = self.max_trailing_block(gt);
@@ -140,9 +141,15 @@ fn forced_multi_rhs() -> bool {
     std::env::var("LCRPIM_CONDENSATION").is_ok_and(|v| v == "multi_rhs")
 }
 
+/// `LCRPIM_CONDENSATION=ql` (see [`ENV_KNOBS`]).
+fn forced_ql() -> bool {
+    std::env::var("LCRPIM_CONDENSATION").is_ok_and(|v| v == "ql")
+}
+
 /// Environment knobs, for benchmarks and round-off studies only:
 /// `LCRPIM_CONDENSATION=multi_rhs` forces the multi-right-hand-side
-/// condensation, `LCRPIM_CONTACT_ORDER=amd` faer's AMD on every unknown
+/// condensation, `LCRPIM_CONDENSATION=ql` the QL factor of `S` and its
+/// inverse where the Schur complement route would be taken, `LCRPIM_CONTACT_ORDER=amd` faer's AMD on every unknown
 /// (the contact nodes not last; the trailing block then covers most of the
 /// factor, so the condensation falls back to solves on all but tiny
 /// bodies), `LCRPIM_CONTACT_ORDER=contact_last_amd` or

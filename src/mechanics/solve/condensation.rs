@@ -5,7 +5,7 @@
 //! ([`FactorizedStiffness::condensed_factor`], [`crate::mechanics::condensed_factor`]).
 
 use super::FactorizedStiffness;
-use crate::mechanics::condensed_factor::{ql_pays, CondensedFactor};
+use crate::mechanics::condensed_factor::{ql_pays, CondensedFactor, CondensedInverse};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
 use faer::sparse::SparseColMatRef;
@@ -21,7 +21,7 @@ impl FactorizedStiffness {
     }
 
     /// The trailing diagonal block `L[t.., t..]` of the factor, dense.
-    fn trailing_block(&self, t: usize) -> Mat<f64> {
+    pub(super) fn trailing_block(&self, t: usize) -> Mat<f64> {
         let n = self.k.ndof;
         let m = n - t;
         let mut l = Mat::<f64>::zeros(m, m);
@@ -207,24 +207,44 @@ impl FactorizedStiffness {
         Some(out)
     }
 
-    /// The Cholesky factor of `G K^-1 G^T` straight from `Y = L_tt^-1 G_c^T`
-    /// by a QL factorisation ([`crate::mechanics::condensed_factor`]), where `Y`'s
-    /// staircase makes it cheap (a contact node's unknowns per pair, as
-    /// against a rigid master); `None` otherwise, or as
+    /// `(G K^-1 G^T)^-1` where `Y = L_tt^-1 G_c^T`'s staircase is steep (a
+    /// contact node's unknowns per pair, as against a rigid master): by the
+    /// Schur complement of `K` on the contact unknowns
+    /// (`mechanics::solve::schur_inverse`) where `schur` allows it and
+    /// `G_c G_c^T` is banded, else from the Cholesky factor of `S` by a QL
+    /// factorisation of `Y` ([`crate::mechanics::condensed_factor`]).
+    /// `None` otherwise, or as
     /// [`FactorizedStiffness::condensed_flexibility`] says.
-    pub fn condensed_factor(
+    pub fn condensed_inverse(
         &self,
         gt: &[Vec<(usize, f64)>],
         max_block: usize,
-    ) -> Option<CondensedFactor> {
+        schur: bool,
+    ) -> Option<CondensedInverse> {
         let n = self.k.ndof;
         let columns = self.sorted_columns(gt);
         if !ql_pays(&columns.lead, n - columns.t) {
             return None;
         }
+        let t = columns.t;
+        let contact = if schur {
+            self.contact_rows(gt, &columns.order, &columns.inv, t)
+        } else {
+            None
+        };
+        let tt = std::time::Instant::now();
         let SortedSolve { y, order, lead, .. } =
             self.sorted_trailing_solve(gt, columns, max_block)?;
-        Some(CondensedFactor::from_staircase(y, order, &lead))
+        eprintln!("DEBUG Y {:?}", tt.elapsed());
+        if let Some(contact) = contact {
+            return self.schur_inverse(&contact, y, &order, t);
+        }
+        let (s_inv, norm) = CondensedFactor::from_staircase(y, order, &lead).inverse()?;
+        Some(CondensedInverse {
+            s_inv,
+            norm,
+            schur: false,
+        })
     }
 
     /// Each column's first row in the factor's order (`n`: no free dof).
