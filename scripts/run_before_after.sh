@@ -5,8 +5,10 @@
 # condensation's stage seconds, the peak RSS, the guard's estimates and their ratio to the peak,
 # and the condensation path, with the load average before and after.
 #
-# Usage: scripts/run_before_after.sh [-r REPS] -o OLD_BIN [-n NEW_BIN] SCENE...
-#   (default NEW_BIN target/release/lcrpim, REPS 2)
+# Usage: scripts/run_before_after.sh [-r REPS] [-e VAR=VALUE] -o OLD_BIN [-n NEW_BIN] SCENE...
+#   (default NEW_BIN target/release/lcrpim, REPS 2; -e sets VAR for the
+#   old runs only, e.g. -e LCRPIM_CONDENSATION=ql -o target/release/lcrpim
+#   compares one build's QL route with its default)
 # Example (docs/scale.md, goal 3): a build of commit 1e702cc as OLD_BIN,
 #   scripts/run_before_after.sh -o /tmp/lcrpim-1e702cc \
 #     benches/block-friction-2000.toml benches/block-friction-5000.toml
@@ -15,16 +17,18 @@ cd "$(dirname "$0")/.."
 old=""
 new=target/release/lcrpim
 reps=2
-while getopts "r:o:n:" opt; do
+old_env=()
+while getopts "r:o:n:e:" opt; do
   case $opt in
     r) reps=$OPTARG ;;
+    e) old_env=("$OPTARG") ;;
     o) old=$OPTARG ;;
     n) new=$OPTARG ;;
     *) echo "usage: $0 [-r REPS] -o OLD_BIN [-n NEW_BIN] SCENE..." >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
-[ -n "$old" ] && [ $# -ge 1 ] || { echo "usage: $0 [-r REPS] -o OLD_BIN [-n NEW_BIN] SCENE..." >&2; exit 2; }
+[ -n "$old" ] && [ $# -ge 1 ] || { echo "usage: $0 [-r REPS] [-e VAR=VALUE] -o OLD_BIN [-n NEW_BIN] SCENE..." >&2; exit 2; }
 [ -x "$old" ] || { echo "$0: $old is not an executable" >&2; exit 2; }
 [ -x "$new" ] || cargo build --release --locked -q
 tmp=$(mktemp -d)
@@ -36,10 +40,11 @@ for scene in "$@"; do
   for r in $(seq 1 "$reps"); do
     for which in old new; do
       bin=$old
-      [ "$which" = new ] && bin=$new
+      envs=("${old_env[@]}")
+      [ "$which" = new ] && { bin=$new; envs=(); }
       out="$tmp/$which-$r"
       rm -rf "$out"
-      /usr/bin/time -v "$bin" run "$scene" --out "$out" --quiet 2> "$tmp/time.txt" > /dev/null \
+      env "${envs[@]}" /usr/bin/time -v "$bin" run "$scene" --out "$out" --quiet 2> "$tmp/time.txt" > /dev/null \
         || { cat "$tmp/time.txt" >&2; exit 1; }
       python3 - "$tmp/time.txt" "$out/summary.json" "$scene" "$which" "$r" >> "$runs" <<'PY'
 import json, re, sys
@@ -59,7 +64,7 @@ PY
   done
 done
 load1=$(cut -d' ' -f1-3 /proc/loadavg)
-echo "Load average (1, 5, 15 min) before: $load0; after: $load1. old: $old, new: $new."
+echo "Load average (1, 5, 15 min) before: $load0; after: $load1. old: ${old_env[*]} $old, new: $new."
 echo
 echo "| scene | build | run | wall s | pairs s | condensation s | steps s | peak MB | estimate MB (early, refined) | refined / peak | condensation path |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"

@@ -84,6 +84,9 @@ pub struct DeformedOutline {
     spacing: Vec<Vec<f64>>,
     lo: Point,
     hi: Point,
+    /// The segments by cell, for outlines of at least
+    /// [`grid::MIN_GRID_SEGMENTS`] segments.
+    grid: Option<SegmentGrid>,
 }
 
 impl BoundarySamples {
@@ -203,7 +206,7 @@ impl BoundarySamples {
                     .collect()
             })
             .collect();
-        let loops = self
+        let loops: Vec<Vec<Point>> = self
             .loops
             .iter()
             .map(|l| {
@@ -224,12 +227,15 @@ impl BoundarySamples {
                     .collect()
             })
             .collect();
+        let count: usize = loops.iter().map(Vec::len).sum();
+        let grid = (count >= grid::MIN_GRID_SEGMENTS).then(|| SegmentGrid::new(&loops, lo, hi));
         DeformedOutline {
             loops,
             sag: self.loops.iter().map(|l| curvature_sag(l)).collect(),
             spacing,
             lo,
             hi,
+            grid,
         }
     }
 }
@@ -237,6 +243,9 @@ impl BoundarySamples {
 impl DeformedOutline {
     /// Whether `p` lies inside (even-odd rule over every loop).
     fn contains(&self, p: Point) -> bool {
+        if let Some(grid) = &self.grid {
+            return grid.contains(&self.loops, p);
+        }
         let mut inside = false;
         for l in &self.loops {
             for i in 0..l.len() {
@@ -256,39 +265,31 @@ impl DeformedOutline {
     /// nearest segment, the curvature allowance at its start and the
     /// segment (loop, index).
     fn distance(&self, p: Point) -> (f64, f64, f64, (usize, usize)) {
-        let mut d2 = f64::INFINITY;
-        let (mut h, mut sag) = (0.0, 0.0);
-        let mut at = (0, 0);
-        for (li, ((l, hl), sl)) in self
-            .loops
-            .iter()
-            .zip(&self.spacing)
-            .zip(&self.sag)
-            .enumerate()
-        {
-            for i in 0..l.len() {
-                let (a, b) = (l[i], l[(i + 1) % l.len()]);
-                let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-                let len2 = ex * ex + ey * ey;
-                let t = if len2 > 0.0 {
-                    (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let (dx, dy) = (a[0] + t * ex - p[0], a[1] + t * ey - p[1]);
-                if dx * dx + dy * dy < d2 {
-                    d2 = dx * dx + dy * dy;
-                    h = hl[i];
-                    sag = sl[i].max(sl[(i + 1) % sl.len()]);
-                    at = (li, i);
+        let (d2, li, i) = match &self.grid {
+            Some(grid) => grid.nearest(&self.loops, p, segment_distance2),
+            None => {
+                let mut best = (f64::INFINITY, 0, 0);
+                for (li, l) in self.loops.iter().enumerate() {
+                    for i in 0..l.len() {
+                        let d2 = segment_distance2(l[i], l[(i + 1) % l.len()], p);
+                        if d2 < best.0 {
+                            best = (d2, li, i);
+                        }
+                    }
                 }
+                best
             }
+        };
+        if !d2.is_finite() {
+            return (d2, 0.0, 0.0, (0, 0));
         }
-        (d2.sqrt(), h, sag, at)
+        let sl = &self.sag[li];
+        let sag = sl[i].max(sl[(i + 1) % sl.len()]);
+        (d2.sqrt(), self.spacing[li][i], sag, (li, i))
     }
 
-    /// The reference spacing around point `i` of loop `l` (the mean of its
-    /// two segments).
+    /// The mean reference length of the two segments at point `i` of loop
+    /// `l`.
     fn spacing_at(&self, l: usize, i: usize) -> f64 {
         let s = &self.spacing[l];
         (s[i] + s[(i + s.len() - 1) % s.len()]) / 2.0
@@ -452,6 +453,21 @@ pub fn worst_overlap(
     worst
 }
 
+/// The squared distance from `p` to the segment `a b`.
+fn segment_distance2(a: Point, b: Point, p: Point) -> f64 {
+    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = ex * ex + ey * ey;
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (dx, dy) = (a[0] + t * ex - p[0], a[1] + t * ey - p[1]);
+    dx * dx + dy * dy
+}
+
+mod grid;
+use grid::SegmentGrid;
 mod scene;
 pub use scene::{rigid_displacement, SceneOutlines};
 

@@ -112,22 +112,7 @@ impl FactorizedStiffness {
             .collect();
         drop(y);
         let par = faer::get_global_parallelism();
-        let mut sch = Mat::<f64>::zeros(m, m);
-        {
-            let l = self.trailing_block(t);
-            use faer::linalg::matmul::triangular::{matmul, BlockStructure};
-            matmul(
-                sch.as_mut(),
-                BlockStructure::TriangularLower,
-                faer::Accum::Replace,
-                l.as_ref(),
-                BlockStructure::TriangularLower,
-                l.transpose(),
-                BlockStructure::TriangularUpper,
-                1.0,
-                par,
-            );
-        }
+        let mut sch = lower_gram(self.trailing_block(t), par);
         for_lower_tiles(m, |i, j| sch[(j, i)] = sch[(i, j)]);
         let g_times = |x: &[f64], out: &mut [f64]| {
             for (o, row) in out.iter_mut().zip(rows) {
@@ -212,9 +197,9 @@ impl FactorizedStiffness {
             .zip(x.as_slice().par_chunks(m))
             .for_each(|(out, col)| g_times(col, out));
         drop(x);
-        // Row-major `C^-1 A` is column-major `(C^-1 A)^T = A C^-1`.
-        c.solve_rows(p.as_mut_slice(), false);
-        c.solve_rows(p.as_mut_slice(), true);
+        c.solve_columns(p.as_mut_slice());
+        transpose_in_place(p.as_mut_slice(), nc);
+        c.solve_columns(p.as_mut_slice());
         if k > 0 {
             let t22 = n_basis.transpose() * &sch_n;
             let t22 = (&t22 + t22.transpose()) * 0.5;
@@ -259,6 +244,46 @@ impl FactorizedStiffness {
             schur: true,
         })
     }
+}
+
+/// Transposes the square `n x n` column-major `a` in place, tile by tile.
+fn transpose_in_place(a: &mut [f64], n: usize) {
+    const TILE: usize = 64;
+    for j0 in (0..n).step_by(TILE) {
+        for i0 in (j0..n).step_by(TILE) {
+            for j in j0..(j0 + TILE).min(n) {
+                for i in i0.max(j + 1)..(i0 + TILE).min(n) {
+                    a.swap(j * n + i, i * n + j);
+                }
+            }
+        }
+    }
+}
+
+/// The lower triangle of `L L^T` for a lower triangular `L` (zeros above
+/// its diagonal), block by block: block `(i, j)`, `i >= j`, is
+/// `L[i, ..=j] L[j, ..=j]^T`, one general product each (faer's triangular
+/// product runs at about half the speed of its general one here).
+fn lower_gram(l: Mat<f64>, par: faer::Par) -> Mat<f64> {
+    const BLOCK: usize = 512;
+    let m = l.nrows();
+    let mut out = Mat::<f64>::zeros(m, m);
+    for j0 in (0..m).step_by(BLOCK) {
+        let wj = BLOCK.min(m - j0);
+        let inner = j0 + wj;
+        for i0 in (j0..m).step_by(BLOCK) {
+            let wi = BLOCK.min(m - i0);
+            faer::linalg::matmul::matmul(
+                out.as_mut().submatrix_mut(i0, j0, wi, wj),
+                faer::Accum::Replace,
+                l.as_ref().submatrix(i0, 0, wi, inner),
+                l.as_ref().submatrix(j0, 0, wj, inner).transpose(),
+                1.0,
+                par,
+            );
+        }
+    }
+    out
 }
 
 /// The Cholesky factor of a symmetric positive definite band matrix:
@@ -352,54 +377,40 @@ impl BandedCholesky {
         }
     }
 
-    /// Overwrites the `n x r` matrix `x` (`n` the order of `C`; row-major,
-    /// or column-major where `column_major`) with `C^-1 x`: row operations
-    /// over a block of right-hand sides at once (each block gathered into
-    /// its own row-major buffer), the blocks on all threads.
-    fn solve_rows(&self, x: &mut [f64], column_major: bool) {
+    /// Overwrites the column-major `n x r` matrix `x` (`n` the order of
+    /// `C`) with `C^-1 x`: blocks of columns on all threads, each block
+    /// gathered into a row-major buffer so that the substitution's row
+    /// operations run over all of the block's right-hand sides at once.
+    fn solve_columns(&self, x: &mut [f64]) {
         const BLOCK: usize = 256;
         let n = self.band.len();
         if n == 0 {
             return;
         }
-        let r = x.len() / n;
-        let blocks: Vec<(usize, Vec<f64>)> = (0..r.div_ceil(BLOCK))
-            .into_par_iter()
-            .map(|k| {
-                let (c0, c1) = (k * BLOCK, ((k + 1) * BLOCK).min(r));
-                let w = c1 - c0;
-                let mut buf = vec![0.0; n * w];
-                if column_major {
-                    for c in 0..w {
-                        let col = &x[(c0 + c) * n..(c0 + c + 1) * n];
-                        for (i, &v) in col.iter().enumerate() {
-                            buf[i * w + c] = v;
-                        }
-                    }
-                } else {
-                    for i in 0..n {
-                        buf[i * w..(i + 1) * w].copy_from_slice(&x[i * r + c0..i * r + c1]);
+        x.par_chunks_mut(n * BLOCK).for_each(|chunk| {
+            let w = chunk.len() / n;
+            // Gathered and scattered by tiles of rows, so that the strided
+            // side stays in cache.
+            const TILE: usize = 64;
+            let mut buf = vec![0.0; n * w];
+            for i0 in (0..n).step_by(TILE) {
+                let i1 = (i0 + TILE).min(n);
+                for (c, col) in chunk.chunks(n).enumerate() {
+                    for (i, &v) in (i0..i1).zip(&col[i0..i1]) {
+                        buf[i * w + c] = v;
                     }
                 }
-                self.sweep(&mut buf, w);
-                (c0, buf)
-            })
-            .collect();
-        for (c0, buf) in blocks {
-            let w = buf.len() / n;
-            if column_major {
-                for c in 0..w {
-                    let col = &mut x[(c0 + c) * n..(c0 + c + 1) * n];
-                    for (i, v) in col.iter_mut().enumerate() {
+            }
+            self.sweep(&mut buf, w);
+            for i0 in (0..n).step_by(TILE) {
+                let i1 = (i0 + TILE).min(n);
+                for (c, col) in chunk.chunks_mut(n).enumerate() {
+                    for (i, v) in (i0..i1).zip(&mut col[i0..i1]) {
                         *v = buf[i * w + c];
                     }
                 }
-            } else {
-                for i in 0..n {
-                    x[i * r + c0..i * r + c0 + w].copy_from_slice(&buf[i * w..(i + 1) * w]);
-                }
             }
-        }
+        });
     }
 
     /// Forward then backward substitution on the `n x w` row-major `buf`.
@@ -433,6 +444,25 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_blocked_gram_is_l_times_its_transpose() {
+        let m = 1100;
+        let l = Mat::<f64>::from_fn(m, m, |i, j| {
+            if i >= j {
+                ((i * 7 + j * 3) % 11) as f64 / 11.0 + if i == j { 1.0 } else { 0.0 }
+            } else {
+                0.0
+            }
+        });
+        let want = &l * l.transpose();
+        let got = lower_gram(l, faer::Par::Seq);
+        for j in 0..m {
+            for i in j..m {
+                assert!((got[(i, j)] - want[(i, j)]).abs() <= 1e-12 * want[(i, j)].abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
     fn the_banded_cholesky_solves_a_gram_matrix_and_refuses_dependent_rows() {
         // Mortar-like rows over neighbouring unknowns.
         let rows: Vec<Vec<(usize, f64)>> = (0..40)
@@ -451,27 +481,23 @@ mod tests {
         f.solve(&mut x);
         let r = &c * DMatrix::from_column_slice(n, 1, &x) - DMatrix::from_column_slice(n, 1, &rhs);
         assert!(r.norm() < 1e-13, "{}", r.norm());
-        // Many right-hand sides at once, row-major.
-        let r = 70;
+        // Many right-hand sides at once, column-major.
+        let r = 300;
         let mut many: Vec<f64> = (0..n * r).map(|k| (k as f64 * 0.11).cos()).collect();
         let orig = many.clone();
-        f.solve_rows(&mut many, false);
-        let mut by_columns = orig.clone();
-        f.solve_rows(&mut by_columns, true);
-        for col in 0..r {
-            let mut one: Vec<f64> = (0..n).map(|i| orig[i * r + col]).collect();
-            f.solve(&mut one);
-            for i in 0..n {
-                assert!((one[i] - many[i * r + col]).abs() < 1e-13);
-            }
-        }
+        f.solve_columns(&mut many);
         for col in 0..r {
             let mut one: Vec<f64> = orig[col * n..(col + 1) * n].to_vec();
             f.solve(&mut one);
             for i in 0..n {
-                assert!((one[i] - by_columns[col * n + i]).abs() < 1e-13);
+                assert!((one[i] - many[col * n + i]).abs() < 1e-13);
             }
         }
+        // The tiled transpose.
+        let k = 150;
+        let mut a: Vec<f64> = (0..k * k).map(|v| v as f64).collect();
+        transpose_in_place(&mut a, k);
+        assert!((0..k).all(|i| (0..k).all(|j| a[j * k + i] == (i * k + j) as f64)));
         // A row repeated: dependent.
         let mut dep = rows.clone();
         dep.insert(5, rows[4].clone());
