@@ -301,7 +301,6 @@ impl FactorizedStiffness {
         if m > max_block {
             return None;
         }
-        let par = faer::get_global_parallelism();
         let mut y = Mat::<f64>::zeros(m, gt.len());
         for (k, &c) in order.iter().enumerate() {
             for &(d, v) in &gt[c] {
@@ -311,14 +310,22 @@ impl FactorizedStiffness {
             }
         }
         if m > 0 {
+            // One block of columns per task, each solved on one thread
+            // (faer's own threads over one block of 256 columns left the
+            // second core idle half the time).
+            use rayon::prelude::*;
             let l = self.trailing_block(t);
-            for &(k0, k1, r) in &leading_zero_blocks(&lead, m) {
-                faer::linalg::triangular_solve::solve_lower_triangular_in_place(
-                    l.as_ref().submatrix(r, r, m - r, m - r),
-                    y.as_mut().submatrix_mut(r, k0, m - r, k1 - k0),
-                    par,
-                );
-            }
+            let blocks = leading_zero_blocks(&lead, m);
+            y.as_mut()
+                .par_col_chunks_mut(LEADING_ZERO_BLOCK)
+                .zip(blocks.par_iter())
+                .for_each(|(yb, &(k0, k1, r))| {
+                    faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                        l.as_ref().submatrix(r, r, m - r, m - r),
+                        yb.submatrix_mut(r, 0, m - r, k1 - k0),
+                        faer::Par::Seq,
+                    );
+                });
         }
         Some(SortedSolve {
             y,
