@@ -232,10 +232,8 @@ impl FactorizedStiffness {
         } else {
             None
         };
-        let tt = std::time::Instant::now();
         let SortedSolve { y, order, lead, .. } =
             self.sorted_trailing_solve(gt, columns, max_block)?;
-        eprintln!("DEBUG Y {:?}", tt.elapsed());
         if let Some(contact) = contact {
             return self.schur_inverse(&contact, y, &order, t);
         }
