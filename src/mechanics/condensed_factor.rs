@@ -208,25 +208,9 @@ impl CondensedFactor {
         drop(c);
         // `S^-1` sorted at `(a, b)` is `inv` at `(nc-1-a, nc-1-b)`, whose
         // lower triangle holds `a <= b`.
-        let mut out = DMatrix::<f64>::zeros(nc, nc);
-        let mut row_sums = vec![0.0; nc];
-        for_lower_tiles(nc, |i, j| {
-            let (a, b) = (nc - 1 - i, nc - 1 - j);
-            let v = inv[(i, j)];
-            let (ca, cb) = (self.order[a], self.order[b]);
-            out[(ca, cb)] = v;
-            out[(cb, ca)] = v;
-            let scaled = (d[a] * d[b]).sqrt() * v.abs();
-            row_sums[a] += scaled;
-            if a != b {
-                row_sums[b] += scaled;
-            }
-        });
-        let norm = row_sums.iter().copied().fold(0.0, f64::max);
-        if !norm.is_finite() {
-            return None;
-        }
-        Some((out, norm))
+        scatter_with_bound(&self.order, &d, |i, j| {
+            (nc - 1 - i, nc - 1 - j, inv[(i, j)])
+        })
     }
 
     /// `S` in the components' order (`L^T L`, exactly symmetric).
@@ -253,6 +237,34 @@ impl CondensedFactor {
         });
         out
     }
+}
+
+/// `S^-1` in the components' order from its sorted entries, with
+/// `||A^-1||_inf` of the unit-diagonal `A` (`d = diag(S)` sorted):
+/// `entry(i, j)` for every `i >= j` of the tiles gives the sorted position
+/// `(a, b)` and the value there, which is written at `(order[a], order[b])`
+/// and its mirror. `None` where the bound is not finite.
+pub(crate) fn scatter_with_bound(
+    order: &[usize],
+    d: &[f64],
+    entry: impl Fn(usize, usize) -> (usize, usize, f64),
+) -> Option<(DMatrix<f64>, f64)> {
+    let nc = order.len();
+    let mut out = DMatrix::<f64>::zeros(nc, nc);
+    let mut row_sums = vec![0.0; nc];
+    for_lower_tiles(nc, |i, j| {
+        let (a, b, v) = entry(i, j);
+        let (ca, cb) = (order[a], order[b]);
+        out[(ca, cb)] = v;
+        out[(cb, ca)] = v;
+        let scaled = (d[a] * d[b]).sqrt() * v.abs();
+        row_sums[a] += scaled;
+        if a != b {
+            row_sums[b] += scaled;
+        }
+    });
+    let norm = row_sums.iter().copied().fold(0.0, f64::max);
+    norm.is_finite().then_some((out, norm))
 }
 
 /// Calls `f(i, j)` for every `i >= j` of an `n x n` matrix, tile by tile

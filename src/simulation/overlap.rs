@@ -243,22 +243,10 @@ impl BoundarySamples {
 impl DeformedOutline {
     /// Whether `p` lies inside (even-odd rule over every loop).
     fn contains(&self, p: Point) -> bool {
-        if let Some(grid) = &self.grid {
-            return grid.contains(&self.loops, p);
+        match &self.grid {
+            Some(grid) => grid.contains(&self.loops, p),
+            None => contains_by_loops(&self.loops, p),
         }
-        let mut inside = false;
-        for l in &self.loops {
-            for i in 0..l.len() {
-                let (a, b) = (l[i], l[(i + 1) % l.len()]);
-                if (a[1] > p[1]) != (b[1] > p[1]) {
-                    let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-                    if p[0] < x {
-                        inside = !inside;
-                    }
-                }
-            }
-        }
-        inside
     }
 
     /// The distance from `p` to the outline, the reference length of the
@@ -267,18 +255,7 @@ impl DeformedOutline {
     fn distance(&self, p: Point) -> (f64, f64, f64, (usize, usize)) {
         let (d2, li, i) = match &self.grid {
             Some(grid) => grid.nearest(&self.loops, p, segment_distance2),
-            None => {
-                let mut best = (f64::INFINITY, 0, 0);
-                for (li, l) in self.loops.iter().enumerate() {
-                    for i in 0..l.len() {
-                        let d2 = segment_distance2(l[i], l[(i + 1) % l.len()], p);
-                        if d2 < best.0 {
-                            best = (d2, li, i);
-                        }
-                    }
-                }
-                best
-            }
+            None => nearest_by_loops(&self.loops, p),
         };
         if !d2.is_finite() {
             return (d2, 0.0, 0.0, (0, 0));
@@ -451,6 +428,39 @@ pub fn worst_overlap(
         }
     }
     worst
+}
+
+/// Whether `p` lies inside `loops` (even-odd rule, a ray towards `+x`),
+/// over every segment.
+fn contains_by_loops(loops: &[Vec<Point>], p: Point) -> bool {
+    let mut inside = false;
+    for l in loops {
+        for i in 0..l.len() {
+            let (a, b) = (l[i], l[(i + 1) % l.len()]);
+            if (a[1] > p[1]) != (b[1] > p[1]) {
+                let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+                if p[0] < x {
+                    inside = !inside;
+                }
+            }
+        }
+    }
+    inside
+}
+
+/// The nearest segment to `p` as `(squared distance, loop, index)`, the
+/// first in loop order among equals, over every segment.
+fn nearest_by_loops(loops: &[Vec<Point>], p: Point) -> (f64, usize, usize) {
+    let mut best = (f64::INFINITY, 0, 0);
+    for (li, l) in loops.iter().enumerate() {
+        for i in 0..l.len() {
+            let d2 = segment_distance2(l[i], l[(i + 1) % l.len()], p);
+            if d2 < best.0 {
+                best = (d2, li, i);
+            }
+        }
+    }
+    best
 }
 
 /// The squared distance from `p` to the segment `a b`.

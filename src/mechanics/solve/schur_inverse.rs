@@ -27,7 +27,7 @@
 //! at most [`MAX_NULL_FRACTION`] of the components.
 
 use super::FactorizedStiffness;
-use crate::mechanics::condensed_factor::{for_lower_tiles, CondensedInverse};
+use crate::mechanics::condensed_factor::{for_lower_tiles, scatter_with_bound, CondensedInverse};
 use faer::Mat;
 use nalgebra::DMatrix;
 use rayon::prelude::*;
@@ -224,25 +224,15 @@ impl FactorizedStiffness {
             );
         }
         // Back to the components' order, exactly symmetric, and the bound.
-        let mut out = DMatrix::<f64>::zeros(nc, nc);
-        let mut row_sums = vec![0.0; nc];
-        for_lower_tiles(nc, |a, b| {
-            let v = 0.5 * (p[(a, b)] + p[(b, a)]);
-            let (ca, cb) = (order[a], order[b]);
-            out[(ca, cb)] = v;
-            out[(cb, ca)] = v;
-            let scaled = (d[a] * d[b]).sqrt() * v.abs();
-            row_sums[a] += scaled;
-            if a != b {
-                row_sums[b] += scaled;
-            }
-        });
-        let norm = row_sums.iter().copied().fold(0.0, f64::max);
-        (norm.is_finite() && out.iter().all(|v| v.is_finite())).then_some(CondensedInverse {
-            s_inv: out,
-            norm,
-            schur: true,
-        })
+        let (out, norm) =
+            scatter_with_bound(order, &d, |a, b| (a, b, 0.5 * (p[(a, b)] + p[(b, a)])))?;
+        out.iter()
+            .all(|v| v.is_finite())
+            .then_some(CondensedInverse {
+                s_inv: out,
+                norm,
+                schur: true,
+            })
     }
 }
 

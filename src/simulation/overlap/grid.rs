@@ -212,34 +212,7 @@ impl SegmentGrid {
 mod tests {
     use super::*;
 
-    fn brute_contains(loops: &[Vec<Point>], p: Point) -> bool {
-        let mut inside = false;
-        for l in loops {
-            for i in 0..l.len() {
-                let (a, b) = (l[i], l[(i + 1) % l.len()]);
-                if (a[1] > p[1]) != (b[1] > p[1]) {
-                    let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-                    if p[0] < x {
-                        inside = !inside;
-                    }
-                }
-            }
-        }
-        inside
-    }
-
-    fn brute_nearest(loops: &[Vec<Point>], p: Point) -> (f64, usize, usize) {
-        let mut best = (f64::INFINITY, 0, 0);
-        for (li, l) in loops.iter().enumerate() {
-            for i in 0..l.len() {
-                let d2 = super::super::segment_distance2(l[i], l[(i + 1) % l.len()], p);
-                if d2 < best.0 {
-                    best = (d2, li, i);
-                }
-            }
-        }
-        best
-    }
+    use super::super::{contains_by_loops as brute_contains, nearest_by_loops as brute_nearest};
 
     fn bounds(loops: &[Vec<Point>]) -> (Point, Point) {
         let mut lo = [f64::INFINITY; 2];
