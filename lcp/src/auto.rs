@@ -403,8 +403,8 @@ fn working_data<'a>(
     let equilibrate = equilibrate && !scaled.is_identity();
     let work = match scaled.scan() {
         Some(s) if equilibrate => Some(match scaled.written() {
-            Some(w) => Screen::from_scaled_scan(w.dense(), s, screen.p_minors),
-            None => Screen::from_scaled_scan(&scaled.view(), s, screen.p_minors),
+            Some(w) => Screen::from_scaled_scan(w.dense(), s, &screen, screen.psd_possible),
+            None => Screen::from_scaled_scan(&scaled.view(), s, &screen, screen.psd_possible),
         }),
         _ => None,
     };

@@ -151,6 +151,11 @@ pub(crate) struct Screen {
     /// The 2 x 2 P-minor test (every `m_ii m_jj > m_ij m_ji`), when the
     /// diagonal is positive (false otherwise).
     pub(crate) p_minors: bool,
+    /// The PSD part of the 2 x 2 test passed without the shift (`shift =
+    /// 0`, the strictest form), when the diagonal is nonnegative: then it
+    /// passes on `D M D` for any positive diagonal `D` of powers of 2 and
+    /// any shift (see [`Screen::from_scaled_scan`]).
+    pub(crate) psd_minors_unshifted: bool,
     /// `max |m_ij|`.
     pub(crate) amax: f64,
 }
@@ -160,28 +165,35 @@ impl Screen {
     /// the dominance comes from the scan's row sums, the 2 x 2 minors and
     /// the triangular shape from one more pass at most.
     pub(crate) fn from_scan(m: &Dense, scan: &ColumnScan) -> Self {
-        Self::from_scan_with(m, scan, None)
+        Self::from_scan_with(m, scan, None, None)
     }
 
     /// [`Screen::from_scan`] for `m = D1 M D2` (positive powers of 2 on
-    /// the diagonals, as equilibration makes it) given the result of the 2 x 2
-    /// P-minor test on M, `p_minors_of_original`: each side of
-    /// `m_ii m_jj > m_ij m_ji` is the original's times the same power of 2,
-    /// `2^(r_i + c_i + r_j + c_j)`, so the test gives the same answer
-    /// (products in the normal range) and is not repeated; only the PSD
-    /// part of the pass runs, and it stops at the first indefinite minor.
+    /// the diagonals, as equilibration makes it) given the screen of M,
+    /// `original`: each side of `m_ii m_jj > m_ij m_ji` is the original's
+    /// times the same power of 2, `2^(r_i + c_i + r_j + c_j)`, so the test
+    /// gives the same answer (products in the normal range) and is not
+    /// repeated. Nor is the PSD part when the scaling is symmetric
+    /// (`D1 = D2 = D`, `symmetric`) and M passed it without the shift: the
+    /// scaled `s_ij^2` and `m_ii m_jj` are the original's times the same
+    /// power of 2, `2^(2 (e_i + e_j))`, and a shift only raises the right
+    /// side, so it passes. Otherwise the PSD part runs, and it stops at
+    /// the first indefinite minor.
     pub(crate) fn from_scaled_scan<E: Entries + ?Sized>(
         m: &E,
         scan: &ColumnScan,
-        p_minors_of_original: bool,
+        original: &Screen,
+        symmetric: bool,
     ) -> Self {
-        Self::from_scan_with(m, scan, Some(p_minors_of_original))
+        let psd_known = (symmetric && original.psd_minors_unshifted).then_some(true);
+        Self::from_scan_with(m, scan, Some(original.p_minors), psd_known)
     }
 
     fn from_scan_with<E: Entries + ?Sized>(
         m: &E,
         scan: &ColumnScan,
         p_minors_known: Option<bool>,
+        psd_minors_known: Option<bool>,
     ) -> Self {
         let n = m.order();
         let shift = PSD_TOLERANCE * (n as f64) * scan.amax.max(f64::MIN_POSITIVE);
@@ -190,14 +202,17 @@ impl Screen {
         let dominant = (0..n).all(|i| m.at(i, i) > scan.off_row_sum[i]);
         let p_proven = positive_diagonal && (dominant || is_triangular(m));
         let p_wanted = positive_diagonal && p_minors_known.is_none();
-        let (p_tested, psd_minors) = two_by_two_minors(m, shift, p_wanted, nonnegative_diagonal);
-        let p_minors = p_minors_known.unwrap_or(p_tested);
+        let psd_wanted = nonnegative_diagonal && psd_minors_known.is_none();
+        let tested = two_by_two_minors(m, shift, p_wanted, psd_wanted);
+        let p_minors = p_minors_known.unwrap_or(tested.p);
+        let psd_minors = psd_minors_known.unwrap_or(tested.psd);
         Self {
             p_minors,
             p_proven,
             p_possible: p_proven || (positive_diagonal && p_minors),
             psd_possible: nonnegative_diagonal && psd_minors,
             nonnegative_diagonal,
+            psd_minors_unshifted: psd_wanted && tested.psd_unshifted,
             amax: scan.amax,
         }
     }
@@ -233,22 +248,39 @@ fn is_triangular<E: Entries + ?Sized>(m: &E) -> bool {
         || (0..n).all(|i| (0..i).all(|j| m.at(i, j) == 0.0))
 }
 
+/// What [`two_by_two_minors`] found (a check not wanted is false).
+struct Minors {
+    /// Every `m_ii m_jj > m_ij m_ji`.
+    p: bool,
+    /// No 2 x 2 minor of `(M + M^T)/2 + shift I` indefinite by the margin.
+    psd: bool,
+    /// The same with `shift = 0`.
+    psd_unshifted: bool,
+}
+
 /// In one pass over the tiles below the diagonal (stopping when both are
 /// decided): whether every 2 x 2 principal minor `m_ii m_jj - m_ij m_ji`
 /// is positive (compared as products, so that no cancellation decides;
 /// checked only when `p_wanted`), and whether none of `(M + M^T)/2` is
 /// indefinite by the margin of [`indefinite_2x2`] (only when
-/// `psd_wanted`). A check not wanted comes back false.
+/// `psd_wanted`), with the shift and without it.
 fn two_by_two_minors<E: Entries + ?Sized>(
     m: &E,
     shift: f64,
     p_wanted: bool,
     psd_wanted: bool,
-) -> (bool, bool) {
+) -> Minors {
     let n = m.order();
     let d: Vec<f64> = (0..n).map(|i| m.at(i, i)).collect();
+    // The factors of the right sides, `((1 + 1e-6) (d_i + shift)) (d_j +
+    // shift)` and `((1 + 1e-6) d_i) d_j`, in the order they are evaluated.
+    let margin = 1.0 + 1e-6;
+    let shifted: Vec<f64> = d.iter().map(|&v| v + shift).collect();
+    let shifted_left: Vec<f64> = shifted.iter().map(|&v| margin * v).collect();
+    let unshifted_left: Vec<f64> = d.iter().map(|&v| margin * v).collect();
     let mut p_ok = p_wanted;
     let mut psd_ok = psd_wanted;
+    let mut unshifted_ok = psd_wanted;
     for (i0, j0) in tiles(n).filter(|&(i0, j0)| j0 <= i0) {
         if !p_ok && !psd_ok {
             break;
@@ -258,11 +290,18 @@ fn two_by_two_minors<E: Entries + ?Sized>(
                 let (a_ij, a_ji) = (m.at(i, j), m.at(j, i));
                 p_ok &= d[i] * d[j] > a_ij * a_ji;
                 let s = 0.5 * (a_ij + a_ji);
-                psd_ok &= s * s <= (1.0 + 1e-6) * (d[i] + shift) * (d[j] + shift);
+                psd_ok &= s * s <= shifted_left[i] * shifted[j];
+                unshifted_ok &= s * s <= unshifted_left[i] * d[j];
             }
         }
     }
-    (p_ok, psd_ok)
+    Minors {
+        p: p_ok,
+        psd: psd_ok,
+        // Decided only if the pass went through (it stops early once both
+        // shifted checks failed, and then the unshifted one failed too).
+        psd_unshifted: unshifted_ok && psd_ok,
+    }
 }
 
 /// Whether `(M + M^T) / 2 + shift I` has a Cholesky factor (faer's
@@ -381,5 +420,38 @@ mod tests {
                 "{m:?}"
             );
         }
+    }
+
+    #[test]
+    fn the_scaled_screen_that_skips_the_psd_pass_is_the_one_that_runs_it() {
+        // Each case, its sign-flipped coupling (an indefinite symmetric
+        // part) and its transpose, scaled symmetrically by powers of 2 from
+        // 2^-12 to 2^12: where the original passed the PSD minors without
+        // the shift, the scaled screen skips that pass; it must say what
+        // the pass says.
+        let mut skipped = 0;
+        for base in cases() {
+            let n = base.nrows();
+            let flipped = Dense::from_fn(
+                n,
+                n,
+                |i, j| if i < j { -base[(i, j)] } else { base[(i, j)] },
+            );
+            let transposed = Dense::from_fn(n, n, |i, j| base[(j, i)]);
+            for m in [base, flipped, transposed] {
+                let original = Screen::from_scan(&m, &ColumnScan::of(&m));
+                let d: Vec<f64> = (0..n)
+                    .map(|i| 2f64.powi(((i * 5) % 25) as i32 - 12))
+                    .collect();
+                let scaled = Dense::from_fn(n, n, |i, j| m[(i, j)] * d[i] * d[j]);
+                let scan = ColumnScan::of(&scaled);
+                let shortcut = Screen::from_scaled_scan(&scaled, &scan, &original, true);
+                let full = Screen::from_scan_with(&scaled, &scan, Some(original.p_minors), None);
+                skipped += usize::from(original.psd_minors_unshifted);
+                assert_eq!(shortcut.psd_possible, full.psd_possible, "{m:?}");
+                assert_eq!(shortcut.p_possible, full.p_possible, "{m:?}");
+            }
+        }
+        assert!(skipped > 0, "no case took the shortcut");
     }
 }
