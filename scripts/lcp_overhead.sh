@@ -16,7 +16,12 @@
 # Environment: SIZES (default 1000,2000), REPS (5), OUT (out/overhead), LCPS
 # (a directory of Siconos files instead of the dumps), LCRPIM (the binary;
 # default target/release/lcrpim, built if missing), SICONOS (0: ours only).
-# Siconos: apt-get install -y python3-siconos.
+# Siconos: apt-get install -y python3-siconos. Where apt refuses it because the
+# installed libcurl4 is newer than the archive's libcurl4-openssl-dev (a
+# dependency of libhdf5-dev), pin both to the archive's version, e.g.
+#   apt-get install -y --allow-downgrades python3-siconos \
+#     libcurl4=7.88.1-10+deb12u14 libcurl4-openssl-dev=7.88.1-10+deb12u14
+# (`apt-cache policy libcurl4-openssl-dev` gives the version).
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$PWD
