@@ -12,9 +12,13 @@
 #   uniform  the uniform grid at NX nodes across (default 81): oscillation
 #            (RMS second difference over the mean) and largest error
 #            against CalculiX n160 over x in [0.2, 0.5] and [0.2, 0.8], for
-#            the default and with `[rpim] contact_subcell_weight = 1`.
+#            the default and with `[rpim] contact_subcell_weight = 1`
+#            (WEIGHTS: the weights to run, default "default 1.0"; MU: the
+#            friction coefficient, default 0, e.g. 50 to make every pair
+#            stick).
 #
 # Usage: scripts/punch_edge_study.sh [graded|uniform] [NX]
+#        WEIGHTS="default 0.25 0.5 0.75 1.0" MU=50 scripts/punch_edge_study.sh uniform
 # Runs target/release/lcrpim (LCRPIM overrides); scratch files in $OUT
 # (default a fresh temporary directory).
 set -euo pipefail
@@ -53,14 +57,15 @@ graded() {
 
 uniform() {
     local ny=$(( (nx - 1) / 2 + 1 ))
-    for weight in default 1.0; do
-        sed "s/nx = 81, ny = 41/nx = $nx, ny = $ny/" tests/data/oscillation/punch.toml > "$out/u.toml"
+    for weight in ${WEIGHTS:-default 1.0}; do
+        sed "s/nx = 81, ny = 41/nx = $nx, ny = $ny/; s/^mu = 0.0$/mu = ${MU:-0.0}/" \
+            tests/data/oscillation/punch.toml > "$out/u.toml"
         if [ "$weight" != default ]; then
             printf '\n[rpim]\ncontact_subcell_weight = %s\n' "$weight" >> "$out/u.toml"
         fi
         run "$out/u.toml" "$out/u"
         python3 scripts/punch_profile.py profile "$out/u/contact_punch_step1.csv" \
-            | sed "s/^/$nx nodes across, contact_subcell_weight $weight: /"
+            | sed "s/^/$nx nodes across, mu ${MU:-0.0}, contact_subcell_weight $weight: /"
     done
 }
 
