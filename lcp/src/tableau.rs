@@ -8,7 +8,11 @@
 //!
 //! keeping the explicit inverse `B^-1` of the current basis and the basic
 //! values `B^-1 q`. A pivot costs one matrix-vector product (the entering
-//! column) and one rank-one update, both O(n^2).
+//! column) and one rank-one update, both O(n^2). `B^-1` is held by columns
+//! ([`InverseColumns`]): a column no pivot has touched is the unit vector
+//! of the starting basis `B = I` and takes no memory, so a walk of k
+//! pivots holds at most k + 1 columns (not n^2 entries) until a
+//! refactorisation.
 
 use std::borrow::Cow;
 use std::time::Instant;
@@ -76,6 +80,67 @@ impl Var {
     }
 }
 
+/// `B^-1` column by column: `None` for a column that no pivot has touched
+/// since the starting basis `B = I`, which is then exactly the unit vector
+/// `e_k` (so it reads as the dense identity's column would, bit for bit);
+/// a pivot stores a column the first time it changes it.
+struct InverseColumns {
+    cols: Vec<Option<Vec<f64>>>,
+}
+
+impl InverseColumns {
+    /// The identity of order n, nothing stored.
+    fn identity(n: usize) -> Self {
+        Self {
+            cols: vec![None; n],
+        }
+    }
+
+    /// Every column of `inv` stored.
+    fn from_dense(inv: &Dense) -> Self {
+        Self {
+            cols: (0..inv.ncols())
+                .map(|k| Some(inv.col(k).to_vec()))
+                .collect(),
+        }
+    }
+
+    /// Entry `(i, k)`.
+    fn entry(&self, i: usize, k: usize) -> f64 {
+        match &self.cols[k] {
+            None => f64::from(u8::from(i == k)),
+            Some(c) => c[i],
+        }
+    }
+
+    /// Column k when stored (`None`: it is `e_k`).
+    fn stored(&self, k: usize) -> Option<&[f64]> {
+        self.cols[k].as_deref()
+    }
+
+    /// Column k.
+    fn col(&self, k: usize) -> Cow<'_, [f64]> {
+        match &self.cols[k] {
+            None => {
+                let mut e = vec![0.0; self.cols.len()];
+                e[k] = 1.0;
+                Cow::Owned(e)
+            }
+            Some(c) => Cow::Borrowed(c),
+        }
+    }
+
+    /// Column k to change, stored from `e_k` the first time.
+    fn col_mut(&mut self, k: usize) -> &mut [f64] {
+        let n = self.cols.len();
+        self.cols[k].get_or_insert_with(|| {
+            let mut e = vec![0.0; n];
+            e[k] = 1.0;
+            e
+        })
+    }
+}
+
 /// The tableau state: basis, its inverse and the basic values.
 pub(crate) struct Tableau<'a> {
     /// M (the original data when `scale` is given).
@@ -87,7 +152,7 @@ pub(crate) struct Tableau<'a> {
     /// the scaled copy), so that no scaled copy of M is written.
     scale: Option<(&'a [f64], &'a [f64])>,
     cover: Option<&'a [f64]>,
-    binv: Dense,
+    binv: InverseColumns,
     values: Vec<f64>,
     basic: Vec<Var>,
     /// `w_row[k]`: the row of `w_k` when it is basic. Column k of `B^-1`
@@ -116,7 +181,7 @@ impl<'a> Tableau<'a> {
             q,
             scale,
             cover,
-            binv: Dense::identity(n),
+            binv: InverseColumns::identity(n),
             values: q.to_vec(),
             basic: (0..n).map(Var::W).collect(),
             w_row: (0..n).map(Some).collect(),
@@ -134,7 +199,7 @@ impl<'a> Tableau<'a> {
             }
             match self.w_row[k] {
                 Some(p) => out[p] += ak,
-                None => axpy(&mut out, ak, self.binv.col(k)),
+                None => axpy(&mut out, ak, &self.binv.col(k)),
             }
         }
         out
@@ -175,7 +240,7 @@ impl<'a> Tableau<'a> {
     pub(crate) fn column(&self, var: Var) -> Vec<f64> {
         let negate = |v: Vec<f64>| v.into_iter().map(|x| -x).collect();
         match var {
-            Var::W(i) => self.binv.col(i).to_vec(),
+            Var::W(i) => self.binv.col(i).into_owned(),
             Var::Z(j) => {
                 let m = self.m_col(j);
                 negate(self.times_binv(|k| m[k]))
@@ -196,7 +261,7 @@ impl<'a> Tableau<'a> {
         let inv_p = 1.0 / p;
         // New pivot row of B^-1 and of the values.
         // The pivot row of B^-1 and of the values, divided by the pivot.
-        let pivot_row: Vec<f64> = (0..n).map(|j| self.binv[(row, j)] * inv_p).collect();
+        let pivot_row: Vec<f64> = (0..n).map(|j| self.binv.entry(row, j) * inv_p).collect();
         let value_row = self.values[row] * inv_p;
         // Eliminate the entering column from the other rows, column by
         // column (storage order, one axpy each, skipping the unit columns
@@ -246,8 +311,14 @@ impl<'a> Tableau<'a> {
                 let factor = CAREFUL_ROUNDOFF_FACTOR * n as f64 * f64::EPSILON;
                 let mut bound = vec![0.0; n];
                 for (k, &ak) in a.iter().enumerate() {
-                    for (b, &v) in bound.iter_mut().zip(self.binv.col(k)) {
-                        *b += ak * v.abs();
+                    match self.binv.stored(k) {
+                        // The unit column e_k: `ak * 0` adds nothing elsewhere.
+                        None => bound[k] += ak * 1.0,
+                        Some(c) => {
+                            for (b, &v) in bound.iter_mut().zip(c) {
+                                *b += ak * v.abs();
+                            }
+                        }
                     }
                 }
                 for b in bound.iter_mut() {
@@ -309,7 +380,7 @@ impl<'a> Tableau<'a> {
         let n = self.dim();
         let mut j = 0;
         while ties.len() > 1 && j < n {
-            let lex = |i: usize| self.binv[(i, j)] / col[i];
+            let lex = |i: usize| self.binv.entry(i, j) / col[i];
             let best = ties.iter().map(|&i| lex(i)).fold(f64::INFINITY, f64::min);
             let row_scale = ties.iter().map(|&i| lex(i).abs()).fold(0.0, f64::max);
             ties.retain(|&i| lex(i) - best <= RATIO_TIE_TOLERANCE * row_scale);
@@ -352,7 +423,7 @@ impl<'a> Tableau<'a> {
                     }
                 }
                 self.values = inv.mul_vec(self.q);
-                self.binv = inv;
+                self.binv = InverseColumns::from_dense(&inv);
                 true
             }
             _ => false,
@@ -468,4 +539,50 @@ pub(crate) fn pivot_limits(
         max_pivots.unwrap_or(50 * n + 1000),
         refactor_every.unwrap_or(n.max(100)),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_walk_of_k_pivots_stores_at_most_k_columns_of_the_inverse() {
+        // M diagonally dominant (every principal pivot nonzero), q < 0.
+        let n = 40;
+        let h = |i: usize, j: usize| ((i * 37 + j * 11) % 19) as f64 / 19.0 - 0.5;
+        let m: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                if i == j {
+                    n as f64
+                } else {
+                    h(i, j)
+                }
+            })
+            .collect();
+        let q: Vec<f64> = (0..n).map(|i| -1.0 - h(i, 3)).collect();
+        let lcp = Lcp::from_rows(n, &m, &q).unwrap();
+        let mut t = Tableau::new(&lcp, None);
+        assert_eq!((0..n).filter(|&k| t.binv.stored(k).is_some()).count(), 0);
+        for (k, j) in [3, 17, 5, 29, 11, 38].into_iter().enumerate() {
+            let col = t.column(Var::Z(j));
+            t.pivot(j, Var::Z(j), &col);
+            let stored = (0..n).filter(|&c| t.binv.stored(c).is_some()).count();
+            assert!(stored <= k + 1, "{stored} columns after {} pivots", k + 1);
+            // B^-1 times each basic variable's column of [I, -M] is the
+            // unit vector of its row.
+            for (row, &var) in t.basic().iter().enumerate() {
+                let a: Vec<f64> = match var {
+                    Var::W(i) => (0..n).map(|r| f64::from(u8::from(r == i))).collect(),
+                    Var::Z(c) => (0..n).map(|r| -lcp.m_entry(r, c)).collect(),
+                    Var::Artificial => unreachable!(),
+                };
+                let e = t.times_binv(|r| a[r]);
+                for (r, v) in e.iter().enumerate() {
+                    let want = f64::from(u8::from(r == row));
+                    assert!((v - want).abs() < 1e-12, "row {row}, entry {r}: {v}");
+                }
+            }
+        }
+    }
 }
