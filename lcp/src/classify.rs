@@ -298,9 +298,9 @@ fn two_by_two_minors<E: Entries + ?Sized>(
     Minors {
         p: p_ok,
         psd: psd_ok,
-        // Decided only if the pass went through (it stops early once both
-        // shifted checks failed, and then the unshifted one failed too).
-        psd_unshifted: unshifted_ok && psd_ok,
+        // The pass stops early only once the shifted check failed, and the
+        // unshifted one (a smaller right side) failed with it.
+        psd_unshifted: unshifted_ok,
     }
 }
 

@@ -357,15 +357,10 @@ fn refined_depth(
                 return f64::INFINITY;
             };
             if let Some(a) = prev {
-                let (ex, ey) = (y[0] - a[0], y[1] - a[1]);
-                let len2 = ex * ex + ey * ey;
-                let t = if len2 > 0.0 {
-                    (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let d = (a[0] + t * ex - p[0]).hypot(a[1] + t * ey - p[1]);
+                let q = closest_on_segment(a, y, p);
+                let d = (q[0] - p[0]).hypot(q[1] - p[1]);
                 if d < best.0 {
+                    let (ex, ey) = (y[0] - a[0], y[1] - a[1]);
                     best = (d, ex * (p[1] - a[1]) - ey * (p[0] - a[0]) > 0.0);
                 }
             }
@@ -463,8 +458,8 @@ fn nearest_by_loops(loops: &[Vec<Point>], p: Point) -> (f64, usize, usize) {
     best
 }
 
-/// The squared distance from `p` to the segment `a b`.
-fn segment_distance2(a: Point, b: Point, p: Point) -> f64 {
+/// The point of the segment `a b` nearest `p`.
+fn closest_on_segment(a: Point, b: Point, p: Point) -> Point {
     let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
     let len2 = ex * ex + ey * ey;
     let t = if len2 > 0.0 {
@@ -472,7 +467,13 @@ fn segment_distance2(a: Point, b: Point, p: Point) -> f64 {
     } else {
         0.0
     };
-    let (dx, dy) = (a[0] + t * ex - p[0], a[1] + t * ey - p[1]);
+    [a[0] + t * ex, a[1] + t * ey]
+}
+
+/// The squared distance from `p` to the segment `a b`.
+fn segment_distance2(a: Point, b: Point, p: Point) -> f64 {
+    let q = closest_on_segment(a, b, p);
+    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
     dx * dx + dy * dy
 }
 

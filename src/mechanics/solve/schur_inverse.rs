@@ -238,16 +238,7 @@ impl FactorizedStiffness {
 
 /// Transposes the square `n x n` column-major `a` in place, tile by tile.
 fn transpose_in_place(a: &mut [f64], n: usize) {
-    const TILE: usize = 64;
-    for j0 in (0..n).step_by(TILE) {
-        for i0 in (j0..n).step_by(TILE) {
-            for j in j0..(j0 + TILE).min(n) {
-                for i in i0.max(j + 1)..(i0 + TILE).min(n) {
-                    a.swap(j * n + i, i * n + j);
-                }
-            }
-        }
-    }
+    for_lower_tiles(n, |i, j| a.swap(j * n + i, i * n + j));
 }
 
 /// The lower triangle of `L L^T` for a lower triangular `L` (zeros above

@@ -135,23 +135,16 @@ impl SegmentGrid {
                     continue;
                 }
                 let (a, b) = ends(loops, s.l, s.i);
-                let crosses = if dir < 2 {
-                    (a[1] > p[1]) != (b[1] > p[1]) && {
-                        let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-                        if dir == 0 {
-                            p[0] < x
-                        } else {
-                            p[0] > x
-                        }
-                    }
-                } else {
-                    (a[0] > p[0]) != (b[0] > p[0]) && {
-                        let y = a[1] + (p[0] - a[0]) * (b[1] - a[1]) / (b[0] - a[0]);
-                        if dir == 2 {
-                            p[1] < y
-                        } else {
-                            p[1] > y
-                        }
+                // The ray runs along axis `u` (x for directions 0 and 1, y
+                // for 2 and 3), forwards for 0 and 2; the segment crosses it
+                // where it straddles the ray's line `v = p_v`.
+                let (u, v) = if dir < 2 { (0, 1) } else { (1, 0) };
+                let crosses = (a[v] > p[v]) != (b[v] > p[v]) && {
+                    let at = a[u] + (p[v] - a[v]) * (b[u] - a[u]) / (b[v] - a[v]);
+                    if dir % 2 == 0 {
+                        p[u] < at
+                    } else {
+                        p[u] > at
                     }
                 };
                 if crosses {
