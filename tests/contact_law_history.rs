@@ -121,3 +121,52 @@ mu = 0.3
         "{e}"
     );
 }
+
+#[test]
+fn a_bond_holds_when_the_rigid_master_is_lifted() {
+    // The punch pressed in, then lifted past where it started: the pairs
+    // closed at the end of step 1 are bonded in step 2 and pull the block
+    // up. The pairs found again on the lifted punch used to measure their
+    // start gap from it and drop the bond (every pair open, exit 0).
+    let lifted = run("punch-pressed-then-lifted.toml").unwrap();
+    // The same relative motion with the punch held and the block's base
+    // moved (no re-pairing): the reference.
+    let text = std::fs::read_to_string(crate_path(
+        "tests/data/adhesion/punch-pressed-then-lifted.toml",
+    ))
+    .unwrap();
+    let held = text.split("[[step]]").next().unwrap().replace(
+        "ux = 0.0\nuy = 0.0",
+        "ux = 0.0\nuy = 0.001\namplitude = [1.0, -1.0]",
+    ) + "[[step]]\nfactor = 1.0\n[[step]]\nfactor = 1.0\n";
+    let scene = parse_scene(&held, std::path::Path::new("<test>")).unwrap();
+    let held = simulate(&scene, std::path::Path::new(".")).unwrap();
+    let pressures =
+        |r: &Results, k: usize| -> Vec<f64> { r.pairs[k][0].iter().map(|p| p.pressure).collect() };
+    let scale = worst(pressures(&lifted, 0).iter().map(|p| p.abs()));
+    assert!(scale > 0.05, "step 1 presses: {scale}");
+    for (k, state) in [(0, "closed"), (1, "bonded")] {
+        for r in [&lifted, &held] {
+            let states: Vec<&str> = r.pairs[k][0].iter().map(|p| p.state.as_str()).collect();
+            assert!(
+                states.iter().all(|s| *s == state),
+                "step {}: {states:?}",
+                k + 1
+            );
+        }
+    }
+    let (p1, p2, p2_held) = (
+        pressures(&lifted, 0),
+        pressures(&lifted, 1),
+        pressures(&held, 1),
+    );
+    for i in 0..p1.len() {
+        assert!(
+            (p2[i] + p1[i]).abs() < 0.01 * scale && (p2[i] - p2_held[i]).abs() < 0.01 * scale,
+            "pair {i}: step 1 {}, step 2 {} (held punch {})",
+            p1[i],
+            p2[i],
+            p2_held[i]
+        );
+    }
+}

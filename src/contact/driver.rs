@@ -88,6 +88,10 @@ pub struct ContactDriver {
     /// The out-of-balance force on the free rigid motions of pairs found
     /// again, applied with the next step's forces on them ([`repair`]).
     rigid_repair: Option<DVector<f64>>,
+    /// The gap each pair had as the step began, where its result's gap is
+    /// not it: pairs carried over to a new pairing measure from the masters
+    /// already moved by the step (`None`: the results' gaps).
+    start_gaps: Option<Vec<f64>>,
 }
 
 /// The driver's state between steps ([`ContactDriver::snapshot`]).
@@ -101,6 +105,7 @@ pub struct DriverState {
     repair: Option<DVector<f64>>,
     rigid_held: DVector<f64>,
     rigid_repair: Option<DVector<f64>>,
+    start_gaps: Option<Vec<f64>>,
 }
 
 impl ContactDriver {
@@ -143,6 +148,7 @@ impl ContactDriver {
             repair: None,
             rigid_held,
             rigid_repair: None,
+            start_gaps: None,
         }
     }
 
@@ -162,6 +168,14 @@ impl ContactDriver {
         &self.results
     }
 
+    /// Pair `p`'s gap as the step began (adhesion holds only where it was
+    /// closed then).
+    fn gap_at_start(&self, p: usize) -> f64 {
+        self.start_gaps
+            .as_ref()
+            .map_or(self.results[p].gap, |g| g[p])
+    }
+
     /// The state between steps, to repeat a step from it.
     pub fn snapshot(&self) -> DriverState {
         DriverState {
@@ -171,6 +185,7 @@ impl ContactDriver {
             repair: self.repair.clone(),
             rigid_held: self.rigid_held.clone(),
             rigid_repair: self.rigid_repair.clone(),
+            start_gaps: self.start_gaps.clone(),
         }
     }
 
@@ -182,6 +197,7 @@ impl ContactDriver {
         self.repair = state.repair;
         self.rigid_held = state.rigid_held;
         self.rigid_repair = state.rigid_repair;
+        self.start_gaps = state.start_gaps;
     }
 
     /// Applies one load increment: solves, re-solves until the debonded set
@@ -293,6 +309,7 @@ impl ContactDriver {
             cross_check: cross,
         };
         self.results = new_results;
+        self.start_gaps = None;
         self.u += &u_inc;
         self.contact_force += self.model.gt_times(&solve.force);
         if let Some(extra) = self.repair.take() {
@@ -391,7 +408,8 @@ impl ContactDriver {
         let mut debonded: Vec<bool> = self
             .results
             .iter()
-            .map(|r| r.debonded || r.gap > STATE_REL_TOL * start_scale)
+            .enumerate()
+            .map(|(p, r)| r.debonded || self.gap_at_start(p) > STATE_REL_TOL * start_scale)
             .collect();
         let mut inputs: Vec<PairInput> = Vec::with_capacity(np);
         let mut pivots = 0;
@@ -477,7 +495,7 @@ impl ContactDriver {
         let debonded: Vec<bool> = (0..np)
             .map(|p| {
                 let old = &self.results[p];
-                let closed_before = old.gap <= STATE_REL_TOL * d_scale;
+                let closed_before = self.gap_at_start(p) <= STATE_REL_TOL * d_scale;
                 old.debonded || (settled.debonded[p] && closed_before)
             })
             .collect();

@@ -164,17 +164,28 @@ pub fn model_index(
 /// through its [`model_index`]: not those of an intermediate pass, whose
 /// pairs `start` does not hold); its gap is its own `gap0 + G u` with the
 /// displacements `u` at the step's start. A new pair starts unloaded.
+/// Also each pair's gap as the step began, which decides whether it is
+/// bonded (adhesion holds only where a pair was closed then): that of its
+/// history, whose own gap is measured before the step's moves, and
+/// infinite for a new pair (nothing touched there as the step began). The
+/// carried gap itself is measured from the masters the step has already
+/// moved, so a master pulled away would read as open from the start.
 pub fn carried_over(
     (old, start): (&HashMap<(usize, u32), usize>, &[PairResult]),
     (next, next_map): (&[Vec<ContactPair>], &PairMap),
     u: &DVector<f64>,
-) -> Vec<PairResult> {
+) -> (Vec<PairResult>, Vec<f64>) {
     let mut out = Vec::new();
+    let mut start_gaps = Vec::new();
     let mut g = 0;
     for (i, pairs) in next.iter().enumerate() {
         for p in pairs {
             if next_map.model_of[g].is_some() {
                 let gap = p.rows.gap0 + dot_sparse(&p.rows.normal, u);
+                start_gaps.push(
+                    old.get(&(i, p.slave_node))
+                        .map_or(f64::INFINITY, |&m| start[m].gap),
+                );
                 let r = match old.get(&(i, p.slave_node)) {
                     Some(&m) => PairResult { gap, ..start[m] },
                     None => PairResult {
@@ -198,5 +209,5 @@ pub fn carried_over(
             g += 1;
         }
     }
-    out
+    (out, start_gaps)
 }

@@ -86,13 +86,15 @@ pub(super) fn with_forces(
 impl ContactDriver {
     /// Starts from the state `start` (its displacements and the contact
     /// forces they balance) with each pair's results carried over
-    /// (`results`, one per model pair): the pairs were found again on the
+    /// (`results`, one per model pair, with the gap each had as the step
+    /// began, before the step moved its master: `start_gaps`, infinite for
+    /// a pair without history): the pairs were found again on the
     /// current configuration, and the next step applies their
     /// out-of-balance force (module docs). The settings are `settings`'s.
     pub fn with_state(
         model: ContactModel,
         start: &DriverState,
-        results: Vec<PairResult>,
+        (results, start_gaps): (Vec<PairResult>, Vec<f64>),
         settings: &ContactDriver,
     ) -> Self {
         assert_eq!(results.len(), model.pairs.len(), "one result per pair");
@@ -115,6 +117,7 @@ impl ContactDriver {
             repair,
             rigid_held: start.rigid_held.clone(),
             rigid_repair,
+            start_gaps: Some(start_gaps),
         }
     }
 }
