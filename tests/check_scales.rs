@@ -68,3 +68,51 @@ fn penetration_is_judged_on_the_deformation_whatever_the_travel() {
         );
     }
 }
+
+#[test]
+fn a_scene_that_nothing_loads_passes_its_checks() {
+    // A clamped block 0.01 above a rigid floor, no load, no adhesion: it
+    // used to fail with "traction on an open pair: 2.7e-6 (limit 1e-6)",
+    // the round-off of its tractions judged on 1e-12 of its length.
+    let text = std::fs::read_to_string(crate_path("tests/data/adhesion/gap-no-load.toml"))
+        .unwrap()
+        .replace("a_n = 0.5", "");
+    assert!(!text.contains("a_n"));
+    let r = run("gap-no-load.toml without adhesion", Some(text)).unwrap();
+    for p in &r.pairs[0][0] {
+        assert_eq!(p.state.as_str(), "open", "{p:?}");
+        assert!(
+            p.pressure.abs() < 1e-12 && (p.gap - 0.01).abs() < 1e-12,
+            "{p:?}"
+        );
+    }
+    assert!(worst(r.u[0].iter().map(|v| v.abs())) < 1e-12);
+}
+
+#[test]
+fn a_punch_slid_on_at_zero_gap_then_pressed_is_the_punch_placed_there() {
+    let slid = run("punch-slid-on-at-zero-gap.toml", None).unwrap();
+    for p in &slid.pairs[0][0] {
+        assert_ne!(p.state.as_str(), "bonded", "{p:?}");
+        assert!(p.pressure.abs() < 1e-9 && p.shear.abs() < 1e-9, "{p:?}");
+    }
+    let text = std::fs::read_to_string(crate_path(
+        "tests/data/scales/punch-slid-on-at-zero-gap.toml",
+    ))
+    .unwrap();
+    let (head, _) = text.split_once("[[step]]").unwrap();
+    let placed = head.replace("origin = [5.0, 2.0]", "origin = [0.3, 2.0]")
+        + "[[step]]\nfactor = 1.0\n[[step.move]]\nbody = \"punch\"\ndisplacement = [0.0, -0.01]\n";
+    let placed = run("the punch placed over the block", Some(placed)).unwrap();
+    let (a, b) = (&slid.pairs[1][0], &placed.pairs[0][0]);
+    assert_eq!(a.len(), b.len());
+    let scale = worst(b.iter().map(|p| p.pressure.abs()));
+    assert!(scale > 0.1, "pressed: {scale}");
+    for (p, q) in a.iter().zip(b) {
+        assert!(
+            (p.pressure - q.pressure).abs() < 1e-8 * scale
+                && (p.shear - q.shear).abs() < 1e-8 * scale,
+            "slid {p:?} against placed {q:?}"
+        );
+    }
+}

@@ -23,6 +23,9 @@ use crate::contact::ContactError;
 
 mod defect;
 mod repair;
+mod scales;
+
+use scales::{displacement_scale, stiffness_traction};
 
 /// The incremental load of one step.
 #[derive(Debug, Clone, PartialEq)]
@@ -499,7 +502,8 @@ impl ContactDriver {
                 old.debonded || (settled.debonded[p] && closed_before)
             })
             .collect();
-        let mut t_scale = f64::MIN_POSITIVE;
+        let cflex = self.model.condensed.as_ref().expect("contact present");
+        let mut t_scale = stiffness_traction(&self.model, cflex, layout, d_scale);
         let mut new_results = Vec::with_capacity(np);
         for (p, pr) in self.model.pairs.iter().enumerate() {
             let c0 = layout.comp_offset[p];
@@ -586,8 +590,4 @@ fn cross_check_with(
             error: Some(e.to_string()),
         },
     }
-}
-
-fn displacement_scale(free_gap: &DVector<f64>, gap: &DVector<f64>) -> f64 {
-    free_gap.amax().max(gap.amax()).max(f64::MIN_POSITIVE)
 }

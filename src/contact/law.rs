@@ -261,7 +261,9 @@ pub fn classify(
             PairState::Open
         };
     }
-    if tau_n < -t_tol {
+    // Tension held by the bond. Without adhesion a tension is round-off (or
+    // an error, which the independent checks name: `verify`), not a bond.
+    if tau_n < -t_tol && law.a_n > 0.0 && !debonded {
         return PairState::Bonded;
     }
     if !law.has_tangential() {
@@ -278,6 +280,24 @@ pub fn classify(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tension_without_adhesion_is_not_a_bond() {
+        let frictionless = InterfaceLaw {
+            mu: 0.0,
+            a_n: 0.0,
+            a_s: 0.0,
+        };
+        let adhesive = InterfaceLaw {
+            a_n: 0.5,
+            ..frictionless
+        };
+        let state =
+            |law: &InterfaceLaw, debonded| classify(law, debonded, -1e-3, 0.0, 0.0, 1.0, 1.0);
+        assert_eq!(state(&adhesive, false), PairState::Bonded);
+        assert_eq!(state(&adhesive, true), PairState::Closed);
+        assert_eq!(state(&frictionless, false), PairState::Closed);
+    }
 
     #[test]
     fn full_law_matrices_match_notes() {

@@ -207,12 +207,28 @@ pub fn check_pairs(
     (length, modulus): (f64, f64),
     scales: &mut CheckScales,
 ) {
-    // The deformation, plus 1e-5 of the travel: gaps are sums of numbers
-    // as large as the travel, so their round-off (and the LCP's 1e-12 of
-    // them) is not the deformation's; LAW_RTOL of this is 1e-11 of it.
+    // The deformation, plus 1e-5 of the travel, of the largest gap and of
+    // the largest rigid motion in the gaps: gaps are sums of numbers as
+    // large as these, so their round-off (and the LCP's 1e-12 of them) is
+    // not the deformation's; LAW_RTOL of this is 1e-11 of them. Without the
+    // gaps and the rigid motions, a scene that nothing loads (every pair
+    // open, no deformation, or a punch slid above the block) judged the
+    // round-off of its tractions against a scale of 1e-12 of its length
+    // and failed.
+    let largest_gap = interfaces
+        .iter()
+        .flat_map(|it| it.pairs.iter().zip(it.results))
+        .fold(0.0_f64, |m, (p, r)| {
+            m.max(p.rows.gap0.abs()).max(r.gap.abs())
+        });
+    let largest_shift = interfaces
+        .iter()
+        .flat_map(|it| it.rigid_shift.iter())
+        .fold(0.0_f64, |m, s| m.max(s[0].abs()).max(s[1].abs()));
+    let largest_gap = largest_gap.max(largest_shift);
     scales.displacement = scales
         .displacement
-        .max(scales.deformation + 1e-5 * u.amax())
+        .max(scales.deformation + 1e-5 * (u.amax() + largest_gap))
         .max(1e-12 * length);
     let d_scale = scales.displacement;
     let mut t_scale = scales.traction.max(modulus * d_scale / length);
