@@ -151,3 +151,64 @@ fn a_mirror_symmetric_scene_gives_a_mirror_symmetric_result() {
     let d = differences(&a, &a, 1.0, mirror, [-1.0, 1.0], [1.0, 1.0, -1.0]);
     check("mirror symmetry of the 8 x 4 block", d);
 }
+
+/// The bar at 1e6 from the origin (ten times it at 1e7): the node
+/// coordinates themselves carry their rounding, `eps 1e6 = 2e-10` absolute
+/// at 1e6, about 1e-9 of the spacing here.
+const FAR_RTOL: f64 = 1e-8;
+
+#[test]
+fn a_body_far_from_the_origin_is_built_about_its_centre() {
+    // At (1e6, 1e6) the circumcentres of the Voronoi cells lost the digits
+    // spent on the offset: a uniform pressure on the block on its floor
+    // read 0.99895 to 1.00102, and at 1e7 the cells did not close (exit
+    // 2, "interior edge ... must be shared"); and the supports' ties,
+    // decided by the coordinates' rounding, moved the elastic block's
+    // stresses by 7e-6 at 1e6 and 1.6e-3 at 1e7.
+    let a = reference();
+    for offset in [1e6, 1e7] {
+        let b = solve(&block([offset, offset], 4.0, 4.0, 21, 21, true));
+        let (du, ds) = same(&a, &b, 1.0);
+        println!("translation by {offset:e}: displacement {du:e}, stress {ds:e}");
+        let bar = FAR_RTOL * offset / 1e6;
+        assert!(du <= bar && ds <= bar, "offset {offset:e}: {du:e}, {ds:e}");
+    }
+    let floor = |o: f64| {
+        format!(
+            r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "block"
+material = {{ E = 100.0, nu = 0.35 }}
+geometry = {{ shape = "rectangle", origin = [{o}, {}], width = 4.0, height = 4.0, nx = 21, ny = 21 }}
+[[body.bc]]
+edge = "left"
+ux = 0.0
+[[body.load]]
+edge = "top"
+pressure = 1.0
+[[rigid]]
+name = "foundation"
+origin = [{o}, {o}]
+width = 5.0
+height = 1.0
+[[interface]]
+name = "base"
+body1 = "foundation"
+edge1 = "top"
+body2 = "block"
+edge2 = "bottom"
+mu = 0.0
+"#,
+            o + 1.0
+        )
+    };
+    for offset in [0.0, 1e6] {
+        let scene = parse_scene(&floor(offset), Path::new("far.toml")).expect("scene parses");
+        let r = simulate(&scene, Path::new(".")).expect("scene solves");
+        let worst = max_abs(r.pairs[0][0].iter().map(|p| p.pressure - 1.0));
+        println!("the block on its floor at {offset:e}: pressure 1 to {worst:e}");
+        assert!(worst <= FAR_RTOL.max(1e-12), "offset {offset:e}: {worst:e}");
+    }
+}

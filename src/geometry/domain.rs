@@ -142,6 +142,25 @@ pub fn signed_area(points: &[Point]) -> f64 {
 }
 
 impl Domain {
+    /// The domain translated by `by`.
+    pub fn translated(&self, by: Point) -> Domain {
+        Domain {
+            loops: self
+                .loops
+                .iter()
+                .map(|l| Loop {
+                    points: l
+                        .points
+                        .iter()
+                        .map(|p| [p[0] + by[0], p[1] + by[1]])
+                        .collect(),
+                    edge_of_segment: l.edge_of_segment.clone(),
+                })
+                .collect(),
+            edge_names: self.edge_names.clone(),
+        }
+    }
+
     /// Builds a domain and checks it: at least 3 vertices per loop, outer CCW,
     /// holes CW, every segment with a valid edge index, every edge used.
     pub fn new(loops: Vec<Loop>, edge_names: Vec<String>) -> Result<Self, Error> {

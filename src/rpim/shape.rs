@@ -284,7 +284,7 @@ impl ShapeFunctions {
         let d2 = |ti: f64| (ti * len - tau).powi(2);
         let mut chosen: Vec<(f64, u32)> = list
             .iter()
-            .filter(|(ti, _)| within(d2(*ti), radius * radius))
+            .filter(|(ti, _)| within(d2(*ti), radius * radius, self.index.magnitude))
             .copied()
             .collect();
         if chosen.len() < 2 {
@@ -293,7 +293,7 @@ impl ShapeFunctions {
             let second = d2(all[1].0);
             chosen = all
                 .into_iter()
-                .filter(|a| within(d2(a.0), second))
+                .filter(|a| within(d2(a.0), second, self.index.magnitude))
                 .collect();
         }
         let n = chosen.len();

@@ -38,10 +38,24 @@ pub const COLLINEAR_RTOL: f64 = 1e-3;
 pub const TIE_RTOL: f64 = 1e-9;
 
 /// Whether squared distance `d2` is within the squared radius `r2`, ties
-/// included.
-pub fn within(d2: f64, r2: f64) -> bool {
-    d2 <= r2 * (1.0 + TIE_RTOL)
+/// included, among nodes whose coordinates reach `magnitude`.
+pub fn within(d2: f64, r2: f64, magnitude: f64) -> bool {
+    d2 <= tied_radius2(r2, magnitude)
 }
+
+/// The squared radius `r2` with its ties: [`TIE_RTOL`] of it, and the
+/// rounding of coordinates as large as `magnitude` (a few ulps each, so
+/// that a squared distance of nodes far from the origin is uncertain by
+/// `2 r` times that): a regular grid at 1e7 from the origin has its nodes
+/// 1e-8 of a spacing off the grid, and the ties decided by that rounding
+/// changed its stresses by 1.6e-3.
+pub fn tied_radius2(r2: f64, magnitude: f64) -> f64 {
+    r2 * (1.0 + TIE_RTOL) + 2.0 * r2.sqrt() * POSITION_ROUNDOFF * magnitude
+}
+
+/// The rounding of a coordinate relative to its magnitude (a generator's
+/// `origin + i h` and the reading of a node file: a few ulps).
+const POSITION_ROUNDOFF: f64 = 16.0 * f64::EPSILON;
 
 /// Whether `pts` do not lie on one line: the smallest eigenvalue of their
 /// scatter matrix `sum (p - mean)(p - mean)^T` (the squared distances from
@@ -79,6 +93,8 @@ pub struct NodeIndex {
     points: Vec<Point>,
     /// Local spacing `h_i` of every node.
     pub spacing: Vec<f64>,
+    /// The largest coordinate magnitude of the nodes (for [`within`]).
+    pub magnitude: f64,
 }
 
 impl NodeIndex {
@@ -112,10 +128,14 @@ impl NodeIndex {
                 }
             })
             .collect();
+        let magnitude = points
+            .iter()
+            .fold(0.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
         Self {
             tree,
             points: points.to_vec(),
             spacing,
+            magnitude,
         }
     }
 
@@ -146,7 +166,7 @@ impl NodeIndex {
         for e in self.tree.nearest_neighbor_iter(&x) {
             let d2 = crate::geometry::dist2(x, *e.geom());
             if let Some(r2) = kth {
-                if !within(d2, r2) {
+                if !within(d2, r2, self.magnitude) {
                     break;
                 }
             }
@@ -158,7 +178,7 @@ impl NodeIndex {
         let Some(r2) = kth else {
             return list.into_iter().map(|(i, _)| (i, 1.0)).collect();
         };
-        let tied = |d2: f64| within(r2, d2);
+        let tied = |d2: f64| within(r2, d2, self.magnitude);
         let nearer = list.iter().filter(|a| !tied(a.1)).count();
         let share = (k - nearer) as f64 / (list.len() - nearer) as f64;
         list.into_iter()
@@ -181,7 +201,7 @@ impl NodeIndex {
     /// they do not lie on one line (so that `P_M` has rank 3, see
     /// [`spans_plane`]), sorted by index.
     pub fn support(&self, x: Point, radius: f64) -> Vec<u32> {
-        let r2 = radius * radius * (1.0 + TIE_RTOL);
+        let r2 = tied_radius2(radius * radius, self.magnitude);
         let mut v: Vec<u32> = self
             .tree
             .locate_within_distance(x, r2)
@@ -208,7 +228,7 @@ impl NodeIndex {
         for e in self.tree.nearest_neighbor_iter(&x) {
             let d2 = crate::geometry::dist2(x, *e.geom());
             if let Some(r2) = reached {
-                if !within(d2, r2) {
+                if !within(d2, r2, self.magnitude) {
                     break;
                 }
             }

@@ -22,7 +22,6 @@ use nalgebra::DVector;
 use crate::contact::law::PairState;
 use crate::contact::pairs::{dot_sparse, ContactPair};
 use crate::contact::PairResult;
-use crate::geometry::domain::Loop;
 use crate::geometry::{Domain, Point};
 use crate::scene::{Problem, RigidMove};
 use crate::simulation::pairing::PairMap;
@@ -54,21 +53,7 @@ pub fn moved(domains: &[Domain], shift: &[Point]) -> Vec<Domain> {
     domains
         .iter()
         .zip(shift)
-        .map(|(d, s)| Domain {
-            loops: d
-                .loops
-                .iter()
-                .map(|l| Loop {
-                    points: l
-                        .points
-                        .iter()
-                        .map(|p| [p[0] + s[0], p[1] + s[1]])
-                        .collect(),
-                    edge_of_segment: l.edge_of_segment.clone(),
-                })
-                .collect(),
-            edge_names: d.edge_names.clone(),
-        })
+        .map(|(d, s)| d.translated(*s))
         .collect()
 }
 

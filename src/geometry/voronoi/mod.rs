@@ -75,6 +75,10 @@ enum VRef {
     Crossing(u32, u32, u32),
 }
 
+/// A body whose centre is farther from the origin than this many times
+/// its diagonal gets its cells built about its centre ([`Cells::build`]).
+const FAR_FROM_ORIGIN: f64 = 16.0;
+
 /// The boundary segments in an R-tree, each with its global index.
 type SegmentTree = RTree<GeomWithData<Line<Point>, u32>>;
 
@@ -118,6 +122,30 @@ impl Cells {
     pub fn build(domain: &Domain, nodes: &[Point]) -> Result<Self, Error> {
         let (lo, hi) = domain.bbox();
         let diag = dist(lo, hi);
+        let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+        if centre[0].abs().max(centre[1].abs()) > FAR_FROM_ORIGIN * diag {
+            // Circumcentres of points far from the origin lose the digits
+            // their coordinates spend on the offset (a block 1e6 from it
+            // read a uniform pressure 1e-3 off, at 1e7 its cells did not
+            // close): built about the body's centre, then moved back.
+            let local = domain.translated([-centre[0], -centre[1]]);
+            let nodes: Vec<Point> = nodes
+                .iter()
+                .map(|p| [p[0] - centre[0], p[1] - centre[1]])
+                .collect();
+            let mut cells = Self::build(&local, &nodes)?;
+            for p in &mut cells.points {
+                *p = [p[0] + centre[0], p[1] + centre[1]];
+            }
+            // Each edge's midpoint exactly between its moved ends again.
+            for c in &cells.cells {
+                for e in &c.edges {
+                    let (a, b) = (cells.points[e.a as usize], cells.points[e.b as usize]);
+                    cells.points[e.m as usize] = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+                }
+            }
+            return Ok(cells);
+        }
         delaunay::check_nodes(domain, nodes, diag)?;
         let segs = domain.segments();
         let seg_tree = RTree::bulk_load(
