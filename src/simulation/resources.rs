@@ -98,6 +98,8 @@ pub struct Estimate {
     pub contact_components: f64,
     /// Unknowns the rows of `G` touch (the factor's trailing block).
     pub contact_touched: f64,
+    /// The LCP method's working memory in `rows^2` matrices beside `M'`.
+    pub lcp_working_copies: f64,
     /// Bytes of the whole run (bodies, condensation, executable).
     pub bytes: f64,
     /// The limit it was checked against (bytes).
@@ -200,29 +202,48 @@ fn contact_sizes(problem: &Problem) -> Vec<ContactSize> {
 /// unknowns `c`, `c^2`, beside `L_cc^-1 G_c^T`, `c x components`; then
 /// `Y`, `S` in the factor's and in the pairs' order; then
 /// [`INVERSE_COPIES`] `components^2` matrices), and during the steps (`S^-1`
-/// beside [`LCP_ROW_COPIES`] `rows^2` ones).
+/// beside `M'` and the LCP method's working copy, [`lcp_working_copies`]
+/// `rows^2`).
 ///
 /// `touched` holds the trailing block's unknowns per block (one figure for
 /// the early estimate, which does not split them by body; per body once
 /// the factorisation has ordered them last).
-fn condensation_bytes(touched: &[f64], nc: f64, rows: f64) -> f64 {
+fn condensation_bytes(touched: &[f64], nc: f64, (rows, working): (f64, f64)) -> f64 {
     let c: f64 = touched.iter().sum();
     let blocks: f64 = touched.iter().map(|t| t * t).sum();
     let forming = (blocks + c * nc)
         .max(c * nc + 2.0 * nc * nc)
         .max(INVERSE_COPIES * nc * nc);
-    let stepping = nc * nc + LCP_ROW_COPIES * rows * rows;
+    let stepping = nc * nc + (1.0 + working) * rows * rows;
     8.0 * forming.max(stepping)
 }
+
+/// The LCP method's working memory during a step, in `rows^2` matrices
+/// beside `M'`. A symmetric `M'` (every interface frictionless, Eq. 4.27)
+/// goes to block pivoting first, which writes the equilibrated copy and
+/// factorises the free set: one. A frictional one goes to Lemke, which
+/// walks through the scaling without the copy and holds one column of its
+/// basis inverse per pivot ([`lcp`]'s tableau): [`LEMKE_WALK_FRACTION`].
+fn lcp_working_copies(problem: &Problem) -> f64 {
+    if problem.interfaces.iter().any(|it| it.law.mu > 0.0) {
+        LEMKE_WALK_FRACTION
+    } else {
+        1.0
+    }
+}
+
+/// The columns of Lemke's basis inverse a frictional step's walk holds,
+/// as a fraction of its rows: the walks of `scenes/cattaneo-mindlin.toml`
+/// pivot on 30 % of their rows, the 5,001-pair block's on 3 of 15,001; a
+/// longer walk holds up to all of them (and a refactorisation a second
+/// copy), beyond the estimate.
+const LEMKE_WALK_FRACTION: f64 = 0.25;
 
 /// Dense `components x components` matrices held at once while `S^-1` is
 /// formed (`S`, its Cholesky factor, the factor's inverse and `S^-1`).
 /// Measured (peak RSS per stage) on the 2,001- and 5,001-pair frictional
 /// blocks (`benches/block-friction-{2000,5000}.toml`, docs/scale.md).
 const INVERSE_COPIES: f64 = 4.0;
-/// Dense `rows x rows` matrices held at once during a step: `M` and the
-/// LCP solver's working copy (Lemke's basis inverse).
-const LCP_ROW_COPIES: f64 = 2.0;
 
 /// The estimate of `problem`; `limit` bytes (none: the machine's
 /// available memory).
@@ -284,10 +305,12 @@ pub fn estimate(problem: &Problem, limit: Option<f64>) -> Result<Estimate, Error
     let components: f64 = sizes.iter().map(|s| s.components).sum();
     let touched: f64 = sizes.iter().map(|s| s.touched).sum();
     // The condensation's blocks reuse what the factorisations freed.
-    bytes += (condensation_bytes(&[touched], components, rows as f64) - freed).max(0.0);
+    let working = lcp_working_copies(problem);
+    bytes += (condensation_bytes(&[touched], components, (rows as f64, working)) - freed).max(0.0);
     Ok(Estimate {
         bodies,
         contact_rows: rows,
+        lcp_working_copies: working,
         contact_components: components,
         contact_touched: touched,
         bytes,
@@ -485,7 +508,7 @@ impl Guard {
         let (rows, components) = self
             .sizes
             .unwrap_or((e.contact_rows as f64, e.contact_components));
-        let condensation = condensation_bytes(&touched, components, rows);
+        let condensation = condensation_bytes(&touched, components, (rows, e.lcp_working_copies));
         // The numeric factorisations' peak, or the condensation's after
         // them.
         let bytes = (held + kept + transient.max(condensation)) * REFINED_MARGIN;
