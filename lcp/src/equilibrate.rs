@@ -214,15 +214,18 @@ impl<'a> Equilibrated<'a> {
         for v in q.iter_mut() {
             *v *= pow2(q_exp);
         }
-        let identity = q_exp == 0 && !rescaled;
         // Finite unless a power of 2 overflowed, which the scan's maximum
-        // shows (no NaN can arise from finite data).
-        if let Some(s) = &scaled_scan_so_far {
-            assert!(
-                s.amax.is_finite() && q.iter().all(|v| v.is_finite()),
-                "scaling by powers of 2 keeps the data finite"
-            );
+        // and q show (M = [[1e-300, 0], [1, 0]], q = (-1e10, -1) raises the
+        // first row by 2^996 and its q past the largest double): then the
+        // problem is solved as given.
+        let overflowed = scaled_scan_so_far
+            .as_ref()
+            .is_some_and(|s| !s.amax.is_finite())
+            || q.iter().any(|v| !v.is_finite());
+        if overflowed {
+            return Self::identity_of(lcp);
         }
+        let identity = q_exp == 0 && !rescaled;
         let scaled = OnceCell::new();
         if let Some(m) = written {
             let _ = scaled.set(Lcp::from_finite(m, q.clone()));
@@ -245,6 +248,24 @@ impl<'a> Equilibrated<'a> {
             row,
             col,
             q_exp,
+        }
+    }
+
+    /// The identity scaling of `lcp`.
+    fn identity_of(lcp: &'a Lcp) -> Self {
+        let n = lcp.dim();
+        Self {
+            original: lcp,
+            scaled: OnceCell::new(),
+            identity: true,
+            rescaled: false,
+            q: lcp.q().to_vec(),
+            d1: vec![1.0; n],
+            d2: vec![1.0; n],
+            scan: None,
+            row: vec![0; n],
+            col: vec![0; n],
+            q_exp: 0,
         }
     }
 

@@ -239,3 +239,31 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
         .zip(b)
         .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }
+
+#[test]
+fn a_scaling_that_would_overflow_leaves_the_problem_as_given() {
+    // Equilibration raised the row of 1e-300 by 2^996 and its q = -1e10
+    // past the largest double, and every method panicked ("scaling by
+    // powers of 2 keeps the data finite"). The solution needs z_1 = 1e310,
+    // which no double holds: an honest non-solved status, no panic.
+    let m = DMatrix::from_row_slice(2, 2, &[1e-300, 0.0, 1.0, 0.0]);
+    let lcp = Lcp::new(m, DVector::from_vec(vec![-1e10, -1.0])).unwrap();
+    for method in [
+        Method::Auto,
+        Method::Lemke,
+        Method::Dantzig,
+        Method::Bpp,
+        Method::Pgs,
+    ] {
+        let options = SolveOptions {
+            solver: method,
+            ..Default::default()
+        };
+        let report = solve_lcp_with(&lcp, &options).unwrap();
+        assert!(
+            !report.solution.status.is_solved(),
+            "{method:?}: {:?}",
+            report.solution
+        );
+    }
+}
