@@ -275,3 +275,42 @@ fn reader_errors_name_the_line_or_the_field() {
     let p = parse_relay("1\n0\n1\n1\n1 1\n1\n0.5\n-inf\ninf\n", "<r>").unwrap();
     assert_eq!((p.lo()[0], p.hi()[0]), (-INF, INF));
 }
+
+#[test]
+fn a_boxed_answer_is_judged_even_where_the_bounds_dwarf_w() {
+    // Found by a review (2026-12-25): `z - mid(lo, hi, z - w)` rounded
+    // `z - w` to `z` where |z| is 2^53 times |w|, so z = lo = -1e17 with
+    // w = -1 (which asks for z = hi) read a residual of 0 and `solved`;
+    // and where `M z` overflowed, the NaN of w passed the clamps.
+    let zero = [0.0; 1];
+    let lo_wrong = BoxedLcp::from_rows(1, &zero, &[-1.0], &[-1e17], &[1e17]).unwrap();
+    let r = lcpsolve::BoxedResidual::of(&lo_wrong, &[-1e17]);
+    assert!(!r.is_solved(), "{r:?}");
+    assert!(lcpsolve::BoxedResidual::of(&lo_wrong, &[1e17]).is_solved());
+    let pd = [2.0, 1.0, 1.0, 2.0];
+    let huge = BoxedLcp::from_rows(2, &pd, &[-5.0, -6.0], &[-1e308; 2], &[1e308; 2]).unwrap();
+    let r = lcpsolve::BoxedResidual::of(&huge, &[-1e308, -1e308]);
+    assert!(!r.is_solved(), "{r:?}");
+    // Every method either solves these (to the true answer) or says not.
+    for (p, truth) in [(&lo_wrong, vec![1e17]), (&huge, vec![4.0 / 3.0, 7.0 / 3.0])] {
+        for method in BoxedMethod::ALL {
+            let report = solve_boxed(
+                p,
+                &BoxedOptions {
+                    method,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            if report.status.is_solved() {
+                for (z, t) in report.z.iter().zip(&truth) {
+                    assert!(
+                        (z - t).abs() <= 1e-10 * t.abs(),
+                        "{method:?}: {:?}",
+                        report.z
+                    );
+                }
+            }
+        }
+    }
+}

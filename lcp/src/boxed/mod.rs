@@ -211,7 +211,20 @@ pub fn solve_boxed(p: &BoxedLcp, options: &BoxedOptions) -> Result<BoxedReport, 
     };
     let run_mlcp = |record: &mut Record<'_>| -> Result<bool, LcpError> {
         let t0 = Instant::now();
-        let reduced = reduce::Reduced::new(p)?;
+        // `p` is valid, so an invalid reduced problem is one whose data
+        // overflowed (`q + M lo` with bounds near the largest double): a
+        // numerical failure of this method, not an error of the input.
+        let overflowed = |record: &mut Record<'_>| {
+            let z = (0..p.dim())
+                .map(|i| 0.0_f64.clamp(p.lo()[i], p.hi()[i]))
+                .collect();
+            record("mlcp", LcpStatus::NumericalFailure, z, 0, t0)
+        };
+        let reduced = match reduce::Reduced::new(p) {
+            Ok(r) => r,
+            Err(LcpError::InvalidProblem(_)) => return Ok(overflowed(record)),
+            Err(e) => return Err(e),
+        };
         let (status, z, pivots) = match &reduced.mlcp {
             None => (LcpStatus::Solved, reduced.z_of(p, &[], &[]), 0),
             Some(mlcp) => {
@@ -219,7 +232,11 @@ pub fn solve_boxed(p: &BoxedLcp, options: &BoxedOptions) -> Result<BoxedReport, 
                     tolerance,
                     ..options.mlcp.clone()
                 };
-                let r = solve_mlcp(mlcp, &o)?;
+                let r = match solve_mlcp(mlcp, &o) {
+                    Ok(r) => r,
+                    Err(LcpError::InvalidProblem(_)) => return Ok(overflowed(record)),
+                    Err(e) => return Err(e),
+                };
                 (r.status, reduced.z_of(p, &r.u, &r.v), r.pivots)
             }
         };

@@ -46,12 +46,27 @@ impl BoxedResidual {
             };
         }
         let w = p.w_accurate(z);
+        if w.iter().any(|v| !v.is_finite()) {
+            // `M z` overflowed (bounds near the largest double): no
+            // certificate, whatever the clamps below would say of inf.
+            let inf = f64::INFINITY;
+            return Self {
+                natural: inf,
+                row_relative: inf,
+                siconos: inf,
+                bound_violation: 0.0,
+            };
+        }
         let (lo, hi) = (p.lo(), p.hi());
         let mut nat = 0.0_f64;
         let mut two = 0.0_f64;
         let mut viol = 0.0_f64;
         for i in 0..z.len() {
-            let r = z[i] - (z[i] - w[i]).clamp(lo[i], hi[i]);
+            // `z - mid(lo, hi, z - w)` as `-mid(lo - z, hi - z, -w)`: the
+            // same in exact arithmetic, but `z - w` rounds to `z` where
+            // |z| is 2^53 times |w| (a bound of 1e17 against w = -1), and
+            // the residual of a wrong bound read 0.
+            let r = -(-w[i]).clamp(lo[i] - z[i], hi[i] - z[i]);
             nat = nat.max(r.abs());
             two += r * r;
             viol = viol.max(lo[i] - z[i]).max(z[i] - hi[i]);
