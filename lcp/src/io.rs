@@ -149,6 +149,14 @@ impl<'a> Tokens<'a> {
             self.unread_bytes = self.unread_bytes.saturating_sub(got as u64);
             let text = std::str::from_utf8(&buf)
                 .map_err(|_| self.err(format!("line {}: not UTF-8 text", self.line)))?;
+            // A byte-order mark (files saved by some Windows editors) is
+            // not a token: it read as an invisible character before the
+            // first number.
+            let text = if self.line == 1 {
+                text.strip_prefix('\u{feff}').unwrap_or(text)
+            } else {
+                text
+            };
             self.line_tokens = text.split_whitespace().map(str::to_string).collect();
         }
         Ok(true)

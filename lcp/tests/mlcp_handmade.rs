@@ -314,3 +314,15 @@ fn a_boxed_answer_is_judged_even_where_the_bounds_dwarf_w() {
         }
     }
 }
+
+#[test]
+fn zero_is_solved_where_its_certificate_says_so() {
+    // A = 0 (every pivot set singular) with a = 0, b >= 0: u = 0, v = 0
+    // solves it with residual 0, and it was reported numerical_failure
+    // (found by a review, 2026-12-25).
+    let text = "1\n1\n3\n1\n0 3 4 \n0 1 \n0\n4\n4\n4	4\n0 0 0 -2.0214990389759291 \n0 0 0 1.1011112794669269 \n0 0 0 -1.6833966376990939 \n2.0214990389759291 -1.1011112794669269 1.6833966376990939 6.6153772771814534 \n-0 -0 -0 2.1377117089690891 \n0 0 0 \n0 0 0 \n0 0 0 \n6.6153772771814534 \n2.0214990389759291 \n-1.1011112794669269 \n1.6833966376990939 \n-2.0214990389759291 1.1011112794669269 -1.6833966376990939 \n-0 -0 -0 \n2.1377117089690891 \n";
+    let p = parse_mlcp(text, "<a-zero>").unwrap();
+    let r = solve_mlcp(&p, &MlcpOptions::default()).unwrap();
+    assert!(r.status.is_solved(), "{:?}", r.status);
+    assert!(r.residual.natural <= 1e-12, "{:?}", r.residual);
+}

@@ -140,3 +140,16 @@ fn a_file_whose_dense_copies_exceed_the_memory_limit_is_refused_before_allocatin
     assert_eq!(small.dim(), 1000);
     assert_eq!(lcpsolve::dense_bytes(1000), 32_000_000);
 }
+
+#[test]
+fn a_byte_order_mark_is_not_a_token() {
+    // It was refused as "found `\u{feff}2`", an invisible character.
+    let with_bom = format!("\u{feff}{DEUDEU}");
+    let a = parse_siconos(DEUDEU, "case.dat").unwrap();
+    let b = parse_siconos(&with_bom, "bom.dat").unwrap();
+    assert_eq!(a.q(), b.q());
+    assert_eq!(a.m_col_major(), b.m_col_major());
+    // Only at the start of the file.
+    let inside = DEUDEU.replacen("2 1\n", "\u{feff}2 1\n", 1);
+    assert!(parse_siconos(&inside, "inside.dat").is_err());
+}

@@ -293,14 +293,23 @@ fn attempt(
     options: &MlcpOptions,
 ) -> Result<Candidate, LcpError> {
     let tolerance = options.tolerance;
-    let zero = |status| Candidate {
-        method,
-        lcp_solver: None,
-        status,
-        u: vec![0.0; p.n()],
-        v: vec![0.0; p.m()],
-        residual: MlcpResidual::of(p, &vec![0.0; p.n()], &vec![0.0; p.m()]),
-        pivots: 0,
+    // Where the method has no answer, zero: solved where its certificate
+    // says so (A = 0 with a = 0 and b >= 0, which no pivot set factorises).
+    let zero = |status| {
+        let residual = MlcpResidual::of(p, &vec![0.0; p.n()], &vec![0.0; p.m()]);
+        Candidate {
+            method,
+            lcp_solver: None,
+            status: if residual.is_solved_to(tolerance) {
+                LcpStatus::Solved
+            } else {
+                status
+            },
+            u: vec![0.0; p.n()],
+            v: vec![0.0; p.m()],
+            residual,
+            pivots: 0,
+        }
     };
     let Some(piv) = piv else {
         // No pivot set passed the check: A (or every K tried) is singular
