@@ -24,7 +24,7 @@
 //! pivoting fails; unless M is proven P without a factorisation (diagonal
 //! dominance, triangular), a stall of the block exchanges ends it
 //! ([`BlockPivotingSettings::stop_at_stall`]). When all of these fail and
-//! n <= 12, exhaustive enumeration of the complementary bases follows.
+//! n <= 16, exhaustive enumeration of the complementary bases follows.
 //! Without the `qp` feature the QP is left out (see [`SolveOptions`]).
 //! Last, when M has a positive diagonal and no attempt proved that there
 //! is no solution, projected Gauss-Seidel (at most
@@ -65,8 +65,11 @@ use crate::{
 #[cfg(feature = "qp")]
 use crate::{QpSolver, Residual};
 
-/// The largest n for which `solve_lcp` falls back to enumeration.
-pub(crate) const ENUMERATION_FALLBACK_DIM: usize = 12;
+/// The largest n for which `solve_lcp` falls back to enumeration: all
+/// of [`crate::MAX_ENUMERATION_DIM`]. Its `2^16` bases took 0.14-0.41 s on
+/// the review's planted n = 16 problems that every other method failed
+/// (`lcp/tests/data/review/`), a last resort's price.
+pub(crate) const ENUMERATION_FALLBACK_DIM: usize = crate::MAX_ENUMERATION_DIM;
 
 /// One method's outcome during `solve_lcp`.
 #[derive(Debug, Clone, Serialize)]
@@ -148,7 +151,7 @@ pub fn solve_lcp_dense(
 /// the next method when one fails (the order is in the module docs:
 /// block pivoting, a few dense factorisations, then Lemke, then Dantzig,
 /// slower than Lemke at large n; the QP on PSD matrices; enumeration for
-/// n <= 12). `bpp` is followed by Lemke when it fails; any other method
+/// n <= 16). `bpp` is followed by Lemke when it fails; any other method
 /// runs alone. Every setting in `options` is validated, whichever methods
 /// run.
 ///

@@ -52,7 +52,7 @@ use crate::{
 /// (after block pivoting, Lemke and Dantzig all failed: a `max_pivots`,
 /// `ray_termination`, `numerical_failure` or `inaccurate` attempt) is
 /// reported with the best of the other attempts' statuses instead of
-/// `solved` (or the QP's `infeasible`); for n <= 12 enumeration still runs
+/// `solved` (or the QP's `infeasible`); for n <= 16 enumeration still runs
 /// after them.
 #[derive(Debug, Clone)]
 pub struct SolveOptions {

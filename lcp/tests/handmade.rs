@@ -1024,3 +1024,20 @@ fn the_strongest_status_an_attempt_proved_is_reported() {
         .any(|a| a.solver == "qp" && a.status == LcpStatus::Infeasible));
     assert_eq!(report.solution.status, LcpStatus::Infeasible);
 }
+
+#[test]
+fn auto_enumerates_up_to_n_16_when_every_other_method_fails() {
+    // Found by a review (2026-12-25): auto ended max_pivots here, enumeration
+    // being its fallback only to n = 12.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/review/nonnegative-n16.dat"
+    );
+    let lcp = lcpsolve::read_siconos(std::path::Path::new(path)).unwrap();
+    assert_eq!(lcp.dim(), 16);
+    let report = lcpsolve::solve_lcp_with(&lcp, &lcpsolve::SolveOptions::default()).unwrap();
+    let s = &report.solution;
+    assert!(s.status.is_solved(), "{:?}", report.attempts);
+    assert_eq!(s.solver, "enumerate");
+    assert!(s.residual.natural <= 1e-12);
+}
