@@ -93,7 +93,7 @@ pub struct NodeIndex {
     points: Vec<Point>,
     /// Local spacing `h_i` of every node.
     pub spacing: Vec<f64>,
-    /// The largest coordinate magnitude of the nodes (for [`within`]).
+    /// The largest coordinate magnitude of the nodes (for `within`).
     pub magnitude: f64,
 }
 
