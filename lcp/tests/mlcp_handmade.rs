@@ -291,6 +291,10 @@ fn a_boxed_answer_is_judged_even_where_the_bounds_dwarf_w() {
     let huge = BoxedLcp::from_rows(2, &pd, &[-5.0, -6.0], &[-1e308; 2], &[1e308; 2]).unwrap();
     let r = lcpsolve::BoxedResidual::of(&huge, &[-1e308, -1e308]);
     assert!(!r.is_solved(), "{r:?}");
+    // Bounds of 1e308 written for "no bound" are no place to start block
+    // pivoting: it starts that index free and finds the interior answer.
+    let auto = solve_boxed(&huge, &BoxedOptions::default()).unwrap();
+    assert!(auto.status.is_solved(), "{:?}", auto.attempts);
     // Every method either solves these (to the true answer) or says not.
     for (p, truth) in [(&lo_wrong, vec![1e17]), (&huge, vec![4.0 / 3.0, 7.0 / 3.0])] {
         for method in BoxedMethod::ALL {

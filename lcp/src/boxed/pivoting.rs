@@ -37,11 +37,16 @@ pub(crate) enum State {
     Free,
 }
 
-/// The starting state: at a finite bound (the lower first), else free.
-fn start_state(lo: f64, hi: f64) -> State {
-    if lo.is_finite() {
+/// The starting state: at a finite bound (the lower first), else free. A
+/// bound whose product with the largest entry of its column of M, times n,
+/// would overflow is no place to start (`+-1e308` written for "no bound":
+/// `w` there is not finite, and the walk never left it): such an index
+/// starts free.
+fn start_state(lo: f64, hi: f64, (col_max, n): (f64, usize)) -> State {
+    let usable = |b: f64| b.is_finite() && b.abs() * col_max * n as f64 <= 0.5 * f64::MAX;
+    if usable(lo) {
         State::Lower
-    } else if hi.is_finite() {
+    } else if usable(hi) {
         State::Upper
     } else {
         State::Free
@@ -92,7 +97,12 @@ pub(crate) fn block_pivoting(p: &BoxedLcp, max_iterations: usize) -> (LcpStatus,
     let n = p.dim();
     let m = p.dense();
     let (lo, hi) = (p.lo(), p.hi());
-    let mut state: Vec<State> = (0..n).map(|i| start_state(lo[i], hi[i])).collect();
+    let mut state: Vec<State> = (0..n)
+        .map(|i| {
+            let col_max = crate::dense::amax(m.col(i));
+            start_state(lo[i], hi[i], (col_max, n))
+        })
+        .collect();
     let mut best_count = usize::MAX;
     let mut patience = PATIENCE;
     let mut z = vec![0.0; n];
