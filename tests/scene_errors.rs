@@ -238,6 +238,15 @@ nodes_file = "does-not-exist.txt"
     let e = build_body(&s, 0, Path::new("/nonexistent")).unwrap_err();
     assert!(matches!(e, Error::Io { .. }), "{e}");
     assert!(e.to_string().contains("does-not-exist.txt"));
+    // The run's guard counts the file's nodes first: its error names the
+    // field (it used to give the bare path).
+    let e = lcrpim::scene::Problem::from_scene(&s, Path::new("/nonexistent"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("body[0].geometry.nodes_file") && e.contains("does-not-exist.txt"),
+        "{e}"
+    );
 }
 
 // Contact tables: rigid bodies, interfaces, `[contact]`, step moves.
@@ -296,6 +305,8 @@ fn contact_misuse_names_the_field() {
         ),
         (format!("{R2}origin = [0.0, 0.0]\nwidth = -1.0\nheight = 1.0\n"), "rigid[1].width"),
         (RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\ngap = nan"), "interface[0].gap"),
+        // a negative search radius (used to blame the body's supports),
+        (RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nmax_gap = -1.0"), "interface[0].max_gap"),
         // the plots' Hertz table: a radius, a load and a centre
         (
             RIGID_IFACE.replace("edge2 = \"bottom\"", "edge2 = \"bottom\"\nhertz = { radius = 0.0, load = 1.0, centre = [0.0, 0.0] }"),

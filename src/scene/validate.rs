@@ -356,7 +356,14 @@ fn validate_interface(
     }
     finite(&format!("{f}.gap"), it.gap)?;
     if let Some(g) = it.max_gap {
-        finite(&format!("{f}.max_gap"), g)?;
+        // A search radius: a negative one read as no pair at all, and the
+        // error then blamed the body's supports.
+        if !(g.is_finite() && g >= 0.0) {
+            return Err(Error::scene(
+                format!("{f}.max_gap"),
+                "must be finite and >= 0",
+            ));
+        }
     }
     if let Some(h) = &it.hertz {
         positive(&format!("{f}.hertz.radius"), h.radius)?;

@@ -87,7 +87,12 @@ impl GeometryKind for Polygon<'_> {
 /// than [`MAX_NODE_FILE_BYTES`] or holds a NUL byte (a binary file, found in
 /// its first block of bytes, not after reading it all).
 fn node_lines(field: &str, path: &Path) -> Result<u64, Error> {
-    let file = open_regular_file(field, path, MAX_NODE_FILE_BYTES)?;
+    // A file that cannot be opened (missing, unreadable) is the field's
+    // error: the bare path said nothing of where it was named.
+    let file = open_regular_file(field, path, MAX_NODE_FILE_BYTES).map_err(|e| match e {
+        Error::Io { .. } => Error::scene(field, e.to_string()),
+        other => other,
+    })?;
     let mut counter = NodeLineCounter::default();
     let mut buf = vec![0u8; 1 << 16];
     let mut reader = std::io::BufReader::new(file);
