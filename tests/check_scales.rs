@@ -79,14 +79,7 @@ fn a_scene_that_nothing_loads_passes_its_checks() {
         .replace("a_n = 0.5", "");
     assert!(!text.contains("a_n"));
     let r = run("gap-no-load.toml without adhesion", Some(text)).unwrap();
-    for p in &r.pairs[0][0] {
-        assert_eq!(p.state.as_str(), "open", "{p:?}");
-        assert!(
-            p.pressure.abs() < 1e-12 && (p.gap - 0.01).abs() < 1e-12,
-            "{p:?}"
-        );
-    }
-    assert!(worst(r.u[0].iter().map(|v| v.abs())) < 1e-12);
+    assert_untouched(&r, 0.01);
 }
 
 #[test]

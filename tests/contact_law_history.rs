@@ -20,16 +20,8 @@ fn adhesion_does_not_pull_bodies_across_an_open_gap() {
     // It reported 11 bonded pairs in tension and the block stretched 0.01
     // down onto the floor.
     let r = run("gap-no-load.toml").unwrap();
-    let pairs = &r.pairs[0][0];
-    assert_eq!(pairs.len(), 11);
-    for p in pairs {
-        assert_eq!(p.state.as_str(), "open", "{p:?}");
-        assert!(
-            p.pressure.abs() < 1e-12 && (p.gap - 0.01).abs() < 1e-12,
-            "{p:?}"
-        );
-    }
-    assert!(worst(r.u[0].iter().map(|v| v.abs())) < 1e-12);
+    assert_eq!(r.pairs[0][0].len(), 11);
+    assert_untouched(&r, 0.01);
 }
 
 #[test]

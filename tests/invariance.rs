@@ -10,6 +10,8 @@
 //! so these differences are round-off.
 use std::path::Path;
 
+mod common;
+
 use lcrpim::scene::parse_scene;
 use lcrpim::simulation::simulate;
 
@@ -173,40 +175,17 @@ fn a_body_far_from_the_origin_is_built_about_its_centre() {
         let bar = FAR_RTOL * offset / 1e6;
         assert!(du <= bar && ds <= bar, "offset {offset:e}: {du:e}, {ds:e}");
     }
+    // The frictionless block on its floor, both moved by `o`.
     let floor = |o: f64| {
-        format!(
-            r#"
-[analysis]
-plane = "plane_stress"
-[[body]]
-name = "block"
-material = {{ E = 100.0, nu = 0.35 }}
-geometry = {{ shape = "rectangle", origin = [{o}, {}], width = 4.0, height = 4.0, nx = 21, ny = 21 }}
-[[body.bc]]
-edge = "left"
-ux = 0.0
-[[body.load]]
-edge = "top"
-pressure = 1.0
-[[rigid]]
-name = "foundation"
-origin = [{o}, {o}]
-width = 5.0
-height = 1.0
-[[interface]]
-name = "base"
-body1 = "foundation"
-edge1 = "top"
-body2 = "block"
-edge2 = "bottom"
-mu = 0.0
-"#,
-            o + 1.0
-        )
+        common::block_scene(21, 0.0, "mu = 0.0", "")
+            .replace(
+                "origin = [0.0, 1.0]",
+                &format!("origin = [{o}, {}]", o + 1.0),
+            )
+            .replace("origin = [0.0, 0.0]", &format!("origin = [{o}, {o}]"))
     };
     for offset in [0.0, 1e6] {
-        let scene = parse_scene(&floor(offset), Path::new("far.toml")).expect("scene parses");
-        let r = simulate(&scene, Path::new(".")).expect("scene solves");
+        let r = common::simulate_text(&floor(offset), None);
         let worst = max_abs(r.pairs[0][0].iter().map(|p| p.pressure - 1.0));
         println!("the block on its floor at {offset:e}: pressure 1 to {worst:e}");
         assert!(worst <= FAR_RTOL.max(1e-12), "offset {offset:e}: {worst:e}");

@@ -167,12 +167,10 @@ pub fn carried_over(
         for p in pairs {
             if next_map.model_of[g].is_some() {
                 let gap = p.rows.gap0 + dot_sparse(&p.rows.normal, u);
-                start_gaps.push(
-                    old.get(&(i, p.slave_node))
-                        .map_or(f64::INFINITY, |&m| start[m].gap),
-                );
-                let r = match old.get(&(i, p.slave_node)) {
-                    Some(&m) => PairResult { gap, ..start[m] },
+                let history = old.get(&(i, p.slave_node)).copied();
+                start_gaps.push(history.map_or(f64::INFINITY, |m| start[m].gap));
+                let r = match history {
+                    Some(m) => PairResult { gap, ..start[m] },
                     None => PairResult {
                         pressure: 0.0,
                         shear: 0.0,

@@ -172,6 +172,20 @@ pub fn simulate_text(text: &str, alpha_sd: Option<f64>) -> Results {
     try_simulate(text, alpha_sd, MAX_SD_PASSES).unwrap()
 }
 
+/// Every pair of the first interface open after the first step, with no
+/// traction and the gap `gap`, and no body displaced: a scene that
+/// nothing brings into contact.
+pub fn assert_untouched(r: &Results, gap: f64) {
+    for p in &r.pairs[0][0] {
+        assert_eq!(p.state.as_str(), "open", "{p:?}");
+        assert!(
+            p.pressure.abs() < 1e-12 && (p.gap - gap).abs() < 1e-12,
+            "{p:?}"
+        );
+    }
+    assert!(worst(r.u[0].iter().map(|v| v.abs())) < 1e-12);
+}
+
 /// The block's interface under a shear bound `a_s + mu p`: (slip pairs, max
 /// shear excess over the bound, max |slip| of stuck pairs).
 pub fn friction_stats(r: &Results, mu: f64, a_s: f64) -> (usize, f64, f64) {
