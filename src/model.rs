@@ -300,6 +300,19 @@ impl BodyModel {
         IterativeStiffness::new(k, fixed, preconditioner)
     }
 
+    /// `e` with the reason of a near-singular `K` appended when `e` is the
+    /// direct solve's residual refusal: the rigid modes were checked held
+    /// before the factorisation, so a mechanism of the discretisation is
+    /// left ([`Self::mechanism_hint`]).
+    pub fn explain_near_singular(&self, e: Error) -> Error {
+        match e {
+            Error::Numerical(m) if m.starts_with("relative equilibrium residual") => {
+                Error::numerical(format!("{m}; {}", self.mechanism_hint()))
+            }
+            e => e,
+        }
+    }
+
     /// Why a stiffness whose rigid modes the supports (or Eq. 4.20) hold
     /// can still be singular: a mechanism of the discretisation, most often
     /// cells so elongated that the supports, sized by the short spacing,

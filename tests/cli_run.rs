@@ -91,7 +91,9 @@ fn what_cannot_fit_is_refused_before_it_is_built() {
             "1999396 nodes",
         ],
     );
-    // A billion hole nodes were not counted by the old guard.
+    // A billion hole nodes were not counted by the old guard; they are
+    // now refused before the guard, as far finer than the grid (at most
+    // 100 times, the limit of cell shape).
     refused(
         "hole-nodes",
         &block_scene(
@@ -99,8 +101,8 @@ fn what_cannot_fit_is_refused_before_it_is_built() {
             "",
         ),
         &[],
-        "body[0].geometry",
-        &["1000000121 nodes", "at most"],
+        "body[0].geometry.hole_nodes",
+        &["times finer than the grid", "at most 100"],
     );
     // 6e5 rings ran for minutes.
     refused(

@@ -162,3 +162,45 @@ fn a_bond_holds_when_the_rigid_master_is_lifted() {
         );
     }
 }
+
+#[test]
+fn normal_adhesion_beyond_the_friction_cone_is_refused_and_a_bond_within_it_breaks() {
+    // A review (2026-12-25): the lifted punch with mu = 0.3 and no a_s
+    // ended "lemke ray_termination" (exit 1) for any lift: the cone
+    // |tau_s| <= a_s + mu tau_n closes at the tension a_s / mu = 0 < a_n, so
+    // a bonded pair that opens at the tension a_n has no state.
+    let text = std::fs::read_to_string(crate_path(
+        "tests/data/adhesion/punch-pressed-then-lifted.toml",
+    ))
+    .unwrap()
+    .replace("mu = 0.0", "mu = 0.3")
+    .replace("displacement = [0.0, 0.002]", "displacement = [0.0, 0.01]");
+    let scene = parse_scene(&text, std::path::Path::new("<test>"));
+    let e = scene.unwrap_err().to_string();
+    assert!(
+        e.contains("interface[0].a_n") && e.contains("a_s / mu = 0 / 0.3"),
+        "{e}"
+    );
+    // With a_s = mu a_n (the cone closes at a_n) the lift breaks every
+    // bond and the punch lets go, as without friction.
+    for law in ["mu = 0.3\na_s = 0.15", "mu = 0.0"] {
+        let scene = parse_scene(
+            &text.replace("mu = 0.3", law),
+            std::path::Path::new("<test>"),
+        )
+        .unwrap_or_else(|e| panic!("{law}: {e}"));
+        let r =
+            simulate(&scene, std::path::Path::new(".")).unwrap_or_else(|e| panic!("{law}: {e}"));
+        let step2 = &r.pairs[1][0];
+        assert!(
+            step2
+                .iter()
+                .all(|p| p.state.as_str() == "debonded" && p.pressure.abs() < 1e-12 && p.gap > 0.0),
+            "{law}: {:?}",
+            step2
+                .iter()
+                .map(|p| (p.state.as_str(), p.pressure))
+                .collect::<Vec<_>>()
+        );
+    }
+}

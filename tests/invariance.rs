@@ -191,3 +191,44 @@ fn a_body_far_from_the_origin_is_built_about_its_centre() {
         assert!(worst <= FAR_RTOL.max(1e-12), "offset {offset:e}: {worst:e}");
     }
 }
+
+#[test]
+fn pairs_keep_their_order_when_the_lengths_are_scaled() {
+    // A review (2026-12-25): in the pin-in-hole scene with its lengths
+    // x1000, 12 to 24 pairs took other indices (their key `x x n` ties on
+    // mirror points of a circle); the values agreed once matched by place.
+    let text =
+        std::fs::read_to_string(common::crate_path("tests/data/curved/pin-in-hole.toml")).unwrap();
+    let scaled = text
+        .replace(
+            "width = 6.0, height = 6.0",
+            "width = 6000.0, height = 6000.0",
+        )
+        .replace("[3.0, 3.0]", "[3000.0, 3000.0]")
+        .replace("hole_radius = 1.5", "hole_radius = 1500.0")
+        .replace("radius = 1.5", "radius = 1500.0")
+        .replace("[3.0, 4.5]", "[3000.0, 4500.0]")
+        .replace("uy = 0.01", "uy = 10.0");
+    let (a, b) = (
+        common::simulate_text(&text, None),
+        common::simulate_text(&scaled, None),
+    );
+    let (pa, pb) = (&a.pairs[0][0], &b.pairs[0][0]);
+    assert_eq!(pa.len(), pb.len());
+    let peak = pa.iter().map(|p| p.pressure.abs()).fold(0.0, f64::max);
+    for (i, (p, q)) in pa.iter().zip(pb).enumerate() {
+        assert!(
+            (p.x[0] * 1000.0 - q.x[0]).abs() < 1e-9 && (p.x[1] * 1000.0 - q.x[1]).abs() < 1e-9,
+            "pair {i}: at {:?} and {:?}",
+            p.x,
+            q.x
+        );
+        assert!((p.pressure - q.pressure).abs() < 1e-8 * peak, "pair {i}");
+    }
+    // In order along the slave edge: neighbours are a spacing apart.
+    let spacing = 2.0 * std::f64::consts::PI * 1.5 / 48.0;
+    for w in pa.windows(2) {
+        let d = (w[0].x[0] - w[1].x[0]).hypot(w[0].x[1] - w[1].x[1]);
+        assert!(d < 1.5 * spacing, "{:?} then {:?}", w[0].x, w[1].x);
+    }
+}

@@ -182,7 +182,8 @@ fn dump_lcp_has_the_rules_of_out() {
 #[test]
 fn a_failed_run_dumps_the_lcp_of_the_failing_step() {
     // Enumeration is limited to n <= 16: the block's 21 contact rows make
-    // step 1's solve fail (exit 1); its LCP is what one wants to debug.
+    // step 1's solve fail (exit 2: the scene's `contact.solver` is the
+    // setting to change); its LCP is what one wants to debug.
     let dir = fresh_dir("dump-failed");
     let text = std::fs::read_to_string(scene_path("block-frictionless")).unwrap();
     let text = text.replace("solver = \"auto\"", "solver = \"enumerate\"");
@@ -198,7 +199,8 @@ fn a_failed_run_dumps_the_lcp_of_the_failing_step() {
         &out,
         &["-q", "--dump-lcp", &dump.display().to_string()],
     );
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("contact.solver"), "{}", stderr(&o));
     assert!(!out.exists(), "a failed run wrote {}", out.display());
     assert_eq!(manifest(&dump), ["step1-failed.dat"]);
     let p = lcp::read_siconos(&dump.join("step1-failed.dat")).unwrap();

@@ -467,3 +467,155 @@ geometry = {{ shape = "sector", centre = [0.0, 1.0], radius = 1.0, rings = 8, ar
         assert!(b.model.nodes.len() > 400);
     }
 }
+
+#[test]
+fn two_conditions_on_one_unknown_must_agree() {
+    // A review (2026-12-25): conflicting values on a shared node were
+    // accepted, the later condition winning without a word.
+    let with = |extra: &str| GOOD.replacen("[[body.load]]", &format!("{extra}\n[[body.load]]"), 1);
+    // The left edge's corner (0, 1) held at ux = 0 and moved by the top edge.
+    let e = err(&with("[[body.bc]]\nedge = \"top\"\nux = 0.1"));
+    assert!(
+        e.contains("body[0].bc[1].ux")
+            && e.contains("(0, 1)")
+            && e.contains("body[0].bc[0] holds at 0e0"),
+        "{e}"
+    );
+    // The same value twice, or another component, is no conflict.
+    for extra in [
+        "[[body.bc]]\nedge = \"bottom\"\nuy = 0.0",
+        "[[body.bc]]\npoint = [0.0, 0.0]\nux = 0.0",
+        "[[body.bc]]\nedge = \"top\"\nuy = 0.0",
+    ] {
+        let s = parse_scene(&with(extra), Path::new("t.toml")).unwrap();
+        build_body(&s, 0, Path::new(".")).unwrap_or_else(|e| panic!("{extra}: {e}"));
+    }
+    // A zero on its own amplitude is still zero; a non-zero value is not.
+    let s = parse_scene(
+        &with("[[body.bc]]\nedge = \"left\"\nux = 0.0\namplitude = [1.0]"),
+        Path::new("t.toml"),
+    )
+    .unwrap();
+    build_body(&s, 0, Path::new(".")).unwrap();
+    let e = err(&with(
+        "[[body.bc]]\nedge = \"right\"\nux = 0.1\n[[body.bc]]\npoint = [2.0, 0.0]\nux = 0.1\namplitude = [0.5]",
+    ));
+    assert!(
+        e.contains("body[0].bc[2].ux") && e.contains("on its own amplitude"),
+        "{e}"
+    );
+}
+
+#[test]
+fn holes_whose_nodes_are_far_finer_than_the_grid_are_refused_naming_the_field() {
+    // A review (2026-12-25): 5000 nodes on a hole in a 41 x 41 grid ran
+    // 51 s to a failed Cholesky; a hole of radius 0.01 with 48 nodes ended
+    // in "is a rigid mode free?" although the supports hold every mode.
+    let plate = |radius: f64, nodes: usize| {
+        format!(
+            r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "plate"
+material = {{ E = 1000.0, nu = 0.25 }}
+[body.geometry]
+shape = "plate_with_hole"
+origin = [0.0, 0.0]
+width = 10.0
+height = 10.0
+nx = 41
+ny = 41
+hole_centre = [5.0, 5.0]
+hole_radius = {radius}
+hole_nodes = {nodes}
+[[body.bc]]
+edge = "left"
+ux = 0.0
+uy = 0.0
+"#
+        )
+    };
+    for (radius, nodes) in [(1.0, 5000), (0.01, 48)] {
+        let e = err(&plate(radius, nodes));
+        assert!(
+            e.contains("body[0].geometry.hole_nodes") && e.contains("times finer than the grid"),
+            "{radius} {nodes}: {e}"
+        );
+    }
+    for (radius, nodes) in [(1.0, 48), (1.0, 500), (0.02, 48)] {
+        let s = parse_scene(&plate(radius, nodes), Path::new("t.toml")).unwrap();
+        build_body(&s, 0, Path::new(".")).unwrap_or_else(|e| panic!("{radius} {nodes}: {e}"));
+    }
+    // The quarter plate's mapped grid: 100001 arc nodes (minutes before),
+    // or a grading that crushes the first ring.
+    let quarter = |arc: usize, grading: f64| {
+        format!(
+            r#"
+[analysis]
+plane = "plane_stress"
+[[body]]
+name = "kirsch"
+material = {{ E = 1000.0, nu = 0.3 }}
+[body.geometry]
+shape = "quarter_plate_with_hole"
+side = 5.0
+hole_radius = 1.0
+arc_nodes = {arc}
+radial_nodes = 25
+grading = {grading}
+[[body.bc]]
+edge = "bottom"
+uy = 0.0
+[[body.bc]]
+edge = "left"
+ux = 0.0
+"#
+        )
+    };
+    let e = err(&quarter(100001, 1.4));
+    assert!(
+        e.contains("body[0].geometry.arc_nodes") && e.contains("longer than wide"),
+        "{e}"
+    );
+    let e = err(&quarter(25, 4.0));
+    assert!(
+        e.contains("body[0].geometry.radial_nodes") && e.contains("longer than wide"),
+        "{e}"
+    );
+    for (arc, grading) in [(25, 1.4), (301, 1.4), (3, 1.0)] {
+        let s = parse_scene(&quarter(arc, grading), Path::new("t.toml")).unwrap();
+        build_body(&s, 0, Path::new(".")).unwrap_or_else(|e| panic!("{arc} {grading}: {e}"));
+    }
+}
+
+#[test]
+fn enumeration_on_more_rows_than_it_takes_names_the_setting() {
+    // A review (2026-12-25): `solver = "enumerate"` on a 21-row contact
+    // LCP ended "invalid setting `n`" with exit 1, naming no scene field.
+    let text = block_scene(21, 0.0, "", "solver = \"enumerate\"");
+    let e = try_simulate(&text, None, lcrpim::simulation::MAX_SD_PASSES).unwrap_err();
+    assert!(matches!(e, Error::Scene { .. }), "{e:?}");
+    let e = e.to_string();
+    assert!(
+        e.contains("contact.solver") && e.contains("step 1") && e.contains("n <= 16, got 21"),
+        "{e}"
+    );
+    // Within the limit it solves.
+    try_simulate(
+        &block_scene(9, 0.0, "", "solver = \"enumerate\""),
+        None,
+        lcrpim::simulation::MAX_SD_PASSES,
+    )
+    .unwrap();
+}
+
+#[test]
+fn a_singular_moment_matrix_names_the_rpim_settings() {
+    // A review (2026-12-25): rpim.q = 100.5 ended "singular RPIM moment
+    // matrix" without naming the settings that made it so.
+    let text = format!("[rpim]\nq = 100.5\n{GOOD}");
+    let s = parse_scene(&text, Path::new("t.toml")).unwrap();
+    let e = build_body(&s, 0, Path::new(".")).unwrap_err().to_string();
+    assert!(e.contains("q = 100.5") && e.contains("`rpim.q`"), "{e}");
+}

@@ -320,7 +320,7 @@ fn a_slender_suspended_strip_on_an_elastic_base_runs() {
     // whole load, 4.0, and the gaps agree far inside their bar.
     let text = std::fs::read_to_string(crate_path("tests/data/scales/strip-on-elastic-base.toml"))
         .unwrap();
-    let adhesive = text.replace("mu = 0.3", "mu = 0.3\na_n = 0.5\na_s = 0.1");
+    let adhesive = text.replace("mu = 0.3", "mu = 0.3\na_n = 0.5\na_s = 0.2");
     assert_ne!(adhesive, text);
     for (what, t) in [("frictional", text), ("adhesive", adhesive)] {
         let r = try_simulate(&t, None, MAX_SD_PASSES).unwrap_or_else(|e| panic!("{what}: {e}"));

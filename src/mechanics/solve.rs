@@ -415,7 +415,7 @@ impl FactorizedStiffness {
             Ok((u, r))
         } else {
             Err(Error::numerical(format!(
-                "relative equilibrium residual {r:.2e} exceeds {MAX_RELATIVE_RESIDUAL:e}: the stiffness is near singular (is a rigid mode free?)"
+                "relative equilibrium residual {r:.2e} exceeds {MAX_RELATIVE_RESIDUAL:e}: the stiffness is near singular"
             )))
         }
     }

@@ -253,7 +253,11 @@ impl ShapeFunctions {
         }
         let z = g.lu().solve(&rhs).ok_or_else(|| {
             Error::numerical(format!(
-                "singular RPIM moment matrix at {x:?} ({n} support nodes)"
+                "singular RPIM moment matrix at {x:?} ({n} support nodes) with the MQ \
+                 basis (r^2 + c^2)^q, q = {}, c = alpha_c d_c, alpha_c = {}, support \
+                 alpha_s = {}: the RPIM settings (`rpim.q`, `rpim.alpha_c`, `rpim.alpha_s`; \
+                 defaults 1.05, 0.1, 2.5) or nodes that crowd the support make it singular",
+                p.q, p.alpha_c, p.alpha_s
             ))
         })?;
         let col = |c: usize| (0..n).map(|i| z[(i, c)]).collect::<Vec<f64>>();

@@ -291,6 +291,8 @@ fn essential_conditions(
     let mut fixed = vec![false; 2 * n];
     let mut base = vec![0.0; 2 * n];
     let mut parts = Vec::new();
+    // Which condition holds each unknown, at what value and on what curve.
+    let mut holder: Vec<Option<(usize, f64)>> = vec![None; 2 * n];
     for (k, bc) in recipe.conditions.iter().enumerate() {
         let mut own = bc.curve.as_ref().map(|curve| AmplitudePart {
             curve: curve.clone(),
@@ -325,13 +327,39 @@ fn essential_conditions(
             for (c, v) in [(0, bc.ux), (1, bc.uy)] {
                 if let Some(v) = v {
                     let d = 2 * i as usize + c;
-                    fixed[d] = true;
-                    // A later condition on the same unknown replaces it.
-                    base[d] = 0.0;
-                    for q in parts.iter_mut() {
-                        let q: &mut AmplitudePart = q;
-                        q.u[d] = 0.0;
+                    let value = v.at(x);
+                    if let Some((j, held)) = holder[d] {
+                        // Two conditions on one unknown must agree: the
+                        // same value on the same curve (or both zero).
+                        let same_curve = recipe.conditions[j].curve == bc.curve;
+                        if !(held == value && (same_curve || value == 0.0)) {
+                            let u = ["ux", "uy"][c];
+                            return Err(Error::scene(
+                                format!("{p}.bc[{k}].{u}"),
+                                format!(
+                                    "prescribes {u} = {value:e}{} at node {i} ({}, {}) of body \
+                                     '{name}', which {p}.bc[{j}] holds at {held:e}{}: two \
+                                     conditions on one unknown must agree (remove one, or \
+                                     leave the shared node to one of them)",
+                                    if bc.curve.is_some() {
+                                        " on its own amplitude"
+                                    } else {
+                                        ""
+                                    },
+                                    x[0],
+                                    x[1],
+                                    if recipe.conditions[j].curve.is_some() {
+                                        " on its own amplitude"
+                                    } else {
+                                        ""
+                                    },
+                                ),
+                            ));
+                        }
+                        continue;
                     }
+                    holder[d] = Some((k, value));
+                    fixed[d] = true;
                     match own.as_mut() {
                         Some(q) => q.u[d] = v.at(x),
                         None => base[d] = v.at(x),

@@ -354,6 +354,25 @@ fn validate_interface(
         }
         finite(&format!("{f}.{k}"), v)?;
     }
+    // The law's cone |tau_s| <= a_s + mu tau_n closes at the tension
+    // a_s / mu: a bonded pair can never reach a larger a_n, and the LCP of
+    // a pair that opens (tau_n = -a_n, Eq. 3.9) has no solution.
+    if it.mu > 0.0 && it.a_n > 0.0 && it.mu * it.a_n > it.a_s * (1.0 + 1e-12) {
+        return Err(Error::scene(
+            format!("{f}.a_n"),
+            format!(
+                "a_n = {} exceeds a_s / mu = {} / {} = {:e}: the friction limit \
+                 |tau_s| <= a_s + mu tau_n closes at the tension a_s / mu, so no state of \
+                 the law carries more, and a bonded pair that opens (at the tension a_n) \
+                 has none; set a_n <= a_s / mu (the same law), or a_s >= mu a_n = {:e}",
+                it.a_n,
+                it.a_s,
+                it.mu,
+                it.a_s / it.mu,
+                it.mu * it.a_n
+            ),
+        ));
+    }
     finite(&format!("{f}.gap"), it.gap)?;
     if let Some(g) = it.max_gap {
         // A search radius: a negative one read as no pair at all, and the

@@ -257,7 +257,9 @@ fn solve_elastic(
                 .model
                 .factorize_checked(b.fixed.clone(), check)
                 .map_err(named)?;
-            let (u, residual) = fk.solve_checked(&f, &up).map_err(named)?;
+            let (u, residual) = fk
+                .solve_checked(&f, &up)
+                .map_err(|e| named(b.model.explain_near_singular(e)))?;
             let ku = fk.stiffness().mul_vec(&u);
             let report = summary::LinearSolverReport::of(&b.model.name, &fk);
             Ok::<_, Error>((u, ku, residual, report))

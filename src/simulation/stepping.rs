@@ -414,7 +414,7 @@ fn solve_step(
             load.rigid_force = rigid_force.clone();
             let r = driver
                 .step(&load, solver, cross)
-                .map_err(|source| Error::Step { step, source })?;
+                .map_err(|source| step_error(step, source))?;
             accepted_any |= r.lcp.as_ref().is_some_and(|l| l.accepted_by_residual);
             judged_any |= r.lcp.as_ref().is_some_and(|l| l.judged_on_run_scale);
             let u = r.u_increment.clone();
@@ -516,5 +516,20 @@ fn step_load(
         rigid_gap,
         free_response: Some(free),
         rigid_force: Vec::new(),
+    }
+}
+
+/// A step's contact failure as the run reports it: a setting the LCP crate
+/// refuses for this step's problem (`enumerate` on more rows than it
+/// takes) is the scene's `contact.solver`, input the user must change.
+fn step_error(step: usize, source: crate::error::ContactError) -> Error {
+    match source {
+        crate::error::ContactError::Lcp(lcp::LcpError::InvalidSetting { field, reason }) => {
+            Error::scene(
+                "contact.solver",
+                format!("step {step}: the LCP method refuses its problem ({field}: {reason})"),
+            )
+        }
+        source => Error::Step { step, source },
     }
 }

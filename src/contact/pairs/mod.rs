@@ -396,11 +396,33 @@ pub fn build_pairs_on(
         PairScheme::Tributary => tributary::pairs(&setting)?,
         PairScheme::Dual => dual::pairs(&setting)?,
     };
-    pairs.sort_by(|a, b| {
-        let key = |p: &ContactPair| p.x[0] * p.normal[1] - p.x[1] * p.normal[0];
-        key(a).total_cmp(&key(b))
-    });
+    sort_along_slave_edge(&mut pairs, sb, se);
     Ok(pairs)
+}
+
+/// Orders the pairs along the slave edge (its arc length, a geometric
+/// order that units and round-off do not change), in the direction of
+/// `x x n` (the position across the normal: left to right along a floor
+/// whose normal points up). Before, `x x n` alone was the key: on a closed
+/// loop it ties on mirror points (`c x n` of a circle about `c`), and which
+/// of the two came first changed with the units (a review, 2026-12-25).
+fn sort_along_slave_edge(pairs: &mut [ContactPair], sb: &BodyModel, se: usize) {
+    let arc = ArcMap::new(&sb.domain, se);
+    let mut keyed: Vec<(f64, ContactPair)> = pairs
+        .iter()
+        .map(|p| (arc.of_point(&sb.domain, se, p.x), p.clone()))
+        .collect();
+    keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let across = |p: &ContactPair| p.x[0] * p.normal[1] - p.x[1] * p.normal[0];
+    if let (Some(first), Some(last), None) = (keyed.first(), keyed.last(), arc.perimeter) {
+        let (a, b) = (across(&first.1), across(&last.1));
+        if a - b > 1e-9 * (a.abs() + b.abs() + arc.total) {
+            keyed.reverse();
+        }
+    }
+    for (slot, (_, p)) in pairs.iter_mut().zip(keyed) {
+        *slot = p;
+    }
 }
 
 /// A deformable side is the slave for being finer only where its mean node

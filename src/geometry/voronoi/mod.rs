@@ -180,24 +180,24 @@ impl Cells {
         })
     }
 
-    /// The largest ratio of the long to the short side of a cell's
-    /// bounding box (1 for square cells).
+    /// The largest ratio of a cell's length to its width, measured without
+    /// a direction: its diameter (the longest distance between two of its
+    /// vertices) over its mean width across it (area / diameter), at least
+    /// 1 (2 for a square, about `l / w` for an `l x w` sliver).
     pub fn largest_aspect_ratio(&self) -> f64 {
         self.cells
             .iter()
             .map(|c| {
-                let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-                for e in &c.edges {
-                    for p in [self.points[e.a as usize], self.points[e.b as usize]] {
-                        for k in 0..2 {
-                            lo[k] = lo[k].min(p[k]);
-                            hi[k] = hi[k].max(p[k]);
-                        }
+                let vertices: Vec<Point> =
+                    c.edges.iter().map(|e| self.points[e.a as usize]).collect();
+                let mut diameter2: f64 = 0.0;
+                for (i, p) in vertices.iter().enumerate() {
+                    for q in &vertices[i + 1..] {
+                        diameter2 = diameter2.max((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2));
                     }
                 }
-                let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
-                if w > 0.0 && h > 0.0 {
-                    (w / h).max(h / w)
+                if c.area > 0.0 {
+                    (diameter2 / c.area).max(1.0)
                 } else {
                     1.0
                 }

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::checks::{check_rectangle, edges_with_hole};
+use super::checks::{check_rectangle, edges_with_hole, MAX_CELL_ASPECT};
 use super::GeometryKind;
 use crate::error::Error;
 use crate::geometry::nodes::{self, NodeSet};
@@ -28,6 +28,24 @@ impl GeometryKind for PlateWithHole {
         finite(&format!("{g}.hole_centre[1]"), self.hole_centre[1])?;
         positive(&format!("{g}.hole_radius"), self.hole_radius)?;
         at_least(&format!("{g}.hole_nodes"), self.hole_nodes, 8)?;
+        // The ring of hole nodes meets the grid across a band about half a
+        // grid spacing wide: its cells are grid spacing / arc spacing times
+        // longer than wide, the rectangle's limit of cell shape applies.
+        let arc = 2.0 * std::f64::consts::PI * self.hole_radius / self.hole_nodes as f64;
+        let grid = (self.width / (self.nx - 1) as f64).min(self.height / (self.ny - 1) as f64);
+        if grid / arc > MAX_CELL_ASPECT {
+            return Err(Error::scene(
+                format!("{g}.hole_nodes"),
+                format!(
+                    "the hole's node spacing 2 pi hole_radius / hole_nodes = {arc:.3e} is \
+                     {:.1e} times finer than the grid spacing {grid:.3e}: the cells between \
+                     the hole and the grid would be that much longer than wide, and RPIM \
+                     supports sized by the short spacing leave K a mechanism; at most \
+                     {MAX_CELL_ASPECT} (fewer hole_nodes, or a finer grid)",
+                    grid / arc
+                ),
+            ));
+        }
         Ok(())
     }
 

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::checks::edges_with_hole;
+use super::checks::{edges_with_hole, MAX_CELL_ASPECT};
 use super::GeometryKind;
 use crate::error::Error;
 use crate::geometry::nodes::{self, NodeSet};
@@ -17,6 +17,49 @@ pub(super) struct QuarterPlateWithHole {
     pub(super) arc_nodes: usize,
     pub(super) radial_nodes: usize,
     pub(super) grading: f64,
+}
+
+impl QuarterPlateWithHole {
+    /// The mapped grid's cells at the hole and at the outer edges, on the
+    /// shortest and the longest ray, are at most [`MAX_CELL_ASPECT`] times
+    /// longer than wide (the rectangle's limit: RPIM supports sized by the
+    /// short spacing leave `K` a mechanism beyond it).
+    fn check_cell_shape(&self, g: &str) -> Result<(), Error> {
+        let (m, n) = ((self.arc_nodes - 1) as f64, (self.radial_nodes - 1) as f64);
+        let tangential_at_hole = 0.5 * std::f64::consts::PI * self.hole_radius / m;
+        let tangential_at_edge = 2.0 * self.side / m;
+        let first = (1.0 / n).powf(self.grading);
+        let last = 1.0 - ((n - 1.0) / n).powf(self.grading);
+        for ray in [
+            self.side - self.hole_radius,
+            std::f64::consts::SQRT_2 * self.side - self.hole_radius,
+        ] {
+            for (radial, tangential) in [
+                (ray * first, tangential_at_hole),
+                (ray * last, tangential_at_edge),
+            ] {
+                let aspect = (radial / tangential).max(tangential / radial);
+                if aspect > MAX_CELL_ASPECT || !aspect.is_finite() {
+                    let (field, short) = if tangential < radial {
+                        ("arc_nodes", "along the arcs")
+                    } else {
+                        ("radial_nodes", "along the rays")
+                    };
+                    return Err(Error::scene(
+                        format!("{g}.{field}"),
+                        format!(
+                            "the mapped grid's cells are {aspect:.1e} times longer than wide \
+                             (spacing {radial:.3e} along a ray, {tangential:.3e} along the \
+                             arc), the short one {short}: RPIM supports sized by it leave K a \
+                             mechanism; at most {MAX_CELL_ASPECT} (choose arc_nodes, \
+                             radial_nodes and grading so that the cells are nearly square)"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 impl GeometryKind for QuarterPlateWithHole {
@@ -39,7 +82,7 @@ impl GeometryKind for QuarterPlateWithHole {
         }
         at_least(&format!("{g}.radial_nodes"), self.radial_nodes, 2)?;
         positive(&format!("{g}.grading"), self.grading)?;
-        Ok(())
+        self.check_cell_shape(g)
     }
 
     fn domain_and_nodes(&self, _base: &Path) -> Result<(Domain, NodeSet), Error> {
