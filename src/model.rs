@@ -303,7 +303,7 @@ impl BodyModel {
     /// `e` with the reason of a near-singular `K` appended when `e` is the
     /// direct solve's residual refusal: the rigid modes were checked held
     /// before the factorisation, so a mechanism of the discretisation is
-    /// left ([`Self::mechanism_hint`]).
+    /// left (cells so elongated that the supports do not couple the nodes).
     pub fn explain_near_singular(&self, e: Error) -> Error {
         match e {
             Error::Numerical(m) if m.starts_with("relative equilibrium residual") => {
