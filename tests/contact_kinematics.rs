@@ -353,3 +353,39 @@ fn blocks_on_a_foundation_of_about_their_spacing_stay_out_of_it() {
         assert!(matches!(o, Ok(v) if v < 1.0), "{nodes:?} {shape:?}: {o:?}");
     }
 }
+
+#[test]
+fn a_rigid_body_turned_about_a_distant_point_presses_where_the_rotation_puts_it() {
+    // A review (2026-12-25): detection placed a rotated rigid master by its
+    // translation only, so the rotation's sweep at the contact (0.3 for a
+    // disk turned by 0.003 about a point 100 above it; 0.02 for a punch
+    // turned by 0.005 about a point 4.25 above its face) entered the gaps
+    // linearly at the old foot points. The disk pressed 2.80 against its
+    // placed twin's 0.416, its closed pairs 0.04 from it; the punch's peak
+    // read 4.00 against 6.91, whatever the lever arm. The twins are the
+    // bodies mapped by the small rotation's linear map; the rotated runs
+    // keep the master's normals of before the rotation (small rotation),
+    // so they agree to O(theta) of the answer, not to round-off.
+    for (rotated, placed) in [
+        ("disk-rotated-far.toml", "disk-placed-far.toml"),
+        ("punch-rotated-far.toml", "punch-rotated-placed.toml"),
+    ] {
+        let (a, b) = (run(&data(rotated)), run(&data(placed)));
+        let force = |r: &Results| r.summary.steps[0].normal_force[0];
+        let (fa, fb) = (force(&a), force(&b));
+        let ((pa, _), (pb, _)) = (peak(&a), peak(&b));
+        println!("{rotated}: force {fa} (twin {fb}), peak {pa} (twin {pb})");
+        assert!(
+            (fa - fb).abs() < 5e-3 * fb,
+            "{rotated}: force {fa}, twin {fb}"
+        );
+        assert!(
+            (pa - pb).abs() < 1e-2 * pb,
+            "{rotated}: peak {pa}, twin {pb}"
+        );
+        // Every loaded pair touches the body it presses, found without
+        // the pairs' rows.
+        let loaded = a.summary.steps[0].checks.loaded_gap.value;
+        assert!(loaded < 1.0, "{rotated}: {loaded}");
+    }
+}

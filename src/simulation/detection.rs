@@ -33,7 +33,7 @@ pub const MAX_DETECTION_PASSES: usize = 12;
 const SAME_RTOL: f64 = 1e-12;
 
 /// Whether the run needs detection: an interface with a search radius
-/// (`max_gap`) or finite sliding, a rigid body that moves or a
+/// (`max_gap`) or finite sliding, a rigid body that moves or turns, or a
 /// force-controlled one.
 /// Otherwise the pairs, built once
 /// on the reference geometry, are those of every configuration.
@@ -43,12 +43,14 @@ pub fn needed(problem: &Problem, steps: &[(f64, Vec<RigidMove>)]) -> bool {
         .iter()
         .any(|i| i.max_gap.is_some() || i.finite_sliding)
         || problem.rigids.iter().any(|r| !r.free.is_empty())
-        || steps
-            .iter()
-            .any(|s| s.1.iter().any(|m| m.displacement != [0.0, 0.0]))
+        || steps.iter().any(|s| {
+            s.1.iter()
+                .any(|m| m.displacement != [0.0, 0.0] || m.rotation != 0.0)
+        })
 }
 
-/// The rigid bodies' domains translated by `shift` (one per rigid body).
+/// The rigid bodies' domains translated by `shift` (one per rigid body:
+/// `SceneOutlines::detection_shift`).
 pub fn moved(domains: &[Domain], shift: &[Point]) -> Vec<Domain> {
     domains
         .iter()

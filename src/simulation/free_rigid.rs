@@ -280,16 +280,18 @@ fn contact_load_on(
 }
 
 /// `rigid_total` less the part of the rigid bodies' rotations so far
-/// (`rotation`, scene order): the shifts detection sees, which moves the
-/// masters by their translations only (the small rotation enters the gaps
-/// of the pairs in use linearly).
+/// (`rotation` about the contact centres, whose translation is `about`,
+/// scene order: [`SceneOutlines::turn_about_contact`]): the shifts
+/// detection sees, which moves the masters by
+/// [`SceneOutlines::detection_shift`] (the small rotation about the contact
+/// centre enters the gaps of the pairs in use linearly).
 pub(crate) fn translation_part(
     problem: &Problem,
     interfaces: &[Vec<ContactPair>],
     rigid_total: &[[f64; 2]],
-    rotation: &[f64],
+    (rotation, about): (&[f64], &[[f64; 2]]),
 ) -> Vec<[f64; 2]> {
-    let turns = turns(problem, rotation, &[]);
+    let turns = turns(problem, rotation, about);
     if turns.is_empty() {
         return rigid_total.to_vec();
     }

@@ -340,10 +340,26 @@ const REFINE_PIECES: usize = 16;
 fn refined_depth(
     bb: &BoundarySamples,
     b: usize,
-    (l, i): (usize, usize),
+    near: (usize, usize),
     p: Point,
     deformed_at: &DeformedAt<'_>,
 ) -> f64 {
+    match refined_distance(bb, b, near, p, deformed_at) {
+        (d, true) => d,
+        _ => 0.0,
+    }
+}
+
+/// The distance from `p` to body `b`'s RPIM surface around the sample
+/// interval `near` ([`refined_depth`]) and whether `p` is on its interior
+/// side; `INFINITY` when the surface cannot be evaluated.
+fn refined_distance(
+    bb: &BoundarySamples,
+    b: usize,
+    (l, i): (usize, usize),
+    p: Point,
+    deformed_at: &DeformedAt<'_>,
+) -> (f64, bool) {
     let ring = &bb.loops[l];
     let n = ring.len();
     let mut best = (f64::INFINITY, true);
@@ -354,7 +370,7 @@ fn refined_depth(
             let f = k as f64 / REFINE_PIECES as f64;
             let x = [xa[0] + f * (xb[0] - xa[0]), xa[1] + f * (xb[1] - xa[1])];
             let Some(y) = deformed_at(b, x) else {
-                return f64::INFINITY;
+                return (f64::INFINITY, true);
             };
             if let Some(a) = prev {
                 let q = closest_on_segment(a, y, p);
@@ -367,10 +383,7 @@ fn refined_depth(
             prev = Some(y);
         }
     }
-    match best {
-        (d, true) => d,
-        _ => 0.0,
-    }
+    best
 }
 
 /// The sample of any body inside any other whose depth is the largest
@@ -423,6 +436,93 @@ pub fn worst_overlap(
         }
     }
     worst
+}
+
+/// A pair's slave point that carries compression, for [`worst_loaded_gap`].
+#[derive(Debug, Clone)]
+pub struct LoadedPoint {
+    /// The slave body (index among the deformable bodies).
+    pub slave: usize,
+    /// The other body (index among all bodies: deformable, then rigid).
+    pub master: usize,
+    /// The point in the slave's reference geometry.
+    pub x: Point,
+    /// `interface 'base' pair 3`, for the message.
+    pub label: String,
+}
+
+/// Pairs carrying compression below this fraction of the step's largest
+/// are not asked to touch (the edge of a contact zone, where the pressure
+/// falls to zero).
+pub const LOADED_FRACTION: f64 = 1e-3;
+
+/// The loaded pair whose slave point, where the displacements put it, is
+/// farthest from the other body's deformed outline (outside it), over the
+/// overlap check's bar there: a pair that carries compression must touch,
+/// whatever its rows say. It does not use the pairs' rows: a pair built
+/// on a master that is not where the motions put it (a rotation's lever
+/// arm left out of detection, a review of 2026-12-25: closed pairs 0.04
+/// from the disk they were said to press) is found here.
+pub fn worst_loaded_gap(
+    bodies: &[BoundarySamples],
+    outlines: &[DeformedOutline],
+    (deformation_bar, floor): (f64, f64),
+    loaded: &[LoadedPoint],
+    deformed_at: &DeformedAt<'_>,
+) -> Overlap {
+    let mut worst = Overlap::default();
+    for lp in loaded {
+        let (Some(ob), Some(bb)) = (outlines.get(lp.master), bodies.get(lp.master)) else {
+            continue;
+        };
+        // A tributary pair's point is its tributary's centroid, off a
+        // curved slave surface by its sag: the surface point nearest it is
+        // the slave's.
+        let x = bodies
+            .get(lp.slave)
+            .map_or(lp.x, |sb| nearest_on_reference(sb, lp.x));
+        let Some(p) = deformed_at(lp.slave, x) else {
+            continue;
+        };
+        if ob.contains(p) {
+            continue;
+        }
+        let (mut gap, h, sag, near) = ob.distance(p);
+        let bar = deformation_bar.min(SPACING_RTOL * h) + sag + floor;
+        if !bb.rigid && gap > REFINE_FRACTION * bar {
+            let (surface, inside) = refined_distance(bb, lp.master, near, p, deformed_at);
+            if surface.is_finite() {
+                gap = if inside { 0.0 } else { surface };
+            }
+        }
+        if gap / bar > worst.ratio {
+            worst = Overlap {
+                ratio: gap / bar,
+                at: Some(format!(
+                    "{} (slave point ({:.6}, {:.6}), reference ({:.6}, {:.6})) carries \
+                     compression {gap:.3e} away from body '{}' (bar {bar:.3e})",
+                    lp.label, p[0], p[1], x[0], x[1], bb.name
+                )),
+            };
+        }
+    }
+    worst
+}
+
+/// The point of body `b`'s reference outline (the chords between its
+/// samples) nearest `x`.
+fn nearest_on_reference(b: &BoundarySamples, x: Point) -> Point {
+    let mut best = (f64::INFINITY, x);
+    for l in &b.loops {
+        for i in 0..l.len() {
+            let q = closest_on_segment(l[i].x, l[(i + 1) % l.len()].x, x);
+            let d2 = (q[0] - x[0]).powi(2) + (q[1] - x[1]).powi(2);
+            if d2 < best.0 {
+                best = (d2, q);
+            }
+        }
+    }
+    best.1
 }
 
 /// Whether `p` lies inside `loops` (even-odd rule, a ray towards `+x`),

@@ -13,7 +13,7 @@ use crate::simulation::equilibrium::{
     equilibrium_residuals, resolvable, without_translation, EquilibriumScales, EQUILIBRIUM_RTOL,
 };
 use crate::simulation::free_rigid::rigid_body_steps;
-use crate::simulation::overlap::SceneOutlines;
+use crate::simulation::overlap::{LoadedPoint, SceneOutlines, LOADED_FRACTION};
 use crate::simulation::pairing::PairMap;
 use crate::simulation::pairing::{split_by_body, Pairing};
 use crate::simulation::suspension::FactorisedBodies;
@@ -79,7 +79,14 @@ pub(super) fn verified(
         check_scales,
     );
     let models: Vec<&crate::model::BodyModel> = built.iter().map(|b| &b.model).collect();
-    checks.overlap = outlines.check((&models, &u_bodies), length, check_scales);
+    let loaded = loaded_points(
+        problem,
+        (&pairing.interfaces, results),
+        outlines,
+        crate::simulation::verify::LAW_RTOL * check_scales.traction,
+    );
+    (checks.overlap, checks.loaded_gap) =
+        outlines.check_with_pairs((&models, &u_bodies), length, check_scales, &loaded);
     let rigid_bodies = rigid_body_steps(
         problem,
         k,
@@ -148,4 +155,42 @@ fn step_checks(
         );
     }
     checks
+}
+
+/// The pairs that carry compression above `LOADED_FRACTION` of the step's
+/// largest and above `floor` (the law checks' round-off of tractions), as
+/// points of their slave bodies facing the other body.
+fn loaded_points(
+    problem: &Problem,
+    (interfaces, results): (&[Vec<ContactPair>], &[PairResult]),
+    outlines: &SceneOutlines,
+    floor: f64,
+) -> Vec<LoadedPoint> {
+    let largest = results.iter().map(|r| r.pressure).fold(0.0, f64::max);
+    let threshold = (LOADED_FRACTION * largest).max(floor);
+    let mut loaded = Vec::new();
+    let mut g = 0;
+    for (it, pairs) in problem.interfaces.iter().zip(interfaces) {
+        for (k, p) in pairs.iter().enumerate() {
+            let pressure = results.get(g).map_or(0.0, |r| r.pressure);
+            g += 1;
+            if pressure.is_nan() || pressure <= threshold {
+                continue;
+            }
+            let (slave, master) = if p.slave_is_body2 {
+                (&it.body2, &it.body1)
+            } else {
+                (&it.body1, &it.body2)
+            };
+            if let (Some(s), Some(m)) = (outlines.index_of(slave), outlines.index_of(master)) {
+                loaded.push(LoadedPoint {
+                    slave: s,
+                    master: m,
+                    x: p.x,
+                    label: format!("interface '{}' pair {k}", it.name),
+                });
+            }
+        }
+    }
+    loaded
 }

@@ -330,20 +330,21 @@ fn solve_with_detection(
             return Ok((solved.0, solved.1, solved.2, detection_passes));
         }
         // The pairs of the configuration reached.
-        let masters = detection::moved(rigid, outlines.rigid_shift());
+        let masters = detection::moved(rigid, &outlines.detection_shift());
         let candidates = build_interfaces(
             problem,
             built,
             (&masters, &bodies.offsets),
             Some(p.driver.u.as_slice()),
         )?;
-        let rotation = outlines.rigid_rotation();
-        // The masters are moved by their translations: the rotations so
-        // far enter the candidates' gaps linearly, as the pairs' in use.
-        let turned = rigid_gaps(problem, &candidates, &turns(problem, &rotation, &[]));
+        let (rotation, about) = (outlines.rigid_rotation(), outlines.turn_about_contact());
+        // The masters are moved by their translations and their rotations'
+        // motion at their contact centres: the rotations so far about those
+        // enter the candidates' gaps linearly, as the pairs' in use.
+        let turned = rigid_gaps(problem, &candidates, &turns(problem, &rotation, &about));
         let taken = detection::in_contact(&p.interfaces, (&candidates, &turned), &p.driver.u);
         let next = within_search(problem, candidates, &taken);
-        let seen = translation_part(problem, &p.interfaces, rigid_total, &rotation);
+        let seen = translation_part(problem, &p.interfaces, rigid_total, (&rotation, &about));
         if detection::same_pairing(&p.interfaces, &seen, &next, length) {
             return Ok((solved.0, solved.1, solved.2, detection_passes));
         }
@@ -370,13 +371,32 @@ fn solve_with_detection(
         // and, for a force-controlled body, back by this pass's
         // translation (the next pass solves its own); in the tangent, the
         // step's prescribed motion (the slip it drives).
+        // As moves about the reference points `c`, evaluated where the
+        // pairs are: the start placement `d_0 + theta_0 e_z x (x - D - c)`
+        // at the material point `x - D` of the master placed by `D`, less
+        // `D`: the translation `d_0 - D - theta_0 e_z x D`.
+        let start_rotation = placement_start.rotation();
+        let at_contact = outlines.taken_at_contact();
         let back: Vec<[f64; 2]> = placement_start
             .shift
             .iter()
-            .zip(outlines.rigid_shift())
-            .map(|(to, from)| [to[0] - from[0], to[1] - from[1]])
+            .zip(outlines.detection_shift())
+            .zip(&start_rotation)
+            .zip(&at_contact)
+            .map(|(((to, from), theta), at)| {
+                if !at {
+                    return [to[0] - from[0], to[1] - from[1]];
+                }
+                let lever = crate::simulation::overlap::rigid_displacement(
+                    [0.0; 2],
+                    *theta,
+                    [0.0; 2],
+                    [-from[0], -from[1]],
+                );
+                [to[0] - from[0] + lever[0], to[1] - from[1] + lever[1]]
+            })
             .collect();
-        let back = turns(problem, &placement_start.rotation(), &back);
+        let back = turns(problem, &start_rotation, &back);
         *rigid_gap = rigid_gaps(problem, &found.interfaces, &back)
             .into_iter()
             .zip(rigid_gaps(problem, &found.interfaces, moves))

@@ -81,6 +81,12 @@ pub struct StepChecks {
     /// the displacements alone without the pairs
     /// (`simulation::overlap`), over its bar (fails above 1).
     pub overlap: Worst,
+    /// The farthest slave point of a pair that carries compression (over
+    /// `overlap::LOADED_FRACTION` of the step's largest) from the other
+    /// body, found from the displacements and the outlines without the
+    /// pair's rows (`simulation::overlap::worst_loaded_gap`), over the
+    /// overlap check's bar (fails above 1).
+    pub loaded_gap: Worst,
     /// The largest slide of a closed pair between two deformable bodies
     /// with small sliding (its tangential relative displacement from the
     /// reference, through its row), over the larger of its length and
@@ -123,6 +129,14 @@ impl StepChecks {
             .chain(balance.into_iter().filter_map(|c| fails(c, BALANCE_RTOL)))
             .chain(fails(
                 ("a body inside another (depth over its bar)", &self.overlap),
+                1.0,
+            ))
+            .chain(fails(
+                (
+                    "a pair carrying compression apart from the body it presses (its \
+                     distance over its bar)",
+                    &self.loaded_gap,
+                ),
                 1.0,
             ))
             .chain(fails(
