@@ -389,3 +389,34 @@ fn a_rigid_body_turned_about_a_distant_point_presses_where_the_rotation_puts_it(
         assert!(loaded < 1.0, "{rotated}: {loaded}");
     }
 }
+
+#[test]
+fn finite_sliding_whose_passes_settle_slowly_is_taken_when_settled() {
+    // A review (2026-12-25): both ended "the contact pairs still change
+    // after 12 detection passes": the block's passes converge by a tenth
+    // a pass (5.4e-12 at the 12th), the suspended disk's stall at 4.4e-12
+    // (the round-off of its alpha_sd passes). Both carry the applied load,
+    // and the disk's pressure is Hertz's.
+    for (name, load) in [
+        ("block-overhang-finite.toml", 1.0),
+        ("disk-pressed-finite.toml", 0.1),
+    ] {
+        let r = run(&data(name));
+        let step = &r.summary.steps[0];
+        assert!(
+            (step.normal_force[0] - load).abs() < 1e-3 * load,
+            "{name}: {}",
+            step.normal_force[0]
+        );
+        assert!(step.checks.loaded_gap.value < 1.0 && step.checks.overlap.value < 1.0);
+        if let Some(fit) = &step.profiles[0].hertz_fit {
+            let formula = step.profiles[0].hertz_formula.as_ref().unwrap();
+            assert!(
+                (fit.peak - formula.peak).abs() < 0.02 * formula.peak,
+                "{name}: {} against {}",
+                fit.peak,
+                formula.peak
+            );
+        }
+    }
+}

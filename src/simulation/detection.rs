@@ -124,6 +124,68 @@ pub fn same_pairing(
     true
 }
 
+/// A pairing that still changes after the last detection pass is taken
+/// when it changes by less than this: its slave nodes the same, and its
+/// rows (relative to their largest coefficient) and gaps (relative to the
+/// length scale) within it of the pairing the pass solved with. A
+/// deformable master's rows move with the displacements (finite sliding),
+/// and the passes converge on them linearly (a tenth per pass on a block
+/// overhanging its foundation's end: 5.4e-12 at the 12th pass) or stall at
+/// the round-off of a suspended body's solves (4.4e-12 for a half-disk
+/// pressed by a pressure): both were refused (a review, 2026-12-25).
+pub const SETTLED_RTOL: f64 = 1e-9;
+
+/// How the pairing `next` differs from `current` (with `current`'s rigid
+/// shifts, as [`same_pairing`]): `None` when their slave nodes differ,
+/// else the largest relative change of a row or a gap and where.
+pub fn pairing_change(
+    interfaces: &[&str],
+    (current, rigid_total): (&[Vec<ContactPair>], &[[f64; 2]]),
+    next: &[Vec<ContactPair>],
+    length: f64,
+) -> Result<(f64, String), String> {
+    let row_change = |a: &[(usize, f64)], b: &[(usize, f64)]| {
+        let scale = a.iter().chain(b).fold(0.0_f64, |m, e| m.max(e.1.abs()));
+        if a.len() != b.len() || a.iter().zip(b).any(|(x, y)| x.0 != y.0) {
+            return f64::INFINITY;
+        }
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x.1 - y.1).abs() / scale.max(f64::MIN_POSITIVE))
+            .fold(0.0, f64::max)
+    };
+    let mut worst = (0.0_f64, String::new());
+    let mut g = 0;
+    for ((cur, nxt), name) in current.iter().zip(next).zip(interfaces) {
+        let nodes = |ps: &[ContactPair]| ps.iter().map(|p| p.slave_node).collect::<Vec<_>>();
+        if nodes(cur) != nodes(nxt) {
+            return Err(format!(
+                "interface '{name}': its pairs' slave nodes change ({} pairs, then {})",
+                cur.len(),
+                nxt.len()
+            ));
+        }
+        for (k, (c, n)) in cur.iter().zip(nxt).enumerate() {
+            let shift = rigid_total.get(g).map_or(0.0, |s| s[0]);
+            g += 1;
+            let gap = (c.rows.gap0 + shift - n.rows.gap0).abs() / length;
+            let rows = row_change(&c.rows.normal, &n.rows.normal)
+                .max(row_change(&c.rows.tangential, &n.rows.tangential));
+            let change = gap.max(rows);
+            if change > worst.0 || (change.is_nan() && !worst.0.is_nan()) {
+                worst = (
+                    change,
+                    format!(
+                        "interface '{name}' pair {k}: its rows change by {rows:.1e} of their \
+                         largest coefficient, its gap by {gap:.1e} of the length scale"
+                    ),
+                );
+            }
+        }
+    }
+    Ok(worst)
+}
+
 /// Per interface and slave node, the model index of its pair in the
 /// pairing `current` (supported pairs have none): where a pair's history
 /// is found in results over `current`'s model pairs.

@@ -349,10 +349,22 @@ fn solve_with_detection(
             return Ok((solved.0, solved.1, solved.2, detection_passes));
         }
         if detection_passes >= detection::MAX_DETECTION_PASSES {
+            let names: Vec<&str> = problem.interfaces.iter().map(|i| i.name.as_str()).collect();
+            let change = detection::pairing_change(&names, (&p.interfaces, &seen), &next, length);
+            if let Ok((c, _)) = &change {
+                if *c <= detection::SETTLED_RTOL {
+                    return Ok((solved.0, solved.1, solved.2, detection_passes));
+                }
+            }
+            let what = match change {
+                Ok((c, at)) => format!("{at} ({c:.1e}, over {:e})", detection::SETTLED_RTOL),
+                Err(nodes) => nodes,
+            };
             return Err(Error::numerical(format!(
                 "step {}: the contact pairs still change after {} detection passes \
                  (the pairs found on the deformed configuration differ from those \
-                 solved with)",
+                 solved with): {what}; smaller steps, or `max_gap` on the interface, \
+                 keep them",
                 k + 1,
                 detection::MAX_DETECTION_PASSES
             )));
