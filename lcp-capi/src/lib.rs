@@ -269,6 +269,7 @@ unsafe fn solve_into(
     let Some(nn) = n.checked_mul(n) else {
         return Err(bad(format!("n * n overflows for n = {n}")));
     };
+    lcp::check_dense_memory(n).map_err(|e| bad(e.to_string()))?;
     // SAFETY: `out` is checked; reading the caller's two pointers.
     let (z_out, w_out) = unsafe { ((*out).z, (*out).w) };
     check_output(z_out, n, "out->z")?;

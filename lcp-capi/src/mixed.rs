@@ -152,6 +152,11 @@ pub unsafe extern "C" fn lcp_solve_mlcp(
                 )))
             }
         };
+        let total = n
+            .checked_add(m)
+            .ok_or_else(|| bad(format!("n + m overflows for n = {n}, m = {m}")))?;
+        area(total, total, "the MLCP's matrix")?;
+        lcp::check_dense_memory(total).map_err(|e| bad(e.to_string()))?;
         // SAFETY: `out` is checked by `guarded`.
         let (v_out, w_out) = unsafe { ((*out).z, (*out).w) };
         check_output(u_out, n, "u_out")?;
@@ -245,6 +250,10 @@ pub unsafe extern "C" fn lcp_solve_boxed(
         if n == 0 {
             return Err(bad("n = 0: the problem is empty"));
         }
+        // The size before the pointers: `n * n` that overflows is the
+        // cause, not the outputs' overlap it would imply.
+        area(n, n, "M")?;
+        lcp::check_dense_memory(n).map_err(|e| bad(e.to_string()))?;
         // SAFETY: `out` is checked by `guarded`.
         let (z_out, w_out) = unsafe { ((*out).z, (*out).w) };
         check_output(z_out, n, "out->z")?;

@@ -181,10 +181,22 @@ fn n_zero_and_overflowing_n_are_bad_input() {
     let status = solve(usize::MAX, &M2, &Q2, None, &mut out);
     assert_eq!(status, LCP_STATUS_BAD_INPUT);
     assert!(last_error().contains("overflows"), "{}", last_error());
-    // n * n fits but n * n doubles do not fit in memory.
-    let status = solve(1 << 31, &M2, &Q2, None, &mut out);
-    assert_eq!(status, LCP_STATUS_BAD_INPUT);
-    assert!(last_error().contains("do not fit"), "{}", last_error());
+    // n * n fits but n * n doubles do not fit in memory; and n = 100,000
+    // (80 GB of M), which the caller may hold (mapped lazily) but the
+    // solver's copies would not fit: a failed allocation aborted the
+    // process (a review, 2026-12-25). Refused before any read.
+    for n in [1 << 31, 100_000] {
+        if n == 100_000 && lcp::memory_limit().is_none() {
+            continue; // nothing to refuse it with: it would read M
+        }
+        let status = solve(n, &M2, &Q2, None, &mut out);
+        assert_eq!(status, LCP_STATUS_BAD_INPUT);
+        let e = last_error();
+        match lcp::memory_limit() {
+            Some(_) => assert!(e.contains("this process may use"), "{n}: {e}"),
+            None => assert!(e.contains("do not fit"), "{n}: {e}"),
+        }
+    }
 }
 
 #[test]

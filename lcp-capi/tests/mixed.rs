@@ -214,6 +214,33 @@ fn boxed_answers_and_bad_input() {
         )
     };
     assert_eq!(status, LCP_STATUS_MAX_PIVOTS);
+    // Sizes before pointers (a review, 2026-12-25: n = 2^40 read "out->z
+    // and out->w overlap"), and memory before any copy (n = 100,000 aborted
+    // the process in the allocation).
+    let mut out = result(&mut z, &mut w);
+    for n in [1usize << 40, usize::MAX / 2, 100_000] {
+        if n == 100_000 && lcp::memory_limit().is_none() {
+            continue;
+        }
+        let status = unsafe {
+            lcp_solve_boxed(
+                n,
+                m.as_ptr(),
+                q.as_ptr(),
+                [0.0; 2].as_ptr(),
+                [1.0; 2].as_ptr(),
+                LCP_BOXED_AUTO,
+                null(),
+                &mut out,
+            )
+        };
+        assert_eq!(status, LCP_STATUS_BAD_INPUT);
+        let e = last_error();
+        assert!(
+            !e.contains("overlap") && (e.contains("overflows") || e.contains("may use")),
+            "{n}: {e}"
+        );
+    }
 }
 
 fn data(dir: &str) -> Vec<PathBuf> {

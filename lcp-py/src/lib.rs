@@ -71,6 +71,7 @@ fn problem_data(
     if rows == 0 {
         return Err(bad("the problem is empty (n = 0)".into()));
     }
+    fits(rows)?;
     // `iter` walks the view in logical (row-major) order whatever its strides.
     Ok((
         rows,
@@ -169,6 +170,7 @@ fn solve_mlcp<'py>(
     tolerance: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (n, m) = (a_vec.as_array().len(), b_vec.as_array().len());
+    fits(n.saturating_add(m))?;
     let blocks = [
         block(&a, n, n, "A")?,
         block(&c, n, m, "C")?,
@@ -239,6 +241,7 @@ fn densify_csc<'py>(
     data: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let (rows, cols) = shape;
+    fits(rows.max(cols))?;
     let indptr = indptr.as_array();
     let indices = indices.as_array();
     let data = data.as_array();
@@ -275,9 +278,12 @@ fn densify_csc<'py>(
     dense.resize(len, 0.0);
     for j in 0..cols {
         let (start, end) = (indptr[j], indptr[j + 1]);
-        if end < start {
+        // scipy's constructor does not check indptr by default: an entry
+        // beyond the data would be read out of bounds (a panic, which
+        // `except Exception` does not catch).
+        if end < start || start < 0 || end > nnz {
             return Err(bad(format!(
-                "sparse M: indptr decreases at column {j} ({start} then {end})"
+                "sparse M: indptr at column {j} runs from {start} to {end}, not a range within 0..={nnz}"
             )));
         }
         for k in start as usize..end as usize {
@@ -298,6 +304,13 @@ fn densify_csc<'py>(
     }
     let array = PyArray1::from_vec(py, dense);
     array.reshape([rows, cols])
+}
+
+/// Refuses a problem of dimension `n` too large for this process's memory
+/// before anything of size `n x n` is copied (a failed allocation aborts
+/// the interpreter; `lcpsolve::check_dense_memory`).
+fn fits(n: usize) -> PyResult<()> {
+    lcp::check_dense_memory(n).map_err(|e| bad(e.to_string()))
 }
 
 /// An LCP's `(M, q)` as numpy arrays.

@@ -158,3 +158,12 @@ def test_a_huge_sparse_file_under_an_address_limit_is_an_lcp_error(tmp_path):
     )
     assert out.returncode == 0, out.stderr
     assert "LcpError:" in out.stdout and "12.8 GB" in out.stdout, out.stdout
+
+
+def test_a_problem_too_large_for_memory_raises_before_copying():
+    # A review (2026-12-25): a 40000 x 40000 view (here 100000) of one value (8 bytes of
+    # data) was copied into Rust and the failed allocation aborted the
+    # interpreter. Its dense copies need 320 GB: refused first.
+    big = np.broadcast_to(0.0, (100000, 100000))
+    with pytest.raises(lcpsolve.LcpError, match="this process may use"):
+        lcpsolve.solve_lcp(big, np.ones(100000))

@@ -89,3 +89,21 @@ def test_the_m3n2_file_agrees_with_the_command_line(lcrpim_bin):
     assert r.solved and cli["status"] == "solved"
     np.testing.assert_allclose(r.v, cli["z"], rtol=0, atol=1e-14)
     np.testing.assert_allclose(r.u, cli["u"], rtol=0, atol=1e-14)
+
+
+def test_sparse_blocks_are_taken_as_solve_lcp_takes_m():
+    # A review (2026-12-25): a scipy sparse block read "A must hold real
+    # numbers, its dtype is object".
+    sp = pytest.importorskip("scipy.sparse")
+    dense = lcpsolve.solve_mlcp(
+        np.zeros((1, 1)), [[1.0, 1.0]], [[1.0], [1.0]], np.eye(2), [-2.0], [0.0, 1.0]
+    )
+    sparse = lcpsolve.solve_mlcp(
+        sp.csr_matrix(np.zeros((1, 1))),
+        sp.csr_matrix([[1.0, 1.0]]),
+        [[1.0], [1.0]],
+        sp.identity(2),
+        [-2.0],
+        [0.0, 1.0],
+    )
+    assert sparse.solved and np.array_equal(sparse.v, dense.v)

@@ -81,3 +81,12 @@ def test_write_siconos_takes_sparse(tmp_path):
     lcpsolve.write_siconos(tmp_path / "s.dat", S, q)
     M, q2 = lcpsolve.read_siconos(tmp_path / "s.dat")
     assert np.array_equal(M, S.toarray()) and np.array_equal(q2, q)
+
+
+def test_a_malformed_csc_raises_lcp_error_not_a_panic():
+    # A review (2026-12-25): scipy's constructor does not check indptr, and
+    # an entry past the data panicked in Rust (PanicException, which
+    # `except Exception` does not catch).
+    C = sp.csc_matrix((np.ones(3), [0, 1, 0], [0, 5, 3]), shape=(2, 2))
+    with pytest.raises(lcpsolve.LcpError, match="indptr"):
+        lcpsolve.solve_lcp(C, np.ones(2))

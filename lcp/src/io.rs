@@ -89,6 +89,27 @@ pub fn memory_limit() -> Option<(u64, &'static str)> {
     }
 }
 
+/// Refuses a problem of dimension `n` whose [`dense_bytes`] exceed the
+/// [`memory_limit`], before anything of size `n x n` is allocated: an
+/// allocation that fails aborts the process (the C API's and Python's
+/// callers with it), it is not an error they can catch. `Ok` where the
+/// limit is unknown.
+pub fn check_dense_memory(n: usize) -> Result<(), LcpError> {
+    if let Some((bytes, source)) = memory_limit() {
+        let needed = dense_bytes(n);
+        if needed > bytes {
+            return Err(LcpError::InvalidProblem(format!(
+                "n = {n}: its dense M and the solvers' copies of it need about {} \
+                 ({DENSE_COPIES} x 8 n^2 bytes), more than the {} this process may use \
+                 ({source})",
+                gigabytes(needed),
+                gigabytes(bytes)
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// `3.2 GB`.
 fn gigabytes(b: u64) -> String {
     format!("{:.1} GB", b as f64 / 1e9)

@@ -164,8 +164,8 @@ pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};
 pub use error::LcpError;
 pub use infeasible::{infeasible_row, INFEASIBLE_SCREEN};
 pub use io::{
-    dense_bytes, memory_limit, parse_siconos, parse_siconos_within, read_siconos, to_siconos_dense,
-    to_siconos_sparse_block, DENSE_COPIES,
+    check_dense_memory, dense_bytes, memory_limit, parse_siconos, parse_siconos_within,
+    read_siconos, to_siconos_dense, to_siconos_sparse_block, DENSE_COPIES,
 };
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;

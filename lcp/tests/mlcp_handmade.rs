@@ -330,3 +330,29 @@ fn zero_is_solved_where_its_certificate_says_so() {
     assert!(r.status.is_solved(), "{:?}", r.status);
     assert!(r.residual.natural <= 1e-12, "{:?}", r.residual);
 }
+
+#[test]
+fn auto_sweeps_a_singular_boxed_problem_the_pivoting_routes_leave() {
+    // A review (2026-12-25): a singular M with a bound of -1e6 ended
+    // `inaccurate` at 1.6e-10 (block pivoting fails on the singular
+    // blocks, the MLCP's shift z = lo + z' loses |lo| eps), and a
+    // consistent singular system without bounds `numerical_failure`;
+    // projected Gauss-Seidel solves both in a few sweeps.
+    let m = [1.0, 1.0, 1.0, 1.0];
+    let shifted = BoxedLcp::from_rows(
+        2,
+        &m,
+        &[0.1422219058063769, 0.3127082215441593],
+        &[-1e6, -0.5],
+        &[0.5, 0.5],
+    )
+    .unwrap();
+    let free = BoxedLcp::from_rows(2, &m, &[-1.0, -1.0], &[-INF; 2], &[INF; 2]).unwrap();
+    for p in [&shifted, &free] {
+        let r = solve_boxed(p, &BoxedOptions::default()).unwrap();
+        assert_eq!(r.status, LcpStatus::Solved, "{:?}", r.attempts);
+        assert_eq!(r.method, "pgs");
+        assert!(r.residual.natural <= 1e-12, "{:?}", r.residual);
+        assert_eq!(r.attempts.len(), 3);
+    }
+}

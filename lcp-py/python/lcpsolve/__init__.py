@@ -296,7 +296,8 @@ def _block(a, name: str, rows: int, cols: int) -> np.ndarray:
     """A 2-D block; ``None`` or an empty array-like for an empty block."""
     if a is None:
         return np.zeros((rows, cols))
-    arr = _real_array(a, name)
+    # scipy sparse blocks as solve_lcp's M (they read "dtype object").
+    arr = _matrix(a, name) if _is_sparse(a) else _real_array(a, name)
     if arr.size == 0 and rows * cols == 0:
         return np.zeros((rows, cols))
     if arr.ndim != 2:

@@ -10,10 +10,10 @@
 //!   unknown per doubly infinite bound, one complementary pair per finite
 //!   bound) and solved by [`crate::solve_mlcp`], so by block pivoting,
 //!   Lemke (processes PSD problems), Dantzig, the QP and enumeration.
-//! - `pgs`: projected Gauss-Seidel / SOR, the fast approximate end; never
-//!   part of `auto`.
-//! - `auto`: `bpp`, then `mlcp` when `bpp` ends uncertified; the first
-//!   certified answer wins, otherwise the smallest residual.
+//! - `pgs`: projected Gauss-Seidel / SOR, the fast approximate end.
+//! - `auto`: `bpp`, then `mlcp` when `bpp` ends uncertified, then `pgs`
+//!   for at most [`FALLBACK_PGS_SWEEPS`] sweeps when neither is certified;
+//!   the first certified answer wins, otherwise the smallest residual.
 //!
 //! Every answer is judged by [`BoxedResidual`] on the original data.
 
@@ -38,6 +38,11 @@ pub use residual::BoxedResidual;
 /// The default iteration limit of `bpp` (one LU each).
 const DEFAULT_MAX_ITERATIONS: usize = 100;
 
+/// Sweeps of the projected Gauss-Seidel that `auto` tries last, where
+/// neither block pivoting nor the MLCP rewriting is certified: about the
+/// cost of one LU of `M` at n = 300 (`2 n^2` flops a sweep).
+pub const FALLBACK_PGS_SWEEPS: usize = 200;
+
 /// A method for a [`BoxedLcp`], by name (`auto`, `bpp`, `mlcp`, `pgs`).
 ///
 /// ```
@@ -48,7 +53,7 @@ const DEFAULT_MAX_ITERATIONS: usize = 100;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BoxedMethod {
-    /// `bpp`, then `mlcp`. The default.
+    /// `bpp`, then `mlcp`, then a few sweeps of `pgs`. The default.
     #[default]
     Auto,
     /// Block principal pivoting with bounds.
@@ -259,8 +264,20 @@ pub fn solve_boxed(p: &BoxedLcp, options: &BoxedOptions) -> Result<BoxedReport, 
             record("pgs", status, z, sweeps, t0);
         }
         BoxedMethod::Auto => {
-            if !run_bpp(&mut record) {
-                run_mlcp(&mut record)?;
+            if !run_bpp(&mut record) && !run_mlcp(&mut record)? {
+                // Singular M with a bound far from the answer: the MLCP's
+                // shift `z = lo + z'` loses `|lo| eps`, and block pivoting
+                // needs nonsingular principal blocks, where the sweeps
+                // stay on the data as given (a review, 2026-12-25: M = 0,
+                // lo = -1e16 ended `inaccurate` with z = 0 for z = hi = 1).
+                let t0 = Instant::now();
+                let settings = PgsSettings {
+                    tolerance: Some(tolerance),
+                    max_sweeps: Some(FALLBACK_PGS_SWEEPS),
+                    ..options.pgs.clone()
+                };
+                let (status, z, sweeps) = pgs::pgs(p, &settings);
+                record("pgs", status, z, sweeps, t0);
             }
         }
     }
