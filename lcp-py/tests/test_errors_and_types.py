@@ -167,3 +167,19 @@ def test_a_problem_too_large_for_memory_raises_before_copying():
     big = np.broadcast_to(0.0, (100000, 100000))
     with pytest.raises(lcpsolve.LcpError, match="this process may use"):
         lcpsolve.solve_lcp(big, np.ones(100000))
+
+
+def test_settings_that_float_would_take_but_are_no_numbers_raise():
+    # A review (2026-12-25): tolerance="1e-3" was taken, a masked entry's
+    # hidden value was used, and max_pivots=2**70 raised OverflowError.
+    for bad in ["1e-3", b"1e-3", True]:
+        with pytest.raises(lcpsolve.LcpError, match="tolerance must be a number"):
+            lcpsolve.solve_lcp(M2, Q2, tolerance=bad)
+        with pytest.raises(lcpsolve.LcpError, match="relaxation must be a number"):
+            lcpsolve.solve_lcp(M2, Q2, method="pgs", relaxation=bad)
+    masked = np.ma.array(M2, mask=[[False, True], [False, False]])
+    with pytest.raises(lcpsolve.LcpError, match="masked entries"):
+        lcpsolve.solve_lcp(masked, Q2)
+    assert lcpsolve.solve_lcp(np.ma.array(M2), Q2).solved
+    with pytest.raises(lcpsolve.LcpError, match="max_pivots must be at most"):
+        lcpsolve.solve_lcp(M2, Q2, max_pivots=2**70)

@@ -115,7 +115,22 @@ def _is_sparse(a) -> bool:
     return module.startswith("scipy.sparse") and hasattr(a, "tocsc")
 
 
+def _number(x, name: str) -> float:
+    """A real number (not a str, bytes or bool, which float() would take)."""
+    if isinstance(x, (str, bytes, bool, np.bool_)):
+        raise LcpError(f"{name} must be a number, got {x!r}")
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        raise LcpError(f"{name} must be a number, got {x!r}") from None
+
+
 def _real_array(a, name: str) -> np.ndarray:
+    # np.asarray drops a mask and reads the hidden values.
+    if isinstance(a, np.ma.MaskedArray):
+        if np.ma.is_masked(a):
+            raise LcpError(f"{name} has masked entries: fill them (np.ma.filled) first")
+        a = a.data
     try:
         arr = np.asarray(a)
     except Exception as e:  # ragged lists and the like
@@ -193,10 +208,7 @@ def solve_lcp(
     qv = _vector(q)
     if not isinstance(method, str):
         raise TypeError(f"method must be a str, got {type(method).__name__}")
-    try:
-        tol = float(tolerance)
-    except (TypeError, ValueError):
-        raise LcpError(f"tolerance must be a number, got {tolerance!r}") from None
+    tol = _number(tolerance, "tolerance")
     pivots: Optional[int] = None
     if max_pivots is not None:
         if isinstance(max_pivots, bool):
@@ -209,6 +221,8 @@ def solve_lcp(
             ) from None
         if pivots <= 0:
             raise LcpError(f"max_pivots must be a positive integer, got {pivots}")
+        if pivots > 2**63 - 1:
+            raise LcpError(f"max_pivots must be at most 2**63 - 1, got {pivots}")
     if not isinstance(equilibrate, bool):
         raise LcpError(f"equilibrate must be a bool, got {equilibrate!r}")
     start: Optional[List[bool]] = None
@@ -219,10 +233,7 @@ def solve_lcp(
                 f"warm_start must be a 1-D sequence of bool, got {ws.dtype} of shape {ws.shape}"
             )
         start = [bool(v) for v in ws]
-    try:
-        omega = float(relaxation)
-    except (TypeError, ValueError):
-        raise LcpError(f"relaxation must be a number, got {relaxation!r}") from None
+    omega = _number(relaxation, "relaxation")
     d = _lcpsolve.solve(m, qv, method, tol, pivots, equilibrate, start, omega)
     return LcpResult(
         z=d["z"],
@@ -286,10 +297,7 @@ class MlcpResult:
 
 
 def _tolerance(tolerance) -> float:
-    try:
-        return float(tolerance)
-    except (TypeError, ValueError):
-        raise LcpError(f"tolerance must be a number, got {tolerance!r}") from None
+    return _number(tolerance, "tolerance")
 
 
 def _block(a, name: str, rows: int, cols: int) -> np.ndarray:
