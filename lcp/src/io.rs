@@ -89,14 +89,23 @@ pub fn memory_limit() -> Option<(u64, &'static str)> {
     }
 }
 
+/// [`check_dense_memory`] does not read the memory limit for problems
+/// whose [`dense_bytes`] are at most this (256 MiB: n up to about 2,900).
+pub const UNCHECKED_DENSE_BYTES: u64 = 256 << 20;
+
 /// Refuses a problem of dimension `n` whose [`dense_bytes`] exceed the
 /// [`memory_limit`], before anything of size `n x n` is allocated: an
 /// allocation that fails aborts the process (the C API's and Python's
 /// callers with it), it is not an error they can catch. `Ok` where the
-/// limit is unknown.
+/// limit is unknown, and without asking it below [`UNCHECKED_DENSE_BYTES`]
+/// (reading `/proc` costs more than solving a small problem, which engines
+/// call in tight loops).
 pub fn check_dense_memory(n: usize) -> Result<(), LcpError> {
+    let needed = dense_bytes(n);
+    if needed <= UNCHECKED_DENSE_BYTES {
+        return Ok(());
+    }
     if let Some((bytes, source)) = memory_limit() {
-        let needed = dense_bytes(n);
         if needed > bytes {
             return Err(LcpError::InvalidProblem(format!(
                 "n = {n}: its dense M and the solvers' copies of it need about {} \

@@ -165,7 +165,7 @@ pub use error::LcpError;
 pub use infeasible::{infeasible_row, INFEASIBLE_SCREEN};
 pub use io::{
     check_dense_memory, dense_bytes, memory_limit, parse_siconos, parse_siconos_within,
-    read_siconos, to_siconos_dense, to_siconos_sparse_block, DENSE_COPIES,
+    read_siconos, to_siconos_dense, to_siconos_sparse_block, DENSE_COPIES, UNCHECKED_DENSE_BYTES,
 };
 pub use lemke::{Lemke, LemkeSettings};
 pub use method::Method;

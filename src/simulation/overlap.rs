@@ -189,6 +189,18 @@ impl BoundarySamples {
         self.deformed_with(u, &|_| shift)
     }
 
+    /// The outline where it is in the reference geometry.
+    fn reference_outline(&self) -> DeformedOutline {
+        let nodes = self
+            .loops
+            .iter()
+            .flatten()
+            .flat_map(|s| s.nodes.iter())
+            .max()
+            .map_or(0, |&k| k as usize + 1);
+        self.deformed(&vec![0.0; 2 * nodes], [0.0; 2])
+    }
+
     /// The outline moved by `u` and by the rigid displacement `rigid(x)`
     /// of each of its points `x`.
     pub fn deformed_with(&self, u: &[f64], rigid: &dyn Fn(Point) -> Point) -> DeformedOutline {
@@ -247,6 +259,20 @@ impl DeformedOutline {
             Some(grid) => grid.contains(&self.loops, p),
             None => contains_by_loops(&self.loops, p),
         }
+    }
+
+    /// The point of the outline (its chords) nearest `p`, the first in
+    /// loop order among equals.
+    fn nearest_point(&self, p: Point) -> Point {
+        let (d2, li, i) = match &self.grid {
+            Some(grid) => grid.nearest(&self.loops, p, segment_distance2),
+            None => nearest_by_loops(&self.loops, p),
+        };
+        if !d2.is_finite() {
+            return p;
+        }
+        let l = &self.loops[li];
+        closest_on_segment(l[i], l[(i + 1) % l.len()], p)
     }
 
     /// The distance from `p` to the outline, the reference length of the
@@ -471,6 +497,8 @@ pub fn worst_loaded_gap(
     deformed_at: &DeformedAt<'_>,
 ) -> Overlap {
     let mut worst = Overlap::default();
+    // The slaves' reference outlines (with their grids), built once each.
+    let mut reference: Vec<Option<DeformedOutline>> = vec![None; bodies.len()];
     for lp in loaded {
         let (Some(ob), Some(bb)) = (outlines.get(lp.master), bodies.get(lp.master)) else {
             continue;
@@ -478,9 +506,12 @@ pub fn worst_loaded_gap(
         // A tributary pair's point is its tributary's centroid, off a
         // curved slave surface by its sag: the surface point nearest it is
         // the slave's.
-        let x = bodies
-            .get(lp.slave)
-            .map_or(lp.x, |sb| nearest_on_reference(sb, lp.x));
+        let x = match (bodies.get(lp.slave), reference.get_mut(lp.slave)) {
+            (Some(sb), Some(slot)) => slot
+                .get_or_insert_with(|| sb.reference_outline())
+                .nearest_point(lp.x),
+            _ => lp.x,
+        };
         let Some(p) = deformed_at(lp.slave, x) else {
             continue;
         };
@@ -507,22 +538,6 @@ pub fn worst_loaded_gap(
         }
     }
     worst
-}
-
-/// The point of body `b`'s reference outline (the chords between its
-/// samples) nearest `x`.
-fn nearest_on_reference(b: &BoundarySamples, x: Point) -> Point {
-    let mut best = (f64::INFINITY, x);
-    for l in &b.loops {
-        for i in 0..l.len() {
-            let q = closest_on_segment(l[i].x, l[(i + 1) % l.len()].x, x);
-            let d2 = (q[0] - x[0]).powi(2) + (q[1] - x[1]).powi(2);
-            if d2 < best.0 {
-                best = (d2, q);
-            }
-        }
-    }
-    best.1
 }
 
 /// Whether `p` lies inside `loops` (even-odd rule, a ray towards `+x`),

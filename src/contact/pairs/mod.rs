@@ -391,13 +391,12 @@ pub fn build_pairs_on(
                 },
             }),
     };
-    let mut pairs = match scheme {
+    let pairs = match scheme {
         PairScheme::Auto => unreachable!("resolved above"),
         PairScheme::Tributary => tributary::pairs(&setting)?,
         PairScheme::Dual => dual::pairs(&setting)?,
     };
-    sort_along_slave_edge(&mut pairs, sb, se);
-    Ok(pairs)
+    Ok(sorted_along_slave_edge(pairs, sb, se))
 }
 
 /// Orders the pairs along the slave edge (its arc length, a geometric
@@ -406,11 +405,11 @@ pub fn build_pairs_on(
 /// whose normal points up). Before, `x x n` alone was the key: on a closed
 /// loop it ties on mirror points (`c x n` of a circle about `c`), and which
 /// of the two came first changed with the units (a review, 2026-12-25).
-fn sort_along_slave_edge(pairs: &mut [ContactPair], sb: &BodyModel, se: usize) {
+fn sorted_along_slave_edge(pairs: Vec<ContactPair>, sb: &BodyModel, se: usize) -> Vec<ContactPair> {
     let arc = ArcMap::new(&sb.domain, se);
     let mut keyed: Vec<(f64, ContactPair)> = pairs
-        .iter()
-        .map(|p| (arc.of_point(&sb.domain, se, p.x), p.clone()))
+        .into_iter()
+        .map(|p| (arc.of_point(&sb.domain, se, p.x), p))
         .collect();
     keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
     let across = |p: &ContactPair| p.x[0] * p.normal[1] - p.x[1] * p.normal[0];
@@ -420,9 +419,7 @@ fn sort_along_slave_edge(pairs: &mut [ContactPair], sb: &BodyModel, se: usize) {
             keyed.reverse();
         }
     }
-    for (slot, (_, p)) in pairs.iter_mut().zip(keyed) {
-        *slot = p;
-    }
+    keyed.into_iter().map(|(_, p)| p).collect()
 }
 
 /// A deformable side is the slave for being finer only where its mean node
