@@ -207,9 +207,10 @@ impl CondensedFactor {
         }
         drop(c);
         // `S^-1` sorted at `(a, b)` is `inv` at `(nc-1-a, nc-1-b)`, whose
-        // lower triangle holds `a <= b`.
-        scatter_with_bound(&self.order, &d, |i, j| {
-            (nc - 1 - i, nc - 1 - j, inv[(i, j)])
+        // lower triangle holds `a <= b`, mirrored.
+        scatter_with_bound(&self.order, &d, |a, b| {
+            let (i, j) = (nc - 1 - a, nc - 1 - b);
+            inv[(i.max(j), i.min(j))]
         })
     }
 
@@ -241,29 +242,51 @@ impl CondensedFactor {
 
 /// `S^-1` in the components' order from its sorted entries, with
 /// `||A^-1||_inf` of the unit-diagonal `A` (`d = diag(S)` sorted):
-/// `entry(i, j)` for every `i >= j` of the tiles gives the sorted position
-/// `(a, b)` and the value there, which is written at `(order[a], order[b])`
-/// and its mirror. `None` where the bound is not finite.
+/// `value(a, b)` is the (symmetric) entry at sorted position `(a, b)`,
+/// written at `(order[a], order[b])`. Tiles of 64 sorted columns on both
+/// threads, each tile's entries read by tiles of rows (a value read with
+/// its mirror stays in cache). `None` where the bound is not finite or
+/// `order` is not a permutation.
 pub(crate) fn scatter_with_bound(
     order: &[usize],
     d: &[f64],
-    entry: impl Fn(usize, usize) -> (usize, usize, f64),
+    value: impl Fn(usize, usize) -> f64 + Sync,
 ) -> Option<(DMatrix<f64>, f64)> {
+    use rayon::prelude::*;
+    const TILE: usize = 64;
     let nc = order.len();
     let mut out = DMatrix::<f64>::zeros(nc, nc);
-    let mut row_sums = vec![0.0; nc];
-    for_lower_tiles(nc, |i, j| {
-        let (a, b, v) = entry(i, j);
-        let (ca, cb) = (order[a], order[b]);
-        out[(ca, cb)] = v;
-        out[(cb, ca)] = v;
-        let scaled = (d[a] * d[b]).sqrt() * v.abs();
-        row_sums[a] += scaled;
-        if a != b {
-            row_sums[b] += scaled;
-        }
-    });
-    let norm = row_sums.iter().copied().fold(0.0, f64::max);
+    if nc == 0 {
+        return Some((out, 0.0));
+    }
+    let mut by_sorted: Vec<Option<&mut [f64]>> = (0..nc).map(|_| None).collect();
+    let mut position = vec![nc; nc];
+    for (b, &c) in order.iter().enumerate() {
+        *position.get_mut(c)? = b;
+    }
+    for (c, col) in out.as_mut_slice().chunks_mut(nc).enumerate() {
+        by_sorted[*position.get(c).filter(|&&b| b < nc)?] = Some(col);
+    }
+    let mut sorted: Vec<&mut [f64]> = by_sorted.into_iter().collect::<Option<_>>()?;
+    let norm = sorted
+        .par_chunks_mut(TILE)
+        .enumerate()
+        .map(|(tile, cols)| {
+            let b0 = tile * TILE;
+            let mut sums = vec![0.0; cols.len()];
+            for a0 in (0..nc).step_by(TILE) {
+                for (bb, col) in cols.iter_mut().enumerate() {
+                    let b = b0 + bb;
+                    for a in a0..(a0 + TILE).min(nc) {
+                        let v = value(a, b);
+                        col[order[a]] = v;
+                        sums[bb] += (d[a] * d[b]).sqrt() * v.abs();
+                    }
+                }
+            }
+            sums.into_iter().fold(0.0, f64::max)
+        })
+        .reduce(|| 0.0, f64::max);
     norm.is_finite().then_some((out, norm))
 }
 

@@ -18,6 +18,7 @@ use faer::{Conj, MatMut, Side};
 use std::sync::Arc;
 
 mod condensation;
+mod schur_complement;
 mod schur_inverse;
 
 /// The numeric factorisation's memory, known from the symbolic one before

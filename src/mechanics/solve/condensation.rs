@@ -13,7 +13,7 @@ use faer::{Accum, Conj, Mat, MatRef};
 
 impl FactorizedStiffness {
     /// The position of each dof in the factor's order (`inv[old] = new`).
-    fn position(&self) -> Vec<usize> {
+    pub(super) fn position(&self) -> Vec<usize> {
         match self.symbolic.perm() {
             Some(p) => p.arrays().1.to_vec(),
             None => (0..self.k.ndof).collect(),

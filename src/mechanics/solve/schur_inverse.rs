@@ -27,8 +27,8 @@
 //! at most [`MAX_NULL_FRACTION`] of the components.
 
 use super::FactorizedStiffness;
-use crate::mechanics::condensed_factor::{for_lower_tiles, scatter_with_bound, CondensedInverse};
-use faer::Mat;
+use crate::mechanics::condensed_factor::{scatter_with_bound, CondensedInverse};
+use faer::{Mat, MatRef};
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 
@@ -112,8 +112,8 @@ impl FactorizedStiffness {
             .collect();
         drop(y);
         let par = faer::get_global_parallelism();
-        let mut sch = lower_gram(self.trailing_block(t), par);
-        for_lower_tiles(m, |i, j| sch[(j, i)] = sch[(i, j)]);
+        let sch_values = self.trailing_schur_complement(t);
+        let sch = MatRef::from_column_major_slice(&sch_values, m, m);
         let g_times = |x: &[f64], out: &mut [f64]| {
             for (o, row) in out.iter_mut().zip(rows) {
                 *o = row.iter().map(|&(r, v)| v * x[r]).sum();
@@ -177,29 +177,29 @@ impl FactorizedStiffness {
             );
             DMatrix::from_fn(m, k, |i, j| z[(i, j)])
         };
-        let mut x = DMatrix::<f64>::zeros(m, nc);
-        x.as_mut_slice()
-            .par_chunks_mut(m)
-            .zip(rows.par_iter())
-            .for_each(|(col, row)| {
-                for &(r, v) in row {
-                    col.iter_mut()
-                        .zip(sch.col_as_slice(r))
-                        .for_each(|(a, &s)| *a += v * s);
-                }
-            });
-        drop(sch);
-        // P = C^-1 (G_c X) C^-1 (G_c X = G_c Sch G_c^T symmetric: its
-        // column-major storage is its row-major one), then the correction.
+        // P = C^-1 (G_c Sch G_c^T) C^-1 (symmetric: its column-major
+        // storage is its row-major one), then the correction. Column `b` of
+        // `G_c Sch G_c^T` is `G_c` times `Sch`'s combination `x` of the
+        // columns row `b` reads.
         let mut p = DMatrix::<f64>::zeros(nc, nc);
         p.as_mut_slice()
             .par_chunks_mut(nc)
-            .zip(x.as_slice().par_chunks(m))
-            .for_each(|(out, col)| g_times(col, out));
-        drop(x);
+            .zip(rows.par_iter())
+            .for_each_init(
+                || vec![0.0; m],
+                |x, (out, row)| {
+                    x.fill(0.0);
+                    for &(r, v) in row {
+                        x.iter_mut()
+                            .zip(&sch_values[r * m..(r + 1) * m])
+                            .for_each(|(a, &s)| *a += v * s);
+                    }
+                    g_times(x, out);
+                },
+            );
+        drop(sch_values);
         c.solve_columns(p.as_mut_slice());
-        transpose_in_place(p.as_mut_slice(), nc);
-        c.solve_columns(p.as_mut_slice());
+        c.solve_rows(p.as_mut_slice(), nc);
         if k > 0 {
             let t22 = n_basis.transpose() * &sch_n;
             let t22 = (&t22 + t22.transpose()) * 0.5;
@@ -224,8 +224,7 @@ impl FactorizedStiffness {
             );
         }
         // Back to the components' order, exactly symmetric, and the bound.
-        let (out, norm) =
-            scatter_with_bound(order, &d, |a, b| (a, b, 0.5 * (p[(a, b)] + p[(b, a)])))?;
+        let (out, norm) = scatter_with_bound(order, &d, |a, b| 0.5 * (p[(a, b)] + p[(b, a)]))?;
         out.iter()
             .all(|v| v.is_finite())
             .then_some(CondensedInverse {
@@ -236,16 +235,15 @@ impl FactorizedStiffness {
     }
 }
 
-/// Transposes the square `n x n` column-major `a` in place, tile by tile.
-fn transpose_in_place(a: &mut [f64], n: usize) {
-    for_lower_tiles(n, |i, j| a.swap(j * n + i, i * n + j));
-}
-
 /// The lower triangle of `L L^T` for a lower triangular `L` (zeros above
 /// its diagonal), block by block: block `(i, j)`, `i >= j`, is
 /// `L[i, ..=j] L[j, ..=j]^T`, one general product each (faer's triangular
-/// product runs at about half the speed of its general one here).
-fn lower_gram(l: Mat<f64>, par: faer::Par) -> Mat<f64> {
+/// product runs at about half the speed of its general one here). The
+/// condensation forms the complement from the factor's earlier columns
+/// instead (`schur_complement`); this is the reference its tests compare
+/// against.
+#[cfg(test)]
+pub(super) fn lower_gram(l: Mat<f64>, par: faer::Par) -> Mat<f64> {
     const BLOCK: usize = 512;
     let m = l.nrows();
     let mut out = Mat::<f64>::zeros(m, m);
@@ -356,6 +354,35 @@ impl BandedCholesky {
                 x[i - j] -= self.band[i][j] * xi;
             }
         }
+    }
+
+    /// Overwrites each row of the column-major `r x n` matrix `x` (`n` the
+    /// order of `C`) with `C^-1` of it (`x C^-1`): blocks of rows on all
+    /// threads, each block's columns copied into a row-major buffer as they
+    /// are stored (no transpose), as in [`BandedCholesky::solve_columns`].
+    fn solve_rows(&self, x: &mut [f64], r: usize) {
+        const BLOCK: usize = 256;
+        let n = self.band.len();
+        if n == 0 || r == 0 {
+            return;
+        }
+        let mut tasks: Vec<Vec<&mut [f64]>> = (0..r.div_ceil(BLOCK)).map(|_| Vec::new()).collect();
+        for col in x.chunks_mut(r) {
+            for (task, piece) in tasks.iter_mut().zip(col.chunks_mut(BLOCK)) {
+                task.push(piece);
+            }
+        }
+        tasks.into_par_iter().for_each(|mut pieces| {
+            let w = pieces[0].len();
+            let mut buf = vec![0.0; n * w];
+            for (i, piece) in pieces.iter().enumerate() {
+                buf[i * w..(i + 1) * w].copy_from_slice(piece);
+            }
+            self.sweep(&mut buf, w);
+            for (i, piece) in pieces.iter_mut().enumerate() {
+                piece.copy_from_slice(&buf[i * w..(i + 1) * w]);
+            }
+        });
     }
 
     /// Overwrites the column-major `n x r` matrix `x` (`n` the order of
@@ -474,11 +501,19 @@ mod tests {
                 assert!((one[i] - many[col * n + i]).abs() < 1e-13);
             }
         }
-        // The tiled transpose.
-        let k = 150;
-        let mut a: Vec<f64> = (0..k * k).map(|v| v as f64).collect();
-        transpose_in_place(&mut a, k);
-        assert!((0..k).all(|i| (0..k).all(|j| a[j * k + i] == (i * k + j) as f64)));
+        // Rows solved in place: `x C^-1` for an `r x n` column-major `x`
+        // (blocks of 256 rows and a partial one).
+        let r = 300;
+        let mut by_rows: Vec<f64> = (0..r * n).map(|k| (k as f64 * 0.23).sin()).collect();
+        let orig = by_rows.clone();
+        f.solve_rows(&mut by_rows, r);
+        for row in 0..r {
+            let mut one: Vec<f64> = (0..n).map(|i| orig[i * r + row]).collect();
+            f.solve(&mut one);
+            for i in 0..n {
+                assert!((one[i] - by_rows[i * r + row]).abs() < 1e-13);
+            }
+        }
         // A row repeated: dependent.
         let mut dep = rows.clone();
         dep.insert(5, rows[4].clone());
