@@ -2,6 +2,9 @@
 
 mod cli;
 
+#[global_allocator]
+static ALLOCATOR: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
+
 fn main() -> std::process::ExitCode {
     // Output piped into a reader that stops early (`| head`) ends the
     // process quietly, as for other Unix tools, instead of a panic on the

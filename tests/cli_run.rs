@@ -157,21 +157,21 @@ fn memory_of(out: &Path) -> (f64, f64, f64, f64) {
 
 #[test]
 fn the_second_check_refuses_before_the_factor_is_allocated() {
-    // The bundled Hertz cylinder: early estimate 125 MB, within the early
-    // check's tolerance of a 110 MB limit (1.25 x); the refined estimate,
-    // from the exact factor of its symbolic factorisation, is 127 MB (peak
-    // 121 MB): refused there, before the numeric factorisation, naming the
+    // The bundled Hertz cylinder: early estimate 150 MB, within the early
+    // check's tolerance of a 130 MB limit (1.25 x); the refined estimate,
+    // from the exact factor of its symbolic factorisation, is 144 MB (peak
+    // 146 MB): refused there, before the numeric factorisation, naming the
     // limit, with nothing written.
     let text = std::fs::read_to_string(scene_path("hertz")).unwrap();
     refused(
         "second-check",
         &text,
-        &["--max-memory", "110M"],
+        &["--max-memory", "130M"],
         "body[0].geometry",
         &[
             "needs about",
             "4656764 entries (from its symbolic factorisation)",
-            "limit is 110 MB (--max-memory)",
+            "limit is 130 MB (--max-memory)",
         ],
     );
     // Where the early estimate is more than 1.25 x the limit, the early
@@ -190,8 +190,8 @@ fn the_second_check_refuses_before_the_factor_is_allocated() {
 
 #[test]
 fn what_fits_is_admitted_though_the_early_estimate_exceeds_the_limit() {
-    // Cattaneo-Mindlin's two graded half-disks: the early estimate (623 MB)
-    // overcounts their fill, the refined one is 511 MB, the peak 486 MB. A
+    // Cattaneo-Mindlin's two graded half-disks: the early estimate (647 MB)
+    // overcounts their fill, the refined one is 506 MB, the peak 508 MB. A
     // 570 MB limit admits the run: the early check only refuses beyond
     // 1.25 x the limit, the second finds it fits.
     let out = fresh_path("admitted-out");

@@ -69,8 +69,12 @@ const ITERATIVE_BYTES_PER_NODE: f64 = 5000.0;
 const POLAR_BYTES_PER_NODE: f64 = 1.25;
 /// See [`POLAR_BYTES_PER_NODE`].
 const POLAR_FILL: f64 = 1.12;
-/// The executable and its libraries.
-const BASE_BYTES: f64 = 10e6;
+/// The executable and its libraries, and the allocator's own: the `lcrpim`
+/// binary's jemalloc backs its arenas with transparent huge pages, which
+/// adds about 24 MB whatever the run (`scenes/block-frictionless.toml`:
+/// 18.4 MB peak with glibc's malloc, 42.3 MB with jemalloc; 552 and 563
+/// MB on `benches/block-friction-large.toml`).
+const BASE_BYTES: f64 = 34e6;
 
 /// What one body needs.
 #[derive(Debug, Clone, Serialize)]
