@@ -176,3 +176,27 @@ pub fn contact_last(
         (amd_of(k, contact), "contact_last_amd")
     }
 }
+
+/// The ordering of a body with contact: [`contact_last`]'s nested
+/// dissection above `nd_min_nodes` nodes; below, AMD's or the nested
+/// dissection's, whichever factor has fewer entries (their symbolic
+/// factorisations: on a square body AMD has less fill below about 30,000
+/// nodes, but on a long strip pressed along its length,
+/// `benches/block-friction-2000.toml` with 22,011 nodes, its factor has
+/// 1.07e8 entries against the dissection's 3.5e7). Returns the ordering
+/// and its name.
+pub fn contact_last_fewest_entries(
+    k: &Stiffness,
+    points: &[Point],
+    contact: &[u32],
+    nd_min_nodes: usize,
+) -> Result<(Vec<usize>, &'static str), crate::error::Error> {
+    let dissection = contact_last(k, points, contact, 0);
+    if points.len() > nd_min_nodes {
+        return Ok(dissection);
+    }
+    let amd = contact_last(k, points, contact, usize::MAX);
+    let fewer =
+        super::solve::factor_entries(k, &amd.0)? <= super::solve::factor_entries(k, &dissection.0)?;
+    Ok(if fewer { amd } else { dissection })
+}

@@ -140,6 +140,12 @@ pub(super) fn symbolic_cholesky(
         .map_err(|e| Error::numerical(format!("symbolic Cholesky failed: {e:?}")))
 }
 
+/// The entries of `k`'s Cholesky factor in the ordering `order`
+/// (`order[new] = old`), from its symbolic factorisation.
+pub fn factor_entries(k: &Stiffness, order: &[usize]) -> Result<usize, Error> {
+    Ok(symbolic_cholesky(k, Some(order))?.len_val())
+}
+
 /// `f64` to a factor's precision.
 pub(super) trait ToPrecision<T> {
     /// The value in `T`.

@@ -24,7 +24,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::contact::{CondensationPath, Flexibility};
 use crate::error::Error;
 use crate::mechanics::condensed_factor::CondensedInverse;
-use crate::mechanics::ordering::contact_last;
+use crate::mechanics::ordering::{contact_last, contact_last_fewest_entries};
 use crate::mechanics::rigid_modes::free_rigid_modes;
 use crate::mechanics::{FactorSize, FactorizedStiffness, SymbolicStiffness};
 use crate::model::ND_MIN_NODES;
@@ -246,18 +246,25 @@ impl FactorisedBodies {
             let knob = std::env::var("LCRPIM_CONTACT_ORDER").unwrap_or_default();
             let plain = knob == "amd";
             let nd_min = match knob.as_str() {
-                "contact_last_amd" => usize::MAX,
-                "contact_last_nested_dissection" => 0,
-                _ => ND_MIN_NODES,
+                "contact_last_amd" => Some(usize::MAX),
+                "contact_last_nested_dissection" => Some(0),
+                _ => None,
             };
             let (order, name) = match contact
                 .get(symbolic.len())
                 .filter(|c| !plain && !c.is_empty())
             {
-                Some(c) => {
-                    let (o, name) = contact_last(&k, &b.model.nodes, c, nd_min);
-                    (Some(o), name)
-                }
+                Some(c) => match nd_min {
+                    Some(nd_min) => {
+                        let (o, name) = contact_last(&k, &b.model.nodes, c, nd_min);
+                        (Some(o), name)
+                    }
+                    None => {
+                        let (o, name) =
+                            contact_last_fewest_entries(&k, &b.model.nodes, c, ND_MIN_NODES)?;
+                        (Some(o), name)
+                    }
+                },
                 None => (None, "amd"),
             };
             let trailing = match &order {

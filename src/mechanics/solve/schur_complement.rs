@@ -16,6 +16,7 @@
 //! `rc^2 w` flops per panel, against `m^3 / 3` for `L_tt L_tt^T` (the
 //! 5,001-pair block: about 30 times fewer, issue 22 goal 3).
 
+use super::schur_inverse::lower_gram;
 use super::FactorizedStiffness;
 use crate::mechanics::condensed_factor::for_lower_tiles;
 use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
@@ -31,9 +32,27 @@ const TILE: usize = 128;
 const SMALL_PANEL_ROWS: usize = 32;
 
 impl FactorizedStiffness {
-    /// `Sch = L_tt L_tt^T` (module docs), dense and symmetric, column-major
-    /// `m x m` with `m = ndof - t`.
+    /// `Sch = L_tt L_tt^T`, dense and symmetric, column-major `m x m` with
+    /// `m = ndof - t`: from the earlier columns where their panels cost
+    /// fewer flops than the product (module docs; with AMD on a long strip
+    /// they cost ten times more), else as the product.
     pub(super) fn trailing_schur_complement(&self, t: usize) -> Vec<f64> {
+        let m = self.k.ndof - t;
+        if self.panel_flops(t) <= (m as f64).powi(3) / 3.0 {
+            return self.schur_complement_from_panels(t);
+        }
+        let lower = lower_gram(self.trailing_block(t), faer::get_global_parallelism());
+        let mut sch = vec![0.0; m * m];
+        for (j, col) in sch.chunks_mut(m.max(1)).enumerate().take(m) {
+            col[j..].copy_from_slice(&lower.col_as_slice(j)[j..]);
+        }
+        drop(lower);
+        for_lower_tiles(m, |i, j| sch[i * m + j] = sch[j * m + i]);
+        sch
+    }
+
+    /// `Sch` from the earlier columns' panels (module docs).
+    fn schur_complement_from_panels(&self, t: usize) -> Vec<f64> {
         let n = self.k.ndof;
         let m = n - t;
         let mut sch = vec![0.0; m * m];
@@ -86,6 +105,40 @@ impl FactorizedStiffness {
         // The lower triangle mirrored.
         for_lower_tiles(m, |i, j| sch[i * m + j] = sch[j * m + i]);
         sch
+    }
+
+    /// The flops of [`FactorizedStiffness::trailing_schur_complement`]'s
+    /// panels, `sum rc^2 w` (`rc` rows at or after `t`, `w` columns before
+    /// it), from the symbolic factorisation alone.
+    pub(super) fn panel_flops(&self, t: usize) -> f64 {
+        let n = self.k.ndof;
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(sym) => {
+                let (cp, ri) = (sym.col_ptr(), sym.row_idx());
+                (0..t.min(n))
+                    .map(|j| {
+                        let rows = &ri[cp[j]..cp[j + 1]];
+                        let rc = (rows.len() - rows.partition_point(|&r| r < t)) as f64;
+                        rc * rc
+                    })
+                    .sum()
+            }
+            SymbolicCholeskyRaw::Supernodal(sym) => {
+                let begins = sym.supernode_begin();
+                let ends = sym.supernode_end();
+                (0..sym.n_supernodes())
+                    .take_while(|&s| begins[s] < t)
+                    .map(|s| {
+                        let (start, end) = (begins[s], ends[s]);
+                        let pattern = sym.supernode(s).pattern();
+                        let rc = (end.saturating_sub(t.max(start))
+                            + pattern.iter().filter(|&&r| r >= t).count())
+                            as f64;
+                        rc * rc * (end.min(t) - start) as f64
+                    })
+                    .sum()
+            }
+        }
     }
 
     /// Adds the lower triangle of `(P K P^T)_tt` (the factorised matrix: the
@@ -182,7 +235,6 @@ fn subtract_panel_gram(sch: &mut [f64], m: usize, pos: &[usize], v: MatRef<'_, f
 
 #[cfg(test)]
 mod tests {
-    use super::super::schur_inverse::lower_gram;
     use super::*;
     use crate::mechanics::assembly::Stiffness;
 
@@ -246,18 +298,24 @@ mod tests {
         let f = FactorizedStiffness::with_named_ordering(k, fixed, Some(order), "test").unwrap();
         for t in [ndof - top.len(), ndof - top.len() - 7, ndof - 1] {
             let m = ndof - t;
-            let got = f.trailing_schur_complement(t);
             let want = lower_gram(f.trailing_block(t), faer::Par::Seq);
             let scale = (0..m).map(|i| want[(i, i)]).fold(0.0, f64::max);
-            for j in 0..m {
-                for i in j..m {
-                    let (a, b) = (got[j * m + i], got[i * m + j]);
-                    assert_eq!(a, b, "not symmetric at ({i}, {j})");
-                    assert!(
-                        (a - want[(i, j)]).abs() <= 1e-13 * scale,
-                        "t = {t}, ({i}, {j}): {a} against {}",
-                        want[(i, j)]
-                    );
+            assert!(f.panel_flops(t) > 0.0);
+            // The panels, and whichever way the flops choose.
+            for got in [
+                f.schur_complement_from_panels(t),
+                f.trailing_schur_complement(t),
+            ] {
+                for j in 0..m {
+                    for i in j..m {
+                        let (a, b) = (got[j * m + i], got[i * m + j]);
+                        assert_eq!(a, b, "not symmetric at ({i}, {j})");
+                        assert!(
+                            (a - want[(i, j)]).abs() <= 1e-13 * scale,
+                            "t = {t}, ({i}, {j}): {a} against {}",
+                            want[(i, j)]
+                        );
+                    }
                 }
             }
         }

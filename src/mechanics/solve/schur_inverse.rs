@@ -238,11 +238,9 @@ impl FactorizedStiffness {
 /// The lower triangle of `L L^T` for a lower triangular `L` (zeros above
 /// its diagonal), block by block: block `(i, j)`, `i >= j`, is
 /// `L[i, ..=j] L[j, ..=j]^T`, one general product each (faer's triangular
-/// product runs at about half the speed of its general one here). The
-/// condensation forms the complement from the factor's earlier columns
-/// instead (`schur_complement`); this is the reference its tests compare
-/// against.
-#[cfg(test)]
+/// product runs at about half the speed of its general one here). Where
+/// the factor's earlier columns cost fewer flops, the complement is formed
+/// from them instead (`schur_complement`).
 pub(super) fn lower_gram(l: Mat<f64>, par: faer::Par) -> Mat<f64> {
     const BLOCK: usize = 512;
     let m = l.nrows();
