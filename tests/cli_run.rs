@@ -159,8 +159,8 @@ fn memory_of(out: &Path) -> (f64, f64, f64, f64) {
 fn the_second_check_refuses_before_the_factor_is_allocated() {
     // The bundled Hertz cylinder: early estimate 150 MB, within the early
     // check's tolerance of a 130 MB limit (1.25 x); the refined estimate,
-    // from the exact factor of its symbolic factorisation, is 144 MB (peak
-    // 146 MB): refused there, before the numeric factorisation, naming the
+    // from the exact factor of its symbolic factorisation, is 157 MB (peak
+    // 148 MB): refused there, before the numeric factorisation, naming the
     // limit, with nothing written.
     let text = std::fs::read_to_string(scene_path("hertz")).unwrap();
     refused(
@@ -191,7 +191,7 @@ fn the_second_check_refuses_before_the_factor_is_allocated() {
 #[test]
 fn what_fits_is_admitted_though_the_early_estimate_exceeds_the_limit() {
     // Cattaneo-Mindlin's two graded half-disks: the early estimate (647 MB)
-    // overcounts their fill, the refined one is 506 MB, the peak 508 MB. A
+    // overcounts their fill, the refined one is 523 MB, the peak 511 MB. A
     // 570 MB limit admits the run: the early check only refuses beyond
     // 1.25 x the limit, the second finds it fits.
     let out = fresh_path("admitted-out");

@@ -76,6 +76,12 @@ const POLAR_FILL: f64 = 1.12;
 /// MB on `benches/block-friction-large.toml`).
 const BASE_BYTES: f64 = 34e6;
 
+/// What the allocator's arenas add to the resident memory after the
+/// refined estimate measures it (`VmRSS`): huge pages that the threads'
+/// arenas touch later, 6 to 10 MB on the small bundled scenes
+/// (docs/resources.md).
+const ALLOCATOR_GROWTH_BYTES: f64 = 12e6;
+
 /// What one body needs.
 #[derive(Debug, Clone, Serialize)]
 pub struct BodyEstimate {
@@ -417,7 +423,8 @@ impl Guard {
         let condensation = condensation_bytes(&touched, components, (rows, e.lcp_working_copies));
         // The numeric factorisations' peak, or the condensation's after
         // them.
-        let bytes = (held + kept + transient.max(condensation)) * REFINED_MARGIN;
+        let bytes =
+            (held + kept + transient.max(condensation) + ALLOCATOR_GROWTH_BYTES) * REFINED_MARGIN;
         let bytes = bytes
             .max(peak_memory().unwrap_or(0.0))
             .max(self.refined.unwrap_or(0.0));
