@@ -137,6 +137,7 @@ mod guess;
 mod infeasible;
 mod io;
 mod lemke;
+mod memory;
 mod method;
 mod mlcp;
 mod named;
@@ -164,10 +165,12 @@ pub use enumerate::{all_solutions, Enumeration, MAX_ENUMERATION_DIM};
 pub use error::LcpError;
 pub use infeasible::{infeasible_row, INFEASIBLE_SCREEN};
 pub use io::{
-    check_dense_memory, dense_bytes, memory_limit, parse_siconos, parse_siconos_within,
-    read_siconos, to_siconos_dense, to_siconos_sparse_block, DENSE_COPIES, UNCHECKED_DENSE_BYTES,
+    parse_siconos, parse_siconos_within, read_siconos, to_siconos_dense, to_siconos_sparse_block,
 };
 pub use lemke::{Lemke, LemkeSettings};
+pub use memory::{
+    check_dense_memory, dense_bytes, memory_limit, DENSE_COPIES, UNCHECKED_DENSE_BYTES,
+};
 pub use method::Method;
 pub use mlcp::{
     parse_mlcp, parse_mlcp_with, read_mlcp, read_mlcp_with, solve_mlcp, to_siconos_mlcp, Mlcp,

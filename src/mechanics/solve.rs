@@ -199,17 +199,7 @@ where
     let mut vals = Vec::with_capacity(k.values.len());
     for c in 0..k.ndof {
         for p in k.col_ptr[c]..k.col_ptr[c + 1] {
-            let r = k.row_idx[p];
-            let v = if fixed[r] || fixed[c] {
-                if r == c {
-                    1.0
-                } else {
-                    0.0
-                }
-            } else {
-                k.values[p]
-            };
-            vals.push(v.to_precision());
+            vals.push(reduced_entry(k, fixed, p, c).to_precision());
         }
     }
     let sym = SymbolicSparseColMat::new_checked(
@@ -220,6 +210,21 @@ where
         k.row_idx.clone(),
     );
     SparseColMat::new(sym, vals)
+}
+
+/// Entry `p` (in column `c`) of `k` with the `fixed` unknowns eliminated:
+/// zero in their rows and columns, one on their diagonal.
+pub(super) fn reduced_entry(k: &Stiffness, fixed: &[bool], p: usize, c: usize) -> f64 {
+    let r = k.row_idx[p];
+    if fixed[r] || fixed[c] {
+        if r == c {
+            1.0
+        } else {
+            0.0
+        }
+    } else {
+        k.values[p]
+    }
 }
 
 /// `||K t||` at or below this many ulps of `|| |K| t ||` means `K t = 0`

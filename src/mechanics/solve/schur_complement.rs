@@ -17,7 +17,7 @@
 //! 5,001-pair block: about 30 times fewer, issue 22 goal 3).
 
 use super::schur_inverse::lower_gram;
-use super::FactorizedStiffness;
+use super::{reduced_entry, FactorizedStiffness};
 use crate::mechanics::condensed_factor::for_lower_tiles;
 use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
 use faer::{Accum, Mat, MatRef};
@@ -158,15 +158,7 @@ impl FactorizedStiffness {
                 if pr < t {
                     continue;
                 }
-                let v = if self.fixed[r] || self.fixed[c] {
-                    if r == c {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                } else {
-                    k.values[p]
-                };
+                let v = reduced_entry(k, &self.fixed, p, c);
                 let (row, col) = (pr.max(pc) - t, pr.min(pc) - t);
                 sch[col * m + row] += v;
             }
