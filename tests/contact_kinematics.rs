@@ -420,3 +420,71 @@ fn finite_sliding_whose_passes_settle_slowly_is_taken_when_settled() {
         }
     }
 }
+
+#[test]
+fn strips_ending_together_slide_past_the_master_end_only_with_finite_sliding() {
+    // Two elastic strips that end together, the upper (master) pushed
+    // back along the lower (slave): its end slides about 2.7e-3 back past
+    // the slave's end node. With small sliding that node's pair pressed on
+    // no master and only the geometric check saw it; now the small-sliding
+    // check names the slide past the master's end. With finite sliding the
+    // run failed: the end nodes went out of the pairing and back from one
+    // detection pass to the next ("its pairs' slave nodes change (199
+    // pairs, then 200)"). A node past the master's end keeps its pair while
+    // its tributary reaches over the master, its point where the master
+    // ends over it.
+    let text = data("strips-ending-together.toml");
+    let scene = parse_scene(&text, std::path::Path::new("<test>")).unwrap();
+    let err = simulate(&scene, std::path::Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("beyond small sliding")
+            && err.contains("past the end of its master edge")
+            && err.contains("interface 'mid' pair 200"),
+        "{err}"
+    );
+    for scheme in ["dual", "tributary"] {
+        let finite = text.replace(
+            "mu = 0.3\n",
+            &format!("mu = 0.3\nsliding = \"finite\"\npairs = \"{scheme}\"\n"),
+        );
+        let r = run(&finite);
+        let step = &r.summary.steps[0];
+        let pairs = &r.pairs[0][0];
+        // The master's right end where it has gone, and the slave's end.
+        let node_at = |body: usize, x: [f64; 2]| {
+            let nodes = &r.bodies[body].model.nodes;
+            let k = nodes.iter().position(|n| *n == x).unwrap();
+            [r.u[body][2 * k], r.u[body][2 * k + 1]]
+        };
+        let master_end = 2.0 + node_at(1, [2.0, 0.06])[0];
+        let slave_end = 2.0 + node_at(0, [2.0, 0.06])[0];
+        let last = pairs.last().unwrap();
+        let moved = last.x[0] + node_at(0, [2.0, 0.06])[0];
+        println!(
+            "{scheme}: {} pairs, {} detection passes; master end at {master_end:.6}, slave end \
+             at {slave_end:.6}, the last pair's point at {moved:.6} (pressure {:.4})",
+            pairs.len(),
+            step.detection_passes,
+            last.pressure
+        );
+        assert!(slave_end - master_end > 2e-3, "{master_end} {slave_end}");
+        assert_eq!(pairs.len(), 201, "{scheme}");
+        assert!(
+            last.pressure > 0.0 && !last.state.is_open(),
+            "{scheme}: {last:?}"
+        );
+        if scheme == "dual" {
+            assert!(
+                (moved - master_end).abs() < 1e-4,
+                "{moved} against {master_end}"
+            );
+        }
+        assert!(step.checks.loaded_gap.value < 1.0 && step.checks.overlap.value < 1.0);
+        assert!(
+            step.detection_passes > 1 && step.detection_passes < 12,
+            "{step:?}"
+        );
+    }
+}

@@ -278,6 +278,9 @@ pub struct ArcMap {
     pub perimeter: Option<f64>,
     /// The edge's total length.
     pub total: f64,
+    /// The arc lengths at the start and end of each chain of connected
+    /// segments (one for an edge in one piece).
+    chains: Vec<(f64, f64)>,
 }
 
 impl ArcMap {
@@ -291,6 +294,7 @@ impl ArcMap {
         let mut used = vec![false; mine.len()];
         let mut segs = Vec::with_capacity(mine.len());
         let mut s0 = 0.0;
+        let mut chains = Vec::new();
         let mut closed = false;
         loop {
             // A chain starts where no other segment of the edge ends; when
@@ -309,6 +313,7 @@ impl ArcMap {
                 },
             };
             let mut i = start;
+            let chain_start = s0;
             loop {
                 used[i] = true;
                 let sg = &all[mine[i]];
@@ -319,6 +324,7 @@ impl ArcMap {
                     None => break,
                 }
             }
+            chains.push((chain_start, s0));
         }
         // One closed loop and nothing else: arc lengths are modulo it.
         let perimeter = (closed && segs.len() == mine.len() && {
@@ -331,7 +337,23 @@ impl ArcMap {
             segs,
             perimeter,
             total,
+            chains,
         }
+    }
+
+    /// The arc lengths at the ends of the chain of connected segments that
+    /// holds segment `seg` (the edge's free ends, for an edge in one open
+    /// piece); `None` on a closed loop, which has no end, or for a segment
+    /// not on the edge.
+    pub fn chain_ends(&self, seg: u32) -> Option<(f64, f64)> {
+        if self.perimeter.is_some() {
+            return None;
+        }
+        let s = self.at(seg, 0.0);
+        self.chains
+            .iter()
+            .copied()
+            .find(|&(lo, hi)| lo <= s && s < hi)
     }
 
     /// Arc length at parameter `t` of segment `seg`.
@@ -433,6 +455,23 @@ mod tests {
         assert!((m.at(3, 0.5) - 0.5).abs() < 1e-15);
         assert!((m.at(0, 0.5) - 1.5).abs() < 1e-15);
         assert!((m.of_point(&d, 0, [0.25, -0.1]) - 1.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn chains_end_where_their_edge_stops() {
+        // Edge 0 spans the loop's start (segments 3, 0): one chain 0..2;
+        // edge 1 in two pieces (segments 1 and 3 are not connected).
+        let d = square(vec![0, 1, 1, 0], &["a", "b"]);
+        let m = ArcMap::new(&d, 0);
+        assert_eq!(m.chain_ends(3), Some((0.0, 2.0)));
+        assert_eq!(m.chain_ends(0), Some((0.0, 2.0)));
+        let d = square(vec![1, 0, 1, 0], &["a", "b"]);
+        let m = ArcMap::new(&d, 0);
+        let (one, three) = (m.chain_ends(1).unwrap(), m.chain_ends(3).unwrap());
+        assert!(one != three && one.1 - one.0 == 1.0 && three.1 - three.0 == 1.0);
+        // A closed loop has no end.
+        let d = square(vec![0, 0, 0, 0], &["all"]);
+        assert_eq!(ArcMap::new(&d, 0).chain_ends(2), None);
     }
 
     #[test]

@@ -14,6 +14,7 @@ mod equilibrium;
 mod free_rigid;
 mod hertz;
 pub mod linear_solver;
+pub mod master_end;
 mod overlap;
 mod pair_results;
 mod pairing;

@@ -13,6 +13,7 @@ use crate::simulation::equilibrium::{
     equilibrium_residuals, resolvable, without_translation, EquilibriumScales, EQUILIBRIUM_RTOL,
 };
 use crate::simulation::free_rigid::rigid_body_steps;
+use crate::simulation::master_end::past_master_end;
 use crate::simulation::overlap::{LoadedPoint, SceneOutlines, LOADED_FRACTION};
 use crate::simulation::pairing::PairMap;
 use crate::simulation::pairing::{split_by_body, Pairing};
@@ -124,19 +125,28 @@ fn step_checks(
     scales: &mut CheckScales,
 ) -> StepChecks {
     let mut checks = StepChecks::default();
+    // The displacements themselves (`u_bodies` are less their mean
+    // translations): a slide is relative to the other body.
+    let displaced = split_by_body(built, offsets, u);
     let mut first = 0;
     let mut views = Vec::new();
     for (it, pairs) in problem.interfaces.iter().zip(interfaces) {
         let range = first..first + pairs.len();
+        let small_sliding = !it.finite_sliding
+            && problem.body_index(&it.body1).is_some()
+            && problem.body_index(&it.body2).is_some();
         views.push(InterfacePairs {
             name: &it.name,
             pairs,
             results: &results[range.clone()],
             supported: (range.clone()).map(|g| pair_map.is_supported(g)).collect(),
             rigid_shift: &rigid_total[range],
-            small_sliding: !it.finite_sliding
-                && problem.body_index(&it.body1).is_some()
-                && problem.body_index(&it.body2).is_some(),
+            small_sliding,
+            past_master_end: if small_sliding {
+                past_master_end(problem, built, (it, pairs), &displaced)
+            } else {
+                Vec::new()
+            },
         });
         first += pairs.len();
     }

@@ -294,6 +294,8 @@ fn solve_with_detection(
     // force-controlled rigid bodies from here by the motion it solves.
     let placement_start = outlines.rigid_placement();
     let mut detection_passes = 0;
+    // The previous pass's change of the pairing ([`detection::stalled`]).
+    let mut last_change = None;
     loop {
         detection_passes += 1;
         // The driver sees only the LCP pairs.
@@ -348,9 +350,14 @@ fn solve_with_detection(
         if detection::same_pairing(&p.interfaces, &seen, &next, length) {
             return Ok((solved.0, solved.1, solved.2, detection_passes));
         }
+        let names: Vec<&str> = problem.interfaces.iter().map(|i| i.name.as_str()).collect();
+        let change = detection::pairing_change(&names, (&p.interfaces, &seen), &next, length);
+        let settled = change.as_ref().ok().map(|c| c.0);
+        if detection::stalled(settled, last_change) {
+            return Ok((solved.0, solved.1, solved.2, detection_passes));
+        }
+        last_change = settled;
         if detection_passes >= detection::MAX_DETECTION_PASSES {
-            let names: Vec<&str> = problem.interfaces.iter().map(|i| i.name.as_str()).collect();
-            let change = detection::pairing_change(&names, (&p.interfaces, &seen), &next, length);
             if let Ok((c, _)) = &change {
                 if *c <= detection::SETTLED_RTOL {
                     return Ok((solved.0, solved.1, solved.2, detection_passes));

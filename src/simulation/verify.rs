@@ -17,6 +17,7 @@ use crate::contact::law::PairState;
 use crate::contact::pairs::{dot_sparse, ContactPair};
 use crate::contact::PairResult;
 use crate::scene::BuiltBody;
+use crate::simulation::master_end::PAST_END_RTOL;
 
 /// A law check passes below this (relative to the traction or
 /// displacement scale). The LCP is solved to about 1e-12 relative; states
@@ -209,6 +210,10 @@ pub struct InterfacePairs<'a> {
     /// Whether both bodies deform and the pairs are those of the reference
     /// geometry (`sliding = "small"`: [`StepChecks::small_sliding`]).
     pub small_sliding: bool,
+    /// Per pair (with small sliding; else empty), how far its slave point
+    /// has slid past the master edge's end
+    /// ([`crate::simulation::master_end::past_master_end`]).
+    pub past_master_end: Vec<f64>,
 }
 
 /// Checks the law on every pair. `u` holds the total displacements over
@@ -308,6 +313,12 @@ pub fn check_pairs(
                     let slide = dot_sparse(&p.rows.tangential, u) + shift[1];
                     let bar = p.rows.length.max(SMALL_SLIDING_RTOL * zone);
                     checks.small_sliding.record(slide.abs() / bar, at);
+                    let past = it.past_master_end.get(j).copied().unwrap_or(0.0);
+                    checks
+                        .small_sliding
+                        .record(past / (PAST_END_RTOL * p.rows.length), || {
+                            format!("{}, {past:.3e} past the end of its master edge", at())
+                        });
                 }
             }
             if r.state == PairState::Stick {
@@ -434,6 +445,7 @@ mod tests {
             rigid_shift: &[],
             supported: vec![false],
             small_sliding: false,
+            past_master_end: Vec::new(),
         };
         let u = DVector::from_vec(vec![u0, 0.0]);
         let mut scales = CheckScales::new(1);

@@ -2,17 +2,15 @@
 //! [`super`]): the gap at the slave node, the pressure with the biorthogonal
 //! weight `psi_k`.
 
-use crate::contact::pairs::band::Band;
 use crate::contact::pairs::master_correction::{corrected_master, MasterRows};
-use crate::contact::pairs::slave_edge::{clipped, moved_piece, tributaries, Tributary};
-use crate::contact::pairs::tributary::{point_shares, MAX_CORNER_WEIGHT};
+use crate::contact::pairs::slave_edge::{tributaries, Tributary};
+use crate::contact::pairs::tributary::MAX_CORNER_WEIGHT;
 use crate::contact::pairs::{
     add_shape, compress, contact_normal, corner_weight, ContactPair, PairRows, Setting, Side,
-    SlaveMotion,
 };
 use crate::error::Error;
-use crate::geometry::edge::{at_free_end, project, project_all, ArcMap};
-use crate::geometry::{dist, Domain, Point};
+use crate::geometry::edge::{at_free_end, project, project_all};
+use crate::geometry::{dist, Point};
 use crate::model::BodyModel;
 
 /// The [`super::PairScheme::Dual`] pairs of one interface.
@@ -58,7 +56,20 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
         // the bisector of a vertex of the master, `project_all`), with the
         // node where it moves (finite sliding).
         let at = s.slave_motion.map_or(xk, |m| m.moved_node(xk, node));
-        let feet = project_all(master.domain(), me, at);
+        let mut feet = project_all(master.domain(), me, at);
+        // A node past the master's end whose tributary still reaches over
+        // it (`NodeWeights::overhang`): its pair stands for the part over
+        // the master, and its point is where that part ends, under the
+        // master's end.
+        let mut point = xk;
+        if feet.is_empty() {
+            let Some(cut) = &wt.overhang else {
+                continue;
+            };
+            let at = s.slave_motion.map_or(cut.0, |m| m.moved(cut.0, &cut.1));
+            feet = project_all(master.domain(), me, at);
+            point = cut.0;
+        }
         if feet.is_empty() {
             continue;
         }
@@ -93,7 +104,7 @@ pub(super) fn pairs(s: &Setting<'_>) -> Result<Vec<ContactPair>, Error> {
         pairs.push(ContactPair {
             slave_node: node,
             slave_is_body2,
-            x: xk,
+            x: point,
             normal: n,
             rows: PairRows {
                 law,
@@ -340,235 +351,5 @@ fn corner_blends(
 /// function, and its traction (a force over `L_c`) would mean nothing.
 pub const MIN_LENGTH_FRACTION: f64 = 1e-3;
 
-/// Entries of a row of the inverse slave mass matrix below this fraction
-/// of its largest are left out of the dual functions (cut at 1e-17 or
-/// 1e-12 instead, the 481-pair bench moves by 2e-12 and 4e-12).
-const DUAL_DROP_RTOL: f64 = 1e-14;
-
-/// What the slave points hand to one slave node with a pair.
-#[derive(Default)]
-struct NodeWeights {
-    /// `L_c = sum_p w_p psi_k(x_p)` over the points that project.
-    length: f64,
-    /// `sum_p w_p N_k(x_p) n_p` (`n_p`: master outward normal at the
-    /// projection of `x_p`); only its direction is used.
-    nsum: Point,
-    /// `sum_p w_p N_k(x_p) o_p` (`o_p`: the slave's own outward normal at
-    /// `x_p`); only its direction is used.
-    own_sum: Point,
-    /// `sum_p psi_k(x_p) pi_mp` per master point `m` (index into the master
-    /// intervals).
-    share: std::collections::BTreeMap<usize, f64>,
-    /// `sum_p w_p psi_k(x_p) N_j(x_p')` per master node `j` (`x_p'`: the
-    /// projection of `x_p`; empty for a rigid master).
-    exact: std::collections::BTreeMap<u32, f64>,
-}
-
-/// One slave cell-edge point that projects onto the master.
-struct SlavePoint<'a> {
-    w: f64,
-    values: &'a crate::rpim::ShapeValues,
-    normal: Point,
-    /// The slave's own outward normal at the point.
-    own_normal: Point,
-    /// `(m, pi_mp)`, adding up to `w` (empty for a rigid master).
-    shares: Vec<(usize, f64)>,
-    /// The master's shape functions at the projection (`None` for a rigid
-    /// master).
-    mvals: Option<crate::rpim::ShapeValues>,
-}
-
-/// The weights of the slave nodes on the edge that get a pair (dual
-/// mortar). With the slave points `x_p` that project onto the master, the
-/// mass matrix `M_kj = sum_p w_p N_k(x_p) N_j(x_p)` over the pair nodes
-/// `P` and `D_k = sum_p w_p N_k(x_p)`, the dual functions
-/// `psi_k = sum_j (D M^-1)_kj N_j` are biorthogonal to the slave's shape
-/// functions, `sum_p w_p psi_k N_j = D_k delta_kj` for `j` in `P`. A node is
-/// in `P` when it projects onto the master and `D_k` exceeds
-/// [`MIN_LENGTH_FRACTION`] of its tributary length `own`. `mi` and `msh`
-/// are a deformable master's cell-edge intervals and shape functions
-/// (`None` for a rigid master).
-fn slave_weights(
-    (md, me): (&Domain, usize),
-    (sb, motion): (&BodyModel, Option<SlaveMotion<'_>>),
-    tribs: &[(u32, Tributary<'_>)],
-    arc: &ArcMap,
-    mi: Option<&[((f64, f64), u32)]>,
-    msh: Option<&crate::rpim::ShapeFunctions>,
-) -> Result<std::collections::BTreeMap<u32, NodeWeights>, Error> {
-    use std::collections::BTreeMap;
-    let mut points = Vec::new();
-    let over: Vec<Tributary<'_>> = tribs
-        .iter()
-        .map(|(_, t)| clipped(t, md, me, sb, motion))
-        .collect::<Result<_, _>>()?;
-    for trib in &over {
-        for (tri, &seg) in trib.points.chunks(3).zip(&trib.segments) {
-            for (k, p) in tri.iter().enumerate() {
-                // A point with several equally close feet on the master (on
-                // the bisector of a vertex) is one point per foot,
-                // each with an equal part of its weight and its shares:
-                // geometry decides, not round-off (`project_all`). The
-                // point is where the displacements put it (with motion);
-                // its piece's ends are moved only for a deformable
-                // master's shares.
-                let at = motion.map_or(p.x, |m| m.moved(p.x, &p.values));
-                let feet = project_all(md, me, at);
-                if feet.is_empty() {
-                    continue;
-                }
-                let part = 1.0 / feet.len() as f64;
-                let shares = match mi {
-                    Some(mi) => {
-                        let moved = moved_piece(motion, sb, (seg, tri, k))?;
-                        point_shares(md, me, arc, tri, (k, moved), mi)
-                    }
-                    None => Vec::new(),
-                };
-                for (sg, tt, xq, nm) in feet {
-                    let mvals = match msh {
-                        Some(m) => Some(m.eval_on_segment(sg, tt, xq)?),
-                        None => None,
-                    };
-                    points.push(SlavePoint {
-                        mvals,
-                        w: part * p.w,
-                        values: &p.values,
-                        normal: nm,
-                        own_normal: p.normal,
-                        shares: shares.iter().map(|&(m, sh)| (m, part * sh)).collect(),
-                    });
-                }
-            }
-        }
-    }
-    let mut d: BTreeMap<u32, f64> = BTreeMap::new();
-    let mut nsum: BTreeMap<u32, Point> = BTreeMap::new();
-    let mut own_sum: BTreeMap<u32, Point> = BTreeMap::new();
-    for p in &points {
-        for (&j, &nj) in p.values.nodes.iter().zip(&p.values.n) {
-            *d.entry(j).or_insert(0.0) += p.w * nj;
-            let s = nsum.entry(j).or_insert([0.0; 2]);
-            s[0] += p.w * nj * p.normal[0];
-            s[1] += p.w * nj * p.normal[1];
-            let o = own_sum.entry(j).or_insert([0.0; 2]);
-            o[0] += p.w * nj * p.own_normal[0];
-            o[1] += p.w * nj * p.own_normal[1];
-        }
-    }
-    let pair_nodes: Vec<u32> = tribs
-        .iter()
-        .filter(|(j, t)| {
-            let own = t.length();
-            let nl = nsum.get(j).map_or(0.0, |s| s[0].hypot(s[1]));
-            d.get(j).is_some_and(|&dj| dj > MIN_LENGTH_FRACTION * own)
-                && nl > 0.0
-                && project(md, me, {
-                    let x = sb.nodes[*j as usize];
-                    motion.map_or(x, |m| m.moved_node(x, *j))
-                })
-                .is_some()
-        })
-        .map(|(j, _)| *j)
-        .collect();
-    let local: BTreeMap<u32, usize> = pair_nodes
-        .iter()
-        .enumerate()
-        .map(|(i, &j)| (j, i))
-        .collect();
-    let np = pair_nodes.len();
-    // Each point's shape functions of the pair nodes.
-    let on_pairs: Vec<Vec<(usize, f64)>> = points
-        .iter()
-        .map(|p| {
-            let v = p.values;
-            v.nodes
-                .iter()
-                .zip(&v.n)
-                .filter_map(|(j, &nj)| local.get(j).map(|&i| (i, nj)))
-                .collect()
-        })
-        .collect();
-    // The mass matrix, banded along the edge.
-    let width = on_pairs
-        .iter()
-        .filter_map(|on| {
-            let lo = on.iter().map(|e| e.0).min()?;
-            Some(on.iter().map(|e| e.0).max()? - lo)
-        })
-        .max()
-        .unwrap_or(0);
-    let mut mass = Band::zeros(np, width);
-    for (p, on) in points.iter().zip(&on_pairs) {
-        for &(ia, na) in on {
-            for &(ib, nb) in on.iter().filter(|e| e.0 <= ia) {
-                mass.add(ia, ib, p.w * na * nb);
-            }
-        }
-    }
-    let mass = mass.cholesky(0.0).ok_or_else(|| {
-        Error::numerical(format!(
-            "interface: the slave mass matrix of {np} contact nodes is not positive definite"
-        ))
-    })?;
-    // A = D M^-1, psi_k = sum_j A_kj N_j, by columns. Row k of M^-1 is its
-    // column k (a banded solve, O(np w)); it decays geometrically away from
-    // the diagonal (1e-17 of it 40 nodes away on
-    // `benches/two-blocks-friction-481`), and its entries below
-    // `DUAL_DROP_RTOL` of its largest are left out, so that the rows stay
-    // local (the master correction weighs each entry by its size, so what
-    // is left out would have got no correction either).
-    let mut by_column: Vec<Vec<(usize, f64)>> = vec![Vec::new(); np];
-    let mut row = vec![0.0; np];
-    for (k, node) in pair_nodes.iter().enumerate() {
-        row.fill(0.0);
-        row[k] = 1.0;
-        mass.solve(&mut row);
-        let largest = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (j, &v) in row.iter().enumerate() {
-            if v.abs() > DUAL_DROP_RTOL * largest {
-                by_column[j].push((k, d[node] * v));
-            }
-        }
-    }
-    let mut acc: Vec<NodeWeights> = (0..np)
-        .map(|k| NodeWeights {
-            nsum: nsum[&pair_nodes[k]],
-            own_sum: own_sum[&pair_nodes[k]],
-            ..Default::default()
-        })
-        .collect();
-    let mut psi_of = vec![0.0; np];
-    let mut touched: Vec<usize> = Vec::new();
-    for (p, on) in points.iter().zip(&on_pairs) {
-        for &(i, nj) in on {
-            for &(k, a) in &by_column[i] {
-                if psi_of[k] == 0.0 {
-                    touched.push(k);
-                }
-                psi_of[k] += a * nj;
-            }
-        }
-        touched.sort_unstable();
-        touched.dedup();
-        for &k in &touched {
-            let psi = std::mem::take(&mut psi_of[k]);
-            if psi == 0.0 {
-                continue;
-            }
-            let nw = &mut acc[k];
-            nw.length += p.w * psi;
-            for &(m, sh) in &p.shares {
-                *nw.share.entry(m).or_insert(0.0) += psi * sh;
-            }
-            if let Some(mv) = &p.mvals {
-                for (&j, &nj) in mv.nodes.iter().zip(&mv.n) {
-                    *nw.exact.entry(j).or_insert(0.0) += psi * p.w * nj;
-                }
-            }
-        }
-        touched.clear();
-    }
-    let out = pair_nodes.into_iter().zip(acc).collect();
-    Ok(out)
-}
+mod weights;
+use weights::slave_weights;
