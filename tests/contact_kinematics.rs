@@ -219,6 +219,51 @@ fn a_block_slid_along_a_deformable_foundation_ends_where_it_would_if_placed_ther
     }
 }
 
+#[test]
+fn a_coarse_block_slid_along_a_finer_foundation_ends_where_it_would_if_placed_there() {
+    // The foundation twice as fine (81 x 21 nodes) is the slave, and the
+    // block the master whose ends move over it. Before, with finite
+    // sliding, the run failed its checks: the slave nodes beyond the
+    // block's reference end were never paired (the search for the master
+    // point under them stopped off the master's reference edge), and the
+    // dual pair nearest the block's corner was blended with the corner of
+    // the reference geometry, 0.3 away (the block's corner 4.5e-3 inside
+    // the foundation, a pair pressing 0.15 from the block). Measured now:
+    // the pressures of the block placed there to 2.3e-8 of the peak slid
+    // by 0.3 (on a foundation node), 3.1e-6 by 0.37 (between two).
+    let finite = data("block-slid-on-block.toml")
+        .replace("nx = 41, ny = 11", "nx = 81, ny = 21")
+        .replace("mu = 0.0\n", "mu = 0.0\nsliding = \"finite\"\n");
+    for (slide, bar) in [("0.3", 1e-6), ("0.37", 1e-5)] {
+        let slid = finite.replace("ux = 0.3\n", &format!("ux = {slide}\n"));
+        let placed = finite
+            .replace("origin = [0.0, 1.0]", &format!("origin = [{slide}, 1.0]"))
+            .replace("ux = 0.3\n", "ux = 0.0\n");
+        assert_ne!(slid, placed);
+        let (slid, placed) = (run(&slid), run(&placed));
+        let (s, p) = (&slid.pairs[0][0], &placed.pairs[0][0]);
+        assert_eq!(s.len(), p.len());
+        for (a, b) in s.iter().zip(p) {
+            assert!(
+                (a.x[0] - b.x[0]).abs() < 1e-6,
+                "{:?} against {:?}",
+                a.x,
+                b.x
+            );
+        }
+        let scale = worst(p.iter().map(|r| r.pressure));
+        let d = pressure_difference(s, p);
+        println!(
+            "coarse block slid by {slide} on a finer foundation: {} pairs, pressures {:.2e} of \
+             the peak off the placed block's, {} detection passes",
+            s.len(),
+            d / scale,
+            slid.summary.steps[0].detection_passes
+        );
+        assert!(d <= bar * scale, "{slide}: {d} against {scale}");
+    }
+}
+
 /// The largest difference of the pressures of two pair lists, pair by pair.
 fn pressure_difference(a: &[PairRecord], b: &[PairRecord]) -> f64 {
     worst(

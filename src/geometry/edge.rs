@@ -236,6 +236,14 @@ pub(crate) fn unit(v: Point) -> Option<Point> {
 /// The closest points of the named edge to `x`, clamped to the edge's
 /// ends: (segment, t) of the closest (the lowest index on an exact tie),
 /// then any equally close foot elsewhere ([`project_all`]).
+/// The closest point of the named edge to `x`, past its free ends
+/// clamped to the end itself: (segment, t, point). `None` for an edge with
+/// no segment.
+pub fn nearest(domain: &Domain, edge: usize, x: Point) -> Option<(u32, f64, Point)> {
+    let &(k, t) = clamped_feet(domain, edge, x).first()?;
+    Some((k, t, domain.segments()[k as usize].at(t)))
+}
+
 fn clamped_feet(domain: &Domain, edge: usize, x: Point) -> Vec<(u32, f64)> {
     let segs = domain.segments();
     let mut best: Option<(f64, usize, f64)> = None;

@@ -296,7 +296,20 @@ fn corner_blends(
             if !at_free_end(md, me, v) {
                 continue;
             }
-            let Some((ss, st, foot, _)) = project(&sb.domain, se, v) else {
+            // On a deformable master under finite sliding, the slave point
+            // the corner is over now, and the corner itself as the master
+            // point (before, the reference geometry's: a coarse block slid
+            // by 0.3 along a finer foundation blended a pair 0.3 from its
+            // corner, and that pair pressed 0.15 from the block). A rigid
+            // master's corner is where the moves put it, over the slave's
+            // reference edge (its small strain left out: a punch corner on
+            // a slave node keeps that node's pair nodal).
+            let motion = s.slave_motion.filter(|m| m.master_deforms());
+            let under = match motion {
+                Some(m) => m.slave_point_under(sb, se, v)?,
+                None => v,
+            };
+            let Some((ss, st, foot, _)) = project(&sb.domain, se, under) else {
                 continue;
             };
             if at_free_end(&sb.domain, se, foot) {
@@ -311,7 +324,8 @@ fn corner_blends(
                 continue;
             };
             let theta = corner_weight(d(&pairs[k]), own.length(), MAX_CORNER_WEIGHT);
-            let Some((ms, mt, xp, _)) = project(md, me, foot) else {
+            let facing = if motion.is_some() { v } else { foot };
+            let Some((ms, mt, xp, _)) = project(md, me, facing) else {
                 continue;
             };
             if theta <= 0.0 {

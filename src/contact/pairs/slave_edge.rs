@@ -260,7 +260,15 @@ impl SlaveMotion<'_> {
         };
         let mut z = y;
         for _ in 0..MASTER_POINT_PASSES {
-            let Some((seg, t, xp, _)) = edge::project(&mb.domain, me, z) else {
+            // Past the master's end, its end point: a slave point that the
+            // master's motion brings over it starts off its reference edge
+            // (a block slid by 0.3 over a finer foundation: before, the
+            // points beyond its reference end were left unpaired, and its
+            // corner sank 4.5e-3 into the foundation).
+            let foot = edge::project(&mb.domain, me, z)
+                .map(|f| (f.0, f.1, f.2))
+                .or_else(|| edge::nearest(&mb.domain, me, z));
+            let Some((seg, t, xp)) = foot else {
                 break;
             };
             let Ok(values) = mb.shapes.eval_on_segment(seg, t, xp) else {
@@ -275,6 +283,45 @@ impl SlaveMotion<'_> {
             }
         }
         z
+    }
+}
+
+impl SlaveMotion<'_> {
+    /// The point of the slave's reference edge `se` that the displacements
+    /// bring under the master point `v` (of the master's reference edge, or
+    /// of a rigid master where the caller moved it): `x` with
+    /// `x + u_s(x)` at `v + u_m(v)`, a fixed point from the nearest point
+    /// of the edge (small strain, so it settles in a pass or two).
+    pub(super) fn slave_point_under(
+        &self,
+        sb: &BodyModel,
+        se: usize,
+        v: Point,
+    ) -> Result<Point, Error> {
+        let y = match self.master {
+            Some((mb, mo, me)) => match edge::nearest(&mb.domain, me, v) {
+                Some((seg, t, xp)) => {
+                    let um = self.at(mo, &mb.shapes.eval_on_segment(seg, t, xp)?);
+                    [v[0] + um[0], v[1] + um[1]]
+                }
+                None => v,
+            },
+            None => v,
+        };
+        let mut x = y;
+        for _ in 0..MASTER_POINT_PASSES {
+            let Some((seg, t, xs)) = edge::nearest(&sb.domain, se, x) else {
+                break;
+            };
+            let us = self.at(self.offset, &sb.shapes.eval_on_segment(seg, t, xs)?);
+            let next = [y[0] - us[0], y[1] - us[1]];
+            let settled = (next[0] - x[0]).abs() + (next[1] - x[1]).abs();
+            x = next;
+            if settled == 0.0 {
+                break;
+            }
+        }
+        Ok(edge::nearest(&sb.domain, se, x).map_or(x, |f| f.2))
     }
 }
 
