@@ -296,6 +296,11 @@ fn solve_with_detection(
     let mut detection_passes = 0;
     // The previous pass's change of the pairing ([`detection::stalled`]).
     let mut last_change = None;
+    let mut extrapolation = problem
+        .rigids
+        .iter()
+        .all(|r| r.free.is_empty())
+        .then(detection::PassExtrapolation::default);
     loop {
         detection_passes += 1;
         // The driver sees only the LCP pairs.
@@ -376,6 +381,23 @@ fn solve_with_detection(
                 detection::MAX_DETECTION_PASSES
             )));
         }
+        // The next pairing from the passes' extrapolated displacements
+        // (not with force-controlled rigid bodies, whose motions are not
+        // in `u`).
+        let guess = extrapolation
+            .as_mut()
+            .and_then(|e| e.next(p.driver.u.as_slice()));
+        let next = match guess {
+            Some(g) => {
+                let candidates =
+                    build_interfaces(problem, built, (&masters, &bodies.offsets), Some(&g))?;
+                let turned = rigid_gaps(problem, &candidates, &turns(problem, &rotation, &about));
+                let g = DVector::from_vec(g);
+                let taken = detection::in_contact(&p.interfaces, (&candidates, &turned), &g);
+                within_search(problem, candidates, &taken)
+            }
+            None => next,
+        };
         let found = condense(problem, built, bodies, next)?;
         let results = detection::carried_over(
             (&start_index, &step_start.results),
