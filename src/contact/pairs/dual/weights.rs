@@ -132,10 +132,11 @@ pub(super) fn slave_weights(
             o[1] += p.w * nj * p.own_normal[1];
         }
     }
-    // A node has a pair when it projects onto the master, or when it is
-    // past the master's end but at least `MIN_LENGTH_FRACTION` of its own
-    // tributary is over it: so that the pairs change continuously as the
-    // master's end moves over the slave. Before, a node counted only when
+    // A node has a pair when it projects onto the master, or, with the
+    // slave paired where it moves, when it is past the master's end but at
+    // least `MIN_LENGTH_FRACTION` of its own tributary is over it: so that
+    // the pairs change continuously as the master's end moves over the
+    // slave. Before, a node counted only when
     // it projected, and two elastic strips ending together, under finite
     // sliding, lost and regained their end pairs from one detection pass
     // to the next (the slave's end 7e-5 in and out past the master's).
@@ -149,7 +150,14 @@ pub(super) fn slave_weights(
         }
         let x = sb.nodes[*j as usize];
         if project(md, me, motion.map_or(x, |m| m.moved_node(x, *j))).is_none() {
-            if part.length() <= MIN_LENGTH_FRACTION * own {
+            // Only where the slave is paired where it moves: in the
+            // reference geometry (small sliding) the pairs are never
+            // found again, and the neighbour over the master measures the
+            // corner (`corner_blends`) with its point inside the master.
+            // An end pair there, its point at the master's end, read a
+            // slide of 3.5e-4 of the master as a loaded gap (a random
+            // block of `scripts/two_body_sweep.py`, seed 1, scene 20).
+            if motion.is_none() || part.length() <= MIN_LENGTH_FRACTION * own {
                 continue;
             }
             let nearest = part
