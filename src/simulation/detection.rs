@@ -312,6 +312,13 @@ pub fn carried_over(
 /// displacements as they are.
 const MAX_EXTRAPOLATION: f64 = 20.0;
 
+/// Nor for `|gamma|` below this: the guess would move by less than this
+/// fraction of the last pass's change, not worth building a second pairing
+/// in the pass (the 601-pair strips converge by 1/500 a pass, `gamma`
+/// about -0.002, and building both pairings took their steps from 2.3-2.6
+/// to 2.9-3.5 s).
+const MIN_EXTRAPOLATION: f64 = 0.05;
+
 /// The detection passes are a fixed point: the pairing built from the
 /// displacements `g` is solved for `u = F(g)`, and the step stands when the
 /// pairing of `u` is the one it was solved with. Each pass builds the next
@@ -320,12 +327,13 @@ const MAX_EXTRAPOLATION: f64 = 20.0;
 /// `u - gamma (u - u_prev)`, `gamma = r . (r - r_prev) / |r - r_prev|^2`,
 /// `r = u - g` (for a constant `rho`, `gamma = rho / (rho - 1)`: the limit
 /// of the sequence). The acceptance does not change: the pairing of the
-/// displacements reached, compared with the one solved with. It saves a
-/// pass on most moved punches (6 -> 5, 7 -> 6; outputs within 8e-13) and
-/// three on a block overhanging its foundation (12 -> 9). Two elastic
+/// displacements reached, compared with the one solved with. It saves
+/// three passes on a block overhanging its foundation (12 -> 9; outputs
+/// within 9e-13); the moved punches, whose `gamma` is below
+/// [`MIN_EXTRAPOLATION`], are solved as before. Two elastic
 /// cylinders under finite sliding (`scenes/cattaneo-mindlin.toml` with
 /// `sliding = "finite"`), whose passes converge by about a half a pass,
-/// still fail after 12 (2.8e-6, 2.4e-5 without it).
+/// still fail after 12 (2.5e-6, 2.4e-5 without it).
 #[derive(Debug, Default)]
 pub struct PassExtrapolation {
     /// The displacements the pairing in use was built from (`None`: the
@@ -350,7 +358,8 @@ impl PassExtrapolation {
                     den += dr * dr;
                 }
                 let gamma = num / den;
-                (den > 0.0 && (-MAX_EXTRAPOLATION..=1.0).contains(&gamma))
+                let useful = gamma.abs() >= MIN_EXTRAPOLATION;
+                (den > 0.0 && useful && (-MAX_EXTRAPOLATION..=1.0).contains(&gamma))
                     .then(|| u.iter().zip(u0).map(|(a, b)| a - gamma * (a - b)).collect())
             }
             _ => None,
