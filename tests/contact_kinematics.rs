@@ -230,15 +230,20 @@ fn a_coarse_block_slid_along_a_finer_foundation_ends_where_it_would_if_placed_th
     // the reference geometry, 0.3 away (the block's corner 4.5e-3 inside
     // the foundation, a pair pressing 0.15 from the block). Measured now:
     // the pressures of the block placed there to 2.3e-8 of the peak slid
-    // by 0.3 (on a foundation node), 3.1e-6 by 0.37 (between two).
+    // by 0.3 (on a foundation node), 3.1e-6 by 0.37 (between two), 1.9e-7
+    // by -0.3; with tributary pairs 1e-10 to 3e-10.
     let finite = data("block-slid-on-block.toml")
         .replace("nx = 41, ny = 11", "nx = 81, ny = 21")
         .replace("mu = 0.0\n", "mu = 0.0\nsliding = \"finite\"\n");
-    for (slide, bar) in [("0.3", 1e-6), ("0.37", 1e-5)] {
-        let slid = finite.replace("ux = 0.3\n", &format!("ux = {slide}\n"));
+    let cases = [("0.3", 1e-6), ("0.37", 1e-5), ("-0.3", 1e-6)];
+    for ((slide, bar), scheme) in cases.iter().flat_map(|c| [(*c, "auto"), (*c, "tributary")]) {
+        let slid = finite
+            .replace("ux = 0.3\n", &format!("ux = {slide}\n"))
+            .replace("sliding = ", &format!("pairs = \"{scheme}\"\nsliding = "));
         let placed = finite
             .replace("origin = [0.0, 1.0]", &format!("origin = [{slide}, 1.0]"))
-            .replace("ux = 0.3\n", "ux = 0.0\n");
+            .replace("ux = 0.3\n", "ux = 0.0\n")
+            .replace("sliding = ", &format!("pairs = \"{scheme}\"\nsliding = "));
         assert_ne!(slid, placed);
         let (slid, placed) = (run(&slid), run(&placed));
         let (s, p) = (&slid.pairs[0][0], &placed.pairs[0][0]);
@@ -254,13 +259,13 @@ fn a_coarse_block_slid_along_a_finer_foundation_ends_where_it_would_if_placed_th
         let scale = worst(p.iter().map(|r| r.pressure));
         let d = pressure_difference(s, p);
         println!(
-            "coarse block slid by {slide} on a finer foundation: {} pairs, pressures {:.2e} of \
-             the peak off the placed block's, {} detection passes",
+            "coarse block slid by {slide} on a finer foundation, {scheme} pairs: {} pairs, \
+             pressures {:.2e} of the peak off the placed block's, {} detection passes",
             s.len(),
             d / scale,
             slid.summary.steps[0].detection_passes
         );
-        assert!(d <= bar * scale, "{slide}: {d} against {scale}");
+        assert!(d <= bar * scale, "{slide} {scheme}: {d} against {scale}");
     }
 }
 
