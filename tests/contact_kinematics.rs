@@ -20,6 +20,14 @@ fn run(text: &str) -> Results {
     simulate(&scene, std::path::Path::new(".")).unwrap()
 }
 
+/// The error of a scene that must fail.
+fn run_error(text: &str) -> String {
+    let scene = parse_scene(text, std::path::Path::new("<test>")).unwrap();
+    simulate(&scene, std::path::Path::new("."))
+        .unwrap_err()
+        .to_string()
+}
+
 /// The largest pressure of the last step and the closed pairs.
 fn peak(r: &Results) -> (f64, usize) {
     let last = r.pairs.last().unwrap();
@@ -153,14 +161,8 @@ fn a_slide_between_deformable_bodies_beyond_small_sliding_is_refused() {
     // alone (the foundation beyond the pairs passed into the block), with
     // no word of the cause.
     let text = data("block-slid-on-block.toml");
-    let error = |text: &str| {
-        let scene = parse_scene(text, std::path::Path::new("<test>")).unwrap();
-        simulate(&scene, std::path::Path::new("."))
-            .unwrap_err()
-            .to_string()
-    };
     for ux in ["0.3", "0.05"] {
-        let err = error(&text.replace("ux = 0.3", &format!("ux = {ux}")));
+        let err = run_error(&text.replace("ux = 0.3", &format!("ux = {ux}")));
         assert!(
             err.contains("beyond small sliding")
                 && err.contains("interface 'slide'")
@@ -484,10 +486,7 @@ fn strips_ending_together_slide_past_the_master_end_only_with_finite_sliding() {
     // its tributary reaches over the master, its point where the master
     // ends over it.
     let text = data("strips-ending-together.toml");
-    let scene = parse_scene(&text, std::path::Path::new("<test>")).unwrap();
-    let err = simulate(&scene, std::path::Path::new("."))
-        .unwrap_err()
-        .to_string();
+    let err = run_error(&text);
     assert!(
         err.contains("beyond small sliding")
             && err.contains("past the end of its master edge")

@@ -87,6 +87,20 @@ pub struct ShapeValues {
     pub n: Vec<f64>,
 }
 
+impl ShapeValues {
+    /// The field `sum_k N_k(x) u_k` of the nodal vectors `u` (interleaved,
+    /// two per node, node `k` at `u[2 k]`): a displacement at the point.
+    pub fn interpolate(&self, u: &[f64]) -> [f64; 2] {
+        let mut d = [0.0; 2];
+        for (&k, &nk) in self.nodes.iter().zip(&self.n) {
+            let i = 2 * k as usize;
+            d[0] += nk * u[i];
+            d[1] += nk * u[i + 1];
+        }
+        d
+    }
+}
+
 /// Shape functions and their gradients at an interior point (Eq. 2.4).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ShapeGradients {

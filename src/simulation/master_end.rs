@@ -76,12 +76,7 @@ type Side<'a> = (&'a BodyModel, usize, &'a [f64]);
 fn displacement_at((b, edge, u): Side<'_>, x: Point) -> Option<(Point, Point, u32, f64)> {
     let (seg, t, foot, _) = project(&b.domain, edge, x)?;
     let values = b.shapes.eval_on_segment(seg, t, foot).ok()?;
-    let mut d = [0.0; 2];
-    for (&j, &nj) in values.nodes.iter().zip(&values.n) {
-        d[0] += nj * u.get(2 * j as usize)?;
-        d[1] += nj * u.get(2 * j as usize + 1)?;
-    }
-    Some((d, foot, seg, t))
+    Some((values.interpolate(u), foot, seg, t))
 }
 
 /// How far the slave point `x` (reference), displaced relative to the

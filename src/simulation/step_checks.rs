@@ -75,7 +75,7 @@ pub(super) fn verified(
         &pairing.driver.u,
         length,
         (built, &bodies.offsets),
-        (&deformed, &ku_bodies),
+        (&u_bodies, &deformed, &ku_bodies),
         (loads, contact_force),
         check_scales,
     );
@@ -111,6 +111,9 @@ pub(super) fn verified(
     })
 }
 
+/// One vector per deformable body.
+type PerBody<'a> = &'a [Vec<f64>];
+
 /// The independent checks of a step ([`crate::simulation::verify`]).
 #[allow(clippy::too_many_arguments)]
 fn step_checks(
@@ -120,14 +123,14 @@ fn step_checks(
     u: &DVector<f64>,
     length: f64,
     (built, offsets): (&[BuiltBody], &[usize]),
-    (u_bodies, ku_bodies): (&[Vec<f64>], &[Vec<f64>]),
+    (displaced, u_bodies, ku_bodies): (PerBody<'_>, PerBody<'_>, PerBody<'_>),
     (loads, contact_force): (&[Vec<f64>], &DVector<f64>),
     scales: &mut CheckScales,
 ) -> StepChecks {
+    // `displaced`: per body, the displacements themselves (a slide is
+    // relative to the other body); `u_bodies`: less their mean
+    // translations (the balance).
     let mut checks = StepChecks::default();
-    // The displacements themselves (`u_bodies` are less their mean
-    // translations): a slide is relative to the other body.
-    let displaced = split_by_body(built, offsets, u);
     let mut first = 0;
     let mut views = Vec::new();
     for (it, pairs) in problem.interfaces.iter().zip(interfaces) {
@@ -143,7 +146,7 @@ fn step_checks(
             rigid_shift: &rigid_total[range],
             small_sliding,
             past_master_end: if small_sliding {
-                past_master_end(problem, built, (it, pairs), &displaced)
+                past_master_end(problem, built, (it, pairs), displaced)
             } else {
                 Vec::new()
             },

@@ -224,13 +224,7 @@ impl SlaveMotion<'_> {
     /// The displacement at a point of the body whose unknowns start at
     /// `offset`, its shape function values `values`.
     fn at(&self, offset: usize, values: &crate::rpim::ShapeValues) -> Point {
-        let mut d = [0.0; 2];
-        for (k, nk) in values.nodes.iter().zip(&values.n) {
-            let i = offset + 2 * *k as usize;
-            d[0] += nk * self.u[i];
-            d[1] += nk * self.u[i + 1];
-        }
-        d
+        values.interpolate(&self.u[offset..])
     }
 
     /// The point `x` of the slave, whose shape function values are
